@@ -1735,7 +1735,7 @@ pub fn inverse_dynamics_loaded(
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the unrolled Newton–Euler (616 mul, 415 add, 0 div, 6 trig; the unrolled recursion would take 759 mul, 621 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 793 mul, 792 add, 0 div, 6 trig; the Lagrange closed form would take 1141 mul, 3190 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (616 mul, 415 add, 0 div, 6 trig; the unrolled recursion would take 759 mul, 621 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 783 mul, 750 add, 0 div, 6 trig; the Lagrange closed form would take 1141 mul, 3190 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2636,7 +2636,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled Newton–Euler (1412 mul, 1040 add, 6 div, 6 trig; the unrolled recursion would take 1521 mul, 1221 add, 6 div, 6 trig; the recursion in loops over the joints' directions would take 1555 mul, 1392 add, 6 div, 6 trig; the Lagrange closed form would take 1940 mul, 3853 add, 6 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (1412 mul, 1040 add, 6 div, 6 trig; the unrolled recursion would take 1521 mul, 1221 add, 6 div, 6 trig; the recursion in loops over the joints' directions would take 1545 mul, 1350 add, 6 div, 6 trig; the Lagrange closed form would take 1940 mul, 3853 add, 6 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

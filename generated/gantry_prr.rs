@@ -461,7 +461,7 @@ pub fn inverse_dynamics_loaded(
 /// Steps:
 /// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the Lagrange closed form (46 mul, 25 add, 0 div, 2 trig; the unrolled recursion would take 66 mul, 43 add, 0 div, 2 trig; the unrolled Newton–Euler would take 74 mul, 44 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 80 mul, 56 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (46 mul, 25 add, 0 div, 2 trig; the unrolled recursion would take 66 mul, 43 add, 0 div, 2 trig; the unrolled Newton–Euler would take 74 mul, 44 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 78 mul, 54 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -639,7 +639,7 @@ pub fn forward_dynamics_batch(
 /// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (138 mul, 82 add, 2 div, 2 trig; the unrolled recursion would take 166 mul, 107 add, 2 div, 2 trig; the unrolled Newton–Euler would take 175 mul, 109 add, 2 div, 2 trig; the recursion in loops over the joints' directions would take 180 mul, 120 add, 2 div, 2 trig).
+/// Computed in the Lagrange closed form (138 mul, 82 add, 2 div, 2 trig; the unrolled recursion would take 166 mul, 107 add, 2 div, 2 trig; the unrolled Newton–Euler would take 175 mul, 109 add, 2 div, 2 trig; the recursion in loops over the joints' directions would take 178 mul, 118 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

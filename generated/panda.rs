@@ -3593,7 +3593,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3263 mul, 3282 add, 0 div, 6 trig; the unrolled recursion would take 3129 mul, 2792 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3938 mul, 3350 add, 0 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3257 mul, 3199 add, 0 div, 6 trig; the unrolled recursion would take 3129 mul, 2792 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3938 mul, 3350 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3694,100 +3694,95 @@ pub fn inverse_dynamics_derivatives(
     let t39 = c5 * w4x;
     let t40 = s5 * w4z;
     let w5x = t39 - t40;
-    let t41 = s5 * w4x;
-    let t42 = c5 * w4z;
-    let w5y = -t41 - t42;
-    let t43 = c5 * dw4x;
-    let t44 = s5 * dw4z;
-    let t45 = s5 * dw4x;
-    let t46 = c5 * dw4z;
-    let t47 = c5 * t37;
-    let t48 = s5 * t38;
-    let a5x = t47 - t48;
-    let t49 = s5 * t37;
-    let t50 = c5 * t38;
-    let a5y = -t49 - t50;
+    let w5y = -s5 * w4x - c5 * w4z;
+    let t41 = c5 * dw4x;
+    let t42 = s5 * dw4z;
+    let t43 = -s5 * dw4x - c5 * dw4z;
+    let t44 = c5 * t37;
+    let t45 = s5 * t38;
+    let a5x = t44 - t45;
+    let a5y = -s5 * t37 - c5 * t38;
     let w5z = qd[4] + w4y;
-    let dw5x = t43 - t44 + qd[4] * w5y;
-    let dw5y = -t45 - t46 - qd[4] * w5x;
+    let dw5x = t41 - t42 + qd[4] * w5y;
+    let dw5y = t43 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t51 = w5x * w5x;
-    let t52 = w5y * w5y;
-    let t53 = w5z * w5z;
-    let t54 = w5x * w5y;
-    let u5_12 = t54 - dw5z;
-    let t55 = w5x * w5z;
-    let u5_13 = dw5y + t55;
-    let u5_21 = dw5z + t54;
-    let t56 = w5y * w5z;
-    let u5_23 = t56 - dw5x;
-    let u5_31 = t55 - dw5y;
-    let u5_32 = dw5x + t56;
-    let t57 = t51 + t52;
-    let t58 = a5x + 0.384 * u5_13;
+    let t46 = w5x * w5x;
+    let t47 = w5y * w5y;
+    let t48 = w5z * w5z;
+    let t49 = w5x * w5y;
+    let u5_12 = t49 - dw5z;
+    let t50 = w5x * w5z;
+    let u5_13 = dw5y + t50;
+    let u5_21 = dw5z + t49;
+    let t51 = w5y * w5z;
+    let u5_23 = t51 - dw5x;
+    let u5_31 = t50 - dw5y;
+    let u5_32 = dw5x + t51;
+    let t52 = t46 + t47;
+    let t53 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t59 = a5z - 0.384 * t57;
-    let t60 = c6 * w5x;
-    let t61 = s6 * w5z;
-    let w6x = t60 + t61;
+    let t54 = a5z - 0.384 * t52;
+    let t55 = c6 * w5x;
+    let t56 = s6 * w5z;
+    let w6x = t55 + t56;
     let w6y = c6 * w5z - s6 * w5x;
-    let t62 = c6 * dw5x;
-    let t63 = s6 * dw5z;
-    let t64 = c6 * dw5z - s6 * dw5x;
-    let t65 = c6 * t58;
-    let t66 = s6 * t59;
-    let a6x = t65 + t66;
-    let a6y = c6 * t59 - s6 * t58;
+    let t57 = c6 * dw5x;
+    let t58 = s6 * dw5z;
+    let t59 = c6 * dw5z - s6 * dw5x;
+    let t60 = c6 * t53;
+    let t61 = s6 * t54;
+    let a6x = t60 + t61;
+    let a6y = c6 * t54 - s6 * t53;
     let w6z = qd[5] - w5y;
-    let dw6x = t62 + t63 + qd[5] * w6y;
-    let dw6y = t64 - qd[5] * w6x;
+    let dw6x = t57 + t58 + qd[5] * w6y;
+    let dw6y = t59 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t67 = w6x * w6x;
-    let t68 = w6y * w6y;
-    let t69 = w6z * w6z;
-    let t70 = t68 + t69;
-    let t71 = w6x * w6y;
-    let u6_12 = t71 - dw6z;
-    let t72 = w6x * w6z;
-    let u6_13 = dw6y + t72;
-    let u6_21 = dw6z + t71;
-    let t73 = w6y * w6z;
-    let u6_23 = t73 - dw6x;
-    let u6_31 = t72 - dw6y;
-    let u6_32 = dw6x + t73;
-    let t74 = a6x - 0.088 * t70;
+    let t62 = w6x * w6x;
+    let t63 = w6y * w6y;
+    let t64 = w6z * w6z;
+    let t65 = t63 + t64;
+    let t66 = w6x * w6y;
+    let u6_12 = t66 - dw6z;
+    let t67 = w6x * w6z;
+    let u6_13 = dw6y + t67;
+    let u6_21 = dw6z + t66;
+    let t68 = w6y * w6z;
+    let u6_23 = t68 - dw6x;
+    let u6_31 = t67 - dw6y;
+    let u6_32 = dw6x + t68;
+    let t69 = a6x - 0.088 * t65;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t75 = a6z + 0.088 * u6_31;
-    let t76 = c7 * w6x;
-    let t77 = s7 * w6z;
-    let w7x = t76 + t77;
+    let t70 = a6z + 0.088 * u6_31;
+    let t71 = c7 * w6x;
+    let t72 = s7 * w6z;
+    let w7x = t71 + t72;
     let w7y = c7 * w6z - s7 * w6x;
-    let t78 = c7 * dw6x;
-    let t79 = s7 * dw6z;
-    let t80 = c7 * dw6z - s7 * dw6x;
-    let t81 = c7 * t74;
-    let t82 = s7 * t75;
-    let a7x = t81 + t82;
-    let a7y = c7 * t75 - s7 * t74;
+    let t73 = c7 * dw6x;
+    let t74 = s7 * dw6z;
+    let t75 = c7 * dw6z - s7 * dw6x;
+    let t76 = c7 * t69;
+    let t77 = s7 * t70;
+    let a7x = t76 + t77;
+    let a7y = c7 * t70 - s7 * t69;
     let w7z = qd[6] - w6y;
-    let dw7x = t78 + t79 + qd[6] * w7y;
-    let dw7y = t80 - qd[6] * w7x;
+    let dw7x = t73 + t74 + qd[6] * w7y;
+    let dw7y = t75 - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t83 = w7x * w7x;
-    let t84 = w7y * w7y;
-    let t85 = w7z * w7z;
-    let t86 = w7x * w7y;
-    let u7_12 = t86 - dw7z;
-    let t87 = w7x * w7z;
-    let u7_13 = dw7y + t87;
-    let u7_21 = dw7z + t86;
-    let t88 = w7y * w7z;
-    let u7_23 = t88 - dw7x;
-    let u7_31 = t87 - dw7y;
-    let u7_32 = dw7x + t88;
-    let ac7x = a7x - 0.010_517 * (t84 + t85) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t83 + t85) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t83 + t84);
+    let t78 = w7x * w7x;
+    let t79 = w7y * w7y;
+    let t80 = w7z * w7z;
+    let t81 = w7x * w7y;
+    let u7_12 = t81 - dw7z;
+    let t82 = w7x * w7z;
+    let u7_13 = dw7y + t82;
+    let u7_21 = dw7z + t81;
+    let t83 = w7y * w7z;
+    let u7_23 = t83 - dw7x;
+    let u7_31 = t82 - dw7y;
+    let u7_32 = dw7x + t83;
+    let ac7x = a7x - 0.010_517 * (t79 + t80) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t78 + t80) + 0.061_597 * u7_23;
+    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t78 + t79);
     let f7x = 0.735_522 * ac7x;
     let f7y = 0.735_522 * ac7y;
     let f7z = 0.735_522 * ac7z;
@@ -3803,62 +3798,62 @@ pub fn inverse_dynamics_derivatives(
         - 0.007_735_484_874 * ac7z;
     let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
-    let t89 = c7 * f7x - s7 * f7y;
-    let t90 = s7 * f7x;
-    let t91 = c7 * f7y;
-    let t92 = t90 + t91;
-    let t93 = c7 * n7x - s7 * n7y;
-    let t94 = s7 * n7x;
-    let t95 = c7 * n7y;
-    let ac6x = a6x - 0.060_149 * t70 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t67 + t69) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t67 + t68);
+    let t84 = c7 * f7x - s7 * f7y;
+    let t85 = s7 * f7x;
+    let t86 = c7 * f7y;
+    let t87 = t85 + t86;
+    let t88 = c7 * n7x - s7 * n7y;
+    let t89 = s7 * n7x;
+    let t90 = c7 * n7y;
+    let ac6x = a6x - 0.060_149 * t65 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t62 + t64) - 0.010_517 * u6_23;
+    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t62 + t63);
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = t89 + 1.666_555 * ac6x;
+    let f6x = t84 + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t92 + 1.666_555 * ac6z;
-    let n6x = t93 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
+    let f6z = t87 + 1.666_555 * ac6z;
+    let n6x = t88 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
         - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t92 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y = -tau7 - 0.088 * t87 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = t94 + t95 - 0.064_725_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
+    let tau6 = t89 + t90 - 0.064_725_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t96 = c6 * f6x - s6 * f6y;
-    let t97 = s6 * f6x;
-    let t98 = c6 * f6y;
-    let t99 = c6 * n6x - s6 * n6y;
-    let t100 = s6 * n6x;
-    let t101 = c6 * n6y;
-    let ac5x = a5x + 0.011_953 * (t52 + t53) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t51 + t53) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t57;
+    let t91 = c6 * f6x - s6 * f6y;
+    let t92 = s6 * f6x;
+    let t93 = c6 * f6y;
+    let t94 = c6 * n6x - s6 * n6y;
+    let t95 = s6 * n6x;
+    let t96 = c6 * n6y;
+    let ac5x = a5x + 0.011_953 * (t47 + t48) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t46 + t48) + 0.345_563 * u5_23;
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t52;
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t96 + 1.225_946 * ac5x;
+    let f5x = t91 + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = t97 + t98 + 1.225_946 * ac5z;
-    let n5x = t99 + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
+    let f5z = t92 + t93 + 1.225_946 * ac5z;
+    let n5x = t94 + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
         + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t96 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+    let n5y = 0.384 * t91 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
         + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let tau5 = t100 + t101 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
+    let tau5 = t95 + t96 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
         - 0.050_343_472_49 * ac5x;
-    let t102 = c5 * f5x - s5 * f5y;
-    let t103 = s5 * f5x;
-    let t104 = c5 * f5y;
-    let t105 = t103 + t104;
-    let t106 = c5 * n5x - s5 * n5y;
-    let t107 = s5 * n5x;
-    let t108 = c5 * n5y;
+    let t97 = c5 * f5x - s5 * f5y;
+    let t98 = s5 * f5x;
+    let t99 = c5 * f5y;
+    let t100 = t98 + t99;
+    let t101 = c5 * n5x - s5 * n5y;
+    let t102 = s5 * n5x;
+    let t103 = c5 * n5y;
     let ac4x = a4x + 0.05317 * t33 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
     let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t30 + t32) + 0.027_454 * u4_23;
     let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t30 + t31);
@@ -3868,21 +3863,21 @@ pub fn inverse_dynamics_derivatives(
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t102 + 3.587_895 * ac4x;
+    let f4x = t97 + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t105;
-    let n4x = t106 + idw4x + w4y * iw4z - w4z * iw4y + 0.374_644_408_005 * ac4z
+    let f4z = 3.587_895 * ac4z - t100;
+    let n4x = t101 + idw4x + w4y * iw4z - w4z * iw4y + 0.374_644_408_005 * ac4z
         - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t105 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y = tau5 - 0.0825 * t100 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let tau4 = -(t107 + t108) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
+    let tau4 = -(t102 + t103) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t109 = c4 * f4x - s4 * f4y;
-    let t110 = s4 * f4x;
-    let t111 = c4 * f4y;
-    let t112 = c4 * n4x - s4 * n4y;
-    let t113 = s4 * n4x;
-    let t114 = c4 * n4y;
+    let t104 = c4 * f4x - s4 * f4y;
+    let t105 = s4 * f4x;
+    let t106 = c4 * f4y;
+    let t107 = c4 * n4x - s4 * n4y;
+    let t108 = s4 * n4x;
+    let t109 = c4 * n4y;
     let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t16 + 0.249_498 * u3_13;
     let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t13 + t15) + 0.249_498 * u3_23;
     let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t20;
@@ -3892,400 +3887,422 @@ pub fn inverse_dynamics_derivatives(
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let n3x = t112 + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+    let n3x = t107 + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
         + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y = 0.316 * t109 - 0.0825 * (t110 + t111) - tau4 + idw3y + w3z * iw3x
+    let n3y = 0.316 * t104 - 0.0825 * (t105 + t106) - tau4 + idw3y + w3z * iw3x
         - w3x * iw3z + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-    let tau3 = t113 + t114 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let tau3 = t108 + t109 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t115 = c3 * n3x - s3 * n3y;
-    let t116 = s3 * n3x;
-    let t117 = c3 * n3y;
-    let t118 = t1 * t1;
-    let t119 = t2 * t2;
-    let t120 = qd[1] * qd[1];
-    let t121 = t1 * t2;
-    let u2_12 = t121 - qdd[1];
+    let t110 = c3 * n3x - s3 * n3y;
+    let t111 = t1 * t1;
+    let t112 = t2 * t2;
+    let t113 = qd[1] * qd[1];
+    let t114 = t1 * t2;
+    let u2_12 = t114 - qdd[1];
     let u2_13 = dw2y - t5;
-    let u2_21 = qdd[1] + t121;
+    let u2_21 = qdd[1] + t114;
     let u2_23 = -t4 - dw2x;
     let u2_31 = -t5 - dw2y;
     let u2_32 = dw2x - t4;
-    let ac2x = a2x + 0.003_141 * (t119 + t120) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = 0.02872 * (t118 + t120) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t118 + t119);
-    let t122 = -0.003_925 * dw2y;
-    let idw2x = 0.007_962 * dw2x + t122 + 0.010_254 * qdd[1];
+    let ac2x = a2x + 0.003_141 * (t112 + t113) - 0.02872 * u2_12 + 0.003_495 * u2_13;
+    let ac2y = 0.02872 * (t111 + t113) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
+    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t111 + t112);
+    let t115 = -0.003_925 * dw2y;
+    let idw2x = 0.007_962 * dw2x + t115 + 0.010_254 * qdd[1];
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let t123 = 0.003_925 * t2;
-    let iw2x = t123 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let t124 = 0.003_925 * t1;
-    let iw2y = t124 - 0.02811 * t2 + 0.000_704 * qd[1];
+    let t116 = 0.003_925 * t2;
+    let iw2x = t116 - 0.007_962 * t1 + 0.010_254 * qd[1];
+    let t117 = 0.003_925 * t1;
+    let iw2y = t117 - 0.02811 * t2 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let t125 = t2 * iw2z;
-    let t126 = t1 * iw2z;
-    let n2x = t115 + idw2x - t125 - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
+    let t118 = t2 * iw2z;
+    let t119 = t1 * iw2z;
+    let n2x = t110 + idw2x - t118 - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
         - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t126 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y = idw2y + qd[1] * iw2x + t119 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - tau3;
-    let t127 = 0.007_735_484_874 * c7;
-    let t128 = 0.003_127_439_543_999_999_6 * s7;
-    let hr7x = t127 + t128;
-    let t129 = 0.007_735_484_874 * s7;
-    let t130 = 0.003_127_439_543_999_999_6 * c7;
-    let hr7z = t129 - t130;
-    let t131 = 0.000_395_108_718_315_752 * s7;
-    let t132 = 0.015_320_008_390_949_585 * c7 + t131;
-    let t133 = 0.000_395_108_718_315_752 * c7;
-    let t134 = -t133 - 0.012_899_064_612_428_356 * s7;
-    let t135 = 0.001_672_482_661_783_778 * c7;
-    let t136 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t136 - t135;
-    let t137 = 0.015_320_008_390_949_585 * s7;
-    let t138 = t137 - t133;
-    let t139 = 0.012_899_064_612_428_356 * c7;
-    let t140 = t139 - t131;
-    let t141 = 0.001_672_482_661_783_778 * s7;
-    let t142 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t141 - t142;
-    let t143 = c7 * t132;
-    let t144 = s7 * t134;
-    let ir7_11 = t143 - t144;
-    let t145 = s7 * t132;
-    let t146 = c7 * t134;
-    let ir7_13 = t145 + t146;
-    let dir7_23_dq7 = t135 - t136;
-    let ir7_23 = t141 + t142;
-    let t147 = c7 * t138;
-    let t148 = -s7 * t140;
-    let t149 = s7 * t138;
-    let t150 = c7 * t140;
-    let ir7_33 = t149 + t150;
-    let t151 = -0.088 * hr7z;
-    let t152 = 0.176 * hr7x;
+    let t120 = c2 * n2x - s2 * n2y;
+    let t121 = 0.007_735_484_874 * c7;
+    let t122 = 0.003_127_439_543_999_999_6 * s7;
+    let hr7x = t121 + t122;
+    let t123 = 0.007_735_484_874 * s7;
+    let t124 = 0.003_127_439_543_999_999_6 * c7;
+    let hr7z = t123 - t124;
+    let t125 = 0.000_395_108_718_315_752 * s7;
+    let t126 = 0.015_320_008_390_949_585 * c7 + t125;
+    let t127 = 0.000_395_108_718_315_752 * c7;
+    let t128 = -t127 - 0.012_899_064_612_428_356 * s7;
+    let t129 = 0.001_672_482_661_783_778 * c7;
+    let t130 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t130 - t129;
+    let t131 = 0.015_320_008_390_949_585 * s7;
+    let t132 = t131 - t127;
+    let t133 = 0.012_899_064_612_428_356 * c7;
+    let t134 = t133 - t125;
+    let t135 = 0.001_672_482_661_783_778 * s7;
+    let t136 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t135 - t136;
+    let t137 = c7 * t126;
+    let t138 = s7 * t128;
+    let ir7_11 = t137 - t138;
+    let t139 = s7 * t126;
+    let t140 = c7 * t128;
+    let ir7_13 = t139 + t140;
+    let dir7_23_dq7 = t129 - t130;
+    let ir7_23 = t135 + t136;
+    let t141 = c7 * t132;
+    let t142 = -s7 * t134;
+    let t143 = s7 * t132;
+    let t144 = c7 * t134;
+    let ir7_33 = t143 + t144;
+    let t145 = -0.088 * hr7z;
+    let t146 = 0.176 * hr7x;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
     let hc6z = hr7z - 0.017_527_158_935_000_002;
     let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t151 - 0.000_103_758_917_218_684_92;
-    let t153 = dir7_23_dq7 + 0.005_511_034_382_675_315;
-    let ic6_22 = t152 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t145 - 0.000_103_758_917_218_684_92;
+    let t147 = dir7_23_dq7 + 0.005_511_034_382_675_315;
+    let ic6_22 = t146 + 0.021_173_300_468_467_895;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t154 = t147 + t148 + t151 - 0.000_103_758_917_218_684_92;
-    let t155 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t152 + 0.017_490_442_598_238_946;
-    let t156 = c6 * hc6x;
-    let t157 = 0.068_832_705_569 * s6;
-    let hr6x = t156 + t157;
-    let t158 = s6 * hc6x;
-    let t159 = 0.068_832_705_569 * c6;
-    let hr6z = t158 - t159;
-    let t160 = c6 * ic6_11 - s6 * t153;
-    let t161 = c6 * ic6_12 - s6 * ic6_22;
+    let t148 = t141 + t142 + t145 - 0.000_103_758_917_218_684_92;
+    let t149 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t146 + 0.017_490_442_598_238_946;
+    let t150 = c6 * hc6x;
+    let t151 = 0.068_832_705_569 * s6;
+    let hr6x = t150 + t151;
+    let t152 = s6 * hc6x;
+    let t153 = 0.068_832_705_569 * c6;
+    let hr6z = t152 - t153;
+    let t154 = c6 * ic6_11 - s6 * t147;
+    let t155 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t162 = s6 * ic6_11;
-    let t163 = c6 * t153;
-    let t164 = t162 + t163;
-    let t165 = s6 * ic6_12;
-    let t166 = c6 * ic6_22;
-    let t167 = t165 + t166;
-    let t168 = s6 * ic6_13;
-    let t169 = c6 * ic6_23;
-    let m56 = t168 + t169;
-    let t170 = c6 * t160;
-    let t171 = s6 * t161;
-    let ir6_11 = t170 - t171;
-    let t172 = s6 * t160;
+    let t156 = s6 * ic6_11;
+    let t157 = c6 * t147;
+    let t158 = t156 + t157;
+    let t159 = s6 * ic6_12;
+    let t160 = c6 * ic6_22;
+    let t161 = t159 + t160;
+    let t162 = s6 * ic6_13;
+    let t163 = c6 * ic6_23;
+    let m56 = t162 + t163;
+    let t164 = c6 * t154;
+    let t165 = s6 * t155;
+    let ir6_11 = t164 - t165;
+    let t166 = s6 * t154;
+    let t167 = c6 * t155;
+    let ir6_13 = t166 + t167;
+    let dir6_23_dq6 = s6 * t149 - c6 * t148;
+    let t168 = s6 * t148;
+    let t169 = c6 * t149;
+    let ir6_23 = -t168 - t169;
+    let t170 = c6 * t158;
+    let t171 = -s6 * t161;
+    let t172 = s6 * t158;
     let t173 = c6 * t161;
-    let ir6_13 = t172 + t173;
-    let dir6_23_dq6 = s6 * t155 - c6 * t154;
-    let t174 = s6 * t154;
-    let t175 = c6 * t155;
-    let ir6_23 = -t174 - t175;
-    let t176 = c6 * t164;
-    let t177 = -s6 * t167;
-    let t178 = s6 * t164;
-    let t179 = c6 * t167;
-    let ir6_33 = t178 + t179;
-    let t180 = 0.768 * hr6z;
-    let t181 = -0.384 * hr6x;
-    let t182 = 0.384 * hc6z;
+    let ir6_33 = t172 + t173;
+    let t174 = 0.768 * hr6z;
+    let t175 = -0.384 * hr6x;
+    let t176 = 0.384 * hc6z;
     let hc5x = hr6x - 0.014_653_732_538;
     let hc5y = 0.050_343_472_49 - hc6z;
     let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t180 + 0.538_211_875_289_299_6;
+    let ic5_11 = ir6_11 + t174 + 0.538_211_875_289_299_6;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t181 + 0.001_026_787_777_028_893_8;
-    let t183 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t180 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t182 - 0.017_167_841_384_061_87;
-    let t184 = t176 + t177 + t181 + 0.001_026_787_777_028_893_8;
-    let t185 = t182 - m56 - 0.017_167_841_384_061_87;
+    let ic5_13 = ir6_13 + t175 + 0.001_026_787_777_028_893_8;
+    let t177 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_22 = m66 + t174 + 0.530_244_676_656_524_4;
+    let ic5_23 = ir6_23 + t176 - 0.017_167_841_384_061_87;
+    let t178 = t170 + t171 + t175 + 0.001_026_787_777_028_893_8;
+    let t179 = t176 - m56 - 0.017_167_841_384_061_87;
     let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t186 = c5 * hc5x;
-    let t187 = s5 * hc5y;
-    let hr5x = t186 - t187;
-    let t188 = s5 * hc5x;
-    let t189 = c5 * hc5y;
-    let hr5z = -t188 - t189;
-    let t190 = c5 * ic5_11;
-    let t191 = s5 * t183;
-    let t192 = t190 - t191;
-    let t193 = c5 * ic5_12;
-    let t194 = s5 * ic5_22;
-    let t195 = t193 - t194;
-    let t196 = c5 * ic5_13;
-    let t197 = s5 * ic5_23;
-    let ir5_12 = t196 - t197;
-    let t198 = -s5 * ic5_11 - c5 * t183;
-    let t199 = -s5 * ic5_12 - c5 * ic5_22;
+    let t180 = c5 * hc5x;
+    let t181 = s5 * hc5y;
+    let hr5x = t180 - t181;
+    let t182 = s5 * hc5x;
+    let t183 = c5 * hc5y;
+    let hr5z = -t182 - t183;
+    let t184 = c5 * ic5_11;
+    let t185 = s5 * t177;
+    let t186 = t184 - t185;
+    let t187 = c5 * ic5_12;
+    let t188 = s5 * ic5_22;
+    let t189 = t187 - t188;
+    let t190 = c5 * ic5_13;
+    let t191 = s5 * ic5_23;
+    let ir5_12 = t190 - t191;
+    let t192 = -s5 * ic5_11 - c5 * t177;
+    let t193 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
+    let t194 = c5 * t186;
+    let t195 = -s5 * t189;
+    let ir5_11 = t194 + t195;
+    let t196 = -s5 * t186;
+    let t197 = c5 * t189;
+    let ir5_13 = t196 - t197;
+    let t198 = c5 * t178;
+    let t199 = s5 * t179;
+    let ir5_23 = -s5 * t178 - c5 * t179;
     let t200 = c5 * t192;
-    let t201 = -s5 * t195;
-    let ir5_11 = t200 + t201;
-    let t202 = -s5 * t192;
-    let t203 = c5 * t195;
-    let ir5_13 = t202 - t203;
-    let t204 = c5 * t184;
-    let t205 = s5 * t185;
-    let ir5_23 = -s5 * t184 - c5 * t185;
-    let t206 = c5 * t198;
-    let t207 = s5 * t199;
-    let t208 = s5 * t198;
-    let t209 = c5 * t199;
-    let ir5_33 = -t208 - t209;
-    let t210 = 0.0825 * hc5z;
-    let t211 = 0.0825 * hr5z;
-    let t212 = -0.165 * hr5x;
+    let t201 = s5 * t193;
+    let t202 = s5 * t192;
+    let t203 = c5 * t193;
+    let ir5_33 = -t202 - t203;
+    let t204 = 0.0825 * hc5z;
+    let t205 = 0.0825 * hr5z;
+    let t206 = -0.165 * hr5x;
     let hc4x = hr5x - 0.490_080_274_650_000_04;
     let hc4y = hc5z + 0.374_644_408_005;
     let hc4z = hr5z + 0.098_502_069_33;
     let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t210 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t211 + 0.003_905_355_026_276_100_3;
-    let t213 = t204 - t205 + t210 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t212 + 0.057_092_661_968_201_33;
+    let ic4_12 = ir5_12 + t204 + 0.027_715_843_173_625_85;
+    let ic4_13 = ir5_13 + t205 + 0.003_905_355_026_276_100_3;
+    let t207 = t198 - t199 + t204 + 0.027_715_843_173_625_85;
+    let ic4_22 = m55 + t206 + 0.057_092_661_968_201_33;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t214 = t206 - t207 + t211 + 0.003_905_355_026_276_100_3;
-    let t215 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t212 + 0.102_279_380_596_289_6;
-    let t216 = c4 * hc4x;
-    let t217 = s4 * hc4y;
-    let hr4x = t216 - t217;
-    let t218 = s4 * hc4x;
-    let t219 = c4 * hc4y;
-    let hr4z = t218 + t219;
-    let t220 = c4 * ic4_11 - s4 * t213;
-    let t221 = c4 * ic4_12 - s4 * ic4_22;
+    let t208 = t200 - t201 + t205 + 0.003_905_355_026_276_100_3;
+    let t209 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t206 + 0.102_279_380_596_289_6;
+    let t210 = c4 * hc4x;
+    let t211 = s4 * hc4y;
+    let hr4x = t210 - t211;
+    let t212 = s4 * hc4x;
+    let t213 = c4 * hc4y;
+    let hr4z = t212 + t213;
+    let t214 = c4 * ic4_11 - s4 * t207;
+    let t215 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t222 = s4 * ic4_11;
-    let t223 = c4 * t213;
-    let t224 = t222 + t223;
-    let t225 = s4 * ic4_12;
-    let t226 = c4 * ic4_22;
-    let t227 = t225 + t226;
-    let t228 = s4 * ic4_13;
-    let t229 = c4 * ic4_23;
-    let m34 = t228 + t229;
-    let t230 = c4 * t220;
-    let t231 = s4 * t221;
-    let ir4_11 = t230 - t231;
-    let t232 = s4 * t220;
+    let t216 = s4 * ic4_11;
+    let t217 = c4 * t207;
+    let t218 = t216 + t217;
+    let t219 = s4 * ic4_12;
+    let t220 = c4 * ic4_22;
+    let t221 = t219 + t220;
+    let t222 = s4 * ic4_13;
+    let t223 = c4 * ic4_23;
+    let m34 = t222 + t223;
+    let t224 = c4 * t214;
+    let t225 = s4 * t215;
+    let ir4_11 = t224 - t225;
+    let t226 = s4 * t214;
+    let t227 = c4 * t215;
+    let ir4_13 = t226 + t227;
+    let dir4_23_dq4 = s4 * t209 - c4 * t208;
+    let t228 = s4 * t208;
+    let t229 = c4 * t209;
+    let ir4_23 = -t228 - t229;
+    let t230 = c4 * t218;
+    let t231 = -s4 * t221;
+    let t232 = s4 * t218;
     let t233 = c4 * t221;
-    let ir4_13 = t232 + t233;
-    let dir4_23_dq4 = s4 * t215 - c4 * t214;
-    let t234 = s4 * t214;
-    let t235 = c4 * t215;
-    let ir4_23 = -t234 - t235;
-    let t236 = c4 * t224;
-    let t237 = -s4 * t227;
-    let t238 = s4 * t224;
-    let t239 = c4 * t227;
-    let ir4_33 = t238 + t239;
-    let t240 = 0.632 * hr4z;
-    let t241 = 0.0825 * hc4z;
-    let t242 = -0.316 * hr4x;
-    let t243 = -0.0825 * hr4z;
-    let t244 = 0.165 * hr4x;
-    let t245 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t240 + 0.963_747_264_978_615;
-    let ic3_12 = t241 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t242 + t243 - 0.221_681_563_426_114_28;
-    let t246 = dir4_23_dq4 + t241 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t240 + t244 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t245 - 0.044_423_673_011_567_58;
-    let t247 = t236 + t237 + t242 + t243 - 0.221_681_563_426_114_28;
-    let t248 = t245 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t244 + 0.067_362_544_180_020_13;
-    let t249 = c3 * ic3_11 - s3 * t246;
-    let t250 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_33 = t232 + t233;
+    let t234 = 0.632 * hr4z;
+    let t235 = 0.0825 * hc4z;
+    let t236 = -0.316 * hr4x;
+    let t237 = -0.0825 * hr4z;
+    let t238 = 0.165 * hr4x;
+    let t239 = 0.316 * hc4z;
+    let ic3_11 = ir4_11 + t234 + 0.963_747_264_978_615;
+    let ic3_12 = t235 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13 = ir4_13 + t236 + t237 - 0.221_681_563_426_114_28;
+    let t240 = dir4_23_dq4 + t235 - 0.008_248_333_140_675_744;
+    let ic3_22 = m44 + t234 + t238 + 1.009_244_062_851_650_1;
+    let ic3_23 = ir4_23 + t239 - 0.044_423_673_011_567_58;
+    let t241 = t230 + t231 + t236 + t237 - 0.221_681_563_426_114_28;
+    let t242 = t239 - m34 - 0.044_423_673_011_567_58;
+    let m33 = ir4_33 + t238 + 0.067_362_544_180_020_13;
+    let t243 = c3 * ic3_11 - s3 * t240;
+    let t244 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
-    let t251 = s3 * ic3_11;
-    let t252 = c3 * t246;
-    let t253 = s3 * ic3_12;
-    let t254 = c3 * ic3_22;
-    let t255 = c3 * t249;
-    let t256 = -s3 * t250;
-    let ir3_11 = t255 + t256;
-    let t257 = s3 * t249;
-    let t258 = c3 * t250;
-    let ir3_13 = t257 + t258;
-    let dir3_23_dq3 = s3 * t248 - c3 * t247;
-    let t259 = s3 * t247;
-    let t260 = c3 * t248;
-    let ir3_23 = -t259 - t260;
+    let t245 = s3 * ic3_11;
+    let t246 = c3 * t240;
+    let t247 = s3 * ic3_12;
+    let t248 = c3 * ic3_22;
+    let t249 = c3 * t243;
+    let t250 = -s3 * t244;
+    let ir3_11 = t249 + t250;
+    let t251 = s3 * t243;
+    let t252 = c3 * t244;
+    let ir3_13 = t251 + t252;
+    let dir3_23_dq3 = s3 * t242 - c3 * t241;
+    let t253 = s3 * t241;
+    let t254 = c3 * t242;
+    let ir3_23 = -t253 - t254;
     let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t261 = dir3_23_dq3 - 0.003_983_358_883_935_52;
+    let t255 = dir3_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let f4at3x = -t218 - t219;
-    let t262 = 0.316 * f4at3x;
-    let t263 = -0.0825 * hr4x;
-    let n4at3y = t262 + t263 - m44;
-    let t264 = c3 * n4at3x;
-    let n4at2x = t264 - s3 * n4at3y;
-    let f5at4z = t187 - t186;
-    let t265 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t265;
+    let f4at3x = -t212 - t213;
+    let t256 = 0.316 * f4at3x;
+    let t257 = -0.0825 * hr4x;
+    let n4at3y = t256 + t257 - m44;
+    let t258 = c3 * n4at3x;
+    let n4at2x = t258 - s3 * n4at3y;
+    let f5at4z = t181 - t180;
+    let t259 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t259;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let dm35_dq4 = c4 * ir5_12 - s4 * n5at4y;
-    let t266 = s4 * ir5_12;
-    let t267 = c4 * n5at4y;
-    let t268 = 0.316 * f5at4z;
-    let t269 = 0.316 * f5at3x;
-    let t270 = -0.0825 * f5at3z;
-    let n5at3x = dm35_dq4 + t268;
-    let n5at3y = t269 + t270 - m45;
-    let m35 = t266 + t267 - t265;
+    let t260 = s4 * ir5_12;
+    let t261 = c4 * n5at4y;
+    let t262 = 0.316 * f5at4z;
+    let t263 = 0.316 * f5at3x;
+    let t264 = -0.0825 * f5at3z;
+    let n5at3x = dm35_dq4 + t262;
+    let n5at3y = t263 + t264 - m45;
+    let m35 = t260 + t261 - t259;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let f6at5x = t159 - t158;
-    let t271 = 0.384 * f6at5x;
-    let n6at5y = t271 - m66;
+    let f6at5x = t153 - t152;
+    let t265 = 0.384 * f6at5x;
+    let n6at5y = t265 - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t272 = c5 * n6at5x;
-    let t273 = s5 * n6at5y;
-    let n6at4x = t272 - t273;
-    let t274 = s5 * n6at5x;
-    let dn6at4x_dq5 = -t274 - c5 * n6at5y;
-    let t275 = 0.0825 * f6at3y;
-    let t276 = 0.0825 * hr6x;
-    let n6at4y = m56 - t275;
-    let m46 = dn6at4x_dq5 - t276;
+    let t266 = c5 * n6at5x;
+    let t267 = s5 * n6at5y;
+    let n6at4x = t266 - t267;
+    let t268 = s5 * n6at5x;
+    let dn6at4x_dq5 = -t268 - c5 * n6at5y;
+    let t269 = 0.0825 * f6at3y;
+    let t270 = 0.0825 * hr6x;
+    let n6at4y = m56 - t269;
+    let m46 = dn6at4x_dq5 - t270;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t277 = s4 * f6at4x;
-    let t278 = c4 * hr6x;
-    let f6at3z = t277 + t278;
+    let t271 = s4 * f6at4x;
+    let t272 = c4 * hr6x;
+    let f6at3z = t271 + t272;
     let dm36_dq4 = c4 * n6at4x - s4 * n6at4y;
-    let t279 = s4 * n6at4x;
-    let t280 = c4 * n6at4y;
-    let t281 = -0.316 * f6at3y;
-    let t282 = 0.316 * f6at3x;
-    let t283 = -0.0825 * f6at3z;
-    let n6at3x = dm36_dq4 + t281;
-    let n6at3y = t282 + t283 - m46;
-    let m36 = t275 + t279 + t280;
+    let t273 = s4 * n6at4x;
+    let t274 = c4 * n6at4y;
+    let t275 = -0.316 * f6at3y;
+    let t276 = 0.316 * f6at3x;
+    let t277 = -0.0825 * f6at3z;
+    let n6at3x = dm36_dq4 + t275;
+    let n6at3y = t276 + t277 - m46;
+    let m36 = t269 + t273 + t274;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
-    let f7at6x = t130 - t129;
-    let t284 = -0.088 * hr7x;
-    let n7at6y = t284 - 0.004_909_651_967_360_946;
+    let f7at6x = t124 - t123;
+    let t278 = -0.088 * hr7x;
+    let n7at6y = t278 - 0.004_909_651_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t285 = c6 * n7at6x;
-    let dm57_dq6 = t285 - s6 * n7at6y;
-    let t286 = s6 * n7at6x;
-    let t287 = c6 * n7at6y;
-    let m57 = t286 + t287;
-    let t288 = 0.384 * hr7x;
-    let t289 = 0.384 * f7at5x;
-    let n7at5x = dm57_dq6 + t288;
-    let n7at5y = t289 - m67;
-    let t290 = c5 * f7at5x;
-    let t291 = s5 * hr7x;
-    let f7at4x = t290 + t291;
+    let t279 = c6 * n7at6x;
+    let dm57_dq6 = t279 - s6 * n7at6y;
+    let t280 = s6 * n7at6x;
+    let t281 = c6 * n7at6y;
+    let m57 = t280 + t281;
+    let t282 = 0.384 * hr7x;
+    let t283 = 0.384 * f7at5x;
+    let n7at5x = dm57_dq6 + t282;
+    let n7at5y = t283 - m67;
+    let t284 = c5 * f7at5x;
+    let t285 = s5 * hr7x;
+    let f7at4x = t284 + t285;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t292 = c5 * n7at5x;
-    let t293 = s5 * n7at5y;
-    let n7at4x = t292 - t293;
+    let t286 = c5 * n7at5x;
+    let t287 = s5 * n7at5y;
+    let n7at4x = t286 - t287;
     let dn7at4x_dq5 = -s5 * n7at5x - c5 * n7at5y;
-    let t294 = 0.0825 * f7at4z;
-    let t295 = 0.0825 * f7at5z;
-    let n7at4y = m57 + t294;
-    let m47 = dn7at4x_dq5 - t295;
+    let t288 = 0.0825 * f7at4z;
+    let t289 = 0.0825 * f7at5z;
+    let n7at4y = m57 + t288;
+    let m47 = dn7at4x_dq5 - t289;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t296 = s4 * f7at4x;
-    let t297 = c4 * f7at5z;
-    let f7at3z = t296 + t297;
+    let t290 = s4 * f7at4x;
+    let t291 = c4 * f7at5z;
+    let f7at3z = t290 + t291;
     let dm37_dq4 = c4 * n7at4x - s4 * n7at4y;
-    let t298 = s4 * n7at4x;
-    let t299 = c4 * n7at4y;
-    let t300 = 0.316 * f7at4z;
-    let t301 = 0.316 * f7at3x;
-    let t302 = -0.0825 * f7at3z;
-    let n7at3x = dm37_dq4 + t300;
-    let n7at3y = t301 + t302 - m47;
-    let m37 = t298 + t299 - t294;
+    let t292 = s4 * n7at4x;
+    let t293 = c4 * n7at4y;
+    let t294 = 0.316 * f7at4z;
+    let t295 = 0.316 * f7at3x;
+    let t296 = -0.0825 * f7at3z;
+    let n7at3x = dm37_dq4 + t294;
+    let n7at3y = t295 + t296 - m47;
+    let m37 = t292 + t293 - t288;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
-    let t303 = t3 + t4;
-    let t304 = c3 * t2;
-    let t305 = s3 * t2;
-    let t306 = t6 - t7;
-    let t307 = c3 * dw2y;
-    let t308 = s3 * dw2y;
-    let t309 = c3 * a3z;
-    let t310 = s3 * a3z;
-    let t313 = 2.0 * t1 * w3z;
-    let t317 = t1 * w3x;
-    let t319 = t1 * w3y;
-    let t324 = s4 * t1;
-    let t325 = c4 * t1;
-    let t326 = s4 * t303;
-    let t327 = c4 * t303;
-    let t364 = 0.011_396 * t303;
-    let t365 = 0.012_805 * t303;
-    let t366 = 0.01083 * t303;
-    let t367 = 0.011_396 * t1;
-    let t368 = 0.012_805 * t1;
-    let t369 = 0.01083 * t1;
-    let t370 = t1 * iw3y;
-    let t371 = t1 * iw3x;
-    let t372 = t119 - t118;
-    let t373 = 0.003_495 * (t303 - t4) - a3z - 0.006_282 * t121 - 0.02872 * t372;
-    let t374 = 0.05744 * t121 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t372;
-    let t375 = -0.003_141 * (-t4 - t303) - 0.02872 * (t5 + dw2y);
-    let t376 = -t124 - 0.007_962 * t2;
-    let t377 = t123 + 0.02811 * t1;
-    let t378 = 0.000_704 * t1 - 0.010_254 * t2;
-    let t379 = 0.007_962 * dw2y - 0.003_925 * t303 - (t2 * t378 - t126) - qd[1] * t377
-        - 0.018_579_714_719_999_998 * t375 - 0.002_261_006_369_999_999_7 * t374;
-    let t380 = t122 + 0.02811 * t303 + qd[1] * t376 + t125 + t1 * t378
-        + 0.002_261_006_369_999_999_7 * t373 + 0.002_031_994_566 * t375;
-    let t381 = 0.010_254 * dw2y + 0.000_704 * t303 + t2 * t376 - t1 * iw2x
-        - (t2 * iw2y + t1 * t377) + 0.018_579_714_719_999_998 * t373
-        - 0.002_031_994_566 * t374;
-    let t382 = c2 * n2x - s2 * n2y;
+    let t297 = t3 + t4;
+    let t298 = c3 * t2;
+    let t300 = s3 * t2;
+    let t302 = c3 * dw2y;
+    let t303 = s3 * dw2y;
+    let t304 = c3 * a3z;
+    let t305 = s3 * a3z;
+    let t309 = t1 * w3z;
+    let t310 = 2.0 * t309;
+    let t312 = t1 * w3x;
+    let t314 = t1 * w3y;
+    let t319 = s4 * t1;
+    let t320 = c4 * t1;
+    let t321 = s4 * t297;
+    let t322 = c4 * t297;
+    let t323 = -t28 - t29;
+    let t333 = t40 - t39;
+    let t334 = t42 - t41;
+    let t335 = t45 - t44;
+    let t345 = -t55 - t56;
+    let t346 = -t57 - t58;
+    let t347 = -t60 - t61;
+    let t357 = -t71 - t72;
+    let t358 = -t73 - t74;
+    let t359 = -t76 - t77;
+    let t366 = -t85 - t86;
+    let t368 = -t89 - t90;
+    let t369 = -t92 - t93;
+    let t371 = -t95 - t96;
+    let t372 = -t98 - t99;
+    let t374 = -t102 - t103;
+    let t375 = -t105 - t106;
+    let t376 = -t108 - t109;
+    let t377 = 0.055_036 * t309 + 0.039_252 * t297;
+    let t378 = 0.078_504 * t309 - 0.027_518 * t297;
+    let t379 = 0.011_396 * t297;
+    let t380 = 0.012_805 * t297;
+    let t381 = 0.01083 * t297;
+    let t382 = 0.011_396 * t1;
+    let t383 = 0.037_242 * t9 + 0.004_761 * t7;
+    let t384 = 0.012_805 * t1;
+    let t385 = -0.004_761 * t9 - 0.036_155 * t7;
+    let t386 = 0.01083 * t1;
+    let t387 = 0.012_805 * t7 - 0.011_396 * t9;
+    let t388 = t1 * iw3y;
+    let t389 = t1 * iw3x;
+    let t390 = -s3 * n3x - c3 * n3y;
+    let t391 = t112 - t111;
+    let t392 = 0.003_495 * (t297 - t4) - a3z - 0.006_282 * t114 - 0.02872 * t391;
+    let t393 = 0.05744 * t114 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t391;
+    let t394 = -0.003_141 * (-t4 - t297) - 0.02872 * (t5 + dw2y);
+    let t395 = -t117 - 0.007_962 * t2;
+    let t396 = t116 + 0.02811 * t1;
+    let t397 = 0.000_704 * t1 - 0.010_254 * t2;
+    let t398 = 0.007_962 * dw2y - 0.003_925 * t297 - (t2 * t397 - t119) - qd[1] * t396
+        - 0.018_579_714_719_999_998 * t394 - 0.002_261_006_369_999_999_7 * t393;
+    let t399 = t115 + 0.02811 * t297 + qd[1] * t395 + t118 + t1 * t397
+        + 0.002_261_006_369_999_999_7 * t392 + 0.002_031_994_566 * t394;
+    let t400 = 0.010_254 * dw2y + 0.000_704 * t297 + t2 * t395 - t1 * iw2x
+        - (t2 * iw2y + t1 * t396) + 0.018_579_714_719_999_998 * t392
+        - 0.002_031_994_566 * t393;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t261) + s2 * (s2 * t261 - c2 * ic2_11))
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t255) + s2 * (s2 * t255 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dm13_dq2 = -c2 * n3at2x - s2 * m33;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t383 = -t251 - t252;
-    let t384 = -t253 - t254;
+    let t401 = -t245 - t246;
+    let t402 = -t247 - t248;
     let dn3at2x_dq3 = -s3 * ic3_13 - c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t383 - t257 - (t258 + s3 * t384);
-    let dir3_13_dq3 = t255 + s3 * t383 + t256 + c3 * t384;
-    let dir3_33_dq3 = t257 + c3 * (t251 + t252) + t258 - s3 * (t253 + t254);
-    let t385 = s2 * dn3at2x_dq3;
+    let dir3_11_dq3 = c3 * t401 - t251 - (t252 + s3 * t402);
+    let dir3_13_dq3 = t249 + s3 * t401 + t250 + c3 * t402;
+    let dir3_33_dq3 = t251 + c3 * (t245 + t246) + t252 - s3 * (t247 + t248);
+    let t403 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t259 + t260)) - c2 * t385;
-    let t386 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t386 - c3 * n4at3y;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t253 + t254)) - c2 * t403;
+    let t404 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t404 - c3 * n4at3y;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
@@ -4293,640 +4310,638 @@ pub fn inverse_dynamics_derivatives(
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t387 = -t222 - t223;
-    let t388 = -t225 - t226;
-    let dn4at3x_dq4 = -t228 - t229;
-    let dir4_11_dq4 = c4 * t387 - t232 - (t233 + s4 * t388);
-    let dir4_13_dq4 = t230 + s4 * t387 + c4 * t388 - t231;
-    let t389 = t234 + t235;
-    let dir4_33_dq4 = t232 + t236 + t233 + t237;
-    let t390 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t390;
-    let dic3_13_dq4 = t263 + dir4_13_dq4 - t262;
-    let t391 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t390 + t391;
-    let t392 = t263 + t230 - t238 - (t231 + t239) - t262;
-    let dm33_dq4 = dir4_33_dq4 + t391;
-    let t393 = c3 * dic3_11_dq4 - s3 * t389;
-    let t394 = c3 * dn4at3x_dq4;
-    let t395 = -t394 - s3 * dic3_22_dq4;
+    let t405 = -t216 - t217;
+    let t406 = -t219 - t220;
+    let dn4at3x_dq4 = -t222 - t223;
+    let dir4_11_dq4 = c4 * t405 - t226 - (t227 + s4 * t406);
+    let dir4_13_dq4 = t224 + s4 * t405 + c4 * t406 - t225;
+    let t407 = t228 + t229;
+    let dir4_33_dq4 = t226 + t230 + t227 + t231;
+    let t408 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t408;
+    let dic3_13_dq4 = t257 + dir4_13_dq4 - t256;
+    let t409 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t408 + t409;
+    let t410 = t257 + t224 - t232 - (t225 + t233) - t256;
+    let dm33_dq4 = dir4_33_dq4 + t409;
+    let t411 = c3 * dic3_11_dq4 - s3 * t407;
+    let t412 = c3 * dn4at3x_dq4;
+    let t413 = -t412 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t396 = s3 * dn4at3x_dq4;
+    let t414 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t393 - s3 * t395;
-    let dir3_13_dq4 = s3 * t393 + c3 * t395;
-    let ddir3_23_dq3_dq4 = t386 - c3 * t392;
-    let dir3_23_dq4 = t264 - s3 * t392;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t389)
-        + c3 * (c3 * dic3_22_dq4 - t396);
-    let t397 = s2 * dn3at2x_dq4;
-    let t398 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t411 - s3 * t413;
+    let dir3_13_dq4 = s3 * t411 + c3 * t413;
+    let ddir3_23_dq3_dq4 = t404 - c3 * t410;
+    let dir3_23_dq4 = t258 - s3 * t410;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t407)
+        + c3 * (c3 * dic3_22_dq4 - t414);
+    let t415 = s2 * dn3at2x_dq4;
+    let t416 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t397 - t398);
-    let dm13_dq4 = t398 - t397;
-    let df4at3x_dq4 = t217 - t216;
+        - c2 * (t415 - t416);
+    let dm13_dq4 = t416 - t415;
+    let df4at3x_dq4 = t211 - t210;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t394 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t396 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t412 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t414 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t266 - t267;
+    let dn5at3x_dq4 = -t260 - t261;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
     let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
     let dm15_dq4 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t277 - t278;
-    let dn6at3x_dq4 = -t279 - t280;
+    let df6at3x_dq4 = -t271 - t272;
+    let dn6at3x_dq4 = -t273 - t274;
     let dn6at3y_dq4 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
     let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
     let dm16_dq4 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t296 - t297;
-    let dn7at3x_dq4 = -t298 - t299;
+    let df7at3x_dq4 = -t290 - t291;
+    let dn7at3x_dq4 = -t292 - t293;
     let dn7at3y_dq4 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t399 = t191 - t190;
-    let t400 = t194 - t193;
-    let dm45_dq5 = t197 - t196;
-    let dir5_11_dq5 = t202 + t206 - (t203 + t207);
-    let dir5_13_dq5 = -(t200 + t208) - (t201 + t209);
-    let dir5_23_dq5 = t205 - t204;
-    let dir5_33_dq5 = -(t206 + s5 * t399) - (c5 * t400 - t207);
-    let dic4_13_dq5 = t265 + dir5_13_dq5;
+    let t417 = t185 - t184;
+    let t418 = t188 - t187;
+    let dm45_dq5 = t191 - t190;
+    let dir5_11_dq5 = t196 + t200 - (t197 + t201);
+    let dir5_13_dq5 = -(t194 + t202) - (t195 + t203);
+    let dir5_23_dq5 = t199 - t198;
+    let dir5_33_dq5 = -(t200 + s5 * t417) - (c5 * t418 - t201);
+    let dic4_13_dq5 = t259 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t401 = t265 + c5 * t399 - t208 - (t209 + s5 * t400);
+    let t419 = t259 + c5 * t417 - t202 - (t203 + s5 * t418);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t402 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t403 = c4 * m45;
-    let t404 = t403 - s4 * dic4_22_dq5;
+    let t420 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t421 = c4 * m45;
+    let t422 = t421 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t405 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t406 = s4 * m45;
-    let t407 = t406 + c4 * dic4_22_dq5;
+    let t423 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t424 = s4 * m45;
+    let t425 = t424 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t402 - s4 * t404;
-    let dir4_13_dq5 = s4 * t402 + c4 * t404;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t401;
-    let dir4_23_dq5 = -s4 * t401 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t405 + c4 * t407;
-    let t408 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t408;
-    let dic3_12_dq5 = t265 - dn4at3x_dq5;
-    let dic3_13_dq5 = t270 + dir4_13_dq5 - t269;
-    let t409 = t265 + ddir4_23_dq4_dq5;
-    let t410 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t408 + t410;
-    let dic3_23_dq5 = t268 + dir4_23_dq5;
-    let t411 = t270 + c4 * t405 - s4 * t407 - t269;
-    let t412 = t268 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t410;
-    let t413 = c3 * dic3_11_dq5 - s3 * t409;
-    let t414 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t420 - s4 * t422;
+    let dir4_13_dq5 = s4 * t420 + c4 * t422;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t419;
+    let dir4_23_dq5 = -s4 * t419 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t423 + c4 * t425;
+    let t426 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t426;
+    let dic3_12_dq5 = t259 - dn4at3x_dq5;
+    let dic3_13_dq5 = t264 + dir4_13_dq5 - t263;
+    let t427 = t259 + ddir4_23_dq4_dq5;
+    let t428 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t426 + t428;
+    let dic3_23_dq5 = t262 + dir4_23_dq5;
+    let t429 = t264 + c4 * t423 - s4 * t425 - t263;
+    let t430 = t262 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t428;
+    let t431 = c3 * dic3_11_dq5 - s3 * t427;
+    let t432 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t413 - s3 * t414;
-    let dir3_13_dq5 = s3 * t413 + c3 * t414;
-    let ddir3_23_dq3_dq5 = s3 * t412 - c3 * t411;
-    let dir3_23_dq5 = -s3 * t411 - c3 * t412;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t409)
+    let dir3_11_dq5 = c3 * t431 - s3 * t432;
+    let dir3_13_dq5 = s3 * t431 + c3 * t432;
+    let ddir3_23_dq3_dq5 = s3 * t430 - c3 * t429;
+    let dir3_23_dq5 = -s3 * t429 - c3 * t430;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t427)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t415 = s2 * dn3at2x_dq5;
-    let t416 = c2 * dm33_dq5;
+    let t433 = s2 * dn3at2x_dq5;
+    let t434 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t415 - t416);
-    let dm13_dq5 = t416 - t415;
+        - c2 * (t433 - t434);
+    let dm13_dq5 = t434 - t433;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t188 + t189;
+    let df5at4z_dq5 = t182 + t183;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t403 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t421 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t406 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t424 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-    let ddn6at4x_dq5_dq5 = t273 - t272;
+    let ddn6at4x_dq5_dq5 = t267 - t266;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t417 = -0.316 * f6at4x;
-    let t418 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t417;
-    let dn6at3y_dq5 = t418 - ddn6at4x_dq5_dq5;
+    let t435 = -0.316 * f6at4x;
+    let t436 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t435;
+    let dn6at3y_dq5 = t436 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t290 - t291;
-    let ddn7at4x_dq5_dq5 = t293 - t292;
+    let df7at4z_dq5 = -t284 - t285;
+    let ddn7at4x_dq5_dq5 = t287 - t286;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t419 = 0.316 * df7at4z_dq5;
-    let t420 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t419;
-    let dn7at3y_dq5 = t420 - ddn7at4x_dq5_dq5;
+    let t437 = 0.316 * df7at4z_dq5;
+    let t438 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t437;
+    let dn7at3y_dq5 = t438 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t421 = -t162 - t163;
-    let t422 = -t165 - t166;
-    let dn6at5x_dq6 = -t168 - t169;
-    let dir6_11_dq6 = c6 * t421 - t172 - (t173 + s6 * t422);
-    let dir6_13_dq6 = t170 + s6 * t421 + c6 * t422 - t171;
-    let t423 = t174 + t175;
-    let dir6_33_dq6 = t172 + t176 + t173 + t177;
+    let t439 = -t156 - t157;
+    let t440 = -t159 - t160;
+    let dn6at5x_dq6 = -t162 - t163;
+    let dir6_11_dq6 = c6 * t439 - t166 - (t167 + s6 * t440);
+    let dir6_13_dq6 = t164 + s6 * t439 + c6 * t440 - t165;
+    let t441 = t168 + t169;
+    let dir6_33_dq6 = t166 + t170 + t167 + t171;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t271;
-    let t424 = t170 - t178 - (t171 + t179) - t271;
-    let t425 = c5 * dic5_11_dq6 - s5 * t423;
-    let t426 = c5 * dn6at5x_dq6;
-    let t427 = -t426 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t265;
+    let t442 = t164 - t172 - (t165 + t173) - t265;
+    let t443 = c5 * dic5_11_dq6 - s5 * t441;
+    let t444 = c5 * dn6at5x_dq6;
+    let t445 = -t444 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t428 = -s5 * dic5_11_dq6 - c5 * t423;
-    let t429 = s5 * dn6at5x_dq6;
-    let t430 = t429 - c5 * dic5_22_dq6;
+    let t446 = -s5 * dic5_11_dq6 - c5 * t441;
+    let t447 = s5 * dn6at5x_dq6;
+    let t448 = t447 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t425 - s5 * t427;
-    let dir5_13_dq6 = -s5 * t425 - c5 * t427;
-    let dir5_23_dq6 = t272 - s5 * t424;
-    let dir5_33_dq6 = -s5 * t428 - c5 * t430;
-    let dic4_12_dq6 = t276 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t275;
-    let t431 = t276 + t274 + c5 * t424;
-    let t432 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t432;
-    let t433 = c5 * t428 - s5 * t430 - t275;
-    let dm44_dq6 = dir5_33_dq6 + t432;
-    let t434 = c4 * dir5_11_dq6 - s4 * t431;
-    let t435 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t443 - s5 * t445;
+    let dir5_13_dq6 = -s5 * t443 - c5 * t445;
+    let dir5_23_dq6 = t266 - s5 * t442;
+    let dir5_33_dq6 = -s5 * t446 - c5 * t448;
+    let dic4_12_dq6 = t270 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t269;
+    let t449 = t270 + t268 + c5 * t442;
+    let t450 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t450;
+    let t451 = c5 * t446 - s5 * t448 - t269;
+    let dm44_dq6 = dir5_33_dq6 + t450;
+    let t452 = c4 * dir5_11_dq6 - s4 * t449;
+    let t453 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t436 = s4 * dir5_11_dq6 + c4 * t431;
-    let t437 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t454 = s4 * dir5_11_dq6 + c4 * t449;
+    let t455 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t434 - s4 * t435;
-    let dir4_13_dq6 = s4 * t434 + c4 * t435;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t433;
-    let dir4_23_dq6 = -s4 * t433 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t436 + c4 * t437;
-    let t438 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t438;
-    let dic3_12_dq6 = -t275 - dn4at3x_dq6;
-    let dic3_13_dq6 = t283 + dir4_13_dq6 - t282;
-    let t439 = ddir4_23_dq4_dq6 - t275;
-    let t440 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t438 + t440;
-    let dic3_23_dq6 = t281 + dir4_23_dq6;
-    let t441 = t283 + c4 * t436 - s4 * t437 - t282;
-    let t442 = t281 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t440;
-    let t443 = c3 * dic3_11_dq6 - s3 * t439;
-    let t444 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t452 - s4 * t453;
+    let dir4_13_dq6 = s4 * t452 + c4 * t453;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t451;
+    let dir4_23_dq6 = -s4 * t451 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t454 + c4 * t455;
+    let t456 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t456;
+    let dic3_12_dq6 = -t269 - dn4at3x_dq6;
+    let dic3_13_dq6 = t277 + dir4_13_dq6 - t276;
+    let t457 = ddir4_23_dq4_dq6 - t269;
+    let t458 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t456 + t458;
+    let dic3_23_dq6 = t275 + dir4_23_dq6;
+    let t459 = t277 + c4 * t454 - s4 * t455 - t276;
+    let t460 = t275 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t458;
+    let t461 = c3 * dic3_11_dq6 - s3 * t457;
+    let t462 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t443 - s3 * t444;
-    let dir3_13_dq6 = s3 * t443 + c3 * t444;
-    let ddir3_23_dq3_dq6 = s3 * t442 - c3 * t441;
-    let dir3_23_dq6 = -s3 * t441 - c3 * t442;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t439)
+    let dir3_11_dq6 = c3 * t461 - s3 * t462;
+    let dir3_13_dq6 = s3 * t461 + c3 * t462;
+    let ddir3_23_dq3_dq6 = s3 * t460 - c3 * t459;
+    let dir3_23_dq6 = -s3 * t459 - c3 * t460;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t457)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t445 = s2 * dn3at2x_dq6;
-    let t446 = c2 * dm33_dq6;
+    let t463 = s2 * dn3at2x_dq6;
+    let t464 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t445 - t446);
-    let dm13_dq6 = t446 - t445;
+        - c2 * (t463 - t464);
+    let dm13_dq6 = t464 - t463;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t417 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t418 - dm45_dq6;
+    let dn5at3x_dq6 = t435 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t436 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t156 - t157;
+    let df6at5x_dq6 = -t150 - t151;
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t426 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t429 - c5 * dn6at5y_dq6;
-    let t447 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t447;
+    let dn6at4x_dq6 = t444 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t447 - c5 * dn6at5y_dq6;
+    let t465 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t465;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t447 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t465 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t286 - t287;
+    let dn7at5x_dq6 = -t280 - t281;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t448 = c5 * f7at5z;
+    let t466 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t449 = 0.0825 * df7at4z_dq6;
-    let t450 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t449;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t450;
-    let df7at3x_dq6 = -c4 * t448 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t448;
+    let t467 = 0.0825 * df7at4z_dq6;
+    let t468 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t467;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t468;
+    let df7at3x_dq6 = -c4 * t466 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t466;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t451 = 0.316 * df7at4z_dq6;
-    let t452 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t451;
-    let dn7at3y_dq6 = t452 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t449;
+    let t469 = 0.316 * df7at4z_dq6;
+    let t470 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t469;
+    let dn7at3y_dq6 = t470 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t467;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t453 = t133 - t137;
-    let t454 = t131 - t139;
-    let dir7_11_dq7 = c7 * t453 - t145 - (t146 + s7 * t454);
-    let dir7_13_dq7 = t143 + s7 * t453 + c7 * t454 - t144;
-    let dir7_33_dq7 = t145 + t147 + t146 + t148;
-    let dic6_13_dq7 = t284 + dir7_13_dq7;
+    let t471 = t127 - t131;
+    let t472 = t125 - t133;
+    let dir7_11_dq7 = c7 * t471 - t139 - (t140 + s7 * t472);
+    let dir7_13_dq7 = t137 + s7 * t471 + c7 * t472 - t138;
+    let dir7_33_dq7 = t139 + t141 + t140 + t142;
+    let dic6_13_dq7 = t278 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t455 = t284 + t143 - t149 - (t144 + t150);
+    let t473 = t278 + t137 - t143 - (t138 + t144);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t456 = c6 * dir7_11_dq7 - s6 * m67;
-    let t457 = c6 * ir7_23;
-    let t458 = -t457 - s6 * dic6_22_dq7;
+    let t474 = c6 * dir7_11_dq7 - s6 * m67;
+    let t475 = c6 * ir7_23;
+    let t476 = -t475 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t459 = s6 * dir7_11_dq7 + c6 * m67;
-    let t460 = s6 * ir7_23;
-    let t461 = c6 * dic6_22_dq7 - t460;
+    let t477 = s6 * dir7_11_dq7 + c6 * m67;
+    let t478 = s6 * ir7_23;
+    let t479 = c6 * dic6_22_dq7 - t478;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t456 - s6 * t458;
-    let dir6_13_dq7 = s6 * t456 + c6 * t458;
-    let ddir6_23_dq6_dq7 = -t286 - c6 * t455;
-    let dir6_23_dq7 = t285 - s6 * t455;
-    let dir6_33_dq7 = s6 * t459 + c6 * t461;
-    let t462 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t462;
-    let dic5_13_dq7 = dir6_13_dq7 - t289;
-    let dic5_22_dq7 = dm66_dq7 + t462;
-    let dic5_23_dq7 = t288 + dir6_23_dq7;
-    let t463 = c6 * t459 - s6 * t461 - t289;
-    let t464 = t288 - dm56_dq7;
-    let t465 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t466 = c5 * dn6at5x_dq7;
-    let t467 = -t466 - s5 * dic5_22_dq7;
+    let dir6_11_dq7 = c6 * t474 - s6 * t476;
+    let dir6_13_dq7 = s6 * t474 + c6 * t476;
+    let ddir6_23_dq6_dq7 = -t280 - c6 * t473;
+    let dir6_23_dq7 = t279 - s6 * t473;
+    let dir6_33_dq7 = s6 * t477 + c6 * t479;
+    let t480 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t480;
+    let dic5_13_dq7 = dir6_13_dq7 - t283;
+    let dic5_22_dq7 = dm66_dq7 + t480;
+    let dic5_23_dq7 = t282 + dir6_23_dq7;
+    let t481 = c6 * t477 - s6 * t479 - t283;
+    let t482 = t282 - dm56_dq7;
+    let t483 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t484 = c5 * dn6at5x_dq7;
+    let t485 = -t484 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t468 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t469 = s5 * dn6at5x_dq7;
-    let t470 = t469 - c5 * dic5_22_dq7;
+    let t486 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t487 = s5 * dn6at5x_dq7;
+    let t488 = t487 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t465 - s5 * t467;
-    let dir5_13_dq7 = -s5 * t465 - c5 * t467;
-    let dir5_23_dq7 = -s5 * t463 - c5 * t464;
-    let dir5_33_dq7 = -s5 * t468 - c5 * t470;
-    let dic4_12_dq7 = t295 + dir5_12_dq7;
-    let dic4_13_dq7 = t294 + dir5_13_dq7;
-    let t471 = t295 + c5 * t463 - s5 * t464;
-    let t472 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t472;
-    let t473 = t294 + c5 * t468 - s5 * t470;
-    let dm44_dq7 = dir5_33_dq7 + t472;
-    let t474 = c4 * dir5_11_dq7 - s4 * t471;
-    let t475 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t483 - s5 * t485;
+    let dir5_13_dq7 = -s5 * t483 - c5 * t485;
+    let dir5_23_dq7 = -s5 * t481 - c5 * t482;
+    let dir5_33_dq7 = -s5 * t486 - c5 * t488;
+    let dic4_12_dq7 = t289 + dir5_12_dq7;
+    let dic4_13_dq7 = t288 + dir5_13_dq7;
+    let t489 = t289 + c5 * t481 - s5 * t482;
+    let t490 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t490;
+    let t491 = t288 + c5 * t486 - s5 * t488;
+    let dm44_dq7 = dir5_33_dq7 + t490;
+    let t492 = c4 * dir5_11_dq7 - s4 * t489;
+    let t493 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t476 = s4 * dir5_11_dq7 + c4 * t471;
-    let t477 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t494 = s4 * dir5_11_dq7 + c4 * t489;
+    let t495 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t474 - s4 * t475;
-    let dir4_13_dq7 = s4 * t474 + c4 * t475;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t473;
-    let dir4_23_dq7 = -s4 * t473 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t476 + c4 * t477;
-    let t478 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t478;
-    let dic3_12_dq7 = t294 - dn4at3x_dq7;
-    let dic3_13_dq7 = t302 + dir4_13_dq7 - t301;
-    let t479 = t294 + ddir4_23_dq4_dq7;
-    let t480 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t478 + t480;
-    let dic3_23_dq7 = t300 + dir4_23_dq7;
-    let t481 = t302 + c4 * t476 - s4 * t477 - t301;
-    let t482 = t300 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t480;
-    let t483 = c3 * dic3_11_dq7 - s3 * t479;
-    let t484 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t492 - s4 * t493;
+    let dir4_13_dq7 = s4 * t492 + c4 * t493;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t491;
+    let dir4_23_dq7 = -s4 * t491 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t494 + c4 * t495;
+    let t496 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t496;
+    let dic3_12_dq7 = t288 - dn4at3x_dq7;
+    let dic3_13_dq7 = t296 + dir4_13_dq7 - t295;
+    let t497 = t288 + ddir4_23_dq4_dq7;
+    let t498 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t496 + t498;
+    let dic3_23_dq7 = t294 + dir4_23_dq7;
+    let t499 = t296 + c4 * t494 - s4 * t495 - t295;
+    let t500 = t294 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t498;
+    let t501 = c3 * dic3_11_dq7 - s3 * t497;
+    let t502 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t483 - s3 * t484;
-    let dir3_13_dq7 = s3 * t483 + c3 * t484;
-    let ddir3_23_dq3_dq7 = s3 * t482 - c3 * t481;
-    let dir3_23_dq7 = -s3 * t481 - c3 * t482;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t479)
+    let dir3_11_dq7 = c3 * t501 - s3 * t502;
+    let dir3_13_dq7 = s3 * t501 + c3 * t502;
+    let ddir3_23_dq3_dq7 = s3 * t500 - c3 * t499;
+    let dir3_23_dq7 = -s3 * t499 - c3 * t500;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t497)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t485 = s2 * dn3at2x_dq7;
-    let t486 = c2 * dm33_dq7;
+    let t503 = s2 * dn3at2x_dq7;
+    let t504 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t485 - t486);
-    let dm13_dq7 = t486 - t485;
+        - c2 * (t503 - t504);
+    let dm13_dq7 = t504 - t503;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t419 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t420 - dm45_dq7;
+    let dn5at3x_dq7 = t437 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t438 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t466 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t469 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t449 + dm56_dq7;
-    let dm46_dq7 = t450 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t484 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t487 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t467 + dm56_dq7;
+    let dm46_dq7 = t468 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t451 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t452 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t449;
+    let dn6at3x_dq7 = t469 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t470 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t467;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-    let df7at6x_dq7 = -t127 - t128;
-    let t487 = 0.088 * f7at6x;
+    let df7at6x_dq7 = -t121 - t122;
+    let t505 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t457 + s6 * t487;
-    let dm57_dq7 = t460 - c6 * t487;
+    let ddm57_dq6_dq7 = t475 + s6 * t505;
+    let dm57_dq7 = t478 - c6 * t505;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t488 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t488;
+    let t506 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t506;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t488;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t506;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t489 = dm13_dq2 + dm12_dq3;
-    let t490 = dm14_dq2 + dm12_dq4;
-    let t491 = dm15_dq2 + dm12_dq5;
-    let t492 = dm16_dq2 + dm12_dq6;
-    let t493 = dm17_dq2 + dm12_dq7;
-    let t494 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t494 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t489 + qd[3] * t490
-        + qd[4] * t491 + qd[5] * t492 + qd[6] * t493;
-    let t495 = dm14_dq3 + dm13_dq4;
-    let t496 = dm15_dq3 + dm13_dq5;
-    let t497 = dm16_dq3 + dm13_dq6;
-    let t498 = dm17_dq3 + dm13_dq7;
-    let t499 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t499 + qd[1] * t489 - qd[2] * 2.0 * t385 + qd[3] * t495
-        + qd[4] * t496 + qd[5] * t497 + qd[6] * t498;
-    let t500 = dm15_dq4 + dm14_dq5;
-    let t501 = dm16_dq4 + dm14_dq6;
-    let t502 = dm17_dq4 + dm14_dq7;
-    let t503 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t503 + qd[1] * t490 + qd[2] * t495 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t500 + qd[5] * t501 + qd[6] * t502;
-    let t504 = dm16_dq5 + dm15_dq6;
-    let t505 = dm17_dq5 + dm15_dq7;
-    let t506 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t506 + qd[1] * t491 + qd[2] * t496 + qd[3] * t500
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t504 + qd[6] * t505;
-    let t507 = dm17_dq6 + dm16_dq7;
-    let t508 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t508 + qd[1] * t492 + qd[2] * t497 + qd[3] * t501 + qd[4] * t504
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t507;
-    let t509 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t509 + qd[1] * t493 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
-        + qd[5] * t507 + qd[6] * 2.0 * dm17_dq7;
-    let t510 = dm12_dq3 - dm13_dq2;
-    let t511 = dm12_dq4 - dm14_dq2;
-    let t512 = dm12_dq5 - dm15_dq2;
-    let t513 = dm12_dq6 - dm16_dq2;
-    let t514 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t510 - t494 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
-        + qd[6] * t514;
+    let t507 = dm13_dq2 + dm12_dq3;
+    let t508 = dm14_dq2 + dm12_dq4;
+    let t509 = dm15_dq2 + dm12_dq5;
+    let t510 = dm16_dq2 + dm12_dq6;
+    let t511 = dm17_dq2 + dm12_dq7;
+    let t512 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd2 = t512 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t507 + qd[3] * t508
+        + qd[4] * t509 + qd[5] * t510 + qd[6] * t511;
+    let t513 = dm14_dq3 + dm13_dq4;
+    let t514 = dm15_dq3 + dm13_dq5;
+    let t515 = dm16_dq3 + dm13_dq6;
+    let t516 = dm17_dq3 + dm13_dq7;
+    let t517 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t517 + qd[1] * t507 - qd[2] * 2.0 * t403 + qd[3] * t513
+        + qd[4] * t514 + qd[5] * t515 + qd[6] * t516;
+    let t518 = dm15_dq4 + dm14_dq5;
+    let t519 = dm16_dq4 + dm14_dq6;
+    let t520 = dm17_dq4 + dm14_dq7;
+    let t521 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd4 = t521 + qd[1] * t508 + qd[2] * t513 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t518 + qd[5] * t519 + qd[6] * t520;
+    let t522 = dm16_dq5 + dm15_dq6;
+    let t523 = dm17_dq5 + dm15_dq7;
+    let t524 = qd[0] * dir2_33_dq5;
+    let dtau1_dqd5 = t524 + qd[1] * t509 + qd[2] * t514 + qd[3] * t518
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t522 + qd[6] * t523;
+    let t525 = dm17_dq6 + dm16_dq7;
+    let t526 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6 = t526 + qd[1] * t510 + qd[2] * t515 + qd[3] * t519 + qd[4] * t522
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t525;
+    let t527 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t527 + qd[1] * t511 + qd[2] * t516 + qd[3] * t520 + qd[4] * t523
+        + qd[5] * t525 + qd[6] * 2.0 * dm17_dq7;
+    let t528 = dm12_dq3 - dm13_dq2;
+    let t529 = dm12_dq4 - dm14_dq2;
+    let t530 = dm12_dq5 - dm15_dq2;
+    let t531 = dm12_dq6 - dm16_dq2;
+    let t532 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t528 - t512 + qd[3] * t529 + qd[4] * t530 + qd[5] * t531
+        + qd[6] * t532;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t515 = n4at2x + dm23_dq4;
-    let t516 = n5at2x + dm23_dq5;
-    let t517 = n6at2x + dm23_dq6;
-    let t518 = n7at2x + dm23_dq7;
-    let t519 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t510 + t519 + qd[2] * 2.0 * n3at2x + qd[3] * t515
-        + qd[4] * t516 + qd[5] * t517 + qd[6] * t518;
-    let t520 = dm25_dq4 + dm24_dq5;
-    let t521 = dm26_dq4 + dm24_dq6;
-    let t522 = dm27_dq4 + dm24_dq7;
-    let t523 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t511 + t523 + qd[2] * t515 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t520 + qd[5] * t521 + qd[6] * t522;
-    let t524 = dm26_dq5 + dm25_dq6;
-    let t525 = dm27_dq5 + dm25_dq7;
-    let t526 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t512 + t526 + qd[2] * t516 + qd[3] * t520
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t524 + qd[6] * t525;
-    let t527 = dm27_dq6 + dm26_dq7;
-    let t528 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t513 + t528 + qd[2] * t517 + qd[3] * t521 + qd[4] * t524
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t527;
-    let t529 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t514 + t529 + qd[2] * t518 + qd[3] * t522 + qd[4] * t525
-        + qd[5] * t527 + qd[6] * 2.0 * dm27_dq7;
-    let t530 = dm13_dq2 - dm12_dq3;
-    let t531 = dm13_dq4 - dm14_dq3;
-    let t532 = dm13_dq5 - dm15_dq3;
-    let t533 = dm13_dq6 - dm16_dq3;
-    let t534 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t530 - t499 + qd[3] * t531 + qd[4] * t532 + qd[5] * t533
-        + qd[6] * t534;
-    let t535 = dm23_dq4 - n4at2x;
-    let t536 = dm23_dq5 - n5at2x;
-    let t537 = dm23_dq6 - n6at2x;
-    let t538 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t530 - t519 + qd[3] * t535 + qd[4] * t536 + qd[5] * t537
-        + qd[6] * t538;
+    let t533 = n4at2x + dm23_dq4;
+    let t534 = n5at2x + dm23_dq5;
+    let t535 = n6at2x + dm23_dq6;
+    let t536 = n7at2x + dm23_dq7;
+    let t537 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t528 + t537 + qd[2] * 2.0 * n3at2x + qd[3] * t533
+        + qd[4] * t534 + qd[5] * t535 + qd[6] * t536;
+    let t538 = dm25_dq4 + dm24_dq5;
+    let t539 = dm26_dq4 + dm24_dq6;
+    let t540 = dm27_dq4 + dm24_dq7;
+    let t541 = qd[1] * dir3_33_dq4;
+    let dtau2_dqd4 = qd[0] * t529 + t541 + qd[2] * t533 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t538 + qd[5] * t539 + qd[6] * t540;
+    let t542 = dm26_dq5 + dm25_dq6;
+    let t543 = dm27_dq5 + dm25_dq7;
+    let t544 = qd[1] * dir3_33_dq5;
+    let dtau2_dqd5 = qd[0] * t530 + t544 + qd[2] * t534 + qd[3] * t538
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t542 + qd[6] * t543;
+    let t545 = dm27_dq6 + dm26_dq7;
+    let t546 = qd[1] * dir3_33_dq6;
+    let dtau2_dqd6 = qd[0] * t531 + t546 + qd[2] * t535 + qd[3] * t539 + qd[4] * t542
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t545;
+    let t547 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t532 + t547 + qd[2] * t536 + qd[3] * t540 + qd[4] * t543
+        + qd[5] * t545 + qd[6] * 2.0 * dm27_dq7;
+    let t548 = dm13_dq2 - dm12_dq3;
+    let t549 = dm13_dq4 - dm14_dq3;
+    let t550 = dm13_dq5 - dm15_dq3;
+    let t551 = dm13_dq6 - dm16_dq3;
+    let t552 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t548 - t517 + qd[3] * t549 + qd[4] * t550 + qd[5] * t551
+        + qd[6] * t552;
+    let t553 = dm23_dq4 - n4at2x;
+    let t554 = dm23_dq5 - n5at2x;
+    let t555 = dm23_dq6 - n6at2x;
+    let t556 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2 = qd[0] * t548 - t537 + qd[3] * t553 + qd[4] * t554 + qd[5] * t555
+        + qd[6] * t556;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t539 = dm35_dq4 + dm34_dq5;
-    let t540 = dm36_dq4 + dm34_dq6;
-    let t541 = dm37_dq4 + dm34_dq7;
-    let t542 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t531 + qd[1] * t535 + t542 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t539 + qd[5] * t540 + qd[6] * t541;
-    let t543 = dm36_dq5 + dm35_dq6;
-    let t544 = dm37_dq5 + dm35_dq7;
-    let t545 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t532 + qd[1] * t536 + t545 + qd[3] * t539
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t543 + qd[6] * t544;
-    let t546 = dm37_dq6 + dm36_dq7;
-    let t547 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t533 + qd[1] * t537 + t547 + qd[3] * t540 + qd[4] * t543
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t546;
-    let t548 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t534 + qd[1] * t538 + t548 + qd[3] * t541 + qd[4] * t544
-        + qd[5] * t546 + qd[6] * 2.0 * dm37_dq7;
-    let t549 = dm14_dq2 - dm12_dq4;
-    let t550 = dm14_dq3 - dm13_dq4;
-    let t551 = dm14_dq5 - dm15_dq4;
-    let t552 = dm14_dq6 - dm16_dq4;
-    let t553 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t549 - t503 + qd[2] * t550 + qd[4] * t551 + qd[5] * t552
-        + qd[6] * t553;
-    let t554 = n4at2x - dm23_dq4;
-    let t555 = dm24_dq5 - dm25_dq4;
-    let t556 = dm24_dq6 - dm26_dq4;
-    let t557 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t549 - t523 + qd[2] * t554 + qd[4] * t555 + qd[5] * t556
-        + qd[6] * t557;
-    let t558 = dm34_dq5 - dm35_dq4;
-    let t559 = dm34_dq6 - dm36_dq4;
-    let t560 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t550 + qd[1] * t554 - t542 + qd[4] * t558 + qd[5] * t559
-        + qd[6] * t560;
-    let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t561 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t562 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let t563 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + t563
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t561 + qd[6] * t562;
-    let t564 = dm47_dq6 + dm46_dq7;
-    let t565 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + t565 + qd[4] * t561
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t564;
-    let t566 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + t566 + qd[4] * t562
-        + qd[5] * t564 + qd[6] * 2.0 * dm47_dq7;
-    let t567 = dm15_dq2 - dm12_dq5;
-    let t568 = dm15_dq3 - dm13_dq5;
-    let t569 = dm15_dq4 - dm14_dq5;
-    let t570 = dm15_dq6 - dm16_dq5;
-    let t571 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t567 - t506 + qd[2] * t568 + qd[3] * t569 + qd[5] * t570
+    let t557 = dm35_dq4 + dm34_dq5;
+    let t558 = dm36_dq4 + dm34_dq6;
+    let t559 = dm37_dq4 + dm34_dq7;
+    let t560 = qd[2] * dm33_dq4;
+    let dtau3_dqd4 = qd[0] * t549 + qd[1] * t553 + t560 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t557 + qd[5] * t558 + qd[6] * t559;
+    let t561 = dm36_dq5 + dm35_dq6;
+    let t562 = dm37_dq5 + dm35_dq7;
+    let t563 = qd[2] * dm33_dq5;
+    let dtau3_dqd5 = qd[0] * t550 + qd[1] * t554 + t563 + qd[3] * t557
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t561 + qd[6] * t562;
+    let t564 = dm37_dq6 + dm36_dq7;
+    let t565 = qd[2] * dm33_dq6;
+    let dtau3_dqd6 = qd[0] * t551 + qd[1] * t555 + t565 + qd[3] * t558 + qd[4] * t561
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t564;
+    let t566 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t552 + qd[1] * t556 + t566 + qd[3] * t559 + qd[4] * t562
+        + qd[5] * t564 + qd[6] * 2.0 * dm37_dq7;
+    let t567 = dm14_dq2 - dm12_dq4;
+    let t568 = dm14_dq3 - dm13_dq4;
+    let t569 = dm14_dq5 - dm15_dq4;
+    let t570 = dm14_dq6 - dm16_dq4;
+    let t571 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t567 - t521 + qd[2] * t568 + qd[4] * t569 + qd[5] * t570
         + qd[6] * t571;
-    let t572 = n5at2x - dm23_dq5;
-    let t573 = dm25_dq4 - dm24_dq5;
-    let t574 = dm25_dq6 - dm26_dq5;
-    let t575 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t567 - t526 + qd[2] * t572 + qd[3] * t573 + qd[5] * t574
+    let t572 = n4at2x - dm23_dq4;
+    let t573 = dm24_dq5 - dm25_dq4;
+    let t574 = dm24_dq6 - dm26_dq4;
+    let t575 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t567 - t541 + qd[2] * t572 + qd[4] * t573 + qd[5] * t574
         + qd[6] * t575;
-    let t576 = dm35_dq4 - dm34_dq5;
-    let t577 = dm35_dq6 - dm36_dq5;
-    let t578 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t568 + qd[1] * t572 - t545 + qd[3] * t576 + qd[5] * t577
+    let t576 = dm34_dq5 - dm35_dq4;
+    let t577 = dm34_dq6 - dm36_dq4;
+    let t578 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t568 + qd[1] * t572 - t560 + qd[4] * t576 + qd[5] * t577
         + qd[6] * t578;
-    let t579 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t580 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 - t563 + qd[5] * t579
-        + qd[6] * t580;
-    let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t581 = dm57_dq6 + dm56_dq7;
-    let t582 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579 + t582
-        + qd[5] * 2.0 * n6at5x + qd[6] * t581;
-    let t583 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + qd[3] * t580 + t583
-        + qd[5] * t581 + qd[6] * 2.0 * dm57_dq7;
-    let t584 = dm16_dq2 - dm12_dq6;
-    let t585 = dm16_dq3 - dm13_dq6;
-    let t586 = dm16_dq4 - dm14_dq6;
-    let t587 = dm16_dq5 - dm15_dq6;
-    let t588 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t584 - t508 + qd[2] * t585 + qd[3] * t586 + qd[4] * t587
-        + qd[6] * t588;
-    let t589 = n6at2x - dm23_dq6;
-    let t590 = dm26_dq4 - dm24_dq6;
-    let t591 = dm26_dq5 - dm25_dq6;
-    let t592 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t584 - t528 + qd[2] * t589 + qd[3] * t590 + qd[4] * t591
-        + qd[6] * t592;
-    let t593 = dm36_dq4 - dm34_dq6;
-    let t594 = dm36_dq5 - dm35_dq6;
-    let t595 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t585 + qd[1] * t589 - t547 + qd[3] * t593 + qd[4] * t594
-        + qd[6] * t595;
-    let t596 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t597 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 - t565 + qd[4] * t596
-        + qd[6] * t597;
-    let t598 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 + qd[3] * t596 - t582
+    let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
+    let t579 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t580 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let t581 = qd[3] * dm44_dq5;
+    let dtau4_dqd5 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + t581
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t579 + qd[6] * t580;
+    let t582 = dm47_dq6 + dm46_dq7;
+    let t583 = qd[3] * dm44_dq6;
+    let dtau4_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + t583 + qd[4] * t579
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t582;
+    let t584 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + t584 + qd[4] * t580
+        + qd[5] * t582 + qd[6] * 2.0 * dm47_dq7;
+    let t585 = dm15_dq2 - dm12_dq5;
+    let t586 = dm15_dq3 - dm13_dq5;
+    let t587 = dm15_dq4 - dm14_dq5;
+    let t588 = dm15_dq6 - dm16_dq5;
+    let t589 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t585 - t524 + qd[2] * t586 + qd[3] * t587 + qd[5] * t588
+        + qd[6] * t589;
+    let t590 = n5at2x - dm23_dq5;
+    let t591 = dm25_dq4 - dm24_dq5;
+    let t592 = dm25_dq6 - dm26_dq5;
+    let t593 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t585 - t544 + qd[2] * t590 + qd[3] * t591 + qd[5] * t592
+        + qd[6] * t593;
+    let t594 = dm35_dq4 - dm34_dq5;
+    let t595 = dm35_dq6 - dm36_dq5;
+    let t596 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t586 + qd[1] * t590 - t563 + qd[3] * t594 + qd[5] * t595
+        + qd[6] * t596;
+    let t597 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t598 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t581 + qd[5] * t597
         + qd[6] * t598;
+    let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
+    let t599 = dm57_dq6 + dm56_dq7;
+    let t600 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 + t600
+        + qd[5] * 2.0 * n6at5x + qd[6] * t599;
+    let t601 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t589 + qd[1] * t593 + qd[2] * t596 + qd[3] * t598 + t601
+        + qd[5] * t599 + qd[6] * 2.0 * dm57_dq7;
+    let t602 = dm16_dq2 - dm12_dq6;
+    let t603 = dm16_dq3 - dm13_dq6;
+    let t604 = dm16_dq4 - dm14_dq6;
+    let t605 = dm16_dq5 - dm15_dq6;
+    let t606 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t602 - t526 + qd[2] * t603 + qd[3] * t604 + qd[4] * t605
+        + qd[6] * t606;
+    let t607 = n6at2x - dm23_dq6;
+    let t608 = dm26_dq4 - dm24_dq6;
+    let t609 = dm26_dq5 - dm25_dq6;
+    let t610 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t602 - t546 + qd[2] * t607 + qd[3] * t608 + qd[4] * t609
+        + qd[6] * t610;
+    let t611 = dm36_dq4 - dm34_dq6;
+    let t612 = dm36_dq5 - dm35_dq6;
+    let t613 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t603 + qd[1] * t607 - t565 + qd[3] * t611 + qd[4] * t612
+        + qd[6] * t613;
+    let t614 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t615 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 - t583 + qd[4] * t614
+        + qd[6] * t615;
+    let t616 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + qd[3] * t614 - t600
+        + qd[6] * t616;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
-    let t599 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597
-        + qd[4] * t598 + t599 + qd[6] * 2.0 * n7at6x;
-    let t600 = dm17_dq2 - dm12_dq7;
-    let t601 = dm17_dq3 - dm13_dq7;
-    let t602 = dm17_dq4 - dm14_dq7;
-    let t603 = dm17_dq5 - dm15_dq7;
-    let t604 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t600 - t509 + qd[2] * t601 + qd[3] * t602 + qd[4] * t603
-        + qd[5] * t604;
-    let t605 = n7at2x - dm23_dq7;
-    let t606 = dm27_dq4 - dm24_dq7;
-    let t607 = dm27_dq5 - dm25_dq7;
-    let t608 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t600 - t529 + qd[2] * t605 + qd[3] * t606 + qd[4] * t607
-        + qd[5] * t608;
-    let t609 = dm37_dq4 - dm34_dq7;
-    let t610 = dm37_dq5 - dm35_dq7;
-    let t611 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t601 + qd[1] * t605 - t548 + qd[3] * t609 + qd[4] * t610
-        + qd[5] * t611;
-    let t612 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t613 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t602 + qd[1] * t606 + qd[2] * t609 - t566 + qd[4] * t612
-        + qd[5] * t613;
-    let t614 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + qd[3] * t612 - t583
-        + qd[5] * t614;
-    let dtau7_dqd6 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + qd[3] * t613
-        + qd[4] * t614 - t599;
+    let t617 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t606 + qd[1] * t610 + qd[2] * t613 + qd[3] * t615
+        + qd[4] * t616 + t617 + qd[6] * 2.0 * n7at6x;
+    let t618 = dm17_dq2 - dm12_dq7;
+    let t619 = dm17_dq3 - dm13_dq7;
+    let t620 = dm17_dq4 - dm14_dq7;
+    let t621 = dm17_dq5 - dm15_dq7;
+    let t622 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t618 - t527 + qd[2] * t619 + qd[3] * t620 + qd[4] * t621
+        + qd[5] * t622;
+    let t623 = n7at2x - dm23_dq7;
+    let t624 = dm27_dq4 - dm24_dq7;
+    let t625 = dm27_dq5 - dm25_dq7;
+    let t626 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t618 - t547 + qd[2] * t623 + qd[3] * t624 + qd[4] * t625
+        + qd[5] * t626;
+    let t627 = dm37_dq4 - dm34_dq7;
+    let t628 = dm37_dq5 - dm35_dq7;
+    let t629 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t619 + qd[1] * t623 - t566 + qd[3] * t627 + qd[4] * t628
+        + qd[5] * t629;
+    let t630 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t631 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t620 + qd[1] * t624 + qd[2] * t627 - t584 + qd[4] * t630
+        + qd[5] * t631;
+    let t632 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 + qd[3] * t630 - t601
+        + qd[5] * t632;
+    let dtau7_dqd6 = qd[0] * t622 + qd[1] * t626 + qd[2] * t629 + qd[3] * t631
+        + qd[4] * t632 - t617;
     let mut da2y_dq = [0.0; DOF];
     let mut ddw2y_dq = [0.0; DOF];
-    let mut t314 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
         da2y_dq[k] = -direction[1] * a2x;
-        ddw2y_dq[k] = direction[1] * t303;
-        t314[k] = -direction[1] * t313;
+        ddw2y_dq[k] = direction[1] * t297;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
     let mut ddw3x_dq = [0.0; DOF];
     let mut ddw3y_dq = [0.0; DOF];
-    let mut t322 = [0.0; DOF];
+    let mut t317 = [0.0; DOF];
     let mut da4z_dq = [0.0; DOF];
-    let mut t323 = [0.0; DOF];
-    let mut t330 = [0.0; DOF];
+    let mut t318 = [0.0; DOF];
+    let mut t326 = [0.0; DOF];
     let mut dac3x_dq = [0.0; DOF];
     let mut dac3y_dq = [0.0; DOF];
     let mut dac3z_dq = [0.0; DOF];
@@ -4938,57 +4953,58 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3z_dq = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        dw3x_dq[k] = direction[2] * t9 - (direction[1] * t304 - direction[2] * t8);
-        dw3y_dq[k] = direction[1] * t305 + direction[2] * t306;
-        let da3x_dq = -(direction[1] * t309 - direction[2] * a3y);
-        let da3y_dq = direction[1] * t310 - direction[2] * a3x;
-        ddw3x_dq[k] = direction[1] * t307 + direction[2] * t12 + qd[2] * dw3y_dq[k];
-        ddw3y_dq[k] = -(direction[2] * t10 + direction[1] * t308) - direction[2] * t11
+        let t299 = direction[1] * t298 - direction[2] * t8;
+        dw3x_dq[k] = direction[2] * t9 - t299;
+        let t301 = direction[2] * t6 + direction[1] * t300;
+        dw3y_dq[k] = t301 - direction[2] * t7;
+        let da3x_dq = -(direction[1] * t304 - direction[2] * a3y);
+        let da3y_dq = direction[1] * t305 - direction[2] * a3x;
+        ddw3x_dq[k] = direction[1] * t302 + direction[2] * t12 + qd[2] * dw3y_dq[k];
+        ddw3y_dq[k] = -(direction[2] * t10 + direction[1] * t303) - direction[2] * t11
             - qd[2] * dw3x_dq[k];
-        let t311 = 2.0 * w3x * dw3x_dq[k];
-        let t312 = 2.0 * w3y * dw3y_dq[k];
-        let t315 = t312 + t314[k];
-        let t316 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let du3_12_dq = ddw2y_dq[k] + t316;
-        let t318 = w3z * dw3x_dq[k] - direction[1] * t317;
-        let du3_13_dq = ddw3y_dq[k] + t318;
-        let du3_21_dq = t316 - ddw2y_dq[k];
-        let t320 = w3z * dw3y_dq[k] - direction[1] * t319;
-        let du3_23_dq = t320 - ddw3x_dq[k];
-        let du3_31_dq = t318 - ddw3y_dq[k];
-        let du3_32_dq = ddw3x_dq[k] + t320;
-        let t321 = t311 + t312;
-        t322[k] = da3x_dq + 0.316 * du3_13_dq - 0.0825 * t315;
+        let t306 = w3x * dw3x_dq[k];
+        let t307 = w3y * dw3y_dq[k];
+        let t308 = 2.0 * t307;
+        let t311 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t313 = w3z * dw3x_dq[k] - direction[1] * t312;
+        let du3_13_dq = ddw3y_dq[k] + t313;
+        let du3_21_dq = t311 - ddw2y_dq[k];
+        let t315 = w3z * dw3y_dq[k] - direction[1] * t314;
+        let du3_23_dq = t315 - ddw3x_dq[k];
+        let du3_31_dq = t313 - ddw3y_dq[k];
+        let du3_32_dq = ddw3x_dq[k] + t315;
+        let t316 = 2.0 * t306 + t308;
+        t317[k] = da3x_dq + 0.316 * du3_13_dq - 0.0825 * (t308 - direction[1] * t310);
         da4z_dq[k] = -(da3y_dq + 0.0825 * du3_21_dq + 0.316 * du3_23_dq);
-        t323[k] = 0.0825 * du3_31_dq - da2y_dq[k] - 0.316 * t321;
-        t330[k] = -2.0 * w4z * dw3y_dq[k];
-        dac3x_dq[k] = da3x_dq + 0.039_252 * du3_12_dq - 0.027_518 * t315
-            + 0.249_498 * du3_13_dq;
-        dac3y_dq[k] = da3y_dq + 0.027_518 * du3_21_dq - 0.039_252 * (t311 + t314[k])
-            + 0.249_498 * du3_23_dq;
+        t318[k] = 0.0825 * du3_31_dq - da2y_dq[k] - 0.316 * t316;
+        t326[k] = -2.0 * w4z * dw3y_dq[k];
+        dac3x_dq[k] = da3x_dq + 0.249_498 * du3_13_dq - 0.055_036 * t307
+            + 0.039_252 * t311 + direction[1] * t377;
+        dac3y_dq[k] = da3y_dq + 0.249_498 * du3_23_dq + 0.027_518 * t311
+            - 0.078_504 * t306 + direction[1] * t378;
         dac3z_dq[k] = 0.027_518 * du3_31_dq - da2y_dq[k] + 0.039_252 * du3_32_dq
-            - 0.249_498 * t321;
+            - 0.249_498 * t316;
         didw3x_dq[k] = 0.037_242 * ddw3x_dq[k] - 0.004_761 * ddw3y_dq[k]
-            + direction[1] * t364;
+            + direction[1] * t379;
         didw3y_dq[k] = 0.036_155 * ddw3y_dq[k] - 0.004_761 * ddw3x_dq[k]
-            + direction[1] * t365;
+            + direction[1] * t380;
         didw3z_dq[k] = -0.011_396 * ddw3x_dq[k] - 0.012_805 * ddw3y_dq[k]
-            - direction[1] * t366;
-        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + direction[1] * t367;
-        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + direction[1] * t368;
-        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - direction[1] * t369;
+            - direction[1] * t381;
+        diw3x_dq[k] = direction[1] * t382 - 0.037_242 * t299 - 0.004_761 * t301
+            + direction[2] * t383;
+        diw3y_dq[k] = direction[1] * t384 + 0.004_761 * t299 + 0.036_155 * t301
+            + direction[2] * t385;
+        diw3z_dq[k] = 0.011_396 * t299 - direction[1] * t386 - 0.012_805 * t301
+            + direction[2] * t387;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
     let mut ddw4x_dq = [0.0; DOF];
     let mut ddw4y_dq = [0.0; DOF];
-    let mut t335 = [0.0; DOF];
+    let mut t331 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut t336 = [0.0; DOF];
-    let mut t339 = [0.0; DOF];
+    let mut t332 = [0.0; DOF];
+    let mut t338 = [0.0; DOF];
     let mut dac4x_dq = [0.0; DOF];
     let mut dac4y_dq = [0.0; DOF];
     let mut dac4z_dq = [0.0; DOF];
@@ -5000,38 +5016,37 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4z_dq = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t324 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t24 - direction[1] * t325
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t319 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t24 - direction[1] * t320
             - (direction[3] * t23 + s4 * dw3x_dq[k]);
-        let da4x_dq = c4 * t322[k] + s4 * t323[k] + direction[3] * a4y;
-        let da4y_dq = c4 * t323[k] - direction[3] * t29
-            - (direction[3] * t28 + s4 * t322[k]);
-        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t326 + direction[3] * t27
+        let da4x_dq = c4 * t317[k] + s4 * t318[k] + direction[3] * a4y;
+        let da4y_dq = c4 * t318[k] - s4 * t317[k] + direction[3] * t323;
+        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t321 + direction[3] * t27
             + qd[3] * dw4y_dq[k];
-        ddw4y_dq[k] = -direction[3] * t26 - direction[1] * t327
+        ddw4y_dq[k] = -direction[3] * t26 - direction[1] * t322
             - (direction[3] * t25 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
-        let t328 = 2.0 * w4x * dw4x_dq[k];
-        let t329 = 2.0 * w4y * dw4y_dq[k];
-        let t331 = t329 + t330[k];
-        let t332 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let du4_12_dq = ddw3y_dq[k] + t332;
-        let t333 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let du4_13_dq = ddw4y_dq[k] + t333;
-        let du4_21_dq = t332 - ddw3y_dq[k];
-        let t334 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        let du4_23_dq = t334 - ddw4x_dq[k];
-        let du4_31_dq = t333 - ddw4y_dq[k];
-        let du4_32_dq = ddw4x_dq[k] + t334;
-        t335[k] = da4x_dq + 0.0825 * t331;
+        let t324 = 2.0 * w4x * dw4x_dq[k];
+        let t325 = 2.0 * w4y * dw4y_dq[k];
+        let t327 = t325 + t326[k];
+        let t328 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let du4_12_dq = ddw3y_dq[k] + t328;
+        let t329 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let du4_13_dq = ddw4y_dq[k] + t329;
+        let du4_21_dq = t328 - ddw3y_dq[k];
+        let t330 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        let du4_23_dq = t330 - ddw4x_dq[k];
+        let du4_31_dq = t329 - ddw4y_dq[k];
+        let du4_32_dq = ddw4x_dq[k] + t330;
+        t331[k] = da4x_dq + 0.0825 * t327;
         da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq;
-        t336[k] = da4z_dq[k] - 0.0825 * du4_31_dq;
-        t339[k] = 2.0 * w5z * dw4y_dq[k];
-        dac4x_dq[k] = da4x_dq + 0.05317 * t331 + 0.104_419 * du4_12_dq
+        t332[k] = da4z_dq[k] - 0.0825 * du4_31_dq;
+        t338[k] = 2.0 * w5z * dw4y_dq[k];
+        dac4x_dq[k] = da4x_dq + 0.05317 * t327 + 0.104_419 * du4_12_dq
             + 0.027_454 * du4_13_dq;
-        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * (t328 + t330[k])
+        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * (t324 + t326[k])
             + 0.027_454 * du4_23_dq;
         dac4z_dq[k] = da4z_dq[k] + 0.104_419 * du4_32_dq - 0.05317 * du4_31_dq
-            - 0.027_454 * (t328 + t329);
+            - 0.027_454 * (t324 + t325);
         didw4x_dq[k] = 0.025_853 * ddw4x_dq[k] + 0.007_796 * ddw4y_dq[k]
             + 0.001_332 * ddw3y_dq[k];
         didw4y_dq[k] = 0.007_796 * ddw4x_dq[k] + 0.019_552 * ddw4y_dq[k]
@@ -5049,10 +5064,10 @@ pub fn inverse_dynamics_derivatives(
     let mut dw5y_dq = [0.0; DOF];
     let mut ddw5x_dq = [0.0; DOF];
     let mut ddw5y_dq = [0.0; DOF];
-    let mut t344 = [0.0; DOF];
+    let mut t343 = [0.0; DOF];
     let mut da6z_dq = [0.0; DOF];
-    let mut t345 = [0.0; DOF];
-    let mut t348 = [0.0; DOF];
+    let mut t344 = [0.0; DOF];
+    let mut t350 = [0.0; DOF];
     let mut dac5x_dq = [0.0; DOF];
     let mut dac5y_dq = [0.0; DOF];
     let mut dac5z_dq = [0.0; DOF];
@@ -5064,40 +5079,36 @@ pub fn inverse_dynamics_derivatives(
     let mut diw5z_dq = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
-        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t41
-            - (direction[4] * t42 - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (direction[4] * t40 + c5 * dw3y_dq[k])
-            - (direction[4] * t39 + s5 * dw4x_dq[k]);
-        let da5x_dq = c5 * t335[k] - direction[4] * t49
-            - (direction[4] * t50 + s5 * t336[k]);
-        let da5y_dq = -(direction[4] * t47 + s5 * t335[k])
-            - (c5 * t336[k] - direction[4] * t48);
-        ddw5x_dq[k] = c5 * ddw4x_dq[k] - direction[4] * t45
-            - (direction[4] * t46 - s5 * ddw3y_dq[k]) + qd[4] * dw5y_dq[k];
-        ddw5y_dq[k] = (direction[4] * t44 + c5 * ddw3y_dq[k])
-            - (direction[4] * t43 + s5 * ddw4x_dq[k]) - qd[4] * dw5x_dq[k];
-        let t337 = 2.0 * w5x * dw5x_dq[k];
-        let t338 = 2.0 * w5y * dw5y_dq[k];
-        let t340 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let du5_12_dq = t340 - ddw4y_dq[k];
-        let t341 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let du5_13_dq = ddw5y_dq[k] + t341;
-        let du5_21_dq = ddw4y_dq[k] + t340;
-        let t342 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let du5_23_dq = t342 - ddw5x_dq[k];
-        let du5_31_dq = t341 - ddw5y_dq[k];
-        let du5_32_dq = ddw5x_dq[k] + t342;
-        let t343 = t337 + t338;
-        t344[k] = da5x_dq + 0.384 * du5_13_dq;
+        dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t333;
+        let da5x_dq = c5 * t331[k] - s5 * t332[k] + direction[4] * a5y;
+        let da5y_dq = direction[4] * t335 - s5 * t331[k] - c5 * t332[k];
+        ddw5x_dq[k] = c5 * ddw4x_dq[k] + s5 * ddw3y_dq[k] + direction[4] * t43
+            + qd[4] * dw5y_dq[k];
+        ddw5y_dq[k] = c5 * ddw3y_dq[k] - s5 * ddw4x_dq[k] + direction[4] * t334
+            - qd[4] * dw5x_dq[k];
+        let t336 = 2.0 * w5x * dw5x_dq[k];
+        let t337 = 2.0 * w5y * dw5y_dq[k];
+        let t339 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let du5_12_dq = t339 - ddw4y_dq[k];
+        let t340 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let du5_13_dq = ddw5y_dq[k] + t340;
+        let du5_21_dq = ddw4y_dq[k] + t339;
+        let t341 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let du5_23_dq = t341 - ddw5x_dq[k];
+        let du5_31_dq = t340 - ddw5y_dq[k];
+        let du5_32_dq = ddw5x_dq[k] + t341;
+        let t342 = t336 + t337;
+        t343[k] = da5x_dq + 0.384 * du5_13_dq;
         da6z_dq[k] = -(da5y_dq + 0.384 * du5_23_dq);
-        t345[k] = da5z_dq[k] - 0.384 * t343;
-        t348[k] = -2.0 * w6z * dw5y_dq[k];
-        dac5x_dq[k] = da5x_dq + 0.011_953 * (t338 + t339[k]) + 0.041_065 * du5_12_dq
+        t344[k] = da5z_dq[k] - 0.384 * t342;
+        t350[k] = -2.0 * w6z * dw5y_dq[k];
+        dac5x_dq[k] = da5x_dq + 0.011_953 * (t337 + t338[k]) + 0.041_065 * du5_12_dq
             + 0.345_563 * du5_13_dq;
-        dac5y_dq[k] = da5y_dq - 0.011_953 * du5_21_dq - 0.041_065 * (t337 + t339[k])
+        dac5y_dq[k] = da5y_dq - 0.011_953 * du5_21_dq - 0.041_065 * (t336 + t338[k])
             + 0.345_563 * du5_23_dq;
         dac5z_dq[k] = da5z_dq[k] - 0.011_953 * du5_31_dq + 0.041_065 * du5_32_dq
-            - 0.345_563 * t343;
+            - 0.345_563 * t342;
         didw5x_dq[k] = 0.035_549 * ddw5x_dq[k] - 0.002_117 * ddw5y_dq[k]
             - 0.004_037 * ddw4y_dq[k];
         didw5y_dq[k] = 0.029_474 * ddw5y_dq[k] - 0.002_117 * ddw5x_dq[k]
@@ -5115,10 +5126,10 @@ pub fn inverse_dynamics_derivatives(
     let mut dw6y_dq = [0.0; DOF];
     let mut ddw6x_dq = [0.0; DOF];
     let mut ddw6y_dq = [0.0; DOF];
-    let mut t353 = [0.0; DOF];
+    let mut t355 = [0.0; DOF];
     let mut da7z_dq = [0.0; DOF];
-    let mut t354 = [0.0; DOF];
-    let mut t357 = [0.0; DOF];
+    let mut t356 = [0.0; DOF];
+    let mut t362 = [0.0; DOF];
     let mut dac6x_dq = [0.0; DOF];
     let mut dac6y_dq = [0.0; DOF];
     let mut dac6z_dq = [0.0; DOF];
@@ -5131,37 +5142,35 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t61
-            - (direction[5] * t60 + s6 * dw5x_dq[k]);
-        let da6x_dq = c6 * t344[k] + s6 * t345[k] + direction[5] * a6y;
-        let da6y_dq = c6 * t345[k] - direction[5] * t66
-            - (direction[5] * t65 + s6 * t344[k]);
-        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t64
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t345;
+        let da6x_dq = c6 * t343[k] + s6 * t344[k] + direction[5] * a6y;
+        let da6y_dq = c6 * t344[k] - s6 * t343[k] + direction[5] * t347;
+        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t59
             + qd[5] * dw6y_dq[k];
-        ddw6y_dq[k] = c6 * ddw4y_dq[k] - direction[5] * t63
-            - (direction[5] * t62 + s6 * ddw5x_dq[k]) - qd[5] * dw6x_dq[k];
-        let t346 = 2.0 * w6x * dw6x_dq[k];
-        let t347 = 2.0 * w6y * dw6y_dq[k];
-        let t349 = t347 + t348[k];
-        let t350 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let du6_12_dq = ddw5y_dq[k] + t350;
-        let t351 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let du6_13_dq = ddw6y_dq[k] + t351;
-        let du6_21_dq = t350 - ddw5y_dq[k];
-        let t352 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        let du6_23_dq = t352 - ddw6x_dq[k];
-        let du6_31_dq = t351 - ddw6y_dq[k];
-        let du6_32_dq = ddw6x_dq[k] + t352;
-        t353[k] = da6x_dq - 0.088 * t349;
+        ddw6y_dq[k] = c6 * ddw4y_dq[k] - s6 * ddw5x_dq[k] + direction[5] * t346
+            - qd[5] * dw6x_dq[k];
+        let t348 = 2.0 * w6x * dw6x_dq[k];
+        let t349 = 2.0 * w6y * dw6y_dq[k];
+        let t351 = t349 + t350[k];
+        let t352 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let du6_12_dq = ddw5y_dq[k] + t352;
+        let t353 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let du6_13_dq = ddw6y_dq[k] + t353;
+        let du6_21_dq = t352 - ddw5y_dq[k];
+        let t354 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        let du6_23_dq = t354 - ddw6x_dq[k];
+        let du6_31_dq = t353 - ddw6y_dq[k];
+        let du6_32_dq = ddw6x_dq[k] + t354;
+        t355[k] = da6x_dq - 0.088 * t351;
         da7z_dq[k] = -(da6y_dq + 0.088 * du6_21_dq);
-        t354[k] = da6z_dq[k] + 0.088 * du6_31_dq;
-        t357[k] = -2.0 * w7z * dw6y_dq[k];
-        dac6x_dq[k] = da6x_dq - 0.060_149 * t349 - 0.014_117 * du6_12_dq
+        t356[k] = da6z_dq[k] + 0.088 * du6_31_dq;
+        t362[k] = -2.0 * w7z * dw6y_dq[k];
+        dac6x_dq[k] = da6x_dq - 0.060_149 * t351 - 0.014_117 * du6_12_dq
             - 0.010_517 * du6_13_dq;
-        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t346 + t348[k])
+        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t348 + t350[k])
             - 0.010_517 * du6_23_dq;
         dac6z_dq[k] = da6z_dq[k] + 0.060_149 * du6_31_dq - 0.014_117 * du6_32_dq
-            + 0.010_517 * (t346 + t347);
+            + 0.010_517 * (t348 + t349);
         didw6x_dq[k] = 0.001_964 * ddw6x_dq[k] + 0.000_109 * ddw6y_dq[k]
             + 0.001_158 * ddw5y_dq[k];
         didw6y_dq[k] = 0.000_109 * ddw6x_dq[k] + 0.004_354 * ddw6y_dq[k]
@@ -5185,32 +5194,30 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = -direction[6] * t77 - c7 * dw5y_dq[k]
-            - (direction[6] * t76 + s7 * dw6x_dq[k]);
-        let da7x_dq = c7 * t353[k] + s7 * t354[k] + direction[6] * a7y;
-        let da7y_dq = c7 * t354[k] - direction[6] * t82
-            - (direction[6] * t81 + s7 * t353[k]);
-        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t80
+        let dw7y_dq = direction[6] * t357 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let da7x_dq = c7 * t355[k] + s7 * t356[k] + direction[6] * a7y;
+        let da7y_dq = c7 * t356[k] - s7 * t355[k] + direction[6] * t359;
+        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t75
             + qd[6] * dw7y_dq;
-        let ddw7y_dq = -direction[6] * t79 - c7 * ddw5y_dq[k]
-            - (direction[6] * t78 + s7 * ddw6x_dq[k]) - qd[6] * dw7x_dq;
-        let t355 = 2.0 * w7x * dw7x_dq;
-        let t356 = 2.0 * w7y * dw7y_dq;
-        let t358 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let du7_12_dq = ddw6y_dq[k] + t358;
-        let t359 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let du7_13_dq = ddw7y_dq + t359;
-        let du7_21_dq = t358 - ddw6y_dq[k];
-        let t360 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let du7_23_dq = t360 - ddw7x_dq;
-        let du7_31_dq = t359 - ddw7y_dq;
-        let du7_32_dq = ddw7x_dq + t360;
-        let dac7x_dq = da7x_dq - 0.010_517 * (t356 + t357[k]) - 0.004_252 * du7_12_dq
+        let ddw7y_dq = direction[6] * t358 - c7 * ddw5y_dq[k] - s7 * ddw6x_dq[k]
+            - qd[6] * dw7x_dq;
+        let t360 = 2.0 * w7x * dw7x_dq;
+        let t361 = 2.0 * w7y * dw7y_dq;
+        let t363 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let du7_12_dq = ddw6y_dq[k] + t363;
+        let t364 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let du7_13_dq = ddw7y_dq + t364;
+        let du7_21_dq = t363 - ddw6y_dq[k];
+        let t365 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let du7_23_dq = t365 - ddw7x_dq;
+        let du7_31_dq = t364 - ddw7y_dq;
+        let du7_32_dq = ddw7x_dq + t365;
+        let dac7x_dq = da7x_dq - 0.010_517 * (t361 + t362[k]) - 0.004_252 * du7_12_dq
             + 0.061_597 * du7_13_dq;
-        let dac7y_dq = da7y_dq + 0.010_517 * du7_21_dq + 0.004_252 * (t355 + t357[k])
+        let dac7y_dq = da7y_dq + 0.010_517 * du7_21_dq + 0.004_252 * (t360 + t362[k])
             + 0.061_597 * du7_23_dq;
         let dac7z_dq = da7z_dq[k] + 0.010_517 * du7_31_dq - 0.004_252 * du7_32_dq
-            - 0.061_597 * (t355 + t356);
+            - 0.061_597 * (t360 + t361);
         let df7x_dq = 0.735_522 * dac7x_dq;
         let df7y_dq = 0.735_522 * dac7y_dq;
         let df7z_dq = 0.735_522 * dac7z_dq;
@@ -5235,78 +5242,74 @@ pub fn inverse_dynamics_derivatives(
         dtau7_dq[k] = didw7z_dq + iw7y * dw7x_dq + w7x * diw7y_dq
             - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.007_735_484_874 * dac7y_dq
             + 0.003_127_439_543_999_999_6 * dac7x_dq;
-        let t361 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t89;
-        let df6x_dq = c7 * df7x_dq - direction[6] * t90
-            - (direction[6] * t91 + s7 * df7y_dq) + 1.666_555 * dac6x_dq[k];
+        let t367 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t84;
+        let df6x_dq = c7 * df7x_dq - s7 * df7y_dq + direction[6] * t366
+            + 1.666_555 * dac6x_dq[k];
         let df6y_dq = 1.666_555 * dac6y_dq[k] - df7z_dq;
-        let df6z_dq = t361 + 1.666_555 * dac6z_dq[k];
-        let dn6x_dq = c7 * dn7x_dq - direction[6] * t94
-            - (direction[6] * t95 + s7 * dn7y_dq) + didw6x_dq[k] + iw6z * dw6y_dq[k]
-            + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
+        let df6z_dq = t367 + 1.666_555 * dac6z_dq[k];
+        let dn6x_dq = c7 * dn7x_dq - s7 * dn7y_dq + direction[6] * t368 + didw6x_dq[k]
+            + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
             + 0.017_527_158_935_000_002 * dac6y_dq[k] - 0.023_526_756_935 * dac6z_dq[k];
-        let dn6y_dq = -dtau7_dq[k] - 0.088 * t361 + didw6y_dq[k] + w6z * diw6x_dq[k]
+        let dn6y_dq = -dtau7_dq[k] - 0.088 * t367 + didw6y_dq[k] + w6z * diw6x_dq[k]
             - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
             - 0.017_527_158_935_000_002 * dac6x_dq[k]
             - 0.100_241_616_695_000_01 * dac6z_dq[k];
-        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t93
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t88
             - 0.064_725_936 * dac7z_dq + didw6z_dq[k] + iw6y * dw6x_dq[k]
             + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
             + 0.100_241_616_695_000_01 * dac6y_dq[k] + 0.023_526_756_935 * dac6x_dq[k];
-        let t362 = c6 * df6x_dq - direction[5] * t97
-            - (direction[5] * t98 + s6 * df6y_dq);
-        let df5x_dq = t362 + 1.225_946 * dac5x_dq[k];
+        let t370 = c6 * df6x_dq - s6 * df6y_dq + direction[5] * t369;
+        let df5x_dq = t370 + 1.225_946 * dac5x_dq[k];
         let df5y_dq = 1.225_946 * dac5y_dq[k] - df6z_dq;
-        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t96
+        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t91
             + 1.225_946 * dac5z_dq[k];
-        let dn5x_dq = c6 * dn6x_dq - direction[5] * t100
-            - (direction[5] * t101 + s6 * dn6y_dq) + 0.384 * df6z_dq + didw5x_dq[k]
-            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+        let dn5x_dq = c6 * dn6x_dq - s6 * dn6y_dq + direction[5] * t371 + 0.384 * df6z_dq
+            + didw5x_dq[k] + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
             - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.050_343_472_49 * dac5z_dq[k]
             - 0.423_641_577_598_000_03 * dac5y_dq[k];
-        let dn5y_dq = 0.384 * t362 - dtau6_dq[k] + didw5y_dq[k] + iw5x * dw4y_dq[k]
+        let dn5y_dq = 0.384 * t370 - dtau6_dq[k] + didw5y_dq[k] + iw5x * dw4y_dq[k]
             + w5z * diw5x_dq[k] - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
             + 0.423_641_577_598_000_03 * dac5x_dq[k] + 0.014_653_732_538 * dac5z_dq[k];
-        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t99 + didw5z_dq[k]
+        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t94 + didw5z_dq[k]
             + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
             - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * dac5y_dq[k]
             - 0.050_343_472_49 * dac5x_dq[k];
-        let t363 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t102;
-        let df4x_dq = c5 * df5x_dq - direction[4] * t103
-            - (direction[4] * t104 + s5 * df5y_dq) + 3.587_895 * dac4x_dq[k];
+        let t373 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t97;
+        let df4x_dq = c5 * df5x_dq - s5 * df5y_dq + direction[4] * t372
+            + 3.587_895 * dac4x_dq[k];
         let df4y_dq = df5z_dq + 3.587_895 * dac4y_dq[k];
-        let df4z_dq = 3.587_895 * dac4z_dq[k] - t363;
-        let dn4x_dq = c5 * dn5x_dq - direction[4] * t107
-            - (direction[4] * t108 + s5 * dn5y_dq) + didw4x_dq[k] + iw4z * dw4y_dq[k]
-            + w4y * diw4z_dq[k] - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k])
-            + 0.374_644_408_005 * dac4z_dq[k] - 0.098_502_069_33 * dac4y_dq[k];
-        let dn4y_dq = dtau5_dq[k] - 0.0825 * t363 + didw4y_dq[k] + w4z * diw4x_dq[k]
+        let df4z_dq = 3.587_895 * dac4z_dq[k] - t373;
+        let dn4x_dq = c5 * dn5x_dq - s5 * dn5y_dq + direction[4] * t374 + didw4x_dq[k]
+            + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.374_644_408_005 * dac4z_dq[k]
+            - 0.098_502_069_33 * dac4y_dq[k];
+        let dn4y_dq = dtau5_dq[k] - 0.0825 * t373 + didw4y_dq[k] + w4z * diw4x_dq[k]
             - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
             + 0.098_502_069_33 * dac4x_dq[k] + 0.190_768_377_15 * dac4z_dq[k];
-        dtau4_dq[k] = -(s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t106)
+        dtau4_dq[k] = -(s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t101)
             - 0.0825 * df5z_dq + didw4z_dq[k] + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
             - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.190_768_377_15 * dac4y_dq[k]
             - 0.374_644_408_005 * dac4x_dq[k];
-        let dn3x_dq = c4 * dn4x_dq - direction[3] * t113
-            - (direction[3] * t114 + s4 * dn4y_dq) + 0.316 * df4z_dq + didw3x_dq[k]
-            + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - direction[1] * t370) + 0.126_729_164_208 * dac3z_dq[k]
+        let dn3x_dq = c4 * dn4x_dq - s4 * dn4y_dq + direction[3] * t376 + 0.316 * df4z_dq
+            + didw3x_dq[k] + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - direction[1] * t388) + 0.126_729_164_208 * dac3z_dq[k]
             - 0.805_530_240_792 * dac3y_dq[k];
-        let dn3y_dq = 0.316
-            * (c4 * df4x_dq - direction[3] * t110 - (direction[3] * t111 + s4 * df4y_dq))
-            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t109) - dtau4_dq[k]
-            + didw3y_dq[k] + w3z * diw3x_dq[k] - direction[1] * t371
+        let dn3y_dq = 0.316 * (c4 * df4x_dq - s4 * df4y_dq + direction[3] * t375)
+            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t104) - dtau4_dq[k]
+            + didw3y_dq[k] + w3z * diw3x_dq[k] - direction[1] * t389
             - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.805_530_240_792 * dac3x_dq[k]
             - 0.088_844_724_872 * dac3z_dq[k];
-        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t112
+        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t107
             - 0.0825 * df4z_dq + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
             - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + 0.088_844_724_872 * dac3y_dq[k]
             - 0.126_729_164_208 * dac3x_dq[k];
-        let dn2x_dq = c3 * dn3x_dq - direction[2] * t116
-            - (direction[2] * t117 + s3 * dn3y_dq) + direction[1] * t379;
-        let dn2y_dq = direction[1] * t380 - dtau3_dq[k];
-        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t115
-            + direction[1] * t381;
-        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t382);
+        let dn2x_dq = c3 * dn3x_dq - s3 * dn3y_dq + direction[2] * t390
+            + direction[1] * t398;
+        let dn2y_dq = direction[1] * t399 - dtau3_dq[k];
+        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t110
+            + direction[1] * t400;
+        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t120);
     }
     (
         [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
@@ -6495,7 +6498,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (4527 mul, 4371 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4521 mul, 4288 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6920,90 +6923,88 @@ pub fn forward_dynamics_derivatives(
     let t225 = c5 * w4x;
     let t226 = s5 * w4z;
     let w5x = t225 - t226;
-    let t227 = s5 * w4x;
-    let t228 = c5 * w4z;
-    let w5y = -t227 - t228;
+    let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * t223 - s5 * t224;
     let a5y = -s5 * t223 - c5 * t224;
-    let t229 = qd[4] * w5y;
-    let t230 = -qd[4] * w5x;
+    let t227 = qd[4] * w5y;
+    let t228 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t229;
-    let dw5y = c5 * dw3y - s5 * dw4x + t230;
-    let t231 = w5x * w5x;
-    let t232 = w5y * w5y;
-    let t233 = w5z * w5z;
-    let t234 = w5x * w5y;
-    let u5_12 = t234 - dw4y;
-    let t235 = w5x * w5z;
-    let u5_13 = dw5y + t235;
-    let u5_21 = dw4y + t234;
-    let t236 = w5y * w5z;
-    let u5_23 = t236 - dw5x;
-    let u5_31 = t235 - dw5y;
-    let u5_32 = dw5x + t236;
-    let t237 = t231 + t232;
-    let t238 = a5x + 0.384 * u5_13;
+    let dw5x = c5 * dw4x + s5 * dw3y + t227;
+    let dw5y = c5 * dw3y - s5 * dw4x + t228;
+    let t229 = w5x * w5x;
+    let t230 = w5y * w5y;
+    let t231 = w5z * w5z;
+    let t232 = w5x * w5y;
+    let u5_12 = t232 - dw4y;
+    let t233 = w5x * w5z;
+    let u5_13 = dw5y + t233;
+    let u5_21 = dw4y + t232;
+    let t234 = w5y * w5z;
+    let u5_23 = t234 - dw5x;
+    let u5_31 = t233 - dw5y;
+    let u5_32 = dw5x + t234;
+    let t235 = t229 + t230;
+    let t236 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t239 = -0.384 * t237;
-    let t240 = a5z + t239;
-    let t241 = c6 * w5x;
-    let t242 = s6 * w5z;
-    let w6x = t241 + t242;
+    let t237 = -0.384 * t235;
+    let t238 = a5z + t237;
+    let t239 = c6 * w5x;
+    let t240 = s6 * w5z;
+    let w6x = t239 + t240;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t238 + s6 * t240;
-    let a6y = c6 * t240 - s6 * t238;
-    let t243 = qd[5] * w6y;
-    let t244 = -qd[5] * w6x;
+    let a6x = c6 * t236 + s6 * t238;
+    let a6y = c6 * t238 - s6 * t236;
+    let t241 = qd[5] * w6y;
+    let t242 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t243;
-    let dw6y = c6 * dw4y - s6 * dw5x + t244;
-    let t245 = w6x * w6x;
-    let t246 = w6y * w6y;
-    let t247 = w6z * w6z;
-    let t248 = t246 + t247;
-    let t249 = w6x * w6y;
-    let u6_12 = dw5y + t249;
-    let t250 = w6x * w6z;
-    let u6_13 = dw6y + t250;
-    let u6_21 = t249 - dw5y;
-    let t251 = w6y * w6z;
-    let u6_23 = t251 - dw6x;
-    let u6_31 = t250 - dw6y;
-    let u6_32 = dw6x + t251;
-    let t252 = -0.088 * t248;
-    let t253 = a6x + t252;
+    let dw6x = c6 * dw5x + s6 * dw4y + t241;
+    let dw6y = c6 * dw4y - s6 * dw5x + t242;
+    let t243 = w6x * w6x;
+    let t244 = w6y * w6y;
+    let t245 = w6z * w6z;
+    let t246 = t244 + t245;
+    let t247 = w6x * w6y;
+    let u6_12 = dw5y + t247;
+    let t248 = w6x * w6z;
+    let u6_13 = dw6y + t248;
+    let u6_21 = t247 - dw5y;
+    let t249 = w6y * w6z;
+    let u6_23 = t249 - dw6x;
+    let u6_31 = t248 - dw6y;
+    let u6_32 = dw6x + t249;
+    let t250 = -0.088 * t246;
+    let t251 = a6x + t250;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t254 = a6z + 0.088 * u6_31;
-    let t255 = c7 * w6x;
-    let t256 = s7 * w6z;
-    let w7x = t255 + t256;
+    let t252 = a6z + 0.088 * u6_31;
+    let t253 = c7 * w6x;
+    let t254 = s7 * w6z;
+    let w7x = t253 + t254;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t253 + s7 * t254;
-    let a7y = c7 * t254 - s7 * t253;
-    let t257 = qd[6] * w7y;
-    let t258 = -qd[6] * w7x;
+    let a7x = c7 * t251 + s7 * t252;
+    let a7y = c7 * t252 - s7 * t251;
+    let t255 = qd[6] * w7y;
+    let t256 = -qd[6] * w7x;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x - s7 * dw5y + t257;
-    let dw7y = -s7 * dw6x - c7 * dw5y + t258;
-    let t259 = w7x * w7x;
-    let t260 = w7y * w7y;
-    let t261 = w7z * w7z;
-    let t262 = w7x * w7y;
-    let u7_12 = dw6y + t262;
-    let t263 = w7x * w7z;
-    let u7_13 = dw7y + t263;
-    let u7_21 = t262 - dw6y;
-    let t264 = w7y * w7z;
-    let u7_23 = t264 - dw7x;
-    let u7_31 = t263 - dw7y;
-    let u7_32 = dw7x + t264;
-    let t265 = -0.010_517 * (t260 + t261);
-    let ac7x = a7x + t265 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let t266 = 0.004_252 * (t259 + t261);
-    let ac7y = a7y + 0.010_517 * u7_21 + t266 + 0.061_597 * u7_23;
-    let t267 = -0.061_597 * (t259 + t260);
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t267;
+    let dw7x = c7 * dw6x - s7 * dw5y + t255;
+    let dw7y = -s7 * dw6x - c7 * dw5y + t256;
+    let t257 = w7x * w7x;
+    let t258 = w7y * w7y;
+    let t259 = w7z * w7z;
+    let t260 = w7x * w7y;
+    let u7_12 = dw6y + t260;
+    let t261 = w7x * w7z;
+    let u7_13 = dw7y + t261;
+    let u7_21 = t260 - dw6y;
+    let t262 = w7y * w7z;
+    let u7_23 = t262 - dw7x;
+    let u7_31 = t261 - dw7y;
+    let u7_32 = dw7x + t262;
+    let t263 = -0.010_517 * (t258 + t259);
+    let ac7x = a7x + t263 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
+    let t264 = 0.004_252 * (t257 + t259);
+    let ac7y = a7y + 0.010_517 * u7_21 + t264 + 0.061_597 * u7_23;
+    let t265 = -0.061_597 * (t257 + t258);
+    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t265;
     let f7x = 0.735_522 * ac7x;
     let f7y = 0.735_522 * ac7y;
     let f7z = 0.735_522 * ac7z;
@@ -7013,135 +7014,135 @@ pub fn forward_dynamics_derivatives(
     let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
     let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
     let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let t268 = w7y * iw7z - w7z * iw7y;
-    let t269 = w7z * iw7x - w7x * iw7z;
-    let t270 = w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t268 - 0.003_127_439_543_999_999_6 * ac7z
+    let t266 = w7y * iw7z - w7z * iw7y;
+    let t267 = w7z * iw7x - w7x * iw7z;
+    let t268 = w7x * iw7y - w7y * iw7x;
+    let n7x = idw7x + t266 - 0.003_127_439_543_999_999_6 * ac7z
         - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + t269 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
-    let tau7 = idw7z + t270 + 0.007_735_484_874 * ac7y
+    let n7y = idw7y + t267 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
+    let tau7 = idw7z + t268 + 0.007_735_484_874 * ac7y
         + 0.003_127_439_543_999_999_6 * ac7x;
-    let t271 = s7 * f7x + c7 * f7y;
-    let t272 = -0.060_149 * t248;
-    let ac6x = a6x + t272 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let t273 = 0.014_117 * (t245 + t247);
-    let ac6y = a6y + 0.060_149 * u6_21 + t273 - 0.010_517 * u6_23;
-    let t274 = 0.010_517 * (t245 + t246);
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t274;
+    let t269 = s7 * f7x + c7 * f7y;
+    let t270 = -0.060_149 * t246;
+    let ac6x = a6x + t270 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let t271 = 0.014_117 * (t243 + t245);
+    let ac6y = a6y + 0.060_149 * u6_21 + t271 - 0.010_517 * u6_23;
+    let t272 = 0.010_517 * (t243 + t244);
+    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t272;
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t275 = w6y * iw6z - w6z * iw6y;
-    let t276 = w6z * iw6x - w6x * iw6z;
-    let t277 = w6x * iw6y - w6y * iw6x;
+    let t273 = w6y * iw6z - w6z * iw6y;
+    let t274 = w6z * iw6x - w6x * iw6z;
+    let t275 = w6x * iw6y - w6y * iw6x;
     let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t271 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + t275 + 0.017_527_158_935_000_002 * ac6y
+    let f6z = t269 + 1.666_555 * ac6z;
+    let n6x = c7 * n7x - s7 * n7y + idw6x + t273 + 0.017_527_158_935_000_002 * ac6y
         - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t271 + idw6y + t276 - 0.017_527_158_935_000_002 * ac6x
+    let n6y = -tau7 - 0.088 * t269 + idw6y + t274 - 0.017_527_158_935_000_002 * ac6x
         - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t277
+    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t275
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t278 = c6 * f6x - s6 * f6y;
-    let t279 = 0.011_953 * (t232 + t233);
-    let ac5x = a5x + t279 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let t280 = -0.041_065 * (t231 + t233);
-    let ac5y = a5y - 0.011_953 * u5_21 + t280 + 0.345_563 * u5_23;
-    let t281 = -0.345_563 * t237;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t281;
+    let t276 = c6 * f6x - s6 * f6y;
+    let t277 = 0.011_953 * (t230 + t231);
+    let ac5x = a5x + t277 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
+    let t278 = -0.041_065 * (t229 + t231);
+    let ac5y = a5y - 0.011_953 * u5_21 + t278 + 0.345_563 * u5_23;
+    let t279 = -0.345_563 * t235;
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t279;
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t282 = w5y * iw5z - w5z * iw5y;
-    let t283 = w5z * iw5x - w5x * iw5z;
-    let t284 = w5x * iw5y - w5y * iw5x;
-    let f5x = t278 + 1.225_946 * ac5x;
+    let t280 = w5y * iw5z - w5z * iw5y;
+    let t281 = w5z * iw5x - w5x * iw5z;
+    let t282 = w5x * iw5y - w5y * iw5x;
+    let f5x = t276 + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
     let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t282 + 0.050_343_472_49 * ac5z
+    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t280 + 0.050_343_472_49 * ac5z
         - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t278 - tau6 + idw5y + t283 + 0.423_641_577_598_000_03 * ac5x
+    let n5y = 0.384 * t276 - tau6 + idw5y + t281 + 0.423_641_577_598_000_03 * ac5x
         + 0.014_653_732_538 * ac5z;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z + t284 - 0.014_653_732_538 * ac5y
+    let tau5 = s6 * n6x + c6 * n6y + idw5z + t282 - 0.014_653_732_538 * ac5y
         - 0.050_343_472_49 * ac5x;
-    let t285 = s5 * f5x + c5 * f5y;
-    let t286 = 0.05317 * t218;
-    let ac4x = a4x + t286 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let t287 = -0.104_419 * (t215 + t217);
-    let ac4y = a4y - 0.05317 * u4_21 + t287 + 0.027_454 * u4_23;
-    let t288 = -0.027_454 * (t215 + t216);
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t288;
+    let t283 = s5 * f5x + c5 * f5y;
+    let t284 = 0.05317 * t218;
+    let ac4x = a4x + t284 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let t285 = -0.104_419 * (t215 + t217);
+    let ac4y = a4y - 0.05317 * u4_21 + t285 + 0.027_454 * u4_23;
+    let t286 = -0.027_454 * (t215 + t216);
+    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t286;
     let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
     let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
     let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t289 = w4y * iw4z - w4z * iw4y;
-    let t290 = w4z * iw4x - w4x * iw4z;
-    let t291 = w4x * iw4y - w4y * iw4x;
+    let t287 = w4y * iw4z - w4z * iw4y;
+    let t288 = w4z * iw4x - w4x * iw4z;
+    let t289 = w4x * iw4y - w4y * iw4x;
     let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t285;
-    let n4x = c5 * n5x - s5 * n5y + idw4x + t289 + 0.374_644_408_005 * ac4z
+    let f4z = 3.587_895 * ac4z - t283;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + t287 + 0.374_644_408_005 * ac4z
         - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t285 + idw4y + t290 + 0.098_502_069_33 * ac4x
+    let n4y = tau5 - 0.0825 * t283 + idw4y + t288 + 0.098_502_069_33 * ac4x
         + 0.190_768_377_15 * ac4z;
-    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t291
+    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t289
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t292 = -0.027_518 * t202;
-    let ac3x = a3x + t292 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
-    let t293 = -0.039_252 * (t199 + t201);
-    let ac3y = a3y + 0.027_518 * u3_21 + t293 + 0.249_498 * u3_23;
-    let t294 = -0.249_498 * t206;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t294;
+    let t290 = -0.027_518 * t202;
+    let ac3x = a3x + t290 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
+    let t291 = -0.039_252 * (t199 + t201);
+    let ac3y = a3y + 0.027_518 * u3_21 + t291 + 0.249_498 * u3_23;
+    let t292 = -0.249_498 * t206;
+    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t292;
     let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
     let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
     let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t295 = w3y * iw3z - w3z * iw3y;
-    let t296 = w3z * iw3x - w3x * iw3z;
-    let t297 = w3x * iw3y - w3y * iw3x;
-    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t295 + 0.126_729_164_208 * ac3z
+    let t293 = w3y * iw3z - w3z * iw3y;
+    let t294 = w3z * iw3x - w3x * iw3z;
+    let t295 = w3x * iw3y - w3y * iw3x;
+    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t293 + 0.126_729_164_208 * ac3z
         - 0.805_530_240_792 * ac3y;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + t296 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t297
+        + idw3y + t294 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
+    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t295
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t298 = t191 * t191;
-    let t299 = t192 * t192;
-    let t300 = qd[1] * qd[1];
+    let t296 = t191 * t191;
+    let t297 = t192 * t192;
+    let t298 = qd[1] * qd[1];
     let u2_12 = t191 * t192;
-    let t301 = 0.003_141 * (t299 + t300);
-    let ac2x = a2x + t301 - 0.02872 * u2_12;
-    let t302 = 0.02872 * (t298 + t300);
-    let ac2y = t302 - a3z - 0.003_141 * u2_12;
-    let t303 = -0.003_495 * (t298 + t299);
-    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t303;
+    let t299 = 0.003_141 * (t297 + t298);
+    let ac2x = a2x + t299 - 0.02872 * u2_12;
+    let t300 = 0.02872 * (t296 + t298);
+    let ac2y = t300 - a3z - 0.003_141 * u2_12;
+    let t301 = -0.003_495 * (t296 + t297);
+    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t301;
     let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y;
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x;
     let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y;
-    let t304 = 0.003_925 * t192;
-    let iw2x = t304 - 0.007_962 * t191 + 0.010_254 * qd[1];
-    let t305 = 0.003_925 * t191;
-    let iw2y = t305 - 0.02811 * t192 + 0.000_704 * qd[1];
+    let t302 = 0.003_925 * t192;
+    let iw2x = t302 - 0.007_962 * t191 + 0.010_254 * qd[1];
+    let t303 = 0.003_925 * t191;
+    let iw2y = t303 - 0.02811 * t192 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t191 - 0.000_704 * t192;
-    let t306 = t192 * iw2z;
-    let t307 = -t306 - qd[1] * iw2y;
-    let t308 = t191 * iw2z;
-    let t309 = qd[1] * iw2x + t308;
-    let n2x = c3 * n3x - s3 * n3y + idw2x + t307 - 0.018_579_714_719_999_998 * ac2z
+    let t304 = t192 * iw2z;
+    let t305 = -t304 - qd[1] * iw2y;
+    let t306 = t191 * iw2z;
+    let t307 = qd[1] * iw2x + t306;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + t305 - 0.018_579_714_719_999_998 * ac2z
         - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + t309 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y = idw2y + t307 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - tau3;
     let tau2 = s3 * n3x + c3 * n3y + idw2z + t192 * iw2x - t191 * iw2y
         + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
@@ -7202,25 +7203,31 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let t310 = c3 * t192;
-    let t311 = s3 * t192;
-    let t312 = t193 - t194;
-    let t313 = c3 * a3z;
-    let t314 = s3 * a3z;
-    let t317 = 2.0 * t191 * w3z;
-    let t321 = t191 * w3x;
-    let t323 = t191 * w3y;
-    let t326 = s4 * t191;
-    let t327 = c4 * t191;
-    let t355 = 0.011_396 * t191;
-    let t356 = 0.012_805 * t191;
-    let t357 = 0.01083 * t191;
-    let t358 = t191 * iw3y;
-    let t359 = t191 * iw3x;
-    let t360 = t299 - t298;
-    let t361 = -t305 - 0.007_962 * t192;
-    let t362 = t304 + 0.02811 * t191;
-    let t363 = 0.000_704 * t191 - 0.010_254 * t192;
+    let t308 = c3 * t192;
+    let t310 = s3 * t192;
+    let t312 = c3 * a3z;
+    let t313 = s3 * a3z;
+    let t317 = t191 * w3z;
+    let t318 = 2.0 * t317;
+    let t320 = t191 * w3x;
+    let t322 = t191 * w3y;
+    let t325 = s4 * t191;
+    let t326 = c4 * t191;
+    let t334 = t226 - t225;
+    let t342 = -t239 - t240;
+    let t350 = -t253 - t254;
+    let t357 = 0.011_396 * t191;
+    let t358 = 0.037_242 * t196 + 0.004_761 * t194;
+    let t359 = 0.012_805 * t191;
+    let t360 = -0.004_761 * t196 - 0.036_155 * t194;
+    let t361 = 0.01083 * t191;
+    let t362 = 0.012_805 * t194 - 0.011_396 * t196;
+    let t363 = t191 * iw3y;
+    let t364 = t191 * iw3x;
+    let t365 = t297 - t296;
+    let t366 = -t303 - 0.007_962 * t192;
+    let t367 = t302 + 0.02811 * t191;
+    let t368 = 0.000_704 * t191 - 0.010_254 * t192;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
     let dir2_33_dq2 = -(c2 * t140 + s2 * (s2 * t139 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t141);
@@ -7229,15 +7236,15 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t364 = -t125 - t126;
-    let t365 = -t128 - t129;
+    let t369 = -t125 - t126;
+    let t370 = -t128 - t129;
     let dn3at2x_dq3 = -t131 - t132;
-    let dir3_11_dq3 = c3 * t364 - t135 - (t136 + s3 * t365);
-    let dir3_13_dq3 = t133 + s3 * t364 + t134 + c3 * t365;
+    let dir3_11_dq3 = c3 * t369 - t135 - (t136 + s3 * t370);
+    let dir3_13_dq3 = t133 + s3 * t369 + t134 + c3 * t370;
     let dir3_33_dq3 = t135 + c3 * t127 + t136 - s3 * t130;
-    let t366 = s2 * dn3at2x_dq3;
+    let t371 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138)) - c2 * t366;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138)) - c2 * t371;
     let dn4at2x_dq3 = -t145 - t146;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3 = -t153 - t154;
@@ -7246,42 +7253,42 @@ pub fn forward_dynamics_derivatives(
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3 = -t189 - t190;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t367 = -t96 - t97;
-    let t368 = -t99 - t100;
+    let t372 = -t96 - t97;
+    let t373 = -t99 - t100;
     let dn4at3x_dq4 = -t102 - t103;
-    let dir4_11_dq4 = c4 * t367 - t106 - (t107 + s4 * t368);
-    let dir4_13_dq4 = t104 + s4 * t367 + c4 * t368 - t105;
-    let t369 = t108 + t109;
+    let dir4_11_dq4 = c4 * t372 - t106 - (t107 + s4 * t373);
+    let dir4_13_dq4 = t104 + s4 * t372 + c4 * t373 - t105;
+    let t374 = t108 + t109;
     let dir4_33_dq4 = t106 + t110 + t107 + t111;
-    let t370 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t370;
+    let t375 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t375;
     let dic3_13_dq4 = t143 + dir4_13_dq4 - t142;
-    let t371 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t370 + t371;
-    let t372 = t143 + t104 - t112 - (t105 + t113) - t142;
-    let dm33_dq4 = dir4_33_dq4 + t371;
-    let t373 = c3 * dic3_11_dq4 - s3 * t369;
-    let t374 = c3 * dn4at3x_dq4;
-    let t375 = -t374 - s3 * dic3_22_dq4;
+    let t376 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t375 + t376;
+    let t377 = t143 + t104 - t112 - (t105 + t113) - t142;
+    let dm33_dq4 = dir4_33_dq4 + t376;
+    let t378 = c3 * dic3_11_dq4 - s3 * t374;
+    let t379 = c3 * dn4at3x_dq4;
+    let t380 = -t379 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t376 = s3 * dn4at3x_dq4;
+    let t381 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t373 - s3 * t375;
-    let dir3_13_dq4 = s3 * t373 + c3 * t375;
-    let ddir3_23_dq3_dq4 = -t145 - c3 * t372;
-    let dir3_23_dq4 = t144 - s3 * t372;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t369)
-        + c3 * (c3 * dic3_22_dq4 - t376);
-    let t377 = s2 * dn3at2x_dq4;
-    let t378 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t378 - s3 * t380;
+    let dir3_13_dq4 = s3 * t378 + c3 * t380;
+    let ddir3_23_dq3_dq4 = -t145 - c3 * t377;
+    let dir3_23_dq4 = t144 - s3 * t377;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t374)
+        + c3 * (c3 * dic3_22_dq4 - t381);
+    let t382 = s2 * dn3at2x_dq4;
+    let t383 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t377 - t378);
-    let dm13_dq4 = t378 - t377;
+        - c2 * (t382 - t383);
+    let dm13_dq4 = t383 - t382;
     let df4at3x_dq4 = t91 - t90;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t374 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t376 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t379 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t381 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
     let dn5at3x_dq4 = -t148 - t149;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
@@ -7300,57 +7307,57 @@ pub fn forward_dynamics_derivatives(
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t379 = t65 - t64;
-    let t380 = t68 - t67;
+    let t384 = t65 - t64;
+    let t385 = t68 - t67;
     let dm45_dq5 = t71 - t70;
     let dir5_11_dq5 = t76 + t80 - (t77 + t81);
     let dir5_13_dq5 = -(t74 + t82) - (t75 + t83);
     let dir5_23_dq5 = t79 - t78;
-    let dir5_33_dq5 = -(t80 + s5 * t379) - (c5 * t380 - t81);
+    let dir5_33_dq5 = -(t80 + s5 * t384) - (c5 * t385 - t81);
     let dic4_13_dq5 = t147 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t381 = t147 + c5 * t379 - t82 - (t83 + s5 * t380);
+    let t386 = t147 + c5 * t384 - t82 - (t83 + s5 * t385);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t382 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t383 = c4 * m45;
-    let t384 = t383 - s4 * dic4_22_dq5;
+    let t387 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t388 = c4 * m45;
+    let t389 = t388 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t385 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t386 = s4 * m45;
-    let t387 = t386 + c4 * dic4_22_dq5;
+    let t390 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t391 = s4 * m45;
+    let t392 = t391 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t382 - s4 * t384;
-    let dir4_13_dq5 = s4 * t382 + c4 * t384;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t381;
-    let dir4_23_dq5 = -s4 * t381 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t385 + c4 * t387;
-    let t388 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t388;
+    let dir4_11_dq5 = c4 * t387 - s4 * t389;
+    let dir4_13_dq5 = s4 * t387 + c4 * t389;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t386;
+    let dir4_23_dq5 = -s4 * t386 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t390 + c4 * t392;
+    let t393 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t393;
     let dic3_12_dq5 = t147 - dn4at3x_dq5;
     let dic3_13_dq5 = t152 + dir4_13_dq5 - t151;
-    let t389 = t147 + ddir4_23_dq4_dq5;
-    let t390 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t388 + t390;
+    let t394 = t147 + ddir4_23_dq4_dq5;
+    let t395 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t393 + t395;
     let dic3_23_dq5 = t150 + dir4_23_dq5;
-    let t391 = t152 + c4 * t385 - s4 * t387 - t151;
-    let t392 = t150 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t390;
-    let t393 = c3 * dic3_11_dq5 - s3 * t389;
-    let t394 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let t396 = t152 + c4 * t390 - s4 * t392 - t151;
+    let t397 = t150 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t395;
+    let t398 = c3 * dic3_11_dq5 - s3 * t394;
+    let t399 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t393 - s3 * t394;
-    let dir3_13_dq5 = s3 * t393 + c3 * t394;
-    let ddir3_23_dq3_dq5 = s3 * t392 - c3 * t391;
-    let dir3_23_dq5 = -s3 * t391 - c3 * t392;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t389)
+    let dir3_11_dq5 = c3 * t398 - s3 * t399;
+    let dir3_13_dq5 = s3 * t398 + c3 * t399;
+    let ddir3_23_dq3_dq5 = s3 * t397 - c3 * t396;
+    let dir3_23_dq5 = -s3 * t396 - c3 * t397;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t394)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t395 = s2 * dn3at2x_dq5;
-    let t396 = c2 * dm33_dq5;
+    let t400 = s2 * dn3at2x_dq5;
+    let t401 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t395 - t396);
-    let dm13_dq5 = t396 - t395;
+        - c2 * (t400 - t401);
+    let dm13_dq5 = t401 - t400;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
@@ -7359,20 +7366,20 @@ pub fn forward_dynamics_derivatives(
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t383 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t388 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t386 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t391 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let ddn6at4x_dq5_dq5 = t157 - t156;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t397 = -0.316 * f6at4x;
-    let t398 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t397;
-    let dn6at3y_dq5 = t398 - ddn6at4x_dq5_dq5;
+    let t402 = -0.316 * f6at4x;
+    let t403 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t402;
+    let dn6at3y_dq5 = t403 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
@@ -7383,90 +7390,90 @@ pub fn forward_dynamics_derivatives(
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t399 = 0.316 * df7at4z_dq5;
-    let t400 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t399;
-    let dn7at3y_dq5 = t400 - ddn7at4x_dq5_dq5;
+    let t404 = 0.316 * df7at4z_dq5;
+    let t405 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t404;
+    let dn7at3y_dq5 = t405 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t401 = -t36 - t37;
-    let t402 = -t39 - t40;
+    let t406 = -t36 - t37;
+    let t407 = -t39 - t40;
     let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t401 - t46 - (t47 + s6 * t402);
-    let dir6_13_dq6 = t44 + s6 * t401 + c6 * t402 - t45;
-    let t403 = t48 + t49;
+    let dir6_11_dq6 = c6 * t406 - t46 - (t47 + s6 * t407);
+    let dir6_13_dq6 = t44 + s6 * t406 + c6 * t407 - t45;
+    let t408 = t48 + t49;
     let dir6_33_dq6 = t46 + t50 + t47 + t51;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
     let dic5_13_dq6 = dir6_13_dq6 - t155;
-    let t404 = t44 - t52 - (t45 + t53) - t155;
-    let t405 = c5 * dic5_11_dq6 - s5 * t403;
-    let t406 = c5 * dn6at5x_dq6;
-    let t407 = -t406 - s5 * dic5_22_dq6;
+    let t409 = t44 - t52 - (t45 + t53) - t155;
+    let t410 = c5 * dic5_11_dq6 - s5 * t408;
+    let t411 = c5 * dn6at5x_dq6;
+    let t412 = -t411 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t408 = -s5 * dic5_11_dq6 - c5 * t403;
-    let t409 = s5 * dn6at5x_dq6;
-    let t410 = t409 - c5 * dic5_22_dq6;
+    let t413 = -s5 * dic5_11_dq6 - c5 * t408;
+    let t414 = s5 * dn6at5x_dq6;
+    let t415 = t414 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t405 - s5 * t407;
-    let dir5_13_dq6 = -s5 * t405 - c5 * t407;
-    let dir5_23_dq6 = t156 - s5 * t404;
-    let dir5_33_dq6 = -s5 * t408 - c5 * t410;
+    let dir5_11_dq6 = c5 * t410 - s5 * t412;
+    let dir5_13_dq6 = -s5 * t410 - c5 * t412;
+    let dir5_23_dq6 = t156 - s5 * t409;
+    let dir5_33_dq6 = -s5 * t413 - c5 * t415;
     let dic4_12_dq6 = t160 + dir5_12_dq6;
     let dic4_13_dq6 = dir5_13_dq6 - t159;
-    let t411 = t160 + t158 + c5 * t404;
-    let t412 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t412;
-    let t413 = c5 * t408 - s5 * t410 - t159;
-    let dm44_dq6 = dir5_33_dq6 + t412;
-    let t414 = c4 * dir5_11_dq6 - s4 * t411;
-    let t415 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let t416 = t160 + t158 + c5 * t409;
+    let t417 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t417;
+    let t418 = c5 * t413 - s5 * t415 - t159;
+    let dm44_dq6 = dir5_33_dq6 + t417;
+    let t419 = c4 * dir5_11_dq6 - s4 * t416;
+    let t420 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t416 = s4 * dir5_11_dq6 + c4 * t411;
-    let t417 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t421 = s4 * dir5_11_dq6 + c4 * t416;
+    let t422 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t414 - s4 * t415;
-    let dir4_13_dq6 = s4 * t414 + c4 * t415;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t413;
-    let dir4_23_dq6 = -s4 * t413 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t416 + c4 * t417;
-    let t418 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t418;
+    let dir4_11_dq6 = c4 * t419 - s4 * t420;
+    let dir4_13_dq6 = s4 * t419 + c4 * t420;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t418;
+    let dir4_23_dq6 = -s4 * t418 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t421 + c4 * t422;
+    let t423 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t423;
     let dic3_12_dq6 = -t159 - dn4at3x_dq6;
     let dic3_13_dq6 = t167 + dir4_13_dq6 - t166;
-    let t419 = ddir4_23_dq4_dq6 - t159;
-    let t420 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t418 + t420;
+    let t424 = ddir4_23_dq4_dq6 - t159;
+    let t425 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t423 + t425;
     let dic3_23_dq6 = t165 + dir4_23_dq6;
-    let t421 = t167 + c4 * t416 - s4 * t417 - t166;
-    let t422 = t165 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t420;
-    let t423 = c3 * dic3_11_dq6 - s3 * t419;
-    let t424 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let t426 = t167 + c4 * t421 - s4 * t422 - t166;
+    let t427 = t165 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t425;
+    let t428 = c3 * dic3_11_dq6 - s3 * t424;
+    let t429 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t423 - s3 * t424;
-    let dir3_13_dq6 = s3 * t423 + c3 * t424;
-    let ddir3_23_dq3_dq6 = s3 * t422 - c3 * t421;
-    let dir3_23_dq6 = -s3 * t421 - c3 * t422;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t419)
+    let dir3_11_dq6 = c3 * t428 - s3 * t429;
+    let dir3_13_dq6 = s3 * t428 + c3 * t429;
+    let ddir3_23_dq3_dq6 = s3 * t427 - c3 * t426;
+    let dir3_23_dq6 = -s3 * t426 - c3 * t427;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t424)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t425 = s2 * dn3at2x_dq6;
-    let t426 = c2 * dm33_dq6;
+    let t430 = s2 * dn3at2x_dq6;
+    let t431 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t425 - t426);
-    let dm13_dq6 = t426 - t425;
+        - c2 * (t430 - t431);
+    let dm13_dq6 = t431 - t430;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t397 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t398 - dm45_dq6;
+    let dn5at3x_dq6 = t402 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t403 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
@@ -7475,745 +7482,758 @@ pub fn forward_dynamics_derivatives(
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t406 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t409 - c5 * dn6at5y_dq6;
-    let t427 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t427;
+    let dn6at4x_dq6 = t411 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t414 - c5 * dn6at5y_dq6;
+    let t432 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t432;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t427 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t432 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
     let dn7at5x_dq6 = -t172 - t173;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t428 = c5 * f7at5z;
+    let t433 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t429 = 0.0825 * df7at4z_dq6;
-    let t430 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t429;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t430;
-    let df7at3x_dq6 = -c4 * t428 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t428;
+    let t434 = 0.0825 * df7at4z_dq6;
+    let t435 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t434;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t435;
+    let df7at3x_dq6 = -c4 * t433 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t433;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t431 = 0.316 * df7at4z_dq6;
-    let t432 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t431;
-    let dn7at3y_dq6 = t432 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t429;
+    let t436 = 0.316 * df7at4z_dq6;
+    let t437 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t436;
+    let dn7at3y_dq6 = t437 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t434;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t433 = t7 - t11;
-    let t434 = t5 - t13;
-    let dir7_11_dq7 = c7 * t433 - t19 - (t20 + s7 * t434);
-    let dir7_13_dq7 = t17 + s7 * t433 + c7 * t434 - t18;
+    let t438 = t7 - t11;
+    let t439 = t5 - t13;
+    let dir7_11_dq7 = c7 * t438 - t19 - (t20 + s7 * t439);
+    let dir7_13_dq7 = t17 + s7 * t438 + c7 * t439 - t18;
     let dir7_33_dq7 = t19 + t21 + t20 + t22;
     let dic6_13_dq7 = t170 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t435 = t170 + t17 - t23 - (t18 + t24);
+    let t440 = t170 + t17 - t23 - (t18 + t24);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t436 = c6 * dir7_11_dq7 - s6 * m67;
-    let t437 = c6 * ir7_23;
-    let t438 = -t437 - s6 * dic6_22_dq7;
+    let t441 = c6 * dir7_11_dq7 - s6 * m67;
+    let t442 = c6 * ir7_23;
+    let t443 = -t442 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t439 = s6 * dir7_11_dq7 + c6 * m67;
-    let t440 = s6 * ir7_23;
-    let t441 = c6 * dic6_22_dq7 - t440;
+    let t444 = s6 * dir7_11_dq7 + c6 * m67;
+    let t445 = s6 * ir7_23;
+    let t446 = c6 * dic6_22_dq7 - t445;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t436 - s6 * t438;
-    let dir6_13_dq7 = s6 * t436 + c6 * t438;
-    let ddir6_23_dq6_dq7 = -t172 - c6 * t435;
-    let dir6_23_dq7 = t171 - s6 * t435;
-    let dir6_33_dq7 = s6 * t439 + c6 * t441;
-    let t442 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t442;
+    let dir6_11_dq7 = c6 * t441 - s6 * t443;
+    let dir6_13_dq7 = s6 * t441 + c6 * t443;
+    let ddir6_23_dq6_dq7 = -t172 - c6 * t440;
+    let dir6_23_dq7 = t171 - s6 * t440;
+    let dir6_33_dq7 = s6 * t444 + c6 * t446;
+    let t447 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t447;
     let dic5_13_dq7 = dir6_13_dq7 - t175;
-    let dic5_22_dq7 = dm66_dq7 + t442;
+    let dic5_22_dq7 = dm66_dq7 + t447;
     let dic5_23_dq7 = t174 + dir6_23_dq7;
-    let t443 = c6 * t439 - s6 * t441 - t175;
-    let t444 = t174 - dm56_dq7;
-    let t445 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t446 = c5 * dn6at5x_dq7;
-    let t447 = -t446 - s5 * dic5_22_dq7;
+    let t448 = c6 * t444 - s6 * t446 - t175;
+    let t449 = t174 - dm56_dq7;
+    let t450 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t451 = c5 * dn6at5x_dq7;
+    let t452 = -t451 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t448 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t449 = s5 * dn6at5x_dq7;
-    let t450 = t449 - c5 * dic5_22_dq7;
+    let t453 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t454 = s5 * dn6at5x_dq7;
+    let t455 = t454 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t445 - s5 * t447;
-    let dir5_13_dq7 = -s5 * t445 - c5 * t447;
-    let dir5_23_dq7 = -s5 * t443 - c5 * t444;
-    let dir5_33_dq7 = -s5 * t448 - c5 * t450;
+    let dir5_11_dq7 = c5 * t450 - s5 * t452;
+    let dir5_13_dq7 = -s5 * t450 - c5 * t452;
+    let dir5_23_dq7 = -s5 * t448 - c5 * t449;
+    let dir5_33_dq7 = -s5 * t453 - c5 * t455;
     let dic4_12_dq7 = t181 + dir5_12_dq7;
     let dic4_13_dq7 = t180 + dir5_13_dq7;
-    let t451 = t181 + c5 * t443 - s5 * t444;
-    let t452 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t452;
-    let t453 = t180 + c5 * t448 - s5 * t450;
-    let dm44_dq7 = dir5_33_dq7 + t452;
-    let t454 = c4 * dir5_11_dq7 - s4 * t451;
-    let t455 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let t456 = t181 + c5 * t448 - s5 * t449;
+    let t457 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t457;
+    let t458 = t180 + c5 * t453 - s5 * t455;
+    let dm44_dq7 = dir5_33_dq7 + t457;
+    let t459 = c4 * dir5_11_dq7 - s4 * t456;
+    let t460 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t456 = s4 * dir5_11_dq7 + c4 * t451;
-    let t457 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t461 = s4 * dir5_11_dq7 + c4 * t456;
+    let t462 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t454 - s4 * t455;
-    let dir4_13_dq7 = s4 * t454 + c4 * t455;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t453;
-    let dir4_23_dq7 = -s4 * t453 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t456 + c4 * t457;
-    let t458 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t458;
+    let dir4_11_dq7 = c4 * t459 - s4 * t460;
+    let dir4_13_dq7 = s4 * t459 + c4 * t460;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t458;
+    let dir4_23_dq7 = -s4 * t458 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t461 + c4 * t462;
+    let t463 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t463;
     let dic3_12_dq7 = t180 - dn4at3x_dq7;
     let dic3_13_dq7 = t188 + dir4_13_dq7 - t187;
-    let t459 = t180 + ddir4_23_dq4_dq7;
-    let t460 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t458 + t460;
+    let t464 = t180 + ddir4_23_dq4_dq7;
+    let t465 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t463 + t465;
     let dic3_23_dq7 = t186 + dir4_23_dq7;
-    let t461 = t188 + c4 * t456 - s4 * t457 - t187;
-    let t462 = t186 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t460;
-    let t463 = c3 * dic3_11_dq7 - s3 * t459;
-    let t464 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let t466 = t188 + c4 * t461 - s4 * t462 - t187;
+    let t467 = t186 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t465;
+    let t468 = c3 * dic3_11_dq7 - s3 * t464;
+    let t469 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t463 - s3 * t464;
-    let dir3_13_dq7 = s3 * t463 + c3 * t464;
-    let ddir3_23_dq3_dq7 = s3 * t462 - c3 * t461;
-    let dir3_23_dq7 = -s3 * t461 - c3 * t462;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t459)
+    let dir3_11_dq7 = c3 * t468 - s3 * t469;
+    let dir3_13_dq7 = s3 * t468 + c3 * t469;
+    let ddir3_23_dq3_dq7 = s3 * t467 - c3 * t466;
+    let dir3_23_dq7 = -s3 * t466 - c3 * t467;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t464)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t465 = s2 * dn3at2x_dq7;
-    let t466 = c2 * dm33_dq7;
+    let t470 = s2 * dn3at2x_dq7;
+    let t471 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t465 - t466);
-    let dm13_dq7 = t466 - t465;
+        - c2 * (t470 - t471);
+    let dm13_dq7 = t471 - t470;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t399 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t400 - dm45_dq7;
+    let dn5at3x_dq7 = t404 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t405 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t446 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t449 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t429 + dm56_dq7;
-    let dm46_dq7 = t430 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t451 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t454 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t434 + dm56_dq7;
+    let dm46_dq7 = t435 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t431 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t432 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t429;
+    let dn6at3x_dq7 = t436 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t437 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t434;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = -t1 - t2;
-    let t467 = 0.088 * f7at6x;
+    let t472 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t437 + s6 * t467;
-    let dm57_dq7 = t440 - c6 * t467;
+    let ddm57_dq6_dq7 = t442 + s6 * t472;
+    let dm57_dq7 = t445 - c6 * t472;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t468 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t468;
+    let t473 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t473;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t468;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t473;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t469 = dm13_dq2 + dm12_dq3;
-    let t470 = dm14_dq2 + dm12_dq4;
-    let t471 = dm15_dq2 + dm12_dq5;
-    let t472 = dm16_dq2 + dm12_dq6;
-    let t473 = dm17_dq2 + dm12_dq7;
-    let t474 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t474 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t469 + qd[3] * t470
-        + qd[4] * t471 + qd[5] * t472 + qd[6] * t473;
-    let t475 = dm14_dq3 + dm13_dq4;
-    let t476 = dm15_dq3 + dm13_dq5;
-    let t477 = dm16_dq3 + dm13_dq6;
-    let t478 = dm17_dq3 + dm13_dq7;
-    let t479 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t479 + qd[1] * t469 - qd[2] * 2.0 * t366 + qd[3] * t475
+    let t474 = dm13_dq2 + dm12_dq3;
+    let t475 = dm14_dq2 + dm12_dq4;
+    let t476 = dm15_dq2 + dm12_dq5;
+    let t477 = dm16_dq2 + dm12_dq6;
+    let t478 = dm17_dq2 + dm12_dq7;
+    let t479 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd2 = t479 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t474 + qd[3] * t475
         + qd[4] * t476 + qd[5] * t477 + qd[6] * t478;
-    let t480 = dm15_dq4 + dm14_dq5;
-    let t481 = dm16_dq4 + dm14_dq6;
-    let t482 = dm17_dq4 + dm14_dq7;
-    let t483 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t483 + qd[1] * t470 + qd[2] * t475 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t480 + qd[5] * t481 + qd[6] * t482;
-    let t484 = dm16_dq5 + dm15_dq6;
-    let t485 = dm17_dq5 + dm15_dq7;
-    let t486 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t486 + qd[1] * t471 + qd[2] * t476 + qd[3] * t480
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t484 + qd[6] * t485;
-    let t487 = dm17_dq6 + dm16_dq7;
-    let t488 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t488 + qd[1] * t472 + qd[2] * t477 + qd[3] * t481 + qd[4] * t484
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t487;
-    let t489 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t489 + qd[1] * t473 + qd[2] * t478 + qd[3] * t482 + qd[4] * t485
-        + qd[5] * t487 + qd[6] * 2.0 * dm17_dq7;
-    let t490 = dm12_dq3 - dm13_dq2;
-    let t491 = dm12_dq4 - dm14_dq2;
-    let t492 = dm12_dq5 - dm15_dq2;
-    let t493 = dm12_dq6 - dm16_dq2;
-    let t494 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t490 - t474 + qd[3] * t491 + qd[4] * t492 + qd[5] * t493
-        + qd[6] * t494;
+    let t480 = dm14_dq3 + dm13_dq4;
+    let t481 = dm15_dq3 + dm13_dq5;
+    let t482 = dm16_dq3 + dm13_dq6;
+    let t483 = dm17_dq3 + dm13_dq7;
+    let t484 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t484 + qd[1] * t474 - qd[2] * 2.0 * t371 + qd[3] * t480
+        + qd[4] * t481 + qd[5] * t482 + qd[6] * t483;
+    let t485 = dm15_dq4 + dm14_dq5;
+    let t486 = dm16_dq4 + dm14_dq6;
+    let t487 = dm17_dq4 + dm14_dq7;
+    let t488 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd4 = t488 + qd[1] * t475 + qd[2] * t480 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t485 + qd[5] * t486 + qd[6] * t487;
+    let t489 = dm16_dq5 + dm15_dq6;
+    let t490 = dm17_dq5 + dm15_dq7;
+    let t491 = qd[0] * dir2_33_dq5;
+    let dtau1_dqd5 = t491 + qd[1] * t476 + qd[2] * t481 + qd[3] * t485
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t489 + qd[6] * t490;
+    let t492 = dm17_dq6 + dm16_dq7;
+    let t493 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6 = t493 + qd[1] * t477 + qd[2] * t482 + qd[3] * t486 + qd[4] * t489
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t492;
+    let t494 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t494 + qd[1] * t478 + qd[2] * t483 + qd[3] * t487 + qd[4] * t490
+        + qd[5] * t492 + qd[6] * 2.0 * dm17_dq7;
+    let t495 = dm12_dq3 - dm13_dq2;
+    let t496 = dm12_dq4 - dm14_dq2;
+    let t497 = dm12_dq5 - dm15_dq2;
+    let t498 = dm12_dq6 - dm16_dq2;
+    let t499 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t495 - t479 + qd[3] * t496 + qd[4] * t497 + qd[5] * t498
+        + qd[6] * t499;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t495 = n4at2x + dm23_dq4;
-    let t496 = n5at2x + dm23_dq5;
-    let t497 = n6at2x + dm23_dq6;
-    let t498 = n7at2x + dm23_dq7;
-    let t499 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t490 + t499 + qd[2] * 2.0 * n3at2x + qd[3] * t495
-        + qd[4] * t496 + qd[5] * t497 + qd[6] * t498;
-    let t500 = dm25_dq4 + dm24_dq5;
-    let t501 = dm26_dq4 + dm24_dq6;
-    let t502 = dm27_dq4 + dm24_dq7;
-    let t503 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t491 + t503 + qd[2] * t495 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t500 + qd[5] * t501 + qd[6] * t502;
-    let t504 = dm26_dq5 + dm25_dq6;
-    let t505 = dm27_dq5 + dm25_dq7;
-    let t506 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t492 + t506 + qd[2] * t496 + qd[3] * t500
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t504 + qd[6] * t505;
-    let t507 = dm27_dq6 + dm26_dq7;
-    let t508 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t493 + t508 + qd[2] * t497 + qd[3] * t501 + qd[4] * t504
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t507;
-    let t509 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t494 + t509 + qd[2] * t498 + qd[3] * t502 + qd[4] * t505
-        + qd[5] * t507 + qd[6] * 2.0 * dm27_dq7;
-    let t510 = dm13_dq2 - dm12_dq3;
-    let t511 = dm13_dq4 - dm14_dq3;
-    let t512 = dm13_dq5 - dm15_dq3;
-    let t513 = dm13_dq6 - dm16_dq3;
-    let t514 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t510 - t479 + qd[3] * t511 + qd[4] * t512 + qd[5] * t513
-        + qd[6] * t514;
-    let t515 = dm23_dq4 - n4at2x;
-    let t516 = dm23_dq5 - n5at2x;
-    let t517 = dm23_dq6 - n6at2x;
-    let t518 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t510 - t499 + qd[3] * t515 + qd[4] * t516 + qd[5] * t517
-        + qd[6] * t518;
+    let t500 = n4at2x + dm23_dq4;
+    let t501 = n5at2x + dm23_dq5;
+    let t502 = n6at2x + dm23_dq6;
+    let t503 = n7at2x + dm23_dq7;
+    let t504 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t495 + t504 + qd[2] * 2.0 * n3at2x + qd[3] * t500
+        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
+    let t505 = dm25_dq4 + dm24_dq5;
+    let t506 = dm26_dq4 + dm24_dq6;
+    let t507 = dm27_dq4 + dm24_dq7;
+    let t508 = qd[1] * dir3_33_dq4;
+    let dtau2_dqd4 = qd[0] * t496 + t508 + qd[2] * t500 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t505 + qd[5] * t506 + qd[6] * t507;
+    let t509 = dm26_dq5 + dm25_dq6;
+    let t510 = dm27_dq5 + dm25_dq7;
+    let t511 = qd[1] * dir3_33_dq5;
+    let dtau2_dqd5 = qd[0] * t497 + t511 + qd[2] * t501 + qd[3] * t505
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t509 + qd[6] * t510;
+    let t512 = dm27_dq6 + dm26_dq7;
+    let t513 = qd[1] * dir3_33_dq6;
+    let dtau2_dqd6 = qd[0] * t498 + t513 + qd[2] * t502 + qd[3] * t506 + qd[4] * t509
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t512;
+    let t514 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t499 + t514 + qd[2] * t503 + qd[3] * t507 + qd[4] * t510
+        + qd[5] * t512 + qd[6] * 2.0 * dm27_dq7;
+    let t515 = dm13_dq2 - dm12_dq3;
+    let t516 = dm13_dq4 - dm14_dq3;
+    let t517 = dm13_dq5 - dm15_dq3;
+    let t518 = dm13_dq6 - dm16_dq3;
+    let t519 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t515 - t484 + qd[3] * t516 + qd[4] * t517 + qd[5] * t518
+        + qd[6] * t519;
+    let t520 = dm23_dq4 - n4at2x;
+    let t521 = dm23_dq5 - n5at2x;
+    let t522 = dm23_dq6 - n6at2x;
+    let t523 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2 = qd[0] * t515 - t504 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
+        + qd[6] * t523;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t519 = dm35_dq4 + dm34_dq5;
-    let t520 = dm36_dq4 + dm34_dq6;
-    let t521 = dm37_dq4 + dm34_dq7;
-    let t522 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t511 + qd[1] * t515 + t522 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t519 + qd[5] * t520 + qd[6] * t521;
-    let t523 = dm36_dq5 + dm35_dq6;
-    let t524 = dm37_dq5 + dm35_dq7;
-    let t525 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t512 + qd[1] * t516 + t525 + qd[3] * t519
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t523 + qd[6] * t524;
-    let t526 = dm37_dq6 + dm36_dq7;
-    let t527 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t513 + qd[1] * t517 + t527 + qd[3] * t520 + qd[4] * t523
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t526;
-    let t528 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t514 + qd[1] * t518 + t528 + qd[3] * t521 + qd[4] * t524
-        + qd[5] * t526 + qd[6] * 2.0 * dm37_dq7;
-    let t529 = dm14_dq2 - dm12_dq4;
-    let t530 = dm14_dq3 - dm13_dq4;
-    let t531 = dm14_dq5 - dm15_dq4;
-    let t532 = dm14_dq6 - dm16_dq4;
-    let t533 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t529 - t483 + qd[2] * t530 + qd[4] * t531 + qd[5] * t532
-        + qd[6] * t533;
-    let t534 = n4at2x - dm23_dq4;
-    let t535 = dm24_dq5 - dm25_dq4;
-    let t536 = dm24_dq6 - dm26_dq4;
-    let t537 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t529 - t503 + qd[2] * t534 + qd[4] * t535 + qd[5] * t536
-        + qd[6] * t537;
-    let t538 = dm34_dq5 - dm35_dq4;
-    let t539 = dm34_dq6 - dm36_dq4;
-    let t540 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t530 + qd[1] * t534 - t522 + qd[4] * t538 + qd[5] * t539
-        + qd[6] * t540;
+    let t524 = dm35_dq4 + dm34_dq5;
+    let t525 = dm36_dq4 + dm34_dq6;
+    let t526 = dm37_dq4 + dm34_dq7;
+    let t527 = qd[2] * dm33_dq4;
+    let dtau3_dqd4 = qd[0] * t516 + qd[1] * t520 + t527 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t524 + qd[5] * t525 + qd[6] * t526;
+    let t528 = dm36_dq5 + dm35_dq6;
+    let t529 = dm37_dq5 + dm35_dq7;
+    let t530 = qd[2] * dm33_dq5;
+    let dtau3_dqd5 = qd[0] * t517 + qd[1] * t521 + t530 + qd[3] * t524
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t528 + qd[6] * t529;
+    let t531 = dm37_dq6 + dm36_dq7;
+    let t532 = qd[2] * dm33_dq6;
+    let dtau3_dqd6 = qd[0] * t518 + qd[1] * t522 + t532 + qd[3] * t525 + qd[4] * t528
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t531;
+    let t533 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t519 + qd[1] * t523 + t533 + qd[3] * t526 + qd[4] * t529
+        + qd[5] * t531 + qd[6] * 2.0 * dm37_dq7;
+    let t534 = dm14_dq2 - dm12_dq4;
+    let t535 = dm14_dq3 - dm13_dq4;
+    let t536 = dm14_dq5 - dm15_dq4;
+    let t537 = dm14_dq6 - dm16_dq4;
+    let t538 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t534 - t488 + qd[2] * t535 + qd[4] * t536 + qd[5] * t537
+        + qd[6] * t538;
+    let t539 = n4at2x - dm23_dq4;
+    let t540 = dm24_dq5 - dm25_dq4;
+    let t541 = dm24_dq6 - dm26_dq4;
+    let t542 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t534 - t508 + qd[2] * t539 + qd[4] * t540 + qd[5] * t541
+        + qd[6] * t542;
+    let t543 = dm34_dq5 - dm35_dq4;
+    let t544 = dm34_dq6 - dm36_dq4;
+    let t545 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t535 + qd[1] * t539 - t527 + qd[4] * t543 + qd[5] * t544
+        + qd[6] * t545;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t541 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t542 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let t543 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t531 + qd[1] * t535 + qd[2] * t538 + t543
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t541 + qd[6] * t542;
-    let t544 = dm47_dq6 + dm46_dq7;
-    let t545 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t532 + qd[1] * t536 + qd[2] * t539 + t545 + qd[4] * t541
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t544;
-    let t546 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t533 + qd[1] * t537 + qd[2] * t540 + t546 + qd[4] * t542
-        + qd[5] * t544 + qd[6] * 2.0 * dm47_dq7;
-    let t547 = dm15_dq2 - dm12_dq5;
-    let t548 = dm15_dq3 - dm13_dq5;
-    let t549 = dm15_dq4 - dm14_dq5;
-    let t550 = dm15_dq6 - dm16_dq5;
-    let t551 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t547 - t486 + qd[2] * t548 + qd[3] * t549 + qd[5] * t550
-        + qd[6] * t551;
-    let t552 = n5at2x - dm23_dq5;
-    let t553 = dm25_dq4 - dm24_dq5;
-    let t554 = dm25_dq6 - dm26_dq5;
-    let t555 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t547 - t506 + qd[2] * t552 + qd[3] * t553 + qd[5] * t554
-        + qd[6] * t555;
-    let t556 = dm35_dq4 - dm34_dq5;
-    let t557 = dm35_dq6 - dm36_dq5;
-    let t558 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t548 + qd[1] * t552 - t525 + qd[3] * t556 + qd[5] * t557
-        + qd[6] * t558;
-    let t559 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t560 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t549 + qd[1] * t553 + qd[2] * t556 - t543 + qd[5] * t559
+    let t546 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t547 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let t548 = qd[3] * dm44_dq5;
+    let dtau4_dqd5 = qd[0] * t536 + qd[1] * t540 + qd[2] * t543 + t548
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t546 + qd[6] * t547;
+    let t549 = dm47_dq6 + dm46_dq7;
+    let t550 = qd[3] * dm44_dq6;
+    let dtau4_dqd6 = qd[0] * t537 + qd[1] * t541 + qd[2] * t544 + t550 + qd[4] * t546
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t549;
+    let t551 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t538 + qd[1] * t542 + qd[2] * t545 + t551 + qd[4] * t547
+        + qd[5] * t549 + qd[6] * 2.0 * dm47_dq7;
+    let t552 = dm15_dq2 - dm12_dq5;
+    let t553 = dm15_dq3 - dm13_dq5;
+    let t554 = dm15_dq4 - dm14_dq5;
+    let t555 = dm15_dq6 - dm16_dq5;
+    let t556 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t552 - t491 + qd[2] * t553 + qd[3] * t554 + qd[5] * t555
+        + qd[6] * t556;
+    let t557 = n5at2x - dm23_dq5;
+    let t558 = dm25_dq4 - dm24_dq5;
+    let t559 = dm25_dq6 - dm26_dq5;
+    let t560 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t552 - t511 + qd[2] * t557 + qd[3] * t558 + qd[5] * t559
         + qd[6] * t560;
+    let t561 = dm35_dq4 - dm34_dq5;
+    let t562 = dm35_dq6 - dm36_dq5;
+    let t563 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t553 + qd[1] * t557 - t530 + qd[3] * t561 + qd[5] * t562
+        + qd[6] * t563;
+    let t564 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t565 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4 = qd[0] * t554 + qd[1] * t558 + qd[2] * t561 - t548 + qd[5] * t564
+        + qd[6] * t565;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t561 = dm57_dq6 + dm56_dq7;
-    let t562 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t550 + qd[1] * t554 + qd[2] * t557 + qd[3] * t559 + t562
-        + qd[5] * 2.0 * n6at5x + qd[6] * t561;
-    let t563 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t551 + qd[1] * t555 + qd[2] * t558 + qd[3] * t560 + t563
-        + qd[5] * t561 + qd[6] * 2.0 * dm57_dq7;
-    let t564 = dm16_dq2 - dm12_dq6;
-    let t565 = dm16_dq3 - dm13_dq6;
-    let t566 = dm16_dq4 - dm14_dq6;
-    let t567 = dm16_dq5 - dm15_dq6;
-    let t568 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t564 - t488 + qd[2] * t565 + qd[3] * t566 + qd[4] * t567
-        + qd[6] * t568;
-    let t569 = n6at2x - dm23_dq6;
-    let t570 = dm26_dq4 - dm24_dq6;
-    let t571 = dm26_dq5 - dm25_dq6;
-    let t572 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t564 - t508 + qd[2] * t569 + qd[3] * t570 + qd[4] * t571
-        + qd[6] * t572;
-    let t573 = dm36_dq4 - dm34_dq6;
-    let t574 = dm36_dq5 - dm35_dq6;
-    let t575 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t565 + qd[1] * t569 - t527 + qd[3] * t573 + qd[4] * t574
-        + qd[6] * t575;
-    let t576 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t577 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t566 + qd[1] * t570 + qd[2] * t573 - t545 + qd[4] * t576
+    let t566 = dm57_dq6 + dm56_dq7;
+    let t567 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 + qd[3] * t564 + t567
+        + qd[5] * 2.0 * n6at5x + qd[6] * t566;
+    let t568 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t556 + qd[1] * t560 + qd[2] * t563 + qd[3] * t565 + t568
+        + qd[5] * t566 + qd[6] * 2.0 * dm57_dq7;
+    let t569 = dm16_dq2 - dm12_dq6;
+    let t570 = dm16_dq3 - dm13_dq6;
+    let t571 = dm16_dq4 - dm14_dq6;
+    let t572 = dm16_dq5 - dm15_dq6;
+    let t573 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t569 - t493 + qd[2] * t570 + qd[3] * t571 + qd[4] * t572
+        + qd[6] * t573;
+    let t574 = n6at2x - dm23_dq6;
+    let t575 = dm26_dq4 - dm24_dq6;
+    let t576 = dm26_dq5 - dm25_dq6;
+    let t577 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t569 - t513 + qd[2] * t574 + qd[3] * t575 + qd[4] * t576
         + qd[6] * t577;
-    let t578 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t567 + qd[1] * t571 + qd[2] * t574 + qd[3] * t576 - t562
-        + qd[6] * t578;
+    let t578 = dm36_dq4 - dm34_dq6;
+    let t579 = dm36_dq5 - dm35_dq6;
+    let t580 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t570 + qd[1] * t574 - t532 + qd[3] * t578 + qd[4] * t579
+        + qd[6] * t580;
+    let t581 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t582 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 - t550 + qd[4] * t581
+        + qd[6] * t582;
+    let t583 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t572 + qd[1] * t576 + qd[2] * t579 + qd[3] * t581 - t567
+        + qd[6] * t583;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
-    let t579 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t568 + qd[1] * t572 + qd[2] * t575 + qd[3] * t577
-        + qd[4] * t578 + t579 + qd[6] * 2.0 * n7at6x;
-    let t580 = dm17_dq2 - dm12_dq7;
-    let t581 = dm17_dq3 - dm13_dq7;
-    let t582 = dm17_dq4 - dm14_dq7;
-    let t583 = dm17_dq5 - dm15_dq7;
-    let t584 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t580 - t489 + qd[2] * t581 + qd[3] * t582 + qd[4] * t583
-        + qd[5] * t584;
-    let t585 = n7at2x - dm23_dq7;
-    let t586 = dm27_dq4 - dm24_dq7;
-    let t587 = dm27_dq5 - dm25_dq7;
-    let t588 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t580 - t509 + qd[2] * t585 + qd[3] * t586 + qd[4] * t587
-        + qd[5] * t588;
-    let t589 = dm37_dq4 - dm34_dq7;
-    let t590 = dm37_dq5 - dm35_dq7;
-    let t591 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t581 + qd[1] * t585 - t528 + qd[3] * t589 + qd[4] * t590
-        + qd[5] * t591;
-    let t592 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t593 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t582 + qd[1] * t586 + qd[2] * t589 - t546 + qd[4] * t592
+    let t584 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t573 + qd[1] * t577 + qd[2] * t580 + qd[3] * t582
+        + qd[4] * t583 + t584 + qd[6] * 2.0 * n7at6x;
+    let t585 = dm17_dq2 - dm12_dq7;
+    let t586 = dm17_dq3 - dm13_dq7;
+    let t587 = dm17_dq4 - dm14_dq7;
+    let t588 = dm17_dq5 - dm15_dq7;
+    let t589 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t585 - t494 + qd[2] * t586 + qd[3] * t587 + qd[4] * t588
+        + qd[5] * t589;
+    let t590 = n7at2x - dm23_dq7;
+    let t591 = dm27_dq4 - dm24_dq7;
+    let t592 = dm27_dq5 - dm25_dq7;
+    let t593 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t585 - t514 + qd[2] * t590 + qd[3] * t591 + qd[4] * t592
         + qd[5] * t593;
-    let t594 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t583 + qd[1] * t587 + qd[2] * t590 + qd[3] * t592 - t563
-        + qd[5] * t594;
-    let dtau7_dqd6 = qd[0] * t584 + qd[1] * t588 + qd[2] * t591 + qd[3] * t593
-        + qd[4] * t594 - t579;
-    let t595 = s2 * qdd1;
-    let t596 = dw2x - t595;
-    let t597 = dw2y - c2 * qdd1;
-    let t598 = c3 * t596;
-    let t599 = s3 * qdd2;
-    let t600 = c3 * qdd2 - s3 * t596;
-    let t601 = t197 + t598 + t599;
-    let t602 = t198 + t600;
-    let t603 = qdd3 - t597;
-    let t604 = t204 + t602;
-    let t605 = t203 + t603;
-    let t606 = t205 - t601;
-    let t607 = t204 - t602;
-    let t608 = a3x + t207 + 0.316 * t604;
-    let t609 = a3z + t209 + 0.0825 * t607;
-    let t610 = -(a3y + 0.0825 * t605 + 0.316 * t606);
-    let t611 = c4 * t601;
-    let t612 = s4 * t603;
-    let t613 = c4 * t603 - s4 * t601;
-    let t614 = c4 * t608;
-    let t615 = s4 * t609;
-    let t616 = t614 + t615;
-    let t617 = c4 * t609 - s4 * t608;
-    let t618 = t213 + t611 + t612;
-    let t619 = t214 + t613;
-    let t620 = qdd4 - t602;
-    let t621 = t219 + t620;
-    let t622 = t220 - t619;
-    let t623 = t222 + t616;
-    let t624 = t617 - 0.0825 * t621;
-    let t625 = t610 - 0.0825 * t622;
-    let t626 = c5 * t618;
-    let t627 = s5 * t620;
-    let t628 = s5 * t618;
-    let t629 = c5 * t620;
-    let t630 = c5 * t623;
-    let t631 = s5 * t625;
-    let t632 = t630 - t631;
-    let t633 = s5 * t623;
-    let t634 = c5 * t625;
-    let t635 = -t633 - t634;
-    let t636 = t229 + t626 - t627;
-    let t637 = t230 - t628 - t629;
-    let dw5z = qdd5 + t619;
-    let t638 = t235 + t637;
-    let t639 = t236 - t636;
-    let t640 = t632 + 0.384 * t638;
-    let t641 = t239 + t624;
-    let t642 = -(t635 + 0.384 * t639);
-    let t643 = c6 * t636;
-    let t644 = s6 * dw5z;
-    let t645 = c6 * dw5z - s6 * t636;
-    let t646 = c6 * t640;
-    let t647 = s6 * t641;
-    let t648 = t646 + t647;
-    let t649 = c6 * t641 - s6 * t640;
-    let t650 = t243 + t643 + t644;
-    let t651 = t244 + t645;
-    let t652 = qdd6 - t637;
-    let t653 = t249 + t652;
-    let t654 = t250 - t651;
-    let t655 = t252 + t648;
-    let t656 = t642 + 0.088 * t654;
-    let t657 = c7 * t650;
-    let t658 = s7 * t652;
-    let t659 = c7 * t652 - s7 * t650;
-    let t660 = c7 * t655;
-    let t661 = s7 * t656;
-    let t662 = c7 * t656 - s7 * t655;
-    let t663 = t257 + t657 + t658;
-    let t664 = t258 + t659;
-    let t665 = qdd7 - t651;
-    let t666 = t265 + t660 + t661 - 0.004_252 * (t262 - t665)
-        + 0.061_597 * (t263 + t664);
-    let t667 = t266 + t662 + 0.010_517 * (t262 + t665) + 0.061_597 * (t264 - t663);
-    let t668 = t267 - (t649 + 0.088 * t653) + 0.010_517 * (t263 - t664)
-        - 0.004_252 * (t264 + t663);
-    let t669 = 0.735_522 * t666;
-    let t670 = 0.735_522 * t667;
-    let t671 = t268 + 0.012_516 * t663 - 0.000_428 * t664 - 0.001_196 * t665
-        - 0.003_127_439_543_999_999_6 * t668 - 0.045_305_948_634 * t667;
-    let t672 = t269 + 0.010_027 * t664 - 0.000_428 * t663 - 0.000_741 * t665
-        + 0.045_305_948_634 * t666 - 0.007_735_484_874 * t668;
-    let n7z = t270 + 0.004_815 * t665 - 0.001_196 * t663 - 0.000_741 * t664
-        + 0.007_735_484_874 * t667 + 0.003_127_439_543_999_999_6 * t666;
-    let t673 = c7 * t669 - s7 * t670;
-    let t674 = s7 * t669;
-    let t675 = c7 * t670;
-    let t676 = t674 + t675;
-    let t677 = c7 * t671 - s7 * t672;
-    let t678 = s7 * t671;
-    let t679 = c7 * t672;
-    let t680 = t272 + t648 - 0.014_117 * (t249 - t652) - 0.010_517 * (t250 + t651);
-    let t681 = t273 + t649 + 0.060_149 * t653 - 0.010_517 * (t251 - t650);
-    let t682 = t274 + t642 + 0.060_149 * t654 - 0.014_117 * (t251 + t650);
-    let t683 = t673 + 1.666_555 * t680;
-    let t684 = 1.666_555 * t681 - 0.735_522 * t668;
-    let t685 = t676 + 1.666_555 * t682;
-    let t686 = t677 + t275 + 0.001_964 * t650 + 0.000_109 * t651 - 0.001_158 * t652
-        + 0.017_527_158_935_000_002 * t681 - 0.023_526_756_935 * t682;
-    let t687 = -n7z - 0.088 * t676 + t276 + 0.000_109 * t650 + 0.004_354 * t651
-        + 0.000_341 * t652 - 0.017_527_158_935_000_002 * t680
-        - 0.100_241_616_695_000_01 * t682;
-    let n6z = t678 + t679 - 0.064_725_936 * t668 + t277 + 0.000_341 * t651
-        - 0.001_158 * t650 + 0.005_433 * t652 + 0.100_241_616_695_000_01 * t681
-        + 0.023_526_756_935 * t680;
-    let t688 = c6 * t683 - s6 * t684;
-    let t689 = s6 * t683;
-    let t690 = c6 * t684;
-    let t691 = c6 * t686 - s6 * t687;
-    let t692 = s6 * t686;
-    let t693 = c6 * t687;
-    let t694 = t279 + t632 + 0.041_065 * (t234 - dw5z) + 0.345_563 * t638;
-    let t695 = t280 + t635 - 0.011_953 * (t234 + dw5z) + 0.345_563 * t639;
-    let t696 = t281 + t624 - 0.011_953 * (t235 - t637) + 0.041_065 * (t236 + t636);
-    let t697 = t688 + 1.225_946 * t694;
-    let t698 = 1.225_946 * t695 - t685;
-    let t699 = t689 + t690 + 1.225_946 * t696;
-    let t700 = t691 + 0.384 * t685 + t282 + 0.035_549 * t636 - 0.002_117 * t637
-        - 0.004_037 * dw5z + 0.050_343_472_49 * t696 - 0.423_641_577_598_000_03 * t695;
-    let t701 = 0.384 * t688 - n6z + t283 + 0.029_474 * t637 - 0.002_117 * t636
-        + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t694 + 0.014_653_732_538 * t696;
-    let n5z = t692 + t693 + t284 + 0.000_229 * t637 - 0.004_037 * t636 + 0.008_627 * dw5z
-        - 0.014_653_732_538 * t695 - 0.050_343_472_49 * t694;
-    let t702 = c5 * t697 - s5 * t698;
-    let t703 = s5 * t697;
-    let t704 = c5 * t698;
-    let t705 = t703 + t704;
-    let t706 = c5 * t700 - s5 * t701;
-    let t707 = s5 * t700;
-    let t708 = c5 * t701;
-    let t709 = t286 + t616 + 0.104_419 * (t219 - t620) + 0.027_454 * (t220 + t619);
-    let t710 = t287 + t617 - 0.05317 * t621 + 0.027_454 * (t221 - t618);
-    let t711 = t288 + t610 - 0.05317 * t622 + 0.104_419 * (t221 + t618);
-    let t712 = t702 + 3.587_895 * t709;
-    let t713 = t699 + 3.587_895 * t710;
-    let t714 = 3.587_895 * t711 - t705;
-    let t715 = t706 + t289 + 0.025_853 * t618 + 0.007_796 * t619 - 0.001_332 * t620
-        + 0.374_644_408_005 * t711 - 0.098_502_069_33 * t710;
-    let t716 = n5z - 0.0825 * t705 + t290 + 0.007_796 * t618 + 0.019_552 * t619
-        + 0.008_641 * t620 + 0.098_502_069_33 * t709 + 0.190_768_377_15 * t711;
-    let n4z = -(t707 + t708) - 0.0825 * t699 + t291 + 0.008_641 * t619 - 0.001_332 * t618
-        + 0.028_323 * t620 - 0.190_768_377_15 * t710 - 0.374_644_408_005 * t709;
-    let t717 = c4 * t712 - s4 * t713;
-    let t718 = s4 * t712;
-    let t719 = c4 * t713;
-    let t720 = c4 * t715 - s4 * t716;
-    let t721 = s4 * t715;
-    let t722 = c4 * t716;
-    let t723 = a3x + t292 + 0.039_252 * (t203 - t603) + 0.249_498 * t604;
-    let t724 = a3y + t293 + 0.027_518 * t605 + 0.249_498 * t606;
-    let t725 = a3z + t294 + 0.027_518 * t607 + 0.039_252 * (t205 + t601);
-    let t726 = t720 + 0.316 * t714 + t295 + 0.037_242 * t601 - 0.004_761 * t602
-        - 0.011_396 * t603 + 0.126_729_164_208 * t725 - 0.805_530_240_792 * t724;
-    let t727 = 0.316 * t717 - 0.0825 * (t718 + t719) - n4z + t296 + 0.036_155 * t602
-        - 0.004_761 * t601 - 0.012_805 * t603 + 0.805_530_240_792 * t723
-        - 0.088_844_724_872 * t725;
-    let n3z = t721 + t722 - 0.0825 * t714 + t297 + 0.01083 * t603 - 0.011_396 * t601
-        - 0.012_805 * t602 + 0.088_844_724_872 * t724 - 0.126_729_164_208 * t723;
-    let t728 = c3 * t726 - s3 * t727;
-    let t729 = s3 * t726;
-    let t730 = c3 * t727;
-    let u2_13 = t597 - dw2y;
+    let t594 = dm37_dq4 - dm34_dq7;
+    let t595 = dm37_dq5 - dm35_dq7;
+    let t596 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t586 + qd[1] * t590 - t533 + qd[3] * t594 + qd[4] * t595
+        + qd[5] * t596;
+    let t597 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t598 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t551 + qd[4] * t597
+        + qd[5] * t598;
+    let t599 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 - t568
+        + qd[5] * t599;
+    let dtau7_dqd6 = qd[0] * t589 + qd[1] * t593 + qd[2] * t596 + qd[3] * t598
+        + qd[4] * t599 - t584;
+    let t600 = s2 * qdd1;
+    let t601 = dw2x - t600;
+    let t602 = dw2y - c2 * qdd1;
+    let t603 = c3 * t601;
+    let t604 = s3 * qdd2;
+    let t605 = c3 * qdd2 - s3 * t601;
+    let t606 = t197 + t603 + t604;
+    let t607 = t198 + t605;
+    let t608 = qdd3 - t602;
+    let t609 = t204 + t607;
+    let t610 = t203 + t608;
+    let t611 = t205 - t606;
+    let t612 = t204 - t607;
+    let t613 = a3x + t207 + 0.316 * t609;
+    let t614 = a3z + t209 + 0.0825 * t612;
+    let t615 = -(a3y + 0.0825 * t610 + 0.316 * t611);
+    let t616 = c4 * t606;
+    let t617 = s4 * t608;
+    let t618 = c4 * t608 - s4 * t606;
+    let t619 = c4 * t613;
+    let t620 = s4 * t614;
+    let t621 = t619 + t620;
+    let t622 = c4 * t614 - s4 * t613;
+    let t623 = t213 + t616 + t617;
+    let t624 = t214 + t618;
+    let t625 = qdd4 - t607;
+    let t626 = t219 + t625;
+    let t627 = t220 - t624;
+    let t628 = t222 + t621;
+    let t629 = t622 - 0.0825 * t626;
+    let t630 = t615 - 0.0825 * t627;
+    let t631 = c5 * t623;
+    let t632 = s5 * t625;
+    let t633 = -s5 * t623 - c5 * t625;
+    let t634 = c5 * t628;
+    let t635 = s5 * t630;
+    let t636 = t634 - t635;
+    let t637 = -s5 * t628 - c5 * t630;
+    let t638 = t227 + t631 - t632;
+    let t639 = t228 + t633;
+    let dw5z = qdd5 + t624;
+    let t640 = t233 + t639;
+    let t641 = t234 - t638;
+    let t642 = t636 + 0.384 * t640;
+    let t643 = t237 + t629;
+    let t644 = -(t637 + 0.384 * t641);
+    let t645 = c6 * t638;
+    let t646 = s6 * dw5z;
+    let t647 = c6 * dw5z - s6 * t638;
+    let t648 = c6 * t642;
+    let t649 = s6 * t643;
+    let t650 = t648 + t649;
+    let t651 = c6 * t643 - s6 * t642;
+    let t652 = t241 + t645 + t646;
+    let t653 = t242 + t647;
+    let t654 = qdd6 - t639;
+    let t655 = t247 + t654;
+    let t656 = t248 - t653;
+    let t657 = t250 + t650;
+    let t658 = t644 + 0.088 * t656;
+    let t659 = c7 * t652;
+    let t660 = s7 * t654;
+    let t661 = c7 * t654 - s7 * t652;
+    let t662 = c7 * t657;
+    let t663 = s7 * t658;
+    let t664 = c7 * t658 - s7 * t657;
+    let t665 = t255 + t659 + t660;
+    let t666 = t256 + t661;
+    let t667 = qdd7 - t653;
+    let t668 = t263 + t662 + t663 - 0.004_252 * (t260 - t667)
+        + 0.061_597 * (t261 + t666);
+    let t669 = t264 + t664 + 0.010_517 * (t260 + t667) + 0.061_597 * (t262 - t665);
+    let t670 = t265 - (t651 + 0.088 * t655) + 0.010_517 * (t261 - t666)
+        - 0.004_252 * (t262 + t665);
+    let t671 = 0.735_522 * t668;
+    let t672 = 0.735_522 * t669;
+    let t673 = t266 + 0.012_516 * t665 - 0.000_428 * t666 - 0.001_196 * t667
+        - 0.003_127_439_543_999_999_6 * t670 - 0.045_305_948_634 * t669;
+    let t674 = t267 + 0.010_027 * t666 - 0.000_428 * t665 - 0.000_741 * t667
+        + 0.045_305_948_634 * t668 - 0.007_735_484_874 * t670;
+    let n7z = t268 + 0.004_815 * t667 - 0.001_196 * t665 - 0.000_741 * t666
+        + 0.007_735_484_874 * t669 + 0.003_127_439_543_999_999_6 * t668;
+    let t675 = c7 * t671 - s7 * t672;
+    let t676 = s7 * t671;
+    let t677 = c7 * t672;
+    let t678 = t676 + t677;
+    let t679 = c7 * t673 - s7 * t674;
+    let t680 = s7 * t673;
+    let t681 = c7 * t674;
+    let t682 = t270 + t650 - 0.014_117 * (t247 - t654) - 0.010_517 * (t248 + t653);
+    let t683 = t271 + t651 + 0.060_149 * t655 - 0.010_517 * (t249 - t652);
+    let t684 = t272 + t644 + 0.060_149 * t656 - 0.014_117 * (t249 + t652);
+    let t685 = t675 + 1.666_555 * t682;
+    let t686 = 1.666_555 * t683 - 0.735_522 * t670;
+    let t687 = t678 + 1.666_555 * t684;
+    let t688 = t679 + t273 + 0.001_964 * t652 + 0.000_109 * t653 - 0.001_158 * t654
+        + 0.017_527_158_935_000_002 * t683 - 0.023_526_756_935 * t684;
+    let t689 = -n7z - 0.088 * t678 + t274 + 0.000_109 * t652 + 0.004_354 * t653
+        + 0.000_341 * t654 - 0.017_527_158_935_000_002 * t682
+        - 0.100_241_616_695_000_01 * t684;
+    let n6z = t680 + t681 - 0.064_725_936 * t670 + t275 + 0.000_341 * t653
+        - 0.001_158 * t652 + 0.005_433 * t654 + 0.100_241_616_695_000_01 * t683
+        + 0.023_526_756_935 * t682;
+    let t690 = c6 * t685 - s6 * t686;
+    let t691 = s6 * t685;
+    let t692 = c6 * t686;
+    let t693 = c6 * t688 - s6 * t689;
+    let t694 = s6 * t688;
+    let t695 = c6 * t689;
+    let t696 = t277 + t636 + 0.041_065 * (t232 - dw5z) + 0.345_563 * t640;
+    let t697 = t278 + t637 - 0.011_953 * (t232 + dw5z) + 0.345_563 * t641;
+    let t698 = t279 + t629 - 0.011_953 * (t233 - t639) + 0.041_065 * (t234 + t638);
+    let t699 = t690 + 1.225_946 * t696;
+    let t700 = 1.225_946 * t697 - t687;
+    let t701 = t691 + t692 + 1.225_946 * t698;
+    let t702 = t693 + 0.384 * t687 + t280 + 0.035_549 * t638 - 0.002_117 * t639
+        - 0.004_037 * dw5z + 0.050_343_472_49 * t698 - 0.423_641_577_598_000_03 * t697;
+    let t703 = 0.384 * t690 - n6z + t281 + 0.029_474 * t639 - 0.002_117 * t638
+        + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t696 + 0.014_653_732_538 * t698;
+    let n5z = t694 + t695 + t282 + 0.000_229 * t639 - 0.004_037 * t638 + 0.008_627 * dw5z
+        - 0.014_653_732_538 * t697 - 0.050_343_472_49 * t696;
+    let t704 = c5 * t699 - s5 * t700;
+    let t705 = s5 * t699;
+    let t706 = c5 * t700;
+    let t707 = t705 + t706;
+    let t708 = c5 * t702 - s5 * t703;
+    let t709 = s5 * t702;
+    let t710 = c5 * t703;
+    let t711 = t284 + t621 + 0.104_419 * (t219 - t625) + 0.027_454 * (t220 + t624);
+    let t712 = t285 + t622 - 0.05317 * t626 + 0.027_454 * (t221 - t623);
+    let t713 = t286 + t615 - 0.05317 * t627 + 0.104_419 * (t221 + t623);
+    let t714 = t704 + 3.587_895 * t711;
+    let t715 = t701 + 3.587_895 * t712;
+    let t716 = 3.587_895 * t713 - t707;
+    let t717 = t708 + t287 + 0.025_853 * t623 + 0.007_796 * t624 - 0.001_332 * t625
+        + 0.374_644_408_005 * t713 - 0.098_502_069_33 * t712;
+    let t718 = n5z - 0.0825 * t707 + t288 + 0.007_796 * t623 + 0.019_552 * t624
+        + 0.008_641 * t625 + 0.098_502_069_33 * t711 + 0.190_768_377_15 * t713;
+    let n4z = -(t709 + t710) - 0.0825 * t701 + t289 + 0.008_641 * t624 - 0.001_332 * t623
+        + 0.028_323 * t625 - 0.190_768_377_15 * t712 - 0.374_644_408_005 * t711;
+    let t719 = c4 * t714 - s4 * t715;
+    let t720 = s4 * t714;
+    let t721 = c4 * t715;
+    let t722 = c4 * t717 - s4 * t718;
+    let t723 = s4 * t717;
+    let t724 = c4 * t718;
+    let t725 = a3x + t290 + 0.039_252 * (t203 - t608) + 0.249_498 * t609;
+    let t726 = a3y + t291 + 0.027_518 * t610 + 0.249_498 * t611;
+    let t727 = a3z + t292 + 0.027_518 * t612 + 0.039_252 * (t205 + t606);
+    let t728 = t722 + 0.316 * t716 + t293 + 0.037_242 * t606 - 0.004_761 * t607
+        - 0.011_396 * t608 + 0.126_729_164_208 * t727 - 0.805_530_240_792 * t726;
+    let t729 = 0.316 * t719 - 0.0825 * (t720 + t721) - n4z + t294 + 0.036_155 * t607
+        - 0.004_761 * t606 - 0.012_805 * t608 + 0.805_530_240_792 * t725
+        - 0.088_844_724_872 * t727;
+    let n3z = t723 + t724 - 0.0825 * t716 + t295 + 0.01083 * t608 - 0.011_396 * t606
+        - 0.012_805 * t607 + 0.088_844_724_872 * t726 - 0.126_729_164_208 * t725;
+    let t730 = c3 * t728 - s3 * t729;
+    let u2_13 = t602 - dw2y;
     let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t596;
-    let t731 = t303 - 0.003_141 * (-dw2y - t597) - 0.02872 * (dw2x + t596);
-    let t732 = -0.003_925 * t597;
-    let t733 = t595 - dw2x;
-    let t735 = c3 * t597;
-    let t736 = s3 * t597;
-    let t746 = s4 * t733;
-    let t747 = c4 * t733;
-    let t812 = 0.011_396 * t733;
-    let t813 = 0.012_805 * t733;
-    let t814 = 0.01083 * t733;
-    let t817 = 0.003_495 * (dw2x + t733) - a3z - 0.006_282 * u2_12 - 0.02872 * t360;
-    let t818 = 0.05744 * u2_12 - a2x - 0.003_141 * t360 + 0.003_495 * (dw2y - t597);
-    let t819 = -0.003_141 * (dw2x - t733) - 0.02872 * (dw2y + t597);
-    let t820 = -(t192 * t363 - t308) - qd[1] * t362 + 0.007_962 * t597 - 0.003_925 * t733
-        - 0.018_579_714_719_999_998 * t819 - 0.002_261_006_369_999_999_7 * t818;
-    let t821 = qd[1] * t361 + t306 + t191 * t363 + t732 + 0.02811 * t733
-        + 0.002_261_006_369_999_999_7 * t817 + 0.002_031_994_566 * t819;
-    let t822 = t192 * t361 - t191 * iw2x - (t192 * iw2y + t191 * t362) + 0.010_254 * t597
-        + 0.000_704 * t733 + 0.018_579_714_719_999_998 * t817 - 0.002_031_994_566 * t818;
-    let t823 = c2
-        * (t728 + t307 + 0.007_962 * t596 + t732 + 0.010_254 * qdd2
+    let u2_23 = dw2x - t601;
+    let t731 = t301 - 0.003_141 * (-dw2y - t602) - 0.02872 * (dw2x + t601);
+    let t732 = -0.003_925 * t602;
+    let t733 = c2
+        * (t730 + t305 + 0.007_962 * t601 + t732 + 0.010_254 * qdd2
             - 0.018_579_714_719_999_998 * t731
             - 0.002_261_006_369_999_999_7
-                * (t302 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+                * (t300 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
         - s2
-            * (t309 + 0.02811 * t597 - 0.003_925 * t596 + 0.000_704 * qdd2
+            * (t307 + 0.02811 * t602 - 0.003_925 * t601 + 0.000_704 * qdd2
                 + 0.002_261_006_369_999_999_7
-                    * (a2x + t301 - 0.02872 * (u2_12 - qdd2) + 0.003_495 * u2_13)
+                    * (a2x + t299 - 0.02872 * (u2_12 - qdd2) + 0.003_495 * u2_13)
                 + 0.002_031_994_566 * t731 - n3z);
-    let t854 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t855 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t854;
-    let t856 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t854 - l43 * t855;
-    let t857 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t854 - l53 * t855 - l54 * t856;
-    let t858 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t854 - l63 * t855 - l64 * t856
-        - l65 * t857;
+    let t734 = t600 - dw2x;
+    let t735 = c3 * t602;
+    let t736 = s3 * t602;
+    let t745 = s4 * t734;
+    let t746 = c4 * t734;
+    let t748 = -t619 - t620;
+    let t756 = t632 - t631;
+    let t758 = t635 - t634;
+    let t767 = -t645 - t646;
+    let t769 = -t648 - t649;
+    let t777 = -t659 - t660;
+    let t778 = -t662 - t663;
+    let t788 = -t676 - t677;
+    let t790 = -t680 - t681;
+    let t799 = -t691 - t692;
+    let t801 = -t694 - t695;
+    let t810 = -t705 - t706;
+    let t812 = -t709 - t710;
+    let t821 = -t720 - t721;
+    let t822 = -t723 - t724;
+    let t823 = 0.055_036 * t317 + 0.039_252 * t734;
+    let t825 = 0.078_504 * t317 - 0.027_518 * t734;
+    let t828 = 0.011_396 * t734;
+    let t829 = 0.012_805 * t734;
+    let t830 = 0.01083 * t734;
+    let t833 = -s3 * t728 - c3 * t729;
+    let t834 = 0.003_495 * (dw2x + t734) - a3z - 0.006_282 * u2_12 - 0.02872 * t365;
+    let t835 = 0.05744 * u2_12 - a2x - 0.003_141 * t365 + 0.003_495 * (dw2y - t602);
+    let t836 = -0.003_141 * (dw2x - t734) - 0.02872 * (dw2y + t602);
+    let t837 = -(t192 * t368 - t306) - qd[1] * t367 + 0.007_962 * t602 - 0.003_925 * t734
+        - 0.018_579_714_719_999_998 * t836 - 0.002_261_006_369_999_999_7 * t835;
+    let t838 = qd[1] * t366 + t304 + t191 * t368 + t732 + 0.02811 * t734
+        + 0.002_261_006_369_999_999_7 * t834 + 0.002_031_994_566 * t836;
+    let t839 = t192 * t366 - t191 * iw2x - (t192 * iw2y + t191 * t367) + 0.010_254 * t602
+        + 0.000_704 * t734 + 0.018_579_714_719_999_998 * t834 - 0.002_031_994_566 * t835;
+    let t870 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t871 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t870;
+    let t872 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t870 - l43 * t871;
+    let t873 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t870 - l53 * t871 - l54 * t872;
+    let t874 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t870 - l63 * t871 - l64 * t872
+        - l65 * t873;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t854 - l73 * t855 - l74 * t856
-            - l75 * t857 - l76 * t858);
-    let dqdd6_dqd1 = inv_d6 * t858 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t857 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t856 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t870 - l73 * t871 - l74 * t872
+            - l75 * t873 - l76 * t874);
+    let dqdd6_dqd1 = inv_d6 * t874 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t873 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t872 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t855 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t871 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t854 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t870 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t859 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t860 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t859;
-    let t861 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t859 - l43 * t860;
-    let t862 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t859 - l53 * t860 - l54 * t861;
-    let t863 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t859 - l63 * t860 - l64 * t861
-        - l65 * t862;
+    let t875 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t876 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t875;
+    let t877 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t875 - l43 * t876;
+    let t878 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t875 - l53 * t876 - l54 * t877;
+    let t879 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t875 - l63 * t876 - l64 * t877
+        - l65 * t878;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t859 - l73 * t860 - l74 * t861
-            - l75 * t862 - l76 * t863);
-    let dqdd6_dqd2 = inv_d6 * t863 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t862 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t861 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t875 - l73 * t876 - l74 * t877
+            - l75 * t878 - l76 * t879);
+    let dqdd6_dqd2 = inv_d6 * t879 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t878 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t877 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t860 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t876 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t859 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t875 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t864 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t865 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t864;
-    let t866 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t864 - l43 * t865;
-    let t867 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t864 - l53 * t865 - l54 * t866;
-    let t868 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t864 - l63 * t865 - l64 * t866
-        - l65 * t867;
+    let t880 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t881 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t880;
+    let t882 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t880 - l43 * t881;
+    let t883 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t880 - l53 * t881 - l54 * t882;
+    let t884 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t880 - l63 * t881 - l64 * t882
+        - l65 * t883;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t864 - l73 * t865 - l74 * t866
-            - l75 * t867 - l76 * t868);
-    let dqdd6_dqd3 = inv_d6 * t868 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t867 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t866 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t880 - l73 * t881 - l74 * t882
+            - l75 * t883 - l76 * t884);
+    let dqdd6_dqd3 = inv_d6 * t884 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t883 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t882 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t865 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t881 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t864 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t880 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t869 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t870 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t869;
-    let t871 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t869 - l43 * t870;
-    let t872 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t869 - l53 * t870 - l54 * t871;
-    let t873 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t869 - l63 * t870 - l64 * t871
-        - l65 * t872;
+    let t885 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t886 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t885;
+    let t887 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t885 - l43 * t886;
+    let t888 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t885 - l53 * t886 - l54 * t887;
+    let t889 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t885 - l63 * t886 - l64 * t887
+        - l65 * t888;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t869 - l73 * t870 - l74 * t871
-            - l75 * t872 - l76 * t873);
-    let dqdd6_dqd4 = inv_d6 * t873 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t872 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t871 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t885 - l73 * t886 - l74 * t887
+            - l75 * t888 - l76 * t889);
+    let dqdd6_dqd4 = inv_d6 * t889 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t888 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t887 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t870 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t886 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t869 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t885 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t874 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t875 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t874;
-    let t876 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t874 - l43 * t875;
-    let t877 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t874 - l53 * t875 - l54 * t876;
-    let t878 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t874 - l63 * t875 - l64 * t876
-        - l65 * t877;
+    let t890 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t891 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t890;
+    let t892 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t890 - l43 * t891;
+    let t893 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t890 - l53 * t891 - l54 * t892;
+    let t894 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t890 - l63 * t891 - l64 * t892
+        - l65 * t893;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t874 - l73 * t875 - l74 * t876
-            - l75 * t877 - l76 * t878);
-    let dqdd6_dqd5 = inv_d6 * t878 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t877 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t876 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t890 - l73 * t891 - l74 * t892
+            - l75 * t893 - l76 * t894);
+    let dqdd6_dqd5 = inv_d6 * t894 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t893 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t892 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t875 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t891 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t874 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t890 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t879 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t880 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t879;
-    let t881 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t879 - l43 * t880;
-    let t882 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t879 - l53 * t880 - l54 * t881;
-    let t883 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t879 - l63 * t880 - l64 * t881
-        - l65 * t882;
+    let t895 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t896 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t895;
+    let t897 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t895 - l43 * t896;
+    let t898 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t895 - l53 * t896 - l54 * t897;
+    let t899 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t895 - l63 * t896 - l64 * t897
+        - l65 * t898;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t879 - l73 * t880 - l74 * t881
-            - l75 * t882 - l76 * t883);
-    let dqdd6_dqd6 = inv_d6 * t883 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t882 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t881 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t895 - l73 * t896 - l74 * t897
+            - l75 * t898 - l76 * t899);
+    let dqdd6_dqd6 = inv_d6 * t899 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t898 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t897 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t880 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t896 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t879 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t895 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t884 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t885 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t884;
-    let t886 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t884 - l43 * t885;
-    let t887 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t884 - l53 * t885 - l54 * t886;
-    let t888 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t884 - l63 * t885 - l64 * t886
-        - l65 * t887;
+    let t900 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t901 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t900;
+    let t902 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t900 - l43 * t901;
+    let t903 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t900 - l53 * t901 - l54 * t902;
+    let t904 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t900 - l63 * t901 - l64 * t902
+        - l65 * t903;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t884 - l73 * t885 - l74 * t886 - l75 * t887
-            - l76 * t888);
-    let dqdd6_dqd7 = inv_d6 * t888 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t887 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t886 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t900 - l73 * t901 - l74 * t902 - l75 * t903
+            - l76 * t904);
+    let dqdd6_dqd7 = inv_d6 * t904 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t903 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t902 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t885 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t901 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t884 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t900 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t889 = l21 * l32 - l31;
-    let t890 = l21 * l42 - l41 - l43 * t889;
-    let t891 = l21 * l52 - l51 - l53 * t889 - l54 * t890;
-    let t892 = l21 * l62 - l61 - l63 * t889 - l64 * t890 - l65 * t891;
+    let t905 = l21 * l32 - l31;
+    let t906 = l21 * l42 - l41 - l43 * t905;
+    let t907 = l21 * l52 - l51 - l53 * t905 - l54 * t906;
+    let t908 = l21 * l62 - l61 - l63 * t905 - l64 * t906 - l65 * t907;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t889 - l74 * t890 - l75 * t891 - l76 * t892);
-    let dqdd6_dtau1 = inv_d6 * t892 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t891 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t890 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t905 - l74 * t906 - l75 * t907 - l76 * t908);
+    let dqdd6_dtau1 = inv_d6 * t908 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t907 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t906 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t889 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t905 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t893 = l32 * l43 - l42;
-    let t894 = l32 * l53 - l52 - l54 * t893;
-    let t895 = l32 * l63 - l62 - l64 * t893 - l65 * t894;
+    let t909 = l32 * l43 - l42;
+    let t910 = l32 * l53 - l52 - l54 * t909;
+    let t911 = l32 * l63 - l62 - l64 * t909 - l65 * t910;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t893 - l75 * t894 - l76 * t895);
-    let dqdd6_dtau2 = inv_d6 * t895 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t894 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t893 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t909 - l75 * t910 - l76 * t911);
+    let dqdd6_dtau2 = inv_d6 * t911 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t910 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t909 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -8221,11 +8241,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t896 = l43 * l54 - l53;
-    let t897 = l43 * l64 - l63 - l65 * t896;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t896 - l76 * t897);
-    let dqdd6_dtau3 = inv_d6 * t897 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t896 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t912 = l43 * l54 - l53;
+    let t913 = l43 * l64 - l63 - l65 * t912;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t912 - l76 * t913);
+    let dqdd6_dtau3 = inv_d6 * t913 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t912 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -8234,9 +8254,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t898 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t898);
-    let dqdd6_dtau4 = inv_d6 * t898 - l76 * dqdd7_dtau4;
+    let t914 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t914);
+    let dqdd6_dtau4 = inv_d6 * t914 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -8274,64 +8294,61 @@ pub fn forward_dynamics_derivatives(
     let dqdd1_dtau7 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
     let mut da2y_dq = [0.0; DOF];
-    let mut t318 = [0.0; DOF];
-    let mut t734 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
         da2y_dq[k] = -direction[1] * a2x;
-        t318[k] = -direction[1] * t317;
-        t734[k] = direction[1] * t733;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t330 = [0.0; DOF];
+    let mut t329 = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
     let mut t737 = [0.0; DOF];
     let mut t738 = [0.0; DOF];
+    let mut t742 = [0.0; DOF];
     let mut t743 = [0.0; DOF];
     let mut t744 = [0.0; DOF];
-    let mut t745 = [0.0; DOF];
-    let mut t809 = [0.0; DOF];
-    let mut t810 = [0.0; DOF];
-    let mut t811 = [0.0; DOF];
+    let mut t824 = [0.0; DOF];
+    let mut t826 = [0.0; DOF];
+    let mut t827 = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        dw3x_dq[k] = direction[2] * t196 - (direction[1] * t310 - direction[2] * t195);
-        dw3y_dq[k] = direction[1] * t311 + direction[2] * t312;
-        let da3x_dq = -(direction[1] * t313 - direction[2] * a3y);
-        let da3y_dq = direction[1] * t314 - direction[2] * a3x;
-        let t315 = 2.0 * w3x * dw3x_dq[k];
-        let t316 = 2.0 * w3y * dw3y_dq[k];
-        let t319 = t316 + t318[k];
-        let t320 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t322 = w3z * dw3x_dq[k] - direction[1] * t321;
-        let t324 = w3z * dw3y_dq[k] - direction[1] * t323;
-        let t325 = t315 + t316;
-        t330[k] = -2.0 * w4z * dw3y_dq[k];
-        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + direction[1] * t355;
-        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + direction[1] * t356;
-        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - direction[1] * t357;
-        t737[k] = qd[2] * dw3y_dq[k] + direction[1] * t735 + direction[2] * t600;
-        t738[k] = -(direction[2] * t598 + direction[1] * t736) - direction[2] * t599
+        let t309 = direction[1] * t308 - direction[2] * t195;
+        dw3x_dq[k] = direction[2] * t196 - t309;
+        let t311 = direction[2] * t193 + direction[1] * t310;
+        dw3y_dq[k] = t311 - direction[2] * t194;
+        let da3x_dq = -(direction[1] * t312 - direction[2] * a3y);
+        let da3y_dq = direction[1] * t313 - direction[2] * a3x;
+        let t314 = w3x * dw3x_dq[k];
+        let t315 = w3y * dw3y_dq[k];
+        let t316 = 2.0 * t315;
+        let t319 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t321 = w3z * dw3x_dq[k] - direction[1] * t320;
+        let t323 = w3z * dw3y_dq[k] - direction[1] * t322;
+        let t324 = 2.0 * t314 + t316;
+        t329[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = direction[1] * t357 - 0.037_242 * t309 - 0.004_761 * t311
+            + direction[2] * t358;
+        diw3y_dq[k] = direction[1] * t359 + 0.004_761 * t309 + 0.036_155 * t311
+            + direction[2] * t360;
+        diw3z_dq[k] = 0.011_396 * t309 - direction[1] * t361 - 0.012_805 * t311
+            + direction[2] * t362;
+        t737[k] = qd[2] * dw3y_dq[k] + direction[1] * t735 + direction[2] * t605;
+        t738[k] = -(direction[2] * t603 + direction[1] * t736) - direction[2] * t604
             - qd[2] * dw3x_dq[k];
-        let t739 = t322 + t738[k];
-        let t740 = t320 - t734[k];
-        let t741 = t324 - t737[k];
-        let t742 = t322 - t738[k];
-        t743[k] = da3x_dq + 0.316 * t739 - 0.0825 * t319;
-        t744[k] = 0.0825 * t742 - da2y_dq[k] - 0.316 * t325;
-        t745[k] = -(da3y_dq + 0.0825 * t740 + 0.316 * t741);
-        t809[k] = da3x_dq + 0.039_252 * (t320 + t734[k]) - 0.027_518 * t319
-            + 0.249_498 * t739;
-        t810[k] = da3y_dq - 0.039_252 * (t315 + t318[k]) + 0.027_518 * t740
-            + 0.249_498 * t741;
-        t811[k] = 0.027_518 * t742 - da2y_dq[k] - 0.249_498 * t325
-            + 0.039_252 * (t324 + t737[k]);
+        let t739 = t321 + t738[k];
+        let t740 = t323 - t737[k];
+        let t741 = t321 - t738[k];
+        t742[k] = da3x_dq + 0.316 * t739 - 0.0825 * (t316 - direction[1] * t318);
+        t743[k] = 0.0825 * t741 - da2y_dq[k] - 0.316 * t324;
+        t744[k] = -(da3y_dq + 0.0825 * (t319 - direction[1] * t734) + 0.316 * t740);
+        t824[k] = da3x_dq + 0.039_252 * t319 - 0.055_036 * t315 + 0.249_498 * t739
+            + direction[1] * t823;
+        t826[k] = da3y_dq - 0.078_504 * t314 + 0.027_518 * t319 + 0.249_498 * t740
+            + direction[1] * t825;
+        t827[k] = 0.027_518 * t741 - da2y_dq[k] - 0.249_498 * t324
+            + 0.039_252 * (t323 + t737[k]);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
@@ -8344,20 +8361,20 @@ pub fn forward_dynamics_derivatives(
     let mut t753 = [0.0; DOF];
     let mut t754 = [0.0; DOF];
     let mut t755 = [0.0; DOF];
-    let mut t801 = [0.0; DOF];
-    let mut t802 = [0.0; DOF];
-    let mut t803 = [0.0; DOF];
+    let mut t813 = [0.0; DOF];
+    let mut t814 = [0.0; DOF];
+    let mut t815 = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t326 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t212 - direction[1] * t327
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t325 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t212 - direction[1] * t326
             - (direction[3] * t211 + s4 * dw3x_dq[k]);
-        let t328 = 2.0 * w4x * dw4x_dq[k];
-        let t329 = 2.0 * w4y * dw4y_dq[k];
-        let t331 = t329 + t330[k];
-        let t332 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let t333 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let t334 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        let t327 = 2.0 * w4x * dw4x_dq[k];
+        let t328 = 2.0 * w4y * dw4y_dq[k];
+        let t330 = t328 + t329[k];
+        let t331 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let t332 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let t333 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
         t337[k] = 2.0 * w5z * dw4y_dq[k];
         diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
             + 0.001_332 * dw3y_dq[k];
@@ -8365,128 +8382,119 @@ pub fn forward_dynamics_derivatives(
             - 0.008_641 * dw3y_dq[k];
         diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
             - 0.028_323 * dw3y_dq[k];
-        let t748 = c4 * t743[k] + s4 * t744[k] + direction[3] * t617;
-        let t749 = c4 * t744[k] - direction[3] * t615
-            - (direction[3] * t614 + s4 * t743[k]);
-        t750[k] = qd[3] * dw4y_dq[k] + c4 * t737[k] - direction[1] * t746
-            + direction[3] * t613;
-        ddw5z_dq[k] = -direction[3] * t612 - direction[1] * t747
-            - (direction[3] * t611 + s4 * t737[k]) - qd[3] * dw4x_dq[k];
-        let t751 = t332 - t738[k];
-        let t752 = t333 - ddw5z_dq[k];
-        t753[k] = 0.0825 * t331 + t748;
+        let t747 = c4 * t742[k] + s4 * t743[k] + direction[3] * t622;
+        let t749 = c4 * t743[k] - s4 * t742[k] + direction[3] * t748;
+        t750[k] = qd[3] * dw4y_dq[k] + c4 * t737[k] - direction[1] * t745
+            + direction[3] * t618;
+        ddw5z_dq[k] = -direction[3] * t617 - direction[1] * t746
+            - (direction[3] * t616 + s4 * t737[k]) - qd[3] * dw4x_dq[k];
+        let t751 = t331 - t738[k];
+        let t752 = t332 - ddw5z_dq[k];
+        t753[k] = 0.0825 * t330 + t747;
         t754[k] = t749 - 0.0825 * t751;
-        t755[k] = t745[k] - 0.0825 * t752;
-        t801[k] = 0.05317 * t331 + t748 + 0.104_419 * (t332 + t738[k])
-            + 0.027_454 * (t333 + ddw5z_dq[k]);
-        t802[k] = t749 - 0.104_419 * (t328 + t330[k]) - 0.05317 * t751
-            + 0.027_454 * (t334 - t750[k]);
-        t803[k] = t745[k] - 0.027_454 * (t328 + t329) - 0.05317 * t752
-            + 0.104_419 * (t334 + t750[k]);
+        t755[k] = t744[k] - 0.0825 * t752;
+        t813[k] = 0.05317 * t330 + t747 + 0.104_419 * (t331 + t738[k])
+            + 0.027_454 * (t332 + ddw5z_dq[k]);
+        t814[k] = t749 - 0.104_419 * (t327 + t329[k]) - 0.05317 * t751
+            + 0.027_454 * (t333 - t750[k]);
+        t815[k] = t744[k] - 0.027_454 * (t327 + t328) - 0.05317 * t752
+            + 0.104_419 * (t333 + t750[k]);
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t344 = [0.0; DOF];
+    let mut t345 = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut t758 = [0.0; DOF];
-    let mut t759 = [0.0; DOF];
-    let mut t762 = [0.0; DOF];
-    let mut t763 = [0.0; DOF];
+    let mut t760 = [0.0; DOF];
+    let mut t761 = [0.0; DOF];
     let mut t764 = [0.0; DOF];
-    let mut t792 = [0.0; DOF];
-    let mut t793 = [0.0; DOF];
-    let mut t794 = [0.0; DOF];
+    let mut t765 = [0.0; DOF];
+    let mut t766 = [0.0; DOF];
+    let mut t802 = [0.0; DOF];
+    let mut t803 = [0.0; DOF];
+    let mut t804 = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
-        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t227
-            - (direction[4] * t228 - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (direction[4] * t226 + c5 * dw3y_dq[k])
-            - (direction[4] * t225 + s5 * dw4x_dq[k]);
+        dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t334;
         let t335 = 2.0 * w5x * dw5x_dq[k];
         let t336 = 2.0 * w5y * dw5y_dq[k];
         let t338 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
         let t339 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
         let t340 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
         let t341 = t335 + t336;
-        t344[k] = -2.0 * w6z * dw5y_dq[k];
+        t345[k] = -2.0 * w6z * dw5y_dq[k];
         diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
             - 0.004_037 * dw4y_dq[k];
         diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
             + 0.000_229 * dw4y_dq[k];
         diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
             + 0.008_627 * dw4y_dq[k];
-        let t756 = c5 * t753[k] - direction[4] * t633
-            - (direction[4] * t634 + s5 * t755[k]);
-        let t757 = -(direction[4] * t630 + s5 * t753[k])
-            - (c5 * t755[k] - direction[4] * t631);
-        t758[k] = qd[4] * dw5y_dq[k] + c5 * t750[k] - direction[4] * t628
-            - (direction[4] * t629 - s5 * t738[k]);
-        t759[k] = (direction[4] * t627 + c5 * t738[k])
-            - (direction[4] * t626 + s5 * t750[k]) - qd[4] * dw5x_dq[k];
-        let t760 = t339 + t759[k];
-        let t761 = t340 - t758[k];
-        t762[k] = t756 + 0.384 * t760;
-        t763[k] = t754[k] - 0.384 * t341;
-        t764[k] = -(t757 + 0.384 * t761);
-        t792[k] = 0.011_953 * (t336 + t337[k]) + t756 + 0.041_065 * (t338 - ddw5z_dq[k])
-            + 0.345_563 * t760;
-        t793[k] = t757 - 0.041_065 * (t335 + t337[k]) - 0.011_953 * (t338 + ddw5z_dq[k])
-            + 0.345_563 * t761;
-        t794[k] = t754[k] - 0.345_563 * t341 - 0.011_953 * (t339 - t759[k])
-            + 0.041_065 * (t340 + t758[k]);
+        let t757 = c5 * t753[k] - s5 * t755[k] + direction[4] * t637;
+        let t759 = direction[4] * t758 - s5 * t753[k] - c5 * t755[k];
+        t760[k] = qd[4] * dw5y_dq[k] + c5 * t750[k] + s5 * t738[k] + direction[4] * t633;
+        t761[k] = c5 * t738[k] - s5 * t750[k] + direction[4] * t756 - qd[4] * dw5x_dq[k];
+        let t762 = t339 + t761[k];
+        let t763 = t340 - t760[k];
+        t764[k] = t757 + 0.384 * t762;
+        t765[k] = t754[k] - 0.384 * t341;
+        t766[k] = -(t759 + 0.384 * t763);
+        t802[k] = 0.011_953 * (t336 + t337[k]) + t757 + 0.041_065 * (t338 - ddw5z_dq[k])
+            + 0.345_563 * t762;
+        t803[k] = t759 - 0.041_065 * (t335 + t337[k]) - 0.011_953 * (t338 + ddw5z_dq[k])
+            + 0.345_563 * t763;
+        t804[k] = t754[k] - 0.345_563 * t341 - 0.011_953 * (t339 - t761[k])
+            + 0.041_065 * (t340 + t760[k]);
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut t351 = [0.0; DOF];
+    let mut t353 = [0.0; DOF];
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut t766 = [0.0; DOF];
-    let mut t767 = [0.0; DOF];
-    let mut t768 = [0.0; DOF];
-    let mut t769 = [0.0; DOF];
+    let mut t770 = [0.0; DOF];
     let mut t771 = [0.0; DOF];
     let mut t772 = [0.0; DOF];
-    let mut t783 = [0.0; DOF];
-    let mut t784 = [0.0; DOF];
-    let mut t785 = [0.0; DOF];
+    let mut t773 = [0.0; DOF];
+    let mut t775 = [0.0; DOF];
+    let mut t776 = [0.0; DOF];
+    let mut t791 = [0.0; DOF];
+    let mut t792 = [0.0; DOF];
+    let mut t793 = [0.0; DOF];
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t242
-            - (direction[5] * t241 + s6 * dw5x_dq[k]);
-        let t342 = 2.0 * w6x * dw6x_dq[k];
-        let t343 = 2.0 * w6y * dw6y_dq[k];
-        let t345 = t343 + t344[k];
-        let t346 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let t347 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let t348 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        t351[k] = -2.0 * w7z * dw6y_dq[k];
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t342;
+        let t343 = 2.0 * w6x * dw6x_dq[k];
+        let t344 = 2.0 * w6y * dw6y_dq[k];
+        let t346 = t344 + t345[k];
+        let t347 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let t348 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let t349 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t353[k] = -2.0 * w7z * dw6y_dq[k];
         diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
             + 0.001_158 * dw5y_dq[k];
         diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
             - 0.000_341 * dw5y_dq[k];
         diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
             - 0.005_433 * dw5y_dq[k];
-        let t765 = c6 * t762[k] + s6 * t763[k] + direction[5] * t649;
-        t766[k] = c6 * t763[k] - direction[5] * t647
-            - (direction[5] * t646 + s6 * t762[k]);
-        t767[k] = qd[5] * dw6y_dq[k] + c6 * t758[k] + s6 * ddw5z_dq[k]
-            + direction[5] * t645;
-        t768[k] = c6 * ddw5z_dq[k] - direction[5] * t644
-            - (direction[5] * t643 + s6 * t758[k]) - qd[5] * dw6x_dq[k];
-        t769[k] = t346 - t759[k];
-        let t770 = t347 - t768[k];
-        t771[k] = t765 - 0.088 * t345;
-        t772[k] = t764[k] + 0.088 * t770;
-        t783[k] = t765 - 0.060_149 * t345 - 0.014_117 * (t346 + t759[k])
-            - 0.010_517 * (t347 + t768[k]);
-        t784[k] = 0.014_117 * (t342 + t344[k]) + t766[k] + 0.060_149 * t769[k]
-            - 0.010_517 * (t348 - t767[k]);
-        t785[k] = 0.010_517 * (t342 + t343) + t764[k] + 0.060_149 * t770
-            - 0.014_117 * (t348 + t767[k]);
+        let t768 = c6 * t764[k] + s6 * t765[k] + direction[5] * t651;
+        t770[k] = c6 * t765[k] - s6 * t764[k] + direction[5] * t769;
+        t771[k] = qd[5] * dw6y_dq[k] + c6 * t760[k] + s6 * ddw5z_dq[k]
+            + direction[5] * t647;
+        t772[k] = c6 * ddw5z_dq[k] - s6 * t760[k] + direction[5] * t767
+            - qd[5] * dw6x_dq[k];
+        t773[k] = t347 - t761[k];
+        let t774 = t348 - t772[k];
+        t775[k] = t768 - 0.088 * t346;
+        t776[k] = t766[k] + 0.088 * t774;
+        t791[k] = t768 - 0.060_149 * t346 - 0.014_117 * (t347 + t761[k])
+            - 0.010_517 * (t348 + t772[k]);
+        t792[k] = 0.014_117 * (t343 + t345[k]) + t770[k] + 0.060_149 * t773[k]
+            - 0.010_517 * (t349 - t771[k]);
+        t793[k] = 0.010_517 * (t343 + t344) + t766[k] + 0.060_149 * t774
+            - 0.014_117 * (t349 + t771[k]);
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -8498,224 +8506,216 @@ pub fn forward_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = -direction[6] * t256 - c7 * dw5y_dq[k]
-            - (direction[6] * t255 + s7 * dw6x_dq[k]);
-        let t349 = 2.0 * w7x * dw7x_dq;
-        let t350 = 2.0 * w7y * dw7y_dq;
-        let t352 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let t353 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let t354 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let dw7y_dq = direction[6] * t350 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let t351 = 2.0 * w7x * dw7x_dq;
+        let t352 = 2.0 * w7y * dw7y_dq;
+        let t354 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let t355 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let t356 = w7z * dw7y_dq - w7y * dw6y_dq[k];
         let diw7x_dq = 0.012_516 * dw7x_dq - 0.000_428 * dw7y_dq
             + 0.001_196 * dw6y_dq[k];
         let diw7y_dq = 0.010_027 * dw7y_dq - 0.000_428 * dw7x_dq
             + 0.000_741 * dw6y_dq[k];
         let diw7z_dq = -0.001_196 * dw7x_dq - 0.000_741 * dw7y_dq
             - 0.004_815 * dw6y_dq[k];
-        let t773 = qd[6] * dw7y_dq + c7 * t767[k] - s7 * t759[k] + direction[6] * t659;
-        let t774 = -direction[6] * t658 - c7 * t759[k]
-            - (direction[6] * t657 + s7 * t767[k]) - qd[6] * dw7x_dq;
-        let t775 = c7 * t771[k] + s7 * t772[k] + direction[6] * t662
-            - 0.010_517 * (t350 + t351[k]) - 0.004_252 * (t352 + t768[k])
-            + 0.061_597 * (t353 + t774);
-        let t776 = 0.004_252 * (t349 + t351[k]) + c7 * t772[k] - direction[6] * t661
-            - (direction[6] * t660 + s7 * t771[k]) + 0.010_517 * (t352 - t768[k])
-            + 0.061_597 * (t354 - t773);
-        let t777 = 0.010_517 * (t353 - t774) - 0.061_597 * (t349 + t350)
-            - (t766[k] + 0.088 * t769[k]) - 0.004_252 * (t354 + t773);
-        let t778 = 0.735_522 * t775;
-        let t779 = 0.735_522 * t776;
-        let t780 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.012_516 * t773 - 0.000_428 * t774 + 0.001_196 * t768[k]
-            - 0.003_127_439_543_999_999_6 * t777 - 0.045_305_948_634 * t776;
-        let t781 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.010_027 * t774 - 0.000_428 * t773 + 0.000_741 * t768[k]
-            + 0.045_305_948_634 * t775 - 0.007_735_484_874 * t777;
+        let t779 = qd[6] * dw7y_dq + c7 * t771[k] - s7 * t761[k] + direction[6] * t661;
+        let t780 = direction[6] * t777 - c7 * t761[k] - s7 * t771[k] - qd[6] * dw7x_dq;
+        let t781 = c7 * t775[k] + s7 * t776[k] + direction[6] * t664
+            - 0.010_517 * (t352 + t353[k]) - 0.004_252 * (t354 + t772[k])
+            + 0.061_597 * (t355 + t780);
+        let t782 = 0.004_252 * (t351 + t353[k]) + c7 * t776[k] - s7 * t775[k]
+            + direction[6] * t778 + 0.010_517 * (t354 - t772[k])
+            + 0.061_597 * (t356 - t779);
+        let t783 = 0.010_517 * (t355 - t780) - 0.061_597 * (t351 + t352)
+            - (t770[k] + 0.088 * t773[k]) - 0.004_252 * (t356 + t779);
+        let t784 = 0.735_522 * t781;
+        let t785 = 0.735_522 * t782;
+        let t786 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
+            + 0.012_516 * t779 - 0.000_428 * t780 + 0.001_196 * t772[k]
+            - 0.003_127_439_543_999_999_6 * t783 - 0.045_305_948_634 * t782;
+        let t787 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.010_027 * t780 - 0.000_428 * t779 + 0.000_741 * t772[k]
+            + 0.045_305_948_634 * t781 - 0.007_735_484_874 * t783;
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            - 0.001_196 * t773 - 0.000_741 * t774 - 0.004_815 * t768[k]
-            + 0.007_735_484_874 * t776 + 0.003_127_439_543_999_999_6 * t775;
-        let t782 = s7 * t778 + c7 * t779 + direction[6] * t673;
-        let t786 = c7 * t778 - direction[6] * t674 - (direction[6] * t675 + s7 * t779)
-            + 1.666_555 * t783[k];
-        let t787 = 1.666_555 * t784[k] - 0.735_522 * t777;
-        let t788 = t782 + 1.666_555 * t785[k];
-        let t789 = c7 * t780 - direction[6] * t678 - (direction[6] * t679 + s7 * t781)
-            + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t767[k]
-            + 0.000_109 * t768[k] + 0.001_158 * t759[k]
-            + 0.017_527_158_935_000_002 * t784[k] - 0.023_526_756_935 * t785[k];
-        let t790 = -dtau7_dq[k] - 0.088 * t782 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t767[k]
-            + 0.004_354 * t768[k] - 0.000_341 * t759[k]
-            - 0.017_527_158_935_000_002 * t783[k] - 0.100_241_616_695_000_01 * t785[k];
-        dtau6_dq[k] = s7 * t780 + c7 * t781 + direction[6] * t677 - 0.064_725_936 * t777
+            - 0.001_196 * t779 - 0.000_741 * t780 - 0.004_815 * t772[k]
+            + 0.007_735_484_874 * t782 + 0.003_127_439_543_999_999_6 * t781;
+        let t789 = s7 * t784 + c7 * t785 + direction[6] * t675;
+        let t794 = c7 * t784 - s7 * t785 + direction[6] * t788 + 1.666_555 * t791[k];
+        let t795 = 1.666_555 * t792[k] - 0.735_522 * t783;
+        let t796 = t789 + 1.666_555 * t793[k];
+        let t797 = c7 * t786 - s7 * t787 + direction[6] * t790 + iw6z * dw6y_dq[k]
+            + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
+            + 0.001_964 * t771[k] + 0.000_109 * t772[k] + 0.001_158 * t761[k]
+            + 0.017_527_158_935_000_002 * t792[k] - 0.023_526_756_935 * t793[k];
+        let t798 = -dtau7_dq[k] - 0.088 * t789 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t771[k]
+            + 0.004_354 * t772[k] - 0.000_341 * t761[k]
+            - 0.017_527_158_935_000_002 * t791[k] - 0.100_241_616_695_000_01 * t793[k];
+        dtau6_dq[k] = s7 * t786 + c7 * t787 + direction[6] * t679 - 0.064_725_936 * t783
             + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t768[k]
-            - 0.001_158 * t767[k] - 0.005_433 * t759[k]
-            + 0.100_241_616_695_000_01 * t784[k] + 0.023_526_756_935 * t783[k];
-        let t791 = c6 * t786 - direction[5] * t689 - (direction[5] * t690 + s6 * t787);
-        let t795 = t791 + 1.225_946 * t792[k];
-        let t796 = 1.225_946 * t793[k] - t788;
-        let t797 = s6 * t786 + c6 * t787 + direction[5] * t688 + 1.225_946 * t794[k];
-        let t798 = c6 * t789 - direction[5] * t692 - (direction[5] * t693 + s6 * t790)
-            + 0.384 * t788 + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t758[k]
-            - 0.002_117 * t759[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t794[k]
-            - 0.423_641_577_598_000_03 * t793[k];
-        let t799 = 0.384 * t791 - dtau6_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t759[k]
-            - 0.002_117 * t758[k] + 0.000_229 * ddw5z_dq[k]
-            + 0.423_641_577_598_000_03 * t792[k] + 0.014_653_732_538 * t794[k];
-        dtau5_dq[k] = s6 * t789 + c6 * t790 + direction[5] * t691 + iw5y * dw5x_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t772[k]
+            - 0.001_158 * t771[k] - 0.005_433 * t761[k]
+            + 0.100_241_616_695_000_01 * t792[k] + 0.023_526_756_935 * t791[k];
+        let t800 = c6 * t794 - s6 * t795 + direction[5] * t799;
+        let t805 = t800 + 1.225_946 * t802[k];
+        let t806 = 1.225_946 * t803[k] - t796;
+        let t807 = s6 * t794 + c6 * t795 + direction[5] * t690 + 1.225_946 * t804[k];
+        let t808 = c6 * t797 - s6 * t798 + direction[5] * t801 + 0.384 * t796
+            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t760[k]
+            - 0.002_117 * t761[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t804[k]
+            - 0.423_641_577_598_000_03 * t803[k];
+        let t809 = 0.384 * t800 - dtau6_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t761[k]
+            - 0.002_117 * t760[k] + 0.000_229 * ddw5z_dq[k]
+            + 0.423_641_577_598_000_03 * t802[k] + 0.014_653_732_538 * t804[k];
+        dtau5_dq[k] = s6 * t797 + c6 * t798 + direction[5] * t693 + iw5y * dw5x_dq[k]
             + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
-            + 0.000_229 * t759[k] - 0.004_037 * t758[k] + 0.008_627 * ddw5z_dq[k]
-            - 0.014_653_732_538 * t793[k] - 0.050_343_472_49 * t792[k];
-        let t800 = s5 * t795 + c5 * t796 + direction[4] * t702;
-        let t804 = c5 * t795 - direction[4] * t703 - (direction[4] * t704 + s5 * t796)
-            + 3.587_895 * t801[k];
-        let t805 = t797 + 3.587_895 * t802[k];
-        let t806 = 3.587_895 * t803[k] - t800;
-        let t807 = c5 * t798 - direction[4] * t707 - (direction[4] * t708 + s5 * t799)
-            + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t750[k]
-            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t738[k] + 0.374_644_408_005 * t803[k]
-            - 0.098_502_069_33 * t802[k];
-        let t808 = dtau5_dq[k] - 0.0825 * t800 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
+            + 0.000_229 * t761[k] - 0.004_037 * t760[k] + 0.008_627 * ddw5z_dq[k]
+            - 0.014_653_732_538 * t803[k] - 0.050_343_472_49 * t802[k];
+        let t811 = s5 * t805 + c5 * t806 + direction[4] * t704;
+        let t816 = c5 * t805 - s5 * t806 + direction[4] * t810 + 3.587_895 * t813[k];
+        let t817 = t807 + 3.587_895 * t814[k];
+        let t818 = 3.587_895 * t815[k] - t811;
+        let t819 = c5 * t808 - s5 * t809 + direction[4] * t812 + iw4z * dw4y_dq[k]
+            + w4y * diw4z_dq[k] - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k])
+            + 0.025_853 * t750[k] + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t738[k]
+            + 0.374_644_408_005 * t815[k] - 0.098_502_069_33 * t814[k];
+        let t820 = dtau5_dq[k] - 0.0825 * t811 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
             - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t750[k]
-            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t738[k] + 0.098_502_069_33 * t801[k]
-            + 0.190_768_377_15 * t803[k];
-        dtau4_dq[k] = -(s5 * t798 + c5 * t799 + direction[4] * t706) - 0.0825 * t797
+            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t738[k] + 0.098_502_069_33 * t813[k]
+            + 0.190_768_377_15 * t815[k];
+        dtau4_dq[k] = -(s5 * t808 + c5 * t809 + direction[4] * t708) - 0.0825 * t807
             + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
             - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) + 0.008_641 * ddw5z_dq[k]
-            - 0.001_332 * t750[k] - 0.028_323 * t738[k] - 0.190_768_377_15 * t802[k]
-            - 0.374_644_408_005 * t801[k];
-        let t815 = c4 * t807 - direction[3] * t721 - (direction[3] * t722 + s4 * t808)
-            + 0.316 * t806 + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - direction[1] * t358) + 0.037_242 * t737[k]
-            - 0.004_761 * t738[k] + direction[1] * t812 + 0.126_729_164_208 * t811[k]
-            - 0.805_530_240_792 * t810[k];
-        let t816 = 0.316
-            * (c4 * t804 - direction[3] * t718 - (direction[3] * t719 + s4 * t805))
-            - 0.0825 * (s4 * t804 + c4 * t805 + direction[3] * t717) - dtau4_dq[k]
-            + w3z * diw3x_dq[k] - direction[1] * t359
+            - 0.001_332 * t750[k] - 0.028_323 * t738[k] - 0.190_768_377_15 * t814[k]
+            - 0.374_644_408_005 * t813[k];
+        let t831 = c4 * t819 - s4 * t820 + direction[3] * t822 + 0.316 * t818
+            + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - direction[1] * t363) + 0.037_242 * t737[k]
+            - 0.004_761 * t738[k] + direction[1] * t828 + 0.126_729_164_208 * t827[k]
+            - 0.805_530_240_792 * t826[k];
+        let t832 = 0.316 * (c4 * t816 - s4 * t817 + direction[3] * t821)
+            - 0.0825 * (s4 * t816 + c4 * t817 + direction[3] * t719) - dtau4_dq[k]
+            + w3z * diw3x_dq[k] - direction[1] * t364
             - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t738[k]
-            - 0.004_761 * t737[k] + direction[1] * t813 + 0.805_530_240_792 * t809[k]
-            - 0.088_844_724_872 * t811[k];
-        dtau3_dq[k] = s4 * t807 + c4 * t808 + direction[3] * t720 - 0.0825 * t806
+            - 0.004_761 * t737[k] + direction[1] * t829 + 0.805_530_240_792 * t824[k]
+            - 0.088_844_724_872 * t827[k];
+        dtau3_dq[k] = s4 * t819 + c4 * t820 + direction[3] * t722 - 0.0825 * t818
             + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
             - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t737[k]
-            - 0.012_805 * t738[k] - direction[1] * t814 + 0.088_844_724_872 * t810[k]
-            - 0.126_729_164_208 * t809[k];
-        dtau2_dq[k] = s3 * t815 + c3 * t816 + direction[2] * t728 + direction[1] * t822;
+            - 0.012_805 * t738[k] - direction[1] * t830 + 0.088_844_724_872 * t826[k]
+            - 0.126_729_164_208 * t824[k];
+        dtau2_dq[k] = s3 * t831 + c3 * t832 + direction[2] * t730 + direction[1] * t839;
         dtau1_dq[k] = -(s2
-            * (c3 * t815 - direction[2] * t729 - (direction[2] * t730 + s3 * t816)
-                + direction[1] * t820) + c2 * (direction[1] * t821 - dtau3_dq[k])
-            + direction[1] * t823);
+            * (c3 * t831 - s3 * t832 + direction[2] * t833 + direction[1] * t837)
+            + c2 * (direction[1] * t838 - dtau3_dq[k]) + direction[1] * t733);
     }
-    let t824 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t825 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t824;
-    let t826 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t824 - l43 * t825;
-    let t827 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t824 - l53 * t825 - l54 * t826;
-    let t828 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t824 - l63 * t825 - l64 * t826
-        - l65 * t827;
+    let t840 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t841 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t840;
+    let t842 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t840 - l43 * t841;
+    let t843 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t840 - l53 * t841 - l54 * t842;
+    let t844 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t840 - l63 * t841 - l64 * t842
+        - l65 * t843;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t824 - l73 * t825 - l74 * t826
-            - l75 * t827 - l76 * t828);
-    let dqdd6_dq2 = inv_d6 * t828 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t827 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t826 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t825 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t840 - l73 * t841 - l74 * t842
+            - l75 * t843 - l76 * t844);
+    let dqdd6_dq2 = inv_d6 * t844 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t843 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t842 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t841 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t824 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t840 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t829 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t830 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t829;
-    let t831 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t829 - l43 * t830;
-    let t832 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t829 - l53 * t830 - l54 * t831;
-    let t833 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t829 - l63 * t830 - l64 * t831
-        - l65 * t832;
+    let t845 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t846 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t845;
+    let t847 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t845 - l43 * t846;
+    let t848 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t845 - l53 * t846 - l54 * t847;
+    let t849 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t845 - l63 * t846 - l64 * t847
+        - l65 * t848;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t829 - l73 * t830 - l74 * t831
-            - l75 * t832 - l76 * t833);
-    let dqdd6_dq3 = inv_d6 * t833 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t832 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t831 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t830 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t845 - l73 * t846 - l74 * t847
+            - l75 * t848 - l76 * t849);
+    let dqdd6_dq3 = inv_d6 * t849 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t848 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t847 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t846 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t829 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t845 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t834 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t835 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t834;
-    let t836 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t834 - l43 * t835;
-    let t837 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t834 - l53 * t835 - l54 * t836;
-    let t838 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t834 - l63 * t835 - l64 * t836
-        - l65 * t837;
+    let t850 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t851 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t850;
+    let t852 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t850 - l43 * t851;
+    let t853 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t850 - l53 * t851 - l54 * t852;
+    let t854 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t850 - l63 * t851 - l64 * t852
+        - l65 * t853;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t834 - l73 * t835 - l74 * t836
-            - l75 * t837 - l76 * t838);
-    let dqdd6_dq4 = inv_d6 * t838 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t837 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t836 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t835 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t850 - l73 * t851 - l74 * t852
+            - l75 * t853 - l76 * t854);
+    let dqdd6_dq4 = inv_d6 * t854 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t853 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t852 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t851 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t834 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t850 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t839 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t840 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t839;
-    let t841 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t839 - l43 * t840;
-    let t842 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t839 - l53 * t840 - l54 * t841;
-    let t843 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t839 - l63 * t840 - l64 * t841
-        - l65 * t842;
+    let t855 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t856 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t855;
+    let t857 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t855 - l43 * t856;
+    let t858 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t855 - l53 * t856 - l54 * t857;
+    let t859 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t855 - l63 * t856 - l64 * t857
+        - l65 * t858;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t839 - l73 * t840 - l74 * t841
-            - l75 * t842 - l76 * t843);
-    let dqdd6_dq5 = inv_d6 * t843 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t842 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t841 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t840 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t855 - l73 * t856 - l74 * t857
+            - l75 * t858 - l76 * t859);
+    let dqdd6_dq5 = inv_d6 * t859 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t858 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t857 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t856 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t839 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t855 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t844 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t845 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t844;
-    let t846 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t844 - l43 * t845;
-    let t847 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t844 - l53 * t845 - l54 * t846;
-    let t848 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t844 - l63 * t845 - l64 * t846
-        - l65 * t847;
+    let t860 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t861 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t860;
+    let t862 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t860 - l43 * t861;
+    let t863 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t860 - l53 * t861 - l54 * t862;
+    let t864 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t860 - l63 * t861 - l64 * t862
+        - l65 * t863;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t844 - l73 * t845 - l74 * t846
-            - l75 * t847 - l76 * t848);
-    let dqdd6_dq6 = inv_d6 * t848 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t847 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t846 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t845 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t860 - l73 * t861 - l74 * t862
+            - l75 * t863 - l76 * t864);
+    let dqdd6_dq6 = inv_d6 * t864 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t863 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t862 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t861 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t844 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t860 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t849 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t850 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t849;
-    let t851 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t849 - l43 * t850;
-    let t852 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t849 - l53 * t850 - l54 * t851;
-    let t853 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t849 - l63 * t850 - l64 * t851
-        - l65 * t852;
+    let t865 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t866 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t865;
+    let t867 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t865 - l43 * t866;
+    let t868 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t865 - l53 * t866 - l54 * t867;
+    let t869 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t865 - l63 * t866 - l64 * t867
+        - l65 * t868;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t849 - l73 * t850 - l74 * t851
-            - l75 * t852 - l76 * t853);
-    let dqdd6_dq7 = inv_d6 * t853 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t852 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t851 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t850 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t865 - l73 * t866 - l74 * t867
+            - l75 * t868 - l76 * t869);
+    let dqdd6_dq7 = inv_d6 * t869 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t868 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t867 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t866 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t849 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t865 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;

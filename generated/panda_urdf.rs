@@ -3757,7 +3757,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3364 mul, 3401 add, 0 div, 6 trig; the unrolled recursion would take 3223 mul, 2882 add, 0 div, 6 trig; the unrolled Newton–Euler would take 4005 mul, 3403 add, 0 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3357 mul, 3313 add, 0 div, 6 trig; the unrolled recursion would take 3223 mul, 2882 add, 0 div, 6 trig; the unrolled Newton–Euler would take 4005 mul, 3403 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3876,87 +3876,82 @@ pub fn inverse_dynamics_derivatives(
     let t50 = c5 * w4x;
     let t51 = s5 * w4z;
     let w5x = t50 - t51;
-    let t52 = s5 * w4x;
-    let t53 = c5 * w4z;
-    let w5y = -t52 - t53;
-    let t54 = c5 * dw4x;
-    let t55 = s5 * dw4z;
-    let t56 = s5 * dw4x;
-    let t57 = c5 * dw4z;
-    let t58 = c5 * t48;
-    let t59 = s5 * t49;
-    let a5x = t58 - t59;
-    let t60 = s5 * t48;
-    let t61 = c5 * t49;
-    let a5y = -t60 - t61;
+    let w5y = -s5 * w4x - c5 * w4z;
+    let t52 = c5 * dw4x;
+    let t53 = s5 * dw4z;
+    let t54 = -s5 * dw4x - c5 * dw4z;
+    let t55 = c5 * t48;
+    let t56 = s5 * t49;
+    let a5x = t55 - t56;
+    let a5y = -s5 * t48 - c5 * t49;
     let w5z = qd[4] + w4y;
-    let dw5x = t54 - t55 + qd[4] * w5y;
-    let dw5y = -t56 - t57 - qd[4] * w5x;
+    let dw5x = t52 - t53 + qd[4] * w5y;
+    let dw5y = t54 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t62 = c6 * w5x;
-    let t63 = s6 * w5z;
-    let w6x = t62 + t63;
+    let t57 = c6 * w5x;
+    let t58 = s6 * w5z;
+    let w6x = t57 + t58;
     let w6y = c6 * w5z - s6 * w5x;
-    let t64 = c6 * dw5x;
-    let t65 = s6 * dw5z;
-    let t66 = c6 * dw5z - s6 * dw5x;
-    let t67 = c6 * a5x;
-    let t68 = s6 * a5z;
-    let a6x = t67 + t68;
+    let t59 = c6 * dw5x;
+    let t60 = s6 * dw5z;
+    let t61 = c6 * dw5z - s6 * dw5x;
+    let t62 = c6 * a5x;
+    let t63 = s6 * a5z;
+    let a6x = t62 + t63;
     let a6y = c6 * a5z - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = t64 + t65 + qd[5] * w6y;
-    let dw6y = t66 - qd[5] * w6x;
+    let dw6x = t59 + t60 + qd[5] * w6y;
+    let dw6y = t61 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t69 = w6x * w6x;
-    let t70 = w6y * w6y;
-    let t71 = w6z * w6z;
-    let t72 = t70 + t71;
-    let t73 = w6x * w6y;
-    let u6_12 = t73 - dw6z;
-    let t74 = w6x * w6z;
-    let u6_13 = dw6y + t74;
-    let u6_21 = dw6z + t73;
-    let t75 = w6y * w6z;
-    let u6_23 = t75 - dw6x;
-    let u6_31 = t74 - dw6y;
-    let u6_32 = dw6x + t75;
-    let t76 = a6x - 0.088 * t72;
+    let t64 = w6x * w6x;
+    let t65 = w6y * w6y;
+    let t66 = w6z * w6z;
+    let t67 = t65 + t66;
+    let t68 = w6x * w6y;
+    let u6_12 = t68 - dw6z;
+    let t69 = w6x * w6z;
+    let u6_13 = dw6y + t69;
+    let u6_21 = dw6z + t68;
+    let t70 = w6y * w6z;
+    let u6_23 = t70 - dw6x;
+    let u6_31 = t69 - dw6y;
+    let u6_32 = dw6x + t70;
+    let t71 = a6x - 0.088 * t67;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t77 = 0.088 * u6_31 - a5y;
-    let t78 = c7 * w6x;
-    let t79 = s7 * w6z;
-    let w7x = t78 + t79;
+    let t72 = 0.088 * u6_31 - a5y;
+    let t73 = c7 * w6x;
+    let t74 = s7 * w6z;
+    let w7x = t73 + t74;
     let w7y = c7 * w6z - s7 * w6x;
-    let t80 = c7 * dw6x;
-    let t81 = s7 * dw6z;
-    let t82 = c7 * dw6z - s7 * dw6x;
-    let t83 = c7 * t76;
-    let t84 = s7 * t77;
-    let a7x = t83 + t84;
-    let a7y = c7 * t77 - s7 * t76;
+    let t75 = c7 * dw6x;
+    let t76 = s7 * dw6z;
+    let t77 = c7 * dw6z - s7 * dw6x;
+    let t78 = c7 * t71;
+    let t79 = s7 * t72;
+    let a7x = t78 + t79;
+    let a7y = c7 * t72 - s7 * t71;
     let w7z = qd[6] - w6y;
-    let dw7x = t80 + t81 + qd[6] * w7y;
-    let dw7y = t82 - qd[6] * w7x;
+    let dw7x = t75 + t76 + qd[6] * w7y;
+    let dw7y = t77 - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t85 = w7x * w7x;
-    let t86 = w7y * w7y;
-    let t87 = w7z * w7z;
-    let t88 = w7x * w7y;
-    let u7_12 = t88 - dw7z;
-    let t89 = w7x * w7z;
-    let u7_13 = dw7y + t89;
-    let u7_21 = dw7z + t88;
-    let t90 = w7y * w7z;
-    let u7_23 = t90 - dw7x;
-    let u7_31 = t89 - dw7y;
-    let u7_32 = dw7x + t90;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t86 + t87)
+    let t80 = w7x * w7x;
+    let t81 = w7y * w7y;
+    let t82 = w7z * w7z;
+    let t83 = w7x * w7y;
+    let u7_12 = t83 - dw7z;
+    let t84 = w7x * w7z;
+    let u7_13 = dw7y + t84;
+    let u7_21 = dw7z + t83;
+    let t85 = w7y * w7z;
+    let u7_23 = t85 - dw7x;
+    let u7_31 = t84 - dw7y;
+    let u7_32 = dw7x + t85;
+    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t81 + t82)
         + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
     let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t85 + t87) + 0.100_485_281_148_655_79 * u7_23;
+        - 0.001_360_354_417_161_229_6 * (t80 + t82) + 0.100_485_281_148_655_79 * u7_23;
     let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t85 + t86);
+        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t80 + t81);
     let f7x = 1.495_522 * ac7x;
     let f7y = 1.495_522 * ac7y;
     let f7z = 1.495_522 * ac7z;
@@ -3978,74 +3973,74 @@ pub fn inverse_dynamics_derivatives(
         - 0.002_573_605_371_338_202 * ac7z;
     let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
         - 0.002_034_439_958_661_796_5 * ac7x;
-    let t91 = c7 * f7x - s7 * f7y;
-    let t92 = s7 * f7x;
-    let t93 = c7 * f7y;
-    let t94 = t92 + t93;
-    let t95 = c7 * n7x - s7 * n7y;
-    let t96 = s7 * n7x;
-    let t97 = c7 * n7y;
-    let ac6x = a6x - 0.060_149 * t72 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t69 + t71) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t69 + t70);
+    let t86 = c7 * f7x - s7 * f7y;
+    let t87 = s7 * f7x;
+    let t88 = c7 * f7y;
+    let t89 = t87 + t88;
+    let t90 = c7 * n7x - s7 * n7y;
+    let t91 = s7 * n7x;
+    let t92 = c7 * n7y;
+    let ac6x = a6x - 0.060_149 * t67 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t64 + t66) - 0.010_517 * u6_23;
+    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t64 + t65);
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = t91 + 1.666_555 * ac6x;
+    let f6x = t86 + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t94 + 1.666_555 * ac6z;
-    let n6x = t95 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
+    let f6z = t89 + 1.666_555 * ac6z;
+    let n6x = t90 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
         - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t94 + idw6y + w6z * iw6x - w6x * iw6z
+    let n6y = -n7z - 0.088 * t89 + idw6y + w6z * iw6x - w6x * iw6z
         - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = t96 + t97 - 0.131_605_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
+    let n6z = t91 + t92 - 0.131_605_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t98 = c6 * f6x - s6 * f6y;
-    let t99 = s6 * f6x;
-    let t100 = c6 * f6y;
-    let t101 = c6 * n6x - s6 * n6y;
-    let t102 = s6 * n6x;
-    let t103 = c6 * n6y;
-    let t104 = w5x * w5x;
-    let t105 = w5y * w5y;
-    let t106 = w5z * w5z;
-    let t107 = w5x * w5y;
-    let u5_12 = t107 - dw5z;
-    let t108 = w5x * w5z;
-    let u5_13 = dw5y + t108;
-    let u5_21 = dw5z + t107;
-    let t109 = w5y * w5z;
-    let u5_23 = t109 - dw5x;
-    let u5_31 = t108 - dw5y;
-    let u5_32 = dw5x + t109;
-    let ac5x = a5x + 0.011_953 * (t105 + t106) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t104 + t106) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t104 + t105);
+    let t93 = c6 * f6x - s6 * f6y;
+    let t94 = s6 * f6x;
+    let t95 = c6 * f6y;
+    let t96 = c6 * n6x - s6 * n6y;
+    let t97 = s6 * n6x;
+    let t98 = c6 * n6y;
+    let t99 = w5x * w5x;
+    let t100 = w5y * w5y;
+    let t101 = w5z * w5z;
+    let t102 = w5x * w5y;
+    let u5_12 = t102 - dw5z;
+    let t103 = w5x * w5z;
+    let u5_13 = dw5y + t103;
+    let u5_21 = dw5z + t102;
+    let t104 = w5y * w5z;
+    let u5_23 = t104 - dw5x;
+    let u5_31 = t103 - dw5y;
+    let u5_32 = dw5x + t104;
+    let ac5x = a5x + 0.011_953 * (t100 + t101) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
+    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t99 + t101) - 0.038_437 * u5_23;
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t99 + t100);
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t98 + 1.225_946 * ac5x;
+    let f5x = t93 + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = t99 + t100 + 1.225_946 * ac5z;
-    let n5x = t101 + idw5x + w5y * iw5z - w5z * iw5y + 0.050_343_472_49 * ac5z
+    let f5z = t94 + t95 + 1.225_946 * ac5z;
+    let n5x = t96 + idw5x + w5y * iw5z - w5z * iw5y + 0.050_343_472_49 * ac5z
         + 0.047_121_686_402 * ac5y;
     let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
         - 0.047_121_686_402 * ac5x - n6z;
-    let n5z = t102 + t103 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
+    let n5z = t97 + t98 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
         - 0.050_343_472_49 * ac5x;
-    let t110 = c5 * f5x - s5 * f5y;
-    let t111 = s5 * f5x;
-    let t112 = c5 * f5y;
-    let t113 = t111 + t112;
-    let t114 = c5 * n5x - s5 * n5y;
-    let t115 = s5 * n5x;
-    let t116 = c5 * n5y;
+    let t105 = c5 * f5x - s5 * f5y;
+    let t106 = s5 * f5x;
+    let t107 = c5 * f5y;
+    let t108 = t106 + t107;
+    let t109 = c5 * n5x - s5 * n5y;
+    let t110 = s5 * n5x;
+    let t111 = c5 * n5y;
     let ac4x = a4x + 0.05317 * t43 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
     let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t46 + 0.027_454 * u4_23;
     let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t40 + t41);
@@ -4055,21 +4050,21 @@ pub fn inverse_dynamics_derivatives(
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t110 + 3.587_895 * ac4x;
+    let f4x = t105 + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t113;
-    let n4x = t114 - 0.384 * t113 + idw4x + w4y * iw4z - w4z * iw4y
+    let f4z = 3.587_895 * ac4z - t108;
+    let n4x = t109 - 0.384 * t108 + idw4x + w4y * iw4z - w4z * iw4y
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t113 + idw4y + w4z * iw4x - w4x * iw4z
+    let n4y = n5z - 0.0825 * t108 + idw4y + w4z * iw4x - w4x * iw4z
         + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t110 - (t115 + t116) + idw4z + w4x * iw4y
+    let n4z = -0.0825 * f5z - 0.384 * t105 - (t110 + t111) + idw4z + w4x * iw4y
         - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t117 = c4 * f4x - s4 * f4y;
-    let t118 = s4 * f4x;
-    let t119 = c4 * f4y;
-    let t120 = c4 * n4x - s4 * n4y;
-    let t121 = s4 * n4x;
-    let t122 = c4 * n4y;
+    let t112 = c4 * f4x - s4 * f4y;
+    let t113 = s4 * f4x;
+    let t114 = c4 * f4y;
+    let t115 = c4 * n4x - s4 * n4y;
+    let t116 = s4 * n4x;
+    let t117 = c4 * n4y;
     let ac3x = a3x - 0.027_518 * t27 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
     let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t24 + t26) - 0.066_502 * u3_23;
     let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t24 + t25);
@@ -4079,576 +4074,599 @@ pub fn inverse_dynamics_derivatives(
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = t117 + 3.228_604 * ac3x;
+    let f3x = t112 + 3.228_604 * ac3x;
     let f3y = 3.228_604 * ac3y - f4z;
-    let n3x = t120 + idw3x + w3y * iw3z - w3z * iw3y + 0.126_729_164_208 * ac3z
+    let n3x = t115 + idw3x + w3y * iw3z - w3z * iw3y + 0.126_729_164_208 * ac3z
         + 0.214_708_623_208 * ac3y;
-    let n3y = -n4z - 0.0825 * (t118 + t119) + idw3y + w3z * iw3x - w3x * iw3z
+    let n3y = -n4z - 0.0825 * (t113 + t114) + idw3y + w3z * iw3x - w3x * iw3z
         - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-    let n3z = t121 + t122 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+    let n3z = t116 + t117 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t123 = s3 * f3x;
-    let t124 = c3 * f3y;
-    let t125 = c3 * n3x - s3 * n3y;
-    let t126 = s3 * n3x;
-    let t127 = c3 * n3y;
+    let t118 = c3 * f3x - s3 * f3y;
+    let t119 = s3 * f3x;
+    let t120 = c3 * f3y;
+    let t121 = c3 * n3x - s3 * n3y;
     let ac2x = a2x + 0.003_141 * (t7 + t8) - 0.02872 * u2_12 + 0.003_495 * u2_13;
     let ac2y = a2y + 0.02872 * t10 - 0.003_141 * u2_21 + 0.003_495 * u2_23;
     let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t6 + t7);
-    let t128 = -0.003_925 * dw2y;
-    let idw2x = 0.007_962 * dw2x + t128 + 0.010_254 * qdd[1];
+    let t122 = -0.003_925 * dw2y;
+    let idw2x = 0.007_962 * dw2x + t122 + 0.010_254 * qdd[1];
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let t129 = 0.003_925 * t2;
-    let iw2x = t129 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let t130 = 0.003_925 * t1;
-    let iw2y = t130 - 0.02811 * t2 + 0.000_704 * qd[1];
+    let t123 = 0.003_925 * t2;
+    let iw2x = t123 - 0.007_962 * t1 + 0.010_254 * qd[1];
+    let t124 = 0.003_925 * t1;
+    let iw2y = t124 - 0.02811 * t2 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let t131 = t2 * iw2z;
-    let t132 = t1 * iw2z;
-    let n2x = t125 - 0.316 * (t123 + t124) + idw2x - t131 - qd[1] * iw2y
+    let t125 = t2 * iw2z;
+    let t126 = t1 * iw2z;
+    let n2x = t121 - 0.316 * (t119 + t120) + idw2x - t125 - qd[1] * iw2y
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t132 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y = idw2y + qd[1] * iw2x + t126 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - n3z;
-    let t133 = 0.002_573_605_371_338_202 * c7;
-    let t134 = 0.002_034_439_958_661_796_5 * s7;
-    let hr7x = t133 - t134;
-    let t135 = 0.002_573_605_371_338_202 * s7;
-    let t136 = 0.002_034_439_958_661_796_5 * c7;
-    let hr7z = t135 + t136;
-    let t137 = 0.000_391_391_281_684_248_1 * s7;
-    let t138 = 0.031_633_343_190_949_584 * c7 - t137;
-    let t139 = 0.000_391_391_281_684_248_1 * c7;
-    let t140 = t139 - 0.029_212_399_412_428_362 * s7;
-    let t141 = 0.000_965_305_169_919_111_6 * c7;
-    let t142 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t142 - t141;
-    let t143 = 0.031_633_343_190_949_584 * s7;
-    let t144 = t139 + t143;
-    let t145 = 0.029_212_399_412_428_362 * c7;
-    let t146 = t137 + t145;
-    let t147 = 0.000_965_305_169_919_111_6 * s7;
-    let t148 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t147 - t148;
-    let t149 = c7 * t138;
-    let t150 = s7 * t140;
-    let ir7_11 = t149 - t150;
-    let t151 = s7 * t138;
-    let t152 = c7 * t140;
-    let ir7_13 = t151 + t152;
-    let dir7_23_dq7 = t141 - t142;
-    let ir7_23 = t147 + t148;
-    let t153 = c7 * t144;
-    let t154 = -s7 * t146;
-    let t155 = s7 * t144;
-    let t156 = c7 * t146;
-    let ir7_33 = t155 + t156;
-    let t157 = -0.088 * hr7z;
-    let t158 = 0.176 * hr7x;
+    let t127 = c2 * n2x - s2 * n2y;
+    let t128 = 0.002_573_605_371_338_202 * c7;
+    let t129 = 0.002_034_439_958_661_796_5 * s7;
+    let hr7x = t128 - t129;
+    let t130 = 0.002_573_605_371_338_202 * s7;
+    let t131 = 0.002_034_439_958_661_796_5 * c7;
+    let hr7z = t130 + t131;
+    let t132 = 0.000_391_391_281_684_248_1 * s7;
+    let t133 = 0.031_633_343_190_949_584 * c7 - t132;
+    let t134 = 0.000_391_391_281_684_248_1 * c7;
+    let t135 = t134 - 0.029_212_399_412_428_362 * s7;
+    let t136 = 0.000_965_305_169_919_111_6 * c7;
+    let t137 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t137 - t136;
+    let t138 = 0.031_633_343_190_949_584 * s7;
+    let t139 = t134 + t138;
+    let t140 = 0.029_212_399_412_428_362 * c7;
+    let t141 = t132 + t140;
+    let t142 = 0.000_965_305_169_919_111_6 * s7;
+    let t143 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t142 - t143;
+    let t144 = c7 * t133;
+    let t145 = s7 * t135;
+    let ir7_11 = t144 - t145;
+    let t146 = s7 * t133;
+    let t147 = c7 * t135;
+    let ir7_13 = t146 + t147;
+    let dir7_23_dq7 = t136 - t137;
+    let ir7_23 = t142 + t143;
+    let t148 = c7 * t139;
+    let t149 = -s7 * t141;
+    let t150 = s7 * t139;
+    let t151 = c7 * t141;
+    let ir7_33 = t150 + t151;
+    let t152 = -0.088 * hr7z;
+    let t153 = 0.176 * hr7x;
     let hc6x = hr7x + 0.231_847_552_695_000_01;
     let hc6z = hr7z - 0.017_527_158_935_000_002;
     let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
     let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t157 - 0.000_103_758_917_218_684_92;
-    let t159 = dir7_23_dq7 + 0.014_748_570_382_675_316;
-    let ic6_22 = t158 + 0.028_833_240_468_467_893;
+    let ic6_13 = ir7_13 + t152 - 0.000_103_758_917_218_684_92;
+    let t154 = dir7_23_dq7 + 0.014_748_570_382_675_316;
+    let ic6_22 = t153 + 0.028_833_240_468_467_893;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t160 = t153 + t154 + t157 - 0.000_103_758_917_218_684_92;
-    let t161 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t158 + 0.023_375_882_598_238_95;
-    let t162 = c6 * hc6x;
-    let t163 = 0.173_804_705_569_000_02 * s6;
-    let hr6x = t162 + t163;
-    let t164 = s6 * hc6x;
-    let t165 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t164 - t165;
-    let t166 = c6 * ic6_11 - s6 * t159;
-    let t167 = c6 * ic6_12 - s6 * ic6_22;
+    let t155 = t148 + t149 + t152 - 0.000_103_758_917_218_684_92;
+    let t156 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t153 + 0.023_375_882_598_238_95;
+    let t157 = c6 * hc6x;
+    let t158 = 0.173_804_705_569_000_02 * s6;
+    let hr6x = t157 + t158;
+    let t159 = s6 * hc6x;
+    let t160 = 0.173_804_705_569_000_02 * c6;
+    let hr6z = t159 - t160;
+    let t161 = c6 * ic6_11 - s6 * t154;
+    let t162 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t168 = s6 * ic6_11;
-    let t169 = c6 * t159;
-    let t170 = t168 + t169;
-    let t171 = s6 * ic6_12;
-    let t172 = c6 * ic6_22;
-    let t173 = t171 + t172;
-    let t174 = s6 * ic6_13;
-    let t175 = c6 * ic6_23;
-    let m56 = t174 + t175;
-    let t176 = c6 * t166;
-    let t177 = s6 * t167;
-    let ir6_11 = t176 - t177;
-    let t178 = s6 * t166;
-    let t179 = c6 * t167;
-    let ir6_13 = t178 + t179;
-    let dir6_23_dq6 = s6 * t161 - c6 * t160;
-    let t180 = s6 * t160;
-    let t181 = c6 * t161;
-    let ir6_23 = -t180 - t181;
-    let t182 = c6 * t170;
-    let t183 = -s6 * t173;
-    let t184 = s6 * t170;
-    let t185 = c6 * t173;
-    let ir6_33 = t184 + t185;
+    let t163 = s6 * ic6_11;
+    let t164 = c6 * t154;
+    let t165 = t163 + t164;
+    let t166 = s6 * ic6_12;
+    let t167 = c6 * ic6_22;
+    let t168 = t166 + t167;
+    let t169 = s6 * ic6_13;
+    let t170 = c6 * ic6_23;
+    let m56 = t169 + t170;
+    let t171 = c6 * t161;
+    let t172 = s6 * t162;
+    let ir6_11 = t171 - t172;
+    let t173 = s6 * t161;
+    let t174 = c6 * t162;
+    let ir6_13 = t173 + t174;
+    let dir6_23_dq6 = s6 * t156 - c6 * t155;
+    let t175 = s6 * t155;
+    let t176 = c6 * t156;
+    let ir6_23 = -t175 - t176;
+    let t177 = c6 * t165;
+    let t178 = -s6 * t168;
+    let t179 = s6 * t165;
+    let t180 = c6 * t168;
+    let ir6_33 = t179 + t180;
     let hc5x = hr6x - 0.014_653_732_538;
     let hc5y = 0.050_343_472_49 - hc6z;
     let hc5z = hr6z - 0.047_121_686_402;
     let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t186 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let t181 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
     let ic5_22 = m66 + 0.031_460_372_325_260_39;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t187 = t182 + t183 - 0.004_600_245_517_563_105;
-    let t188 = 0.002_164_052_052_098_129_7 - m56;
+    let t182 = t177 + t178 - 0.004_600_245_517_563_105;
+    let t183 = 0.002_164_052_052_098_129_7 - m56;
     let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t189 = c5 * hc5x;
-    let t190 = s5 * hc5y;
-    let hr5x = t189 - t190;
-    let t191 = s5 * hc5x;
-    let t192 = c5 * hc5y;
-    let hr5z = -t191 - t192;
-    let t193 = c5 * ic5_11;
-    let t194 = s5 * t186;
-    let t195 = t193 - t194;
-    let t196 = c5 * ic5_12;
-    let t197 = s5 * ic5_22;
-    let t198 = t196 - t197;
-    let t199 = c5 * ic5_13;
-    let t200 = s5 * ic5_23;
-    let ir5_12 = t199 - t200;
-    let t201 = -s5 * ic5_11 - c5 * t186;
-    let t202 = -s5 * ic5_12 - c5 * ic5_22;
+    let t184 = c5 * hc5x;
+    let t185 = s5 * hc5y;
+    let hr5x = t184 - t185;
+    let t186 = s5 * hc5x;
+    let t187 = c5 * hc5y;
+    let hr5z = -t186 - t187;
+    let t188 = c5 * ic5_11;
+    let t189 = s5 * t181;
+    let t190 = t188 - t189;
+    let t191 = c5 * ic5_12;
+    let t192 = s5 * ic5_22;
+    let t193 = t191 - t192;
+    let t194 = c5 * ic5_13;
+    let t195 = s5 * ic5_23;
+    let ir5_12 = t194 - t195;
+    let t196 = -s5 * ic5_11 - c5 * t181;
+    let t197 = -s5 * ic5_12 - c5 * ic5_22;
     let dir5_12_dq5 = -s5 * ic5_13 - c5 * ic5_23;
-    let t203 = c5 * t195;
-    let t204 = -s5 * t198;
-    let ir5_11 = t203 + t204;
-    let t205 = -s5 * t195;
-    let t206 = c5 * t198;
-    let ir5_13 = t205 - t206;
-    let t207 = c5 * t187;
-    let t208 = s5 * t188;
-    let ir5_23 = -s5 * t187 - c5 * t188;
-    let t209 = c5 * t201;
-    let t210 = s5 * t202;
-    let t211 = s5 * t201;
-    let t212 = c5 * t202;
-    let ir5_33 = -t211 - t212;
-    let t213 = 0.768 * hc5z;
-    let t214 = 0.0825 * hc5z;
-    let t215 = -0.384 * hr5x;
-    let t216 = 0.0825 * hr5z;
-    let t217 = -0.165 * hr5x;
-    let t218 = -0.384 * hr5z;
-    let t219 = ir5_23 + t218;
-    let m45 = dir5_12_dq5 + t218;
+    let t198 = c5 * t190;
+    let t199 = -s5 * t193;
+    let ir5_11 = t198 + t199;
+    let t200 = -s5 * t190;
+    let t201 = c5 * t193;
+    let ir5_13 = t200 - t201;
+    let t202 = c5 * t182;
+    let t203 = s5 * t183;
+    let ir5_23 = -s5 * t182 - c5 * t183;
+    let t204 = c5 * t196;
+    let t205 = s5 * t197;
+    let t206 = s5 * t196;
+    let t207 = c5 * t197;
+    let ir5_33 = -t206 - t207;
+    let t208 = 0.768 * hc5z;
+    let t209 = 0.0825 * hc5z;
+    let t210 = -0.384 * hr5x;
+    let t211 = 0.0825 * hr5z;
+    let t212 = -0.165 * hr5x;
+    let t213 = -0.384 * hr5z;
+    let t214 = ir5_23 + t213;
+    let m45 = dir5_12_dq5 + t213;
     let hc4x = hr5x - 0.552_780_274_650_000_1;
     let hc4y = hc5z + 2.059_645_240_005_000_5;
     let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t213 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t214 + t215 + 0.166_728_411_813_625_88;
-    let ic4_13 = ir5_13 + t216 + 0.003_905_355_026_276_100_3;
-    let t220 = t207 - t208 + t214 + t215 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t217 + 0.062_265_411_968_201_33;
-    let ic4_23 = t219 - 0.001_644_487_577_369_270_5;
-    let t221 = t209 - t210 + t216 + 0.003_905_355_026_276_100_3;
-    let t222 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t213 + t217 + 0.754_492_450_084_289_7;
-    let t223 = c4 * hc4x;
-    let t224 = s4 * hc4y;
-    let hr4x = t223 - t224;
-    let t225 = s4 * hc4x;
-    let t226 = c4 * hc4y;
-    let hr4z = t225 + t226;
-    let t227 = c4 * ic4_11 - s4 * t220;
-    let t228 = c4 * ic4_12 - s4 * ic4_22;
+    let ic4_11 = ir5_11 + t208 + 0.714_717_589_738_86;
+    let ic4_12 = ir5_12 + t209 + t210 + 0.166_728_411_813_625_88;
+    let ic4_13 = ir5_13 + t211 + 0.003_905_355_026_276_100_3;
+    let t215 = t202 - t203 + t209 + t210 + 0.166_728_411_813_625_88;
+    let ic4_22 = m55 + t212 + 0.062_265_411_968_201_33;
+    let ic4_23 = t214 - 0.001_644_487_577_369_270_5;
+    let t216 = t204 - t205 + t211 + 0.003_905_355_026_276_100_3;
+    let t217 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t208 + t212 + 0.754_492_450_084_289_7;
+    let t218 = c4 * hc4x;
+    let t219 = s4 * hc4y;
+    let hr4x = t218 - t219;
+    let t220 = s4 * hc4x;
+    let t221 = c4 * hc4y;
+    let hr4z = t220 + t221;
+    let t222 = c4 * ic4_11 - s4 * t215;
+    let t223 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t229 = s4 * ic4_11;
-    let t230 = c4 * t220;
-    let t231 = t229 + t230;
-    let t232 = s4 * ic4_12;
-    let t233 = c4 * ic4_22;
-    let t234 = t232 + t233;
-    let t235 = s4 * ic4_13;
-    let t236 = c4 * ic4_23;
-    let m34 = t235 + t236;
-    let t237 = c4 * t227;
-    let t238 = s4 * t228;
-    let ir4_11 = t237 - t238;
-    let t239 = s4 * t227;
-    let t240 = c4 * t228;
-    let ir4_13 = t239 + t240;
-    let dir4_23_dq4 = s4 * t222 - c4 * t221;
-    let t241 = s4 * t221;
-    let t242 = c4 * t222;
-    let ir4_23 = -t241 - t242;
-    let t243 = c4 * t231;
-    let t244 = -s4 * t234;
-    let t245 = s4 * t231;
-    let t246 = c4 * t234;
-    let ir4_33 = t245 + t246;
-    let t247 = 0.0825 * hc4z;
-    let t248 = -0.0825 * hr4z;
-    let t249 = 0.165 * hr4x;
+    let t224 = s4 * ic4_11;
+    let t225 = c4 * t215;
+    let t226 = t224 + t225;
+    let t227 = s4 * ic4_12;
+    let t228 = c4 * ic4_22;
+    let t229 = t227 + t228;
+    let t230 = s4 * ic4_13;
+    let t231 = c4 * ic4_23;
+    let m34 = t230 + t231;
+    let t232 = c4 * t222;
+    let t233 = s4 * t223;
+    let ir4_11 = t232 - t233;
+    let t234 = s4 * t222;
+    let t235 = c4 * t223;
+    let ir4_13 = t234 + t235;
+    let dir4_23_dq4 = s4 * t217 - c4 * t216;
+    let t236 = s4 * t216;
+    let t237 = c4 * t217;
+    let ir4_23 = -t236 - t237;
+    let t238 = c4 * t226;
+    let t239 = -s4 * t229;
+    let t240 = s4 * t226;
+    let t241 = c4 * t229;
+    let ir4_33 = t240 + t241;
+    let t242 = 0.0825 * hc4z;
+    let t243 = -0.0825 * hr4z;
+    let t244 = 0.165 * hr4x;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
     let hc3y = 0.126_729_164_208 - hc4z;
     let hc3z = hr4z - 0.214_708_623_208;
     let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t247 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t248 - 0.005_487_648_106_562_256;
-    let t250 = dir4_23_dq4 + t247 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t249 + 0.107_164_473_887_106_12;
+    let ic3_12 = t242 - n4at3x - 0.008_248_333_140_675_744;
+    let ic3_13 = ir4_13 + t243 - 0.005_487_648_106_562_256;
+    let t245 = dir4_23_dq4 + t242 - 0.008_248_333_140_675_744;
+    let ic3_22 = m44 + t244 + 0.107_164_473_887_106_12;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t251 = t243 + t244 + t248 - 0.005_487_648_106_562_256;
-    let t252 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t249 + 0.072_535_294_180_020_12;
-    let t253 = c3 * hc3x;
-    let t254 = s3 * hc3y;
-    let hr3x = t253 - t254;
-    let t255 = s3 * hc3x;
-    let t256 = c3 * hc3y;
-    let hr3z = t255 + t256;
-    let t257 = c3 * ic3_11 - s3 * t250;
-    let t258 = c3 * ic3_12 - s3 * ic3_22;
+    let t246 = t238 + t239 + t243 - 0.005_487_648_106_562_256;
+    let t247 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t244 + 0.072_535_294_180_020_12;
+    let t248 = c3 * hc3x;
+    let t249 = s3 * hc3y;
+    let hr3x = t248 - t249;
+    let t250 = s3 * hc3x;
+    let t251 = c3 * hc3y;
+    let hr3z = t250 + t251;
+    let t252 = c3 * ic3_11 - s3 * t245;
+    let t253 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let t259 = s3 * ic3_11;
-    let t260 = c3 * t250;
-    let t261 = s3 * ic3_12;
-    let t262 = c3 * ic3_22;
-    let t263 = c3 * t257;
-    let t264 = -s3 * t258;
-    let ir3_11 = t263 + t264;
-    let t265 = s3 * t257;
-    let t266 = c3 * t258;
-    let ir3_13 = t265 + t266;
-    let dir3_23_dq3 = s3 * t252 - c3 * t251;
-    let t267 = s3 * t251;
-    let t268 = c3 * t252;
-    let ir3_23 = -t267 - t268;
-    let t269 = 0.316 * hr3x;
-    let dic2_23_dq3 = dir3_23_dq3 + t269;
+    let t254 = s3 * ic3_11;
+    let t255 = c3 * t245;
+    let t256 = s3 * ic3_12;
+    let t257 = c3 * ic3_22;
+    let t258 = c3 * t252;
+    let t259 = -s3 * t253;
+    let ir3_11 = t258 + t259;
+    let t260 = s3 * t252;
+    let t261 = c3 * t253;
+    let ir3_13 = t260 + t261;
+    let dir3_23_dq3 = s3 * t247 - c3 * t246;
+    let t262 = s3 * t246;
+    let t263 = c3 * t247;
+    let ir3_23 = -t262 - t263;
+    let t264 = 0.316 * hr3x;
+    let dic2_23_dq3 = dir3_23_dq3 + t264;
     let ic2_11 = ir3_11 + 0.632 * hc3z + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t269 - 0.003_983_358_883_935_52;
+    let ic2_12 = ir3_12 + t264 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t270 = dic2_23_dq3 - 0.003_983_358_883_935_52;
+    let t265 = dic2_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let f3at2x = -t255 - t256;
-    let t271 = 0.316 * f3at2x;
-    let n3at2x = -ir3_12 - t269;
-    let f4at3x = -t225 - t226;
-    let t272 = -0.0825 * hr4x;
-    let n4at3y = t272 - m44;
+    let f3at2x = -t250 - t251;
+    let t266 = 0.316 * f3at2x;
+    let n3at2x = -ir3_12 - t264;
+    let f4at3x = -t220 - t221;
+    let t267 = -0.0825 * hr4x;
+    let n4at3y = t267 - m44;
     let f4at2x = c3 * f4at3x;
     let f4at2z = s3 * f4at3x;
-    let t273 = c3 * n4at3x;
-    let t274 = 0.316 * f4at2z;
-    let t275 = 0.316 * f4at2x;
-    let n4at2x = t273 - s3 * n4at3y - t274;
-    let f5at4z = t190 - t189;
-    let t276 = 0.384 * f5at4z;
-    let t277 = 0.0825 * f5at4z;
-    let n5at4x = ir5_12 + t276;
-    let n5at4y = m55 + t277;
+    let t268 = c3 * n4at3x;
+    let t269 = 0.316 * f4at2z;
+    let t270 = 0.316 * f4at2x;
+    let n4at2x = t268 - s3 * n4at3y - t269;
+    let f5at4z = t185 - t184;
+    let t271 = 0.384 * f5at4z;
+    let t272 = 0.0825 * f5at4z;
+    let n5at4x = ir5_12 + t271;
+    let n5at4y = m55 + t272;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * n5at4x - s4 * n5at4y;
-    let t278 = s4 * n5at4x;
-    let t279 = c4 * n5at4y;
-    let t280 = -0.0825 * f5at3z;
-    let n5at3y = t280 - m45;
-    let m35 = t278 + t279 - t277;
+    let t273 = s4 * n5at4x;
+    let t274 = c4 * n5at4y;
+    let t275 = -0.0825 * f5at3z;
+    let n5at3y = t275 - m45;
+    let m35 = t273 + t274 - t272;
     let f5at2x = c3 * f5at3x + s3 * f5at4z;
-    let t281 = s3 * f5at3x;
-    let t282 = c3 * f5at4z;
-    let f5at2z = t281 - t282;
-    let t283 = c3 * n5at3x - s3 * n5at3y;
-    let t284 = 0.316 * f5at2z;
-    let t285 = 0.316 * f5at2x;
-    let n5at2x = t283 - t284;
-    let f6at5x = t165 - t164;
+    let t276 = s3 * f5at3x;
+    let t277 = c3 * f5at4z;
+    let f5at2z = t276 - t277;
+    let t278 = c3 * n5at3x - s3 * n5at3y;
+    let t279 = 0.316 * f5at2z;
+    let t280 = 0.316 * f5at2x;
+    let n5at2x = t278 - t279;
+    let f6at5x = t160 - t159;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t286 = c5 * n6at5x;
-    let t287 = s5 * m66;
-    let t288 = s5 * n6at5x;
-    let t289 = c5 * m66 - t288;
-    let t290 = 0.384 * f6at3y;
-    let t291 = 0.0825 * f6at3y;
-    let t292 = 0.0825 * hr6x;
-    let t293 = -0.384 * f6at4x;
-    let n6at4x = t286 + t287 - t290;
-    let n6at4y = m56 - t291;
-    let m46 = t289 + t293 - t292;
+    let t281 = c5 * n6at5x;
+    let t282 = s5 * m66;
+    let t283 = s5 * n6at5x;
+    let t284 = c5 * m66 - t283;
+    let t285 = 0.384 * f6at3y;
+    let t286 = 0.0825 * f6at3y;
+    let t287 = 0.0825 * hr6x;
+    let t288 = -0.384 * f6at4x;
+    let n6at4x = t281 + t282 - t285;
+    let n6at4y = m56 - t286;
+    let m46 = t284 + t288 - t287;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t294 = s4 * f6at4x;
-    let t295 = c4 * hr6x;
-    let f6at3z = t294 + t295;
+    let t289 = s4 * f6at4x;
+    let t290 = c4 * hr6x;
+    let f6at3z = t289 + t290;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
-    let t296 = s4 * n6at4x;
-    let t297 = c4 * n6at4y;
-    let t298 = -0.0825 * f6at3z;
-    let n6at3y = t298 - m46;
-    let m36 = t291 + t296 + t297;
+    let t291 = s4 * n6at4x;
+    let t292 = c4 * n6at4y;
+    let t293 = -0.0825 * f6at3z;
+    let n6at3y = t293 - m46;
+    let m36 = t286 + t291 + t292;
     let f6at2x = c3 * f6at3x - s3 * f6at3y;
-    let t299 = s3 * f6at3x;
-    let t300 = c3 * f6at3y;
-    let f6at2z = t299 + t300;
-    let t301 = c3 * n6at3x - s3 * n6at3y;
-    let t302 = 0.316 * f6at2z;
-    let t303 = 0.316 * f6at2x;
-    let n6at2x = t301 - t302;
-    let f7at6x = -t135 - t136;
-    let t304 = -0.088 * hr7x;
-    let n7at6y = t304 - 0.006_684_151_967_360_946;
+    let t294 = s3 * f6at3x;
+    let t295 = c3 * f6at3y;
+    let f6at2z = t294 + t295;
+    let t296 = c3 * n6at3x - s3 * n6at3y;
+    let t297 = 0.316 * f6at2z;
+    let t298 = 0.316 * f6at2x;
+    let n6at2x = t296 - t297;
+    let f7at6x = -t130 - t131;
+    let t299 = -0.088 * hr7x;
+    let n7at6y = t299 - 0.006_684_151_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t305 = c6 * n7at6x;
-    let n7at5x = t305 - s6 * n7at6y;
-    let t306 = s6 * n7at6x;
-    let t307 = c6 * n7at6y;
-    let m57 = t306 + t307;
-    let t308 = c5 * f7at5x;
-    let t309 = s5 * hr7x;
-    let f7at4x = t308 + t309;
+    let t300 = c6 * n7at6x;
+    let n7at5x = t300 - s6 * n7at6y;
+    let t301 = s6 * n7at6x;
+    let t302 = c6 * n7at6y;
+    let m57 = t301 + t302;
+    let t303 = c5 * f7at5x;
+    let t304 = s5 * hr7x;
+    let f7at4x = t303 + t304;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t310 = c5 * n7at5x;
-    let t311 = s5 * m67;
-    let t312 = c5 * m67 - s5 * n7at5x;
-    let t313 = 0.384 * f7at4z;
-    let t314 = 0.0825 * f7at4z;
-    let t315 = 0.0825 * f7at5z;
-    let t316 = -0.384 * f7at4x;
-    let n7at4x = t310 + t311 + t313;
-    let n7at4y = m57 + t314;
-    let m47 = t312 + t316 - t315;
+    let t305 = c5 * n7at5x;
+    let t306 = s5 * m67;
+    let t307 = c5 * m67 - s5 * n7at5x;
+    let t308 = 0.384 * f7at4z;
+    let t309 = 0.0825 * f7at4z;
+    let t310 = 0.0825 * f7at5z;
+    let t311 = -0.384 * f7at4x;
+    let n7at4x = t305 + t306 + t308;
+    let n7at4y = m57 + t309;
+    let m47 = t307 + t311 - t310;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t317 = s4 * f7at4x;
-    let t318 = c4 * f7at5z;
-    let f7at3z = t317 + t318;
+    let t312 = s4 * f7at4x;
+    let t313 = c4 * f7at5z;
+    let f7at3z = t312 + t313;
     let n7at3x = c4 * n7at4x - s4 * n7at4y;
-    let t319 = s4 * n7at4x;
-    let t320 = c4 * n7at4y;
-    let t321 = -0.0825 * f7at3z;
-    let n7at3y = t321 - m47;
-    let m37 = t319 + t320 - t314;
+    let t314 = s4 * n7at4x;
+    let t315 = c4 * n7at4y;
+    let t316 = -0.0825 * f7at3z;
+    let n7at3y = t316 - m47;
+    let m37 = t314 + t315 - t309;
     let f7at2x = c3 * f7at3x + s3 * f7at4z;
-    let t322 = s3 * f7at3x;
-    let t323 = c3 * f7at4z;
-    let f7at2z = t322 - t323;
-    let t324 = c3 * n7at3x - s3 * n7at3y;
-    let t325 = 0.316 * f7at2z;
-    let t326 = 0.316 * f7at2x;
-    let n7at2x = t324 - t325;
-    let t327 = t3 + t4;
-    let t328 = t7 - t6;
-    let t329 = t5 + dw2y;
-    let t330 = a2y - 0.316 * t328;
-    let t331 = 0.632 * t9 - a2x;
-    let t332 = 0.316 * t329;
-    let t333 = c3 * t2;
-    let t334 = s3 * t2;
-    let t335 = t13 - t14;
-    let t336 = c3 * dw2y;
-    let t337 = s3 * dw2y;
-    let t338 = c3 * t330;
-    let t339 = s3 * t332;
-    let t340 = s3 * t330;
-    let t341 = c3 * t332;
-    let t344 = 2.0 * t1 * w3z;
-    let t348 = t1 * w3x;
-    let t350 = t1 * w3y;
-    let t354 = s4 * t1;
-    let t355 = c4 * t1;
-    let t356 = s4 * t327;
-    let t357 = c4 * t327;
-    let t392 = 0.011_396 * t327;
-    let t393 = 0.012_805 * t327;
-    let t394 = 0.01083 * t327;
-    let t395 = 0.011_396 * t1;
-    let t396 = 0.012_805 * t1;
-    let t397 = 0.01083 * t1;
-    let t398 = t1 * iw3y;
-    let t399 = t1 * iw3x;
-    let t400 = c3 * f3x - s3 * f3y;
-    let t401 = a2y + 0.003_495 * (t327 - t4) - 0.006_282 * t9 - 0.02872 * t328;
-    let t402 = 0.05744 * t9 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t328;
-    let t403 = -0.003_141 * (-t4 - t327) - 0.02872 * t329;
-    let t404 = -t130 - 0.007_962 * t2;
-    let t405 = t129 + 0.02811 * t1;
-    let t406 = 0.000_704 * t1 - 0.010_254 * t2;
-    let t407 = 0.007_962 * dw2y - 0.003_925 * t327 - (t2 * t406 - t132) - qd[1] * t405
-        - 0.018_579_714_719_999_998 * t403 - 0.002_261_006_369_999_999_7 * t402;
-    let t408 = t128 + 0.02811 * t327 + qd[1] * t404 + t131 + t1 * t406
-        + 0.002_261_006_369_999_999_7 * t401 + 0.002_031_994_566 * t403;
-    let t409 = 0.010_254 * dw2y + 0.000_704 * t327 + t2 * t404 - t1 * iw2x
-        - (t2 * iw2y + t1 * t405) + 0.018_579_714_719_999_998 * t401
-        - 0.002_031_994_566 * t402;
-    let t410 = c2 * n2x - s2 * n2y;
+    let t317 = s3 * f7at3x;
+    let t318 = c3 * f7at4z;
+    let f7at2z = t317 - t318;
+    let t319 = c3 * n7at3x - s3 * n7at3y;
+    let t320 = 0.316 * f7at2z;
+    let t321 = 0.316 * f7at2x;
+    let n7at2x = t319 - t320;
+    let t322 = t3 + t4;
+    let t323 = t7 - t6;
+    let t324 = t5 + dw2y;
+    let t325 = a2y - 0.316 * t323;
+    let t326 = 0.632 * t9 - a2x;
+    let t327 = 0.316 * t324;
+    let t328 = c3 * t2;
+    let t330 = s3 * t2;
+    let t332 = c3 * dw2y;
+    let t333 = s3 * dw2y;
+    let t334 = c3 * t325;
+    let t335 = s3 * t327;
+    let t336 = s3 * t325;
+    let t337 = c3 * t327;
+    let t341 = t1 * w3z;
+    let t342 = 2.0 * t341;
+    let t344 = t1 * w3x;
+    let t346 = t1 * w3y;
+    let t350 = s4 * t1;
+    let t351 = c4 * t1;
+    let t352 = s4 * t322;
+    let t353 = c4 * t322;
+    let t354 = -t38 - t39;
+    let t365 = t51 - t50;
+    let t366 = t53 - t52;
+    let t367 = t56 - t55;
+    let t368 = -t57 - t58;
+    let t369 = -t59 - t60;
+    let t370 = -t62 - t63;
+    let t380 = -t73 - t74;
+    let t381 = -t75 - t76;
+    let t382 = -t78 - t79;
+    let t389 = -t87 - t88;
+    let t391 = -t91 - t92;
+    let t392 = -t94 - t95;
+    let t393 = -t97 - t98;
+    let t400 = -t106 - t107;
+    let t403 = -t110 - t111;
+    let t404 = -t113 - t114;
+    let t405 = -t116 - t117;
+    let t406 = 0.055_036 * t341 + 0.039_252 * t322;
+    let t407 = 0.078_504 * t341 - 0.027_518 * t322;
+    let t408 = 0.011_396 * t322;
+    let t409 = 0.012_805 * t322;
+    let t410 = 0.01083 * t322;
+    let t411 = 0.011_396 * t1;
+    let t412 = 0.037_242 * t16 + 0.004_761 * t14;
+    let t413 = 0.012_805 * t1;
+    let t414 = -0.004_761 * t16 - 0.036_155 * t14;
+    let t415 = 0.01083 * t1;
+    let t416 = 0.012_805 * t14 - 0.011_396 * t16;
+    let t417 = t1 * iw3y;
+    let t418 = t1 * iw3x;
+    let t419 = -t119 - t120;
+    let t420 = -s3 * n3x - c3 * n3y;
+    let t421 = a2y + 0.003_495 * (t322 - t4) - 0.006_282 * t9 - 0.02872 * t323;
+    let t422 = 0.05744 * t9 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t323;
+    let t423 = -0.003_141 * (-t4 - t322) - 0.02872 * t324;
+    let t424 = -t124 - 0.007_962 * t2;
+    let t425 = t123 + 0.02811 * t1;
+    let t426 = 0.000_704 * t1 - 0.010_254 * t2;
+    let t427 = 0.007_962 * dw2y - 0.003_925 * t322 - (t2 * t426 - t126) - qd[1] * t425
+        - 0.018_579_714_719_999_998 * t423 - 0.002_261_006_369_999_999_7 * t422;
+    let t428 = t122 + 0.02811 * t322 + qd[1] * t424 + t125 + t1 * t426
+        + 0.002_261_006_369_999_999_7 * t421 + 0.002_031_994_566 * t423;
+    let t429 = 0.010_254 * dw2y + 0.000_704 * t322 + t2 * t424 - t1 * iw2x
+        - (t2 * iw2y + t1 * t425) + 0.018_579_714_719_999_998 * t421
+        - 0.002_031_994_566 * t422;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t270) + s2 * (s2 * t270 - c2 * ic2_11))
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t265) + s2 * (s2 * t265 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dm13_dq2 = -c2 * n3at2x - s2 * m33;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t411 = -t259 - t260;
-    let t412 = -t261 - t262;
+    let t430 = -t254 - t255;
+    let t431 = -t256 - t257;
     let dir3_12_dq3 = s3 * ic3_13 + c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t411 - t265 - (t266 + s3 * t412);
-    let dir3_13_dq3 = t263 + s3 * t411 + t264 + c3 * t412;
-    let dir3_33_dq3 = t265 + c3 * (t259 + t260) + t266 - s3 * (t261 + t262);
-    let dic2_12_dq3 = t271 + dir3_12_dq3;
+    let dir3_11_dq3 = c3 * t430 - t260 - (t261 + s3 * t431);
+    let dir3_13_dq3 = t258 + s3 * t430 + t259 + c3 * t431;
+    let dir3_33_dq3 = t260 + c3 * (t254 + t255) + t261 - s3 * (t256 + t257);
+    let dic2_12_dq3 = t266 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
     let dir2_33_dq3 = c2 * s2 * dic2_12_dq3
-        - s2 * (-s2 * dir3_11_dq3 - c2 * (t271 + t267 + t268));
-    let df3at2x_dq3 = t254 - t253;
-    let dn3at2x_dq3 = -t271 - dir3_12_dq3;
+        - s2 * (-s2 * dir3_11_dq3 - c2 * (t266 + t262 + t263));
+    let df3at2x_dq3 = t249 - t248;
+    let dn3at2x_dq3 = -t266 - dir3_12_dq3;
     let dm23_dq3 = 0.316 * df3at2x_dq3 - ir3_12;
-    let t413 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t413 - c3 * n4at3y - t275;
+    let t432 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t432 - c3 * n4at3y - t270;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
-    let df5at2x_dq3 = t282 - t281;
-    let t414 = 0.316 * df5at2x_dq3;
-    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t285;
-    let dm25_dq3 = t283 + t414;
+    let df5at2x_dq3 = t277 - t276;
+    let t433 = 0.316 * df5at2x_dq3;
+    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t280;
+    let dm25_dq3 = t278 + t433;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
-    let df6at2x_dq3 = -t299 - t300;
-    let t415 = 0.316 * df6at2x_dq3;
-    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t303;
-    let dm26_dq3 = t301 + t415;
+    let df6at2x_dq3 = -t294 - t295;
+    let t434 = 0.316 * df6at2x_dq3;
+    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t298;
+    let dm26_dq3 = t296 + t434;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
-    let df7at2x_dq3 = t323 - t322;
-    let t416 = 0.316 * df7at2x_dq3;
-    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t326;
-    let dm27_dq3 = t324 + t416;
+    let df7at2x_dq3 = t318 - t317;
+    let t435 = 0.316 * df7at2x_dq3;
+    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t321;
+    let dm27_dq3 = t319 + t435;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t417 = -t229 - t230;
-    let t418 = -t232 - t233;
-    let dn4at3x_dq4 = -t235 - t236;
-    let dir4_11_dq4 = c4 * t417 - t239 - (t240 + s4 * t418);
-    let dir4_13_dq4 = t237 + s4 * t417 + c4 * t418 - t238;
-    let t419 = t241 + t242;
-    let dir4_33_dq4 = t239 + t243 + t240 + t244;
-    let dic3_13_dq4 = t272 + dir4_13_dq4;
+    let t436 = -t224 - t225;
+    let t437 = -t227 - t228;
+    let dn4at3x_dq4 = -t230 - t231;
+    let dir4_11_dq4 = c4 * t436 - t234 - (t235 + s4 * t437);
+    let dir4_13_dq4 = t232 + s4 * t436 + c4 * t437 - t233;
+    let t438 = t236 + t237;
+    let dir4_33_dq4 = t234 + t238 + t235 + t239;
+    let dic3_13_dq4 = t267 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t420 = t272 + t237 - t245 - (t238 + t246);
+    let t439 = t267 + t232 - t240 - (t233 + t241);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t421 = c3 * dir4_11_dq4 - s3 * t419;
-    let t422 = c3 * dn4at3x_dq4;
-    let t423 = -t422 - s3 * dic3_22_dq4;
+    let t440 = c3 * dir4_11_dq4 - s3 * t438;
+    let t441 = c3 * dn4at3x_dq4;
+    let t442 = -t441 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t424 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t421 - s3 * t423;
-    let dir3_13_dq4 = s3 * t421 + c3 * t423;
-    let ddir3_23_dq3_dq4 = t413 - c3 * t420;
-    let dir3_23_dq4 = t273 - s3 * t420;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t419)
-        + c3 * (c3 * dic3_22_dq4 - t424);
-    let t425 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t425;
-    let dic2_12_dq4 = t275 + dir3_12_dq4;
-    let ddic2_23_dq3_dq4 = t275 + ddir3_23_dq3_dq4;
-    let dic2_23_dq4 = t274 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t425;
-    let t426 = c2 * dm33_dq4;
+    let t443 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t440 - s3 * t442;
+    let dir3_13_dq4 = s3 * t440 + c3 * t442;
+    let ddir3_23_dq3_dq4 = t432 - c3 * t439;
+    let dir3_23_dq4 = t268 - s3 * t439;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t438)
+        + c3 * (c3 * dic3_22_dq4 - t443);
+    let t444 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t444;
+    let dic2_12_dq4 = t270 + dir3_12_dq4;
+    let ddic2_23_dq3_dq4 = t270 + ddir3_23_dq3_dq4;
+    let dic2_23_dq4 = t269 + dir3_23_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t444;
+    let t445 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t426);
-    let dn3at2x_dq4 = -t275 - dir3_12_dq4;
-    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t274;
-    let dm13_dq4 = t426 - s2 * dn3at2x_dq4;
-    let df4at3x_dq4 = t224 - t223;
-    let t427 = 0.0825 * f4at3x;
+        - c2 * (-s2 * dic2_12_dq4 - t445);
+    let dn3at2x_dq4 = -t270 - dir3_12_dq4;
+    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t269;
+    let dm13_dq4 = t445 - s2 * dn3at2x_dq4;
+    let df4at3x_dq4 = t219 - t218;
+    let t446 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t422 + s3 * t427 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t424 - c3 * t427 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t441 + s3 * t446 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t443 - c3 * t446 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t278 - t279;
+    let dn5at3x_dq4 = -t273 - t274;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t428 = 0.316 * s3 * f5at3z;
-    let t429 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t428;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t429;
+    let t447 = 0.316 * s3 * f5at3z;
+    let t448 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t447;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t448;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t294 - t295;
-    let dn6at3x_dq4 = -t296 - t297;
+    let df6at3x_dq4 = -t289 - t290;
+    let dn6at3x_dq4 = -t291 - t292;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t430 = -0.316 * df6at2z_dq4;
-    let t431 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t430;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t431;
+    let t449 = -0.316 * df6at2z_dq4;
+    let t450 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t449;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t450;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t317 - t318;
-    let dn7at3x_dq4 = -t319 - t320;
+    let df7at3x_dq4 = -t312 - t313;
+    let dn7at3x_dq4 = -t314 - t315;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t432 = -0.316 * df7at2z_dq4;
-    let t433 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t432;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t433;
+    let t451 = -0.316 * df7at2z_dq4;
+    let t452 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t451;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t452;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t434 = t194 - t193;
-    let t435 = t197 - t196;
-    let ddir5_12_dq5_dq5 = t200 - t199;
-    let dir5_11_dq5 = t205 + t209 - (t206 + t210);
-    let dir5_13_dq5 = -(t203 + t211) - (t204 + t212);
-    let dir5_23_dq5 = t208 - t207;
-    let dir5_33_dq5 = -(t209 + s5 * t434) - (c5 * t435 - t210);
-    let dic4_13_dq5 = t277 + dir5_13_dq5;
+    let t453 = t189 - t188;
+    let t454 = t192 - t191;
+    let ddir5_12_dq5_dq5 = t195 - t194;
+    let dir5_11_dq5 = t200 + t204 - (t201 + t205);
+    let dir5_13_dq5 = -(t198 + t206) - (t199 + t207);
+    let dir5_23_dq5 = t203 - t202;
+    let dir5_33_dq5 = -(t204 + s5 * t453) - (c5 * t454 - t205);
+    let dic4_13_dq5 = t272 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let dic4_23_dq5 = dir5_23_dq5 - t276;
-    let t436 = t277 + c5 * t434 - t211 - (t212 + s5 * t435);
-    let dm45_dq5 = ddir5_12_dq5_dq5 - t276;
+    let dic4_23_dq5 = dir5_23_dq5 - t271;
+    let t455 = t272 + c5 * t453 - t206 - (t207 + s5 * t454);
+    let dm45_dq5 = ddir5_12_dq5_dq5 - t271;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t437 = c4 * dir5_11_dq5 - s4 * t219;
-    let t438 = c4 * m45 - s4 * dic4_22_dq5;
+    let t456 = c4 * dir5_11_dq5 - s4 * t214;
+    let t457 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t439 = s4 * dir5_11_dq5 + c4 * t219;
-    let t440 = s4 * m45 + c4 * dic4_22_dq5;
+    let t458 = s4 * dir5_11_dq5 + c4 * t214;
+    let t459 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t437 - s4 * t438;
-    let dir4_13_dq5 = s4 * t437 + c4 * t438;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t436;
-    let dir4_23_dq5 = -s4 * t436 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t439 + c4 * t440;
-    let dic3_12_dq5 = t277 - dn4at3x_dq5;
-    let dic3_13_dq5 = t280 + dir4_13_dq5;
-    let t441 = t277 + ddir4_23_dq4_dq5;
-    let t442 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t442;
-    let t443 = t280 + c4 * t439 - s4 * t440;
-    let dm33_dq5 = dir4_33_dq5 + t442;
-    let t444 = c3 * dir4_11_dq5 - s3 * t441;
-    let t445 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t456 - s4 * t457;
+    let dir4_13_dq5 = s4 * t456 + c4 * t457;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t455;
+    let dir4_23_dq5 = -s4 * t455 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t458 + c4 * t459;
+    let dic3_12_dq5 = t272 - dn4at3x_dq5;
+    let dic3_13_dq5 = t275 + dir4_13_dq5;
+    let t460 = t272 + ddir4_23_dq4_dq5;
+    let t461 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t461;
+    let t462 = t275 + c4 * t458 - s4 * t459;
+    let dm33_dq5 = dir4_33_dq5 + t461;
+    let t463 = c3 * dir4_11_dq5 - s3 * t460;
+    let t464 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t444 - s3 * t445;
-    let dir3_13_dq5 = s3 * t444 + c3 * t445;
-    let ddir3_23_dq3_dq5 = -c3 * t443 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t443;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t441)
+    let dir3_11_dq5 = c3 * t463 - s3 * t464;
+    let dir3_13_dq5 = s3 * t463 + c3 * t464;
+    let ddir3_23_dq3_dq5 = -c3 * t462 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t462;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t460)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t446 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t446;
-    let dic2_12_dq5 = t285 + dir3_12_dq5;
-    let ddic2_23_dq3_dq5 = t285 + ddir3_23_dq3_dq5;
-    let dic2_23_dq5 = t284 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t446;
-    let t447 = c2 * dm33_dq5;
+    let t465 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t465;
+    let dic2_12_dq5 = t280 + dir3_12_dq5;
+    let ddic2_23_dq3_dq5 = t280 + ddir3_23_dq3_dq5;
+    let dic2_23_dq5 = t279 + dir3_23_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t465;
+    let t466 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t447);
-    let dn3at2x_dq5 = -t285 - dir3_12_dq5;
-    let dm23_dq5 = t414 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t447 - s2 * dn3at2x_dq5;
+        - c2 * (-s2 * dic2_12_dq5 - t466);
+    let dn3at2x_dq5 = -t280 - dir3_12_dq5;
+    let dm23_dq5 = t433 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t466 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t428 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t429 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t447 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t448 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t191 + t192;
+    let df5at4z_dq5 = t186 + t187;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let dn5at4x_dq5 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
@@ -4662,500 +4680,500 @@ pub fn inverse_dynamics_derivatives(
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
-    let dn6at4x_dq5 = t289 + t293;
-    let dm46_dq5 = t290 - t286 - t287;
-    let t448 = c4 * f6at3y;
+    let dn6at4x_dq5 = t284 + t288;
+    let dm46_dq5 = t285 - t281 - t282;
+    let t467 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t449 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t449 - dm46_dq5;
+    let t468 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t468 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t448 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t448;
-    let t450 = -0.316 * df6at2z_dq5;
-    let t451 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t450;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t451;
+    let df6at2x_dq5 = -c3 * t467 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t467;
+    let t469 = -0.316 * df6at2z_dq5;
+    let t470 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t469;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t470;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t308 - t309;
-    let t452 = 0.384 * df7at4z_dq5;
+    let df7at4z_dq5 = -t303 - t304;
+    let t471 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t312 + t452;
-    let dm47_dq5 = -t310 - t311 - t313;
+    let dn7at4x_dq5 = t307 + t471;
+    let dm47_dq5 = -t305 - t306 - t308;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t453 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t453 - dm47_dq5;
+    let t472 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t472 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t454 = -0.316 * df7at2z_dq5;
-    let t455 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t454;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t455;
+    let t473 = -0.316 * df7at2z_dq5;
+    let t474 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t473;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t474;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t456 = -t168 - t169;
-    let t457 = -t171 - t172;
-    let dn6at5x_dq6 = -t174 - t175;
-    let dir6_11_dq6 = c6 * t456 - t178 - (t179 + s6 * t457);
-    let dir6_13_dq6 = t176 + s6 * t456 + c6 * t457 - t177;
-    let t458 = t180 + t181;
-    let t459 = t176 - t184 - (t177 + t185);
-    let dir6_33_dq6 = t178 + t182 + t179 + t183;
-    let t460 = c5 * dir6_11_dq6 - s5 * t458;
-    let t461 = c5 * dn6at5x_dq6;
+    let t475 = -t163 - t164;
+    let t476 = -t166 - t167;
+    let dn6at5x_dq6 = -t169 - t170;
+    let dir6_11_dq6 = c6 * t475 - t173 - (t174 + s6 * t476);
+    let dir6_13_dq6 = t171 + s6 * t475 + c6 * t476 - t172;
+    let t477 = t175 + t176;
+    let t478 = t171 - t179 - (t172 + t180);
+    let dir6_33_dq6 = t173 + t177 + t174 + t178;
+    let t479 = c5 * dir6_11_dq6 - s5 * t477;
+    let t480 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t462 = -s5 * dir6_11_dq6 - c5 * t458;
-    let t463 = s5 * dn6at5x_dq6;
+    let t481 = -s5 * dir6_11_dq6 - c5 * t477;
+    let t482 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t460 + s5 * t461;
-    let dir5_13_dq6 = c5 * t461 - s5 * t460;
-    let dir5_23_dq6 = t286 - s5 * t459;
-    let dir5_33_dq6 = -s5 * t462 - c5 * t463;
-    let t464 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t464;
-    let dic4_12_dq6 = t292 + t293 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t291;
-    let t465 = t292 + t293 + t288 + c5 * t459;
-    let t466 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t466;
-    let dic4_23_dq6 = t290 + dir5_23_dq6;
-    let t467 = c5 * t462 - s5 * t463 - t291;
-    let dm45_dq6 = t290 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t464 + t466;
-    let t468 = c4 * dic4_11_dq6 - s4 * t465;
-    let t469 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t479 + s5 * t480;
+    let dir5_13_dq6 = c5 * t480 - s5 * t479;
+    let dir5_23_dq6 = t281 - s5 * t478;
+    let dir5_33_dq6 = -s5 * t481 - c5 * t482;
+    let t483 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t483;
+    let dic4_12_dq6 = t287 + t288 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t286;
+    let t484 = t287 + t288 + t283 + c5 * t478;
+    let t485 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t485;
+    let dic4_23_dq6 = t285 + dir5_23_dq6;
+    let t486 = c5 * t481 - s5 * t482 - t286;
+    let dm45_dq6 = t285 + ddir5_12_dq5_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t483 + t485;
+    let t487 = c4 * dic4_11_dq6 - s4 * t484;
+    let t488 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t470 = s4 * dic4_11_dq6 + c4 * t465;
-    let t471 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t489 = s4 * dic4_11_dq6 + c4 * t484;
+    let t490 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t468 - s4 * t469;
-    let dir4_13_dq6 = s4 * t468 + c4 * t469;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t467;
-    let dir4_23_dq6 = -s4 * t467 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t470 + c4 * t471;
-    let dic3_12_dq6 = -t291 - dn4at3x_dq6;
-    let dic3_13_dq6 = t298 + dir4_13_dq6;
-    let t472 = ddir4_23_dq4_dq6 - t291;
-    let t473 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t473;
-    let t474 = t298 + c4 * t470 - s4 * t471;
-    let dm33_dq6 = dir4_33_dq6 + t473;
-    let t475 = c3 * dir4_11_dq6 - s3 * t472;
-    let t476 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t487 - s4 * t488;
+    let dir4_13_dq6 = s4 * t487 + c4 * t488;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t486;
+    let dir4_23_dq6 = -s4 * t486 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t489 + c4 * t490;
+    let dic3_12_dq6 = -t286 - dn4at3x_dq6;
+    let dic3_13_dq6 = t293 + dir4_13_dq6;
+    let t491 = ddir4_23_dq4_dq6 - t286;
+    let t492 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t492;
+    let t493 = t293 + c4 * t489 - s4 * t490;
+    let dm33_dq6 = dir4_33_dq6 + t492;
+    let t494 = c3 * dir4_11_dq6 - s3 * t491;
+    let t495 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t475 - s3 * t476;
-    let dir3_13_dq6 = s3 * t475 + c3 * t476;
-    let ddir3_23_dq3_dq6 = -c3 * t474 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t474;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t472)
+    let dir3_11_dq6 = c3 * t494 - s3 * t495;
+    let dir3_13_dq6 = s3 * t494 + c3 * t495;
+    let ddir3_23_dq3_dq6 = -c3 * t493 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t493;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t491)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t477 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t477;
-    let dic2_12_dq6 = t303 + dir3_12_dq6;
-    let ddic2_23_dq3_dq6 = t303 + ddir3_23_dq3_dq6;
-    let dic2_23_dq6 = t302 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t477;
-    let t478 = c2 * dm33_dq6;
+    let t496 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t496;
+    let dic2_12_dq6 = t298 + dir3_12_dq6;
+    let ddic2_23_dq3_dq6 = t298 + ddir3_23_dq3_dq6;
+    let dic2_23_dq6 = t297 + dir3_23_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t496;
+    let t497 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t478);
-    let dn3at2x_dq6 = -t303 - dir3_12_dq6;
-    let dm23_dq6 = t415 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t478 - s2 * dn3at2x_dq6;
+        - c2 * (-s2 * dic2_12_dq6 - t497);
+    let dn3at2x_dq6 = -t298 - dir3_12_dq6;
+    let dm23_dq6 = t434 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t497 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t430 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t431 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t449 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t450 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-    let dn5at4x_dq6 = t293 + dir5_12_dq6;
+    let dn5at4x_dq6 = t288 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t449 - dm45_dq6;
+    let dn5at3y_dq6 = t468 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t450 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t451 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t469 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t470 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t162 - t163;
+    let df6at5x_dq6 = -t157 - t158;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t479 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t461 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t479;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t463;
+    let t498 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t480 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t498;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t482;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t479 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t498 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t306 - t307;
-    let t480 = c5 * f7at5z;
+    let dn7at5x_dq6 = -t301 - t302;
+    let t499 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t481 = 0.384 * df7at4z_dq6;
-    let t482 = 0.0825 * df7at4z_dq6;
-    let t483 = 0.384 * t480 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t481;
-    let dn7at4y_dq6 = n7at5x + t482;
-    let dm47_dq6 = t483 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t480 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t480;
+    let t500 = 0.384 * df7at4z_dq6;
+    let t501 = 0.0825 * df7at4z_dq6;
+    let t502 = 0.384 * t499 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t500;
+    let dn7at4y_dq6 = n7at5x + t501;
+    let dm47_dq6 = t502 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t499 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t499;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t484 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t484 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t482;
+    let t503 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t503 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t501;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t485 = -0.316 * df7at2z_dq6;
-    let t486 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t485;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t486;
+    let t504 = -0.316 * df7at2z_dq6;
+    let t505 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t504;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t505;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t487 = -t139 - t143;
-    let t488 = -t137 - t145;
-    let dir7_11_dq7 = c7 * t487 - t151 - (t152 + s7 * t488);
-    let dir7_13_dq7 = t149 + s7 * t487 + c7 * t488 - t150;
-    let dir7_33_dq7 = t151 + t153 + t152 + t154;
-    let dic6_13_dq7 = t304 + dir7_13_dq7;
+    let t506 = -t134 - t138;
+    let t507 = -t132 - t140;
+    let dir7_11_dq7 = c7 * t506 - t146 - (t147 + s7 * t507);
+    let dir7_13_dq7 = t144 + s7 * t506 + c7 * t507 - t145;
+    let dir7_33_dq7 = t146 + t148 + t147 + t149;
+    let dic6_13_dq7 = t299 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t489 = t304 + t149 - t155 - (t150 + t156);
+    let t508 = t299 + t144 - t150 - (t145 + t151);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t490 = c6 * dir7_11_dq7 - s6 * m67;
-    let t491 = c6 * ir7_23;
-    let t492 = -t491 - s6 * dic6_22_dq7;
+    let t509 = c6 * dir7_11_dq7 - s6 * m67;
+    let t510 = c6 * ir7_23;
+    let t511 = -t510 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t493 = s6 * dir7_11_dq7 + c6 * m67;
-    let t494 = s6 * ir7_23;
-    let t495 = c6 * dic6_22_dq7 - t494;
+    let t512 = s6 * dir7_11_dq7 + c6 * m67;
+    let t513 = s6 * ir7_23;
+    let t514 = c6 * dic6_22_dq7 - t513;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t490 - s6 * t492;
-    let dir6_13_dq7 = s6 * t490 + c6 * t492;
-    let ddir6_23_dq6_dq7 = -t306 - c6 * t489;
-    let dir6_23_dq7 = t305 - s6 * t489;
-    let t496 = c6 * t493 - s6 * t495;
-    let dir6_33_dq7 = s6 * t493 + c6 * t495;
-    let t497 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t498 = c5 * dn6at5x_dq7;
-    let t499 = s5 * dm66_dq7;
-    let t500 = -t498 - t499;
+    let dir6_11_dq7 = c6 * t509 - s6 * t511;
+    let dir6_13_dq7 = s6 * t509 + c6 * t511;
+    let ddir6_23_dq6_dq7 = -t301 - c6 * t508;
+    let dir6_23_dq7 = t300 - s6 * t508;
+    let t515 = c6 * t512 - s6 * t514;
+    let dir6_33_dq7 = s6 * t512 + c6 * t514;
+    let t516 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t517 = c5 * dn6at5x_dq7;
+    let t518 = s5 * dm66_dq7;
+    let t519 = -t517 - t518;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t501 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t502 = s5 * dn6at5x_dq7;
-    let t503 = c5 * dm66_dq7;
-    let t504 = t502 - t503;
+    let t520 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t521 = s5 * dn6at5x_dq7;
+    let t522 = c5 * dm66_dq7;
+    let t523 = t521 - t522;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t497 - s5 * t500;
-    let dir5_13_dq7 = -s5 * t497 - c5 * t500;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t496;
-    let dir5_33_dq7 = -s5 * t501 - c5 * t504;
-    let t505 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t505;
-    let dic4_12_dq7 = t315 + t316 + dir5_12_dq7;
-    let dic4_13_dq7 = t314 + dir5_13_dq7;
-    let t506 = t315 + t316 + c5 * t496 + s5 * dm56_dq7;
-    let t507 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t507;
-    let dic4_23_dq7 = dir5_23_dq7 - t313;
-    let t508 = t314 + c5 * t501 - s5 * t504;
-    let dm45_dq7 = ddir5_12_dq5_dq7 - t313;
-    let dm44_dq7 = dir5_33_dq7 + t505 + t507;
-    let t509 = c4 * dic4_11_dq7 - s4 * t506;
-    let t510 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t516 - s5 * t519;
+    let dir5_13_dq7 = -s5 * t516 - c5 * t519;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t515;
+    let dir5_33_dq7 = -s5 * t520 - c5 * t523;
+    let t524 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t524;
+    let dic4_12_dq7 = t310 + t311 + dir5_12_dq7;
+    let dic4_13_dq7 = t309 + dir5_13_dq7;
+    let t525 = t310 + t311 + c5 * t515 + s5 * dm56_dq7;
+    let t526 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t526;
+    let dic4_23_dq7 = dir5_23_dq7 - t308;
+    let t527 = t309 + c5 * t520 - s5 * t523;
+    let dm45_dq7 = ddir5_12_dq5_dq7 - t308;
+    let dm44_dq7 = dir5_33_dq7 + t524 + t526;
+    let t528 = c4 * dic4_11_dq7 - s4 * t525;
+    let t529 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t511 = s4 * dic4_11_dq7 + c4 * t506;
-    let t512 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t530 = s4 * dic4_11_dq7 + c4 * t525;
+    let t531 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t509 - s4 * t510;
-    let dir4_13_dq7 = s4 * t509 + c4 * t510;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t508;
-    let dir4_23_dq7 = -s4 * t508 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t511 + c4 * t512;
-    let dic3_12_dq7 = t314 - dn4at3x_dq7;
-    let dic3_13_dq7 = t321 + dir4_13_dq7;
-    let t513 = t314 + ddir4_23_dq4_dq7;
-    let t514 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t514;
-    let t515 = t321 + c4 * t511 - s4 * t512;
-    let dm33_dq7 = dir4_33_dq7 + t514;
-    let t516 = c3 * dir4_11_dq7 - s3 * t513;
-    let t517 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t528 - s4 * t529;
+    let dir4_13_dq7 = s4 * t528 + c4 * t529;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t527;
+    let dir4_23_dq7 = -s4 * t527 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t530 + c4 * t531;
+    let dic3_12_dq7 = t309 - dn4at3x_dq7;
+    let dic3_13_dq7 = t316 + dir4_13_dq7;
+    let t532 = t309 + ddir4_23_dq4_dq7;
+    let t533 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t533;
+    let t534 = t316 + c4 * t530 - s4 * t531;
+    let dm33_dq7 = dir4_33_dq7 + t533;
+    let t535 = c3 * dir4_11_dq7 - s3 * t532;
+    let t536 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t516 - s3 * t517;
-    let dir3_13_dq7 = s3 * t516 + c3 * t517;
-    let ddir3_23_dq3_dq7 = -c3 * t515 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t515;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t513)
+    let dir3_11_dq7 = c3 * t535 - s3 * t536;
+    let dir3_13_dq7 = s3 * t535 + c3 * t536;
+    let ddir3_23_dq3_dq7 = -c3 * t534 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t534;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t532)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t518 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t518;
-    let dic2_12_dq7 = t326 + dir3_12_dq7;
-    let ddic2_23_dq3_dq7 = t326 + ddir3_23_dq3_dq7;
-    let dic2_23_dq7 = t325 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t518;
-    let t519 = c2 * dm33_dq7;
+    let t537 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t537;
+    let dic2_12_dq7 = t321 + dir3_12_dq7;
+    let ddic2_23_dq3_dq7 = t321 + ddir3_23_dq3_dq7;
+    let dic2_23_dq7 = t320 + dir3_23_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t537;
+    let t538 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t519);
-    let dn3at2x_dq7 = -t326 - dir3_12_dq7;
-    let dm23_dq7 = t416 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t519 - s2 * dn3at2x_dq7;
+        - c2 * (-s2 * dic2_12_dq7 - t538);
+    let dn3at2x_dq7 = -t321 - dir3_12_dq7;
+    let dm23_dq7 = t435 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t538 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t432 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t433 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t451 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t452 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t452 + dir5_12_dq7;
+    let dn5at4x_dq7 = t471 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t453 - dm45_dq7;
+    let dn5at3y_dq7 = t472 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t454 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t455 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t473 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t474 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t481 + t498 + t499;
-    let dn6at4y_dq7 = t482 + dm56_dq7;
-    let dm46_dq7 = t483 + t503 - t502;
+    let dn6at4x_dq7 = t500 + t517 + t518;
+    let dn6at4y_dq7 = t501 + dm56_dq7;
+    let dm46_dq7 = t502 + t522 - t521;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t484 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t482;
-    let dn6at2x_dq7 = t485 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t486 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t503 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t501;
+    let dn6at2x_dq7 = t504 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t505 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-    let df7at6x_dq7 = t134 - t133;
-    let t520 = 0.088 * f7at6x;
+    let df7at6x_dq7 = t129 - t128;
+    let t539 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t491 + s6 * t520;
-    let dm57_dq7 = t494 - c6 * t520;
+    let dn7at5x_dq7 = t510 + s6 * t539;
+    let dm57_dq7 = t513 - c6 * t539;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t521 = 0.0825 * df7at4z_dq7;
+    let t540 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t521;
+    let dn7at4y_dq7 = dm57_dq7 + t540;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t521;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t540;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t522 = dm13_dq2 + dm12_dq3;
-    let t523 = dm14_dq2 + dm12_dq4;
-    let t524 = dm15_dq2 + dm12_dq5;
-    let t525 = dm16_dq2 + dm12_dq6;
-    let t526 = dm17_dq2 + dm12_dq7;
-    let t527 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t527 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t522 + qd[3] * t523
-        + qd[4] * t524 + qd[5] * t525 + qd[6] * t526;
-    let t528 = dm14_dq3 + dm13_dq4;
-    let t529 = dm15_dq3 + dm13_dq5;
-    let t530 = dm16_dq3 + dm13_dq6;
-    let t531 = dm17_dq3 + dm13_dq7;
-    let t532 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t532 + qd[1] * t522 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t528
-        + qd[4] * t529 + qd[5] * t530 + qd[6] * t531;
-    let t533 = dm15_dq4 + dm14_dq5;
-    let t534 = dm16_dq4 + dm14_dq6;
-    let t535 = dm17_dq4 + dm14_dq7;
-    let t536 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t536 + qd[1] * t523 + qd[2] * t528 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t533 + qd[5] * t534 + qd[6] * t535;
-    let t537 = dm16_dq5 + dm15_dq6;
-    let t538 = dm17_dq5 + dm15_dq7;
-    let t539 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t539 + qd[1] * t524 + qd[2] * t529 + qd[3] * t533
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t537 + qd[6] * t538;
-    let t540 = dm17_dq6 + dm16_dq7;
-    let t541 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t541 + qd[1] * t525 + qd[2] * t530 + qd[3] * t534 + qd[4] * t537
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t540;
-    let t542 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t542 + qd[1] * t526 + qd[2] * t531 + qd[3] * t535 + qd[4] * t538
-        + qd[5] * t540 + qd[6] * 2.0 * dm17_dq7;
-    let t543 = dm12_dq3 - dm13_dq2;
-    let t544 = dm12_dq4 - dm14_dq2;
-    let t545 = dm12_dq5 - dm15_dq2;
-    let t546 = dm12_dq6 - dm16_dq2;
-    let t547 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t543 - t527 + qd[3] * t544 + qd[4] * t545 + qd[5] * t546
-        + qd[6] * t547;
-    let t548 = n4at2x + dm23_dq4;
-    let t549 = dm25_dq3 + dm23_dq5;
-    let t550 = dm26_dq3 + dm23_dq6;
-    let t551 = dm27_dq3 + dm23_dq7;
-    let t552 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t543 + t552 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t548
-        + qd[4] * t549 + qd[5] * t550 + qd[6] * t551;
-    let t553 = dm25_dq4 + dm24_dq5;
-    let t554 = dm26_dq4 + dm24_dq6;
-    let t555 = dm27_dq4 + dm24_dq7;
-    let t556 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = qd[0] * t544 + t556 + qd[2] * t548 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t553 + qd[5] * t554 + qd[6] * t555;
-    let t557 = dm26_dq5 + dm25_dq6;
-    let t558 = dm27_dq5 + dm25_dq7;
-    let t559 = qd[1] * dm22_dq5;
-    let dtau2_dqd5 = qd[0] * t545 + t559 + qd[2] * t549 + qd[3] * t553
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t557 + qd[6] * t558;
-    let t560 = dm27_dq6 + dm26_dq7;
-    let t561 = qd[1] * dm22_dq6;
-    let dtau2_dqd6 = qd[0] * t546 + t561 + qd[2] * t550 + qd[3] * t554 + qd[4] * t557
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t560;
-    let t562 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t547 + t562 + qd[2] * t551 + qd[3] * t555 + qd[4] * t558
-        + qd[5] * t560 + qd[6] * 2.0 * dm27_dq7;
-    let t563 = dm13_dq2 - dm12_dq3;
-    let t564 = dm13_dq4 - dm14_dq3;
-    let t565 = dm13_dq5 - dm15_dq3;
-    let t566 = dm13_dq6 - dm16_dq3;
-    let t567 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t563 - t532 + qd[3] * t564 + qd[4] * t565 + qd[5] * t566
-        + qd[6] * t567;
-    let t568 = dm23_dq4 - n4at2x;
-    let t569 = dm23_dq5 - dm25_dq3;
-    let t570 = dm23_dq6 - dm26_dq3;
-    let t571 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t563 - t552 + qd[3] * t568 + qd[4] * t569 + qd[5] * t570
-        + qd[6] * t571;
-    let t572 = n5at3x + dm34_dq5;
-    let t573 = n6at3x + dm34_dq6;
-    let t574 = n7at3x + dm34_dq7;
-    let t575 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t564 + qd[1] * t568 + t575 + qd[3] * 2.0 * n4at3x
+    let t541 = dm13_dq2 + dm12_dq3;
+    let t542 = dm14_dq2 + dm12_dq4;
+    let t543 = dm15_dq2 + dm12_dq5;
+    let t544 = dm16_dq2 + dm12_dq6;
+    let t545 = dm17_dq2 + dm12_dq7;
+    let t546 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd2 = t546 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t541 + qd[3] * t542
+        + qd[4] * t543 + qd[5] * t544 + qd[6] * t545;
+    let t547 = dm14_dq3 + dm13_dq4;
+    let t548 = dm15_dq3 + dm13_dq5;
+    let t549 = dm16_dq3 + dm13_dq6;
+    let t550 = dm17_dq3 + dm13_dq7;
+    let t551 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t551 + qd[1] * t541 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t547
+        + qd[4] * t548 + qd[5] * t549 + qd[6] * t550;
+    let t552 = dm15_dq4 + dm14_dq5;
+    let t553 = dm16_dq4 + dm14_dq6;
+    let t554 = dm17_dq4 + dm14_dq7;
+    let t555 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd4 = t555 + qd[1] * t542 + qd[2] * t547 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t552 + qd[5] * t553 + qd[6] * t554;
+    let t556 = dm16_dq5 + dm15_dq6;
+    let t557 = dm17_dq5 + dm15_dq7;
+    let t558 = qd[0] * dir2_33_dq5;
+    let dtau1_dqd5 = t558 + qd[1] * t543 + qd[2] * t548 + qd[3] * t552
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t556 + qd[6] * t557;
+    let t559 = dm17_dq6 + dm16_dq7;
+    let t560 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6 = t560 + qd[1] * t544 + qd[2] * t549 + qd[3] * t553 + qd[4] * t556
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t559;
+    let t561 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t561 + qd[1] * t545 + qd[2] * t550 + qd[3] * t554 + qd[4] * t557
+        + qd[5] * t559 + qd[6] * 2.0 * dm17_dq7;
+    let t562 = dm12_dq3 - dm13_dq2;
+    let t563 = dm12_dq4 - dm14_dq2;
+    let t564 = dm12_dq5 - dm15_dq2;
+    let t565 = dm12_dq6 - dm16_dq2;
+    let t566 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t562 - t546 + qd[3] * t563 + qd[4] * t564 + qd[5] * t565
+        + qd[6] * t566;
+    let t567 = n4at2x + dm23_dq4;
+    let t568 = dm25_dq3 + dm23_dq5;
+    let t569 = dm26_dq3 + dm23_dq6;
+    let t570 = dm27_dq3 + dm23_dq7;
+    let t571 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t562 + t571 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t567
+        + qd[4] * t568 + qd[5] * t569 + qd[6] * t570;
+    let t572 = dm25_dq4 + dm24_dq5;
+    let t573 = dm26_dq4 + dm24_dq6;
+    let t574 = dm27_dq4 + dm24_dq7;
+    let t575 = qd[1] * dm22_dq4;
+    let dtau2_dqd4 = qd[0] * t563 + t575 + qd[2] * t567 + qd[3] * 2.0 * dm24_dq4
         + qd[4] * t572 + qd[5] * t573 + qd[6] * t574;
-    let t576 = dm36_dq5 + dm35_dq6;
-    let t577 = dm37_dq5 + dm35_dq7;
-    let t578 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t565 + qd[1] * t569 + t578 + qd[3] * t572
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t576 + qd[6] * t577;
-    let t579 = dm37_dq6 + dm36_dq7;
-    let t580 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t566 + qd[1] * t570 + t580 + qd[3] * t573 + qd[4] * t576
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t579;
-    let t581 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t567 + qd[1] * t571 + t581 + qd[3] * t574 + qd[4] * t577
-        + qd[5] * t579 + qd[6] * 2.0 * dm37_dq7;
-    let t582 = dm14_dq2 - dm12_dq4;
-    let t583 = dm14_dq3 - dm13_dq4;
-    let t584 = dm14_dq5 - dm15_dq4;
-    let t585 = dm14_dq6 - dm16_dq4;
-    let t586 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t582 - t536 + qd[2] * t583 + qd[4] * t584 + qd[5] * t585
+    let t576 = dm26_dq5 + dm25_dq6;
+    let t577 = dm27_dq5 + dm25_dq7;
+    let t578 = qd[1] * dm22_dq5;
+    let dtau2_dqd5 = qd[0] * t564 + t578 + qd[2] * t568 + qd[3] * t572
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t576 + qd[6] * t577;
+    let t579 = dm27_dq6 + dm26_dq7;
+    let t580 = qd[1] * dm22_dq6;
+    let dtau2_dqd6 = qd[0] * t565 + t580 + qd[2] * t569 + qd[3] * t573 + qd[4] * t576
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t579;
+    let t581 = qd[1] * dm22_dq7;
+    let dtau2_dqd7 = qd[0] * t566 + t581 + qd[2] * t570 + qd[3] * t574 + qd[4] * t577
+        + qd[5] * t579 + qd[6] * 2.0 * dm27_dq7;
+    let t582 = dm13_dq2 - dm12_dq3;
+    let t583 = dm13_dq4 - dm14_dq3;
+    let t584 = dm13_dq5 - dm15_dq3;
+    let t585 = dm13_dq6 - dm16_dq3;
+    let t586 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t582 - t551 + qd[3] * t583 + qd[4] * t584 + qd[5] * t585
         + qd[6] * t586;
-    let t587 = n4at2x - dm23_dq4;
-    let t588 = dm24_dq5 - dm25_dq4;
-    let t589 = dm24_dq6 - dm26_dq4;
-    let t590 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t582 - t556 + qd[2] * t587 + qd[4] * t588 + qd[5] * t589
+    let t587 = dm23_dq4 - n4at2x;
+    let t588 = dm23_dq5 - dm25_dq3;
+    let t589 = dm23_dq6 - dm26_dq3;
+    let t590 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2 = qd[0] * t582 - t571 + qd[3] * t587 + qd[4] * t588 + qd[5] * t589
         + qd[6] * t590;
-    let t591 = dm34_dq5 - n5at3x;
-    let t592 = dm34_dq6 - n6at3x;
-    let t593 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t583 + qd[1] * t587 - t575 + qd[4] * t591 + qd[5] * t592
-        + qd[6] * t593;
-    let t594 = dm46_dq5 + dm45_dq6;
-    let t595 = dm47_dq5 + dm45_dq7;
-    let t596 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t584 + qd[1] * t588 + qd[2] * t591 + t596
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t594 + qd[6] * t595;
-    let t597 = dm47_dq6 + dm46_dq7;
-    let t598 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t585 + qd[1] * t589 + qd[2] * t592 + t598 + qd[4] * t594
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t597;
-    let t599 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t586 + qd[1] * t590 + qd[2] * t593 + t599 + qd[4] * t595
-        + qd[5] * t597 + qd[6] * 2.0 * dm47_dq7;
-    let t600 = dm15_dq2 - dm12_dq5;
-    let t601 = dm15_dq3 - dm13_dq5;
-    let t602 = dm15_dq4 - dm14_dq5;
-    let t603 = dm15_dq6 - dm16_dq5;
-    let t604 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t600 - t539 + qd[2] * t601 + qd[3] * t602 + qd[5] * t603
-        + qd[6] * t604;
-    let t605 = dm25_dq3 - dm23_dq5;
-    let t606 = dm25_dq4 - dm24_dq5;
-    let t607 = dm25_dq6 - dm26_dq5;
-    let t608 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t600 - t559 + qd[2] * t605 + qd[3] * t606 + qd[5] * t607
-        + qd[6] * t608;
-    let t609 = n5at3x - dm34_dq5;
-    let t610 = dm35_dq6 - dm36_dq5;
-    let t611 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t601 + qd[1] * t605 - t578 + qd[3] * t609 + qd[5] * t610
-        + qd[6] * t611;
-    let t612 = dm45_dq6 - dm46_dq5;
-    let t613 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t602 + qd[1] * t606 + qd[2] * t609 - t596 + qd[5] * t612
-        + qd[6] * t613;
-    let t614 = n7at5x + dm56_dq7;
-    let t615 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + qd[3] * t612 + t615
-        + qd[5] * 2.0 * n6at5x + qd[6] * t614;
-    let t616 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + qd[3] * t613 + t616
-        + qd[5] * t614 + qd[6] * 2.0 * dm57_dq7;
-    let t617 = dm16_dq2 - dm12_dq6;
-    let t618 = dm16_dq3 - dm13_dq6;
-    let t619 = dm16_dq4 - dm14_dq6;
-    let t620 = dm16_dq5 - dm15_dq6;
-    let t621 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t617 - t541 + qd[2] * t618 + qd[3] * t619 + qd[4] * t620
-        + qd[6] * t621;
-    let t622 = dm26_dq3 - dm23_dq6;
-    let t623 = dm26_dq4 - dm24_dq6;
-    let t624 = dm26_dq5 - dm25_dq6;
-    let t625 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t617 - t561 + qd[2] * t622 + qd[3] * t623 + qd[4] * t624
-        + qd[6] * t625;
-    let t626 = n6at3x - dm34_dq6;
-    let t627 = dm36_dq5 - dm35_dq6;
-    let t628 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t618 + qd[1] * t622 - t580 + qd[3] * t626 + qd[4] * t627
-        + qd[6] * t628;
-    let t629 = dm46_dq5 - dm45_dq6;
-    let t630 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t619 + qd[1] * t623 + qd[2] * t626 - t598 + qd[4] * t629
+    let t591 = n5at3x + dm34_dq5;
+    let t592 = n6at3x + dm34_dq6;
+    let t593 = n7at3x + dm34_dq7;
+    let t594 = qd[2] * dm33_dq4;
+    let dtau3_dqd4 = qd[0] * t583 + qd[1] * t587 + t594 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t591 + qd[5] * t592 + qd[6] * t593;
+    let t595 = dm36_dq5 + dm35_dq6;
+    let t596 = dm37_dq5 + dm35_dq7;
+    let t597 = qd[2] * dm33_dq5;
+    let dtau3_dqd5 = qd[0] * t584 + qd[1] * t588 + t597 + qd[3] * t591
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t595 + qd[6] * t596;
+    let t598 = dm37_dq6 + dm36_dq7;
+    let t599 = qd[2] * dm33_dq6;
+    let dtau3_dqd6 = qd[0] * t585 + qd[1] * t589 + t599 + qd[3] * t592 + qd[4] * t595
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t598;
+    let t600 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t586 + qd[1] * t590 + t600 + qd[3] * t593 + qd[4] * t596
+        + qd[5] * t598 + qd[6] * 2.0 * dm37_dq7;
+    let t601 = dm14_dq2 - dm12_dq4;
+    let t602 = dm14_dq3 - dm13_dq4;
+    let t603 = dm14_dq5 - dm15_dq4;
+    let t604 = dm14_dq6 - dm16_dq4;
+    let t605 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t601 - t555 + qd[2] * t602 + qd[4] * t603 + qd[5] * t604
+        + qd[6] * t605;
+    let t606 = n4at2x - dm23_dq4;
+    let t607 = dm24_dq5 - dm25_dq4;
+    let t608 = dm24_dq6 - dm26_dq4;
+    let t609 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t601 - t575 + qd[2] * t606 + qd[4] * t607 + qd[5] * t608
+        + qd[6] * t609;
+    let t610 = dm34_dq5 - n5at3x;
+    let t611 = dm34_dq6 - n6at3x;
+    let t612 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3 = qd[0] * t602 + qd[1] * t606 - t594 + qd[4] * t610 + qd[5] * t611
+        + qd[6] * t612;
+    let t613 = dm46_dq5 + dm45_dq6;
+    let t614 = dm47_dq5 + dm45_dq7;
+    let t615 = qd[3] * dm44_dq5;
+    let dtau4_dqd5 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + t615
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t613 + qd[6] * t614;
+    let t616 = dm47_dq6 + dm46_dq7;
+    let t617 = qd[3] * dm44_dq6;
+    let dtau4_dqd6 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + t617 + qd[4] * t613
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t616;
+    let t618 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + t618 + qd[4] * t614
+        + qd[5] * t616 + qd[6] * 2.0 * dm47_dq7;
+    let t619 = dm15_dq2 - dm12_dq5;
+    let t620 = dm15_dq3 - dm13_dq5;
+    let t621 = dm15_dq4 - dm14_dq5;
+    let t622 = dm15_dq6 - dm16_dq5;
+    let t623 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t619 - t558 + qd[2] * t620 + qd[3] * t621 + qd[5] * t622
+        + qd[6] * t623;
+    let t624 = dm25_dq3 - dm23_dq5;
+    let t625 = dm25_dq4 - dm24_dq5;
+    let t626 = dm25_dq6 - dm26_dq5;
+    let t627 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t619 - t578 + qd[2] * t624 + qd[3] * t625 + qd[5] * t626
+        + qd[6] * t627;
+    let t628 = n5at3x - dm34_dq5;
+    let t629 = dm35_dq6 - dm36_dq5;
+    let t630 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t620 + qd[1] * t624 - t597 + qd[3] * t628 + qd[5] * t629
         + qd[6] * t630;
-    let t631 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t620 + qd[1] * t624 + qd[2] * t627 + qd[3] * t629 - t615
-        + qd[6] * t631;
-    let t632 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 + qd[3] * t630
-        + qd[4] * t631 + t632 + qd[6] * 2.0 * n7at6x;
-    let t633 = dm17_dq2 - dm12_dq7;
-    let t634 = dm17_dq3 - dm13_dq7;
-    let t635 = dm17_dq4 - dm14_dq7;
-    let t636 = dm17_dq5 - dm15_dq7;
-    let t637 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t633 - t542 + qd[2] * t634 + qd[3] * t635 + qd[4] * t636
-        + qd[5] * t637;
-    let t638 = dm27_dq3 - dm23_dq7;
-    let t639 = dm27_dq4 - dm24_dq7;
-    let t640 = dm27_dq5 - dm25_dq7;
-    let t641 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t633 - t562 + qd[2] * t638 + qd[3] * t639 + qd[4] * t640
-        + qd[5] * t641;
-    let t642 = n7at3x - dm34_dq7;
-    let t643 = dm37_dq5 - dm35_dq7;
-    let t644 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t634 + qd[1] * t638 - t581 + qd[3] * t642 + qd[4] * t643
-        + qd[5] * t644;
-    let t645 = dm47_dq5 - dm45_dq7;
-    let t646 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t635 + qd[1] * t639 + qd[2] * t642 - t599 + qd[4] * t645
-        + qd[5] * t646;
-    let t647 = n7at5x - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t636 + qd[1] * t640 + qd[2] * t643 + qd[3] * t645 - t616
-        + qd[5] * t647;
-    let dtau7_dqd6 = qd[0] * t637 + qd[1] * t641 + qd[2] * t644 + qd[3] * t646
-        + qd[4] * t647 - t632;
+    let t631 = dm45_dq6 - dm46_dq5;
+    let t632 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 - t615 + qd[5] * t631
+        + qd[6] * t632;
+    let t633 = n7at5x + dm56_dq7;
+    let t634 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t622 + qd[1] * t626 + qd[2] * t629 + qd[3] * t631 + t634
+        + qd[5] * 2.0 * n6at5x + qd[6] * t633;
+    let t635 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t623 + qd[1] * t627 + qd[2] * t630 + qd[3] * t632 + t635
+        + qd[5] * t633 + qd[6] * 2.0 * dm57_dq7;
+    let t636 = dm16_dq2 - dm12_dq6;
+    let t637 = dm16_dq3 - dm13_dq6;
+    let t638 = dm16_dq4 - dm14_dq6;
+    let t639 = dm16_dq5 - dm15_dq6;
+    let t640 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t636 - t560 + qd[2] * t637 + qd[3] * t638 + qd[4] * t639
+        + qd[6] * t640;
+    let t641 = dm26_dq3 - dm23_dq6;
+    let t642 = dm26_dq4 - dm24_dq6;
+    let t643 = dm26_dq5 - dm25_dq6;
+    let t644 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t636 - t580 + qd[2] * t641 + qd[3] * t642 + qd[4] * t643
+        + qd[6] * t644;
+    let t645 = n6at3x - dm34_dq6;
+    let t646 = dm36_dq5 - dm35_dq6;
+    let t647 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t637 + qd[1] * t641 - t599 + qd[3] * t645 + qd[4] * t646
+        + qd[6] * t647;
+    let t648 = dm46_dq5 - dm45_dq6;
+    let t649 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t638 + qd[1] * t642 + qd[2] * t645 - t617 + qd[4] * t648
+        + qd[6] * t649;
+    let t650 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5 = qd[0] * t639 + qd[1] * t643 + qd[2] * t646 + qd[3] * t648 - t634
+        + qd[6] * t650;
+    let t651 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t640 + qd[1] * t644 + qd[2] * t647 + qd[3] * t649
+        + qd[4] * t650 + t651 + qd[6] * 2.0 * n7at6x;
+    let t652 = dm17_dq2 - dm12_dq7;
+    let t653 = dm17_dq3 - dm13_dq7;
+    let t654 = dm17_dq4 - dm14_dq7;
+    let t655 = dm17_dq5 - dm15_dq7;
+    let t656 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t652 - t561 + qd[2] * t653 + qd[3] * t654 + qd[4] * t655
+        + qd[5] * t656;
+    let t657 = dm27_dq3 - dm23_dq7;
+    let t658 = dm27_dq4 - dm24_dq7;
+    let t659 = dm27_dq5 - dm25_dq7;
+    let t660 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t652 - t581 + qd[2] * t657 + qd[3] * t658 + qd[4] * t659
+        + qd[5] * t660;
+    let t661 = n7at3x - dm34_dq7;
+    let t662 = dm37_dq5 - dm35_dq7;
+    let t663 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t653 + qd[1] * t657 - t600 + qd[3] * t661 + qd[4] * t662
+        + qd[5] * t663;
+    let t664 = dm47_dq5 - dm45_dq7;
+    let t665 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t654 + qd[1] * t658 + qd[2] * t661 - t618 + qd[4] * t664
+        + qd[5] * t665;
+    let t666 = n7at5x - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t655 + qd[1] * t659 + qd[2] * t662 + qd[3] * t664 - t635
+        + qd[5] * t666;
+    let dtau7_dqd6 = qd[0] * t656 + qd[1] * t660 + qd[2] * t663 + qd[3] * t665
+        + qd[4] * t666 - t651;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
@@ -5167,21 +5185,19 @@ pub fn inverse_dynamics_derivatives(
     let dtau6_dqd6 = qd[6] * dm66_dq7 + 0.003;
     let mut ddw2y_dq = [0.0; DOF];
     let mut da3z_dq = [0.0; DOF];
-    let mut t345 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        ddw2y_dq[k] = direction[1] * t327;
-        da3z_dq[k] = -direction[1] * t331;
-        t345[k] = -direction[1] * t344;
+        ddw2y_dq[k] = direction[1] * t322;
+        da3z_dq[k] = -direction[1] * t326;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
     let mut ddw3x_dq = [0.0; DOF];
     let mut ddw3y_dq = [0.0; DOF];
-    let mut t352 = [0.0; DOF];
+    let mut t348 = [0.0; DOF];
     let mut da4z_dq = [0.0; DOF];
-    let mut t353 = [0.0; DOF];
-    let mut t360 = [0.0; DOF];
+    let mut t349 = [0.0; DOF];
+    let mut t357 = [0.0; DOF];
     let mut dac3x_dq = [0.0; DOF];
     let mut dac3y_dq = [0.0; DOF];
     let mut dac3z_dq = [0.0; DOF];
@@ -5193,58 +5209,59 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3z_dq = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        dw3x_dq[k] = direction[2] * t16 - (direction[1] * t333 - direction[2] * t15);
-        dw3y_dq[k] = direction[1] * t334 + direction[2] * t335;
-        let da3x_dq = direction[1] * t338 - direction[2] * t22
-            - (direction[2] * t23 + direction[1] * t339);
-        let da3y_dq = -(direction[2] * t20 + direction[1] * t340)
-            - (direction[1] * t341 - direction[2] * t21);
-        ddw3x_dq[k] = direction[1] * t336 + direction[2] * t19 + qd[2] * dw3y_dq[k];
-        ddw3y_dq[k] = -(direction[2] * t17 + direction[1] * t337) - direction[2] * t18
+        let t329 = direction[1] * t328 - direction[2] * t15;
+        dw3x_dq[k] = direction[2] * t16 - t329;
+        let t331 = direction[2] * t13 + direction[1] * t330;
+        dw3y_dq[k] = t331 - direction[2] * t14;
+        let da3x_dq = direction[1] * t334 - direction[2] * t22
+            - (direction[2] * t23 + direction[1] * t335);
+        let da3y_dq = -(direction[2] * t20 + direction[1] * t336)
+            - (direction[1] * t337 - direction[2] * t21);
+        ddw3x_dq[k] = direction[1] * t332 + direction[2] * t19 + qd[2] * dw3y_dq[k];
+        ddw3y_dq[k] = -(direction[2] * t17 + direction[1] * t333) - direction[2] * t18
             - qd[2] * dw3x_dq[k];
-        let t342 = 2.0 * w3x * dw3x_dq[k];
-        let t343 = 2.0 * w3y * dw3y_dq[k];
-        let t346 = t343 + t345[k];
-        let t347 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let du3_12_dq = ddw2y_dq[k] + t347;
-        let t349 = w3z * dw3x_dq[k] - direction[1] * t348;
-        let du3_13_dq = ddw3y_dq[k] + t349;
-        let du3_21_dq = t347 - ddw2y_dq[k];
-        let t351 = w3z * dw3y_dq[k] - direction[1] * t350;
-        let du3_23_dq = t351 - ddw3x_dq[k];
-        let du3_31_dq = t349 - ddw3y_dq[k];
-        let du3_32_dq = ddw3x_dq[k] + t351;
-        t352[k] = da3x_dq - 0.0825 * t346;
+        let t338 = w3x * dw3x_dq[k];
+        let t339 = w3y * dw3y_dq[k];
+        let t340 = 2.0 * t339;
+        let t343 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t345 = w3z * dw3x_dq[k] - direction[1] * t344;
+        let du3_13_dq = ddw3y_dq[k] + t345;
+        let du3_21_dq = t343 - ddw2y_dq[k];
+        let t347 = w3z * dw3y_dq[k] - direction[1] * t346;
+        let du3_23_dq = t347 - ddw3x_dq[k];
+        let du3_31_dq = t345 - ddw3y_dq[k];
+        let du3_32_dq = ddw3x_dq[k] + t347;
+        t348[k] = da3x_dq - 0.0825 * (t340 - direction[1] * t342);
         da4z_dq[k] = -(da3y_dq + 0.0825 * du3_21_dq);
-        t353[k] = da3z_dq[k] + 0.0825 * du3_31_dq;
-        t360[k] = -2.0 * w4z * dw3y_dq[k];
-        dac3x_dq[k] = da3x_dq - 0.027_518 * t346 + 0.039_252 * du3_12_dq
-            - 0.066_502 * du3_13_dq;
-        dac3y_dq[k] = da3y_dq + 0.027_518 * du3_21_dq - 0.039_252 * (t342 + t345[k])
-            - 0.066_502 * du3_23_dq;
+        t349[k] = da3z_dq[k] + 0.0825 * du3_31_dq;
+        t357[k] = -2.0 * w4z * dw3y_dq[k];
+        dac3x_dq[k] = da3x_dq - 0.066_502 * du3_13_dq - 0.055_036 * t339
+            + 0.039_252 * t343 + direction[1] * t406;
+        dac3y_dq[k] = da3y_dq - 0.066_502 * du3_23_dq + 0.027_518 * t343
+            - 0.078_504 * t338 + direction[1] * t407;
         dac3z_dq[k] = da3z_dq[k] + 0.027_518 * du3_31_dq + 0.039_252 * du3_32_dq
-            + 0.066_502 * (t342 + t343);
+            + 0.066_502 * (2.0 * t338 + t340);
         didw3x_dq[k] = 0.037_242 * ddw3x_dq[k] - 0.004_761 * ddw3y_dq[k]
-            + direction[1] * t392;
+            + direction[1] * t408;
         didw3y_dq[k] = 0.036_155 * ddw3y_dq[k] - 0.004_761 * ddw3x_dq[k]
-            + direction[1] * t393;
+            + direction[1] * t409;
         didw3z_dq[k] = -0.011_396 * ddw3x_dq[k] - 0.012_805 * ddw3y_dq[k]
-            - direction[1] * t394;
-        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + direction[1] * t395;
-        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + direction[1] * t396;
-        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - direction[1] * t397;
+            - direction[1] * t410;
+        diw3x_dq[k] = direction[1] * t411 - 0.037_242 * t329 - 0.004_761 * t331
+            + direction[2] * t412;
+        diw3y_dq[k] = direction[1] * t413 + 0.004_761 * t329 + 0.036_155 * t331
+            + direction[2] * t414;
+        diw3z_dq[k] = 0.011_396 * t329 - direction[1] * t415 - 0.012_805 * t331
+            + direction[2] * t416;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
     let mut ddw4x_dq = [0.0; DOF];
     let mut ddw4y_dq = [0.0; DOF];
-    let mut t366 = [0.0; DOF];
+    let mut t363 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut t367 = [0.0; DOF];
-    let mut t386 = [0.0; DOF];
+    let mut t364 = [0.0; DOF];
+    let mut t396 = [0.0; DOF];
     let mut dac4x_dq = [0.0; DOF];
     let mut dac4y_dq = [0.0; DOF];
     let mut dac4z_dq = [0.0; DOF];
@@ -5256,39 +5273,38 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4z_dq = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t354 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t34 - direction[1] * t355
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t350 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t34 - direction[1] * t351
             - (direction[3] * t33 + s4 * dw3x_dq[k]);
-        let da4x_dq = c4 * t352[k] + s4 * t353[k] + direction[3] * a4y;
-        let da4y_dq = c4 * t353[k] - direction[3] * t39
-            - (direction[3] * t38 + s4 * t352[k]);
-        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t356 + direction[3] * t37
+        let da4x_dq = c4 * t348[k] + s4 * t349[k] + direction[3] * a4y;
+        let da4y_dq = c4 * t349[k] - s4 * t348[k] + direction[3] * t354;
+        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t352 + direction[3] * t37
             + qd[3] * dw4y_dq[k];
-        ddw4y_dq[k] = -direction[3] * t36 - direction[1] * t357
+        ddw4y_dq[k] = -direction[3] * t36 - direction[1] * t353
             - (direction[3] * t35 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
-        let t358 = 2.0 * w4x * dw4x_dq[k];
-        let t359 = 2.0 * w4y * dw4y_dq[k];
-        let t361 = t359 + t360[k];
-        let t362 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let du4_12_dq = ddw3y_dq[k] + t362;
-        let t363 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let du4_13_dq = ddw4y_dq[k] + t363;
-        let du4_21_dq = t362 - ddw3y_dq[k];
-        let t364 = t358 + t360[k];
-        let t365 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        let du4_23_dq = t365 - ddw4x_dq[k];
-        let du4_31_dq = t363 - ddw4y_dq[k];
-        let du4_32_dq = ddw4x_dq[k] + t365;
-        t366[k] = da4x_dq + 0.0825 * t361 + 0.384 * du4_12_dq;
-        da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq - 0.384 * t364;
-        t367[k] = da4z_dq[k] + 0.384 * du4_32_dq - 0.0825 * du4_31_dq;
-        t386[k] = 2.0 * w5z * dw4y_dq[k];
-        dac4x_dq[k] = da4x_dq + 0.05317 * t361 + 0.104_419 * du4_12_dq
+        let t355 = 2.0 * w4x * dw4x_dq[k];
+        let t356 = 2.0 * w4y * dw4y_dq[k];
+        let t358 = t356 + t357[k];
+        let t359 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let du4_12_dq = ddw3y_dq[k] + t359;
+        let t360 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let du4_13_dq = ddw4y_dq[k] + t360;
+        let du4_21_dq = t359 - ddw3y_dq[k];
+        let t361 = t355 + t357[k];
+        let t362 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        let du4_23_dq = t362 - ddw4x_dq[k];
+        let du4_31_dq = t360 - ddw4y_dq[k];
+        let du4_32_dq = ddw4x_dq[k] + t362;
+        t363[k] = da4x_dq + 0.0825 * t358 + 0.384 * du4_12_dq;
+        da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq - 0.384 * t361;
+        t364[k] = da4z_dq[k] + 0.384 * du4_32_dq - 0.0825 * du4_31_dq;
+        t396[k] = 2.0 * w5z * dw4y_dq[k];
+        dac4x_dq[k] = da4x_dq + 0.05317 * t358 + 0.104_419 * du4_12_dq
             + 0.027_454 * du4_13_dq;
-        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * t364
+        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * t361
             + 0.027_454 * du4_23_dq;
         dac4z_dq[k] = da4z_dq[k] + 0.104_419 * du4_32_dq - 0.05317 * du4_31_dq
-            - 0.027_454 * (t358 + t359);
+            - 0.027_454 * (t355 + t356);
         didw4x_dq[k] = 0.025_853 * ddw4x_dq[k] + 0.007_796 * ddw4y_dq[k]
             + 0.001_332 * ddw3y_dq[k];
         didw4y_dq[k] = 0.007_796 * ddw4x_dq[k] + 0.019_552 * ddw4y_dq[k]
@@ -5308,7 +5324,7 @@ pub fn inverse_dynamics_derivatives(
     let mut da5y_dq = [0.0; DOF];
     let mut ddw5x_dq = [0.0; DOF];
     let mut ddw5y_dq = [0.0; DOF];
-    let mut t370 = [0.0; DOF];
+    let mut t373 = [0.0; DOF];
     let mut dac5x_dq = [0.0; DOF];
     let mut dac5y_dq = [0.0; DOF];
     let mut dac5z_dq = [0.0; DOF];
@@ -5320,36 +5336,32 @@ pub fn inverse_dynamics_derivatives(
     let mut diw5z_dq = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
-        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t52
-            - (direction[4] * t53 - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (direction[4] * t51 + c5 * dw3y_dq[k])
-            - (direction[4] * t50 + s5 * dw4x_dq[k]);
-        da5x_dq[k] = c5 * t366[k] - direction[4] * t60
-            - (direction[4] * t61 + s5 * t367[k]);
-        da5y_dq[k] = -(direction[4] * t58 + s5 * t366[k])
-            - (c5 * t367[k] - direction[4] * t59);
-        ddw5x_dq[k] = c5 * ddw4x_dq[k] - direction[4] * t56
-            - (direction[4] * t57 - s5 * ddw3y_dq[k]) + qd[4] * dw5y_dq[k];
-        ddw5y_dq[k] = (direction[4] * t55 + c5 * ddw3y_dq[k])
-            - (direction[4] * t54 + s5 * ddw4x_dq[k]) - qd[4] * dw5x_dq[k];
-        t370[k] = -2.0 * w6z * dw5y_dq[k];
-        let t384 = 2.0 * w5x * dw5x_dq[k];
-        let t385 = 2.0 * w5y * dw5y_dq[k];
-        let t387 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let du5_12_dq = t387 - ddw4y_dq[k];
-        let t388 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let du5_13_dq = ddw5y_dq[k] + t388;
-        let du5_21_dq = ddw4y_dq[k] + t387;
-        let t389 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let du5_23_dq = t389 - ddw5x_dq[k];
-        let du5_31_dq = t388 - ddw5y_dq[k];
-        let du5_32_dq = ddw5x_dq[k] + t389;
-        dac5x_dq[k] = da5x_dq[k] + 0.011_953 * (t385 + t386[k]) + 0.041_065 * du5_12_dq
+        dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t365;
+        da5x_dq[k] = c5 * t363[k] - s5 * t364[k] + direction[4] * a5y;
+        da5y_dq[k] = direction[4] * t367 - s5 * t363[k] - c5 * t364[k];
+        ddw5x_dq[k] = c5 * ddw4x_dq[k] + s5 * ddw3y_dq[k] + direction[4] * t54
+            + qd[4] * dw5y_dq[k];
+        ddw5y_dq[k] = c5 * ddw3y_dq[k] - s5 * ddw4x_dq[k] + direction[4] * t366
+            - qd[4] * dw5x_dq[k];
+        t373[k] = -2.0 * w6z * dw5y_dq[k];
+        let t394 = 2.0 * w5x * dw5x_dq[k];
+        let t395 = 2.0 * w5y * dw5y_dq[k];
+        let t397 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let du5_12_dq = t397 - ddw4y_dq[k];
+        let t398 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let du5_13_dq = ddw5y_dq[k] + t398;
+        let du5_21_dq = ddw4y_dq[k] + t397;
+        let t399 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let du5_23_dq = t399 - ddw5x_dq[k];
+        let du5_31_dq = t398 - ddw5y_dq[k];
+        let du5_32_dq = ddw5x_dq[k] + t399;
+        dac5x_dq[k] = da5x_dq[k] + 0.011_953 * (t395 + t396[k]) + 0.041_065 * du5_12_dq
             - 0.038_437 * du5_13_dq;
-        dac5y_dq[k] = da5y_dq[k] - 0.011_953 * du5_21_dq - 0.041_065 * (t384 + t386[k])
+        dac5y_dq[k] = da5y_dq[k] - 0.011_953 * du5_21_dq - 0.041_065 * (t394 + t396[k])
             - 0.038_437 * du5_23_dq;
         dac5z_dq[k] = da5z_dq[k] - 0.011_953 * du5_31_dq + 0.041_065 * du5_32_dq
-            + 0.038_437 * (t384 + t385);
+            + 0.038_437 * (t394 + t395);
         didw5x_dq[k] = 0.035_549 * ddw5x_dq[k] - 0.002_117 * ddw5y_dq[k]
             - 0.004_037 * ddw4y_dq[k];
         didw5y_dq[k] = 0.029_474 * ddw5y_dq[k] - 0.002_117 * ddw5x_dq[k]
@@ -5367,10 +5379,10 @@ pub fn inverse_dynamics_derivatives(
     let mut dw6y_dq = [0.0; DOF];
     let mut ddw6x_dq = [0.0; DOF];
     let mut ddw6y_dq = [0.0; DOF];
-    let mut t375 = [0.0; DOF];
+    let mut t378 = [0.0; DOF];
     let mut da7z_dq = [0.0; DOF];
-    let mut t376 = [0.0; DOF];
     let mut t379 = [0.0; DOF];
+    let mut t385 = [0.0; DOF];
     let mut dac6x_dq = [0.0; DOF];
     let mut dac6y_dq = [0.0; DOF];
     let mut dac6z_dq = [0.0; DOF];
@@ -5383,37 +5395,35 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t63
-            - (direction[5] * t62 + s6 * dw5x_dq[k]);
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t368;
         let da6x_dq = c6 * da5x_dq[k] + s6 * da5z_dq[k] + direction[5] * a6y;
-        let da6y_dq = c6 * da5z_dq[k] - direction[5] * t68
-            - (direction[5] * t67 + s6 * da5x_dq[k]);
-        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t66
+        let da6y_dq = c6 * da5z_dq[k] - s6 * da5x_dq[k] + direction[5] * t370;
+        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t61
             + qd[5] * dw6y_dq[k];
-        ddw6y_dq[k] = c6 * ddw4y_dq[k] - direction[5] * t65
-            - (direction[5] * t64 + s6 * ddw5x_dq[k]) - qd[5] * dw6x_dq[k];
-        let t368 = 2.0 * w6x * dw6x_dq[k];
-        let t369 = 2.0 * w6y * dw6y_dq[k];
-        let t371 = t369 + t370[k];
-        let t372 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let du6_12_dq = ddw5y_dq[k] + t372;
-        let t373 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let du6_13_dq = ddw6y_dq[k] + t373;
-        let du6_21_dq = t372 - ddw5y_dq[k];
-        let t374 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        let du6_23_dq = t374 - ddw6x_dq[k];
-        let du6_31_dq = t373 - ddw6y_dq[k];
-        let du6_32_dq = ddw6x_dq[k] + t374;
-        t375[k] = da6x_dq - 0.088 * t371;
+        ddw6y_dq[k] = c6 * ddw4y_dq[k] - s6 * ddw5x_dq[k] + direction[5] * t369
+            - qd[5] * dw6x_dq[k];
+        let t371 = 2.0 * w6x * dw6x_dq[k];
+        let t372 = 2.0 * w6y * dw6y_dq[k];
+        let t374 = t372 + t373[k];
+        let t375 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let du6_12_dq = ddw5y_dq[k] + t375;
+        let t376 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let du6_13_dq = ddw6y_dq[k] + t376;
+        let du6_21_dq = t375 - ddw5y_dq[k];
+        let t377 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        let du6_23_dq = t377 - ddw6x_dq[k];
+        let du6_31_dq = t376 - ddw6y_dq[k];
+        let du6_32_dq = ddw6x_dq[k] + t377;
+        t378[k] = da6x_dq - 0.088 * t374;
         da7z_dq[k] = -(da6y_dq + 0.088 * du6_21_dq);
-        t376[k] = 0.088 * du6_31_dq - da5y_dq[k];
-        t379[k] = -2.0 * w7z * dw6y_dq[k];
-        dac6x_dq[k] = da6x_dq - 0.060_149 * t371 - 0.014_117 * du6_12_dq
+        t379[k] = 0.088 * du6_31_dq - da5y_dq[k];
+        t385[k] = -2.0 * w7z * dw6y_dq[k];
+        dac6x_dq[k] = da6x_dq - 0.060_149 * t374 - 0.014_117 * du6_12_dq
             - 0.010_517 * du6_13_dq;
-        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t368 + t370[k])
+        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t371 + t373[k])
             - 0.010_517 * du6_23_dq;
         dac6z_dq[k] = 0.060_149 * du6_31_dq - da5y_dq[k] - 0.014_117 * du6_32_dq
-            + 0.010_517 * (t368 + t369);
+            + 0.010_517 * (t371 + t372);
         didw6x_dq[k] = 0.001_964 * ddw6x_dq[k] + 0.000_109 * ddw6y_dq[k]
             + 0.001_158 * ddw5y_dq[k];
         didw6y_dq[k] = 0.000_109 * ddw6x_dq[k] + 0.004_354 * ddw6y_dq[k]
@@ -5437,35 +5447,33 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = -direction[6] * t79 - c7 * dw5y_dq[k]
-            - (direction[6] * t78 + s7 * dw6x_dq[k]);
-        let da7x_dq = c7 * t375[k] + s7 * t376[k] + direction[6] * a7y;
-        let da7y_dq = c7 * t376[k] - direction[6] * t84
-            - (direction[6] * t83 + s7 * t375[k]);
-        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t82
+        let dw7y_dq = direction[6] * t380 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let da7x_dq = c7 * t378[k] + s7 * t379[k] + direction[6] * a7y;
+        let da7y_dq = c7 * t379[k] - s7 * t378[k] + direction[6] * t382;
+        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t77
             + qd[6] * dw7y_dq;
-        let ddw7y_dq = -direction[6] * t81 - c7 * ddw5y_dq[k]
-            - (direction[6] * t80 + s7 * ddw6x_dq[k]) - qd[6] * dw7x_dq;
-        let t377 = 2.0 * w7x * dw7x_dq;
-        let t378 = 2.0 * w7y * dw7y_dq;
-        let t380 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let du7_12_dq = ddw6y_dq[k] + t380;
-        let t381 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let du7_13_dq = ddw7y_dq + t381;
-        let du7_21_dq = t380 - ddw6y_dq[k];
-        let t382 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let du7_23_dq = t382 - ddw7x_dq;
-        let du7_31_dq = t381 - ddw7y_dq;
-        let du7_32_dq = ddw7x_dq + t382;
-        let dac7x_dq = da7x_dq - 0.001_720_874_297_628_655_5 * (t378 + t379[k])
+        let ddw7y_dq = direction[6] * t381 - c7 * ddw5y_dq[k] - s7 * ddw6x_dq[k]
+            - qd[6] * dw7x_dq;
+        let t383 = 2.0 * w7x * dw7x_dq;
+        let t384 = 2.0 * w7y * dw7y_dq;
+        let t386 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let du7_12_dq = ddw6y_dq[k] + t386;
+        let t387 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let du7_13_dq = ddw7y_dq + t387;
+        let du7_21_dq = t386 - ddw6y_dq[k];
+        let t388 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let du7_23_dq = t388 - ddw7x_dq;
+        let du7_31_dq = t387 - ddw7y_dq;
+        let du7_32_dq = ddw7x_dq + t388;
+        let dac7x_dq = da7x_dq - 0.001_720_874_297_628_655_5 * (t384 + t385[k])
             + 0.001_360_354_417_161_229_6 * du7_12_dq
             + 0.100_485_281_148_655_79 * du7_13_dq;
         let dac7y_dq = da7y_dq + 0.001_720_874_297_628_655_5 * du7_21_dq
-            - 0.001_360_354_417_161_229_6 * (t377 + t379[k])
+            - 0.001_360_354_417_161_229_6 * (t383 + t385[k])
             + 0.100_485_281_148_655_79 * du7_23_dq;
         let dac7z_dq = da7z_dq[k] + 0.001_720_874_297_628_655_5 * du7_31_dq
             + 0.001_360_354_417_161_229_6 * du7_32_dq
-            - 0.100_485_281_148_655_79 * (t377 + t378);
+            - 0.100_485_281_148_655_79 * (t383 + t384);
         let df7x_dq = 1.495_522 * dac7x_dq;
         let df7y_dq = 1.495_522 * dac7y_dq;
         let df7z_dq = 1.495_522 * dac7z_dq;
@@ -5496,84 +5504,80 @@ pub fn inverse_dynamics_derivatives(
         dtau7_dq[k] = didw7z_dq + iw7y * dw7x_dq + w7x * diw7y_dq
             - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.002_573_605_371_338_202 * dac7y_dq
             - 0.002_034_439_958_661_796_5 * dac7x_dq;
-        let t383 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t91;
-        let df6x_dq = c7 * df7x_dq - direction[6] * t92
-            - (direction[6] * t93 + s7 * df7y_dq) + 1.666_555 * dac6x_dq[k];
+        let t390 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t86;
+        let df6x_dq = c7 * df7x_dq - s7 * df7y_dq + direction[6] * t389
+            + 1.666_555 * dac6x_dq[k];
         let df6y_dq = 1.666_555 * dac6y_dq[k] - df7z_dq;
-        let df6z_dq = t383 + 1.666_555 * dac6z_dq[k];
-        let dn6x_dq = c7 * dn7x_dq - direction[6] * t96
-            - (direction[6] * t97 + s7 * dn7y_dq) + didw6x_dq[k] + iw6z * dw6y_dq[k]
-            + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
+        let df6z_dq = t390 + 1.666_555 * dac6z_dq[k];
+        let dn6x_dq = c7 * dn7x_dq - s7 * dn7y_dq + direction[6] * t391 + didw6x_dq[k]
+            + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
             + 0.017_527_158_935_000_002 * dac6y_dq[k] - 0.023_526_756_935 * dac6z_dq[k];
-        let dn6y_dq = -dtau7_dq[k] - 0.088 * t383 + didw6y_dq[k] + w6z * diw6x_dq[k]
+        let dn6y_dq = -dtau7_dq[k] - 0.088 * t390 + didw6y_dq[k] + w6z * diw6x_dq[k]
             - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
             - 0.017_527_158_935_000_002 * dac6x_dq[k]
             - 0.100_241_616_695_000_01 * dac6z_dq[k];
-        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t95
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t90
             - 0.131_605_936 * dac7z_dq + didw6z_dq[k] + iw6y * dw6x_dq[k]
             + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
             + 0.100_241_616_695_000_01 * dac6y_dq[k] + 0.023_526_756_935 * dac6x_dq[k];
-        let df5x_dq = c6 * df6x_dq - direction[5] * t99
-            - (direction[5] * t100 + s6 * df6y_dq) + 1.225_946 * dac5x_dq[k];
+        let df5x_dq = c6 * df6x_dq - s6 * df6y_dq + direction[5] * t392
+            + 1.225_946 * dac5x_dq[k];
         let df5y_dq = 1.225_946 * dac5y_dq[k] - df6z_dq;
-        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t98
+        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t93
             + 1.225_946 * dac5z_dq[k];
-        let dn5x_dq = c6 * dn6x_dq - direction[5] * t102
-            - (direction[5] * t103 + s6 * dn6y_dq) + didw5x_dq[k] + iw5z * dw5y_dq[k]
-            + w5y * diw5z_dq[k] - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k])
-            + 0.050_343_472_49 * dac5z_dq[k] + 0.047_121_686_402 * dac5y_dq[k];
+        let dn5x_dq = c6 * dn6x_dq - s6 * dn6y_dq + direction[5] * t393 + didw5x_dq[k]
+            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.050_343_472_49 * dac5z_dq[k]
+            + 0.047_121_686_402 * dac5y_dq[k];
         let dn5y_dq = didw5y_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
             - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.014_653_732_538 * dac5z_dq[k]
             - 0.047_121_686_402 * dac5x_dq[k] - dtau6_dq[k];
-        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t101 + didw5z_dq[k]
+        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t96 + didw5z_dq[k]
             + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
             - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * dac5y_dq[k]
             - 0.050_343_472_49 * dac5x_dq[k];
-        let t390 = c5 * df5x_dq - direction[4] * t111
-            - (direction[4] * t112 + s5 * df5y_dq);
-        let t391 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t110;
-        let df4x_dq = t390 + 3.587_895 * dac4x_dq[k];
+        let t401 = c5 * df5x_dq - s5 * df5y_dq + direction[4] * t400;
+        let t402 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t105;
+        let df4x_dq = t401 + 3.587_895 * dac4x_dq[k];
         let df4y_dq = df5z_dq + 3.587_895 * dac4y_dq[k];
-        let df4z_dq = 3.587_895 * dac4z_dq[k] - t391;
-        let dn4x_dq = c5 * dn5x_dq - direction[4] * t115
-            - (direction[4] * t116 + s5 * dn5y_dq) - 0.384 * t391 + didw4x_dq[k]
-            + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+        let df4z_dq = 3.587_895 * dac4z_dq[k] - t402;
+        let dn4x_dq = c5 * dn5x_dq - s5 * dn5y_dq + direction[4] * t403 - 0.384 * t402
+            + didw4x_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
             - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.374_644_408_005 * dac4z_dq[k]
             - 0.098_502_069_33 * dac4y_dq[k];
-        let dn4y_dq = dtau5_dq[k] - 0.0825 * t391 + didw4y_dq[k] + w4z * diw4x_dq[k]
+        let dn4y_dq = dtau5_dq[k] - 0.0825 * t402 + didw4y_dq[k] + w4z * diw4x_dq[k]
             - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
             + 0.098_502_069_33 * dac4x_dq[k] + 0.190_768_377_15 * dac4z_dq[k];
-        dtau4_dq[k] = -0.0825 * df5z_dq - 0.384 * t390
-            - (s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t114) + didw4z_dq[k]
+        dtau4_dq[k] = -0.0825 * df5z_dq - 0.384 * t401
+            - (s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t109) + didw4z_dq[k]
             + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
             - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.190_768_377_15 * dac4y_dq[k]
             - 0.374_644_408_005 * dac4x_dq[k];
-        let df3x_dq = c4 * df4x_dq - direction[3] * t118
-            - (direction[3] * t119 + s4 * df4y_dq) + 3.228_604 * dac3x_dq[k];
+        let df3x_dq = c4 * df4x_dq - s4 * df4y_dq + direction[3] * t404
+            + 3.228_604 * dac3x_dq[k];
         let df3y_dq = 3.228_604 * dac3y_dq[k] - df4z_dq;
-        let dn3x_dq = c4 * dn4x_dq - direction[3] * t121
-            - (direction[3] * t122 + s4 * dn4y_dq) + didw3x_dq[k] + iw3z * dw3y_dq[k]
-            + w3y * diw3z_dq[k] - (w3z * diw3y_dq[k] - direction[1] * t398)
-            + 0.126_729_164_208 * dac3z_dq[k] + 0.214_708_623_208 * dac3y_dq[k];
+        let dn3x_dq = c4 * dn4x_dq - s4 * dn4y_dq + direction[3] * t405 + didw3x_dq[k]
+            + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
+            - (w3z * diw3y_dq[k] - direction[1] * t417) + 0.126_729_164_208 * dac3z_dq[k]
+            + 0.214_708_623_208 * dac3y_dq[k];
         let dn3y_dq = -dtau4_dq[k]
-            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t117) + didw3y_dq[k]
-            + w3z * diw3x_dq[k] - direction[1] * t399
+            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t112) + didw3y_dq[k]
+            + w3z * diw3x_dq[k] - direction[1] * t418
             - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) - 0.214_708_623_208 * dac3x_dq[k]
             - 0.088_844_724_872 * dac3z_dq[k];
-        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t120
+        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t115
             - 0.0825 * df4z_dq + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
             - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + 0.088_844_724_872 * dac3y_dq[k]
             - 0.126_729_164_208 * dac3x_dq[k];
-        let dn2x_dq = c3 * dn3x_dq - direction[2] * t126
-            - (direction[2] * t127 + s3 * dn3y_dq)
-            - 0.316 * (s3 * df3x_dq + c3 * df3y_dq + direction[2] * t400)
-            + direction[1] * t407;
-        let dn2y_dq = direction[1] * t408 - dtau3_dq[k];
-        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t125
-            + 0.316
-                * (c3 * df3x_dq - direction[2] * t123
-                    - (direction[2] * t124 + s3 * df3y_dq)) + direction[1] * t409;
-        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t410);
+        let dn2x_dq = c3 * dn3x_dq - s3 * dn3y_dq + direction[2] * t420
+            - 0.316 * (s3 * df3x_dq + c3 * df3y_dq + direction[2] * t118)
+            + direction[1] * t427;
+        let dn2y_dq = direction[1] * t428 - dtau3_dq[k];
+        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t121
+            + 0.316 * (c3 * df3x_dq - s3 * df3y_dq + direction[2] * t419)
+            + direction[1] * t429;
+        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t127);
     }
     (
         [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
@@ -6839,7 +6843,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (4645 mul, 4508 add, 7 div, 6 trig; the unrolled recursion would take 4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4638 mul, 4420 add, 7 div, 6 trig; the unrolled recursion would take 4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -7301,76 +7305,74 @@ pub fn forward_dynamics_derivatives(
     let t250 = c5 * w4x;
     let t251 = s5 * w4z;
     let w5x = t250 - t251;
-    let t252 = s5 * w4x;
-    let t253 = c5 * w4z;
-    let w5y = -t252 - t253;
+    let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * t247 - s5 * t249;
     let a5y = -s5 * t247 - c5 * t249;
-    let t254 = qd[4] * w5y;
-    let t255 = -qd[4] * w5x;
+    let t252 = qd[4] * w5y;
+    let t253 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t254;
-    let dw5y = c5 * dw3y - s5 * dw4x + t255;
-    let t256 = c6 * w5x;
-    let t257 = s6 * w5z;
-    let w6x = t256 + t257;
+    let dw5x = c5 * dw4x + s5 * dw3y + t252;
+    let dw5y = c5 * dw3y - s5 * dw4x + t253;
+    let t254 = c6 * w5x;
+    let t255 = s6 * w5z;
+    let w6x = t254 + t255;
     let w6y = c6 * w5z - s6 * w5x;
     let a6x = c6 * a5x + s6 * a5z;
     let a6y = c6 * a5z - s6 * a5x;
-    let t258 = qd[5] * w6y;
-    let t259 = -qd[5] * w6x;
+    let t256 = qd[5] * w6y;
+    let t257 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t258;
-    let dw6y = c6 * dw4y - s6 * dw5x + t259;
-    let t260 = w6x * w6x;
-    let t261 = w6y * w6y;
-    let t262 = w6z * w6z;
-    let t263 = t261 + t262;
-    let t264 = w6x * w6y;
-    let u6_12 = dw5y + t264;
-    let t265 = w6x * w6z;
-    let u6_13 = dw6y + t265;
-    let u6_21 = t264 - dw5y;
-    let t266 = w6y * w6z;
-    let u6_23 = t266 - dw6x;
-    let u6_31 = t265 - dw6y;
-    let u6_32 = dw6x + t266;
-    let t267 = -0.088 * t263;
-    let t268 = a6x + t267;
+    let dw6x = c6 * dw5x + s6 * dw4y + t256;
+    let dw6y = c6 * dw4y - s6 * dw5x + t257;
+    let t258 = w6x * w6x;
+    let t259 = w6y * w6y;
+    let t260 = w6z * w6z;
+    let t261 = t259 + t260;
+    let t262 = w6x * w6y;
+    let u6_12 = dw5y + t262;
+    let t263 = w6x * w6z;
+    let u6_13 = dw6y + t263;
+    let u6_21 = t262 - dw5y;
+    let t264 = w6y * w6z;
+    let u6_23 = t264 - dw6x;
+    let u6_31 = t263 - dw6y;
+    let u6_32 = dw6x + t264;
+    let t265 = -0.088 * t261;
+    let t266 = a6x + t265;
     let a7z = -(a6y + 0.088 * u6_21);
-    let t269 = 0.088 * u6_31 - a5y;
-    let t270 = c7 * w6x;
-    let t271 = s7 * w6z;
-    let w7x = t270 + t271;
+    let t267 = 0.088 * u6_31 - a5y;
+    let t268 = c7 * w6x;
+    let t269 = s7 * w6z;
+    let w7x = t268 + t269;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t268 + s7 * t269;
-    let a7y = c7 * t269 - s7 * t268;
-    let t272 = qd[6] * w7y;
-    let t273 = -qd[6] * w7x;
+    let a7x = c7 * t266 + s7 * t267;
+    let a7y = c7 * t267 - s7 * t266;
+    let t270 = qd[6] * w7y;
+    let t271 = -qd[6] * w7x;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x - s7 * dw5y + t272;
-    let dw7y = -s7 * dw6x - c7 * dw5y + t273;
-    let t274 = w7x * w7x;
-    let t275 = w7y * w7y;
-    let t276 = w7z * w7z;
-    let t277 = w7x * w7y;
-    let u7_12 = dw6y + t277;
-    let t278 = w7x * w7z;
-    let u7_13 = dw7y + t278;
-    let u7_21 = t277 - dw6y;
-    let t279 = w7y * w7z;
-    let u7_23 = t279 - dw7x;
-    let u7_31 = t278 - dw7y;
-    let u7_32 = dw7x + t279;
-    let t280 = -0.001_720_874_297_628_655_5 * (t275 + t276);
-    let ac7x = a7x + t280 + 0.001_360_354_417_161_229_6 * u7_12
+    let dw7x = c7 * dw6x - s7 * dw5y + t270;
+    let dw7y = -s7 * dw6x - c7 * dw5y + t271;
+    let t272 = w7x * w7x;
+    let t273 = w7y * w7y;
+    let t274 = w7z * w7z;
+    let t275 = w7x * w7y;
+    let u7_12 = dw6y + t275;
+    let t276 = w7x * w7z;
+    let u7_13 = dw7y + t276;
+    let u7_21 = t275 - dw6y;
+    let t277 = w7y * w7z;
+    let u7_23 = t277 - dw7x;
+    let u7_31 = t276 - dw7y;
+    let u7_32 = dw7x + t277;
+    let t278 = -0.001_720_874_297_628_655_5 * (t273 + t274);
+    let ac7x = a7x + t278 + 0.001_360_354_417_161_229_6 * u7_12
         + 0.100_485_281_148_655_79 * u7_13;
-    let t281 = -0.001_360_354_417_161_229_6 * (t274 + t276);
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t281
+    let t279 = -0.001_360_354_417_161_229_6 * (t272 + t274);
+    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t279
         + 0.100_485_281_148_655_79 * u7_23;
-    let t282 = -0.100_485_281_148_655_79 * (t274 + t275);
+    let t280 = -0.100_485_281_148_655_79 * (t272 + t273);
     let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 + t282;
+        + 0.001_360_354_417_161_229_6 * u7_32 + t280;
     let f7x = 1.495_522 * ac7x;
     let f7y = 1.495_522 * ac7y;
     let f7z = 1.495_522 * ac7z;
@@ -7386,144 +7388,144 @@ pub fn forward_dynamics_derivatives(
         - 0.001_051_105_327_046_708 * w7z;
     let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
         - 0.001_051_105_327_046_708 * w7y;
-    let t283 = w7y * iw7z - w7z * iw7y;
-    let t284 = w7z * iw7x - w7x * iw7z;
-    let t285 = w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t283 + 0.002_034_439_958_661_796_5 * ac7z
+    let t281 = w7y * iw7z - w7z * iw7y;
+    let t282 = w7z * iw7x - w7x * iw7z;
+    let t283 = w7x * iw7y - w7y * iw7x;
+    let n7x = idw7x + t281 + 0.002_034_439_958_661_796_5 * ac7z
         - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + t284 + 0.150_277_948_634 * ac7x - 0.002_573_605_371_338_202 * ac7z;
-    let n7z = idw7z + t285 + 0.002_573_605_371_338_202 * ac7y
+    let n7y = idw7y + t282 + 0.150_277_948_634 * ac7x - 0.002_573_605_371_338_202 * ac7z;
+    let n7z = idw7z + t283 + 0.002_573_605_371_338_202 * ac7y
         - 0.002_034_439_958_661_796_5 * ac7x;
-    let t286 = s7 * f7x + c7 * f7y;
-    let t287 = -0.060_149 * t263;
-    let ac6x = a6x + t287 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let t288 = 0.014_117 * (t260 + t262);
-    let ac6y = a6y + 0.060_149 * u6_21 + t288 - 0.010_517 * u6_23;
-    let t289 = 0.010_517 * (t260 + t261);
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t289;
+    let t284 = s7 * f7x + c7 * f7y;
+    let t285 = -0.060_149 * t261;
+    let ac6x = a6x + t285 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
+    let t286 = 0.014_117 * (t258 + t260);
+    let ac6y = a6y + 0.060_149 * u6_21 + t286 - 0.010_517 * u6_23;
+    let t287 = 0.010_517 * (t258 + t259);
+    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t287;
     let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
     let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
     let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
     let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
     let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
     let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t290 = w6y * iw6z - w6z * iw6y;
-    let t291 = w6z * iw6x - w6x * iw6z;
-    let t292 = w6x * iw6y - w6y * iw6x;
+    let t288 = w6y * iw6z - w6z * iw6y;
+    let t289 = w6z * iw6x - w6x * iw6z;
+    let t290 = w6x * iw6y - w6y * iw6x;
     let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
     let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t286 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + t290 + 0.017_527_158_935_000_002 * ac6y
+    let f6z = t284 + 1.666_555 * ac6z;
+    let n6x = c7 * n7x - s7 * n7y + idw6x + t288 + 0.017_527_158_935_000_002 * ac6y
         - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t286 + idw6y + t291 - 0.017_527_158_935_000_002 * ac6x
+    let n6y = -n7z - 0.088 * t284 + idw6y + t289 - 0.017_527_158_935_000_002 * ac6x
         - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t292
+    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t290
         + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t293 = w5x * w5x;
-    let t294 = w5y * w5y;
-    let t295 = w5z * w5z;
-    let t296 = w5x * w5y;
-    let u5_12 = t296 - dw4y;
-    let t297 = w5x * w5z;
-    let u5_13 = dw5y + t297;
-    let u5_21 = dw4y + t296;
-    let t298 = w5y * w5z;
-    let u5_23 = t298 - dw5x;
-    let u5_31 = t297 - dw5y;
-    let u5_32 = dw5x + t298;
-    let t299 = 0.011_953 * (t294 + t295);
-    let ac5x = a5x + t299 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let t300 = -0.041_065 * (t293 + t295);
-    let ac5y = a5y - 0.011_953 * u5_21 + t300 - 0.038_437 * u5_23;
-    let t301 = 0.038_437 * (t293 + t294);
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t301;
+    let t291 = w5x * w5x;
+    let t292 = w5y * w5y;
+    let t293 = w5z * w5z;
+    let t294 = w5x * w5y;
+    let u5_12 = t294 - dw4y;
+    let t295 = w5x * w5z;
+    let u5_13 = dw5y + t295;
+    let u5_21 = dw4y + t294;
+    let t296 = w5y * w5z;
+    let u5_23 = t296 - dw5x;
+    let u5_31 = t295 - dw5y;
+    let u5_32 = dw5x + t296;
+    let t297 = 0.011_953 * (t292 + t293);
+    let ac5x = a5x + t297 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
+    let t298 = -0.041_065 * (t291 + t293);
+    let ac5y = a5y - 0.011_953 * u5_21 + t298 - 0.038_437 * u5_23;
+    let t299 = 0.038_437 * (t291 + t292);
+    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t299;
     let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
     let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
     let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
     let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
     let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
     let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t302 = w5y * iw5z - w5z * iw5y;
-    let t303 = w5z * iw5x - w5x * iw5z;
-    let t304 = w5x * iw5y - w5y * iw5x;
+    let t300 = w5y * iw5z - w5z * iw5y;
+    let t301 = w5z * iw5x - w5x * iw5z;
+    let t302 = w5x * iw5y - w5y * iw5x;
     let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
     let f5y = 1.225_946 * ac5y - f6z;
     let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + t302 + 0.050_343_472_49 * ac5z
+    let n5x = c6 * n6x - s6 * n6y + idw5x + t300 + 0.050_343_472_49 * ac5z
         + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + t303 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z + t304 - 0.014_653_732_538 * ac5y
+    let n5y = idw5y + t301 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x - n6z;
+    let n5z = s6 * n6x + c6 * n6y + idw5z + t302 - 0.014_653_732_538 * ac5y
         - 0.050_343_472_49 * ac5x;
-    let t305 = c5 * f5x - s5 * f5y;
-    let t306 = s5 * f5x + c5 * f5y;
-    let t307 = 0.05317 * t241;
-    let ac4x = a4x + t307 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let t308 = -0.104_419 * t244;
-    let ac4y = a4y - 0.05317 * u4_21 + t308 + 0.027_454 * u4_23;
-    let t309 = -0.027_454 * (t238 + t239);
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t309;
+    let t303 = c5 * f5x - s5 * f5y;
+    let t304 = s5 * f5x + c5 * f5y;
+    let t305 = 0.05317 * t241;
+    let ac4x = a4x + t305 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
+    let t306 = -0.104_419 * t244;
+    let ac4y = a4y - 0.05317 * u4_21 + t306 + 0.027_454 * u4_23;
+    let t307 = -0.027_454 * (t238 + t239);
+    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t307;
     let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
     let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
     let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
     let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
     let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
     let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t310 = w4y * iw4z - w4z * iw4y;
-    let t311 = w4z * iw4x - w4x * iw4z;
-    let t312 = w4x * iw4y - w4y * iw4x;
-    let f4x = t305 + 3.587_895 * ac4x;
+    let t308 = w4y * iw4z - w4z * iw4y;
+    let t309 = w4z * iw4x - w4x * iw4z;
+    let t310 = w4x * iw4y - w4y * iw4x;
+    let f4x = t303 + 3.587_895 * ac4x;
     let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t306;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t306 + idw4x + t310
+    let f4z = 3.587_895 * ac4z - t304;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t304 + idw4x + t308
         + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t306 + idw4y + t311 + 0.098_502_069_33 * ac4x
+    let n4y = n5z - 0.0825 * t304 + idw4y + t309 + 0.098_502_069_33 * ac4x
         + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t305 - (s5 * n5x + c5 * n5y) + idw4z + t312
+    let n4z = -0.0825 * f5z - 0.384 * t303 - (s5 * n5x + c5 * n5y) + idw4z + t310
         - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t313 = -0.027_518 * t227;
-    let ac3x = a3x + t313 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let t314 = -0.039_252 * (t224 + t226);
-    let ac3y = a3y + 0.027_518 * u3_21 + t314 - 0.066_502 * u3_23;
-    let t315 = 0.066_502 * (t224 + t225);
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t315;
+    let t311 = -0.027_518 * t227;
+    let ac3x = a3x + t311 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
+    let t312 = -0.039_252 * (t224 + t226);
+    let ac3y = a3y + 0.027_518 * u3_21 + t312 - 0.066_502 * u3_23;
+    let t313 = 0.066_502 * (t224 + t225);
+    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t313;
     let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
     let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
     let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
     let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
     let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
     let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t316 = w3y * iw3z - w3z * iw3y;
-    let t317 = w3z * iw3x - w3x * iw3z;
-    let t318 = w3x * iw3y - w3y * iw3x;
+    let t314 = w3y * iw3z - w3z * iw3y;
+    let t315 = w3z * iw3x - w3x * iw3z;
+    let t316 = w3x * iw3y - w3y * iw3x;
     let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
     let f3y = 3.228_604 * ac3y - f4z;
-    let n3x = c4 * n4x - s4 * n4y + idw3x + t316 + 0.126_729_164_208 * ac3z
+    let n3x = c4 * n4x - s4 * n4y + idw3x + t314 + 0.126_729_164_208 * ac3z
         + 0.214_708_623_208 * ac3y;
-    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t317
+    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t315
         - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t318
+    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t316
         + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t319 = 0.003_141 * (t213 + t214);
-    let ac2x = a2x + t319 - 0.02872 * u2_12;
-    let t320 = 0.02872 * t215;
-    let ac2y = a2y + t320 - 0.003_141 * u2_12;
-    let t321 = -0.003_495 * (t212 + t213);
-    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t321;
+    let t317 = 0.003_141 * (t213 + t214);
+    let ac2x = a2x + t317 - 0.02872 * u2_12;
+    let t318 = 0.02872 * t215;
+    let ac2y = a2y + t318 - 0.003_141 * u2_12;
+    let t319 = -0.003_495 * (t212 + t213);
+    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t319;
     let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y;
     let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x;
     let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y;
-    let t322 = 0.003_925 * t211;
-    let iw2x = t322 - 0.007_962 * t210 + 0.010_254 * qd[1];
-    let t323 = 0.003_925 * t210;
-    let iw2y = t323 - 0.02811 * t211 + 0.000_704 * qd[1];
+    let t320 = 0.003_925 * t211;
+    let iw2x = t320 - 0.007_962 * t210 + 0.010_254 * qd[1];
+    let t321 = 0.003_925 * t210;
+    let iw2y = t321 - 0.02811 * t211 + 0.000_704 * qd[1];
     let iw2z = 0.025_995 * qd[1] - 0.010_254 * t210 - 0.000_704 * t211;
-    let t324 = t211 * iw2z;
-    let t325 = -t324 - qd[1] * iw2y;
-    let t326 = t210 * iw2z;
-    let t327 = qd[1] * iw2x + t326;
-    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t325
+    let t322 = t211 * iw2z;
+    let t323 = -t322 - qd[1] * iw2y;
+    let t324 = t210 * iw2z;
+    let t325 = qd[1] * iw2x + t324;
+    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t323
         - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + t327 + 0.002_261_006_369_999_999_7 * ac2x
+    let n2y = idw2y + t325 + 0.002_261_006_369_999_999_7 * ac2x
         + 0.002_031_994_566 * ac2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t211 * iw2x
         - t210 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
@@ -7592,27 +7594,33 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let t328 = t213 - t212;
-    let t329 = 0.632 * u2_12 - a2x;
-    let t330 = c3 * t211;
-    let t331 = s3 * t211;
-    let t332 = t218 - t219;
-    let t335 = 2.0 * t210 * w3z;
-    let t339 = t210 * w3x;
-    let t341 = t210 * w3y;
-    let t343 = s4 * t210;
-    let t344 = c4 * t210;
-    let t372 = 0.011_396 * t210;
-    let t373 = 0.012_805 * t210;
-    let t374 = 0.01083 * t210;
-    let t375 = t210 * iw3y;
-    let t376 = t210 * iw3x;
-    let t377 = -t323 - 0.007_962 * t211;
-    let t378 = t322 + 0.02811 * t210;
-    let t379 = 0.000_704 * t210 - 0.010_254 * t211;
-    let t380 = a2y - 0.316 * t328;
-    let t381 = c3 * t380;
-    let t382 = s3 * t380;
+    let t326 = t213 - t212;
+    let t327 = 0.632 * u2_12 - a2x;
+    let t328 = c3 * t211;
+    let t330 = s3 * t211;
+    let t335 = t210 * w3z;
+    let t336 = 2.0 * t335;
+    let t338 = t210 * w3x;
+    let t340 = t210 * w3y;
+    let t342 = s4 * t210;
+    let t343 = c4 * t210;
+    let t352 = t251 - t250;
+    let t353 = -t254 - t255;
+    let t361 = -t268 - t269;
+    let t374 = 0.011_396 * t210;
+    let t375 = 0.037_242 * t221 + 0.004_761 * t219;
+    let t376 = 0.012_805 * t210;
+    let t377 = -0.004_761 * t221 - 0.036_155 * t219;
+    let t378 = 0.01083 * t210;
+    let t379 = 0.012_805 * t219 - 0.011_396 * t221;
+    let t380 = t210 * iw3y;
+    let t381 = t210 * iw3x;
+    let t382 = -t321 - 0.007_962 * t211;
+    let t383 = t320 + 0.02811 * t210;
+    let t384 = 0.000_704 * t210 - 0.010_254 * t211;
+    let t385 = a2y - 0.316 * t326;
+    let t386 = c3 * t385;
+    let t387 = s3 * t385;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
     let dir2_33_dq2 = -(c2 * t144 + s2 * (s2 * t143 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t145);
@@ -7621,11 +7629,11 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t383 = -t127 - t128;
-    let t384 = -t130 - t131;
+    let t388 = -t127 - t128;
+    let t389 = -t130 - t131;
     let dir3_12_dq3 = t133 + t134;
-    let dir3_11_dq3 = c3 * t383 - t137 - (t138 + s3 * t384);
-    let dir3_13_dq3 = t135 + s3 * t383 + t136 + c3 * t384;
+    let dir3_11_dq3 = c3 * t388 - t137 - (t138 + s3 * t389);
+    let dir3_13_dq3 = t135 + s3 * t388 + t136 + c3 * t389;
     let dir3_33_dq3 = t137 + c3 * t129 + t138 - s3 * t132;
     let dic2_12_dq3 = t146 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
@@ -7637,145 +7645,145 @@ pub fn forward_dynamics_derivatives(
     let dn4at2x_dq3 = -t149 - t150 - t152;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let df5at2x_dq3 = t159 - t158;
-    let t385 = 0.316 * df5at2x_dq3;
+    let t390 = 0.316 * df5at2x_dq3;
     let dn5at2x_dq3 = -t161 - t162 - t164;
-    let dm25_dq3 = t160 + t385;
+    let dm25_dq3 = t160 + t390;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
     let df6at2x_dq3 = -t178 - t179;
-    let t386 = 0.316 * df6at2x_dq3;
+    let t391 = 0.316 * df6at2x_dq3;
     let dn6at2x_dq3 = -t181 - t182 - t184;
-    let dm26_dq3 = t180 + t386;
+    let dm26_dq3 = t180 + t391;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let df7at2x_dq3 = t204 - t203;
-    let t387 = 0.316 * df7at2x_dq3;
+    let t392 = 0.316 * df7at2x_dq3;
     let dn7at2x_dq3 = -t206 - t207 - t209;
-    let dm27_dq3 = t205 + t387;
+    let dm27_dq3 = t205 + t392;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t388 = -t97 - t98;
-    let t389 = -t100 - t101;
+    let t393 = -t97 - t98;
+    let t394 = -t100 - t101;
     let dn4at3x_dq4 = -t103 - t104;
-    let dir4_11_dq4 = c4 * t388 - t107 - (t108 + s4 * t389);
-    let dir4_13_dq4 = t105 + s4 * t388 + c4 * t389 - t106;
-    let t390 = t109 + t110;
+    let dir4_11_dq4 = c4 * t393 - t107 - (t108 + s4 * t394);
+    let dir4_13_dq4 = t105 + s4 * t393 + c4 * t394 - t106;
+    let t395 = t109 + t110;
     let dir4_33_dq4 = t107 + t111 + t108 + t112;
     let dic3_13_dq4 = t147 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t391 = t147 + t105 - t113 - (t106 + t114);
+    let t396 = t147 + t105 - t113 - (t106 + t114);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t392 = c3 * dir4_11_dq4 - s3 * t390;
-    let t393 = c3 * dn4at3x_dq4;
-    let t394 = -t393 - s3 * dic3_22_dq4;
+    let t397 = c3 * dir4_11_dq4 - s3 * t395;
+    let t398 = c3 * dn4at3x_dq4;
+    let t399 = -t398 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t395 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t392 - s3 * t394;
-    let dir3_13_dq4 = s3 * t392 + c3 * t394;
-    let ddir3_23_dq3_dq4 = -t149 - c3 * t391;
-    let dir3_23_dq4 = t148 - s3 * t391;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t390)
-        + c3 * (c3 * dic3_22_dq4 - t395);
-    let t396 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t396;
+    let t400 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t397 - s3 * t399;
+    let dir3_13_dq4 = s3 * t397 + c3 * t399;
+    let ddir3_23_dq3_dq4 = -t149 - c3 * t396;
+    let dir3_23_dq4 = t148 - s3 * t396;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t395)
+        + c3 * (c3 * dic3_22_dq4 - t400);
+    let t401 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t401;
     let dic2_12_dq4 = t152 + dir3_12_dq4;
     let ddic2_23_dq3_dq4 = t152 + ddir3_23_dq3_dq4;
     let dic2_23_dq4 = t151 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t396;
-    let t397 = c2 * dm33_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t401;
+    let t402 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t397);
+        - c2 * (-s2 * dic2_12_dq4 - t402);
     let dn3at2x_dq4 = -t152 - dir3_12_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t151;
-    let dm13_dq4 = t397 - s2 * dn3at2x_dq4;
+    let dm13_dq4 = t402 - s2 * dn3at2x_dq4;
     let df4at3x_dq4 = t92 - t91;
-    let t398 = 0.0825 * f4at3x;
+    let t403 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t393 + s3 * t398 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t395 - c3 * t398 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t398 + s3 * t403 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t400 - c3 * t403 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
     let dn5at3x_dq4 = -t155 - t156;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t399 = 0.316 * s3 * f5at3z;
-    let t400 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t399;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t400;
+    let t404 = 0.316 * s3 * f5at3z;
+    let t405 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t404;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t405;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
     let df6at3x_dq4 = -t173 - t174;
     let dn6at3x_dq4 = -t175 - t176;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t401 = -0.316 * df6at2z_dq4;
-    let t402 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t401;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t402;
+    let t406 = -0.316 * df6at2z_dq4;
+    let t407 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t406;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t407;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
     let df7at3x_dq4 = -t198 - t199;
     let dn7at3x_dq4 = -t200 - t201;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t403 = -0.316 * df7at2z_dq4;
-    let t404 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t403;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t404;
+    let t408 = -0.316 * df7at2z_dq4;
+    let t409 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t408;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t409;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t405 = t62 - t61;
-    let t406 = t65 - t64;
+    let t410 = t62 - t61;
+    let t411 = t65 - t64;
     let ddir5_12_dq5_dq5 = t68 - t67;
     let dir5_11_dq5 = t73 + t77 - (t74 + t78);
     let dir5_13_dq5 = -(t71 + t79) - (t72 + t80);
     let dir5_23_dq5 = t76 - t75;
-    let dir5_33_dq5 = -(t77 + s5 * t405) - (c5 * t406 - t78);
+    let dir5_33_dq5 = -(t77 + s5 * t410) - (c5 * t411 - t78);
     let dic4_13_dq5 = t154 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
     let dic4_23_dq5 = dir5_23_dq5 - t153;
-    let t407 = t154 + c5 * t405 - t79 - (t80 + s5 * t406);
+    let t412 = t154 + c5 * t410 - t79 - (t80 + s5 * t411);
     let dm45_dq5 = ddir5_12_dq5_dq5 - t153;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t408 = c4 * dir5_11_dq5 - s4 * t87;
-    let t409 = c4 * m45 - s4 * dic4_22_dq5;
+    let t413 = c4 * dir5_11_dq5 - s4 * t87;
+    let t414 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t410 = s4 * dir5_11_dq5 + c4 * t87;
-    let t411 = s4 * m45 + c4 * dic4_22_dq5;
+    let t415 = s4 * dir5_11_dq5 + c4 * t87;
+    let t416 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t408 - s4 * t409;
-    let dir4_13_dq5 = s4 * t408 + c4 * t409;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t407;
-    let dir4_23_dq5 = -s4 * t407 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t410 + c4 * t411;
+    let dir4_11_dq5 = c4 * t413 - s4 * t414;
+    let dir4_13_dq5 = s4 * t413 + c4 * t414;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t412;
+    let dir4_23_dq5 = -s4 * t412 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t415 + c4 * t416;
     let dic3_12_dq5 = t154 - dn4at3x_dq5;
     let dic3_13_dq5 = t157 + dir4_13_dq5;
-    let t412 = t154 + ddir4_23_dq4_dq5;
-    let t413 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t413;
-    let t414 = t157 + c4 * t410 - s4 * t411;
-    let dm33_dq5 = dir4_33_dq5 + t413;
-    let t415 = c3 * dir4_11_dq5 - s3 * t412;
-    let t416 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let t417 = t154 + ddir4_23_dq4_dq5;
+    let t418 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t418;
+    let t419 = t157 + c4 * t415 - s4 * t416;
+    let dm33_dq5 = dir4_33_dq5 + t418;
+    let t420 = c3 * dir4_11_dq5 - s3 * t417;
+    let t421 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t415 - s3 * t416;
-    let dir3_13_dq5 = s3 * t415 + c3 * t416;
-    let ddir3_23_dq3_dq5 = -c3 * t414 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t414;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t412)
+    let dir3_11_dq5 = c3 * t420 - s3 * t421;
+    let dir3_13_dq5 = s3 * t420 + c3 * t421;
+    let ddir3_23_dq3_dq5 = -c3 * t419 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t419;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t417)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t417 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t417;
+    let t422 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t422;
     let dic2_12_dq5 = t164 + dir3_12_dq5;
     let ddic2_23_dq3_dq5 = t164 + ddir3_23_dq3_dq5;
     let dic2_23_dq5 = t163 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t417;
-    let t418 = c2 * dm33_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t422;
+    let t423 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t418);
+        - c2 * (-s2 * dic2_12_dq5 - t423);
     let dn3at2x_dq5 = -t164 - dir3_12_dq5;
-    let dm23_dq5 = t385 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t418 - s2 * dn3at2x_dq5;
+    let dm23_dq5 = t390 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t423 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t399 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t400 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t404 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t405 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
     let df5at4z_dq5 = t59 + t60;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
@@ -7793,498 +7801,498 @@ pub fn forward_dynamics_derivatives(
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let dn6at4x_dq5 = t168 + t172;
     let dm46_dq5 = t169 - t165 - t166;
-    let t419 = c4 * f6at3y;
+    let t424 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t420 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t420 - dm46_dq5;
+    let t425 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t425 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t419 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t419;
-    let t421 = -0.316 * df6at2z_dq5;
-    let t422 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t421;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t422;
+    let df6at2x_dq5 = -c3 * t424 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t424;
+    let t426 = -0.316 * df6at2z_dq5;
+    let t427 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t426;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t427;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
     let df7at4z_dq5 = -t189 - t190;
-    let t423 = 0.384 * df7at4z_dq5;
+    let t428 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t193 + t423;
+    let dn7at4x_dq5 = t193 + t428;
     let dm47_dq5 = -t191 - t192 - t194;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t424 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t424 - dm47_dq5;
+    let t429 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t429 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t425 = -0.316 * df7at2z_dq5;
-    let t426 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t425;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t426;
+    let t430 = -0.316 * df7at2z_dq5;
+    let t431 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t430;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t431;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t427 = -t36 - t37;
-    let t428 = -t39 - t40;
+    let t432 = -t36 - t37;
+    let t433 = -t39 - t40;
     let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t427 - t46 - (t47 + s6 * t428);
-    let dir6_13_dq6 = t44 + s6 * t427 + c6 * t428 - t45;
-    let t429 = t48 + t49;
-    let t430 = t44 - t52 - (t45 + t53);
+    let dir6_11_dq6 = c6 * t432 - t46 - (t47 + s6 * t433);
+    let dir6_13_dq6 = t44 + s6 * t432 + c6 * t433 - t45;
+    let t434 = t48 + t49;
+    let t435 = t44 - t52 - (t45 + t53);
     let dir6_33_dq6 = t46 + t50 + t47 + t51;
-    let t431 = c5 * dir6_11_dq6 - s5 * t429;
-    let t432 = c5 * dn6at5x_dq6;
+    let t436 = c5 * dir6_11_dq6 - s5 * t434;
+    let t437 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t433 = -s5 * dir6_11_dq6 - c5 * t429;
-    let t434 = s5 * dn6at5x_dq6;
+    let t438 = -s5 * dir6_11_dq6 - c5 * t434;
+    let t439 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t431 + s5 * t432;
-    let dir5_13_dq6 = c5 * t432 - s5 * t431;
-    let dir5_23_dq6 = t165 - s5 * t430;
-    let dir5_33_dq6 = -s5 * t433 - c5 * t434;
-    let t435 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t435;
+    let dir5_11_dq6 = c5 * t436 + s5 * t437;
+    let dir5_13_dq6 = c5 * t437 - s5 * t436;
+    let dir5_23_dq6 = t165 - s5 * t435;
+    let dir5_33_dq6 = -s5 * t438 - c5 * t439;
+    let t440 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t440;
     let dic4_12_dq6 = t171 + t172 + dir5_12_dq6;
     let dic4_13_dq6 = dir5_13_dq6 - t170;
-    let t436 = t171 + t172 + t167 + c5 * t430;
-    let t437 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t437;
+    let t441 = t171 + t172 + t167 + c5 * t435;
+    let t442 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t442;
     let dic4_23_dq6 = t169 + dir5_23_dq6;
-    let t438 = c5 * t433 - s5 * t434 - t170;
+    let t443 = c5 * t438 - s5 * t439 - t170;
     let dm45_dq6 = t169 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t435 + t437;
-    let t439 = c4 * dic4_11_dq6 - s4 * t436;
-    let t440 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t440 + t442;
+    let t444 = c4 * dic4_11_dq6 - s4 * t441;
+    let t445 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t441 = s4 * dic4_11_dq6 + c4 * t436;
-    let t442 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t446 = s4 * dic4_11_dq6 + c4 * t441;
+    let t447 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t439 - s4 * t440;
-    let dir4_13_dq6 = s4 * t439 + c4 * t440;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t438;
-    let dir4_23_dq6 = -s4 * t438 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t441 + c4 * t442;
+    let dir4_11_dq6 = c4 * t444 - s4 * t445;
+    let dir4_13_dq6 = s4 * t444 + c4 * t445;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t443;
+    let dir4_23_dq6 = -s4 * t443 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t446 + c4 * t447;
     let dic3_12_dq6 = -t170 - dn4at3x_dq6;
     let dic3_13_dq6 = t177 + dir4_13_dq6;
-    let t443 = ddir4_23_dq4_dq6 - t170;
-    let t444 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t444;
-    let t445 = t177 + c4 * t441 - s4 * t442;
-    let dm33_dq6 = dir4_33_dq6 + t444;
-    let t446 = c3 * dir4_11_dq6 - s3 * t443;
-    let t447 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let t448 = ddir4_23_dq4_dq6 - t170;
+    let t449 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t449;
+    let t450 = t177 + c4 * t446 - s4 * t447;
+    let dm33_dq6 = dir4_33_dq6 + t449;
+    let t451 = c3 * dir4_11_dq6 - s3 * t448;
+    let t452 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t446 - s3 * t447;
-    let dir3_13_dq6 = s3 * t446 + c3 * t447;
-    let ddir3_23_dq3_dq6 = -c3 * t445 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t445;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t443)
+    let dir3_11_dq6 = c3 * t451 - s3 * t452;
+    let dir3_13_dq6 = s3 * t451 + c3 * t452;
+    let ddir3_23_dq3_dq6 = -c3 * t450 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t450;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t448)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t448 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t448;
+    let t453 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t453;
     let dic2_12_dq6 = t184 + dir3_12_dq6;
     let ddic2_23_dq3_dq6 = t184 + ddir3_23_dq3_dq6;
     let dic2_23_dq6 = t183 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t448;
-    let t449 = c2 * dm33_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t453;
+    let t454 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t449);
+        - c2 * (-s2 * dic2_12_dq6 - t454);
     let dn3at2x_dq6 = -t184 - dir3_12_dq6;
-    let dm23_dq6 = t386 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t449 - s2 * dn3at2x_dq6;
+    let dm23_dq6 = t391 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t454 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t401 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t402 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t406 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t407 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4x_dq6 = t172 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t420 - dm45_dq6;
+    let dn5at3y_dq6 = t425 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t421 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t422 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t426 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t427 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
     let df6at5x_dq6 = -t30 - t31;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t450 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t432 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t450;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t434;
+    let t455 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t437 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t455;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t439;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t450 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t455 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
     let dn7at5x_dq6 = -t187 - t188;
-    let t451 = c5 * f7at5z;
+    let t456 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t452 = 0.384 * df7at4z_dq6;
-    let t453 = 0.0825 * df7at4z_dq6;
-    let t454 = 0.384 * t451 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t452;
-    let dn7at4y_dq6 = n7at5x + t453;
-    let dm47_dq6 = t454 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t451 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t451;
+    let t457 = 0.384 * df7at4z_dq6;
+    let t458 = 0.0825 * df7at4z_dq6;
+    let t459 = 0.384 * t456 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t457;
+    let dn7at4y_dq6 = n7at5x + t458;
+    let dm47_dq6 = t459 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t456 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t456;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t455 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t455 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t453;
+    let t460 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t460 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t458;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t456 = -0.316 * df7at2z_dq6;
-    let t457 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t456;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t457;
+    let t461 = -0.316 * df7at2z_dq6;
+    let t462 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t461;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t462;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t458 = -t7 - t11;
-    let t459 = -t5 - t13;
-    let dir7_11_dq7 = c7 * t458 - t19 - (t20 + s7 * t459);
-    let dir7_13_dq7 = t17 + s7 * t458 + c7 * t459 - t18;
+    let t463 = -t7 - t11;
+    let t464 = -t5 - t13;
+    let dir7_11_dq7 = c7 * t463 - t19 - (t20 + s7 * t464);
+    let dir7_13_dq7 = t17 + s7 * t463 + c7 * t464 - t18;
     let dir7_33_dq7 = t19 + t21 + t20 + t22;
     let dic6_13_dq7 = t185 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t460 = t185 + t17 - t23 - (t18 + t24);
+    let t465 = t185 + t17 - t23 - (t18 + t24);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t461 = c6 * dir7_11_dq7 - s6 * m67;
-    let t462 = c6 * ir7_23;
-    let t463 = -t462 - s6 * dic6_22_dq7;
+    let t466 = c6 * dir7_11_dq7 - s6 * m67;
+    let t467 = c6 * ir7_23;
+    let t468 = -t467 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t464 = s6 * dir7_11_dq7 + c6 * m67;
-    let t465 = s6 * ir7_23;
-    let t466 = c6 * dic6_22_dq7 - t465;
+    let t469 = s6 * dir7_11_dq7 + c6 * m67;
+    let t470 = s6 * ir7_23;
+    let t471 = c6 * dic6_22_dq7 - t470;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t461 - s6 * t463;
-    let dir6_13_dq7 = s6 * t461 + c6 * t463;
-    let ddir6_23_dq6_dq7 = -t187 - c6 * t460;
-    let dir6_23_dq7 = t186 - s6 * t460;
-    let t467 = c6 * t464 - s6 * t466;
-    let dir6_33_dq7 = s6 * t464 + c6 * t466;
-    let t468 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t469 = c5 * dn6at5x_dq7;
-    let t470 = s5 * dm66_dq7;
-    let t471 = -t469 - t470;
+    let dir6_11_dq7 = c6 * t466 - s6 * t468;
+    let dir6_13_dq7 = s6 * t466 + c6 * t468;
+    let ddir6_23_dq6_dq7 = -t187 - c6 * t465;
+    let dir6_23_dq7 = t186 - s6 * t465;
+    let t472 = c6 * t469 - s6 * t471;
+    let dir6_33_dq7 = s6 * t469 + c6 * t471;
+    let t473 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t474 = c5 * dn6at5x_dq7;
+    let t475 = s5 * dm66_dq7;
+    let t476 = -t474 - t475;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t472 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t473 = s5 * dn6at5x_dq7;
-    let t474 = c5 * dm66_dq7;
-    let t475 = t473 - t474;
+    let t477 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t478 = s5 * dn6at5x_dq7;
+    let t479 = c5 * dm66_dq7;
+    let t480 = t478 - t479;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t468 - s5 * t471;
-    let dir5_13_dq7 = -s5 * t468 - c5 * t471;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t467;
-    let dir5_33_dq7 = -s5 * t472 - c5 * t475;
-    let t476 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t476;
+    let dir5_11_dq7 = c5 * t473 - s5 * t476;
+    let dir5_13_dq7 = -s5 * t473 - c5 * t476;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t472;
+    let dir5_33_dq7 = -s5 * t477 - c5 * t480;
+    let t481 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t481;
     let dic4_12_dq7 = t196 + t197 + dir5_12_dq7;
     let dic4_13_dq7 = t195 + dir5_13_dq7;
-    let t477 = t196 + t197 + c5 * t467 + s5 * dm56_dq7;
-    let t478 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t478;
+    let t482 = t196 + t197 + c5 * t472 + s5 * dm56_dq7;
+    let t483 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t483;
     let dic4_23_dq7 = dir5_23_dq7 - t194;
-    let t479 = t195 + c5 * t472 - s5 * t475;
+    let t484 = t195 + c5 * t477 - s5 * t480;
     let dm45_dq7 = ddir5_12_dq5_dq7 - t194;
-    let dm44_dq7 = dir5_33_dq7 + t476 + t478;
-    let t480 = c4 * dic4_11_dq7 - s4 * t477;
-    let t481 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dm44_dq7 = dir5_33_dq7 + t481 + t483;
+    let t485 = c4 * dic4_11_dq7 - s4 * t482;
+    let t486 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t482 = s4 * dic4_11_dq7 + c4 * t477;
-    let t483 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t487 = s4 * dic4_11_dq7 + c4 * t482;
+    let t488 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t480 - s4 * t481;
-    let dir4_13_dq7 = s4 * t480 + c4 * t481;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t479;
-    let dir4_23_dq7 = -s4 * t479 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t482 + c4 * t483;
+    let dir4_11_dq7 = c4 * t485 - s4 * t486;
+    let dir4_13_dq7 = s4 * t485 + c4 * t486;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t484;
+    let dir4_23_dq7 = -s4 * t484 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t487 + c4 * t488;
     let dic3_12_dq7 = t195 - dn4at3x_dq7;
     let dic3_13_dq7 = t202 + dir4_13_dq7;
-    let t484 = t195 + ddir4_23_dq4_dq7;
-    let t485 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t485;
-    let t486 = t202 + c4 * t482 - s4 * t483;
-    let dm33_dq7 = dir4_33_dq7 + t485;
-    let t487 = c3 * dir4_11_dq7 - s3 * t484;
-    let t488 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let t489 = t195 + ddir4_23_dq4_dq7;
+    let t490 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t490;
+    let t491 = t202 + c4 * t487 - s4 * t488;
+    let dm33_dq7 = dir4_33_dq7 + t490;
+    let t492 = c3 * dir4_11_dq7 - s3 * t489;
+    let t493 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t487 - s3 * t488;
-    let dir3_13_dq7 = s3 * t487 + c3 * t488;
-    let ddir3_23_dq3_dq7 = -c3 * t486 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t486;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t484)
+    let dir3_11_dq7 = c3 * t492 - s3 * t493;
+    let dir3_13_dq7 = s3 * t492 + c3 * t493;
+    let ddir3_23_dq3_dq7 = -c3 * t491 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t491;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t489)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t489 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t489;
+    let t494 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t494;
     let dic2_12_dq7 = t209 + dir3_12_dq7;
     let ddic2_23_dq3_dq7 = t209 + ddir3_23_dq3_dq7;
     let dic2_23_dq7 = t208 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t489;
-    let t490 = c2 * dm33_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t494;
+    let t495 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t490);
+        - c2 * (-s2 * dic2_12_dq7 - t495);
     let dn3at2x_dq7 = -t209 - dir3_12_dq7;
-    let dm23_dq7 = t387 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t490 - s2 * dn3at2x_dq7;
+    let dm23_dq7 = t392 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t495 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t403 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t404 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t408 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t409 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t423 + dir5_12_dq7;
+    let dn5at4x_dq7 = t428 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t424 - dm45_dq7;
+    let dn5at3y_dq7 = t429 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t425 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t426 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t430 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t431 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t452 + t469 + t470;
-    let dn6at4y_dq7 = t453 + dm56_dq7;
-    let dm46_dq7 = t454 + t474 - t473;
+    let dn6at4x_dq7 = t457 + t474 + t475;
+    let dn6at4y_dq7 = t458 + dm56_dq7;
+    let dm46_dq7 = t459 + t479 - t478;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t455 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t453;
-    let dn6at2x_dq7 = t456 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t457 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t460 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t458;
+    let dn6at2x_dq7 = t461 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t462 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = t2 - t1;
-    let t491 = 0.088 * f7at6x;
+    let t496 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t462 + s6 * t491;
-    let dm57_dq7 = t465 - c6 * t491;
+    let dn7at5x_dq7 = t467 + s6 * t496;
+    let dm57_dq7 = t470 - c6 * t496;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t492 = 0.0825 * df7at4z_dq7;
+    let t497 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t492;
+    let dn7at4y_dq7 = dm57_dq7 + t497;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t492;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t497;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t493 = dm13_dq2 + dm12_dq3;
-    let t494 = dm14_dq2 + dm12_dq4;
-    let t495 = dm15_dq2 + dm12_dq5;
-    let t496 = dm16_dq2 + dm12_dq6;
-    let t497 = dm17_dq2 + dm12_dq7;
-    let t498 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t498 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t493 + qd[3] * t494
-        + qd[4] * t495 + qd[5] * t496 + qd[6] * t497;
-    let t499 = dm14_dq3 + dm13_dq4;
-    let t500 = dm15_dq3 + dm13_dq5;
-    let t501 = dm16_dq3 + dm13_dq6;
-    let t502 = dm17_dq3 + dm13_dq7;
-    let t503 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t503 + qd[1] * t493 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t499
+    let t498 = dm13_dq2 + dm12_dq3;
+    let t499 = dm14_dq2 + dm12_dq4;
+    let t500 = dm15_dq2 + dm12_dq5;
+    let t501 = dm16_dq2 + dm12_dq6;
+    let t502 = dm17_dq2 + dm12_dq7;
+    let t503 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd2 = t503 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t498 + qd[3] * t499
         + qd[4] * t500 + qd[5] * t501 + qd[6] * t502;
-    let t504 = dm15_dq4 + dm14_dq5;
-    let t505 = dm16_dq4 + dm14_dq6;
-    let t506 = dm17_dq4 + dm14_dq7;
-    let t507 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t507 + qd[1] * t494 + qd[2] * t499 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t504 + qd[5] * t505 + qd[6] * t506;
-    let t508 = dm16_dq5 + dm15_dq6;
-    let t509 = dm17_dq5 + dm15_dq7;
-    let t510 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t510 + qd[1] * t495 + qd[2] * t500 + qd[3] * t504
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t508 + qd[6] * t509;
-    let t511 = dm17_dq6 + dm16_dq7;
-    let t512 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t512 + qd[1] * t496 + qd[2] * t501 + qd[3] * t505 + qd[4] * t508
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t511;
-    let t513 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t513 + qd[1] * t497 + qd[2] * t502 + qd[3] * t506 + qd[4] * t509
-        + qd[5] * t511 + qd[6] * 2.0 * dm17_dq7;
-    let t514 = dm12_dq3 - dm13_dq2;
-    let t515 = dm12_dq4 - dm14_dq2;
-    let t516 = dm12_dq5 - dm15_dq2;
-    let t517 = dm12_dq6 - dm16_dq2;
-    let t518 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t514 - t498 + qd[3] * t515 + qd[4] * t516 + qd[5] * t517
-        + qd[6] * t518;
-    let t519 = n4at2x + dm23_dq4;
-    let t520 = dm25_dq3 + dm23_dq5;
-    let t521 = dm26_dq3 + dm23_dq6;
-    let t522 = dm27_dq3 + dm23_dq7;
-    let t523 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t514 + t523 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t519
-        + qd[4] * t520 + qd[5] * t521 + qd[6] * t522;
-    let t524 = dm25_dq4 + dm24_dq5;
-    let t525 = dm26_dq4 + dm24_dq6;
-    let t526 = dm27_dq4 + dm24_dq7;
-    let t527 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = qd[0] * t515 + t527 + qd[2] * t519 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t524 + qd[5] * t525 + qd[6] * t526;
-    let t528 = dm26_dq5 + dm25_dq6;
-    let t529 = dm27_dq5 + dm25_dq7;
-    let t530 = qd[1] * dm22_dq5;
-    let dtau2_dqd5 = qd[0] * t516 + t530 + qd[2] * t520 + qd[3] * t524
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t528 + qd[6] * t529;
-    let t531 = dm27_dq6 + dm26_dq7;
-    let t532 = qd[1] * dm22_dq6;
-    let dtau2_dqd6 = qd[0] * t517 + t532 + qd[2] * t521 + qd[3] * t525 + qd[4] * t528
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t531;
-    let t533 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t518 + t533 + qd[2] * t522 + qd[3] * t526 + qd[4] * t529
-        + qd[5] * t531 + qd[6] * 2.0 * dm27_dq7;
-    let t534 = dm13_dq2 - dm12_dq3;
-    let t535 = dm13_dq4 - dm14_dq3;
-    let t536 = dm13_dq5 - dm15_dq3;
-    let t537 = dm13_dq6 - dm16_dq3;
-    let t538 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t534 - t503 + qd[3] * t535 + qd[4] * t536 + qd[5] * t537
-        + qd[6] * t538;
-    let t539 = dm23_dq4 - n4at2x;
-    let t540 = dm23_dq5 - dm25_dq3;
-    let t541 = dm23_dq6 - dm26_dq3;
-    let t542 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t534 - t523 + qd[3] * t539 + qd[4] * t540 + qd[5] * t541
-        + qd[6] * t542;
-    let t543 = n5at3x + dm34_dq5;
-    let t544 = n6at3x + dm34_dq6;
-    let t545 = n7at3x + dm34_dq7;
-    let t546 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t535 + qd[1] * t539 + t546 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t543 + qd[5] * t544 + qd[6] * t545;
-    let t547 = dm36_dq5 + dm35_dq6;
-    let t548 = dm37_dq5 + dm35_dq7;
-    let t549 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t536 + qd[1] * t540 + t549 + qd[3] * t543
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t547 + qd[6] * t548;
-    let t550 = dm37_dq6 + dm36_dq7;
-    let t551 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t537 + qd[1] * t541 + t551 + qd[3] * t544 + qd[4] * t547
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t550;
-    let t552 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t538 + qd[1] * t542 + t552 + qd[3] * t545 + qd[4] * t548
-        + qd[5] * t550 + qd[6] * 2.0 * dm37_dq7;
-    let t553 = dm14_dq2 - dm12_dq4;
-    let t554 = dm14_dq3 - dm13_dq4;
-    let t555 = dm14_dq5 - dm15_dq4;
-    let t556 = dm14_dq6 - dm16_dq4;
-    let t557 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t553 - t507 + qd[2] * t554 + qd[4] * t555 + qd[5] * t556
-        + qd[6] * t557;
-    let t558 = n4at2x - dm23_dq4;
-    let t559 = dm24_dq5 - dm25_dq4;
-    let t560 = dm24_dq6 - dm26_dq4;
-    let t561 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t553 - t527 + qd[2] * t558 + qd[4] * t559 + qd[5] * t560
-        + qd[6] * t561;
-    let t562 = dm34_dq5 - n5at3x;
-    let t563 = dm34_dq6 - n6at3x;
-    let t564 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t554 + qd[1] * t558 - t546 + qd[4] * t562 + qd[5] * t563
-        + qd[6] * t564;
-    let t565 = dm46_dq5 + dm45_dq6;
-    let t566 = dm47_dq5 + dm45_dq7;
-    let t567 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 + t567
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t565 + qd[6] * t566;
-    let t568 = dm47_dq6 + dm46_dq7;
-    let t569 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t556 + qd[1] * t560 + qd[2] * t563 + t569 + qd[4] * t565
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t568;
-    let t570 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t557 + qd[1] * t561 + qd[2] * t564 + t570 + qd[4] * t566
-        + qd[5] * t568 + qd[6] * 2.0 * dm47_dq7;
-    let t571 = dm15_dq2 - dm12_dq5;
-    let t572 = dm15_dq3 - dm13_dq5;
-    let t573 = dm15_dq4 - dm14_dq5;
-    let t574 = dm15_dq6 - dm16_dq5;
-    let t575 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t571 - t510 + qd[2] * t572 + qd[3] * t573 + qd[5] * t574
-        + qd[6] * t575;
-    let t576 = dm25_dq3 - dm23_dq5;
-    let t577 = dm25_dq4 - dm24_dq5;
-    let t578 = dm25_dq6 - dm26_dq5;
-    let t579 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t571 - t530 + qd[2] * t576 + qd[3] * t577 + qd[5] * t578
-        + qd[6] * t579;
-    let t580 = n5at3x - dm34_dq5;
-    let t581 = dm35_dq6 - dm36_dq5;
-    let t582 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t572 + qd[1] * t576 - t549 + qd[3] * t580 + qd[5] * t581
-        + qd[6] * t582;
-    let t583 = dm45_dq6 - dm46_dq5;
-    let t584 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t573 + qd[1] * t577 + qd[2] * t580 - t567 + qd[5] * t583
+    let t504 = dm14_dq3 + dm13_dq4;
+    let t505 = dm15_dq3 + dm13_dq5;
+    let t506 = dm16_dq3 + dm13_dq6;
+    let t507 = dm17_dq3 + dm13_dq7;
+    let t508 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t508 + qd[1] * t498 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t504
+        + qd[4] * t505 + qd[5] * t506 + qd[6] * t507;
+    let t509 = dm15_dq4 + dm14_dq5;
+    let t510 = dm16_dq4 + dm14_dq6;
+    let t511 = dm17_dq4 + dm14_dq7;
+    let t512 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd4 = t512 + qd[1] * t499 + qd[2] * t504 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t509 + qd[5] * t510 + qd[6] * t511;
+    let t513 = dm16_dq5 + dm15_dq6;
+    let t514 = dm17_dq5 + dm15_dq7;
+    let t515 = qd[0] * dir2_33_dq5;
+    let dtau1_dqd5 = t515 + qd[1] * t500 + qd[2] * t505 + qd[3] * t509
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t513 + qd[6] * t514;
+    let t516 = dm17_dq6 + dm16_dq7;
+    let t517 = qd[0] * dir2_33_dq6;
+    let dtau1_dqd6 = t517 + qd[1] * t501 + qd[2] * t506 + qd[3] * t510 + qd[4] * t513
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t516;
+    let t518 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t518 + qd[1] * t502 + qd[2] * t507 + qd[3] * t511 + qd[4] * t514
+        + qd[5] * t516 + qd[6] * 2.0 * dm17_dq7;
+    let t519 = dm12_dq3 - dm13_dq2;
+    let t520 = dm12_dq4 - dm14_dq2;
+    let t521 = dm12_dq5 - dm15_dq2;
+    let t522 = dm12_dq6 - dm16_dq2;
+    let t523 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t519 - t503 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
+        + qd[6] * t523;
+    let t524 = n4at2x + dm23_dq4;
+    let t525 = dm25_dq3 + dm23_dq5;
+    let t526 = dm26_dq3 + dm23_dq6;
+    let t527 = dm27_dq3 + dm23_dq7;
+    let t528 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t519 + t528 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t524
+        + qd[4] * t525 + qd[5] * t526 + qd[6] * t527;
+    let t529 = dm25_dq4 + dm24_dq5;
+    let t530 = dm26_dq4 + dm24_dq6;
+    let t531 = dm27_dq4 + dm24_dq7;
+    let t532 = qd[1] * dm22_dq4;
+    let dtau2_dqd4 = qd[0] * t520 + t532 + qd[2] * t524 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t529 + qd[5] * t530 + qd[6] * t531;
+    let t533 = dm26_dq5 + dm25_dq6;
+    let t534 = dm27_dq5 + dm25_dq7;
+    let t535 = qd[1] * dm22_dq5;
+    let dtau2_dqd5 = qd[0] * t521 + t535 + qd[2] * t525 + qd[3] * t529
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t533 + qd[6] * t534;
+    let t536 = dm27_dq6 + dm26_dq7;
+    let t537 = qd[1] * dm22_dq6;
+    let dtau2_dqd6 = qd[0] * t522 + t537 + qd[2] * t526 + qd[3] * t530 + qd[4] * t533
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t536;
+    let t538 = qd[1] * dm22_dq7;
+    let dtau2_dqd7 = qd[0] * t523 + t538 + qd[2] * t527 + qd[3] * t531 + qd[4] * t534
+        + qd[5] * t536 + qd[6] * 2.0 * dm27_dq7;
+    let t539 = dm13_dq2 - dm12_dq3;
+    let t540 = dm13_dq4 - dm14_dq3;
+    let t541 = dm13_dq5 - dm15_dq3;
+    let t542 = dm13_dq6 - dm16_dq3;
+    let t543 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t539 - t508 + qd[3] * t540 + qd[4] * t541 + qd[5] * t542
+        + qd[6] * t543;
+    let t544 = dm23_dq4 - n4at2x;
+    let t545 = dm23_dq5 - dm25_dq3;
+    let t546 = dm23_dq6 - dm26_dq3;
+    let t547 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2 = qd[0] * t539 - t528 + qd[3] * t544 + qd[4] * t545 + qd[5] * t546
+        + qd[6] * t547;
+    let t548 = n5at3x + dm34_dq5;
+    let t549 = n6at3x + dm34_dq6;
+    let t550 = n7at3x + dm34_dq7;
+    let t551 = qd[2] * dm33_dq4;
+    let dtau3_dqd4 = qd[0] * t540 + qd[1] * t544 + t551 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t548 + qd[5] * t549 + qd[6] * t550;
+    let t552 = dm36_dq5 + dm35_dq6;
+    let t553 = dm37_dq5 + dm35_dq7;
+    let t554 = qd[2] * dm33_dq5;
+    let dtau3_dqd5 = qd[0] * t541 + qd[1] * t545 + t554 + qd[3] * t548
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t552 + qd[6] * t553;
+    let t555 = dm37_dq6 + dm36_dq7;
+    let t556 = qd[2] * dm33_dq6;
+    let dtau3_dqd6 = qd[0] * t542 + qd[1] * t546 + t556 + qd[3] * t549 + qd[4] * t552
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t555;
+    let t557 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t543 + qd[1] * t547 + t557 + qd[3] * t550 + qd[4] * t553
+        + qd[5] * t555 + qd[6] * 2.0 * dm37_dq7;
+    let t558 = dm14_dq2 - dm12_dq4;
+    let t559 = dm14_dq3 - dm13_dq4;
+    let t560 = dm14_dq5 - dm15_dq4;
+    let t561 = dm14_dq6 - dm16_dq4;
+    let t562 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t558 - t512 + qd[2] * t559 + qd[4] * t560 + qd[5] * t561
+        + qd[6] * t562;
+    let t563 = n4at2x - dm23_dq4;
+    let t564 = dm24_dq5 - dm25_dq4;
+    let t565 = dm24_dq6 - dm26_dq4;
+    let t566 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t558 - t532 + qd[2] * t563 + qd[4] * t564 + qd[5] * t565
+        + qd[6] * t566;
+    let t567 = dm34_dq5 - n5at3x;
+    let t568 = dm34_dq6 - n6at3x;
+    let t569 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3 = qd[0] * t559 + qd[1] * t563 - t551 + qd[4] * t567 + qd[5] * t568
+        + qd[6] * t569;
+    let t570 = dm46_dq5 + dm45_dq6;
+    let t571 = dm47_dq5 + dm45_dq7;
+    let t572 = qd[3] * dm44_dq5;
+    let dtau4_dqd5 = qd[0] * t560 + qd[1] * t564 + qd[2] * t567 + t572
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t570 + qd[6] * t571;
+    let t573 = dm47_dq6 + dm46_dq7;
+    let t574 = qd[3] * dm44_dq6;
+    let dtau4_dqd6 = qd[0] * t561 + qd[1] * t565 + qd[2] * t568 + t574 + qd[4] * t570
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t573;
+    let t575 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t562 + qd[1] * t566 + qd[2] * t569 + t575 + qd[4] * t571
+        + qd[5] * t573 + qd[6] * 2.0 * dm47_dq7;
+    let t576 = dm15_dq2 - dm12_dq5;
+    let t577 = dm15_dq3 - dm13_dq5;
+    let t578 = dm15_dq4 - dm14_dq5;
+    let t579 = dm15_dq6 - dm16_dq5;
+    let t580 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t576 - t515 + qd[2] * t577 + qd[3] * t578 + qd[5] * t579
+        + qd[6] * t580;
+    let t581 = dm25_dq3 - dm23_dq5;
+    let t582 = dm25_dq4 - dm24_dq5;
+    let t583 = dm25_dq6 - dm26_dq5;
+    let t584 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t576 - t535 + qd[2] * t581 + qd[3] * t582 + qd[5] * t583
         + qd[6] * t584;
-    let t585 = n7at5x + dm56_dq7;
-    let t586 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t574 + qd[1] * t578 + qd[2] * t581 + qd[3] * t583 + t586
-        + qd[5] * 2.0 * n6at5x + qd[6] * t585;
-    let t587 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t575 + qd[1] * t579 + qd[2] * t582 + qd[3] * t584 + t587
-        + qd[5] * t585 + qd[6] * 2.0 * dm57_dq7;
-    let t588 = dm16_dq2 - dm12_dq6;
-    let t589 = dm16_dq3 - dm13_dq6;
-    let t590 = dm16_dq4 - dm14_dq6;
-    let t591 = dm16_dq5 - dm15_dq6;
-    let t592 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t588 - t512 + qd[2] * t589 + qd[3] * t590 + qd[4] * t591
-        + qd[6] * t592;
-    let t593 = dm26_dq3 - dm23_dq6;
-    let t594 = dm26_dq4 - dm24_dq6;
-    let t595 = dm26_dq5 - dm25_dq6;
-    let t596 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t588 - t532 + qd[2] * t593 + qd[3] * t594 + qd[4] * t595
-        + qd[6] * t596;
-    let t597 = n6at3x - dm34_dq6;
-    let t598 = dm36_dq5 - dm35_dq6;
-    let t599 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t589 + qd[1] * t593 - t551 + qd[3] * t597 + qd[4] * t598
-        + qd[6] * t599;
-    let t600 = dm46_dq5 - dm45_dq6;
-    let t601 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t590 + qd[1] * t594 + qd[2] * t597 - t569 + qd[4] * t600
+    let t585 = n5at3x - dm34_dq5;
+    let t586 = dm35_dq6 - dm36_dq5;
+    let t587 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t577 + qd[1] * t581 - t554 + qd[3] * t585 + qd[5] * t586
+        + qd[6] * t587;
+    let t588 = dm45_dq6 - dm46_dq5;
+    let t589 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4 = qd[0] * t578 + qd[1] * t582 + qd[2] * t585 - t572 + qd[5] * t588
+        + qd[6] * t589;
+    let t590 = n7at5x + dm56_dq7;
+    let t591 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t579 + qd[1] * t583 + qd[2] * t586 + qd[3] * t588 + t591
+        + qd[5] * 2.0 * n6at5x + qd[6] * t590;
+    let t592 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t580 + qd[1] * t584 + qd[2] * t587 + qd[3] * t589 + t592
+        + qd[5] * t590 + qd[6] * 2.0 * dm57_dq7;
+    let t593 = dm16_dq2 - dm12_dq6;
+    let t594 = dm16_dq3 - dm13_dq6;
+    let t595 = dm16_dq4 - dm14_dq6;
+    let t596 = dm16_dq5 - dm15_dq6;
+    let t597 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t593 - t517 + qd[2] * t594 + qd[3] * t595 + qd[4] * t596
+        + qd[6] * t597;
+    let t598 = dm26_dq3 - dm23_dq6;
+    let t599 = dm26_dq4 - dm24_dq6;
+    let t600 = dm26_dq5 - dm25_dq6;
+    let t601 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t593 - t537 + qd[2] * t598 + qd[3] * t599 + qd[4] * t600
         + qd[6] * t601;
-    let t602 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t591 + qd[1] * t595 + qd[2] * t598 + qd[3] * t600 - t586
-        + qd[6] * t602;
-    let t603 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t592 + qd[1] * t596 + qd[2] * t599 + qd[3] * t601
-        + qd[4] * t602 + t603 + qd[6] * 2.0 * n7at6x;
-    let t604 = dm17_dq2 - dm12_dq7;
-    let t605 = dm17_dq3 - dm13_dq7;
-    let t606 = dm17_dq4 - dm14_dq7;
-    let t607 = dm17_dq5 - dm15_dq7;
-    let t608 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t604 - t513 + qd[2] * t605 + qd[3] * t606 + qd[4] * t607
-        + qd[5] * t608;
-    let t609 = dm27_dq3 - dm23_dq7;
-    let t610 = dm27_dq4 - dm24_dq7;
-    let t611 = dm27_dq5 - dm25_dq7;
-    let t612 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t604 - t533 + qd[2] * t609 + qd[3] * t610 + qd[4] * t611
-        + qd[5] * t612;
-    let t613 = n7at3x - dm34_dq7;
-    let t614 = dm37_dq5 - dm35_dq7;
-    let t615 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t605 + qd[1] * t609 - t552 + qd[3] * t613 + qd[4] * t614
-        + qd[5] * t615;
-    let t616 = dm47_dq5 - dm45_dq7;
-    let t617 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t606 + qd[1] * t610 + qd[2] * t613 - t570 + qd[4] * t616
+    let t602 = n6at3x - dm34_dq6;
+    let t603 = dm36_dq5 - dm35_dq6;
+    let t604 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t594 + qd[1] * t598 - t556 + qd[3] * t602 + qd[4] * t603
+        + qd[6] * t604;
+    let t605 = dm46_dq5 - dm45_dq6;
+    let t606 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t595 + qd[1] * t599 + qd[2] * t602 - t574 + qd[4] * t605
+        + qd[6] * t606;
+    let t607 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5 = qd[0] * t596 + qd[1] * t600 + qd[2] * t603 + qd[3] * t605 - t591
+        + qd[6] * t607;
+    let t608 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t597 + qd[1] * t601 + qd[2] * t604 + qd[3] * t606
+        + qd[4] * t607 + t608 + qd[6] * 2.0 * n7at6x;
+    let t609 = dm17_dq2 - dm12_dq7;
+    let t610 = dm17_dq3 - dm13_dq7;
+    let t611 = dm17_dq4 - dm14_dq7;
+    let t612 = dm17_dq5 - dm15_dq7;
+    let t613 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t609 - t518 + qd[2] * t610 + qd[3] * t611 + qd[4] * t612
+        + qd[5] * t613;
+    let t614 = dm27_dq3 - dm23_dq7;
+    let t615 = dm27_dq4 - dm24_dq7;
+    let t616 = dm27_dq5 - dm25_dq7;
+    let t617 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t609 - t538 + qd[2] * t614 + qd[3] * t615 + qd[4] * t616
         + qd[5] * t617;
-    let t618 = n7at5x - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t607 + qd[1] * t611 + qd[2] * t614 + qd[3] * t616 - t587
-        + qd[5] * t618;
-    let dtau7_dqd6 = qd[0] * t608 + qd[1] * t612 + qd[2] * t615 + qd[3] * t617
-        + qd[4] * t618 - t603;
+    let t618 = n7at3x - dm34_dq7;
+    let t619 = dm37_dq5 - dm35_dq7;
+    let t620 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t610 + qd[1] * t614 - t557 + qd[3] * t618 + qd[4] * t619
+        + qd[5] * t620;
+    let t621 = dm47_dq5 - dm45_dq7;
+    let t622 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t611 + qd[1] * t615 + qd[2] * t618 - t575 + qd[4] * t621
+        + qd[5] * t622;
+    let t623 = n7at5x - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t612 + qd[1] * t616 + qd[2] * t619 + qd[3] * t621 - t592
+        + qd[5] * t623;
+    let dtau7_dqd6 = qd[0] * t613 + qd[1] * t617 + qd[2] * t620 + qd[3] * t622
+        + qd[4] * t623 - t608;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
@@ -8294,374 +8302,388 @@ pub fn forward_dynamics_derivatives(
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7 + 0.003;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.003;
     let dtau6_dqd6 = qd[6] * dm66_dq7 + 0.003;
-    let t619 = s2 * qdd1;
-    let t620 = dw2x - t619;
-    let t621 = dw2y - c2 * qdd1;
-    let t622 = u2_12 - qdd2;
-    let u2_13 = t621 - dw2y;
+    let t624 = s2 * qdd1;
+    let t625 = dw2x - t624;
+    let t626 = dw2y - c2 * qdd1;
+    let t627 = u2_12 - qdd2;
+    let u2_13 = t626 - dw2y;
     let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t620;
-    let t623 = dw2x + t620;
-    let t624 = a2x - 0.316 * t622;
-    let t625 = 0.316 * t623;
-    let t626 = c3 * t620;
-    let t627 = s3 * qdd2;
-    let t628 = c3 * qdd2 - s3 * t620;
-    let t629 = c3 * t624;
-    let t630 = s3 * t625;
-    let t631 = t629 - t630;
-    let t632 = s3 * t624;
-    let t633 = c3 * t625;
-    let t634 = -t632 - t633;
-    let t635 = t222 + t626 + t627;
-    let t636 = t223 + t628;
-    let t637 = qdd3 - t621;
-    let t638 = t228 + t637;
-    let t639 = t229 - t636;
-    let t640 = t231 + t631;
-    let t641 = a3z + 0.0825 * t639;
-    let t642 = -(t634 + 0.0825 * t638);
-    let t643 = c4 * t635;
-    let t644 = s4 * t637;
-    let t645 = c4 * t637 - s4 * t635;
-    let t646 = c4 * t640;
-    let t647 = s4 * t641;
-    let t648 = t646 + t647;
-    let t649 = c4 * t641 - s4 * t640;
-    let t650 = t236 + t643 + t644;
-    let t651 = t237 + t645;
-    let t652 = qdd4 - t636;
-    let t653 = t242 - t652;
-    let t654 = t242 + t652;
-    let t655 = t243 - t651;
-    let t656 = t245 + t650;
-    let t657 = t246 + t648 + 0.384 * t653;
-    let t658 = t248 + t649 - 0.0825 * t654;
-    let t659 = t642 - 0.0825 * t655 + 0.384 * t656;
-    let t660 = c5 * t650;
-    let t661 = s5 * t652;
-    let t662 = s5 * t650;
-    let t663 = c5 * t652;
-    let t664 = c5 * t657;
-    let t665 = s5 * t659;
-    let t666 = t664 - t665;
-    let t667 = s5 * t657;
-    let t668 = c5 * t659;
-    let t669 = -t667 - t668;
-    let t670 = t254 + t660 - t661;
-    let t671 = t255 - t662 - t663;
-    let dw5z = qdd5 + t651;
-    let t672 = c6 * t670;
-    let t673 = s6 * dw5z;
-    let t674 = c6 * dw5z - s6 * t670;
-    let t675 = c6 * t666;
-    let t676 = s6 * t658;
-    let t677 = t675 + t676;
-    let t678 = c6 * t658 - s6 * t666;
-    let t679 = t258 + t672 + t673;
-    let t680 = t259 + t674;
-    let t681 = qdd6 - t671;
-    let t682 = t264 + t681;
-    let t683 = t265 - t680;
-    let t684 = t267 + t677;
-    let t685 = 0.088 * t683 - t669;
-    let t686 = c7 * t679;
-    let t687 = s7 * t681;
-    let t688 = c7 * t681 - s7 * t679;
-    let t689 = c7 * t684;
-    let t690 = s7 * t685;
-    let t691 = c7 * t685 - s7 * t684;
-    let t692 = t272 + t686 + t687;
-    let t693 = t273 + t688;
-    let t694 = qdd7 - t680;
-    let t695 = t280 + t689 + t690 + 0.001_360_354_417_161_229_6 * (t277 - t694)
-        + 0.100_485_281_148_655_79 * (t278 + t693);
-    let t696 = t281 + t691 + 0.001_720_874_297_628_655_5 * (t277 + t694)
-        + 0.100_485_281_148_655_79 * (t279 - t692);
-    let t697 = t282 - (t678 + 0.088 * t682) + 0.001_720_874_297_628_655_5 * (t278 - t693)
-        + 0.001_360_354_417_161_229_6 * (t279 + t692);
-    let t698 = 1.495_522 * t695;
-    let t699 = 1.495_522 * t696;
-    let t700 = t283 + 0.016_529_853_712_634_626 * t692
-        + 0.000_394_892_297_119_177_9 * t693 - 0.000_706_695_710_614_501_7 * t694
-        + 0.002_034_439_958_661_796_5 * t697 - 0.150_277_948_634 * t696;
-    let t701 = t284 + 0.000_394_892_297_119_177_9 * t692
-        + 0.014_107_248_642_161_839 * t693 - 0.001_051_105_327_046_708 * t694
-        + 0.150_277_948_634 * t695 - 0.002_573_605_371_338_202 * t697;
-    let t702 = c7 * t698 - s7 * t699;
-    let t703 = s7 * t698;
-    let t704 = c7 * t699;
-    let t705 = t703 + t704;
-    let t706 = c7 * t700 - s7 * t701;
-    let t707 = s7 * t700;
-    let t708 = c7 * t701;
-    let t709 = t287 + t677 - 0.014_117 * (t264 - t681) - 0.010_517 * (t265 + t680);
-    let t710 = t288 + t678 + 0.060_149 * t682 - 0.010_517 * (t266 - t679);
-    let t711 = t289 - t669 + 0.060_149 * t683 - 0.014_117 * (t266 + t679);
-    let t712 = t702 + 1.666_555 * t709;
-    let t713 = 1.666_555 * t710 - 1.495_522 * t697;
-    let t714 = t706 + t290 + 0.001_964 * t679 + 0.000_109 * t680 - 0.001_158 * t681
-        + 0.017_527_158_935_000_002 * t710 - 0.023_526_756_935 * t711;
-    let t715 = -(t285 + 0.006_676_955_556_640_956 * t694
-        - 0.000_706_695_710_614_501_7 * t692 - 0.001_051_105_327_046_708 * t693
-        + 0.002_573_605_371_338_202 * t696 - 0.002_034_439_958_661_796_5 * t695)
-        - 0.088 * t705 + t291 + 0.000_109 * t679 + 0.004_354 * t680 + 0.000_341 * t681
-        - 0.017_527_158_935_000_002 * t709 - 0.100_241_616_695_000_01 * t711;
-    let t716 = c6 * t712 - s6 * t713;
-    let t717 = s6 * t712;
-    let t718 = c6 * t713;
-    let t719 = c6 * t714 - s6 * t715;
-    let t720 = s6 * t714;
-    let t721 = c6 * t715;
-    let t722 = t299 + t666 + 0.041_065 * (t296 - dw5z) - 0.038_437 * (t297 + t671);
-    let t723 = t300 + t669 - 0.011_953 * (t296 + dw5z) - 0.038_437 * (t298 - t670);
-    let t724 = t301 + t658 - 0.011_953 * (t297 - t671) + 0.041_065 * (t298 + t670);
-    let t725 = t716 + 1.225_946 * t722;
-    let t726 = 1.225_946 * t723 - (t705 + 1.666_555 * t711);
-    let t727 = t717 + t718 + 1.225_946 * t724;
-    let t728 = t719 + t302 + 0.035_549 * t670 - 0.002_117 * t671 - 0.004_037 * dw5z
-        + 0.050_343_472_49 * t724 + 0.047_121_686_402 * t723;
-    let t729 = t303 + 0.029_474 * t671 - 0.002_117 * t670 + 0.000_229 * dw5z
-        + 0.014_653_732_538 * t724 - 0.047_121_686_402 * t722
-        - (t707 + t708 - 0.131_605_936 * t697 + t292 + 0.000_341 * t680
-            - 0.001_158 * t679 + 0.005_433 * t681 + 0.100_241_616_695_000_01 * t710
-            + 0.023_526_756_935 * t709);
-    let t730 = c5 * t725 - s5 * t726;
-    let t731 = s5 * t725;
-    let t732 = c5 * t726;
-    let t733 = t731 + t732;
-    let t734 = c5 * t728 - s5 * t729;
-    let t735 = s5 * t728;
-    let t736 = c5 * t729;
-    let t737 = t307 + t648 + 0.104_419 * t653 + 0.027_454 * (t243 + t651);
-    let t738 = t308 + t649 - 0.05317 * t654 + 0.027_454 * (t245 - t650);
-    let t739 = t309 + t642 - 0.05317 * t655 + 0.104_419 * t656;
-    let t740 = t730 + 3.587_895 * t737;
-    let t741 = t727 + 3.587_895 * t738;
-    let t742 = 3.587_895 * t739 - t733;
-    let t743 = t734 - 0.384 * t733 + t310 + 0.025_853 * t650 + 0.007_796 * t651
-        - 0.001_332 * t652 + 0.374_644_408_005 * t739 - 0.098_502_069_33 * t738;
-    let t744 = t720 + t721 + t304 + 0.000_229 * t671 - 0.004_037 * t670
-        + 0.008_627 * dw5z - 0.014_653_732_538 * t723 - 0.050_343_472_49 * t722
-        - 0.0825 * t733 + t311 + 0.007_796 * t650 + 0.019_552 * t651 + 0.008_641 * t652
-        + 0.098_502_069_33 * t737 + 0.190_768_377_15 * t739;
-    let t745 = c4 * t740 - s4 * t741;
-    let t746 = s4 * t740;
-    let t747 = c4 * t741;
-    let t748 = c4 * t743 - s4 * t744;
-    let t749 = s4 * t743;
-    let t750 = c4 * t744;
-    let t751 = t313 + t631 + 0.039_252 * (t228 - t637) - 0.066_502 * (t229 + t636);
-    let t752 = t314 + t634 + 0.027_518 * t638 - 0.066_502 * (t230 - t635);
-    let t753 = a3z + t315 + 0.027_518 * t639 + 0.039_252 * (t230 + t635);
-    let t754 = t745 + 3.228_604 * t751;
-    let t755 = 3.228_604 * t752 - t742;
-    let t756 = t748 + t316 + 0.037_242 * t635 - 0.004_761 * t636 - 0.011_396 * t637
-        + 0.126_729_164_208 * t753 + 0.214_708_623_208 * t752;
-    let t757 = -(-0.0825 * t727 - 0.384 * t730 - (t735 + t736) + t312 + 0.008_641 * t651
-        - 0.001_332 * t650 + 0.028_323 * t652 - 0.190_768_377_15 * t738
-        - 0.374_644_408_005 * t737) - 0.0825 * (t746 + t747) + t317 + 0.036_155 * t636
-        - 0.004_761 * t635 - 0.012_805 * t637 - 0.214_708_623_208 * t751
-        - 0.088_844_724_872 * t753;
-    let t758 = s3 * t754;
-    let t759 = c3 * t755;
+    let u2_23 = dw2x - t625;
+    let t628 = dw2x + t625;
+    let t629 = a2x - 0.316 * t627;
+    let t630 = 0.316 * t628;
+    let t631 = c3 * t625;
+    let t632 = s3 * qdd2;
+    let t633 = c3 * qdd2 - s3 * t625;
+    let t634 = c3 * t629;
+    let t635 = s3 * t630;
+    let t636 = t634 - t635;
+    let t637 = s3 * t629;
+    let t638 = c3 * t630;
+    let t639 = -t637 - t638;
+    let t640 = t222 + t631 + t632;
+    let t641 = t223 + t633;
+    let t642 = qdd3 - t626;
+    let t643 = t228 + t642;
+    let t644 = t229 - t641;
+    let t645 = t231 + t636;
+    let t646 = a3z + 0.0825 * t644;
+    let t647 = -(t639 + 0.0825 * t643);
+    let t648 = c4 * t640;
+    let t649 = s4 * t642;
+    let t650 = c4 * t642 - s4 * t640;
+    let t651 = c4 * t645;
+    let t652 = s4 * t646;
+    let t653 = t651 + t652;
+    let t654 = c4 * t646 - s4 * t645;
+    let t655 = t236 + t648 + t649;
+    let t656 = t237 + t650;
+    let t657 = qdd4 - t641;
+    let t658 = t242 - t657;
+    let t659 = t242 + t657;
+    let t660 = t243 - t656;
+    let t661 = t245 + t655;
+    let t662 = t246 + t653 + 0.384 * t658;
+    let t663 = t248 + t654 - 0.0825 * t659;
+    let t664 = t647 - 0.0825 * t660 + 0.384 * t661;
+    let t665 = c5 * t655;
+    let t666 = s5 * t657;
+    let t667 = -s5 * t655 - c5 * t657;
+    let t668 = c5 * t662;
+    let t669 = s5 * t664;
+    let t670 = t668 - t669;
+    let t671 = -s5 * t662 - c5 * t664;
+    let t672 = t252 + t665 - t666;
+    let t673 = t253 + t667;
+    let dw5z = qdd5 + t656;
+    let t674 = c6 * t672;
+    let t675 = s6 * dw5z;
+    let t676 = c6 * dw5z - s6 * t672;
+    let t677 = c6 * t670;
+    let t678 = s6 * t663;
+    let t679 = t677 + t678;
+    let t680 = c6 * t663 - s6 * t670;
+    let t681 = t256 + t674 + t675;
+    let t682 = t257 + t676;
+    let t683 = qdd6 - t673;
+    let t684 = t262 + t683;
+    let t685 = t263 - t682;
+    let t686 = t265 + t679;
+    let t687 = 0.088 * t685 - t671;
+    let t688 = c7 * t681;
+    let t689 = s7 * t683;
+    let t690 = c7 * t683 - s7 * t681;
+    let t691 = c7 * t686;
+    let t692 = s7 * t687;
+    let t693 = c7 * t687 - s7 * t686;
+    let t694 = t270 + t688 + t689;
+    let t695 = t271 + t690;
+    let t696 = qdd7 - t682;
+    let t697 = t278 + t691 + t692 + 0.001_360_354_417_161_229_6 * (t275 - t696)
+        + 0.100_485_281_148_655_79 * (t276 + t695);
+    let t698 = t279 + t693 + 0.001_720_874_297_628_655_5 * (t275 + t696)
+        + 0.100_485_281_148_655_79 * (t277 - t694);
+    let t699 = t280 - (t680 + 0.088 * t684) + 0.001_720_874_297_628_655_5 * (t276 - t695)
+        + 0.001_360_354_417_161_229_6 * (t277 + t694);
+    let t700 = 1.495_522 * t697;
+    let t701 = 1.495_522 * t698;
+    let t702 = t281 + 0.016_529_853_712_634_626 * t694
+        + 0.000_394_892_297_119_177_9 * t695 - 0.000_706_695_710_614_501_7 * t696
+        + 0.002_034_439_958_661_796_5 * t699 - 0.150_277_948_634 * t698;
+    let t703 = t282 + 0.000_394_892_297_119_177_9 * t694
+        + 0.014_107_248_642_161_839 * t695 - 0.001_051_105_327_046_708 * t696
+        + 0.150_277_948_634 * t697 - 0.002_573_605_371_338_202 * t699;
+    let t704 = c7 * t700 - s7 * t701;
+    let t705 = s7 * t700;
+    let t706 = c7 * t701;
+    let t707 = t705 + t706;
+    let t708 = c7 * t702 - s7 * t703;
+    let t709 = s7 * t702;
+    let t710 = c7 * t703;
+    let t711 = t285 + t679 - 0.014_117 * (t262 - t683) - 0.010_517 * (t263 + t682);
+    let t712 = t286 + t680 + 0.060_149 * t684 - 0.010_517 * (t264 - t681);
+    let t713 = t287 - t671 + 0.060_149 * t685 - 0.014_117 * (t264 + t681);
+    let t714 = t704 + 1.666_555 * t711;
+    let t715 = 1.666_555 * t712 - 1.495_522 * t699;
+    let t716 = t708 + t288 + 0.001_964 * t681 + 0.000_109 * t682 - 0.001_158 * t683
+        + 0.017_527_158_935_000_002 * t712 - 0.023_526_756_935 * t713;
+    let t717 = -(t283 + 0.006_676_955_556_640_956 * t696
+        - 0.000_706_695_710_614_501_7 * t694 - 0.001_051_105_327_046_708 * t695
+        + 0.002_573_605_371_338_202 * t698 - 0.002_034_439_958_661_796_5 * t697)
+        - 0.088 * t707 + t289 + 0.000_109 * t681 + 0.004_354 * t682 + 0.000_341 * t683
+        - 0.017_527_158_935_000_002 * t711 - 0.100_241_616_695_000_01 * t713;
+    let t718 = c6 * t714 - s6 * t715;
+    let t719 = s6 * t714;
+    let t720 = c6 * t715;
+    let t721 = c6 * t716 - s6 * t717;
+    let t722 = s6 * t716;
+    let t723 = c6 * t717;
+    let t724 = t297 + t670 + 0.041_065 * (t294 - dw5z) - 0.038_437 * (t295 + t673);
+    let t725 = t298 + t671 - 0.011_953 * (t294 + dw5z) - 0.038_437 * (t296 - t672);
+    let t726 = t299 + t663 - 0.011_953 * (t295 - t673) + 0.041_065 * (t296 + t672);
+    let t727 = t718 + 1.225_946 * t724;
+    let t728 = 1.225_946 * t725 - (t707 + 1.666_555 * t713);
+    let t729 = t719 + t720 + 1.225_946 * t726;
+    let t730 = t721 + t300 + 0.035_549 * t672 - 0.002_117 * t673 - 0.004_037 * dw5z
+        + 0.050_343_472_49 * t726 + 0.047_121_686_402 * t725;
+    let t731 = t301 + 0.029_474 * t673 - 0.002_117 * t672 + 0.000_229 * dw5z
+        + 0.014_653_732_538 * t726 - 0.047_121_686_402 * t724
+        - (t709 + t710 - 0.131_605_936 * t699 + t290 + 0.000_341 * t682
+            - 0.001_158 * t681 + 0.005_433 * t683 + 0.100_241_616_695_000_01 * t712
+            + 0.023_526_756_935 * t711);
+    let t732 = c5 * t727 - s5 * t728;
+    let t733 = s5 * t727;
+    let t734 = c5 * t728;
+    let t735 = t733 + t734;
+    let t736 = c5 * t730 - s5 * t731;
+    let t737 = s5 * t730;
+    let t738 = c5 * t731;
+    let t739 = t305 + t653 + 0.104_419 * t658 + 0.027_454 * (t243 + t656);
+    let t740 = t306 + t654 - 0.05317 * t659 + 0.027_454 * (t245 - t655);
+    let t741 = t307 + t647 - 0.05317 * t660 + 0.104_419 * t661;
+    let t742 = t732 + 3.587_895 * t739;
+    let t743 = t729 + 3.587_895 * t740;
+    let t744 = 3.587_895 * t741 - t735;
+    let t745 = t736 - 0.384 * t735 + t308 + 0.025_853 * t655 + 0.007_796 * t656
+        - 0.001_332 * t657 + 0.374_644_408_005 * t741 - 0.098_502_069_33 * t740;
+    let t746 = t722 + t723 + t302 + 0.000_229 * t673 - 0.004_037 * t672
+        + 0.008_627 * dw5z - 0.014_653_732_538 * t725 - 0.050_343_472_49 * t724
+        - 0.0825 * t735 + t309 + 0.007_796 * t655 + 0.019_552 * t656 + 0.008_641 * t657
+        + 0.098_502_069_33 * t739 + 0.190_768_377_15 * t741;
+    let t747 = c4 * t742 - s4 * t743;
+    let t748 = s4 * t742;
+    let t749 = c4 * t743;
+    let t750 = c4 * t745 - s4 * t746;
+    let t751 = s4 * t745;
+    let t752 = c4 * t746;
+    let t753 = t311 + t636 + 0.039_252 * (t228 - t642) - 0.066_502 * (t229 + t641);
+    let t754 = t312 + t639 + 0.027_518 * t643 - 0.066_502 * (t230 - t640);
+    let t755 = a3z + t313 + 0.027_518 * t644 + 0.039_252 * (t230 + t640);
+    let t756 = t747 + 3.228_604 * t753;
+    let t757 = 3.228_604 * t754 - t744;
+    let t758 = t750 + t314 + 0.037_242 * t640 - 0.004_761 * t641 - 0.011_396 * t642
+        + 0.126_729_164_208 * t755 + 0.214_708_623_208 * t754;
+    let t759 = -(-0.0825 * t729 - 0.384 * t732 - (t737 + t738) + t310 + 0.008_641 * t656
+        - 0.001_332 * t655 + 0.028_323 * t657 - 0.190_768_377_15 * t740
+        - 0.374_644_408_005 * t739) - 0.0825 * (t748 + t749) + t315 + 0.036_155 * t641
+        - 0.004_761 * t640 - 0.012_805 * t642 - 0.214_708_623_208 * t753
+        - 0.088_844_724_872 * t755;
     let t760 = c3 * t756 - s3 * t757;
     let t761 = s3 * t756;
     let t762 = c3 * t757;
-    let t763 = t321 - 0.003_141 * (-dw2y - t621) - 0.02872 * t623;
-    let t764 = -0.003_925 * t621;
-    let t765 = t619 - dw2x;
-    let t767 = dw2y + t621;
-    let t768 = 0.316 * t767;
-    let t769 = c3 * t621;
-    let t770 = s3 * t621;
-    let t771 = s3 * t768;
-    let t773 = c3 * t768;
-    let t782 = s4 * t765;
-    let t783 = c4 * t765;
-    let t844 = 0.011_396 * t765;
-    let t845 = 0.012_805 * t765;
-    let t846 = 0.01083 * t765;
-    let t851 = c3 * t754 - s3 * t755;
-    let t852 = a2y + 0.003_495 * (dw2x + t765) - 0.006_282 * u2_12 - 0.02872 * t328;
-    let t853 = 0.05744 * u2_12 - a2x - 0.003_141 * t328 + 0.003_495 * (dw2y - t621);
-    let t854 = -0.003_141 * (dw2x - t765) - 0.02872 * t767;
-    let t855 = -(t211 * t379 - t326) - qd[1] * t378 + 0.007_962 * t621 - 0.003_925 * t765
-        - 0.018_579_714_719_999_998 * t854 - 0.002_261_006_369_999_999_7 * t853;
-    let t856 = qd[1] * t377 + t324 + t210 * t379 + t764 + 0.02811 * t765
-        + 0.002_261_006_369_999_999_7 * t852 + 0.002_031_994_566 * t854;
-    let t857 = t211 * t377 - t210 * iw2x - (t211 * iw2y + t210 * t378) + 0.010_254 * t621
-        + 0.000_704 * t765 + 0.018_579_714_719_999_998 * t852 - 0.002_031_994_566 * t853;
-    let t858 = c2
-        * (t760 - 0.316 * (t758 + t759) + t325 + 0.007_962 * t620 + t764
-            + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t763
+    let t763 = c3 * t758 - s3 * t759;
+    let t764 = t319 - 0.003_141 * (-dw2y - t626) - 0.02872 * t628;
+    let t765 = -0.003_925 * t626;
+    let t766 = c2
+        * (t763 - 0.316 * (t761 + t762) + t323 + 0.007_962 * t625 + t765
+            + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t764
             - 0.002_261_006_369_999_999_7
-                * (a2y + t320 - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+                * (a2y + t318 - 0.003_141 * u2_21 + 0.003_495 * u2_23))
         - s2
-            * (t327 + 0.02811 * t621 - 0.003_925 * t620 + 0.000_704 * qdd2
+            * (t325 + 0.02811 * t626 - 0.003_925 * t625 + 0.000_704 * qdd2
                 + 0.002_261_006_369_999_999_7
-                    * (a2x + t319 - 0.02872 * t622 + 0.003_495 * u2_13)
-                + 0.002_031_994_566 * t763
-                - (t749 + t750 - 0.0825 * t742 + t318 + 0.01083 * t637 - 0.011_396 * t635
-                    - 0.012_805 * t636 + 0.088_844_724_872 * t752
-                    - 0.126_729_164_208 * t751));
-    let t889 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t890 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t889;
-    let t891 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t889 - l43 * t890;
-    let t892 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t889 - l53 * t890 - l54 * t891;
-    let t893 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t889 - l63 * t890 - l64 * t891
-        - l65 * t892;
+                    * (a2x + t317 - 0.02872 * t627 + 0.003_495 * u2_13)
+                + 0.002_031_994_566 * t764
+                - (t751 + t752 - 0.0825 * t744 + t316 + 0.01083 * t642 - 0.011_396 * t640
+                    - 0.012_805 * t641 + 0.088_844_724_872 * t754
+                    - 0.126_729_164_208 * t753));
+    let t767 = t624 - dw2x;
+    let t768 = dw2y + t626;
+    let t769 = 0.316 * t768;
+    let t770 = c3 * t626;
+    let t771 = s3 * t626;
+    let t772 = s3 * t769;
+    let t774 = c3 * t769;
+    let t782 = s4 * t767;
+    let t783 = c4 * t767;
+    let t785 = -t651 - t652;
+    let t795 = t666 - t665;
+    let t797 = t669 - t668;
+    let t801 = -t674 - t675;
+    let t803 = -t677 - t678;
+    let t811 = -t688 - t689;
+    let t812 = -t691 - t692;
+    let t822 = -t705 - t706;
+    let t824 = -t709 - t710;
+    let t832 = -t719 - t720;
+    let t833 = -t722 - t723;
+    let t842 = -t733 - t734;
+    let t845 = -t737 - t738;
+    let t854 = -t748 - t749;
+    let t855 = -t751 - t752;
+    let t856 = 0.055_036 * t335 + 0.039_252 * t767;
+    let t858 = 0.078_504 * t335 - 0.027_518 * t767;
+    let t861 = 0.011_396 * t767;
+    let t862 = 0.012_805 * t767;
+    let t863 = 0.01083 * t767;
+    let t868 = -t761 - t762;
+    let t869 = -s3 * t758 - c3 * t759;
+    let t870 = a2y + 0.003_495 * (dw2x + t767) - 0.006_282 * u2_12 - 0.02872 * t326;
+    let t871 = 0.05744 * u2_12 - a2x - 0.003_141 * t326 + 0.003_495 * (dw2y - t626);
+    let t872 = -0.003_141 * (dw2x - t767) - 0.02872 * t768;
+    let t873 = -(t211 * t384 - t324) - qd[1] * t383 + 0.007_962 * t626 - 0.003_925 * t767
+        - 0.018_579_714_719_999_998 * t872 - 0.002_261_006_369_999_999_7 * t871;
+    let t874 = qd[1] * t382 + t322 + t210 * t384 + t765 + 0.02811 * t767
+        + 0.002_261_006_369_999_999_7 * t870 + 0.002_031_994_566 * t872;
+    let t875 = t211 * t382 - t210 * iw2x - (t211 * iw2y + t210 * t383) + 0.010_254 * t626
+        + 0.000_704 * t767 + 0.018_579_714_719_999_998 * t870 - 0.002_031_994_566 * t871;
+    let t906 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t907 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t906;
+    let t908 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t906 - l43 * t907;
+    let t909 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t906 - l53 * t907 - l54 * t908;
+    let t910 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t906 - l63 * t907 - l64 * t908
+        - l65 * t909;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t889 - l73 * t890 - l74 * t891
-            - l75 * t892 - l76 * t893);
-    let dqdd6_dqd1 = inv_d6 * t893 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t892 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t891 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t906 - l73 * t907 - l74 * t908
+            - l75 * t909 - l76 * t910);
+    let dqdd6_dqd1 = inv_d6 * t910 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t909 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t908 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t890 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t907 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t889 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t906 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t894 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t895 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t894;
-    let t896 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t894 - l43 * t895;
-    let t897 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t894 - l53 * t895 - l54 * t896;
-    let t898 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t894 - l63 * t895 - l64 * t896
-        - l65 * t897;
+    let t911 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t912 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t911;
+    let t913 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t911 - l43 * t912;
+    let t914 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t911 - l53 * t912 - l54 * t913;
+    let t915 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t911 - l63 * t912 - l64 * t913
+        - l65 * t914;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t894 - l73 * t895 - l74 * t896
-            - l75 * t897 - l76 * t898);
-    let dqdd6_dqd2 = inv_d6 * t898 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t897 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t896 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t911 - l73 * t912 - l74 * t913
+            - l75 * t914 - l76 * t915);
+    let dqdd6_dqd2 = inv_d6 * t915 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t914 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t913 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t895 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t912 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t894 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t911 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t899 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t900 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t899;
-    let t901 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t899 - l43 * t900;
-    let t902 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t899 - l53 * t900 - l54 * t901;
-    let t903 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t899 - l63 * t900 - l64 * t901
-        - l65 * t902;
+    let t916 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t917 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t916;
+    let t918 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t916 - l43 * t917;
+    let t919 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t916 - l53 * t917 - l54 * t918;
+    let t920 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t916 - l63 * t917 - l64 * t918
+        - l65 * t919;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t899 - l73 * t900 - l74 * t901
-            - l75 * t902 - l76 * t903);
-    let dqdd6_dqd3 = inv_d6 * t903 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t902 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t901 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t916 - l73 * t917 - l74 * t918
+            - l75 * t919 - l76 * t920);
+    let dqdd6_dqd3 = inv_d6 * t920 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t919 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t918 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t900 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t917 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t899 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t916 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t904 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t905 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t904;
-    let t906 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t904 - l43 * t905;
-    let t907 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t904 - l53 * t905 - l54 * t906;
-    let t908 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t904 - l63 * t905 - l64 * t906
-        - l65 * t907;
+    let t921 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t922 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t921;
+    let t923 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t921 - l43 * t922;
+    let t924 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t921 - l53 * t922 - l54 * t923;
+    let t925 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t921 - l63 * t922 - l64 * t923
+        - l65 * t924;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t904 - l73 * t905 - l74 * t906
-            - l75 * t907 - l76 * t908);
-    let dqdd6_dqd4 = inv_d6 * t908 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t907 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t906 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t921 - l73 * t922 - l74 * t923
+            - l75 * t924 - l76 * t925);
+    let dqdd6_dqd4 = inv_d6 * t925 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t924 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t923 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t905 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t922 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t904 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t921 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t909 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t910 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t909;
-    let t911 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t909 - l43 * t910;
-    let t912 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t909 - l53 * t910 - l54 * t911;
-    let t913 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t909 - l63 * t910 - l64 * t911
-        - l65 * t912;
+    let t926 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t927 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t926;
+    let t928 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t926 - l43 * t927;
+    let t929 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t926 - l53 * t927 - l54 * t928;
+    let t930 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t926 - l63 * t927 - l64 * t928
+        - l65 * t929;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t909 - l73 * t910 - l74 * t911
-            - l75 * t912 - l76 * t913);
-    let dqdd6_dqd5 = inv_d6 * t913 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t912 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t911 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t926 - l73 * t927 - l74 * t928
+            - l75 * t929 - l76 * t930);
+    let dqdd6_dqd5 = inv_d6 * t930 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t929 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t928 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t910 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t927 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t909 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t926 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t914 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t915 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t914;
-    let t916 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t914 - l43 * t915;
-    let t917 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t914 - l53 * t915 - l54 * t916;
-    let t918 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t914 - l63 * t915 - l64 * t916
-        - l65 * t917;
+    let t931 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t932 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t931;
+    let t933 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t931 - l43 * t932;
+    let t934 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t931 - l53 * t932 - l54 * t933;
+    let t935 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t931 - l63 * t932 - l64 * t933
+        - l65 * t934;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t914 - l73 * t915 - l74 * t916
-            - l75 * t917 - l76 * t918);
-    let dqdd6_dqd6 = inv_d6 * t918 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t917 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t916 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t931 - l73 * t932 - l74 * t933
+            - l75 * t934 - l76 * t935);
+    let dqdd6_dqd6 = inv_d6 * t935 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t934 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t933 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t915 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t932 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t914 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t931 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t919 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t920 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t919;
-    let t921 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t919 - l43 * t920;
-    let t922 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t919 - l53 * t920 - l54 * t921;
-    let t923 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t919 - l63 * t920 - l64 * t921
-        - l65 * t922;
+    let t936 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t937 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t936;
+    let t938 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t936 - l43 * t937;
+    let t939 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t936 - l53 * t937 - l54 * t938;
+    let t940 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t936 - l63 * t937 - l64 * t938
+        - l65 * t939;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t919 - l73 * t920 - l74 * t921 - l75 * t922
-            - l76 * t923 - 0.003);
-    let dqdd6_dqd7 = inv_d6 * t923 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t922 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t921 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t936 - l73 * t937 - l74 * t938 - l75 * t939
+            - l76 * t940 - 0.003);
+    let dqdd6_dqd7 = inv_d6 * t940 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t939 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t938 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t920 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t937 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t919 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t936 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t924 = l21 * l32 - l31;
-    let t925 = l21 * l42 - l41 - l43 * t924;
-    let t926 = l21 * l52 - l51 - l53 * t924 - l54 * t925;
-    let t927 = l21 * l62 - l61 - l63 * t924 - l64 * t925 - l65 * t926;
+    let t941 = l21 * l32 - l31;
+    let t942 = l21 * l42 - l41 - l43 * t941;
+    let t943 = l21 * l52 - l51 - l53 * t941 - l54 * t942;
+    let t944 = l21 * l62 - l61 - l63 * t941 - l64 * t942 - l65 * t943;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t924 - l74 * t925 - l75 * t926 - l76 * t927);
-    let dqdd6_dtau1 = inv_d6 * t927 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t926 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t925 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t941 - l74 * t942 - l75 * t943 - l76 * t944);
+    let dqdd6_dtau1 = inv_d6 * t944 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t943 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t942 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t924 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t941 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t928 = l32 * l43 - l42;
-    let t929 = l32 * l53 - l52 - l54 * t928;
-    let t930 = l32 * l63 - l62 - l64 * t928 - l65 * t929;
+    let t945 = l32 * l43 - l42;
+    let t946 = l32 * l53 - l52 - l54 * t945;
+    let t947 = l32 * l63 - l62 - l64 * t945 - l65 * t946;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t928 - l75 * t929 - l76 * t930);
-    let dqdd6_dtau2 = inv_d6 * t930 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t929 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t928 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t945 - l75 * t946 - l76 * t947);
+    let dqdd6_dtau2 = inv_d6 * t947 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t946 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t945 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -8669,11 +8691,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t931 = l43 * l54 - l53;
-    let t932 = l43 * l64 - l63 - l65 * t931;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t931 - l76 * t932);
-    let dqdd6_dtau3 = inv_d6 * t932 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t931 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t948 = l43 * l54 - l53;
+    let t949 = l43 * l64 - l63 - l65 * t948;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t948 - l76 * t949);
+    let dqdd6_dtau3 = inv_d6 * t949 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t948 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -8682,9 +8704,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t933 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t933);
-    let dqdd6_dtau4 = inv_d6 * t933 - l76 * dqdd7_dtau4;
+    let t950 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t950);
+    let dqdd6_dtau4 = inv_d6 * t950 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -8722,214 +8744,202 @@ pub fn forward_dynamics_derivatives(
     let dqdd1_dtau7 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
     let mut da3z_dq = [0.0; DOF];
-    let mut t336 = [0.0; DOF];
-    let mut t766 = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        da3z_dq[k] = -direction[1] * t329;
-        t336[k] = -direction[1] * t335;
-        t766[k] = direction[1] * t765;
+        da3z_dq[k] = -direction[1] * t327;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t347 = [0.0; DOF];
+    let mut t346 = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    let mut t775 = [0.0; DOF];
     let mut t776 = [0.0; DOF];
+    let mut t777 = [0.0; DOF];
     let mut t779 = [0.0; DOF];
     let mut t780 = [0.0; DOF];
     let mut t781 = [0.0; DOF];
-    let mut t841 = [0.0; DOF];
-    let mut t842 = [0.0; DOF];
-    let mut t843 = [0.0; DOF];
+    let mut t857 = [0.0; DOF];
+    let mut t859 = [0.0; DOF];
+    let mut t860 = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        dw3x_dq[k] = direction[2] * t221 - (direction[1] * t330 - direction[2] * t220);
-        dw3y_dq[k] = direction[1] * t331 + direction[2] * t332;
-        let t333 = 2.0 * w3x * dw3x_dq[k];
-        let t334 = 2.0 * w3y * dw3y_dq[k];
-        let t337 = t334 + t336[k];
-        let t338 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t340 = w3z * dw3x_dq[k] - direction[1] * t339;
-        let t342 = w3z * dw3y_dq[k] - direction[1] * t341;
-        t347[k] = -2.0 * w4z * dw3y_dq[k];
-        diw3x_dq[k] = 0.037_242 * dw3x_dq[k] - 0.004_761 * dw3y_dq[k]
-            + direction[1] * t372;
-        diw3y_dq[k] = 0.036_155 * dw3y_dq[k] - 0.004_761 * dw3x_dq[k]
-            + direction[1] * t373;
-        diw3z_dq[k] = -0.011_396 * dw3x_dq[k] - 0.012_805 * dw3y_dq[k]
-            - direction[1] * t374;
-        let t772 = direction[1] * t381 - direction[2] * t632
-            - (direction[2] * t633 + direction[1] * t771);
-        let t774 = -(direction[1] * t382 + direction[2] * t629)
-            - (direction[1] * t773 - direction[2] * t630);
-        t775[k] = qd[2] * dw3y_dq[k] + direction[1] * t769 + direction[2] * t628;
-        t776[k] = -(direction[2] * t626 + direction[1] * t770) - direction[2] * t627
+        let t329 = direction[1] * t328 - direction[2] * t220;
+        dw3x_dq[k] = direction[2] * t221 - t329;
+        let t331 = direction[2] * t218 + direction[1] * t330;
+        dw3y_dq[k] = t331 - direction[2] * t219;
+        let t332 = w3x * dw3x_dq[k];
+        let t333 = w3y * dw3y_dq[k];
+        let t334 = 2.0 * t333;
+        let t337 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let t339 = w3z * dw3x_dq[k] - direction[1] * t338;
+        let t341 = w3z * dw3y_dq[k] - direction[1] * t340;
+        t346[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = direction[1] * t374 - 0.037_242 * t329 - 0.004_761 * t331
+            + direction[2] * t375;
+        diw3y_dq[k] = direction[1] * t376 + 0.004_761 * t329 + 0.036_155 * t331
+            + direction[2] * t377;
+        diw3z_dq[k] = 0.011_396 * t329 - direction[1] * t378 - 0.012_805 * t331
+            + direction[2] * t379;
+        let t773 = direction[1] * t386 - direction[2] * t637
+            - (direction[2] * t638 + direction[1] * t772);
+        let t775 = -(direction[1] * t387 + direction[2] * t634)
+            - (direction[1] * t774 - direction[2] * t635);
+        t776[k] = qd[2] * dw3y_dq[k] + direction[1] * t770 + direction[2] * t633;
+        t777[k] = -(direction[2] * t631 + direction[1] * t771) - direction[2] * t632
             - qd[2] * dw3x_dq[k];
-        let t777 = t338 - t766[k];
-        let t778 = t340 - t776[k];
-        t779[k] = t772 - 0.0825 * t337;
+        let t778 = t339 - t777[k];
+        t779[k] = t773 - 0.0825 * (t334 - direction[1] * t336);
         t780[k] = da3z_dq[k] + 0.0825 * t778;
-        t781[k] = -(t774 + 0.0825 * t777);
-        t841[k] = t772 - 0.027_518 * t337 + 0.039_252 * (t338 + t766[k])
-            - 0.066_502 * (t340 + t776[k]);
-        t842[k] = t774 - 0.039_252 * (t333 + t336[k]) + 0.027_518 * t777
-            - 0.066_502 * (t342 - t775[k]);
-        t843[k] = da3z_dq[k] + 0.066_502 * (t333 + t334) + 0.027_518 * t778
-            + 0.039_252 * (t342 + t775[k]);
+        t781[k] = -(t775 + 0.0825 * (t337 - direction[1] * t767));
+        t857[k] = 0.039_252 * t337 - 0.055_036 * t333 + t773
+            - 0.066_502 * (t339 + t777[k]) + direction[1] * t856;
+        t859[k] = 0.027_518 * t337 - 0.078_504 * t332 + t775
+            - 0.066_502 * (t341 - t776[k]) + direction[1] * t858;
+        t860[k] = da3z_dq[k] + 0.066_502 * (2.0 * t332 + t334) + 0.027_518 * t778
+            + 0.039_252 * (t341 + t776[k]);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
-    let mut t368 = [0.0; DOF];
+    let mut t370 = [0.0; DOF];
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    let mut t786 = [0.0; DOF];
+    let mut t787 = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t791 = [0.0; DOF];
     let mut t792 = [0.0; DOF];
     let mut t793 = [0.0; DOF];
-    let mut t833 = [0.0; DOF];
-    let mut t834 = [0.0; DOF];
-    let mut t835 = [0.0; DOF];
+    let mut t794 = [0.0; DOF];
+    let mut t846 = [0.0; DOF];
+    let mut t847 = [0.0; DOF];
+    let mut t848 = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t343 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t235 - direction[1] * t344
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t342 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t235 - direction[1] * t343
             - (direction[3] * t234 + s4 * dw3x_dq[k]);
-        let t345 = 2.0 * w4x * dw4x_dq[k];
-        let t346 = 2.0 * w4y * dw4y_dq[k];
-        let t348 = t346 + t347[k];
-        let t349 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let t350 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let t351 = t345 + t347[k];
-        let t352 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        t368[k] = 2.0 * w5z * dw4y_dq[k];
+        let t344 = 2.0 * w4x * dw4x_dq[k];
+        let t345 = 2.0 * w4y * dw4y_dq[k];
+        let t347 = t345 + t346[k];
+        let t348 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        let t349 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
+        let t350 = t344 + t346[k];
+        let t351 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t370[k] = 2.0 * w5z * dw4y_dq[k];
         diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
             + 0.001_332 * dw3y_dq[k];
         diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
             - 0.008_641 * dw3y_dq[k];
         diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
             - 0.028_323 * dw3y_dq[k];
-        let t784 = c4 * t779[k] + s4 * t780[k] + direction[3] * t649;
-        let t785 = c4 * t780[k] - direction[3] * t647
-            - (direction[3] * t646 + s4 * t779[k]);
-        t786[k] = qd[3] * dw4y_dq[k] + c4 * t775[k] - direction[1] * t782
-            + direction[3] * t645;
-        ddw5z_dq[k] = -direction[3] * t644 - direction[1] * t783
-            - (direction[3] * t643 + s4 * t775[k]) - qd[3] * dw4x_dq[k];
-        let t787 = t349 + t776[k];
-        let t788 = t349 - t776[k];
-        let t789 = t350 - ddw5z_dq[k];
-        let t790 = t352 + t786[k];
-        t791[k] = 0.0825 * t348 + t784 + 0.384 * t787;
-        t792[k] = t785 - 0.384 * t351 - 0.0825 * t788;
-        t793[k] = t781[k] - 0.0825 * t789 + 0.384 * t790;
-        t833[k] = 0.05317 * t348 + t784 + 0.104_419 * t787
-            + 0.027_454 * (t350 + ddw5z_dq[k]);
-        t834[k] = t785 - 0.104_419 * t351 - 0.05317 * t788
-            + 0.027_454 * (t352 - t786[k]);
-        t835[k] = t781[k] - 0.027_454 * (t345 + t346) - 0.05317 * t789
-            + 0.104_419 * t790;
+        let t784 = c4 * t779[k] + s4 * t780[k] + direction[3] * t654;
+        let t786 = c4 * t780[k] - s4 * t779[k] + direction[3] * t785;
+        t787[k] = qd[3] * dw4y_dq[k] + c4 * t776[k] - direction[1] * t782
+            + direction[3] * t650;
+        ddw5z_dq[k] = -direction[3] * t649 - direction[1] * t783
+            - (direction[3] * t648 + s4 * t776[k]) - qd[3] * dw4x_dq[k];
+        let t788 = t348 + t777[k];
+        let t789 = t348 - t777[k];
+        let t790 = t349 - ddw5z_dq[k];
+        let t791 = t351 + t787[k];
+        t792[k] = 0.0825 * t347 + t784 + 0.384 * t788;
+        t793[k] = t786 - 0.384 * t350 - 0.0825 * t789;
+        t794[k] = t781[k] - 0.0825 * t790 + 0.384 * t791;
+        t846[k] = 0.05317 * t347 + t784 + 0.104_419 * t788
+            + 0.027_454 * (t349 + ddw5z_dq[k]);
+        t847[k] = t786 - 0.104_419 * t350 - 0.05317 * t789
+            + 0.027_454 * (t351 - t787[k]);
+        t848[k] = t781[k] - 0.027_454 * (t344 + t345) - 0.05317 * t790
+            + 0.104_419 * t791;
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t355 = [0.0; DOF];
+    let mut t356 = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut t794 = [0.0; DOF];
-    let mut t795 = [0.0; DOF];
     let mut t796 = [0.0; DOF];
-    let mut t797 = [0.0; DOF];
-    let mut t823 = [0.0; DOF];
-    let mut t824 = [0.0; DOF];
-    let mut t825 = [0.0; DOF];
+    let mut t798 = [0.0; DOF];
+    let mut t799 = [0.0; DOF];
+    let mut t800 = [0.0; DOF];
+    let mut t834 = [0.0; DOF];
+    let mut t835 = [0.0; DOF];
+    let mut t836 = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
-        dw5x_dq[k] = c5 * dw4x_dq[k] - direction[4] * t252
-            - (direction[4] * t253 - s5 * dw3y_dq[k]);
-        dw5y_dq[k] = (direction[4] * t251 + c5 * dw3y_dq[k])
-            - (direction[4] * t250 + s5 * dw4x_dq[k]);
-        t355[k] = -2.0 * w6z * dw5y_dq[k];
-        let t366 = 2.0 * w5x * dw5x_dq[k];
-        let t367 = 2.0 * w5y * dw5y_dq[k];
-        let t369 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let t370 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let t371 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t352;
+        t356[k] = -2.0 * w6z * dw5y_dq[k];
+        let t368 = 2.0 * w5x * dw5x_dq[k];
+        let t369 = 2.0 * w5y * dw5y_dq[k];
+        let t371 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        let t372 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let t373 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
         diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
             - 0.004_037 * dw4y_dq[k];
         diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
             + 0.000_229 * dw4y_dq[k];
         diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
             + 0.008_627 * dw4y_dq[k];
-        t794[k] = c5 * t791[k] - direction[4] * t667
-            - (direction[4] * t668 + s5 * t793[k]);
-        t795[k] = -(direction[4] * t664 + s5 * t791[k])
-            - (c5 * t793[k] - direction[4] * t665);
-        t796[k] = qd[4] * dw5y_dq[k] + c5 * t786[k] - direction[4] * t662
-            - (direction[4] * t663 - s5 * t776[k]);
-        t797[k] = (direction[4] * t661 + c5 * t776[k])
-            - (direction[4] * t660 + s5 * t786[k]) - qd[4] * dw5x_dq[k];
-        t823[k] = 0.011_953 * (t367 + t368[k]) + t794[k]
-            + 0.041_065 * (t369 - ddw5z_dq[k]) - 0.038_437 * (t370 + t797[k]);
-        t824[k] = t795[k] - 0.041_065 * (t366 + t368[k])
-            - 0.011_953 * (t369 + ddw5z_dq[k]) - 0.038_437 * (t371 - t796[k]);
-        t825[k] = 0.038_437 * (t366 + t367) + t792[k] - 0.011_953 * (t370 - t797[k])
-            + 0.041_065 * (t371 + t796[k]);
+        t796[k] = c5 * t792[k] - s5 * t794[k] + direction[4] * t671;
+        t798[k] = direction[4] * t797 - s5 * t792[k] - c5 * t794[k];
+        t799[k] = qd[4] * dw5y_dq[k] + c5 * t787[k] + s5 * t777[k] + direction[4] * t667;
+        t800[k] = c5 * t777[k] - s5 * t787[k] + direction[4] * t795 - qd[4] * dw5x_dq[k];
+        t834[k] = 0.011_953 * (t369 + t370[k]) + t796[k]
+            + 0.041_065 * (t371 - ddw5z_dq[k]) - 0.038_437 * (t372 + t800[k]);
+        t835[k] = t798[k] - 0.041_065 * (t368 + t370[k])
+            - 0.011_953 * (t371 + ddw5z_dq[k]) - 0.038_437 * (t373 - t799[k]);
+        t836[k] = 0.038_437 * (t368 + t369) + t793[k] - 0.011_953 * (t372 - t800[k])
+            + 0.041_065 * (t373 + t799[k]);
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut t362 = [0.0; DOF];
+    let mut t364 = [0.0; DOF];
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut t799 = [0.0; DOF];
-    let mut t800 = [0.0; DOF];
-    let mut t801 = [0.0; DOF];
-    let mut t802 = [0.0; DOF];
     let mut t804 = [0.0; DOF];
     let mut t805 = [0.0; DOF];
-    let mut t816 = [0.0; DOF];
-    let mut t817 = [0.0; DOF];
-    let mut t818 = [0.0; DOF];
+    let mut t806 = [0.0; DOF];
+    let mut t807 = [0.0; DOF];
+    let mut t809 = [0.0; DOF];
+    let mut t810 = [0.0; DOF];
+    let mut t825 = [0.0; DOF];
+    let mut t826 = [0.0; DOF];
+    let mut t827 = [0.0; DOF];
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - direction[5] * t257
-            - (direction[5] * t256 + s6 * dw5x_dq[k]);
-        let t353 = 2.0 * w6x * dw6x_dq[k];
-        let t354 = 2.0 * w6y * dw6y_dq[k];
-        let t356 = t354 + t355[k];
-        let t357 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let t358 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let t359 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        t362[k] = -2.0 * w7z * dw6y_dq[k];
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t353;
+        let t354 = 2.0 * w6x * dw6x_dq[k];
+        let t355 = 2.0 * w6y * dw6y_dq[k];
+        let t357 = t355 + t356[k];
+        let t358 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        let t359 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
+        let t360 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t364[k] = -2.0 * w7z * dw6y_dq[k];
         diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
             + 0.001_158 * dw5y_dq[k];
         diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
             - 0.000_341 * dw5y_dq[k];
         diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
             - 0.005_433 * dw5y_dq[k];
-        let t798 = c6 * t794[k] + s6 * t792[k] + direction[5] * t678;
-        t799[k] = c6 * t792[k] - direction[5] * t676
-            - (direction[5] * t675 + s6 * t794[k]);
-        t800[k] = qd[5] * dw6y_dq[k] + c6 * t796[k] + s6 * ddw5z_dq[k]
-            + direction[5] * t674;
-        t801[k] = c6 * ddw5z_dq[k] - direction[5] * t673
-            - (direction[5] * t672 + s6 * t796[k]) - qd[5] * dw6x_dq[k];
-        t802[k] = t357 - t797[k];
-        let t803 = t358 - t801[k];
-        t804[k] = t798 - 0.088 * t356;
-        t805[k] = 0.088 * t803 - t795[k];
-        t816[k] = t798 - 0.060_149 * t356 - 0.014_117 * (t357 + t797[k])
-            - 0.010_517 * (t358 + t801[k]);
-        t817[k] = 0.014_117 * (t353 + t355[k]) + t799[k] + 0.060_149 * t802[k]
-            - 0.010_517 * (t359 - t800[k]);
-        t818[k] = 0.010_517 * (t353 + t354) - t795[k] + 0.060_149 * t803
-            - 0.014_117 * (t359 + t800[k]);
+        let t802 = c6 * t796[k] + s6 * t793[k] + direction[5] * t680;
+        t804[k] = c6 * t793[k] - s6 * t796[k] + direction[5] * t803;
+        t805[k] = qd[5] * dw6y_dq[k] + c6 * t799[k] + s6 * ddw5z_dq[k]
+            + direction[5] * t676;
+        t806[k] = c6 * ddw5z_dq[k] - s6 * t799[k] + direction[5] * t801
+            - qd[5] * dw6x_dq[k];
+        t807[k] = t358 - t800[k];
+        let t808 = t359 - t806[k];
+        t809[k] = t802 - 0.088 * t357;
+        t810[k] = 0.088 * t808 - t798[k];
+        t825[k] = t802 - 0.060_149 * t357 - 0.014_117 * (t358 + t800[k])
+            - 0.010_517 * (t359 + t806[k]);
+        t826[k] = 0.014_117 * (t354 + t356[k]) + t804[k] + 0.060_149 * t807[k]
+            - 0.010_517 * (t360 - t805[k]);
+        t827[k] = 0.010_517 * (t354 + t355) - t798[k] + 0.060_149 * t808
+            - 0.014_117 * (t360 + t805[k]);
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -8941,13 +8951,12 @@ pub fn forward_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = -direction[6] * t271 - c7 * dw5y_dq[k]
-            - (direction[6] * t270 + s7 * dw6x_dq[k]);
-        let t360 = 2.0 * w7x * dw7x_dq;
-        let t361 = 2.0 * w7y * dw7y_dq;
-        let t363 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let t364 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let t365 = w7z * dw7y_dq - w7y * dw6y_dq[k];
+        let dw7y_dq = direction[6] * t361 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let t362 = 2.0 * w7x * dw7x_dq;
+        let t363 = 2.0 * w7y * dw7y_dq;
+        let t365 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let t366 = w7z * dw7x_dq - w7x * dw6y_dq[k];
+        let t367 = w7z * dw7y_dq - w7y * dw6y_dq[k];
         let diw7x_dq = 0.016_529_853_712_634_626 * dw7x_dq
             + 0.000_394_892_297_119_177_9 * dw7y_dq
             + 0.000_706_695_710_614_501_7 * dw6y_dq[k];
@@ -8957,222 +8966,213 @@ pub fn forward_dynamics_derivatives(
         let diw7z_dq = -0.000_706_695_710_614_501_7 * dw7x_dq
             - 0.001_051_105_327_046_708 * dw7y_dq
             - 0.006_676_955_556_640_956 * dw6y_dq[k];
-        let t806 = qd[6] * dw7y_dq + c7 * t800[k] - s7 * t797[k] + direction[6] * t688;
-        let t807 = -direction[6] * t687 - c7 * t797[k]
-            - (direction[6] * t686 + s7 * t800[k]) - qd[6] * dw7x_dq;
-        let t808 = c7 * t804[k] + s7 * t805[k] + direction[6] * t691
-            - 0.001_720_874_297_628_655_5 * (t361 + t362[k])
-            + 0.001_360_354_417_161_229_6 * (t363 + t801[k])
-            + 0.100_485_281_148_655_79 * (t364 + t807);
-        let t809 = c7 * t805[k] - direction[6] * t690
-            - (direction[6] * t689 + s7 * t804[k])
-            - 0.001_360_354_417_161_229_6 * (t360 + t362[k])
-            + 0.001_720_874_297_628_655_5 * (t363 - t801[k])
-            + 0.100_485_281_148_655_79 * (t365 - t806);
-        let t810 = 0.001_720_874_297_628_655_5 * (t364 - t807)
-            - 0.100_485_281_148_655_79 * (t360 + t361) - (t799[k] + 0.088 * t802[k])
-            + 0.001_360_354_417_161_229_6 * (t365 + t806);
-        let t811 = 1.495_522 * t808;
-        let t812 = 1.495_522 * t809;
-        let t813 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.016_529_853_712_634_626 * t806 + 0.000_394_892_297_119_177_9 * t807
-            + 0.000_706_695_710_614_501_7 * t801[k] + 0.002_034_439_958_661_796_5 * t810
-            - 0.150_277_948_634 * t809;
-        let t814 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.000_394_892_297_119_177_9 * t806 + 0.014_107_248_642_161_839 * t807
-            + 0.001_051_105_327_046_708 * t801[k] + 0.150_277_948_634 * t808
-            - 0.002_573_605_371_338_202 * t810;
+        let t813 = qd[6] * dw7y_dq + c7 * t805[k] - s7 * t800[k] + direction[6] * t690;
+        let t814 = direction[6] * t811 - c7 * t800[k] - s7 * t805[k] - qd[6] * dw7x_dq;
+        let t815 = c7 * t809[k] + s7 * t810[k] + direction[6] * t693
+            - 0.001_720_874_297_628_655_5 * (t363 + t364[k])
+            + 0.001_360_354_417_161_229_6 * (t365 + t806[k])
+            + 0.100_485_281_148_655_79 * (t366 + t814);
+        let t816 = c7 * t810[k] - s7 * t809[k] + direction[6] * t812
+            - 0.001_360_354_417_161_229_6 * (t362 + t364[k])
+            + 0.001_720_874_297_628_655_5 * (t365 - t806[k])
+            + 0.100_485_281_148_655_79 * (t367 - t813);
+        let t817 = 0.001_720_874_297_628_655_5 * (t366 - t814)
+            - 0.100_485_281_148_655_79 * (t362 + t363) - (t804[k] + 0.088 * t807[k])
+            + 0.001_360_354_417_161_229_6 * (t367 + t813);
+        let t818 = 1.495_522 * t815;
+        let t819 = 1.495_522 * t816;
+        let t820 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
+            + 0.016_529_853_712_634_626 * t813 + 0.000_394_892_297_119_177_9 * t814
+            + 0.000_706_695_710_614_501_7 * t806[k] + 0.002_034_439_958_661_796_5 * t817
+            - 0.150_277_948_634 * t816;
+        let t821 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.000_394_892_297_119_177_9 * t813 + 0.014_107_248_642_161_839 * t814
+            + 0.001_051_105_327_046_708 * t806[k] + 0.150_277_948_634 * t815
+            - 0.002_573_605_371_338_202 * t817;
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            - 0.000_706_695_710_614_501_7 * t806 - 0.001_051_105_327_046_708 * t807
-            - 0.006_676_955_556_640_956 * t801[k] + 0.002_573_605_371_338_202 * t809
-            - 0.002_034_439_958_661_796_5 * t808;
-        let t815 = s7 * t811 + c7 * t812 + direction[6] * t702;
-        let t819 = c7 * t811 - direction[6] * t703 - (direction[6] * t704 + s7 * t812)
-            + 1.666_555 * t816[k];
-        let t820 = 1.666_555 * t817[k] - 1.495_522 * t810;
-        let t821 = c7 * t813 - direction[6] * t707 - (direction[6] * t708 + s7 * t814)
-            + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) + 0.001_964 * t800[k]
-            + 0.000_109 * t801[k] + 0.001_158 * t797[k]
-            + 0.017_527_158_935_000_002 * t817[k] - 0.023_526_756_935 * t818[k];
-        let t822 = -dtau7_dq[k] - 0.088 * t815 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t800[k]
-            + 0.004_354 * t801[k] - 0.000_341 * t797[k]
-            - 0.017_527_158_935_000_002 * t816[k] - 0.100_241_616_695_000_01 * t818[k];
-        dtau6_dq[k] = s7 * t813 + c7 * t814 + direction[6] * t706 - 0.131_605_936 * t810
+            - 0.000_706_695_710_614_501_7 * t813 - 0.001_051_105_327_046_708 * t814
+            - 0.006_676_955_556_640_956 * t806[k] + 0.002_573_605_371_338_202 * t816
+            - 0.002_034_439_958_661_796_5 * t815;
+        let t823 = s7 * t818 + c7 * t819 + direction[6] * t704;
+        let t828 = c7 * t818 - s7 * t819 + direction[6] * t822 + 1.666_555 * t825[k];
+        let t829 = 1.666_555 * t826[k] - 1.495_522 * t817;
+        let t830 = c7 * t820 - s7 * t821 + direction[6] * t824 + iw6z * dw6y_dq[k]
+            + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
+            + 0.001_964 * t805[k] + 0.000_109 * t806[k] + 0.001_158 * t800[k]
+            + 0.017_527_158_935_000_002 * t826[k] - 0.023_526_756_935 * t827[k];
+        let t831 = -dtau7_dq[k] - 0.088 * t823 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t805[k]
+            + 0.004_354 * t806[k] - 0.000_341 * t800[k]
+            - 0.017_527_158_935_000_002 * t825[k] - 0.100_241_616_695_000_01 * t827[k];
+        dtau6_dq[k] = s7 * t820 + c7 * t821 + direction[6] * t708 - 0.131_605_936 * t817
             + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t801[k]
-            - 0.001_158 * t800[k] - 0.005_433 * t797[k]
-            + 0.100_241_616_695_000_01 * t817[k] + 0.023_526_756_935 * t816[k];
-        let t826 = c6 * t819 - direction[5] * t717 - (direction[5] * t718 + s6 * t820)
-            + 1.225_946 * t823[k];
-        let t827 = 1.225_946 * t824[k] - (t815 + 1.666_555 * t818[k]);
-        let t828 = s6 * t819 + c6 * t820 + direction[5] * t716 + 1.225_946 * t825[k];
-        let t829 = c6 * t821 - direction[5] * t720 - (direction[5] * t721 + s6 * t822)
-            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t796[k]
-            - 0.002_117 * t797[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t825[k]
-            + 0.047_121_686_402 * t824[k];
-        let t830 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t797[k]
-            - 0.002_117 * t796[k] + 0.000_229 * ddw5z_dq[k] + 0.014_653_732_538 * t825[k]
-            - 0.047_121_686_402 * t823[k] - dtau6_dq[k];
-        dtau5_dq[k] = s6 * t821 + c6 * t822 + direction[5] * t719 + iw5y * dw5x_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t806[k]
+            - 0.001_158 * t805[k] - 0.005_433 * t800[k]
+            + 0.100_241_616_695_000_01 * t826[k] + 0.023_526_756_935 * t825[k];
+        let t837 = c6 * t828 - s6 * t829 + direction[5] * t832 + 1.225_946 * t834[k];
+        let t838 = 1.225_946 * t835[k] - (t823 + 1.666_555 * t827[k]);
+        let t839 = s6 * t828 + c6 * t829 + direction[5] * t718 + 1.225_946 * t836[k];
+        let t840 = c6 * t830 - s6 * t831 + direction[5] * t833 + iw5z * dw5y_dq[k]
+            + w5y * diw5z_dq[k] - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k])
+            + 0.035_549 * t799[k] - 0.002_117 * t800[k] - 0.004_037 * ddw5z_dq[k]
+            + 0.050_343_472_49 * t836[k] + 0.047_121_686_402 * t835[k];
+        let t841 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t800[k]
+            - 0.002_117 * t799[k] + 0.000_229 * ddw5z_dq[k] + 0.014_653_732_538 * t836[k]
+            - 0.047_121_686_402 * t834[k] - dtau6_dq[k];
+        dtau5_dq[k] = s6 * t830 + c6 * t831 + direction[5] * t721 + iw5y * dw5x_dq[k]
             + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
-            + 0.000_229 * t797[k] - 0.004_037 * t796[k] + 0.008_627 * ddw5z_dq[k]
-            - 0.014_653_732_538 * t824[k] - 0.050_343_472_49 * t823[k];
-        let t831 = c5 * t826 - direction[4] * t731 - (direction[4] * t732 + s5 * t827);
-        let t832 = s5 * t826 + c5 * t827 + direction[4] * t730;
-        let t836 = t831 + 3.587_895 * t833[k];
-        let t837 = t828 + 3.587_895 * t834[k];
-        let t838 = 3.587_895 * t835[k] - t832;
-        let t839 = c5 * t829 - direction[4] * t735 - (direction[4] * t736 + s5 * t830)
-            - 0.384 * t832 + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t786[k]
-            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t776[k] + 0.374_644_408_005 * t835[k]
-            - 0.098_502_069_33 * t834[k];
-        let t840 = dtau5_dq[k] - 0.0825 * t832 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
-            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t786[k]
-            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t776[k] + 0.098_502_069_33 * t833[k]
-            + 0.190_768_377_15 * t835[k];
-        dtau4_dq[k] = -0.0825 * t828 - 0.384 * t831
-            - (s5 * t829 + c5 * t830 + direction[4] * t734) + iw4y * dw4x_dq[k]
+            + 0.000_229 * t800[k] - 0.004_037 * t799[k] + 0.008_627 * ddw5z_dq[k]
+            - 0.014_653_732_538 * t835[k] - 0.050_343_472_49 * t834[k];
+        let t843 = c5 * t837 - s5 * t838 + direction[4] * t842;
+        let t844 = s5 * t837 + c5 * t838 + direction[4] * t732;
+        let t849 = t843 + 3.587_895 * t846[k];
+        let t850 = t839 + 3.587_895 * t847[k];
+        let t851 = 3.587_895 * t848[k] - t844;
+        let t852 = c5 * t840 - s5 * t841 + direction[4] * t845 - 0.384 * t844
+            + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t787[k]
+            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t777[k] + 0.374_644_408_005 * t848[k]
+            - 0.098_502_069_33 * t847[k];
+        let t853 = dtau5_dq[k] - 0.0825 * t844 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t787[k]
+            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t777[k] + 0.098_502_069_33 * t846[k]
+            + 0.190_768_377_15 * t848[k];
+        dtau4_dq[k] = -0.0825 * t839 - 0.384 * t843
+            - (s5 * t840 + c5 * t841 + direction[4] * t736) + iw4y * dw4x_dq[k]
             + w4x * diw4y_dq[k] - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
-            + 0.008_641 * ddw5z_dq[k] - 0.001_332 * t786[k] - 0.028_323 * t776[k]
-            - 0.190_768_377_15 * t834[k] - 0.374_644_408_005 * t833[k];
-        let t847 = c4 * t836 - direction[3] * t746 - (direction[3] * t747 + s4 * t837)
-            + 3.228_604 * t841[k];
-        let t848 = 3.228_604 * t842[k] - t838;
-        let t849 = c4 * t839 - direction[3] * t749 - (direction[3] * t750 + s4 * t840)
-            + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - direction[1] * t375) + 0.037_242 * t775[k]
-            - 0.004_761 * t776[k] + direction[1] * t844 + 0.126_729_164_208 * t843[k]
-            + 0.214_708_623_208 * t842[k];
-        let t850 = -dtau4_dq[k] - 0.0825 * (s4 * t836 + c4 * t837 + direction[3] * t745)
-            + w3z * diw3x_dq[k] - direction[1] * t376
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t776[k]
-            - 0.004_761 * t775[k] + direction[1] * t845 - 0.214_708_623_208 * t841[k]
-            - 0.088_844_724_872 * t843[k];
-        dtau3_dq[k] = s4 * t839 + c4 * t840 + direction[3] * t748 - 0.0825 * t838
+            + 0.008_641 * ddw5z_dq[k] - 0.001_332 * t787[k] - 0.028_323 * t777[k]
+            - 0.190_768_377_15 * t847[k] - 0.374_644_408_005 * t846[k];
+        let t864 = c4 * t849 - s4 * t850 + direction[3] * t854 + 3.228_604 * t857[k];
+        let t865 = 3.228_604 * t859[k] - t851;
+        let t866 = c4 * t852 - s4 * t853 + direction[3] * t855 + iw3z * dw3y_dq[k]
+            + w3y * diw3z_dq[k] - (w3z * diw3y_dq[k] - direction[1] * t380)
+            + 0.037_242 * t776[k] - 0.004_761 * t777[k] + direction[1] * t861
+            + 0.126_729_164_208 * t860[k] + 0.214_708_623_208 * t859[k];
+        let t867 = -dtau4_dq[k] - 0.0825 * (s4 * t849 + c4 * t850 + direction[3] * t747)
+            + w3z * diw3x_dq[k] - direction[1] * t381
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t777[k]
+            - 0.004_761 * t776[k] + direction[1] * t862 - 0.214_708_623_208 * t857[k]
+            - 0.088_844_724_872 * t860[k];
+        dtau3_dq[k] = s4 * t852 + c4 * t853 + direction[3] * t750 - 0.0825 * t851
             + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t775[k]
-            - 0.012_805 * t776[k] - direction[1] * t846 + 0.088_844_724_872 * t842[k]
-            - 0.126_729_164_208 * t841[k];
-        dtau2_dq[k] = s3 * t849 + c3 * t850 + direction[2] * t760
-            + 0.316
-                * (c3 * t847 - direction[2] * t758 - (direction[2] * t759 + s3 * t848))
-            + direction[1] * t857;
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t776[k]
+            - 0.012_805 * t777[k] - direction[1] * t863 + 0.088_844_724_872 * t859[k]
+            - 0.126_729_164_208 * t857[k];
+        dtau2_dq[k] = s3 * t866 + c3 * t867 + direction[2] * t763
+            + 0.316 * (c3 * t864 - s3 * t865 + direction[2] * t868)
+            + direction[1] * t875;
         dtau1_dq[k] = -(s2
-            * (c3 * t849 - direction[2] * t761 - (direction[2] * t762 + s3 * t850)
-                - 0.316 * (s3 * t847 + c3 * t848 + direction[2] * t851)
-                + direction[1] * t855) + c2 * (direction[1] * t856 - dtau3_dq[k])
-            + direction[1] * t858);
+            * (c3 * t866 - s3 * t867 + direction[2] * t869
+                - 0.316 * (s3 * t864 + c3 * t865 + direction[2] * t760)
+                + direction[1] * t873) + c2 * (direction[1] * t874 - dtau3_dq[k])
+            + direction[1] * t766);
     }
-    let t859 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t860 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t859;
-    let t861 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t859 - l43 * t860;
-    let t862 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t859 - l53 * t860 - l54 * t861;
-    let t863 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t859 - l63 * t860 - l64 * t861
-        - l65 * t862;
+    let t876 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t877 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t876;
+    let t878 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t876 - l43 * t877;
+    let t879 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t876 - l53 * t877 - l54 * t878;
+    let t880 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t876 - l63 * t877 - l64 * t878
+        - l65 * t879;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t859 - l73 * t860 - l74 * t861
-            - l75 * t862 - l76 * t863);
-    let dqdd6_dq2 = inv_d6 * t863 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t862 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t861 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t860 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t876 - l73 * t877 - l74 * t878
+            - l75 * t879 - l76 * t880);
+    let dqdd6_dq2 = inv_d6 * t880 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t879 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t878 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t877 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t859 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t876 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t864 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t865 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t864;
-    let t866 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t864 - l43 * t865;
-    let t867 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t864 - l53 * t865 - l54 * t866;
-    let t868 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t864 - l63 * t865 - l64 * t866
-        - l65 * t867;
+    let t881 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t882 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t881;
+    let t883 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t881 - l43 * t882;
+    let t884 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t881 - l53 * t882 - l54 * t883;
+    let t885 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t881 - l63 * t882 - l64 * t883
+        - l65 * t884;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t864 - l73 * t865 - l74 * t866
-            - l75 * t867 - l76 * t868);
-    let dqdd6_dq3 = inv_d6 * t868 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t867 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t866 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t865 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t881 - l73 * t882 - l74 * t883
+            - l75 * t884 - l76 * t885);
+    let dqdd6_dq3 = inv_d6 * t885 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t884 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t883 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t882 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t864 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t881 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t869 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t870 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t869;
-    let t871 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t869 - l43 * t870;
-    let t872 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t869 - l53 * t870 - l54 * t871;
-    let t873 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t869 - l63 * t870 - l64 * t871
-        - l65 * t872;
+    let t886 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t887 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t886;
+    let t888 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t886 - l43 * t887;
+    let t889 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t886 - l53 * t887 - l54 * t888;
+    let t890 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t886 - l63 * t887 - l64 * t888
+        - l65 * t889;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t869 - l73 * t870 - l74 * t871
-            - l75 * t872 - l76 * t873);
-    let dqdd6_dq4 = inv_d6 * t873 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t872 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t871 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t870 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t886 - l73 * t887 - l74 * t888
+            - l75 * t889 - l76 * t890);
+    let dqdd6_dq4 = inv_d6 * t890 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t889 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t888 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t887 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t869 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t886 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t874 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t875 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t874;
-    let t876 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t874 - l43 * t875;
-    let t877 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t874 - l53 * t875 - l54 * t876;
-    let t878 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t874 - l63 * t875 - l64 * t876
-        - l65 * t877;
+    let t891 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t892 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t891;
+    let t893 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t891 - l43 * t892;
+    let t894 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t891 - l53 * t892 - l54 * t893;
+    let t895 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t891 - l63 * t892 - l64 * t893
+        - l65 * t894;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t874 - l73 * t875 - l74 * t876
-            - l75 * t877 - l76 * t878);
-    let dqdd6_dq5 = inv_d6 * t878 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t877 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t876 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t875 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t891 - l73 * t892 - l74 * t893
+            - l75 * t894 - l76 * t895);
+    let dqdd6_dq5 = inv_d6 * t895 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t894 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t893 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t892 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t874 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t891 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t879 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t880 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t879;
-    let t881 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t879 - l43 * t880;
-    let t882 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t879 - l53 * t880 - l54 * t881;
-    let t883 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t879 - l63 * t880 - l64 * t881
-        - l65 * t882;
+    let t896 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t897 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t896;
+    let t898 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t896 - l43 * t897;
+    let t899 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t896 - l53 * t897 - l54 * t898;
+    let t900 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t896 - l63 * t897 - l64 * t898
+        - l65 * t899;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t879 - l73 * t880 - l74 * t881
-            - l75 * t882 - l76 * t883);
-    let dqdd6_dq6 = inv_d6 * t883 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t882 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t881 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t880 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t896 - l73 * t897 - l74 * t898
+            - l75 * t899 - l76 * t900);
+    let dqdd6_dq6 = inv_d6 * t900 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t899 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t898 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t897 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t879 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t896 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t884 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t885 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t884;
-    let t886 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t884 - l43 * t885;
-    let t887 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t884 - l53 * t885 - l54 * t886;
-    let t888 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t884 - l63 * t885 - l64 * t886
-        - l65 * t887;
+    let t901 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t902 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t901;
+    let t903 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t901 - l43 * t902;
+    let t904 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t901 - l53 * t902 - l54 * t903;
+    let t905 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t901 - l63 * t902 - l64 * t903
+        - l65 * t904;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t884 - l73 * t885 - l74 * t886
-            - l75 * t887 - l76 * t888);
-    let dqdd6_dq7 = inv_d6 * t888 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t887 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t886 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t885 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t901 - l73 * t902 - l74 * t903
+            - l75 * t904 - l76 * t905);
+    let dqdd6_dq7 = inv_d6 * t905 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t904 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t903 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t902 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t884 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t901 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;

@@ -626,7 +626,7 @@ pub fn inverse_dynamics_loaded(
 /// Steps:
 /// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the Lagrange closed form (92 mul, 69 add, 0 div, 3 trig; the unrolled recursion would take 107 mul, 75 add, 0 div, 3 trig; the unrolled Newton–Euler would take 128 mul, 78 add, 0 div, 3 trig; the recursion in loops over the joints' directions would take 121 mul, 103 add, 0 div, 3 trig).
+/// Computed in the Lagrange closed form (92 mul, 69 add, 0 div, 3 trig; the unrolled recursion would take 107 mul, 75 add, 0 div, 3 trig; the unrolled Newton–Euler would take 128 mul, 78 add, 0 div, 3 trig; the recursion in loops over the joints' directions would take 119 mul, 99 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -897,7 +897,7 @@ pub fn forward_dynamics_batch(
 /// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (195 mul, 144 add, 3 div, 3 trig; the unrolled recursion would take 220 mul, 157 add, 3 div, 3 trig; the unrolled Newton–Euler would take 241 mul, 160 add, 3 div, 3 trig; the recursion in loops over the joints' directions would take 234 mul, 185 add, 3 div, 3 trig).
+/// Computed in the Lagrange closed form (195 mul, 144 add, 3 div, 3 trig; the unrolled recursion would take 220 mul, 157 add, 3 div, 3 trig; the unrolled Newton–Euler would take 241 mul, 160 add, 3 div, 3 trig; the recursion in loops over the joints' directions would take 232 mul, 181 add, 3 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

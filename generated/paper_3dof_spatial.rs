@@ -877,7 +877,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (177 mul, 140 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 226 mul, 173 add, 0 div, 2 trig; the unrolled Newton–Euler would take 236 mul, 165 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (177 mul, 140 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 225 mul, 172 add, 0 div, 2 trig; the unrolled Newton–Euler would take 236 mul, 165 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1296,7 +1296,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (248 mul, 189 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 297 mul, 222 add, 3 div, 2 trig; the unrolled Newton–Euler would take 326 mul, 225 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (248 mul, 189 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 296 mul, 221 add, 3 div, 2 trig; the unrolled Newton–Euler would take 326 mul, 225 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -612,7 +612,7 @@ pub fn inverse_dynamics_loaded(
 /// Steps:
 /// 1. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the Lagrange closed form (92 mul, 71 add, 0 div, 3 trig; the unrolled recursion would take 105 mul, 77 add, 0 div, 3 trig; the unrolled Newton–Euler would take 127 mul, 80 add, 0 div, 3 trig; the recursion in loops over the joints' directions would take 119 mul, 105 add, 0 div, 3 trig).
+/// Computed in the Lagrange closed form (92 mul, 71 add, 0 div, 3 trig; the unrolled recursion would take 105 mul, 77 add, 0 div, 3 trig; the unrolled Newton–Euler would take 127 mul, 80 add, 0 div, 3 trig; the recursion in loops over the joints' directions would take 117 mul, 101 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -889,7 +889,7 @@ pub fn forward_dynamics_batch(
 /// 2. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 3. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the Lagrange closed form (201 mul, 153 add, 3 div, 3 trig; the unrolled recursion would take 226 mul, 166 add, 3 div, 3 trig; the unrolled Newton–Euler would take 246 mul, 169 add, 3 div, 3 trig; the recursion in loops over the joints' directions would take 240 mul, 194 add, 3 div, 3 trig).
+/// Computed in the Lagrange closed form (201 mul, 153 add, 3 div, 3 trig; the unrolled recursion would take 226 mul, 166 add, 3 div, 3 trig; the unrolled Newton–Euler would take 246 mul, 169 add, 3 div, 3 trig; the recursion in loops over the joints' directions would take 238 mul, 190 add, 3 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

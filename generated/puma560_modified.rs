@@ -2299,7 +2299,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (1280 mul, 1110 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1575 mul, 1212 add, 0 div, 5 trig; the recursion in loops over the joints' directions would take 1486 mul, 1467 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (1280 mul, 1110 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1575 mul, 1212 add, 0 div, 5 trig; the recursion in loops over the joints' directions would take 1467 mul, 1399 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4116,7 +4116,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (2076 mul, 1770 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 2282 mul, 2127 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2492 mul, 1955 add, 6 div, 5 trig).
+/// Computed in the unrolled recursion (2076 mul, 1770 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 2263 mul, 2059 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2492 mul, 1955 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -2815,7 +2815,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (2155 mul, 1714 add, 0 div, 6 trig; the unrolled Newton–Euler would take 2311 mul, 1637 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 2276 mul, 2155 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (2155 mul, 1714 add, 0 div, 6 trig; the unrolled Newton–Euler would take 2311 mul, 1637 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 2256 mul, 2075 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5267,7 +5267,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3456 mul, 3126 add, 7 div, 6 trig; the unrolled recursion would take 3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3436 mul, 3046 add, 7 div, 6 trig; the unrolled recursion would take 3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5811,11 +5811,12 @@ pub fn forward_dynamics_derivatives(
     let t208 = t137 * w3y;
     let t210 = c4 * t137;
     let t211 = s4 * t137;
-    let t213 = 0.002_850_454_979_196_319_6 * t137;
-    let t214 = w3y * t213;
-    let t215 = t137 * iw3y;
-    let t216 = t137 * iw3x;
-    let t217 = w3x * t213;
+    let t212 = -t156 - t157;
+    let t214 = -t166 - t167;
+    let t215 = -t170 - t171;
+    let t216 = 0.002_850_454_979_196_319_6 * t137;
+    let t217 = t137 * iw3y - w3y * t216;
+    let t218 = w3x * t216 - t137 * iw3x;
     let dm12_dq2 = s2 * ir3_23 - c2 * ir3_13;
     let dir2_33_dq2 = -(c2 * t109 + s2 * (t107 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * t111);
@@ -5825,218 +5826,218 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq2 = s2 * n5at2y - c2 * m35;
     let dm16_dq2 = s2 * n6at2y - c2 * m36;
     let dm17_dq2 = s2 * n7at2y - c2 * m37;
-    let t218 = -t93 - t94;
-    let t219 = -t96 - t97;
+    let t219 = -t93 - t94;
+    let t220 = -t96 - t97;
     let dn3at2y_dq3 = -t99 - t100;
     let dir3_12_dq3 = -t101 - t102;
-    let dir3_22_dq3 = c3 * t218 - t105 - (t106 + s3 * t219);
-    let dir3_23_dq3 = t103 + s3 * t218 + t104 + c3 * t219;
+    let dir3_22_dq3 = c3 * t219 - t105 - (t106 + s3 * t220);
+    let dir3_23_dq3 = t103 + s3 * t219 + t104 + c3 * t220;
     let dir3_33_dq3 = t105 + c3 * t95 + t106 - s3 * t98;
-    let t220 = c2 * dn3at2y_dq3;
+    let t221 = c2 * dn3at2y_dq3;
     let dm12_dq3 = t110 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = s2 * t220 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let dir2_33_dq3 = s2 * t221 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
     let dic1_33_dq3 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
-    let dm13_dq3 = 0.1 * f3at2y - t220;
+    let dm13_dq3 = 0.1 * f3at2y - t221;
     let dn4at2y_dq3 = -t96 - t114;
-    let t221 = 0.1 * f4at2y;
-    let dm14_dq3 = t221 - c2 * dn4at2y_dq3;
+    let t222 = 0.1 * f4at2y;
+    let dm14_dq3 = t222 - c2 * dn4at2y_dq3;
     let dn5at2y_dq3 = -t119 - t120;
-    let t222 = 0.1 * f5at2y;
-    let dm15_dq3 = t222 - c2 * dn5at2y_dq3;
+    let t223 = 0.1 * f5at2y;
+    let dm15_dq3 = t223 - c2 * dn5at2y_dq3;
     let dn6at2y_dq3 = -t127 - t128;
-    let t223 = 0.1 * f6at2y;
-    let dm16_dq3 = t223 - c2 * dn6at2y_dq3;
+    let t224 = 0.1 * f6at2y;
+    let dm16_dq3 = t224 - c2 * dn6at2y_dq3;
     let dn7at2y_dq3 = -t134 - t135;
     let dm17_dq3 = -c2 * dn7at2y_dq3;
-    let t224 = -t62 - t63;
-    let t225 = -t65 - t66;
+    let t225 = -t62 - t63;
+    let t226 = -t65 - t66;
     let dm34_dq4 = -t68 - t69;
     let dir4_11_dq4 = t76 + t81 + t77 + t82;
     let dir4_13_dq4 = t83 - t74 - (t75 + t84);
     let dir4_23_dq4 = -t78 - t79;
-    let dir4_33_dq4 = c4 * t224 - t81 - (t82 + s4 * t225);
+    let dir4_33_dq4 = c4 * t225 - t81 - (t82 + s4 * t226);
     let dic3_22_dq4 = 0.8 * f4at3z;
     let dic3_11_dq4 = dir4_11_dq4 + dic3_22_dq4;
     let dic3_13_dq4 = dir4_13_dq4 - t113;
-    let t226 = t83 + s4 * t224 + c4 * t225 - t84 - t113;
-    let t227 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t228 = c3 * m34;
-    let t229 = t228 - s3 * dic3_22_dq4;
+    let t227 = t83 + s4 * t225 + c4 * t226 - t84 - t113;
+    let t228 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t229 = c3 * m34;
+    let t230 = t229 - s3 * dic3_22_dq4;
     let dn3at2y_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t230 = s3 * m34;
+    let t231 = s3 * m34;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_12_dq4 = c3 * t226 - s3 * dm34_dq4;
-    let dir3_13_dq4 = s3 * t226 + c3 * dm34_dq4;
-    let dir3_22_dq4 = c3 * t227 - s3 * t229;
-    let dir3_23_dq4 = s3 * t227 + c3 * t229;
+    let dir3_12_dq4 = c3 * t227 - s3 * dm34_dq4;
+    let dir3_13_dq4 = s3 * t227 + c3 * dm34_dq4;
+    let dir3_22_dq4 = c3 * t228 - s3 * t230;
+    let dir3_23_dq4 = s3 * t228 + c3 * t230;
     let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
-        + c3 * (t230 + c3 * dic3_22_dq4);
-    let t231 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+        + c3 * (t231 + c3 * dic3_22_dq4);
+    let t232 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-    let dir2_33_dq4 = -s2 * t231 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dir2_33_dq4 = -s2 * t232 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
     let dic1_33_dq4 = dir2_33_dq4 + 0.2 * f4at1x;
-    let dm13_dq4 = t221 + t231;
+    let dm13_dq4 = t222 + t232;
     let dn4at3y_dq4 = 0.4 * f4at3z;
     let df4at2z_dq4 = s3 * f4at3z;
-    let dn4at2y_dq4 = t228 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t230 + c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t229 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t231 + c3 * dn4at3y_dq4;
     let dm14_dq4 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
     let dm35_dq4 = -t63 - t116;
     let dn5at3y_dq4 = 0.4 * f5at3z;
     let df5at2z_dq4 = s3 * f5at3z;
     let dn5at2y_dq4 = c3 * m35 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * m35 + c3 * dn5at3y_dq4;
-    let t232 = 0.1 * df5at2z_dq4;
-    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t232;
+    let t233 = 0.1 * df5at2z_dq4;
+    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t233;
     let dm36_dq4 = -t123 - t124;
     let dn6at3y_dq4 = 0.4 * f6at3z;
     let df6at2z_dq4 = s3 * f6at3z;
     let dn6at2y_dq4 = c3 * m36 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * m36 + c3 * dn6at3y_dq4;
-    let t233 = 0.1 * df6at2z_dq4;
-    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t233;
+    let t234 = 0.1 * df6at2z_dq4;
+    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t234;
     let dm37_dq4 = -t132 - t133;
     let dn7at2y_dq4 = c3 * m37;
     let dm27_dq4 = s3 * m37;
     let dm17_dq4 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
-    let t234 = -t40 - t41;
-    let t235 = -t43 - t44;
+    let t235 = -t40 - t41;
+    let t236 = -t43 - t44;
     let dn5at4y_dq5 = -t46 - t47;
     let dir5_12_dq5 = -t49 - t50;
-    let dir5_22_dq5 = c5 * t234 - t53 - (t54 + s5 * t235);
-    let dir5_23_dq5 = t51 + s5 * t234 + c5 * t235 - t52;
-    let t236 = t51 - t58 - (t52 + t59);
+    let dir5_22_dq5 = c5 * t235 - t53 - (t54 + s5 * t236);
+    let dir5_23_dq5 = t51 + s5 * t235 + c5 * t236 - t52;
+    let t237 = t51 - t58 - (t52 + t59);
     let dir5_33_dq5 = t53 + t55 + t54 + t56;
-    let t237 = c4 * dn5at4y_dq5;
-    let t238 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let t238 = c4 * dn5at4y_dq5;
+    let t239 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
     let dir4_12_dq5 = t65 + c4 * dir5_23_dq5;
-    let t239 = s4 * dn5at4y_dq5;
-    let t240 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let t240 = s4 * dn5at4y_dq5;
+    let t241 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
     let dm34_dq5 = t72 - s4 * dir5_23_dq5;
-    let dir4_11_dq5 = s4 * t237 + c4 * t238;
-    let dir4_13_dq5 = c4 * t237 - s4 * t238;
-    let t241 = t70 + c4 * t236;
-    let dir4_23_dq5 = t63 - s4 * t236;
-    let dir4_33_dq5 = -c4 * t239 - s4 * t240;
-    let t242 = 0.8 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t242;
+    let dir4_11_dq5 = s4 * t238 + c4 * t239;
+    let dir4_13_dq5 = c4 * t238 - s4 * t239;
+    let t242 = t70 + c4 * t237;
+    let dir4_23_dq5 = t63 - s4 * t237;
+    let dir4_33_dq5 = -c4 * t240 - s4 * t241;
+    let t243 = 0.8 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t243;
     let dic3_13_dq5 = t118 + dir4_13_dq5;
-    let dic3_22_dq5 = dir5_33_dq5 + t242;
+    let dic3_22_dq5 = dir5_33_dq5 + t243;
     let dic3_23_dq5 = t117 + dir4_23_dq5;
-    let t243 = t118 + c4 * t240 - s4 * t239;
-    let t244 = t117 + dm34_dq5;
-    let t245 = c3 * dic3_11_dq5 - s3 * t241;
-    let t246 = c3 * dir4_12_dq5;
-    let t247 = t246 - s3 * dic3_22_dq5;
+    let t244 = t118 + c4 * t241 - s4 * t240;
+    let t245 = t117 + dm34_dq5;
+    let t246 = c3 * dic3_11_dq5 - s3 * t242;
+    let t247 = c3 * dir4_12_dq5;
+    let t248 = t247 - s3 * dic3_22_dq5;
     let dn3at2y_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t248 = s3 * dir4_12_dq5;
+    let t249 = s3 * dir4_12_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_12_dq5 = c3 * t243 - s3 * t244;
-    let dir3_13_dq5 = s3 * t243 + c3 * t244;
-    let dir3_22_dq5 = c3 * t245 - s3 * t247;
-    let dir3_23_dq5 = s3 * t245 + c3 * t247;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t241)
-        + c3 * (t248 + c3 * dic3_22_dq5);
-    let t249 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dir3_12_dq5 = c3 * t244 - s3 * t245;
+    let dir3_13_dq5 = s3 * t244 + c3 * t245;
+    let dir3_22_dq5 = c3 * t246 - s3 * t248;
+    let dir3_23_dq5 = s3 * t246 + c3 * t248;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t242)
+        + c3 * (t249 + c3 * dic3_22_dq5);
+    let t250 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-    let dir2_33_dq5 = -s2 * t249 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dir2_33_dq5 = -s2 * t250 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
     let dic1_33_dq5 = dir2_33_dq5 + 0.2 * f5at1x;
-    let dm13_dq5 = t222 + t249;
+    let dm13_dq5 = t223 + t250;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2y_dq5 = t246 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t248 + c3 * dn4at3y_dq5;
-    let dm14_dq5 = t232 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3x_dq5 = t87 + t237;
+    let dn4at2y_dq5 = t247 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t249 + c3 * dn4at3y_dq5;
+    let dm14_dq5 = t233 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5 = t87 + t238;
     let dn5at3y_dq5 = n5at4y - 0.4 * t61;
     let df5at2z_dq5 = t112 - s3 * t61;
     let dn5at2y_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm15_dq5 = s2 * t239 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dm15_dq5 = s2 * t240 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
     let dn6at4y_dq5 = -t43 - t122;
-    let t250 = c4 * f6at4z;
+    let t251 = c4 * f6at4z;
     let dm36_dq5 = -s4 * dn6at4y_dq5;
-    let t251 = -0.4 * f6at4y;
-    let t252 = -0.4 * t250;
-    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t251;
-    let dn6at3y_dq5 = n6at4y + t252;
-    let df6at2z_dq5 = c3 * f6at4y - s3 * t250;
+    let t252 = -0.4 * f6at4y;
+    let t253 = -0.4 * t251;
+    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t252;
+    let dn6at3y_dq5 = n6at4y + t253;
+    let df6at2z_dq5 = c3 * f6at4y - s3 * t251;
     let dn6at2y_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let t253 = 0.1 * df6at2z_dq5;
-    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t253;
+    let t254 = 0.1 * df6at2z_dq5;
+    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t254;
     let dn7at4y_dq5 = -t130 - t131;
     let dn7at3x_dq5 = c4 * dn7at4y_dq5;
     let dm37_dq5 = -s4 * dn7at4y_dq5;
     let dn7at2y_dq5 = c3 * dn7at3x_dq5 - s3 * n7at4y;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * n7at4y;
     let dm17_dq5 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
-    let t254 = t16 - t15;
-    let t255 = t18 - t19;
+    let t255 = t16 - t15;
+    let t256 = t18 - t19;
     let dm56_dq6 = -dm57_dq7 - t21;
     let dir6_11_dq6 = t26 + t30 + t27 + t31;
     let dir6_13_dq6 = t32 - t24 - (t25 + t33);
     let dir6_23_dq6 = -dm57_dq7 - t28;
-    let dir6_33_dq6 = c6 * t254 - t30 - (t31 + s6 * t255);
+    let dir6_33_dq6 = c6 * t255 - t30 - (t31 + s6 * t256);
     let dic5_22_dq6 = -0.003_227_043_973_767_436_7 * s6;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
     let dic5_13_dq6 = dir6_13_dq6 - t121;
-    let t256 = t32 + s6 * t254 + c6 * t255 - t33 - t121;
-    let t257 = t39 + c5 * dic5_11_dq6;
-    let t258 = t50 - s5 * dic5_22_dq6;
+    let t257 = t32 + s6 * t255 + c6 * t256 - t33 - t121;
+    let t258 = t39 + c5 * dic5_11_dq6;
+    let t259 = t50 - s5 * dic5_22_dq6;
     let dn5at4y_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t259 = t47 + s5 * dic5_11_dq6;
-    let t260 = t48 + c5 * dic5_22_dq6;
+    let t260 = t47 + s5 * dic5_11_dq6;
+    let t261 = t48 + c5 * dic5_22_dq6;
     let dm45_dq6 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
-    let dir5_12_dq6 = c5 * t256 - s5 * dm56_dq6;
-    let dir5_13_dq6 = s5 * t256 + c5 * dm56_dq6;
-    let dir5_22_dq6 = c5 * t257 - s5 * t258;
-    let dir5_23_dq6 = s5 * t257 + c5 * t258;
-    let t261 = c5 * t259 - s5 * t260;
-    let dir5_33_dq6 = s5 * t259 + c5 * t260;
-    let t262 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
-    let t263 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir5_12_dq6 = c5 * t257 - s5 * dm56_dq6;
+    let dir5_13_dq6 = s5 * t257 + c5 * dm56_dq6;
+    let dir5_22_dq6 = c5 * t258 - s5 * t259;
+    let dir5_23_dq6 = s5 * t258 + c5 * t259;
+    let t262 = c5 * t260 - s5 * t261;
+    let dir5_33_dq6 = s5 * t260 + c5 * t261;
+    let t263 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t264 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
     let dir4_12_dq6 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
     let dm35_dq6 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
-    let t264 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let t265 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
     let dm34_dq6 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
-    let dir4_11_dq6 = s4 * t262 + c4 * t263;
-    let dir4_13_dq6 = c4 * t262 - s4 * t263;
-    let t265 = s4 * dm45_dq6 + c4 * t261;
-    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t261;
-    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t264;
-    let t266 = 0.8 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t266;
+    let dir4_11_dq6 = s4 * t263 + c4 * t264;
+    let dir4_13_dq6 = c4 * t263 - s4 * t264;
+    let t266 = s4 * dm45_dq6 + c4 * t262;
+    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t262;
+    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t265;
+    let t267 = 0.8 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t267;
     let dic3_13_dq6 = dir4_13_dq6 - t126;
-    let dic3_22_dq6 = dir5_33_dq6 + t266;
+    let dic3_22_dq6 = dir5_33_dq6 + t267;
     let dic3_23_dq6 = t125 + dir4_23_dq6;
-    let t267 = s4 * dm35_dq6 + c4 * t264 - t126;
-    let t268 = t125 + dm34_dq6;
-    let t269 = c3 * dic3_11_dq6 - s3 * t265;
-    let t270 = c3 * dir4_12_dq6;
-    let t271 = t270 - s3 * dic3_22_dq6;
+    let t268 = s4 * dm35_dq6 + c4 * t265 - t126;
+    let t269 = t125 + dm34_dq6;
+    let t270 = c3 * dic3_11_dq6 - s3 * t266;
+    let t271 = c3 * dir4_12_dq6;
+    let t272 = t271 - s3 * dic3_22_dq6;
     let dn3at2y_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let t272 = s3 * dir4_12_dq6;
+    let t273 = s3 * dir4_12_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_12_dq6 = c3 * t267 - s3 * t268;
-    let dir3_13_dq6 = s3 * t267 + c3 * t268;
-    let dir3_22_dq6 = c3 * t269 - s3 * t271;
-    let dir3_23_dq6 = s3 * t269 + c3 * t271;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t265)
-        + c3 * (t272 + c3 * dic3_22_dq6);
-    let t273 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dir3_12_dq6 = c3 * t268 - s3 * t269;
+    let dir3_13_dq6 = s3 * t268 + c3 * t269;
+    let dir3_22_dq6 = c3 * t270 - s3 * t272;
+    let dir3_23_dq6 = s3 * t270 + c3 * t272;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t266)
+        + c3 * (t273 + c3 * dic3_22_dq6);
+    let t274 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-    let dir2_33_dq6 = -s2 * t273 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dir2_33_dq6 = -s2 * t274 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
     let dic1_33_dq6 = dir2_33_dq6 + 0.2 * f6at1x;
-    let dm13_dq6 = t223 + t273;
+    let dm13_dq6 = t224 + t274;
     let dn4at3y_dq6 = dn6at3y_dq4 + dir5_33_dq6;
-    let dn4at2y_dq6 = t270 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t272 + c3 * dn4at3y_dq6;
-    let dm14_dq6 = t233 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
-    let dn5at3x_dq6 = t251 + t262;
-    let dn5at3y_dq6 = t252 + dm45_dq6;
+    let dn4at2y_dq6 = t271 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t273 + c3 * dn4at3y_dq6;
+    let dm14_dq6 = t234 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6 = t252 + t263;
+    let dn5at3y_dq6 = t253 + dm45_dq6;
     let dn5at2y_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = t253 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dm15_dq6 = t254 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
     let dn6at4y_dq6 = t50 - s5 * dn6at5y_dq6;
     let dm46_dq6 = t48 + c5 * dn6at5y_dq6;
     let df6at3x_dq6 = -t61 - s4 * hr6z;
@@ -6058,52 +6059,52 @@ pub fn forward_dynamics_derivatives(
     let dir7_22_dq7 = -t8 - t10 + t9 + t11;
     let dir7_23_dq7 = t6 - t13 - (t14 - t7);
     let dir7_33_dq7 = t8 + t10 - t9 - t11;
-    let t274 = c6 * dir7_22_dq7 - dm57_dq7;
+    let t275 = c6 * dir7_22_dq7 - dm57_dq7;
     let dir6_12_dq7 = c6 * dir7_23_dq7 - t18;
-    let t275 = dn7at5x_dq7 - s6 * dir7_22_dq7;
+    let t276 = dn7at5x_dq7 - s6 * dir7_22_dq7;
     let dm56_dq7 = -t16 - s6 * dir7_23_dq7;
-    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t274;
-    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t274;
-    let t276 = s6 * dm57_dq7 + c6 * t275;
-    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t275;
-    let t277 = s5 * dir6_12_dq7;
-    let t278 = c5 * dir6_11_dq7 - t277;
-    let t279 = c5 * dir6_12_dq7;
-    let dn6at4y_dq7 = t279 - s5 * dir7_33_dq7;
-    let t280 = -s5 * dm56_dq7;
-    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t280;
-    let t281 = t279 + s5 * dir6_11_dq7;
-    let dm46_dq7 = t277 + c5 * dir7_33_dq7;
-    let t282 = c5 * dm56_dq7;
-    let dm45_dq7 = s5 * dir6_13_dq7 + t282;
-    let dir5_12_dq7 = t280 + c5 * t276;
-    let dir5_13_dq7 = t282 + s5 * t276;
-    let dir5_22_dq7 = c5 * t278 - s5 * dn6at4y_dq7;
-    let dir5_23_dq7 = s5 * t278 + c5 * dn6at4y_dq7;
-    let t283 = c5 * t281 - s5 * dm46_dq7;
-    let dir5_33_dq7 = s5 * t281 + c5 * dm46_dq7;
+    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t275;
+    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t275;
+    let t277 = s6 * dm57_dq7 + c6 * t276;
+    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t276;
+    let t278 = s5 * dir6_12_dq7;
+    let t279 = c5 * dir6_11_dq7 - t278;
+    let t280 = c5 * dir6_12_dq7;
+    let dn6at4y_dq7 = t280 - s5 * dir7_33_dq7;
+    let t281 = -s5 * dm56_dq7;
+    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t281;
+    let t282 = t280 + s5 * dir6_11_dq7;
+    let dm46_dq7 = t278 + c5 * dir7_33_dq7;
+    let t283 = c5 * dm56_dq7;
+    let dm45_dq7 = s5 * dir6_13_dq7 + t283;
+    let dir5_12_dq7 = t281 + c5 * t277;
+    let dir5_13_dq7 = t283 + s5 * t277;
+    let dir5_22_dq7 = c5 * t279 - s5 * dn6at4y_dq7;
+    let dir5_23_dq7 = s5 * t279 + c5 * dn6at4y_dq7;
+    let t284 = c5 * t282 - s5 * dm46_dq7;
+    let dir5_33_dq7 = s5 * t282 + c5 * dm46_dq7;
     let dn5at3x_dq7 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
-    let t284 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
+    let t285 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
     let dir4_12_dq7 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
     let dm35_dq7 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
-    let t285 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
+    let t286 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
     let dm34_dq7 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
-    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t284;
-    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t284;
-    let t286 = s4 * dm45_dq7 + c4 * t283;
-    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t283;
-    let t287 = s4 * dm35_dq7 + c4 * t285;
-    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t285;
-    let t288 = c3 * dir4_11_dq7 - s3 * t286;
+    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t285;
+    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t285;
+    let t287 = s4 * dm45_dq7 + c4 * t284;
+    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t284;
+    let t288 = s4 * dm35_dq7 + c4 * t286;
+    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t286;
+    let t289 = c3 * dir4_11_dq7 - s3 * t287;
     let dn4at2y_dq7 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
     let dn3at2y_dq7 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
     let dm24_dq7 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
     let dm23_dq7 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
-    let dir3_12_dq7 = c3 * t287 - s3 * dm34_dq7;
-    let dir3_13_dq7 = s3 * t287 + c3 * dm34_dq7;
-    let dir3_22_dq7 = c3 * t288 - s3 * dn4at2y_dq7;
-    let dir3_23_dq7 = s3 * t288 + c3 * dn4at2y_dq7;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t286) + c3 * dm24_dq7;
+    let dir3_12_dq7 = c3 * t288 - s3 * dm34_dq7;
+    let dir3_13_dq7 = s3 * t288 + c3 * dm34_dq7;
+    let dir3_22_dq7 = c3 * t289 - s3 * dn4at2y_dq7;
+    let dir3_23_dq7 = s3 * t289 + c3 * dn4at2y_dq7;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t287) + c3 * dm24_dq7;
     let dm13_dq7 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
@@ -6123,217 +6124,217 @@ pub fn forward_dynamics_derivatives(
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
     let dm17_dq7 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let t289 = dm13_dq2 + dm12_dq3;
-    let t290 = dm14_dq2 + dm12_dq4;
-    let t291 = dm15_dq2 + dm12_dq5;
-    let t292 = dm16_dq2 + dm12_dq6;
-    let t293 = dm17_dq2 + dm12_dq7;
-    let t294 = qd[0] * dic1_33_dq2;
-    let dtau1_dqd2 = t294 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t289 + qd[3] * t290
-        + qd[4] * t291 + qd[5] * t292 + qd[6] * t293;
-    let t295 = dm14_dq3 + dm13_dq4;
-    let t296 = dm15_dq3 + dm13_dq5;
-    let t297 = dm16_dq3 + dm13_dq6;
-    let t298 = dm17_dq3 + dm13_dq7;
-    let t299 = qd[0] * dic1_33_dq3;
-    let dtau1_dqd3 = t299 + qd[1] * t289 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t295
-        + qd[4] * t296 + qd[5] * t297 + qd[6] * t298;
-    let t300 = dm15_dq4 + dm14_dq5;
-    let t301 = dm16_dq4 + dm14_dq6;
-    let t302 = dm17_dq4 + dm14_dq7;
-    let t303 = qd[0] * dic1_33_dq4;
-    let dtau1_dqd4 = t303 + qd[1] * t290 + qd[2] * t295 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t300 + qd[5] * t301 + qd[6] * t302;
-    let t304 = dm16_dq5 + dm15_dq6;
-    let t305 = dm17_dq5 + dm15_dq7;
-    let t306 = qd[0] * dic1_33_dq5;
-    let dtau1_dqd5 = t306 + qd[1] * t291 + qd[2] * t296 + qd[3] * t300
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t304 + qd[6] * t305;
-    let t307 = dm17_dq6 + dm16_dq7;
-    let t308 = qd[0] * dic1_33_dq6;
-    let dtau1_dqd6 = t308 + qd[1] * t292 + qd[2] * t297 + qd[3] * t301 + qd[4] * t304
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t307;
-    let t309 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t309 + qd[1] * t293 + qd[2] * t298 + qd[3] * t302 + qd[4] * t305
-        + qd[5] * t307 + qd[6] * 2.0 * dm17_dq7;
-    let t310 = dm12_dq3 - dm13_dq2;
-    let t311 = dm12_dq4 - dm14_dq2;
-    let t312 = dm12_dq5 - dm15_dq2;
-    let t313 = dm12_dq6 - dm16_dq2;
-    let t314 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t310 - t294 + qd[3] * t311 + qd[4] * t312 + qd[5] * t313
-        + qd[6] * t314;
-    let t315 = n4at2y + dm23_dq4;
-    let t316 = n5at2y + dm23_dq5;
-    let t317 = n6at2y + dm23_dq6;
-    let t318 = n7at2y + dm23_dq7;
-    let t319 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t310 + t319 + qd[2] * 2.0 * n3at2y + qd[3] * t315
-        + qd[4] * t316 + qd[5] * t317 + qd[6] * t318;
-    let t320 = dm25_dq4 + dm24_dq5;
-    let t321 = dm26_dq4 + dm24_dq6;
-    let t322 = dm27_dq4 + dm24_dq7;
-    let t323 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t311 + t323 + qd[2] * t315 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t320 + qd[5] * t321 + qd[6] * t322;
-    let t324 = dm26_dq5 + dm25_dq6;
-    let t325 = dm27_dq5 + dm25_dq7;
-    let t326 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t312 + t326 + qd[2] * t316 + qd[3] * t320
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t324 + qd[6] * t325;
-    let t327 = dm27_dq6 + dm26_dq7;
-    let t328 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t313 + t328 + qd[2] * t317 + qd[3] * t321 + qd[4] * t324
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t327;
-    let t329 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t314 + t329 + qd[2] * t318 + qd[3] * t322 + qd[4] * t325
-        + qd[5] * t327 + qd[6] * 2.0 * dm27_dq7;
-    let t330 = dm13_dq2 - dm12_dq3;
-    let t331 = dm13_dq4 - dm14_dq3;
-    let t332 = dm13_dq5 - dm15_dq3;
-    let t333 = dm13_dq6 - dm16_dq3;
-    let t334 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t330 - t299 + qd[3] * t331 + qd[4] * t332 + qd[5] * t333
-        + qd[6] * t334;
-    let t335 = dm23_dq4 - n4at2y;
-    let t336 = dm23_dq5 - n5at2y;
-    let t337 = dm23_dq6 - n6at2y;
-    let t338 = dm23_dq7 - n7at2y;
-    let dtau3_dqd2 = qd[0] * t330 - t319 + qd[3] * t335 + qd[4] * t336 + qd[5] * t337
-        + qd[6] * t338;
-    let t339 = dm35_dq4 + dm34_dq5;
-    let t340 = dm36_dq4 + dm34_dq6;
-    let t341 = dm37_dq4 + dm34_dq7;
-    let t342 = qd[2] * dir4_33_dq4;
-    let dtau3_dqd4 = qd[0] * t331 + qd[1] * t335 + t342 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t339 + qd[5] * t340 + qd[6] * t341;
-    let t343 = dm36_dq5 + dm35_dq6;
-    let t344 = dm37_dq5 + dm35_dq7;
-    let t345 = qd[2] * dir4_33_dq5;
-    let dtau3_dqd5 = qd[0] * t332 + qd[1] * t336 + t345 + qd[3] * t339
-        - qd[4] * 2.0 * t239 + qd[5] * t343 + qd[6] * t344;
-    let t346 = dm37_dq6 + dm36_dq7;
-    let t347 = qd[2] * dir4_33_dq6;
-    let dtau3_dqd6 = qd[0] * t333 + qd[1] * t337 + t347 + qd[3] * t340 + qd[4] * t343
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t346;
-    let t348 = qd[2] * dir4_33_dq7;
-    let dtau3_dqd7 = qd[0] * t334 + qd[1] * t338 + t348 + qd[3] * t341 + qd[4] * t344
-        + qd[5] * t346 + qd[6] * 2.0 * dm37_dq7;
-    let t349 = dm14_dq2 - dm12_dq4;
-    let t350 = dm14_dq3 - dm13_dq4;
-    let t351 = dm14_dq5 - dm15_dq4;
-    let t352 = dm14_dq6 - dm16_dq4;
-    let t353 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t349 - t303 + qd[2] * t350 + qd[4] * t351 + qd[5] * t352
-        + qd[6] * t353;
-    let t354 = n4at2y - dm23_dq4;
-    let t355 = dm24_dq5 - dm25_dq4;
-    let t356 = dm24_dq6 - dm26_dq4;
-    let t357 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t349 - t323 + qd[2] * t354 + qd[4] * t355 + qd[5] * t356
-        + qd[6] * t357;
-    let t358 = dm34_dq5 - dm35_dq4;
-    let t359 = dm34_dq6 - dm36_dq4;
-    let t360 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t350 + qd[1] * t354 - t342 + qd[4] * t358 + qd[5] * t359
-        + qd[6] * t360;
-    let t361 = n6at4y + dm45_dq6;
-    let t362 = n7at4y + dm45_dq7;
-    let t363 = qd[3] * dir5_33_dq5;
-    let dtau4_dqd5 = qd[0] * t351 + qd[1] * t355 + qd[2] * t358 + t363
-        + qd[4] * 2.0 * n5at4y + qd[5] * t361 + qd[6] * t362;
-    let t364 = dm47_dq6 + dm46_dq7;
-    let t365 = qd[3] * dir5_33_dq6;
-    let dtau4_dqd6 = qd[0] * t352 + qd[1] * t356 + qd[2] * t359 + t365 + qd[4] * t361
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t364;
-    let t366 = qd[3] * dir5_33_dq7;
-    let dtau4_dqd7 = qd[0] * t353 + qd[1] * t357 + qd[2] * t360 + t366 + qd[4] * t362
-        + qd[5] * t364 + qd[6] * 2.0 * dm47_dq7;
-    let t367 = dm15_dq2 - dm12_dq5;
-    let t368 = dm15_dq3 - dm13_dq5;
-    let t369 = dm15_dq4 - dm14_dq5;
-    let t370 = dm15_dq6 - dm16_dq5;
-    let t371 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t367 - t306 + qd[2] * t368 + qd[3] * t369 + qd[5] * t370
-        + qd[6] * t371;
-    let t372 = n5at2y - dm23_dq5;
-    let t373 = dm25_dq4 - dm24_dq5;
-    let t374 = dm25_dq6 - dm26_dq5;
-    let t375 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t367 - t326 + qd[2] * t372 + qd[3] * t373 + qd[5] * t374
-        + qd[6] * t375;
-    let t376 = dm35_dq4 - dm34_dq5;
-    let t377 = dm35_dq6 - dm36_dq5;
-    let t378 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t368 + qd[1] * t372 - t345 + qd[3] * t376 + qd[5] * t377
-        + qd[6] * t378;
-    let t379 = dm45_dq6 - n6at4y;
-    let t380 = dm45_dq7 - n7at4y;
-    let dtau5_dqd4 = qd[0] * t369 + qd[1] * t373 + qd[2] * t376 - t363 + qd[5] * t379
-        + qd[6] * t380;
-    let t381 = dm57_dq6 + dm56_dq7;
-    let t382 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t370 + qd[1] * t374 + qd[2] * t377 + qd[3] * t379 + t382
-        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t381;
-    let t383 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t371 + qd[1] * t375 + qd[2] * t378 + qd[3] * t380 + t383
-        + qd[5] * t381 + qd[6] * 2.0 * dm57_dq7;
-    let t384 = dm16_dq2 - dm12_dq6;
-    let t385 = dm16_dq3 - dm13_dq6;
-    let t386 = dm16_dq4 - dm14_dq6;
-    let t387 = dm16_dq5 - dm15_dq6;
-    let t388 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t384 - t308 + qd[2] * t385 + qd[3] * t386 + qd[4] * t387
-        + qd[6] * t388;
-    let t389 = n6at2y - dm23_dq6;
-    let t390 = dm26_dq4 - dm24_dq6;
-    let t391 = dm26_dq5 - dm25_dq6;
-    let t392 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t384 - t328 + qd[2] * t389 + qd[3] * t390 + qd[4] * t391
-        + qd[6] * t392;
-    let t393 = dm36_dq4 - dm34_dq6;
-    let t394 = dm36_dq5 - dm35_dq6;
-    let t395 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t385 + qd[1] * t389 - t347 + qd[3] * t393 + qd[4] * t394
-        + qd[6] * t395;
-    let t396 = n6at4y - dm45_dq6;
-    let t397 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t386 + qd[1] * t390 + qd[2] * t393 - t365 + qd[4] * t396
-        + qd[6] * t397;
-    let t398 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t387 + qd[1] * t391 + qd[2] * t394 + qd[3] * t396 - t382
+    let t290 = dm13_dq2 + dm12_dq3;
+    let t291 = dm14_dq2 + dm12_dq4;
+    let t292 = dm15_dq2 + dm12_dq5;
+    let t293 = dm16_dq2 + dm12_dq6;
+    let t294 = dm17_dq2 + dm12_dq7;
+    let t295 = qd[0] * dic1_33_dq2;
+    let dtau1_dqd2 = t295 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t290 + qd[3] * t291
+        + qd[4] * t292 + qd[5] * t293 + qd[6] * t294;
+    let t296 = dm14_dq3 + dm13_dq4;
+    let t297 = dm15_dq3 + dm13_dq5;
+    let t298 = dm16_dq3 + dm13_dq6;
+    let t299 = dm17_dq3 + dm13_dq7;
+    let t300 = qd[0] * dic1_33_dq3;
+    let dtau1_dqd3 = t300 + qd[1] * t290 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t296
+        + qd[4] * t297 + qd[5] * t298 + qd[6] * t299;
+    let t301 = dm15_dq4 + dm14_dq5;
+    let t302 = dm16_dq4 + dm14_dq6;
+    let t303 = dm17_dq4 + dm14_dq7;
+    let t304 = qd[0] * dic1_33_dq4;
+    let dtau1_dqd4 = t304 + qd[1] * t291 + qd[2] * t296 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t301 + qd[5] * t302 + qd[6] * t303;
+    let t305 = dm16_dq5 + dm15_dq6;
+    let t306 = dm17_dq5 + dm15_dq7;
+    let t307 = qd[0] * dic1_33_dq5;
+    let dtau1_dqd5 = t307 + qd[1] * t292 + qd[2] * t297 + qd[3] * t301
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t305 + qd[6] * t306;
+    let t308 = dm17_dq6 + dm16_dq7;
+    let t309 = qd[0] * dic1_33_dq6;
+    let dtau1_dqd6 = t309 + qd[1] * t293 + qd[2] * t298 + qd[3] * t302 + qd[4] * t305
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t308;
+    let t310 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t310 + qd[1] * t294 + qd[2] * t299 + qd[3] * t303 + qd[4] * t306
+        + qd[5] * t308 + qd[6] * 2.0 * dm17_dq7;
+    let t311 = dm12_dq3 - dm13_dq2;
+    let t312 = dm12_dq4 - dm14_dq2;
+    let t313 = dm12_dq5 - dm15_dq2;
+    let t314 = dm12_dq6 - dm16_dq2;
+    let t315 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t311 - t295 + qd[3] * t312 + qd[4] * t313 + qd[5] * t314
+        + qd[6] * t315;
+    let t316 = n4at2y + dm23_dq4;
+    let t317 = n5at2y + dm23_dq5;
+    let t318 = n6at2y + dm23_dq6;
+    let t319 = n7at2y + dm23_dq7;
+    let t320 = qd[1] * dir3_33_dq3;
+    let dtau2_dqd3 = qd[0] * t311 + t320 + qd[2] * 2.0 * n3at2y + qd[3] * t316
+        + qd[4] * t317 + qd[5] * t318 + qd[6] * t319;
+    let t321 = dm25_dq4 + dm24_dq5;
+    let t322 = dm26_dq4 + dm24_dq6;
+    let t323 = dm27_dq4 + dm24_dq7;
+    let t324 = qd[1] * dir3_33_dq4;
+    let dtau2_dqd4 = qd[0] * t312 + t324 + qd[2] * t316 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t321 + qd[5] * t322 + qd[6] * t323;
+    let t325 = dm26_dq5 + dm25_dq6;
+    let t326 = dm27_dq5 + dm25_dq7;
+    let t327 = qd[1] * dir3_33_dq5;
+    let dtau2_dqd5 = qd[0] * t313 + t327 + qd[2] * t317 + qd[3] * t321
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t325 + qd[6] * t326;
+    let t328 = dm27_dq6 + dm26_dq7;
+    let t329 = qd[1] * dir3_33_dq6;
+    let dtau2_dqd6 = qd[0] * t314 + t329 + qd[2] * t318 + qd[3] * t322 + qd[4] * t325
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t328;
+    let t330 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t315 + t330 + qd[2] * t319 + qd[3] * t323 + qd[4] * t326
+        + qd[5] * t328 + qd[6] * 2.0 * dm27_dq7;
+    let t331 = dm13_dq2 - dm12_dq3;
+    let t332 = dm13_dq4 - dm14_dq3;
+    let t333 = dm13_dq5 - dm15_dq3;
+    let t334 = dm13_dq6 - dm16_dq3;
+    let t335 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t331 - t300 + qd[3] * t332 + qd[4] * t333 + qd[5] * t334
+        + qd[6] * t335;
+    let t336 = dm23_dq4 - n4at2y;
+    let t337 = dm23_dq5 - n5at2y;
+    let t338 = dm23_dq6 - n6at2y;
+    let t339 = dm23_dq7 - n7at2y;
+    let dtau3_dqd2 = qd[0] * t331 - t320 + qd[3] * t336 + qd[4] * t337 + qd[5] * t338
+        + qd[6] * t339;
+    let t340 = dm35_dq4 + dm34_dq5;
+    let t341 = dm36_dq4 + dm34_dq6;
+    let t342 = dm37_dq4 + dm34_dq7;
+    let t343 = qd[2] * dir4_33_dq4;
+    let dtau3_dqd4 = qd[0] * t332 + qd[1] * t336 + t343 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t340 + qd[5] * t341 + qd[6] * t342;
+    let t344 = dm36_dq5 + dm35_dq6;
+    let t345 = dm37_dq5 + dm35_dq7;
+    let t346 = qd[2] * dir4_33_dq5;
+    let dtau3_dqd5 = qd[0] * t333 + qd[1] * t337 + t346 + qd[3] * t340
+        - qd[4] * 2.0 * t240 + qd[5] * t344 + qd[6] * t345;
+    let t347 = dm37_dq6 + dm36_dq7;
+    let t348 = qd[2] * dir4_33_dq6;
+    let dtau3_dqd6 = qd[0] * t334 + qd[1] * t338 + t348 + qd[3] * t341 + qd[4] * t344
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t347;
+    let t349 = qd[2] * dir4_33_dq7;
+    let dtau3_dqd7 = qd[0] * t335 + qd[1] * t339 + t349 + qd[3] * t342 + qd[4] * t345
+        + qd[5] * t347 + qd[6] * 2.0 * dm37_dq7;
+    let t350 = dm14_dq2 - dm12_dq4;
+    let t351 = dm14_dq3 - dm13_dq4;
+    let t352 = dm14_dq5 - dm15_dq4;
+    let t353 = dm14_dq6 - dm16_dq4;
+    let t354 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t350 - t304 + qd[2] * t351 + qd[4] * t352 + qd[5] * t353
+        + qd[6] * t354;
+    let t355 = n4at2y - dm23_dq4;
+    let t356 = dm24_dq5 - dm25_dq4;
+    let t357 = dm24_dq6 - dm26_dq4;
+    let t358 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t350 - t324 + qd[2] * t355 + qd[4] * t356 + qd[5] * t357
+        + qd[6] * t358;
+    let t359 = dm34_dq5 - dm35_dq4;
+    let t360 = dm34_dq6 - dm36_dq4;
+    let t361 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t351 + qd[1] * t355 - t343 + qd[4] * t359 + qd[5] * t360
+        + qd[6] * t361;
+    let t362 = n6at4y + dm45_dq6;
+    let t363 = n7at4y + dm45_dq7;
+    let t364 = qd[3] * dir5_33_dq5;
+    let dtau4_dqd5 = qd[0] * t352 + qd[1] * t356 + qd[2] * t359 + t364
+        + qd[4] * 2.0 * n5at4y + qd[5] * t362 + qd[6] * t363;
+    let t365 = dm47_dq6 + dm46_dq7;
+    let t366 = qd[3] * dir5_33_dq6;
+    let dtau4_dqd6 = qd[0] * t353 + qd[1] * t357 + qd[2] * t360 + t366 + qd[4] * t362
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t365;
+    let t367 = qd[3] * dir5_33_dq7;
+    let dtau4_dqd7 = qd[0] * t354 + qd[1] * t358 + qd[2] * t361 + t367 + qd[4] * t363
+        + qd[5] * t365 + qd[6] * 2.0 * dm47_dq7;
+    let t368 = dm15_dq2 - dm12_dq5;
+    let t369 = dm15_dq3 - dm13_dq5;
+    let t370 = dm15_dq4 - dm14_dq5;
+    let t371 = dm15_dq6 - dm16_dq5;
+    let t372 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t368 - t307 + qd[2] * t369 + qd[3] * t370 + qd[5] * t371
+        + qd[6] * t372;
+    let t373 = n5at2y - dm23_dq5;
+    let t374 = dm25_dq4 - dm24_dq5;
+    let t375 = dm25_dq6 - dm26_dq5;
+    let t376 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t368 - t327 + qd[2] * t373 + qd[3] * t374 + qd[5] * t375
+        + qd[6] * t376;
+    let t377 = dm35_dq4 - dm34_dq5;
+    let t378 = dm35_dq6 - dm36_dq5;
+    let t379 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t369 + qd[1] * t373 - t346 + qd[3] * t377 + qd[5] * t378
+        + qd[6] * t379;
+    let t380 = dm45_dq6 - n6at4y;
+    let t381 = dm45_dq7 - n7at4y;
+    let dtau5_dqd4 = qd[0] * t370 + qd[1] * t374 + qd[2] * t377 - t364 + qd[5] * t380
+        + qd[6] * t381;
+    let t382 = dm57_dq6 + dm56_dq7;
+    let t383 = qd[4] * dir6_33_dq6;
+    let dtau5_dqd6 = qd[0] * t371 + qd[1] * t375 + qd[2] * t378 + qd[3] * t380 + t383
+        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t382;
+    let t384 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t372 + qd[1] * t376 + qd[2] * t379 + qd[3] * t381 + t384
+        + qd[5] * t382 + qd[6] * 2.0 * dm57_dq7;
+    let t385 = dm16_dq2 - dm12_dq6;
+    let t386 = dm16_dq3 - dm13_dq6;
+    let t387 = dm16_dq4 - dm14_dq6;
+    let t388 = dm16_dq5 - dm15_dq6;
+    let t389 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t385 - t309 + qd[2] * t386 + qd[3] * t387 + qd[4] * t388
+        + qd[6] * t389;
+    let t390 = n6at2y - dm23_dq6;
+    let t391 = dm26_dq4 - dm24_dq6;
+    let t392 = dm26_dq5 - dm25_dq6;
+    let t393 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t385 - t329 + qd[2] * t390 + qd[3] * t391 + qd[4] * t392
+        + qd[6] * t393;
+    let t394 = dm36_dq4 - dm34_dq6;
+    let t395 = dm36_dq5 - dm35_dq6;
+    let t396 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t386 + qd[1] * t390 - t348 + qd[3] * t394 + qd[4] * t395
+        + qd[6] * t396;
+    let t397 = n6at4y - dm45_dq6;
+    let t398 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t387 + qd[1] * t391 + qd[2] * t394 - t366 + qd[4] * t397
         + qd[6] * t398;
-    let t399 = qd[5] * dir7_33_dq7;
-    let dtau6_dqd7 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397
-        + qd[4] * t398 + t399
+    let t399 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397 - t383
+        + qd[6] * t399;
+    let t400 = qd[5] * dir7_33_dq7;
+    let dtau6_dqd7 = qd[0] * t389 + qd[1] * t393 + qd[2] * t396 + qd[3] * t398
+        + qd[4] * t399 + t400
         - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
-    let t400 = dm17_dq2 - dm12_dq7;
-    let t401 = dm17_dq3 - dm13_dq7;
-    let t402 = dm17_dq4 - dm14_dq7;
-    let t403 = dm17_dq5 - dm15_dq7;
-    let t404 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t400 - t309 + qd[2] * t401 + qd[3] * t402 + qd[4] * t403
-        + qd[5] * t404;
-    let t405 = n7at2y - dm23_dq7;
-    let t406 = dm27_dq4 - dm24_dq7;
-    let t407 = dm27_dq5 - dm25_dq7;
-    let t408 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t400 - t329 + qd[2] * t405 + qd[3] * t406 + qd[4] * t407
-        + qd[5] * t408;
-    let t409 = dm37_dq4 - dm34_dq7;
-    let t410 = dm37_dq5 - dm35_dq7;
-    let t411 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t401 + qd[1] * t405 - t348 + qd[3] * t409 + qd[4] * t410
-        + qd[5] * t411;
-    let t412 = n7at4y - dm45_dq7;
-    let t413 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t402 + qd[1] * t406 + qd[2] * t409 - t366 + qd[4] * t412
-        + qd[5] * t413;
-    let t414 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t403 + qd[1] * t407 + qd[2] * t410 + qd[3] * t412 - t383
+    let t401 = dm17_dq2 - dm12_dq7;
+    let t402 = dm17_dq3 - dm13_dq7;
+    let t403 = dm17_dq4 - dm14_dq7;
+    let t404 = dm17_dq5 - dm15_dq7;
+    let t405 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t401 - t310 + qd[2] * t402 + qd[3] * t403 + qd[4] * t404
+        + qd[5] * t405;
+    let t406 = n7at2y - dm23_dq7;
+    let t407 = dm27_dq4 - dm24_dq7;
+    let t408 = dm27_dq5 - dm25_dq7;
+    let t409 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t401 - t330 + qd[2] * t406 + qd[3] * t407 + qd[4] * t408
+        + qd[5] * t409;
+    let t410 = dm37_dq4 - dm34_dq7;
+    let t411 = dm37_dq5 - dm35_dq7;
+    let t412 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t402 + qd[1] * t406 - t349 + qd[3] * t410 + qd[4] * t411
+        + qd[5] * t412;
+    let t413 = n7at4y - dm45_dq7;
+    let t414 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t403 + qd[1] * t407 + qd[2] * t410 - t367 + qd[4] * t413
         + qd[5] * t414;
-    let dtau7_dqd6 = qd[0] * t404 + qd[1] * t408 + qd[2] * t411 + qd[3] * t413
-        + qd[4] * t414 - t399;
+    let t415 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t404 + qd[1] * t408 + qd[2] * t411 + qd[3] * t413 - t384
+        + qd[5] * t415;
+    let dtau7_dqd6 = qd[0] * t405 + qd[1] * t409 + qd[2] * t412 + qd[3] * t414
+        + qd[4] * t415 - t400;
     let dtau1_dqd1 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
         + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
@@ -6345,299 +6346,312 @@ pub fn forward_dynamics_derivatives(
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
     let dtau6_dqd6 = qd[6] * dir7_33_dq7 + 0.1;
     let a2z = 0.1 * qdd1;
-    let t415 = s2 * qdd1;
-    let t416 = dw2x - t415;
-    let t417 = dw2y - c2 * qdd1;
-    let t418 = c3 * t417;
-    let t419 = s3 * qdd2;
-    let t420 = c3 * qdd2 - s3 * t417;
-    let t421 = s3 * a2z;
-    let t422 = a3x + t421;
-    let t423 = c3 * a2z;
-    let t424 = a3y + t423;
-    let t425 = t144 + t418 + t419;
-    let t426 = t145 + t420;
-    let dw3z = qdd3 + t416;
-    let t427 = t146 + t426;
-    let t428 = t147 - t425;
-    let t429 = t422 + 0.4 * t427;
-    let ac4z = t424 + 0.4 * t428;
-    let t430 = c4 * dw3z;
-    let t431 = s4 * t425;
-    let t432 = c4 * t425 - s4 * dw3z;
-    let t433 = s4 * t429;
-    let a5z = t152 + t433;
-    let ac4y = t153 + c4 * t429;
-    let t434 = t154 + t430 + t431;
-    let t435 = t155 + t432;
-    let dw4z = qdd4 + t426;
-    let t436 = c5 * t435;
-    let t437 = s5 * dw4z;
-    let t438 = c5 * dw4z - s5 * t435;
-    let t439 = c5 * ac4y;
-    let t440 = s5 * ac4z;
-    let t441 = t439 + t440;
-    let t442 = c5 * ac4z - s5 * ac4y;
-    let t443 = t158 + t436 + t437;
-    let t444 = t159 + t438;
-    let dw5z = qdd5 + t434;
-    let t445 = t160 + t444;
-    let t446 = t161 - t443;
-    let t447 = t441 + 0.321 * t445;
-    let ac6z = t442 + 0.321 * t446;
-    let t448 = t164 + a5z;
-    let t449 = c6 * dw5z;
-    let t450 = s6 * t443;
-    let t451 = c6 * t443 - s6 * dw5z;
-    let t452 = c6 * t448;
-    let t453 = s6 * t447;
-    let a7z = t452 + t453;
-    let ac6y = c6 * t447 - s6 * t448;
-    let t454 = t168 + t449 + t450;
-    let t455 = t169 + t451;
-    let dw6z = qdd6 + t444;
-    let t456 = c7 * t455;
-    let t457 = s7 * dw6z;
-    let t458 = c7 * dw6z - s7 * t455;
-    let t459 = c7 * ac6y;
-    let t460 = s7 * ac6z;
-    let t461 = c7 * ac6z - s7 * ac6y;
-    let t462 = t172 + t456 + t457;
-    let t463 = t173 + t458;
-    let dw7z = qdd7 + t454;
-    let t464 = t459 + t460 + 0.027_397_260_273_972_608 * (t174 + t463);
-    let t465 = t461 + 0.027_397_260_273_972_608 * (t175 - t462);
-    let t466 = 0.183_469_010_969_643_94 * t464;
+    let t416 = s2 * qdd1;
+    let t417 = dw2x - t416;
+    let t418 = dw2y - c2 * qdd1;
+    let t419 = c3 * t418;
+    let t420 = s3 * qdd2;
+    let t421 = c3 * qdd2 - s3 * t418;
+    let t422 = s3 * a2z;
+    let t423 = a3x + t422;
+    let t424 = c3 * a2z;
+    let t425 = a3y + t424;
+    let t426 = t144 + t419 + t420;
+    let t427 = t145 + t421;
+    let dw3z = qdd3 + t417;
+    let t428 = t146 + t427;
+    let t429 = t147 - t426;
+    let t430 = t423 + 0.4 * t428;
+    let ac4z = t425 + 0.4 * t429;
+    let t431 = c4 * dw3z;
+    let t432 = s4 * t426;
+    let t433 = c4 * t426 - s4 * dw3z;
+    let t434 = s4 * t430;
+    let a5z = t152 + t434;
+    let ac4y = t153 + c4 * t430;
+    let t435 = t154 + t431 + t432;
+    let t436 = t155 + t433;
+    let dw4z = qdd4 + t427;
+    let t437 = c5 * t436;
+    let t438 = s5 * dw4z;
+    let t439 = c5 * dw4z - s5 * t436;
+    let t440 = c5 * ac4y;
+    let t441 = s5 * ac4z;
+    let t442 = t440 + t441;
+    let t443 = c5 * ac4z - s5 * ac4y;
+    let t444 = t158 + t437 + t438;
+    let t445 = t159 + t439;
+    let dw5z = qdd5 + t435;
+    let t446 = t160 + t445;
+    let t447 = t161 - t444;
+    let t448 = t442 + 0.321 * t446;
+    let ac6z = t443 + 0.321 * t447;
+    let t449 = t164 + a5z;
+    let t450 = c6 * dw5z;
+    let t451 = s6 * t444;
+    let t452 = c6 * t444 - s6 * dw5z;
+    let t453 = c6 * t449;
+    let t454 = s6 * t448;
+    let a7z = t453 + t454;
+    let ac6y = c6 * t448 - s6 * t449;
+    let t455 = t168 + t450 + t451;
+    let t456 = t169 + t452;
+    let dw6z = qdd6 + t445;
+    let t457 = c7 * t456;
+    let t458 = s7 * dw6z;
+    let t459 = c7 * dw6z - s7 * t456;
+    let t460 = c7 * ac6y;
+    let t461 = s7 * ac6z;
+    let t462 = c7 * ac6z - s7 * ac6y;
+    let t463 = t172 + t457 + t458;
+    let t464 = t173 + t459;
+    let dw7z = qdd7 + t455;
+    let t465 = t460 + t461 + 0.027_397_260_273_972_608 * (t174 + t464);
+    let t466 = t462 + 0.027_397_260_273_972_608 * (t175 - t463);
     let t467 = 0.183_469_010_969_643_94 * t465;
-    let t468 = t177 + 0.001_621_477_704_477_050_3 * t462
-        - 0.005_026_548_245_743_671 * t465;
-    let t469 = t178 + 0.000_281_902_596_986_361_9 * t463
+    let t468 = 0.183_469_010_969_643_94 * t466;
+    let t469 = t177 + 0.001_621_477_704_477_050_3 * t463
+        - 0.005_026_548_245_743_671 * t466;
+    let t470 = t178 + 0.000_281_902_596_986_361_9 * t464
         + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
-        + 0.005_026_548_245_743_671 * t464;
-    let t470 = c7 * t466 - s7 * t467;
-    let t471 = s7 * t466;
-    let t472 = c7 * t467;
-    let t473 = c7 * t468 - s7 * t469;
-    let t474 = s7 * t468;
-    let t475 = c7 * t469;
-    let t476 = 0.183_469_010_969_643_94 * (t176 + a7z) + 0.005_026_548_245_743_67 * a7z;
-    let t477 = t470 + 0.005_026_548_245_743_67 * ac6y;
-    let t478 = t471 + t472 + 0.005_026_548_245_743_67 * ac6z;
-    let t479 = t179 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t463
-        + 0.001_374_660_414_245_979 * dw7z + t180 + 0.000_001_338_318_470_429_252 * t454;
-    let t480 = t473 + t181 + 0.000_001_338_318_470_429_252 * t455;
-    let t481 = c6 * t476 - s6 * t477;
-    let t482 = s6 * t476;
-    let t483 = c6 * t477;
-    let t484 = t482 + t483;
-    let t485 = c6 * t479 - s6 * t480;
-    let t486 = s6 * t479;
-    let t487 = c6 * t480;
-    let t488 = t441 + 0.132_104_840_074_462_7 * t445;
+        + 0.005_026_548_245_743_671 * t465;
+    let t471 = c7 * t467 - s7 * t468;
+    let t472 = s7 * t467;
+    let t473 = c7 * t468;
+    let t474 = c7 * t469 - s7 * t470;
+    let t475 = s7 * t469;
+    let t476 = c7 * t470;
+    let t477 = 0.183_469_010_969_643_94 * (t176 + a7z) + 0.005_026_548_245_743_67 * a7z;
+    let t478 = t471 + 0.005_026_548_245_743_67 * ac6y;
+    let t479 = t472 + t473 + 0.005_026_548_245_743_67 * ac6z;
+    let t480 = t179 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t464
+        + 0.001_374_660_414_245_979 * dw7z + t180 + 0.000_001_338_318_470_429_252 * t455;
+    let t481 = t474 + t181 + 0.000_001_338_318_470_429_252 * t456;
+    let t482 = c6 * t477 - s6 * t478;
+    let t483 = s6 * t477;
+    let t484 = c6 * t478;
+    let t485 = t483 + t484;
+    let t486 = c6 * t480 - s6 * t481;
+    let t487 = s6 * t480;
+    let t488 = c6 * t481;
     let t489 = t442 + 0.132_104_840_074_462_7 * t446;
-    let t490 = t484 + 0.928_183_549_503_104_3 * t488;
-    let t491 = t478 + 0.928_183_549_503_104_3 * t489;
-    let t492 = t486 + t487 - 0.321 * t478 + t185 + 0.011_625_140_195_746_547 * t443
-        - 0.122_617_539_366_854_72 * t489;
-    let t493 = t474 + t475 + t182 + 0.000_000_238_761_041_672_824_3 * dw6z + 0.321 * t484
-        + t186 + 0.011_625_140_195_746_547 * t444 + 0.122_617_539_366_854_72 * t488;
-    let t494 = c5 * t490 - s5 * t491;
-    let t495 = s5 * t490;
-    let t496 = c5 * t491;
-    let t497 = c5 * t492 - s5 * t493;
-    let t498 = s5 * t492;
-    let t499 = c5 * t493;
-    let t500 = t481 + 0.928_183_549_503_104_3 * (t184 + a5z)
+    let t490 = t443 + 0.132_104_840_074_462_7 * t447;
+    let t491 = t485 + 0.928_183_549_503_104_3 * t489;
+    let t492 = t479 + 0.928_183_549_503_104_3 * t490;
+    let t493 = t487 + t488 - 0.321 * t479 + t185 + 0.011_625_140_195_746_547 * t444
+        - 0.122_617_539_366_854_72 * t490;
+    let t494 = t475 + t476 + t182 + 0.000_000_238_761_041_672_824_3 * dw6z + 0.321 * t485
+        + t186 + 0.011_625_140_195_746_547 * t445 + 0.122_617_539_366_854_72 * t489;
+    let t495 = c5 * t491 - s5 * t492;
+    let t496 = s5 * t491;
+    let t497 = c5 * t492;
+    let t498 = c5 * t493 - s5 * t494;
+    let t499 = s5 * t493;
+    let t500 = c5 * t494;
+    let t501 = t482 + 0.928_183_549_503_104_3 * (t184 + a5z)
         + 0.407_150_407_905_237_15 * a5z;
-    let t501 = t494 + 0.407_150_407_905_237_15 * ac4y;
-    let t502 = t495 + t496 + 0.407_150_407_905_237_15 * ac4z;
-    let t503 = t485 + t187 + 0.001_030_833_518_662_824_2 * dw5z + t188
-        + 0.000_883_968_774_496_481_5 * t434;
-    let t504 = t497 + t189 + 0.000_883_968_774_496_481_5 * t435;
-    let t505 = s4 * t500 + c4 * t501;
-    let t506 = c4 * t503 - s4 * t504;
-    let t507 = s4 * t503;
-    let t508 = c4 * t504;
-    let t509 = t422 + 0.190_029_325_513_196_48 * t427;
-    let t510 = t424 + 0.190_029_325_513_196_48 * t428;
-    let t511 = t507 + t508 - 0.4 * t502 + t192 + 0.036_631_873_645_480_16 * t425
-        - 0.325_720_326_324_189_8 * t510;
-    let t512 = t498 + t499 + t190 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t505 + t193
-        + 0.036_631_873_645_480_16 * t426 + 0.325_720_326_324_189_8 * t509;
-    let t513 = c3 * t511 - s3 * t512;
-    let t514 = s3 * t511;
-    let t515 = c3 * t512;
-    let t516 = t200 + 0.038_013_271_108_436_51 * t417;
-    let t517 = t415 - dw2x;
-    let t518 = c3 * t517;
-    let t519 = s3 * t517;
-    let t526 = c4 * t417;
-    let t527 = s4 * t417;
-    let t560 = c4 * t500 - s4 * t501;
-    let t564 = 0.002_850_454_979_196_319_6 * t417;
-    let t567 = c3 * (t505 + 1.714_052_951_798_591_2 * t509)
-        - s3 * (t502 + 1.714_052_951_798_591_2 * t510);
-    let t568 = t197 - t198 + 0.038_013_271_108_436_51 * t517;
-    let t569 = c2
-        * (t506 + t194 + 0.002_850_454_979_196_319_6 * dw3z + t199
-            + 0.038_013_271_108_436_51 * t416) - s2 * (t513 + t516);
-    let t600 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t601 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t600;
-    let t602 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t600 - l43 * t601;
-    let t603 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t600 - l53 * t601 - l54 * t602;
-    let t604 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t600 - l63 * t601 - l64 * t602
-        - l65 * t603;
+    let t502 = t495 + 0.407_150_407_905_237_15 * ac4y;
+    let t503 = t496 + t497 + 0.407_150_407_905_237_15 * ac4z;
+    let t504 = t486 + t187 + 0.001_030_833_518_662_824_2 * dw5z + t188
+        + 0.000_883_968_774_496_481_5 * t435;
+    let t505 = t498 + t189 + 0.000_883_968_774_496_481_5 * t436;
+    let t506 = c4 * t501 - s4 * t502;
+    let t507 = s4 * t501 + c4 * t502;
+    let t508 = c4 * t504 - s4 * t505;
+    let t509 = s4 * t504;
+    let t510 = c4 * t505;
+    let t511 = t423 + 0.190_029_325_513_196_48 * t428;
+    let t512 = t425 + 0.190_029_325_513_196_48 * t429;
+    let t513 = t509 + t510 - 0.4 * t503 + t192 + 0.036_631_873_645_480_16 * t426
+        - 0.325_720_326_324_189_8 * t512;
+    let t514 = t499 + t500 + t190 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t507 + t193
+        + 0.036_631_873_645_480_16 * t427 + 0.325_720_326_324_189_8 * t511;
+    let t515 = c3 * (t507 + 1.714_052_951_798_591_2 * t511)
+        - s3 * (t503 + 1.714_052_951_798_591_2 * t512);
+    let t516 = c3 * t513 - s3 * t514;
+    let t517 = t200 + 0.038_013_271_108_436_51 * t418;
+    let t518 = c2
+        * (t508 + t194 + 0.002_850_454_979_196_319_6 * dw3z + t199
+            + 0.038_013_271_108_436_51 * t417) - s2 * (t516 + t517);
+    let t519 = t416 - dw2x;
+    let t520 = c3 * t519;
+    let t521 = s3 * t519;
+    let t528 = c4 * t418;
+    let t529 = s4 * t418;
+    let t530 = -t152 - t434;
+    let t532 = -t437 - t438;
+    let t534 = -t440 - t441;
+    let t541 = -t450 - t451;
+    let t542 = -t453 - t454;
+    let t544 = -t457 - t458;
+    let t545 = -t460 - t461;
+    let t554 = -t472 - t473;
+    let t555 = -t475 - t476;
+    let t561 = -t483 - t484;
+    let t563 = -t487 - t488;
+    let t570 = -t496 - t497;
+    let t571 = -t499 - t500;
+    let t576 = -t509 - t510;
+    let t579 = 0.002_850_454_979_196_319_6 * t418;
+    let t582 = -s3 * t513 - c3 * t514;
+    let t583 = t197 - t198 + 0.038_013_271_108_436_51 * t519;
+    let t614 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t615 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t614;
+    let t616 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t614 - l43 * t615;
+    let t617 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t614 - l53 * t615 - l54 * t616;
+    let t618 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t614 - l63 * t615 - l64 * t616
+        - l65 * t617;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t600 - l73 * t601 - l74 * t602
-            - l75 * t603 - l76 * t604);
-    let dqdd6_dqd1 = inv_d6 * t604 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t603 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t602 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t614 - l73 * t615 - l74 * t616
+            - l75 * t617 - l76 * t618);
+    let dqdd6_dqd1 = inv_d6 * t618 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t617 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t616 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t601 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t615 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t600 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t614 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t605 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t606 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t605;
-    let t607 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t605 - l43 * t606;
-    let t608 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t605 - l53 * t606 - l54 * t607;
-    let t609 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t605 - l63 * t606 - l64 * t607
-        - l65 * t608;
+    let t619 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t620 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t619;
+    let t621 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t619 - l43 * t620;
+    let t622 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t619 - l53 * t620 - l54 * t621;
+    let t623 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t619 - l63 * t620 - l64 * t621
+        - l65 * t622;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t605 - l73 * t606 - l74 * t607
-            - l75 * t608 - l76 * t609);
-    let dqdd6_dqd2 = inv_d6 * t609 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t608 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t607 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t619 - l73 * t620 - l74 * t621
+            - l75 * t622 - l76 * t623);
+    let dqdd6_dqd2 = inv_d6 * t623 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t622 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t621 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t606 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t620 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t605 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t619 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t610 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t611 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t610;
-    let t612 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t610 - l43 * t611;
-    let t613 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t610 - l53 * t611 - l54 * t612;
-    let t614 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t610 - l63 * t611 - l64 * t612
-        - l65 * t613;
+    let t624 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t625 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t624;
+    let t626 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t624 - l43 * t625;
+    let t627 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t624 - l53 * t625 - l54 * t626;
+    let t628 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t624 - l63 * t625 - l64 * t626
+        - l65 * t627;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t610 - l73 * t611 - l74 * t612
-            - l75 * t613 - l76 * t614);
-    let dqdd6_dqd3 = inv_d6 * t614 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t613 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t612 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t624 - l73 * t625 - l74 * t626
+            - l75 * t627 - l76 * t628);
+    let dqdd6_dqd3 = inv_d6 * t628 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t627 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t626 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t611 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t625 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t610 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t624 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t615 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t616 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t615;
-    let t617 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t615 - l43 * t616;
-    let t618 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t615 - l53 * t616 - l54 * t617;
-    let t619 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t615 - l63 * t616 - l64 * t617
-        - l65 * t618;
+    let t629 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t630 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t629;
+    let t631 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t629 - l43 * t630;
+    let t632 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t629 - l53 * t630 - l54 * t631;
+    let t633 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t629 - l63 * t630 - l64 * t631
+        - l65 * t632;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t615 - l73 * t616 - l74 * t617
-            - l75 * t618 - l76 * t619);
-    let dqdd6_dqd4 = inv_d6 * t619 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t618 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t617 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t629 - l73 * t630 - l74 * t631
+            - l75 * t632 - l76 * t633);
+    let dqdd6_dqd4 = inv_d6 * t633 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t632 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t631 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t616 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t630 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t615 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t629 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t620 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t621 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t620;
-    let t622 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t620 - l43 * t621;
-    let t623 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t620 - l53 * t621 - l54 * t622;
-    let t624 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t620 - l63 * t621 - l64 * t622
-        - l65 * t623;
+    let t634 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t635 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t634;
+    let t636 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t634 - l43 * t635;
+    let t637 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t634 - l53 * t635 - l54 * t636;
+    let t638 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t634 - l63 * t635 - l64 * t636
+        - l65 * t637;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t620 - l73 * t621 - l74 * t622
-            - l75 * t623 - l76 * t624);
-    let dqdd6_dqd5 = inv_d6 * t624 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t623 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t622 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t634 - l73 * t635 - l74 * t636
+            - l75 * t637 - l76 * t638);
+    let dqdd6_dqd5 = inv_d6 * t638 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t637 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t636 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t621 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t635 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t620 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t634 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t625 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t626 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t625;
-    let t627 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t625 - l43 * t626;
-    let t628 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t625 - l53 * t626 - l54 * t627;
-    let t629 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t625 - l63 * t626 - l64 * t627
-        - l65 * t628;
+    let t639 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t640 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t639;
+    let t641 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t639 - l43 * t640;
+    let t642 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t639 - l53 * t640 - l54 * t641;
+    let t643 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t639 - l63 * t640 - l64 * t641
+        - l65 * t642;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t625 - l73 * t626 - l74 * t627
-            - l75 * t628 - l76 * t629);
-    let dqdd6_dqd6 = inv_d6 * t629 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t628 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t627 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t639 - l73 * t640 - l74 * t641
+            - l75 * t642 - l76 * t643);
+    let dqdd6_dqd6 = inv_d6 * t643 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t642 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t641 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t626 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t640 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t625 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t639 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t630 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t631 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t630;
-    let t632 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t630 - l43 * t631;
-    let t633 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t630 - l53 * t631 - l54 * t632;
-    let t634 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t630 - l63 * t631 - l64 * t632
-        - l65 * t633;
+    let t644 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t645 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t644;
+    let t646 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t644 - l43 * t645;
+    let t647 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t644 - l53 * t645 - l54 * t646;
+    let t648 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t644 - l63 * t645 - l64 * t646
+        - l65 * t647;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t630 - l73 * t631 - l74 * t632 - l75 * t633
-            - l76 * t634 - 0.1);
-    let dqdd6_dqd7 = inv_d6 * t634 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t633 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t632 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t644 - l73 * t645 - l74 * t646 - l75 * t647
+            - l76 * t648 - 0.1);
+    let dqdd6_dqd7 = inv_d6 * t648 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t647 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t646 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t631 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t645 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t630 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t644 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t635 = l21 * l32 - l31;
-    let t636 = l21 * l42 - l41 - l43 * t635;
-    let t637 = l21 * l52 - l51 - l53 * t635 - l54 * t636;
-    let t638 = l21 * l62 - l61 - l63 * t635 - l64 * t636 - l65 * t637;
+    let t649 = l21 * l32 - l31;
+    let t650 = l21 * l42 - l41 - l43 * t649;
+    let t651 = l21 * l52 - l51 - l53 * t649 - l54 * t650;
+    let t652 = l21 * l62 - l61 - l63 * t649 - l64 * t650 - l65 * t651;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t635 - l74 * t636 - l75 * t637 - l76 * t638);
-    let dqdd6_dtau1 = inv_d6 * t638 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t637 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t636 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t649 - l74 * t650 - l75 * t651 - l76 * t652);
+    let dqdd6_dtau1 = inv_d6 * t652 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t651 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t650 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t635 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t649 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t639 = l32 * l43 - l42;
-    let t640 = l32 * l53 - l52 - l54 * t639;
-    let t641 = l32 * l63 - l62 - l64 * t639 - l65 * t640;
+    let t653 = l32 * l43 - l42;
+    let t654 = l32 * l53 - l52 - l54 * t653;
+    let t655 = l32 * l63 - l62 - l64 * t653 - l65 * t654;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t639 - l75 * t640 - l76 * t641);
-    let dqdd6_dtau2 = inv_d6 * t641 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t640 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t639 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t653 - l75 * t654 - l76 * t655);
+    let dqdd6_dtau2 = inv_d6 * t655 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t654 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t653 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -6645,11 +6659,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t642 = l43 * l54 - l53;
-    let t643 = l43 * l64 - l63 - l65 * t642;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t642 - l76 * t643);
-    let dqdd6_dtau3 = inv_d6 * t643 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t642 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t656 = l43 * l54 - l53;
+    let t657 = l43 * l64 - l63 - l65 * t656;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t656 - l76 * t657);
+    let dqdd6_dtau3 = inv_d6 * t657 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t656 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -6658,9 +6672,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t644 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t644);
-    let dqdd6_dtau4 = inv_d6 * t644 - l76 * dqdd7_dtau4;
+    let t658 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t658);
+    let dqdd6_dtau4 = inv_d6 * t658 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -6708,12 +6722,12 @@ pub fn forward_dynamics_derivatives(
     let mut diw4z_dq = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
-    let mut t522 = [0.0; DOF];
+    let mut t524 = [0.0; DOF];
     let mut ddw4z_dq = [0.0; DOF];
-    let mut t525 = [0.0; DOF];
+    let mut t527 = [0.0; DOF];
     let mut dac4z_dq = [0.0; DOF];
-    let mut t562 = [0.0; DOF];
-    let mut t563 = [0.0; DOF];
+    let mut t577 = [0.0; DOF];
+    let mut t578 = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
         dw3x_dq[k] = (direction[2] * t142 + direction[1] * t202) + direction[2] * t143;
@@ -6724,17 +6738,17 @@ pub fn forward_dynamics_derivatives(
         diw4z_dq[k] = 0.000_635_154_636_332_17 * dw3y_dq[k];
         diw3x_dq[k] = 0.036_631_873_645_480_16 * dw3x_dq[k];
         diw3y_dq[k] = 0.036_631_873_645_480_16 * dw3y_dq[k];
-        let t520 = da3x_dq + direction[2] * t423;
-        let t521 = da3y_dq - direction[2] * t421;
-        t522[k] = qd[2] * dw3y_dq[k] + direction[1] * t518 + direction[2] * t420;
-        ddw4z_dq[k] = -(direction[2] * t418 + direction[1] * t519) - direction[2] * t419
+        let t522 = da3x_dq + direction[2] * t424;
+        let t523 = da3y_dq - direction[2] * t422;
+        t524[k] = qd[2] * dw3y_dq[k] + direction[1] * t520 + direction[2] * t421;
+        ddw4z_dq[k] = -(direction[2] * t419 + direction[1] * t521) - direction[2] * t420
             - qd[2] * dw3x_dq[k];
-        let t523 = w3z * dw3x_dq[k] - direction[1] * t207 + ddw4z_dq[k];
-        let t524 = w3z * dw3y_dq[k] - direction[1] * t208 - t522[k];
-        t525[k] = t520 + 0.4 * t523;
-        dac4z_dq[k] = t521 + 0.4 * t524;
-        t562[k] = t520 + 0.190_029_325_513_196_48 * t523;
-        t563[k] = t521 + 0.190_029_325_513_196_48 * t524;
+        let t525 = w3z * dw3x_dq[k] - direction[1] * t207 + ddw4z_dq[k];
+        let t526 = w3z * dw3y_dq[k] - direction[1] * t208 - t524[k];
+        t527[k] = t522 + 0.4 * t525;
+        dac4z_dq[k] = t523 + 0.4 * t526;
+        t577[k] = t522 + 0.190_029_325_513_196_48 * t525;
+        t578[k] = t523 + 0.190_029_325_513_196_48 * t526;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
@@ -6744,7 +6758,7 @@ pub fn forward_dynamics_derivatives(
     let mut da5z_dq = [0.0; DOF];
     let mut dac4y_dq = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t528 = [0.0; DOF];
+    let mut t531 = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
         dw4x_dq[k] = s4 * dw3x_dq[k] - direction[1] * t210 + direction[3] * w4y;
@@ -6753,50 +6767,47 @@ pub fn forward_dynamics_derivatives(
         diw5z_dq[k] = 0.001_030_833_518_662_824_2 * dw4x_dq[k];
         diw4x_dq[k] = 0.000_883_968_774_496_481_5 * dw4x_dq[k];
         diw4y_dq[k] = 0.000_883_968_774_496_481_5 * dw4y_dq[k];
-        da5z_dq[k] = c4 * t209[k] + s4 * t525[k] + direction[3] * ac4y;
-        dac4y_dq[k] = c4 * t525[k] - direction[3] * t433
-            - (direction[3] * t152 + s4 * t209[k]);
-        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + direction[1] * t526 + s4 * t522[k]
-            + direction[3] * t432;
-        t528[k] = c4 * t522[k] - direction[3] * t431
-            - (direction[3] * t430 + direction[1] * t527) - qd[3] * dw4x_dq[k];
+        da5z_dq[k] = c4 * t209[k] + s4 * t527[k] + direction[3] * ac4y;
+        dac4y_dq[k] = c4 * t527[k] - s4 * t209[k] + direction[3] * t530;
+        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + direction[1] * t528 + s4 * t524[k]
+            + direction[3] * t433;
+        t531[k] = c4 * t524[k] - direction[3] * t432
+            - (direction[3] * t431 + direction[1] * t529) - qd[3] * dw4x_dq[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t212 = [0.0; DOF];
+    let mut t213 = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
-    let mut t531 = [0.0; DOF];
+    let mut t536 = [0.0; DOF];
     let mut ddw6z_dq = [0.0; DOF];
-    let mut t534 = [0.0; DOF];
+    let mut t539 = [0.0; DOF];
     let mut dac6z_dq = [0.0; DOF];
-    let mut t535 = [0.0; DOF];
-    let mut t551 = [0.0; DOF];
-    let mut t552 = [0.0; DOF];
+    let mut t540 = [0.0; DOF];
+    let mut t564 = [0.0; DOF];
+    let mut t565 = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
         dw5x_dq[k] = c5 * dw4y_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
-        dw5y_dq[k] = c5 * dw3y_dq[k] - direction[4] * t157
-            - (direction[4] * t156 + s5 * dw4y_dq[k]);
-        t212[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4y_dq[k] + direction[4] * t212;
+        t213[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
         diw6z_dq[k] = 0.000_000_238_761_041_672_824_3 * dw5y_dq[k];
         diw5x_dq[k] = 0.011_625_140_195_746_547 * dw5x_dq[k];
         diw5y_dq[k] = 0.011_625_140_195_746_547 * dw5y_dq[k];
-        let t529 = c5 * dac4y_dq[k] + s5 * dac4z_dq[k] + direction[4] * t442;
-        let t530 = c5 * dac4z_dq[k] - direction[4] * t440
-            - (direction[4] * t439 + s5 * dac4y_dq[k]);
-        t531[k] = qd[4] * dw5y_dq[k] + c5 * t528[k] + s5 * ddw4z_dq[k]
-            + direction[4] * t438;
-        ddw6z_dq[k] = c5 * ddw4z_dq[k] - direction[4] * t437
-            - (direction[4] * t436 + s5 * t528[k]) - qd[4] * dw5x_dq[k];
-        let t532 = w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k];
-        let t533 = w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t531[k];
-        t534[k] = t529 + 0.321 * t532;
-        dac6z_dq[k] = t530 + 0.321 * t533;
-        t535[k] = da5z_dq[k] - 0.321 * t212[k];
-        t551[k] = t529 + 0.132_104_840_074_462_7 * t532;
-        t552[k] = t530 + 0.132_104_840_074_462_7 * t533;
+        let t533 = c5 * dac4y_dq[k] + s5 * dac4z_dq[k] + direction[4] * t443;
+        let t535 = c5 * dac4z_dq[k] - s5 * dac4y_dq[k] + direction[4] * t534;
+        t536[k] = qd[4] * dw5y_dq[k] + c5 * t531[k] + s5 * ddw4z_dq[k]
+            + direction[4] * t439;
+        ddw6z_dq[k] = c5 * ddw4z_dq[k] - s5 * t531[k] + direction[4] * t532
+            - qd[4] * dw5x_dq[k];
+        let t537 = w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k];
+        let t538 = w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t536[k];
+        t539[k] = t533 + 0.321 * t537;
+        dac6z_dq[k] = t535 + 0.321 * t538;
+        t540[k] = da5z_dq[k] - 0.321 * t213[k];
+        t564[k] = t533 + 0.132_104_840_074_462_7 * t537;
+        t565[k] = t535 + 0.132_104_840_074_462_7 * t538;
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
@@ -6805,21 +6816,19 @@ pub fn forward_dynamics_derivatives(
     let mut da7z_dq = [0.0; DOF];
     let mut dac6y_dq = [0.0; DOF];
     let mut ddw7z_dq = [0.0; DOF];
-    let mut t536 = [0.0; DOF];
+    let mut t543 = [0.0; DOF];
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw4x_dq[k] + s6 * dw5x_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw5x_dq[k] - direction[5] * t167
-            - (direction[5] * t166 + s6 * dw4x_dq[k]);
+        dw6y_dq[k] = c6 * dw5x_dq[k] - s6 * dw4x_dq[k] + direction[5] * t214;
         diw6x_dq[k] = 0.000_001_338_318_470_429_252 * dw6x_dq[k];
         diw6y_dq[k] = 0.000_001_338_318_470_429_252 * dw6y_dq[k];
-        da7z_dq[k] = c6 * t535[k] + s6 * t534[k] + direction[5] * ac6y;
-        dac6y_dq[k] = c6 * t534[k] - direction[5] * t453
-            - (direction[5] * t452 + s6 * t535[k]);
-        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] + s6 * t531[k]
-            + direction[5] * t451;
-        t536[k] = c6 * t531[k] - direction[5] * t450
-            - (direction[5] * t449 + s6 * ddw5z_dq[k]) - qd[5] * dw6x_dq[k];
+        da7z_dq[k] = c6 * t540[k] + s6 * t539[k] + direction[5] * ac6y;
+        dac6y_dq[k] = c6 * t539[k] - s6 * t540[k] + direction[5] * t542;
+        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] + s6 * t536[k]
+            + direction[5] * t452;
+        t543[k] = c6 * t536[k] - s6 * ddw5z_dq[k] + direction[5] * t541
+            - qd[5] * dw6x_dq[k];
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -6831,212 +6840,205 @@ pub fn forward_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6y_dq[k] + s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = c7 * dw5y_dq[k] - direction[6] * t171
-            - (direction[6] * t170 + s7 * dw6y_dq[k]);
+        let dw7y_dq = c7 * dw5y_dq[k] - s7 * dw6y_dq[k] + direction[6] * t215;
         let diw7x_dq = 0.001_621_477_704_477_050_3 * dw7x_dq;
         let diw7y_dq = 0.000_281_902_596_986_361_9 * dw7y_dq
             + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq[k];
         let diw7z_dq = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq
             + 0.001_374_660_414_245_979 * dw6x_dq[k];
-        let t537 = qd[6] * dw7y_dq + c7 * t536[k] + s7 * ddw6z_dq[k]
-            + direction[6] * t458;
-        let t538 = c7 * ddw6z_dq[k] - direction[6] * t457
-            - (direction[6] * t456 + s7 * t536[k]) - qd[6] * dw7x_dq;
-        let t539 = c7 * dac6y_dq[k] + s7 * dac6z_dq[k] + direction[6] * t461
-            + 0.027_397_260_273_972_608 * (w7z * dw7x_dq + w7x * dw6x_dq[k] + t538);
-        let t540 = c7 * dac6z_dq[k] - direction[6] * t460
-            - (direction[6] * t459 + s7 * dac6y_dq[k])
-            + 0.027_397_260_273_972_608 * (w7z * dw7y_dq + w7y * dw6x_dq[k] - t537);
-        let t541 = 0.183_469_010_969_643_94 * t539;
-        let t542 = 0.183_469_010_969_643_94 * t540;
+        let t546 = qd[6] * dw7y_dq + c7 * t543[k] + s7 * ddw6z_dq[k]
+            + direction[6] * t459;
+        let t547 = c7 * ddw6z_dq[k] - s7 * t543[k] + direction[6] * t544
+            - qd[6] * dw7x_dq;
+        let t548 = c7 * dac6y_dq[k] + s7 * dac6z_dq[k] + direction[6] * t462
+            + 0.027_397_260_273_972_608 * (w7z * dw7x_dq + w7x * dw6x_dq[k] + t547);
+        let t549 = c7 * dac6z_dq[k] - s7 * dac6y_dq[k] + direction[6] * t545
+            + 0.027_397_260_273_972_608 * (w7z * dw7y_dq + w7y * dw6x_dq[k] - t546);
+        let t550 = 0.183_469_010_969_643_94 * t548;
+        let t551 = 0.183_469_010_969_643_94 * t549;
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t538
+            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t547
             + 0.001_374_660_414_245_979 * ddw7z_dq[k];
-        let t543 = iw7z * dw7y_dq + w7y * diw7z_dq - (iw7y * dw6x_dq[k] + w7z * diw7y_dq)
-            + 0.001_621_477_704_477_050_3 * t537 - 0.005_026_548_245_743_671 * t540;
-        let t544 = iw7x * dw6x_dq[k] + w7z * diw7x_dq - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.000_281_902_596_986_361_9 * t538
+        let t552 = iw7z * dw7y_dq + w7y * diw7z_dq - (iw7y * dw6x_dq[k] + w7z * diw7y_dq)
+            + 0.001_621_477_704_477_050_3 * t546 - 0.005_026_548_245_743_671 * t549;
+        let t553 = iw7x * dw6x_dq[k] + w7z * diw7x_dq - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.000_281_902_596_986_361_9 * t547
             + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq[k]
-            + 0.005_026_548_245_743_671 * t539;
-        let t545 = 0.183_469_010_969_643_94
+            + 0.005_026_548_245_743_671 * t548;
+        let t556 = 0.183_469_010_969_643_94
             * (da7z_dq[k]
                 - 0.027_397_260_273_972_608
                     * (2.0 * w7x * dw7x_dq + 2.0 * w7y * dw7y_dq))
             + 0.005_026_548_245_743_67 * da7z_dq[k];
-        let t546 = c7 * t541 - direction[6] * t471 - (direction[6] * t472 + s7 * t542)
+        let t557 = c7 * t550 - s7 * t551 + direction[6] * t554
             + 0.005_026_548_245_743_67 * dac6y_dq[k];
-        let t547 = s7 * t541 + c7 * t542 + direction[6] * t470
+        let t558 = s7 * t550 + c7 * t551 + direction[6] * t471
             + 0.005_026_548_245_743_67 * dac6z_dq[k];
-        let t548 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+        let t559 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
             - (iw6y * dw5y_dq[k] + w6z * diw6y_dq[k])
             + 0.000_001_338_318_470_429_252 * ddw7z_dq[k];
-        let t549 = c7 * t543 - direction[6] * t474 - (direction[6] * t475 + s7 * t544)
-            + iw6x * dw5y_dq[k] + w6z * diw6x_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
-            + 0.000_001_338_318_470_429_252 * t536[k];
-        dtau6_dq[k] = s7 * t543 + c7 * t544 + direction[6] * t473 + iw6y * dw6x_dq[k]
+        let t560 = c7 * t552 - s7 * t553 + direction[6] * t555 + iw6x * dw5y_dq[k]
+            + w6z * diw6x_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            + 0.000_001_338_318_470_429_252 * t543[k];
+        dtau6_dq[k] = s7 * t552 + c7 * t553 + direction[6] * t474 + iw6y * dw6x_dq[k]
             + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
             + 0.000_000_238_761_041_672_824_3 * ddw6z_dq[k];
-        let t550 = s6 * t545 + c6 * t546 + direction[5] * t481;
-        let t553 = t550 + 0.928_183_549_503_104_3 * t551[k];
-        let t554 = t547 + 0.928_183_549_503_104_3 * t552[k];
-        let t555 = s6 * t548 + c6 * t549 + direction[5] * t485 - 0.321 * t547
+        let t562 = s6 * t556 + c6 * t557 + direction[5] * t482;
+        let t566 = t562 + 0.928_183_549_503_104_3 * t564[k];
+        let t567 = t558 + 0.928_183_549_503_104_3 * t565[k];
+        let t568 = s6 * t559 + c6 * t560 + direction[5] * t486 - 0.321 * t558
             + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
             - (iw5y * dw4x_dq[k] + w5z * diw5y_dq[k])
-            + 0.011_625_140_195_746_547 * t531[k] - 0.122_617_539_366_854_72 * t552[k];
-        let t556 = dtau6_dq[k] + 0.321 * t550 + iw5x * dw4x_dq[k] + w5z * diw5x_dq[k]
+            + 0.011_625_140_195_746_547 * t536[k] - 0.122_617_539_366_854_72 * t565[k];
+        let t569 = dtau6_dq[k] + 0.321 * t562 + iw5x * dw4x_dq[k] + w5z * diw5x_dq[k]
             - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
             + 0.011_625_140_195_746_547 * ddw6z_dq[k]
-            + 0.122_617_539_366_854_72 * t551[k];
-        dtau5_dq[k] = c6 * t548 - direction[5] * t486 - (direction[5] * t487 + s6 * t549)
-            + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
-            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
+            + 0.122_617_539_366_854_72 * t564[k];
+        dtau5_dq[k] = c6 * t559 - s6 * t560 + direction[5] * t563 + iw5y * dw5x_dq[k]
+            + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
             + 0.001_030_833_518_662_824_2 * ddw5z_dq[k];
-        let t557 = s5 * t553 + c5 * t554 + direction[4] * t494
+        let t572 = s5 * t566 + c5 * t567 + direction[4] * t495
             + 0.407_150_407_905_237_15 * dac4z_dq[k];
-        let t558 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+        let t573 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
             - (iw4y * dw3y_dq[k] + w4z * diw4y_dq[k])
             + 0.000_883_968_774_496_481_5 * ddw5z_dq[k];
-        let t559 = c5 * t555 - direction[4] * t498 - (direction[4] * t499 + s5 * t556)
-            + iw4x * dw3y_dq[k] + w4z * diw4x_dq[k]
-            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
-            + 0.000_883_968_774_496_481_5 * t528[k];
-        dtau4_dq[k] = s5 * t555 + c5 * t556 + direction[4] * t497 + iw4y * dw4x_dq[k]
+        let t574 = c5 * t568 - s5 * t569 + direction[4] * t571 + iw4x * dw3y_dq[k]
+            + w4z * diw4x_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
+            + 0.000_883_968_774_496_481_5 * t531[k];
+        dtau4_dq[k] = s5 * t568 + c5 * t569 + direction[4] * t498 + iw4y * dw4x_dq[k]
             + w4x * diw4y_dq[k] - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
             + 0.000_635_154_636_332_17 * ddw4z_dq[k];
-        let t561 = s4
-            * (c6 * t545 - direction[5] * t482 - (direction[5] * t483 + s6 * t546)
+        let t575 = s4
+            * (c6 * t556 - s6 * t557 + direction[5] * t561
                 + 0.928_183_549_503_104_3
-                    * (da5z_dq[k] - 0.132_104_840_074_462_7 * t212[k])
+                    * (da5z_dq[k] - 0.132_104_840_074_462_7 * t213[k])
                 + 0.407_150_407_905_237_15 * da5z_dq[k])
             + c4
-                * (c5 * t553 - direction[4] * t495 - (direction[4] * t496 + s5 * t554)
-                    + 0.407_150_407_905_237_15 * dac4y_dq[k]) + direction[3] * t560;
-        let t565 = s4 * t558 + c4 * t559 + direction[3] * t506 - 0.4 * t557
-            + iw3z * dw3y_dq[k] - direction[1] * t214
-            - (w3z * diw3y_dq[k] - direction[1] * t215)
-            + 0.036_631_873_645_480_16 * t522[k] - 0.325_720_326_324_189_8 * t563[k];
-        let t566 = dtau4_dq[k] + 0.4 * t561 + w3z * diw3x_dq[k] - direction[1] * t216
-            - (iw3z * dw3x_dq[k] - direction[1] * t217)
-            + 0.036_631_873_645_480_16 * ddw4z_dq[k] + 0.325_720_326_324_189_8 * t562[k];
-        dtau3_dq[k] = c4 * t558 - direction[3] * t507 - (direction[3] * t508 + s4 * t559)
-            + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + direction[1] * t564;
-        dtau2_dq[k] = s3 * t565 + c3 * t566 + direction[2] * t513;
+                * (c5 * t566 - s5 * t567 + direction[4] * t570
+                    + 0.407_150_407_905_237_15 * dac4y_dq[k]) + direction[3] * t506;
+        let t580 = s4 * t573 + c4 * t574 + direction[3] * t508 - 0.4 * t572
+            + iw3z * dw3y_dq[k] - w3z * diw3y_dq[k] + direction[1] * t217
+            + 0.036_631_873_645_480_16 * t524[k] - 0.325_720_326_324_189_8 * t578[k];
+        let t581 = dtau4_dq[k] + 0.4 * t575 + w3z * diw3x_dq[k] - iw3z * dw3x_dq[k]
+            + direction[1] * t218 + 0.036_631_873_645_480_16 * ddw4z_dq[k]
+            + 0.325_720_326_324_189_8 * t577[k];
+        dtau3_dq[k] = c4 * t573 - s4 * t574 + direction[3] * t576 + iw3y * dw3x_dq[k]
+            + w3x * diw3y_dq[k] - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
+            + direction[1] * t579;
+        dtau2_dq[k] = s3 * t580 + c3 * t581 + direction[2] * t516;
         dtau1_dq[k] = 0.1
-            * (s3 * (t561 + 1.714_052_951_798_591_2 * t562[k])
-                + c3 * (t557 + 1.714_052_951_798_591_2 * t563[k]) + direction[2] * t567)
-            - (s2 * (dtau3_dq[k] + direction[1] * t516)
+            * (s3 * (t575 + 1.714_052_951_798_591_2 * t577[k])
+                + c3 * (t572 + 1.714_052_951_798_591_2 * t578[k]) + direction[2] * t515)
+            - (s2 * (dtau3_dq[k] + direction[1] * t517)
                 + c2
-                    * (c3 * t565 - direction[2] * t514
-                        - (direction[2] * t515 + s3 * t566) + direction[1] * t568)
-                + direction[1] * t569);
+                    * (c3 * t580 - s3 * t581 + direction[2] * t582 + direction[1] * t583)
+                + direction[1] * t518);
     }
-    let t570 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t571 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t570;
-    let t572 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t570 - l43 * t571;
-    let t573 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t570 - l53 * t571 - l54 * t572;
-    let t574 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t570 - l63 * t571 - l64 * t572
-        - l65 * t573;
+    let t584 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t585 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t584;
+    let t586 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t584 - l43 * t585;
+    let t587 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t584 - l53 * t585 - l54 * t586;
+    let t588 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t584 - l63 * t585 - l64 * t586
+        - l65 * t587;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t570 - l73 * t571 - l74 * t572
-            - l75 * t573 - l76 * t574);
-    let dqdd6_dq2 = inv_d6 * t574 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t573 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t572 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t571 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t584 - l73 * t585 - l74 * t586
+            - l75 * t587 - l76 * t588);
+    let dqdd6_dq2 = inv_d6 * t588 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t587 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t586 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t585 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t570 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t584 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t575 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t576 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t575;
-    let t577 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t575 - l43 * t576;
-    let t578 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t575 - l53 * t576 - l54 * t577;
-    let t579 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t575 - l63 * t576 - l64 * t577
-        - l65 * t578;
+    let t589 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t590 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t589;
+    let t591 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t589 - l43 * t590;
+    let t592 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t589 - l53 * t590 - l54 * t591;
+    let t593 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t589 - l63 * t590 - l64 * t591
+        - l65 * t592;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t575 - l73 * t576 - l74 * t577
-            - l75 * t578 - l76 * t579);
-    let dqdd6_dq3 = inv_d6 * t579 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t578 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t577 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t576 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t589 - l73 * t590 - l74 * t591
+            - l75 * t592 - l76 * t593);
+    let dqdd6_dq3 = inv_d6 * t593 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t592 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t591 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t590 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t575 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t589 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t580 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t581 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t580;
-    let t582 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t580 - l43 * t581;
-    let t583 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t580 - l53 * t581 - l54 * t582;
-    let t584 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t580 - l63 * t581 - l64 * t582
-        - l65 * t583;
+    let t594 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t595 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t594;
+    let t596 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t594 - l43 * t595;
+    let t597 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t594 - l53 * t595 - l54 * t596;
+    let t598 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t594 - l63 * t595 - l64 * t596
+        - l65 * t597;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t580 - l73 * t581 - l74 * t582
-            - l75 * t583 - l76 * t584);
-    let dqdd6_dq4 = inv_d6 * t584 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t583 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t582 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t581 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t594 - l73 * t595 - l74 * t596
+            - l75 * t597 - l76 * t598);
+    let dqdd6_dq4 = inv_d6 * t598 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t597 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t596 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t595 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t580 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t594 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t585 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t586 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t585;
-    let t587 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t585 - l43 * t586;
-    let t588 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t585 - l53 * t586 - l54 * t587;
-    let t589 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t585 - l63 * t586 - l64 * t587
-        - l65 * t588;
+    let t599 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t600 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t599;
+    let t601 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t599 - l43 * t600;
+    let t602 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t599 - l53 * t600 - l54 * t601;
+    let t603 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t599 - l63 * t600 - l64 * t601
+        - l65 * t602;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t585 - l73 * t586 - l74 * t587
-            - l75 * t588 - l76 * t589);
-    let dqdd6_dq5 = inv_d6 * t589 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t588 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t587 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t586 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t599 - l73 * t600 - l74 * t601
+            - l75 * t602 - l76 * t603);
+    let dqdd6_dq5 = inv_d6 * t603 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t602 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t601 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t600 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t585 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t599 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t590 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t591 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t590;
-    let t592 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t590 - l43 * t591;
-    let t593 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t590 - l53 * t591 - l54 * t592;
-    let t594 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t590 - l63 * t591 - l64 * t592
-        - l65 * t593;
+    let t604 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t605 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t604;
+    let t606 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t604 - l43 * t605;
+    let t607 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t604 - l53 * t605 - l54 * t606;
+    let t608 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t604 - l63 * t605 - l64 * t606
+        - l65 * t607;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t590 - l73 * t591 - l74 * t592
-            - l75 * t593 - l76 * t594);
-    let dqdd6_dq6 = inv_d6 * t594 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t593 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t592 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t591 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t604 - l73 * t605 - l74 * t606
+            - l75 * t607 - l76 * t608);
+    let dqdd6_dq6 = inv_d6 * t608 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t607 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t606 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t605 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t590 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t604 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t595 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t596 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t595;
-    let t597 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t595 - l43 * t596;
-    let t598 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t595 - l53 * t596 - l54 * t597;
-    let t599 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t595 - l63 * t596 - l64 * t597
-        - l65 * t598;
+    let t609 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t610 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t609;
+    let t611 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t609 - l43 * t610;
+    let t612 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t609 - l53 * t610 - l54 * t611;
+    let t613 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t609 - l63 * t610 - l64 * t611
+        - l65 * t612;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t595 - l73 * t596 - l74 * t597
-            - l75 * t598 - l76 * t599);
-    let dqdd6_dq7 = inv_d6 * t599 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t598 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t597 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t596 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t609 - l73 * t610 - l74 * t611
+            - l75 * t612 - l76 * t613);
+    let dqdd6_dq7 = inv_d6 * t613 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t612 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t611 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t610 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t595 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t609 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;

@@ -673,7 +673,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (53 mul, 35 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 71 mul, 52 add, 0 div, 2 trig; the unrolled Newton–Euler would take 85 mul, 51 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (53 mul, 35 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 70 mul, 51 add, 0 div, 2 trig; the unrolled Newton–Euler would take 85 mul, 51 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -902,7 +902,7 @@ pub fn forward_dynamics_batch(
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (149 mul, 96 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 167 mul, 113 add, 3 div, 2 trig; the unrolled Newton–Euler would take 181 mul, 112 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (149 mul, 96 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 166 mul, 112 add, 3 div, 2 trig; the unrolled Newton–Euler would take 181 mul, 112 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

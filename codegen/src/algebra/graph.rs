@@ -367,10 +367,11 @@ impl Graph {
     }
 
     pub fn add(&mut self, terms: &[Id]) -> Id {
+        let terms = self.seeds_lifted(terms);
         // Like terms combine: `0.3 t + 0.03 t` is `0.33 t`.
         let mut like: BTreeMap<Id, (f64, f64)> = BTreeMap::new(); // base → (sum, largest part)
         let mut constant = 0.0;
-        for &t in terms {
+        for &t in &terms {
             match self.as_constant(t) {
                 Some(c) => constant += c,
                 None => {
@@ -515,6 +516,48 @@ impl Graph {
             }
             _ => None,
         }
+    }
+
+    /// `terms` with a sum among them of two terms, one seeded ([`Graph::seed`]), taken apart
+    /// where the seeded one meets another term of `terms` along its direction, so that the two
+    /// share one product by it: the derivative of `c7 · f7x − s7 · f7y` is
+    /// `c7 · df7x − s7 · df7y − (c7 · f7y + s7 · f7x) · d₆`, not
+    /// `c7 · df7x − (s7 · f7x) · d₆ − (s7 · df7y + (c7 · f7y) · d₆)`. A longer sum stays whole:
+    /// taking it apart would compute the rest of it a second time where it is also used whole.
+    fn seeds_lifted(&mut self, terms: &[Id]) -> Vec<Id> {
+        if terms.iter().all(|&t| self.direction_range(t).is_none()) {
+            return terms.to_vec();
+        }
+        let direction_of = |g: &Graph, x: Id| {
+            g.seed(g.scaled(x).1).filter(|(rest, _)| !rest.is_empty()).map(|(_, direction)| direction)
+        };
+        let pair = |g: &Graph, t: Id| match g.node(g.scaled(t).1) {
+            Node::Add(inner) if inner.len() == 2 => {
+                let seeded: Vec<usize> = (0..2).filter(|&i| direction_of(g, inner[i]).is_some()).collect();
+                let [i] = seeded[..] else { return None };
+                Some((inner[i], inner[1 - i]))
+            }
+            _ => None,
+        };
+        let mut along: BTreeMap<Id, usize> = BTreeMap::new();
+        for &t in terms {
+            let seeded = pair(self, t).map_or(t, |(seeded, _)| seeded);
+            if let Some(direction) = direction_of(self, seeded) {
+                *along.entry(direction).or_default() += 1;
+            }
+        }
+        let mut lifted = Vec::with_capacity(terms.len());
+        for &t in terms {
+            match pair(self, t) {
+                Some((seeded, rest)) if direction_of(self, seeded).is_some_and(|d| along[&d] > 1) => {
+                    let k = self.constant(self.scaled(t).0);
+                    lifted.push(self.mul(&[k, rest]));
+                    lifted.push(self.mul(&[k, seeded]));
+                }
+                _ => lifted.push(t),
+            }
+        }
+        lifted
     }
 
     /// A product of values outside the loops and one seed ([`Graph::seed`]), as the product of
@@ -927,6 +970,30 @@ mod tests {
         let expected = -(x[0] * q[1].sin() + x[1] * q[1].cos());
         assert_eq!(got[0], 0.0);
         approx::assert_relative_eq!(got[1], expected, max_relative = 1e-15);
+    }
+
+    #[test]
+    fn a_seeded_term_leaves_its_pair_to_meet_the_others_along_its_direction() {
+        // y = f cos q₁ − h sin q₁ with f = q₀ q₂ and h = q₀ + q₂, a rotation's row of values
+        // that move along other directions: each product's derivative is a sum of two terms,
+        // one along d₁ (`−f sin q₁ d₁`, `h cos q₁ d₁`), and the two meet in one product by d₁.
+        let mut g = Graph::new();
+        let (c1, s1) = g.harmonic(&[0, 1, 0]);
+        let (q0, q2) = (g.input(Arg::Q, 0), g.input(Arg::Q, 2));
+        let (f, h) = (g.mul(&[q0, q2]), g.add(&[q0, q2]));
+        let (first, second) = (g.mul(&[f, c1]), g.mul(&[h, s1]));
+        let y = g.sub(first, second);
+        let dy = g.directional(&[y], Arg::Q)[0];
+        let d1 = g.input(Arg::Direction, 1);
+        let by_d1 = g.reachable(&[dy]).into_iter().filter(|&id| matches!(g.node(id), Node::Mul(f) if f.contains(&d1)));
+        assert_eq!(by_d1.count(), 1);
+        let q: [f64; 3] = [0.7, -0.3, 1.2];
+        let (c, s) = (q[1].cos(), q[1].sin());
+        let expected = [q[2] * c - s, -(q[0] * q[2] * s + (q[0] + q[2]) * c), q[0] * c - s];
+        for (k, expected) in expected.into_iter().enumerate() {
+            let entry = g.at(dy, k);
+            approx::assert_relative_eq!(g.eval(&[entry], |_, i| q[i])[0], expected, max_relative = 1e-15);
+        }
     }
 
     #[test]
