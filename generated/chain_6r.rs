@@ -766,14 +766,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Steps:
-/// 1. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
-/// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
-///
-/// Computed in the unrolled recursion (443 mul, 378 add, 0 div, 5 trig; the Lagrange closed form would take 242 mul, 662 add, 0 div, 5 trig).
+/// Computed in the Lagrange closed form (242 mul, 662 add, 0 div, 5 trig; the unrolled recursion would take 545 mul, 378 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -790,397 +783,229 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         q[4],
         q[5],
     ]);
-    let t1 = 0.939_692_620_785_908_4 * s2;
-    let t2 = 0.342_020_143_325_668_7 * c2;
-    let t3 = 0.939_692_620_785_908_4 * c2 + 0.342_020_143_325_668_7 * s2;
-    let t4 = t1 - t2;
-    let t5 = 0.866_025_403_784_438_7 * s4;
-    let t6 = 0.499_999_999_999_999_94 * c4;
-    let t7 = 0.866_025_403_784_438_7 * c4 - 0.499_999_999_999_999_94 * s4;
-    let t8 = t5 + t6;
-    let t9 = 0.965_925_826_289_068_3 * s5;
-    let t10 = 0.258_819_045_102_520_74 * c5;
-    let t11 = 0.965_925_826_289_068_3 * c5 + 0.258_819_045_102_520_74 * s5;
-    let t12 = t9 - t10;
-    let t13 = 0.996_194_698_091_745_5 * s6;
-    let t14 = 0.087_155_742_747_658_17 * c6;
-    let hr6x = 0.034_824_000_000_000_01
-        * (0.996_194_698_091_745_5 * c6 - 0.087_155_742_747_658_17 * s6);
-    let t15 = 0.034_824_000_000_000_01 * (t13 + t14);
-    let hc5x = hr6x + 0.096_576;
-    let t16 = t11 * hc5x;
-    let t17 = t12 * t15;
-    let hr5x = t16 + t17;
-    let t18 = t12 * hc5x;
-    let t19 = t11 * t15;
-    let hr5y = t18 - t19;
-    let hc4x = hr5x + 0.2082;
-    let t20 = t7 * hc4x;
-    let t21 = t8 * hr5y;
-    let hr4x = t20 - t21;
-    let t22 = t7 * hr5y;
-    let hr4y = -t8 * hc4x - t22;
-    let hc3x = hr4x + 0.428_800_000_000_000_07;
-    let t23 = c3 * hc3x;
-    let t24 = s3 * hr4y;
-    let hr3x = t23 - t24;
-    let t25 = s3 * hc3x;
-    let t26 = c3 * hr4y;
-    let hr3y = t25 + t26;
-    let hc2x = hr3x + 0.779;
-    let f3at2x = -t25 - t26;
-    let t27 = t3 * f3at2x;
-    let f3at1x = t27 - t4 * hr3x;
-    let f4at3y = t21 - t20;
-    let f4at2x = t26 - s3 * f4at3y;
-    let t28 = c3 * f4at3y;
-    let f4at2y = t24 + t28;
-    let t29 = t3 * f4at2x;
-    let f5at4x = t19 - t18;
-    let t30 = t7 * f5at4x;
-    let f5at3x = t30 - t8 * hr5x;
-    let t31 = -t7 * hr5x;
-    let f5at3y = t31 - t8 * f5at4x;
-    let f5at2x = c3 * f5at3x - s3 * f5at3y;
-    let t32 = s3 * f5at3x;
-    let t33 = c3 * f5at3y;
-    let f5at2y = t32 + t33;
-    let t34 = t3 * f5at2x;
-    let t35 = t12 * hr6x;
-    let f6at4x = t35 - t19;
-    let t36 = t11 * hr6x;
-    let f6at4y = -t17 - t36;
-    let t37 = t7 * f6at4x;
-    let f6at3x = t37 - t8 * f6at4y;
-    let t38 = -t7 * f6at4y;
-    let f6at3y = t38 - t8 * f6at4x;
-    let f6at2x = c3 * f6at3x - s3 * f6at3y;
-    let t39 = s3 * f6at3x;
-    let t40 = c3 * f6at3y;
-    let f6at2y = t39 + t40;
-    let t41 = t3 * f6at2x;
-    let t42 = t2 - t1;
-    let dhr2x_dq2 = hc2x * t42 - t3 * hr3y;
-    let dm11_dq2 = 0.6 * dhr2x_dq2;
-    let df3at1y_dq2 = t27 + hr3x * t42;
-    let dm13_dq2 = 0.3 * df3at1y_dq2;
-    let df4at1y_dq2 = t29 + f4at2y * t42;
-    let dm14_dq2 = 0.3 * df4at1y_dq2;
-    let df5at1y_dq2 = t34 + f5at2y * t42;
-    let dm15_dq2 = 0.3 * df5at1y_dq2;
-    let df6at1y_dq2 = t41 + f6at2y * t42;
-    let dm16_dq2 = 0.3 * df6at1y_dq2;
-    let dm22_dq3 = 0.5 * f3at2x;
-    let dm11_dq3 = dm22_dq3 + 0.6 * f3at1x;
-    let dm12_dq3 = dm22_dq3 + 0.3 * f3at1x;
-    let df3at2x_dq3 = t24 - t23;
-    let dm23_dq3 = 0.25 * f3at2x;
-    let df3at1y_dq3 = t27 + t4 * df3at2x_dq3;
-    let dm13_dq3 = dm23_dq3 + 0.3 * df3at1y_dq3;
-    let df4at2x_dq3 = -t24 - t28;
-    let dm24_dq3 = 0.25 * f4at2x;
-    let df4at1y_dq3 = t29 + t4 * df4at2x_dq3;
-    let dm14_dq3 = dm24_dq3 + 0.3 * df4at1y_dq3;
-    let df5at2x_dq3 = -t32 - t33;
-    let dm25_dq3 = 0.25 * f5at2x;
-    let df5at1y_dq3 = t34 + t4 * df5at2x_dq3;
-    let dm15_dq3 = dm25_dq3 + 0.3 * df5at1y_dq3;
-    let df6at2x_dq3 = -t39 - t40;
-    let dm26_dq3 = 0.25 * f6at2x;
-    let df6at1y_dq3 = t41 + t4 * df6at2x_dq3;
-    let dm16_dq3 = dm26_dq3 + 0.3 * df6at1y_dq3;
-    let t43 = -t5 - t6;
-    let t44 = hc4x * t43;
-    let dhr4x_dq4 = t44 - t22;
-    let dhr4y_dq4 = -t20 - hr5y * t43;
-    let dm33_dq4 = 0.4 * dhr4x_dq4;
-    let t45 = s3 * dhr4y_dq4;
-    let dhr3x_dq4 = c3 * dhr4x_dq4 - t45;
-    let t46 = s3 * dhr4x_dq4;
-    let t47 = c3 * dhr4y_dq4;
-    let dhr3y_dq4 = t46 + t47;
-    let dm22_dq4 = dm33_dq4 + 0.5 * dhr3x_dq4;
-    let t48 = t3 * dhr3x_dq4;
-    let dhr2x_dq4 = t48 - t4 * dhr3y_dq4;
-    let dm11_dq4 = dm22_dq4 + 0.6 * dhr2x_dq4;
-    let dm12_dq4 = dm22_dq4 + 0.3 * dhr2x_dq4;
-    let df3at2x_dq4 = -t46 - t47;
-    let dm23_dq4 = dm33_dq4 + 0.25 * dhr3x_dq4;
-    let df3at1y_dq4 = t48 + t4 * df3at2x_dq4;
-    let dm13_dq4 = dm23_dq4 + 0.3 * df3at1y_dq4;
-    let df4at3y_dq4 = t22 - t44;
-    let dm34_dq4 = 0.2 * df4at3y_dq4;
-    let df4at2x_dq4 = t47 - s3 * df4at3y_dq4;
-    let df4at2y_dq4 = t45 + c3 * df4at3y_dq4;
-    let dm24_dq4 = dm34_dq4 + 0.25 * df4at2y_dq4;
-    let df4at1y_dq4 = t4 * df4at2x_dq4 + t3 * df4at2y_dq4;
-    let dm14_dq4 = dm24_dq4 + 0.3 * df4at1y_dq4;
-    let df5at3x_dq4 = t31 + f5at4x * t43;
-    let df5at3y_dq4 = -t30 - hr5x * t43;
-    let dm35_dq4 = 0.2 * df5at3y_dq4;
-    let df5at2x_dq4 = c3 * df5at3x_dq4 - s3 * df5at3y_dq4;
-    let df5at2y_dq4 = s3 * df5at3x_dq4 + c3 * df5at3y_dq4;
-    let dm25_dq4 = dm35_dq4 + 0.25 * df5at2y_dq4;
-    let df5at1y_dq4 = t4 * df5at2x_dq4 + t3 * df5at2y_dq4;
-    let dm15_dq4 = dm25_dq4 + 0.3 * df5at1y_dq4;
-    let df6at3x_dq4 = t38 + f6at4x * t43;
-    let df6at3y_dq4 = -t37 - f6at4y * t43;
-    let dm36_dq4 = 0.2 * df6at3y_dq4;
-    let df6at2x_dq4 = c3 * df6at3x_dq4 - s3 * df6at3y_dq4;
-    let df6at2y_dq4 = s3 * df6at3x_dq4 + c3 * df6at3y_dq4;
-    let dm26_dq4 = dm36_dq4 + 0.25 * df6at2y_dq4;
-    let df6at1y_dq4 = t4 * df6at2x_dq4 + t3 * df6at2y_dq4;
-    let dm16_dq4 = dm26_dq4 + 0.3 * df6at1y_dq4;
-    let t49 = t10 - t9;
-    let dhr5x_dq5 = t19 + hc5x * t49;
-    let t50 = t15 * t49;
-    let dhr5y_dq5 = t16 - t50;
-    let dm44_dq5 = 0.3 * dhr5x_dq5;
-    let t51 = t7 * dhr5x_dq5;
-    let t52 = t8 * dhr5y_dq5;
-    let dhr4x_dq5 = t51 - t52;
-    let t53 = -t8 * dhr5x_dq5;
-    let dhr4y_dq5 = t53 - t7 * dhr5y_dq5;
-    let dm33_dq5 = dm44_dq5 + 0.4 * dhr4x_dq5;
-    let t54 = s3 * dhr4y_dq5;
-    let dhr3x_dq5 = c3 * dhr4x_dq5 - t54;
-    let t55 = s3 * dhr4x_dq5;
-    let t56 = c3 * dhr4y_dq5;
-    let dhr3y_dq5 = t55 + t56;
-    let dm22_dq5 = dm33_dq5 + 0.5 * dhr3x_dq5;
-    let t57 = t3 * dhr3x_dq5;
-    let dhr2x_dq5 = t57 - t4 * dhr3y_dq5;
-    let dm11_dq5 = dm22_dq5 + 0.6 * dhr2x_dq5;
-    let dm12_dq5 = dm22_dq5 + 0.3 * dhr2x_dq5;
-    let df3at2x_dq5 = -t55 - t56;
-    let dm23_dq5 = dm33_dq5 + 0.25 * dhr3x_dq5;
-    let df3at1y_dq5 = t57 + t4 * df3at2x_dq5;
-    let dm13_dq5 = dm23_dq5 + 0.3 * df3at1y_dq5;
-    let df4at3y_dq5 = t52 - t51;
-    let dm34_dq5 = 0.2 * df4at3y_dq5 - dm44_dq5;
-    let df4at2x_dq5 = t56 - s3 * df4at3y_dq5;
-    let df4at2y_dq5 = t54 + c3 * df4at3y_dq5;
-    let dm24_dq5 = dm34_dq5 + 0.25 * df4at2y_dq5;
-    let df4at1y_dq5 = t4 * df4at2x_dq5 + t3 * df4at2y_dq5;
-    let dm14_dq5 = dm24_dq5 + 0.3 * df4at1y_dq5;
-    let df5at4x_dq5 = t50 - t16;
-    let dm45_dq5 = 0.15 * dhr5x_dq5;
-    let df5at3x_dq5 = t53 + t7 * df5at4x_dq5;
-    let df5at3y_dq5 = -t51 - t8 * df5at4x_dq5;
-    let dm35_dq5 = 0.2 * df5at3y_dq5 - dm45_dq5;
-    let df5at2x_dq5 = c3 * df5at3x_dq5 - s3 * df5at3y_dq5;
-    let df5at2y_dq5 = s3 * df5at3x_dq5 + c3 * df5at3y_dq5;
-    let dm25_dq5 = dm35_dq5 + 0.25 * df5at2y_dq5;
-    let df5at1y_dq5 = t4 * df5at2x_dq5 + t3 * df5at2y_dq5;
-    let dm15_dq5 = dm25_dq5 + 0.3 * df5at1y_dq5;
-    let df6at4x_dq5 = t36 - t50;
-    let df6at4y_dq5 = -t19 - hr6x * t49;
-    let dm46_dq5 = 0.15 * df6at4y_dq5;
-    let df6at3x_dq5 = t7 * df6at4x_dq5 - t8 * df6at4y_dq5;
-    let df6at3y_dq5 = -t8 * df6at4x_dq5 - t7 * df6at4y_dq5;
-    let dm36_dq5 = 0.2 * df6at3y_dq5 - dm46_dq5;
-    let df6at2x_dq5 = c3 * df6at3x_dq5 - s3 * df6at3y_dq5;
-    let df6at2y_dq5 = s3 * df6at3x_dq5 + c3 * df6at3y_dq5;
-    let dm26_dq5 = dm36_dq5 + 0.25 * df6at2y_dq5;
-    let df6at1y_dq5 = t4 * df6at2x_dq5 + t3 * df6at2y_dq5;
-    let dm16_dq5 = dm26_dq5 + 0.3 * df6at1y_dq5;
-    let t58 = -t13 - t14;
-    let dhr6x_dq6 = 0.034_824_000_000_000_01 * t58;
-    let dm55_dq6 = 0.008_357_760_000_000_002 * t58;
-    let t59 = t11 * dhr6x_dq6;
-    let dhr5x_dq6 = t35 + t59;
-    let t60 = t12 * dhr6x_dq6;
-    let dhr5y_dq6 = t60 - t36;
-    let dm44_dq6 = dm55_dq6 + 0.3 * dhr5x_dq6;
-    let t61 = t7 * dhr5x_dq6;
-    let t62 = t8 * dhr5y_dq6;
-    let dhr4x_dq6 = t61 - t62;
-    let t63 = -t8 * dhr5x_dq6;
-    let t64 = t7 * dhr5y_dq6;
-    let dhr4y_dq6 = t63 - t64;
-    let dm33_dq6 = dm44_dq6 + 0.4 * dhr4x_dq6;
-    let t65 = s3 * dhr4y_dq6;
-    let dhr3x_dq6 = c3 * dhr4x_dq6 - t65;
-    let t66 = s3 * dhr4x_dq6;
-    let t67 = c3 * dhr4y_dq6;
-    let dhr3y_dq6 = t66 + t67;
-    let dm22_dq6 = dm33_dq6 + 0.5 * dhr3x_dq6;
-    let t68 = t3 * dhr3x_dq6;
-    let dhr2x_dq6 = t68 - t4 * dhr3y_dq6;
-    let dm11_dq6 = dm22_dq6 + 0.6 * dhr2x_dq6;
-    let dm12_dq6 = dm22_dq6 + 0.3 * dhr2x_dq6;
-    let df3at2x_dq6 = -t66 - t67;
-    let dm23_dq6 = dm33_dq6 + 0.25 * dhr3x_dq6;
-    let df3at1y_dq6 = t68 + t4 * df3at2x_dq6;
-    let dm13_dq6 = dm23_dq6 + 0.3 * df3at1y_dq6;
-    let df4at3y_dq6 = t62 - t61;
-    let dm34_dq6 = 0.2 * df4at3y_dq6 - dm44_dq6;
-    let df4at2x_dq6 = t67 - s3 * df4at3y_dq6;
-    let df4at2y_dq6 = t65 + c3 * df4at3y_dq6;
-    let dm24_dq6 = dm34_dq6 + 0.25 * df4at2y_dq6;
-    let df4at1y_dq6 = t4 * df4at2x_dq6 + t3 * df4at2y_dq6;
-    let dm14_dq6 = dm24_dq6 + 0.3 * df4at1y_dq6;
-    let df5at4x_dq6 = t36 - t60;
-    let dm45_dq6 = dm55_dq6 + 0.15 * dhr5x_dq6;
-    let df5at3x_dq6 = t63 + t7 * df5at4x_dq6;
-    let df5at3y_dq6 = -t61 - t8 * df5at4x_dq6;
-    let dm35_dq6 = 0.2 * df5at3y_dq6 - dm45_dq6;
-    let df5at2x_dq6 = c3 * df5at3x_dq6 - s3 * df5at3y_dq6;
-    let df5at2y_dq6 = s3 * df5at3x_dq6 + c3 * df5at3y_dq6;
-    let dm25_dq6 = dm35_dq6 + 0.25 * df5at2y_dq6;
-    let df5at1y_dq6 = t4 * df5at2x_dq6 + t3 * df5at2y_dq6;
-    let dm15_dq6 = dm25_dq6 + 0.3 * df5at1y_dq6;
-    let dm56_dq6 = -0.004_178_880_000_000_001 * t58;
-    let df6at4y_dq6 = -t35 - t59;
-    let dm46_dq6 = dm56_dq6 + 0.15 * df6at4y_dq6;
-    let df6at3x_dq6 = t64 - t8 * df6at4y_dq6;
-    let df6at3y_dq6 = -t62 - t7 * df6at4y_dq6;
-    let dm36_dq6 = 0.2 * df6at3y_dq6 - dm46_dq6;
-    let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
-    let df6at2y_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
-    let dm26_dq6 = dm36_dq6 + 0.25 * df6at2y_dq6;
-    let df6at1y_dq6 = t4 * df6at2x_dq6 + t3 * df6at2y_dq6;
-    let dm16_dq6 = dm26_dq6 + 0.3 * df6at1y_dq6;
-    let t69 = qd[1] * dm11_dq2;
-    let cm11 = 0.5
-        * (t69 + qd[2] * dm11_dq3 + qd[3] * dm11_dq4 + qd[4] * dm11_dq5
-            + qd[5] * dm11_dq6);
-    let t70 = dm13_dq2 + dm12_dq3;
-    let t71 = dm14_dq2 + dm12_dq4;
-    let t72 = dm15_dq2 + dm12_dq5;
-    let t73 = dm16_dq2 + dm12_dq6;
-    let t74 = qd[0] * dm11_dq2;
-    let cm12 = 0.5 * (t69 + t74 + qd[2] * t70 + qd[3] * t71 + qd[4] * t72 + qd[5] * t73);
-    let t75 = dm14_dq3 + dm13_dq4;
-    let t76 = dm15_dq3 + dm13_dq5;
-    let t77 = dm16_dq3 + dm13_dq6;
-    let t78 = qd[0] * dm11_dq3;
-    let cm13 = 0.5
-        * (t78 + qd[1] * t70 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t75 + qd[4] * t76
-            + qd[5] * t77);
-    let t79 = dm15_dq4 + dm14_dq5;
-    let t80 = dm16_dq4 + dm14_dq6;
-    let t81 = qd[0] * dm11_dq4;
-    let cm14 = 0.5
-        * (t81 + qd[1] * t71 + qd[2] * t75 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t79
-            + qd[5] * t80);
-    let t82 = dm16_dq5 + dm15_dq6;
-    let t83 = qd[0] * dm11_dq5;
-    let cm15 = 0.5
-        * (t83 + qd[1] * t72 + qd[2] * t76 + qd[3] * t79 + qd[4] * 2.0 * dm15_dq5
-            + qd[5] * t82);
-    let t84 = qd[0] * dm11_dq6;
-    let cm16 = 0.5
-        * (t84 + qd[1] * t73 + qd[2] * t77 + qd[3] * t80 + qd[4] * t82
-            + qd[5] * 2.0 * dm16_dq6);
-    let t85 = dm12_dq3 - dm13_dq2;
-    let t86 = dm12_dq4 - dm14_dq2;
-    let t87 = dm12_dq5 - dm15_dq2;
-    let t88 = dm12_dq6 - dm16_dq2;
-    let cm21 = 0.5 * (qd[2] * t85 - t74 + qd[3] * t86 + qd[4] * t87 + qd[5] * t88);
-    let t89 = qd[2] * dm22_dq3;
-    let cm22 = 0.5 * (t89 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5 + qd[5] * dm22_dq6);
-    let t90 = dm24_dq3 + dm23_dq4;
-    let t91 = dm25_dq3 + dm23_dq5;
-    let t92 = dm26_dq3 + dm23_dq6;
-    let t93 = qd[1] * dm22_dq3;
-    let cm23 = 0.5 * (t89 + qd[0] * t85 + t93 + qd[3] * t90 + qd[4] * t91 + qd[5] * t92);
-    let t94 = dm25_dq4 + dm24_dq5;
-    let t95 = dm26_dq4 + dm24_dq6;
-    let t96 = qd[1] * dm22_dq4;
-    let cm24 = 0.5
-        * (qd[0] * t86 + t96 + qd[2] * t90 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t94
-            + qd[5] * t95);
-    let t97 = dm26_dq5 + dm25_dq6;
-    let t98 = qd[1] * dm22_dq5;
-    let cm25 = 0.5
-        * (qd[0] * t87 + t98 + qd[2] * t91 + qd[3] * t94 + qd[4] * 2.0 * dm25_dq5
-            + qd[5] * t97);
-    let t99 = qd[1] * dm22_dq6;
-    let cm26 = 0.5
-        * (qd[0] * t88 + t99 + qd[2] * t92 + qd[3] * t95 + qd[4] * t97
-            + qd[5] * 2.0 * dm26_dq6);
-    let t100 = dm13_dq2 - dm12_dq3;
-    let t101 = dm13_dq4 - dm14_dq3;
-    let t102 = dm13_dq5 - dm15_dq3;
-    let t103 = dm13_dq6 - dm16_dq3;
-    let cm31 = 0.5 * (qd[1] * t100 - t78 + qd[3] * t101 + qd[4] * t102 + qd[5] * t103);
-    let t104 = dm23_dq4 - dm24_dq3;
-    let t105 = dm23_dq5 - dm25_dq3;
-    let t106 = dm23_dq6 - dm26_dq3;
-    let cm32 = 0.5 * (qd[0] * t100 - t93 + qd[3] * t104 + qd[4] * t105 + qd[5] * t106);
-    let cm33 = 0.5 * (qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6);
-    let t107 = dm35_dq4 + dm34_dq5;
-    let t108 = dm36_dq4 + dm34_dq6;
-    let t109 = qd[2] * dm33_dq4;
-    let cm34 = 0.5
-        * (qd[0] * t101 + qd[1] * t104 + t109 + qd[3] * 0.4 * df4at3y_dq4 + qd[4] * t107
-            + qd[5] * t108);
-    let t110 = dm36_dq5 + dm35_dq6;
-    let t111 = qd[2] * dm33_dq5;
-    let cm35 = 0.5
-        * (qd[0] * t102 + qd[1] * t105 + t111 + qd[3] * t107 + qd[4] * 2.0 * dm35_dq5
-            + qd[5] * t110);
-    let t112 = qd[2] * dm33_dq6;
-    let cm36 = 0.5
-        * (qd[0] * t103 + qd[1] * t106 + t112 + qd[3] * t108 + qd[4] * t110
-            + qd[5] * 2.0 * dm36_dq6);
-    let t113 = dm14_dq2 - dm12_dq4;
-    let t114 = dm14_dq3 - dm13_dq4;
-    let t115 = dm14_dq5 - dm15_dq4;
-    let t116 = dm14_dq6 - dm16_dq4;
-    let cm41 = 0.5 * (qd[1] * t113 - t81 + qd[2] * t114 + qd[4] * t115 + qd[5] * t116);
-    let t117 = dm24_dq3 - dm23_dq4;
-    let t118 = dm24_dq5 - dm25_dq4;
-    let t119 = dm24_dq6 - dm26_dq4;
-    let cm42 = 0.5 * (qd[0] * t113 - t96 + qd[2] * t117 + qd[4] * t118 + qd[5] * t119);
-    let t120 = dm34_dq5 - dm35_dq4;
-    let t121 = dm34_dq6 - dm36_dq4;
-    let cm43 = 0.5 * (qd[0] * t114 + qd[1] * t117 - t109 + qd[4] * t120 + qd[5] * t121);
-    let cm44 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6;
-    let t122 = dm46_dq5 + dm45_dq6;
-    let t123 = qd[3] * dm44_dq5;
-    let cm45 = 0.5
-        * (qd[0] * t115 + qd[1] * t118 + qd[2] * t120 + t123 + qd[4] * dm44_dq5
-            + qd[5] * t122);
-    let t124 = qd[3] * dm44_dq6;
-    let cm46 = 0.5
-        * (qd[0] * t116 + qd[1] * t119 + qd[2] * t121 + t124 + qd[4] * t122
-            + qd[5] * 2.0 * dm46_dq6);
-    let t125 = dm15_dq2 - dm12_dq5;
-    let t126 = dm15_dq3 - dm13_dq5;
-    let t127 = dm15_dq4 - dm14_dq5;
-    let t128 = dm15_dq6 - dm16_dq5;
-    let cm51 = 0.5 * (qd[1] * t125 - t83 + qd[2] * t126 + qd[3] * t127 + qd[5] * t128);
-    let t129 = dm25_dq3 - dm23_dq5;
-    let t130 = dm25_dq4 - dm24_dq5;
-    let t131 = dm25_dq6 - dm26_dq5;
-    let cm52 = 0.5 * (qd[0] * t125 - t98 + qd[2] * t129 + qd[3] * t130 + qd[5] * t131);
-    let t132 = dm35_dq4 - dm34_dq5;
-    let t133 = dm35_dq6 - dm36_dq5;
-    let cm53 = 0.5 * (qd[0] * t126 + qd[1] * t129 - t111 + qd[3] * t132 + qd[5] * t133);
-    let t134 = dm45_dq6 - dm46_dq5;
-    let cm54 = 0.5 * (qd[0] * t127 + qd[1] * t130 + qd[2] * t132 - t123 + qd[5] * t134);
-    let cm55 = 0.5 * qd[5] * dm55_dq6;
-    let t135 = qd[4] * dm55_dq6;
-    let cm56 = 0.5
-        * (qd[0] * t128 + qd[1] * t131 + qd[2] * t133 + qd[3] * t134 + t135
-            - qd[5] * dm55_dq6);
-    let t136 = dm16_dq2 - dm12_dq6;
-    let t137 = dm16_dq3 - dm13_dq6;
-    let t138 = dm16_dq4 - dm14_dq6;
-    let t139 = dm16_dq5 - dm15_dq6;
-    let cm61 = 0.5 * (qd[1] * t136 - t84 + qd[2] * t137 + qd[3] * t138 + qd[4] * t139);
-    let t140 = dm26_dq3 - dm23_dq6;
-    let t141 = dm26_dq4 - dm24_dq6;
-    let t142 = dm26_dq5 - dm25_dq6;
-    let cm62 = 0.5 * (qd[0] * t136 - t99 + qd[2] * t140 + qd[3] * t141 + qd[4] * t142);
-    let t143 = dm36_dq4 - dm34_dq6;
-    let t144 = dm36_dq5 - dm35_dq6;
-    let cm63 = 0.5 * (qd[0] * t137 + qd[1] * t140 - t112 + qd[3] * t143 + qd[4] * t144);
-    let t145 = dm46_dq5 - dm45_dq6;
-    let cm64 = 0.5 * (qd[0] * t138 + qd[1] * t141 + qd[2] * t143 - t124 + qd[4] * t145);
-    let cm65 = 0.5 * (qd[0] * t139 + qd[1] * t142 + qd[2] * t144 + qd[3] * t145 - t135);
+    let t1 = 0.020_819_999_999_999_995 * c4;
+    let c45 = c4 * c5 - s4 * s5;
+    let s45 = s4 * c5 + c4 * s5;
+    let c45m6 = c45 * c6 + s45 * s6;
+    let s45m6 = s45 * c6 - c45 * s6;
+    let t2 = 0.001_209_424_827_814_636_7 * c45m6;
+    let t3 = 0.004_999_141_619_964_209 * c45;
+    let c3m4 = c3 * c4 + s3 * s4;
+    let s3m4 = s3 * c4 - c3 * s4;
+    let c3m4m5 = c3m4 * c5 + s3m4 * s5;
+    let s3m4m5 = s3m4 * c5 - c3m4 * s5;
+    let t4 = 0.006_248_927_024_955_261 * c3m4m5;
+    let c3m4m5p6 = c3m4m5 * c6 - s3m4m5 * s6;
+    let s3m4m5p6 = s3m4m5 * c6 + c3m4m5 * s6;
+    let t5 = 0.001_511_781_034_768_296 * c3m4m5p6;
+    let t6 = 0.026_024_999_999_999_996 * c3m4;
+    let c23 = c2 * c3 - s2 * s3;
+    let s23 = s2 * c3 + c2 * s3;
+    let c23m4 = c23 * c4 + s23 * s4;
+    let s23m4 = s23 * c4 - c23 * s4;
+    let c23m4m5 = c23m4 * c5 + s23m4 * s5;
+    let s23m4m5 = s23m4 * c5 - c23m4 * s5;
+    let t7 = 0.016_618_115_375_111_587 * c23m4m5;
+    let c23m4m5p6 = c23m4m5 * c6 - s23m4m5 * s6;
+    let s23m4m5p6 = s23m4m5 * c6 + c23m4m5 * s6;
+    let t8 = 0.005_223_6 * c23m4m5p6;
+    let t9 = 0.047_847_135_917_211_36 * c23m4;
+    let t10 = 0.036_061_297_813_584_026 * s4;
+    let t11 = 0.006_858_989_038_179_429 * s45m6;
+    let t12 = 0.018_657_050_519_938_614 * s45;
+    let t13 = 0.023_321_313_149_923_268 * s3m4m5;
+    let t14 = 0.008_573_736_297_724_285 * s3m4m5p6;
+    let t15 = 0.045_076_622_266_980_04 * s3m4;
+    let t16 = 0.023_733_128_348_776_1 * s23m4m5;
+    let t17 = 0.009_047_540_598_416_788 * s23m4m5p6;
+    let t18 = 0.040_148_514_101_021_24 * s23m4;
+    let t19 = t13 - t1 - t2 - t3 - t4 - t5 - t6 - t7 - t8 - t9 - t10 - t11 - t12 + t14
+        + t15 + t16 + t17 + t18;
+    let c5m6 = c5 * c6 + s5 * s6;
+    let s5m6 = s5 * c6 - c5 * s6;
+    let t20 = 0.001_786_576_420_675_963 * c5m6;
+    let t21 = 0.003_749_356_214_973_158 * c5;
+    let t22 = 0.004_908_578_373_937_271 * s5m6;
+    let t23 = 0.013_992_787_889_953_959 * s5;
+    let t24 = t13 - t2 - t3 - t4 - t5 - t7 - t8 - t11 - t12 + t14 + t16 + t17 + t20 + t21
+        - t22 - t23;
+    let t25 = 0.043_997_471_237_414_015 * c23;
+    let t26 = 0.107_200_000_000_000_02 * s3;
+    let t27 = 0.120_882_058_737_899_23 * s23;
+    let t28 = t4 + t5 + t6 + t7 + t8 + t9 + t25 - t13 - t14 - t15 - t26 - t16 - t17 - t18
+        - t27;
+    let t29 = 0.079_930_107_495_208_76 * c2;
+    let t30 = 0.219_606_165_477_666_81 * s2;
+    let t31 = t7 + t8 + t9 + t25 - t16 - t17 - t18 - t27 + t29 - t30;
+    let t32 = 0.000_364_213_390_253_333_4 * c6;
+    let t33 = 0.004_162_978_099_961_635 * s6;
+    let t34 = t2 + t5 + t8 + t11 + t22 - t14 - t17 - t32 - t20 - t33;
+    let t35 = qd[5] * t34;
+    let cm11 = qd[3] * t19 + qd[4] * t24 + qd[2] * t28 + qd[1] * t31 + t35;
+    let t36 = 0.023_733_128_348_776_097 * s23m4m5;
+    let t37 = 0.040_148_514_101_021_25 * s23m4;
+    let t38 = t13 - t1 - t2 - t3 - t4 - t5 - t6 - t7 - t8 - t9 - t10 - t11 - t12 + t14
+        + t15 + t17 + t36 + t37;
+    let t39 = t13 - t2 - t3 - t4 - t5 - t7 - t8 - t11 - t12 + t14 + t17 + t20 + t21 - t22
+        - t23 + t36;
+    let t40 = -0.120_882_058_737_899_26 * s23;
+    let t41 = t4 + t5 + t6 + t7 + t8 + t9 + t25 - t13 - t14 - t15 - t26 - t17 - t36 - t37
+        + t40;
+    let cm12 = qd[3] * t38 + qd[4] * t39 + qd[2] * t41 + qd[0] * t31 + t35
+        + qd[1] * (t7 + t8 + t9 + t25 - t17 + t29 - t30 - t36 - t37 + t40);
+    let t42 = 0.006_248_927_024_955_260_6 * c3m4m5;
+    let t43 = 0.045_076_622_266_980_03 * s3m4;
+    let t44 = t13 - t1 - t2 - t3 - t5 - t6 - t7 - t8 - t9 - t10 - t11 - t12 + t14 + t17
+        + t36 + t37 - t42 + t43;
+    let t45 = t13 - t2 - t3 - t5 - t7 - t8 - t11 - t12 + t14 + t17 + t20 + t21 - t22
+        - t23 + t36 - t42;
+    let t46 = -0.107_199_999_999_999_99 * s3;
+    let cm13 = qd[3] * t44 + qd[4] * t45 + qd[0] * t28 + qd[1] * t41 + t35
+        + qd[2]
+            * (t5 + t6 + t7 + t8 + t9 + t25 - t13 - t14 - t17 - t36 - t37 + t40 + t42
+                - t43 + t46);
+    let t47 = t2 + t3 + t5 + t7 + t8 + t11 + t12 + t22 + t23 - t13 - t14 - t17 - t20
+        - t36 + t42 - t21;
+    let t48 = t14 - t2 - t5 - t8 - t11 + t17 + t20 - t22 + t32 + t33;
+    let t49 = qd[4] * t47 + qd[5] * t48;
+    let cm14 = qd[0] * t19 + qd[1] * t38 + qd[2] * t44
+        + qd[3]
+            * (t1 + t2 + t3 + t5 + t6 + t7 + t8 + t9 + t10 + t11 + t12 - t13 - t14 - t17
+                - t36 - t37 + t42 - t43) + t49;
+    let cm15 = qd[0] * t24 + qd[1] * t39 + qd[2] * t45 + t49 + qd[3] * t47;
+    let t50 = -0.004_162_978_099_961_634 * s6;
+    let cm16 = qd[0] * t34 + qd[1] * t34 + qd[2] * t34 + qd[3] * t48 + qd[4] * t48
+        + qd[5] * (t2 + t5 + t8 + t11 + t22 - t14 - t17 - t32 - t20 + t50);
+    let t51 = t13 - t1 - t2 - t3 - t4 - t5 - t6 - t10 - t11 - t12 + t14 + t15;
+    let t52 = qd[3] * t51;
+    let t53 = t13 - t2 - t3 - t4 - t5 - t11 - t12 + t14 + t20 + t21 - t22 - t23;
+    let t54 = qd[4] * t53;
+    let t55 = t2 + t5 + t11 + t22 - t14 - t32 - t20 - t33;
+    let t56 = qd[5] * t55;
+    let t57 = t4 + t5 + t6 - t13 - t14 - t15 - t26;
+    let t58 = t56 + qd[2] * t57;
+    let cm21 = t52 + t54
+        + qd[0] * (t16 - t7 - t8 - t9 + t17 + t18 + t27 + t30 - t29 - t25) + t58;
+    let cm22 = t52 + t54 + t58;
+    let t59 = t13 - t1 - t2 - t3 - t5 - t6 - t10 - t11 - t12 + t14 - t42 + t43;
+    let t60 = t13 - t2 - t3 - t5 - t11 - t12 + t14 + t20 + t21 - t22 - t23 - t42;
+    let cm23 = qd[3] * t59 + qd[4] * t60 + t56 + qd[0] * t57 + qd[1] * t57
+        + qd[2] * (t5 + t6 - t13 - t14 + t42 - t43 + t46);
+    let t61 = t2 + t3 + t5 + t11 + t12 + t22 + t23 - t13 - t14 - t20 + t42 - t21;
+    let t62 = t14 - t2 - t5 - t11 + t20 - t22 + t32 + t33;
+    let t63 = qd[4] * t61 + qd[5] * t62;
+    let cm24 = qd[0] * t51 + qd[1] * t51 + qd[2] * t59
+        + qd[3] * (t1 + t2 + t3 + t5 + t6 + t10 + t11 + t12 - t13 - t14 + t42 - t43)
+        + t63;
+    let cm25 = qd[0] * t53 + qd[1] * t53 + qd[2] * t60 + t63 + qd[3] * t61;
+    let cm26 = qd[0] * t55 + qd[1] * t55 + qd[2] * t55 + qd[3] * t62 + qd[4] * t62
+        + qd[5] * (t2 + t5 + t11 + t22 - t14 - t32 - t20 + t50);
+    let t64 = t20 - t2 - t3 - t11 - t12 + t21 - t22 - t23;
+    let t65 = qd[4] * t64;
+    let t66 = t13 - t4 - t5 - t6 + t14 + t15 + t26;
+    let t67 = -t1 - t2 - t3 - t10 - t11 - t12;
+    let t68 = qd[3] * t67 + qd[5] * (t2 + t11 + t22 - t32 - t20 - t33);
+    let t69 = qd[1] * t66 + t68;
+    let cm31 = qd[0]
+        * (t13 - t4 - t5 - t6 - t7 - t8 - t9 + t14 + t15 + t16 + t17 + t18 + t26 + t27
+            - t25) + t65 + t69;
+    let cm32 = t65 + t69 + qd[0] * t66;
+    let cm33 = t65 + t68;
+    let t70 = t2 + t3 + t11 + t12 + t22 + t23 - t20 - t21;
+    let t71 = qd[4] * t70;
+    let t72 = t1 + t2 + t3 + t10 + t11 + t12;
+    let t73 = t20 - t2 - t11 - t22 + t32 + t33;
+    let t74 = qd[5] * t73;
+    let cm34 = t71 + qd[0] * t67 + qd[1] * t67 + qd[2] * t67 + qd[3] * t72 + t74;
+    let cm35 = qd[0] * t64 + qd[1] * t64 + qd[2] * t64 + qd[3] * t70 + t71 + t74;
+    let t75 = 0.000_364_213_390_253_333_4 * qd[0];
+    let t76 = 0.000_364_213_390_253_333_4 * qd[1];
+    let t77 = 0.000_364_213_390_253_333_4 * qd[2];
+    let t78 = 0.000_364_213_390_253_333_4 * qd[3];
+    let t79 = 0.000_364_213_390_253_333_4 * qd[4];
+    let t80 = 0.000_364_213_390_253_333_4 * qd[5];
+    let t81 = 0.001_786_576_420_675_963 * qd[0];
+    let t82 = 0.001_786_576_420_675_963 * qd[1];
+    let t83 = 0.001_786_576_420_675_963 * qd[2];
+    let t84 = 0.001_786_576_420_675_963 * qd[3];
+    let t85 = 0.001_786_576_420_675_963 * qd[4];
+    let t86 = 0.001_786_576_420_675_963 * qd[5];
+    let t87 = c5m6 * (t84 - t81 - t82 - t83 + t85 - t86);
+    let t88 = 0.004_162_978_099_961_635 * qd[0];
+    let t89 = 0.004_162_978_099_961_635 * qd[1];
+    let t90 = 0.004_162_978_099_961_635 * qd[2];
+    let t91 = 0.004_162_978_099_961_635 * qd[3];
+    let t92 = 0.004_162_978_099_961_635 * qd[4];
+    let t93 = 0.004_162_978_099_961_634 * qd[5];
+    let t94 = 0.004_908_578_373_937_271 * qd[0];
+    let t95 = 0.004_908_578_373_937_271 * qd[1];
+    let t96 = 0.004_908_578_373_937_271 * qd[2];
+    let t97 = 0.004_908_578_373_937_271 * qd[3];
+    let t98 = 0.004_908_578_373_937_271 * qd[4];
+    let t99 = 0.004_908_578_373_937_271 * qd[5];
+    let t100 = s5m6 * (t94 + t95 + t96 - t97 - t98 + t99);
+    let cm36 = c6 * (t78 - t75 - t76 - t77 + t79 - t80) + t87
+        + c45m6
+            * (0.001_209_424_827_814_636_7 * qd[0] + 0.001_209_424_827_814_636_7 * qd[1]
+                + 0.001_209_424_827_814_636_7 * qd[2]
+                - 0.001_209_424_827_814_636_7 * qd[3]
+                - 0.001_209_424_827_814_636_7 * qd[4]
+                + 0.001_209_424_827_814_636_7 * qd[5])
+        + s6 * (t91 - t88 - t89 - t90 + t92 - t93) + t100
+        + s45m6
+            * (0.006_858_989_038_179_429 * qd[0] + 0.006_858_989_038_179_429 * qd[1]
+                + 0.006_858_989_038_179_429 * qd[2] - 0.006_858_989_038_179_429 * qd[3]
+                - 0.006_858_989_038_179_429 * qd[4] + 0.006_858_989_038_179_429 * qd[5]);
+    let t101 = t1 + t2 + t3 + t4 + t5 + t6 + t10 + t11 + t12 - t13 - t14 - t15;
+    let t102 = qd[2] * t72 + qd[4] * (t22 + t23 - t20 - t21)
+        + qd[5] * (t20 - t22 + t32 + t33);
+    let t103 = qd[1] * t101 + t102;
+    let cm41 = qd[0]
+        * (t1 + t2 + t3 + t4 + t5 + t6 + t7 + t8 + t9 + t10 + t11 + t12 - t13 - t14 - t15
+            - t16 - t17 - t18) + t103;
+    let cm42 = t103 + qd[0] * t101;
+    let cm43 = qd[0] * t72 + t102 + qd[1] * t72;
+    let t104 = t20 + t21 - t22 - t23;
+    let t105 = t22 - t32 - t20 - t33;
+    let cm44 = qd[4] * t104 + qd[5] * t105;
+    let t106 = 0.003_749_356_214_973_158 * qd[0];
+    let t107 = 0.003_749_356_214_973_158 * qd[1];
+    let t108 = 0.003_749_356_214_973_158 * qd[2];
+    let t109 = 0.003_749_356_214_973_158 * qd[3];
+    let t110 = 0.013_992_787_889_953_959 * qd[0];
+    let t111 = 0.013_992_787_889_953_959 * qd[1];
+    let t112 = 0.013_992_787_889_953_959 * qd[2];
+    let t113 = 0.013_992_787_889_953_959 * qd[3];
+    let t114 = -t32 - t33;
+    let cm55 = qd[5] * t114;
+    let cm45 = t87 + t100
+        + c5 * (t109 - t106 - t107 - t108 + 0.003_749_356_214_973_158 * qd[4])
+        + s5 * (t110 + t111 + t112 - t113 - 0.013_992_787_889_953_959 * qd[4]) + cm55;
+    let t115 = c6 * (t75 + t76 + t77 + t80 - t78 - t79);
+    let t116 = s6 * (t88 + t89 + t90 + t93 - t91 - t92);
+    let cm46 = t115 + c5m6 * (t81 + t82 + t83 + t86 - t84 - t85) + t116
+        + s5m6 * (t97 + t98 - t94 - t95 - t96 - t99);
+    let t117 = t2 + t3 + t4 + t5 + t11 + t12 + t22 + t23 - t13 - t14 - t20 - t21;
+    let t118 = qd[2] * t70 + qd[3] * t104 + qd[5] * (t32 + t33);
+    let t119 = qd[1] * t117 + t118;
+    let cm51 = qd[0]
+        * (t2 + t3 + t4 + t5 + t7 + t8 + t11 + t12 + t22 + t23 - t13 - t14 - t16 - t17
+            - t20 - t21) + t119;
+    let cm52 = t119 + qd[0] * t117;
+    let cm53 = qd[0] * t70 + t118 + qd[1] * t70;
+    let cm54 = c5m6 * (t81 + t82 + t83 - t84) + c5 * (t106 + t107 + t108 - t109)
+        + s5m6 * (t97 - t94 - t95 - t96) + cm55 + s5 * (t113 - t110 - t111 - t112);
+    let cm56 = t115 + t116;
+    let t120 = qd[2] * t73 + qd[3] * t105 + qd[4] * t114;
+    let t121 = qd[1] * t62 + t120;
+    let cm61 = qd[0] * t48 + t121;
+    let cm62 = t121 + qd[0] * t62;
+    let cm63 = qd[0] * t73 + t120 + qd[1] * t73;
+    let t122 = c6 * (t78 - t75 - t76 - t77 + t79);
+    let t123 = s6 * (t91 - t88 - t89 - t90 + t92);
+    let cm64 = t122 + t123 + c5m6 * (t84 - t81 - t82 - t83)
+        + s5m6 * (t94 + t95 + t96 - t97);
+    let cm65 = t122 + t123;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],

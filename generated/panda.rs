@@ -1266,7 +1266,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1100 mul, 993 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1282 mul, 993 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2009,269 +2009,227 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let cm11 = 0.5
-        * (qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-            + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7);
-    let t283 = dm13_dq2 + dm12_dq3;
-    let t284 = dm14_dq2 + dm12_dq4;
-    let t285 = dm15_dq2 + dm12_dq5;
-    let t286 = dm16_dq2 + dm12_dq6;
-    let t287 = dm17_dq2 + dm12_dq7;
-    let t288 = qd[0] * dir2_33_dq2;
-    let cm12 = 0.5
-        * (t288 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t283 + qd[3] * t284 + qd[4] * t285
-            + qd[5] * t286 + qd[6] * t287);
-    let t289 = dm14_dq3 + dm13_dq4;
-    let t290 = dm15_dq3 + dm13_dq5;
-    let t291 = dm16_dq3 + dm13_dq6;
-    let t292 = dm17_dq3 + dm13_dq7;
-    let t293 = qd[0] * dir2_33_dq3;
-    let cm13 = 0.5
-        * (t293 + qd[1] * t283 - qd[2] * 2.0 * t179 + qd[3] * t289 + qd[4] * t290
-            + qd[5] * t291 + qd[6] * t292);
-    let t294 = dm15_dq4 + dm14_dq5;
-    let t295 = dm16_dq4 + dm14_dq6;
-    let t296 = dm17_dq4 + dm14_dq7;
-    let t297 = qd[0] * dir2_33_dq4;
-    let cm14 = 0.5
-        * (t297 + qd[1] * t284 + qd[2] * t289 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t294
-            + qd[5] * t295 + qd[6] * t296);
-    let t298 = dm16_dq5 + dm15_dq6;
-    let t299 = dm17_dq5 + dm15_dq7;
-    let t300 = qd[0] * dir2_33_dq5;
-    let cm15 = 0.5
-        * (t300 + qd[1] * t285 + qd[2] * t290 + qd[3] * t294 + qd[4] * 2.0 * dm15_dq5
-            + qd[5] * t298 + qd[6] * t299);
-    let t301 = dm17_dq6 + dm16_dq7;
-    let t302 = qd[0] * dir2_33_dq6;
-    let cm16 = 0.5
-        * (t302 + qd[1] * t286 + qd[2] * t291 + qd[3] * t295 + qd[4] * t298
-            + qd[5] * 2.0 * dm16_dq6 + qd[6] * t301);
-    let t303 = qd[0] * dir2_33_dq7;
-    let cm17 = 0.5
-        * (t303 + qd[1] * t287 + qd[2] * t292 + qd[3] * t296 + qd[4] * t299
-            + qd[5] * t301 + qd[6] * 2.0 * dm17_dq7);
+    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
+        + 0.5 * qd[5] * dir2_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
+    let t283 = 0.5 * qd[0] * dir2_33_dq2;
+    let t284 = dm13_dq2 + dm12_dq3;
+    let t285 = dm14_dq2 + dm12_dq4;
+    let t286 = dm15_dq2 + dm12_dq5;
+    let t287 = dm16_dq2 + dm12_dq6;
+    let t288 = dm17_dq2 + dm12_dq7;
+    let cm12 = t283 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t284 + 0.5 * qd[3] * t285
+        + 0.5 * qd[4] * t286 + 0.5 * qd[5] * t287 + 0.5 * qd[6] * t288;
+    let t289 = 0.5 * qd[0] * dir2_33_dq3;
+    let t290 = dm14_dq3 + dm13_dq4;
+    let t291 = dm15_dq3 + dm13_dq5;
+    let t292 = dm16_dq3 + dm13_dq6;
+    let t293 = dm17_dq3 + dm13_dq7;
+    let cm13 = t289 + 0.5 * qd[1] * t284 - qd[2] * t179 + 0.5 * qd[3] * t290
+        + 0.5 * qd[4] * t291 + 0.5 * qd[5] * t292 + 0.5 * qd[6] * t293;
+    let t294 = 0.5 * qd[0] * dir2_33_dq4;
+    let t295 = dm15_dq4 + dm14_dq5;
+    let t296 = dm16_dq4 + dm14_dq6;
+    let t297 = dm17_dq4 + dm14_dq7;
+    let cm14 = t294 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296 + 0.5 * qd[6] * t297;
+    let t298 = 0.5 * qd[0] * dir2_33_dq5;
+    let t299 = dm16_dq5 + dm15_dq6;
+    let t300 = dm17_dq5 + dm15_dq7;
+    let cm15 = t298 + 0.5 * qd[1] * t286 + 0.5 * qd[2] * t291 + 0.5 * qd[3] * t295
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
+    let t301 = 0.5 * qd[0] * dir2_33_dq6;
+    let t302 = dm17_dq6 + dm16_dq7;
+    let cm16 = t301 + 0.5 * qd[1] * t287 + 0.5 * qd[2] * t292 + 0.5 * qd[3] * t296
+        + 0.5 * qd[4] * t299 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t302;
+    let t303 = 0.5 * qd[0] * dir2_33_dq7;
+    let cm17 = t303 + 0.5 * qd[1] * t288 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t297
+        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + qd[6] * dm17_dq7;
     let t304 = dm12_dq3 - dm13_dq2;
     let t305 = dm12_dq4 - dm14_dq2;
     let t306 = dm12_dq5 - dm15_dq2;
     let t307 = dm12_dq6 - dm16_dq2;
     let t308 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5
-        * (qd[2] * t304 - t288 + qd[3] * t305 + qd[4] * t306 + qd[5] * t307
-            + qd[6] * t308);
-    let cm22 = 0.5
-        * (qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
-            + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7);
-    let t309 = n4at2x + dm23_dq4;
-    let t310 = n5at2x + dm23_dq5;
-    let t311 = n6at2x + dm23_dq6;
-    let t312 = n7at2x + dm23_dq7;
-    let t313 = qd[1] * dir3_33_dq3;
-    let cm23 = 0.5
-        * (qd[0] * t304 + t313 + qd[2] * 2.0 * n3at2x + qd[3] * t309 + qd[4] * t310
-            + qd[5] * t311 + qd[6] * t312);
-    let t314 = dm25_dq4 + dm24_dq5;
-    let t315 = dm26_dq4 + dm24_dq6;
-    let t316 = dm27_dq4 + dm24_dq7;
-    let t317 = qd[1] * dir3_33_dq4;
-    let cm24 = 0.5
-        * (qd[0] * t305 + t317 + qd[2] * t309 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t314
-            + qd[5] * t315 + qd[6] * t316);
-    let t318 = dm26_dq5 + dm25_dq6;
-    let t319 = dm27_dq5 + dm25_dq7;
-    let t320 = qd[1] * dir3_33_dq5;
-    let cm25 = 0.5
-        * (qd[0] * t306 + t320 + qd[2] * t310 + qd[3] * t314 + qd[4] * 2.0 * dm25_dq5
-            + qd[5] * t318 + qd[6] * t319);
-    let t321 = dm27_dq6 + dm26_dq7;
-    let t322 = qd[1] * dir3_33_dq6;
-    let cm26 = 0.5
-        * (qd[0] * t307 + t322 + qd[2] * t311 + qd[3] * t315 + qd[4] * t318
-            + qd[5] * 2.0 * dm26_dq6 + qd[6] * t321);
-    let t323 = qd[1] * dir3_33_dq7;
-    let cm27 = 0.5
-        * (qd[0] * t308 + t323 + qd[2] * t312 + qd[3] * t316 + qd[4] * t319
-            + qd[5] * t321 + qd[6] * 2.0 * dm27_dq7);
+    let cm21 = 0.5 * qd[2] * t304 - t283 + 0.5 * qd[3] * t305 + 0.5 * qd[4] * t306
+        + 0.5 * qd[5] * t307 + 0.5 * qd[6] * t308;
+    let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dir3_33_dq4
+        + 0.5 * qd[4] * dir3_33_dq5 + 0.5 * qd[5] * dir3_33_dq6
+        + 0.5 * qd[6] * dir3_33_dq7;
+    let t309 = 0.5 * qd[1] * dir3_33_dq3;
+    let t310 = n4at2x + dm23_dq4;
+    let t311 = n5at2x + dm23_dq5;
+    let t312 = n6at2x + dm23_dq6;
+    let t313 = n7at2x + dm23_dq7;
+    let cm23 = 0.5 * qd[0] * t304 + t309 + qd[2] * n3at2x + 0.5 * qd[3] * t310
+        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312 + 0.5 * qd[6] * t313;
+    let t314 = 0.5 * qd[1] * dir3_33_dq4;
+    let t315 = dm25_dq4 + dm24_dq5;
+    let t316 = dm26_dq4 + dm24_dq6;
+    let t317 = dm27_dq4 + dm24_dq7;
+    let cm24 = 0.5 * qd[0] * t305 + t314 + 0.5 * qd[2] * t310 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316 + 0.5 * qd[6] * t317;
+    let t318 = 0.5 * qd[1] * dir3_33_dq5;
+    let t319 = dm26_dq5 + dm25_dq6;
+    let t320 = dm27_dq5 + dm25_dq7;
+    let cm25 = 0.5 * qd[0] * t306 + t318 + 0.5 * qd[2] * t311 + 0.5 * qd[3] * t315
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
+    let t321 = 0.5 * qd[1] * dir3_33_dq6;
+    let t322 = dm27_dq6 + dm26_dq7;
+    let cm26 = 0.5 * qd[0] * t307 + t321 + 0.5 * qd[2] * t312 + 0.5 * qd[3] * t316
+        + 0.5 * qd[4] * t319 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t322;
+    let t323 = 0.5 * qd[1] * dir3_33_dq7;
+    let cm27 = 0.5 * qd[0] * t308 + t323 + 0.5 * qd[2] * t313 + 0.5 * qd[3] * t317
+        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + qd[6] * dm27_dq7;
     let t324 = dm13_dq2 - dm12_dq3;
     let t325 = dm13_dq4 - dm14_dq3;
     let t326 = dm13_dq5 - dm15_dq3;
     let t327 = dm13_dq6 - dm16_dq3;
     let t328 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5
-        * (qd[1] * t324 - t293 + qd[3] * t325 + qd[4] * t326 + qd[5] * t327
-            + qd[6] * t328);
+    let cm31 = 0.5 * qd[1] * t324 - t289 + 0.5 * qd[3] * t325 + 0.5 * qd[4] * t326
+        + 0.5 * qd[5] * t327 + 0.5 * qd[6] * t328;
     let t329 = dm23_dq4 - n4at2x;
     let t330 = dm23_dq5 - n5at2x;
     let t331 = dm23_dq6 - n6at2x;
     let t332 = dm23_dq7 - n7at2x;
-    let cm32 = 0.5
-        * (qd[0] * t324 - t313 + qd[3] * t329 + qd[4] * t330 + qd[5] * t331
-            + qd[6] * t332);
-    let cm33 = 0.5
-        * (qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6 + qd[6] * dm33_dq7);
-    let t333 = dm35_dq4 + dm34_dq5;
-    let t334 = dm36_dq4 + dm34_dq6;
-    let t335 = dm37_dq4 + dm34_dq7;
-    let t336 = qd[2] * dm33_dq4;
-    let cm34 = 0.5
-        * (qd[0] * t325 + qd[1] * t329 + t336 + qd[3] * 2.0 * n4at3x + qd[4] * t333
-            + qd[5] * t334 + qd[6] * t335);
-    let t337 = dm36_dq5 + dm35_dq6;
-    let t338 = dm37_dq5 + dm35_dq7;
-    let t339 = qd[2] * dm33_dq5;
-    let cm35 = 0.5
-        * (qd[0] * t326 + qd[1] * t330 + t339 + qd[3] * t333 + qd[4] * 2.0 * dm35_dq5
-            + qd[5] * t337 + qd[6] * t338);
-    let t340 = dm37_dq6 + dm36_dq7;
-    let t341 = qd[2] * dm33_dq6;
-    let cm36 = 0.5
-        * (qd[0] * t327 + qd[1] * t331 + t341 + qd[3] * t334 + qd[4] * t337
-            + qd[5] * 2.0 * dm36_dq6 + qd[6] * t340);
-    let t342 = qd[2] * dm33_dq7;
-    let cm37 = 0.5
-        * (qd[0] * t328 + qd[1] * t332 + t342 + qd[3] * t335 + qd[4] * t338
-            + qd[5] * t340 + qd[6] * 2.0 * dm37_dq7);
+    let cm32 = 0.5 * qd[0] * t324 - t309 + 0.5 * qd[3] * t329 + 0.5 * qd[4] * t330
+        + 0.5 * qd[5] * t331 + 0.5 * qd[6] * t332;
+    let cm33 = 0.5 * qd[3] * dm33_dq4 + 0.5 * qd[4] * dm33_dq5 + 0.5 * qd[5] * dm33_dq6
+        + 0.5 * qd[6] * dm33_dq7;
+    let t333 = 0.5 * qd[2] * dm33_dq4;
+    let t334 = dm35_dq4 + dm34_dq5;
+    let t335 = dm36_dq4 + dm34_dq6;
+    let t336 = dm37_dq4 + dm34_dq7;
+    let cm34 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t333 + qd[3] * n4at3x
+        + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
+    let t337 = 0.5 * qd[2] * dm33_dq5;
+    let t338 = dm36_dq5 + dm35_dq6;
+    let t339 = dm37_dq5 + dm35_dq7;
+    let cm35 = 0.5 * qd[0] * t326 + 0.5 * qd[1] * t330 + t337 + 0.5 * qd[3] * t334
+        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
+    let t340 = 0.5 * qd[2] * dm33_dq6;
+    let t341 = dm37_dq6 + dm36_dq7;
+    let cm36 = 0.5 * qd[0] * t327 + 0.5 * qd[1] * t331 + t340 + 0.5 * qd[3] * t335
+        + 0.5 * qd[4] * t338 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t341;
+    let t342 = 0.5 * qd[2] * dm33_dq7;
+    let cm37 = 0.5 * qd[0] * t328 + 0.5 * qd[1] * t332 + t342 + 0.5 * qd[3] * t336
+        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + qd[6] * dm37_dq7;
     let t343 = dm14_dq2 - dm12_dq4;
     let t344 = dm14_dq3 - dm13_dq4;
     let t345 = dm14_dq5 - dm15_dq4;
     let t346 = dm14_dq6 - dm16_dq4;
     let t347 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5
-        * (qd[1] * t343 - t297 + qd[2] * t344 + qd[4] * t345 + qd[5] * t346
-            + qd[6] * t347);
+    let cm41 = 0.5 * qd[1] * t343 - t294 + 0.5 * qd[2] * t344 + 0.5 * qd[4] * t345
+        + 0.5 * qd[5] * t346 + 0.5 * qd[6] * t347;
     let t348 = n4at2x - dm23_dq4;
     let t349 = dm24_dq5 - dm25_dq4;
     let t350 = dm24_dq6 - dm26_dq4;
     let t351 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5
-        * (qd[0] * t343 - t317 + qd[2] * t348 + qd[4] * t349 + qd[5] * t350
-            + qd[6] * t351);
+    let cm42 = 0.5 * qd[0] * t343 - t314 + 0.5 * qd[2] * t348 + 0.5 * qd[4] * t349
+        + 0.5 * qd[5] * t350 + 0.5 * qd[6] * t351;
     let t352 = dm34_dq5 - dm35_dq4;
     let t353 = dm34_dq6 - dm36_dq4;
     let t354 = dm34_dq7 - dm37_dq4;
-    let cm43 = 0.5
-        * (qd[0] * t344 + qd[1] * t348 - t336 + qd[4] * t352 + qd[5] * t353
-            + qd[6] * t354);
-    let cm44 = 0.5 * (qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7);
-    let t355 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t356 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let t357 = qd[3] * dm44_dq5;
-    let cm45 = 0.5
-        * (qd[0] * t345 + qd[1] * t349 + qd[2] * t352 + t357 + qd[4] * 2.0 * dm45_dq5
-            + qd[5] * t355 + qd[6] * t356);
-    let t358 = dm47_dq6 + dm46_dq7;
-    let t359 = qd[3] * dm44_dq6;
-    let cm46 = 0.5
-        * (qd[0] * t346 + qd[1] * t350 + qd[2] * t353 + t359 + qd[4] * t355
-            + qd[5] * 2.0 * dm46_dq6 + qd[6] * t358);
-    let t360 = qd[3] * dm44_dq7;
-    let cm47 = 0.5
-        * (qd[0] * t347 + qd[1] * t351 + qd[2] * t354 + t360 + qd[4] * t356
-            + qd[5] * t358 + qd[6] * 2.0 * dm47_dq7);
+    let cm43 = 0.5 * qd[0] * t344 + 0.5 * qd[1] * t348 - t333 + 0.5 * qd[4] * t352
+        + 0.5 * qd[5] * t353 + 0.5 * qd[6] * t354;
+    let cm44 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6 + 0.5 * qd[6] * dm44_dq7;
+    let t355 = 0.5 * qd[3] * dm44_dq5;
+    let t356 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t357 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let cm45 = 0.5 * qd[0] * t345 + 0.5 * qd[1] * t349 + 0.5 * qd[2] * t352 + t355
+        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
+    let t358 = 0.5 * qd[3] * dm44_dq6;
+    let t359 = dm47_dq6 + dm46_dq7;
+    let cm46 = 0.5 * qd[0] * t346 + 0.5 * qd[1] * t350 + 0.5 * qd[2] * t353 + t358
+        + 0.5 * qd[4] * t356 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t359;
+    let t360 = 0.5 * qd[3] * dm44_dq7;
+    let cm47 = 0.5 * qd[0] * t347 + 0.5 * qd[1] * t351 + 0.5 * qd[2] * t354 + t360
+        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + qd[6] * dm47_dq7;
     let t361 = dm15_dq2 - dm12_dq5;
     let t362 = dm15_dq3 - dm13_dq5;
     let t363 = dm15_dq4 - dm14_dq5;
     let t364 = dm15_dq6 - dm16_dq5;
     let t365 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5
-        * (qd[1] * t361 - t300 + qd[2] * t362 + qd[3] * t363 + qd[5] * t364
-            + qd[6] * t365);
+    let cm51 = 0.5 * qd[1] * t361 - t298 + 0.5 * qd[2] * t362 + 0.5 * qd[3] * t363
+        + 0.5 * qd[5] * t364 + 0.5 * qd[6] * t365;
     let t366 = n5at2x - dm23_dq5;
     let t367 = dm25_dq4 - dm24_dq5;
     let t368 = dm25_dq6 - dm26_dq5;
     let t369 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5
-        * (qd[0] * t361 - t320 + qd[2] * t366 + qd[3] * t367 + qd[5] * t368
-            + qd[6] * t369);
+    let cm52 = 0.5 * qd[0] * t361 - t318 + 0.5 * qd[2] * t366 + 0.5 * qd[3] * t367
+        + 0.5 * qd[5] * t368 + 0.5 * qd[6] * t369;
     let t370 = dm35_dq4 - dm34_dq5;
     let t371 = dm35_dq6 - dm36_dq5;
     let t372 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5
-        * (qd[0] * t362 + qd[1] * t366 - t339 + qd[3] * t370 + qd[5] * t371
-            + qd[6] * t372);
+    let cm53 = 0.5 * qd[0] * t362 + 0.5 * qd[1] * t366 - t337 + 0.5 * qd[3] * t370
+        + 0.5 * qd[5] * t371 + 0.5 * qd[6] * t372;
     let t373 = dm45_dq6 - ddn6at4x_dq5_dq5;
     let t374 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let cm54 = 0.5
-        * (qd[0] * t363 + qd[1] * t367 + qd[2] * t370 - t357 + qd[5] * t373
-            + qd[6] * t374);
+    let cm54 = 0.5 * qd[0] * t363 + 0.5 * qd[1] * t367 + 0.5 * qd[2] * t370 - t355
+        + 0.5 * qd[5] * t373 + 0.5 * qd[6] * t374;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t375 = dm57_dq6 + dm56_dq7;
-    let t376 = qd[4] * dir6_33_dq6;
-    let cm56 = 0.5
-        * (qd[0] * t364 + qd[1] * t368 + qd[2] * t371 + qd[3] * t373 + t376
-            + qd[5] * 2.0 * n6at5x + qd[6] * t375);
-    let t377 = qd[4] * dir6_33_dq7;
-    let cm57 = 0.5
-        * (qd[0] * t365 + qd[1] * t369 + qd[2] * t372 + qd[3] * t374 + t377
-            + qd[5] * t375 + qd[6] * 2.0 * dm57_dq7);
+    let t375 = 0.5 * qd[4] * dir6_33_dq6;
+    let t376 = dm57_dq6 + dm56_dq7;
+    let cm56 = 0.5 * qd[0] * t364 + 0.5 * qd[1] * t368 + 0.5 * qd[2] * t371
+        + 0.5 * qd[3] * t373 + t375 + qd[5] * n6at5x + 0.5 * qd[6] * t376;
+    let t377 = 0.5 * qd[4] * dir6_33_dq7;
+    let cm57 = 0.5 * qd[0] * t365 + 0.5 * qd[1] * t369 + 0.5 * qd[2] * t372
+        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376 + qd[6] * dm57_dq7;
     let t378 = dm16_dq2 - dm12_dq6;
     let t379 = dm16_dq3 - dm13_dq6;
     let t380 = dm16_dq4 - dm14_dq6;
     let t381 = dm16_dq5 - dm15_dq6;
     let t382 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5
-        * (qd[1] * t378 - t302 + qd[2] * t379 + qd[3] * t380 + qd[4] * t381
-            + qd[6] * t382);
+    let cm61 = 0.5 * qd[1] * t378 - t301 + 0.5 * qd[2] * t379 + 0.5 * qd[3] * t380
+        + 0.5 * qd[4] * t381 + 0.5 * qd[6] * t382;
     let t383 = n6at2x - dm23_dq6;
     let t384 = dm26_dq4 - dm24_dq6;
     let t385 = dm26_dq5 - dm25_dq6;
     let t386 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5
-        * (qd[0] * t378 - t322 + qd[2] * t383 + qd[3] * t384 + qd[4] * t385
-            + qd[6] * t386);
+    let cm62 = 0.5 * qd[0] * t378 - t321 + 0.5 * qd[2] * t383 + 0.5 * qd[3] * t384
+        + 0.5 * qd[4] * t385 + 0.5 * qd[6] * t386;
     let t387 = dm36_dq4 - dm34_dq6;
     let t388 = dm36_dq5 - dm35_dq6;
     let t389 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5
-        * (qd[0] * t379 + qd[1] * t383 - t341 + qd[3] * t387 + qd[4] * t388
-            + qd[6] * t389);
+    let cm63 = 0.5 * qd[0] * t379 + 0.5 * qd[1] * t383 - t340 + 0.5 * qd[3] * t387
+        + 0.5 * qd[4] * t388 + 0.5 * qd[6] * t389;
     let t390 = ddn6at4x_dq5_dq5 - dm45_dq6;
     let t391 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5
-        * (qd[0] * t380 + qd[1] * t384 + qd[2] * t387 - t359 + qd[4] * t390
-            + qd[6] * t391);
+    let cm64 = 0.5 * qd[0] * t380 + 0.5 * qd[1] * t384 + 0.5 * qd[2] * t387 - t358
+        + 0.5 * qd[4] * t390 + 0.5 * qd[6] * t391;
     let t392 = dm56_dq7 - dm57_dq6;
-    let cm65 = 0.5
-        * (qd[0] * t381 + qd[1] * t385 + qd[2] * t388 + qd[3] * t390 - t376
-            + qd[6] * t392);
+    let cm65 = 0.5 * qd[0] * t381 + 0.5 * qd[1] * t385 + 0.5 * qd[2] * t388
+        + 0.5 * qd[3] * t390 - t375 + 0.5 * qd[6] * t392;
     let cm66 = 0.5 * qd[6] * dm66_dq7;
-    let t393 = qd[5] * dm66_dq7;
-    let cm67 = 0.5
-        * (qd[0] * t382 + qd[1] * t386 + qd[2] * t389 + qd[3] * t391 + qd[4] * t392
-            + t393 + qd[6] * 2.0 * n7at6x);
+    let t393 = 0.5 * qd[5] * dm66_dq7;
+    let cm67 = 0.5 * qd[0] * t382 + 0.5 * qd[1] * t386 + 0.5 * qd[2] * t389
+        + 0.5 * qd[3] * t391 + 0.5 * qd[4] * t392 + t393 + qd[6] * n7at6x;
     let t394 = dm17_dq2 - dm12_dq7;
     let t395 = dm17_dq3 - dm13_dq7;
     let t396 = dm17_dq4 - dm14_dq7;
     let t397 = dm17_dq5 - dm15_dq7;
     let t398 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5
-        * (qd[1] * t394 - t303 + qd[2] * t395 + qd[3] * t396 + qd[4] * t397
-            + qd[5] * t398);
+    let cm71 = 0.5 * qd[1] * t394 - t303 + 0.5 * qd[2] * t395 + 0.5 * qd[3] * t396
+        + 0.5 * qd[4] * t397 + 0.5 * qd[5] * t398;
     let t399 = n7at2x - dm23_dq7;
     let t400 = dm27_dq4 - dm24_dq7;
     let t401 = dm27_dq5 - dm25_dq7;
     let t402 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5
-        * (qd[0] * t394 - t323 + qd[2] * t399 + qd[3] * t400 + qd[4] * t401
-            + qd[5] * t402);
+    let cm72 = 0.5 * qd[0] * t394 - t323 + 0.5 * qd[2] * t399 + 0.5 * qd[3] * t400
+        + 0.5 * qd[4] * t401 + 0.5 * qd[5] * t402;
     let t403 = dm37_dq4 - dm34_dq7;
     let t404 = dm37_dq5 - dm35_dq7;
     let t405 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5
-        * (qd[0] * t395 + qd[1] * t399 - t342 + qd[3] * t403 + qd[4] * t404
-            + qd[5] * t405);
+    let cm73 = 0.5 * qd[0] * t395 + 0.5 * qd[1] * t399 - t342 + 0.5 * qd[3] * t403
+        + 0.5 * qd[4] * t404 + 0.5 * qd[5] * t405;
     let t406 = ddn7at4x_dq5_dq5 - dm45_dq7;
     let t407 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5
-        * (qd[0] * t396 + qd[1] * t400 + qd[2] * t403 - t360 + qd[4] * t406
-            + qd[5] * t407);
+    let cm74 = 0.5 * qd[0] * t396 + 0.5 * qd[1] * t400 + 0.5 * qd[2] * t403 - t360
+        + 0.5 * qd[4] * t406 + 0.5 * qd[5] * t407;
     let t408 = dm57_dq6 - dm56_dq7;
-    let cm75 = 0.5
-        * (qd[0] * t397 + qd[1] * t401 + qd[2] * t404 + qd[3] * t406 - t377
-            + qd[5] * t408);
-    let cm76 = 0.5
-        * (qd[0] * t398 + qd[1] * t402 + qd[2] * t405 + qd[3] * t407 + qd[4] * t408
-            - t393);
+    let cm75 = 0.5 * qd[0] * t397 + 0.5 * qd[1] * t401 + 0.5 * qd[2] * t404
+        + 0.5 * qd[3] * t406 - t377 + 0.5 * qd[5] * t408;
+    let cm76 = 0.5 * qd[0] * t398 + 0.5 * qd[1] * t402 + 0.5 * qd[2] * t405
+        + 0.5 * qd[3] * t407 + 0.5 * qd[4] * t408 - t393;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -4710,191 +4668,191 @@ pub fn inverse_dynamics_derivatives(
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t507 = dm13_dq2 + dm12_dq3;
-    let t508 = dm14_dq2 + dm12_dq4;
-    let t509 = dm15_dq2 + dm12_dq5;
-    let t510 = dm16_dq2 + dm12_dq6;
-    let t511 = dm17_dq2 + dm12_dq7;
-    let t512 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t512 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t507 + qd[3] * t508
-        + qd[4] * t509 + qd[5] * t510 + qd[6] * t511;
-    let t513 = dm14_dq3 + dm13_dq4;
-    let t514 = dm15_dq3 + dm13_dq5;
-    let t515 = dm16_dq3 + dm13_dq6;
-    let t516 = dm17_dq3 + dm13_dq7;
-    let t517 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t517 + qd[1] * t507 - qd[2] * 2.0 * t403 + qd[3] * t513
-        + qd[4] * t514 + qd[5] * t515 + qd[6] * t516;
-    let t518 = dm15_dq4 + dm14_dq5;
-    let t519 = dm16_dq4 + dm14_dq6;
-    let t520 = dm17_dq4 + dm14_dq7;
-    let t521 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t521 + qd[1] * t508 + qd[2] * t513 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t518 + qd[5] * t519 + qd[6] * t520;
-    let t522 = dm16_dq5 + dm15_dq6;
-    let t523 = dm17_dq5 + dm15_dq7;
-    let t524 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t524 + qd[1] * t509 + qd[2] * t514 + qd[3] * t518
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t522 + qd[6] * t523;
-    let t525 = dm17_dq6 + dm16_dq7;
-    let t526 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t526 + qd[1] * t510 + qd[2] * t515 + qd[3] * t519 + qd[4] * t522
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t525;
+    let t507 = qd[0] * dir2_33_dq2;
+    let t508 = dm13_dq2 + dm12_dq3;
+    let t509 = dm14_dq2 + dm12_dq4;
+    let t510 = dm15_dq2 + dm12_dq5;
+    let t511 = dm16_dq2 + dm12_dq6;
+    let t512 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t507 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t508 + qd[3] * t509
+        + qd[4] * t510 + qd[5] * t511 + qd[6] * t512;
+    let t513 = qd[0] * dir2_33_dq3;
+    let t514 = dm14_dq3 + dm13_dq4;
+    let t515 = dm15_dq3 + dm13_dq5;
+    let t516 = dm16_dq3 + dm13_dq6;
+    let t517 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t513 + qd[1] * t508 - qd[2] * 2.0 * t403 + qd[3] * t514
+        + qd[4] * t515 + qd[5] * t516 + qd[6] * t517;
+    let t518 = qd[0] * dir2_33_dq4;
+    let t519 = dm15_dq4 + dm14_dq5;
+    let t520 = dm16_dq4 + dm14_dq6;
+    let t521 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t518 + qd[1] * t509 + qd[2] * t514 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t519 + qd[5] * t520 + qd[6] * t521;
+    let t522 = qd[0] * dir2_33_dq5;
+    let t523 = dm16_dq5 + dm15_dq6;
+    let t524 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t522 + qd[1] * t510 + qd[2] * t515 + qd[3] * t519
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t523 + qd[6] * t524;
+    let t525 = qd[0] * dir2_33_dq6;
+    let t526 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t525 + qd[1] * t511 + qd[2] * t516 + qd[3] * t520 + qd[4] * t523
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t526;
     let t527 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t527 + qd[1] * t511 + qd[2] * t516 + qd[3] * t520 + qd[4] * t523
-        + qd[5] * t525 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t527 + qd[1] * t512 + qd[2] * t517 + qd[3] * t521 + qd[4] * t524
+        + qd[5] * t526 + qd[6] * 2.0 * dm17_dq7;
     let t528 = dm12_dq3 - dm13_dq2;
     let t529 = dm12_dq4 - dm14_dq2;
     let t530 = dm12_dq5 - dm15_dq2;
     let t531 = dm12_dq6 - dm16_dq2;
     let t532 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t528 - t512 + qd[3] * t529 + qd[4] * t530 + qd[5] * t531
+    let dtau2_dqd1 = qd[2] * t528 - t507 + qd[3] * t529 + qd[4] * t530 + qd[5] * t531
         + qd[6] * t532;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t533 = n4at2x + dm23_dq4;
-    let t534 = n5at2x + dm23_dq5;
-    let t535 = n6at2x + dm23_dq6;
-    let t536 = n7at2x + dm23_dq7;
-    let t537 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t528 + t537 + qd[2] * 2.0 * n3at2x + qd[3] * t533
-        + qd[4] * t534 + qd[5] * t535 + qd[6] * t536;
-    let t538 = dm25_dq4 + dm24_dq5;
-    let t539 = dm26_dq4 + dm24_dq6;
-    let t540 = dm27_dq4 + dm24_dq7;
-    let t541 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t529 + t541 + qd[2] * t533 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t538 + qd[5] * t539 + qd[6] * t540;
-    let t542 = dm26_dq5 + dm25_dq6;
-    let t543 = dm27_dq5 + dm25_dq7;
-    let t544 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t530 + t544 + qd[2] * t534 + qd[3] * t538
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t542 + qd[6] * t543;
-    let t545 = dm27_dq6 + dm26_dq7;
-    let t546 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t531 + t546 + qd[2] * t535 + qd[3] * t539 + qd[4] * t542
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t545;
+    let t533 = qd[1] * dir3_33_dq3;
+    let t534 = n4at2x + dm23_dq4;
+    let t535 = n5at2x + dm23_dq5;
+    let t536 = n6at2x + dm23_dq6;
+    let t537 = n7at2x + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t528 + t533 + qd[2] * 2.0 * n3at2x + qd[3] * t534
+        + qd[4] * t535 + qd[5] * t536 + qd[6] * t537;
+    let t538 = qd[1] * dir3_33_dq4;
+    let t539 = dm25_dq4 + dm24_dq5;
+    let t540 = dm26_dq4 + dm24_dq6;
+    let t541 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t529 + t538 + qd[2] * t534 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t539 + qd[5] * t540 + qd[6] * t541;
+    let t542 = qd[1] * dir3_33_dq5;
+    let t543 = dm26_dq5 + dm25_dq6;
+    let t544 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t530 + t542 + qd[2] * t535 + qd[3] * t539
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t543 + qd[6] * t544;
+    let t545 = qd[1] * dir3_33_dq6;
+    let t546 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t531 + t545 + qd[2] * t536 + qd[3] * t540 + qd[4] * t543
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t546;
     let t547 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t532 + t547 + qd[2] * t536 + qd[3] * t540 + qd[4] * t543
-        + qd[5] * t545 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t532 + t547 + qd[2] * t537 + qd[3] * t541 + qd[4] * t544
+        + qd[5] * t546 + qd[6] * 2.0 * dm27_dq7;
     let t548 = dm13_dq2 - dm12_dq3;
     let t549 = dm13_dq4 - dm14_dq3;
     let t550 = dm13_dq5 - dm15_dq3;
     let t551 = dm13_dq6 - dm16_dq3;
     let t552 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t548 - t517 + qd[3] * t549 + qd[4] * t550 + qd[5] * t551
+    let dtau3_dqd1 = qd[1] * t548 - t513 + qd[3] * t549 + qd[4] * t550 + qd[5] * t551
         + qd[6] * t552;
     let t553 = dm23_dq4 - n4at2x;
     let t554 = dm23_dq5 - n5at2x;
     let t555 = dm23_dq6 - n6at2x;
     let t556 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t548 - t537 + qd[3] * t553 + qd[4] * t554 + qd[5] * t555
+    let dtau3_dqd2 = qd[0] * t548 - t533 + qd[3] * t553 + qd[4] * t554 + qd[5] * t555
         + qd[6] * t556;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t557 = dm35_dq4 + dm34_dq5;
-    let t558 = dm36_dq4 + dm34_dq6;
-    let t559 = dm37_dq4 + dm34_dq7;
-    let t560 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t549 + qd[1] * t553 + t560 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t557 + qd[5] * t558 + qd[6] * t559;
-    let t561 = dm36_dq5 + dm35_dq6;
-    let t562 = dm37_dq5 + dm35_dq7;
-    let t563 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t550 + qd[1] * t554 + t563 + qd[3] * t557
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t561 + qd[6] * t562;
-    let t564 = dm37_dq6 + dm36_dq7;
-    let t565 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t551 + qd[1] * t555 + t565 + qd[3] * t558 + qd[4] * t561
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t564;
+    let t557 = qd[2] * dm33_dq4;
+    let t558 = dm35_dq4 + dm34_dq5;
+    let t559 = dm36_dq4 + dm34_dq6;
+    let t560 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t549 + qd[1] * t553 + t557 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t558 + qd[5] * t559 + qd[6] * t560;
+    let t561 = qd[2] * dm33_dq5;
+    let t562 = dm36_dq5 + dm35_dq6;
+    let t563 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t550 + qd[1] * t554 + t561 + qd[3] * t558
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t562 + qd[6] * t563;
+    let t564 = qd[2] * dm33_dq6;
+    let t565 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t551 + qd[1] * t555 + t564 + qd[3] * t559 + qd[4] * t562
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t565;
     let t566 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t552 + qd[1] * t556 + t566 + qd[3] * t559 + qd[4] * t562
-        + qd[5] * t564 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t552 + qd[1] * t556 + t566 + qd[3] * t560 + qd[4] * t563
+        + qd[5] * t565 + qd[6] * 2.0 * dm37_dq7;
     let t567 = dm14_dq2 - dm12_dq4;
     let t568 = dm14_dq3 - dm13_dq4;
     let t569 = dm14_dq5 - dm15_dq4;
     let t570 = dm14_dq6 - dm16_dq4;
     let t571 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t567 - t521 + qd[2] * t568 + qd[4] * t569 + qd[5] * t570
+    let dtau4_dqd1 = qd[1] * t567 - t518 + qd[2] * t568 + qd[4] * t569 + qd[5] * t570
         + qd[6] * t571;
     let t572 = n4at2x - dm23_dq4;
     let t573 = dm24_dq5 - dm25_dq4;
     let t574 = dm24_dq6 - dm26_dq4;
     let t575 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t567 - t541 + qd[2] * t572 + qd[4] * t573 + qd[5] * t574
+    let dtau4_dqd2 = qd[0] * t567 - t538 + qd[2] * t572 + qd[4] * t573 + qd[5] * t574
         + qd[6] * t575;
     let t576 = dm34_dq5 - dm35_dq4;
     let t577 = dm34_dq6 - dm36_dq4;
     let t578 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t568 + qd[1] * t572 - t560 + qd[4] * t576 + qd[5] * t577
+    let dtau4_dqd3 = qd[0] * t568 + qd[1] * t572 - t557 + qd[4] * t576 + qd[5] * t577
         + qd[6] * t578;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t579 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t580 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let t581 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + t581
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t579 + qd[6] * t580;
-    let t582 = dm47_dq6 + dm46_dq7;
-    let t583 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + t583 + qd[4] * t579
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t582;
+    let t579 = qd[3] * dm44_dq5;
+    let t580 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t581 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + t579
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t580 + qd[6] * t581;
+    let t582 = qd[3] * dm44_dq6;
+    let t583 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + t582 + qd[4] * t580
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t583;
     let t584 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + t584 + qd[4] * t580
-        + qd[5] * t582 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + t584 + qd[4] * t581
+        + qd[5] * t583 + qd[6] * 2.0 * dm47_dq7;
     let t585 = dm15_dq2 - dm12_dq5;
     let t586 = dm15_dq3 - dm13_dq5;
     let t587 = dm15_dq4 - dm14_dq5;
     let t588 = dm15_dq6 - dm16_dq5;
     let t589 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t585 - t524 + qd[2] * t586 + qd[3] * t587 + qd[5] * t588
+    let dtau5_dqd1 = qd[1] * t585 - t522 + qd[2] * t586 + qd[3] * t587 + qd[5] * t588
         + qd[6] * t589;
     let t590 = n5at2x - dm23_dq5;
     let t591 = dm25_dq4 - dm24_dq5;
     let t592 = dm25_dq6 - dm26_dq5;
     let t593 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t585 - t544 + qd[2] * t590 + qd[3] * t591 + qd[5] * t592
+    let dtau5_dqd2 = qd[0] * t585 - t542 + qd[2] * t590 + qd[3] * t591 + qd[5] * t592
         + qd[6] * t593;
     let t594 = dm35_dq4 - dm34_dq5;
     let t595 = dm35_dq6 - dm36_dq5;
     let t596 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t586 + qd[1] * t590 - t563 + qd[3] * t594 + qd[5] * t595
+    let dtau5_dqd3 = qd[0] * t586 + qd[1] * t590 - t561 + qd[3] * t594 + qd[5] * t595
         + qd[6] * t596;
     let t597 = dm45_dq6 - ddn6at4x_dq5_dq5;
     let t598 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t581 + qd[5] * t597
+    let dtau5_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t579 + qd[5] * t597
         + qd[6] * t598;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t599 = dm57_dq6 + dm56_dq7;
-    let t600 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 + t600
-        + qd[5] * 2.0 * n6at5x + qd[6] * t599;
+    let t599 = qd[4] * dir6_33_dq6;
+    let t600 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 + t599
+        + qd[5] * 2.0 * n6at5x + qd[6] * t600;
     let t601 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t589 + qd[1] * t593 + qd[2] * t596 + qd[3] * t598 + t601
-        + qd[5] * t599 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t600 + qd[6] * 2.0 * dm57_dq7;
     let t602 = dm16_dq2 - dm12_dq6;
     let t603 = dm16_dq3 - dm13_dq6;
     let t604 = dm16_dq4 - dm14_dq6;
     let t605 = dm16_dq5 - dm15_dq6;
     let t606 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t602 - t526 + qd[2] * t603 + qd[3] * t604 + qd[4] * t605
+    let dtau6_dqd1 = qd[1] * t602 - t525 + qd[2] * t603 + qd[3] * t604 + qd[4] * t605
         + qd[6] * t606;
     let t607 = n6at2x - dm23_dq6;
     let t608 = dm26_dq4 - dm24_dq6;
     let t609 = dm26_dq5 - dm25_dq6;
     let t610 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t602 - t546 + qd[2] * t607 + qd[3] * t608 + qd[4] * t609
+    let dtau6_dqd2 = qd[0] * t602 - t545 + qd[2] * t607 + qd[3] * t608 + qd[4] * t609
         + qd[6] * t610;
     let t611 = dm36_dq4 - dm34_dq6;
     let t612 = dm36_dq5 - dm35_dq6;
     let t613 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t603 + qd[1] * t607 - t565 + qd[3] * t611 + qd[4] * t612
+    let dtau6_dqd3 = qd[0] * t603 + qd[1] * t607 - t564 + qd[3] * t611 + qd[4] * t612
         + qd[6] * t613;
     let t614 = ddn6at4x_dq5_dq5 - dm45_dq6;
     let t615 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 - t583 + qd[4] * t614
+    let dtau6_dqd4 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 - t582 + qd[4] * t614
         + qd[6] * t615;
     let t616 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + qd[3] * t614 - t600
+    let dtau6_dqd5 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + qd[3] * t614 - t599
         + qd[6] * t616;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
     let t617 = qd[5] * dm66_dq7;
@@ -7653,191 +7611,191 @@ pub fn forward_dynamics_derivatives(
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t474 = dm13_dq2 + dm12_dq3;
-    let t475 = dm14_dq2 + dm12_dq4;
-    let t476 = dm15_dq2 + dm12_dq5;
-    let t477 = dm16_dq2 + dm12_dq6;
-    let t478 = dm17_dq2 + dm12_dq7;
-    let t479 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t479 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t474 + qd[3] * t475
-        + qd[4] * t476 + qd[5] * t477 + qd[6] * t478;
-    let t480 = dm14_dq3 + dm13_dq4;
-    let t481 = dm15_dq3 + dm13_dq5;
-    let t482 = dm16_dq3 + dm13_dq6;
-    let t483 = dm17_dq3 + dm13_dq7;
-    let t484 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t484 + qd[1] * t474 - qd[2] * 2.0 * t371 + qd[3] * t480
-        + qd[4] * t481 + qd[5] * t482 + qd[6] * t483;
-    let t485 = dm15_dq4 + dm14_dq5;
-    let t486 = dm16_dq4 + dm14_dq6;
-    let t487 = dm17_dq4 + dm14_dq7;
-    let t488 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t488 + qd[1] * t475 + qd[2] * t480 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t485 + qd[5] * t486 + qd[6] * t487;
-    let t489 = dm16_dq5 + dm15_dq6;
-    let t490 = dm17_dq5 + dm15_dq7;
-    let t491 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t491 + qd[1] * t476 + qd[2] * t481 + qd[3] * t485
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t489 + qd[6] * t490;
-    let t492 = dm17_dq6 + dm16_dq7;
-    let t493 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t493 + qd[1] * t477 + qd[2] * t482 + qd[3] * t486 + qd[4] * t489
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t492;
+    let t474 = qd[0] * dir2_33_dq2;
+    let t475 = dm13_dq2 + dm12_dq3;
+    let t476 = dm14_dq2 + dm12_dq4;
+    let t477 = dm15_dq2 + dm12_dq5;
+    let t478 = dm16_dq2 + dm12_dq6;
+    let t479 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t474 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t475 + qd[3] * t476
+        + qd[4] * t477 + qd[5] * t478 + qd[6] * t479;
+    let t480 = qd[0] * dir2_33_dq3;
+    let t481 = dm14_dq3 + dm13_dq4;
+    let t482 = dm15_dq3 + dm13_dq5;
+    let t483 = dm16_dq3 + dm13_dq6;
+    let t484 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t480 + qd[1] * t475 - qd[2] * 2.0 * t371 + qd[3] * t481
+        + qd[4] * t482 + qd[5] * t483 + qd[6] * t484;
+    let t485 = qd[0] * dir2_33_dq4;
+    let t486 = dm15_dq4 + dm14_dq5;
+    let t487 = dm16_dq4 + dm14_dq6;
+    let t488 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t485 + qd[1] * t476 + qd[2] * t481 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t486 + qd[5] * t487 + qd[6] * t488;
+    let t489 = qd[0] * dir2_33_dq5;
+    let t490 = dm16_dq5 + dm15_dq6;
+    let t491 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t489 + qd[1] * t477 + qd[2] * t482 + qd[3] * t486
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t490 + qd[6] * t491;
+    let t492 = qd[0] * dir2_33_dq6;
+    let t493 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t492 + qd[1] * t478 + qd[2] * t483 + qd[3] * t487 + qd[4] * t490
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t493;
     let t494 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t494 + qd[1] * t478 + qd[2] * t483 + qd[3] * t487 + qd[4] * t490
-        + qd[5] * t492 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t494 + qd[1] * t479 + qd[2] * t484 + qd[3] * t488 + qd[4] * t491
+        + qd[5] * t493 + qd[6] * 2.0 * dm17_dq7;
     let t495 = dm12_dq3 - dm13_dq2;
     let t496 = dm12_dq4 - dm14_dq2;
     let t497 = dm12_dq5 - dm15_dq2;
     let t498 = dm12_dq6 - dm16_dq2;
     let t499 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t495 - t479 + qd[3] * t496 + qd[4] * t497 + qd[5] * t498
+    let dtau2_dqd1 = qd[2] * t495 - t474 + qd[3] * t496 + qd[4] * t497 + qd[5] * t498
         + qd[6] * t499;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t500 = n4at2x + dm23_dq4;
-    let t501 = n5at2x + dm23_dq5;
-    let t502 = n6at2x + dm23_dq6;
-    let t503 = n7at2x + dm23_dq7;
-    let t504 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t495 + t504 + qd[2] * 2.0 * n3at2x + qd[3] * t500
-        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
-    let t505 = dm25_dq4 + dm24_dq5;
-    let t506 = dm26_dq4 + dm24_dq6;
-    let t507 = dm27_dq4 + dm24_dq7;
-    let t508 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t496 + t508 + qd[2] * t500 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t505 + qd[5] * t506 + qd[6] * t507;
-    let t509 = dm26_dq5 + dm25_dq6;
-    let t510 = dm27_dq5 + dm25_dq7;
-    let t511 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t497 + t511 + qd[2] * t501 + qd[3] * t505
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t509 + qd[6] * t510;
-    let t512 = dm27_dq6 + dm26_dq7;
-    let t513 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t498 + t513 + qd[2] * t502 + qd[3] * t506 + qd[4] * t509
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t512;
+    let t500 = qd[1] * dir3_33_dq3;
+    let t501 = n4at2x + dm23_dq4;
+    let t502 = n5at2x + dm23_dq5;
+    let t503 = n6at2x + dm23_dq6;
+    let t504 = n7at2x + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t495 + t500 + qd[2] * 2.0 * n3at2x + qd[3] * t501
+        + qd[4] * t502 + qd[5] * t503 + qd[6] * t504;
+    let t505 = qd[1] * dir3_33_dq4;
+    let t506 = dm25_dq4 + dm24_dq5;
+    let t507 = dm26_dq4 + dm24_dq6;
+    let t508 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t496 + t505 + qd[2] * t501 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t506 + qd[5] * t507 + qd[6] * t508;
+    let t509 = qd[1] * dir3_33_dq5;
+    let t510 = dm26_dq5 + dm25_dq6;
+    let t511 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t497 + t509 + qd[2] * t502 + qd[3] * t506
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t510 + qd[6] * t511;
+    let t512 = qd[1] * dir3_33_dq6;
+    let t513 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t498 + t512 + qd[2] * t503 + qd[3] * t507 + qd[4] * t510
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t513;
     let t514 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t499 + t514 + qd[2] * t503 + qd[3] * t507 + qd[4] * t510
-        + qd[5] * t512 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t499 + t514 + qd[2] * t504 + qd[3] * t508 + qd[4] * t511
+        + qd[5] * t513 + qd[6] * 2.0 * dm27_dq7;
     let t515 = dm13_dq2 - dm12_dq3;
     let t516 = dm13_dq4 - dm14_dq3;
     let t517 = dm13_dq5 - dm15_dq3;
     let t518 = dm13_dq6 - dm16_dq3;
     let t519 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t515 - t484 + qd[3] * t516 + qd[4] * t517 + qd[5] * t518
+    let dtau3_dqd1 = qd[1] * t515 - t480 + qd[3] * t516 + qd[4] * t517 + qd[5] * t518
         + qd[6] * t519;
     let t520 = dm23_dq4 - n4at2x;
     let t521 = dm23_dq5 - n5at2x;
     let t522 = dm23_dq6 - n6at2x;
     let t523 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t515 - t504 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
+    let dtau3_dqd2 = qd[0] * t515 - t500 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
         + qd[6] * t523;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t524 = dm35_dq4 + dm34_dq5;
-    let t525 = dm36_dq4 + dm34_dq6;
-    let t526 = dm37_dq4 + dm34_dq7;
-    let t527 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t516 + qd[1] * t520 + t527 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t524 + qd[5] * t525 + qd[6] * t526;
-    let t528 = dm36_dq5 + dm35_dq6;
-    let t529 = dm37_dq5 + dm35_dq7;
-    let t530 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t517 + qd[1] * t521 + t530 + qd[3] * t524
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t528 + qd[6] * t529;
-    let t531 = dm37_dq6 + dm36_dq7;
-    let t532 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t518 + qd[1] * t522 + t532 + qd[3] * t525 + qd[4] * t528
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t531;
+    let t524 = qd[2] * dm33_dq4;
+    let t525 = dm35_dq4 + dm34_dq5;
+    let t526 = dm36_dq4 + dm34_dq6;
+    let t527 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t516 + qd[1] * t520 + t524 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t525 + qd[5] * t526 + qd[6] * t527;
+    let t528 = qd[2] * dm33_dq5;
+    let t529 = dm36_dq5 + dm35_dq6;
+    let t530 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t517 + qd[1] * t521 + t528 + qd[3] * t525
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t529 + qd[6] * t530;
+    let t531 = qd[2] * dm33_dq6;
+    let t532 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t518 + qd[1] * t522 + t531 + qd[3] * t526 + qd[4] * t529
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t532;
     let t533 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t519 + qd[1] * t523 + t533 + qd[3] * t526 + qd[4] * t529
-        + qd[5] * t531 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t519 + qd[1] * t523 + t533 + qd[3] * t527 + qd[4] * t530
+        + qd[5] * t532 + qd[6] * 2.0 * dm37_dq7;
     let t534 = dm14_dq2 - dm12_dq4;
     let t535 = dm14_dq3 - dm13_dq4;
     let t536 = dm14_dq5 - dm15_dq4;
     let t537 = dm14_dq6 - dm16_dq4;
     let t538 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t534 - t488 + qd[2] * t535 + qd[4] * t536 + qd[5] * t537
+    let dtau4_dqd1 = qd[1] * t534 - t485 + qd[2] * t535 + qd[4] * t536 + qd[5] * t537
         + qd[6] * t538;
     let t539 = n4at2x - dm23_dq4;
     let t540 = dm24_dq5 - dm25_dq4;
     let t541 = dm24_dq6 - dm26_dq4;
     let t542 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t534 - t508 + qd[2] * t539 + qd[4] * t540 + qd[5] * t541
+    let dtau4_dqd2 = qd[0] * t534 - t505 + qd[2] * t539 + qd[4] * t540 + qd[5] * t541
         + qd[6] * t542;
     let t543 = dm34_dq5 - dm35_dq4;
     let t544 = dm34_dq6 - dm36_dq4;
     let t545 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t535 + qd[1] * t539 - t527 + qd[4] * t543 + qd[5] * t544
+    let dtau4_dqd3 = qd[0] * t535 + qd[1] * t539 - t524 + qd[4] * t543 + qd[5] * t544
         + qd[6] * t545;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t546 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t547 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let t548 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t536 + qd[1] * t540 + qd[2] * t543 + t548
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t546 + qd[6] * t547;
-    let t549 = dm47_dq6 + dm46_dq7;
-    let t550 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t537 + qd[1] * t541 + qd[2] * t544 + t550 + qd[4] * t546
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t549;
+    let t546 = qd[3] * dm44_dq5;
+    let t547 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t548 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t536 + qd[1] * t540 + qd[2] * t543 + t546
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t547 + qd[6] * t548;
+    let t549 = qd[3] * dm44_dq6;
+    let t550 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t537 + qd[1] * t541 + qd[2] * t544 + t549 + qd[4] * t547
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t550;
     let t551 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t538 + qd[1] * t542 + qd[2] * t545 + t551 + qd[4] * t547
-        + qd[5] * t549 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t538 + qd[1] * t542 + qd[2] * t545 + t551 + qd[4] * t548
+        + qd[5] * t550 + qd[6] * 2.0 * dm47_dq7;
     let t552 = dm15_dq2 - dm12_dq5;
     let t553 = dm15_dq3 - dm13_dq5;
     let t554 = dm15_dq4 - dm14_dq5;
     let t555 = dm15_dq6 - dm16_dq5;
     let t556 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t552 - t491 + qd[2] * t553 + qd[3] * t554 + qd[5] * t555
+    let dtau5_dqd1 = qd[1] * t552 - t489 + qd[2] * t553 + qd[3] * t554 + qd[5] * t555
         + qd[6] * t556;
     let t557 = n5at2x - dm23_dq5;
     let t558 = dm25_dq4 - dm24_dq5;
     let t559 = dm25_dq6 - dm26_dq5;
     let t560 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t552 - t511 + qd[2] * t557 + qd[3] * t558 + qd[5] * t559
+    let dtau5_dqd2 = qd[0] * t552 - t509 + qd[2] * t557 + qd[3] * t558 + qd[5] * t559
         + qd[6] * t560;
     let t561 = dm35_dq4 - dm34_dq5;
     let t562 = dm35_dq6 - dm36_dq5;
     let t563 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t553 + qd[1] * t557 - t530 + qd[3] * t561 + qd[5] * t562
+    let dtau5_dqd3 = qd[0] * t553 + qd[1] * t557 - t528 + qd[3] * t561 + qd[5] * t562
         + qd[6] * t563;
     let t564 = dm45_dq6 - ddn6at4x_dq5_dq5;
     let t565 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t554 + qd[1] * t558 + qd[2] * t561 - t548 + qd[5] * t564
+    let dtau5_dqd4 = qd[0] * t554 + qd[1] * t558 + qd[2] * t561 - t546 + qd[5] * t564
         + qd[6] * t565;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t566 = dm57_dq6 + dm56_dq7;
-    let t567 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 + qd[3] * t564 + t567
-        + qd[5] * 2.0 * n6at5x + qd[6] * t566;
+    let t566 = qd[4] * dir6_33_dq6;
+    let t567 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 + qd[3] * t564 + t566
+        + qd[5] * 2.0 * n6at5x + qd[6] * t567;
     let t568 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t556 + qd[1] * t560 + qd[2] * t563 + qd[3] * t565 + t568
-        + qd[5] * t566 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t567 + qd[6] * 2.0 * dm57_dq7;
     let t569 = dm16_dq2 - dm12_dq6;
     let t570 = dm16_dq3 - dm13_dq6;
     let t571 = dm16_dq4 - dm14_dq6;
     let t572 = dm16_dq5 - dm15_dq6;
     let t573 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t569 - t493 + qd[2] * t570 + qd[3] * t571 + qd[4] * t572
+    let dtau6_dqd1 = qd[1] * t569 - t492 + qd[2] * t570 + qd[3] * t571 + qd[4] * t572
         + qd[6] * t573;
     let t574 = n6at2x - dm23_dq6;
     let t575 = dm26_dq4 - dm24_dq6;
     let t576 = dm26_dq5 - dm25_dq6;
     let t577 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t569 - t513 + qd[2] * t574 + qd[3] * t575 + qd[4] * t576
+    let dtau6_dqd2 = qd[0] * t569 - t512 + qd[2] * t574 + qd[3] * t575 + qd[4] * t576
         + qd[6] * t577;
     let t578 = dm36_dq4 - dm34_dq6;
     let t579 = dm36_dq5 - dm35_dq6;
     let t580 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t570 + qd[1] * t574 - t532 + qd[3] * t578 + qd[4] * t579
+    let dtau6_dqd3 = qd[0] * t570 + qd[1] * t574 - t531 + qd[3] * t578 + qd[4] * t579
         + qd[6] * t580;
     let t581 = ddn6at4x_dq5_dq5 - dm45_dq6;
     let t582 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 - t550 + qd[4] * t581
+    let dtau6_dqd4 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 - t549 + qd[4] * t581
         + qd[6] * t582;
     let t583 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t572 + qd[1] * t576 + qd[2] * t579 + qd[3] * t581 - t567
+    let dtau6_dqd5 = qd[0] * t572 + qd[1] * t576 + qd[2] * t579 + qd[3] * t581 - t566
         + qd[6] * t583;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
     let t584 = qd[5] * dm66_dq7;

@@ -1297,7 +1297,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1165 mul, 1059 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1347 mul, 1059 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2107,269 +2107,226 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let cm11 = 0.5
-        * (qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-            + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7);
-    let t306 = dm13_dq2 + dm12_dq3;
-    let t307 = dm14_dq2 + dm12_dq4;
-    let t308 = dm15_dq2 + dm12_dq5;
-    let t309 = dm16_dq2 + dm12_dq6;
-    let t310 = dm17_dq2 + dm12_dq7;
-    let t311 = qd[0] * dir2_33_dq2;
-    let cm12 = 0.5
-        * (t311 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t306 + qd[3] * t307 + qd[4] * t308
-            + qd[5] * t309 + qd[6] * t310);
-    let t312 = dm14_dq3 + dm13_dq4;
-    let t313 = dm15_dq3 + dm13_dq5;
-    let t314 = dm16_dq3 + dm13_dq6;
-    let t315 = dm17_dq3 + dm13_dq7;
-    let t316 = qd[0] * dir2_33_dq3;
-    let cm13 = 0.5
-        * (t316 + qd[1] * t306 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t312
-            + qd[4] * t313 + qd[5] * t314 + qd[6] * t315);
-    let t317 = dm15_dq4 + dm14_dq5;
-    let t318 = dm16_dq4 + dm14_dq6;
-    let t319 = dm17_dq4 + dm14_dq7;
-    let t320 = qd[0] * dir2_33_dq4;
-    let cm14 = 0.5
-        * (t320 + qd[1] * t307 + qd[2] * t312 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t317
-            + qd[5] * t318 + qd[6] * t319);
-    let t321 = dm16_dq5 + dm15_dq6;
-    let t322 = dm17_dq5 + dm15_dq7;
-    let t323 = qd[0] * dir2_33_dq5;
-    let cm15 = 0.5
-        * (t323 + qd[1] * t308 + qd[2] * t313 + qd[3] * t317 + qd[4] * 2.0 * dm15_dq5
-            + qd[5] * t321 + qd[6] * t322);
-    let t324 = dm17_dq6 + dm16_dq7;
-    let t325 = qd[0] * dir2_33_dq6;
-    let cm16 = 0.5
-        * (t325 + qd[1] * t309 + qd[2] * t314 + qd[3] * t318 + qd[4] * t321
-            + qd[5] * 2.0 * dm16_dq6 + qd[6] * t324);
-    let t326 = qd[0] * dir2_33_dq7;
-    let cm17 = 0.5
-        * (t326 + qd[1] * t310 + qd[2] * t315 + qd[3] * t319 + qd[4] * t322
-            + qd[5] * t324 + qd[6] * 2.0 * dm17_dq7);
+    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
+        + 0.5 * qd[5] * dir2_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
+    let t306 = 0.5 * qd[0] * dir2_33_dq2;
+    let t307 = dm13_dq2 + dm12_dq3;
+    let t308 = dm14_dq2 + dm12_dq4;
+    let t309 = dm15_dq2 + dm12_dq5;
+    let t310 = dm16_dq2 + dm12_dq6;
+    let t311 = dm17_dq2 + dm12_dq7;
+    let cm12 = t306 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t307 + 0.5 * qd[3] * t308
+        + 0.5 * qd[4] * t309 + 0.5 * qd[5] * t310 + 0.5 * qd[6] * t311;
+    let t312 = 0.5 * qd[0] * dir2_33_dq3;
+    let t313 = dm14_dq3 + dm13_dq4;
+    let t314 = dm15_dq3 + dm13_dq5;
+    let t315 = dm16_dq3 + dm13_dq6;
+    let t316 = dm17_dq3 + dm13_dq7;
+    let cm13 = t312 + 0.5 * qd[1] * t307 - qd[2] * s2 * dn3at2x_dq3 + 0.5 * qd[3] * t313
+        + 0.5 * qd[4] * t314 + 0.5 * qd[5] * t315 + 0.5 * qd[6] * t316;
+    let t317 = 0.5 * qd[0] * dir2_33_dq4;
+    let t318 = dm15_dq4 + dm14_dq5;
+    let t319 = dm16_dq4 + dm14_dq6;
+    let t320 = dm17_dq4 + dm14_dq7;
+    let cm14 = t317 + 0.5 * qd[1] * t308 + 0.5 * qd[2] * t313 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t318 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
+    let t321 = 0.5 * qd[0] * dir2_33_dq5;
+    let t322 = dm16_dq5 + dm15_dq6;
+    let t323 = dm17_dq5 + dm15_dq7;
+    let cm15 = t321 + 0.5 * qd[1] * t309 + 0.5 * qd[2] * t314 + 0.5 * qd[3] * t318
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t322 + 0.5 * qd[6] * t323;
+    let t324 = 0.5 * qd[0] * dir2_33_dq6;
+    let t325 = dm17_dq6 + dm16_dq7;
+    let cm16 = t324 + 0.5 * qd[1] * t310 + 0.5 * qd[2] * t315 + 0.5 * qd[3] * t319
+        + 0.5 * qd[4] * t322 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t325;
+    let t326 = 0.5 * qd[0] * dir2_33_dq7;
+    let cm17 = t326 + 0.5 * qd[1] * t311 + 0.5 * qd[2] * t316 + 0.5 * qd[3] * t320
+        + 0.5 * qd[4] * t323 + 0.5 * qd[5] * t325 + qd[6] * dm17_dq7;
     let t327 = dm12_dq3 - dm13_dq2;
     let t328 = dm12_dq4 - dm14_dq2;
     let t329 = dm12_dq5 - dm15_dq2;
     let t330 = dm12_dq6 - dm16_dq2;
     let t331 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5
-        * (qd[2] * t327 - t311 + qd[3] * t328 + qd[4] * t329 + qd[5] * t330
-            + qd[6] * t331);
-    let cm22 = 0.5
-        * (qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5 + qd[5] * dm22_dq6
-            + qd[6] * dm22_dq7);
-    let t332 = n4at2x + dm23_dq4;
-    let t333 = dm25_dq3 + dm23_dq5;
-    let t334 = dm26_dq3 + dm23_dq6;
-    let t335 = dm27_dq3 + dm23_dq7;
-    let t336 = qd[1] * dir3_33_dq3;
-    let cm23 = 0.5
-        * (qd[0] * t327 + t336 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t332 + qd[4] * t333
-            + qd[5] * t334 + qd[6] * t335);
-    let t337 = dm25_dq4 + dm24_dq5;
-    let t338 = dm26_dq4 + dm24_dq6;
-    let t339 = dm27_dq4 + dm24_dq7;
-    let t340 = qd[1] * dm22_dq4;
-    let cm24 = 0.5
-        * (qd[0] * t328 + t340 + qd[2] * t332 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t337
-            + qd[5] * t338 + qd[6] * t339);
-    let t341 = dm26_dq5 + dm25_dq6;
-    let t342 = dm27_dq5 + dm25_dq7;
-    let t343 = qd[1] * dm22_dq5;
-    let cm25 = 0.5
-        * (qd[0] * t329 + t343 + qd[2] * t333 + qd[3] * t337 + qd[4] * 2.0 * dm25_dq5
-            + qd[5] * t341 + qd[6] * t342);
-    let t344 = dm27_dq6 + dm26_dq7;
-    let t345 = qd[1] * dm22_dq6;
-    let cm26 = 0.5
-        * (qd[0] * t330 + t345 + qd[2] * t334 + qd[3] * t338 + qd[4] * t341
-            + qd[5] * 2.0 * dm26_dq6 + qd[6] * t344);
-    let t346 = qd[1] * dm22_dq7;
-    let cm27 = 0.5
-        * (qd[0] * t331 + t346 + qd[2] * t335 + qd[3] * t339 + qd[4] * t342
-            + qd[5] * t344 + qd[6] * 2.0 * dm27_dq7);
+    let cm21 = 0.5 * qd[2] * t327 - t306 + 0.5 * qd[3] * t328 + 0.5 * qd[4] * t329
+        + 0.5 * qd[5] * t330 + 0.5 * qd[6] * t331;
+    let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dm22_dq4
+        + 0.5 * qd[4] * dm22_dq5 + 0.5 * qd[5] * dm22_dq6 + 0.5 * qd[6] * dm22_dq7;
+    let t332 = 0.5 * qd[1] * dir3_33_dq3;
+    let t333 = n4at2x + dm23_dq4;
+    let t334 = dm25_dq3 + dm23_dq5;
+    let t335 = dm26_dq3 + dm23_dq6;
+    let t336 = dm27_dq3 + dm23_dq7;
+    let cm23 = 0.5 * qd[0] * t327 + t332 + qd[2] * dm23_dq3 + 0.5 * qd[3] * t333
+        + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
+    let t337 = 0.5 * qd[1] * dm22_dq4;
+    let t338 = dm25_dq4 + dm24_dq5;
+    let t339 = dm26_dq4 + dm24_dq6;
+    let t340 = dm27_dq4 + dm24_dq7;
+    let cm24 = 0.5 * qd[0] * t328 + t337 + 0.5 * qd[2] * t333 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t338 + 0.5 * qd[5] * t339 + 0.5 * qd[6] * t340;
+    let t341 = 0.5 * qd[1] * dm22_dq5;
+    let t342 = dm26_dq5 + dm25_dq6;
+    let t343 = dm27_dq5 + dm25_dq7;
+    let cm25 = 0.5 * qd[0] * t329 + t341 + 0.5 * qd[2] * t334 + 0.5 * qd[3] * t338
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t342 + 0.5 * qd[6] * t343;
+    let t344 = 0.5 * qd[1] * dm22_dq6;
+    let t345 = dm27_dq6 + dm26_dq7;
+    let cm26 = 0.5 * qd[0] * t330 + t344 + 0.5 * qd[2] * t335 + 0.5 * qd[3] * t339
+        + 0.5 * qd[4] * t342 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t345;
+    let t346 = 0.5 * qd[1] * dm22_dq7;
+    let cm27 = 0.5 * qd[0] * t331 + t346 + 0.5 * qd[2] * t336 + 0.5 * qd[3] * t340
+        + 0.5 * qd[4] * t343 + 0.5 * qd[5] * t345 + qd[6] * dm27_dq7;
     let t347 = dm13_dq2 - dm12_dq3;
     let t348 = dm13_dq4 - dm14_dq3;
     let t349 = dm13_dq5 - dm15_dq3;
     let t350 = dm13_dq6 - dm16_dq3;
     let t351 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5
-        * (qd[1] * t347 - t316 + qd[3] * t348 + qd[4] * t349 + qd[5] * t350
-            + qd[6] * t351);
+    let cm31 = 0.5 * qd[1] * t347 - t312 + 0.5 * qd[3] * t348 + 0.5 * qd[4] * t349
+        + 0.5 * qd[5] * t350 + 0.5 * qd[6] * t351;
     let t352 = dm23_dq4 - n4at2x;
     let t353 = dm23_dq5 - dm25_dq3;
     let t354 = dm23_dq6 - dm26_dq3;
     let t355 = dm23_dq7 - dm27_dq3;
-    let cm32 = 0.5
-        * (qd[0] * t347 - t336 + qd[3] * t352 + qd[4] * t353 + qd[5] * t354
-            + qd[6] * t355);
-    let cm33 = 0.5
-        * (qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6 + qd[6] * dm33_dq7);
-    let t356 = n5at3x + dm34_dq5;
-    let t357 = n6at3x + dm34_dq6;
-    let t358 = n7at3x + dm34_dq7;
-    let t359 = qd[2] * dm33_dq4;
-    let cm34 = 0.5
-        * (qd[0] * t348 + qd[1] * t352 + t359 + qd[3] * 2.0 * n4at3x + qd[4] * t356
-            + qd[5] * t357 + qd[6] * t358);
-    let t360 = dm36_dq5 + dm35_dq6;
-    let t361 = dm37_dq5 + dm35_dq7;
-    let t362 = qd[2] * dm33_dq5;
-    let cm35 = 0.5
-        * (qd[0] * t349 + qd[1] * t353 + t362 + qd[3] * t356 + qd[4] * 2.0 * dm35_dq5
-            + qd[5] * t360 + qd[6] * t361);
-    let t363 = dm37_dq6 + dm36_dq7;
-    let t364 = qd[2] * dm33_dq6;
-    let cm36 = 0.5
-        * (qd[0] * t350 + qd[1] * t354 + t364 + qd[3] * t357 + qd[4] * t360
-            + qd[5] * 2.0 * dm36_dq6 + qd[6] * t363);
-    let t365 = qd[2] * dm33_dq7;
-    let cm37 = 0.5
-        * (qd[0] * t351 + qd[1] * t355 + t365 + qd[3] * t358 + qd[4] * t361
-            + qd[5] * t363 + qd[6] * 2.0 * dm37_dq7);
+    let cm32 = 0.5 * qd[0] * t347 - t332 + 0.5 * qd[3] * t352 + 0.5 * qd[4] * t353
+        + 0.5 * qd[5] * t354 + 0.5 * qd[6] * t355;
+    let cm33 = 0.5 * qd[3] * dm33_dq4 + 0.5 * qd[4] * dm33_dq5 + 0.5 * qd[5] * dm33_dq6
+        + 0.5 * qd[6] * dm33_dq7;
+    let t356 = 0.5 * qd[2] * dm33_dq4;
+    let t357 = n5at3x + dm34_dq5;
+    let t358 = n6at3x + dm34_dq6;
+    let t359 = n7at3x + dm34_dq7;
+    let cm34 = 0.5 * qd[0] * t348 + 0.5 * qd[1] * t352 + t356 + qd[3] * n4at3x
+        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t358 + 0.5 * qd[6] * t359;
+    let t360 = 0.5 * qd[2] * dm33_dq5;
+    let t361 = dm36_dq5 + dm35_dq6;
+    let t362 = dm37_dq5 + dm35_dq7;
+    let cm35 = 0.5 * qd[0] * t349 + 0.5 * qd[1] * t353 + t360 + 0.5 * qd[3] * t357
+        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t361 + 0.5 * qd[6] * t362;
+    let t363 = 0.5 * qd[2] * dm33_dq6;
+    let t364 = dm37_dq6 + dm36_dq7;
+    let cm36 = 0.5 * qd[0] * t350 + 0.5 * qd[1] * t354 + t363 + 0.5 * qd[3] * t358
+        + 0.5 * qd[4] * t361 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t364;
+    let t365 = 0.5 * qd[2] * dm33_dq7;
+    let cm37 = 0.5 * qd[0] * t351 + 0.5 * qd[1] * t355 + t365 + 0.5 * qd[3] * t359
+        + 0.5 * qd[4] * t362 + 0.5 * qd[5] * t364 + qd[6] * dm37_dq7;
     let t366 = dm14_dq2 - dm12_dq4;
     let t367 = dm14_dq3 - dm13_dq4;
     let t368 = dm14_dq5 - dm15_dq4;
     let t369 = dm14_dq6 - dm16_dq4;
     let t370 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5
-        * (qd[1] * t366 - t320 + qd[2] * t367 + qd[4] * t368 + qd[5] * t369
-            + qd[6] * t370);
+    let cm41 = 0.5 * qd[1] * t366 - t317 + 0.5 * qd[2] * t367 + 0.5 * qd[4] * t368
+        + 0.5 * qd[5] * t369 + 0.5 * qd[6] * t370;
     let t371 = n4at2x - dm23_dq4;
     let t372 = dm24_dq5 - dm25_dq4;
     let t373 = dm24_dq6 - dm26_dq4;
     let t374 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5
-        * (qd[0] * t366 - t340 + qd[2] * t371 + qd[4] * t372 + qd[5] * t373
-            + qd[6] * t374);
+    let cm42 = 0.5 * qd[0] * t366 - t337 + 0.5 * qd[2] * t371 + 0.5 * qd[4] * t372
+        + 0.5 * qd[5] * t373 + 0.5 * qd[6] * t374;
     let t375 = dm34_dq5 - n5at3x;
     let t376 = dm34_dq6 - n6at3x;
     let t377 = dm34_dq7 - n7at3x;
-    let cm43 = 0.5
-        * (qd[0] * t367 + qd[1] * t371 - t359 + qd[4] * t375 + qd[5] * t376
-            + qd[6] * t377);
-    let cm44 = 0.5 * (qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7);
-    let t378 = dm46_dq5 + dm45_dq6;
-    let t379 = dm47_dq5 + dm45_dq7;
-    let t380 = qd[3] * dm44_dq5;
-    let cm45 = 0.5
-        * (qd[0] * t368 + qd[1] * t372 + qd[2] * t375 + t380 + qd[4] * 2.0 * dm45_dq5
-            + qd[5] * t378 + qd[6] * t379);
-    let t381 = dm47_dq6 + dm46_dq7;
-    let t382 = qd[3] * dm44_dq6;
-    let cm46 = 0.5
-        * (qd[0] * t369 + qd[1] * t373 + qd[2] * t376 + t382 + qd[4] * t378
-            + qd[5] * 2.0 * dm46_dq6 + qd[6] * t381);
-    let t383 = qd[3] * dm44_dq7;
-    let cm47 = 0.5
-        * (qd[0] * t370 + qd[1] * t374 + qd[2] * t377 + t383 + qd[4] * t379
-            + qd[5] * t381 + qd[6] * 2.0 * dm47_dq7);
+    let cm43 = 0.5 * qd[0] * t367 + 0.5 * qd[1] * t371 - t356 + 0.5 * qd[4] * t375
+        + 0.5 * qd[5] * t376 + 0.5 * qd[6] * t377;
+    let cm44 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6 + 0.5 * qd[6] * dm44_dq7;
+    let t378 = 0.5 * qd[3] * dm44_dq5;
+    let t379 = dm46_dq5 + dm45_dq6;
+    let t380 = dm47_dq5 + dm45_dq7;
+    let cm45 = 0.5 * qd[0] * t368 + 0.5 * qd[1] * t372 + 0.5 * qd[2] * t375 + t378
+        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t379 + 0.5 * qd[6] * t380;
+    let t381 = 0.5 * qd[3] * dm44_dq6;
+    let t382 = dm47_dq6 + dm46_dq7;
+    let cm46 = 0.5 * qd[0] * t369 + 0.5 * qd[1] * t373 + 0.5 * qd[2] * t376 + t381
+        + 0.5 * qd[4] * t379 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t382;
+    let t383 = 0.5 * qd[3] * dm44_dq7;
+    let cm47 = 0.5 * qd[0] * t370 + 0.5 * qd[1] * t374 + 0.5 * qd[2] * t377 + t383
+        + 0.5 * qd[4] * t380 + 0.5 * qd[5] * t382 + qd[6] * dm47_dq7;
     let t384 = dm15_dq2 - dm12_dq5;
     let t385 = dm15_dq3 - dm13_dq5;
     let t386 = dm15_dq4 - dm14_dq5;
     let t387 = dm15_dq6 - dm16_dq5;
     let t388 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5
-        * (qd[1] * t384 - t323 + qd[2] * t385 + qd[3] * t386 + qd[5] * t387
-            + qd[6] * t388);
+    let cm51 = 0.5 * qd[1] * t384 - t321 + 0.5 * qd[2] * t385 + 0.5 * qd[3] * t386
+        + 0.5 * qd[5] * t387 + 0.5 * qd[6] * t388;
     let t389 = dm25_dq3 - dm23_dq5;
     let t390 = dm25_dq4 - dm24_dq5;
     let t391 = dm25_dq6 - dm26_dq5;
     let t392 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5
-        * (qd[0] * t384 - t343 + qd[2] * t389 + qd[3] * t390 + qd[5] * t391
-            + qd[6] * t392);
+    let cm52 = 0.5 * qd[0] * t384 - t341 + 0.5 * qd[2] * t389 + 0.5 * qd[3] * t390
+        + 0.5 * qd[5] * t391 + 0.5 * qd[6] * t392;
     let t393 = n5at3x - dm34_dq5;
     let t394 = dm35_dq6 - dm36_dq5;
     let t395 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5
-        * (qd[0] * t385 + qd[1] * t389 - t362 + qd[3] * t393 + qd[5] * t394
-            + qd[6] * t395);
+    let cm53 = 0.5 * qd[0] * t385 + 0.5 * qd[1] * t389 - t360 + 0.5 * qd[3] * t393
+        + 0.5 * qd[5] * t394 + 0.5 * qd[6] * t395;
     let t396 = dm45_dq6 - dm46_dq5;
     let t397 = dm45_dq7 - dm47_dq5;
-    let cm54 = 0.5
-        * (qd[0] * t386 + qd[1] * t390 + qd[2] * t393 - t380 + qd[5] * t396
-            + qd[6] * t397);
+    let cm54 = 0.5 * qd[0] * t386 + 0.5 * qd[1] * t390 + 0.5 * qd[2] * t393 - t378
+        + 0.5 * qd[5] * t396 + 0.5 * qd[6] * t397;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t398 = n7at5x + dm56_dq7;
-    let t399 = qd[4] * dir6_33_dq6;
-    let cm56 = 0.5
-        * (qd[0] * t387 + qd[1] * t391 + qd[2] * t394 + qd[3] * t396 + t399
-            + qd[5] * 2.0 * n6at5x + qd[6] * t398);
-    let t400 = qd[4] * dir6_33_dq7;
-    let cm57 = 0.5
-        * (qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397 + t400
-            + qd[5] * t398 + qd[6] * 2.0 * dm57_dq7);
+    let t398 = 0.5 * qd[4] * dir6_33_dq6;
+    let t399 = n7at5x + dm56_dq7;
+    let cm56 = 0.5 * qd[0] * t387 + 0.5 * qd[1] * t391 + 0.5 * qd[2] * t394
+        + 0.5 * qd[3] * t396 + t398 + qd[5] * n6at5x + 0.5 * qd[6] * t399;
+    let t400 = 0.5 * qd[4] * dir6_33_dq7;
+    let cm57 = 0.5 * qd[0] * t388 + 0.5 * qd[1] * t392 + 0.5 * qd[2] * t395
+        + 0.5 * qd[3] * t397 + t400 + 0.5 * qd[5] * t399 + qd[6] * dm57_dq7;
     let t401 = dm16_dq2 - dm12_dq6;
     let t402 = dm16_dq3 - dm13_dq6;
     let t403 = dm16_dq4 - dm14_dq6;
     let t404 = dm16_dq5 - dm15_dq6;
     let t405 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5
-        * (qd[1] * t401 - t325 + qd[2] * t402 + qd[3] * t403 + qd[4] * t404
-            + qd[6] * t405);
+    let cm61 = 0.5 * qd[1] * t401 - t324 + 0.5 * qd[2] * t402 + 0.5 * qd[3] * t403
+        + 0.5 * qd[4] * t404 + 0.5 * qd[6] * t405;
     let t406 = dm26_dq3 - dm23_dq6;
     let t407 = dm26_dq4 - dm24_dq6;
     let t408 = dm26_dq5 - dm25_dq6;
     let t409 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5
-        * (qd[0] * t401 - t345 + qd[2] * t406 + qd[3] * t407 + qd[4] * t408
-            + qd[6] * t409);
+    let cm62 = 0.5 * qd[0] * t401 - t344 + 0.5 * qd[2] * t406 + 0.5 * qd[3] * t407
+        + 0.5 * qd[4] * t408 + 0.5 * qd[6] * t409;
     let t410 = n6at3x - dm34_dq6;
     let t411 = dm36_dq5 - dm35_dq6;
     let t412 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5
-        * (qd[0] * t402 + qd[1] * t406 - t364 + qd[3] * t410 + qd[4] * t411
-            + qd[6] * t412);
+    let cm63 = 0.5 * qd[0] * t402 + 0.5 * qd[1] * t406 - t363 + 0.5 * qd[3] * t410
+        + 0.5 * qd[4] * t411 + 0.5 * qd[6] * t412;
     let t413 = dm46_dq5 - dm45_dq6;
     let t414 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5
-        * (qd[0] * t403 + qd[1] * t407 + qd[2] * t410 - t382 + qd[4] * t413
-            + qd[6] * t414);
+    let cm64 = 0.5 * qd[0] * t403 + 0.5 * qd[1] * t407 + 0.5 * qd[2] * t410 - t381
+        + 0.5 * qd[4] * t413 + 0.5 * qd[6] * t414;
     let t415 = dm56_dq7 - n7at5x;
-    let cm65 = 0.5
-        * (qd[0] * t404 + qd[1] * t408 + qd[2] * t411 + qd[3] * t413 - t399
-            + qd[6] * t415);
+    let cm65 = 0.5 * qd[0] * t404 + 0.5 * qd[1] * t408 + 0.5 * qd[2] * t411
+        + 0.5 * qd[3] * t413 - t398 + 0.5 * qd[6] * t415;
     let cm66 = 0.5 * qd[6] * dm66_dq7;
-    let t416 = qd[5] * dm66_dq7;
-    let cm67 = 0.5
-        * (qd[0] * t405 + qd[1] * t409 + qd[2] * t412 + qd[3] * t414 + qd[4] * t415
-            + t416 + qd[6] * 2.0 * n7at6x);
+    let t416 = 0.5 * qd[5] * dm66_dq7;
+    let cm67 = 0.5 * qd[0] * t405 + 0.5 * qd[1] * t409 + 0.5 * qd[2] * t412
+        + 0.5 * qd[3] * t414 + 0.5 * qd[4] * t415 + t416 + qd[6] * n7at6x;
     let t417 = dm17_dq2 - dm12_dq7;
     let t418 = dm17_dq3 - dm13_dq7;
     let t419 = dm17_dq4 - dm14_dq7;
     let t420 = dm17_dq5 - dm15_dq7;
     let t421 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5
-        * (qd[1] * t417 - t326 + qd[2] * t418 + qd[3] * t419 + qd[4] * t420
-            + qd[5] * t421);
+    let cm71 = 0.5 * qd[1] * t417 - t326 + 0.5 * qd[2] * t418 + 0.5 * qd[3] * t419
+        + 0.5 * qd[4] * t420 + 0.5 * qd[5] * t421;
     let t422 = dm27_dq3 - dm23_dq7;
     let t423 = dm27_dq4 - dm24_dq7;
     let t424 = dm27_dq5 - dm25_dq7;
     let t425 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5
-        * (qd[0] * t417 - t346 + qd[2] * t422 + qd[3] * t423 + qd[4] * t424
-            + qd[5] * t425);
+    let cm72 = 0.5 * qd[0] * t417 - t346 + 0.5 * qd[2] * t422 + 0.5 * qd[3] * t423
+        + 0.5 * qd[4] * t424 + 0.5 * qd[5] * t425;
     let t426 = n7at3x - dm34_dq7;
     let t427 = dm37_dq5 - dm35_dq7;
     let t428 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5
-        * (qd[0] * t418 + qd[1] * t422 - t365 + qd[3] * t426 + qd[4] * t427
-            + qd[5] * t428);
+    let cm73 = 0.5 * qd[0] * t418 + 0.5 * qd[1] * t422 - t365 + 0.5 * qd[3] * t426
+        + 0.5 * qd[4] * t427 + 0.5 * qd[5] * t428;
     let t429 = dm47_dq5 - dm45_dq7;
     let t430 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5
-        * (qd[0] * t419 + qd[1] * t423 + qd[2] * t426 - t383 + qd[4] * t429
-            + qd[5] * t430);
+    let cm74 = 0.5 * qd[0] * t419 + 0.5 * qd[1] * t423 + 0.5 * qd[2] * t426 - t383
+        + 0.5 * qd[4] * t429 + 0.5 * qd[5] * t430;
     let t431 = n7at5x - dm56_dq7;
-    let cm75 = 0.5
-        * (qd[0] * t420 + qd[1] * t424 + qd[2] * t427 + qd[3] * t429 - t400
-            + qd[5] * t431);
-    let cm76 = 0.5
-        * (qd[0] * t421 + qd[1] * t425 + qd[2] * t428 + qd[3] * t430 + qd[4] * t431
-            - t416);
+    let cm75 = 0.5 * qd[0] * t420 + 0.5 * qd[1] * t424 + 0.5 * qd[2] * t427
+        + 0.5 * qd[3] * t429 - t400 + 0.5 * qd[5] * t431;
+    let cm76 = 0.5 * qd[0] * t421 + 0.5 * qd[1] * t425 + 0.5 * qd[2] * t428
+        + 0.5 * qd[3] * t430 + 0.5 * qd[4] * t431 - t416;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -4964,185 +4921,185 @@ pub fn inverse_dynamics_derivatives(
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t541 = dm13_dq2 + dm12_dq3;
-    let t542 = dm14_dq2 + dm12_dq4;
-    let t543 = dm15_dq2 + dm12_dq5;
-    let t544 = dm16_dq2 + dm12_dq6;
-    let t545 = dm17_dq2 + dm12_dq7;
-    let t546 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t546 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t541 + qd[3] * t542
-        + qd[4] * t543 + qd[5] * t544 + qd[6] * t545;
-    let t547 = dm14_dq3 + dm13_dq4;
-    let t548 = dm15_dq3 + dm13_dq5;
-    let t549 = dm16_dq3 + dm13_dq6;
-    let t550 = dm17_dq3 + dm13_dq7;
-    let t551 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t551 + qd[1] * t541 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t547
-        + qd[4] * t548 + qd[5] * t549 + qd[6] * t550;
-    let t552 = dm15_dq4 + dm14_dq5;
-    let t553 = dm16_dq4 + dm14_dq6;
-    let t554 = dm17_dq4 + dm14_dq7;
-    let t555 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t555 + qd[1] * t542 + qd[2] * t547 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t552 + qd[5] * t553 + qd[6] * t554;
-    let t556 = dm16_dq5 + dm15_dq6;
-    let t557 = dm17_dq5 + dm15_dq7;
-    let t558 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t558 + qd[1] * t543 + qd[2] * t548 + qd[3] * t552
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t556 + qd[6] * t557;
-    let t559 = dm17_dq6 + dm16_dq7;
-    let t560 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t560 + qd[1] * t544 + qd[2] * t549 + qd[3] * t553 + qd[4] * t556
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t559;
+    let t541 = qd[0] * dir2_33_dq2;
+    let t542 = dm13_dq2 + dm12_dq3;
+    let t543 = dm14_dq2 + dm12_dq4;
+    let t544 = dm15_dq2 + dm12_dq5;
+    let t545 = dm16_dq2 + dm12_dq6;
+    let t546 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t541 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t542 + qd[3] * t543
+        + qd[4] * t544 + qd[5] * t545 + qd[6] * t546;
+    let t547 = qd[0] * dir2_33_dq3;
+    let t548 = dm14_dq3 + dm13_dq4;
+    let t549 = dm15_dq3 + dm13_dq5;
+    let t550 = dm16_dq3 + dm13_dq6;
+    let t551 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t547 + qd[1] * t542 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t548
+        + qd[4] * t549 + qd[5] * t550 + qd[6] * t551;
+    let t552 = qd[0] * dir2_33_dq4;
+    let t553 = dm15_dq4 + dm14_dq5;
+    let t554 = dm16_dq4 + dm14_dq6;
+    let t555 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t552 + qd[1] * t543 + qd[2] * t548 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t553 + qd[5] * t554 + qd[6] * t555;
+    let t556 = qd[0] * dir2_33_dq5;
+    let t557 = dm16_dq5 + dm15_dq6;
+    let t558 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t556 + qd[1] * t544 + qd[2] * t549 + qd[3] * t553
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t557 + qd[6] * t558;
+    let t559 = qd[0] * dir2_33_dq6;
+    let t560 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t559 + qd[1] * t545 + qd[2] * t550 + qd[3] * t554 + qd[4] * t557
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t560;
     let t561 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t561 + qd[1] * t545 + qd[2] * t550 + qd[3] * t554 + qd[4] * t557
-        + qd[5] * t559 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t561 + qd[1] * t546 + qd[2] * t551 + qd[3] * t555 + qd[4] * t558
+        + qd[5] * t560 + qd[6] * 2.0 * dm17_dq7;
     let t562 = dm12_dq3 - dm13_dq2;
     let t563 = dm12_dq4 - dm14_dq2;
     let t564 = dm12_dq5 - dm15_dq2;
     let t565 = dm12_dq6 - dm16_dq2;
     let t566 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t562 - t546 + qd[3] * t563 + qd[4] * t564 + qd[5] * t565
+    let dtau2_dqd1 = qd[2] * t562 - t541 + qd[3] * t563 + qd[4] * t564 + qd[5] * t565
         + qd[6] * t566;
-    let t567 = n4at2x + dm23_dq4;
-    let t568 = dm25_dq3 + dm23_dq5;
-    let t569 = dm26_dq3 + dm23_dq6;
-    let t570 = dm27_dq3 + dm23_dq7;
-    let t571 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t562 + t571 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t567
-        + qd[4] * t568 + qd[5] * t569 + qd[6] * t570;
-    let t572 = dm25_dq4 + dm24_dq5;
-    let t573 = dm26_dq4 + dm24_dq6;
-    let t574 = dm27_dq4 + dm24_dq7;
-    let t575 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = qd[0] * t563 + t575 + qd[2] * t567 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t572 + qd[5] * t573 + qd[6] * t574;
-    let t576 = dm26_dq5 + dm25_dq6;
-    let t577 = dm27_dq5 + dm25_dq7;
-    let t578 = qd[1] * dm22_dq5;
-    let dtau2_dqd5 = qd[0] * t564 + t578 + qd[2] * t568 + qd[3] * t572
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t576 + qd[6] * t577;
-    let t579 = dm27_dq6 + dm26_dq7;
-    let t580 = qd[1] * dm22_dq6;
-    let dtau2_dqd6 = qd[0] * t565 + t580 + qd[2] * t569 + qd[3] * t573 + qd[4] * t576
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t579;
+    let t567 = qd[1] * dir3_33_dq3;
+    let t568 = n4at2x + dm23_dq4;
+    let t569 = dm25_dq3 + dm23_dq5;
+    let t570 = dm26_dq3 + dm23_dq6;
+    let t571 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t562 + t567 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t568
+        + qd[4] * t569 + qd[5] * t570 + qd[6] * t571;
+    let t572 = qd[1] * dm22_dq4;
+    let t573 = dm25_dq4 + dm24_dq5;
+    let t574 = dm26_dq4 + dm24_dq6;
+    let t575 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t563 + t572 + qd[2] * t568 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t573 + qd[5] * t574 + qd[6] * t575;
+    let t576 = qd[1] * dm22_dq5;
+    let t577 = dm26_dq5 + dm25_dq6;
+    let t578 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t564 + t576 + qd[2] * t569 + qd[3] * t573
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t577 + qd[6] * t578;
+    let t579 = qd[1] * dm22_dq6;
+    let t580 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t565 + t579 + qd[2] * t570 + qd[3] * t574 + qd[4] * t577
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t580;
     let t581 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t566 + t581 + qd[2] * t570 + qd[3] * t574 + qd[4] * t577
-        + qd[5] * t579 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t566 + t581 + qd[2] * t571 + qd[3] * t575 + qd[4] * t578
+        + qd[5] * t580 + qd[6] * 2.0 * dm27_dq7;
     let t582 = dm13_dq2 - dm12_dq3;
     let t583 = dm13_dq4 - dm14_dq3;
     let t584 = dm13_dq5 - dm15_dq3;
     let t585 = dm13_dq6 - dm16_dq3;
     let t586 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t582 - t551 + qd[3] * t583 + qd[4] * t584 + qd[5] * t585
+    let dtau3_dqd1 = qd[1] * t582 - t547 + qd[3] * t583 + qd[4] * t584 + qd[5] * t585
         + qd[6] * t586;
     let t587 = dm23_dq4 - n4at2x;
     let t588 = dm23_dq5 - dm25_dq3;
     let t589 = dm23_dq6 - dm26_dq3;
     let t590 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t582 - t571 + qd[3] * t587 + qd[4] * t588 + qd[5] * t589
+    let dtau3_dqd2 = qd[0] * t582 - t567 + qd[3] * t587 + qd[4] * t588 + qd[5] * t589
         + qd[6] * t590;
-    let t591 = n5at3x + dm34_dq5;
-    let t592 = n6at3x + dm34_dq6;
-    let t593 = n7at3x + dm34_dq7;
-    let t594 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t583 + qd[1] * t587 + t594 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t591 + qd[5] * t592 + qd[6] * t593;
-    let t595 = dm36_dq5 + dm35_dq6;
-    let t596 = dm37_dq5 + dm35_dq7;
-    let t597 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t584 + qd[1] * t588 + t597 + qd[3] * t591
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t595 + qd[6] * t596;
-    let t598 = dm37_dq6 + dm36_dq7;
-    let t599 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t585 + qd[1] * t589 + t599 + qd[3] * t592 + qd[4] * t595
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t598;
+    let t591 = qd[2] * dm33_dq4;
+    let t592 = n5at3x + dm34_dq5;
+    let t593 = n6at3x + dm34_dq6;
+    let t594 = n7at3x + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t583 + qd[1] * t587 + t591 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t592 + qd[5] * t593 + qd[6] * t594;
+    let t595 = qd[2] * dm33_dq5;
+    let t596 = dm36_dq5 + dm35_dq6;
+    let t597 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t584 + qd[1] * t588 + t595 + qd[3] * t592
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t596 + qd[6] * t597;
+    let t598 = qd[2] * dm33_dq6;
+    let t599 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t585 + qd[1] * t589 + t598 + qd[3] * t593 + qd[4] * t596
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t599;
     let t600 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t586 + qd[1] * t590 + t600 + qd[3] * t593 + qd[4] * t596
-        + qd[5] * t598 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t586 + qd[1] * t590 + t600 + qd[3] * t594 + qd[4] * t597
+        + qd[5] * t599 + qd[6] * 2.0 * dm37_dq7;
     let t601 = dm14_dq2 - dm12_dq4;
     let t602 = dm14_dq3 - dm13_dq4;
     let t603 = dm14_dq5 - dm15_dq4;
     let t604 = dm14_dq6 - dm16_dq4;
     let t605 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t601 - t555 + qd[2] * t602 + qd[4] * t603 + qd[5] * t604
+    let dtau4_dqd1 = qd[1] * t601 - t552 + qd[2] * t602 + qd[4] * t603 + qd[5] * t604
         + qd[6] * t605;
     let t606 = n4at2x - dm23_dq4;
     let t607 = dm24_dq5 - dm25_dq4;
     let t608 = dm24_dq6 - dm26_dq4;
     let t609 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t601 - t575 + qd[2] * t606 + qd[4] * t607 + qd[5] * t608
+    let dtau4_dqd2 = qd[0] * t601 - t572 + qd[2] * t606 + qd[4] * t607 + qd[5] * t608
         + qd[6] * t609;
     let t610 = dm34_dq5 - n5at3x;
     let t611 = dm34_dq6 - n6at3x;
     let t612 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t602 + qd[1] * t606 - t594 + qd[4] * t610 + qd[5] * t611
+    let dtau4_dqd3 = qd[0] * t602 + qd[1] * t606 - t591 + qd[4] * t610 + qd[5] * t611
         + qd[6] * t612;
-    let t613 = dm46_dq5 + dm45_dq6;
-    let t614 = dm47_dq5 + dm45_dq7;
-    let t615 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + t615
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t613 + qd[6] * t614;
-    let t616 = dm47_dq6 + dm46_dq7;
-    let t617 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + t617 + qd[4] * t613
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t616;
+    let t613 = qd[3] * dm44_dq5;
+    let t614 = dm46_dq5 + dm45_dq6;
+    let t615 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + t613
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t614 + qd[6] * t615;
+    let t616 = qd[3] * dm44_dq6;
+    let t617 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + t616 + qd[4] * t614
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t617;
     let t618 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + t618 + qd[4] * t614
-        + qd[5] * t616 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + t618 + qd[4] * t615
+        + qd[5] * t617 + qd[6] * 2.0 * dm47_dq7;
     let t619 = dm15_dq2 - dm12_dq5;
     let t620 = dm15_dq3 - dm13_dq5;
     let t621 = dm15_dq4 - dm14_dq5;
     let t622 = dm15_dq6 - dm16_dq5;
     let t623 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t619 - t558 + qd[2] * t620 + qd[3] * t621 + qd[5] * t622
+    let dtau5_dqd1 = qd[1] * t619 - t556 + qd[2] * t620 + qd[3] * t621 + qd[5] * t622
         + qd[6] * t623;
     let t624 = dm25_dq3 - dm23_dq5;
     let t625 = dm25_dq4 - dm24_dq5;
     let t626 = dm25_dq6 - dm26_dq5;
     let t627 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t619 - t578 + qd[2] * t624 + qd[3] * t625 + qd[5] * t626
+    let dtau5_dqd2 = qd[0] * t619 - t576 + qd[2] * t624 + qd[3] * t625 + qd[5] * t626
         + qd[6] * t627;
     let t628 = n5at3x - dm34_dq5;
     let t629 = dm35_dq6 - dm36_dq5;
     let t630 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t620 + qd[1] * t624 - t597 + qd[3] * t628 + qd[5] * t629
+    let dtau5_dqd3 = qd[0] * t620 + qd[1] * t624 - t595 + qd[3] * t628 + qd[5] * t629
         + qd[6] * t630;
     let t631 = dm45_dq6 - dm46_dq5;
     let t632 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 - t615 + qd[5] * t631
+    let dtau5_dqd4 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 - t613 + qd[5] * t631
         + qd[6] * t632;
-    let t633 = n7at5x + dm56_dq7;
-    let t634 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t622 + qd[1] * t626 + qd[2] * t629 + qd[3] * t631 + t634
-        + qd[5] * 2.0 * n6at5x + qd[6] * t633;
+    let t633 = qd[4] * dir6_33_dq6;
+    let t634 = n7at5x + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t622 + qd[1] * t626 + qd[2] * t629 + qd[3] * t631 + t633
+        + qd[5] * 2.0 * n6at5x + qd[6] * t634;
     let t635 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t623 + qd[1] * t627 + qd[2] * t630 + qd[3] * t632 + t635
-        + qd[5] * t633 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t634 + qd[6] * 2.0 * dm57_dq7;
     let t636 = dm16_dq2 - dm12_dq6;
     let t637 = dm16_dq3 - dm13_dq6;
     let t638 = dm16_dq4 - dm14_dq6;
     let t639 = dm16_dq5 - dm15_dq6;
     let t640 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t636 - t560 + qd[2] * t637 + qd[3] * t638 + qd[4] * t639
+    let dtau6_dqd1 = qd[1] * t636 - t559 + qd[2] * t637 + qd[3] * t638 + qd[4] * t639
         + qd[6] * t640;
     let t641 = dm26_dq3 - dm23_dq6;
     let t642 = dm26_dq4 - dm24_dq6;
     let t643 = dm26_dq5 - dm25_dq6;
     let t644 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t636 - t580 + qd[2] * t641 + qd[3] * t642 + qd[4] * t643
+    let dtau6_dqd2 = qd[0] * t636 - t579 + qd[2] * t641 + qd[3] * t642 + qd[4] * t643
         + qd[6] * t644;
     let t645 = n6at3x - dm34_dq6;
     let t646 = dm36_dq5 - dm35_dq6;
     let t647 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t637 + qd[1] * t641 - t599 + qd[3] * t645 + qd[4] * t646
+    let dtau6_dqd3 = qd[0] * t637 + qd[1] * t641 - t598 + qd[3] * t645 + qd[4] * t646
         + qd[6] * t647;
     let t648 = dm46_dq5 - dm45_dq6;
     let t649 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t638 + qd[1] * t642 + qd[2] * t645 - t617 + qd[4] * t648
+    let dtau6_dqd4 = qd[0] * t638 + qd[1] * t642 + qd[2] * t645 - t616 + qd[4] * t648
         + qd[6] * t649;
     let t650 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t639 + qd[1] * t643 + qd[2] * t646 + qd[3] * t648 - t634
+    let dtau6_dqd5 = qd[0] * t639 + qd[1] * t643 + qd[2] * t646 + qd[3] * t648 - t633
         + qd[6] * t650;
     let t651 = qd[5] * dm66_dq7;
     let dtau6_dqd7 = qd[0] * t640 + qd[1] * t644 + qd[2] * t647 + qd[3] * t649
@@ -8083,185 +8040,185 @@ pub fn forward_dynamics_derivatives(
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t498 = dm13_dq2 + dm12_dq3;
-    let t499 = dm14_dq2 + dm12_dq4;
-    let t500 = dm15_dq2 + dm12_dq5;
-    let t501 = dm16_dq2 + dm12_dq6;
-    let t502 = dm17_dq2 + dm12_dq7;
-    let t503 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t503 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t498 + qd[3] * t499
-        + qd[4] * t500 + qd[5] * t501 + qd[6] * t502;
-    let t504 = dm14_dq3 + dm13_dq4;
-    let t505 = dm15_dq3 + dm13_dq5;
-    let t506 = dm16_dq3 + dm13_dq6;
-    let t507 = dm17_dq3 + dm13_dq7;
-    let t508 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t508 + qd[1] * t498 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t504
-        + qd[4] * t505 + qd[5] * t506 + qd[6] * t507;
-    let t509 = dm15_dq4 + dm14_dq5;
-    let t510 = dm16_dq4 + dm14_dq6;
-    let t511 = dm17_dq4 + dm14_dq7;
-    let t512 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t512 + qd[1] * t499 + qd[2] * t504 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t509 + qd[5] * t510 + qd[6] * t511;
-    let t513 = dm16_dq5 + dm15_dq6;
-    let t514 = dm17_dq5 + dm15_dq7;
-    let t515 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t515 + qd[1] * t500 + qd[2] * t505 + qd[3] * t509
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t513 + qd[6] * t514;
-    let t516 = dm17_dq6 + dm16_dq7;
-    let t517 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t517 + qd[1] * t501 + qd[2] * t506 + qd[3] * t510 + qd[4] * t513
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t516;
+    let t498 = qd[0] * dir2_33_dq2;
+    let t499 = dm13_dq2 + dm12_dq3;
+    let t500 = dm14_dq2 + dm12_dq4;
+    let t501 = dm15_dq2 + dm12_dq5;
+    let t502 = dm16_dq2 + dm12_dq6;
+    let t503 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t498 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t499 + qd[3] * t500
+        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
+    let t504 = qd[0] * dir2_33_dq3;
+    let t505 = dm14_dq3 + dm13_dq4;
+    let t506 = dm15_dq3 + dm13_dq5;
+    let t507 = dm16_dq3 + dm13_dq6;
+    let t508 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t504 + qd[1] * t499 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t505
+        + qd[4] * t506 + qd[5] * t507 + qd[6] * t508;
+    let t509 = qd[0] * dir2_33_dq4;
+    let t510 = dm15_dq4 + dm14_dq5;
+    let t511 = dm16_dq4 + dm14_dq6;
+    let t512 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t509 + qd[1] * t500 + qd[2] * t505 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t510 + qd[5] * t511 + qd[6] * t512;
+    let t513 = qd[0] * dir2_33_dq5;
+    let t514 = dm16_dq5 + dm15_dq6;
+    let t515 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t513 + qd[1] * t501 + qd[2] * t506 + qd[3] * t510
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t514 + qd[6] * t515;
+    let t516 = qd[0] * dir2_33_dq6;
+    let t517 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t516 + qd[1] * t502 + qd[2] * t507 + qd[3] * t511 + qd[4] * t514
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t517;
     let t518 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t518 + qd[1] * t502 + qd[2] * t507 + qd[3] * t511 + qd[4] * t514
-        + qd[5] * t516 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t518 + qd[1] * t503 + qd[2] * t508 + qd[3] * t512 + qd[4] * t515
+        + qd[5] * t517 + qd[6] * 2.0 * dm17_dq7;
     let t519 = dm12_dq3 - dm13_dq2;
     let t520 = dm12_dq4 - dm14_dq2;
     let t521 = dm12_dq5 - dm15_dq2;
     let t522 = dm12_dq6 - dm16_dq2;
     let t523 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t519 - t503 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
+    let dtau2_dqd1 = qd[2] * t519 - t498 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
         + qd[6] * t523;
-    let t524 = n4at2x + dm23_dq4;
-    let t525 = dm25_dq3 + dm23_dq5;
-    let t526 = dm26_dq3 + dm23_dq6;
-    let t527 = dm27_dq3 + dm23_dq7;
-    let t528 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t519 + t528 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t524
-        + qd[4] * t525 + qd[5] * t526 + qd[6] * t527;
-    let t529 = dm25_dq4 + dm24_dq5;
-    let t530 = dm26_dq4 + dm24_dq6;
-    let t531 = dm27_dq4 + dm24_dq7;
-    let t532 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = qd[0] * t520 + t532 + qd[2] * t524 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t529 + qd[5] * t530 + qd[6] * t531;
-    let t533 = dm26_dq5 + dm25_dq6;
-    let t534 = dm27_dq5 + dm25_dq7;
-    let t535 = qd[1] * dm22_dq5;
-    let dtau2_dqd5 = qd[0] * t521 + t535 + qd[2] * t525 + qd[3] * t529
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t533 + qd[6] * t534;
-    let t536 = dm27_dq6 + dm26_dq7;
-    let t537 = qd[1] * dm22_dq6;
-    let dtau2_dqd6 = qd[0] * t522 + t537 + qd[2] * t526 + qd[3] * t530 + qd[4] * t533
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t536;
+    let t524 = qd[1] * dir3_33_dq3;
+    let t525 = n4at2x + dm23_dq4;
+    let t526 = dm25_dq3 + dm23_dq5;
+    let t527 = dm26_dq3 + dm23_dq6;
+    let t528 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t519 + t524 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t525
+        + qd[4] * t526 + qd[5] * t527 + qd[6] * t528;
+    let t529 = qd[1] * dm22_dq4;
+    let t530 = dm25_dq4 + dm24_dq5;
+    let t531 = dm26_dq4 + dm24_dq6;
+    let t532 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t520 + t529 + qd[2] * t525 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t530 + qd[5] * t531 + qd[6] * t532;
+    let t533 = qd[1] * dm22_dq5;
+    let t534 = dm26_dq5 + dm25_dq6;
+    let t535 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t521 + t533 + qd[2] * t526 + qd[3] * t530
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t534 + qd[6] * t535;
+    let t536 = qd[1] * dm22_dq6;
+    let t537 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t522 + t536 + qd[2] * t527 + qd[3] * t531 + qd[4] * t534
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t537;
     let t538 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t523 + t538 + qd[2] * t527 + qd[3] * t531 + qd[4] * t534
-        + qd[5] * t536 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t523 + t538 + qd[2] * t528 + qd[3] * t532 + qd[4] * t535
+        + qd[5] * t537 + qd[6] * 2.0 * dm27_dq7;
     let t539 = dm13_dq2 - dm12_dq3;
     let t540 = dm13_dq4 - dm14_dq3;
     let t541 = dm13_dq5 - dm15_dq3;
     let t542 = dm13_dq6 - dm16_dq3;
     let t543 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t539 - t508 + qd[3] * t540 + qd[4] * t541 + qd[5] * t542
+    let dtau3_dqd1 = qd[1] * t539 - t504 + qd[3] * t540 + qd[4] * t541 + qd[5] * t542
         + qd[6] * t543;
     let t544 = dm23_dq4 - n4at2x;
     let t545 = dm23_dq5 - dm25_dq3;
     let t546 = dm23_dq6 - dm26_dq3;
     let t547 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t539 - t528 + qd[3] * t544 + qd[4] * t545 + qd[5] * t546
+    let dtau3_dqd2 = qd[0] * t539 - t524 + qd[3] * t544 + qd[4] * t545 + qd[5] * t546
         + qd[6] * t547;
-    let t548 = n5at3x + dm34_dq5;
-    let t549 = n6at3x + dm34_dq6;
-    let t550 = n7at3x + dm34_dq7;
-    let t551 = qd[2] * dm33_dq4;
-    let dtau3_dqd4 = qd[0] * t540 + qd[1] * t544 + t551 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t548 + qd[5] * t549 + qd[6] * t550;
-    let t552 = dm36_dq5 + dm35_dq6;
-    let t553 = dm37_dq5 + dm35_dq7;
-    let t554 = qd[2] * dm33_dq5;
-    let dtau3_dqd5 = qd[0] * t541 + qd[1] * t545 + t554 + qd[3] * t548
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t552 + qd[6] * t553;
-    let t555 = dm37_dq6 + dm36_dq7;
-    let t556 = qd[2] * dm33_dq6;
-    let dtau3_dqd6 = qd[0] * t542 + qd[1] * t546 + t556 + qd[3] * t549 + qd[4] * t552
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t555;
+    let t548 = qd[2] * dm33_dq4;
+    let t549 = n5at3x + dm34_dq5;
+    let t550 = n6at3x + dm34_dq6;
+    let t551 = n7at3x + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t540 + qd[1] * t544 + t548 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t549 + qd[5] * t550 + qd[6] * t551;
+    let t552 = qd[2] * dm33_dq5;
+    let t553 = dm36_dq5 + dm35_dq6;
+    let t554 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t541 + qd[1] * t545 + t552 + qd[3] * t549
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t553 + qd[6] * t554;
+    let t555 = qd[2] * dm33_dq6;
+    let t556 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t542 + qd[1] * t546 + t555 + qd[3] * t550 + qd[4] * t553
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t556;
     let t557 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t543 + qd[1] * t547 + t557 + qd[3] * t550 + qd[4] * t553
-        + qd[5] * t555 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t543 + qd[1] * t547 + t557 + qd[3] * t551 + qd[4] * t554
+        + qd[5] * t556 + qd[6] * 2.0 * dm37_dq7;
     let t558 = dm14_dq2 - dm12_dq4;
     let t559 = dm14_dq3 - dm13_dq4;
     let t560 = dm14_dq5 - dm15_dq4;
     let t561 = dm14_dq6 - dm16_dq4;
     let t562 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t558 - t512 + qd[2] * t559 + qd[4] * t560 + qd[5] * t561
+    let dtau4_dqd1 = qd[1] * t558 - t509 + qd[2] * t559 + qd[4] * t560 + qd[5] * t561
         + qd[6] * t562;
     let t563 = n4at2x - dm23_dq4;
     let t564 = dm24_dq5 - dm25_dq4;
     let t565 = dm24_dq6 - dm26_dq4;
     let t566 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t558 - t532 + qd[2] * t563 + qd[4] * t564 + qd[5] * t565
+    let dtau4_dqd2 = qd[0] * t558 - t529 + qd[2] * t563 + qd[4] * t564 + qd[5] * t565
         + qd[6] * t566;
     let t567 = dm34_dq5 - n5at3x;
     let t568 = dm34_dq6 - n6at3x;
     let t569 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t559 + qd[1] * t563 - t551 + qd[4] * t567 + qd[5] * t568
+    let dtau4_dqd3 = qd[0] * t559 + qd[1] * t563 - t548 + qd[4] * t567 + qd[5] * t568
         + qd[6] * t569;
-    let t570 = dm46_dq5 + dm45_dq6;
-    let t571 = dm47_dq5 + dm45_dq7;
-    let t572 = qd[3] * dm44_dq5;
-    let dtau4_dqd5 = qd[0] * t560 + qd[1] * t564 + qd[2] * t567 + t572
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t570 + qd[6] * t571;
-    let t573 = dm47_dq6 + dm46_dq7;
-    let t574 = qd[3] * dm44_dq6;
-    let dtau4_dqd6 = qd[0] * t561 + qd[1] * t565 + qd[2] * t568 + t574 + qd[4] * t570
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t573;
+    let t570 = qd[3] * dm44_dq5;
+    let t571 = dm46_dq5 + dm45_dq6;
+    let t572 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t560 + qd[1] * t564 + qd[2] * t567 + t570
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t571 + qd[6] * t572;
+    let t573 = qd[3] * dm44_dq6;
+    let t574 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t561 + qd[1] * t565 + qd[2] * t568 + t573 + qd[4] * t571
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t574;
     let t575 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t562 + qd[1] * t566 + qd[2] * t569 + t575 + qd[4] * t571
-        + qd[5] * t573 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t562 + qd[1] * t566 + qd[2] * t569 + t575 + qd[4] * t572
+        + qd[5] * t574 + qd[6] * 2.0 * dm47_dq7;
     let t576 = dm15_dq2 - dm12_dq5;
     let t577 = dm15_dq3 - dm13_dq5;
     let t578 = dm15_dq4 - dm14_dq5;
     let t579 = dm15_dq6 - dm16_dq5;
     let t580 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t576 - t515 + qd[2] * t577 + qd[3] * t578 + qd[5] * t579
+    let dtau5_dqd1 = qd[1] * t576 - t513 + qd[2] * t577 + qd[3] * t578 + qd[5] * t579
         + qd[6] * t580;
     let t581 = dm25_dq3 - dm23_dq5;
     let t582 = dm25_dq4 - dm24_dq5;
     let t583 = dm25_dq6 - dm26_dq5;
     let t584 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t576 - t535 + qd[2] * t581 + qd[3] * t582 + qd[5] * t583
+    let dtau5_dqd2 = qd[0] * t576 - t533 + qd[2] * t581 + qd[3] * t582 + qd[5] * t583
         + qd[6] * t584;
     let t585 = n5at3x - dm34_dq5;
     let t586 = dm35_dq6 - dm36_dq5;
     let t587 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t577 + qd[1] * t581 - t554 + qd[3] * t585 + qd[5] * t586
+    let dtau5_dqd3 = qd[0] * t577 + qd[1] * t581 - t552 + qd[3] * t585 + qd[5] * t586
         + qd[6] * t587;
     let t588 = dm45_dq6 - dm46_dq5;
     let t589 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t578 + qd[1] * t582 + qd[2] * t585 - t572 + qd[5] * t588
+    let dtau5_dqd4 = qd[0] * t578 + qd[1] * t582 + qd[2] * t585 - t570 + qd[5] * t588
         + qd[6] * t589;
-    let t590 = n7at5x + dm56_dq7;
-    let t591 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t579 + qd[1] * t583 + qd[2] * t586 + qd[3] * t588 + t591
-        + qd[5] * 2.0 * n6at5x + qd[6] * t590;
+    let t590 = qd[4] * dir6_33_dq6;
+    let t591 = n7at5x + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t579 + qd[1] * t583 + qd[2] * t586 + qd[3] * t588 + t590
+        + qd[5] * 2.0 * n6at5x + qd[6] * t591;
     let t592 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t580 + qd[1] * t584 + qd[2] * t587 + qd[3] * t589 + t592
-        + qd[5] * t590 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t591 + qd[6] * 2.0 * dm57_dq7;
     let t593 = dm16_dq2 - dm12_dq6;
     let t594 = dm16_dq3 - dm13_dq6;
     let t595 = dm16_dq4 - dm14_dq6;
     let t596 = dm16_dq5 - dm15_dq6;
     let t597 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t593 - t517 + qd[2] * t594 + qd[3] * t595 + qd[4] * t596
+    let dtau6_dqd1 = qd[1] * t593 - t516 + qd[2] * t594 + qd[3] * t595 + qd[4] * t596
         + qd[6] * t597;
     let t598 = dm26_dq3 - dm23_dq6;
     let t599 = dm26_dq4 - dm24_dq6;
     let t600 = dm26_dq5 - dm25_dq6;
     let t601 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t593 - t537 + qd[2] * t598 + qd[3] * t599 + qd[4] * t600
+    let dtau6_dqd2 = qd[0] * t593 - t536 + qd[2] * t598 + qd[3] * t599 + qd[4] * t600
         + qd[6] * t601;
     let t602 = n6at3x - dm34_dq6;
     let t603 = dm36_dq5 - dm35_dq6;
     let t604 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t594 + qd[1] * t598 - t556 + qd[3] * t602 + qd[4] * t603
+    let dtau6_dqd3 = qd[0] * t594 + qd[1] * t598 - t555 + qd[3] * t602 + qd[4] * t603
         + qd[6] * t604;
     let t605 = dm46_dq5 - dm45_dq6;
     let t606 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t595 + qd[1] * t599 + qd[2] * t602 - t574 + qd[4] * t605
+    let dtau6_dqd4 = qd[0] * t595 + qd[1] * t599 + qd[2] * t602 - t573 + qd[4] * t605
         + qd[6] * t606;
     let t607 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t596 + qd[1] * t600 + qd[2] * t603 + qd[3] * t605 - t591
+    let dtau6_dqd5 = qd[0] * t596 + qd[1] * t600 + qd[2] * t603 + qd[3] * t605 - t590
         + qd[6] * t607;
     let t608 = qd[5] * dm66_dq7;
     let dtau6_dqd7 = qd[0] * t597 + qd[1] * t601 + qd[2] * t604 + qd[3] * t606

@@ -304,7 +304,7 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
-/// Computed in the Lagrange closed form (24 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 39 mul, 19 add, 0 div, 2 trig).
+/// Computed in the Lagrange closed form (24 mul, 16 add, 0 div, 2 trig; the unrolled recursion would take 33 mul, 19 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]

@@ -938,7 +938,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (443 mul, 395 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (504 mul, 395 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1257,120 +1257,120 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at2x_dq5 = s3 * t89 - c3 * ddm36_dq4_dq5;
     let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t89;
     let dm16_dq5 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let cm11 = 0.5
-        * (qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-            + qd[4] * dir2_33_dq5);
-    let t124 = n3at1x + dm12_dq3;
-    let t125 = dm14_dq2 + dm12_dq4;
-    let t126 = dm15_dq2 + dm12_dq5;
-    let t127 = qd[0] * dir2_33_dq2;
-    let t128 = qd[5] * n6at1x;
-    let cm12 = 0.5
-        * (t127 + qd[1] * 2.0 * n2at1x + qd[2] * t124 + qd[3] * t125 + qd[4] * t126
-            + t128);
-    let t129 = dm14_dq3 + dm13_dq4;
-    let t130 = dm15_dq3 + dm13_dq5;
-    let t131 = qd[0] * dir2_33_dq3;
-    let t132 = qd[5] * dm16_dq3;
-    let cm13 = 0.5
-        * (t131 + qd[1] * t124 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t129 + qd[4] * t130
-            + t132);
-    let t133 = dm15_dq4 + dm14_dq5;
-    let t134 = qd[0] * dir2_33_dq4;
-    let t135 = qd[5] * dm16_dq4;
-    let cm14 = 0.5
-        * (t134 + qd[1] * t125 + qd[2] * t129 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t133
-            + t135);
-    let t136 = qd[0] * dir2_33_dq5;
-    let t137 = qd[5] * dm16_dq5;
-    let cm15 = 0.5
-        * (t136 + qd[1] * t126 + qd[2] * t130 + qd[3] * t133 + qd[4] * 2.0 * dm15_dq5
-            + t137);
-    let cm16 = 0.5
-        * (qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4 + qd[4] * dm16_dq5);
+    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5;
+    let t124 = 0.5 * qd[0] * dir2_33_dq2;
+    let t125 = n3at1x + dm12_dq3;
+    let t126 = dm14_dq2 + dm12_dq4;
+    let t127 = dm15_dq2 + dm12_dq5;
+    let t128 = 0.5 * qd[5] * n6at1x;
+    let cm12 = t124 + qd[1] * n2at1x + 0.5 * qd[2] * t125 + 0.5 * qd[3] * t126
+        + 0.5 * qd[4] * t127 + t128;
+    let t129 = 0.5 * qd[0] * dir2_33_dq3;
+    let t130 = dm14_dq3 + dm13_dq4;
+    let t131 = dm15_dq3 + dm13_dq5;
+    let t132 = 0.5 * qd[5] * dm16_dq3;
+    let cm13 = t129 + 0.5 * qd[1] * t125 + qd[2] * dm12_dq3 + 0.5 * qd[3] * t130
+        + 0.5 * qd[4] * t131 + t132;
+    let t133 = 0.5 * qd[0] * dir2_33_dq4;
+    let t134 = dm15_dq4 + dm14_dq5;
+    let t135 = 0.5 * qd[5] * dm16_dq4;
+    let cm14 = t133 + 0.5 * qd[1] * t126 + 0.5 * qd[2] * t130 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t134 + t135;
+    let t136 = 0.5 * qd[0] * dir2_33_dq5;
+    let t137 = 0.5 * qd[5] * dm16_dq5;
+    let cm15 = t136 + 0.5 * qd[1] * t127 + 0.5 * qd[2] * t131 + 0.5 * qd[3] * t134
+        + qd[4] * dm15_dq5 + t137;
+    let cm16 = 0.5 * qd[1] * n6at1x + 0.5 * qd[2] * dm16_dq3 + 0.5 * qd[3] * dm16_dq4
+        + 0.5 * qd[4] * dm16_dq5;
     let t138 = dm12_dq3 - n3at1x;
     let t139 = dm12_dq4 - dm14_dq2;
     let t140 = dm12_dq5 - dm15_dq2;
-    let cm21 = 0.5 * (qd[2] * t138 - t127 + qd[3] * t139 + qd[4] * t140 - t128);
-    let t141 = qd[2] * dic2_33_dq3;
-    let cm22 = 0.5 * (t141 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5);
-    let t142 = dm24_dq3 + dm23_dq4;
-    let t143 = dm25_dq3 + dm23_dq5;
-    let t144 = qd[1] * dic2_33_dq3;
-    let cm23 = 0.5 * (t141 + qd[0] * t138 + t144 + qd[3] * t142 + qd[4] * t143);
-    let t145 = dm25_dq4 + dm24_dq5;
-    let t146 = qd[1] * dic2_33_dq4;
-    let t147 = qd[5] * dm36_dq4;
-    let cm24 = 0.5
-        * (qd[0] * t139 + t146 + qd[2] * t142 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t145
-            + t147);
-    let t148 = qd[1] * dic2_33_dq5;
-    let t149 = qd[5] * dm36_dq5;
-    let cm25 = 0.5
-        * (qd[0] * t140 + t148 + qd[2] * t143 + qd[3] * t145 + qd[4] * 2.0 * dm25_dq5
-            + t149);
-    let t150 = qd[0] * n6at1x;
-    let t151 = qd[3] * dm36_dq4;
-    let t152 = qd[4] * dm36_dq5;
-    let cm26 = 0.5 * (t151 - t150 + t152);
+    let cm21 = 0.5 * qd[2] * t138 - t124 + 0.5 * qd[3] * t139 + 0.5 * qd[4] * t140
+        - t128;
+    let t141 = 0.5 * qd[2] * dic2_33_dq3;
+    let cm22 = t141 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5;
+    let t142 = 0.5 * qd[1] * dic2_33_dq3;
+    let t143 = dm24_dq3 + dm23_dq4;
+    let t144 = dm25_dq3 + dm23_dq5;
+    let cm23 = t141 + 0.5 * qd[0] * t138 + t142 + 0.5 * qd[3] * t143
+        + 0.5 * qd[4] * t144;
+    let t145 = 0.5 * qd[1] * dic2_33_dq4;
+    let t146 = dm25_dq4 + dm24_dq5;
+    let t147 = 0.5 * qd[5] * dm36_dq4;
+    let cm24 = 0.5 * qd[0] * t139 + t145 + 0.5 * qd[2] * t143 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t146 + t147;
+    let t148 = 0.5 * qd[1] * dic2_33_dq5;
+    let t149 = 0.5 * qd[5] * dm36_dq5;
+    let cm25 = 0.5 * qd[0] * t140 + t148 + 0.5 * qd[2] * t144 + 0.5 * qd[3] * t146
+        + qd[4] * dm25_dq5 + t149;
+    let t150 = 0.5 * qd[0] * n6at1x;
+    let t151 = 0.5 * qd[3] * dm36_dq4;
+    let t152 = 0.5 * qd[4] * dm36_dq5;
+    let cm26 = t151 - t150 + t152;
     let t153 = n3at1x - dm12_dq3;
     let t154 = dm13_dq4 - dm14_dq3;
     let t155 = dm13_dq5 - dm15_dq3;
-    let cm31 = 0.5 * (qd[1] * t153 - t131 + qd[3] * t154 + qd[4] * t155 - t132);
+    let cm31 = 0.5 * qd[1] * t153 - t129 + 0.5 * qd[3] * t154 + 0.5 * qd[4] * t155
+        - t132;
     let t156 = dm23_dq4 - dm24_dq3;
     let t157 = dm23_dq5 - dm25_dq3;
-    let cm32 = 0.5 * (qd[0] * t153 - t144 + qd[3] * t156 + qd[4] * t157);
-    let cm33 = 0.5 * (qd[3] * dic3_33_dq4 + qd[4] * dic3_33_dq5);
-    let t158 = dm35_dq4 + dm34_dq5;
-    let t159 = qd[2] * dic3_33_dq4;
-    let cm34 = 0.5
-        * (t147 + qd[0] * t154 + qd[1] * t156 + t159 + qd[3] * 2.0 * dm34_dq4
-            + qd[4] * t158);
-    let t160 = qd[2] * dic3_33_dq5;
-    let cm35 = 0.5
-        * (t149 + qd[0] * t155 + qd[1] * t157 + t160 + qd[3] * t158
-            + qd[4] * 2.0 * dm35_dq5);
-    let t161 = qd[0] * dm16_dq3;
-    let cm36 = 0.5 * (t151 + t152 - t161);
+    let cm32 = 0.5 * qd[0] * t153 - t142 + 0.5 * qd[3] * t156 + 0.5 * qd[4] * t157;
+    let cm33 = 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5;
+    let t158 = 0.5 * qd[2] * dic3_33_dq4;
+    let t159 = dm35_dq4 + dm34_dq5;
+    let cm34 = t147 + 0.5 * qd[0] * t154 + 0.5 * qd[1] * t156 + t158 + qd[3] * dm34_dq4
+        + 0.5 * qd[4] * t159;
+    let t160 = 0.5 * qd[2] * dic3_33_dq5;
+    let cm35 = t149 + 0.5 * qd[0] * t155 + 0.5 * qd[1] * t157 + t160 + 0.5 * qd[3] * t159
+        + qd[4] * dm35_dq5;
+    let t161 = 0.5 * qd[0] * dm16_dq3;
+    let cm36 = t151 + t152 - t161;
     let t162 = dm14_dq2 - dm12_dq4;
     let t163 = dm14_dq3 - dm13_dq4;
     let t164 = dm14_dq5 - dm15_dq4;
-    let cm41 = 0.5 * (qd[1] * t162 - t134 + qd[2] * t163 + qd[4] * t164 - t135);
+    let cm41 = 0.5 * qd[1] * t162 - t133 + 0.5 * qd[2] * t163 + 0.5 * qd[4] * t164
+        - t135;
     let t165 = dm24_dq3 - dm23_dq4;
     let t166 = dm24_dq5 - dm25_dq4;
-    let cm42 = 0.5 * (qd[0] * t162 - t146 + qd[2] * t165 + qd[4] * t166 - t147);
+    let cm42 = 0.5 * qd[0] * t162 - t145 + 0.5 * qd[2] * t165 + 0.5 * qd[4] * t166
+        - t147;
     let t167 = dm34_dq5 - dm35_dq4;
-    let cm43 = 0.5 * (qd[0] * t163 - t147 + qd[1] * t165 - t159 + qd[4] * t167);
+    let cm43 = 0.5 * qd[0] * t163 - t147 + 0.5 * qd[1] * t165 - t158
+        + 0.5 * qd[4] * t167;
     let cm44 = 0.5 * qd[4] * dir5_33_dq5;
-    let t168 = qd[3] * dir5_33_dq5;
-    let t169 = qd[5] * t89;
-    let cm45 = 0.5
-        * (qd[0] * t164 + qd[1] * t166 + qd[2] * t167 + t168 + qd[4] * 2.0 * n5at4x
-            - t169);
-    let t170 = qd[0] * dm16_dq4;
-    let t171 = qd[1] * dm36_dq4;
-    let t172 = qd[2] * dm36_dq4;
-    let t173 = -qd[4] * t89;
-    let cm46 = 0.5 * (t173 - t170 - t171 - t172);
+    let t168 = 0.5 * qd[3] * dir5_33_dq5;
+    let t169 = 0.5 * qd[5] * t89;
+    let cm45 = 0.5 * qd[0] * t164 + 0.5 * qd[1] * t166 + 0.5 * qd[2] * t167 + t168
+        + qd[4] * n5at4x - t169;
+    let t170 = 0.5 * qd[0] * dm16_dq4;
+    let t171 = 0.5 * qd[1] * dm36_dq4;
+    let t172 = 0.5 * qd[2] * dm36_dq4;
+    let t173 = -0.5 * qd[4] * t89;
+    let cm46 = t173 - t170 - t171 - t172;
     let t174 = dm15_dq2 - dm12_dq5;
     let t175 = dm15_dq3 - dm13_dq5;
     let t176 = dm15_dq4 - dm14_dq5;
-    let cm51 = 0.5 * (qd[1] * t174 - t136 + qd[2] * t175 + qd[3] * t176 - t137);
+    let cm51 = 0.5 * qd[1] * t174 - t136 + 0.5 * qd[2] * t175 + 0.5 * qd[3] * t176
+        - t137;
     let t177 = dm25_dq3 - dm23_dq5;
     let t178 = dm25_dq4 - dm24_dq5;
-    let cm52 = 0.5 * (qd[0] * t174 - t148 + qd[2] * t177 + qd[3] * t178 - t149);
+    let cm52 = 0.5 * qd[0] * t174 - t148 + 0.5 * qd[2] * t177 + 0.5 * qd[3] * t178
+        - t149;
     let t179 = dm35_dq4 - dm34_dq5;
-    let cm53 = 0.5 * (qd[0] * t175 - t149 + qd[1] * t177 - t160 + qd[3] * t179);
-    let cm54 = 0.5 * (t169 + qd[0] * t176 + qd[1] * t178 + qd[2] * t179 - t168);
-    let t180 = qd[0] * dm16_dq5;
-    let t181 = qd[1] * dm36_dq5;
-    let t182 = qd[2] * dm36_dq5;
-    let t183 = qd[3] * t89;
-    let cm56 = 0.5 * (t183 - t180 - t181 - t182);
-    let cm62 = 0.5 * (t150 + t151 + t152);
-    let cm63 = 0.5 * (t151 + t152 + t161);
-    let cm64 = 0.5 * (t170 + t171 + t172 + t173);
-    let cm65 = 0.5 * (t180 + t181 + t182 - t183);
+    let cm53 = 0.5 * qd[0] * t175 - t149 + 0.5 * qd[1] * t177 - t160
+        + 0.5 * qd[3] * t179;
+    let cm54 = t169 + 0.5 * qd[0] * t176 + 0.5 * qd[1] * t178 + 0.5 * qd[2] * t179
+        - t168;
+    let t180 = 0.5 * qd[0] * dm16_dq5;
+    let t181 = 0.5 * qd[1] * dm36_dq5;
+    let t182 = 0.5 * qd[2] * dm36_dq5;
+    let t183 = 0.5 * qd[3] * t89;
+    let cm56 = t183 - t180 - t181 - t182;
+    let cm62 = t150 + t151 + t152;
+    let cm63 = t151 + t152 + t161;
+    let cm64 = t170 + t171 + t172 + t173;
+    let cm65 = t180 + t181 + t182 - t183;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -3261,47 +3261,47 @@ pub fn inverse_dynamics_derivatives(
     let dn6at2x_dq5 = s3 * t186 - c3 * ddm36_dq4_dq5;
     let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t186;
     let dm16_dq5 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let t295 = n3at1x + dm12_dq3;
-    let t296 = dm14_dq2 + dm12_dq4;
-    let t297 = dm15_dq2 + dm12_dq5;
-    let t298 = qd[0] * dir2_33_dq2;
+    let t295 = qd[0] * dir2_33_dq2;
+    let t296 = n3at1x + dm12_dq3;
+    let t297 = dm14_dq2 + dm12_dq4;
+    let t298 = dm15_dq2 + dm12_dq5;
     let t299 = qd[5] * n6at1x;
-    let dtau1_dqd2 = t298 + qd[1] * 2.0 * n2at1x + qd[2] * t295 + qd[3] * t296
-        + qd[4] * t297 + t299;
-    let t300 = dm14_dq3 + dm13_dq4;
-    let t301 = dm15_dq3 + dm13_dq5;
-    let t302 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd2 = t295 + qd[1] * 2.0 * n2at1x + qd[2] * t296 + qd[3] * t297
+        + qd[4] * t298 + t299;
+    let t300 = qd[0] * dir2_33_dq3;
+    let t301 = dm14_dq3 + dm13_dq4;
+    let t302 = dm15_dq3 + dm13_dq5;
     let t303 = qd[5] * dm16_dq3;
-    let dtau1_dqd3 = t302 + qd[1] * t295 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t300
-        + qd[4] * t301 + t303;
-    let t304 = dm15_dq4 + dm14_dq5;
-    let t305 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd3 = t300 + qd[1] * t296 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t301
+        + qd[4] * t302 + t303;
+    let t304 = qd[0] * dir2_33_dq4;
+    let t305 = dm15_dq4 + dm14_dq5;
     let t306 = qd[5] * dm16_dq4;
-    let dtau1_dqd4 = t305 + qd[1] * t296 + qd[2] * t300 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t304 + t306;
+    let dtau1_dqd4 = t304 + qd[1] * t297 + qd[2] * t301 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t305 + t306;
     let t307 = qd[0] * dir2_33_dq5;
     let t308 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t307 + qd[1] * t297 + qd[2] * t301 + qd[3] * t304
+    let dtau1_dqd5 = t307 + qd[1] * t298 + qd[2] * t302 + qd[3] * t305
         + qd[4] * 2.0 * dm15_dq5 + t308;
     let dtau1_dqd6 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
         + qd[4] * dm16_dq5;
     let t309 = dm12_dq3 - n3at1x;
     let t310 = dm12_dq4 - dm14_dq2;
     let t311 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[2] * t309 - t298 + qd[3] * t310 + qd[4] * t311 - t299;
+    let dtau2_dqd1 = qd[2] * t309 - t295 + qd[3] * t310 + qd[4] * t311 - t299;
     let t312 = qd[2] * dic2_33_dq3;
-    let t313 = dm24_dq3 + dm23_dq4;
-    let t314 = dm25_dq3 + dm23_dq5;
-    let t315 = qd[1] * dic2_33_dq3;
-    let dtau2_dqd3 = t312 + qd[0] * t309 + t315 + qd[3] * t313 + qd[4] * t314;
-    let t316 = dm25_dq4 + dm24_dq5;
-    let t317 = qd[1] * dic2_33_dq4;
+    let t313 = qd[1] * dic2_33_dq3;
+    let t314 = dm24_dq3 + dm23_dq4;
+    let t315 = dm25_dq3 + dm23_dq5;
+    let dtau2_dqd3 = t312 + qd[0] * t309 + t313 + qd[3] * t314 + qd[4] * t315;
+    let t316 = qd[1] * dic2_33_dq4;
+    let t317 = dm25_dq4 + dm24_dq5;
     let t318 = qd[5] * dm36_dq4;
-    let dtau2_dqd4 = qd[0] * t310 + t317 + qd[2] * t313 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t316 + t318;
+    let dtau2_dqd4 = qd[0] * t310 + t316 + qd[2] * t314 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t317 + t318;
     let t319 = qd[1] * dic2_33_dq5;
     let t320 = qd[5] * dm36_dq5;
-    let dtau2_dqd5 = qd[0] * t311 + t319 + qd[2] * t314 + qd[3] * t316
+    let dtau2_dqd5 = qd[0] * t311 + t319 + qd[2] * t315 + qd[3] * t317
         + qd[4] * 2.0 * dm25_dq5 + t320;
     let t321 = qd[0] * n6at1x;
     let t322 = qd[3] * dm36_dq4;
@@ -3310,28 +3310,28 @@ pub fn inverse_dynamics_derivatives(
     let t324 = n3at1x - dm12_dq3;
     let t325 = dm13_dq4 - dm14_dq3;
     let t326 = dm13_dq5 - dm15_dq3;
-    let dtau3_dqd1 = qd[1] * t324 - t302 + qd[3] * t325 + qd[4] * t326 - t303;
+    let dtau3_dqd1 = qd[1] * t324 - t300 + qd[3] * t325 + qd[4] * t326 - t303;
     let t327 = dm23_dq4 - dm24_dq3;
     let t328 = dm23_dq5 - dm25_dq3;
-    let dtau3_dqd2 = qd[0] * t324 - t315 + qd[3] * t327 + qd[4] * t328;
-    let t329 = dm35_dq4 + dm34_dq5;
-    let t330 = qd[2] * dic3_33_dq4;
-    let dtau3_dqd4 = t318 + qd[0] * t325 + qd[1] * t327 + t330 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t329;
+    let dtau3_dqd2 = qd[0] * t324 - t313 + qd[3] * t327 + qd[4] * t328;
+    let t329 = qd[2] * dic3_33_dq4;
+    let t330 = dm35_dq4 + dm34_dq5;
+    let dtau3_dqd4 = t318 + qd[0] * t325 + qd[1] * t327 + t329 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t330;
     let t331 = qd[2] * dic3_33_dq5;
-    let dtau3_dqd5 = t320 + qd[0] * t326 + qd[1] * t328 + t331 + qd[3] * t329
+    let dtau3_dqd5 = t320 + qd[0] * t326 + qd[1] * t328 + t331 + qd[3] * t330
         + qd[4] * 2.0 * dm35_dq5;
     let t332 = qd[0] * dm16_dq3;
     let dtau3_dqd6 = t322 + t323 - t332;
     let t333 = dm14_dq2 - dm12_dq4;
     let t334 = dm14_dq3 - dm13_dq4;
     let t335 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = qd[1] * t333 - t305 + qd[2] * t334 + qd[4] * t335 - t306;
+    let dtau4_dqd1 = qd[1] * t333 - t304 + qd[2] * t334 + qd[4] * t335 - t306;
     let t336 = dm24_dq3 - dm23_dq4;
     let t337 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t333 - t317 + qd[2] * t336 + qd[4] * t337 - t318;
+    let dtau4_dqd2 = qd[0] * t333 - t316 + qd[2] * t336 + qd[4] * t337 - t318;
     let t338 = dm34_dq5 - dm35_dq4;
-    let dtau4_dqd3 = qd[0] * t334 - t318 + qd[1] * t336 - t330 + qd[4] * t338;
+    let dtau4_dqd3 = qd[0] * t334 - t318 + qd[1] * t336 - t329 + qd[4] * t338;
     let t339 = qd[3] * dir5_33_dq5;
     let t340 = qd[5] * t186;
     let dtau4_dqd5 = qd[0] * t335 + qd[1] * t337 + qd[2] * t338 + t339
@@ -4793,47 +4793,47 @@ pub fn forward_dynamics_derivatives(
     let dn6at2x_dq5 = s3 * t98 - c3 * ddm36_dq4_dq5;
     let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t98;
     let dm16_dq5 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let t259 = n3at1x + dm12_dq3;
-    let t260 = dm14_dq2 + dm12_dq4;
-    let t261 = dm15_dq2 + dm12_dq5;
-    let t262 = qd[0] * dir2_33_dq2;
+    let t259 = qd[0] * dir2_33_dq2;
+    let t260 = n3at1x + dm12_dq3;
+    let t261 = dm14_dq2 + dm12_dq4;
+    let t262 = dm15_dq2 + dm12_dq5;
     let t263 = qd[5] * n6at1x;
-    let dtau1_dqd2 = t262 + qd[1] * 2.0 * n2at1x + qd[2] * t259 + qd[3] * t260
-        + qd[4] * t261 + t263;
-    let t264 = dm14_dq3 + dm13_dq4;
-    let t265 = dm15_dq3 + dm13_dq5;
-    let t266 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd2 = t259 + qd[1] * 2.0 * n2at1x + qd[2] * t260 + qd[3] * t261
+        + qd[4] * t262 + t263;
+    let t264 = qd[0] * dir2_33_dq3;
+    let t265 = dm14_dq3 + dm13_dq4;
+    let t266 = dm15_dq3 + dm13_dq5;
     let t267 = qd[5] * dm16_dq3;
-    let dtau1_dqd3 = t266 + qd[1] * t259 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t264
-        + qd[4] * t265 + t267;
-    let t268 = dm15_dq4 + dm14_dq5;
-    let t269 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd3 = t264 + qd[1] * t260 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t265
+        + qd[4] * t266 + t267;
+    let t268 = qd[0] * dir2_33_dq4;
+    let t269 = dm15_dq4 + dm14_dq5;
     let t270 = qd[5] * dm16_dq4;
-    let dtau1_dqd4 = t269 + qd[1] * t260 + qd[2] * t264 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t268 + t270;
+    let dtau1_dqd4 = t268 + qd[1] * t261 + qd[2] * t265 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t269 + t270;
     let t271 = qd[0] * dir2_33_dq5;
     let t272 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t271 + qd[1] * t261 + qd[2] * t265 + qd[3] * t268
+    let dtau1_dqd5 = t271 + qd[1] * t262 + qd[2] * t266 + qd[3] * t269
         + qd[4] * 2.0 * dm15_dq5 + t272;
     let dtau1_dqd6 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
         + qd[4] * dm16_dq5;
     let t273 = dm12_dq3 - n3at1x;
     let t274 = dm12_dq4 - dm14_dq2;
     let t275 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[2] * t273 - t262 + qd[3] * t274 + qd[4] * t275 - t263;
+    let dtau2_dqd1 = qd[2] * t273 - t259 + qd[3] * t274 + qd[4] * t275 - t263;
     let t276 = qd[2] * dic2_33_dq3;
-    let t277 = dm24_dq3 + dm23_dq4;
-    let t278 = dm25_dq3 + dm23_dq5;
-    let t279 = qd[1] * dic2_33_dq3;
-    let dtau2_dqd3 = t276 + qd[0] * t273 + t279 + qd[3] * t277 + qd[4] * t278;
-    let t280 = dm25_dq4 + dm24_dq5;
-    let t281 = qd[1] * dic2_33_dq4;
+    let t277 = qd[1] * dic2_33_dq3;
+    let t278 = dm24_dq3 + dm23_dq4;
+    let t279 = dm25_dq3 + dm23_dq5;
+    let dtau2_dqd3 = t276 + qd[0] * t273 + t277 + qd[3] * t278 + qd[4] * t279;
+    let t280 = qd[1] * dic2_33_dq4;
+    let t281 = dm25_dq4 + dm24_dq5;
     let t282 = qd[5] * dm36_dq4;
-    let dtau2_dqd4 = qd[0] * t274 + t281 + qd[2] * t277 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t280 + t282;
+    let dtau2_dqd4 = qd[0] * t274 + t280 + qd[2] * t278 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t281 + t282;
     let t283 = qd[1] * dic2_33_dq5;
     let t284 = qd[5] * dm36_dq5;
-    let dtau2_dqd5 = qd[0] * t275 + t283 + qd[2] * t278 + qd[3] * t280
+    let dtau2_dqd5 = qd[0] * t275 + t283 + qd[2] * t279 + qd[3] * t281
         + qd[4] * 2.0 * dm25_dq5 + t284;
     let t285 = qd[0] * n6at1x;
     let t286 = qd[3] * dm36_dq4;
@@ -4842,28 +4842,28 @@ pub fn forward_dynamics_derivatives(
     let t288 = n3at1x - dm12_dq3;
     let t289 = dm13_dq4 - dm14_dq3;
     let t290 = dm13_dq5 - dm15_dq3;
-    let dtau3_dqd1 = qd[1] * t288 - t266 + qd[3] * t289 + qd[4] * t290 - t267;
+    let dtau3_dqd1 = qd[1] * t288 - t264 + qd[3] * t289 + qd[4] * t290 - t267;
     let t291 = dm23_dq4 - dm24_dq3;
     let t292 = dm23_dq5 - dm25_dq3;
-    let dtau3_dqd2 = qd[0] * t288 - t279 + qd[3] * t291 + qd[4] * t292;
-    let t293 = dm35_dq4 + dm34_dq5;
-    let t294 = qd[2] * dic3_33_dq4;
-    let dtau3_dqd4 = t282 + qd[0] * t289 + qd[1] * t291 + t294 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t293;
+    let dtau3_dqd2 = qd[0] * t288 - t277 + qd[3] * t291 + qd[4] * t292;
+    let t293 = qd[2] * dic3_33_dq4;
+    let t294 = dm35_dq4 + dm34_dq5;
+    let dtau3_dqd4 = t282 + qd[0] * t289 + qd[1] * t291 + t293 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t294;
     let t295 = qd[2] * dic3_33_dq5;
-    let dtau3_dqd5 = t284 + qd[0] * t290 + qd[1] * t292 + t295 + qd[3] * t293
+    let dtau3_dqd5 = t284 + qd[0] * t290 + qd[1] * t292 + t295 + qd[3] * t294
         + qd[4] * 2.0 * dm35_dq5;
     let t296 = qd[0] * dm16_dq3;
     let dtau3_dqd6 = t286 + t287 - t296;
     let t297 = dm14_dq2 - dm12_dq4;
     let t298 = dm14_dq3 - dm13_dq4;
     let t299 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = qd[1] * t297 - t269 + qd[2] * t298 + qd[4] * t299 - t270;
+    let dtau4_dqd1 = qd[1] * t297 - t268 + qd[2] * t298 + qd[4] * t299 - t270;
     let t300 = dm24_dq3 - dm23_dq4;
     let t301 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t297 - t281 + qd[2] * t300 + qd[4] * t301 - t282;
+    let dtau4_dqd2 = qd[0] * t297 - t280 + qd[2] * t300 + qd[4] * t301 - t282;
     let t302 = dm34_dq5 - dm35_dq4;
-    let dtau4_dqd3 = qd[0] * t298 - t282 + qd[1] * t300 - t294 + qd[4] * t302;
+    let dtau4_dqd3 = qd[0] * t298 - t282 + qd[1] * t300 - t293 + qd[4] * t302;
     let t303 = qd[3] * dir5_33_dq5;
     let t304 = qd[5] * t98;
     let dtau4_dqd5 = qd[0] * t299 + qd[1] * t301 + qd[2] * t302 + t303

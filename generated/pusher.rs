@@ -1132,7 +1132,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (958 mul, 791 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1141 mul, 791 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1668,270 +1668,229 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
     let dm17_dq7 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let cm11 = 0.5
-        * (qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
-            + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7);
-    let t193 = dm13_dq2 + dm12_dq3;
-    let t194 = dm14_dq2 + dm12_dq4;
-    let t195 = dm15_dq2 + dm12_dq5;
-    let t196 = dm16_dq2 + dm12_dq6;
-    let t197 = dm17_dq2 + dm12_dq7;
-    let t198 = qd[0] * dic1_33_dq2;
-    let cm12 = 0.5
-        * (t198 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t193 + qd[3] * t194 + qd[4] * t195
-            + qd[5] * t196 + qd[6] * t197);
-    let t199 = dm14_dq3 + dm13_dq4;
-    let t200 = dm15_dq3 + dm13_dq5;
-    let t201 = dm16_dq3 + dm13_dq6;
-    let t202 = dm17_dq3 + dm13_dq7;
-    let t203 = qd[0] * dic1_33_dq3;
-    let cm13 = 0.5
-        * (t203 + qd[1] * t193 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t199 + qd[4] * t200
-            + qd[5] * t201 + qd[6] * t202);
-    let t204 = dm15_dq4 + dm14_dq5;
-    let t205 = dm16_dq4 + dm14_dq6;
-    let t206 = dm17_dq4 + dm14_dq7;
-    let t207 = qd[0] * dic1_33_dq4;
-    let cm14 = 0.5
-        * (t207 + qd[1] * t194 + qd[2] * t199 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t204
-            + qd[5] * t205 + qd[6] * t206);
-    let t208 = dm16_dq5 + dm15_dq6;
-    let t209 = dm17_dq5 + dm15_dq7;
-    let t210 = qd[0] * dic1_33_dq5;
-    let cm15 = 0.5
-        * (t210 + qd[1] * t195 + qd[2] * t200 + qd[3] * t204 + qd[4] * 2.0 * dm15_dq5
-            + qd[5] * t208 + qd[6] * t209);
-    let t211 = dm17_dq6 + dm16_dq7;
-    let t212 = qd[0] * dic1_33_dq6;
-    let cm16 = 0.5
-        * (t212 + qd[1] * t196 + qd[2] * t201 + qd[3] * t205 + qd[4] * t208
-            + qd[5] * 2.0 * dm16_dq6 + qd[6] * t211);
-    let t213 = qd[0] * dir2_33_dq7;
-    let cm17 = 0.5
-        * (t213 + qd[1] * t197 + qd[2] * t202 + qd[3] * t206 + qd[4] * t209
-            + qd[5] * t211 + qd[6] * 2.0 * dm17_dq7);
+    let cm11 = 0.5 * qd[1] * dic1_33_dq2 + 0.5 * qd[2] * dic1_33_dq3
+        + 0.5 * qd[3] * dic1_33_dq4 + 0.5 * qd[4] * dic1_33_dq5
+        + 0.5 * qd[5] * dic1_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
+    let t193 = 0.5 * qd[0] * dic1_33_dq2;
+    let t194 = dm13_dq2 + dm12_dq3;
+    let t195 = dm14_dq2 + dm12_dq4;
+    let t196 = dm15_dq2 + dm12_dq5;
+    let t197 = dm16_dq2 + dm12_dq6;
+    let t198 = dm17_dq2 + dm12_dq7;
+    let cm12 = t193 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t194 + 0.5 * qd[3] * t195
+        + 0.5 * qd[4] * t196 + 0.5 * qd[5] * t197 + 0.5 * qd[6] * t198;
+    let t199 = 0.5 * qd[0] * dic1_33_dq3;
+    let t200 = dm14_dq3 + dm13_dq4;
+    let t201 = dm15_dq3 + dm13_dq5;
+    let t202 = dm16_dq3 + dm13_dq6;
+    let t203 = dm17_dq3 + dm13_dq7;
+    let cm13 = t199 + 0.5 * qd[1] * t194 + qd[2] * dm13_dq3 + 0.5 * qd[3] * t200
+        + 0.5 * qd[4] * t201 + 0.5 * qd[5] * t202 + 0.5 * qd[6] * t203;
+    let t204 = 0.5 * qd[0] * dic1_33_dq4;
+    let t205 = dm15_dq4 + dm14_dq5;
+    let t206 = dm16_dq4 + dm14_dq6;
+    let t207 = dm17_dq4 + dm14_dq7;
+    let cm14 = t204 + 0.5 * qd[1] * t195 + 0.5 * qd[2] * t200 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t205 + 0.5 * qd[5] * t206 + 0.5 * qd[6] * t207;
+    let t208 = 0.5 * qd[0] * dic1_33_dq5;
+    let t209 = dm16_dq5 + dm15_dq6;
+    let t210 = dm17_dq5 + dm15_dq7;
+    let cm15 = t208 + 0.5 * qd[1] * t196 + 0.5 * qd[2] * t201 + 0.5 * qd[3] * t205
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t209 + 0.5 * qd[6] * t210;
+    let t211 = 0.5 * qd[0] * dic1_33_dq6;
+    let t212 = dm17_dq6 + dm16_dq7;
+    let cm16 = t211 + 0.5 * qd[1] * t197 + 0.5 * qd[2] * t202 + 0.5 * qd[3] * t206
+        + 0.5 * qd[4] * t209 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t212;
+    let t213 = 0.5 * qd[0] * dir2_33_dq7;
+    let cm17 = t213 + 0.5 * qd[1] * t198 + 0.5 * qd[2] * t203 + 0.5 * qd[3] * t207
+        + 0.5 * qd[4] * t210 + 0.5 * qd[5] * t212 + qd[6] * dm17_dq7;
     let t214 = dm12_dq3 - dm13_dq2;
     let t215 = dm12_dq4 - dm14_dq2;
     let t216 = dm12_dq5 - dm15_dq2;
     let t217 = dm12_dq6 - dm16_dq2;
     let t218 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5
-        * (qd[2] * t214 - t198 + qd[3] * t215 + qd[4] * t216 + qd[5] * t217
-            + qd[6] * t218);
-    let cm22 = 0.5
-        * (qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
-            + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7);
-    let t219 = n4at2y + dm23_dq4;
-    let t220 = n5at2y + dm23_dq5;
-    let t221 = n6at2y + dm23_dq6;
-    let t222 = n7at2y + dm23_dq7;
-    let t223 = qd[1] * dir3_33_dq3;
-    let cm23 = 0.5
-        * (qd[0] * t214 + t223 + qd[2] * 2.0 * n3at2y + qd[3] * t219 + qd[4] * t220
-            + qd[5] * t221 + qd[6] * t222);
-    let t224 = dm25_dq4 + dm24_dq5;
-    let t225 = dm26_dq4 + dm24_dq6;
-    let t226 = dm27_dq4 + dm24_dq7;
-    let t227 = qd[1] * dir3_33_dq4;
-    let cm24 = 0.5
-        * (qd[0] * t215 + t227 + qd[2] * t219 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t224
-            + qd[5] * t225 + qd[6] * t226);
-    let t228 = dm26_dq5 + dm25_dq6;
-    let t229 = dm27_dq5 + dm25_dq7;
-    let t230 = qd[1] * dir3_33_dq5;
-    let cm25 = 0.5
-        * (qd[0] * t216 + t230 + qd[2] * t220 + qd[3] * t224 + qd[4] * 2.0 * dm25_dq5
-            + qd[5] * t228 + qd[6] * t229);
-    let t231 = dm27_dq6 + dm26_dq7;
-    let t232 = qd[1] * dir3_33_dq6;
-    let cm26 = 0.5
-        * (qd[0] * t217 + t232 + qd[2] * t221 + qd[3] * t225 + qd[4] * t228
-            + qd[5] * 2.0 * dm26_dq6 + qd[6] * t231);
-    let t233 = qd[1] * dir3_33_dq7;
-    let cm27 = 0.5
-        * (qd[0] * t218 + t233 + qd[2] * t222 + qd[3] * t226 + qd[4] * t229
-            + qd[5] * t231 + qd[6] * 2.0 * dm27_dq7);
+    let cm21 = 0.5 * qd[2] * t214 - t193 + 0.5 * qd[3] * t215 + 0.5 * qd[4] * t216
+        + 0.5 * qd[5] * t217 + 0.5 * qd[6] * t218;
+    let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dir3_33_dq4
+        + 0.5 * qd[4] * dir3_33_dq5 + 0.5 * qd[5] * dir3_33_dq6
+        + 0.5 * qd[6] * dir3_33_dq7;
+    let t219 = 0.5 * qd[1] * dir3_33_dq3;
+    let t220 = n4at2y + dm23_dq4;
+    let t221 = n5at2y + dm23_dq5;
+    let t222 = n6at2y + dm23_dq6;
+    let t223 = n7at2y + dm23_dq7;
+    let cm23 = 0.5 * qd[0] * t214 + t219 + qd[2] * n3at2y + 0.5 * qd[3] * t220
+        + 0.5 * qd[4] * t221 + 0.5 * qd[5] * t222 + 0.5 * qd[6] * t223;
+    let t224 = 0.5 * qd[1] * dir3_33_dq4;
+    let t225 = dm25_dq4 + dm24_dq5;
+    let t226 = dm26_dq4 + dm24_dq6;
+    let t227 = dm27_dq4 + dm24_dq7;
+    let cm24 = 0.5 * qd[0] * t215 + t224 + 0.5 * qd[2] * t220 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t225 + 0.5 * qd[5] * t226 + 0.5 * qd[6] * t227;
+    let t228 = 0.5 * qd[1] * dir3_33_dq5;
+    let t229 = dm26_dq5 + dm25_dq6;
+    let t230 = dm27_dq5 + dm25_dq7;
+    let cm25 = 0.5 * qd[0] * t216 + t228 + 0.5 * qd[2] * t221 + 0.5 * qd[3] * t225
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t229 + 0.5 * qd[6] * t230;
+    let t231 = 0.5 * qd[1] * dir3_33_dq6;
+    let t232 = dm27_dq6 + dm26_dq7;
+    let cm26 = 0.5 * qd[0] * t217 + t231 + 0.5 * qd[2] * t222 + 0.5 * qd[3] * t226
+        + 0.5 * qd[4] * t229 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t232;
+    let t233 = 0.5 * qd[1] * dir3_33_dq7;
+    let cm27 = 0.5 * qd[0] * t218 + t233 + 0.5 * qd[2] * t223 + 0.5 * qd[3] * t227
+        + 0.5 * qd[4] * t230 + 0.5 * qd[5] * t232 + qd[6] * dm27_dq7;
     let t234 = dm13_dq2 - dm12_dq3;
     let t235 = dm13_dq4 - dm14_dq3;
     let t236 = dm13_dq5 - dm15_dq3;
     let t237 = dm13_dq6 - dm16_dq3;
     let t238 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5
-        * (qd[1] * t234 - t203 + qd[3] * t235 + qd[4] * t236 + qd[5] * t237
-            + qd[6] * t238);
+    let cm31 = 0.5 * qd[1] * t234 - t199 + 0.5 * qd[3] * t235 + 0.5 * qd[4] * t236
+        + 0.5 * qd[5] * t237 + 0.5 * qd[6] * t238;
     let t239 = dm23_dq4 - n4at2y;
     let t240 = dm23_dq5 - n5at2y;
     let t241 = dm23_dq6 - n6at2y;
     let t242 = dm23_dq7 - n7at2y;
-    let cm32 = 0.5
-        * (qd[0] * t234 - t223 + qd[3] * t239 + qd[4] * t240 + qd[5] * t241
-            + qd[6] * t242);
-    let cm33 = 0.5
-        * (qd[3] * dir4_33_dq4 + qd[4] * dir4_33_dq5 + qd[5] * dir4_33_dq6
-            + qd[6] * dir4_33_dq7);
-    let t243 = dm35_dq4 + dm34_dq5;
-    let t244 = dm36_dq4 + dm34_dq6;
-    let t245 = dm37_dq4 + dm34_dq7;
-    let t246 = qd[2] * dir4_33_dq4;
-    let cm34 = 0.5
-        * (qd[0] * t235 + qd[1] * t239 + t246 + qd[3] * 2.0 * dm34_dq4 + qd[4] * t243
-            + qd[5] * t244 + qd[6] * t245);
-    let t247 = dm36_dq5 + dm35_dq6;
-    let t248 = dm37_dq5 + dm35_dq7;
-    let t249 = qd[2] * dir4_33_dq5;
-    let cm35 = 0.5
-        * (qd[0] * t236 + qd[1] * t240 + t249 + qd[3] * t243 - qd[4] * 2.0 * t143
-            + qd[5] * t247 + qd[6] * t248);
-    let t250 = dm37_dq6 + dm36_dq7;
-    let t251 = qd[2] * dir4_33_dq6;
-    let cm36 = 0.5
-        * (qd[0] * t237 + qd[1] * t241 + t251 + qd[3] * t244 + qd[4] * t247
-            + qd[5] * 2.0 * dm36_dq6 + qd[6] * t250);
-    let t252 = qd[2] * dir4_33_dq7;
-    let cm37 = 0.5
-        * (qd[0] * t238 + qd[1] * t242 + t252 + qd[3] * t245 + qd[4] * t248
-            + qd[5] * t250 + qd[6] * 2.0 * dm37_dq7);
+    let cm32 = 0.5 * qd[0] * t234 - t219 + 0.5 * qd[3] * t239 + 0.5 * qd[4] * t240
+        + 0.5 * qd[5] * t241 + 0.5 * qd[6] * t242;
+    let cm33 = 0.5 * qd[3] * dir4_33_dq4 + 0.5 * qd[4] * dir4_33_dq5
+        + 0.5 * qd[5] * dir4_33_dq6 + 0.5 * qd[6] * dir4_33_dq7;
+    let t243 = 0.5 * qd[2] * dir4_33_dq4;
+    let t244 = dm35_dq4 + dm34_dq5;
+    let t245 = dm36_dq4 + dm34_dq6;
+    let t246 = dm37_dq4 + dm34_dq7;
+    let cm34 = 0.5 * qd[0] * t235 + 0.5 * qd[1] * t239 + t243 + qd[3] * dm34_dq4
+        + 0.5 * qd[4] * t244 + 0.5 * qd[5] * t245 + 0.5 * qd[6] * t246;
+    let t247 = 0.5 * qd[2] * dir4_33_dq5;
+    let t248 = dm36_dq5 + dm35_dq6;
+    let t249 = dm37_dq5 + dm35_dq7;
+    let cm35 = 0.5 * qd[0] * t236 + 0.5 * qd[1] * t240 + t247 + 0.5 * qd[3] * t244
+        - qd[4] * t143 + 0.5 * qd[5] * t248 + 0.5 * qd[6] * t249;
+    let t250 = 0.5 * qd[2] * dir4_33_dq6;
+    let t251 = dm37_dq6 + dm36_dq7;
+    let cm36 = 0.5 * qd[0] * t237 + 0.5 * qd[1] * t241 + t250 + 0.5 * qd[3] * t245
+        + 0.5 * qd[4] * t248 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t251;
+    let t252 = 0.5 * qd[2] * dir4_33_dq7;
+    let cm37 = 0.5 * qd[0] * t238 + 0.5 * qd[1] * t242 + t252 + 0.5 * qd[3] * t246
+        + 0.5 * qd[4] * t249 + 0.5 * qd[5] * t251 + qd[6] * dm37_dq7;
     let t253 = dm14_dq2 - dm12_dq4;
     let t254 = dm14_dq3 - dm13_dq4;
     let t255 = dm14_dq5 - dm15_dq4;
     let t256 = dm14_dq6 - dm16_dq4;
     let t257 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5
-        * (qd[1] * t253 - t207 + qd[2] * t254 + qd[4] * t255 + qd[5] * t256
-            + qd[6] * t257);
+    let cm41 = 0.5 * qd[1] * t253 - t204 + 0.5 * qd[2] * t254 + 0.5 * qd[4] * t255
+        + 0.5 * qd[5] * t256 + 0.5 * qd[6] * t257;
     let t258 = n4at2y - dm23_dq4;
     let t259 = dm24_dq5 - dm25_dq4;
     let t260 = dm24_dq6 - dm26_dq4;
     let t261 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5
-        * (qd[0] * t253 - t227 + qd[2] * t258 + qd[4] * t259 + qd[5] * t260
-            + qd[6] * t261);
+    let cm42 = 0.5 * qd[0] * t253 - t224 + 0.5 * qd[2] * t258 + 0.5 * qd[4] * t259
+        + 0.5 * qd[5] * t260 + 0.5 * qd[6] * t261;
     let t262 = dm34_dq5 - dm35_dq4;
     let t263 = dm34_dq6 - dm36_dq4;
     let t264 = dm34_dq7 - dm37_dq4;
-    let cm43 = 0.5
-        * (qd[0] * t254 + qd[1] * t258 - t246 + qd[4] * t262 + qd[5] * t263
-            + qd[6] * t264);
-    let cm44 = 0.5 * (qd[4] * dir5_33_dq5 + qd[5] * dir5_33_dq6 + qd[6] * dir5_33_dq7);
-    let t265 = n6at4y + dm45_dq6;
-    let t266 = n7at4y + dm45_dq7;
-    let t267 = qd[3] * dir5_33_dq5;
-    let cm45 = 0.5
-        * (qd[0] * t255 + qd[1] * t259 + qd[2] * t262 + t267 + qd[4] * 2.0 * n5at4y
-            + qd[5] * t265 + qd[6] * t266);
-    let t268 = dm47_dq6 + dm46_dq7;
-    let t269 = qd[3] * dir5_33_dq6;
-    let cm46 = 0.5
-        * (qd[0] * t256 + qd[1] * t260 + qd[2] * t263 + t269 + qd[4] * t265
-            + qd[5] * 2.0 * dm46_dq6 + qd[6] * t268);
-    let t270 = qd[3] * dir5_33_dq7;
-    let cm47 = 0.5
-        * (qd[0] * t257 + qd[1] * t261 + qd[2] * t264 + t270 + qd[4] * t266
-            + qd[5] * t268 + qd[6] * 2.0 * dm47_dq7);
+    let cm43 = 0.5 * qd[0] * t254 + 0.5 * qd[1] * t258 - t243 + 0.5 * qd[4] * t262
+        + 0.5 * qd[5] * t263 + 0.5 * qd[6] * t264;
+    let cm44 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6
+        + 0.5 * qd[6] * dir5_33_dq7;
+    let t265 = 0.5 * qd[3] * dir5_33_dq5;
+    let t266 = n6at4y + dm45_dq6;
+    let t267 = n7at4y + dm45_dq7;
+    let cm45 = 0.5 * qd[0] * t255 + 0.5 * qd[1] * t259 + 0.5 * qd[2] * t262 + t265
+        + qd[4] * n5at4y + 0.5 * qd[5] * t266 + 0.5 * qd[6] * t267;
+    let t268 = 0.5 * qd[3] * dir5_33_dq6;
+    let t269 = dm47_dq6 + dm46_dq7;
+    let cm46 = 0.5 * qd[0] * t256 + 0.5 * qd[1] * t260 + 0.5 * qd[2] * t263 + t268
+        + 0.5 * qd[4] * t266 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t269;
+    let t270 = 0.5 * qd[3] * dir5_33_dq7;
+    let cm47 = 0.5 * qd[0] * t257 + 0.5 * qd[1] * t261 + 0.5 * qd[2] * t264 + t270
+        + 0.5 * qd[4] * t267 + 0.5 * qd[5] * t269 + qd[6] * dm47_dq7;
     let t271 = dm15_dq2 - dm12_dq5;
     let t272 = dm15_dq3 - dm13_dq5;
     let t273 = dm15_dq4 - dm14_dq5;
     let t274 = dm15_dq6 - dm16_dq5;
     let t275 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5
-        * (qd[1] * t271 - t210 + qd[2] * t272 + qd[3] * t273 + qd[5] * t274
-            + qd[6] * t275);
+    let cm51 = 0.5 * qd[1] * t271 - t208 + 0.5 * qd[2] * t272 + 0.5 * qd[3] * t273
+        + 0.5 * qd[5] * t274 + 0.5 * qd[6] * t275;
     let t276 = n5at2y - dm23_dq5;
     let t277 = dm25_dq4 - dm24_dq5;
     let t278 = dm25_dq6 - dm26_dq5;
     let t279 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5
-        * (qd[0] * t271 - t230 + qd[2] * t276 + qd[3] * t277 + qd[5] * t278
-            + qd[6] * t279);
+    let cm52 = 0.5 * qd[0] * t271 - t228 + 0.5 * qd[2] * t276 + 0.5 * qd[3] * t277
+        + 0.5 * qd[5] * t278 + 0.5 * qd[6] * t279;
     let t280 = dm35_dq4 - dm34_dq5;
     let t281 = dm35_dq6 - dm36_dq5;
     let t282 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5
-        * (qd[0] * t272 + qd[1] * t276 - t249 + qd[3] * t280 + qd[5] * t281
-            + qd[6] * t282);
+    let cm53 = 0.5 * qd[0] * t272 + 0.5 * qd[1] * t276 - t247 + 0.5 * qd[3] * t280
+        + 0.5 * qd[5] * t281 + 0.5 * qd[6] * t282;
     let t283 = dm45_dq6 - n6at4y;
     let t284 = dm45_dq7 - n7at4y;
-    let cm54 = 0.5
-        * (qd[0] * t273 + qd[1] * t277 + qd[2] * t280 - t267 + qd[5] * t283
-            + qd[6] * t284);
+    let cm54 = 0.5 * qd[0] * t273 + 0.5 * qd[1] * t277 + 0.5 * qd[2] * t280 - t265
+        + 0.5 * qd[5] * t283 + 0.5 * qd[6] * t284;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t285 = dm57_dq6 + dm56_dq7;
-    let t286 = qd[4] * dir6_33_dq6;
-    let cm56 = 0.5
-        * (qd[0] * t274 + qd[1] * t278 + qd[2] * t281 + qd[3] * t283 + t286
-            + qd[5] * 2.0 * dm56_dq6 + qd[6] * t285);
-    let t287 = qd[4] * dir6_33_dq7;
-    let cm57 = 0.5
-        * (qd[0] * t275 + qd[1] * t279 + qd[2] * t282 + qd[3] * t284 + t287
-            + qd[5] * t285 + qd[6] * 2.0 * dm57_dq7);
+    let t285 = 0.5 * qd[4] * dir6_33_dq6;
+    let t286 = dm57_dq6 + dm56_dq7;
+    let cm56 = 0.5 * qd[0] * t274 + 0.5 * qd[1] * t278 + 0.5 * qd[2] * t281
+        + 0.5 * qd[3] * t283 + t285 + qd[5] * dm56_dq6 + 0.5 * qd[6] * t286;
+    let t287 = 0.5 * qd[4] * dir6_33_dq7;
+    let cm57 = 0.5 * qd[0] * t275 + 0.5 * qd[1] * t279 + 0.5 * qd[2] * t282
+        + 0.5 * qd[3] * t284 + t287 + 0.5 * qd[5] * t286 + qd[6] * dm57_dq7;
     let t288 = dm16_dq2 - dm12_dq6;
     let t289 = dm16_dq3 - dm13_dq6;
     let t290 = dm16_dq4 - dm14_dq6;
     let t291 = dm16_dq5 - dm15_dq6;
     let t292 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5
-        * (qd[1] * t288 - t212 + qd[2] * t289 + qd[3] * t290 + qd[4] * t291
-            + qd[6] * t292);
+    let cm61 = 0.5 * qd[1] * t288 - t211 + 0.5 * qd[2] * t289 + 0.5 * qd[3] * t290
+        + 0.5 * qd[4] * t291 + 0.5 * qd[6] * t292;
     let t293 = n6at2y - dm23_dq6;
     let t294 = dm26_dq4 - dm24_dq6;
     let t295 = dm26_dq5 - dm25_dq6;
     let t296 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5
-        * (qd[0] * t288 - t232 + qd[2] * t293 + qd[3] * t294 + qd[4] * t295
-            + qd[6] * t296);
+    let cm62 = 0.5 * qd[0] * t288 - t231 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t294
+        + 0.5 * qd[4] * t295 + 0.5 * qd[6] * t296;
     let t297 = dm36_dq4 - dm34_dq6;
     let t298 = dm36_dq5 - dm35_dq6;
     let t299 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5
-        * (qd[0] * t289 + qd[1] * t293 - t251 + qd[3] * t297 + qd[4] * t298
-            + qd[6] * t299);
+    let cm63 = 0.5 * qd[0] * t289 + 0.5 * qd[1] * t293 - t250 + 0.5 * qd[3] * t297
+        + 0.5 * qd[4] * t298 + 0.5 * qd[6] * t299;
     let t300 = n6at4y - dm45_dq6;
     let t301 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5
-        * (qd[0] * t290 + qd[1] * t294 + qd[2] * t297 - t269 + qd[4] * t300
-            + qd[6] * t301);
+    let cm64 = 0.5 * qd[0] * t290 + 0.5 * qd[1] * t294 + 0.5 * qd[2] * t297 - t268
+        + 0.5 * qd[4] * t300 + 0.5 * qd[6] * t301;
     let t302 = dm56_dq7 - dm57_dq6;
-    let cm65 = 0.5
-        * (qd[0] * t291 + qd[1] * t295 + qd[2] * t298 + qd[3] * t300 - t286
-            + qd[6] * t302);
+    let cm65 = 0.5 * qd[0] * t291 + 0.5 * qd[1] * t295 + 0.5 * qd[2] * t298
+        + 0.5 * qd[3] * t300 - t285 + 0.5 * qd[6] * t302;
     let cm66 = 0.5 * qd[6] * dir7_33_dq7;
-    let t303 = qd[5] * dir7_33_dq7;
-    let cm67 = 0.5
-        * (qd[0] * t292 + qd[1] * t296 + qd[2] * t299 + qd[3] * t301 + qd[4] * t302
-            + t303 - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7);
+    let t303 = 0.5 * qd[5] * dir7_33_dq7;
+    let cm67 = 0.5 * qd[0] * t292 + 0.5 * qd[1] * t296 + 0.5 * qd[2] * t299
+        + 0.5 * qd[3] * t301 + 0.5 * qd[4] * t302 + t303
+        - 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7 * qd[6];
     let t304 = dm17_dq2 - dm12_dq7;
     let t305 = dm17_dq3 - dm13_dq7;
     let t306 = dm17_dq4 - dm14_dq7;
     let t307 = dm17_dq5 - dm15_dq7;
     let t308 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5
-        * (qd[1] * t304 - t213 + qd[2] * t305 + qd[3] * t306 + qd[4] * t307
-            + qd[5] * t308);
+    let cm71 = 0.5 * qd[1] * t304 - t213 + 0.5 * qd[2] * t305 + 0.5 * qd[3] * t306
+        + 0.5 * qd[4] * t307 + 0.5 * qd[5] * t308;
     let t309 = n7at2y - dm23_dq7;
     let t310 = dm27_dq4 - dm24_dq7;
     let t311 = dm27_dq5 - dm25_dq7;
     let t312 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5
-        * (qd[0] * t304 - t233 + qd[2] * t309 + qd[3] * t310 + qd[4] * t311
-            + qd[5] * t312);
+    let cm72 = 0.5 * qd[0] * t304 - t233 + 0.5 * qd[2] * t309 + 0.5 * qd[3] * t310
+        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312;
     let t313 = dm37_dq4 - dm34_dq7;
     let t314 = dm37_dq5 - dm35_dq7;
     let t315 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5
-        * (qd[0] * t305 + qd[1] * t309 - t252 + qd[3] * t313 + qd[4] * t314
-            + qd[5] * t315);
+    let cm73 = 0.5 * qd[0] * t305 + 0.5 * qd[1] * t309 - t252 + 0.5 * qd[3] * t313
+        + 0.5 * qd[4] * t314 + 0.5 * qd[5] * t315;
     let t316 = n7at4y - dm45_dq7;
     let t317 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5
-        * (qd[0] * t306 + qd[1] * t310 + qd[2] * t313 - t270 + qd[4] * t316
-            + qd[5] * t317);
+    let cm74 = 0.5 * qd[0] * t306 + 0.5 * qd[1] * t310 + 0.5 * qd[2] * t313 - t270
+        + 0.5 * qd[4] * t316 + 0.5 * qd[5] * t317;
     let t318 = dm57_dq6 - dm56_dq7;
-    let cm75 = 0.5
-        * (qd[0] * t307 + qd[1] * t311 + qd[2] * t314 + qd[3] * t316 - t287
-            + qd[5] * t318);
-    let cm76 = 0.5
-        * (qd[0] * t308 + qd[1] * t312 + qd[2] * t315 + qd[3] * t317 + qd[4] * t318
-            - t303);
+    let cm75 = 0.5 * qd[0] * t307 + 0.5 * qd[1] * t311 + 0.5 * qd[2] * t314
+        + 0.5 * qd[3] * t316 - t287 + 0.5 * qd[5] * t318;
+    let cm76 = 0.5 * qd[0] * t308 + 0.5 * qd[1] * t312 + 0.5 * qd[2] * t315
+        + 0.5 * qd[3] * t317 + 0.5 * qd[4] * t318 - t303;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -4170,185 +4129,185 @@ pub fn inverse_dynamics_derivatives(
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
     let dm17_dq7 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let t328 = dm13_dq2 + dm12_dq3;
-    let t329 = dm14_dq2 + dm12_dq4;
-    let t330 = dm15_dq2 + dm12_dq5;
-    let t331 = dm16_dq2 + dm12_dq6;
-    let t332 = dm17_dq2 + dm12_dq7;
-    let t333 = qd[0] * dic1_33_dq2;
-    let dtau1_dqd2 = t333 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t328 + qd[3] * t329
-        + qd[4] * t330 + qd[5] * t331 + qd[6] * t332;
-    let t334 = dm14_dq3 + dm13_dq4;
-    let t335 = dm15_dq3 + dm13_dq5;
-    let t336 = dm16_dq3 + dm13_dq6;
-    let t337 = dm17_dq3 + dm13_dq7;
-    let t338 = qd[0] * dic1_33_dq3;
-    let dtau1_dqd3 = t338 + qd[1] * t328 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t334
-        + qd[4] * t335 + qd[5] * t336 + qd[6] * t337;
-    let t339 = dm15_dq4 + dm14_dq5;
-    let t340 = dm16_dq4 + dm14_dq6;
-    let t341 = dm17_dq4 + dm14_dq7;
-    let t342 = qd[0] * dic1_33_dq4;
-    let dtau1_dqd4 = t342 + qd[1] * t329 + qd[2] * t334 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t339 + qd[5] * t340 + qd[6] * t341;
-    let t343 = dm16_dq5 + dm15_dq6;
-    let t344 = dm17_dq5 + dm15_dq7;
-    let t345 = qd[0] * dic1_33_dq5;
-    let dtau1_dqd5 = t345 + qd[1] * t330 + qd[2] * t335 + qd[3] * t339
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t343 + qd[6] * t344;
-    let t346 = dm17_dq6 + dm16_dq7;
-    let t347 = qd[0] * dic1_33_dq6;
-    let dtau1_dqd6 = t347 + qd[1] * t331 + qd[2] * t336 + qd[3] * t340 + qd[4] * t343
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t346;
+    let t328 = qd[0] * dic1_33_dq2;
+    let t329 = dm13_dq2 + dm12_dq3;
+    let t330 = dm14_dq2 + dm12_dq4;
+    let t331 = dm15_dq2 + dm12_dq5;
+    let t332 = dm16_dq2 + dm12_dq6;
+    let t333 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t328 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t329 + qd[3] * t330
+        + qd[4] * t331 + qd[5] * t332 + qd[6] * t333;
+    let t334 = qd[0] * dic1_33_dq3;
+    let t335 = dm14_dq3 + dm13_dq4;
+    let t336 = dm15_dq3 + dm13_dq5;
+    let t337 = dm16_dq3 + dm13_dq6;
+    let t338 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t334 + qd[1] * t329 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t335
+        + qd[4] * t336 + qd[5] * t337 + qd[6] * t338;
+    let t339 = qd[0] * dic1_33_dq4;
+    let t340 = dm15_dq4 + dm14_dq5;
+    let t341 = dm16_dq4 + dm14_dq6;
+    let t342 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t339 + qd[1] * t330 + qd[2] * t335 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t340 + qd[5] * t341 + qd[6] * t342;
+    let t343 = qd[0] * dic1_33_dq5;
+    let t344 = dm16_dq5 + dm15_dq6;
+    let t345 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t343 + qd[1] * t331 + qd[2] * t336 + qd[3] * t340
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t344 + qd[6] * t345;
+    let t346 = qd[0] * dic1_33_dq6;
+    let t347 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t346 + qd[1] * t332 + qd[2] * t337 + qd[3] * t341 + qd[4] * t344
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t347;
     let t348 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t348 + qd[1] * t332 + qd[2] * t337 + qd[3] * t341 + qd[4] * t344
-        + qd[5] * t346 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t348 + qd[1] * t333 + qd[2] * t338 + qd[3] * t342 + qd[4] * t345
+        + qd[5] * t347 + qd[6] * 2.0 * dm17_dq7;
     let t349 = dm12_dq3 - dm13_dq2;
     let t350 = dm12_dq4 - dm14_dq2;
     let t351 = dm12_dq5 - dm15_dq2;
     let t352 = dm12_dq6 - dm16_dq2;
     let t353 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t349 - t333 + qd[3] * t350 + qd[4] * t351 + qd[5] * t352
+    let dtau2_dqd1 = qd[2] * t349 - t328 + qd[3] * t350 + qd[4] * t351 + qd[5] * t352
         + qd[6] * t353;
-    let t354 = n4at2y + dm23_dq4;
-    let t355 = n5at2y + dm23_dq5;
-    let t356 = n6at2y + dm23_dq6;
-    let t357 = n7at2y + dm23_dq7;
-    let t358 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t349 + t358 + qd[2] * 2.0 * n3at2y + qd[3] * t354
-        + qd[4] * t355 + qd[5] * t356 + qd[6] * t357;
-    let t359 = dm25_dq4 + dm24_dq5;
-    let t360 = dm26_dq4 + dm24_dq6;
-    let t361 = dm27_dq4 + dm24_dq7;
-    let t362 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t350 + t362 + qd[2] * t354 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t359 + qd[5] * t360 + qd[6] * t361;
-    let t363 = dm26_dq5 + dm25_dq6;
-    let t364 = dm27_dq5 + dm25_dq7;
-    let t365 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t351 + t365 + qd[2] * t355 + qd[3] * t359
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t363 + qd[6] * t364;
-    let t366 = dm27_dq6 + dm26_dq7;
-    let t367 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t352 + t367 + qd[2] * t356 + qd[3] * t360 + qd[4] * t363
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t366;
+    let t354 = qd[1] * dir3_33_dq3;
+    let t355 = n4at2y + dm23_dq4;
+    let t356 = n5at2y + dm23_dq5;
+    let t357 = n6at2y + dm23_dq6;
+    let t358 = n7at2y + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t349 + t354 + qd[2] * 2.0 * n3at2y + qd[3] * t355
+        + qd[4] * t356 + qd[5] * t357 + qd[6] * t358;
+    let t359 = qd[1] * dir3_33_dq4;
+    let t360 = dm25_dq4 + dm24_dq5;
+    let t361 = dm26_dq4 + dm24_dq6;
+    let t362 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t350 + t359 + qd[2] * t355 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t360 + qd[5] * t361 + qd[6] * t362;
+    let t363 = qd[1] * dir3_33_dq5;
+    let t364 = dm26_dq5 + dm25_dq6;
+    let t365 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t351 + t363 + qd[2] * t356 + qd[3] * t360
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t364 + qd[6] * t365;
+    let t366 = qd[1] * dir3_33_dq6;
+    let t367 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t352 + t366 + qd[2] * t357 + qd[3] * t361 + qd[4] * t364
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t367;
     let t368 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t353 + t368 + qd[2] * t357 + qd[3] * t361 + qd[4] * t364
-        + qd[5] * t366 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t353 + t368 + qd[2] * t358 + qd[3] * t362 + qd[4] * t365
+        + qd[5] * t367 + qd[6] * 2.0 * dm27_dq7;
     let t369 = dm13_dq2 - dm12_dq3;
     let t370 = dm13_dq4 - dm14_dq3;
     let t371 = dm13_dq5 - dm15_dq3;
     let t372 = dm13_dq6 - dm16_dq3;
     let t373 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t369 - t338 + qd[3] * t370 + qd[4] * t371 + qd[5] * t372
+    let dtau3_dqd1 = qd[1] * t369 - t334 + qd[3] * t370 + qd[4] * t371 + qd[5] * t372
         + qd[6] * t373;
     let t374 = dm23_dq4 - n4at2y;
     let t375 = dm23_dq5 - n5at2y;
     let t376 = dm23_dq6 - n6at2y;
     let t377 = dm23_dq7 - n7at2y;
-    let dtau3_dqd2 = qd[0] * t369 - t358 + qd[3] * t374 + qd[4] * t375 + qd[5] * t376
+    let dtau3_dqd2 = qd[0] * t369 - t354 + qd[3] * t374 + qd[4] * t375 + qd[5] * t376
         + qd[6] * t377;
-    let t378 = dm35_dq4 + dm34_dq5;
-    let t379 = dm36_dq4 + dm34_dq6;
-    let t380 = dm37_dq4 + dm34_dq7;
-    let t381 = qd[2] * dir4_33_dq4;
-    let dtau3_dqd4 = qd[0] * t370 + qd[1] * t374 + t381 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t378 + qd[5] * t379 + qd[6] * t380;
-    let t382 = dm36_dq5 + dm35_dq6;
-    let t383 = dm37_dq5 + dm35_dq7;
-    let t384 = qd[2] * dir4_33_dq5;
-    let dtau3_dqd5 = qd[0] * t371 + qd[1] * t375 + t384 + qd[3] * t378
-        - qd[4] * 2.0 * t278 + qd[5] * t382 + qd[6] * t383;
-    let t385 = dm37_dq6 + dm36_dq7;
-    let t386 = qd[2] * dir4_33_dq6;
-    let dtau3_dqd6 = qd[0] * t372 + qd[1] * t376 + t386 + qd[3] * t379 + qd[4] * t382
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t385;
+    let t378 = qd[2] * dir4_33_dq4;
+    let t379 = dm35_dq4 + dm34_dq5;
+    let t380 = dm36_dq4 + dm34_dq6;
+    let t381 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t370 + qd[1] * t374 + t378 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t379 + qd[5] * t380 + qd[6] * t381;
+    let t382 = qd[2] * dir4_33_dq5;
+    let t383 = dm36_dq5 + dm35_dq6;
+    let t384 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t371 + qd[1] * t375 + t382 + qd[3] * t379
+        - qd[4] * 2.0 * t278 + qd[5] * t383 + qd[6] * t384;
+    let t385 = qd[2] * dir4_33_dq6;
+    let t386 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t372 + qd[1] * t376 + t385 + qd[3] * t380 + qd[4] * t383
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t386;
     let t387 = qd[2] * dir4_33_dq7;
-    let dtau3_dqd7 = qd[0] * t373 + qd[1] * t377 + t387 + qd[3] * t380 + qd[4] * t383
-        + qd[5] * t385 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t373 + qd[1] * t377 + t387 + qd[3] * t381 + qd[4] * t384
+        + qd[5] * t386 + qd[6] * 2.0 * dm37_dq7;
     let t388 = dm14_dq2 - dm12_dq4;
     let t389 = dm14_dq3 - dm13_dq4;
     let t390 = dm14_dq5 - dm15_dq4;
     let t391 = dm14_dq6 - dm16_dq4;
     let t392 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t388 - t342 + qd[2] * t389 + qd[4] * t390 + qd[5] * t391
+    let dtau4_dqd1 = qd[1] * t388 - t339 + qd[2] * t389 + qd[4] * t390 + qd[5] * t391
         + qd[6] * t392;
     let t393 = n4at2y - dm23_dq4;
     let t394 = dm24_dq5 - dm25_dq4;
     let t395 = dm24_dq6 - dm26_dq4;
     let t396 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t388 - t362 + qd[2] * t393 + qd[4] * t394 + qd[5] * t395
+    let dtau4_dqd2 = qd[0] * t388 - t359 + qd[2] * t393 + qd[4] * t394 + qd[5] * t395
         + qd[6] * t396;
     let t397 = dm34_dq5 - dm35_dq4;
     let t398 = dm34_dq6 - dm36_dq4;
     let t399 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t389 + qd[1] * t393 - t381 + qd[4] * t397 + qd[5] * t398
+    let dtau4_dqd3 = qd[0] * t389 + qd[1] * t393 - t378 + qd[4] * t397 + qd[5] * t398
         + qd[6] * t399;
-    let t400 = n6at4y + dm45_dq6;
-    let t401 = n7at4y + dm45_dq7;
-    let t402 = qd[3] * dir5_33_dq5;
-    let dtau4_dqd5 = qd[0] * t390 + qd[1] * t394 + qd[2] * t397 + t402
-        + qd[4] * 2.0 * n5at4y + qd[5] * t400 + qd[6] * t401;
-    let t403 = dm47_dq6 + dm46_dq7;
-    let t404 = qd[3] * dir5_33_dq6;
-    let dtau4_dqd6 = qd[0] * t391 + qd[1] * t395 + qd[2] * t398 + t404 + qd[4] * t400
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t403;
+    let t400 = qd[3] * dir5_33_dq5;
+    let t401 = n6at4y + dm45_dq6;
+    let t402 = n7at4y + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t390 + qd[1] * t394 + qd[2] * t397 + t400
+        + qd[4] * 2.0 * n5at4y + qd[5] * t401 + qd[6] * t402;
+    let t403 = qd[3] * dir5_33_dq6;
+    let t404 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t391 + qd[1] * t395 + qd[2] * t398 + t403 + qd[4] * t401
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t404;
     let t405 = qd[3] * dir5_33_dq7;
-    let dtau4_dqd7 = qd[0] * t392 + qd[1] * t396 + qd[2] * t399 + t405 + qd[4] * t401
-        + qd[5] * t403 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t392 + qd[1] * t396 + qd[2] * t399 + t405 + qd[4] * t402
+        + qd[5] * t404 + qd[6] * 2.0 * dm47_dq7;
     let t406 = dm15_dq2 - dm12_dq5;
     let t407 = dm15_dq3 - dm13_dq5;
     let t408 = dm15_dq4 - dm14_dq5;
     let t409 = dm15_dq6 - dm16_dq5;
     let t410 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t406 - t345 + qd[2] * t407 + qd[3] * t408 + qd[5] * t409
+    let dtau5_dqd1 = qd[1] * t406 - t343 + qd[2] * t407 + qd[3] * t408 + qd[5] * t409
         + qd[6] * t410;
     let t411 = n5at2y - dm23_dq5;
     let t412 = dm25_dq4 - dm24_dq5;
     let t413 = dm25_dq6 - dm26_dq5;
     let t414 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t406 - t365 + qd[2] * t411 + qd[3] * t412 + qd[5] * t413
+    let dtau5_dqd2 = qd[0] * t406 - t363 + qd[2] * t411 + qd[3] * t412 + qd[5] * t413
         + qd[6] * t414;
     let t415 = dm35_dq4 - dm34_dq5;
     let t416 = dm35_dq6 - dm36_dq5;
     let t417 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t407 + qd[1] * t411 - t384 + qd[3] * t415 + qd[5] * t416
+    let dtau5_dqd3 = qd[0] * t407 + qd[1] * t411 - t382 + qd[3] * t415 + qd[5] * t416
         + qd[6] * t417;
     let t418 = dm45_dq6 - n6at4y;
     let t419 = dm45_dq7 - n7at4y;
-    let dtau5_dqd4 = qd[0] * t408 + qd[1] * t412 + qd[2] * t415 - t402 + qd[5] * t418
+    let dtau5_dqd4 = qd[0] * t408 + qd[1] * t412 + qd[2] * t415 - t400 + qd[5] * t418
         + qd[6] * t419;
-    let t420 = dm57_dq6 + dm56_dq7;
-    let t421 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t409 + qd[1] * t413 + qd[2] * t416 + qd[3] * t418 + t421
-        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t420;
+    let t420 = qd[4] * dir6_33_dq6;
+    let t421 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t409 + qd[1] * t413 + qd[2] * t416 + qd[3] * t418 + t420
+        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t421;
     let t422 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t410 + qd[1] * t414 + qd[2] * t417 + qd[3] * t419 + t422
-        + qd[5] * t420 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t421 + qd[6] * 2.0 * dm57_dq7;
     let t423 = dm16_dq2 - dm12_dq6;
     let t424 = dm16_dq3 - dm13_dq6;
     let t425 = dm16_dq4 - dm14_dq6;
     let t426 = dm16_dq5 - dm15_dq6;
     let t427 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t423 - t347 + qd[2] * t424 + qd[3] * t425 + qd[4] * t426
+    let dtau6_dqd1 = qd[1] * t423 - t346 + qd[2] * t424 + qd[3] * t425 + qd[4] * t426
         + qd[6] * t427;
     let t428 = n6at2y - dm23_dq6;
     let t429 = dm26_dq4 - dm24_dq6;
     let t430 = dm26_dq5 - dm25_dq6;
     let t431 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t423 - t367 + qd[2] * t428 + qd[3] * t429 + qd[4] * t430
+    let dtau6_dqd2 = qd[0] * t423 - t366 + qd[2] * t428 + qd[3] * t429 + qd[4] * t430
         + qd[6] * t431;
     let t432 = dm36_dq4 - dm34_dq6;
     let t433 = dm36_dq5 - dm35_dq6;
     let t434 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t424 + qd[1] * t428 - t386 + qd[3] * t432 + qd[4] * t433
+    let dtau6_dqd3 = qd[0] * t424 + qd[1] * t428 - t385 + qd[3] * t432 + qd[4] * t433
         + qd[6] * t434;
     let t435 = n6at4y - dm45_dq6;
     let t436 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t425 + qd[1] * t429 + qd[2] * t432 - t404 + qd[4] * t435
+    let dtau6_dqd4 = qd[0] * t425 + qd[1] * t429 + qd[2] * t432 - t403 + qd[4] * t435
         + qd[6] * t436;
     let t437 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t426 + qd[1] * t430 + qd[2] * t433 + qd[3] * t435 - t421
+    let dtau6_dqd5 = qd[0] * t426 + qd[1] * t430 + qd[2] * t433 + qd[3] * t435 - t420
         + qd[6] * t437;
     let t438 = qd[5] * dir7_33_dq7;
     let dtau6_dqd7 = qd[0] * t427 + qd[1] * t431 + qd[2] * t434 + qd[3] * t436
@@ -6124,185 +6083,185 @@ pub fn forward_dynamics_derivatives(
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
     let dm17_dq7 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let t290 = dm13_dq2 + dm12_dq3;
-    let t291 = dm14_dq2 + dm12_dq4;
-    let t292 = dm15_dq2 + dm12_dq5;
-    let t293 = dm16_dq2 + dm12_dq6;
-    let t294 = dm17_dq2 + dm12_dq7;
-    let t295 = qd[0] * dic1_33_dq2;
-    let dtau1_dqd2 = t295 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t290 + qd[3] * t291
-        + qd[4] * t292 + qd[5] * t293 + qd[6] * t294;
-    let t296 = dm14_dq3 + dm13_dq4;
-    let t297 = dm15_dq3 + dm13_dq5;
-    let t298 = dm16_dq3 + dm13_dq6;
-    let t299 = dm17_dq3 + dm13_dq7;
-    let t300 = qd[0] * dic1_33_dq3;
-    let dtau1_dqd3 = t300 + qd[1] * t290 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t296
-        + qd[4] * t297 + qd[5] * t298 + qd[6] * t299;
-    let t301 = dm15_dq4 + dm14_dq5;
-    let t302 = dm16_dq4 + dm14_dq6;
-    let t303 = dm17_dq4 + dm14_dq7;
-    let t304 = qd[0] * dic1_33_dq4;
-    let dtau1_dqd4 = t304 + qd[1] * t291 + qd[2] * t296 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t301 + qd[5] * t302 + qd[6] * t303;
-    let t305 = dm16_dq5 + dm15_dq6;
-    let t306 = dm17_dq5 + dm15_dq7;
-    let t307 = qd[0] * dic1_33_dq5;
-    let dtau1_dqd5 = t307 + qd[1] * t292 + qd[2] * t297 + qd[3] * t301
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t305 + qd[6] * t306;
-    let t308 = dm17_dq6 + dm16_dq7;
-    let t309 = qd[0] * dic1_33_dq6;
-    let dtau1_dqd6 = t309 + qd[1] * t293 + qd[2] * t298 + qd[3] * t302 + qd[4] * t305
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t308;
+    let t290 = qd[0] * dic1_33_dq2;
+    let t291 = dm13_dq2 + dm12_dq3;
+    let t292 = dm14_dq2 + dm12_dq4;
+    let t293 = dm15_dq2 + dm12_dq5;
+    let t294 = dm16_dq2 + dm12_dq6;
+    let t295 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t290 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t291 + qd[3] * t292
+        + qd[4] * t293 + qd[5] * t294 + qd[6] * t295;
+    let t296 = qd[0] * dic1_33_dq3;
+    let t297 = dm14_dq3 + dm13_dq4;
+    let t298 = dm15_dq3 + dm13_dq5;
+    let t299 = dm16_dq3 + dm13_dq6;
+    let t300 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t296 + qd[1] * t291 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t297
+        + qd[4] * t298 + qd[5] * t299 + qd[6] * t300;
+    let t301 = qd[0] * dic1_33_dq4;
+    let t302 = dm15_dq4 + dm14_dq5;
+    let t303 = dm16_dq4 + dm14_dq6;
+    let t304 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t301 + qd[1] * t292 + qd[2] * t297 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t302 + qd[5] * t303 + qd[6] * t304;
+    let t305 = qd[0] * dic1_33_dq5;
+    let t306 = dm16_dq5 + dm15_dq6;
+    let t307 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t305 + qd[1] * t293 + qd[2] * t298 + qd[3] * t302
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t306 + qd[6] * t307;
+    let t308 = qd[0] * dic1_33_dq6;
+    let t309 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t308 + qd[1] * t294 + qd[2] * t299 + qd[3] * t303 + qd[4] * t306
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t309;
     let t310 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t310 + qd[1] * t294 + qd[2] * t299 + qd[3] * t303 + qd[4] * t306
-        + qd[5] * t308 + qd[6] * 2.0 * dm17_dq7;
+    let dtau1_dqd7 = t310 + qd[1] * t295 + qd[2] * t300 + qd[3] * t304 + qd[4] * t307
+        + qd[5] * t309 + qd[6] * 2.0 * dm17_dq7;
     let t311 = dm12_dq3 - dm13_dq2;
     let t312 = dm12_dq4 - dm14_dq2;
     let t313 = dm12_dq5 - dm15_dq2;
     let t314 = dm12_dq6 - dm16_dq2;
     let t315 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t311 - t295 + qd[3] * t312 + qd[4] * t313 + qd[5] * t314
+    let dtau2_dqd1 = qd[2] * t311 - t290 + qd[3] * t312 + qd[4] * t313 + qd[5] * t314
         + qd[6] * t315;
-    let t316 = n4at2y + dm23_dq4;
-    let t317 = n5at2y + dm23_dq5;
-    let t318 = n6at2y + dm23_dq6;
-    let t319 = n7at2y + dm23_dq7;
-    let t320 = qd[1] * dir3_33_dq3;
-    let dtau2_dqd3 = qd[0] * t311 + t320 + qd[2] * 2.0 * n3at2y + qd[3] * t316
-        + qd[4] * t317 + qd[5] * t318 + qd[6] * t319;
-    let t321 = dm25_dq4 + dm24_dq5;
-    let t322 = dm26_dq4 + dm24_dq6;
-    let t323 = dm27_dq4 + dm24_dq7;
-    let t324 = qd[1] * dir3_33_dq4;
-    let dtau2_dqd4 = qd[0] * t312 + t324 + qd[2] * t316 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t321 + qd[5] * t322 + qd[6] * t323;
-    let t325 = dm26_dq5 + dm25_dq6;
-    let t326 = dm27_dq5 + dm25_dq7;
-    let t327 = qd[1] * dir3_33_dq5;
-    let dtau2_dqd5 = qd[0] * t313 + t327 + qd[2] * t317 + qd[3] * t321
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t325 + qd[6] * t326;
-    let t328 = dm27_dq6 + dm26_dq7;
-    let t329 = qd[1] * dir3_33_dq6;
-    let dtau2_dqd6 = qd[0] * t314 + t329 + qd[2] * t318 + qd[3] * t322 + qd[4] * t325
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t328;
+    let t316 = qd[1] * dir3_33_dq3;
+    let t317 = n4at2y + dm23_dq4;
+    let t318 = n5at2y + dm23_dq5;
+    let t319 = n6at2y + dm23_dq6;
+    let t320 = n7at2y + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t311 + t316 + qd[2] * 2.0 * n3at2y + qd[3] * t317
+        + qd[4] * t318 + qd[5] * t319 + qd[6] * t320;
+    let t321 = qd[1] * dir3_33_dq4;
+    let t322 = dm25_dq4 + dm24_dq5;
+    let t323 = dm26_dq4 + dm24_dq6;
+    let t324 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t312 + t321 + qd[2] * t317 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t322 + qd[5] * t323 + qd[6] * t324;
+    let t325 = qd[1] * dir3_33_dq5;
+    let t326 = dm26_dq5 + dm25_dq6;
+    let t327 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t313 + t325 + qd[2] * t318 + qd[3] * t322
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t326 + qd[6] * t327;
+    let t328 = qd[1] * dir3_33_dq6;
+    let t329 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t314 + t328 + qd[2] * t319 + qd[3] * t323 + qd[4] * t326
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t329;
     let t330 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t315 + t330 + qd[2] * t319 + qd[3] * t323 + qd[4] * t326
-        + qd[5] * t328 + qd[6] * 2.0 * dm27_dq7;
+    let dtau2_dqd7 = qd[0] * t315 + t330 + qd[2] * t320 + qd[3] * t324 + qd[4] * t327
+        + qd[5] * t329 + qd[6] * 2.0 * dm27_dq7;
     let t331 = dm13_dq2 - dm12_dq3;
     let t332 = dm13_dq4 - dm14_dq3;
     let t333 = dm13_dq5 - dm15_dq3;
     let t334 = dm13_dq6 - dm16_dq3;
     let t335 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t331 - t300 + qd[3] * t332 + qd[4] * t333 + qd[5] * t334
+    let dtau3_dqd1 = qd[1] * t331 - t296 + qd[3] * t332 + qd[4] * t333 + qd[5] * t334
         + qd[6] * t335;
     let t336 = dm23_dq4 - n4at2y;
     let t337 = dm23_dq5 - n5at2y;
     let t338 = dm23_dq6 - n6at2y;
     let t339 = dm23_dq7 - n7at2y;
-    let dtau3_dqd2 = qd[0] * t331 - t320 + qd[3] * t336 + qd[4] * t337 + qd[5] * t338
+    let dtau3_dqd2 = qd[0] * t331 - t316 + qd[3] * t336 + qd[4] * t337 + qd[5] * t338
         + qd[6] * t339;
-    let t340 = dm35_dq4 + dm34_dq5;
-    let t341 = dm36_dq4 + dm34_dq6;
-    let t342 = dm37_dq4 + dm34_dq7;
-    let t343 = qd[2] * dir4_33_dq4;
-    let dtau3_dqd4 = qd[0] * t332 + qd[1] * t336 + t343 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t340 + qd[5] * t341 + qd[6] * t342;
-    let t344 = dm36_dq5 + dm35_dq6;
-    let t345 = dm37_dq5 + dm35_dq7;
-    let t346 = qd[2] * dir4_33_dq5;
-    let dtau3_dqd5 = qd[0] * t333 + qd[1] * t337 + t346 + qd[3] * t340
-        - qd[4] * 2.0 * t240 + qd[5] * t344 + qd[6] * t345;
-    let t347 = dm37_dq6 + dm36_dq7;
-    let t348 = qd[2] * dir4_33_dq6;
-    let dtau3_dqd6 = qd[0] * t334 + qd[1] * t338 + t348 + qd[3] * t341 + qd[4] * t344
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t347;
+    let t340 = qd[2] * dir4_33_dq4;
+    let t341 = dm35_dq4 + dm34_dq5;
+    let t342 = dm36_dq4 + dm34_dq6;
+    let t343 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t332 + qd[1] * t336 + t340 + qd[3] * 2.0 * dm34_dq4
+        + qd[4] * t341 + qd[5] * t342 + qd[6] * t343;
+    let t344 = qd[2] * dir4_33_dq5;
+    let t345 = dm36_dq5 + dm35_dq6;
+    let t346 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t333 + qd[1] * t337 + t344 + qd[3] * t341
+        - qd[4] * 2.0 * t240 + qd[5] * t345 + qd[6] * t346;
+    let t347 = qd[2] * dir4_33_dq6;
+    let t348 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t334 + qd[1] * t338 + t347 + qd[3] * t342 + qd[4] * t345
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t348;
     let t349 = qd[2] * dir4_33_dq7;
-    let dtau3_dqd7 = qd[0] * t335 + qd[1] * t339 + t349 + qd[3] * t342 + qd[4] * t345
-        + qd[5] * t347 + qd[6] * 2.0 * dm37_dq7;
+    let dtau3_dqd7 = qd[0] * t335 + qd[1] * t339 + t349 + qd[3] * t343 + qd[4] * t346
+        + qd[5] * t348 + qd[6] * 2.0 * dm37_dq7;
     let t350 = dm14_dq2 - dm12_dq4;
     let t351 = dm14_dq3 - dm13_dq4;
     let t352 = dm14_dq5 - dm15_dq4;
     let t353 = dm14_dq6 - dm16_dq4;
     let t354 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t350 - t304 + qd[2] * t351 + qd[4] * t352 + qd[5] * t353
+    let dtau4_dqd1 = qd[1] * t350 - t301 + qd[2] * t351 + qd[4] * t352 + qd[5] * t353
         + qd[6] * t354;
     let t355 = n4at2y - dm23_dq4;
     let t356 = dm24_dq5 - dm25_dq4;
     let t357 = dm24_dq6 - dm26_dq4;
     let t358 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t350 - t324 + qd[2] * t355 + qd[4] * t356 + qd[5] * t357
+    let dtau4_dqd2 = qd[0] * t350 - t321 + qd[2] * t355 + qd[4] * t356 + qd[5] * t357
         + qd[6] * t358;
     let t359 = dm34_dq5 - dm35_dq4;
     let t360 = dm34_dq6 - dm36_dq4;
     let t361 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t351 + qd[1] * t355 - t343 + qd[4] * t359 + qd[5] * t360
+    let dtau4_dqd3 = qd[0] * t351 + qd[1] * t355 - t340 + qd[4] * t359 + qd[5] * t360
         + qd[6] * t361;
-    let t362 = n6at4y + dm45_dq6;
-    let t363 = n7at4y + dm45_dq7;
-    let t364 = qd[3] * dir5_33_dq5;
-    let dtau4_dqd5 = qd[0] * t352 + qd[1] * t356 + qd[2] * t359 + t364
-        + qd[4] * 2.0 * n5at4y + qd[5] * t362 + qd[6] * t363;
-    let t365 = dm47_dq6 + dm46_dq7;
-    let t366 = qd[3] * dir5_33_dq6;
-    let dtau4_dqd6 = qd[0] * t353 + qd[1] * t357 + qd[2] * t360 + t366 + qd[4] * t362
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t365;
+    let t362 = qd[3] * dir5_33_dq5;
+    let t363 = n6at4y + dm45_dq6;
+    let t364 = n7at4y + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t352 + qd[1] * t356 + qd[2] * t359 + t362
+        + qd[4] * 2.0 * n5at4y + qd[5] * t363 + qd[6] * t364;
+    let t365 = qd[3] * dir5_33_dq6;
+    let t366 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t353 + qd[1] * t357 + qd[2] * t360 + t365 + qd[4] * t363
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t366;
     let t367 = qd[3] * dir5_33_dq7;
-    let dtau4_dqd7 = qd[0] * t354 + qd[1] * t358 + qd[2] * t361 + t367 + qd[4] * t363
-        + qd[5] * t365 + qd[6] * 2.0 * dm47_dq7;
+    let dtau4_dqd7 = qd[0] * t354 + qd[1] * t358 + qd[2] * t361 + t367 + qd[4] * t364
+        + qd[5] * t366 + qd[6] * 2.0 * dm47_dq7;
     let t368 = dm15_dq2 - dm12_dq5;
     let t369 = dm15_dq3 - dm13_dq5;
     let t370 = dm15_dq4 - dm14_dq5;
     let t371 = dm15_dq6 - dm16_dq5;
     let t372 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t368 - t307 + qd[2] * t369 + qd[3] * t370 + qd[5] * t371
+    let dtau5_dqd1 = qd[1] * t368 - t305 + qd[2] * t369 + qd[3] * t370 + qd[5] * t371
         + qd[6] * t372;
     let t373 = n5at2y - dm23_dq5;
     let t374 = dm25_dq4 - dm24_dq5;
     let t375 = dm25_dq6 - dm26_dq5;
     let t376 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t368 - t327 + qd[2] * t373 + qd[3] * t374 + qd[5] * t375
+    let dtau5_dqd2 = qd[0] * t368 - t325 + qd[2] * t373 + qd[3] * t374 + qd[5] * t375
         + qd[6] * t376;
     let t377 = dm35_dq4 - dm34_dq5;
     let t378 = dm35_dq6 - dm36_dq5;
     let t379 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t369 + qd[1] * t373 - t346 + qd[3] * t377 + qd[5] * t378
+    let dtau5_dqd3 = qd[0] * t369 + qd[1] * t373 - t344 + qd[3] * t377 + qd[5] * t378
         + qd[6] * t379;
     let t380 = dm45_dq6 - n6at4y;
     let t381 = dm45_dq7 - n7at4y;
-    let dtau5_dqd4 = qd[0] * t370 + qd[1] * t374 + qd[2] * t377 - t364 + qd[5] * t380
+    let dtau5_dqd4 = qd[0] * t370 + qd[1] * t374 + qd[2] * t377 - t362 + qd[5] * t380
         + qd[6] * t381;
-    let t382 = dm57_dq6 + dm56_dq7;
-    let t383 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t371 + qd[1] * t375 + qd[2] * t378 + qd[3] * t380 + t383
-        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t382;
+    let t382 = qd[4] * dir6_33_dq6;
+    let t383 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t371 + qd[1] * t375 + qd[2] * t378 + qd[3] * t380 + t382
+        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t383;
     let t384 = qd[4] * dir6_33_dq7;
     let dtau5_dqd7 = qd[0] * t372 + qd[1] * t376 + qd[2] * t379 + qd[3] * t381 + t384
-        + qd[5] * t382 + qd[6] * 2.0 * dm57_dq7;
+        + qd[5] * t383 + qd[6] * 2.0 * dm57_dq7;
     let t385 = dm16_dq2 - dm12_dq6;
     let t386 = dm16_dq3 - dm13_dq6;
     let t387 = dm16_dq4 - dm14_dq6;
     let t388 = dm16_dq5 - dm15_dq6;
     let t389 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t385 - t309 + qd[2] * t386 + qd[3] * t387 + qd[4] * t388
+    let dtau6_dqd1 = qd[1] * t385 - t308 + qd[2] * t386 + qd[3] * t387 + qd[4] * t388
         + qd[6] * t389;
     let t390 = n6at2y - dm23_dq6;
     let t391 = dm26_dq4 - dm24_dq6;
     let t392 = dm26_dq5 - dm25_dq6;
     let t393 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t385 - t329 + qd[2] * t390 + qd[3] * t391 + qd[4] * t392
+    let dtau6_dqd2 = qd[0] * t385 - t328 + qd[2] * t390 + qd[3] * t391 + qd[4] * t392
         + qd[6] * t393;
     let t394 = dm36_dq4 - dm34_dq6;
     let t395 = dm36_dq5 - dm35_dq6;
     let t396 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t386 + qd[1] * t390 - t348 + qd[3] * t394 + qd[4] * t395
+    let dtau6_dqd3 = qd[0] * t386 + qd[1] * t390 - t347 + qd[3] * t394 + qd[4] * t395
         + qd[6] * t396;
     let t397 = n6at4y - dm45_dq6;
     let t398 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t387 + qd[1] * t391 + qd[2] * t394 - t366 + qd[4] * t397
+    let dtau6_dqd4 = qd[0] * t387 + qd[1] * t391 + qd[2] * t394 - t365 + qd[4] * t397
         + qd[6] * t398;
     let t399 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397 - t383
+    let dtau6_dqd5 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397 - t382
         + qd[6] * t399;
     let t400 = qd[5] * dir7_33_dq7;
     let dtau6_dqd7 = qd[0] * t389 + qd[1] * t393 + qd[2] * t396 + qd[3] * t398

@@ -834,7 +834,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (309 mul, 248 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (339 mul, 248 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1044,79 +1044,82 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at3x_dq5 = c4 * m46;
     let dn6at3y_dq5 = s4 * m46;
     let dm16_dq5 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
-    let cm11 = 0.5
-        * (qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-            + qd[4] * dir2_33_dq5);
-    let t70 = 2.0 * n3at1x;
-    let t71 = dm14_dq2 + dm12_dq4;
-    let t72 = dm15_dq2 + dm12_dq5;
-    let t73 = qd[0] * dir2_33_dq2;
-    let t74 = qd[5] * dm16_dq2;
-    let cm12 = 0.5
-        * (t73 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t70 + qd[3] * t71 + qd[4] * t72 + t74);
-    let cm13 = 0.5 * qd[0] * dir2_33_dq3 - 0.5 * qd[1] * t70;
-    let t75 = dm15_dq4 + dm14_dq5;
-    let t76 = qd[0] * dir2_33_dq4;
-    let t77 = qd[5] * t62;
-    let cm14 = 0.5 * (t76 + qd[1] * t71 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t75 - t77);
-    let t78 = qd[0] * dir2_33_dq5;
-    let t79 = qd[5] * dm16_dq5;
-    let cm15 = 0.5 * (t78 + qd[1] * t72 + qd[3] * t75 + qd[4] * 2.0 * dm15_dq5 + t79);
-    let cm16 = 0.5 * (qd[1] * dm16_dq2 - qd[3] * t62 + qd[4] * dm16_dq5);
-    let t80 = dm12_dq4 - dm14_dq2;
-    let t81 = dm12_dq5 - dm15_dq2;
-    let cm21 = 0.5 * (qd[3] * t80 - t73 + qd[4] * t81 - t74);
-    let cm22 = 0.5 * (qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4 + qd[4] * dic2_33_dq5);
+    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5;
+    let t70 = 0.5 * qd[0] * dir2_33_dq2;
+    let t71 = 2.0 * n3at1x;
+    let t72 = dm14_dq2 + dm12_dq4;
+    let t73 = dm15_dq2 + dm12_dq5;
+    let t74 = 0.5 * qd[5] * dm16_dq2;
+    let cm12 = t70 + qd[1] * dm12_dq2 - 0.5 * qd[2] * t71 + 0.5 * qd[3] * t72
+        + 0.5 * qd[4] * t73 + t74;
+    let t75 = 0.5 * qd[0] * dir2_33_dq3;
+    let cm13 = t75 - 0.5 * qd[1] * t71;
+    let t76 = 0.5 * qd[0] * dir2_33_dq4;
+    let t77 = dm15_dq4 + dm14_dq5;
+    let t78 = 0.5 * qd[5] * t62;
+    let cm14 = t76 + 0.5 * qd[1] * t72 + qd[3] * dm14_dq4 + 0.5 * qd[4] * t77 - t78;
+    let t79 = 0.5 * qd[0] * dir2_33_dq5;
+    let t80 = 0.5 * qd[5] * dm16_dq5;
+    let cm15 = t79 + 0.5 * qd[1] * t73 + 0.5 * qd[3] * t77 + qd[4] * dm15_dq5 + t80;
+    let cm16 = 0.5 * qd[1] * dm16_dq2 - 0.5 * qd[3] * t62 + 0.5 * qd[4] * dm16_dq5;
+    let t81 = dm12_dq4 - dm14_dq2;
+    let t82 = dm12_dq5 - dm15_dq2;
+    let cm21 = 0.5 * qd[3] * t81 - t70 + 0.5 * qd[4] * t82 - t74;
+    let cm22 = 0.5 * qd[2] * dic2_11_dq3 + 0.5 * qd[3] * dir4_11_dq4
+        + 0.5 * qd[4] * dic2_33_dq5;
     let cm23 = 0.5 * qd[1] * dic2_11_dq3;
-    let t82 = dm25_dq4 + dm24_dq5;
-    let t83 = qd[1] * dir4_11_dq4;
-    let t84 = qd[5] * n6at3y;
-    let cm24 = 0.5 * (qd[0] * t80 + t83 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t82 + t84);
-    let t85 = qd[1] * dic2_33_dq5;
-    let t86 = qd[5] * dn6at3x_dq5;
-    let cm25 = 0.5 * (qd[0] * t81 + t85 + qd[3] * t82 + qd[4] * 2.0 * dm25_dq5 - t86);
-    let t87 = qd[0] * dm16_dq2;
-    let t88 = qd[3] * n6at3y;
-    let t89 = -qd[4] * dn6at3x_dq5;
-    let cm26 = 0.5 * (t88 - t87 + t89);
-    let t90 = 2.0 * dm13_dq4;
-    let t91 = 2.0 * dm13_dq5;
-    let cm31 = 0.5 * (qd[3] * t90 - qd[0] * dir2_33_dq3 + qd[4] * t91);
-    let t92 = 2.0 * hr4x;
-    let t93 = 2.0 * f5at3y;
-    let cm32 = 0.5 * (-qd[1] * dic2_11_dq3 - qd[3] * t92 - qd[4] * t93);
-    let t94 = 0.5 * qd[0] * t90;
-    let t95 = 0.5 * qd[1] * t92;
-    let cm34 = t94 - t95;
-    let cm35 = 0.5 * (qd[0] * t91 - qd[1] * t93 - qd[4] * 1.58886 * c5);
-    let t96 = dm14_dq2 - dm12_dq4;
-    let t97 = dm14_dq5 - dm15_dq4;
-    let cm41 = 0.5 * (t77 - t76 + qd[1] * t96 - qd[2] * t90 + qd[4] * t97);
-    let t98 = dm24_dq5 - dm25_dq4;
-    let cm42 = 0.5 * (qd[0] * t96 - t83 + qd[2] * t92 + qd[4] * t98 - t84);
-    let cm43 = t95 - t94;
+    let t83 = 0.5 * qd[1] * dir4_11_dq4;
+    let t84 = dm25_dq4 + dm24_dq5;
+    let t85 = 0.5 * qd[5] * n6at3y;
+    let cm24 = 0.5 * qd[0] * t81 + t83 + qd[3] * dm24_dq4 + 0.5 * qd[4] * t84 + t85;
+    let t86 = 0.5 * qd[1] * dic2_33_dq5;
+    let t87 = 0.5 * qd[5] * dn6at3x_dq5;
+    let cm25 = 0.5 * qd[0] * t82 + t86 + 0.5 * qd[3] * t84 + qd[4] * dm25_dq5 - t87;
+    let t88 = 0.5 * qd[0] * dm16_dq2;
+    let t89 = 0.5 * qd[3] * n6at3y;
+    let t90 = -0.5 * qd[4] * dn6at3x_dq5;
+    let cm26 = t89 - t88 + t90;
+    let t91 = 2.0 * dm13_dq4;
+    let t92 = 2.0 * dm13_dq5;
+    let cm31 = 0.5 * qd[3] * t91 - t75 + 0.5 * qd[4] * t92;
+    let t93 = 2.0 * hr4x;
+    let t94 = 2.0 * f5at3y;
+    let cm32 = -cm23 - 0.5 * qd[3] * t93 - 0.5 * qd[4] * t94;
+    let t95 = 0.5 * qd[0] * t91;
+    let t96 = 0.5 * qd[1] * t93;
+    let cm34 = t95 - t96;
+    let t97 = 0.5 * qd[0] * t92;
+    let t98 = 0.5 * qd[1] * t94;
+    let cm35 = t97 - t98 - 0.79443 * c5 * qd[4];
+    let t99 = dm14_dq2 - dm12_dq4;
+    let t100 = dm14_dq5 - dm15_dq4;
+    let cm41 = t78 - t76 + 0.5 * qd[1] * t99 - 0.5 * qd[2] * t91 + 0.5 * qd[4] * t100;
+    let t101 = dm24_dq5 - dm25_dq4;
+    let cm42 = 0.5 * qd[0] * t99 - t83 + 0.5 * qd[2] * t93 + 0.5 * qd[4] * t101 - t85;
+    let cm43 = t96 - t95;
     let cm44 = 0.5 * qd[4] * dir5_33_dq5;
-    let t99 = qd[3] * dir5_33_dq5;
-    let t100 = qd[5] * n6at4x;
-    let cm45 = 0.5 * (qd[0] * t97 + qd[1] * t98 + t99 + qd[4] * 2.0 * dm45_dq5 - t100);
-    let t101 = qd[0] * t62;
-    let t102 = qd[1] * n6at3y;
-    let t103 = -qd[4] * n6at4x;
-    let cm46 = 0.5 * (t101 - t102 + t103);
-    let t104 = dm15_dq2 - dm12_dq5;
-    let t105 = dm15_dq4 - dm14_dq5;
-    let cm51 = 0.5 * (qd[1] * t104 - t78 - qd[2] * t91 + qd[3] * t105 - t79);
-    let t106 = dm25_dq4 - dm24_dq5;
-    let cm52 = 0.5 * (t86 + qd[0] * t104 - t85 + qd[2] * t93 + qd[3] * t106);
-    let cm53 = 0.5 * qd[1] * t93 - 0.5 * qd[0] * t91;
-    let cm54 = 0.5 * (t100 + qd[0] * t105 + qd[1] * t106 - t99);
-    let t107 = qd[0] * dm16_dq5;
-    let t108 = qd[1] * dn6at3x_dq5;
-    let t109 = qd[3] * n6at4x;
-    let cm56 = 0.5 * (t108 - t107 + t109);
-    let cm62 = 0.5 * (t87 + t88 + t89);
-    let cm64 = 0.5 * (t102 + t103 - t101);
-    let cm65 = 0.5 * (t107 - t108 - t109);
+    let t102 = 0.5 * qd[3] * dir5_33_dq5;
+    let t103 = 0.5 * qd[5] * n6at4x;
+    let cm45 = 0.5 * qd[0] * t100 + 0.5 * qd[1] * t101 + t102 + qd[4] * dm45_dq5 - t103;
+    let t104 = 0.5 * qd[0] * t62;
+    let t105 = 0.5 * qd[1] * n6at3y;
+    let t106 = -0.5 * qd[4] * n6at4x;
+    let cm46 = t104 - t105 + t106;
+    let t107 = dm15_dq2 - dm12_dq5;
+    let t108 = dm15_dq4 - dm14_dq5;
+    let cm51 = 0.5 * qd[1] * t107 - t79 - 0.5 * qd[2] * t92 + 0.5 * qd[3] * t108 - t80;
+    let t109 = dm25_dq4 - dm24_dq5;
+    let cm52 = t87 + 0.5 * qd[0] * t107 - t86 + 0.5 * qd[2] * t94 + 0.5 * qd[3] * t109;
+    let cm53 = t98 - t97;
+    let cm54 = t103 + 0.5 * qd[0] * t108 + 0.5 * qd[1] * t109 - t102;
+    let t110 = 0.5 * qd[0] * dm16_dq5;
+    let t111 = 0.5 * qd[1] * dn6at3x_dq5;
+    let t112 = 0.5 * qd[3] * n6at4x;
+    let cm56 = t111 - t110 + t112;
+    let cm62 = t88 + t89 + t90;
+    let cm64 = t105 + t106 - t104;
+    let cm65 = t110 - t111 - t112;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -2686,35 +2689,35 @@ pub fn inverse_dynamics_derivatives(
     let dm16_dq5 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5;
-    let t182 = 2.0 * n3at1x;
-    let t183 = dm14_dq2 + dm12_dq4;
-    let t184 = dm15_dq2 + dm12_dq5;
-    let t185 = qd[0] * dir2_33_dq2;
+    let t182 = qd[0] * dir2_33_dq2;
+    let t183 = 2.0 * n3at1x;
+    let t184 = dm14_dq2 + dm12_dq4;
+    let t185 = dm15_dq2 + dm12_dq5;
     let t186 = qd[5] * dm16_dq2;
-    let dtau1_dqd2 = t185 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t182 + qd[3] * t183
-        + qd[4] * t184 + t186;
+    let dtau1_dqd2 = t182 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t183 + qd[3] * t184
+        + qd[4] * t185 + t186;
     let t187 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t187 - qd[1] * t182;
-    let t188 = dm15_dq4 + dm14_dq5;
-    let t189 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd3 = t187 - qd[1] * t183;
+    let t188 = qd[0] * dir2_33_dq4;
+    let t189 = dm15_dq4 + dm14_dq5;
     let t190 = qd[5] * t174;
-    let dtau1_dqd4 = t189 + qd[1] * t183 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t188 - t190;
+    let dtau1_dqd4 = t188 + qd[1] * t184 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t189 - t190;
     let t191 = qd[0] * dir2_33_dq5;
     let t192 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t191 + qd[1] * t184 + qd[3] * t188 + qd[4] * 2.0 * dm15_dq5 + t192;
+    let dtau1_dqd5 = t191 + qd[1] * t185 + qd[3] * t189 + qd[4] * 2.0 * dm15_dq5 + t192;
     let dtau1_dqd6 = qd[1] * dm16_dq2 - qd[3] * t174 + qd[4] * dm16_dq5;
     let t193 = dm12_dq4 - dm14_dq2;
     let t194 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[3] * t193 - t185 + qd[4] * t194 - t186;
+    let dtau2_dqd1 = qd[3] * t193 - t182 + qd[4] * t194 - t186;
     let dtau2_dqd2 = qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4 + qd[4] * dic2_33_dq5;
     let dtau2_dqd3 = qd[1] * dic2_11_dq3;
-    let t195 = dm25_dq4 + dm24_dq5;
-    let t196 = qd[1] * dir4_11_dq4;
+    let t195 = qd[1] * dir4_11_dq4;
+    let t196 = dm25_dq4 + dm24_dq5;
     let t197 = qd[5] * n6at3y;
-    let dtau2_dqd4 = qd[0] * t193 + t196 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t195 + t197;
+    let dtau2_dqd4 = qd[0] * t193 + t195 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t196 + t197;
     let t198 = qd[1] * dic2_33_dq5;
     let t199 = qd[5] * dn6at3x_dq5;
-    let dtau2_dqd5 = qd[0] * t194 + t198 + qd[3] * t195 + qd[4] * 2.0 * dm25_dq5 - t199;
+    let dtau2_dqd5 = qd[0] * t194 + t198 + qd[3] * t196 + qd[4] * 2.0 * dm25_dq5 - t199;
     let t200 = qd[0] * dm16_dq2;
     let t201 = qd[3] * n6at3y;
     let t202 = -qd[4] * dn6at3x_dq5;
@@ -2733,9 +2736,9 @@ pub fn inverse_dynamics_derivatives(
     let dtau3_dqd5 = t209 - t210 - qd[4] * 1.58886 * c5;
     let t211 = dm14_dq2 - dm12_dq4;
     let t212 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t190 - t189 + qd[1] * t211 - qd[2] * t203 + qd[4] * t212;
+    let dtau4_dqd1 = t190 - t188 + qd[1] * t211 - qd[2] * t203 + qd[4] * t212;
     let t213 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t211 - t196 + qd[2] * t205 + qd[4] * t213 - t197;
+    let dtau4_dqd2 = qd[0] * t211 - t195 + qd[2] * t205 + qd[4] * t213 - t197;
     let dtau4_dqd3 = t208 - t207;
     let dtau4_dqd4 = qd[4] * dir5_33_dq5;
     let t214 = qd[3] * dir5_33_dq5;
@@ -3894,35 +3897,35 @@ pub fn forward_dynamics_derivatives(
     let dm16_dq5 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5;
-    let t168 = 2.0 * n3at1x;
-    let t169 = dm14_dq2 + dm12_dq4;
-    let t170 = dm15_dq2 + dm12_dq5;
-    let t171 = qd[0] * dir2_33_dq2;
+    let t168 = qd[0] * dir2_33_dq2;
+    let t169 = 2.0 * n3at1x;
+    let t170 = dm14_dq2 + dm12_dq4;
+    let t171 = dm15_dq2 + dm12_dq5;
     let t172 = qd[5] * dm16_dq2;
-    let dtau1_dqd2 = t171 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t168 + qd[3] * t169
-        + qd[4] * t170 + t172;
+    let dtau1_dqd2 = t168 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t169 + qd[3] * t170
+        + qd[4] * t171 + t172;
     let t173 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t173 - qd[1] * t168;
-    let t174 = dm15_dq4 + dm14_dq5;
-    let t175 = qd[0] * dir2_33_dq4;
+    let dtau1_dqd3 = t173 - qd[1] * t169;
+    let t174 = qd[0] * dir2_33_dq4;
+    let t175 = dm15_dq4 + dm14_dq5;
     let t176 = qd[5] * t160;
-    let dtau1_dqd4 = t175 + qd[1] * t169 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t174 - t176;
+    let dtau1_dqd4 = t174 + qd[1] * t170 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t175 - t176;
     let t177 = qd[0] * dir2_33_dq5;
     let t178 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t177 + qd[1] * t170 + qd[3] * t174 + qd[4] * 2.0 * dm15_dq5 + t178;
+    let dtau1_dqd5 = t177 + qd[1] * t171 + qd[3] * t175 + qd[4] * 2.0 * dm15_dq5 + t178;
     let dtau1_dqd6 = qd[1] * dm16_dq2 - qd[3] * t160 + qd[4] * dm16_dq5;
     let t179 = dm12_dq4 - dm14_dq2;
     let t180 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[3] * t179 - t171 + qd[4] * t180 - t172;
+    let dtau2_dqd1 = qd[3] * t179 - t168 + qd[4] * t180 - t172;
     let dtau2_dqd2 = qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4 + qd[4] * dic2_33_dq5;
     let dtau2_dqd3 = qd[1] * dic2_11_dq3;
-    let t181 = dm25_dq4 + dm24_dq5;
-    let t182 = qd[1] * dir4_11_dq4;
+    let t181 = qd[1] * dir4_11_dq4;
+    let t182 = dm25_dq4 + dm24_dq5;
     let t183 = qd[5] * n6at3y;
-    let dtau2_dqd4 = qd[0] * t179 + t182 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t181 + t183;
+    let dtau2_dqd4 = qd[0] * t179 + t181 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t182 + t183;
     let t184 = qd[1] * dic2_33_dq5;
     let t185 = qd[5] * dn6at3x_dq5;
-    let dtau2_dqd5 = qd[0] * t180 + t184 + qd[3] * t181 + qd[4] * 2.0 * dm25_dq5 - t185;
+    let dtau2_dqd5 = qd[0] * t180 + t184 + qd[3] * t182 + qd[4] * 2.0 * dm25_dq5 - t185;
     let t186 = qd[0] * dm16_dq2;
     let t187 = qd[3] * n6at3y;
     let t188 = -qd[4] * dn6at3x_dq5;
@@ -3941,9 +3944,9 @@ pub fn forward_dynamics_derivatives(
     let dtau3_dqd5 = t195 - t196 - qd[4] * 1.58886 * c5;
     let t197 = dm14_dq2 - dm12_dq4;
     let t198 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t176 - t175 + qd[1] * t197 - qd[2] * t189 + qd[4] * t198;
+    let dtau4_dqd1 = t176 - t174 + qd[1] * t197 - qd[2] * t189 + qd[4] * t198;
     let t199 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t197 - t182 + qd[2] * t191 + qd[4] * t199 - t183;
+    let dtau4_dqd2 = qd[0] * t197 - t181 + qd[2] * t191 + qd[4] * t199 - t183;
     let dtau4_dqd3 = t194 - t193;
     let dtau4_dqd4 = qd[4] * dir5_33_dq5;
     let t200 = qd[3] * dir5_33_dq5;

@@ -981,7 +981,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (459 mul, 409 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (515 mul, 409 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1296,110 +1296,113 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dn5at2y_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
-    let cm11 = 0.5
-        * (qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-            + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6);
-    let t130 = dm13_dq2 + dm12_dq3;
-    let t131 = dm14_dq2 + dm12_dq4;
-    let t132 = dm15_dq2 + dm12_dq5;
-    let t133 = dm16_dq2 + dm12_dq6;
-    let t134 = qd[0] * dir2_33_dq2;
-    let cm12 = 0.5
-        * (t134 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t130 + qd[3] * t131 + qd[4] * t132
-            + qd[5] * t133);
-    let t135 = dm14_dq3 + dm13_dq4;
-    let t136 = dm15_dq3 + dm12_dq5;
-    let t137 = dm16_dq3 + dm12_dq6;
-    let t138 = qd[0] * dir2_33_dq3;
-    let t139 = qd[5] * t137;
-    let cm13 = 0.5
-        * (t138 + qd[1] * t130 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t135 + qd[4] * t136
-            + t139);
-    let t140 = dm15_dq4 + dm12_dq5;
-    let t141 = qd[0] * dir2_33_dq4;
-    let cm14 = 0.5
-        * (t139 + t141 + qd[1] * t131 + qd[2] * t135 + qd[3] * 2.0 * dm13_dq4
-            + qd[4] * t140);
-    let t142 = dm16_dq5 + dm15_dq6;
-    let t143 = qd[0] * dir2_33_dq5;
-    let cm15 = 0.5
-        * (t143 + qd[1] * t132 + qd[2] * t136 + qd[3] * t140 + qd[4] * 2.0 * dm15_dq5
-            + qd[5] * t142);
-    let t144 = qd[0] * dir2_33_dq6;
-    let cm16 = 0.5 * (t144 + qd[1] * t133 + qd[2] * t137 + qd[3] * t137 + qd[4] * t142);
+    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
+        + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
+        + 0.5 * qd[5] * dir2_33_dq6;
+    let t130 = 0.5 * qd[0] * dir2_33_dq2;
+    let t131 = dm13_dq2 + dm12_dq3;
+    let t132 = dm14_dq2 + dm12_dq4;
+    let t133 = dm15_dq2 + dm12_dq5;
+    let t134 = dm16_dq2 + dm12_dq6;
+    let cm12 = t130 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t131 + 0.5 * qd[3] * t132
+        + 0.5 * qd[4] * t133 + 0.5 * qd[5] * t134;
+    let t135 = 0.5 * qd[0] * dir2_33_dq3;
+    let t136 = dm14_dq3 + dm13_dq4;
+    let t137 = dm15_dq3 + dm12_dq5;
+    let t138 = dm16_dq3 + dm12_dq6;
+    let t139 = 0.5 * qd[5] * t138;
+    let cm13 = t135 + 0.5 * qd[1] * t131 + qd[2] * dm13_dq3 + 0.5 * qd[3] * t136
+        + 0.5 * qd[4] * t137 + t139;
+    let t140 = 0.5 * qd[0] * dir2_33_dq4;
+    let t141 = dm15_dq4 + dm12_dq5;
+    let cm14 = t139 + t140 + 0.5 * qd[1] * t132 + 0.5 * qd[2] * t136 + qd[3] * dm13_dq4
+        + 0.5 * qd[4] * t141;
+    let t142 = 0.5 * qd[0] * dir2_33_dq5;
+    let t143 = dm16_dq5 + dm15_dq6;
+    let cm15 = t142 + 0.5 * qd[1] * t133 + 0.5 * qd[2] * t137 + 0.5 * qd[3] * t141
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t143;
+    let t144 = 0.5 * qd[0] * dir2_33_dq6;
+    let cm16 = t144 + 0.5 * qd[1] * t134 + 0.5 * qd[2] * t138 + 0.5 * qd[3] * t138
+        + 0.5 * qd[4] * t143;
     let t145 = dm12_dq3 - dm13_dq2;
     let t146 = dm12_dq4 - dm14_dq2;
     let t147 = dm12_dq5 - dm15_dq2;
     let t148 = dm12_dq6 - dm16_dq2;
-    let cm21 = 0.5 * (qd[2] * t145 - t134 + qd[3] * t146 + qd[4] * t147 + qd[5] * t148);
-    let t149 = qd[4] * dir5_33_dq5;
-    let t150 = qd[5] * dir5_33_dq6;
-    let cm22 = 0.5 * (qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t149 + t150);
-    let t151 = dm24_dq3 + dm23_dq4;
-    let t152 = -qd[1] * dm22_dq3;
-    let cm23 = 0.5
-        * (t149 + t150 + qd[0] * t145 - t152 + qd[2] * 0.85 * df3at2x_dq3
-            + qd[3] * t151);
-    let t153 = qd[1] * dm22_dq4;
-    let cm24 = 0.5
-        * (t149 + t150 + qd[0] * t146 + t153 + qd[2] * t151 + qd[3] * 2.0 * dm24_dq4);
-    let t154 = n6at4x + dm45_dq6;
-    let t155 = qd[1] * dir5_33_dq5;
-    let t156 = qd[2] * dir5_33_dq5;
-    let t157 = qd[3] * dir5_33_dq5;
-    let t158 = qd[4] * 2.0 * n5at4x;
-    let t159 = qd[5] * t154;
-    let cm25 = 0.5 * (qd[0] * t147 + t155 + t156 + t157 + t158 + t159);
-    let t160 = qd[1] * dir5_33_dq6;
-    let t161 = qd[2] * dir5_33_dq6;
-    let t162 = qd[3] * dir5_33_dq6;
-    let t163 = qd[4] * t154;
-    let cm26 = 0.5 * (qd[0] * t148 + t160 + t161 + t162 + t163);
+    let cm21 = 0.5 * qd[2] * t145 - t130 + 0.5 * qd[3] * t146 + 0.5 * qd[4] * t147
+        + 0.5 * qd[5] * t148;
+    let t149 = 0.5 * qd[4] * dir5_33_dq5;
+    let t150 = 0.5 * qd[5] * dir5_33_dq6;
+    let cm22 = 0.5 * qd[2] * dm22_dq3 + 0.5 * qd[3] * dm22_dq4 + t149 + t150;
+    let t151 = -0.5 * qd[1] * dm22_dq3;
+    let t152 = dm24_dq3 + dm23_dq4;
+    let cm23 = t149 + t150 + 0.5 * qd[0] * t145 - t151 + 0.425 * qd[2] * df3at2x_dq3
+        + 0.5 * qd[3] * t152;
+    let t153 = 0.5 * qd[1] * dm22_dq4;
+    let cm24 = t149 + t150 + 0.5 * qd[0] * t146 + t153 + 0.5 * qd[2] * t152
+        + qd[3] * dm24_dq4;
+    let t154 = 0.5 * qd[1] * dir5_33_dq5;
+    let t155 = 0.5 * qd[2] * dir5_33_dq5;
+    let t156 = 0.5 * qd[3] * dir5_33_dq5;
+    let t157 = qd[4] * n5at4x;
+    let t158 = n6at4x + dm45_dq6;
+    let t159 = 0.5 * qd[5] * t158;
+    let cm25 = 0.5 * qd[0] * t147 + t154 + t155 + t156 + t157 + t159;
+    let t160 = 0.5 * qd[1] * dir5_33_dq6;
+    let t161 = 0.5 * qd[2] * dir5_33_dq6;
+    let t162 = 0.5 * qd[3] * dir5_33_dq6;
+    let t163 = 0.5 * qd[4] * t158;
+    let cm26 = 0.5 * qd[0] * t148 + t160 + t161 + t162 + t163;
     let t164 = dm13_dq2 - dm12_dq3;
     let t165 = dm13_dq4 - dm14_dq3;
     let t166 = dm12_dq5 - dm15_dq3;
     let t167 = dm12_dq6 - dm16_dq3;
-    let t168 = qd[5] * t167;
-    let cm31 = 0.5 * (qd[1] * t164 - t138 + qd[3] * t165 + qd[4] * t166 + t168);
+    let t168 = 0.5 * qd[5] * t167;
+    let cm31 = 0.5 * qd[1] * t164 - t135 + 0.5 * qd[3] * t165 + 0.5 * qd[4] * t166
+        + t168;
     let t169 = dm23_dq4 - dm24_dq3;
-    let cm32 = 0.5 * (t149 + t150 + t152 + qd[0] * t164 + qd[3] * t169);
-    let t170 = qd[3] * dm33_dq4;
-    let cm33 = 0.5 * (t149 + t150 + t170);
-    let t171 = -qd[2] * dm33_dq4;
-    let cm34 = 0.5 * (t149 + t150 + t170 + qd[0] * t165 + qd[1] * t169 - t171);
-    let cm35 = 0.5 * (t155 + t156 + t157 + t158 + t159 + qd[0] * t166);
-    let cm46 = 0.5 * (t160 + t161 + t162 + t163 + qd[0] * t167);
+    let cm32 = t149 + t150 + t151 + 0.5 * qd[0] * t164 + 0.5 * qd[3] * t169;
+    let t170 = 0.5 * qd[3] * dm33_dq4;
+    let cm33 = t149 + t150 + t170;
+    let t171 = -0.5 * qd[2] * dm33_dq4;
+    let cm34 = t149 + t150 + t170 + 0.5 * qd[0] * t165 + 0.5 * qd[1] * t169 - t171;
+    let cm35 = t154 + t155 + t156 + t157 + t159 + 0.5 * qd[0] * t166;
+    let cm46 = t160 + t161 + t162 + t163 + 0.5 * qd[0] * t167;
     let t172 = dm14_dq2 - dm12_dq4;
     let t173 = dm14_dq3 - dm13_dq4;
     let t174 = dm12_dq5 - dm15_dq4;
-    let cm41 = 0.5 * (t168 - t141 + qd[1] * t172 + qd[2] * t173 + qd[4] * t174);
+    let cm41 = t168 - t140 + 0.5 * qd[1] * t172 + 0.5 * qd[2] * t173
+        + 0.5 * qd[4] * t174;
     let t175 = dm24_dq3 - dm23_dq4;
-    let cm42 = 0.5 * (t149 + t150 + qd[0] * t172 - t153 + qd[2] * t175);
-    let cm43 = 0.5 * (t149 + t150 + t171 + qd[0] * t173 + qd[1] * t175);
-    let cm44 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6;
-    let cm45 = 0.5 * (t155 + t156 + t157 + t158 + t159 + qd[0] * t174);
+    let cm42 = t149 + t150 + 0.5 * qd[0] * t172 - t153 + 0.5 * qd[2] * t175;
+    let cm43 = t149 + t150 + t171 + 0.5 * qd[0] * t173 + 0.5 * qd[1] * t175;
+    let cm44 = t149 + t150;
+    let cm45 = t154 + t155 + t156 + t157 + t159 + 0.5 * qd[0] * t174;
     let t176 = dm15_dq2 - dm12_dq5;
     let t177 = dm15_dq3 - dm12_dq5;
     let t178 = dm15_dq4 - dm12_dq5;
     let t179 = dm15_dq6 - dm16_dq5;
-    let cm51 = 0.5 * (qd[1] * t176 - t143 + qd[2] * t177 + qd[3] * t178 + qd[5] * t179);
+    let cm51 = 0.5 * qd[1] * t176 - t142 + 0.5 * qd[2] * t177 + 0.5 * qd[3] * t178
+        + 0.5 * qd[5] * t179;
     let t180 = dm45_dq6 - n6at4x;
-    let t181 = qd[5] * t180;
-    let cm52 = 0.5 * (qd[0] * t176 - t155 - t156 - t157 + t181);
-    let cm53 = 0.5 * (t181 - t155 - t156 - t157 + qd[0] * t177);
-    let cm54 = 0.5 * (t181 - t155 - t156 - t157 + qd[0] * t178);
+    let t181 = 0.5 * qd[5] * t180;
+    let cm52 = 0.5 * qd[0] * t176 - t154 - t155 - t156 + t181;
+    let cm53 = t181 - t154 - t155 - t156 + 0.5 * qd[0] * t177;
+    let cm54 = t181 - t154 - t155 - t156 + 0.5 * qd[0] * t178;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6;
-    let t182 = qd[4] * dir6_33_dq6;
-    let cm56 = 0.5 * (qd[0] * t179 + qd[1] * t180 + qd[2] * t180 + qd[3] * t180 + t182);
+    let t182 = 0.5 * qd[4] * dir6_33_dq6;
+    let cm56 = 0.5 * qd[0] * t179 + 0.5 * qd[1] * t180 + 0.5 * qd[2] * t180
+        + 0.5 * qd[3] * t180 + t182;
     let t183 = dm16_dq2 - dm12_dq6;
     let t184 = dm16_dq3 - dm12_dq6;
     let t185 = dm16_dq5 - dm15_dq6;
-    let cm61 = 0.5 * (qd[1] * t183 - t144 + qd[2] * t184 + qd[3] * t184 + qd[4] * t185);
+    let cm61 = 0.5 * qd[1] * t183 - t144 + 0.5 * qd[2] * t184 + 0.5 * qd[3] * t184
+        + 0.5 * qd[4] * t185;
     let t186 = n6at4x - dm45_dq6;
-    let t187 = qd[4] * t186;
-    let cm62 = 0.5 * (qd[0] * t183 - t160 - t161 - t162 + t187);
-    let cm64 = 0.5 * (t187 - t160 - t161 - t162 + qd[0] * t184);
-    let cm65 = 0.5 * (qd[0] * t185 + qd[1] * t186 + qd[2] * t186 + qd[3] * t186 - t182);
+    let t187 = 0.5 * qd[4] * t186;
+    let cm62 = 0.5 * qd[0] * t183 - t160 - t161 - t162 + t187;
+    let cm64 = t187 - t160 - t161 - t162 + 0.5 * qd[0] * t184;
+    let cm65 = 0.5 * qd[0] * t185 + 0.5 * qd[1] * t186 + 0.5 * qd[2] * t186
+        + 0.5 * qd[3] * t186 - t182;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -3128,90 +3131,90 @@ pub fn inverse_dynamics_derivatives(
     let dm15_dq6 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6;
-    let t304 = dm13_dq2 + dm12_dq3;
-    let t305 = dm14_dq2 + dm12_dq4;
-    let t306 = dm15_dq2 + dm12_dq5;
-    let t307 = dm16_dq2 + dm12_dq6;
-    let t308 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t308 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t304 + qd[3] * t305
-        + qd[4] * t306 + qd[5] * t307;
-    let t309 = dm14_dq3 + dm13_dq4;
-    let t310 = dm15_dq3 + dm12_dq5;
-    let t311 = dm16_dq3 + dm12_dq6;
-    let t312 = qd[0] * dir2_33_dq3;
-    let t313 = qd[5] * t311;
-    let dtau1_dqd3 = t312 + qd[1] * t304 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t309
-        + qd[4] * t310 + t313;
-    let t314 = dm15_dq4 + dm12_dq5;
-    let t315 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t313 + t315 + qd[1] * t305 + qd[2] * t309 + qd[3] * 2.0 * dm13_dq4
-        + qd[4] * t314;
-    let t316 = dm16_dq5 + dm15_dq6;
-    let t317 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t317 + qd[1] * t306 + qd[2] * t310 + qd[3] * t314
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t316;
+    let t304 = qd[0] * dir2_33_dq2;
+    let t305 = dm13_dq2 + dm12_dq3;
+    let t306 = dm14_dq2 + dm12_dq4;
+    let t307 = dm15_dq2 + dm12_dq5;
+    let t308 = dm16_dq2 + dm12_dq6;
+    let dtau1_dqd2 = t304 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t305 + qd[3] * t306
+        + qd[4] * t307 + qd[5] * t308;
+    let t309 = qd[0] * dir2_33_dq3;
+    let t310 = dm14_dq3 + dm13_dq4;
+    let t311 = dm15_dq3 + dm12_dq5;
+    let t312 = dm16_dq3 + dm12_dq6;
+    let t313 = qd[5] * t312;
+    let dtau1_dqd3 = t309 + qd[1] * t305 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t310
+        + qd[4] * t311 + t313;
+    let t314 = qd[0] * dir2_33_dq4;
+    let t315 = dm15_dq4 + dm12_dq5;
+    let dtau1_dqd4 = t313 + t314 + qd[1] * t306 + qd[2] * t310 + qd[3] * 2.0 * dm13_dq4
+        + qd[4] * t315;
+    let t316 = qd[0] * dir2_33_dq5;
+    let t317 = dm16_dq5 + dm15_dq6;
+    let dtau1_dqd5 = t316 + qd[1] * t307 + qd[2] * t311 + qd[3] * t315
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t317;
     let t318 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t318 + qd[1] * t307 + qd[2] * t311 + qd[3] * t311 + qd[4] * t316;
+    let dtau1_dqd6 = t318 + qd[1] * t308 + qd[2] * t312 + qd[3] * t312 + qd[4] * t317;
     let t319 = dm12_dq3 - dm13_dq2;
     let t320 = dm12_dq4 - dm14_dq2;
     let t321 = dm12_dq5 - dm15_dq2;
     let t322 = dm12_dq6 - dm16_dq2;
-    let dtau2_dqd1 = qd[2] * t319 - t308 + qd[3] * t320 + qd[4] * t321 + qd[5] * t322;
+    let dtau2_dqd1 = qd[2] * t319 - t304 + qd[3] * t320 + qd[4] * t321 + qd[5] * t322;
     let t323 = qd[4] * dir5_33_dq5;
     let t324 = qd[5] * dir5_33_dq6;
     let dtau2_dqd2 = qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t323 + t324;
-    let t325 = dm24_dq3 + dm23_dq4;
-    let t326 = -qd[1] * dm22_dq3;
-    let dtau2_dqd3 = t323 + t324 + qd[0] * t319 - t326 + qd[2] * 0.85 * df3at2x_dq3
-        + qd[3] * t325;
+    let t325 = -qd[1] * dm22_dq3;
+    let t326 = dm24_dq3 + dm23_dq4;
+    let dtau2_dqd3 = t323 + t324 + qd[0] * t319 - t325 + qd[2] * 0.85 * df3at2x_dq3
+        + qd[3] * t326;
     let t327 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = t323 + t324 + qd[0] * t320 + t327 + qd[2] * t325
+    let dtau2_dqd4 = t323 + t324 + qd[0] * t320 + t327 + qd[2] * t326
         + qd[3] * 2.0 * dm24_dq4;
-    let t328 = n6at4x + dm45_dq6;
-    let t329 = qd[1] * dir5_33_dq5;
-    let t330 = qd[2] * dir5_33_dq5;
-    let t331 = qd[3] * dir5_33_dq5;
-    let t332 = qd[4] * 2.0 * n5at4x;
-    let t333 = qd[5] * t328;
-    let dtau2_dqd5 = qd[0] * t321 + t329 + t330 + t331 + t332 + t333;
+    let t328 = qd[1] * dir5_33_dq5;
+    let t329 = qd[2] * dir5_33_dq5;
+    let t330 = qd[3] * dir5_33_dq5;
+    let t331 = qd[4] * 2.0 * n5at4x;
+    let t332 = n6at4x + dm45_dq6;
+    let t333 = qd[5] * t332;
+    let dtau2_dqd5 = qd[0] * t321 + t328 + t329 + t330 + t331 + t333;
     let t334 = qd[1] * dir5_33_dq6;
     let t335 = qd[2] * dir5_33_dq6;
     let t336 = qd[3] * dir5_33_dq6;
-    let t337 = qd[4] * t328;
+    let t337 = qd[4] * t332;
     let dtau2_dqd6 = qd[0] * t322 + t334 + t335 + t336 + t337;
     let t338 = dm13_dq2 - dm12_dq3;
     let t339 = dm13_dq4 - dm14_dq3;
     let t340 = dm12_dq5 - dm15_dq3;
     let t341 = dm12_dq6 - dm16_dq3;
     let t342 = qd[5] * t341;
-    let dtau3_dqd1 = qd[1] * t338 - t312 + qd[3] * t339 + qd[4] * t340 + t342;
+    let dtau3_dqd1 = qd[1] * t338 - t309 + qd[3] * t339 + qd[4] * t340 + t342;
     let t343 = dm23_dq4 - dm24_dq3;
-    let dtau3_dqd2 = t323 + t324 + t326 + qd[0] * t338 + qd[3] * t343;
+    let dtau3_dqd2 = t323 + t324 + t325 + qd[0] * t338 + qd[3] * t343;
     let t344 = qd[3] * dm33_dq4;
     let dtau3_dqd3 = t323 + t324 + t344;
     let t345 = -qd[2] * dm33_dq4;
     let dtau3_dqd4 = t323 + t324 + t344 + qd[0] * t339 + qd[1] * t343 - t345;
-    let dtau3_dqd5 = t329 + t330 + t331 + t332 + t333 + qd[0] * t340;
+    let dtau3_dqd5 = t328 + t329 + t330 + t331 + t333 + qd[0] * t340;
     let dtau4_dqd6 = t334 + t335 + t336 + t337 + qd[0] * t341;
     let t346 = dm14_dq2 - dm12_dq4;
     let t347 = dm14_dq3 - dm13_dq4;
     let t348 = dm12_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t342 - t315 + qd[1] * t346 + qd[2] * t347 + qd[4] * t348;
+    let dtau4_dqd1 = t342 - t314 + qd[1] * t346 + qd[2] * t347 + qd[4] * t348;
     let t349 = dm24_dq3 - dm23_dq4;
     let dtau4_dqd2 = t323 + t324 + qd[0] * t346 - t327 + qd[2] * t349;
     let dtau4_dqd3 = t323 + t324 + t345 + qd[0] * t347 + qd[1] * t349;
     let dtau4_dqd4 = t323 + t324;
-    let dtau4_dqd5 = t329 + t330 + t331 + t332 + t333 + qd[0] * t348;
+    let dtau4_dqd5 = t328 + t329 + t330 + t331 + t333 + qd[0] * t348;
     let t350 = dm15_dq2 - dm12_dq5;
     let t351 = dm15_dq3 - dm12_dq5;
     let t352 = dm15_dq4 - dm12_dq5;
     let t353 = dm15_dq6 - dm16_dq5;
-    let dtau5_dqd1 = qd[1] * t350 - t317 + qd[2] * t351 + qd[3] * t352 + qd[5] * t353;
+    let dtau5_dqd1 = qd[1] * t350 - t316 + qd[2] * t351 + qd[3] * t352 + qd[5] * t353;
     let t354 = dm45_dq6 - n6at4x;
     let t355 = qd[5] * t354;
-    let dtau5_dqd2 = qd[0] * t350 - t329 - t330 - t331 + t355;
-    let dtau5_dqd3 = t355 - t329 - t330 - t331 + qd[0] * t351;
-    let dtau5_dqd4 = t355 - t329 - t330 - t331 + qd[0] * t352;
+    let dtau5_dqd2 = qd[0] * t350 - t328 - t329 - t330 + t355;
+    let dtau5_dqd3 = t355 - t328 - t329 - t330 + qd[0] * t351;
+    let dtau5_dqd4 = t355 - t328 - t329 - t330 + qd[0] * t352;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6;
     let t356 = qd[4] * dir6_33_dq6;
     let dtau5_dqd6 = qd[0] * t353 + qd[1] * t354 + qd[2] * t354 + qd[3] * t354 + t356;
@@ -4531,90 +4534,90 @@ pub fn forward_dynamics_derivatives(
     let dm15_dq6 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6;
-    let t247 = dm13_dq2 + dm12_dq3;
-    let t248 = dm14_dq2 + dm12_dq4;
-    let t249 = dm15_dq2 + dm12_dq5;
-    let t250 = dm16_dq2 + dm12_dq6;
-    let t251 = qd[0] * dir2_33_dq2;
-    let dtau1_dqd2 = t251 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t247 + qd[3] * t248
-        + qd[4] * t249 + qd[5] * t250;
-    let t252 = dm14_dq3 + dm13_dq4;
-    let t253 = dm15_dq3 + dm12_dq5;
-    let t254 = dm16_dq3 + dm12_dq6;
-    let t255 = qd[0] * dir2_33_dq3;
-    let t256 = qd[5] * t254;
-    let dtau1_dqd3 = t255 + qd[1] * t247 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t252
-        + qd[4] * t253 + t256;
-    let t257 = dm15_dq4 + dm12_dq5;
-    let t258 = qd[0] * dir2_33_dq4;
-    let dtau1_dqd4 = t256 + t258 + qd[1] * t248 + qd[2] * t252 + qd[3] * 2.0 * dm13_dq4
-        + qd[4] * t257;
-    let t259 = dm16_dq5 + dm15_dq6;
-    let t260 = qd[0] * dir2_33_dq5;
-    let dtau1_dqd5 = t260 + qd[1] * t249 + qd[2] * t253 + qd[3] * t257
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t259;
+    let t247 = qd[0] * dir2_33_dq2;
+    let t248 = dm13_dq2 + dm12_dq3;
+    let t249 = dm14_dq2 + dm12_dq4;
+    let t250 = dm15_dq2 + dm12_dq5;
+    let t251 = dm16_dq2 + dm12_dq6;
+    let dtau1_dqd2 = t247 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t248 + qd[3] * t249
+        + qd[4] * t250 + qd[5] * t251;
+    let t252 = qd[0] * dir2_33_dq3;
+    let t253 = dm14_dq3 + dm13_dq4;
+    let t254 = dm15_dq3 + dm12_dq5;
+    let t255 = dm16_dq3 + dm12_dq6;
+    let t256 = qd[5] * t255;
+    let dtau1_dqd3 = t252 + qd[1] * t248 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t253
+        + qd[4] * t254 + t256;
+    let t257 = qd[0] * dir2_33_dq4;
+    let t258 = dm15_dq4 + dm12_dq5;
+    let dtau1_dqd4 = t256 + t257 + qd[1] * t249 + qd[2] * t253 + qd[3] * 2.0 * dm13_dq4
+        + qd[4] * t258;
+    let t259 = qd[0] * dir2_33_dq5;
+    let t260 = dm16_dq5 + dm15_dq6;
+    let dtau1_dqd5 = t259 + qd[1] * t250 + qd[2] * t254 + qd[3] * t258
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t260;
     let t261 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t261 + qd[1] * t250 + qd[2] * t254 + qd[3] * t254 + qd[4] * t259;
+    let dtau1_dqd6 = t261 + qd[1] * t251 + qd[2] * t255 + qd[3] * t255 + qd[4] * t260;
     let t262 = dm12_dq3 - dm13_dq2;
     let t263 = dm12_dq4 - dm14_dq2;
     let t264 = dm12_dq5 - dm15_dq2;
     let t265 = dm12_dq6 - dm16_dq2;
-    let dtau2_dqd1 = qd[2] * t262 - t251 + qd[3] * t263 + qd[4] * t264 + qd[5] * t265;
+    let dtau2_dqd1 = qd[2] * t262 - t247 + qd[3] * t263 + qd[4] * t264 + qd[5] * t265;
     let t266 = qd[4] * dir5_33_dq5;
     let t267 = qd[5] * dir5_33_dq6;
     let dtau2_dqd2 = qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t266 + t267;
-    let t268 = dm24_dq3 + dm23_dq4;
-    let t269 = -qd[1] * dm22_dq3;
-    let dtau2_dqd3 = t266 + t267 + qd[0] * t262 - t269 + qd[2] * 0.85 * df3at2x_dq3
-        + qd[3] * t268;
+    let t268 = -qd[1] * dm22_dq3;
+    let t269 = dm24_dq3 + dm23_dq4;
+    let dtau2_dqd3 = t266 + t267 + qd[0] * t262 - t268 + qd[2] * 0.85 * df3at2x_dq3
+        + qd[3] * t269;
     let t270 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = t266 + t267 + qd[0] * t263 + t270 + qd[2] * t268
+    let dtau2_dqd4 = t266 + t267 + qd[0] * t263 + t270 + qd[2] * t269
         + qd[3] * 2.0 * dm24_dq4;
-    let t271 = n6at4x + dm45_dq6;
-    let t272 = qd[1] * dir5_33_dq5;
-    let t273 = qd[2] * dir5_33_dq5;
-    let t274 = qd[3] * dir5_33_dq5;
-    let t275 = qd[4] * 2.0 * n5at4x;
-    let t276 = qd[5] * t271;
-    let dtau2_dqd5 = qd[0] * t264 + t272 + t273 + t274 + t275 + t276;
+    let t271 = qd[1] * dir5_33_dq5;
+    let t272 = qd[2] * dir5_33_dq5;
+    let t273 = qd[3] * dir5_33_dq5;
+    let t274 = qd[4] * 2.0 * n5at4x;
+    let t275 = n6at4x + dm45_dq6;
+    let t276 = qd[5] * t275;
+    let dtau2_dqd5 = qd[0] * t264 + t271 + t272 + t273 + t274 + t276;
     let t277 = qd[1] * dir5_33_dq6;
     let t278 = qd[2] * dir5_33_dq6;
     let t279 = qd[3] * dir5_33_dq6;
-    let t280 = qd[4] * t271;
+    let t280 = qd[4] * t275;
     let dtau2_dqd6 = qd[0] * t265 + t277 + t278 + t279 + t280;
     let t281 = dm13_dq2 - dm12_dq3;
     let t282 = dm13_dq4 - dm14_dq3;
     let t283 = dm12_dq5 - dm15_dq3;
     let t284 = dm12_dq6 - dm16_dq3;
     let t285 = qd[5] * t284;
-    let dtau3_dqd1 = qd[1] * t281 - t255 + qd[3] * t282 + qd[4] * t283 + t285;
+    let dtau3_dqd1 = qd[1] * t281 - t252 + qd[3] * t282 + qd[4] * t283 + t285;
     let t286 = dm23_dq4 - dm24_dq3;
-    let dtau3_dqd2 = t266 + t267 + t269 + qd[0] * t281 + qd[3] * t286;
+    let dtau3_dqd2 = t266 + t267 + t268 + qd[0] * t281 + qd[3] * t286;
     let t287 = qd[3] * dm33_dq4;
     let dtau3_dqd3 = t266 + t267 + t287;
     let t288 = -qd[2] * dm33_dq4;
     let dtau3_dqd4 = t266 + t267 + t287 + qd[0] * t282 + qd[1] * t286 - t288;
-    let dtau3_dqd5 = t272 + t273 + t274 + t275 + t276 + qd[0] * t283;
+    let dtau3_dqd5 = t271 + t272 + t273 + t274 + t276 + qd[0] * t283;
     let dtau4_dqd6 = t277 + t278 + t279 + t280 + qd[0] * t284;
     let t289 = dm14_dq2 - dm12_dq4;
     let t290 = dm14_dq3 - dm13_dq4;
     let t291 = dm12_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t285 - t258 + qd[1] * t289 + qd[2] * t290 + qd[4] * t291;
+    let dtau4_dqd1 = t285 - t257 + qd[1] * t289 + qd[2] * t290 + qd[4] * t291;
     let t292 = dm24_dq3 - dm23_dq4;
     let dtau4_dqd2 = t266 + t267 + qd[0] * t289 - t270 + qd[2] * t292;
     let dtau4_dqd3 = t266 + t267 + t288 + qd[0] * t290 + qd[1] * t292;
     let dtau4_dqd4 = t266 + t267;
-    let dtau4_dqd5 = t272 + t273 + t274 + t275 + t276 + qd[0] * t291;
+    let dtau4_dqd5 = t271 + t272 + t273 + t274 + t276 + qd[0] * t291;
     let t293 = dm15_dq2 - dm12_dq5;
     let t294 = dm15_dq3 - dm12_dq5;
     let t295 = dm15_dq4 - dm12_dq5;
     let t296 = dm15_dq6 - dm16_dq5;
-    let dtau5_dqd1 = qd[1] * t293 - t260 + qd[2] * t294 + qd[3] * t295 + qd[5] * t296;
+    let dtau5_dqd1 = qd[1] * t293 - t259 + qd[2] * t294 + qd[3] * t295 + qd[5] * t296;
     let t297 = dm45_dq6 - n6at4x;
     let t298 = qd[5] * t297;
-    let dtau5_dqd2 = qd[0] * t293 - t272 - t273 - t274 + t298;
-    let dtau5_dqd3 = t298 - t272 - t273 - t274 + qd[0] * t294;
-    let dtau5_dqd4 = t298 - t272 - t273 - t274 + qd[0] * t295;
+    let dtau5_dqd2 = qd[0] * t293 - t271 - t272 - t273 + t298;
+    let dtau5_dqd3 = t298 - t271 - t272 - t273 + qd[0] * t294;
+    let dtau5_dqd4 = t298 - t271 - t272 - t273 + qd[0] * t295;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6;
     let t299 = qd[4] * dir6_33_dq6;
     let dtau5_dqd6 = qd[0] * t296 + qd[1] * t297 + qd[2] * t297 + qd[3] * t297 + t299;

@@ -74,10 +74,7 @@ pub fn coriolis_by_velocity<R: Ring>(r: &mut R, m: &[Vec<R::E>]) -> Vec<Vec<R::E
     christoffel_contracted(r, m, None)
 }
 
-/// `scale Σ_k (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k` of `m`, row-major; no `scale` is 1.
-/// The scale multiplies an entry of three terms or more once, not each term (by ½, a power of
-/// two, that is the same value); a shorter entry's scaled terms are the ones other entries
-/// share (`C₁₂ = C₁₁ − C₂₁` of a two-link arm).
+/// `Σ_k scale (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i) q̇_k` of `m`, row-major; no `scale` is 1.
 fn christoffel_contracted<R: Ring>(r: &mut R, m: &[Vec<R::E>], scale: Option<f64>) -> Vec<Vec<R::E>> {
     let dof = m.len();
     let flat: Vec<R::E> = m.concat();
@@ -87,27 +84,18 @@ fn christoffel_contracted<R: Ring>(r: &mut R, m: &[Vec<R::E>], scale: Option<f64
         .map(|i| {
             (0..dof)
                 .map(|j| {
-                    let mut pairs: Vec<(R::E, R::E)> = (0..dof)
+                    let terms: Vec<R::E> = (0..dof)
                         .map(|k| {
                             let sum = r.add(&[dm[k][i * dof + j], dm[j][i * dof + k]]);
                             let christoffel = r.sub(sum, dm[i][j * dof + k]);
-                            (christoffel, r.input(Quantity::Velocity, k))
+                            let qd = r.input(Quantity::Velocity, k);
+                            match scale {
+                                Some(scale) => r.mul(&[scale, christoffel, qd]),
+                                None => r.mul(&[christoffel, qd]),
+                            }
                         })
                         .collect();
-                    pairs.retain(|&(christoffel, _)| r.as_constant(christoffel) != Some(0.0));
-                    let each = pairs.len() <= 2;
-                    let terms: Vec<R::E> = pairs
-                        .into_iter()
-                        .map(|(christoffel, qd)| match scale {
-                            Some(scale) if each => r.mul(&[scale, christoffel, qd]),
-                            _ => r.mul(&[christoffel, qd]),
-                        })
-                        .collect();
-                    let sum = r.add(&terms);
-                    match scale {
-                        Some(scale) if !each => r.mul(&[scale, sum]),
-                        _ => sum,
-                    }
+                    r.add(&terms)
                 })
                 .collect()
         })
