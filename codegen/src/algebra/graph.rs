@@ -13,6 +13,14 @@
 //! order, the order their formula added them in: a sum of three terms or more is evaluated left
 //! to right, and reordering it would move its value by a rounding (emission reorders only the
 //! first two, which commute exactly).
+//!
+//! A derivative along the directions of a loop ([`Graph::directional`]) starts from seeds, a
+//! joint's `cos qⱼ · dⱼ` with `dⱼ` the loop's direction, zero but in one pass. A product of a
+//! seed and values outside the loops is built as the product of those values times `dⱼ`
+//! ([`Graph::seeded_product`]), so the product is computed once before the loops; a sum's terms
+//! along one direction are one such product ([`Graph::add`]), taking a seeded term out of a sum
+//! of two to meet the others ([`Graph::seeds_lifted`]). The loop then multiplies by `dⱼ` once
+//! per sum (`+ direction[6] * w7y`), where it multiplied each term by a seed kept in an array.
 
 use std::cmp::Ordering;
 use std::collections::{BTreeMap, HashMap};
