@@ -133,8 +133,9 @@ struct CasadiFunction {
 /// Runs the CasADi script on every description and compiles its C into a static library, both
 /// kept in a folder of the target directory named by a hash of what they depend on
 /// ([`peer_cache::folder`]: the script, this build script, the pinned wheels, each case's name and
-/// description, which derivatives, the optimisation), so that clippy's run of this script and
-/// the tests' export and compile them once; the functions, as the script listed them.
+/// description, which derivatives, the optimisation, the C compiler and its flags), so that
+/// clippy's run of this script and the tests' export and compile them once; the functions, as
+/// the script listed them.
 fn export_casadi(script: &Path, cases: &[Case], out_dir: &Path) -> Vec<CasadiFunction> {
     // Measured builds (`cargo bench`, `--release`): -O3, no -march=native, no fast-math, so that
     // valgrind runs the same code. Other builds (tests, clippy) only check the values and would
@@ -148,7 +149,7 @@ fn export_casadi(script: &Path, cases: &[Case], out_dir: &Path) -> Vec<CasadiFun
         inputs.extend([case.name.as_bytes().to_vec(), read(&case.description), vec![u8::from(case.derivatives)]]);
     }
     inputs.push(vec![u8::from(optimise)]);
-    inputs.push(std::env::var("CC").unwrap_or_default().into_bytes());
+    inputs.push(peer_cache::compiler("CC"));
     let cache = peer_cache::folder(out_dir, "casadi", &inputs.iter().map(Vec::as_slice).collect::<Vec<_>>());
     let listing_file = cache.join("functions.txt");
     if !listing_file.is_file() {

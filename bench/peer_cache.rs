@@ -20,6 +20,30 @@ pub fn folder(out_dir: &Path, name: &str, inputs: &[&[u8]]) -> PathBuf {
     target.join("peers").join(format!("{name}-{:016x}", hasher.finish()))
 }
 
+/// The compiler `cc` will run for `language` (`"CC"` or `"CXX"`) and the flags it will add from
+/// the environment (`CFLAGS`/`CXXFLAGS` and their per-target spellings), as inputs of a
+/// [`folder`]: a build with `CXXFLAGS=-march=x86-64-v3` is another build than the cached one.
+/// Prints the `rerun-if-env-changed` lines for them, which `cc` leaves to its caller here
+/// (`cargo_metadata(false)`).
+pub fn compiler(language: &str) -> Vec<u8> {
+    let flags = if language == "CXX" { "CXXFLAGS" } else { "CFLAGS" };
+    let target = std::env::var("TARGET").unwrap_or_default();
+    let names = [
+        language.to_owned(),
+        flags.to_owned(),
+        format!("TARGET_{flags}"),
+        format!("{flags}_{target}"),
+        format!("{flags}_{}", target.replace('-', "_")),
+    ];
+    let mut key = Vec::new();
+    for name in names {
+        println!("cargo:rerun-if-env-changed={name}");
+        key.extend(std::env::var(&name).unwrap_or_default().into_bytes());
+        key.push(0);
+    }
+    key
+}
+
 /// Builds `folder`'s contents with `build` in a staging folder beside it, then renames it into
 /// place, so that an interrupted build leaves nothing that looks complete; another build that
 /// finished the same folder meanwhile stands. `Err` with a message when it cannot be placed.

@@ -51,16 +51,16 @@ fn main() {
 }
 
 /// Where the harness's library is kept ([`peer_cache::folder`]): keyed by the harness, this
-/// build script, the pinned wheels, Pinocchio's headers and the compiler.
+/// build script, the pinned wheels, Pinocchio's headers, the compiler and its flags.
 fn cached_build(out_dir: &Path, config: &Path) -> PathBuf {
     let pinned = Path::new("../../tests/casadi/requirements.txt");
     let files: Vec<Vec<u8>> = [Path::new("harness.cpp"), Path::new("build.rs"), pinned, config]
         .iter()
         .map(|file| std::fs::read(file).unwrap_or_else(|e| fail(&format!("cannot read {}: {e}", file.display()))))
         .collect();
-    let compiler = std::env::var("CXX").unwrap_or_default();
+    let compiler = peer_cache::compiler("CXX");
     let mut inputs: Vec<&[u8]> = files.iter().map(Vec::as_slice).collect();
-    inputs.push(compiler.as_bytes());
+    inputs.push(&compiler);
     peer_cache::folder(out_dir, "pinocchio", &inputs)
 }
 
