@@ -392,31 +392,33 @@ impl Graph {
         let mut operands = Vec::new();
         // Terms along one direction of a loop, `pᵢ · d` with every `pᵢ` outside the loops, are
         // one term `(Σ pᵢ) · d` ([`Graph::seeded_product`]).
-        let mut along: BTreeMap<Id, Vec<Id>> = BTreeMap::new();
+        // Each: its coefficient, its base and the base's factors but the direction.
+        let mut along: BTreeMap<Id, Vec<(f64, Id, Vec<Id>)>> = BTreeMap::new();
         for (base, (c, largest)) in like {
             // A sum that cancels to within rounding of its parts is zero.
-            if c.abs() > 8.0 * f64::EPSILON * largest {
-                let k = self.constant(c);
-                let term = self.mul(&[k, base]);
-                match self.seed(base) {
-                    Some((rest, direction)) if !rest.is_empty() => along.entry(direction).or_default().push(term),
-                    _ => operands.push(term),
+            if c.abs() <= 8.0 * f64::EPSILON * largest {
+                continue;
+            }
+            match self.seed(base) {
+                Some((rest, direction)) if !rest.is_empty() => {
+                    along.entry(direction).or_default().push((c, base, rest))
+                }
+                _ => {
+                    let k = self.constant(c);
+                    operands.push(self.mul(&[k, base]));
                 }
             }
         }
         for (direction, terms) in along {
-            if let [term] = terms[..] {
-                operands.push(term);
+            if let [(c, base, _)] = terms[..] {
+                let k = self.constant(c);
+                operands.push(self.mul(&[k, base]));
                 continue;
             }
             let parts: Vec<Id> = terms
-                .iter()
-                .map(|&term| {
-                    let (c, base) = self.scaled(term);
-                    let (rest, _) = self.seed(base).expect("grouped as a seed");
-                    let k = self.constant(c);
-                    let mut factors = rest;
-                    factors.push(k);
+                .into_iter()
+                .map(|(c, _, mut factors)| {
+                    factors.push(self.constant(c));
                     self.mul(&factors)
                 })
                 .collect();
@@ -547,17 +549,21 @@ impl Graph {
             }
             _ => None,
         };
+        // Each term's pair, if it is one, and the direction of its seeded term or its own.
+        let pairs: Vec<Option<(Id, Id)>> = terms.iter().map(|&t| pair(self, t)).collect();
+        let directions: Vec<Option<Id>> = terms
+            .iter()
+            .zip(&pairs)
+            .map(|(&t, pair)| direction_of(self, pair.map_or(t, |(seeded, _)| seeded)))
+            .collect();
         let mut along: BTreeMap<Id, usize> = BTreeMap::new();
-        for &t in terms {
-            let seeded = pair(self, t).map_or(t, |(seeded, _)| seeded);
-            if let Some(direction) = direction_of(self, seeded) {
-                *along.entry(direction).or_default() += 1;
-            }
+        for &direction in directions.iter().flatten() {
+            *along.entry(direction).or_default() += 1;
         }
         let mut lifted = Vec::with_capacity(terms.len());
-        for &t in terms {
-            match pair(self, t) {
-                Some((seeded, rest)) if direction_of(self, seeded).is_some_and(|d| along[&d] > 1) => {
+        for ((&t, pair), direction) in terms.iter().zip(pairs).zip(directions) {
+            match (pair, direction) {
+                (Some((seeded, rest)), Some(d)) if along[&d] > 1 => {
                     let k = self.constant(self.scaled(t).0);
                     lifted.push(self.mul(&[k, rest]));
                     lifted.push(self.mul(&[k, seeded]));
