@@ -251,6 +251,8 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -263,7 +265,7 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let f2at1x = 0.5 * c2;
-    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m11 = c2 + 1.690_873_969_696_495_4;
     let m12 = f2at1x + 0.345_303_657_196_495_6;
     [[m11, m12], [m12, 0.345_303_657_196_495_6]]
 }
@@ -275,7 +277,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let f2at1x = Lanes::splat(0.5) * c2;
-    let m11 = c2 + Lanes::splat(1.690_873_969_696_495_6);
+    let m11 = c2 + Lanes::splat(1.690_873_969_696_495_4);
     let m12 = f2at1x + Lanes::splat(0.345_303_657_196_495_6);
     [[m11, m12], [m12, Lanes::splat(0.345_303_657_196_495_6)]]
 }
@@ -298,6 +300,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -319,28 +323,24 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (8 mul, 4 add, 0 div, 1 trig).
+/// Computed in the unrolled Newton–Euler (6 mul, 2 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
-    let (s2, c2) = Real::sin_cos(q[1]);
-    let t1 = qd[0] * qd[0];
-    let a2x = s2 * t1;
-    let a2y = c2 * t1;
+    let s2 = Real::sin(q[1]);
+    let a2x = s2 * qd[0] * qd[0];
     let w2z = qd[0] + qd[1];
-    let ac2y = a2y + 0.5 * w2z * w2z;
+    let f2y = 0.5 * w2z * w2z;
     let cqd2 = 0.5 * a2x;
-    let f1x = c2 * a2x - s2 * ac2y;
+    let f1x = -s2 * f2y;
     let cqd1 = cqd2 + f1x;
     [cqd1, cqd2]
 }
@@ -377,19 +377,17 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (19 mul, 16 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (16 mul, 12 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn inverse_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
@@ -398,19 +396,15 @@ pub fn inverse_dynamics(
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let a1x = -9.81 * s1;
     let a1y = -9.81 * c1;
-    let t1 = qdd[0] + a1x;
-    let t2 = a1y + qd[0] * qd[0];
-    let a2x = c2 * t1 + s2 * t2;
-    let a2y = c2 * t2 - s2 * t1;
+    let a2x = c2 * (qdd[0] + a1x) + s2 * (a1y + qd[0] * qd[0]);
     let w2z = qd[0] + qd[1];
     let dw2z = qdd[0] + qdd[1];
-    let ac2x = a2x + 0.5 * dw2z;
-    let ac2y = a2y + 0.5 * w2z * w2z;
-    let idw2z = 0.095_303_657_196_495_61 * dw2z;
-    let n2z = idw2z + 0.5 * ac2x;
-    let ac1x = a1x + 0.5 * qdd[0];
-    let idw1z = 0.095_570_312_499_999_99 * qdd[0];
-    let n1z = n2z + c2 * ac2x - s2 * ac2y + idw1z + 0.5 * ac1x;
+    let f2x = 0.5 * dw2z;
+    let f2y = 0.5 * w2z * w2z;
+    let idw2z = 0.345_303_657_196_495_6 * dw2z;
+    let n2z = idw2z + 0.5 * a2x;
+    let idw1z = 1.345_570_312_499_999_8 * qdd[0];
+    let n1z = n2z + c2 * f2x - s2 * f2y + idw1z - 14.715 * s1;
     let tau1 = n1z + 0.05 * qd[0];
     let tau2 = n2z + 0.05 * qd[1];
     [tau1, tau2]
@@ -420,10 +414,6 @@ pub fn inverse_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 fn inverse_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
@@ -432,19 +422,15 @@ fn inverse_dynamics_lanes(
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let a1x = -Lanes::splat(9.81) * s1;
     let a1y = -Lanes::splat(9.81) * c1;
-    let t1 = qdd[0] + a1x;
-    let t2 = a1y + qd[0] * qd[0];
-    let a2x = c2 * t1 + s2 * t2;
-    let a2y = c2 * t2 - s2 * t1;
+    let a2x = c2 * (qdd[0] + a1x) + s2 * (a1y + qd[0] * qd[0]);
     let w2z = qd[0] + qd[1];
     let dw2z = qdd[0] + qdd[1];
-    let ac2x = a2x + Lanes::splat(0.5) * dw2z;
-    let ac2y = a2y + Lanes::splat(0.5) * w2z * w2z;
-    let idw2z = Lanes::splat(0.095_303_657_196_495_61) * dw2z;
-    let n2z = idw2z + Lanes::splat(0.5) * ac2x;
-    let ac1x = a1x + Lanes::splat(0.5) * qdd[0];
-    let idw1z = Lanes::splat(0.095_570_312_499_999_99) * qdd[0];
-    let n1z = n2z + c2 * ac2x - s2 * ac2y + idw1z + Lanes::splat(0.5) * ac1x;
+    let f2x = Lanes::splat(0.5) * dw2z;
+    let f2y = Lanes::splat(0.5) * w2z * w2z;
+    let idw2z = Lanes::splat(0.345_303_657_196_495_6) * dw2z;
+    let n2z = idw2z + Lanes::splat(0.5) * a2x;
+    let idw1z = Lanes::splat(1.345_570_312_499_999_8) * qdd[0];
+    let n1z = n2z + c2 * f2x - s2 * f2y + idw1z - Lanes::splat(14.715) * s1;
     let tau1 = n1z + Lanes::splat(0.05) * qd[0];
     let tau2 = n2z + Lanes::splat(0.05) * qd[1];
     [tau1, tau2]
@@ -479,14 +465,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (27 mul, 25 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (24 mul, 21 add, 0 div, 2 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -511,21 +499,15 @@ pub fn inverse_dynamics_loaded(
     let nt2z = tool_wrench[4] + ft2x;
     let a1x = -9.81 * s1;
     let a1y = -9.81 * c1;
-    let t3 = qdd[0] + a1x;
-    let t4 = a1y + qd[0] * qd[0];
-    let a2x = c2 * t3 + s2 * t4;
-    let a2y = c2 * t4 - s2 * t3;
+    let a2x = c2 * (qdd[0] + a1x) + s2 * (a1y + qd[0] * qd[0]);
     let w2z = qd[0] + qd[1];
     let dw2z = qdd[0] + qdd[1];
-    let ac2x = a2x + 0.5 * dw2z;
-    let ac2y = a2y + 0.5 * w2z * w2z;
-    let idw2z = 0.095_303_657_196_495_61 * dw2z;
-    let f2x = ac2x - ft2x;
-    let f2y = ac2y - ft2y;
-    let n2z = idw2z + 0.5 * ac2x - nt2z;
-    let ac1x = a1x + 0.5 * qdd[0];
-    let idw1z = 0.095_570_312_499_999_99 * qdd[0];
-    let n1z = n2z + c2 * f2x - s2 * f2y + idw1z + 0.5 * ac1x;
+    let idw2z = 0.345_303_657_196_495_6 * dw2z;
+    let f2x = 0.5 * dw2z - ft2x;
+    let f2y = 0.5 * w2z * w2z - ft2y;
+    let n2z = idw2z + 0.5 * a2x - nt2z;
+    let idw1z = 1.345_570_312_499_999_8 * qdd[0];
+    let n1z = n2z + c2 * f2x - s2 * f2y + idw1z - 14.715 * s1;
     let tau1 = n1z + 0.05 * qd[0];
     let tau2 = n2z + 0.05 * qd[1];
     [tau1, tau2]
@@ -535,9 +517,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -545,7 +529,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (25 mul, 20 add, 0 div, 2 trig; the unrolled Newton–Euler would take 30 mul, 22 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 33 mul, 28 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (17 mul, 11 add, 0 div, 2 trig; the unrolled Newton–Euler would take 19 mul, 11 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 21 mul, 15 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -561,27 +545,20 @@ pub fn inverse_dynamics_derivatives(
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let da1y_dq1 = 9.81 * s1;
     let a1y = -9.81 * c1;
-    let t1 = qdd[0] - da1y_dq1;
-    let t2 = a1y + qd[0] * qd[0];
-    let t3 = c2 * t1;
-    let t4 = s2 * t2;
-    let a2x = t3 + t4;
-    let a2y = c2 * t2 - s2 * t1;
+    let a2y = c2 * (a1y + qd[0] * qd[0]) - s2 * (qdd[0] - da1y_dq1);
     let w2z = qd[0] + qd[1];
     let dw2z = qdd[0] + qdd[1];
-    let ac2x = a2x + 0.5 * dw2z;
-    let ac2y = a2y + 0.5 * w2z * w2z;
+    let f2x = 0.5 * dw2z;
+    let f2y = 0.5 * w2z * w2z;
     let da2x_dq1 = c2 * a1y + s2 * da1y_dq1;
-    let da2y_dq1 = c2 * da1y_dq1 - s2 * a1y;
     let dtau2_dq1 = 0.5 * da2x_dq1;
-    let dtau1_dq1 = dtau2_dq1 + c2 * da2x_dq1 - s2 * da2y_dq1 - 4.905 * c1;
-    let da2y_dq2 = -t3 - t4;
+    let dtau1_dq1 = dtau2_dq1 - 14.715 * c1;
     let dtau2_dq2 = 0.5 * a2y;
-    let dtau1_dq2 = dtau2_dq2 + c2 * a2y - s2 * ac2x - (c2 * ac2y + s2 * da2y_dq2);
-    let t5 = -s2 * qd[1];
+    let dtau1_dq2 = dtau2_dq2 - s2 * f2x - c2 * f2y;
+    let t1 = -s2 * qd[1];
     let dtau2_dqd1 = s2 * qd[0];
-    let dtau1_dqd2 = t5 - dtau2_dqd1;
-    let dtau1_dqd1 = t5 + 0.05;
+    let dtau1_dqd2 = t1 - dtau2_dqd1;
+    let dtau1_dqd1 = t1 + 0.05;
     (
         [[dtau1_dq1, dtau1_dq2], [dtau2_dq1, dtau2_dq2]],
         [[dtau1_dqd1, dtau1_dqd2], [dtau2_dqd1, 0.05]],
@@ -592,23 +569,21 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (23 mul, 17 add, 2 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (20 mul, 14 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn forward_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
@@ -616,17 +591,15 @@ pub fn forward_dynamics(
 ) -> [f64; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let f2at1x = 0.5 * c2;
-    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m11 = c2 + 1.690_873_969_696_495_4;
     let m12 = f2at1x + 0.345_303_657_196_495_6;
-    let t1 = 9.81 * s1;
     let a1y = -9.81 * c1;
-    let t2 = a1y + qd[0] * qd[0];
-    let a2x = s2 * t2 - c2 * t1;
-    let a2y = s2 * t1 + c2 * t2;
+    let a2x = s2 * (a1y + qd[0] * qd[0]) - c2 * 9.81 * s1;
     let w2z = qd[0] + qd[1];
-    let ac2y = a2y + 0.5 * w2z * w2z;
+    let f2y = 0.5 * w2z * w2z;
     let n2z = 0.5 * a2x;
-    let n1z = n2z + c2 * a2x - s2 * ac2y - 4.905 * s1;
+    let f1x = -s2 * f2y;
+    let n1z = n2z + f1x - 14.715 * s1;
     let tau1 = n1z + 0.05 * qd[0];
     let tau2 = n2z + 0.05 * qd[1];
     let inv_d1 = 1.0 / m11;
@@ -644,10 +617,6 @@ pub fn forward_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 fn forward_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
@@ -655,17 +624,15 @@ fn forward_dynamics_lanes(
 ) -> [Lanes; DOF] {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let f2at1x = Lanes::splat(0.5) * c2;
-    let m11 = c2 + Lanes::splat(1.690_873_969_696_495_6);
+    let m11 = c2 + Lanes::splat(1.690_873_969_696_495_4);
     let m12 = f2at1x + Lanes::splat(0.345_303_657_196_495_6);
-    let t1 = Lanes::splat(9.81) * s1;
     let a1y = -Lanes::splat(9.81) * c1;
-    let t2 = a1y + qd[0] * qd[0];
-    let a2x = s2 * t2 - c2 * t1;
-    let a2y = s2 * t1 + c2 * t2;
+    let a2x = s2 * (a1y + qd[0] * qd[0]) - c2 * Lanes::splat(9.81) * s1;
     let w2z = qd[0] + qd[1];
-    let ac2y = a2y + Lanes::splat(0.5) * w2z * w2z;
+    let f2y = Lanes::splat(0.5) * w2z * w2z;
     let n2z = Lanes::splat(0.5) * a2x;
-    let n1z = n2z + c2 * a2x - s2 * ac2y - Lanes::splat(4.905) * s1;
+    let f1x = -s2 * f2y;
+    let n1z = n2z + f1x - Lanes::splat(14.715) * s1;
     let tau1 = n1z + Lanes::splat(0.05) * qd[0];
     let tau2 = n2z + Lanes::splat(0.05) * qd[1];
     let inv_d1 = Lanes::splat(1.0) / m11;
@@ -708,18 +675,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (57 mul, 44 add, 2 div, 2 trig; the unrolled Newton–Euler would take 62 mul, 46 add, 2 div, 2 trig; the recursion in loops over the joints' directions would take 65 mul, 52 add, 2 div, 2 trig).
+/// Computed in the unrolled recursion (50 mul, 32 add, 2 div, 2 trig; the unrolled Newton–Euler would take 52 mul, 32 add, 2 div, 2 trig; the recursion in loops over the joints' directions would take 54 mul, 36 add, 2 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -734,22 +703,18 @@ pub fn forward_dynamics_derivatives(
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s1, s2], [c1, c2]) = Real::sin_cos_array([q[0], q[1]]);
     let f2at1x = 0.5 * c2;
-    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m11 = c2 + 1.690_873_969_696_495_4;
     let m12 = f2at1x + 0.345_303_657_196_495_6;
     let da1y_dq1 = 9.81 * s1;
     let a1y = -9.81 * c1;
     let t1 = a1y + qd[0] * qd[0];
-    let t2 = c2 * da1y_dq1;
-    let t3 = s2 * t1;
-    let a2x = t3 - t2;
-    let t4 = s2 * da1y_dq1;
-    let t5 = c2 * t1;
-    let a2y = t4 + t5;
+    let a2x = s2 * t1 - c2 * da1y_dq1;
     let w2z = qd[0] + qd[1];
-    let t6 = 0.5 * w2z * w2z;
-    let ac2y = a2y + t6;
+    let f2y = 0.5 * w2z * w2z;
     let n2z = 0.5 * a2x;
-    let n1z = n2z + c2 * a2x - s2 * ac2y - 4.905 * s1;
+    let f1x = -s2 * f2y;
+    let df1x_dq2 = -c2 * f2y;
+    let n1z = n2z + f1x - 14.715 * s1;
     let tau1 = n1z + 0.05 * qd[0];
     let tau2 = n2z + 0.05 * qd[1];
     let inv_d1 = 1.0 / m11;
@@ -760,23 +725,16 @@ pub fn forward_dynamics_derivatives(
     let z2 = tau[1] - tau2 - l21 * z1;
     let qdd2 = dqdd2_dtau2 * z2;
     let qdd1 = inv_d1 * z1 - l21 * qdd2;
-    let dac2x_dq1 = t4 + c2 * a1y;
-    let df2y_dq1 = t2 - s2 * a1y;
-    let dtau2_dq1 = 0.5 * dac2x_dq1;
-    let dtau1_dq1 = dtau2_dq1 + c2 * dac2x_dq1 - s2 * df2y_dq1 - 4.905 * c1;
-    let t7 = -s2 * qd[1];
+    let dtau2_dq1 = 0.5 * (s2 * da1y_dq1 + c2 * a1y);
+    let dtau1_dq1 = dtau2_dq1 - 14.715 * c1;
+    let t2 = -s2 * qd[1];
     let dtau2_dqd1 = s2 * qd[0];
-    let dtau1_dqd2 = t7 - dtau2_dqd1;
-    let dtau1_dqd1 = t7 + 0.05;
-    let t8 = qdd1 - da1y_dq1;
-    let t9 = c2 * t8;
-    let dac2x_dq2 = t5 - s2 * t8;
+    let dtau1_dqd2 = t2 - dtau2_dqd1;
+    let dtau1_dqd1 = t2 + 0.05;
     let dw2z = qdd2 + qdd1;
-    let ac2x = t3 + t9 + 0.5 * dw2z;
-    let f2y = t6 + dac2x_dq2;
-    let df2y_dq2 = -t3 - t9;
-    let dtau2_dq2 = 0.5 * dac2x_dq2;
-    let dtau1_dq2 = dtau2_dq2 + c2 * dac2x_dq2 - s2 * ac2x - (c2 * f2y + s2 * df2y_dq2);
+    let f2x = 0.5 * dw2z;
+    let dtau2_dq2 = 0.5 * (c2 * t1 - s2 * (qdd1 - da1y_dq1));
+    let dtau1_dq2 = dtau2_dq2 + df1x_dq2 - s2 * f2x;
     let dqdd2_dq1 = dqdd2_dtau2 * (l21 * dtau1_dq1 - dtau2_dq1);
     let dqdd1_dq1 = -inv_d1 * dtau1_dq1 - l21 * dqdd2_dq1;
     let dqdd2_dq2 = dqdd2_dtau2 * (l21 * dtau1_dq2 - dtau2_dq2);
@@ -908,6 +866,8 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -921,7 +881,7 @@ pub fn joint_wrenches_loaded(
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
     let f2at1x = 0.5 * c2;
-    let m11 = c2 + 1.690_873_969_696_495_6;
+    let m11 = c2 + 1.690_873_969_696_495_4;
     let m12 = f2at1x + 0.345_303_657_196_495_6;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
         + 0.172_651_828_598_247_8 * qd[1] * qd[1]

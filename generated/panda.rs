@@ -790,12 +790,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (238 mul, 208 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (234 mul, 199 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -818,170 +820,164 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t2 = 0.003_127_439_543_999_999_6 * c7;
     let hr7z = t1 - t2;
     let t3 = 0.000_395_108_718_315_752 * s7;
-    let t4 = 0.015_320_008_390_949_585 * c7 + t3;
-    let t5 = -0.000_395_108_718_315_752 * c7;
-    let t6 = t5 - 0.012_899_064_612_428_356 * s7;
-    let t7 = 0.001_672_482_661_783_778 * c7;
-    let t8 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + 0.015_320_008_390_949_585 * s7;
-    let t10 = 0.012_899_064_612_428_356 * c7 - t3;
-    let t11 = 0.001_672_482_661_783_778 * s7;
-    let t12 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -0.088 * hr7z;
-    let t14 = 0.176 * hr7x;
+    let t4 = 0.002_420_943_778_521_228_4 * c7 + t3;
+    let t5 = 0.000_395_108_718_315_752 * c7;
+    let t6 = 0.001_672_482_661_783_778 * c7;
+    let t7 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t7 - t6;
+    let t8 = 0.002_420_943_778_521_228_4 * s7 - t5;
+    let t9 = 0.001_672_482_661_783_778 * s7;
+    let t10 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 + s7 * t5;
+    let ir7_13 = s7 * t4 - c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 - c7 * t3;
+    let t11 = -0.088 * hr7z;
+    let t12 = 0.176 * hr7x;
+    let ic6_22 = t12 + 0.004_909_651_967_360_946;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_11 = ir7_11 - 0.000_884_123_530_507_821_4;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15 = t7 - t8 + 0.005_511_034_382_675_315;
-    let ic6_22 = t14 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t11 - 0.000_103_758_917_218_684_92;
+    let t13 = t6 - t7 + 0.005_511_034_382_675_315;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t16 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t14 + 0.017_490_442_598_238_946;
+    let t14 = c7 * t8 + s7 * t3 + t11 - 0.000_103_758_917_218_684_92;
+    let t15 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t12 + 0.030_389_507_210_667_32;
     let hr6x = c6 * hc6x + 0.068_832_705_569 * s6;
-    let t18 = s6 * hc6x;
-    let t19 = 0.068_832_705_569 * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t16 = s6 * hc6x;
+    let t17 = 0.068_832_705_569 * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
-    let t24 = 0.768 * hr6z;
-    let t25 = -0.384 * hr6x;
-    let t26 = 0.384 * hc6z;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
+    let t22 = 0.768 * hr6z;
+    let t23 = -0.384 * hr6x;
+    let ic5_22 = m66 + t22;
+    let t24 = 0.384 * hr7z;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t24 + 0.538_211_875_289_299_6;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + t22 + 0.024_230_847_133_882_127;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
-    let t27 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t24 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t26 - 0.017_167_841_384_061_87;
-    let t28 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-    let t29 = t26 - m56 - 0.017_167_841_384_061_87;
-    let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t30 = c5 * hc5x;
-    let t31 = s5 * hc5y;
-    let hr5x = t30 - t31;
+    let ic5_13 = ir6_13 + t23 + 0.001_026_787_777_028_894_7;
+    let t25 = s6 * t15 - c6 * t14 - 0.001_515_244_473_327_030_1;
+    let ic5_23 = ir6_23 + t24 - 0.023_898_270_415_101_87;
+    let t26 = c6 * t20 - s6 * t21 + t23 + 0.001_026_787_777_028_894_7;
+    let t27 = t24 - m56 - 0.023_898_270_415_101_87;
+    let m55 = ir6_33 + 0.027_133_159_263_935_527;
+    let t28 = c5 * hc5x;
+    let t29 = s5 * hc5y;
+    let hr5x = t28 - t29;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t32 = c5 * ic5_11 - s5 * t27;
-    let t33 = c5 * ic5_12 - s5 * ic5_22;
+    let t30 = c5 * ic5_11 - s5 * t25;
+    let t31 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t34 = -s5 * ic5_11 - c5 * t27;
-    let t35 = -s5 * ic5_12 - c5 * ic5_22;
+    let t32 = -s5 * ic5_11 - c5 * t25;
+    let t33 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11 = c5 * t32 - s5 * t33;
-    let ir5_13 = -s5 * t32 - c5 * t33;
-    let ir5_23 = -s5 * t28 - c5 * t29;
-    let ir5_33 = -s5 * t34 - c5 * t35;
-    let t36 = 0.0825 * hc5z;
-    let t37 = 0.0825 * hr5z;
-    let t38 = -0.165 * hr5x;
-    let hc4x = hr5x - 0.490_080_274_650_000_04;
-    let hc4y = hc5z + 0.374_644_408_005;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t36 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
-    let t39 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t38 + 0.057_092_661_968_201_33;
+    let ir5_11 = c5 * t30 - s5 * t31;
+    let ir5_13 = -s5 * t30 - c5 * t31;
+    let ir5_23 = -s5 * t26 - c5 * t27;
+    let ir5_33 = -s5 * t32 - c5 * t33;
+    let t34 = 0.0825 * hr6z;
+    let t35 = 0.0825 * hr5z;
+    let t36 = -0.165 * hr5x;
+    let ic4_22 = m55 + t36;
+    let hc4x = hr5x - 0.490_080_274_650_000_15;
+    let hc4y = hr6z + 1.720_683_553_603;
+    let ic4_11 = ir5_11 + 0.540_829_284_939_183_1;
+    let ic4_12 = ir5_12 + t34 + 0.138_764_072_685_460_9;
+    let ic4_13 = ir5_13 + t35 + 0.003_905_355_026_276_100_3;
+    let t37 = c5 * t26 - s5 * t27 + t34 + 0.138_764_072_685_460_9;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t40 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-    let t41 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t38 + 0.102_279_380_596_289_6;
+    let t38 = c5 * t32 - s5 * t33 + t35 + 0.003_905_355_026_276_100_3;
+    let t39 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t36 + 0.632_524_057_252_814_1;
     let hr4x = c4 * hc4x - s4 * hc4y;
-    let t42 = s4 * hc4x;
-    let t43 = c4 * hc4y;
-    let hr4z = t42 + t43;
-    let t44 = c4 * ic4_11 - s4 * t39;
-    let t45 = c4 * ic4_12 - s4 * ic4_22;
+    let t40 = s4 * hc4x;
+    let t41 = c4 * hc4y;
+    let hr4z = t40 + t41;
+    let t42 = c4 * ic4_11 - s4 * t37;
+    let t43 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t46 = s4 * ic4_11 + c4 * t39;
-    let t47 = s4 * ic4_12 + c4 * ic4_22;
+    let t44 = s4 * ic4_11 + c4 * t37;
+    let t45 = s4 * ic4_12 + c4 * ic4_22;
     let m34 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11 = c4 * t44 - s4 * t45;
-    let ir4_13 = s4 * t44 + c4 * t45;
-    let ir4_23 = -s4 * t40 - c4 * t41;
-    let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = 0.632 * hr4z;
-    let t49 = 0.0825 * hc4z;
-    let t50 = -0.316 * hr4x;
-    let t51 = -0.0825 * hr4z;
-    let t52 = 0.165 * hr4x;
-    let t53 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t48 + 0.963_747_264_978_615;
-    let ic3_12 = t49 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
-    let t54 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-    let t55 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
-    let t56 = t53 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t52 + 0.067_362_544_180_020_13;
-    let t57 = c3 * ic3_11 - s3 * t54;
-    let t58 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11 = c4 * t42 - s4 * t43;
+    let ir4_13 = s4 * t42 + c4 * t43;
+    let ir4_23 = -s4 * t38 - c4 * t39;
+    let ir4_33 = s4 * t44 + c4 * t45;
+    let t46 = 0.632 * hr4z;
+    let t47 = -0.316 * hr4x;
+    let t48 = -0.0825 * hr4z;
+    let t49 = 0.165 * hr4x;
+    let ic3_22 = m44 + t46 + t49;
+    let t50 = 0.316 * hr5z;
+    let ic3_11 = ir4_11 + t46 + 0.011_595_864_095_165_96;
+    let ic3_12 = t35 - n4at3x - 0.000_121_912_420_950_751_75;
+    let ic3_13 = ir4_13 + t47 + t48 - 0.221_681_563_426_114_23;
+    let t51 = t35 + s4 * t39 - c4 * t38 - 0.000_121_912_420_950_751_75;
+    let ic3_23 = ir4_23 + t50 - 0.013_297_019_103_287_589;
+    let t52 = c4 * t44 - s4 * t45 + t47 + t48 - 0.221_681_563_426_114_23;
+    let t53 = t50 - m34 - 0.013_297_019_103_287_589;
+    let m33 = ir4_33 + t49 + 0.124_455_206_148_221_39;
+    let t54 = c3 * ic3_11 - s3 * t51;
+    let t55 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t57 - s3 * t58;
-    let ir3_13 = s3 * t57 + c3 * t58;
-    let ir3_23 = -s3 * t55 - c3 * t56;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
+    let ir3_11 = c3 * t54 - s3 * t55;
+    let ir3_13 = s3 * t54 + c3 * t55;
+    let ir3_23 = -s3 * t52 - c3 * t53;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11 = ir3_11 + 0.989_623_289_763_476_8;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + 0.026_534_991_901_690_206;
+    let m22 = ir3_33 + 1.035_779_054_753_34;
+    let t56 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + 0.009_213_163_777_211_207;
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t42 - t43;
+        * (-s2 * ic2_11 - c2 * (s3 * t53 - c3 * t52 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - t56);
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let m13 = t56 - s2 * n3at2x;
+    let f4at3x = -t40 - t41;
     let n4at3y = 0.316 * f4at3x - 0.0825 * hr4x - m44;
     let n4at2x = c3 * n4at3x - s3 * n4at3y;
     let m24 = s3 * n4at3x + c3 * n4at3y;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t31 - t30;
-    let t59 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t59;
+    let f5at4z = t29 - t28;
+    let t57 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t57;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
     let n5at3y = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-    let m35 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let m35 = s4 * ir5_12 + c4 * n5at4y - t57;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let n6at5y = 0.384 * f6at5x - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let n6at4x = c5 * n6at5x - s5 * n6at5y;
-    let t60 = 0.0825 * f6at3y;
-    let n6at4y = m56 - t60;
+    let t58 = 0.0825 * f6at3y;
+    let n6at4y = m56 - t58;
     let m46 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
     let n6at3y = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-    let m36 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let m36 = t58 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = c2 * m36 - s2 * n6at2x;
@@ -995,14 +991,14 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let f7at4x = c5 * f7at5x + s5 * hr7x;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
     let n7at4x = c5 * n7at5x - s5 * n7at5y;
-    let t61 = 0.0825 * f7at4z;
-    let n7at4y = m57 + t61;
+    let t59 = 0.0825 * f7at4z;
+    let n7at4y = m57 + t59;
     let m47 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
     let f7at3z = s4 * f7at4x + c4 * f7at5z;
     let n7at3x = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
     let n7at3y = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-    let m37 = s4 * n7at4x + c4 * n7at4y - t61;
+    let m37 = s4 * n7at4x + c4 * n7at4y - t59;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
     let m27 = s3 * n7at3x + c3 * n7at3y;
     let m17 = c2 * m37 - s2 * n7at2x;
@@ -1041,171 +1037,165 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t2 = Lanes::splat(0.003_127_439_543_999_999_6) * c7;
     let hr7z = t1 - t2;
     let t3 = Lanes::splat(0.000_395_108_718_315_752) * s7;
-    let t4 = Lanes::splat(0.015_320_008_390_949_585) * c7 + t3;
-    let t5 = -Lanes::splat(0.000_395_108_718_315_752) * c7;
-    let t6 = t5 - Lanes::splat(0.012_899_064_612_428_356) * s7;
-    let t7 = Lanes::splat(0.001_672_482_661_783_778) * c7;
-    let t8 = Lanes::splat(0.000_548_359_106_408_232) * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + Lanes::splat(0.015_320_008_390_949_585) * s7;
-    let t10 = Lanes::splat(0.012_899_064_612_428_356) * c7 - t3;
-    let t11 = Lanes::splat(0.001_672_482_661_783_778) * s7;
-    let t12 = Lanes::splat(0.000_548_359_106_408_232) * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -Lanes::splat(0.088) * hr7z;
-    let t14 = Lanes::splat(0.176) * hr7x;
+    let t4 = Lanes::splat(0.002_420_943_778_521_228_4) * c7 + t3;
+    let t5 = Lanes::splat(0.000_395_108_718_315_752) * c7;
+    let t6 = Lanes::splat(0.001_672_482_661_783_778) * c7;
+    let t7 = Lanes::splat(0.000_548_359_106_408_232) * s7;
+    let n7at6x = t7 - t6;
+    let t8 = Lanes::splat(0.002_420_943_778_521_228_4) * s7 - t5;
+    let t9 = Lanes::splat(0.001_672_482_661_783_778) * s7;
+    let t10 = Lanes::splat(0.000_548_359_106_408_232) * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 + s7 * t5;
+    let ir7_13 = s7 * t4 - c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 - c7 * t3;
+    let t11 = -Lanes::splat(0.088) * hr7z;
+    let t12 = Lanes::splat(0.176) * hr7x;
+    let ic6_22 = t12 + Lanes::splat(0.004_909_651_967_360_946);
     let hc6x = hr7x + Lanes::splat(0.164_967_552_695_000_02);
-    let hc6z = hr7z - Lanes::splat(0.017_527_158_935_000_002);
-    let ic6_11 = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
+    let ic6_11 = ir7_11 - Lanes::splat(0.000_884_123_530_507_821_4);
     let ic6_12 = Lanes::splat(0.005_511_034_382_675_315) - n7at6x;
-    let ic6_13 = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t15 = t7 - t8 + Lanes::splat(0.005_511_034_382_675_315);
-    let ic6_22 = t14 + Lanes::splat(0.021_173_300_468_467_895);
+    let ic6_13 = ir7_13 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t13 = t6 - t7 + Lanes::splat(0.005_511_034_382_675_315);
     let ic6_23 = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
-    let t16 = c7 * t9 - s7 * t10 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t17 = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66 = ir7_33 + t14 + Lanes::splat(0.017_490_442_598_238_946);
+    let t14 = c7 * t8 + s7 * t3 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t15 = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66 = ir7_33 + t12 + Lanes::splat(0.030_389_507_210_667_32);
     let hr6x = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
-    let t18 = s6 * hc6x;
-    let t19 = Lanes::splat(0.068_832_705_569) * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t16 = s6 * hc6x;
+    let t17 = Lanes::splat(0.068_832_705_569) * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
-    let t24 = Lanes::splat(0.768) * hr6z;
-    let t25 = -Lanes::splat(0.384) * hr6x;
-    let t26 = Lanes::splat(0.384) * hc6z;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
+    let t22 = Lanes::splat(0.768) * hr6z;
+    let t23 = -Lanes::splat(0.384) * hr6x;
+    let ic5_22 = m66 + t22;
+    let t24 = Lanes::splat(0.384) * hr7z;
     let hc5x = hr6x - Lanes::splat(0.014_653_732_538);
-    let hc5y = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z = hr6z + Lanes::splat(1.346_039_145_598);
-    let ic5_11 = ir6_11 + t24 + Lanes::splat(0.538_211_875_289_299_6);
+    let hc5y = Lanes::splat(0.067_870_631_425) - hr7z;
+    let ic5_11 = ir6_11 + t22 + Lanes::splat(0.024_230_847_133_882_127);
     let ic5_12 = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_13 = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t27 = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22 = m66 + t24 + Lanes::splat(0.530_244_676_656_524_4);
-    let ic5_23 = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
-    let t28 = c6 * t22 - s6 * t23 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t29 = t26 - m56 - Lanes::splat(0.017_167_841_384_061_87);
-    let m55 = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
-    let t30 = c5 * hc5x;
-    let t31 = s5 * hc5y;
-    let hr5x = t30 - t31;
+    let ic5_13 = ir6_13 + t23 + Lanes::splat(0.001_026_787_777_028_894_7);
+    let t25 = s6 * t15 - c6 * t14 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let ic5_23 = ir6_23 + t24 - Lanes::splat(0.023_898_270_415_101_87);
+    let t26 = c6 * t20 - s6 * t21 + t23 + Lanes::splat(0.001_026_787_777_028_894_7);
+    let t27 = t24 - m56 - Lanes::splat(0.023_898_270_415_101_87);
+    let m55 = ir6_33 + Lanes::splat(0.027_133_159_263_935_527);
+    let t28 = c5 * hc5x;
+    let t29 = s5 * hc5y;
+    let hr5x = t28 - t29;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t32 = c5 * ic5_11 - s5 * t27;
-    let t33 = c5 * ic5_12 - s5 * ic5_22;
+    let t30 = c5 * ic5_11 - s5 * t25;
+    let t31 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t34 = -s5 * ic5_11 - c5 * t27;
-    let t35 = -s5 * ic5_12 - c5 * ic5_22;
+    let t32 = -s5 * ic5_11 - c5 * t25;
+    let t33 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11 = c5 * t32 - s5 * t33;
-    let ir5_13 = -s5 * t32 - c5 * t33;
-    let ir5_23 = -s5 * t28 - c5 * t29;
-    let ir5_33 = -s5 * t34 - c5 * t35;
-    let t36 = Lanes::splat(0.0825) * hc5z;
-    let t37 = Lanes::splat(0.0825) * hr5z;
-    let t38 = -Lanes::splat(0.165) * hr5x;
-    let hc4x = hr5x - Lanes::splat(0.490_080_274_650_000_04);
-    let hc4y = hc5z + Lanes::splat(0.374_644_408_005);
-    let hc4z = hr5z + Lanes::splat(0.098_502_069_33);
-    let ic4_11 = ir5_11 + Lanes::splat(0.067_677_270_250_859_91);
-    let ic4_12 = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_13 = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t39 = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22 = m55 + t38 + Lanes::splat(0.057_092_661_968_201_33);
+    let ir5_11 = c5 * t30 - s5 * t31;
+    let ir5_13 = -s5 * t30 - c5 * t31;
+    let ir5_23 = -s5 * t26 - c5 * t27;
+    let ir5_33 = -s5 * t32 - c5 * t33;
+    let t34 = Lanes::splat(0.0825) * hr6z;
+    let t35 = Lanes::splat(0.0825) * hr5z;
+    let t36 = -Lanes::splat(0.165) * hr5x;
+    let ic4_22 = m55 + t36;
+    let hc4x = hr5x - Lanes::splat(0.490_080_274_650_000_15);
+    let hc4y = hr6z + Lanes::splat(1.720_683_553_603);
+    let ic4_11 = ir5_11 + Lanes::splat(0.540_829_284_939_183_1);
+    let ic4_12 = ir5_12 + t34 + Lanes::splat(0.138_764_072_685_460_9);
+    let ic4_13 = ir5_13 + t35 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t37 = c5 * t26 - s5 * t27 + t34 + Lanes::splat(0.138_764_072_685_460_9);
     let ic4_23 = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let t40 = c5 * t34 - s5 * t35 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t41 = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44 = ir5_33 + t38 + Lanes::splat(0.102_279_380_596_289_6);
+    let t38 = c5 * t32 - s5 * t33 + t35 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t39 = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44 = ir5_33 + t36 + Lanes::splat(0.632_524_057_252_814_1);
     let hr4x = c4 * hc4x - s4 * hc4y;
-    let t42 = s4 * hc4x;
-    let t43 = c4 * hc4y;
-    let hr4z = t42 + t43;
-    let t44 = c4 * ic4_11 - s4 * t39;
-    let t45 = c4 * ic4_12 - s4 * ic4_22;
+    let t40 = s4 * hc4x;
+    let t41 = c4 * hc4y;
+    let hr4z = t40 + t41;
+    let t42 = c4 * ic4_11 - s4 * t37;
+    let t43 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t46 = s4 * ic4_11 + c4 * t39;
-    let t47 = s4 * ic4_12 + c4 * ic4_22;
+    let t44 = s4 * ic4_11 + c4 * t37;
+    let t45 = s4 * ic4_12 + c4 * ic4_22;
     let m34 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11 = c4 * t44 - s4 * t45;
-    let ir4_13 = s4 * t44 + c4 * t45;
-    let ir4_23 = -s4 * t40 - c4 * t41;
-    let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = Lanes::splat(0.632) * hr4z;
-    let t49 = Lanes::splat(0.0825) * hc4z;
-    let t50 = -Lanes::splat(0.316) * hr4x;
-    let t51 = -Lanes::splat(0.0825) * hr4z;
-    let t52 = Lanes::splat(0.165) * hr4x;
-    let t53 = Lanes::splat(0.316) * hc4z;
-    let ic3_11 = ir4_11 + t48 + Lanes::splat(0.963_747_264_978_615);
-    let ic3_12 = t49 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13 = ir4_13 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
-    let t54 = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22 = m44 + t48 + t52 + Lanes::splat(1.009_244_062_851_650_1);
-    let ic3_23 = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
-    let t55 = c4 * t46 - s4 * t47 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
-    let t56 = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
-    let m33 = ir4_33 + t52 + Lanes::splat(0.067_362_544_180_020_13);
-    let t57 = c3 * ic3_11 - s3 * t54;
-    let t58 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11 = c4 * t42 - s4 * t43;
+    let ir4_13 = s4 * t42 + c4 * t43;
+    let ir4_23 = -s4 * t38 - c4 * t39;
+    let ir4_33 = s4 * t44 + c4 * t45;
+    let t46 = Lanes::splat(0.632) * hr4z;
+    let t47 = -Lanes::splat(0.316) * hr4x;
+    let t48 = -Lanes::splat(0.0825) * hr4z;
+    let t49 = Lanes::splat(0.165) * hr4x;
+    let ic3_22 = m44 + t46 + t49;
+    let t50 = Lanes::splat(0.316) * hr5z;
+    let ic3_11 = ir4_11 + t46 + Lanes::splat(0.011_595_864_095_165_96);
+    let ic3_12 = t35 - n4at3x - Lanes::splat(0.000_121_912_420_950_751_75);
+    let ic3_13 = ir4_13 + t47 + t48 - Lanes::splat(0.221_681_563_426_114_23);
+    let t51 = t35 + s4 * t39 - c4 * t38 - Lanes::splat(0.000_121_912_420_950_751_75);
+    let ic3_23 = ir4_23 + t50 - Lanes::splat(0.013_297_019_103_287_589);
+    let t52 = c4 * t44 - s4 * t45 + t47 + t48 - Lanes::splat(0.221_681_563_426_114_23);
+    let t53 = t50 - m34 - Lanes::splat(0.013_297_019_103_287_589);
+    let m33 = ir4_33 + t49 + Lanes::splat(0.124_455_206_148_221_39);
+    let t54 = c3 * ic3_11 - s3 * t51;
+    let t55 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t57 - s3 * t58;
-    let ir3_13 = s3 * t57 + c3 * t58;
-    let ir3_23 = -s3 * t55 - c3 * t56;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11 = ir3_11 + Lanes::splat(0.008_503_511_624_021_55);
+    let ir3_11 = c3 * t54 - s3 * t55;
+    let ir3_13 = s3 * t54 + c3 * t55;
+    let ir3_23 = -s3 * t52 - c3 * t53;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11 = ir3_11 + Lanes::splat(0.989_623_289_763_476_8);
     let ic2_12 = -n3at2x - Lanes::splat(0.003_983_358_883_935_52);
     let ic2_13 = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22 = m33 + Lanes::splat(0.028_124_284_712_194_955);
     let ic2_23 = ir3_23 + Lanes::splat(0.000_768_936_102_946_4);
-    let m22 = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
+    let m22 = ir3_33 + Lanes::splat(1.035_779_054_753_34);
+    let t56 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
         * (-s2 * ic2_11
-            - c2 * (s3 * t56 - c3 * t55 - Lanes::splat(0.003_983_358_883_935_52)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t42 - t43;
+            - c2 * (s3 * t53 - c3 * t52 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2 * (-s2 * ic2_12 - t56);
+    let m11 = ir2_33 + Lanes::splat(0.037_337_448_489_406_18);
+    let m13 = t56 - s2 * n3at2x;
+    let f4at3x = -t40 - t41;
     let n4at3y = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x - m44;
     let n4at2x = c3 * n4at3x - s3 * n4at3y;
     let m24 = s3 * n4at3x + c3 * n4at3y;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t31 - t30;
-    let t59 = Lanes::splat(0.0825) * f5at4z;
-    let n5at4y = m55 + t59;
+    let f5at4z = t29 - t28;
+    let t57 = Lanes::splat(0.0825) * f5at4z;
+    let n5at4y = m55 + t57;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * ir5_12 - s4 * n5at4y + Lanes::splat(0.316) * f5at4z;
     let n5at3y = Lanes::splat(0.316) * f5at3x - Lanes::splat(0.0825) * f5at3z - m45;
-    let m35 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let m35 = s4 * ir5_12 + c4 * n5at4y - t57;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let n6at5y = Lanes::splat(0.384) * f6at5x - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let n6at4x = c5 * n6at5x - s5 * n6at5y;
-    let t60 = Lanes::splat(0.0825) * f6at3y;
-    let n6at4y = m56 - t60;
+    let t58 = Lanes::splat(0.0825) * f6at3y;
+    let n6at4y = m56 - t58;
     let m46 = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y - Lanes::splat(0.316) * f6at3y;
     let n6at3y = Lanes::splat(0.316) * f6at3x - Lanes::splat(0.0825) * f6at3z - m46;
-    let m36 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let m36 = t58 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = c2 * m36 - s2 * n6at2x;
@@ -1219,14 +1209,14 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let f7at4x = c5 * f7at5x + s5 * hr7x;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
     let n7at4x = c5 * n7at5x - s5 * n7at5y;
-    let t61 = Lanes::splat(0.0825) * f7at4z;
-    let n7at4y = m57 + t61;
+    let t59 = Lanes::splat(0.0825) * f7at4z;
+    let n7at4y = m57 + t59;
     let m47 = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
     let f7at3z = s4 * f7at4x + c4 * f7at5z;
     let n7at3x = c4 * n7at4x - s4 * n7at4y + Lanes::splat(0.316) * f7at4z;
     let n7at3y = Lanes::splat(0.316) * f7at3x - Lanes::splat(0.0825) * f7at3z - m47;
-    let m37 = s4 * n7at4x + c4 * n7at4y - t61;
+    let m37 = s4 * n7at4x + c4 * n7at4y - t59;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
     let m27 = s3 * n7at3x + c3 * n7at3y;
     let m17 = c2 * m37 - s2 * n7at2x;
@@ -1259,6 +1249,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -1266,7 +1258,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1282 mul, 993 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1276 mul, 982 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1291,319 +1283,312 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t4 = 0.003_127_439_543_999_999_6 * c7;
     let hr7z = t3 - t4;
     let t5 = 0.000_395_108_718_315_752 * s7;
-    let t6 = 0.015_320_008_390_949_585 * c7 + t5;
+    let t6 = 0.002_420_943_778_521_228_4 * c7 + t5;
     let t7 = 0.000_395_108_718_315_752 * c7;
-    let t8 = -t7 - 0.012_899_064_612_428_356 * s7;
-    let t9 = 0.001_672_482_661_783_778 * c7;
-    let t10 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t10 - t9;
-    let t11 = 0.015_320_008_390_949_585 * s7;
-    let t12 = t11 - t7;
-    let t13 = 0.012_899_064_612_428_356 * c7;
-    let t14 = t13 - t5;
-    let t15 = 0.001_672_482_661_783_778 * s7;
-    let t16 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t15 - t16;
-    let t17 = c7 * t6;
-    let t18 = s7 * t8;
-    let ir7_11 = t17 - t18;
-    let t19 = s7 * t6;
-    let t20 = c7 * t8;
-    let ir7_13 = t19 + t20;
-    let dir7_23_dq7 = t9 - t10;
-    let ir7_23 = t15 + t16;
-    let t21 = c7 * t12;
-    let t22 = -s7 * t14;
-    let t23 = s7 * t12;
-    let t24 = c7 * t14;
-    let ir7_33 = t23 + t24;
-    let t25 = -0.088 * hr7z;
-    let t26 = 0.176 * hr7x;
+    let t8 = 0.001_672_482_661_783_778 * c7;
+    let t9 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t9 - t8;
+    let t10 = 0.002_420_943_778_521_228_4 * s7;
+    let t11 = t10 - t7;
+    let t12 = 0.001_672_482_661_783_778 * s7;
+    let t13 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t12 - t13;
+    let t14 = c7 * t6;
+    let t15 = s7 * t7;
+    let ir7_11 = t14 + t15;
+    let t16 = s7 * t6;
+    let t17 = c7 * t7;
+    let ir7_13 = t16 - t17;
+    let dir7_23_dq7 = t8 - t9;
+    let ir7_23 = t12 + t13;
+    let t18 = c7 * t11;
+    let t19 = s7 * t5;
+    let t20 = s7 * t11;
+    let t21 = c7 * t5;
+    let ir7_33 = t20 - t21;
+    let t22 = -0.088 * hr7z;
+    let t23 = 0.176 * hr7x;
+    let ic6_22 = t23 + 0.004_909_651_967_360_946;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_11 = ir7_11 - 0.000_884_123_530_507_821_4;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-    let t27 = dir7_23_dq7 + 0.005_511_034_382_675_315;
-    let ic6_22 = t26 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t22 - 0.000_103_758_917_218_684_92;
+    let t24 = dir7_23_dq7 + 0.005_511_034_382_675_315;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t28 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-    let t29 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t26 + 0.017_490_442_598_238_946;
-    let t30 = c6 * hc6x;
-    let t31 = 0.068_832_705_569 * s6;
-    let hr6x = t30 + t31;
-    let t32 = s6 * hc6x;
-    let t33 = 0.068_832_705_569 * c6;
-    let hr6z = t32 - t33;
-    let t34 = c6 * ic6_11 - s6 * t27;
-    let t35 = c6 * ic6_12 - s6 * ic6_22;
+    let t25 = t18 + t19 + t22 - 0.000_103_758_917_218_684_92;
+    let t26 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t23 + 0.030_389_507_210_667_32;
+    let t27 = c6 * hc6x;
+    let t28 = 0.068_832_705_569 * s6;
+    let hr6x = t27 + t28;
+    let t29 = s6 * hc6x;
+    let t30 = 0.068_832_705_569 * c6;
+    let hr6z = t29 - t30;
+    let t31 = c6 * ic6_11 - s6 * t24;
+    let t32 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t36 = s6 * ic6_11;
-    let t37 = c6 * t27;
+    let t33 = s6 * ic6_11;
+    let t34 = c6 * t24;
+    let t35 = t33 + t34;
+    let t36 = s6 * ic6_12;
+    let t37 = c6 * ic6_22;
     let t38 = t36 + t37;
-    let t39 = s6 * ic6_12;
-    let t40 = c6 * ic6_22;
-    let t41 = t39 + t40;
-    let t42 = s6 * ic6_13;
-    let t43 = c6 * ic6_23;
-    let m56 = t42 + t43;
-    let t44 = c6 * t34;
-    let t45 = s6 * t35;
-    let ir6_11 = t44 - t45;
-    let t46 = s6 * t34;
+    let t39 = s6 * ic6_13;
+    let t40 = c6 * ic6_23;
+    let m56 = t39 + t40;
+    let t41 = c6 * t31;
+    let t42 = s6 * t32;
+    let ir6_11 = t41 - t42;
+    let t43 = s6 * t31;
+    let t44 = c6 * t32;
+    let ir6_13 = t43 + t44;
+    let dir6_23_dq6 = s6 * t26 - c6 * t25;
+    let t45 = s6 * t25;
+    let t46 = c6 * t26;
+    let ir6_23 = -t45 - t46;
     let t47 = c6 * t35;
-    let ir6_13 = t46 + t47;
-    let dir6_23_dq6 = s6 * t29 - c6 * t28;
-    let t48 = s6 * t28;
-    let t49 = c6 * t29;
-    let ir6_23 = -t48 - t49;
+    let t48 = -s6 * t38;
+    let t49 = s6 * t35;
     let t50 = c6 * t38;
-    let t51 = -s6 * t41;
-    let t52 = s6 * t38;
-    let t53 = c6 * t41;
-    let ir6_33 = t52 + t53;
-    let t54 = 0.768 * hr6z;
-    let t55 = -0.384 * hr6x;
-    let t56 = 0.384 * hc6z;
+    let ir6_33 = t49 + t50;
+    let t51 = 0.768 * hr6z;
+    let t52 = -0.384 * hr6x;
+    let ic5_22 = m66 + t51;
+    let t53 = 0.384 * hr7z;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t54 + 0.538_211_875_289_299_6;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + t51 + 0.024_230_847_133_882_127;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
-    let t57 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t54 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t56 - 0.017_167_841_384_061_87;
-    let t58 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
-    let t59 = t56 - m56 - 0.017_167_841_384_061_87;
-    let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t60 = c5 * hc5x;
-    let t61 = s5 * hc5y;
-    let hr5x = t60 - t61;
-    let t62 = s5 * hc5x;
-    let t63 = c5 * hc5y;
-    let hr5z = -t62 - t63;
-    let t64 = c5 * ic5_11;
-    let t65 = s5 * t57;
+    let ic5_13 = ir6_13 + t52 + 0.001_026_787_777_028_894_7;
+    let t54 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_23 = ir6_23 + t53 - 0.023_898_270_415_101_87;
+    let t55 = t47 + t48 + t52 + 0.001_026_787_777_028_894_7;
+    let t56 = t53 - m56 - 0.023_898_270_415_101_87;
+    let m55 = ir6_33 + 0.027_133_159_263_935_527;
+    let t57 = c5 * hc5x;
+    let t58 = s5 * hc5y;
+    let hr5x = t57 - t58;
+    let t59 = s5 * hc5x;
+    let t60 = c5 * hc5y;
+    let hr5z = -t59 - t60;
+    let t61 = c5 * ic5_11;
+    let t62 = s5 * t54;
+    let t63 = t61 - t62;
+    let t64 = c5 * ic5_12;
+    let t65 = s5 * ic5_22;
     let t66 = t64 - t65;
-    let t67 = c5 * ic5_12;
-    let t68 = s5 * ic5_22;
-    let t69 = t67 - t68;
-    let t70 = c5 * ic5_13;
-    let t71 = s5 * ic5_23;
-    let ir5_12 = t70 - t71;
-    let t72 = -s5 * ic5_11 - c5 * t57;
-    let t73 = -s5 * ic5_12 - c5 * ic5_22;
+    let t67 = c5 * ic5_13;
+    let t68 = s5 * ic5_23;
+    let ir5_12 = t67 - t68;
+    let t69 = -s5 * ic5_11 - c5 * t54;
+    let t70 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
+    let t71 = c5 * t63;
+    let t72 = -s5 * t66;
+    let ir5_11 = t71 + t72;
+    let t73 = -s5 * t63;
     let t74 = c5 * t66;
-    let t75 = -s5 * t69;
-    let ir5_11 = t74 + t75;
-    let t76 = -s5 * t66;
+    let ir5_13 = t73 - t74;
+    let t75 = c5 * t55;
+    let t76 = s5 * t56;
+    let ir5_23 = -s5 * t55 - c5 * t56;
     let t77 = c5 * t69;
-    let ir5_13 = t76 - t77;
-    let t78 = c5 * t58;
-    let t79 = s5 * t59;
-    let ir5_23 = -s5 * t58 - c5 * t59;
-    let t80 = c5 * t72;
-    let t81 = s5 * t73;
-    let t82 = s5 * t72;
-    let t83 = c5 * t73;
-    let ir5_33 = -t82 - t83;
-    let t84 = 0.0825 * hc5z;
-    let t85 = 0.0825 * hr5z;
-    let t86 = -0.165 * hr5x;
-    let hc4x = hr5x - 0.490_080_274_650_000_04;
-    let hc4y = hc5z + 0.374_644_408_005;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t84 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
-    let t87 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t86 + 0.057_092_661_968_201_33;
+    let t78 = s5 * t70;
+    let t79 = s5 * t69;
+    let t80 = c5 * t70;
+    let ir5_33 = -t79 - t80;
+    let t81 = 0.0825 * hr6z;
+    let t82 = 0.0825 * hr5z;
+    let t83 = -0.165 * hr5x;
+    let ic4_22 = m55 + t83;
+    let hc4x = hr5x - 0.490_080_274_650_000_15;
+    let hc4y = hr6z + 1.720_683_553_603;
+    let ic4_11 = ir5_11 + 0.540_829_284_939_183_1;
+    let ic4_12 = ir5_12 + t81 + 0.138_764_072_685_460_9;
+    let ic4_13 = ir5_13 + t82 + 0.003_905_355_026_276_100_3;
+    let t84 = t75 - t76 + t81 + 0.138_764_072_685_460_9;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t88 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
-    let t89 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t86 + 0.102_279_380_596_289_6;
-    let t90 = c4 * hc4x;
-    let t91 = s4 * hc4y;
-    let hr4x = t90 - t91;
-    let t92 = s4 * hc4x;
-    let t93 = c4 * hc4y;
-    let hr4z = t92 + t93;
-    let t94 = c4 * ic4_11 - s4 * t87;
-    let t95 = c4 * ic4_12 - s4 * ic4_22;
+    let t85 = t77 - t78 + t82 + 0.003_905_355_026_276_100_3;
+    let t86 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t83 + 0.632_524_057_252_814_1;
+    let t87 = c4 * hc4x;
+    let t88 = s4 * hc4y;
+    let hr4x = t87 - t88;
+    let t89 = s4 * hc4x;
+    let t90 = c4 * hc4y;
+    let hr4z = t89 + t90;
+    let t91 = c4 * ic4_11 - s4 * t84;
+    let t92 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t96 = s4 * ic4_11;
-    let t97 = c4 * t87;
+    let t93 = s4 * ic4_11;
+    let t94 = c4 * t84;
+    let t95 = t93 + t94;
+    let t96 = s4 * ic4_12;
+    let t97 = c4 * ic4_22;
     let t98 = t96 + t97;
-    let t99 = s4 * ic4_12;
-    let t100 = c4 * ic4_22;
-    let t101 = t99 + t100;
-    let t102 = s4 * ic4_13;
-    let t103 = c4 * ic4_23;
-    let m34 = t102 + t103;
-    let t104 = c4 * t94;
-    let t105 = s4 * t95;
-    let ir4_11 = t104 - t105;
-    let t106 = s4 * t94;
+    let t99 = s4 * ic4_13;
+    let t100 = c4 * ic4_23;
+    let m34 = t99 + t100;
+    let t101 = c4 * t91;
+    let t102 = s4 * t92;
+    let ir4_11 = t101 - t102;
+    let t103 = s4 * t91;
+    let t104 = c4 * t92;
+    let ir4_13 = t103 + t104;
+    let dir4_23_dq4 = s4 * t86 - c4 * t85;
+    let t105 = s4 * t85;
+    let t106 = c4 * t86;
+    let ir4_23 = -t105 - t106;
     let t107 = c4 * t95;
-    let ir4_13 = t106 + t107;
-    let dir4_23_dq4 = s4 * t89 - c4 * t88;
-    let t108 = s4 * t88;
-    let t109 = c4 * t89;
-    let ir4_23 = -t108 - t109;
+    let t108 = -s4 * t98;
+    let t109 = s4 * t95;
     let t110 = c4 * t98;
-    let t111 = -s4 * t101;
-    let t112 = s4 * t98;
-    let t113 = c4 * t101;
-    let ir4_33 = t112 + t113;
-    let t114 = 0.632 * hr4z;
-    let t115 = 0.0825 * hc4z;
-    let t116 = -0.316 * hr4x;
-    let t117 = -0.0825 * hr4z;
-    let t118 = 0.165 * hr4x;
-    let t119 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t114 + 0.963_747_264_978_615;
-    let ic3_12 = t115 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t116 + t117 - 0.221_681_563_426_114_28;
-    let t120 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t114 + t118 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t119 - 0.044_423_673_011_567_58;
-    let t121 = t110 + t111 + t116 + t117 - 0.221_681_563_426_114_28;
-    let t122 = t119 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t118 + 0.067_362_544_180_020_13;
-    let t123 = c3 * ic3_11 - s3 * t120;
-    let t124 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_33 = t109 + t110;
+    let t111 = 0.632 * hr4z;
+    let t112 = -0.316 * hr4x;
+    let t113 = -0.0825 * hr4z;
+    let t114 = 0.165 * hr4x;
+    let ic3_22 = m44 + t111 + t114;
+    let t115 = 0.316 * hr5z;
+    let ic3_11 = ir4_11 + t111 + 0.011_595_864_095_165_96;
+    let ic3_12 = t82 - n4at3x - 0.000_121_912_420_950_751_75;
+    let ic3_13 = ir4_13 + t112 + t113 - 0.221_681_563_426_114_23;
+    let t116 = t82 + dir4_23_dq4 - 0.000_121_912_420_950_751_75;
+    let ic3_23 = ir4_23 + t115 - 0.013_297_019_103_287_589;
+    let t117 = t107 + t108 + t112 + t113 - 0.221_681_563_426_114_23;
+    let t118 = t115 - m34 - 0.013_297_019_103_287_589;
+    let m33 = ir4_33 + t114 + 0.124_455_206_148_221_39;
+    let t119 = c3 * ic3_11 - s3 * t116;
+    let t120 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
-    let t125 = s3 * ic3_11;
-    let t126 = c3 * t120;
-    let t127 = s3 * ic3_12;
-    let t128 = c3 * ic3_22;
-    let t129 = c3 * t123;
-    let t130 = -s3 * t124;
-    let ir3_11 = t129 + t130;
-    let t131 = s3 * t123;
-    let t132 = c3 * t124;
-    let ir3_13 = t131 + t132;
-    let dir3_23_dq3 = s3 * t122 - c3 * t121;
-    let t133 = s3 * t121;
-    let t134 = c3 * t122;
-    let ir3_23 = -t133 - t134;
-    let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
+    let t121 = s3 * ic3_11;
+    let t122 = c3 * t116;
+    let t123 = s3 * ic3_12;
+    let t124 = c3 * ic3_22;
+    let t125 = c3 * t119;
+    let t126 = -s3 * t120;
+    let ir3_11 = t125 + t126;
+    let t127 = s3 * t119;
+    let t128 = c3 * t120;
+    let ir3_13 = t127 + t128;
+    let dir3_23_dq3 = s3 * t118 - c3 * t117;
+    let t129 = s3 * t117;
+    let t130 = c3 * t118;
+    let ir3_23 = -t129 - t130;
+    let ic2_11 = ir3_11 + 0.989_623_289_763_476_8;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t135 = dir3_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
+    let t131 = dir3_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let f4at3x = -t92 - t93;
-    let t136 = 0.316 * f4at3x;
-    let t137 = -0.0825 * hr4x;
-    let n4at3y = t136 + t137 - m44;
-    let t138 = c3 * n4at3x;
-    let n4at2x = t138 - s3 * n4at3y;
-    let f5at4z = t61 - t60;
-    let t139 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t139;
+    let t132 = s2 * m33;
+    let f4at3x = -t89 - t90;
+    let t133 = 0.316 * f4at3x;
+    let t134 = -0.0825 * hr4x;
+    let n4at3y = t133 + t134 - m44;
+    let t135 = c3 * n4at3x;
+    let n4at2x = t135 - s3 * n4at3y;
+    let f5at4z = t58 - t57;
+    let t136 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t136;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let dm35_dq4 = c4 * ir5_12 - s4 * n5at4y;
-    let t140 = s4 * ir5_12;
-    let t141 = c4 * n5at4y;
-    let t142 = 0.316 * f5at4z;
-    let t143 = 0.316 * f5at3x;
-    let t144 = -0.0825 * f5at3z;
-    let n5at3x = dm35_dq4 + t142;
-    let n5at3y = t143 + t144 - m45;
-    let m35 = t140 + t141 - t139;
+    let t137 = s4 * ir5_12;
+    let t138 = c4 * n5at4y;
+    let t139 = 0.316 * f5at4z;
+    let t140 = 0.316 * f5at3x;
+    let t141 = -0.0825 * f5at3z;
+    let n5at3x = dm35_dq4 + t139;
+    let n5at3y = t140 + t141 - m45;
+    let m35 = t137 + t138 - t136;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let f6at5x = t33 - t32;
-    let t145 = 0.384 * f6at5x;
-    let n6at5y = t145 - m66;
+    let f6at5x = t30 - t29;
+    let t142 = 0.384 * f6at5x;
+    let n6at5y = t142 - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t146 = c5 * n6at5x;
-    let t147 = s5 * n6at5y;
-    let n6at4x = t146 - t147;
-    let t148 = s5 * n6at5x;
-    let dn6at4x_dq5 = -t148 - c5 * n6at5y;
-    let t149 = 0.0825 * f6at3y;
-    let t150 = 0.0825 * hr6x;
-    let n6at4y = m56 - t149;
-    let m46 = dn6at4x_dq5 - t150;
+    let t143 = c5 * n6at5x;
+    let t144 = s5 * n6at5y;
+    let n6at4x = t143 - t144;
+    let t145 = s5 * n6at5x;
+    let dn6at4x_dq5 = -t145 - c5 * n6at5y;
+    let t146 = 0.0825 * f6at3y;
+    let t147 = 0.0825 * hr6x;
+    let n6at4y = m56 - t146;
+    let m46 = dn6at4x_dq5 - t147;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t151 = s4 * f6at4x;
-    let t152 = c4 * hr6x;
-    let f6at3z = t151 + t152;
+    let t148 = s4 * f6at4x;
+    let t149 = c4 * hr6x;
+    let f6at3z = t148 + t149;
     let dm36_dq4 = c4 * n6at4x - s4 * n6at4y;
-    let t153 = s4 * n6at4x;
-    let t154 = c4 * n6at4y;
-    let t155 = -0.316 * f6at3y;
-    let t156 = 0.316 * f6at3x;
-    let t157 = -0.0825 * f6at3z;
-    let n6at3x = dm36_dq4 + t155;
-    let n6at3y = t156 + t157 - m46;
-    let m36 = t149 + t153 + t154;
+    let t150 = s4 * n6at4x;
+    let t151 = c4 * n6at4y;
+    let t152 = -0.316 * f6at3y;
+    let t153 = 0.316 * f6at3x;
+    let t154 = -0.0825 * f6at3z;
+    let n6at3x = dm36_dq4 + t152;
+    let n6at3y = t153 + t154 - m46;
+    let m36 = t146 + t150 + t151;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
     let f7at6x = t4 - t3;
-    let t158 = -0.088 * hr7x;
-    let n7at6y = t158 - 0.004_909_651_967_360_946;
+    let t155 = -0.088 * hr7x;
+    let n7at6y = t155 - 0.004_909_651_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t159 = c6 * n7at6x;
-    let dm57_dq6 = t159 - s6 * n7at6y;
-    let t160 = s6 * n7at6x;
-    let t161 = c6 * n7at6y;
-    let m57 = t160 + t161;
-    let t162 = 0.384 * hr7x;
-    let t163 = 0.384 * f7at5x;
-    let n7at5x = dm57_dq6 + t162;
-    let n7at5y = t163 - m67;
-    let t164 = c5 * f7at5x;
-    let t165 = s5 * hr7x;
-    let f7at4x = t164 + t165;
+    let t156 = c6 * n7at6x;
+    let dm57_dq6 = t156 - s6 * n7at6y;
+    let t157 = s6 * n7at6x;
+    let t158 = c6 * n7at6y;
+    let m57 = t157 + t158;
+    let t159 = 0.384 * hr7x;
+    let t160 = 0.384 * f7at5x;
+    let n7at5x = dm57_dq6 + t159;
+    let n7at5y = t160 - m67;
+    let t161 = c5 * f7at5x;
+    let t162 = s5 * hr7x;
+    let f7at4x = t161 + t162;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t166 = c5 * n7at5x;
-    let t167 = s5 * n7at5y;
-    let n7at4x = t166 - t167;
+    let t163 = c5 * n7at5x;
+    let t164 = s5 * n7at5y;
+    let n7at4x = t163 - t164;
     let dn7at4x_dq5 = -s5 * n7at5x - c5 * n7at5y;
-    let t168 = 0.0825 * f7at4z;
-    let t169 = 0.0825 * f7at5z;
-    let n7at4y = m57 + t168;
-    let m47 = dn7at4x_dq5 - t169;
+    let t165 = 0.0825 * f7at4z;
+    let t166 = 0.0825 * f7at5z;
+    let n7at4y = m57 + t165;
+    let m47 = dn7at4x_dq5 - t166;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t170 = s4 * f7at4x;
-    let t171 = c4 * f7at5z;
-    let f7at3z = t170 + t171;
+    let t167 = s4 * f7at4x;
+    let t168 = c4 * f7at5z;
+    let f7at3z = t167 + t168;
     let dm37_dq4 = c4 * n7at4x - s4 * n7at4y;
-    let t172 = s4 * n7at4x;
-    let t173 = c4 * n7at4y;
-    let t174 = 0.316 * f7at4z;
-    let t175 = 0.316 * f7at3x;
-    let t176 = -0.0825 * f7at3z;
-    let n7at3x = dm37_dq4 + t174;
-    let n7at3y = t175 + t176 - m47;
-    let m37 = t172 + t173 - t168;
+    let t169 = s4 * n7at4x;
+    let t170 = c4 * n7at4y;
+    let t171 = 0.316 * f7at4z;
+    let t172 = 0.316 * f7at3x;
+    let t173 = -0.0825 * f7at3z;
+    let n7at3x = dm37_dq4 + t171;
+    let n7at3y = t172 + t173 - m47;
+    let m37 = t169 + t170 - t165;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t135) + s2 * (s2 * t135 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
-    let dm13_dq2 = -c2 * n3at2x - s2 * m33;
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t131) + s2 * (s2 * t131 - c2 * ic2_11))
+        - (c2 * (t132 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * m33));
+    let dm13_dq2 = -t132 - c2 * n3at2x;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t177 = -t125 - t126;
-    let t178 = -t127 - t128;
+    let t174 = -t121 - t122;
+    let t175 = -t123 - t124;
     let dn3at2x_dq3 = -s3 * ic3_13 - c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t177 - t131 - (t132 + s3 * t178);
-    let dir3_13_dq3 = t129 + s3 * t177 + t130 + c3 * t178;
-    let dir3_33_dq3 = t131 + c3 * (t125 + t126) + t132 - s3 * (t127 + t128);
-    let t179 = s2 * dn3at2x_dq3;
+    let dir3_11_dq3 = c3 * t174 - t127 - (t128 + s3 * t175);
+    let dir3_13_dq3 = t125 + s3 * t174 + t126 + c3 * t175;
+    let dir3_33_dq3 = t127 + c3 * (t121 + t122) + t128 - s3 * (t123 + t124);
+    let t176 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t133 + t134)) - c2 * t179;
-    let t180 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t180 - c3 * n4at3y;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t129 + t130)) - c2 * t176;
+    let t177 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t177 - c3 * n4at3y;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
@@ -1611,625 +1596,625 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t181 = -t96 - t97;
-    let t182 = -t99 - t100;
-    let dn4at3x_dq4 = -t102 - t103;
-    let dir4_11_dq4 = c4 * t181 - t106 - (t107 + s4 * t182);
-    let dir4_13_dq4 = t104 + s4 * t181 + c4 * t182 - t105;
-    let t183 = t108 + t109;
-    let dir4_33_dq4 = t106 + t110 + t107 + t111;
-    let t184 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t184;
-    let dic3_13_dq4 = t137 + dir4_13_dq4 - t136;
-    let t185 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t184 + t185;
-    let t186 = t137 + t104 - t112 - (t105 + t113) - t136;
-    let dm33_dq4 = dir4_33_dq4 + t185;
-    let t187 = c3 * dic3_11_dq4 - s3 * t183;
-    let t188 = c3 * dn4at3x_dq4;
-    let t189 = -t188 - s3 * dic3_22_dq4;
+    let t178 = -t93 - t94;
+    let t179 = -t96 - t97;
+    let dn4at3x_dq4 = -t99 - t100;
+    let dir4_11_dq4 = c4 * t178 - t103 - (t104 + s4 * t179);
+    let dir4_13_dq4 = t101 + s4 * t178 + c4 * t179 - t102;
+    let t180 = t105 + t106;
+    let dir4_33_dq4 = t103 + t107 + t104 + t108;
+    let t181 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t181;
+    let dic3_13_dq4 = t134 + dir4_13_dq4 - t133;
+    let t182 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t181 + t182;
+    let t183 = t134 + t101 - t109 - (t102 + t110) - t133;
+    let dm33_dq4 = dir4_33_dq4 + t182;
+    let t184 = c3 * dic3_11_dq4 - s3 * t180;
+    let t185 = c3 * dn4at3x_dq4;
+    let t186 = -t185 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t190 = s3 * dn4at3x_dq4;
+    let t187 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t187 - s3 * t189;
-    let dir3_13_dq4 = s3 * t187 + c3 * t189;
-    let ddir3_23_dq3_dq4 = t180 - c3 * t186;
-    let dir3_23_dq4 = t138 - s3 * t186;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t183)
-        + c3 * (c3 * dic3_22_dq4 - t190);
-    let t191 = s2 * dn3at2x_dq4;
-    let t192 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t184 - s3 * t186;
+    let dir3_13_dq4 = s3 * t184 + c3 * t186;
+    let ddir3_23_dq3_dq4 = t177 - c3 * t183;
+    let dir3_23_dq4 = t135 - s3 * t183;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t180)
+        + c3 * (c3 * dic3_22_dq4 - t187);
+    let t188 = s2 * dn3at2x_dq4;
+    let t189 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t191 - t192);
-    let dm13_dq4 = t192 - t191;
-    let df4at3x_dq4 = t91 - t90;
+        - c2 * (t188 - t189);
+    let dm13_dq4 = t189 - t188;
+    let df4at3x_dq4 = t88 - t87;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t188 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t190 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t185 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t187 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t140 - t141;
+    let dn5at3x_dq4 = -t137 - t138;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
     let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
     let dm15_dq4 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t151 - t152;
-    let dn6at3x_dq4 = -t153 - t154;
+    let df6at3x_dq4 = -t148 - t149;
+    let dn6at3x_dq4 = -t150 - t151;
     let dn6at3y_dq4 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
     let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
     let dm16_dq4 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t170 - t171;
-    let dn7at3x_dq4 = -t172 - t173;
+    let df7at3x_dq4 = -t167 - t168;
+    let dn7at3x_dq4 = -t169 - t170;
     let dn7at3y_dq4 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t193 = t65 - t64;
-    let t194 = t68 - t67;
-    let dm45_dq5 = t71 - t70;
-    let dir5_11_dq5 = t76 + t80 - (t77 + t81);
-    let dir5_13_dq5 = -(t74 + t82) - (t75 + t83);
-    let dir5_23_dq5 = t79 - t78;
-    let dir5_33_dq5 = -(t80 + s5 * t193) - (c5 * t194 - t81);
-    let dic4_13_dq5 = t139 + dir5_13_dq5;
+    let t190 = t62 - t61;
+    let t191 = t65 - t64;
+    let dm45_dq5 = t68 - t67;
+    let dir5_11_dq5 = t73 + t77 - (t74 + t78);
+    let dir5_13_dq5 = -(t71 + t79) - (t72 + t80);
+    let dir5_23_dq5 = t76 - t75;
+    let dir5_33_dq5 = -(t77 + s5 * t190) - (c5 * t191 - t78);
+    let dic4_13_dq5 = t136 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t195 = t139 + c5 * t193 - t82 - (t83 + s5 * t194);
+    let t192 = t136 + c5 * t190 - t79 - (t80 + s5 * t191);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t196 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t197 = c4 * m45;
-    let t198 = t197 - s4 * dic4_22_dq5;
+    let t193 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t194 = c4 * m45;
+    let t195 = t194 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t199 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t200 = s4 * m45;
-    let t201 = t200 + c4 * dic4_22_dq5;
+    let t196 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t197 = s4 * m45;
+    let t198 = t197 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t196 - s4 * t198;
-    let dir4_13_dq5 = s4 * t196 + c4 * t198;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t195;
-    let dir4_23_dq5 = -s4 * t195 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t199 + c4 * t201;
-    let t202 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t202;
-    let dic3_12_dq5 = t139 - dn4at3x_dq5;
-    let dic3_13_dq5 = t144 + dir4_13_dq5 - t143;
-    let t203 = t139 + ddir4_23_dq4_dq5;
-    let t204 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t202 + t204;
-    let dic3_23_dq5 = t142 + dir4_23_dq5;
-    let t205 = t144 + c4 * t199 - s4 * t201 - t143;
-    let t206 = t142 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t204;
-    let t207 = c3 * dic3_11_dq5 - s3 * t203;
-    let t208 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t193 - s4 * t195;
+    let dir4_13_dq5 = s4 * t193 + c4 * t195;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t192;
+    let dir4_23_dq5 = -s4 * t192 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t196 + c4 * t198;
+    let t199 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t199;
+    let dic3_12_dq5 = t136 - dn4at3x_dq5;
+    let dic3_13_dq5 = t141 + dir4_13_dq5 - t140;
+    let t200 = t136 + ddir4_23_dq4_dq5;
+    let t201 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t199 + t201;
+    let dic3_23_dq5 = t139 + dir4_23_dq5;
+    let t202 = t141 + c4 * t196 - s4 * t198 - t140;
+    let t203 = t139 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t201;
+    let t204 = c3 * dic3_11_dq5 - s3 * t200;
+    let t205 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t207 - s3 * t208;
-    let dir3_13_dq5 = s3 * t207 + c3 * t208;
-    let ddir3_23_dq3_dq5 = s3 * t206 - c3 * t205;
-    let dir3_23_dq5 = -s3 * t205 - c3 * t206;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t203)
+    let dir3_11_dq5 = c3 * t204 - s3 * t205;
+    let dir3_13_dq5 = s3 * t204 + c3 * t205;
+    let ddir3_23_dq3_dq5 = s3 * t203 - c3 * t202;
+    let dir3_23_dq5 = -s3 * t202 - c3 * t203;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t200)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t209 = s2 * dn3at2x_dq5;
-    let t210 = c2 * dm33_dq5;
+    let t206 = s2 * dn3at2x_dq5;
+    let t207 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t209 - t210);
-    let dm13_dq5 = t210 - t209;
+        - c2 * (t206 - t207);
+    let dm13_dq5 = t207 - t206;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t62 + t63;
+    let df5at4z_dq5 = t59 + t60;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t197 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t194 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t200 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t197 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-    let ddn6at4x_dq5_dq5 = t147 - t146;
+    let ddn6at4x_dq5_dq5 = t144 - t143;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t211 = -0.316 * f6at4x;
-    let t212 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t211;
-    let dn6at3y_dq5 = t212 - ddn6at4x_dq5_dq5;
+    let t208 = -0.316 * f6at4x;
+    let t209 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t208;
+    let dn6at3y_dq5 = t209 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t164 - t165;
-    let ddn7at4x_dq5_dq5 = t167 - t166;
+    let df7at4z_dq5 = -t161 - t162;
+    let ddn7at4x_dq5_dq5 = t164 - t163;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t213 = 0.316 * df7at4z_dq5;
-    let t214 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t213;
-    let dn7at3y_dq5 = t214 - ddn7at4x_dq5_dq5;
+    let t210 = 0.316 * df7at4z_dq5;
+    let t211 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t210;
+    let dn7at3y_dq5 = t211 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t215 = -t36 - t37;
-    let t216 = -t39 - t40;
-    let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t215 - t46 - (t47 + s6 * t216);
-    let dir6_13_dq6 = t44 + s6 * t215 + c6 * t216 - t45;
-    let t217 = t48 + t49;
-    let dir6_33_dq6 = t46 + t50 + t47 + t51;
+    let t212 = -t33 - t34;
+    let t213 = -t36 - t37;
+    let dn6at5x_dq6 = -t39 - t40;
+    let dir6_11_dq6 = c6 * t212 - t43 - (t44 + s6 * t213);
+    let dir6_13_dq6 = t41 + s6 * t212 + c6 * t213 - t42;
+    let t214 = t45 + t46;
+    let dir6_33_dq6 = t43 + t47 + t44 + t48;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t145;
-    let t218 = t44 - t52 - (t45 + t53) - t145;
-    let t219 = c5 * dic5_11_dq6 - s5 * t217;
-    let t220 = c5 * dn6at5x_dq6;
-    let t221 = -t220 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t142;
+    let t215 = t41 - t49 - (t42 + t50) - t142;
+    let t216 = c5 * dic5_11_dq6 - s5 * t214;
+    let t217 = c5 * dn6at5x_dq6;
+    let t218 = -t217 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t222 = -s5 * dic5_11_dq6 - c5 * t217;
-    let t223 = s5 * dn6at5x_dq6;
-    let t224 = t223 - c5 * dic5_22_dq6;
+    let t219 = -s5 * dic5_11_dq6 - c5 * t214;
+    let t220 = s5 * dn6at5x_dq6;
+    let t221 = t220 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t219 - s5 * t221;
-    let dir5_13_dq6 = -s5 * t219 - c5 * t221;
-    let dir5_23_dq6 = t146 - s5 * t218;
-    let dir5_33_dq6 = -s5 * t222 - c5 * t224;
-    let dic4_12_dq6 = t150 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t149;
-    let t225 = t150 + t148 + c5 * t218;
-    let t226 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t226;
-    let t227 = c5 * t222 - s5 * t224 - t149;
-    let dm44_dq6 = dir5_33_dq6 + t226;
-    let t228 = c4 * dir5_11_dq6 - s4 * t225;
-    let t229 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t216 - s5 * t218;
+    let dir5_13_dq6 = -s5 * t216 - c5 * t218;
+    let dir5_23_dq6 = t143 - s5 * t215;
+    let dir5_33_dq6 = -s5 * t219 - c5 * t221;
+    let dic4_12_dq6 = t147 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t146;
+    let t222 = t147 + t145 + c5 * t215;
+    let t223 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t223;
+    let t224 = c5 * t219 - s5 * t221 - t146;
+    let dm44_dq6 = dir5_33_dq6 + t223;
+    let t225 = c4 * dir5_11_dq6 - s4 * t222;
+    let t226 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t230 = s4 * dir5_11_dq6 + c4 * t225;
-    let t231 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t227 = s4 * dir5_11_dq6 + c4 * t222;
+    let t228 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t228 - s4 * t229;
-    let dir4_13_dq6 = s4 * t228 + c4 * t229;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t227;
-    let dir4_23_dq6 = -s4 * t227 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t230 + c4 * t231;
-    let t232 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t232;
-    let dic3_12_dq6 = -t149 - dn4at3x_dq6;
-    let dic3_13_dq6 = t157 + dir4_13_dq6 - t156;
-    let t233 = ddir4_23_dq4_dq6 - t149;
-    let t234 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t232 + t234;
-    let dic3_23_dq6 = t155 + dir4_23_dq6;
-    let t235 = t157 + c4 * t230 - s4 * t231 - t156;
-    let t236 = t155 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t234;
-    let t237 = c3 * dic3_11_dq6 - s3 * t233;
-    let t238 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t225 - s4 * t226;
+    let dir4_13_dq6 = s4 * t225 + c4 * t226;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t224;
+    let dir4_23_dq6 = -s4 * t224 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t227 + c4 * t228;
+    let t229 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t229;
+    let dic3_12_dq6 = -t146 - dn4at3x_dq6;
+    let dic3_13_dq6 = t154 + dir4_13_dq6 - t153;
+    let t230 = ddir4_23_dq4_dq6 - t146;
+    let t231 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t229 + t231;
+    let dic3_23_dq6 = t152 + dir4_23_dq6;
+    let t232 = t154 + c4 * t227 - s4 * t228 - t153;
+    let t233 = t152 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t231;
+    let t234 = c3 * dic3_11_dq6 - s3 * t230;
+    let t235 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t237 - s3 * t238;
-    let dir3_13_dq6 = s3 * t237 + c3 * t238;
-    let ddir3_23_dq3_dq6 = s3 * t236 - c3 * t235;
-    let dir3_23_dq6 = -s3 * t235 - c3 * t236;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t233)
+    let dir3_11_dq6 = c3 * t234 - s3 * t235;
+    let dir3_13_dq6 = s3 * t234 + c3 * t235;
+    let ddir3_23_dq3_dq6 = s3 * t233 - c3 * t232;
+    let dir3_23_dq6 = -s3 * t232 - c3 * t233;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t230)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t239 = s2 * dn3at2x_dq6;
-    let t240 = c2 * dm33_dq6;
+    let t236 = s2 * dn3at2x_dq6;
+    let t237 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t239 - t240);
-    let dm13_dq6 = t240 - t239;
+        - c2 * (t236 - t237);
+    let dm13_dq6 = t237 - t236;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t211 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t212 - dm45_dq6;
+    let dn5at3x_dq6 = t208 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t209 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t30 - t31;
+    let df6at5x_dq6 = -t27 - t28;
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t220 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t223 - c5 * dn6at5y_dq6;
-    let t241 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t241;
+    let dn6at4x_dq6 = t217 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t220 - c5 * dn6at5y_dq6;
+    let t238 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t238;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t241 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t238 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t160 - t161;
+    let dn7at5x_dq6 = -t157 - t158;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t242 = c5 * f7at5z;
+    let t239 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t243 = 0.0825 * df7at4z_dq6;
-    let t244 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t243;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t244;
-    let df7at3x_dq6 = -c4 * t242 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t242;
+    let t240 = 0.0825 * df7at4z_dq6;
+    let t241 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t240;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t241;
+    let df7at3x_dq6 = -c4 * t239 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t239;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t245 = 0.316 * df7at4z_dq6;
-    let t246 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t245;
-    let dn7at3y_dq6 = t246 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t243;
+    let t242 = 0.316 * df7at4z_dq6;
+    let t243 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t242;
+    let dn7at3y_dq6 = t243 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t240;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t247 = t7 - t11;
-    let t248 = t5 - t13;
-    let dir7_11_dq7 = c7 * t247 - t19 - (t20 + s7 * t248);
-    let dir7_13_dq7 = t17 + s7 * t247 + c7 * t248 - t18;
-    let dir7_33_dq7 = t19 + t21 + t20 + t22;
-    let dic6_13_dq7 = t158 + dir7_13_dq7;
+    let t244 = t7 - t10;
+    let t245 = t17 - t19;
+    let dir7_11_dq7 = c7 * t244 - t16 + t245;
+    let dir7_13_dq7 = t14 + s7 * t244 + (t15 + t21);
+    let dir7_33_dq7 = t16 + t18 - t245;
+    let dic6_13_dq7 = t155 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t249 = t158 + t17 - t23 - (t18 + t24);
+    let t246 = t155 + t14 - t20 + t15 + t21;
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t250 = c6 * dir7_11_dq7 - s6 * m67;
-    let t251 = c6 * ir7_23;
-    let t252 = -t251 - s6 * dic6_22_dq7;
+    let t247 = c6 * dir7_11_dq7 - s6 * m67;
+    let t248 = c6 * ir7_23;
+    let t249 = -t248 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t253 = s6 * dir7_11_dq7 + c6 * m67;
-    let t254 = s6 * ir7_23;
-    let t255 = c6 * dic6_22_dq7 - t254;
+    let t250 = s6 * dir7_11_dq7 + c6 * m67;
+    let t251 = s6 * ir7_23;
+    let t252 = c6 * dic6_22_dq7 - t251;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t250 - s6 * t252;
-    let dir6_13_dq7 = s6 * t250 + c6 * t252;
-    let ddir6_23_dq6_dq7 = -t160 - c6 * t249;
-    let dir6_23_dq7 = t159 - s6 * t249;
-    let dir6_33_dq7 = s6 * t253 + c6 * t255;
-    let t256 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t256;
-    let dic5_13_dq7 = dir6_13_dq7 - t163;
-    let dic5_22_dq7 = dm66_dq7 + t256;
-    let dic5_23_dq7 = t162 + dir6_23_dq7;
-    let t257 = c6 * t253 - s6 * t255 - t163;
-    let t258 = t162 - dm56_dq7;
-    let t259 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t260 = c5 * dn6at5x_dq7;
-    let t261 = -t260 - s5 * dic5_22_dq7;
+    let dir6_11_dq7 = c6 * t247 - s6 * t249;
+    let dir6_13_dq7 = s6 * t247 + c6 * t249;
+    let ddir6_23_dq6_dq7 = -t157 - c6 * t246;
+    let dir6_23_dq7 = t156 - s6 * t246;
+    let dir6_33_dq7 = s6 * t250 + c6 * t252;
+    let t253 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t253;
+    let dic5_13_dq7 = dir6_13_dq7 - t160;
+    let dic5_22_dq7 = dm66_dq7 + t253;
+    let dic5_23_dq7 = t159 + dir6_23_dq7;
+    let t254 = c6 * t250 - s6 * t252 - t160;
+    let t255 = t159 - dm56_dq7;
+    let t256 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t257 = c5 * dn6at5x_dq7;
+    let t258 = -t257 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t262 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t263 = s5 * dn6at5x_dq7;
-    let t264 = t263 - c5 * dic5_22_dq7;
+    let t259 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t260 = s5 * dn6at5x_dq7;
+    let t261 = t260 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t259 - s5 * t261;
-    let dir5_13_dq7 = -s5 * t259 - c5 * t261;
-    let dir5_23_dq7 = -s5 * t257 - c5 * t258;
-    let dir5_33_dq7 = -s5 * t262 - c5 * t264;
-    let dic4_12_dq7 = t169 + dir5_12_dq7;
-    let dic4_13_dq7 = t168 + dir5_13_dq7;
-    let t265 = t169 + c5 * t257 - s5 * t258;
-    let t266 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t266;
-    let t267 = t168 + c5 * t262 - s5 * t264;
-    let dm44_dq7 = dir5_33_dq7 + t266;
-    let t268 = c4 * dir5_11_dq7 - s4 * t265;
-    let t269 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t256 - s5 * t258;
+    let dir5_13_dq7 = -s5 * t256 - c5 * t258;
+    let dir5_23_dq7 = -s5 * t254 - c5 * t255;
+    let dir5_33_dq7 = -s5 * t259 - c5 * t261;
+    let dic4_12_dq7 = t166 + dir5_12_dq7;
+    let dic4_13_dq7 = t165 + dir5_13_dq7;
+    let t262 = t166 + c5 * t254 - s5 * t255;
+    let t263 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t263;
+    let t264 = t165 + c5 * t259 - s5 * t261;
+    let dm44_dq7 = dir5_33_dq7 + t263;
+    let t265 = c4 * dir5_11_dq7 - s4 * t262;
+    let t266 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t270 = s4 * dir5_11_dq7 + c4 * t265;
-    let t271 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t267 = s4 * dir5_11_dq7 + c4 * t262;
+    let t268 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t268 - s4 * t269;
-    let dir4_13_dq7 = s4 * t268 + c4 * t269;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t267;
-    let dir4_23_dq7 = -s4 * t267 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t270 + c4 * t271;
-    let t272 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t272;
-    let dic3_12_dq7 = t168 - dn4at3x_dq7;
-    let dic3_13_dq7 = t176 + dir4_13_dq7 - t175;
-    let t273 = t168 + ddir4_23_dq4_dq7;
-    let t274 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t272 + t274;
-    let dic3_23_dq7 = t174 + dir4_23_dq7;
-    let t275 = t176 + c4 * t270 - s4 * t271 - t175;
-    let t276 = t174 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t274;
-    let t277 = c3 * dic3_11_dq7 - s3 * t273;
-    let t278 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t265 - s4 * t266;
+    let dir4_13_dq7 = s4 * t265 + c4 * t266;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t264;
+    let dir4_23_dq7 = -s4 * t264 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t267 + c4 * t268;
+    let t269 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t269;
+    let dic3_12_dq7 = t165 - dn4at3x_dq7;
+    let dic3_13_dq7 = t173 + dir4_13_dq7 - t172;
+    let t270 = t165 + ddir4_23_dq4_dq7;
+    let t271 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t269 + t271;
+    let dic3_23_dq7 = t171 + dir4_23_dq7;
+    let t272 = t173 + c4 * t267 - s4 * t268 - t172;
+    let t273 = t171 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t271;
+    let t274 = c3 * dic3_11_dq7 - s3 * t270;
+    let t275 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t277 - s3 * t278;
-    let dir3_13_dq7 = s3 * t277 + c3 * t278;
-    let ddir3_23_dq3_dq7 = s3 * t276 - c3 * t275;
-    let dir3_23_dq7 = -s3 * t275 - c3 * t276;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t273)
+    let dir3_11_dq7 = c3 * t274 - s3 * t275;
+    let dir3_13_dq7 = s3 * t274 + c3 * t275;
+    let ddir3_23_dq3_dq7 = s3 * t273 - c3 * t272;
+    let dir3_23_dq7 = -s3 * t272 - c3 * t273;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t270)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t279 = s2 * dn3at2x_dq7;
-    let t280 = c2 * dm33_dq7;
+    let t276 = s2 * dn3at2x_dq7;
+    let t277 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t279 - t280);
-    let dm13_dq7 = t280 - t279;
+        - c2 * (t276 - t277);
+    let dm13_dq7 = t277 - t276;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t213 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t214 - dm45_dq7;
+    let dn5at3x_dq7 = t210 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t211 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t260 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t263 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t243 + dm56_dq7;
-    let dm46_dq7 = t244 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t257 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t260 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t240 + dm56_dq7;
+    let dm46_dq7 = t241 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t245 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t246 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t243;
+    let dn6at3x_dq7 = t242 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t243 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t240;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = -t1 - t2;
-    let t281 = 0.088 * f7at6x;
+    let t278 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t251 + s6 * t281;
-    let dm57_dq7 = t254 - c6 * t281;
+    let ddm57_dq6_dq7 = t248 + s6 * t278;
+    let dm57_dq7 = t251 - c6 * t278;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t282 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t282;
+    let t279 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t279;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t282;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t279;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
-    let t283 = 0.5 * qd[0] * dir2_33_dq2;
-    let t284 = dm13_dq2 + dm12_dq3;
-    let t285 = dm14_dq2 + dm12_dq4;
-    let t286 = dm15_dq2 + dm12_dq5;
-    let t287 = dm16_dq2 + dm12_dq6;
-    let t288 = dm17_dq2 + dm12_dq7;
-    let cm12 = t283 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t284 + 0.5 * qd[3] * t285
-        + 0.5 * qd[4] * t286 + 0.5 * qd[5] * t287 + 0.5 * qd[6] * t288;
-    let t289 = 0.5 * qd[0] * dir2_33_dq3;
-    let t290 = dm14_dq3 + dm13_dq4;
-    let t291 = dm15_dq3 + dm13_dq5;
-    let t292 = dm16_dq3 + dm13_dq6;
-    let t293 = dm17_dq3 + dm13_dq7;
-    let cm13 = t289 + 0.5 * qd[1] * t284 - qd[2] * t179 + 0.5 * qd[3] * t290
-        + 0.5 * qd[4] * t291 + 0.5 * qd[5] * t292 + 0.5 * qd[6] * t293;
-    let t294 = 0.5 * qd[0] * dir2_33_dq4;
-    let t295 = dm15_dq4 + dm14_dq5;
-    let t296 = dm16_dq4 + dm14_dq6;
-    let t297 = dm17_dq4 + dm14_dq7;
-    let cm14 = t294 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290 + qd[3] * dm14_dq4
-        + 0.5 * qd[4] * t295 + 0.5 * qd[5] * t296 + 0.5 * qd[6] * t297;
-    let t298 = 0.5 * qd[0] * dir2_33_dq5;
-    let t299 = dm16_dq5 + dm15_dq6;
-    let t300 = dm17_dq5 + dm15_dq7;
-    let cm15 = t298 + 0.5 * qd[1] * t286 + 0.5 * qd[2] * t291 + 0.5 * qd[3] * t295
-        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t299 + 0.5 * qd[6] * t300;
-    let t301 = 0.5 * qd[0] * dir2_33_dq6;
-    let t302 = dm17_dq6 + dm16_dq7;
-    let cm16 = t301 + 0.5 * qd[1] * t287 + 0.5 * qd[2] * t292 + 0.5 * qd[3] * t296
-        + 0.5 * qd[4] * t299 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t302;
-    let t303 = 0.5 * qd[0] * dir2_33_dq7;
-    let cm17 = t303 + 0.5 * qd[1] * t288 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t297
-        + 0.5 * qd[4] * t300 + 0.5 * qd[5] * t302 + qd[6] * dm17_dq7;
-    let t304 = dm12_dq3 - dm13_dq2;
-    let t305 = dm12_dq4 - dm14_dq2;
-    let t306 = dm12_dq5 - dm15_dq2;
-    let t307 = dm12_dq6 - dm16_dq2;
-    let t308 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5 * qd[2] * t304 - t283 + 0.5 * qd[3] * t305 + 0.5 * qd[4] * t306
-        + 0.5 * qd[5] * t307 + 0.5 * qd[6] * t308;
+    let t280 = 0.5 * qd[0] * dir2_33_dq2;
+    let t281 = dm13_dq2 + dm12_dq3;
+    let t282 = dm14_dq2 + dm12_dq4;
+    let t283 = dm15_dq2 + dm12_dq5;
+    let t284 = dm16_dq2 + dm12_dq6;
+    let t285 = dm17_dq2 + dm12_dq7;
+    let cm12 = t280 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t281 + 0.5 * qd[3] * t282
+        + 0.5 * qd[4] * t283 + 0.5 * qd[5] * t284 + 0.5 * qd[6] * t285;
+    let t286 = 0.5 * qd[0] * dir2_33_dq3;
+    let t287 = dm14_dq3 + dm13_dq4;
+    let t288 = dm15_dq3 + dm13_dq5;
+    let t289 = dm16_dq3 + dm13_dq6;
+    let t290 = dm17_dq3 + dm13_dq7;
+    let cm13 = t286 + 0.5 * qd[1] * t281 - qd[2] * t176 + 0.5 * qd[3] * t287
+        + 0.5 * qd[4] * t288 + 0.5 * qd[5] * t289 + 0.5 * qd[6] * t290;
+    let t291 = 0.5 * qd[0] * dir2_33_dq4;
+    let t292 = dm15_dq4 + dm14_dq5;
+    let t293 = dm16_dq4 + dm14_dq6;
+    let t294 = dm17_dq4 + dm14_dq7;
+    let cm14 = t291 + 0.5 * qd[1] * t282 + 0.5 * qd[2] * t287 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t292 + 0.5 * qd[5] * t293 + 0.5 * qd[6] * t294;
+    let t295 = 0.5 * qd[0] * dir2_33_dq5;
+    let t296 = dm16_dq5 + dm15_dq6;
+    let t297 = dm17_dq5 + dm15_dq7;
+    let cm15 = t295 + 0.5 * qd[1] * t283 + 0.5 * qd[2] * t288 + 0.5 * qd[3] * t292
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t296 + 0.5 * qd[6] * t297;
+    let t298 = 0.5 * qd[0] * dir2_33_dq6;
+    let t299 = dm17_dq6 + dm16_dq7;
+    let cm16 = t298 + 0.5 * qd[1] * t284 + 0.5 * qd[2] * t289 + 0.5 * qd[3] * t293
+        + 0.5 * qd[4] * t296 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t299;
+    let t300 = 0.5 * qd[0] * dir2_33_dq7;
+    let cm17 = t300 + 0.5 * qd[1] * t285 + 0.5 * qd[2] * t290 + 0.5 * qd[3] * t294
+        + 0.5 * qd[4] * t297 + 0.5 * qd[5] * t299 + qd[6] * dm17_dq7;
+    let t301 = dm12_dq3 - dm13_dq2;
+    let t302 = dm12_dq4 - dm14_dq2;
+    let t303 = dm12_dq5 - dm15_dq2;
+    let t304 = dm12_dq6 - dm16_dq2;
+    let t305 = dm12_dq7 - dm17_dq2;
+    let cm21 = 0.5 * qd[2] * t301 - t280 + 0.5 * qd[3] * t302 + 0.5 * qd[4] * t303
+        + 0.5 * qd[5] * t304 + 0.5 * qd[6] * t305;
     let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dir3_33_dq4
         + 0.5 * qd[4] * dir3_33_dq5 + 0.5 * qd[5] * dir3_33_dq6
         + 0.5 * qd[6] * dir3_33_dq7;
-    let t309 = 0.5 * qd[1] * dir3_33_dq3;
-    let t310 = n4at2x + dm23_dq4;
-    let t311 = n5at2x + dm23_dq5;
-    let t312 = n6at2x + dm23_dq6;
-    let t313 = n7at2x + dm23_dq7;
-    let cm23 = 0.5 * qd[0] * t304 + t309 + qd[2] * n3at2x + 0.5 * qd[3] * t310
-        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312 + 0.5 * qd[6] * t313;
-    let t314 = 0.5 * qd[1] * dir3_33_dq4;
-    let t315 = dm25_dq4 + dm24_dq5;
-    let t316 = dm26_dq4 + dm24_dq6;
-    let t317 = dm27_dq4 + dm24_dq7;
-    let cm24 = 0.5 * qd[0] * t305 + t314 + 0.5 * qd[2] * t310 + qd[3] * dm24_dq4
-        + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316 + 0.5 * qd[6] * t317;
-    let t318 = 0.5 * qd[1] * dir3_33_dq5;
-    let t319 = dm26_dq5 + dm25_dq6;
-    let t320 = dm27_dq5 + dm25_dq7;
-    let cm25 = 0.5 * qd[0] * t306 + t318 + 0.5 * qd[2] * t311 + 0.5 * qd[3] * t315
-        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
-    let t321 = 0.5 * qd[1] * dir3_33_dq6;
-    let t322 = dm27_dq6 + dm26_dq7;
-    let cm26 = 0.5 * qd[0] * t307 + t321 + 0.5 * qd[2] * t312 + 0.5 * qd[3] * t316
-        + 0.5 * qd[4] * t319 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t322;
-    let t323 = 0.5 * qd[1] * dir3_33_dq7;
-    let cm27 = 0.5 * qd[0] * t308 + t323 + 0.5 * qd[2] * t313 + 0.5 * qd[3] * t317
-        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + qd[6] * dm27_dq7;
-    let t324 = dm13_dq2 - dm12_dq3;
-    let t325 = dm13_dq4 - dm14_dq3;
-    let t326 = dm13_dq5 - dm15_dq3;
-    let t327 = dm13_dq6 - dm16_dq3;
-    let t328 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5 * qd[1] * t324 - t289 + 0.5 * qd[3] * t325 + 0.5 * qd[4] * t326
-        + 0.5 * qd[5] * t327 + 0.5 * qd[6] * t328;
-    let t329 = dm23_dq4 - n4at2x;
-    let t330 = dm23_dq5 - n5at2x;
-    let t331 = dm23_dq6 - n6at2x;
-    let t332 = dm23_dq7 - n7at2x;
-    let cm32 = 0.5 * qd[0] * t324 - t309 + 0.5 * qd[3] * t329 + 0.5 * qd[4] * t330
-        + 0.5 * qd[5] * t331 + 0.5 * qd[6] * t332;
+    let t306 = 0.5 * qd[1] * dir3_33_dq3;
+    let t307 = n4at2x + dm23_dq4;
+    let t308 = n5at2x + dm23_dq5;
+    let t309 = n6at2x + dm23_dq6;
+    let t310 = n7at2x + dm23_dq7;
+    let cm23 = 0.5 * qd[0] * t301 + t306 + qd[2] * n3at2x + 0.5 * qd[3] * t307
+        + 0.5 * qd[4] * t308 + 0.5 * qd[5] * t309 + 0.5 * qd[6] * t310;
+    let t311 = 0.5 * qd[1] * dir3_33_dq4;
+    let t312 = dm25_dq4 + dm24_dq5;
+    let t313 = dm26_dq4 + dm24_dq6;
+    let t314 = dm27_dq4 + dm24_dq7;
+    let cm24 = 0.5 * qd[0] * t302 + t311 + 0.5 * qd[2] * t307 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t312 + 0.5 * qd[5] * t313 + 0.5 * qd[6] * t314;
+    let t315 = 0.5 * qd[1] * dir3_33_dq5;
+    let t316 = dm26_dq5 + dm25_dq6;
+    let t317 = dm27_dq5 + dm25_dq7;
+    let cm25 = 0.5 * qd[0] * t303 + t315 + 0.5 * qd[2] * t308 + 0.5 * qd[3] * t312
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t316 + 0.5 * qd[6] * t317;
+    let t318 = 0.5 * qd[1] * dir3_33_dq6;
+    let t319 = dm27_dq6 + dm26_dq7;
+    let cm26 = 0.5 * qd[0] * t304 + t318 + 0.5 * qd[2] * t309 + 0.5 * qd[3] * t313
+        + 0.5 * qd[4] * t316 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t319;
+    let t320 = 0.5 * qd[1] * dir3_33_dq7;
+    let cm27 = 0.5 * qd[0] * t305 + t320 + 0.5 * qd[2] * t310 + 0.5 * qd[3] * t314
+        + 0.5 * qd[4] * t317 + 0.5 * qd[5] * t319 + qd[6] * dm27_dq7;
+    let t321 = dm13_dq2 - dm12_dq3;
+    let t322 = dm13_dq4 - dm14_dq3;
+    let t323 = dm13_dq5 - dm15_dq3;
+    let t324 = dm13_dq6 - dm16_dq3;
+    let t325 = dm13_dq7 - dm17_dq3;
+    let cm31 = 0.5 * qd[1] * t321 - t286 + 0.5 * qd[3] * t322 + 0.5 * qd[4] * t323
+        + 0.5 * qd[5] * t324 + 0.5 * qd[6] * t325;
+    let t326 = dm23_dq4 - n4at2x;
+    let t327 = dm23_dq5 - n5at2x;
+    let t328 = dm23_dq6 - n6at2x;
+    let t329 = dm23_dq7 - n7at2x;
+    let cm32 = 0.5 * qd[0] * t321 - t306 + 0.5 * qd[3] * t326 + 0.5 * qd[4] * t327
+        + 0.5 * qd[5] * t328 + 0.5 * qd[6] * t329;
     let cm33 = 0.5 * qd[3] * dm33_dq4 + 0.5 * qd[4] * dm33_dq5 + 0.5 * qd[5] * dm33_dq6
         + 0.5 * qd[6] * dm33_dq7;
-    let t333 = 0.5 * qd[2] * dm33_dq4;
-    let t334 = dm35_dq4 + dm34_dq5;
-    let t335 = dm36_dq4 + dm34_dq6;
-    let t336 = dm37_dq4 + dm34_dq7;
-    let cm34 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t333 + qd[3] * n4at3x
-        + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
-    let t337 = 0.5 * qd[2] * dm33_dq5;
-    let t338 = dm36_dq5 + dm35_dq6;
-    let t339 = dm37_dq5 + dm35_dq7;
-    let cm35 = 0.5 * qd[0] * t326 + 0.5 * qd[1] * t330 + t337 + 0.5 * qd[3] * t334
-        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t338 + 0.5 * qd[6] * t339;
-    let t340 = 0.5 * qd[2] * dm33_dq6;
-    let t341 = dm37_dq6 + dm36_dq7;
-    let cm36 = 0.5 * qd[0] * t327 + 0.5 * qd[1] * t331 + t340 + 0.5 * qd[3] * t335
-        + 0.5 * qd[4] * t338 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t341;
-    let t342 = 0.5 * qd[2] * dm33_dq7;
-    let cm37 = 0.5 * qd[0] * t328 + 0.5 * qd[1] * t332 + t342 + 0.5 * qd[3] * t336
-        + 0.5 * qd[4] * t339 + 0.5 * qd[5] * t341 + qd[6] * dm37_dq7;
-    let t343 = dm14_dq2 - dm12_dq4;
-    let t344 = dm14_dq3 - dm13_dq4;
-    let t345 = dm14_dq5 - dm15_dq4;
-    let t346 = dm14_dq6 - dm16_dq4;
-    let t347 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5 * qd[1] * t343 - t294 + 0.5 * qd[2] * t344 + 0.5 * qd[4] * t345
-        + 0.5 * qd[5] * t346 + 0.5 * qd[6] * t347;
-    let t348 = n4at2x - dm23_dq4;
-    let t349 = dm24_dq5 - dm25_dq4;
-    let t350 = dm24_dq6 - dm26_dq4;
-    let t351 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5 * qd[0] * t343 - t314 + 0.5 * qd[2] * t348 + 0.5 * qd[4] * t349
+    let t330 = 0.5 * qd[2] * dm33_dq4;
+    let t331 = dm35_dq4 + dm34_dq5;
+    let t332 = dm36_dq4 + dm34_dq6;
+    let t333 = dm37_dq4 + dm34_dq7;
+    let cm34 = 0.5 * qd[0] * t322 + 0.5 * qd[1] * t326 + t330 + qd[3] * n4at3x
+        + 0.5 * qd[4] * t331 + 0.5 * qd[5] * t332 + 0.5 * qd[6] * t333;
+    let t334 = 0.5 * qd[2] * dm33_dq5;
+    let t335 = dm36_dq5 + dm35_dq6;
+    let t336 = dm37_dq5 + dm35_dq7;
+    let cm35 = 0.5 * qd[0] * t323 + 0.5 * qd[1] * t327 + t334 + 0.5 * qd[3] * t331
+        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
+    let t337 = 0.5 * qd[2] * dm33_dq6;
+    let t338 = dm37_dq6 + dm36_dq7;
+    let cm36 = 0.5 * qd[0] * t324 + 0.5 * qd[1] * t328 + t337 + 0.5 * qd[3] * t332
+        + 0.5 * qd[4] * t335 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t338;
+    let t339 = 0.5 * qd[2] * dm33_dq7;
+    let cm37 = 0.5 * qd[0] * t325 + 0.5 * qd[1] * t329 + t339 + 0.5 * qd[3] * t333
+        + 0.5 * qd[4] * t336 + 0.5 * qd[5] * t338 + qd[6] * dm37_dq7;
+    let t340 = dm14_dq2 - dm12_dq4;
+    let t341 = dm14_dq3 - dm13_dq4;
+    let t342 = dm14_dq5 - dm15_dq4;
+    let t343 = dm14_dq6 - dm16_dq4;
+    let t344 = dm14_dq7 - dm17_dq4;
+    let cm41 = 0.5 * qd[1] * t340 - t291 + 0.5 * qd[2] * t341 + 0.5 * qd[4] * t342
+        + 0.5 * qd[5] * t343 + 0.5 * qd[6] * t344;
+    let t345 = n4at2x - dm23_dq4;
+    let t346 = dm24_dq5 - dm25_dq4;
+    let t347 = dm24_dq6 - dm26_dq4;
+    let t348 = dm24_dq7 - dm27_dq4;
+    let cm42 = 0.5 * qd[0] * t340 - t311 + 0.5 * qd[2] * t345 + 0.5 * qd[4] * t346
+        + 0.5 * qd[5] * t347 + 0.5 * qd[6] * t348;
+    let t349 = dm34_dq5 - dm35_dq4;
+    let t350 = dm34_dq6 - dm36_dq4;
+    let t351 = dm34_dq7 - dm37_dq4;
+    let cm43 = 0.5 * qd[0] * t341 + 0.5 * qd[1] * t345 - t330 + 0.5 * qd[4] * t349
         + 0.5 * qd[5] * t350 + 0.5 * qd[6] * t351;
-    let t352 = dm34_dq5 - dm35_dq4;
-    let t353 = dm34_dq6 - dm36_dq4;
-    let t354 = dm34_dq7 - dm37_dq4;
-    let cm43 = 0.5 * qd[0] * t344 + 0.5 * qd[1] * t348 - t333 + 0.5 * qd[4] * t352
-        + 0.5 * qd[5] * t353 + 0.5 * qd[6] * t354;
     let cm44 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6 + 0.5 * qd[6] * dm44_dq7;
-    let t355 = 0.5 * qd[3] * dm44_dq5;
-    let t356 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t357 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let cm45 = 0.5 * qd[0] * t345 + 0.5 * qd[1] * t349 + 0.5 * qd[2] * t352 + t355
-        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t356 + 0.5 * qd[6] * t357;
-    let t358 = 0.5 * qd[3] * dm44_dq6;
-    let t359 = dm47_dq6 + dm46_dq7;
-    let cm46 = 0.5 * qd[0] * t346 + 0.5 * qd[1] * t350 + 0.5 * qd[2] * t353 + t358
-        + 0.5 * qd[4] * t356 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t359;
-    let t360 = 0.5 * qd[3] * dm44_dq7;
-    let cm47 = 0.5 * qd[0] * t347 + 0.5 * qd[1] * t351 + 0.5 * qd[2] * t354 + t360
-        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t359 + qd[6] * dm47_dq7;
-    let t361 = dm15_dq2 - dm12_dq5;
-    let t362 = dm15_dq3 - dm13_dq5;
-    let t363 = dm15_dq4 - dm14_dq5;
-    let t364 = dm15_dq6 - dm16_dq5;
-    let t365 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5 * qd[1] * t361 - t298 + 0.5 * qd[2] * t362 + 0.5 * qd[3] * t363
-        + 0.5 * qd[5] * t364 + 0.5 * qd[6] * t365;
-    let t366 = n5at2x - dm23_dq5;
-    let t367 = dm25_dq4 - dm24_dq5;
-    let t368 = dm25_dq6 - dm26_dq5;
-    let t369 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5 * qd[0] * t361 - t318 + 0.5 * qd[2] * t366 + 0.5 * qd[3] * t367
+    let t352 = 0.5 * qd[3] * dm44_dq5;
+    let t353 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t354 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let cm45 = 0.5 * qd[0] * t342 + 0.5 * qd[1] * t346 + 0.5 * qd[2] * t349 + t352
+        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t353 + 0.5 * qd[6] * t354;
+    let t355 = 0.5 * qd[3] * dm44_dq6;
+    let t356 = dm47_dq6 + dm46_dq7;
+    let cm46 = 0.5 * qd[0] * t343 + 0.5 * qd[1] * t347 + 0.5 * qd[2] * t350 + t355
+        + 0.5 * qd[4] * t353 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t356;
+    let t357 = 0.5 * qd[3] * dm44_dq7;
+    let cm47 = 0.5 * qd[0] * t344 + 0.5 * qd[1] * t348 + 0.5 * qd[2] * t351 + t357
+        + 0.5 * qd[4] * t354 + 0.5 * qd[5] * t356 + qd[6] * dm47_dq7;
+    let t358 = dm15_dq2 - dm12_dq5;
+    let t359 = dm15_dq3 - dm13_dq5;
+    let t360 = dm15_dq4 - dm14_dq5;
+    let t361 = dm15_dq6 - dm16_dq5;
+    let t362 = dm15_dq7 - dm17_dq5;
+    let cm51 = 0.5 * qd[1] * t358 - t295 + 0.5 * qd[2] * t359 + 0.5 * qd[3] * t360
+        + 0.5 * qd[5] * t361 + 0.5 * qd[6] * t362;
+    let t363 = n5at2x - dm23_dq5;
+    let t364 = dm25_dq4 - dm24_dq5;
+    let t365 = dm25_dq6 - dm26_dq5;
+    let t366 = dm25_dq7 - dm27_dq5;
+    let cm52 = 0.5 * qd[0] * t358 - t315 + 0.5 * qd[2] * t363 + 0.5 * qd[3] * t364
+        + 0.5 * qd[5] * t365 + 0.5 * qd[6] * t366;
+    let t367 = dm35_dq4 - dm34_dq5;
+    let t368 = dm35_dq6 - dm36_dq5;
+    let t369 = dm35_dq7 - dm37_dq5;
+    let cm53 = 0.5 * qd[0] * t359 + 0.5 * qd[1] * t363 - t334 + 0.5 * qd[3] * t367
         + 0.5 * qd[5] * t368 + 0.5 * qd[6] * t369;
-    let t370 = dm35_dq4 - dm34_dq5;
-    let t371 = dm35_dq6 - dm36_dq5;
-    let t372 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5 * qd[0] * t362 + 0.5 * qd[1] * t366 - t337 + 0.5 * qd[3] * t370
-        + 0.5 * qd[5] * t371 + 0.5 * qd[6] * t372;
-    let t373 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t374 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let cm54 = 0.5 * qd[0] * t363 + 0.5 * qd[1] * t367 + 0.5 * qd[2] * t370 - t355
-        + 0.5 * qd[5] * t373 + 0.5 * qd[6] * t374;
+    let t370 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t371 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let cm54 = 0.5 * qd[0] * t360 + 0.5 * qd[1] * t364 + 0.5 * qd[2] * t367 - t352
+        + 0.5 * qd[5] * t370 + 0.5 * qd[6] * t371;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t375 = 0.5 * qd[4] * dir6_33_dq6;
-    let t376 = dm57_dq6 + dm56_dq7;
-    let cm56 = 0.5 * qd[0] * t364 + 0.5 * qd[1] * t368 + 0.5 * qd[2] * t371
-        + 0.5 * qd[3] * t373 + t375 + qd[5] * n6at5x + 0.5 * qd[6] * t376;
-    let t377 = 0.5 * qd[4] * dir6_33_dq7;
-    let cm57 = 0.5 * qd[0] * t365 + 0.5 * qd[1] * t369 + 0.5 * qd[2] * t372
-        + 0.5 * qd[3] * t374 + t377 + 0.5 * qd[5] * t376 + qd[6] * dm57_dq7;
-    let t378 = dm16_dq2 - dm12_dq6;
-    let t379 = dm16_dq3 - dm13_dq6;
-    let t380 = dm16_dq4 - dm14_dq6;
-    let t381 = dm16_dq5 - dm15_dq6;
-    let t382 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5 * qd[1] * t378 - t301 + 0.5 * qd[2] * t379 + 0.5 * qd[3] * t380
-        + 0.5 * qd[4] * t381 + 0.5 * qd[6] * t382;
-    let t383 = n6at2x - dm23_dq6;
-    let t384 = dm26_dq4 - dm24_dq6;
-    let t385 = dm26_dq5 - dm25_dq6;
-    let t386 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5 * qd[0] * t378 - t321 + 0.5 * qd[2] * t383 + 0.5 * qd[3] * t384
+    let t372 = 0.5 * qd[4] * dir6_33_dq6;
+    let t373 = dm57_dq6 + dm56_dq7;
+    let cm56 = 0.5 * qd[0] * t361 + 0.5 * qd[1] * t365 + 0.5 * qd[2] * t368
+        + 0.5 * qd[3] * t370 + t372 + qd[5] * n6at5x + 0.5 * qd[6] * t373;
+    let t374 = 0.5 * qd[4] * dir6_33_dq7;
+    let cm57 = 0.5 * qd[0] * t362 + 0.5 * qd[1] * t366 + 0.5 * qd[2] * t369
+        + 0.5 * qd[3] * t371 + t374 + 0.5 * qd[5] * t373 + qd[6] * dm57_dq7;
+    let t375 = dm16_dq2 - dm12_dq6;
+    let t376 = dm16_dq3 - dm13_dq6;
+    let t377 = dm16_dq4 - dm14_dq6;
+    let t378 = dm16_dq5 - dm15_dq6;
+    let t379 = dm16_dq7 - dm17_dq6;
+    let cm61 = 0.5 * qd[1] * t375 - t298 + 0.5 * qd[2] * t376 + 0.5 * qd[3] * t377
+        + 0.5 * qd[4] * t378 + 0.5 * qd[6] * t379;
+    let t380 = n6at2x - dm23_dq6;
+    let t381 = dm26_dq4 - dm24_dq6;
+    let t382 = dm26_dq5 - dm25_dq6;
+    let t383 = dm26_dq7 - dm27_dq6;
+    let cm62 = 0.5 * qd[0] * t375 - t318 + 0.5 * qd[2] * t380 + 0.5 * qd[3] * t381
+        + 0.5 * qd[4] * t382 + 0.5 * qd[6] * t383;
+    let t384 = dm36_dq4 - dm34_dq6;
+    let t385 = dm36_dq5 - dm35_dq6;
+    let t386 = dm36_dq7 - dm37_dq6;
+    let cm63 = 0.5 * qd[0] * t376 + 0.5 * qd[1] * t380 - t337 + 0.5 * qd[3] * t384
         + 0.5 * qd[4] * t385 + 0.5 * qd[6] * t386;
-    let t387 = dm36_dq4 - dm34_dq6;
-    let t388 = dm36_dq5 - dm35_dq6;
-    let t389 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5 * qd[0] * t379 + 0.5 * qd[1] * t383 - t340 + 0.5 * qd[3] * t387
-        + 0.5 * qd[4] * t388 + 0.5 * qd[6] * t389;
-    let t390 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t391 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5 * qd[0] * t380 + 0.5 * qd[1] * t384 + 0.5 * qd[2] * t387 - t358
-        + 0.5 * qd[4] * t390 + 0.5 * qd[6] * t391;
-    let t392 = dm56_dq7 - dm57_dq6;
-    let cm65 = 0.5 * qd[0] * t381 + 0.5 * qd[1] * t385 + 0.5 * qd[2] * t388
-        + 0.5 * qd[3] * t390 - t375 + 0.5 * qd[6] * t392;
+    let t387 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t388 = dm46_dq7 - dm47_dq6;
+    let cm64 = 0.5 * qd[0] * t377 + 0.5 * qd[1] * t381 + 0.5 * qd[2] * t384 - t355
+        + 0.5 * qd[4] * t387 + 0.5 * qd[6] * t388;
+    let t389 = dm56_dq7 - dm57_dq6;
+    let cm65 = 0.5 * qd[0] * t378 + 0.5 * qd[1] * t382 + 0.5 * qd[2] * t385
+        + 0.5 * qd[3] * t387 - t372 + 0.5 * qd[6] * t389;
     let cm66 = 0.5 * qd[6] * dm66_dq7;
-    let t393 = 0.5 * qd[5] * dm66_dq7;
-    let cm67 = 0.5 * qd[0] * t382 + 0.5 * qd[1] * t386 + 0.5 * qd[2] * t389
-        + 0.5 * qd[3] * t391 + 0.5 * qd[4] * t392 + t393 + qd[6] * n7at6x;
-    let t394 = dm17_dq2 - dm12_dq7;
-    let t395 = dm17_dq3 - dm13_dq7;
-    let t396 = dm17_dq4 - dm14_dq7;
-    let t397 = dm17_dq5 - dm15_dq7;
-    let t398 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5 * qd[1] * t394 - t303 + 0.5 * qd[2] * t395 + 0.5 * qd[3] * t396
-        + 0.5 * qd[4] * t397 + 0.5 * qd[5] * t398;
-    let t399 = n7at2x - dm23_dq7;
-    let t400 = dm27_dq4 - dm24_dq7;
-    let t401 = dm27_dq5 - dm25_dq7;
-    let t402 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5 * qd[0] * t394 - t323 + 0.5 * qd[2] * t399 + 0.5 * qd[3] * t400
+    let t390 = 0.5 * qd[5] * dm66_dq7;
+    let cm67 = 0.5 * qd[0] * t379 + 0.5 * qd[1] * t383 + 0.5 * qd[2] * t386
+        + 0.5 * qd[3] * t388 + 0.5 * qd[4] * t389 + t390 + qd[6] * n7at6x;
+    let t391 = dm17_dq2 - dm12_dq7;
+    let t392 = dm17_dq3 - dm13_dq7;
+    let t393 = dm17_dq4 - dm14_dq7;
+    let t394 = dm17_dq5 - dm15_dq7;
+    let t395 = dm17_dq6 - dm16_dq7;
+    let cm71 = 0.5 * qd[1] * t391 - t300 + 0.5 * qd[2] * t392 + 0.5 * qd[3] * t393
+        + 0.5 * qd[4] * t394 + 0.5 * qd[5] * t395;
+    let t396 = n7at2x - dm23_dq7;
+    let t397 = dm27_dq4 - dm24_dq7;
+    let t398 = dm27_dq5 - dm25_dq7;
+    let t399 = dm27_dq6 - dm26_dq7;
+    let cm72 = 0.5 * qd[0] * t391 - t320 + 0.5 * qd[2] * t396 + 0.5 * qd[3] * t397
+        + 0.5 * qd[4] * t398 + 0.5 * qd[5] * t399;
+    let t400 = dm37_dq4 - dm34_dq7;
+    let t401 = dm37_dq5 - dm35_dq7;
+    let t402 = dm37_dq6 - dm36_dq7;
+    let cm73 = 0.5 * qd[0] * t392 + 0.5 * qd[1] * t396 - t339 + 0.5 * qd[3] * t400
         + 0.5 * qd[4] * t401 + 0.5 * qd[5] * t402;
-    let t403 = dm37_dq4 - dm34_dq7;
-    let t404 = dm37_dq5 - dm35_dq7;
-    let t405 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5 * qd[0] * t395 + 0.5 * qd[1] * t399 - t342 + 0.5 * qd[3] * t403
-        + 0.5 * qd[4] * t404 + 0.5 * qd[5] * t405;
-    let t406 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t407 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5 * qd[0] * t396 + 0.5 * qd[1] * t400 + 0.5 * qd[2] * t403 - t360
-        + 0.5 * qd[4] * t406 + 0.5 * qd[5] * t407;
-    let t408 = dm57_dq6 - dm56_dq7;
-    let cm75 = 0.5 * qd[0] * t397 + 0.5 * qd[1] * t401 + 0.5 * qd[2] * t404
-        + 0.5 * qd[3] * t406 - t377 + 0.5 * qd[5] * t408;
-    let cm76 = 0.5 * qd[0] * t398 + 0.5 * qd[1] * t402 + 0.5 * qd[2] * t405
-        + 0.5 * qd[3] * t407 + 0.5 * qd[4] * t408 - t393;
+    let t403 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t404 = dm47_dq6 - dm46_dq7;
+    let cm74 = 0.5 * qd[0] * t393 + 0.5 * qd[1] * t397 + 0.5 * qd[2] * t400 - t357
+        + 0.5 * qd[4] * t403 + 0.5 * qd[5] * t404;
+    let t405 = dm57_dq6 - dm56_dq7;
+    let cm75 = 0.5 * qd[0] * t394 + 0.5 * qd[1] * t398 + 0.5 * qd[2] * t401
+        + 0.5 * qd[3] * t403 - t374 + 0.5 * qd[5] * t405;
+    let cm76 = 0.5 * qd[0] * t395 + 0.5 * qd[1] * t399 + 0.5 * qd[2] * t402
+        + 0.5 * qd[3] * t404 + 0.5 * qd[4] * t405 - t390;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -2243,12 +2228,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (406 mul, 341 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (330 mul, 260 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2275,221 +2262,190 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w3z = qd[2] + t2;
     let dw3x = qd[2] * w3y - c3 * t3;
     let dw3y = s3 * t3 - qd[2] * w3x;
-    let t4 = w3x * w3x;
-    let t5 = w3y * w3y;
-    let t6 = w3z * w3z;
-    let t7 = t5 + t6;
-    let t8 = w3x * w3y;
-    let u3_12 = dw2y + t8;
-    let t9 = w3x * w3z;
-    let u3_13 = dw3y + t9;
-    let u3_21 = t8 - dw2y;
-    let t10 = w3y * w3z;
-    let u3_23 = t10 - dw3x;
-    let u3_31 = t9 - dw3y;
-    let u3_32 = dw3x + t10;
-    let t11 = t4 + t5;
-    let t12 = 0.316 * u3_13 - 0.0825 * t7;
+    let t4 = w3y * w3y;
+    let t5 = w3x * w3z;
+    let u3_13 = dw3y + t5;
+    let u3_21 = w3x * w3y - dw2y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t5 - dw3y;
+    let t6 = 0.316 * u3_13 - 0.0825 * (t4 + w3z * w3z);
     let a4z = -(0.0825 * u3_21 + 0.316 * u3_23);
-    let t13 = 0.0825 * u3_31 - 0.316 * t11;
+    let t7 = 0.0825 * u3_31 - 0.316 * (w3x * w3x + t4);
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t12 + s4 * t13;
-    let a4y = c4 * t13 - s4 * t12;
+    let a4x = c4 * t6 + s4 * t7;
+    let a4y = c4 * t7 - s4 * t6;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t14 = w4x * w4x;
-    let t15 = w4y * w4y;
-    let t16 = w4z * w4z;
-    let t17 = t15 + t16;
-    let t18 = w4x * w4y;
-    let u4_12 = dw3y + t18;
-    let t19 = w4x * w4z;
-    let u4_13 = dw4y + t19;
-    let u4_21 = t18 - dw3y;
-    let t20 = w4y * w4z;
-    let u4_23 = t20 - dw4x;
-    let u4_31 = t19 - dw4y;
-    let u4_32 = dw4x + t20;
-    let t21 = a4x + 0.0825 * t17;
+    let t8 = w4z * w4z;
+    let t9 = w4y * w4y + t8;
+    let t10 = w4x * w4y;
+    let u4_12 = dw3y + t10;
+    let u4_21 = t10 - dw3y;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t11 = a4x + 0.0825 * t9;
     let a5z = a4y - 0.0825 * u4_21;
-    let t22 = a4z - 0.0825 * u4_31;
+    let t12 = a4z - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t21 - s5 * t22;
-    let a5y = -s5 * t21 - c5 * t22;
+    let a5x = c5 * t11 - s5 * t12;
+    let a5y = -s5 * t11 - c5 * t12;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
-    let t23 = w5x * w5x;
-    let t24 = w5y * w5y;
-    let t25 = w5z * w5z;
-    let t26 = w5x * w5y;
-    let u5_12 = t26 - dw4y;
-    let t27 = w5x * w5z;
-    let u5_13 = dw5y + t27;
-    let u5_21 = dw4y + t26;
-    let t28 = w5y * w5z;
-    let u5_23 = t28 - dw5x;
-    let u5_31 = t27 - dw5y;
-    let u5_32 = dw5x + t28;
-    let t29 = t23 + t24;
-    let t30 = a5x + 0.384 * u5_13;
+    let t13 = w5x * w5x;
+    let t14 = w5y * w5y;
+    let t15 = w5z * w5z;
+    let t16 = w5x * w5y;
+    let u5_12 = t16 - dw4y;
+    let t17 = w5x * w5z;
+    let u5_13 = dw5y + t17;
+    let u5_21 = dw4y + t16;
+    let t18 = w5y * w5z;
+    let u5_23 = t18 - dw5x;
+    let u5_31 = t17 - dw5y;
+    let u5_32 = dw5x + t18;
+    let t19 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t31 = a5z - 0.384 * t29;
+    let t20 = a5z - 0.384 * (t13 + t14);
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t30 + s6 * t31;
-    let a6y = c6 * t31 - s6 * t30;
+    let a6x = c6 * t19 + s6 * t20;
+    let a6y = c6 * t20 - s6 * t19;
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t32 = w6x * w6x;
-    let t33 = w6y * w6y;
-    let t34 = w6z * w6z;
-    let t35 = t33 + t34;
-    let t36 = w6x * w6y;
-    let u6_12 = dw5y + t36;
-    let t37 = w6x * w6z;
-    let u6_13 = dw6y + t37;
-    let u6_21 = t36 - dw5y;
-    let t38 = w6y * w6z;
-    let u6_23 = t38 - dw6x;
-    let u6_31 = t37 - dw6y;
-    let u6_32 = dw6x + t38;
-    let t39 = a6x - 0.088 * t35;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t40 = a6z + 0.088 * u6_31;
+    let t21 = w6z * w6z;
+    let t22 = w6y * w6y + t21;
+    let t23 = w6x * w6y;
+    let u6_12 = dw5y + t23;
+    let u6_21 = t23 - dw5y;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t24 = a6x - 0.088 * t22;
+    let t25 = a6y + 0.088 * u6_21;
+    let t26 = a6z + 0.088 * u6_31;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t39 + s7 * t40;
-    let a7y = c7 * t40 - s7 * t39;
+    let a7x = c7 * t24 + s7 * t26;
+    let a7y = c7 * t26 - s7 * t24;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t41 = w7x * w7x;
-    let t42 = w7y * w7y;
-    let t43 = w7z * w7z;
-    let t44 = w7x * w7y;
-    let u7_12 = dw6y + t44;
-    let t45 = w7x * w7z;
-    let u7_13 = dw7y + t45;
-    let u7_21 = t44 - dw6y;
-    let t46 = w7y * w7z;
-    let u7_23 = t46 - dw7x;
-    let u7_31 = t45 - dw7y;
-    let u7_32 = dw7x + t46;
-    let ac7x = a7x - 0.010_517 * (t42 + t43) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t41 + t43) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t41 + t42);
-    let f7x = 0.735_522 * ac7x;
-    let f7y = 0.735_522 * ac7y;
-    let f7z = 0.735_522 * ac7z;
-    let idw7x = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
-    let idw7y = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
-    let idw7z = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
-    let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
-    let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-    let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
-        - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
-        - 0.007_735_484_874 * ac7z;
-    let cqd7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
-        + 0.003_127_439_543_999_999_6 * ac7x;
-    let t47 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t35 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t32 + t34) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t32 + t33);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t47 + 1.666_555 * ac6z;
+    let t27 = w7z * w7z;
+    let t28 = w7x * w7y;
+    let f7x = -0.007_735_484_874 * (w7y * w7y + t27)
+        - 0.003_127_439_543_999_999_6 * (dw6y + t28);
+    let f7y = 0.007_735_484_874 * (t28 - dw6y)
+        + 0.003_127_439_543_999_999_6 * (w7x * w7x + t27);
+    let f7z = 0.007_735_484_874 * (w7x * w7z - dw7y)
+        - 0.003_127_439_543_999_999_6 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_228_4 * dw7x - 0.000_395_108_718_315_752 * dw7y
+        + 0.001_672_482_661_783_778 * dw6y;
+    let idw7y = 0.000_548_359_106_408_232 * dw6y - 0.000_395_108_718_315_752 * dw7x;
+    let idw7z = -0.001_672_482_661_783_778 * dw7x - 0.000_548_359_106_408_232 * dw7y
+        - 0.004_909_651_967_360_946 * dw6y;
+    let iw7x = 0.002_420_943_778_521_228_4 * w7x - 0.000_395_108_718_315_752 * w7y
+        - 0.001_672_482_661_783_778 * w7z;
+    let iw7y = -0.000_395_108_718_315_752 * w7x - 0.000_548_359_106_408_232 * w7z;
+    let iw7z = 0.004_909_651_967_360_946 * w7z - 0.001_672_482_661_783_778 * w7x
+        - 0.000_548_359_106_408_232 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.003_127_439_543_999_999_6 * t25;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.007_735_484_874 * t25;
+    let cqd7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * a7y
+        + 0.003_127_439_543_999_999_6 * a7x;
+    let t29 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.005_511_034_382_675_315 * dw6y - 0.000_884_123_530_507_821_4 * dw6x
+        + 0.000_103_758_917_218_684_92 * dw5y;
+    let idw6y = 0.005_511_034_382_675_315 * dw6x - 0.000_093_569_097_314_605 * dw5y;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        - 0.030_389_507_210_667_32 * dw5y;
+    let iw6x = 0.005_511_034_382_675_315 * w6y - 0.000_884_123_530_507_821_4 * w6x
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.005_511_034_382_675_315 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.030_389_507_210_667_32 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.164_967_552_695_000_02 * t22
+        - 0.068_832_705_569 * u6_12;
+    let f6y = 0.164_967_552_695_000_02 * u6_21 + 0.068_832_705_569 * (w6x * w6x + t21)
+        - f7z;
+    let f6z = t29 + 0.164_967_552_695_000_02 * u6_31 - 0.068_832_705_569 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -cqd7 - 0.088 * t47 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let cqd6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t48 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + 0.011_953 * (t24 + t25) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t23 + t25) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t29;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t48 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        - 0.068_832_705_569 * a6z;
+    let n6y = -cqd7 - 0.088 * t29 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.164_967_552_695_000_02 * a6z;
+    let cqd6 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.164_967_552_695_000_02 * a6y + 0.068_832_705_569 * a6x;
+    let t30 = c6 * f6x - s6 * f6y;
+    let idw5x = 0.024_230_847_133_882_127 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        + 0.001_026_787_777_028_894_7 * dw4y;
+    let idw5y = -0.001_515_244_473_327_030_1 * dw5x - 0.023_898_270_415_101_87 * dw4y;
+    let idw5z = 0.001_026_787_777_028_894_7 * dw5x - 0.023_898_270_415_101_87 * dw5y
+        + 0.027_133_159_263_935_527 * dw4y;
+    let iw5x = 0.024_230_847_133_882_127 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        + 0.001_026_787_777_028_894_7 * w5z;
+    let iw5y = -0.001_515_244_473_327_030_1 * w5x - 0.023_898_270_415_101_87 * w5z;
+    let iw5z = 0.001_026_787_777_028_894_7 * w5x - 0.023_898_270_415_101_87 * w5y
+        + 0.027_133_159_263_935_527 * w5z;
+    let f5x = t30 + 0.014_653_732_538 * (t14 + t15) + 0.067_870_631_425 * u5_12;
+    let f5y = -0.014_653_732_538 * u5_21 - 0.067_870_631_425 * (t13 + t15) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * u5_32
+        - 0.014_653_732_538 * u5_31;
     let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t48 - cqd6 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = 0.384 * t30 - cqd6 + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.014_653_732_538 * a5z;
     let cqd5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t49 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t17 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t14 + t16) + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t14 + t15);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t49;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t31 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.540_829_284_939_183_1 * dw4x + 0.138_764_072_685_460_9 * dw4y
+        - 0.003_905_355_026_276_100_3 * dw3y;
+    let idw4y = 0.138_764_072_685_460_9 * dw4x + 0.001_644_487_577_369_270_5 * dw3y;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        - 0.632_524_057_252_814_1 * dw3y;
+    let iw4x = 0.540_829_284_939_183_1 * w4x + 0.138_764_072_685_460_9 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.138_764_072_685_460_9 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.632_524_057_252_814_1 * w4z;
+    let f4x = c5 * f5x - s5 * f5y + 0.490_080_274_650_000_15 * t9
+        + 1.720_683_553_603 * u4_12;
+    let f4y = f5z - 0.490_080_274_650_000_15 * u4_21
+        - 1.720_683_553_603 * (w4x * w4x + t8);
+    let f4z = 1.720_683_553_603 * u4_32 - 0.490_080_274_650_000_15 * u4_31 - t31;
     let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = cqd5 - 0.0825 * t49 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
+        + 1.720_683_553_603 * a4z;
+    let n4y = cqd5 - 0.0825 * t31 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.490_080_274_650_000_15 * a4z;
     let cqd4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = 0.039_252 * u3_12 - 0.027_518 * t7 + 0.249_498 * u3_13;
-    let ac3y = 0.027_518 * u3_21 - 0.039_252 * (t4 + t6) + 0.249_498 * u3_23;
-    let ac3z = 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t11;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-    let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+        - 0.490_080_274_650_000_15 * a4y - 1.720_683_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_165_96 * dw3x - 0.000_121_912_420_950_751_75 * dw3y
+        + 0.221_681_563_426_114_23 * dw2y;
+    let idw3y = 0.013_297_019_103_287_589 * dw2y - 0.000_121_912_420_950_751_75 * dw3x;
+    let idw3z = -0.221_681_563_426_114_23 * dw3x - 0.013_297_019_103_287_589 * dw3y
+        - 0.124_455_206_148_221_39 * dw2y;
+    let iw3x = 0.011_595_864_095_165_96 * w3x - 0.000_121_912_420_950_751_75 * w3y
+        - 0.221_681_563_426_114_23 * w3z;
+    let iw3y = -0.000_121_912_420_950_751_75 * w3x - 0.013_297_019_103_287_589 * w3z;
+    let iw3z = 0.124_455_206_148_221_39 * w3z - 0.221_681_563_426_114_23 * w3x
+        - 0.013_297_019_103_287_589 * w3y;
+    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - cqd4
-        + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
-        - 0.088_844_724_872 * ac3z;
-    let cqd3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t50 = t1 * t1;
-    let t51 = t2 * t2;
-    let t52 = qd[1] * qd[1];
-    let u2_12 = t1 * t2;
-    let ac2x = 0.003_141 * (t51 + t52) - 0.02872 * u2_12;
-    let ac2y = 0.02872 * (t50 + t52) - 0.003_141 * u2_12;
-    let ac2z = 0.006_282 * dw2y + 0.05744 * t3 - 0.003_495 * (t50 + t51);
-    let idw2x = -0.007_962 * t3 - 0.003_925 * dw2y;
-    let idw2y = 0.003_925 * t3 + 0.02811 * dw2y;
-    let idw2z = 0.000_704 * dw2y - 0.010_254 * t3;
-    let iw2x = 0.003_925 * t2 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t1 - 0.02811 * t2 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - cqd3;
-    let cqd2 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
-        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+        + idw3y + w3z * iw3x - w3x * iw3z;
+    let cqd3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x;
+    let idw2x = -0.989_623_289_763_476_8 * t3 - 0.003_983_358_883_935_52 * dw2y;
+    let idw2y = 0.003_983_358_883_935_52 * t3;
+    let idw2z = 0.000_768_936_102_946_4 * dw2y - 0.010_261_101_821_008_17 * t3;
+    let iw2x = 0.003_983_358_883_935_52 * t2 - 0.989_623_289_763_476_8 * t1
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t1 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.035_779_054_753_34 * qd[1] - 0.010_261_101_821_008_17 * t1
+        - 0.000_768_936_102_946_4 * t2;
+    let n2x = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z - cqd3;
+    let cqd2 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y;
     let cqd1 = -(s2 * n2x + c2 * n2y);
     [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6, cqd7]
 }
@@ -2565,12 +2521,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (427 mul, 374 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (348 mul, 282 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2592,253 +2550,215 @@ pub fn inverse_dynamics(
         q[5],
         q[6],
     ]);
-    let t1 = qd[0] * qd[0];
-    let t2 = s2 * qd[0];
-    let t3 = c2 * qd[0];
-    let a2x = -9.81 * s2;
+    let t1 = s2 * qd[0];
+    let t2 = c2 * qd[0];
+    let t3 = 9.81 * s2;
     let a3z = 9.81 * c2;
-    let t4 = -qd[1] * t3;
-    let t5 = qd[1] * t2;
-    let dw2x = t4 - s2 * qdd[0];
-    let dw2y = t5 - c2 * qdd[0];
-    let w3x = s3 * qd[1] - c3 * t2;
-    let w3y = s3 * t2 + c3 * qd[1];
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
-    let w3z = qd[2] + t3;
+    let dw2x = -s2 * qdd[0] - qd[1] * t2;
+    let dw2y = qd[1] * t1 - c2 * qdd[0];
+    let w3x = s3 * qd[1] - c3 * t1;
+    let w3y = s3 * t1 + c3 * qd[1];
+    let a3x = -c3 * t3;
+    let a3y = s3 * t3;
+    let w3z = qd[2] + t2;
     let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t6 = w3x * w3x;
-    let t7 = w3y * w3y;
-    let t8 = w3z * w3z;
-    let t9 = t7 + t8;
-    let t10 = w3x * w3y;
-    let u3_12 = t10 - dw3z;
-    let t11 = w3x * w3z;
-    let u3_13 = dw3y + t11;
-    let u3_21 = dw3z + t10;
-    let t12 = w3y * w3z;
-    let u3_23 = t12 - dw3x;
-    let u3_31 = t11 - dw3y;
-    let u3_32 = dw3x + t12;
-    let t13 = t6 + t7;
-    let t14 = a3x + 0.316 * u3_13 - 0.0825 * t9;
+    let t4 = w3y * w3y;
+    let t5 = w3x * w3z;
+    let u3_13 = dw3y + t5;
+    let u3_21 = dw3z + w3x * w3y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t5 - dw3y;
+    let t6 = a3x + 0.316 * u3_13 - 0.0825 * (t4 + w3z * w3z);
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t15 = a3z + 0.0825 * u3_31 - 0.316 * t13;
+    let t7 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t4);
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t14 + s4 * t15;
-    let a4y = c4 * t15 - s4 * t14;
+    let a4x = c4 * t6 + s4 * t7;
+    let a4y = c4 * t7 - s4 * t6;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t16 = w4x * w4x;
-    let t17 = w4y * w4y;
-    let t18 = w4z * w4z;
-    let t19 = t17 + t18;
-    let t20 = w4x * w4y;
-    let u4_12 = t20 - dw4z;
-    let t21 = w4x * w4z;
-    let u4_13 = dw4y + t21;
-    let u4_21 = dw4z + t20;
-    let t22 = w4y * w4z;
-    let u4_23 = t22 - dw4x;
-    let u4_31 = t21 - dw4y;
-    let u4_32 = dw4x + t22;
-    let t23 = a4x + 0.0825 * t19;
+    let t8 = w4z * w4z;
+    let t9 = w4y * w4y + t8;
+    let t10 = w4x * w4y;
+    let u4_12 = t10 - dw4z;
+    let u4_21 = dw4z + t10;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t11 = a4x + 0.0825 * t9;
     let a5z = a4y - 0.0825 * u4_21;
-    let t24 = a4z - 0.0825 * u4_31;
+    let t12 = a4z - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t23 - s5 * t24;
-    let a5y = -s5 * t23 - c5 * t24;
+    let a5x = c5 * t11 - s5 * t12;
+    let a5y = -s5 * t11 - c5 * t12;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t25 = w5x * w5x;
-    let t26 = w5y * w5y;
-    let t27 = w5z * w5z;
-    let t28 = w5x * w5y;
-    let u5_12 = t28 - dw5z;
-    let t29 = w5x * w5z;
-    let u5_13 = dw5y + t29;
-    let u5_21 = dw5z + t28;
-    let t30 = w5y * w5z;
-    let u5_23 = t30 - dw5x;
-    let u5_31 = t29 - dw5y;
-    let u5_32 = dw5x + t30;
-    let t31 = t25 + t26;
-    let t32 = a5x + 0.384 * u5_13;
+    let t13 = w5x * w5x;
+    let t14 = w5y * w5y;
+    let t15 = w5z * w5z;
+    let t16 = w5x * w5y;
+    let u5_12 = t16 - dw5z;
+    let t17 = w5x * w5z;
+    let u5_13 = dw5y + t17;
+    let u5_21 = dw5z + t16;
+    let t18 = w5y * w5z;
+    let u5_23 = t18 - dw5x;
+    let u5_31 = t17 - dw5y;
+    let u5_32 = dw5x + t18;
+    let t19 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t33 = a5z - 0.384 * t31;
+    let t20 = a5z - 0.384 * (t13 + t14);
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t32 + s6 * t33;
-    let a6y = c6 * t33 - s6 * t32;
+    let a6x = c6 * t19 + s6 * t20;
+    let a6y = c6 * t20 - s6 * t19;
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t34 = w6x * w6x;
-    let t35 = w6y * w6y;
-    let t36 = w6z * w6z;
-    let t37 = t35 + t36;
-    let t38 = w6x * w6y;
-    let u6_12 = t38 - dw6z;
-    let t39 = w6x * w6z;
-    let u6_13 = dw6y + t39;
-    let u6_21 = dw6z + t38;
-    let t40 = w6y * w6z;
-    let u6_23 = t40 - dw6x;
-    let u6_31 = t39 - dw6y;
-    let u6_32 = dw6x + t40;
-    let t41 = a6x - 0.088 * t37;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t42 = a6z + 0.088 * u6_31;
+    let t21 = w6z * w6z;
+    let t22 = w6y * w6y + t21;
+    let t23 = w6x * w6y;
+    let u6_12 = t23 - dw6z;
+    let u6_21 = dw6z + t23;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t24 = a6x - 0.088 * t22;
+    let t25 = a6y + 0.088 * u6_21;
+    let t26 = a6z + 0.088 * u6_31;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t41 + s7 * t42;
-    let a7y = c7 * t42 - s7 * t41;
+    let a7x = c7 * t24 + s7 * t26;
+    let a7y = c7 * t26 - s7 * t24;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t43 = w7x * w7x;
-    let t44 = w7y * w7y;
-    let t45 = w7z * w7z;
-    let t46 = w7x * w7y;
-    let u7_12 = t46 - dw7z;
-    let t47 = w7x * w7z;
-    let u7_13 = dw7y + t47;
-    let u7_21 = dw7z + t46;
-    let t48 = w7y * w7z;
-    let u7_23 = t48 - dw7x;
-    let u7_31 = t47 - dw7y;
-    let u7_32 = dw7x + t48;
-    let ac7x = a7x - 0.010_517 * (t44 + t45) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t43 + t45) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t43 + t44);
-    let f7x = 0.735_522 * ac7x;
-    let f7y = 0.735_522 * ac7y;
-    let f7z = 0.735_522 * ac7z;
-    let idw7x = 0.012_516 * dw7x - 0.000_428 * dw7y - 0.001_196 * dw7z;
-    let idw7y = 0.010_027 * dw7y - 0.000_428 * dw7x - 0.000_741 * dw7z;
-    let idw7z = 0.004_815 * dw7z - 0.001_196 * dw7x - 0.000_741 * dw7y;
-    let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
-    let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-    let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
-        - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
-        - 0.007_735_484_874 * ac7z;
-    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
-        + 0.003_127_439_543_999_999_6 * ac7x;
-    let t49 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t37 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t34 + t36) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t34 + t35);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t49 + 1.666_555 * ac6z;
+    let t27 = w7z * w7z;
+    let t28 = w7x * w7y;
+    let f7x = -0.007_735_484_874 * (w7y * w7y + t27)
+        - 0.003_127_439_543_999_999_6 * (t28 - dw7z);
+    let f7y = 0.007_735_484_874 * (dw7z + t28)
+        + 0.003_127_439_543_999_999_6 * (w7x * w7x + t27);
+    let f7z = 0.007_735_484_874 * (w7x * w7z - dw7y)
+        - 0.003_127_439_543_999_999_6 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_228_4 * dw7x - 0.000_395_108_718_315_752 * dw7y
+        - 0.001_672_482_661_783_778 * dw7z;
+    let idw7y = -0.000_395_108_718_315_752 * dw7x - 0.000_548_359_106_408_232 * dw7z;
+    let idw7z = 0.004_909_651_967_360_946 * dw7z - 0.001_672_482_661_783_778 * dw7x
+        - 0.000_548_359_106_408_232 * dw7y;
+    let iw7x = 0.002_420_943_778_521_228_4 * w7x - 0.000_395_108_718_315_752 * w7y
+        - 0.001_672_482_661_783_778 * w7z;
+    let iw7y = -0.000_395_108_718_315_752 * w7x - 0.000_548_359_106_408_232 * w7z;
+    let iw7z = 0.004_909_651_967_360_946 * w7z - 0.001_672_482_661_783_778 * w7x
+        - 0.000_548_359_106_408_232 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.003_127_439_543_999_999_6 * t25;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.007_735_484_874 * t25;
+    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * a7y
+        + 0.003_127_439_543_999_999_6 * a7x;
+    let t29 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.005_511_034_382_675_315 * dw6y - 0.000_884_123_530_507_821_4 * dw6x
+        - 0.000_103_758_917_218_684_92 * dw6z;
+    let idw6y = 0.005_511_034_382_675_315 * dw6x + 0.000_093_569_097_314_605 * dw6z;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        + 0.030_389_507_210_667_32 * dw6z;
+    let iw6x = 0.005_511_034_382_675_315 * w6y - 0.000_884_123_530_507_821_4 * w6x
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.005_511_034_382_675_315 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.030_389_507_210_667_32 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.164_967_552_695_000_02 * t22
+        - 0.068_832_705_569 * u6_12;
+    let f6y = 0.164_967_552_695_000_02 * u6_21 + 0.068_832_705_569 * (w6x * w6x + t21)
+        - f7z;
+    let f6z = t29 + 0.164_967_552_695_000_02 * u6_31 - 0.068_832_705_569 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t49 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t50 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + 0.011_953 * (t26 + t27) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t25 + t27) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t31;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t50 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        - 0.068_832_705_569 * a6z;
+    let n6y = -tau7 - 0.088 * t29 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.164_967_552_695_000_02 * a6z;
+    let tau6 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.164_967_552_695_000_02 * a6y + 0.068_832_705_569 * a6x;
+    let t30 = c6 * f6x - s6 * f6y;
+    let idw5x = 0.024_230_847_133_882_127 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        + 0.001_026_787_777_028_894_7 * dw5z;
+    let idw5y = -0.001_515_244_473_327_030_1 * dw5x - 0.023_898_270_415_101_87 * dw5z;
+    let idw5z = 0.001_026_787_777_028_894_7 * dw5x - 0.023_898_270_415_101_87 * dw5y
+        + 0.027_133_159_263_935_527 * dw5z;
+    let iw5x = 0.024_230_847_133_882_127 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        + 0.001_026_787_777_028_894_7 * w5z;
+    let iw5y = -0.001_515_244_473_327_030_1 * w5x - 0.023_898_270_415_101_87 * w5z;
+    let iw5z = 0.001_026_787_777_028_894_7 * w5x - 0.023_898_270_415_101_87 * w5y
+        + 0.027_133_159_263_935_527 * w5z;
+    let f5x = t30 + 0.014_653_732_538 * (t14 + t15) + 0.067_870_631_425 * u5_12;
+    let f5y = -0.014_653_732_538 * u5_21 - 0.067_870_631_425 * (t13 + t15) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * u5_32
+        - 0.014_653_732_538 * u5_31;
     let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t50 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = 0.384 * t30 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.014_653_732_538 * a5z;
     let tau5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t51 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t19 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t16 + t18) + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t16 + t17);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t51;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t31 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.540_829_284_939_183_1 * dw4x + 0.138_764_072_685_460_9 * dw4y
+        + 0.003_905_355_026_276_100_3 * dw4z;
+    let idw4y = 0.138_764_072_685_460_9 * dw4x - 0.001_644_487_577_369_270_5 * dw4z;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        + 0.632_524_057_252_814_1 * dw4z;
+    let iw4x = 0.540_829_284_939_183_1 * w4x + 0.138_764_072_685_460_9 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.138_764_072_685_460_9 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.632_524_057_252_814_1 * w4z;
+    let f4x = c5 * f5x - s5 * f5y + 0.490_080_274_650_000_15 * t9
+        + 1.720_683_553_603 * u4_12;
+    let f4y = f5z - 0.490_080_274_650_000_15 * u4_21
+        - 1.720_683_553_603 * (w4x * w4x + t8);
+    let f4z = 1.720_683_553_603 * u4_32 - 0.490_080_274_650_000_15 * u4_31 - t31;
     let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t51 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
+        + 1.720_683_553_603 * a4z;
+    let n4y = tau5 - 0.0825 * t31 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.490_080_274_650_000_15 * a4z;
     let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t9 + 0.249_498 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t6 + t8) + 0.249_498 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t13;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
-    let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+        - 0.490_080_274_650_000_15 * a4y - 1.720_683_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_165_96 * dw3x - 0.000_121_912_420_950_751_75 * dw3y
+        - 0.221_681_563_426_114_23 * dw3z;
+    let idw3y = -0.000_121_912_420_950_751_75 * dw3x - 0.013_297_019_103_287_589 * dw3z;
+    let idw3z = 0.124_455_206_148_221_39 * dw3z - 0.221_681_563_426_114_23 * dw3x
+        - 0.013_297_019_103_287_589 * dw3y;
+    let iw3x = 0.011_595_864_095_165_96 * w3x - 0.000_121_912_420_950_751_75 * w3y
+        - 0.221_681_563_426_114_23 * w3z;
+    let iw3y = -0.000_121_912_420_950_751_75 * w3x - 0.013_297_019_103_287_589 * w3z;
+    let iw3z = 0.124_455_206_148_221_39 * w3z - 0.221_681_563_426_114_23 * w3x
+        - 0.013_297_019_103_287_589 * w3y;
     let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+        + 0.276_907_800_753_180_17 * c2;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
-        - 0.088_844_724_872 * ac3z;
+        + idw3y + w3z * iw3x - w3x * iw3z - 6.711_589_586_344_32 * c2;
     let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t52 = t2 * t2;
-    let t53 = t3 * t3;
-    let t54 = qd[1] * qd[1];
-    let t55 = t2 * t3;
-    let u2_12 = t55 - qdd[1];
-    let u2_13 = dw2y - t5;
-    let u2_21 = qdd[1] + t55;
-    let u2_23 = t4 - dw2x;
-    let u2_31 = -t5 - dw2y;
-    let u2_32 = t4 + dw2x;
-    let ac2x = a2x + 0.003_141 * (t53 + t54) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = 0.02872 * (t52 + t54) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t52 + t53);
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y + 0.025_995 * qdd[1];
-    let iw2x = 0.003_925 * t3 - 0.007_962 * t2 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t2 - 0.02811 * t3 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t2 - 0.000_704 * t3;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t3 * iw2z - qd[1] * iw2y
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t2 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - tau3;
-    let tau2 = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
-        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let ac1x = -0.003_875 * t1 - 0.002_081 * qdd[0];
-    let ac1y = 0.003_875 * qdd[0] - 0.002_081 * t1;
-    let idw1z = 0.009_117 * qdd[0];
-    let tau1 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
-        - (s2 * n2x + c2 * n2y);
+        + 0.684_157_959_871_999_9 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = 0.989_623_289_763_476_8 * dw2x - 0.003_983_358_883_935_52 * dw2y
+        + 0.010_261_101_821_008_17 * qdd[1];
+    let idw2y = 0.000_768_936_102_946_4 * qdd[1] - 0.003_983_358_883_935_52 * dw2x;
+    let idw2z = 0.010_261_101_821_008_17 * dw2x + 0.000_768_936_102_946_4 * dw2y
+        + 1.035_779_054_753_34 * qdd[1];
+    let iw2x = 0.003_983_358_883_935_52 * t2 - 0.989_623_289_763_476_8 * t1
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t1 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.035_779_054_753_34 * qd[1] - 0.010_261_101_821_008_17 * t1
+        - 0.000_768_936_102_946_4 * t2;
+    let n2x = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z - tau3;
+    let tau2 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
+        + 0.019_933_866_692_46 * c2 - 30.453_575_826_852_724 * s2;
+    let idw1z = 0.037_337_448_489_406_18 * qdd[0];
+    let tau1 = idw1z - (s2 * n2x + c2 * n2y);
     [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
@@ -2864,320 +2784,261 @@ fn inverse_dynamics_lanes(
         q[5],
         q[6],
     ]);
-    let t1 = qd[0] * qd[0];
-    let t2 = s2 * qd[0];
-    let t3 = c2 * qd[0];
-    let a2x = -Lanes::splat(9.81) * s2;
+    let t1 = s2 * qd[0];
+    let t2 = c2 * qd[0];
+    let t3 = Lanes::splat(9.81) * s2;
     let a3z = Lanes::splat(9.81) * c2;
-    let t4 = -qd[1] * t3;
-    let t5 = qd[1] * t2;
-    let dw2x = t4 - s2 * qdd[0];
-    let dw2y = t5 - c2 * qdd[0];
-    let w3x = s3 * qd[1] - c3 * t2;
-    let w3y = s3 * t2 + c3 * qd[1];
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
-    let w3z = qd[2] + t3;
+    let dw2x = -s2 * qdd[0] - qd[1] * t2;
+    let dw2y = qd[1] * t1 - c2 * qdd[0];
+    let w3x = s3 * qd[1] - c3 * t1;
+    let w3y = s3 * t1 + c3 * qd[1];
+    let a3x = -c3 * t3;
+    let a3y = s3 * t3;
+    let w3z = qd[2] + t2;
     let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t6 = w3x * w3x;
-    let t7 = w3y * w3y;
-    let t8 = w3z * w3z;
-    let t9 = t7 + t8;
-    let t10 = w3x * w3y;
-    let u3_12 = t10 - dw3z;
-    let t11 = w3x * w3z;
-    let u3_13 = dw3y + t11;
-    let u3_21 = dw3z + t10;
-    let t12 = w3y * w3z;
-    let u3_23 = t12 - dw3x;
-    let u3_31 = t11 - dw3y;
-    let u3_32 = dw3x + t12;
-    let t13 = t6 + t7;
-    let t14 = a3x + Lanes::splat(0.316) * u3_13 - Lanes::splat(0.0825) * t9;
+    let t4 = w3y * w3y;
+    let t5 = w3x * w3z;
+    let u3_13 = dw3y + t5;
+    let u3_21 = dw3z + w3x * w3y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t5 - dw3y;
+    let t6 = a3x + Lanes::splat(0.316) * u3_13 - Lanes::splat(0.0825) * (t4 + w3z * w3z);
     let a4z = -(a3y + Lanes::splat(0.0825) * u3_21 + Lanes::splat(0.316) * u3_23);
-    let t15 = a3z + Lanes::splat(0.0825) * u3_31 - Lanes::splat(0.316) * t13;
+    let t7 = a3z + Lanes::splat(0.0825) * u3_31 - Lanes::splat(0.316) * (w3x * w3x + t4);
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t14 + s4 * t15;
-    let a4y = c4 * t15 - s4 * t14;
+    let a4x = c4 * t6 + s4 * t7;
+    let a4y = c4 * t7 - s4 * t6;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t16 = w4x * w4x;
-    let t17 = w4y * w4y;
-    let t18 = w4z * w4z;
-    let t19 = t17 + t18;
-    let t20 = w4x * w4y;
-    let u4_12 = t20 - dw4z;
-    let t21 = w4x * w4z;
-    let u4_13 = dw4y + t21;
-    let u4_21 = dw4z + t20;
-    let t22 = w4y * w4z;
-    let u4_23 = t22 - dw4x;
-    let u4_31 = t21 - dw4y;
-    let u4_32 = dw4x + t22;
-    let t23 = a4x + Lanes::splat(0.0825) * t19;
+    let t8 = w4z * w4z;
+    let t9 = w4y * w4y + t8;
+    let t10 = w4x * w4y;
+    let u4_12 = t10 - dw4z;
+    let u4_21 = dw4z + t10;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t11 = a4x + Lanes::splat(0.0825) * t9;
     let a5z = a4y - Lanes::splat(0.0825) * u4_21;
-    let t24 = a4z - Lanes::splat(0.0825) * u4_31;
+    let t12 = a4z - Lanes::splat(0.0825) * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t23 - s5 * t24;
-    let a5y = -s5 * t23 - c5 * t24;
+    let a5x = c5 * t11 - s5 * t12;
+    let a5y = -s5 * t11 - c5 * t12;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t25 = w5x * w5x;
-    let t26 = w5y * w5y;
-    let t27 = w5z * w5z;
-    let t28 = w5x * w5y;
-    let u5_12 = t28 - dw5z;
-    let t29 = w5x * w5z;
-    let u5_13 = dw5y + t29;
-    let u5_21 = dw5z + t28;
-    let t30 = w5y * w5z;
-    let u5_23 = t30 - dw5x;
-    let u5_31 = t29 - dw5y;
-    let u5_32 = dw5x + t30;
-    let t31 = t25 + t26;
-    let t32 = a5x + Lanes::splat(0.384) * u5_13;
+    let t13 = w5x * w5x;
+    let t14 = w5y * w5y;
+    let t15 = w5z * w5z;
+    let t16 = w5x * w5y;
+    let u5_12 = t16 - dw5z;
+    let t17 = w5x * w5z;
+    let u5_13 = dw5y + t17;
+    let u5_21 = dw5z + t16;
+    let t18 = w5y * w5z;
+    let u5_23 = t18 - dw5x;
+    let u5_31 = t17 - dw5y;
+    let u5_32 = dw5x + t18;
+    let t19 = a5x + Lanes::splat(0.384) * u5_13;
     let a6z = -(a5y + Lanes::splat(0.384) * u5_23);
-    let t33 = a5z - Lanes::splat(0.384) * t31;
+    let t20 = a5z - Lanes::splat(0.384) * (t13 + t14);
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t32 + s6 * t33;
-    let a6y = c6 * t33 - s6 * t32;
+    let a6x = c6 * t19 + s6 * t20;
+    let a6y = c6 * t20 - s6 * t19;
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t34 = w6x * w6x;
-    let t35 = w6y * w6y;
-    let t36 = w6z * w6z;
-    let t37 = t35 + t36;
-    let t38 = w6x * w6y;
-    let u6_12 = t38 - dw6z;
-    let t39 = w6x * w6z;
-    let u6_13 = dw6y + t39;
-    let u6_21 = dw6z + t38;
-    let t40 = w6y * w6z;
-    let u6_23 = t40 - dw6x;
-    let u6_31 = t39 - dw6y;
-    let u6_32 = dw6x + t40;
-    let t41 = a6x - Lanes::splat(0.088) * t37;
-    let a7z = -(a6y + Lanes::splat(0.088) * u6_21);
-    let t42 = a6z + Lanes::splat(0.088) * u6_31;
+    let t21 = w6z * w6z;
+    let t22 = w6y * w6y + t21;
+    let t23 = w6x * w6y;
+    let u6_12 = t23 - dw6z;
+    let u6_21 = dw6z + t23;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t24 = a6x - Lanes::splat(0.088) * t22;
+    let t25 = a6y + Lanes::splat(0.088) * u6_21;
+    let t26 = a6z + Lanes::splat(0.088) * u6_31;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t41 + s7 * t42;
-    let a7y = c7 * t42 - s7 * t41;
+    let a7x = c7 * t24 + s7 * t26;
+    let a7y = c7 * t26 - s7 * t24;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t43 = w7x * w7x;
-    let t44 = w7y * w7y;
-    let t45 = w7z * w7z;
-    let t46 = w7x * w7y;
-    let u7_12 = t46 - dw7z;
-    let t47 = w7x * w7z;
-    let u7_13 = dw7y + t47;
-    let u7_21 = dw7z + t46;
-    let t48 = w7y * w7z;
-    let u7_23 = t48 - dw7x;
-    let u7_31 = t47 - dw7y;
-    let u7_32 = dw7x + t48;
-    let ac7x = a7x - Lanes::splat(0.010_517) * (t44 + t45)
-        - Lanes::splat(0.004_252) * u7_12 + Lanes::splat(0.061_597) * u7_13;
-    let ac7y = a7y + Lanes::splat(0.010_517) * u7_21
-        + Lanes::splat(0.004_252) * (t43 + t45) + Lanes::splat(0.061_597) * u7_23;
-    let ac7z = a7z + Lanes::splat(0.010_517) * u7_31 - Lanes::splat(0.004_252) * u7_32
-        - Lanes::splat(0.061_597) * (t43 + t44);
-    let f7x = Lanes::splat(0.735_522) * ac7x;
-    let f7y = Lanes::splat(0.735_522) * ac7y;
-    let f7z = Lanes::splat(0.735_522) * ac7z;
-    let idw7x = Lanes::splat(0.012_516) * dw7x - Lanes::splat(0.000_428) * dw7y
-        - Lanes::splat(0.001_196) * dw7z;
-    let idw7y = Lanes::splat(0.010_027) * dw7y - Lanes::splat(0.000_428) * dw7x
-        - Lanes::splat(0.000_741) * dw7z;
-    let idw7z = Lanes::splat(0.004_815) * dw7z - Lanes::splat(0.001_196) * dw7x
-        - Lanes::splat(0.000_741) * dw7y;
-    let iw7x = Lanes::splat(0.012_516) * w7x - Lanes::splat(0.000_428) * w7y
-        - Lanes::splat(0.001_196) * w7z;
-    let iw7y = Lanes::splat(0.010_027) * w7y - Lanes::splat(0.000_428) * w7x
-        - Lanes::splat(0.000_741) * w7z;
-    let iw7z = Lanes::splat(0.004_815) * w7z - Lanes::splat(0.001_196) * w7x
-        - Lanes::splat(0.000_741) * w7y;
+    let t27 = w7z * w7z;
+    let t28 = w7x * w7y;
+    let f7x = -Lanes::splat(0.007_735_484_874) * (w7y * w7y + t27)
+        - Lanes::splat(0.003_127_439_543_999_999_6) * (t28 - dw7z);
+    let f7y = Lanes::splat(0.007_735_484_874) * (dw7z + t28)
+        + Lanes::splat(0.003_127_439_543_999_999_6) * (w7x * w7x + t27);
+    let f7z = Lanes::splat(0.007_735_484_874) * (w7x * w7z - dw7y)
+        - Lanes::splat(0.003_127_439_543_999_999_6) * (dw7x + w7y * w7z);
+    let idw7x = Lanes::splat(0.002_420_943_778_521_228_4) * dw7x
+        - Lanes::splat(0.000_395_108_718_315_752) * dw7y
+        - Lanes::splat(0.001_672_482_661_783_778) * dw7z;
+    let idw7y = -Lanes::splat(0.000_395_108_718_315_752) * dw7x
+        - Lanes::splat(0.000_548_359_106_408_232) * dw7z;
+    let idw7z = Lanes::splat(0.004_909_651_967_360_946) * dw7z
+        - Lanes::splat(0.001_672_482_661_783_778) * dw7x
+        - Lanes::splat(0.000_548_359_106_408_232) * dw7y;
+    let iw7x = Lanes::splat(0.002_420_943_778_521_228_4) * w7x
+        - Lanes::splat(0.000_395_108_718_315_752) * w7y
+        - Lanes::splat(0.001_672_482_661_783_778) * w7z;
+    let iw7y = -Lanes::splat(0.000_395_108_718_315_752) * w7x
+        - Lanes::splat(0.000_548_359_106_408_232) * w7z;
+    let iw7z = Lanes::splat(0.004_909_651_967_360_946) * w7z
+        - Lanes::splat(0.001_672_482_661_783_778) * w7x
+        - Lanes::splat(0.000_548_359_106_408_232) * w7y;
     let n7x = idw7x + w7y * iw7z - w7z * iw7y
-        - Lanes::splat(0.003_127_439_543_999_999_6) * ac7z
-        - Lanes::splat(0.045_305_948_634) * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + Lanes::splat(0.045_305_948_634) * ac7x
-        - Lanes::splat(0.007_735_484_874) * ac7z;
-    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + Lanes::splat(0.007_735_484_874) * ac7y
-        + Lanes::splat(0.003_127_439_543_999_999_6) * ac7x;
-    let t49 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - Lanes::splat(0.060_149) * t37 - Lanes::splat(0.014_117) * u6_12
-        - Lanes::splat(0.010_517) * u6_13;
-    let ac6y = a6y + Lanes::splat(0.060_149) * u6_21
-        + Lanes::splat(0.014_117) * (t34 + t36) - Lanes::splat(0.010_517) * u6_23;
-    let ac6z = a6z + Lanes::splat(0.060_149) * u6_31 - Lanes::splat(0.014_117) * u6_32
-        + Lanes::splat(0.010_517) * (t34 + t35);
-    let idw6x = Lanes::splat(0.001_964) * dw6x + Lanes::splat(0.000_109) * dw6y
-        - Lanes::splat(0.001_158) * dw6z;
-    let idw6y = Lanes::splat(0.000_109) * dw6x + Lanes::splat(0.004_354) * dw6y
-        + Lanes::splat(0.000_341) * dw6z;
-    let idw6z = Lanes::splat(0.000_341) * dw6y - Lanes::splat(0.001_158) * dw6x
-        + Lanes::splat(0.005_433) * dw6z;
-    let iw6x = Lanes::splat(0.001_964) * w6x + Lanes::splat(0.000_109) * w6y
-        - Lanes::splat(0.001_158) * w6z;
-    let iw6y = Lanes::splat(0.000_109) * w6x + Lanes::splat(0.004_354) * w6y
-        + Lanes::splat(0.000_341) * w6z;
-    let iw6z = Lanes::splat(0.000_341) * w6y - Lanes::splat(0.001_158) * w6x
-        + Lanes::splat(0.005_433) * w6z;
-    let f6x = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * ac6x;
-    let f6y = Lanes::splat(1.666_555) * ac6y - f7z;
-    let f6z = t49 + Lanes::splat(1.666_555) * ac6z;
+        + Lanes::splat(0.003_127_439_543_999_999_6) * t25;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + Lanes::splat(0.007_735_484_874) * t25;
+    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + Lanes::splat(0.007_735_484_874) * a7y
+        + Lanes::splat(0.003_127_439_543_999_999_6) * a7x;
+    let t29 = s7 * f7x + c7 * f7y;
+    let idw6x = Lanes::splat(0.005_511_034_382_675_315) * dw6y
+        - Lanes::splat(0.000_884_123_530_507_821_4) * dw6x
+        - Lanes::splat(0.000_103_758_917_218_684_92) * dw6z;
+    let idw6y = Lanes::splat(0.005_511_034_382_675_315) * dw6x
+        + Lanes::splat(0.000_093_569_097_314_605) * dw6z;
+    let idw6z = Lanes::splat(0.000_093_569_097_314_605) * dw6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * dw6x
+        + Lanes::splat(0.030_389_507_210_667_32) * dw6z;
+    let iw6x = Lanes::splat(0.005_511_034_382_675_315) * w6y
+        - Lanes::splat(0.000_884_123_530_507_821_4) * w6x
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6z;
+    let iw6y = Lanes::splat(0.005_511_034_382_675_315) * w6x
+        + Lanes::splat(0.000_093_569_097_314_605) * w6z;
+    let iw6z = Lanes::splat(0.000_093_569_097_314_605) * w6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6x
+        + Lanes::splat(0.030_389_507_210_667_32) * w6z;
+    let f6x = c7 * f7x - s7 * f7y - Lanes::splat(0.164_967_552_695_000_02) * t22
+        - Lanes::splat(0.068_832_705_569) * u6_12;
+    let f6y = Lanes::splat(0.164_967_552_695_000_02) * u6_21
+        + Lanes::splat(0.068_832_705_569) * (w6x * w6x + t21) - f7z;
+    let f6z = t29 + Lanes::splat(0.164_967_552_695_000_02) * u6_31
+        - Lanes::splat(0.068_832_705_569) * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + Lanes::splat(0.017_527_158_935_000_002) * ac6y
-        - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y = -tau7 - Lanes::splat(0.088) * t49 + idw6y + w6z * iw6x - w6x * iw6z
-        - Lanes::splat(0.017_527_158_935_000_002) * ac6x
-        - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
-        + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
-        + Lanes::splat(0.023_526_756_935) * ac6x;
-    let t50 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + Lanes::splat(0.011_953) * (t26 + t27)
-        + Lanes::splat(0.041_065) * u5_12 + Lanes::splat(0.345_563) * u5_13;
-    let ac5y = a5y - Lanes::splat(0.011_953) * u5_21
-        - Lanes::splat(0.041_065) * (t25 + t27) + Lanes::splat(0.345_563) * u5_23;
-    let ac5z = a5z - Lanes::splat(0.011_953) * u5_31 + Lanes::splat(0.041_065) * u5_32
-        - Lanes::splat(0.345_563) * t31;
-    let idw5x = Lanes::splat(0.035_549) * dw5x - Lanes::splat(0.002_117) * dw5y
-        - Lanes::splat(0.004_037) * dw5z;
-    let idw5y = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
-        + Lanes::splat(0.000_229) * dw5z;
-    let idw5z = Lanes::splat(0.000_229) * dw5y - Lanes::splat(0.004_037) * dw5x
-        + Lanes::splat(0.008_627) * dw5z;
-    let iw5x = Lanes::splat(0.035_549) * w5x - Lanes::splat(0.002_117) * w5y
-        - Lanes::splat(0.004_037) * w5z;
-    let iw5y = Lanes::splat(0.029_474) * w5y - Lanes::splat(0.002_117) * w5x
-        + Lanes::splat(0.000_229) * w5z;
-    let iw5z = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
-        + Lanes::splat(0.008_627) * w5z;
-    let f5x = t50 + Lanes::splat(1.225_946) * ac5x;
-    let f5y = Lanes::splat(1.225_946) * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * ac5z;
+        - Lanes::splat(0.068_832_705_569) * a6z;
+    let n6y = -tau7 - Lanes::splat(0.088) * t29 + idw6y + w6z * iw6x - w6x * iw6z
+        - Lanes::splat(0.164_967_552_695_000_02) * a6z;
+    let tau6 = s7 * n7x + c7 * n7y - Lanes::splat(0.088) * f7z + idw6z + w6x * iw6y
+        - w6y * iw6x + Lanes::splat(0.164_967_552_695_000_02) * a6y
+        + Lanes::splat(0.068_832_705_569) * a6x;
+    let t30 = c6 * f6x - s6 * f6y;
+    let idw5x = Lanes::splat(0.024_230_847_133_882_127) * dw5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * dw5y
+        + Lanes::splat(0.001_026_787_777_028_894_7) * dw5z;
+    let idw5y = -Lanes::splat(0.001_515_244_473_327_030_1) * dw5x
+        - Lanes::splat(0.023_898_270_415_101_87) * dw5z;
+    let idw5z = Lanes::splat(0.001_026_787_777_028_894_7) * dw5x
+        - Lanes::splat(0.023_898_270_415_101_87) * dw5y
+        + Lanes::splat(0.027_133_159_263_935_527) * dw5z;
+    let iw5x = Lanes::splat(0.024_230_847_133_882_127) * w5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * w5y
+        + Lanes::splat(0.001_026_787_777_028_894_7) * w5z;
+    let iw5y = -Lanes::splat(0.001_515_244_473_327_030_1) * w5x
+        - Lanes::splat(0.023_898_270_415_101_87) * w5z;
+    let iw5z = Lanes::splat(0.001_026_787_777_028_894_7) * w5x
+        - Lanes::splat(0.023_898_270_415_101_87) * w5y
+        + Lanes::splat(0.027_133_159_263_935_527) * w5z;
+    let f5x = t30 + Lanes::splat(0.014_653_732_538) * (t14 + t15)
+        + Lanes::splat(0.067_870_631_425) * u5_12;
+    let f5y = -Lanes::splat(0.014_653_732_538) * u5_21
+        - Lanes::splat(0.067_870_631_425) * (t13 + t15) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(0.067_870_631_425) * u5_32
+        - Lanes::splat(0.014_653_732_538) * u5_31;
     let n5x = c6 * n6x - s6 * n6y + Lanes::splat(0.384) * f6z + idw5x + w5y * iw5z
-        - w5z * iw5y + Lanes::splat(0.050_343_472_49) * ac5z
-        - Lanes::splat(0.423_641_577_598_000_03) * ac5y;
-    let n5y = Lanes::splat(0.384) * t50 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
-        + Lanes::splat(0.423_641_577_598_000_03) * ac5x
-        + Lanes::splat(0.014_653_732_538) * ac5z;
+        - w5z * iw5y + Lanes::splat(0.067_870_631_425) * a5z;
+    let n5y = Lanes::splat(0.384) * t30 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + Lanes::splat(0.014_653_732_538) * a5z;
     let tau5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
-    let t51 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + Lanes::splat(0.05317) * t19 + Lanes::splat(0.104_419) * u4_12
-        + Lanes::splat(0.027_454) * u4_13;
-    let ac4y = a4y - Lanes::splat(0.05317) * u4_21
-        - Lanes::splat(0.104_419) * (t16 + t18) + Lanes::splat(0.027_454) * u4_23;
-    let ac4z = a4z + Lanes::splat(0.104_419) * u4_32 - Lanes::splat(0.05317) * u4_31
-        - Lanes::splat(0.027_454) * (t16 + t17);
-    let idw4x = Lanes::splat(0.025_853) * dw4x + Lanes::splat(0.007_796) * dw4y
-        - Lanes::splat(0.001_332) * dw4z;
-    let idw4y = Lanes::splat(0.007_796) * dw4x + Lanes::splat(0.019_552) * dw4y
-        + Lanes::splat(0.008_641) * dw4z;
-    let idw4z = Lanes::splat(0.008_641) * dw4y - Lanes::splat(0.001_332) * dw4x
-        + Lanes::splat(0.028_323) * dw4z;
-    let iw4x = Lanes::splat(0.025_853) * w4x + Lanes::splat(0.007_796) * w4y
-        - Lanes::splat(0.001_332) * w4z;
-    let iw4y = Lanes::splat(0.007_796) * w4x + Lanes::splat(0.019_552) * w4y
-        + Lanes::splat(0.008_641) * w4z;
-    let iw4z = Lanes::splat(0.008_641) * w4y - Lanes::splat(0.001_332) * w4x
-        + Lanes::splat(0.028_323) * w4z;
-    let f4x = c5 * f5x - s5 * f5y + Lanes::splat(3.587_895) * ac4x;
-    let f4y = f5z + Lanes::splat(3.587_895) * ac4y;
-    let f4z = Lanes::splat(3.587_895) * ac4z - t51;
+        - Lanes::splat(0.014_653_732_538) * a5y - Lanes::splat(0.067_870_631_425) * a5x;
+    let t31 = s5 * f5x + c5 * f5y;
+    let idw4x = Lanes::splat(0.540_829_284_939_183_1) * dw4x
+        + Lanes::splat(0.138_764_072_685_460_9) * dw4y
+        + Lanes::splat(0.003_905_355_026_276_100_3) * dw4z;
+    let idw4y = Lanes::splat(0.138_764_072_685_460_9) * dw4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * dw4z;
+    let idw4z = Lanes::splat(0.003_905_355_026_276_100_3) * dw4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * dw4y
+        + Lanes::splat(0.632_524_057_252_814_1) * dw4z;
+    let iw4x = Lanes::splat(0.540_829_284_939_183_1) * w4x
+        + Lanes::splat(0.138_764_072_685_460_9) * w4y
+        + Lanes::splat(0.003_905_355_026_276_100_3) * w4z;
+    let iw4y = Lanes::splat(0.138_764_072_685_460_9) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4z;
+    let iw4z = Lanes::splat(0.003_905_355_026_276_100_3) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4y
+        + Lanes::splat(0.632_524_057_252_814_1) * w4z;
+    let f4x = c5 * f5x - s5 * f5y + Lanes::splat(0.490_080_274_650_000_15) * t9
+        + Lanes::splat(1.720_683_553_603) * u4_12;
+    let f4y = f5z - Lanes::splat(0.490_080_274_650_000_15) * u4_21
+        - Lanes::splat(1.720_683_553_603) * (w4x * w4x + t8);
+    let f4z = Lanes::splat(1.720_683_553_603) * u4_32
+        - Lanes::splat(0.490_080_274_650_000_15) * u4_31 - t31;
     let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + Lanes::splat(0.374_644_408_005) * ac4z - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y = tau5 - Lanes::splat(0.0825) * t51 + idw4y + w4z * iw4x - w4x * iw4z
-        + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
+        + Lanes::splat(1.720_683_553_603) * a4z;
+    let n4y = tau5 - Lanes::splat(0.0825) * t31 + idw4y + w4z * iw4x - w4x * iw4z
+        + Lanes::splat(0.490_080_274_650_000_15) * a4z;
     let tau4 = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z + w4x * iw4y
-        - w4y * iw4x - Lanes::splat(0.190_768_377_15) * ac4y
-        - Lanes::splat(0.374_644_408_005) * ac4x;
-    let ac3x = a3x + Lanes::splat(0.039_252) * u3_12 - Lanes::splat(0.027_518) * t9
-        + Lanes::splat(0.249_498) * u3_13;
-    let ac3y = a3y + Lanes::splat(0.027_518) * u3_21
-        - Lanes::splat(0.039_252) * (t6 + t8) + Lanes::splat(0.249_498) * u3_23;
-    let ac3z = a3z + Lanes::splat(0.027_518) * u3_31 + Lanes::splat(0.039_252) * u3_32
-        - Lanes::splat(0.249_498) * t13;
-    let idw3x = Lanes::splat(0.037_242) * dw3x - Lanes::splat(0.004_761) * dw3y
-        - Lanes::splat(0.011_396) * dw3z;
-    let idw3y = Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
-        - Lanes::splat(0.012_805) * dw3z;
-    let idw3z = Lanes::splat(0.01083) * dw3z - Lanes::splat(0.011_396) * dw3x
-        - Lanes::splat(0.012_805) * dw3y;
-    let iw3x = Lanes::splat(0.037_242) * w3x - Lanes::splat(0.004_761) * w3y
-        - Lanes::splat(0.011_396) * w3z;
-    let iw3y = Lanes::splat(0.036_155) * w3y - Lanes::splat(0.004_761) * w3x
-        - Lanes::splat(0.012_805) * w3z;
-    let iw3z = Lanes::splat(0.01083) * w3z - Lanes::splat(0.011_396) * w3x
-        - Lanes::splat(0.012_805) * w3y;
+        - w4y * iw4x - Lanes::splat(0.490_080_274_650_000_15) * a4y
+        - Lanes::splat(1.720_683_553_603) * a4x;
+    let idw3x = Lanes::splat(0.011_595_864_095_165_96) * dw3x
+        - Lanes::splat(0.000_121_912_420_950_751_75) * dw3y
+        - Lanes::splat(0.221_681_563_426_114_23) * dw3z;
+    let idw3y = -Lanes::splat(0.000_121_912_420_950_751_75) * dw3x
+        - Lanes::splat(0.013_297_019_103_287_589) * dw3z;
+    let idw3z = Lanes::splat(0.124_455_206_148_221_39) * dw3z
+        - Lanes::splat(0.221_681_563_426_114_23) * dw3x
+        - Lanes::splat(0.013_297_019_103_287_589) * dw3y;
+    let iw3x = Lanes::splat(0.011_595_864_095_165_96) * w3x
+        - Lanes::splat(0.000_121_912_420_950_751_75) * w3y
+        - Lanes::splat(0.221_681_563_426_114_23) * w3z;
+    let iw3y = -Lanes::splat(0.000_121_912_420_950_751_75) * w3x
+        - Lanes::splat(0.013_297_019_103_287_589) * w3z;
+    let iw3z = Lanes::splat(0.124_455_206_148_221_39) * w3z
+        - Lanes::splat(0.221_681_563_426_114_23) * w3x
+        - Lanes::splat(0.013_297_019_103_287_589) * w3y;
     let n3x = c4 * n4x - s4 * n4y + Lanes::splat(0.316) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y + Lanes::splat(0.126_729_164_208) * ac3z
-        - Lanes::splat(0.805_530_240_792) * ac3y;
+        - w3z * iw3y + Lanes::splat(0.276_907_800_753_180_17) * c2;
     let n3y = Lanes::splat(0.316) * (c4 * f4x - s4 * f4y)
         - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) - tau4 + idw3y + w3z * iw3x
-        - w3x * iw3z + Lanes::splat(0.805_530_240_792) * ac3x
-        - Lanes::splat(0.088_844_724_872) * ac3z;
+        - w3x * iw3z - Lanes::splat(6.711_589_586_344_32) * c2;
     let tau3 = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z + w3x * iw3y
-        - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
-        - Lanes::splat(0.126_729_164_208) * ac3x;
-    let t52 = t2 * t2;
-    let t53 = t3 * t3;
-    let t54 = qd[1] * qd[1];
-    let t55 = t2 * t3;
-    let u2_12 = t55 - qdd[1];
-    let u2_13 = dw2y - t5;
-    let u2_21 = qdd[1] + t55;
-    let u2_23 = t4 - dw2x;
-    let u2_31 = -t5 - dw2y;
-    let u2_32 = t4 + dw2x;
-    let ac2x = a2x + Lanes::splat(0.003_141) * (t53 + t54)
-        - Lanes::splat(0.02872) * u2_12 + Lanes::splat(0.003_495) * u2_13;
-    let ac2y = Lanes::splat(0.02872) * (t52 + t54) - a3z
-        - Lanes::splat(0.003_141) * u2_21 + Lanes::splat(0.003_495) * u2_23;
-    let ac2z = -Lanes::splat(0.003_141) * u2_31 - Lanes::splat(0.02872) * u2_32
-        - Lanes::splat(0.003_495) * (t52 + t53);
-    let idw2x = Lanes::splat(0.007_962) * dw2x - Lanes::splat(0.003_925) * dw2y
-        + Lanes::splat(0.010_254) * qdd[1];
-    let idw2y = Lanes::splat(0.02811) * dw2y - Lanes::splat(0.003_925) * dw2x
-        + Lanes::splat(0.000_704) * qdd[1];
-    let idw2z = Lanes::splat(0.010_254) * dw2x + Lanes::splat(0.000_704) * dw2y
-        + Lanes::splat(0.025_995) * qdd[1];
-    let iw2x = Lanes::splat(0.003_925) * t3 - Lanes::splat(0.007_962) * t2
-        + Lanes::splat(0.010_254) * qd[1];
-    let iw2y = Lanes::splat(0.003_925) * t2 - Lanes::splat(0.02811) * t3
-        + Lanes::splat(0.000_704) * qd[1];
-    let iw2z = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t2
-        - Lanes::splat(0.000_704) * t3;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t3 * iw2z - qd[1] * iw2y
-        - Lanes::splat(0.018_579_714_719_999_998) * ac2z
-        - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t2 * iw2z
-        + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
-        + Lanes::splat(0.002_031_994_566) * ac2z - tau3;
-    let tau2 = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
-        + Lanes::splat(0.018_579_714_719_999_998) * ac2x
-        - Lanes::splat(0.002_031_994_566) * ac2y;
-    let ac1x = -Lanes::splat(0.003_875) * t1 - Lanes::splat(0.002_081) * qdd[0];
-    let ac1y = Lanes::splat(0.003_875) * qdd[0] - Lanes::splat(0.002_081) * t1;
-    let idw1z = Lanes::splat(0.009_117) * qdd[0];
-    let tau1 = idw1z + Lanes::splat(0.019_261_400_5) * ac1y
-        - Lanes::splat(0.010_343_993_404_000_001) * ac1x - (s2 * n2x + c2 * n2y);
+        - w3y * iw3x + Lanes::splat(0.684_157_959_871_999_9) * a3y
+        - Lanes::splat(0.028_227_094_878_000_014) * a3x;
+    let idw2x = Lanes::splat(0.989_623_289_763_476_8) * dw2x
+        - Lanes::splat(0.003_983_358_883_935_52) * dw2y
+        + Lanes::splat(0.010_261_101_821_008_17) * qdd[1];
+    let idw2y = Lanes::splat(0.000_768_936_102_946_4) * qdd[1]
+        - Lanes::splat(0.003_983_358_883_935_52) * dw2x;
+    let idw2z = Lanes::splat(0.010_261_101_821_008_17) * dw2x
+        + Lanes::splat(0.000_768_936_102_946_4) * dw2y
+        + Lanes::splat(1.035_779_054_753_34) * qdd[1];
+    let iw2x = Lanes::splat(0.003_983_358_883_935_52) * t2
+        - Lanes::splat(0.989_623_289_763_476_8) * t1
+        + Lanes::splat(0.010_261_101_821_008_17) * qd[1];
+    let iw2y = Lanes::splat(0.003_983_358_883_935_52) * t1
+        + Lanes::splat(0.000_768_936_102_946_4) * qd[1];
+    let iw2z = Lanes::splat(1.035_779_054_753_34) * qd[1]
+        - Lanes::splat(0.010_261_101_821_008_17) * t1
+        - Lanes::splat(0.000_768_936_102_946_4) * t2;
+    let n2x = c3 * n3x - s3 * n3y + idw2x - t2 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z - tau3;
+    let tau2 = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x - t1 * iw2y
+        + Lanes::splat(0.019_933_866_692_46) * c2
+        - Lanes::splat(30.453_575_826_852_724) * s2;
+    let idw1z = Lanes::splat(0.037_337_448_489_406_18) * qdd[0];
+    let tau1 = idw1z - (s2 * n2x + c2 * n2y);
     [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
@@ -3210,14 +3071,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (509 mul, 422 add, 0 div, 7 trig).
+/// Computed in the unrolled Newton–Euler (430 mul, 330 add, 0 div, 7 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3287,253 +3150,215 @@ pub fn inverse_dynamics_loaded(
         + tool_wrench[5] * rot7_31 - 0.107 * ft7y;
     let nt7y = tool_wrench[3] * rot7_12 + tool_wrench[4] * rot7_22
         + tool_wrench[5] * rot7_32 + 0.107 * ft7x;
-    let t2 = qd[0] * qd[0];
-    let t3 = s2 * qd[0];
-    let t4 = c2 * qd[0];
-    let a2x = -9.81 * s2;
+    let t2 = s2 * qd[0];
+    let t3 = c2 * qd[0];
+    let t4 = 9.81 * s2;
     let a3z = 9.81 * c2;
-    let t5 = -qd[1] * t4;
-    let t6 = qd[1] * t3;
-    let dw2x = t5 - s2 * qdd[0];
-    let dw2y = t6 - c2 * qdd[0];
-    let w3x = s3 * qd[1] - c3 * t3;
-    let w3y = s3 * t3 + c3 * qd[1];
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
-    let w3z = qd[2] + t4;
+    let dw2x = -s2 * qdd[0] - qd[1] * t3;
+    let dw2y = qd[1] * t2 - c2 * qdd[0];
+    let w3x = s3 * qd[1] - c3 * t2;
+    let w3y = s3 * t2 + c3 * qd[1];
+    let a3x = -c3 * t4;
+    let a3y = s3 * t4;
+    let w3z = qd[2] + t3;
     let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t7 = w3x * w3x;
-    let t8 = w3y * w3y;
-    let t9 = w3z * w3z;
-    let t10 = t8 + t9;
-    let t11 = w3x * w3y;
-    let u3_12 = t11 - dw3z;
-    let t12 = w3x * w3z;
-    let u3_13 = dw3y + t12;
-    let u3_21 = dw3z + t11;
-    let t13 = w3y * w3z;
-    let u3_23 = t13 - dw3x;
-    let u3_31 = t12 - dw3y;
-    let u3_32 = dw3x + t13;
-    let t14 = t7 + t8;
-    let t15 = a3x + 0.316 * u3_13 - 0.0825 * t10;
+    let t5 = w3y * w3y;
+    let t6 = w3x * w3z;
+    let u3_13 = dw3y + t6;
+    let u3_21 = dw3z + w3x * w3y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t6 - dw3y;
+    let t7 = a3x + 0.316 * u3_13 - 0.0825 * (t5 + w3z * w3z);
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t16 = a3z + 0.0825 * u3_31 - 0.316 * t14;
+    let t8 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t5);
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t15 + s4 * t16;
-    let a4y = c4 * t16 - s4 * t15;
+    let a4x = c4 * t7 + s4 * t8;
+    let a4y = c4 * t8 - s4 * t7;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t17 = w4x * w4x;
-    let t18 = w4y * w4y;
-    let t19 = w4z * w4z;
-    let t20 = t18 + t19;
-    let t21 = w4x * w4y;
-    let u4_12 = t21 - dw4z;
-    let t22 = w4x * w4z;
-    let u4_13 = dw4y + t22;
-    let u4_21 = dw4z + t21;
-    let t23 = w4y * w4z;
-    let u4_23 = t23 - dw4x;
-    let u4_31 = t22 - dw4y;
-    let u4_32 = dw4x + t23;
-    let t24 = a4x + 0.0825 * t20;
+    let t9 = w4z * w4z;
+    let t10 = w4y * w4y + t9;
+    let t11 = w4x * w4y;
+    let u4_12 = t11 - dw4z;
+    let u4_21 = dw4z + t11;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t12 = a4x + 0.0825 * t10;
     let a5z = a4y - 0.0825 * u4_21;
-    let t25 = a4z - 0.0825 * u4_31;
+    let t13 = a4z - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t24 - s5 * t25;
-    let a5y = -s5 * t24 - c5 * t25;
+    let a5x = c5 * t12 - s5 * t13;
+    let a5y = -s5 * t12 - c5 * t13;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t26 = w5x * w5x;
-    let t27 = w5y * w5y;
-    let t28 = w5z * w5z;
-    let t29 = w5x * w5y;
-    let u5_12 = t29 - dw5z;
-    let t30 = w5x * w5z;
-    let u5_13 = dw5y + t30;
-    let u5_21 = dw5z + t29;
-    let t31 = w5y * w5z;
-    let u5_23 = t31 - dw5x;
-    let u5_31 = t30 - dw5y;
-    let u5_32 = dw5x + t31;
-    let t32 = t26 + t27;
-    let t33 = a5x + 0.384 * u5_13;
+    let t14 = w5x * w5x;
+    let t15 = w5y * w5y;
+    let t16 = w5z * w5z;
+    let t17 = w5x * w5y;
+    let u5_12 = t17 - dw5z;
+    let t18 = w5x * w5z;
+    let u5_13 = dw5y + t18;
+    let u5_21 = dw5z + t17;
+    let t19 = w5y * w5z;
+    let u5_23 = t19 - dw5x;
+    let u5_31 = t18 - dw5y;
+    let u5_32 = dw5x + t19;
+    let t20 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t34 = a5z - 0.384 * t32;
+    let t21 = a5z - 0.384 * (t14 + t15);
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t33 + s6 * t34;
-    let a6y = c6 * t34 - s6 * t33;
+    let a6x = c6 * t20 + s6 * t21;
+    let a6y = c6 * t21 - s6 * t20;
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t35 = w6x * w6x;
-    let t36 = w6y * w6y;
-    let t37 = w6z * w6z;
-    let t38 = t36 + t37;
-    let t39 = w6x * w6y;
-    let u6_12 = t39 - dw6z;
-    let t40 = w6x * w6z;
-    let u6_13 = dw6y + t40;
-    let u6_21 = dw6z + t39;
-    let t41 = w6y * w6z;
-    let u6_23 = t41 - dw6x;
-    let u6_31 = t40 - dw6y;
-    let u6_32 = dw6x + t41;
-    let t42 = a6x - 0.088 * t38;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t43 = a6z + 0.088 * u6_31;
+    let t22 = w6z * w6z;
+    let t23 = w6y * w6y + t22;
+    let t24 = w6x * w6y;
+    let u6_12 = t24 - dw6z;
+    let u6_21 = dw6z + t24;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t25 = a6x - 0.088 * t23;
+    let t26 = a6y + 0.088 * u6_21;
+    let t27 = a6z + 0.088 * u6_31;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t42 + s7 * t43;
-    let a7y = c7 * t43 - s7 * t42;
+    let a7x = c7 * t25 + s7 * t27;
+    let a7y = c7 * t27 - s7 * t25;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t44 = w7x * w7x;
-    let t45 = w7y * w7y;
-    let t46 = w7z * w7z;
-    let t47 = w7x * w7y;
-    let u7_12 = t47 - dw7z;
-    let t48 = w7x * w7z;
-    let u7_13 = dw7y + t48;
-    let u7_21 = dw7z + t47;
-    let t49 = w7y * w7z;
-    let u7_23 = t49 - dw7x;
-    let u7_31 = t48 - dw7y;
-    let u7_32 = dw7x + t49;
-    let ac7x = a7x - 0.010_517 * (t45 + t46) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t44 + t46) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t44 + t45);
-    let idw7x = 0.012_516 * dw7x - 0.000_428 * dw7y - 0.001_196 * dw7z;
-    let idw7y = 0.010_027 * dw7y - 0.000_428 * dw7x - 0.000_741 * dw7z;
-    let idw7z = 0.004_815 * dw7z - 0.001_196 * dw7x - 0.000_741 * dw7y;
-    let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
-    let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-    let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let f7x = 0.735_522 * ac7x - ft7x;
-    let f7y = 0.735_522 * ac7y - ft7y;
-    let f7z = 0.735_522 * ac7z - ft7z;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
-        - 0.045_305_948_634 * ac7y - nt7x;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
-        - 0.007_735_484_874 * ac7z - nt7y;
-    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
-        + 0.003_127_439_543_999_999_6 * ac7x - nt7z;
-    let t50 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t38 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t35 + t37) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t35 + t36);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t50 + 1.666_555 * ac6z;
+    let t28 = w7z * w7z;
+    let t29 = w7x * w7y;
+    let idw7x = 0.002_420_943_778_521_228_4 * dw7x - 0.000_395_108_718_315_752 * dw7y
+        - 0.001_672_482_661_783_778 * dw7z;
+    let idw7y = -0.000_395_108_718_315_752 * dw7x - 0.000_548_359_106_408_232 * dw7z;
+    let idw7z = 0.004_909_651_967_360_946 * dw7z - 0.001_672_482_661_783_778 * dw7x
+        - 0.000_548_359_106_408_232 * dw7y;
+    let iw7x = 0.002_420_943_778_521_228_4 * w7x - 0.000_395_108_718_315_752 * w7y
+        - 0.001_672_482_661_783_778 * w7z;
+    let iw7y = -0.000_395_108_718_315_752 * w7x - 0.000_548_359_106_408_232 * w7z;
+    let iw7z = 0.004_909_651_967_360_946 * w7z - 0.001_672_482_661_783_778 * w7x
+        - 0.000_548_359_106_408_232 * w7y;
+    let f7x = -0.007_735_484_874 * (w7y * w7y + t28)
+        - 0.003_127_439_543_999_999_6 * (t29 - dw7z) - ft7x;
+    let f7y = 0.007_735_484_874 * (dw7z + t29)
+        + 0.003_127_439_543_999_999_6 * (w7x * w7x + t28) - ft7y;
+    let f7z = 0.007_735_484_874 * (w7x * w7z - dw7y)
+        - 0.003_127_439_543_999_999_6 * (dw7x + w7y * w7z) - ft7z;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.003_127_439_543_999_999_6 * t26 - nt7x;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.007_735_484_874 * t26 - nt7y;
+    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * a7y
+        + 0.003_127_439_543_999_999_6 * a7x - nt7z;
+    let t30 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.005_511_034_382_675_315 * dw6y - 0.000_884_123_530_507_821_4 * dw6x
+        - 0.000_103_758_917_218_684_92 * dw6z;
+    let idw6y = 0.005_511_034_382_675_315 * dw6x + 0.000_093_569_097_314_605 * dw6z;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        + 0.030_389_507_210_667_32 * dw6z;
+    let iw6x = 0.005_511_034_382_675_315 * w6y - 0.000_884_123_530_507_821_4 * w6x
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.005_511_034_382_675_315 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.030_389_507_210_667_32 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.164_967_552_695_000_02 * t23
+        - 0.068_832_705_569 * u6_12;
+    let f6y = 0.164_967_552_695_000_02 * u6_21 + 0.068_832_705_569 * (w6x * w6x + t22)
+        - f7z;
+    let f6z = t30 + 0.164_967_552_695_000_02 * u6_31 - 0.068_832_705_569 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t50 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
+        - 0.068_832_705_569 * a6z;
+    let n6y = -tau7 - 0.088 * t30 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.164_967_552_695_000_02 * a6z;
     let tau6 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
-        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t51 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + 0.011_953 * (t27 + t28) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t26 + t28) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t32;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t51 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        + 0.164_967_552_695_000_02 * a6y + 0.068_832_705_569 * a6x;
+    let t31 = c6 * f6x - s6 * f6y;
+    let idw5x = 0.024_230_847_133_882_127 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        + 0.001_026_787_777_028_894_7 * dw5z;
+    let idw5y = -0.001_515_244_473_327_030_1 * dw5x - 0.023_898_270_415_101_87 * dw5z;
+    let idw5z = 0.001_026_787_777_028_894_7 * dw5x - 0.023_898_270_415_101_87 * dw5y
+        + 0.027_133_159_263_935_527 * dw5z;
+    let iw5x = 0.024_230_847_133_882_127 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        + 0.001_026_787_777_028_894_7 * w5z;
+    let iw5y = -0.001_515_244_473_327_030_1 * w5x - 0.023_898_270_415_101_87 * w5z;
+    let iw5z = 0.001_026_787_777_028_894_7 * w5x - 0.023_898_270_415_101_87 * w5y
+        + 0.027_133_159_263_935_527 * w5z;
+    let f5x = t31 + 0.014_653_732_538 * (t15 + t16) + 0.067_870_631_425 * u5_12;
+    let f5y = -0.014_653_732_538 * u5_21 - 0.067_870_631_425 * (t14 + t16) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * u5_32
+        - 0.014_653_732_538 * u5_31;
     let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t51 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = 0.384 * t31 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.014_653_732_538 * a5z;
     let tau5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t52 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t20 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t17 + t19) + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t17 + t18);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t52;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t32 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.540_829_284_939_183_1 * dw4x + 0.138_764_072_685_460_9 * dw4y
+        + 0.003_905_355_026_276_100_3 * dw4z;
+    let idw4y = 0.138_764_072_685_460_9 * dw4x - 0.001_644_487_577_369_270_5 * dw4z;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        + 0.632_524_057_252_814_1 * dw4z;
+    let iw4x = 0.540_829_284_939_183_1 * w4x + 0.138_764_072_685_460_9 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.138_764_072_685_460_9 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.632_524_057_252_814_1 * w4z;
+    let f4x = c5 * f5x - s5 * f5y + 0.490_080_274_650_000_15 * t10
+        + 1.720_683_553_603 * u4_12;
+    let f4y = f5z - 0.490_080_274_650_000_15 * u4_21
+        - 1.720_683_553_603 * (w4x * w4x + t9);
+    let f4z = 1.720_683_553_603 * u4_32 - 0.490_080_274_650_000_15 * u4_31 - t32;
     let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t52 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
+        + 1.720_683_553_603 * a4z;
+    let n4y = tau5 - 0.0825 * t32 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.490_080_274_650_000_15 * a4z;
     let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t10 + 0.249_498 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t7 + t9) + 0.249_498 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t14;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
-    let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+        - 0.490_080_274_650_000_15 * a4y - 1.720_683_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_165_96 * dw3x - 0.000_121_912_420_950_751_75 * dw3y
+        - 0.221_681_563_426_114_23 * dw3z;
+    let idw3y = -0.000_121_912_420_950_751_75 * dw3x - 0.013_297_019_103_287_589 * dw3z;
+    let idw3z = 0.124_455_206_148_221_39 * dw3z - 0.221_681_563_426_114_23 * dw3x
+        - 0.013_297_019_103_287_589 * dw3y;
+    let iw3x = 0.011_595_864_095_165_96 * w3x - 0.000_121_912_420_950_751_75 * w3y
+        - 0.221_681_563_426_114_23 * w3z;
+    let iw3y = -0.000_121_912_420_950_751_75 * w3x - 0.013_297_019_103_287_589 * w3z;
+    let iw3z = 0.124_455_206_148_221_39 * w3z - 0.221_681_563_426_114_23 * w3x
+        - 0.013_297_019_103_287_589 * w3y;
     let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+        + 0.276_907_800_753_180_17 * c2;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
-        - 0.088_844_724_872 * ac3z;
+        + idw3y + w3z * iw3x - w3x * iw3z - 6.711_589_586_344_32 * c2;
     let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t53 = t3 * t3;
-    let t54 = t4 * t4;
-    let t55 = qd[1] * qd[1];
-    let t56 = t3 * t4;
-    let u2_12 = t56 - qdd[1];
-    let u2_13 = dw2y - t6;
-    let u2_21 = qdd[1] + t56;
-    let u2_23 = t5 - dw2x;
-    let u2_31 = -t6 - dw2y;
-    let u2_32 = t5 + dw2x;
-    let ac2x = a2x + 0.003_141 * (t54 + t55) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = 0.02872 * (t53 + t55) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t53 + t54);
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y + 0.025_995 * qdd[1];
-    let iw2x = 0.003_925 * t4 - 0.007_962 * t3 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t3 - 0.02811 * t4 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t3 - 0.000_704 * t4;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t4 * iw2z - qd[1] * iw2y
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t3 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - tau3;
-    let tau2 = s3 * n3x + c3 * n3y + idw2z + t4 * iw2x - t3 * iw2y
-        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let ac1x = -0.003_875 * t2 - 0.002_081 * qdd[0];
-    let ac1y = 0.003_875 * qdd[0] - 0.002_081 * t2;
-    let idw1z = 0.009_117 * qdd[0];
-    let tau1 = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
-        - (s2 * n2x + c2 * n2y);
+        + 0.684_157_959_871_999_9 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = 0.989_623_289_763_476_8 * dw2x - 0.003_983_358_883_935_52 * dw2y
+        + 0.010_261_101_821_008_17 * qdd[1];
+    let idw2y = 0.000_768_936_102_946_4 * qdd[1] - 0.003_983_358_883_935_52 * dw2x;
+    let idw2z = 0.010_261_101_821_008_17 * dw2x + 0.000_768_936_102_946_4 * dw2y
+        + 1.035_779_054_753_34 * qdd[1];
+    let iw2x = 0.003_983_358_883_935_52 * t3 - 0.989_623_289_763_476_8 * t2
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t2 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.035_779_054_753_34 * qd[1] - 0.010_261_101_821_008_17 * t2
+        - 0.000_768_936_102_946_4 * t3;
+    let n2x = c3 * n3x - s3 * n3y + idw2x - t3 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t2 * iw2z - tau3;
+    let tau2 = s3 * n3x + c3 * n3y + idw2z + t3 * iw2x - t2 * iw2y
+        + 0.019_933_866_692_46 * c2 - 30.453_575_826_852_724 * s2;
+    let idw1z = 0.037_337_448_489_406_18 * qdd[0];
+    let tau1 = idw1z - (s2 * n2x + c2 * n2y);
     [tau1, tau2, tau3, tau4, tau5, tau6, tau7]
 }
 
@@ -3541,9 +3366,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂q` by differentiating the torques' graph along each joint's direction, one column of it in each pass of a loop over the joints whose motion the value depends on (`dw3z_dq[k]`, `dtau1_dq`: row 1).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -3551,7 +3378,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3257 mul, 3199 add, 0 div, 6 trig; the unrolled recursion would take 3129 mul, 2792 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3938 mul, 3350 add, 0 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (2942 mul, 2823 add, 0 div, 6 trig; the unrolled recursion would take 2815 mul, 2418 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3341 mul, 2683 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3580,12 +3407,11 @@ pub fn inverse_dynamics_derivatives(
     let t1 = s2 * qd[0];
     let t2 = c2 * qd[0];
     let t3 = s2 * qdd[0];
-    let a2x = -9.81 * s2;
+    let t4 = 9.81 * s2;
     let a3z = 9.81 * c2;
-    let t4 = qd[1] * t2;
-    let t5 = qd[1] * t1;
-    let dw2x = -t3 - t4;
-    let dw2y = t5 - c2 * qdd[0];
+    let t5 = qd[1] * t2;
+    let dw2x = -t3 - t5;
+    let dw2y = qd[1] * t1 - c2 * qdd[0];
     let t6 = c3 * t1;
     let t7 = s3 * qd[1];
     let w3x = t7 - t6;
@@ -3595,672 +3421,618 @@ pub fn inverse_dynamics_derivatives(
     let t10 = c3 * dw2x;
     let t11 = s3 * qdd[1];
     let t12 = c3 * qdd[1] - s3 * dw2x;
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
+    let a3x = -c3 * t4;
+    let a3y = s3 * t4;
     let w3z = qd[2] + t2;
     let dw3x = t10 + t11 + qd[2] * w3y;
     let dw3y = t12 - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t13 = w3x * w3x;
-    let t14 = w3y * w3y;
-    let t15 = w3z * w3z;
-    let t16 = t14 + t15;
-    let t17 = w3x * w3y;
-    let u3_12 = t17 - dw3z;
-    let t18 = w3x * w3z;
-    let u3_13 = dw3y + t18;
-    let u3_21 = dw3z + t17;
-    let t19 = w3y * w3z;
-    let u3_23 = t19 - dw3x;
-    let u3_31 = t18 - dw3y;
-    let u3_32 = dw3x + t19;
-    let t20 = t13 + t14;
-    let t21 = a3x + 0.316 * u3_13 - 0.0825 * t16;
+    let t13 = w3y * w3y;
+    let t14 = w3x * w3z;
+    let u3_13 = dw3y + t14;
+    let u3_21 = dw3z + w3x * w3y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t14 - dw3y;
+    let t15 = a3x + 0.316 * u3_13 - 0.0825 * (t13 + w3z * w3z);
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t22 = a3z + 0.0825 * u3_31 - 0.316 * t20;
-    let t23 = c4 * w3x;
-    let t24 = s4 * w3z;
-    let w4x = t23 + t24;
+    let t16 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t13);
+    let t17 = c4 * w3x;
+    let t18 = s4 * w3z;
+    let w4x = t17 + t18;
     let w4y = c4 * w3z - s4 * w3x;
-    let t25 = c4 * dw3x;
-    let t26 = s4 * dw3z;
-    let t27 = c4 * dw3z - s4 * dw3x;
-    let t28 = c4 * t21;
-    let t29 = s4 * t22;
-    let a4x = t28 + t29;
-    let a4y = c4 * t22 - s4 * t21;
+    let t19 = c4 * dw3x;
+    let t20 = s4 * dw3z;
+    let t21 = c4 * dw3z - s4 * dw3x;
+    let t22 = c4 * t15;
+    let t23 = s4 * t16;
+    let a4x = t22 + t23;
+    let a4y = c4 * t16 - s4 * t15;
     let w4z = qd[3] - w3y;
-    let dw4x = t25 + t26 + qd[3] * w4y;
-    let dw4y = t27 - qd[3] * w4x;
+    let dw4x = t19 + t20 + qd[3] * w4y;
+    let dw4y = t21 - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t30 = w4x * w4x;
-    let t31 = w4y * w4y;
-    let t32 = w4z * w4z;
-    let t33 = t31 + t32;
-    let t34 = w4x * w4y;
-    let u4_12 = t34 - dw4z;
-    let t35 = w4x * w4z;
-    let u4_13 = dw4y + t35;
-    let u4_21 = dw4z + t34;
-    let t36 = w4y * w4z;
-    let u4_23 = t36 - dw4x;
-    let u4_31 = t35 - dw4y;
-    let u4_32 = dw4x + t36;
-    let t37 = a4x + 0.0825 * t33;
+    let t24 = w4z * w4z;
+    let t25 = w4y * w4y + t24;
+    let t26 = w4x * w4y;
+    let u4_12 = t26 - dw4z;
+    let u4_21 = dw4z + t26;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t27 = a4x + 0.0825 * t25;
     let a5z = a4y - 0.0825 * u4_21;
-    let t38 = a4z - 0.0825 * u4_31;
-    let t39 = c5 * w4x;
-    let t40 = s5 * w4z;
-    let w5x = t39 - t40;
+    let t28 = a4z - 0.0825 * u4_31;
+    let t29 = c5 * w4x;
+    let t30 = s5 * w4z;
+    let w5x = t29 - t30;
     let w5y = -s5 * w4x - c5 * w4z;
-    let t41 = c5 * dw4x;
-    let t42 = s5 * dw4z;
-    let t43 = -s5 * dw4x - c5 * dw4z;
-    let t44 = c5 * t37;
-    let t45 = s5 * t38;
-    let a5x = t44 - t45;
-    let a5y = -s5 * t37 - c5 * t38;
+    let t31 = c5 * dw4x;
+    let t32 = s5 * dw4z;
+    let t33 = -s5 * dw4x - c5 * dw4z;
+    let t34 = c5 * t27;
+    let t35 = s5 * t28;
+    let a5x = t34 - t35;
+    let a5y = -s5 * t27 - c5 * t28;
     let w5z = qd[4] + w4y;
-    let dw5x = t41 - t42 + qd[4] * w5y;
-    let dw5y = t43 - qd[4] * w5x;
+    let dw5x = t31 - t32 + qd[4] * w5y;
+    let dw5y = t33 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t46 = w5x * w5x;
-    let t47 = w5y * w5y;
-    let t48 = w5z * w5z;
-    let t49 = w5x * w5y;
-    let u5_12 = t49 - dw5z;
-    let t50 = w5x * w5z;
-    let u5_13 = dw5y + t50;
-    let u5_21 = dw5z + t49;
-    let t51 = w5y * w5z;
-    let u5_23 = t51 - dw5x;
-    let u5_31 = t50 - dw5y;
-    let u5_32 = dw5x + t51;
-    let t52 = t46 + t47;
-    let t53 = a5x + 0.384 * u5_13;
+    let t36 = w5x * w5x;
+    let t37 = w5y * w5y;
+    let t38 = w5z * w5z;
+    let t39 = w5x * w5y;
+    let u5_12 = t39 - dw5z;
+    let t40 = w5x * w5z;
+    let u5_13 = dw5y + t40;
+    let u5_21 = dw5z + t39;
+    let t41 = w5y * w5z;
+    let u5_23 = t41 - dw5x;
+    let u5_31 = t40 - dw5y;
+    let u5_32 = dw5x + t41;
+    let t42 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t54 = a5z - 0.384 * t52;
-    let t55 = c6 * w5x;
-    let t56 = s6 * w5z;
-    let w6x = t55 + t56;
+    let t43 = a5z - 0.384 * (t36 + t37);
+    let t44 = c6 * w5x;
+    let t45 = s6 * w5z;
+    let w6x = t44 + t45;
     let w6y = c6 * w5z - s6 * w5x;
-    let t57 = c6 * dw5x;
-    let t58 = s6 * dw5z;
-    let t59 = c6 * dw5z - s6 * dw5x;
-    let t60 = c6 * t53;
-    let t61 = s6 * t54;
-    let a6x = t60 + t61;
-    let a6y = c6 * t54 - s6 * t53;
+    let t46 = c6 * dw5x;
+    let t47 = s6 * dw5z;
+    let t48 = c6 * dw5z - s6 * dw5x;
+    let t49 = c6 * t42;
+    let t50 = s6 * t43;
+    let a6x = t49 + t50;
+    let a6y = c6 * t43 - s6 * t42;
     let w6z = qd[5] - w5y;
-    let dw6x = t57 + t58 + qd[5] * w6y;
-    let dw6y = t59 - qd[5] * w6x;
+    let dw6x = t46 + t47 + qd[5] * w6y;
+    let dw6y = t48 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t62 = w6x * w6x;
-    let t63 = w6y * w6y;
-    let t64 = w6z * w6z;
-    let t65 = t63 + t64;
-    let t66 = w6x * w6y;
-    let u6_12 = t66 - dw6z;
-    let t67 = w6x * w6z;
-    let u6_13 = dw6y + t67;
-    let u6_21 = dw6z + t66;
-    let t68 = w6y * w6z;
-    let u6_23 = t68 - dw6x;
-    let u6_31 = t67 - dw6y;
-    let u6_32 = dw6x + t68;
-    let t69 = a6x - 0.088 * t65;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t70 = a6z + 0.088 * u6_31;
-    let t71 = c7 * w6x;
-    let t72 = s7 * w6z;
-    let w7x = t71 + t72;
+    let t51 = w6z * w6z;
+    let t52 = w6y * w6y + t51;
+    let t53 = w6x * w6y;
+    let u6_12 = t53 - dw6z;
+    let u6_21 = dw6z + t53;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t54 = a6x - 0.088 * t52;
+    let t55 = a6y + 0.088 * u6_21;
+    let t56 = a6z + 0.088 * u6_31;
+    let t57 = c7 * w6x;
+    let t58 = s7 * w6z;
+    let w7x = t57 + t58;
     let w7y = c7 * w6z - s7 * w6x;
-    let t73 = c7 * dw6x;
-    let t74 = s7 * dw6z;
-    let t75 = c7 * dw6z - s7 * dw6x;
-    let t76 = c7 * t69;
-    let t77 = s7 * t70;
-    let a7x = t76 + t77;
-    let a7y = c7 * t70 - s7 * t69;
+    let t59 = c7 * dw6x;
+    let t60 = s7 * dw6z;
+    let t61 = c7 * dw6z - s7 * dw6x;
+    let t62 = c7 * t54;
+    let t63 = s7 * t56;
+    let a7x = t62 + t63;
+    let a7y = c7 * t56 - s7 * t54;
     let w7z = qd[6] - w6y;
-    let dw7x = t73 + t74 + qd[6] * w7y;
-    let dw7y = t75 - qd[6] * w7x;
+    let dw7x = t59 + t60 + qd[6] * w7y;
+    let dw7y = t61 - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t78 = w7x * w7x;
-    let t79 = w7y * w7y;
-    let t80 = w7z * w7z;
-    let t81 = w7x * w7y;
-    let u7_12 = t81 - dw7z;
-    let t82 = w7x * w7z;
-    let u7_13 = dw7y + t82;
-    let u7_21 = dw7z + t81;
-    let t83 = w7y * w7z;
-    let u7_23 = t83 - dw7x;
-    let u7_31 = t82 - dw7y;
-    let u7_32 = dw7x + t83;
-    let ac7x = a7x - 0.010_517 * (t79 + t80) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t78 + t80) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t78 + t79);
-    let f7x = 0.735_522 * ac7x;
-    let f7y = 0.735_522 * ac7y;
-    let f7z = 0.735_522 * ac7z;
-    let idw7x = 0.012_516 * dw7x - 0.000_428 * dw7y - 0.001_196 * dw7z;
-    let idw7y = 0.010_027 * dw7y - 0.000_428 * dw7x - 0.000_741 * dw7z;
-    let idw7z = 0.004_815 * dw7z - 0.001_196 * dw7x - 0.000_741 * dw7y;
-    let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
-    let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-    let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
-        - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
-        - 0.007_735_484_874 * ac7z;
-    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
-        + 0.003_127_439_543_999_999_6 * ac7x;
-    let t84 = c7 * f7x - s7 * f7y;
-    let t85 = s7 * f7x;
-    let t86 = c7 * f7y;
-    let t87 = t85 + t86;
-    let t88 = c7 * n7x - s7 * n7y;
-    let t89 = s7 * n7x;
-    let t90 = c7 * n7y;
-    let ac6x = a6x - 0.060_149 * t65 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t62 + t64) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t62 + t63);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = t84 + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t87 + 1.666_555 * ac6z;
-    let n6x = t88 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
-        - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t87 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = t89 + t90 - 0.064_725_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
-        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t91 = c6 * f6x - s6 * f6y;
-    let t92 = s6 * f6x;
-    let t93 = c6 * f6y;
-    let t94 = c6 * n6x - s6 * n6y;
-    let t95 = s6 * n6x;
-    let t96 = c6 * n6y;
-    let ac5x = a5x + 0.011_953 * (t47 + t48) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t46 + t48) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t52;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t91 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = t92 + t93 + 1.225_946 * ac5z;
-    let n5x = t94 + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t91 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
-    let tau5 = t95 + t96 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
-        - 0.050_343_472_49 * ac5x;
-    let t97 = c5 * f5x - s5 * f5y;
-    let t98 = s5 * f5x;
-    let t99 = c5 * f5y;
-    let t100 = t98 + t99;
-    let t101 = c5 * n5x - s5 * n5y;
-    let t102 = s5 * n5x;
-    let t103 = c5 * n5y;
-    let ac4x = a4x + 0.05317 * t33 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t30 + t32) + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t30 + t31);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t97 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t100;
-    let n4x = t101 + idw4x + w4y * iw4z - w4z * iw4y + 0.374_644_408_005 * ac4z
-        - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t100 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let tau4 = -(t102 + t103) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t104 = c4 * f4x - s4 * f4y;
-    let t105 = s4 * f4x;
-    let t106 = c4 * f4y;
-    let t107 = c4 * n4x - s4 * n4y;
-    let t108 = s4 * n4x;
-    let t109 = c4 * n4y;
-    let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t16 + 0.249_498 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t13 + t15) + 0.249_498 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t20;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
-    let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let n3x = t107 + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
-    let n3y = 0.316 * t104 - 0.0825 * (t105 + t106) - tau4 + idw3y + w3z * iw3x
-        - w3x * iw3z + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-    let tau3 = t108 + t109 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t110 = c3 * n3x - s3 * n3y;
-    let t111 = t1 * t1;
-    let t112 = t2 * t2;
-    let t113 = qd[1] * qd[1];
-    let t114 = t1 * t2;
-    let u2_12 = t114 - qdd[1];
-    let u2_13 = dw2y - t5;
-    let u2_21 = qdd[1] + t114;
-    let u2_23 = -t4 - dw2x;
-    let u2_31 = -t5 - dw2y;
-    let u2_32 = dw2x - t4;
-    let ac2x = a2x + 0.003_141 * (t112 + t113) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = 0.02872 * (t111 + t113) - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t111 + t112);
-    let t115 = -0.003_925 * dw2y;
-    let idw2x = 0.007_962 * dw2x + t115 + 0.010_254 * qdd[1];
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let t116 = 0.003_925 * t2;
-    let iw2x = t116 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let t117 = 0.003_925 * t1;
-    let iw2y = t117 - 0.02811 * t2 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let t118 = t2 * iw2z;
-    let t119 = t1 * iw2z;
-    let n2x = t110 + idw2x - t118 - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t119 + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - tau3;
-    let t120 = c2 * n2x - s2 * n2y;
-    let t121 = 0.007_735_484_874 * c7;
-    let t122 = 0.003_127_439_543_999_999_6 * s7;
-    let hr7x = t121 + t122;
-    let t123 = 0.007_735_484_874 * s7;
-    let t124 = 0.003_127_439_543_999_999_6 * c7;
-    let hr7z = t123 - t124;
-    let t125 = 0.000_395_108_718_315_752 * s7;
-    let t126 = 0.015_320_008_390_949_585 * c7 + t125;
-    let t127 = 0.000_395_108_718_315_752 * c7;
-    let t128 = -t127 - 0.012_899_064_612_428_356 * s7;
-    let t129 = 0.001_672_482_661_783_778 * c7;
-    let t130 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t130 - t129;
-    let t131 = 0.015_320_008_390_949_585 * s7;
-    let t132 = t131 - t127;
-    let t133 = 0.012_899_064_612_428_356 * c7;
-    let t134 = t133 - t125;
-    let t135 = 0.001_672_482_661_783_778 * s7;
-    let t136 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t135 - t136;
-    let t137 = c7 * t126;
-    let t138 = s7 * t128;
-    let ir7_11 = t137 - t138;
-    let t139 = s7 * t126;
-    let t140 = c7 * t128;
-    let ir7_13 = t139 + t140;
-    let dir7_23_dq7 = t129 - t130;
-    let ir7_23 = t135 + t136;
-    let t141 = c7 * t132;
-    let t142 = -s7 * t134;
-    let t143 = s7 * t132;
-    let t144 = c7 * t134;
-    let ir7_33 = t143 + t144;
-    let t145 = -0.088 * hr7z;
-    let t146 = 0.176 * hr7x;
+    let t64 = w7z * w7z;
+    let t65 = w7x * w7y;
+    let f7x = -0.007_735_484_874 * (w7y * w7y + t64)
+        - 0.003_127_439_543_999_999_6 * (t65 - dw7z);
+    let f7y = 0.007_735_484_874 * (dw7z + t65)
+        + 0.003_127_439_543_999_999_6 * (w7x * w7x + t64);
+    let f7z = 0.007_735_484_874 * (w7x * w7z - dw7y)
+        - 0.003_127_439_543_999_999_6 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_228_4 * dw7x - 0.000_395_108_718_315_752 * dw7y
+        - 0.001_672_482_661_783_778 * dw7z;
+    let idw7y = -0.000_395_108_718_315_752 * dw7x - 0.000_548_359_106_408_232 * dw7z;
+    let idw7z = 0.004_909_651_967_360_946 * dw7z - 0.001_672_482_661_783_778 * dw7x
+        - 0.000_548_359_106_408_232 * dw7y;
+    let iw7x = 0.002_420_943_778_521_228_4 * w7x - 0.000_395_108_718_315_752 * w7y
+        - 0.001_672_482_661_783_778 * w7z;
+    let iw7y = -0.000_395_108_718_315_752 * w7x - 0.000_548_359_106_408_232 * w7z;
+    let iw7z = 0.004_909_651_967_360_946 * w7z - 0.001_672_482_661_783_778 * w7x
+        - 0.000_548_359_106_408_232 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.003_127_439_543_999_999_6 * t55;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.007_735_484_874 * t55;
+    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * a7y
+        + 0.003_127_439_543_999_999_6 * a7x;
+    let t66 = c7 * f7x - s7 * f7y;
+    let t67 = s7 * f7x;
+    let t68 = c7 * f7y;
+    let t69 = t67 + t68;
+    let t70 = c7 * n7x - s7 * n7y;
+    let t71 = s7 * n7x;
+    let t72 = c7 * n7y;
+    let idw6x = 0.005_511_034_382_675_315 * dw6y - 0.000_884_123_530_507_821_4 * dw6x
+        - 0.000_103_758_917_218_684_92 * dw6z;
+    let idw6y = 0.005_511_034_382_675_315 * dw6x + 0.000_093_569_097_314_605 * dw6z;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        + 0.030_389_507_210_667_32 * dw6z;
+    let iw6x = 0.005_511_034_382_675_315 * w6y - 0.000_884_123_530_507_821_4 * w6x
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.005_511_034_382_675_315 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.030_389_507_210_667_32 * w6z;
+    let f6x = t66 - 0.164_967_552_695_000_02 * t52 - 0.068_832_705_569 * u6_12;
+    let f6y = 0.164_967_552_695_000_02 * u6_21 + 0.068_832_705_569 * (w6x * w6x + t51)
+        - f7z;
+    let f6z = t69 + 0.164_967_552_695_000_02 * u6_31 - 0.068_832_705_569 * u6_32;
+    let n6x = t70 + idw6x + w6y * iw6z - w6z * iw6y - 0.068_832_705_569 * a6z;
+    let n6y = -tau7 - 0.088 * t69 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.164_967_552_695_000_02 * a6z;
+    let tau6 = t71 + t72 - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.164_967_552_695_000_02 * a6y + 0.068_832_705_569 * a6x;
+    let t73 = c6 * f6x - s6 * f6y;
+    let t74 = s6 * f6x;
+    let t75 = c6 * f6y;
+    let t76 = c6 * n6x - s6 * n6y;
+    let t77 = s6 * n6x;
+    let t78 = c6 * n6y;
+    let idw5x = 0.024_230_847_133_882_127 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        + 0.001_026_787_777_028_894_7 * dw5z;
+    let idw5y = -0.001_515_244_473_327_030_1 * dw5x - 0.023_898_270_415_101_87 * dw5z;
+    let idw5z = 0.001_026_787_777_028_894_7 * dw5x - 0.023_898_270_415_101_87 * dw5y
+        + 0.027_133_159_263_935_527 * dw5z;
+    let iw5x = 0.024_230_847_133_882_127 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        + 0.001_026_787_777_028_894_7 * w5z;
+    let iw5y = -0.001_515_244_473_327_030_1 * w5x - 0.023_898_270_415_101_87 * w5z;
+    let iw5z = 0.001_026_787_777_028_894_7 * w5x - 0.023_898_270_415_101_87 * w5y
+        + 0.027_133_159_263_935_527 * w5z;
+    let f5x = t73 + 0.014_653_732_538 * (t37 + t38) + 0.067_870_631_425 * u5_12;
+    let f5y = -0.014_653_732_538 * u5_21 - 0.067_870_631_425 * (t36 + t38) - f6z;
+    let f5z = t74 + t75 + 0.067_870_631_425 * u5_32 - 0.014_653_732_538 * u5_31;
+    let n5x = t76 + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
+        + 0.067_870_631_425 * a5z;
+    let n5y = 0.384 * t73 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.014_653_732_538 * a5z;
+    let tau5 = t77 + t78 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * a5y
+        - 0.067_870_631_425 * a5x;
+    let t79 = c5 * f5x - s5 * f5y;
+    let t80 = s5 * f5x;
+    let t81 = c5 * f5y;
+    let t82 = t80 + t81;
+    let t83 = c5 * n5x - s5 * n5y;
+    let t84 = s5 * n5x;
+    let t85 = c5 * n5y;
+    let idw4x = 0.540_829_284_939_183_1 * dw4x + 0.138_764_072_685_460_9 * dw4y
+        + 0.003_905_355_026_276_100_3 * dw4z;
+    let idw4y = 0.138_764_072_685_460_9 * dw4x - 0.001_644_487_577_369_270_5 * dw4z;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        + 0.632_524_057_252_814_1 * dw4z;
+    let iw4x = 0.540_829_284_939_183_1 * w4x + 0.138_764_072_685_460_9 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.138_764_072_685_460_9 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.632_524_057_252_814_1 * w4z;
+    let f4x = t79 + 0.490_080_274_650_000_15 * t25 + 1.720_683_553_603 * u4_12;
+    let f4y = f5z - 0.490_080_274_650_000_15 * u4_21
+        - 1.720_683_553_603 * (w4x * w4x + t24);
+    let f4z = 1.720_683_553_603 * u4_32 - 0.490_080_274_650_000_15 * u4_31 - t82;
+    let n4x = t83 + idw4x + w4y * iw4z - w4z * iw4y + 1.720_683_553_603 * a4z;
+    let n4y = tau5 - 0.0825 * t82 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.490_080_274_650_000_15 * a4z;
+    let tau4 = -(t84 + t85) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
+        - 0.490_080_274_650_000_15 * a4y - 1.720_683_553_603 * a4x;
+    let t86 = c4 * f4x - s4 * f4y;
+    let t87 = s4 * f4x;
+    let t88 = c4 * f4y;
+    let t89 = c4 * n4x - s4 * n4y;
+    let t90 = s4 * n4x;
+    let t91 = c4 * n4y;
+    let idw3x = 0.011_595_864_095_165_96 * dw3x - 0.000_121_912_420_950_751_75 * dw3y
+        - 0.221_681_563_426_114_23 * dw3z;
+    let idw3y = -0.000_121_912_420_950_751_75 * dw3x - 0.013_297_019_103_287_589 * dw3z;
+    let idw3z = 0.124_455_206_148_221_39 * dw3z - 0.221_681_563_426_114_23 * dw3x
+        - 0.013_297_019_103_287_589 * dw3y;
+    let iw3x = 0.011_595_864_095_165_96 * w3x - 0.000_121_912_420_950_751_75 * w3y
+        - 0.221_681_563_426_114_23 * w3z;
+    let iw3y = -0.000_121_912_420_950_751_75 * w3x - 0.013_297_019_103_287_589 * w3z;
+    let iw3z = 0.124_455_206_148_221_39 * w3z - 0.221_681_563_426_114_23 * w3x
+        - 0.013_297_019_103_287_589 * w3y;
+    let n3x = t89 + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
+        + 0.276_907_800_753_180_17 * c2;
+    let n3y = 0.316 * t86 - 0.0825 * (t87 + t88) - tau4 + idw3y + w3z * iw3x - w3x * iw3z
+        - 6.711_589_586_344_32 * c2;
+    let tau3 = t90 + t91 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.684_157_959_871_999_9 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let t92 = c3 * n3x - s3 * n3y;
+    let t93 = -0.003_983_358_883_935_52 * dw2y;
+    let idw2x = 0.989_623_289_763_476_8 * dw2x + t93 + 0.010_261_101_821_008_17 * qdd[1];
+    let idw2y = 0.000_768_936_102_946_4 * qdd[1] - 0.003_983_358_883_935_52 * dw2x;
+    let t94 = 0.003_983_358_883_935_52 * t2;
+    let iw2x = t94 - 0.989_623_289_763_476_8 * t1 + 0.010_261_101_821_008_17 * qd[1];
+    let t95 = 0.003_983_358_883_935_52 * t1;
+    let iw2y = t95 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.035_779_054_753_34 * qd[1] - 0.010_261_101_821_008_17 * t1
+        - 0.000_768_936_102_946_4 * t2;
+    let t96 = t2 * iw2z;
+    let t97 = t1 * iw2z;
+    let n2x = t92 + idw2x - t96 - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t97 - tau3;
+    let t98 = c2 * n2x - s2 * n2y;
+    let t99 = 0.007_735_484_874 * c7;
+    let t100 = 0.003_127_439_543_999_999_6 * s7;
+    let hr7x = t99 + t100;
+    let t101 = 0.007_735_484_874 * s7;
+    let t102 = 0.003_127_439_543_999_999_6 * c7;
+    let hr7z = t101 - t102;
+    let t103 = 0.000_395_108_718_315_752 * s7;
+    let t104 = 0.002_420_943_778_521_228_4 * c7 + t103;
+    let t105 = 0.000_395_108_718_315_752 * c7;
+    let t106 = 0.001_672_482_661_783_778 * c7;
+    let t107 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t107 - t106;
+    let t108 = 0.002_420_943_778_521_228_4 * s7;
+    let t109 = t108 - t105;
+    let t110 = 0.001_672_482_661_783_778 * s7;
+    let t111 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t110 - t111;
+    let t112 = c7 * t104;
+    let t113 = s7 * t105;
+    let ir7_11 = t112 + t113;
+    let t114 = s7 * t104;
+    let t115 = c7 * t105;
+    let ir7_13 = t114 - t115;
+    let dir7_23_dq7 = t106 - t107;
+    let ir7_23 = t110 + t111;
+    let t116 = c7 * t109;
+    let t117 = s7 * t103;
+    let t118 = s7 * t109;
+    let t119 = c7 * t103;
+    let ir7_33 = t118 - t119;
+    let t120 = -0.088 * hr7z;
+    let t121 = 0.176 * hr7x;
+    let ic6_22 = t121 + 0.004_909_651_967_360_946;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_11 = ir7_11 - 0.000_884_123_530_507_821_4;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t145 - 0.000_103_758_917_218_684_92;
-    let t147 = dir7_23_dq7 + 0.005_511_034_382_675_315;
-    let ic6_22 = t146 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t120 - 0.000_103_758_917_218_684_92;
+    let t122 = dir7_23_dq7 + 0.005_511_034_382_675_315;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t148 = t141 + t142 + t145 - 0.000_103_758_917_218_684_92;
-    let t149 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t146 + 0.017_490_442_598_238_946;
-    let t150 = c6 * hc6x;
-    let t151 = 0.068_832_705_569 * s6;
-    let hr6x = t150 + t151;
-    let t152 = s6 * hc6x;
-    let t153 = 0.068_832_705_569 * c6;
-    let hr6z = t152 - t153;
-    let t154 = c6 * ic6_11 - s6 * t147;
-    let t155 = c6 * ic6_12 - s6 * ic6_22;
+    let t123 = t116 + t117 + t120 - 0.000_103_758_917_218_684_92;
+    let t124 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t121 + 0.030_389_507_210_667_32;
+    let t125 = c6 * hc6x;
+    let t126 = 0.068_832_705_569 * s6;
+    let hr6x = t125 + t126;
+    let t127 = s6 * hc6x;
+    let t128 = 0.068_832_705_569 * c6;
+    let hr6z = t127 - t128;
+    let t129 = c6 * ic6_11 - s6 * t122;
+    let t130 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t156 = s6 * ic6_11;
-    let t157 = c6 * t147;
-    let t158 = t156 + t157;
-    let t159 = s6 * ic6_12;
-    let t160 = c6 * ic6_22;
-    let t161 = t159 + t160;
-    let t162 = s6 * ic6_13;
-    let t163 = c6 * ic6_23;
-    let m56 = t162 + t163;
-    let t164 = c6 * t154;
-    let t165 = s6 * t155;
-    let ir6_11 = t164 - t165;
-    let t166 = s6 * t154;
-    let t167 = c6 * t155;
-    let ir6_13 = t166 + t167;
-    let dir6_23_dq6 = s6 * t149 - c6 * t148;
-    let t168 = s6 * t148;
-    let t169 = c6 * t149;
-    let ir6_23 = -t168 - t169;
-    let t170 = c6 * t158;
-    let t171 = -s6 * t161;
-    let t172 = s6 * t158;
-    let t173 = c6 * t161;
-    let ir6_33 = t172 + t173;
-    let t174 = 0.768 * hr6z;
-    let t175 = -0.384 * hr6x;
-    let t176 = 0.384 * hc6z;
+    let t131 = s6 * ic6_11;
+    let t132 = c6 * t122;
+    let t133 = t131 + t132;
+    let t134 = s6 * ic6_12;
+    let t135 = c6 * ic6_22;
+    let t136 = t134 + t135;
+    let t137 = s6 * ic6_13;
+    let t138 = c6 * ic6_23;
+    let m56 = t137 + t138;
+    let t139 = c6 * t129;
+    let t140 = s6 * t130;
+    let ir6_11 = t139 - t140;
+    let t141 = s6 * t129;
+    let t142 = c6 * t130;
+    let ir6_13 = t141 + t142;
+    let dir6_23_dq6 = s6 * t124 - c6 * t123;
+    let t143 = s6 * t123;
+    let t144 = c6 * t124;
+    let ir6_23 = -t143 - t144;
+    let t145 = c6 * t133;
+    let t146 = -s6 * t136;
+    let t147 = s6 * t133;
+    let t148 = c6 * t136;
+    let ir6_33 = t147 + t148;
+    let t149 = 0.768 * hr6z;
+    let t150 = -0.384 * hr6x;
+    let ic5_22 = m66 + t149;
+    let t151 = 0.384 * hr7z;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t174 + 0.538_211_875_289_299_6;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + t149 + 0.024_230_847_133_882_127;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t175 + 0.001_026_787_777_028_893_8;
-    let t177 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t174 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t176 - 0.017_167_841_384_061_87;
-    let t178 = t170 + t171 + t175 + 0.001_026_787_777_028_893_8;
-    let t179 = t176 - m56 - 0.017_167_841_384_061_87;
-    let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t180 = c5 * hc5x;
-    let t181 = s5 * hc5y;
-    let hr5x = t180 - t181;
-    let t182 = s5 * hc5x;
-    let t183 = c5 * hc5y;
-    let hr5z = -t182 - t183;
-    let t184 = c5 * ic5_11;
-    let t185 = s5 * t177;
-    let t186 = t184 - t185;
-    let t187 = c5 * ic5_12;
-    let t188 = s5 * ic5_22;
-    let t189 = t187 - t188;
-    let t190 = c5 * ic5_13;
-    let t191 = s5 * ic5_23;
-    let ir5_12 = t190 - t191;
-    let t192 = -s5 * ic5_11 - c5 * t177;
-    let t193 = -s5 * ic5_12 - c5 * ic5_22;
+    let ic5_13 = ir6_13 + t150 + 0.001_026_787_777_028_894_7;
+    let t152 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_23 = ir6_23 + t151 - 0.023_898_270_415_101_87;
+    let t153 = t145 + t146 + t150 + 0.001_026_787_777_028_894_7;
+    let t154 = t151 - m56 - 0.023_898_270_415_101_87;
+    let m55 = ir6_33 + 0.027_133_159_263_935_527;
+    let t155 = c5 * hc5x;
+    let t156 = s5 * hc5y;
+    let hr5x = t155 - t156;
+    let t157 = s5 * hc5x;
+    let t158 = c5 * hc5y;
+    let hr5z = -t157 - t158;
+    let t159 = c5 * ic5_11;
+    let t160 = s5 * t152;
+    let t161 = t159 - t160;
+    let t162 = c5 * ic5_12;
+    let t163 = s5 * ic5_22;
+    let t164 = t162 - t163;
+    let t165 = c5 * ic5_13;
+    let t166 = s5 * ic5_23;
+    let ir5_12 = t165 - t166;
+    let t167 = -s5 * ic5_11 - c5 * t152;
+    let t168 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let t194 = c5 * t186;
-    let t195 = -s5 * t189;
-    let ir5_11 = t194 + t195;
-    let t196 = -s5 * t186;
-    let t197 = c5 * t189;
-    let ir5_13 = t196 - t197;
-    let t198 = c5 * t178;
-    let t199 = s5 * t179;
-    let ir5_23 = -s5 * t178 - c5 * t179;
-    let t200 = c5 * t192;
-    let t201 = s5 * t193;
-    let t202 = s5 * t192;
-    let t203 = c5 * t193;
-    let ir5_33 = -t202 - t203;
-    let t204 = 0.0825 * hc5z;
-    let t205 = 0.0825 * hr5z;
-    let t206 = -0.165 * hr5x;
-    let hc4x = hr5x - 0.490_080_274_650_000_04;
-    let hc4y = hc5z + 0.374_644_408_005;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t204 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t205 + 0.003_905_355_026_276_100_3;
-    let t207 = t198 - t199 + t204 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t206 + 0.057_092_661_968_201_33;
+    let t169 = c5 * t161;
+    let t170 = -s5 * t164;
+    let ir5_11 = t169 + t170;
+    let t171 = -s5 * t161;
+    let t172 = c5 * t164;
+    let ir5_13 = t171 - t172;
+    let t173 = c5 * t153;
+    let t174 = s5 * t154;
+    let ir5_23 = -s5 * t153 - c5 * t154;
+    let t175 = c5 * t167;
+    let t176 = s5 * t168;
+    let t177 = s5 * t167;
+    let t178 = c5 * t168;
+    let ir5_33 = -t177 - t178;
+    let t179 = 0.0825 * hr6z;
+    let t180 = 0.0825 * hr5z;
+    let t181 = -0.165 * hr5x;
+    let ic4_22 = m55 + t181;
+    let hc4x = hr5x - 0.490_080_274_650_000_15;
+    let hc4y = hr6z + 1.720_683_553_603;
+    let ic4_11 = ir5_11 + 0.540_829_284_939_183_1;
+    let ic4_12 = ir5_12 + t179 + 0.138_764_072_685_460_9;
+    let ic4_13 = ir5_13 + t180 + 0.003_905_355_026_276_100_3;
+    let t182 = t173 - t174 + t179 + 0.138_764_072_685_460_9;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t208 = t200 - t201 + t205 + 0.003_905_355_026_276_100_3;
-    let t209 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t206 + 0.102_279_380_596_289_6;
-    let t210 = c4 * hc4x;
-    let t211 = s4 * hc4y;
-    let hr4x = t210 - t211;
-    let t212 = s4 * hc4x;
-    let t213 = c4 * hc4y;
-    let hr4z = t212 + t213;
-    let t214 = c4 * ic4_11 - s4 * t207;
-    let t215 = c4 * ic4_12 - s4 * ic4_22;
+    let t183 = t175 - t176 + t180 + 0.003_905_355_026_276_100_3;
+    let t184 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t181 + 0.632_524_057_252_814_1;
+    let t185 = c4 * hc4x;
+    let t186 = s4 * hc4y;
+    let hr4x = t185 - t186;
+    let t187 = s4 * hc4x;
+    let t188 = c4 * hc4y;
+    let hr4z = t187 + t188;
+    let t189 = c4 * ic4_11 - s4 * t182;
+    let t190 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t216 = s4 * ic4_11;
-    let t217 = c4 * t207;
-    let t218 = t216 + t217;
-    let t219 = s4 * ic4_12;
-    let t220 = c4 * ic4_22;
-    let t221 = t219 + t220;
-    let t222 = s4 * ic4_13;
-    let t223 = c4 * ic4_23;
-    let m34 = t222 + t223;
-    let t224 = c4 * t214;
-    let t225 = s4 * t215;
-    let ir4_11 = t224 - t225;
-    let t226 = s4 * t214;
-    let t227 = c4 * t215;
-    let ir4_13 = t226 + t227;
-    let dir4_23_dq4 = s4 * t209 - c4 * t208;
-    let t228 = s4 * t208;
-    let t229 = c4 * t209;
-    let ir4_23 = -t228 - t229;
-    let t230 = c4 * t218;
-    let t231 = -s4 * t221;
-    let t232 = s4 * t218;
-    let t233 = c4 * t221;
-    let ir4_33 = t232 + t233;
-    let t234 = 0.632 * hr4z;
-    let t235 = 0.0825 * hc4z;
-    let t236 = -0.316 * hr4x;
-    let t237 = -0.0825 * hr4z;
-    let t238 = 0.165 * hr4x;
-    let t239 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t234 + 0.963_747_264_978_615;
-    let ic3_12 = t235 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t236 + t237 - 0.221_681_563_426_114_28;
-    let t240 = dir4_23_dq4 + t235 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t234 + t238 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t239 - 0.044_423_673_011_567_58;
-    let t241 = t230 + t231 + t236 + t237 - 0.221_681_563_426_114_28;
-    let t242 = t239 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t238 + 0.067_362_544_180_020_13;
-    let t243 = c3 * ic3_11 - s3 * t240;
-    let t244 = c3 * ic3_12 - s3 * ic3_22;
+    let t191 = s4 * ic4_11;
+    let t192 = c4 * t182;
+    let t193 = t191 + t192;
+    let t194 = s4 * ic4_12;
+    let t195 = c4 * ic4_22;
+    let t196 = t194 + t195;
+    let t197 = s4 * ic4_13;
+    let t198 = c4 * ic4_23;
+    let m34 = t197 + t198;
+    let t199 = c4 * t189;
+    let t200 = s4 * t190;
+    let ir4_11 = t199 - t200;
+    let t201 = s4 * t189;
+    let t202 = c4 * t190;
+    let ir4_13 = t201 + t202;
+    let dir4_23_dq4 = s4 * t184 - c4 * t183;
+    let t203 = s4 * t183;
+    let t204 = c4 * t184;
+    let ir4_23 = -t203 - t204;
+    let t205 = c4 * t193;
+    let t206 = -s4 * t196;
+    let t207 = s4 * t193;
+    let t208 = c4 * t196;
+    let ir4_33 = t207 + t208;
+    let t209 = 0.632 * hr4z;
+    let t210 = -0.316 * hr4x;
+    let t211 = -0.0825 * hr4z;
+    let t212 = 0.165 * hr4x;
+    let ic3_22 = m44 + t209 + t212;
+    let t213 = 0.316 * hr5z;
+    let ic3_11 = ir4_11 + t209 + 0.011_595_864_095_165_96;
+    let ic3_12 = t180 - n4at3x - 0.000_121_912_420_950_751_75;
+    let ic3_13 = ir4_13 + t210 + t211 - 0.221_681_563_426_114_23;
+    let t214 = t180 + dir4_23_dq4 - 0.000_121_912_420_950_751_75;
+    let ic3_23 = ir4_23 + t213 - 0.013_297_019_103_287_589;
+    let t215 = t205 + t206 + t210 + t211 - 0.221_681_563_426_114_23;
+    let t216 = t213 - m34 - 0.013_297_019_103_287_589;
+    let m33 = ir4_33 + t212 + 0.124_455_206_148_221_39;
+    let t217 = c3 * ic3_11 - s3 * t214;
+    let t218 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
-    let t245 = s3 * ic3_11;
-    let t246 = c3 * t240;
-    let t247 = s3 * ic3_12;
-    let t248 = c3 * ic3_22;
-    let t249 = c3 * t243;
-    let t250 = -s3 * t244;
-    let ir3_11 = t249 + t250;
-    let t251 = s3 * t243;
-    let t252 = c3 * t244;
-    let ir3_13 = t251 + t252;
-    let dir3_23_dq3 = s3 * t242 - c3 * t241;
-    let t253 = s3 * t241;
-    let t254 = c3 * t242;
-    let ir3_23 = -t253 - t254;
-    let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
+    let t219 = s3 * ic3_11;
+    let t220 = c3 * t214;
+    let t221 = s3 * ic3_12;
+    let t222 = c3 * ic3_22;
+    let t223 = c3 * t217;
+    let t224 = -s3 * t218;
+    let ir3_11 = t223 + t224;
+    let t225 = s3 * t217;
+    let t226 = c3 * t218;
+    let ir3_13 = t225 + t226;
+    let dir3_23_dq3 = s3 * t216 - c3 * t215;
+    let t227 = s3 * t215;
+    let t228 = c3 * t216;
+    let ir3_23 = -t227 - t228;
+    let ic2_11 = ir3_11 + 0.989_623_289_763_476_8;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t255 = dir3_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
+    let t229 = dir3_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let f4at3x = -t212 - t213;
-    let t256 = 0.316 * f4at3x;
-    let t257 = -0.0825 * hr4x;
-    let n4at3y = t256 + t257 - m44;
-    let t258 = c3 * n4at3x;
-    let n4at2x = t258 - s3 * n4at3y;
-    let f5at4z = t181 - t180;
-    let t259 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t259;
+    let t230 = s2 * m33;
+    let f4at3x = -t187 - t188;
+    let t231 = 0.316 * f4at3x;
+    let t232 = -0.0825 * hr4x;
+    let n4at3y = t231 + t232 - m44;
+    let t233 = c3 * n4at3x;
+    let n4at2x = t233 - s3 * n4at3y;
+    let f5at4z = t156 - t155;
+    let t234 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t234;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let dm35_dq4 = c4 * ir5_12 - s4 * n5at4y;
-    let t260 = s4 * ir5_12;
-    let t261 = c4 * n5at4y;
-    let t262 = 0.316 * f5at4z;
-    let t263 = 0.316 * f5at3x;
-    let t264 = -0.0825 * f5at3z;
-    let n5at3x = dm35_dq4 + t262;
-    let n5at3y = t263 + t264 - m45;
-    let m35 = t260 + t261 - t259;
+    let t235 = s4 * ir5_12;
+    let t236 = c4 * n5at4y;
+    let t237 = 0.316 * f5at4z;
+    let t238 = 0.316 * f5at3x;
+    let t239 = -0.0825 * f5at3z;
+    let n5at3x = dm35_dq4 + t237;
+    let n5at3y = t238 + t239 - m45;
+    let m35 = t235 + t236 - t234;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let f6at5x = t153 - t152;
-    let t265 = 0.384 * f6at5x;
-    let n6at5y = t265 - m66;
+    let f6at5x = t128 - t127;
+    let t240 = 0.384 * f6at5x;
+    let n6at5y = t240 - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t266 = c5 * n6at5x;
-    let t267 = s5 * n6at5y;
-    let n6at4x = t266 - t267;
-    let t268 = s5 * n6at5x;
-    let dn6at4x_dq5 = -t268 - c5 * n6at5y;
-    let t269 = 0.0825 * f6at3y;
-    let t270 = 0.0825 * hr6x;
-    let n6at4y = m56 - t269;
-    let m46 = dn6at4x_dq5 - t270;
+    let t241 = c5 * n6at5x;
+    let t242 = s5 * n6at5y;
+    let n6at4x = t241 - t242;
+    let t243 = s5 * n6at5x;
+    let dn6at4x_dq5 = -t243 - c5 * n6at5y;
+    let t244 = 0.0825 * f6at3y;
+    let t245 = 0.0825 * hr6x;
+    let n6at4y = m56 - t244;
+    let m46 = dn6at4x_dq5 - t245;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t271 = s4 * f6at4x;
-    let t272 = c4 * hr6x;
-    let f6at3z = t271 + t272;
+    let t246 = s4 * f6at4x;
+    let t247 = c4 * hr6x;
+    let f6at3z = t246 + t247;
     let dm36_dq4 = c4 * n6at4x - s4 * n6at4y;
-    let t273 = s4 * n6at4x;
-    let t274 = c4 * n6at4y;
-    let t275 = -0.316 * f6at3y;
-    let t276 = 0.316 * f6at3x;
-    let t277 = -0.0825 * f6at3z;
-    let n6at3x = dm36_dq4 + t275;
-    let n6at3y = t276 + t277 - m46;
-    let m36 = t269 + t273 + t274;
+    let t248 = s4 * n6at4x;
+    let t249 = c4 * n6at4y;
+    let t250 = -0.316 * f6at3y;
+    let t251 = 0.316 * f6at3x;
+    let t252 = -0.0825 * f6at3z;
+    let n6at3x = dm36_dq4 + t250;
+    let n6at3y = t251 + t252 - m46;
+    let m36 = t244 + t248 + t249;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
-    let f7at6x = t124 - t123;
-    let t278 = -0.088 * hr7x;
-    let n7at6y = t278 - 0.004_909_651_967_360_946;
+    let f7at6x = t102 - t101;
+    let t253 = -0.088 * hr7x;
+    let n7at6y = t253 - 0.004_909_651_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t279 = c6 * n7at6x;
-    let dm57_dq6 = t279 - s6 * n7at6y;
-    let t280 = s6 * n7at6x;
-    let t281 = c6 * n7at6y;
-    let m57 = t280 + t281;
-    let t282 = 0.384 * hr7x;
-    let t283 = 0.384 * f7at5x;
-    let n7at5x = dm57_dq6 + t282;
-    let n7at5y = t283 - m67;
-    let t284 = c5 * f7at5x;
-    let t285 = s5 * hr7x;
-    let f7at4x = t284 + t285;
+    let t254 = c6 * n7at6x;
+    let dm57_dq6 = t254 - s6 * n7at6y;
+    let t255 = s6 * n7at6x;
+    let t256 = c6 * n7at6y;
+    let m57 = t255 + t256;
+    let t257 = 0.384 * hr7x;
+    let t258 = 0.384 * f7at5x;
+    let n7at5x = dm57_dq6 + t257;
+    let n7at5y = t258 - m67;
+    let t259 = c5 * f7at5x;
+    let t260 = s5 * hr7x;
+    let f7at4x = t259 + t260;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t286 = c5 * n7at5x;
-    let t287 = s5 * n7at5y;
-    let n7at4x = t286 - t287;
+    let t261 = c5 * n7at5x;
+    let t262 = s5 * n7at5y;
+    let n7at4x = t261 - t262;
     let dn7at4x_dq5 = -s5 * n7at5x - c5 * n7at5y;
-    let t288 = 0.0825 * f7at4z;
-    let t289 = 0.0825 * f7at5z;
-    let n7at4y = m57 + t288;
-    let m47 = dn7at4x_dq5 - t289;
+    let t263 = 0.0825 * f7at4z;
+    let t264 = 0.0825 * f7at5z;
+    let n7at4y = m57 + t263;
+    let m47 = dn7at4x_dq5 - t264;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t290 = s4 * f7at4x;
-    let t291 = c4 * f7at5z;
-    let f7at3z = t290 + t291;
+    let t265 = s4 * f7at4x;
+    let t266 = c4 * f7at5z;
+    let f7at3z = t265 + t266;
     let dm37_dq4 = c4 * n7at4x - s4 * n7at4y;
-    let t292 = s4 * n7at4x;
-    let t293 = c4 * n7at4y;
-    let t294 = 0.316 * f7at4z;
-    let t295 = 0.316 * f7at3x;
-    let t296 = -0.0825 * f7at3z;
-    let n7at3x = dm37_dq4 + t294;
-    let n7at3y = t295 + t296 - m47;
-    let m37 = t292 + t293 - t288;
+    let t267 = s4 * n7at4x;
+    let t268 = c4 * n7at4y;
+    let t269 = 0.316 * f7at4z;
+    let t270 = 0.316 * f7at3x;
+    let t271 = -0.0825 * f7at3z;
+    let n7at3x = dm37_dq4 + t269;
+    let n7at3y = t270 + t271 - m47;
+    let m37 = t267 + t268 - t263;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
-    let t297 = t3 + t4;
-    let t298 = c3 * t2;
-    let t300 = s3 * t2;
-    let t302 = c3 * dw2y;
-    let t303 = s3 * dw2y;
-    let t304 = c3 * a3z;
-    let t305 = s3 * a3z;
-    let t309 = t1 * w3z;
-    let t310 = 2.0 * t309;
-    let t312 = t1 * w3x;
-    let t314 = t1 * w3y;
-    let t319 = s4 * t1;
-    let t320 = c4 * t1;
-    let t321 = s4 * t297;
-    let t322 = c4 * t297;
-    let t323 = -t28 - t29;
-    let t333 = t40 - t39;
-    let t334 = t42 - t41;
-    let t335 = t45 - t44;
-    let t345 = -t55 - t56;
-    let t346 = -t57 - t58;
-    let t347 = -t60 - t61;
-    let t357 = -t71 - t72;
-    let t358 = -t73 - t74;
-    let t359 = -t76 - t77;
-    let t366 = -t85 - t86;
-    let t368 = -t89 - t90;
-    let t369 = -t92 - t93;
-    let t371 = -t95 - t96;
-    let t372 = -t98 - t99;
-    let t374 = -t102 - t103;
-    let t375 = -t105 - t106;
-    let t376 = -t108 - t109;
-    let t377 = 0.055_036 * t309 + 0.039_252 * t297;
-    let t378 = 0.078_504 * t309 - 0.027_518 * t297;
-    let t379 = 0.011_396 * t297;
-    let t380 = 0.012_805 * t297;
-    let t381 = 0.01083 * t297;
-    let t382 = 0.011_396 * t1;
-    let t383 = 0.037_242 * t9 + 0.004_761 * t7;
-    let t384 = 0.012_805 * t1;
-    let t385 = -0.004_761 * t9 - 0.036_155 * t7;
-    let t386 = 0.01083 * t1;
-    let t387 = 0.012_805 * t7 - 0.011_396 * t9;
-    let t388 = t1 * iw3y;
-    let t389 = t1 * iw3x;
-    let t390 = -s3 * n3x - c3 * n3y;
-    let t391 = t112 - t111;
-    let t392 = 0.003_495 * (t297 - t4) - a3z - 0.006_282 * t114 - 0.02872 * t391;
-    let t393 = 0.05744 * t114 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t391;
-    let t394 = -0.003_141 * (-t4 - t297) - 0.02872 * (t5 + dw2y);
-    let t395 = -t117 - 0.007_962 * t2;
-    let t396 = t116 + 0.02811 * t1;
-    let t397 = 0.000_704 * t1 - 0.010_254 * t2;
-    let t398 = 0.007_962 * dw2y - 0.003_925 * t297 - (t2 * t397 - t119) - qd[1] * t396
-        - 0.018_579_714_719_999_998 * t394 - 0.002_261_006_369_999_999_7 * t393;
-    let t399 = t115 + 0.02811 * t297 + qd[1] * t395 + t118 + t1 * t397
-        + 0.002_261_006_369_999_999_7 * t392 + 0.002_031_994_566 * t394;
-    let t400 = 0.010_254 * dw2y + 0.000_704 * t297 + t2 * t395 - t1 * iw2x
-        - (t2 * iw2y + t1 * t396) + 0.018_579_714_719_999_998 * t392
-        - 0.002_031_994_566 * t393;
+    let t272 = t3 + t5;
+    let t273 = c3 * t2;
+    let t275 = s3 * t2;
+    let t277 = c3 * dw2y;
+    let t278 = s3 * dw2y;
+    let t279 = c3 * a3z;
+    let t280 = s3 * a3z;
+    let t282 = 2.0 * t1 * w3z;
+    let t283 = t1 * w3x;
+    let t285 = t1 * w3y;
+    let t288 = s4 * t1;
+    let t289 = c4 * t1;
+    let t290 = s4 * t272;
+    let t291 = c4 * t272;
+    let t292 = -t22 - t23;
+    let t298 = t30 - t29;
+    let t299 = t32 - t31;
+    let t300 = t35 - t34;
+    let t309 = -t44 - t45;
+    let t310 = -t46 - t47;
+    let t311 = -t49 - t50;
+    let t318 = -t57 - t58;
+    let t319 = -t59 - t60;
+    let t320 = -t62 - t63;
+    let t323 = -t67 - t68;
+    let t325 = -t71 - t72;
+    let t326 = -t74 - t75;
+    let t328 = -t77 - t78;
+    let t329 = -t80 - t81;
+    let t331 = -t84 - t85;
+    let t332 = -t87 - t88;
+    let t333 = -t90 - t91;
+    let t334 = 0.221_681_563_426_114_23 * t272;
+    let t335 = 0.013_297_019_103_287_589 * t272;
+    let t336 = 0.124_455_206_148_221_39 * t272;
+    let t337 = 0.221_681_563_426_114_23 * t1;
+    let t338 = 0.011_595_864_095_165_96 * t9 + 0.000_121_912_420_950_751_75 * t7;
+    let t339 = 0.013_297_019_103_287_589 * t1;
+    let t340 = 0.124_455_206_148_221_39 * t1;
+    let t341 = 0.013_297_019_103_287_589 * t7 - 0.221_681_563_426_114_23 * t9;
+    let t342 = t1 * iw3y;
+    let t343 = t1 * iw3x;
+    let t344 = 0.276_907_800_753_180_17 * s2;
+    let t345 = 6.711_589_586_344_32 * s2;
+    let t346 = -s3 * n3x - c3 * n3y;
+    let t347 = -t95 - 0.989_623_289_763_476_8 * t2;
+    let t348 = 0.000_768_936_102_946_4 * t1 - 0.010_261_101_821_008_17 * t2;
+    let t349 = 0.989_623_289_763_476_8 * dw2y - 0.003_983_358_883_935_52 * t272
+        - (t2 * t348 - t97) - qd[1] * t94;
+    let t350 = t93 + qd[1] * t347 + t96 + t1 * t348;
+    let t351 = 0.010_261_101_821_008_17 * dw2y + 0.000_768_936_102_946_4 * t272
+        + t2 * t347 - t1 * iw2x - (t2 * iw2y + t1 * t94) - 0.019_933_866_692_46 * s2
+        - 30.453_575_826_852_724 * c2;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t255) + s2 * (s2 * t255 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
-    let dm13_dq2 = -c2 * n3at2x - s2 * m33;
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t229) + s2 * (s2 * t229 - c2 * ic2_11))
+        - (c2 * (t230 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * m33));
+    let dm13_dq2 = -t230 - c2 * n3at2x;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t401 = -t245 - t246;
-    let t402 = -t247 - t248;
+    let t352 = -t219 - t220;
+    let t353 = -t221 - t222;
     let dn3at2x_dq3 = -s3 * ic3_13 - c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t401 - t251 - (t252 + s3 * t402);
-    let dir3_13_dq3 = t249 + s3 * t401 + t250 + c3 * t402;
-    let dir3_33_dq3 = t251 + c3 * (t245 + t246) + t252 - s3 * (t247 + t248);
-    let t403 = s2 * dn3at2x_dq3;
+    let dir3_11_dq3 = c3 * t352 - t225 - (t226 + s3 * t353);
+    let dir3_13_dq3 = t223 + s3 * t352 + t224 + c3 * t353;
+    let dir3_33_dq3 = t225 + c3 * (t219 + t220) + t226 - s3 * (t221 + t222);
+    let t354 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t253 + t254)) - c2 * t403;
-    let t404 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t404 - c3 * n4at3y;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t227 + t228)) - c2 * t354;
+    let t355 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t355 - c3 * n4at3y;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
     let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
@@ -4268,641 +4040,640 @@ pub fn inverse_dynamics_derivatives(
     let dm16_dq3 = -s2 * dn6at2x_dq3;
     let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t405 = -t216 - t217;
-    let t406 = -t219 - t220;
-    let dn4at3x_dq4 = -t222 - t223;
-    let dir4_11_dq4 = c4 * t405 - t226 - (t227 + s4 * t406);
-    let dir4_13_dq4 = t224 + s4 * t405 + c4 * t406 - t225;
-    let t407 = t228 + t229;
-    let dir4_33_dq4 = t226 + t230 + t227 + t231;
-    let t408 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t408;
-    let dic3_13_dq4 = t257 + dir4_13_dq4 - t256;
-    let t409 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t408 + t409;
-    let t410 = t257 + t224 - t232 - (t225 + t233) - t256;
-    let dm33_dq4 = dir4_33_dq4 + t409;
-    let t411 = c3 * dic3_11_dq4 - s3 * t407;
-    let t412 = c3 * dn4at3x_dq4;
-    let t413 = -t412 - s3 * dic3_22_dq4;
+    let t356 = -t191 - t192;
+    let t357 = -t194 - t195;
+    let dn4at3x_dq4 = -t197 - t198;
+    let dir4_11_dq4 = c4 * t356 - t201 - (t202 + s4 * t357);
+    let dir4_13_dq4 = t199 + s4 * t356 + c4 * t357 - t200;
+    let t358 = t203 + t204;
+    let dir4_33_dq4 = t201 + t205 + t202 + t206;
+    let t359 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t359;
+    let dic3_13_dq4 = t232 + dir4_13_dq4 - t231;
+    let t360 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t359 + t360;
+    let t361 = t232 + t199 - t207 - (t200 + t208) - t231;
+    let dm33_dq4 = dir4_33_dq4 + t360;
+    let t362 = c3 * dic3_11_dq4 - s3 * t358;
+    let t363 = c3 * dn4at3x_dq4;
+    let t364 = -t363 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t414 = s3 * dn4at3x_dq4;
+    let t365 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t411 - s3 * t413;
-    let dir3_13_dq4 = s3 * t411 + c3 * t413;
-    let ddir3_23_dq3_dq4 = t404 - c3 * t410;
-    let dir3_23_dq4 = t258 - s3 * t410;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t407)
-        + c3 * (c3 * dic3_22_dq4 - t414);
-    let t415 = s2 * dn3at2x_dq4;
-    let t416 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t362 - s3 * t364;
+    let dir3_13_dq4 = s3 * t362 + c3 * t364;
+    let ddir3_23_dq3_dq4 = t355 - c3 * t361;
+    let dir3_23_dq4 = t233 - s3 * t361;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t358)
+        + c3 * (c3 * dic3_22_dq4 - t365);
+    let t366 = s2 * dn3at2x_dq4;
+    let t367 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t415 - t416);
-    let dm13_dq4 = t416 - t415;
-    let df4at3x_dq4 = t211 - t210;
+        - c2 * (t366 - t367);
+    let dm13_dq4 = t367 - t366;
+    let df4at3x_dq4 = t186 - t185;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t412 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t414 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t363 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t365 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t260 - t261;
+    let dn5at3x_dq4 = -t235 - t236;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
     let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
     let dm15_dq4 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t271 - t272;
-    let dn6at3x_dq4 = -t273 - t274;
+    let df6at3x_dq4 = -t246 - t247;
+    let dn6at3x_dq4 = -t248 - t249;
     let dn6at3y_dq4 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
     let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
     let dm16_dq4 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t290 - t291;
-    let dn7at3x_dq4 = -t292 - t293;
+    let df7at3x_dq4 = -t265 - t266;
+    let dn7at3x_dq4 = -t267 - t268;
     let dn7at3y_dq4 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t417 = t185 - t184;
-    let t418 = t188 - t187;
-    let dm45_dq5 = t191 - t190;
-    let dir5_11_dq5 = t196 + t200 - (t197 + t201);
-    let dir5_13_dq5 = -(t194 + t202) - (t195 + t203);
-    let dir5_23_dq5 = t199 - t198;
-    let dir5_33_dq5 = -(t200 + s5 * t417) - (c5 * t418 - t201);
-    let dic4_13_dq5 = t259 + dir5_13_dq5;
+    let t368 = t160 - t159;
+    let t369 = t163 - t162;
+    let dm45_dq5 = t166 - t165;
+    let dir5_11_dq5 = t171 + t175 - (t172 + t176);
+    let dir5_13_dq5 = -(t169 + t177) - (t170 + t178);
+    let dir5_23_dq5 = t174 - t173;
+    let dir5_33_dq5 = -(t175 + s5 * t368) - (c5 * t369 - t176);
+    let dic4_13_dq5 = t234 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t419 = t259 + c5 * t417 - t202 - (t203 + s5 * t418);
+    let t370 = t234 + c5 * t368 - t177 - (t178 + s5 * t369);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t420 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t421 = c4 * m45;
-    let t422 = t421 - s4 * dic4_22_dq5;
+    let t371 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t372 = c4 * m45;
+    let t373 = t372 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t423 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t424 = s4 * m45;
-    let t425 = t424 + c4 * dic4_22_dq5;
+    let t374 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t375 = s4 * m45;
+    let t376 = t375 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t420 - s4 * t422;
-    let dir4_13_dq5 = s4 * t420 + c4 * t422;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t419;
-    let dir4_23_dq5 = -s4 * t419 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t423 + c4 * t425;
-    let t426 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t426;
-    let dic3_12_dq5 = t259 - dn4at3x_dq5;
-    let dic3_13_dq5 = t264 + dir4_13_dq5 - t263;
-    let t427 = t259 + ddir4_23_dq4_dq5;
-    let t428 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t426 + t428;
-    let dic3_23_dq5 = t262 + dir4_23_dq5;
-    let t429 = t264 + c4 * t423 - s4 * t425 - t263;
-    let t430 = t262 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t428;
-    let t431 = c3 * dic3_11_dq5 - s3 * t427;
-    let t432 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t371 - s4 * t373;
+    let dir4_13_dq5 = s4 * t371 + c4 * t373;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t370;
+    let dir4_23_dq5 = -s4 * t370 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t374 + c4 * t376;
+    let t377 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t377;
+    let dic3_12_dq5 = t234 - dn4at3x_dq5;
+    let dic3_13_dq5 = t239 + dir4_13_dq5 - t238;
+    let t378 = t234 + ddir4_23_dq4_dq5;
+    let t379 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t377 + t379;
+    let dic3_23_dq5 = t237 + dir4_23_dq5;
+    let t380 = t239 + c4 * t374 - s4 * t376 - t238;
+    let t381 = t237 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t379;
+    let t382 = c3 * dic3_11_dq5 - s3 * t378;
+    let t383 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t431 - s3 * t432;
-    let dir3_13_dq5 = s3 * t431 + c3 * t432;
-    let ddir3_23_dq3_dq5 = s3 * t430 - c3 * t429;
-    let dir3_23_dq5 = -s3 * t429 - c3 * t430;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t427)
+    let dir3_11_dq5 = c3 * t382 - s3 * t383;
+    let dir3_13_dq5 = s3 * t382 + c3 * t383;
+    let ddir3_23_dq3_dq5 = s3 * t381 - c3 * t380;
+    let dir3_23_dq5 = -s3 * t380 - c3 * t381;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t378)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t433 = s2 * dn3at2x_dq5;
-    let t434 = c2 * dm33_dq5;
+    let t384 = s2 * dn3at2x_dq5;
+    let t385 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t433 - t434);
-    let dm13_dq5 = t434 - t433;
+        - c2 * (t384 - t385);
+    let dm13_dq5 = t385 - t384;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t182 + t183;
+    let df5at4z_dq5 = t157 + t158;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t421 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t372 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t424 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t375 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-    let ddn6at4x_dq5_dq5 = t267 - t266;
+    let ddn6at4x_dq5_dq5 = t242 - t241;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t435 = -0.316 * f6at4x;
-    let t436 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t435;
-    let dn6at3y_dq5 = t436 - ddn6at4x_dq5_dq5;
+    let t386 = -0.316 * f6at4x;
+    let t387 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t386;
+    let dn6at3y_dq5 = t387 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t284 - t285;
-    let ddn7at4x_dq5_dq5 = t287 - t286;
+    let df7at4z_dq5 = -t259 - t260;
+    let ddn7at4x_dq5_dq5 = t262 - t261;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t437 = 0.316 * df7at4z_dq5;
-    let t438 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t437;
-    let dn7at3y_dq5 = t438 - ddn7at4x_dq5_dq5;
+    let t388 = 0.316 * df7at4z_dq5;
+    let t389 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t388;
+    let dn7at3y_dq5 = t389 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t439 = -t156 - t157;
-    let t440 = -t159 - t160;
-    let dn6at5x_dq6 = -t162 - t163;
-    let dir6_11_dq6 = c6 * t439 - t166 - (t167 + s6 * t440);
-    let dir6_13_dq6 = t164 + s6 * t439 + c6 * t440 - t165;
-    let t441 = t168 + t169;
-    let dir6_33_dq6 = t166 + t170 + t167 + t171;
+    let t390 = -t131 - t132;
+    let t391 = -t134 - t135;
+    let dn6at5x_dq6 = -t137 - t138;
+    let dir6_11_dq6 = c6 * t390 - t141 - (t142 + s6 * t391);
+    let dir6_13_dq6 = t139 + s6 * t390 + c6 * t391 - t140;
+    let t392 = t143 + t144;
+    let dir6_33_dq6 = t141 + t145 + t142 + t146;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t265;
-    let t442 = t164 - t172 - (t165 + t173) - t265;
-    let t443 = c5 * dic5_11_dq6 - s5 * t441;
-    let t444 = c5 * dn6at5x_dq6;
-    let t445 = -t444 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t240;
+    let t393 = t139 - t147 - (t140 + t148) - t240;
+    let t394 = c5 * dic5_11_dq6 - s5 * t392;
+    let t395 = c5 * dn6at5x_dq6;
+    let t396 = -t395 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t446 = -s5 * dic5_11_dq6 - c5 * t441;
-    let t447 = s5 * dn6at5x_dq6;
-    let t448 = t447 - c5 * dic5_22_dq6;
+    let t397 = -s5 * dic5_11_dq6 - c5 * t392;
+    let t398 = s5 * dn6at5x_dq6;
+    let t399 = t398 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t443 - s5 * t445;
-    let dir5_13_dq6 = -s5 * t443 - c5 * t445;
-    let dir5_23_dq6 = t266 - s5 * t442;
-    let dir5_33_dq6 = -s5 * t446 - c5 * t448;
-    let dic4_12_dq6 = t270 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t269;
-    let t449 = t270 + t268 + c5 * t442;
-    let t450 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t450;
-    let t451 = c5 * t446 - s5 * t448 - t269;
-    let dm44_dq6 = dir5_33_dq6 + t450;
-    let t452 = c4 * dir5_11_dq6 - s4 * t449;
-    let t453 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t394 - s5 * t396;
+    let dir5_13_dq6 = -s5 * t394 - c5 * t396;
+    let dir5_23_dq6 = t241 - s5 * t393;
+    let dir5_33_dq6 = -s5 * t397 - c5 * t399;
+    let dic4_12_dq6 = t245 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t244;
+    let t400 = t245 + t243 + c5 * t393;
+    let t401 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t401;
+    let t402 = c5 * t397 - s5 * t399 - t244;
+    let dm44_dq6 = dir5_33_dq6 + t401;
+    let t403 = c4 * dir5_11_dq6 - s4 * t400;
+    let t404 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t454 = s4 * dir5_11_dq6 + c4 * t449;
-    let t455 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t405 = s4 * dir5_11_dq6 + c4 * t400;
+    let t406 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t452 - s4 * t453;
-    let dir4_13_dq6 = s4 * t452 + c4 * t453;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t451;
-    let dir4_23_dq6 = -s4 * t451 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t454 + c4 * t455;
-    let t456 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t456;
-    let dic3_12_dq6 = -t269 - dn4at3x_dq6;
-    let dic3_13_dq6 = t277 + dir4_13_dq6 - t276;
-    let t457 = ddir4_23_dq4_dq6 - t269;
-    let t458 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t456 + t458;
-    let dic3_23_dq6 = t275 + dir4_23_dq6;
-    let t459 = t277 + c4 * t454 - s4 * t455 - t276;
-    let t460 = t275 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t458;
-    let t461 = c3 * dic3_11_dq6 - s3 * t457;
-    let t462 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t403 - s4 * t404;
+    let dir4_13_dq6 = s4 * t403 + c4 * t404;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t402;
+    let dir4_23_dq6 = -s4 * t402 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t405 + c4 * t406;
+    let t407 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t407;
+    let dic3_12_dq6 = -t244 - dn4at3x_dq6;
+    let dic3_13_dq6 = t252 + dir4_13_dq6 - t251;
+    let t408 = ddir4_23_dq4_dq6 - t244;
+    let t409 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t407 + t409;
+    let dic3_23_dq6 = t250 + dir4_23_dq6;
+    let t410 = t252 + c4 * t405 - s4 * t406 - t251;
+    let t411 = t250 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t409;
+    let t412 = c3 * dic3_11_dq6 - s3 * t408;
+    let t413 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t461 - s3 * t462;
-    let dir3_13_dq6 = s3 * t461 + c3 * t462;
-    let ddir3_23_dq3_dq6 = s3 * t460 - c3 * t459;
-    let dir3_23_dq6 = -s3 * t459 - c3 * t460;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t457)
+    let dir3_11_dq6 = c3 * t412 - s3 * t413;
+    let dir3_13_dq6 = s3 * t412 + c3 * t413;
+    let ddir3_23_dq3_dq6 = s3 * t411 - c3 * t410;
+    let dir3_23_dq6 = -s3 * t410 - c3 * t411;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t408)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t463 = s2 * dn3at2x_dq6;
-    let t464 = c2 * dm33_dq6;
+    let t414 = s2 * dn3at2x_dq6;
+    let t415 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t463 - t464);
-    let dm13_dq6 = t464 - t463;
+        - c2 * (t414 - t415);
+    let dm13_dq6 = t415 - t414;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t435 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t436 - dm45_dq6;
+    let dn5at3x_dq6 = t386 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t387 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t150 - t151;
+    let df6at5x_dq6 = -t125 - t126;
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t444 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t447 - c5 * dn6at5y_dq6;
-    let t465 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t465;
+    let dn6at4x_dq6 = t395 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t398 - c5 * dn6at5y_dq6;
+    let t416 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t416;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t465 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t416 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t280 - t281;
+    let dn7at5x_dq6 = -t255 - t256;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t466 = c5 * f7at5z;
+    let t417 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t467 = 0.0825 * df7at4z_dq6;
-    let t468 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t467;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t468;
-    let df7at3x_dq6 = -c4 * t466 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t466;
+    let t418 = 0.0825 * df7at4z_dq6;
+    let t419 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t418;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t419;
+    let df7at3x_dq6 = -c4 * t417 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t417;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t469 = 0.316 * df7at4z_dq6;
-    let t470 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t469;
-    let dn7at3y_dq6 = t470 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t467;
+    let t420 = 0.316 * df7at4z_dq6;
+    let t421 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t420;
+    let dn7at3y_dq6 = t421 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t418;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t471 = t127 - t131;
-    let t472 = t125 - t133;
-    let dir7_11_dq7 = c7 * t471 - t139 - (t140 + s7 * t472);
-    let dir7_13_dq7 = t137 + s7 * t471 + c7 * t472 - t138;
-    let dir7_33_dq7 = t139 + t141 + t140 + t142;
-    let dic6_13_dq7 = t278 + dir7_13_dq7;
+    let t422 = t105 - t108;
+    let t423 = t115 - t117;
+    let dir7_11_dq7 = c7 * t422 - t114 + t423;
+    let dir7_13_dq7 = t112 + s7 * t422 + (t113 + t119);
+    let dir7_33_dq7 = t114 + t116 - t423;
+    let dic6_13_dq7 = t253 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t473 = t278 + t137 - t143 - (t138 + t144);
+    let t424 = t253 + t112 - t118 + t113 + t119;
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t474 = c6 * dir7_11_dq7 - s6 * m67;
-    let t475 = c6 * ir7_23;
-    let t476 = -t475 - s6 * dic6_22_dq7;
+    let t425 = c6 * dir7_11_dq7 - s6 * m67;
+    let t426 = c6 * ir7_23;
+    let t427 = -t426 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t477 = s6 * dir7_11_dq7 + c6 * m67;
-    let t478 = s6 * ir7_23;
-    let t479 = c6 * dic6_22_dq7 - t478;
+    let t428 = s6 * dir7_11_dq7 + c6 * m67;
+    let t429 = s6 * ir7_23;
+    let t430 = c6 * dic6_22_dq7 - t429;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t474 - s6 * t476;
-    let dir6_13_dq7 = s6 * t474 + c6 * t476;
-    let ddir6_23_dq6_dq7 = -t280 - c6 * t473;
-    let dir6_23_dq7 = t279 - s6 * t473;
-    let dir6_33_dq7 = s6 * t477 + c6 * t479;
-    let t480 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t480;
-    let dic5_13_dq7 = dir6_13_dq7 - t283;
-    let dic5_22_dq7 = dm66_dq7 + t480;
-    let dic5_23_dq7 = t282 + dir6_23_dq7;
-    let t481 = c6 * t477 - s6 * t479 - t283;
-    let t482 = t282 - dm56_dq7;
-    let t483 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t484 = c5 * dn6at5x_dq7;
-    let t485 = -t484 - s5 * dic5_22_dq7;
+    let dir6_11_dq7 = c6 * t425 - s6 * t427;
+    let dir6_13_dq7 = s6 * t425 + c6 * t427;
+    let ddir6_23_dq6_dq7 = -t255 - c6 * t424;
+    let dir6_23_dq7 = t254 - s6 * t424;
+    let dir6_33_dq7 = s6 * t428 + c6 * t430;
+    let t431 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t431;
+    let dic5_13_dq7 = dir6_13_dq7 - t258;
+    let dic5_22_dq7 = dm66_dq7 + t431;
+    let dic5_23_dq7 = t257 + dir6_23_dq7;
+    let t432 = c6 * t428 - s6 * t430 - t258;
+    let t433 = t257 - dm56_dq7;
+    let t434 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t435 = c5 * dn6at5x_dq7;
+    let t436 = -t435 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t486 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t487 = s5 * dn6at5x_dq7;
-    let t488 = t487 - c5 * dic5_22_dq7;
+    let t437 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t438 = s5 * dn6at5x_dq7;
+    let t439 = t438 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t483 - s5 * t485;
-    let dir5_13_dq7 = -s5 * t483 - c5 * t485;
-    let dir5_23_dq7 = -s5 * t481 - c5 * t482;
-    let dir5_33_dq7 = -s5 * t486 - c5 * t488;
-    let dic4_12_dq7 = t289 + dir5_12_dq7;
-    let dic4_13_dq7 = t288 + dir5_13_dq7;
-    let t489 = t289 + c5 * t481 - s5 * t482;
-    let t490 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t490;
-    let t491 = t288 + c5 * t486 - s5 * t488;
-    let dm44_dq7 = dir5_33_dq7 + t490;
-    let t492 = c4 * dir5_11_dq7 - s4 * t489;
-    let t493 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t434 - s5 * t436;
+    let dir5_13_dq7 = -s5 * t434 - c5 * t436;
+    let dir5_23_dq7 = -s5 * t432 - c5 * t433;
+    let dir5_33_dq7 = -s5 * t437 - c5 * t439;
+    let dic4_12_dq7 = t264 + dir5_12_dq7;
+    let dic4_13_dq7 = t263 + dir5_13_dq7;
+    let t440 = t264 + c5 * t432 - s5 * t433;
+    let t441 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t441;
+    let t442 = t263 + c5 * t437 - s5 * t439;
+    let dm44_dq7 = dir5_33_dq7 + t441;
+    let t443 = c4 * dir5_11_dq7 - s4 * t440;
+    let t444 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t494 = s4 * dir5_11_dq7 + c4 * t489;
-    let t495 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t445 = s4 * dir5_11_dq7 + c4 * t440;
+    let t446 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t492 - s4 * t493;
-    let dir4_13_dq7 = s4 * t492 + c4 * t493;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t491;
-    let dir4_23_dq7 = -s4 * t491 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t494 + c4 * t495;
-    let t496 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t496;
-    let dic3_12_dq7 = t288 - dn4at3x_dq7;
-    let dic3_13_dq7 = t296 + dir4_13_dq7 - t295;
-    let t497 = t288 + ddir4_23_dq4_dq7;
-    let t498 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t496 + t498;
-    let dic3_23_dq7 = t294 + dir4_23_dq7;
-    let t499 = t296 + c4 * t494 - s4 * t495 - t295;
-    let t500 = t294 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t498;
-    let t501 = c3 * dic3_11_dq7 - s3 * t497;
-    let t502 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t443 - s4 * t444;
+    let dir4_13_dq7 = s4 * t443 + c4 * t444;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t442;
+    let dir4_23_dq7 = -s4 * t442 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t445 + c4 * t446;
+    let t447 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t447;
+    let dic3_12_dq7 = t263 - dn4at3x_dq7;
+    let dic3_13_dq7 = t271 + dir4_13_dq7 - t270;
+    let t448 = t263 + ddir4_23_dq4_dq7;
+    let t449 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t447 + t449;
+    let dic3_23_dq7 = t269 + dir4_23_dq7;
+    let t450 = t271 + c4 * t445 - s4 * t446 - t270;
+    let t451 = t269 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t449;
+    let t452 = c3 * dic3_11_dq7 - s3 * t448;
+    let t453 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t501 - s3 * t502;
-    let dir3_13_dq7 = s3 * t501 + c3 * t502;
-    let ddir3_23_dq3_dq7 = s3 * t500 - c3 * t499;
-    let dir3_23_dq7 = -s3 * t499 - c3 * t500;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t497)
+    let dir3_11_dq7 = c3 * t452 - s3 * t453;
+    let dir3_13_dq7 = s3 * t452 + c3 * t453;
+    let ddir3_23_dq3_dq7 = s3 * t451 - c3 * t450;
+    let dir3_23_dq7 = -s3 * t450 - c3 * t451;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t448)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t503 = s2 * dn3at2x_dq7;
-    let t504 = c2 * dm33_dq7;
+    let t454 = s2 * dn3at2x_dq7;
+    let t455 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t503 - t504);
-    let dm13_dq7 = t504 - t503;
+        - c2 * (t454 - t455);
+    let dm13_dq7 = t455 - t454;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t437 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t438 - dm45_dq7;
+    let dn5at3x_dq7 = t388 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t389 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t484 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t487 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t467 + dm56_dq7;
-    let dm46_dq7 = t468 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t435 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t438 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t418 + dm56_dq7;
+    let dm46_dq7 = t419 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t469 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t470 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t467;
+    let dn6at3x_dq7 = t420 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t421 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t418;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-    let df7at6x_dq7 = -t121 - t122;
-    let t505 = 0.088 * f7at6x;
+    let df7at6x_dq7 = -t99 - t100;
+    let t456 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t475 + s6 * t505;
-    let dm57_dq7 = t478 - c6 * t505;
+    let ddm57_dq6_dq7 = t426 + s6 * t456;
+    let dm57_dq7 = t429 - c6 * t456;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t506 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t506;
+    let t457 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t457;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t506;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t457;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t507 = qd[0] * dir2_33_dq2;
-    let t508 = dm13_dq2 + dm12_dq3;
-    let t509 = dm14_dq2 + dm12_dq4;
-    let t510 = dm15_dq2 + dm12_dq5;
-    let t511 = dm16_dq2 + dm12_dq6;
-    let t512 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t507 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t508 + qd[3] * t509
-        + qd[4] * t510 + qd[5] * t511 + qd[6] * t512;
-    let t513 = qd[0] * dir2_33_dq3;
-    let t514 = dm14_dq3 + dm13_dq4;
-    let t515 = dm15_dq3 + dm13_dq5;
-    let t516 = dm16_dq3 + dm13_dq6;
-    let t517 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t513 + qd[1] * t508 - qd[2] * 2.0 * t403 + qd[3] * t514
-        + qd[4] * t515 + qd[5] * t516 + qd[6] * t517;
-    let t518 = qd[0] * dir2_33_dq4;
-    let t519 = dm15_dq4 + dm14_dq5;
-    let t520 = dm16_dq4 + dm14_dq6;
-    let t521 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t518 + qd[1] * t509 + qd[2] * t514 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t519 + qd[5] * t520 + qd[6] * t521;
-    let t522 = qd[0] * dir2_33_dq5;
-    let t523 = dm16_dq5 + dm15_dq6;
-    let t524 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t522 + qd[1] * t510 + qd[2] * t515 + qd[3] * t519
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t523 + qd[6] * t524;
-    let t525 = qd[0] * dir2_33_dq6;
-    let t526 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t525 + qd[1] * t511 + qd[2] * t516 + qd[3] * t520 + qd[4] * t523
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t526;
-    let t527 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t527 + qd[1] * t512 + qd[2] * t517 + qd[3] * t521 + qd[4] * t524
-        + qd[5] * t526 + qd[6] * 2.0 * dm17_dq7;
-    let t528 = dm12_dq3 - dm13_dq2;
-    let t529 = dm12_dq4 - dm14_dq2;
-    let t530 = dm12_dq5 - dm15_dq2;
-    let t531 = dm12_dq6 - dm16_dq2;
-    let t532 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t528 - t507 + qd[3] * t529 + qd[4] * t530 + qd[5] * t531
-        + qd[6] * t532;
+    let t458 = qd[0] * dir2_33_dq2;
+    let t459 = dm13_dq2 + dm12_dq3;
+    let t460 = dm14_dq2 + dm12_dq4;
+    let t461 = dm15_dq2 + dm12_dq5;
+    let t462 = dm16_dq2 + dm12_dq6;
+    let t463 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t458 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t459 + qd[3] * t460
+        + qd[4] * t461 + qd[5] * t462 + qd[6] * t463;
+    let t464 = qd[0] * dir2_33_dq3;
+    let t465 = dm14_dq3 + dm13_dq4;
+    let t466 = dm15_dq3 + dm13_dq5;
+    let t467 = dm16_dq3 + dm13_dq6;
+    let t468 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t464 + qd[1] * t459 - qd[2] * 2.0 * t354 + qd[3] * t465
+        + qd[4] * t466 + qd[5] * t467 + qd[6] * t468;
+    let t469 = qd[0] * dir2_33_dq4;
+    let t470 = dm15_dq4 + dm14_dq5;
+    let t471 = dm16_dq4 + dm14_dq6;
+    let t472 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t469 + qd[1] * t460 + qd[2] * t465 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t470 + qd[5] * t471 + qd[6] * t472;
+    let t473 = qd[0] * dir2_33_dq5;
+    let t474 = dm16_dq5 + dm15_dq6;
+    let t475 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t473 + qd[1] * t461 + qd[2] * t466 + qd[3] * t470
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t474 + qd[6] * t475;
+    let t476 = qd[0] * dir2_33_dq6;
+    let t477 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t476 + qd[1] * t462 + qd[2] * t467 + qd[3] * t471 + qd[4] * t474
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t477;
+    let t478 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t478 + qd[1] * t463 + qd[2] * t468 + qd[3] * t472 + qd[4] * t475
+        + qd[5] * t477 + qd[6] * 2.0 * dm17_dq7;
+    let t479 = dm12_dq3 - dm13_dq2;
+    let t480 = dm12_dq4 - dm14_dq2;
+    let t481 = dm12_dq5 - dm15_dq2;
+    let t482 = dm12_dq6 - dm16_dq2;
+    let t483 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t479 - t458 + qd[3] * t480 + qd[4] * t481 + qd[5] * t482
+        + qd[6] * t483;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t533 = qd[1] * dir3_33_dq3;
-    let t534 = n4at2x + dm23_dq4;
-    let t535 = n5at2x + dm23_dq5;
-    let t536 = n6at2x + dm23_dq6;
-    let t537 = n7at2x + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t528 + t533 + qd[2] * 2.0 * n3at2x + qd[3] * t534
-        + qd[4] * t535 + qd[5] * t536 + qd[6] * t537;
-    let t538 = qd[1] * dir3_33_dq4;
-    let t539 = dm25_dq4 + dm24_dq5;
-    let t540 = dm26_dq4 + dm24_dq6;
-    let t541 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t529 + t538 + qd[2] * t534 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t539 + qd[5] * t540 + qd[6] * t541;
-    let t542 = qd[1] * dir3_33_dq5;
-    let t543 = dm26_dq5 + dm25_dq6;
-    let t544 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t530 + t542 + qd[2] * t535 + qd[3] * t539
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t543 + qd[6] * t544;
-    let t545 = qd[1] * dir3_33_dq6;
-    let t546 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t531 + t545 + qd[2] * t536 + qd[3] * t540 + qd[4] * t543
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t546;
-    let t547 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t532 + t547 + qd[2] * t537 + qd[3] * t541 + qd[4] * t544
-        + qd[5] * t546 + qd[6] * 2.0 * dm27_dq7;
-    let t548 = dm13_dq2 - dm12_dq3;
-    let t549 = dm13_dq4 - dm14_dq3;
-    let t550 = dm13_dq5 - dm15_dq3;
-    let t551 = dm13_dq6 - dm16_dq3;
-    let t552 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t548 - t513 + qd[3] * t549 + qd[4] * t550 + qd[5] * t551
-        + qd[6] * t552;
-    let t553 = dm23_dq4 - n4at2x;
-    let t554 = dm23_dq5 - n5at2x;
-    let t555 = dm23_dq6 - n6at2x;
-    let t556 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t548 - t533 + qd[3] * t553 + qd[4] * t554 + qd[5] * t555
-        + qd[6] * t556;
+    let t484 = qd[1] * dir3_33_dq3;
+    let t485 = n4at2x + dm23_dq4;
+    let t486 = n5at2x + dm23_dq5;
+    let t487 = n6at2x + dm23_dq6;
+    let t488 = n7at2x + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t479 + t484 + qd[2] * 2.0 * n3at2x + qd[3] * t485
+        + qd[4] * t486 + qd[5] * t487 + qd[6] * t488;
+    let t489 = qd[1] * dir3_33_dq4;
+    let t490 = dm25_dq4 + dm24_dq5;
+    let t491 = dm26_dq4 + dm24_dq6;
+    let t492 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t480 + t489 + qd[2] * t485 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t490 + qd[5] * t491 + qd[6] * t492;
+    let t493 = qd[1] * dir3_33_dq5;
+    let t494 = dm26_dq5 + dm25_dq6;
+    let t495 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t481 + t493 + qd[2] * t486 + qd[3] * t490
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t494 + qd[6] * t495;
+    let t496 = qd[1] * dir3_33_dq6;
+    let t497 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t482 + t496 + qd[2] * t487 + qd[3] * t491 + qd[4] * t494
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t497;
+    let t498 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t483 + t498 + qd[2] * t488 + qd[3] * t492 + qd[4] * t495
+        + qd[5] * t497 + qd[6] * 2.0 * dm27_dq7;
+    let t499 = dm13_dq2 - dm12_dq3;
+    let t500 = dm13_dq4 - dm14_dq3;
+    let t501 = dm13_dq5 - dm15_dq3;
+    let t502 = dm13_dq6 - dm16_dq3;
+    let t503 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t499 - t464 + qd[3] * t500 + qd[4] * t501 + qd[5] * t502
+        + qd[6] * t503;
+    let t504 = dm23_dq4 - n4at2x;
+    let t505 = dm23_dq5 - n5at2x;
+    let t506 = dm23_dq6 - n6at2x;
+    let t507 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2 = qd[0] * t499 - t484 + qd[3] * t504 + qd[4] * t505 + qd[5] * t506
+        + qd[6] * t507;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t557 = qd[2] * dm33_dq4;
-    let t558 = dm35_dq4 + dm34_dq5;
-    let t559 = dm36_dq4 + dm34_dq6;
-    let t560 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t549 + qd[1] * t553 + t557 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t558 + qd[5] * t559 + qd[6] * t560;
-    let t561 = qd[2] * dm33_dq5;
-    let t562 = dm36_dq5 + dm35_dq6;
-    let t563 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t550 + qd[1] * t554 + t561 + qd[3] * t558
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t562 + qd[6] * t563;
-    let t564 = qd[2] * dm33_dq6;
-    let t565 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t551 + qd[1] * t555 + t564 + qd[3] * t559 + qd[4] * t562
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t565;
-    let t566 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t552 + qd[1] * t556 + t566 + qd[3] * t560 + qd[4] * t563
-        + qd[5] * t565 + qd[6] * 2.0 * dm37_dq7;
-    let t567 = dm14_dq2 - dm12_dq4;
-    let t568 = dm14_dq3 - dm13_dq4;
-    let t569 = dm14_dq5 - dm15_dq4;
-    let t570 = dm14_dq6 - dm16_dq4;
-    let t571 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t567 - t518 + qd[2] * t568 + qd[4] * t569 + qd[5] * t570
-        + qd[6] * t571;
-    let t572 = n4at2x - dm23_dq4;
-    let t573 = dm24_dq5 - dm25_dq4;
-    let t574 = dm24_dq6 - dm26_dq4;
-    let t575 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t567 - t538 + qd[2] * t572 + qd[4] * t573 + qd[5] * t574
-        + qd[6] * t575;
-    let t576 = dm34_dq5 - dm35_dq4;
-    let t577 = dm34_dq6 - dm36_dq4;
-    let t578 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t568 + qd[1] * t572 - t557 + qd[4] * t576 + qd[5] * t577
-        + qd[6] * t578;
+    let t508 = qd[2] * dm33_dq4;
+    let t509 = dm35_dq4 + dm34_dq5;
+    let t510 = dm36_dq4 + dm34_dq6;
+    let t511 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t500 + qd[1] * t504 + t508 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t509 + qd[5] * t510 + qd[6] * t511;
+    let t512 = qd[2] * dm33_dq5;
+    let t513 = dm36_dq5 + dm35_dq6;
+    let t514 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t501 + qd[1] * t505 + t512 + qd[3] * t509
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t513 + qd[6] * t514;
+    let t515 = qd[2] * dm33_dq6;
+    let t516 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t502 + qd[1] * t506 + t515 + qd[3] * t510 + qd[4] * t513
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t516;
+    let t517 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t503 + qd[1] * t507 + t517 + qd[3] * t511 + qd[4] * t514
+        + qd[5] * t516 + qd[6] * 2.0 * dm37_dq7;
+    let t518 = dm14_dq2 - dm12_dq4;
+    let t519 = dm14_dq3 - dm13_dq4;
+    let t520 = dm14_dq5 - dm15_dq4;
+    let t521 = dm14_dq6 - dm16_dq4;
+    let t522 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t518 - t469 + qd[2] * t519 + qd[4] * t520 + qd[5] * t521
+        + qd[6] * t522;
+    let t523 = n4at2x - dm23_dq4;
+    let t524 = dm24_dq5 - dm25_dq4;
+    let t525 = dm24_dq6 - dm26_dq4;
+    let t526 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t518 - t489 + qd[2] * t523 + qd[4] * t524 + qd[5] * t525
+        + qd[6] * t526;
+    let t527 = dm34_dq5 - dm35_dq4;
+    let t528 = dm34_dq6 - dm36_dq4;
+    let t529 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t519 + qd[1] * t523 - t508 + qd[4] * t527 + qd[5] * t528
+        + qd[6] * t529;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t579 = qd[3] * dm44_dq5;
-    let t580 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t581 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + t579
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t580 + qd[6] * t581;
-    let t582 = qd[3] * dm44_dq6;
-    let t583 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + t582 + qd[4] * t580
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t583;
-    let t584 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + t584 + qd[4] * t581
-        + qd[5] * t583 + qd[6] * 2.0 * dm47_dq7;
-    let t585 = dm15_dq2 - dm12_dq5;
-    let t586 = dm15_dq3 - dm13_dq5;
-    let t587 = dm15_dq4 - dm14_dq5;
-    let t588 = dm15_dq6 - dm16_dq5;
-    let t589 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t585 - t522 + qd[2] * t586 + qd[3] * t587 + qd[5] * t588
-        + qd[6] * t589;
-    let t590 = n5at2x - dm23_dq5;
-    let t591 = dm25_dq4 - dm24_dq5;
-    let t592 = dm25_dq6 - dm26_dq5;
-    let t593 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t585 - t542 + qd[2] * t590 + qd[3] * t591 + qd[5] * t592
-        + qd[6] * t593;
-    let t594 = dm35_dq4 - dm34_dq5;
-    let t595 = dm35_dq6 - dm36_dq5;
-    let t596 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t586 + qd[1] * t590 - t561 + qd[3] * t594 + qd[5] * t595
-        + qd[6] * t596;
-    let t597 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t598 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t579 + qd[5] * t597
-        + qd[6] * t598;
+    let t530 = qd[3] * dm44_dq5;
+    let t531 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t532 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t520 + qd[1] * t524 + qd[2] * t527 + t530
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t531 + qd[6] * t532;
+    let t533 = qd[3] * dm44_dq6;
+    let t534 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t521 + qd[1] * t525 + qd[2] * t528 + t533 + qd[4] * t531
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t534;
+    let t535 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t522 + qd[1] * t526 + qd[2] * t529 + t535 + qd[4] * t532
+        + qd[5] * t534 + qd[6] * 2.0 * dm47_dq7;
+    let t536 = dm15_dq2 - dm12_dq5;
+    let t537 = dm15_dq3 - dm13_dq5;
+    let t538 = dm15_dq4 - dm14_dq5;
+    let t539 = dm15_dq6 - dm16_dq5;
+    let t540 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t536 - t473 + qd[2] * t537 + qd[3] * t538 + qd[5] * t539
+        + qd[6] * t540;
+    let t541 = n5at2x - dm23_dq5;
+    let t542 = dm25_dq4 - dm24_dq5;
+    let t543 = dm25_dq6 - dm26_dq5;
+    let t544 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t536 - t493 + qd[2] * t541 + qd[3] * t542 + qd[5] * t543
+        + qd[6] * t544;
+    let t545 = dm35_dq4 - dm34_dq5;
+    let t546 = dm35_dq6 - dm36_dq5;
+    let t547 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t537 + qd[1] * t541 - t512 + qd[3] * t545 + qd[5] * t546
+        + qd[6] * t547;
+    let t548 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t549 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4 = qd[0] * t538 + qd[1] * t542 + qd[2] * t545 - t530 + qd[5] * t548
+        + qd[6] * t549;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t599 = qd[4] * dir6_33_dq6;
-    let t600 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 + t599
-        + qd[5] * 2.0 * n6at5x + qd[6] * t600;
-    let t601 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t589 + qd[1] * t593 + qd[2] * t596 + qd[3] * t598 + t601
-        + qd[5] * t600 + qd[6] * 2.0 * dm57_dq7;
-    let t602 = dm16_dq2 - dm12_dq6;
-    let t603 = dm16_dq3 - dm13_dq6;
-    let t604 = dm16_dq4 - dm14_dq6;
-    let t605 = dm16_dq5 - dm15_dq6;
-    let t606 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t602 - t525 + qd[2] * t603 + qd[3] * t604 + qd[4] * t605
-        + qd[6] * t606;
-    let t607 = n6at2x - dm23_dq6;
-    let t608 = dm26_dq4 - dm24_dq6;
-    let t609 = dm26_dq5 - dm25_dq6;
-    let t610 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t602 - t545 + qd[2] * t607 + qd[3] * t608 + qd[4] * t609
-        + qd[6] * t610;
-    let t611 = dm36_dq4 - dm34_dq6;
-    let t612 = dm36_dq5 - dm35_dq6;
-    let t613 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t603 + qd[1] * t607 - t564 + qd[3] * t611 + qd[4] * t612
-        + qd[6] * t613;
-    let t614 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t615 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 - t582 + qd[4] * t614
-        + qd[6] * t615;
-    let t616 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + qd[3] * t614 - t599
-        + qd[6] * t616;
+    let t550 = qd[4] * dir6_33_dq6;
+    let t551 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t539 + qd[1] * t543 + qd[2] * t546 + qd[3] * t548 + t550
+        + qd[5] * 2.0 * n6at5x + qd[6] * t551;
+    let t552 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t540 + qd[1] * t544 + qd[2] * t547 + qd[3] * t549 + t552
+        + qd[5] * t551 + qd[6] * 2.0 * dm57_dq7;
+    let t553 = dm16_dq2 - dm12_dq6;
+    let t554 = dm16_dq3 - dm13_dq6;
+    let t555 = dm16_dq4 - dm14_dq6;
+    let t556 = dm16_dq5 - dm15_dq6;
+    let t557 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t553 - t476 + qd[2] * t554 + qd[3] * t555 + qd[4] * t556
+        + qd[6] * t557;
+    let t558 = n6at2x - dm23_dq6;
+    let t559 = dm26_dq4 - dm24_dq6;
+    let t560 = dm26_dq5 - dm25_dq6;
+    let t561 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t553 - t496 + qd[2] * t558 + qd[3] * t559 + qd[4] * t560
+        + qd[6] * t561;
+    let t562 = dm36_dq4 - dm34_dq6;
+    let t563 = dm36_dq5 - dm35_dq6;
+    let t564 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t554 + qd[1] * t558 - t515 + qd[3] * t562 + qd[4] * t563
+        + qd[6] * t564;
+    let t565 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t566 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 - t533 + qd[4] * t565
+        + qd[6] * t566;
+    let t567 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t556 + qd[1] * t560 + qd[2] * t563 + qd[3] * t565 - t550
+        + qd[6] * t567;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
-    let t617 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t606 + qd[1] * t610 + qd[2] * t613 + qd[3] * t615
-        + qd[4] * t616 + t617 + qd[6] * 2.0 * n7at6x;
-    let t618 = dm17_dq2 - dm12_dq7;
-    let t619 = dm17_dq3 - dm13_dq7;
-    let t620 = dm17_dq4 - dm14_dq7;
-    let t621 = dm17_dq5 - dm15_dq7;
-    let t622 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t618 - t527 + qd[2] * t619 + qd[3] * t620 + qd[4] * t621
-        + qd[5] * t622;
-    let t623 = n7at2x - dm23_dq7;
-    let t624 = dm27_dq4 - dm24_dq7;
-    let t625 = dm27_dq5 - dm25_dq7;
-    let t626 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t618 - t547 + qd[2] * t623 + qd[3] * t624 + qd[4] * t625
-        + qd[5] * t626;
-    let t627 = dm37_dq4 - dm34_dq7;
-    let t628 = dm37_dq5 - dm35_dq7;
-    let t629 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t619 + qd[1] * t623 - t566 + qd[3] * t627 + qd[4] * t628
-        + qd[5] * t629;
-    let t630 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t631 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t620 + qd[1] * t624 + qd[2] * t627 - t584 + qd[4] * t630
-        + qd[5] * t631;
-    let t632 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 + qd[3] * t630 - t601
-        + qd[5] * t632;
-    let dtau7_dqd6 = qd[0] * t622 + qd[1] * t626 + qd[2] * t629 + qd[3] * t631
-        + qd[4] * t632 - t617;
-    let mut da2y_dq = [0.0; DOF];
+    let t568 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t557 + qd[1] * t561 + qd[2] * t564 + qd[3] * t566
+        + qd[4] * t567 + t568 + qd[6] * 2.0 * n7at6x;
+    let t569 = dm17_dq2 - dm12_dq7;
+    let t570 = dm17_dq3 - dm13_dq7;
+    let t571 = dm17_dq4 - dm14_dq7;
+    let t572 = dm17_dq5 - dm15_dq7;
+    let t573 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t569 - t478 + qd[2] * t570 + qd[3] * t571 + qd[4] * t572
+        + qd[5] * t573;
+    let t574 = n7at2x - dm23_dq7;
+    let t575 = dm27_dq4 - dm24_dq7;
+    let t576 = dm27_dq5 - dm25_dq7;
+    let t577 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t569 - t498 + qd[2] * t574 + qd[3] * t575 + qd[4] * t576
+        + qd[5] * t577;
+    let t578 = dm37_dq4 - dm34_dq7;
+    let t579 = dm37_dq5 - dm35_dq7;
+    let t580 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t570 + qd[1] * t574 - t517 + qd[3] * t578 + qd[4] * t579
+        + qd[5] * t580;
+    let t581 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t582 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 - t535 + qd[4] * t581
+        + qd[5] * t582;
+    let t583 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t572 + qd[1] * t576 + qd[2] * t579 + qd[3] * t581 - t552
+        + qd[5] * t583;
+    let dtau7_dqd6 = qd[0] * t573 + qd[1] * t577 + qd[2] * t580 + qd[3] * t582
+        + qd[4] * t583 - t568;
+    let mut da3z_dq = [0.0; DOF];
     let mut ddw2y_dq = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        da2y_dq[k] = -direction[1] * a2x;
-        ddw2y_dq[k] = direction[1] * t297;
+        da3z_dq[k] = -direction[1] * t4;
+        ddw2y_dq[k] = direction[1] * t272;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
+    let mut da3x_dq = [0.0; DOF];
+    let mut da3y_dq = [0.0; DOF];
     let mut ddw3x_dq = [0.0; DOF];
     let mut ddw3y_dq = [0.0; DOF];
-    let mut t317 = [0.0; DOF];
+    let mut t286 = [0.0; DOF];
     let mut da4z_dq = [0.0; DOF];
-    let mut t318 = [0.0; DOF];
-    let mut t326 = [0.0; DOF];
-    let mut dac3x_dq = [0.0; DOF];
-    let mut dac3y_dq = [0.0; DOF];
-    let mut dac3z_dq = [0.0; DOF];
+    let mut t287 = [0.0; DOF];
+    let mut t293 = [0.0; DOF];
     let mut didw3x_dq = [0.0; DOF];
     let mut didw3y_dq = [0.0; DOF];
     let mut didw3z_dq = [0.0; DOF];
@@ -4911,61 +4682,52 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3z_dq = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        let t299 = direction[1] * t298 - direction[2] * t8;
-        dw3x_dq[k] = direction[2] * t9 - t299;
-        let t301 = direction[2] * t6 + direction[1] * t300;
-        dw3y_dq[k] = t301 - direction[2] * t7;
-        let da3x_dq = -(direction[1] * t304 - direction[2] * a3y);
-        let da3y_dq = direction[1] * t305 - direction[2] * a3x;
-        ddw3x_dq[k] = direction[1] * t302 + direction[2] * t12 + qd[2] * dw3y_dq[k];
-        ddw3y_dq[k] = -(direction[2] * t10 + direction[1] * t303) - direction[2] * t11
+        let t274 = direction[1] * t273 - direction[2] * t8;
+        dw3x_dq[k] = direction[2] * t9 - t274;
+        let t276 = direction[2] * t6 + direction[1] * t275;
+        dw3y_dq[k] = t276 - direction[2] * t7;
+        da3x_dq[k] = -(direction[1] * t279 - direction[2] * a3y);
+        da3y_dq[k] = direction[1] * t280 - direction[2] * a3x;
+        ddw3x_dq[k] = direction[1] * t277 + direction[2] * t12 + qd[2] * dw3y_dq[k];
+        ddw3y_dq[k] = -(direction[2] * t10 + direction[1] * t278) - direction[2] * t11
             - qd[2] * dw3x_dq[k];
-        let t306 = w3x * dw3x_dq[k];
-        let t307 = w3y * dw3y_dq[k];
-        let t308 = 2.0 * t307;
-        let t311 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t313 = w3z * dw3x_dq[k] - direction[1] * t312;
-        let du3_13_dq = ddw3y_dq[k] + t313;
-        let du3_21_dq = t311 - ddw2y_dq[k];
-        let t315 = w3z * dw3y_dq[k] - direction[1] * t314;
-        let du3_23_dq = t315 - ddw3x_dq[k];
-        let du3_31_dq = t313 - ddw3y_dq[k];
-        let du3_32_dq = ddw3x_dq[k] + t315;
-        let t316 = 2.0 * t306 + t308;
-        t317[k] = da3x_dq + 0.316 * du3_13_dq - 0.0825 * (t308 - direction[1] * t310);
-        da4z_dq[k] = -(da3y_dq + 0.0825 * du3_21_dq + 0.316 * du3_23_dq);
-        t318[k] = 0.0825 * du3_31_dq - da2y_dq[k] - 0.316 * t316;
-        t326[k] = -2.0 * w4z * dw3y_dq[k];
-        dac3x_dq[k] = da3x_dq + 0.249_498 * du3_13_dq - 0.055_036 * t307
-            + 0.039_252 * t311 + direction[1] * t377;
-        dac3y_dq[k] = da3y_dq + 0.249_498 * du3_23_dq + 0.027_518 * t311
-            - 0.078_504 * t306 + direction[1] * t378;
-        dac3z_dq[k] = 0.027_518 * du3_31_dq - da2y_dq[k] + 0.039_252 * du3_32_dq
-            - 0.249_498 * t316;
-        didw3x_dq[k] = 0.037_242 * ddw3x_dq[k] - 0.004_761 * ddw3y_dq[k]
-            + direction[1] * t379;
-        didw3y_dq[k] = 0.036_155 * ddw3y_dq[k] - 0.004_761 * ddw3x_dq[k]
-            + direction[1] * t380;
-        didw3z_dq[k] = -0.011_396 * ddw3x_dq[k] - 0.012_805 * ddw3y_dq[k]
-            - direction[1] * t381;
-        diw3x_dq[k] = direction[1] * t382 - 0.037_242 * t299 - 0.004_761 * t301
-            + direction[2] * t383;
-        diw3y_dq[k] = direction[1] * t384 + 0.004_761 * t299 + 0.036_155 * t301
-            + direction[2] * t385;
-        diw3z_dq[k] = 0.011_396 * t299 - direction[1] * t386 - 0.012_805 * t301
-            + direction[2] * t387;
+        let t281 = 2.0 * w3y * dw3y_dq[k];
+        let t284 = w3z * dw3x_dq[k] - direction[1] * t283;
+        let du3_13_dq = ddw3y_dq[k] + t284;
+        let du3_21_dq = w3y * dw3x_dq[k] + w3x * dw3y_dq[k] - ddw2y_dq[k];
+        let du3_23_dq = w3z * dw3y_dq[k] - direction[1] * t285 - ddw3x_dq[k];
+        let du3_31_dq = t284 - ddw3y_dq[k];
+        t286[k] = da3x_dq[k] + 0.316 * du3_13_dq - 0.0825 * (t281 - direction[1] * t282);
+        da4z_dq[k] = -(da3y_dq[k] + 0.0825 * du3_21_dq + 0.316 * du3_23_dq);
+        t287[k] = da3z_dq[k] + 0.0825 * du3_31_dq
+            - 0.316 * (2.0 * w3x * dw3x_dq[k] + t281);
+        t293[k] = -2.0 * w4z * dw3y_dq[k];
+        didw3x_dq[k] = 0.011_595_864_095_165_96 * ddw3x_dq[k]
+            - 0.000_121_912_420_950_751_75 * ddw3y_dq[k] + direction[1] * t334;
+        didw3y_dq[k] = direction[1] * t335 - 0.000_121_912_420_950_751_75 * ddw3x_dq[k];
+        didw3z_dq[k] = -0.221_681_563_426_114_23 * ddw3x_dq[k]
+            - 0.013_297_019_103_287_589 * ddw3y_dq[k] - direction[1] * t336;
+        diw3x_dq[k] = direction[1] * t337 - 0.011_595_864_095_165_96 * t274
+            - 0.000_121_912_420_950_751_75 * t276 + direction[2] * t338;
+        diw3y_dq[k] = direction[1] * t339 - 0.000_121_912_420_950_751_75 * dw3x_dq[k];
+        diw3z_dq[k] = 0.221_681_563_426_114_23 * t274 - direction[1] * t340
+            - 0.013_297_019_103_287_589 * t276 + direction[2] * t341;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
+    let mut da4x_dq = [0.0; DOF];
+    let mut da4y_dq = [0.0; DOF];
     let mut ddw4x_dq = [0.0; DOF];
     let mut ddw4y_dq = [0.0; DOF];
-    let mut t331 = [0.0; DOF];
+    let mut t294 = [0.0; DOF];
+    let mut du4_12_dq = [0.0; DOF];
+    let mut du4_21_dq = [0.0; DOF];
+    let mut du4_31_dq = [0.0; DOF];
+    let mut du4_32_dq = [0.0; DOF];
+    let mut t296 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut t332 = [0.0; DOF];
-    let mut t338 = [0.0; DOF];
-    let mut dac4x_dq = [0.0; DOF];
-    let mut dac4y_dq = [0.0; DOF];
-    let mut dac4z_dq = [0.0; DOF];
+    let mut t297 = [0.0; DOF];
+    let mut t303 = [0.0; DOF];
     let mut didw4x_dq = [0.0; DOF];
     let mut didw4y_dq = [0.0; DOF];
     let mut didw4z_dq = [0.0; DOF];
@@ -4974,61 +4736,58 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4z_dq = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t319 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t24 - direction[1] * t320
-            - (direction[3] * t23 + s4 * dw3x_dq[k]);
-        let da4x_dq = c4 * t317[k] + s4 * t318[k] + direction[3] * a4y;
-        let da4y_dq = c4 * t318[k] - s4 * t317[k] + direction[3] * t323;
-        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t321 + direction[3] * t27
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t288 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t18 - direction[1] * t289
+            - (direction[3] * t17 + s4 * dw3x_dq[k]);
+        da4x_dq[k] = c4 * t286[k] + s4 * t287[k] + direction[3] * a4y;
+        da4y_dq[k] = c4 * t287[k] - s4 * t286[k] + direction[3] * t292;
+        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t290 + direction[3] * t21
             + qd[3] * dw4y_dq[k];
-        ddw4y_dq[k] = -direction[3] * t26 - direction[1] * t322
-            - (direction[3] * t25 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
-        let t324 = 2.0 * w4x * dw4x_dq[k];
-        let t325 = 2.0 * w4y * dw4y_dq[k];
-        let t327 = t325 + t326[k];
-        let t328 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let du4_12_dq = ddw3y_dq[k] + t328;
-        let t329 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let du4_13_dq = ddw4y_dq[k] + t329;
-        let du4_21_dq = t328 - ddw3y_dq[k];
-        let t330 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        let du4_23_dq = t330 - ddw4x_dq[k];
-        let du4_31_dq = t329 - ddw4y_dq[k];
-        let du4_32_dq = ddw4x_dq[k] + t330;
-        t331[k] = da4x_dq + 0.0825 * t327;
-        da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq;
-        t332[k] = da4z_dq[k] - 0.0825 * du4_31_dq;
-        t338[k] = 2.0 * w5z * dw4y_dq[k];
-        dac4x_dq[k] = da4x_dq + 0.05317 * t327 + 0.104_419 * du4_12_dq
-            + 0.027_454 * du4_13_dq;
-        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * (t324 + t326[k])
-            + 0.027_454 * du4_23_dq;
-        dac4z_dq[k] = da4z_dq[k] + 0.104_419 * du4_32_dq - 0.05317 * du4_31_dq
-            - 0.027_454 * (t324 + t325);
-        didw4x_dq[k] = 0.025_853 * ddw4x_dq[k] + 0.007_796 * ddw4y_dq[k]
-            + 0.001_332 * ddw3y_dq[k];
-        didw4y_dq[k] = 0.007_796 * ddw4x_dq[k] + 0.019_552 * ddw4y_dq[k]
-            - 0.008_641 * ddw3y_dq[k];
-        didw4z_dq[k] = 0.008_641 * ddw4y_dq[k] - 0.001_332 * ddw4x_dq[k]
-            - 0.028_323 * ddw3y_dq[k];
-        diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
-            + 0.001_332 * dw3y_dq[k];
-        diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
-            - 0.008_641 * dw3y_dq[k];
-        diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
-            - 0.028_323 * dw3y_dq[k];
+        ddw4y_dq[k] = -direction[3] * t20 - direction[1] * t291
+            - (direction[3] * t19 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
+        t294[k] = 2.0 * w4y * dw4y_dq[k] + t293[k];
+        let t295 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        du4_12_dq[k] = ddw3y_dq[k] + t295;
+        du4_21_dq[k] = t295 - ddw3y_dq[k];
+        du4_31_dq[k] = w4z * dw4x_dq[k] - w4x * dw3y_dq[k] - ddw4y_dq[k];
+        du4_32_dq[k] = ddw4x_dq[k] + w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t296[k] = da4x_dq[k] + 0.0825 * t294[k];
+        da5z_dq[k] = da4y_dq[k] - 0.0825 * du4_21_dq[k];
+        t297[k] = da4z_dq[k] - 0.0825 * du4_31_dq[k];
+        t303[k] = 2.0 * w5z * dw4y_dq[k];
+        didw4x_dq[k] = 0.540_829_284_939_183_1 * ddw4x_dq[k]
+            + 0.138_764_072_685_460_9 * ddw4y_dq[k]
+            - 0.003_905_355_026_276_100_3 * ddw3y_dq[k];
+        didw4y_dq[k] = 0.138_764_072_685_460_9 * ddw4x_dq[k]
+            + 0.001_644_487_577_369_270_5 * ddw3y_dq[k];
+        didw4z_dq[k] = 0.003_905_355_026_276_100_3 * ddw4x_dq[k]
+            - 0.001_644_487_577_369_270_5 * ddw4y_dq[k]
+            - 0.632_524_057_252_814_1 * ddw3y_dq[k];
+        diw4x_dq[k] = 0.540_829_284_939_183_1 * dw4x_dq[k]
+            + 0.138_764_072_685_460_9 * dw4y_dq[k]
+            - 0.003_905_355_026_276_100_3 * dw3y_dq[k];
+        diw4y_dq[k] = 0.138_764_072_685_460_9 * dw4x_dq[k]
+            + 0.001_644_487_577_369_270_5 * dw3y_dq[k];
+        diw4z_dq[k] = 0.003_905_355_026_276_100_3 * dw4x_dq[k]
+            - 0.001_644_487_577_369_270_5 * dw4y_dq[k]
+            - 0.632_524_057_252_814_1 * dw3y_dq[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
+    let mut da5x_dq = [0.0; DOF];
+    let mut da5y_dq = [0.0; DOF];
     let mut ddw5x_dq = [0.0; DOF];
     let mut ddw5y_dq = [0.0; DOF];
-    let mut t343 = [0.0; DOF];
+    let mut t301 = [0.0; DOF];
+    let mut t302 = [0.0; DOF];
+    let mut du5_12_dq = [0.0; DOF];
+    let mut du5_21_dq = [0.0; DOF];
+    let mut du5_31_dq = [0.0; DOF];
+    let mut du5_32_dq = [0.0; DOF];
+    let mut t307 = [0.0; DOF];
     let mut da6z_dq = [0.0; DOF];
-    let mut t344 = [0.0; DOF];
-    let mut t350 = [0.0; DOF];
-    let mut dac5x_dq = [0.0; DOF];
-    let mut dac5y_dq = [0.0; DOF];
-    let mut dac5z_dq = [0.0; DOF];
+    let mut t308 = [0.0; DOF];
+    let mut t312 = [0.0; DOF];
     let mut didw5x_dq = [0.0; DOF];
     let mut didw5y_dq = [0.0; DOF];
     let mut didw5z_dq = [0.0; DOF];
@@ -5038,59 +4797,60 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
         dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
-        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t333;
-        let da5x_dq = c5 * t331[k] - s5 * t332[k] + direction[4] * a5y;
-        let da5y_dq = direction[4] * t335 - s5 * t331[k] - c5 * t332[k];
-        ddw5x_dq[k] = c5 * ddw4x_dq[k] + s5 * ddw3y_dq[k] + direction[4] * t43
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t298;
+        da5x_dq[k] = c5 * t296[k] - s5 * t297[k] + direction[4] * a5y;
+        da5y_dq[k] = direction[4] * t300 - s5 * t296[k] - c5 * t297[k];
+        ddw5x_dq[k] = c5 * ddw4x_dq[k] + s5 * ddw3y_dq[k] + direction[4] * t33
             + qd[4] * dw5y_dq[k];
-        ddw5y_dq[k] = c5 * ddw3y_dq[k] - s5 * ddw4x_dq[k] + direction[4] * t334
+        ddw5y_dq[k] = c5 * ddw3y_dq[k] - s5 * ddw4x_dq[k] + direction[4] * t299
             - qd[4] * dw5x_dq[k];
-        let t336 = 2.0 * w5x * dw5x_dq[k];
-        let t337 = 2.0 * w5y * dw5y_dq[k];
-        let t339 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let du5_12_dq = t339 - ddw4y_dq[k];
-        let t340 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let du5_13_dq = ddw5y_dq[k] + t340;
-        let du5_21_dq = ddw4y_dq[k] + t339;
-        let t341 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let du5_23_dq = t341 - ddw5x_dq[k];
-        let du5_31_dq = t340 - ddw5y_dq[k];
-        let du5_32_dq = ddw5x_dq[k] + t341;
-        let t342 = t336 + t337;
-        t343[k] = da5x_dq + 0.384 * du5_13_dq;
-        da6z_dq[k] = -(da5y_dq + 0.384 * du5_23_dq);
-        t344[k] = da5z_dq[k] - 0.384 * t342;
-        t350[k] = -2.0 * w6z * dw5y_dq[k];
-        dac5x_dq[k] = da5x_dq + 0.011_953 * (t337 + t338[k]) + 0.041_065 * du5_12_dq
-            + 0.345_563 * du5_13_dq;
-        dac5y_dq[k] = da5y_dq - 0.011_953 * du5_21_dq - 0.041_065 * (t336 + t338[k])
-            + 0.345_563 * du5_23_dq;
-        dac5z_dq[k] = da5z_dq[k] - 0.011_953 * du5_31_dq + 0.041_065 * du5_32_dq
-            - 0.345_563 * t342;
-        didw5x_dq[k] = 0.035_549 * ddw5x_dq[k] - 0.002_117 * ddw5y_dq[k]
-            - 0.004_037 * ddw4y_dq[k];
-        didw5y_dq[k] = 0.029_474 * ddw5y_dq[k] - 0.002_117 * ddw5x_dq[k]
-            + 0.000_229 * ddw4y_dq[k];
-        didw5z_dq[k] = 0.000_229 * ddw5y_dq[k] - 0.004_037 * ddw5x_dq[k]
-            + 0.008_627 * ddw4y_dq[k];
-        diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
-            - 0.004_037 * dw4y_dq[k];
-        diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
-            + 0.000_229 * dw4y_dq[k];
-        diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
-            + 0.008_627 * dw4y_dq[k];
+        t301[k] = 2.0 * w5x * dw5x_dq[k];
+        t302[k] = 2.0 * w5y * dw5y_dq[k];
+        let t304 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        du5_12_dq[k] = t304 - ddw4y_dq[k];
+        let t305 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        let du5_13_dq = ddw5y_dq[k] + t305;
+        du5_21_dq[k] = ddw4y_dq[k] + t304;
+        let t306 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        let du5_23_dq = t306 - ddw5x_dq[k];
+        du5_31_dq[k] = t305 - ddw5y_dq[k];
+        du5_32_dq[k] = ddw5x_dq[k] + t306;
+        t307[k] = da5x_dq[k] + 0.384 * du5_13_dq;
+        da6z_dq[k] = -(da5y_dq[k] + 0.384 * du5_23_dq);
+        t308[k] = da5z_dq[k] - 0.384 * (t301[k] + t302[k]);
+        t312[k] = -2.0 * w6z * dw5y_dq[k];
+        didw5x_dq[k] = 0.024_230_847_133_882_127 * ddw5x_dq[k]
+            - 0.001_515_244_473_327_030_1 * ddw5y_dq[k]
+            + 0.001_026_787_777_028_894_7 * ddw4y_dq[k];
+        didw5y_dq[k] = -0.001_515_244_473_327_030_1 * ddw5x_dq[k]
+            - 0.023_898_270_415_101_87 * ddw4y_dq[k];
+        didw5z_dq[k] = 0.001_026_787_777_028_894_7 * ddw5x_dq[k]
+            - 0.023_898_270_415_101_87 * ddw5y_dq[k]
+            + 0.027_133_159_263_935_527 * ddw4y_dq[k];
+        diw5x_dq[k] = 0.024_230_847_133_882_127 * dw5x_dq[k]
+            - 0.001_515_244_473_327_030_1 * dw5y_dq[k]
+            + 0.001_026_787_777_028_894_7 * dw4y_dq[k];
+        diw5y_dq[k] = -0.001_515_244_473_327_030_1 * dw5x_dq[k]
+            - 0.023_898_270_415_101_87 * dw4y_dq[k];
+        diw5z_dq[k] = 0.001_026_787_777_028_894_7 * dw5x_dq[k]
+            - 0.023_898_270_415_101_87 * dw5y_dq[k]
+            + 0.027_133_159_263_935_527 * dw4y_dq[k];
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
+    let mut da6x_dq = [0.0; DOF];
+    let mut da6y_dq = [0.0; DOF];
     let mut ddw6x_dq = [0.0; DOF];
     let mut ddw6y_dq = [0.0; DOF];
-    let mut t355 = [0.0; DOF];
-    let mut da7z_dq = [0.0; DOF];
-    let mut t356 = [0.0; DOF];
-    let mut t362 = [0.0; DOF];
-    let mut dac6x_dq = [0.0; DOF];
-    let mut dac6y_dq = [0.0; DOF];
-    let mut dac6z_dq = [0.0; DOF];
+    let mut t313 = [0.0; DOF];
+    let mut du6_12_dq = [0.0; DOF];
+    let mut du6_21_dq = [0.0; DOF];
+    let mut du6_31_dq = [0.0; DOF];
+    let mut du6_32_dq = [0.0; DOF];
+    let mut t315 = [0.0; DOF];
+    let mut t316 = [0.0; DOF];
+    let mut t317 = [0.0; DOF];
+    let mut t321 = [0.0; DOF];
     let mut didw6x_dq = [0.0; DOF];
     let mut didw6y_dq = [0.0; DOF];
     let mut didw6z_dq = [0.0; DOF];
@@ -5100,47 +4860,39 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t345;
-        let da6x_dq = c6 * t343[k] + s6 * t344[k] + direction[5] * a6y;
-        let da6y_dq = c6 * t344[k] - s6 * t343[k] + direction[5] * t347;
-        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t59
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t309;
+        da6x_dq[k] = c6 * t307[k] + s6 * t308[k] + direction[5] * a6y;
+        da6y_dq[k] = c6 * t308[k] - s6 * t307[k] + direction[5] * t311;
+        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t48
             + qd[5] * dw6y_dq[k];
-        ddw6y_dq[k] = c6 * ddw4y_dq[k] - s6 * ddw5x_dq[k] + direction[5] * t346
+        ddw6y_dq[k] = c6 * ddw4y_dq[k] - s6 * ddw5x_dq[k] + direction[5] * t310
             - qd[5] * dw6x_dq[k];
-        let t348 = 2.0 * w6x * dw6x_dq[k];
-        let t349 = 2.0 * w6y * dw6y_dq[k];
-        let t351 = t349 + t350[k];
-        let t352 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let du6_12_dq = ddw5y_dq[k] + t352;
-        let t353 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let du6_13_dq = ddw6y_dq[k] + t353;
-        let du6_21_dq = t352 - ddw5y_dq[k];
-        let t354 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        let du6_23_dq = t354 - ddw6x_dq[k];
-        let du6_31_dq = t353 - ddw6y_dq[k];
-        let du6_32_dq = ddw6x_dq[k] + t354;
-        t355[k] = da6x_dq - 0.088 * t351;
-        da7z_dq[k] = -(da6y_dq + 0.088 * du6_21_dq);
-        t356[k] = da6z_dq[k] + 0.088 * du6_31_dq;
-        t362[k] = -2.0 * w7z * dw6y_dq[k];
-        dac6x_dq[k] = da6x_dq - 0.060_149 * t351 - 0.014_117 * du6_12_dq
-            - 0.010_517 * du6_13_dq;
-        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t348 + t350[k])
-            - 0.010_517 * du6_23_dq;
-        dac6z_dq[k] = da6z_dq[k] + 0.060_149 * du6_31_dq - 0.014_117 * du6_32_dq
-            + 0.010_517 * (t348 + t349);
-        didw6x_dq[k] = 0.001_964 * ddw6x_dq[k] + 0.000_109 * ddw6y_dq[k]
-            + 0.001_158 * ddw5y_dq[k];
-        didw6y_dq[k] = 0.000_109 * ddw6x_dq[k] + 0.004_354 * ddw6y_dq[k]
-            - 0.000_341 * ddw5y_dq[k];
-        didw6z_dq[k] = 0.000_341 * ddw6y_dq[k] - 0.001_158 * ddw6x_dq[k]
-            - 0.005_433 * ddw5y_dq[k];
-        diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
-            + 0.001_158 * dw5y_dq[k];
-        diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
-            - 0.000_341 * dw5y_dq[k];
-        diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
-            - 0.005_433 * dw5y_dq[k];
+        t313[k] = 2.0 * w6y * dw6y_dq[k] + t312[k];
+        let t314 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        du6_12_dq[k] = ddw5y_dq[k] + t314;
+        du6_21_dq[k] = t314 - ddw5y_dq[k];
+        du6_31_dq[k] = w6z * dw6x_dq[k] - w6x * dw5y_dq[k] - ddw6y_dq[k];
+        du6_32_dq[k] = ddw6x_dq[k] + w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t315[k] = da6x_dq[k] - 0.088 * t313[k];
+        t316[k] = da6y_dq[k] + 0.088 * du6_21_dq[k];
+        t317[k] = da6z_dq[k] + 0.088 * du6_31_dq[k];
+        t321[k] = -2.0 * w7z * dw6y_dq[k];
+        didw6x_dq[k] = 0.005_511_034_382_675_315 * ddw6y_dq[k]
+            - 0.000_884_123_530_507_821_4 * ddw6x_dq[k]
+            + 0.000_103_758_917_218_684_92 * ddw5y_dq[k];
+        didw6y_dq[k] = 0.005_511_034_382_675_315 * ddw6x_dq[k]
+            - 0.000_093_569_097_314_605 * ddw5y_dq[k];
+        didw6z_dq[k] = 0.000_093_569_097_314_605 * ddw6y_dq[k]
+            - 0.000_103_758_917_218_684_92 * ddw6x_dq[k]
+            - 0.030_389_507_210_667_32 * ddw5y_dq[k];
+        diw6x_dq[k] = 0.005_511_034_382_675_315 * dw6y_dq[k]
+            - 0.000_884_123_530_507_821_4 * dw6x_dq[k]
+            + 0.000_103_758_917_218_684_92 * dw5y_dq[k];
+        diw6y_dq[k] = 0.005_511_034_382_675_315 * dw6x_dq[k]
+            - 0.000_093_569_097_314_605 * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_093_569_097_314_605 * dw6y_dq[k]
+            - 0.000_103_758_917_218_684_92 * dw6x_dq[k]
+            - 0.030_389_507_210_667_32 * dw5y_dq[k];
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -5152,122 +4904,114 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = direction[6] * t357 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
-        let da7x_dq = c7 * t355[k] + s7 * t356[k] + direction[6] * a7y;
-        let da7y_dq = c7 * t356[k] - s7 * t355[k] + direction[6] * t359;
-        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t75
+        let dw7y_dq = direction[6] * t318 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let da7x_dq = c7 * t315[k] + s7 * t317[k] + direction[6] * a7y;
+        let da7y_dq = c7 * t317[k] - s7 * t315[k] + direction[6] * t320;
+        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t61
             + qd[6] * dw7y_dq;
-        let ddw7y_dq = direction[6] * t358 - c7 * ddw5y_dq[k] - s7 * ddw6x_dq[k]
+        let ddw7y_dq = direction[6] * t319 - c7 * ddw5y_dq[k] - s7 * ddw6x_dq[k]
             - qd[6] * dw7x_dq;
-        let t360 = 2.0 * w7x * dw7x_dq;
-        let t361 = 2.0 * w7y * dw7y_dq;
-        let t363 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let du7_12_dq = ddw6y_dq[k] + t363;
-        let t364 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let du7_13_dq = ddw7y_dq + t364;
-        let du7_21_dq = t363 - ddw6y_dq[k];
-        let t365 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let du7_23_dq = t365 - ddw7x_dq;
-        let du7_31_dq = t364 - ddw7y_dq;
-        let du7_32_dq = ddw7x_dq + t365;
-        let dac7x_dq = da7x_dq - 0.010_517 * (t361 + t362[k]) - 0.004_252 * du7_12_dq
-            + 0.061_597 * du7_13_dq;
-        let dac7y_dq = da7y_dq + 0.010_517 * du7_21_dq + 0.004_252 * (t360 + t362[k])
-            + 0.061_597 * du7_23_dq;
-        let dac7z_dq = da7z_dq[k] + 0.010_517 * du7_31_dq - 0.004_252 * du7_32_dq
-            - 0.061_597 * (t360 + t361);
-        let df7x_dq = 0.735_522 * dac7x_dq;
-        let df7y_dq = 0.735_522 * dac7y_dq;
-        let df7z_dq = 0.735_522 * dac7z_dq;
-        let didw7x_dq = 0.012_516 * ddw7x_dq - 0.000_428 * ddw7y_dq
-            + 0.001_196 * ddw6y_dq[k];
-        let didw7y_dq = 0.010_027 * ddw7y_dq - 0.000_428 * ddw7x_dq
-            + 0.000_741 * ddw6y_dq[k];
-        let didw7z_dq = -0.001_196 * ddw7x_dq - 0.000_741 * ddw7y_dq
-            - 0.004_815 * ddw6y_dq[k];
-        let diw7x_dq = 0.012_516 * dw7x_dq - 0.000_428 * dw7y_dq
-            + 0.001_196 * dw6y_dq[k];
-        let diw7y_dq = 0.010_027 * dw7y_dq - 0.000_428 * dw7x_dq
-            + 0.000_741 * dw6y_dq[k];
-        let diw7z_dq = -0.001_196 * dw7x_dq - 0.000_741 * dw7y_dq
-            - 0.004_815 * dw6y_dq[k];
+        let t322 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let df7x_dq = -0.007_735_484_874 * (2.0 * w7y * dw7y_dq + t321[k])
+            - 0.003_127_439_543_999_999_6 * (ddw6y_dq[k] + t322);
+        let df7y_dq = 0.007_735_484_874 * (t322 - ddw6y_dq[k])
+            + 0.003_127_439_543_999_999_6 * (2.0 * w7x * dw7x_dq + t321[k]);
+        let df7z_dq = 0.007_735_484_874 * (w7z * dw7x_dq - w7x * dw6y_dq[k] - ddw7y_dq)
+            - 0.003_127_439_543_999_999_6
+                * (ddw7x_dq + w7z * dw7y_dq - w7y * dw6y_dq[k]);
+        let didw7x_dq = 0.002_420_943_778_521_228_4 * ddw7x_dq
+            - 0.000_395_108_718_315_752 * ddw7y_dq
+            + 0.001_672_482_661_783_778 * ddw6y_dq[k];
+        let didw7y_dq = 0.000_548_359_106_408_232 * ddw6y_dq[k]
+            - 0.000_395_108_718_315_752 * ddw7x_dq;
+        let didw7z_dq = -0.001_672_482_661_783_778 * ddw7x_dq
+            - 0.000_548_359_106_408_232 * ddw7y_dq
+            - 0.004_909_651_967_360_946 * ddw6y_dq[k];
+        let diw7x_dq = 0.002_420_943_778_521_228_4 * dw7x_dq
+            - 0.000_395_108_718_315_752 * dw7y_dq
+            + 0.001_672_482_661_783_778 * dw6y_dq[k];
+        let diw7y_dq = 0.000_548_359_106_408_232 * dw6y_dq[k]
+            - 0.000_395_108_718_315_752 * dw7x_dq;
+        let diw7z_dq = -0.001_672_482_661_783_778 * dw7x_dq
+            - 0.000_548_359_106_408_232 * dw7y_dq
+            - 0.004_909_651_967_360_946 * dw6y_dq[k];
         let dn7x_dq = didw7x_dq + iw7z * dw7y_dq + w7y * diw7z_dq
             - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            - 0.003_127_439_543_999_999_6 * dac7z_dq - 0.045_305_948_634 * dac7y_dq;
+            + 0.003_127_439_543_999_999_6 * t316[k];
         let dn7y_dq = didw7y_dq + w7z * diw7x_dq - iw7x * dw6y_dq[k]
-            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.045_305_948_634 * dac7x_dq
-            - 0.007_735_484_874 * dac7z_dq;
+            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.007_735_484_874 * t316[k];
         dtau7_dq[k] = didw7z_dq + iw7y * dw7x_dq + w7x * diw7y_dq
-            - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.007_735_484_874 * dac7y_dq
-            + 0.003_127_439_543_999_999_6 * dac7x_dq;
-        let t367 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t84;
-        let df6x_dq = c7 * df7x_dq - s7 * df7y_dq + direction[6] * t366
-            + 1.666_555 * dac6x_dq[k];
-        let df6y_dq = 1.666_555 * dac6y_dq[k] - df7z_dq;
-        let df6z_dq = t367 + 1.666_555 * dac6z_dq[k];
-        let dn6x_dq = c7 * dn7x_dq - s7 * dn7y_dq + direction[6] * t368 + didw6x_dq[k]
+            - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.007_735_484_874 * da7y_dq
+            + 0.003_127_439_543_999_999_6 * da7x_dq;
+        let t324 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t66;
+        let df6x_dq = c7 * df7x_dq - s7 * df7y_dq + direction[6] * t323
+            - 0.164_967_552_695_000_02 * t313[k] - 0.068_832_705_569 * du6_12_dq[k];
+        let df6y_dq = 0.164_967_552_695_000_02 * du6_21_dq[k]
+            + 0.068_832_705_569 * (2.0 * w6x * dw6x_dq[k] + t312[k]) - df7z_dq;
+        let df6z_dq = t324 + 0.164_967_552_695_000_02 * du6_31_dq[k]
+            - 0.068_832_705_569 * du6_32_dq[k];
+        let dn6x_dq = c7 * dn7x_dq - s7 * dn7y_dq + direction[6] * t325 + didw6x_dq[k]
             + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
-            + 0.017_527_158_935_000_002 * dac6y_dq[k] - 0.023_526_756_935 * dac6z_dq[k];
-        let dn6y_dq = -dtau7_dq[k] - 0.088 * t367 + didw6y_dq[k] + w6z * diw6x_dq[k]
+            - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k]) - 0.068_832_705_569 * da6z_dq[k];
+        let dn6y_dq = -dtau7_dq[k] - 0.088 * t324 + didw6y_dq[k] + w6z * diw6x_dq[k]
             - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
-            - 0.017_527_158_935_000_002 * dac6x_dq[k]
-            - 0.100_241_616_695_000_01 * dac6z_dq[k];
-        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t88
-            - 0.064_725_936 * dac7z_dq + didw6z_dq[k] + iw6y * dw6x_dq[k]
-            + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
-            + 0.100_241_616_695_000_01 * dac6y_dq[k] + 0.023_526_756_935 * dac6x_dq[k];
-        let t370 = c6 * df6x_dq - s6 * df6y_dq + direction[5] * t369;
-        let df5x_dq = t370 + 1.225_946 * dac5x_dq[k];
-        let df5y_dq = 1.225_946 * dac5y_dq[k] - df6z_dq;
-        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t91
-            + 1.225_946 * dac5z_dq[k];
-        let dn5x_dq = c6 * dn6x_dq - s6 * dn6y_dq + direction[5] * t371 + 0.384 * df6z_dq
+            - 0.164_967_552_695_000_02 * da6z_dq[k];
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t70 - 0.088 * df7z_dq
+            + didw6z_dq[k] + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
+            + 0.164_967_552_695_000_02 * da6y_dq[k] + 0.068_832_705_569 * da6x_dq[k];
+        let t327 = c6 * df6x_dq - s6 * df6y_dq + direction[5] * t326;
+        let df5x_dq = t327 + 0.014_653_732_538 * (t302[k] + t303[k])
+            + 0.067_870_631_425 * du5_12_dq[k];
+        let df5y_dq = -0.014_653_732_538 * du5_21_dq[k]
+            - 0.067_870_631_425 * (t301[k] + t303[k]) - df6z_dq;
+        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t73
+            + 0.067_870_631_425 * du5_32_dq[k] - 0.014_653_732_538 * du5_31_dq[k];
+        let dn5x_dq = c6 * dn6x_dq - s6 * dn6y_dq + direction[5] * t328 + 0.384 * df6z_dq
             + didw5x_dq[k] + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.050_343_472_49 * dac5z_dq[k]
-            - 0.423_641_577_598_000_03 * dac5y_dq[k];
-        let dn5y_dq = 0.384 * t370 - dtau6_dq[k] + didw5y_dq[k] + iw5x * dw4y_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.067_870_631_425 * da5z_dq[k];
+        let dn5y_dq = 0.384 * t327 - dtau6_dq[k] + didw5y_dq[k] + iw5x * dw4y_dq[k]
             + w5z * diw5x_dq[k] - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
-            + 0.423_641_577_598_000_03 * dac5x_dq[k] + 0.014_653_732_538 * dac5z_dq[k];
-        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t94 + didw5z_dq[k]
+            + 0.014_653_732_538 * da5z_dq[k];
+        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t76 + didw5z_dq[k]
             + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
-            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * dac5y_dq[k]
-            - 0.050_343_472_49 * dac5x_dq[k];
-        let t373 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t97;
-        let df4x_dq = c5 * df5x_dq - s5 * df5y_dq + direction[4] * t372
-            + 3.587_895 * dac4x_dq[k];
-        let df4y_dq = df5z_dq + 3.587_895 * dac4y_dq[k];
-        let df4z_dq = 3.587_895 * dac4z_dq[k] - t373;
-        let dn4x_dq = c5 * dn5x_dq - s5 * dn5y_dq + direction[4] * t374 + didw4x_dq[k]
+            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * da5y_dq[k]
+            - 0.067_870_631_425 * da5x_dq[k];
+        let t330 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t79;
+        let df4x_dq = c5 * df5x_dq - s5 * df5y_dq + direction[4] * t329
+            + 0.490_080_274_650_000_15 * t294[k] + 1.720_683_553_603 * du4_12_dq[k];
+        let df4y_dq = df5z_dq - 0.490_080_274_650_000_15 * du4_21_dq[k]
+            - 1.720_683_553_603 * (2.0 * w4x * dw4x_dq[k] + t293[k]);
+        let df4z_dq = 1.720_683_553_603 * du4_32_dq[k]
+            - 0.490_080_274_650_000_15 * du4_31_dq[k] - t330;
+        let dn4x_dq = c5 * dn5x_dq - s5 * dn5y_dq + direction[4] * t331 + didw4x_dq[k]
             + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.374_644_408_005 * dac4z_dq[k]
-            - 0.098_502_069_33 * dac4y_dq[k];
-        let dn4y_dq = dtau5_dq[k] - 0.0825 * t373 + didw4y_dq[k] + w4z * diw4x_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 1.720_683_553_603 * da4z_dq[k];
+        let dn4y_dq = dtau5_dq[k] - 0.0825 * t330 + didw4y_dq[k] + w4z * diw4x_dq[k]
             - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
-            + 0.098_502_069_33 * dac4x_dq[k] + 0.190_768_377_15 * dac4z_dq[k];
-        dtau4_dq[k] = -(s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t101)
+            + 0.490_080_274_650_000_15 * da4z_dq[k];
+        dtau4_dq[k] = -(s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t83)
             - 0.0825 * df5z_dq + didw4z_dq[k] + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
-            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.190_768_377_15 * dac4y_dq[k]
-            - 0.374_644_408_005 * dac4x_dq[k];
-        let dn3x_dq = c4 * dn4x_dq - s4 * dn4y_dq + direction[3] * t376 + 0.316 * df4z_dq
+            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
+            - 0.490_080_274_650_000_15 * da4y_dq[k] - 1.720_683_553_603 * da4x_dq[k];
+        let dn3x_dq = c4 * dn4x_dq - s4 * dn4y_dq + direction[3] * t333 + 0.316 * df4z_dq
             + didw3x_dq[k] + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - direction[1] * t388) + 0.126_729_164_208 * dac3z_dq[k]
-            - 0.805_530_240_792 * dac3y_dq[k];
-        let dn3y_dq = 0.316 * (c4 * df4x_dq - s4 * df4y_dq + direction[3] * t375)
-            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t104) - dtau4_dq[k]
-            + didw3y_dq[k] + w3z * diw3x_dq[k] - direction[1] * t389
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.805_530_240_792 * dac3x_dq[k]
-            - 0.088_844_724_872 * dac3z_dq[k];
-        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t107
-            - 0.0825 * df4z_dq + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + 0.088_844_724_872 * dac3y_dq[k]
-            - 0.126_729_164_208 * dac3x_dq[k];
-        let dn2x_dq = c3 * dn3x_dq - s3 * dn3y_dq + direction[2] * t390
-            + direction[1] * t398;
-        let dn2y_dq = direction[1] * t399 - dtau3_dq[k];
-        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t110
-            + direction[1] * t400;
-        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t120);
+            - (w3z * diw3y_dq[k] - direction[1] * t342) - direction[1] * t344;
+        let dn3y_dq = 0.316 * (c4 * df4x_dq - s4 * df4y_dq + direction[3] * t332)
+            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t86) - dtau4_dq[k]
+            + didw3y_dq[k] + w3z * diw3x_dq[k] - direction[1] * t343
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + direction[1] * t345;
+        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t89 - 0.0825 * df4z_dq
+            + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
+            + 0.684_157_959_871_999_9 * da3y_dq[k]
+            - 0.028_227_094_878_000_014 * da3x_dq[k];
+        let dn2x_dq = c3 * dn3x_dq - s3 * dn3y_dq + direction[2] * t346
+            + direction[1] * t349;
+        let dn2y_dq = direction[1] * t350 - dtau3_dq[k];
+        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t92
+            + direction[1] * t351;
+        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t98);
     }
     (
         [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
@@ -5335,16 +5079,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (830 mul, 662 add, 7 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (756 mul, 573 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5371,170 +5117,164 @@ pub fn forward_dynamics(
     let t2 = 0.003_127_439_543_999_999_6 * c7;
     let hr7z = t1 - t2;
     let t3 = 0.000_395_108_718_315_752 * s7;
-    let t4 = 0.015_320_008_390_949_585 * c7 + t3;
-    let t5 = -0.000_395_108_718_315_752 * c7;
-    let t6 = t5 - 0.012_899_064_612_428_356 * s7;
-    let t7 = 0.001_672_482_661_783_778 * c7;
-    let t8 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + 0.015_320_008_390_949_585 * s7;
-    let t10 = 0.012_899_064_612_428_356 * c7 - t3;
-    let t11 = 0.001_672_482_661_783_778 * s7;
-    let t12 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -0.088 * hr7z;
-    let t14 = 0.176 * hr7x;
+    let t4 = 0.002_420_943_778_521_228_4 * c7 + t3;
+    let t5 = 0.000_395_108_718_315_752 * c7;
+    let t6 = 0.001_672_482_661_783_778 * c7;
+    let t7 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t7 - t6;
+    let t8 = 0.002_420_943_778_521_228_4 * s7 - t5;
+    let t9 = 0.001_672_482_661_783_778 * s7;
+    let t10 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 + s7 * t5;
+    let ir7_13 = s7 * t4 - c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 - c7 * t3;
+    let t11 = -0.088 * hr7z;
+    let t12 = 0.176 * hr7x;
+    let ic6_22 = t12 + 0.004_909_651_967_360_946;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_11 = ir7_11 - 0.000_884_123_530_507_821_4;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15 = t7 - t8 + 0.005_511_034_382_675_315;
-    let ic6_22 = t14 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t11 - 0.000_103_758_917_218_684_92;
+    let t13 = t6 - t7 + 0.005_511_034_382_675_315;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t16 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t14 + 0.017_490_442_598_238_946;
+    let t14 = c7 * t8 + s7 * t3 + t11 - 0.000_103_758_917_218_684_92;
+    let t15 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t12 + 0.030_389_507_210_667_32;
     let hr6x = c6 * hc6x + 0.068_832_705_569 * s6;
-    let t18 = s6 * hc6x;
-    let t19 = 0.068_832_705_569 * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t16 = s6 * hc6x;
+    let t17 = 0.068_832_705_569 * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
-    let t24 = 0.768 * hr6z;
-    let t25 = -0.384 * hr6x;
-    let t26 = 0.384 * hc6z;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
+    let t22 = 0.768 * hr6z;
+    let t23 = -0.384 * hr6x;
+    let ic5_22 = m66 + t22;
+    let t24 = 0.384 * hr7z;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t24 + 0.538_211_875_289_299_6;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + t22 + 0.024_230_847_133_882_127;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
-    let t27 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t24 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t26 - 0.017_167_841_384_061_87;
-    let t28 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-    let t29 = t26 - m56 - 0.017_167_841_384_061_87;
-    let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t30 = c5 * hc5x;
-    let t31 = s5 * hc5y;
-    let hr5x = t30 - t31;
+    let ic5_13 = ir6_13 + t23 + 0.001_026_787_777_028_894_7;
+    let t25 = s6 * t15 - c6 * t14 - 0.001_515_244_473_327_030_1;
+    let ic5_23 = ir6_23 + t24 - 0.023_898_270_415_101_87;
+    let t26 = c6 * t20 - s6 * t21 + t23 + 0.001_026_787_777_028_894_7;
+    let t27 = t24 - m56 - 0.023_898_270_415_101_87;
+    let m55 = ir6_33 + 0.027_133_159_263_935_527;
+    let t28 = c5 * hc5x;
+    let t29 = s5 * hc5y;
+    let hr5x = t28 - t29;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t32 = c5 * ic5_11 - s5 * t27;
-    let t33 = c5 * ic5_12 - s5 * ic5_22;
+    let t30 = c5 * ic5_11 - s5 * t25;
+    let t31 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t34 = -s5 * ic5_11 - c5 * t27;
-    let t35 = -s5 * ic5_12 - c5 * ic5_22;
+    let t32 = -s5 * ic5_11 - c5 * t25;
+    let t33 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11 = c5 * t32 - s5 * t33;
-    let ir5_13 = -s5 * t32 - c5 * t33;
-    let ir5_23 = -s5 * t28 - c5 * t29;
-    let ir5_33 = -s5 * t34 - c5 * t35;
-    let t36 = 0.0825 * hc5z;
-    let t37 = 0.0825 * hr5z;
-    let t38 = -0.165 * hr5x;
-    let hc4x = hr5x - 0.490_080_274_650_000_04;
-    let hc4y = hc5z + 0.374_644_408_005;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t36 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
-    let t39 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t38 + 0.057_092_661_968_201_33;
+    let ir5_11 = c5 * t30 - s5 * t31;
+    let ir5_13 = -s5 * t30 - c5 * t31;
+    let ir5_23 = -s5 * t26 - c5 * t27;
+    let ir5_33 = -s5 * t32 - c5 * t33;
+    let t34 = 0.0825 * hr6z;
+    let t35 = 0.0825 * hr5z;
+    let t36 = -0.165 * hr5x;
+    let ic4_22 = m55 + t36;
+    let hc4x = hr5x - 0.490_080_274_650_000_15;
+    let hc4y = hr6z + 1.720_683_553_603;
+    let ic4_11 = ir5_11 + 0.540_829_284_939_183_1;
+    let ic4_12 = ir5_12 + t34 + 0.138_764_072_685_460_9;
+    let ic4_13 = ir5_13 + t35 + 0.003_905_355_026_276_100_3;
+    let t37 = c5 * t26 - s5 * t27 + t34 + 0.138_764_072_685_460_9;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t40 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-    let t41 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t38 + 0.102_279_380_596_289_6;
+    let t38 = c5 * t32 - s5 * t33 + t35 + 0.003_905_355_026_276_100_3;
+    let t39 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t36 + 0.632_524_057_252_814_1;
     let hr4x = c4 * hc4x - s4 * hc4y;
-    let t42 = s4 * hc4x;
-    let t43 = c4 * hc4y;
-    let hr4z = t42 + t43;
-    let t44 = c4 * ic4_11 - s4 * t39;
-    let t45 = c4 * ic4_12 - s4 * ic4_22;
+    let t40 = s4 * hc4x;
+    let t41 = c4 * hc4y;
+    let hr4z = t40 + t41;
+    let t42 = c4 * ic4_11 - s4 * t37;
+    let t43 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t46 = s4 * ic4_11 + c4 * t39;
-    let t47 = s4 * ic4_12 + c4 * ic4_22;
+    let t44 = s4 * ic4_11 + c4 * t37;
+    let t45 = s4 * ic4_12 + c4 * ic4_22;
     let m34 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11 = c4 * t44 - s4 * t45;
-    let ir4_13 = s4 * t44 + c4 * t45;
-    let ir4_23 = -s4 * t40 - c4 * t41;
-    let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = 0.632 * hr4z;
-    let t49 = 0.0825 * hc4z;
-    let t50 = -0.316 * hr4x;
-    let t51 = -0.0825 * hr4z;
-    let t52 = 0.165 * hr4x;
-    let t53 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t48 + 0.963_747_264_978_615;
-    let ic3_12 = t49 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
-    let t54 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-    let t55 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
-    let t56 = t53 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t52 + 0.067_362_544_180_020_13;
-    let t57 = c3 * ic3_11 - s3 * t54;
-    let t58 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11 = c4 * t42 - s4 * t43;
+    let ir4_13 = s4 * t42 + c4 * t43;
+    let ir4_23 = -s4 * t38 - c4 * t39;
+    let ir4_33 = s4 * t44 + c4 * t45;
+    let t46 = 0.632 * hr4z;
+    let t47 = -0.316 * hr4x;
+    let t48 = -0.0825 * hr4z;
+    let t49 = 0.165 * hr4x;
+    let ic3_22 = m44 + t46 + t49;
+    let t50 = 0.316 * hr5z;
+    let ic3_11 = ir4_11 + t46 + 0.011_595_864_095_165_96;
+    let ic3_12 = t35 - n4at3x - 0.000_121_912_420_950_751_75;
+    let ic3_13 = ir4_13 + t47 + t48 - 0.221_681_563_426_114_23;
+    let t51 = t35 + s4 * t39 - c4 * t38 - 0.000_121_912_420_950_751_75;
+    let ic3_23 = ir4_23 + t50 - 0.013_297_019_103_287_589;
+    let t52 = c4 * t44 - s4 * t45 + t47 + t48 - 0.221_681_563_426_114_23;
+    let t53 = t50 - m34 - 0.013_297_019_103_287_589;
+    let m33 = ir4_33 + t49 + 0.124_455_206_148_221_39;
+    let t54 = c3 * ic3_11 - s3 * t51;
+    let t55 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t57 - s3 * t58;
-    let ir3_13 = s3 * t57 + c3 * t58;
-    let ir3_23 = -s3 * t55 - c3 * t56;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
+    let ir3_11 = c3 * t54 - s3 * t55;
+    let ir3_13 = s3 * t54 + c3 * t55;
+    let ir3_23 = -s3 * t52 - c3 * t53;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11 = ir3_11 + 0.989_623_289_763_476_8;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + 0.026_534_991_901_690_206;
+    let m22 = ir3_33 + 1.035_779_054_753_34;
+    let t56 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + 0.009_213_163_777_211_207;
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t42 - t43;
+        * (-s2 * ic2_11 - c2 * (s3 * t53 - c3 * t52 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - t56);
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let m13 = t56 - s2 * n3at2x;
+    let f4at3x = -t40 - t41;
     let n4at3y = 0.316 * f4at3x - 0.0825 * hr4x - m44;
     let n4at2x = c3 * n4at3x - s3 * n4at3y;
     let m24 = s3 * n4at3x + c3 * n4at3y;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t31 - t30;
-    let t59 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t59;
+    let f5at4z = t29 - t28;
+    let t57 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t57;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
     let n5at3y = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-    let m35 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let m35 = s4 * ir5_12 + c4 * n5at4y - t57;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let n6at5y = 0.384 * f6at5x - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let n6at4x = c5 * n6at5x - s5 * n6at5y;
-    let t60 = 0.0825 * f6at3y;
-    let n6at4y = m56 - t60;
+    let t58 = 0.0825 * f6at3y;
+    let n6at4y = m56 - t58;
     let m46 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
     let n6at3y = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-    let m36 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let m36 = t58 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = c2 * m36 - s2 * n6at2x;
@@ -5548,245 +5288,217 @@ pub fn forward_dynamics(
     let f7at4x = c5 * f7at5x + s5 * hr7x;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
     let n7at4x = c5 * n7at5x - s5 * n7at5y;
-    let t61 = 0.0825 * f7at4z;
-    let n7at4y = m57 + t61;
+    let t59 = 0.0825 * f7at4z;
+    let n7at4y = m57 + t59;
     let m47 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
     let f7at3z = s4 * f7at4x + c4 * f7at5z;
     let n7at3x = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
     let n7at3y = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-    let m37 = s4 * n7at4x + c4 * n7at4y - t61;
+    let m37 = s4 * n7at4x + c4 * n7at4y - t59;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
     let m27 = s3 * n7at3x + c3 * n7at3y;
     let m17 = c2 * m37 - s2 * n7at2x;
-    let t62 = s2 * qd[0];
-    let t63 = c2 * qd[0];
-    let a2x = -9.81 * s2;
+    let t60 = s2 * qd[0];
+    let t61 = c2 * qd[0];
+    let t62 = 9.81 * s2;
     let a3z = 9.81 * c2;
-    let t64 = qd[1] * t63;
-    let dw2y = qd[1] * t62;
-    let w3x = s3 * qd[1] - c3 * t62;
-    let w3y = s3 * t62 + c3 * qd[1];
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
-    let w3z = qd[2] + t63;
-    let dw3x = qd[2] * w3y - c3 * t64;
-    let dw3y = s3 * t64 - qd[2] * w3x;
-    let t65 = w3x * w3x;
-    let t66 = w3y * w3y;
-    let t67 = w3z * w3z;
-    let t68 = t66 + t67;
-    let t69 = w3x * w3y;
-    let u3_12 = dw2y + t69;
-    let t70 = w3x * w3z;
-    let u3_13 = dw3y + t70;
-    let u3_21 = t69 - dw2y;
-    let t71 = w3y * w3z;
-    let u3_23 = t71 - dw3x;
-    let u3_31 = t70 - dw3y;
-    let u3_32 = dw3x + t71;
-    let t72 = t65 + t66;
-    let t73 = a3x + 0.316 * u3_13 - 0.0825 * t68;
+    let t63 = qd[1] * t61;
+    let dw2y = qd[1] * t60;
+    let w3x = s3 * qd[1] - c3 * t60;
+    let w3y = s3 * t60 + c3 * qd[1];
+    let a3x = -c3 * t62;
+    let a3y = s3 * t62;
+    let w3z = qd[2] + t61;
+    let dw3x = qd[2] * w3y - c3 * t63;
+    let dw3y = s3 * t63 - qd[2] * w3x;
+    let t64 = w3y * w3y;
+    let t65 = w3x * w3z;
+    let u3_13 = dw3y + t65;
+    let u3_21 = w3x * w3y - dw2y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t65 - dw3y;
+    let t66 = a3x + 0.316 * u3_13 - 0.0825 * (t64 + w3z * w3z);
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t74 = a3z + 0.0825 * u3_31 - 0.316 * t72;
+    let t67 = a3z + 0.0825 * u3_31 - 0.316 * (w3x * w3x + t64);
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t73 + s4 * t74;
-    let a4y = c4 * t74 - s4 * t73;
+    let a4x = c4 * t66 + s4 * t67;
+    let a4y = c4 * t67 - s4 * t66;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t75 = w4x * w4x;
-    let t76 = w4y * w4y;
-    let t77 = w4z * w4z;
-    let t78 = t76 + t77;
-    let t79 = w4x * w4y;
-    let u4_12 = dw3y + t79;
-    let t80 = w4x * w4z;
-    let u4_13 = dw4y + t80;
-    let u4_21 = t79 - dw3y;
-    let t81 = w4y * w4z;
-    let u4_23 = t81 - dw4x;
-    let u4_31 = t80 - dw4y;
-    let u4_32 = dw4x + t81;
-    let t82 = a4x + 0.0825 * t78;
+    let t68 = w4z * w4z;
+    let t69 = w4y * w4y + t68;
+    let t70 = w4x * w4y;
+    let u4_12 = dw3y + t70;
+    let u4_21 = t70 - dw3y;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t71 = a4x + 0.0825 * t69;
     let a5z = a4y - 0.0825 * u4_21;
-    let t83 = a4z - 0.0825 * u4_31;
+    let t72 = a4z - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t82 - s5 * t83;
-    let a5y = -s5 * t82 - c5 * t83;
+    let a5x = c5 * t71 - s5 * t72;
+    let a5y = -s5 * t71 - c5 * t72;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
-    let t84 = w5x * w5x;
-    let t85 = w5y * w5y;
-    let t86 = w5z * w5z;
-    let t87 = w5x * w5y;
-    let u5_12 = t87 - dw4y;
-    let t88 = w5x * w5z;
-    let u5_13 = dw5y + t88;
-    let u5_21 = dw4y + t87;
-    let t89 = w5y * w5z;
-    let u5_23 = t89 - dw5x;
-    let u5_31 = t88 - dw5y;
-    let u5_32 = dw5x + t89;
-    let t90 = t84 + t85;
-    let t91 = a5x + 0.384 * u5_13;
+    let t73 = w5x * w5x;
+    let t74 = w5y * w5y;
+    let t75 = w5z * w5z;
+    let t76 = w5x * w5y;
+    let u5_12 = t76 - dw4y;
+    let t77 = w5x * w5z;
+    let u5_13 = dw5y + t77;
+    let u5_21 = dw4y + t76;
+    let t78 = w5y * w5z;
+    let u5_23 = t78 - dw5x;
+    let u5_31 = t77 - dw5y;
+    let u5_32 = dw5x + t78;
+    let t79 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t92 = a5z - 0.384 * t90;
+    let t80 = a5z - 0.384 * (t73 + t74);
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t91 + s6 * t92;
-    let a6y = c6 * t92 - s6 * t91;
+    let a6x = c6 * t79 + s6 * t80;
+    let a6y = c6 * t80 - s6 * t79;
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t93 = w6x * w6x;
-    let t94 = w6y * w6y;
-    let t95 = w6z * w6z;
-    let t96 = t94 + t95;
-    let t97 = w6x * w6y;
-    let u6_12 = dw5y + t97;
-    let t98 = w6x * w6z;
-    let u6_13 = dw6y + t98;
-    let u6_21 = t97 - dw5y;
-    let t99 = w6y * w6z;
-    let u6_23 = t99 - dw6x;
-    let u6_31 = t98 - dw6y;
-    let u6_32 = dw6x + t99;
-    let t100 = a6x - 0.088 * t96;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t101 = a6z + 0.088 * u6_31;
+    let t81 = w6z * w6z;
+    let t82 = w6y * w6y + t81;
+    let t83 = w6x * w6y;
+    let u6_12 = dw5y + t83;
+    let u6_21 = t83 - dw5y;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t84 = a6x - 0.088 * t82;
+    let t85 = a6y + 0.088 * u6_21;
+    let t86 = a6z + 0.088 * u6_31;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t100 + s7 * t101;
-    let a7y = c7 * t101 - s7 * t100;
+    let a7x = c7 * t84 + s7 * t86;
+    let a7y = c7 * t86 - s7 * t84;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t102 = w7x * w7x;
-    let t103 = w7y * w7y;
-    let t104 = w7z * w7z;
-    let t105 = w7x * w7y;
-    let u7_12 = dw6y + t105;
-    let t106 = w7x * w7z;
-    let u7_13 = dw7y + t106;
-    let u7_21 = t105 - dw6y;
-    let t107 = w7y * w7z;
-    let u7_23 = t107 - dw7x;
-    let u7_31 = t106 - dw7y;
-    let u7_32 = dw7x + t107;
-    let ac7x = a7x - 0.010_517 * (t103 + t104) - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let ac7y = a7y + 0.010_517 * u7_21 + 0.004_252 * (t102 + t104) + 0.061_597 * u7_23;
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 - 0.061_597 * (t102 + t103);
-    let f7x = 0.735_522 * ac7x;
-    let f7y = 0.735_522 * ac7y;
-    let f7z = 0.735_522 * ac7z;
-    let idw7x = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
-    let idw7y = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
-    let idw7z = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
-    let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
-    let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-    let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.003_127_439_543_999_999_6 * ac7z
-        - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.045_305_948_634 * ac7x
-        - 0.007_735_484_874 * ac7z;
-    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * ac7y
-        + 0.003_127_439_543_999_999_6 * ac7x;
-    let t108 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t96 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t93 + t95) - 0.010_517 * u6_23;
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + 0.010_517 * (t93 + t94);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t108 + 1.666_555 * ac6z;
+    let t87 = w7z * w7z;
+    let t88 = w7x * w7y;
+    let f7x = -0.007_735_484_874 * (w7y * w7y + t87)
+        - 0.003_127_439_543_999_999_6 * (dw6y + t88);
+    let f7y = 0.007_735_484_874 * (t88 - dw6y)
+        + 0.003_127_439_543_999_999_6 * (w7x * w7x + t87);
+    let f7z = 0.007_735_484_874 * (w7x * w7z - dw7y)
+        - 0.003_127_439_543_999_999_6 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_228_4 * dw7x - 0.000_395_108_718_315_752 * dw7y
+        + 0.001_672_482_661_783_778 * dw6y;
+    let idw7y = 0.000_548_359_106_408_232 * dw6y - 0.000_395_108_718_315_752 * dw7x;
+    let idw7z = -0.001_672_482_661_783_778 * dw7x - 0.000_548_359_106_408_232 * dw7y
+        - 0.004_909_651_967_360_946 * dw6y;
+    let iw7x = 0.002_420_943_778_521_228_4 * w7x - 0.000_395_108_718_315_752 * w7y
+        - 0.001_672_482_661_783_778 * w7z;
+    let iw7y = -0.000_395_108_718_315_752 * w7x - 0.000_548_359_106_408_232 * w7z;
+    let iw7z = 0.004_909_651_967_360_946 * w7z - 0.001_672_482_661_783_778 * w7x
+        - 0.000_548_359_106_408_232 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.003_127_439_543_999_999_6 * t85;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.007_735_484_874 * t85;
+    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + 0.007_735_484_874 * a7y
+        + 0.003_127_439_543_999_999_6 * a7x;
+    let t89 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.005_511_034_382_675_315 * dw6y - 0.000_884_123_530_507_821_4 * dw6x
+        + 0.000_103_758_917_218_684_92 * dw5y;
+    let idw6y = 0.005_511_034_382_675_315 * dw6x - 0.000_093_569_097_314_605 * dw5y;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        - 0.030_389_507_210_667_32 * dw5y;
+    let iw6x = 0.005_511_034_382_675_315 * w6y - 0.000_884_123_530_507_821_4 * w6x
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.005_511_034_382_675_315 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.030_389_507_210_667_32 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.164_967_552_695_000_02 * t82
+        - 0.068_832_705_569 * u6_12;
+    let f6y = 0.164_967_552_695_000_02 * u6_21 + 0.068_832_705_569 * (w6x * w6x + t81)
+        - f7z;
+    let f6z = t89 + 0.164_967_552_695_000_02 * u6_31 - 0.068_832_705_569 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t108 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t109 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + 0.011_953 * (t85 + t86) + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t84 + t86) + 0.345_563 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 - 0.345_563 * t90;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t109 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        - 0.068_832_705_569 * a6z;
+    let n6y = -tau7 - 0.088 * t89 + idw6y + w6z * iw6x - w6x * iw6z
+        - 0.164_967_552_695_000_02 * a6z;
+    let tau6 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.164_967_552_695_000_02 * a6y + 0.068_832_705_569 * a6x;
+    let t90 = c6 * f6x - s6 * f6y;
+    let idw5x = 0.024_230_847_133_882_127 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        + 0.001_026_787_777_028_894_7 * dw4y;
+    let idw5y = -0.001_515_244_473_327_030_1 * dw5x - 0.023_898_270_415_101_87 * dw4y;
+    let idw5z = 0.001_026_787_777_028_894_7 * dw5x - 0.023_898_270_415_101_87 * dw5y
+        + 0.027_133_159_263_935_527 * dw4y;
+    let iw5x = 0.024_230_847_133_882_127 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        + 0.001_026_787_777_028_894_7 * w5z;
+    let iw5y = -0.001_515_244_473_327_030_1 * w5x - 0.023_898_270_415_101_87 * w5z;
+    let iw5z = 0.001_026_787_777_028_894_7 * w5x - 0.023_898_270_415_101_87 * w5y
+        + 0.027_133_159_263_935_527 * w5z;
+    let f5x = t90 + 0.014_653_732_538 * (t74 + t75) + 0.067_870_631_425 * u5_12;
+    let f5y = -0.014_653_732_538 * u5_21 - 0.067_870_631_425 * (t73 + t75) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * u5_32
+        - 0.014_653_732_538 * u5_31;
     let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t109 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.423_641_577_598_000_03 * ac5x + 0.014_653_732_538 * ac5z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = 0.384 * t90 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + 0.014_653_732_538 * a5z;
     let tau5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t110 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t78 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * (t75 + t77) + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t75 + t76);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t110;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t91 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.540_829_284_939_183_1 * dw4x + 0.138_764_072_685_460_9 * dw4y
+        - 0.003_905_355_026_276_100_3 * dw3y;
+    let idw4y = 0.138_764_072_685_460_9 * dw4x + 0.001_644_487_577_369_270_5 * dw3y;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        - 0.632_524_057_252_814_1 * dw3y;
+    let iw4x = 0.540_829_284_939_183_1 * w4x + 0.138_764_072_685_460_9 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.138_764_072_685_460_9 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.632_524_057_252_814_1 * w4z;
+    let f4x = c5 * f5x - s5 * f5y + 0.490_080_274_650_000_15 * t69
+        + 1.720_683_553_603 * u4_12;
+    let f4y = f5z - 0.490_080_274_650_000_15 * u4_21
+        - 1.720_683_553_603 * (w4x * w4x + t68);
+    let f4z = 1.720_683_553_603 * u4_32 - 0.490_080_274_650_000_15 * u4_31 - t91;
     let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t110 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
+        + 1.720_683_553_603 * a4z;
+    let n4y = tau5 - 0.0825 * t91 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.490_080_274_650_000_15 * a4z;
     let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + w4x * iw4y - w4y * iw4x
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x + 0.039_252 * u3_12 - 0.027_518 * t68 + 0.249_498 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t65 + t67) + 0.249_498 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 - 0.249_498 * t72;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-    let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
+        - 0.490_080_274_650_000_15 * a4y - 1.720_683_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_165_96 * dw3x - 0.000_121_912_420_950_751_75 * dw3y
+        + 0.221_681_563_426_114_23 * dw2y;
+    let idw3y = 0.013_297_019_103_287_589 * dw2y - 0.000_121_912_420_950_751_75 * dw3x;
+    let idw3z = -0.221_681_563_426_114_23 * dw3x - 0.013_297_019_103_287_589 * dw3y
+        - 0.124_455_206_148_221_39 * dw2y;
+    let iw3x = 0.011_595_864_095_165_96 * w3x - 0.000_121_912_420_950_751_75 * w3y
+        - 0.221_681_563_426_114_23 * w3z;
+    let iw3y = -0.000_121_912_420_950_751_75 * w3x - 0.013_297_019_103_287_589 * w3z;
+    let iw3z = 0.124_455_206_148_221_39 * w3z - 0.221_681_563_426_114_23 * w3x
+        - 0.013_297_019_103_287_589 * w3y;
     let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z - 0.805_530_240_792 * ac3y;
+        + 0.276_907_800_753_180_17 * c2;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + w3z * iw3x - w3x * iw3z + 0.805_530_240_792 * ac3x
-        - 0.088_844_724_872 * ac3z;
+        + idw3y + w3z * iw3x - w3x * iw3z - 6.711_589_586_344_32 * c2;
     let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t111 = t62 * t62;
-    let t112 = t63 * t63;
-    let t113 = qd[1] * qd[1];
-    let u2_12 = t62 * t63;
-    let ac2x = a2x + 0.003_141 * (t112 + t113) - 0.02872 * u2_12;
-    let ac2y = 0.02872 * (t111 + t113) - a3z - 0.003_141 * u2_12;
-    let ac2z = 0.006_282 * dw2y + 0.05744 * t64 - 0.003_495 * (t111 + t112);
-    let idw2x = -0.007_962 * t64 - 0.003_925 * dw2y;
-    let idw2y = 0.003_925 * t64 + 0.02811 * dw2y;
-    let idw2z = 0.000_704 * dw2y - 0.010_254 * t64;
-    let iw2x = 0.003_925 * t63 - 0.007_962 * t62 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t62 - 0.02811 * t63 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t62 - 0.000_704 * t63;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t63 * iw2z - qd[1] * iw2y
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t62 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - tau3;
-    let tau2 = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
-        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+        + 0.684_157_959_871_999_9 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = -0.989_623_289_763_476_8 * t63 - 0.003_983_358_883_935_52 * dw2y;
+    let idw2y = 0.003_983_358_883_935_52 * t63;
+    let idw2z = 0.000_768_936_102_946_4 * dw2y - 0.010_261_101_821_008_17 * t63;
+    let iw2x = 0.003_983_358_883_935_52 * t61 - 0.989_623_289_763_476_8 * t60
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t60 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.035_779_054_753_34 * qd[1] - 0.010_261_101_821_008_17 * t60
+        - 0.000_768_936_102_946_4 * t61;
+    let n2x = c3 * n3x - s3 * n3y + idw2x - t61 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t60 * iw2z - tau3;
+    let tau2 = s3 * n3x + c3 * n3y + idw2z + t61 * iw2x - t60 * iw2y
+        + 0.019_933_866_692_46 * c2 - 30.453_575_826_852_724 * s2;
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
     let l31 = m13 * inv_d1;
@@ -5875,171 +5587,165 @@ fn forward_dynamics_lanes(
     let t2 = Lanes::splat(0.003_127_439_543_999_999_6) * c7;
     let hr7z = t1 - t2;
     let t3 = Lanes::splat(0.000_395_108_718_315_752) * s7;
-    let t4 = Lanes::splat(0.015_320_008_390_949_585) * c7 + t3;
-    let t5 = -Lanes::splat(0.000_395_108_718_315_752) * c7;
-    let t6 = t5 - Lanes::splat(0.012_899_064_612_428_356) * s7;
-    let t7 = Lanes::splat(0.001_672_482_661_783_778) * c7;
-    let t8 = Lanes::splat(0.000_548_359_106_408_232) * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + Lanes::splat(0.015_320_008_390_949_585) * s7;
-    let t10 = Lanes::splat(0.012_899_064_612_428_356) * c7 - t3;
-    let t11 = Lanes::splat(0.001_672_482_661_783_778) * s7;
-    let t12 = Lanes::splat(0.000_548_359_106_408_232) * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -Lanes::splat(0.088) * hr7z;
-    let t14 = Lanes::splat(0.176) * hr7x;
+    let t4 = Lanes::splat(0.002_420_943_778_521_228_4) * c7 + t3;
+    let t5 = Lanes::splat(0.000_395_108_718_315_752) * c7;
+    let t6 = Lanes::splat(0.001_672_482_661_783_778) * c7;
+    let t7 = Lanes::splat(0.000_548_359_106_408_232) * s7;
+    let n7at6x = t7 - t6;
+    let t8 = Lanes::splat(0.002_420_943_778_521_228_4) * s7 - t5;
+    let t9 = Lanes::splat(0.001_672_482_661_783_778) * s7;
+    let t10 = Lanes::splat(0.000_548_359_106_408_232) * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 + s7 * t5;
+    let ir7_13 = s7 * t4 - c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 - c7 * t3;
+    let t11 = -Lanes::splat(0.088) * hr7z;
+    let t12 = Lanes::splat(0.176) * hr7x;
+    let ic6_22 = t12 + Lanes::splat(0.004_909_651_967_360_946);
     let hc6x = hr7x + Lanes::splat(0.164_967_552_695_000_02);
-    let hc6z = hr7z - Lanes::splat(0.017_527_158_935_000_002);
-    let ic6_11 = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
+    let ic6_11 = ir7_11 - Lanes::splat(0.000_884_123_530_507_821_4);
     let ic6_12 = Lanes::splat(0.005_511_034_382_675_315) - n7at6x;
-    let ic6_13 = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t15 = t7 - t8 + Lanes::splat(0.005_511_034_382_675_315);
-    let ic6_22 = t14 + Lanes::splat(0.021_173_300_468_467_895);
+    let ic6_13 = ir7_13 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t13 = t6 - t7 + Lanes::splat(0.005_511_034_382_675_315);
     let ic6_23 = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
-    let t16 = c7 * t9 - s7 * t10 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t17 = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66 = ir7_33 + t14 + Lanes::splat(0.017_490_442_598_238_946);
+    let t14 = c7 * t8 + s7 * t3 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t15 = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66 = ir7_33 + t12 + Lanes::splat(0.030_389_507_210_667_32);
     let hr6x = c6 * hc6x + Lanes::splat(0.068_832_705_569) * s6;
-    let t18 = s6 * hc6x;
-    let t19 = Lanes::splat(0.068_832_705_569) * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t16 = s6 * hc6x;
+    let t17 = Lanes::splat(0.068_832_705_569) * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
-    let t24 = Lanes::splat(0.768) * hr6z;
-    let t25 = -Lanes::splat(0.384) * hr6x;
-    let t26 = Lanes::splat(0.384) * hc6z;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
+    let t22 = Lanes::splat(0.768) * hr6z;
+    let t23 = -Lanes::splat(0.384) * hr6x;
+    let ic5_22 = m66 + t22;
+    let t24 = Lanes::splat(0.384) * hr7z;
     let hc5x = hr6x - Lanes::splat(0.014_653_732_538);
-    let hc5y = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z = hr6z + Lanes::splat(1.346_039_145_598);
-    let ic5_11 = ir6_11 + t24 + Lanes::splat(0.538_211_875_289_299_6);
+    let hc5y = Lanes::splat(0.067_870_631_425) - hr7z;
+    let ic5_11 = ir6_11 + t22 + Lanes::splat(0.024_230_847_133_882_127);
     let ic5_12 = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_13 = ir6_13 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t27 = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22 = m66 + t24 + Lanes::splat(0.530_244_676_656_524_4);
-    let ic5_23 = ir6_23 + t26 - Lanes::splat(0.017_167_841_384_061_87);
-    let t28 = c6 * t22 - s6 * t23 + t25 + Lanes::splat(0.001_026_787_777_028_893_8);
-    let t29 = t26 - m56 - Lanes::splat(0.017_167_841_384_061_87);
-    let m55 = ir6_33 + Lanes::splat(0.010_869_510_762_828_565);
-    let t30 = c5 * hc5x;
-    let t31 = s5 * hc5y;
-    let hr5x = t30 - t31;
+    let ic5_13 = ir6_13 + t23 + Lanes::splat(0.001_026_787_777_028_894_7);
+    let t25 = s6 * t15 - c6 * t14 - Lanes::splat(0.001_515_244_473_327_030_1);
+    let ic5_23 = ir6_23 + t24 - Lanes::splat(0.023_898_270_415_101_87);
+    let t26 = c6 * t20 - s6 * t21 + t23 + Lanes::splat(0.001_026_787_777_028_894_7);
+    let t27 = t24 - m56 - Lanes::splat(0.023_898_270_415_101_87);
+    let m55 = ir6_33 + Lanes::splat(0.027_133_159_263_935_527);
+    let t28 = c5 * hc5x;
+    let t29 = s5 * hc5y;
+    let hr5x = t28 - t29;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t32 = c5 * ic5_11 - s5 * t27;
-    let t33 = c5 * ic5_12 - s5 * ic5_22;
+    let t30 = c5 * ic5_11 - s5 * t25;
+    let t31 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t34 = -s5 * ic5_11 - c5 * t27;
-    let t35 = -s5 * ic5_12 - c5 * ic5_22;
+    let t32 = -s5 * ic5_11 - c5 * t25;
+    let t33 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11 = c5 * t32 - s5 * t33;
-    let ir5_13 = -s5 * t32 - c5 * t33;
-    let ir5_23 = -s5 * t28 - c5 * t29;
-    let ir5_33 = -s5 * t34 - c5 * t35;
-    let t36 = Lanes::splat(0.0825) * hc5z;
-    let t37 = Lanes::splat(0.0825) * hr5z;
-    let t38 = -Lanes::splat(0.165) * hr5x;
-    let hc4x = hr5x - Lanes::splat(0.490_080_274_650_000_04);
-    let hc4y = hc5z + Lanes::splat(0.374_644_408_005);
-    let hc4z = hr5z + Lanes::splat(0.098_502_069_33);
-    let ic4_11 = ir5_11 + Lanes::splat(0.067_677_270_250_859_91);
-    let ic4_12 = ir5_12 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_13 = ir5_13 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t39 = c5 * t28 - s5 * t29 + t36 + Lanes::splat(0.027_715_843_173_625_85);
-    let ic4_22 = m55 + t38 + Lanes::splat(0.057_092_661_968_201_33);
+    let ir5_11 = c5 * t30 - s5 * t31;
+    let ir5_13 = -s5 * t30 - c5 * t31;
+    let ir5_23 = -s5 * t26 - c5 * t27;
+    let ir5_33 = -s5 * t32 - c5 * t33;
+    let t34 = Lanes::splat(0.0825) * hr6z;
+    let t35 = Lanes::splat(0.0825) * hr5z;
+    let t36 = -Lanes::splat(0.165) * hr5x;
+    let ic4_22 = m55 + t36;
+    let hc4x = hr5x - Lanes::splat(0.490_080_274_650_000_15);
+    let hc4y = hr6z + Lanes::splat(1.720_683_553_603);
+    let ic4_11 = ir5_11 + Lanes::splat(0.540_829_284_939_183_1);
+    let ic4_12 = ir5_12 + t34 + Lanes::splat(0.138_764_072_685_460_9);
+    let ic4_13 = ir5_13 + t35 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t37 = c5 * t26 - s5 * t27 + t34 + Lanes::splat(0.138_764_072_685_460_9);
     let ic4_23 = ir5_23 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let t40 = c5 * t34 - s5 * t35 + t37 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t41 = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44 = ir5_33 + t38 + Lanes::splat(0.102_279_380_596_289_6);
+    let t38 = c5 * t32 - s5 * t33 + t35 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t39 = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
+    let m44 = ir5_33 + t36 + Lanes::splat(0.632_524_057_252_814_1);
     let hr4x = c4 * hc4x - s4 * hc4y;
-    let t42 = s4 * hc4x;
-    let t43 = c4 * hc4y;
-    let hr4z = t42 + t43;
-    let t44 = c4 * ic4_11 - s4 * t39;
-    let t45 = c4 * ic4_12 - s4 * ic4_22;
+    let t40 = s4 * hc4x;
+    let t41 = c4 * hc4y;
+    let hr4z = t40 + t41;
+    let t42 = c4 * ic4_11 - s4 * t37;
+    let t43 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t46 = s4 * ic4_11 + c4 * t39;
-    let t47 = s4 * ic4_12 + c4 * ic4_22;
+    let t44 = s4 * ic4_11 + c4 * t37;
+    let t45 = s4 * ic4_12 + c4 * ic4_22;
     let m34 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11 = c4 * t44 - s4 * t45;
-    let ir4_13 = s4 * t44 + c4 * t45;
-    let ir4_23 = -s4 * t40 - c4 * t41;
-    let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = Lanes::splat(0.632) * hr4z;
-    let t49 = Lanes::splat(0.0825) * hc4z;
-    let t50 = -Lanes::splat(0.316) * hr4x;
-    let t51 = -Lanes::splat(0.0825) * hr4z;
-    let t52 = Lanes::splat(0.165) * hr4x;
-    let t53 = Lanes::splat(0.316) * hc4z;
-    let ic3_11 = ir4_11 + t48 + Lanes::splat(0.963_747_264_978_615);
-    let ic3_12 = t49 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13 = ir4_13 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
-    let t54 = s4 * t41 - c4 * t40 + t49 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22 = m44 + t48 + t52 + Lanes::splat(1.009_244_062_851_650_1);
-    let ic3_23 = ir4_23 + t53 - Lanes::splat(0.044_423_673_011_567_58);
-    let t55 = c4 * t46 - s4 * t47 + t50 + t51 - Lanes::splat(0.221_681_563_426_114_28);
-    let t56 = t53 - m34 - Lanes::splat(0.044_423_673_011_567_58);
-    let m33 = ir4_33 + t52 + Lanes::splat(0.067_362_544_180_020_13);
-    let t57 = c3 * ic3_11 - s3 * t54;
-    let t58 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11 = c4 * t42 - s4 * t43;
+    let ir4_13 = s4 * t42 + c4 * t43;
+    let ir4_23 = -s4 * t38 - c4 * t39;
+    let ir4_33 = s4 * t44 + c4 * t45;
+    let t46 = Lanes::splat(0.632) * hr4z;
+    let t47 = -Lanes::splat(0.316) * hr4x;
+    let t48 = -Lanes::splat(0.0825) * hr4z;
+    let t49 = Lanes::splat(0.165) * hr4x;
+    let ic3_22 = m44 + t46 + t49;
+    let t50 = Lanes::splat(0.316) * hr5z;
+    let ic3_11 = ir4_11 + t46 + Lanes::splat(0.011_595_864_095_165_96);
+    let ic3_12 = t35 - n4at3x - Lanes::splat(0.000_121_912_420_950_751_75);
+    let ic3_13 = ir4_13 + t47 + t48 - Lanes::splat(0.221_681_563_426_114_23);
+    let t51 = t35 + s4 * t39 - c4 * t38 - Lanes::splat(0.000_121_912_420_950_751_75);
+    let ic3_23 = ir4_23 + t50 - Lanes::splat(0.013_297_019_103_287_589);
+    let t52 = c4 * t44 - s4 * t45 + t47 + t48 - Lanes::splat(0.221_681_563_426_114_23);
+    let t53 = t50 - m34 - Lanes::splat(0.013_297_019_103_287_589);
+    let m33 = ir4_33 + t49 + Lanes::splat(0.124_455_206_148_221_39);
+    let t54 = c3 * ic3_11 - s3 * t51;
+    let t55 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t57 - s3 * t58;
-    let ir3_13 = s3 * t57 + c3 * t58;
-    let ir3_23 = -s3 * t55 - c3 * t56;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11 = ir3_11 + Lanes::splat(0.008_503_511_624_021_55);
+    let ir3_11 = c3 * t54 - s3 * t55;
+    let ir3_13 = s3 * t54 + c3 * t55;
+    let ir3_23 = -s3 * t52 - c3 * t53;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11 = ir3_11 + Lanes::splat(0.989_623_289_763_476_8);
     let ic2_12 = -n3at2x - Lanes::splat(0.003_983_358_883_935_52);
     let ic2_13 = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22 = m33 + Lanes::splat(0.028_124_284_712_194_955);
     let ic2_23 = ir3_23 + Lanes::splat(0.000_768_936_102_946_4);
-    let m22 = ir3_33 + Lanes::splat(0.026_534_991_901_690_206);
+    let m22 = ir3_33 + Lanes::splat(1.035_779_054_753_34);
+    let t56 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
         * (-s2 * ic2_11
-            - c2 * (s3 * t56 - c3 * t55 - Lanes::splat(0.003_983_358_883_935_52)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + Lanes::splat(0.009_213_163_777_211_207);
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t42 - t43;
+            - c2 * (s3 * t53 - c3 * t52 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2 * (-s2 * ic2_12 - t56);
+    let m11 = ir2_33 + Lanes::splat(0.037_337_448_489_406_18);
+    let m13 = t56 - s2 * n3at2x;
+    let f4at3x = -t40 - t41;
     let n4at3y = Lanes::splat(0.316) * f4at3x - Lanes::splat(0.0825) * hr4x - m44;
     let n4at2x = c3 * n4at3x - s3 * n4at3y;
     let m24 = s3 * n4at3x + c3 * n4at3y;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t31 - t30;
-    let t59 = Lanes::splat(0.0825) * f5at4z;
-    let n5at4y = m55 + t59;
+    let f5at4z = t29 - t28;
+    let t57 = Lanes::splat(0.0825) * f5at4z;
+    let n5at4y = m55 + t57;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * ir5_12 - s4 * n5at4y + Lanes::splat(0.316) * f5at4z;
     let n5at3y = Lanes::splat(0.316) * f5at3x - Lanes::splat(0.0825) * f5at3z - m45;
-    let m35 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let m35 = s4 * ir5_12 + c4 * n5at4y - t57;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let n6at5y = Lanes::splat(0.384) * f6at5x - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let n6at4x = c5 * n6at5x - s5 * n6at5y;
-    let t60 = Lanes::splat(0.0825) * f6at3y;
-    let n6at4y = m56 - t60;
+    let t58 = Lanes::splat(0.0825) * f6at3y;
+    let n6at4y = m56 - t58;
     let m46 = -s5 * n6at5x - c5 * n6at5y - Lanes::splat(0.0825) * hr6x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y - Lanes::splat(0.316) * f6at3y;
     let n6at3y = Lanes::splat(0.316) * f6at3x - Lanes::splat(0.0825) * f6at3z - m46;
-    let m36 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let m36 = t58 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = c2 * m36 - s2 * n6at2x;
@@ -6053,309 +5759,264 @@ fn forward_dynamics_lanes(
     let f7at4x = c5 * f7at5x + s5 * hr7x;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
     let n7at4x = c5 * n7at5x - s5 * n7at5y;
-    let t61 = Lanes::splat(0.0825) * f7at4z;
-    let n7at4y = m57 + t61;
+    let t59 = Lanes::splat(0.0825) * f7at4z;
+    let n7at4y = m57 + t59;
     let m47 = -s5 * n7at5x - c5 * n7at5y - Lanes::splat(0.0825) * f7at5z;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
     let f7at3z = s4 * f7at4x + c4 * f7at5z;
     let n7at3x = c4 * n7at4x - s4 * n7at4y + Lanes::splat(0.316) * f7at4z;
     let n7at3y = Lanes::splat(0.316) * f7at3x - Lanes::splat(0.0825) * f7at3z - m47;
-    let m37 = s4 * n7at4x + c4 * n7at4y - t61;
+    let m37 = s4 * n7at4x + c4 * n7at4y - t59;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
     let m27 = s3 * n7at3x + c3 * n7at3y;
     let m17 = c2 * m37 - s2 * n7at2x;
-    let t62 = s2 * qd[0];
-    let t63 = c2 * qd[0];
-    let a2x = -Lanes::splat(9.81) * s2;
+    let t60 = s2 * qd[0];
+    let t61 = c2 * qd[0];
+    let t62 = Lanes::splat(9.81) * s2;
     let a3z = Lanes::splat(9.81) * c2;
-    let t64 = qd[1] * t63;
-    let dw2y = qd[1] * t62;
-    let w3x = s3 * qd[1] - c3 * t62;
-    let w3y = s3 * t62 + c3 * qd[1];
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
-    let w3z = qd[2] + t63;
-    let dw3x = qd[2] * w3y - c3 * t64;
-    let dw3y = s3 * t64 - qd[2] * w3x;
-    let t65 = w3x * w3x;
-    let t66 = w3y * w3y;
-    let t67 = w3z * w3z;
-    let t68 = t66 + t67;
-    let t69 = w3x * w3y;
-    let u3_12 = dw2y + t69;
-    let t70 = w3x * w3z;
-    let u3_13 = dw3y + t70;
-    let u3_21 = t69 - dw2y;
-    let t71 = w3y * w3z;
-    let u3_23 = t71 - dw3x;
-    let u3_31 = t70 - dw3y;
-    let u3_32 = dw3x + t71;
-    let t72 = t65 + t66;
-    let t73 = a3x + Lanes::splat(0.316) * u3_13 - Lanes::splat(0.0825) * t68;
+    let t63 = qd[1] * t61;
+    let dw2y = qd[1] * t60;
+    let w3x = s3 * qd[1] - c3 * t60;
+    let w3y = s3 * t60 + c3 * qd[1];
+    let a3x = -c3 * t62;
+    let a3y = s3 * t62;
+    let w3z = qd[2] + t61;
+    let dw3x = qd[2] * w3y - c3 * t63;
+    let dw3y = s3 * t63 - qd[2] * w3x;
+    let t64 = w3y * w3y;
+    let t65 = w3x * w3z;
+    let u3_13 = dw3y + t65;
+    let u3_21 = w3x * w3y - dw2y;
+    let u3_23 = w3y * w3z - dw3x;
+    let u3_31 = t65 - dw3y;
+    let t66 = a3x + Lanes::splat(0.316) * u3_13
+        - Lanes::splat(0.0825) * (t64 + w3z * w3z);
     let a4z = -(a3y + Lanes::splat(0.0825) * u3_21 + Lanes::splat(0.316) * u3_23);
-    let t74 = a3z + Lanes::splat(0.0825) * u3_31 - Lanes::splat(0.316) * t72;
+    let t67 = a3z + Lanes::splat(0.0825) * u3_31
+        - Lanes::splat(0.316) * (w3x * w3x + t64);
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t73 + s4 * t74;
-    let a4y = c4 * t74 - s4 * t73;
+    let a4x = c4 * t66 + s4 * t67;
+    let a4y = c4 * t67 - s4 * t66;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t75 = w4x * w4x;
-    let t76 = w4y * w4y;
-    let t77 = w4z * w4z;
-    let t78 = t76 + t77;
-    let t79 = w4x * w4y;
-    let u4_12 = dw3y + t79;
-    let t80 = w4x * w4z;
-    let u4_13 = dw4y + t80;
-    let u4_21 = t79 - dw3y;
-    let t81 = w4y * w4z;
-    let u4_23 = t81 - dw4x;
-    let u4_31 = t80 - dw4y;
-    let u4_32 = dw4x + t81;
-    let t82 = a4x + Lanes::splat(0.0825) * t78;
+    let t68 = w4z * w4z;
+    let t69 = w4y * w4y + t68;
+    let t70 = w4x * w4y;
+    let u4_12 = dw3y + t70;
+    let u4_21 = t70 - dw3y;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t71 = a4x + Lanes::splat(0.0825) * t69;
     let a5z = a4y - Lanes::splat(0.0825) * u4_21;
-    let t83 = a4z - Lanes::splat(0.0825) * u4_31;
+    let t72 = a4z - Lanes::splat(0.0825) * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t82 - s5 * t83;
-    let a5y = -s5 * t82 - c5 * t83;
+    let a5x = c5 * t71 - s5 * t72;
+    let a5y = -s5 * t71 - c5 * t72;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
-    let t84 = w5x * w5x;
-    let t85 = w5y * w5y;
-    let t86 = w5z * w5z;
-    let t87 = w5x * w5y;
-    let u5_12 = t87 - dw4y;
-    let t88 = w5x * w5z;
-    let u5_13 = dw5y + t88;
-    let u5_21 = dw4y + t87;
-    let t89 = w5y * w5z;
-    let u5_23 = t89 - dw5x;
-    let u5_31 = t88 - dw5y;
-    let u5_32 = dw5x + t89;
-    let t90 = t84 + t85;
-    let t91 = a5x + Lanes::splat(0.384) * u5_13;
+    let t73 = w5x * w5x;
+    let t74 = w5y * w5y;
+    let t75 = w5z * w5z;
+    let t76 = w5x * w5y;
+    let u5_12 = t76 - dw4y;
+    let t77 = w5x * w5z;
+    let u5_13 = dw5y + t77;
+    let u5_21 = dw4y + t76;
+    let t78 = w5y * w5z;
+    let u5_23 = t78 - dw5x;
+    let u5_31 = t77 - dw5y;
+    let u5_32 = dw5x + t78;
+    let t79 = a5x + Lanes::splat(0.384) * u5_13;
     let a6z = -(a5y + Lanes::splat(0.384) * u5_23);
-    let t92 = a5z - Lanes::splat(0.384) * t90;
+    let t80 = a5z - Lanes::splat(0.384) * (t73 + t74);
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t91 + s6 * t92;
-    let a6y = c6 * t92 - s6 * t91;
+    let a6x = c6 * t79 + s6 * t80;
+    let a6y = c6 * t80 - s6 * t79;
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t93 = w6x * w6x;
-    let t94 = w6y * w6y;
-    let t95 = w6z * w6z;
-    let t96 = t94 + t95;
-    let t97 = w6x * w6y;
-    let u6_12 = dw5y + t97;
-    let t98 = w6x * w6z;
-    let u6_13 = dw6y + t98;
-    let u6_21 = t97 - dw5y;
-    let t99 = w6y * w6z;
-    let u6_23 = t99 - dw6x;
-    let u6_31 = t98 - dw6y;
-    let u6_32 = dw6x + t99;
-    let t100 = a6x - Lanes::splat(0.088) * t96;
-    let a7z = -(a6y + Lanes::splat(0.088) * u6_21);
-    let t101 = a6z + Lanes::splat(0.088) * u6_31;
+    let t81 = w6z * w6z;
+    let t82 = w6y * w6y + t81;
+    let t83 = w6x * w6y;
+    let u6_12 = dw5y + t83;
+    let u6_21 = t83 - dw5y;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t84 = a6x - Lanes::splat(0.088) * t82;
+    let t85 = a6y + Lanes::splat(0.088) * u6_21;
+    let t86 = a6z + Lanes::splat(0.088) * u6_31;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t100 + s7 * t101;
-    let a7y = c7 * t101 - s7 * t100;
+    let a7x = c7 * t84 + s7 * t86;
+    let a7y = c7 * t86 - s7 * t84;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t102 = w7x * w7x;
-    let t103 = w7y * w7y;
-    let t104 = w7z * w7z;
-    let t105 = w7x * w7y;
-    let u7_12 = dw6y + t105;
-    let t106 = w7x * w7z;
-    let u7_13 = dw7y + t106;
-    let u7_21 = t105 - dw6y;
-    let t107 = w7y * w7z;
-    let u7_23 = t107 - dw7x;
-    let u7_31 = t106 - dw7y;
-    let u7_32 = dw7x + t107;
-    let ac7x = a7x - Lanes::splat(0.010_517) * (t103 + t104)
-        - Lanes::splat(0.004_252) * u7_12 + Lanes::splat(0.061_597) * u7_13;
-    let ac7y = a7y + Lanes::splat(0.010_517) * u7_21
-        + Lanes::splat(0.004_252) * (t102 + t104) + Lanes::splat(0.061_597) * u7_23;
-    let ac7z = a7z + Lanes::splat(0.010_517) * u7_31 - Lanes::splat(0.004_252) * u7_32
-        - Lanes::splat(0.061_597) * (t102 + t103);
-    let f7x = Lanes::splat(0.735_522) * ac7x;
-    let f7y = Lanes::splat(0.735_522) * ac7y;
-    let f7z = Lanes::splat(0.735_522) * ac7z;
-    let idw7x = Lanes::splat(0.012_516) * dw7x - Lanes::splat(0.000_428) * dw7y
-        + Lanes::splat(0.001_196) * dw6y;
-    let idw7y = Lanes::splat(0.010_027) * dw7y - Lanes::splat(0.000_428) * dw7x
-        + Lanes::splat(0.000_741) * dw6y;
-    let idw7z = -Lanes::splat(0.001_196) * dw7x - Lanes::splat(0.000_741) * dw7y
-        - Lanes::splat(0.004_815) * dw6y;
-    let iw7x = Lanes::splat(0.012_516) * w7x - Lanes::splat(0.000_428) * w7y
-        - Lanes::splat(0.001_196) * w7z;
-    let iw7y = Lanes::splat(0.010_027) * w7y - Lanes::splat(0.000_428) * w7x
-        - Lanes::splat(0.000_741) * w7z;
-    let iw7z = Lanes::splat(0.004_815) * w7z - Lanes::splat(0.001_196) * w7x
-        - Lanes::splat(0.000_741) * w7y;
+    let t87 = w7z * w7z;
+    let t88 = w7x * w7y;
+    let f7x = -Lanes::splat(0.007_735_484_874) * (w7y * w7y + t87)
+        - Lanes::splat(0.003_127_439_543_999_999_6) * (dw6y + t88);
+    let f7y = Lanes::splat(0.007_735_484_874) * (t88 - dw6y)
+        + Lanes::splat(0.003_127_439_543_999_999_6) * (w7x * w7x + t87);
+    let f7z = Lanes::splat(0.007_735_484_874) * (w7x * w7z - dw7y)
+        - Lanes::splat(0.003_127_439_543_999_999_6) * (dw7x + w7y * w7z);
+    let idw7x = Lanes::splat(0.002_420_943_778_521_228_4) * dw7x
+        - Lanes::splat(0.000_395_108_718_315_752) * dw7y
+        + Lanes::splat(0.001_672_482_661_783_778) * dw6y;
+    let idw7y = Lanes::splat(0.000_548_359_106_408_232) * dw6y
+        - Lanes::splat(0.000_395_108_718_315_752) * dw7x;
+    let idw7z = -Lanes::splat(0.001_672_482_661_783_778) * dw7x
+        - Lanes::splat(0.000_548_359_106_408_232) * dw7y
+        - Lanes::splat(0.004_909_651_967_360_946) * dw6y;
+    let iw7x = Lanes::splat(0.002_420_943_778_521_228_4) * w7x
+        - Lanes::splat(0.000_395_108_718_315_752) * w7y
+        - Lanes::splat(0.001_672_482_661_783_778) * w7z;
+    let iw7y = -Lanes::splat(0.000_395_108_718_315_752) * w7x
+        - Lanes::splat(0.000_548_359_106_408_232) * w7z;
+    let iw7z = Lanes::splat(0.004_909_651_967_360_946) * w7z
+        - Lanes::splat(0.001_672_482_661_783_778) * w7x
+        - Lanes::splat(0.000_548_359_106_408_232) * w7y;
     let n7x = idw7x + w7y * iw7z - w7z * iw7y
-        - Lanes::splat(0.003_127_439_543_999_999_6) * ac7z
-        - Lanes::splat(0.045_305_948_634) * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + Lanes::splat(0.045_305_948_634) * ac7x
-        - Lanes::splat(0.007_735_484_874) * ac7z;
-    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + Lanes::splat(0.007_735_484_874) * ac7y
-        + Lanes::splat(0.003_127_439_543_999_999_6) * ac7x;
-    let t108 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - Lanes::splat(0.060_149) * t96 - Lanes::splat(0.014_117) * u6_12
-        - Lanes::splat(0.010_517) * u6_13;
-    let ac6y = a6y + Lanes::splat(0.060_149) * u6_21
-        + Lanes::splat(0.014_117) * (t93 + t95) - Lanes::splat(0.010_517) * u6_23;
-    let ac6z = a6z + Lanes::splat(0.060_149) * u6_31 - Lanes::splat(0.014_117) * u6_32
-        + Lanes::splat(0.010_517) * (t93 + t94);
-    let idw6x = Lanes::splat(0.001_964) * dw6x + Lanes::splat(0.000_109) * dw6y
-        + Lanes::splat(0.001_158) * dw5y;
-    let idw6y = Lanes::splat(0.000_109) * dw6x + Lanes::splat(0.004_354) * dw6y
-        - Lanes::splat(0.000_341) * dw5y;
-    let idw6z = Lanes::splat(0.000_341) * dw6y - Lanes::splat(0.001_158) * dw6x
-        - Lanes::splat(0.005_433) * dw5y;
-    let iw6x = Lanes::splat(0.001_964) * w6x + Lanes::splat(0.000_109) * w6y
-        - Lanes::splat(0.001_158) * w6z;
-    let iw6y = Lanes::splat(0.000_109) * w6x + Lanes::splat(0.004_354) * w6y
-        + Lanes::splat(0.000_341) * w6z;
-    let iw6z = Lanes::splat(0.000_341) * w6y - Lanes::splat(0.001_158) * w6x
-        + Lanes::splat(0.005_433) * w6z;
-    let f6x = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * ac6x;
-    let f6y = Lanes::splat(1.666_555) * ac6y - f7z;
-    let f6z = t108 + Lanes::splat(1.666_555) * ac6z;
+        + Lanes::splat(0.003_127_439_543_999_999_6) * t85;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + Lanes::splat(0.007_735_484_874) * t85;
+    let tau7 = idw7z + w7x * iw7y - w7y * iw7x + Lanes::splat(0.007_735_484_874) * a7y
+        + Lanes::splat(0.003_127_439_543_999_999_6) * a7x;
+    let t89 = s7 * f7x + c7 * f7y;
+    let idw6x = Lanes::splat(0.005_511_034_382_675_315) * dw6y
+        - Lanes::splat(0.000_884_123_530_507_821_4) * dw6x
+        + Lanes::splat(0.000_103_758_917_218_684_92) * dw5y;
+    let idw6y = Lanes::splat(0.005_511_034_382_675_315) * dw6x
+        - Lanes::splat(0.000_093_569_097_314_605) * dw5y;
+    let idw6z = Lanes::splat(0.000_093_569_097_314_605) * dw6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * dw6x
+        - Lanes::splat(0.030_389_507_210_667_32) * dw5y;
+    let iw6x = Lanes::splat(0.005_511_034_382_675_315) * w6y
+        - Lanes::splat(0.000_884_123_530_507_821_4) * w6x
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6z;
+    let iw6y = Lanes::splat(0.005_511_034_382_675_315) * w6x
+        + Lanes::splat(0.000_093_569_097_314_605) * w6z;
+    let iw6z = Lanes::splat(0.000_093_569_097_314_605) * w6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6x
+        + Lanes::splat(0.030_389_507_210_667_32) * w6z;
+    let f6x = c7 * f7x - s7 * f7y - Lanes::splat(0.164_967_552_695_000_02) * t82
+        - Lanes::splat(0.068_832_705_569) * u6_12;
+    let f6y = Lanes::splat(0.164_967_552_695_000_02) * u6_21
+        + Lanes::splat(0.068_832_705_569) * (w6x * w6x + t81) - f7z;
+    let f6z = t89 + Lanes::splat(0.164_967_552_695_000_02) * u6_31
+        - Lanes::splat(0.068_832_705_569) * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + Lanes::splat(0.017_527_158_935_000_002) * ac6y
-        - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y = -tau7 - Lanes::splat(0.088) * t108 + idw6y + w6z * iw6x - w6x * iw6z
-        - Lanes::splat(0.017_527_158_935_000_002) * ac6x
-        - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - Lanes::splat(0.064_725_936) * ac7z + idw6z
-        + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
-        + Lanes::splat(0.023_526_756_935) * ac6x;
-    let t109 = c6 * f6x - s6 * f6y;
-    let ac5x = a5x + Lanes::splat(0.011_953) * (t85 + t86)
-        + Lanes::splat(0.041_065) * u5_12 + Lanes::splat(0.345_563) * u5_13;
-    let ac5y = a5y - Lanes::splat(0.011_953) * u5_21
-        - Lanes::splat(0.041_065) * (t84 + t86) + Lanes::splat(0.345_563) * u5_23;
-    let ac5z = a5z - Lanes::splat(0.011_953) * u5_31 + Lanes::splat(0.041_065) * u5_32
-        - Lanes::splat(0.345_563) * t90;
-    let idw5x = Lanes::splat(0.035_549) * dw5x - Lanes::splat(0.002_117) * dw5y
-        - Lanes::splat(0.004_037) * dw4y;
-    let idw5y = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
-        + Lanes::splat(0.000_229) * dw4y;
-    let idw5z = Lanes::splat(0.000_229) * dw5y - Lanes::splat(0.004_037) * dw5x
-        + Lanes::splat(0.008_627) * dw4y;
-    let iw5x = Lanes::splat(0.035_549) * w5x - Lanes::splat(0.002_117) * w5y
-        - Lanes::splat(0.004_037) * w5z;
-    let iw5y = Lanes::splat(0.029_474) * w5y - Lanes::splat(0.002_117) * w5x
-        + Lanes::splat(0.000_229) * w5z;
-    let iw5z = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
-        + Lanes::splat(0.008_627) * w5z;
-    let f5x = t109 + Lanes::splat(1.225_946) * ac5x;
-    let f5y = Lanes::splat(1.225_946) * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * ac5z;
+        - Lanes::splat(0.068_832_705_569) * a6z;
+    let n6y = -tau7 - Lanes::splat(0.088) * t89 + idw6y + w6z * iw6x - w6x * iw6z
+        - Lanes::splat(0.164_967_552_695_000_02) * a6z;
+    let tau6 = s7 * n7x + c7 * n7y - Lanes::splat(0.088) * f7z + idw6z + w6x * iw6y
+        - w6y * iw6x + Lanes::splat(0.164_967_552_695_000_02) * a6y
+        + Lanes::splat(0.068_832_705_569) * a6x;
+    let t90 = c6 * f6x - s6 * f6y;
+    let idw5x = Lanes::splat(0.024_230_847_133_882_127) * dw5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * dw5y
+        + Lanes::splat(0.001_026_787_777_028_894_7) * dw4y;
+    let idw5y = -Lanes::splat(0.001_515_244_473_327_030_1) * dw5x
+        - Lanes::splat(0.023_898_270_415_101_87) * dw4y;
+    let idw5z = Lanes::splat(0.001_026_787_777_028_894_7) * dw5x
+        - Lanes::splat(0.023_898_270_415_101_87) * dw5y
+        + Lanes::splat(0.027_133_159_263_935_527) * dw4y;
+    let iw5x = Lanes::splat(0.024_230_847_133_882_127) * w5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * w5y
+        + Lanes::splat(0.001_026_787_777_028_894_7) * w5z;
+    let iw5y = -Lanes::splat(0.001_515_244_473_327_030_1) * w5x
+        - Lanes::splat(0.023_898_270_415_101_87) * w5z;
+    let iw5z = Lanes::splat(0.001_026_787_777_028_894_7) * w5x
+        - Lanes::splat(0.023_898_270_415_101_87) * w5y
+        + Lanes::splat(0.027_133_159_263_935_527) * w5z;
+    let f5x = t90 + Lanes::splat(0.014_653_732_538) * (t74 + t75)
+        + Lanes::splat(0.067_870_631_425) * u5_12;
+    let f5y = -Lanes::splat(0.014_653_732_538) * u5_21
+        - Lanes::splat(0.067_870_631_425) * (t73 + t75) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(0.067_870_631_425) * u5_32
+        - Lanes::splat(0.014_653_732_538) * u5_31;
     let n5x = c6 * n6x - s6 * n6y + Lanes::splat(0.384) * f6z + idw5x + w5y * iw5z
-        - w5z * iw5y + Lanes::splat(0.050_343_472_49) * ac5z
-        - Lanes::splat(0.423_641_577_598_000_03) * ac5y;
-    let n5y = Lanes::splat(0.384) * t109 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
-        + Lanes::splat(0.423_641_577_598_000_03) * ac5x
-        + Lanes::splat(0.014_653_732_538) * ac5z;
+        - w5z * iw5y + Lanes::splat(0.067_870_631_425) * a5z;
+    let n5y = Lanes::splat(0.384) * t90 - tau6 + idw5y + w5z * iw5x - w5x * iw5z
+        + Lanes::splat(0.014_653_732_538) * a5z;
     let tau5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
-    let t110 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + Lanes::splat(0.05317) * t78 + Lanes::splat(0.104_419) * u4_12
-        + Lanes::splat(0.027_454) * u4_13;
-    let ac4y = a4y - Lanes::splat(0.05317) * u4_21
-        - Lanes::splat(0.104_419) * (t75 + t77) + Lanes::splat(0.027_454) * u4_23;
-    let ac4z = a4z + Lanes::splat(0.104_419) * u4_32 - Lanes::splat(0.05317) * u4_31
-        - Lanes::splat(0.027_454) * (t75 + t76);
-    let idw4x = Lanes::splat(0.025_853) * dw4x + Lanes::splat(0.007_796) * dw4y
-        + Lanes::splat(0.001_332) * dw3y;
-    let idw4y = Lanes::splat(0.007_796) * dw4x + Lanes::splat(0.019_552) * dw4y
-        - Lanes::splat(0.008_641) * dw3y;
-    let idw4z = Lanes::splat(0.008_641) * dw4y - Lanes::splat(0.001_332) * dw4x
-        - Lanes::splat(0.028_323) * dw3y;
-    let iw4x = Lanes::splat(0.025_853) * w4x + Lanes::splat(0.007_796) * w4y
-        - Lanes::splat(0.001_332) * w4z;
-    let iw4y = Lanes::splat(0.007_796) * w4x + Lanes::splat(0.019_552) * w4y
-        + Lanes::splat(0.008_641) * w4z;
-    let iw4z = Lanes::splat(0.008_641) * w4y - Lanes::splat(0.001_332) * w4x
-        + Lanes::splat(0.028_323) * w4z;
-    let f4x = c5 * f5x - s5 * f5y + Lanes::splat(3.587_895) * ac4x;
-    let f4y = f5z + Lanes::splat(3.587_895) * ac4y;
-    let f4z = Lanes::splat(3.587_895) * ac4z - t110;
+        - Lanes::splat(0.014_653_732_538) * a5y - Lanes::splat(0.067_870_631_425) * a5x;
+    let t91 = s5 * f5x + c5 * f5y;
+    let idw4x = Lanes::splat(0.540_829_284_939_183_1) * dw4x
+        + Lanes::splat(0.138_764_072_685_460_9) * dw4y
+        - Lanes::splat(0.003_905_355_026_276_100_3) * dw3y;
+    let idw4y = Lanes::splat(0.138_764_072_685_460_9) * dw4x
+        + Lanes::splat(0.001_644_487_577_369_270_5) * dw3y;
+    let idw4z = Lanes::splat(0.003_905_355_026_276_100_3) * dw4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * dw4y
+        - Lanes::splat(0.632_524_057_252_814_1) * dw3y;
+    let iw4x = Lanes::splat(0.540_829_284_939_183_1) * w4x
+        + Lanes::splat(0.138_764_072_685_460_9) * w4y
+        + Lanes::splat(0.003_905_355_026_276_100_3) * w4z;
+    let iw4y = Lanes::splat(0.138_764_072_685_460_9) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4z;
+    let iw4z = Lanes::splat(0.003_905_355_026_276_100_3) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4y
+        + Lanes::splat(0.632_524_057_252_814_1) * w4z;
+    let f4x = c5 * f5x - s5 * f5y + Lanes::splat(0.490_080_274_650_000_15) * t69
+        + Lanes::splat(1.720_683_553_603) * u4_12;
+    let f4y = f5z - Lanes::splat(0.490_080_274_650_000_15) * u4_21
+        - Lanes::splat(1.720_683_553_603) * (w4x * w4x + t68);
+    let f4z = Lanes::splat(1.720_683_553_603) * u4_32
+        - Lanes::splat(0.490_080_274_650_000_15) * u4_31 - t91;
     let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + Lanes::splat(0.374_644_408_005) * ac4z - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y = tau5 - Lanes::splat(0.0825) * t110 + idw4y + w4z * iw4x - w4x * iw4z
-        + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
+        + Lanes::splat(1.720_683_553_603) * a4z;
+    let n4y = tau5 - Lanes::splat(0.0825) * t91 + idw4y + w4z * iw4x - w4x * iw4z
+        + Lanes::splat(0.490_080_274_650_000_15) * a4z;
     let tau4 = -(s5 * n5x + c5 * n5y) - Lanes::splat(0.0825) * f5z + idw4z + w4x * iw4y
-        - w4y * iw4x - Lanes::splat(0.190_768_377_15) * ac4y
-        - Lanes::splat(0.374_644_408_005) * ac4x;
-    let ac3x = a3x + Lanes::splat(0.039_252) * u3_12 - Lanes::splat(0.027_518) * t68
-        + Lanes::splat(0.249_498) * u3_13;
-    let ac3y = a3y + Lanes::splat(0.027_518) * u3_21
-        - Lanes::splat(0.039_252) * (t65 + t67) + Lanes::splat(0.249_498) * u3_23;
-    let ac3z = a3z + Lanes::splat(0.027_518) * u3_31 + Lanes::splat(0.039_252) * u3_32
-        - Lanes::splat(0.249_498) * t72;
-    let idw3x = Lanes::splat(0.037_242) * dw3x - Lanes::splat(0.004_761) * dw3y
-        + Lanes::splat(0.011_396) * dw2y;
-    let idw3y = Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
-        + Lanes::splat(0.012_805) * dw2y;
-    let idw3z = -Lanes::splat(0.011_396) * dw3x - Lanes::splat(0.012_805) * dw3y
-        - Lanes::splat(0.01083) * dw2y;
-    let iw3x = Lanes::splat(0.037_242) * w3x - Lanes::splat(0.004_761) * w3y
-        - Lanes::splat(0.011_396) * w3z;
-    let iw3y = Lanes::splat(0.036_155) * w3y - Lanes::splat(0.004_761) * w3x
-        - Lanes::splat(0.012_805) * w3z;
-    let iw3z = Lanes::splat(0.01083) * w3z - Lanes::splat(0.011_396) * w3x
-        - Lanes::splat(0.012_805) * w3y;
+        - w4y * iw4x - Lanes::splat(0.490_080_274_650_000_15) * a4y
+        - Lanes::splat(1.720_683_553_603) * a4x;
+    let idw3x = Lanes::splat(0.011_595_864_095_165_96) * dw3x
+        - Lanes::splat(0.000_121_912_420_950_751_75) * dw3y
+        + Lanes::splat(0.221_681_563_426_114_23) * dw2y;
+    let idw3y = Lanes::splat(0.013_297_019_103_287_589) * dw2y
+        - Lanes::splat(0.000_121_912_420_950_751_75) * dw3x;
+    let idw3z = -Lanes::splat(0.221_681_563_426_114_23) * dw3x
+        - Lanes::splat(0.013_297_019_103_287_589) * dw3y
+        - Lanes::splat(0.124_455_206_148_221_39) * dw2y;
+    let iw3x = Lanes::splat(0.011_595_864_095_165_96) * w3x
+        - Lanes::splat(0.000_121_912_420_950_751_75) * w3y
+        - Lanes::splat(0.221_681_563_426_114_23) * w3z;
+    let iw3y = -Lanes::splat(0.000_121_912_420_950_751_75) * w3x
+        - Lanes::splat(0.013_297_019_103_287_589) * w3z;
+    let iw3z = Lanes::splat(0.124_455_206_148_221_39) * w3z
+        - Lanes::splat(0.221_681_563_426_114_23) * w3x
+        - Lanes::splat(0.013_297_019_103_287_589) * w3y;
     let n3x = c4 * n4x - s4 * n4y + Lanes::splat(0.316) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y + Lanes::splat(0.126_729_164_208) * ac3z
-        - Lanes::splat(0.805_530_240_792) * ac3y;
+        - w3z * iw3y + Lanes::splat(0.276_907_800_753_180_17) * c2;
     let n3y = Lanes::splat(0.316) * (c4 * f4x - s4 * f4y)
         - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) - tau4 + idw3y + w3z * iw3x
-        - w3x * iw3z + Lanes::splat(0.805_530_240_792) * ac3x
-        - Lanes::splat(0.088_844_724_872) * ac3z;
+        - w3x * iw3z - Lanes::splat(6.711_589_586_344_32) * c2;
     let tau3 = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z + w3x * iw3y
-        - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
-        - Lanes::splat(0.126_729_164_208) * ac3x;
-    let t111 = t62 * t62;
-    let t112 = t63 * t63;
-    let t113 = qd[1] * qd[1];
-    let u2_12 = t62 * t63;
-    let ac2x = a2x + Lanes::splat(0.003_141) * (t112 + t113)
-        - Lanes::splat(0.02872) * u2_12;
-    let ac2y = Lanes::splat(0.02872) * (t111 + t113) - a3z
-        - Lanes::splat(0.003_141) * u2_12;
-    let ac2z = Lanes::splat(0.006_282) * dw2y + Lanes::splat(0.05744) * t64
-        - Lanes::splat(0.003_495) * (t111 + t112);
-    let idw2x = -Lanes::splat(0.007_962) * t64 - Lanes::splat(0.003_925) * dw2y;
-    let idw2y = Lanes::splat(0.003_925) * t64 + Lanes::splat(0.02811) * dw2y;
-    let idw2z = Lanes::splat(0.000_704) * dw2y - Lanes::splat(0.010_254) * t64;
-    let iw2x = Lanes::splat(0.003_925) * t63 - Lanes::splat(0.007_962) * t62
-        + Lanes::splat(0.010_254) * qd[1];
-    let iw2y = Lanes::splat(0.003_925) * t62 - Lanes::splat(0.02811) * t63
-        + Lanes::splat(0.000_704) * qd[1];
-    let iw2z = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t62
-        - Lanes::splat(0.000_704) * t63;
-    let n2x = c3 * n3x - s3 * n3y + idw2x - t63 * iw2z - qd[1] * iw2y
-        - Lanes::splat(0.018_579_714_719_999_998) * ac2z
-        - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t62 * iw2z
-        + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
-        + Lanes::splat(0.002_031_994_566) * ac2z - tau3;
-    let tau2 = s3 * n3x + c3 * n3y + idw2z + t63 * iw2x - t62 * iw2y
-        + Lanes::splat(0.018_579_714_719_999_998) * ac2x
-        - Lanes::splat(0.002_031_994_566) * ac2y;
+        - w3y * iw3x + Lanes::splat(0.684_157_959_871_999_9) * a3y
+        - Lanes::splat(0.028_227_094_878_000_014) * a3x;
+    let idw2x = -Lanes::splat(0.989_623_289_763_476_8) * t63
+        - Lanes::splat(0.003_983_358_883_935_52) * dw2y;
+    let idw2y = Lanes::splat(0.003_983_358_883_935_52) * t63;
+    let idw2z = Lanes::splat(0.000_768_936_102_946_4) * dw2y
+        - Lanes::splat(0.010_261_101_821_008_17) * t63;
+    let iw2x = Lanes::splat(0.003_983_358_883_935_52) * t61
+        - Lanes::splat(0.989_623_289_763_476_8) * t60
+        + Lanes::splat(0.010_261_101_821_008_17) * qd[1];
+    let iw2y = Lanes::splat(0.003_983_358_883_935_52) * t60
+        + Lanes::splat(0.000_768_936_102_946_4) * qd[1];
+    let iw2z = Lanes::splat(1.035_779_054_753_34) * qd[1]
+        - Lanes::splat(0.010_261_101_821_008_17) * t60
+        - Lanes::splat(0.000_768_936_102_946_4) * t61;
+    let n2x = c3 * n3x - s3 * n3y + idw2x - t61 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t60 * iw2z - tau3;
+    let tau2 = s3 * n3x + c3 * n3y + idw2z + t61 * iw2x - t60 * iw2y
+        + Lanes::splat(0.019_933_866_692_46) * c2
+        - Lanes::splat(30.453_575_826_852_724) * s2;
     let inv_d1 = Lanes::splat(1.0) / m11;
     let l21 = m12 * inv_d1;
     let l31 = m13 * inv_d1;
@@ -6445,18 +6106,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (4521 mul, 4288 add, 7 div, 6 trig; the unrolled recursion would take 4393 mul, 3881 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5414 mul, 4602 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4151 mul, 3844 add, 7 div, 6 trig; the unrolled recursion would take 4024 mul, 3439 add, 7 div, 6 trig; the unrolled Newton–Euler would take 4759 mul, 3861 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6489,621 +6152,575 @@ pub fn forward_dynamics_derivatives(
     let t4 = 0.003_127_439_543_999_999_6 * c7;
     let hr7z = t3 - t4;
     let t5 = 0.000_395_108_718_315_752 * s7;
-    let t6 = 0.015_320_008_390_949_585 * c7 + t5;
+    let t6 = 0.002_420_943_778_521_228_4 * c7 + t5;
     let t7 = 0.000_395_108_718_315_752 * c7;
-    let t8 = -t7 - 0.012_899_064_612_428_356 * s7;
-    let t9 = 0.001_672_482_661_783_778 * c7;
-    let t10 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t10 - t9;
-    let t11 = 0.015_320_008_390_949_585 * s7;
-    let t12 = t11 - t7;
-    let t13 = 0.012_899_064_612_428_356 * c7;
-    let t14 = t13 - t5;
-    let t15 = 0.001_672_482_661_783_778 * s7;
-    let t16 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t15 - t16;
-    let t17 = c7 * t6;
-    let t18 = s7 * t8;
-    let ir7_11 = t17 - t18;
-    let t19 = s7 * t6;
-    let t20 = c7 * t8;
-    let ir7_13 = t19 + t20;
-    let dir7_23_dq7 = t9 - t10;
-    let ir7_23 = t15 + t16;
-    let t21 = c7 * t12;
-    let t22 = -s7 * t14;
-    let t23 = s7 * t12;
-    let t24 = c7 * t14;
-    let ir7_33 = t23 + t24;
-    let t25 = -0.088 * hr7z;
-    let t26 = 0.176 * hr7x;
+    let t8 = 0.001_672_482_661_783_778 * c7;
+    let t9 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t9 - t8;
+    let t10 = 0.002_420_943_778_521_228_4 * s7;
+    let t11 = t10 - t7;
+    let t12 = 0.001_672_482_661_783_778 * s7;
+    let t13 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t12 - t13;
+    let t14 = c7 * t6;
+    let t15 = s7 * t7;
+    let ir7_11 = t14 + t15;
+    let t16 = s7 * t6;
+    let t17 = c7 * t7;
+    let ir7_13 = t16 - t17;
+    let dir7_23_dq7 = t8 - t9;
+    let ir7_23 = t12 + t13;
+    let t18 = c7 * t11;
+    let t19 = s7 * t5;
+    let t20 = s7 * t11;
+    let t21 = c7 * t5;
+    let ir7_33 = t20 - t21;
+    let t22 = -0.088 * hr7z;
+    let t23 = 0.176 * hr7x;
+    let ic6_22 = t23 + 0.004_909_651_967_360_946;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_11 = ir7_11 - 0.000_884_123_530_507_821_4;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-    let t27 = dir7_23_dq7 + 0.005_511_034_382_675_315;
-    let ic6_22 = t26 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t22 - 0.000_103_758_917_218_684_92;
+    let t24 = dir7_23_dq7 + 0.005_511_034_382_675_315;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t28 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-    let t29 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t26 + 0.017_490_442_598_238_946;
-    let t30 = c6 * hc6x;
-    let t31 = 0.068_832_705_569 * s6;
-    let hr6x = t30 + t31;
-    let t32 = s6 * hc6x;
-    let t33 = 0.068_832_705_569 * c6;
-    let hr6z = t32 - t33;
-    let t34 = c6 * ic6_11 - s6 * t27;
-    let t35 = c6 * ic6_12 - s6 * ic6_22;
+    let t25 = t18 + t19 + t22 - 0.000_103_758_917_218_684_92;
+    let t26 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t23 + 0.030_389_507_210_667_32;
+    let t27 = c6 * hc6x;
+    let t28 = 0.068_832_705_569 * s6;
+    let hr6x = t27 + t28;
+    let t29 = s6 * hc6x;
+    let t30 = 0.068_832_705_569 * c6;
+    let hr6z = t29 - t30;
+    let t31 = c6 * ic6_11 - s6 * t24;
+    let t32 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t36 = s6 * ic6_11;
-    let t37 = c6 * t27;
+    let t33 = s6 * ic6_11;
+    let t34 = c6 * t24;
+    let t35 = t33 + t34;
+    let t36 = s6 * ic6_12;
+    let t37 = c6 * ic6_22;
     let t38 = t36 + t37;
-    let t39 = s6 * ic6_12;
-    let t40 = c6 * ic6_22;
-    let t41 = t39 + t40;
-    let t42 = s6 * ic6_13;
-    let t43 = c6 * ic6_23;
-    let m56 = t42 + t43;
-    let t44 = c6 * t34;
-    let t45 = s6 * t35;
-    let ir6_11 = t44 - t45;
-    let t46 = s6 * t34;
+    let t39 = s6 * ic6_13;
+    let t40 = c6 * ic6_23;
+    let m56 = t39 + t40;
+    let t41 = c6 * t31;
+    let t42 = s6 * t32;
+    let ir6_11 = t41 - t42;
+    let t43 = s6 * t31;
+    let t44 = c6 * t32;
+    let ir6_13 = t43 + t44;
+    let dir6_23_dq6 = s6 * t26 - c6 * t25;
+    let t45 = s6 * t25;
+    let t46 = c6 * t26;
+    let ir6_23 = -t45 - t46;
     let t47 = c6 * t35;
-    let ir6_13 = t46 + t47;
-    let dir6_23_dq6 = s6 * t29 - c6 * t28;
-    let t48 = s6 * t28;
-    let t49 = c6 * t29;
-    let ir6_23 = -t48 - t49;
+    let t48 = -s6 * t38;
+    let t49 = s6 * t35;
     let t50 = c6 * t38;
-    let t51 = -s6 * t41;
-    let t52 = s6 * t38;
-    let t53 = c6 * t41;
-    let ir6_33 = t52 + t53;
-    let t54 = 0.768 * hr6z;
-    let t55 = -0.384 * hr6x;
-    let t56 = 0.384 * hc6z;
+    let ir6_33 = t49 + t50;
+    let t51 = 0.768 * hr6z;
+    let t52 = -0.384 * hr6x;
+    let ic5_22 = m66 + t51;
+    let t53 = 0.384 * hr7z;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t54 + 0.538_211_875_289_299_6;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + t51 + 0.024_230_847_133_882_127;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t55 + 0.001_026_787_777_028_893_8;
-    let t57 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t54 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t56 - 0.017_167_841_384_061_87;
-    let t58 = t50 + t51 + t55 + 0.001_026_787_777_028_893_8;
-    let t59 = t56 - m56 - 0.017_167_841_384_061_87;
-    let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t60 = c5 * hc5x;
-    let t61 = s5 * hc5y;
-    let hr5x = t60 - t61;
-    let t62 = s5 * hc5x;
-    let t63 = c5 * hc5y;
-    let hr5z = -t62 - t63;
-    let t64 = c5 * ic5_11;
-    let t65 = s5 * t57;
+    let ic5_13 = ir6_13 + t52 + 0.001_026_787_777_028_894_7;
+    let t54 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
+    let ic5_23 = ir6_23 + t53 - 0.023_898_270_415_101_87;
+    let t55 = t47 + t48 + t52 + 0.001_026_787_777_028_894_7;
+    let t56 = t53 - m56 - 0.023_898_270_415_101_87;
+    let m55 = ir6_33 + 0.027_133_159_263_935_527;
+    let t57 = c5 * hc5x;
+    let t58 = s5 * hc5y;
+    let hr5x = t57 - t58;
+    let t59 = s5 * hc5x;
+    let t60 = c5 * hc5y;
+    let hr5z = -t59 - t60;
+    let t61 = c5 * ic5_11;
+    let t62 = s5 * t54;
+    let t63 = t61 - t62;
+    let t64 = c5 * ic5_12;
+    let t65 = s5 * ic5_22;
     let t66 = t64 - t65;
-    let t67 = c5 * ic5_12;
-    let t68 = s5 * ic5_22;
-    let t69 = t67 - t68;
-    let t70 = c5 * ic5_13;
-    let t71 = s5 * ic5_23;
-    let ir5_12 = t70 - t71;
-    let t72 = -s5 * ic5_11 - c5 * t57;
-    let t73 = -s5 * ic5_12 - c5 * ic5_22;
+    let t67 = c5 * ic5_13;
+    let t68 = s5 * ic5_23;
+    let ir5_12 = t67 - t68;
+    let t69 = -s5 * ic5_11 - c5 * t54;
+    let t70 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
+    let t71 = c5 * t63;
+    let t72 = -s5 * t66;
+    let ir5_11 = t71 + t72;
+    let t73 = -s5 * t63;
     let t74 = c5 * t66;
-    let t75 = -s5 * t69;
-    let ir5_11 = t74 + t75;
-    let t76 = -s5 * t66;
+    let ir5_13 = t73 - t74;
+    let t75 = c5 * t55;
+    let t76 = s5 * t56;
+    let ir5_23 = -s5 * t55 - c5 * t56;
     let t77 = c5 * t69;
-    let ir5_13 = t76 - t77;
-    let t78 = c5 * t58;
-    let t79 = s5 * t59;
-    let ir5_23 = -s5 * t58 - c5 * t59;
-    let t80 = c5 * t72;
-    let t81 = s5 * t73;
-    let t82 = s5 * t72;
-    let t83 = c5 * t73;
-    let ir5_33 = -t82 - t83;
-    let t84 = 0.0825 * hc5z;
-    let t85 = 0.0825 * hr5z;
-    let t86 = -0.165 * hr5x;
-    let hc4x = hr5x - 0.490_080_274_650_000_04;
-    let hc4y = hc5z + 0.374_644_408_005;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t84 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t85 + 0.003_905_355_026_276_100_3;
-    let t87 = t78 - t79 + t84 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t86 + 0.057_092_661_968_201_33;
+    let t78 = s5 * t70;
+    let t79 = s5 * t69;
+    let t80 = c5 * t70;
+    let ir5_33 = -t79 - t80;
+    let t81 = 0.0825 * hr6z;
+    let t82 = 0.0825 * hr5z;
+    let t83 = -0.165 * hr5x;
+    let ic4_22 = m55 + t83;
+    let hc4x = hr5x - 0.490_080_274_650_000_15;
+    let hc4y = hr6z + 1.720_683_553_603;
+    let ic4_11 = ir5_11 + 0.540_829_284_939_183_1;
+    let ic4_12 = ir5_12 + t81 + 0.138_764_072_685_460_9;
+    let ic4_13 = ir5_13 + t82 + 0.003_905_355_026_276_100_3;
+    let t84 = t75 - t76 + t81 + 0.138_764_072_685_460_9;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t88 = t80 - t81 + t85 + 0.003_905_355_026_276_100_3;
-    let t89 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t86 + 0.102_279_380_596_289_6;
-    let t90 = c4 * hc4x;
-    let t91 = s4 * hc4y;
-    let hr4x = t90 - t91;
-    let t92 = s4 * hc4x;
-    let t93 = c4 * hc4y;
-    let hr4z = t92 + t93;
-    let t94 = c4 * ic4_11 - s4 * t87;
-    let t95 = c4 * ic4_12 - s4 * ic4_22;
+    let t85 = t77 - t78 + t82 + 0.003_905_355_026_276_100_3;
+    let t86 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t83 + 0.632_524_057_252_814_1;
+    let t87 = c4 * hc4x;
+    let t88 = s4 * hc4y;
+    let hr4x = t87 - t88;
+    let t89 = s4 * hc4x;
+    let t90 = c4 * hc4y;
+    let hr4z = t89 + t90;
+    let t91 = c4 * ic4_11 - s4 * t84;
+    let t92 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t96 = s4 * ic4_11;
-    let t97 = c4 * t87;
+    let t93 = s4 * ic4_11;
+    let t94 = c4 * t84;
+    let t95 = t93 + t94;
+    let t96 = s4 * ic4_12;
+    let t97 = c4 * ic4_22;
     let t98 = t96 + t97;
-    let t99 = s4 * ic4_12;
-    let t100 = c4 * ic4_22;
-    let t101 = t99 + t100;
-    let t102 = s4 * ic4_13;
-    let t103 = c4 * ic4_23;
-    let m34 = t102 + t103;
-    let t104 = c4 * t94;
-    let t105 = s4 * t95;
-    let ir4_11 = t104 - t105;
-    let t106 = s4 * t94;
+    let t99 = s4 * ic4_13;
+    let t100 = c4 * ic4_23;
+    let m34 = t99 + t100;
+    let t101 = c4 * t91;
+    let t102 = s4 * t92;
+    let ir4_11 = t101 - t102;
+    let t103 = s4 * t91;
+    let t104 = c4 * t92;
+    let ir4_13 = t103 + t104;
+    let dir4_23_dq4 = s4 * t86 - c4 * t85;
+    let t105 = s4 * t85;
+    let t106 = c4 * t86;
+    let ir4_23 = -t105 - t106;
     let t107 = c4 * t95;
-    let ir4_13 = t106 + t107;
-    let dir4_23_dq4 = s4 * t89 - c4 * t88;
-    let t108 = s4 * t88;
-    let t109 = c4 * t89;
-    let ir4_23 = -t108 - t109;
+    let t108 = -s4 * t98;
+    let t109 = s4 * t95;
     let t110 = c4 * t98;
-    let t111 = -s4 * t101;
-    let t112 = s4 * t98;
-    let t113 = c4 * t101;
-    let ir4_33 = t112 + t113;
-    let t114 = 0.632 * hr4z;
-    let t115 = 0.0825 * hc4z;
-    let t116 = -0.316 * hr4x;
-    let t117 = -0.0825 * hr4z;
-    let t118 = 0.165 * hr4x;
-    let t119 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t114 + 0.963_747_264_978_615;
-    let ic3_12 = t115 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t116 + t117 - 0.221_681_563_426_114_28;
-    let t120 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t114 + t118 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t119 - 0.044_423_673_011_567_58;
-    let t121 = t110 + t111 + t116 + t117 - 0.221_681_563_426_114_28;
-    let t122 = t119 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t118 + 0.067_362_544_180_020_13;
-    let t123 = c3 * ic3_11 - s3 * t120;
-    let t124 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_33 = t109 + t110;
+    let t111 = 0.632 * hr4z;
+    let t112 = -0.316 * hr4x;
+    let t113 = -0.0825 * hr4z;
+    let t114 = 0.165 * hr4x;
+    let ic3_22 = m44 + t111 + t114;
+    let t115 = 0.316 * hr5z;
+    let ic3_11 = ir4_11 + t111 + 0.011_595_864_095_165_96;
+    let ic3_12 = t82 - n4at3x - 0.000_121_912_420_950_751_75;
+    let ic3_13 = ir4_13 + t112 + t113 - 0.221_681_563_426_114_23;
+    let t116 = t82 + dir4_23_dq4 - 0.000_121_912_420_950_751_75;
+    let ic3_23 = ir4_23 + t115 - 0.013_297_019_103_287_589;
+    let t117 = t107 + t108 + t112 + t113 - 0.221_681_563_426_114_23;
+    let t118 = t115 - m34 - 0.013_297_019_103_287_589;
+    let m33 = ir4_33 + t114 + 0.124_455_206_148_221_39;
+    let t119 = c3 * ic3_11 - s3 * t116;
+    let t120 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
-    let t125 = s3 * ic3_11;
-    let t126 = c3 * t120;
-    let t127 = t125 + t126;
-    let t128 = s3 * ic3_12;
-    let t129 = c3 * ic3_22;
-    let t130 = t128 + t129;
-    let t131 = s3 * ic3_13;
-    let t132 = c3 * ic3_23;
-    let m23 = t131 + t132;
-    let t133 = c3 * t123;
-    let t134 = -s3 * t124;
-    let ir3_11 = t133 + t134;
-    let t135 = s3 * t123;
-    let t136 = c3 * t124;
-    let ir3_13 = t135 + t136;
-    let dir3_23_dq3 = s3 * t122 - c3 * t121;
-    let t137 = s3 * t121;
-    let t138 = c3 * t122;
-    let ir3_23 = -t137 - t138;
-    let ir3_33 = s3 * t127 + c3 * t130;
-    let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
+    let t121 = s3 * ic3_11;
+    let t122 = c3 * t116;
+    let t123 = t121 + t122;
+    let t124 = s3 * ic3_12;
+    let t125 = c3 * ic3_22;
+    let t126 = t124 + t125;
+    let t127 = s3 * ic3_13;
+    let t128 = c3 * ic3_23;
+    let m23 = t127 + t128;
+    let t129 = c3 * t119;
+    let t130 = -s3 * t120;
+    let ir3_11 = t129 + t130;
+    let t131 = s3 * t119;
+    let t132 = c3 * t120;
+    let ir3_13 = t131 + t132;
+    let dir3_23_dq3 = s3 * t118 - c3 * t117;
+    let t133 = s3 * t117;
+    let t134 = c3 * t118;
+    let ir3_23 = -t133 - t134;
+    let ir3_33 = s3 * t123 + c3 * t126;
+    let ic2_11 = ir3_11 + 0.989_623_289_763_476_8;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t139 = dir3_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
+    let t135 = dir3_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + 0.026_534_991_901_690_206;
-    let t140 = -s2 * ic2_11 - c2 * t139;
-    let t141 = -s2 * ic2_12 - c2 * ic2_22;
+    let m22 = ir3_33 + 1.035_779_054_753_34;
+    let t136 = s2 * m33;
+    let t137 = -s2 * ic2_11 - c2 * t135;
+    let t138 = c2 * m33;
+    let t139 = -s2 * ic2_12 - t138;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * t140 - c2 * t141;
-    let m11 = ir2_33 + 0.009_213_163_777_211_207;
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t92 - t93;
-    let t142 = 0.316 * f4at3x;
-    let t143 = -0.0825 * hr4x;
-    let n4at3y = t142 + t143 - m44;
-    let t144 = c3 * n4at3x;
-    let n4at2x = t144 - s3 * n4at3y;
-    let t145 = s3 * n4at3x;
-    let t146 = c3 * n4at3y;
-    let m24 = t145 + t146;
+    let ir2_33 = -s2 * t137 - c2 * t139;
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let m13 = t138 - s2 * n3at2x;
+    let f4at3x = -t89 - t90;
+    let t140 = 0.316 * f4at3x;
+    let t141 = -0.0825 * hr4x;
+    let n4at3y = t140 + t141 - m44;
+    let t142 = c3 * n4at3x;
+    let n4at2x = t142 - s3 * n4at3y;
+    let t143 = s3 * n4at3x;
+    let t144 = c3 * n4at3y;
+    let m24 = t143 + t144;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t61 - t60;
-    let t147 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t147;
+    let f5at4z = t58 - t57;
+    let t145 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t145;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let dm35_dq4 = c4 * ir5_12 - s4 * n5at4y;
-    let t148 = s4 * ir5_12;
-    let t149 = c4 * n5at4y;
-    let t150 = 0.316 * f5at4z;
-    let t151 = 0.316 * f5at3x;
-    let t152 = -0.0825 * f5at3z;
-    let n5at3x = dm35_dq4 + t150;
-    let n5at3y = t151 + t152 - m45;
-    let m35 = t148 + t149 - t147;
+    let t146 = s4 * ir5_12;
+    let t147 = c4 * n5at4y;
+    let t148 = 0.316 * f5at4z;
+    let t149 = 0.316 * f5at3x;
+    let t150 = -0.0825 * f5at3z;
+    let n5at3x = dm35_dq4 + t148;
+    let n5at3y = t149 + t150 - m45;
+    let m35 = t146 + t147 - t145;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let t153 = s3 * n5at3x;
-    let t154 = c3 * n5at3y;
-    let m25 = t153 + t154;
+    let t151 = s3 * n5at3x;
+    let t152 = c3 * n5at3y;
+    let m25 = t151 + t152;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t33 - t32;
-    let t155 = 0.384 * f6at5x;
-    let n6at5y = t155 - m66;
+    let f6at5x = t30 - t29;
+    let t153 = 0.384 * f6at5x;
+    let n6at5y = t153 - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t156 = c5 * n6at5x;
-    let t157 = s5 * n6at5y;
-    let n6at4x = t156 - t157;
-    let t158 = s5 * n6at5x;
-    let dn6at4x_dq5 = -t158 - c5 * n6at5y;
-    let t159 = 0.0825 * f6at3y;
-    let t160 = 0.0825 * hr6x;
-    let n6at4y = m56 - t159;
-    let m46 = dn6at4x_dq5 - t160;
+    let t154 = c5 * n6at5x;
+    let t155 = s5 * n6at5y;
+    let n6at4x = t154 - t155;
+    let t156 = s5 * n6at5x;
+    let dn6at4x_dq5 = -t156 - c5 * n6at5y;
+    let t157 = 0.0825 * f6at3y;
+    let t158 = 0.0825 * hr6x;
+    let n6at4y = m56 - t157;
+    let m46 = dn6at4x_dq5 - t158;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t161 = s4 * f6at4x;
-    let t162 = c4 * hr6x;
-    let f6at3z = t161 + t162;
+    let t159 = s4 * f6at4x;
+    let t160 = c4 * hr6x;
+    let f6at3z = t159 + t160;
     let dm36_dq4 = c4 * n6at4x - s4 * n6at4y;
-    let t163 = s4 * n6at4x;
-    let t164 = c4 * n6at4y;
-    let t165 = -0.316 * f6at3y;
-    let t166 = 0.316 * f6at3x;
-    let t167 = -0.0825 * f6at3z;
-    let n6at3x = dm36_dq4 + t165;
-    let n6at3y = t166 + t167 - m46;
-    let m36 = t159 + t163 + t164;
+    let t161 = s4 * n6at4x;
+    let t162 = c4 * n6at4y;
+    let t163 = -0.316 * f6at3y;
+    let t164 = 0.316 * f6at3x;
+    let t165 = -0.0825 * f6at3z;
+    let n6at3x = dm36_dq4 + t163;
+    let n6at3y = t164 + t165 - m46;
+    let m36 = t157 + t161 + t162;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
-    let t168 = s3 * n6at3x;
-    let t169 = c3 * n6at3y;
-    let m26 = t168 + t169;
+    let t166 = s3 * n6at3x;
+    let t167 = c3 * n6at3y;
+    let m26 = t166 + t167;
     let m16 = c2 * m36 - s2 * n6at2x;
     let f7at6x = t4 - t3;
-    let t170 = -0.088 * hr7x;
-    let n7at6y = t170 - 0.004_909_651_967_360_946;
+    let t168 = -0.088 * hr7x;
+    let n7at6y = t168 - 0.004_909_651_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t171 = c6 * n7at6x;
-    let dm57_dq6 = t171 - s6 * n7at6y;
-    let t172 = s6 * n7at6x;
-    let t173 = c6 * n7at6y;
-    let m57 = t172 + t173;
-    let t174 = 0.384 * hr7x;
-    let t175 = 0.384 * f7at5x;
-    let n7at5x = dm57_dq6 + t174;
-    let n7at5y = t175 - m67;
-    let t176 = c5 * f7at5x;
-    let t177 = s5 * hr7x;
-    let f7at4x = t176 + t177;
+    let t169 = c6 * n7at6x;
+    let dm57_dq6 = t169 - s6 * n7at6y;
+    let t170 = s6 * n7at6x;
+    let t171 = c6 * n7at6y;
+    let m57 = t170 + t171;
+    let t172 = 0.384 * hr7x;
+    let t173 = 0.384 * f7at5x;
+    let n7at5x = dm57_dq6 + t172;
+    let n7at5y = t173 - m67;
+    let t174 = c5 * f7at5x;
+    let t175 = s5 * hr7x;
+    let f7at4x = t174 + t175;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t178 = c5 * n7at5x;
-    let t179 = s5 * n7at5y;
-    let n7at4x = t178 - t179;
+    let t176 = c5 * n7at5x;
+    let t177 = s5 * n7at5y;
+    let n7at4x = t176 - t177;
     let dn7at4x_dq5 = -s5 * n7at5x - c5 * n7at5y;
-    let t180 = 0.0825 * f7at4z;
-    let t181 = 0.0825 * f7at5z;
-    let n7at4y = m57 + t180;
-    let m47 = dn7at4x_dq5 - t181;
+    let t178 = 0.0825 * f7at4z;
+    let t179 = 0.0825 * f7at5z;
+    let n7at4y = m57 + t178;
+    let m47 = dn7at4x_dq5 - t179;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t182 = s4 * f7at4x;
-    let t183 = c4 * f7at5z;
-    let f7at3z = t182 + t183;
+    let t180 = s4 * f7at4x;
+    let t181 = c4 * f7at5z;
+    let f7at3z = t180 + t181;
     let dm37_dq4 = c4 * n7at4x - s4 * n7at4y;
-    let t184 = s4 * n7at4x;
-    let t185 = c4 * n7at4y;
-    let t186 = 0.316 * f7at4z;
-    let t187 = 0.316 * f7at3x;
-    let t188 = -0.0825 * f7at3z;
-    let n7at3x = dm37_dq4 + t186;
-    let n7at3y = t187 + t188 - m47;
-    let m37 = t184 + t185 - t180;
+    let t182 = s4 * n7at4x;
+    let t183 = c4 * n7at4y;
+    let t184 = 0.316 * f7at4z;
+    let t185 = 0.316 * f7at3x;
+    let t186 = -0.0825 * f7at3z;
+    let n7at3x = dm37_dq4 + t184;
+    let n7at3y = t185 + t186 - m47;
+    let m37 = t182 + t183 - t178;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
-    let t189 = s3 * n7at3x;
-    let t190 = c3 * n7at3y;
-    let m27 = t189 + t190;
+    let t187 = s3 * n7at3x;
+    let t188 = c3 * n7at3y;
+    let m27 = t187 + t188;
     let m17 = c2 * m37 - s2 * n7at2x;
-    let t191 = s2 * qd[0];
-    let t192 = c2 * qd[0];
-    let a2x = -9.81 * s2;
+    let t189 = s2 * qd[0];
+    let t190 = c2 * qd[0];
+    let t191 = 9.81 * s2;
     let a3z = 9.81 * c2;
-    let dw2x = -qd[1] * t192;
-    let dw2y = qd[1] * t191;
-    let t193 = c3 * t191;
-    let t194 = s3 * qd[1];
-    let w3x = t194 - t193;
-    let t195 = s3 * t191;
-    let t196 = c3 * qd[1];
-    let w3y = t195 + t196;
-    let a3x = c3 * a2x;
-    let a3y = -s3 * a2x;
-    let t197 = qd[2] * w3y;
-    let t198 = -qd[2] * w3x;
-    let w3z = qd[2] + t192;
-    let dw3x = c3 * dw2x + t197;
-    let dw3y = t198 - s3 * dw2x;
-    let t199 = w3x * w3x;
-    let t200 = w3y * w3y;
-    let t201 = w3z * w3z;
-    let t202 = t200 + t201;
-    let t203 = w3x * w3y;
-    let u3_12 = dw2y + t203;
-    let t204 = w3x * w3z;
-    let u3_13 = dw3y + t204;
-    let u3_21 = t203 - dw2y;
-    let t205 = w3y * w3z;
-    let u3_23 = t205 - dw3x;
-    let u3_31 = t204 - dw3y;
-    let u3_32 = dw3x + t205;
-    let t206 = t199 + t200;
-    let t207 = -0.0825 * t202;
-    let t208 = a3x + t207 + 0.316 * u3_13;
+    let dw2x = -qd[1] * t190;
+    let dw2y = qd[1] * t189;
+    let t192 = c3 * t189;
+    let t193 = s3 * qd[1];
+    let w3x = t193 - t192;
+    let t194 = s3 * t189;
+    let t195 = c3 * qd[1];
+    let w3y = t194 + t195;
+    let a3x = -c3 * t191;
+    let a3y = s3 * t191;
+    let t196 = qd[2] * w3y;
+    let t197 = -qd[2] * w3x;
+    let w3z = qd[2] + t190;
+    let dw3x = c3 * dw2x + t196;
+    let dw3y = t197 - s3 * dw2x;
+    let t198 = w3y * w3y;
+    let t199 = w3x * w3y;
+    let t200 = w3x * w3z;
+    let u3_13 = dw3y + t200;
+    let u3_21 = t199 - dw2y;
+    let t201 = w3y * w3z;
+    let u3_23 = t201 - dw3x;
+    let u3_31 = t200 - dw3y;
+    let t202 = -0.0825 * (t198 + w3z * w3z);
+    let t203 = a3x + t202 + 0.316 * u3_13;
     let a4z = -(a3y + 0.0825 * u3_21 + 0.316 * u3_23);
-    let t209 = -0.316 * t206;
-    let t210 = a3z + 0.0825 * u3_31 + t209;
-    let t211 = c4 * w3x;
-    let t212 = s4 * w3z;
-    let w4x = t211 + t212;
+    let t204 = -0.316 * (w3x * w3x + t198);
+    let t205 = a3z + 0.0825 * u3_31 + t204;
+    let t206 = c4 * w3x;
+    let t207 = s4 * w3z;
+    let w4x = t206 + t207;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t208 + s4 * t210;
-    let a4y = c4 * t210 - s4 * t208;
-    let t213 = qd[3] * w4y;
-    let t214 = -qd[3] * w4x;
+    let a4x = c4 * t203 + s4 * t205;
+    let a4y = c4 * t205 - s4 * t203;
+    let t208 = qd[3] * w4y;
+    let t209 = -qd[3] * w4x;
     let w4z = qd[3] - w3y;
-    let dw4x = c4 * dw3x - s4 * dw2y + t213;
-    let dw4y = -s4 * dw3x - c4 * dw2y + t214;
-    let t215 = w4x * w4x;
-    let t216 = w4y * w4y;
-    let t217 = w4z * w4z;
-    let t218 = t216 + t217;
-    let t219 = w4x * w4y;
-    let u4_12 = dw3y + t219;
-    let t220 = w4x * w4z;
-    let u4_13 = dw4y + t220;
-    let u4_21 = t219 - dw3y;
-    let t221 = w4y * w4z;
-    let u4_23 = t221 - dw4x;
-    let u4_31 = t220 - dw4y;
-    let u4_32 = dw4x + t221;
-    let t222 = 0.0825 * t218;
-    let t223 = a4x + t222;
+    let dw4x = c4 * dw3x - s4 * dw2y + t208;
+    let dw4y = -s4 * dw3x - c4 * dw2y + t209;
+    let t210 = w4z * w4z;
+    let t211 = w4y * w4y + t210;
+    let t212 = w4x * w4y;
+    let u4_12 = dw3y + t212;
+    let t213 = w4x * w4z;
+    let u4_21 = t212 - dw3y;
+    let t214 = w4y * w4z;
+    let u4_31 = t213 - dw4y;
+    let u4_32 = dw4x + t214;
+    let t215 = 0.0825 * t211;
+    let t216 = a4x + t215;
     let a5z = a4y - 0.0825 * u4_21;
-    let t224 = a4z - 0.0825 * u4_31;
-    let t225 = c5 * w4x;
-    let t226 = s5 * w4z;
-    let w5x = t225 - t226;
+    let t217 = a4z - 0.0825 * u4_31;
+    let t218 = c5 * w4x;
+    let t219 = s5 * w4z;
+    let w5x = t218 - t219;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t223 - s5 * t224;
-    let a5y = -s5 * t223 - c5 * t224;
-    let t227 = qd[4] * w5y;
-    let t228 = -qd[4] * w5x;
+    let a5x = c5 * t216 - s5 * t217;
+    let a5y = -s5 * t216 - c5 * t217;
+    let t220 = qd[4] * w5y;
+    let t221 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t227;
-    let dw5y = c5 * dw3y - s5 * dw4x + t228;
-    let t229 = w5x * w5x;
-    let t230 = w5y * w5y;
-    let t231 = w5z * w5z;
-    let t232 = w5x * w5y;
-    let u5_12 = t232 - dw4y;
-    let t233 = w5x * w5z;
-    let u5_13 = dw5y + t233;
-    let u5_21 = dw4y + t232;
-    let t234 = w5y * w5z;
-    let u5_23 = t234 - dw5x;
-    let u5_31 = t233 - dw5y;
-    let u5_32 = dw5x + t234;
-    let t235 = t229 + t230;
-    let t236 = a5x + 0.384 * u5_13;
+    let dw5x = c5 * dw4x + s5 * dw3y + t220;
+    let dw5y = c5 * dw3y - s5 * dw4x + t221;
+    let t222 = w5x * w5x;
+    let t223 = w5y * w5y;
+    let t224 = w5z * w5z;
+    let t225 = w5x * w5y;
+    let u5_12 = t225 - dw4y;
+    let t226 = w5x * w5z;
+    let u5_13 = dw5y + t226;
+    let u5_21 = dw4y + t225;
+    let t227 = w5y * w5z;
+    let u5_23 = t227 - dw5x;
+    let u5_31 = t226 - dw5y;
+    let u5_32 = dw5x + t227;
+    let t228 = a5x + 0.384 * u5_13;
     let a6z = -(a5y + 0.384 * u5_23);
-    let t237 = -0.384 * t235;
-    let t238 = a5z + t237;
-    let t239 = c6 * w5x;
-    let t240 = s6 * w5z;
-    let w6x = t239 + t240;
+    let t229 = -0.384 * (t222 + t223);
+    let t230 = a5z + t229;
+    let t231 = c6 * w5x;
+    let t232 = s6 * w5z;
+    let w6x = t231 + t232;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * t236 + s6 * t238;
-    let a6y = c6 * t238 - s6 * t236;
-    let t241 = qd[5] * w6y;
-    let t242 = -qd[5] * w6x;
+    let a6x = c6 * t228 + s6 * t230;
+    let a6y = c6 * t230 - s6 * t228;
+    let t233 = qd[5] * w6y;
+    let t234 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t241;
-    let dw6y = c6 * dw4y - s6 * dw5x + t242;
-    let t243 = w6x * w6x;
-    let t244 = w6y * w6y;
-    let t245 = w6z * w6z;
-    let t246 = t244 + t245;
-    let t247 = w6x * w6y;
-    let u6_12 = dw5y + t247;
-    let t248 = w6x * w6z;
-    let u6_13 = dw6y + t248;
-    let u6_21 = t247 - dw5y;
-    let t249 = w6y * w6z;
-    let u6_23 = t249 - dw6x;
-    let u6_31 = t248 - dw6y;
-    let u6_32 = dw6x + t249;
-    let t250 = -0.088 * t246;
-    let t251 = a6x + t250;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t252 = a6z + 0.088 * u6_31;
-    let t253 = c7 * w6x;
-    let t254 = s7 * w6z;
-    let w7x = t253 + t254;
+    let dw6x = c6 * dw5x + s6 * dw4y + t233;
+    let dw6y = c6 * dw4y - s6 * dw5x + t234;
+    let t235 = w6z * w6z;
+    let t236 = w6y * w6y + t235;
+    let t237 = w6x * w6y;
+    let u6_12 = dw5y + t237;
+    let t238 = w6x * w6z;
+    let u6_21 = t237 - dw5y;
+    let t239 = w6y * w6z;
+    let u6_31 = t238 - dw6y;
+    let u6_32 = dw6x + t239;
+    let t240 = -0.088 * t236;
+    let t241 = a6x + t240;
+    let t242 = a6y + 0.088 * u6_21;
+    let t243 = a6z + 0.088 * u6_31;
+    let t244 = c7 * w6x;
+    let t245 = s7 * w6z;
+    let w7x = t244 + t245;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t251 + s7 * t252;
-    let a7y = c7 * t252 - s7 * t251;
-    let t255 = qd[6] * w7y;
-    let t256 = -qd[6] * w7x;
+    let a7x = c7 * t241 + s7 * t243;
+    let a7y = c7 * t243 - s7 * t241;
+    let t246 = qd[6] * w7y;
+    let t247 = -qd[6] * w7x;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x - s7 * dw5y + t255;
-    let dw7y = -s7 * dw6x - c7 * dw5y + t256;
-    let t257 = w7x * w7x;
-    let t258 = w7y * w7y;
-    let t259 = w7z * w7z;
-    let t260 = w7x * w7y;
-    let u7_12 = dw6y + t260;
-    let t261 = w7x * w7z;
-    let u7_13 = dw7y + t261;
-    let u7_21 = t260 - dw6y;
-    let t262 = w7y * w7z;
-    let u7_23 = t262 - dw7x;
-    let u7_31 = t261 - dw7y;
-    let u7_32 = dw7x + t262;
-    let t263 = -0.010_517 * (t258 + t259);
-    let ac7x = a7x + t263 - 0.004_252 * u7_12 + 0.061_597 * u7_13;
-    let t264 = 0.004_252 * (t257 + t259);
-    let ac7y = a7y + 0.010_517 * u7_21 + t264 + 0.061_597 * u7_23;
-    let t265 = -0.061_597 * (t257 + t258);
-    let ac7z = a7z + 0.010_517 * u7_31 - 0.004_252 * u7_32 + t265;
-    let f7x = 0.735_522 * ac7x;
-    let f7y = 0.735_522 * ac7y;
-    let f7z = 0.735_522 * ac7z;
-    let idw7x = 0.012_516 * dw7x - 0.000_428 * dw7y + 0.001_196 * dw6y;
-    let idw7y = 0.010_027 * dw7y - 0.000_428 * dw7x + 0.000_741 * dw6y;
-    let idw7z = -0.001_196 * dw7x - 0.000_741 * dw7y - 0.004_815 * dw6y;
-    let iw7x = 0.012_516 * w7x - 0.000_428 * w7y - 0.001_196 * w7z;
-    let iw7y = 0.010_027 * w7y - 0.000_428 * w7x - 0.000_741 * w7z;
-    let iw7z = 0.004_815 * w7z - 0.001_196 * w7x - 0.000_741 * w7y;
-    let t266 = w7y * iw7z - w7z * iw7y;
-    let t267 = w7z * iw7x - w7x * iw7z;
-    let t268 = w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t266 - 0.003_127_439_543_999_999_6 * ac7z
-        - 0.045_305_948_634 * ac7y;
-    let n7y = idw7y + t267 + 0.045_305_948_634 * ac7x - 0.007_735_484_874 * ac7z;
-    let tau7 = idw7z + t268 + 0.007_735_484_874 * ac7y
-        + 0.003_127_439_543_999_999_6 * ac7x;
-    let t269 = s7 * f7x + c7 * f7y;
-    let t270 = -0.060_149 * t246;
-    let ac6x = a6x + t270 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let t271 = 0.014_117 * (t243 + t245);
-    let ac6y = a6y + 0.060_149 * u6_21 + t271 - 0.010_517 * u6_23;
-    let t272 = 0.010_517 * (t243 + t244);
-    let ac6z = a6z + 0.060_149 * u6_31 - 0.014_117 * u6_32 + t272;
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t273 = w6y * iw6z - w6z * iw6y;
-    let t274 = w6z * iw6x - w6x * iw6z;
-    let t275 = w6x * iw6y - w6y * iw6x;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t269 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + t273 + 0.017_527_158_935_000_002 * ac6y
-        - 0.023_526_756_935 * ac6z;
-    let n6y = -tau7 - 0.088 * t269 + idw6y + t274 - 0.017_527_158_935_000_002 * ac6x
-        - 0.100_241_616_695_000_01 * ac6z;
-    let tau6 = s7 * n7x + c7 * n7y - 0.064_725_936 * ac7z + idw6z + t275
-        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t276 = c6 * f6x - s6 * f6y;
-    let t277 = 0.011_953 * (t230 + t231);
-    let ac5x = a5x + t277 + 0.041_065 * u5_12 + 0.345_563 * u5_13;
-    let t278 = -0.041_065 * (t229 + t231);
-    let ac5y = a5y - 0.011_953 * u5_21 + t278 + 0.345_563 * u5_23;
-    let t279 = -0.345_563 * t235;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t279;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t280 = w5y * iw5z - w5z * iw5y;
-    let t281 = w5z * iw5x - w5x * iw5z;
-    let t282 = w5x * iw5y - w5y * iw5x;
-    let f5x = t276 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t280 + 0.050_343_472_49 * ac5z
-        - 0.423_641_577_598_000_03 * ac5y;
-    let n5y = 0.384 * t276 - tau6 + idw5y + t281 + 0.423_641_577_598_000_03 * ac5x
-        + 0.014_653_732_538 * ac5z;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z + t282 - 0.014_653_732_538 * ac5y
-        - 0.050_343_472_49 * ac5x;
-    let t283 = s5 * f5x + c5 * f5y;
-    let t284 = 0.05317 * t218;
-    let ac4x = a4x + t284 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let t285 = -0.104_419 * (t215 + t217);
-    let ac4y = a4y - 0.05317 * u4_21 + t285 + 0.027_454 * u4_23;
-    let t286 = -0.027_454 * (t215 + t216);
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t286;
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t287 = w4y * iw4z - w4z * iw4y;
-    let t288 = w4z * iw4x - w4x * iw4z;
-    let t289 = w4x * iw4y - w4y * iw4x;
-    let f4x = c5 * f5x - s5 * f5y + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t283;
-    let n4x = c5 * n5x - s5 * n5y + idw4x + t287 + 0.374_644_408_005 * ac4z
-        - 0.098_502_069_33 * ac4y;
-    let n4y = tau5 - 0.0825 * t283 + idw4y + t288 + 0.098_502_069_33 * ac4x
-        + 0.190_768_377_15 * ac4z;
-    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t289
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t290 = -0.027_518 * t202;
-    let ac3x = a3x + t290 + 0.039_252 * u3_12 + 0.249_498 * u3_13;
-    let t291 = -0.039_252 * (t199 + t201);
-    let ac3y = a3y + 0.027_518 * u3_21 + t291 + 0.249_498 * u3_23;
-    let t292 = -0.249_498 * t206;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t292;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-    let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t293 = w3y * iw3z - w3z * iw3y;
-    let t294 = w3z * iw3x - w3x * iw3z;
-    let t295 = w3x * iw3y - w3y * iw3x;
-    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t293 + 0.126_729_164_208 * ac3z
-        - 0.805_530_240_792 * ac3y;
+    let dw7x = c7 * dw6x - s7 * dw5y + t246;
+    let dw7y = -s7 * dw6x - c7 * dw5y + t247;
+    let t248 = w7z * w7z;
+    let t249 = w7x * w7y;
+    let t250 = w7x * w7z;
+    let t251 = w7y * w7z;
+    let t252 = -0.007_735_484_874 * (w7y * w7y + t248);
+    let f7x = t252 - 0.003_127_439_543_999_999_6 * (dw6y + t249);
+    let t253 = 0.003_127_439_543_999_999_6 * (w7x * w7x + t248);
+    let f7y = 0.007_735_484_874 * (t249 - dw6y) + t253;
+    let f7z = 0.007_735_484_874 * (t250 - dw7y)
+        - 0.003_127_439_543_999_999_6 * (dw7x + t251);
+    let idw7x = 0.002_420_943_778_521_228_4 * dw7x - 0.000_395_108_718_315_752 * dw7y
+        + 0.001_672_482_661_783_778 * dw6y;
+    let idw7y = 0.000_548_359_106_408_232 * dw6y - 0.000_395_108_718_315_752 * dw7x;
+    let idw7z = -0.001_672_482_661_783_778 * dw7x - 0.000_548_359_106_408_232 * dw7y
+        - 0.004_909_651_967_360_946 * dw6y;
+    let iw7x = 0.002_420_943_778_521_228_4 * w7x - 0.000_395_108_718_315_752 * w7y
+        - 0.001_672_482_661_783_778 * w7z;
+    let iw7y = -0.000_395_108_718_315_752 * w7x - 0.000_548_359_106_408_232 * w7z;
+    let iw7z = 0.004_909_651_967_360_946 * w7z - 0.001_672_482_661_783_778 * w7x
+        - 0.000_548_359_106_408_232 * w7y;
+    let t254 = w7y * iw7z - w7z * iw7y;
+    let t255 = w7z * iw7x - w7x * iw7z;
+    let t256 = w7x * iw7y - w7y * iw7x;
+    let n7x = idw7x + t254 + 0.003_127_439_543_999_999_6 * t242;
+    let n7y = idw7y + t255 + 0.007_735_484_874 * t242;
+    let tau7 = idw7z + t256 + 0.007_735_484_874 * a7y
+        + 0.003_127_439_543_999_999_6 * a7x;
+    let t257 = s7 * f7x + c7 * f7y;
+    let t258 = -0.164_967_552_695_000_02 * t236;
+    let t259 = 0.068_832_705_569 * (w6x * w6x + t235);
+    let idw6x = 0.005_511_034_382_675_315 * dw6y - 0.000_884_123_530_507_821_4 * dw6x
+        + 0.000_103_758_917_218_684_92 * dw5y;
+    let idw6y = 0.005_511_034_382_675_315 * dw6x - 0.000_093_569_097_314_605 * dw5y;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        - 0.030_389_507_210_667_32 * dw5y;
+    let iw6x = 0.005_511_034_382_675_315 * w6y - 0.000_884_123_530_507_821_4 * w6x
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.005_511_034_382_675_315 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.030_389_507_210_667_32 * w6z;
+    let t260 = w6y * iw6z - w6z * iw6y;
+    let t261 = w6z * iw6x - w6x * iw6z;
+    let t262 = w6x * iw6y - w6y * iw6x;
+    let f6x = c7 * f7x - s7 * f7y + t258 - 0.068_832_705_569 * u6_12;
+    let f6y = 0.164_967_552_695_000_02 * u6_21 + t259 - f7z;
+    let f6z = t257 + 0.164_967_552_695_000_02 * u6_31 - 0.068_832_705_569 * u6_32;
+    let n6x = c7 * n7x - s7 * n7y + idw6x + t260 - 0.068_832_705_569 * a6z;
+    let n6y = -tau7 - 0.088 * t257 + idw6y + t261 - 0.164_967_552_695_000_02 * a6z;
+    let tau6 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + t262
+        + 0.164_967_552_695_000_02 * a6y + 0.068_832_705_569 * a6x;
+    let t263 = c6 * f6x - s6 * f6y;
+    let t264 = 0.014_653_732_538 * (t223 + t224);
+    let t265 = -0.067_870_631_425 * (t222 + t224);
+    let idw5x = 0.024_230_847_133_882_127 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        + 0.001_026_787_777_028_894_7 * dw4y;
+    let idw5y = -0.001_515_244_473_327_030_1 * dw5x - 0.023_898_270_415_101_87 * dw4y;
+    let idw5z = 0.001_026_787_777_028_894_7 * dw5x - 0.023_898_270_415_101_87 * dw5y
+        + 0.027_133_159_263_935_527 * dw4y;
+    let iw5x = 0.024_230_847_133_882_127 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        + 0.001_026_787_777_028_894_7 * w5z;
+    let iw5y = -0.001_515_244_473_327_030_1 * w5x - 0.023_898_270_415_101_87 * w5z;
+    let iw5z = 0.001_026_787_777_028_894_7 * w5x - 0.023_898_270_415_101_87 * w5y
+        + 0.027_133_159_263_935_527 * w5z;
+    let t266 = w5y * iw5z - w5z * iw5y;
+    let t267 = w5z * iw5x - w5x * iw5z;
+    let t268 = w5x * iw5y - w5y * iw5x;
+    let f5x = t263 + t264 + 0.067_870_631_425 * u5_12;
+    let f5y = t265 - 0.014_653_732_538 * u5_21 - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * u5_32
+        - 0.014_653_732_538 * u5_31;
+    let n5x = c6 * n6x - s6 * n6y + 0.384 * f6z + idw5x + t266 + 0.067_870_631_425 * a5z;
+    let n5y = 0.384 * t263 - tau6 + idw5y + t267 + 0.014_653_732_538 * a5z;
+    let tau5 = s6 * n6x + c6 * n6y + idw5z + t268 - 0.014_653_732_538 * a5y
+        - 0.067_870_631_425 * a5x;
+    let t269 = s5 * f5x + c5 * f5y;
+    let t270 = 0.490_080_274_650_000_15 * t211;
+    let t271 = -1.720_683_553_603 * (w4x * w4x + t210);
+    let idw4x = 0.540_829_284_939_183_1 * dw4x + 0.138_764_072_685_460_9 * dw4y
+        - 0.003_905_355_026_276_100_3 * dw3y;
+    let idw4y = 0.138_764_072_685_460_9 * dw4x + 0.001_644_487_577_369_270_5 * dw3y;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        - 0.632_524_057_252_814_1 * dw3y;
+    let iw4x = 0.540_829_284_939_183_1 * w4x + 0.138_764_072_685_460_9 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.138_764_072_685_460_9 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.632_524_057_252_814_1 * w4z;
+    let t272 = w4y * iw4z - w4z * iw4y;
+    let t273 = w4z * iw4x - w4x * iw4z;
+    let t274 = w4x * iw4y - w4y * iw4x;
+    let f4x = c5 * f5x - s5 * f5y + t270 + 1.720_683_553_603 * u4_12;
+    let f4y = f5z + t271 - 0.490_080_274_650_000_15 * u4_21;
+    let f4z = 1.720_683_553_603 * u4_32 - 0.490_080_274_650_000_15 * u4_31 - t269;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + t272 + 1.720_683_553_603 * a4z;
+    let n4y = tau5 - 0.0825 * t269 + idw4y + t273 + 0.490_080_274_650_000_15 * a4z;
+    let tau4 = -(s5 * n5x + c5 * n5y) - 0.0825 * f5z + idw4z + t274
+        - 0.490_080_274_650_000_15 * a4y - 1.720_683_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_165_96 * dw3x - 0.000_121_912_420_950_751_75 * dw3y
+        + 0.221_681_563_426_114_23 * dw2y;
+    let idw3y = 0.013_297_019_103_287_589 * dw2y - 0.000_121_912_420_950_751_75 * dw3x;
+    let idw3z = -0.221_681_563_426_114_23 * dw3x - 0.013_297_019_103_287_589 * dw3y
+        - 0.124_455_206_148_221_39 * dw2y;
+    let iw3x = 0.011_595_864_095_165_96 * w3x - 0.000_121_912_420_950_751_75 * w3y
+        - 0.221_681_563_426_114_23 * w3z;
+    let iw3y = -0.000_121_912_420_950_751_75 * w3x - 0.013_297_019_103_287_589 * w3z;
+    let iw3z = 0.124_455_206_148_221_39 * w3z - 0.221_681_563_426_114_23 * w3x
+        - 0.013_297_019_103_287_589 * w3y;
+    let t275 = w3y * iw3z - w3z * iw3y;
+    let t276 = w3z * iw3x - w3x * iw3z;
+    let t277 = w3x * iw3y - w3y * iw3x;
+    let t278 = 0.276_907_800_753_180_17 * c2;
+    let t279 = -6.711_589_586_344_32 * c2;
+    let t280 = 0.684_157_959_871_999_9 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let n3x = c4 * n4x - s4 * n4y + 0.316 * f4z + idw3x + t275 + t278;
     let n3y = 0.316 * (c4 * f4x - s4 * f4y) - 0.0825 * (s4 * f4x + c4 * f4y) - tau4
-        + idw3y + t294 + 0.805_530_240_792 * ac3x - 0.088_844_724_872 * ac3z;
-    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t295
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t296 = t191 * t191;
-    let t297 = t192 * t192;
-    let t298 = qd[1] * qd[1];
-    let u2_12 = t191 * t192;
-    let t299 = 0.003_141 * (t297 + t298);
-    let ac2x = a2x + t299 - 0.02872 * u2_12;
-    let t300 = 0.02872 * (t296 + t298);
-    let ac2y = t300 - a3z - 0.003_141 * u2_12;
-    let t301 = -0.003_495 * (t296 + t297);
-    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t301;
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y;
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x;
-    let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y;
-    let t302 = 0.003_925 * t192;
-    let iw2x = t302 - 0.007_962 * t191 + 0.010_254 * qd[1];
-    let t303 = 0.003_925 * t191;
-    let iw2y = t303 - 0.02811 * t192 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t191 - 0.000_704 * t192;
-    let t304 = t192 * iw2z;
-    let t305 = -t304 - qd[1] * iw2y;
-    let t306 = t191 * iw2z;
-    let t307 = qd[1] * iw2x + t306;
-    let n2x = c3 * n3x - s3 * n3y + idw2x + t305 - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + t307 + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - tau3;
-    let tau2 = s3 * n3x + c3 * n3y + idw2z + t192 * iw2x - t191 * iw2y
-        + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+        + idw3y + t276 + t279;
+    let tau3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t277 + t280;
+    let idw2x = 0.989_623_289_763_476_8 * dw2x - 0.003_983_358_883_935_52 * dw2y;
+    let idw2y = -0.003_983_358_883_935_52 * dw2x;
+    let idw2z = 0.010_261_101_821_008_17 * dw2x + 0.000_768_936_102_946_4 * dw2y;
+    let t281 = 0.003_983_358_883_935_52 * t190;
+    let iw2x = t281 - 0.989_623_289_763_476_8 * t189 + 0.010_261_101_821_008_17 * qd[1];
+    let t282 = 0.003_983_358_883_935_52 * t189;
+    let iw2y = t282 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.035_779_054_753_34 * qd[1] - 0.010_261_101_821_008_17 * t189
+        - 0.000_768_936_102_946_4 * t190;
+    let t283 = t190 * iw2z;
+    let t284 = -t283 - qd[1] * iw2y;
+    let t285 = t189 * iw2z;
+    let t286 = qd[1] * iw2x + t285;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + t284;
+    let n2y = idw2y + t286 - tau3;
+    let tau2 = s3 * n3x + c3 * n3y + idw2z + t190 * iw2x - t189 * iw2y
+        + 0.019_933_866_692_46 * c2 - 30.453_575_826_852_724 * s2;
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
     let l31 = m13 * inv_d1;
@@ -7161,1037 +6778,1010 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let t308 = c3 * t192;
-    let t310 = s3 * t192;
-    let t312 = c3 * a3z;
-    let t313 = s3 * a3z;
-    let t317 = t191 * w3z;
-    let t318 = 2.0 * t317;
-    let t320 = t191 * w3x;
-    let t322 = t191 * w3y;
-    let t325 = s4 * t191;
-    let t326 = c4 * t191;
-    let t334 = t226 - t225;
-    let t342 = -t239 - t240;
-    let t350 = -t253 - t254;
-    let t357 = 0.011_396 * t191;
-    let t358 = 0.037_242 * t196 + 0.004_761 * t194;
-    let t359 = 0.012_805 * t191;
-    let t360 = -0.004_761 * t196 - 0.036_155 * t194;
-    let t361 = 0.01083 * t191;
-    let t362 = 0.012_805 * t194 - 0.011_396 * t196;
-    let t363 = t191 * iw3y;
-    let t364 = t191 * iw3x;
-    let t365 = t297 - t296;
-    let t366 = -t303 - 0.007_962 * t192;
-    let t367 = t302 + 0.02811 * t191;
-    let t368 = 0.000_704 * t191 - 0.010_254 * t192;
+    let t287 = c3 * t190;
+    let t289 = s3 * t190;
+    let t291 = c3 * a3z;
+    let t292 = s3 * a3z;
+    let t294 = 2.0 * t189 * w3z;
+    let t295 = t189 * w3x;
+    let t297 = t189 * w3y;
+    let t298 = s4 * t189;
+    let t299 = c4 * t189;
+    let t303 = t219 - t218;
+    let t310 = -t231 - t232;
+    let t314 = -t244 - t245;
+    let t317 = 0.221_681_563_426_114_23 * t189;
+    let t318 = 0.011_595_864_095_165_96 * t195 + 0.000_121_912_420_950_751_75 * t193;
+    let t319 = 0.013_297_019_103_287_589 * t189;
+    let t320 = 0.124_455_206_148_221_39 * t189;
+    let t321 = 0.013_297_019_103_287_589 * t193 - 0.221_681_563_426_114_23 * t195;
+    let t322 = t189 * iw3y;
+    let t323 = t189 * iw3x;
+    let t324 = 0.276_907_800_753_180_17 * s2;
+    let t325 = 6.711_589_586_344_32 * s2;
+    let t326 = -t282 - 0.989_623_289_763_476_8 * t190;
+    let t327 = 0.000_768_936_102_946_4 * t189 - 0.010_261_101_821_008_17 * t190;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * t140 + s2 * (s2 * t139 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t141);
-    let dm13_dq2 = -c2 * n3at2x - s2 * m33;
+    let dir2_33_dq2 = -(c2 * t137 + s2 * (s2 * t135 - c2 * ic2_11))
+        - (c2 * (t136 - c2 * ic2_12) - s2 * t139);
+    let dm13_dq2 = -t136 - c2 * n3at2x;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t369 = -t125 - t126;
-    let t370 = -t128 - t129;
-    let dn3at2x_dq3 = -t131 - t132;
-    let dir3_11_dq3 = c3 * t369 - t135 - (t136 + s3 * t370);
-    let dir3_13_dq3 = t133 + s3 * t369 + t134 + c3 * t370;
-    let dir3_33_dq3 = t135 + c3 * t127 + t136 - s3 * t130;
-    let t371 = s2 * dn3at2x_dq3;
+    let t328 = -t121 - t122;
+    let t329 = -t124 - t125;
+    let dn3at2x_dq3 = -t127 - t128;
+    let dir3_11_dq3 = c3 * t328 - t131 - (t132 + s3 * t329);
+    let dir3_13_dq3 = t129 + s3 * t328 + t130 + c3 * t329;
+    let dir3_33_dq3 = t131 + c3 * t123 + t132 - s3 * t126;
+    let t330 = s2 * dn3at2x_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t138)) - c2 * t371;
-    let dn4at2x_dq3 = -t145 - t146;
+    let dir2_33_dq3 = -s2 * (-s2 * dir3_11_dq3 - c2 * (t133 + t134)) - c2 * t330;
+    let dn4at2x_dq3 = -t143 - t144;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
-    let dn5at2x_dq3 = -t153 - t154;
+    let dn5at2x_dq3 = -t151 - t152;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = -t168 - t169;
+    let dn6at2x_dq3 = -t166 - t167;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
-    let dn7at2x_dq3 = -t189 - t190;
+    let dn7at2x_dq3 = -t187 - t188;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t372 = -t96 - t97;
-    let t373 = -t99 - t100;
-    let dn4at3x_dq4 = -t102 - t103;
-    let dir4_11_dq4 = c4 * t372 - t106 - (t107 + s4 * t373);
-    let dir4_13_dq4 = t104 + s4 * t372 + c4 * t373 - t105;
-    let t374 = t108 + t109;
-    let dir4_33_dq4 = t106 + t110 + t107 + t111;
-    let t375 = 0.632 * hr4x;
-    let dic3_11_dq4 = dir4_11_dq4 + t375;
-    let dic3_13_dq4 = t143 + dir4_13_dq4 - t142;
-    let t376 = 0.165 * f4at3x;
-    let dic3_22_dq4 = t375 + t376;
-    let t377 = t143 + t104 - t112 - (t105 + t113) - t142;
-    let dm33_dq4 = dir4_33_dq4 + t376;
-    let t378 = c3 * dic3_11_dq4 - s3 * t374;
-    let t379 = c3 * dn4at3x_dq4;
-    let t380 = -t379 - s3 * dic3_22_dq4;
+    let t331 = -t93 - t94;
+    let t332 = -t96 - t97;
+    let dn4at3x_dq4 = -t99 - t100;
+    let dir4_11_dq4 = c4 * t331 - t103 - (t104 + s4 * t332);
+    let dir4_13_dq4 = t101 + s4 * t331 + c4 * t332 - t102;
+    let t333 = t105 + t106;
+    let dir4_33_dq4 = t103 + t107 + t104 + t108;
+    let t334 = 0.632 * hr4x;
+    let dic3_11_dq4 = dir4_11_dq4 + t334;
+    let dic3_13_dq4 = t141 + dir4_13_dq4 - t140;
+    let t335 = 0.165 * f4at3x;
+    let dic3_22_dq4 = t334 + t335;
+    let t336 = t141 + t101 - t109 - (t102 + t110) - t140;
+    let dm33_dq4 = dir4_33_dq4 + t335;
+    let t337 = c3 * dic3_11_dq4 - s3 * t333;
+    let t338 = c3 * dn4at3x_dq4;
+    let t339 = -t338 - s3 * dic3_22_dq4;
     let dn3at2x_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t381 = s3 * dn4at3x_dq4;
+    let t340 = s3 * dn4at3x_dq4;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t378 - s3 * t380;
-    let dir3_13_dq4 = s3 * t378 + c3 * t380;
-    let ddir3_23_dq3_dq4 = -t145 - c3 * t377;
-    let dir3_23_dq4 = t144 - s3 * t377;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t374)
-        + c3 * (c3 * dic3_22_dq4 - t381);
-    let t382 = s2 * dn3at2x_dq4;
-    let t383 = c2 * dm33_dq4;
+    let dir3_11_dq4 = c3 * t337 - s3 * t339;
+    let dir3_13_dq4 = s3 * t337 + c3 * t339;
+    let ddir3_23_dq3_dq4 = -t143 - c3 * t336;
+    let dir3_23_dq4 = t142 - s3 * t336;
+    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * t333)
+        + c3 * (c3 * dic3_22_dq4 - t340);
+    let t341 = s2 * dn3at2x_dq4;
+    let t342 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dir3_11_dq4 - c2 * ddir3_23_dq3_dq4)
-        - c2 * (t382 - t383);
-    let dm13_dq4 = t383 - t382;
-    let df4at3x_dq4 = t91 - t90;
+        - c2 * (t341 - t342);
+    let dm13_dq4 = t342 - t341;
+    let df4at3x_dq4 = t88 - t87;
     let dn4at3y_dq4 = 0.316 * df4at3x_dq4 - 0.0825 * f4at3x;
-    let dn4at2x_dq4 = t379 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t381 + c3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t338 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t340 + c3 * dn4at3y_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t148 - t149;
+    let dn5at3x_dq4 = -t146 - t147;
     let dn5at3y_dq4 = -0.316 * f5at3z - 0.0825 * f5at3x;
     let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4;
     let dm15_dq4 = c2 * dm35_dq4 - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t161 - t162;
-    let dn6at3x_dq4 = -t163 - t164;
+    let df6at3x_dq4 = -t159 - t160;
+    let dn6at3x_dq4 = -t161 - t162;
     let dn6at3y_dq4 = 0.316 * df6at3x_dq4 - 0.0825 * f6at3x;
     let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4;
     let dm16_dq4 = c2 * dm36_dq4 - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t182 - t183;
-    let dn7at3x_dq4 = -t184 - t185;
+    let df7at3x_dq4 = -t180 - t181;
+    let dn7at3x_dq4 = -t182 - t183;
     let dn7at3y_dq4 = 0.316 * df7at3x_dq4 - 0.0825 * f7at3x;
     let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4;
     let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4;
     let dm17_dq4 = c2 * dm37_dq4 - s2 * dn7at2x_dq4;
-    let t384 = t65 - t64;
-    let t385 = t68 - t67;
-    let dm45_dq5 = t71 - t70;
-    let dir5_11_dq5 = t76 + t80 - (t77 + t81);
-    let dir5_13_dq5 = -(t74 + t82) - (t75 + t83);
-    let dir5_23_dq5 = t79 - t78;
-    let dir5_33_dq5 = -(t80 + s5 * t384) - (c5 * t385 - t81);
-    let dic4_13_dq5 = t147 + dir5_13_dq5;
+    let t343 = t62 - t61;
+    let t344 = t65 - t64;
+    let dm45_dq5 = t68 - t67;
+    let dir5_11_dq5 = t73 + t77 - (t74 + t78);
+    let dir5_13_dq5 = -(t71 + t79) - (t72 + t80);
+    let dir5_23_dq5 = t76 - t75;
+    let dir5_33_dq5 = -(t77 + s5 * t343) - (c5 * t344 - t78);
+    let dic4_13_dq5 = t145 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let t386 = t147 + c5 * t384 - t82 - (t83 + s5 * t385);
+    let t345 = t145 + c5 * t343 - t79 - (t80 + s5 * t344);
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t387 = c4 * dir5_11_dq5 - s4 * ir5_23;
-    let t388 = c4 * m45;
-    let t389 = t388 - s4 * dic4_22_dq5;
+    let t346 = c4 * dir5_11_dq5 - s4 * ir5_23;
+    let t347 = c4 * m45;
+    let t348 = t347 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dir5_23_dq5;
-    let t390 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t391 = s4 * m45;
-    let t392 = t391 + c4 * dic4_22_dq5;
+    let t349 = s4 * dir5_11_dq5 + c4 * ir5_23;
+    let t350 = s4 * m45;
+    let t351 = t350 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * t387 - s4 * t389;
-    let dir4_13_dq5 = s4 * t387 + c4 * t389;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t386;
-    let dir4_23_dq5 = -s4 * t386 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t390 + c4 * t392;
-    let t393 = 0.632 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t393;
-    let dic3_12_dq5 = t147 - dn4at3x_dq5;
-    let dic3_13_dq5 = t152 + dir4_13_dq5 - t151;
-    let t394 = t147 + ddir4_23_dq4_dq5;
-    let t395 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t393 + t395;
-    let dic3_23_dq5 = t150 + dir4_23_dq5;
-    let t396 = t152 + c4 * t390 - s4 * t392 - t151;
-    let t397 = t150 - dm34_dq5;
-    let dm33_dq5 = dir4_33_dq5 + t395;
-    let t398 = c3 * dic3_11_dq5 - s3 * t394;
-    let t399 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t346 - s4 * t348;
+    let dir4_13_dq5 = s4 * t346 + c4 * t348;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t345;
+    let dir4_23_dq5 = -s4 * t345 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t349 + c4 * t351;
+    let t352 = 0.632 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t352;
+    let dic3_12_dq5 = t145 - dn4at3x_dq5;
+    let dic3_13_dq5 = t150 + dir4_13_dq5 - t149;
+    let t353 = t145 + ddir4_23_dq4_dq5;
+    let t354 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t352 + t354;
+    let dic3_23_dq5 = t148 + dir4_23_dq5;
+    let t355 = t150 + c4 * t349 - s4 * t351 - t149;
+    let t356 = t148 - dm34_dq5;
+    let dm33_dq5 = dir4_33_dq5 + t354;
+    let t357 = c3 * dic3_11_dq5 - s3 * t353;
+    let t358 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dn3at2x_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t398 - s3 * t399;
-    let dir3_13_dq5 = s3 * t398 + c3 * t399;
-    let ddir3_23_dq3_dq5 = s3 * t397 - c3 * t396;
-    let dir3_23_dq5 = -s3 * t396 - c3 * t397;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t394)
+    let dir3_11_dq5 = c3 * t357 - s3 * t358;
+    let dir3_13_dq5 = s3 * t357 + c3 * t358;
+    let ddir3_23_dq3_dq5 = s3 * t356 - c3 * t355;
+    let dir3_23_dq5 = -s3 * t355 - c3 * t356;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t353)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t400 = s2 * dn3at2x_dq5;
-    let t401 = c2 * dm33_dq5;
+    let t359 = s2 * dn3at2x_dq5;
+    let t360 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dir3_11_dq5 - c2 * ddir3_23_dq3_dq5)
-        - c2 * (t400 - t401);
-    let dm13_dq5 = t401 - t400;
+        - c2 * (t359 - t360);
+    let dm13_dq5 = t360 - t359;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
     let dn4at2x_dq5 = c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
     let dm24_dq5 = s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t62 + t63;
+    let df5at4z_dq5 = t59 + t60;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
     let df5at3z_dq5 = s4 * f5at4z;
-    let ddm35_dq4_dq5 = t388 - s4 * dn5at4y_dq5;
+    let ddm35_dq4_dq5 = t347 - s4 * dn5at4y_dq5;
     let dn5at3x_dq5 = ddm35_dq4_dq5 + 0.316 * df5at4z_dq5;
     let dn5at3y_dq5 = 0.316 * df5at3x_dq5 - 0.0825 * df5at3z_dq5 - dm45_dq5;
-    let dm35_dq5 = t391 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
+    let dm35_dq5 = t350 + c4 * dn5at4y_dq5 - dn5at4y_dq5;
     let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
-    let ddn6at4x_dq5_dq5 = t157 - t156;
+    let ddn6at4x_dq5_dq5 = t155 - t154;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
     let ddm36_dq4_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t402 = -0.316 * f6at4x;
-    let t403 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
-    let dn6at3x_dq5 = ddm36_dq4_dq5 + t402;
-    let dn6at3y_dq5 = t403 - ddn6at4x_dq5_dq5;
+    let t361 = -0.316 * f6at4x;
+    let t362 = 0.0825 * s4 * f6at3y - 0.316 * c4 * f6at3y;
+    let dn6at3x_dq5 = ddm36_dq4_dq5 + t361;
+    let dn6at3y_dq5 = t362 - ddn6at4x_dq5_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t176 - t177;
-    let ddn7at4x_dq5_dq5 = t179 - t178;
+    let df7at4z_dq5 = -t174 - t175;
+    let ddn7at4x_dq5_dq5 = t177 - t176;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let ddm37_dq4_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t404 = 0.316 * df7at4z_dq5;
-    let t405 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
-    let dn7at3x_dq5 = ddm37_dq4_dq5 + t404;
-    let dn7at3y_dq5 = t405 - ddn7at4x_dq5_dq5;
+    let t363 = 0.316 * df7at4z_dq5;
+    let t364 = 0.316 * df7at3x_dq5 - 0.0825 * df7at3z_dq5;
+    let dn7at3x_dq5 = ddm37_dq4_dq5 + t363;
+    let dn7at3y_dq5 = t364 - ddn7at4x_dq5_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t406 = -t36 - t37;
-    let t407 = -t39 - t40;
-    let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t406 - t46 - (t47 + s6 * t407);
-    let dir6_13_dq6 = t44 + s6 * t406 + c6 * t407 - t45;
-    let t408 = t48 + t49;
-    let dir6_33_dq6 = t46 + t50 + t47 + t51;
+    let t365 = -t33 - t34;
+    let t366 = -t36 - t37;
+    let dn6at5x_dq6 = -t39 - t40;
+    let dir6_11_dq6 = c6 * t365 - t43 - (t44 + s6 * t366);
+    let dir6_13_dq6 = t41 + s6 * t365 + c6 * t366 - t42;
+    let t367 = t45 + t46;
+    let dir6_33_dq6 = t43 + t47 + t44 + t48;
     let dic5_22_dq6 = 0.768 * hr6x;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t155;
-    let t409 = t44 - t52 - (t45 + t53) - t155;
-    let t410 = c5 * dic5_11_dq6 - s5 * t408;
-    let t411 = c5 * dn6at5x_dq6;
-    let t412 = -t411 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t153;
+    let t368 = t41 - t49 - (t42 + t50) - t153;
+    let t369 = c5 * dic5_11_dq6 - s5 * t367;
+    let t370 = c5 * dn6at5x_dq6;
+    let t371 = -t370 - s5 * dic5_22_dq6;
     let dir5_12_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t413 = -s5 * dic5_11_dq6 - c5 * t408;
-    let t414 = s5 * dn6at5x_dq6;
-    let t415 = t414 - c5 * dic5_22_dq6;
+    let t372 = -s5 * dic5_11_dq6 - c5 * t367;
+    let t373 = s5 * dn6at5x_dq6;
+    let t374 = t373 - c5 * dic5_22_dq6;
     let dm45_dq6 = -s5 * dic5_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t410 - s5 * t412;
-    let dir5_13_dq6 = -s5 * t410 - c5 * t412;
-    let dir5_23_dq6 = t156 - s5 * t409;
-    let dir5_33_dq6 = -s5 * t413 - c5 * t415;
-    let dic4_12_dq6 = t160 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t159;
-    let t416 = t160 + t158 + c5 * t409;
-    let t417 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t417;
-    let t418 = c5 * t413 - s5 * t415 - t159;
-    let dm44_dq6 = dir5_33_dq6 + t417;
-    let t419 = c4 * dir5_11_dq6 - s4 * t416;
-    let t420 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t369 - s5 * t371;
+    let dir5_13_dq6 = -s5 * t369 - c5 * t371;
+    let dir5_23_dq6 = t154 - s5 * t368;
+    let dir5_33_dq6 = -s5 * t372 - c5 * t374;
+    let dic4_12_dq6 = t158 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t157;
+    let t375 = t158 + t156 + c5 * t368;
+    let t376 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t376;
+    let t377 = c5 * t372 - s5 * t374 - t157;
+    let dm44_dq6 = dir5_33_dq6 + t376;
+    let t378 = c4 * dir5_11_dq6 - s4 * t375;
+    let t379 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dir5_23_dq6;
-    let t421 = s4 * dir5_11_dq6 + c4 * t416;
-    let t422 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t380 = s4 * dir5_11_dq6 + c4 * t375;
+    let t381 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dir5_23_dq6;
-    let dir4_11_dq6 = c4 * t419 - s4 * t420;
-    let dir4_13_dq6 = s4 * t419 + c4 * t420;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t418;
-    let dir4_23_dq6 = -s4 * t418 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t421 + c4 * t422;
-    let t423 = 0.632 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t423;
-    let dic3_12_dq6 = -t159 - dn4at3x_dq6;
-    let dic3_13_dq6 = t167 + dir4_13_dq6 - t166;
-    let t424 = ddir4_23_dq4_dq6 - t159;
-    let t425 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t423 + t425;
-    let dic3_23_dq6 = t165 + dir4_23_dq6;
-    let t426 = t167 + c4 * t421 - s4 * t422 - t166;
-    let t427 = t165 - dm34_dq6;
-    let dm33_dq6 = dir4_33_dq6 + t425;
-    let t428 = c3 * dic3_11_dq6 - s3 * t424;
-    let t429 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t378 - s4 * t379;
+    let dir4_13_dq6 = s4 * t378 + c4 * t379;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t377;
+    let dir4_23_dq6 = -s4 * t377 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t380 + c4 * t381;
+    let t382 = 0.632 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t382;
+    let dic3_12_dq6 = -t157 - dn4at3x_dq6;
+    let dic3_13_dq6 = t165 + dir4_13_dq6 - t164;
+    let t383 = ddir4_23_dq4_dq6 - t157;
+    let t384 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t382 + t384;
+    let dic3_23_dq6 = t163 + dir4_23_dq6;
+    let t385 = t165 + c4 * t380 - s4 * t381 - t164;
+    let t386 = t163 - dm34_dq6;
+    let dm33_dq6 = dir4_33_dq6 + t384;
+    let t387 = c3 * dic3_11_dq6 - s3 * t383;
+    let t388 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dn3at2x_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_11_dq6 = c3 * t428 - s3 * t429;
-    let dir3_13_dq6 = s3 * t428 + c3 * t429;
-    let ddir3_23_dq3_dq6 = s3 * t427 - c3 * t426;
-    let dir3_23_dq6 = -s3 * t426 - c3 * t427;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t424)
+    let dir3_11_dq6 = c3 * t387 - s3 * t388;
+    let dir3_13_dq6 = s3 * t387 + c3 * t388;
+    let ddir3_23_dq3_dq6 = s3 * t386 - c3 * t385;
+    let dir3_23_dq6 = -s3 * t385 - c3 * t386;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t383)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t430 = s2 * dn3at2x_dq6;
-    let t431 = c2 * dm33_dq6;
+    let t389 = s2 * dn3at2x_dq6;
+    let t390 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dir3_11_dq6 - c2 * ddir3_23_dq3_dq6)
-        - c2 * (t430 - t431);
-    let dm13_dq6 = t431 - t430;
+        - c2 * (t389 - t390);
+    let dm13_dq6 = t390 - t389;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
     let dn4at2x_dq6 = c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
     let dm24_dq6 = s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let ddm35_dq4_dq6 = c4 * dir5_12_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3x_dq6 = t402 + ddm35_dq4_dq6;
-    let dn5at3y_dq6 = t403 - dm45_dq6;
+    let dn5at3x_dq6 = t361 + ddm35_dq4_dq6;
+    let dn5at3y_dq6 = t362 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dir5_12_dq6 + c4 * dn5at4y_dq6;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t30 - t31;
+    let df6at5x_dq6 = -t27 - t28;
     let dn6at5y_dq6 = 0.384 * df6at5x_dq6;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let dn6at4x_dq6 = t411 - s5 * dn6at5y_dq6;
-    let ddn6at4x_dq5_dq6 = -t414 - c5 * dn6at5y_dq6;
-    let t432 = 0.0825 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t432;
+    let dn6at4x_dq6 = t370 - s5 * dn6at5y_dq6;
+    let ddn6at4x_dq5_dq6 = -t373 - c5 * dn6at5y_dq6;
+    let t391 = 0.0825 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t391;
     let dm46_dq6 = ddn6at4x_dq5_dq6 - 0.0825 * f6at5x;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let ddm36_dq4_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3x_dq6 = ddm36_dq4_dq6 - 0.316 * df6at3y_dq6;
     let dn6at3y_dq6 = 0.316 * df6at3x_dq6 - 0.0825 * df6at3z_dq6 - dm46_dq6;
-    let dm36_dq6 = t432 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t391 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t172 - t173;
+    let dn7at5x_dq6 = -t170 - t171;
     let dn7at5y_dq6 = -0.384 * f7at5z;
-    let t433 = c5 * f7at5z;
+    let t392 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
     let dn7at4x_dq6 = c5 * dn7at5x_dq6 - s5 * dn7at5y_dq6;
     let ddn7at4x_dq5_dq6 = -s5 * dn7at5x_dq6 - c5 * dn7at5y_dq6;
-    let t434 = 0.0825 * df7at4z_dq6;
-    let t435 = -0.0825 * f7at5x;
-    let dn7at4y_dq6 = dm57_dq6 + t434;
-    let dm47_dq6 = ddn7at4x_dq5_dq6 + t435;
-    let df7at3x_dq6 = -c4 * t433 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t433;
+    let t393 = 0.0825 * df7at4z_dq6;
+    let t394 = -0.0825 * f7at5x;
+    let dn7at4y_dq6 = dm57_dq6 + t393;
+    let dm47_dq6 = ddn7at4x_dq5_dq6 + t394;
+    let df7at3x_dq6 = -c4 * t392 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t392;
     let ddm37_dq4_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t436 = 0.316 * df7at4z_dq6;
-    let t437 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
-    let dn7at3x_dq6 = ddm37_dq4_dq6 + t436;
-    let dn7at3y_dq6 = t437 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t434;
+    let t395 = 0.316 * df7at4z_dq6;
+    let t396 = 0.316 * df7at3x_dq6 - 0.0825 * df7at3z_dq6;
+    let dn7at3x_dq6 = ddm37_dq4_dq6 + t395;
+    let dn7at3y_dq6 = t396 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t393;
     let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t438 = t7 - t11;
-    let t439 = t5 - t13;
-    let dir7_11_dq7 = c7 * t438 - t19 - (t20 + s7 * t439);
-    let dir7_13_dq7 = t17 + s7 * t438 + c7 * t439 - t18;
-    let dir7_33_dq7 = t19 + t21 + t20 + t22;
-    let dic6_13_dq7 = t170 + dir7_13_dq7;
+    let t397 = t7 - t10;
+    let t398 = t17 - t19;
+    let dir7_11_dq7 = c7 * t397 - t16 + t398;
+    let dir7_13_dq7 = t14 + s7 * t397 + (t15 + t21);
+    let dir7_33_dq7 = t16 + t18 - t398;
+    let dic6_13_dq7 = t168 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t440 = t170 + t17 - t23 - (t18 + t24);
+    let t399 = t168 + t14 - t20 + t15 + t21;
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t441 = c6 * dir7_11_dq7 - s6 * m67;
-    let t442 = c6 * ir7_23;
-    let t443 = -t442 - s6 * dic6_22_dq7;
+    let t400 = c6 * dir7_11_dq7 - s6 * m67;
+    let t401 = c6 * ir7_23;
+    let t402 = -t401 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t444 = s6 * dir7_11_dq7 + c6 * m67;
-    let t445 = s6 * ir7_23;
-    let t446 = c6 * dic6_22_dq7 - t445;
+    let t403 = s6 * dir7_11_dq7 + c6 * m67;
+    let t404 = s6 * ir7_23;
+    let t405 = c6 * dic6_22_dq7 - t404;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t441 - s6 * t443;
-    let dir6_13_dq7 = s6 * t441 + c6 * t443;
-    let ddir6_23_dq6_dq7 = -t172 - c6 * t440;
-    let dir6_23_dq7 = t171 - s6 * t440;
-    let dir6_33_dq7 = s6 * t444 + c6 * t446;
-    let t447 = 0.768 * f7at5z;
-    let dic5_11_dq7 = dir6_11_dq7 + t447;
-    let dic5_13_dq7 = dir6_13_dq7 - t175;
-    let dic5_22_dq7 = dm66_dq7 + t447;
-    let dic5_23_dq7 = t174 + dir6_23_dq7;
-    let t448 = c6 * t444 - s6 * t446 - t175;
-    let t449 = t174 - dm56_dq7;
-    let t450 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t451 = c5 * dn6at5x_dq7;
-    let t452 = -t451 - s5 * dic5_22_dq7;
+    let dir6_11_dq7 = c6 * t400 - s6 * t402;
+    let dir6_13_dq7 = s6 * t400 + c6 * t402;
+    let ddir6_23_dq6_dq7 = -t170 - c6 * t399;
+    let dir6_23_dq7 = t169 - s6 * t399;
+    let dir6_33_dq7 = s6 * t403 + c6 * t405;
+    let t406 = 0.768 * f7at5z;
+    let dic5_11_dq7 = dir6_11_dq7 + t406;
+    let dic5_13_dq7 = dir6_13_dq7 - t173;
+    let dic5_22_dq7 = dm66_dq7 + t406;
+    let dic5_23_dq7 = t172 + dir6_23_dq7;
+    let t407 = c6 * t403 - s6 * t405 - t173;
+    let t408 = t172 - dm56_dq7;
+    let t409 = c5 * dic5_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t410 = c5 * dn6at5x_dq7;
+    let t411 = -t410 - s5 * dic5_22_dq7;
     let dir5_12_dq7 = c5 * dic5_13_dq7 - s5 * dic5_23_dq7;
-    let t453 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t454 = s5 * dn6at5x_dq7;
-    let t455 = t454 - c5 * dic5_22_dq7;
+    let t412 = -s5 * dic5_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t413 = s5 * dn6at5x_dq7;
+    let t414 = t413 - c5 * dic5_22_dq7;
     let dm45_dq7 = -s5 * dic5_13_dq7 - c5 * dic5_23_dq7;
-    let dir5_11_dq7 = c5 * t450 - s5 * t452;
-    let dir5_13_dq7 = -s5 * t450 - c5 * t452;
-    let dir5_23_dq7 = -s5 * t448 - c5 * t449;
-    let dir5_33_dq7 = -s5 * t453 - c5 * t455;
-    let dic4_12_dq7 = t181 + dir5_12_dq7;
-    let dic4_13_dq7 = t180 + dir5_13_dq7;
-    let t456 = t181 + c5 * t448 - s5 * t449;
-    let t457 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t457;
-    let t458 = t180 + c5 * t453 - s5 * t455;
-    let dm44_dq7 = dir5_33_dq7 + t457;
-    let t459 = c4 * dir5_11_dq7 - s4 * t456;
-    let t460 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t409 - s5 * t411;
+    let dir5_13_dq7 = -s5 * t409 - c5 * t411;
+    let dir5_23_dq7 = -s5 * t407 - c5 * t408;
+    let dir5_33_dq7 = -s5 * t412 - c5 * t414;
+    let dic4_12_dq7 = t179 + dir5_12_dq7;
+    let dic4_13_dq7 = t178 + dir5_13_dq7;
+    let t415 = t179 + c5 * t407 - s5 * t408;
+    let t416 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t416;
+    let t417 = t178 + c5 * t412 - s5 * t414;
+    let dm44_dq7 = dir5_33_dq7 + t416;
+    let t418 = c4 * dir5_11_dq7 - s4 * t415;
+    let t419 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dir5_23_dq7;
-    let t461 = s4 * dir5_11_dq7 + c4 * t456;
-    let t462 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t420 = s4 * dir5_11_dq7 + c4 * t415;
+    let t421 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dir5_23_dq7;
-    let dir4_11_dq7 = c4 * t459 - s4 * t460;
-    let dir4_13_dq7 = s4 * t459 + c4 * t460;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t458;
-    let dir4_23_dq7 = -s4 * t458 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t461 + c4 * t462;
-    let t463 = 0.632 * f7at3z;
-    let dic3_11_dq7 = dir4_11_dq7 + t463;
-    let dic3_12_dq7 = t180 - dn4at3x_dq7;
-    let dic3_13_dq7 = t188 + dir4_13_dq7 - t187;
-    let t464 = t180 + ddir4_23_dq4_dq7;
-    let t465 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t463 + t465;
-    let dic3_23_dq7 = t186 + dir4_23_dq7;
-    let t466 = t188 + c4 * t461 - s4 * t462 - t187;
-    let t467 = t186 - dm34_dq7;
-    let dm33_dq7 = dir4_33_dq7 + t465;
-    let t468 = c3 * dic3_11_dq7 - s3 * t464;
-    let t469 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t418 - s4 * t419;
+    let dir4_13_dq7 = s4 * t418 + c4 * t419;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t417;
+    let dir4_23_dq7 = -s4 * t417 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t420 + c4 * t421;
+    let t422 = 0.632 * f7at3z;
+    let dic3_11_dq7 = dir4_11_dq7 + t422;
+    let dic3_12_dq7 = t178 - dn4at3x_dq7;
+    let dic3_13_dq7 = t186 + dir4_13_dq7 - t185;
+    let t423 = t178 + ddir4_23_dq4_dq7;
+    let t424 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t422 + t424;
+    let dic3_23_dq7 = t184 + dir4_23_dq7;
+    let t425 = t186 + c4 * t420 - s4 * t421 - t185;
+    let t426 = t184 - dm34_dq7;
+    let dm33_dq7 = dir4_33_dq7 + t424;
+    let t427 = c3 * dic3_11_dq7 - s3 * t423;
+    let t428 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dn3at2x_dq7 = c3 * dic3_13_dq7 - s3 * dic3_23_dq7;
     let dm23_dq7 = s3 * dic3_13_dq7 + c3 * dic3_23_dq7;
-    let dir3_11_dq7 = c3 * t468 - s3 * t469;
-    let dir3_13_dq7 = s3 * t468 + c3 * t469;
-    let ddir3_23_dq3_dq7 = s3 * t467 - c3 * t466;
-    let dir3_23_dq7 = -s3 * t466 - c3 * t467;
-    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t464)
+    let dir3_11_dq7 = c3 * t427 - s3 * t428;
+    let dir3_13_dq7 = s3 * t427 + c3 * t428;
+    let ddir3_23_dq3_dq7 = s3 * t426 - c3 * t425;
+    let dir3_23_dq7 = -s3 * t425 - c3 * t426;
+    let dir3_33_dq7 = s3 * (s3 * dic3_11_dq7 + c3 * t423)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t470 = s2 * dn3at2x_dq7;
-    let t471 = c2 * dm33_dq7;
+    let t429 = s2 * dn3at2x_dq7;
+    let t430 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dir3_11_dq7 - c2 * ddir3_23_dq3_dq7)
-        - c2 * (t470 - t471);
-    let dm13_dq7 = t471 - t470;
+        - c2 * (t429 - t430);
+    let dm13_dq7 = t430 - t429;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
     let dn4at2x_dq7 = c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
     let dm24_dq7 = s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let ddm35_dq4_dq7 = c4 * dir5_12_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3x_dq7 = t404 + ddm35_dq4_dq7;
-    let dn5at3y_dq7 = t405 - dm45_dq7;
+    let dn5at3x_dq7 = t363 + ddm35_dq4_dq7;
+    let dn5at3y_dq7 = t364 - dm45_dq7;
     let dm35_dq7 = s4 * dir5_12_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
     let dn5at2x_dq7 = c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
     let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
     let dn6at5y_dq7 = dn7at5y_dq6 - dm66_dq7;
-    let dn6at4x_dq7 = t451 - s5 * dn6at5y_dq7;
-    let ddn6at4x_dq5_dq7 = -t454 - c5 * dn6at5y_dq7;
-    let dn6at4y_dq7 = t434 + dm56_dq7;
-    let dm46_dq7 = t435 + ddn6at4x_dq5_dq7;
+    let dn6at4x_dq7 = t410 - s5 * dn6at5y_dq7;
+    let ddn6at4x_dq5_dq7 = -t413 - c5 * dn6at5y_dq7;
+    let dn6at4y_dq7 = t393 + dm56_dq7;
+    let dm46_dq7 = t394 + ddn6at4x_dq5_dq7;
     let ddm36_dq4_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3x_dq7 = t436 + ddm36_dq4_dq7;
-    let dn6at3y_dq7 = t437 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t434;
+    let dn6at3x_dq7 = t395 + ddm36_dq4_dq7;
+    let dn6at3y_dq7 = t396 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t393;
     let dn6at2x_dq7 = c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = -t1 - t2;
-    let t472 = 0.088 * f7at6x;
+    let t431 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let ddm57_dq6_dq7 = t442 + s6 * t472;
-    let dm57_dq7 = t445 - c6 * t472;
+    let ddm57_dq6_dq7 = t401 + s6 * t431;
+    let dm57_dq7 = t404 - c6 * t431;
     let dn7at5x_dq7 = ddm57_dq6_dq7 + 0.384 * f7at6x;
     let dn7at5y_dq7 = 0.384 * df7at5x_dq7 - n7at6x;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 - s5 * dn7at5y_dq7;
     let ddn7at4x_dq5_dq7 = -s5 * dn7at5x_dq7 - c5 * dn7at5y_dq7;
-    let t473 = 0.0825 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t473;
+    let t432 = 0.0825 * df7at4z_dq7;
+    let dn7at4y_dq7 = dm57_dq7 + t432;
     let dm47_dq7 = ddn7at4x_dq5_dq7 - 0.0825 * df7at5z_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let ddm37_dq4_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3x_dq7 = ddm37_dq4_dq7 + 0.316 * df7at4z_dq7;
     let dn7at3y_dq7 = 0.316 * df7at3x_dq7 - 0.0825 * df7at3z_dq7 - dm47_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t473;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t432;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7;
-    let t474 = qd[0] * dir2_33_dq2;
-    let t475 = dm13_dq2 + dm12_dq3;
-    let t476 = dm14_dq2 + dm12_dq4;
-    let t477 = dm15_dq2 + dm12_dq5;
-    let t478 = dm16_dq2 + dm12_dq6;
-    let t479 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t474 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t475 + qd[3] * t476
-        + qd[4] * t477 + qd[5] * t478 + qd[6] * t479;
-    let t480 = qd[0] * dir2_33_dq3;
-    let t481 = dm14_dq3 + dm13_dq4;
-    let t482 = dm15_dq3 + dm13_dq5;
-    let t483 = dm16_dq3 + dm13_dq6;
-    let t484 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t480 + qd[1] * t475 - qd[2] * 2.0 * t371 + qd[3] * t481
-        + qd[4] * t482 + qd[5] * t483 + qd[6] * t484;
-    let t485 = qd[0] * dir2_33_dq4;
-    let t486 = dm15_dq4 + dm14_dq5;
-    let t487 = dm16_dq4 + dm14_dq6;
-    let t488 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t485 + qd[1] * t476 + qd[2] * t481 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t486 + qd[5] * t487 + qd[6] * t488;
-    let t489 = qd[0] * dir2_33_dq5;
-    let t490 = dm16_dq5 + dm15_dq6;
-    let t491 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t489 + qd[1] * t477 + qd[2] * t482 + qd[3] * t486
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t490 + qd[6] * t491;
-    let t492 = qd[0] * dir2_33_dq6;
-    let t493 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t492 + qd[1] * t478 + qd[2] * t483 + qd[3] * t487 + qd[4] * t490
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t493;
-    let t494 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t494 + qd[1] * t479 + qd[2] * t484 + qd[3] * t488 + qd[4] * t491
-        + qd[5] * t493 + qd[6] * 2.0 * dm17_dq7;
-    let t495 = dm12_dq3 - dm13_dq2;
-    let t496 = dm12_dq4 - dm14_dq2;
-    let t497 = dm12_dq5 - dm15_dq2;
-    let t498 = dm12_dq6 - dm16_dq2;
-    let t499 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t495 - t474 + qd[3] * t496 + qd[4] * t497 + qd[5] * t498
-        + qd[6] * t499;
+    let t433 = qd[0] * dir2_33_dq2;
+    let t434 = dm13_dq2 + dm12_dq3;
+    let t435 = dm14_dq2 + dm12_dq4;
+    let t436 = dm15_dq2 + dm12_dq5;
+    let t437 = dm16_dq2 + dm12_dq6;
+    let t438 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t433 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t434 + qd[3] * t435
+        + qd[4] * t436 + qd[5] * t437 + qd[6] * t438;
+    let t439 = qd[0] * dir2_33_dq3;
+    let t440 = dm14_dq3 + dm13_dq4;
+    let t441 = dm15_dq3 + dm13_dq5;
+    let t442 = dm16_dq3 + dm13_dq6;
+    let t443 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t439 + qd[1] * t434 - qd[2] * 2.0 * t330 + qd[3] * t440
+        + qd[4] * t441 + qd[5] * t442 + qd[6] * t443;
+    let t444 = qd[0] * dir2_33_dq4;
+    let t445 = dm15_dq4 + dm14_dq5;
+    let t446 = dm16_dq4 + dm14_dq6;
+    let t447 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t444 + qd[1] * t435 + qd[2] * t440 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t445 + qd[5] * t446 + qd[6] * t447;
+    let t448 = qd[0] * dir2_33_dq5;
+    let t449 = dm16_dq5 + dm15_dq6;
+    let t450 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t448 + qd[1] * t436 + qd[2] * t441 + qd[3] * t445
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t449 + qd[6] * t450;
+    let t451 = qd[0] * dir2_33_dq6;
+    let t452 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t451 + qd[1] * t437 + qd[2] * t442 + qd[3] * t446 + qd[4] * t449
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t452;
+    let t453 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t453 + qd[1] * t438 + qd[2] * t443 + qd[3] * t447 + qd[4] * t450
+        + qd[5] * t452 + qd[6] * 2.0 * dm17_dq7;
+    let t454 = dm12_dq3 - dm13_dq2;
+    let t455 = dm12_dq4 - dm14_dq2;
+    let t456 = dm12_dq5 - dm15_dq2;
+    let t457 = dm12_dq6 - dm16_dq2;
+    let t458 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t454 - t433 + qd[3] * t455 + qd[4] * t456 + qd[5] * t457
+        + qd[6] * t458;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
         + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7;
-    let t500 = qd[1] * dir3_33_dq3;
-    let t501 = n4at2x + dm23_dq4;
-    let t502 = n5at2x + dm23_dq5;
-    let t503 = n6at2x + dm23_dq6;
-    let t504 = n7at2x + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t495 + t500 + qd[2] * 2.0 * n3at2x + qd[3] * t501
-        + qd[4] * t502 + qd[5] * t503 + qd[6] * t504;
-    let t505 = qd[1] * dir3_33_dq4;
-    let t506 = dm25_dq4 + dm24_dq5;
-    let t507 = dm26_dq4 + dm24_dq6;
-    let t508 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t496 + t505 + qd[2] * t501 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t506 + qd[5] * t507 + qd[6] * t508;
-    let t509 = qd[1] * dir3_33_dq5;
-    let t510 = dm26_dq5 + dm25_dq6;
-    let t511 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t497 + t509 + qd[2] * t502 + qd[3] * t506
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t510 + qd[6] * t511;
-    let t512 = qd[1] * dir3_33_dq6;
-    let t513 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t498 + t512 + qd[2] * t503 + qd[3] * t507 + qd[4] * t510
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t513;
-    let t514 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t499 + t514 + qd[2] * t504 + qd[3] * t508 + qd[4] * t511
-        + qd[5] * t513 + qd[6] * 2.0 * dm27_dq7;
-    let t515 = dm13_dq2 - dm12_dq3;
-    let t516 = dm13_dq4 - dm14_dq3;
-    let t517 = dm13_dq5 - dm15_dq3;
-    let t518 = dm13_dq6 - dm16_dq3;
-    let t519 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t515 - t480 + qd[3] * t516 + qd[4] * t517 + qd[5] * t518
-        + qd[6] * t519;
-    let t520 = dm23_dq4 - n4at2x;
-    let t521 = dm23_dq5 - n5at2x;
-    let t522 = dm23_dq6 - n6at2x;
-    let t523 = dm23_dq7 - n7at2x;
-    let dtau3_dqd2 = qd[0] * t515 - t500 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
-        + qd[6] * t523;
+    let t459 = qd[1] * dir3_33_dq3;
+    let t460 = n4at2x + dm23_dq4;
+    let t461 = n5at2x + dm23_dq5;
+    let t462 = n6at2x + dm23_dq6;
+    let t463 = n7at2x + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t454 + t459 + qd[2] * 2.0 * n3at2x + qd[3] * t460
+        + qd[4] * t461 + qd[5] * t462 + qd[6] * t463;
+    let t464 = qd[1] * dir3_33_dq4;
+    let t465 = dm25_dq4 + dm24_dq5;
+    let t466 = dm26_dq4 + dm24_dq6;
+    let t467 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t455 + t464 + qd[2] * t460 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t465 + qd[5] * t466 + qd[6] * t467;
+    let t468 = qd[1] * dir3_33_dq5;
+    let t469 = dm26_dq5 + dm25_dq6;
+    let t470 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t456 + t468 + qd[2] * t461 + qd[3] * t465
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t469 + qd[6] * t470;
+    let t471 = qd[1] * dir3_33_dq6;
+    let t472 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t457 + t471 + qd[2] * t462 + qd[3] * t466 + qd[4] * t469
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t472;
+    let t473 = qd[1] * dir3_33_dq7;
+    let dtau2_dqd7 = qd[0] * t458 + t473 + qd[2] * t463 + qd[3] * t467 + qd[4] * t470
+        + qd[5] * t472 + qd[6] * 2.0 * dm27_dq7;
+    let t474 = dm13_dq2 - dm12_dq3;
+    let t475 = dm13_dq4 - dm14_dq3;
+    let t476 = dm13_dq5 - dm15_dq3;
+    let t477 = dm13_dq6 - dm16_dq3;
+    let t478 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t474 - t439 + qd[3] * t475 + qd[4] * t476 + qd[5] * t477
+        + qd[6] * t478;
+    let t479 = dm23_dq4 - n4at2x;
+    let t480 = dm23_dq5 - n5at2x;
+    let t481 = dm23_dq6 - n6at2x;
+    let t482 = dm23_dq7 - n7at2x;
+    let dtau3_dqd2 = qd[0] * t474 - t459 + qd[3] * t479 + qd[4] * t480 + qd[5] * t481
+        + qd[6] * t482;
     let dtau3_dqd3 = qd[3] * dm33_dq4 + qd[4] * dm33_dq5 + qd[5] * dm33_dq6
         + qd[6] * dm33_dq7;
-    let t524 = qd[2] * dm33_dq4;
-    let t525 = dm35_dq4 + dm34_dq5;
-    let t526 = dm36_dq4 + dm34_dq6;
-    let t527 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t516 + qd[1] * t520 + t524 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t525 + qd[5] * t526 + qd[6] * t527;
-    let t528 = qd[2] * dm33_dq5;
-    let t529 = dm36_dq5 + dm35_dq6;
-    let t530 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t517 + qd[1] * t521 + t528 + qd[3] * t525
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t529 + qd[6] * t530;
-    let t531 = qd[2] * dm33_dq6;
-    let t532 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t518 + qd[1] * t522 + t531 + qd[3] * t526 + qd[4] * t529
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t532;
-    let t533 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t519 + qd[1] * t523 + t533 + qd[3] * t527 + qd[4] * t530
-        + qd[5] * t532 + qd[6] * 2.0 * dm37_dq7;
-    let t534 = dm14_dq2 - dm12_dq4;
-    let t535 = dm14_dq3 - dm13_dq4;
-    let t536 = dm14_dq5 - dm15_dq4;
-    let t537 = dm14_dq6 - dm16_dq4;
-    let t538 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t534 - t485 + qd[2] * t535 + qd[4] * t536 + qd[5] * t537
-        + qd[6] * t538;
-    let t539 = n4at2x - dm23_dq4;
-    let t540 = dm24_dq5 - dm25_dq4;
-    let t541 = dm24_dq6 - dm26_dq4;
-    let t542 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t534 - t505 + qd[2] * t539 + qd[4] * t540 + qd[5] * t541
-        + qd[6] * t542;
-    let t543 = dm34_dq5 - dm35_dq4;
-    let t544 = dm34_dq6 - dm36_dq4;
-    let t545 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t535 + qd[1] * t539 - t524 + qd[4] * t543 + qd[5] * t544
-        + qd[6] * t545;
+    let t483 = qd[2] * dm33_dq4;
+    let t484 = dm35_dq4 + dm34_dq5;
+    let t485 = dm36_dq4 + dm34_dq6;
+    let t486 = dm37_dq4 + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t475 + qd[1] * t479 + t483 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t484 + qd[5] * t485 + qd[6] * t486;
+    let t487 = qd[2] * dm33_dq5;
+    let t488 = dm36_dq5 + dm35_dq6;
+    let t489 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t476 + qd[1] * t480 + t487 + qd[3] * t484
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t488 + qd[6] * t489;
+    let t490 = qd[2] * dm33_dq6;
+    let t491 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t477 + qd[1] * t481 + t490 + qd[3] * t485 + qd[4] * t488
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t491;
+    let t492 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t478 + qd[1] * t482 + t492 + qd[3] * t486 + qd[4] * t489
+        + qd[5] * t491 + qd[6] * 2.0 * dm37_dq7;
+    let t493 = dm14_dq2 - dm12_dq4;
+    let t494 = dm14_dq3 - dm13_dq4;
+    let t495 = dm14_dq5 - dm15_dq4;
+    let t496 = dm14_dq6 - dm16_dq4;
+    let t497 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t493 - t444 + qd[2] * t494 + qd[4] * t495 + qd[5] * t496
+        + qd[6] * t497;
+    let t498 = n4at2x - dm23_dq4;
+    let t499 = dm24_dq5 - dm25_dq4;
+    let t500 = dm24_dq6 - dm26_dq4;
+    let t501 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t493 - t464 + qd[2] * t498 + qd[4] * t499 + qd[5] * t500
+        + qd[6] * t501;
+    let t502 = dm34_dq5 - dm35_dq4;
+    let t503 = dm34_dq6 - dm36_dq4;
+    let t504 = dm34_dq7 - dm37_dq4;
+    let dtau4_dqd3 = qd[0] * t494 + qd[1] * t498 - t483 + qd[4] * t502 + qd[5] * t503
+        + qd[6] * t504;
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7;
-    let t546 = qd[3] * dm44_dq5;
-    let t547 = ddn6at4x_dq5_dq5 + dm45_dq6;
-    let t548 = ddn7at4x_dq5_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t536 + qd[1] * t540 + qd[2] * t543 + t546
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t547 + qd[6] * t548;
-    let t549 = qd[3] * dm44_dq6;
-    let t550 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t537 + qd[1] * t541 + qd[2] * t544 + t549 + qd[4] * t547
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t550;
-    let t551 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t538 + qd[1] * t542 + qd[2] * t545 + t551 + qd[4] * t548
-        + qd[5] * t550 + qd[6] * 2.0 * dm47_dq7;
-    let t552 = dm15_dq2 - dm12_dq5;
-    let t553 = dm15_dq3 - dm13_dq5;
-    let t554 = dm15_dq4 - dm14_dq5;
-    let t555 = dm15_dq6 - dm16_dq5;
-    let t556 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t552 - t489 + qd[2] * t553 + qd[3] * t554 + qd[5] * t555
-        + qd[6] * t556;
-    let t557 = n5at2x - dm23_dq5;
-    let t558 = dm25_dq4 - dm24_dq5;
-    let t559 = dm25_dq6 - dm26_dq5;
-    let t560 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t552 - t509 + qd[2] * t557 + qd[3] * t558 + qd[5] * t559
-        + qd[6] * t560;
-    let t561 = dm35_dq4 - dm34_dq5;
-    let t562 = dm35_dq6 - dm36_dq5;
-    let t563 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t553 + qd[1] * t557 - t528 + qd[3] * t561 + qd[5] * t562
-        + qd[6] * t563;
-    let t564 = dm45_dq6 - ddn6at4x_dq5_dq5;
-    let t565 = dm45_dq7 - ddn7at4x_dq5_dq5;
-    let dtau5_dqd4 = qd[0] * t554 + qd[1] * t558 + qd[2] * t561 - t546 + qd[5] * t564
-        + qd[6] * t565;
+    let t505 = qd[3] * dm44_dq5;
+    let t506 = ddn6at4x_dq5_dq5 + dm45_dq6;
+    let t507 = ddn7at4x_dq5_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t495 + qd[1] * t499 + qd[2] * t502 + t505
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t506 + qd[6] * t507;
+    let t508 = qd[3] * dm44_dq6;
+    let t509 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t496 + qd[1] * t500 + qd[2] * t503 + t508 + qd[4] * t506
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t509;
+    let t510 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t497 + qd[1] * t501 + qd[2] * t504 + t510 + qd[4] * t507
+        + qd[5] * t509 + qd[6] * 2.0 * dm47_dq7;
+    let t511 = dm15_dq2 - dm12_dq5;
+    let t512 = dm15_dq3 - dm13_dq5;
+    let t513 = dm15_dq4 - dm14_dq5;
+    let t514 = dm15_dq6 - dm16_dq5;
+    let t515 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t511 - t448 + qd[2] * t512 + qd[3] * t513 + qd[5] * t514
+        + qd[6] * t515;
+    let t516 = n5at2x - dm23_dq5;
+    let t517 = dm25_dq4 - dm24_dq5;
+    let t518 = dm25_dq6 - dm26_dq5;
+    let t519 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t511 - t468 + qd[2] * t516 + qd[3] * t517 + qd[5] * t518
+        + qd[6] * t519;
+    let t520 = dm35_dq4 - dm34_dq5;
+    let t521 = dm35_dq6 - dm36_dq5;
+    let t522 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t512 + qd[1] * t516 - t487 + qd[3] * t520 + qd[5] * t521
+        + qd[6] * t522;
+    let t523 = dm45_dq6 - ddn6at4x_dq5_dq5;
+    let t524 = dm45_dq7 - ddn7at4x_dq5_dq5;
+    let dtau5_dqd4 = qd[0] * t513 + qd[1] * t517 + qd[2] * t520 - t505 + qd[5] * t523
+        + qd[6] * t524;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7;
-    let t566 = qd[4] * dir6_33_dq6;
-    let t567 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t555 + qd[1] * t559 + qd[2] * t562 + qd[3] * t564 + t566
-        + qd[5] * 2.0 * n6at5x + qd[6] * t567;
-    let t568 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t556 + qd[1] * t560 + qd[2] * t563 + qd[3] * t565 + t568
-        + qd[5] * t567 + qd[6] * 2.0 * dm57_dq7;
-    let t569 = dm16_dq2 - dm12_dq6;
-    let t570 = dm16_dq3 - dm13_dq6;
-    let t571 = dm16_dq4 - dm14_dq6;
-    let t572 = dm16_dq5 - dm15_dq6;
-    let t573 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t569 - t492 + qd[2] * t570 + qd[3] * t571 + qd[4] * t572
-        + qd[6] * t573;
-    let t574 = n6at2x - dm23_dq6;
-    let t575 = dm26_dq4 - dm24_dq6;
-    let t576 = dm26_dq5 - dm25_dq6;
-    let t577 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t569 - t512 + qd[2] * t574 + qd[3] * t575 + qd[4] * t576
-        + qd[6] * t577;
-    let t578 = dm36_dq4 - dm34_dq6;
-    let t579 = dm36_dq5 - dm35_dq6;
-    let t580 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t570 + qd[1] * t574 - t531 + qd[3] * t578 + qd[4] * t579
-        + qd[6] * t580;
-    let t581 = ddn6at4x_dq5_dq5 - dm45_dq6;
-    let t582 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 - t549 + qd[4] * t581
-        + qd[6] * t582;
-    let t583 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t572 + qd[1] * t576 + qd[2] * t579 + qd[3] * t581 - t566
-        + qd[6] * t583;
+    let t525 = qd[4] * dir6_33_dq6;
+    let t526 = dm57_dq6 + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t514 + qd[1] * t518 + qd[2] * t521 + qd[3] * t523 + t525
+        + qd[5] * 2.0 * n6at5x + qd[6] * t526;
+    let t527 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t515 + qd[1] * t519 + qd[2] * t522 + qd[3] * t524 + t527
+        + qd[5] * t526 + qd[6] * 2.0 * dm57_dq7;
+    let t528 = dm16_dq2 - dm12_dq6;
+    let t529 = dm16_dq3 - dm13_dq6;
+    let t530 = dm16_dq4 - dm14_dq6;
+    let t531 = dm16_dq5 - dm15_dq6;
+    let t532 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t528 - t451 + qd[2] * t529 + qd[3] * t530 + qd[4] * t531
+        + qd[6] * t532;
+    let t533 = n6at2x - dm23_dq6;
+    let t534 = dm26_dq4 - dm24_dq6;
+    let t535 = dm26_dq5 - dm25_dq6;
+    let t536 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t528 - t471 + qd[2] * t533 + qd[3] * t534 + qd[4] * t535
+        + qd[6] * t536;
+    let t537 = dm36_dq4 - dm34_dq6;
+    let t538 = dm36_dq5 - dm35_dq6;
+    let t539 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t529 + qd[1] * t533 - t490 + qd[3] * t537 + qd[4] * t538
+        + qd[6] * t539;
+    let t540 = ddn6at4x_dq5_dq5 - dm45_dq6;
+    let t541 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t530 + qd[1] * t534 + qd[2] * t537 - t508 + qd[4] * t540
+        + qd[6] * t541;
+    let t542 = dm56_dq7 - dm57_dq6;
+    let dtau6_dqd5 = qd[0] * t531 + qd[1] * t535 + qd[2] * t538 + qd[3] * t540 - t525
+        + qd[6] * t542;
     let dtau6_dqd6 = qd[6] * dm66_dq7;
-    let t584 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t573 + qd[1] * t577 + qd[2] * t580 + qd[3] * t582
-        + qd[4] * t583 + t584 + qd[6] * 2.0 * n7at6x;
-    let t585 = dm17_dq2 - dm12_dq7;
-    let t586 = dm17_dq3 - dm13_dq7;
-    let t587 = dm17_dq4 - dm14_dq7;
-    let t588 = dm17_dq5 - dm15_dq7;
-    let t589 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t585 - t494 + qd[2] * t586 + qd[3] * t587 + qd[4] * t588
-        + qd[5] * t589;
-    let t590 = n7at2x - dm23_dq7;
-    let t591 = dm27_dq4 - dm24_dq7;
-    let t592 = dm27_dq5 - dm25_dq7;
-    let t593 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t585 - t514 + qd[2] * t590 + qd[3] * t591 + qd[4] * t592
-        + qd[5] * t593;
-    let t594 = dm37_dq4 - dm34_dq7;
-    let t595 = dm37_dq5 - dm35_dq7;
-    let t596 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t586 + qd[1] * t590 - t533 + qd[3] * t594 + qd[4] * t595
-        + qd[5] * t596;
-    let t597 = ddn7at4x_dq5_dq5 - dm45_dq7;
-    let t598 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t551 + qd[4] * t597
-        + qd[5] * t598;
-    let t599 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 - t568
-        + qd[5] * t599;
-    let dtau7_dqd6 = qd[0] * t589 + qd[1] * t593 + qd[2] * t596 + qd[3] * t598
-        + qd[4] * t599 - t584;
-    let t600 = s2 * qdd1;
-    let t601 = dw2x - t600;
-    let t602 = dw2y - c2 * qdd1;
-    let t603 = c3 * t601;
-    let t604 = s3 * qdd2;
-    let t605 = c3 * qdd2 - s3 * t601;
-    let t606 = t197 + t603 + t604;
-    let t607 = t198 + t605;
-    let t608 = qdd3 - t602;
-    let t609 = t204 + t607;
-    let t610 = t203 + t608;
-    let t611 = t205 - t606;
-    let t612 = t204 - t607;
-    let t613 = a3x + t207 + 0.316 * t609;
-    let t614 = a3z + t209 + 0.0825 * t612;
-    let t615 = -(a3y + 0.0825 * t610 + 0.316 * t611);
-    let t616 = c4 * t606;
-    let t617 = s4 * t608;
-    let t618 = c4 * t608 - s4 * t606;
-    let t619 = c4 * t613;
-    let t620 = s4 * t614;
-    let t621 = t619 + t620;
-    let t622 = c4 * t614 - s4 * t613;
-    let t623 = t213 + t616 + t617;
-    let t624 = t214 + t618;
-    let t625 = qdd4 - t607;
-    let t626 = t219 + t625;
-    let t627 = t220 - t624;
-    let t628 = t222 + t621;
-    let t629 = t622 - 0.0825 * t626;
-    let t630 = t615 - 0.0825 * t627;
-    let t631 = c5 * t623;
-    let t632 = s5 * t625;
-    let t633 = -s5 * t623 - c5 * t625;
-    let t634 = c5 * t628;
-    let t635 = s5 * t630;
-    let t636 = t634 - t635;
-    let t637 = -s5 * t628 - c5 * t630;
-    let t638 = t227 + t631 - t632;
-    let t639 = t228 + t633;
-    let dw5z = qdd5 + t624;
-    let t640 = t233 + t639;
-    let t641 = t234 - t638;
-    let t642 = t636 + 0.384 * t640;
-    let t643 = t237 + t629;
-    let t644 = -(t637 + 0.384 * t641);
-    let t645 = c6 * t638;
-    let t646 = s6 * dw5z;
-    let t647 = c6 * dw5z - s6 * t638;
-    let t648 = c6 * t642;
-    let t649 = s6 * t643;
-    let t650 = t648 + t649;
-    let t651 = c6 * t643 - s6 * t642;
-    let t652 = t241 + t645 + t646;
-    let t653 = t242 + t647;
-    let t654 = qdd6 - t639;
-    let t655 = t247 + t654;
-    let t656 = t248 - t653;
-    let t657 = t250 + t650;
-    let t658 = t644 + 0.088 * t656;
-    let t659 = c7 * t652;
-    let t660 = s7 * t654;
-    let t661 = c7 * t654 - s7 * t652;
-    let t662 = c7 * t657;
-    let t663 = s7 * t658;
-    let t664 = c7 * t658 - s7 * t657;
-    let t665 = t255 + t659 + t660;
-    let t666 = t256 + t661;
-    let t667 = qdd7 - t653;
-    let t668 = t263 + t662 + t663 - 0.004_252 * (t260 - t667)
-        + 0.061_597 * (t261 + t666);
-    let t669 = t264 + t664 + 0.010_517 * (t260 + t667) + 0.061_597 * (t262 - t665);
-    let t670 = t265 - (t651 + 0.088 * t655) + 0.010_517 * (t261 - t666)
-        - 0.004_252 * (t262 + t665);
-    let t671 = 0.735_522 * t668;
-    let t672 = 0.735_522 * t669;
-    let t673 = t266 + 0.012_516 * t665 - 0.000_428 * t666 - 0.001_196 * t667
-        - 0.003_127_439_543_999_999_6 * t670 - 0.045_305_948_634 * t669;
-    let t674 = t267 + 0.010_027 * t666 - 0.000_428 * t665 - 0.000_741 * t667
-        + 0.045_305_948_634 * t668 - 0.007_735_484_874 * t670;
-    let n7z = t268 + 0.004_815 * t667 - 0.001_196 * t665 - 0.000_741 * t666
-        + 0.007_735_484_874 * t669 + 0.003_127_439_543_999_999_6 * t668;
-    let t675 = c7 * t671 - s7 * t672;
-    let t676 = s7 * t671;
-    let t677 = c7 * t672;
-    let t678 = t676 + t677;
-    let t679 = c7 * t673 - s7 * t674;
-    let t680 = s7 * t673;
-    let t681 = c7 * t674;
-    let t682 = t270 + t650 - 0.014_117 * (t247 - t654) - 0.010_517 * (t248 + t653);
-    let t683 = t271 + t651 + 0.060_149 * t655 - 0.010_517 * (t249 - t652);
-    let t684 = t272 + t644 + 0.060_149 * t656 - 0.014_117 * (t249 + t652);
-    let t685 = t675 + 1.666_555 * t682;
-    let t686 = 1.666_555 * t683 - 0.735_522 * t670;
-    let t687 = t678 + 1.666_555 * t684;
-    let t688 = t679 + t273 + 0.001_964 * t652 + 0.000_109 * t653 - 0.001_158 * t654
-        + 0.017_527_158_935_000_002 * t683 - 0.023_526_756_935 * t684;
-    let t689 = -n7z - 0.088 * t678 + t274 + 0.000_109 * t652 + 0.004_354 * t653
-        + 0.000_341 * t654 - 0.017_527_158_935_000_002 * t682
-        - 0.100_241_616_695_000_01 * t684;
-    let n6z = t680 + t681 - 0.064_725_936 * t670 + t275 + 0.000_341 * t653
-        - 0.001_158 * t652 + 0.005_433 * t654 + 0.100_241_616_695_000_01 * t683
-        + 0.023_526_756_935 * t682;
-    let t690 = c6 * t685 - s6 * t686;
-    let t691 = s6 * t685;
-    let t692 = c6 * t686;
-    let t693 = c6 * t688 - s6 * t689;
-    let t694 = s6 * t688;
-    let t695 = c6 * t689;
-    let t696 = t277 + t636 + 0.041_065 * (t232 - dw5z) + 0.345_563 * t640;
-    let t697 = t278 + t637 - 0.011_953 * (t232 + dw5z) + 0.345_563 * t641;
-    let t698 = t279 + t629 - 0.011_953 * (t233 - t639) + 0.041_065 * (t234 + t638);
-    let t699 = t690 + 1.225_946 * t696;
-    let t700 = 1.225_946 * t697 - t687;
-    let t701 = t691 + t692 + 1.225_946 * t698;
-    let t702 = t693 + 0.384 * t687 + t280 + 0.035_549 * t638 - 0.002_117 * t639
-        - 0.004_037 * dw5z + 0.050_343_472_49 * t698 - 0.423_641_577_598_000_03 * t697;
-    let t703 = 0.384 * t690 - n6z + t281 + 0.029_474 * t639 - 0.002_117 * t638
-        + 0.000_229 * dw5z + 0.423_641_577_598_000_03 * t696 + 0.014_653_732_538 * t698;
-    let n5z = t694 + t695 + t282 + 0.000_229 * t639 - 0.004_037 * t638 + 0.008_627 * dw5z
-        - 0.014_653_732_538 * t697 - 0.050_343_472_49 * t696;
-    let t704 = c5 * t699 - s5 * t700;
-    let t705 = s5 * t699;
-    let t706 = c5 * t700;
-    let t707 = t705 + t706;
-    let t708 = c5 * t702 - s5 * t703;
-    let t709 = s5 * t702;
-    let t710 = c5 * t703;
-    let t711 = t284 + t621 + 0.104_419 * (t219 - t625) + 0.027_454 * (t220 + t624);
-    let t712 = t285 + t622 - 0.05317 * t626 + 0.027_454 * (t221 - t623);
-    let t713 = t286 + t615 - 0.05317 * t627 + 0.104_419 * (t221 + t623);
-    let t714 = t704 + 3.587_895 * t711;
-    let t715 = t701 + 3.587_895 * t712;
-    let t716 = 3.587_895 * t713 - t707;
-    let t717 = t708 + t287 + 0.025_853 * t623 + 0.007_796 * t624 - 0.001_332 * t625
-        + 0.374_644_408_005 * t713 - 0.098_502_069_33 * t712;
-    let t718 = n5z - 0.0825 * t707 + t288 + 0.007_796 * t623 + 0.019_552 * t624
-        + 0.008_641 * t625 + 0.098_502_069_33 * t711 + 0.190_768_377_15 * t713;
-    let n4z = -(t709 + t710) - 0.0825 * t701 + t289 + 0.008_641 * t624 - 0.001_332 * t623
-        + 0.028_323 * t625 - 0.190_768_377_15 * t712 - 0.374_644_408_005 * t711;
-    let t719 = c4 * t714 - s4 * t715;
-    let t720 = s4 * t714;
-    let t721 = c4 * t715;
-    let t722 = c4 * t717 - s4 * t718;
-    let t723 = s4 * t717;
-    let t724 = c4 * t718;
-    let t725 = a3x + t290 + 0.039_252 * (t203 - t608) + 0.249_498 * t609;
-    let t726 = a3y + t291 + 0.027_518 * t610 + 0.249_498 * t611;
-    let t727 = a3z + t292 + 0.027_518 * t612 + 0.039_252 * (t205 + t606);
-    let t728 = t722 + 0.316 * t716 + t293 + 0.037_242 * t606 - 0.004_761 * t607
-        - 0.011_396 * t608 + 0.126_729_164_208 * t727 - 0.805_530_240_792 * t726;
-    let t729 = 0.316 * t719 - 0.0825 * (t720 + t721) - n4z + t294 + 0.036_155 * t607
-        - 0.004_761 * t606 - 0.012_805 * t608 + 0.805_530_240_792 * t725
-        - 0.088_844_724_872 * t727;
-    let n3z = t723 + t724 - 0.0825 * t716 + t295 + 0.01083 * t608 - 0.011_396 * t606
-        - 0.012_805 * t607 + 0.088_844_724_872 * t726 - 0.126_729_164_208 * t725;
-    let t730 = c3 * t728 - s3 * t729;
-    let u2_13 = t602 - dw2y;
-    let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t601;
-    let t731 = t301 - 0.003_141 * (-dw2y - t602) - 0.02872 * (dw2x + t601);
-    let t732 = -0.003_925 * t602;
-    let t733 = c2
-        * (t730 + t305 + 0.007_962 * t601 + t732 + 0.010_254 * qdd2
-            - 0.018_579_714_719_999_998 * t731
-            - 0.002_261_006_369_999_999_7
-                * (t300 - a3z - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+    let t543 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t532 + qd[1] * t536 + qd[2] * t539 + qd[3] * t541
+        + qd[4] * t542 + t543 + qd[6] * 2.0 * n7at6x;
+    let t544 = dm17_dq2 - dm12_dq7;
+    let t545 = dm17_dq3 - dm13_dq7;
+    let t546 = dm17_dq4 - dm14_dq7;
+    let t547 = dm17_dq5 - dm15_dq7;
+    let t548 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t544 - t453 + qd[2] * t545 + qd[3] * t546 + qd[4] * t547
+        + qd[5] * t548;
+    let t549 = n7at2x - dm23_dq7;
+    let t550 = dm27_dq4 - dm24_dq7;
+    let t551 = dm27_dq5 - dm25_dq7;
+    let t552 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t544 - t473 + qd[2] * t549 + qd[3] * t550 + qd[4] * t551
+        + qd[5] * t552;
+    let t553 = dm37_dq4 - dm34_dq7;
+    let t554 = dm37_dq5 - dm35_dq7;
+    let t555 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t545 + qd[1] * t549 - t492 + qd[3] * t553 + qd[4] * t554
+        + qd[5] * t555;
+    let t556 = ddn7at4x_dq5_dq5 - dm45_dq7;
+    let t557 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t546 + qd[1] * t550 + qd[2] * t553 - t510 + qd[4] * t556
+        + qd[5] * t557;
+    let t558 = dm57_dq6 - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t547 + qd[1] * t551 + qd[2] * t554 + qd[3] * t556 - t527
+        + qd[5] * t558;
+    let dtau7_dqd6 = qd[0] * t548 + qd[1] * t552 + qd[2] * t555 + qd[3] * t557
+        + qd[4] * t558 - t543;
+    let t559 = s2 * qdd1;
+    let t560 = dw2x - t559;
+    let t561 = dw2y - c2 * qdd1;
+    let t562 = c3 * t560;
+    let t563 = s3 * qdd2;
+    let t564 = c3 * qdd2 - s3 * t560;
+    let t565 = t196 + t562 + t563;
+    let t566 = t197 + t564;
+    let t567 = qdd3 - t561;
+    let t568 = a3x + t202 + 0.316 * (t200 + t566);
+    let t569 = a3y + 0.0825 * (t199 + t567) + 0.316 * (t201 - t565);
+    let t570 = a3z + t204 + 0.0825 * (t200 - t566);
+    let t571 = c4 * t565;
+    let t572 = s4 * t567;
+    let t573 = c4 * t567 - s4 * t565;
+    let t574 = c4 * t568;
+    let t575 = s4 * t570;
+    let t576 = t574 + t575;
+    let t577 = c4 * t570 - s4 * t568;
+    let t578 = t208 + t571 + t572;
+    let t579 = t209 + t573;
+    let t580 = qdd4 - t566;
+    let t581 = t212 + t580;
+    let t582 = t213 - t579;
+    let t583 = t215 + t576;
+    let t584 = t577 - 0.0825 * t581;
+    let t585 = -t569 - 0.0825 * t582;
+    let t586 = c5 * t578;
+    let t587 = s5 * t580;
+    let t588 = -s5 * t578 - c5 * t580;
+    let t589 = c5 * t583;
+    let t590 = s5 * t585;
+    let t591 = t589 - t590;
+    let t592 = -s5 * t583 - c5 * t585;
+    let t593 = t220 + t586 - t587;
+    let t594 = t221 + t588;
+    let dw5z = qdd5 + t579;
+    let t595 = t591 + 0.384 * (t226 + t594);
+    let t596 = t592 + 0.384 * (t227 - t593);
+    let t597 = t229 + t584;
+    let t598 = c6 * t593;
+    let t599 = s6 * dw5z;
+    let t600 = c6 * dw5z - s6 * t593;
+    let t601 = c6 * t595;
+    let t602 = s6 * t597;
+    let t603 = t601 + t602;
+    let t604 = c6 * t597 - s6 * t595;
+    let t605 = t233 + t598 + t599;
+    let t606 = t234 + t600;
+    let t607 = qdd6 - t594;
+    let t608 = t237 + t607;
+    let t609 = t238 - t606;
+    let t610 = t240 + t603;
+    let t611 = t604 + 0.088 * t608;
+    let t612 = 0.088 * t609 - t596;
+    let t613 = c7 * t605;
+    let t614 = s7 * t607;
+    let t615 = c7 * t607 - s7 * t605;
+    let t616 = c7 * t610;
+    let t617 = s7 * t612;
+    let t618 = c7 * t612 - s7 * t610;
+    let t619 = t246 + t613 + t614;
+    let t620 = t247 + t615;
+    let t621 = qdd7 - t606;
+    let t622 = t252 - 0.003_127_439_543_999_999_6 * (t249 - t621);
+    let t623 = t253 + 0.007_735_484_874 * (t249 + t621);
+    let t624 = 0.007_735_484_874 * (t250 - t620)
+        - 0.003_127_439_543_999_999_6 * (t251 + t619);
+    let t625 = t254 + 0.002_420_943_778_521_228_4 * t619
+        - 0.000_395_108_718_315_752 * t620 - 0.001_672_482_661_783_778 * t621
+        + 0.003_127_439_543_999_999_6 * t611;
+    let t626 = t255 - 0.000_395_108_718_315_752 * t619 - 0.000_548_359_106_408_232 * t621
+        + 0.007_735_484_874 * t611;
+    let n7z = t256 + 0.004_909_651_967_360_946 * t621 - 0.001_672_482_661_783_778 * t619
+        - 0.000_548_359_106_408_232 * t620 + 0.007_735_484_874 * t618
+        + 0.003_127_439_543_999_999_6 * (t616 + t617);
+    let t627 = c7 * t622 - s7 * t623;
+    let t628 = s7 * t622;
+    let t629 = c7 * t623;
+    let t630 = t628 + t629;
+    let t631 = c7 * t625 - s7 * t626;
+    let t632 = s7 * t625;
+    let t633 = c7 * t626;
+    let t634 = t627 + t258 - 0.068_832_705_569 * (t237 - t607);
+    let t635 = t259 + 0.164_967_552_695_000_02 * t608 - t624;
+    let t636 = t630 + 0.164_967_552_695_000_02 * t609
+        - 0.068_832_705_569 * (t239 + t605);
+    let t637 = t631 + t260 + 0.005_511_034_382_675_315 * t606
+        - 0.000_884_123_530_507_821_4 * t605 - 0.000_103_758_917_218_684_92 * t607
+        + 0.068_832_705_569 * t596;
+    let t638 = -n7z - 0.088 * t630 + t261 + 0.005_511_034_382_675_315 * t605
+        + 0.000_093_569_097_314_605 * t607 + 0.164_967_552_695_000_02 * t596;
+    let n6z = t632 + t633 - 0.088 * t624 + t262 + 0.000_093_569_097_314_605 * t606
+        - 0.000_103_758_917_218_684_92 * t605 + 0.030_389_507_210_667_32 * t607
+        + 0.164_967_552_695_000_02 * t604 + 0.068_832_705_569 * t603;
+    let t639 = c6 * t634 - s6 * t635;
+    let t640 = s6 * t634;
+    let t641 = c6 * t635;
+    let t642 = c6 * t637 - s6 * t638;
+    let t643 = s6 * t637;
+    let t644 = c6 * t638;
+    let t645 = t639 + t264 + 0.067_870_631_425 * (t225 - dw5z);
+    let t646 = t265 - 0.014_653_732_538 * (t225 + dw5z) - t636;
+    let t647 = t640 + t641 + 0.067_870_631_425 * (t227 + t593)
+        - 0.014_653_732_538 * (t226 - t594);
+    let t648 = t642 + 0.384 * t636 + t266 + 0.024_230_847_133_882_127 * t593
+        - 0.001_515_244_473_327_030_1 * t594 + 0.001_026_787_777_028_894_7 * dw5z
+        + 0.067_870_631_425 * t584;
+    let t649 = 0.384 * t639 - n6z + t267 - 0.001_515_244_473_327_030_1 * t593
+        - 0.023_898_270_415_101_87 * dw5z + 0.014_653_732_538 * t584;
+    let n5z = t643 + t644 + t268 + 0.001_026_787_777_028_894_7 * t593
+        - 0.023_898_270_415_101_87 * t594 + 0.027_133_159_263_935_527 * dw5z
+        - 0.014_653_732_538 * t592 - 0.067_870_631_425 * t591;
+    let t650 = c5 * t645 - s5 * t646;
+    let t651 = s5 * t645;
+    let t652 = c5 * t646;
+    let t653 = t651 + t652;
+    let t654 = c5 * t648 - s5 * t649;
+    let t655 = s5 * t648;
+    let t656 = c5 * t649;
+    let t657 = t650 + t270 + 1.720_683_553_603 * (t212 - t580);
+    let t658 = t647 + t271 - 0.490_080_274_650_000_15 * t581;
+    let t659 = 1.720_683_553_603 * (t214 + t578) - 0.490_080_274_650_000_15 * t582
+        - t653;
+    let t660 = t654 + t272 + 0.540_829_284_939_183_1 * t578
+        + 0.138_764_072_685_460_9 * t579 + 0.003_905_355_026_276_100_3 * t580
+        - 1.720_683_553_603 * t569;
+    let t661 = n5z - 0.0825 * t653 + t273 + 0.138_764_072_685_460_9 * t578
+        - 0.001_644_487_577_369_270_5 * t580 - 0.490_080_274_650_000_15 * t569;
+    let n4z = -(t655 + t656) - 0.0825 * t647 + t274 + 0.003_905_355_026_276_100_3 * t578
+        - 0.001_644_487_577_369_270_5 * t579 + 0.632_524_057_252_814_1 * t580
+        - 0.490_080_274_650_000_15 * t577 - 1.720_683_553_603 * t576;
+    let t662 = c4 * t657 - s4 * t658;
+    let t663 = s4 * t657;
+    let t664 = c4 * t658;
+    let t665 = c4 * t660 - s4 * t661;
+    let t666 = s4 * t660;
+    let t667 = c4 * t661;
+    let t668 = t665 + 0.316 * t659 + t278 + t275 + 0.011_595_864_095_165_96 * t565
+        - 0.000_121_912_420_950_751_75 * t566 - 0.221_681_563_426_114_23 * t567;
+    let t669 = 0.316 * t662 - 0.0825 * (t663 + t664) - n4z + t279 + t276
+        - 0.000_121_912_420_950_751_75 * t565 - 0.013_297_019_103_287_589 * t567;
+    let n3z = t666 + t667 - 0.0825 * t659 + t280 + t277 + 0.124_455_206_148_221_39 * t567
+        - 0.221_681_563_426_114_23 * t565 - 0.013_297_019_103_287_589 * t566;
+    let t670 = c3 * t668 - s3 * t669;
+    let t671 = -0.003_983_358_883_935_52 * t561;
+    let t672 = c2
+        * (t670 + t284 + 0.989_623_289_763_476_8 * t560 + t671
+            + 0.010_261_101_821_008_17 * qdd2)
         - s2
-            * (t307 + 0.02811 * t602 - 0.003_925 * t601 + 0.000_704 * qdd2
-                + 0.002_261_006_369_999_999_7
-                    * (a2x + t299 - 0.02872 * (u2_12 - qdd2) + 0.003_495 * u2_13)
-                + 0.002_031_994_566 * t731 - n3z);
-    let t734 = t600 - dw2x;
-    let t735 = c3 * t602;
-    let t736 = s3 * t602;
-    let t745 = s4 * t734;
-    let t746 = c4 * t734;
-    let t748 = -t619 - t620;
-    let t756 = t632 - t631;
-    let t758 = t635 - t634;
-    let t767 = -t645 - t646;
-    let t769 = -t648 - t649;
-    let t777 = -t659 - t660;
-    let t778 = -t662 - t663;
-    let t788 = -t676 - t677;
-    let t790 = -t680 - t681;
-    let t799 = -t691 - t692;
-    let t801 = -t694 - t695;
-    let t810 = -t705 - t706;
-    let t812 = -t709 - t710;
-    let t821 = -t720 - t721;
-    let t822 = -t723 - t724;
-    let t823 = 0.055_036 * t317 + 0.039_252 * t734;
-    let t825 = 0.078_504 * t317 - 0.027_518 * t734;
-    let t828 = 0.011_396 * t734;
-    let t829 = 0.012_805 * t734;
-    let t830 = 0.01083 * t734;
-    let t833 = -s3 * t728 - c3 * t729;
-    let t834 = 0.003_495 * (dw2x + t734) - a3z - 0.006_282 * u2_12 - 0.02872 * t365;
-    let t835 = 0.05744 * u2_12 - a2x - 0.003_141 * t365 + 0.003_495 * (dw2y - t602);
-    let t836 = -0.003_141 * (dw2x - t734) - 0.02872 * (dw2y + t602);
-    let t837 = -(t192 * t368 - t306) - qd[1] * t367 + 0.007_962 * t602 - 0.003_925 * t734
-        - 0.018_579_714_719_999_998 * t836 - 0.002_261_006_369_999_999_7 * t835;
-    let t838 = qd[1] * t366 + t304 + t191 * t368 + t732 + 0.02811 * t734
-        + 0.002_261_006_369_999_999_7 * t834 + 0.002_031_994_566 * t836;
-    let t839 = t192 * t366 - t191 * iw2x - (t192 * iw2y + t191 * t367) + 0.010_254 * t602
-        + 0.000_704 * t734 + 0.018_579_714_719_999_998 * t834 - 0.002_031_994_566 * t835;
-    let t870 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t871 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t870;
-    let t872 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t870 - l43 * t871;
-    let t873 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t870 - l53 * t871 - l54 * t872;
-    let t874 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t870 - l63 * t871 - l64 * t872
-        - l65 * t873;
+            * (t286 + 0.000_768_936_102_946_4 * qdd2 - 0.003_983_358_883_935_52 * t560
+                - n3z);
+    let t673 = t559 - dw2x;
+    let t674 = c3 * t561;
+    let t675 = s3 * t561;
+    let t681 = s4 * t673;
+    let t682 = c4 * t673;
+    let t684 = -t574 - t575;
+    let t692 = t587 - t586;
+    let t694 = t590 - t589;
+    let t701 = -t598 - t599;
+    let t703 = -t601 - t602;
+    let t712 = -t613 - t614;
+    let t713 = -t616 - t617;
+    let t721 = -t628 - t629;
+    let t723 = -t632 - t633;
+    let t729 = -t640 - t641;
+    let t731 = -t643 - t644;
+    let t737 = -t651 - t652;
+    let t739 = -t655 - t656;
+    let t745 = -t663 - t664;
+    let t746 = -t666 - t667;
+    let t747 = 0.221_681_563_426_114_23 * t673;
+    let t748 = 0.013_297_019_103_287_589 * t673;
+    let t749 = 0.124_455_206_148_221_39 * t673;
+    let t752 = -s3 * t668 - c3 * t669;
+    let t753 = -(t190 * t327 - t285) - qd[1] * t281 + 0.989_623_289_763_476_8 * t561
+        - 0.003_983_358_883_935_52 * t673;
+    let t754 = qd[1] * t326 + t283 + t189 * t327 + t671;
+    let t755 = -0.019_933_866_692_46 * s2 - 30.453_575_826_852_724 * c2 + t190 * t326
+        - t189 * iw2x - (t190 * iw2y + t189 * t281) + 0.010_261_101_821_008_17 * t561
+        + 0.000_768_936_102_946_4 * t673;
+    let t786 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t787 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t786;
+    let t788 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t786 - l43 * t787;
+    let t789 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t786 - l53 * t787 - l54 * t788;
+    let t790 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t786 - l63 * t787 - l64 * t788
+        - l65 * t789;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t870 - l73 * t871 - l74 * t872
-            - l75 * t873 - l76 * t874);
-    let dqdd6_dqd1 = inv_d6 * t874 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t873 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t872 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t786 - l73 * t787 - l74 * t788
+            - l75 * t789 - l76 * t790);
+    let dqdd6_dqd1 = inv_d6 * t790 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t789 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t788 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t871 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t787 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t870 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t786 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t875 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t876 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t875;
-    let t877 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t875 - l43 * t876;
-    let t878 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t875 - l53 * t876 - l54 * t877;
-    let t879 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t875 - l63 * t876 - l64 * t877
-        - l65 * t878;
+    let t791 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t792 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t791;
+    let t793 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t791 - l43 * t792;
+    let t794 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t791 - l53 * t792 - l54 * t793;
+    let t795 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t791 - l63 * t792 - l64 * t793
+        - l65 * t794;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t875 - l73 * t876 - l74 * t877
-            - l75 * t878 - l76 * t879);
-    let dqdd6_dqd2 = inv_d6 * t879 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t878 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t877 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t791 - l73 * t792 - l74 * t793
+            - l75 * t794 - l76 * t795);
+    let dqdd6_dqd2 = inv_d6 * t795 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t794 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t793 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t876 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t792 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t875 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t791 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t880 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t881 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t880;
-    let t882 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t880 - l43 * t881;
-    let t883 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t880 - l53 * t881 - l54 * t882;
-    let t884 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t880 - l63 * t881 - l64 * t882
-        - l65 * t883;
+    let t796 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t797 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t796;
+    let t798 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t796 - l43 * t797;
+    let t799 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t796 - l53 * t797 - l54 * t798;
+    let t800 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t796 - l63 * t797 - l64 * t798
+        - l65 * t799;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t880 - l73 * t881 - l74 * t882
-            - l75 * t883 - l76 * t884);
-    let dqdd6_dqd3 = inv_d6 * t884 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t883 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t882 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t796 - l73 * t797 - l74 * t798
+            - l75 * t799 - l76 * t800);
+    let dqdd6_dqd3 = inv_d6 * t800 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t799 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t798 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t881 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t797 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t880 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t796 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t885 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t886 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t885;
-    let t887 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t885 - l43 * t886;
-    let t888 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t885 - l53 * t886 - l54 * t887;
-    let t889 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t885 - l63 * t886 - l64 * t887
-        - l65 * t888;
+    let t801 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t802 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t801;
+    let t803 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t801 - l43 * t802;
+    let t804 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t801 - l53 * t802 - l54 * t803;
+    let t805 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t801 - l63 * t802 - l64 * t803
+        - l65 * t804;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t885 - l73 * t886 - l74 * t887
-            - l75 * t888 - l76 * t889);
-    let dqdd6_dqd4 = inv_d6 * t889 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t888 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t887 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t801 - l73 * t802 - l74 * t803
+            - l75 * t804 - l76 * t805);
+    let dqdd6_dqd4 = inv_d6 * t805 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t804 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t803 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t886 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t802 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t885 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t801 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t890 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t891 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t890;
-    let t892 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t890 - l43 * t891;
-    let t893 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t890 - l53 * t891 - l54 * t892;
-    let t894 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t890 - l63 * t891 - l64 * t892
-        - l65 * t893;
+    let t806 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t807 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t806;
+    let t808 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t806 - l43 * t807;
+    let t809 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t806 - l53 * t807 - l54 * t808;
+    let t810 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t806 - l63 * t807 - l64 * t808
+        - l65 * t809;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t890 - l73 * t891 - l74 * t892
-            - l75 * t893 - l76 * t894);
-    let dqdd6_dqd5 = inv_d6 * t894 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t893 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t892 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t806 - l73 * t807 - l74 * t808
+            - l75 * t809 - l76 * t810);
+    let dqdd6_dqd5 = inv_d6 * t810 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t809 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t808 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t891 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t807 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t890 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t806 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t895 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t896 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t895;
-    let t897 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t895 - l43 * t896;
-    let t898 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t895 - l53 * t896 - l54 * t897;
-    let t899 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t895 - l63 * t896 - l64 * t897
-        - l65 * t898;
+    let t811 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t812 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t811;
+    let t813 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t811 - l43 * t812;
+    let t814 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t811 - l53 * t812 - l54 * t813;
+    let t815 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t811 - l63 * t812 - l64 * t813
+        - l65 * t814;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t895 - l73 * t896 - l74 * t897
-            - l75 * t898 - l76 * t899);
-    let dqdd6_dqd6 = inv_d6 * t899 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t898 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t897 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t811 - l73 * t812 - l74 * t813
+            - l75 * t814 - l76 * t815);
+    let dqdd6_dqd6 = inv_d6 * t815 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t814 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t813 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t896 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t812 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t895 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t811 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t900 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t901 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t900;
-    let t902 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t900 - l43 * t901;
-    let t903 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t900 - l53 * t901 - l54 * t902;
-    let t904 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t900 - l63 * t901 - l64 * t902
-        - l65 * t903;
+    let t816 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t817 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t816;
+    let t818 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t816 - l43 * t817;
+    let t819 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t816 - l53 * t817 - l54 * t818;
+    let t820 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t816 - l63 * t817 - l64 * t818
+        - l65 * t819;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t900 - l73 * t901 - l74 * t902 - l75 * t903
-            - l76 * t904);
-    let dqdd6_dqd7 = inv_d6 * t904 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t903 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t902 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t816 - l73 * t817 - l74 * t818 - l75 * t819
+            - l76 * t820);
+    let dqdd6_dqd7 = inv_d6 * t820 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t819 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t818 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t901 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t817 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t900 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t816 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t905 = l21 * l32 - l31;
-    let t906 = l21 * l42 - l41 - l43 * t905;
-    let t907 = l21 * l52 - l51 - l53 * t905 - l54 * t906;
-    let t908 = l21 * l62 - l61 - l63 * t905 - l64 * t906 - l65 * t907;
+    let t821 = l21 * l32 - l31;
+    let t822 = l21 * l42 - l41 - l43 * t821;
+    let t823 = l21 * l52 - l51 - l53 * t821 - l54 * t822;
+    let t824 = l21 * l62 - l61 - l63 * t821 - l64 * t822 - l65 * t823;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t905 - l74 * t906 - l75 * t907 - l76 * t908);
-    let dqdd6_dtau1 = inv_d6 * t908 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t907 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t906 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t821 - l74 * t822 - l75 * t823 - l76 * t824);
+    let dqdd6_dtau1 = inv_d6 * t824 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t823 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t822 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t905 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t821 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t909 = l32 * l43 - l42;
-    let t910 = l32 * l53 - l52 - l54 * t909;
-    let t911 = l32 * l63 - l62 - l64 * t909 - l65 * t910;
+    let t825 = l32 * l43 - l42;
+    let t826 = l32 * l53 - l52 - l54 * t825;
+    let t827 = l32 * l63 - l62 - l64 * t825 - l65 * t826;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t909 - l75 * t910 - l76 * t911);
-    let dqdd6_dtau2 = inv_d6 * t911 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t910 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t909 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t825 - l75 * t826 - l76 * t827);
+    let dqdd6_dtau2 = inv_d6 * t827 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t826 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t825 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -8199,11 +7789,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t912 = l43 * l54 - l53;
-    let t913 = l43 * l64 - l63 - l65 * t912;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t912 - l76 * t913);
-    let dqdd6_dtau3 = inv_d6 * t913 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t912 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t828 = l43 * l54 - l53;
+    let t829 = l43 * l64 - l63 - l65 * t828;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t828 - l76 * t829);
+    let dqdd6_dtau3 = inv_d6 * t829 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t828 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -8212,9 +7802,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t914 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t914);
-    let dqdd6_dtau4 = inv_d6 * t914 - l76 * dqdd7_dtau4;
+    let t830 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t830);
+    let dqdd6_dtau4 = inv_d6 * t830 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -8251,208 +7841,183 @@ pub fn forward_dynamics_derivatives(
         - l52 * dqdd5_dtau7 - l72 * dqdd7_dtau7;
     let dqdd1_dtau7 = -l21 * dqdd2_dtau7 - l61 * dqdd6_dtau7 - l31 * dqdd3_dtau7
         - l41 * dqdd4_dtau7 - l51 * dqdd5_dtau7 - l71 * dqdd7_dtau7;
-    let mut da2y_dq = [0.0; DOF];
+    let mut da3z_dq = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        da2y_dq[k] = -direction[1] * a2x;
+        da3z_dq[k] = -direction[1] * t191;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t329 = [0.0; DOF];
+    let mut da3x_dq = [0.0; DOF];
+    let mut da3y_dq = [0.0; DOF];
+    let mut t300 = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    let mut t737 = [0.0; DOF];
-    let mut t738 = [0.0; DOF];
-    let mut t742 = [0.0; DOF];
-    let mut t743 = [0.0; DOF];
-    let mut t744 = [0.0; DOF];
-    let mut t824 = [0.0; DOF];
-    let mut t826 = [0.0; DOF];
-    let mut t827 = [0.0; DOF];
+    let mut t676 = [0.0; DOF];
+    let mut t677 = [0.0; DOF];
+    let mut t678 = [0.0; DOF];
+    let mut t679 = [0.0; DOF];
+    let mut t680 = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        let t309 = direction[1] * t308 - direction[2] * t195;
-        dw3x_dq[k] = direction[2] * t196 - t309;
-        let t311 = direction[2] * t193 + direction[1] * t310;
-        dw3y_dq[k] = t311 - direction[2] * t194;
-        let da3x_dq = -(direction[1] * t312 - direction[2] * a3y);
-        let da3y_dq = direction[1] * t313 - direction[2] * a3x;
-        let t314 = w3x * dw3x_dq[k];
-        let t315 = w3y * dw3y_dq[k];
-        let t316 = 2.0 * t315;
-        let t319 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t321 = w3z * dw3x_dq[k] - direction[1] * t320;
-        let t323 = w3z * dw3y_dq[k] - direction[1] * t322;
-        let t324 = 2.0 * t314 + t316;
-        t329[k] = -2.0 * w4z * dw3y_dq[k];
-        diw3x_dq[k] = direction[1] * t357 - 0.037_242 * t309 - 0.004_761 * t311
-            + direction[2] * t358;
-        diw3y_dq[k] = direction[1] * t359 + 0.004_761 * t309 + 0.036_155 * t311
-            + direction[2] * t360;
-        diw3z_dq[k] = 0.011_396 * t309 - direction[1] * t361 - 0.012_805 * t311
-            + direction[2] * t362;
-        t737[k] = qd[2] * dw3y_dq[k] + direction[1] * t735 + direction[2] * t605;
-        t738[k] = -(direction[2] * t603 + direction[1] * t736) - direction[2] * t604
+        let t288 = direction[1] * t287 - direction[2] * t194;
+        dw3x_dq[k] = direction[2] * t195 - t288;
+        let t290 = direction[2] * t192 + direction[1] * t289;
+        dw3y_dq[k] = t290 - direction[2] * t193;
+        da3x_dq[k] = -(direction[1] * t291 - direction[2] * a3y);
+        da3y_dq[k] = direction[1] * t292 - direction[2] * a3x;
+        let t293 = 2.0 * w3y * dw3y_dq[k];
+        let t296 = w3z * dw3x_dq[k] - direction[1] * t295;
+        t300[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = direction[1] * t317 - 0.011_595_864_095_165_96 * t288
+            - 0.000_121_912_420_950_751_75 * t290 + direction[2] * t318;
+        diw3y_dq[k] = direction[1] * t319 - 0.000_121_912_420_950_751_75 * dw3x_dq[k];
+        diw3z_dq[k] = 0.221_681_563_426_114_23 * t288 - direction[1] * t320
+            - 0.013_297_019_103_287_589 * t290 + direction[2] * t321;
+        t676[k] = qd[2] * dw3y_dq[k] + direction[1] * t674 + direction[2] * t564;
+        t677[k] = -(direction[2] * t562 + direction[1] * t675) - direction[2] * t563
             - qd[2] * dw3x_dq[k];
-        let t739 = t321 + t738[k];
-        let t740 = t323 - t737[k];
-        let t741 = t321 - t738[k];
-        t742[k] = da3x_dq + 0.316 * t739 - 0.0825 * (t316 - direction[1] * t318);
-        t743[k] = 0.0825 * t741 - da2y_dq[k] - 0.316 * t324;
-        t744[k] = -(da3y_dq + 0.0825 * (t319 - direction[1] * t734) + 0.316 * t740);
-        t824[k] = da3x_dq + 0.039_252 * t319 - 0.055_036 * t315 + 0.249_498 * t739
-            + direction[1] * t823;
-        t826[k] = da3y_dq - 0.078_504 * t314 + 0.027_518 * t319 + 0.249_498 * t740
-            + direction[1] * t825;
-        t827[k] = 0.027_518 * t741 - da2y_dq[k] - 0.249_498 * t324
-            + 0.039_252 * (t323 + t737[k]);
+        t678[k] = da3x_dq[k] + 0.316 * (t296 + t677[k])
+            - 0.0825 * (t293 - direction[1] * t294);
+        t679[k] = da3y_dq[k]
+            + 0.0825 * (w3y * dw3x_dq[k] + w3x * dw3y_dq[k] - direction[1] * t673)
+            + 0.316 * (w3z * dw3y_dq[k] - direction[1] * t297 - t676[k]);
+        t680[k] = da3z_dq[k] + 0.0825 * (t296 - t677[k])
+            - 0.316 * (2.0 * w3x * dw3x_dq[k] + t293);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
-    let mut t337 = [0.0; DOF];
+    let mut t301 = [0.0; DOF];
+    let mut t302 = [0.0; DOF];
+    let mut t306 = [0.0; DOF];
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    let mut t750 = [0.0; DOF];
+    let mut t683 = [0.0; DOF];
+    let mut t685 = [0.0; DOF];
+    let mut t686 = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t753 = [0.0; DOF];
-    let mut t754 = [0.0; DOF];
-    let mut t755 = [0.0; DOF];
-    let mut t813 = [0.0; DOF];
-    let mut t814 = [0.0; DOF];
-    let mut t815 = [0.0; DOF];
+    let mut t687 = [0.0; DOF];
+    let mut t688 = [0.0; DOF];
+    let mut t689 = [0.0; DOF];
+    let mut t690 = [0.0; DOF];
+    let mut t691 = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t325 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t212 - direction[1] * t326
-            - (direction[3] * t211 + s4 * dw3x_dq[k]);
-        let t327 = 2.0 * w4x * dw4x_dq[k];
-        let t328 = 2.0 * w4y * dw4y_dq[k];
-        let t330 = t328 + t329[k];
-        let t331 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let t332 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let t333 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        t337[k] = 2.0 * w5z * dw4y_dq[k];
-        diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
-            + 0.001_332 * dw3y_dq[k];
-        diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
-            - 0.008_641 * dw3y_dq[k];
-        diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
-            - 0.028_323 * dw3y_dq[k];
-        let t747 = c4 * t742[k] + s4 * t743[k] + direction[3] * t622;
-        let t749 = c4 * t743[k] - s4 * t742[k] + direction[3] * t748;
-        t750[k] = qd[3] * dw4y_dq[k] + c4 * t737[k] - direction[1] * t745
-            + direction[3] * t618;
-        ddw5z_dq[k] = -direction[3] * t617 - direction[1] * t746
-            - (direction[3] * t616 + s4 * t737[k]) - qd[3] * dw4x_dq[k];
-        let t751 = t331 - t738[k];
-        let t752 = t332 - ddw5z_dq[k];
-        t753[k] = 0.0825 * t330 + t747;
-        t754[k] = t749 - 0.0825 * t751;
-        t755[k] = t744[k] - 0.0825 * t752;
-        t813[k] = 0.05317 * t330 + t747 + 0.104_419 * (t331 + t738[k])
-            + 0.027_454 * (t332 + ddw5z_dq[k]);
-        t814[k] = t749 - 0.104_419 * (t327 + t329[k]) - 0.05317 * t751
-            + 0.027_454 * (t333 - t750[k]);
-        t815[k] = t744[k] - 0.027_454 * (t327 + t328) - 0.05317 * t752
-            + 0.104_419 * (t333 + t750[k]);
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t298 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t207 - direction[1] * t299
+            - (direction[3] * t206 + s4 * dw3x_dq[k]);
+        t301[k] = 2.0 * w4y * dw4y_dq[k] + t300[k];
+        t302[k] = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        t306[k] = 2.0 * w5z * dw4y_dq[k];
+        diw4x_dq[k] = 0.540_829_284_939_183_1 * dw4x_dq[k]
+            + 0.138_764_072_685_460_9 * dw4y_dq[k]
+            - 0.003_905_355_026_276_100_3 * dw3y_dq[k];
+        diw4y_dq[k] = 0.138_764_072_685_460_9 * dw4x_dq[k]
+            + 0.001_644_487_577_369_270_5 * dw3y_dq[k];
+        diw4z_dq[k] = 0.003_905_355_026_276_100_3 * dw4x_dq[k]
+            - 0.001_644_487_577_369_270_5 * dw4y_dq[k]
+            - 0.632_524_057_252_814_1 * dw3y_dq[k];
+        t683[k] = c4 * t678[k] + s4 * t680[k] + direction[3] * t577;
+        t685[k] = c4 * t680[k] - s4 * t678[k] + direction[3] * t684;
+        t686[k] = qd[3] * dw4y_dq[k] + c4 * t676[k] - direction[1] * t681
+            + direction[3] * t573;
+        ddw5z_dq[k] = -direction[3] * t572 - direction[1] * t682
+            - (direction[3] * t571 + s4 * t676[k]) - qd[3] * dw4x_dq[k];
+        t687[k] = t302[k] - t677[k];
+        t688[k] = w4z * dw4x_dq[k] - w4x * dw3y_dq[k] - ddw5z_dq[k];
+        t689[k] = 0.0825 * t301[k] + t683[k];
+        t690[k] = t685[k] - 0.0825 * t687[k];
+        t691[k] = -t679[k] - 0.0825 * t688[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t345 = [0.0; DOF];
+    let mut t304 = [0.0; DOF];
+    let mut t305 = [0.0; DOF];
+    let mut t307 = [0.0; DOF];
+    let mut t308 = [0.0; DOF];
+    let mut t309 = [0.0; DOF];
+    let mut t311 = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut t760 = [0.0; DOF];
-    let mut t761 = [0.0; DOF];
-    let mut t764 = [0.0; DOF];
-    let mut t765 = [0.0; DOF];
-    let mut t766 = [0.0; DOF];
-    let mut t802 = [0.0; DOF];
-    let mut t803 = [0.0; DOF];
-    let mut t804 = [0.0; DOF];
+    let mut t693 = [0.0; DOF];
+    let mut t695 = [0.0; DOF];
+    let mut t696 = [0.0; DOF];
+    let mut t697 = [0.0; DOF];
+    let mut t698 = [0.0; DOF];
+    let mut t699 = [0.0; DOF];
+    let mut t700 = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
         dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
-        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t334;
-        let t335 = 2.0 * w5x * dw5x_dq[k];
-        let t336 = 2.0 * w5y * dw5y_dq[k];
-        let t338 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let t339 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let t340 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let t341 = t335 + t336;
-        t345[k] = -2.0 * w6z * dw5y_dq[k];
-        diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
-            - 0.004_037 * dw4y_dq[k];
-        diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
-            + 0.000_229 * dw4y_dq[k];
-        diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
-            + 0.008_627 * dw4y_dq[k];
-        let t757 = c5 * t753[k] - s5 * t755[k] + direction[4] * t637;
-        let t759 = direction[4] * t758 - s5 * t753[k] - c5 * t755[k];
-        t760[k] = qd[4] * dw5y_dq[k] + c5 * t750[k] + s5 * t738[k] + direction[4] * t633;
-        t761[k] = c5 * t738[k] - s5 * t750[k] + direction[4] * t756 - qd[4] * dw5x_dq[k];
-        let t762 = t339 + t761[k];
-        let t763 = t340 - t760[k];
-        t764[k] = t757 + 0.384 * t762;
-        t765[k] = t754[k] - 0.384 * t341;
-        t766[k] = -(t759 + 0.384 * t763);
-        t802[k] = 0.011_953 * (t336 + t337[k]) + t757 + 0.041_065 * (t338 - ddw5z_dq[k])
-            + 0.345_563 * t762;
-        t803[k] = t759 - 0.041_065 * (t335 + t337[k]) - 0.011_953 * (t338 + ddw5z_dq[k])
-            + 0.345_563 * t763;
-        t804[k] = t754[k] - 0.345_563 * t341 - 0.011_953 * (t339 - t761[k])
-            + 0.041_065 * (t340 + t760[k]);
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t303;
+        t304[k] = 2.0 * w5x * dw5x_dq[k];
+        t305[k] = 2.0 * w5y * dw5y_dq[k];
+        t307[k] = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        t308[k] = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
+        t309[k] = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
+        t311[k] = -2.0 * w6z * dw5y_dq[k];
+        diw5x_dq[k] = 0.024_230_847_133_882_127 * dw5x_dq[k]
+            - 0.001_515_244_473_327_030_1 * dw5y_dq[k]
+            + 0.001_026_787_777_028_894_7 * dw4y_dq[k];
+        diw5y_dq[k] = -0.001_515_244_473_327_030_1 * dw5x_dq[k]
+            - 0.023_898_270_415_101_87 * dw4y_dq[k];
+        diw5z_dq[k] = 0.001_026_787_777_028_894_7 * dw5x_dq[k]
+            - 0.023_898_270_415_101_87 * dw5y_dq[k]
+            + 0.027_133_159_263_935_527 * dw4y_dq[k];
+        t693[k] = c5 * t689[k] - s5 * t691[k] + direction[4] * t592;
+        t695[k] = direction[4] * t694 - s5 * t689[k] - c5 * t691[k];
+        t696[k] = qd[4] * dw5y_dq[k] + c5 * t686[k] + s5 * t677[k] + direction[4] * t588;
+        t697[k] = c5 * t677[k] - s5 * t686[k] + direction[4] * t692 - qd[4] * dw5x_dq[k];
+        t698[k] = t693[k] + 0.384 * (t308[k] + t697[k]);
+        t699[k] = t695[k] + 0.384 * (t309[k] - t696[k]);
+        t700[k] = t690[k] - 0.384 * (t304[k] + t305[k]);
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut t353 = [0.0; DOF];
+    let mut t312 = [0.0; DOF];
+    let mut t313 = [0.0; DOF];
+    let mut t315 = [0.0; DOF];
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut t770 = [0.0; DOF];
-    let mut t771 = [0.0; DOF];
-    let mut t772 = [0.0; DOF];
-    let mut t773 = [0.0; DOF];
-    let mut t775 = [0.0; DOF];
-    let mut t776 = [0.0; DOF];
-    let mut t791 = [0.0; DOF];
-    let mut t792 = [0.0; DOF];
-    let mut t793 = [0.0; DOF];
+    let mut t702 = [0.0; DOF];
+    let mut t704 = [0.0; DOF];
+    let mut t705 = [0.0; DOF];
+    let mut t706 = [0.0; DOF];
+    let mut t707 = [0.0; DOF];
+    let mut t708 = [0.0; DOF];
+    let mut t709 = [0.0; DOF];
+    let mut t710 = [0.0; DOF];
+    let mut t711 = [0.0; DOF];
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t342;
-        let t343 = 2.0 * w6x * dw6x_dq[k];
-        let t344 = 2.0 * w6y * dw6y_dq[k];
-        let t346 = t344 + t345[k];
-        let t347 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let t348 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let t349 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        t353[k] = -2.0 * w7z * dw6y_dq[k];
-        diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
-            + 0.001_158 * dw5y_dq[k];
-        diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
-            - 0.000_341 * dw5y_dq[k];
-        diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
-            - 0.005_433 * dw5y_dq[k];
-        let t768 = c6 * t764[k] + s6 * t765[k] + direction[5] * t651;
-        t770[k] = c6 * t765[k] - s6 * t764[k] + direction[5] * t769;
-        t771[k] = qd[5] * dw6y_dq[k] + c6 * t760[k] + s6 * ddw5z_dq[k]
-            + direction[5] * t647;
-        t772[k] = c6 * ddw5z_dq[k] - s6 * t760[k] + direction[5] * t767
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t310;
+        t312[k] = 2.0 * w6y * dw6y_dq[k] + t311[k];
+        t313[k] = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        t315[k] = -2.0 * w7z * dw6y_dq[k];
+        diw6x_dq[k] = 0.005_511_034_382_675_315 * dw6y_dq[k]
+            - 0.000_884_123_530_507_821_4 * dw6x_dq[k]
+            + 0.000_103_758_917_218_684_92 * dw5y_dq[k];
+        diw6y_dq[k] = 0.005_511_034_382_675_315 * dw6x_dq[k]
+            - 0.000_093_569_097_314_605 * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_093_569_097_314_605 * dw6y_dq[k]
+            - 0.000_103_758_917_218_684_92 * dw6x_dq[k]
+            - 0.030_389_507_210_667_32 * dw5y_dq[k];
+        t702[k] = c6 * t698[k] + s6 * t700[k] + direction[5] * t604;
+        t704[k] = c6 * t700[k] - s6 * t698[k] + direction[5] * t703;
+        t705[k] = qd[5] * dw6y_dq[k] + c6 * t696[k] + s6 * ddw5z_dq[k]
+            + direction[5] * t600;
+        t706[k] = c6 * ddw5z_dq[k] - s6 * t696[k] + direction[5] * t701
             - qd[5] * dw6x_dq[k];
-        t773[k] = t347 - t761[k];
-        let t774 = t348 - t772[k];
-        t775[k] = t768 - 0.088 * t346;
-        t776[k] = t766[k] + 0.088 * t774;
-        t791[k] = t768 - 0.060_149 * t346 - 0.014_117 * (t347 + t761[k])
-            - 0.010_517 * (t348 + t772[k]);
-        t792[k] = 0.014_117 * (t343 + t345[k]) + t770[k] + 0.060_149 * t773[k]
-            - 0.010_517 * (t349 - t771[k]);
-        t793[k] = 0.010_517 * (t343 + t344) + t766[k] + 0.060_149 * t774
-            - 0.014_117 * (t349 + t771[k]);
+        t707[k] = t313[k] - t697[k];
+        t708[k] = w6z * dw6x_dq[k] - w6x * dw5y_dq[k] - t706[k];
+        t709[k] = t702[k] - 0.088 * t312[k];
+        t710[k] = t704[k] + 0.088 * t707[k];
+        t711[k] = 0.088 * t708[k] - t699[k];
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -8464,216 +8029,229 @@ pub fn forward_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = direction[6] * t350 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
-        let t351 = 2.0 * w7x * dw7x_dq;
-        let t352 = 2.0 * w7y * dw7y_dq;
-        let t354 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let t355 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let t356 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let diw7x_dq = 0.012_516 * dw7x_dq - 0.000_428 * dw7y_dq
-            + 0.001_196 * dw6y_dq[k];
-        let diw7y_dq = 0.010_027 * dw7y_dq - 0.000_428 * dw7x_dq
-            + 0.000_741 * dw6y_dq[k];
-        let diw7z_dq = -0.001_196 * dw7x_dq - 0.000_741 * dw7y_dq
-            - 0.004_815 * dw6y_dq[k];
-        let t779 = qd[6] * dw7y_dq + c7 * t771[k] - s7 * t761[k] + direction[6] * t661;
-        let t780 = direction[6] * t777 - c7 * t761[k] - s7 * t771[k] - qd[6] * dw7x_dq;
-        let t781 = c7 * t775[k] + s7 * t776[k] + direction[6] * t664
-            - 0.010_517 * (t352 + t353[k]) - 0.004_252 * (t354 + t772[k])
-            + 0.061_597 * (t355 + t780);
-        let t782 = 0.004_252 * (t351 + t353[k]) + c7 * t776[k] - s7 * t775[k]
-            + direction[6] * t778 + 0.010_517 * (t354 - t772[k])
-            + 0.061_597 * (t356 - t779);
-        let t783 = 0.010_517 * (t355 - t780) - 0.061_597 * (t351 + t352)
-            - (t770[k] + 0.088 * t773[k]) - 0.004_252 * (t356 + t779);
-        let t784 = 0.735_522 * t781;
-        let t785 = 0.735_522 * t782;
-        let t786 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.012_516 * t779 - 0.000_428 * t780 + 0.001_196 * t772[k]
-            - 0.003_127_439_543_999_999_6 * t783 - 0.045_305_948_634 * t782;
-        let t787 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.010_027 * t780 - 0.000_428 * t779 + 0.000_741 * t772[k]
-            + 0.045_305_948_634 * t781 - 0.007_735_484_874 * t783;
+        let dw7y_dq = direction[6] * t314 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let t316 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let diw7x_dq = 0.002_420_943_778_521_228_4 * dw7x_dq
+            - 0.000_395_108_718_315_752 * dw7y_dq
+            + 0.001_672_482_661_783_778 * dw6y_dq[k];
+        let diw7y_dq = 0.000_548_359_106_408_232 * dw6y_dq[k]
+            - 0.000_395_108_718_315_752 * dw7x_dq;
+        let diw7z_dq = -0.001_672_482_661_783_778 * dw7x_dq
+            - 0.000_548_359_106_408_232 * dw7y_dq
+            - 0.004_909_651_967_360_946 * dw6y_dq[k];
+        let t714 = qd[6] * dw7y_dq + c7 * t705[k] - s7 * t697[k] + direction[6] * t615;
+        let t715 = direction[6] * t712 - c7 * t697[k] - s7 * t705[k] - qd[6] * dw7x_dq;
+        let t716 = -0.007_735_484_874 * (2.0 * w7y * dw7y_dq + t315[k])
+            - 0.003_127_439_543_999_999_6 * (t316 + t706[k]);
+        let t717 = 0.003_127_439_543_999_999_6 * (2.0 * w7x * dw7x_dq + t315[k])
+            + 0.007_735_484_874 * (t316 - t706[k]);
+        let t718 = 0.007_735_484_874 * (w7z * dw7x_dq - w7x * dw6y_dq[k] - t715)
+            - 0.003_127_439_543_999_999_6 * (w7z * dw7y_dq - w7y * dw6y_dq[k] + t714);
+        let t719 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
+            + 0.002_420_943_778_521_228_4 * t714 - 0.000_395_108_718_315_752 * t715
+            + 0.001_672_482_661_783_778 * t706[k]
+            + 0.003_127_439_543_999_999_6 * t710[k];
+        let t720 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.000_548_359_106_408_232 * t706[k] - 0.000_395_108_718_315_752 * t714
+            + 0.007_735_484_874 * t710[k];
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            - 0.001_196 * t779 - 0.000_741 * t780 - 0.004_815 * t772[k]
-            + 0.007_735_484_874 * t782 + 0.003_127_439_543_999_999_6 * t781;
-        let t789 = s7 * t784 + c7 * t785 + direction[6] * t675;
-        let t794 = c7 * t784 - s7 * t785 + direction[6] * t788 + 1.666_555 * t791[k];
-        let t795 = 1.666_555 * t792[k] - 0.735_522 * t783;
-        let t796 = t789 + 1.666_555 * t793[k];
-        let t797 = c7 * t786 - s7 * t787 + direction[6] * t790 + iw6z * dw6y_dq[k]
+            - 0.001_672_482_661_783_778 * t714 - 0.000_548_359_106_408_232 * t715
+            - 0.004_909_651_967_360_946 * t706[k]
+            + 0.007_735_484_874 * (c7 * t711[k] - s7 * t709[k] + direction[6] * t713)
+            + 0.003_127_439_543_999_999_6
+                * (c7 * t709[k] + s7 * t711[k] + direction[6] * t618);
+        let t722 = s7 * t716 + c7 * t717 + direction[6] * t627;
+        let t724 = c7 * t716 - s7 * t717 + direction[6] * t721
+            - 0.164_967_552_695_000_02 * t312[k]
+            - 0.068_832_705_569 * (t313[k] + t697[k]);
+        let t725 = 0.068_832_705_569 * (2.0 * w6x * dw6x_dq[k] + t311[k])
+            + 0.164_967_552_695_000_02 * t707[k] - t718;
+        let t726 = t722 + 0.164_967_552_695_000_02 * t708[k]
+            - 0.068_832_705_569 * (w6z * dw6y_dq[k] - w6y * dw5y_dq[k] + t705[k]);
+        let t727 = c7 * t719 - s7 * t720 + direction[6] * t723 + iw6z * dw6y_dq[k]
             + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
-            + 0.001_964 * t771[k] + 0.000_109 * t772[k] + 0.001_158 * t761[k]
-            + 0.017_527_158_935_000_002 * t792[k] - 0.023_526_756_935 * t793[k];
-        let t798 = -dtau7_dq[k] - 0.088 * t789 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t771[k]
-            + 0.004_354 * t772[k] - 0.000_341 * t761[k]
-            - 0.017_527_158_935_000_002 * t791[k] - 0.100_241_616_695_000_01 * t793[k];
-        dtau6_dq[k] = s7 * t786 + c7 * t787 + direction[6] * t679 - 0.064_725_936 * t783
+            + 0.005_511_034_382_675_315 * t706[k] - 0.000_884_123_530_507_821_4 * t705[k]
+            + 0.000_103_758_917_218_684_92 * t697[k] + 0.068_832_705_569 * t699[k];
+        let t728 = -dtau7_dq[k] - 0.088 * t722 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            + 0.005_511_034_382_675_315 * t705[k] - 0.000_093_569_097_314_605 * t697[k]
+            + 0.164_967_552_695_000_02 * t699[k];
+        dtau6_dq[k] = s7 * t719 + c7 * t720 + direction[6] * t631 - 0.088 * t718
             + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t772[k]
-            - 0.001_158 * t771[k] - 0.005_433 * t761[k]
-            + 0.100_241_616_695_000_01 * t792[k] + 0.023_526_756_935 * t791[k];
-        let t800 = c6 * t794 - s6 * t795 + direction[5] * t799;
-        let t805 = t800 + 1.225_946 * t802[k];
-        let t806 = 1.225_946 * t803[k] - t796;
-        let t807 = s6 * t794 + c6 * t795 + direction[5] * t690 + 1.225_946 * t804[k];
-        let t808 = c6 * t797 - s6 * t798 + direction[5] * t801 + 0.384 * t796
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
+            + 0.000_093_569_097_314_605 * t706[k]
+            - 0.000_103_758_917_218_684_92 * t705[k] - 0.030_389_507_210_667_32 * t697[k]
+            + 0.164_967_552_695_000_02 * t704[k] + 0.068_832_705_569 * t702[k];
+        let t730 = c6 * t724 - s6 * t725 + direction[5] * t729;
+        let t732 = t730 + 0.014_653_732_538 * (t305[k] + t306[k])
+            + 0.067_870_631_425 * (t307[k] - ddw5z_dq[k]);
+        let t733 = -0.067_870_631_425 * (t304[k] + t306[k])
+            - 0.014_653_732_538 * (t307[k] + ddw5z_dq[k]) - t726;
+        let t734 = s6 * t724 + c6 * t725 + direction[5] * t639
+            + 0.067_870_631_425 * (t309[k] + t696[k])
+            - 0.014_653_732_538 * (t308[k] - t697[k]);
+        let t735 = c6 * t727 - s6 * t728 + direction[5] * t731 + 0.384 * t726
             + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.035_549 * t760[k]
-            - 0.002_117 * t761[k] - 0.004_037 * ddw5z_dq[k] + 0.050_343_472_49 * t804[k]
-            - 0.423_641_577_598_000_03 * t803[k];
-        let t809 = 0.384 * t800 - dtau6_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t761[k]
-            - 0.002_117 * t760[k] + 0.000_229 * ddw5z_dq[k]
-            + 0.423_641_577_598_000_03 * t802[k] + 0.014_653_732_538 * t804[k];
-        dtau5_dq[k] = s6 * t797 + c6 * t798 + direction[5] * t693 + iw5y * dw5x_dq[k]
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k])
+            + 0.024_230_847_133_882_127 * t696[k] - 0.001_515_244_473_327_030_1 * t697[k]
+            + 0.001_026_787_777_028_894_7 * ddw5z_dq[k] + 0.067_870_631_425 * t690[k];
+        let t736 = 0.384 * t730 - dtau6_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
+            - 0.001_515_244_473_327_030_1 * t696[k]
+            - 0.023_898_270_415_101_87 * ddw5z_dq[k] + 0.014_653_732_538 * t690[k];
+        dtau5_dq[k] = s6 * t727 + c6 * t728 + direction[5] * t642 + iw5y * dw5x_dq[k]
             + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
-            + 0.000_229 * t761[k] - 0.004_037 * t760[k] + 0.008_627 * ddw5z_dq[k]
-            - 0.014_653_732_538 * t803[k] - 0.050_343_472_49 * t802[k];
-        let t811 = s5 * t805 + c5 * t806 + direction[4] * t704;
-        let t816 = c5 * t805 - s5 * t806 + direction[4] * t810 + 3.587_895 * t813[k];
-        let t817 = t807 + 3.587_895 * t814[k];
-        let t818 = 3.587_895 * t815[k] - t811;
-        let t819 = c5 * t808 - s5 * t809 + direction[4] * t812 + iw4z * dw4y_dq[k]
+            + 0.001_026_787_777_028_894_7 * t696[k] - 0.023_898_270_415_101_87 * t697[k]
+            + 0.027_133_159_263_935_527 * ddw5z_dq[k] - 0.014_653_732_538 * t695[k]
+            - 0.067_870_631_425 * t693[k];
+        let t738 = s5 * t732 + c5 * t733 + direction[4] * t650;
+        let t740 = c5 * t732 - s5 * t733 + direction[4] * t737
+            + 0.490_080_274_650_000_15 * t301[k]
+            + 1.720_683_553_603 * (t302[k] + t677[k]);
+        let t741 = t734 - 1.720_683_553_603 * (2.0 * w4x * dw4x_dq[k] + t300[k])
+            - 0.490_080_274_650_000_15 * t687[k];
+        let t742 = 1.720_683_553_603 * (w4z * dw4y_dq[k] - w4y * dw3y_dq[k] + t686[k])
+            - 0.490_080_274_650_000_15 * t688[k] - t738;
+        let t743 = c5 * t735 - s5 * t736 + direction[4] * t739 + iw4z * dw4y_dq[k]
             + w4y * diw4z_dq[k] - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k])
-            + 0.025_853 * t750[k] + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t738[k]
-            + 0.374_644_408_005 * t815[k] - 0.098_502_069_33 * t814[k];
-        let t820 = dtau5_dq[k] - 0.0825 * t811 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
-            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t750[k]
-            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t738[k] + 0.098_502_069_33 * t813[k]
-            + 0.190_768_377_15 * t815[k];
-        dtau4_dq[k] = -(s5 * t808 + c5 * t809 + direction[4] * t708) - 0.0825 * t807
+            + 0.540_829_284_939_183_1 * t686[k] + 0.138_764_072_685_460_9 * ddw5z_dq[k]
+            - 0.003_905_355_026_276_100_3 * t677[k] - 1.720_683_553_603 * t679[k];
+        let t744 = dtau5_dq[k] - 0.0825 * t738 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.138_764_072_685_460_9 * t686[k]
+            + 0.001_644_487_577_369_270_5 * t677[k] - 0.490_080_274_650_000_15 * t679[k];
+        dtau4_dq[k] = -(s5 * t735 + c5 * t736 + direction[4] * t654) - 0.0825 * t734
             + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
-            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) + 0.008_641 * ddw5z_dq[k]
-            - 0.001_332 * t750[k] - 0.028_323 * t738[k] - 0.190_768_377_15 * t814[k]
-            - 0.374_644_408_005 * t813[k];
-        let t831 = c4 * t819 - s4 * t820 + direction[3] * t822 + 0.316 * t818
+            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
+            + 0.003_905_355_026_276_100_3 * t686[k]
+            - 0.001_644_487_577_369_270_5 * ddw5z_dq[k]
+            - 0.632_524_057_252_814_1 * t677[k] - 0.490_080_274_650_000_15 * t685[k]
+            - 1.720_683_553_603 * t683[k];
+        let t750 = c4 * t743 - s4 * t744 + direction[3] * t746 + 0.316 * t742
             + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - direction[1] * t363) + 0.037_242 * t737[k]
-            - 0.004_761 * t738[k] + direction[1] * t828 + 0.126_729_164_208 * t827[k]
-            - 0.805_530_240_792 * t826[k];
-        let t832 = 0.316 * (c4 * t816 - s4 * t817 + direction[3] * t821)
-            - 0.0825 * (s4 * t816 + c4 * t817 + direction[3] * t719) - dtau4_dq[k]
-            + w3z * diw3x_dq[k] - direction[1] * t364
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t738[k]
-            - 0.004_761 * t737[k] + direction[1] * t829 + 0.805_530_240_792 * t824[k]
-            - 0.088_844_724_872 * t827[k];
-        dtau3_dq[k] = s4 * t819 + c4 * t820 + direction[3] * t722 - 0.0825 * t818
-            + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t737[k]
-            - 0.012_805 * t738[k] - direction[1] * t830 + 0.088_844_724_872 * t826[k]
-            - 0.126_729_164_208 * t824[k];
-        dtau2_dq[k] = s3 * t831 + c3 * t832 + direction[2] * t730 + direction[1] * t839;
+            - (w3z * diw3y_dq[k] - direction[1] * t322)
+            + 0.011_595_864_095_165_96 * t676[k] - 0.000_121_912_420_950_751_75 * t677[k]
+            + direction[1] * t747 - direction[1] * t324;
+        let t751 = 0.316 * (c4 * t740 - s4 * t741 + direction[3] * t745)
+            - 0.0825 * (s4 * t740 + c4 * t741 + direction[3] * t662) - dtau4_dq[k]
+            + direction[1] * t325 + w3z * diw3x_dq[k] - direction[1] * t323
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + direction[1] * t748
+            - 0.000_121_912_420_950_751_75 * t676[k];
+        dtau3_dq[k] = s4 * t743 + c4 * t744 + direction[3] * t665 - 0.0825 * t742
+            + 0.684_157_959_871_999_9 * da3y_dq[k]
+            - 0.028_227_094_878_000_014 * da3x_dq[k] + iw3y * dw3x_dq[k]
+            + w3x * diw3y_dq[k] - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
+            - 0.221_681_563_426_114_23 * t676[k] - 0.013_297_019_103_287_589 * t677[k]
+            - direction[1] * t749;
+        dtau2_dq[k] = s3 * t750 + c3 * t751 + direction[2] * t670 + direction[1] * t755;
         dtau1_dq[k] = -(s2
-            * (c3 * t831 - s3 * t832 + direction[2] * t833 + direction[1] * t837)
-            + c2 * (direction[1] * t838 - dtau3_dq[k]) + direction[1] * t733);
+            * (c3 * t750 - s3 * t751 + direction[2] * t752 + direction[1] * t753)
+            + c2 * (direction[1] * t754 - dtau3_dq[k]) + direction[1] * t672);
     }
-    let t840 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t841 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t840;
-    let t842 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t840 - l43 * t841;
-    let t843 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t840 - l53 * t841 - l54 * t842;
-    let t844 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t840 - l63 * t841 - l64 * t842
-        - l65 * t843;
+    let t756 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t757 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t756;
+    let t758 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t756 - l43 * t757;
+    let t759 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t756 - l53 * t757 - l54 * t758;
+    let t760 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t756 - l63 * t757 - l64 * t758
+        - l65 * t759;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t840 - l73 * t841 - l74 * t842
-            - l75 * t843 - l76 * t844);
-    let dqdd6_dq2 = inv_d6 * t844 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t843 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t842 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t841 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t756 - l73 * t757 - l74 * t758
+            - l75 * t759 - l76 * t760);
+    let dqdd6_dq2 = inv_d6 * t760 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t759 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t758 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t757 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t840 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t756 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t845 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t846 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t845;
-    let t847 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t845 - l43 * t846;
-    let t848 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t845 - l53 * t846 - l54 * t847;
-    let t849 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t845 - l63 * t846 - l64 * t847
-        - l65 * t848;
+    let t761 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t762 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t761;
+    let t763 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t761 - l43 * t762;
+    let t764 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t761 - l53 * t762 - l54 * t763;
+    let t765 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t761 - l63 * t762 - l64 * t763
+        - l65 * t764;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t845 - l73 * t846 - l74 * t847
-            - l75 * t848 - l76 * t849);
-    let dqdd6_dq3 = inv_d6 * t849 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t848 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t847 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t846 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t761 - l73 * t762 - l74 * t763
+            - l75 * t764 - l76 * t765);
+    let dqdd6_dq3 = inv_d6 * t765 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t764 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t763 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t762 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t845 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t761 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t850 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t851 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t850;
-    let t852 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t850 - l43 * t851;
-    let t853 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t850 - l53 * t851 - l54 * t852;
-    let t854 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t850 - l63 * t851 - l64 * t852
-        - l65 * t853;
+    let t766 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t767 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t766;
+    let t768 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t766 - l43 * t767;
+    let t769 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t766 - l53 * t767 - l54 * t768;
+    let t770 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t766 - l63 * t767 - l64 * t768
+        - l65 * t769;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t850 - l73 * t851 - l74 * t852
-            - l75 * t853 - l76 * t854);
-    let dqdd6_dq4 = inv_d6 * t854 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t853 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t852 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t851 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t766 - l73 * t767 - l74 * t768
+            - l75 * t769 - l76 * t770);
+    let dqdd6_dq4 = inv_d6 * t770 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t769 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t768 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t767 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t850 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t766 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t855 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t856 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t855;
-    let t857 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t855 - l43 * t856;
-    let t858 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t855 - l53 * t856 - l54 * t857;
-    let t859 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t855 - l63 * t856 - l64 * t857
-        - l65 * t858;
+    let t771 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t772 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t771;
+    let t773 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t771 - l43 * t772;
+    let t774 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t771 - l53 * t772 - l54 * t773;
+    let t775 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t771 - l63 * t772 - l64 * t773
+        - l65 * t774;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t855 - l73 * t856 - l74 * t857
-            - l75 * t858 - l76 * t859);
-    let dqdd6_dq5 = inv_d6 * t859 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t858 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t857 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t856 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t771 - l73 * t772 - l74 * t773
+            - l75 * t774 - l76 * t775);
+    let dqdd6_dq5 = inv_d6 * t775 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t774 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t773 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t772 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t855 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t771 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t860 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t861 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t860;
-    let t862 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t860 - l43 * t861;
-    let t863 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t860 - l53 * t861 - l54 * t862;
-    let t864 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t860 - l63 * t861 - l64 * t862
-        - l65 * t863;
+    let t776 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t777 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t776;
+    let t778 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t776 - l43 * t777;
+    let t779 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t776 - l53 * t777 - l54 * t778;
+    let t780 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t776 - l63 * t777 - l64 * t778
+        - l65 * t779;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t860 - l73 * t861 - l74 * t862
-            - l75 * t863 - l76 * t864);
-    let dqdd6_dq6 = inv_d6 * t864 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t863 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t862 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t861 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t776 - l73 * t777 - l74 * t778
+            - l75 * t779 - l76 * t780);
+    let dqdd6_dq6 = inv_d6 * t780 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t779 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t778 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t777 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t860 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t776 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t865 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t866 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t865;
-    let t867 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t865 - l43 * t866;
-    let t868 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t865 - l53 * t866 - l54 * t867;
-    let t869 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t865 - l63 * t866 - l64 * t867
-        - l65 * t868;
+    let t781 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t782 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t781;
+    let t783 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t781 - l43 * t782;
+    let t784 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t781 - l53 * t782 - l54 * t783;
+    let t785 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t781 - l63 * t782 - l64 * t783
+        - l65 * t784;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t865 - l73 * t866 - l74 * t867
-            - l75 * t868 - l76 * t869);
-    let dqdd6_dq7 = inv_d6 * t869 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t868 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t867 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t866 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t781 - l73 * t782 - l74 * t783
+            - l75 * t784 - l76 * t785);
+    let dqdd6_dq7 = inv_d6 * t785 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t784 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t783 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t782 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t865 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t781 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
@@ -9488,13 +9066,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (300 mul, 235 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (296 mul, 226 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -9517,170 +9097,164 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t2 = 0.003_127_439_543_999_999_6 * c7;
     let hr7z = t1 - t2;
     let t3 = 0.000_395_108_718_315_752 * s7;
-    let t4 = 0.015_320_008_390_949_585 * c7 + t3;
-    let t5 = -0.000_395_108_718_315_752 * c7;
-    let t6 = t5 - 0.012_899_064_612_428_356 * s7;
-    let t7 = 0.001_672_482_661_783_778 * c7;
-    let t8 = 0.000_548_359_106_408_232 * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + 0.015_320_008_390_949_585 * s7;
-    let t10 = 0.012_899_064_612_428_356 * c7 - t3;
-    let t11 = 0.001_672_482_661_783_778 * s7;
-    let t12 = 0.000_548_359_106_408_232 * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -0.088 * hr7z;
-    let t14 = 0.176 * hr7x;
+    let t4 = 0.002_420_943_778_521_228_4 * c7 + t3;
+    let t5 = 0.000_395_108_718_315_752 * c7;
+    let t6 = 0.001_672_482_661_783_778 * c7;
+    let t7 = 0.000_548_359_106_408_232 * s7;
+    let n7at6x = t7 - t6;
+    let t8 = 0.002_420_943_778_521_228_4 * s7 - t5;
+    let t9 = 0.001_672_482_661_783_778 * s7;
+    let t10 = 0.000_548_359_106_408_232 * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 + s7 * t5;
+    let ir7_13 = s7 * t4 - c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 - c7 * t3;
+    let t11 = -0.088 * hr7z;
+    let t12 = 0.176 * hr7x;
+    let ic6_22 = t12 + 0.004_909_651_967_360_946;
     let hc6x = hr7x + 0.164_967_552_695_000_02;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
+    let ic6_11 = ir7_11 - 0.000_884_123_530_507_821_4;
     let ic6_12 = 0.005_511_034_382_675_315 - n7at6x;
-    let ic6_13 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15 = t7 - t8 + 0.005_511_034_382_675_315;
-    let ic6_22 = t14 + 0.021_173_300_468_467_895;
+    let ic6_13 = ir7_13 + t11 - 0.000_103_758_917_218_684_92;
+    let t13 = t6 - t7 + 0.005_511_034_382_675_315;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t16 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t14 + 0.017_490_442_598_238_946;
+    let t14 = c7 * t8 + s7 * t3 + t11 - 0.000_103_758_917_218_684_92;
+    let t15 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t12 + 0.030_389_507_210_667_32;
     let hr6x = c6 * hc6x + 0.068_832_705_569 * s6;
-    let t18 = s6 * hc6x;
-    let t19 = 0.068_832_705_569 * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t16 = s6 * hc6x;
+    let t17 = 0.068_832_705_569 * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
-    let t24 = 0.768 * hr6z;
-    let t25 = -0.384 * hr6x;
-    let t26 = 0.384 * hc6z;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
+    let t22 = 0.768 * hr6z;
+    let t23 = -0.384 * hr6x;
+    let ic5_22 = m66 + t22;
+    let t24 = 0.384 * hr7z;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z + 1.346_039_145_598;
-    let ic5_11 = ir6_11 + t24 + 0.538_211_875_289_299_6;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + t22 + 0.024_230_847_133_882_127;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
-    let ic5_13 = ir6_13 + t25 + 0.001_026_787_777_028_893_8;
-    let t27 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + t24 + 0.530_244_676_656_524_4;
-    let ic5_23 = ir6_23 + t26 - 0.017_167_841_384_061_87;
-    let t28 = c6 * t22 - s6 * t23 + t25 + 0.001_026_787_777_028_893_8;
-    let t29 = t26 - m56 - 0.017_167_841_384_061_87;
-    let m55 = ir6_33 + 0.010_869_510_762_828_565;
-    let t30 = c5 * hc5x;
-    let t31 = s5 * hc5y;
-    let hr5x = t30 - t31;
+    let ic5_13 = ir6_13 + t23 + 0.001_026_787_777_028_894_7;
+    let t25 = s6 * t15 - c6 * t14 - 0.001_515_244_473_327_030_1;
+    let ic5_23 = ir6_23 + t24 - 0.023_898_270_415_101_87;
+    let t26 = c6 * t20 - s6 * t21 + t23 + 0.001_026_787_777_028_894_7;
+    let t27 = t24 - m56 - 0.023_898_270_415_101_87;
+    let m55 = ir6_33 + 0.027_133_159_263_935_527;
+    let t28 = c5 * hc5x;
+    let t29 = s5 * hc5y;
+    let hr5x = t28 - t29;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t32 = c5 * ic5_11 - s5 * t27;
-    let t33 = c5 * ic5_12 - s5 * ic5_22;
+    let t30 = c5 * ic5_11 - s5 * t25;
+    let t31 = c5 * ic5_12 - s5 * ic5_22;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t34 = -s5 * ic5_11 - c5 * t27;
-    let t35 = -s5 * ic5_12 - c5 * ic5_22;
+    let t32 = -s5 * ic5_11 - c5 * t25;
+    let t33 = -s5 * ic5_12 - c5 * ic5_22;
     let m45 = -s5 * ic5_13 - c5 * ic5_23;
-    let ir5_11 = c5 * t32 - s5 * t33;
-    let ir5_13 = -s5 * t32 - c5 * t33;
-    let ir5_23 = -s5 * t28 - c5 * t29;
-    let ir5_33 = -s5 * t34 - c5 * t35;
-    let t36 = 0.0825 * hc5z;
-    let t37 = 0.0825 * hr5z;
-    let t38 = -0.165 * hr5x;
-    let hc4x = hr5x - 0.490_080_274_650_000_04;
-    let hc4y = hc5z + 0.374_644_408_005;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + 0.067_677_270_250_859_91;
-    let ic4_12 = ir5_12 + t36 + 0.027_715_843_173_625_85;
-    let ic4_13 = ir5_13 + t37 + 0.003_905_355_026_276_100_3;
-    let t39 = c5 * t28 - s5 * t29 + t36 + 0.027_715_843_173_625_85;
-    let ic4_22 = m55 + t38 + 0.057_092_661_968_201_33;
+    let ir5_11 = c5 * t30 - s5 * t31;
+    let ir5_13 = -s5 * t30 - c5 * t31;
+    let ir5_23 = -s5 * t26 - c5 * t27;
+    let ir5_33 = -s5 * t32 - c5 * t33;
+    let t34 = 0.0825 * hr6z;
+    let t35 = 0.0825 * hr5z;
+    let t36 = -0.165 * hr5x;
+    let ic4_22 = m55 + t36;
+    let hc4x = hr5x - 0.490_080_274_650_000_15;
+    let hc4y = hr6z + 1.720_683_553_603;
+    let ic4_11 = ir5_11 + 0.540_829_284_939_183_1;
+    let ic4_12 = ir5_12 + t34 + 0.138_764_072_685_460_9;
+    let ic4_13 = ir5_13 + t35 + 0.003_905_355_026_276_100_3;
+    let t37 = c5 * t26 - s5 * t27 + t34 + 0.138_764_072_685_460_9;
     let ic4_23 = ir5_23 - 0.001_644_487_577_369_270_5;
-    let t40 = c5 * t34 - s5 * t35 + t37 + 0.003_905_355_026_276_100_3;
-    let t41 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t38 + 0.102_279_380_596_289_6;
+    let t38 = c5 * t32 - s5 * t33 + t35 + 0.003_905_355_026_276_100_3;
+    let t39 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t36 + 0.632_524_057_252_814_1;
     let hr4x = c4 * hc4x - s4 * hc4y;
-    let t42 = s4 * hc4x;
-    let t43 = c4 * hc4y;
-    let hr4z = t42 + t43;
-    let t44 = c4 * ic4_11 - s4 * t39;
-    let t45 = c4 * ic4_12 - s4 * ic4_22;
+    let t40 = s4 * hc4x;
+    let t41 = c4 * hc4y;
+    let hr4z = t40 + t41;
+    let t42 = c4 * ic4_11 - s4 * t37;
+    let t43 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t46 = s4 * ic4_11 + c4 * t39;
-    let t47 = s4 * ic4_12 + c4 * ic4_22;
+    let t44 = s4 * ic4_11 + c4 * t37;
+    let t45 = s4 * ic4_12 + c4 * ic4_22;
     let m34 = s4 * ic4_13 + c4 * ic4_23;
-    let ir4_11 = c4 * t44 - s4 * t45;
-    let ir4_13 = s4 * t44 + c4 * t45;
-    let ir4_23 = -s4 * t40 - c4 * t41;
-    let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = 0.632 * hr4z;
-    let t49 = 0.0825 * hc4z;
-    let t50 = -0.316 * hr4x;
-    let t51 = -0.0825 * hr4z;
-    let t52 = 0.165 * hr4x;
-    let t53 = 0.316 * hc4z;
-    let ic3_11 = ir4_11 + t48 + 0.963_747_264_978_615;
-    let ic3_12 = t49 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t50 + t51 - 0.221_681_563_426_114_28;
-    let t54 = s4 * t41 - c4 * t40 + t49 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t48 + t52 + 1.009_244_062_851_650_1;
-    let ic3_23 = ir4_23 + t53 - 0.044_423_673_011_567_58;
-    let t55 = c4 * t46 - s4 * t47 + t50 + t51 - 0.221_681_563_426_114_28;
-    let t56 = t53 - m34 - 0.044_423_673_011_567_58;
-    let m33 = ir4_33 + t52 + 0.067_362_544_180_020_13;
-    let t57 = c3 * ic3_11 - s3 * t54;
-    let t58 = c3 * ic3_12 - s3 * ic3_22;
+    let ir4_11 = c4 * t42 - s4 * t43;
+    let ir4_13 = s4 * t42 + c4 * t43;
+    let ir4_23 = -s4 * t38 - c4 * t39;
+    let ir4_33 = s4 * t44 + c4 * t45;
+    let t46 = 0.632 * hr4z;
+    let t47 = -0.316 * hr4x;
+    let t48 = -0.0825 * hr4z;
+    let t49 = 0.165 * hr4x;
+    let ic3_22 = m44 + t46 + t49;
+    let t50 = 0.316 * hr5z;
+    let ic3_11 = ir4_11 + t46 + 0.011_595_864_095_165_96;
+    let ic3_12 = t35 - n4at3x - 0.000_121_912_420_950_751_75;
+    let ic3_13 = ir4_13 + t47 + t48 - 0.221_681_563_426_114_23;
+    let t51 = t35 + s4 * t39 - c4 * t38 - 0.000_121_912_420_950_751_75;
+    let ic3_23 = ir4_23 + t50 - 0.013_297_019_103_287_589;
+    let t52 = c4 * t44 - s4 * t45 + t47 + t48 - 0.221_681_563_426_114_23;
+    let t53 = t50 - m34 - 0.013_297_019_103_287_589;
+    let m33 = ir4_33 + t49 + 0.124_455_206_148_221_39;
+    let t54 = c3 * ic3_11 - s3 * t51;
+    let t55 = c3 * ic3_12 - s3 * ic3_22;
     let n3at2x = c3 * ic3_13 - s3 * ic3_23;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t57 - s3 * t58;
-    let ir3_13 = s3 * t57 + c3 * t58;
-    let ir3_23 = -s3 * t55 - c3 * t56;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t54) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let ic2_11 = ir3_11 + 0.008_503_511_624_021_55;
+    let ir3_11 = c3 * t54 - s3 * t55;
+    let ir3_13 = s3 * t54 + c3 * t55;
+    let ir3_23 = -s3 * t52 - c3 * t53;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let ic2_11 = ir3_11 + 0.989_623_289_763_476_8;
     let ic2_12 = -n3at2x - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + 0.026_534_991_901_690_206;
+    let m22 = ir3_33 + 1.035_779_054_753_34;
+    let t56 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t56 - c3 * t55 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + 0.009_213_163_777_211_207;
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t42 - t43;
+        * (-s2 * ic2_11 - c2 * (s3 * t53 - c3 * t52 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - t56);
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let m13 = t56 - s2 * n3at2x;
+    let f4at3x = -t40 - t41;
     let n4at3y = 0.316 * f4at3x - 0.0825 * hr4x - m44;
     let n4at2x = c3 * n4at3x - s3 * n4at3y;
     let m24 = s3 * n4at3x + c3 * n4at3y;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t31 - t30;
-    let t59 = 0.0825 * f5at4z;
-    let n5at4y = m55 + t59;
+    let f5at4z = t29 - t28;
+    let t57 = 0.0825 * f5at4z;
+    let n5at4y = m55 + t57;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * ir5_12 - s4 * n5at4y + 0.316 * f5at4z;
     let n5at3y = 0.316 * f5at3x - 0.0825 * f5at3z - m45;
-    let m35 = s4 * ir5_12 + c4 * n5at4y - t59;
+    let m35 = s4 * ir5_12 + c4 * n5at4y - t57;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let n6at5y = 0.384 * f6at5x - m66;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let n6at4x = c5 * n6at5x - s5 * n6at5y;
-    let t60 = 0.0825 * f6at3y;
-    let n6at4y = m56 - t60;
+    let t58 = 0.0825 * f6at3y;
+    let n6at4y = m56 - t58;
     let m46 = -s5 * n6at5x - c5 * n6at5y - 0.0825 * hr6x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y - 0.316 * f6at3y;
     let n6at3y = 0.316 * f6at3x - 0.0825 * f6at3z - m46;
-    let m36 = t60 + s4 * n6at4x + c4 * n6at4y;
+    let m36 = t58 + s4 * n6at4x + c4 * n6at4y;
     let n6at2x = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = c2 * m36 - s2 * n6at2x;
@@ -9694,14 +9268,14 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let f7at4x = c5 * f7at5x + s5 * hr7x;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
     let n7at4x = c5 * n7at5x - s5 * n7at5y;
-    let t61 = 0.0825 * f7at4z;
-    let n7at4y = m57 + t61;
+    let t59 = 0.0825 * f7at4z;
+    let n7at4y = m57 + t59;
     let m47 = -s5 * n7at5x - c5 * n7at5y - 0.0825 * f7at5z;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
     let f7at3z = s4 * f7at4x + c4 * f7at5z;
     let n7at3x = c4 * n7at4x - s4 * n7at4y + 0.316 * f7at4z;
     let n7at3y = 0.316 * f7at3x - 0.0825 * f7at3z - m47;
-    let m37 = s4 * n7at4x + c4 * n7at4y - t61;
+    let m37 = s4 * n7at4x + c4 * n7at4y - t59;
     let n7at2x = c3 * n7at3x - s3 * n7at3y;
     let m27 = s3 * n7at3x + c3 * n7at3y;
     let m17 = c2 * m37 - s2 * n7at2x;

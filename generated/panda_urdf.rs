@@ -788,12 +788,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (260 mul, 224 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (254 mul, 214 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -816,92 +818,88 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t2 = 0.002_034_439_958_661_796_5 * c7;
     let hr7z = t1 + t2;
     let t3 = 0.000_391_391_281_684_248_1 * s7;
-    let t4 = 0.031_633_343_190_949_584 * c7 - t3;
+    let t4 = 0.002_420_943_778_521_221_5 * c7 - t3;
     let t5 = 0.000_391_391_281_684_248_1 * c7;
-    let t6 = t5 - 0.029_212_399_412_428_362 * s7;
-    let t7 = 0.000_965_305_169_919_111_6 * c7;
-    let t8 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + 0.031_633_343_190_949_584 * s7;
-    let t10 = t3 + 0.029_212_399_412_428_362 * c7;
-    let t11 = 0.000_965_305_169_919_111_6 * s7;
-    let t12 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -0.088 * hr7z;
-    let t14 = 0.176 * hr7x;
-    let hc6x = hr7x + 0.231_847_552_695_000_01;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15 = t7 - t8 + 0.014_748_570_382_675_316;
-    let ic6_22 = t14 + 0.028_833_240_468_467_893;
+    let t6 = 0.000_965_305_169_919_111_6 * c7;
+    let t7 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t7 - t6;
+    let t8 = t5 + 0.002_420_943_778_521_221_5 * s7;
+    let t9 = 0.000_965_305_169_919_111_6 * s7;
+    let t10 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 - s7 * t5;
+    let ir7_13 = s7 * t4 + c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 + c7 * t3;
+    let t11 = -0.088 * hr7z;
+    let t12 = 0.176 * hr7x;
+    let ic6_22 = t12 + 0.006_684_151_967_360_946;
+    let hc6x = hr7x + 0.231_847_552_695_000_04;
+    let ic6_11 = ir7_11 + 0.009_543_771_269_492_211;
+    let ic6_12 = 0.014_748_570_382_675_312 - n7at6x;
+    let ic6_13 = ir7_13 + t11 - 0.000_103_758_917_218_684_92;
+    let t13 = t6 - t7 + 0.014_748_570_382_675_312;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t16 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t14 + 0.023_375_882_598_238_95;
-    let hr6x = c6 * hc6x + 0.173_804_705_569_000_02 * s6;
-    let t18 = s6 * hc6x;
-    let t19 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t14 = c7 * t8 - s7 * t3 + t11 - 0.000_103_758_917_218_684_92;
+    let t15 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t12 + 0.052_588_282_010_667_29;
+    let hr6x = c6 * hc6x + 0.173_804_705_569_000_05 * s6;
+    let t16 = s6 * hc6x;
+    let t17 = 0.173_804_705_569_000_05 * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z - 0.047_121_686_402;
-    let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + 0.030_116_287_133_882_07;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t24 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + 0.031_460_372_325_260_39;
+    let t22 = s6 * t15 - c6 * t14 - 0.001_515_244_473_327_030_1;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t25 = c6 * t22 - s6 * t23 - 0.004_600_245_517_563_105;
-    let t26 = 0.002_164_052_052_098_129_7 - m56;
-    let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t27 = c5 * hc5x;
-    let t28 = s5 * hc5y;
-    let hr5x = t27 - t28;
+    let t23 = c6 * t20 - s6 * t21 - 0.004_600_245_517_563_105;
+    let t24 = 0.002_164_052_052_098_129_7 - m56;
+    let m55 = ir6_33 + 0.033_018_599_263_935_494;
+    let t25 = c5 * hc5x;
+    let t26 = s5 * hc5y;
+    let hr5x = t25 - t26;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t29 = c5 * ic5_11 - s5 * t24;
-    let t30 = c5 * ic5_12 - s5 * ic5_22;
+    let t27 = c5 * ic5_11 - s5 * t22;
+    let t28 = s5 * m66;
+    let t29 = c5 * ic5_12 - t28;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t31 = -s5 * ic5_11 - c5 * t24;
-    let t32 = -s5 * ic5_12 - c5 * ic5_22;
-    let ir5_11 = c5 * t29 - s5 * t30;
-    let ir5_13 = -s5 * t29 - c5 * t30;
-    let ir5_23 = -s5 * t25 - c5 * t26;
-    let ir5_33 = -s5 * t31 - c5 * t32;
-    let t33 = 0.768 * hc5z;
-    let t34 = 0.0825 * hc5z;
+    let t30 = -s5 * ic5_11 - c5 * t22;
+    let t31 = c5 * m66;
+    let t32 = -s5 * ic5_12 - t31;
+    let ir5_11 = c5 * t27 - s5 * t29;
+    let ir5_13 = -s5 * t27 - c5 * t29;
+    let ir5_23 = -s5 * t23 - c5 * t24;
+    let ir5_33 = -s5 * t30 - c5 * t32;
+    let t33 = 0.768 * hr6z;
+    let t34 = 0.0825 * hr6z;
     let t35 = -0.384 * hr5x;
     let t36 = 0.0825 * hr5z;
     let t37 = -0.165 * hr5x;
+    let ic4_22 = m55 + t37;
     let t38 = -0.384 * hr5z;
     let m45 = -s5 * ic5_13 - c5 * ic5_23 + t38;
-    let hc4x = hr5x - 0.552_780_274_650_000_1;
-    let hc4y = hc5z + 2.059_645_240_005_000_5;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t33 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t34 + t35 + 0.166_728_411_813_625_88;
+    let hc4x = hr5x - 0.552_780_274_65;
+    let hc4y = hr6z + 2.012_523_553_603;
+    let ic4_11 = ir5_11 + t33 + 0.647_723_094_939_183_1;
+    let ic4_12 = ir5_12 + t34 + t35 + 0.162_840_872_685_460_77;
     let ic4_13 = ir5_13 + t36 + 0.003_905_355_026_276_100_3;
-    let t39 = c5 * t25 - s5 * t26 + t34 + t35 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t37 + 0.062_265_411_968_201_33;
+    let t39 = c5 * t23 - s5 * t24 + t34 + t35 + 0.162_840_872_685_460_77;
     let ic4_23 = ir5_23 + t38 - 0.001_644_487_577_369_270_5;
-    let t40 = c5 * t31 - s5 * t32 + t36 + 0.003_905_355_026_276_100_3;
+    let t40 = c5 * t30 - s5 * t32 + t36 + 0.003_905_355_026_276_100_3;
     let t41 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t33 + t37 + 0.754_492_450_084_289_7;
+    let m44 = ir5_33 + t33 + t37 + 0.749_763_367_252_814;
     let hr4x = c4 * hc4x - s4 * hc4y;
     let t42 = s4 * hc4x;
     let t43 = c4 * hc4y;
@@ -916,49 +914,47 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ir4_13 = s4 * t44 + c4 * t45;
     let ir4_23 = -s4 * t40 - c4 * t41;
     let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = 0.0825 * hc4z;
-    let t49 = -0.0825 * hr4z;
-    let t50 = 0.165 * hr4x;
+    let t48 = -0.0825 * hr4z;
+    let t49 = 0.165 * hr4x;
+    let ic3_22 = m44 + t49;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
-    let hc3y = 0.126_729_164_208 - hc4z;
-    let hc3z = hr4z - 0.214_708_623_208;
-    let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t48 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t49 - 0.005_487_648_106_562_256;
-    let t51 = s4 * t41 - c4 * t40 + t48 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t50 + 0.107_164_473_887_106_12;
+    let hc3y = 0.028_227_094_878_000_014 - hr5z;
+    let ic3_11 = ir4_11 + 0.011_595_864_095_166_067;
+    let ic3_12 = t36 - n4at3x - 0.000_121_912_420_950_743_08;
+    let ic3_13 = ir4_13 + t48 - 0.005_487_648_106_562_256;
+    let t50 = t36 + s4 * t41 - c4 * t40 - 0.000_121_912_420_950_743_08;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t52 = c4 * t46 - s4 * t47 + t49 - 0.005_487_648_106_562_256;
-    let t53 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t50 + 0.072_535_294_180_020_12;
+    let t51 = c4 * t46 - s4 * t47 + t48 - 0.005_487_648_106_562_256;
+    let t52 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t49 + 0.134_800_706_148_221_2;
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t54 = s3 * hc3x;
-    let t55 = c3 * hc3y;
-    let hr3z = t54 + t55;
-    let t56 = c3 * ic3_11 - s3 * t51;
-    let t57 = c3 * ic3_12 - s3 * ic3_22;
+    let t53 = s3 * hc3x;
+    let t54 = c3 * hc3y;
+    let hr3z = t53 + t54;
+    let t55 = c3 * ic3_11 - s3 * t50;
+    let t56 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let ir3_11 = c3 * t56 - s3 * t57;
-    let ir3_13 = s3 * t56 + c3 * t57;
-    let ir3_23 = -s3 * t52 - c3 * t53;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let t58 = 0.632 * hc3z;
-    let t59 = 0.316 * hr3x;
-    let ic2_11 = ir3_11 + t58 + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t59 - 0.003_983_358_883_935_52;
+    let ir3_11 = c3 * t55 - s3 * t56;
+    let ir3_13 = s3 * t55 + c3 * t56;
+    let ir3_23 = -s3 * t51 - c3 * t52;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t50) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let t57 = 0.632 * hr4z;
+    let t58 = 0.316 * hr3x;
+    let ic2_11 = ir3_11 + t57 + 1.070_686_599_763_476_5;
+    let ic2_12 = ir3_12 + t58 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + t58 + 1.145_373_740_733_690_4;
+    let m22 = ir3_33 + t57 + 1.116_842_364_753_339_9;
+    let t59 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t53 - c3 * t52 + t59 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + 0.009_213_163_777_211_224;
-    let f3at2x = -t54 - t55;
-    let n3at2x = -ir3_12 - t59;
+        * (-s2 * ic2_11 - c2 * (s3 * t52 - c3 * t51 + t58 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - t59);
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let f3at2x = -t53 - t54;
+    let n3at2x = -ir3_12 - t58;
     let m23 = s3 * ic3_13 + c3 * ic3_23 + 0.316 * f3at2x;
-    let m13 = c2 * m33 - s2 * n3at2x;
+    let m13 = t59 - s2 * n3at2x;
     let f4at3x = -t42 - t43;
     let n4at3y = -m44 - 0.0825 * hr4x;
     let f4at2x = c3 * f4at3x;
@@ -966,7 +962,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n4at2x = c3 * n4at3x - s3 * n4at3y - 0.316 * f4at2z;
     let m24 = s3 * n4at3x + c3 * n4at3y + 0.316 * f4at2x;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t28 - t27;
+    let f5at4z = t26 - t25;
     let t60 = 0.0825 * f5at4z;
     let n5at4x = ir5_12 + 0.384 * f5at4z;
     let n5at4y = m55 + t60;
@@ -980,13 +976,13 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n5at2x = c3 * n5at3x - s3 * n5at3y - 0.316 * f5at2z;
     let m25 = s3 * n5at3x + c3 * n5at3y + 0.316 * f5at2x;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let t61 = 0.0825 * f6at3y;
-    let n6at4x = c5 * n6at5x + s5 * m66 - 0.384 * f6at3y;
+    let n6at4x = t28 + c5 * n6at5x - 0.384 * f6at3y;
     let n6at4y = m56 - t61;
-    let m46 = c5 * m66 - s5 * n6at5x - 0.0825 * hr6x - 0.384 * f6at4x;
+    let m46 = t31 - s5 * n6at5x - 0.0825 * hr6x - 0.384 * f6at4x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
@@ -1054,92 +1050,88 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t2 = Lanes::splat(0.002_034_439_958_661_796_5) * c7;
     let hr7z = t1 + t2;
     let t3 = Lanes::splat(0.000_391_391_281_684_248_1) * s7;
-    let t4 = Lanes::splat(0.031_633_343_190_949_584) * c7 - t3;
+    let t4 = Lanes::splat(0.002_420_943_778_521_221_5) * c7 - t3;
     let t5 = Lanes::splat(0.000_391_391_281_684_248_1) * c7;
-    let t6 = t5 - Lanes::splat(0.029_212_399_412_428_362) * s7;
-    let t7 = Lanes::splat(0.000_965_305_169_919_111_6) * c7;
-    let t8 = Lanes::splat(0.001_255_536_598_272_898_3) * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + Lanes::splat(0.031_633_343_190_949_584) * s7;
-    let t10 = t3 + Lanes::splat(0.029_212_399_412_428_362) * c7;
-    let t11 = Lanes::splat(0.000_965_305_169_919_111_6) * s7;
-    let t12 = Lanes::splat(0.001_255_536_598_272_898_3) * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -Lanes::splat(0.088) * hr7z;
-    let t14 = Lanes::splat(0.176) * hr7x;
-    let hc6x = hr7x + Lanes::splat(0.231_847_552_695_000_01);
-    let hc6z = hr7z - Lanes::splat(0.017_527_158_935_000_002);
-    let ic6_11 = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
-    let ic6_12 = Lanes::splat(0.014_748_570_382_675_316) - n7at6x;
-    let ic6_13 = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t15 = t7 - t8 + Lanes::splat(0.014_748_570_382_675_316);
-    let ic6_22 = t14 + Lanes::splat(0.028_833_240_468_467_893);
+    let t6 = Lanes::splat(0.000_965_305_169_919_111_6) * c7;
+    let t7 = Lanes::splat(0.001_255_536_598_272_898_3) * s7;
+    let n7at6x = t7 - t6;
+    let t8 = t5 + Lanes::splat(0.002_420_943_778_521_221_5) * s7;
+    let t9 = Lanes::splat(0.000_965_305_169_919_111_6) * s7;
+    let t10 = Lanes::splat(0.001_255_536_598_272_898_3) * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 - s7 * t5;
+    let ir7_13 = s7 * t4 + c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 + c7 * t3;
+    let t11 = -Lanes::splat(0.088) * hr7z;
+    let t12 = Lanes::splat(0.176) * hr7x;
+    let ic6_22 = t12 + Lanes::splat(0.006_684_151_967_360_946);
+    let hc6x = hr7x + Lanes::splat(0.231_847_552_695_000_04);
+    let ic6_11 = ir7_11 + Lanes::splat(0.009_543_771_269_492_211);
+    let ic6_12 = Lanes::splat(0.014_748_570_382_675_312) - n7at6x;
+    let ic6_13 = ir7_13 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t13 = t6 - t7 + Lanes::splat(0.014_748_570_382_675_312);
     let ic6_23 = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
-    let t16 = c7 * t9 - s7 * t10 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t17 = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66 = ir7_33 + t14 + Lanes::splat(0.023_375_882_598_238_95);
-    let hr6x = c6 * hc6x + Lanes::splat(0.173_804_705_569_000_02) * s6;
-    let t18 = s6 * hc6x;
-    let t19 = Lanes::splat(0.173_804_705_569_000_02) * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t14 = c7 * t8 - s7 * t3 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t15 = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66 = ir7_33 + t12 + Lanes::splat(0.052_588_282_010_667_29);
+    let hr6x = c6 * hc6x + Lanes::splat(0.173_804_705_569_000_05) * s6;
+    let t16 = s6 * hc6x;
+    let t17 = Lanes::splat(0.173_804_705_569_000_05) * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
     let hc5x = hr6x - Lanes::splat(0.014_653_732_538);
-    let hc5y = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z = hr6z - Lanes::splat(0.047_121_686_402);
-    let ic5_11 = ir6_11 + Lanes::splat(0.039_427_570_958_035_52);
+    let hc5y = Lanes::splat(0.067_870_631_425) - hr7z;
+    let ic5_11 = ir6_11 + Lanes::splat(0.030_116_287_133_882_07);
     let ic5_12 = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_13 = ir6_13 - Lanes::splat(0.004_600_245_517_563_105);
-    let t24 = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22 = m66 + Lanes::splat(0.031_460_372_325_260_39);
+    let t22 = s6 * t15 - c6 * t14 - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_23 = ir6_23 + Lanes::splat(0.002_164_052_052_098_129_7);
-    let t25 = c6 * t22 - s6 * t23 - Lanes::splat(0.004_600_245_517_563_105);
-    let t26 = Lanes::splat(0.002_164_052_052_098_129_7) - m56;
-    let m55 = ir6_33 + Lanes::splat(0.010_869_510_762_828_563);
-    let t27 = c5 * hc5x;
-    let t28 = s5 * hc5y;
-    let hr5x = t27 - t28;
+    let t23 = c6 * t20 - s6 * t21 - Lanes::splat(0.004_600_245_517_563_105);
+    let t24 = Lanes::splat(0.002_164_052_052_098_129_7) - m56;
+    let m55 = ir6_33 + Lanes::splat(0.033_018_599_263_935_494);
+    let t25 = c5 * hc5x;
+    let t26 = s5 * hc5y;
+    let hr5x = t25 - t26;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t29 = c5 * ic5_11 - s5 * t24;
-    let t30 = c5 * ic5_12 - s5 * ic5_22;
+    let t27 = c5 * ic5_11 - s5 * t22;
+    let t28 = s5 * m66;
+    let t29 = c5 * ic5_12 - t28;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t31 = -s5 * ic5_11 - c5 * t24;
-    let t32 = -s5 * ic5_12 - c5 * ic5_22;
-    let ir5_11 = c5 * t29 - s5 * t30;
-    let ir5_13 = -s5 * t29 - c5 * t30;
-    let ir5_23 = -s5 * t25 - c5 * t26;
-    let ir5_33 = -s5 * t31 - c5 * t32;
-    let t33 = Lanes::splat(0.768) * hc5z;
-    let t34 = Lanes::splat(0.0825) * hc5z;
+    let t30 = -s5 * ic5_11 - c5 * t22;
+    let t31 = c5 * m66;
+    let t32 = -s5 * ic5_12 - t31;
+    let ir5_11 = c5 * t27 - s5 * t29;
+    let ir5_13 = -s5 * t27 - c5 * t29;
+    let ir5_23 = -s5 * t23 - c5 * t24;
+    let ir5_33 = -s5 * t30 - c5 * t32;
+    let t33 = Lanes::splat(0.768) * hr6z;
+    let t34 = Lanes::splat(0.0825) * hr6z;
     let t35 = -Lanes::splat(0.384) * hr5x;
     let t36 = Lanes::splat(0.0825) * hr5z;
     let t37 = -Lanes::splat(0.165) * hr5x;
+    let ic4_22 = m55 + t37;
     let t38 = -Lanes::splat(0.384) * hr5z;
     let m45 = -s5 * ic5_13 - c5 * ic5_23 + t38;
-    let hc4x = hr5x - Lanes::splat(0.552_780_274_650_000_1);
-    let hc4y = hc5z + Lanes::splat(2.059_645_240_005_000_5);
-    let hc4z = hr5z + Lanes::splat(0.098_502_069_33);
-    let ic4_11 = ir5_11 + t33 + Lanes::splat(0.714_717_589_738_86);
-    let ic4_12 = ir5_12 + t34 + t35 + Lanes::splat(0.166_728_411_813_625_88);
+    let hc4x = hr5x - Lanes::splat(0.552_780_274_65);
+    let hc4y = hr6z + Lanes::splat(2.012_523_553_603);
+    let ic4_11 = ir5_11 + t33 + Lanes::splat(0.647_723_094_939_183_1);
+    let ic4_12 = ir5_12 + t34 + t35 + Lanes::splat(0.162_840_872_685_460_77);
     let ic4_13 = ir5_13 + t36 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t39 = c5 * t25 - s5 * t26 + t34 + t35 + Lanes::splat(0.166_728_411_813_625_88);
-    let ic4_22 = m55 + t37 + Lanes::splat(0.062_265_411_968_201_33);
+    let t39 = c5 * t23 - s5 * t24 + t34 + t35 + Lanes::splat(0.162_840_872_685_460_77);
     let ic4_23 = ir5_23 + t38 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let t40 = c5 * t31 - s5 * t32 + t36 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t40 = c5 * t30 - s5 * t32 + t36 + Lanes::splat(0.003_905_355_026_276_100_3);
     let t41 = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44 = ir5_33 + t33 + t37 + Lanes::splat(0.754_492_450_084_289_7);
+    let m44 = ir5_33 + t33 + t37 + Lanes::splat(0.749_763_367_252_814);
     let hr4x = c4 * hc4x - s4 * hc4y;
     let t42 = s4 * hc4x;
     let t43 = c4 * hc4y;
@@ -1154,51 +1146,49 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ir4_13 = s4 * t44 + c4 * t45;
     let ir4_23 = -s4 * t40 - c4 * t41;
     let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = Lanes::splat(0.0825) * hc4z;
-    let t49 = -Lanes::splat(0.0825) * hr4z;
-    let t50 = Lanes::splat(0.165) * hr4x;
+    let t48 = -Lanes::splat(0.0825) * hr4z;
+    let t49 = Lanes::splat(0.165) * hr4x;
+    let ic3_22 = m44 + t49;
     let hc3x = hr4x + Lanes::splat(0.746_857_959_872_000_1);
-    let hc3y = Lanes::splat(0.126_729_164_208) - hc4z;
-    let hc3z = hr4z - Lanes::splat(0.214_708_623_208);
-    let ic3_11 = ir4_11 + Lanes::splat(0.056_494_926_014_070_83);
-    let ic3_12 = t48 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13 = ir4_13 + t49 - Lanes::splat(0.005_487_648_106_562_256);
-    let t51 = s4 * t41 - c4 * t40 + t48 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22 = m44 + t50 + Lanes::splat(0.107_164_473_887_106_12);
+    let hc3y = Lanes::splat(0.028_227_094_878_000_014) - hr5z;
+    let ic3_11 = ir4_11 + Lanes::splat(0.011_595_864_095_166_067);
+    let ic3_12 = t36 - n4at3x - Lanes::splat(0.000_121_912_420_950_743_08);
+    let ic3_13 = ir4_13 + t48 - Lanes::splat(0.005_487_648_106_562_256);
+    let t50 = t36 + s4 * t41 - c4 * t40 - Lanes::splat(0.000_121_912_420_950_743_08);
     let ic3_23 = ir4_23 - Lanes::splat(0.004_377_257_121_839_584);
-    let t52 = c4 * t46 - s4 * t47 + t49 - Lanes::splat(0.005_487_648_106_562_256);
-    let t53 = -m34 - Lanes::splat(0.004_377_257_121_839_584);
-    let m33 = ir4_33 + t50 + Lanes::splat(0.072_535_294_180_020_12);
+    let t51 = c4 * t46 - s4 * t47 + t48 - Lanes::splat(0.005_487_648_106_562_256);
+    let t52 = -m34 - Lanes::splat(0.004_377_257_121_839_584);
+    let m33 = ir4_33 + t49 + Lanes::splat(0.134_800_706_148_221_2);
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t54 = s3 * hc3x;
-    let t55 = c3 * hc3y;
-    let hr3z = t54 + t55;
-    let t56 = c3 * ic3_11 - s3 * t51;
-    let t57 = c3 * ic3_12 - s3 * ic3_22;
+    let t53 = s3 * hc3x;
+    let t54 = c3 * hc3y;
+    let hr3z = t53 + t54;
+    let t55 = c3 * ic3_11 - s3 * t50;
+    let t56 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let ir3_11 = c3 * t56 - s3 * t57;
-    let ir3_13 = s3 * t56 + c3 * t57;
-    let ir3_23 = -s3 * t52 - c3 * t53;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let t58 = Lanes::splat(0.632) * hc3z;
-    let t59 = Lanes::splat(0.316) * hr3x;
-    let ic2_11 = ir3_11 + t58 + Lanes::splat(1.127_342_260_456_021_7);
-    let ic2_12 = ir3_12 + t59 - Lanes::splat(0.003_983_358_883_935_52);
+    let ir3_11 = c3 * t55 - s3 * t56;
+    let ir3_13 = s3 * t55 + c3 * t56;
+    let ir3_23 = -s3 * t51 - c3 * t52;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t50) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let t57 = Lanes::splat(0.632) * hr4z;
+    let t58 = Lanes::splat(0.316) * hr3x;
+    let ic2_11 = ir3_11 + t57 + Lanes::splat(1.070_686_599_763_476_5);
+    let ic2_12 = ir3_12 + t58 - Lanes::splat(0.003_983_358_883_935_52);
     let ic2_13 = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22 = m33 + Lanes::splat(0.028_124_284_712_194_955);
     let ic2_23 = ir3_23 + Lanes::splat(0.316) * hr3z
         + Lanes::splat(0.000_768_936_102_946_4);
-    let m22 = ir3_33 + t58 + Lanes::splat(1.145_373_740_733_690_4);
+    let m22 = ir3_33 + t57 + Lanes::splat(1.116_842_364_753_339_9);
+    let t59 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
         * (-s2 * ic2_11
-            - c2 * (s3 * t53 - c3 * t52 + t59 - Lanes::splat(0.003_983_358_883_935_52)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + Lanes::splat(0.009_213_163_777_211_224);
-    let f3at2x = -t54 - t55;
-    let n3at2x = -ir3_12 - t59;
+            - c2 * (s3 * t52 - c3 * t51 + t58 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2 * (-s2 * ic2_12 - t59);
+    let m11 = ir2_33 + Lanes::splat(0.037_337_448_489_406_18);
+    let f3at2x = -t53 - t54;
+    let n3at2x = -ir3_12 - t58;
     let m23 = s3 * ic3_13 + c3 * ic3_23 + Lanes::splat(0.316) * f3at2x;
-    let m13 = c2 * m33 - s2 * n3at2x;
+    let m13 = t59 - s2 * n3at2x;
     let f4at3x = -t42 - t43;
     let n4at3y = -m44 - Lanes::splat(0.0825) * hr4x;
     let f4at2x = c3 * f4at3x;
@@ -1206,7 +1196,7 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n4at2x = c3 * n4at3x - s3 * n4at3y - Lanes::splat(0.316) * f4at2z;
     let m24 = s3 * n4at3x + c3 * n4at3y + Lanes::splat(0.316) * f4at2x;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t28 - t27;
+    let f5at4z = t26 - t25;
     let t60 = Lanes::splat(0.0825) * f5at4z;
     let n5at4x = ir5_12 + Lanes::splat(0.384) * f5at4z;
     let n5at4y = m55 + t60;
@@ -1220,13 +1210,13 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n5at2x = c3 * n5at3x - s3 * n5at3y - Lanes::splat(0.316) * f5at2z;
     let m25 = s3 * n5at3x + c3 * n5at3y + Lanes::splat(0.316) * f5at2x;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let t61 = Lanes::splat(0.0825) * f6at3y;
-    let n6at4x = c5 * n6at5x + s5 * m66 - Lanes::splat(0.384) * f6at3y;
+    let n6at4x = t28 + c5 * n6at5x - Lanes::splat(0.384) * f6at3y;
     let n6at4y = m56 - t61;
-    let m46 = c5 * m66 - s5 * n6at5x - Lanes::splat(0.0825) * hr6x
+    let m46 = t31 - s5 * n6at5x - Lanes::splat(0.0825) * hr6x
         - Lanes::splat(0.384) * f6at4x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
@@ -1290,6 +1280,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -1297,7 +1289,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1347 mul, 1059 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1339 mul, 1047 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1322,494 +1314,485 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t4 = 0.002_034_439_958_661_796_5 * c7;
     let hr7z = t3 + t4;
     let t5 = 0.000_391_391_281_684_248_1 * s7;
-    let t6 = 0.031_633_343_190_949_584 * c7 - t5;
+    let t6 = 0.002_420_943_778_521_221_5 * c7 - t5;
     let t7 = 0.000_391_391_281_684_248_1 * c7;
-    let t8 = t7 - 0.029_212_399_412_428_362 * s7;
-    let t9 = 0.000_965_305_169_919_111_6 * c7;
-    let t10 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t10 - t9;
-    let t11 = 0.031_633_343_190_949_584 * s7;
-    let t12 = t7 + t11;
-    let t13 = 0.029_212_399_412_428_362 * c7;
-    let t14 = t5 + t13;
-    let t15 = 0.000_965_305_169_919_111_6 * s7;
-    let t16 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t15 - t16;
-    let t17 = c7 * t6;
-    let t18 = s7 * t8;
-    let ir7_11 = t17 - t18;
-    let t19 = s7 * t6;
-    let t20 = c7 * t8;
-    let ir7_13 = t19 + t20;
-    let dir7_23_dq7 = t9 - t10;
-    let ir7_23 = t15 + t16;
-    let t21 = c7 * t12;
-    let t22 = -s7 * t14;
-    let t23 = s7 * t12;
-    let t24 = c7 * t14;
-    let ir7_33 = t23 + t24;
-    let t25 = -0.088 * hr7z;
-    let t26 = 0.176 * hr7x;
-    let hc6x = hr7x + 0.231_847_552_695_000_01;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-    let t27 = dir7_23_dq7 + 0.014_748_570_382_675_316;
-    let ic6_22 = t26 + 0.028_833_240_468_467_893;
+    let t8 = 0.000_965_305_169_919_111_6 * c7;
+    let t9 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t9 - t8;
+    let t10 = 0.002_420_943_778_521_221_5 * s7;
+    let t11 = t7 + t10;
+    let t12 = 0.000_965_305_169_919_111_6 * s7;
+    let t13 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t12 - t13;
+    let t14 = c7 * t6;
+    let t15 = s7 * t7;
+    let ir7_11 = t14 - t15;
+    let t16 = s7 * t6;
+    let t17 = c7 * t7;
+    let ir7_13 = t16 + t17;
+    let dir7_23_dq7 = t8 - t9;
+    let ir7_23 = t12 + t13;
+    let t18 = c7 * t11;
+    let t19 = -s7 * t5;
+    let t20 = s7 * t11;
+    let t21 = c7 * t5;
+    let ir7_33 = t20 + t21;
+    let t22 = -0.088 * hr7z;
+    let t23 = 0.176 * hr7x;
+    let ic6_22 = t23 + 0.006_684_151_967_360_946;
+    let hc6x = hr7x + 0.231_847_552_695_000_04;
+    let ic6_11 = ir7_11 + 0.009_543_771_269_492_211;
+    let ic6_12 = 0.014_748_570_382_675_312 - n7at6x;
+    let ic6_13 = ir7_13 + t22 - 0.000_103_758_917_218_684_92;
+    let t24 = dir7_23_dq7 + 0.014_748_570_382_675_312;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t28 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-    let t29 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t26 + 0.023_375_882_598_238_95;
-    let t30 = c6 * hc6x;
-    let t31 = 0.173_804_705_569_000_02 * s6;
-    let hr6x = t30 + t31;
-    let t32 = s6 * hc6x;
-    let t33 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t32 - t33;
-    let t34 = c6 * ic6_11 - s6 * t27;
-    let t35 = c6 * ic6_12 - s6 * ic6_22;
+    let t25 = t18 + t19 + t22 - 0.000_103_758_917_218_684_92;
+    let t26 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t23 + 0.052_588_282_010_667_29;
+    let t27 = c6 * hc6x;
+    let t28 = 0.173_804_705_569_000_05 * s6;
+    let hr6x = t27 + t28;
+    let t29 = s6 * hc6x;
+    let t30 = 0.173_804_705_569_000_05 * c6;
+    let hr6z = t29 - t30;
+    let t31 = c6 * ic6_11 - s6 * t24;
+    let t32 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t36 = s6 * ic6_11;
-    let t37 = c6 * t27;
+    let t33 = s6 * ic6_11;
+    let t34 = c6 * t24;
+    let t35 = t33 + t34;
+    let t36 = s6 * ic6_12;
+    let t37 = c6 * ic6_22;
     let t38 = t36 + t37;
-    let t39 = s6 * ic6_12;
-    let t40 = c6 * ic6_22;
-    let t41 = t39 + t40;
-    let t42 = s6 * ic6_13;
-    let t43 = c6 * ic6_23;
-    let m56 = t42 + t43;
-    let t44 = c6 * t34;
-    let t45 = s6 * t35;
-    let ir6_11 = t44 - t45;
-    let t46 = s6 * t34;
+    let t39 = s6 * ic6_13;
+    let t40 = c6 * ic6_23;
+    let m56 = t39 + t40;
+    let t41 = c6 * t31;
+    let t42 = s6 * t32;
+    let ir6_11 = t41 - t42;
+    let t43 = s6 * t31;
+    let t44 = c6 * t32;
+    let ir6_13 = t43 + t44;
+    let dir6_23_dq6 = s6 * t26 - c6 * t25;
+    let t45 = s6 * t25;
+    let t46 = c6 * t26;
+    let ir6_23 = -t45 - t46;
     let t47 = c6 * t35;
-    let ir6_13 = t46 + t47;
-    let dir6_23_dq6 = s6 * t29 - c6 * t28;
-    let t48 = s6 * t28;
-    let t49 = c6 * t29;
-    let ir6_23 = -t48 - t49;
+    let t48 = -s6 * t38;
+    let t49 = s6 * t35;
     let t50 = c6 * t38;
-    let t51 = -s6 * t41;
-    let t52 = s6 * t38;
-    let t53 = c6 * t41;
-    let ir6_33 = t52 + t53;
+    let ir6_33 = t49 + t50;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z - 0.047_121_686_402;
-    let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + 0.030_116_287_133_882_07;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t54 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + 0.031_460_372_325_260_39;
+    let t51 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t55 = t50 + t51 - 0.004_600_245_517_563_105;
-    let t56 = 0.002_164_052_052_098_129_7 - m56;
-    let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t57 = c5 * hc5x;
-    let t58 = s5 * hc5y;
-    let hr5x = t57 - t58;
-    let t59 = s5 * hc5x;
-    let t60 = c5 * hc5y;
-    let hr5z = -t59 - t60;
-    let t61 = c5 * ic5_11;
-    let t62 = s5 * t54;
+    let t52 = t47 + t48 - 0.004_600_245_517_563_105;
+    let t53 = 0.002_164_052_052_098_129_7 - m56;
+    let m55 = ir6_33 + 0.033_018_599_263_935_494;
+    let t54 = c5 * hc5x;
+    let t55 = s5 * hc5y;
+    let hr5x = t54 - t55;
+    let t56 = s5 * hc5x;
+    let t57 = c5 * hc5y;
+    let hr5z = -t56 - t57;
+    let t58 = c5 * ic5_11;
+    let t59 = s5 * t51;
+    let t60 = t58 - t59;
+    let t61 = c5 * ic5_12;
+    let t62 = s5 * m66;
     let t63 = t61 - t62;
-    let t64 = c5 * ic5_12;
-    let t65 = s5 * ic5_22;
-    let t66 = t64 - t65;
-    let t67 = c5 * ic5_13;
-    let t68 = s5 * ic5_23;
-    let ir5_12 = t67 - t68;
-    let t69 = -s5 * ic5_11 - c5 * t54;
-    let t70 = -s5 * ic5_12 - c5 * ic5_22;
+    let t64 = c5 * ic5_13;
+    let t65 = s5 * ic5_23;
+    let ir5_12 = t64 - t65;
+    let t66 = -s5 * ic5_11 - c5 * t51;
+    let t67 = c5 * m66;
+    let t68 = -s5 * ic5_12 - t67;
     let dir5_12_dq5 = -s5 * ic5_13 - c5 * ic5_23;
-    let t71 = c5 * t63;
-    let t72 = -s5 * t66;
-    let ir5_11 = t71 + t72;
-    let t73 = -s5 * t63;
-    let t74 = c5 * t66;
-    let ir5_13 = t73 - t74;
-    let t75 = c5 * t55;
-    let t76 = s5 * t56;
-    let ir5_23 = -s5 * t55 - c5 * t56;
-    let t77 = c5 * t69;
-    let t78 = s5 * t70;
-    let t79 = s5 * t69;
-    let t80 = c5 * t70;
-    let ir5_33 = -t79 - t80;
-    let t81 = 0.768 * hc5z;
-    let t82 = 0.0825 * hc5z;
-    let t83 = -0.384 * hr5x;
-    let t84 = 0.0825 * hr5z;
-    let t85 = -0.165 * hr5x;
-    let t86 = -0.384 * hr5z;
-    let t87 = ir5_23 + t86;
-    let m45 = dir5_12_dq5 + t86;
-    let hc4x = hr5x - 0.552_780_274_650_000_1;
-    let hc4y = hc5z + 2.059_645_240_005_000_5;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t81 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t82 + t83 + 0.166_728_411_813_625_88;
-    let ic4_13 = ir5_13 + t84 + 0.003_905_355_026_276_100_3;
-    let t88 = t75 - t76 + t82 + t83 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t85 + 0.062_265_411_968_201_33;
-    let ic4_23 = t87 - 0.001_644_487_577_369_270_5;
-    let t89 = t77 - t78 + t84 + 0.003_905_355_026_276_100_3;
-    let t90 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t81 + t85 + 0.754_492_450_084_289_7;
-    let t91 = c4 * hc4x;
-    let t92 = s4 * hc4y;
-    let hr4x = t91 - t92;
-    let t93 = s4 * hc4x;
-    let t94 = c4 * hc4y;
-    let hr4z = t93 + t94;
-    let t95 = c4 * ic4_11 - s4 * t88;
-    let t96 = c4 * ic4_12 - s4 * ic4_22;
+    let t69 = c5 * t60;
+    let t70 = -s5 * t63;
+    let ir5_11 = t69 + t70;
+    let t71 = -s5 * t60;
+    let t72 = c5 * t63;
+    let ir5_13 = t71 - t72;
+    let t73 = c5 * t52;
+    let t74 = s5 * t53;
+    let ir5_23 = -s5 * t52 - c5 * t53;
+    let t75 = c5 * t66;
+    let t76 = s5 * t68;
+    let t77 = s5 * t66;
+    let t78 = c5 * t68;
+    let ir5_33 = -t77 - t78;
+    let t79 = 0.768 * hr6z;
+    let t80 = 0.0825 * hr6z;
+    let t81 = -0.384 * hr5x;
+    let t82 = 0.0825 * hr5z;
+    let t83 = -0.165 * hr5x;
+    let ic4_22 = m55 + t83;
+    let t84 = -0.384 * hr5z;
+    let t85 = ir5_23 + t84;
+    let m45 = dir5_12_dq5 + t84;
+    let hc4x = hr5x - 0.552_780_274_65;
+    let hc4y = hr6z + 2.012_523_553_603;
+    let ic4_11 = ir5_11 + t79 + 0.647_723_094_939_183_1;
+    let ic4_12 = ir5_12 + t80 + t81 + 0.162_840_872_685_460_77;
+    let ic4_13 = ir5_13 + t82 + 0.003_905_355_026_276_100_3;
+    let t86 = t73 - t74 + t80 + t81 + 0.162_840_872_685_460_77;
+    let ic4_23 = t85 - 0.001_644_487_577_369_270_5;
+    let t87 = t75 - t76 + t82 + 0.003_905_355_026_276_100_3;
+    let t88 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t79 + t83 + 0.749_763_367_252_814;
+    let t89 = c4 * hc4x;
+    let t90 = s4 * hc4y;
+    let hr4x = t89 - t90;
+    let t91 = s4 * hc4x;
+    let t92 = c4 * hc4y;
+    let hr4z = t91 + t92;
+    let t93 = c4 * ic4_11 - s4 * t86;
+    let t94 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t97 = s4 * ic4_11;
-    let t98 = c4 * t88;
-    let t99 = t97 + t98;
-    let t100 = s4 * ic4_12;
-    let t101 = c4 * ic4_22;
-    let t102 = t100 + t101;
-    let t103 = s4 * ic4_13;
-    let t104 = c4 * ic4_23;
-    let m34 = t103 + t104;
-    let t105 = c4 * t95;
-    let t106 = s4 * t96;
-    let ir4_11 = t105 - t106;
-    let t107 = s4 * t95;
-    let t108 = c4 * t96;
-    let ir4_13 = t107 + t108;
-    let dir4_23_dq4 = s4 * t90 - c4 * t89;
-    let t109 = s4 * t89;
-    let t110 = c4 * t90;
-    let ir4_23 = -t109 - t110;
-    let t111 = c4 * t99;
-    let t112 = -s4 * t102;
-    let t113 = s4 * t99;
-    let t114 = c4 * t102;
-    let ir4_33 = t113 + t114;
-    let t115 = 0.0825 * hc4z;
-    let t116 = -0.0825 * hr4z;
-    let t117 = 0.165 * hr4x;
+    let t95 = s4 * ic4_11;
+    let t96 = c4 * t86;
+    let t97 = t95 + t96;
+    let t98 = s4 * ic4_12;
+    let t99 = c4 * ic4_22;
+    let t100 = t98 + t99;
+    let t101 = s4 * ic4_13;
+    let t102 = c4 * ic4_23;
+    let m34 = t101 + t102;
+    let t103 = c4 * t93;
+    let t104 = s4 * t94;
+    let ir4_11 = t103 - t104;
+    let t105 = s4 * t93;
+    let t106 = c4 * t94;
+    let ir4_13 = t105 + t106;
+    let dir4_23_dq4 = s4 * t88 - c4 * t87;
+    let t107 = s4 * t87;
+    let t108 = c4 * t88;
+    let ir4_23 = -t107 - t108;
+    let t109 = c4 * t97;
+    let t110 = -s4 * t100;
+    let t111 = s4 * t97;
+    let t112 = c4 * t100;
+    let ir4_33 = t111 + t112;
+    let t113 = -0.0825 * hr4z;
+    let t114 = 0.165 * hr4x;
+    let ic3_22 = m44 + t114;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
-    let hc3y = 0.126_729_164_208 - hc4z;
-    let hc3z = hr4z - 0.214_708_623_208;
-    let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t115 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t116 - 0.005_487_648_106_562_256;
-    let t118 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t117 + 0.107_164_473_887_106_12;
+    let hc3y = 0.028_227_094_878_000_014 - hr5z;
+    let ic3_11 = ir4_11 + 0.011_595_864_095_166_067;
+    let ic3_12 = t82 - n4at3x - 0.000_121_912_420_950_743_08;
+    let ic3_13 = ir4_13 + t113 - 0.005_487_648_106_562_256;
+    let t115 = t82 + dir4_23_dq4 - 0.000_121_912_420_950_743_08;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t119 = t111 + t112 + t116 - 0.005_487_648_106_562_256;
-    let t120 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t117 + 0.072_535_294_180_020_12;
-    let t121 = c3 * hc3x;
-    let t122 = s3 * hc3y;
-    let hr3x = t121 - t122;
-    let t123 = s3 * hc3x;
-    let t124 = c3 * hc3y;
-    let hr3z = t123 + t124;
-    let t125 = c3 * ic3_11 - s3 * t118;
-    let t126 = c3 * ic3_12 - s3 * ic3_22;
+    let t116 = t109 + t110 + t113 - 0.005_487_648_106_562_256;
+    let t117 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t114 + 0.134_800_706_148_221_2;
+    let t118 = c3 * hc3x;
+    let t119 = s3 * hc3y;
+    let hr3x = t118 - t119;
+    let t120 = s3 * hc3x;
+    let t121 = c3 * hc3y;
+    let hr3z = t120 + t121;
+    let t122 = c3 * ic3_11 - s3 * t115;
+    let t123 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let t127 = s3 * ic3_11;
-    let t128 = c3 * t118;
-    let t129 = s3 * ic3_12;
-    let t130 = c3 * ic3_22;
-    let t131 = c3 * t125;
-    let t132 = -s3 * t126;
-    let ir3_11 = t131 + t132;
-    let t133 = s3 * t125;
-    let t134 = c3 * t126;
-    let ir3_13 = t133 + t134;
-    let dir3_23_dq3 = s3 * t120 - c3 * t119;
-    let t135 = s3 * t119;
-    let t136 = c3 * t120;
-    let ir3_23 = -t135 - t136;
-    let t137 = 0.316 * hr3x;
-    let dic2_23_dq3 = dir3_23_dq3 + t137;
-    let ic2_11 = ir3_11 + 0.632 * hc3z + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t137 - 0.003_983_358_883_935_52;
+    let t124 = s3 * ic3_11;
+    let t125 = c3 * t115;
+    let t126 = s3 * ic3_12;
+    let t127 = c3 * ic3_22;
+    let t128 = c3 * t122;
+    let t129 = -s3 * t123;
+    let ir3_11 = t128 + t129;
+    let t130 = s3 * t122;
+    let t131 = c3 * t123;
+    let ir3_13 = t130 + t131;
+    let dir3_23_dq3 = s3 * t117 - c3 * t116;
+    let t132 = s3 * t116;
+    let t133 = c3 * t117;
+    let ir3_23 = -t132 - t133;
+    let t134 = 0.316 * hr3x;
+    let dic2_23_dq3 = dir3_23_dq3 + t134;
+    let ic2_11 = ir3_11 + 0.632 * hr4z + 1.070_686_599_763_476_5;
+    let ic2_12 = ir3_12 + t134 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t138 = dic2_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
+    let t135 = dic2_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let f3at2x = -t123 - t124;
-    let t139 = 0.316 * f3at2x;
-    let n3at2x = -ir3_12 - t137;
-    let f4at3x = -t93 - t94;
-    let t140 = -0.0825 * hr4x;
-    let n4at3y = t140 - m44;
+    let t136 = s2 * m33;
+    let f3at2x = -t120 - t121;
+    let t137 = 0.316 * f3at2x;
+    let n3at2x = -ir3_12 - t134;
+    let f4at3x = -t91 - t92;
+    let t138 = -0.0825 * hr4x;
+    let n4at3y = t138 - m44;
     let f4at2x = c3 * f4at3x;
     let f4at2z = s3 * f4at3x;
-    let t141 = c3 * n4at3x;
-    let t142 = 0.316 * f4at2z;
-    let t143 = 0.316 * f4at2x;
-    let n4at2x = t141 - s3 * n4at3y - t142;
-    let f5at4z = t58 - t57;
-    let t144 = 0.384 * f5at4z;
-    let t145 = 0.0825 * f5at4z;
-    let n5at4x = ir5_12 + t144;
-    let n5at4y = m55 + t145;
+    let t139 = c3 * n4at3x;
+    let t140 = 0.316 * f4at2z;
+    let t141 = 0.316 * f4at2x;
+    let n4at2x = t139 - s3 * n4at3y - t140;
+    let f5at4z = t55 - t54;
+    let t142 = 0.384 * f5at4z;
+    let t143 = 0.0825 * f5at4z;
+    let n5at4x = ir5_12 + t142;
+    let n5at4y = m55 + t143;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * n5at4x - s4 * n5at4y;
-    let t146 = s4 * n5at4x;
-    let t147 = c4 * n5at4y;
-    let t148 = -0.0825 * f5at3z;
-    let n5at3y = t148 - m45;
-    let m35 = t146 + t147 - t145;
+    let t144 = s4 * n5at4x;
+    let t145 = c4 * n5at4y;
+    let t146 = -0.0825 * f5at3z;
+    let n5at3y = t146 - m45;
+    let m35 = t144 + t145 - t143;
     let f5at2x = c3 * f5at3x + s3 * f5at4z;
-    let t149 = s3 * f5at3x;
-    let t150 = c3 * f5at4z;
-    let f5at2z = t149 - t150;
-    let t151 = c3 * n5at3x - s3 * n5at3y;
-    let t152 = 0.316 * f5at2z;
-    let t153 = 0.316 * f5at2x;
-    let n5at2x = t151 - t152;
-    let f6at5x = t33 - t32;
+    let t147 = s3 * f5at3x;
+    let t148 = c3 * f5at4z;
+    let f5at2z = t147 - t148;
+    let t149 = c3 * n5at3x - s3 * n5at3y;
+    let t150 = 0.316 * f5at2z;
+    let t151 = 0.316 * f5at2x;
+    let n5at2x = t149 - t150;
+    let f6at5x = t30 - t29;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t154 = c5 * n6at5x;
-    let t155 = s5 * m66;
-    let t156 = s5 * n6at5x;
-    let t157 = c5 * m66 - t156;
-    let t158 = 0.384 * f6at3y;
-    let t159 = 0.0825 * f6at3y;
-    let t160 = 0.0825 * hr6x;
-    let t161 = -0.384 * f6at4x;
-    let n6at4x = t154 + t155 - t158;
-    let n6at4y = m56 - t159;
-    let m46 = t157 + t161 - t160;
+    let t152 = c5 * n6at5x;
+    let t153 = s5 * n6at5x;
+    let t154 = t67 - t153;
+    let t155 = 0.384 * f6at3y;
+    let t156 = 0.0825 * f6at3y;
+    let t157 = 0.0825 * hr6x;
+    let t158 = -0.384 * f6at4x;
+    let n6at4x = t62 + t152 - t155;
+    let n6at4y = m56 - t156;
+    let m46 = t154 + t158 - t157;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t162 = s4 * f6at4x;
-    let t163 = c4 * hr6x;
-    let f6at3z = t162 + t163;
+    let t159 = s4 * f6at4x;
+    let t160 = c4 * hr6x;
+    let f6at3z = t159 + t160;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
-    let t164 = s4 * n6at4x;
-    let t165 = c4 * n6at4y;
-    let t166 = -0.0825 * f6at3z;
-    let n6at3y = t166 - m46;
-    let m36 = t159 + t164 + t165;
+    let t161 = s4 * n6at4x;
+    let t162 = c4 * n6at4y;
+    let t163 = -0.0825 * f6at3z;
+    let n6at3y = t163 - m46;
+    let m36 = t156 + t161 + t162;
     let f6at2x = c3 * f6at3x - s3 * f6at3y;
-    let t167 = s3 * f6at3x;
-    let t168 = c3 * f6at3y;
-    let f6at2z = t167 + t168;
-    let t169 = c3 * n6at3x - s3 * n6at3y;
-    let t170 = 0.316 * f6at2z;
-    let t171 = 0.316 * f6at2x;
-    let n6at2x = t169 - t170;
+    let t164 = s3 * f6at3x;
+    let t165 = c3 * f6at3y;
+    let f6at2z = t164 + t165;
+    let t166 = c3 * n6at3x - s3 * n6at3y;
+    let t167 = 0.316 * f6at2z;
+    let t168 = 0.316 * f6at2x;
+    let n6at2x = t166 - t167;
     let f7at6x = -t3 - t4;
-    let t172 = -0.088 * hr7x;
-    let n7at6y = t172 - 0.006_684_151_967_360_946;
+    let t169 = -0.088 * hr7x;
+    let n7at6y = t169 - 0.006_684_151_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t173 = c6 * n7at6x;
-    let n7at5x = t173 - s6 * n7at6y;
-    let t174 = s6 * n7at6x;
-    let t175 = c6 * n7at6y;
-    let m57 = t174 + t175;
-    let t176 = c5 * f7at5x;
-    let t177 = s5 * hr7x;
-    let f7at4x = t176 + t177;
+    let t170 = c6 * n7at6x;
+    let n7at5x = t170 - s6 * n7at6y;
+    let t171 = s6 * n7at6x;
+    let t172 = c6 * n7at6y;
+    let m57 = t171 + t172;
+    let t173 = c5 * f7at5x;
+    let t174 = s5 * hr7x;
+    let f7at4x = t173 + t174;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t178 = c5 * n7at5x;
-    let t179 = s5 * m67;
-    let t180 = c5 * m67 - s5 * n7at5x;
-    let t181 = 0.384 * f7at4z;
-    let t182 = 0.0825 * f7at4z;
-    let t183 = 0.0825 * f7at5z;
-    let t184 = -0.384 * f7at4x;
-    let n7at4x = t178 + t179 + t181;
-    let n7at4y = m57 + t182;
-    let m47 = t180 + t184 - t183;
+    let t175 = c5 * n7at5x;
+    let t176 = s5 * m67;
+    let t177 = c5 * m67 - s5 * n7at5x;
+    let t178 = 0.384 * f7at4z;
+    let t179 = 0.0825 * f7at4z;
+    let t180 = 0.0825 * f7at5z;
+    let t181 = -0.384 * f7at4x;
+    let n7at4x = t175 + t176 + t178;
+    let n7at4y = m57 + t179;
+    let m47 = t177 + t181 - t180;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t185 = s4 * f7at4x;
-    let t186 = c4 * f7at5z;
-    let f7at3z = t185 + t186;
+    let t182 = s4 * f7at4x;
+    let t183 = c4 * f7at5z;
+    let f7at3z = t182 + t183;
     let n7at3x = c4 * n7at4x - s4 * n7at4y;
-    let t187 = s4 * n7at4x;
-    let t188 = c4 * n7at4y;
-    let t189 = -0.0825 * f7at3z;
-    let n7at3y = t189 - m47;
-    let m37 = t187 + t188 - t182;
+    let t184 = s4 * n7at4x;
+    let t185 = c4 * n7at4y;
+    let t186 = -0.0825 * f7at3z;
+    let n7at3y = t186 - m47;
+    let m37 = t184 + t185 - t179;
     let f7at2x = c3 * f7at3x + s3 * f7at4z;
-    let t190 = s3 * f7at3x;
-    let t191 = c3 * f7at4z;
-    let f7at2z = t190 - t191;
-    let t192 = c3 * n7at3x - s3 * n7at3y;
-    let t193 = 0.316 * f7at2z;
-    let t194 = 0.316 * f7at2x;
-    let n7at2x = t192 - t193;
+    let t187 = s3 * f7at3x;
+    let t188 = c3 * f7at4z;
+    let f7at2z = t187 - t188;
+    let t189 = c3 * n7at3x - s3 * n7at3y;
+    let t190 = 0.316 * f7at2z;
+    let t191 = 0.316 * f7at2x;
+    let n7at2x = t189 - t190;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t138) + s2 * (s2 * t138 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
-    let dm13_dq2 = -c2 * n3at2x - s2 * m33;
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t135) + s2 * (s2 * t135 - c2 * ic2_11))
+        - (c2 * (t136 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * m33));
+    let dm13_dq2 = -t136 - c2 * n3at2x;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t195 = -t127 - t128;
-    let t196 = -t129 - t130;
+    let t192 = -t124 - t125;
+    let t193 = -t126 - t127;
     let dir3_12_dq3 = s3 * ic3_13 + c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t195 - t133 - (t134 + s3 * t196);
-    let dir3_13_dq3 = t131 + s3 * t195 + t132 + c3 * t196;
-    let dir3_33_dq3 = t133 + c3 * (t127 + t128) + t134 - s3 * (t129 + t130);
-    let dic2_12_dq3 = t139 + dir3_12_dq3;
+    let dir3_11_dq3 = c3 * t192 - t130 - (t131 + s3 * t193);
+    let dir3_13_dq3 = t128 + s3 * t192 + t129 + c3 * t193;
+    let dir3_33_dq3 = t130 + c3 * (t124 + t125) + t131 - s3 * (t126 + t127);
+    let dic2_12_dq3 = t137 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
     let dir2_33_dq3 = c2 * s2 * dic2_12_dq3
-        - s2 * (-s2 * dir3_11_dq3 - c2 * (t139 + t135 + t136));
-    let df3at2x_dq3 = t122 - t121;
-    let dn3at2x_dq3 = -t139 - dir3_12_dq3;
+        - s2 * (-s2 * dir3_11_dq3 - c2 * (t137 + t132 + t133));
+    let df3at2x_dq3 = t119 - t118;
+    let dn3at2x_dq3 = -t137 - dir3_12_dq3;
     let dm23_dq3 = 0.316 * df3at2x_dq3 - ir3_12;
-    let t197 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t197 - c3 * n4at3y - t143;
+    let t194 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t194 - c3 * n4at3y - t141;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
-    let df5at2x_dq3 = t150 - t149;
-    let t198 = 0.316 * df5at2x_dq3;
-    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t153;
-    let dm25_dq3 = t151 + t198;
+    let df5at2x_dq3 = t148 - t147;
+    let t195 = 0.316 * df5at2x_dq3;
+    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t151;
+    let dm25_dq3 = t149 + t195;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
-    let df6at2x_dq3 = -t167 - t168;
-    let t199 = 0.316 * df6at2x_dq3;
-    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t171;
-    let dm26_dq3 = t169 + t199;
+    let df6at2x_dq3 = -t164 - t165;
+    let t196 = 0.316 * df6at2x_dq3;
+    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t168;
+    let dm26_dq3 = t166 + t196;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
-    let df7at2x_dq3 = t191 - t190;
-    let t200 = 0.316 * df7at2x_dq3;
-    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t194;
-    let dm27_dq3 = t192 + t200;
+    let df7at2x_dq3 = t188 - t187;
+    let t197 = 0.316 * df7at2x_dq3;
+    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t191;
+    let dm27_dq3 = t189 + t197;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t201 = -t97 - t98;
-    let t202 = -t100 - t101;
-    let dn4at3x_dq4 = -t103 - t104;
-    let dir4_11_dq4 = c4 * t201 - t107 - (t108 + s4 * t202);
-    let dir4_13_dq4 = t105 + s4 * t201 + c4 * t202 - t106;
-    let t203 = t109 + t110;
-    let dir4_33_dq4 = t107 + t111 + t108 + t112;
-    let dic3_13_dq4 = t140 + dir4_13_dq4;
+    let t198 = -t95 - t96;
+    let t199 = -t98 - t99;
+    let dn4at3x_dq4 = -t101 - t102;
+    let dir4_11_dq4 = c4 * t198 - t105 - (t106 + s4 * t199);
+    let dir4_13_dq4 = t103 + s4 * t198 + c4 * t199 - t104;
+    let t200 = t107 + t108;
+    let dir4_33_dq4 = t105 + t109 + t106 + t110;
+    let dic3_13_dq4 = t138 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t204 = t140 + t105 - t113 - (t106 + t114);
+    let t201 = t138 + t103 - t111 - (t104 + t112);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t205 = c3 * dir4_11_dq4 - s3 * t203;
-    let t206 = c3 * dn4at3x_dq4;
-    let t207 = -t206 - s3 * dic3_22_dq4;
+    let t202 = c3 * dir4_11_dq4 - s3 * t200;
+    let t203 = c3 * dn4at3x_dq4;
+    let t204 = -t203 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t208 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t205 - s3 * t207;
-    let dir3_13_dq4 = s3 * t205 + c3 * t207;
-    let ddir3_23_dq3_dq4 = t197 - c3 * t204;
-    let dir3_23_dq4 = t141 - s3 * t204;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t203)
-        + c3 * (c3 * dic3_22_dq4 - t208);
-    let t209 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t209;
-    let dic2_12_dq4 = t143 + dir3_12_dq4;
-    let ddic2_23_dq3_dq4 = t143 + ddir3_23_dq3_dq4;
-    let dic2_23_dq4 = t142 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t209;
-    let t210 = c2 * dm33_dq4;
+    let t205 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t202 - s3 * t204;
+    let dir3_13_dq4 = s3 * t202 + c3 * t204;
+    let ddir3_23_dq3_dq4 = t194 - c3 * t201;
+    let dir3_23_dq4 = t139 - s3 * t201;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t200)
+        + c3 * (c3 * dic3_22_dq4 - t205);
+    let t206 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t206;
+    let dic2_12_dq4 = t141 + dir3_12_dq4;
+    let ddic2_23_dq3_dq4 = t141 + ddir3_23_dq3_dq4;
+    let dic2_23_dq4 = t140 + dir3_23_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t206;
+    let t207 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t210);
-    let dn3at2x_dq4 = -t143 - dir3_12_dq4;
-    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t142;
-    let dm13_dq4 = t210 - s2 * dn3at2x_dq4;
-    let df4at3x_dq4 = t92 - t91;
-    let t211 = 0.0825 * f4at3x;
+        - c2 * (-s2 * dic2_12_dq4 - t207);
+    let dn3at2x_dq4 = -t141 - dir3_12_dq4;
+    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t140;
+    let dm13_dq4 = t207 - s2 * dn3at2x_dq4;
+    let df4at3x_dq4 = t90 - t89;
+    let t208 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t206 + s3 * t211 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t208 - c3 * t211 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t203 + s3 * t208 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t205 - c3 * t208 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t146 - t147;
+    let dn5at3x_dq4 = -t144 - t145;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t212 = 0.316 * s3 * f5at3z;
-    let t213 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t212;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t213;
+    let t209 = 0.316 * s3 * f5at3z;
+    let t210 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t209;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t210;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t162 - t163;
-    let dn6at3x_dq4 = -t164 - t165;
+    let df6at3x_dq4 = -t159 - t160;
+    let dn6at3x_dq4 = -t161 - t162;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t214 = -0.316 * df6at2z_dq4;
-    let t215 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t214;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t215;
+    let t211 = -0.316 * df6at2z_dq4;
+    let t212 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t211;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t212;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t185 - t186;
-    let dn7at3x_dq4 = -t187 - t188;
+    let df7at3x_dq4 = -t182 - t183;
+    let dn7at3x_dq4 = -t184 - t185;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t216 = -0.316 * df7at2z_dq4;
-    let t217 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t216;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t217;
+    let t213 = -0.316 * df7at2z_dq4;
+    let t214 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t213;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t214;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t218 = t62 - t61;
-    let t219 = t65 - t64;
-    let ddir5_12_dq5_dq5 = t68 - t67;
-    let dir5_11_dq5 = t73 + t77 - (t74 + t78);
-    let dir5_13_dq5 = -(t71 + t79) - (t72 + t80);
-    let dir5_23_dq5 = t76 - t75;
-    let dir5_33_dq5 = -(t77 + s5 * t218) - (c5 * t219 - t78);
-    let dic4_13_dq5 = t145 + dir5_13_dq5;
+    let t215 = t59 - t58;
+    let t216 = t62 - t61;
+    let ddir5_12_dq5_dq5 = t65 - t64;
+    let dir5_11_dq5 = t71 + t75 - (t72 + t76);
+    let dir5_13_dq5 = -(t69 + t77) - (t70 + t78);
+    let dir5_23_dq5 = t74 - t73;
+    let dir5_33_dq5 = -(t75 + s5 * t215) - (c5 * t216 - t76);
+    let dic4_13_dq5 = t143 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let dic4_23_dq5 = dir5_23_dq5 - t144;
-    let t220 = t145 + c5 * t218 - t79 - (t80 + s5 * t219);
-    let dm45_dq5 = ddir5_12_dq5_dq5 - t144;
+    let dic4_23_dq5 = dir5_23_dq5 - t142;
+    let t217 = t143 + c5 * t215 - t77 - (t78 + s5 * t216);
+    let dm45_dq5 = ddir5_12_dq5_dq5 - t142;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t221 = c4 * dir5_11_dq5 - s4 * t87;
-    let t222 = c4 * m45 - s4 * dic4_22_dq5;
+    let t218 = c4 * dir5_11_dq5 - s4 * t85;
+    let t219 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t223 = s4 * dir5_11_dq5 + c4 * t87;
-    let t224 = s4 * m45 + c4 * dic4_22_dq5;
+    let t220 = s4 * dir5_11_dq5 + c4 * t85;
+    let t221 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t221 - s4 * t222;
-    let dir4_13_dq5 = s4 * t221 + c4 * t222;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t220;
-    let dir4_23_dq5 = -s4 * t220 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t223 + c4 * t224;
-    let dic3_12_dq5 = t145 - dn4at3x_dq5;
-    let dic3_13_dq5 = t148 + dir4_13_dq5;
-    let t225 = t145 + ddir4_23_dq4_dq5;
-    let t226 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t226;
-    let t227 = t148 + c4 * t223 - s4 * t224;
-    let dm33_dq5 = dir4_33_dq5 + t226;
-    let t228 = c3 * dir4_11_dq5 - s3 * t225;
-    let t229 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t218 - s4 * t219;
+    let dir4_13_dq5 = s4 * t218 + c4 * t219;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t217;
+    let dir4_23_dq5 = -s4 * t217 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t220 + c4 * t221;
+    let dic3_12_dq5 = t143 - dn4at3x_dq5;
+    let dic3_13_dq5 = t146 + dir4_13_dq5;
+    let t222 = t143 + ddir4_23_dq4_dq5;
+    let t223 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t223;
+    let t224 = t146 + c4 * t220 - s4 * t221;
+    let dm33_dq5 = dir4_33_dq5 + t223;
+    let t225 = c3 * dir4_11_dq5 - s3 * t222;
+    let t226 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t228 - s3 * t229;
-    let dir3_13_dq5 = s3 * t228 + c3 * t229;
-    let ddir3_23_dq3_dq5 = -c3 * t227 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t227;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t225)
+    let dir3_11_dq5 = c3 * t225 - s3 * t226;
+    let dir3_13_dq5 = s3 * t225 + c3 * t226;
+    let ddir3_23_dq3_dq5 = -c3 * t224 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t224;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t222)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t230 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t230;
-    let dic2_12_dq5 = t153 + dir3_12_dq5;
-    let ddic2_23_dq3_dq5 = t153 + ddir3_23_dq3_dq5;
-    let dic2_23_dq5 = t152 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t230;
-    let t231 = c2 * dm33_dq5;
+    let t227 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t227;
+    let dic2_12_dq5 = t151 + dir3_12_dq5;
+    let ddic2_23_dq3_dq5 = t151 + ddir3_23_dq3_dq5;
+    let dic2_23_dq5 = t150 + dir3_23_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t227;
+    let t228 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t231);
-    let dn3at2x_dq5 = -t153 - dir3_12_dq5;
-    let dm23_dq5 = t198 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t231 - s2 * dn3at2x_dq5;
+        - c2 * (-s2 * dic2_12_dq5 - t228);
+    let dn3at2x_dq5 = -t151 - dir3_12_dq5;
+    let dm23_dq5 = t195 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t228 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t212 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t213 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t209 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t210 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t59 + t60;
+    let df5at4z_dq5 = t56 + t57;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let dn5at4x_dq5 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
@@ -1823,285 +1806,285 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
-    let dn6at4x_dq5 = t157 + t161;
-    let dm46_dq5 = t158 - t154 - t155;
-    let t232 = c4 * f6at3y;
+    let dn6at4x_dq5 = t154 + t158;
+    let dm46_dq5 = t155 - t62 - t152;
+    let t229 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t233 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t233 - dm46_dq5;
+    let t230 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t230 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t232 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t232;
-    let t234 = -0.316 * df6at2z_dq5;
-    let t235 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t234;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t235;
+    let df6at2x_dq5 = -c3 * t229 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t229;
+    let t231 = -0.316 * df6at2z_dq5;
+    let t232 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t231;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t232;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t176 - t177;
-    let t236 = 0.384 * df7at4z_dq5;
+    let df7at4z_dq5 = -t173 - t174;
+    let t233 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t180 + t236;
-    let dm47_dq5 = -t178 - t179 - t181;
+    let dn7at4x_dq5 = t177 + t233;
+    let dm47_dq5 = -t175 - t176 - t178;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t237 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t237 - dm47_dq5;
+    let t234 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t234 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t238 = -0.316 * df7at2z_dq5;
-    let t239 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t238;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t239;
+    let t235 = -0.316 * df7at2z_dq5;
+    let t236 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t235;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t236;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t240 = -t36 - t37;
-    let t241 = -t39 - t40;
-    let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t240 - t46 - (t47 + s6 * t241);
-    let dir6_13_dq6 = t44 + s6 * t240 + c6 * t241 - t45;
-    let t242 = t48 + t49;
-    let t243 = t44 - t52 - (t45 + t53);
-    let dir6_33_dq6 = t46 + t50 + t47 + t51;
-    let t244 = c5 * dir6_11_dq6 - s5 * t242;
-    let t245 = c5 * dn6at5x_dq6;
+    let t237 = -t33 - t34;
+    let t238 = -t36 - t37;
+    let dn6at5x_dq6 = -t39 - t40;
+    let dir6_11_dq6 = c6 * t237 - t43 - (t44 + s6 * t238);
+    let dir6_13_dq6 = t41 + s6 * t237 + c6 * t238 - t42;
+    let t239 = t45 + t46;
+    let t240 = t41 - t49 - (t42 + t50);
+    let dir6_33_dq6 = t43 + t47 + t44 + t48;
+    let t241 = c5 * dir6_11_dq6 - s5 * t239;
+    let t242 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t246 = -s5 * dir6_11_dq6 - c5 * t242;
-    let t247 = s5 * dn6at5x_dq6;
+    let t243 = -s5 * dir6_11_dq6 - c5 * t239;
+    let t244 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t244 + s5 * t245;
-    let dir5_13_dq6 = c5 * t245 - s5 * t244;
-    let dir5_23_dq6 = t154 - s5 * t243;
-    let dir5_33_dq6 = -s5 * t246 - c5 * t247;
-    let t248 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t248;
-    let dic4_12_dq6 = t160 + t161 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t159;
-    let t249 = t160 + t161 + t156 + c5 * t243;
-    let t250 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t250;
-    let dic4_23_dq6 = t158 + dir5_23_dq6;
-    let t251 = c5 * t246 - s5 * t247 - t159;
-    let dm45_dq6 = t158 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t248 + t250;
-    let t252 = c4 * dic4_11_dq6 - s4 * t249;
-    let t253 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t241 + s5 * t242;
+    let dir5_13_dq6 = c5 * t242 - s5 * t241;
+    let dir5_23_dq6 = t152 - s5 * t240;
+    let dir5_33_dq6 = -s5 * t243 - c5 * t244;
+    let t245 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t245;
+    let dic4_12_dq6 = t157 + t158 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t156;
+    let t246 = t157 + t158 + t153 + c5 * t240;
+    let t247 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t247;
+    let dic4_23_dq6 = t155 + dir5_23_dq6;
+    let t248 = c5 * t243 - s5 * t244 - t156;
+    let dm45_dq6 = t155 + ddir5_12_dq5_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t245 + t247;
+    let t249 = c4 * dic4_11_dq6 - s4 * t246;
+    let t250 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t254 = s4 * dic4_11_dq6 + c4 * t249;
-    let t255 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t251 = s4 * dic4_11_dq6 + c4 * t246;
+    let t252 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t252 - s4 * t253;
-    let dir4_13_dq6 = s4 * t252 + c4 * t253;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t251;
-    let dir4_23_dq6 = -s4 * t251 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t254 + c4 * t255;
-    let dic3_12_dq6 = -t159 - dn4at3x_dq6;
-    let dic3_13_dq6 = t166 + dir4_13_dq6;
-    let t256 = ddir4_23_dq4_dq6 - t159;
-    let t257 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t257;
-    let t258 = t166 + c4 * t254 - s4 * t255;
-    let dm33_dq6 = dir4_33_dq6 + t257;
-    let t259 = c3 * dir4_11_dq6 - s3 * t256;
-    let t260 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t249 - s4 * t250;
+    let dir4_13_dq6 = s4 * t249 + c4 * t250;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t248;
+    let dir4_23_dq6 = -s4 * t248 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t251 + c4 * t252;
+    let dic3_12_dq6 = -t156 - dn4at3x_dq6;
+    let dic3_13_dq6 = t163 + dir4_13_dq6;
+    let t253 = ddir4_23_dq4_dq6 - t156;
+    let t254 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t254;
+    let t255 = t163 + c4 * t251 - s4 * t252;
+    let dm33_dq6 = dir4_33_dq6 + t254;
+    let t256 = c3 * dir4_11_dq6 - s3 * t253;
+    let t257 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t259 - s3 * t260;
-    let dir3_13_dq6 = s3 * t259 + c3 * t260;
-    let ddir3_23_dq3_dq6 = -c3 * t258 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t258;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t256)
+    let dir3_11_dq6 = c3 * t256 - s3 * t257;
+    let dir3_13_dq6 = s3 * t256 + c3 * t257;
+    let ddir3_23_dq3_dq6 = -c3 * t255 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t255;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t253)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t261 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t261;
-    let dic2_12_dq6 = t171 + dir3_12_dq6;
-    let ddic2_23_dq3_dq6 = t171 + ddir3_23_dq3_dq6;
-    let dic2_23_dq6 = t170 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t261;
-    let t262 = c2 * dm33_dq6;
+    let t258 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t258;
+    let dic2_12_dq6 = t168 + dir3_12_dq6;
+    let ddic2_23_dq3_dq6 = t168 + ddir3_23_dq3_dq6;
+    let dic2_23_dq6 = t167 + dir3_23_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t258;
+    let t259 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t262);
-    let dn3at2x_dq6 = -t171 - dir3_12_dq6;
-    let dm23_dq6 = t199 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t262 - s2 * dn3at2x_dq6;
+        - c2 * (-s2 * dic2_12_dq6 - t259);
+    let dn3at2x_dq6 = -t168 - dir3_12_dq6;
+    let dm23_dq6 = t196 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t259 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t214 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t215 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t211 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t212 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-    let dn5at4x_dq6 = t161 + dir5_12_dq6;
+    let dn5at4x_dq6 = t158 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t233 - dm45_dq6;
+    let dn5at3y_dq6 = t230 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t234 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t235 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t231 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t232 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t30 - t31;
+    let df6at5x_dq6 = -t27 - t28;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t263 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t245 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t263;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t247;
+    let t260 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t242 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t260;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t244;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t263 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t260 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t174 - t175;
-    let t264 = c5 * f7at5z;
+    let dn7at5x_dq6 = -t171 - t172;
+    let t261 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t265 = 0.384 * df7at4z_dq6;
-    let t266 = 0.0825 * df7at4z_dq6;
-    let t267 = 0.384 * t264 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t265;
-    let dn7at4y_dq6 = n7at5x + t266;
-    let dm47_dq6 = t267 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t264 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t264;
+    let t262 = 0.384 * df7at4z_dq6;
+    let t263 = 0.0825 * df7at4z_dq6;
+    let t264 = 0.384 * t261 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t262;
+    let dn7at4y_dq6 = n7at5x + t263;
+    let dm47_dq6 = t264 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t261 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t261;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t268 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t268 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t266;
+    let t265 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t265 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t263;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t269 = -0.316 * df7at2z_dq6;
-    let t270 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t269;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t270;
+    let t266 = -0.316 * df7at2z_dq6;
+    let t267 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t266;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t267;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t271 = -t7 - t11;
-    let t272 = -t5 - t13;
-    let dir7_11_dq7 = c7 * t271 - t19 - (t20 + s7 * t272);
-    let dir7_13_dq7 = t17 + s7 * t271 + c7 * t272 - t18;
-    let dir7_33_dq7 = t19 + t21 + t20 + t22;
-    let dic6_13_dq7 = t172 + dir7_13_dq7;
+    let t268 = -t7 - t10;
+    let t269 = t17 + t19;
+    let dir7_11_dq7 = c7 * t268 - t16 - t269;
+    let dir7_13_dq7 = t14 + s7 * t268 - t15 - t21;
+    let dir7_33_dq7 = t269 + t16 + t18;
+    let dic6_13_dq7 = t169 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t273 = t172 + t17 - t23 - (t18 + t24);
+    let t270 = t169 + t14 - t20 - (t15 + t21);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t274 = c6 * dir7_11_dq7 - s6 * m67;
-    let t275 = c6 * ir7_23;
-    let t276 = -t275 - s6 * dic6_22_dq7;
+    let t271 = c6 * dir7_11_dq7 - s6 * m67;
+    let t272 = c6 * ir7_23;
+    let t273 = -t272 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t277 = s6 * dir7_11_dq7 + c6 * m67;
-    let t278 = s6 * ir7_23;
-    let t279 = c6 * dic6_22_dq7 - t278;
+    let t274 = s6 * dir7_11_dq7 + c6 * m67;
+    let t275 = s6 * ir7_23;
+    let t276 = c6 * dic6_22_dq7 - t275;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t274 - s6 * t276;
-    let dir6_13_dq7 = s6 * t274 + c6 * t276;
-    let ddir6_23_dq6_dq7 = -t174 - c6 * t273;
-    let dir6_23_dq7 = t173 - s6 * t273;
-    let t280 = c6 * t277 - s6 * t279;
-    let dir6_33_dq7 = s6 * t277 + c6 * t279;
-    let t281 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t282 = c5 * dn6at5x_dq7;
-    let t283 = s5 * dm66_dq7;
-    let t284 = -t282 - t283;
+    let dir6_11_dq7 = c6 * t271 - s6 * t273;
+    let dir6_13_dq7 = s6 * t271 + c6 * t273;
+    let ddir6_23_dq6_dq7 = -t171 - c6 * t270;
+    let dir6_23_dq7 = t170 - s6 * t270;
+    let t277 = c6 * t274 - s6 * t276;
+    let dir6_33_dq7 = s6 * t274 + c6 * t276;
+    let t278 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t279 = c5 * dn6at5x_dq7;
+    let t280 = s5 * dm66_dq7;
+    let t281 = -t279 - t280;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t285 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t286 = s5 * dn6at5x_dq7;
-    let t287 = c5 * dm66_dq7;
-    let t288 = t286 - t287;
+    let t282 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t283 = s5 * dn6at5x_dq7;
+    let t284 = c5 * dm66_dq7;
+    let t285 = t283 - t284;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t281 - s5 * t284;
-    let dir5_13_dq7 = -s5 * t281 - c5 * t284;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t280;
-    let dir5_33_dq7 = -s5 * t285 - c5 * t288;
-    let t289 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t289;
-    let dic4_12_dq7 = t183 + t184 + dir5_12_dq7;
-    let dic4_13_dq7 = t182 + dir5_13_dq7;
-    let t290 = t183 + t184 + c5 * t280 + s5 * dm56_dq7;
-    let t291 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t291;
-    let dic4_23_dq7 = dir5_23_dq7 - t181;
-    let t292 = t182 + c5 * t285 - s5 * t288;
-    let dm45_dq7 = ddir5_12_dq5_dq7 - t181;
-    let dm44_dq7 = dir5_33_dq7 + t289 + t291;
-    let t293 = c4 * dic4_11_dq7 - s4 * t290;
-    let t294 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t278 - s5 * t281;
+    let dir5_13_dq7 = -s5 * t278 - c5 * t281;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t277;
+    let dir5_33_dq7 = -s5 * t282 - c5 * t285;
+    let t286 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t286;
+    let dic4_12_dq7 = t180 + t181 + dir5_12_dq7;
+    let dic4_13_dq7 = t179 + dir5_13_dq7;
+    let t287 = t180 + t181 + c5 * t277 + s5 * dm56_dq7;
+    let t288 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t288;
+    let dic4_23_dq7 = dir5_23_dq7 - t178;
+    let t289 = t179 + c5 * t282 - s5 * t285;
+    let dm45_dq7 = ddir5_12_dq5_dq7 - t178;
+    let dm44_dq7 = dir5_33_dq7 + t286 + t288;
+    let t290 = c4 * dic4_11_dq7 - s4 * t287;
+    let t291 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t295 = s4 * dic4_11_dq7 + c4 * t290;
-    let t296 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t292 = s4 * dic4_11_dq7 + c4 * t287;
+    let t293 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t293 - s4 * t294;
-    let dir4_13_dq7 = s4 * t293 + c4 * t294;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t292;
-    let dir4_23_dq7 = -s4 * t292 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t295 + c4 * t296;
-    let dic3_12_dq7 = t182 - dn4at3x_dq7;
-    let dic3_13_dq7 = t189 + dir4_13_dq7;
-    let t297 = t182 + ddir4_23_dq4_dq7;
-    let t298 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t298;
-    let t299 = t189 + c4 * t295 - s4 * t296;
-    let dm33_dq7 = dir4_33_dq7 + t298;
-    let t300 = c3 * dir4_11_dq7 - s3 * t297;
-    let t301 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t290 - s4 * t291;
+    let dir4_13_dq7 = s4 * t290 + c4 * t291;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t289;
+    let dir4_23_dq7 = -s4 * t289 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t292 + c4 * t293;
+    let dic3_12_dq7 = t179 - dn4at3x_dq7;
+    let dic3_13_dq7 = t186 + dir4_13_dq7;
+    let t294 = t179 + ddir4_23_dq4_dq7;
+    let t295 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t295;
+    let t296 = t186 + c4 * t292 - s4 * t293;
+    let dm33_dq7 = dir4_33_dq7 + t295;
+    let t297 = c3 * dir4_11_dq7 - s3 * t294;
+    let t298 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t300 - s3 * t301;
-    let dir3_13_dq7 = s3 * t300 + c3 * t301;
-    let ddir3_23_dq3_dq7 = -c3 * t299 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t299;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t297)
+    let dir3_11_dq7 = c3 * t297 - s3 * t298;
+    let dir3_13_dq7 = s3 * t297 + c3 * t298;
+    let ddir3_23_dq3_dq7 = -c3 * t296 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t296;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t294)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t302 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t302;
-    let dic2_12_dq7 = t194 + dir3_12_dq7;
-    let ddic2_23_dq3_dq7 = t194 + ddir3_23_dq3_dq7;
-    let dic2_23_dq7 = t193 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t302;
-    let t303 = c2 * dm33_dq7;
+    let t299 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t299;
+    let dic2_12_dq7 = t191 + dir3_12_dq7;
+    let ddic2_23_dq3_dq7 = t191 + ddir3_23_dq3_dq7;
+    let dic2_23_dq7 = t190 + dir3_23_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t299;
+    let t300 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t303);
-    let dn3at2x_dq7 = -t194 - dir3_12_dq7;
-    let dm23_dq7 = t200 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t303 - s2 * dn3at2x_dq7;
+        - c2 * (-s2 * dic2_12_dq7 - t300);
+    let dn3at2x_dq7 = -t191 - dir3_12_dq7;
+    let dm23_dq7 = t197 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t300 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t216 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t217 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t213 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t214 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t236 + dir5_12_dq7;
+    let dn5at4x_dq7 = t233 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t237 - dm45_dq7;
+    let dn5at3y_dq7 = t234 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t238 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t239 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t235 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t236 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t265 + t282 + t283;
-    let dn6at4y_dq7 = t266 + dm56_dq7;
-    let dm46_dq7 = t267 + t287 - t286;
+    let dn6at4x_dq7 = t262 + t279 + t280;
+    let dn6at4y_dq7 = t263 + dm56_dq7;
+    let dm46_dq7 = t264 + t284 - t283;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t268 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t266;
-    let dn6at2x_dq7 = t269 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t270 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t265 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t263;
+    let dn6at2x_dq7 = t266 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t267 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = t2 - t1;
-    let t304 = 0.088 * f7at6x;
+    let t301 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t275 + s6 * t304;
-    let dm57_dq7 = t278 - c6 * t304;
+    let dn7at5x_dq7 = t272 + s6 * t301;
+    let dm57_dq7 = t275 - c6 * t301;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t305 = 0.0825 * df7at4z_dq7;
+    let t302 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t305;
+    let dn7at4y_dq7 = dm57_dq7 + t302;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t305;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t302;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
@@ -2110,223 +2093,223 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
-    let t306 = 0.5 * qd[0] * dir2_33_dq2;
-    let t307 = dm13_dq2 + dm12_dq3;
-    let t308 = dm14_dq2 + dm12_dq4;
-    let t309 = dm15_dq2 + dm12_dq5;
-    let t310 = dm16_dq2 + dm12_dq6;
-    let t311 = dm17_dq2 + dm12_dq7;
-    let cm12 = t306 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t307 + 0.5 * qd[3] * t308
-        + 0.5 * qd[4] * t309 + 0.5 * qd[5] * t310 + 0.5 * qd[6] * t311;
-    let t312 = 0.5 * qd[0] * dir2_33_dq3;
-    let t313 = dm14_dq3 + dm13_dq4;
-    let t314 = dm15_dq3 + dm13_dq5;
-    let t315 = dm16_dq3 + dm13_dq6;
-    let t316 = dm17_dq3 + dm13_dq7;
-    let cm13 = t312 + 0.5 * qd[1] * t307 - qd[2] * s2 * dn3at2x_dq3 + 0.5 * qd[3] * t313
-        + 0.5 * qd[4] * t314 + 0.5 * qd[5] * t315 + 0.5 * qd[6] * t316;
-    let t317 = 0.5 * qd[0] * dir2_33_dq4;
-    let t318 = dm15_dq4 + dm14_dq5;
-    let t319 = dm16_dq4 + dm14_dq6;
-    let t320 = dm17_dq4 + dm14_dq7;
-    let cm14 = t317 + 0.5 * qd[1] * t308 + 0.5 * qd[2] * t313 + qd[3] * dm14_dq4
-        + 0.5 * qd[4] * t318 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
-    let t321 = 0.5 * qd[0] * dir2_33_dq5;
-    let t322 = dm16_dq5 + dm15_dq6;
-    let t323 = dm17_dq5 + dm15_dq7;
-    let cm15 = t321 + 0.5 * qd[1] * t309 + 0.5 * qd[2] * t314 + 0.5 * qd[3] * t318
-        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t322 + 0.5 * qd[6] * t323;
-    let t324 = 0.5 * qd[0] * dir2_33_dq6;
-    let t325 = dm17_dq6 + dm16_dq7;
-    let cm16 = t324 + 0.5 * qd[1] * t310 + 0.5 * qd[2] * t315 + 0.5 * qd[3] * t319
-        + 0.5 * qd[4] * t322 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t325;
-    let t326 = 0.5 * qd[0] * dir2_33_dq7;
-    let cm17 = t326 + 0.5 * qd[1] * t311 + 0.5 * qd[2] * t316 + 0.5 * qd[3] * t320
-        + 0.5 * qd[4] * t323 + 0.5 * qd[5] * t325 + qd[6] * dm17_dq7;
-    let t327 = dm12_dq3 - dm13_dq2;
-    let t328 = dm12_dq4 - dm14_dq2;
-    let t329 = dm12_dq5 - dm15_dq2;
-    let t330 = dm12_dq6 - dm16_dq2;
-    let t331 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5 * qd[2] * t327 - t306 + 0.5 * qd[3] * t328 + 0.5 * qd[4] * t329
-        + 0.5 * qd[5] * t330 + 0.5 * qd[6] * t331;
+    let t303 = 0.5 * qd[0] * dir2_33_dq2;
+    let t304 = dm13_dq2 + dm12_dq3;
+    let t305 = dm14_dq2 + dm12_dq4;
+    let t306 = dm15_dq2 + dm12_dq5;
+    let t307 = dm16_dq2 + dm12_dq6;
+    let t308 = dm17_dq2 + dm12_dq7;
+    let cm12 = t303 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t304 + 0.5 * qd[3] * t305
+        + 0.5 * qd[4] * t306 + 0.5 * qd[5] * t307 + 0.5 * qd[6] * t308;
+    let t309 = 0.5 * qd[0] * dir2_33_dq3;
+    let t310 = dm14_dq3 + dm13_dq4;
+    let t311 = dm15_dq3 + dm13_dq5;
+    let t312 = dm16_dq3 + dm13_dq6;
+    let t313 = dm17_dq3 + dm13_dq7;
+    let cm13 = t309 + 0.5 * qd[1] * t304 - qd[2] * s2 * dn3at2x_dq3 + 0.5 * qd[3] * t310
+        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312 + 0.5 * qd[6] * t313;
+    let t314 = 0.5 * qd[0] * dir2_33_dq4;
+    let t315 = dm15_dq4 + dm14_dq5;
+    let t316 = dm16_dq4 + dm14_dq6;
+    let t317 = dm17_dq4 + dm14_dq7;
+    let cm14 = t314 + 0.5 * qd[1] * t305 + 0.5 * qd[2] * t310 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t315 + 0.5 * qd[5] * t316 + 0.5 * qd[6] * t317;
+    let t318 = 0.5 * qd[0] * dir2_33_dq5;
+    let t319 = dm16_dq5 + dm15_dq6;
+    let t320 = dm17_dq5 + dm15_dq7;
+    let cm15 = t318 + 0.5 * qd[1] * t306 + 0.5 * qd[2] * t311 + 0.5 * qd[3] * t315
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t319 + 0.5 * qd[6] * t320;
+    let t321 = 0.5 * qd[0] * dir2_33_dq6;
+    let t322 = dm17_dq6 + dm16_dq7;
+    let cm16 = t321 + 0.5 * qd[1] * t307 + 0.5 * qd[2] * t312 + 0.5 * qd[3] * t316
+        + 0.5 * qd[4] * t319 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t322;
+    let t323 = 0.5 * qd[0] * dir2_33_dq7;
+    let cm17 = t323 + 0.5 * qd[1] * t308 + 0.5 * qd[2] * t313 + 0.5 * qd[3] * t317
+        + 0.5 * qd[4] * t320 + 0.5 * qd[5] * t322 + qd[6] * dm17_dq7;
+    let t324 = dm12_dq3 - dm13_dq2;
+    let t325 = dm12_dq4 - dm14_dq2;
+    let t326 = dm12_dq5 - dm15_dq2;
+    let t327 = dm12_dq6 - dm16_dq2;
+    let t328 = dm12_dq7 - dm17_dq2;
+    let cm21 = 0.5 * qd[2] * t324 - t303 + 0.5 * qd[3] * t325 + 0.5 * qd[4] * t326
+        + 0.5 * qd[5] * t327 + 0.5 * qd[6] * t328;
     let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dm22_dq4
         + 0.5 * qd[4] * dm22_dq5 + 0.5 * qd[5] * dm22_dq6 + 0.5 * qd[6] * dm22_dq7;
-    let t332 = 0.5 * qd[1] * dir3_33_dq3;
-    let t333 = n4at2x + dm23_dq4;
-    let t334 = dm25_dq3 + dm23_dq5;
-    let t335 = dm26_dq3 + dm23_dq6;
-    let t336 = dm27_dq3 + dm23_dq7;
-    let cm23 = 0.5 * qd[0] * t327 + t332 + qd[2] * dm23_dq3 + 0.5 * qd[3] * t333
-        + 0.5 * qd[4] * t334 + 0.5 * qd[5] * t335 + 0.5 * qd[6] * t336;
-    let t337 = 0.5 * qd[1] * dm22_dq4;
-    let t338 = dm25_dq4 + dm24_dq5;
-    let t339 = dm26_dq4 + dm24_dq6;
-    let t340 = dm27_dq4 + dm24_dq7;
-    let cm24 = 0.5 * qd[0] * t328 + t337 + 0.5 * qd[2] * t333 + qd[3] * dm24_dq4
-        + 0.5 * qd[4] * t338 + 0.5 * qd[5] * t339 + 0.5 * qd[6] * t340;
-    let t341 = 0.5 * qd[1] * dm22_dq5;
-    let t342 = dm26_dq5 + dm25_dq6;
-    let t343 = dm27_dq5 + dm25_dq7;
-    let cm25 = 0.5 * qd[0] * t329 + t341 + 0.5 * qd[2] * t334 + 0.5 * qd[3] * t338
-        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t342 + 0.5 * qd[6] * t343;
-    let t344 = 0.5 * qd[1] * dm22_dq6;
-    let t345 = dm27_dq6 + dm26_dq7;
-    let cm26 = 0.5 * qd[0] * t330 + t344 + 0.5 * qd[2] * t335 + 0.5 * qd[3] * t339
-        + 0.5 * qd[4] * t342 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t345;
-    let t346 = 0.5 * qd[1] * dm22_dq7;
-    let cm27 = 0.5 * qd[0] * t331 + t346 + 0.5 * qd[2] * t336 + 0.5 * qd[3] * t340
-        + 0.5 * qd[4] * t343 + 0.5 * qd[5] * t345 + qd[6] * dm27_dq7;
-    let t347 = dm13_dq2 - dm12_dq3;
-    let t348 = dm13_dq4 - dm14_dq3;
-    let t349 = dm13_dq5 - dm15_dq3;
-    let t350 = dm13_dq6 - dm16_dq3;
-    let t351 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5 * qd[1] * t347 - t312 + 0.5 * qd[3] * t348 + 0.5 * qd[4] * t349
-        + 0.5 * qd[5] * t350 + 0.5 * qd[6] * t351;
-    let t352 = dm23_dq4 - n4at2x;
-    let t353 = dm23_dq5 - dm25_dq3;
-    let t354 = dm23_dq6 - dm26_dq3;
-    let t355 = dm23_dq7 - dm27_dq3;
-    let cm32 = 0.5 * qd[0] * t347 - t332 + 0.5 * qd[3] * t352 + 0.5 * qd[4] * t353
-        + 0.5 * qd[5] * t354 + 0.5 * qd[6] * t355;
+    let t329 = 0.5 * qd[1] * dir3_33_dq3;
+    let t330 = n4at2x + dm23_dq4;
+    let t331 = dm25_dq3 + dm23_dq5;
+    let t332 = dm26_dq3 + dm23_dq6;
+    let t333 = dm27_dq3 + dm23_dq7;
+    let cm23 = 0.5 * qd[0] * t324 + t329 + qd[2] * dm23_dq3 + 0.5 * qd[3] * t330
+        + 0.5 * qd[4] * t331 + 0.5 * qd[5] * t332 + 0.5 * qd[6] * t333;
+    let t334 = 0.5 * qd[1] * dm22_dq4;
+    let t335 = dm25_dq4 + dm24_dq5;
+    let t336 = dm26_dq4 + dm24_dq6;
+    let t337 = dm27_dq4 + dm24_dq7;
+    let cm24 = 0.5 * qd[0] * t325 + t334 + 0.5 * qd[2] * t330 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t335 + 0.5 * qd[5] * t336 + 0.5 * qd[6] * t337;
+    let t338 = 0.5 * qd[1] * dm22_dq5;
+    let t339 = dm26_dq5 + dm25_dq6;
+    let t340 = dm27_dq5 + dm25_dq7;
+    let cm25 = 0.5 * qd[0] * t326 + t338 + 0.5 * qd[2] * t331 + 0.5 * qd[3] * t335
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t339 + 0.5 * qd[6] * t340;
+    let t341 = 0.5 * qd[1] * dm22_dq6;
+    let t342 = dm27_dq6 + dm26_dq7;
+    let cm26 = 0.5 * qd[0] * t327 + t341 + 0.5 * qd[2] * t332 + 0.5 * qd[3] * t336
+        + 0.5 * qd[4] * t339 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t342;
+    let t343 = 0.5 * qd[1] * dm22_dq7;
+    let cm27 = 0.5 * qd[0] * t328 + t343 + 0.5 * qd[2] * t333 + 0.5 * qd[3] * t337
+        + 0.5 * qd[4] * t340 + 0.5 * qd[5] * t342 + qd[6] * dm27_dq7;
+    let t344 = dm13_dq2 - dm12_dq3;
+    let t345 = dm13_dq4 - dm14_dq3;
+    let t346 = dm13_dq5 - dm15_dq3;
+    let t347 = dm13_dq6 - dm16_dq3;
+    let t348 = dm13_dq7 - dm17_dq3;
+    let cm31 = 0.5 * qd[1] * t344 - t309 + 0.5 * qd[3] * t345 + 0.5 * qd[4] * t346
+        + 0.5 * qd[5] * t347 + 0.5 * qd[6] * t348;
+    let t349 = dm23_dq4 - n4at2x;
+    let t350 = dm23_dq5 - dm25_dq3;
+    let t351 = dm23_dq6 - dm26_dq3;
+    let t352 = dm23_dq7 - dm27_dq3;
+    let cm32 = 0.5 * qd[0] * t344 - t329 + 0.5 * qd[3] * t349 + 0.5 * qd[4] * t350
+        + 0.5 * qd[5] * t351 + 0.5 * qd[6] * t352;
     let cm33 = 0.5 * qd[3] * dm33_dq4 + 0.5 * qd[4] * dm33_dq5 + 0.5 * qd[5] * dm33_dq6
         + 0.5 * qd[6] * dm33_dq7;
-    let t356 = 0.5 * qd[2] * dm33_dq4;
-    let t357 = n5at3x + dm34_dq5;
-    let t358 = n6at3x + dm34_dq6;
-    let t359 = n7at3x + dm34_dq7;
-    let cm34 = 0.5 * qd[0] * t348 + 0.5 * qd[1] * t352 + t356 + qd[3] * n4at3x
-        + 0.5 * qd[4] * t357 + 0.5 * qd[5] * t358 + 0.5 * qd[6] * t359;
-    let t360 = 0.5 * qd[2] * dm33_dq5;
-    let t361 = dm36_dq5 + dm35_dq6;
-    let t362 = dm37_dq5 + dm35_dq7;
-    let cm35 = 0.5 * qd[0] * t349 + 0.5 * qd[1] * t353 + t360 + 0.5 * qd[3] * t357
-        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t361 + 0.5 * qd[6] * t362;
-    let t363 = 0.5 * qd[2] * dm33_dq6;
-    let t364 = dm37_dq6 + dm36_dq7;
-    let cm36 = 0.5 * qd[0] * t350 + 0.5 * qd[1] * t354 + t363 + 0.5 * qd[3] * t358
-        + 0.5 * qd[4] * t361 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t364;
-    let t365 = 0.5 * qd[2] * dm33_dq7;
-    let cm37 = 0.5 * qd[0] * t351 + 0.5 * qd[1] * t355 + t365 + 0.5 * qd[3] * t359
-        + 0.5 * qd[4] * t362 + 0.5 * qd[5] * t364 + qd[6] * dm37_dq7;
-    let t366 = dm14_dq2 - dm12_dq4;
-    let t367 = dm14_dq3 - dm13_dq4;
-    let t368 = dm14_dq5 - dm15_dq4;
-    let t369 = dm14_dq6 - dm16_dq4;
-    let t370 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5 * qd[1] * t366 - t317 + 0.5 * qd[2] * t367 + 0.5 * qd[4] * t368
-        + 0.5 * qd[5] * t369 + 0.5 * qd[6] * t370;
-    let t371 = n4at2x - dm23_dq4;
-    let t372 = dm24_dq5 - dm25_dq4;
-    let t373 = dm24_dq6 - dm26_dq4;
-    let t374 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5 * qd[0] * t366 - t337 + 0.5 * qd[2] * t371 + 0.5 * qd[4] * t372
+    let t353 = 0.5 * qd[2] * dm33_dq4;
+    let t354 = n5at3x + dm34_dq5;
+    let t355 = n6at3x + dm34_dq6;
+    let t356 = n7at3x + dm34_dq7;
+    let cm34 = 0.5 * qd[0] * t345 + 0.5 * qd[1] * t349 + t353 + qd[3] * n4at3x
+        + 0.5 * qd[4] * t354 + 0.5 * qd[5] * t355 + 0.5 * qd[6] * t356;
+    let t357 = 0.5 * qd[2] * dm33_dq5;
+    let t358 = dm36_dq5 + dm35_dq6;
+    let t359 = dm37_dq5 + dm35_dq7;
+    let cm35 = 0.5 * qd[0] * t346 + 0.5 * qd[1] * t350 + t357 + 0.5 * qd[3] * t354
+        + qd[4] * dm35_dq5 + 0.5 * qd[5] * t358 + 0.5 * qd[6] * t359;
+    let t360 = 0.5 * qd[2] * dm33_dq6;
+    let t361 = dm37_dq6 + dm36_dq7;
+    let cm36 = 0.5 * qd[0] * t347 + 0.5 * qd[1] * t351 + t360 + 0.5 * qd[3] * t355
+        + 0.5 * qd[4] * t358 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t361;
+    let t362 = 0.5 * qd[2] * dm33_dq7;
+    let cm37 = 0.5 * qd[0] * t348 + 0.5 * qd[1] * t352 + t362 + 0.5 * qd[3] * t356
+        + 0.5 * qd[4] * t359 + 0.5 * qd[5] * t361 + qd[6] * dm37_dq7;
+    let t363 = dm14_dq2 - dm12_dq4;
+    let t364 = dm14_dq3 - dm13_dq4;
+    let t365 = dm14_dq5 - dm15_dq4;
+    let t366 = dm14_dq6 - dm16_dq4;
+    let t367 = dm14_dq7 - dm17_dq4;
+    let cm41 = 0.5 * qd[1] * t363 - t314 + 0.5 * qd[2] * t364 + 0.5 * qd[4] * t365
+        + 0.5 * qd[5] * t366 + 0.5 * qd[6] * t367;
+    let t368 = n4at2x - dm23_dq4;
+    let t369 = dm24_dq5 - dm25_dq4;
+    let t370 = dm24_dq6 - dm26_dq4;
+    let t371 = dm24_dq7 - dm27_dq4;
+    let cm42 = 0.5 * qd[0] * t363 - t334 + 0.5 * qd[2] * t368 + 0.5 * qd[4] * t369
+        + 0.5 * qd[5] * t370 + 0.5 * qd[6] * t371;
+    let t372 = dm34_dq5 - n5at3x;
+    let t373 = dm34_dq6 - n6at3x;
+    let t374 = dm34_dq7 - n7at3x;
+    let cm43 = 0.5 * qd[0] * t364 + 0.5 * qd[1] * t368 - t353 + 0.5 * qd[4] * t372
         + 0.5 * qd[5] * t373 + 0.5 * qd[6] * t374;
-    let t375 = dm34_dq5 - n5at3x;
-    let t376 = dm34_dq6 - n6at3x;
-    let t377 = dm34_dq7 - n7at3x;
-    let cm43 = 0.5 * qd[0] * t367 + 0.5 * qd[1] * t371 - t356 + 0.5 * qd[4] * t375
-        + 0.5 * qd[5] * t376 + 0.5 * qd[6] * t377;
     let cm44 = 0.5 * qd[4] * dm44_dq5 + 0.5 * qd[5] * dm44_dq6 + 0.5 * qd[6] * dm44_dq7;
-    let t378 = 0.5 * qd[3] * dm44_dq5;
-    let t379 = dm46_dq5 + dm45_dq6;
-    let t380 = dm47_dq5 + dm45_dq7;
-    let cm45 = 0.5 * qd[0] * t368 + 0.5 * qd[1] * t372 + 0.5 * qd[2] * t375 + t378
-        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t379 + 0.5 * qd[6] * t380;
-    let t381 = 0.5 * qd[3] * dm44_dq6;
-    let t382 = dm47_dq6 + dm46_dq7;
-    let cm46 = 0.5 * qd[0] * t369 + 0.5 * qd[1] * t373 + 0.5 * qd[2] * t376 + t381
-        + 0.5 * qd[4] * t379 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t382;
-    let t383 = 0.5 * qd[3] * dm44_dq7;
-    let cm47 = 0.5 * qd[0] * t370 + 0.5 * qd[1] * t374 + 0.5 * qd[2] * t377 + t383
-        + 0.5 * qd[4] * t380 + 0.5 * qd[5] * t382 + qd[6] * dm47_dq7;
-    let t384 = dm15_dq2 - dm12_dq5;
-    let t385 = dm15_dq3 - dm13_dq5;
-    let t386 = dm15_dq4 - dm14_dq5;
-    let t387 = dm15_dq6 - dm16_dq5;
-    let t388 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5 * qd[1] * t384 - t321 + 0.5 * qd[2] * t385 + 0.5 * qd[3] * t386
-        + 0.5 * qd[5] * t387 + 0.5 * qd[6] * t388;
-    let t389 = dm25_dq3 - dm23_dq5;
-    let t390 = dm25_dq4 - dm24_dq5;
-    let t391 = dm25_dq6 - dm26_dq5;
-    let t392 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5 * qd[0] * t384 - t341 + 0.5 * qd[2] * t389 + 0.5 * qd[3] * t390
+    let t375 = 0.5 * qd[3] * dm44_dq5;
+    let t376 = dm46_dq5 + dm45_dq6;
+    let t377 = dm47_dq5 + dm45_dq7;
+    let cm45 = 0.5 * qd[0] * t365 + 0.5 * qd[1] * t369 + 0.5 * qd[2] * t372 + t375
+        + qd[4] * dm45_dq5 + 0.5 * qd[5] * t376 + 0.5 * qd[6] * t377;
+    let t378 = 0.5 * qd[3] * dm44_dq6;
+    let t379 = dm47_dq6 + dm46_dq7;
+    let cm46 = 0.5 * qd[0] * t366 + 0.5 * qd[1] * t370 + 0.5 * qd[2] * t373 + t378
+        + 0.5 * qd[4] * t376 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t379;
+    let t380 = 0.5 * qd[3] * dm44_dq7;
+    let cm47 = 0.5 * qd[0] * t367 + 0.5 * qd[1] * t371 + 0.5 * qd[2] * t374 + t380
+        + 0.5 * qd[4] * t377 + 0.5 * qd[5] * t379 + qd[6] * dm47_dq7;
+    let t381 = dm15_dq2 - dm12_dq5;
+    let t382 = dm15_dq3 - dm13_dq5;
+    let t383 = dm15_dq4 - dm14_dq5;
+    let t384 = dm15_dq6 - dm16_dq5;
+    let t385 = dm15_dq7 - dm17_dq5;
+    let cm51 = 0.5 * qd[1] * t381 - t318 + 0.5 * qd[2] * t382 + 0.5 * qd[3] * t383
+        + 0.5 * qd[5] * t384 + 0.5 * qd[6] * t385;
+    let t386 = dm25_dq3 - dm23_dq5;
+    let t387 = dm25_dq4 - dm24_dq5;
+    let t388 = dm25_dq6 - dm26_dq5;
+    let t389 = dm25_dq7 - dm27_dq5;
+    let cm52 = 0.5 * qd[0] * t381 - t338 + 0.5 * qd[2] * t386 + 0.5 * qd[3] * t387
+        + 0.5 * qd[5] * t388 + 0.5 * qd[6] * t389;
+    let t390 = n5at3x - dm34_dq5;
+    let t391 = dm35_dq6 - dm36_dq5;
+    let t392 = dm35_dq7 - dm37_dq5;
+    let cm53 = 0.5 * qd[0] * t382 + 0.5 * qd[1] * t386 - t357 + 0.5 * qd[3] * t390
         + 0.5 * qd[5] * t391 + 0.5 * qd[6] * t392;
-    let t393 = n5at3x - dm34_dq5;
-    let t394 = dm35_dq6 - dm36_dq5;
-    let t395 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5 * qd[0] * t385 + 0.5 * qd[1] * t389 - t360 + 0.5 * qd[3] * t393
-        + 0.5 * qd[5] * t394 + 0.5 * qd[6] * t395;
-    let t396 = dm45_dq6 - dm46_dq5;
-    let t397 = dm45_dq7 - dm47_dq5;
-    let cm54 = 0.5 * qd[0] * t386 + 0.5 * qd[1] * t390 + 0.5 * qd[2] * t393 - t378
-        + 0.5 * qd[5] * t396 + 0.5 * qd[6] * t397;
+    let t393 = dm45_dq6 - dm46_dq5;
+    let t394 = dm45_dq7 - dm47_dq5;
+    let cm54 = 0.5 * qd[0] * t383 + 0.5 * qd[1] * t387 + 0.5 * qd[2] * t390 - t375
+        + 0.5 * qd[5] * t393 + 0.5 * qd[6] * t394;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t398 = 0.5 * qd[4] * dir6_33_dq6;
-    let t399 = n7at5x + dm56_dq7;
-    let cm56 = 0.5 * qd[0] * t387 + 0.5 * qd[1] * t391 + 0.5 * qd[2] * t394
-        + 0.5 * qd[3] * t396 + t398 + qd[5] * n6at5x + 0.5 * qd[6] * t399;
-    let t400 = 0.5 * qd[4] * dir6_33_dq7;
-    let cm57 = 0.5 * qd[0] * t388 + 0.5 * qd[1] * t392 + 0.5 * qd[2] * t395
-        + 0.5 * qd[3] * t397 + t400 + 0.5 * qd[5] * t399 + qd[6] * dm57_dq7;
-    let t401 = dm16_dq2 - dm12_dq6;
-    let t402 = dm16_dq3 - dm13_dq6;
-    let t403 = dm16_dq4 - dm14_dq6;
-    let t404 = dm16_dq5 - dm15_dq6;
-    let t405 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5 * qd[1] * t401 - t324 + 0.5 * qd[2] * t402 + 0.5 * qd[3] * t403
-        + 0.5 * qd[4] * t404 + 0.5 * qd[6] * t405;
-    let t406 = dm26_dq3 - dm23_dq6;
-    let t407 = dm26_dq4 - dm24_dq6;
-    let t408 = dm26_dq5 - dm25_dq6;
-    let t409 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5 * qd[0] * t401 - t344 + 0.5 * qd[2] * t406 + 0.5 * qd[3] * t407
+    let t395 = 0.5 * qd[4] * dir6_33_dq6;
+    let t396 = n7at5x + dm56_dq7;
+    let cm56 = 0.5 * qd[0] * t384 + 0.5 * qd[1] * t388 + 0.5 * qd[2] * t391
+        + 0.5 * qd[3] * t393 + t395 + qd[5] * n6at5x + 0.5 * qd[6] * t396;
+    let t397 = 0.5 * qd[4] * dir6_33_dq7;
+    let cm57 = 0.5 * qd[0] * t385 + 0.5 * qd[1] * t389 + 0.5 * qd[2] * t392
+        + 0.5 * qd[3] * t394 + t397 + 0.5 * qd[5] * t396 + qd[6] * dm57_dq7;
+    let t398 = dm16_dq2 - dm12_dq6;
+    let t399 = dm16_dq3 - dm13_dq6;
+    let t400 = dm16_dq4 - dm14_dq6;
+    let t401 = dm16_dq5 - dm15_dq6;
+    let t402 = dm16_dq7 - dm17_dq6;
+    let cm61 = 0.5 * qd[1] * t398 - t321 + 0.5 * qd[2] * t399 + 0.5 * qd[3] * t400
+        + 0.5 * qd[4] * t401 + 0.5 * qd[6] * t402;
+    let t403 = dm26_dq3 - dm23_dq6;
+    let t404 = dm26_dq4 - dm24_dq6;
+    let t405 = dm26_dq5 - dm25_dq6;
+    let t406 = dm26_dq7 - dm27_dq6;
+    let cm62 = 0.5 * qd[0] * t398 - t341 + 0.5 * qd[2] * t403 + 0.5 * qd[3] * t404
+        + 0.5 * qd[4] * t405 + 0.5 * qd[6] * t406;
+    let t407 = n6at3x - dm34_dq6;
+    let t408 = dm36_dq5 - dm35_dq6;
+    let t409 = dm36_dq7 - dm37_dq6;
+    let cm63 = 0.5 * qd[0] * t399 + 0.5 * qd[1] * t403 - t360 + 0.5 * qd[3] * t407
         + 0.5 * qd[4] * t408 + 0.5 * qd[6] * t409;
-    let t410 = n6at3x - dm34_dq6;
-    let t411 = dm36_dq5 - dm35_dq6;
-    let t412 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5 * qd[0] * t402 + 0.5 * qd[1] * t406 - t363 + 0.5 * qd[3] * t410
-        + 0.5 * qd[4] * t411 + 0.5 * qd[6] * t412;
-    let t413 = dm46_dq5 - dm45_dq6;
-    let t414 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5 * qd[0] * t403 + 0.5 * qd[1] * t407 + 0.5 * qd[2] * t410 - t381
-        + 0.5 * qd[4] * t413 + 0.5 * qd[6] * t414;
-    let t415 = dm56_dq7 - n7at5x;
-    let cm65 = 0.5 * qd[0] * t404 + 0.5 * qd[1] * t408 + 0.5 * qd[2] * t411
-        + 0.5 * qd[3] * t413 - t398 + 0.5 * qd[6] * t415;
+    let t410 = dm46_dq5 - dm45_dq6;
+    let t411 = dm46_dq7 - dm47_dq6;
+    let cm64 = 0.5 * qd[0] * t400 + 0.5 * qd[1] * t404 + 0.5 * qd[2] * t407 - t378
+        + 0.5 * qd[4] * t410 + 0.5 * qd[6] * t411;
+    let t412 = dm56_dq7 - n7at5x;
+    let cm65 = 0.5 * qd[0] * t401 + 0.5 * qd[1] * t405 + 0.5 * qd[2] * t408
+        + 0.5 * qd[3] * t410 - t395 + 0.5 * qd[6] * t412;
     let cm66 = 0.5 * qd[6] * dm66_dq7;
-    let t416 = 0.5 * qd[5] * dm66_dq7;
-    let cm67 = 0.5 * qd[0] * t405 + 0.5 * qd[1] * t409 + 0.5 * qd[2] * t412
-        + 0.5 * qd[3] * t414 + 0.5 * qd[4] * t415 + t416 + qd[6] * n7at6x;
-    let t417 = dm17_dq2 - dm12_dq7;
-    let t418 = dm17_dq3 - dm13_dq7;
-    let t419 = dm17_dq4 - dm14_dq7;
-    let t420 = dm17_dq5 - dm15_dq7;
-    let t421 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5 * qd[1] * t417 - t326 + 0.5 * qd[2] * t418 + 0.5 * qd[3] * t419
-        + 0.5 * qd[4] * t420 + 0.5 * qd[5] * t421;
-    let t422 = dm27_dq3 - dm23_dq7;
-    let t423 = dm27_dq4 - dm24_dq7;
-    let t424 = dm27_dq5 - dm25_dq7;
-    let t425 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5 * qd[0] * t417 - t346 + 0.5 * qd[2] * t422 + 0.5 * qd[3] * t423
+    let t413 = 0.5 * qd[5] * dm66_dq7;
+    let cm67 = 0.5 * qd[0] * t402 + 0.5 * qd[1] * t406 + 0.5 * qd[2] * t409
+        + 0.5 * qd[3] * t411 + 0.5 * qd[4] * t412 + t413 + qd[6] * n7at6x;
+    let t414 = dm17_dq2 - dm12_dq7;
+    let t415 = dm17_dq3 - dm13_dq7;
+    let t416 = dm17_dq4 - dm14_dq7;
+    let t417 = dm17_dq5 - dm15_dq7;
+    let t418 = dm17_dq6 - dm16_dq7;
+    let cm71 = 0.5 * qd[1] * t414 - t323 + 0.5 * qd[2] * t415 + 0.5 * qd[3] * t416
+        + 0.5 * qd[4] * t417 + 0.5 * qd[5] * t418;
+    let t419 = dm27_dq3 - dm23_dq7;
+    let t420 = dm27_dq4 - dm24_dq7;
+    let t421 = dm27_dq5 - dm25_dq7;
+    let t422 = dm27_dq6 - dm26_dq7;
+    let cm72 = 0.5 * qd[0] * t414 - t343 + 0.5 * qd[2] * t419 + 0.5 * qd[3] * t420
+        + 0.5 * qd[4] * t421 + 0.5 * qd[5] * t422;
+    let t423 = n7at3x - dm34_dq7;
+    let t424 = dm37_dq5 - dm35_dq7;
+    let t425 = dm37_dq6 - dm36_dq7;
+    let cm73 = 0.5 * qd[0] * t415 + 0.5 * qd[1] * t419 - t362 + 0.5 * qd[3] * t423
         + 0.5 * qd[4] * t424 + 0.5 * qd[5] * t425;
-    let t426 = n7at3x - dm34_dq7;
-    let t427 = dm37_dq5 - dm35_dq7;
-    let t428 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5 * qd[0] * t418 + 0.5 * qd[1] * t422 - t365 + 0.5 * qd[3] * t426
-        + 0.5 * qd[4] * t427 + 0.5 * qd[5] * t428;
-    let t429 = dm47_dq5 - dm45_dq7;
-    let t430 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5 * qd[0] * t419 + 0.5 * qd[1] * t423 + 0.5 * qd[2] * t426 - t383
-        + 0.5 * qd[4] * t429 + 0.5 * qd[5] * t430;
-    let t431 = n7at5x - dm56_dq7;
-    let cm75 = 0.5 * qd[0] * t420 + 0.5 * qd[1] * t424 + 0.5 * qd[2] * t427
-        + 0.5 * qd[3] * t429 - t400 + 0.5 * qd[5] * t431;
-    let cm76 = 0.5 * qd[0] * t421 + 0.5 * qd[1] * t425 + 0.5 * qd[2] * t428
-        + 0.5 * qd[3] * t430 + 0.5 * qd[4] * t431 - t416;
+    let t426 = dm47_dq5 - dm45_dq7;
+    let t427 = dm47_dq6 - dm46_dq7;
+    let cm74 = 0.5 * qd[0] * t416 + 0.5 * qd[1] * t420 + 0.5 * qd[2] * t423 - t380
+        + 0.5 * qd[4] * t426 + 0.5 * qd[5] * t427;
+    let t428 = n7at5x - dm56_dq7;
+    let cm75 = 0.5 * qd[0] * t417 + 0.5 * qd[1] * t421 + 0.5 * qd[2] * t424
+        + 0.5 * qd[3] * t426 - t397 + 0.5 * qd[5] * t428;
+    let cm76 = 0.5 * qd[0] * t418 + 0.5 * qd[1] * t422 + 0.5 * qd[2] * t425
+        + 0.5 * qd[3] * t427 + 0.5 * qd[4] * t428 - t413;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -2340,12 +2323,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (416 mul, 350 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (348 mul, 269 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2367,65 +2352,49 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let t2 = c2 * qd[0];
     let t3 = qd[1] * t2;
     let dw2y = qd[1] * t1;
-    let t4 = t1 * t1;
-    let t5 = t2 * t2;
-    let t6 = qd[1] * qd[1];
     let u2_12 = t1 * t2;
-    let t7 = t4 + t6;
-    let t8 = 0.316 * u2_12;
-    let a3z = -0.316 * t7;
-    let t9 = 0.632 * t3;
+    let t4 = t1 * t1 + qd[1] * qd[1];
+    let t5 = 0.316 * u2_12;
+    let a3z = -0.316 * t4;
+    let t6 = 0.632 * t3;
     let w3x = s3 * qd[1] - c3 * t1;
     let w3y = s3 * t1 + c3 * qd[1];
-    let a3x = s3 * t9 - c3 * t8;
-    let a3y = s3 * t8 + c3 * t9;
+    let a3x = s3 * t6 - c3 * t5;
+    let a3y = s3 * t5 + c3 * t6;
     let w3z = qd[2] + t2;
     let dw3x = qd[2] * w3y - c3 * t3;
     let dw3y = s3 * t3 - qd[2] * w3x;
-    let t10 = w3x * w3x;
-    let t11 = w3y * w3y;
-    let t12 = w3z * w3z;
-    let t13 = t11 + t12;
-    let t14 = w3x * w3y;
-    let u3_12 = dw2y + t14;
-    let t15 = w3x * w3z;
-    let u3_13 = dw3y + t15;
-    let u3_21 = t14 - dw2y;
-    let t16 = w3y * w3z;
-    let u3_23 = t16 - dw3x;
-    let u3_31 = t15 - dw3y;
-    let u3_32 = dw3x + t16;
-    let t17 = a3x - 0.0825 * t13;
+    let t7 = w3z * w3z;
+    let t8 = w3y * w3y + t7;
+    let t9 = w3x * w3y;
+    let u3_12 = dw2y + t9;
+    let u3_21 = t9 - dw2y;
+    let u3_31 = w3x * w3z - dw3y;
+    let t10 = a3x - 0.0825 * t8;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t18 = a3z + 0.0825 * u3_31;
+    let t11 = a3z + 0.0825 * u3_31;
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t17 + s4 * t18;
-    let a4y = c4 * t18 - s4 * t17;
+    let a4x = c4 * t10 + s4 * t11;
+    let a4y = c4 * t11 - s4 * t10;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t19 = w4x * w4x;
-    let t20 = w4y * w4y;
-    let t21 = w4z * w4z;
-    let t22 = t20 + t21;
-    let t23 = w4x * w4y;
-    let u4_12 = dw3y + t23;
-    let t24 = w4x * w4z;
-    let u4_13 = dw4y + t24;
-    let u4_21 = t23 - dw3y;
-    let t25 = t19 + t21;
-    let t26 = w4y * w4z;
-    let u4_23 = t26 - dw4x;
-    let u4_31 = t24 - dw4y;
-    let u4_32 = dw4x + t26;
-    let t27 = a4x + 0.0825 * t22 + 0.384 * u4_12;
-    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t25;
-    let t28 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t12 = w4z * w4z;
+    let t13 = w4y * w4y + t12;
+    let t14 = w4x * w4y;
+    let u4_12 = dw3y + t14;
+    let u4_21 = t14 - dw3y;
+    let t15 = w4x * w4x + t12;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t16 = a4x + 0.0825 * t13 + 0.384 * u4_12;
+    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t15;
+    let t17 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t27 - s5 * t28;
-    let a5y = -s5 * t27 - c5 * t28;
+    let a5x = c5 * t16 - s5 * t17;
+    let a5y = -s5 * t16 - c5 * t17;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
@@ -2436,170 +2405,144 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t29 = w6x * w6x;
-    let t30 = w6y * w6y;
-    let t31 = w6z * w6z;
-    let t32 = t30 + t31;
-    let t33 = w6x * w6y;
-    let u6_12 = dw5y + t33;
-    let t34 = w6x * w6z;
-    let u6_13 = dw6y + t34;
-    let u6_21 = t33 - dw5y;
-    let t35 = w6y * w6z;
-    let u6_23 = t35 - dw6x;
-    let u6_31 = t34 - dw6y;
-    let u6_32 = dw6x + t35;
-    let t36 = a6x - 0.088 * t32;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t37 = 0.088 * u6_31 - a5y;
+    let t18 = w6z * w6z;
+    let t19 = w6y * w6y + t18;
+    let t20 = w6x * w6y;
+    let u6_12 = dw5y + t20;
+    let u6_21 = t20 - dw5y;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t21 = a6x - 0.088 * t19;
+    let t22 = a6y + 0.088 * u6_21;
+    let t23 = 0.088 * u6_31 - a5y;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t36 + s7 * t37;
-    let a7y = c7 * t37 - s7 * t36;
+    let a7x = c7 * t21 + s7 * t23;
+    let a7y = c7 * t23 - s7 * t21;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t38 = w7x * w7x;
-    let t39 = w7y * w7y;
-    let t40 = w7z * w7z;
-    let t41 = w7x * w7y;
-    let u7_12 = dw6y + t41;
-    let t42 = w7x * w7z;
-    let u7_13 = dw7y + t42;
-    let u7_21 = t41 - dw6y;
-    let t43 = w7y * w7z;
-    let u7_23 = t43 - dw7x;
-    let u7_31 = t42 - dw7y;
-    let u7_32 = dw7x + t43;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t39 + t40)
-        + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t38 + t40) + 0.100_485_281_148_655_79 * u7_23;
-    let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t38 + t39);
-    let f7x = 1.495_522 * ac7x;
-    let f7y = 1.495_522 * ac7y;
-    let f7z = 1.495_522 * ac7z;
-    let idw7x = 0.016_529_853_712_634_626 * dw7x + 0.000_394_892_297_119_177_9 * dw7y
-        + 0.000_706_695_710_614_501_7 * dw6y;
-    let idw7y = 0.000_394_892_297_119_177_9 * dw7x + 0.014_107_248_642_161_839 * dw7y
-        + 0.001_051_105_327_046_708 * dw6y;
-    let idw7z = -0.000_706_695_710_614_501_7 * dw7x - 0.001_051_105_327_046_708 * dw7y
-        - 0.006_676_955_556_640_956 * dw6y;
-    let iw7x = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
-        - 0.000_706_695_710_614_501_7 * w7z;
-    let iw7y = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
-        - 0.001_051_105_327_046_708 * w7z;
-    let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
-        - 0.001_051_105_327_046_708 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.002_034_439_958_661_796_5 * ac7z
-        - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.150_277_948_634 * ac7x
-        - 0.002_573_605_371_338_202 * ac7z;
-    let cqd7 = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
-        - 0.002_034_439_958_661_796_5 * ac7x;
-    let t44 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t32 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t29 + t31) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t29 + t30);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t44 + 1.666_555 * ac6z;
+    let t24 = w7z * w7z;
+    let t25 = w7x * w7y;
+    let f7x = 0.002_034_439_958_661_796_5 * (dw6y + t25)
+        - 0.002_573_605_371_338_202 * (w7y * w7y + t24);
+    let f7y = 0.002_573_605_371_338_202 * (t25 - dw6y)
+        - 0.002_034_439_958_661_796_5 * (w7x * w7x + t24);
+    let f7z = 0.002_573_605_371_338_202 * (w7x * w7z - dw7y)
+        + 0.002_034_439_958_661_796_5 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_221_5 * dw7x + 0.000_391_391_281_684_248_1 * dw7y
+        + 0.000_965_305_169_919_111_6 * dw6y;
+    let idw7y = 0.000_391_391_281_684_248_1 * dw7x + 0.001_255_536_598_272_898_3 * dw6y;
+    let idw7z = -0.000_965_305_169_919_111_6 * dw7x - 0.001_255_536_598_272_898_3 * dw7y
+        - 0.006_684_151_967_360_946 * dw6y;
+    let iw7x = 0.002_420_943_778_521_221_5 * w7x + 0.000_391_391_281_684_248_1 * w7y
+        - 0.000_965_305_169_919_111_6 * w7z;
+    let iw7y = 0.000_391_391_281_684_248_1 * w7x - 0.001_255_536_598_272_898_3 * w7z;
+    let iw7z = 0.006_684_151_967_360_946 * w7z - 0.000_965_305_169_919_111_6 * w7x
+        - 0.001_255_536_598_272_898_3 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.002_034_439_958_661_796_5 * t22;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.002_573_605_371_338_202 * t22;
+    let cqd7 = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * a7y
+        - 0.002_034_439_958_661_796_5 * a7x;
+    let t26 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.009_543_771_269_492_211 * dw6x + 0.014_748_570_382_675_312 * dw6y
+        + 0.000_103_758_917_218_684_92 * dw5y;
+    let idw6y = 0.014_748_570_382_675_312 * dw6x - 0.000_093_569_097_314_605 * dw5y;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        - 0.052_588_282_010_667_29 * dw5y;
+    let iw6x = 0.009_543_771_269_492_211 * w6x + 0.014_748_570_382_675_312 * w6y
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.014_748_570_382_675_312 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.052_588_282_010_667_29 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.231_847_552_695_000_04 * t19
+        - 0.173_804_705_569_000_05 * u6_12;
+    let f6y = 0.231_847_552_695_000_04 * u6_21
+        + 0.173_804_705_569_000_05 * (w6x * w6x + t18) - f7z;
+    let f6z = t26 + 0.231_847_552_695_000_04 * u6_31 - 0.173_804_705_569_000_05 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -cqd7 - 0.088 * t44 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let cqd6 = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t45 = w5x * w5x;
-    let t46 = w5y * w5y;
-    let t47 = w5z * w5z;
-    let t48 = w5x * w5y;
-    let u5_12 = t48 - dw4y;
-    let t49 = w5x * w5z;
-    let u5_13 = dw5y + t49;
-    let u5_21 = dw4y + t48;
-    let t50 = w5y * w5z;
-    let u5_23 = t50 - dw5x;
-    let u5_31 = t49 - dw5y;
-    let u5_32 = dw5x + t50;
-    let ac5x = a5x + 0.011_953 * (t46 + t47) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t45 + t47) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t45 + t46);
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        + 0.173_804_705_569_000_05 * a5y;
+    let n6y = -cqd7 - 0.088 * t26 + idw6y + w6z * iw6x - w6x * iw6z
+        + 0.231_847_552_695_000_04 * a5y;
+    let cqd6 = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.231_847_552_695_000_04 * a6y + 0.173_804_705_569_000_05 * a6x;
+    let t27 = w5z * w5z;
+    let t28 = w5x * w5y;
+    let idw5x = 0.030_116_287_133_882_07 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        - 0.004_600_245_517_563_105 * dw4y;
+    let idw5y = 0.002_164_052_052_098_129_7 * dw4y - 0.001_515_244_473_327_030_1 * dw5x;
+    let idw5z = 0.002_164_052_052_098_129_7 * dw5y - 0.004_600_245_517_563_105 * dw5x
+        + 0.033_018_599_263_935_494 * dw4y;
+    let iw5x = 0.030_116_287_133_882_07 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        - 0.004_600_245_517_563_105 * w5z;
+    let iw5y = 0.002_164_052_052_098_129_7 * w5z - 0.001_515_244_473_327_030_1 * w5x;
+    let iw5z = 0.002_164_052_052_098_129_7 * w5y - 0.004_600_245_517_563_105 * w5x
+        + 0.033_018_599_263_935_494 * w5z;
+    let f5x = c6 * f6x - s6 * f6y + 0.014_653_732_538 * (w5y * w5y + t27)
+        + 0.067_870_631_425 * (t28 - dw4y);
+    let f5y = -0.014_653_732_538 * (dw4y + t28) - 0.067_870_631_425 * (w5x * w5x + t27)
+        - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * (dw5x + w5y * w5z)
+        - 0.014_653_732_538 * (w5x * w5z - dw5y);
     let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
-        - 0.047_121_686_402 * ac5x - cqd6;
+        + 0.067_870_631_425 * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * a5z - cqd6;
     let cqd5 = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t51 = c5 * f5x - s5 * f5y;
-    let t52 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t22 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t25 + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t19 + t20);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t51 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t52;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t52 + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = cqd5 - 0.0825 * t52 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let cqd4 = -0.0825 * f5z - 0.384 * t51 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
-        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x - 0.027_518 * t13 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t10 + t12) - 0.066_502 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t10 + t11);
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-    let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
-    let f3y = 3.228_604 * ac3y - f4z;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t29 = c5 * f5x - s5 * f5y;
+    let t30 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.647_723_094_939_183_1 * dw4x + 0.162_840_872_685_460_77 * dw4y
+        - 0.003_905_355_026_276_100_3 * dw3y;
+    let idw4y = 0.162_840_872_685_460_77 * dw4x + 0.001_644_487_577_369_270_5 * dw3y;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        - 0.749_763_367_252_814 * dw3y;
+    let iw4x = 0.647_723_094_939_183_1 * w4x + 0.162_840_872_685_460_77 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.162_840_872_685_460_77 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.749_763_367_252_814 * w4z;
+    let f4x = t29 + 0.552_780_274_65 * t13 + 2.012_523_553_603 * u4_12;
+    let f4y = f5z - 0.552_780_274_65 * u4_21 - 2.012_523_553_603 * t15;
+    let f4z = 2.012_523_553_603 * u4_32 - 0.552_780_274_65 * u4_31 - t30;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t30 + idw4x + w4y * iw4z - w4z * iw4y
+        + 2.012_523_553_603 * a4z;
+    let n4y = cqd5 - 0.0825 * t30 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.552_780_274_65 * a4z;
+    let cqd4 = -0.0825 * f5z - 0.384 * t29 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
+        - w4y * iw4x - 0.552_780_274_65 * a4y - 2.012_523_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_166_067 * dw3x - 0.000_121_912_420_950_743_08 * dw3y
+        + 0.005_487_648_106_562_256 * dw2y;
+    let idw3y = 0.004_377_257_121_839_584 * dw2y - 0.000_121_912_420_950_743_08 * dw3x;
+    let idw3z = -0.005_487_648_106_562_256 * dw3x - 0.004_377_257_121_839_584 * dw3y
+        - 0.134_800_706_148_221_2 * dw2y;
+    let iw3x = 0.011_595_864_095_166_067 * w3x - 0.000_121_912_420_950_743_08 * w3y
+        - 0.005_487_648_106_562_256 * w3z;
+    let iw3y = -0.000_121_912_420_950_743_08 * w3x - 0.004_377_257_121_839_584 * w3z;
+    let iw3z = 0.134_800_706_148_221_2 * w3z - 0.005_487_648_106_562_256 * w3x
+        - 0.004_377_257_121_839_584 * w3y;
+    let f3x = c4 * f4x - s4 * f4y + 0.028_227_094_878_000_014 * u3_12
+        - 0.746_857_959_872_000_1 * t8;
+    let f3y = 0.746_857_959_872_000_1 * u3_21
+        - 0.028_227_094_878_000_014 * (w3x * w3x + t7) - f4z;
     let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z + 0.214_708_623_208 * ac3y;
+        - 0.008_919_761_981_448_004 * t4;
     let n3y = -cqd4 - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x - w3x * iw3z
-        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
+        + 0.236_007_115_319_552_04 * t4;
     let cqd3 = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let ac2x = 0.003_141 * (t5 + t6) - 0.02872 * u2_12;
-    let ac2y = 0.02872 * t7 - 0.003_141 * u2_12;
-    let ac2z = 0.006_282 * dw2y + 0.05744 * t3 - 0.003_495 * (t4 + t5);
-    let idw2x = -0.007_962 * t3 - 0.003_925 * dw2y;
-    let idw2y = 0.003_925 * t3 + 0.02811 * dw2y;
-    let idw2z = 0.000_704 * dw2y - 0.010_254 * t3;
-    let iw2x = 0.003_925 * t2 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t1 - 0.02811 * t2 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
+        + 0.746_857_959_872_000_1 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = -1.070_686_599_763_476_5 * t3 - 0.003_983_358_883_935_52 * dw2y;
+    let idw2y = 0.003_983_358_883_935_52 * t3;
+    let idw2z = 0.000_768_936_102_946_4 * dw2y - 0.010_261_101_821_008_17 * t3;
+    let iw2x = 0.003_983_358_883_935_52 * t2 - 1.070_686_599_763_476_5 * t1
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t1 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.116_842_364_753_339_9 * qd[1] - 0.010_261_101_821_008_17 * t1
+        - 0.000_768_936_102_946_4 * t2;
     let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x - t2 * iw2z
-        - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - cqd3;
+        - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z - cqd3;
     let cqd2 = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t2 * iw2x
-        - t1 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+        - t1 * iw2y;
     let cqd1 = -(s2 * n2x + c2 * n2y);
     [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6, cqd7]
 }
@@ -2675,12 +2618,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (442 mul, 386 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (367 mul, 295 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2707,76 +2652,53 @@ pub fn inverse_dynamics(
     let a2x = -9.81 * s2;
     let a2y = -9.81 * c2;
     let t3 = -qd[1] * t2;
-    let t4 = qd[1] * t1;
     let dw2x = t3 - s2 * qdd[0];
-    let dw2y = t4 - c2 * qdd[0];
-    let t5 = t1 * t1;
-    let t6 = t2 * t2;
-    let t7 = qd[1] * qd[1];
-    let t8 = t1 * t2;
-    let u2_12 = t8 - qdd[1];
-    let u2_13 = dw2y - t4;
-    let u2_21 = qdd[1] + t8;
-    let t9 = t5 + t7;
-    let u2_23 = t3 - dw2x;
-    let u2_31 = -t4 - dw2y;
+    let dw2y = qd[1] * t1 - c2 * qdd[0];
+    let u2_12 = t1 * t2 - qdd[1];
     let u2_32 = t3 + dw2x;
-    let t10 = a2x - 0.316 * u2_12;
-    let a3z = -(a2y + 0.316 * t9);
-    let t11 = 0.316 * u2_32;
+    let t4 = a2x - 0.316 * u2_12;
+    let a3z = -(a2y + 0.316 * (t1 * t1 + qd[1] * qd[1]));
+    let t5 = 0.316 * u2_32;
     let w3x = s3 * qd[1] - c3 * t1;
     let w3y = s3 * t1 + c3 * qd[1];
-    let a3x = c3 * t10 - s3 * t11;
-    let a3y = -s3 * t10 - c3 * t11;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
     let w3z = qd[2] + t2;
     let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t12 = w3x * w3x;
-    let t13 = w3y * w3y;
-    let t14 = w3z * w3z;
-    let t15 = t13 + t14;
-    let t16 = w3x * w3y;
-    let u3_12 = t16 - dw3z;
-    let t17 = w3x * w3z;
-    let u3_13 = dw3y + t17;
-    let u3_21 = dw3z + t16;
-    let t18 = w3y * w3z;
-    let u3_23 = t18 - dw3x;
-    let u3_31 = t17 - dw3y;
-    let u3_32 = dw3x + t18;
-    let t19 = a3x - 0.0825 * t15;
+    let t6 = w3z * w3z;
+    let t7 = w3y * w3y + t6;
+    let t8 = w3x * w3y;
+    let u3_12 = t8 - dw3z;
+    let u3_21 = dw3z + t8;
+    let u3_31 = w3x * w3z - dw3y;
+    let t9 = a3x - 0.0825 * t7;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t20 = a3z + 0.0825 * u3_31;
+    let t10 = a3z + 0.0825 * u3_31;
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t19 + s4 * t20;
-    let a4y = c4 * t20 - s4 * t19;
+    let a4x = c4 * t9 + s4 * t10;
+    let a4y = c4 * t10 - s4 * t9;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t21 = w4x * w4x;
-    let t22 = w4y * w4y;
-    let t23 = w4z * w4z;
-    let t24 = t22 + t23;
-    let t25 = w4x * w4y;
-    let u4_12 = t25 - dw4z;
-    let t26 = w4x * w4z;
-    let u4_13 = dw4y + t26;
-    let u4_21 = dw4z + t25;
-    let t27 = t21 + t23;
-    let t28 = w4y * w4z;
-    let u4_23 = t28 - dw4x;
-    let u4_31 = t26 - dw4y;
-    let u4_32 = dw4x + t28;
-    let t29 = a4x + 0.0825 * t24 + 0.384 * u4_12;
-    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t27;
-    let t30 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t11 = w4z * w4z;
+    let t12 = w4y * w4y + t11;
+    let t13 = w4x * w4y;
+    let u4_12 = t13 - dw4z;
+    let u4_21 = dw4z + t13;
+    let t14 = w4x * w4x + t11;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t15 = a4x + 0.0825 * t12 + 0.384 * u4_12;
+    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t14;
+    let t16 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t29 - s5 * t30;
-    let a5y = -s5 * t29 - c5 * t30;
+    let a5x = c5 * t15 - s5 * t16;
+    let a5y = -s5 * t15 - c5 * t16;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
@@ -2789,177 +2711,149 @@ pub fn inverse_dynamics(
     let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t31 = w6x * w6x;
-    let t32 = w6y * w6y;
-    let t33 = w6z * w6z;
-    let t34 = t32 + t33;
-    let t35 = w6x * w6y;
-    let u6_12 = t35 - dw6z;
-    let t36 = w6x * w6z;
-    let u6_13 = dw6y + t36;
-    let u6_21 = dw6z + t35;
-    let t37 = w6y * w6z;
-    let u6_23 = t37 - dw6x;
-    let u6_31 = t36 - dw6y;
-    let u6_32 = dw6x + t37;
-    let t38 = a6x - 0.088 * t34;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t39 = 0.088 * u6_31 - a5y;
+    let t17 = w6z * w6z;
+    let t18 = w6y * w6y + t17;
+    let t19 = w6x * w6y;
+    let u6_12 = t19 - dw6z;
+    let u6_21 = dw6z + t19;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t20 = a6x - 0.088 * t18;
+    let t21 = a6y + 0.088 * u6_21;
+    let t22 = 0.088 * u6_31 - a5y;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t38 + s7 * t39;
-    let a7y = c7 * t39 - s7 * t38;
+    let a7x = c7 * t20 + s7 * t22;
+    let a7y = c7 * t22 - s7 * t20;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t40 = w7x * w7x;
-    let t41 = w7y * w7y;
-    let t42 = w7z * w7z;
-    let t43 = w7x * w7y;
-    let u7_12 = t43 - dw7z;
-    let t44 = w7x * w7z;
-    let u7_13 = dw7y + t44;
-    let u7_21 = dw7z + t43;
-    let t45 = w7y * w7z;
-    let u7_23 = t45 - dw7x;
-    let u7_31 = t44 - dw7y;
-    let u7_32 = dw7x + t45;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t41 + t42)
-        + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t40 + t42) + 0.100_485_281_148_655_79 * u7_23;
-    let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t40 + t41);
-    let f7x = 1.495_522 * ac7x;
-    let f7y = 1.495_522 * ac7y;
-    let f7z = 1.495_522 * ac7z;
-    let idw7x = 0.016_529_853_712_634_626 * dw7x + 0.000_394_892_297_119_177_9 * dw7y
-        - 0.000_706_695_710_614_501_7 * dw7z;
-    let idw7y = 0.000_394_892_297_119_177_9 * dw7x + 0.014_107_248_642_161_839 * dw7y
-        - 0.001_051_105_327_046_708 * dw7z;
-    let idw7z = 0.006_676_955_556_640_956 * dw7z - 0.000_706_695_710_614_501_7 * dw7x
-        - 0.001_051_105_327_046_708 * dw7y;
-    let iw7x = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
-        - 0.000_706_695_710_614_501_7 * w7z;
-    let iw7y = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
-        - 0.001_051_105_327_046_708 * w7z;
-    let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
-        - 0.001_051_105_327_046_708 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.002_034_439_958_661_796_5 * ac7z
-        - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.150_277_948_634 * ac7x
-        - 0.002_573_605_371_338_202 * ac7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
-        - 0.002_034_439_958_661_796_5 * ac7x;
-    let t46 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t34 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t31 + t33) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t31 + t32);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t46 + 1.666_555 * ac6z;
+    let t23 = w7z * w7z;
+    let t24 = w7x * w7y;
+    let f7x = 0.002_034_439_958_661_796_5 * (t24 - dw7z)
+        - 0.002_573_605_371_338_202 * (w7y * w7y + t23);
+    let f7y = 0.002_573_605_371_338_202 * (dw7z + t24)
+        - 0.002_034_439_958_661_796_5 * (w7x * w7x + t23);
+    let f7z = 0.002_573_605_371_338_202 * (w7x * w7z - dw7y)
+        + 0.002_034_439_958_661_796_5 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_221_5 * dw7x + 0.000_391_391_281_684_248_1 * dw7y
+        - 0.000_965_305_169_919_111_6 * dw7z;
+    let idw7y = 0.000_391_391_281_684_248_1 * dw7x - 0.001_255_536_598_272_898_3 * dw7z;
+    let idw7z = 0.006_684_151_967_360_946 * dw7z - 0.000_965_305_169_919_111_6 * dw7x
+        - 0.001_255_536_598_272_898_3 * dw7y;
+    let iw7x = 0.002_420_943_778_521_221_5 * w7x + 0.000_391_391_281_684_248_1 * w7y
+        - 0.000_965_305_169_919_111_6 * w7z;
+    let iw7y = 0.000_391_391_281_684_248_1 * w7x - 0.001_255_536_598_272_898_3 * w7z;
+    let iw7z = 0.006_684_151_967_360_946 * w7z - 0.000_965_305_169_919_111_6 * w7x
+        - 0.001_255_536_598_272_898_3 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.002_034_439_958_661_796_5 * t21;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.002_573_605_371_338_202 * t21;
+    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * a7y
+        - 0.002_034_439_958_661_796_5 * a7x;
+    let t25 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.009_543_771_269_492_211 * dw6x + 0.014_748_570_382_675_312 * dw6y
+        - 0.000_103_758_917_218_684_92 * dw6z;
+    let idw6y = 0.014_748_570_382_675_312 * dw6x + 0.000_093_569_097_314_605 * dw6z;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        + 0.052_588_282_010_667_29 * dw6z;
+    let iw6x = 0.009_543_771_269_492_211 * w6x + 0.014_748_570_382_675_312 * w6y
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.014_748_570_382_675_312 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.052_588_282_010_667_29 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.231_847_552_695_000_04 * t18
+        - 0.173_804_705_569_000_05 * u6_12;
+    let f6y = 0.231_847_552_695_000_04 * u6_21
+        + 0.173_804_705_569_000_05 * (w6x * w6x + t17) - f7z;
+    let f6z = t25 + 0.231_847_552_695_000_04 * u6_31 - 0.173_804_705_569_000_05 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t46 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t47 = w5x * w5x;
-    let t48 = w5y * w5y;
-    let t49 = w5z * w5z;
-    let t50 = w5x * w5y;
-    let u5_12 = t50 - dw5z;
-    let t51 = w5x * w5z;
-    let u5_13 = dw5y + t51;
-    let u5_21 = dw5z + t50;
-    let t52 = w5y * w5z;
-    let u5_23 = t52 - dw5x;
-    let u5_31 = t51 - dw5y;
-    let u5_32 = dw5x + t52;
-    let ac5x = a5x + 0.011_953 * (t48 + t49) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t47 + t49) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t47 + t48);
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        + 0.173_804_705_569_000_05 * a5y;
+    let n6y = -n7z - 0.088 * t25 + idw6y + w6z * iw6x - w6x * iw6z
+        + 0.231_847_552_695_000_04 * a5y;
+    let n6z = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.231_847_552_695_000_04 * a6y + 0.173_804_705_569_000_05 * a6x;
+    let t26 = w5z * w5z;
+    let t27 = w5x * w5y;
+    let idw5x = 0.030_116_287_133_882_07 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        - 0.004_600_245_517_563_105 * dw5z;
+    let idw5y = 0.002_164_052_052_098_129_7 * dw5z - 0.001_515_244_473_327_030_1 * dw5x;
+    let idw5z = 0.002_164_052_052_098_129_7 * dw5y - 0.004_600_245_517_563_105 * dw5x
+        + 0.033_018_599_263_935_494 * dw5z;
+    let iw5x = 0.030_116_287_133_882_07 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        - 0.004_600_245_517_563_105 * w5z;
+    let iw5y = 0.002_164_052_052_098_129_7 * w5z - 0.001_515_244_473_327_030_1 * w5x;
+    let iw5z = 0.002_164_052_052_098_129_7 * w5y - 0.004_600_245_517_563_105 * w5x
+        + 0.033_018_599_263_935_494 * w5z;
+    let f5x = c6 * f6x - s6 * f6y + 0.014_653_732_538 * (w5y * w5y + t26)
+        + 0.067_870_631_425 * (t27 - dw5z);
+    let f5y = -0.014_653_732_538 * (dw5z + t27) - 0.067_870_631_425 * (w5x * w5x + t26)
+        - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * (dw5x + w5y * w5z)
+        - 0.014_653_732_538 * (w5x * w5z - dw5y);
     let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
-        - 0.047_121_686_402 * ac5x - n6z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * a5z - n6z;
     let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t53 = c5 * f5x - s5 * f5y;
-    let t54 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t24 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t27 + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t21 + t22);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t53 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t54;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t54 + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t54 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t53 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
-        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x - 0.027_518 * t15 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t12 + t14) - 0.066_502 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t12 + t13);
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
-    let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
-    let f3y = 3.228_604 * ac3y - f4z;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t28 = c5 * f5x - s5 * f5y;
+    let t29 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.647_723_094_939_183_1 * dw4x + 0.162_840_872_685_460_77 * dw4y
+        + 0.003_905_355_026_276_100_3 * dw4z;
+    let idw4y = 0.162_840_872_685_460_77 * dw4x - 0.001_644_487_577_369_270_5 * dw4z;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        + 0.749_763_367_252_814 * dw4z;
+    let iw4x = 0.647_723_094_939_183_1 * w4x + 0.162_840_872_685_460_77 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.162_840_872_685_460_77 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.749_763_367_252_814 * w4z;
+    let f4x = t28 + 0.552_780_274_65 * t12 + 2.012_523_553_603 * u4_12;
+    let f4y = f5z - 0.552_780_274_65 * u4_21 - 2.012_523_553_603 * t14;
+    let f4z = 2.012_523_553_603 * u4_32 - 0.552_780_274_65 * u4_31 - t29;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t29 + idw4x + w4y * iw4z - w4z * iw4y
+        + 2.012_523_553_603 * a4z;
+    let n4y = n5z - 0.0825 * t29 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.552_780_274_65 * a4z;
+    let n4z = -0.0825 * f5z - 0.384 * t28 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
+        - w4y * iw4x - 0.552_780_274_65 * a4y - 2.012_523_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_166_067 * dw3x - 0.000_121_912_420_950_743_08 * dw3y
+        - 0.005_487_648_106_562_256 * dw3z;
+    let idw3y = -0.000_121_912_420_950_743_08 * dw3x - 0.004_377_257_121_839_584 * dw3z;
+    let idw3z = 0.134_800_706_148_221_2 * dw3z - 0.005_487_648_106_562_256 * dw3x
+        - 0.004_377_257_121_839_584 * dw3y;
+    let iw3x = 0.011_595_864_095_166_067 * w3x - 0.000_121_912_420_950_743_08 * w3y
+        - 0.005_487_648_106_562_256 * w3z;
+    let iw3y = -0.000_121_912_420_950_743_08 * w3x - 0.004_377_257_121_839_584 * w3z;
+    let iw3z = 0.134_800_706_148_221_2 * w3z - 0.005_487_648_106_562_256 * w3x
+        - 0.004_377_257_121_839_584 * w3y;
+    let f3x = c4 * f4x - s4 * f4y + 0.028_227_094_878_000_014 * u3_12
+        - 0.746_857_959_872_000_1 * t7;
+    let f3y = 0.746_857_959_872_000_1 * u3_21
+        - 0.028_227_094_878_000_014 * (w3x * w3x + t6) - f4z;
     let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z + 0.214_708_623_208 * ac3y;
+        + 0.028_227_094_878_000_014 * a3z;
     let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x - w3x * iw3z
-        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
+        - 0.746_857_959_872_000_1 * a3z;
     let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let ac2x = a2x + 0.003_141 * (t6 + t7) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = a2y + 0.02872 * t9 - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t5 + t6);
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y + 0.025_995 * qdd[1];
-    let iw2x = 0.003_925 * t2 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t1 - 0.02811 * t2 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
+        + 0.746_857_959_872_000_1 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = 1.070_686_599_763_476_5 * dw2x - 0.003_983_358_883_935_52 * dw2y
+        + 0.010_261_101_821_008_17 * qdd[1];
+    let idw2y = 0.000_768_936_102_946_4 * qdd[1] - 0.003_983_358_883_935_52 * dw2x;
+    let idw2z = 0.010_261_101_821_008_17 * dw2x + 0.000_768_936_102_946_4 * dw2y
+        + 1.116_842_364_753_339_9 * qdd[1];
+    let iw2x = 0.003_983_358_883_935_52 * t2 - 1.070_686_599_763_476_5 * t1
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t1 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.116_842_364_753_339_9 * qd[1] - 0.010_261_101_821_008_17 * t1
+        - 0.000_768_936_102_946_4 * t2;
     let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x - t2 * iw2z
-        - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
+        - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t2 * iw2x
-        - t1 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let t55 = qd[0] * qd[0];
-    let ac1x = -0.003_875 * t55 - 0.002_081 * qdd[0];
-    let ac1y = 0.003_875 * qdd[0] - 0.002_081 * t55;
-    let idw1z = 0.009_117 * qdd[0];
-    let n1z = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
-        - (s2 * n2x + c2 * n2y);
+        - t1 * iw2y + 0.019_933_866_692_46 * c2 - 32.809_545_426_852_72 * s2;
+    let idw1z = 0.037_337_448_489_406_18 * qdd[0];
+    let n1z = idw1z - (s2 * n2x + c2 * n2y);
     let tau1 = n1z + 0.003 * qd[0];
     let tau2 = n2z + 0.003 * qd[1];
     let tau3 = n3z + 0.003 * qd[2];
@@ -2997,76 +2891,53 @@ fn inverse_dynamics_lanes(
     let a2x = -Lanes::splat(9.81) * s2;
     let a2y = -Lanes::splat(9.81) * c2;
     let t3 = -qd[1] * t2;
-    let t4 = qd[1] * t1;
     let dw2x = t3 - s2 * qdd[0];
-    let dw2y = t4 - c2 * qdd[0];
-    let t5 = t1 * t1;
-    let t6 = t2 * t2;
-    let t7 = qd[1] * qd[1];
-    let t8 = t1 * t2;
-    let u2_12 = t8 - qdd[1];
-    let u2_13 = dw2y - t4;
-    let u2_21 = qdd[1] + t8;
-    let t9 = t5 + t7;
-    let u2_23 = t3 - dw2x;
-    let u2_31 = -t4 - dw2y;
+    let dw2y = qd[1] * t1 - c2 * qdd[0];
+    let u2_12 = t1 * t2 - qdd[1];
     let u2_32 = t3 + dw2x;
-    let t10 = a2x - Lanes::splat(0.316) * u2_12;
-    let a3z = -(a2y + Lanes::splat(0.316) * t9);
-    let t11 = Lanes::splat(0.316) * u2_32;
+    let t4 = a2x - Lanes::splat(0.316) * u2_12;
+    let a3z = -(a2y + Lanes::splat(0.316) * (t1 * t1 + qd[1] * qd[1]));
+    let t5 = Lanes::splat(0.316) * u2_32;
     let w3x = s3 * qd[1] - c3 * t1;
     let w3y = s3 * t1 + c3 * qd[1];
-    let a3x = c3 * t10 - s3 * t11;
-    let a3y = -s3 * t10 - c3 * t11;
+    let a3x = c3 * t4 - s3 * t5;
+    let a3y = -s3 * t4 - c3 * t5;
     let w3z = qd[2] + t2;
     let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t12 = w3x * w3x;
-    let t13 = w3y * w3y;
-    let t14 = w3z * w3z;
-    let t15 = t13 + t14;
-    let t16 = w3x * w3y;
-    let u3_12 = t16 - dw3z;
-    let t17 = w3x * w3z;
-    let u3_13 = dw3y + t17;
-    let u3_21 = dw3z + t16;
-    let t18 = w3y * w3z;
-    let u3_23 = t18 - dw3x;
-    let u3_31 = t17 - dw3y;
-    let u3_32 = dw3x + t18;
-    let t19 = a3x - Lanes::splat(0.0825) * t15;
+    let t6 = w3z * w3z;
+    let t7 = w3y * w3y + t6;
+    let t8 = w3x * w3y;
+    let u3_12 = t8 - dw3z;
+    let u3_21 = dw3z + t8;
+    let u3_31 = w3x * w3z - dw3y;
+    let t9 = a3x - Lanes::splat(0.0825) * t7;
     let a4z = -(a3y + Lanes::splat(0.0825) * u3_21);
-    let t20 = a3z + Lanes::splat(0.0825) * u3_31;
+    let t10 = a3z + Lanes::splat(0.0825) * u3_31;
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t19 + s4 * t20;
-    let a4y = c4 * t20 - s4 * t19;
+    let a4x = c4 * t9 + s4 * t10;
+    let a4y = c4 * t10 - s4 * t9;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t21 = w4x * w4x;
-    let t22 = w4y * w4y;
-    let t23 = w4z * w4z;
-    let t24 = t22 + t23;
-    let t25 = w4x * w4y;
-    let u4_12 = t25 - dw4z;
-    let t26 = w4x * w4z;
-    let u4_13 = dw4y + t26;
-    let u4_21 = dw4z + t25;
-    let t27 = t21 + t23;
-    let t28 = w4y * w4z;
-    let u4_23 = t28 - dw4x;
-    let u4_31 = t26 - dw4y;
-    let u4_32 = dw4x + t28;
-    let t29 = a4x + Lanes::splat(0.0825) * t24 + Lanes::splat(0.384) * u4_12;
-    let a5z = a4y - Lanes::splat(0.0825) * u4_21 - Lanes::splat(0.384) * t27;
-    let t30 = a4z + Lanes::splat(0.384) * u4_32 - Lanes::splat(0.0825) * u4_31;
+    let t11 = w4z * w4z;
+    let t12 = w4y * w4y + t11;
+    let t13 = w4x * w4y;
+    let u4_12 = t13 - dw4z;
+    let u4_21 = dw4z + t13;
+    let t14 = w4x * w4x + t11;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t15 = a4x + Lanes::splat(0.0825) * t12 + Lanes::splat(0.384) * u4_12;
+    let a5z = a4y - Lanes::splat(0.0825) * u4_21 - Lanes::splat(0.384) * t14;
+    let t16 = a4z + Lanes::splat(0.384) * u4_32 - Lanes::splat(0.0825) * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t29 - s5 * t30;
-    let a5y = -s5 * t29 - c5 * t30;
+    let a5x = c5 * t15 - s5 * t16;
+    let a5y = -s5 * t15 - c5 * t16;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
@@ -3079,243 +2950,197 @@ fn inverse_dynamics_lanes(
     let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t31 = w6x * w6x;
-    let t32 = w6y * w6y;
-    let t33 = w6z * w6z;
-    let t34 = t32 + t33;
-    let t35 = w6x * w6y;
-    let u6_12 = t35 - dw6z;
-    let t36 = w6x * w6z;
-    let u6_13 = dw6y + t36;
-    let u6_21 = dw6z + t35;
-    let t37 = w6y * w6z;
-    let u6_23 = t37 - dw6x;
-    let u6_31 = t36 - dw6y;
-    let u6_32 = dw6x + t37;
-    let t38 = a6x - Lanes::splat(0.088) * t34;
-    let a7z = -(a6y + Lanes::splat(0.088) * u6_21);
-    let t39 = Lanes::splat(0.088) * u6_31 - a5y;
+    let t17 = w6z * w6z;
+    let t18 = w6y * w6y + t17;
+    let t19 = w6x * w6y;
+    let u6_12 = t19 - dw6z;
+    let u6_21 = dw6z + t19;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t20 = a6x - Lanes::splat(0.088) * t18;
+    let t21 = a6y + Lanes::splat(0.088) * u6_21;
+    let t22 = Lanes::splat(0.088) * u6_31 - a5y;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t38 + s7 * t39;
-    let a7y = c7 * t39 - s7 * t38;
+    let a7x = c7 * t20 + s7 * t22;
+    let a7y = c7 * t22 - s7 * t20;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t40 = w7x * w7x;
-    let t41 = w7y * w7y;
-    let t42 = w7z * w7z;
-    let t43 = w7x * w7y;
-    let u7_12 = t43 - dw7z;
-    let t44 = w7x * w7z;
-    let u7_13 = dw7y + t44;
-    let u7_21 = dw7z + t43;
-    let t45 = w7y * w7z;
-    let u7_23 = t45 - dw7x;
-    let u7_31 = t44 - dw7y;
-    let u7_32 = dw7x + t45;
-    let ac7x = a7x - Lanes::splat(0.001_720_874_297_628_655_5) * (t41 + t42)
-        + Lanes::splat(0.001_360_354_417_161_229_6) * u7_12
-        + Lanes::splat(0.100_485_281_148_655_79) * u7_13;
-    let ac7y = a7y + Lanes::splat(0.001_720_874_297_628_655_5) * u7_21
-        - Lanes::splat(0.001_360_354_417_161_229_6) * (t40 + t42)
-        + Lanes::splat(0.100_485_281_148_655_79) * u7_23;
-    let ac7z = a7z + Lanes::splat(0.001_720_874_297_628_655_5) * u7_31
-        + Lanes::splat(0.001_360_354_417_161_229_6) * u7_32
-        - Lanes::splat(0.100_485_281_148_655_79) * (t40 + t41);
-    let f7x = Lanes::splat(1.495_522) * ac7x;
-    let f7y = Lanes::splat(1.495_522) * ac7y;
-    let f7z = Lanes::splat(1.495_522) * ac7z;
-    let idw7x = Lanes::splat(0.016_529_853_712_634_626) * dw7x
-        + Lanes::splat(0.000_394_892_297_119_177_9) * dw7y
-        - Lanes::splat(0.000_706_695_710_614_501_7) * dw7z;
-    let idw7y = Lanes::splat(0.000_394_892_297_119_177_9) * dw7x
-        + Lanes::splat(0.014_107_248_642_161_839) * dw7y
-        - Lanes::splat(0.001_051_105_327_046_708) * dw7z;
-    let idw7z = Lanes::splat(0.006_676_955_556_640_956) * dw7z
-        - Lanes::splat(0.000_706_695_710_614_501_7) * dw7x
-        - Lanes::splat(0.001_051_105_327_046_708) * dw7y;
-    let iw7x = Lanes::splat(0.016_529_853_712_634_626) * w7x
-        + Lanes::splat(0.000_394_892_297_119_177_9) * w7y
-        - Lanes::splat(0.000_706_695_710_614_501_7) * w7z;
-    let iw7y = Lanes::splat(0.000_394_892_297_119_177_9) * w7x
-        + Lanes::splat(0.014_107_248_642_161_839) * w7y
-        - Lanes::splat(0.001_051_105_327_046_708) * w7z;
-    let iw7z = Lanes::splat(0.006_676_955_556_640_956) * w7z
-        - Lanes::splat(0.000_706_695_710_614_501_7) * w7x
-        - Lanes::splat(0.001_051_105_327_046_708) * w7y;
+    let t23 = w7z * w7z;
+    let t24 = w7x * w7y;
+    let f7x = Lanes::splat(0.002_034_439_958_661_796_5) * (t24 - dw7z)
+        - Lanes::splat(0.002_573_605_371_338_202) * (w7y * w7y + t23);
+    let f7y = Lanes::splat(0.002_573_605_371_338_202) * (dw7z + t24)
+        - Lanes::splat(0.002_034_439_958_661_796_5) * (w7x * w7x + t23);
+    let f7z = Lanes::splat(0.002_573_605_371_338_202) * (w7x * w7z - dw7y)
+        + Lanes::splat(0.002_034_439_958_661_796_5) * (dw7x + w7y * w7z);
+    let idw7x = Lanes::splat(0.002_420_943_778_521_221_5) * dw7x
+        + Lanes::splat(0.000_391_391_281_684_248_1) * dw7y
+        - Lanes::splat(0.000_965_305_169_919_111_6) * dw7z;
+    let idw7y = Lanes::splat(0.000_391_391_281_684_248_1) * dw7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * dw7z;
+    let idw7z = Lanes::splat(0.006_684_151_967_360_946) * dw7z
+        - Lanes::splat(0.000_965_305_169_919_111_6) * dw7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * dw7y;
+    let iw7x = Lanes::splat(0.002_420_943_778_521_221_5) * w7x
+        + Lanes::splat(0.000_391_391_281_684_248_1) * w7y
+        - Lanes::splat(0.000_965_305_169_919_111_6) * w7z;
+    let iw7y = Lanes::splat(0.000_391_391_281_684_248_1) * w7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * w7z;
+    let iw7z = Lanes::splat(0.006_684_151_967_360_946) * w7z
+        - Lanes::splat(0.000_965_305_169_919_111_6) * w7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * w7y;
     let n7x = idw7x + w7y * iw7z - w7z * iw7y
-        + Lanes::splat(0.002_034_439_958_661_796_5) * ac7z
-        - Lanes::splat(0.150_277_948_634) * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + Lanes::splat(0.150_277_948_634) * ac7x
-        - Lanes::splat(0.002_573_605_371_338_202) * ac7z;
+        - Lanes::splat(0.002_034_439_958_661_796_5) * t21;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z
+        + Lanes::splat(0.002_573_605_371_338_202) * t21;
     let n7z = idw7z + w7x * iw7y - w7y * iw7x
-        + Lanes::splat(0.002_573_605_371_338_202) * ac7y
-        - Lanes::splat(0.002_034_439_958_661_796_5) * ac7x;
-    let t46 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - Lanes::splat(0.060_149) * t34 - Lanes::splat(0.014_117) * u6_12
-        - Lanes::splat(0.010_517) * u6_13;
-    let ac6y = a6y + Lanes::splat(0.060_149) * u6_21
-        + Lanes::splat(0.014_117) * (t31 + t33) - Lanes::splat(0.010_517) * u6_23;
-    let ac6z = Lanes::splat(0.060_149) * u6_31 - a5y - Lanes::splat(0.014_117) * u6_32
-        + Lanes::splat(0.010_517) * (t31 + t32);
-    let idw6x = Lanes::splat(0.001_964) * dw6x + Lanes::splat(0.000_109) * dw6y
-        - Lanes::splat(0.001_158) * dw6z;
-    let idw6y = Lanes::splat(0.000_109) * dw6x + Lanes::splat(0.004_354) * dw6y
-        + Lanes::splat(0.000_341) * dw6z;
-    let idw6z = Lanes::splat(0.000_341) * dw6y - Lanes::splat(0.001_158) * dw6x
-        + Lanes::splat(0.005_433) * dw6z;
-    let iw6x = Lanes::splat(0.001_964) * w6x + Lanes::splat(0.000_109) * w6y
-        - Lanes::splat(0.001_158) * w6z;
-    let iw6y = Lanes::splat(0.000_109) * w6x + Lanes::splat(0.004_354) * w6y
-        + Lanes::splat(0.000_341) * w6z;
-    let iw6z = Lanes::splat(0.000_341) * w6y - Lanes::splat(0.001_158) * w6x
-        + Lanes::splat(0.005_433) * w6z;
-    let f6x = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * ac6x;
-    let f6y = Lanes::splat(1.666_555) * ac6y - f7z;
-    let f6z = t46 + Lanes::splat(1.666_555) * ac6z;
+        + Lanes::splat(0.002_573_605_371_338_202) * a7y
+        - Lanes::splat(0.002_034_439_958_661_796_5) * a7x;
+    let t25 = s7 * f7x + c7 * f7y;
+    let idw6x = Lanes::splat(0.009_543_771_269_492_211) * dw6x
+        + Lanes::splat(0.014_748_570_382_675_312) * dw6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * dw6z;
+    let idw6y = Lanes::splat(0.014_748_570_382_675_312) * dw6x
+        + Lanes::splat(0.000_093_569_097_314_605) * dw6z;
+    let idw6z = Lanes::splat(0.000_093_569_097_314_605) * dw6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * dw6x
+        + Lanes::splat(0.052_588_282_010_667_29) * dw6z;
+    let iw6x = Lanes::splat(0.009_543_771_269_492_211) * w6x
+        + Lanes::splat(0.014_748_570_382_675_312) * w6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6z;
+    let iw6y = Lanes::splat(0.014_748_570_382_675_312) * w6x
+        + Lanes::splat(0.000_093_569_097_314_605) * w6z;
+    let iw6z = Lanes::splat(0.000_093_569_097_314_605) * w6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6x
+        + Lanes::splat(0.052_588_282_010_667_29) * w6z;
+    let f6x = c7 * f7x - s7 * f7y - Lanes::splat(0.231_847_552_695_000_04) * t18
+        - Lanes::splat(0.173_804_705_569_000_05) * u6_12;
+    let f6y = Lanes::splat(0.231_847_552_695_000_04) * u6_21
+        + Lanes::splat(0.173_804_705_569_000_05) * (w6x * w6x + t17) - f7z;
+    let f6z = t25 + Lanes::splat(0.231_847_552_695_000_04) * u6_31
+        - Lanes::splat(0.173_804_705_569_000_05) * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + Lanes::splat(0.017_527_158_935_000_002) * ac6y
-        - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y = -n7z - Lanes::splat(0.088) * t46 + idw6y + w6z * iw6x - w6x * iw6z
-        - Lanes::splat(0.017_527_158_935_000_002) * ac6x
-        - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - Lanes::splat(0.131_605_936) * ac7z + idw6z
-        + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
-        + Lanes::splat(0.023_526_756_935) * ac6x;
-    let t47 = w5x * w5x;
-    let t48 = w5y * w5y;
-    let t49 = w5z * w5z;
-    let t50 = w5x * w5y;
-    let u5_12 = t50 - dw5z;
-    let t51 = w5x * w5z;
-    let u5_13 = dw5y + t51;
-    let u5_21 = dw5z + t50;
-    let t52 = w5y * w5z;
-    let u5_23 = t52 - dw5x;
-    let u5_31 = t51 - dw5y;
-    let u5_32 = dw5x + t52;
-    let ac5x = a5x + Lanes::splat(0.011_953) * (t48 + t49)
-        + Lanes::splat(0.041_065) * u5_12 - Lanes::splat(0.038_437) * u5_13;
-    let ac5y = a5y - Lanes::splat(0.011_953) * u5_21
-        - Lanes::splat(0.041_065) * (t47 + t49) - Lanes::splat(0.038_437) * u5_23;
-    let ac5z = a5z - Lanes::splat(0.011_953) * u5_31 + Lanes::splat(0.041_065) * u5_32
-        + Lanes::splat(0.038_437) * (t47 + t48);
-    let idw5x = Lanes::splat(0.035_549) * dw5x - Lanes::splat(0.002_117) * dw5y
-        - Lanes::splat(0.004_037) * dw5z;
-    let idw5y = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
-        + Lanes::splat(0.000_229) * dw5z;
-    let idw5z = Lanes::splat(0.000_229) * dw5y - Lanes::splat(0.004_037) * dw5x
-        + Lanes::splat(0.008_627) * dw5z;
-    let iw5x = Lanes::splat(0.035_549) * w5x - Lanes::splat(0.002_117) * w5y
-        - Lanes::splat(0.004_037) * w5z;
-    let iw5y = Lanes::splat(0.029_474) * w5y - Lanes::splat(0.002_117) * w5x
-        + Lanes::splat(0.000_229) * w5z;
-    let iw5z = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
-        + Lanes::splat(0.008_627) * w5z;
-    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(1.225_946) * ac5x;
-    let f5y = Lanes::splat(1.225_946) * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * ac5z;
+        + Lanes::splat(0.173_804_705_569_000_05) * a5y;
+    let n6y = -n7z - Lanes::splat(0.088) * t25 + idw6y + w6z * iw6x - w6x * iw6z
+        + Lanes::splat(0.231_847_552_695_000_04) * a5y;
+    let n6z = s7 * n7x + c7 * n7y - Lanes::splat(0.088) * f7z + idw6z + w6x * iw6y
+        - w6y * iw6x + Lanes::splat(0.231_847_552_695_000_04) * a6y
+        + Lanes::splat(0.173_804_705_569_000_05) * a6x;
+    let t26 = w5z * w5z;
+    let t27 = w5x * w5y;
+    let idw5x = Lanes::splat(0.030_116_287_133_882_07) * dw5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * dw5y
+        - Lanes::splat(0.004_600_245_517_563_105) * dw5z;
+    let idw5y = Lanes::splat(0.002_164_052_052_098_129_7) * dw5z
+        - Lanes::splat(0.001_515_244_473_327_030_1) * dw5x;
+    let idw5z = Lanes::splat(0.002_164_052_052_098_129_7) * dw5y
+        - Lanes::splat(0.004_600_245_517_563_105) * dw5x
+        + Lanes::splat(0.033_018_599_263_935_494) * dw5z;
+    let iw5x = Lanes::splat(0.030_116_287_133_882_07) * w5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * w5y
+        - Lanes::splat(0.004_600_245_517_563_105) * w5z;
+    let iw5y = Lanes::splat(0.002_164_052_052_098_129_7) * w5z
+        - Lanes::splat(0.001_515_244_473_327_030_1) * w5x;
+    let iw5z = Lanes::splat(0.002_164_052_052_098_129_7) * w5y
+        - Lanes::splat(0.004_600_245_517_563_105) * w5x
+        + Lanes::splat(0.033_018_599_263_935_494) * w5z;
+    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(0.014_653_732_538) * (w5y * w5y + t26)
+        + Lanes::splat(0.067_870_631_425) * (t27 - dw5z);
+    let f5y = -Lanes::splat(0.014_653_732_538) * (dw5z + t27)
+        - Lanes::splat(0.067_870_631_425) * (w5x * w5x + t26) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(0.067_870_631_425) * (dw5x + w5y * w5z)
+        - Lanes::splat(0.014_653_732_538) * (w5x * w5z - dw5y);
     let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + Lanes::splat(0.050_343_472_49) * ac5z + Lanes::splat(0.047_121_686_402) * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + Lanes::splat(0.014_653_732_538) * ac5z
-        - Lanes::splat(0.047_121_686_402) * ac5x - n6z;
+        + Lanes::splat(0.067_870_631_425) * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + Lanes::splat(0.014_653_732_538) * a5z
+        - n6z;
     let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
-    let t53 = c5 * f5x - s5 * f5y;
-    let t54 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + Lanes::splat(0.05317) * t24 + Lanes::splat(0.104_419) * u4_12
-        + Lanes::splat(0.027_454) * u4_13;
-    let ac4y = a4y - Lanes::splat(0.05317) * u4_21 - Lanes::splat(0.104_419) * t27
-        + Lanes::splat(0.027_454) * u4_23;
-    let ac4z = a4z + Lanes::splat(0.104_419) * u4_32 - Lanes::splat(0.05317) * u4_31
-        - Lanes::splat(0.027_454) * (t21 + t22);
-    let idw4x = Lanes::splat(0.025_853) * dw4x + Lanes::splat(0.007_796) * dw4y
-        - Lanes::splat(0.001_332) * dw4z;
-    let idw4y = Lanes::splat(0.007_796) * dw4x + Lanes::splat(0.019_552) * dw4y
-        + Lanes::splat(0.008_641) * dw4z;
-    let idw4z = Lanes::splat(0.008_641) * dw4y - Lanes::splat(0.001_332) * dw4x
-        + Lanes::splat(0.028_323) * dw4z;
-    let iw4x = Lanes::splat(0.025_853) * w4x + Lanes::splat(0.007_796) * w4y
-        - Lanes::splat(0.001_332) * w4z;
-    let iw4y = Lanes::splat(0.007_796) * w4x + Lanes::splat(0.019_552) * w4y
-        + Lanes::splat(0.008_641) * w4z;
-    let iw4z = Lanes::splat(0.008_641) * w4y - Lanes::splat(0.001_332) * w4x
-        + Lanes::splat(0.028_323) * w4z;
-    let f4x = t53 + Lanes::splat(3.587_895) * ac4x;
-    let f4y = f5z + Lanes::splat(3.587_895) * ac4y;
-    let f4z = Lanes::splat(3.587_895) * ac4z - t54;
-    let n4x = c5 * n5x - s5 * n5y - Lanes::splat(0.384) * t54 + idw4x + w4y * iw4z
-        - w4z * iw4y + Lanes::splat(0.374_644_408_005) * ac4z
-        - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y = n5z - Lanes::splat(0.0825) * t54 + idw4y + w4z * iw4x - w4x * iw4z
-        + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
-    let n4z = -Lanes::splat(0.0825) * f5z - Lanes::splat(0.384) * t53
+        - Lanes::splat(0.014_653_732_538) * a5y - Lanes::splat(0.067_870_631_425) * a5x;
+    let t28 = c5 * f5x - s5 * f5y;
+    let t29 = s5 * f5x + c5 * f5y;
+    let idw4x = Lanes::splat(0.647_723_094_939_183_1) * dw4x
+        + Lanes::splat(0.162_840_872_685_460_77) * dw4y
+        + Lanes::splat(0.003_905_355_026_276_100_3) * dw4z;
+    let idw4y = Lanes::splat(0.162_840_872_685_460_77) * dw4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * dw4z;
+    let idw4z = Lanes::splat(0.003_905_355_026_276_100_3) * dw4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * dw4y
+        + Lanes::splat(0.749_763_367_252_814) * dw4z;
+    let iw4x = Lanes::splat(0.647_723_094_939_183_1) * w4x
+        + Lanes::splat(0.162_840_872_685_460_77) * w4y
+        + Lanes::splat(0.003_905_355_026_276_100_3) * w4z;
+    let iw4y = Lanes::splat(0.162_840_872_685_460_77) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4z;
+    let iw4z = Lanes::splat(0.003_905_355_026_276_100_3) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4y
+        + Lanes::splat(0.749_763_367_252_814) * w4z;
+    let f4x = t28 + Lanes::splat(0.552_780_274_65) * t12
+        + Lanes::splat(2.012_523_553_603) * u4_12;
+    let f4y = f5z - Lanes::splat(0.552_780_274_65) * u4_21
+        - Lanes::splat(2.012_523_553_603) * t14;
+    let f4z = Lanes::splat(2.012_523_553_603) * u4_32
+        - Lanes::splat(0.552_780_274_65) * u4_31 - t29;
+    let n4x = c5 * n5x - s5 * n5y - Lanes::splat(0.384) * t29 + idw4x + w4y * iw4z
+        - w4z * iw4y + Lanes::splat(2.012_523_553_603) * a4z;
+    let n4y = n5z - Lanes::splat(0.0825) * t29 + idw4y + w4z * iw4x - w4x * iw4z
+        + Lanes::splat(0.552_780_274_65) * a4z;
+    let n4z = -Lanes::splat(0.0825) * f5z - Lanes::splat(0.384) * t28
         - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y - w4y * iw4x
-        - Lanes::splat(0.190_768_377_15) * ac4y - Lanes::splat(0.374_644_408_005) * ac4x;
-    let ac3x = a3x - Lanes::splat(0.027_518) * t15 + Lanes::splat(0.039_252) * u3_12
-        - Lanes::splat(0.066_502) * u3_13;
-    let ac3y = a3y + Lanes::splat(0.027_518) * u3_21
-        - Lanes::splat(0.039_252) * (t12 + t14) - Lanes::splat(0.066_502) * u3_23;
-    let ac3z = a3z + Lanes::splat(0.027_518) * u3_31 + Lanes::splat(0.039_252) * u3_32
-        + Lanes::splat(0.066_502) * (t12 + t13);
-    let idw3x = Lanes::splat(0.037_242) * dw3x - Lanes::splat(0.004_761) * dw3y
-        - Lanes::splat(0.011_396) * dw3z;
-    let idw3y = Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
-        - Lanes::splat(0.012_805) * dw3z;
-    let idw3z = Lanes::splat(0.01083) * dw3z - Lanes::splat(0.011_396) * dw3x
-        - Lanes::splat(0.012_805) * dw3y;
-    let iw3x = Lanes::splat(0.037_242) * w3x - Lanes::splat(0.004_761) * w3y
-        - Lanes::splat(0.011_396) * w3z;
-    let iw3y = Lanes::splat(0.036_155) * w3y - Lanes::splat(0.004_761) * w3x
-        - Lanes::splat(0.012_805) * w3z;
-    let iw3z = Lanes::splat(0.01083) * w3z - Lanes::splat(0.011_396) * w3x
-        - Lanes::splat(0.012_805) * w3y;
-    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(3.228_604) * ac3x;
-    let f3y = Lanes::splat(3.228_604) * ac3y - f4z;
+        - Lanes::splat(0.552_780_274_65) * a4y - Lanes::splat(2.012_523_553_603) * a4x;
+    let idw3x = Lanes::splat(0.011_595_864_095_166_067) * dw3x
+        - Lanes::splat(0.000_121_912_420_950_743_08) * dw3y
+        - Lanes::splat(0.005_487_648_106_562_256) * dw3z;
+    let idw3y = -Lanes::splat(0.000_121_912_420_950_743_08) * dw3x
+        - Lanes::splat(0.004_377_257_121_839_584) * dw3z;
+    let idw3z = Lanes::splat(0.134_800_706_148_221_2) * dw3z
+        - Lanes::splat(0.005_487_648_106_562_256) * dw3x
+        - Lanes::splat(0.004_377_257_121_839_584) * dw3y;
+    let iw3x = Lanes::splat(0.011_595_864_095_166_067) * w3x
+        - Lanes::splat(0.000_121_912_420_950_743_08) * w3y
+        - Lanes::splat(0.005_487_648_106_562_256) * w3z;
+    let iw3y = -Lanes::splat(0.000_121_912_420_950_743_08) * w3x
+        - Lanes::splat(0.004_377_257_121_839_584) * w3z;
+    let iw3z = Lanes::splat(0.134_800_706_148_221_2) * w3z
+        - Lanes::splat(0.005_487_648_106_562_256) * w3x
+        - Lanes::splat(0.004_377_257_121_839_584) * w3y;
+    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(0.028_227_094_878_000_014) * u3_12
+        - Lanes::splat(0.746_857_959_872_000_1) * t7;
+    let f3y = Lanes::splat(0.746_857_959_872_000_1) * u3_21
+        - Lanes::splat(0.028_227_094_878_000_014) * (w3x * w3x + t6) - f4z;
     let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + Lanes::splat(0.126_729_164_208) * ac3z
-        + Lanes::splat(0.214_708_623_208) * ac3y;
+        + Lanes::splat(0.028_227_094_878_000_014) * a3z;
     let n3y = -n4z - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x
-        - w3x * iw3z - Lanes::splat(0.214_708_623_208) * ac3x
-        - Lanes::splat(0.088_844_724_872) * ac3z;
+        - w3x * iw3z - Lanes::splat(0.746_857_959_872_000_1) * a3z;
     let n3z = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z + w3x * iw3y
-        - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
-        - Lanes::splat(0.126_729_164_208) * ac3x;
-    let ac2x = a2x + Lanes::splat(0.003_141) * (t6 + t7) - Lanes::splat(0.02872) * u2_12
-        + Lanes::splat(0.003_495) * u2_13;
-    let ac2y = a2y + Lanes::splat(0.02872) * t9 - Lanes::splat(0.003_141) * u2_21
-        + Lanes::splat(0.003_495) * u2_23;
-    let ac2z = -Lanes::splat(0.003_141) * u2_31 - Lanes::splat(0.02872) * u2_32
-        - Lanes::splat(0.003_495) * (t5 + t6);
-    let idw2x = Lanes::splat(0.007_962) * dw2x - Lanes::splat(0.003_925) * dw2y
-        + Lanes::splat(0.010_254) * qdd[1];
-    let idw2y = Lanes::splat(0.02811) * dw2y - Lanes::splat(0.003_925) * dw2x
-        + Lanes::splat(0.000_704) * qdd[1];
-    let idw2z = Lanes::splat(0.010_254) * dw2x + Lanes::splat(0.000_704) * dw2y
-        + Lanes::splat(0.025_995) * qdd[1];
-    let iw2x = Lanes::splat(0.003_925) * t2 - Lanes::splat(0.007_962) * t1
-        + Lanes::splat(0.010_254) * qd[1];
-    let iw2y = Lanes::splat(0.003_925) * t1 - Lanes::splat(0.02811) * t2
-        + Lanes::splat(0.000_704) * qd[1];
-    let iw2z = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t1
-        - Lanes::splat(0.000_704) * t2;
+        - w3y * iw3x + Lanes::splat(0.746_857_959_872_000_1) * a3y
+        - Lanes::splat(0.028_227_094_878_000_014) * a3x;
+    let idw2x = Lanes::splat(1.070_686_599_763_476_5) * dw2x
+        - Lanes::splat(0.003_983_358_883_935_52) * dw2y
+        + Lanes::splat(0.010_261_101_821_008_17) * qdd[1];
+    let idw2y = Lanes::splat(0.000_768_936_102_946_4) * qdd[1]
+        - Lanes::splat(0.003_983_358_883_935_52) * dw2x;
+    let idw2z = Lanes::splat(0.010_261_101_821_008_17) * dw2x
+        + Lanes::splat(0.000_768_936_102_946_4) * dw2y
+        + Lanes::splat(1.116_842_364_753_339_9) * qdd[1];
+    let iw2x = Lanes::splat(0.003_983_358_883_935_52) * t2
+        - Lanes::splat(1.070_686_599_763_476_5) * t1
+        + Lanes::splat(0.010_261_101_821_008_17) * qd[1];
+    let iw2y = Lanes::splat(0.003_983_358_883_935_52) * t1
+        + Lanes::splat(0.000_768_936_102_946_4) * qd[1];
+    let iw2z = Lanes::splat(1.116_842_364_753_339_9) * qd[1]
+        - Lanes::splat(0.010_261_101_821_008_17) * t1
+        - Lanes::splat(0.000_768_936_102_946_4) * t2;
     let n2x = c3 * n3x - s3 * n3y - Lanes::splat(0.316) * (s3 * f3x + c3 * f3y) + idw2x
-        - t2 * iw2z - qd[1] * iw2y - Lanes::splat(0.018_579_714_719_999_998) * ac2z
-        - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z
-        + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
-        + Lanes::splat(0.002_031_994_566) * ac2z - n3z;
+        - t2 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t1 * iw2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + Lanes::splat(0.316) * (c3 * f3x - s3 * f3y) + idw2z
-        + t2 * iw2x - t1 * iw2y + Lanes::splat(0.018_579_714_719_999_998) * ac2x
-        - Lanes::splat(0.002_031_994_566) * ac2y;
-    let t55 = qd[0] * qd[0];
-    let ac1x = -Lanes::splat(0.003_875) * t55 - Lanes::splat(0.002_081) * qdd[0];
-    let ac1y = Lanes::splat(0.003_875) * qdd[0] - Lanes::splat(0.002_081) * t55;
-    let idw1z = Lanes::splat(0.009_117) * qdd[0];
-    let n1z = idw1z + Lanes::splat(0.019_261_400_5) * ac1y
-        - Lanes::splat(0.010_343_993_404_000_001) * ac1x - (s2 * n2x + c2 * n2y);
+        + t2 * iw2x - t1 * iw2y + Lanes::splat(0.019_933_866_692_46) * c2
+        - Lanes::splat(32.809_545_426_852_72) * s2;
+    let idw1z = Lanes::splat(0.037_337_448_489_406_18) * qdd[0];
+    let n1z = idw1z - (s2 * n2x + c2 * n2y);
     let tau1 = n1z + Lanes::splat(0.003) * qd[0];
     let tau2 = n2z + Lanes::splat(0.003) * qd[1];
     let tau3 = n3z + Lanes::splat(0.003) * qd[2];
@@ -3355,14 +3180,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (524 mul, 434 add, 0 div, 7 trig).
+/// Computed in the unrolled Newton–Euler (449 mul, 343 add, 0 div, 7 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3437,76 +3264,53 @@ pub fn inverse_dynamics_loaded(
     let a2x = -9.81 * s2;
     let a2y = -9.81 * c2;
     let t4 = -qd[1] * t3;
-    let t5 = qd[1] * t2;
     let dw2x = t4 - s2 * qdd[0];
-    let dw2y = t5 - c2 * qdd[0];
-    let t6 = t2 * t2;
-    let t7 = t3 * t3;
-    let t8 = qd[1] * qd[1];
-    let t9 = t2 * t3;
-    let u2_12 = t9 - qdd[1];
-    let u2_13 = dw2y - t5;
-    let u2_21 = qdd[1] + t9;
-    let t10 = t6 + t8;
-    let u2_23 = t4 - dw2x;
-    let u2_31 = -t5 - dw2y;
+    let dw2y = qd[1] * t2 - c2 * qdd[0];
+    let u2_12 = t2 * t3 - qdd[1];
     let u2_32 = t4 + dw2x;
-    let t11 = a2x - 0.316 * u2_12;
-    let a3z = -(a2y + 0.316 * t10);
-    let t12 = 0.316 * u2_32;
+    let t5 = a2x - 0.316 * u2_12;
+    let a3z = -(a2y + 0.316 * (t2 * t2 + qd[1] * qd[1]));
+    let t6 = 0.316 * u2_32;
     let w3x = s3 * qd[1] - c3 * t2;
     let w3y = s3 * t2 + c3 * qd[1];
-    let a3x = c3 * t11 - s3 * t12;
-    let a3y = -s3 * t11 - c3 * t12;
+    let a3x = c3 * t5 - s3 * t6;
+    let a3y = -s3 * t5 - c3 * t6;
     let w3z = qd[2] + t3;
     let dw3x = c3 * dw2x + s3 * qdd[1] + qd[2] * w3y;
     let dw3y = c3 * qdd[1] - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t13 = w3x * w3x;
-    let t14 = w3y * w3y;
-    let t15 = w3z * w3z;
-    let t16 = t14 + t15;
-    let t17 = w3x * w3y;
-    let u3_12 = t17 - dw3z;
-    let t18 = w3x * w3z;
-    let u3_13 = dw3y + t18;
-    let u3_21 = dw3z + t17;
-    let t19 = w3y * w3z;
-    let u3_23 = t19 - dw3x;
-    let u3_31 = t18 - dw3y;
-    let u3_32 = dw3x + t19;
-    let t20 = a3x - 0.0825 * t16;
+    let t7 = w3z * w3z;
+    let t8 = w3y * w3y + t7;
+    let t9 = w3x * w3y;
+    let u3_12 = t9 - dw3z;
+    let u3_21 = dw3z + t9;
+    let u3_31 = w3x * w3z - dw3y;
+    let t10 = a3x - 0.0825 * t8;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t21 = a3z + 0.0825 * u3_31;
+    let t11 = a3z + 0.0825 * u3_31;
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t20 + s4 * t21;
-    let a4y = c4 * t21 - s4 * t20;
+    let a4x = c4 * t10 + s4 * t11;
+    let a4y = c4 * t11 - s4 * t10;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x + s4 * dw3z + qd[3] * w4y;
     let dw4y = c4 * dw3z - s4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t22 = w4x * w4x;
-    let t23 = w4y * w4y;
-    let t24 = w4z * w4z;
-    let t25 = t23 + t24;
-    let t26 = w4x * w4y;
-    let u4_12 = t26 - dw4z;
-    let t27 = w4x * w4z;
-    let u4_13 = dw4y + t27;
-    let u4_21 = dw4z + t26;
-    let t28 = t22 + t24;
-    let t29 = w4y * w4z;
-    let u4_23 = t29 - dw4x;
-    let u4_31 = t27 - dw4y;
-    let u4_32 = dw4x + t29;
-    let t30 = a4x + 0.0825 * t25 + 0.384 * u4_12;
-    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t28;
-    let t31 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t12 = w4z * w4z;
+    let t13 = w4y * w4y + t12;
+    let t14 = w4x * w4y;
+    let u4_12 = t14 - dw4z;
+    let u4_21 = dw4z + t14;
+    let t15 = w4x * w4x + t12;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t16 = a4x + 0.0825 * t13 + 0.384 * u4_12;
+    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t15;
+    let t17 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t30 - s5 * t31;
-    let a5y = -s5 * t30 - c5 * t31;
+    let a5x = c5 * t16 - s5 * t17;
+    let a5y = -s5 * t16 - c5 * t17;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
@@ -3519,177 +3323,149 @@ pub fn inverse_dynamics_loaded(
     let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
     let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t32 = w6x * w6x;
-    let t33 = w6y * w6y;
-    let t34 = w6z * w6z;
-    let t35 = t33 + t34;
-    let t36 = w6x * w6y;
-    let u6_12 = t36 - dw6z;
-    let t37 = w6x * w6z;
-    let u6_13 = dw6y + t37;
-    let u6_21 = dw6z + t36;
-    let t38 = w6y * w6z;
-    let u6_23 = t38 - dw6x;
-    let u6_31 = t37 - dw6y;
-    let u6_32 = dw6x + t38;
-    let t39 = a6x - 0.088 * t35;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t40 = 0.088 * u6_31 - a5y;
+    let t18 = w6z * w6z;
+    let t19 = w6y * w6y + t18;
+    let t20 = w6x * w6y;
+    let u6_12 = t20 - dw6z;
+    let u6_21 = dw6z + t20;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t21 = a6x - 0.088 * t19;
+    let t22 = a6y + 0.088 * u6_21;
+    let t23 = 0.088 * u6_31 - a5y;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t39 + s7 * t40;
-    let a7y = c7 * t40 - s7 * t39;
+    let a7x = c7 * t21 + s7 * t23;
+    let a7y = c7 * t23 - s7 * t21;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6x - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t41 = w7x * w7x;
-    let t42 = w7y * w7y;
-    let t43 = w7z * w7z;
-    let t44 = w7x * w7y;
-    let u7_12 = t44 - dw7z;
-    let t45 = w7x * w7z;
-    let u7_13 = dw7y + t45;
-    let u7_21 = dw7z + t44;
-    let t46 = w7y * w7z;
-    let u7_23 = t46 - dw7x;
-    let u7_31 = t45 - dw7y;
-    let u7_32 = dw7x + t46;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t42 + t43)
-        + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t41 + t43) + 0.100_485_281_148_655_79 * u7_23;
-    let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t41 + t42);
-    let idw7x = 0.016_529_853_712_634_626 * dw7x + 0.000_394_892_297_119_177_9 * dw7y
-        - 0.000_706_695_710_614_501_7 * dw7z;
-    let idw7y = 0.000_394_892_297_119_177_9 * dw7x + 0.014_107_248_642_161_839 * dw7y
-        - 0.001_051_105_327_046_708 * dw7z;
-    let idw7z = 0.006_676_955_556_640_956 * dw7z - 0.000_706_695_710_614_501_7 * dw7x
-        - 0.001_051_105_327_046_708 * dw7y;
-    let iw7x = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
-        - 0.000_706_695_710_614_501_7 * w7z;
-    let iw7y = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
-        - 0.001_051_105_327_046_708 * w7z;
-    let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
-        - 0.001_051_105_327_046_708 * w7y;
-    let f7x = 1.495_522 * ac7x - ft7x;
-    let f7y = 1.495_522 * ac7y - ft7y;
-    let f7z = 1.495_522 * ac7z - ft7z;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.002_034_439_958_661_796_5 * ac7z
-        - 0.150_277_948_634 * ac7y - nt7x;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.150_277_948_634 * ac7x
-        - 0.002_573_605_371_338_202 * ac7z - nt7y;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
-        - 0.002_034_439_958_661_796_5 * ac7x - nt7z;
-    let t47 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t35 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t32 + t34) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t32 + t33);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t47 + 1.666_555 * ac6z;
+    let t24 = w7z * w7z;
+    let t25 = w7x * w7y;
+    let idw7x = 0.002_420_943_778_521_221_5 * dw7x + 0.000_391_391_281_684_248_1 * dw7y
+        - 0.000_965_305_169_919_111_6 * dw7z;
+    let idw7y = 0.000_391_391_281_684_248_1 * dw7x - 0.001_255_536_598_272_898_3 * dw7z;
+    let idw7z = 0.006_684_151_967_360_946 * dw7z - 0.000_965_305_169_919_111_6 * dw7x
+        - 0.001_255_536_598_272_898_3 * dw7y;
+    let iw7x = 0.002_420_943_778_521_221_5 * w7x + 0.000_391_391_281_684_248_1 * w7y
+        - 0.000_965_305_169_919_111_6 * w7z;
+    let iw7y = 0.000_391_391_281_684_248_1 * w7x - 0.001_255_536_598_272_898_3 * w7z;
+    let iw7z = 0.006_684_151_967_360_946 * w7z - 0.000_965_305_169_919_111_6 * w7x
+        - 0.001_255_536_598_272_898_3 * w7y;
+    let f7x = 0.002_034_439_958_661_796_5 * (t25 - dw7z)
+        - 0.002_573_605_371_338_202 * (w7y * w7y + t24) - ft7x;
+    let f7y = 0.002_573_605_371_338_202 * (dw7z + t25)
+        - 0.002_034_439_958_661_796_5 * (w7x * w7x + t24) - ft7y;
+    let f7z = 0.002_573_605_371_338_202 * (w7x * w7z - dw7y)
+        + 0.002_034_439_958_661_796_5 * (dw7x + w7y * w7z) - ft7z;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.002_034_439_958_661_796_5 * t22 - nt7x;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.002_573_605_371_338_202 * t22 - nt7y;
+    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * a7y
+        - 0.002_034_439_958_661_796_5 * a7x - nt7z;
+    let t26 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.009_543_771_269_492_211 * dw6x + 0.014_748_570_382_675_312 * dw6y
+        - 0.000_103_758_917_218_684_92 * dw6z;
+    let idw6y = 0.014_748_570_382_675_312 * dw6x + 0.000_093_569_097_314_605 * dw6z;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        + 0.052_588_282_010_667_29 * dw6z;
+    let iw6x = 0.009_543_771_269_492_211 * w6x + 0.014_748_570_382_675_312 * w6y
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.014_748_570_382_675_312 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.052_588_282_010_667_29 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.231_847_552_695_000_04 * t19
+        - 0.173_804_705_569_000_05 * u6_12;
+    let f6y = 0.231_847_552_695_000_04 * u6_21
+        + 0.173_804_705_569_000_05 * (w6x * w6x + t18) - f7z;
+    let f6z = t26 + 0.231_847_552_695_000_04 * u6_31 - 0.173_804_705_569_000_05 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t47 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
+        + 0.173_804_705_569_000_05 * a5y;
+    let n6y = -n7z - 0.088 * t26 + idw6y + w6z * iw6x - w6x * iw6z
+        + 0.231_847_552_695_000_04 * a5y;
     let n6z = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
-        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t48 = w5x * w5x;
-    let t49 = w5y * w5y;
-    let t50 = w5z * w5z;
-    let t51 = w5x * w5y;
-    let u5_12 = t51 - dw5z;
-    let t52 = w5x * w5z;
-    let u5_13 = dw5y + t52;
-    let u5_21 = dw5z + t51;
-    let t53 = w5y * w5z;
-    let u5_23 = t53 - dw5x;
-    let u5_31 = t52 - dw5y;
-    let u5_32 = dw5x + t53;
-    let ac5x = a5x + 0.011_953 * (t49 + t50) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t48 + t50) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t48 + t49);
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        + 0.231_847_552_695_000_04 * a6y + 0.173_804_705_569_000_05 * a6x;
+    let t27 = w5z * w5z;
+    let t28 = w5x * w5y;
+    let idw5x = 0.030_116_287_133_882_07 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        - 0.004_600_245_517_563_105 * dw5z;
+    let idw5y = 0.002_164_052_052_098_129_7 * dw5z - 0.001_515_244_473_327_030_1 * dw5x;
+    let idw5z = 0.002_164_052_052_098_129_7 * dw5y - 0.004_600_245_517_563_105 * dw5x
+        + 0.033_018_599_263_935_494 * dw5z;
+    let iw5x = 0.030_116_287_133_882_07 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        - 0.004_600_245_517_563_105 * w5z;
+    let iw5y = 0.002_164_052_052_098_129_7 * w5z - 0.001_515_244_473_327_030_1 * w5x;
+    let iw5z = 0.002_164_052_052_098_129_7 * w5y - 0.004_600_245_517_563_105 * w5x
+        + 0.033_018_599_263_935_494 * w5z;
+    let f5x = c6 * f6x - s6 * f6y + 0.014_653_732_538 * (w5y * w5y + t27)
+        + 0.067_870_631_425 * (t28 - dw5z);
+    let f5y = -0.014_653_732_538 * (dw5z + t28) - 0.067_870_631_425 * (w5x * w5x + t27)
+        - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * (dw5x + w5y * w5z)
+        - 0.014_653_732_538 * (w5x * w5z - dw5y);
     let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
-        - 0.047_121_686_402 * ac5x - n6z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * a5z - n6z;
     let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t54 = c5 * f5x - s5 * f5y;
-    let t55 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t25 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t28 + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t22 + t23);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t54 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t55;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t55 + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t55 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t54 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
-        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x - 0.027_518 * t16 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t13 + t15) - 0.066_502 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t13 + t14);
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
-    let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
-    let f3y = 3.228_604 * ac3y - f4z;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t29 = c5 * f5x - s5 * f5y;
+    let t30 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.647_723_094_939_183_1 * dw4x + 0.162_840_872_685_460_77 * dw4y
+        + 0.003_905_355_026_276_100_3 * dw4z;
+    let idw4y = 0.162_840_872_685_460_77 * dw4x - 0.001_644_487_577_369_270_5 * dw4z;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        + 0.749_763_367_252_814 * dw4z;
+    let iw4x = 0.647_723_094_939_183_1 * w4x + 0.162_840_872_685_460_77 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.162_840_872_685_460_77 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.749_763_367_252_814 * w4z;
+    let f4x = t29 + 0.552_780_274_65 * t13 + 2.012_523_553_603 * u4_12;
+    let f4y = f5z - 0.552_780_274_65 * u4_21 - 2.012_523_553_603 * t15;
+    let f4z = 2.012_523_553_603 * u4_32 - 0.552_780_274_65 * u4_31 - t30;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t30 + idw4x + w4y * iw4z - w4z * iw4y
+        + 2.012_523_553_603 * a4z;
+    let n4y = n5z - 0.0825 * t30 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.552_780_274_65 * a4z;
+    let n4z = -0.0825 * f5z - 0.384 * t29 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
+        - w4y * iw4x - 0.552_780_274_65 * a4y - 2.012_523_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_166_067 * dw3x - 0.000_121_912_420_950_743_08 * dw3y
+        - 0.005_487_648_106_562_256 * dw3z;
+    let idw3y = -0.000_121_912_420_950_743_08 * dw3x - 0.004_377_257_121_839_584 * dw3z;
+    let idw3z = 0.134_800_706_148_221_2 * dw3z - 0.005_487_648_106_562_256 * dw3x
+        - 0.004_377_257_121_839_584 * dw3y;
+    let iw3x = 0.011_595_864_095_166_067 * w3x - 0.000_121_912_420_950_743_08 * w3y
+        - 0.005_487_648_106_562_256 * w3z;
+    let iw3y = -0.000_121_912_420_950_743_08 * w3x - 0.004_377_257_121_839_584 * w3z;
+    let iw3z = 0.134_800_706_148_221_2 * w3z - 0.005_487_648_106_562_256 * w3x
+        - 0.004_377_257_121_839_584 * w3y;
+    let f3x = c4 * f4x - s4 * f4y + 0.028_227_094_878_000_014 * u3_12
+        - 0.746_857_959_872_000_1 * t8;
+    let f3y = 0.746_857_959_872_000_1 * u3_21
+        - 0.028_227_094_878_000_014 * (w3x * w3x + t7) - f4z;
     let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z + 0.214_708_623_208 * ac3y;
+        + 0.028_227_094_878_000_014 * a3z;
     let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x - w3x * iw3z
-        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
+        - 0.746_857_959_872_000_1 * a3z;
     let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let ac2x = a2x + 0.003_141 * (t7 + t8) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = a2y + 0.02872 * t10 - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t6 + t7);
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y + 0.010_254 * qdd[1];
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y + 0.025_995 * qdd[1];
-    let iw2x = 0.003_925 * t3 - 0.007_962 * t2 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t2 - 0.02811 * t3 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t2 - 0.000_704 * t3;
+        + 0.746_857_959_872_000_1 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = 1.070_686_599_763_476_5 * dw2x - 0.003_983_358_883_935_52 * dw2y
+        + 0.010_261_101_821_008_17 * qdd[1];
+    let idw2y = 0.000_768_936_102_946_4 * qdd[1] - 0.003_983_358_883_935_52 * dw2x;
+    let idw2z = 0.010_261_101_821_008_17 * dw2x + 0.000_768_936_102_946_4 * dw2y
+        + 1.116_842_364_753_339_9 * qdd[1];
+    let iw2x = 0.003_983_358_883_935_52 * t3 - 1.070_686_599_763_476_5 * t2
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t2 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.116_842_364_753_339_9 * qd[1] - 0.010_261_101_821_008_17 * t2
+        - 0.000_768_936_102_946_4 * t3;
     let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x - t3 * iw2z
-        - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t2 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
+        - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t2 * iw2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t3 * iw2x
-        - t2 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
-    let t56 = qd[0] * qd[0];
-    let ac1x = -0.003_875 * t56 - 0.002_081 * qdd[0];
-    let ac1y = 0.003_875 * qdd[0] - 0.002_081 * t56;
-    let idw1z = 0.009_117 * qdd[0];
-    let n1z = idw1z + 0.019_261_400_5 * ac1y - 0.010_343_993_404_000_001 * ac1x
-        - (s2 * n2x + c2 * n2y);
+        - t2 * iw2y + 0.019_933_866_692_46 * c2 - 32.809_545_426_852_72 * s2;
+    let idw1z = 0.037_337_448_489_406_18 * qdd[0];
+    let n1z = idw1z - (s2 * n2x + c2 * n2y);
     let tau1 = n1z + 0.003 * qd[0];
     let tau2 = n2z + 0.003 * qd[1];
     let tau3 = n3z + 0.003 * qd[2];
@@ -3704,9 +3480,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂q` by differentiating the torques' graph along each joint's direction, one column of it in each pass of a loop over the joints whose motion the value depends on (`dw3z_dq[k]`, `dtau1_dq`: row 1).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -3714,7 +3492,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3357 mul, 3313 add, 0 div, 6 trig; the unrolled recursion would take 3223 mul, 2882 add, 0 div, 6 trig; the unrolled Newton–Euler would take 4005 mul, 3403 add, 0 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3049 mul, 2929 add, 0 div, 6 trig; the unrolled recursion would take 2910 mul, 2497 add, 0 div, 6 trig; the unrolled Newton–Euler would take 3421 mul, 2718 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3750,880 +3528,813 @@ pub fn inverse_dynamics_derivatives(
     let dw2x = -t3 - t4;
     let dw2y = t5 - c2 * qdd[0];
     let t6 = t1 * t1;
-    let t7 = t2 * t2;
-    let t8 = qd[1] * qd[1];
-    let t9 = t1 * t2;
-    let u2_12 = t9 - qdd[1];
-    let u2_13 = dw2y - t5;
-    let u2_21 = qdd[1] + t9;
-    let t10 = t6 + t8;
-    let u2_23 = -t4 - dw2x;
-    let u2_31 = -t5 - dw2y;
+    let t7 = t1 * t2;
+    let u2_12 = t7 - qdd[1];
     let u2_32 = dw2x - t4;
-    let t11 = a2x - 0.316 * u2_12;
-    let a3z = -(a2y + 0.316 * t10);
-    let t12 = 0.316 * u2_32;
-    let t13 = c3 * t1;
-    let t14 = s3 * qd[1];
-    let w3x = t14 - t13;
-    let t15 = s3 * t1;
-    let t16 = c3 * qd[1];
-    let w3y = t15 + t16;
-    let t17 = c3 * dw2x;
-    let t18 = s3 * qdd[1];
-    let t19 = c3 * qdd[1] - s3 * dw2x;
-    let t20 = c3 * t11;
-    let t21 = s3 * t12;
-    let a3x = t20 - t21;
-    let t22 = s3 * t11;
-    let t23 = c3 * t12;
-    let a3y = -t22 - t23;
+    let t8 = a2x - 0.316 * u2_12;
+    let a3z = -(a2y + 0.316 * (t6 + qd[1] * qd[1]));
+    let t9 = 0.316 * u2_32;
+    let t10 = c3 * t1;
+    let t11 = s3 * qd[1];
+    let w3x = t11 - t10;
+    let t12 = s3 * t1;
+    let t13 = c3 * qd[1];
+    let w3y = t12 + t13;
+    let t14 = c3 * dw2x;
+    let t15 = s3 * qdd[1];
+    let t16 = c3 * qdd[1] - s3 * dw2x;
+    let t17 = c3 * t8;
+    let t18 = s3 * t9;
+    let a3x = t17 - t18;
+    let t19 = s3 * t8;
+    let t20 = c3 * t9;
+    let a3y = -t19 - t20;
     let w3z = qd[2] + t2;
-    let dw3x = t17 + t18 + qd[2] * w3y;
-    let dw3y = t19 - qd[2] * w3x;
+    let dw3x = t14 + t15 + qd[2] * w3y;
+    let dw3y = t16 - qd[2] * w3x;
     let dw3z = qdd[2] - dw2y;
-    let t24 = w3x * w3x;
-    let t25 = w3y * w3y;
-    let t26 = w3z * w3z;
-    let t27 = t25 + t26;
-    let t28 = w3x * w3y;
-    let u3_12 = t28 - dw3z;
-    let t29 = w3x * w3z;
-    let u3_13 = dw3y + t29;
-    let u3_21 = dw3z + t28;
-    let t30 = w3y * w3z;
-    let u3_23 = t30 - dw3x;
-    let u3_31 = t29 - dw3y;
-    let u3_32 = dw3x + t30;
-    let t31 = a3x - 0.0825 * t27;
+    let t21 = w3z * w3z;
+    let t22 = w3y * w3y + t21;
+    let t23 = w3x * w3y;
+    let u3_12 = t23 - dw3z;
+    let u3_21 = dw3z + t23;
+    let u3_31 = w3x * w3z - dw3y;
+    let t24 = a3x - 0.0825 * t22;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t32 = a3z + 0.0825 * u3_31;
-    let t33 = c4 * w3x;
-    let t34 = s4 * w3z;
-    let w4x = t33 + t34;
+    let t25 = a3z + 0.0825 * u3_31;
+    let t26 = c4 * w3x;
+    let t27 = s4 * w3z;
+    let w4x = t26 + t27;
     let w4y = c4 * w3z - s4 * w3x;
-    let t35 = c4 * dw3x;
-    let t36 = s4 * dw3z;
-    let t37 = c4 * dw3z - s4 * dw3x;
-    let t38 = c4 * t31;
-    let t39 = s4 * t32;
-    let a4x = t38 + t39;
-    let a4y = c4 * t32 - s4 * t31;
+    let t28 = c4 * dw3x;
+    let t29 = s4 * dw3z;
+    let t30 = c4 * dw3z - s4 * dw3x;
+    let t31 = c4 * t24;
+    let t32 = s4 * t25;
+    let a4x = t31 + t32;
+    let a4y = c4 * t25 - s4 * t24;
     let w4z = qd[3] - w3y;
-    let dw4x = t35 + t36 + qd[3] * w4y;
-    let dw4y = t37 - qd[3] * w4x;
+    let dw4x = t28 + t29 + qd[3] * w4y;
+    let dw4y = t30 - qd[3] * w4x;
     let dw4z = qdd[3] - dw3y;
-    let t40 = w4x * w4x;
-    let t41 = w4y * w4y;
-    let t42 = w4z * w4z;
-    let t43 = t41 + t42;
-    let t44 = w4x * w4y;
-    let u4_12 = t44 - dw4z;
-    let t45 = w4x * w4z;
-    let u4_13 = dw4y + t45;
-    let u4_21 = dw4z + t44;
-    let t46 = t40 + t42;
-    let t47 = w4y * w4z;
-    let u4_23 = t47 - dw4x;
-    let u4_31 = t45 - dw4y;
-    let u4_32 = dw4x + t47;
-    let t48 = a4x + 0.0825 * t43 + 0.384 * u4_12;
-    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t46;
-    let t49 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
-    let t50 = c5 * w4x;
-    let t51 = s5 * w4z;
-    let w5x = t50 - t51;
+    let t33 = w4z * w4z;
+    let t34 = w4y * w4y + t33;
+    let t35 = w4x * w4y;
+    let u4_12 = t35 - dw4z;
+    let u4_21 = dw4z + t35;
+    let t36 = w4x * w4x + t33;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t37 = a4x + 0.0825 * t34 + 0.384 * u4_12;
+    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t36;
+    let t38 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t39 = c5 * w4x;
+    let t40 = s5 * w4z;
+    let w5x = t39 - t40;
     let w5y = -s5 * w4x - c5 * w4z;
-    let t52 = c5 * dw4x;
-    let t53 = s5 * dw4z;
-    let t54 = -s5 * dw4x - c5 * dw4z;
-    let t55 = c5 * t48;
-    let t56 = s5 * t49;
-    let a5x = t55 - t56;
-    let a5y = -s5 * t48 - c5 * t49;
+    let t41 = c5 * dw4x;
+    let t42 = s5 * dw4z;
+    let t43 = -s5 * dw4x - c5 * dw4z;
+    let t44 = c5 * t37;
+    let t45 = s5 * t38;
+    let a5x = t44 - t45;
+    let a5y = -s5 * t37 - c5 * t38;
     let w5z = qd[4] + w4y;
-    let dw5x = t52 - t53 + qd[4] * w5y;
-    let dw5y = t54 - qd[4] * w5x;
+    let dw5x = t41 - t42 + qd[4] * w5y;
+    let dw5y = t43 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t57 = c6 * w5x;
-    let t58 = s6 * w5z;
-    let w6x = t57 + t58;
+    let t46 = c6 * w5x;
+    let t47 = s6 * w5z;
+    let w6x = t46 + t47;
     let w6y = c6 * w5z - s6 * w5x;
-    let t59 = c6 * dw5x;
-    let t60 = s6 * dw5z;
-    let t61 = c6 * dw5z - s6 * dw5x;
-    let t62 = c6 * a5x;
-    let t63 = s6 * a5z;
-    let a6x = t62 + t63;
+    let t48 = c6 * dw5x;
+    let t49 = s6 * dw5z;
+    let t50 = c6 * dw5z - s6 * dw5x;
+    let t51 = c6 * a5x;
+    let t52 = s6 * a5z;
+    let a6x = t51 + t52;
     let a6y = c6 * a5z - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = t59 + t60 + qd[5] * w6y;
-    let dw6y = t61 - qd[5] * w6x;
+    let dw6x = t48 + t49 + qd[5] * w6y;
+    let dw6y = t50 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let t64 = w6x * w6x;
-    let t65 = w6y * w6y;
-    let t66 = w6z * w6z;
-    let t67 = t65 + t66;
-    let t68 = w6x * w6y;
-    let u6_12 = t68 - dw6z;
-    let t69 = w6x * w6z;
-    let u6_13 = dw6y + t69;
-    let u6_21 = dw6z + t68;
-    let t70 = w6y * w6z;
-    let u6_23 = t70 - dw6x;
-    let u6_31 = t69 - dw6y;
-    let u6_32 = dw6x + t70;
-    let t71 = a6x - 0.088 * t67;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t72 = 0.088 * u6_31 - a5y;
-    let t73 = c7 * w6x;
-    let t74 = s7 * w6z;
-    let w7x = t73 + t74;
+    let t53 = w6z * w6z;
+    let t54 = w6y * w6y + t53;
+    let t55 = w6x * w6y;
+    let u6_12 = t55 - dw6z;
+    let u6_21 = dw6z + t55;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t56 = a6x - 0.088 * t54;
+    let t57 = a6y + 0.088 * u6_21;
+    let t58 = 0.088 * u6_31 - a5y;
+    let t59 = c7 * w6x;
+    let t60 = s7 * w6z;
+    let w7x = t59 + t60;
     let w7y = c7 * w6z - s7 * w6x;
-    let t75 = c7 * dw6x;
-    let t76 = s7 * dw6z;
-    let t77 = c7 * dw6z - s7 * dw6x;
-    let t78 = c7 * t71;
-    let t79 = s7 * t72;
-    let a7x = t78 + t79;
-    let a7y = c7 * t72 - s7 * t71;
+    let t61 = c7 * dw6x;
+    let t62 = s7 * dw6z;
+    let t63 = c7 * dw6z - s7 * dw6x;
+    let t64 = c7 * t56;
+    let t65 = s7 * t58;
+    let a7x = t64 + t65;
+    let a7y = c7 * t58 - s7 * t56;
     let w7z = qd[6] - w6y;
-    let dw7x = t75 + t76 + qd[6] * w7y;
-    let dw7y = t77 - qd[6] * w7x;
+    let dw7x = t61 + t62 + qd[6] * w7y;
+    let dw7y = t63 - qd[6] * w7x;
     let dw7z = qdd[6] - dw6y;
-    let t80 = w7x * w7x;
-    let t81 = w7y * w7y;
-    let t82 = w7z * w7z;
-    let t83 = w7x * w7y;
-    let u7_12 = t83 - dw7z;
-    let t84 = w7x * w7z;
-    let u7_13 = dw7y + t84;
-    let u7_21 = dw7z + t83;
-    let t85 = w7y * w7z;
-    let u7_23 = t85 - dw7x;
-    let u7_31 = t84 - dw7y;
-    let u7_32 = dw7x + t85;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t81 + t82)
-        + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t80 + t82) + 0.100_485_281_148_655_79 * u7_23;
-    let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t80 + t81);
-    let f7x = 1.495_522 * ac7x;
-    let f7y = 1.495_522 * ac7y;
-    let f7z = 1.495_522 * ac7z;
-    let idw7x = 0.016_529_853_712_634_626 * dw7x + 0.000_394_892_297_119_177_9 * dw7y
-        - 0.000_706_695_710_614_501_7 * dw7z;
-    let idw7y = 0.000_394_892_297_119_177_9 * dw7x + 0.014_107_248_642_161_839 * dw7y
-        - 0.001_051_105_327_046_708 * dw7z;
-    let idw7z = 0.006_676_955_556_640_956 * dw7z - 0.000_706_695_710_614_501_7 * dw7x
-        - 0.001_051_105_327_046_708 * dw7y;
-    let iw7x = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
-        - 0.000_706_695_710_614_501_7 * w7z;
-    let iw7y = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
-        - 0.001_051_105_327_046_708 * w7z;
-    let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
-        - 0.001_051_105_327_046_708 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.002_034_439_958_661_796_5 * ac7z
-        - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.150_277_948_634 * ac7x
-        - 0.002_573_605_371_338_202 * ac7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
-        - 0.002_034_439_958_661_796_5 * ac7x;
-    let t86 = c7 * f7x - s7 * f7y;
-    let t87 = s7 * f7x;
-    let t88 = c7 * f7y;
-    let t89 = t87 + t88;
-    let t90 = c7 * n7x - s7 * n7y;
-    let t91 = s7 * n7x;
-    let t92 = c7 * n7y;
-    let ac6x = a6x - 0.060_149 * t67 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t64 + t66) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t64 + t65);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y - 0.001_158 * dw6z;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y + 0.000_341 * dw6z;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x + 0.005_433 * dw6z;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = t86 + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t89 + 1.666_555 * ac6z;
-    let n6x = t90 + idw6x + w6y * iw6z - w6z * iw6y + 0.017_527_158_935_000_002 * ac6y
-        - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t89 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = t91 + t92 - 0.131_605_936 * ac7z + idw6z + w6x * iw6y - w6y * iw6x
-        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t93 = c6 * f6x - s6 * f6y;
-    let t94 = s6 * f6x;
-    let t95 = c6 * f6y;
-    let t96 = c6 * n6x - s6 * n6y;
-    let t97 = s6 * n6x;
-    let t98 = c6 * n6y;
-    let t99 = w5x * w5x;
-    let t100 = w5y * w5y;
-    let t101 = w5z * w5z;
-    let t102 = w5x * w5y;
-    let u5_12 = t102 - dw5z;
-    let t103 = w5x * w5z;
-    let u5_13 = dw5y + t103;
-    let u5_21 = dw5z + t102;
-    let t104 = w5y * w5z;
-    let u5_23 = t104 - dw5x;
-    let u5_31 = t103 - dw5y;
-    let u5_32 = dw5x + t104;
-    let ac5x = a5x + 0.011_953 * (t100 + t101) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t99 + t101) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t99 + t100);
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw5z;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw5z;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw5z;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = t93 + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = t94 + t95 + 1.225_946 * ac5z;
-    let n5x = t96 + idw5x + w5y * iw5z - w5z * iw5y + 0.050_343_472_49 * ac5z
-        + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
-        - 0.047_121_686_402 * ac5x - n6z;
-    let n5z = t97 + t98 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * ac5y
-        - 0.050_343_472_49 * ac5x;
-    let t105 = c5 * f5x - s5 * f5y;
-    let t106 = s5 * f5x;
-    let t107 = c5 * f5y;
-    let t108 = t106 + t107;
-    let t109 = c5 * n5x - s5 * n5y;
-    let t110 = s5 * n5x;
-    let t111 = c5 * n5y;
-    let ac4x = a4x + 0.05317 * t43 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t46 + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t40 + t41);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y - 0.001_332 * dw4z;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y + 0.008_641 * dw4z;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x + 0.028_323 * dw4z;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t105 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t108;
-    let n4x = t109 - 0.384 * t108 + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t108 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t105 - (t110 + t111) + idw4z + w4x * iw4y
-        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t112 = c4 * f4x - s4 * f4y;
-    let t113 = s4 * f4x;
-    let t114 = c4 * f4y;
-    let t115 = c4 * n4x - s4 * n4y;
-    let t116 = s4 * n4x;
-    let t117 = c4 * n4y;
-    let ac3x = a3x - 0.027_518 * t27 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t24 + t26) - 0.066_502 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t24 + t25);
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y - 0.011_396 * dw3z;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x - 0.012_805 * dw3z;
-    let idw3z = 0.01083 * dw3z - 0.011_396 * dw3x - 0.012_805 * dw3y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = t112 + 3.228_604 * ac3x;
-    let f3y = 3.228_604 * ac3y - f4z;
-    let n3x = t115 + idw3x + w3y * iw3z - w3z * iw3y + 0.126_729_164_208 * ac3z
-        + 0.214_708_623_208 * ac3y;
-    let n3y = -n4z - 0.0825 * (t113 + t114) + idw3y + w3z * iw3x - w3x * iw3z
-        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-    let n3z = t116 + t117 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t118 = c3 * f3x - s3 * f3y;
-    let t119 = s3 * f3x;
-    let t120 = c3 * f3y;
-    let t121 = c3 * n3x - s3 * n3y;
-    let ac2x = a2x + 0.003_141 * (t7 + t8) - 0.02872 * u2_12 + 0.003_495 * u2_13;
-    let ac2y = a2y + 0.02872 * t10 - 0.003_141 * u2_21 + 0.003_495 * u2_23;
-    let ac2z = -0.003_141 * u2_31 - 0.02872 * u2_32 - 0.003_495 * (t6 + t7);
-    let t122 = -0.003_925 * dw2y;
-    let idw2x = 0.007_962 * dw2x + t122 + 0.010_254 * qdd[1];
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x + 0.000_704 * qdd[1];
-    let t123 = 0.003_925 * t2;
-    let iw2x = t123 - 0.007_962 * t1 + 0.010_254 * qd[1];
-    let t124 = 0.003_925 * t1;
-    let iw2y = t124 - 0.02811 * t2 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t1 - 0.000_704 * t2;
-    let t125 = t2 * iw2z;
-    let t126 = t1 * iw2z;
-    let n2x = t121 - 0.316 * (t119 + t120) + idw2x - t125 - qd[1] * iw2y
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t126 + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
-    let t127 = c2 * n2x - s2 * n2y;
-    let t128 = 0.002_573_605_371_338_202 * c7;
-    let t129 = 0.002_034_439_958_661_796_5 * s7;
-    let hr7x = t128 - t129;
-    let t130 = 0.002_573_605_371_338_202 * s7;
-    let t131 = 0.002_034_439_958_661_796_5 * c7;
-    let hr7z = t130 + t131;
-    let t132 = 0.000_391_391_281_684_248_1 * s7;
-    let t133 = 0.031_633_343_190_949_584 * c7 - t132;
-    let t134 = 0.000_391_391_281_684_248_1 * c7;
-    let t135 = t134 - 0.029_212_399_412_428_362 * s7;
-    let t136 = 0.000_965_305_169_919_111_6 * c7;
-    let t137 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t137 - t136;
-    let t138 = 0.031_633_343_190_949_584 * s7;
-    let t139 = t134 + t138;
-    let t140 = 0.029_212_399_412_428_362 * c7;
-    let t141 = t132 + t140;
-    let t142 = 0.000_965_305_169_919_111_6 * s7;
-    let t143 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t142 - t143;
-    let t144 = c7 * t133;
-    let t145 = s7 * t135;
-    let ir7_11 = t144 - t145;
-    let t146 = s7 * t133;
-    let t147 = c7 * t135;
-    let ir7_13 = t146 + t147;
-    let dir7_23_dq7 = t136 - t137;
-    let ir7_23 = t142 + t143;
-    let t148 = c7 * t139;
-    let t149 = -s7 * t141;
-    let t150 = s7 * t139;
-    let t151 = c7 * t141;
-    let ir7_33 = t150 + t151;
-    let t152 = -0.088 * hr7z;
-    let t153 = 0.176 * hr7x;
-    let hc6x = hr7x + 0.231_847_552_695_000_01;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t152 - 0.000_103_758_917_218_684_92;
-    let t154 = dir7_23_dq7 + 0.014_748_570_382_675_316;
-    let ic6_22 = t153 + 0.028_833_240_468_467_893;
+    let t66 = w7z * w7z;
+    let t67 = w7x * w7y;
+    let f7x = 0.002_034_439_958_661_796_5 * (t67 - dw7z)
+        - 0.002_573_605_371_338_202 * (w7y * w7y + t66);
+    let f7y = 0.002_573_605_371_338_202 * (dw7z + t67)
+        - 0.002_034_439_958_661_796_5 * (w7x * w7x + t66);
+    let f7z = 0.002_573_605_371_338_202 * (w7x * w7z - dw7y)
+        + 0.002_034_439_958_661_796_5 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_221_5 * dw7x + 0.000_391_391_281_684_248_1 * dw7y
+        - 0.000_965_305_169_919_111_6 * dw7z;
+    let idw7y = 0.000_391_391_281_684_248_1 * dw7x - 0.001_255_536_598_272_898_3 * dw7z;
+    let idw7z = 0.006_684_151_967_360_946 * dw7z - 0.000_965_305_169_919_111_6 * dw7x
+        - 0.001_255_536_598_272_898_3 * dw7y;
+    let iw7x = 0.002_420_943_778_521_221_5 * w7x + 0.000_391_391_281_684_248_1 * w7y
+        - 0.000_965_305_169_919_111_6 * w7z;
+    let iw7y = 0.000_391_391_281_684_248_1 * w7x - 0.001_255_536_598_272_898_3 * w7z;
+    let iw7z = 0.006_684_151_967_360_946 * w7z - 0.000_965_305_169_919_111_6 * w7x
+        - 0.001_255_536_598_272_898_3 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.002_034_439_958_661_796_5 * t57;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.002_573_605_371_338_202 * t57;
+    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * a7y
+        - 0.002_034_439_958_661_796_5 * a7x;
+    let t68 = c7 * f7x - s7 * f7y;
+    let t69 = s7 * f7x;
+    let t70 = c7 * f7y;
+    let t71 = t69 + t70;
+    let t72 = c7 * n7x - s7 * n7y;
+    let t73 = s7 * n7x;
+    let t74 = c7 * n7y;
+    let idw6x = 0.009_543_771_269_492_211 * dw6x + 0.014_748_570_382_675_312 * dw6y
+        - 0.000_103_758_917_218_684_92 * dw6z;
+    let idw6y = 0.014_748_570_382_675_312 * dw6x + 0.000_093_569_097_314_605 * dw6z;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        + 0.052_588_282_010_667_29 * dw6z;
+    let iw6x = 0.009_543_771_269_492_211 * w6x + 0.014_748_570_382_675_312 * w6y
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.014_748_570_382_675_312 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.052_588_282_010_667_29 * w6z;
+    let f6x = t68 - 0.231_847_552_695_000_04 * t54 - 0.173_804_705_569_000_05 * u6_12;
+    let f6y = 0.231_847_552_695_000_04 * u6_21
+        + 0.173_804_705_569_000_05 * (w6x * w6x + t53) - f7z;
+    let f6z = t71 + 0.231_847_552_695_000_04 * u6_31 - 0.173_804_705_569_000_05 * u6_32;
+    let n6x = t72 + idw6x + w6y * iw6z - w6z * iw6y + 0.173_804_705_569_000_05 * a5y;
+    let n6y = -n7z - 0.088 * t71 + idw6y + w6z * iw6x - w6x * iw6z
+        + 0.231_847_552_695_000_04 * a5y;
+    let n6z = t73 + t74 - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.231_847_552_695_000_04 * a6y + 0.173_804_705_569_000_05 * a6x;
+    let t75 = c6 * f6x - s6 * f6y;
+    let t76 = s6 * f6x;
+    let t77 = c6 * f6y;
+    let t78 = c6 * n6x - s6 * n6y;
+    let t79 = s6 * n6x;
+    let t80 = c6 * n6y;
+    let t81 = w5z * w5z;
+    let t82 = w5x * w5y;
+    let idw5x = 0.030_116_287_133_882_07 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        - 0.004_600_245_517_563_105 * dw5z;
+    let idw5y = 0.002_164_052_052_098_129_7 * dw5z - 0.001_515_244_473_327_030_1 * dw5x;
+    let idw5z = 0.002_164_052_052_098_129_7 * dw5y - 0.004_600_245_517_563_105 * dw5x
+        + 0.033_018_599_263_935_494 * dw5z;
+    let iw5x = 0.030_116_287_133_882_07 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        - 0.004_600_245_517_563_105 * w5z;
+    let iw5y = 0.002_164_052_052_098_129_7 * w5z - 0.001_515_244_473_327_030_1 * w5x;
+    let iw5z = 0.002_164_052_052_098_129_7 * w5y - 0.004_600_245_517_563_105 * w5x
+        + 0.033_018_599_263_935_494 * w5z;
+    let f5x = t75 + 0.014_653_732_538 * (w5y * w5y + t81)
+        + 0.067_870_631_425 * (t82 - dw5z);
+    let f5y = -0.014_653_732_538 * (dw5z + t82) - 0.067_870_631_425 * (w5x * w5x + t81)
+        - f6z;
+    let f5z = t76 + t77 + 0.067_870_631_425 * (dw5x + w5y * w5z)
+        - 0.014_653_732_538 * (w5x * w5z - dw5y);
+    let n5x = t78 + idw5x + w5y * iw5z - w5z * iw5y + 0.067_870_631_425 * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * a5z - n6z;
+    let n5z = t79 + t80 + idw5z + w5x * iw5y - w5y * iw5x - 0.014_653_732_538 * a5y
+        - 0.067_870_631_425 * a5x;
+    let t83 = c5 * f5x - s5 * f5y;
+    let t84 = s5 * f5x;
+    let t85 = c5 * f5y;
+    let t86 = t84 + t85;
+    let t87 = c5 * n5x - s5 * n5y;
+    let t88 = s5 * n5x;
+    let t89 = c5 * n5y;
+    let idw4x = 0.647_723_094_939_183_1 * dw4x + 0.162_840_872_685_460_77 * dw4y
+        + 0.003_905_355_026_276_100_3 * dw4z;
+    let idw4y = 0.162_840_872_685_460_77 * dw4x - 0.001_644_487_577_369_270_5 * dw4z;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        + 0.749_763_367_252_814 * dw4z;
+    let iw4x = 0.647_723_094_939_183_1 * w4x + 0.162_840_872_685_460_77 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.162_840_872_685_460_77 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.749_763_367_252_814 * w4z;
+    let f4x = t83 + 0.552_780_274_65 * t34 + 2.012_523_553_603 * u4_12;
+    let f4y = f5z - 0.552_780_274_65 * u4_21 - 2.012_523_553_603 * t36;
+    let f4z = 2.012_523_553_603 * u4_32 - 0.552_780_274_65 * u4_31 - t86;
+    let n4x = t87 - 0.384 * t86 + idw4x + w4y * iw4z - w4z * iw4y
+        + 2.012_523_553_603 * a4z;
+    let n4y = n5z - 0.0825 * t86 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.552_780_274_65 * a4z;
+    let n4z = -0.0825 * f5z - 0.384 * t83 - (t88 + t89) + idw4z + w4x * iw4y - w4y * iw4x
+        - 0.552_780_274_65 * a4y - 2.012_523_553_603 * a4x;
+    let t90 = c4 * f4x - s4 * f4y;
+    let t91 = s4 * f4x;
+    let t92 = c4 * f4y;
+    let t93 = c4 * n4x - s4 * n4y;
+    let t94 = s4 * n4x;
+    let t95 = c4 * n4y;
+    let idw3x = 0.011_595_864_095_166_067 * dw3x - 0.000_121_912_420_950_743_08 * dw3y
+        - 0.005_487_648_106_562_256 * dw3z;
+    let idw3y = -0.000_121_912_420_950_743_08 * dw3x - 0.004_377_257_121_839_584 * dw3z;
+    let idw3z = 0.134_800_706_148_221_2 * dw3z - 0.005_487_648_106_562_256 * dw3x
+        - 0.004_377_257_121_839_584 * dw3y;
+    let iw3x = 0.011_595_864_095_166_067 * w3x - 0.000_121_912_420_950_743_08 * w3y
+        - 0.005_487_648_106_562_256 * w3z;
+    let iw3y = -0.000_121_912_420_950_743_08 * w3x - 0.004_377_257_121_839_584 * w3z;
+    let iw3z = 0.134_800_706_148_221_2 * w3z - 0.005_487_648_106_562_256 * w3x
+        - 0.004_377_257_121_839_584 * w3y;
+    let f3x = t90 + 0.028_227_094_878_000_014 * u3_12 - 0.746_857_959_872_000_1 * t22;
+    let f3y = 0.746_857_959_872_000_1 * u3_21
+        - 0.028_227_094_878_000_014 * (w3x * w3x + t21) - f4z;
+    let n3x = t93 + idw3x + w3y * iw3z - w3z * iw3y + 0.028_227_094_878_000_014 * a3z;
+    let n3y = -n4z - 0.0825 * (t91 + t92) + idw3y + w3z * iw3x - w3x * iw3z
+        - 0.746_857_959_872_000_1 * a3z;
+    let n3z = t94 + t95 - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.746_857_959_872_000_1 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let t96 = c3 * f3x - s3 * f3y;
+    let t97 = s3 * f3x;
+    let t98 = c3 * f3y;
+    let t99 = c3 * n3x - s3 * n3y;
+    let t100 = -0.003_983_358_883_935_52 * dw2y;
+    let idw2x = 1.070_686_599_763_476_5 * dw2x + t100
+        + 0.010_261_101_821_008_17 * qdd[1];
+    let idw2y = 0.000_768_936_102_946_4 * qdd[1] - 0.003_983_358_883_935_52 * dw2x;
+    let t101 = 0.003_983_358_883_935_52 * t2;
+    let iw2x = t101 - 1.070_686_599_763_476_5 * t1 + 0.010_261_101_821_008_17 * qd[1];
+    let t102 = 0.003_983_358_883_935_52 * t1;
+    let iw2y = t102 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.116_842_364_753_339_9 * qd[1] - 0.010_261_101_821_008_17 * t1
+        - 0.000_768_936_102_946_4 * t2;
+    let t103 = t2 * iw2z;
+    let t104 = t1 * iw2z;
+    let n2x = t99 - 0.316 * (t97 + t98) + idw2x - t103 - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t104 - n3z;
+    let n1x = c2 * n2x - s2 * n2y;
+    let t105 = 0.002_573_605_371_338_202 * c7;
+    let t106 = 0.002_034_439_958_661_796_5 * s7;
+    let hr7x = t105 - t106;
+    let t107 = 0.002_573_605_371_338_202 * s7;
+    let t108 = 0.002_034_439_958_661_796_5 * c7;
+    let hr7z = t107 + t108;
+    let t109 = 0.000_391_391_281_684_248_1 * s7;
+    let t110 = 0.002_420_943_778_521_221_5 * c7 - t109;
+    let t111 = 0.000_391_391_281_684_248_1 * c7;
+    let t112 = 0.000_965_305_169_919_111_6 * c7;
+    let t113 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t113 - t112;
+    let t114 = 0.002_420_943_778_521_221_5 * s7;
+    let t115 = t111 + t114;
+    let t116 = 0.000_965_305_169_919_111_6 * s7;
+    let t117 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t116 - t117;
+    let t118 = c7 * t110;
+    let t119 = s7 * t111;
+    let ir7_11 = t118 - t119;
+    let t120 = s7 * t110;
+    let t121 = c7 * t111;
+    let ir7_13 = t120 + t121;
+    let dir7_23_dq7 = t112 - t113;
+    let ir7_23 = t116 + t117;
+    let t122 = c7 * t115;
+    let t123 = -s7 * t109;
+    let t124 = s7 * t115;
+    let t125 = c7 * t109;
+    let ir7_33 = t124 + t125;
+    let t126 = -0.088 * hr7z;
+    let t127 = 0.176 * hr7x;
+    let ic6_22 = t127 + 0.006_684_151_967_360_946;
+    let hc6x = hr7x + 0.231_847_552_695_000_04;
+    let ic6_11 = ir7_11 + 0.009_543_771_269_492_211;
+    let ic6_12 = 0.014_748_570_382_675_312 - n7at6x;
+    let ic6_13 = ir7_13 + t126 - 0.000_103_758_917_218_684_92;
+    let t128 = dir7_23_dq7 + 0.014_748_570_382_675_312;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t155 = t148 + t149 + t152 - 0.000_103_758_917_218_684_92;
-    let t156 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t153 + 0.023_375_882_598_238_95;
-    let t157 = c6 * hc6x;
-    let t158 = 0.173_804_705_569_000_02 * s6;
-    let hr6x = t157 + t158;
-    let t159 = s6 * hc6x;
-    let t160 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t159 - t160;
-    let t161 = c6 * ic6_11 - s6 * t154;
-    let t162 = c6 * ic6_12 - s6 * ic6_22;
+    let t129 = t122 + t123 + t126 - 0.000_103_758_917_218_684_92;
+    let t130 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t127 + 0.052_588_282_010_667_29;
+    let t131 = c6 * hc6x;
+    let t132 = 0.173_804_705_569_000_05 * s6;
+    let hr6x = t131 + t132;
+    let t133 = s6 * hc6x;
+    let t134 = 0.173_804_705_569_000_05 * c6;
+    let hr6z = t133 - t134;
+    let t135 = c6 * ic6_11 - s6 * t128;
+    let t136 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t163 = s6 * ic6_11;
-    let t164 = c6 * t154;
-    let t165 = t163 + t164;
-    let t166 = s6 * ic6_12;
-    let t167 = c6 * ic6_22;
-    let t168 = t166 + t167;
-    let t169 = s6 * ic6_13;
-    let t170 = c6 * ic6_23;
-    let m56 = t169 + t170;
-    let t171 = c6 * t161;
-    let t172 = s6 * t162;
-    let ir6_11 = t171 - t172;
-    let t173 = s6 * t161;
-    let t174 = c6 * t162;
-    let ir6_13 = t173 + t174;
-    let dir6_23_dq6 = s6 * t156 - c6 * t155;
-    let t175 = s6 * t155;
-    let t176 = c6 * t156;
-    let ir6_23 = -t175 - t176;
-    let t177 = c6 * t165;
-    let t178 = -s6 * t168;
-    let t179 = s6 * t165;
-    let t180 = c6 * t168;
-    let ir6_33 = t179 + t180;
+    let t137 = s6 * ic6_11;
+    let t138 = c6 * t128;
+    let t139 = t137 + t138;
+    let t140 = s6 * ic6_12;
+    let t141 = c6 * ic6_22;
+    let t142 = t140 + t141;
+    let t143 = s6 * ic6_13;
+    let t144 = c6 * ic6_23;
+    let m56 = t143 + t144;
+    let t145 = c6 * t135;
+    let t146 = s6 * t136;
+    let ir6_11 = t145 - t146;
+    let t147 = s6 * t135;
+    let t148 = c6 * t136;
+    let ir6_13 = t147 + t148;
+    let dir6_23_dq6 = s6 * t130 - c6 * t129;
+    let t149 = s6 * t129;
+    let t150 = c6 * t130;
+    let ir6_23 = -t149 - t150;
+    let t151 = c6 * t139;
+    let t152 = -s6 * t142;
+    let t153 = s6 * t139;
+    let t154 = c6 * t142;
+    let ir6_33 = t153 + t154;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z - 0.047_121_686_402;
-    let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + 0.030_116_287_133_882_07;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t181 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + 0.031_460_372_325_260_39;
+    let t155 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t182 = t177 + t178 - 0.004_600_245_517_563_105;
-    let t183 = 0.002_164_052_052_098_129_7 - m56;
-    let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t184 = c5 * hc5x;
-    let t185 = s5 * hc5y;
-    let hr5x = t184 - t185;
-    let t186 = s5 * hc5x;
-    let t187 = c5 * hc5y;
-    let hr5z = -t186 - t187;
-    let t188 = c5 * ic5_11;
-    let t189 = s5 * t181;
-    let t190 = t188 - t189;
-    let t191 = c5 * ic5_12;
-    let t192 = s5 * ic5_22;
-    let t193 = t191 - t192;
-    let t194 = c5 * ic5_13;
-    let t195 = s5 * ic5_23;
-    let ir5_12 = t194 - t195;
-    let t196 = -s5 * ic5_11 - c5 * t181;
-    let t197 = -s5 * ic5_12 - c5 * ic5_22;
+    let t156 = t151 + t152 - 0.004_600_245_517_563_105;
+    let t157 = 0.002_164_052_052_098_129_7 - m56;
+    let m55 = ir6_33 + 0.033_018_599_263_935_494;
+    let t158 = c5 * hc5x;
+    let t159 = s5 * hc5y;
+    let hr5x = t158 - t159;
+    let t160 = s5 * hc5x;
+    let t161 = c5 * hc5y;
+    let hr5z = -t160 - t161;
+    let t162 = c5 * ic5_11;
+    let t163 = s5 * t155;
+    let t164 = t162 - t163;
+    let t165 = c5 * ic5_12;
+    let t166 = s5 * m66;
+    let t167 = t165 - t166;
+    let t168 = c5 * ic5_13;
+    let t169 = s5 * ic5_23;
+    let ir5_12 = t168 - t169;
+    let t170 = -s5 * ic5_11 - c5 * t155;
+    let t171 = c5 * m66;
+    let t172 = -s5 * ic5_12 - t171;
     let dir5_12_dq5 = -s5 * ic5_13 - c5 * ic5_23;
-    let t198 = c5 * t190;
-    let t199 = -s5 * t193;
-    let ir5_11 = t198 + t199;
-    let t200 = -s5 * t190;
-    let t201 = c5 * t193;
-    let ir5_13 = t200 - t201;
-    let t202 = c5 * t182;
-    let t203 = s5 * t183;
-    let ir5_23 = -s5 * t182 - c5 * t183;
-    let t204 = c5 * t196;
-    let t205 = s5 * t197;
-    let t206 = s5 * t196;
-    let t207 = c5 * t197;
-    let ir5_33 = -t206 - t207;
-    let t208 = 0.768 * hc5z;
-    let t209 = 0.0825 * hc5z;
-    let t210 = -0.384 * hr5x;
-    let t211 = 0.0825 * hr5z;
-    let t212 = -0.165 * hr5x;
-    let t213 = -0.384 * hr5z;
-    let t214 = ir5_23 + t213;
-    let m45 = dir5_12_dq5 + t213;
-    let hc4x = hr5x - 0.552_780_274_650_000_1;
-    let hc4y = hc5z + 2.059_645_240_005_000_5;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t208 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t209 + t210 + 0.166_728_411_813_625_88;
-    let ic4_13 = ir5_13 + t211 + 0.003_905_355_026_276_100_3;
-    let t215 = t202 - t203 + t209 + t210 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t212 + 0.062_265_411_968_201_33;
-    let ic4_23 = t214 - 0.001_644_487_577_369_270_5;
-    let t216 = t204 - t205 + t211 + 0.003_905_355_026_276_100_3;
-    let t217 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t208 + t212 + 0.754_492_450_084_289_7;
-    let t218 = c4 * hc4x;
-    let t219 = s4 * hc4y;
-    let hr4x = t218 - t219;
-    let t220 = s4 * hc4x;
-    let t221 = c4 * hc4y;
-    let hr4z = t220 + t221;
-    let t222 = c4 * ic4_11 - s4 * t215;
-    let t223 = c4 * ic4_12 - s4 * ic4_22;
+    let t173 = c5 * t164;
+    let t174 = -s5 * t167;
+    let ir5_11 = t173 + t174;
+    let t175 = -s5 * t164;
+    let t176 = c5 * t167;
+    let ir5_13 = t175 - t176;
+    let t177 = c5 * t156;
+    let t178 = s5 * t157;
+    let ir5_23 = -s5 * t156 - c5 * t157;
+    let t179 = c5 * t170;
+    let t180 = s5 * t172;
+    let t181 = s5 * t170;
+    let t182 = c5 * t172;
+    let ir5_33 = -t181 - t182;
+    let t183 = 0.768 * hr6z;
+    let t184 = 0.0825 * hr6z;
+    let t185 = -0.384 * hr5x;
+    let t186 = 0.0825 * hr5z;
+    let t187 = -0.165 * hr5x;
+    let ic4_22 = m55 + t187;
+    let t188 = -0.384 * hr5z;
+    let t189 = ir5_23 + t188;
+    let m45 = dir5_12_dq5 + t188;
+    let hc4x = hr5x - 0.552_780_274_65;
+    let hc4y = hr6z + 2.012_523_553_603;
+    let ic4_11 = ir5_11 + t183 + 0.647_723_094_939_183_1;
+    let ic4_12 = ir5_12 + t184 + t185 + 0.162_840_872_685_460_77;
+    let ic4_13 = ir5_13 + t186 + 0.003_905_355_026_276_100_3;
+    let t190 = t177 - t178 + t184 + t185 + 0.162_840_872_685_460_77;
+    let ic4_23 = t189 - 0.001_644_487_577_369_270_5;
+    let t191 = t179 - t180 + t186 + 0.003_905_355_026_276_100_3;
+    let t192 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t183 + t187 + 0.749_763_367_252_814;
+    let t193 = c4 * hc4x;
+    let t194 = s4 * hc4y;
+    let hr4x = t193 - t194;
+    let t195 = s4 * hc4x;
+    let t196 = c4 * hc4y;
+    let hr4z = t195 + t196;
+    let t197 = c4 * ic4_11 - s4 * t190;
+    let t198 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t224 = s4 * ic4_11;
-    let t225 = c4 * t215;
-    let t226 = t224 + t225;
-    let t227 = s4 * ic4_12;
-    let t228 = c4 * ic4_22;
-    let t229 = t227 + t228;
-    let t230 = s4 * ic4_13;
-    let t231 = c4 * ic4_23;
-    let m34 = t230 + t231;
-    let t232 = c4 * t222;
-    let t233 = s4 * t223;
-    let ir4_11 = t232 - t233;
-    let t234 = s4 * t222;
-    let t235 = c4 * t223;
-    let ir4_13 = t234 + t235;
-    let dir4_23_dq4 = s4 * t217 - c4 * t216;
-    let t236 = s4 * t216;
-    let t237 = c4 * t217;
-    let ir4_23 = -t236 - t237;
-    let t238 = c4 * t226;
-    let t239 = -s4 * t229;
-    let t240 = s4 * t226;
-    let t241 = c4 * t229;
-    let ir4_33 = t240 + t241;
-    let t242 = 0.0825 * hc4z;
-    let t243 = -0.0825 * hr4z;
-    let t244 = 0.165 * hr4x;
+    let t199 = s4 * ic4_11;
+    let t200 = c4 * t190;
+    let t201 = t199 + t200;
+    let t202 = s4 * ic4_12;
+    let t203 = c4 * ic4_22;
+    let t204 = t202 + t203;
+    let t205 = s4 * ic4_13;
+    let t206 = c4 * ic4_23;
+    let m34 = t205 + t206;
+    let t207 = c4 * t197;
+    let t208 = s4 * t198;
+    let ir4_11 = t207 - t208;
+    let t209 = s4 * t197;
+    let t210 = c4 * t198;
+    let ir4_13 = t209 + t210;
+    let dir4_23_dq4 = s4 * t192 - c4 * t191;
+    let t211 = s4 * t191;
+    let t212 = c4 * t192;
+    let ir4_23 = -t211 - t212;
+    let t213 = c4 * t201;
+    let t214 = -s4 * t204;
+    let t215 = s4 * t201;
+    let t216 = c4 * t204;
+    let ir4_33 = t215 + t216;
+    let t217 = -0.0825 * hr4z;
+    let t218 = 0.165 * hr4x;
+    let ic3_22 = m44 + t218;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
-    let hc3y = 0.126_729_164_208 - hc4z;
-    let hc3z = hr4z - 0.214_708_623_208;
-    let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t242 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t243 - 0.005_487_648_106_562_256;
-    let t245 = dir4_23_dq4 + t242 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t244 + 0.107_164_473_887_106_12;
+    let hc3y = 0.028_227_094_878_000_014 - hr5z;
+    let ic3_11 = ir4_11 + 0.011_595_864_095_166_067;
+    let ic3_12 = t186 - n4at3x - 0.000_121_912_420_950_743_08;
+    let ic3_13 = ir4_13 + t217 - 0.005_487_648_106_562_256;
+    let t219 = t186 + dir4_23_dq4 - 0.000_121_912_420_950_743_08;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t246 = t238 + t239 + t243 - 0.005_487_648_106_562_256;
-    let t247 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t244 + 0.072_535_294_180_020_12;
-    let t248 = c3 * hc3x;
-    let t249 = s3 * hc3y;
-    let hr3x = t248 - t249;
-    let t250 = s3 * hc3x;
-    let t251 = c3 * hc3y;
-    let hr3z = t250 + t251;
-    let t252 = c3 * ic3_11 - s3 * t245;
-    let t253 = c3 * ic3_12 - s3 * ic3_22;
+    let t220 = t213 + t214 + t217 - 0.005_487_648_106_562_256;
+    let t221 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t218 + 0.134_800_706_148_221_2;
+    let t222 = c3 * hc3x;
+    let t223 = s3 * hc3y;
+    let hr3x = t222 - t223;
+    let t224 = s3 * hc3x;
+    let t225 = c3 * hc3y;
+    let hr3z = t224 + t225;
+    let t226 = c3 * ic3_11 - s3 * t219;
+    let t227 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let t254 = s3 * ic3_11;
-    let t255 = c3 * t245;
-    let t256 = s3 * ic3_12;
-    let t257 = c3 * ic3_22;
-    let t258 = c3 * t252;
-    let t259 = -s3 * t253;
-    let ir3_11 = t258 + t259;
-    let t260 = s3 * t252;
-    let t261 = c3 * t253;
-    let ir3_13 = t260 + t261;
-    let dir3_23_dq3 = s3 * t247 - c3 * t246;
-    let t262 = s3 * t246;
-    let t263 = c3 * t247;
-    let ir3_23 = -t262 - t263;
-    let t264 = 0.316 * hr3x;
-    let dic2_23_dq3 = dir3_23_dq3 + t264;
-    let ic2_11 = ir3_11 + 0.632 * hc3z + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t264 - 0.003_983_358_883_935_52;
+    let t228 = s3 * ic3_11;
+    let t229 = c3 * t219;
+    let t230 = s3 * ic3_12;
+    let t231 = c3 * ic3_22;
+    let t232 = c3 * t226;
+    let t233 = -s3 * t227;
+    let ir3_11 = t232 + t233;
+    let t234 = s3 * t226;
+    let t235 = c3 * t227;
+    let ir3_13 = t234 + t235;
+    let dir3_23_dq3 = s3 * t221 - c3 * t220;
+    let t236 = s3 * t220;
+    let t237 = c3 * t221;
+    let ir3_23 = -t236 - t237;
+    let t238 = 0.316 * hr3x;
+    let dic2_23_dq3 = dir3_23_dq3 + t238;
+    let ic2_11 = ir3_11 + 0.632 * hr4z + 1.070_686_599_763_476_5;
+    let ic2_12 = ir3_12 + t238 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t265 = dic2_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
+    let t239 = dic2_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let f3at2x = -t250 - t251;
-    let t266 = 0.316 * f3at2x;
-    let n3at2x = -ir3_12 - t264;
-    let f4at3x = -t220 - t221;
-    let t267 = -0.0825 * hr4x;
-    let n4at3y = t267 - m44;
+    let t240 = s2 * m33;
+    let f3at2x = -t224 - t225;
+    let t241 = 0.316 * f3at2x;
+    let n3at2x = -ir3_12 - t238;
+    let f4at3x = -t195 - t196;
+    let t242 = -0.0825 * hr4x;
+    let n4at3y = t242 - m44;
     let f4at2x = c3 * f4at3x;
     let f4at2z = s3 * f4at3x;
-    let t268 = c3 * n4at3x;
-    let t269 = 0.316 * f4at2z;
-    let t270 = 0.316 * f4at2x;
-    let n4at2x = t268 - s3 * n4at3y - t269;
-    let f5at4z = t185 - t184;
-    let t271 = 0.384 * f5at4z;
-    let t272 = 0.0825 * f5at4z;
-    let n5at4x = ir5_12 + t271;
-    let n5at4y = m55 + t272;
+    let t243 = c3 * n4at3x;
+    let t244 = 0.316 * f4at2z;
+    let t245 = 0.316 * f4at2x;
+    let n4at2x = t243 - s3 * n4at3y - t244;
+    let f5at4z = t159 - t158;
+    let t246 = 0.384 * f5at4z;
+    let t247 = 0.0825 * f5at4z;
+    let n5at4x = ir5_12 + t246;
+    let n5at4y = m55 + t247;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * n5at4x - s4 * n5at4y;
-    let t273 = s4 * n5at4x;
-    let t274 = c4 * n5at4y;
-    let t275 = -0.0825 * f5at3z;
-    let n5at3y = t275 - m45;
-    let m35 = t273 + t274 - t272;
+    let t248 = s4 * n5at4x;
+    let t249 = c4 * n5at4y;
+    let t250 = -0.0825 * f5at3z;
+    let n5at3y = t250 - m45;
+    let m35 = t248 + t249 - t247;
     let f5at2x = c3 * f5at3x + s3 * f5at4z;
-    let t276 = s3 * f5at3x;
-    let t277 = c3 * f5at4z;
-    let f5at2z = t276 - t277;
-    let t278 = c3 * n5at3x - s3 * n5at3y;
-    let t279 = 0.316 * f5at2z;
-    let t280 = 0.316 * f5at2x;
-    let n5at2x = t278 - t279;
-    let f6at5x = t160 - t159;
+    let t251 = s3 * f5at3x;
+    let t252 = c3 * f5at4z;
+    let f5at2z = t251 - t252;
+    let t253 = c3 * n5at3x - s3 * n5at3y;
+    let t254 = 0.316 * f5at2z;
+    let t255 = 0.316 * f5at2x;
+    let n5at2x = t253 - t254;
+    let f6at5x = t134 - t133;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t281 = c5 * n6at5x;
-    let t282 = s5 * m66;
-    let t283 = s5 * n6at5x;
-    let t284 = c5 * m66 - t283;
-    let t285 = 0.384 * f6at3y;
-    let t286 = 0.0825 * f6at3y;
-    let t287 = 0.0825 * hr6x;
-    let t288 = -0.384 * f6at4x;
-    let n6at4x = t281 + t282 - t285;
-    let n6at4y = m56 - t286;
-    let m46 = t284 + t288 - t287;
+    let t256 = c5 * n6at5x;
+    let t257 = s5 * n6at5x;
+    let t258 = t171 - t257;
+    let t259 = 0.384 * f6at3y;
+    let t260 = 0.0825 * f6at3y;
+    let t261 = 0.0825 * hr6x;
+    let t262 = -0.384 * f6at4x;
+    let n6at4x = t166 + t256 - t259;
+    let n6at4y = m56 - t260;
+    let m46 = t258 + t262 - t261;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t289 = s4 * f6at4x;
-    let t290 = c4 * hr6x;
-    let f6at3z = t289 + t290;
+    let t263 = s4 * f6at4x;
+    let t264 = c4 * hr6x;
+    let f6at3z = t263 + t264;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
-    let t291 = s4 * n6at4x;
-    let t292 = c4 * n6at4y;
-    let t293 = -0.0825 * f6at3z;
-    let n6at3y = t293 - m46;
-    let m36 = t286 + t291 + t292;
+    let t265 = s4 * n6at4x;
+    let t266 = c4 * n6at4y;
+    let t267 = -0.0825 * f6at3z;
+    let n6at3y = t267 - m46;
+    let m36 = t260 + t265 + t266;
     let f6at2x = c3 * f6at3x - s3 * f6at3y;
-    let t294 = s3 * f6at3x;
-    let t295 = c3 * f6at3y;
-    let f6at2z = t294 + t295;
-    let t296 = c3 * n6at3x - s3 * n6at3y;
-    let t297 = 0.316 * f6at2z;
-    let t298 = 0.316 * f6at2x;
-    let n6at2x = t296 - t297;
-    let f7at6x = -t130 - t131;
-    let t299 = -0.088 * hr7x;
-    let n7at6y = t299 - 0.006_684_151_967_360_946;
+    let t268 = s3 * f6at3x;
+    let t269 = c3 * f6at3y;
+    let f6at2z = t268 + t269;
+    let t270 = c3 * n6at3x - s3 * n6at3y;
+    let t271 = 0.316 * f6at2z;
+    let t272 = 0.316 * f6at2x;
+    let n6at2x = t270 - t271;
+    let f7at6x = -t107 - t108;
+    let t273 = -0.088 * hr7x;
+    let n7at6y = t273 - 0.006_684_151_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t300 = c6 * n7at6x;
-    let n7at5x = t300 - s6 * n7at6y;
-    let t301 = s6 * n7at6x;
-    let t302 = c6 * n7at6y;
-    let m57 = t301 + t302;
-    let t303 = c5 * f7at5x;
-    let t304 = s5 * hr7x;
-    let f7at4x = t303 + t304;
+    let t274 = c6 * n7at6x;
+    let n7at5x = t274 - s6 * n7at6y;
+    let t275 = s6 * n7at6x;
+    let t276 = c6 * n7at6y;
+    let m57 = t275 + t276;
+    let t277 = c5 * f7at5x;
+    let t278 = s5 * hr7x;
+    let f7at4x = t277 + t278;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t305 = c5 * n7at5x;
-    let t306 = s5 * m67;
-    let t307 = c5 * m67 - s5 * n7at5x;
-    let t308 = 0.384 * f7at4z;
-    let t309 = 0.0825 * f7at4z;
-    let t310 = 0.0825 * f7at5z;
-    let t311 = -0.384 * f7at4x;
-    let n7at4x = t305 + t306 + t308;
-    let n7at4y = m57 + t309;
-    let m47 = t307 + t311 - t310;
+    let t279 = c5 * n7at5x;
+    let t280 = s5 * m67;
+    let t281 = c5 * m67 - s5 * n7at5x;
+    let t282 = 0.384 * f7at4z;
+    let t283 = 0.0825 * f7at4z;
+    let t284 = 0.0825 * f7at5z;
+    let t285 = -0.384 * f7at4x;
+    let n7at4x = t279 + t280 + t282;
+    let n7at4y = m57 + t283;
+    let m47 = t281 + t285 - t284;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t312 = s4 * f7at4x;
-    let t313 = c4 * f7at5z;
-    let f7at3z = t312 + t313;
+    let t286 = s4 * f7at4x;
+    let t287 = c4 * f7at5z;
+    let f7at3z = t286 + t287;
     let n7at3x = c4 * n7at4x - s4 * n7at4y;
-    let t314 = s4 * n7at4x;
-    let t315 = c4 * n7at4y;
-    let t316 = -0.0825 * f7at3z;
-    let n7at3y = t316 - m47;
-    let m37 = t314 + t315 - t309;
+    let t288 = s4 * n7at4x;
+    let t289 = c4 * n7at4y;
+    let t290 = -0.0825 * f7at3z;
+    let n7at3y = t290 - m47;
+    let m37 = t288 + t289 - t283;
     let f7at2x = c3 * f7at3x + s3 * f7at4z;
-    let t317 = s3 * f7at3x;
-    let t318 = c3 * f7at4z;
-    let f7at2z = t317 - t318;
-    let t319 = c3 * n7at3x - s3 * n7at3y;
-    let t320 = 0.316 * f7at2z;
-    let t321 = 0.316 * f7at2x;
-    let n7at2x = t319 - t320;
-    let t322 = t3 + t4;
-    let t323 = t7 - t6;
-    let t324 = t5 + dw2y;
-    let t325 = a2y - 0.316 * t323;
-    let t326 = 0.632 * t9 - a2x;
-    let t327 = 0.316 * t324;
-    let t328 = c3 * t2;
-    let t330 = s3 * t2;
-    let t332 = c3 * dw2y;
-    let t333 = s3 * dw2y;
-    let t334 = c3 * t325;
-    let t335 = s3 * t327;
-    let t336 = s3 * t325;
-    let t337 = c3 * t327;
-    let t341 = t1 * w3z;
-    let t342 = 2.0 * t341;
-    let t344 = t1 * w3x;
-    let t346 = t1 * w3y;
-    let t350 = s4 * t1;
-    let t351 = c4 * t1;
-    let t352 = s4 * t322;
-    let t353 = c4 * t322;
-    let t354 = -t38 - t39;
-    let t365 = t51 - t50;
-    let t366 = t53 - t52;
-    let t367 = t56 - t55;
-    let t368 = -t57 - t58;
-    let t369 = -t59 - t60;
-    let t370 = -t62 - t63;
-    let t380 = -t73 - t74;
-    let t381 = -t75 - t76;
-    let t382 = -t78 - t79;
-    let t389 = -t87 - t88;
-    let t391 = -t91 - t92;
-    let t392 = -t94 - t95;
-    let t393 = -t97 - t98;
-    let t400 = -t106 - t107;
-    let t403 = -t110 - t111;
-    let t404 = -t113 - t114;
-    let t405 = -t116 - t117;
-    let t406 = 0.055_036 * t341 + 0.039_252 * t322;
-    let t407 = 0.078_504 * t341 - 0.027_518 * t322;
-    let t408 = 0.011_396 * t322;
-    let t409 = 0.012_805 * t322;
-    let t410 = 0.01083 * t322;
-    let t411 = 0.011_396 * t1;
-    let t412 = 0.037_242 * t16 + 0.004_761 * t14;
-    let t413 = 0.012_805 * t1;
-    let t414 = -0.004_761 * t16 - 0.036_155 * t14;
-    let t415 = 0.01083 * t1;
-    let t416 = 0.012_805 * t14 - 0.011_396 * t16;
-    let t417 = t1 * iw3y;
-    let t418 = t1 * iw3x;
-    let t419 = -t119 - t120;
-    let t420 = -s3 * n3x - c3 * n3y;
-    let t421 = a2y + 0.003_495 * (t322 - t4) - 0.006_282 * t9 - 0.02872 * t323;
-    let t422 = 0.05744 * t9 - a2x + 0.003_495 * (t5 - dw2y) - 0.003_141 * t323;
-    let t423 = -0.003_141 * (-t4 - t322) - 0.02872 * t324;
-    let t424 = -t124 - 0.007_962 * t2;
-    let t425 = t123 + 0.02811 * t1;
-    let t426 = 0.000_704 * t1 - 0.010_254 * t2;
-    let t427 = 0.007_962 * dw2y - 0.003_925 * t322 - (t2 * t426 - t126) - qd[1] * t425
-        - 0.018_579_714_719_999_998 * t423 - 0.002_261_006_369_999_999_7 * t422;
-    let t428 = t122 + 0.02811 * t322 + qd[1] * t424 + t125 + t1 * t426
-        + 0.002_261_006_369_999_999_7 * t421 + 0.002_031_994_566 * t423;
-    let t429 = 0.010_254 * dw2y + 0.000_704 * t322 + t2 * t424 - t1 * iw2x
-        - (t2 * iw2y + t1 * t425) + 0.018_579_714_719_999_998 * t421
-        - 0.002_031_994_566 * t422;
+    let t291 = s3 * f7at3x;
+    let t292 = c3 * f7at4z;
+    let f7at2z = t291 - t292;
+    let t293 = c3 * n7at3x - s3 * n7at3y;
+    let t294 = 0.316 * f7at2z;
+    let t295 = 0.316 * f7at2x;
+    let n7at2x = t293 - t294;
+    let t296 = t3 + t4;
+    let t297 = a2y - 0.316 * (t2 * t2 - t6);
+    let t298 = 0.632 * t7 - a2x;
+    let t299 = 0.316 * (t5 + dw2y);
+    let t300 = c3 * t2;
+    let t302 = s3 * t2;
+    let t304 = c3 * dw2y;
+    let t305 = s3 * dw2y;
+    let t306 = c3 * t297;
+    let t307 = s3 * t299;
+    let t308 = s3 * t297;
+    let t309 = c3 * t299;
+    let t311 = t1 * w3z;
+    let t312 = 2.0 * t311;
+    let t314 = t1 * w3x;
+    let t317 = s4 * t1;
+    let t318 = c4 * t1;
+    let t319 = s4 * t296;
+    let t320 = c4 * t296;
+    let t321 = -t31 - t32;
+    let t328 = t40 - t39;
+    let t329 = t42 - t41;
+    let t330 = t45 - t44;
+    let t331 = -t46 - t47;
+    let t332 = -t48 - t49;
+    let t333 = -t51 - t52;
+    let t340 = -t59 - t60;
+    let t341 = -t61 - t62;
+    let t342 = -t64 - t65;
+    let t345 = -t69 - t70;
+    let t347 = -t73 - t74;
+    let t348 = -t76 - t77;
+    let t349 = -t79 - t80;
+    let t352 = -t84 - t85;
+    let t355 = -t88 - t89;
+    let t356 = -t91 - t92;
+    let t357 = -t94 - t95;
+    let t358 = 1.493_715_919_744_000_2 * t311 + 0.028_227_094_878_000_014 * t296;
+    let t359 = 0.056_454_189_756_000_03 * t311 - 0.746_857_959_872_000_1 * t296;
+    let t360 = 0.005_487_648_106_562_256 * t296;
+    let t361 = 0.004_377_257_121_839_584 * t296;
+    let t362 = 0.134_800_706_148_221_2 * t296;
+    let t363 = 0.005_487_648_106_562_256 * t1;
+    let t364 = 0.011_595_864_095_166_067 * t13 + 0.000_121_912_420_950_743_08 * t11;
+    let t365 = 0.004_377_257_121_839_584 * t1;
+    let t366 = 0.134_800_706_148_221_2 * t1;
+    let t367 = 0.004_377_257_121_839_584 * t11 - 0.005_487_648_106_562_256 * t13;
+    let t368 = t1 * iw3y;
+    let t369 = t1 * iw3x;
+    let t370 = 0.028_227_094_878_000_014 * t298;
+    let t371 = 0.746_857_959_872_000_1 * t298;
+    let t372 = -t97 - t98;
+    let t373 = -s3 * n3x - c3 * n3y;
+    let t374 = -t102 - 1.070_686_599_763_476_5 * t2;
+    let t375 = 0.000_768_936_102_946_4 * t1 - 0.010_261_101_821_008_17 * t2;
+    let t376 = 1.070_686_599_763_476_5 * dw2y - 0.003_983_358_883_935_52 * t296
+        - (t2 * t375 - t104) - qd[1] * t101;
+    let t377 = t100 + qd[1] * t374 + t103 + t1 * t375;
+    let t378 = 0.010_261_101_821_008_17 * dw2y + 0.000_768_936_102_946_4 * t296
+        + t2 * t374 - t1 * iw2x - (t2 * iw2y + t1 * t101) - 0.019_933_866_692_46 * s2
+        - 32.809_545_426_852_72 * c2;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t265) + s2 * (s2 * t265 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
-    let dm13_dq2 = -c2 * n3at2x - s2 * m33;
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t239) + s2 * (s2 * t239 - c2 * ic2_11))
+        - (c2 * (t240 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * m33));
+    let dm13_dq2 = -t240 - c2 * n3at2x;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t430 = -t254 - t255;
-    let t431 = -t256 - t257;
+    let t379 = -t228 - t229;
+    let t380 = -t230 - t231;
     let dir3_12_dq3 = s3 * ic3_13 + c3 * ic3_23;
-    let dir3_11_dq3 = c3 * t430 - t260 - (t261 + s3 * t431);
-    let dir3_13_dq3 = t258 + s3 * t430 + t259 + c3 * t431;
-    let dir3_33_dq3 = t260 + c3 * (t254 + t255) + t261 - s3 * (t256 + t257);
-    let dic2_12_dq3 = t266 + dir3_12_dq3;
+    let dir3_11_dq3 = c3 * t379 - t234 - (t235 + s3 * t380);
+    let dir3_13_dq3 = t232 + s3 * t379 + t233 + c3 * t380;
+    let dir3_33_dq3 = t234 + c3 * (t228 + t229) + t235 - s3 * (t230 + t231);
+    let dic2_12_dq3 = t241 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
     let dir2_33_dq3 = c2 * s2 * dic2_12_dq3
-        - s2 * (-s2 * dir3_11_dq3 - c2 * (t266 + t262 + t263));
-    let df3at2x_dq3 = t249 - t248;
-    let dn3at2x_dq3 = -t266 - dir3_12_dq3;
+        - s2 * (-s2 * dir3_11_dq3 - c2 * (t241 + t236 + t237));
+    let df3at2x_dq3 = t223 - t222;
+    let dn3at2x_dq3 = -t241 - dir3_12_dq3;
     let dm23_dq3 = 0.316 * df3at2x_dq3 - ir3_12;
-    let t432 = -s3 * n4at3x;
-    let dn4at2x_dq3 = t432 - c3 * n4at3y - t270;
+    let t381 = -s3 * n4at3x;
+    let dn4at2x_dq3 = t381 - c3 * n4at3y - t245;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
-    let df5at2x_dq3 = t277 - t276;
-    let t433 = 0.316 * df5at2x_dq3;
-    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t280;
-    let dm25_dq3 = t278 + t433;
+    let df5at2x_dq3 = t252 - t251;
+    let t382 = 0.316 * df5at2x_dq3;
+    let dn5at2x_dq3 = -s3 * n5at3x - c3 * n5at3y - t255;
+    let dm25_dq3 = t253 + t382;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
-    let df6at2x_dq3 = -t294 - t295;
-    let t434 = 0.316 * df6at2x_dq3;
-    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t298;
-    let dm26_dq3 = t296 + t434;
+    let df6at2x_dq3 = -t268 - t269;
+    let t383 = 0.316 * df6at2x_dq3;
+    let dn6at2x_dq3 = -s3 * n6at3x - c3 * n6at3y - t272;
+    let dm26_dq3 = t270 + t383;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
-    let df7at2x_dq3 = t318 - t317;
-    let t435 = 0.316 * df7at2x_dq3;
-    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t321;
-    let dm27_dq3 = t319 + t435;
+    let df7at2x_dq3 = t292 - t291;
+    let t384 = 0.316 * df7at2x_dq3;
+    let dn7at2x_dq3 = -s3 * n7at3x - c3 * n7at3y - t295;
+    let dm27_dq3 = t293 + t384;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t436 = -t224 - t225;
-    let t437 = -t227 - t228;
-    let dn4at3x_dq4 = -t230 - t231;
-    let dir4_11_dq4 = c4 * t436 - t234 - (t235 + s4 * t437);
-    let dir4_13_dq4 = t232 + s4 * t436 + c4 * t437 - t233;
-    let t438 = t236 + t237;
-    let dir4_33_dq4 = t234 + t238 + t235 + t239;
-    let dic3_13_dq4 = t267 + dir4_13_dq4;
+    let t385 = -t199 - t200;
+    let t386 = -t202 - t203;
+    let dn4at3x_dq4 = -t205 - t206;
+    let dir4_11_dq4 = c4 * t385 - t209 - (t210 + s4 * t386);
+    let dir4_13_dq4 = t207 + s4 * t385 + c4 * t386 - t208;
+    let t387 = t211 + t212;
+    let dir4_33_dq4 = t209 + t213 + t210 + t214;
+    let dic3_13_dq4 = t242 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t439 = t267 + t232 - t240 - (t233 + t241);
+    let t388 = t242 + t207 - t215 - (t208 + t216);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t440 = c3 * dir4_11_dq4 - s3 * t438;
-    let t441 = c3 * dn4at3x_dq4;
-    let t442 = -t441 - s3 * dic3_22_dq4;
+    let t389 = c3 * dir4_11_dq4 - s3 * t387;
+    let t390 = c3 * dn4at3x_dq4;
+    let t391 = -t390 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t443 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t440 - s3 * t442;
-    let dir3_13_dq4 = s3 * t440 + c3 * t442;
-    let ddir3_23_dq3_dq4 = t432 - c3 * t439;
-    let dir3_23_dq4 = t268 - s3 * t439;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t438)
-        + c3 * (c3 * dic3_22_dq4 - t443);
-    let t444 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t444;
-    let dic2_12_dq4 = t270 + dir3_12_dq4;
-    let ddic2_23_dq3_dq4 = t270 + ddir3_23_dq3_dq4;
-    let dic2_23_dq4 = t269 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t444;
-    let t445 = c2 * dm33_dq4;
+    let t392 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t389 - s3 * t391;
+    let dir3_13_dq4 = s3 * t389 + c3 * t391;
+    let ddir3_23_dq3_dq4 = t381 - c3 * t388;
+    let dir3_23_dq4 = t243 - s3 * t388;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t387)
+        + c3 * (c3 * dic3_22_dq4 - t392);
+    let t393 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t393;
+    let dic2_12_dq4 = t245 + dir3_12_dq4;
+    let ddic2_23_dq3_dq4 = t245 + ddir3_23_dq3_dq4;
+    let dic2_23_dq4 = t244 + dir3_23_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t393;
+    let t394 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t445);
-    let dn3at2x_dq4 = -t270 - dir3_12_dq4;
-    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t269;
-    let dm13_dq4 = t445 - s2 * dn3at2x_dq4;
-    let df4at3x_dq4 = t219 - t218;
-    let t446 = 0.0825 * f4at3x;
+        - c2 * (-s2 * dic2_12_dq4 - t394);
+    let dn3at2x_dq4 = -t245 - dir3_12_dq4;
+    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t244;
+    let dm13_dq4 = t394 - s2 * dn3at2x_dq4;
+    let df4at3x_dq4 = t194 - t193;
+    let t395 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t441 + s3 * t446 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t443 - c3 * t446 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t390 + s3 * t395 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t392 - c3 * t395 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t273 - t274;
+    let dn5at3x_dq4 = -t248 - t249;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t447 = 0.316 * s3 * f5at3z;
-    let t448 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t447;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t448;
+    let t396 = 0.316 * s3 * f5at3z;
+    let t397 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t396;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t397;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t289 - t290;
-    let dn6at3x_dq4 = -t291 - t292;
+    let df6at3x_dq4 = -t263 - t264;
+    let dn6at3x_dq4 = -t265 - t266;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t449 = -0.316 * df6at2z_dq4;
-    let t450 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t449;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t450;
+    let t398 = -0.316 * df6at2z_dq4;
+    let t399 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t398;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t399;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t312 - t313;
-    let dn7at3x_dq4 = -t314 - t315;
+    let df7at3x_dq4 = -t286 - t287;
+    let dn7at3x_dq4 = -t288 - t289;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t451 = -0.316 * df7at2z_dq4;
-    let t452 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t451;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t452;
+    let t400 = -0.316 * df7at2z_dq4;
+    let t401 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t400;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t401;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t453 = t189 - t188;
-    let t454 = t192 - t191;
-    let ddir5_12_dq5_dq5 = t195 - t194;
-    let dir5_11_dq5 = t200 + t204 - (t201 + t205);
-    let dir5_13_dq5 = -(t198 + t206) - (t199 + t207);
-    let dir5_23_dq5 = t203 - t202;
-    let dir5_33_dq5 = -(t204 + s5 * t453) - (c5 * t454 - t205);
-    let dic4_13_dq5 = t272 + dir5_13_dq5;
+    let t402 = t163 - t162;
+    let t403 = t166 - t165;
+    let ddir5_12_dq5_dq5 = t169 - t168;
+    let dir5_11_dq5 = t175 + t179 - (t176 + t180);
+    let dir5_13_dq5 = -(t173 + t181) - (t174 + t182);
+    let dir5_23_dq5 = t178 - t177;
+    let dir5_33_dq5 = -(t179 + s5 * t402) - (c5 * t403 - t180);
+    let dic4_13_dq5 = t247 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let dic4_23_dq5 = dir5_23_dq5 - t271;
-    let t455 = t272 + c5 * t453 - t206 - (t207 + s5 * t454);
-    let dm45_dq5 = ddir5_12_dq5_dq5 - t271;
+    let dic4_23_dq5 = dir5_23_dq5 - t246;
+    let t404 = t247 + c5 * t402 - t181 - (t182 + s5 * t403);
+    let dm45_dq5 = ddir5_12_dq5_dq5 - t246;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t456 = c4 * dir5_11_dq5 - s4 * t214;
-    let t457 = c4 * m45 - s4 * dic4_22_dq5;
+    let t405 = c4 * dir5_11_dq5 - s4 * t189;
+    let t406 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t458 = s4 * dir5_11_dq5 + c4 * t214;
-    let t459 = s4 * m45 + c4 * dic4_22_dq5;
+    let t407 = s4 * dir5_11_dq5 + c4 * t189;
+    let t408 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t456 - s4 * t457;
-    let dir4_13_dq5 = s4 * t456 + c4 * t457;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t455;
-    let dir4_23_dq5 = -s4 * t455 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t458 + c4 * t459;
-    let dic3_12_dq5 = t272 - dn4at3x_dq5;
-    let dic3_13_dq5 = t275 + dir4_13_dq5;
-    let t460 = t272 + ddir4_23_dq4_dq5;
-    let t461 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t461;
-    let t462 = t275 + c4 * t458 - s4 * t459;
-    let dm33_dq5 = dir4_33_dq5 + t461;
-    let t463 = c3 * dir4_11_dq5 - s3 * t460;
-    let t464 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t405 - s4 * t406;
+    let dir4_13_dq5 = s4 * t405 + c4 * t406;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t404;
+    let dir4_23_dq5 = -s4 * t404 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t407 + c4 * t408;
+    let dic3_12_dq5 = t247 - dn4at3x_dq5;
+    let dic3_13_dq5 = t250 + dir4_13_dq5;
+    let t409 = t247 + ddir4_23_dq4_dq5;
+    let t410 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t410;
+    let t411 = t250 + c4 * t407 - s4 * t408;
+    let dm33_dq5 = dir4_33_dq5 + t410;
+    let t412 = c3 * dir4_11_dq5 - s3 * t409;
+    let t413 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t463 - s3 * t464;
-    let dir3_13_dq5 = s3 * t463 + c3 * t464;
-    let ddir3_23_dq3_dq5 = -c3 * t462 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t462;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t460)
+    let dir3_11_dq5 = c3 * t412 - s3 * t413;
+    let dir3_13_dq5 = s3 * t412 + c3 * t413;
+    let ddir3_23_dq3_dq5 = -c3 * t411 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t411;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t409)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t465 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t465;
-    let dic2_12_dq5 = t280 + dir3_12_dq5;
-    let ddic2_23_dq3_dq5 = t280 + ddir3_23_dq3_dq5;
-    let dic2_23_dq5 = t279 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t465;
-    let t466 = c2 * dm33_dq5;
+    let t414 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t414;
+    let dic2_12_dq5 = t255 + dir3_12_dq5;
+    let ddic2_23_dq3_dq5 = t255 + ddir3_23_dq3_dq5;
+    let dic2_23_dq5 = t254 + dir3_23_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t414;
+    let t415 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t466);
-    let dn3at2x_dq5 = -t280 - dir3_12_dq5;
-    let dm23_dq5 = t433 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t466 - s2 * dn3at2x_dq5;
+        - c2 * (-s2 * dic2_12_dq5 - t415);
+    let dn3at2x_dq5 = -t255 - dir3_12_dq5;
+    let dm23_dq5 = t382 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t415 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t447 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t448 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t396 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t397 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t186 + t187;
+    let df5at4z_dq5 = t160 + t161;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let dn5at4x_dq5 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
@@ -4637,500 +4348,500 @@ pub fn inverse_dynamics_derivatives(
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
-    let dn6at4x_dq5 = t284 + t288;
-    let dm46_dq5 = t285 - t281 - t282;
-    let t467 = c4 * f6at3y;
+    let dn6at4x_dq5 = t258 + t262;
+    let dm46_dq5 = t259 - t166 - t256;
+    let t416 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t468 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t468 - dm46_dq5;
+    let t417 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t417 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t467 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t467;
-    let t469 = -0.316 * df6at2z_dq5;
-    let t470 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t469;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t470;
+    let df6at2x_dq5 = -c3 * t416 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t416;
+    let t418 = -0.316 * df6at2z_dq5;
+    let t419 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t418;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t419;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t303 - t304;
-    let t471 = 0.384 * df7at4z_dq5;
+    let df7at4z_dq5 = -t277 - t278;
+    let t420 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t307 + t471;
-    let dm47_dq5 = -t305 - t306 - t308;
+    let dn7at4x_dq5 = t281 + t420;
+    let dm47_dq5 = -t279 - t280 - t282;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t472 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t472 - dm47_dq5;
+    let t421 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t421 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t473 = -0.316 * df7at2z_dq5;
-    let t474 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t473;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t474;
+    let t422 = -0.316 * df7at2z_dq5;
+    let t423 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t422;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t423;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t475 = -t163 - t164;
-    let t476 = -t166 - t167;
-    let dn6at5x_dq6 = -t169 - t170;
-    let dir6_11_dq6 = c6 * t475 - t173 - (t174 + s6 * t476);
-    let dir6_13_dq6 = t171 + s6 * t475 + c6 * t476 - t172;
-    let t477 = t175 + t176;
-    let t478 = t171 - t179 - (t172 + t180);
-    let dir6_33_dq6 = t173 + t177 + t174 + t178;
-    let t479 = c5 * dir6_11_dq6 - s5 * t477;
-    let t480 = c5 * dn6at5x_dq6;
+    let t424 = -t137 - t138;
+    let t425 = -t140 - t141;
+    let dn6at5x_dq6 = -t143 - t144;
+    let dir6_11_dq6 = c6 * t424 - t147 - (t148 + s6 * t425);
+    let dir6_13_dq6 = t145 + s6 * t424 + c6 * t425 - t146;
+    let t426 = t149 + t150;
+    let t427 = t145 - t153 - (t146 + t154);
+    let dir6_33_dq6 = t147 + t151 + t148 + t152;
+    let t428 = c5 * dir6_11_dq6 - s5 * t426;
+    let t429 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t481 = -s5 * dir6_11_dq6 - c5 * t477;
-    let t482 = s5 * dn6at5x_dq6;
+    let t430 = -s5 * dir6_11_dq6 - c5 * t426;
+    let t431 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t479 + s5 * t480;
-    let dir5_13_dq6 = c5 * t480 - s5 * t479;
-    let dir5_23_dq6 = t281 - s5 * t478;
-    let dir5_33_dq6 = -s5 * t481 - c5 * t482;
-    let t483 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t483;
-    let dic4_12_dq6 = t287 + t288 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t286;
-    let t484 = t287 + t288 + t283 + c5 * t478;
-    let t485 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t485;
-    let dic4_23_dq6 = t285 + dir5_23_dq6;
-    let t486 = c5 * t481 - s5 * t482 - t286;
-    let dm45_dq6 = t285 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t483 + t485;
-    let t487 = c4 * dic4_11_dq6 - s4 * t484;
-    let t488 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t428 + s5 * t429;
+    let dir5_13_dq6 = c5 * t429 - s5 * t428;
+    let dir5_23_dq6 = t256 - s5 * t427;
+    let dir5_33_dq6 = -s5 * t430 - c5 * t431;
+    let t432 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t432;
+    let dic4_12_dq6 = t261 + t262 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t260;
+    let t433 = t261 + t262 + t257 + c5 * t427;
+    let t434 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t434;
+    let dic4_23_dq6 = t259 + dir5_23_dq6;
+    let t435 = c5 * t430 - s5 * t431 - t260;
+    let dm45_dq6 = t259 + ddir5_12_dq5_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t432 + t434;
+    let t436 = c4 * dic4_11_dq6 - s4 * t433;
+    let t437 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t489 = s4 * dic4_11_dq6 + c4 * t484;
-    let t490 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t438 = s4 * dic4_11_dq6 + c4 * t433;
+    let t439 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t487 - s4 * t488;
-    let dir4_13_dq6 = s4 * t487 + c4 * t488;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t486;
-    let dir4_23_dq6 = -s4 * t486 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t489 + c4 * t490;
-    let dic3_12_dq6 = -t286 - dn4at3x_dq6;
-    let dic3_13_dq6 = t293 + dir4_13_dq6;
-    let t491 = ddir4_23_dq4_dq6 - t286;
-    let t492 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t492;
-    let t493 = t293 + c4 * t489 - s4 * t490;
-    let dm33_dq6 = dir4_33_dq6 + t492;
-    let t494 = c3 * dir4_11_dq6 - s3 * t491;
-    let t495 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t436 - s4 * t437;
+    let dir4_13_dq6 = s4 * t436 + c4 * t437;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t435;
+    let dir4_23_dq6 = -s4 * t435 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t438 + c4 * t439;
+    let dic3_12_dq6 = -t260 - dn4at3x_dq6;
+    let dic3_13_dq6 = t267 + dir4_13_dq6;
+    let t440 = ddir4_23_dq4_dq6 - t260;
+    let t441 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t441;
+    let t442 = t267 + c4 * t438 - s4 * t439;
+    let dm33_dq6 = dir4_33_dq6 + t441;
+    let t443 = c3 * dir4_11_dq6 - s3 * t440;
+    let t444 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t494 - s3 * t495;
-    let dir3_13_dq6 = s3 * t494 + c3 * t495;
-    let ddir3_23_dq3_dq6 = -c3 * t493 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t493;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t491)
+    let dir3_11_dq6 = c3 * t443 - s3 * t444;
+    let dir3_13_dq6 = s3 * t443 + c3 * t444;
+    let ddir3_23_dq3_dq6 = -c3 * t442 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t442;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t440)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t496 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t496;
-    let dic2_12_dq6 = t298 + dir3_12_dq6;
-    let ddic2_23_dq3_dq6 = t298 + ddir3_23_dq3_dq6;
-    let dic2_23_dq6 = t297 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t496;
-    let t497 = c2 * dm33_dq6;
+    let t445 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t445;
+    let dic2_12_dq6 = t272 + dir3_12_dq6;
+    let ddic2_23_dq3_dq6 = t272 + ddir3_23_dq3_dq6;
+    let dic2_23_dq6 = t271 + dir3_23_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t445;
+    let t446 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t497);
-    let dn3at2x_dq6 = -t298 - dir3_12_dq6;
-    let dm23_dq6 = t434 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t497 - s2 * dn3at2x_dq6;
+        - c2 * (-s2 * dic2_12_dq6 - t446);
+    let dn3at2x_dq6 = -t272 - dir3_12_dq6;
+    let dm23_dq6 = t383 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t446 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t449 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t450 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t398 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t399 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-    let dn5at4x_dq6 = t288 + dir5_12_dq6;
+    let dn5at4x_dq6 = t262 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t468 - dm45_dq6;
+    let dn5at3y_dq6 = t417 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t469 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t470 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t418 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t419 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t157 - t158;
+    let df6at5x_dq6 = -t131 - t132;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t498 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t480 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t498;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t482;
+    let t447 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t429 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t447;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t431;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t498 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t447 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t301 - t302;
-    let t499 = c5 * f7at5z;
+    let dn7at5x_dq6 = -t275 - t276;
+    let t448 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t500 = 0.384 * df7at4z_dq6;
-    let t501 = 0.0825 * df7at4z_dq6;
-    let t502 = 0.384 * t499 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t500;
-    let dn7at4y_dq6 = n7at5x + t501;
-    let dm47_dq6 = t502 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t499 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t499;
+    let t449 = 0.384 * df7at4z_dq6;
+    let t450 = 0.0825 * df7at4z_dq6;
+    let t451 = 0.384 * t448 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t449;
+    let dn7at4y_dq6 = n7at5x + t450;
+    let dm47_dq6 = t451 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t448 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t448;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t503 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t503 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t501;
+    let t452 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t452 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t450;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t504 = -0.316 * df7at2z_dq6;
-    let t505 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t504;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t505;
+    let t453 = -0.316 * df7at2z_dq6;
+    let t454 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t453;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t454;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t506 = -t134 - t138;
-    let t507 = -t132 - t140;
-    let dir7_11_dq7 = c7 * t506 - t146 - (t147 + s7 * t507);
-    let dir7_13_dq7 = t144 + s7 * t506 + c7 * t507 - t145;
-    let dir7_33_dq7 = t146 + t148 + t147 + t149;
-    let dic6_13_dq7 = t299 + dir7_13_dq7;
+    let t455 = -t111 - t114;
+    let t456 = t121 + t123;
+    let dir7_11_dq7 = c7 * t455 - t120 - t456;
+    let dir7_13_dq7 = t118 + s7 * t455 - t119 - t125;
+    let dir7_33_dq7 = t456 + t120 + t122;
+    let dic6_13_dq7 = t273 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t508 = t299 + t144 - t150 - (t145 + t151);
+    let t457 = t273 + t118 - t124 - (t119 + t125);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t509 = c6 * dir7_11_dq7 - s6 * m67;
-    let t510 = c6 * ir7_23;
-    let t511 = -t510 - s6 * dic6_22_dq7;
+    let t458 = c6 * dir7_11_dq7 - s6 * m67;
+    let t459 = c6 * ir7_23;
+    let t460 = -t459 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t512 = s6 * dir7_11_dq7 + c6 * m67;
-    let t513 = s6 * ir7_23;
-    let t514 = c6 * dic6_22_dq7 - t513;
+    let t461 = s6 * dir7_11_dq7 + c6 * m67;
+    let t462 = s6 * ir7_23;
+    let t463 = c6 * dic6_22_dq7 - t462;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t509 - s6 * t511;
-    let dir6_13_dq7 = s6 * t509 + c6 * t511;
-    let ddir6_23_dq6_dq7 = -t301 - c6 * t508;
-    let dir6_23_dq7 = t300 - s6 * t508;
-    let t515 = c6 * t512 - s6 * t514;
-    let dir6_33_dq7 = s6 * t512 + c6 * t514;
-    let t516 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t517 = c5 * dn6at5x_dq7;
-    let t518 = s5 * dm66_dq7;
-    let t519 = -t517 - t518;
+    let dir6_11_dq7 = c6 * t458 - s6 * t460;
+    let dir6_13_dq7 = s6 * t458 + c6 * t460;
+    let ddir6_23_dq6_dq7 = -t275 - c6 * t457;
+    let dir6_23_dq7 = t274 - s6 * t457;
+    let t464 = c6 * t461 - s6 * t463;
+    let dir6_33_dq7 = s6 * t461 + c6 * t463;
+    let t465 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t466 = c5 * dn6at5x_dq7;
+    let t467 = s5 * dm66_dq7;
+    let t468 = -t466 - t467;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t520 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t521 = s5 * dn6at5x_dq7;
-    let t522 = c5 * dm66_dq7;
-    let t523 = t521 - t522;
+    let t469 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t470 = s5 * dn6at5x_dq7;
+    let t471 = c5 * dm66_dq7;
+    let t472 = t470 - t471;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t516 - s5 * t519;
-    let dir5_13_dq7 = -s5 * t516 - c5 * t519;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t515;
-    let dir5_33_dq7 = -s5 * t520 - c5 * t523;
-    let t524 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t524;
-    let dic4_12_dq7 = t310 + t311 + dir5_12_dq7;
-    let dic4_13_dq7 = t309 + dir5_13_dq7;
-    let t525 = t310 + t311 + c5 * t515 + s5 * dm56_dq7;
-    let t526 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t526;
-    let dic4_23_dq7 = dir5_23_dq7 - t308;
-    let t527 = t309 + c5 * t520 - s5 * t523;
-    let dm45_dq7 = ddir5_12_dq5_dq7 - t308;
-    let dm44_dq7 = dir5_33_dq7 + t524 + t526;
-    let t528 = c4 * dic4_11_dq7 - s4 * t525;
-    let t529 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t465 - s5 * t468;
+    let dir5_13_dq7 = -s5 * t465 - c5 * t468;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t464;
+    let dir5_33_dq7 = -s5 * t469 - c5 * t472;
+    let t473 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t473;
+    let dic4_12_dq7 = t284 + t285 + dir5_12_dq7;
+    let dic4_13_dq7 = t283 + dir5_13_dq7;
+    let t474 = t284 + t285 + c5 * t464 + s5 * dm56_dq7;
+    let t475 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t475;
+    let dic4_23_dq7 = dir5_23_dq7 - t282;
+    let t476 = t283 + c5 * t469 - s5 * t472;
+    let dm45_dq7 = ddir5_12_dq5_dq7 - t282;
+    let dm44_dq7 = dir5_33_dq7 + t473 + t475;
+    let t477 = c4 * dic4_11_dq7 - s4 * t474;
+    let t478 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t530 = s4 * dic4_11_dq7 + c4 * t525;
-    let t531 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t479 = s4 * dic4_11_dq7 + c4 * t474;
+    let t480 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t528 - s4 * t529;
-    let dir4_13_dq7 = s4 * t528 + c4 * t529;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t527;
-    let dir4_23_dq7 = -s4 * t527 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t530 + c4 * t531;
-    let dic3_12_dq7 = t309 - dn4at3x_dq7;
-    let dic3_13_dq7 = t316 + dir4_13_dq7;
-    let t532 = t309 + ddir4_23_dq4_dq7;
-    let t533 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t533;
-    let t534 = t316 + c4 * t530 - s4 * t531;
-    let dm33_dq7 = dir4_33_dq7 + t533;
-    let t535 = c3 * dir4_11_dq7 - s3 * t532;
-    let t536 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t477 - s4 * t478;
+    let dir4_13_dq7 = s4 * t477 + c4 * t478;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t476;
+    let dir4_23_dq7 = -s4 * t476 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t479 + c4 * t480;
+    let dic3_12_dq7 = t283 - dn4at3x_dq7;
+    let dic3_13_dq7 = t290 + dir4_13_dq7;
+    let t481 = t283 + ddir4_23_dq4_dq7;
+    let t482 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t482;
+    let t483 = t290 + c4 * t479 - s4 * t480;
+    let dm33_dq7 = dir4_33_dq7 + t482;
+    let t484 = c3 * dir4_11_dq7 - s3 * t481;
+    let t485 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t535 - s3 * t536;
-    let dir3_13_dq7 = s3 * t535 + c3 * t536;
-    let ddir3_23_dq3_dq7 = -c3 * t534 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t534;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t532)
+    let dir3_11_dq7 = c3 * t484 - s3 * t485;
+    let dir3_13_dq7 = s3 * t484 + c3 * t485;
+    let ddir3_23_dq3_dq7 = -c3 * t483 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t483;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t481)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t537 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t537;
-    let dic2_12_dq7 = t321 + dir3_12_dq7;
-    let ddic2_23_dq3_dq7 = t321 + ddir3_23_dq3_dq7;
-    let dic2_23_dq7 = t320 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t537;
-    let t538 = c2 * dm33_dq7;
+    let t486 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t486;
+    let dic2_12_dq7 = t295 + dir3_12_dq7;
+    let ddic2_23_dq3_dq7 = t295 + ddir3_23_dq3_dq7;
+    let dic2_23_dq7 = t294 + dir3_23_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t486;
+    let t487 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t538);
-    let dn3at2x_dq7 = -t321 - dir3_12_dq7;
-    let dm23_dq7 = t435 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t538 - s2 * dn3at2x_dq7;
+        - c2 * (-s2 * dic2_12_dq7 - t487);
+    let dn3at2x_dq7 = -t295 - dir3_12_dq7;
+    let dm23_dq7 = t384 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t487 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t451 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t452 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t400 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t401 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t471 + dir5_12_dq7;
+    let dn5at4x_dq7 = t420 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t472 - dm45_dq7;
+    let dn5at3y_dq7 = t421 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t473 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t474 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t422 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t423 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t500 + t517 + t518;
-    let dn6at4y_dq7 = t501 + dm56_dq7;
-    let dm46_dq7 = t502 + t522 - t521;
+    let dn6at4x_dq7 = t449 + t466 + t467;
+    let dn6at4y_dq7 = t450 + dm56_dq7;
+    let dm46_dq7 = t451 + t471 - t470;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t503 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t501;
-    let dn6at2x_dq7 = t504 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t505 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t452 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t450;
+    let dn6at2x_dq7 = t453 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t454 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
-    let df7at6x_dq7 = t129 - t128;
-    let t539 = 0.088 * f7at6x;
+    let df7at6x_dq7 = t106 - t105;
+    let t488 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t510 + s6 * t539;
-    let dm57_dq7 = t513 - c6 * t539;
+    let dn7at5x_dq7 = t459 + s6 * t488;
+    let dm57_dq7 = t462 - c6 * t488;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t540 = 0.0825 * df7at4z_dq7;
+    let t489 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t540;
+    let dn7at4y_dq7 = dm57_dq7 + t489;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t540;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t489;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t541 = qd[0] * dir2_33_dq2;
-    let t542 = dm13_dq2 + dm12_dq3;
-    let t543 = dm14_dq2 + dm12_dq4;
-    let t544 = dm15_dq2 + dm12_dq5;
-    let t545 = dm16_dq2 + dm12_dq6;
-    let t546 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t541 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t542 + qd[3] * t543
-        + qd[4] * t544 + qd[5] * t545 + qd[6] * t546;
-    let t547 = qd[0] * dir2_33_dq3;
-    let t548 = dm14_dq3 + dm13_dq4;
-    let t549 = dm15_dq3 + dm13_dq5;
-    let t550 = dm16_dq3 + dm13_dq6;
-    let t551 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t547 + qd[1] * t542 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t548
-        + qd[4] * t549 + qd[5] * t550 + qd[6] * t551;
-    let t552 = qd[0] * dir2_33_dq4;
-    let t553 = dm15_dq4 + dm14_dq5;
-    let t554 = dm16_dq4 + dm14_dq6;
-    let t555 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t552 + qd[1] * t543 + qd[2] * t548 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t553 + qd[5] * t554 + qd[6] * t555;
-    let t556 = qd[0] * dir2_33_dq5;
-    let t557 = dm16_dq5 + dm15_dq6;
-    let t558 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t556 + qd[1] * t544 + qd[2] * t549 + qd[3] * t553
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t557 + qd[6] * t558;
-    let t559 = qd[0] * dir2_33_dq6;
-    let t560 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t559 + qd[1] * t545 + qd[2] * t550 + qd[3] * t554 + qd[4] * t557
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t560;
-    let t561 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t561 + qd[1] * t546 + qd[2] * t551 + qd[3] * t555 + qd[4] * t558
-        + qd[5] * t560 + qd[6] * 2.0 * dm17_dq7;
-    let t562 = dm12_dq3 - dm13_dq2;
-    let t563 = dm12_dq4 - dm14_dq2;
-    let t564 = dm12_dq5 - dm15_dq2;
-    let t565 = dm12_dq6 - dm16_dq2;
-    let t566 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t562 - t541 + qd[3] * t563 + qd[4] * t564 + qd[5] * t565
-        + qd[6] * t566;
-    let t567 = qd[1] * dir3_33_dq3;
-    let t568 = n4at2x + dm23_dq4;
-    let t569 = dm25_dq3 + dm23_dq5;
-    let t570 = dm26_dq3 + dm23_dq6;
-    let t571 = dm27_dq3 + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t562 + t567 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t568
-        + qd[4] * t569 + qd[5] * t570 + qd[6] * t571;
-    let t572 = qd[1] * dm22_dq4;
-    let t573 = dm25_dq4 + dm24_dq5;
-    let t574 = dm26_dq4 + dm24_dq6;
-    let t575 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t563 + t572 + qd[2] * t568 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t573 + qd[5] * t574 + qd[6] * t575;
-    let t576 = qd[1] * dm22_dq5;
-    let t577 = dm26_dq5 + dm25_dq6;
-    let t578 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t564 + t576 + qd[2] * t569 + qd[3] * t573
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t577 + qd[6] * t578;
-    let t579 = qd[1] * dm22_dq6;
-    let t580 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t565 + t579 + qd[2] * t570 + qd[3] * t574 + qd[4] * t577
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t580;
-    let t581 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t566 + t581 + qd[2] * t571 + qd[3] * t575 + qd[4] * t578
-        + qd[5] * t580 + qd[6] * 2.0 * dm27_dq7;
-    let t582 = dm13_dq2 - dm12_dq3;
-    let t583 = dm13_dq4 - dm14_dq3;
-    let t584 = dm13_dq5 - dm15_dq3;
-    let t585 = dm13_dq6 - dm16_dq3;
-    let t586 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t582 - t547 + qd[3] * t583 + qd[4] * t584 + qd[5] * t585
-        + qd[6] * t586;
-    let t587 = dm23_dq4 - n4at2x;
-    let t588 = dm23_dq5 - dm25_dq3;
-    let t589 = dm23_dq6 - dm26_dq3;
-    let t590 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t582 - t567 + qd[3] * t587 + qd[4] * t588 + qd[5] * t589
-        + qd[6] * t590;
-    let t591 = qd[2] * dm33_dq4;
-    let t592 = n5at3x + dm34_dq5;
-    let t593 = n6at3x + dm34_dq6;
-    let t594 = n7at3x + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t583 + qd[1] * t587 + t591 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t592 + qd[5] * t593 + qd[6] * t594;
-    let t595 = qd[2] * dm33_dq5;
-    let t596 = dm36_dq5 + dm35_dq6;
-    let t597 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t584 + qd[1] * t588 + t595 + qd[3] * t592
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t596 + qd[6] * t597;
-    let t598 = qd[2] * dm33_dq6;
-    let t599 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t585 + qd[1] * t589 + t598 + qd[3] * t593 + qd[4] * t596
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t599;
-    let t600 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t586 + qd[1] * t590 + t600 + qd[3] * t594 + qd[4] * t597
-        + qd[5] * t599 + qd[6] * 2.0 * dm37_dq7;
-    let t601 = dm14_dq2 - dm12_dq4;
-    let t602 = dm14_dq3 - dm13_dq4;
-    let t603 = dm14_dq5 - dm15_dq4;
-    let t604 = dm14_dq6 - dm16_dq4;
-    let t605 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t601 - t552 + qd[2] * t602 + qd[4] * t603 + qd[5] * t604
-        + qd[6] * t605;
-    let t606 = n4at2x - dm23_dq4;
-    let t607 = dm24_dq5 - dm25_dq4;
-    let t608 = dm24_dq6 - dm26_dq4;
-    let t609 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t601 - t572 + qd[2] * t606 + qd[4] * t607 + qd[5] * t608
-        + qd[6] * t609;
-    let t610 = dm34_dq5 - n5at3x;
-    let t611 = dm34_dq6 - n6at3x;
-    let t612 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t602 + qd[1] * t606 - t591 + qd[4] * t610 + qd[5] * t611
-        + qd[6] * t612;
-    let t613 = qd[3] * dm44_dq5;
-    let t614 = dm46_dq5 + dm45_dq6;
-    let t615 = dm47_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 + t613
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t614 + qd[6] * t615;
-    let t616 = qd[3] * dm44_dq6;
-    let t617 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + t616 + qd[4] * t614
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t617;
-    let t618 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + t618 + qd[4] * t615
-        + qd[5] * t617 + qd[6] * 2.0 * dm47_dq7;
-    let t619 = dm15_dq2 - dm12_dq5;
-    let t620 = dm15_dq3 - dm13_dq5;
-    let t621 = dm15_dq4 - dm14_dq5;
-    let t622 = dm15_dq6 - dm16_dq5;
-    let t623 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t619 - t556 + qd[2] * t620 + qd[3] * t621 + qd[5] * t622
-        + qd[6] * t623;
-    let t624 = dm25_dq3 - dm23_dq5;
-    let t625 = dm25_dq4 - dm24_dq5;
-    let t626 = dm25_dq6 - dm26_dq5;
-    let t627 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t619 - t576 + qd[2] * t624 + qd[3] * t625 + qd[5] * t626
-        + qd[6] * t627;
-    let t628 = n5at3x - dm34_dq5;
-    let t629 = dm35_dq6 - dm36_dq5;
-    let t630 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t620 + qd[1] * t624 - t595 + qd[3] * t628 + qd[5] * t629
-        + qd[6] * t630;
-    let t631 = dm45_dq6 - dm46_dq5;
-    let t632 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t621 + qd[1] * t625 + qd[2] * t628 - t613 + qd[5] * t631
-        + qd[6] * t632;
-    let t633 = qd[4] * dir6_33_dq6;
-    let t634 = n7at5x + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t622 + qd[1] * t626 + qd[2] * t629 + qd[3] * t631 + t633
-        + qd[5] * 2.0 * n6at5x + qd[6] * t634;
-    let t635 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t623 + qd[1] * t627 + qd[2] * t630 + qd[3] * t632 + t635
-        + qd[5] * t634 + qd[6] * 2.0 * dm57_dq7;
-    let t636 = dm16_dq2 - dm12_dq6;
-    let t637 = dm16_dq3 - dm13_dq6;
-    let t638 = dm16_dq4 - dm14_dq6;
-    let t639 = dm16_dq5 - dm15_dq6;
-    let t640 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t636 - t559 + qd[2] * t637 + qd[3] * t638 + qd[4] * t639
-        + qd[6] * t640;
-    let t641 = dm26_dq3 - dm23_dq6;
-    let t642 = dm26_dq4 - dm24_dq6;
-    let t643 = dm26_dq5 - dm25_dq6;
-    let t644 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t636 - t579 + qd[2] * t641 + qd[3] * t642 + qd[4] * t643
-        + qd[6] * t644;
-    let t645 = n6at3x - dm34_dq6;
-    let t646 = dm36_dq5 - dm35_dq6;
-    let t647 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t637 + qd[1] * t641 - t598 + qd[3] * t645 + qd[4] * t646
-        + qd[6] * t647;
-    let t648 = dm46_dq5 - dm45_dq6;
-    let t649 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t638 + qd[1] * t642 + qd[2] * t645 - t616 + qd[4] * t648
-        + qd[6] * t649;
-    let t650 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t639 + qd[1] * t643 + qd[2] * t646 + qd[3] * t648 - t633
-        + qd[6] * t650;
-    let t651 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t640 + qd[1] * t644 + qd[2] * t647 + qd[3] * t649
-        + qd[4] * t650 + t651 + qd[6] * 2.0 * n7at6x;
-    let t652 = dm17_dq2 - dm12_dq7;
-    let t653 = dm17_dq3 - dm13_dq7;
-    let t654 = dm17_dq4 - dm14_dq7;
-    let t655 = dm17_dq5 - dm15_dq7;
-    let t656 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t652 - t561 + qd[2] * t653 + qd[3] * t654 + qd[4] * t655
-        + qd[5] * t656;
-    let t657 = dm27_dq3 - dm23_dq7;
-    let t658 = dm27_dq4 - dm24_dq7;
-    let t659 = dm27_dq5 - dm25_dq7;
-    let t660 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t652 - t581 + qd[2] * t657 + qd[3] * t658 + qd[4] * t659
-        + qd[5] * t660;
-    let t661 = n7at3x - dm34_dq7;
-    let t662 = dm37_dq5 - dm35_dq7;
-    let t663 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t653 + qd[1] * t657 - t600 + qd[3] * t661 + qd[4] * t662
-        + qd[5] * t663;
-    let t664 = dm47_dq5 - dm45_dq7;
-    let t665 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t654 + qd[1] * t658 + qd[2] * t661 - t618 + qd[4] * t664
-        + qd[5] * t665;
-    let t666 = n7at5x - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t655 + qd[1] * t659 + qd[2] * t662 + qd[3] * t664 - t635
-        + qd[5] * t666;
-    let dtau7_dqd6 = qd[0] * t656 + qd[1] * t660 + qd[2] * t663 + qd[3] * t665
-        + qd[4] * t666 - t651;
+    let t490 = qd[0] * dir2_33_dq2;
+    let t491 = dm13_dq2 + dm12_dq3;
+    let t492 = dm14_dq2 + dm12_dq4;
+    let t493 = dm15_dq2 + dm12_dq5;
+    let t494 = dm16_dq2 + dm12_dq6;
+    let t495 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t490 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t491 + qd[3] * t492
+        + qd[4] * t493 + qd[5] * t494 + qd[6] * t495;
+    let t496 = qd[0] * dir2_33_dq3;
+    let t497 = dm14_dq3 + dm13_dq4;
+    let t498 = dm15_dq3 + dm13_dq5;
+    let t499 = dm16_dq3 + dm13_dq6;
+    let t500 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t496 + qd[1] * t491 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t497
+        + qd[4] * t498 + qd[5] * t499 + qd[6] * t500;
+    let t501 = qd[0] * dir2_33_dq4;
+    let t502 = dm15_dq4 + dm14_dq5;
+    let t503 = dm16_dq4 + dm14_dq6;
+    let t504 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t501 + qd[1] * t492 + qd[2] * t497 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t502 + qd[5] * t503 + qd[6] * t504;
+    let t505 = qd[0] * dir2_33_dq5;
+    let t506 = dm16_dq5 + dm15_dq6;
+    let t507 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t505 + qd[1] * t493 + qd[2] * t498 + qd[3] * t502
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t506 + qd[6] * t507;
+    let t508 = qd[0] * dir2_33_dq6;
+    let t509 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t508 + qd[1] * t494 + qd[2] * t499 + qd[3] * t503 + qd[4] * t506
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t509;
+    let t510 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t510 + qd[1] * t495 + qd[2] * t500 + qd[3] * t504 + qd[4] * t507
+        + qd[5] * t509 + qd[6] * 2.0 * dm17_dq7;
+    let t511 = dm12_dq3 - dm13_dq2;
+    let t512 = dm12_dq4 - dm14_dq2;
+    let t513 = dm12_dq5 - dm15_dq2;
+    let t514 = dm12_dq6 - dm16_dq2;
+    let t515 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t511 - t490 + qd[3] * t512 + qd[4] * t513 + qd[5] * t514
+        + qd[6] * t515;
+    let t516 = qd[1] * dir3_33_dq3;
+    let t517 = n4at2x + dm23_dq4;
+    let t518 = dm25_dq3 + dm23_dq5;
+    let t519 = dm26_dq3 + dm23_dq6;
+    let t520 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t511 + t516 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t517
+        + qd[4] * t518 + qd[5] * t519 + qd[6] * t520;
+    let t521 = qd[1] * dm22_dq4;
+    let t522 = dm25_dq4 + dm24_dq5;
+    let t523 = dm26_dq4 + dm24_dq6;
+    let t524 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t512 + t521 + qd[2] * t517 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t522 + qd[5] * t523 + qd[6] * t524;
+    let t525 = qd[1] * dm22_dq5;
+    let t526 = dm26_dq5 + dm25_dq6;
+    let t527 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t513 + t525 + qd[2] * t518 + qd[3] * t522
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t526 + qd[6] * t527;
+    let t528 = qd[1] * dm22_dq6;
+    let t529 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t514 + t528 + qd[2] * t519 + qd[3] * t523 + qd[4] * t526
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t529;
+    let t530 = qd[1] * dm22_dq7;
+    let dtau2_dqd7 = qd[0] * t515 + t530 + qd[2] * t520 + qd[3] * t524 + qd[4] * t527
+        + qd[5] * t529 + qd[6] * 2.0 * dm27_dq7;
+    let t531 = dm13_dq2 - dm12_dq3;
+    let t532 = dm13_dq4 - dm14_dq3;
+    let t533 = dm13_dq5 - dm15_dq3;
+    let t534 = dm13_dq6 - dm16_dq3;
+    let t535 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t531 - t496 + qd[3] * t532 + qd[4] * t533 + qd[5] * t534
+        + qd[6] * t535;
+    let t536 = dm23_dq4 - n4at2x;
+    let t537 = dm23_dq5 - dm25_dq3;
+    let t538 = dm23_dq6 - dm26_dq3;
+    let t539 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2 = qd[0] * t531 - t516 + qd[3] * t536 + qd[4] * t537 + qd[5] * t538
+        + qd[6] * t539;
+    let t540 = qd[2] * dm33_dq4;
+    let t541 = n5at3x + dm34_dq5;
+    let t542 = n6at3x + dm34_dq6;
+    let t543 = n7at3x + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t532 + qd[1] * t536 + t540 + qd[3] * 2.0 * n4at3x
+        + qd[4] * t541 + qd[5] * t542 + qd[6] * t543;
+    let t544 = qd[2] * dm33_dq5;
+    let t545 = dm36_dq5 + dm35_dq6;
+    let t546 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t533 + qd[1] * t537 + t544 + qd[3] * t541
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t545 + qd[6] * t546;
+    let t547 = qd[2] * dm33_dq6;
+    let t548 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t534 + qd[1] * t538 + t547 + qd[3] * t542 + qd[4] * t545
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t548;
+    let t549 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t535 + qd[1] * t539 + t549 + qd[3] * t543 + qd[4] * t546
+        + qd[5] * t548 + qd[6] * 2.0 * dm37_dq7;
+    let t550 = dm14_dq2 - dm12_dq4;
+    let t551 = dm14_dq3 - dm13_dq4;
+    let t552 = dm14_dq5 - dm15_dq4;
+    let t553 = dm14_dq6 - dm16_dq4;
+    let t554 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t550 - t501 + qd[2] * t551 + qd[4] * t552 + qd[5] * t553
+        + qd[6] * t554;
+    let t555 = n4at2x - dm23_dq4;
+    let t556 = dm24_dq5 - dm25_dq4;
+    let t557 = dm24_dq6 - dm26_dq4;
+    let t558 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t550 - t521 + qd[2] * t555 + qd[4] * t556 + qd[5] * t557
+        + qd[6] * t558;
+    let t559 = dm34_dq5 - n5at3x;
+    let t560 = dm34_dq6 - n6at3x;
+    let t561 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3 = qd[0] * t551 + qd[1] * t555 - t540 + qd[4] * t559 + qd[5] * t560
+        + qd[6] * t561;
+    let t562 = qd[3] * dm44_dq5;
+    let t563 = dm46_dq5 + dm45_dq6;
+    let t564 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 + t562
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t563 + qd[6] * t564;
+    let t565 = qd[3] * dm44_dq6;
+    let t566 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + t565 + qd[4] * t563
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t566;
+    let t567 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t554 + qd[1] * t558 + qd[2] * t561 + t567 + qd[4] * t564
+        + qd[5] * t566 + qd[6] * 2.0 * dm47_dq7;
+    let t568 = dm15_dq2 - dm12_dq5;
+    let t569 = dm15_dq3 - dm13_dq5;
+    let t570 = dm15_dq4 - dm14_dq5;
+    let t571 = dm15_dq6 - dm16_dq5;
+    let t572 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t568 - t505 + qd[2] * t569 + qd[3] * t570 + qd[5] * t571
+        + qd[6] * t572;
+    let t573 = dm25_dq3 - dm23_dq5;
+    let t574 = dm25_dq4 - dm24_dq5;
+    let t575 = dm25_dq6 - dm26_dq5;
+    let t576 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t568 - t525 + qd[2] * t573 + qd[3] * t574 + qd[5] * t575
+        + qd[6] * t576;
+    let t577 = n5at3x - dm34_dq5;
+    let t578 = dm35_dq6 - dm36_dq5;
+    let t579 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t569 + qd[1] * t573 - t544 + qd[3] * t577 + qd[5] * t578
+        + qd[6] * t579;
+    let t580 = dm45_dq6 - dm46_dq5;
+    let t581 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 - t562 + qd[5] * t580
+        + qd[6] * t581;
+    let t582 = qd[4] * dir6_33_dq6;
+    let t583 = n7at5x + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t571 + qd[1] * t575 + qd[2] * t578 + qd[3] * t580 + t582
+        + qd[5] * 2.0 * n6at5x + qd[6] * t583;
+    let t584 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t572 + qd[1] * t576 + qd[2] * t579 + qd[3] * t581 + t584
+        + qd[5] * t583 + qd[6] * 2.0 * dm57_dq7;
+    let t585 = dm16_dq2 - dm12_dq6;
+    let t586 = dm16_dq3 - dm13_dq6;
+    let t587 = dm16_dq4 - dm14_dq6;
+    let t588 = dm16_dq5 - dm15_dq6;
+    let t589 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t585 - t508 + qd[2] * t586 + qd[3] * t587 + qd[4] * t588
+        + qd[6] * t589;
+    let t590 = dm26_dq3 - dm23_dq6;
+    let t591 = dm26_dq4 - dm24_dq6;
+    let t592 = dm26_dq5 - dm25_dq6;
+    let t593 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t585 - t528 + qd[2] * t590 + qd[3] * t591 + qd[4] * t592
+        + qd[6] * t593;
+    let t594 = n6at3x - dm34_dq6;
+    let t595 = dm36_dq5 - dm35_dq6;
+    let t596 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t586 + qd[1] * t590 - t547 + qd[3] * t594 + qd[4] * t595
+        + qd[6] * t596;
+    let t597 = dm46_dq5 - dm45_dq6;
+    let t598 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t587 + qd[1] * t591 + qd[2] * t594 - t565 + qd[4] * t597
+        + qd[6] * t598;
+    let t599 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5 = qd[0] * t588 + qd[1] * t592 + qd[2] * t595 + qd[3] * t597 - t582
+        + qd[6] * t599;
+    let t600 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t589 + qd[1] * t593 + qd[2] * t596 + qd[3] * t598
+        + qd[4] * t599 + t600 + qd[6] * 2.0 * n7at6x;
+    let t601 = dm17_dq2 - dm12_dq7;
+    let t602 = dm17_dq3 - dm13_dq7;
+    let t603 = dm17_dq4 - dm14_dq7;
+    let t604 = dm17_dq5 - dm15_dq7;
+    let t605 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t601 - t510 + qd[2] * t602 + qd[3] * t603 + qd[4] * t604
+        + qd[5] * t605;
+    let t606 = dm27_dq3 - dm23_dq7;
+    let t607 = dm27_dq4 - dm24_dq7;
+    let t608 = dm27_dq5 - dm25_dq7;
+    let t609 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t601 - t530 + qd[2] * t606 + qd[3] * t607 + qd[4] * t608
+        + qd[5] * t609;
+    let t610 = n7at3x - dm34_dq7;
+    let t611 = dm37_dq5 - dm35_dq7;
+    let t612 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t602 + qd[1] * t606 - t549 + qd[3] * t610 + qd[4] * t611
+        + qd[5] * t612;
+    let t613 = dm47_dq5 - dm45_dq7;
+    let t614 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t603 + qd[1] * t607 + qd[2] * t610 - t567 + qd[4] * t613
+        + qd[5] * t614;
+    let t615 = n7at5x - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t604 + qd[1] * t608 + qd[2] * t611 + qd[3] * t613 - t584
+        + qd[5] * t615;
+    let dtau7_dqd6 = qd[0] * t605 + qd[1] * t609 + qd[2] * t612 + qd[3] * t614
+        + qd[4] * t615 - t600;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
@@ -5144,20 +4855,21 @@ pub fn inverse_dynamics_derivatives(
     let mut da3z_dq = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        ddw2y_dq[k] = direction[1] * t322;
-        da3z_dq[k] = -direction[1] * t326;
+        ddw2y_dq[k] = direction[1] * t296;
+        da3z_dq[k] = -direction[1] * t298;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
+    let mut da3x_dq = [0.0; DOF];
+    let mut da3y_dq = [0.0; DOF];
     let mut ddw3x_dq = [0.0; DOF];
     let mut ddw3y_dq = [0.0; DOF];
-    let mut t348 = [0.0; DOF];
+    let mut t310 = [0.0; DOF];
+    let mut t313 = [0.0; DOF];
+    let mut t315 = [0.0; DOF];
     let mut da4z_dq = [0.0; DOF];
-    let mut t349 = [0.0; DOF];
-    let mut t357 = [0.0; DOF];
-    let mut dac3x_dq = [0.0; DOF];
-    let mut dac3y_dq = [0.0; DOF];
-    let mut dac3z_dq = [0.0; DOF];
+    let mut t316 = [0.0; DOF];
+    let mut t322 = [0.0; DOF];
     let mut didw3x_dq = [0.0; DOF];
     let mut didw3y_dq = [0.0; DOF];
     let mut didw3z_dq = [0.0; DOF];
@@ -5166,62 +4878,52 @@ pub fn inverse_dynamics_derivatives(
     let mut diw3z_dq = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        let t329 = direction[1] * t328 - direction[2] * t15;
-        dw3x_dq[k] = direction[2] * t16 - t329;
-        let t331 = direction[2] * t13 + direction[1] * t330;
-        dw3y_dq[k] = t331 - direction[2] * t14;
-        let da3x_dq = direction[1] * t334 - direction[2] * t22
-            - (direction[2] * t23 + direction[1] * t335);
-        let da3y_dq = -(direction[2] * t20 + direction[1] * t336)
-            - (direction[1] * t337 - direction[2] * t21);
-        ddw3x_dq[k] = direction[1] * t332 + direction[2] * t19 + qd[2] * dw3y_dq[k];
-        ddw3y_dq[k] = -(direction[2] * t17 + direction[1] * t333) - direction[2] * t18
+        let t301 = direction[1] * t300 - direction[2] * t12;
+        dw3x_dq[k] = direction[2] * t13 - t301;
+        let t303 = direction[2] * t10 + direction[1] * t302;
+        dw3y_dq[k] = t303 - direction[2] * t11;
+        da3x_dq[k] = direction[1] * t306 - direction[2] * t19
+            - (direction[2] * t20 + direction[1] * t307);
+        da3y_dq[k] = -(direction[2] * t17 + direction[1] * t308)
+            - (direction[1] * t309 - direction[2] * t18);
+        ddw3x_dq[k] = direction[1] * t304 + direction[2] * t16 + qd[2] * dw3y_dq[k];
+        ddw3y_dq[k] = -(direction[2] * t14 + direction[1] * t305) - direction[2] * t15
             - qd[2] * dw3x_dq[k];
-        let t338 = w3x * dw3x_dq[k];
-        let t339 = w3y * dw3y_dq[k];
-        let t340 = 2.0 * t339;
-        let t343 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t345 = w3z * dw3x_dq[k] - direction[1] * t344;
-        let du3_13_dq = ddw3y_dq[k] + t345;
-        let du3_21_dq = t343 - ddw2y_dq[k];
-        let t347 = w3z * dw3y_dq[k] - direction[1] * t346;
-        let du3_23_dq = t347 - ddw3x_dq[k];
-        let du3_31_dq = t345 - ddw3y_dq[k];
-        let du3_32_dq = ddw3x_dq[k] + t347;
-        t348[k] = da3x_dq - 0.0825 * (t340 - direction[1] * t342);
-        da4z_dq[k] = -(da3y_dq + 0.0825 * du3_21_dq);
-        t349[k] = da3z_dq[k] + 0.0825 * du3_31_dq;
-        t357[k] = -2.0 * w4z * dw3y_dq[k];
-        dac3x_dq[k] = da3x_dq - 0.066_502 * du3_13_dq - 0.055_036 * t339
-            + 0.039_252 * t343 + direction[1] * t406;
-        dac3y_dq[k] = da3y_dq - 0.066_502 * du3_23_dq + 0.027_518 * t343
-            - 0.078_504 * t338 + direction[1] * t407;
-        dac3z_dq[k] = da3z_dq[k] + 0.027_518 * du3_31_dq + 0.039_252 * du3_32_dq
-            + 0.066_502 * (2.0 * t338 + t340);
-        didw3x_dq[k] = 0.037_242 * ddw3x_dq[k] - 0.004_761 * ddw3y_dq[k]
-            + direction[1] * t408;
-        didw3y_dq[k] = 0.036_155 * ddw3y_dq[k] - 0.004_761 * ddw3x_dq[k]
-            + direction[1] * t409;
-        didw3z_dq[k] = -0.011_396 * ddw3x_dq[k] - 0.012_805 * ddw3y_dq[k]
-            - direction[1] * t410;
-        diw3x_dq[k] = direction[1] * t411 - 0.037_242 * t329 - 0.004_761 * t331
-            + direction[2] * t412;
-        diw3y_dq[k] = direction[1] * t413 + 0.004_761 * t329 + 0.036_155 * t331
-            + direction[2] * t414;
-        diw3z_dq[k] = 0.011_396 * t329 - direction[1] * t415 - 0.012_805 * t331
-            + direction[2] * t416;
+        t310[k] = w3y * dw3y_dq[k];
+        t313[k] = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        let du3_21_dq = t313[k] - ddw2y_dq[k];
+        let du3_31_dq = w3z * dw3x_dq[k] - direction[1] * t314 - ddw3y_dq[k];
+        t315[k] = da3x_dq[k] - 0.0825 * (2.0 * t310[k] - direction[1] * t312);
+        da4z_dq[k] = -(da3y_dq[k] + 0.0825 * du3_21_dq);
+        t316[k] = da3z_dq[k] + 0.0825 * du3_31_dq;
+        t322[k] = -2.0 * w4z * dw3y_dq[k];
+        didw3x_dq[k] = 0.011_595_864_095_166_067 * ddw3x_dq[k]
+            - 0.000_121_912_420_950_743_08 * ddw3y_dq[k] + direction[1] * t360;
+        didw3y_dq[k] = direction[1] * t361 - 0.000_121_912_420_950_743_08 * ddw3x_dq[k];
+        didw3z_dq[k] = -0.005_487_648_106_562_256 * ddw3x_dq[k]
+            - 0.004_377_257_121_839_584 * ddw3y_dq[k] - direction[1] * t362;
+        diw3x_dq[k] = direction[1] * t363 - 0.011_595_864_095_166_067 * t301
+            - 0.000_121_912_420_950_743_08 * t303 + direction[2] * t364;
+        diw3y_dq[k] = direction[1] * t365 - 0.000_121_912_420_950_743_08 * dw3x_dq[k];
+        diw3z_dq[k] = 0.005_487_648_106_562_256 * t301 - direction[1] * t366
+            - 0.004_377_257_121_839_584 * t303 + direction[2] * t367;
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
+    let mut da4x_dq = [0.0; DOF];
+    let mut da4y_dq = [0.0; DOF];
     let mut ddw4x_dq = [0.0; DOF];
     let mut ddw4y_dq = [0.0; DOF];
-    let mut t363 = [0.0; DOF];
+    let mut t323 = [0.0; DOF];
+    let mut du4_12_dq = [0.0; DOF];
+    let mut du4_21_dq = [0.0; DOF];
+    let mut t325 = [0.0; DOF];
+    let mut du4_31_dq = [0.0; DOF];
+    let mut du4_32_dq = [0.0; DOF];
+    let mut t326 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut t364 = [0.0; DOF];
-    let mut t396 = [0.0; DOF];
-    let mut dac4x_dq = [0.0; DOF];
-    let mut dac4y_dq = [0.0; DOF];
-    let mut dac4z_dq = [0.0; DOF];
+    let mut t327 = [0.0; DOF];
+    let mut t350 = [0.0; DOF];
     let mut didw4x_dq = [0.0; DOF];
     let mut didw4y_dq = [0.0; DOF];
     let mut didw4z_dq = [0.0; DOF];
@@ -5230,50 +4932,42 @@ pub fn inverse_dynamics_derivatives(
     let mut diw4z_dq = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t350 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t34 - direction[1] * t351
-            - (direction[3] * t33 + s4 * dw3x_dq[k]);
-        let da4x_dq = c4 * t348[k] + s4 * t349[k] + direction[3] * a4y;
-        let da4y_dq = c4 * t349[k] - s4 * t348[k] + direction[3] * t354;
-        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t352 + direction[3] * t37
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t317 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t27 - direction[1] * t318
+            - (direction[3] * t26 + s4 * dw3x_dq[k]);
+        da4x_dq[k] = c4 * t315[k] + s4 * t316[k] + direction[3] * a4y;
+        da4y_dq[k] = c4 * t316[k] - s4 * t315[k] + direction[3] * t321;
+        ddw4x_dq[k] = c4 * ddw3x_dq[k] - direction[1] * t319 + direction[3] * t30
             + qd[3] * dw4y_dq[k];
-        ddw4y_dq[k] = -direction[3] * t36 - direction[1] * t353
-            - (direction[3] * t35 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
-        let t355 = 2.0 * w4x * dw4x_dq[k];
-        let t356 = 2.0 * w4y * dw4y_dq[k];
-        let t358 = t356 + t357[k];
-        let t359 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let du4_12_dq = ddw3y_dq[k] + t359;
-        let t360 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let du4_13_dq = ddw4y_dq[k] + t360;
-        let du4_21_dq = t359 - ddw3y_dq[k];
-        let t361 = t355 + t357[k];
-        let t362 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        let du4_23_dq = t362 - ddw4x_dq[k];
-        let du4_31_dq = t360 - ddw4y_dq[k];
-        let du4_32_dq = ddw4x_dq[k] + t362;
-        t363[k] = da4x_dq + 0.0825 * t358 + 0.384 * du4_12_dq;
-        da5z_dq[k] = da4y_dq - 0.0825 * du4_21_dq - 0.384 * t361;
-        t364[k] = da4z_dq[k] + 0.384 * du4_32_dq - 0.0825 * du4_31_dq;
-        t396[k] = 2.0 * w5z * dw4y_dq[k];
-        dac4x_dq[k] = da4x_dq + 0.05317 * t358 + 0.104_419 * du4_12_dq
-            + 0.027_454 * du4_13_dq;
-        dac4y_dq[k] = da4y_dq - 0.05317 * du4_21_dq - 0.104_419 * t361
-            + 0.027_454 * du4_23_dq;
-        dac4z_dq[k] = da4z_dq[k] + 0.104_419 * du4_32_dq - 0.05317 * du4_31_dq
-            - 0.027_454 * (t355 + t356);
-        didw4x_dq[k] = 0.025_853 * ddw4x_dq[k] + 0.007_796 * ddw4y_dq[k]
-            + 0.001_332 * ddw3y_dq[k];
-        didw4y_dq[k] = 0.007_796 * ddw4x_dq[k] + 0.019_552 * ddw4y_dq[k]
-            - 0.008_641 * ddw3y_dq[k];
-        didw4z_dq[k] = 0.008_641 * ddw4y_dq[k] - 0.001_332 * ddw4x_dq[k]
-            - 0.028_323 * ddw3y_dq[k];
-        diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
-            + 0.001_332 * dw3y_dq[k];
-        diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
-            - 0.008_641 * dw3y_dq[k];
-        diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
-            - 0.028_323 * dw3y_dq[k];
+        ddw4y_dq[k] = -direction[3] * t29 - direction[1] * t320
+            - (direction[3] * t28 + s4 * ddw3x_dq[k]) - qd[3] * dw4x_dq[k];
+        t323[k] = 2.0 * w4y * dw4y_dq[k] + t322[k];
+        let t324 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        du4_12_dq[k] = ddw3y_dq[k] + t324;
+        du4_21_dq[k] = t324 - ddw3y_dq[k];
+        t325[k] = 2.0 * w4x * dw4x_dq[k] + t322[k];
+        du4_31_dq[k] = w4z * dw4x_dq[k] - w4x * dw3y_dq[k] - ddw4y_dq[k];
+        du4_32_dq[k] = ddw4x_dq[k] + w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
+        t326[k] = da4x_dq[k] + 0.0825 * t323[k] + 0.384 * du4_12_dq[k];
+        da5z_dq[k] = da4y_dq[k] - 0.0825 * du4_21_dq[k] - 0.384 * t325[k];
+        t327[k] = da4z_dq[k] + 0.384 * du4_32_dq[k] - 0.0825 * du4_31_dq[k];
+        t350[k] = 2.0 * w5z * dw4y_dq[k];
+        didw4x_dq[k] = 0.647_723_094_939_183_1 * ddw4x_dq[k]
+            + 0.162_840_872_685_460_77 * ddw4y_dq[k]
+            - 0.003_905_355_026_276_100_3 * ddw3y_dq[k];
+        didw4y_dq[k] = 0.162_840_872_685_460_77 * ddw4x_dq[k]
+            + 0.001_644_487_577_369_270_5 * ddw3y_dq[k];
+        didw4z_dq[k] = 0.003_905_355_026_276_100_3 * ddw4x_dq[k]
+            - 0.001_644_487_577_369_270_5 * ddw4y_dq[k]
+            - 0.749_763_367_252_814 * ddw3y_dq[k];
+        diw4x_dq[k] = 0.647_723_094_939_183_1 * dw4x_dq[k]
+            + 0.162_840_872_685_460_77 * dw4y_dq[k]
+            - 0.003_905_355_026_276_100_3 * dw3y_dq[k];
+        diw4y_dq[k] = 0.162_840_872_685_460_77 * dw4x_dq[k]
+            + 0.001_644_487_577_369_270_5 * dw3y_dq[k];
+        diw4z_dq[k] = 0.003_905_355_026_276_100_3 * dw4x_dq[k]
+            - 0.001_644_487_577_369_270_5 * dw4y_dq[k]
+            - 0.749_763_367_252_814 * dw3y_dq[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
@@ -5281,10 +4975,8 @@ pub fn inverse_dynamics_derivatives(
     let mut da5y_dq = [0.0; DOF];
     let mut ddw5x_dq = [0.0; DOF];
     let mut ddw5y_dq = [0.0; DOF];
-    let mut t373 = [0.0; DOF];
-    let mut dac5x_dq = [0.0; DOF];
-    let mut dac5y_dq = [0.0; DOF];
-    let mut dac5z_dq = [0.0; DOF];
+    let mut t334 = [0.0; DOF];
+    let mut t351 = [0.0; DOF];
     let mut didw5x_dq = [0.0; DOF];
     let mut didw5y_dq = [0.0; DOF];
     let mut didw5z_dq = [0.0; DOF];
@@ -5294,55 +4986,47 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
         dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
-        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t365;
-        da5x_dq[k] = c5 * t363[k] - s5 * t364[k] + direction[4] * a5y;
-        da5y_dq[k] = direction[4] * t367 - s5 * t363[k] - c5 * t364[k];
-        ddw5x_dq[k] = c5 * ddw4x_dq[k] + s5 * ddw3y_dq[k] + direction[4] * t54
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t328;
+        da5x_dq[k] = c5 * t326[k] - s5 * t327[k] + direction[4] * a5y;
+        da5y_dq[k] = direction[4] * t330 - s5 * t326[k] - c5 * t327[k];
+        ddw5x_dq[k] = c5 * ddw4x_dq[k] + s5 * ddw3y_dq[k] + direction[4] * t43
             + qd[4] * dw5y_dq[k];
-        ddw5y_dq[k] = c5 * ddw3y_dq[k] - s5 * ddw4x_dq[k] + direction[4] * t366
+        ddw5y_dq[k] = c5 * ddw3y_dq[k] - s5 * ddw4x_dq[k] + direction[4] * t329
             - qd[4] * dw5x_dq[k];
-        t373[k] = -2.0 * w6z * dw5y_dq[k];
-        let t394 = 2.0 * w5x * dw5x_dq[k];
-        let t395 = 2.0 * w5y * dw5y_dq[k];
-        let t397 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let du5_12_dq = t397 - ddw4y_dq[k];
-        let t398 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let du5_13_dq = ddw5y_dq[k] + t398;
-        let du5_21_dq = ddw4y_dq[k] + t397;
-        let t399 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        let du5_23_dq = t399 - ddw5x_dq[k];
-        let du5_31_dq = t398 - ddw5y_dq[k];
-        let du5_32_dq = ddw5x_dq[k] + t399;
-        dac5x_dq[k] = da5x_dq[k] + 0.011_953 * (t395 + t396[k]) + 0.041_065 * du5_12_dq
-            - 0.038_437 * du5_13_dq;
-        dac5y_dq[k] = da5y_dq[k] - 0.011_953 * du5_21_dq - 0.041_065 * (t394 + t396[k])
-            - 0.038_437 * du5_23_dq;
-        dac5z_dq[k] = da5z_dq[k] - 0.011_953 * du5_31_dq + 0.041_065 * du5_32_dq
-            + 0.038_437 * (t394 + t395);
-        didw5x_dq[k] = 0.035_549 * ddw5x_dq[k] - 0.002_117 * ddw5y_dq[k]
-            - 0.004_037 * ddw4y_dq[k];
-        didw5y_dq[k] = 0.029_474 * ddw5y_dq[k] - 0.002_117 * ddw5x_dq[k]
-            + 0.000_229 * ddw4y_dq[k];
-        didw5z_dq[k] = 0.000_229 * ddw5y_dq[k] - 0.004_037 * ddw5x_dq[k]
-            + 0.008_627 * ddw4y_dq[k];
-        diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
-            - 0.004_037 * dw4y_dq[k];
-        diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
-            + 0.000_229 * dw4y_dq[k];
-        diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
-            + 0.008_627 * dw4y_dq[k];
+        t334[k] = -2.0 * w6z * dw5y_dq[k];
+        t351[k] = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        didw5x_dq[k] = 0.030_116_287_133_882_07 * ddw5x_dq[k]
+            - 0.001_515_244_473_327_030_1 * ddw5y_dq[k]
+            - 0.004_600_245_517_563_105 * ddw4y_dq[k];
+        didw5y_dq[k] = 0.002_164_052_052_098_129_7 * ddw4y_dq[k]
+            - 0.001_515_244_473_327_030_1 * ddw5x_dq[k];
+        didw5z_dq[k] = 0.002_164_052_052_098_129_7 * ddw5y_dq[k]
+            - 0.004_600_245_517_563_105 * ddw5x_dq[k]
+            + 0.033_018_599_263_935_494 * ddw4y_dq[k];
+        diw5x_dq[k] = 0.030_116_287_133_882_07 * dw5x_dq[k]
+            - 0.001_515_244_473_327_030_1 * dw5y_dq[k]
+            - 0.004_600_245_517_563_105 * dw4y_dq[k];
+        diw5y_dq[k] = 0.002_164_052_052_098_129_7 * dw4y_dq[k]
+            - 0.001_515_244_473_327_030_1 * dw5x_dq[k];
+        diw5z_dq[k] = 0.002_164_052_052_098_129_7 * dw5y_dq[k]
+            - 0.004_600_245_517_563_105 * dw5x_dq[k]
+            + 0.033_018_599_263_935_494 * dw4y_dq[k];
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
+    let mut da6x_dq = [0.0; DOF];
+    let mut da6y_dq = [0.0; DOF];
     let mut ddw6x_dq = [0.0; DOF];
     let mut ddw6y_dq = [0.0; DOF];
-    let mut t378 = [0.0; DOF];
-    let mut da7z_dq = [0.0; DOF];
-    let mut t379 = [0.0; DOF];
-    let mut t385 = [0.0; DOF];
-    let mut dac6x_dq = [0.0; DOF];
-    let mut dac6y_dq = [0.0; DOF];
-    let mut dac6z_dq = [0.0; DOF];
+    let mut t335 = [0.0; DOF];
+    let mut du6_12_dq = [0.0; DOF];
+    let mut du6_21_dq = [0.0; DOF];
+    let mut du6_31_dq = [0.0; DOF];
+    let mut du6_32_dq = [0.0; DOF];
+    let mut t337 = [0.0; DOF];
+    let mut t338 = [0.0; DOF];
+    let mut t339 = [0.0; DOF];
+    let mut t343 = [0.0; DOF];
     let mut didw6x_dq = [0.0; DOF];
     let mut didw6y_dq = [0.0; DOF];
     let mut didw6z_dq = [0.0; DOF];
@@ -5352,47 +5036,39 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t368;
-        let da6x_dq = c6 * da5x_dq[k] + s6 * da5z_dq[k] + direction[5] * a6y;
-        let da6y_dq = c6 * da5z_dq[k] - s6 * da5x_dq[k] + direction[5] * t370;
-        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t61
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t331;
+        da6x_dq[k] = c6 * da5x_dq[k] + s6 * da5z_dq[k] + direction[5] * a6y;
+        da6y_dq[k] = c6 * da5z_dq[k] - s6 * da5x_dq[k] + direction[5] * t333;
+        ddw6x_dq[k] = c6 * ddw5x_dq[k] + s6 * ddw4y_dq[k] + direction[5] * t50
             + qd[5] * dw6y_dq[k];
-        ddw6y_dq[k] = c6 * ddw4y_dq[k] - s6 * ddw5x_dq[k] + direction[5] * t369
+        ddw6y_dq[k] = c6 * ddw4y_dq[k] - s6 * ddw5x_dq[k] + direction[5] * t332
             - qd[5] * dw6x_dq[k];
-        let t371 = 2.0 * w6x * dw6x_dq[k];
-        let t372 = 2.0 * w6y * dw6y_dq[k];
-        let t374 = t372 + t373[k];
-        let t375 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let du6_12_dq = ddw5y_dq[k] + t375;
-        let t376 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let du6_13_dq = ddw6y_dq[k] + t376;
-        let du6_21_dq = t375 - ddw5y_dq[k];
-        let t377 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        let du6_23_dq = t377 - ddw6x_dq[k];
-        let du6_31_dq = t376 - ddw6y_dq[k];
-        let du6_32_dq = ddw6x_dq[k] + t377;
-        t378[k] = da6x_dq - 0.088 * t374;
-        da7z_dq[k] = -(da6y_dq + 0.088 * du6_21_dq);
-        t379[k] = 0.088 * du6_31_dq - da5y_dq[k];
-        t385[k] = -2.0 * w7z * dw6y_dq[k];
-        dac6x_dq[k] = da6x_dq - 0.060_149 * t374 - 0.014_117 * du6_12_dq
-            - 0.010_517 * du6_13_dq;
-        dac6y_dq[k] = da6y_dq + 0.060_149 * du6_21_dq + 0.014_117 * (t371 + t373[k])
-            - 0.010_517 * du6_23_dq;
-        dac6z_dq[k] = 0.060_149 * du6_31_dq - da5y_dq[k] - 0.014_117 * du6_32_dq
-            + 0.010_517 * (t371 + t372);
-        didw6x_dq[k] = 0.001_964 * ddw6x_dq[k] + 0.000_109 * ddw6y_dq[k]
-            + 0.001_158 * ddw5y_dq[k];
-        didw6y_dq[k] = 0.000_109 * ddw6x_dq[k] + 0.004_354 * ddw6y_dq[k]
-            - 0.000_341 * ddw5y_dq[k];
-        didw6z_dq[k] = 0.000_341 * ddw6y_dq[k] - 0.001_158 * ddw6x_dq[k]
-            - 0.005_433 * ddw5y_dq[k];
-        diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
-            + 0.001_158 * dw5y_dq[k];
-        diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
-            - 0.000_341 * dw5y_dq[k];
-        diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
-            - 0.005_433 * dw5y_dq[k];
+        t335[k] = 2.0 * w6y * dw6y_dq[k] + t334[k];
+        let t336 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        du6_12_dq[k] = ddw5y_dq[k] + t336;
+        du6_21_dq[k] = t336 - ddw5y_dq[k];
+        du6_31_dq[k] = w6z * dw6x_dq[k] - w6x * dw5y_dq[k] - ddw6y_dq[k];
+        du6_32_dq[k] = ddw6x_dq[k] + w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
+        t337[k] = da6x_dq[k] - 0.088 * t335[k];
+        t338[k] = da6y_dq[k] + 0.088 * du6_21_dq[k];
+        t339[k] = 0.088 * du6_31_dq[k] - da5y_dq[k];
+        t343[k] = -2.0 * w7z * dw6y_dq[k];
+        didw6x_dq[k] = 0.009_543_771_269_492_211 * ddw6x_dq[k]
+            + 0.014_748_570_382_675_312 * ddw6y_dq[k]
+            + 0.000_103_758_917_218_684_92 * ddw5y_dq[k];
+        didw6y_dq[k] = 0.014_748_570_382_675_312 * ddw6x_dq[k]
+            - 0.000_093_569_097_314_605 * ddw5y_dq[k];
+        didw6z_dq[k] = 0.000_093_569_097_314_605 * ddw6y_dq[k]
+            - 0.000_103_758_917_218_684_92 * ddw6x_dq[k]
+            - 0.052_588_282_010_667_29 * ddw5y_dq[k];
+        diw6x_dq[k] = 0.009_543_771_269_492_211 * dw6x_dq[k]
+            + 0.014_748_570_382_675_312 * dw6y_dq[k]
+            + 0.000_103_758_917_218_684_92 * dw5y_dq[k];
+        diw6y_dq[k] = 0.014_748_570_382_675_312 * dw6x_dq[k]
+            - 0.000_093_569_097_314_605 * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_093_569_097_314_605 * dw6y_dq[k]
+            - 0.000_103_758_917_218_684_92 * dw6x_dq[k]
+            - 0.052_588_282_010_667_29 * dw5y_dq[k];
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -5404,137 +5080,129 @@ pub fn inverse_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = direction[6] * t380 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
-        let da7x_dq = c7 * t378[k] + s7 * t379[k] + direction[6] * a7y;
-        let da7y_dq = c7 * t379[k] - s7 * t378[k] + direction[6] * t382;
-        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t77
+        let dw7y_dq = direction[6] * t340 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let da7x_dq = c7 * t337[k] + s7 * t339[k] + direction[6] * a7y;
+        let da7y_dq = c7 * t339[k] - s7 * t337[k] + direction[6] * t342;
+        let ddw7x_dq = c7 * ddw6x_dq[k] - s7 * ddw5y_dq[k] + direction[6] * t63
             + qd[6] * dw7y_dq;
-        let ddw7y_dq = direction[6] * t381 - c7 * ddw5y_dq[k] - s7 * ddw6x_dq[k]
+        let ddw7y_dq = direction[6] * t341 - c7 * ddw5y_dq[k] - s7 * ddw6x_dq[k]
             - qd[6] * dw7x_dq;
-        let t383 = 2.0 * w7x * dw7x_dq;
-        let t384 = 2.0 * w7y * dw7y_dq;
-        let t386 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let du7_12_dq = ddw6y_dq[k] + t386;
-        let t387 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let du7_13_dq = ddw7y_dq + t387;
-        let du7_21_dq = t386 - ddw6y_dq[k];
-        let t388 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let du7_23_dq = t388 - ddw7x_dq;
-        let du7_31_dq = t387 - ddw7y_dq;
-        let du7_32_dq = ddw7x_dq + t388;
-        let dac7x_dq = da7x_dq - 0.001_720_874_297_628_655_5 * (t384 + t385[k])
-            + 0.001_360_354_417_161_229_6 * du7_12_dq
-            + 0.100_485_281_148_655_79 * du7_13_dq;
-        let dac7y_dq = da7y_dq + 0.001_720_874_297_628_655_5 * du7_21_dq
-            - 0.001_360_354_417_161_229_6 * (t383 + t385[k])
-            + 0.100_485_281_148_655_79 * du7_23_dq;
-        let dac7z_dq = da7z_dq[k] + 0.001_720_874_297_628_655_5 * du7_31_dq
-            + 0.001_360_354_417_161_229_6 * du7_32_dq
-            - 0.100_485_281_148_655_79 * (t383 + t384);
-        let df7x_dq = 1.495_522 * dac7x_dq;
-        let df7y_dq = 1.495_522 * dac7y_dq;
-        let df7z_dq = 1.495_522 * dac7z_dq;
-        let didw7x_dq = 0.016_529_853_712_634_626 * ddw7x_dq
-            + 0.000_394_892_297_119_177_9 * ddw7y_dq
-            + 0.000_706_695_710_614_501_7 * ddw6y_dq[k];
-        let didw7y_dq = 0.000_394_892_297_119_177_9 * ddw7x_dq
-            + 0.014_107_248_642_161_839 * ddw7y_dq
-            + 0.001_051_105_327_046_708 * ddw6y_dq[k];
-        let didw7z_dq = -0.000_706_695_710_614_501_7 * ddw7x_dq
-            - 0.001_051_105_327_046_708 * ddw7y_dq
-            - 0.006_676_955_556_640_956 * ddw6y_dq[k];
-        let diw7x_dq = 0.016_529_853_712_634_626 * dw7x_dq
-            + 0.000_394_892_297_119_177_9 * dw7y_dq
-            + 0.000_706_695_710_614_501_7 * dw6y_dq[k];
-        let diw7y_dq = 0.000_394_892_297_119_177_9 * dw7x_dq
-            + 0.014_107_248_642_161_839 * dw7y_dq
-            + 0.001_051_105_327_046_708 * dw6y_dq[k];
-        let diw7z_dq = -0.000_706_695_710_614_501_7 * dw7x_dq
-            - 0.001_051_105_327_046_708 * dw7y_dq
-            - 0.006_676_955_556_640_956 * dw6y_dq[k];
+        let t344 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let df7x_dq = 0.002_034_439_958_661_796_5 * (ddw6y_dq[k] + t344)
+            - 0.002_573_605_371_338_202 * (2.0 * w7y * dw7y_dq + t343[k]);
+        let df7y_dq = 0.002_573_605_371_338_202 * (t344 - ddw6y_dq[k])
+            - 0.002_034_439_958_661_796_5 * (2.0 * w7x * dw7x_dq + t343[k]);
+        let df7z_dq = 0.002_573_605_371_338_202
+            * (w7z * dw7x_dq - w7x * dw6y_dq[k] - ddw7y_dq)
+            + 0.002_034_439_958_661_796_5
+                * (ddw7x_dq + w7z * dw7y_dq - w7y * dw6y_dq[k]);
+        let didw7x_dq = 0.002_420_943_778_521_221_5 * ddw7x_dq
+            + 0.000_391_391_281_684_248_1 * ddw7y_dq
+            + 0.000_965_305_169_919_111_6 * ddw6y_dq[k];
+        let didw7y_dq = 0.000_391_391_281_684_248_1 * ddw7x_dq
+            + 0.001_255_536_598_272_898_3 * ddw6y_dq[k];
+        let didw7z_dq = -0.000_965_305_169_919_111_6 * ddw7x_dq
+            - 0.001_255_536_598_272_898_3 * ddw7y_dq
+            - 0.006_684_151_967_360_946 * ddw6y_dq[k];
+        let diw7x_dq = 0.002_420_943_778_521_221_5 * dw7x_dq
+            + 0.000_391_391_281_684_248_1 * dw7y_dq
+            + 0.000_965_305_169_919_111_6 * dw6y_dq[k];
+        let diw7y_dq = 0.000_391_391_281_684_248_1 * dw7x_dq
+            + 0.001_255_536_598_272_898_3 * dw6y_dq[k];
+        let diw7z_dq = -0.000_965_305_169_919_111_6 * dw7x_dq
+            - 0.001_255_536_598_272_898_3 * dw7y_dq
+            - 0.006_684_151_967_360_946 * dw6y_dq[k];
         let dn7x_dq = didw7x_dq + iw7z * dw7y_dq + w7y * diw7z_dq
             - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.002_034_439_958_661_796_5 * dac7z_dq - 0.150_277_948_634 * dac7y_dq;
+            - 0.002_034_439_958_661_796_5 * t338[k];
         let dn7y_dq = didw7y_dq + w7z * diw7x_dq - iw7x * dw6y_dq[k]
-            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.150_277_948_634 * dac7x_dq
-            - 0.002_573_605_371_338_202 * dac7z_dq;
+            - (iw7z * dw7x_dq + w7x * diw7z_dq) + 0.002_573_605_371_338_202 * t338[k];
         dtau7_dq[k] = didw7z_dq + iw7y * dw7x_dq + w7x * diw7y_dq
-            - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.002_573_605_371_338_202 * dac7y_dq
-            - 0.002_034_439_958_661_796_5 * dac7x_dq;
-        let t390 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t86;
-        let df6x_dq = c7 * df7x_dq - s7 * df7y_dq + direction[6] * t389
-            + 1.666_555 * dac6x_dq[k];
-        let df6y_dq = 1.666_555 * dac6y_dq[k] - df7z_dq;
-        let df6z_dq = t390 + 1.666_555 * dac6z_dq[k];
-        let dn6x_dq = c7 * dn7x_dq - s7 * dn7y_dq + direction[6] * t391 + didw6x_dq[k]
+            - (iw7x * dw7y_dq + w7y * diw7x_dq) + 0.002_573_605_371_338_202 * da7y_dq
+            - 0.002_034_439_958_661_796_5 * da7x_dq;
+        let t346 = s7 * df7x_dq + c7 * df7y_dq + direction[6] * t68;
+        let df6x_dq = c7 * df7x_dq - s7 * df7y_dq + direction[6] * t345
+            - 0.231_847_552_695_000_04 * t335[k]
+            - 0.173_804_705_569_000_05 * du6_12_dq[k];
+        let df6y_dq = 0.231_847_552_695_000_04 * du6_21_dq[k]
+            + 0.173_804_705_569_000_05 * (2.0 * w6x * dw6x_dq[k] + t334[k]) - df7z_dq;
+        let df6z_dq = t346 + 0.231_847_552_695_000_04 * du6_31_dq[k]
+            - 0.173_804_705_569_000_05 * du6_32_dq[k];
+        let dn6x_dq = c7 * dn7x_dq - s7 * dn7y_dq + direction[6] * t347 + didw6x_dq[k]
             + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
             - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
-            + 0.017_527_158_935_000_002 * dac6y_dq[k] - 0.023_526_756_935 * dac6z_dq[k];
-        let dn6y_dq = -dtau7_dq[k] - 0.088 * t390 + didw6y_dq[k] + w6z * diw6x_dq[k]
+            + 0.173_804_705_569_000_05 * da5y_dq[k];
+        let dn6y_dq = -dtau7_dq[k] - 0.088 * t346 + didw6y_dq[k] + w6z * diw6x_dq[k]
             - iw6x * dw5y_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
-            - 0.017_527_158_935_000_002 * dac6x_dq[k]
-            - 0.100_241_616_695_000_01 * dac6z_dq[k];
-        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t90
-            - 0.131_605_936 * dac7z_dq + didw6z_dq[k] + iw6y * dw6x_dq[k]
-            + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
-            + 0.100_241_616_695_000_01 * dac6y_dq[k] + 0.023_526_756_935 * dac6x_dq[k];
-        let df5x_dq = c6 * df6x_dq - s6 * df6y_dq + direction[5] * t392
-            + 1.225_946 * dac5x_dq[k];
-        let df5y_dq = 1.225_946 * dac5y_dq[k] - df6z_dq;
-        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t93
-            + 1.225_946 * dac5z_dq[k];
-        let dn5x_dq = c6 * dn6x_dq - s6 * dn6y_dq + direction[5] * t393 + didw5x_dq[k]
+            + 0.231_847_552_695_000_04 * da5y_dq[k];
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * dn7y_dq + direction[6] * t72 - 0.088 * df7z_dq
+            + didw6z_dq[k] + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
+            + 0.231_847_552_695_000_04 * da6y_dq[k]
+            + 0.173_804_705_569_000_05 * da6x_dq[k];
+        let df5x_dq = c6 * df6x_dq - s6 * df6y_dq + direction[5] * t348
+            + 0.014_653_732_538 * (2.0 * w5y * dw5y_dq[k] + t350[k])
+            + 0.067_870_631_425 * (t351[k] - ddw4y_dq[k]);
+        let df5y_dq = -0.014_653_732_538 * (ddw4y_dq[k] + t351[k])
+            - 0.067_870_631_425 * (2.0 * w5x * dw5x_dq[k] + t350[k]) - df6z_dq;
+        let df5z_dq = s6 * df6x_dq + c6 * df6y_dq + direction[5] * t75
+            + 0.067_870_631_425 * (ddw5x_dq[k] + w5z * dw5y_dq[k] + w5y * dw4y_dq[k])
+            - 0.014_653_732_538 * (w5z * dw5x_dq[k] + w5x * dw4y_dq[k] - ddw5y_dq[k]);
+        let dn5x_dq = c6 * dn6x_dq - s6 * dn6y_dq + direction[5] * t349 + didw5x_dq[k]
             + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.050_343_472_49 * dac5z_dq[k]
-            + 0.047_121_686_402 * dac5y_dq[k];
+            - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k]) + 0.067_870_631_425 * da5z_dq[k];
         let dn5y_dq = didw5y_dq[k] + iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.014_653_732_538 * dac5z_dq[k]
-            - 0.047_121_686_402 * dac5x_dq[k] - dtau6_dq[k];
-        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t96 + didw5z_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.014_653_732_538 * da5z_dq[k]
+            - dtau6_dq[k];
+        dtau5_dq[k] = s6 * dn6x_dq + c6 * dn6y_dq + direction[5] * t78 + didw5z_dq[k]
             + iw5y * dw5x_dq[k] + w5x * diw5y_dq[k]
-            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * dac5y_dq[k]
-            - 0.050_343_472_49 * dac5x_dq[k];
-        let t401 = c5 * df5x_dq - s5 * df5y_dq + direction[4] * t400;
-        let t402 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t105;
-        let df4x_dq = t401 + 3.587_895 * dac4x_dq[k];
-        let df4y_dq = df5z_dq + 3.587_895 * dac4y_dq[k];
-        let df4z_dq = 3.587_895 * dac4z_dq[k] - t402;
-        let dn4x_dq = c5 * dn5x_dq - s5 * dn5y_dq + direction[4] * t403 - 0.384 * t402
+            - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k]) - 0.014_653_732_538 * da5y_dq[k]
+            - 0.067_870_631_425 * da5x_dq[k];
+        let t353 = c5 * df5x_dq - s5 * df5y_dq + direction[4] * t352;
+        let t354 = s5 * df5x_dq + c5 * df5y_dq + direction[4] * t83;
+        let df4x_dq = t353 + 0.552_780_274_65 * t323[k]
+            + 2.012_523_553_603 * du4_12_dq[k];
+        let df4y_dq = df5z_dq - 0.552_780_274_65 * du4_21_dq[k]
+            - 2.012_523_553_603 * t325[k];
+        let df4z_dq = 2.012_523_553_603 * du4_32_dq[k] - 0.552_780_274_65 * du4_31_dq[k]
+            - t354;
+        let dn4x_dq = c5 * dn5x_dq - s5 * dn5y_dq + direction[4] * t355 - 0.384 * t354
             + didw4x_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.374_644_408_005 * dac4z_dq[k]
-            - 0.098_502_069_33 * dac4y_dq[k];
-        let dn4y_dq = dtau5_dq[k] - 0.0825 * t402 + didw4y_dq[k] + w4z * diw4x_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 2.012_523_553_603 * da4z_dq[k];
+        let dn4y_dq = dtau5_dq[k] - 0.0825 * t354 + didw4y_dq[k] + w4z * diw4x_dq[k]
             - iw4x * dw3y_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
-            + 0.098_502_069_33 * dac4x_dq[k] + 0.190_768_377_15 * dac4z_dq[k];
-        dtau4_dq[k] = -0.0825 * df5z_dq - 0.384 * t401
-            - (s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t109) + didw4z_dq[k]
+            + 0.552_780_274_65 * da4z_dq[k];
+        dtau4_dq[k] = -0.0825 * df5z_dq - 0.384 * t353
+            - (s5 * dn5x_dq + c5 * dn5y_dq + direction[4] * t87) + didw4z_dq[k]
             + iw4y * dw4x_dq[k] + w4x * diw4y_dq[k]
-            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.190_768_377_15 * dac4y_dq[k]
-            - 0.374_644_408_005 * dac4x_dq[k];
-        let df3x_dq = c4 * df4x_dq - s4 * df4y_dq + direction[3] * t404
-            + 3.228_604 * dac3x_dq[k];
-        let df3y_dq = 3.228_604 * dac3y_dq[k] - df4z_dq;
-        let dn3x_dq = c4 * dn4x_dq - s4 * dn4y_dq + direction[3] * t405 + didw3x_dq[k]
+            - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k]) - 0.552_780_274_65 * da4y_dq[k]
+            - 2.012_523_553_603 * da4x_dq[k];
+        let df3x_dq = c4 * df4x_dq - s4 * df4y_dq + direction[3] * t356
+            + 0.028_227_094_878_000_014 * t313[k] - 1.493_715_919_744_000_2 * t310[k]
+            + direction[1] * t358;
+        let df3y_dq = 0.746_857_959_872_000_1 * t313[k]
+            - 0.056_454_189_756_000_03 * w3x * dw3x_dq[k] + direction[1] * t359
+            - df4z_dq;
+        let dn3x_dq = c4 * dn4x_dq - s4 * dn4y_dq + direction[3] * t357 + didw3x_dq[k]
             + iw3z * dw3y_dq[k] + w3y * diw3z_dq[k]
-            - (w3z * diw3y_dq[k] - direction[1] * t417) + 0.126_729_164_208 * dac3z_dq[k]
-            + 0.214_708_623_208 * dac3y_dq[k];
+            - (w3z * diw3y_dq[k] - direction[1] * t368) - direction[1] * t370;
         let dn3y_dq = -dtau4_dq[k]
-            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t112) + didw3y_dq[k]
-            + w3z * diw3x_dq[k] - direction[1] * t418
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) - 0.214_708_623_208 * dac3x_dq[k]
-            - 0.088_844_724_872 * dac3z_dq[k];
-        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t115
-            - 0.0825 * df4z_dq + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) + 0.088_844_724_872 * dac3y_dq[k]
-            - 0.126_729_164_208 * dac3x_dq[k];
-        let dn2x_dq = c3 * dn3x_dq - s3 * dn3y_dq + direction[2] * t420
-            - 0.316 * (s3 * df3x_dq + c3 * df3y_dq + direction[2] * t118)
-            + direction[1] * t427;
-        let dn2y_dq = direction[1] * t428 - dtau3_dq[k];
-        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t121
-            + 0.316 * (c3 * df3x_dq - s3 * df3y_dq + direction[2] * t419)
-            + direction[1] * t429;
-        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * t127);
+            - 0.0825 * (s4 * df4x_dq + c4 * df4y_dq + direction[3] * t90) + didw3y_dq[k]
+            + w3z * diw3x_dq[k] - direction[1] * t369
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + direction[1] * t371;
+        dtau3_dq[k] = s4 * dn4x_dq + c4 * dn4y_dq + direction[3] * t93 - 0.0825 * df4z_dq
+            + didw3z_dq[k] + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
+            + 0.746_857_959_872_000_1 * da3y_dq[k]
+            - 0.028_227_094_878_000_014 * da3x_dq[k];
+        let dn2x_dq = c3 * dn3x_dq - s3 * dn3y_dq + direction[2] * t373
+            - 0.316 * (s3 * df3x_dq + c3 * df3y_dq + direction[2] * t96)
+            + direction[1] * t376;
+        let dn2y_dq = direction[1] * t377 - dtau3_dq[k];
+        dtau2_dq[k] = s3 * dn3x_dq + c3 * dn3y_dq + direction[2] * t99
+            + 0.316 * (c3 * df3x_dq - s3 * df3y_dq + direction[2] * t372)
+            + direction[1] * t378;
+        dtau1_dq[k] = -(s2 * dn2x_dq + c2 * dn2y_dq + direction[1] * n1x);
     }
     (
         [dtau1_dq, dtau2_dq, dtau3_dq, dtau4_dq, dtau5_dq, dtau6_dq, dtau7_dq],
@@ -5610,16 +5278,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (867 mul, 690 add, 7 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (795 mul, 599 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5646,92 +5316,88 @@ pub fn forward_dynamics(
     let t2 = 0.002_034_439_958_661_796_5 * c7;
     let hr7z = t1 + t2;
     let t3 = 0.000_391_391_281_684_248_1 * s7;
-    let t4 = 0.031_633_343_190_949_584 * c7 - t3;
+    let t4 = 0.002_420_943_778_521_221_5 * c7 - t3;
     let t5 = 0.000_391_391_281_684_248_1 * c7;
-    let t6 = t5 - 0.029_212_399_412_428_362 * s7;
-    let t7 = 0.000_965_305_169_919_111_6 * c7;
-    let t8 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + 0.031_633_343_190_949_584 * s7;
-    let t10 = t3 + 0.029_212_399_412_428_362 * c7;
-    let t11 = 0.000_965_305_169_919_111_6 * s7;
-    let t12 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -0.088 * hr7z;
-    let t14 = 0.176 * hr7x;
-    let hc6x = hr7x + 0.231_847_552_695_000_01;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15 = t7 - t8 + 0.014_748_570_382_675_316;
-    let ic6_22 = t14 + 0.028_833_240_468_467_893;
+    let t6 = 0.000_965_305_169_919_111_6 * c7;
+    let t7 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t7 - t6;
+    let t8 = t5 + 0.002_420_943_778_521_221_5 * s7;
+    let t9 = 0.000_965_305_169_919_111_6 * s7;
+    let t10 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 - s7 * t5;
+    let ir7_13 = s7 * t4 + c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 + c7 * t3;
+    let t11 = -0.088 * hr7z;
+    let t12 = 0.176 * hr7x;
+    let ic6_22 = t12 + 0.006_684_151_967_360_946;
+    let hc6x = hr7x + 0.231_847_552_695_000_04;
+    let ic6_11 = ir7_11 + 0.009_543_771_269_492_211;
+    let ic6_12 = 0.014_748_570_382_675_312 - n7at6x;
+    let ic6_13 = ir7_13 + t11 - 0.000_103_758_917_218_684_92;
+    let t13 = t6 - t7 + 0.014_748_570_382_675_312;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t16 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t14 + 0.023_375_882_598_238_95;
-    let hr6x = c6 * hc6x + 0.173_804_705_569_000_02 * s6;
-    let t18 = s6 * hc6x;
-    let t19 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t14 = c7 * t8 - s7 * t3 + t11 - 0.000_103_758_917_218_684_92;
+    let t15 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t12 + 0.052_588_282_010_667_29;
+    let hr6x = c6 * hc6x + 0.173_804_705_569_000_05 * s6;
+    let t16 = s6 * hc6x;
+    let t17 = 0.173_804_705_569_000_05 * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z - 0.047_121_686_402;
-    let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + 0.030_116_287_133_882_07;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t24 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + 0.031_460_372_325_260_39;
+    let t22 = s6 * t15 - c6 * t14 - 0.001_515_244_473_327_030_1;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t25 = c6 * t22 - s6 * t23 - 0.004_600_245_517_563_105;
-    let t26 = 0.002_164_052_052_098_129_7 - m56;
-    let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t27 = c5 * hc5x;
-    let t28 = s5 * hc5y;
-    let hr5x = t27 - t28;
+    let t23 = c6 * t20 - s6 * t21 - 0.004_600_245_517_563_105;
+    let t24 = 0.002_164_052_052_098_129_7 - m56;
+    let m55 = ir6_33 + 0.033_018_599_263_935_494;
+    let t25 = c5 * hc5x;
+    let t26 = s5 * hc5y;
+    let hr5x = t25 - t26;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t29 = c5 * ic5_11 - s5 * t24;
-    let t30 = c5 * ic5_12 - s5 * ic5_22;
+    let t27 = c5 * ic5_11 - s5 * t22;
+    let t28 = s5 * m66;
+    let t29 = c5 * ic5_12 - t28;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t31 = -s5 * ic5_11 - c5 * t24;
-    let t32 = -s5 * ic5_12 - c5 * ic5_22;
-    let ir5_11 = c5 * t29 - s5 * t30;
-    let ir5_13 = -s5 * t29 - c5 * t30;
-    let ir5_23 = -s5 * t25 - c5 * t26;
-    let ir5_33 = -s5 * t31 - c5 * t32;
-    let t33 = 0.768 * hc5z;
-    let t34 = 0.0825 * hc5z;
+    let t30 = -s5 * ic5_11 - c5 * t22;
+    let t31 = c5 * m66;
+    let t32 = -s5 * ic5_12 - t31;
+    let ir5_11 = c5 * t27 - s5 * t29;
+    let ir5_13 = -s5 * t27 - c5 * t29;
+    let ir5_23 = -s5 * t23 - c5 * t24;
+    let ir5_33 = -s5 * t30 - c5 * t32;
+    let t33 = 0.768 * hr6z;
+    let t34 = 0.0825 * hr6z;
     let t35 = -0.384 * hr5x;
     let t36 = 0.0825 * hr5z;
     let t37 = -0.165 * hr5x;
+    let ic4_22 = m55 + t37;
     let t38 = -0.384 * hr5z;
     let m45 = -s5 * ic5_13 - c5 * ic5_23 + t38;
-    let hc4x = hr5x - 0.552_780_274_650_000_1;
-    let hc4y = hc5z + 2.059_645_240_005_000_5;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t33 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t34 + t35 + 0.166_728_411_813_625_88;
+    let hc4x = hr5x - 0.552_780_274_65;
+    let hc4y = hr6z + 2.012_523_553_603;
+    let ic4_11 = ir5_11 + t33 + 0.647_723_094_939_183_1;
+    let ic4_12 = ir5_12 + t34 + t35 + 0.162_840_872_685_460_77;
     let ic4_13 = ir5_13 + t36 + 0.003_905_355_026_276_100_3;
-    let t39 = c5 * t25 - s5 * t26 + t34 + t35 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t37 + 0.062_265_411_968_201_33;
+    let t39 = c5 * t23 - s5 * t24 + t34 + t35 + 0.162_840_872_685_460_77;
     let ic4_23 = ir5_23 + t38 - 0.001_644_487_577_369_270_5;
-    let t40 = c5 * t31 - s5 * t32 + t36 + 0.003_905_355_026_276_100_3;
+    let t40 = c5 * t30 - s5 * t32 + t36 + 0.003_905_355_026_276_100_3;
     let t41 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t33 + t37 + 0.754_492_450_084_289_7;
+    let m44 = ir5_33 + t33 + t37 + 0.749_763_367_252_814;
     let hr4x = c4 * hc4x - s4 * hc4y;
     let t42 = s4 * hc4x;
     let t43 = c4 * hc4y;
@@ -5746,49 +5412,47 @@ pub fn forward_dynamics(
     let ir4_13 = s4 * t44 + c4 * t45;
     let ir4_23 = -s4 * t40 - c4 * t41;
     let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = 0.0825 * hc4z;
-    let t49 = -0.0825 * hr4z;
-    let t50 = 0.165 * hr4x;
+    let t48 = -0.0825 * hr4z;
+    let t49 = 0.165 * hr4x;
+    let ic3_22 = m44 + t49;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
-    let hc3y = 0.126_729_164_208 - hc4z;
-    let hc3z = hr4z - 0.214_708_623_208;
-    let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t48 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t49 - 0.005_487_648_106_562_256;
-    let t51 = s4 * t41 - c4 * t40 + t48 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t50 + 0.107_164_473_887_106_12;
+    let hc3y = 0.028_227_094_878_000_014 - hr5z;
+    let ic3_11 = ir4_11 + 0.011_595_864_095_166_067;
+    let ic3_12 = t36 - n4at3x - 0.000_121_912_420_950_743_08;
+    let ic3_13 = ir4_13 + t48 - 0.005_487_648_106_562_256;
+    let t50 = t36 + s4 * t41 - c4 * t40 - 0.000_121_912_420_950_743_08;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t52 = c4 * t46 - s4 * t47 + t49 - 0.005_487_648_106_562_256;
-    let t53 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t50 + 0.072_535_294_180_020_12;
+    let t51 = c4 * t46 - s4 * t47 + t48 - 0.005_487_648_106_562_256;
+    let t52 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t49 + 0.134_800_706_148_221_2;
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t54 = s3 * hc3x;
-    let t55 = c3 * hc3y;
-    let hr3z = t54 + t55;
-    let t56 = c3 * ic3_11 - s3 * t51;
-    let t57 = c3 * ic3_12 - s3 * ic3_22;
+    let t53 = s3 * hc3x;
+    let t54 = c3 * hc3y;
+    let hr3z = t53 + t54;
+    let t55 = c3 * ic3_11 - s3 * t50;
+    let t56 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let ir3_11 = c3 * t56 - s3 * t57;
-    let ir3_13 = s3 * t56 + c3 * t57;
-    let ir3_23 = -s3 * t52 - c3 * t53;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let t58 = 0.632 * hc3z;
-    let t59 = 0.316 * hr3x;
-    let ic2_11 = ir3_11 + t58 + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t59 - 0.003_983_358_883_935_52;
+    let ir3_11 = c3 * t55 - s3 * t56;
+    let ir3_13 = s3 * t55 + c3 * t56;
+    let ir3_23 = -s3 * t51 - c3 * t52;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t50) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let t57 = 0.632 * hr4z;
+    let t58 = 0.316 * hr3x;
+    let ic2_11 = ir3_11 + t57 + 1.070_686_599_763_476_5;
+    let ic2_12 = ir3_12 + t58 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + t58 + 1.145_373_740_733_690_4;
+    let m22 = ir3_33 + t57 + 1.116_842_364_753_339_9;
+    let t59 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t53 - c3 * t52 + t59 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + 0.009_213_163_777_211_224;
-    let f3at2x = -t54 - t55;
-    let n3at2x = -ir3_12 - t59;
+        * (-s2 * ic2_11 - c2 * (s3 * t52 - c3 * t51 + t58 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - t59);
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let f3at2x = -t53 - t54;
+    let n3at2x = -ir3_12 - t58;
     let m23 = s3 * ic3_13 + c3 * ic3_23 + 0.316 * f3at2x;
-    let m13 = c2 * m33 - s2 * n3at2x;
+    let m13 = t59 - s2 * n3at2x;
     let f4at3x = -t42 - t43;
     let n4at3y = -m44 - 0.0825 * hr4x;
     let f4at2x = c3 * f4at3x;
@@ -5796,7 +5460,7 @@ pub fn forward_dynamics(
     let n4at2x = c3 * n4at3x - s3 * n4at3y - 0.316 * f4at2z;
     let m24 = s3 * n4at3x + c3 * n4at3y + 0.316 * f4at2x;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t28 - t27;
+    let f5at4z = t26 - t25;
     let t60 = 0.0825 * f5at4z;
     let n5at4x = ir5_12 + 0.384 * f5at4z;
     let n5at4y = m55 + t60;
@@ -5810,13 +5474,13 @@ pub fn forward_dynamics(
     let n5at2x = c3 * n5at3x - s3 * n5at3y - 0.316 * f5at2z;
     let m25 = s3 * n5at3x + c3 * n5at3y + 0.316 * f5at2x;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let t61 = 0.0825 * f6at3y;
-    let n6at4x = c5 * n6at5x + s5 * m66 - 0.384 * f6at3y;
+    let n6at4x = t28 + c5 * n6at5x - 0.384 * f6at3y;
     let n6at4y = m56 - t61;
-    let m46 = c5 * m66 - s5 * n6at5x - 0.0825 * hr6x - 0.384 * f6at4x;
+    let m46 = t31 - s5 * n6at5x - 0.0825 * hr6x - 0.384 * f6at4x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
@@ -5855,65 +5519,48 @@ pub fn forward_dynamics(
     let a2y = -9.81 * c2;
     let t65 = qd[1] * t64;
     let dw2y = qd[1] * t63;
-    let t66 = t63 * t63;
-    let t67 = t64 * t64;
-    let t68 = qd[1] * qd[1];
     let u2_12 = t63 * t64;
-    let t69 = t66 + t68;
-    let t70 = a2x - 0.316 * u2_12;
-    let a3z = -(a2y + 0.316 * t69);
-    let t71 = 0.632 * t65;
+    let t66 = a2x - 0.316 * u2_12;
+    let a3z = -(a2y + 0.316 * (t63 * t63 + qd[1] * qd[1]));
+    let t67 = 0.632 * t65;
     let w3x = s3 * qd[1] - c3 * t63;
     let w3y = s3 * t63 + c3 * qd[1];
-    let a3x = c3 * t70 + s3 * t71;
-    let a3y = c3 * t71 - s3 * t70;
+    let a3x = c3 * t66 + s3 * t67;
+    let a3y = c3 * t67 - s3 * t66;
     let w3z = qd[2] + t64;
     let dw3x = qd[2] * w3y - c3 * t65;
     let dw3y = s3 * t65 - qd[2] * w3x;
-    let t72 = w3x * w3x;
-    let t73 = w3y * w3y;
-    let t74 = w3z * w3z;
-    let t75 = t73 + t74;
-    let t76 = w3x * w3y;
-    let u3_12 = dw2y + t76;
-    let t77 = w3x * w3z;
-    let u3_13 = dw3y + t77;
-    let u3_21 = t76 - dw2y;
-    let t78 = w3y * w3z;
-    let u3_23 = t78 - dw3x;
-    let u3_31 = t77 - dw3y;
-    let u3_32 = dw3x + t78;
-    let t79 = a3x - 0.0825 * t75;
+    let t68 = w3z * w3z;
+    let t69 = w3y * w3y + t68;
+    let t70 = w3x * w3y;
+    let u3_12 = dw2y + t70;
+    let u3_21 = t70 - dw2y;
+    let u3_31 = w3x * w3z - dw3y;
+    let t71 = a3x - 0.0825 * t69;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t80 = a3z + 0.0825 * u3_31;
+    let t72 = a3z + 0.0825 * u3_31;
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t79 + s4 * t80;
-    let a4y = c4 * t80 - s4 * t79;
+    let a4x = c4 * t71 + s4 * t72;
+    let a4y = c4 * t72 - s4 * t71;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t81 = w4x * w4x;
-    let t82 = w4y * w4y;
-    let t83 = w4z * w4z;
-    let t84 = t82 + t83;
-    let t85 = w4x * w4y;
-    let u4_12 = dw3y + t85;
-    let t86 = w4x * w4z;
-    let u4_13 = dw4y + t86;
-    let u4_21 = t85 - dw3y;
-    let t87 = t81 + t83;
-    let t88 = w4y * w4z;
-    let u4_23 = t88 - dw4x;
-    let u4_31 = t86 - dw4y;
-    let u4_32 = dw4x + t88;
-    let t89 = a4x + 0.0825 * t84 + 0.384 * u4_12;
-    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t87;
-    let t90 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t73 = w4z * w4z;
+    let t74 = w4y * w4y + t73;
+    let t75 = w4x * w4y;
+    let u4_12 = dw3y + t75;
+    let u4_21 = t75 - dw3y;
+    let t76 = w4x * w4x + t73;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t77 = a4x + 0.0825 * t74 + 0.384 * u4_12;
+    let a5z = a4y - 0.0825 * u4_21 - 0.384 * t76;
+    let t78 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t89 - s5 * t90;
-    let a5y = -s5 * t89 - c5 * t90;
+    let a5x = c5 * t77 - s5 * t78;
+    let a5y = -s5 * t77 - c5 * t78;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
@@ -5924,170 +5571,144 @@ pub fn forward_dynamics(
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t91 = w6x * w6x;
-    let t92 = w6y * w6y;
-    let t93 = w6z * w6z;
-    let t94 = t92 + t93;
-    let t95 = w6x * w6y;
-    let u6_12 = dw5y + t95;
-    let t96 = w6x * w6z;
-    let u6_13 = dw6y + t96;
-    let u6_21 = t95 - dw5y;
-    let t97 = w6y * w6z;
-    let u6_23 = t97 - dw6x;
-    let u6_31 = t96 - dw6y;
-    let u6_32 = dw6x + t97;
-    let t98 = a6x - 0.088 * t94;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t99 = 0.088 * u6_31 - a5y;
+    let t79 = w6z * w6z;
+    let t80 = w6y * w6y + t79;
+    let t81 = w6x * w6y;
+    let u6_12 = dw5y + t81;
+    let u6_21 = t81 - dw5y;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t82 = a6x - 0.088 * t80;
+    let t83 = a6y + 0.088 * u6_21;
+    let t84 = 0.088 * u6_31 - a5y;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t98 + s7 * t99;
-    let a7y = c7 * t99 - s7 * t98;
+    let a7x = c7 * t82 + s7 * t84;
+    let a7y = c7 * t84 - s7 * t82;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t100 = w7x * w7x;
-    let t101 = w7y * w7y;
-    let t102 = w7z * w7z;
-    let t103 = w7x * w7y;
-    let u7_12 = dw6y + t103;
-    let t104 = w7x * w7z;
-    let u7_13 = dw7y + t104;
-    let u7_21 = t103 - dw6y;
-    let t105 = w7y * w7z;
-    let u7_23 = t105 - dw7x;
-    let u7_31 = t104 - dw7y;
-    let u7_32 = dw7x + t105;
-    let ac7x = a7x - 0.001_720_874_297_628_655_5 * (t101 + t102)
-        + 0.001_360_354_417_161_229_6 * u7_12 + 0.100_485_281_148_655_79 * u7_13;
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21
-        - 0.001_360_354_417_161_229_6 * (t100 + t102) + 0.100_485_281_148_655_79 * u7_23;
-    let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 - 0.100_485_281_148_655_79 * (t100 + t101);
-    let f7x = 1.495_522 * ac7x;
-    let f7y = 1.495_522 * ac7y;
-    let f7z = 1.495_522 * ac7z;
-    let idw7x = 0.016_529_853_712_634_626 * dw7x + 0.000_394_892_297_119_177_9 * dw7y
-        + 0.000_706_695_710_614_501_7 * dw6y;
-    let idw7y = 0.000_394_892_297_119_177_9 * dw7x + 0.014_107_248_642_161_839 * dw7y
-        + 0.001_051_105_327_046_708 * dw6y;
-    let idw7z = -0.000_706_695_710_614_501_7 * dw7x - 0.001_051_105_327_046_708 * dw7y
-        - 0.006_676_955_556_640_956 * dw6y;
-    let iw7x = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
-        - 0.000_706_695_710_614_501_7 * w7z;
-    let iw7y = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
-        - 0.001_051_105_327_046_708 * w7z;
-    let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
-        - 0.001_051_105_327_046_708 * w7y;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y + 0.002_034_439_958_661_796_5 * ac7z
-        - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.150_277_948_634 * ac7x
-        - 0.002_573_605_371_338_202 * ac7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * ac7y
-        - 0.002_034_439_958_661_796_5 * ac7x;
-    let t106 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - 0.060_149 * t94 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let ac6y = a6y + 0.060_149 * u6_21 + 0.014_117 * (t91 + t93) - 0.010_517 * u6_23;
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + 0.010_517 * (t91 + t92);
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t106 + 1.666_555 * ac6z;
+    let t85 = w7z * w7z;
+    let t86 = w7x * w7y;
+    let f7x = 0.002_034_439_958_661_796_5 * (dw6y + t86)
+        - 0.002_573_605_371_338_202 * (w7y * w7y + t85);
+    let f7y = 0.002_573_605_371_338_202 * (t86 - dw6y)
+        - 0.002_034_439_958_661_796_5 * (w7x * w7x + t85);
+    let f7z = 0.002_573_605_371_338_202 * (w7x * w7z - dw7y)
+        + 0.002_034_439_958_661_796_5 * (dw7x + w7y * w7z);
+    let idw7x = 0.002_420_943_778_521_221_5 * dw7x + 0.000_391_391_281_684_248_1 * dw7y
+        + 0.000_965_305_169_919_111_6 * dw6y;
+    let idw7y = 0.000_391_391_281_684_248_1 * dw7x + 0.001_255_536_598_272_898_3 * dw6y;
+    let idw7z = -0.000_965_305_169_919_111_6 * dw7x - 0.001_255_536_598_272_898_3 * dw7y
+        - 0.006_684_151_967_360_946 * dw6y;
+    let iw7x = 0.002_420_943_778_521_221_5 * w7x + 0.000_391_391_281_684_248_1 * w7y
+        - 0.000_965_305_169_919_111_6 * w7z;
+    let iw7y = 0.000_391_391_281_684_248_1 * w7x - 0.001_255_536_598_272_898_3 * w7z;
+    let iw7z = 0.006_684_151_967_360_946 * w7z - 0.000_965_305_169_919_111_6 * w7x
+        - 0.001_255_536_598_272_898_3 * w7y;
+    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.002_034_439_958_661_796_5 * t83;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.002_573_605_371_338_202 * t83;
+    let n7z = idw7z + w7x * iw7y - w7y * iw7x + 0.002_573_605_371_338_202 * a7y
+        - 0.002_034_439_958_661_796_5 * a7x;
+    let t87 = s7 * f7x + c7 * f7y;
+    let idw6x = 0.009_543_771_269_492_211 * dw6x + 0.014_748_570_382_675_312 * dw6y
+        + 0.000_103_758_917_218_684_92 * dw5y;
+    let idw6y = 0.014_748_570_382_675_312 * dw6x - 0.000_093_569_097_314_605 * dw5y;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        - 0.052_588_282_010_667_29 * dw5y;
+    let iw6x = 0.009_543_771_269_492_211 * w6x + 0.014_748_570_382_675_312 * w6y
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.014_748_570_382_675_312 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.052_588_282_010_667_29 * w6z;
+    let f6x = c7 * f7x - s7 * f7y - 0.231_847_552_695_000_04 * t80
+        - 0.173_804_705_569_000_05 * u6_12;
+    let f6y = 0.231_847_552_695_000_04 * u6_21
+        + 0.173_804_705_569_000_05 * (w6x * w6x + t79) - f7z;
+    let f6z = t87 + 0.231_847_552_695_000_04 * u6_31 - 0.173_804_705_569_000_05 * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + 0.017_527_158_935_000_002 * ac6y - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t106 + idw6y + w6z * iw6x - w6x * iw6z
-        - 0.017_527_158_935_000_002 * ac6x - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + w6x * iw6y
-        - w6y * iw6x + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t107 = w5x * w5x;
-    let t108 = w5y * w5y;
-    let t109 = w5z * w5z;
-    let t110 = w5x * w5y;
-    let u5_12 = t110 - dw4y;
-    let t111 = w5x * w5z;
-    let u5_13 = dw5y + t111;
-    let u5_21 = dw4y + t110;
-    let t112 = w5y * w5z;
-    let u5_23 = t112 - dw5x;
-    let u5_31 = t111 - dw5y;
-    let u5_32 = dw5x + t112;
-    let ac5x = a5x + 0.011_953 * (t108 + t109) + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let ac5y = a5y - 0.011_953 * u5_21 - 0.041_065 * (t107 + t109) - 0.038_437 * u5_23;
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + 0.038_437 * (t107 + t108);
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
+        + 0.173_804_705_569_000_05 * a5y;
+    let n6y = -n7z - 0.088 * t87 + idw6y + w6z * iw6x - w6x * iw6z
+        + 0.231_847_552_695_000_04 * a5y;
+    let n6z = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + w6x * iw6y - w6y * iw6x
+        + 0.231_847_552_695_000_04 * a6y + 0.173_804_705_569_000_05 * a6x;
+    let t88 = w5z * w5z;
+    let t89 = w5x * w5y;
+    let idw5x = 0.030_116_287_133_882_07 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        - 0.004_600_245_517_563_105 * dw4y;
+    let idw5y = 0.002_164_052_052_098_129_7 * dw4y - 0.001_515_244_473_327_030_1 * dw5x;
+    let idw5z = 0.002_164_052_052_098_129_7 * dw5y - 0.004_600_245_517_563_105 * dw5x
+        + 0.033_018_599_263_935_494 * dw4y;
+    let iw5x = 0.030_116_287_133_882_07 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        - 0.004_600_245_517_563_105 * w5z;
+    let iw5y = 0.002_164_052_052_098_129_7 * w5z - 0.001_515_244_473_327_030_1 * w5x;
+    let iw5z = 0.002_164_052_052_098_129_7 * w5y - 0.004_600_245_517_563_105 * w5x
+        + 0.033_018_599_263_935_494 * w5z;
+    let f5x = c6 * f6x - s6 * f6y + 0.014_653_732_538 * (w5y * w5y + t88)
+        + 0.067_870_631_425 * (t89 - dw4y);
+    let f5y = -0.014_653_732_538 * (dw4y + t89) - 0.067_870_631_425 * (w5x * w5x + t88)
+        - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * (dw5x + w5y * w5z)
+        - 0.014_653_732_538 * (w5x * w5z - dw5y);
     let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + 0.050_343_472_49 * ac5z + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * ac5z
-        - 0.047_121_686_402 * ac5x - n6z;
+        + 0.067_870_631_425 * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + 0.014_653_732_538 * a5z - n6z;
     let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - 0.014_653_732_538 * ac5y - 0.050_343_472_49 * ac5x;
-    let t113 = c5 * f5x - s5 * f5y;
-    let t114 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + 0.05317 * t84 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let ac4y = a4y - 0.05317 * u4_21 - 0.104_419 * t87 + 0.027_454 * u4_23;
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 - 0.027_454 * (t81 + t82);
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let f4x = t113 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t114;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t114 + idw4x + w4y * iw4z - w4z * iw4y
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t114 + idw4y + w4z * iw4x - w4x * iw4z
-        + 0.098_502_069_33 * ac4x + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t113 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
-        - w4y * iw4x - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let ac3x = a3x - 0.027_518 * t75 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let ac3y = a3y + 0.027_518 * u3_21 - 0.039_252 * (t72 + t74) - 0.066_502 * u3_23;
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + 0.066_502 * (t72 + t73);
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-    let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
-    let f3y = 3.228_604 * ac3y - f4z;
+        - 0.014_653_732_538 * a5y - 0.067_870_631_425 * a5x;
+    let t90 = c5 * f5x - s5 * f5y;
+    let t91 = s5 * f5x + c5 * f5y;
+    let idw4x = 0.647_723_094_939_183_1 * dw4x + 0.162_840_872_685_460_77 * dw4y
+        - 0.003_905_355_026_276_100_3 * dw3y;
+    let idw4y = 0.162_840_872_685_460_77 * dw4x + 0.001_644_487_577_369_270_5 * dw3y;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        - 0.749_763_367_252_814 * dw3y;
+    let iw4x = 0.647_723_094_939_183_1 * w4x + 0.162_840_872_685_460_77 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.162_840_872_685_460_77 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.749_763_367_252_814 * w4z;
+    let f4x = t90 + 0.552_780_274_65 * t74 + 2.012_523_553_603 * u4_12;
+    let f4y = f5z - 0.552_780_274_65 * u4_21 - 2.012_523_553_603 * t76;
+    let f4z = 2.012_523_553_603 * u4_32 - 0.552_780_274_65 * u4_31 - t91;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t91 + idw4x + w4y * iw4z - w4z * iw4y
+        + 2.012_523_553_603 * a4z;
+    let n4y = n5z - 0.0825 * t91 + idw4y + w4z * iw4x - w4x * iw4z
+        + 0.552_780_274_65 * a4z;
+    let n4z = -0.0825 * f5z - 0.384 * t90 - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y
+        - w4y * iw4x - 0.552_780_274_65 * a4y - 2.012_523_553_603 * a4x;
+    let idw3x = 0.011_595_864_095_166_067 * dw3x - 0.000_121_912_420_950_743_08 * dw3y
+        + 0.005_487_648_106_562_256 * dw2y;
+    let idw3y = 0.004_377_257_121_839_584 * dw2y - 0.000_121_912_420_950_743_08 * dw3x;
+    let idw3z = -0.005_487_648_106_562_256 * dw3x - 0.004_377_257_121_839_584 * dw3y
+        - 0.134_800_706_148_221_2 * dw2y;
+    let iw3x = 0.011_595_864_095_166_067 * w3x - 0.000_121_912_420_950_743_08 * w3y
+        - 0.005_487_648_106_562_256 * w3z;
+    let iw3y = -0.000_121_912_420_950_743_08 * w3x - 0.004_377_257_121_839_584 * w3z;
+    let iw3z = 0.134_800_706_148_221_2 * w3z - 0.005_487_648_106_562_256 * w3x
+        - 0.004_377_257_121_839_584 * w3y;
+    let f3x = c4 * f4x - s4 * f4y + 0.028_227_094_878_000_014 * u3_12
+        - 0.746_857_959_872_000_1 * t69;
+    let f3y = 0.746_857_959_872_000_1 * u3_21
+        - 0.028_227_094_878_000_014 * (w3x * w3x + t68) - f4z;
     let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.126_729_164_208 * ac3z + 0.214_708_623_208 * ac3y;
+        + 0.028_227_094_878_000_014 * a3z;
     let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x - w3x * iw3z
-        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
+        - 0.746_857_959_872_000_1 * a3z;
     let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + w3x * iw3y - w3y * iw3x
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let ac2x = a2x + 0.003_141 * (t67 + t68) - 0.02872 * u2_12;
-    let ac2y = a2y + 0.02872 * t69 - 0.003_141 * u2_12;
-    let ac2z = 0.006_282 * dw2y + 0.05744 * t65 - 0.003_495 * (t66 + t67);
-    let idw2x = -0.007_962 * t65 - 0.003_925 * dw2y;
-    let idw2y = 0.003_925 * t65 + 0.02811 * dw2y;
-    let idw2z = 0.000_704 * dw2y - 0.010_254 * t65;
-    let iw2x = 0.003_925 * t64 - 0.007_962 * t63 + 0.010_254 * qd[1];
-    let iw2y = 0.003_925 * t63 - 0.02811 * t64 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t63 - 0.000_704 * t64;
+        + 0.746_857_959_872_000_1 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = -1.070_686_599_763_476_5 * t65 - 0.003_983_358_883_935_52 * dw2y;
+    let idw2y = 0.003_983_358_883_935_52 * t65;
+    let idw2z = 0.000_768_936_102_946_4 * dw2y - 0.010_261_101_821_008_17 * t65;
+    let iw2x = 0.003_983_358_883_935_52 * t64 - 1.070_686_599_763_476_5 * t63
+        + 0.010_261_101_821_008_17 * qd[1];
+    let iw2y = 0.003_983_358_883_935_52 * t63 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.116_842_364_753_339_9 * qd[1] - 0.010_261_101_821_008_17 * t63
+        - 0.000_768_936_102_946_4 * t64;
     let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x - t64 * iw2z
-        - qd[1] * iw2y - 0.018_579_714_719_999_998 * ac2z
-        - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t63 * iw2z + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
+        - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t63 * iw2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t64 * iw2x
-        - t63 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+        - t63 * iw2y + 0.019_933_866_692_46 * c2 - 32.809_545_426_852_72 * s2;
     let n1z = -(s2 * n2x + c2 * n2y);
     let tau1 = n1z + 0.003 * qd[0];
     let tau2 = n2z + 0.003 * qd[1];
@@ -6184,92 +5805,88 @@ fn forward_dynamics_lanes(
     let t2 = Lanes::splat(0.002_034_439_958_661_796_5) * c7;
     let hr7z = t1 + t2;
     let t3 = Lanes::splat(0.000_391_391_281_684_248_1) * s7;
-    let t4 = Lanes::splat(0.031_633_343_190_949_584) * c7 - t3;
+    let t4 = Lanes::splat(0.002_420_943_778_521_221_5) * c7 - t3;
     let t5 = Lanes::splat(0.000_391_391_281_684_248_1) * c7;
-    let t6 = t5 - Lanes::splat(0.029_212_399_412_428_362) * s7;
-    let t7 = Lanes::splat(0.000_965_305_169_919_111_6) * c7;
-    let t8 = Lanes::splat(0.001_255_536_598_272_898_3) * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + Lanes::splat(0.031_633_343_190_949_584) * s7;
-    let t10 = t3 + Lanes::splat(0.029_212_399_412_428_362) * c7;
-    let t11 = Lanes::splat(0.000_965_305_169_919_111_6) * s7;
-    let t12 = Lanes::splat(0.001_255_536_598_272_898_3) * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -Lanes::splat(0.088) * hr7z;
-    let t14 = Lanes::splat(0.176) * hr7x;
-    let hc6x = hr7x + Lanes::splat(0.231_847_552_695_000_01);
-    let hc6z = hr7z - Lanes::splat(0.017_527_158_935_000_002);
-    let ic6_11 = ir7_11 + Lanes::splat(0.002_480_460_358_170_789_3);
-    let ic6_12 = Lanes::splat(0.014_748_570_382_675_316) - n7at6x;
-    let ic6_13 = ir7_13 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t15 = t7 - t8 + Lanes::splat(0.014_748_570_382_675_316);
-    let ic6_22 = t14 + Lanes::splat(0.028_833_240_468_467_893);
+    let t6 = Lanes::splat(0.000_965_305_169_919_111_6) * c7;
+    let t7 = Lanes::splat(0.001_255_536_598_272_898_3) * s7;
+    let n7at6x = t7 - t6;
+    let t8 = t5 + Lanes::splat(0.002_420_943_778_521_221_5) * s7;
+    let t9 = Lanes::splat(0.000_965_305_169_919_111_6) * s7;
+    let t10 = Lanes::splat(0.001_255_536_598_272_898_3) * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 - s7 * t5;
+    let ir7_13 = s7 * t4 + c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 + c7 * t3;
+    let t11 = -Lanes::splat(0.088) * hr7z;
+    let t12 = Lanes::splat(0.176) * hr7x;
+    let ic6_22 = t12 + Lanes::splat(0.006_684_151_967_360_946);
+    let hc6x = hr7x + Lanes::splat(0.231_847_552_695_000_04);
+    let ic6_11 = ir7_11 + Lanes::splat(0.009_543_771_269_492_211);
+    let ic6_12 = Lanes::splat(0.014_748_570_382_675_312) - n7at6x;
+    let ic6_13 = ir7_13 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t13 = t6 - t7 + Lanes::splat(0.014_748_570_382_675_312);
     let ic6_23 = ir7_23 + Lanes::splat(0.000_093_569_097_314_605);
-    let t16 = c7 * t9 - s7 * t10 + t13 - Lanes::splat(0.000_103_758_917_218_684_92);
-    let t17 = Lanes::splat(0.000_093_569_097_314_605) - m67;
-    let m66 = ir7_33 + t14 + Lanes::splat(0.023_375_882_598_238_95);
-    let hr6x = c6 * hc6x + Lanes::splat(0.173_804_705_569_000_02) * s6;
-    let t18 = s6 * hc6x;
-    let t19 = Lanes::splat(0.173_804_705_569_000_02) * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t14 = c7 * t8 - s7 * t3 + t11 - Lanes::splat(0.000_103_758_917_218_684_92);
+    let t15 = Lanes::splat(0.000_093_569_097_314_605) - m67;
+    let m66 = ir7_33 + t12 + Lanes::splat(0.052_588_282_010_667_29);
+    let hr6x = c6 * hc6x + Lanes::splat(0.173_804_705_569_000_05) * s6;
+    let t16 = s6 * hc6x;
+    let t17 = Lanes::splat(0.173_804_705_569_000_05) * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
     let hc5x = hr6x - Lanes::splat(0.014_653_732_538);
-    let hc5y = Lanes::splat(0.050_343_472_49) - hc6z;
-    let hc5z = hr6z - Lanes::splat(0.047_121_686_402);
-    let ic5_11 = ir6_11 + Lanes::splat(0.039_427_570_958_035_52);
+    let hc5y = Lanes::splat(0.067_870_631_425) - hr7z;
+    let ic5_11 = ir6_11 + Lanes::splat(0.030_116_287_133_882_07);
     let ic5_12 = -n6at5x - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_13 = ir6_13 - Lanes::splat(0.004_600_245_517_563_105);
-    let t24 = s6 * t17 - c6 * t16 - Lanes::splat(0.001_515_244_473_327_030_1);
-    let ic5_22 = m66 + Lanes::splat(0.031_460_372_325_260_39);
+    let t22 = s6 * t15 - c6 * t14 - Lanes::splat(0.001_515_244_473_327_030_1);
     let ic5_23 = ir6_23 + Lanes::splat(0.002_164_052_052_098_129_7);
-    let t25 = c6 * t22 - s6 * t23 - Lanes::splat(0.004_600_245_517_563_105);
-    let t26 = Lanes::splat(0.002_164_052_052_098_129_7) - m56;
-    let m55 = ir6_33 + Lanes::splat(0.010_869_510_762_828_563);
-    let t27 = c5 * hc5x;
-    let t28 = s5 * hc5y;
-    let hr5x = t27 - t28;
+    let t23 = c6 * t20 - s6 * t21 - Lanes::splat(0.004_600_245_517_563_105);
+    let t24 = Lanes::splat(0.002_164_052_052_098_129_7) - m56;
+    let m55 = ir6_33 + Lanes::splat(0.033_018_599_263_935_494);
+    let t25 = c5 * hc5x;
+    let t26 = s5 * hc5y;
+    let hr5x = t25 - t26;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t29 = c5 * ic5_11 - s5 * t24;
-    let t30 = c5 * ic5_12 - s5 * ic5_22;
+    let t27 = c5 * ic5_11 - s5 * t22;
+    let t28 = s5 * m66;
+    let t29 = c5 * ic5_12 - t28;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t31 = -s5 * ic5_11 - c5 * t24;
-    let t32 = -s5 * ic5_12 - c5 * ic5_22;
-    let ir5_11 = c5 * t29 - s5 * t30;
-    let ir5_13 = -s5 * t29 - c5 * t30;
-    let ir5_23 = -s5 * t25 - c5 * t26;
-    let ir5_33 = -s5 * t31 - c5 * t32;
-    let t33 = Lanes::splat(0.768) * hc5z;
-    let t34 = Lanes::splat(0.0825) * hc5z;
+    let t30 = -s5 * ic5_11 - c5 * t22;
+    let t31 = c5 * m66;
+    let t32 = -s5 * ic5_12 - t31;
+    let ir5_11 = c5 * t27 - s5 * t29;
+    let ir5_13 = -s5 * t27 - c5 * t29;
+    let ir5_23 = -s5 * t23 - c5 * t24;
+    let ir5_33 = -s5 * t30 - c5 * t32;
+    let t33 = Lanes::splat(0.768) * hr6z;
+    let t34 = Lanes::splat(0.0825) * hr6z;
     let t35 = -Lanes::splat(0.384) * hr5x;
     let t36 = Lanes::splat(0.0825) * hr5z;
     let t37 = -Lanes::splat(0.165) * hr5x;
+    let ic4_22 = m55 + t37;
     let t38 = -Lanes::splat(0.384) * hr5z;
     let m45 = -s5 * ic5_13 - c5 * ic5_23 + t38;
-    let hc4x = hr5x - Lanes::splat(0.552_780_274_650_000_1);
-    let hc4y = hc5z + Lanes::splat(2.059_645_240_005_000_5);
-    let hc4z = hr5z + Lanes::splat(0.098_502_069_33);
-    let ic4_11 = ir5_11 + t33 + Lanes::splat(0.714_717_589_738_86);
-    let ic4_12 = ir5_12 + t34 + t35 + Lanes::splat(0.166_728_411_813_625_88);
+    let hc4x = hr5x - Lanes::splat(0.552_780_274_65);
+    let hc4y = hr6z + Lanes::splat(2.012_523_553_603);
+    let ic4_11 = ir5_11 + t33 + Lanes::splat(0.647_723_094_939_183_1);
+    let ic4_12 = ir5_12 + t34 + t35 + Lanes::splat(0.162_840_872_685_460_77);
     let ic4_13 = ir5_13 + t36 + Lanes::splat(0.003_905_355_026_276_100_3);
-    let t39 = c5 * t25 - s5 * t26 + t34 + t35 + Lanes::splat(0.166_728_411_813_625_88);
-    let ic4_22 = m55 + t37 + Lanes::splat(0.062_265_411_968_201_33);
+    let t39 = c5 * t23 - s5 * t24 + t34 + t35 + Lanes::splat(0.162_840_872_685_460_77);
     let ic4_23 = ir5_23 + t38 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let t40 = c5 * t31 - s5 * t32 + t36 + Lanes::splat(0.003_905_355_026_276_100_3);
+    let t40 = c5 * t30 - s5 * t32 + t36 + Lanes::splat(0.003_905_355_026_276_100_3);
     let t41 = m45 - Lanes::splat(0.001_644_487_577_369_270_5);
-    let m44 = ir5_33 + t33 + t37 + Lanes::splat(0.754_492_450_084_289_7);
+    let m44 = ir5_33 + t33 + t37 + Lanes::splat(0.749_763_367_252_814);
     let hr4x = c4 * hc4x - s4 * hc4y;
     let t42 = s4 * hc4x;
     let t43 = c4 * hc4y;
@@ -6284,51 +5901,49 @@ fn forward_dynamics_lanes(
     let ir4_13 = s4 * t44 + c4 * t45;
     let ir4_23 = -s4 * t40 - c4 * t41;
     let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = Lanes::splat(0.0825) * hc4z;
-    let t49 = -Lanes::splat(0.0825) * hr4z;
-    let t50 = Lanes::splat(0.165) * hr4x;
+    let t48 = -Lanes::splat(0.0825) * hr4z;
+    let t49 = Lanes::splat(0.165) * hr4x;
+    let ic3_22 = m44 + t49;
     let hc3x = hr4x + Lanes::splat(0.746_857_959_872_000_1);
-    let hc3y = Lanes::splat(0.126_729_164_208) - hc4z;
-    let hc3z = hr4z - Lanes::splat(0.214_708_623_208);
-    let ic3_11 = ir4_11 + Lanes::splat(0.056_494_926_014_070_83);
-    let ic3_12 = t48 - n4at3x - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_13 = ir4_13 + t49 - Lanes::splat(0.005_487_648_106_562_256);
-    let t51 = s4 * t41 - c4 * t40 + t48 - Lanes::splat(0.008_248_333_140_675_744);
-    let ic3_22 = m44 + t50 + Lanes::splat(0.107_164_473_887_106_12);
+    let hc3y = Lanes::splat(0.028_227_094_878_000_014) - hr5z;
+    let ic3_11 = ir4_11 + Lanes::splat(0.011_595_864_095_166_067);
+    let ic3_12 = t36 - n4at3x - Lanes::splat(0.000_121_912_420_950_743_08);
+    let ic3_13 = ir4_13 + t48 - Lanes::splat(0.005_487_648_106_562_256);
+    let t50 = t36 + s4 * t41 - c4 * t40 - Lanes::splat(0.000_121_912_420_950_743_08);
     let ic3_23 = ir4_23 - Lanes::splat(0.004_377_257_121_839_584);
-    let t52 = c4 * t46 - s4 * t47 + t49 - Lanes::splat(0.005_487_648_106_562_256);
-    let t53 = -m34 - Lanes::splat(0.004_377_257_121_839_584);
-    let m33 = ir4_33 + t50 + Lanes::splat(0.072_535_294_180_020_12);
+    let t51 = c4 * t46 - s4 * t47 + t48 - Lanes::splat(0.005_487_648_106_562_256);
+    let t52 = -m34 - Lanes::splat(0.004_377_257_121_839_584);
+    let m33 = ir4_33 + t49 + Lanes::splat(0.134_800_706_148_221_2);
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t54 = s3 * hc3x;
-    let t55 = c3 * hc3y;
-    let hr3z = t54 + t55;
-    let t56 = c3 * ic3_11 - s3 * t51;
-    let t57 = c3 * ic3_12 - s3 * ic3_22;
+    let t53 = s3 * hc3x;
+    let t54 = c3 * hc3y;
+    let hr3z = t53 + t54;
+    let t55 = c3 * ic3_11 - s3 * t50;
+    let t56 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let ir3_11 = c3 * t56 - s3 * t57;
-    let ir3_13 = s3 * t56 + c3 * t57;
-    let ir3_23 = -s3 * t52 - c3 * t53;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let t58 = Lanes::splat(0.632) * hc3z;
-    let t59 = Lanes::splat(0.316) * hr3x;
-    let ic2_11 = ir3_11 + t58 + Lanes::splat(1.127_342_260_456_021_7);
-    let ic2_12 = ir3_12 + t59 - Lanes::splat(0.003_983_358_883_935_52);
+    let ir3_11 = c3 * t55 - s3 * t56;
+    let ir3_13 = s3 * t55 + c3 * t56;
+    let ir3_23 = -s3 * t51 - c3 * t52;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t50) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let t57 = Lanes::splat(0.632) * hr4z;
+    let t58 = Lanes::splat(0.316) * hr3x;
+    let ic2_11 = ir3_11 + t57 + Lanes::splat(1.070_686_599_763_476_5);
+    let ic2_12 = ir3_12 + t58 - Lanes::splat(0.003_983_358_883_935_52);
     let ic2_13 = ir3_13 + Lanes::splat(0.010_261_101_821_008_17);
-    let ic2_22 = m33 + Lanes::splat(0.028_124_284_712_194_955);
     let ic2_23 = ir3_23 + Lanes::splat(0.316) * hr3z
         + Lanes::splat(0.000_768_936_102_946_4);
-    let m22 = ir3_33 + t58 + Lanes::splat(1.145_373_740_733_690_4);
+    let m22 = ir3_33 + t57 + Lanes::splat(1.116_842_364_753_339_9);
+    let t59 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
         * (-s2 * ic2_11
-            - c2 * (s3 * t53 - c3 * t52 + t59 - Lanes::splat(0.003_983_358_883_935_52)))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + Lanes::splat(0.009_213_163_777_211_224);
-    let f3at2x = -t54 - t55;
-    let n3at2x = -ir3_12 - t59;
+            - c2 * (s3 * t52 - c3 * t51 + t58 - Lanes::splat(0.003_983_358_883_935_52)))
+        - c2 * (-s2 * ic2_12 - t59);
+    let m11 = ir2_33 + Lanes::splat(0.037_337_448_489_406_18);
+    let f3at2x = -t53 - t54;
+    let n3at2x = -ir3_12 - t58;
     let m23 = s3 * ic3_13 + c3 * ic3_23 + Lanes::splat(0.316) * f3at2x;
-    let m13 = c2 * m33 - s2 * n3at2x;
+    let m13 = t59 - s2 * n3at2x;
     let f4at3x = -t42 - t43;
     let n4at3y = -m44 - Lanes::splat(0.0825) * hr4x;
     let f4at2x = c3 * f4at3x;
@@ -6336,7 +5951,7 @@ fn forward_dynamics_lanes(
     let n4at2x = c3 * n4at3x - s3 * n4at3y - Lanes::splat(0.316) * f4at2z;
     let m24 = s3 * n4at3x + c3 * n4at3y + Lanes::splat(0.316) * f4at2x;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t28 - t27;
+    let f5at4z = t26 - t25;
     let t60 = Lanes::splat(0.0825) * f5at4z;
     let n5at4x = ir5_12 + Lanes::splat(0.384) * f5at4z;
     let n5at4y = m55 + t60;
@@ -6350,13 +5965,13 @@ fn forward_dynamics_lanes(
     let n5at2x = c3 * n5at3x - s3 * n5at3y - Lanes::splat(0.316) * f5at2z;
     let m25 = s3 * n5at3x + c3 * n5at3y + Lanes::splat(0.316) * f5at2x;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let t61 = Lanes::splat(0.0825) * f6at3y;
-    let n6at4x = c5 * n6at5x + s5 * m66 - Lanes::splat(0.384) * f6at3y;
+    let n6at4x = t28 + c5 * n6at5x - Lanes::splat(0.384) * f6at3y;
     let n6at4y = m56 - t61;
-    let m46 = c5 * m66 - s5 * n6at5x - Lanes::splat(0.0825) * hr6x
+    let m46 = t31 - s5 * n6at5x - Lanes::splat(0.0825) * hr6x
         - Lanes::splat(0.384) * f6at4x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
@@ -6397,65 +6012,48 @@ fn forward_dynamics_lanes(
     let a2y = -Lanes::splat(9.81) * c2;
     let t65 = qd[1] * t64;
     let dw2y = qd[1] * t63;
-    let t66 = t63 * t63;
-    let t67 = t64 * t64;
-    let t68 = qd[1] * qd[1];
     let u2_12 = t63 * t64;
-    let t69 = t66 + t68;
-    let t70 = a2x - Lanes::splat(0.316) * u2_12;
-    let a3z = -(a2y + Lanes::splat(0.316) * t69);
-    let t71 = Lanes::splat(0.632) * t65;
+    let t66 = a2x - Lanes::splat(0.316) * u2_12;
+    let a3z = -(a2y + Lanes::splat(0.316) * (t63 * t63 + qd[1] * qd[1]));
+    let t67 = Lanes::splat(0.632) * t65;
     let w3x = s3 * qd[1] - c3 * t63;
     let w3y = s3 * t63 + c3 * qd[1];
-    let a3x = c3 * t70 + s3 * t71;
-    let a3y = c3 * t71 - s3 * t70;
+    let a3x = c3 * t66 + s3 * t67;
+    let a3y = c3 * t67 - s3 * t66;
     let w3z = qd[2] + t64;
     let dw3x = qd[2] * w3y - c3 * t65;
     let dw3y = s3 * t65 - qd[2] * w3x;
-    let t72 = w3x * w3x;
-    let t73 = w3y * w3y;
-    let t74 = w3z * w3z;
-    let t75 = t73 + t74;
-    let t76 = w3x * w3y;
-    let u3_12 = dw2y + t76;
-    let t77 = w3x * w3z;
-    let u3_13 = dw3y + t77;
-    let u3_21 = t76 - dw2y;
-    let t78 = w3y * w3z;
-    let u3_23 = t78 - dw3x;
-    let u3_31 = t77 - dw3y;
-    let u3_32 = dw3x + t78;
-    let t79 = a3x - Lanes::splat(0.0825) * t75;
+    let t68 = w3z * w3z;
+    let t69 = w3y * w3y + t68;
+    let t70 = w3x * w3y;
+    let u3_12 = dw2y + t70;
+    let u3_21 = t70 - dw2y;
+    let u3_31 = w3x * w3z - dw3y;
+    let t71 = a3x - Lanes::splat(0.0825) * t69;
     let a4z = -(a3y + Lanes::splat(0.0825) * u3_21);
-    let t80 = a3z + Lanes::splat(0.0825) * u3_31;
+    let t72 = a3z + Lanes::splat(0.0825) * u3_31;
     let w4x = c4 * w3x + s4 * w3z;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t79 + s4 * t80;
-    let a4y = c4 * t80 - s4 * t79;
+    let a4x = c4 * t71 + s4 * t72;
+    let a4y = c4 * t72 - s4 * t71;
     let w4z = qd[3] - w3y;
     let dw4x = c4 * dw3x - s4 * dw2y + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw2y - qd[3] * w4x;
-    let t81 = w4x * w4x;
-    let t82 = w4y * w4y;
-    let t83 = w4z * w4z;
-    let t84 = t82 + t83;
-    let t85 = w4x * w4y;
-    let u4_12 = dw3y + t85;
-    let t86 = w4x * w4z;
-    let u4_13 = dw4y + t86;
-    let u4_21 = t85 - dw3y;
-    let t87 = t81 + t83;
-    let t88 = w4y * w4z;
-    let u4_23 = t88 - dw4x;
-    let u4_31 = t86 - dw4y;
-    let u4_32 = dw4x + t88;
-    let t89 = a4x + Lanes::splat(0.0825) * t84 + Lanes::splat(0.384) * u4_12;
-    let a5z = a4y - Lanes::splat(0.0825) * u4_21 - Lanes::splat(0.384) * t87;
-    let t90 = a4z + Lanes::splat(0.384) * u4_32 - Lanes::splat(0.0825) * u4_31;
+    let t73 = w4z * w4z;
+    let t74 = w4y * w4y + t73;
+    let t75 = w4x * w4y;
+    let u4_12 = dw3y + t75;
+    let u4_21 = t75 - dw3y;
+    let t76 = w4x * w4x + t73;
+    let u4_31 = w4x * w4z - dw4y;
+    let u4_32 = dw4x + w4y * w4z;
+    let t77 = a4x + Lanes::splat(0.0825) * t74 + Lanes::splat(0.384) * u4_12;
+    let a5z = a4y - Lanes::splat(0.0825) * u4_21 - Lanes::splat(0.384) * t76;
+    let t78 = a4z + Lanes::splat(0.384) * u4_32 - Lanes::splat(0.0825) * u4_31;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t89 - s5 * t90;
-    let a5y = -s5 * t89 - c5 * t90;
+    let a5x = c5 * t77 - s5 * t78;
+    let a5y = -s5 * t77 - c5 * t78;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
@@ -6466,232 +6064,191 @@ fn forward_dynamics_lanes(
     let w6z = qd[5] - w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
     let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let t91 = w6x * w6x;
-    let t92 = w6y * w6y;
-    let t93 = w6z * w6z;
-    let t94 = t92 + t93;
-    let t95 = w6x * w6y;
-    let u6_12 = dw5y + t95;
-    let t96 = w6x * w6z;
-    let u6_13 = dw6y + t96;
-    let u6_21 = t95 - dw5y;
-    let t97 = w6y * w6z;
-    let u6_23 = t97 - dw6x;
-    let u6_31 = t96 - dw6y;
-    let u6_32 = dw6x + t97;
-    let t98 = a6x - Lanes::splat(0.088) * t94;
-    let a7z = -(a6y + Lanes::splat(0.088) * u6_21);
-    let t99 = Lanes::splat(0.088) * u6_31 - a5y;
+    let t79 = w6z * w6z;
+    let t80 = w6y * w6y + t79;
+    let t81 = w6x * w6y;
+    let u6_12 = dw5y + t81;
+    let u6_21 = t81 - dw5y;
+    let u6_31 = w6x * w6z - dw6y;
+    let u6_32 = dw6x + w6y * w6z;
+    let t82 = a6x - Lanes::splat(0.088) * t80;
+    let t83 = a6y + Lanes::splat(0.088) * u6_21;
+    let t84 = Lanes::splat(0.088) * u6_31 - a5y;
     let w7x = c7 * w6x + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t98 + s7 * t99;
-    let a7y = c7 * t99 - s7 * t98;
+    let a7x = c7 * t82 + s7 * t84;
+    let a7y = c7 * t84 - s7 * t82;
     let w7z = qd[6] - w6y;
     let dw7x = c7 * dw6x - s7 * dw5y + qd[6] * w7y;
     let dw7y = -s7 * dw6x - c7 * dw5y - qd[6] * w7x;
-    let t100 = w7x * w7x;
-    let t101 = w7y * w7y;
-    let t102 = w7z * w7z;
-    let t103 = w7x * w7y;
-    let u7_12 = dw6y + t103;
-    let t104 = w7x * w7z;
-    let u7_13 = dw7y + t104;
-    let u7_21 = t103 - dw6y;
-    let t105 = w7y * w7z;
-    let u7_23 = t105 - dw7x;
-    let u7_31 = t104 - dw7y;
-    let u7_32 = dw7x + t105;
-    let ac7x = a7x - Lanes::splat(0.001_720_874_297_628_655_5) * (t101 + t102)
-        + Lanes::splat(0.001_360_354_417_161_229_6) * u7_12
-        + Lanes::splat(0.100_485_281_148_655_79) * u7_13;
-    let ac7y = a7y + Lanes::splat(0.001_720_874_297_628_655_5) * u7_21
-        - Lanes::splat(0.001_360_354_417_161_229_6) * (t100 + t102)
-        + Lanes::splat(0.100_485_281_148_655_79) * u7_23;
-    let ac7z = a7z + Lanes::splat(0.001_720_874_297_628_655_5) * u7_31
-        + Lanes::splat(0.001_360_354_417_161_229_6) * u7_32
-        - Lanes::splat(0.100_485_281_148_655_79) * (t100 + t101);
-    let f7x = Lanes::splat(1.495_522) * ac7x;
-    let f7y = Lanes::splat(1.495_522) * ac7y;
-    let f7z = Lanes::splat(1.495_522) * ac7z;
-    let idw7x = Lanes::splat(0.016_529_853_712_634_626) * dw7x
-        + Lanes::splat(0.000_394_892_297_119_177_9) * dw7y
-        + Lanes::splat(0.000_706_695_710_614_501_7) * dw6y;
-    let idw7y = Lanes::splat(0.000_394_892_297_119_177_9) * dw7x
-        + Lanes::splat(0.014_107_248_642_161_839) * dw7y
-        + Lanes::splat(0.001_051_105_327_046_708) * dw6y;
-    let idw7z = -Lanes::splat(0.000_706_695_710_614_501_7) * dw7x
-        - Lanes::splat(0.001_051_105_327_046_708) * dw7y
-        - Lanes::splat(0.006_676_955_556_640_956) * dw6y;
-    let iw7x = Lanes::splat(0.016_529_853_712_634_626) * w7x
-        + Lanes::splat(0.000_394_892_297_119_177_9) * w7y
-        - Lanes::splat(0.000_706_695_710_614_501_7) * w7z;
-    let iw7y = Lanes::splat(0.000_394_892_297_119_177_9) * w7x
-        + Lanes::splat(0.014_107_248_642_161_839) * w7y
-        - Lanes::splat(0.001_051_105_327_046_708) * w7z;
-    let iw7z = Lanes::splat(0.006_676_955_556_640_956) * w7z
-        - Lanes::splat(0.000_706_695_710_614_501_7) * w7x
-        - Lanes::splat(0.001_051_105_327_046_708) * w7y;
+    let t85 = w7z * w7z;
+    let t86 = w7x * w7y;
+    let f7x = Lanes::splat(0.002_034_439_958_661_796_5) * (dw6y + t86)
+        - Lanes::splat(0.002_573_605_371_338_202) * (w7y * w7y + t85);
+    let f7y = Lanes::splat(0.002_573_605_371_338_202) * (t86 - dw6y)
+        - Lanes::splat(0.002_034_439_958_661_796_5) * (w7x * w7x + t85);
+    let f7z = Lanes::splat(0.002_573_605_371_338_202) * (w7x * w7z - dw7y)
+        + Lanes::splat(0.002_034_439_958_661_796_5) * (dw7x + w7y * w7z);
+    let idw7x = Lanes::splat(0.002_420_943_778_521_221_5) * dw7x
+        + Lanes::splat(0.000_391_391_281_684_248_1) * dw7y
+        + Lanes::splat(0.000_965_305_169_919_111_6) * dw6y;
+    let idw7y = Lanes::splat(0.000_391_391_281_684_248_1) * dw7x
+        + Lanes::splat(0.001_255_536_598_272_898_3) * dw6y;
+    let idw7z = -Lanes::splat(0.000_965_305_169_919_111_6) * dw7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * dw7y
+        - Lanes::splat(0.006_684_151_967_360_946) * dw6y;
+    let iw7x = Lanes::splat(0.002_420_943_778_521_221_5) * w7x
+        + Lanes::splat(0.000_391_391_281_684_248_1) * w7y
+        - Lanes::splat(0.000_965_305_169_919_111_6) * w7z;
+    let iw7y = Lanes::splat(0.000_391_391_281_684_248_1) * w7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * w7z;
+    let iw7z = Lanes::splat(0.006_684_151_967_360_946) * w7z
+        - Lanes::splat(0.000_965_305_169_919_111_6) * w7x
+        - Lanes::splat(0.001_255_536_598_272_898_3) * w7y;
     let n7x = idw7x + w7y * iw7z - w7z * iw7y
-        + Lanes::splat(0.002_034_439_958_661_796_5) * ac7z
-        - Lanes::splat(0.150_277_948_634) * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + Lanes::splat(0.150_277_948_634) * ac7x
-        - Lanes::splat(0.002_573_605_371_338_202) * ac7z;
+        - Lanes::splat(0.002_034_439_958_661_796_5) * t83;
+    let n7y = idw7y + w7z * iw7x - w7x * iw7z
+        + Lanes::splat(0.002_573_605_371_338_202) * t83;
     let n7z = idw7z + w7x * iw7y - w7y * iw7x
-        + Lanes::splat(0.002_573_605_371_338_202) * ac7y
-        - Lanes::splat(0.002_034_439_958_661_796_5) * ac7x;
-    let t106 = s7 * f7x + c7 * f7y;
-    let ac6x = a6x - Lanes::splat(0.060_149) * t94 - Lanes::splat(0.014_117) * u6_12
-        - Lanes::splat(0.010_517) * u6_13;
-    let ac6y = a6y + Lanes::splat(0.060_149) * u6_21
-        + Lanes::splat(0.014_117) * (t91 + t93) - Lanes::splat(0.010_517) * u6_23;
-    let ac6z = Lanes::splat(0.060_149) * u6_31 - a5y - Lanes::splat(0.014_117) * u6_32
-        + Lanes::splat(0.010_517) * (t91 + t92);
-    let idw6x = Lanes::splat(0.001_964) * dw6x + Lanes::splat(0.000_109) * dw6y
-        + Lanes::splat(0.001_158) * dw5y;
-    let idw6y = Lanes::splat(0.000_109) * dw6x + Lanes::splat(0.004_354) * dw6y
-        - Lanes::splat(0.000_341) * dw5y;
-    let idw6z = Lanes::splat(0.000_341) * dw6y - Lanes::splat(0.001_158) * dw6x
-        - Lanes::splat(0.005_433) * dw5y;
-    let iw6x = Lanes::splat(0.001_964) * w6x + Lanes::splat(0.000_109) * w6y
-        - Lanes::splat(0.001_158) * w6z;
-    let iw6y = Lanes::splat(0.000_109) * w6x + Lanes::splat(0.004_354) * w6y
-        + Lanes::splat(0.000_341) * w6z;
-    let iw6z = Lanes::splat(0.000_341) * w6y - Lanes::splat(0.001_158) * w6x
-        + Lanes::splat(0.005_433) * w6z;
-    let f6x = c7 * f7x - s7 * f7y + Lanes::splat(1.666_555) * ac6x;
-    let f6y = Lanes::splat(1.666_555) * ac6y - f7z;
-    let f6z = t106 + Lanes::splat(1.666_555) * ac6z;
+        + Lanes::splat(0.002_573_605_371_338_202) * a7y
+        - Lanes::splat(0.002_034_439_958_661_796_5) * a7x;
+    let t87 = s7 * f7x + c7 * f7y;
+    let idw6x = Lanes::splat(0.009_543_771_269_492_211) * dw6x
+        + Lanes::splat(0.014_748_570_382_675_312) * dw6y
+        + Lanes::splat(0.000_103_758_917_218_684_92) * dw5y;
+    let idw6y = Lanes::splat(0.014_748_570_382_675_312) * dw6x
+        - Lanes::splat(0.000_093_569_097_314_605) * dw5y;
+    let idw6z = Lanes::splat(0.000_093_569_097_314_605) * dw6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * dw6x
+        - Lanes::splat(0.052_588_282_010_667_29) * dw5y;
+    let iw6x = Lanes::splat(0.009_543_771_269_492_211) * w6x
+        + Lanes::splat(0.014_748_570_382_675_312) * w6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6z;
+    let iw6y = Lanes::splat(0.014_748_570_382_675_312) * w6x
+        + Lanes::splat(0.000_093_569_097_314_605) * w6z;
+    let iw6z = Lanes::splat(0.000_093_569_097_314_605) * w6y
+        - Lanes::splat(0.000_103_758_917_218_684_92) * w6x
+        + Lanes::splat(0.052_588_282_010_667_29) * w6z;
+    let f6x = c7 * f7x - s7 * f7y - Lanes::splat(0.231_847_552_695_000_04) * t80
+        - Lanes::splat(0.173_804_705_569_000_05) * u6_12;
+    let f6y = Lanes::splat(0.231_847_552_695_000_04) * u6_21
+        + Lanes::splat(0.173_804_705_569_000_05) * (w6x * w6x + t79) - f7z;
+    let f6z = t87 + Lanes::splat(0.231_847_552_695_000_04) * u6_31
+        - Lanes::splat(0.173_804_705_569_000_05) * u6_32;
     let n6x = c7 * n7x - s7 * n7y + idw6x + w6y * iw6z - w6z * iw6y
-        + Lanes::splat(0.017_527_158_935_000_002) * ac6y
-        - Lanes::splat(0.023_526_756_935) * ac6z;
-    let n6y = -n7z - Lanes::splat(0.088) * t106 + idw6y + w6z * iw6x - w6x * iw6z
-        - Lanes::splat(0.017_527_158_935_000_002) * ac6x
-        - Lanes::splat(0.100_241_616_695_000_01) * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - Lanes::splat(0.131_605_936) * ac7z + idw6z
-        + w6x * iw6y - w6y * iw6x + Lanes::splat(0.100_241_616_695_000_01) * ac6y
-        + Lanes::splat(0.023_526_756_935) * ac6x;
-    let t107 = w5x * w5x;
-    let t108 = w5y * w5y;
-    let t109 = w5z * w5z;
-    let t110 = w5x * w5y;
-    let u5_12 = t110 - dw4y;
-    let t111 = w5x * w5z;
-    let u5_13 = dw5y + t111;
-    let u5_21 = dw4y + t110;
-    let t112 = w5y * w5z;
-    let u5_23 = t112 - dw5x;
-    let u5_31 = t111 - dw5y;
-    let u5_32 = dw5x + t112;
-    let ac5x = a5x + Lanes::splat(0.011_953) * (t108 + t109)
-        + Lanes::splat(0.041_065) * u5_12 - Lanes::splat(0.038_437) * u5_13;
-    let ac5y = a5y - Lanes::splat(0.011_953) * u5_21
-        - Lanes::splat(0.041_065) * (t107 + t109) - Lanes::splat(0.038_437) * u5_23;
-    let ac5z = a5z - Lanes::splat(0.011_953) * u5_31 + Lanes::splat(0.041_065) * u5_32
-        + Lanes::splat(0.038_437) * (t107 + t108);
-    let idw5x = Lanes::splat(0.035_549) * dw5x - Lanes::splat(0.002_117) * dw5y
-        - Lanes::splat(0.004_037) * dw4y;
-    let idw5y = Lanes::splat(0.029_474) * dw5y - Lanes::splat(0.002_117) * dw5x
-        + Lanes::splat(0.000_229) * dw4y;
-    let idw5z = Lanes::splat(0.000_229) * dw5y - Lanes::splat(0.004_037) * dw5x
-        + Lanes::splat(0.008_627) * dw4y;
-    let iw5x = Lanes::splat(0.035_549) * w5x - Lanes::splat(0.002_117) * w5y
-        - Lanes::splat(0.004_037) * w5z;
-    let iw5y = Lanes::splat(0.029_474) * w5y - Lanes::splat(0.002_117) * w5x
-        + Lanes::splat(0.000_229) * w5z;
-    let iw5z = Lanes::splat(0.000_229) * w5y - Lanes::splat(0.004_037) * w5x
-        + Lanes::splat(0.008_627) * w5z;
-    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(1.225_946) * ac5x;
-    let f5y = Lanes::splat(1.225_946) * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(1.225_946) * ac5z;
+        + Lanes::splat(0.173_804_705_569_000_05) * a5y;
+    let n6y = -n7z - Lanes::splat(0.088) * t87 + idw6y + w6z * iw6x - w6x * iw6z
+        + Lanes::splat(0.231_847_552_695_000_04) * a5y;
+    let n6z = s7 * n7x + c7 * n7y - Lanes::splat(0.088) * f7z + idw6z + w6x * iw6y
+        - w6y * iw6x + Lanes::splat(0.231_847_552_695_000_04) * a6y
+        + Lanes::splat(0.173_804_705_569_000_05) * a6x;
+    let t88 = w5z * w5z;
+    let t89 = w5x * w5y;
+    let idw5x = Lanes::splat(0.030_116_287_133_882_07) * dw5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * dw5y
+        - Lanes::splat(0.004_600_245_517_563_105) * dw4y;
+    let idw5y = Lanes::splat(0.002_164_052_052_098_129_7) * dw4y
+        - Lanes::splat(0.001_515_244_473_327_030_1) * dw5x;
+    let idw5z = Lanes::splat(0.002_164_052_052_098_129_7) * dw5y
+        - Lanes::splat(0.004_600_245_517_563_105) * dw5x
+        + Lanes::splat(0.033_018_599_263_935_494) * dw4y;
+    let iw5x = Lanes::splat(0.030_116_287_133_882_07) * w5x
+        - Lanes::splat(0.001_515_244_473_327_030_1) * w5y
+        - Lanes::splat(0.004_600_245_517_563_105) * w5z;
+    let iw5y = Lanes::splat(0.002_164_052_052_098_129_7) * w5z
+        - Lanes::splat(0.001_515_244_473_327_030_1) * w5x;
+    let iw5z = Lanes::splat(0.002_164_052_052_098_129_7) * w5y
+        - Lanes::splat(0.004_600_245_517_563_105) * w5x
+        + Lanes::splat(0.033_018_599_263_935_494) * w5z;
+    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(0.014_653_732_538) * (w5y * w5y + t88)
+        + Lanes::splat(0.067_870_631_425) * (t89 - dw4y);
+    let f5y = -Lanes::splat(0.014_653_732_538) * (dw4y + t89)
+        - Lanes::splat(0.067_870_631_425) * (w5x * w5x + t88) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(0.067_870_631_425) * (dw5x + w5y * w5z)
+        - Lanes::splat(0.014_653_732_538) * (w5x * w5z - dw5y);
     let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y
-        + Lanes::splat(0.050_343_472_49) * ac5z + Lanes::splat(0.047_121_686_402) * ac5y;
-    let n5y = idw5y + w5z * iw5x - w5x * iw5z + Lanes::splat(0.014_653_732_538) * ac5z
-        - Lanes::splat(0.047_121_686_402) * ac5x - n6z;
+        + Lanes::splat(0.067_870_631_425) * a5z;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z + Lanes::splat(0.014_653_732_538) * a5z
+        - n6z;
     let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x
-        - Lanes::splat(0.014_653_732_538) * ac5y - Lanes::splat(0.050_343_472_49) * ac5x;
-    let t113 = c5 * f5x - s5 * f5y;
-    let t114 = s5 * f5x + c5 * f5y;
-    let ac4x = a4x + Lanes::splat(0.05317) * t84 + Lanes::splat(0.104_419) * u4_12
-        + Lanes::splat(0.027_454) * u4_13;
-    let ac4y = a4y - Lanes::splat(0.05317) * u4_21 - Lanes::splat(0.104_419) * t87
-        + Lanes::splat(0.027_454) * u4_23;
-    let ac4z = a4z + Lanes::splat(0.104_419) * u4_32 - Lanes::splat(0.05317) * u4_31
-        - Lanes::splat(0.027_454) * (t81 + t82);
-    let idw4x = Lanes::splat(0.025_853) * dw4x + Lanes::splat(0.007_796) * dw4y
-        + Lanes::splat(0.001_332) * dw3y;
-    let idw4y = Lanes::splat(0.007_796) * dw4x + Lanes::splat(0.019_552) * dw4y
-        - Lanes::splat(0.008_641) * dw3y;
-    let idw4z = Lanes::splat(0.008_641) * dw4y - Lanes::splat(0.001_332) * dw4x
-        - Lanes::splat(0.028_323) * dw3y;
-    let iw4x = Lanes::splat(0.025_853) * w4x + Lanes::splat(0.007_796) * w4y
-        - Lanes::splat(0.001_332) * w4z;
-    let iw4y = Lanes::splat(0.007_796) * w4x + Lanes::splat(0.019_552) * w4y
-        + Lanes::splat(0.008_641) * w4z;
-    let iw4z = Lanes::splat(0.008_641) * w4y - Lanes::splat(0.001_332) * w4x
-        + Lanes::splat(0.028_323) * w4z;
-    let f4x = t113 + Lanes::splat(3.587_895) * ac4x;
-    let f4y = f5z + Lanes::splat(3.587_895) * ac4y;
-    let f4z = Lanes::splat(3.587_895) * ac4z - t114;
-    let n4x = c5 * n5x - s5 * n5y - Lanes::splat(0.384) * t114 + idw4x + w4y * iw4z
-        - w4z * iw4y + Lanes::splat(0.374_644_408_005) * ac4z
-        - Lanes::splat(0.098_502_069_33) * ac4y;
-    let n4y = n5z - Lanes::splat(0.0825) * t114 + idw4y + w4z * iw4x - w4x * iw4z
-        + Lanes::splat(0.098_502_069_33) * ac4x + Lanes::splat(0.190_768_377_15) * ac4z;
-    let n4z = -Lanes::splat(0.0825) * f5z - Lanes::splat(0.384) * t113
+        - Lanes::splat(0.014_653_732_538) * a5y - Lanes::splat(0.067_870_631_425) * a5x;
+    let t90 = c5 * f5x - s5 * f5y;
+    let t91 = s5 * f5x + c5 * f5y;
+    let idw4x = Lanes::splat(0.647_723_094_939_183_1) * dw4x
+        + Lanes::splat(0.162_840_872_685_460_77) * dw4y
+        - Lanes::splat(0.003_905_355_026_276_100_3) * dw3y;
+    let idw4y = Lanes::splat(0.162_840_872_685_460_77) * dw4x
+        + Lanes::splat(0.001_644_487_577_369_270_5) * dw3y;
+    let idw4z = Lanes::splat(0.003_905_355_026_276_100_3) * dw4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * dw4y
+        - Lanes::splat(0.749_763_367_252_814) * dw3y;
+    let iw4x = Lanes::splat(0.647_723_094_939_183_1) * w4x
+        + Lanes::splat(0.162_840_872_685_460_77) * w4y
+        + Lanes::splat(0.003_905_355_026_276_100_3) * w4z;
+    let iw4y = Lanes::splat(0.162_840_872_685_460_77) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4z;
+    let iw4z = Lanes::splat(0.003_905_355_026_276_100_3) * w4x
+        - Lanes::splat(0.001_644_487_577_369_270_5) * w4y
+        + Lanes::splat(0.749_763_367_252_814) * w4z;
+    let f4x = t90 + Lanes::splat(0.552_780_274_65) * t74
+        + Lanes::splat(2.012_523_553_603) * u4_12;
+    let f4y = f5z - Lanes::splat(0.552_780_274_65) * u4_21
+        - Lanes::splat(2.012_523_553_603) * t76;
+    let f4z = Lanes::splat(2.012_523_553_603) * u4_32
+        - Lanes::splat(0.552_780_274_65) * u4_31 - t91;
+    let n4x = c5 * n5x - s5 * n5y - Lanes::splat(0.384) * t91 + idw4x + w4y * iw4z
+        - w4z * iw4y + Lanes::splat(2.012_523_553_603) * a4z;
+    let n4y = n5z - Lanes::splat(0.0825) * t91 + idw4y + w4z * iw4x - w4x * iw4z
+        + Lanes::splat(0.552_780_274_65) * a4z;
+    let n4z = -Lanes::splat(0.0825) * f5z - Lanes::splat(0.384) * t90
         - (s5 * n5x + c5 * n5y) + idw4z + w4x * iw4y - w4y * iw4x
-        - Lanes::splat(0.190_768_377_15) * ac4y - Lanes::splat(0.374_644_408_005) * ac4x;
-    let ac3x = a3x - Lanes::splat(0.027_518) * t75 + Lanes::splat(0.039_252) * u3_12
-        - Lanes::splat(0.066_502) * u3_13;
-    let ac3y = a3y + Lanes::splat(0.027_518) * u3_21
-        - Lanes::splat(0.039_252) * (t72 + t74) - Lanes::splat(0.066_502) * u3_23;
-    let ac3z = a3z + Lanes::splat(0.027_518) * u3_31 + Lanes::splat(0.039_252) * u3_32
-        + Lanes::splat(0.066_502) * (t72 + t73);
-    let idw3x = Lanes::splat(0.037_242) * dw3x - Lanes::splat(0.004_761) * dw3y
-        + Lanes::splat(0.011_396) * dw2y;
-    let idw3y = Lanes::splat(0.036_155) * dw3y - Lanes::splat(0.004_761) * dw3x
-        + Lanes::splat(0.012_805) * dw2y;
-    let idw3z = -Lanes::splat(0.011_396) * dw3x - Lanes::splat(0.012_805) * dw3y
-        - Lanes::splat(0.01083) * dw2y;
-    let iw3x = Lanes::splat(0.037_242) * w3x - Lanes::splat(0.004_761) * w3y
-        - Lanes::splat(0.011_396) * w3z;
-    let iw3y = Lanes::splat(0.036_155) * w3y - Lanes::splat(0.004_761) * w3x
-        - Lanes::splat(0.012_805) * w3z;
-    let iw3z = Lanes::splat(0.01083) * w3z - Lanes::splat(0.011_396) * w3x
-        - Lanes::splat(0.012_805) * w3y;
-    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(3.228_604) * ac3x;
-    let f3y = Lanes::splat(3.228_604) * ac3y - f4z;
+        - Lanes::splat(0.552_780_274_65) * a4y - Lanes::splat(2.012_523_553_603) * a4x;
+    let idw3x = Lanes::splat(0.011_595_864_095_166_067) * dw3x
+        - Lanes::splat(0.000_121_912_420_950_743_08) * dw3y
+        + Lanes::splat(0.005_487_648_106_562_256) * dw2y;
+    let idw3y = Lanes::splat(0.004_377_257_121_839_584) * dw2y
+        - Lanes::splat(0.000_121_912_420_950_743_08) * dw3x;
+    let idw3z = -Lanes::splat(0.005_487_648_106_562_256) * dw3x
+        - Lanes::splat(0.004_377_257_121_839_584) * dw3y
+        - Lanes::splat(0.134_800_706_148_221_2) * dw2y;
+    let iw3x = Lanes::splat(0.011_595_864_095_166_067) * w3x
+        - Lanes::splat(0.000_121_912_420_950_743_08) * w3y
+        - Lanes::splat(0.005_487_648_106_562_256) * w3z;
+    let iw3y = -Lanes::splat(0.000_121_912_420_950_743_08) * w3x
+        - Lanes::splat(0.004_377_257_121_839_584) * w3z;
+    let iw3z = Lanes::splat(0.134_800_706_148_221_2) * w3z
+        - Lanes::splat(0.005_487_648_106_562_256) * w3x
+        - Lanes::splat(0.004_377_257_121_839_584) * w3y;
+    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(0.028_227_094_878_000_014) * u3_12
+        - Lanes::splat(0.746_857_959_872_000_1) * t69;
+    let f3y = Lanes::splat(0.746_857_959_872_000_1) * u3_21
+        - Lanes::splat(0.028_227_094_878_000_014) * (w3x * w3x + t68) - f4z;
     let n3x = c4 * n4x - s4 * n4y + idw3x + w3y * iw3z - w3z * iw3y
-        + Lanes::splat(0.126_729_164_208) * ac3z
-        + Lanes::splat(0.214_708_623_208) * ac3y;
+        + Lanes::splat(0.028_227_094_878_000_014) * a3z;
     let n3y = -n4z - Lanes::splat(0.0825) * (s4 * f4x + c4 * f4y) + idw3y + w3z * iw3x
-        - w3x * iw3z - Lanes::splat(0.214_708_623_208) * ac3x
-        - Lanes::splat(0.088_844_724_872) * ac3z;
+        - w3x * iw3z - Lanes::splat(0.746_857_959_872_000_1) * a3z;
     let n3z = s4 * n4x + c4 * n4y - Lanes::splat(0.0825) * f4z + idw3z + w3x * iw3y
-        - w3y * iw3x + Lanes::splat(0.088_844_724_872) * ac3y
-        - Lanes::splat(0.126_729_164_208) * ac3x;
-    let ac2x = a2x + Lanes::splat(0.003_141) * (t67 + t68)
-        - Lanes::splat(0.02872) * u2_12;
-    let ac2y = a2y + Lanes::splat(0.02872) * t69 - Lanes::splat(0.003_141) * u2_12;
-    let ac2z = Lanes::splat(0.006_282) * dw2y + Lanes::splat(0.05744) * t65
-        - Lanes::splat(0.003_495) * (t66 + t67);
-    let idw2x = -Lanes::splat(0.007_962) * t65 - Lanes::splat(0.003_925) * dw2y;
-    let idw2y = Lanes::splat(0.003_925) * t65 + Lanes::splat(0.02811) * dw2y;
-    let idw2z = Lanes::splat(0.000_704) * dw2y - Lanes::splat(0.010_254) * t65;
-    let iw2x = Lanes::splat(0.003_925) * t64 - Lanes::splat(0.007_962) * t63
-        + Lanes::splat(0.010_254) * qd[1];
-    let iw2y = Lanes::splat(0.003_925) * t63 - Lanes::splat(0.02811) * t64
-        + Lanes::splat(0.000_704) * qd[1];
-    let iw2z = Lanes::splat(0.025_995) * qd[1] - Lanes::splat(0.010_254) * t63
-        - Lanes::splat(0.000_704) * t64;
+        - w3y * iw3x + Lanes::splat(0.746_857_959_872_000_1) * a3y
+        - Lanes::splat(0.028_227_094_878_000_014) * a3x;
+    let idw2x = -Lanes::splat(1.070_686_599_763_476_5) * t65
+        - Lanes::splat(0.003_983_358_883_935_52) * dw2y;
+    let idw2y = Lanes::splat(0.003_983_358_883_935_52) * t65;
+    let idw2z = Lanes::splat(0.000_768_936_102_946_4) * dw2y
+        - Lanes::splat(0.010_261_101_821_008_17) * t65;
+    let iw2x = Lanes::splat(0.003_983_358_883_935_52) * t64
+        - Lanes::splat(1.070_686_599_763_476_5) * t63
+        + Lanes::splat(0.010_261_101_821_008_17) * qd[1];
+    let iw2y = Lanes::splat(0.003_983_358_883_935_52) * t63
+        + Lanes::splat(0.000_768_936_102_946_4) * qd[1];
+    let iw2z = Lanes::splat(1.116_842_364_753_339_9) * qd[1]
+        - Lanes::splat(0.010_261_101_821_008_17) * t63
+        - Lanes::splat(0.000_768_936_102_946_4) * t64;
     let n2x = c3 * n3x - s3 * n3y - Lanes::splat(0.316) * (s3 * f3x + c3 * f3y) + idw2x
-        - t64 * iw2z - qd[1] * iw2y - Lanes::splat(0.018_579_714_719_999_998) * ac2z
-        - Lanes::splat(0.002_261_006_369_999_999_7) * ac2y;
-    let n2y = idw2y + qd[1] * iw2x + t63 * iw2z
-        + Lanes::splat(0.002_261_006_369_999_999_7) * ac2x
-        + Lanes::splat(0.002_031_994_566) * ac2z - n3z;
+        - t64 * iw2z - qd[1] * iw2y;
+    let n2y = idw2y + qd[1] * iw2x + t63 * iw2z - n3z;
     let n2z = s3 * n3x + c3 * n3y + Lanes::splat(0.316) * (c3 * f3x - s3 * f3y) + idw2z
-        + t64 * iw2x - t63 * iw2y + Lanes::splat(0.018_579_714_719_999_998) * ac2x
-        - Lanes::splat(0.002_031_994_566) * ac2y;
+        + t64 * iw2x - t63 * iw2y + Lanes::splat(0.019_933_866_692_46) * c2
+        - Lanes::splat(32.809_545_426_852_72) * s2;
     let n1z = -(s2 * n2x + c2 * n2y);
     let tau1 = n1z + Lanes::splat(0.003) * qd[0];
     let tau2 = n2z + Lanes::splat(0.003) * qd[1];
@@ -6789,18 +6346,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (4638 mul, 4420 add, 7 div, 6 trig; the unrolled recursion would take 4504 mul, 3989 add, 7 div, 6 trig; the unrolled Newton–Euler would take 5520 mul, 4682 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (4277 mul, 3968 add, 7 div, 6 trig; the unrolled recursion would take 4138 mul, 3536 add, 7 div, 6 trig; the unrolled Newton–Euler would take 4878 mul, 3922 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6833,659 +6392,599 @@ pub fn forward_dynamics_derivatives(
     let t4 = 0.002_034_439_958_661_796_5 * c7;
     let hr7z = t3 + t4;
     let t5 = 0.000_391_391_281_684_248_1 * s7;
-    let t6 = 0.031_633_343_190_949_584 * c7 - t5;
+    let t6 = 0.002_420_943_778_521_221_5 * c7 - t5;
     let t7 = 0.000_391_391_281_684_248_1 * c7;
-    let t8 = t7 - 0.029_212_399_412_428_362 * s7;
-    let t9 = 0.000_965_305_169_919_111_6 * c7;
-    let t10 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t10 - t9;
-    let t11 = 0.031_633_343_190_949_584 * s7;
-    let t12 = t7 + t11;
-    let t13 = 0.029_212_399_412_428_362 * c7;
-    let t14 = t5 + t13;
-    let t15 = 0.000_965_305_169_919_111_6 * s7;
-    let t16 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t15 - t16;
-    let t17 = c7 * t6;
-    let t18 = s7 * t8;
-    let ir7_11 = t17 - t18;
-    let t19 = s7 * t6;
-    let t20 = c7 * t8;
-    let ir7_13 = t19 + t20;
-    let dir7_23_dq7 = t9 - t10;
-    let ir7_23 = t15 + t16;
-    let t21 = c7 * t12;
-    let t22 = -s7 * t14;
-    let t23 = s7 * t12;
-    let t24 = c7 * t14;
-    let ir7_33 = t23 + t24;
-    let t25 = -0.088 * hr7z;
-    let t26 = 0.176 * hr7x;
-    let hc6x = hr7x + 0.231_847_552_695_000_01;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t25 - 0.000_103_758_917_218_684_92;
-    let t27 = dir7_23_dq7 + 0.014_748_570_382_675_316;
-    let ic6_22 = t26 + 0.028_833_240_468_467_893;
+    let t8 = 0.000_965_305_169_919_111_6 * c7;
+    let t9 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t9 - t8;
+    let t10 = 0.002_420_943_778_521_221_5 * s7;
+    let t11 = t7 + t10;
+    let t12 = 0.000_965_305_169_919_111_6 * s7;
+    let t13 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t12 - t13;
+    let t14 = c7 * t6;
+    let t15 = s7 * t7;
+    let ir7_11 = t14 - t15;
+    let t16 = s7 * t6;
+    let t17 = c7 * t7;
+    let ir7_13 = t16 + t17;
+    let dir7_23_dq7 = t8 - t9;
+    let ir7_23 = t12 + t13;
+    let t18 = c7 * t11;
+    let t19 = -s7 * t5;
+    let t20 = s7 * t11;
+    let t21 = c7 * t5;
+    let ir7_33 = t20 + t21;
+    let t22 = -0.088 * hr7z;
+    let t23 = 0.176 * hr7x;
+    let ic6_22 = t23 + 0.006_684_151_967_360_946;
+    let hc6x = hr7x + 0.231_847_552_695_000_04;
+    let ic6_11 = ir7_11 + 0.009_543_771_269_492_211;
+    let ic6_12 = 0.014_748_570_382_675_312 - n7at6x;
+    let ic6_13 = ir7_13 + t22 - 0.000_103_758_917_218_684_92;
+    let t24 = dir7_23_dq7 + 0.014_748_570_382_675_312;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t28 = t21 + t22 + t25 - 0.000_103_758_917_218_684_92;
-    let t29 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t26 + 0.023_375_882_598_238_95;
-    let t30 = c6 * hc6x;
-    let t31 = 0.173_804_705_569_000_02 * s6;
-    let hr6x = t30 + t31;
-    let t32 = s6 * hc6x;
-    let t33 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t32 - t33;
-    let t34 = c6 * ic6_11 - s6 * t27;
-    let t35 = c6 * ic6_12 - s6 * ic6_22;
+    let t25 = t18 + t19 + t22 - 0.000_103_758_917_218_684_92;
+    let t26 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t23 + 0.052_588_282_010_667_29;
+    let t27 = c6 * hc6x;
+    let t28 = 0.173_804_705_569_000_05 * s6;
+    let hr6x = t27 + t28;
+    let t29 = s6 * hc6x;
+    let t30 = 0.173_804_705_569_000_05 * c6;
+    let hr6z = t29 - t30;
+    let t31 = c6 * ic6_11 - s6 * t24;
+    let t32 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t36 = s6 * ic6_11;
-    let t37 = c6 * t27;
+    let t33 = s6 * ic6_11;
+    let t34 = c6 * t24;
+    let t35 = t33 + t34;
+    let t36 = s6 * ic6_12;
+    let t37 = c6 * ic6_22;
     let t38 = t36 + t37;
-    let t39 = s6 * ic6_12;
-    let t40 = c6 * ic6_22;
-    let t41 = t39 + t40;
-    let t42 = s6 * ic6_13;
-    let t43 = c6 * ic6_23;
-    let m56 = t42 + t43;
-    let t44 = c6 * t34;
-    let t45 = s6 * t35;
-    let ir6_11 = t44 - t45;
-    let t46 = s6 * t34;
+    let t39 = s6 * ic6_13;
+    let t40 = c6 * ic6_23;
+    let m56 = t39 + t40;
+    let t41 = c6 * t31;
+    let t42 = s6 * t32;
+    let ir6_11 = t41 - t42;
+    let t43 = s6 * t31;
+    let t44 = c6 * t32;
+    let ir6_13 = t43 + t44;
+    let dir6_23_dq6 = s6 * t26 - c6 * t25;
+    let t45 = s6 * t25;
+    let t46 = c6 * t26;
+    let ir6_23 = -t45 - t46;
     let t47 = c6 * t35;
-    let ir6_13 = t46 + t47;
-    let dir6_23_dq6 = s6 * t29 - c6 * t28;
-    let t48 = s6 * t28;
-    let t49 = c6 * t29;
-    let ir6_23 = -t48 - t49;
+    let t48 = -s6 * t38;
+    let t49 = s6 * t35;
     let t50 = c6 * t38;
-    let t51 = -s6 * t41;
-    let t52 = s6 * t38;
-    let t53 = c6 * t41;
-    let ir6_33 = t52 + t53;
+    let ir6_33 = t49 + t50;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z - 0.047_121_686_402;
-    let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + 0.030_116_287_133_882_07;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t54 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + 0.031_460_372_325_260_39;
+    let t51 = dir6_23_dq6 - 0.001_515_244_473_327_030_1;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t55 = t50 + t51 - 0.004_600_245_517_563_105;
-    let t56 = 0.002_164_052_052_098_129_7 - m56;
-    let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t57 = c5 * hc5x;
-    let t58 = s5 * hc5y;
-    let hr5x = t57 - t58;
-    let t59 = s5 * hc5x;
-    let t60 = c5 * hc5y;
-    let hr5z = -t59 - t60;
-    let t61 = c5 * ic5_11;
-    let t62 = s5 * t54;
+    let t52 = t47 + t48 - 0.004_600_245_517_563_105;
+    let t53 = 0.002_164_052_052_098_129_7 - m56;
+    let m55 = ir6_33 + 0.033_018_599_263_935_494;
+    let t54 = c5 * hc5x;
+    let t55 = s5 * hc5y;
+    let hr5x = t54 - t55;
+    let t56 = s5 * hc5x;
+    let t57 = c5 * hc5y;
+    let hr5z = -t56 - t57;
+    let t58 = c5 * ic5_11;
+    let t59 = s5 * t51;
+    let t60 = t58 - t59;
+    let t61 = c5 * ic5_12;
+    let t62 = s5 * m66;
     let t63 = t61 - t62;
-    let t64 = c5 * ic5_12;
-    let t65 = s5 * ic5_22;
-    let t66 = t64 - t65;
-    let t67 = c5 * ic5_13;
-    let t68 = s5 * ic5_23;
-    let ir5_12 = t67 - t68;
-    let t69 = -s5 * ic5_11 - c5 * t54;
-    let t70 = -s5 * ic5_12 - c5 * ic5_22;
+    let t64 = c5 * ic5_13;
+    let t65 = s5 * ic5_23;
+    let ir5_12 = t64 - t65;
+    let t66 = -s5 * ic5_11 - c5 * t51;
+    let t67 = c5 * m66;
+    let t68 = -s5 * ic5_12 - t67;
     let dir5_12_dq5 = -s5 * ic5_13 - c5 * ic5_23;
-    let t71 = c5 * t63;
-    let t72 = -s5 * t66;
-    let ir5_11 = t71 + t72;
-    let t73 = -s5 * t63;
-    let t74 = c5 * t66;
-    let ir5_13 = t73 - t74;
-    let t75 = c5 * t55;
-    let t76 = s5 * t56;
-    let ir5_23 = -s5 * t55 - c5 * t56;
-    let t77 = c5 * t69;
-    let t78 = s5 * t70;
-    let t79 = s5 * t69;
-    let t80 = c5 * t70;
-    let ir5_33 = -t79 - t80;
-    let t81 = 0.768 * hc5z;
-    let t82 = 0.0825 * hc5z;
-    let t83 = -0.384 * hr5x;
-    let t84 = 0.0825 * hr5z;
-    let t85 = -0.165 * hr5x;
-    let t86 = -0.384 * hr5z;
-    let t87 = ir5_23 + t86;
-    let m45 = dir5_12_dq5 + t86;
-    let hc4x = hr5x - 0.552_780_274_650_000_1;
-    let hc4y = hc5z + 2.059_645_240_005_000_5;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t81 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t82 + t83 + 0.166_728_411_813_625_88;
-    let ic4_13 = ir5_13 + t84 + 0.003_905_355_026_276_100_3;
-    let t88 = t75 - t76 + t82 + t83 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t85 + 0.062_265_411_968_201_33;
-    let ic4_23 = t87 - 0.001_644_487_577_369_270_5;
-    let t89 = t77 - t78 + t84 + 0.003_905_355_026_276_100_3;
-    let t90 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t81 + t85 + 0.754_492_450_084_289_7;
-    let t91 = c4 * hc4x;
-    let t92 = s4 * hc4y;
-    let hr4x = t91 - t92;
-    let t93 = s4 * hc4x;
-    let t94 = c4 * hc4y;
-    let hr4z = t93 + t94;
-    let t95 = c4 * ic4_11 - s4 * t88;
-    let t96 = c4 * ic4_12 - s4 * ic4_22;
+    let t69 = c5 * t60;
+    let t70 = -s5 * t63;
+    let ir5_11 = t69 + t70;
+    let t71 = -s5 * t60;
+    let t72 = c5 * t63;
+    let ir5_13 = t71 - t72;
+    let t73 = c5 * t52;
+    let t74 = s5 * t53;
+    let ir5_23 = -s5 * t52 - c5 * t53;
+    let t75 = c5 * t66;
+    let t76 = s5 * t68;
+    let t77 = s5 * t66;
+    let t78 = c5 * t68;
+    let ir5_33 = -t77 - t78;
+    let t79 = 0.768 * hr6z;
+    let t80 = 0.0825 * hr6z;
+    let t81 = -0.384 * hr5x;
+    let t82 = 0.0825 * hr5z;
+    let t83 = -0.165 * hr5x;
+    let ic4_22 = m55 + t83;
+    let t84 = -0.384 * hr5z;
+    let t85 = ir5_23 + t84;
+    let m45 = dir5_12_dq5 + t84;
+    let hc4x = hr5x - 0.552_780_274_65;
+    let hc4y = hr6z + 2.012_523_553_603;
+    let ic4_11 = ir5_11 + t79 + 0.647_723_094_939_183_1;
+    let ic4_12 = ir5_12 + t80 + t81 + 0.162_840_872_685_460_77;
+    let ic4_13 = ir5_13 + t82 + 0.003_905_355_026_276_100_3;
+    let t86 = t73 - t74 + t80 + t81 + 0.162_840_872_685_460_77;
+    let ic4_23 = t85 - 0.001_644_487_577_369_270_5;
+    let t87 = t75 - t76 + t82 + 0.003_905_355_026_276_100_3;
+    let t88 = m45 - 0.001_644_487_577_369_270_5;
+    let m44 = ir5_33 + t79 + t83 + 0.749_763_367_252_814;
+    let t89 = c4 * hc4x;
+    let t90 = s4 * hc4y;
+    let hr4x = t89 - t90;
+    let t91 = s4 * hc4x;
+    let t92 = c4 * hc4y;
+    let hr4z = t91 + t92;
+    let t93 = c4 * ic4_11 - s4 * t86;
+    let t94 = c4 * ic4_12 - s4 * ic4_22;
     let n4at3x = c4 * ic4_13 - s4 * ic4_23;
-    let t97 = s4 * ic4_11;
-    let t98 = c4 * t88;
-    let t99 = t97 + t98;
-    let t100 = s4 * ic4_12;
-    let t101 = c4 * ic4_22;
-    let t102 = t100 + t101;
-    let t103 = s4 * ic4_13;
-    let t104 = c4 * ic4_23;
-    let m34 = t103 + t104;
-    let t105 = c4 * t95;
-    let t106 = s4 * t96;
-    let ir4_11 = t105 - t106;
-    let t107 = s4 * t95;
-    let t108 = c4 * t96;
-    let ir4_13 = t107 + t108;
-    let dir4_23_dq4 = s4 * t90 - c4 * t89;
-    let t109 = s4 * t89;
-    let t110 = c4 * t90;
-    let ir4_23 = -t109 - t110;
-    let t111 = c4 * t99;
-    let t112 = -s4 * t102;
-    let t113 = s4 * t99;
-    let t114 = c4 * t102;
-    let ir4_33 = t113 + t114;
-    let t115 = 0.0825 * hc4z;
-    let t116 = -0.0825 * hr4z;
-    let t117 = 0.165 * hr4x;
+    let t95 = s4 * ic4_11;
+    let t96 = c4 * t86;
+    let t97 = t95 + t96;
+    let t98 = s4 * ic4_12;
+    let t99 = c4 * ic4_22;
+    let t100 = t98 + t99;
+    let t101 = s4 * ic4_13;
+    let t102 = c4 * ic4_23;
+    let m34 = t101 + t102;
+    let t103 = c4 * t93;
+    let t104 = s4 * t94;
+    let ir4_11 = t103 - t104;
+    let t105 = s4 * t93;
+    let t106 = c4 * t94;
+    let ir4_13 = t105 + t106;
+    let dir4_23_dq4 = s4 * t88 - c4 * t87;
+    let t107 = s4 * t87;
+    let t108 = c4 * t88;
+    let ir4_23 = -t107 - t108;
+    let t109 = c4 * t97;
+    let t110 = -s4 * t100;
+    let t111 = s4 * t97;
+    let t112 = c4 * t100;
+    let ir4_33 = t111 + t112;
+    let t113 = -0.0825 * hr4z;
+    let t114 = 0.165 * hr4x;
+    let ic3_22 = m44 + t114;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
-    let hc3y = 0.126_729_164_208 - hc4z;
-    let hc3z = hr4z - 0.214_708_623_208;
-    let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t115 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t116 - 0.005_487_648_106_562_256;
-    let t118 = dir4_23_dq4 + t115 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t117 + 0.107_164_473_887_106_12;
+    let hc3y = 0.028_227_094_878_000_014 - hr5z;
+    let ic3_11 = ir4_11 + 0.011_595_864_095_166_067;
+    let ic3_12 = t82 - n4at3x - 0.000_121_912_420_950_743_08;
+    let ic3_13 = ir4_13 + t113 - 0.005_487_648_106_562_256;
+    let t115 = t82 + dir4_23_dq4 - 0.000_121_912_420_950_743_08;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t119 = t111 + t112 + t116 - 0.005_487_648_106_562_256;
-    let t120 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t117 + 0.072_535_294_180_020_12;
-    let t121 = c3 * hc3x;
-    let t122 = s3 * hc3y;
-    let hr3x = t121 - t122;
-    let t123 = s3 * hc3x;
-    let t124 = c3 * hc3y;
-    let hr3z = t123 + t124;
-    let t125 = c3 * ic3_11 - s3 * t118;
-    let t126 = c3 * ic3_12 - s3 * ic3_22;
+    let t116 = t109 + t110 + t113 - 0.005_487_648_106_562_256;
+    let t117 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t114 + 0.134_800_706_148_221_2;
+    let t118 = c3 * hc3x;
+    let t119 = s3 * hc3y;
+    let hr3x = t118 - t119;
+    let t120 = s3 * hc3x;
+    let t121 = c3 * hc3y;
+    let hr3z = t120 + t121;
+    let t122 = c3 * ic3_11 - s3 * t115;
+    let t123 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let t127 = s3 * ic3_11;
-    let t128 = c3 * t118;
+    let t124 = s3 * ic3_11;
+    let t125 = c3 * t115;
+    let t126 = t124 + t125;
+    let t127 = s3 * ic3_12;
+    let t128 = c3 * ic3_22;
     let t129 = t127 + t128;
-    let t130 = s3 * ic3_12;
-    let t131 = c3 * ic3_22;
-    let t132 = t130 + t131;
-    let t133 = s3 * ic3_13;
-    let t134 = c3 * ic3_23;
-    let t135 = c3 * t125;
-    let t136 = -s3 * t126;
-    let ir3_11 = t135 + t136;
-    let t137 = s3 * t125;
-    let t138 = c3 * t126;
-    let ir3_13 = t137 + t138;
-    let dir3_23_dq3 = s3 * t120 - c3 * t119;
-    let t139 = s3 * t119;
-    let t140 = c3 * t120;
-    let ir3_23 = -t139 - t140;
-    let ir3_33 = s3 * t129 + c3 * t132;
-    let t141 = 0.632 * hc3z;
-    let t142 = 0.316 * hr3x;
-    let dic2_23_dq3 = dir3_23_dq3 + t142;
-    let ic2_11 = ir3_11 + t141 + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t142 - 0.003_983_358_883_935_52;
+    let t130 = s3 * ic3_13;
+    let t131 = c3 * ic3_23;
+    let t132 = c3 * t122;
+    let t133 = -s3 * t123;
+    let ir3_11 = t132 + t133;
+    let t134 = s3 * t122;
+    let t135 = c3 * t123;
+    let ir3_13 = t134 + t135;
+    let dir3_23_dq3 = s3 * t117 - c3 * t116;
+    let t136 = s3 * t116;
+    let t137 = c3 * t117;
+    let ir3_23 = -t136 - t137;
+    let ir3_33 = s3 * t126 + c3 * t129;
+    let t138 = 0.632 * hr4z;
+    let t139 = 0.316 * hr3x;
+    let dic2_23_dq3 = dir3_23_dq3 + t139;
+    let ic2_11 = ir3_11 + t138 + 1.070_686_599_763_476_5;
+    let ic2_12 = ir3_12 + t139 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let t143 = dic2_23_dq3 - 0.003_983_358_883_935_52;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
+    let t140 = dic2_23_dq3 - 0.003_983_358_883_935_52;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + t141 + 1.145_373_740_733_690_4;
-    let t144 = -s2 * ic2_11 - c2 * t143;
-    let t145 = -s2 * ic2_12 - c2 * ic2_22;
+    let m22 = ir3_33 + t138 + 1.116_842_364_753_339_9;
+    let t141 = s2 * m33;
+    let t142 = -s2 * ic2_11 - c2 * t140;
+    let t143 = c2 * m33;
+    let t144 = -s2 * ic2_12 - t143;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * t144 - c2 * t145;
-    let m11 = ir2_33 + 0.009_213_163_777_211_224;
-    let f3at2x = -t123 - t124;
-    let t146 = 0.316 * f3at2x;
-    let n3at2x = -ir3_12 - t142;
-    let m23 = t133 + t134 + t146;
-    let m13 = c2 * m33 - s2 * n3at2x;
-    let f4at3x = -t93 - t94;
-    let t147 = -0.0825 * hr4x;
-    let n4at3y = t147 - m44;
+    let ir2_33 = -s2 * t142 - c2 * t144;
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let f3at2x = -t120 - t121;
+    let t145 = 0.316 * f3at2x;
+    let n3at2x = -ir3_12 - t139;
+    let m23 = t130 + t131 + t145;
+    let m13 = t143 - s2 * n3at2x;
+    let f4at3x = -t91 - t92;
+    let t146 = -0.0825 * hr4x;
+    let n4at3y = t146 - m44;
     let f4at2x = c3 * f4at3x;
     let f4at2z = s3 * f4at3x;
-    let t148 = c3 * n4at3x;
-    let t149 = s3 * n4at3x;
-    let t150 = c3 * n4at3y;
-    let t151 = 0.316 * f4at2z;
-    let t152 = 0.316 * f4at2x;
-    let n4at2x = t148 - s3 * n4at3y - t151;
-    let m24 = t149 + t150 + t152;
+    let t147 = c3 * n4at3x;
+    let t148 = s3 * n4at3x;
+    let t149 = c3 * n4at3y;
+    let t150 = 0.316 * f4at2z;
+    let t151 = 0.316 * f4at2x;
+    let n4at2x = t147 - s3 * n4at3y - t150;
+    let m24 = t148 + t149 + t151;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t58 - t57;
-    let t153 = 0.384 * f5at4z;
-    let t154 = 0.0825 * f5at4z;
-    let n5at4x = ir5_12 + t153;
-    let n5at4y = m55 + t154;
+    let f5at4z = t55 - t54;
+    let t152 = 0.384 * f5at4z;
+    let t153 = 0.0825 * f5at4z;
+    let n5at4x = ir5_12 + t152;
+    let n5at4y = m55 + t153;
     let f5at3x = c4 * hr5z;
     let f5at3z = s4 * hr5z;
     let n5at3x = c4 * n5at4x - s4 * n5at4y;
-    let t155 = s4 * n5at4x;
-    let t156 = c4 * n5at4y;
-    let t157 = -0.0825 * f5at3z;
-    let n5at3y = t157 - m45;
-    let m35 = t155 + t156 - t154;
+    let t154 = s4 * n5at4x;
+    let t155 = c4 * n5at4y;
+    let t156 = -0.0825 * f5at3z;
+    let n5at3y = t156 - m45;
+    let m35 = t154 + t155 - t153;
     let f5at2x = c3 * f5at3x + s3 * f5at4z;
-    let t158 = s3 * f5at3x;
-    let t159 = c3 * f5at4z;
-    let f5at2z = t158 - t159;
-    let t160 = c3 * n5at3x - s3 * n5at3y;
-    let t161 = s3 * n5at3x;
-    let t162 = c3 * n5at3y;
-    let t163 = 0.316 * f5at2z;
-    let t164 = 0.316 * f5at2x;
-    let n5at2x = t160 - t163;
-    let m25 = t161 + t162 + t164;
+    let t157 = s3 * f5at3x;
+    let t158 = c3 * f5at4z;
+    let f5at2z = t157 - t158;
+    let t159 = c3 * n5at3x - s3 * n5at3y;
+    let t160 = s3 * n5at3x;
+    let t161 = c3 * n5at3y;
+    let t162 = 0.316 * f5at2z;
+    let t163 = 0.316 * f5at2x;
+    let n5at2x = t159 - t162;
+    let m25 = t160 + t161 + t163;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t33 - t32;
+    let f6at5x = t30 - t29;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
-    let t165 = c5 * n6at5x;
-    let t166 = s5 * m66;
-    let t167 = s5 * n6at5x;
-    let t168 = c5 * m66 - t167;
-    let t169 = 0.384 * f6at3y;
-    let t170 = 0.0825 * f6at3y;
-    let t171 = 0.0825 * hr6x;
-    let t172 = -0.384 * f6at4x;
-    let n6at4x = t165 + t166 - t169;
-    let n6at4y = m56 - t170;
-    let m46 = t168 + t172 - t171;
+    let t164 = c5 * n6at5x;
+    let t165 = s5 * n6at5x;
+    let t166 = t67 - t165;
+    let t167 = 0.384 * f6at3y;
+    let t168 = 0.0825 * f6at3y;
+    let t169 = 0.0825 * hr6x;
+    let t170 = -0.384 * f6at4x;
+    let n6at4x = t62 + t164 - t167;
+    let n6at4y = m56 - t168;
+    let m46 = t166 + t170 - t169;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
-    let t173 = s4 * f6at4x;
-    let t174 = c4 * hr6x;
-    let f6at3z = t173 + t174;
+    let t171 = s4 * f6at4x;
+    let t172 = c4 * hr6x;
+    let f6at3z = t171 + t172;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;
-    let t175 = s4 * n6at4x;
-    let t176 = c4 * n6at4y;
-    let t177 = -0.0825 * f6at3z;
-    let n6at3y = t177 - m46;
-    let m36 = t170 + t175 + t176;
+    let t173 = s4 * n6at4x;
+    let t174 = c4 * n6at4y;
+    let t175 = -0.0825 * f6at3z;
+    let n6at3y = t175 - m46;
+    let m36 = t168 + t173 + t174;
     let f6at2x = c3 * f6at3x - s3 * f6at3y;
-    let t178 = s3 * f6at3x;
-    let t179 = c3 * f6at3y;
-    let f6at2z = t178 + t179;
-    let t180 = c3 * n6at3x - s3 * n6at3y;
-    let t181 = s3 * n6at3x;
-    let t182 = c3 * n6at3y;
-    let t183 = 0.316 * f6at2z;
-    let t184 = 0.316 * f6at2x;
-    let n6at2x = t180 - t183;
-    let m26 = t181 + t182 + t184;
+    let t176 = s3 * f6at3x;
+    let t177 = c3 * f6at3y;
+    let f6at2z = t176 + t177;
+    let t178 = c3 * n6at3x - s3 * n6at3y;
+    let t179 = s3 * n6at3x;
+    let t180 = c3 * n6at3y;
+    let t181 = 0.316 * f6at2z;
+    let t182 = 0.316 * f6at2x;
+    let n6at2x = t178 - t181;
+    let m26 = t179 + t180 + t182;
     let m16 = c2 * m36 - s2 * n6at2x;
     let f7at6x = -t3 - t4;
-    let t185 = -0.088 * hr7x;
-    let n7at6y = t185 - 0.006_684_151_967_360_946;
+    let t183 = -0.088 * hr7x;
+    let n7at6y = t183 - 0.006_684_151_967_360_946;
     let f7at5x = c6 * f7at6x;
     let f7at5z = s6 * f7at6x;
-    let t186 = c6 * n7at6x;
-    let n7at5x = t186 - s6 * n7at6y;
-    let t187 = s6 * n7at6x;
-    let t188 = c6 * n7at6y;
-    let m57 = t187 + t188;
-    let t189 = c5 * f7at5x;
-    let t190 = s5 * hr7x;
-    let f7at4x = t189 + t190;
+    let t184 = c6 * n7at6x;
+    let n7at5x = t184 - s6 * n7at6y;
+    let t185 = s6 * n7at6x;
+    let t186 = c6 * n7at6y;
+    let m57 = t185 + t186;
+    let t187 = c5 * f7at5x;
+    let t188 = s5 * hr7x;
+    let f7at4x = t187 + t188;
     let f7at4z = c5 * hr7x - s5 * f7at5x;
-    let t191 = c5 * n7at5x;
-    let t192 = s5 * m67;
-    let t193 = c5 * m67 - s5 * n7at5x;
-    let t194 = 0.384 * f7at4z;
-    let t195 = 0.0825 * f7at4z;
-    let t196 = 0.0825 * f7at5z;
-    let t197 = -0.384 * f7at4x;
-    let n7at4x = t191 + t192 + t194;
-    let n7at4y = m57 + t195;
-    let m47 = t193 + t197 - t196;
+    let t189 = c5 * n7at5x;
+    let t190 = s5 * m67;
+    let t191 = c5 * m67 - s5 * n7at5x;
+    let t192 = 0.384 * f7at4z;
+    let t193 = 0.0825 * f7at4z;
+    let t194 = 0.0825 * f7at5z;
+    let t195 = -0.384 * f7at4x;
+    let n7at4x = t189 + t190 + t192;
+    let n7at4y = m57 + t193;
+    let m47 = t191 + t195 - t194;
     let f7at3x = c4 * f7at4x - s4 * f7at5z;
-    let t198 = s4 * f7at4x;
-    let t199 = c4 * f7at5z;
-    let f7at3z = t198 + t199;
+    let t196 = s4 * f7at4x;
+    let t197 = c4 * f7at5z;
+    let f7at3z = t196 + t197;
     let n7at3x = c4 * n7at4x - s4 * n7at4y;
-    let t200 = s4 * n7at4x;
-    let t201 = c4 * n7at4y;
-    let t202 = -0.0825 * f7at3z;
-    let n7at3y = t202 - m47;
-    let m37 = t200 + t201 - t195;
+    let t198 = s4 * n7at4x;
+    let t199 = c4 * n7at4y;
+    let t200 = -0.0825 * f7at3z;
+    let n7at3y = t200 - m47;
+    let m37 = t198 + t199 - t193;
     let f7at2x = c3 * f7at3x + s3 * f7at4z;
-    let t203 = s3 * f7at3x;
-    let t204 = c3 * f7at4z;
-    let f7at2z = t203 - t204;
-    let t205 = c3 * n7at3x - s3 * n7at3y;
-    let t206 = s3 * n7at3x;
-    let t207 = c3 * n7at3y;
-    let t208 = 0.316 * f7at2z;
-    let t209 = 0.316 * f7at2x;
-    let n7at2x = t205 - t208;
-    let m27 = t206 + t207 + t209;
+    let t201 = s3 * f7at3x;
+    let t202 = c3 * f7at4z;
+    let f7at2z = t201 - t202;
+    let t203 = c3 * n7at3x - s3 * n7at3y;
+    let t204 = s3 * n7at3x;
+    let t205 = c3 * n7at3y;
+    let t206 = 0.316 * f7at2z;
+    let t207 = 0.316 * f7at2x;
+    let n7at2x = t203 - t206;
+    let m27 = t204 + t205 + t207;
     let m17 = c2 * m37 - s2 * n7at2x;
-    let t210 = s2 * qd[0];
-    let t211 = c2 * qd[0];
+    let t208 = s2 * qd[0];
+    let t209 = c2 * qd[0];
     let a2x = -9.81 * s2;
     let a2y = -9.81 * c2;
-    let dw2x = -qd[1] * t211;
-    let dw2y = qd[1] * t210;
-    let t212 = t210 * t210;
-    let t213 = t211 * t211;
-    let t214 = qd[1] * qd[1];
-    let u2_12 = t210 * t211;
-    let t215 = t212 + t214;
-    let t216 = a2x - 0.316 * u2_12;
-    let a3z = -(a2y + 0.316 * t215);
-    let t217 = -0.632 * dw2x;
-    let t218 = c3 * t210;
-    let t219 = s3 * qd[1];
-    let w3x = t219 - t218;
-    let t220 = s3 * t210;
-    let t221 = c3 * qd[1];
-    let w3y = t220 + t221;
-    let a3x = c3 * t216 + s3 * t217;
-    let a3y = c3 * t217 - s3 * t216;
-    let t222 = qd[2] * w3y;
-    let t223 = -qd[2] * w3x;
-    let w3z = qd[2] + t211;
-    let dw3x = c3 * dw2x + t222;
-    let dw3y = t223 - s3 * dw2x;
-    let t224 = w3x * w3x;
-    let t225 = w3y * w3y;
-    let t226 = w3z * w3z;
-    let t227 = t225 + t226;
-    let t228 = w3x * w3y;
-    let u3_12 = dw2y + t228;
-    let t229 = w3x * w3z;
-    let u3_13 = dw3y + t229;
-    let u3_21 = t228 - dw2y;
-    let t230 = w3y * w3z;
-    let u3_23 = t230 - dw3x;
-    let u3_31 = t229 - dw3y;
-    let u3_32 = dw3x + t230;
-    let t231 = -0.0825 * t227;
-    let t232 = a3x + t231;
+    let dw2x = -qd[1] * t209;
+    let dw2y = qd[1] * t208;
+    let t210 = t208 * t208;
+    let u2_12 = t208 * t209;
+    let t211 = a2x - 0.316 * u2_12;
+    let a3z = -(a2y + 0.316 * (t210 + qd[1] * qd[1]));
+    let t212 = -0.632 * dw2x;
+    let t213 = c3 * t208;
+    let t214 = s3 * qd[1];
+    let w3x = t214 - t213;
+    let t215 = s3 * t208;
+    let t216 = c3 * qd[1];
+    let w3y = t215 + t216;
+    let a3x = c3 * t211 + s3 * t212;
+    let a3y = c3 * t212 - s3 * t211;
+    let t217 = qd[2] * w3y;
+    let t218 = -qd[2] * w3x;
+    let w3z = qd[2] + t209;
+    let dw3x = c3 * dw2x + t217;
+    let dw3y = t218 - s3 * dw2x;
+    let t219 = w3z * w3z;
+    let t220 = w3y * w3y + t219;
+    let t221 = w3x * w3y;
+    let u3_12 = dw2y + t221;
+    let t222 = w3x * w3z;
+    let u3_21 = t221 - dw2y;
+    let u3_31 = t222 - dw3y;
+    let t223 = -0.0825 * t220;
+    let t224 = a3x + t223;
     let a4z = -(a3y + 0.0825 * u3_21);
-    let t233 = a3z + 0.0825 * u3_31;
-    let t234 = c4 * w3x;
-    let t235 = s4 * w3z;
-    let w4x = t234 + t235;
+    let t225 = a3z + 0.0825 * u3_31;
+    let t226 = c4 * w3x;
+    let t227 = s4 * w3z;
+    let w4x = t226 + t227;
     let w4y = c4 * w3z - s4 * w3x;
-    let a4x = c4 * t232 + s4 * t233;
-    let a4y = c4 * t233 - s4 * t232;
-    let t236 = qd[3] * w4y;
-    let t237 = -qd[3] * w4x;
+    let a4x = c4 * t224 + s4 * t225;
+    let a4y = c4 * t225 - s4 * t224;
+    let t228 = qd[3] * w4y;
+    let t229 = -qd[3] * w4x;
     let w4z = qd[3] - w3y;
-    let dw4x = c4 * dw3x - s4 * dw2y + t236;
-    let dw4y = -s4 * dw3x - c4 * dw2y + t237;
-    let t238 = w4x * w4x;
-    let t239 = w4y * w4y;
-    let t240 = w4z * w4z;
-    let t241 = t239 + t240;
-    let t242 = w4x * w4y;
-    let u4_12 = dw3y + t242;
-    let t243 = w4x * w4z;
-    let u4_13 = dw4y + t243;
-    let u4_21 = t242 - dw3y;
-    let t244 = t238 + t240;
-    let t245 = w4y * w4z;
-    let u4_23 = t245 - dw4x;
-    let u4_31 = t243 - dw4y;
-    let u4_32 = dw4x + t245;
-    let t246 = 0.0825 * t241;
-    let t247 = a4x + t246 + 0.384 * u4_12;
-    let t248 = -0.384 * t244;
-    let a5z = a4y - 0.0825 * u4_21 + t248;
-    let t249 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
-    let t250 = c5 * w4x;
-    let t251 = s5 * w4z;
-    let w5x = t250 - t251;
+    let dw4x = c4 * dw3x - s4 * dw2y + t228;
+    let dw4y = -s4 * dw3x - c4 * dw2y + t229;
+    let t230 = w4z * w4z;
+    let t231 = w4y * w4y + t230;
+    let t232 = w4x * w4y;
+    let u4_12 = dw3y + t232;
+    let t233 = w4x * w4z;
+    let u4_21 = t232 - dw3y;
+    let t234 = w4x * w4x + t230;
+    let t235 = w4y * w4z;
+    let u4_31 = t233 - dw4y;
+    let u4_32 = dw4x + t235;
+    let t236 = 0.0825 * t231;
+    let t237 = a4x + t236 + 0.384 * u4_12;
+    let t238 = -0.384 * t234;
+    let a5z = a4y - 0.0825 * u4_21 + t238;
+    let t239 = a4z + 0.384 * u4_32 - 0.0825 * u4_31;
+    let t240 = c5 * w4x;
+    let t241 = s5 * w4z;
+    let w5x = t240 - t241;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * t247 - s5 * t249;
-    let a5y = -s5 * t247 - c5 * t249;
-    let t252 = qd[4] * w5y;
-    let t253 = -qd[4] * w5x;
+    let a5x = c5 * t237 - s5 * t239;
+    let a5y = -s5 * t237 - c5 * t239;
+    let t242 = qd[4] * w5y;
+    let t243 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t252;
-    let dw5y = c5 * dw3y - s5 * dw4x + t253;
-    let t254 = c6 * w5x;
-    let t255 = s6 * w5z;
-    let w6x = t254 + t255;
+    let dw5x = c5 * dw4x + s5 * dw3y + t242;
+    let dw5y = c5 * dw3y - s5 * dw4x + t243;
+    let t244 = c6 * w5x;
+    let t245 = s6 * w5z;
+    let w6x = t244 + t245;
     let w6y = c6 * w5z - s6 * w5x;
     let a6x = c6 * a5x + s6 * a5z;
     let a6y = c6 * a5z - s6 * a5x;
-    let t256 = qd[5] * w6y;
-    let t257 = -qd[5] * w6x;
+    let t246 = qd[5] * w6y;
+    let t247 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t256;
-    let dw6y = c6 * dw4y - s6 * dw5x + t257;
-    let t258 = w6x * w6x;
-    let t259 = w6y * w6y;
-    let t260 = w6z * w6z;
-    let t261 = t259 + t260;
-    let t262 = w6x * w6y;
-    let u6_12 = dw5y + t262;
-    let t263 = w6x * w6z;
-    let u6_13 = dw6y + t263;
-    let u6_21 = t262 - dw5y;
-    let t264 = w6y * w6z;
-    let u6_23 = t264 - dw6x;
-    let u6_31 = t263 - dw6y;
-    let u6_32 = dw6x + t264;
-    let t265 = -0.088 * t261;
-    let t266 = a6x + t265;
-    let a7z = -(a6y + 0.088 * u6_21);
-    let t267 = 0.088 * u6_31 - a5y;
-    let t268 = c7 * w6x;
-    let t269 = s7 * w6z;
-    let w7x = t268 + t269;
+    let dw6x = c6 * dw5x + s6 * dw4y + t246;
+    let dw6y = c6 * dw4y - s6 * dw5x + t247;
+    let t248 = w6z * w6z;
+    let t249 = w6y * w6y + t248;
+    let t250 = w6x * w6y;
+    let u6_12 = dw5y + t250;
+    let t251 = w6x * w6z;
+    let u6_21 = t250 - dw5y;
+    let t252 = w6y * w6z;
+    let u6_31 = t251 - dw6y;
+    let u6_32 = dw6x + t252;
+    let t253 = -0.088 * t249;
+    let t254 = a6x + t253;
+    let t255 = a6y + 0.088 * u6_21;
+    let t256 = 0.088 * u6_31 - a5y;
+    let t257 = c7 * w6x;
+    let t258 = s7 * w6z;
+    let w7x = t257 + t258;
     let w7y = c7 * w6z - s7 * w6x;
-    let a7x = c7 * t266 + s7 * t267;
-    let a7y = c7 * t267 - s7 * t266;
-    let t270 = qd[6] * w7y;
-    let t271 = -qd[6] * w7x;
+    let a7x = c7 * t254 + s7 * t256;
+    let a7y = c7 * t256 - s7 * t254;
+    let t259 = qd[6] * w7y;
+    let t260 = -qd[6] * w7x;
     let w7z = qd[6] - w6y;
-    let dw7x = c7 * dw6x - s7 * dw5y + t270;
-    let dw7y = -s7 * dw6x - c7 * dw5y + t271;
-    let t272 = w7x * w7x;
-    let t273 = w7y * w7y;
-    let t274 = w7z * w7z;
-    let t275 = w7x * w7y;
-    let u7_12 = dw6y + t275;
-    let t276 = w7x * w7z;
-    let u7_13 = dw7y + t276;
-    let u7_21 = t275 - dw6y;
-    let t277 = w7y * w7z;
-    let u7_23 = t277 - dw7x;
-    let u7_31 = t276 - dw7y;
-    let u7_32 = dw7x + t277;
-    let t278 = -0.001_720_874_297_628_655_5 * (t273 + t274);
-    let ac7x = a7x + t278 + 0.001_360_354_417_161_229_6 * u7_12
-        + 0.100_485_281_148_655_79 * u7_13;
-    let t279 = -0.001_360_354_417_161_229_6 * (t272 + t274);
-    let ac7y = a7y + 0.001_720_874_297_628_655_5 * u7_21 + t279
-        + 0.100_485_281_148_655_79 * u7_23;
-    let t280 = -0.100_485_281_148_655_79 * (t272 + t273);
-    let ac7z = a7z + 0.001_720_874_297_628_655_5 * u7_31
-        + 0.001_360_354_417_161_229_6 * u7_32 + t280;
-    let f7x = 1.495_522 * ac7x;
-    let f7y = 1.495_522 * ac7y;
-    let f7z = 1.495_522 * ac7z;
-    let idw7x = 0.016_529_853_712_634_626 * dw7x + 0.000_394_892_297_119_177_9 * dw7y
-        + 0.000_706_695_710_614_501_7 * dw6y;
-    let idw7y = 0.000_394_892_297_119_177_9 * dw7x + 0.014_107_248_642_161_839 * dw7y
-        + 0.001_051_105_327_046_708 * dw6y;
-    let idw7z = -0.000_706_695_710_614_501_7 * dw7x - 0.001_051_105_327_046_708 * dw7y
-        - 0.006_676_955_556_640_956 * dw6y;
-    let iw7x = 0.016_529_853_712_634_626 * w7x + 0.000_394_892_297_119_177_9 * w7y
-        - 0.000_706_695_710_614_501_7 * w7z;
-    let iw7y = 0.000_394_892_297_119_177_9 * w7x + 0.014_107_248_642_161_839 * w7y
-        - 0.001_051_105_327_046_708 * w7z;
-    let iw7z = 0.006_676_955_556_640_956 * w7z - 0.000_706_695_710_614_501_7 * w7x
-        - 0.001_051_105_327_046_708 * w7y;
-    let t281 = w7y * iw7z - w7z * iw7y;
-    let t282 = w7z * iw7x - w7x * iw7z;
-    let t283 = w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t281 + 0.002_034_439_958_661_796_5 * ac7z
-        - 0.150_277_948_634 * ac7y;
-    let n7y = idw7y + t282 + 0.150_277_948_634 * ac7x - 0.002_573_605_371_338_202 * ac7z;
-    let n7z = idw7z + t283 + 0.002_573_605_371_338_202 * ac7y
-        - 0.002_034_439_958_661_796_5 * ac7x;
-    let t284 = s7 * f7x + c7 * f7y;
-    let t285 = -0.060_149 * t261;
-    let ac6x = a6x + t285 - 0.014_117 * u6_12 - 0.010_517 * u6_13;
-    let t286 = 0.014_117 * (t258 + t260);
-    let ac6y = a6y + 0.060_149 * u6_21 + t286 - 0.010_517 * u6_23;
-    let t287 = 0.010_517 * (t258 + t259);
-    let ac6z = 0.060_149 * u6_31 - a5y - 0.014_117 * u6_32 + t287;
-    let idw6x = 0.001_964 * dw6x + 0.000_109 * dw6y + 0.001_158 * dw5y;
-    let idw6y = 0.000_109 * dw6x + 0.004_354 * dw6y - 0.000_341 * dw5y;
-    let idw6z = 0.000_341 * dw6y - 0.001_158 * dw6x - 0.005_433 * dw5y;
-    let iw6x = 0.001_964 * w6x + 0.000_109 * w6y - 0.001_158 * w6z;
-    let iw6y = 0.000_109 * w6x + 0.004_354 * w6y + 0.000_341 * w6z;
-    let iw6z = 0.000_341 * w6y - 0.001_158 * w6x + 0.005_433 * w6z;
-    let t288 = w6y * iw6z - w6z * iw6y;
-    let t289 = w6z * iw6x - w6x * iw6z;
-    let t290 = w6x * iw6y - w6y * iw6x;
-    let f6x = c7 * f7x - s7 * f7y + 1.666_555 * ac6x;
-    let f6y = 1.666_555 * ac6y - f7z;
-    let f6z = t284 + 1.666_555 * ac6z;
-    let n6x = c7 * n7x - s7 * n7y + idw6x + t288 + 0.017_527_158_935_000_002 * ac6y
-        - 0.023_526_756_935 * ac6z;
-    let n6y = -n7z - 0.088 * t284 + idw6y + t289 - 0.017_527_158_935_000_002 * ac6x
-        - 0.100_241_616_695_000_01 * ac6z;
-    let n6z = s7 * n7x + c7 * n7y - 0.131_605_936 * ac7z + idw6z + t290
-        + 0.100_241_616_695_000_01 * ac6y + 0.023_526_756_935 * ac6x;
-    let t291 = w5x * w5x;
-    let t292 = w5y * w5y;
-    let t293 = w5z * w5z;
-    let t294 = w5x * w5y;
-    let u5_12 = t294 - dw4y;
-    let t295 = w5x * w5z;
-    let u5_13 = dw5y + t295;
-    let u5_21 = dw4y + t294;
-    let t296 = w5y * w5z;
-    let u5_23 = t296 - dw5x;
-    let u5_31 = t295 - dw5y;
-    let u5_32 = dw5x + t296;
-    let t297 = 0.011_953 * (t292 + t293);
-    let ac5x = a5x + t297 + 0.041_065 * u5_12 - 0.038_437 * u5_13;
-    let t298 = -0.041_065 * (t291 + t293);
-    let ac5y = a5y - 0.011_953 * u5_21 + t298 - 0.038_437 * u5_23;
-    let t299 = 0.038_437 * (t291 + t292);
-    let ac5z = a5z - 0.011_953 * u5_31 + 0.041_065 * u5_32 + t299;
-    let idw5x = 0.035_549 * dw5x - 0.002_117 * dw5y - 0.004_037 * dw4y;
-    let idw5y = 0.029_474 * dw5y - 0.002_117 * dw5x + 0.000_229 * dw4y;
-    let idw5z = 0.000_229 * dw5y - 0.004_037 * dw5x + 0.008_627 * dw4y;
-    let iw5x = 0.035_549 * w5x - 0.002_117 * w5y - 0.004_037 * w5z;
-    let iw5y = 0.029_474 * w5y - 0.002_117 * w5x + 0.000_229 * w5z;
-    let iw5z = 0.000_229 * w5y - 0.004_037 * w5x + 0.008_627 * w5z;
-    let t300 = w5y * iw5z - w5z * iw5y;
-    let t301 = w5z * iw5x - w5x * iw5z;
-    let t302 = w5x * iw5y - w5y * iw5x;
-    let f5x = c6 * f6x - s6 * f6y + 1.225_946 * ac5x;
-    let f5y = 1.225_946 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 1.225_946 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + t300 + 0.050_343_472_49 * ac5z
-        + 0.047_121_686_402 * ac5y;
-    let n5y = idw5y + t301 + 0.014_653_732_538 * ac5z - 0.047_121_686_402 * ac5x - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z + t302 - 0.014_653_732_538 * ac5y
-        - 0.050_343_472_49 * ac5x;
-    let t303 = c5 * f5x - s5 * f5y;
-    let t304 = s5 * f5x + c5 * f5y;
-    let t305 = 0.05317 * t241;
-    let ac4x = a4x + t305 + 0.104_419 * u4_12 + 0.027_454 * u4_13;
-    let t306 = -0.104_419 * t244;
-    let ac4y = a4y - 0.05317 * u4_21 + t306 + 0.027_454 * u4_23;
-    let t307 = -0.027_454 * (t238 + t239);
-    let ac4z = a4z + 0.104_419 * u4_32 - 0.05317 * u4_31 + t307;
-    let idw4x = 0.025_853 * dw4x + 0.007_796 * dw4y + 0.001_332 * dw3y;
-    let idw4y = 0.007_796 * dw4x + 0.019_552 * dw4y - 0.008_641 * dw3y;
-    let idw4z = 0.008_641 * dw4y - 0.001_332 * dw4x - 0.028_323 * dw3y;
-    let iw4x = 0.025_853 * w4x + 0.007_796 * w4y - 0.001_332 * w4z;
-    let iw4y = 0.007_796 * w4x + 0.019_552 * w4y + 0.008_641 * w4z;
-    let iw4z = 0.008_641 * w4y - 0.001_332 * w4x + 0.028_323 * w4z;
-    let t308 = w4y * iw4z - w4z * iw4y;
-    let t309 = w4z * iw4x - w4x * iw4z;
-    let t310 = w4x * iw4y - w4y * iw4x;
-    let f4x = t303 + 3.587_895 * ac4x;
-    let f4y = f5z + 3.587_895 * ac4y;
-    let f4z = 3.587_895 * ac4z - t304;
-    let n4x = c5 * n5x - s5 * n5y - 0.384 * t304 + idw4x + t308
-        + 0.374_644_408_005 * ac4z - 0.098_502_069_33 * ac4y;
-    let n4y = n5z - 0.0825 * t304 + idw4y + t309 + 0.098_502_069_33 * ac4x
-        + 0.190_768_377_15 * ac4z;
-    let n4z = -0.0825 * f5z - 0.384 * t303 - (s5 * n5x + c5 * n5y) + idw4z + t310
-        - 0.190_768_377_15 * ac4y - 0.374_644_408_005 * ac4x;
-    let t311 = -0.027_518 * t227;
-    let ac3x = a3x + t311 + 0.039_252 * u3_12 - 0.066_502 * u3_13;
-    let t312 = -0.039_252 * (t224 + t226);
-    let ac3y = a3y + 0.027_518 * u3_21 + t312 - 0.066_502 * u3_23;
-    let t313 = 0.066_502 * (t224 + t225);
-    let ac3z = a3z + 0.027_518 * u3_31 + 0.039_252 * u3_32 + t313;
-    let idw3x = 0.037_242 * dw3x - 0.004_761 * dw3y + 0.011_396 * dw2y;
-    let idw3y = 0.036_155 * dw3y - 0.004_761 * dw3x + 0.012_805 * dw2y;
-    let idw3z = -0.011_396 * dw3x - 0.012_805 * dw3y - 0.01083 * dw2y;
-    let iw3x = 0.037_242 * w3x - 0.004_761 * w3y - 0.011_396 * w3z;
-    let iw3y = 0.036_155 * w3y - 0.004_761 * w3x - 0.012_805 * w3z;
-    let iw3z = 0.01083 * w3z - 0.011_396 * w3x - 0.012_805 * w3y;
-    let t314 = w3y * iw3z - w3z * iw3y;
-    let t315 = w3z * iw3x - w3x * iw3z;
-    let t316 = w3x * iw3y - w3y * iw3x;
-    let f3x = c4 * f4x - s4 * f4y + 3.228_604 * ac3x;
-    let f3y = 3.228_604 * ac3y - f4z;
-    let n3x = c4 * n4x - s4 * n4y + idw3x + t314 + 0.126_729_164_208 * ac3z
-        + 0.214_708_623_208 * ac3y;
-    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t315
-        - 0.214_708_623_208 * ac3x - 0.088_844_724_872 * ac3z;
-    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t316
-        + 0.088_844_724_872 * ac3y - 0.126_729_164_208 * ac3x;
-    let t317 = 0.003_141 * (t213 + t214);
-    let ac2x = a2x + t317 - 0.02872 * u2_12;
-    let t318 = 0.02872 * t215;
-    let ac2y = a2y + t318 - 0.003_141 * u2_12;
-    let t319 = -0.003_495 * (t212 + t213);
-    let ac2z = 0.006_282 * dw2y - 0.05744 * dw2x + t319;
-    let idw2x = 0.007_962 * dw2x - 0.003_925 * dw2y;
-    let idw2y = 0.02811 * dw2y - 0.003_925 * dw2x;
-    let idw2z = 0.010_254 * dw2x + 0.000_704 * dw2y;
-    let t320 = 0.003_925 * t211;
-    let iw2x = t320 - 0.007_962 * t210 + 0.010_254 * qd[1];
-    let t321 = 0.003_925 * t210;
-    let iw2y = t321 - 0.02811 * t211 + 0.000_704 * qd[1];
-    let iw2z = 0.025_995 * qd[1] - 0.010_254 * t210 - 0.000_704 * t211;
-    let t322 = t211 * iw2z;
-    let t323 = -t322 - qd[1] * iw2y;
-    let t324 = t210 * iw2z;
-    let t325 = qd[1] * iw2x + t324;
-    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t323
-        - 0.018_579_714_719_999_998 * ac2z - 0.002_261_006_369_999_999_7 * ac2y;
-    let n2y = idw2y + t325 + 0.002_261_006_369_999_999_7 * ac2x
-        + 0.002_031_994_566 * ac2z - n3z;
-    let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t211 * iw2x
-        - t210 * iw2y + 0.018_579_714_719_999_998 * ac2x - 0.002_031_994_566 * ac2y;
+    let dw7x = c7 * dw6x - s7 * dw5y + t259;
+    let dw7y = -s7 * dw6x - c7 * dw5y + t260;
+    let t261 = w7z * w7z;
+    let t262 = w7x * w7y;
+    let t263 = w7x * w7z;
+    let t264 = w7y * w7z;
+    let t265 = -0.002_573_605_371_338_202 * (w7y * w7y + t261);
+    let f7x = t265 + 0.002_034_439_958_661_796_5 * (dw6y + t262);
+    let t266 = -0.002_034_439_958_661_796_5 * (w7x * w7x + t261);
+    let f7y = 0.002_573_605_371_338_202 * (t262 - dw6y) + t266;
+    let f7z = 0.002_573_605_371_338_202 * (t263 - dw7y)
+        + 0.002_034_439_958_661_796_5 * (dw7x + t264);
+    let idw7x = 0.002_420_943_778_521_221_5 * dw7x + 0.000_391_391_281_684_248_1 * dw7y
+        + 0.000_965_305_169_919_111_6 * dw6y;
+    let idw7y = 0.000_391_391_281_684_248_1 * dw7x + 0.001_255_536_598_272_898_3 * dw6y;
+    let idw7z = -0.000_965_305_169_919_111_6 * dw7x - 0.001_255_536_598_272_898_3 * dw7y
+        - 0.006_684_151_967_360_946 * dw6y;
+    let iw7x = 0.002_420_943_778_521_221_5 * w7x + 0.000_391_391_281_684_248_1 * w7y
+        - 0.000_965_305_169_919_111_6 * w7z;
+    let iw7y = 0.000_391_391_281_684_248_1 * w7x - 0.001_255_536_598_272_898_3 * w7z;
+    let iw7z = 0.006_684_151_967_360_946 * w7z - 0.000_965_305_169_919_111_6 * w7x
+        - 0.001_255_536_598_272_898_3 * w7y;
+    let t267 = w7y * iw7z - w7z * iw7y;
+    let t268 = w7z * iw7x - w7x * iw7z;
+    let t269 = w7x * iw7y - w7y * iw7x;
+    let n7x = idw7x + t267 - 0.002_034_439_958_661_796_5 * t255;
+    let n7y = idw7y + t268 + 0.002_573_605_371_338_202 * t255;
+    let n7z = idw7z + t269 + 0.002_573_605_371_338_202 * a7y
+        - 0.002_034_439_958_661_796_5 * a7x;
+    let t270 = s7 * f7x + c7 * f7y;
+    let t271 = -0.231_847_552_695_000_04 * t249;
+    let t272 = 0.173_804_705_569_000_05 * (w6x * w6x + t248);
+    let idw6x = 0.009_543_771_269_492_211 * dw6x + 0.014_748_570_382_675_312 * dw6y
+        + 0.000_103_758_917_218_684_92 * dw5y;
+    let idw6y = 0.014_748_570_382_675_312 * dw6x - 0.000_093_569_097_314_605 * dw5y;
+    let idw6z = 0.000_093_569_097_314_605 * dw6y - 0.000_103_758_917_218_684_92 * dw6x
+        - 0.052_588_282_010_667_29 * dw5y;
+    let iw6x = 0.009_543_771_269_492_211 * w6x + 0.014_748_570_382_675_312 * w6y
+        - 0.000_103_758_917_218_684_92 * w6z;
+    let iw6y = 0.014_748_570_382_675_312 * w6x + 0.000_093_569_097_314_605 * w6z;
+    let iw6z = 0.000_093_569_097_314_605 * w6y - 0.000_103_758_917_218_684_92 * w6x
+        + 0.052_588_282_010_667_29 * w6z;
+    let t273 = w6y * iw6z - w6z * iw6y;
+    let t274 = w6z * iw6x - w6x * iw6z;
+    let t275 = w6x * iw6y - w6y * iw6x;
+    let f6x = c7 * f7x - s7 * f7y + t271 - 0.173_804_705_569_000_05 * u6_12;
+    let f6y = 0.231_847_552_695_000_04 * u6_21 + t272 - f7z;
+    let f6z = t270 + 0.231_847_552_695_000_04 * u6_31 - 0.173_804_705_569_000_05 * u6_32;
+    let n6x = c7 * n7x - s7 * n7y + idw6x + t273 + 0.173_804_705_569_000_05 * a5y;
+    let n6y = -n7z - 0.088 * t270 + idw6y + t274 + 0.231_847_552_695_000_04 * a5y;
+    let n6z = s7 * n7x + c7 * n7y - 0.088 * f7z + idw6z + t275
+        + 0.231_847_552_695_000_04 * a6y + 0.173_804_705_569_000_05 * a6x;
+    let t276 = w5z * w5z;
+    let t277 = w5x * w5y;
+    let t278 = w5x * w5z;
+    let t279 = w5y * w5z;
+    let t280 = 0.014_653_732_538 * (w5y * w5y + t276);
+    let t281 = -0.067_870_631_425 * (w5x * w5x + t276);
+    let idw5x = 0.030_116_287_133_882_07 * dw5x - 0.001_515_244_473_327_030_1 * dw5y
+        - 0.004_600_245_517_563_105 * dw4y;
+    let idw5y = 0.002_164_052_052_098_129_7 * dw4y - 0.001_515_244_473_327_030_1 * dw5x;
+    let idw5z = 0.002_164_052_052_098_129_7 * dw5y - 0.004_600_245_517_563_105 * dw5x
+        + 0.033_018_599_263_935_494 * dw4y;
+    let iw5x = 0.030_116_287_133_882_07 * w5x - 0.001_515_244_473_327_030_1 * w5y
+        - 0.004_600_245_517_563_105 * w5z;
+    let iw5y = 0.002_164_052_052_098_129_7 * w5z - 0.001_515_244_473_327_030_1 * w5x;
+    let iw5z = 0.002_164_052_052_098_129_7 * w5y - 0.004_600_245_517_563_105 * w5x
+        + 0.033_018_599_263_935_494 * w5z;
+    let t282 = w5y * iw5z - w5z * iw5y;
+    let t283 = w5z * iw5x - w5x * iw5z;
+    let t284 = w5x * iw5y - w5y * iw5x;
+    let f5x = c6 * f6x - s6 * f6y + t280 + 0.067_870_631_425 * (t277 - dw4y);
+    let f5y = t281 - 0.014_653_732_538 * (dw4y + t277) - f6z;
+    let f5z = s6 * f6x + c6 * f6y + 0.067_870_631_425 * (dw5x + t279)
+        - 0.014_653_732_538 * (t278 - dw5y);
+    let n5x = c6 * n6x - s6 * n6y + idw5x + t282 + 0.067_870_631_425 * a5z;
+    let n5y = idw5y + t283 + 0.014_653_732_538 * a5z - n6z;
+    let n5z = s6 * n6x + c6 * n6y + idw5z + t284 - 0.014_653_732_538 * a5y
+        - 0.067_870_631_425 * a5x;
+    let t285 = c5 * f5x - s5 * f5y;
+    let t286 = s5 * f5x + c5 * f5y;
+    let t287 = 0.552_780_274_65 * t231;
+    let t288 = -2.012_523_553_603 * t234;
+    let idw4x = 0.647_723_094_939_183_1 * dw4x + 0.162_840_872_685_460_77 * dw4y
+        - 0.003_905_355_026_276_100_3 * dw3y;
+    let idw4y = 0.162_840_872_685_460_77 * dw4x + 0.001_644_487_577_369_270_5 * dw3y;
+    let idw4z = 0.003_905_355_026_276_100_3 * dw4x - 0.001_644_487_577_369_270_5 * dw4y
+        - 0.749_763_367_252_814 * dw3y;
+    let iw4x = 0.647_723_094_939_183_1 * w4x + 0.162_840_872_685_460_77 * w4y
+        + 0.003_905_355_026_276_100_3 * w4z;
+    let iw4y = 0.162_840_872_685_460_77 * w4x - 0.001_644_487_577_369_270_5 * w4z;
+    let iw4z = 0.003_905_355_026_276_100_3 * w4x - 0.001_644_487_577_369_270_5 * w4y
+        + 0.749_763_367_252_814 * w4z;
+    let t289 = w4y * iw4z - w4z * iw4y;
+    let t290 = w4z * iw4x - w4x * iw4z;
+    let t291 = w4x * iw4y - w4y * iw4x;
+    let f4x = t285 + t287 + 2.012_523_553_603 * u4_12;
+    let f4y = f5z + t288 - 0.552_780_274_65 * u4_21;
+    let f4z = 2.012_523_553_603 * u4_32 - 0.552_780_274_65 * u4_31 - t286;
+    let n4x = c5 * n5x - s5 * n5y - 0.384 * t286 + idw4x + t289
+        + 2.012_523_553_603 * a4z;
+    let n4y = n5z - 0.0825 * t286 + idw4y + t290 + 0.552_780_274_65 * a4z;
+    let n4z = -0.0825 * f5z - 0.384 * t285 - (s5 * n5x + c5 * n5y) + idw4z + t291
+        - 0.552_780_274_65 * a4y - 2.012_523_553_603 * a4x;
+    let t292 = -0.746_857_959_872_000_1 * t220;
+    let t293 = -0.028_227_094_878_000_014 * (w3x * w3x + t219);
+    let idw3x = 0.011_595_864_095_166_067 * dw3x - 0.000_121_912_420_950_743_08 * dw3y
+        + 0.005_487_648_106_562_256 * dw2y;
+    let idw3y = 0.004_377_257_121_839_584 * dw2y - 0.000_121_912_420_950_743_08 * dw3x;
+    let idw3z = -0.005_487_648_106_562_256 * dw3x - 0.004_377_257_121_839_584 * dw3y
+        - 0.134_800_706_148_221_2 * dw2y;
+    let iw3x = 0.011_595_864_095_166_067 * w3x - 0.000_121_912_420_950_743_08 * w3y
+        - 0.005_487_648_106_562_256 * w3z;
+    let iw3y = -0.000_121_912_420_950_743_08 * w3x - 0.004_377_257_121_839_584 * w3z;
+    let iw3z = 0.134_800_706_148_221_2 * w3z - 0.005_487_648_106_562_256 * w3x
+        - 0.004_377_257_121_839_584 * w3y;
+    let t294 = w3y * iw3z - w3z * iw3y;
+    let t295 = w3z * iw3x - w3x * iw3z;
+    let t296 = w3x * iw3y - w3y * iw3x;
+    let t297 = 0.028_227_094_878_000_014 * a3z;
+    let t298 = -0.746_857_959_872_000_1 * a3z;
+    let f3x = c4 * f4x - s4 * f4y + t292 + 0.028_227_094_878_000_014 * u3_12;
+    let f3y = 0.746_857_959_872_000_1 * u3_21 + t293 - f4z;
+    let n3x = c4 * n4x - s4 * n4y + idw3x + t294 + t297;
+    let n3y = -n4z - 0.0825 * (s4 * f4x + c4 * f4y) + idw3y + t295 + t298;
+    let n3z = s4 * n4x + c4 * n4y - 0.0825 * f4z + idw3z + t296
+        + 0.746_857_959_872_000_1 * a3y - 0.028_227_094_878_000_014 * a3x;
+    let idw2x = 1.070_686_599_763_476_5 * dw2x - 0.003_983_358_883_935_52 * dw2y;
+    let idw2y = -0.003_983_358_883_935_52 * dw2x;
+    let idw2z = 0.010_261_101_821_008_17 * dw2x + 0.000_768_936_102_946_4 * dw2y;
+    let t299 = 0.003_983_358_883_935_52 * t209;
+    let iw2x = t299 - 1.070_686_599_763_476_5 * t208 + 0.010_261_101_821_008_17 * qd[1];
+    let t300 = 0.003_983_358_883_935_52 * t208;
+    let iw2y = t300 + 0.000_768_936_102_946_4 * qd[1];
+    let iw2z = 1.116_842_364_753_339_9 * qd[1] - 0.010_261_101_821_008_17 * t208
+        - 0.000_768_936_102_946_4 * t209;
+    let t301 = t209 * iw2z;
+    let t302 = -t301 - qd[1] * iw2y;
+    let t303 = t208 * iw2z;
+    let t304 = qd[1] * iw2x + t303;
+    let n2x = c3 * n3x - s3 * n3y - 0.316 * (s3 * f3x + c3 * f3y) + idw2x + t302;
+    let n2y = idw2y + t304 - n3z;
+    let n2z = s3 * n3x + c3 * n3y + 0.316 * (c3 * f3x - s3 * f3y) + idw2z + t209 * iw2x
+        - t208 * iw2y + 0.019_933_866_692_46 * c2 - 32.809_545_426_852_72 * s2;
     let n1z = -(s2 * n2x + c2 * n2y);
     let tau1 = n1z + 0.003 * qd[0];
     let tau2 = n2z + 0.003 * qd[1];
@@ -7551,198 +7050,196 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let t326 = t213 - t212;
-    let t327 = 0.632 * u2_12 - a2x;
-    let t328 = c3 * t211;
-    let t330 = s3 * t211;
-    let t335 = t210 * w3z;
-    let t336 = 2.0 * t335;
-    let t338 = t210 * w3x;
-    let t340 = t210 * w3y;
-    let t342 = s4 * t210;
-    let t343 = c4 * t210;
-    let t352 = t251 - t250;
-    let t353 = -t254 - t255;
-    let t361 = -t268 - t269;
-    let t374 = 0.011_396 * t210;
-    let t375 = 0.037_242 * t221 + 0.004_761 * t219;
-    let t376 = 0.012_805 * t210;
-    let t377 = -0.004_761 * t221 - 0.036_155 * t219;
-    let t378 = 0.01083 * t210;
-    let t379 = 0.012_805 * t219 - 0.011_396 * t221;
-    let t380 = t210 * iw3y;
-    let t381 = t210 * iw3x;
-    let t382 = -t321 - 0.007_962 * t211;
-    let t383 = t320 + 0.02811 * t210;
-    let t384 = 0.000_704 * t210 - 0.010_254 * t211;
-    let t385 = a2y - 0.316 * t326;
-    let t386 = c3 * t385;
-    let t387 = s3 * t385;
+    let t305 = 0.632 * u2_12 - a2x;
+    let t306 = c3 * t209;
+    let t308 = s3 * t209;
+    let t311 = t208 * w3z;
+    let t312 = 2.0 * t311;
+    let t314 = t208 * w3x;
+    let t315 = s4 * t208;
+    let t316 = c4 * t208;
+    let t321 = t241 - t240;
+    let t322 = -t244 - t245;
+    let t326 = -t257 - t258;
+    let t331 = 0.005_487_648_106_562_256 * t208;
+    let t332 = 0.011_595_864_095_166_067 * t216 + 0.000_121_912_420_950_743_08 * t214;
+    let t333 = 0.004_377_257_121_839_584 * t208;
+    let t334 = 0.134_800_706_148_221_2 * t208;
+    let t335 = 0.004_377_257_121_839_584 * t214 - 0.005_487_648_106_562_256 * t216;
+    let t336 = t208 * iw3y;
+    let t337 = t208 * iw3x;
+    let t338 = 0.028_227_094_878_000_014 * t305;
+    let t339 = 0.746_857_959_872_000_1 * t305;
+    let t340 = -t300 - 1.070_686_599_763_476_5 * t209;
+    let t341 = 0.000_768_936_102_946_4 * t208 - 0.010_261_101_821_008_17 * t209;
+    let t342 = a2y - 0.316 * (t209 * t209 - t210);
+    let t343 = c3 * t342;
+    let t344 = s3 * t342;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * t144 + s2 * (s2 * t143 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t145);
-    let dm13_dq2 = -c2 * n3at2x - s2 * m33;
+    let dir2_33_dq2 = -(c2 * t142 + s2 * (s2 * t140 - c2 * ic2_11))
+        - (c2 * (t141 - c2 * ic2_12) - s2 * t144);
+    let dm13_dq2 = -t141 - c2 * n3at2x;
     let dm14_dq2 = -c2 * n4at2x - s2 * m34;
     let dm15_dq2 = -c2 * n5at2x - s2 * m35;
     let dm16_dq2 = -c2 * n6at2x - s2 * m36;
     let dm17_dq2 = -c2 * n7at2x - s2 * m37;
-    let t388 = -t127 - t128;
-    let t389 = -t130 - t131;
-    let dir3_12_dq3 = t133 + t134;
-    let dir3_11_dq3 = c3 * t388 - t137 - (t138 + s3 * t389);
-    let dir3_13_dq3 = t135 + s3 * t388 + t136 + c3 * t389;
-    let dir3_33_dq3 = t137 + c3 * t129 + t138 - s3 * t132;
-    let dic2_12_dq3 = t146 + dir3_12_dq3;
+    let t345 = -t124 - t125;
+    let t346 = -t127 - t128;
+    let dir3_12_dq3 = t130 + t131;
+    let dir3_11_dq3 = c3 * t345 - t134 - (t135 + s3 * t346);
+    let dir3_13_dq3 = t132 + s3 * t345 + t133 + c3 * t346;
+    let dir3_33_dq3 = t134 + c3 * t126 + t135 - s3 * t129;
+    let dic2_12_dq3 = t145 + dir3_12_dq3;
     let dm12_dq3 = -s2 * dir3_13_dq3 - c2 * dic2_23_dq3;
     let dir2_33_dq3 = c2 * s2 * dic2_12_dq3
-        - s2 * (-s2 * dir3_11_dq3 - c2 * (t146 + t139 + t140));
-    let df3at2x_dq3 = t122 - t121;
-    let dn3at2x_dq3 = -t146 - dir3_12_dq3;
+        - s2 * (-s2 * dir3_11_dq3 - c2 * (t145 + t136 + t137));
+    let df3at2x_dq3 = t119 - t118;
+    let dn3at2x_dq3 = -t145 - dir3_12_dq3;
     let dm23_dq3 = 0.316 * df3at2x_dq3 - ir3_12;
-    let dn4at2x_dq3 = -t149 - t150 - t152;
+    let dn4at2x_dq3 = -t148 - t149 - t151;
     let dm14_dq3 = -s2 * dn4at2x_dq3;
-    let df5at2x_dq3 = t159 - t158;
-    let t390 = 0.316 * df5at2x_dq3;
-    let dn5at2x_dq3 = -t161 - t162 - t164;
-    let dm25_dq3 = t160 + t390;
+    let df5at2x_dq3 = t158 - t157;
+    let t347 = 0.316 * df5at2x_dq3;
+    let dn5at2x_dq3 = -t160 - t161 - t163;
+    let dm25_dq3 = t159 + t347;
     let dm15_dq3 = -s2 * dn5at2x_dq3;
-    let df6at2x_dq3 = -t178 - t179;
-    let t391 = 0.316 * df6at2x_dq3;
-    let dn6at2x_dq3 = -t181 - t182 - t184;
-    let dm26_dq3 = t180 + t391;
+    let df6at2x_dq3 = -t176 - t177;
+    let t348 = 0.316 * df6at2x_dq3;
+    let dn6at2x_dq3 = -t179 - t180 - t182;
+    let dm26_dq3 = t178 + t348;
     let dm16_dq3 = -s2 * dn6at2x_dq3;
-    let df7at2x_dq3 = t204 - t203;
-    let t392 = 0.316 * df7at2x_dq3;
-    let dn7at2x_dq3 = -t206 - t207 - t209;
-    let dm27_dq3 = t205 + t392;
+    let df7at2x_dq3 = t202 - t201;
+    let t349 = 0.316 * df7at2x_dq3;
+    let dn7at2x_dq3 = -t204 - t205 - t207;
+    let dm27_dq3 = t203 + t349;
     let dm17_dq3 = -s2 * dn7at2x_dq3;
-    let t393 = -t97 - t98;
-    let t394 = -t100 - t101;
-    let dn4at3x_dq4 = -t103 - t104;
-    let dir4_11_dq4 = c4 * t393 - t107 - (t108 + s4 * t394);
-    let dir4_13_dq4 = t105 + s4 * t393 + c4 * t394 - t106;
-    let t395 = t109 + t110;
-    let dir4_33_dq4 = t107 + t111 + t108 + t112;
-    let dic3_13_dq4 = t147 + dir4_13_dq4;
+    let t350 = -t95 - t96;
+    let t351 = -t98 - t99;
+    let dn4at3x_dq4 = -t101 - t102;
+    let dir4_11_dq4 = c4 * t350 - t105 - (t106 + s4 * t351);
+    let dir4_13_dq4 = t103 + s4 * t350 + c4 * t351 - t104;
+    let t352 = t107 + t108;
+    let dir4_33_dq4 = t105 + t109 + t106 + t110;
+    let dic3_13_dq4 = t146 + dir4_13_dq4;
     let dic3_22_dq4 = 0.165 * f4at3x;
-    let t396 = t147 + t105 - t113 - (t106 + t114);
+    let t353 = t146 + t103 - t111 - (t104 + t112);
     let dm33_dq4 = dir4_33_dq4 + dic3_22_dq4;
-    let t397 = c3 * dir4_11_dq4 - s3 * t395;
-    let t398 = c3 * dn4at3x_dq4;
-    let t399 = -t398 - s3 * dic3_22_dq4;
+    let t354 = c3 * dir4_11_dq4 - s3 * t352;
+    let t355 = c3 * dn4at3x_dq4;
+    let t356 = -t355 - s3 * dic3_22_dq4;
     let dir3_12_dq4 = -(c3 * dic3_13_dq4 - s3 * dir4_23_dq4);
-    let t400 = s3 * dn4at3x_dq4;
-    let dir3_11_dq4 = c3 * t397 - s3 * t399;
-    let dir3_13_dq4 = s3 * t397 + c3 * t399;
-    let ddir3_23_dq3_dq4 = -t149 - c3 * t396;
-    let dir3_23_dq4 = t148 - s3 * t396;
-    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t395)
-        + c3 * (c3 * dic3_22_dq4 - t400);
-    let t401 = 0.632 * hr4x;
-    let dic2_11_dq4 = dir3_11_dq4 + t401;
-    let dic2_12_dq4 = t152 + dir3_12_dq4;
-    let ddic2_23_dq3_dq4 = t152 + ddir3_23_dq3_dq4;
-    let dic2_23_dq4 = t151 + dir3_23_dq4;
-    let dm22_dq4 = dir3_33_dq4 + t401;
-    let t402 = c2 * dm33_dq4;
+    let t357 = s3 * dn4at3x_dq4;
+    let dir3_11_dq4 = c3 * t354 - s3 * t356;
+    let dir3_13_dq4 = s3 * t354 + c3 * t356;
+    let ddir3_23_dq3_dq4 = -t148 - c3 * t353;
+    let dir3_23_dq4 = t147 - s3 * t353;
+    let dir3_33_dq4 = s3 * (s3 * dir4_11_dq4 + c3 * t352)
+        + c3 * (c3 * dic3_22_dq4 - t357);
+    let t358 = 0.632 * hr4x;
+    let dic2_11_dq4 = dir3_11_dq4 + t358;
+    let dic2_12_dq4 = t151 + dir3_12_dq4;
+    let ddic2_23_dq3_dq4 = t151 + ddir3_23_dq3_dq4;
+    let dic2_23_dq4 = t150 + dir3_23_dq4;
+    let dm22_dq4 = dir3_33_dq4 + t358;
+    let t359 = c2 * dm33_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dic2_23_dq4;
     let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * ddic2_23_dq3_dq4)
-        - c2 * (-s2 * dic2_12_dq4 - t402);
-    let dn3at2x_dq4 = -t152 - dir3_12_dq4;
-    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t151;
-    let dm13_dq4 = t402 - s2 * dn3at2x_dq4;
-    let df4at3x_dq4 = t92 - t91;
-    let t403 = 0.0825 * f4at3x;
+        - c2 * (-s2 * dic2_12_dq4 - t359);
+    let dn3at2x_dq4 = -t151 - dir3_12_dq4;
+    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4 - t150;
+    let dm13_dq4 = t359 - s2 * dn3at2x_dq4;
+    let df4at3x_dq4 = t90 - t89;
+    let t360 = 0.0825 * f4at3x;
     let df4at2x_dq4 = c3 * df4at3x_dq4;
     let df4at2z_dq4 = s3 * df4at3x_dq4;
-    let dn4at2x_dq4 = t398 + s3 * t403 - 0.316 * df4at2z_dq4;
-    let dm24_dq4 = t400 - c3 * t403 + 0.316 * df4at2x_dq4;
+    let dn4at2x_dq4 = t355 + s3 * t360 - 0.316 * df4at2z_dq4;
+    let dm24_dq4 = t357 - c3 * t360 + 0.316 * df4at2x_dq4;
     let dm14_dq4 = c2 * n4at3x - s2 * dn4at2x_dq4;
-    let dn5at3x_dq4 = -t155 - t156;
+    let dn5at3x_dq4 = -t154 - t155;
     let dn5at3y_dq4 = -0.0825 * f5at3x;
-    let t404 = 0.316 * s3 * f5at3z;
-    let t405 = -0.316 * c3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t404;
-    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t405;
+    let t361 = 0.316 * s3 * f5at3z;
+    let t362 = -0.316 * c3 * f5at3z;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4 + t361;
+    let dm25_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t362;
     let dm15_dq4 = c2 * n5at3x - s2 * dn5at2x_dq4;
-    let df6at3x_dq4 = -t173 - t174;
-    let dn6at3x_dq4 = -t175 - t176;
+    let df6at3x_dq4 = -t171 - t172;
+    let dn6at3x_dq4 = -t173 - t174;
     let dn6at3y_dq4 = -0.0825 * f6at3x;
     let df6at2x_dq4 = c3 * df6at3x_dq4;
     let df6at2z_dq4 = s3 * df6at3x_dq4;
-    let t406 = -0.316 * df6at2z_dq4;
-    let t407 = 0.316 * df6at2x_dq4;
-    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t406;
-    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t407;
+    let t363 = -0.316 * df6at2z_dq4;
+    let t364 = 0.316 * df6at2x_dq4;
+    let dn6at2x_dq4 = c3 * dn6at3x_dq4 - s3 * dn6at3y_dq4 + t363;
+    let dm26_dq4 = s3 * dn6at3x_dq4 + c3 * dn6at3y_dq4 + t364;
     let dm16_dq4 = c2 * n6at3x - s2 * dn6at2x_dq4;
-    let df7at3x_dq4 = -t198 - t199;
-    let dn7at3x_dq4 = -t200 - t201;
+    let df7at3x_dq4 = -t196 - t197;
+    let dn7at3x_dq4 = -t198 - t199;
     let dn7at3y_dq4 = -0.0825 * f7at3x;
     let df7at2x_dq4 = c3 * df7at3x_dq4;
     let df7at2z_dq4 = s3 * df7at3x_dq4;
-    let t408 = -0.316 * df7at2z_dq4;
-    let t409 = 0.316 * df7at2x_dq4;
-    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t408;
-    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t409;
+    let t365 = -0.316 * df7at2z_dq4;
+    let t366 = 0.316 * df7at2x_dq4;
+    let dn7at2x_dq4 = c3 * dn7at3x_dq4 - s3 * dn7at3y_dq4 + t365;
+    let dm27_dq4 = s3 * dn7at3x_dq4 + c3 * dn7at3y_dq4 + t366;
     let dm17_dq4 = c2 * n7at3x - s2 * dn7at2x_dq4;
-    let t410 = t62 - t61;
-    let t411 = t65 - t64;
-    let ddir5_12_dq5_dq5 = t68 - t67;
-    let dir5_11_dq5 = t73 + t77 - (t74 + t78);
-    let dir5_13_dq5 = -(t71 + t79) - (t72 + t80);
-    let dir5_23_dq5 = t76 - t75;
-    let dir5_33_dq5 = -(t77 + s5 * t410) - (c5 * t411 - t78);
-    let dic4_13_dq5 = t154 + dir5_13_dq5;
+    let t367 = t59 - t58;
+    let t368 = t62 - t61;
+    let ddir5_12_dq5_dq5 = t65 - t64;
+    let dir5_11_dq5 = t71 + t75 - (t72 + t76);
+    let dir5_13_dq5 = -(t69 + t77) - (t70 + t78);
+    let dir5_23_dq5 = t74 - t73;
+    let dir5_33_dq5 = -(t75 + s5 * t367) - (c5 * t368 - t76);
+    let dic4_13_dq5 = t153 + dir5_13_dq5;
     let dic4_22_dq5 = -0.165 * hr5z;
-    let dic4_23_dq5 = dir5_23_dq5 - t153;
-    let t412 = t154 + c5 * t410 - t79 - (t80 + s5 * t411);
-    let dm45_dq5 = ddir5_12_dq5_dq5 - t153;
+    let dic4_23_dq5 = dir5_23_dq5 - t152;
+    let t369 = t153 + c5 * t367 - t77 - (t78 + s5 * t368);
+    let dm45_dq5 = ddir5_12_dq5_dq5 - t152;
     let dm44_dq5 = dir5_33_dq5 + dic4_22_dq5;
-    let t413 = c4 * dir5_11_dq5 - s4 * t87;
-    let t414 = c4 * m45 - s4 * dic4_22_dq5;
+    let t370 = c4 * dir5_11_dq5 - s4 * t85;
+    let t371 = c4 * m45 - s4 * dic4_22_dq5;
     let dn4at3x_dq5 = c4 * dic4_13_dq5 - s4 * dic4_23_dq5;
-    let t415 = s4 * dir5_11_dq5 + c4 * t87;
-    let t416 = s4 * m45 + c4 * dic4_22_dq5;
+    let t372 = s4 * dir5_11_dq5 + c4 * t85;
+    let t373 = s4 * m45 + c4 * dic4_22_dq5;
     let dm34_dq5 = s4 * dic4_13_dq5 + c4 * dic4_23_dq5;
-    let dir4_11_dq5 = c4 * t413 - s4 * t414;
-    let dir4_13_dq5 = s4 * t413 + c4 * t414;
-    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t412;
-    let dir4_23_dq5 = -s4 * t412 - c4 * dm45_dq5;
-    let dir4_33_dq5 = s4 * t415 + c4 * t416;
-    let dic3_12_dq5 = t154 - dn4at3x_dq5;
-    let dic3_13_dq5 = t157 + dir4_13_dq5;
-    let t417 = t154 + ddir4_23_dq4_dq5;
-    let t418 = 0.165 * f5at3x;
-    let dic3_22_dq5 = dm44_dq5 + t418;
-    let t419 = t157 + c4 * t415 - s4 * t416;
-    let dm33_dq5 = dir4_33_dq5 + t418;
-    let t420 = c3 * dir4_11_dq5 - s3 * t417;
-    let t421 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dir4_11_dq5 = c4 * t370 - s4 * t371;
+    let dir4_13_dq5 = s4 * t370 + c4 * t371;
+    let ddir4_23_dq4_dq5 = s4 * dm45_dq5 - c4 * t369;
+    let dir4_23_dq5 = -s4 * t369 - c4 * dm45_dq5;
+    let dir4_33_dq5 = s4 * t372 + c4 * t373;
+    let dic3_12_dq5 = t153 - dn4at3x_dq5;
+    let dic3_13_dq5 = t156 + dir4_13_dq5;
+    let t374 = t153 + ddir4_23_dq4_dq5;
+    let t375 = 0.165 * f5at3x;
+    let dic3_22_dq5 = dm44_dq5 + t375;
+    let t376 = t156 + c4 * t372 - s4 * t373;
+    let dm33_dq5 = dir4_33_dq5 + t375;
+    let t377 = c3 * dir4_11_dq5 - s3 * t374;
+    let t378 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
     let dir3_12_dq5 = -(c3 * dic3_13_dq5 - s3 * dir4_23_dq5);
-    let dir3_11_dq5 = c3 * t420 - s3 * t421;
-    let dir3_13_dq5 = s3 * t420 + c3 * t421;
-    let ddir3_23_dq3_dq5 = -c3 * t419 - s3 * dm34_dq5;
-    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t419;
-    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t417)
+    let dir3_11_dq5 = c3 * t377 - s3 * t378;
+    let dir3_13_dq5 = s3 * t377 + c3 * t378;
+    let ddir3_23_dq3_dq5 = -c3 * t376 - s3 * dm34_dq5;
+    let dir3_23_dq5 = c3 * dm34_dq5 - s3 * t376;
+    let dir3_33_dq5 = s3 * (s3 * dir4_11_dq5 + c3 * t374)
         + c3 * (s3 * dic3_12_dq5 + c3 * dic3_22_dq5);
-    let t422 = 0.632 * f5at3z;
-    let dic2_11_dq5 = dir3_11_dq5 + t422;
-    let dic2_12_dq5 = t164 + dir3_12_dq5;
-    let ddic2_23_dq3_dq5 = t164 + ddir3_23_dq3_dq5;
-    let dic2_23_dq5 = t163 + dir3_23_dq5;
-    let dm22_dq5 = dir3_33_dq5 + t422;
-    let t423 = c2 * dm33_dq5;
+    let t379 = 0.632 * f5at3z;
+    let dic2_11_dq5 = dir3_11_dq5 + t379;
+    let dic2_12_dq5 = t163 + dir3_12_dq5;
+    let ddic2_23_dq3_dq5 = t163 + ddir3_23_dq3_dq5;
+    let dic2_23_dq5 = t162 + dir3_23_dq5;
+    let dm22_dq5 = dir3_33_dq5 + t379;
+    let t380 = c2 * dm33_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dic2_23_dq5;
     let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * ddic2_23_dq3_dq5)
-        - c2 * (-s2 * dic2_12_dq5 - t423);
-    let dn3at2x_dq5 = -t164 - dir3_12_dq5;
-    let dm23_dq5 = t390 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
-    let dm13_dq5 = t423 - s2 * dn3at2x_dq5;
+        - c2 * (-s2 * dic2_12_dq5 - t380);
+    let dn3at2x_dq5 = -t163 - dir3_12_dq5;
+    let dm23_dq5 = t347 + s3 * dic3_13_dq5 + c3 * dir4_23_dq5;
+    let dm13_dq5 = t380 - s2 * dn3at2x_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 - dm44_dq5;
-    let dn4at2x_dq5 = t404 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t405 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
+    let dn4at2x_dq5 = t361 + c3 * dn4at3x_dq5 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t362 + s3 * dn4at3x_dq5 + c3 * dn4at3y_dq5;
     let dm14_dq5 = c2 * dm34_dq5 - s2 * dn4at2x_dq5;
-    let df5at4z_dq5 = t59 + t60;
+    let df5at4z_dq5 = t56 + t57;
     let dn5at4y_dq5 = 0.0825 * df5at4z_dq5;
     let dn5at4x_dq5 = dir5_12_dq5 + 0.384 * df5at4z_dq5;
     let df5at3x_dq5 = c4 * f5at4z;
@@ -7756,500 +7253,500 @@ pub fn forward_dynamics_derivatives(
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5 + 0.316 * df5at2x_dq5;
     let dm15_dq5 = c2 * dm35_dq5 - s2 * dn5at2x_dq5;
     let dn6at4y_dq5 = -0.0825 * f6at4x;
-    let dn6at4x_dq5 = t168 + t172;
-    let dm46_dq5 = t169 - t165 - t166;
-    let t424 = c4 * f6at3y;
+    let dn6at4x_dq5 = t166 + t170;
+    let dm46_dq5 = t167 - t62 - t164;
+    let t381 = c4 * f6at3y;
     let dn6at3x_dq5 = c4 * dn6at4x_dq5 - s4 * dn6at4y_dq5;
-    let t425 = 0.0825 * s4 * f6at3y;
-    let dn6at3y_dq5 = t425 - dm46_dq5;
+    let t382 = 0.0825 * s4 * f6at3y;
+    let dn6at3y_dq5 = t382 - dm46_dq5;
     let dm36_dq5 = -dn6at4y_dq5 + s4 * dn6at4x_dq5 + c4 * dn6at4y_dq5;
-    let df6at2x_dq5 = -c3 * t424 - s3 * f6at4x;
-    let df6at2z_dq5 = c3 * f6at4x - s3 * t424;
-    let t426 = -0.316 * df6at2z_dq5;
-    let t427 = 0.316 * df6at2x_dq5;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t426;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t427;
+    let df6at2x_dq5 = -c3 * t381 - s3 * f6at4x;
+    let df6at2z_dq5 = c3 * f6at4x - s3 * t381;
+    let t383 = -0.316 * df6at2z_dq5;
+    let t384 = 0.316 * df6at2x_dq5;
+    let dn6at2x_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5 + t383;
+    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5 + t384;
     let dm16_dq5 = c2 * dm36_dq5 - s2 * dn6at2x_dq5;
-    let df7at4z_dq5 = -t189 - t190;
-    let t428 = 0.384 * df7at4z_dq5;
+    let df7at4z_dq5 = -t187 - t188;
+    let t385 = 0.384 * df7at4z_dq5;
     let dn7at4y_dq5 = 0.0825 * df7at4z_dq5;
-    let dn7at4x_dq5 = t193 + t428;
-    let dm47_dq5 = -t191 - t192 - t194;
+    let dn7at4x_dq5 = t191 + t385;
+    let dm47_dq5 = -t189 - t190 - t192;
     let df7at3x_dq5 = c4 * f7at4z;
     let df7at3z_dq5 = s4 * f7at4z;
     let dn7at3x_dq5 = c4 * dn7at4x_dq5 - s4 * dn7at4y_dq5;
-    let t429 = -0.0825 * df7at3z_dq5;
-    let dn7at3y_dq5 = t429 - dm47_dq5;
+    let t386 = -0.0825 * df7at3z_dq5;
+    let dn7at3y_dq5 = t386 - dm47_dq5;
     let dm37_dq5 = s4 * dn7at4x_dq5 + c4 * dn7at4y_dq5 - dn7at4y_dq5;
     let df7at2x_dq5 = c3 * df7at3x_dq5 + s3 * df7at4z_dq5;
     let df7at2z_dq5 = s3 * df7at3x_dq5 - c3 * df7at4z_dq5;
-    let t430 = -0.316 * df7at2z_dq5;
-    let t431 = 0.316 * df7at2x_dq5;
-    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t430;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t431;
+    let t387 = -0.316 * df7at2z_dq5;
+    let t388 = 0.316 * df7at2x_dq5;
+    let dn7at2x_dq5 = c3 * dn7at3x_dq5 - s3 * dn7at3y_dq5 + t387;
+    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * dn7at3y_dq5 + t388;
     let dm17_dq5 = c2 * dm37_dq5 - s2 * dn7at2x_dq5;
-    let t432 = -t36 - t37;
-    let t433 = -t39 - t40;
-    let dn6at5x_dq6 = -t42 - t43;
-    let dir6_11_dq6 = c6 * t432 - t46 - (t47 + s6 * t433);
-    let dir6_13_dq6 = t44 + s6 * t432 + c6 * t433 - t45;
-    let t434 = t48 + t49;
-    let t435 = t44 - t52 - (t45 + t53);
-    let dir6_33_dq6 = t46 + t50 + t47 + t51;
-    let t436 = c5 * dir6_11_dq6 - s5 * t434;
-    let t437 = c5 * dn6at5x_dq6;
+    let t389 = -t33 - t34;
+    let t390 = -t36 - t37;
+    let dn6at5x_dq6 = -t39 - t40;
+    let dir6_11_dq6 = c6 * t389 - t43 - (t44 + s6 * t390);
+    let dir6_13_dq6 = t41 + s6 * t389 + c6 * t390 - t42;
+    let t391 = t45 + t46;
+    let t392 = t41 - t49 - (t42 + t50);
+    let dir6_33_dq6 = t43 + t47 + t44 + t48;
+    let t393 = c5 * dir6_11_dq6 - s5 * t391;
+    let t394 = c5 * dn6at5x_dq6;
     let dir5_12_dq6 = c5 * dir6_13_dq6 - s5 * dir6_23_dq6;
-    let t438 = -s5 * dir6_11_dq6 - c5 * t434;
-    let t439 = s5 * dn6at5x_dq6;
+    let t395 = -s5 * dir6_11_dq6 - c5 * t391;
+    let t396 = s5 * dn6at5x_dq6;
     let ddir5_12_dq5_dq6 = -s5 * dir6_13_dq6 - c5 * dir6_23_dq6;
-    let dir5_11_dq6 = c5 * t436 + s5 * t437;
-    let dir5_13_dq6 = c5 * t437 - s5 * t436;
-    let dir5_23_dq6 = t165 - s5 * t435;
-    let dir5_33_dq6 = -s5 * t438 - c5 * t439;
-    let t440 = 0.768 * hr6x;
-    let dic4_11_dq6 = dir5_11_dq6 + t440;
-    let dic4_12_dq6 = t171 + t172 + dir5_12_dq6;
-    let dic4_13_dq6 = dir5_13_dq6 - t170;
-    let t441 = t171 + t172 + t167 + c5 * t435;
-    let t442 = -0.165 * f6at4x;
-    let dic4_22_dq6 = dir6_33_dq6 + t442;
-    let dic4_23_dq6 = t169 + dir5_23_dq6;
-    let t443 = c5 * t438 - s5 * t439 - t170;
-    let dm45_dq6 = t169 + ddir5_12_dq5_dq6;
-    let dm44_dq6 = dir5_33_dq6 + t440 + t442;
-    let t444 = c4 * dic4_11_dq6 - s4 * t441;
-    let t445 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
+    let dir5_11_dq6 = c5 * t393 + s5 * t394;
+    let dir5_13_dq6 = c5 * t394 - s5 * t393;
+    let dir5_23_dq6 = t164 - s5 * t392;
+    let dir5_33_dq6 = -s5 * t395 - c5 * t396;
+    let t397 = 0.768 * hr6x;
+    let dic4_11_dq6 = dir5_11_dq6 + t397;
+    let dic4_12_dq6 = t169 + t170 + dir5_12_dq6;
+    let dic4_13_dq6 = dir5_13_dq6 - t168;
+    let t398 = t169 + t170 + t165 + c5 * t392;
+    let t399 = -0.165 * f6at4x;
+    let dic4_22_dq6 = dir6_33_dq6 + t399;
+    let dic4_23_dq6 = t167 + dir5_23_dq6;
+    let t400 = c5 * t395 - s5 * t396 - t168;
+    let dm45_dq6 = t167 + ddir5_12_dq5_dq6;
+    let dm44_dq6 = dir5_33_dq6 + t397 + t399;
+    let t401 = c4 * dic4_11_dq6 - s4 * t398;
+    let t402 = c4 * dic4_12_dq6 - s4 * dic4_22_dq6;
     let dn4at3x_dq6 = c4 * dic4_13_dq6 - s4 * dic4_23_dq6;
-    let t446 = s4 * dic4_11_dq6 + c4 * t441;
-    let t447 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
+    let t403 = s4 * dic4_11_dq6 + c4 * t398;
+    let t404 = s4 * dic4_12_dq6 + c4 * dic4_22_dq6;
     let dm34_dq6 = s4 * dic4_13_dq6 + c4 * dic4_23_dq6;
-    let dir4_11_dq6 = c4 * t444 - s4 * t445;
-    let dir4_13_dq6 = s4 * t444 + c4 * t445;
-    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t443;
-    let dir4_23_dq6 = -s4 * t443 - c4 * dm45_dq6;
-    let dir4_33_dq6 = s4 * t446 + c4 * t447;
-    let dic3_12_dq6 = -t170 - dn4at3x_dq6;
-    let dic3_13_dq6 = t177 + dir4_13_dq6;
-    let t448 = ddir4_23_dq4_dq6 - t170;
-    let t449 = 0.165 * f6at3x;
-    let dic3_22_dq6 = dm44_dq6 + t449;
-    let t450 = t177 + c4 * t446 - s4 * t447;
-    let dm33_dq6 = dir4_33_dq6 + t449;
-    let t451 = c3 * dir4_11_dq6 - s3 * t448;
-    let t452 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = c4 * t401 - s4 * t402;
+    let dir4_13_dq6 = s4 * t401 + c4 * t402;
+    let ddir4_23_dq4_dq6 = s4 * dm45_dq6 - c4 * t400;
+    let dir4_23_dq6 = -s4 * t400 - c4 * dm45_dq6;
+    let dir4_33_dq6 = s4 * t403 + c4 * t404;
+    let dic3_12_dq6 = -t168 - dn4at3x_dq6;
+    let dic3_13_dq6 = t175 + dir4_13_dq6;
+    let t405 = ddir4_23_dq4_dq6 - t168;
+    let t406 = 0.165 * f6at3x;
+    let dic3_22_dq6 = dm44_dq6 + t406;
+    let t407 = t175 + c4 * t403 - s4 * t404;
+    let dm33_dq6 = dir4_33_dq6 + t406;
+    let t408 = c3 * dir4_11_dq6 - s3 * t405;
+    let t409 = c3 * dic3_12_dq6 - s3 * dic3_22_dq6;
     let dir3_12_dq6 = -(c3 * dic3_13_dq6 - s3 * dir4_23_dq6);
-    let dir3_11_dq6 = c3 * t451 - s3 * t452;
-    let dir3_13_dq6 = s3 * t451 + c3 * t452;
-    let ddir3_23_dq3_dq6 = -c3 * t450 - s3 * dm34_dq6;
-    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t450;
-    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t448)
+    let dir3_11_dq6 = c3 * t408 - s3 * t409;
+    let dir3_13_dq6 = s3 * t408 + c3 * t409;
+    let ddir3_23_dq3_dq6 = -c3 * t407 - s3 * dm34_dq6;
+    let dir3_23_dq6 = c3 * dm34_dq6 - s3 * t407;
+    let dir3_33_dq6 = s3 * (s3 * dir4_11_dq6 + c3 * t405)
         + c3 * (s3 * dic3_12_dq6 + c3 * dic3_22_dq6);
-    let t453 = 0.632 * f6at3z;
-    let dic2_11_dq6 = dir3_11_dq6 + t453;
-    let dic2_12_dq6 = t184 + dir3_12_dq6;
-    let ddic2_23_dq3_dq6 = t184 + ddir3_23_dq3_dq6;
-    let dic2_23_dq6 = t183 + dir3_23_dq6;
-    let dm22_dq6 = dir3_33_dq6 + t453;
-    let t454 = c2 * dm33_dq6;
+    let t410 = 0.632 * f6at3z;
+    let dic2_11_dq6 = dir3_11_dq6 + t410;
+    let dic2_12_dq6 = t182 + dir3_12_dq6;
+    let ddic2_23_dq3_dq6 = t182 + ddir3_23_dq3_dq6;
+    let dic2_23_dq6 = t181 + dir3_23_dq6;
+    let dm22_dq6 = dir3_33_dq6 + t410;
+    let t411 = c2 * dm33_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dic2_23_dq6;
     let dir2_33_dq6 = -s2 * (-s2 * dic2_11_dq6 - c2 * ddic2_23_dq3_dq6)
-        - c2 * (-s2 * dic2_12_dq6 - t454);
-    let dn3at2x_dq6 = -t184 - dir3_12_dq6;
-    let dm23_dq6 = t391 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
-    let dm13_dq6 = t454 - s2 * dn3at2x_dq6;
+        - c2 * (-s2 * dic2_12_dq6 - t411);
+    let dn3at2x_dq6 = -t182 - dir3_12_dq6;
+    let dm23_dq6 = t348 + s3 * dic3_13_dq6 + c3 * dir4_23_dq6;
+    let dm13_dq6 = t411 - s2 * dn3at2x_dq6;
     let dn4at3y_dq6 = dn6at3y_dq4 - dm44_dq6;
-    let dn4at2x_dq6 = t406 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t407 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
+    let dn4at2x_dq6 = t363 + c3 * dn4at3x_dq6 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t364 + s3 * dn4at3x_dq6 + c3 * dn4at3y_dq6;
     let dm14_dq6 = c2 * dm34_dq6 - s2 * dn4at2x_dq6;
-    let dn5at4x_dq6 = t172 + dir5_12_dq6;
+    let dn5at4x_dq6 = t170 + dir5_12_dq6;
     let dn5at4y_dq6 = dn6at4y_dq5 + dir6_33_dq6;
     let dn5at3x_dq6 = c4 * dn5at4x_dq6 - s4 * dn5at4y_dq6;
-    let dn5at3y_dq6 = t425 - dm45_dq6;
+    let dn5at3y_dq6 = t382 - dm45_dq6;
     let dm35_dq6 = -dn6at4y_dq5 + s4 * dn5at4x_dq6 + c4 * dn5at4y_dq6;
-    let dn5at2x_dq6 = t426 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = t427 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
+    let dn5at2x_dq6 = t383 + c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
+    let dm25_dq6 = t384 + s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = c2 * dm35_dq6 - s2 * dn5at2x_dq6;
-    let df6at5x_dq6 = -t30 - t31;
+    let df6at5x_dq6 = -t27 - t28;
     let df6at4x_dq6 = c5 * df6at5x_dq6;
     let df6at3y_dq6 = s5 * df6at5x_dq6;
-    let t455 = 0.0825 * df6at3y_dq6;
-    let dn6at4x_dq6 = t437 - 0.384 * df6at3y_dq6;
-    let dn6at4y_dq6 = n6at5x - t455;
-    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t439;
+    let t412 = 0.0825 * df6at3y_dq6;
+    let dn6at4x_dq6 = t394 - 0.384 * df6at3y_dq6;
+    let dn6at4y_dq6 = n6at5x - t412;
+    let dm46_dq6 = -0.0825 * f6at5x - 0.384 * df6at4x_dq6 - t396;
     let df6at3x_dq6 = c4 * df6at4x_dq6 - s4 * f6at5x;
     let df6at3z_dq6 = s4 * df6at4x_dq6 + c4 * f6at5x;
     let dn6at3x_dq6 = c4 * dn6at4x_dq6 - s4 * dn6at4y_dq6;
     let dn6at3y_dq6 = -dm46_dq6 - 0.0825 * df6at3z_dq6;
-    let dm36_dq6 = t455 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
+    let dm36_dq6 = t412 + s4 * dn6at4x_dq6 + c4 * dn6at4y_dq6;
     let df6at2x_dq6 = c3 * df6at3x_dq6 - s3 * df6at3y_dq6;
     let df6at2z_dq6 = s3 * df6at3x_dq6 + c3 * df6at3y_dq6;
     let dn6at2x_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6 - 0.316 * df6at2z_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6 + 0.316 * df6at2x_dq6;
     let dm16_dq6 = c2 * dm36_dq6 - s2 * dn6at2x_dq6;
-    let dn7at5x_dq6 = -t187 - t188;
-    let t456 = c5 * f7at5z;
+    let dn7at5x_dq6 = -t185 - t186;
+    let t413 = c5 * f7at5z;
     let df7at4z_dq6 = s5 * f7at5z;
-    let t457 = 0.384 * df7at4z_dq6;
-    let t458 = 0.0825 * df7at4z_dq6;
-    let t459 = 0.384 * t456 - 0.0825 * f7at5x;
-    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t457;
-    let dn7at4y_dq6 = n7at5x + t458;
-    let dm47_dq6 = t459 - s5 * dn7at5x_dq6;
-    let df7at3x_dq6 = -c4 * t456 - s4 * f7at5x;
-    let df7at3z_dq6 = c4 * f7at5x - s4 * t456;
+    let t414 = 0.384 * df7at4z_dq6;
+    let t415 = 0.0825 * df7at4z_dq6;
+    let t416 = 0.384 * t413 - 0.0825 * f7at5x;
+    let dn7at4x_dq6 = c5 * dn7at5x_dq6 + t414;
+    let dn7at4y_dq6 = n7at5x + t415;
+    let dm47_dq6 = t416 - s5 * dn7at5x_dq6;
+    let df7at3x_dq6 = -c4 * t413 - s4 * f7at5x;
+    let df7at3z_dq6 = c4 * f7at5x - s4 * t413;
     let dn7at3x_dq6 = c4 * dn7at4x_dq6 - s4 * dn7at4y_dq6;
-    let t460 = -0.0825 * df7at3z_dq6;
-    let dn7at3y_dq6 = t460 - dm47_dq6;
-    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t458;
+    let t417 = -0.0825 * df7at3z_dq6;
+    let dn7at3y_dq6 = t417 - dm47_dq6;
+    let dm37_dq6 = s4 * dn7at4x_dq6 + c4 * dn7at4y_dq6 - t415;
     let df7at2x_dq6 = c3 * df7at3x_dq6 + s3 * df7at4z_dq6;
     let df7at2z_dq6 = s3 * df7at3x_dq6 - c3 * df7at4z_dq6;
-    let t461 = -0.316 * df7at2z_dq6;
-    let t462 = 0.316 * df7at2x_dq6;
-    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t461;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t462;
+    let t418 = -0.316 * df7at2z_dq6;
+    let t419 = 0.316 * df7at2x_dq6;
+    let dn7at2x_dq6 = c3 * dn7at3x_dq6 - s3 * dn7at3y_dq6 + t418;
+    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dn7at3y_dq6 + t419;
     let dm17_dq6 = c2 * dm37_dq6 - s2 * dn7at2x_dq6;
-    let t463 = -t7 - t11;
-    let t464 = -t5 - t13;
-    let dir7_11_dq7 = c7 * t463 - t19 - (t20 + s7 * t464);
-    let dir7_13_dq7 = t17 + s7 * t463 + c7 * t464 - t18;
-    let dir7_33_dq7 = t19 + t21 + t20 + t22;
-    let dic6_13_dq7 = t185 + dir7_13_dq7;
+    let t420 = -t7 - t10;
+    let t421 = t17 + t19;
+    let dir7_11_dq7 = c7 * t420 - t16 - t421;
+    let dir7_13_dq7 = t14 + s7 * t420 - t15 - t21;
+    let dir7_33_dq7 = t421 + t16 + t18;
+    let dic6_13_dq7 = t183 + dir7_13_dq7;
     let dic6_22_dq7 = 0.176 * f7at6x;
-    let t465 = t185 + t17 - t23 - (t18 + t24);
+    let t422 = t183 + t14 - t20 - (t15 + t21);
     let dm66_dq7 = dir7_33_dq7 + dic6_22_dq7;
-    let t466 = c6 * dir7_11_dq7 - s6 * m67;
-    let t467 = c6 * ir7_23;
-    let t468 = -t467 - s6 * dic6_22_dq7;
+    let t423 = c6 * dir7_11_dq7 - s6 * m67;
+    let t424 = c6 * ir7_23;
+    let t425 = -t424 - s6 * dic6_22_dq7;
     let dn6at5x_dq7 = c6 * dic6_13_dq7 - s6 * dir7_23_dq7;
-    let t469 = s6 * dir7_11_dq7 + c6 * m67;
-    let t470 = s6 * ir7_23;
-    let t471 = c6 * dic6_22_dq7 - t470;
+    let t426 = s6 * dir7_11_dq7 + c6 * m67;
+    let t427 = s6 * ir7_23;
+    let t428 = c6 * dic6_22_dq7 - t427;
     let dm56_dq7 = s6 * dic6_13_dq7 + c6 * dir7_23_dq7;
-    let dir6_11_dq7 = c6 * t466 - s6 * t468;
-    let dir6_13_dq7 = s6 * t466 + c6 * t468;
-    let ddir6_23_dq6_dq7 = -t187 - c6 * t465;
-    let dir6_23_dq7 = t186 - s6 * t465;
-    let t472 = c6 * t469 - s6 * t471;
-    let dir6_33_dq7 = s6 * t469 + c6 * t471;
-    let t473 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
-    let t474 = c5 * dn6at5x_dq7;
-    let t475 = s5 * dm66_dq7;
-    let t476 = -t474 - t475;
+    let dir6_11_dq7 = c6 * t423 - s6 * t425;
+    let dir6_13_dq7 = s6 * t423 + c6 * t425;
+    let ddir6_23_dq6_dq7 = -t185 - c6 * t422;
+    let dir6_23_dq7 = t184 - s6 * t422;
+    let t429 = c6 * t426 - s6 * t428;
+    let dir6_33_dq7 = s6 * t426 + c6 * t428;
+    let t430 = c5 * dir6_11_dq7 - s5 * ddir6_23_dq6_dq7;
+    let t431 = c5 * dn6at5x_dq7;
+    let t432 = s5 * dm66_dq7;
+    let t433 = -t431 - t432;
     let dir5_12_dq7 = c5 * dir6_13_dq7 - s5 * dir6_23_dq7;
-    let t477 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
-    let t478 = s5 * dn6at5x_dq7;
-    let t479 = c5 * dm66_dq7;
-    let t480 = t478 - t479;
+    let t434 = -s5 * dir6_11_dq7 - c5 * ddir6_23_dq6_dq7;
+    let t435 = s5 * dn6at5x_dq7;
+    let t436 = c5 * dm66_dq7;
+    let t437 = t435 - t436;
     let ddir5_12_dq5_dq7 = -s5 * dir6_13_dq7 - c5 * dir6_23_dq7;
-    let dir5_11_dq7 = c5 * t473 - s5 * t476;
-    let dir5_13_dq7 = -s5 * t473 - c5 * t476;
-    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t472;
-    let dir5_33_dq7 = -s5 * t477 - c5 * t480;
-    let t481 = 0.768 * f7at5z;
-    let dic4_11_dq7 = dir5_11_dq7 + t481;
-    let dic4_12_dq7 = t196 + t197 + dir5_12_dq7;
-    let dic4_13_dq7 = t195 + dir5_13_dq7;
-    let t482 = t196 + t197 + c5 * t472 + s5 * dm56_dq7;
-    let t483 = -0.165 * f7at4x;
-    let dic4_22_dq7 = dir6_33_dq7 + t483;
-    let dic4_23_dq7 = dir5_23_dq7 - t194;
-    let t484 = t195 + c5 * t477 - s5 * t480;
-    let dm45_dq7 = ddir5_12_dq5_dq7 - t194;
-    let dm44_dq7 = dir5_33_dq7 + t481 + t483;
-    let t485 = c4 * dic4_11_dq7 - s4 * t482;
-    let t486 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
+    let dir5_11_dq7 = c5 * t430 - s5 * t433;
+    let dir5_13_dq7 = -s5 * t430 - c5 * t433;
+    let dir5_23_dq7 = c5 * dm56_dq7 - s5 * t429;
+    let dir5_33_dq7 = -s5 * t434 - c5 * t437;
+    let t438 = 0.768 * f7at5z;
+    let dic4_11_dq7 = dir5_11_dq7 + t438;
+    let dic4_12_dq7 = t194 + t195 + dir5_12_dq7;
+    let dic4_13_dq7 = t193 + dir5_13_dq7;
+    let t439 = t194 + t195 + c5 * t429 + s5 * dm56_dq7;
+    let t440 = -0.165 * f7at4x;
+    let dic4_22_dq7 = dir6_33_dq7 + t440;
+    let dic4_23_dq7 = dir5_23_dq7 - t192;
+    let t441 = t193 + c5 * t434 - s5 * t437;
+    let dm45_dq7 = ddir5_12_dq5_dq7 - t192;
+    let dm44_dq7 = dir5_33_dq7 + t438 + t440;
+    let t442 = c4 * dic4_11_dq7 - s4 * t439;
+    let t443 = c4 * dic4_12_dq7 - s4 * dic4_22_dq7;
     let dn4at3x_dq7 = c4 * dic4_13_dq7 - s4 * dic4_23_dq7;
-    let t487 = s4 * dic4_11_dq7 + c4 * t482;
-    let t488 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
+    let t444 = s4 * dic4_11_dq7 + c4 * t439;
+    let t445 = s4 * dic4_12_dq7 + c4 * dic4_22_dq7;
     let dm34_dq7 = s4 * dic4_13_dq7 + c4 * dic4_23_dq7;
-    let dir4_11_dq7 = c4 * t485 - s4 * t486;
-    let dir4_13_dq7 = s4 * t485 + c4 * t486;
-    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t484;
-    let dir4_23_dq7 = -s4 * t484 - c4 * dm45_dq7;
-    let dir4_33_dq7 = s4 * t487 + c4 * t488;
-    let dic3_12_dq7 = t195 - dn4at3x_dq7;
-    let dic3_13_dq7 = t202 + dir4_13_dq7;
-    let t489 = t195 + ddir4_23_dq4_dq7;
-    let t490 = 0.165 * f7at3x;
-    let dic3_22_dq7 = dm44_dq7 + t490;
-    let t491 = t202 + c4 * t487 - s4 * t488;
-    let dm33_dq7 = dir4_33_dq7 + t490;
-    let t492 = c3 * dir4_11_dq7 - s3 * t489;
-    let t493 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
+    let dir4_11_dq7 = c4 * t442 - s4 * t443;
+    let dir4_13_dq7 = s4 * t442 + c4 * t443;
+    let ddir4_23_dq4_dq7 = s4 * dm45_dq7 - c4 * t441;
+    let dir4_23_dq7 = -s4 * t441 - c4 * dm45_dq7;
+    let dir4_33_dq7 = s4 * t444 + c4 * t445;
+    let dic3_12_dq7 = t193 - dn4at3x_dq7;
+    let dic3_13_dq7 = t200 + dir4_13_dq7;
+    let t446 = t193 + ddir4_23_dq4_dq7;
+    let t447 = 0.165 * f7at3x;
+    let dic3_22_dq7 = dm44_dq7 + t447;
+    let t448 = t200 + c4 * t444 - s4 * t445;
+    let dm33_dq7 = dir4_33_dq7 + t447;
+    let t449 = c3 * dir4_11_dq7 - s3 * t446;
+    let t450 = c3 * dic3_12_dq7 - s3 * dic3_22_dq7;
     let dir3_12_dq7 = -(c3 * dic3_13_dq7 - s3 * dir4_23_dq7);
-    let dir3_11_dq7 = c3 * t492 - s3 * t493;
-    let dir3_13_dq7 = s3 * t492 + c3 * t493;
-    let ddir3_23_dq3_dq7 = -c3 * t491 - s3 * dm34_dq7;
-    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t491;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t489)
+    let dir3_11_dq7 = c3 * t449 - s3 * t450;
+    let dir3_13_dq7 = s3 * t449 + c3 * t450;
+    let ddir3_23_dq3_dq7 = -c3 * t448 - s3 * dm34_dq7;
+    let dir3_23_dq7 = c3 * dm34_dq7 - s3 * t448;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t446)
         + c3 * (s3 * dic3_12_dq7 + c3 * dic3_22_dq7);
-    let t494 = 0.632 * f7at3z;
-    let dic2_11_dq7 = dir3_11_dq7 + t494;
-    let dic2_12_dq7 = t209 + dir3_12_dq7;
-    let ddic2_23_dq3_dq7 = t209 + ddir3_23_dq3_dq7;
-    let dic2_23_dq7 = t208 + dir3_23_dq7;
-    let dm22_dq7 = dir3_33_dq7 + t494;
-    let t495 = c2 * dm33_dq7;
+    let t451 = 0.632 * f7at3z;
+    let dic2_11_dq7 = dir3_11_dq7 + t451;
+    let dic2_12_dq7 = t207 + dir3_12_dq7;
+    let ddic2_23_dq3_dq7 = t207 + ddir3_23_dq3_dq7;
+    let dic2_23_dq7 = t206 + dir3_23_dq7;
+    let dm22_dq7 = dir3_33_dq7 + t451;
+    let t452 = c2 * dm33_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dic2_23_dq7;
     let dir2_33_dq7 = -s2 * (-s2 * dic2_11_dq7 - c2 * ddic2_23_dq3_dq7)
-        - c2 * (-s2 * dic2_12_dq7 - t495);
-    let dn3at2x_dq7 = -t209 - dir3_12_dq7;
-    let dm23_dq7 = t392 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
-    let dm13_dq7 = t495 - s2 * dn3at2x_dq7;
+        - c2 * (-s2 * dic2_12_dq7 - t452);
+    let dn3at2x_dq7 = -t207 - dir3_12_dq7;
+    let dm23_dq7 = t349 + s3 * dic3_13_dq7 + c3 * dir4_23_dq7;
+    let dm13_dq7 = t452 - s2 * dn3at2x_dq7;
     let dn4at3y_dq7 = dn7at3y_dq4 - dm44_dq7;
-    let dn4at2x_dq7 = t408 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
-    let dm24_dq7 = t409 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
+    let dn4at2x_dq7 = t365 + c3 * dn4at3x_dq7 - s3 * dn4at3y_dq7;
+    let dm24_dq7 = t366 + s3 * dn4at3x_dq7 + c3 * dn4at3y_dq7;
     let dm14_dq7 = c2 * dm34_dq7 - s2 * dn4at2x_dq7;
-    let dn5at4x_dq7 = t428 + dir5_12_dq7;
+    let dn5at4x_dq7 = t385 + dir5_12_dq7;
     let dn5at4y_dq7 = dn7at4y_dq5 + dir6_33_dq7;
     let dn5at3x_dq7 = c4 * dn5at4x_dq7 - s4 * dn5at4y_dq7;
-    let dn5at3y_dq7 = t429 - dm45_dq7;
+    let dn5at3y_dq7 = t386 - dm45_dq7;
     let dm35_dq7 = s4 * dn5at4x_dq7 + c4 * dn5at4y_dq7 - dn7at4y_dq5;
-    let dn5at2x_dq7 = t430 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
-    let dm25_dq7 = t431 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
+    let dn5at2x_dq7 = t387 + c3 * dn5at3x_dq7 - s3 * dn5at3y_dq7;
+    let dm25_dq7 = t388 + s3 * dn5at3x_dq7 + c3 * dn5at3y_dq7;
     let dm15_dq7 = c2 * dm35_dq7 - s2 * dn5at2x_dq7;
-    let dn6at4x_dq7 = t457 + t474 + t475;
-    let dn6at4y_dq7 = t458 + dm56_dq7;
-    let dm46_dq7 = t459 + t479 - t478;
+    let dn6at4x_dq7 = t414 + t431 + t432;
+    let dn6at4y_dq7 = t415 + dm56_dq7;
+    let dm46_dq7 = t416 + t436 - t435;
     let dn6at3x_dq7 = c4 * dn6at4x_dq7 - s4 * dn6at4y_dq7;
-    let dn6at3y_dq7 = t460 - dm46_dq7;
-    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t458;
-    let dn6at2x_dq7 = t461 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
-    let dm26_dq7 = t462 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
+    let dn6at3y_dq7 = t417 - dm46_dq7;
+    let dm36_dq7 = s4 * dn6at4x_dq7 + c4 * dn6at4y_dq7 - t415;
+    let dn6at2x_dq7 = t418 + c3 * dn6at3x_dq7 - s3 * dn6at3y_dq7;
+    let dm26_dq7 = t419 + s3 * dn6at3x_dq7 + c3 * dn6at3y_dq7;
     let dm16_dq7 = c2 * dm36_dq7 - s2 * dn6at2x_dq7;
     let df7at6x_dq7 = t2 - t1;
-    let t496 = 0.088 * f7at6x;
+    let t453 = 0.088 * f7at6x;
     let df7at5x_dq7 = c6 * df7at6x_dq7;
     let df7at5z_dq7 = s6 * df7at6x_dq7;
-    let dn7at5x_dq7 = t467 + s6 * t496;
-    let dm57_dq7 = t470 - c6 * t496;
+    let dn7at5x_dq7 = t424 + s6 * t453;
+    let dm57_dq7 = t427 - c6 * t453;
     let df7at4x_dq7 = c5 * df7at5x_dq7 + s5 * f7at6x;
     let df7at4z_dq7 = c5 * f7at6x - s5 * df7at5x_dq7;
-    let t497 = 0.0825 * df7at4z_dq7;
+    let t454 = 0.0825 * df7at4z_dq7;
     let dn7at4x_dq7 = c5 * dn7at5x_dq7 + s5 * n7at6x + 0.384 * df7at4z_dq7;
-    let dn7at4y_dq7 = dm57_dq7 + t497;
+    let dn7at4y_dq7 = dm57_dq7 + t454;
     let dm47_dq7 = c5 * n7at6x - s5 * dn7at5x_dq7 - 0.0825 * df7at5z_dq7
         - 0.384 * df7at4x_dq7;
     let df7at3x_dq7 = c4 * df7at4x_dq7 - s4 * df7at5z_dq7;
     let df7at3z_dq7 = s4 * df7at4x_dq7 + c4 * df7at5z_dq7;
     let dn7at3x_dq7 = c4 * dn7at4x_dq7 - s4 * dn7at4y_dq7;
     let dn7at3y_dq7 = -dm47_dq7 - 0.0825 * df7at3z_dq7;
-    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t497;
+    let dm37_dq7 = s4 * dn7at4x_dq7 + c4 * dn7at4y_dq7 - t454;
     let df7at2x_dq7 = c3 * df7at3x_dq7 + s3 * df7at4z_dq7;
     let df7at2z_dq7 = s3 * df7at3x_dq7 - c3 * df7at4z_dq7;
     let dn7at2x_dq7 = c3 * dn7at3x_dq7 - s3 * dn7at3y_dq7 - 0.316 * df7at2z_dq7;
     let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dn7at3y_dq7 + 0.316 * df7at2x_dq7;
     let dm17_dq7 = c2 * dm37_dq7 - s2 * dn7at2x_dq7;
-    let t498 = qd[0] * dir2_33_dq2;
-    let t499 = dm13_dq2 + dm12_dq3;
-    let t500 = dm14_dq2 + dm12_dq4;
-    let t501 = dm15_dq2 + dm12_dq5;
-    let t502 = dm16_dq2 + dm12_dq6;
-    let t503 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t498 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t499 + qd[3] * t500
-        + qd[4] * t501 + qd[5] * t502 + qd[6] * t503;
-    let t504 = qd[0] * dir2_33_dq3;
-    let t505 = dm14_dq3 + dm13_dq4;
-    let t506 = dm15_dq3 + dm13_dq5;
-    let t507 = dm16_dq3 + dm13_dq6;
-    let t508 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t504 + qd[1] * t499 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t505
+    let t455 = qd[0] * dir2_33_dq2;
+    let t456 = dm13_dq2 + dm12_dq3;
+    let t457 = dm14_dq2 + dm12_dq4;
+    let t458 = dm15_dq2 + dm12_dq5;
+    let t459 = dm16_dq2 + dm12_dq6;
+    let t460 = dm17_dq2 + dm12_dq7;
+    let dtau1_dqd2 = t455 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t456 + qd[3] * t457
+        + qd[4] * t458 + qd[5] * t459 + qd[6] * t460;
+    let t461 = qd[0] * dir2_33_dq3;
+    let t462 = dm14_dq3 + dm13_dq4;
+    let t463 = dm15_dq3 + dm13_dq5;
+    let t464 = dm16_dq3 + dm13_dq6;
+    let t465 = dm17_dq3 + dm13_dq7;
+    let dtau1_dqd3 = t461 + qd[1] * t456 - qd[2] * 2.0 * s2 * dn3at2x_dq3 + qd[3] * t462
+        + qd[4] * t463 + qd[5] * t464 + qd[6] * t465;
+    let t466 = qd[0] * dir2_33_dq4;
+    let t467 = dm15_dq4 + dm14_dq5;
+    let t468 = dm16_dq4 + dm14_dq6;
+    let t469 = dm17_dq4 + dm14_dq7;
+    let dtau1_dqd4 = t466 + qd[1] * t457 + qd[2] * t462 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t467 + qd[5] * t468 + qd[6] * t469;
+    let t470 = qd[0] * dir2_33_dq5;
+    let t471 = dm16_dq5 + dm15_dq6;
+    let t472 = dm17_dq5 + dm15_dq7;
+    let dtau1_dqd5 = t470 + qd[1] * t458 + qd[2] * t463 + qd[3] * t467
+        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t471 + qd[6] * t472;
+    let t473 = qd[0] * dir2_33_dq6;
+    let t474 = dm17_dq6 + dm16_dq7;
+    let dtau1_dqd6 = t473 + qd[1] * t459 + qd[2] * t464 + qd[3] * t468 + qd[4] * t471
+        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t474;
+    let t475 = qd[0] * dir2_33_dq7;
+    let dtau1_dqd7 = t475 + qd[1] * t460 + qd[2] * t465 + qd[3] * t469 + qd[4] * t472
+        + qd[5] * t474 + qd[6] * 2.0 * dm17_dq7;
+    let t476 = dm12_dq3 - dm13_dq2;
+    let t477 = dm12_dq4 - dm14_dq2;
+    let t478 = dm12_dq5 - dm15_dq2;
+    let t479 = dm12_dq6 - dm16_dq2;
+    let t480 = dm12_dq7 - dm17_dq2;
+    let dtau2_dqd1 = qd[2] * t476 - t455 + qd[3] * t477 + qd[4] * t478 + qd[5] * t479
+        + qd[6] * t480;
+    let t481 = qd[1] * dir3_33_dq3;
+    let t482 = n4at2x + dm23_dq4;
+    let t483 = dm25_dq3 + dm23_dq5;
+    let t484 = dm26_dq3 + dm23_dq6;
+    let t485 = dm27_dq3 + dm23_dq7;
+    let dtau2_dqd3 = qd[0] * t476 + t481 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t482
+        + qd[4] * t483 + qd[5] * t484 + qd[6] * t485;
+    let t486 = qd[1] * dm22_dq4;
+    let t487 = dm25_dq4 + dm24_dq5;
+    let t488 = dm26_dq4 + dm24_dq6;
+    let t489 = dm27_dq4 + dm24_dq7;
+    let dtau2_dqd4 = qd[0] * t477 + t486 + qd[2] * t482 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t487 + qd[5] * t488 + qd[6] * t489;
+    let t490 = qd[1] * dm22_dq5;
+    let t491 = dm26_dq5 + dm25_dq6;
+    let t492 = dm27_dq5 + dm25_dq7;
+    let dtau2_dqd5 = qd[0] * t478 + t490 + qd[2] * t483 + qd[3] * t487
+        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t491 + qd[6] * t492;
+    let t493 = qd[1] * dm22_dq6;
+    let t494 = dm27_dq6 + dm26_dq7;
+    let dtau2_dqd6 = qd[0] * t479 + t493 + qd[2] * t484 + qd[3] * t488 + qd[4] * t491
+        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t494;
+    let t495 = qd[1] * dm22_dq7;
+    let dtau2_dqd7 = qd[0] * t480 + t495 + qd[2] * t485 + qd[3] * t489 + qd[4] * t492
+        + qd[5] * t494 + qd[6] * 2.0 * dm27_dq7;
+    let t496 = dm13_dq2 - dm12_dq3;
+    let t497 = dm13_dq4 - dm14_dq3;
+    let t498 = dm13_dq5 - dm15_dq3;
+    let t499 = dm13_dq6 - dm16_dq3;
+    let t500 = dm13_dq7 - dm17_dq3;
+    let dtau3_dqd1 = qd[1] * t496 - t461 + qd[3] * t497 + qd[4] * t498 + qd[5] * t499
+        + qd[6] * t500;
+    let t501 = dm23_dq4 - n4at2x;
+    let t502 = dm23_dq5 - dm25_dq3;
+    let t503 = dm23_dq6 - dm26_dq3;
+    let t504 = dm23_dq7 - dm27_dq3;
+    let dtau3_dqd2 = qd[0] * t496 - t481 + qd[3] * t501 + qd[4] * t502 + qd[5] * t503
+        + qd[6] * t504;
+    let t505 = qd[2] * dm33_dq4;
+    let t506 = n5at3x + dm34_dq5;
+    let t507 = n6at3x + dm34_dq6;
+    let t508 = n7at3x + dm34_dq7;
+    let dtau3_dqd4 = qd[0] * t497 + qd[1] * t501 + t505 + qd[3] * 2.0 * n4at3x
         + qd[4] * t506 + qd[5] * t507 + qd[6] * t508;
-    let t509 = qd[0] * dir2_33_dq4;
-    let t510 = dm15_dq4 + dm14_dq5;
-    let t511 = dm16_dq4 + dm14_dq6;
-    let t512 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t509 + qd[1] * t500 + qd[2] * t505 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t510 + qd[5] * t511 + qd[6] * t512;
-    let t513 = qd[0] * dir2_33_dq5;
-    let t514 = dm16_dq5 + dm15_dq6;
-    let t515 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t513 + qd[1] * t501 + qd[2] * t506 + qd[3] * t510
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t514 + qd[6] * t515;
-    let t516 = qd[0] * dir2_33_dq6;
-    let t517 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t516 + qd[1] * t502 + qd[2] * t507 + qd[3] * t511 + qd[4] * t514
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t517;
-    let t518 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t518 + qd[1] * t503 + qd[2] * t508 + qd[3] * t512 + qd[4] * t515
-        + qd[5] * t517 + qd[6] * 2.0 * dm17_dq7;
-    let t519 = dm12_dq3 - dm13_dq2;
-    let t520 = dm12_dq4 - dm14_dq2;
-    let t521 = dm12_dq5 - dm15_dq2;
-    let t522 = dm12_dq6 - dm16_dq2;
-    let t523 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t519 - t498 + qd[3] * t520 + qd[4] * t521 + qd[5] * t522
+    let t509 = qd[2] * dm33_dq5;
+    let t510 = dm36_dq5 + dm35_dq6;
+    let t511 = dm37_dq5 + dm35_dq7;
+    let dtau3_dqd5 = qd[0] * t498 + qd[1] * t502 + t509 + qd[3] * t506
+        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t510 + qd[6] * t511;
+    let t512 = qd[2] * dm33_dq6;
+    let t513 = dm37_dq6 + dm36_dq7;
+    let dtau3_dqd6 = qd[0] * t499 + qd[1] * t503 + t512 + qd[3] * t507 + qd[4] * t510
+        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t513;
+    let t514 = qd[2] * dm33_dq7;
+    let dtau3_dqd7 = qd[0] * t500 + qd[1] * t504 + t514 + qd[3] * t508 + qd[4] * t511
+        + qd[5] * t513 + qd[6] * 2.0 * dm37_dq7;
+    let t515 = dm14_dq2 - dm12_dq4;
+    let t516 = dm14_dq3 - dm13_dq4;
+    let t517 = dm14_dq5 - dm15_dq4;
+    let t518 = dm14_dq6 - dm16_dq4;
+    let t519 = dm14_dq7 - dm17_dq4;
+    let dtau4_dqd1 = qd[1] * t515 - t466 + qd[2] * t516 + qd[4] * t517 + qd[5] * t518
+        + qd[6] * t519;
+    let t520 = n4at2x - dm23_dq4;
+    let t521 = dm24_dq5 - dm25_dq4;
+    let t522 = dm24_dq6 - dm26_dq4;
+    let t523 = dm24_dq7 - dm27_dq4;
+    let dtau4_dqd2 = qd[0] * t515 - t486 + qd[2] * t520 + qd[4] * t521 + qd[5] * t522
         + qd[6] * t523;
-    let t524 = qd[1] * dir3_33_dq3;
-    let t525 = n4at2x + dm23_dq4;
-    let t526 = dm25_dq3 + dm23_dq5;
-    let t527 = dm26_dq3 + dm23_dq6;
-    let t528 = dm27_dq3 + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t519 + t524 + qd[2] * 2.0 * dm23_dq3 + qd[3] * t525
-        + qd[4] * t526 + qd[5] * t527 + qd[6] * t528;
-    let t529 = qd[1] * dm22_dq4;
-    let t530 = dm25_dq4 + dm24_dq5;
-    let t531 = dm26_dq4 + dm24_dq6;
-    let t532 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t520 + t529 + qd[2] * t525 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t530 + qd[5] * t531 + qd[6] * t532;
-    let t533 = qd[1] * dm22_dq5;
-    let t534 = dm26_dq5 + dm25_dq6;
-    let t535 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t521 + t533 + qd[2] * t526 + qd[3] * t530
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t534 + qd[6] * t535;
-    let t536 = qd[1] * dm22_dq6;
-    let t537 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t522 + t536 + qd[2] * t527 + qd[3] * t531 + qd[4] * t534
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t537;
-    let t538 = qd[1] * dm22_dq7;
-    let dtau2_dqd7 = qd[0] * t523 + t538 + qd[2] * t528 + qd[3] * t532 + qd[4] * t535
-        + qd[5] * t537 + qd[6] * 2.0 * dm27_dq7;
-    let t539 = dm13_dq2 - dm12_dq3;
-    let t540 = dm13_dq4 - dm14_dq3;
-    let t541 = dm13_dq5 - dm15_dq3;
-    let t542 = dm13_dq6 - dm16_dq3;
-    let t543 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t539 - t504 + qd[3] * t540 + qd[4] * t541 + qd[5] * t542
-        + qd[6] * t543;
-    let t544 = dm23_dq4 - n4at2x;
-    let t545 = dm23_dq5 - dm25_dq3;
-    let t546 = dm23_dq6 - dm26_dq3;
-    let t547 = dm23_dq7 - dm27_dq3;
-    let dtau3_dqd2 = qd[0] * t539 - t524 + qd[3] * t544 + qd[4] * t545 + qd[5] * t546
-        + qd[6] * t547;
-    let t548 = qd[2] * dm33_dq4;
-    let t549 = n5at3x + dm34_dq5;
-    let t550 = n6at3x + dm34_dq6;
-    let t551 = n7at3x + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t540 + qd[1] * t544 + t548 + qd[3] * 2.0 * n4at3x
-        + qd[4] * t549 + qd[5] * t550 + qd[6] * t551;
-    let t552 = qd[2] * dm33_dq5;
-    let t553 = dm36_dq5 + dm35_dq6;
-    let t554 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t541 + qd[1] * t545 + t552 + qd[3] * t549
-        + qd[4] * 2.0 * dm35_dq5 + qd[5] * t553 + qd[6] * t554;
-    let t555 = qd[2] * dm33_dq6;
-    let t556 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t542 + qd[1] * t546 + t555 + qd[3] * t550 + qd[4] * t553
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t556;
-    let t557 = qd[2] * dm33_dq7;
-    let dtau3_dqd7 = qd[0] * t543 + qd[1] * t547 + t557 + qd[3] * t551 + qd[4] * t554
-        + qd[5] * t556 + qd[6] * 2.0 * dm37_dq7;
-    let t558 = dm14_dq2 - dm12_dq4;
-    let t559 = dm14_dq3 - dm13_dq4;
-    let t560 = dm14_dq5 - dm15_dq4;
-    let t561 = dm14_dq6 - dm16_dq4;
-    let t562 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t558 - t509 + qd[2] * t559 + qd[4] * t560 + qd[5] * t561
-        + qd[6] * t562;
-    let t563 = n4at2x - dm23_dq4;
-    let t564 = dm24_dq5 - dm25_dq4;
-    let t565 = dm24_dq6 - dm26_dq4;
-    let t566 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t558 - t529 + qd[2] * t563 + qd[4] * t564 + qd[5] * t565
-        + qd[6] * t566;
-    let t567 = dm34_dq5 - n5at3x;
-    let t568 = dm34_dq6 - n6at3x;
-    let t569 = dm34_dq7 - n7at3x;
-    let dtau4_dqd3 = qd[0] * t559 + qd[1] * t563 - t548 + qd[4] * t567 + qd[5] * t568
-        + qd[6] * t569;
-    let t570 = qd[3] * dm44_dq5;
-    let t571 = dm46_dq5 + dm45_dq6;
-    let t572 = dm47_dq5 + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t560 + qd[1] * t564 + qd[2] * t567 + t570
-        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t571 + qd[6] * t572;
-    let t573 = qd[3] * dm44_dq6;
-    let t574 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t561 + qd[1] * t565 + qd[2] * t568 + t573 + qd[4] * t571
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t574;
-    let t575 = qd[3] * dm44_dq7;
-    let dtau4_dqd7 = qd[0] * t562 + qd[1] * t566 + qd[2] * t569 + t575 + qd[4] * t572
-        + qd[5] * t574 + qd[6] * 2.0 * dm47_dq7;
-    let t576 = dm15_dq2 - dm12_dq5;
-    let t577 = dm15_dq3 - dm13_dq5;
-    let t578 = dm15_dq4 - dm14_dq5;
-    let t579 = dm15_dq6 - dm16_dq5;
-    let t580 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t576 - t513 + qd[2] * t577 + qd[3] * t578 + qd[5] * t579
-        + qd[6] * t580;
-    let t581 = dm25_dq3 - dm23_dq5;
-    let t582 = dm25_dq4 - dm24_dq5;
-    let t583 = dm25_dq6 - dm26_dq5;
-    let t584 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t576 - t533 + qd[2] * t581 + qd[3] * t582 + qd[5] * t583
-        + qd[6] * t584;
-    let t585 = n5at3x - dm34_dq5;
-    let t586 = dm35_dq6 - dm36_dq5;
-    let t587 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t577 + qd[1] * t581 - t552 + qd[3] * t585 + qd[5] * t586
-        + qd[6] * t587;
-    let t588 = dm45_dq6 - dm46_dq5;
-    let t589 = dm45_dq7 - dm47_dq5;
-    let dtau5_dqd4 = qd[0] * t578 + qd[1] * t582 + qd[2] * t585 - t570 + qd[5] * t588
-        + qd[6] * t589;
-    let t590 = qd[4] * dir6_33_dq6;
-    let t591 = n7at5x + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t579 + qd[1] * t583 + qd[2] * t586 + qd[3] * t588 + t590
-        + qd[5] * 2.0 * n6at5x + qd[6] * t591;
-    let t592 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t580 + qd[1] * t584 + qd[2] * t587 + qd[3] * t589 + t592
-        + qd[5] * t591 + qd[6] * 2.0 * dm57_dq7;
-    let t593 = dm16_dq2 - dm12_dq6;
-    let t594 = dm16_dq3 - dm13_dq6;
-    let t595 = dm16_dq4 - dm14_dq6;
-    let t596 = dm16_dq5 - dm15_dq6;
-    let t597 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t593 - t516 + qd[2] * t594 + qd[3] * t595 + qd[4] * t596
-        + qd[6] * t597;
-    let t598 = dm26_dq3 - dm23_dq6;
-    let t599 = dm26_dq4 - dm24_dq6;
-    let t600 = dm26_dq5 - dm25_dq6;
-    let t601 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t593 - t536 + qd[2] * t598 + qd[3] * t599 + qd[4] * t600
-        + qd[6] * t601;
-    let t602 = n6at3x - dm34_dq6;
-    let t603 = dm36_dq5 - dm35_dq6;
-    let t604 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t594 + qd[1] * t598 - t555 + qd[3] * t602 + qd[4] * t603
-        + qd[6] * t604;
-    let t605 = dm46_dq5 - dm45_dq6;
-    let t606 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t595 + qd[1] * t599 + qd[2] * t602 - t573 + qd[4] * t605
-        + qd[6] * t606;
-    let t607 = dm56_dq7 - n7at5x;
-    let dtau6_dqd5 = qd[0] * t596 + qd[1] * t600 + qd[2] * t603 + qd[3] * t605 - t590
-        + qd[6] * t607;
-    let t608 = qd[5] * dm66_dq7;
-    let dtau6_dqd7 = qd[0] * t597 + qd[1] * t601 + qd[2] * t604 + qd[3] * t606
-        + qd[4] * t607 + t608 + qd[6] * 2.0 * n7at6x;
-    let t609 = dm17_dq2 - dm12_dq7;
-    let t610 = dm17_dq3 - dm13_dq7;
-    let t611 = dm17_dq4 - dm14_dq7;
-    let t612 = dm17_dq5 - dm15_dq7;
-    let t613 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t609 - t518 + qd[2] * t610 + qd[3] * t611 + qd[4] * t612
-        + qd[5] * t613;
-    let t614 = dm27_dq3 - dm23_dq7;
-    let t615 = dm27_dq4 - dm24_dq7;
-    let t616 = dm27_dq5 - dm25_dq7;
-    let t617 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t609 - t538 + qd[2] * t614 + qd[3] * t615 + qd[4] * t616
-        + qd[5] * t617;
-    let t618 = n7at3x - dm34_dq7;
-    let t619 = dm37_dq5 - dm35_dq7;
-    let t620 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t610 + qd[1] * t614 - t557 + qd[3] * t618 + qd[4] * t619
-        + qd[5] * t620;
-    let t621 = dm47_dq5 - dm45_dq7;
-    let t622 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t611 + qd[1] * t615 + qd[2] * t618 - t575 + qd[4] * t621
-        + qd[5] * t622;
-    let t623 = n7at5x - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t612 + qd[1] * t616 + qd[2] * t619 + qd[3] * t621 - t592
-        + qd[5] * t623;
-    let dtau7_dqd6 = qd[0] * t613 + qd[1] * t617 + qd[2] * t620 + qd[3] * t622
-        + qd[4] * t623 - t608;
+    let t524 = dm34_dq5 - n5at3x;
+    let t525 = dm34_dq6 - n6at3x;
+    let t526 = dm34_dq7 - n7at3x;
+    let dtau4_dqd3 = qd[0] * t516 + qd[1] * t520 - t505 + qd[4] * t524 + qd[5] * t525
+        + qd[6] * t526;
+    let t527 = qd[3] * dm44_dq5;
+    let t528 = dm46_dq5 + dm45_dq6;
+    let t529 = dm47_dq5 + dm45_dq7;
+    let dtau4_dqd5 = qd[0] * t517 + qd[1] * t521 + qd[2] * t524 + t527
+        + qd[4] * 2.0 * dm45_dq5 + qd[5] * t528 + qd[6] * t529;
+    let t530 = qd[3] * dm44_dq6;
+    let t531 = dm47_dq6 + dm46_dq7;
+    let dtau4_dqd6 = qd[0] * t518 + qd[1] * t522 + qd[2] * t525 + t530 + qd[4] * t528
+        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t531;
+    let t532 = qd[3] * dm44_dq7;
+    let dtau4_dqd7 = qd[0] * t519 + qd[1] * t523 + qd[2] * t526 + t532 + qd[4] * t529
+        + qd[5] * t531 + qd[6] * 2.0 * dm47_dq7;
+    let t533 = dm15_dq2 - dm12_dq5;
+    let t534 = dm15_dq3 - dm13_dq5;
+    let t535 = dm15_dq4 - dm14_dq5;
+    let t536 = dm15_dq6 - dm16_dq5;
+    let t537 = dm15_dq7 - dm17_dq5;
+    let dtau5_dqd1 = qd[1] * t533 - t470 + qd[2] * t534 + qd[3] * t535 + qd[5] * t536
+        + qd[6] * t537;
+    let t538 = dm25_dq3 - dm23_dq5;
+    let t539 = dm25_dq4 - dm24_dq5;
+    let t540 = dm25_dq6 - dm26_dq5;
+    let t541 = dm25_dq7 - dm27_dq5;
+    let dtau5_dqd2 = qd[0] * t533 - t490 + qd[2] * t538 + qd[3] * t539 + qd[5] * t540
+        + qd[6] * t541;
+    let t542 = n5at3x - dm34_dq5;
+    let t543 = dm35_dq6 - dm36_dq5;
+    let t544 = dm35_dq7 - dm37_dq5;
+    let dtau5_dqd3 = qd[0] * t534 + qd[1] * t538 - t509 + qd[3] * t542 + qd[5] * t543
+        + qd[6] * t544;
+    let t545 = dm45_dq6 - dm46_dq5;
+    let t546 = dm45_dq7 - dm47_dq5;
+    let dtau5_dqd4 = qd[0] * t535 + qd[1] * t539 + qd[2] * t542 - t527 + qd[5] * t545
+        + qd[6] * t546;
+    let t547 = qd[4] * dir6_33_dq6;
+    let t548 = n7at5x + dm56_dq7;
+    let dtau5_dqd6 = qd[0] * t536 + qd[1] * t540 + qd[2] * t543 + qd[3] * t545 + t547
+        + qd[5] * 2.0 * n6at5x + qd[6] * t548;
+    let t549 = qd[4] * dir6_33_dq7;
+    let dtau5_dqd7 = qd[0] * t537 + qd[1] * t541 + qd[2] * t544 + qd[3] * t546 + t549
+        + qd[5] * t548 + qd[6] * 2.0 * dm57_dq7;
+    let t550 = dm16_dq2 - dm12_dq6;
+    let t551 = dm16_dq3 - dm13_dq6;
+    let t552 = dm16_dq4 - dm14_dq6;
+    let t553 = dm16_dq5 - dm15_dq6;
+    let t554 = dm16_dq7 - dm17_dq6;
+    let dtau6_dqd1 = qd[1] * t550 - t473 + qd[2] * t551 + qd[3] * t552 + qd[4] * t553
+        + qd[6] * t554;
+    let t555 = dm26_dq3 - dm23_dq6;
+    let t556 = dm26_dq4 - dm24_dq6;
+    let t557 = dm26_dq5 - dm25_dq6;
+    let t558 = dm26_dq7 - dm27_dq6;
+    let dtau6_dqd2 = qd[0] * t550 - t493 + qd[2] * t555 + qd[3] * t556 + qd[4] * t557
+        + qd[6] * t558;
+    let t559 = n6at3x - dm34_dq6;
+    let t560 = dm36_dq5 - dm35_dq6;
+    let t561 = dm36_dq7 - dm37_dq6;
+    let dtau6_dqd3 = qd[0] * t551 + qd[1] * t555 - t512 + qd[3] * t559 + qd[4] * t560
+        + qd[6] * t561;
+    let t562 = dm46_dq5 - dm45_dq6;
+    let t563 = dm46_dq7 - dm47_dq6;
+    let dtau6_dqd4 = qd[0] * t552 + qd[1] * t556 + qd[2] * t559 - t530 + qd[4] * t562
+        + qd[6] * t563;
+    let t564 = dm56_dq7 - n7at5x;
+    let dtau6_dqd5 = qd[0] * t553 + qd[1] * t557 + qd[2] * t560 + qd[3] * t562 - t547
+        + qd[6] * t564;
+    let t565 = qd[5] * dm66_dq7;
+    let dtau6_dqd7 = qd[0] * t554 + qd[1] * t558 + qd[2] * t561 + qd[3] * t563
+        + qd[4] * t564 + t565 + qd[6] * 2.0 * n7at6x;
+    let t566 = dm17_dq2 - dm12_dq7;
+    let t567 = dm17_dq3 - dm13_dq7;
+    let t568 = dm17_dq4 - dm14_dq7;
+    let t569 = dm17_dq5 - dm15_dq7;
+    let t570 = dm17_dq6 - dm16_dq7;
+    let dtau7_dqd1 = qd[1] * t566 - t475 + qd[2] * t567 + qd[3] * t568 + qd[4] * t569
+        + qd[5] * t570;
+    let t571 = dm27_dq3 - dm23_dq7;
+    let t572 = dm27_dq4 - dm24_dq7;
+    let t573 = dm27_dq5 - dm25_dq7;
+    let t574 = dm27_dq6 - dm26_dq7;
+    let dtau7_dqd2 = qd[0] * t566 - t495 + qd[2] * t571 + qd[3] * t572 + qd[4] * t573
+        + qd[5] * t574;
+    let t575 = n7at3x - dm34_dq7;
+    let t576 = dm37_dq5 - dm35_dq7;
+    let t577 = dm37_dq6 - dm36_dq7;
+    let dtau7_dqd3 = qd[0] * t567 + qd[1] * t571 - t514 + qd[3] * t575 + qd[4] * t576
+        + qd[5] * t577;
+    let t578 = dm47_dq5 - dm45_dq7;
+    let t579 = dm47_dq6 - dm46_dq7;
+    let dtau7_dqd4 = qd[0] * t568 + qd[1] * t572 + qd[2] * t575 - t532 + qd[4] * t578
+        + qd[5] * t579;
+    let t580 = n7at5x - dm56_dq7;
+    let dtau7_dqd5 = qd[0] * t569 + qd[1] * t573 + qd[2] * t576 + qd[3] * t578 - t549
+        + qd[5] * t580;
+    let dtau7_dqd6 = qd[0] * t570 + qd[1] * t574 + qd[2] * t577 + qd[3] * t579
+        + qd[4] * t580 - t565;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6 + qd[6] * dir2_33_dq7 + 0.003;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dm22_dq4 + qd[4] * dm22_dq5
@@ -8259,388 +7756,364 @@ pub fn forward_dynamics_derivatives(
     let dtau4_dqd4 = qd[4] * dm44_dq5 + qd[5] * dm44_dq6 + qd[6] * dm44_dq7 + 0.003;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.003;
     let dtau6_dqd6 = qd[6] * dm66_dq7 + 0.003;
-    let t624 = s2 * qdd1;
-    let t625 = dw2x - t624;
-    let t626 = dw2y - c2 * qdd1;
-    let t627 = u2_12 - qdd2;
-    let u2_13 = t626 - dw2y;
-    let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t625;
-    let t628 = dw2x + t625;
-    let t629 = a2x - 0.316 * t627;
-    let t630 = 0.316 * t628;
-    let t631 = c3 * t625;
-    let t632 = s3 * qdd2;
-    let t633 = c3 * qdd2 - s3 * t625;
-    let t634 = c3 * t629;
-    let t635 = s3 * t630;
-    let t636 = t634 - t635;
-    let t637 = s3 * t629;
-    let t638 = c3 * t630;
-    let t639 = -t637 - t638;
-    let t640 = t222 + t631 + t632;
-    let t641 = t223 + t633;
-    let t642 = qdd3 - t626;
-    let t643 = t228 + t642;
-    let t644 = t229 - t641;
-    let t645 = t231 + t636;
-    let t646 = a3z + 0.0825 * t644;
-    let t647 = -(t639 + 0.0825 * t643);
-    let t648 = c4 * t640;
-    let t649 = s4 * t642;
-    let t650 = c4 * t642 - s4 * t640;
-    let t651 = c4 * t645;
-    let t652 = s4 * t646;
-    let t653 = t651 + t652;
-    let t654 = c4 * t646 - s4 * t645;
-    let t655 = t236 + t648 + t649;
-    let t656 = t237 + t650;
-    let t657 = qdd4 - t641;
-    let t658 = t242 - t657;
-    let t659 = t242 + t657;
-    let t660 = t243 - t656;
-    let t661 = t245 + t655;
-    let t662 = t246 + t653 + 0.384 * t658;
-    let t663 = t248 + t654 - 0.0825 * t659;
-    let t664 = t647 - 0.0825 * t660 + 0.384 * t661;
-    let t665 = c5 * t655;
-    let t666 = s5 * t657;
-    let t667 = -s5 * t655 - c5 * t657;
-    let t668 = c5 * t662;
-    let t669 = s5 * t664;
-    let t670 = t668 - t669;
-    let t671 = -s5 * t662 - c5 * t664;
-    let t672 = t252 + t665 - t666;
-    let t673 = t253 + t667;
-    let dw5z = qdd5 + t656;
-    let t674 = c6 * t672;
-    let t675 = s6 * dw5z;
-    let t676 = c6 * dw5z - s6 * t672;
-    let t677 = c6 * t670;
-    let t678 = s6 * t663;
-    let t679 = t677 + t678;
-    let t680 = c6 * t663 - s6 * t670;
-    let t681 = t256 + t674 + t675;
-    let t682 = t257 + t676;
-    let t683 = qdd6 - t673;
-    let t684 = t262 + t683;
-    let t685 = t263 - t682;
-    let t686 = t265 + t679;
-    let t687 = 0.088 * t685 - t671;
-    let t688 = c7 * t681;
-    let t689 = s7 * t683;
-    let t690 = c7 * t683 - s7 * t681;
-    let t691 = c7 * t686;
-    let t692 = s7 * t687;
-    let t693 = c7 * t687 - s7 * t686;
-    let t694 = t270 + t688 + t689;
-    let t695 = t271 + t690;
-    let t696 = qdd7 - t682;
-    let t697 = t278 + t691 + t692 + 0.001_360_354_417_161_229_6 * (t275 - t696)
-        + 0.100_485_281_148_655_79 * (t276 + t695);
-    let t698 = t279 + t693 + 0.001_720_874_297_628_655_5 * (t275 + t696)
-        + 0.100_485_281_148_655_79 * (t277 - t694);
-    let t699 = t280 - (t680 + 0.088 * t684) + 0.001_720_874_297_628_655_5 * (t276 - t695)
-        + 0.001_360_354_417_161_229_6 * (t277 + t694);
-    let t700 = 1.495_522 * t697;
-    let t701 = 1.495_522 * t698;
-    let t702 = t281 + 0.016_529_853_712_634_626 * t694
-        + 0.000_394_892_297_119_177_9 * t695 - 0.000_706_695_710_614_501_7 * t696
-        + 0.002_034_439_958_661_796_5 * t699 - 0.150_277_948_634 * t698;
-    let t703 = t282 + 0.000_394_892_297_119_177_9 * t694
-        + 0.014_107_248_642_161_839 * t695 - 0.001_051_105_327_046_708 * t696
-        + 0.150_277_948_634 * t697 - 0.002_573_605_371_338_202 * t699;
-    let t704 = c7 * t700 - s7 * t701;
-    let t705 = s7 * t700;
-    let t706 = c7 * t701;
-    let t707 = t705 + t706;
-    let t708 = c7 * t702 - s7 * t703;
-    let t709 = s7 * t702;
-    let t710 = c7 * t703;
-    let t711 = t285 + t679 - 0.014_117 * (t262 - t683) - 0.010_517 * (t263 + t682);
-    let t712 = t286 + t680 + 0.060_149 * t684 - 0.010_517 * (t264 - t681);
-    let t713 = t287 - t671 + 0.060_149 * t685 - 0.014_117 * (t264 + t681);
-    let t714 = t704 + 1.666_555 * t711;
-    let t715 = 1.666_555 * t712 - 1.495_522 * t699;
-    let t716 = t708 + t288 + 0.001_964 * t681 + 0.000_109 * t682 - 0.001_158 * t683
-        + 0.017_527_158_935_000_002 * t712 - 0.023_526_756_935 * t713;
-    let t717 = -(t283 + 0.006_676_955_556_640_956 * t696
-        - 0.000_706_695_710_614_501_7 * t694 - 0.001_051_105_327_046_708 * t695
-        + 0.002_573_605_371_338_202 * t698 - 0.002_034_439_958_661_796_5 * t697)
-        - 0.088 * t707 + t289 + 0.000_109 * t681 + 0.004_354 * t682 + 0.000_341 * t683
-        - 0.017_527_158_935_000_002 * t711 - 0.100_241_616_695_000_01 * t713;
-    let t718 = c6 * t714 - s6 * t715;
-    let t719 = s6 * t714;
-    let t720 = c6 * t715;
-    let t721 = c6 * t716 - s6 * t717;
-    let t722 = s6 * t716;
-    let t723 = c6 * t717;
-    let t724 = t297 + t670 + 0.041_065 * (t294 - dw5z) - 0.038_437 * (t295 + t673);
-    let t725 = t298 + t671 - 0.011_953 * (t294 + dw5z) - 0.038_437 * (t296 - t672);
-    let t726 = t299 + t663 - 0.011_953 * (t295 - t673) + 0.041_065 * (t296 + t672);
-    let t727 = t718 + 1.225_946 * t724;
-    let t728 = 1.225_946 * t725 - (t707 + 1.666_555 * t713);
-    let t729 = t719 + t720 + 1.225_946 * t726;
-    let t730 = t721 + t300 + 0.035_549 * t672 - 0.002_117 * t673 - 0.004_037 * dw5z
-        + 0.050_343_472_49 * t726 + 0.047_121_686_402 * t725;
-    let t731 = t301 + 0.029_474 * t673 - 0.002_117 * t672 + 0.000_229 * dw5z
-        + 0.014_653_732_538 * t726 - 0.047_121_686_402 * t724
-        - (t709 + t710 - 0.131_605_936 * t699 + t290 + 0.000_341 * t682
-            - 0.001_158 * t681 + 0.005_433 * t683 + 0.100_241_616_695_000_01 * t712
-            + 0.023_526_756_935 * t711);
-    let t732 = c5 * t727 - s5 * t728;
-    let t733 = s5 * t727;
-    let t734 = c5 * t728;
-    let t735 = t733 + t734;
-    let t736 = c5 * t730 - s5 * t731;
-    let t737 = s5 * t730;
-    let t738 = c5 * t731;
-    let t739 = t305 + t653 + 0.104_419 * t658 + 0.027_454 * (t243 + t656);
-    let t740 = t306 + t654 - 0.05317 * t659 + 0.027_454 * (t245 - t655);
-    let t741 = t307 + t647 - 0.05317 * t660 + 0.104_419 * t661;
-    let t742 = t732 + 3.587_895 * t739;
-    let t743 = t729 + 3.587_895 * t740;
-    let t744 = 3.587_895 * t741 - t735;
-    let t745 = t736 - 0.384 * t735 + t308 + 0.025_853 * t655 + 0.007_796 * t656
-        - 0.001_332 * t657 + 0.374_644_408_005 * t741 - 0.098_502_069_33 * t740;
-    let t746 = t722 + t723 + t302 + 0.000_229 * t673 - 0.004_037 * t672
-        + 0.008_627 * dw5z - 0.014_653_732_538 * t725 - 0.050_343_472_49 * t724
-        - 0.0825 * t735 + t309 + 0.007_796 * t655 + 0.019_552 * t656 + 0.008_641 * t657
-        + 0.098_502_069_33 * t739 + 0.190_768_377_15 * t741;
-    let t747 = c4 * t742 - s4 * t743;
-    let t748 = s4 * t742;
-    let t749 = c4 * t743;
-    let t750 = c4 * t745 - s4 * t746;
-    let t751 = s4 * t745;
-    let t752 = c4 * t746;
-    let t753 = t311 + t636 + 0.039_252 * (t228 - t642) - 0.066_502 * (t229 + t641);
-    let t754 = t312 + t639 + 0.027_518 * t643 - 0.066_502 * (t230 - t640);
-    let t755 = a3z + t313 + 0.027_518 * t644 + 0.039_252 * (t230 + t640);
-    let t756 = t747 + 3.228_604 * t753;
-    let t757 = 3.228_604 * t754 - t744;
-    let t758 = t750 + t314 + 0.037_242 * t640 - 0.004_761 * t641 - 0.011_396 * t642
-        + 0.126_729_164_208 * t755 + 0.214_708_623_208 * t754;
-    let t759 = -(-0.0825 * t729 - 0.384 * t732 - (t737 + t738) + t310 + 0.008_641 * t656
-        - 0.001_332 * t655 + 0.028_323 * t657 - 0.190_768_377_15 * t740
-        - 0.374_644_408_005 * t739) - 0.0825 * (t748 + t749) + t315 + 0.036_155 * t641
-        - 0.004_761 * t640 - 0.012_805 * t642 - 0.214_708_623_208 * t753
-        - 0.088_844_724_872 * t755;
-    let t760 = c3 * t756 - s3 * t757;
-    let t761 = s3 * t756;
-    let t762 = c3 * t757;
-    let t763 = c3 * t758 - s3 * t759;
-    let t764 = t319 - 0.003_141 * (-dw2y - t626) - 0.02872 * t628;
-    let t765 = -0.003_925 * t626;
-    let t766 = c2
-        * (t763 - 0.316 * (t761 + t762) + t323 + 0.007_962 * t625 + t765
-            + 0.010_254 * qdd2 - 0.018_579_714_719_999_998 * t764
-            - 0.002_261_006_369_999_999_7
-                * (a2y + t318 - 0.003_141 * u2_21 + 0.003_495 * u2_23))
+    let t581 = s2 * qdd1;
+    let t582 = dw2x - t581;
+    let t583 = dw2y - c2 * qdd1;
+    let t584 = a2x - 0.316 * (u2_12 - qdd2);
+    let t585 = 0.316 * (dw2x + t582);
+    let t586 = c3 * t582;
+    let t587 = s3 * qdd2;
+    let t588 = c3 * qdd2 - s3 * t582;
+    let t589 = c3 * t584;
+    let t590 = s3 * t585;
+    let t591 = t589 - t590;
+    let t592 = s3 * t584;
+    let t593 = c3 * t585;
+    let t594 = -t592 - t593;
+    let t595 = t217 + t586 + t587;
+    let t596 = t218 + t588;
+    let t597 = qdd3 - t583;
+    let t598 = t221 + t597;
+    let t599 = t223 + t591;
+    let t600 = t594 + 0.0825 * t598;
+    let t601 = a3z + 0.0825 * (t222 - t596);
+    let t602 = c4 * t595;
+    let t603 = s4 * t597;
+    let t604 = c4 * t597 - s4 * t595;
+    let t605 = c4 * t599;
+    let t606 = s4 * t601;
+    let t607 = t605 + t606;
+    let t608 = c4 * t601 - s4 * t599;
+    let t609 = t228 + t602 + t603;
+    let t610 = t229 + t604;
+    let t611 = qdd4 - t596;
+    let t612 = t232 - t611;
+    let t613 = t232 + t611;
+    let t614 = t233 - t610;
+    let t615 = t235 + t609;
+    let t616 = t236 + t607 + 0.384 * t612;
+    let t617 = t238 + t608 - 0.0825 * t613;
+    let t618 = 0.384 * t615 - t600 - 0.0825 * t614;
+    let t619 = c5 * t609;
+    let t620 = s5 * t611;
+    let t621 = -s5 * t609 - c5 * t611;
+    let t622 = c5 * t616;
+    let t623 = s5 * t618;
+    let t624 = t622 - t623;
+    let t625 = -s5 * t616 - c5 * t618;
+    let t626 = t242 + t619 - t620;
+    let t627 = t243 + t621;
+    let dw5z = qdd5 + t610;
+    let t628 = c6 * t626;
+    let t629 = s6 * dw5z;
+    let t630 = c6 * dw5z - s6 * t626;
+    let t631 = c6 * t624;
+    let t632 = s6 * t617;
+    let t633 = t631 + t632;
+    let t634 = c6 * t617 - s6 * t624;
+    let t635 = t246 + t628 + t629;
+    let t636 = t247 + t630;
+    let t637 = qdd6 - t627;
+    let t638 = t250 + t637;
+    let t639 = t251 - t636;
+    let t640 = t253 + t633;
+    let t641 = t634 + 0.088 * t638;
+    let t642 = 0.088 * t639 - t625;
+    let t643 = c7 * t635;
+    let t644 = s7 * t637;
+    let t645 = c7 * t637 - s7 * t635;
+    let t646 = c7 * t640;
+    let t647 = s7 * t642;
+    let t648 = c7 * t642 - s7 * t640;
+    let t649 = t259 + t643 + t644;
+    let t650 = t260 + t645;
+    let t651 = qdd7 - t636;
+    let t652 = t265 + 0.002_034_439_958_661_796_5 * (t262 - t651);
+    let t653 = t266 + 0.002_573_605_371_338_202 * (t262 + t651);
+    let t654 = 0.002_573_605_371_338_202 * (t263 - t650)
+        + 0.002_034_439_958_661_796_5 * (t264 + t649);
+    let t655 = t267 + 0.002_420_943_778_521_221_5 * t649
+        + 0.000_391_391_281_684_248_1 * t650 - 0.000_965_305_169_919_111_6 * t651
+        - 0.002_034_439_958_661_796_5 * t641;
+    let t656 = t268 + 0.000_391_391_281_684_248_1 * t649
+        - 0.001_255_536_598_272_898_3 * t651 + 0.002_573_605_371_338_202 * t641;
+    let t657 = c7 * t652 - s7 * t653;
+    let t658 = s7 * t652;
+    let t659 = c7 * t653;
+    let t660 = t658 + t659;
+    let t661 = c7 * t655 - s7 * t656;
+    let t662 = s7 * t655;
+    let t663 = c7 * t656;
+    let t664 = t657 + t271 - 0.173_804_705_569_000_05 * (t250 - t637);
+    let t665 = t272 + 0.231_847_552_695_000_04 * t638 - t654;
+    let t666 = t661 + t273 + 0.009_543_771_269_492_211 * t635
+        + 0.014_748_570_382_675_312 * t636 - 0.000_103_758_917_218_684_92 * t637
+        + 0.173_804_705_569_000_05 * t625;
+    let t667 = -(t269 + 0.006_684_151_967_360_946 * t651
+        - 0.000_965_305_169_919_111_6 * t649 - 0.001_255_536_598_272_898_3 * t650
+        + 0.002_573_605_371_338_202 * t648 - 0.002_034_439_958_661_796_5 * (t646 + t647))
+        - 0.088 * t660 + t274 + 0.014_748_570_382_675_312 * t635
+        + 0.000_093_569_097_314_605 * t637 + 0.231_847_552_695_000_04 * t625;
+    let t668 = c6 * t664 - s6 * t665;
+    let t669 = s6 * t664;
+    let t670 = c6 * t665;
+    let t671 = c6 * t666 - s6 * t667;
+    let t672 = s6 * t666;
+    let t673 = c6 * t667;
+    let t674 = t668 + t280 + 0.067_870_631_425 * (t277 - dw5z);
+    let t675 = t281 - 0.014_653_732_538 * (t277 + dw5z)
+        - (t660 + 0.231_847_552_695_000_04 * t639
+            - 0.173_804_705_569_000_05 * (t252 + t635));
+    let t676 = t669 + t670 + 0.067_870_631_425 * (t279 + t626)
+        - 0.014_653_732_538 * (t278 - t627);
+    let t677 = t671 + t282 + 0.030_116_287_133_882_07 * t626
+        - 0.001_515_244_473_327_030_1 * t627 - 0.004_600_245_517_563_105 * dw5z
+        + 0.067_870_631_425 * t617;
+    let t678 = t283 + 0.002_164_052_052_098_129_7 * dw5z
+        - 0.001_515_244_473_327_030_1 * t626 + 0.014_653_732_538 * t617
+        - (t662 + t663 - 0.088 * t654 + t275 + 0.000_093_569_097_314_605 * t636
+            - 0.000_103_758_917_218_684_92 * t635 + 0.052_588_282_010_667_29 * t637
+            + 0.231_847_552_695_000_04 * t634 + 0.173_804_705_569_000_05 * t633);
+    let t679 = c5 * t674 - s5 * t675;
+    let t680 = s5 * t674;
+    let t681 = c5 * t675;
+    let t682 = t680 + t681;
+    let t683 = c5 * t677 - s5 * t678;
+    let t684 = s5 * t677;
+    let t685 = c5 * t678;
+    let t686 = t679 + t287 + 2.012_523_553_603 * t612;
+    let t687 = t676 + t288 - 0.552_780_274_65 * t613;
+    let t688 = 2.012_523_553_603 * t615 - 0.552_780_274_65 * t614 - t682;
+    let t689 = t683 - 0.384 * t682 + t289 + 0.647_723_094_939_183_1 * t609
+        + 0.162_840_872_685_460_77 * t610 + 0.003_905_355_026_276_100_3 * t611
+        - 2.012_523_553_603 * t600;
+    let t690 = t672 + t673 + t284 + 0.002_164_052_052_098_129_7 * t627
+        - 0.004_600_245_517_563_105 * t626 + 0.033_018_599_263_935_494 * dw5z
+        - 0.014_653_732_538 * t625 - 0.067_870_631_425 * t624 - 0.0825 * t682 + t290
+        + 0.162_840_872_685_460_77 * t609 - 0.001_644_487_577_369_270_5 * t611
+        - 0.552_780_274_65 * t600;
+    let t691 = c4 * t686 - s4 * t687;
+    let t692 = s4 * t686;
+    let t693 = c4 * t687;
+    let t694 = c4 * t689 - s4 * t690;
+    let t695 = s4 * t689;
+    let t696 = c4 * t690;
+    let t697 = t691 + t292 + 0.028_227_094_878_000_014 * (t221 - t597);
+    let t698 = t293 + 0.746_857_959_872_000_1 * t598 - t688;
+    let t699 = t694 + t297 + t294 + 0.011_595_864_095_166_067 * t595
+        - 0.000_121_912_420_950_743_08 * t596 - 0.005_487_648_106_562_256 * t597;
+    let t700 = -(-0.0825 * t676 - 0.384 * t679 - (t684 + t685) + t291
+        + 0.003_905_355_026_276_100_3 * t609 - 0.001_644_487_577_369_270_5 * t610
+        + 0.749_763_367_252_814 * t611 - 0.552_780_274_65 * t608
+        - 2.012_523_553_603 * t607) - 0.0825 * (t692 + t693) + t298 + t295
+        - 0.000_121_912_420_950_743_08 * t595 - 0.004_377_257_121_839_584 * t597;
+    let t701 = c3 * t697 - s3 * t698;
+    let t702 = s3 * t697;
+    let t703 = c3 * t698;
+    let t704 = c3 * t699 - s3 * t700;
+    let t705 = -0.003_983_358_883_935_52 * t583;
+    let t706 = c2
+        * (t704 - 0.316 * (t702 + t703) + t302 + 1.070_686_599_763_476_5 * t582 + t705
+            + 0.010_261_101_821_008_17 * qdd2)
         - s2
-            * (t325 + 0.02811 * t626 - 0.003_925 * t625 + 0.000_704 * qdd2
-                + 0.002_261_006_369_999_999_7
-                    * (a2x + t317 - 0.02872 * t627 + 0.003_495 * u2_13)
-                + 0.002_031_994_566 * t764
-                - (t751 + t752 - 0.0825 * t744 + t316 + 0.01083 * t642 - 0.011_396 * t640
-                    - 0.012_805 * t641 + 0.088_844_724_872 * t754
-                    - 0.126_729_164_208 * t753));
-    let t767 = t624 - dw2x;
-    let t768 = dw2y + t626;
-    let t769 = 0.316 * t768;
-    let t770 = c3 * t626;
-    let t771 = s3 * t626;
-    let t772 = s3 * t769;
-    let t774 = c3 * t769;
-    let t782 = s4 * t767;
-    let t783 = c4 * t767;
-    let t785 = -t651 - t652;
-    let t795 = t666 - t665;
-    let t797 = t669 - t668;
-    let t801 = -t674 - t675;
-    let t803 = -t677 - t678;
-    let t811 = -t688 - t689;
-    let t812 = -t691 - t692;
-    let t822 = -t705 - t706;
-    let t824 = -t709 - t710;
-    let t832 = -t719 - t720;
-    let t833 = -t722 - t723;
-    let t842 = -t733 - t734;
-    let t845 = -t737 - t738;
-    let t854 = -t748 - t749;
-    let t855 = -t751 - t752;
-    let t856 = 0.055_036 * t335 + 0.039_252 * t767;
-    let t858 = 0.078_504 * t335 - 0.027_518 * t767;
-    let t861 = 0.011_396 * t767;
-    let t862 = 0.012_805 * t767;
-    let t863 = 0.01083 * t767;
-    let t868 = -t761 - t762;
-    let t869 = -s3 * t758 - c3 * t759;
-    let t870 = a2y + 0.003_495 * (dw2x + t767) - 0.006_282 * u2_12 - 0.02872 * t326;
-    let t871 = 0.05744 * u2_12 - a2x - 0.003_141 * t326 + 0.003_495 * (dw2y - t626);
-    let t872 = -0.003_141 * (dw2x - t767) - 0.02872 * t768;
-    let t873 = -(t211 * t384 - t324) - qd[1] * t383 + 0.007_962 * t626 - 0.003_925 * t767
-        - 0.018_579_714_719_999_998 * t872 - 0.002_261_006_369_999_999_7 * t871;
-    let t874 = qd[1] * t382 + t322 + t210 * t384 + t765 + 0.02811 * t767
-        + 0.002_261_006_369_999_999_7 * t870 + 0.002_031_994_566 * t872;
-    let t875 = t211 * t382 - t210 * iw2x - (t211 * iw2y + t210 * t383) + 0.010_254 * t626
-        + 0.000_704 * t767 + 0.018_579_714_719_999_998 * t870 - 0.002_031_994_566 * t871;
-    let t906 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t907 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t906;
-    let t908 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t906 - l43 * t907;
-    let t909 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t906 - l53 * t907 - l54 * t908;
-    let t910 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t906 - l63 * t907 - l64 * t908
-        - l65 * t909;
+            * (t304 + 0.000_768_936_102_946_4 * qdd2 - 0.003_983_358_883_935_52 * t582
+                - (t695 + t696 - 0.0825 * t688 + t296 + 0.134_800_706_148_221_2 * t597
+                    - 0.005_487_648_106_562_256 * t595 - 0.004_377_257_121_839_584 * t596
+                    + 0.746_857_959_872_000_1 * t594
+                    - 0.028_227_094_878_000_014 * t591));
+    let t707 = t581 - dw2x;
+    let t708 = 0.316 * (dw2y + t583);
+    let t709 = c3 * t583;
+    let t710 = s3 * t583;
+    let t711 = s3 * t708;
+    let t713 = c3 * t708;
+    let t720 = s4 * t707;
+    let t721 = c4 * t707;
+    let t723 = -t605 - t606;
+    let t733 = t620 - t619;
+    let t735 = t623 - t622;
+    let t739 = -t628 - t629;
+    let t741 = -t631 - t632;
+    let t750 = -t643 - t644;
+    let t751 = -t646 - t647;
+    let t759 = -t658 - t659;
+    let t761 = -t662 - t663;
+    let t766 = -t669 - t670;
+    let t767 = -t672 - t673;
+    let t773 = -t680 - t681;
+    let t776 = -t684 - t685;
+    let t782 = -t692 - t693;
+    let t783 = -t695 - t696;
+    let t784 = 1.493_715_919_744_000_2 * t311 + 0.028_227_094_878_000_014 * t707;
+    let t785 = 0.056_454_189_756_000_03 * t311 - 0.746_857_959_872_000_1 * t707;
+    let t786 = 0.005_487_648_106_562_256 * t707;
+    let t787 = 0.004_377_257_121_839_584 * t707;
+    let t788 = 0.134_800_706_148_221_2 * t707;
+    let t793 = -t702 - t703;
+    let t794 = -s3 * t699 - c3 * t700;
+    let t795 = -(t209 * t341 - t303) - qd[1] * t299 + 1.070_686_599_763_476_5 * t583
+        - 0.003_983_358_883_935_52 * t707;
+    let t796 = qd[1] * t340 + t301 + t208 * t341 + t705;
+    let t797 = -0.019_933_866_692_46 * s2 - 32.809_545_426_852_72 * c2 + t209 * t340
+        - t208 * iw2x - (t209 * iw2y + t208 * t299) + 0.010_261_101_821_008_17 * t583
+        + 0.000_768_936_102_946_4 * t707;
+    let t828 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t829 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t828;
+    let t830 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t828 - l43 * t829;
+    let t831 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t828 - l53 * t829 - l54 * t830;
+    let t832 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t828 - l63 * t829 - l64 * t830
+        - l65 * t831;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t906 - l73 * t907 - l74 * t908
-            - l75 * t909 - l76 * t910);
-    let dqdd6_dqd1 = inv_d6 * t910 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t909 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t908 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t828 - l73 * t829 - l74 * t830
+            - l75 * t831 - l76 * t832);
+    let dqdd6_dqd1 = inv_d6 * t832 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t831 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t830 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t907 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t829 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t906 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t828 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t911 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t912 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t911;
-    let t913 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t911 - l43 * t912;
-    let t914 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t911 - l53 * t912 - l54 * t913;
-    let t915 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t911 - l63 * t912 - l64 * t913
-        - l65 * t914;
+    let t833 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t834 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t833;
+    let t835 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t833 - l43 * t834;
+    let t836 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t833 - l53 * t834 - l54 * t835;
+    let t837 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t833 - l63 * t834 - l64 * t835
+        - l65 * t836;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t911 - l73 * t912 - l74 * t913
-            - l75 * t914 - l76 * t915);
-    let dqdd6_dqd2 = inv_d6 * t915 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t914 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t913 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t833 - l73 * t834 - l74 * t835
+            - l75 * t836 - l76 * t837);
+    let dqdd6_dqd2 = inv_d6 * t837 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t836 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t835 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t912 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t834 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t911 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t833 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t916 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t917 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t916;
-    let t918 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t916 - l43 * t917;
-    let t919 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t916 - l53 * t917 - l54 * t918;
-    let t920 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t916 - l63 * t917 - l64 * t918
-        - l65 * t919;
+    let t838 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t839 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t838;
+    let t840 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t838 - l43 * t839;
+    let t841 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t838 - l53 * t839 - l54 * t840;
+    let t842 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t838 - l63 * t839 - l64 * t840
+        - l65 * t841;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t916 - l73 * t917 - l74 * t918
-            - l75 * t919 - l76 * t920);
-    let dqdd6_dqd3 = inv_d6 * t920 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t919 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t918 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t838 - l73 * t839 - l74 * t840
+            - l75 * t841 - l76 * t842);
+    let dqdd6_dqd3 = inv_d6 * t842 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t841 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t840 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t917 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t839 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t916 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t838 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t921 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t922 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t921;
-    let t923 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t921 - l43 * t922;
-    let t924 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t921 - l53 * t922 - l54 * t923;
-    let t925 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t921 - l63 * t922 - l64 * t923
-        - l65 * t924;
+    let t843 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t844 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t843;
+    let t845 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t843 - l43 * t844;
+    let t846 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t843 - l53 * t844 - l54 * t845;
+    let t847 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t843 - l63 * t844 - l64 * t845
+        - l65 * t846;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t921 - l73 * t922 - l74 * t923
-            - l75 * t924 - l76 * t925);
-    let dqdd6_dqd4 = inv_d6 * t925 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t924 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t923 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t843 - l73 * t844 - l74 * t845
+            - l75 * t846 - l76 * t847);
+    let dqdd6_dqd4 = inv_d6 * t847 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t846 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t845 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t922 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t844 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t921 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t843 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t926 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t927 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t926;
-    let t928 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t926 - l43 * t927;
-    let t929 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t926 - l53 * t927 - l54 * t928;
-    let t930 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t926 - l63 * t927 - l64 * t928
-        - l65 * t929;
+    let t848 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t849 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t848;
+    let t850 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t848 - l43 * t849;
+    let t851 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t848 - l53 * t849 - l54 * t850;
+    let t852 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t848 - l63 * t849 - l64 * t850
+        - l65 * t851;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t926 - l73 * t927 - l74 * t928
-            - l75 * t929 - l76 * t930);
-    let dqdd6_dqd5 = inv_d6 * t930 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t929 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t928 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t848 - l73 * t849 - l74 * t850
+            - l75 * t851 - l76 * t852);
+    let dqdd6_dqd5 = inv_d6 * t852 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t851 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t850 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t927 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t849 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t926 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t848 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t931 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t932 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t931;
-    let t933 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t931 - l43 * t932;
-    let t934 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t931 - l53 * t932 - l54 * t933;
-    let t935 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t931 - l63 * t932 - l64 * t933
-        - l65 * t934;
+    let t853 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t854 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t853;
+    let t855 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t853 - l43 * t854;
+    let t856 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t853 - l53 * t854 - l54 * t855;
+    let t857 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t853 - l63 * t854 - l64 * t855
+        - l65 * t856;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t931 - l73 * t932 - l74 * t933
-            - l75 * t934 - l76 * t935);
-    let dqdd6_dqd6 = inv_d6 * t935 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t934 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t933 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t853 - l73 * t854 - l74 * t855
+            - l75 * t856 - l76 * t857);
+    let dqdd6_dqd6 = inv_d6 * t857 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t856 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t855 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t932 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t854 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t931 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t853 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t936 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t937 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t936;
-    let t938 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t936 - l43 * t937;
-    let t939 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t936 - l53 * t937 - l54 * t938;
-    let t940 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t936 - l63 * t937 - l64 * t938
-        - l65 * t939;
+    let t858 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t859 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t858;
+    let t860 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t858 - l43 * t859;
+    let t861 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t858 - l53 * t859 - l54 * t860;
+    let t862 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t858 - l63 * t859 - l64 * t860
+        - l65 * t861;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t936 - l73 * t937 - l74 * t938 - l75 * t939
-            - l76 * t940 - 0.003);
-    let dqdd6_dqd7 = inv_d6 * t940 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t939 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t938 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t858 - l73 * t859 - l74 * t860 - l75 * t861
+            - l76 * t862 - 0.003);
+    let dqdd6_dqd7 = inv_d6 * t862 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t861 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t860 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t937 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t859 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t936 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t858 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t941 = l21 * l32 - l31;
-    let t942 = l21 * l42 - l41 - l43 * t941;
-    let t943 = l21 * l52 - l51 - l53 * t941 - l54 * t942;
-    let t944 = l21 * l62 - l61 - l63 * t941 - l64 * t942 - l65 * t943;
+    let t863 = l21 * l32 - l31;
+    let t864 = l21 * l42 - l41 - l43 * t863;
+    let t865 = l21 * l52 - l51 - l53 * t863 - l54 * t864;
+    let t866 = l21 * l62 - l61 - l63 * t863 - l64 * t864 - l65 * t865;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t941 - l74 * t942 - l75 * t943 - l76 * t944);
-    let dqdd6_dtau1 = inv_d6 * t944 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t943 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t942 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t863 - l74 * t864 - l75 * t865 - l76 * t866);
+    let dqdd6_dtau1 = inv_d6 * t866 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t865 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t864 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t941 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t863 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t945 = l32 * l43 - l42;
-    let t946 = l32 * l53 - l52 - l54 * t945;
-    let t947 = l32 * l63 - l62 - l64 * t945 - l65 * t946;
+    let t867 = l32 * l43 - l42;
+    let t868 = l32 * l53 - l52 - l54 * t867;
+    let t869 = l32 * l63 - l62 - l64 * t867 - l65 * t868;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t945 - l75 * t946 - l76 * t947);
-    let dqdd6_dtau2 = inv_d6 * t947 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t946 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t945 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t867 - l75 * t868 - l76 * t869);
+    let dqdd6_dtau2 = inv_d6 * t869 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t868 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t867 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -8648,11 +8121,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t948 = l43 * l54 - l53;
-    let t949 = l43 * l64 - l63 - l65 * t948;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t948 - l76 * t949);
-    let dqdd6_dtau3 = inv_d6 * t949 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t948 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t870 = l43 * l54 - l53;
+    let t871 = l43 * l64 - l63 - l65 * t870;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t870 - l76 * t871);
+    let dqdd6_dtau3 = inv_d6 * t871 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t870 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -8661,9 +8134,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t950 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t950);
-    let dqdd6_dtau4 = inv_d6 * t950 - l76 * dqdd7_dtau4;
+    let t872 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t872);
+    let dqdd6_dtau4 = inv_d6 * t872 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -8703,200 +8176,172 @@ pub fn forward_dynamics_derivatives(
     let mut da3z_dq = [0.0; DOF];
     for k in 1..2 {
         let direction = &DIRECTIONS[k];
-        da3z_dq[k] = -direction[1] * t327;
+        da3z_dq[k] = -direction[1] * t305;
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t346 = [0.0; DOF];
+    let mut t310 = [0.0; DOF];
+    let mut t313 = [0.0; DOF];
+    let mut t317 = [0.0; DOF];
     let mut diw3x_dq = [0.0; DOF];
     let mut diw3y_dq = [0.0; DOF];
     let mut diw3z_dq = [0.0; DOF];
-    let mut t776 = [0.0; DOF];
-    let mut t777 = [0.0; DOF];
-    let mut t779 = [0.0; DOF];
-    let mut t780 = [0.0; DOF];
-    let mut t781 = [0.0; DOF];
-    let mut t857 = [0.0; DOF];
-    let mut t859 = [0.0; DOF];
-    let mut t860 = [0.0; DOF];
+    let mut t712 = [0.0; DOF];
+    let mut t714 = [0.0; DOF];
+    let mut t715 = [0.0; DOF];
+    let mut t716 = [0.0; DOF];
+    let mut t717 = [0.0; DOF];
+    let mut t718 = [0.0; DOF];
+    let mut t719 = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        let t329 = direction[1] * t328 - direction[2] * t220;
-        dw3x_dq[k] = direction[2] * t221 - t329;
-        let t331 = direction[2] * t218 + direction[1] * t330;
-        dw3y_dq[k] = t331 - direction[2] * t219;
-        let t332 = w3x * dw3x_dq[k];
-        let t333 = w3y * dw3y_dq[k];
-        let t334 = 2.0 * t333;
-        let t337 = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
-        let t339 = w3z * dw3x_dq[k] - direction[1] * t338;
-        let t341 = w3z * dw3y_dq[k] - direction[1] * t340;
-        t346[k] = -2.0 * w4z * dw3y_dq[k];
-        diw3x_dq[k] = direction[1] * t374 - 0.037_242 * t329 - 0.004_761 * t331
-            + direction[2] * t375;
-        diw3y_dq[k] = direction[1] * t376 + 0.004_761 * t329 + 0.036_155 * t331
-            + direction[2] * t377;
-        diw3z_dq[k] = 0.011_396 * t329 - direction[1] * t378 - 0.012_805 * t331
-            + direction[2] * t379;
-        let t773 = direction[1] * t386 - direction[2] * t637
-            - (direction[2] * t638 + direction[1] * t772);
-        let t775 = -(direction[1] * t387 + direction[2] * t634)
-            - (direction[1] * t774 - direction[2] * t635);
-        t776[k] = qd[2] * dw3y_dq[k] + direction[1] * t770 + direction[2] * t633;
-        t777[k] = -(direction[2] * t631 + direction[1] * t771) - direction[2] * t632
+        let t307 = direction[1] * t306 - direction[2] * t215;
+        dw3x_dq[k] = direction[2] * t216 - t307;
+        let t309 = direction[2] * t213 + direction[1] * t308;
+        dw3y_dq[k] = t309 - direction[2] * t214;
+        t310[k] = w3y * dw3y_dq[k];
+        t313[k] = w3y * dw3x_dq[k] + w3x * dw3y_dq[k];
+        t317[k] = -2.0 * w4z * dw3y_dq[k];
+        diw3x_dq[k] = direction[1] * t331 - 0.011_595_864_095_166_067 * t307
+            - 0.000_121_912_420_950_743_08 * t309 + direction[2] * t332;
+        diw3y_dq[k] = direction[1] * t333 - 0.000_121_912_420_950_743_08 * dw3x_dq[k];
+        diw3z_dq[k] = 0.005_487_648_106_562_256 * t307 - direction[1] * t334
+            - 0.004_377_257_121_839_584 * t309 + direction[2] * t335;
+        t712[k] = direction[1] * t343 - direction[2] * t592
+            - (direction[2] * t593 + direction[1] * t711);
+        t714[k] = -(direction[1] * t344 + direction[2] * t589)
+            - (direction[1] * t713 - direction[2] * t590);
+        t715[k] = qd[2] * dw3y_dq[k] + direction[1] * t709 + direction[2] * t588;
+        t716[k] = -(direction[2] * t586 + direction[1] * t710) - direction[2] * t587
             - qd[2] * dw3x_dq[k];
-        let t778 = t339 - t777[k];
-        t779[k] = t773 - 0.0825 * (t334 - direction[1] * t336);
-        t780[k] = da3z_dq[k] + 0.0825 * t778;
-        t781[k] = -(t775 + 0.0825 * (t337 - direction[1] * t767));
-        t857[k] = 0.039_252 * t337 - 0.055_036 * t333 + t773
-            - 0.066_502 * (t339 + t777[k]) + direction[1] * t856;
-        t859[k] = 0.027_518 * t337 - 0.078_504 * t332 + t775
-            - 0.066_502 * (t341 - t776[k]) + direction[1] * t858;
-        t860[k] = da3z_dq[k] + 0.066_502 * (2.0 * t332 + t334) + 0.027_518 * t778
-            + 0.039_252 * (t341 + t776[k]);
+        t717[k] = t712[k] - 0.0825 * (2.0 * t310[k] - direction[1] * t312);
+        t718[k] = t714[k] + 0.0825 * (t313[k] - direction[1] * t707);
+        t719[k] = da3z_dq[k]
+            + 0.0825 * (w3z * dw3x_dq[k] - direction[1] * t314 - t716[k]);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
-    let mut t370 = [0.0; DOF];
+    let mut t318 = [0.0; DOF];
+    let mut t320 = [0.0; DOF];
+    let mut t329 = [0.0; DOF];
     let mut diw4x_dq = [0.0; DOF];
     let mut diw4y_dq = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    let mut t787 = [0.0; DOF];
+    let mut t722 = [0.0; DOF];
+    let mut t724 = [0.0; DOF];
+    let mut t725 = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t792 = [0.0; DOF];
-    let mut t793 = [0.0; DOF];
-    let mut t794 = [0.0; DOF];
-    let mut t846 = [0.0; DOF];
-    let mut t847 = [0.0; DOF];
-    let mut t848 = [0.0; DOF];
+    let mut t726 = [0.0; DOF];
+    let mut t727 = [0.0; DOF];
+    let mut t728 = [0.0; DOF];
+    let mut t729 = [0.0; DOF];
+    let mut t730 = [0.0; DOF];
+    let mut t731 = [0.0; DOF];
+    let mut t732 = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t342 + direction[3] * w4y;
-        dw4y_dq[k] = -direction[3] * t235 - direction[1] * t343
-            - (direction[3] * t234 + s4 * dw3x_dq[k]);
-        let t344 = 2.0 * w4x * dw4x_dq[k];
-        let t345 = 2.0 * w4y * dw4y_dq[k];
-        let t347 = t345 + t346[k];
-        let t348 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
-        let t349 = w4z * dw4x_dq[k] - w4x * dw3y_dq[k];
-        let t350 = t344 + t346[k];
-        let t351 = w4z * dw4y_dq[k] - w4y * dw3y_dq[k];
-        t370[k] = 2.0 * w5z * dw4y_dq[k];
-        diw4x_dq[k] = 0.025_853 * dw4x_dq[k] + 0.007_796 * dw4y_dq[k]
-            + 0.001_332 * dw3y_dq[k];
-        diw4y_dq[k] = 0.007_796 * dw4x_dq[k] + 0.019_552 * dw4y_dq[k]
-            - 0.008_641 * dw3y_dq[k];
-        diw4z_dq[k] = 0.008_641 * dw4y_dq[k] - 0.001_332 * dw4x_dq[k]
-            - 0.028_323 * dw3y_dq[k];
-        let t784 = c4 * t779[k] + s4 * t780[k] + direction[3] * t654;
-        let t786 = c4 * t780[k] - s4 * t779[k] + direction[3] * t785;
-        t787[k] = qd[3] * dw4y_dq[k] + c4 * t776[k] - direction[1] * t782
-            + direction[3] * t650;
-        ddw5z_dq[k] = -direction[3] * t649 - direction[1] * t783
-            - (direction[3] * t648 + s4 * t776[k]) - qd[3] * dw4x_dq[k];
-        let t788 = t348 + t777[k];
-        let t789 = t348 - t777[k];
-        let t790 = t349 - ddw5z_dq[k];
-        let t791 = t351 + t787[k];
-        t792[k] = 0.0825 * t347 + t784 + 0.384 * t788;
-        t793[k] = t786 - 0.384 * t350 - 0.0825 * t789;
-        t794[k] = t781[k] - 0.0825 * t790 + 0.384 * t791;
-        t846[k] = 0.05317 * t347 + t784 + 0.104_419 * t788
-            + 0.027_454 * (t349 + ddw5z_dq[k]);
-        t847[k] = t786 - 0.104_419 * t350 - 0.05317 * t789
-            + 0.027_454 * (t351 - t787[k]);
-        t848[k] = t781[k] - 0.027_454 * (t344 + t345) - 0.05317 * t790
-            + 0.104_419 * t791;
+        dw4x_dq[k] = c4 * dw3x_dq[k] - direction[1] * t315 + direction[3] * w4y;
+        dw4y_dq[k] = -direction[3] * t227 - direction[1] * t316
+            - (direction[3] * t226 + s4 * dw3x_dq[k]);
+        t318[k] = 2.0 * w4y * dw4y_dq[k] + t317[k];
+        let t319 = w4y * dw4x_dq[k] + w4x * dw4y_dq[k];
+        t320[k] = 2.0 * w4x * dw4x_dq[k] + t317[k];
+        t329[k] = 2.0 * w5z * dw4y_dq[k];
+        diw4x_dq[k] = 0.647_723_094_939_183_1 * dw4x_dq[k]
+            + 0.162_840_872_685_460_77 * dw4y_dq[k]
+            - 0.003_905_355_026_276_100_3 * dw3y_dq[k];
+        diw4y_dq[k] = 0.162_840_872_685_460_77 * dw4x_dq[k]
+            + 0.001_644_487_577_369_270_5 * dw3y_dq[k];
+        diw4z_dq[k] = 0.003_905_355_026_276_100_3 * dw4x_dq[k]
+            - 0.001_644_487_577_369_270_5 * dw4y_dq[k]
+            - 0.749_763_367_252_814 * dw3y_dq[k];
+        t722[k] = c4 * t717[k] + s4 * t719[k] + direction[3] * t608;
+        t724[k] = c4 * t719[k] - s4 * t717[k] + direction[3] * t723;
+        t725[k] = qd[3] * dw4y_dq[k] + c4 * t715[k] - direction[1] * t720
+            + direction[3] * t604;
+        ddw5z_dq[k] = -direction[3] * t603 - direction[1] * t721
+            - (direction[3] * t602 + s4 * t715[k]) - qd[3] * dw4x_dq[k];
+        t726[k] = t319 + t716[k];
+        t727[k] = t319 - t716[k];
+        t728[k] = w4z * dw4x_dq[k] - w4x * dw3y_dq[k] - ddw5z_dq[k];
+        t729[k] = w4z * dw4y_dq[k] - w4y * dw3y_dq[k] + t725[k];
+        t730[k] = 0.0825 * t318[k] + t722[k] + 0.384 * t726[k];
+        t731[k] = t724[k] - 0.384 * t320[k] - 0.0825 * t727[k];
+        t732[k] = 0.384 * t729[k] - t718[k] - 0.0825 * t728[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t356 = [0.0; DOF];
+    let mut t323 = [0.0; DOF];
+    let mut t330 = [0.0; DOF];
     let mut diw5x_dq = [0.0; DOF];
     let mut diw5y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut t796 = [0.0; DOF];
-    let mut t798 = [0.0; DOF];
-    let mut t799 = [0.0; DOF];
-    let mut t800 = [0.0; DOF];
-    let mut t834 = [0.0; DOF];
-    let mut t835 = [0.0; DOF];
-    let mut t836 = [0.0; DOF];
+    let mut t734 = [0.0; DOF];
+    let mut t736 = [0.0; DOF];
+    let mut t737 = [0.0; DOF];
+    let mut t738 = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
         dw5x_dq[k] = c5 * dw4x_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
-        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t352;
-        t356[k] = -2.0 * w6z * dw5y_dq[k];
-        let t368 = 2.0 * w5x * dw5x_dq[k];
-        let t369 = 2.0 * w5y * dw5y_dq[k];
-        let t371 = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
-        let t372 = w5z * dw5x_dq[k] + w5x * dw4y_dq[k];
-        let t373 = w5z * dw5y_dq[k] + w5y * dw4y_dq[k];
-        diw5x_dq[k] = 0.035_549 * dw5x_dq[k] - 0.002_117 * dw5y_dq[k]
-            - 0.004_037 * dw4y_dq[k];
-        diw5y_dq[k] = 0.029_474 * dw5y_dq[k] - 0.002_117 * dw5x_dq[k]
-            + 0.000_229 * dw4y_dq[k];
-        diw5z_dq[k] = 0.000_229 * dw5y_dq[k] - 0.004_037 * dw5x_dq[k]
-            + 0.008_627 * dw4y_dq[k];
-        t796[k] = c5 * t792[k] - s5 * t794[k] + direction[4] * t671;
-        t798[k] = direction[4] * t797 - s5 * t792[k] - c5 * t794[k];
-        t799[k] = qd[4] * dw5y_dq[k] + c5 * t787[k] + s5 * t777[k] + direction[4] * t667;
-        t800[k] = c5 * t777[k] - s5 * t787[k] + direction[4] * t795 - qd[4] * dw5x_dq[k];
-        t834[k] = 0.011_953 * (t369 + t370[k]) + t796[k]
-            + 0.041_065 * (t371 - ddw5z_dq[k]) - 0.038_437 * (t372 + t800[k]);
-        t835[k] = t798[k] - 0.041_065 * (t368 + t370[k])
-            - 0.011_953 * (t371 + ddw5z_dq[k]) - 0.038_437 * (t373 - t799[k]);
-        t836[k] = 0.038_437 * (t368 + t369) + t793[k] - 0.011_953 * (t372 - t800[k])
-            + 0.041_065 * (t373 + t799[k]);
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4x_dq[k] + direction[4] * t321;
+        t323[k] = -2.0 * w6z * dw5y_dq[k];
+        t330[k] = w5y * dw5x_dq[k] + w5x * dw5y_dq[k];
+        diw5x_dq[k] = 0.030_116_287_133_882_07 * dw5x_dq[k]
+            - 0.001_515_244_473_327_030_1 * dw5y_dq[k]
+            - 0.004_600_245_517_563_105 * dw4y_dq[k];
+        diw5y_dq[k] = 0.002_164_052_052_098_129_7 * dw4y_dq[k]
+            - 0.001_515_244_473_327_030_1 * dw5x_dq[k];
+        diw5z_dq[k] = 0.002_164_052_052_098_129_7 * dw5y_dq[k]
+            - 0.004_600_245_517_563_105 * dw5x_dq[k]
+            + 0.033_018_599_263_935_494 * dw4y_dq[k];
+        t734[k] = c5 * t730[k] - s5 * t732[k] + direction[4] * t625;
+        t736[k] = direction[4] * t735 - s5 * t730[k] - c5 * t732[k];
+        t737[k] = qd[4] * dw5y_dq[k] + c5 * t725[k] + s5 * t716[k] + direction[4] * t621;
+        t738[k] = c5 * t716[k] - s5 * t725[k] + direction[4] * t733 - qd[4] * dw5x_dq[k];
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut t364 = [0.0; DOF];
+    let mut t324 = [0.0; DOF];
+    let mut t325 = [0.0; DOF];
+    let mut t327 = [0.0; DOF];
     let mut diw6x_dq = [0.0; DOF];
     let mut diw6y_dq = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut t804 = [0.0; DOF];
-    let mut t805 = [0.0; DOF];
-    let mut t806 = [0.0; DOF];
-    let mut t807 = [0.0; DOF];
-    let mut t809 = [0.0; DOF];
-    let mut t810 = [0.0; DOF];
-    let mut t825 = [0.0; DOF];
-    let mut t826 = [0.0; DOF];
-    let mut t827 = [0.0; DOF];
+    let mut t740 = [0.0; DOF];
+    let mut t742 = [0.0; DOF];
+    let mut t743 = [0.0; DOF];
+    let mut t744 = [0.0; DOF];
+    let mut t745 = [0.0; DOF];
+    let mut t746 = [0.0; DOF];
+    let mut t747 = [0.0; DOF];
+    let mut t748 = [0.0; DOF];
+    let mut t749 = [0.0; DOF];
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw5x_dq[k] + s6 * dw4y_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t353;
-        let t354 = 2.0 * w6x * dw6x_dq[k];
-        let t355 = 2.0 * w6y * dw6y_dq[k];
-        let t357 = t355 + t356[k];
-        let t358 = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
-        let t359 = w6z * dw6x_dq[k] - w6x * dw5y_dq[k];
-        let t360 = w6z * dw6y_dq[k] - w6y * dw5y_dq[k];
-        t364[k] = -2.0 * w7z * dw6y_dq[k];
-        diw6x_dq[k] = 0.001_964 * dw6x_dq[k] + 0.000_109 * dw6y_dq[k]
-            + 0.001_158 * dw5y_dq[k];
-        diw6y_dq[k] = 0.000_109 * dw6x_dq[k] + 0.004_354 * dw6y_dq[k]
-            - 0.000_341 * dw5y_dq[k];
-        diw6z_dq[k] = 0.000_341 * dw6y_dq[k] - 0.001_158 * dw6x_dq[k]
-            - 0.005_433 * dw5y_dq[k];
-        let t802 = c6 * t796[k] + s6 * t793[k] + direction[5] * t680;
-        t804[k] = c6 * t793[k] - s6 * t796[k] + direction[5] * t803;
-        t805[k] = qd[5] * dw6y_dq[k] + c6 * t799[k] + s6 * ddw5z_dq[k]
-            + direction[5] * t676;
-        t806[k] = c6 * ddw5z_dq[k] - s6 * t799[k] + direction[5] * t801
+        dw6y_dq[k] = c6 * dw4y_dq[k] - s6 * dw5x_dq[k] + direction[5] * t322;
+        t324[k] = 2.0 * w6y * dw6y_dq[k] + t323[k];
+        t325[k] = w6y * dw6x_dq[k] + w6x * dw6y_dq[k];
+        t327[k] = -2.0 * w7z * dw6y_dq[k];
+        diw6x_dq[k] = 0.009_543_771_269_492_211 * dw6x_dq[k]
+            + 0.014_748_570_382_675_312 * dw6y_dq[k]
+            + 0.000_103_758_917_218_684_92 * dw5y_dq[k];
+        diw6y_dq[k] = 0.014_748_570_382_675_312 * dw6x_dq[k]
+            - 0.000_093_569_097_314_605 * dw5y_dq[k];
+        diw6z_dq[k] = 0.000_093_569_097_314_605 * dw6y_dq[k]
+            - 0.000_103_758_917_218_684_92 * dw6x_dq[k]
+            - 0.052_588_282_010_667_29 * dw5y_dq[k];
+        t740[k] = c6 * t734[k] + s6 * t731[k] + direction[5] * t634;
+        t742[k] = c6 * t731[k] - s6 * t734[k] + direction[5] * t741;
+        t743[k] = qd[5] * dw6y_dq[k] + c6 * t737[k] + s6 * ddw5z_dq[k]
+            + direction[5] * t630;
+        t744[k] = c6 * ddw5z_dq[k] - s6 * t737[k] + direction[5] * t739
             - qd[5] * dw6x_dq[k];
-        t807[k] = t358 - t800[k];
-        let t808 = t359 - t806[k];
-        t809[k] = t802 - 0.088 * t357;
-        t810[k] = 0.088 * t808 - t798[k];
-        t825[k] = t802 - 0.060_149 * t357 - 0.014_117 * (t358 + t800[k])
-            - 0.010_517 * (t359 + t806[k]);
-        t826[k] = 0.014_117 * (t354 + t356[k]) + t804[k] + 0.060_149 * t807[k]
-            - 0.010_517 * (t360 - t805[k]);
-        t827[k] = 0.010_517 * (t354 + t355) - t798[k] + 0.060_149 * t808
-            - 0.014_117 * (t360 + t805[k]);
+        t745[k] = t325[k] - t738[k];
+        t746[k] = w6z * dw6x_dq[k] - w6x * dw5y_dq[k] - t744[k];
+        t747[k] = t740[k] - 0.088 * t324[k];
+        t748[k] = t742[k] + 0.088 * t745[k];
+        t749[k] = 0.088 * t746[k] - t736[k];
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -8908,228 +8353,238 @@ pub fn forward_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6x_dq[k] - s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = direction[6] * t361 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
-        let t362 = 2.0 * w7x * dw7x_dq;
-        let t363 = 2.0 * w7y * dw7y_dq;
-        let t365 = w7y * dw7x_dq + w7x * dw7y_dq;
-        let t366 = w7z * dw7x_dq - w7x * dw6y_dq[k];
-        let t367 = w7z * dw7y_dq - w7y * dw6y_dq[k];
-        let diw7x_dq = 0.016_529_853_712_634_626 * dw7x_dq
-            + 0.000_394_892_297_119_177_9 * dw7y_dq
-            + 0.000_706_695_710_614_501_7 * dw6y_dq[k];
-        let diw7y_dq = 0.000_394_892_297_119_177_9 * dw7x_dq
-            + 0.014_107_248_642_161_839 * dw7y_dq
-            + 0.001_051_105_327_046_708 * dw6y_dq[k];
-        let diw7z_dq = -0.000_706_695_710_614_501_7 * dw7x_dq
-            - 0.001_051_105_327_046_708 * dw7y_dq
-            - 0.006_676_955_556_640_956 * dw6y_dq[k];
-        let t813 = qd[6] * dw7y_dq + c7 * t805[k] - s7 * t800[k] + direction[6] * t690;
-        let t814 = direction[6] * t811 - c7 * t800[k] - s7 * t805[k] - qd[6] * dw7x_dq;
-        let t815 = c7 * t809[k] + s7 * t810[k] + direction[6] * t693
-            - 0.001_720_874_297_628_655_5 * (t363 + t364[k])
-            + 0.001_360_354_417_161_229_6 * (t365 + t806[k])
-            + 0.100_485_281_148_655_79 * (t366 + t814);
-        let t816 = c7 * t810[k] - s7 * t809[k] + direction[6] * t812
-            - 0.001_360_354_417_161_229_6 * (t362 + t364[k])
-            + 0.001_720_874_297_628_655_5 * (t365 - t806[k])
-            + 0.100_485_281_148_655_79 * (t367 - t813);
-        let t817 = 0.001_720_874_297_628_655_5 * (t366 - t814)
-            - 0.100_485_281_148_655_79 * (t362 + t363) - (t804[k] + 0.088 * t807[k])
-            + 0.001_360_354_417_161_229_6 * (t367 + t813);
-        let t818 = 1.495_522 * t815;
-        let t819 = 1.495_522 * t816;
-        let t820 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
-            + 0.016_529_853_712_634_626 * t813 + 0.000_394_892_297_119_177_9 * t814
-            + 0.000_706_695_710_614_501_7 * t806[k] + 0.002_034_439_958_661_796_5 * t817
-            - 0.150_277_948_634 * t816;
-        let t821 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.000_394_892_297_119_177_9 * t813 + 0.014_107_248_642_161_839 * t814
-            + 0.001_051_105_327_046_708 * t806[k] + 0.150_277_948_634 * t815
-            - 0.002_573_605_371_338_202 * t817;
+        let dw7y_dq = direction[6] * t326 - c7 * dw5y_dq[k] - s7 * dw6x_dq[k];
+        let t328 = w7y * dw7x_dq + w7x * dw7y_dq;
+        let diw7x_dq = 0.002_420_943_778_521_221_5 * dw7x_dq
+            + 0.000_391_391_281_684_248_1 * dw7y_dq
+            + 0.000_965_305_169_919_111_6 * dw6y_dq[k];
+        let diw7y_dq = 0.000_391_391_281_684_248_1 * dw7x_dq
+            + 0.001_255_536_598_272_898_3 * dw6y_dq[k];
+        let diw7z_dq = -0.000_965_305_169_919_111_6 * dw7x_dq
+            - 0.001_255_536_598_272_898_3 * dw7y_dq
+            - 0.006_684_151_967_360_946 * dw6y_dq[k];
+        let t752 = qd[6] * dw7y_dq + c7 * t743[k] - s7 * t738[k] + direction[6] * t645;
+        let t753 = direction[6] * t750 - c7 * t738[k] - s7 * t743[k] - qd[6] * dw7x_dq;
+        let t754 = 0.002_034_439_958_661_796_5 * (t328 + t744[k])
+            - 0.002_573_605_371_338_202 * (2.0 * w7y * dw7y_dq + t327[k]);
+        let t755 = 0.002_573_605_371_338_202 * (t328 - t744[k])
+            - 0.002_034_439_958_661_796_5 * (2.0 * w7x * dw7x_dq + t327[k]);
+        let t756 = 0.002_573_605_371_338_202 * (w7z * dw7x_dq - w7x * dw6y_dq[k] - t753)
+            + 0.002_034_439_958_661_796_5 * (w7z * dw7y_dq - w7y * dw6y_dq[k] + t752);
+        let t757 = iw7z * dw7y_dq + w7y * diw7z_dq - (w7z * diw7y_dq - iw7y * dw6y_dq[k])
+            + 0.002_420_943_778_521_221_5 * t752 + 0.000_391_391_281_684_248_1 * t753
+            + 0.000_965_305_169_919_111_6 * t744[k]
+            - 0.002_034_439_958_661_796_5 * t748[k];
+        let t758 = w7z * diw7x_dq - iw7x * dw6y_dq[k] - (iw7z * dw7x_dq + w7x * diw7z_dq)
+            + 0.000_391_391_281_684_248_1 * t752 + 0.001_255_536_598_272_898_3 * t744[k]
+            + 0.002_573_605_371_338_202 * t748[k];
         dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            - 0.000_706_695_710_614_501_7 * t813 - 0.001_051_105_327_046_708 * t814
-            - 0.006_676_955_556_640_956 * t806[k] + 0.002_573_605_371_338_202 * t816
-            - 0.002_034_439_958_661_796_5 * t815;
-        let t823 = s7 * t818 + c7 * t819 + direction[6] * t704;
-        let t828 = c7 * t818 - s7 * t819 + direction[6] * t822 + 1.666_555 * t825[k];
-        let t829 = 1.666_555 * t826[k] - 1.495_522 * t817;
-        let t830 = c7 * t820 - s7 * t821 + direction[6] * t824 + iw6z * dw6y_dq[k]
+            - 0.000_965_305_169_919_111_6 * t752 - 0.001_255_536_598_272_898_3 * t753
+            - 0.006_684_151_967_360_946 * t744[k]
+            + 0.002_573_605_371_338_202
+                * (c7 * t749[k] - s7 * t747[k] + direction[6] * t751)
+            - 0.002_034_439_958_661_796_5
+                * (c7 * t747[k] + s7 * t749[k] + direction[6] * t648);
+        let t760 = s7 * t754 + c7 * t755 + direction[6] * t657;
+        let t762 = c7 * t754 - s7 * t755 + direction[6] * t759
+            - 0.231_847_552_695_000_04 * t324[k]
+            - 0.173_804_705_569_000_05 * (t325[k] + t738[k]);
+        let t763 = 0.173_804_705_569_000_05 * (2.0 * w6x * dw6x_dq[k] + t323[k])
+            + 0.231_847_552_695_000_04 * t745[k] - t756;
+        let t764 = c7 * t757 - s7 * t758 + direction[6] * t761 + iw6z * dw6y_dq[k]
             + w6y * diw6z_dq[k] - (w6z * diw6y_dq[k] - iw6y * dw5y_dq[k])
-            + 0.001_964 * t805[k] + 0.000_109 * t806[k] + 0.001_158 * t800[k]
-            + 0.017_527_158_935_000_002 * t826[k] - 0.023_526_756_935 * t827[k];
-        let t831 = -dtau7_dq[k] - 0.088 * t823 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
-            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k]) + 0.000_109 * t805[k]
-            + 0.004_354 * t806[k] - 0.000_341 * t800[k]
-            - 0.017_527_158_935_000_002 * t825[k] - 0.100_241_616_695_000_01 * t827[k];
-        dtau6_dq[k] = s7 * t820 + c7 * t821 + direction[6] * t708 - 0.131_605_936 * t817
+            + 0.009_543_771_269_492_211 * t743[k] + 0.014_748_570_382_675_312 * t744[k]
+            + 0.000_103_758_917_218_684_92 * t738[k]
+            + 0.173_804_705_569_000_05 * t736[k];
+        let t765 = -dtau7_dq[k] - 0.088 * t760 + w6z * diw6x_dq[k] - iw6x * dw5y_dq[k]
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            + 0.014_748_570_382_675_312 * t743[k] - 0.000_093_569_097_314_605 * t738[k]
+            + 0.231_847_552_695_000_04 * t736[k];
+        dtau6_dq[k] = s7 * t757 + c7 * t758 + direction[6] * t661 - 0.088 * t756
             + iw6y * dw6x_dq[k] + w6x * diw6y_dq[k]
-            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k]) + 0.000_341 * t806[k]
-            - 0.001_158 * t805[k] - 0.005_433 * t800[k]
-            + 0.100_241_616_695_000_01 * t826[k] + 0.023_526_756_935 * t825[k];
-        let t837 = c6 * t828 - s6 * t829 + direction[5] * t832 + 1.225_946 * t834[k];
-        let t838 = 1.225_946 * t835[k] - (t823 + 1.666_555 * t827[k]);
-        let t839 = s6 * t828 + c6 * t829 + direction[5] * t718 + 1.225_946 * t836[k];
-        let t840 = c6 * t830 - s6 * t831 + direction[5] * t833 + iw5z * dw5y_dq[k]
+            - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
+            + 0.000_093_569_097_314_605 * t744[k]
+            - 0.000_103_758_917_218_684_92 * t743[k] - 0.052_588_282_010_667_29 * t738[k]
+            + 0.231_847_552_695_000_04 * t742[k] + 0.173_804_705_569_000_05 * t740[k];
+        let t768 = c6 * t762 - s6 * t763 + direction[5] * t766
+            + 0.014_653_732_538 * (2.0 * w5y * dw5y_dq[k] + t329[k])
+            + 0.067_870_631_425 * (t330[k] - ddw5z_dq[k]);
+        let t769 = -0.067_870_631_425 * (2.0 * w5x * dw5x_dq[k] + t329[k])
+            - 0.014_653_732_538 * (t330[k] + ddw5z_dq[k])
+            - (t760 + 0.231_847_552_695_000_04 * t746[k]
+                - 0.173_804_705_569_000_05
+                    * (w6z * dw6y_dq[k] - w6y * dw5y_dq[k] + t743[k]));
+        let t770 = s6 * t762 + c6 * t763 + direction[5] * t668
+            + 0.067_870_631_425 * (w5z * dw5y_dq[k] + w5y * dw4y_dq[k] + t737[k])
+            - 0.014_653_732_538 * (w5z * dw5x_dq[k] + w5x * dw4y_dq[k] - t738[k]);
+        let t771 = c6 * t764 - s6 * t765 + direction[5] * t767 + iw5z * dw5y_dq[k]
             + w5y * diw5z_dq[k] - (iw5y * dw4y_dq[k] + w5z * diw5y_dq[k])
-            + 0.035_549 * t799[k] - 0.002_117 * t800[k] - 0.004_037 * ddw5z_dq[k]
-            + 0.050_343_472_49 * t836[k] + 0.047_121_686_402 * t835[k];
-        let t841 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
-            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k]) + 0.029_474 * t800[k]
-            - 0.002_117 * t799[k] + 0.000_229 * ddw5z_dq[k] + 0.014_653_732_538 * t836[k]
-            - 0.047_121_686_402 * t834[k] - dtau6_dq[k];
-        dtau5_dq[k] = s6 * t830 + c6 * t831 + direction[5] * t721 + iw5y * dw5x_dq[k]
+            + 0.030_116_287_133_882_07 * t737[k] - 0.001_515_244_473_327_030_1 * t738[k]
+            - 0.004_600_245_517_563_105 * ddw5z_dq[k] + 0.067_870_631_425 * t731[k];
+        let t772 = iw5x * dw4y_dq[k] + w5z * diw5x_dq[k]
+            - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
+            + 0.002_164_052_052_098_129_7 * ddw5z_dq[k]
+            - 0.001_515_244_473_327_030_1 * t737[k] + 0.014_653_732_538 * t731[k]
+            - dtau6_dq[k];
+        dtau5_dq[k] = s6 * t764 + c6 * t765 + direction[5] * t671 + iw5y * dw5x_dq[k]
             + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
-            + 0.000_229 * t800[k] - 0.004_037 * t799[k] + 0.008_627 * ddw5z_dq[k]
-            - 0.014_653_732_538 * t835[k] - 0.050_343_472_49 * t834[k];
-        let t843 = c5 * t837 - s5 * t838 + direction[4] * t842;
-        let t844 = s5 * t837 + c5 * t838 + direction[4] * t732;
-        let t849 = t843 + 3.587_895 * t846[k];
-        let t850 = t839 + 3.587_895 * t847[k];
-        let t851 = 3.587_895 * t848[k] - t844;
-        let t852 = c5 * t840 - s5 * t841 + direction[4] * t845 - 0.384 * t844
+            + 0.002_164_052_052_098_129_7 * t738[k] - 0.004_600_245_517_563_105 * t737[k]
+            + 0.033_018_599_263_935_494 * ddw5z_dq[k] - 0.014_653_732_538 * t736[k]
+            - 0.067_870_631_425 * t734[k];
+        let t774 = c5 * t768 - s5 * t769 + direction[4] * t773;
+        let t775 = s5 * t768 + c5 * t769 + direction[4] * t679;
+        let t777 = t774 + 0.552_780_274_65 * t318[k] + 2.012_523_553_603 * t726[k];
+        let t778 = t770 - 2.012_523_553_603 * t320[k] - 0.552_780_274_65 * t727[k];
+        let t779 = 2.012_523_553_603 * t729[k] - 0.552_780_274_65 * t728[k] - t775;
+        let t780 = c5 * t771 - s5 * t772 + direction[4] * t776 - 0.384 * t775
             + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.025_853 * t787[k]
-            + 0.007_796 * ddw5z_dq[k] + 0.001_332 * t777[k] + 0.374_644_408_005 * t848[k]
-            - 0.098_502_069_33 * t847[k];
-        let t853 = dtau5_dq[k] - 0.0825 * t844 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
-            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k]) + 0.007_796 * t787[k]
-            + 0.019_552 * ddw5z_dq[k] - 0.008_641 * t777[k] + 0.098_502_069_33 * t846[k]
-            + 0.190_768_377_15 * t848[k];
-        dtau4_dq[k] = -0.0825 * t839 - 0.384 * t843
-            - (s5 * t840 + c5 * t841 + direction[4] * t736) + iw4y * dw4x_dq[k]
+            - (w4z * diw4y_dq[k] - iw4y * dw3y_dq[k]) + 0.647_723_094_939_183_1 * t725[k]
+            + 0.162_840_872_685_460_77 * ddw5z_dq[k]
+            - 0.003_905_355_026_276_100_3 * t716[k] - 2.012_523_553_603 * t718[k];
+        let t781 = dtau5_dq[k] - 0.0825 * t775 + w4z * diw4x_dq[k] - iw4x * dw3y_dq[k]
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
+            + 0.162_840_872_685_460_77 * t725[k] + 0.001_644_487_577_369_270_5 * t716[k]
+            - 0.552_780_274_65 * t718[k];
+        dtau4_dq[k] = -0.0825 * t770 - 0.384 * t774
+            - (s5 * t771 + c5 * t772 + direction[4] * t683) + iw4y * dw4x_dq[k]
             + w4x * diw4y_dq[k] - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
-            + 0.008_641 * ddw5z_dq[k] - 0.001_332 * t787[k] - 0.028_323 * t777[k]
-            - 0.190_768_377_15 * t847[k] - 0.374_644_408_005 * t846[k];
-        let t864 = c4 * t849 - s4 * t850 + direction[3] * t854 + 3.228_604 * t857[k];
-        let t865 = 3.228_604 * t859[k] - t851;
-        let t866 = c4 * t852 - s4 * t853 + direction[3] * t855 + iw3z * dw3y_dq[k]
-            + w3y * diw3z_dq[k] - (w3z * diw3y_dq[k] - direction[1] * t380)
-            + 0.037_242 * t776[k] - 0.004_761 * t777[k] + direction[1] * t861
-            + 0.126_729_164_208 * t860[k] + 0.214_708_623_208 * t859[k];
-        let t867 = -dtau4_dq[k] - 0.0825 * (s4 * t849 + c4 * t850 + direction[3] * t747)
-            + w3z * diw3x_dq[k] - direction[1] * t381
-            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + 0.036_155 * t777[k]
-            - 0.004_761 * t776[k] + direction[1] * t862 - 0.214_708_623_208 * t857[k]
-            - 0.088_844_724_872 * t860[k];
-        dtau3_dq[k] = s4 * t852 + c4 * t853 + direction[3] * t750 - 0.0825 * t851
+            + 0.003_905_355_026_276_100_3 * t725[k]
+            - 0.001_644_487_577_369_270_5 * ddw5z_dq[k] - 0.749_763_367_252_814 * t716[k]
+            - 0.552_780_274_65 * t724[k] - 2.012_523_553_603 * t722[k];
+        let t789 = c4 * t777 - s4 * t778 + direction[3] * t782
+            + 0.028_227_094_878_000_014 * t313[k] - 1.493_715_919_744_000_2 * t310[k]
+            + direction[1] * t784;
+        let t790 = 0.746_857_959_872_000_1 * t313[k]
+            - 0.056_454_189_756_000_03 * w3x * dw3x_dq[k] + direction[1] * t785 - t779;
+        let t791 = c4 * t780 - s4 * t781 + direction[3] * t783 + iw3z * dw3y_dq[k]
+            + w3y * diw3z_dq[k] - (w3z * diw3y_dq[k] - direction[1] * t336)
+            + 0.011_595_864_095_166_067 * t715[k]
+            - 0.000_121_912_420_950_743_08 * t716[k] + direction[1] * t786
+            - direction[1] * t338;
+        let t792 = -dtau4_dq[k] - 0.0825 * (s4 * t777 + c4 * t778 + direction[3] * t691)
+            + direction[1] * t339 + w3z * diw3x_dq[k] - direction[1] * t337
+            - (iw3z * dw3x_dq[k] + w3x * diw3z_dq[k]) + direction[1] * t787
+            - 0.000_121_912_420_950_743_08 * t715[k];
+        dtau3_dq[k] = s4 * t780 + c4 * t781 + direction[3] * t694 - 0.0825 * t779
             + iw3y * dw3x_dq[k] + w3x * diw3y_dq[k]
-            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k]) - 0.011_396 * t776[k]
-            - 0.012_805 * t777[k] - direction[1] * t863 + 0.088_844_724_872 * t859[k]
-            - 0.126_729_164_208 * t857[k];
-        dtau2_dq[k] = s3 * t866 + c3 * t867 + direction[2] * t763
-            + 0.316 * (c3 * t864 - s3 * t865 + direction[2] * t868)
-            + direction[1] * t875;
+            - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
+            - 0.005_487_648_106_562_256 * t715[k] - 0.004_377_257_121_839_584 * t716[k]
+            - direction[1] * t788 + 0.746_857_959_872_000_1 * t714[k]
+            - 0.028_227_094_878_000_014 * t712[k];
+        dtau2_dq[k] = s3 * t791 + c3 * t792 + direction[2] * t704
+            + 0.316 * (c3 * t789 - s3 * t790 + direction[2] * t793)
+            + direction[1] * t797;
         dtau1_dq[k] = -(s2
-            * (c3 * t866 - s3 * t867 + direction[2] * t869
-                - 0.316 * (s3 * t864 + c3 * t865 + direction[2] * t760)
-                + direction[1] * t873) + c2 * (direction[1] * t874 - dtau3_dq[k])
-            + direction[1] * t766);
+            * (c3 * t791 - s3 * t792 + direction[2] * t794
+                - 0.316 * (s3 * t789 + c3 * t790 + direction[2] * t701)
+                + direction[1] * t795) + c2 * (direction[1] * t796 - dtau3_dq[k])
+            + direction[1] * t706);
     }
-    let t876 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t877 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t876;
-    let t878 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t876 - l43 * t877;
-    let t879 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t876 - l53 * t877 - l54 * t878;
-    let t880 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t876 - l63 * t877 - l64 * t878
-        - l65 * t879;
+    let t798 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t799 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t798;
+    let t800 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t798 - l43 * t799;
+    let t801 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t798 - l53 * t799 - l54 * t800;
+    let t802 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t798 - l63 * t799 - l64 * t800
+        - l65 * t801;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t876 - l73 * t877 - l74 * t878
-            - l75 * t879 - l76 * t880);
-    let dqdd6_dq2 = inv_d6 * t880 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t879 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t878 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t877 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t798 - l73 * t799 - l74 * t800
+            - l75 * t801 - l76 * t802);
+    let dqdd6_dq2 = inv_d6 * t802 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t801 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t800 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t799 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t876 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t798 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t881 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t882 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t881;
-    let t883 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t881 - l43 * t882;
-    let t884 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t881 - l53 * t882 - l54 * t883;
-    let t885 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t881 - l63 * t882 - l64 * t883
-        - l65 * t884;
+    let t803 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t804 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t803;
+    let t805 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t803 - l43 * t804;
+    let t806 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t803 - l53 * t804 - l54 * t805;
+    let t807 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t803 - l63 * t804 - l64 * t805
+        - l65 * t806;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t881 - l73 * t882 - l74 * t883
-            - l75 * t884 - l76 * t885);
-    let dqdd6_dq3 = inv_d6 * t885 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t884 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t883 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t882 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t803 - l73 * t804 - l74 * t805
+            - l75 * t806 - l76 * t807);
+    let dqdd6_dq3 = inv_d6 * t807 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t806 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t805 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t804 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t881 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t803 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t886 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t887 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t886;
-    let t888 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t886 - l43 * t887;
-    let t889 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t886 - l53 * t887 - l54 * t888;
-    let t890 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t886 - l63 * t887 - l64 * t888
-        - l65 * t889;
+    let t808 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t809 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t808;
+    let t810 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t808 - l43 * t809;
+    let t811 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t808 - l53 * t809 - l54 * t810;
+    let t812 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t808 - l63 * t809 - l64 * t810
+        - l65 * t811;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t886 - l73 * t887 - l74 * t888
-            - l75 * t889 - l76 * t890);
-    let dqdd6_dq4 = inv_d6 * t890 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t889 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t888 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t887 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t808 - l73 * t809 - l74 * t810
+            - l75 * t811 - l76 * t812);
+    let dqdd6_dq4 = inv_d6 * t812 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t811 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t810 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t809 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t886 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t808 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t891 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t892 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t891;
-    let t893 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t891 - l43 * t892;
-    let t894 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t891 - l53 * t892 - l54 * t893;
-    let t895 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t891 - l63 * t892 - l64 * t893
-        - l65 * t894;
+    let t813 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t814 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t813;
+    let t815 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t813 - l43 * t814;
+    let t816 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t813 - l53 * t814 - l54 * t815;
+    let t817 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t813 - l63 * t814 - l64 * t815
+        - l65 * t816;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t891 - l73 * t892 - l74 * t893
-            - l75 * t894 - l76 * t895);
-    let dqdd6_dq5 = inv_d6 * t895 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t894 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t893 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t892 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t813 - l73 * t814 - l74 * t815
+            - l75 * t816 - l76 * t817);
+    let dqdd6_dq5 = inv_d6 * t817 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t816 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t815 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t814 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t891 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t813 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t896 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t897 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t896;
-    let t898 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t896 - l43 * t897;
-    let t899 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t896 - l53 * t897 - l54 * t898;
-    let t900 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t896 - l63 * t897 - l64 * t898
-        - l65 * t899;
+    let t818 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t819 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t818;
+    let t820 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t818 - l43 * t819;
+    let t821 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t818 - l53 * t819 - l54 * t820;
+    let t822 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t818 - l63 * t819 - l64 * t820
+        - l65 * t821;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t896 - l73 * t897 - l74 * t898
-            - l75 * t899 - l76 * t900);
-    let dqdd6_dq6 = inv_d6 * t900 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t899 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t898 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t897 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t818 - l73 * t819 - l74 * t820
+            - l75 * t821 - l76 * t822);
+    let dqdd6_dq6 = inv_d6 * t822 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t821 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t820 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t819 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t896 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t818 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t901 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t902 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t901;
-    let t903 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t901 - l43 * t902;
-    let t904 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t901 - l53 * t902 - l54 * t903;
-    let t905 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t901 - l63 * t902 - l64 * t903
-        - l65 * t904;
+    let t823 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t824 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t823;
+    let t825 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t823 - l43 * t824;
+    let t826 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t823 - l53 * t824 - l54 * t825;
+    let t827 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t823 - l63 * t824 - l64 * t825
+        - l65 * t826;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t901 - l73 * t902 - l74 * t903
-            - l75 * t904 - l76 * t905);
-    let dqdd6_dq7 = inv_d6 * t905 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t904 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t903 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t902 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t823 - l73 * t824 - l74 * t825
+            - l75 * t826 - l76 * t827);
+    let dqdd6_dq7 = inv_d6 * t827 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t826 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t825 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t824 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t901 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t823 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
@@ -9960,13 +9415,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (322 mul, 251 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (316 mul, 241 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -9989,92 +9446,88 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t2 = 0.002_034_439_958_661_796_5 * c7;
     let hr7z = t1 + t2;
     let t3 = 0.000_391_391_281_684_248_1 * s7;
-    let t4 = 0.031_633_343_190_949_584 * c7 - t3;
+    let t4 = 0.002_420_943_778_521_221_5 * c7 - t3;
     let t5 = 0.000_391_391_281_684_248_1 * c7;
-    let t6 = t5 - 0.029_212_399_412_428_362 * s7;
-    let t7 = 0.000_965_305_169_919_111_6 * c7;
-    let t8 = 0.001_255_536_598_272_898_3 * s7;
-    let n7at6x = t8 - t7;
-    let t9 = t5 + 0.031_633_343_190_949_584 * s7;
-    let t10 = t3 + 0.029_212_399_412_428_362 * c7;
-    let t11 = 0.000_965_305_169_919_111_6 * s7;
-    let t12 = 0.001_255_536_598_272_898_3 * c7;
-    let m67 = -t11 - t12;
-    let ir7_11 = c7 * t4 - s7 * t6;
-    let ir7_13 = s7 * t4 + c7 * t6;
-    let ir7_23 = t11 + t12;
-    let ir7_33 = s7 * t9 + c7 * t10;
-    let t13 = -0.088 * hr7z;
-    let t14 = 0.176 * hr7x;
-    let hc6x = hr7x + 0.231_847_552_695_000_01;
-    let hc6z = hr7z - 0.017_527_158_935_000_002;
-    let ic6_11 = ir7_11 + 0.002_480_460_358_170_789_3;
-    let ic6_12 = 0.014_748_570_382_675_316 - n7at6x;
-    let ic6_13 = ir7_13 + t13 - 0.000_103_758_917_218_684_92;
-    let t15 = t7 - t8 + 0.014_748_570_382_675_316;
-    let ic6_22 = t14 + 0.028_833_240_468_467_893;
+    let t6 = 0.000_965_305_169_919_111_6 * c7;
+    let t7 = 0.001_255_536_598_272_898_3 * s7;
+    let n7at6x = t7 - t6;
+    let t8 = t5 + 0.002_420_943_778_521_221_5 * s7;
+    let t9 = 0.000_965_305_169_919_111_6 * s7;
+    let t10 = 0.001_255_536_598_272_898_3 * c7;
+    let m67 = -t9 - t10;
+    let ir7_11 = c7 * t4 - s7 * t5;
+    let ir7_13 = s7 * t4 + c7 * t5;
+    let ir7_23 = t9 + t10;
+    let ir7_33 = s7 * t8 + c7 * t3;
+    let t11 = -0.088 * hr7z;
+    let t12 = 0.176 * hr7x;
+    let ic6_22 = t12 + 0.006_684_151_967_360_946;
+    let hc6x = hr7x + 0.231_847_552_695_000_04;
+    let ic6_11 = ir7_11 + 0.009_543_771_269_492_211;
+    let ic6_12 = 0.014_748_570_382_675_312 - n7at6x;
+    let ic6_13 = ir7_13 + t11 - 0.000_103_758_917_218_684_92;
+    let t13 = t6 - t7 + 0.014_748_570_382_675_312;
     let ic6_23 = ir7_23 + 0.000_093_569_097_314_605;
-    let t16 = c7 * t9 - s7 * t10 + t13 - 0.000_103_758_917_218_684_92;
-    let t17 = 0.000_093_569_097_314_605 - m67;
-    let m66 = ir7_33 + t14 + 0.023_375_882_598_238_95;
-    let hr6x = c6 * hc6x + 0.173_804_705_569_000_02 * s6;
-    let t18 = s6 * hc6x;
-    let t19 = 0.173_804_705_569_000_02 * c6;
-    let hr6z = t18 - t19;
-    let t20 = c6 * ic6_11 - s6 * t15;
-    let t21 = c6 * ic6_12 - s6 * ic6_22;
+    let t14 = c7 * t8 - s7 * t3 + t11 - 0.000_103_758_917_218_684_92;
+    let t15 = 0.000_093_569_097_314_605 - m67;
+    let m66 = ir7_33 + t12 + 0.052_588_282_010_667_29;
+    let hr6x = c6 * hc6x + 0.173_804_705_569_000_05 * s6;
+    let t16 = s6 * hc6x;
+    let t17 = 0.173_804_705_569_000_05 * c6;
+    let hr6z = t16 - t17;
+    let t18 = c6 * ic6_11 - s6 * t13;
+    let t19 = c6 * ic6_12 - s6 * ic6_22;
     let n6at5x = c6 * ic6_13 - s6 * ic6_23;
-    let t22 = s6 * ic6_11 + c6 * t15;
-    let t23 = s6 * ic6_12 + c6 * ic6_22;
+    let t20 = s6 * ic6_11 + c6 * t13;
+    let t21 = s6 * ic6_12 + c6 * ic6_22;
     let m56 = s6 * ic6_13 + c6 * ic6_23;
-    let ir6_11 = c6 * t20 - s6 * t21;
-    let ir6_13 = s6 * t20 + c6 * t21;
-    let ir6_23 = -s6 * t16 - c6 * t17;
-    let ir6_33 = s6 * t22 + c6 * t23;
+    let ir6_11 = c6 * t18 - s6 * t19;
+    let ir6_13 = s6 * t18 + c6 * t19;
+    let ir6_23 = -s6 * t14 - c6 * t15;
+    let ir6_33 = s6 * t20 + c6 * t21;
     let hc5x = hr6x - 0.014_653_732_538;
-    let hc5y = 0.050_343_472_49 - hc6z;
-    let hc5z = hr6z - 0.047_121_686_402;
-    let ic5_11 = ir6_11 + 0.039_427_570_958_035_52;
+    let hc5y = 0.067_870_631_425 - hr7z;
+    let ic5_11 = ir6_11 + 0.030_116_287_133_882_07;
     let ic5_12 = -n6at5x - 0.001_515_244_473_327_030_1;
     let ic5_13 = ir6_13 - 0.004_600_245_517_563_105;
-    let t24 = s6 * t17 - c6 * t16 - 0.001_515_244_473_327_030_1;
-    let ic5_22 = m66 + 0.031_460_372_325_260_39;
+    let t22 = s6 * t15 - c6 * t14 - 0.001_515_244_473_327_030_1;
     let ic5_23 = ir6_23 + 0.002_164_052_052_098_129_7;
-    let t25 = c6 * t22 - s6 * t23 - 0.004_600_245_517_563_105;
-    let t26 = 0.002_164_052_052_098_129_7 - m56;
-    let m55 = ir6_33 + 0.010_869_510_762_828_563;
-    let t27 = c5 * hc5x;
-    let t28 = s5 * hc5y;
-    let hr5x = t27 - t28;
+    let t23 = c6 * t20 - s6 * t21 - 0.004_600_245_517_563_105;
+    let t24 = 0.002_164_052_052_098_129_7 - m56;
+    let m55 = ir6_33 + 0.033_018_599_263_935_494;
+    let t25 = c5 * hc5x;
+    let t26 = s5 * hc5y;
+    let hr5x = t25 - t26;
     let hr5z = -s5 * hc5x - c5 * hc5y;
-    let t29 = c5 * ic5_11 - s5 * t24;
-    let t30 = c5 * ic5_12 - s5 * ic5_22;
+    let t27 = c5 * ic5_11 - s5 * t22;
+    let t28 = s5 * m66;
+    let t29 = c5 * ic5_12 - t28;
     let ir5_12 = c5 * ic5_13 - s5 * ic5_23;
-    let t31 = -s5 * ic5_11 - c5 * t24;
-    let t32 = -s5 * ic5_12 - c5 * ic5_22;
-    let ir5_11 = c5 * t29 - s5 * t30;
-    let ir5_13 = -s5 * t29 - c5 * t30;
-    let ir5_23 = -s5 * t25 - c5 * t26;
-    let ir5_33 = -s5 * t31 - c5 * t32;
-    let t33 = 0.768 * hc5z;
-    let t34 = 0.0825 * hc5z;
+    let t30 = -s5 * ic5_11 - c5 * t22;
+    let t31 = c5 * m66;
+    let t32 = -s5 * ic5_12 - t31;
+    let ir5_11 = c5 * t27 - s5 * t29;
+    let ir5_13 = -s5 * t27 - c5 * t29;
+    let ir5_23 = -s5 * t23 - c5 * t24;
+    let ir5_33 = -s5 * t30 - c5 * t32;
+    let t33 = 0.768 * hr6z;
+    let t34 = 0.0825 * hr6z;
     let t35 = -0.384 * hr5x;
     let t36 = 0.0825 * hr5z;
     let t37 = -0.165 * hr5x;
+    let ic4_22 = m55 + t37;
     let t38 = -0.384 * hr5z;
     let m45 = -s5 * ic5_13 - c5 * ic5_23 + t38;
-    let hc4x = hr5x - 0.552_780_274_650_000_1;
-    let hc4y = hc5z + 2.059_645_240_005_000_5;
-    let hc4z = hr5z + 0.098_502_069_33;
-    let ic4_11 = ir5_11 + t33 + 0.714_717_589_738_86;
-    let ic4_12 = ir5_12 + t34 + t35 + 0.166_728_411_813_625_88;
+    let hc4x = hr5x - 0.552_780_274_65;
+    let hc4y = hr6z + 2.012_523_553_603;
+    let ic4_11 = ir5_11 + t33 + 0.647_723_094_939_183_1;
+    let ic4_12 = ir5_12 + t34 + t35 + 0.162_840_872_685_460_77;
     let ic4_13 = ir5_13 + t36 + 0.003_905_355_026_276_100_3;
-    let t39 = c5 * t25 - s5 * t26 + t34 + t35 + 0.166_728_411_813_625_88;
-    let ic4_22 = m55 + t37 + 0.062_265_411_968_201_33;
+    let t39 = c5 * t23 - s5 * t24 + t34 + t35 + 0.162_840_872_685_460_77;
     let ic4_23 = ir5_23 + t38 - 0.001_644_487_577_369_270_5;
-    let t40 = c5 * t31 - s5 * t32 + t36 + 0.003_905_355_026_276_100_3;
+    let t40 = c5 * t30 - s5 * t32 + t36 + 0.003_905_355_026_276_100_3;
     let t41 = m45 - 0.001_644_487_577_369_270_5;
-    let m44 = ir5_33 + t33 + t37 + 0.754_492_450_084_289_7;
+    let m44 = ir5_33 + t33 + t37 + 0.749_763_367_252_814;
     let hr4x = c4 * hc4x - s4 * hc4y;
     let t42 = s4 * hc4x;
     let t43 = c4 * hc4y;
@@ -10089,49 +9542,47 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ir4_13 = s4 * t44 + c4 * t45;
     let ir4_23 = -s4 * t40 - c4 * t41;
     let ir4_33 = s4 * t46 + c4 * t47;
-    let t48 = 0.0825 * hc4z;
-    let t49 = -0.0825 * hr4z;
-    let t50 = 0.165 * hr4x;
+    let t48 = -0.0825 * hr4z;
+    let t49 = 0.165 * hr4x;
+    let ic3_22 = m44 + t49;
     let hc3x = hr4x + 0.746_857_959_872_000_1;
-    let hc3y = 0.126_729_164_208 - hc4z;
-    let hc3z = hr4z - 0.214_708_623_208;
-    let ic3_11 = ir4_11 + 0.056_494_926_014_070_83;
-    let ic3_12 = t48 - n4at3x - 0.008_248_333_140_675_744;
-    let ic3_13 = ir4_13 + t49 - 0.005_487_648_106_562_256;
-    let t51 = s4 * t41 - c4 * t40 + t48 - 0.008_248_333_140_675_744;
-    let ic3_22 = m44 + t50 + 0.107_164_473_887_106_12;
+    let hc3y = 0.028_227_094_878_000_014 - hr5z;
+    let ic3_11 = ir4_11 + 0.011_595_864_095_166_067;
+    let ic3_12 = t36 - n4at3x - 0.000_121_912_420_950_743_08;
+    let ic3_13 = ir4_13 + t48 - 0.005_487_648_106_562_256;
+    let t50 = t36 + s4 * t41 - c4 * t40 - 0.000_121_912_420_950_743_08;
     let ic3_23 = ir4_23 - 0.004_377_257_121_839_584;
-    let t52 = c4 * t46 - s4 * t47 + t49 - 0.005_487_648_106_562_256;
-    let t53 = -m34 - 0.004_377_257_121_839_584;
-    let m33 = ir4_33 + t50 + 0.072_535_294_180_020_12;
+    let t51 = c4 * t46 - s4 * t47 + t48 - 0.005_487_648_106_562_256;
+    let t52 = -m34 - 0.004_377_257_121_839_584;
+    let m33 = ir4_33 + t49 + 0.134_800_706_148_221_2;
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t54 = s3 * hc3x;
-    let t55 = c3 * hc3y;
-    let hr3z = t54 + t55;
-    let t56 = c3 * ic3_11 - s3 * t51;
-    let t57 = c3 * ic3_12 - s3 * ic3_22;
+    let t53 = s3 * hc3x;
+    let t54 = c3 * hc3y;
+    let hr3z = t53 + t54;
+    let t55 = c3 * ic3_11 - s3 * t50;
+    let t56 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_12 = -(c3 * ic3_13 - s3 * ic3_23);
-    let ir3_11 = c3 * t56 - s3 * t57;
-    let ir3_13 = s3 * t56 + c3 * t57;
-    let ir3_23 = -s3 * t52 - c3 * t53;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t51) + c3 * (s3 * ic3_12 + c3 * ic3_22);
-    let t58 = 0.632 * hc3z;
-    let t59 = 0.316 * hr3x;
-    let ic2_11 = ir3_11 + t58 + 1.127_342_260_456_021_7;
-    let ic2_12 = ir3_12 + t59 - 0.003_983_358_883_935_52;
+    let ir3_11 = c3 * t55 - s3 * t56;
+    let ir3_13 = s3 * t55 + c3 * t56;
+    let ir3_23 = -s3 * t51 - c3 * t52;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t50) + c3 * (s3 * ic3_12 + c3 * ic3_22);
+    let t57 = 0.632 * hr4z;
+    let t58 = 0.316 * hr3x;
+    let ic2_11 = ir3_11 + t57 + 1.070_686_599_763_476_5;
+    let ic2_12 = ir3_12 + t58 - 0.003_983_358_883_935_52;
     let ic2_13 = ir3_13 + 0.010_261_101_821_008_17;
-    let ic2_22 = m33 + 0.028_124_284_712_194_955;
     let ic2_23 = ir3_23 + 0.316 * hr3z + 0.000_768_936_102_946_4;
-    let m22 = ir3_33 + t58 + 1.145_373_740_733_690_4;
+    let m22 = ir3_33 + t57 + 1.116_842_364_753_339_9;
+    let t59 = c2 * m33;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
     let ir2_33 = -s2
-        * (-s2 * ic2_11 - c2 * (s3 * t53 - c3 * t52 + t59 - 0.003_983_358_883_935_52))
-        - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let m11 = ir2_33 + 0.009_213_163_777_211_224;
-    let f3at2x = -t54 - t55;
-    let n3at2x = -ir3_12 - t59;
+        * (-s2 * ic2_11 - c2 * (s3 * t52 - c3 * t51 + t58 - 0.003_983_358_883_935_52))
+        - c2 * (-s2 * ic2_12 - t59);
+    let m11 = ir2_33 + 0.037_337_448_489_406_18;
+    let f3at2x = -t53 - t54;
+    let n3at2x = -ir3_12 - t58;
     let m23 = s3 * ic3_13 + c3 * ic3_23 + 0.316 * f3at2x;
-    let m13 = c2 * m33 - s2 * n3at2x;
+    let m13 = t59 - s2 * n3at2x;
     let f4at3x = -t42 - t43;
     let n4at3y = -m44 - 0.0825 * hr4x;
     let f4at2x = c3 * f4at3x;
@@ -10139,7 +9590,7 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n4at2x = c3 * n4at3x - s3 * n4at3y - 0.316 * f4at2z;
     let m24 = s3 * n4at3x + c3 * n4at3y + 0.316 * f4at2x;
     let m14 = c2 * m34 - s2 * n4at2x;
-    let f5at4z = t28 - t27;
+    let f5at4z = t26 - t25;
     let t60 = 0.0825 * f5at4z;
     let n5at4x = ir5_12 + 0.384 * f5at4z;
     let n5at4y = m55 + t60;
@@ -10153,13 +9604,13 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n5at2x = c3 * n5at3x - s3 * n5at3y - 0.316 * f5at2z;
     let m25 = s3 * n5at3x + c3 * n5at3y + 0.316 * f5at2x;
     let m15 = c2 * m35 - s2 * n5at2x;
-    let f6at5x = t19 - t18;
+    let f6at5x = t17 - t16;
     let f6at4x = c5 * f6at5x;
     let f6at3y = s5 * f6at5x;
     let t61 = 0.0825 * f6at3y;
-    let n6at4x = c5 * n6at5x + s5 * m66 - 0.384 * f6at3y;
+    let n6at4x = t28 + c5 * n6at5x - 0.384 * f6at3y;
     let n6at4y = m56 - t61;
-    let m46 = c5 * m66 - s5 * n6at5x - 0.0825 * hr6x - 0.384 * f6at4x;
+    let m46 = t31 - s5 * n6at5x - 0.0825 * hr6x - 0.384 * f6at4x;
     let f6at3x = c4 * f6at4x - s4 * hr6x;
     let f6at3z = s4 * f6at4x + c4 * hr6x;
     let n6at3x = c4 * n6at4x - s4 * n6at4y;

@@ -367,12 +367,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (21 mul, 14 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (15 mul, 10 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -382,21 +384,20 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 )]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2 = 0.000_098_738_581_666_666_7 * s3;
-    let t3 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11 = c3 * t1 + s3 * t2;
-    let ir3_12 = s3 * t1 - c3 * t2;
-    let ir3_22 = s3 * t3 + c3 * t4;
-    let t5 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12 = ir3_12 + t5;
-    let t6 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
-    let m22 = t6 + 0.000_487_299_875_000_000_04;
-    let m11 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let t1 = 0.000_097_920_298_333_333_36 * c3;
+    let t2 = 0.000_097_920_298_333_333_36 * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let ir3_22 = -s3 * t2;
+    let t3 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12 = ir3_12 + t3;
+    let t4 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_22 = ir3_22 + t4;
+    let ic2_11 = ir3_11 - 0.000_387_374_040_000_000_1;
+    let m22 = t4 + 0.000_487_299_875_000_000_26;
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (t3 - c3 * t2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m11 = ir2_33 + 0.000_487_299_875_000_000_2;
     let m23 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     [[m11, 0.0, 0.0], [0.0, m22, m23], [0.0, m23, 0.000_098_738_581_666_666_7]]
 }
@@ -411,21 +412,20 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 )]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
-    let t2 = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
-    let t3 = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
-    let t4 = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
-    let ir3_11 = c3 * t1 + s3 * t2;
-    let ir3_12 = s3 * t1 - c3 * t2;
-    let ir3_22 = s3 * t3 + c3 * t4;
-    let t5 = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let ic2_12 = ir3_12 + t5;
-    let t6 = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let ic2_11 = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
-    let ic2_22 = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
-    let m22 = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
-    let m11 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let t1 = Lanes::splat(0.000_097_920_298_333_333_36) * c3;
+    let t2 = Lanes::splat(0.000_097_920_298_333_333_36) * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let ir3_22 = -s3 * t2;
+    let t3 = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let ic2_12 = ir3_12 + t3;
+    let t4 = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let ic2_22 = ir3_22 + t4;
+    let ic2_11 = ir3_11 - Lanes::splat(0.000_387_374_040_000_000_1);
+    let m22 = t4 + Lanes::splat(0.000_487_299_875_000_000_26);
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (t3 - c3 * t2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m11 = ir2_33 + Lanes::splat(0.000_487_299_875_000_000_2);
     let m23 = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
     [
@@ -453,6 +453,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -460,7 +462,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (46 mul, 32 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (40 mul, 21 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -470,40 +472,29 @@ pub fn mass_matrix_batch(
 )]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2 = 0.000_098_738_581_666_666_7 * s3;
-    let t3 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4 = 0.000_098_738_581_666_666_7 * c3;
-    let t5 = c3 * t1;
-    let t6 = s3 * t2;
-    let ir3_11 = t5 + t6;
-    let t7 = s3 * t1;
-    let t8 = c3 * t2;
-    let ir3_12 = t7 - t8;
-    let t9 = c3 * t3;
-    let t10 = s3 * t4;
-    let t11 = s3 * t3;
-    let t12 = c3 * t4;
-    let ir3_22 = t11 + t12;
+    let t1 = 0.000_097_920_298_333_333_36 * c3;
+    let t2 = 0.000_097_920_298_333_333_36 * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let t3 = c3 * t2;
+    let ir3_22 = -s3 * t2;
     let dm23_dq3 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12 = ir3_12 + dm23_dq3;
-    let t13 = t9 - t10 + dm23_dq3;
-    let ic2_11 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22 = ir3_22 + 0.000_290_518_800_000_000_03 * c3
-        + 0.000_388_561_293_333_333_37;
-    let dm11_dq2 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * (s2 * ic2_11 + c2 * t13)
+    let t4 = dm23_dq3 - t3;
+    let ic2_22 = ir3_22 + 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11 = ir3_11 - 0.000_387_374_040_000_000_1;
+    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t4) + c2 * (s2 * ic2_11 + c2 * t4)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
-    let dir3_11_dq3 = -t7 - t9 + t8 + t10;
-    let dir3_12_dq3 = t5 - t11 - (t12 - t6);
-    let dir3_22_dq3 = t7 + t9 - t8 - t10;
+    let dir3_12_dq3 = -(ir3_22 - ir3_11);
+    let dir3_22_dq3 = -(t3 - ir3_12);
     let dic2_12_dq3 = dir3_12_dq3 - 0.000_145_259_400_000_000_01 * c3;
     let dm22_dq3 = -0.000_290_518_800_000_000_03 * s3;
     let dic2_22_dq3 = dir3_22_dq3 + dm22_dq3;
-    let dm11_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+    let dir2_33_dq3 = s2 * (c2 * dic2_12_dq3 - s2 * (ir3_12 - t3))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let cm11 = 0.5 * qd[1] * dm11_dq2 + 0.5 * qd[2] * dm11_dq3;
-    let cm12 = 0.5 * qd[0] * dm11_dq2;
-    let cm13 = 0.5 * qd[0] * dm11_dq3;
+    let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3;
+    let cm12 = 0.5 * qd[0] * dir2_33_dq2;
+    let cm13 = 0.5 * qd[0] * dir2_33_dq3;
     let cm22 = 0.5 * qd[2] * dm22_dq3;
     let cm32 = -0.5 * qd[1] * dm22_dq3;
     let cm23 = cm22 - cm32;
@@ -512,12 +503,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (68 mul, 37 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (53 mul, 26 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -532,40 +525,27 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let dw2x = qd[1] * w2y;
     let t1 = qd[1] * w2x;
     let u2_12 = w2x * w2y;
-    let t2 = 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t3 = 0.13 * u2_12;
-    let a3z = 0.26 * t1;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = s3 * t3 - c3 * t2;
-    let a3y = s3 * t2 + c3 * t3;
+    let a3y = s3 * 0.13 * (w2y * w2y + qd[1] * qd[1]) + c3 * 0.13 * u2_12;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x - s3 * t1 + qd[2] * w3y;
     let dw3y = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let u3_12 = w3x * w3y;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - 0.066 * (w3y * w3y + w3z * w3z);
-    let ac3y = a3y + 0.066 * u3_12;
-    let ac3z = a3z + 0.066 * u3_31;
-    let f3x = 0.01693 * ac3x;
-    let f3y = 0.01693 * ac3y;
-    let idw3x = 0.000_000_818_283_333_333_333_3 * dw3x;
-    let idw3y = 0.000_024_991_501_666_666_682 * dw3y;
-    let iw3x = 0.000_000_818_283_333_333_333_3 * w3x;
-    let iw3y = 0.000_024_991_501_666_666_682 * w3y;
-    let iw3z = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x = idw3x + w3y * iw3z - w3z * iw3y;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let cqd3 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
-    let idw2x = 0.000_001_187_253_333_333_333_2 * dw2x;
-    let iw2x = 0.000_001_187_253_333_333_333_2 * w2x;
-    let iw2y = 0.000_026_056_293_333_333_34 * w2y;
-    let iw2z = 0.000_026_056_293_333_333_34 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        - 0.000_178_832_293_333_333_34 * t1;
-    let cqd2 = cqd3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
-        + 0.000_076_388 * u2_12;
+    let f3y = 0.001_117_38 * w3x * w3y;
+    let idw3x = -0.000_097_920_298_333_333_36 * dw3x;
+    let t2 = 0.000_097_920_298_333_333_36 * w3x;
+    let iw3z = 0.000_098_738_581_666_666_7 * w3z;
+    let n3x = idw3x + w3y * iw3z;
+    let n3y = -w3z * t2 - w3x * iw3z - 0.000_290_518_800_000_000_03 * t1;
+    let cqd3 = w3y * t2 + 0.001_117_38 * a3y;
+    let idw2x = -0.000_387_374_040_000_000_1 * dw2x;
+    let t3 = 0.000_387_374_040_000_000_1 * w2x;
+    let iw2z = 0.000_388_561_293_333_333_6 * qd[1];
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z;
+    let n2y = s3 * n3x + c3 * n3y - 0.000_145_259_400_000_000_01 * (w3x * w3z - dw3y)
+        - qd[1] * t3 - w2x * iw2z;
+    let cqd2 = cqd3 + 0.13 * (c3 * f3y - s3 * 0.001_117_38 * (w3y * w3y + w3z * w3z))
+        + w2y * t3;
     let cqd1 = s2 * n2x + c2 * n2y;
     [cqd1, cqd2, cqd3]
 }
@@ -602,12 +582,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (76 mul, 49 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (61 mul, 38 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -630,46 +612,33 @@ pub fn inverse_dynamics(
     let dw2y = c2 * qdd[0] - t1;
     let u2_21 = qdd[1] + w2x * w2y;
     let u2_31 = t1 - dw2y;
-    let t2 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t3 = a2y + 0.13 * u2_21;
-    let a3z = 0.13 * u2_31;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t2 + s3 * t3;
-    let a3y = c3 * t3 - s3 * t2;
+    let a3y = c3 * (a2y + 0.13 * u2_21)
+        - s3 * (a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]));
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let u3_21 = dw3z + w3x * w3y;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - 0.066 * (w3y * w3y + w3z * w3z);
-    let ac3y = a3y + 0.066 * u3_21;
-    let ac3z = a3z + 0.066 * u3_31;
-    let f3x = 0.01693 * ac3x;
-    let f3y = 0.01693 * ac3y;
-    let idw3x = 0.000_000_818_283_333_333_333_3 * dw3x;
-    let idw3y = 0.000_024_991_501_666_666_682 * dw3y;
-    let idw3z = 0.000_024_991_501_666_666_682 * dw3z;
-    let iw3x = 0.000_000_818_283_333_333_333_3 * w3x;
-    let iw3y = 0.000_024_991_501_666_666_682 * w3y;
-    let iw3z = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x = idw3x + w3y * iw3z - w3z * iw3y;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let tau3 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
-    let ac2y = a2y + 0.065 * u2_21;
-    let idw2x = 0.000_001_187_253_333_333_333_2 * dw2x;
-    let idw2y = 0.000_026_056_293_333_333_34 * dw2y;
-    let idw2z = 0.000_026_056_293_333_333_34 * qdd[1];
-    let iw2x = 0.000_001_187_253_333_333_333_2 * w2x;
-    let iw2y = 0.000_026_056_293_333_333_34 * w2y;
-    let iw2z = 0.000_026_056_293_333_333_34 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x
-        - w2x * iw2z - 0.000_076_388 * u2_31;
-    let tau2 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
-        + 0.001_175_2 * ac2y;
-    let tau1 = s2 * n2x + c2 * n2y;
+    let f3y = 0.001_117_38 * (dw3z + w3x * w3y);
+    let idw3x = -0.000_097_920_298_333_333_36 * dw3x;
+    let idw3z = 0.000_098_738_581_666_666_7 * dw3z;
+    let t2 = 0.000_097_920_298_333_333_36 * w3x;
+    let iw3z = 0.000_098_738_581_666_666_7 * w3z;
+    let n3x = idw3x + w3y * iw3z;
+    let n3y = -w3z * t2 - w3x * iw3z - 0.000_145_259_400_000_000_01 * u2_31;
+    let tau3 = idw3z + w3y * t2 + 0.001_117_38 * a3y;
+    let idw2x = -0.000_387_374_040_000_000_1 * dw2x;
+    let idw2z = 0.000_388_561_293_333_333_6 * qdd[1];
+    let t3 = 0.000_387_374_040_000_000_1 * w2x;
+    let iw2z = 0.000_388_561_293_333_333_6 * qd[1];
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z;
+    let n2y = s3 * n3x + c3 * n3y - 0.000_145_259_400_000_000_01 * (w3x * w3z - dw3y)
+        - qd[1] * t3 - w2x * iw2z;
+    let tau2 = tau3 + 0.13 * (c3 * f3y - s3 * 0.001_117_38 * (w3y * w3y + w3z * w3z))
+        + idw2z + w2y * t3 + 0.033_119_541 * c2;
+    let idw1z = 0.000_487_299_875_000_000_2 * qdd[0];
+    let tau1 = s2 * n2x + c2 * n2y + idw1z;
     [tau1, tau2, tau3]
 }
 
@@ -696,46 +665,37 @@ fn inverse_dynamics_lanes(
     let dw2y = c2 * qdd[0] - t1;
     let u2_21 = qdd[1] + w2x * w2y;
     let u2_31 = t1 - dw2y;
-    let t2 = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let t3 = a2y + Lanes::splat(0.13) * u2_21;
-    let a3z = Lanes::splat(0.13) * u2_31;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t2 + s3 * t3;
-    let a3y = c3 * t3 - s3 * t2;
+    let a3y = c3 * (a2y + Lanes::splat(0.13) * u2_21)
+        - s3 * (a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]));
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let u3_21 = dw3z + w3x * w3y;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
-    let ac3y = a3y + Lanes::splat(0.066) * u3_21;
-    let ac3z = a3z + Lanes::splat(0.066) * u3_31;
-    let f3x = Lanes::splat(0.01693) * ac3x;
-    let f3y = Lanes::splat(0.01693) * ac3y;
-    let idw3x = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x;
-    let idw3y = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y;
-    let idw3z = Lanes::splat(0.000_024_991_501_666_666_682) * dw3z;
-    let iw3x = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
-    let iw3y = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
-    let iw3z = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
-    let n3x = idw3x + w3y * iw3z - w3z * iw3y;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
-    let tau3 = idw3z + w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
-    let ac2y = a2y + Lanes::splat(0.065) * u2_21;
-    let idw2x = Lanes::splat(0.000_001_187_253_333_333_333_2) * dw2x;
-    let idw2y = Lanes::splat(0.000_026_056_293_333_333_34) * dw2y;
-    let idw2z = Lanes::splat(0.000_026_056_293_333_333_34) * qdd[1];
-    let iw2x = Lanes::splat(0.000_001_187_253_333_333_333_2) * w2x;
-    let iw2y = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
-    let iw2z = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
-    let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z + idw2y
-        + qd[1] * iw2x - w2x * iw2z - Lanes::splat(0.000_076_388) * u2_31;
-    let tau2 = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y
-        - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
-    let tau1 = s2 * n2x + c2 * n2y;
+    let f3y = Lanes::splat(0.001_117_38) * (dw3z + w3x * w3y);
+    let idw3x = -Lanes::splat(0.000_097_920_298_333_333_36) * dw3x;
+    let idw3z = Lanes::splat(0.000_098_738_581_666_666_7) * dw3z;
+    let t2 = Lanes::splat(0.000_097_920_298_333_333_36) * w3x;
+    let iw3z = Lanes::splat(0.000_098_738_581_666_666_7) * w3z;
+    let n3x = idw3x + w3y * iw3z;
+    let n3y = -w3z * t2 - w3x * iw3z
+        - Lanes::splat(0.000_145_259_400_000_000_01) * u2_31;
+    let tau3 = idw3z + w3y * t2 + Lanes::splat(0.001_117_38) * a3y;
+    let idw2x = -Lanes::splat(0.000_387_374_040_000_000_1) * dw2x;
+    let idw2z = Lanes::splat(0.000_388_561_293_333_333_6) * qdd[1];
+    let t3 = Lanes::splat(0.000_387_374_040_000_000_1) * w2x;
+    let iw2z = Lanes::splat(0.000_388_561_293_333_333_6) * qd[1];
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z;
+    let n2y = s3 * n3x + c3 * n3y
+        - Lanes::splat(0.000_145_259_400_000_000_01) * (w3x * w3z - dw3y) - qd[1] * t3
+        - w2x * iw2z;
+    let tau2 = tau3
+        + Lanes::splat(0.13)
+            * (c3 * f3y - s3 * Lanes::splat(0.001_117_38) * (w3y * w3y + w3z * w3z))
+        + idw2z + w2y * t3 + Lanes::splat(0.033_119_541) * c2;
+    let idw1z = Lanes::splat(0.000_487_299_875_000_000_2) * qdd[0];
+    let tau1 = s2 * n2x + c2 * n2y + idw1z;
     [tau1, tau2, tau3]
 }
 
@@ -768,14 +728,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (111 mul, 73 add, 0 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (96 mul, 62 add, 0 div, 3 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -819,47 +781,34 @@ pub fn inverse_dynamics_loaded(
     let dw2y = c2 * qdd[0] - t3;
     let u2_21 = qdd[1] + w2x * w2y;
     let u2_31 = t3 - dw2y;
-    let t4 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t5 = a2y + 0.13 * u2_21;
-    let a3z = 0.13 * u2_31;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t4 + s3 * t5;
-    let a3y = c3 * t5 - s3 * t4;
+    let a3y = c3 * (a2y + 0.13 * u2_21)
+        - s3 * (a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]));
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let u3_21 = dw3z + w3x * w3y;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - 0.066 * (w3y * w3y + w3z * w3z);
-    let ac3y = a3y + 0.066 * u3_21;
-    let ac3z = a3z + 0.066 * u3_31;
-    let idw3x = 0.000_000_818_283_333_333_333_3 * dw3x;
-    let idw3y = 0.000_024_991_501_666_666_682 * dw3y;
-    let idw3z = 0.000_024_991_501_666_666_682 * dw3z;
-    let iw3x = 0.000_000_818_283_333_333_333_3 * w3x;
-    let iw3y = 0.000_024_991_501_666_666_682 * w3y;
-    let iw3z = 0.000_024_991_501_666_666_682 * w3z;
-    let f3x = 0.01693 * ac3x - ft3x;
-    let f3y = 0.01693 * ac3y - ft3y;
-    let f3z = 0.01693 * ac3z - ft3z;
-    let n3x = idw3x + w3y * iw3z - w3z * iw3y - nt3x;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z - nt3y;
-    let tau3 = idw3z + w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y - nt3z;
-    let ac2y = a2y + 0.065 * u2_21;
-    let idw2x = 0.000_001_187_253_333_333_333_2 * dw2x;
-    let idw2y = 0.000_026_056_293_333_333_34 * dw2y;
-    let idw2z = 0.000_026_056_293_333_333_34 * qdd[1];
-    let iw2x = 0.000_001_187_253_333_333_333_2 * w2x;
-    let iw2y = 0.000_026_056_293_333_333_34 * w2y;
-    let iw2z = 0.000_026_056_293_333_333_34 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.13 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
-        - 0.000_076_388 * u2_31;
-    let tau2 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
-        + 0.001_175_2 * ac2y;
-    let tau1 = s2 * n2x + c2 * n2y;
+    let idw3x = -0.000_097_920_298_333_333_36 * dw3x;
+    let idw3z = 0.000_098_738_581_666_666_7 * dw3z;
+    let t4 = 0.000_097_920_298_333_333_36 * w3x;
+    let iw3z = 0.000_098_738_581_666_666_7 * w3z;
+    let f3x = -ft3x - 0.001_117_38 * (w3y * w3y + w3z * w3z);
+    let f3y = 0.001_117_38 * (dw3z + w3x * w3y) - ft3y;
+    let f3z = 0.001_117_38 * (w3x * w3z - dw3y) - ft3z;
+    let n3x = idw3x + w3y * iw3z - nt3x;
+    let n3y = -w3z * t4 - w3x * iw3z - 0.000_145_259_400_000_000_01 * u2_31 - nt3y;
+    let tau3 = idw3z + w3y * t4 + 0.001_117_38 * a3y - nt3z;
+    let idw2x = -0.000_387_374_040_000_000_1 * dw2x;
+    let idw2z = 0.000_388_561_293_333_333_6 * qdd[1];
+    let t5 = 0.000_387_374_040_000_000_1 * w2x;
+    let iw2z = 0.000_388_561_293_333_333_6 * qd[1];
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z;
+    let n2y = s3 * n3x + c3 * n3y - 0.13 * f3z - qd[1] * t5 - w2x * iw2z;
+    let tau2 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + idw2z + w2y * t5
+        + 0.033_119_541 * c2;
+    let idw1z = 0.000_487_299_875_000_000_2 * qdd[0];
+    let tau1 = s2 * n2x + c2 * n2y + idw1z;
     [tau1, tau2, tau3]
 }
 
@@ -867,9 +816,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -877,7 +828,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (177 mul, 140 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 225 mul, 172 add, 0 div, 2 trig; the unrolled Newton–Euler would take 236 mul, 165 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (134 mul, 101 add, 0 div, 2 trig; the unrolled Newton–Euler would take 174 mul, 120 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 177 mul, 128 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -905,152 +856,102 @@ pub fn inverse_dynamics_derivatives(
     let t5 = w2x * w2y;
     let u2_21 = qdd[1] + t5;
     let u2_31 = t3 - dw2y;
-    let t6 = a2x - 0.13 * (t4 + qd[1] * qd[1]);
-    let t7 = a2y + 0.13 * u2_21;
-    let a3z = 0.13 * u2_31;
-    let t8 = c3 * w2x;
-    let t9 = s3 * w2y;
-    let w3x = t8 + t9;
+    let t6 = c3 * w2x;
+    let t7 = s3 * w2y;
+    let w3x = t6 + t7;
     let w3y = c3 * w2y - s3 * w2x;
-    let t10 = c3 * dw2x;
-    let t11 = s3 * dw2y;
-    let t12 = c3 * dw2y;
-    let t13 = t12 - s3 * dw2x;
-    let t14 = c3 * t6;
-    let t15 = s3 * t7;
-    let a3x = t14 + t15;
-    let a3y = c3 * t7 - s3 * t6;
-    let t16 = qd[2] * w3y;
+    let t8 = c3 * dw2x;
+    let t9 = s3 * dw2y;
+    let t10 = c3 * dw2y;
+    let t11 = t10 - s3 * dw2x;
+    let t12 = qd[2] * w3y;
     let w3z = qd[1] + qd[2];
-    let dw3x = t10 + t11 + t16;
-    let dw3y = t13 - qd[2] * w3x;
+    let dw3x = t8 + t9 + t12;
+    let dw3y = t11 - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let t17 = w3y * w3y;
-    let u3_21 = dw3z + w3x * w3y;
-    let t18 = w3y * w3z;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - 0.066 * (t17 + w3z * w3z);
-    let ac3y = a3y + 0.066 * u3_21;
-    let ac3z = a3z + 0.066 * u3_31;
-    let f3x = 0.01693 * ac3x;
-    let f3y = 0.01693 * ac3y;
-    let idw3x = 0.000_000_818_283_333_333_333_3 * dw3x;
-    let idw3y = 0.000_024_991_501_666_666_682 * dw3y;
-    let iw3x = 0.000_000_818_283_333_333_333_3 * w3x;
-    let iw3y = 0.000_024_991_501_666_666_682 * w3y;
-    let iw3z = 0.000_024_991_501_666_666_682 * w3z;
-    let t19 = w3y * iw3z;
-    let n3x = idw3x + t19 - w3z * iw3y;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let t20 = c3 * n3x;
-    let t21 = -s3 * n3y;
-    let t22 = s3 * n3x;
-    let t23 = c3 * n3y;
-    let idw2x = 0.000_001_187_253_333_333_333_2 * dw2x;
-    let idw2y = 0.000_026_056_293_333_333_34 * dw2y;
-    let iw2x = 0.000_001_187_253_333_333_333_2 * w2x;
-    let iw2y = 0.000_026_056_293_333_333_34 * w2y;
-    let iw2z = 0.000_026_056_293_333_333_34 * qd[1];
-    let t24 = w2y * iw2z;
-    let t25 = -w2x * iw2z;
-    let n2x = t20 + t21 + idw2x + t24 - qd[1] * iw2y;
-    let n2y = t22 + t23 - 0.002_200_9 * ac3z + idw2y + qd[1] * iw2x + t25
-        - 0.000_076_388 * u2_31;
-    let t26 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t27 = 0.000_098_738_581_666_666_7 * s3;
-    let t28 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t29 = 0.000_098_738_581_666_666_7 * c3;
-    let t30 = c3 * t26;
-    let t31 = s3 * t27;
-    let ir3_11 = t30 + t31;
-    let t32 = s3 * t26;
-    let t33 = c3 * t27;
-    let ir3_12 = t32 - t33;
-    let t34 = c3 * t28;
-    let t35 = s3 * t29;
-    let t36 = s3 * t28;
-    let t37 = c3 * t29;
-    let ir3_22 = t36 + t37;
+    let t13 = w3y * w3y;
+    let t14 = w3y * w3z;
+    let f3y = 0.001_117_38 * (dw3z + w3x * w3y);
+    let idw3x = -0.000_097_920_298_333_333_36 * dw3x;
+    let t15 = 0.000_097_920_298_333_333_36 * w3x;
+    let iw3z = 0.000_098_738_581_666_666_7 * w3z;
+    let t16 = w3y * iw3z;
+    let n3x = idw3x + t16;
+    let n3y = -w3z * t15 - w3x * iw3z - 0.000_145_259_400_000_000_01 * u2_31;
+    let t17 = c3 * n3x;
+    let t18 = -s3 * n3y;
+    let t19 = s3 * n3x;
+    let t20 = c3 * n3y;
+    let idw2x = -0.000_387_374_040_000_000_1 * dw2x;
+    let t21 = 0.000_387_374_040_000_000_1 * w2x;
+    let iw2z = 0.000_388_561_293_333_333_6 * qd[1];
+    let t22 = w2y * iw2z;
+    let t23 = -w2x * iw2z;
+    let n2x = t17 + t18 + idw2x + t22;
+    let n2y = t19 + t20 - 0.000_145_259_400_000_000_01 * (w3x * w3z - dw3y) + t23
+        - qd[1] * t21;
+    let t24 = 0.000_097_920_298_333_333_36 * c3;
+    let t25 = 0.000_097_920_298_333_333_36 * s3;
+    let ir3_11 = -c3 * t24;
+    let ir3_12 = -s3 * t24;
+    let t26 = c3 * t25;
+    let ir3_22 = -s3 * t25;
     let dm23_dq3 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12 = ir3_12 + dm23_dq3;
-    let t38 = t34 - t35 + dm23_dq3;
-    let ic2_11 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22 = ir3_22 + 0.000_290_518_800_000_000_03 * c3
-        + 0.000_388_561_293_333_333_37;
+    let t27 = dm23_dq3 - t26;
+    let ic2_22 = ir3_22 + 0.000_290_518_800_000_000_03 * c3;
+    let ic2_11 = ir3_11 - 0.000_387_374_040_000_000_1;
     let ddw2y_dq2 = -t1 - t2;
     let du2_21_dq2 = t4 - w2x * w2x;
     let du2_31_dq2 = t2 - ddw2y_dq2;
-    let t39 = a2y + 0.26 * t5;
-    let t40 = 0.13 * du2_21_dq2 - a2x;
-    let da3z_dq2 = 0.13 * du2_31_dq2;
-    let dw3y_dq2 = -t8 - t9;
-    let da3x_dq2 = c3 * t39 + s3 * t40;
-    let da3y_dq2 = c3 * t40 - s3 * t39;
-    let t41 = qd[2] * dw3y_dq2;
-    let ddw3x_dq2 = t12 + s3 * ddw2y_dq2 + t41;
-    let ddw3y_dq2 = c3 * ddw2y_dq2 - t11 - t16;
-    let du3_21_dq2 = t17 + w3x * dw3y_dq2;
-    let du3_31_dq2 = t18 - ddw3y_dq2;
-    let t42 = -0.132 * w3y * dw3y_dq2;
-    let dac3x_dq2 = da3x_dq2 + t42;
-    let t43 = 0.066 * du3_21_dq2;
-    let dac3y_dq2 = da3y_dq2 + t43;
-    let dac3z_dq2 = da3z_dq2 + 0.066 * du3_31_dq2;
-    let df3x_dq2 = 0.01693 * dac3x_dq2;
-    let df3y_dq2 = 0.01693 * dac3y_dq2;
-    let didw3x_dq2 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq2;
-    let didw3y_dq2 = 0.000_024_991_501_666_666_682 * ddw3y_dq2;
-    let diw3x_dq2 = 0.000_000_818_283_333_333_333_3 * w3y;
-    let diw3y_dq2 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
-    let t44 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t45 = w3z * diw3x_dq2 - t19;
-    let t46 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let dn3x_dq2 = didw3x_dq2 + t44;
-    let dn3y_dq2 = didw3y_dq2 + t45 - 0.001_117_38 * dac3z_dq2;
-    let dtau3_dq2 = t46 + 0.001_117_38 * dac3y_dq2;
-    let dac2y_dq2 = 0.065 * du2_21_dq2 - a2x;
-    let didw2x_dq2 = 0.000_001_187_253_333_333_333_2 * dw2y;
-    let didw2y_dq2 = 0.000_026_056_293_333_333_34 * ddw2y_dq2;
-    let diw2x_dq2 = 0.000_001_187_253_333_333_333_2 * w2y;
-    let t47 = 0.000_026_056_293_333_333_34 * w2x;
-    let dn2x_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t25 + qd[1] * t47;
-    let dn2y_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.002_200_9 * dac3z_dq2 + didw2y_dq2
-        + qd[1] * diw2x_dq2 - t24 - 0.000_076_388 * du2_31_dq2;
-    let dtau2_dq2 = dtau3_dq2 + 0.13 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
-        - w2x * t47 - (w2y * diw2x_dq2 - w2x * iw2x) + 0.001_175_2 * dac2y_dq2;
+    let dw3y_dq2 = -t6 - t7;
+    let da3y_dq2 = c3 * (0.13 * du2_21_dq2 - a2x) - s3 * (a2y + 0.26 * t5);
+    let t28 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2 = t10 + s3 * ddw2y_dq2 + t28;
+    let ddw3y_dq2 = c3 * ddw2y_dq2 - t9 - t12;
+    let df3y_dq2 = 0.001_117_38 * (t13 + w3x * dw3y_dq2);
+    let didw3x_dq2 = -0.000_097_920_298_333_333_36 * ddw3x_dq2;
+    let t29 = 0.000_097_920_298_333_333_36 * w3y;
+    let t30 = iw3z * dw3y_dq2;
+    let dn3y_dq3 = -t16 - w3z * t29;
+    let t31 = t15 * dw3y_dq2 + w3y * t29;
+    let dn3x_dq2 = didw3x_dq2 + t30;
+    let dn3y_dq2 = dn3y_dq3 - 0.000_145_259_400_000_000_01 * du2_31_dq2;
+    let dtau3_dq2 = t31 + 0.001_117_38 * da3y_dq2;
+    let t32 = s3 * 0.002_234_76 * w3y * dw3y_dq2;
+    let t33 = c3 * df3y_dq2;
+    let didw2x_dq2 = -0.000_387_374_040_000_000_1 * dw2y;
+    let t34 = 0.000_387_374_040_000_000_1 * w2y;
+    let dn2x_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + t23 + didw2x_dq2;
+    let dn2y_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2
+        - 0.000_145_259_400_000_000_01 * (t14 - ddw3y_dq2) - t22 - qd[1] * t34;
+    let dtau2_dq2 = dtau3_dq2 + 0.13 * (t33 - t32) + w2y * t34 - w2x * t21
+        - 0.033_119_541 * s2;
     let dtau1_dq2 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
-    let da3y_dq3 = -t14 - t15;
-    let ddw3x_dq3 = t13 + t41;
-    let ddw3y_dq3 = -t10 - t11 - t16;
-    let du3_31_dq3 = t18 - ddw3y_dq3;
-    let dac3x_dq3 = a3y + t42;
-    let dac3y_dq3 = t43 + da3y_dq3;
-    let df3x_dq3 = 0.01693 * dac3x_dq3;
-    let df3y_dq3 = 0.01693 * dac3y_dq3;
-    let didw3x_dq3 = 0.000_000_818_283_333_333_333_3 * ddw3x_dq3;
-    let didw3y_dq3 = 0.000_024_991_501_666_666_682 * ddw3y_dq3;
-    let dn3x_dq3 = t44 + didw3x_dq3;
-    let dn3y_dq3 = t45 + didw3y_dq3 - 0.000_073_747_08 * du3_31_dq3;
-    let dtau3_dq3 = t46 + 0.001_117_38 * dac3y_dq3;
-    let dn2x_dq3 = c3 * dn3x_dq3 - t22 - (t23 + s3 * dn3y_dq3);
-    let dn2y_dq3 = t20 + s3 * dn3x_dq3 + t21 + c3 * dn3y_dq3
-        - 0.000_145_259_400_000_000_01 * du3_31_dq3;
+    let da3y_dq3 = -c3 * (a2x - 0.13 * (t4 + qd[1] * qd[1])) - s3 * (a2y + 0.13 * u2_21);
+    let ddw3x_dq3 = t11 + t28;
+    let ddw3y_dq3 = -t8 - t9 - t12;
+    let didw3x_dq3 = -0.000_097_920_298_333_333_36 * ddw3x_dq3;
+    let dn3x_dq3 = t30 + didw3x_dq3;
+    let dtau3_dq3 = t31 + 0.001_117_38 * da3y_dq3;
+    let dn2x_dq3 = c3 * dn3x_dq3 - t19 - (t20 + s3 * dn3y_dq3);
+    let dn2y_dq3 = t17 + s3 * dn3x_dq3 + t18 + c3 * dn3y_dq3
+        - 0.000_145_259_400_000_000_01 * (t14 - ddw3y_dq3);
     let dtau2_dq3 = dtau3_dq3
-        + 0.13 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
+        + 0.13 * (t33 - s3 * f3y - (c3 * 0.001_117_38 * (t13 + w3z * w3z) + t32));
     let dtau1_dq3 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
-    let dm11_dq2 = s2 * (c2 * ic2_11 - s2 * t38) + c2 * (s2 * ic2_11 + c2 * t38)
+    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t27) + c2 * (s2 * ic2_11 + c2 * t27)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
-    let dir3_11_dq3 = -t32 - t34 + t33 + t35;
-    let dir3_12_dq3 = t30 - t36 - (t37 - t31);
-    let dir3_22_dq3 = t32 + t34 - t33 - t35;
+    let dir3_12_dq3 = -(ir3_22 - ir3_11);
+    let dir3_22_dq3 = -(t26 - ir3_12);
     let dic2_12_dq3 = dir3_12_dq3 - 0.000_145_259_400_000_000_01 * c3;
     let dm22_dq3 = -0.000_290_518_800_000_000_03 * s3;
     let dic2_22_dq3 = dir3_22_dq3 + dm22_dq3;
-    let dm11_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+    let dir2_33_dq3 = s2 * (c2 * dic2_12_dq3 - s2 * (ir3_12 - t26))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let dtau1_dqd1 = qd[1] * dm11_dq2 + qd[2] * dm11_dq3;
-    let dtau1_dqd2 = qd[0] * dm11_dq2;
-    let dtau1_dqd3 = qd[0] * dm11_dq3;
+    let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3;
+    let dtau1_dqd2 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd3 = qd[0] * dir2_33_dq3;
     let dtau2_dqd2 = qd[2] * dm22_dq3;
     let dtau3_dqd2 = -qd[1] * dm22_dq3;
     let dtau2_dqd3 = dtau2_dqd2 - dtau3_dqd2;
@@ -1072,16 +973,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (100 mul, 60 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (79 mul, 45 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1095,64 +998,50 @@ pub fn forward_dynamics(
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2 = 0.000_098_738_581_666_666_7 * s3;
-    let t3 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11 = c3 * t1 + s3 * t2;
-    let ir3_12 = s3 * t1 - c3 * t2;
-    let ir3_22 = s3 * t3 + c3 * t4;
-    let t5 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12 = ir3_12 + t5;
-    let t6 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
-    let m22 = t6 + 0.000_487_299_875_000_000_04;
-    let m11 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let t1 = 0.000_097_920_298_333_333_36 * c3;
+    let t2 = 0.000_097_920_298_333_333_36 * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let ir3_22 = -s3 * t2;
+    let t3 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12 = ir3_12 + t3;
+    let t4 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_22 = ir3_22 + t4;
+    let ic2_11 = ir3_11 - 0.000_387_374_040_000_000_1;
+    let m22 = t4 + 0.000_487_299_875_000_000_26;
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (t3 - c3 * t2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m11 = ir2_33 + 0.000_487_299_875_000_000_2;
     let m23 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     let w2x = s2 * qd[0];
     let w2y = c2 * qd[0];
     let a2x = 9.81 * s2;
     let a2y = 9.81 * c2;
     let dw2x = qd[1] * w2y;
-    let t7 = qd[1] * w2x;
+    let t5 = qd[1] * w2x;
     let u2_12 = w2x * w2y;
-    let t8 = a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]);
-    let t9 = a2y + 0.13 * u2_12;
-    let a3z = 0.26 * t7;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t8 + s3 * t9;
-    let a3y = c3 * t9 - s3 * t8;
+    let a3y = c3 * (a2y + 0.13 * u2_12)
+        - s3 * (a2x - 0.13 * (w2y * w2y + qd[1] * qd[1]));
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x - s3 * t7 + qd[2] * w3y;
-    let dw3y = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
-    let u3_12 = w3x * w3y;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - 0.066 * (w3y * w3y + w3z * w3z);
-    let ac3y = a3y + 0.066 * u3_12;
-    let ac3z = a3z + 0.066 * u3_31;
-    let f3x = 0.01693 * ac3x;
-    let f3y = 0.01693 * ac3y;
-    let idw3x = 0.000_000_818_283_333_333_333_3 * dw3x;
-    let idw3y = 0.000_024_991_501_666_666_682 * dw3y;
-    let iw3x = 0.000_000_818_283_333_333_333_3 * w3x;
-    let iw3y = 0.000_024_991_501_666_666_682 * w3y;
-    let iw3z = 0.000_024_991_501_666_666_682 * w3z;
-    let n3x = idw3x + w3y * iw3z - w3z * iw3y;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - 0.001_117_38 * ac3z;
-    let tau3 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
-    let ac2y = a2y + 0.065 * u2_12;
-    let idw2x = 0.000_001_187_253_333_333_333_2 * dw2x;
-    let iw2x = 0.000_001_187_253_333_333_333_2 * w2x;
-    let iw2y = 0.000_026_056_293_333_333_34 * w2y;
-    let iw2z = 0.000_026_056_293_333_333_34 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + qd[1] * iw2x - w2x * iw2z
-        - 0.000_178_832_293_333_333_34 * t7;
-    let tau2 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
-        + 0.001_175_2 * ac2y;
+    let dw3x = c3 * dw2x - s3 * t5 + qd[2] * w3y;
+    let dw3y = -s3 * dw2x - c3 * t5 - qd[2] * w3x;
+    let f3y = 0.001_117_38 * w3x * w3y;
+    let idw3x = -0.000_097_920_298_333_333_36 * dw3x;
+    let t6 = 0.000_097_920_298_333_333_36 * w3x;
+    let iw3z = 0.000_098_738_581_666_666_7 * w3z;
+    let n3x = idw3x + w3y * iw3z;
+    let n3y = -w3z * t6 - w3x * iw3z - 0.000_290_518_800_000_000_03 * t5;
+    let tau3 = w3y * t6 + 0.001_117_38 * a3y;
+    let idw2x = -0.000_387_374_040_000_000_1 * dw2x;
+    let t7 = 0.000_387_374_040_000_000_1 * w2x;
+    let iw2z = 0.000_388_561_293_333_333_6 * qd[1];
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z;
+    let n2y = s3 * n3x + c3 * n3y - 0.000_145_259_400_000_000_01 * (w3x * w3z - dw3y)
+        - qd[1] * t7 - w2x * iw2z;
+    let tau2 = tau3 + 0.13 * (c3 * f3y - s3 * 0.001_117_38 * (w3y * w3y + w3z * w3z))
+        + w2y * t7 + 0.033_119_541 * c2;
     let tau1 = s2 * n2x + c2 * n2y;
     let inv_d1 = 1.0 / m11;
     let inv_d2 = 1.0 / m22;
@@ -1182,21 +1071,20 @@ fn forward_dynamics_lanes(
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = Lanes::splat(0.000_000_818_283_333_333_333_3) * c3;
-    let t2 = Lanes::splat(0.000_098_738_581_666_666_7) * s3;
-    let t3 = Lanes::splat(0.000_000_818_283_333_333_333_3) * s3;
-    let t4 = Lanes::splat(0.000_098_738_581_666_666_7) * c3;
-    let ir3_11 = c3 * t1 + s3 * t2;
-    let ir3_12 = s3 * t1 - c3 * t2;
-    let ir3_22 = s3 * t3 + c3 * t4;
-    let t5 = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
-    let ic2_12 = ir3_12 + t5;
-    let t6 = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
-    let ic2_11 = ir3_11 + Lanes::splat(0.000_001_187_253_333_333_333_2);
-    let ic2_22 = ir3_22 + t6 + Lanes::splat(0.000_388_561_293_333_333_37);
-    let m22 = t6 + Lanes::splat(0.000_487_299_875_000_000_04);
-    let m11 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let t1 = Lanes::splat(0.000_097_920_298_333_333_36) * c3;
+    let t2 = Lanes::splat(0.000_097_920_298_333_333_36) * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let ir3_22 = -s3 * t2;
+    let t3 = -Lanes::splat(0.000_145_259_400_000_000_01) * s3;
+    let ic2_12 = ir3_12 + t3;
+    let t4 = Lanes::splat(0.000_290_518_800_000_000_03) * c3;
+    let ic2_22 = ir3_22 + t4;
+    let ic2_11 = ir3_11 - Lanes::splat(0.000_387_374_040_000_000_1);
+    let m22 = t4 + Lanes::splat(0.000_487_299_875_000_000_26);
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (t3 - c3 * t2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m11 = ir2_33 + Lanes::splat(0.000_487_299_875_000_000_2);
     let m23 = Lanes::splat(0.000_145_259_400_000_000_01) * c3
         + Lanes::splat(0.000_098_738_581_666_666_7);
     let w2x = s2 * qd[0];
@@ -1204,43 +1092,33 @@ fn forward_dynamics_lanes(
     let a2x = Lanes::splat(9.81) * s2;
     let a2y = Lanes::splat(9.81) * c2;
     let dw2x = qd[1] * w2y;
-    let t7 = qd[1] * w2x;
+    let t5 = qd[1] * w2x;
     let u2_12 = w2x * w2y;
-    let t8 = a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]);
-    let t9 = a2y + Lanes::splat(0.13) * u2_12;
-    let a3z = Lanes::splat(0.26) * t7;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t8 + s3 * t9;
-    let a3y = c3 * t9 - s3 * t8;
+    let a3y = c3 * (a2y + Lanes::splat(0.13) * u2_12)
+        - s3 * (a2x - Lanes::splat(0.13) * (w2y * w2y + qd[1] * qd[1]));
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x - s3 * t7 + qd[2] * w3y;
-    let dw3y = -s3 * dw2x - c3 * t7 - qd[2] * w3x;
-    let u3_12 = w3x * w3y;
-    let u3_31 = w3x * w3z - dw3y;
-    let ac3x = a3x - Lanes::splat(0.066) * (w3y * w3y + w3z * w3z);
-    let ac3y = a3y + Lanes::splat(0.066) * u3_12;
-    let ac3z = a3z + Lanes::splat(0.066) * u3_31;
-    let f3x = Lanes::splat(0.01693) * ac3x;
-    let f3y = Lanes::splat(0.01693) * ac3y;
-    let idw3x = Lanes::splat(0.000_000_818_283_333_333_333_3) * dw3x;
-    let idw3y = Lanes::splat(0.000_024_991_501_666_666_682) * dw3y;
-    let iw3x = Lanes::splat(0.000_000_818_283_333_333_333_3) * w3x;
-    let iw3y = Lanes::splat(0.000_024_991_501_666_666_682) * w3y;
-    let iw3z = Lanes::splat(0.000_024_991_501_666_666_682) * w3z;
-    let n3x = idw3x + w3y * iw3z - w3z * iw3y;
-    let n3y = idw3y + w3z * iw3x - w3x * iw3z - Lanes::splat(0.001_117_38) * ac3z;
-    let tau3 = w3x * iw3y - w3y * iw3x + Lanes::splat(0.001_117_38) * ac3y;
-    let ac2y = a2y + Lanes::splat(0.065) * u2_12;
-    let idw2x = Lanes::splat(0.000_001_187_253_333_333_333_2) * dw2x;
-    let iw2x = Lanes::splat(0.000_001_187_253_333_333_333_2) * w2x;
-    let iw2y = Lanes::splat(0.000_026_056_293_333_333_34) * w2y;
-    let iw2z = Lanes::splat(0.000_026_056_293_333_333_34) * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
-    let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.002_200_9) * ac3z + qd[1] * iw2x
-        - w2x * iw2z - Lanes::splat(0.000_178_832_293_333_333_34) * t7;
-    let tau2 = tau3 + Lanes::splat(0.13) * (s3 * f3x + c3 * f3y) + w2x * iw2y
-        - w2y * iw2x + Lanes::splat(0.001_175_2) * ac2y;
+    let dw3x = c3 * dw2x - s3 * t5 + qd[2] * w3y;
+    let dw3y = -s3 * dw2x - c3 * t5 - qd[2] * w3x;
+    let f3y = Lanes::splat(0.001_117_38) * w3x * w3y;
+    let idw3x = -Lanes::splat(0.000_097_920_298_333_333_36) * dw3x;
+    let t6 = Lanes::splat(0.000_097_920_298_333_333_36) * w3x;
+    let iw3z = Lanes::splat(0.000_098_738_581_666_666_7) * w3z;
+    let n3x = idw3x + w3y * iw3z;
+    let n3y = -w3z * t6 - w3x * iw3z - Lanes::splat(0.000_290_518_800_000_000_03) * t5;
+    let tau3 = w3y * t6 + Lanes::splat(0.001_117_38) * a3y;
+    let idw2x = -Lanes::splat(0.000_387_374_040_000_000_1) * dw2x;
+    let t7 = Lanes::splat(0.000_387_374_040_000_000_1) * w2x;
+    let iw2z = Lanes::splat(0.000_388_561_293_333_333_6) * qd[1];
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z;
+    let n2y = s3 * n3x + c3 * n3y
+        - Lanes::splat(0.000_145_259_400_000_000_01) * (w3x * w3z - dw3y) - qd[1] * t7
+        - w2x * iw2z;
+    let tau2 = tau3
+        + Lanes::splat(0.13)
+            * (c3 * f3y - s3 * Lanes::splat(0.001_117_38) * (w3y * w3y + w3z * w3z))
+        + w2y * t7 + Lanes::splat(0.033_119_541) * c2;
     let tau1 = s2 * n2x + c2 * n2y;
     let inv_d1 = Lanes::splat(1.0) / m11;
     let inv_d2 = Lanes::splat(1.0) / m22;
@@ -1285,18 +1163,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (248 mul, 189 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 296 mul, 221 add, 3 div, 2 trig; the unrolled Newton–Euler would take 326 mul, 225 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (196 mul, 142 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 239 mul, 169 add, 3 div, 2 trig; the unrolled Newton–Euler would take 249 mul, 167 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1311,93 +1191,67 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2 = 0.000_098_738_581_666_666_7 * s3;
-    let t3 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4 = 0.000_098_738_581_666_666_7 * c3;
-    let t5 = c3 * t1;
-    let t6 = s3 * t2;
-    let ir3_11 = t5 + t6;
-    let t7 = s3 * t1;
-    let t8 = c3 * t2;
-    let ir3_12 = t7 - t8;
-    let t9 = c3 * t3;
-    let t10 = s3 * t4;
-    let t11 = s3 * t3;
-    let t12 = c3 * t4;
-    let ir3_22 = t11 + t12;
+    let t1 = 0.000_097_920_298_333_333_36 * c3;
+    let t2 = 0.000_097_920_298_333_333_36 * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let t3 = c3 * t2;
+    let ir3_22 = -s3 * t2;
     let dm23_dq3 = -0.000_145_259_400_000_000_01 * s3;
     let ic2_12 = ir3_12 + dm23_dq3;
-    let t13 = t9 - t10 + dm23_dq3;
-    let t14 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22 = ir3_22 + t14 + 0.000_388_561_293_333_333_37;
-    let m22 = t14 + 0.000_487_299_875_000_000_04;
-    let t15 = s2 * ic2_11 + c2 * t13;
-    let t16 = s2 * ic2_12 + c2 * ic2_22;
-    let m11 = s2 * t15 + c2 * t16;
-    let t17 = 0.000_145_259_400_000_000_01 * c3;
-    let m23 = t17 + 0.000_098_738_581_666_666_7;
+    let t4 = dm23_dq3 - t3;
+    let t5 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_22 = ir3_22 + t5;
+    let ic2_11 = ir3_11 - 0.000_387_374_040_000_000_1;
+    let m22 = t5 + 0.000_487_299_875_000_000_26;
+    let t6 = s2 * ic2_11 + c2 * t4;
+    let t7 = s2 * ic2_12 + c2 * ic2_22;
+    let ir2_33 = s2 * t6 + c2 * t7;
+    let m11 = ir2_33 + 0.000_487_299_875_000_000_2;
+    let t8 = 0.000_145_259_400_000_000_01 * c3;
+    let m23 = t8 + 0.000_098_738_581_666_666_7;
     let w2x = s2 * qd[0];
     let w2y = c2 * qd[0];
     let a2x = 9.81 * s2;
     let a2y = 9.81 * c2;
     let dw2x = qd[1] * w2y;
     let dw2y = -qd[1] * w2x;
-    let t18 = w2y * w2y;
+    let t9 = w2y * w2y;
     let u2_12 = w2x * w2y;
-    let t19 = a2x - 0.13 * (t18 + qd[1] * qd[1]);
-    let t20 = a2y + 0.13 * u2_12;
-    let a3z = -0.26 * dw2y;
-    let t21 = c3 * w2x;
-    let t22 = s3 * w2y;
-    let w3x = t21 + t22;
+    let t10 = a2x - 0.13 * (t9 + qd[1] * qd[1]);
+    let t11 = c3 * w2x;
+    let t12 = s3 * w2y;
+    let w3x = t11 + t12;
     let w3y = c3 * w2y - s3 * w2x;
-    let t23 = c3 * t19;
-    let a3x = t23 + s3 * t20;
-    let t24 = -s3 * t19;
-    let a3y = t24 + c3 * t20;
-    let t25 = qd[2] * w3y;
-    let t26 = -qd[2] * w3x;
+    let a3y = c3 * (a2y + 0.13 * u2_12) - s3 * t10;
+    let t13 = qd[2] * w3y;
+    let t14 = -qd[2] * w3x;
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x + s3 * dw2y + t25;
-    let dw3y = c3 * dw2y - s3 * dw2x + t26;
-    let t27 = w3y * w3y;
-    let u3_12 = w3x * w3y;
-    let t28 = w3x * w3z;
-    let t29 = w3y * w3z;
-    let u3_31 = t28 - dw3y;
-    let t30 = -0.066 * (t27 + w3z * w3z);
-    let ac3x = a3x + t30;
-    let ac3y = a3y + 0.066 * u3_12;
-    let ac3z = a3z + 0.066 * u3_31;
-    let f3x = 0.01693 * ac3x;
-    let f3y = 0.01693 * ac3y;
-    let idw3x = 0.000_000_818_283_333_333_333_3 * dw3x;
-    let idw3y = 0.000_024_991_501_666_666_682 * dw3y;
-    let iw3x = 0.000_000_818_283_333_333_333_3 * w3x;
-    let iw3y = 0.000_024_991_501_666_666_682 * w3y;
-    let iw3z = 0.000_024_991_501_666_666_682 * w3z;
-    let t31 = w3y * iw3z;
-    let t32 = t31 - w3z * iw3y;
-    let t33 = w3z * iw3x - w3x * iw3z;
-    let n3x = idw3x + t32;
-    let n3y = idw3y + t33 - 0.001_117_38 * ac3z;
-    let tau3 = w3x * iw3y - w3y * iw3x + 0.001_117_38 * ac3y;
-    let ac2y = a2y + 0.065 * u2_12;
-    let idw2x = 0.000_001_187_253_333_333_333_2 * dw2x;
-    let iw2x = 0.000_001_187_253_333_333_333_2 * w2x;
-    let iw2y = 0.000_026_056_293_333_333_34 * w2y;
-    let iw2z = 0.000_026_056_293_333_333_34 * qd[1];
-    let t34 = w2y * iw2z;
-    let t35 = t34 - qd[1] * iw2y;
-    let t36 = -w2x * iw2z;
-    let t37 = qd[1] * iw2x + t36;
-    let n2x = c3 * n3x - s3 * n3y + idw2x + t35;
-    let n2y = s3 * n3x + c3 * n3y - 0.002_200_9 * ac3z + t37
-        + 0.000_178_832_293_333_333_34 * dw2y;
-    let tau2 = tau3 + 0.13 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
-        + 0.001_175_2 * ac2y;
+    let dw3x = c3 * dw2x + s3 * dw2y + t13;
+    let dw3y = c3 * dw2y - s3 * dw2x + t14;
+    let t15 = w3y * w3y;
+    let t16 = w3x * w3y;
+    let t17 = w3x * w3z;
+    let t18 = w3y * w3z;
+    let t19 = 0.001_117_38 * (t15 + w3z * w3z);
+    let f3y = 0.001_117_38 * t16;
+    let idw3x = -0.000_097_920_298_333_333_36 * dw3x;
+    let t20 = 0.000_097_920_298_333_333_36 * w3x;
+    let iw3z = 0.000_098_738_581_666_666_7 * w3z;
+    let t21 = w3y * iw3z;
+    let t22 = -w3z * t20 - w3x * iw3z;
+    let n3x = idw3x + t21;
+    let n3y = t22 + 0.000_290_518_800_000_000_03 * dw2y;
+    let tau3 = w3y * t20 + 0.001_117_38 * a3y;
+    let idw2x = -0.000_387_374_040_000_000_1 * dw2x;
+    let t23 = 0.000_387_374_040_000_000_1 * w2x;
+    let iw2z = 0.000_388_561_293_333_333_6 * qd[1];
+    let t24 = w2y * iw2z;
+    let t25 = -w2x * iw2z;
+    let t26 = t25 - qd[1] * t23;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + t24;
+    let n2y = s3 * n3x + c3 * n3y - 0.000_145_259_400_000_000_01 * (t17 - dw3y) + t26;
+    let tau2 = tau3 + 0.13 * (c3 * f3y - s3 * t19) + w2y * t23 + 0.033_119_541 * c2;
     let tau1 = s2 * n2x + c2 * n2y;
     let dqdd1_dtau1 = 1.0 / m11;
     let inv_d2 = 1.0 / m22;
@@ -1410,93 +1264,67 @@ pub fn forward_dynamics_derivatives(
     let qdd3 = dqdd3_dtau3 * z3;
     let qdd2 = inv_d2 * z2 - l32 * qdd3;
     let qdd1 = dqdd1_dtau1 * z1;
-    let du2_12_dq2 = t18 - w2x * w2x;
-    let t38 = a2y + 0.26 * u2_12;
-    let dw3y_dq2 = -t21 - t22;
-    let t39 = qd[2] * dw3y_dq2;
-    let du3_12_dq2 = t27 + w3x * dw3y_dq2;
-    let t40 = -0.132 * w3y * dw3y_dq2;
-    let diw3x_dq2 = 0.000_000_818_283_333_333_333_3 * w3y;
-    let diw3y_dq2 = 0.000_024_991_501_666_666_682 * dw3y_dq2;
-    let t41 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t42 = w3z * diw3x_dq2 - t31;
-    let t43 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let diw2x_dq2 = 0.000_001_187_253_333_333_333_2 * w2y;
-    let t44 = 0.000_026_056_293_333_333_34 * w2x;
-    let t45 = 0.13 * du2_12_dq2 - a2x;
-    let t46 = 0.066 * du3_12_dq2;
-    let t47 = c3 * t45 - s3 * t38 + t46;
-    let dtau3_dq2 = t43 + 0.001_117_38 * t47;
-    let dtau2_dq2 = dtau3_dq2
-        + 0.13 * (s3 * 0.01693 * (t40 + c3 * t38 + s3 * t45) + c3 * 0.01693 * t47)
-        + w2y * iw2y - w2x * t44 - (w2y * diw2x_dq2 - w2x * iw2x)
-        + 0.001_175_2 * (0.065 * du2_12_dq2 - a2x);
-    let dm11_dq2 = s2 * (c2 * ic2_11 - s2 * t13) + c2 * t15
-        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t16;
-    let dir3_11_dq3 = -t7 - t9 + t8 + t10;
-    let dir3_12_dq3 = t5 - t11 - (t12 - t6);
-    let dir3_22_dq3 = t7 + t9 - t8 - t10;
-    let dic2_12_dq3 = dir3_12_dq3 - t17;
+    let du2_12_dq2 = t9 - w2x * w2x;
+    let dw3y_dq2 = -t11 - t12;
+    let t27 = qd[2] * dw3y_dq2;
+    let t28 = 0.000_097_920_298_333_333_36 * w3y;
+    let t29 = iw3z * dw3y_dq2;
+    let t30 = -t21 - w3z * t28;
+    let t31 = t20 * dw3y_dq2 + w3y * t28;
+    let t32 = s3 * 0.002_234_76 * w3y * dw3y_dq2;
+    let t33 = 0.000_387_374_040_000_000_1 * w2y;
+    let dtau3_dq2 = t31
+        + 0.001_117_38 * (c3 * (0.13 * du2_12_dq2 - a2x) - s3 * (a2y + 0.26 * u2_12));
+    let t34 = c3 * 0.001_117_38 * (t15 + w3x * dw3y_dq2);
+    let dtau2_dq2 = dtau3_dq2 + 0.13 * (t34 - t32) + w2y * t33 - w2x * t23
+        - 0.033_119_541 * s2;
+    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t4) + c2 * t6
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t7;
+    let dir3_12_dq3 = -(ir3_22 - ir3_11);
+    let dir3_22_dq3 = -(t3 - ir3_12);
+    let dic2_12_dq3 = dir3_12_dq3 - t8;
     let dm22_dq3 = -0.000_290_518_800_000_000_03 * s3;
     let dic2_22_dq3 = dir3_22_dq3 + dm22_dq3;
-    let dm11_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * dic2_12_dq3)
+    let dir2_33_dq3 = s2 * (c2 * dic2_12_dq3 - s2 * (ir3_12 - t3))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let dtau1_dqd1 = qd[1] * dm11_dq2 + qd[2] * dm11_dq3;
-    let dtau1_dqd2 = qd[0] * dm11_dq2;
-    let dtau1_dqd3 = qd[0] * dm11_dq3;
+    let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3;
+    let dtau1_dqd2 = qd[0] * dir2_33_dq2;
+    let dtau1_dqd3 = qd[0] * dir2_33_dq3;
     let dtau2_dqd2 = qd[2] * dm22_dq3;
     let dtau3_dqd2 = -qd[1] * dm22_dq3;
     let dtau2_dqd3 = dtau2_dqd2 - dtau3_dqd2;
-    let t48 = s2 * qdd1;
-    let t49 = dw2x + t48;
-    let t50 = dw2y + c2 * qdd1;
+    let t35 = s2 * qdd1;
+    let t36 = dw2x + t35;
+    let t37 = dw2y + c2 * qdd1;
     let u2_21 = u2_12 + qdd2;
-    let t51 = -dw2y - t50;
-    let t52 = a2y + 0.13 * u2_21;
-    let t53 = c3 * t49;
-    let t54 = s3 * t50;
-    let t55 = c3 * t50;
-    let t56 = t55 - s3 * t49;
-    let t57 = s3 * t52;
-    let t58 = t24 + c3 * t52;
-    let t59 = t26 + t56;
+    let t38 = c3 * t36;
+    let t39 = s3 * t37;
+    let t40 = c3 * t37;
+    let t41 = t40 - s3 * t36;
     let dw3z = qdd3 + qdd2;
-    let u3_21 = u3_12 + dw3z;
-    let t60 = 0.13 * t51 + 0.066 * (t28 - t59);
-    let t61 = t32 + 0.000_000_818_283_333_333_333_3 * (t25 + t53 + t54);
-    let t62 = t33 + 0.000_024_991_501_666_666_682 * t59 - 0.001_117_38 * t60;
-    let t63 = c3 * t61;
-    let t64 = -s3 * t62;
-    let t65 = s3 * t61;
-    let t66 = c3 * t62;
-    let t67 = -dw2x - t48;
-    let t68 = dw2x - t67;
-    let t69 = c3 * t67 - t54 - t25;
-    let t70 = 0.13 * t68 + 0.066 * (t29 - t69);
-    let t71 = t41 + 0.000_000_818_283_333_333_333_3 * (t39 + t55 + s3 * t67);
-    let t72 = t42 + 0.000_024_991_501_666_666_682 * t69 - 0.001_117_38 * t70;
-    let dtau1_dq2 = c2 * (t63 + t64 + t35 + 0.000_001_187_253_333_333_333_2 * t49)
-        + s2
-            * (c3 * t71 - s3 * t72 + t36 + qd[1] * t44
-                + 0.000_001_187_253_333_333_333_2 * t50)
+    let t42 = t21 - 0.000_097_920_298_333_333_36 * (t13 + t38 + t39);
+    let t43 = t22 - 0.000_145_259_400_000_000_01 * (-dw2y - t37);
+    let t44 = c3 * t42;
+    let t45 = -s3 * t43;
+    let t46 = s3 * t42;
+    let t47 = c3 * t43;
+    let t48 = -dw2x - t35;
+    let t49 = t29 - 0.000_097_920_298_333_333_36 * (t27 + t40 + s3 * t48);
+    let t50 = t30 - 0.000_145_259_400_000_000_01 * (dw2x - t48);
+    let dtau1_dq2 = c2 * (t44 + t45 + t24 - 0.000_387_374_040_000_000_1 * t36)
+        + s2 * (c3 * t49 - s3 * t50 + t25 - 0.000_387_374_040_000_000_1 * t37)
         + c2
-            * (s3 * t71 + c3 * t72 - 0.002_200_9 * t70 + qd[1] * diw2x_dq2 - t34
-                + 0.000_026_056_293_333_333_34 * t67 - 0.000_076_388 * t68)
-        - s2
-            * (t65 + t66 - 0.002_200_9 * t60 + t37 + 0.000_026_056_293_333_333_34 * t50
-                - 0.000_076_388 * t51);
-    let t73 = -t53 - t54 - t25;
-    let t74 = t29 - t73;
-    let t75 = t46 - t23 - t57;
-    let t76 = t41 + 0.000_000_818_283_333_333_333_3 * (t39 + t56);
-    let t77 = t42 + 0.000_024_991_501_666_666_682 * t73 - 0.000_073_747_08 * t74;
-    let dtau3_dq3 = t43 + 0.001_117_38 * t75;
+            * (-t24 - qd[1] * t33 + s3 * t49 + c3 * t50
+                - 0.000_145_259_400_000_000_01 * (t18 - (c3 * t48 - t39 - t13)))
+        - s2 * (t26 + t46 + t47 - 0.000_145_259_400_000_000_01 * (t17 - (t14 + t41)));
+    let t51 = t29 - 0.000_097_920_298_333_333_36 * (t27 + t41);
+    let dtau3_dq3 = t31 + 0.001_117_38 * (-c3 * t10 - s3 * (a2y + 0.13 * u2_21));
     let dtau2_dq3 = dtau3_dq3
-        + 0.13
-            * (c3 * 0.01693 * (t30 + t23 + t57) + s3 * 0.01693 * (t40 + t58)
-                + c3 * 0.01693 * t75 - s3 * 0.01693 * (t58 + 0.066 * u3_21));
-    let dtau1_dq3 = s2 * (c3 * t76 - t65 - (t66 + s3 * t77))
-        + c2 * (t63 + s3 * t76 + t64 + c3 * t77 - 0.000_145_259_400_000_000_01 * t74);
+        + 0.13 * (t34 - s3 * 0.001_117_38 * (t16 + dw3z) - (c3 * t19 + t32));
+    let dtau1_dq3 = s2 * (c3 * t51 - t46 - (s3 * t30 + t47))
+        + c2
+            * (t44 + s3 * t51 + c3 * t30 + t45
+                - 0.000_145_259_400_000_000_01 * (t18 - (-t38 - t39 - t13)));
     let dqdd3_dq2 = dqdd3_dtau3 * (l32 * dtau2_dq2 - dtau3_dq2);
     let dqdd2_dq2 = -inv_d2 * dtau2_dq2 - l32 * dqdd3_dq2;
     let dqdd1_dq2 = -dqdd1_dtau1 * dtau1_dq2;
@@ -1732,13 +1560,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (31 mul, 17 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (25 mul, 13 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1748,21 +1578,20 @@ pub fn joint_wrenches_loaded(
 )]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let t1 = 0.000_000_818_283_333_333_333_3 * c3;
-    let t2 = 0.000_098_738_581_666_666_7 * s3;
-    let t3 = 0.000_000_818_283_333_333_333_3 * s3;
-    let t4 = 0.000_098_738_581_666_666_7 * c3;
-    let ir3_11 = c3 * t1 + s3 * t2;
-    let ir3_12 = s3 * t1 - c3 * t2;
-    let ir3_22 = s3 * t3 + c3 * t4;
-    let t5 = -0.000_145_259_400_000_000_01 * s3;
-    let ic2_12 = ir3_12 + t5;
-    let t6 = 0.000_290_518_800_000_000_03 * c3;
-    let ic2_11 = ir3_11 + 0.000_001_187_253_333_333_333_2;
-    let ic2_22 = ir3_22 + t6 + 0.000_388_561_293_333_333_37;
-    let m22 = t6 + 0.000_487_299_875_000_000_04;
-    let m11 = s2 * (s2 * ic2_11 + c2 * (c3 * t3 - s3 * t4 + t5))
+    let t1 = 0.000_097_920_298_333_333_36 * c3;
+    let t2 = 0.000_097_920_298_333_333_36 * s3;
+    let ir3_11 = -c3 * t1;
+    let ir3_12 = -s3 * t1;
+    let ir3_22 = -s3 * t2;
+    let t3 = -0.000_145_259_400_000_000_01 * s3;
+    let ic2_12 = ir3_12 + t3;
+    let t4 = 0.000_290_518_800_000_000_03 * c3;
+    let ic2_22 = ir3_22 + t4;
+    let ic2_11 = ir3_11 - 0.000_387_374_040_000_000_1;
+    let m22 = t4 + 0.000_487_299_875_000_000_26;
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (t3 - c3 * t2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
+    let m11 = ir2_33 + 0.000_487_299_875_000_000_2;
     let m23 = 0.000_145_259_400_000_000_01 * c3 + 0.000_098_738_581_666_666_7;
     0.5 * qd[0] * qd[0] * m11 + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23
         + 0.000_049_369_290_833_333_35 * qd[2] * qd[2]

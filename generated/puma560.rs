@@ -634,12 +634,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (134 mul, 104 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (114 mul, 84 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -649,91 +651,73 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+    let ([s2, s3, s4, s5], [c2, c3, c4, c5]) = Real::sin_cos_array([
         q[1],
         q[2],
         q[3],
         q[4],
-        q[5],
     ]);
-    let t1 = 0.000_242_16 * c6;
-    let t2 = 0.000_242_16 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + 0.0003;
-    let ic5_33 = ir6_11 + 0.0004;
-    let t6 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z = 0.002_879_999_999_999_999_7 * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.000_339_999_999_999_999_97 * c5;
-    let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t7 + s5 * t8;
-    let ir5_13 = s5 * t7 - c5 * t8;
-    let t11 = c5 * t5;
-    let t12 = s5 * t5;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let t13 = 0.002_487_167_999_999_999_7 * c5;
-    let t14 = 0.001_243_583_999_999_999_8 * s5;
-    let ic4_13 = ir5_13 + t14;
-    let t15 = c5 * t9 - s5 * t10 + t14;
-    let hc4z = hr5z + 0.55533;
-    let ic4_11 = ir5_11 + t13 + 0.248_614_958_000_000_02;
-    let ic4_22 = ic5_33 + t13 + 0.248_614_958_000_000_02;
-    let ic4_33 = ir5_33 + 0.0013;
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = 0.025_374_999_999_999_998 - f4at3z;
-    let t16 = c4 * ic4_11 + s4 * t11;
-    let t17 = c4 * n5at4x;
-    let t18 = -t17 - s4 * ic4_22;
-    let ir4_12 = c4 * ic4_13 + s4 * t12;
-    let t19 = s4 * n5at4x;
-    let m34 = c4 * t12 - s4 * ic4_13;
-    let ir4_11 = c4 * t16 - s4 * t18;
-    let ir4_13 = -s4 * t16 - c4 * t18;
-    let ir4_23 = c4 * m45 - s4 * t15;
-    let ir4_33 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20 = 0.3001 * hr4z;
-    let t21 = -0.0203 * hc4z;
-    let ic3_12 = ir4_12 + t21;
-    let ic3_13 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z - 0.003_807_518_749_999_999_4;
-    let t22 = c4 * t15 + s4 * m45 + t21;
-    let t23 = -0.0406 * f4at3z;
-    let hc3y = hc4z + 0.336;
-    let hc3z = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11 = ir4_11 + t20 + 0.247_000_821_125;
-    let ic3_22 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
-    let ic3_23 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33 = ir4_33 + t23 + 0.110_035_112_5;
+    let t1 = 0.00288 * s5;
+    let hr5z = 0.00288 * c5;
+    let t2 = 0.000_242_159_999_999_999_97 * c5;
+    let t3 = 0.00004 * s5;
+    let t4 = 0.000_242_159_999_999_999_97 * s5;
+    let m46 = 0.00004 * c5;
+    let ir5_11 = c5 * t2 + s5 * t3;
+    let ir5_13 = s5 * t2 - c5 * t3;
+    let ir5_33 = s5 * t4 + c5 * m46;
+    let t5 = 0.002_487_168 * c5;
+    let t6 = 0.001_243_584 * s5;
+    let ic4_13 = ir5_13 + t6;
+    let ic4_22 = t5 + 0.000_642_16;
+    let t7 = c5 * t4 - s5 * m46 + t6;
+    let ic4_11 = ir5_11 + t5 + 0.000_299_999_999_999_972_2;
+    let ic4_33 = ir5_33 + 0.001_599_999_999_999_999_9;
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t8 = c4 * ic4_11;
+    let t9 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let m34 = -s4 * ic4_13;
+    let ir4_11 = c4 * t8 + s4 * t9;
+    let ir4_13 = c4 * t9 - s4 * t8;
+    let ir4_23 = -s4 * t7;
+    let ir4_33 = s4 * s4 * ic4_11 + c4 * c4 * ic4_22;
+    let t10 = 0.3001 * hr4z;
+    let t11 = -0.000_058_464 * c5;
+    let t12 = -0.0406 * f4at3z;
+    let ic3_22 = ic4_33 + t10 + t12;
+    let hc3x = 0.025_374_999_999_999_995 - f4at3z;
+    let hc3y = hr5z + 0.891_330_000_000_000_2;
+    let ic3_11 = ir4_11 + t10 + 0.325_119_845_500_000_1;
+    let ic3_12 = ir4_12 + t11 - 0.011_273_198_999_999_992;
+    let ic3_13 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z - 0.003_807_518_749_999_970_3;
+    let t13 = c4 * t7 + t11 - 0.011_273_198_999_999_992;
+    let ic3_23 = ir4_23 - 0.000_432_144 * c5 - 0.138_481_666_500_000_02;
+    let ic3_33 = ir4_33 + t12 + 0.358_650_070_500_000_03;
     let hr3x = c3 * hc3x - s3 * hc3y;
     let hr3y = s3 * hc3x + c3 * hc3y;
-    let t24 = c3 * ic3_11 - s3 * t22;
-    let t25 = c3 * ic3_12 - s3 * ic3_22;
+    let t14 = c3 * ic3_11 - s3 * t13;
+    let t15 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t26 = s3 * ic3_11 + c3 * t22;
-    let t27 = s3 * ic3_12 + c3 * ic3_22;
+    let t16 = s3 * ic3_11 + c3 * t13;
+    let t17 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t24 - s3 * t25;
-    let ir3_12 = s3 * t24 + c3 * t25;
-    let ir3_22 = s3 * t26 + c3 * t27;
-    let t28 = -0.4318 * hr3y;
-    let t29 = 0.8636 * hr3x;
-    let ic2_11 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12 = ir3_12 + t28 - 0.007_099_2;
-    let ic2_13 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22 = ir3_22 + t29 + 2.633_046_352;
+    let ir3_11 = c3 * t14 - s3 * t15;
+    let ir3_12 = s3 * t14 + c3 * t15;
+    let ir3_22 = s3 * t16 + c3 * t17;
+    let t18 = -0.4318 * hr3y;
+    let t19 = 0.8636 * hr3x;
+    let ic2_22 = ir3_22 + t19;
+    let ic2_11 = ir3_11 - 1.601_861_202;
+    let ic2_12 = ir3_12 + t18 - 0.007_099_2;
+    let ic2_13 = ir3_13 - 0.4318 * hr4z - 0.690_391_343_5;
     let ic2_23 = ir3_23 - 0.023_751;
-    let ic2_33 = ic3_33 + t29 + 1.748_114_002;
+    let ic2_33 = ic3_33 + t19 + 1.748_114_002_000_000_1;
     let m12 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (c3 * t16 - s3 * t17 + t18 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.35;
+    let ic1_33 = ir2_33 + 3.153_542_285_625_000_4;
     let m23 = ic3_33 + 0.4318 * hr3x;
     let m13 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
@@ -742,35 +726,32 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n4at2y = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
     let m24 = m34 + 0.4318 * f4at2y;
     let m14 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
-    let t30 = c4 * hr5z;
+    let n5at4y = -0.001_243_584 * c5 - 0.000_642_16;
+    let t20 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let n5at3x = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
-    let m35 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
-    let f5at2y = -s3 * t30 - c3 * t6;
+    let n5at3y = -0.15005 * t20 - 0.0203 * f5at3z;
+    let n5at3x = 0.000_432_144 * s5 - s4 * n5at4y;
+    let m35 = -c4 * n5at4y - 0.000_058_464 * s5;
+    let f5at2y = -s3 * t20 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
     let m25 = m35 + 0.4318 * f5at2y;
     let m15 = s2 * n5at2x + c2 * n5at2y;
-    let t31 = 0.00004 * s5;
-    let m46 = 0.00004 * c5;
-    let t32 = c4 * t31;
-    let m36 = s4 * t31;
-    let n6at2x = -c3 * t32 - s3 * m46;
-    let n6at2y = c3 * m46 - s3 * t32;
+    let t21 = c4 * t3;
+    let m36 = s4 * t3;
+    let n6at2x = -c3 * t21 - s3 * m46;
+    let n6at2y = c3 * m46 - s3 * t21;
     let m16 = s2 * n6at2x + c2 * n6at2y;
     let m11 = ic1_33 + 0.784_029_968_642;
     let m22 = ic2_33 + 2.324_814_845;
     let m33 = ic3_33 + 0.576_873_331_938_000_1;
     let m44 = ic4_33 + 0.190_790_626_123_68;
-    let m55 = ic5_33 + 0.170_706_291_657_000_02;
     [
         [m11, m12, m13, m14, m15, m16],
         [m12, m22, m23, m24, m25, m36],
         [m13, m23, m33, m34, m35, m36],
-        [m14, m24, m34, m44, m45, m46],
-        [m15, m25, m35, m45, m55, 0.0],
+        [m14, m24, m34, m44, 0.0, m46],
+        [m15, m25, m35, 0.0, 0.171_348_451_657_000_02, 0.0],
         [m16, m36, m36, m46, 0.0, 0.194_104_505_668_000_05],
     ]
 }
@@ -785,93 +766,76 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
-    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+    let ([s2, s3, s4, s5], [c2, c3, c4, c5]) = Real::sin_cos_array([
         q[1],
         q[2],
         q[3],
         q[4],
-        q[5],
     ]);
-    let t1 = Lanes::splat(0.000_242_16) * c6;
-    let t2 = Lanes::splat(0.000_242_16) * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + Lanes::splat(0.0003);
-    let ic5_33 = ir6_11 + Lanes::splat(0.0004);
-    let t6 = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
-    let hr5z = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t7 + s5 * t8;
-    let ir5_13 = s5 * t7 - c5 * t8;
-    let t11 = c5 * t5;
-    let t12 = s5 * t5;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let t13 = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
-    let t14 = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
-    let ic4_13 = ir5_13 + t14;
-    let t15 = c5 * t9 - s5 * t10 + t14;
-    let hc4z = hr5z + Lanes::splat(0.55533);
-    let ic4_11 = ir5_11 + t13 + Lanes::splat(0.248_614_958_000_000_02);
-    let ic4_22 = ic5_33 + t13 + Lanes::splat(0.248_614_958_000_000_02);
-    let ic4_33 = ir5_33 + Lanes::splat(0.0013);
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = Lanes::splat(0.025_374_999_999_999_998) - f4at3z;
-    let t16 = c4 * ic4_11 + s4 * t11;
-    let t17 = c4 * n5at4x;
-    let t18 = -t17 - s4 * ic4_22;
-    let ir4_12 = c4 * ic4_13 + s4 * t12;
-    let t19 = s4 * n5at4x;
-    let m34 = c4 * t12 - s4 * ic4_13;
-    let ir4_11 = c4 * t16 - s4 * t18;
-    let ir4_13 = -s4 * t16 - c4 * t18;
-    let ir4_23 = c4 * m45 - s4 * t15;
-    let ir4_33 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20 = Lanes::splat(0.3001) * hr4z;
-    let t21 = -Lanes::splat(0.0203) * hc4z;
-    let ic3_12 = ir4_12 + t21;
+    let t1 = Lanes::splat(0.00288) * s5;
+    let hr5z = Lanes::splat(0.00288) * c5;
+    let t2 = Lanes::splat(0.000_242_159_999_999_999_97) * c5;
+    let t3 = Lanes::splat(0.00004) * s5;
+    let t4 = Lanes::splat(0.000_242_159_999_999_999_97) * s5;
+    let m46 = Lanes::splat(0.00004) * c5;
+    let ir5_11 = c5 * t2 + s5 * t3;
+    let ir5_13 = s5 * t2 - c5 * t3;
+    let ir5_33 = s5 * t4 + c5 * m46;
+    let t5 = Lanes::splat(0.002_487_168) * c5;
+    let t6 = Lanes::splat(0.001_243_584) * s5;
+    let ic4_13 = ir5_13 + t6;
+    let ic4_22 = t5 + Lanes::splat(0.000_642_16);
+    let t7 = c5 * t4 - s5 * m46 + t6;
+    let ic4_11 = ir5_11 + t5 + Lanes::splat(0.000_299_999_999_999_972_2);
+    let ic4_33 = ir5_33 + Lanes::splat(0.001_599_999_999_999_999_9);
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t8 = c4 * ic4_11;
+    let t9 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let m34 = -s4 * ic4_13;
+    let ir4_11 = c4 * t8 + s4 * t9;
+    let ir4_13 = c4 * t9 - s4 * t8;
+    let ir4_23 = -s4 * t7;
+    let ir4_33 = s4 * s4 * ic4_11 + c4 * c4 * ic4_22;
+    let t10 = Lanes::splat(0.3001) * hr4z;
+    let t11 = -Lanes::splat(0.000_058_464) * c5;
+    let t12 = -Lanes::splat(0.0406) * f4at3z;
+    let ic3_22 = ic4_33 + t10 + t12;
+    let hc3x = Lanes::splat(0.025_374_999_999_999_995) - f4at3z;
+    let hc3y = hr5z + Lanes::splat(0.891_330_000_000_000_2);
+    let ic3_11 = ir4_11 + t10 + Lanes::splat(0.325_119_845_500_000_1);
+    let ic3_12 = ir4_12 + t11 - Lanes::splat(0.011_273_198_999_999_992);
     let ic3_13 = ir4_13 + Lanes::splat(0.15005) * f4at3z - Lanes::splat(0.0203) * hr4z
-        - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t22 = c4 * t15 + s4 * m45 + t21;
-    let t23 = -Lanes::splat(0.0406) * f4at3z;
-    let hc3y = hc4z + Lanes::splat(0.336);
-    let hc3z = hr4z + Lanes::splat(0.975_482_499_999_999_9);
-    let ic3_11 = ir4_11 + t20 + Lanes::splat(0.247_000_821_125);
-    let ic3_22 = ic4_33 + t20 + t23 + Lanes::splat(0.170_495_933_624_999_98);
-    let ic3_23 = ir4_23 - Lanes::splat(0.15005) * hc4z - Lanes::splat(0.055_154_4);
-    let ic3_33 = ir4_33 + t23 + Lanes::splat(0.110_035_112_5);
+        - Lanes::splat(0.003_807_518_749_999_970_3);
+    let t13 = c4 * t7 + t11 - Lanes::splat(0.011_273_198_999_999_992);
+    let ic3_23 = ir4_23 - Lanes::splat(0.000_432_144) * c5
+        - Lanes::splat(0.138_481_666_500_000_02);
+    let ic3_33 = ir4_33 + t12 + Lanes::splat(0.358_650_070_500_000_03);
     let hr3x = c3 * hc3x - s3 * hc3y;
     let hr3y = s3 * hc3x + c3 * hc3y;
-    let t24 = c3 * ic3_11 - s3 * t22;
-    let t25 = c3 * ic3_12 - s3 * ic3_22;
+    let t14 = c3 * ic3_11 - s3 * t13;
+    let t15 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t26 = s3 * ic3_11 + c3 * t22;
-    let t27 = s3 * ic3_12 + c3 * ic3_22;
+    let t16 = s3 * ic3_11 + c3 * t13;
+    let t17 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t24 - s3 * t25;
-    let ir3_12 = s3 * t24 + c3 * t25;
-    let ir3_22 = s3 * t26 + c3 * t27;
-    let t28 = -Lanes::splat(0.4318) * hr3y;
-    let t29 = Lanes::splat(0.8636) * hr3x;
-    let ic2_11 = ir3_11 + Lanes::splat(1.031_185_149_999_999_8);
-    let ic2_12 = ir3_12 + t28 - Lanes::splat(0.007_099_2);
-    let ic2_13 = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
-    let ic2_22 = ir3_22 + t29 + Lanes::splat(2.633_046_352);
+    let ir3_11 = c3 * t14 - s3 * t15;
+    let ir3_12 = s3 * t14 + c3 * t15;
+    let ir3_22 = s3 * t16 + c3 * t17;
+    let t18 = -Lanes::splat(0.4318) * hr3y;
+    let t19 = Lanes::splat(0.8636) * hr3x;
+    let ic2_22 = ir3_22 + t19;
+    let ic2_11 = ir3_11 - Lanes::splat(1.601_861_202);
+    let ic2_12 = ir3_12 + t18 - Lanes::splat(0.007_099_2);
+    let ic2_13 = ir3_13 - Lanes::splat(0.4318) * hr4z - Lanes::splat(0.690_391_343_5);
     let ic2_23 = ir3_23 - Lanes::splat(0.023_751);
-    let ic2_33 = ic3_33 + t29 + Lanes::splat(1.748_114_002);
+    let ic2_33 = ic3_33 + t19 + Lanes::splat(1.748_114_002_000_000_1);
     let m12 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33 = s2
-        * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
+        * (s2 * ic2_11 + c2 * (c3 * t16 - s3 * t17 + t18 - Lanes::splat(0.007_099_2)))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33 = ir2_33 + Lanes::splat(0.35);
+    let ic1_33 = ir2_33 + Lanes::splat(3.153_542_285_625_000_4);
     let m23 = ic3_33 + Lanes::splat(0.4318) * hr3x;
     let m13 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y = ic4_33 + Lanes::splat(0.15005) * hr4z - Lanes::splat(0.0203) * f4at3z;
@@ -880,35 +844,39 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n4at2y = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
     let m24 = m34 + Lanes::splat(0.4318) * f4at2y;
     let m14 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
-    let t30 = c4 * hr5z;
+    let n5at4y = -Lanes::splat(0.001_243_584) * c5 - Lanes::splat(0.000_642_16);
+    let t20 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let n5at3x = t17 - s4 * n5at4y + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let n5at3y = m45 - Lanes::splat(0.15005) * t30 - Lanes::splat(0.0203) * f5at3z;
-    let m35 = -t19 - c4 * n5at4y - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
-    let f5at2y = -s3 * t30 - c3 * t6;
+    let n5at3y = -Lanes::splat(0.15005) * t20 - Lanes::splat(0.0203) * f5at3z;
+    let n5at3x = Lanes::splat(0.000_432_144) * s5 - s4 * n5at4y;
+    let m35 = -c4 * n5at4y - Lanes::splat(0.000_058_464) * s5;
+    let f5at2y = -s3 * t20 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
     let m25 = m35 + Lanes::splat(0.4318) * f5at2y;
     let m15 = s2 * n5at2x + c2 * n5at2y;
-    let t31 = Lanes::splat(0.00004) * s5;
-    let m46 = Lanes::splat(0.00004) * c5;
-    let t32 = c4 * t31;
-    let m36 = s4 * t31;
-    let n6at2x = -c3 * t32 - s3 * m46;
-    let n6at2y = c3 * m46 - s3 * t32;
+    let t21 = c4 * t3;
+    let m36 = s4 * t3;
+    let n6at2x = -c3 * t21 - s3 * m46;
+    let n6at2y = c3 * m46 - s3 * t21;
     let m16 = s2 * n6at2x + c2 * n6at2y;
     let m11 = ic1_33 + Lanes::splat(0.784_029_968_642);
     let m22 = ic2_33 + Lanes::splat(2.324_814_845);
     let m33 = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
     let m44 = ic4_33 + Lanes::splat(0.190_790_626_123_68);
-    let m55 = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     [
         [m11, m12, m13, m14, m15, m16],
         [m12, m22, m23, m24, m25, m36],
         [m13, m23, m33, m34, m35, m36],
-        [m14, m24, m34, m44, m45, m46],
-        [m15, m25, m35, m45, m55, Lanes::splat(0.0)],
+        [m14, m24, m34, m44, Lanes::splat(0.0), m46],
+        [
+            m15,
+            m25,
+            m35,
+            Lanes::splat(0.0),
+            Lanes::splat(0.171_348_451_657_000_02),
+            Lanes::splat(0.0),
+        ],
         [m16, m36, m36, m46, Lanes::splat(0.0), Lanes::splat(0.194_104_505_668_000_05)],
     ]
 }
@@ -931,6 +899,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -938,7 +908,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (504 mul, 395 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (474 mul, 358 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -948,447 +918,417 @@ pub fn mass_matrix_batch(
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+    let ([s2, s3, s4, s5], [c2, c3, c4, c5]) = Real::sin_cos_array([
         q[1],
         q[2],
         q[3],
         q[4],
-        q[5],
     ]);
-    let t1 = 0.000_242_16 * c6;
-    let t2 = 0.000_242_16 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + 0.0003;
-    let ic5_33 = ir6_11 + 0.0004;
-    let t6 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z = 0.002_879_999_999_999_999_7 * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.000_339_999_999_999_999_97 * c5;
-    let m45 = s5 * ir6_13;
-    let t11 = c5 * t7;
-    let t12 = s5 * t8;
-    let ir5_11 = t11 + t12;
-    let t13 = s5 * t7;
-    let t14 = c5 * t8;
-    let ir5_13 = t13 - t14;
-    let t15 = c5 * t5;
-    let t16 = s5 * t5;
-    let t17 = c5 * t9;
-    let t18 = s5 * t10;
-    let t19 = s5 * t9;
-    let t20 = c5 * t10;
-    let ir5_33 = t19 + t20;
-    let t21 = 0.002_487_167_999_999_999_7 * c5;
-    let dn5at4y_dq5 = 0.001_243_583_999_999_999_8 * s5;
+    let t1 = 0.00288 * s5;
+    let hr5z = 0.00288 * c5;
+    let t2 = 0.000_242_159_999_999_999_97 * c5;
+    let t3 = 0.00004 * s5;
+    let t4 = 0.000_242_159_999_999_999_97 * s5;
+    let m46 = 0.00004 * c5;
+    let t5 = c5 * t2;
+    let t6 = s5 * t3;
+    let ir5_11 = t5 + t6;
+    let t7 = s5 * t2;
+    let t8 = c5 * t3;
+    let ir5_13 = t7 - t8;
+    let t9 = c5 * t4;
+    let t10 = s5 * m46;
+    let t11 = s5 * t4;
+    let t12 = c5 * m46;
+    let ir5_33 = t11 + t12;
+    let t13 = 0.002_487_168 * c5;
+    let dn5at4y_dq5 = 0.001_243_584 * s5;
     let ic4_13 = ir5_13 + dn5at4y_dq5;
-    let t22 = t17 - t18 + dn5at4y_dq5;
-    let hc4z = hr5z + 0.55533;
-    let ic4_11 = ir5_11 + t21 + 0.248_614_958_000_000_02;
-    let ic4_22 = ic5_33 + t21 + 0.248_614_958_000_000_02;
-    let ic4_33 = ir5_33 + 0.0013;
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = 0.025_374_999_999_999_998 - f4at3z;
-    let t23 = c4 * ic4_11;
-    let t24 = s4 * t15;
-    let t25 = t23 + t24;
-    let t26 = c4 * n5at4x;
-    let t27 = s4 * ic4_22;
-    let t28 = -t26 - t27;
-    let t29 = c4 * ic4_13;
-    let t30 = s4 * t16;
-    let ir4_12 = t29 + t30;
-    let t31 = c4 * t15;
-    let t32 = t31 - s4 * ic4_11;
-    let t33 = s4 * n5at4x;
-    let t34 = t33 - c4 * ic4_22;
-    let t35 = c4 * t16;
-    let m34 = t35 - s4 * ic4_13;
-    let t36 = c4 * t25;
-    let t37 = -s4 * t28;
-    let ir4_11 = t36 + t37;
-    let t38 = -s4 * t25;
-    let t39 = c4 * t28;
-    let ir4_13 = t38 - t39;
-    let t40 = c4 * t22;
-    let t41 = s4 * m45;
-    let t42 = c4 * m45;
-    let ir4_23 = t42 - s4 * t22;
-    let t43 = c4 * t32;
-    let t44 = s4 * t34;
-    let t45 = 0.3001 * hr4z;
-    let t46 = -0.0203 * hc4z;
-    let ic3_12 = ir4_12 + t46;
-    let t47 = 0.15005 * f4at3z;
-    let t48 = 0.0203 * hr4z;
-    let ic3_13 = ir4_13 + t47 - t48 - 0.003_807_518_749_999_999_4;
-    let t49 = t40 + t41 + t46;
-    let hc3y = hc4z + 0.336;
-    let hc3z = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11 = ir4_11 + t45 + 0.247_000_821_125;
-    let ic3_22 = ic4_33 + t45 - 0.0406 * f4at3z + 0.170_495_933_624_999_98;
-    let ic3_23 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic4_22 = t13 + 0.000_642_16;
+    let t14 = t9 - t10 + dn5at4y_dq5;
+    let ic4_11 = ir5_11 + t13 + 0.000_299_999_999_999_972_2;
+    let ic4_33 = ir5_33 + 0.001_599_999_999_999_999_9;
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t15 = c4 * ic4_11;
+    let t16 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let t17 = s4 * ic4_11;
+    let t18 = c4 * ic4_22;
+    let t19 = s4 * ic4_13;
+    let t20 = c4 * t15;
+    let t21 = s4 * t16;
+    let ir4_11 = t20 + t21;
+    let t22 = s4 * t15;
+    let t23 = c4 * t16;
+    let ir4_13 = t23 - t22;
+    let t24 = c4 * t14;
+    let ir4_23 = -s4 * t14;
+    let t25 = c4 * t17;
+    let t26 = s4 * t18;
+    let t27 = 0.3001 * hr4z;
+    let t28 = -0.000_058_464 * c5;
+    let t29 = 0.15005 * f4at3z;
+    let t30 = 0.0203 * hr4z;
+    let ic3_22 = ic4_33 + t27 - 0.0406 * f4at3z;
+    let t31 = 0.000_432_144 * c5;
+    let hc3x = 0.025_374_999_999_999_995 - f4at3z;
+    let hc3y = hr5z + 0.891_330_000_000_000_2;
+    let ic3_11 = ir4_11 + t27 + 0.325_119_845_500_000_1;
+    let ic3_12 = ir4_12 + t28 - 0.011_273_198_999_999_992;
+    let ic3_13 = ir4_13 + t29 - t30 - 0.003_807_518_749_999_970_3;
+    let t32 = t24 + t28 - 0.011_273_198_999_999_992;
+    let ic3_23 = ir4_23 - t31 - 0.138_481_666_500_000_02;
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t50 = s3 * hc3x;
-    let t51 = c3 * hc3y;
-    let hr3y = t50 + t51;
-    let t52 = c3 * ic3_11 - s3 * t49;
-    let t53 = c3 * ic3_12 - s3 * ic3_22;
+    let t33 = s3 * hc3x;
+    let t34 = c3 * hc3y;
+    let hr3y = t33 + t34;
+    let t35 = c3 * ic3_11 - s3 * t32;
+    let t36 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t54 = s3 * ic3_11;
-    let t55 = c3 * t49;
-    let t56 = t54 + t55;
-    let t57 = s3 * ic3_12;
-    let t58 = c3 * ic3_22;
-    let t59 = t57 + t58;
-    let t60 = s3 * ic3_13;
-    let t61 = c3 * ic3_23;
-    let ir3_23 = t60 + t61;
-    let t62 = c3 * t52;
-    let t63 = s3 * t53;
-    let ir3_11 = t62 - t63;
-    let t64 = s3 * t52;
-    let t65 = c3 * t53;
-    let ir3_12 = t64 + t65;
-    let t66 = c3 * t56;
-    let t67 = -s3 * t59;
-    let t68 = s3 * t56;
-    let t69 = c3 * t59;
-    let ir3_22 = t68 + t69;
-    let t70 = -0.4318 * hr3y;
-    let ic2_11 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12 = ir3_12 + t70 - 0.007_099_2;
-    let ic2_13 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let t71 = t66 + t67 + t70 - 0.007_099_2;
-    let ic2_22 = ir3_22 + 0.8636 * hr3x + 2.633_046_352;
+    let t37 = s3 * ic3_11;
+    let t38 = c3 * t32;
+    let t39 = t37 + t38;
+    let t40 = s3 * ic3_12;
+    let t41 = c3 * ic3_22;
+    let t42 = t40 + t41;
+    let t43 = s3 * ic3_13;
+    let t44 = c3 * ic3_23;
+    let ir3_23 = t43 + t44;
+    let t45 = c3 * t35;
+    let t46 = s3 * t36;
+    let ir3_11 = t45 - t46;
+    let t47 = s3 * t35;
+    let t48 = c3 * t36;
+    let ir3_12 = t47 + t48;
+    let t49 = c3 * t39;
+    let t50 = -s3 * t42;
+    let t51 = s3 * t39;
+    let t52 = c3 * t42;
+    let ir3_22 = t51 + t52;
+    let t53 = -0.4318 * hr3y;
+    let t54 = 0.4318 * hr4z;
+    let ic2_22 = ir3_22 + 0.8636 * hr3x;
+    let ic2_11 = ir3_11 - 1.601_861_202;
+    let ic2_12 = ir3_12 + t53 - 0.007_099_2;
+    let ic2_13 = ir3_13 - t54 - 0.690_391_343_5;
+    let t55 = t49 + t50 + t53 - 0.007_099_2;
     let ic2_23 = ir3_23 - 0.023_751;
     let n2at1x = c2 * ic2_13 - s2 * ic2_23;
-    let f3at2x = -t50 - t51;
-    let t72 = c2 * ir3_13;
-    let n3at1x = t72 - s2 * ir3_23;
-    let t73 = 0.15005 * hr4z;
-    let t74 = -0.0203 * f4at3z;
-    let n4at3y = ic4_33 + t73 + t74;
+    let f3at2x = -t33 - t34;
+    let t56 = c2 * ir3_13;
+    let n3at1x = t56 - s2 * ir3_23;
+    let t57 = 0.15005 * hr4z;
+    let t58 = -0.0203 * f4at3z;
+    let n4at3y = ic4_33 + t57 + t58;
     let f4at2x = c3 * hr4z;
     let f4at2y = s3 * hr4z;
     let n4at2x = c3 * ir4_12 - s3 * n4at3y;
-    let t75 = s3 * ir4_12;
-    let t76 = c3 * n4at3y;
-    let t77 = -0.4318 * f4at3z;
-    let n4at2y = t75 + t76 + t77;
-    let t78 = c2 * n4at2x;
-    let dm14_dq2 = t78 - s2 * n4at2y;
-    let t79 = 0.001_243_583_999_999_999_8 * c5;
-    let n5at4y = -ic5_33 - t79;
+    let t59 = s3 * ir4_12;
+    let t60 = c3 * n4at3y;
+    let t61 = -0.4318 * f4at3z;
+    let n4at2y = t59 + t60 + t61;
+    let t62 = c2 * n4at2x;
+    let dm14_dq2 = t62 - s2 * n4at2y;
+    let t63 = 0.001_243_584 * c5;
+    let n5at4y = -t63 - 0.000_642_16;
     let df5at3z_dq4 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let t80 = s4 * n5at4y;
-    let dn5at3x_dq4 = -t33 - c4 * n5at4y;
-    let t81 = 0.000_432_143_999_999_999_9 * s5;
-    let t82 = 0.15005 * df5at3z_dq4;
-    let t83 = -0.0203 * f5at3z;
-    let t84 = 0.000_058_463_999_999_999_99 * s5;
-    let n5at3x = t26 - t80 + t81;
-    let n5at3y = m45 + t83 - t82;
-    let f5at2x = s3 * t6 - c3 * df5at3z_dq4;
-    let f5at2y = -s3 * df5at3z_dq4 - c3 * t6;
+    let dm35_dq4 = s4 * n5at4y;
+    let t64 = c4 * n5at4y;
+    let t65 = 0.000_432_144 * s5;
+    let t66 = 0.15005 * df5at3z_dq4;
+    let t67 = -0.0203 * f5at3z;
+    let n5at3y = t67 - t66;
+    let n5at3x = t65 - dm35_dq4;
+    let f5at2x = s3 * t1 - c3 * df5at3z_dq4;
+    let f5at2y = -s3 * df5at3z_dq4 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let t85 = s3 * n5at3x;
-    let t86 = c3 * n5at3y;
-    let t87 = -0.4318 * f5at3z;
-    let n5at2y = t85 + t86 + t87;
-    let t88 = c2 * n5at2x;
-    let dm15_dq2 = t88 - s2 * n5at2y;
-    let t89 = 0.00004 * s5;
-    let m46 = 0.00004 * c5;
-    let dm36_dq4 = c4 * t89;
-    let m36 = s4 * t89;
+    let t68 = s3 * n5at3x;
+    let t69 = c3 * n5at3y;
+    let t70 = -0.4318 * f5at3z;
+    let n5at2y = t68 + t69 + t70;
+    let t71 = c2 * n5at2x;
+    let dm15_dq2 = t71 - s2 * n5at2y;
+    let dm36_dq4 = c4 * t3;
+    let m36 = s4 * t3;
     let n6at2x = -c3 * dm36_dq4 - s3 * m46;
-    let t90 = s3 * dm36_dq4;
-    let t91 = c3 * m46;
-    let n6at2y = t91 - t90;
-    let t92 = c2 * n6at2x;
-    let n6at1x = t92 - s2 * n6at2y;
-    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t71) + c2 * (s2 * ic2_11 + c2 * t71)
+    let t72 = s3 * dm36_dq4;
+    let t73 = c3 * m46;
+    let n6at2y = t73 - t72;
+    let t74 = c2 * n6at2x;
+    let n6at1x = t74 - s2 * n6at2y;
+    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t55) + c2 * (s2 * ic2_11 + c2 * t55)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
-    let t93 = -t54 - t55;
-    let t94 = -t57 - t58;
-    let dir3_13_dq3 = -t60 - t61;
-    let dir3_11_dq3 = c3 * t93 - t64 - (t65 + s3 * t94);
-    let dir3_12_dq3 = t62 + s3 * t93 + c3 * t94 - t63;
-    let dir3_22_dq3 = t64 + t66 + t65 + t67;
-    let t95 = -0.4318 * hr3x;
-    let dic2_12_dq3 = t95 + dir3_12_dq3;
+    let t75 = -t37 - t38;
+    let t76 = -t40 - t41;
+    let dir3_13_dq3 = -t43 - t44;
+    let dir3_11_dq3 = c3 * t75 - t47 - (t48 + s3 * t76);
+    let dir3_12_dq3 = t45 + s3 * t75 + c3 * t76 - t46;
+    let dir3_22_dq3 = t47 + t49 + t48 + t50;
+    let t77 = -0.4318 * hr3x;
+    let dic2_12_dq3 = t77 + dir3_12_dq3;
     let dic2_33_dq3 = 0.8636 * f3at2x;
     let dic2_22_dq3 = dir3_22_dq3 + dic2_33_dq3;
-    let dm12_dq3 = t72 + s2 * dir3_13_dq3;
-    let dir2_33_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * (t62 - t68 - (t63 + t69) + t95))
+    let dm12_dq3 = t56 + s2 * dir3_13_dq3;
+    let dir2_33_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * (t45 - t51 - (t46 + t52) + t77))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let dn4at2x_dq3 = -t75 - t76;
+    let dn4at2x_dq3 = -t59 - t60;
     let dm24_dq3 = 0.4318 * f4at2x;
-    let dm14_dq3 = t78 + s2 * dn4at2x_dq3;
-    let dn5at2x_dq3 = -t85 - t86;
+    let dm14_dq3 = t62 + s2 * dn4at2x_dq3;
+    let dn5at2x_dq3 = -t68 - t69;
     let dm25_dq3 = 0.4318 * f5at2x;
-    let dm15_dq3 = t88 + s2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = t90 - t91;
-    let dm16_dq3 = t92 + s2 * dn6at2x_dq3;
-    let dm34_dq4 = -t29 - t30;
-    let dir4_11_dq4 = t38 + t43 - (t39 + t44);
-    let dir4_13_dq4 = -(t36 + s4 * t32) - (t37 + c4 * t34);
-    let dir4_23_dq4 = -t40 - t41;
-    let dir4_33_dq4 = -(t43 + s4 * (-t23 - t24)) - (c4 * (t26 + t27) - t44);
-    let t96 = 0.3001 * f4at3z;
-    let dic3_11_dq4 = dir4_11_dq4 + t96;
-    let dic3_13_dq4 = t74 + dir4_13_dq4 - t73;
-    let t97 = 0.0406 * hr4z;
-    let dic3_22_dq4 = t96 + t97;
-    let dic3_33_dq4 = dir4_33_dq4 + t97;
-    let t98 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t99 = c3 * m34;
-    let t100 = t99 - s3 * dic3_22_dq4;
-    let dir3_13_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t101 = s3 * dic3_11_dq4 + c3 * ir4_23;
-    let t102 = s3 * m34;
-    let t103 = t102 + c3 * dic3_22_dq4;
-    let dir3_23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t98 - s3 * t100;
-    let dir3_12_dq4 = s3 * t98 + c3 * t100;
-    let dir3_22_dq4 = s3 * t101 + c3 * t103;
-    let t104 = -0.4318 * f4at2y;
-    let dic2_12_dq4 = t104 + dir3_12_dq4;
-    let dic2_13_dq4 = t77 + dir3_13_dq4;
-    let t105 = 0.8636 * f4at2x;
-    let dic2_22_dq4 = dir3_22_dq4 + t105;
-    let dic2_33_dq4 = dic3_33_dq4 + t105;
-    let t106 = c2 * dir3_23_dq4;
-    let dm12_dq4 = s2 * dic2_13_dq4 + t106;
-    let dir2_33_dq4 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t101 - s3 * t103 + t104))
+    let dm15_dq3 = t71 + s2 * dn5at2x_dq3;
+    let dn6at2x_dq3 = t72 - t73;
+    let dm16_dq3 = t74 + s2 * dn6at2x_dq3;
+    let dir4_11_dq4 = -t22 - t25 + t23 + t26;
+    let dir4_13_dq4 = c4 * t18 - t21 - (t20 - s4 * t17);
+    let dir4_33_dq4 = t22 + t25 - t23 - t26;
+    let t78 = 0.3001 * f4at3z;
+    let dic3_11_dq4 = dir4_11_dq4 + t78;
+    let dic3_13_dq4 = t58 + dir4_13_dq4 - t57;
+    let t79 = 0.0406 * hr4z;
+    let dic3_22_dq4 = t78 + t79;
+    let dic3_33_dq4 = dir4_33_dq4 + t79;
+    let t80 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t81 = -c3 * t19;
+    let t82 = t81 - s3 * dic3_22_dq4;
+    let dir3_13_dq4 = c3 * dic3_13_dq4 + s3 * t24;
+    let t83 = s3 * dic3_11_dq4 + c3 * ir4_23;
+    let t84 = -s3 * t19;
+    let t85 = t84 + c3 * dic3_22_dq4;
+    let dir3_23_dq4 = s3 * dic3_13_dq4 - c3 * t24;
+    let dir3_11_dq4 = c3 * t80 - s3 * t82;
+    let dir3_12_dq4 = s3 * t80 + c3 * t82;
+    let dir3_22_dq4 = s3 * t83 + c3 * t85;
+    let t86 = -0.4318 * f4at2y;
+    let dic2_12_dq4 = t86 + dir3_12_dq4;
+    let dic2_13_dq4 = t61 + dir3_13_dq4;
+    let t87 = 0.8636 * f4at2x;
+    let dic2_22_dq4 = dir3_22_dq4 + t87;
+    let dic2_33_dq4 = dic3_33_dq4 + t87;
+    let t88 = c2 * dir3_23_dq4;
+    let dm12_dq4 = s2 * dic2_13_dq4 + t88;
+    let dir2_33_dq4 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t83 - s3 * t85 + t86))
         + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
     let dm23_dq4 = dm24_dq3 + dic3_33_dq4;
-    let dm13_dq4 = t106 + s2 * dir3_13_dq4;
-    let dn4at3y_dq4 = t47 + t48;
+    let dm13_dq4 = t88 + s2 * dir3_13_dq4;
+    let dn4at3y_dq4 = t29 + t30;
     let df4at2y_dq4 = s3 * f4at3z;
-    let dn4at2x_dq4 = t99 - s3 * dn4at3y_dq4;
-    let t107 = 0.4318 * hr4z;
-    let dn4at2y_dq4 = t102 + c3 * dn4at3y_dq4 + t107;
-    let dm24_dq4 = dm34_dq4 + 0.4318 * df4at2y_dq4;
+    let t89 = -s3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t81 + t89;
+    let t90 = c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t54 + t84 + t90;
+    let dm24_dq4 = 0.4318 * df4at2y_dq4 - ir4_12;
     let dm14_dq4 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
-    let dm35_dq4 = t80 - t26;
     let dn5at3y_dq4 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
     let df5at2y_dq4 = s3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
-    let t108 = -0.4318 * df5at3z_dq4;
-    let t109 = 0.4318 * df5at2y_dq4;
-    let dn5at2y_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t108;
-    let dm25_dq4 = dm35_dq4 + t109;
+    let dn5at2x_dq4 = -c3 * t64 - s3 * dn5at3y_dq4;
+    let t91 = -0.4318 * df5at3z_dq4;
+    let t92 = 0.4318 * df5at2y_dq4;
+    let dn5at2y_dq4 = c3 * dn5at3y_dq4 - s3 * t64 + t91;
+    let dm25_dq4 = dm35_dq4 + t92;
     let dm15_dq4 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
     let dn6at2x_dq4 = c3 * m36;
     let dn6at2y_dq4 = s3 * m36;
     let dm16_dq4 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
-    let dir5_11_dq5 = -t13 - t17 + t14 + t18;
-    let dir5_13_dq5 = t11 - t19 - (t20 - t12);
-    let dir5_33_dq5 = t13 + t17 - t14 - t18;
-    let dic4_22_dq5 = -0.002_487_167_999_999_999_7 * s5;
+    let dir5_11_dq5 = -t7 - t9 + t8 + t10;
+    let dir5_13_dq5 = t5 - t11 - (t12 - t6);
+    let dir5_33_dq5 = t7 + t9 - t8 - t10;
+    let dic4_22_dq5 = -0.002_487_168 * s5;
     let dic4_11_dq5 = dir5_11_dq5 + dic4_22_dq5;
-    let dic4_13_dq5 = t79 + dir5_13_dq5;
-    let t110 = c4 * dic4_11_dq5 - t30;
-    let t111 = t42 - s4 * dic4_22_dq5;
-    let t112 = c4 * dic4_13_dq5;
-    let dir4_12_dq5 = t24 + t112;
-    let t113 = -s4 * dic4_13_dq5;
-    let dm34_dq5 = t31 + t113;
-    let dir4_11_dq5 = c4 * t110 - s4 * t111;
-    let dir4_13_dq5 = -s4 * t110 - c4 * t111;
-    let dir4_23_dq5 = t26 + t113;
-    let dir4_33_dq5 = -s4 * (-t35 - s4 * dic4_11_dq5) - c4 * (-t41 - c4 * dic4_22_dq5);
-    let t114 = 0.3001 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t114;
-    let dic3_12_dq5 = t84 + dir4_12_dq5;
-    let dic3_13_dq5 = t82 + t83 + dir4_13_dq5;
-    let t115 = t84 + t33 + t112;
-    let t116 = -0.0406 * df5at3z_dq4;
-    let dic3_22_dq5 = dir5_33_dq5 + t114 + t116;
-    let dic3_23_dq5 = t81 + dir4_23_dq5;
-    let dic3_33_dq5 = dir4_33_dq5 + t116;
-    let t117 = c3 * dic3_11_dq5 - s3 * t115;
-    let t118 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dic4_13_dq5 = t63 + dir5_13_dq5;
+    let t93 = c4 * dic4_11_dq5;
+    let t94 = -s4 * dic4_22_dq5;
+    let dir4_12_dq5 = c4 * dic4_13_dq5;
+    let dm34_dq5 = -s4 * dic4_13_dq5;
+    let dir4_11_dq5 = c4 * t93 - s4 * t94;
+    let dir4_13_dq5 = -s4 * t93 - c4 * t94;
+    let dir4_33_dq5 = s4 * s4 * dic4_11_dq5 + c4 * c4 * dic4_22_dq5;
+    let t95 = 0.3001 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t95;
+    let dic3_12_dq5 = 0.000_058_464 * s5 + dir4_12_dq5;
+    let dic3_13_dq5 = t66 + t67 + dir4_13_dq5;
+    let t96 = -0.0406 * df5at3z_dq4;
+    let dic3_22_dq5 = dir5_33_dq5 + t95 + t96;
+    let dic3_23_dq5 = t65 + dm34_dq5;
+    let dic3_33_dq5 = dir4_33_dq5 + t96;
+    let t97 = s3 * dic3_12_dq5;
+    let t98 = c3 * dic3_11_dq5 - t97;
+    let t99 = c3 * dic3_12_dq5;
+    let t100 = t99 - s3 * dic3_22_dq5;
     let dir3_13_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t119 = s3 * dic3_11_dq5 + c3 * t115;
-    let t120 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
+    let t101 = t99 + s3 * dic3_11_dq5;
+    let t102 = t97 + c3 * dic3_22_dq5;
     let dir3_23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t117 - s3 * t118;
-    let dir3_12_dq5 = s3 * t117 + c3 * t118;
-    let dir3_22_dq5 = s3 * t119 + c3 * t120;
-    let t121 = -0.4318 * f5at2y;
-    let dic2_12_dq5 = t121 + dir3_12_dq5;
-    let dic2_13_dq5 = t87 + dir3_13_dq5;
-    let t122 = 0.8636 * f5at2x;
-    let dic2_22_dq5 = dir3_22_dq5 + t122;
-    let dic2_33_dq5 = dic3_33_dq5 + t122;
-    let t123 = c2 * dir3_23_dq5;
-    let dm12_dq5 = s2 * dic2_13_dq5 + t123;
-    let dir2_33_dq5 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t119 - s3 * t120 + t121))
+    let dir3_11_dq5 = c3 * t98 - s3 * t100;
+    let dir3_12_dq5 = s3 * t98 + c3 * t100;
+    let dir3_22_dq5 = s3 * t101 + c3 * t102;
+    let t103 = -0.4318 * f5at2y;
+    let dic2_12_dq5 = t103 + dir3_12_dq5;
+    let dic2_13_dq5 = t70 + dir3_13_dq5;
+    let t104 = 0.8636 * f5at2x;
+    let dic2_22_dq5 = dir3_22_dq5 + t104;
+    let dic2_33_dq5 = dic3_33_dq5 + t104;
+    let t105 = c2 * dir3_23_dq5;
+    let dm12_dq5 = s2 * dic2_13_dq5 + t105;
+    let dir2_33_dq5 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t101 - s3 * t102 + t103))
         + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
     let dm23_dq5 = dm25_dq3 + dic3_33_dq5;
-    let dm13_dq5 = t123 + s2 * dir3_13_dq5;
+    let dm13_dq5 = t105 + s2 * dir3_13_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
     let dn4at2x_dq5 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
-    let dn4at2y_dq5 = t108 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
-    let dm24_dq5 = t109 + dm34_dq5;
+    let dn4at2y_dq5 = t91 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
+    let dm24_dq5 = t92 + dm34_dq5;
     let dm14_dq5 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
-    let ddn5at3x_dq4_dq5 = t41 - c4 * dn5at4y_dq5;
-    let dn5at3x_dq5 = -t42 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
-    let dn5at3y_dq5 = n5at4x + dn4at3y_dq4;
-    let dm35_dq5 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let ddm35_dq4_dq5 = s4 * dn5at4y_dq5;
+    let ddn5at3x_dq4_dq5 = -c4 * dn5at4y_dq5;
+    let dn5at3x_dq5 = t31 - ddm35_dq4_dq5;
+    let dm35_dq5 = t28 + ddn5at3x_dq4_dq5;
     let df5at2y_dq5 = df4at2y_dq4 - c3 * hr5z;
-    let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-    let dn5at2y_dq5 = t107 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dn5at2x_dq5 = t89 + c3 * dn5at3x_dq5;
+    let dn5at2y_dq5 = t54 + t90 + s3 * dn5at3x_dq5;
     let dm25_dq5 = dm35_dq5 + 0.4318 * df5at2y_dq5;
     let dm15_dq5 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
     let ddm36_dq4_dq5 = c4 * m46;
     let dm36_dq5 = s4 * m46;
-    let dn6at2x_dq5 = s3 * t89 - c3 * ddm36_dq4_dq5;
-    let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t89;
+    let dn6at2x_dq5 = s3 * t3 - c3 * ddm36_dq4_dq5;
+    let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t3;
     let dm16_dq5 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
     let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5;
-    let t124 = 0.5 * qd[0] * dir2_33_dq2;
-    let t125 = n3at1x + dm12_dq3;
-    let t126 = dm14_dq2 + dm12_dq4;
-    let t127 = dm15_dq2 + dm12_dq5;
-    let t128 = 0.5 * qd[5] * n6at1x;
-    let cm12 = t124 + qd[1] * n2at1x + 0.5 * qd[2] * t125 + 0.5 * qd[3] * t126
-        + 0.5 * qd[4] * t127 + t128;
-    let t129 = 0.5 * qd[0] * dir2_33_dq3;
-    let t130 = dm14_dq3 + dm13_dq4;
-    let t131 = dm15_dq3 + dm13_dq5;
-    let t132 = 0.5 * qd[5] * dm16_dq3;
-    let cm13 = t129 + 0.5 * qd[1] * t125 + qd[2] * dm12_dq3 + 0.5 * qd[3] * t130
-        + 0.5 * qd[4] * t131 + t132;
-    let t133 = 0.5 * qd[0] * dir2_33_dq4;
-    let t134 = dm15_dq4 + dm14_dq5;
-    let t135 = 0.5 * qd[5] * dm16_dq4;
-    let cm14 = t133 + 0.5 * qd[1] * t126 + 0.5 * qd[2] * t130 + qd[3] * dm14_dq4
-        + 0.5 * qd[4] * t134 + t135;
-    let t136 = 0.5 * qd[0] * dir2_33_dq5;
-    let t137 = 0.5 * qd[5] * dm16_dq5;
-    let cm15 = t136 + 0.5 * qd[1] * t127 + 0.5 * qd[2] * t131 + 0.5 * qd[3] * t134
-        + qd[4] * dm15_dq5 + t137;
-    let cm16 = 0.5 * qd[1] * n6at1x + 0.5 * qd[2] * dm16_dq3 + 0.5 * qd[3] * dm16_dq4
+    let t106 = 0.5 * qd[0] * dir2_33_dq2;
+    let t107 = n3at1x + dm12_dq3;
+    let t108 = dm14_dq2 + dm12_dq4;
+    let t109 = dm15_dq2 + dm12_dq5;
+    let t110 = 0.5 * qd[5] * n6at1x;
+    let cm12 = t106 + qd[1] * n2at1x + 0.5 * qd[2] * t107 + 0.5 * qd[3] * t108
+        + 0.5 * qd[4] * t109 + t110;
+    let t111 = 0.5 * qd[0] * dir2_33_dq3;
+    let t112 = dm14_dq3 + dm13_dq4;
+    let t113 = dm15_dq3 + dm13_dq5;
+    let t114 = 0.5 * qd[5] * dm16_dq3;
+    let cm13 = t111 + 0.5 * qd[1] * t107 + qd[2] * dm12_dq3 + 0.5 * qd[3] * t112
+        + 0.5 * qd[4] * t113 + t114;
+    let t115 = 0.5 * qd[0] * dir2_33_dq4;
+    let t116 = dm15_dq4 + dm14_dq5;
+    let t117 = 0.5 * qd[5] * dm16_dq4;
+    let cm14 = t115 + 0.5 * qd[1] * t108 + 0.5 * qd[2] * t112 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t116 + t117;
+    let t118 = 0.5 * qd[0] * dir2_33_dq5;
+    let t119 = 0.5 * qd[5] * dm16_dq5;
+    let cm15 = t118 + 0.5 * qd[1] * t109 + 0.5 * qd[2] * t113 + 0.5 * qd[3] * t116
+        + qd[4] * dm15_dq5 + t119;
+    let cm61 = 0.5 * qd[1] * n6at1x + 0.5 * qd[2] * dm16_dq3 + 0.5 * qd[3] * dm16_dq4
         + 0.5 * qd[4] * dm16_dq5;
-    let t138 = dm12_dq3 - n3at1x;
-    let t139 = dm12_dq4 - dm14_dq2;
-    let t140 = dm12_dq5 - dm15_dq2;
-    let cm21 = 0.5 * qd[2] * t138 - t124 + 0.5 * qd[3] * t139 + 0.5 * qd[4] * t140
-        - t128;
-    let t141 = 0.5 * qd[2] * dic2_33_dq3;
-    let cm22 = t141 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5;
-    let t142 = 0.5 * qd[1] * dic2_33_dq3;
-    let t143 = dm24_dq3 + dm23_dq4;
-    let t144 = dm25_dq3 + dm23_dq5;
-    let cm23 = t141 + 0.5 * qd[0] * t138 + t142 + 0.5 * qd[3] * t143
-        + 0.5 * qd[4] * t144;
-    let t145 = 0.5 * qd[1] * dic2_33_dq4;
-    let t146 = dm25_dq4 + dm24_dq5;
-    let t147 = 0.5 * qd[5] * dm36_dq4;
-    let cm24 = 0.5 * qd[0] * t139 + t145 + 0.5 * qd[2] * t143 + qd[3] * dm24_dq4
-        + 0.5 * qd[4] * t146 + t147;
-    let t148 = 0.5 * qd[1] * dic2_33_dq5;
-    let t149 = 0.5 * qd[5] * dm36_dq5;
-    let cm25 = 0.5 * qd[0] * t140 + t148 + 0.5 * qd[2] * t144 + 0.5 * qd[3] * t146
-        + qd[4] * dm25_dq5 + t149;
-    let t150 = 0.5 * qd[0] * n6at1x;
-    let t151 = 0.5 * qd[3] * dm36_dq4;
-    let t152 = 0.5 * qd[4] * dm36_dq5;
-    let cm26 = t151 - t150 + t152;
-    let t153 = n3at1x - dm12_dq3;
-    let t154 = dm13_dq4 - dm14_dq3;
-    let t155 = dm13_dq5 - dm15_dq3;
-    let cm31 = 0.5 * qd[1] * t153 - t129 + 0.5 * qd[3] * t154 + 0.5 * qd[4] * t155
-        - t132;
-    let t156 = dm23_dq4 - dm24_dq3;
-    let t157 = dm23_dq5 - dm25_dq3;
-    let cm32 = 0.5 * qd[0] * t153 - t142 + 0.5 * qd[3] * t156 + 0.5 * qd[4] * t157;
+    let t120 = dm12_dq3 - n3at1x;
+    let t121 = dm12_dq4 - dm14_dq2;
+    let t122 = dm12_dq5 - dm15_dq2;
+    let cm21 = 0.5 * qd[2] * t120 - t106 + 0.5 * qd[3] * t121 + 0.5 * qd[4] * t122
+        - t110;
+    let t123 = 0.5 * qd[2] * dic2_33_dq3;
+    let cm22 = t123 + 0.5 * qd[3] * dic2_33_dq4 + 0.5 * qd[4] * dic2_33_dq5;
+    let t124 = 0.5 * qd[1] * dic2_33_dq3;
+    let t125 = dm24_dq3 + dm23_dq4;
+    let t126 = dm25_dq3 + dm23_dq5;
+    let cm23 = t123 + 0.5 * qd[0] * t120 + t124 + 0.5 * qd[3] * t125
+        + 0.5 * qd[4] * t126;
+    let t127 = 0.5 * qd[1] * dic2_33_dq4;
+    let t128 = dm25_dq4 + dm24_dq5;
+    let t129 = 0.5 * qd[5] * dm36_dq4;
+    let cm24 = 0.5 * qd[0] * t121 + t127 + 0.5 * qd[2] * t125 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t128 + t129;
+    let t130 = 0.5 * qd[1] * dic2_33_dq5;
+    let t131 = 0.5 * qd[5] * dm36_dq5;
+    let cm25 = 0.5 * qd[0] * t122 + t130 + 0.5 * qd[2] * t126 + 0.5 * qd[3] * t128
+        + qd[4] * dm25_dq5 + t131;
+    let t132 = 0.5 * qd[0] * n6at1x;
+    let t133 = 0.5 * qd[3] * dm36_dq4;
+    let t134 = 0.5 * qd[4] * dm36_dq5;
+    let cm26 = t133 - t132 + t134;
+    let t135 = n3at1x - dm12_dq3;
+    let t136 = dm13_dq4 - dm14_dq3;
+    let t137 = dm13_dq5 - dm15_dq3;
+    let cm31 = 0.5 * qd[1] * t135 - t111 + 0.5 * qd[3] * t136 + 0.5 * qd[4] * t137
+        - t114;
+    let t138 = dm23_dq4 - dm24_dq3;
+    let t139 = dm23_dq5 - dm25_dq3;
+    let cm32 = 0.5 * qd[0] * t135 - t124 + 0.5 * qd[3] * t138 + 0.5 * qd[4] * t139;
     let cm33 = 0.5 * qd[3] * dic3_33_dq4 + 0.5 * qd[4] * dic3_33_dq5;
-    let t158 = 0.5 * qd[2] * dic3_33_dq4;
-    let t159 = dm35_dq4 + dm34_dq5;
-    let cm34 = t147 + 0.5 * qd[0] * t154 + 0.5 * qd[1] * t156 + t158 + qd[3] * dm34_dq4
-        + 0.5 * qd[4] * t159;
-    let t160 = 0.5 * qd[2] * dic3_33_dq5;
-    let cm35 = t149 + 0.5 * qd[0] * t155 + 0.5 * qd[1] * t157 + t160 + 0.5 * qd[3] * t159
+    let t140 = 0.5 * qd[2] * dic3_33_dq4;
+    let t141 = dm35_dq4 + dm34_dq5;
+    let cm34 = t129 + 0.5 * qd[0] * t136 + 0.5 * qd[1] * t138 + t140 - qd[3] * ir4_12
+        + 0.5 * qd[4] * t141;
+    let t142 = 0.5 * qd[2] * dic3_33_dq5;
+    let cm35 = t131 + 0.5 * qd[0] * t137 + 0.5 * qd[1] * t139 + t142 + 0.5 * qd[3] * t141
         + qd[4] * dm35_dq5;
-    let t161 = 0.5 * qd[0] * dm16_dq3;
-    let cm36 = t151 + t152 - t161;
-    let t162 = dm14_dq2 - dm12_dq4;
-    let t163 = dm14_dq3 - dm13_dq4;
-    let t164 = dm14_dq5 - dm15_dq4;
-    let cm41 = 0.5 * qd[1] * t162 - t133 + 0.5 * qd[2] * t163 + 0.5 * qd[4] * t164
-        - t135;
-    let t165 = dm24_dq3 - dm23_dq4;
-    let t166 = dm24_dq5 - dm25_dq4;
-    let cm42 = 0.5 * qd[0] * t162 - t145 + 0.5 * qd[2] * t165 + 0.5 * qd[4] * t166
-        - t147;
-    let t167 = dm34_dq5 - dm35_dq4;
-    let cm43 = 0.5 * qd[0] * t163 - t147 + 0.5 * qd[1] * t165 - t158
-        + 0.5 * qd[4] * t167;
+    let t143 = 0.5 * qd[0] * dm16_dq3;
+    let cm36 = t133 + t134 - t143;
+    let t144 = dm14_dq2 - dm12_dq4;
+    let t145 = dm14_dq3 - dm13_dq4;
+    let t146 = dm14_dq5 - dm15_dq4;
+    let cm41 = 0.5 * qd[1] * t144 - t115 + 0.5 * qd[2] * t145 + 0.5 * qd[4] * t146
+        - t117;
+    let t147 = dm24_dq3 - dm23_dq4;
+    let t148 = dm24_dq5 - dm25_dq4;
+    let cm42 = 0.5 * qd[0] * t144 - t127 + 0.5 * qd[2] * t147 + 0.5 * qd[4] * t148
+        - t129;
+    let t149 = dm34_dq5 - dm35_dq4;
+    let cm43 = 0.5 * qd[0] * t145 - t129 + 0.5 * qd[1] * t147 - t140
+        + 0.5 * qd[4] * t149;
     let cm44 = 0.5 * qd[4] * dir5_33_dq5;
-    let t168 = 0.5 * qd[3] * dir5_33_dq5;
-    let t169 = 0.5 * qd[5] * t89;
-    let cm45 = 0.5 * qd[0] * t164 + 0.5 * qd[1] * t166 + 0.5 * qd[2] * t167 + t168
-        + qd[4] * n5at4x - t169;
-    let t170 = 0.5 * qd[0] * dm16_dq4;
-    let t171 = 0.5 * qd[1] * dm36_dq4;
-    let t172 = 0.5 * qd[2] * dm36_dq4;
-    let t173 = -0.5 * qd[4] * t89;
-    let cm46 = t173 - t170 - t171 - t172;
-    let t174 = dm15_dq2 - dm12_dq5;
-    let t175 = dm15_dq3 - dm13_dq5;
-    let t176 = dm15_dq4 - dm14_dq5;
-    let cm51 = 0.5 * qd[1] * t174 - t136 + 0.5 * qd[2] * t175 + 0.5 * qd[3] * t176
-        - t137;
-    let t177 = dm25_dq3 - dm23_dq5;
-    let t178 = dm25_dq4 - dm24_dq5;
-    let cm52 = 0.5 * qd[0] * t174 - t148 + 0.5 * qd[2] * t177 + 0.5 * qd[3] * t178
-        - t149;
-    let t179 = dm35_dq4 - dm34_dq5;
-    let cm53 = 0.5 * qd[0] * t175 - t149 + 0.5 * qd[1] * t177 - t160
-        + 0.5 * qd[3] * t179;
-    let cm54 = t169 + 0.5 * qd[0] * t176 + 0.5 * qd[1] * t178 + 0.5 * qd[2] * t179
-        - t168;
-    let t180 = 0.5 * qd[0] * dm16_dq5;
-    let t181 = 0.5 * qd[1] * dm36_dq5;
-    let t182 = 0.5 * qd[2] * dm36_dq5;
-    let t183 = 0.5 * qd[3] * t89;
-    let cm56 = t183 - t180 - t181 - t182;
-    let cm62 = t150 + t151 + t152;
-    let cm63 = t151 + t152 + t161;
-    let cm64 = t170 + t171 + t172 + t173;
-    let cm65 = t180 + t181 + t182 - t183;
+    let t150 = 0.5 * qd[3] * dir5_33_dq5;
+    let t151 = 0.5 * qd[5] * t3;
+    let cm45 = 0.5 * qd[0] * t146 + 0.5 * qd[1] * t148 + 0.5 * qd[2] * t149 + t150
+        - t151;
+    let t152 = 0.5 * qd[0] * dm16_dq4;
+    let t153 = 0.5 * qd[1] * dm36_dq4;
+    let t154 = 0.5 * qd[2] * dm36_dq4;
+    let t155 = -0.5 * qd[4] * t3;
+    let cm46 = t155 - t152 - t153 - t154;
+    let t156 = dm15_dq2 - dm12_dq5;
+    let t157 = dm15_dq3 - dm13_dq5;
+    let t158 = dm15_dq4 - dm14_dq5;
+    let cm51 = 0.5 * qd[1] * t156 - t118 + 0.5 * qd[2] * t157 + 0.5 * qd[3] * t158
+        - t119;
+    let t159 = dm25_dq3 - dm23_dq5;
+    let t160 = dm25_dq4 - dm24_dq5;
+    let cm52 = 0.5 * qd[0] * t156 - t130 + 0.5 * qd[2] * t159 + 0.5 * qd[3] * t160
+        - t131;
+    let t161 = dm35_dq4 - dm34_dq5;
+    let cm53 = 0.5 * qd[0] * t157 - t131 + 0.5 * qd[1] * t159 - t142
+        + 0.5 * qd[3] * t161;
+    let cm54 = t151 + 0.5 * qd[0] * t158 + 0.5 * qd[1] * t160 + 0.5 * qd[2] * t161
+        - t150;
+    let t162 = 0.5 * qd[0] * dm16_dq5;
+    let t163 = 0.5 * qd[1] * dm36_dq5;
+    let t164 = 0.5 * qd[2] * dm36_dq5;
+    let t165 = 0.5 * qd[3] * t3;
+    let cm56 = t165 - t162 - t163 - t164;
+    let cm62 = t132 + t133 + t134;
+    let cm63 = t133 + t134 + t143;
+    let cm64 = t152 + t153 + t154 + t155;
+    let cm65 = t162 + t163 + t164 - t165;
     [
-        [cm11, cm12, cm13, cm14, cm15, cm16],
+        [cm11, cm12, cm13, cm14, cm15, cm61],
         [cm21, cm22, cm23, cm24, cm25, cm26],
         [cm31, cm32, cm33, cm34, cm35, cm36],
         [cm41, cm42, cm43, cm44, cm45, cm46],
         [cm51, cm52, cm53, cm54, 0.0, cm56],
-        [cm16, cm62, cm63, cm64, cm65, 0.0],
+        [cm61, cm62, cm63, cm64, cm65, 0.0],
     ]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (231 mul, 162 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (184 mul, 128 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1409,141 +1349,104 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let w2y = c2 * qd[0];
     let dw2x = qd[1] * w2y;
     let t1 = qd[1] * w2x;
-    let t2 = w2x * w2x;
-    let t3 = w2y * w2y;
-    let t4 = qd[1] * qd[1];
-    let t5 = t3 + t4;
     let u2_12 = w2x * w2y;
-    let t6 = 0.4318 * t5;
-    let t7 = 0.4318 * u2_12;
+    let t2 = 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t3 = 0.4318 * u2_12;
     let a3z = 0.8636 * t1;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = s3 * t7 - c3 * t6;
-    let a3y = s3 * t6 + c3 * t7;
+    let a3x = s3 * t3 - c3 * t2;
+    let a3y = s3 * t2 + c3 * t3;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x - s3 * t1 + qd[2] * w3y;
     let dw3y = -s3 * dw2x - c3 * t1 - qd[2] * w3x;
-    let t8 = w3x * w3x;
-    let t9 = w3y * w3y;
-    let t10 = w3z * w3z;
+    let t4 = w3x * w3x;
+    let t5 = w3y * w3y;
+    let t6 = w3z * w3z;
+    let t7 = t5 + t6;
     let u3_12 = w3x * w3y;
-    let t11 = w3x * w3z;
-    let u3_13 = dw3y + t11;
-    let t12 = w3y * w3z;
-    let u3_23 = t12 - dw3x;
-    let u3_31 = t11 - dw3y;
-    let u3_32 = dw3x + t12;
-    let t13 = t8 + t9;
-    let t14 = a3x - 0.0203 * (t9 + t10) + 0.15005 * u3_13;
+    let t8 = w3x * w3z;
+    let u3_13 = dw3y + t8;
+    let t9 = w3y * w3z;
+    let u3_23 = t9 - dw3x;
+    let u3_31 = t8 - dw3y;
+    let u3_32 = dw3x + t9;
+    let t10 = a3x - 0.0203 * t7 + 0.15005 * u3_13;
     let a4z = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t15 = a3z + 0.0203 * u3_31 - 0.15005 * t13;
+    let t11 = a3z + 0.0203 * u3_31 - 0.15005 * (t4 + t5);
     let w4x = c4 * w3x - s4 * w3z;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t14 - s4 * t15;
-    let a4y = -s4 * t14 - c4 * t15;
+    let a4x = c4 * t10 - s4 * t11;
+    let a4y = -s4 * t10 - c4 * t11;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3x - qd[3] * w4x;
     let u4_13 = dw4y + w4x * w4z;
     let u4_23 = w4y * w4z - dw4x;
-    let t16 = w4x * w4x + w4y * w4y;
-    let t17 = a4x + 0.4318 * u4_13;
-    let t18 = a4y + 0.4318 * u4_23;
-    let t19 = a4z - 0.4318 * t16;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t17 + s5 * t19;
-    let a5y = c5 * t19 - s5 * t17;
+    let a5x = c5 * (a4x + 0.4318 * u4_13)
+        + s5 * (a4z - 0.4318 * (w4x * w4x + w4y * w4y));
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t18;
-    let a6y = c6 * t18 - s6 * a5x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 0.032 * u6_13;
-    let ac6y = a6y + 0.032 * u6_23;
-    let ac6z = a5y - 0.032 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.09 * ac6x;
-    let f6y = 0.09 * ac6y;
-    let f6z = 0.09 * ac6z;
-    let idw6x = 0.00015 * dw6x;
-    let idw6y = 0.00015 * dw6y;
-    let idw6z = 0.00004 * dw5y;
-    let iw6x = 0.00015 * w6x;
-    let iw6y = 0.00015 * w6y;
+    let cqd6 = 0.00004 * dw5y;
     let iw6z = 0.00004 * w6z;
-    let cqd6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
-    let idw5x = 0.0003 * dw5x;
-    let idw5y = 0.0003 * dw5y;
-    let idw5z = -0.0004 * dw4y;
-    let iw5x = 0.0003 * w5x;
-    let iw5y = 0.0003 * w5y;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y = f6z + 0.34 * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - 0.34 * t18;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = cqd6 + idw5y + w5z * iw5x - w5x * iw5z;
-    let cqd5 = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
-    let t20 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + 0.450_800_000_000_000_03 * u4_13;
-    let ac4y = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z = a4z - 0.450_800_000_000_000_03 * t16;
-    let idw4x = 0.0018 * dw4x;
-    let idw4y = 0.0018 * dw4y;
-    let idw4z = 0.0013 * dw3y;
-    let iw4x = 0.0018 * w4x;
-    let iw4y = 0.0018 * w4y;
-    let iw4z = 0.0013 * w4z;
-    let f4x = t20 + 0.82 * ac4x;
-    let f4y = 0.82 * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 0.82 * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        - 0.369_656 * ac4y;
-    let n4y = 0.4318 * t20 - cqd5 + idw4y + w4z * iw4x - w4x * iw4z + 0.369_656 * ac4x;
-    let cqd4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t21 = c4 * f4x - s4 * f4y;
-    let t22 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y = a3y - 0.07 * (t8 + t10) + 0.16415 * u3_23;
-    let ac3z = a3z + 0.07 * u3_32 - 0.16415 * t13;
-    let idw3x = 0.066 * dw3x;
-    let idw3y = 0.0125 * dw3y;
-    let iw3x = 0.066 * w3x;
-    let iw3y = 0.0125 * w3y;
-    let iw3z = 0.086 * w3z;
-    let f3x = t21 + 4.8 * ac3x;
-    let f3y = f4z + 4.8 * ac3y;
-    let f3z = 4.8 * ac3z - t22;
+    let n6x = w6y * iw6z;
+    let t12 = w6x * iw6z;
+    let t13 = dw5x + w5y * w5z;
+    let f5x = 0.00288 * (dw4y + w5x * w5y);
+    let t14 = 0.00288 * (w5x * w5x + w5z * w5z);
+    let f5z = 0.00288 * t13;
+    let idw5x = 0.000_242_159_999_999_999_97 * dw5x;
+    let idw5z = -0.000_642_16 * dw4y;
+    let iw5x = 0.000_242_159_999_999_999_97 * w5x;
+    let iw5z = 0.000_642_16 * w5z;
+    let n5x = c6 * n6x + s6 * t12 + idw5x + w5y * iw5z
+        - 0.00288 * (a4y + 0.4318 * u4_23);
+    let n5y = cqd6 + w5z * iw5x - w5x * iw5z;
+    let cqd5 = idw5z - w5y * iw5x - 0.00288 * a5x - (s6 * n6x - c6 * t12);
+    let f4x = c5 * f5x + s5 * t14;
+    let f4z = s5 * f5x - c5 * t14;
+    let idw4x = 0.000_299_999_999_999_972_2 * dw4x;
+    let idw4z = 0.001_599_999_999_999_999_9 * dw3y;
+    let iw4x = 0.000_299_999_999_999_972_2 * w4x;
+    let iw4z = 0.001_599_999_999_999_999_9 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + 0.001_243_584 * t13 + idw4x + w4y * iw4z;
+    let n4y = 0.4318 * f4x - cqd5 + w4z * iw4x - w4x * iw4z;
+    let cqd4 = s5 * n5x + c5 * n5y + idw4z - w4y * iw4x;
+    let t15 = c4 * f4x + s4 * f5z;
+    let t16 = s4 * f4x - c4 * f5z;
+    let idw3x = 0.325_119_845_500_000_1 * dw3x - 0.011_273_198_999_999_992 * dw3y;
+    let idw3y = -0.011_273_198_999_999_992 * dw3x;
+    let idw3z = -0.003_807_518_749_999_970_3 * dw3x - 0.138_481_666_500_000_02 * dw3y;
+    let iw3x = 0.325_119_845_500_000_1 * w3x - 0.011_273_198_999_999_992 * w3y
+        - 0.003_807_518_749_999_970_3 * w3z;
+    let iw3y = -0.011_273_198_999_999_992 * w3x - 0.138_481_666_500_000_02 * w3z;
+    let iw3z = 0.358_650_070_500_000_03 * w3z - 0.003_807_518_749_999_970_3 * w3x
+        - 0.138_481_666_500_000_02 * w3y;
+    let f3x = t15 + 0.891_330_000_000_000_2 * u3_12 - 0.025_374_999_999_999_995 * t7;
+    let f3y = f4z + 0.025_374_999_999_999_995 * u3_12
+        - 0.891_330_000_000_000_2 * (t4 + t6);
+    let f3z = 0.025_374_999_999_999_995 * u3_31 + 0.891_330_000_000_000_2 * u3_32 - t16;
     let n3x = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.336 * ac3z - 0.78792 * ac3y;
-    let n3y = cqd4 + 0.15005 * t21 + 0.0203 * t22 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.78792 * ac3x;
-    let cqd3 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
-        - 0.336 * ac3x;
-    let ac2x = 0.006 * u2_12 - 0.068 * t5;
-    let ac2y = 0.068 * u2_12 - 0.006 * (t2 + t4);
-    let ac2z = 0.136 * t1 + 0.012 * dw2x - 0.2275 * (t2 + t3);
-    let idw2x = 0.13 * dw2x;
-    let idw2y = -0.524 * t1;
-    let iw2x = 0.13 * w2x;
-    let iw2y = 0.524 * w2y;
-    let iw2z = 0.539 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
-        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y
-        + 3.9585 * ac2x - 1.1832 * ac2z;
-    let cqd2 = cqd3 + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
-        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+        + 0.769_752_588_000_000_2 * t1;
+    let n3y = cqd4 + 0.15005 * t15 + 0.0203 * t16 + w3z * iw3x - w3x * iw3z + idw3y
+        - 0.021_913_849_999_999_995 * t1;
+    let cqd3 = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.025_374_999_999_999_995 * a3y - 0.891_330_000_000_000_2 * a3x;
+    let idw2x = 0.007_099_2 * t1 - 1.601_861_202 * dw2x;
+    let idw2y = -0.007_099_2 * dw2x;
+    let idw2z = 0.023_751 * t1 - 0.690_391_343_5 * dw2x;
+    let iw2x = -1.601_861_202 * w2x - 0.007_099_2 * w2y - 0.690_391_343_5 * qd[1];
+    let iw2y = -0.007_099_2 * w2x - 0.023_751 * qd[1];
+    let iw2z = 1.748_114_002_000_000_1 * qd[1] - 0.690_391_343_5 * w2x - 0.023_751 * w2y;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y;
+    let cqd2 = cqd3 + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x;
     let cqd1 = s2 * n2x + c2 * n2y;
     [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6]
 }
@@ -1598,12 +1501,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (260 mul, 205 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (217 mul, 169 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1628,160 +1533,119 @@ pub fn inverse_dynamics(
     let w2y = c2 * qd[0];
     let a2x = 9.81 * s2;
     let a2y = 9.81 * c2;
-    let t1 = qd[1] * w2y;
-    let t2 = qd[1] * w2x;
-    let dw2x = s2 * qdd[0] + t1;
-    let dw2y = c2 * qdd[0] - t2;
-    let t3 = w2x * w2x;
-    let t4 = w2y * w2y;
-    let t5 = qd[1] * qd[1];
-    let t6 = t4 + t5;
-    let t7 = w2x * w2y;
-    let u2_12 = t7 - qdd[1];
-    let u2_13 = t2 + dw2y;
-    let u2_21 = qdd[1] + t7;
-    let u2_23 = t1 - dw2x;
-    let u2_31 = t2 - dw2y;
-    let u2_32 = t1 + dw2x;
-    let t8 = a2x - 0.4318 * t6;
-    let t9 = a2y + 0.4318 * u2_21;
+    let t1 = qd[1] * w2x;
+    let dw2x = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y = c2 * qdd[0] - t1;
+    let u2_21 = qdd[1] + w2x * w2y;
+    let u2_31 = t1 - dw2y;
+    let t2 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t3 = a2y + 0.4318 * u2_21;
     let a3z = 0.4318 * u2_31;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t8 + s3 * t9;
-    let a3y = c3 * t9 - s3 * t8;
+    let a3x = c3 * t2 + s3 * t3;
+    let a3y = c3 * t3 - s3 * t2;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let t10 = w3x * w3x;
-    let t11 = w3y * w3y;
-    let t12 = w3z * w3z;
-    let t13 = w3x * w3y;
-    let u3_12 = t13 - dw3z;
-    let t14 = w3x * w3z;
-    let u3_13 = dw3y + t14;
-    let u3_21 = dw3z + t13;
-    let t15 = w3y * w3z;
-    let u3_23 = t15 - dw3x;
-    let u3_31 = t14 - dw3y;
-    let u3_32 = dw3x + t15;
-    let t16 = t10 + t11;
-    let t17 = a3x - 0.0203 * (t11 + t12) + 0.15005 * u3_13;
+    let t4 = w3x * w3x;
+    let t5 = w3y * w3y;
+    let t6 = w3z * w3z;
+    let t7 = t5 + t6;
+    let t8 = w3x * w3y;
+    let u3_12 = t8 - dw3z;
+    let t9 = w3x * w3z;
+    let u3_13 = dw3y + t9;
+    let u3_21 = dw3z + t8;
+    let t10 = w3y * w3z;
+    let u3_23 = t10 - dw3x;
+    let u3_31 = t9 - dw3y;
+    let u3_32 = dw3x + t10;
+    let t11 = a3x - 0.0203 * t7 + 0.15005 * u3_13;
     let a4z = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
-    let t18 = a3z + 0.0203 * u3_31 - 0.15005 * t16;
+    let t12 = a3z + 0.0203 * u3_31 - 0.15005 * (t4 + t5);
     let w4x = c4 * w3x - s4 * w3z;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t17 - s4 * t18;
-    let a4y = -s4 * t17 - c4 * t18;
+    let a4x = c4 * t11 - s4 * t12;
+    let a4y = -s4 * t11 - c4 * t12;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
     let dw4z = qdd[3] + dw3y;
     let u4_13 = dw4y + w4x * w4z;
     let u4_23 = w4y * w4z - dw4x;
-    let t19 = w4x * w4x + w4y * w4y;
-    let t20 = a4x + 0.4318 * u4_13;
-    let t21 = a4y + 0.4318 * u4_23;
-    let t22 = a4z - 0.4318 * t19;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t20 + s5 * t22;
-    let a5y = c5 * t22 - s5 * t20;
+    let a5x = c5 * (a4x + 0.4318 * u4_13)
+        + s5 * (a4z - 0.4318 * (w4x * w4x + w4y * w4y));
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t21;
-    let a6y = c6 * t21 - s6 * a5x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
-    let dw6y = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 0.032 * u6_13;
-    let ac6y = a6y + 0.032 * u6_23;
-    let ac6z = a5y - 0.032 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.09 * ac6x;
-    let f6y = 0.09 * ac6y;
-    let f6z = 0.09 * ac6z;
-    let idw6x = 0.00015 * dw6x;
-    let idw6y = 0.00015 * dw6y;
     let idw6z = 0.00004 * dw6z;
-    let iw6x = 0.00015 * w6x;
-    let iw6y = 0.00015 * w6y;
     let iw6z = 0.00004 * w6z;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
-    let idw5x = 0.0003 * dw5x;
-    let idw5y = 0.0003 * dw5y;
-    let idw5z = 0.0004 * dw5z;
-    let iw5x = 0.0003 * w5x;
-    let iw5y = 0.0003 * w5y;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y = f6z + 0.34 * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - 0.34 * t21;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
-    let t23 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + 0.450_800_000_000_000_03 * u4_13;
-    let ac4y = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z = a4z - 0.450_800_000_000_000_03 * t19;
-    let idw4x = 0.0018 * dw4x;
-    let idw4y = 0.0018 * dw4y;
-    let idw4z = 0.0013 * dw4z;
-    let iw4x = 0.0018 * w4x;
-    let iw4y = 0.0018 * w4y;
-    let iw4z = 0.0013 * w4z;
-    let f4x = t23 + 0.82 * ac4x;
-    let f4y = 0.82 * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 0.82 * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        - 0.369_656 * ac4y;
-    let n4y = 0.4318 * t23 - n5z + idw4y + w4z * iw4x - w4x * iw4z + 0.369_656 * ac4x;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t24 = c4 * f4x - s4 * f4y;
-    let t25 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y = a3y - 0.07 * (t10 + t12) + 0.16415 * u3_23;
-    let ac3z = a3z + 0.07 * u3_32 - 0.16415 * t16;
-    let idw3x = 0.066 * dw3x;
-    let idw3y = 0.0125 * dw3y;
-    let idw3z = 0.086 * dw3z;
-    let iw3x = 0.066 * w3x;
-    let iw3y = 0.0125 * w3y;
-    let iw3z = 0.086 * w3z;
-    let f3x = t24 + 4.8 * ac3x;
-    let f3y = f4z + 4.8 * ac3y;
-    let f3z = 4.8 * ac3z - t25;
+    let n6x = w6y * iw6z;
+    let t13 = w6x * iw6z;
+    let t14 = dw5x + w5y * w5z;
+    let f5x = 0.00288 * (w5x * w5y - dw5z);
+    let t15 = 0.00288 * (w5x * w5x + w5z * w5z);
+    let f5z = 0.00288 * t14;
+    let idw5x = 0.000_242_159_999_999_999_97 * dw5x;
+    let idw5z = 0.000_642_16 * dw5z;
+    let iw5x = 0.000_242_159_999_999_999_97 * w5x;
+    let iw5z = 0.000_642_16 * w5z;
+    let n5x = c6 * n6x + s6 * t13 + idw5x + w5y * iw5z
+        - 0.00288 * (a4y + 0.4318 * u4_23);
+    let n5y = idw6z + w5z * iw5x - w5x * iw5z;
+    let n5z = idw5z - w5y * iw5x - 0.00288 * a5x - (s6 * n6x - c6 * t13);
+    let f4x = c5 * f5x + s5 * t15;
+    let f4z = s5 * f5x - c5 * t15;
+    let idw4x = 0.000_299_999_999_999_972_2 * dw4x;
+    let idw4z = 0.001_599_999_999_999_999_9 * dw4z;
+    let iw4x = 0.000_299_999_999_999_972_2 * w4x;
+    let iw4z = 0.001_599_999_999_999_999_9 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + 0.001_243_584 * t14 + idw4x + w4y * iw4z;
+    let n4y = 0.4318 * f4x - n5z + w4z * iw4x - w4x * iw4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z - w4y * iw4x;
+    let t16 = c4 * f4x + s4 * f5z;
+    let t17 = s4 * f4x - c4 * f5z;
+    let idw3x = 0.325_119_845_500_000_1 * dw3x - 0.011_273_198_999_999_992 * dw3y
+        - 0.003_807_518_749_999_970_3 * dw3z;
+    let idw3y = -0.011_273_198_999_999_992 * dw3x - 0.138_481_666_500_000_02 * dw3z;
+    let idw3z = 0.358_650_070_500_000_03 * dw3z - 0.003_807_518_749_999_970_3 * dw3x
+        - 0.138_481_666_500_000_02 * dw3y;
+    let iw3x = 0.325_119_845_500_000_1 * w3x - 0.011_273_198_999_999_992 * w3y
+        - 0.003_807_518_749_999_970_3 * w3z;
+    let iw3y = -0.011_273_198_999_999_992 * w3x - 0.138_481_666_500_000_02 * w3z;
+    let iw3z = 0.358_650_070_500_000_03 * w3z - 0.003_807_518_749_999_970_3 * w3x
+        - 0.138_481_666_500_000_02 * w3y;
+    let f3x = t16 + 0.891_330_000_000_000_2 * u3_12 - 0.025_374_999_999_999_995 * t7;
+    let f3y = f4z + 0.025_374_999_999_999_995 * u3_21
+        - 0.891_330_000_000_000_2 * (t4 + t6);
+    let f3z = 0.025_374_999_999_999_995 * u3_31 + 0.891_330_000_000_000_2 * u3_32 - t17;
     let n3x = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.336 * ac3z - 0.78792 * ac3y;
-    let n3y = n4z + 0.15005 * t24 + 0.0203 * t25 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.78792 * ac3x;
+        + 0.384_876_294_000_000_1 * u2_31;
+    let n3y = n4z + 0.15005 * t16 + 0.0203 * t17 + idw3y + w3z * iw3x - w3x * iw3z
+        - 0.010_956_924_999_999_998 * u2_31;
     let n3z = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
-        - 0.336 * ac3x;
-    let ac2x = a2x - 0.068 * t6 + 0.006 * u2_12 + 0.2275 * u2_13;
-    let ac2y = a2y + 0.068 * u2_21 - 0.006 * (t3 + t5) + 0.2275 * u2_23;
-    let ac2z = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t3 + t4);
-    let idw2x = 0.13 * dw2x;
-    let idw2y = 0.524 * dw2y;
-    let idw2z = 0.539 * qdd[1];
-    let iw2x = 0.13 * w2x;
-    let iw2y = 0.524 * w2y;
-    let iw2z = 0.539 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
-        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
-        + 3.9585 * ac2x - 1.1832 * ac2z;
+        + 0.025_374_999_999_999_995 * a3y - 0.891_330_000_000_000_2 * a3x;
+    let idw2x = -1.601_861_202 * dw2x - 0.007_099_2 * dw2y - 0.690_391_343_5 * qdd[1];
+    let idw2y = -0.007_099_2 * dw2x - 0.023_751 * qdd[1];
+    let idw2z = 1.748_114_002_000_000_1 * qdd[1] - 0.690_391_343_5 * dw2x
+        - 0.023_751 * dw2y;
+    let iw2x = -1.601_861_202 * w2x - 0.007_099_2 * w2y - 0.690_391_343_5 * qd[1];
+    let iw2y = -0.007_099_2 * w2x - 0.023_751 * qd[1];
+    let iw2z = 1.748_114_002_000_000_1 * qd[1] - 0.690_391_343_5 * w2x - 0.023_751 * w2y;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z;
     let n2z = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
-        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
-    let idw1z = 0.35 * qdd[0];
+        + 37.234_737_900_000_006 * c2 - 1.024_164 * s2;
+    let idw1z = 3.153_542_285_625_000_4 * qdd[0];
     let n1z = s2 * n2x + c2 * n2y + idw1z;
     let tau1 = n1z + 0.784_029_968_642 * qdd[0] + 5.801_821_767_950_799 * qd[0]
         + 25.983_606_500_000_004 * Real::signum0(qd[0]);
@@ -1793,7 +1657,7 @@ pub fn inverse_dynamics(
         + 1.068_311_42 * Real::signum0(qd[3]);
     let tau5 = n5z + 0.170_706_291_657_000_02 * qdd[4] + 0.427_283_020_935_4 * qd[4]
         + 0.854_445_24 * Real::signum0(qd[4]);
-    let tau6 = n6z + 0.194_064_505_668_000_04 * qdd[5] + 0.215_823_253_273_2 * qd[5]
+    let tau6 = idw6z + 0.194_064_505_668_000_04 * qdd[5] + 0.215_823_253_273_2 * qd[5]
         + 0.554_439_78 * Real::signum0(qd[5]);
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
@@ -1823,167 +1687,134 @@ fn inverse_dynamics_lanes(
     let w2y = c2 * qd[0];
     let a2x = Lanes::splat(9.81) * s2;
     let a2y = Lanes::splat(9.81) * c2;
-    let t1 = qd[1] * w2y;
-    let t2 = qd[1] * w2x;
-    let dw2x = s2 * qdd[0] + t1;
-    let dw2y = c2 * qdd[0] - t2;
-    let t3 = w2x * w2x;
-    let t4 = w2y * w2y;
-    let t5 = qd[1] * qd[1];
-    let t6 = t4 + t5;
-    let t7 = w2x * w2y;
-    let u2_12 = t7 - qdd[1];
-    let u2_13 = t2 + dw2y;
-    let u2_21 = qdd[1] + t7;
-    let u2_23 = t1 - dw2x;
-    let u2_31 = t2 - dw2y;
-    let u2_32 = t1 + dw2x;
-    let t8 = a2x - Lanes::splat(0.4318) * t6;
-    let t9 = a2y + Lanes::splat(0.4318) * u2_21;
+    let t1 = qd[1] * w2x;
+    let dw2x = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y = c2 * qdd[0] - t1;
+    let u2_21 = qdd[1] + w2x * w2y;
+    let u2_31 = t1 - dw2y;
+    let t2 = a2x - Lanes::splat(0.4318) * (w2y * w2y + qd[1] * qd[1]);
+    let t3 = a2y + Lanes::splat(0.4318) * u2_21;
     let a3z = Lanes::splat(0.4318) * u2_31;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t8 + s3 * t9;
-    let a3y = c3 * t9 - s3 * t8;
+    let a3x = c3 * t2 + s3 * t3;
+    let a3y = c3 * t3 - s3 * t2;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let t10 = w3x * w3x;
-    let t11 = w3y * w3y;
-    let t12 = w3z * w3z;
-    let t13 = w3x * w3y;
-    let u3_12 = t13 - dw3z;
-    let t14 = w3x * w3z;
-    let u3_13 = dw3y + t14;
-    let u3_21 = dw3z + t13;
-    let t15 = w3y * w3z;
-    let u3_23 = t15 - dw3x;
-    let u3_31 = t14 - dw3y;
-    let u3_32 = dw3x + t15;
-    let t16 = t10 + t11;
-    let t17 = a3x - Lanes::splat(0.0203) * (t11 + t12) + Lanes::splat(0.15005) * u3_13;
+    let t4 = w3x * w3x;
+    let t5 = w3y * w3y;
+    let t6 = w3z * w3z;
+    let t7 = t5 + t6;
+    let t8 = w3x * w3y;
+    let u3_12 = t8 - dw3z;
+    let t9 = w3x * w3z;
+    let u3_13 = dw3y + t9;
+    let u3_21 = dw3z + t8;
+    let t10 = w3y * w3z;
+    let u3_23 = t10 - dw3x;
+    let u3_31 = t9 - dw3y;
+    let u3_32 = dw3x + t10;
+    let t11 = a3x - Lanes::splat(0.0203) * t7 + Lanes::splat(0.15005) * u3_13;
     let a4z = a3y + Lanes::splat(0.0203) * u3_21 + Lanes::splat(0.15005) * u3_23;
-    let t18 = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * t16;
+    let t12 = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * (t4 + t5);
     let w4x = c4 * w3x - s4 * w3z;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t17 - s4 * t18;
-    let a4y = -s4 * t17 - c4 * t18;
+    let a4x = c4 * t11 - s4 * t12;
+    let a4y = -s4 * t11 - c4 * t12;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
     let dw4z = qdd[3] + dw3y;
     let u4_13 = dw4y + w4x * w4z;
     let u4_23 = w4y * w4z - dw4x;
-    let t19 = w4x * w4x + w4y * w4y;
-    let t20 = a4x + Lanes::splat(0.4318) * u4_13;
-    let t21 = a4y + Lanes::splat(0.4318) * u4_23;
-    let t22 = a4z - Lanes::splat(0.4318) * t19;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t20 + s5 * t22;
-    let a5y = c5 * t22 - s5 * t20;
+    let a5x = c5 * (a4x + Lanes::splat(0.4318) * u4_13)
+        + s5 * (a4z - Lanes::splat(0.4318) * (w4x * w4x + w4y * w4y));
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t21;
-    let a6y = c6 * t21 - s6 * a5x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
-    let dw6y = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + Lanes::splat(0.032) * u6_13;
-    let ac6y = a6y + Lanes::splat(0.032) * u6_23;
-    let ac6z = a5y - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y);
-    let f6x = Lanes::splat(0.09) * ac6x;
-    let f6y = Lanes::splat(0.09) * ac6y;
-    let f6z = Lanes::splat(0.09) * ac6z;
-    let idw6x = Lanes::splat(0.00015) * dw6x;
-    let idw6y = Lanes::splat(0.00015) * dw6y;
     let idw6z = Lanes::splat(0.00004) * dw6z;
-    let iw6x = Lanes::splat(0.00015) * w6x;
-    let iw6y = Lanes::splat(0.00015) * w6y;
     let iw6z = Lanes::splat(0.00004) * w6z;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y
-        - Lanes::splat(0.002_879_999_999_999_999_7) * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z
-        + Lanes::splat(0.002_879_999_999_999_999_7) * ac6x;
-    let idw5x = Lanes::splat(0.0003) * dw5x;
-    let idw5y = Lanes::splat(0.0003) * dw5y;
-    let idw5z = Lanes::splat(0.0004) * dw5z;
-    let iw5x = Lanes::splat(0.0003) * w5x;
-    let iw5y = Lanes::splat(0.0003) * w5y;
-    let iw5z = Lanes::splat(0.0004) * w5z;
-    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
-    let f5y = f6z + Lanes::splat(0.34) * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - Lanes::splat(0.34) * t21;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
-    let t23 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + Lanes::splat(0.450_800_000_000_000_03) * u4_13;
-    let ac4y = a4y + Lanes::splat(0.450_800_000_000_000_03) * u4_23;
-    let ac4z = a4z - Lanes::splat(0.450_800_000_000_000_03) * t19;
-    let idw4x = Lanes::splat(0.0018) * dw4x;
-    let idw4y = Lanes::splat(0.0018) * dw4y;
-    let idw4z = Lanes::splat(0.0013) * dw4z;
-    let iw4x = Lanes::splat(0.0018) * w4x;
-    let iw4y = Lanes::splat(0.0018) * w4y;
-    let iw4z = Lanes::splat(0.0013) * w4z;
-    let f4x = t23 + Lanes::splat(0.82) * ac4x;
-    let f4y = Lanes::splat(0.82) * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + Lanes::splat(0.82) * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + Lanes::splat(0.4318) * f5z + idw4x + w4y * iw4z
-        - w4z * iw4y - Lanes::splat(0.369_656) * ac4y;
-    let n4y = Lanes::splat(0.4318) * t23 - n5z + idw4y + w4z * iw4x - w4x * iw4z
-        + Lanes::splat(0.369_656) * ac4x;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t24 = c4 * f4x - s4 * f4y;
-    let t25 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + Lanes::splat(0.07) * u3_12 + Lanes::splat(0.16415) * u3_13;
-    let ac3y = a3y - Lanes::splat(0.07) * (t10 + t12) + Lanes::splat(0.16415) * u3_23;
-    let ac3z = a3z + Lanes::splat(0.07) * u3_32 - Lanes::splat(0.16415) * t16;
-    let idw3x = Lanes::splat(0.066) * dw3x;
-    let idw3y = Lanes::splat(0.0125) * dw3y;
-    let idw3z = Lanes::splat(0.086) * dw3z;
-    let iw3x = Lanes::splat(0.066) * w3x;
-    let iw3y = Lanes::splat(0.0125) * w3y;
-    let iw3z = Lanes::splat(0.086) * w3z;
-    let f3x = t24 + Lanes::splat(4.8) * ac3x;
-    let f3y = f4z + Lanes::splat(4.8) * ac3y;
-    let f3z = Lanes::splat(4.8) * ac3z - t25;
+    let n6x = w6y * iw6z;
+    let t13 = w6x * iw6z;
+    let t14 = dw5x + w5y * w5z;
+    let f5x = Lanes::splat(0.00288) * (w5x * w5y - dw5z);
+    let t15 = Lanes::splat(0.00288) * (w5x * w5x + w5z * w5z);
+    let f5z = Lanes::splat(0.00288) * t14;
+    let idw5x = Lanes::splat(0.000_242_159_999_999_999_97) * dw5x;
+    let idw5z = Lanes::splat(0.000_642_16) * dw5z;
+    let iw5x = Lanes::splat(0.000_242_159_999_999_999_97) * w5x;
+    let iw5z = Lanes::splat(0.000_642_16) * w5z;
+    let n5x = c6 * n6x + s6 * t13 + idw5x + w5y * iw5z
+        - Lanes::splat(0.00288) * (a4y + Lanes::splat(0.4318) * u4_23);
+    let n5y = idw6z + w5z * iw5x - w5x * iw5z;
+    let n5z = idw5z - w5y * iw5x - Lanes::splat(0.00288) * a5x - (s6 * n6x - c6 * t13);
+    let f4x = c5 * f5x + s5 * t15;
+    let f4z = s5 * f5x - c5 * t15;
+    let idw4x = Lanes::splat(0.000_299_999_999_999_972_2) * dw4x;
+    let idw4z = Lanes::splat(0.001_599_999_999_999_999_9) * dw4z;
+    let iw4x = Lanes::splat(0.000_299_999_999_999_972_2) * w4x;
+    let iw4z = Lanes::splat(0.001_599_999_999_999_999_9) * w4z;
+    let n4x = c5 * n5x - s5 * n5y + Lanes::splat(0.001_243_584) * t14 + idw4x
+        + w4y * iw4z;
+    let n4y = Lanes::splat(0.4318) * f4x - n5z + w4z * iw4x - w4x * iw4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z - w4y * iw4x;
+    let t16 = c4 * f4x + s4 * f5z;
+    let t17 = s4 * f4x - c4 * f5z;
+    let idw3x = Lanes::splat(0.325_119_845_500_000_1) * dw3x
+        - Lanes::splat(0.011_273_198_999_999_992) * dw3y
+        - Lanes::splat(0.003_807_518_749_999_970_3) * dw3z;
+    let idw3y = -Lanes::splat(0.011_273_198_999_999_992) * dw3x
+        - Lanes::splat(0.138_481_666_500_000_02) * dw3z;
+    let idw3z = Lanes::splat(0.358_650_070_500_000_03) * dw3z
+        - Lanes::splat(0.003_807_518_749_999_970_3) * dw3x
+        - Lanes::splat(0.138_481_666_500_000_02) * dw3y;
+    let iw3x = Lanes::splat(0.325_119_845_500_000_1) * w3x
+        - Lanes::splat(0.011_273_198_999_999_992) * w3y
+        - Lanes::splat(0.003_807_518_749_999_970_3) * w3z;
+    let iw3y = -Lanes::splat(0.011_273_198_999_999_992) * w3x
+        - Lanes::splat(0.138_481_666_500_000_02) * w3z;
+    let iw3z = Lanes::splat(0.358_650_070_500_000_03) * w3z
+        - Lanes::splat(0.003_807_518_749_999_970_3) * w3x
+        - Lanes::splat(0.138_481_666_500_000_02) * w3y;
+    let f3x = t16 + Lanes::splat(0.891_330_000_000_000_2) * u3_12
+        - Lanes::splat(0.025_374_999_999_999_995) * t7;
+    let f3y = f4z + Lanes::splat(0.025_374_999_999_999_995) * u3_21
+        - Lanes::splat(0.891_330_000_000_000_2) * (t4 + t6);
+    let f3z = Lanes::splat(0.025_374_999_999_999_995) * u3_31
+        + Lanes::splat(0.891_330_000_000_000_2) * u3_32 - t17;
     let n3x = c4 * n4x - s4 * n4y - Lanes::splat(0.15005) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y + Lanes::splat(0.336) * ac3z - Lanes::splat(0.78792) * ac3y;
-    let n3y = n4z + Lanes::splat(0.15005) * t24 + Lanes::splat(0.0203) * t25 + idw3y
-        + w3z * iw3x - w3x * iw3z + Lanes::splat(0.78792) * ac3x;
+        - w3z * iw3y + Lanes::splat(0.384_876_294_000_000_1) * u2_31;
+    let n3y = n4z + Lanes::splat(0.15005) * t16 + Lanes::splat(0.0203) * t17 + idw3y
+        + w3z * iw3x - w3x * iw3z - Lanes::splat(0.010_956_924_999_999_998) * u2_31;
     let n3z = Lanes::splat(0.0203) * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y
-        - w3y * iw3x - Lanes::splat(0.336) * ac3x;
-    let ac2x = a2x - Lanes::splat(0.068) * t6 + Lanes::splat(0.006) * u2_12
-        + Lanes::splat(0.2275) * u2_13;
-    let ac2y = a2y + Lanes::splat(0.068) * u2_21 - Lanes::splat(0.006) * (t3 + t5)
-        + Lanes::splat(0.2275) * u2_23;
-    let ac2z = Lanes::splat(0.068) * u2_31 + Lanes::splat(0.006) * u2_32
-        - Lanes::splat(0.2275) * (t3 + t4);
-    let idw2x = Lanes::splat(0.13) * dw2x;
-    let idw2y = Lanes::splat(0.524) * dw2y;
-    let idw2z = Lanes::splat(0.539) * qdd[1];
-    let iw2x = Lanes::splat(0.13) * w2x;
-    let iw2y = Lanes::splat(0.524) * w2y;
-    let iw2z = Lanes::splat(0.539) * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
-        + Lanes::splat(0.104_399_999_999_999_99) * ac2z - Lanes::splat(3.9585) * ac2y;
+        - w3y * iw3x + Lanes::splat(0.025_374_999_999_999_995) * a3y
+        - Lanes::splat(0.891_330_000_000_000_2) * a3x;
+    let idw2x = -Lanes::splat(1.601_861_202) * dw2x - Lanes::splat(0.007_099_2) * dw2y
+        - Lanes::splat(0.690_391_343_5) * qdd[1];
+    let idw2y = -Lanes::splat(0.007_099_2) * dw2x - Lanes::splat(0.023_751) * qdd[1];
+    let idw2z = Lanes::splat(1.748_114_002_000_000_1) * qdd[1]
+        - Lanes::splat(0.690_391_343_5) * dw2x - Lanes::splat(0.023_751) * dw2y;
+    let iw2x = -Lanes::splat(1.601_861_202) * w2x - Lanes::splat(0.007_099_2) * w2y
+        - Lanes::splat(0.690_391_343_5) * qd[1];
+    let iw2y = -Lanes::splat(0.007_099_2) * w2x - Lanes::splat(0.023_751) * qd[1];
+    let iw2z = Lanes::splat(1.748_114_002_000_000_1) * qd[1]
+        - Lanes::splat(0.690_391_343_5) * w2x - Lanes::splat(0.023_751) * w2y;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.4318) * f3z + idw2y + qd[1] * iw2x
-        - w2x * iw2z + Lanes::splat(3.9585) * ac2x - Lanes::splat(1.1832) * ac2z;
+        - w2x * iw2z;
     let n2z = n3z + Lanes::splat(0.4318) * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y
-        - w2y * iw2x + Lanes::splat(1.1832) * ac2y
-        - Lanes::splat(0.104_399_999_999_999_99) * ac2x;
-    let idw1z = Lanes::splat(0.35) * qdd[0];
+        - w2y * iw2x + Lanes::splat(37.234_737_900_000_006) * c2
+        - Lanes::splat(1.024_164) * s2;
+    let idw1z = Lanes::splat(3.153_542_285_625_000_4) * qdd[0];
     let n1z = s2 * n2x + c2 * n2y + idw1z;
     let tau1 = n1z + Lanes::splat(0.784_029_968_642) * qdd[0]
         + Lanes::splat(5.801_821_767_950_799) * qd[0]
@@ -2000,7 +1831,7 @@ fn inverse_dynamics_lanes(
     let tau5 = n5z + Lanes::splat(0.170_706_291_657_000_02) * qdd[4]
         + Lanes::splat(0.427_283_020_935_4) * qd[4]
         + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]);
-    let tau6 = n6z + Lanes::splat(0.194_064_505_668_000_04) * qdd[5]
+    let tau6 = idw6z + Lanes::splat(0.194_064_505_668_000_04) * qdd[5]
         + Lanes::splat(0.215_823_253_273_2) * qd[5]
         + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]);
     [tau1, tau2, tau3, tau4, tau5, tau6]
@@ -2035,14 +1866,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (328 mul, 245 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (289 mul, 211 add, 0 div, 6 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2109,162 +1942,119 @@ pub fn inverse_dynamics_loaded(
     let w2y = c2 * qd[0];
     let a2x = 9.81 * s2;
     let a2y = 9.81 * c2;
-    let t3 = qd[1] * w2y;
-    let t4 = qd[1] * w2x;
-    let dw2x = s2 * qdd[0] + t3;
-    let dw2y = c2 * qdd[0] - t4;
-    let t5 = w2x * w2x;
-    let t6 = w2y * w2y;
-    let t7 = qd[1] * qd[1];
-    let t8 = t6 + t7;
-    let t9 = w2x * w2y;
-    let u2_12 = t9 - qdd[1];
-    let u2_13 = t4 + dw2y;
-    let u2_21 = qdd[1] + t9;
-    let u2_23 = t3 - dw2x;
-    let u2_31 = t4 - dw2y;
-    let u2_32 = t3 + dw2x;
-    let t10 = a2x - 0.4318 * t8;
-    let t11 = a2y + 0.4318 * u2_21;
+    let t3 = qd[1] * w2x;
+    let dw2x = s2 * qdd[0] + qd[1] * w2y;
+    let dw2y = c2 * qdd[0] - t3;
+    let u2_21 = qdd[1] + w2x * w2y;
+    let u2_31 = t3 - dw2y;
+    let t4 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t5 = a2y + 0.4318 * u2_21;
     let a3z = 0.4318 * u2_31;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t10 + s3 * t11;
-    let a3y = c3 * t11 - s3 * t10;
+    let a3x = c3 * t4 + s3 * t5;
+    let a3y = c3 * t5 - s3 * t4;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let t12 = w3x * w3x;
-    let t13 = w3y * w3y;
-    let t14 = w3z * w3z;
-    let t15 = w3x * w3y;
-    let u3_12 = t15 - dw3z;
-    let t16 = w3x * w3z;
-    let u3_13 = dw3y + t16;
-    let u3_21 = dw3z + t15;
-    let t17 = w3y * w3z;
-    let u3_23 = t17 - dw3x;
-    let u3_31 = t16 - dw3y;
-    let u3_32 = dw3x + t17;
-    let t18 = t12 + t13;
-    let t19 = a3x - 0.0203 * (t13 + t14) + 0.15005 * u3_13;
+    let t6 = w3x * w3x;
+    let t7 = w3y * w3y;
+    let t8 = w3z * w3z;
+    let t9 = t7 + t8;
+    let t10 = w3x * w3y;
+    let u3_12 = t10 - dw3z;
+    let t11 = w3x * w3z;
+    let u3_13 = dw3y + t11;
+    let u3_21 = dw3z + t10;
+    let t12 = w3y * w3z;
+    let u3_23 = t12 - dw3x;
+    let u3_31 = t11 - dw3y;
+    let u3_32 = dw3x + t12;
+    let t13 = a3x - 0.0203 * t9 + 0.15005 * u3_13;
     let a4z = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
-    let t20 = a3z + 0.0203 * u3_31 - 0.15005 * t18;
+    let t14 = a3z + 0.0203 * u3_31 - 0.15005 * (t6 + t7);
     let w4x = c4 * w3x - s4 * w3z;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t19 - s4 * t20;
-    let a4y = -s4 * t19 - c4 * t20;
+    let a4x = c4 * t13 - s4 * t14;
+    let a4y = -s4 * t13 - c4 * t14;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3x - s4 * dw3z + qd[3] * w4y;
     let dw4y = -s4 * dw3x - c4 * dw3z - qd[3] * w4x;
     let dw4z = qdd[3] + dw3y;
     let u4_13 = dw4y + w4x * w4z;
     let u4_23 = w4y * w4z - dw4x;
-    let t21 = w4x * w4x + w4y * w4y;
-    let t22 = a4x + 0.4318 * u4_13;
-    let t23 = a4y + 0.4318 * u4_23;
-    let t24 = a4z - 0.4318 * t21;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t22 + s5 * t24;
-    let a5y = c5 * t24 - s5 * t22;
+    let a5x = c5 * (a4x + 0.4318 * u4_13)
+        + s5 * (a4z - 0.4318 * (w4x * w4x + w4y * w4y));
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t23;
-    let a6y = c6 * t23 - s6 * a5x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
-    let dw6y = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 0.032 * u6_13;
-    let ac6y = a6y + 0.032 * u6_23;
-    let ac6z = a5y - 0.032 * (w6x * w6x + w6y * w6y);
-    let idw6x = 0.00015 * dw6x;
-    let idw6y = 0.00015 * dw6y;
     let idw6z = 0.00004 * dw6z;
-    let iw6x = 0.00015 * w6x;
-    let iw6y = 0.00015 * w6y;
     let iw6z = 0.00004 * w6z;
-    let f6x = 0.09 * ac6x - ft6x;
-    let f6y = 0.09 * ac6y - ft6y;
-    let f6z = 0.09 * ac6z - ft6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y
-        - nt6x;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x
-        - nt6y;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
-    let idw5x = 0.0003 * dw5x;
-    let idw5y = 0.0003 * dw5y;
-    let idw5z = 0.0004 * dw5z;
-    let iw5x = 0.0003 * w5x;
-    let iw5y = 0.0003 * w5y;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y = f6z + 0.34 * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - 0.34 * t23;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
-    let t25 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + 0.450_800_000_000_000_03 * u4_13;
-    let ac4y = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z = a4z - 0.450_800_000_000_000_03 * t21;
-    let idw4x = 0.0018 * dw4x;
-    let idw4y = 0.0018 * dw4y;
-    let idw4z = 0.0013 * dw4z;
-    let iw4x = 0.0018 * w4x;
-    let iw4y = 0.0018 * w4y;
-    let iw4z = 0.0013 * w4z;
-    let f4x = t25 + 0.82 * ac4x;
-    let f4y = 0.82 * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 0.82 * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        - 0.369_656 * ac4y;
-    let n4y = 0.4318 * t25 - n5z + idw4y + w4z * iw4x - w4x * iw4z + 0.369_656 * ac4x;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t26 = c4 * f4x - s4 * f4y;
-    let t27 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y = a3y - 0.07 * (t12 + t14) + 0.16415 * u3_23;
-    let ac3z = a3z + 0.07 * u3_32 - 0.16415 * t18;
-    let idw3x = 0.066 * dw3x;
-    let idw3y = 0.0125 * dw3y;
-    let idw3z = 0.086 * dw3z;
-    let iw3x = 0.066 * w3x;
-    let iw3y = 0.0125 * w3y;
-    let iw3z = 0.086 * w3z;
-    let f3x = t26 + 4.8 * ac3x;
-    let f3y = f4z + 4.8 * ac3y;
-    let f3z = 4.8 * ac3z - t27;
+    let n6x = w6y * iw6z - nt6x;
+    let n6y = -nt6y - w6x * iw6z;
+    let n6z = idw6z - nt6z;
+    let idw5x = 0.000_242_159_999_999_999_97 * dw5x;
+    let idw5z = 0.000_642_16 * dw5z;
+    let iw5x = 0.000_242_159_999_999_999_97 * w5x;
+    let iw5z = 0.000_642_16 * w5z;
+    let f5x = s6 * ft6y - c6 * ft6x + 0.00288 * (w5x * w5y - dw5z);
+    let f5y = -ft6z - 0.00288 * (w5x * w5x + w5z * w5z);
+    let f5z = (s6 * ft6x + c6 * ft6y) + 0.00288 * (dw5x + w5y * w5z);
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z
+        - 0.00288 * (a4y + 0.4318 * u4_23);
+    let n5y = n6z + w5z * iw5x - w5x * iw5z;
+    let n5z = idw5z - w5y * iw5x - 0.00288 * a5x - (s6 * n6x + c6 * n6y);
+    let f4x = c5 * f5x - s5 * f5y;
+    let f4z = s5 * f5x + c5 * f5y;
+    let idw4x = 0.000_299_999_999_999_972_2 * dw4x;
+    let idw4z = 0.001_599_999_999_999_999_9 * dw4z;
+    let iw4x = 0.000_299_999_999_999_972_2 * w4x;
+    let iw4z = 0.001_599_999_999_999_999_9 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z;
+    let n4y = 0.4318 * f4x - n5z + w4z * iw4x - w4x * iw4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z - w4y * iw4x;
+    let t15 = c4 * f4x + s4 * f5z;
+    let t16 = s4 * f4x - c4 * f5z;
+    let idw3x = 0.325_119_845_500_000_1 * dw3x - 0.011_273_198_999_999_992 * dw3y
+        - 0.003_807_518_749_999_970_3 * dw3z;
+    let idw3y = -0.011_273_198_999_999_992 * dw3x - 0.138_481_666_500_000_02 * dw3z;
+    let idw3z = 0.358_650_070_500_000_03 * dw3z - 0.003_807_518_749_999_970_3 * dw3x
+        - 0.138_481_666_500_000_02 * dw3y;
+    let iw3x = 0.325_119_845_500_000_1 * w3x - 0.011_273_198_999_999_992 * w3y
+        - 0.003_807_518_749_999_970_3 * w3z;
+    let iw3y = -0.011_273_198_999_999_992 * w3x - 0.138_481_666_500_000_02 * w3z;
+    let iw3z = 0.358_650_070_500_000_03 * w3z - 0.003_807_518_749_999_970_3 * w3x
+        - 0.138_481_666_500_000_02 * w3y;
+    let f3x = t15 + 0.891_330_000_000_000_2 * u3_12 - 0.025_374_999_999_999_995 * t9;
+    let f3y = f4z + 0.025_374_999_999_999_995 * u3_21
+        - 0.891_330_000_000_000_2 * (t6 + t8);
+    let f3z = 0.025_374_999_999_999_995 * u3_31 + 0.891_330_000_000_000_2 * u3_32 - t16;
     let n3x = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.336 * ac3z - 0.78792 * ac3y;
-    let n3y = n4z + 0.15005 * t26 + 0.0203 * t27 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.78792 * ac3x;
+        + 0.384_876_294_000_000_1 * u2_31;
+    let n3y = n4z + 0.15005 * t15 + 0.0203 * t16 + idw3y + w3z * iw3x - w3x * iw3z
+        - 0.010_956_924_999_999_998 * u2_31;
     let n3z = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
-        - 0.336 * ac3x;
-    let ac2x = a2x - 0.068 * t8 + 0.006 * u2_12 + 0.2275 * u2_13;
-    let ac2y = a2y + 0.068 * u2_21 - 0.006 * (t5 + t7) + 0.2275 * u2_23;
-    let ac2z = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t5 + t6);
-    let idw2x = 0.13 * dw2x;
-    let idw2y = 0.524 * dw2y;
-    let idw2z = 0.539 * qdd[1];
-    let iw2x = 0.13 * w2x;
-    let iw2y = 0.524 * w2y;
-    let iw2z = 0.539 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
-        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z
-        + 3.9585 * ac2x - 1.1832 * ac2z;
+        + 0.025_374_999_999_999_995 * a3y - 0.891_330_000_000_000_2 * a3x;
+    let idw2x = -1.601_861_202 * dw2x - 0.007_099_2 * dw2y - 0.690_391_343_5 * qdd[1];
+    let idw2y = -0.007_099_2 * dw2x - 0.023_751 * qdd[1];
+    let idw2z = 1.748_114_002_000_000_1 * qdd[1] - 0.690_391_343_5 * dw2x
+        - 0.023_751 * dw2y;
+    let iw2x = -1.601_861_202 * w2x - 0.007_099_2 * w2y - 0.690_391_343_5 * qd[1];
+    let iw2y = -0.007_099_2 * w2x - 0.023_751 * qd[1];
+    let iw2z = 1.748_114_002_000_000_1 * qd[1] - 0.690_391_343_5 * w2x - 0.023_751 * w2y;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + qd[1] * iw2x - w2x * iw2z;
     let n2z = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
-        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
-    let idw1z = 0.35 * qdd[0];
+        + 37.234_737_900_000_006 * c2 - 1.024_164 * s2;
+    let idw1z = 3.153_542_285_625_000_4 * qdd[0];
     let n1z = s2 * n2x + c2 * n2y + idw1z;
     let tau1 = n1z + 0.784_029_968_642 * qdd[0] + 5.801_821_767_950_799 * qd[0]
         + 25.983_606_500_000_004 * Real::signum0(qd[0]);
@@ -2285,9 +2075,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -2295,7 +2087,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (1280 mul, 1110 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1575 mul, 1212 add, 0 div, 5 trig; the recursion in loops over the joints' directions would take 1467 mul, 1399 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (978 mul, 844 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1082 mul, 838 add, 0 div, 5 trig; the recursion in loops over the joints' directions would take 1140 mul, 1074 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2325,1058 +2117,827 @@ pub fn inverse_dynamics_derivatives(
     let t3 = qd[1] * w2x;
     let dw2x = t1 + t2;
     let dw2y = c2 * qdd[0] - t3;
-    let t4 = w2x * w2x;
-    let t5 = w2y * w2y;
-    let t6 = qd[1] * qd[1];
-    let t7 = t5 + t6;
-    let t8 = w2x * w2y;
-    let u2_12 = t8 - qdd[1];
-    let u2_13 = t3 + dw2y;
-    let u2_21 = qdd[1] + t8;
-    let u2_23 = t2 - dw2x;
+    let t4 = w2y * w2y;
+    let t5 = w2x * w2y;
+    let u2_21 = qdd[1] + t5;
     let u2_31 = t3 - dw2y;
-    let u2_32 = t2 + dw2x;
-    let t9 = a2x - 0.4318 * t7;
-    let t10 = a2y + 0.4318 * u2_21;
+    let t6 = a2x - 0.4318 * (t4 + qd[1] * qd[1]);
+    let t7 = a2y + 0.4318 * u2_21;
     let a3z = 0.4318 * u2_31;
-    let t11 = c3 * w2x;
-    let t12 = s3 * w2y;
-    let w3x = t11 + t12;
+    let t8 = c3 * w2x;
+    let t9 = s3 * w2y;
+    let w3x = t8 + t9;
     let w3y = c3 * w2y - s3 * w2x;
-    let t13 = c3 * dw2x;
-    let t14 = s3 * dw2y;
-    let t15 = c3 * dw2y;
-    let t16 = t15 - s3 * dw2x;
-    let t17 = c3 * t9;
-    let t18 = s3 * t10;
-    let a3x = t17 + t18;
-    let a3y = c3 * t10 - s3 * t9;
-    let t19 = qd[2] * w3y;
+    let t10 = c3 * dw2x;
+    let t11 = s3 * dw2y;
+    let t12 = c3 * dw2y;
+    let t13 = t12 - s3 * dw2x;
+    let t14 = c3 * t6;
+    let t15 = s3 * t7;
+    let a3x = t14 + t15;
+    let a3y = c3 * t7 - s3 * t6;
+    let t16 = qd[2] * w3y;
     let w3z = qd[1] + qd[2];
-    let dw3x = t13 + t14 + t19;
-    let dw3y = t16 - qd[2] * w3x;
+    let dw3x = t10 + t11 + t16;
+    let dw3y = t13 - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let t20 = w3x * w3x;
-    let t21 = w3y * w3y;
-    let t22 = w3z * w3z;
-    let t23 = w3x * w3y;
-    let u3_12 = t23 - dw3z;
-    let t24 = w3x * w3z;
-    let u3_13 = dw3y + t24;
-    let u3_21 = dw3z + t23;
-    let t25 = w3y * w3z;
-    let u3_23 = t25 - dw3x;
-    let u3_31 = t24 - dw3y;
-    let u3_32 = dw3x + t25;
-    let t26 = t20 + t21;
-    let t27 = a3x - 0.0203 * (t21 + t22) + 0.15005 * u3_13;
+    let t17 = w3x * w3x;
+    let t18 = w3y * w3y;
+    let t19 = w3z * w3z;
+    let t20 = t18 + t19;
+    let t21 = w3x * w3y;
+    let u3_12 = t21 - dw3z;
+    let t22 = w3x * w3z;
+    let u3_13 = dw3y + t22;
+    let u3_21 = dw3z + t21;
+    let t23 = w3y * w3z;
+    let u3_23 = t23 - dw3x;
+    let u3_31 = t22 - dw3y;
+    let u3_32 = dw3x + t23;
+    let t24 = a3x - 0.0203 * t20 + 0.15005 * u3_13;
     let a4z = a3y + 0.0203 * u3_21 + 0.15005 * u3_23;
-    let t28 = a3z + 0.0203 * u3_31 - 0.15005 * t26;
-    let t29 = c4 * w3x;
-    let t30 = s4 * w3z;
-    let w4x = t29 - t30;
+    let t25 = a3z + 0.0203 * u3_31 - 0.15005 * (t17 + t18);
+    let t26 = c4 * w3x;
+    let t27 = s4 * w3z;
+    let w4x = t26 - t27;
     let w4y = -s4 * w3x - c4 * w3z;
-    let t31 = c4 * dw3x;
-    let t32 = s4 * dw3z;
-    let t33 = -s4 * dw3x - c4 * dw3z;
-    let t34 = c4 * t27;
-    let t35 = s4 * t28;
-    let a4x = t34 - t35;
-    let a4y = -s4 * t27 - c4 * t28;
-    let t36 = qd[3] * w4y;
+    let t28 = c4 * dw3x;
+    let t29 = s4 * dw3z;
+    let t30 = -s4 * dw3x - c4 * dw3z;
+    let t31 = c4 * t24;
+    let t32 = s4 * t25;
+    let a4x = t31 - t32;
+    let a4y = -s4 * t24 - c4 * t25;
+    let t33 = qd[3] * w4y;
     let w4z = qd[3] + w3y;
-    let dw4x = t31 - t32 + t36;
-    let dw4y = t33 - qd[3] * w4x;
+    let dw4x = t28 - t29 + t33;
+    let dw4y = t30 - qd[3] * w4x;
     let dw4z = qdd[3] + dw3y;
     let u4_13 = dw4y + w4x * w4z;
-    let t37 = w4y * w4z;
-    let u4_23 = t37 - dw4x;
-    let t38 = w4x * w4x + w4y * w4y;
-    let t39 = a4x + 0.4318 * u4_13;
-    let t40 = a4y + 0.4318 * u4_23;
-    let t41 = a4z - 0.4318 * t38;
-    let t42 = c5 * w4x;
-    let t43 = s5 * w4z;
-    let w5x = t42 + t43;
+    let t34 = w4y * w4z;
+    let u4_23 = t34 - dw4x;
+    let t35 = a4x + 0.4318 * u4_13;
+    let t36 = a4z - 0.4318 * (w4x * w4x + w4y * w4y);
+    let t37 = c5 * w4x;
+    let t38 = s5 * w4z;
+    let w5x = t37 + t38;
     let w5y = c5 * w4z - s5 * w4x;
-    let t44 = c5 * dw4x;
-    let t45 = s5 * dw4z;
-    let t46 = c5 * dw4z - s5 * dw4x;
-    let t47 = c5 * t39;
-    let t48 = s5 * t41;
-    let a5x = t47 + t48;
-    let a5y = c5 * t41 - s5 * t39;
-    let t49 = qd[4] * w5y;
+    let t39 = c5 * dw4x;
+    let t40 = s5 * dw4z;
+    let t41 = c5 * dw4z - s5 * dw4x;
+    let a5x = c5 * t35 + s5 * t36;
+    let a5y = c5 * t36 - s5 * t35;
+    let t42 = qd[4] * w5y;
     let w5z = qd[4] - w4y;
-    let dw5x = t44 + t45 + t49;
-    let dw5y = t46 - qd[4] * w5x;
+    let dw5x = t39 + t40 + t42;
+    let dw5y = t41 - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
-    let t50 = c6 * w5x;
-    let t51 = s6 * w5z;
-    let w6x = t50 - t51;
+    let t43 = c6 * w5x;
+    let t44 = s6 * w5z;
+    let w6x = t43 - t44;
     let w6y = -s6 * w5x - c6 * w5z;
-    let t52 = c6 * dw5x;
-    let t53 = s6 * dw5z;
-    let t54 = -s6 * dw5x - c6 * dw5z;
-    let t55 = c6 * a5x;
-    let t56 = s6 * t40;
-    let a6x = t55 + t56;
-    let a6y = c6 * t40 - s6 * a5x;
-    let t57 = qd[5] * w6y;
     let w6z = qd[5] + w5y;
-    let dw6x = t52 - t53 + t57;
-    let dw6y = t54 - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let t58 = w6y * w6z;
-    let u6_23 = t58 - dw6x;
-    let ac6x = a6x + 0.032 * u6_13;
-    let ac6y = a6y + 0.032 * u6_23;
-    let ac6z = a5y - 0.032 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.09 * ac6x;
-    let f6y = 0.09 * ac6y;
-    let f6z = 0.09 * ac6z;
-    let idw6x = 0.00015 * dw6x;
-    let idw6y = 0.00015 * dw6y;
     let idw6z = 0.00004 * dw6z;
-    let iw6x = 0.00015 * w6x;
-    let iw6y = 0.00015 * w6y;
     let iw6z = 0.00004 * w6z;
-    let t59 = w6y * iw6z;
-    let t60 = w6z * iw6y;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + t59 - t60 - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
-    let t61 = c6 * f6x;
-    let t62 = -s6 * f6y;
-    let t63 = s6 * f6x;
-    let t64 = c6 * f6y;
-    let t65 = c6 * n6x;
-    let t66 = -s6 * n6y;
-    let t67 = s6 * n6x;
-    let t68 = c6 * n6y;
-    let t69 = 0.34 * a5y;
-    let idw5x = 0.0003 * dw5x;
-    let idw5y = 0.0003 * dw5y;
-    let idw5z = 0.0004 * dw5z;
-    let iw5x = 0.0003 * w5x;
-    let iw5y = 0.0003 * w5y;
-    let iw5z = 0.0004 * w5z;
-    let t70 = w5y * iw5z;
-    let t71 = w5z * iw5y;
-    let f5x = t61 + t62 + 0.34 * a5x;
-    let f5y = f6z + t69;
-    let f5z = -(t63 + t64) - 0.34 * t40;
-    let n5x = t65 + t66 + idw5x + t70 - t71;
-    let n5y = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z = idw5z + w5x * iw5y - w5y * iw5x - (t67 + t68);
-    let t72 = c5 * f5x;
-    let t73 = -s5 * f5y;
-    let t74 = t72 + t73;
-    let t75 = s5 * f5x;
-    let t76 = c5 * f5y;
-    let t77 = c5 * n5x;
-    let t78 = -s5 * n5y;
-    let t79 = s5 * n5x;
-    let t80 = c5 * n5y;
-    let ac4x = a4x + 0.450_800_000_000_000_03 * u4_13;
-    let ac4y = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z = a4z - 0.450_800_000_000_000_03 * t38;
-    let idw4x = 0.0018 * dw4x;
-    let idw4y = 0.0018 * dw4y;
-    let idw4z = 0.0013 * dw4z;
-    let iw4x = 0.0018 * w4x;
-    let iw4y = 0.0018 * w4y;
-    let iw4z = 0.0013 * w4z;
-    let t81 = w4y * iw4z;
-    let t82 = w4z * iw4y;
-    let f4x = t74 + 0.82 * ac4x;
-    let f4y = 0.82 * ac4y - f5z;
-    let f4z = t75 + t76 + 0.82 * ac4z;
-    let n4x = t77 + t78 + 0.4318 * f5z + idw4x + t81 - t82 - 0.369_656 * ac4y;
-    let n4y = 0.4318 * t74 - n5z + idw4y + w4z * iw4x - w4x * iw4z + 0.369_656 * ac4x;
-    let n4z = t79 + t80 + idw4z + w4x * iw4y - w4y * iw4x;
-    let t83 = c4 * f4x;
-    let t84 = -s4 * f4y;
-    let t85 = t83 + t84;
-    let t86 = s4 * f4x;
-    let t87 = c4 * f4y;
-    let t88 = t86 + t87;
-    let t89 = c4 * n4x;
-    let t90 = -s4 * n4y;
-    let ac3x = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y = a3y - 0.07 * (t20 + t22) + 0.16415 * u3_23;
-    let ac3z = a3z + 0.07 * u3_32 - 0.16415 * t26;
-    let idw3x = 0.066 * dw3x;
-    let idw3y = 0.0125 * dw3y;
-    let iw3x = 0.066 * w3x;
-    let iw3y = 0.0125 * w3y;
-    let iw3z = 0.086 * w3z;
-    let t91 = w3y * iw3z;
-    let f3x = t85 + 4.8 * ac3x;
-    let f3y = f4z + 4.8 * ac3y;
-    let f3z = 4.8 * ac3z - t88;
-    let n3x = t89 + t90 - 0.15005 * f4z + idw3x + t91 - w3z * iw3y + 0.336 * ac3z
-        - 0.78792 * ac3y;
-    let n3y = n4z + 0.15005 * t85 + 0.0203 * t88 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.78792 * ac3x;
-    let t92 = c3 * n3x;
-    let t93 = -s3 * n3y;
-    let t94 = s3 * n3x;
-    let t95 = c3 * n3y;
-    let ac2x = a2x - 0.068 * t7 + 0.006 * u2_12 + 0.2275 * u2_13;
-    let ac2y = a2y + 0.068 * u2_21 - 0.006 * (t4 + t6) + 0.2275 * u2_23;
-    let ac2z = 0.068 * u2_31 + 0.006 * u2_32 - 0.2275 * (t4 + t5);
-    let idw2x = 0.13 * dw2x;
-    let idw2y = 0.524 * dw2y;
-    let iw2x = 0.13 * w2x;
-    let iw2y = 0.524 * w2y;
-    let iw2z = 0.539 * qd[1];
-    let t96 = w2y * iw2z;
-    let t97 = -w2x * iw2z;
-    let n2x = t92 + t93 + idw2x + t96 - qd[1] * iw2y + 0.104_399_999_999_999_99 * ac2z
-        - 3.9585 * ac2y;
-    let n2y = t94 + t95 - 0.4318 * f3z + idw2y + qd[1] * iw2x + t97 + 3.9585 * ac2x
-        - 1.1832 * ac2z;
-    let t98 = 0.000_242_16 * c6;
-    let t99 = 0.000_242_16 * s6;
-    let ir6_11 = c6 * t98 + s6 * t99;
-    let t100 = s6 * t98;
-    let t101 = c6 * t99;
-    let ir6_13 = t101 - t100;
-    let t102 = t100 - t101;
-    let ic5_11 = ir6_11 + 0.0003;
-    let ic5_33 = ir6_11 + 0.0004;
-    let t103 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z = 0.002_879_999_999_999_999_7 * c5;
-    let t104 = c5 * ic5_11;
-    let t105 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t106 = s5 * ic5_11;
-    let t107 = 0.000_339_999_999_999_999_97 * c5;
-    let m45 = s5 * ir6_13;
-    let t108 = c5 * t104;
-    let t109 = s5 * t105;
-    let ir5_11 = t108 + t109;
-    let t110 = s5 * t104;
-    let t111 = c5 * t105;
-    let ir5_13 = t110 - t111;
-    let t112 = c5 * t102;
-    let t113 = s5 * t102;
-    let t114 = c5 * t106;
-    let t115 = s5 * t107;
-    let t116 = s5 * t106;
-    let t117 = c5 * t107;
-    let ir5_33 = t116 + t117;
-    let t118 = 0.002_487_167_999_999_999_7 * c5;
-    let dn5at4y_dq5 = 0.001_243_583_999_999_999_8 * s5;
+    let n6x = w6y * iw6z;
+    let t45 = w6x * iw6z;
+    let t46 = c6 * n6x;
+    let t47 = s6 * t45;
+    let t48 = c6 * t45;
+    let t49 = w5x * w5y;
+    let t50 = dw5x + w5y * w5z;
+    let f5x = 0.00288 * (t49 - dw5z);
+    let t51 = 0.00288 * (w5x * w5x + w5z * w5z);
+    let f5z = 0.00288 * t50;
+    let idw5x = 0.000_242_159_999_999_999_97 * dw5x;
+    let idw5z = 0.000_642_16 * dw5z;
+    let iw5x = 0.000_242_159_999_999_999_97 * w5x;
+    let iw5z = 0.000_642_16 * w5z;
+    let t52 = w5y * iw5z;
+    let n5x = t46 + t47 + idw5x + t52 - 0.00288 * (a4y + 0.4318 * u4_23);
+    let n5y = idw6z + w5z * iw5x - w5x * iw5z;
+    let n5z = idw5z - w5y * iw5x - 0.00288 * a5x - (s6 * n6x - t48);
+    let t53 = c5 * f5x;
+    let t54 = s5 * t51;
+    let f4x = t53 + t54;
+    let t55 = s5 * f5x;
+    let t56 = c5 * t51;
+    let f4z = t55 - t56;
+    let t57 = c5 * n5x;
+    let t58 = -s5 * n5y;
+    let t59 = s5 * n5x;
+    let t60 = c5 * n5y;
+    let idw4x = 0.000_299_999_999_999_972_2 * dw4x;
+    let idw4z = 0.001_599_999_999_999_999_9 * dw4z;
+    let iw4x = 0.000_299_999_999_999_972_2 * w4x;
+    let iw4z = 0.001_599_999_999_999_999_9 * w4z;
+    let t61 = w4y * iw4z;
+    let n4x = t57 + t58 + 0.001_243_584 * t50 + idw4x + t61;
+    let n4y = 0.4318 * f4x - n5z + w4z * iw4x - w4x * iw4z;
+    let n4z = t59 + t60 + idw4z - w4y * iw4x;
+    let t62 = c4 * f4x;
+    let t63 = s4 * f5z;
+    let t64 = t62 + t63;
+    let t65 = s4 * f4x;
+    let t66 = c4 * f5z;
+    let t67 = t65 - t66;
+    let t68 = c4 * n4x;
+    let t69 = -s4 * n4y;
+    let idw3x = 0.325_119_845_500_000_1 * dw3x - 0.011_273_198_999_999_992 * dw3y
+        - 0.003_807_518_749_999_970_3 * dw3z;
+    let idw3y = -0.011_273_198_999_999_992 * dw3x - 0.138_481_666_500_000_02 * dw3z;
+    let diw3y_dq2 = -0.011_273_198_999_999_992 * w3y;
+    let iw3x = 0.325_119_845_500_000_1 * w3x + diw3y_dq2
+        - 0.003_807_518_749_999_970_3 * w3z;
+    let iw3y = -0.011_273_198_999_999_992 * w3x - 0.138_481_666_500_000_02 * w3z;
+    let iw3z = 0.358_650_070_500_000_03 * w3z - 0.003_807_518_749_999_970_3 * w3x
+        - 0.138_481_666_500_000_02 * w3y;
+    let t70 = w3y * iw3z;
+    let f3x = t64 + 0.891_330_000_000_000_2 * u3_12 - 0.025_374_999_999_999_995 * t20;
+    let f3y = f4z + 0.025_374_999_999_999_995 * u3_21
+        - 0.891_330_000_000_000_2 * (t17 + t19);
+    let f3z = 0.025_374_999_999_999_995 * u3_31 + 0.891_330_000_000_000_2 * u3_32 - t67;
+    let n3x = t68 + t69 - 0.15005 * f4z + idw3x + t70 - w3z * iw3y
+        + 0.384_876_294_000_000_1 * u2_31;
+    let n3y = n4z + 0.15005 * t64 + 0.0203 * t67 + idw3y + w3z * iw3x - w3x * iw3z
+        - 0.010_956_924_999_999_998 * u2_31;
+    let t71 = c3 * n3x;
+    let t72 = -s3 * n3y;
+    let t73 = s3 * n3x;
+    let t74 = c3 * n3y;
+    let didw2y_dq2 = -0.007_099_2 * dw2y;
+    let idw2x = didw2y_dq2 - 1.601_861_202 * dw2x - 0.690_391_343_5 * qdd[1];
+    let idw2y = -0.007_099_2 * dw2x - 0.023_751 * qdd[1];
+    let diw2y_dq2 = -0.007_099_2 * w2y;
+    let iw2x = diw2y_dq2 - 1.601_861_202 * w2x - 0.690_391_343_5 * qd[1];
+    let t75 = 0.007_099_2 * w2x;
+    let iw2y = -t75 - 0.023_751 * qd[1];
+    let iw2z = 1.748_114_002_000_000_1 * qd[1] - 0.690_391_343_5 * w2x - 0.023_751 * w2y;
+    let t76 = w2y * iw2z;
+    let t77 = -w2x * iw2z;
+    let n2x = t71 + t72 + idw2x + t76 - qd[1] * iw2y;
+    let n2y = t73 + t74 - 0.4318 * f3z + idw2y + qd[1] * iw2x + t77;
+    let t78 = 0.00288 * s5;
+    let hr5z = 0.00288 * c5;
+    let t79 = 0.000_242_159_999_999_999_97 * c5;
+    let t80 = 0.00004 * s5;
+    let t81 = 0.000_242_159_999_999_999_97 * s5;
+    let m46 = 0.00004 * c5;
+    let t82 = c5 * t79;
+    let t83 = s5 * t80;
+    let ir5_11 = t82 + t83;
+    let t84 = s5 * t79;
+    let t85 = c5 * t80;
+    let ir5_13 = t84 - t85;
+    let t86 = c5 * t81;
+    let t87 = s5 * m46;
+    let t88 = s5 * t81;
+    let t89 = c5 * m46;
+    let ir5_33 = t88 + t89;
+    let t90 = 0.002_487_168 * c5;
+    let dn5at4y_dq5 = 0.001_243_584 * s5;
     let ic4_13 = ir5_13 + dn5at4y_dq5;
-    let t119 = t114 - t115 + dn5at4y_dq5;
-    let hc4z = hr5z + 0.55533;
-    let ic4_11 = ir5_11 + t118 + 0.248_614_958_000_000_02;
-    let ic4_22 = ic5_33 + t118 + 0.248_614_958_000_000_02;
-    let ic4_33 = ir5_33 + 0.0013;
-    let f4at3z = c4 * t103;
-    let hr4z = s4 * t103;
-    let hc3x = 0.025_374_999_999_999_998 - f4at3z;
-    let t120 = c4 * ic4_11;
-    let t121 = s4 * t112;
-    let t122 = t120 + t121;
-    let t123 = c4 * n5at4x;
-    let t124 = s4 * ic4_22;
-    let t125 = -t123 - t124;
-    let t126 = c4 * ic4_13;
-    let t127 = s4 * t113;
-    let ir4_12 = t126 + t127;
-    let t128 = c4 * t112;
-    let t129 = t128 - s4 * ic4_11;
-    let t130 = s4 * n5at4x;
-    let t131 = t130 - c4 * ic4_22;
-    let t132 = c4 * t113;
-    let m34 = t132 - s4 * ic4_13;
-    let t133 = c4 * t122;
-    let t134 = -s4 * t125;
-    let ir4_11 = t133 + t134;
-    let t135 = -s4 * t122;
-    let t136 = c4 * t125;
-    let ir4_13 = t135 - t136;
-    let t137 = c4 * t119;
-    let t138 = s4 * m45;
-    let t139 = c4 * m45;
-    let ir4_23 = t139 - s4 * t119;
-    let t140 = c4 * t129;
-    let t141 = s4 * t131;
-    let t142 = 0.3001 * hr4z;
-    let t143 = -0.0203 * hc4z;
-    let ic3_12 = ir4_12 + t143;
-    let t144 = 0.15005 * f4at3z;
-    let t145 = 0.0203 * hr4z;
-    let ic3_13 = ir4_13 + t144 - t145 - 0.003_807_518_749_999_999_4;
-    let t146 = t137 + t138 + t143;
-    let hc3y = hc4z + 0.336;
-    let hc3z = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11 = ir4_11 + t142 + 0.247_000_821_125;
-    let ic3_22 = ic4_33 + t142 - 0.0406 * f4at3z + 0.170_495_933_624_999_98;
-    let ic3_23 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
+    let ic4_22 = t90 + 0.000_642_16;
+    let t91 = t86 - t87 + dn5at4y_dq5;
+    let ic4_11 = ir5_11 + t90 + 0.000_299_999_999_999_972_2;
+    let ic4_33 = ir5_33 + 0.001_599_999_999_999_999_9;
+    let f4at3z = c4 * t78;
+    let hr4z = s4 * t78;
+    let t92 = c4 * ic4_11;
+    let t93 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let t94 = s4 * ic4_11;
+    let t95 = c4 * ic4_22;
+    let t96 = s4 * ic4_13;
+    let t97 = c4 * t92;
+    let t98 = s4 * t93;
+    let ir4_11 = t97 + t98;
+    let t99 = s4 * t92;
+    let t100 = c4 * t93;
+    let ir4_13 = t100 - t99;
+    let t101 = c4 * t91;
+    let ir4_23 = -s4 * t91;
+    let t102 = c4 * t94;
+    let t103 = s4 * t95;
+    let t104 = 0.3001 * hr4z;
+    let t105 = -0.000_058_464 * c5;
+    let t106 = 0.15005 * f4at3z;
+    let t107 = 0.0203 * hr4z;
+    let ic3_22 = ic4_33 + t104 - 0.0406 * f4at3z;
+    let t108 = 0.000_432_144 * c5;
+    let hc3x = 0.025_374_999_999_999_995 - f4at3z;
+    let hc3y = hr5z + 0.891_330_000_000_000_2;
+    let ic3_11 = ir4_11 + t104 + 0.325_119_845_500_000_1;
+    let ic3_12 = ir4_12 + t105 - 0.011_273_198_999_999_992;
+    let ic3_13 = ir4_13 + t106 - t107 - 0.003_807_518_749_999_970_3;
+    let t109 = t101 + t105 - 0.011_273_198_999_999_992;
+    let ic3_23 = ir4_23 - t108 - 0.138_481_666_500_000_02;
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t147 = s3 * hc3x;
-    let t148 = c3 * hc3y;
-    let hr3y = t147 + t148;
-    let t149 = c3 * ic3_11 - s3 * t146;
-    let t150 = c3 * ic3_12 - s3 * ic3_22;
+    let t110 = s3 * hc3x;
+    let t111 = c3 * hc3y;
+    let hr3y = t110 + t111;
+    let t112 = c3 * ic3_11 - s3 * t109;
+    let t113 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t151 = s3 * ic3_11;
-    let t152 = c3 * t146;
-    let t153 = t151 + t152;
-    let t154 = s3 * ic3_12;
-    let t155 = c3 * ic3_22;
-    let t156 = t154 + t155;
-    let t157 = s3 * ic3_13;
-    let t158 = c3 * ic3_23;
-    let ir3_23 = t157 + t158;
-    let t159 = c3 * t149;
-    let t160 = s3 * t150;
-    let ir3_11 = t159 - t160;
-    let t161 = s3 * t149;
-    let t162 = c3 * t150;
-    let ir3_12 = t161 + t162;
-    let t163 = c3 * t153;
-    let t164 = -s3 * t156;
-    let t165 = s3 * t153;
-    let t166 = c3 * t156;
-    let ir3_22 = t165 + t166;
-    let t167 = -0.4318 * hr3y;
-    let ic2_11 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12 = ir3_12 + t167 - 0.007_099_2;
-    let ic2_13 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let t168 = t163 + t164 + t167 - 0.007_099_2;
-    let ic2_22 = ir3_22 + 0.8636 * hr3x + 2.633_046_352;
+    let t114 = s3 * ic3_11;
+    let t115 = c3 * t109;
+    let t116 = t114 + t115;
+    let t117 = s3 * ic3_12;
+    let t118 = c3 * ic3_22;
+    let t119 = t117 + t118;
+    let t120 = s3 * ic3_13;
+    let t121 = c3 * ic3_23;
+    let ir3_23 = t120 + t121;
+    let t122 = c3 * t112;
+    let t123 = s3 * t113;
+    let ir3_11 = t122 - t123;
+    let t124 = s3 * t112;
+    let t125 = c3 * t113;
+    let ir3_12 = t124 + t125;
+    let t126 = c3 * t116;
+    let t127 = -s3 * t119;
+    let t128 = s3 * t116;
+    let t129 = c3 * t119;
+    let ir3_22 = t128 + t129;
+    let t130 = -0.4318 * hr3y;
+    let t131 = 0.4318 * hr4z;
+    let ic2_22 = ir3_22 + 0.8636 * hr3x;
+    let ic2_11 = ir3_11 - 1.601_861_202;
+    let ic2_12 = ir3_12 + t130 - 0.007_099_2;
+    let ic2_13 = ir3_13 - t131 - 0.690_391_343_5;
+    let t132 = t126 + t127 + t130 - 0.007_099_2;
     let ic2_23 = ir3_23 - 0.023_751;
     let n2at1x = c2 * ic2_13 - s2 * ic2_23;
-    let f3at2x = -t147 - t148;
-    let t169 = c2 * ir3_13;
-    let n3at1x = t169 - s2 * ir3_23;
-    let t170 = 0.15005 * hr4z;
-    let t171 = -0.0203 * f4at3z;
-    let n4at3y = ic4_33 + t170 + t171;
+    let f3at2x = -t110 - t111;
+    let t133 = c2 * ir3_13;
+    let n3at1x = t133 - s2 * ir3_23;
+    let t134 = 0.15005 * hr4z;
+    let t135 = -0.0203 * f4at3z;
+    let n4at3y = ic4_33 + t134 + t135;
     let f4at2x = c3 * hr4z;
     let f4at2y = s3 * hr4z;
     let n4at2x = c3 * ir4_12 - s3 * n4at3y;
-    let t172 = s3 * ir4_12;
-    let t173 = c3 * n4at3y;
-    let t174 = -0.4318 * f4at3z;
-    let n4at2y = t172 + t173 + t174;
-    let t175 = c2 * n4at2x;
-    let dm14_dq2 = t175 - s2 * n4at2y;
-    let t176 = 0.001_243_583_999_999_999_8 * c5;
-    let n5at4y = -ic5_33 - t176;
+    let t136 = s3 * ir4_12;
+    let t137 = c3 * n4at3y;
+    let t138 = -0.4318 * f4at3z;
+    let n4at2y = t136 + t137 + t138;
+    let t139 = c2 * n4at2x;
+    let dm14_dq2 = t139 - s2 * n4at2y;
+    let t140 = 0.001_243_584 * c5;
+    let n5at4y = -t140 - 0.000_642_16;
     let df5at3z_dq4 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let t177 = s4 * n5at4y;
-    let dn5at3x_dq4 = -t130 - c4 * n5at4y;
-    let t178 = 0.000_432_143_999_999_999_9 * s5;
-    let t179 = 0.15005 * df5at3z_dq4;
-    let t180 = -0.0203 * f5at3z;
-    let t181 = 0.000_058_463_999_999_999_99 * s5;
-    let n5at3x = t123 - t177 + t178;
-    let n5at3y = m45 + t180 - t179;
-    let f5at2x = s3 * t103 - c3 * df5at3z_dq4;
-    let f5at2y = -s3 * df5at3z_dq4 - c3 * t103;
+    let dm35_dq4 = s4 * n5at4y;
+    let t141 = c4 * n5at4y;
+    let t142 = 0.000_432_144 * s5;
+    let t143 = 0.15005 * df5at3z_dq4;
+    let t144 = -0.0203 * f5at3z;
+    let n5at3y = t144 - t143;
+    let n5at3x = t142 - dm35_dq4;
+    let f5at2x = s3 * t78 - c3 * df5at3z_dq4;
+    let f5at2y = -s3 * df5at3z_dq4 - c3 * t78;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let t182 = s3 * n5at3x;
-    let t183 = c3 * n5at3y;
-    let t184 = -0.4318 * f5at3z;
-    let n5at2y = t182 + t183 + t184;
-    let t185 = c2 * n5at2x;
-    let dm15_dq2 = t185 - s2 * n5at2y;
-    let t186 = 0.00004 * s5;
-    let m46 = 0.00004 * c5;
-    let dm36_dq4 = c4 * t186;
-    let m36 = s4 * t186;
+    let t145 = s3 * n5at3x;
+    let t146 = c3 * n5at3y;
+    let t147 = -0.4318 * f5at3z;
+    let n5at2y = t145 + t146 + t147;
+    let t148 = c2 * n5at2x;
+    let dm15_dq2 = t148 - s2 * n5at2y;
+    let dm36_dq4 = c4 * t80;
+    let m36 = s4 * t80;
     let n6at2x = -c3 * dm36_dq4 - s3 * m46;
-    let t187 = s3 * dm36_dq4;
-    let t188 = c3 * m46;
-    let n6at2y = t188 - t187;
-    let t189 = c2 * n6at2x;
-    let n6at1x = t189 - s2 * n6at2y;
+    let t149 = s3 * dm36_dq4;
+    let t150 = c3 * m46;
+    let n6at2y = t150 - t149;
+    let t151 = c2 * n6at2x;
+    let n6at1x = t151 - s2 * n6at2y;
     let ddw2y_dq2 = -t1 - t2;
-    let du2_12_dq2 = t5 - t4;
-    let du2_13_dq2 = t2 + ddw2y_dq2;
-    let du2_23_dq2 = -t3 - dw2y;
+    let du2_21_dq2 = t4 - w2x * w2x;
     let du2_31_dq2 = t2 - ddw2y_dq2;
-    let du2_32_dq2 = dw2y - t3;
-    let t190 = a2y + 0.8636 * t8;
-    let t191 = 0.4318 * du2_12_dq2 - a2x;
+    let t152 = a2y + 0.8636 * t5;
+    let t153 = 0.4318 * du2_21_dq2 - a2x;
     let da3z_dq2 = 0.4318 * du2_31_dq2;
-    let dw3y_dq2 = -t11 - t12;
-    let da3x_dq2 = c3 * t190 + s3 * t191;
-    let da3y_dq2 = c3 * t191 - s3 * t190;
-    let t192 = qd[2] * dw3y_dq2;
-    let ddw3x_dq2 = t15 + s3 * ddw2y_dq2 + t192;
-    let ddw3y_dq2 = c3 * ddw2y_dq2 - t14 - t19;
-    let t193 = w3y * dw3y_dq2;
-    let du3_12_dq2 = t21 + w3x * dw3y_dq2;
-    let du3_13_dq2 = t25 + ddw3y_dq2;
-    let t194 = w3z * dw3y_dq2;
-    let du3_23_dq2 = t194 - ddw3x_dq2;
-    let du3_31_dq2 = t25 - ddw3y_dq2;
-    let du3_32_dq2 = ddw3x_dq2 + t194;
-    let t195 = 2.0 * t23 + 2.0 * t193;
-    let t196 = -0.0406 * t193;
-    let t197 = da3x_dq2 + t196 + 0.15005 * du3_13_dq2;
-    let t198 = 0.0203 * du3_12_dq2;
-    let da4z_dq2 = da3y_dq2 + t198 + 0.15005 * du3_23_dq2;
-    let t199 = -0.15005 * t195;
-    let t200 = da3z_dq2 + 0.0203 * du3_31_dq2 + t199;
+    let dw3y_dq2 = -t8 - t9;
+    let da3x_dq2 = c3 * t152 + s3 * t153;
+    let da3y_dq2 = c3 * t153 - s3 * t152;
+    let t154 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2 = t12 + s3 * ddw2y_dq2 + t154;
+    let ddw3y_dq2 = c3 * ddw2y_dq2 - t11 - t16;
+    let t155 = w3y * dw3y_dq2;
+    let du3_12_dq2 = t18 + w3x * dw3y_dq2;
+    let du3_13_dq2 = t23 + ddw3y_dq2;
+    let t156 = w3z * dw3y_dq2;
+    let du3_23_dq2 = t156 - ddw3x_dq2;
+    let du3_31_dq2 = t23 - ddw3y_dq2;
+    let du3_32_dq2 = ddw3x_dq2 + t156;
+    let t157 = -0.0406 * t155;
+    let t158 = da3x_dq2 + t157 + 0.15005 * du3_13_dq2;
+    let t159 = 0.0203 * du3_12_dq2;
+    let da4z_dq2 = da3y_dq2 + t159 + 0.15005 * du3_23_dq2;
+    let t160 = -0.15005 * (2.0 * t21 + 2.0 * t155);
+    let t161 = da3z_dq2 + 0.0203 * du3_31_dq2 + t160;
     let dw4x_dq2 = c4 * w3y;
     let dw5z_dq2 = s4 * w3y;
-    let da4x_dq2 = c4 * t197 - s4 * t200;
-    let da4y_dq2 = -s4 * t197 - c4 * t200;
-    let t201 = -qd[3] * dw5z_dq2;
-    let t202 = -qd[3] * dw4x_dq2;
-    let ddw4x_dq2 = c4 * ddw3x_dq2 + t201;
-    let ddw4y_dq2 = t202 - s4 * ddw3x_dq2;
-    let t203 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
-    let du4_13_dq2 = ddw4y_dq2 + t203;
-    let t204 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
-    let du4_23_dq2 = t204 - ddw4x_dq2;
-    let t205 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
-    let t206 = da4x_dq2 + 0.4318 * du4_13_dq2;
-    let t207 = da4y_dq2 + 0.4318 * du4_23_dq2;
-    let t208 = -0.4318 * t205;
-    let t209 = da4z_dq2 + t208;
+    let da4x_dq2 = c4 * t158 - s4 * t161;
+    let da4y_dq2 = -s4 * t158 - c4 * t161;
+    let t162 = -qd[3] * dw5z_dq2;
+    let t163 = -qd[3] * dw4x_dq2;
+    let ddw4x_dq2 = c4 * ddw3x_dq2 + t162;
+    let ddw4y_dq2 = t163 - s4 * ddw3x_dq2;
+    let t164 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
+    let du4_13_dq2 = ddw4y_dq2 + t164;
+    let t165 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
+    let du4_23_dq2 = t165 - ddw4x_dq2;
+    let t166 = -0.4318 * (2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2);
     let dw5x_dq2 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
     let dw5y_dq2 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
-    let da5x_dq2 = c5 * t206 + s5 * t209;
-    let da5y_dq2 = c5 * t209 - s5 * t206;
-    let t210 = qd[4] * dw5y_dq2;
-    let t211 = -qd[4] * dw5x_dq2;
-    let ddw5x_dq2 = c5 * ddw4x_dq2 + s5 * ddw3y_dq2 + t210;
-    let ddw5y_dq2 = c5 * ddw3y_dq2 - s5 * ddw4x_dq2 + t211;
+    let da5x_dq2 = c5 * (da4x_dq2 + 0.4318 * du4_13_dq2) + s5 * (da4z_dq2 + t166);
+    let t167 = qd[4] * dw5y_dq2;
+    let t168 = -qd[4] * dw5x_dq2;
+    let ddw5x_dq2 = c5 * ddw4x_dq2 + s5 * ddw3y_dq2 + t167;
+    let ddw5y_dq2 = c5 * ddw3y_dq2 - s5 * ddw4x_dq2 + t168;
     let dw6x_dq2 = c6 * dw5x_dq2 - s6 * dw5z_dq2;
     let dw6y_dq2 = -s6 * dw5x_dq2 - c6 * dw5z_dq2;
-    let da6x_dq2 = c6 * da5x_dq2 + s6 * t207;
-    let da6y_dq2 = c6 * t207 - s6 * da5x_dq2;
-    let t212 = qd[5] * dw6y_dq2;
-    let t213 = -qd[5] * dw6x_dq2;
-    let ddw6x_dq2 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t212;
-    let ddw6y_dq2 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 + t213;
-    let t214 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
-    let du6_13_dq2 = ddw6y_dq2 + t214;
-    let t215 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
-    let du6_23_dq2 = t215 - ddw6x_dq2;
-    let dac6x_dq2 = da6x_dq2 + 0.032 * du6_13_dq2;
-    let dac6y_dq2 = da6y_dq2 + 0.032 * du6_23_dq2;
-    let t216 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
-    let dac6z_dq2 = da5y_dq2 + t216;
-    let df6x_dq2 = 0.09 * dac6x_dq2;
-    let df6y_dq2 = 0.09 * dac6y_dq2;
-    let df6z_dq2 = 0.09 * dac6z_dq2;
-    let didw6x_dq2 = 0.00015 * ddw6x_dq2;
-    let didw6y_dq2 = 0.00015 * ddw6y_dq2;
-    let didw6z_dq2 = 0.00004 * ddw5y_dq2;
-    let diw6x_dq2 = 0.00015 * dw6x_dq2;
-    let diw6y_dq2 = 0.00015 * dw6y_dq2;
+    let dtau6_dq2 = 0.00004 * ddw5y_dq2;
     let diw6z_dq2 = 0.00004 * dw5y_dq2;
-    let t217 = iw6z * dw6y_dq2 + w6y * diw6z_dq2 - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t218 = iw6x * dw5y_dq2 + w6z * diw6x_dq2 - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
-    let t219 = iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let dtau6_dq2 = didw6z_dq2 + t219;
-    let dn6x_dq2 = didw6x_dq2 + t217 - 0.002_879_999_999_999_999_7 * dac6y_dq2;
-    let dn6y_dq2 = didw6y_dq2 + t218 + 0.002_879_999_999_999_999_7 * dac6x_dq2;
-    let didw5x_dq2 = 0.0003 * ddw5x_dq2;
-    let didw5y_dq2 = 0.0003 * ddw5y_dq2;
-    let didw5z_dq2 = -0.0004 * ddw4y_dq2;
-    let diw5x_dq2 = 0.0003 * dw5x_dq2;
-    let diw5y_dq2 = 0.0003 * dw5y_dq2;
-    let diw5z_dq2 = 0.0004 * dw5z_dq2;
-    let t220 = iw5z * dw5y_dq2 + w5y * diw5z_dq2 - (iw5y * dw5z_dq2 + w5z * diw5y_dq2);
-    let t221 = iw5x * dw5z_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
-    let t222 = iw5y * dw5x_dq2 + w5x * diw5y_dq2 - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
-    let df5x_dq2 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.34 * da5x_dq2;
-    let df5y_dq2 = df6z_dq2 + 0.34 * da5y_dq2;
-    let df5z_dq2 = -(s6 * df6x_dq2 + c6 * df6y_dq2) - 0.34 * t207;
-    let dn5x_dq2 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + t220;
-    let dn5y_dq2 = dtau6_dq2 + didw5y_dq2 + t221;
-    let dtau5_dq2 = didw5z_dq2 + t222 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
-    let t223 = c5 * df5x_dq2 - s5 * df5y_dq2;
-    let dac4x_dq2 = da4x_dq2 + 0.450_800_000_000_000_03 * du4_13_dq2;
-    let dac4y_dq2 = da4y_dq2 + 0.450_800_000_000_000_03 * du4_23_dq2;
-    let t224 = -0.450_800_000_000_000_03 * t205;
-    let dac4z_dq2 = da4z_dq2 + t224;
-    let didw4x_dq2 = 0.0018 * ddw4x_dq2;
-    let didw4y_dq2 = 0.0018 * ddw4y_dq2;
-    let didw4z_dq2 = 0.0013 * ddw3y_dq2;
-    let diw4x_dq2 = 0.0018 * dw4x_dq2;
-    let t225 = 0.0018 * dw5z_dq2;
-    let diw4z_dq2 = 0.0013 * dw3y_dq2;
-    let t226 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t225);
-    let t227 = iw4x * dw3y_dq2 + w4z * diw4x_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
-    let t228 = iw4y * dw4x_dq2 - w4x * t225 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
-    let df4x_dq2 = t223 + 0.82 * dac4x_dq2;
-    let df4y_dq2 = 0.82 * dac4y_dq2 - df5z_dq2;
-    let df4z_dq2 = s5 * df5x_dq2 + c5 * df5y_dq2 + 0.82 * dac4z_dq2;
-    let dn4x_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + 0.4318 * df5z_dq2 + didw4x_dq2 + t226
-        - 0.369_656 * dac4y_dq2;
-    let dn4y_dq2 = 0.4318 * t223 - dtau5_dq2 + didw4y_dq2 + t227 + 0.369_656 * dac4x_dq2;
-    let dtau4_dq2 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + t228;
-    let t229 = c4 * df4x_dq2 - s4 * df4y_dq2;
-    let t230 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let t231 = 0.07 * du3_12_dq2;
-    let dac3x_dq2 = da3x_dq2 + t231 + 0.16415 * du3_13_dq2;
-    let t232 = -0.14 * t23;
-    let dac3y_dq2 = da3y_dq2 + t232 + 0.16415 * du3_23_dq2;
-    let t233 = -0.16415 * t195;
-    let dac3z_dq2 = da3z_dq2 + 0.07 * du3_32_dq2 + t233;
-    let didw3x_dq2 = 0.066 * ddw3x_dq2;
-    let didw3y_dq2 = 0.0125 * ddw3y_dq2;
-    let diw3x_dq2 = 0.066 * w3y;
-    let diw3y_dq2 = 0.0125 * dw3y_dq2;
-    let t234 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t235 = w3z * diw3x_dq2 - t91;
-    let t236 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let df3x_dq2 = t229 + 4.8 * dac3x_dq2;
-    let df3y_dq2 = df4z_dq2 + 4.8 * dac3y_dq2;
-    let df3z_dq2 = 4.8 * dac3z_dq2 - t230;
-    let dn3x_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 - 0.15005 * df4z_dq2 + didw3x_dq2 + t234
-        + 0.336 * dac3z_dq2 - 0.78792 * dac3y_dq2;
-    let dn3y_dq2 = dtau4_dq2 + 0.15005 * t229 + 0.0203 * t230 + didw3y_dq2 + t235
-        + 0.78792 * dac3x_dq2;
-    let dtau3_dq2 = 0.0203 * df4z_dq2 - (s4 * dn4x_dq2 + c4 * dn4y_dq2) + t236
-        - 0.336 * dac3x_dq2;
-    let dac2x_dq2 = a2y + 0.136 * t8 + 0.006 * du2_12_dq2 + 0.2275 * du2_13_dq2;
-    let dac2y_dq2 = 0.068 * du2_12_dq2 - a2x - 0.012 * t8 + 0.2275 * du2_23_dq2;
-    let dac2z_dq2 = 0.068 * du2_31_dq2 + 0.006 * du2_32_dq2;
-    let didw2x_dq2 = 0.13 * dw2y;
-    let didw2y_dq2 = 0.524 * ddw2y_dq2;
-    let diw2x_dq2 = 0.13 * w2y;
-    let t237 = 0.524 * w2x;
-    let dn2x_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t97 + qd[1] * t237
-        + 0.104_399_999_999_999_99 * dac2z_dq2 - 3.9585 * dac2y_dq2;
-    let dn2y_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.4318 * df3z_dq2 + didw2y_dq2
-        + qd[1] * diw2x_dq2 - t96 + 3.9585 * dac2x_dq2 - 1.1832 * dac2z_dq2;
-    let dtau2_dq2 = dtau3_dq2 + 0.4318 * (s3 * df3x_dq2 + c3 * df3y_dq2) + w2y * iw2y
-        - w2x * t237 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * dac2y_dq2
-        - 0.104_399_999_999_999_99 * dac2x_dq2;
+    let dn6x_dq2 = iw6z * dw6y_dq2 + w6y * diw6z_dq2;
+    let t169 = iw6z * dw6x_dq2 + w6x * diw6z_dq2;
+    let t170 = c6 * dn6x_dq2 + s6 * t169;
+    let t171 = -(s6 * dn6x_dq2 - c6 * t169);
+    let t172 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
+    let t173 = w5z * dw5y_dq2 + w5y * dw5z_dq2;
+    let t174 = ddw5x_dq2 + t173;
+    let df5x_dq2 = 0.00288 * (ddw4y_dq2 + t172);
+    let t175 = 0.00288 * (2.0 * w5x * dw5x_dq2 + 2.0 * w5z * dw5z_dq2);
+    let df5z_dq2 = 0.00288 * t174;
+    let didw5x_dq2 = 0.000_242_159_999_999_999_97 * ddw5x_dq2;
+    let didw5z_dq2 = -0.000_642_16 * ddw4y_dq2;
+    let diw5x_dq2 = 0.000_242_159_999_999_999_97 * dw5x_dq2;
+    let diw5z_dq2 = 0.000_642_16 * dw5z_dq2;
+    let t176 = iw5z * dw5y_dq2 + w5y * diw5z_dq2;
+    let t177 = iw5x * dw5z_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
+    let t178 = -(iw5x * dw5y_dq2 + w5y * diw5x_dq2);
+    let dn5x_dq2 = t170 + didw5x_dq2 + t176 - 0.00288 * (da4y_dq2 + 0.4318 * du4_23_dq2);
+    let dn5y_dq2 = dtau6_dq2 + t177;
+    let dtau5_dq2 = t171 + didw5z_dq2 + t178 - 0.00288 * da5x_dq2;
+    let t179 = s5 * t175;
+    let df4x_dq2 = c5 * df5x_dq2 + t179;
+    let t180 = -c5 * t175;
+    let df4z_dq2 = s5 * df5x_dq2 + t180;
+    let didw4x_dq2 = 0.000_299_999_999_999_972_2 * ddw4x_dq2;
+    let didw4z_dq2 = 0.001_599_999_999_999_999_9 * ddw3y_dq2;
+    let diw4x_dq2 = 0.000_299_999_999_999_972_2 * dw4x_dq2;
+    let diw4z_dq2 = 0.001_599_999_999_999_999_9 * dw3y_dq2;
+    let t181 = w4y * diw4z_dq2 - iw4z * dw5z_dq2;
+    let t182 = iw4x * dw3y_dq2 + w4z * diw4x_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
+    let t183 = -(w4y * diw4x_dq2 - iw4x * dw5z_dq2);
+    let dn4x_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + 0.001_243_584 * t174 + didw4x_dq2
+        + t181;
+    let dn4y_dq2 = 0.4318 * df4x_dq2 - dtau5_dq2 + t182;
+    let dtau4_dq2 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + t183;
+    let t184 = c4 * df4x_dq2 + s4 * df5z_dq2;
+    let t185 = s4 * df4x_dq2 - c4 * df5z_dq2;
+    let t186 = 0.891_330_000_000_000_2 * du3_12_dq2 - 0.050_749_999_999_999_99 * t155;
+    let t187 = 0.025_374_999_999_999_995 * du3_12_dq2 - 1.782_660_000_000_000_4 * t21;
+    let didw3x_dq2 = 0.325_119_845_500_000_1 * ddw3x_dq2
+        - 0.011_273_198_999_999_992 * ddw3y_dq2;
+    let didw3y_dq2 = -0.011_273_198_999_999_992 * ddw3x_dq2;
+    let didw3z_dq2 = -0.003_807_518_749_999_970_3 * ddw3x_dq2
+        - 0.138_481_666_500_000_02 * ddw3y_dq2;
+    let ddiw3y_dq2_dq3 = -0.011_273_198_999_999_992 * dw3y_dq2;
+    let diw3x_dq2 = 0.325_119_845_500_000_1 * w3y + ddiw3y_dq2_dq3;
+    let diw3z_dq2 = -0.003_807_518_749_999_970_3 * w3y
+        - 0.138_481_666_500_000_02 * dw3y_dq2;
+    let t188 = iw3z * dw3y_dq2 + w3y * diw3z_dq2 - w3z * diw3y_dq2;
+    let t189 = w3z * diw3x_dq2 - (t70 + w3x * diw3z_dq2);
+    let t190 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let df3x_dq2 = t184 + t186;
+    let df3y_dq2 = df4z_dq2 + t187;
+    let df3z_dq2 = 0.025_374_999_999_999_995 * du3_31_dq2
+        + 0.891_330_000_000_000_2 * du3_32_dq2 - t185;
+    let dn3x_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 - 0.15005 * df4z_dq2 + didw3x_dq2 + t188
+        + 0.384_876_294_000_000_1 * du2_31_dq2;
+    let dn3y_dq2 = dtau4_dq2 + 0.15005 * t184 + 0.0203 * t185 + didw3y_dq2 + t189
+        - 0.010_956_924_999_999_998 * du2_31_dq2;
+    let dtau3_dq2 = 0.0203 * df4z_dq2 - (s4 * dn4x_dq2 + c4 * dn4y_dq2) + didw3z_dq2
+        + t190 + 0.025_374_999_999_999_995 * da3y_dq2
+        - 0.891_330_000_000_000_2 * da3x_dq2;
+    let didw2x_dq2 = -1.601_861_202 * dw2y - 0.007_099_2 * ddw2y_dq2;
+    let didw2z_dq2 = -0.690_391_343_5 * dw2y - 0.023_751 * ddw2y_dq2;
+    let diw2x_dq2 = t75 - 1.601_861_202 * w2y;
+    let diw2z_dq2 = 0.023_751 * w2x - 0.690_391_343_5 * w2y;
+    let dn2x_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2x_dq2 + t77 + w2y * diw2z_dq2
+        - qd[1] * diw2y_dq2;
+    let dn2y_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.4318 * df3z_dq2 + qd[1] * diw2x_dq2
+        - (t76 + w2x * diw2z_dq2) + didw2y_dq2;
+    let dtau2_dq2 = dtau3_dq2 + 0.4318 * (s3 * df3x_dq2 + c3 * df3y_dq2) + didw2z_dq2
+        + w2y * iw2y + w2x * diw2y_dq2 - (w2y * diw2x_dq2 - w2x * iw2x)
+        - 37.234_737_900_000_006 * s2 - 1.024_164 * c2;
     let dtau1_dq2 = c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y;
-    let da3y_dq3 = -t17 - t18;
-    let ddw3x_dq3 = t16 + t192;
-    let ddw3y_dq3 = -t13 - t14 - t19;
-    let du3_13_dq3 = t25 + ddw3y_dq3;
-    let du3_23_dq3 = t194 - ddw3x_dq3;
-    let du3_31_dq3 = t25 - ddw3y_dq3;
-    let du3_32_dq3 = t194 + ddw3x_dq3;
-    let t238 = a3y + t196 + 0.15005 * du3_13_dq3;
-    let da4z_dq3 = t198 + da3y_dq3 + 0.15005 * du3_23_dq3;
-    let t239 = t199 + 0.0203 * du3_31_dq3;
-    let da4x_dq3 = c4 * t238 - s4 * t239;
-    let da4y_dq3 = -s4 * t238 - c4 * t239;
-    let ddw4x_dq3 = t201 + c4 * ddw3x_dq3;
-    let ddw4y_dq3 = t202 - s4 * ddw3x_dq3;
-    let du4_13_dq3 = t203 + ddw4y_dq3;
-    let du4_23_dq3 = t204 - ddw4x_dq3;
-    let t240 = da4x_dq3 + 0.4318 * du4_13_dq3;
-    let t241 = da4y_dq3 + 0.4318 * du4_23_dq3;
-    let t242 = t208 + da4z_dq3;
-    let da5x_dq3 = c5 * t240 + s5 * t242;
-    let da5y_dq3 = c5 * t242 - s5 * t240;
-    let ddw5x_dq3 = t210 + c5 * ddw4x_dq3 + s5 * ddw3y_dq3;
-    let ddw5y_dq3 = t211 + c5 * ddw3y_dq3 - s5 * ddw4x_dq3;
-    let da6x_dq3 = c6 * da5x_dq3 + s6 * t241;
-    let da6y_dq3 = c6 * t241 - s6 * da5x_dq3;
-    let ddw6x_dq3 = t212 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
-    let ddw6y_dq3 = t213 + c6 * ddw4y_dq3 - s6 * ddw5x_dq3;
-    let du6_13_dq3 = t214 + ddw6y_dq3;
-    let du6_23_dq3 = t215 - ddw6x_dq3;
-    let dac6x_dq3 = da6x_dq3 + 0.032 * du6_13_dq3;
-    let dac6y_dq3 = da6y_dq3 + 0.032 * du6_23_dq3;
-    let dac6z_dq3 = t216 + da5y_dq3;
-    let df6x_dq3 = 0.09 * dac6x_dq3;
-    let df6y_dq3 = 0.09 * dac6y_dq3;
-    let df6z_dq3 = 0.09 * dac6z_dq3;
-    let didw6x_dq3 = 0.00015 * ddw6x_dq3;
-    let didw6y_dq3 = 0.00015 * ddw6y_dq3;
-    let didw6z_dq3 = 0.00004 * ddw5y_dq3;
-    let dtau6_dq3 = t219 + didw6z_dq3;
-    let dn6x_dq3 = t217 + didw6x_dq3 - 0.002_879_999_999_999_999_7 * dac6y_dq3;
-    let dn6y_dq3 = t218 + didw6y_dq3 + 0.002_879_999_999_999_999_7 * dac6x_dq3;
-    let didw5x_dq3 = 0.0003 * ddw5x_dq3;
-    let didw5y_dq3 = 0.0003 * ddw5y_dq3;
-    let didw5z_dq3 = -0.0004 * ddw4y_dq3;
-    let df5x_dq3 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.34 * da5x_dq3;
-    let df5y_dq3 = df6z_dq3 + 0.34 * da5y_dq3;
-    let df5z_dq3 = -(s6 * df6x_dq3 + c6 * df6y_dq3) - 0.34 * t241;
-    let dn5x_dq3 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + t220 + didw5x_dq3;
-    let dn5y_dq3 = dtau6_dq3 + t221 + didw5y_dq3;
-    let dtau5_dq3 = t222 + didw5z_dq3 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
-    let t243 = c5 * df5x_dq3 - s5 * df5y_dq3;
-    let dac4x_dq3 = da4x_dq3 + 0.450_800_000_000_000_03 * du4_13_dq3;
-    let dac4y_dq3 = da4y_dq3 + 0.450_800_000_000_000_03 * du4_23_dq3;
-    let dac4z_dq3 = t224 + da4z_dq3;
-    let didw4x_dq3 = 0.0018 * ddw4x_dq3;
-    let didw4y_dq3 = 0.0018 * ddw4y_dq3;
-    let didw4z_dq3 = 0.0013 * ddw3y_dq3;
-    let df4x_dq3 = t243 + 0.82 * dac4x_dq3;
-    let df4y_dq3 = 0.82 * dac4y_dq3 - df5z_dq3;
-    let df4z_dq3 = s5 * df5x_dq3 + c5 * df5y_dq3 + 0.82 * dac4z_dq3;
-    let dn4x_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.4318 * df5z_dq3 + t226 + didw4x_dq3
-        - 0.369_656 * dac4y_dq3;
-    let dn4y_dq3 = 0.4318 * t243 - dtau5_dq3 + t227 + didw4y_dq3 + 0.369_656 * dac4x_dq3;
-    let dtau4_dq3 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + t228 + didw4z_dq3;
-    let t244 = c4 * df4x_dq3 - s4 * df4y_dq3;
-    let t245 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let dac3x_dq3 = a3y + t231 + 0.16415 * du3_13_dq3;
-    let dac3y_dq3 = t232 + da3y_dq3 + 0.16415 * du3_23_dq3;
-    let dac3z_dq3 = t233 + 0.07 * du3_32_dq3;
-    let didw3x_dq3 = 0.066 * ddw3x_dq3;
-    let didw3y_dq3 = 0.0125 * ddw3y_dq3;
-    let df3x_dq3 = t244 + 4.8 * dac3x_dq3;
-    let df3y_dq3 = df4z_dq3 + 4.8 * dac3y_dq3;
-    let df3z_dq3 = 4.8 * dac3z_dq3 - t245;
-    let dn3x_dq3 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 0.15005 * df4z_dq3 + t234 + didw3x_dq3
-        + 0.336 * dac3z_dq3 - 0.78792 * dac3y_dq3;
-    let dn3y_dq3 = dtau4_dq3 + 0.15005 * t244 + 0.0203 * t245 + t235 + didw3y_dq3
-        + 0.78792 * dac3x_dq3;
-    let dtau3_dq3 = 0.0203 * df4z_dq3 - (s4 * dn4x_dq3 + c4 * dn4y_dq3) + t236
-        - 0.336 * dac3x_dq3;
-    let dn2x_dq3 = c3 * dn3x_dq3 - t94 - (t95 + s3 * dn3y_dq3);
-    let dn2y_dq3 = t92 + s3 * dn3x_dq3 + t93 + c3 * dn3y_dq3 - 0.4318 * df3z_dq3;
+    let da3y_dq3 = -t14 - t15;
+    let ddw3x_dq3 = t13 + t154;
+    let ddw3y_dq3 = -t10 - t11 - t16;
+    let du3_13_dq3 = t23 + ddw3y_dq3;
+    let du3_23_dq3 = t156 - ddw3x_dq3;
+    let du3_31_dq3 = t23 - ddw3y_dq3;
+    let du3_32_dq3 = t156 + ddw3x_dq3;
+    let t191 = a3y + t157 + 0.15005 * du3_13_dq3;
+    let da4z_dq3 = t159 + da3y_dq3 + 0.15005 * du3_23_dq3;
+    let t192 = t160 + 0.0203 * du3_31_dq3;
+    let da4x_dq3 = c4 * t191 - s4 * t192;
+    let da4y_dq3 = -s4 * t191 - c4 * t192;
+    let ddw4x_dq3 = t162 + c4 * ddw3x_dq3;
+    let ddw4y_dq3 = t163 - s4 * ddw3x_dq3;
+    let du4_13_dq3 = t164 + ddw4y_dq3;
+    let du4_23_dq3 = t165 - ddw4x_dq3;
+    let da5x_dq3 = c5 * (da4x_dq3 + 0.4318 * du4_13_dq3) + s5 * (t166 + da4z_dq3);
+    let ddw5x_dq3 = t167 + c5 * ddw4x_dq3 + s5 * ddw3y_dq3;
+    let ddw5y_dq3 = t168 + c5 * ddw3y_dq3 - s5 * ddw4x_dq3;
+    let dtau6_dq3 = 0.00004 * ddw5y_dq3;
+    let t193 = t173 + ddw5x_dq3;
+    let df5x_dq3 = 0.00288 * (t172 + ddw4y_dq3);
+    let df5z_dq3 = 0.00288 * t193;
+    let didw5x_dq3 = 0.000_242_159_999_999_999_97 * ddw5x_dq3;
+    let didw5z_dq3 = -0.000_642_16 * ddw4y_dq3;
+    let dn5x_dq3 = t170 + t176 + didw5x_dq3 - 0.00288 * (da4y_dq3 + 0.4318 * du4_23_dq3);
+    let dn5y_dq3 = t177 + dtau6_dq3;
+    let dtau5_dq3 = t171 + t178 + didw5z_dq3 - 0.00288 * da5x_dq3;
+    let df4x_dq3 = t179 + c5 * df5x_dq3;
+    let df4z_dq3 = t180 + s5 * df5x_dq3;
+    let didw4x_dq3 = 0.000_299_999_999_999_972_2 * ddw4x_dq3;
+    let didw4z_dq3 = 0.001_599_999_999_999_999_9 * ddw3y_dq3;
+    let dn4x_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.001_243_584 * t193 + t181
+        + didw4x_dq3;
+    let dn4y_dq3 = t182 + 0.4318 * df4x_dq3 - dtau5_dq3;
+    let dtau4_dq3 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + t183 + didw4z_dq3;
+    let t194 = c4 * df4x_dq3 + s4 * df5z_dq3;
+    let t195 = s4 * df4x_dq3 - c4 * df5z_dq3;
+    let didw3x_dq3 = 0.325_119_845_500_000_1 * ddw3x_dq3
+        - 0.011_273_198_999_999_992 * ddw3y_dq3;
+    let didw3y_dq3 = -0.011_273_198_999_999_992 * ddw3x_dq3;
+    let didw3z_dq3 = -0.003_807_518_749_999_970_3 * ddw3x_dq3
+        - 0.138_481_666_500_000_02 * ddw3y_dq3;
+    let df3x_dq3 = t186 + t194;
+    let df3y_dq3 = t187 + df4z_dq3;
+    let df3z_dq3 = 0.025_374_999_999_999_995 * du3_31_dq3
+        + 0.891_330_000_000_000_2 * du3_32_dq3 - t195;
+    let dn3x_dq3 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - 0.15005 * df4z_dq3 + t188
+        + didw3x_dq3;
+    let dn3y_dq3 = dtau4_dq3 + 0.15005 * t194 + 0.0203 * t195 + t189 + didw3y_dq3;
+    let dtau3_dq3 = 0.0203 * df4z_dq3 - (s4 * dn4x_dq3 + c4 * dn4y_dq3) + t190
+        + didw3z_dq3 + 0.025_374_999_999_999_995 * da3y_dq3
+        - 0.891_330_000_000_000_2 * a3y;
+    let dn2x_dq3 = c3 * dn3x_dq3 - t73 - (t74 + s3 * dn3y_dq3);
+    let dn2y_dq3 = t71 + s3 * dn3x_dq3 + t72 + c3 * dn3y_dq3 - 0.4318 * df3z_dq3;
     let dtau2_dq3 = dtau3_dq3
         + 0.4318 * (c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y);
     let dtau1_dq3 = s2 * dn2x_dq3 + c2 * dn2y_dq3;
-    let dw4y_dq4 = t30 - t29;
-    let da4y_dq4 = t35 - t34;
-    let ddw4x_dq4 = t33 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4 = t32 - t31 - t36;
-    let du4_13_dq4 = t37 + ddw4y_dq4;
+    let dw4y_dq4 = t27 - t26;
+    let da4y_dq4 = t32 - t31;
+    let ddw4x_dq4 = t30 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4 = t29 - t28 - t33;
+    let du4_13_dq4 = t34 + ddw4y_dq4;
     let du4_23_dq4 = w4z * dw4y_dq4 - ddw4x_dq4;
-    let t246 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
-    let t247 = a4y + 0.4318 * du4_13_dq4;
-    let t248 = da4y_dq4 + 0.4318 * du4_23_dq4;
-    let t249 = 0.4318 * t246;
     let dw5x_dq4 = c5 * w4y;
-    let t250 = s5 * w4y;
-    let da5x_dq4 = c5 * t247 - s5 * t249;
-    let da5y_dq4 = -s5 * t247 - c5 * t249;
-    let ddw5x_dq4 = c5 * ddw4x_dq4 - qd[4] * t250;
+    let t196 = s5 * w4y;
+    let da5x_dq4 = c5 * (a4y + 0.4318 * du4_13_dq4)
+        - s5 * 0.4318 * (2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4);
+    let ddw5x_dq4 = c5 * ddw4x_dq4 - qd[4] * t196;
     let ddw5y_dq4 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
     let dw6x_dq4 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4 = c6 * da5x_dq4 + s6 * t248;
-    let da6y_dq4 = c6 * t248 - s6 * da5x_dq4;
-    let ddw6x_dq4 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
-    let ddw6y_dq4 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let du6_13_dq4 = ddw6y_dq4 + w6z * dw6x_dq4 - w6x * t250;
-    let du6_23_dq4 = w6z * dw6y_dq4 - w6y * t250 - ddw6x_dq4;
-    let dac6x_dq4 = da6x_dq4 + 0.032 * du6_13_dq4;
-    let dac6y_dq4 = da6y_dq4 + 0.032 * du6_23_dq4;
-    let dac6z_dq4 = da5y_dq4 - 0.032 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4);
-    let df6x_dq4 = 0.09 * dac6x_dq4;
-    let df6y_dq4 = 0.09 * dac6y_dq4;
-    let df6z_dq4 = 0.09 * dac6z_dq4;
-    let didw6x_dq4 = 0.00015 * ddw6x_dq4;
-    let didw6y_dq4 = 0.00015 * ddw6y_dq4;
-    let didw6z_dq4 = 0.00004 * ddw5y_dq4;
-    let diw6x_dq4 = 0.00015 * dw6x_dq4;
-    let diw6y_dq4 = 0.00015 * dw6y_dq4;
-    let t251 = 0.00004 * t250;
-    let dtau6_dq4 = didw6z_dq4 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let dn6x_dq4 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t251
-        - (w6z * diw6y_dq4 - iw6y * t250) - 0.002_879_999_999_999_999_7 * dac6y_dq4;
-    let dn6y_dq4 = didw6y_dq4 + w6z * diw6x_dq4 - iw6x * t250
-        - (iw6z * dw6x_dq4 - w6x * t251) + 0.002_879_999_999_999_999_7 * dac6x_dq4;
-    let didw5x_dq4 = 0.0003 * ddw5x_dq4;
-    let didw5y_dq4 = 0.0003 * ddw5y_dq4;
-    let didw5z_dq4 = -0.0004 * ddw4y_dq4;
-    let diw5x_dq4 = 0.0003 * dw5x_dq4;
-    let t252 = 0.0003 * t250;
-    let t253 = 0.0004 * dw4y_dq4;
-    let df5x_dq4 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.34 * da5x_dq4;
-    let df5y_dq4 = df6z_dq4 + 0.34 * da5y_dq4;
-    let df5z_dq4 = -(s6 * df6x_dq4 + c6 * df6y_dq4) - 0.34 * t248;
-    let dn5x_dq4 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 - iw5z * t250 - w5y * t253
-        + (iw5y * dw4y_dq4 + w5z * t252);
-    let dn5y_dq4 = dtau6_dq4 + didw5y_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
-        - (iw5z * dw5x_dq4 - w5x * t253);
-    let dtau5_dq4 = iw5y * dw5x_dq4 - w5x * t252 - (w5y * diw5x_dq4 - iw5x * t250)
-        + didw5z_dq4 - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
-    let t254 = c5 * df5x_dq4 - s5 * df5y_dq4;
-    let dac4x_dq4 = a4y + 0.450_800_000_000_000_03 * du4_13_dq4;
-    let dac4y_dq4 = da4y_dq4 + 0.450_800_000_000_000_03 * du4_23_dq4;
-    let didw4x_dq4 = 0.0018 * ddw4x_dq4;
-    let didw4y_dq4 = 0.0018 * ddw4y_dq4;
-    let diw4y_dq4 = 0.0018 * dw4y_dq4;
-    let t255 = w4y * iw4y;
-    let df4x_dq4 = t254 + 0.82 * dac4x_dq4;
-    let df4y_dq4 = 0.82 * dac4y_dq4 - df5z_dq4;
-    let df4z_dq4 = s5 * df5x_dq4 + c5 * df5y_dq4 - 0.369_656 * t246;
-    let dn4x_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + 0.4318 * df5z_dq4 + didw4x_dq4
-        + iw4z * dw4y_dq4 - w4z * diw4y_dq4 - 0.369_656 * dac4y_dq4;
-    let dn4y_dq4 = 0.4318 * t254 - dtau5_dq4 + didw4y_dq4 + t82 - t81
-        + 0.369_656 * dac4x_dq4;
-    let dtau4_dq4 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t255 + w4x * diw4y_dq4
-        - (t255 + iw4x * dw4y_dq4);
-    let df3x_dq4 = c4 * df4x_dq4 - t86 - (t87 + s4 * df4y_dq4);
-    let t256 = t83 + s4 * df4x_dq4 + t84 + c4 * df4y_dq4;
+    let dtau6_dq4 = 0.00004 * ddw5y_dq4;
+    let t197 = 0.00004 * t196;
+    let dn6x_dq4 = iw6z * dw6y_dq4 - w6y * t197;
+    let t198 = iw6z * dw6x_dq4 - w6x * t197;
+    let t199 = ddw5x_dq4 - w5z * t196 - w5y * dw4y_dq4;
+    let df5x_dq4 = 0.00288 * (ddw4y_dq4 + w5y * dw5x_dq4 - w5x * t196);
+    let t200 = 0.00288 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5z * dw4y_dq4);
+    let df5z_dq4 = 0.00288 * t199;
+    let didw5x_dq4 = 0.000_242_159_999_999_999_97 * ddw5x_dq4;
+    let didw5z_dq4 = -0.000_642_16 * ddw4y_dq4;
+    let diw5x_dq4 = 0.000_242_159_999_999_999_97 * dw5x_dq4;
+    let t201 = 0.000_642_16 * dw4y_dq4;
+    let dn5x_dq4 = c6 * dn6x_dq4 + s6 * t198 + didw5x_dq4 - iw5z * t196 - w5y * t201
+        - 0.00288 * (da4y_dq4 + 0.4318 * du4_23_dq4);
+    let dn5y_dq4 = dtau6_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
+        - (iw5z * dw5x_dq4 - w5x * t201);
+    let dtau5_dq4 = didw5z_dq4 - (w5y * diw5x_dq4 - iw5x * t196) - 0.00288 * da5x_dq4
+        - (s6 * dn6x_dq4 - c6 * t198);
+    let df4x_dq4 = c5 * df5x_dq4 + s5 * t200;
+    let df4z_dq4 = s5 * df5x_dq4 - c5 * t200;
+    let didw4x_dq4 = 0.000_299_999_999_999_972_2 * ddw4x_dq4;
+    let diw4x_dq4 = 0.000_299_999_999_999_972_2 * w4y;
+    let dn4x_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + 0.001_243_584 * t199 + didw4x_dq4
+        + iw4z * dw4y_dq4;
+    let dn4y_dq4 = 0.4318 * df4x_dq4 - dtau5_dq4 + w4z * diw4x_dq4 - t61;
+    let dtau4_dq4 = s5 * dn5x_dq4 + c5 * dn5y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4);
+    let df3x_dq4 = c4 * df4x_dq4 - t65 + t66 + s4 * df5z_dq4;
+    let t202 = t62 + s4 * df4x_dq4 - (c4 * df5z_dq4 - t63);
     let dn3x_dq4 = c4 * dn4x_dq4 - s4 * n4x - (c4 * n4y + s4 * dn4y_dq4)
         - 0.15005 * df4z_dq4;
-    let dn3y_dq4 = dtau4_dq4 + 0.15005 * df3x_dq4 + 0.0203 * t256;
-    let dtau3_dq4 = 0.0203 * df4z_dq4 - (t89 + s4 * dn4x_dq4 + t90 + c4 * dn4y_dq4);
+    let dn3y_dq4 = dtau4_dq4 + 0.15005 * df3x_dq4 + 0.0203 * t202;
+    let dtau3_dq4 = 0.0203 * df4z_dq4 - (t68 + s4 * dn4x_dq4 + t69 + c4 * dn4y_dq4);
     let dn2x_dq4 = c3 * dn3x_dq4 - s3 * dn3y_dq4;
-    let dn2y_dq4 = s3 * dn3x_dq4 + c3 * dn3y_dq4 + 0.4318 * t256;
+    let dn2y_dq4 = s3 * dn3x_dq4 + c3 * dn3y_dq4 + 0.4318 * t202;
     let dtau2_dq4 = dtau3_dq4 + 0.4318 * (s3 * df3x_dq4 + c3 * df4z_dq4);
     let dtau1_dq4 = s2 * dn2x_dq4 + c2 * dn2y_dq4;
-    let dw5y_dq5 = -t42 - t43;
-    let da5y_dq5 = -t47 - t48;
-    let ddw5x_dq5 = t46 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5 = -t44 - t45 - t49;
+    let dw5y_dq5 = -t37 - t38;
+    let ddw5x_dq5 = t41 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5 = -t39 - t40 - t42;
     let dw6x_dq5 = c6 * w5y;
-    let t257 = s6 * w5y;
-    let da6x_dq5 = c6 * a5y;
-    let da6y_dq5 = -s6 * a5y;
-    let ddw6x_dq5 = c6 * ddw5x_dq5 - qd[5] * t257;
-    let ddw6y_dq5 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
-    let du6_13_dq5 = ddw6y_dq5 + w6z * dw6x_dq5 + w6x * dw5y_dq5;
-    let du6_23_dq5 = w6y * dw5y_dq5 - w6z * t257 - ddw6x_dq5;
-    let dac6x_dq5 = da6x_dq5 + 0.032 * du6_13_dq5;
-    let dac6y_dq5 = da6y_dq5 + 0.032 * du6_23_dq5;
-    let dac6z_dq5 = da5y_dq5 - 0.032 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t257);
-    let df6x_dq5 = 0.09 * dac6x_dq5;
-    let df6y_dq5 = 0.09 * dac6y_dq5;
-    let df6z_dq5 = 0.09 * dac6z_dq5;
-    let didw6x_dq5 = 0.00015 * ddw6x_dq5;
-    let didw6y_dq5 = 0.00015 * ddw6y_dq5;
-    let didw6z_dq5 = 0.00004 * ddw5y_dq5;
-    let diw6x_dq5 = 0.00015 * dw6x_dq5;
-    let t258 = 0.00015 * t257;
+    let dtau6_dq5 = 0.00004 * ddw5y_dq5;
     let diw6z_dq5 = 0.00004 * dw5y_dq5;
-    let dtau6_dq5 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t258
-        - (w6y * diw6x_dq5 - iw6x * t257);
-    let dn6x_dq5 = didw6x_dq5 + w6y * diw6z_dq5 - iw6z * t257
-        - (iw6y * dw5y_dq5 - w6z * t258) - 0.002_879_999_999_999_999_7 * dac6y_dq5;
-    let dn6y_dq5 = didw6y_dq5 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
-        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) + 0.002_879_999_999_999_999_7 * dac6x_dq5;
-    let df4y_dq5 = s6 * df6x_dq5 + c6 * df6y_dq5;
-    let didw5x_dq5 = 0.0003 * ddw5x_dq5;
-    let didw5y_dq5 = 0.0003 * ddw5y_dq5;
-    let diw5y_dq5 = 0.0003 * dw5y_dq5;
-    let t259 = w5y * iw5y;
-    let df5x_dq5 = t69 + c6 * df6x_dq5 - s6 * df6y_dq5;
-    let df5y_dq5 = df6z_dq5 + 0.34 * da5y_dq5;
-    let dn5x_dq5 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
-        - w5z * diw5y_dq5;
-    let dn5y_dq5 = dtau6_dq5 + didw5y_dq5 + t71 - t70;
-    let dtau5_dq5 = t259 + w5x * diw5y_dq5 - (t259 + iw5x * dw5y_dq5)
-        - (s6 * dn6x_dq5 + c6 * dn6y_dq5);
-    let df4x_dq5 = c5 * df5x_dq5 - t75 - (t76 + s5 * df5y_dq5);
-    let df4z_dq5 = t72 + s5 * df5x_dq5 + t73 + c5 * df5y_dq5;
-    let dtau4_dq5 = t77 + s5 * dn5x_dq5 + t78 + c5 * dn5y_dq5;
-    let dn4x_dq5 = c5 * dn5x_dq5 - t79 - (t80 + s5 * dn5y_dq5) - 0.4318 * df4y_dq5;
+    let dn6x_dq5 = w6y * diw6z_dq5 - iw6z * s6 * w5y;
+    let t203 = iw6z * dw6x_dq5 + w6x * diw6z_dq5;
+    let t204 = ddw5x_dq5 + w5z * dw5y_dq5;
+    let df5x_dq5 = 0.00288 * (w5y * w5y + w5x * dw5y_dq5);
+    let t205 = 0.00576 * t49;
+    let df5z_dq5 = 0.00288 * t204;
+    let didw5x_dq5 = 0.000_242_159_999_999_999_97 * ddw5x_dq5;
+    let diw5x_dq5 = 0.000_242_159_999_999_999_97 * w5y;
+    let dn5x_dq5 = c6 * dn6x_dq5 + s6 * t203 + didw5x_dq5 + iw5z * dw5y_dq5;
+    let dn5y_dq5 = dtau6_dq5 + w5z * diw5x_dq5 - t52;
+    let dtau5_dq5 = -(iw5x * dw5y_dq5 + w5y * diw5x_dq5) - 0.00288 * a5y
+        - (s6 * dn6x_dq5 - c6 * t203);
+    let df4x_dq5 = c5 * df5x_dq5 - t55 + t56 + s5 * t205;
+    let df4z_dq5 = t53 + s5 * df5x_dq5 - (c5 * t205 - t54);
+    let dtau4_dq5 = t57 + s5 * dn5x_dq5 + t58 + c5 * dn5y_dq5;
+    let dn4x_dq5 = c5 * dn5x_dq5 - t59 - (t60 + s5 * dn5y_dq5) + 0.001_243_584 * t204;
     let dn4y_dq5 = 0.4318 * df4x_dq5 - dtau5_dq5;
-    let df3x_dq5 = c4 * df4x_dq5 - s4 * df4y_dq5;
-    let t260 = s4 * df4x_dq5 + c4 * df4y_dq5;
+    let df3x_dq5 = c4 * df4x_dq5 + s4 * df5z_dq5;
+    let t206 = s4 * df4x_dq5 - c4 * df5z_dq5;
     let dn3x_dq5 = c4 * dn4x_dq5 - s4 * dn4y_dq5 - 0.15005 * df4z_dq5;
-    let dn3y_dq5 = dtau4_dq5 + 0.15005 * df3x_dq5 + 0.0203 * t260;
+    let dn3y_dq5 = dtau4_dq5 + 0.15005 * df3x_dq5 + 0.0203 * t206;
     let dtau3_dq5 = 0.0203 * df4z_dq5 - (s4 * dn4x_dq5 + c4 * dn4y_dq5);
     let dn2x_dq5 = c3 * dn3x_dq5 - s3 * dn3y_dq5;
-    let dn2y_dq5 = s3 * dn3x_dq5 + c3 * dn3y_dq5 + 0.4318 * t260;
+    let dn2y_dq5 = s3 * dn3x_dq5 + c3 * dn3y_dq5 + 0.4318 * t206;
     let dtau2_dq5 = dtau3_dq5 + 0.4318 * (s3 * df3x_dq5 + c3 * df4z_dq5);
     let dtau1_dq5 = s2 * dn2x_dq5 + c2 * dn2y_dq5;
-    let dw6y_dq6 = t51 - t50;
-    let da6y_dq6 = -t55 - t56;
-    let ddw6x_dq6 = t54 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6 = t53 - t52 - t57;
-    let du6_13_dq6 = t58 + ddw6y_dq6;
-    let du6_23_dq6 = w6z * dw6y_dq6 - ddw6x_dq6;
-    let dac6x_dq6 = a6y + 0.032 * du6_13_dq6;
-    let dac6y_dq6 = da6y_dq6 + 0.032 * du6_23_dq6;
-    let df6x_dq6 = 0.09 * dac6x_dq6;
-    let df6y_dq6 = 0.09 * dac6y_dq6;
-    let t261 = 0.002_879_999_999_999_999_7 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let didw6x_dq6 = 0.00015 * ddw6x_dq6;
-    let didw6y_dq6 = 0.00015 * ddw6y_dq6;
-    let diw6y_dq6 = 0.00015 * dw6y_dq6;
-    let t262 = w6y * iw6y;
-    let dtau6_dq6 = t262 + w6x * diw6y_dq6 - (t262 + iw6x * dw6y_dq6);
-    let dn6x_dq6 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6
-        - 0.002_879_999_999_999_999_7 * dac6y_dq6;
-    let dn6y_dq6 = didw6y_dq6 + t60 - t59 + 0.002_879_999_999_999_999_7 * dac6x_dq6;
-    let df5x_dq6 = c6 * df6x_dq6 - t63 - (t64 + s6 * df6y_dq6);
-    let df4y_dq6 = t61 + s6 * df6x_dq6 + t62 + c6 * df6y_dq6;
-    let dn5x_dq6 = c6 * dn6x_dq6 - t67 - (t68 + s6 * dn6y_dq6);
-    let dtau5_dq6 = -(t65 + s6 * dn6x_dq6 + t66 + c6 * dn6y_dq6);
-    let df4x_dq6 = c5 * df5x_dq6 + s5 * t261;
-    let df4z_dq6 = s5 * df5x_dq6 - c5 * t261;
-    let dtau4_dq6 = s5 * dn5x_dq6 + c5 * dtau6_dq6;
-    let dn4x_dq6 = c5 * dn5x_dq6 - s5 * dtau6_dq6 - 0.4318 * df4y_dq6;
-    let dn4y_dq6 = 0.4318 * df4x_dq6 - dtau5_dq6;
-    let df3x_dq6 = c4 * df4x_dq6 - s4 * df4y_dq6;
-    let t263 = s4 * df4x_dq6 + c4 * df4y_dq6;
-    let dn3x_dq6 = c4 * dn4x_dq6 - s4 * dn4y_dq6 - 0.15005 * df4z_dq6;
-    let dn3y_dq6 = dtau4_dq6 + 0.15005 * df3x_dq6 + 0.0203 * t263;
-    let dtau3_dq6 = 0.0203 * df4z_dq6 - (s4 * dn4x_dq6 + c4 * dn4y_dq6);
-    let dn2x_dq6 = c3 * dn3x_dq6 - s3 * dn3y_dq6;
-    let dn2y_dq6 = s3 * dn3x_dq6 + c3 * dn3y_dq6 + 0.4318 * t263;
-    let dtau2_dq6 = dtau3_dq6 + 0.4318 * (s3 * df3x_dq6 + c3 * df4z_dq6);
+    let dw6y_dq6 = t44 - t43;
+    let dn6x_dq6 = iw6z * dw6y_dq6;
+    let dn5x_dq6 = t48 + c6 * dn6x_dq6;
+    let dn4y_dq6 = t46 + s6 * dn6x_dq6 - (t46 - t47);
+    let dn4x_dq6 = c5 * dn5x_dq6;
+    let dtau4_dq6 = s5 * dn5x_dq6;
+    let dn3x_dq6 = c4 * dn4x_dq6 - s4 * dn4y_dq6;
+    let dtau3_dq6 = -(s4 * dn4x_dq6 + c4 * dn4y_dq6);
+    let dn2x_dq6 = c3 * dn3x_dq6 - s3 * dtau4_dq6;
+    let dn2y_dq6 = s3 * dn3x_dq6 + c3 * dtau4_dq6;
     let dtau1_dq6 = s2 * dn2x_dq6 + c2 * dn2y_dq6;
-    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t168) + c2 * (s2 * ic2_11 + c2 * t168)
+    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t132) + c2 * (s2 * ic2_11 + c2 * t132)
         + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * (s2 * ic2_12 + c2 * ic2_22);
-    let t264 = -t151 - t152;
-    let t265 = -t154 - t155;
-    let dir3_13_dq3 = -t157 - t158;
-    let dir3_11_dq3 = c3 * t264 - t161 - (t162 + s3 * t265);
-    let dir3_12_dq3 = t159 + s3 * t264 + c3 * t265 - t160;
-    let dir3_22_dq3 = t161 + t163 + t162 + t164;
-    let t266 = -0.4318 * hr3x;
-    let dic2_12_dq3 = t266 + dir3_12_dq3;
+    let t207 = -t114 - t115;
+    let t208 = -t117 - t118;
+    let dir3_13_dq3 = -t120 - t121;
+    let dir3_11_dq3 = c3 * t207 - t124 - (t125 + s3 * t208);
+    let dir3_12_dq3 = t122 + s3 * t207 + c3 * t208 - t123;
+    let dir3_22_dq3 = t124 + t126 + t125 + t127;
+    let t209 = -0.4318 * hr3x;
+    let dic2_12_dq3 = t209 + dir3_12_dq3;
     let dic2_33_dq3 = 0.8636 * f3at2x;
     let dic2_22_dq3 = dir3_22_dq3 + dic2_33_dq3;
-    let dm12_dq3 = t169 + s2 * dir3_13_dq3;
-    let dir2_33_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * (t159 - t165 - (t160 + t166) + t266))
+    let dm12_dq3 = t133 + s2 * dir3_13_dq3;
+    let dir2_33_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * (t122 - t128 - (t123 + t129) + t209))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let dn4at2x_dq3 = -t172 - t173;
+    let dn4at2x_dq3 = -t136 - t137;
     let dm24_dq3 = 0.4318 * f4at2x;
-    let dm14_dq3 = t175 + s2 * dn4at2x_dq3;
-    let dn5at2x_dq3 = -t182 - t183;
+    let dm14_dq3 = t139 + s2 * dn4at2x_dq3;
+    let dn5at2x_dq3 = -t145 - t146;
     let dm25_dq3 = 0.4318 * f5at2x;
-    let dm15_dq3 = t185 + s2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = t187 - t188;
-    let dm16_dq3 = t189 + s2 * dn6at2x_dq3;
-    let dm34_dq4 = -t126 - t127;
-    let dir4_11_dq4 = t135 + t140 - (t136 + t141);
-    let dir4_13_dq4 = -(t133 + s4 * t129) - (t134 + c4 * t131);
-    let dir4_23_dq4 = -t137 - t138;
-    let dir4_33_dq4 = -(t140 + s4 * (-t120 - t121)) - (c4 * (t123 + t124) - t141);
-    let t267 = 0.3001 * f4at3z;
-    let dic3_11_dq4 = dir4_11_dq4 + t267;
-    let dic3_13_dq4 = t171 + dir4_13_dq4 - t170;
-    let t268 = 0.0406 * hr4z;
-    let dic3_22_dq4 = t267 + t268;
-    let dic3_33_dq4 = dir4_33_dq4 + t268;
-    let t269 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t270 = c3 * m34;
-    let t271 = t270 - s3 * dic3_22_dq4;
-    let dir3_13_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t272 = s3 * dic3_11_dq4 + c3 * ir4_23;
-    let t273 = s3 * m34;
-    let t274 = t273 + c3 * dic3_22_dq4;
-    let dir3_23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t269 - s3 * t271;
-    let dir3_12_dq4 = s3 * t269 + c3 * t271;
-    let dir3_22_dq4 = s3 * t272 + c3 * t274;
-    let t275 = -0.4318 * f4at2y;
-    let dic2_12_dq4 = t275 + dir3_12_dq4;
-    let dic2_13_dq4 = t174 + dir3_13_dq4;
-    let t276 = 0.8636 * f4at2x;
-    let dic2_22_dq4 = dir3_22_dq4 + t276;
-    let dic2_33_dq4 = dic3_33_dq4 + t276;
-    let t277 = c2 * dir3_23_dq4;
-    let dm12_dq4 = s2 * dic2_13_dq4 + t277;
-    let dir2_33_dq4 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t272 - s3 * t274 + t275))
+    let dm15_dq3 = t148 + s2 * dn5at2x_dq3;
+    let dn6at2x_dq3 = t149 - t150;
+    let dm16_dq3 = t151 + s2 * dn6at2x_dq3;
+    let dir4_11_dq4 = -t99 - t102 + t100 + t103;
+    let dir4_13_dq4 = c4 * t95 - t98 - (t97 - s4 * t94);
+    let dir4_33_dq4 = t99 + t102 - t100 - t103;
+    let t210 = 0.3001 * f4at3z;
+    let dic3_11_dq4 = dir4_11_dq4 + t210;
+    let dic3_13_dq4 = t135 + dir4_13_dq4 - t134;
+    let t211 = 0.0406 * hr4z;
+    let dic3_22_dq4 = t210 + t211;
+    let dic3_33_dq4 = dir4_33_dq4 + t211;
+    let t212 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t213 = -c3 * t96;
+    let t214 = t213 - s3 * dic3_22_dq4;
+    let dir3_13_dq4 = c3 * dic3_13_dq4 + s3 * t101;
+    let t215 = s3 * dic3_11_dq4 + c3 * ir4_23;
+    let t216 = -s3 * t96;
+    let t217 = t216 + c3 * dic3_22_dq4;
+    let dir3_23_dq4 = s3 * dic3_13_dq4 - c3 * t101;
+    let dir3_11_dq4 = c3 * t212 - s3 * t214;
+    let dir3_12_dq4 = s3 * t212 + c3 * t214;
+    let dir3_22_dq4 = s3 * t215 + c3 * t217;
+    let t218 = -0.4318 * f4at2y;
+    let dic2_12_dq4 = t218 + dir3_12_dq4;
+    let dic2_13_dq4 = t138 + dir3_13_dq4;
+    let t219 = 0.8636 * f4at2x;
+    let dic2_22_dq4 = dir3_22_dq4 + t219;
+    let dic2_33_dq4 = dic3_33_dq4 + t219;
+    let t220 = c2 * dir3_23_dq4;
+    let dm12_dq4 = s2 * dic2_13_dq4 + t220;
+    let dir2_33_dq4 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t215 - s3 * t217 + t218))
         + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
     let dm23_dq4 = dm24_dq3 + dic3_33_dq4;
-    let dm13_dq4 = t277 + s2 * dir3_13_dq4;
-    let dn4at3y_dq4 = t144 + t145;
+    let dm13_dq4 = t220 + s2 * dir3_13_dq4;
+    let dn4at3y_dq4 = t106 + t107;
     let df4at2y_dq4 = s3 * f4at3z;
-    let dn4at2x_dq4 = t270 - s3 * dn4at3y_dq4;
-    let t278 = 0.4318 * hr4z;
-    let dn4at2y_dq4 = t273 + c3 * dn4at3y_dq4 + t278;
-    let dm24_dq4 = dm34_dq4 + 0.4318 * df4at2y_dq4;
+    let t221 = -s3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t213 + t221;
+    let t222 = c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t131 + t216 + t222;
+    let dm24_dq4 = 0.4318 * df4at2y_dq4 - ir4_12;
     let dm14_dq4 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
-    let dm35_dq4 = t177 - t123;
     let dn5at3y_dq4 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
     let df5at2y_dq4 = s3 * f5at3z;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
-    let t279 = -0.4318 * df5at3z_dq4;
-    let t280 = 0.4318 * df5at2y_dq4;
-    let dn5at2y_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t279;
-    let dm25_dq4 = dm35_dq4 + t280;
+    let dn5at2x_dq4 = -c3 * t141 - s3 * dn5at3y_dq4;
+    let t223 = -0.4318 * df5at3z_dq4;
+    let t224 = 0.4318 * df5at2y_dq4;
+    let dn5at2y_dq4 = c3 * dn5at3y_dq4 - s3 * t141 + t223;
+    let dm25_dq4 = dm35_dq4 + t224;
     let dm15_dq4 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
     let dn6at2x_dq4 = c3 * m36;
     let dn6at2y_dq4 = s3 * m36;
     let dm16_dq4 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
-    let dir5_11_dq5 = -t110 - t114 + t111 + t115;
-    let dir5_13_dq5 = t108 - t116 - (t117 - t109);
-    let dir5_33_dq5 = t110 + t114 - t111 - t115;
-    let dic4_22_dq5 = -0.002_487_167_999_999_999_7 * s5;
+    let dir5_11_dq5 = -t84 - t86 + t85 + t87;
+    let dir5_13_dq5 = t82 - t88 - (t89 - t83);
+    let dir5_33_dq5 = t84 + t86 - t85 - t87;
+    let dic4_22_dq5 = -0.002_487_168 * s5;
     let dic4_11_dq5 = dir5_11_dq5 + dic4_22_dq5;
-    let dic4_13_dq5 = t176 + dir5_13_dq5;
-    let t281 = c4 * dic4_11_dq5 - t127;
-    let t282 = t139 - s4 * dic4_22_dq5;
-    let t283 = c4 * dic4_13_dq5;
-    let dir4_12_dq5 = t121 + t283;
-    let t284 = -s4 * dic4_13_dq5;
-    let dm34_dq5 = t128 + t284;
-    let dir4_11_dq5 = c4 * t281 - s4 * t282;
-    let dir4_13_dq5 = -s4 * t281 - c4 * t282;
-    let dir4_23_dq5 = t123 + t284;
-    let dir4_33_dq5 = -s4 * (-t132 - s4 * dic4_11_dq5) - c4 * (-t138 - c4 * dic4_22_dq5);
-    let t285 = 0.3001 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t285;
-    let dic3_12_dq5 = t181 + dir4_12_dq5;
-    let dic3_13_dq5 = t179 + t180 + dir4_13_dq5;
-    let t286 = t181 + t130 + t283;
-    let t287 = -0.0406 * df5at3z_dq4;
-    let dic3_22_dq5 = dir5_33_dq5 + t285 + t287;
-    let dic3_23_dq5 = t178 + dir4_23_dq5;
-    let dic3_33_dq5 = dir4_33_dq5 + t287;
-    let t288 = c3 * dic3_11_dq5 - s3 * t286;
-    let t289 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dic4_13_dq5 = t140 + dir5_13_dq5;
+    let t225 = c4 * dic4_11_dq5;
+    let t226 = -s4 * dic4_22_dq5;
+    let dir4_12_dq5 = c4 * dic4_13_dq5;
+    let dm34_dq5 = -s4 * dic4_13_dq5;
+    let dir4_11_dq5 = c4 * t225 - s4 * t226;
+    let dir4_13_dq5 = -s4 * t225 - c4 * t226;
+    let dir4_33_dq5 = s4 * s4 * dic4_11_dq5 + c4 * c4 * dic4_22_dq5;
+    let t227 = 0.3001 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t227;
+    let dic3_12_dq5 = 0.000_058_464 * s5 + dir4_12_dq5;
+    let dic3_13_dq5 = t143 + t144 + dir4_13_dq5;
+    let t228 = -0.0406 * df5at3z_dq4;
+    let dic3_22_dq5 = dir5_33_dq5 + t227 + t228;
+    let dic3_23_dq5 = t142 + dm34_dq5;
+    let dic3_33_dq5 = dir4_33_dq5 + t228;
+    let t229 = s3 * dic3_12_dq5;
+    let t230 = c3 * dic3_11_dq5 - t229;
+    let t231 = c3 * dic3_12_dq5;
+    let t232 = t231 - s3 * dic3_22_dq5;
     let dir3_13_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t290 = s3 * dic3_11_dq5 + c3 * t286;
-    let t291 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
+    let t233 = t231 + s3 * dic3_11_dq5;
+    let t234 = t229 + c3 * dic3_22_dq5;
     let dir3_23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t288 - s3 * t289;
-    let dir3_12_dq5 = s3 * t288 + c3 * t289;
-    let dir3_22_dq5 = s3 * t290 + c3 * t291;
-    let t292 = -0.4318 * f5at2y;
-    let dic2_12_dq5 = t292 + dir3_12_dq5;
-    let dic2_13_dq5 = t184 + dir3_13_dq5;
-    let t293 = 0.8636 * f5at2x;
-    let dic2_22_dq5 = dir3_22_dq5 + t293;
-    let dic2_33_dq5 = dic3_33_dq5 + t293;
-    let t294 = c2 * dir3_23_dq5;
-    let dm12_dq5 = s2 * dic2_13_dq5 + t294;
-    let dir2_33_dq5 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t290 - s3 * t291 + t292))
+    let dir3_11_dq5 = c3 * t230 - s3 * t232;
+    let dir3_12_dq5 = s3 * t230 + c3 * t232;
+    let dir3_22_dq5 = s3 * t233 + c3 * t234;
+    let t235 = -0.4318 * f5at2y;
+    let dic2_12_dq5 = t235 + dir3_12_dq5;
+    let dic2_13_dq5 = t147 + dir3_13_dq5;
+    let t236 = 0.8636 * f5at2x;
+    let dic2_22_dq5 = dir3_22_dq5 + t236;
+    let dic2_33_dq5 = dic3_33_dq5 + t236;
+    let t237 = c2 * dir3_23_dq5;
+    let dm12_dq5 = s2 * dic2_13_dq5 + t237;
+    let dir2_33_dq5 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t233 - s3 * t234 + t235))
         + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
     let dm23_dq5 = dm25_dq3 + dic3_33_dq5;
-    let dm13_dq5 = t294 + s2 * dir3_13_dq5;
+    let dm13_dq5 = t237 + s2 * dir3_13_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
     let dn4at2x_dq5 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
-    let dn4at2y_dq5 = t279 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
-    let dm24_dq5 = t280 + dm34_dq5;
+    let dn4at2y_dq5 = t223 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
+    let dm24_dq5 = t224 + dm34_dq5;
     let dm14_dq5 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
-    let ddn5at3x_dq4_dq5 = t138 - c4 * dn5at4y_dq5;
-    let dn5at3x_dq5 = -t139 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
-    let dn5at3y_dq5 = n5at4x + dn4at3y_dq4;
-    let dm35_dq5 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let ddm35_dq4_dq5 = s4 * dn5at4y_dq5;
+    let ddn5at3x_dq4_dq5 = -c4 * dn5at4y_dq5;
+    let dn5at3x_dq5 = t108 - ddm35_dq4_dq5;
+    let dm35_dq5 = t105 + ddn5at3x_dq4_dq5;
     let df5at2y_dq5 = df4at2y_dq4 - c3 * hr5z;
-    let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-    let dn5at2y_dq5 = t278 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dn5at2x_dq5 = t221 + c3 * dn5at3x_dq5;
+    let dn5at2y_dq5 = t131 + t222 + s3 * dn5at3x_dq5;
     let dm25_dq5 = dm35_dq5 + 0.4318 * df5at2y_dq5;
     let dm15_dq5 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
     let ddm36_dq4_dq5 = c4 * m46;
     let dm36_dq5 = s4 * m46;
-    let dn6at2x_dq5 = s3 * t186 - c3 * ddm36_dq4_dq5;
-    let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t186;
+    let dn6at2x_dq5 = s3 * t80 - c3 * ddm36_dq4_dq5;
+    let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t80;
     let dm16_dq5 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let t295 = qd[0] * dir2_33_dq2;
-    let t296 = n3at1x + dm12_dq3;
-    let t297 = dm14_dq2 + dm12_dq4;
-    let t298 = dm15_dq2 + dm12_dq5;
-    let t299 = qd[5] * n6at1x;
-    let dtau1_dqd2 = t295 + qd[1] * 2.0 * n2at1x + qd[2] * t296 + qd[3] * t297
-        + qd[4] * t298 + t299;
-    let t300 = qd[0] * dir2_33_dq3;
-    let t301 = dm14_dq3 + dm13_dq4;
-    let t302 = dm15_dq3 + dm13_dq5;
-    let t303 = qd[5] * dm16_dq3;
-    let dtau1_dqd3 = t300 + qd[1] * t296 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t301
-        + qd[4] * t302 + t303;
-    let t304 = qd[0] * dir2_33_dq4;
-    let t305 = dm15_dq4 + dm14_dq5;
-    let t306 = qd[5] * dm16_dq4;
-    let dtau1_dqd4 = t304 + qd[1] * t297 + qd[2] * t301 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t305 + t306;
-    let t307 = qd[0] * dir2_33_dq5;
-    let t308 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t307 + qd[1] * t298 + qd[2] * t302 + qd[3] * t305
-        + qd[4] * 2.0 * dm15_dq5 + t308;
-    let dtau1_dqd6 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
+    let t238 = qd[0] * dir2_33_dq2;
+    let t239 = n3at1x + dm12_dq3;
+    let t240 = dm14_dq2 + dm12_dq4;
+    let t241 = dm15_dq2 + dm12_dq5;
+    let t242 = qd[5] * n6at1x;
+    let dtau1_dqd2 = t238 + qd[1] * 2.0 * n2at1x + qd[2] * t239 + qd[3] * t240
+        + qd[4] * t241 + t242;
+    let t243 = qd[0] * dir2_33_dq3;
+    let t244 = dm14_dq3 + dm13_dq4;
+    let t245 = dm15_dq3 + dm13_dq5;
+    let t246 = qd[5] * dm16_dq3;
+    let dtau1_dqd3 = t243 + qd[1] * t239 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t244
+        + qd[4] * t245 + t246;
+    let t247 = qd[0] * dir2_33_dq4;
+    let t248 = dm15_dq4 + dm14_dq5;
+    let t249 = qd[5] * dm16_dq4;
+    let dtau1_dqd4 = t247 + qd[1] * t240 + qd[2] * t244 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t248 + t249;
+    let t250 = qd[0] * dir2_33_dq5;
+    let t251 = qd[5] * dm16_dq5;
+    let dtau1_dqd5 = t250 + qd[1] * t241 + qd[2] * t245 + qd[3] * t248
+        + qd[4] * 2.0 * dm15_dq5 + t251;
+    let dtau6_dqd1 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
         + qd[4] * dm16_dq5;
-    let t309 = dm12_dq3 - n3at1x;
-    let t310 = dm12_dq4 - dm14_dq2;
-    let t311 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[2] * t309 - t295 + qd[3] * t310 + qd[4] * t311 - t299;
-    let t312 = qd[2] * dic2_33_dq3;
-    let t313 = qd[1] * dic2_33_dq3;
-    let t314 = dm24_dq3 + dm23_dq4;
-    let t315 = dm25_dq3 + dm23_dq5;
-    let dtau2_dqd3 = t312 + qd[0] * t309 + t313 + qd[3] * t314 + qd[4] * t315;
-    let t316 = qd[1] * dic2_33_dq4;
-    let t317 = dm25_dq4 + dm24_dq5;
-    let t318 = qd[5] * dm36_dq4;
-    let dtau2_dqd4 = qd[0] * t310 + t316 + qd[2] * t314 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t317 + t318;
-    let t319 = qd[1] * dic2_33_dq5;
-    let t320 = qd[5] * dm36_dq5;
-    let dtau2_dqd5 = qd[0] * t311 + t319 + qd[2] * t315 + qd[3] * t317
-        + qd[4] * 2.0 * dm25_dq5 + t320;
-    let t321 = qd[0] * n6at1x;
-    let t322 = qd[3] * dm36_dq4;
-    let t323 = qd[4] * dm36_dq5;
-    let dtau2_dqd6 = t322 - t321 + t323;
-    let t324 = n3at1x - dm12_dq3;
-    let t325 = dm13_dq4 - dm14_dq3;
-    let t326 = dm13_dq5 - dm15_dq3;
-    let dtau3_dqd1 = qd[1] * t324 - t300 + qd[3] * t325 + qd[4] * t326 - t303;
-    let t327 = dm23_dq4 - dm24_dq3;
-    let t328 = dm23_dq5 - dm25_dq3;
-    let dtau3_dqd2 = qd[0] * t324 - t313 + qd[3] * t327 + qd[4] * t328;
-    let t329 = qd[2] * dic3_33_dq4;
-    let t330 = dm35_dq4 + dm34_dq5;
-    let dtau3_dqd4 = t318 + qd[0] * t325 + qd[1] * t327 + t329 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t330;
-    let t331 = qd[2] * dic3_33_dq5;
-    let dtau3_dqd5 = t320 + qd[0] * t326 + qd[1] * t328 + t331 + qd[3] * t330
+    let t252 = dm12_dq3 - n3at1x;
+    let t253 = dm12_dq4 - dm14_dq2;
+    let t254 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1 = qd[2] * t252 - t238 + qd[3] * t253 + qd[4] * t254 - t242;
+    let t255 = qd[2] * dic2_33_dq3;
+    let t256 = qd[1] * dic2_33_dq3;
+    let t257 = dm24_dq3 + dm23_dq4;
+    let t258 = dm25_dq3 + dm23_dq5;
+    let dtau2_dqd3 = t255 + qd[0] * t252 + t256 + qd[3] * t257 + qd[4] * t258;
+    let t259 = qd[1] * dic2_33_dq4;
+    let t260 = dm25_dq4 + dm24_dq5;
+    let t261 = qd[5] * dm36_dq4;
+    let dtau2_dqd4 = qd[0] * t253 + t259 + qd[2] * t257 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t260 + t261;
+    let t262 = qd[1] * dic2_33_dq5;
+    let t263 = qd[5] * dm36_dq5;
+    let dtau2_dqd5 = qd[0] * t254 + t262 + qd[2] * t258 + qd[3] * t260
+        + qd[4] * 2.0 * dm25_dq5 + t263;
+    let t264 = qd[0] * n6at1x;
+    let t265 = qd[3] * dm36_dq4;
+    let t266 = qd[4] * dm36_dq5;
+    let dtau2_dqd6 = t265 - t264 + t266;
+    let t267 = n3at1x - dm12_dq3;
+    let t268 = dm13_dq4 - dm14_dq3;
+    let t269 = dm13_dq5 - dm15_dq3;
+    let dtau3_dqd1 = qd[1] * t267 - t243 + qd[3] * t268 + qd[4] * t269 - t246;
+    let t270 = dm23_dq4 - dm24_dq3;
+    let t271 = dm23_dq5 - dm25_dq3;
+    let dtau3_dqd2 = qd[0] * t267 - t256 + qd[3] * t270 + qd[4] * t271;
+    let t272 = qd[2] * dic3_33_dq4;
+    let t273 = dm35_dq4 + dm34_dq5;
+    let dtau3_dqd4 = t261 + qd[0] * t268 + qd[1] * t270 + t272 - qd[3] * 2.0 * ir4_12
+        + qd[4] * t273;
+    let t274 = qd[2] * dic3_33_dq5;
+    let dtau3_dqd5 = t263 + qd[0] * t269 + qd[1] * t271 + t274 + qd[3] * t273
         + qd[4] * 2.0 * dm35_dq5;
-    let t332 = qd[0] * dm16_dq3;
-    let dtau3_dqd6 = t322 + t323 - t332;
-    let t333 = dm14_dq2 - dm12_dq4;
-    let t334 = dm14_dq3 - dm13_dq4;
-    let t335 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = qd[1] * t333 - t304 + qd[2] * t334 + qd[4] * t335 - t306;
-    let t336 = dm24_dq3 - dm23_dq4;
-    let t337 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t333 - t316 + qd[2] * t336 + qd[4] * t337 - t318;
-    let t338 = dm34_dq5 - dm35_dq4;
-    let dtau4_dqd3 = qd[0] * t334 - t318 + qd[1] * t336 - t329 + qd[4] * t338;
-    let t339 = qd[3] * dir5_33_dq5;
-    let t340 = qd[5] * t186;
-    let dtau4_dqd5 = qd[0] * t335 + qd[1] * t337 + qd[2] * t338 + t339
-        + qd[4] * 2.0 * n5at4x - t340;
-    let t341 = qd[0] * dm16_dq4;
-    let t342 = qd[1] * dm36_dq4;
-    let t343 = qd[2] * dm36_dq4;
-    let t344 = -qd[4] * t186;
-    let dtau4_dqd6 = t344 - t341 - t342 - t343;
-    let t345 = dm15_dq2 - dm12_dq5;
-    let t346 = dm15_dq3 - dm13_dq5;
-    let t347 = dm15_dq4 - dm14_dq5;
-    let dtau5_dqd1 = qd[1] * t345 - t307 + qd[2] * t346 + qd[3] * t347 - t308;
-    let t348 = dm25_dq3 - dm23_dq5;
-    let t349 = dm25_dq4 - dm24_dq5;
-    let dtau5_dqd2 = qd[0] * t345 - t319 + qd[2] * t348 + qd[3] * t349 - t320;
-    let t350 = dm35_dq4 - dm34_dq5;
-    let dtau5_dqd3 = qd[0] * t346 - t320 + qd[1] * t348 - t331 + qd[3] * t350;
-    let dtau5_dqd4 = t340 + qd[0] * t347 + qd[1] * t349 + qd[2] * t350 - t339;
-    let t351 = qd[0] * dm16_dq5;
-    let t352 = qd[1] * dm36_dq5;
-    let t353 = qd[2] * dm36_dq5;
-    let t354 = qd[3] * t186;
-    let dtau5_dqd6 = t354 - t351 - t352 - t353;
-    let dtau6_dqd2 = t321 + t322 + t323;
-    let dtau6_dqd3 = t322 + t323 + t332;
-    let dtau6_dqd4 = t341 + t342 + t343 + t344;
-    let dtau6_dqd5 = t351 + t352 + t353 - t354;
+    let t275 = qd[0] * dm16_dq3;
+    let dtau3_dqd6 = t265 + t266 - t275;
+    let t276 = dm14_dq2 - dm12_dq4;
+    let t277 = dm14_dq3 - dm13_dq4;
+    let t278 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1 = qd[1] * t276 - t247 + qd[2] * t277 + qd[4] * t278 - t249;
+    let t279 = dm24_dq3 - dm23_dq4;
+    let t280 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2 = qd[0] * t276 - t259 + qd[2] * t279 + qd[4] * t280 - t261;
+    let t281 = dm34_dq5 - dm35_dq4;
+    let dtau4_dqd3 = qd[0] * t277 - t261 + qd[1] * t279 - t272 + qd[4] * t281;
+    let t282 = qd[3] * dir5_33_dq5;
+    let t283 = qd[5] * t80;
+    let dtau4_dqd5 = qd[0] * t278 + qd[1] * t280 + qd[2] * t281 + t282 - t283;
+    let t284 = qd[0] * dm16_dq4;
+    let t285 = qd[1] * dm36_dq4;
+    let t286 = qd[2] * dm36_dq4;
+    let t287 = -qd[4] * t80;
+    let dtau4_dqd6 = t287 - t284 - t285 - t286;
+    let t288 = dm15_dq2 - dm12_dq5;
+    let t289 = dm15_dq3 - dm13_dq5;
+    let t290 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1 = qd[1] * t288 - t250 + qd[2] * t289 + qd[3] * t290 - t251;
+    let t291 = dm25_dq3 - dm23_dq5;
+    let t292 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2 = qd[0] * t288 - t262 + qd[2] * t291 + qd[3] * t292 - t263;
+    let t293 = dm35_dq4 - dm34_dq5;
+    let dtau5_dqd3 = qd[0] * t289 - t263 + qd[1] * t291 - t274 + qd[3] * t293;
+    let dtau5_dqd4 = t283 + qd[0] * t290 + qd[1] * t292 + qd[2] * t293 - t282;
+    let t294 = qd[0] * dm16_dq5;
+    let t295 = qd[1] * dm36_dq5;
+    let t296 = qd[2] * dm36_dq5;
+    let t297 = qd[3] * t80;
+    let dtau5_dqd6 = t297 - t294 - t295 - t296;
+    let dtau6_dqd2 = t264 + t265 + t266;
+    let dtau6_dqd3 = t265 + t266 + t275;
+    let dtau6_dqd4 = t284 + t285 + t286 + t287;
+    let dtau6_dqd5 = t294 + t295 + t296 - t297;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + 5.801_821_767_950_799;
-    let dtau2_dqd2 = t312 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5
+    let dtau2_dqd2 = t255 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5
         + 9.496_868_641_825;
     let dtau3_dqd3 = qd[3] * dic3_33_dq4 + qd[4] * dic3_33_dq5 + 3.980_425_990_372_199_7;
     let dtau4_dqd4 = qd[4] * dir5_33_dq5 + 0.411_645_229_697_152;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
-            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, dtau2_dq6],
+            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, dtau3_dq6],
             [0.0, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau3_dq5, dtau3_dq6],
             [0.0, dtau4_dq2, dtau4_dq3, dtau4_dq4, dtau4_dq5, dtau4_dq6],
-            [0.0, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, dtau5_dq6],
-            [0.0, dtau6_dq2, dtau6_dq3, dtau6_dq4, dtau6_dq5, dtau6_dq6],
+            [0.0, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, -dn4y_dq6],
+            [0.0, dtau6_dq2, dtau6_dq3, dtau6_dq4, dtau6_dq5, 0.0],
         ],
         [
-            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
+            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau6_dqd1],
             [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
             [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, dtau3_dqd6],
             [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
@@ -3389,7 +2950,7 @@ pub fn inverse_dynamics_derivatives(
                 dtau5_dqd6,
             ],
             [
-                dtau1_dqd6,
+                dtau6_dqd1,
                 dtau6_dqd2,
                 dtau6_dqd3,
                 dtau6_dqd4,
@@ -3404,16 +2965,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (500 mul, 352 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (435 mul, 297 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3434,84 +2997,67 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1 = 0.000_242_16 * c6;
-    let t2 = 0.000_242_16 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + 0.0003;
-    let ic5_33 = ir6_11 + 0.0004;
-    let t6 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z = 0.002_879_999_999_999_999_7 * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.000_339_999_999_999_999_97 * c5;
-    let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t7 + s5 * t8;
-    let ir5_13 = s5 * t7 - c5 * t8;
-    let t11 = c5 * t5;
-    let t12 = s5 * t5;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let t13 = 0.002_487_167_999_999_999_7 * c5;
-    let t14 = 0.001_243_583_999_999_999_8 * s5;
-    let ic4_13 = ir5_13 + t14;
-    let t15 = c5 * t9 - s5 * t10 + t14;
-    let hc4z = hr5z + 0.55533;
-    let ic4_11 = ir5_11 + t13 + 0.248_614_958_000_000_02;
-    let ic4_22 = ic5_33 + t13 + 0.248_614_958_000_000_02;
-    let ic4_33 = ir5_33 + 0.0013;
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = 0.025_374_999_999_999_998 - f4at3z;
-    let t16 = c4 * ic4_11 + s4 * t11;
-    let t17 = c4 * n5at4x;
-    let t18 = -t17 - s4 * ic4_22;
-    let ir4_12 = c4 * ic4_13 + s4 * t12;
-    let t19 = s4 * n5at4x;
-    let m34 = c4 * t12 - s4 * ic4_13;
-    let ir4_11 = c4 * t16 - s4 * t18;
-    let ir4_13 = -s4 * t16 - c4 * t18;
-    let ir4_23 = c4 * m45 - s4 * t15;
-    let ir4_33 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20 = 0.3001 * hr4z;
-    let t21 = -0.0203 * hc4z;
-    let ic3_12 = ir4_12 + t21;
-    let ic3_13 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z - 0.003_807_518_749_999_999_4;
-    let t22 = c4 * t15 + s4 * m45 + t21;
-    let t23 = -0.0406 * f4at3z;
-    let hc3y = hc4z + 0.336;
-    let hc3z = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11 = ir4_11 + t20 + 0.247_000_821_125;
-    let ic3_22 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
-    let ic3_23 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33 = ir4_33 + t23 + 0.110_035_112_5;
+    let t1 = 0.00288 * s5;
+    let hr5z = 0.00288 * c5;
+    let t2 = 0.000_242_159_999_999_999_97 * c5;
+    let t3 = 0.00004 * s5;
+    let t4 = 0.000_242_159_999_999_999_97 * s5;
+    let m46 = 0.00004 * c5;
+    let ir5_11 = c5 * t2 + s5 * t3;
+    let ir5_13 = s5 * t2 - c5 * t3;
+    let ir5_33 = s5 * t4 + c5 * m46;
+    let t5 = 0.002_487_168 * c5;
+    let t6 = 0.001_243_584 * s5;
+    let ic4_13 = ir5_13 + t6;
+    let ic4_22 = t5 + 0.000_642_16;
+    let t7 = c5 * t4 - s5 * m46 + t6;
+    let ic4_11 = ir5_11 + t5 + 0.000_299_999_999_999_972_2;
+    let ic4_33 = ir5_33 + 0.001_599_999_999_999_999_9;
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t8 = c4 * ic4_11;
+    let t9 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let m34 = -s4 * ic4_13;
+    let ir4_11 = c4 * t8 + s4 * t9;
+    let ir4_13 = c4 * t9 - s4 * t8;
+    let ir4_23 = -s4 * t7;
+    let ir4_33 = s4 * s4 * ic4_11 + c4 * c4 * ic4_22;
+    let t10 = 0.3001 * hr4z;
+    let t11 = -0.000_058_464 * c5;
+    let t12 = -0.0406 * f4at3z;
+    let ic3_22 = ic4_33 + t10 + t12;
+    let hc3x = 0.025_374_999_999_999_995 - f4at3z;
+    let hc3y = hr5z + 0.891_330_000_000_000_2;
+    let ic3_11 = ir4_11 + t10 + 0.325_119_845_500_000_1;
+    let ic3_12 = ir4_12 + t11 - 0.011_273_198_999_999_992;
+    let ic3_13 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z - 0.003_807_518_749_999_970_3;
+    let t13 = c4 * t7 + t11 - 0.011_273_198_999_999_992;
+    let ic3_23 = ir4_23 - 0.000_432_144 * c5 - 0.138_481_666_500_000_02;
+    let ic3_33 = ir4_33 + t12 + 0.358_650_070_500_000_03;
     let hr3x = c3 * hc3x - s3 * hc3y;
     let hr3y = s3 * hc3x + c3 * hc3y;
-    let t24 = c3 * ic3_11 - s3 * t22;
-    let t25 = c3 * ic3_12 - s3 * ic3_22;
+    let t14 = c3 * ic3_11 - s3 * t13;
+    let t15 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t26 = s3 * ic3_11 + c3 * t22;
-    let t27 = s3 * ic3_12 + c3 * ic3_22;
+    let t16 = s3 * ic3_11 + c3 * t13;
+    let t17 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t24 - s3 * t25;
-    let ir3_12 = s3 * t24 + c3 * t25;
-    let ir3_22 = s3 * t26 + c3 * t27;
-    let t28 = -0.4318 * hr3y;
-    let t29 = 0.8636 * hr3x;
-    let ic2_11 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12 = ir3_12 + t28 - 0.007_099_2;
-    let ic2_13 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22 = ir3_22 + t29 + 2.633_046_352;
+    let ir3_11 = c3 * t14 - s3 * t15;
+    let ir3_12 = s3 * t14 + c3 * t15;
+    let ir3_22 = s3 * t16 + c3 * t17;
+    let t18 = -0.4318 * hr3y;
+    let t19 = 0.8636 * hr3x;
+    let ic2_22 = ir3_22 + t19;
+    let ic2_11 = ir3_11 - 1.601_861_202;
+    let ic2_12 = ir3_12 + t18 - 0.007_099_2;
+    let ic2_13 = ir3_13 - 0.4318 * hr4z - 0.690_391_343_5;
     let ic2_23 = ir3_23 - 0.023_751;
-    let ic2_33 = ic3_33 + t29 + 1.748_114_002;
+    let ic2_33 = ic3_33 + t19 + 1.748_114_002_000_000_1;
     let m12 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (c3 * t16 - s3 * t17 + t18 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.35;
+    let ic1_33 = ir2_33 + 3.153_542_285_625_000_4;
     let m23 = ic3_33 + 0.4318 * hr3x;
     let m13 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
@@ -3520,170 +3066,131 @@ pub fn forward_dynamics(
     let n4at2y = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
     let m24 = m34 + 0.4318 * f4at2y;
     let m14 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
-    let t30 = c4 * hr5z;
+    let n5at4y = -0.001_243_584 * c5 - 0.000_642_16;
+    let t20 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let n5at3x = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
-    let m35 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
-    let f5at2y = -s3 * t30 - c3 * t6;
+    let n5at3y = -0.15005 * t20 - 0.0203 * f5at3z;
+    let n5at3x = 0.000_432_144 * s5 - s4 * n5at4y;
+    let m35 = -c4 * n5at4y - 0.000_058_464 * s5;
+    let f5at2y = -s3 * t20 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
     let m25 = m35 + 0.4318 * f5at2y;
     let m15 = s2 * n5at2x + c2 * n5at2y;
-    let t31 = 0.00004 * s5;
-    let m46 = 0.00004 * c5;
-    let t32 = c4 * t31;
-    let m36 = s4 * t31;
-    let n6at2x = -c3 * t32 - s3 * m46;
-    let n6at2y = c3 * m46 - s3 * t32;
+    let t21 = c4 * t3;
+    let m36 = s4 * t3;
+    let n6at2x = -c3 * t21 - s3 * m46;
+    let n6at2y = c3 * m46 - s3 * t21;
     let m16 = s2 * n6at2x + c2 * n6at2y;
     let m11 = ic1_33 + 0.784_029_968_642;
     let m22 = ic2_33 + 2.324_814_845;
     let m33 = ic3_33 + 0.576_873_331_938_000_1;
     let m44 = ic4_33 + 0.190_790_626_123_68;
-    let m55 = ic5_33 + 0.170_706_291_657_000_02;
     let w2x = s2 * qd[0];
     let w2y = c2 * qd[0];
     let a2x = 9.81 * s2;
     let a2y = 9.81 * c2;
     let dw2x = qd[1] * w2y;
-    let t33 = qd[1] * w2x;
-    let t34 = w2x * w2x;
-    let t35 = w2y * w2y;
-    let t36 = qd[1] * qd[1];
-    let t37 = t35 + t36;
+    let t22 = qd[1] * w2x;
     let u2_12 = w2x * w2y;
-    let t38 = a2x - 0.4318 * t37;
-    let t39 = a2y + 0.4318 * u2_12;
-    let a3z = 0.8636 * t33;
+    let t23 = a2x - 0.4318 * (w2y * w2y + qd[1] * qd[1]);
+    let t24 = a2y + 0.4318 * u2_12;
+    let a3z = 0.8636 * t22;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t38 + s3 * t39;
-    let a3y = c3 * t39 - s3 * t38;
+    let a3x = c3 * t23 + s3 * t24;
+    let a3y = c3 * t24 - s3 * t23;
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x - s3 * t33 + qd[2] * w3y;
-    let dw3y = -s3 * dw2x - c3 * t33 - qd[2] * w3x;
-    let t40 = w3x * w3x;
-    let t41 = w3y * w3y;
-    let t42 = w3z * w3z;
+    let dw3x = c3 * dw2x - s3 * t22 + qd[2] * w3y;
+    let dw3y = -s3 * dw2x - c3 * t22 - qd[2] * w3x;
+    let t25 = w3x * w3x;
+    let t26 = w3y * w3y;
+    let t27 = w3z * w3z;
+    let t28 = t26 + t27;
     let u3_12 = w3x * w3y;
-    let t43 = w3x * w3z;
-    let u3_13 = dw3y + t43;
-    let t44 = w3y * w3z;
-    let u3_23 = t44 - dw3x;
-    let u3_31 = t43 - dw3y;
-    let u3_32 = dw3x + t44;
-    let t45 = t40 + t41;
-    let t46 = a3x - 0.0203 * (t41 + t42) + 0.15005 * u3_13;
+    let t29 = w3x * w3z;
+    let u3_13 = dw3y + t29;
+    let t30 = w3y * w3z;
+    let u3_23 = t30 - dw3x;
+    let u3_31 = t29 - dw3y;
+    let u3_32 = dw3x + t30;
+    let t31 = a3x - 0.0203 * t28 + 0.15005 * u3_13;
     let a4z = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t47 = a3z + 0.0203 * u3_31 - 0.15005 * t45;
+    let t32 = a3z + 0.0203 * u3_31 - 0.15005 * (t25 + t26);
     let w4x = c4 * w3x - s4 * w3z;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t46 - s4 * t47;
-    let a4y = -s4 * t46 - c4 * t47;
+    let a4x = c4 * t31 - s4 * t32;
+    let a4y = -s4 * t31 - c4 * t32;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3x - qd[3] * w4x;
     let u4_13 = dw4y + w4x * w4z;
     let u4_23 = w4y * w4z - dw4x;
-    let t48 = w4x * w4x + w4y * w4y;
-    let t49 = a4x + 0.4318 * u4_13;
-    let t50 = a4y + 0.4318 * u4_23;
-    let t51 = a4z - 0.4318 * t48;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t49 + s5 * t51;
-    let a5y = c5 * t51 - s5 * t49;
+    let a5x = c5 * (a4x + 0.4318 * u4_13)
+        + s5 * (a4z - 0.4318 * (w4x * w4x + w4y * w4y));
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t50;
-    let a6y = c6 * t50 - s6 * a5x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 0.032 * u6_13;
-    let ac6y = a6y + 0.032 * u6_23;
-    let ac6z = a5y - 0.032 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.09 * ac6x;
-    let f6y = 0.09 * ac6y;
-    let f6z = 0.09 * ac6z;
-    let idw6x = 0.00015 * dw6x;
-    let idw6y = 0.00015 * dw6y;
     let idw6z = 0.00004 * dw5y;
-    let iw6x = 0.00015 * w6x;
-    let iw6y = 0.00015 * w6y;
     let iw6z = 0.00004 * w6z;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.002_879_999_999_999_999_7 * ac6x;
-    let idw5x = 0.0003 * dw5x;
-    let idw5y = 0.0003 * dw5y;
-    let idw5z = -0.0004 * dw4y;
-    let iw5x = 0.0003 * w5x;
-    let iw5y = 0.0003 * w5y;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y = f6z + 0.34 * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - 0.34 * t50;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
-    let t52 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + 0.450_800_000_000_000_03 * u4_13;
-    let ac4y = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let ac4z = a4z - 0.450_800_000_000_000_03 * t48;
-    let idw4x = 0.0018 * dw4x;
-    let idw4y = 0.0018 * dw4y;
-    let idw4z = 0.0013 * dw3y;
-    let iw4x = 0.0018 * w4x;
-    let iw4y = 0.0018 * w4y;
-    let iw4z = 0.0013 * w4z;
-    let f4x = t52 + 0.82 * ac4x;
-    let f4y = 0.82 * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 0.82 * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + w4y * iw4z - w4z * iw4y
-        - 0.369_656 * ac4y;
-    let n4y = 0.4318 * t52 - n5z + idw4y + w4z * iw4x - w4x * iw4z + 0.369_656 * ac4x;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t53 = c4 * f4x - s4 * f4y;
-    let t54 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let ac3y = a3y - 0.07 * (t40 + t42) + 0.16415 * u3_23;
-    let ac3z = a3z + 0.07 * u3_32 - 0.16415 * t45;
-    let idw3x = 0.066 * dw3x;
-    let idw3y = 0.0125 * dw3y;
-    let iw3x = 0.066 * w3x;
-    let iw3y = 0.0125 * w3y;
-    let iw3z = 0.086 * w3z;
-    let f3x = t53 + 4.8 * ac3x;
-    let f3y = f4z + 4.8 * ac3y;
-    let f3z = 4.8 * ac3z - t54;
+    let n6x = w6y * iw6z;
+    let t33 = w6x * iw6z;
+    let t34 = dw5x + w5y * w5z;
+    let f5x = 0.00288 * (dw4y + w5x * w5y);
+    let t35 = 0.00288 * (w5x * w5x + w5z * w5z);
+    let f5z = 0.00288 * t34;
+    let idw5x = 0.000_242_159_999_999_999_97 * dw5x;
+    let idw5z = -0.000_642_16 * dw4y;
+    let iw5x = 0.000_242_159_999_999_999_97 * w5x;
+    let iw5z = 0.000_642_16 * w5z;
+    let n5x = c6 * n6x + s6 * t33 + idw5x + w5y * iw5z
+        - 0.00288 * (a4y + 0.4318 * u4_23);
+    let n5y = idw6z + w5z * iw5x - w5x * iw5z;
+    let n5z = idw5z - w5y * iw5x - 0.00288 * a5x - (s6 * n6x - c6 * t33);
+    let f4x = c5 * f5x + s5 * t35;
+    let f4z = s5 * f5x - c5 * t35;
+    let idw4x = 0.000_299_999_999_999_972_2 * dw4x;
+    let idw4z = 0.001_599_999_999_999_999_9 * dw3y;
+    let iw4x = 0.000_299_999_999_999_972_2 * w4x;
+    let iw4z = 0.001_599_999_999_999_999_9 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + 0.001_243_584 * t34 + idw4x + w4y * iw4z;
+    let n4y = 0.4318 * f4x - n5z + w4z * iw4x - w4x * iw4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z - w4y * iw4x;
+    let t36 = c4 * f4x + s4 * f5z;
+    let t37 = s4 * f4x - c4 * f5z;
+    let idw3x = 0.325_119_845_500_000_1 * dw3x - 0.011_273_198_999_999_992 * dw3y;
+    let idw3y = -0.011_273_198_999_999_992 * dw3x;
+    let idw3z = -0.003_807_518_749_999_970_3 * dw3x - 0.138_481_666_500_000_02 * dw3y;
+    let iw3x = 0.325_119_845_500_000_1 * w3x - 0.011_273_198_999_999_992 * w3y
+        - 0.003_807_518_749_999_970_3 * w3z;
+    let iw3y = -0.011_273_198_999_999_992 * w3x - 0.138_481_666_500_000_02 * w3z;
+    let iw3z = 0.358_650_070_500_000_03 * w3z - 0.003_807_518_749_999_970_3 * w3x
+        - 0.138_481_666_500_000_02 * w3y;
+    let f3x = t36 + 0.891_330_000_000_000_2 * u3_12 - 0.025_374_999_999_999_995 * t28;
+    let f3y = f4z + 0.025_374_999_999_999_995 * u3_12
+        - 0.891_330_000_000_000_2 * (t25 + t27);
+    let f3z = 0.025_374_999_999_999_995 * u3_31 + 0.891_330_000_000_000_2 * u3_32 - t37;
     let n3x = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        + 0.336 * ac3z - 0.78792 * ac3y;
-    let n3y = n4z + 0.15005 * t53 + 0.0203 * t54 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.78792 * ac3x;
-    let n3z = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
-        - 0.336 * ac3x;
-    let ac2x = a2x - 0.068 * t37 + 0.006 * u2_12;
-    let ac2y = a2y + 0.068 * u2_12 - 0.006 * (t34 + t36);
-    let ac2z = 0.136 * t33 + 0.012 * dw2x - 0.2275 * (t34 + t35);
-    let idw2x = 0.13 * dw2x;
-    let idw2y = -0.524 * t33;
-    let iw2x = 0.13 * w2x;
-    let iw2y = 0.524 * w2y;
-    let iw2z = 0.539 * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
-        + 0.104_399_999_999_999_99 * ac2z - 3.9585 * ac2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y
-        + 3.9585 * ac2x - 1.1832 * ac2z;
-    let n2z = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
-        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+        + 0.769_752_588_000_000_2 * t22;
+    let n3y = n4z + 0.15005 * t36 + 0.0203 * t37 + w3z * iw3x - w3x * iw3z + idw3y
+        - 0.021_913_849_999_999_995 * t22;
+    let n3z = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.025_374_999_999_999_995 * a3y - 0.891_330_000_000_000_2 * a3x;
+    let idw2x = 0.007_099_2 * t22 - 1.601_861_202 * dw2x;
+    let idw2y = -0.007_099_2 * dw2x;
+    let idw2z = 0.023_751 * t22 - 0.690_391_343_5 * dw2x;
+    let iw2x = -1.601_861_202 * w2x - 0.007_099_2 * w2y - 0.690_391_343_5 * qd[1];
+    let iw2y = -0.007_099_2 * w2x - 0.023_751 * qd[1];
+    let iw2z = 1.748_114_002_000_000_1 * qd[1] - 0.690_391_343_5 * w2x - 0.023_751 * w2y;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
+    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + qd[1] * iw2x - w2x * iw2z + idw2y;
+    let n2z = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+        + 37.234_737_900_000_006 * c2 - 1.024_164 * s2;
     let n1z = s2 * n2x + c2 * n2y;
     let tau1 = n1z + 5.801_821_767_950_799 * qd[0]
         + 25.983_606_500_000_004 * Real::signum0(qd[0]);
@@ -3692,7 +3199,7 @@ pub fn forward_dynamics(
         + 6.364_196_55 * Real::signum0(qd[2]);
     let tau4 = n4z + 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3]);
     let tau5 = n5z + 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4]);
-    let tau6 = n6z + 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5]);
+    let tau6 = idw6z + 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5]);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
     let l31 = m13 * inv_d1;
@@ -3712,9 +3219,10 @@ pub fn forward_dynamics(
     let l63 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4 = 1.0 / d4;
-    let l54 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l54 = inv_d4 * (-m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
     let l64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53 - d4 * l54 * l54;
+    let d5 = 0.171_348_451_657_000_02 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
     let inv_d5 = 1.0 / d5;
     let l65 = inv_d5
         * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
@@ -3758,86 +3266,70 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1 = Lanes::splat(0.000_242_16) * c6;
-    let t2 = Lanes::splat(0.000_242_16) * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + Lanes::splat(0.0003);
-    let ic5_33 = ir6_11 + Lanes::splat(0.0004);
-    let t6 = Lanes::splat(0.002_879_999_999_999_999_7) * s5;
-    let hr5z = Lanes::splat(0.002_879_999_999_999_999_7) * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = Lanes::splat(0.000_339_999_999_999_999_97) * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = Lanes::splat(0.000_339_999_999_999_999_97) * c5;
-    let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t7 + s5 * t8;
-    let ir5_13 = s5 * t7 - c5 * t8;
-    let t11 = c5 * t5;
-    let t12 = s5 * t5;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let t13 = Lanes::splat(0.002_487_167_999_999_999_7) * c5;
-    let t14 = Lanes::splat(0.001_243_583_999_999_999_8) * s5;
-    let ic4_13 = ir5_13 + t14;
-    let t15 = c5 * t9 - s5 * t10 + t14;
-    let hc4z = hr5z + Lanes::splat(0.55533);
-    let ic4_11 = ir5_11 + t13 + Lanes::splat(0.248_614_958_000_000_02);
-    let ic4_22 = ic5_33 + t13 + Lanes::splat(0.248_614_958_000_000_02);
-    let ic4_33 = ir5_33 + Lanes::splat(0.0013);
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = Lanes::splat(0.025_374_999_999_999_998) - f4at3z;
-    let t16 = c4 * ic4_11 + s4 * t11;
-    let t17 = c4 * n5at4x;
-    let t18 = -t17 - s4 * ic4_22;
-    let ir4_12 = c4 * ic4_13 + s4 * t12;
-    let t19 = s4 * n5at4x;
-    let m34 = c4 * t12 - s4 * ic4_13;
-    let ir4_11 = c4 * t16 - s4 * t18;
-    let ir4_13 = -s4 * t16 - c4 * t18;
-    let ir4_23 = c4 * m45 - s4 * t15;
-    let ir4_33 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20 = Lanes::splat(0.3001) * hr4z;
-    let t21 = -Lanes::splat(0.0203) * hc4z;
-    let ic3_12 = ir4_12 + t21;
+    let t1 = Lanes::splat(0.00288) * s5;
+    let hr5z = Lanes::splat(0.00288) * c5;
+    let t2 = Lanes::splat(0.000_242_159_999_999_999_97) * c5;
+    let t3 = Lanes::splat(0.00004) * s5;
+    let t4 = Lanes::splat(0.000_242_159_999_999_999_97) * s5;
+    let m46 = Lanes::splat(0.00004) * c5;
+    let ir5_11 = c5 * t2 + s5 * t3;
+    let ir5_13 = s5 * t2 - c5 * t3;
+    let ir5_33 = s5 * t4 + c5 * m46;
+    let t5 = Lanes::splat(0.002_487_168) * c5;
+    let t6 = Lanes::splat(0.001_243_584) * s5;
+    let ic4_13 = ir5_13 + t6;
+    let ic4_22 = t5 + Lanes::splat(0.000_642_16);
+    let t7 = c5 * t4 - s5 * m46 + t6;
+    let ic4_11 = ir5_11 + t5 + Lanes::splat(0.000_299_999_999_999_972_2);
+    let ic4_33 = ir5_33 + Lanes::splat(0.001_599_999_999_999_999_9);
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t8 = c4 * ic4_11;
+    let t9 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let m34 = -s4 * ic4_13;
+    let ir4_11 = c4 * t8 + s4 * t9;
+    let ir4_13 = c4 * t9 - s4 * t8;
+    let ir4_23 = -s4 * t7;
+    let ir4_33 = s4 * s4 * ic4_11 + c4 * c4 * ic4_22;
+    let t10 = Lanes::splat(0.3001) * hr4z;
+    let t11 = -Lanes::splat(0.000_058_464) * c5;
+    let t12 = -Lanes::splat(0.0406) * f4at3z;
+    let ic3_22 = ic4_33 + t10 + t12;
+    let hc3x = Lanes::splat(0.025_374_999_999_999_995) - f4at3z;
+    let hc3y = hr5z + Lanes::splat(0.891_330_000_000_000_2);
+    let ic3_11 = ir4_11 + t10 + Lanes::splat(0.325_119_845_500_000_1);
+    let ic3_12 = ir4_12 + t11 - Lanes::splat(0.011_273_198_999_999_992);
     let ic3_13 = ir4_13 + Lanes::splat(0.15005) * f4at3z - Lanes::splat(0.0203) * hr4z
-        - Lanes::splat(0.003_807_518_749_999_999_4);
-    let t22 = c4 * t15 + s4 * m45 + t21;
-    let t23 = -Lanes::splat(0.0406) * f4at3z;
-    let hc3y = hc4z + Lanes::splat(0.336);
-    let hc3z = hr4z + Lanes::splat(0.975_482_499_999_999_9);
-    let ic3_11 = ir4_11 + t20 + Lanes::splat(0.247_000_821_125);
-    let ic3_22 = ic4_33 + t20 + t23 + Lanes::splat(0.170_495_933_624_999_98);
-    let ic3_23 = ir4_23 - Lanes::splat(0.15005) * hc4z - Lanes::splat(0.055_154_4);
-    let ic3_33 = ir4_33 + t23 + Lanes::splat(0.110_035_112_5);
+        - Lanes::splat(0.003_807_518_749_999_970_3);
+    let t13 = c4 * t7 + t11 - Lanes::splat(0.011_273_198_999_999_992);
+    let ic3_23 = ir4_23 - Lanes::splat(0.000_432_144) * c5
+        - Lanes::splat(0.138_481_666_500_000_02);
+    let ic3_33 = ir4_33 + t12 + Lanes::splat(0.358_650_070_500_000_03);
     let hr3x = c3 * hc3x - s3 * hc3y;
     let hr3y = s3 * hc3x + c3 * hc3y;
-    let t24 = c3 * ic3_11 - s3 * t22;
-    let t25 = c3 * ic3_12 - s3 * ic3_22;
+    let t14 = c3 * ic3_11 - s3 * t13;
+    let t15 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t26 = s3 * ic3_11 + c3 * t22;
-    let t27 = s3 * ic3_12 + c3 * ic3_22;
+    let t16 = s3 * ic3_11 + c3 * t13;
+    let t17 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t24 - s3 * t25;
-    let ir3_12 = s3 * t24 + c3 * t25;
-    let ir3_22 = s3 * t26 + c3 * t27;
-    let t28 = -Lanes::splat(0.4318) * hr3y;
-    let t29 = Lanes::splat(0.8636) * hr3x;
-    let ic2_11 = ir3_11 + Lanes::splat(1.031_185_149_999_999_8);
-    let ic2_12 = ir3_12 + t28 - Lanes::splat(0.007_099_2);
-    let ic2_13 = ir3_13 - Lanes::splat(0.4318) * hc3z - Lanes::splat(0.269_178);
-    let ic2_22 = ir3_22 + t29 + Lanes::splat(2.633_046_352);
+    let ir3_11 = c3 * t14 - s3 * t15;
+    let ir3_12 = s3 * t14 + c3 * t15;
+    let ir3_22 = s3 * t16 + c3 * t17;
+    let t18 = -Lanes::splat(0.4318) * hr3y;
+    let t19 = Lanes::splat(0.8636) * hr3x;
+    let ic2_22 = ir3_22 + t19;
+    let ic2_11 = ir3_11 - Lanes::splat(1.601_861_202);
+    let ic2_12 = ir3_12 + t18 - Lanes::splat(0.007_099_2);
+    let ic2_13 = ir3_13 - Lanes::splat(0.4318) * hr4z - Lanes::splat(0.690_391_343_5);
     let ic2_23 = ir3_23 - Lanes::splat(0.023_751);
-    let ic2_33 = ic3_33 + t29 + Lanes::splat(1.748_114_002);
+    let ic2_33 = ic3_33 + t19 + Lanes::splat(1.748_114_002_000_000_1);
     let m12 = s2 * ic2_13 + c2 * ic2_23;
     let ir2_33 = s2
-        * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - Lanes::splat(0.007_099_2)))
+        * (s2 * ic2_11 + c2 * (c3 * t16 - s3 * t17 + t18 - Lanes::splat(0.007_099_2)))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33 = ir2_33 + Lanes::splat(0.35);
+    let ic1_33 = ir2_33 + Lanes::splat(3.153_542_285_625_000_4);
     let m23 = ic3_33 + Lanes::splat(0.4318) * hr3x;
     let m13 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y = ic4_33 + Lanes::splat(0.15005) * hr4z - Lanes::splat(0.0203) * f4at3z;
@@ -3846,175 +3338,144 @@ fn forward_dynamics_lanes(
     let n4at2y = s3 * ir4_12 + c3 * n4at3y - Lanes::splat(0.4318) * f4at3z;
     let m24 = m34 + Lanes::splat(0.4318) * f4at2y;
     let m14 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y = -ic5_33 - Lanes::splat(0.001_243_583_999_999_999_8) * c5;
-    let t30 = c4 * hr5z;
+    let n5at4y = -Lanes::splat(0.001_243_584) * c5 - Lanes::splat(0.000_642_16);
+    let t20 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let n5at3x = t17 - s4 * n5at4y + Lanes::splat(0.000_432_143_999_999_999_9) * s5;
-    let n5at3y = m45 - Lanes::splat(0.15005) * t30 - Lanes::splat(0.0203) * f5at3z;
-    let m35 = -t19 - c4 * n5at4y - Lanes::splat(0.000_058_463_999_999_999_99) * s5;
-    let f5at2y = -s3 * t30 - c3 * t6;
+    let n5at3y = -Lanes::splat(0.15005) * t20 - Lanes::splat(0.0203) * f5at3z;
+    let n5at3x = Lanes::splat(0.000_432_144) * s5 - s4 * n5at4y;
+    let m35 = -c4 * n5at4y - Lanes::splat(0.000_058_464) * s5;
+    let f5at2y = -s3 * t20 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y - Lanes::splat(0.4318) * f5at3z;
     let m25 = m35 + Lanes::splat(0.4318) * f5at2y;
     let m15 = s2 * n5at2x + c2 * n5at2y;
-    let t31 = Lanes::splat(0.00004) * s5;
-    let m46 = Lanes::splat(0.00004) * c5;
-    let t32 = c4 * t31;
-    let m36 = s4 * t31;
-    let n6at2x = -c3 * t32 - s3 * m46;
-    let n6at2y = c3 * m46 - s3 * t32;
+    let t21 = c4 * t3;
+    let m36 = s4 * t3;
+    let n6at2x = -c3 * t21 - s3 * m46;
+    let n6at2y = c3 * m46 - s3 * t21;
     let m16 = s2 * n6at2x + c2 * n6at2y;
     let m11 = ic1_33 + Lanes::splat(0.784_029_968_642);
     let m22 = ic2_33 + Lanes::splat(2.324_814_845);
     let m33 = ic3_33 + Lanes::splat(0.576_873_331_938_000_1);
     let m44 = ic4_33 + Lanes::splat(0.190_790_626_123_68);
-    let m55 = ic5_33 + Lanes::splat(0.170_706_291_657_000_02);
     let w2x = s2 * qd[0];
     let w2y = c2 * qd[0];
     let a2x = Lanes::splat(9.81) * s2;
     let a2y = Lanes::splat(9.81) * c2;
     let dw2x = qd[1] * w2y;
-    let t33 = qd[1] * w2x;
-    let t34 = w2x * w2x;
-    let t35 = w2y * w2y;
-    let t36 = qd[1] * qd[1];
-    let t37 = t35 + t36;
+    let t22 = qd[1] * w2x;
     let u2_12 = w2x * w2y;
-    let t38 = a2x - Lanes::splat(0.4318) * t37;
-    let t39 = a2y + Lanes::splat(0.4318) * u2_12;
-    let a3z = Lanes::splat(0.8636) * t33;
+    let t23 = a2x - Lanes::splat(0.4318) * (w2y * w2y + qd[1] * qd[1]);
+    let t24 = a2y + Lanes::splat(0.4318) * u2_12;
+    let a3z = Lanes::splat(0.8636) * t22;
     let w3x = c3 * w2x + s3 * w2y;
     let w3y = c3 * w2y - s3 * w2x;
-    let a3x = c3 * t38 + s3 * t39;
-    let a3y = c3 * t39 - s3 * t38;
+    let a3x = c3 * t23 + s3 * t24;
+    let a3y = c3 * t24 - s3 * t23;
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x - s3 * t33 + qd[2] * w3y;
-    let dw3y = -s3 * dw2x - c3 * t33 - qd[2] * w3x;
-    let t40 = w3x * w3x;
-    let t41 = w3y * w3y;
-    let t42 = w3z * w3z;
+    let dw3x = c3 * dw2x - s3 * t22 + qd[2] * w3y;
+    let dw3y = -s3 * dw2x - c3 * t22 - qd[2] * w3x;
+    let t25 = w3x * w3x;
+    let t26 = w3y * w3y;
+    let t27 = w3z * w3z;
+    let t28 = t26 + t27;
     let u3_12 = w3x * w3y;
-    let t43 = w3x * w3z;
-    let u3_13 = dw3y + t43;
-    let t44 = w3y * w3z;
-    let u3_23 = t44 - dw3x;
-    let u3_31 = t43 - dw3y;
-    let u3_32 = dw3x + t44;
-    let t45 = t40 + t41;
-    let t46 = a3x - Lanes::splat(0.0203) * (t41 + t42) + Lanes::splat(0.15005) * u3_13;
+    let t29 = w3x * w3z;
+    let u3_13 = dw3y + t29;
+    let t30 = w3y * w3z;
+    let u3_23 = t30 - dw3x;
+    let u3_31 = t29 - dw3y;
+    let u3_32 = dw3x + t30;
+    let t31 = a3x - Lanes::splat(0.0203) * t28 + Lanes::splat(0.15005) * u3_13;
     let a4z = a3y + Lanes::splat(0.0203) * u3_12 + Lanes::splat(0.15005) * u3_23;
-    let t47 = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * t45;
+    let t32 = a3z + Lanes::splat(0.0203) * u3_31 - Lanes::splat(0.15005) * (t25 + t26);
     let w4x = c4 * w3x - s4 * w3z;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t46 - s4 * t47;
-    let a4y = -s4 * t46 - c4 * t47;
+    let a4x = c4 * t31 - s4 * t32;
+    let a4y = -s4 * t31 - c4 * t32;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3x - qd[3] * w4x;
     let u4_13 = dw4y + w4x * w4z;
     let u4_23 = w4y * w4z - dw4x;
-    let t48 = w4x * w4x + w4y * w4y;
-    let t49 = a4x + Lanes::splat(0.4318) * u4_13;
-    let t50 = a4y + Lanes::splat(0.4318) * u4_23;
-    let t51 = a4z - Lanes::splat(0.4318) * t48;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t49 + s5 * t51;
-    let a5y = c5 * t51 - s5 * t49;
+    let a5x = c5 * (a4x + Lanes::splat(0.4318) * u4_13)
+        + s5 * (a4z - Lanes::splat(0.4318) * (w4x * w4x + w4y * w4y));
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw3y + qd[4] * w5y;
     let dw5y = c5 * dw3y - s5 * dw4x - qd[4] * w5x;
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t50;
-    let a6y = c6 * t50 - s6 * a5x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + Lanes::splat(0.032) * u6_13;
-    let ac6y = a6y + Lanes::splat(0.032) * u6_23;
-    let ac6z = a5y - Lanes::splat(0.032) * (w6x * w6x + w6y * w6y);
-    let f6x = Lanes::splat(0.09) * ac6x;
-    let f6y = Lanes::splat(0.09) * ac6y;
-    let f6z = Lanes::splat(0.09) * ac6z;
-    let idw6x = Lanes::splat(0.00015) * dw6x;
-    let idw6y = Lanes::splat(0.00015) * dw6y;
     let idw6z = Lanes::splat(0.00004) * dw5y;
-    let iw6x = Lanes::splat(0.00015) * w6x;
-    let iw6y = Lanes::splat(0.00015) * w6y;
     let iw6z = Lanes::splat(0.00004) * w6z;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y
-        - Lanes::splat(0.002_879_999_999_999_999_7) * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z
-        + Lanes::splat(0.002_879_999_999_999_999_7) * ac6x;
-    let idw5x = Lanes::splat(0.0003) * dw5x;
-    let idw5y = Lanes::splat(0.0003) * dw5y;
-    let idw5z = -Lanes::splat(0.0004) * dw4y;
-    let iw5x = Lanes::splat(0.0003) * w5x;
-    let iw5y = Lanes::splat(0.0003) * w5y;
-    let iw5z = Lanes::splat(0.0004) * w5z;
-    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(0.34) * a5x;
-    let f5y = f6z + Lanes::splat(0.34) * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - Lanes::splat(0.34) * t50;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = n6z + idw5y + w5z * iw5x - w5x * iw5z;
-    let n5z = w5x * iw5y - w5y * iw5x + idw5z - (s6 * n6x + c6 * n6y);
-    let t52 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + Lanes::splat(0.450_800_000_000_000_03) * u4_13;
-    let ac4y = a4y + Lanes::splat(0.450_800_000_000_000_03) * u4_23;
-    let ac4z = a4z - Lanes::splat(0.450_800_000_000_000_03) * t48;
-    let idw4x = Lanes::splat(0.0018) * dw4x;
-    let idw4y = Lanes::splat(0.0018) * dw4y;
-    let idw4z = Lanes::splat(0.0013) * dw3y;
-    let iw4x = Lanes::splat(0.0018) * w4x;
-    let iw4y = Lanes::splat(0.0018) * w4y;
-    let iw4z = Lanes::splat(0.0013) * w4z;
-    let f4x = t52 + Lanes::splat(0.82) * ac4x;
-    let f4y = Lanes::splat(0.82) * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + Lanes::splat(0.82) * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + Lanes::splat(0.4318) * f5z + idw4x + w4y * iw4z
-        - w4z * iw4y - Lanes::splat(0.369_656) * ac4y;
-    let n4y = Lanes::splat(0.4318) * t52 - n5z + idw4y + w4z * iw4x - w4x * iw4z
-        + Lanes::splat(0.369_656) * ac4x;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t53 = c4 * f4x - s4 * f4y;
-    let t54 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + Lanes::splat(0.07) * u3_12 + Lanes::splat(0.16415) * u3_13;
-    let ac3y = a3y - Lanes::splat(0.07) * (t40 + t42) + Lanes::splat(0.16415) * u3_23;
-    let ac3z = a3z + Lanes::splat(0.07) * u3_32 - Lanes::splat(0.16415) * t45;
-    let idw3x = Lanes::splat(0.066) * dw3x;
-    let idw3y = Lanes::splat(0.0125) * dw3y;
-    let iw3x = Lanes::splat(0.066) * w3x;
-    let iw3y = Lanes::splat(0.0125) * w3y;
-    let iw3z = Lanes::splat(0.086) * w3z;
-    let f3x = t53 + Lanes::splat(4.8) * ac3x;
-    let f3y = f4z + Lanes::splat(4.8) * ac3y;
-    let f3z = Lanes::splat(4.8) * ac3z - t54;
+    let n6x = w6y * iw6z;
+    let t33 = w6x * iw6z;
+    let t34 = dw5x + w5y * w5z;
+    let f5x = Lanes::splat(0.00288) * (dw4y + w5x * w5y);
+    let t35 = Lanes::splat(0.00288) * (w5x * w5x + w5z * w5z);
+    let f5z = Lanes::splat(0.00288) * t34;
+    let idw5x = Lanes::splat(0.000_242_159_999_999_999_97) * dw5x;
+    let idw5z = -Lanes::splat(0.000_642_16) * dw4y;
+    let iw5x = Lanes::splat(0.000_242_159_999_999_999_97) * w5x;
+    let iw5z = Lanes::splat(0.000_642_16) * w5z;
+    let n5x = c6 * n6x + s6 * t33 + idw5x + w5y * iw5z
+        - Lanes::splat(0.00288) * (a4y + Lanes::splat(0.4318) * u4_23);
+    let n5y = idw6z + w5z * iw5x - w5x * iw5z;
+    let n5z = idw5z - w5y * iw5x - Lanes::splat(0.00288) * a5x - (s6 * n6x - c6 * t33);
+    let f4x = c5 * f5x + s5 * t35;
+    let f4z = s5 * f5x - c5 * t35;
+    let idw4x = Lanes::splat(0.000_299_999_999_999_972_2) * dw4x;
+    let idw4z = Lanes::splat(0.001_599_999_999_999_999_9) * dw3y;
+    let iw4x = Lanes::splat(0.000_299_999_999_999_972_2) * w4x;
+    let iw4z = Lanes::splat(0.001_599_999_999_999_999_9) * w4z;
+    let n4x = c5 * n5x - s5 * n5y + Lanes::splat(0.001_243_584) * t34 + idw4x
+        + w4y * iw4z;
+    let n4y = Lanes::splat(0.4318) * f4x - n5z + w4z * iw4x - w4x * iw4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z - w4y * iw4x;
+    let t36 = c4 * f4x + s4 * f5z;
+    let t37 = s4 * f4x - c4 * f5z;
+    let idw3x = Lanes::splat(0.325_119_845_500_000_1) * dw3x
+        - Lanes::splat(0.011_273_198_999_999_992) * dw3y;
+    let idw3y = -Lanes::splat(0.011_273_198_999_999_992) * dw3x;
+    let idw3z = -Lanes::splat(0.003_807_518_749_999_970_3) * dw3x
+        - Lanes::splat(0.138_481_666_500_000_02) * dw3y;
+    let iw3x = Lanes::splat(0.325_119_845_500_000_1) * w3x
+        - Lanes::splat(0.011_273_198_999_999_992) * w3y
+        - Lanes::splat(0.003_807_518_749_999_970_3) * w3z;
+    let iw3y = -Lanes::splat(0.011_273_198_999_999_992) * w3x
+        - Lanes::splat(0.138_481_666_500_000_02) * w3z;
+    let iw3z = Lanes::splat(0.358_650_070_500_000_03) * w3z
+        - Lanes::splat(0.003_807_518_749_999_970_3) * w3x
+        - Lanes::splat(0.138_481_666_500_000_02) * w3y;
+    let f3x = t36 + Lanes::splat(0.891_330_000_000_000_2) * u3_12
+        - Lanes::splat(0.025_374_999_999_999_995) * t28;
+    let f3y = f4z + Lanes::splat(0.025_374_999_999_999_995) * u3_12
+        - Lanes::splat(0.891_330_000_000_000_2) * (t25 + t27);
+    let f3z = Lanes::splat(0.025_374_999_999_999_995) * u3_31
+        + Lanes::splat(0.891_330_000_000_000_2) * u3_32 - t37;
     let n3x = c4 * n4x - s4 * n4y - Lanes::splat(0.15005) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y + Lanes::splat(0.336) * ac3z - Lanes::splat(0.78792) * ac3y;
-    let n3y = n4z + Lanes::splat(0.15005) * t53 + Lanes::splat(0.0203) * t54 + idw3y
-        + w3z * iw3x - w3x * iw3z + Lanes::splat(0.78792) * ac3x;
-    let n3z = Lanes::splat(0.0203) * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y
-        - w3y * iw3x - Lanes::splat(0.336) * ac3x;
-    let ac2x = a2x - Lanes::splat(0.068) * t37 + Lanes::splat(0.006) * u2_12;
-    let ac2y = a2y + Lanes::splat(0.068) * u2_12 - Lanes::splat(0.006) * (t34 + t36);
-    let ac2z = Lanes::splat(0.136) * t33 + Lanes::splat(0.012) * dw2x
-        - Lanes::splat(0.2275) * (t34 + t35);
-    let idw2x = Lanes::splat(0.13) * dw2x;
-    let idw2y = -Lanes::splat(0.524) * t33;
-    let iw2x = Lanes::splat(0.13) * w2x;
-    let iw2y = Lanes::splat(0.524) * w2y;
-    let iw2z = Lanes::splat(0.539) * qd[1];
-    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y
-        + Lanes::splat(0.104_399_999_999_999_99) * ac2z - Lanes::splat(3.9585) * ac2y;
+        - w3z * iw3y + Lanes::splat(0.769_752_588_000_000_2) * t22;
+    let n3y = n4z + Lanes::splat(0.15005) * t36 + Lanes::splat(0.0203) * t37 + w3z * iw3x
+        - w3x * iw3z + idw3y - Lanes::splat(0.021_913_849_999_999_995) * t22;
+    let n3z = Lanes::splat(0.0203) * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y
+        - w3y * iw3x + Lanes::splat(0.025_374_999_999_999_995) * a3y
+        - Lanes::splat(0.891_330_000_000_000_2) * a3x;
+    let idw2x = Lanes::splat(0.007_099_2) * t22 - Lanes::splat(1.601_861_202) * dw2x;
+    let idw2y = -Lanes::splat(0.007_099_2) * dw2x;
+    let idw2z = Lanes::splat(0.023_751) * t22 - Lanes::splat(0.690_391_343_5) * dw2x;
+    let iw2x = -Lanes::splat(1.601_861_202) * w2x - Lanes::splat(0.007_099_2) * w2y
+        - Lanes::splat(0.690_391_343_5) * qd[1];
+    let iw2y = -Lanes::splat(0.007_099_2) * w2x - Lanes::splat(0.023_751) * qd[1];
+    let iw2z = Lanes::splat(1.748_114_002_000_000_1) * qd[1]
+        - Lanes::splat(0.690_391_343_5) * w2x - Lanes::splat(0.023_751) * w2y;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + w2y * iw2z - qd[1] * iw2y;
     let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.4318) * f3z + qd[1] * iw2x
-        - w2x * iw2z + idw2y + Lanes::splat(3.9585) * ac2x - Lanes::splat(1.1832) * ac2z;
-    let n2z = n3z + Lanes::splat(0.4318) * (s3 * f3x + c3 * f3y) + w2x * iw2y
-        - w2y * iw2x + Lanes::splat(1.1832) * ac2y
-        - Lanes::splat(0.104_399_999_999_999_99) * ac2x;
+        - w2x * iw2z + idw2y;
+    let n2z = n3z + Lanes::splat(0.4318) * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y
+        - w2y * iw2x + Lanes::splat(37.234_737_900_000_006) * c2
+        - Lanes::splat(1.024_164) * s2;
     let n1z = s2 * n2x + c2 * n2y;
     let tau1 = n1z + Lanes::splat(5.801_821_767_950_799) * qd[0]
         + Lanes::splat(25.983_606_500_000_004) * Real::signum0(qd[0]);
@@ -4026,7 +3487,7 @@ fn forward_dynamics_lanes(
         + Lanes::splat(1.068_311_42) * Real::signum0(qd[3]);
     let tau5 = n5z + Lanes::splat(0.427_283_020_935_4) * qd[4]
         + Lanes::splat(0.854_445_24) * Real::signum0(qd[4]);
-    let tau6 = n6z + Lanes::splat(0.215_823_253_273_2) * qd[5]
+    let tau6 = idw6z + Lanes::splat(0.215_823_253_273_2) * qd[5]
         + Lanes::splat(0.554_439_78) * Real::signum0(qd[5]);
     let inv_d1 = Lanes::splat(1.0) / m11;
     let l21 = m12 * inv_d1;
@@ -4047,9 +3508,10 @@ fn forward_dynamics_lanes(
     let l63 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4 = Lanes::splat(1.0) / d4;
-    let l54 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l54 = inv_d4 * (-m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
     let l64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53 - d4 * l54 * l54;
+    let d5 = Lanes::splat(0.171_348_451_657_000_02) - m11 * l51 * l51 - d2 * l52 * l52
+        - d3 * l53 * l53 - d4 * l54 * l54;
     let inv_d5 = Lanes::splat(1.0) / d5;
     let l65 = inv_d5
         * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
@@ -4101,18 +3563,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (2076 mul, 1770 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 2263 mul, 2059 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2492 mul, 1955 add, 6 div, 5 trig).
+/// Computed in the unrolled recursion (1732 mul, 1464 add, 6 div, 5 trig; the unrolled Newton–Euler would take 1936 mul, 1522 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 1894 mul, 1694 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4133,388 +3597,319 @@ pub fn forward_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let t1 = 0.000_242_16 * c6;
-    let t2 = 0.000_242_16 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + 0.0003;
-    let ic5_33 = ir6_11 + 0.0004;
-    let t6 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z = 0.002_879_999_999_999_999_7 * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.000_339_999_999_999_999_97 * c5;
-    let m45 = s5 * ir6_13;
-    let t11 = c5 * t7;
-    let t12 = s5 * t8;
-    let ir5_11 = t11 + t12;
-    let t13 = s5 * t7;
-    let t14 = c5 * t8;
-    let ir5_13 = t13 - t14;
-    let t15 = c5 * t5;
-    let t16 = s5 * t5;
-    let t17 = c5 * t9;
-    let t18 = s5 * t10;
-    let t19 = s5 * t9;
-    let t20 = c5 * t10;
-    let ir5_33 = t19 + t20;
-    let t21 = 0.002_487_167_999_999_999_7 * c5;
-    let dn5at4y_dq5 = 0.001_243_583_999_999_999_8 * s5;
+    let t1 = 0.00288 * s5;
+    let hr5z = 0.00288 * c5;
+    let t2 = 0.000_242_159_999_999_999_97 * c5;
+    let t3 = 0.00004 * s5;
+    let t4 = 0.000_242_159_999_999_999_97 * s5;
+    let m46 = 0.00004 * c5;
+    let t5 = c5 * t2;
+    let t6 = s5 * t3;
+    let ir5_11 = t5 + t6;
+    let t7 = s5 * t2;
+    let t8 = c5 * t3;
+    let ir5_13 = t7 - t8;
+    let t9 = c5 * t4;
+    let t10 = s5 * m46;
+    let t11 = s5 * t4;
+    let t12 = c5 * m46;
+    let ir5_33 = t11 + t12;
+    let t13 = 0.002_487_168 * c5;
+    let dn5at4y_dq5 = 0.001_243_584 * s5;
     let ic4_13 = ir5_13 + dn5at4y_dq5;
-    let t22 = t17 - t18 + dn5at4y_dq5;
-    let hc4z = hr5z + 0.55533;
-    let ic4_11 = ir5_11 + t21 + 0.248_614_958_000_000_02;
-    let ic4_22 = ic5_33 + t21 + 0.248_614_958_000_000_02;
-    let ic4_33 = ir5_33 + 0.0013;
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = 0.025_374_999_999_999_998 - f4at3z;
-    let t23 = c4 * ic4_11;
-    let t24 = s4 * t15;
-    let t25 = t23 + t24;
-    let t26 = c4 * n5at4x;
-    let t27 = s4 * ic4_22;
-    let t28 = -t26 - t27;
-    let t29 = c4 * ic4_13;
-    let t30 = s4 * t16;
-    let ir4_12 = t29 + t30;
-    let t31 = c4 * t15;
-    let t32 = t31 - s4 * ic4_11;
-    let t33 = s4 * n5at4x;
-    let t34 = t33 - c4 * ic4_22;
-    let t35 = c4 * t16;
-    let m34 = t35 - s4 * ic4_13;
-    let t36 = c4 * t25;
-    let t37 = -s4 * t28;
-    let ir4_11 = t36 + t37;
-    let t38 = -s4 * t25;
-    let t39 = c4 * t28;
-    let ir4_13 = t38 - t39;
-    let t40 = c4 * t22;
-    let t41 = s4 * m45;
-    let t42 = c4 * m45;
-    let ir4_23 = t42 - s4 * t22;
-    let t43 = c4 * t32;
-    let t44 = s4 * t34;
-    let t45 = s4 * t32;
-    let t46 = c4 * t34;
-    let ir4_33 = -t45 - t46;
-    let t47 = 0.3001 * hr4z;
-    let t48 = -0.0203 * hc4z;
-    let ic3_12 = ir4_12 + t48;
-    let t49 = 0.15005 * f4at3z;
-    let t50 = 0.0203 * hr4z;
-    let ic3_13 = ir4_13 + t49 - t50 - 0.003_807_518_749_999_999_4;
-    let t51 = t40 + t41 + t48;
-    let t52 = -0.0406 * f4at3z;
-    let hc3y = hc4z + 0.336;
-    let hc3z = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11 = ir4_11 + t47 + 0.247_000_821_125;
-    let ic3_22 = ic4_33 + t47 + t52 + 0.170_495_933_624_999_98;
-    let ic3_23 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33 = ir4_33 + t52 + 0.110_035_112_5;
+    let ic4_22 = t13 + 0.000_642_16;
+    let t14 = t9 - t10 + dn5at4y_dq5;
+    let ic4_11 = ir5_11 + t13 + 0.000_299_999_999_999_972_2;
+    let ic4_33 = ir5_33 + 0.001_599_999_999_999_999_9;
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t15 = c4 * ic4_11;
+    let t16 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let t17 = s4 * ic4_11;
+    let t18 = c4 * ic4_22;
+    let m34 = -s4 * ic4_13;
+    let t19 = c4 * t15;
+    let t20 = s4 * t16;
+    let ir4_11 = t19 + t20;
+    let t21 = s4 * t15;
+    let t22 = c4 * t16;
+    let ir4_13 = t22 - t21;
+    let t23 = c4 * t14;
+    let ir4_23 = -s4 * t14;
+    let t24 = c4 * t17;
+    let t25 = s4 * t18;
+    let t26 = s4 * t17;
+    let t27 = c4 * t18;
+    let ir4_33 = t26 + t27;
+    let t28 = 0.3001 * hr4z;
+    let t29 = -0.000_058_464 * c5;
+    let t30 = 0.15005 * f4at3z;
+    let t31 = 0.0203 * hr4z;
+    let t32 = -0.0406 * f4at3z;
+    let ic3_22 = ic4_33 + t28 + t32;
+    let t33 = 0.000_432_144 * c5;
+    let hc3x = 0.025_374_999_999_999_995 - f4at3z;
+    let hc3y = hr5z + 0.891_330_000_000_000_2;
+    let ic3_11 = ir4_11 + t28 + 0.325_119_845_500_000_1;
+    let ic3_12 = ir4_12 + t29 - 0.011_273_198_999_999_992;
+    let ic3_13 = ir4_13 + t30 - t31 - 0.003_807_518_749_999_970_3;
+    let t34 = t23 + t29 - 0.011_273_198_999_999_992;
+    let ic3_23 = ir4_23 - t33 - 0.138_481_666_500_000_02;
+    let ic3_33 = ir4_33 + t32 + 0.358_650_070_500_000_03;
     let hr3x = c3 * hc3x - s3 * hc3y;
-    let t53 = s3 * hc3x;
-    let t54 = c3 * hc3y;
-    let hr3y = t53 + t54;
-    let t55 = c3 * ic3_11 - s3 * t51;
-    let t56 = c3 * ic3_12 - s3 * ic3_22;
+    let t35 = s3 * hc3x;
+    let t36 = c3 * hc3y;
+    let hr3y = t35 + t36;
+    let t37 = c3 * ic3_11 - s3 * t34;
+    let t38 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t57 = s3 * ic3_11;
-    let t58 = c3 * t51;
-    let t59 = t57 + t58;
-    let t60 = s3 * ic3_12;
-    let t61 = c3 * ic3_22;
-    let t62 = t60 + t61;
-    let t63 = s3 * ic3_13;
-    let t64 = c3 * ic3_23;
-    let ir3_23 = t63 + t64;
-    let t65 = c3 * t55;
-    let t66 = s3 * t56;
-    let ir3_11 = t65 - t66;
-    let t67 = s3 * t55;
-    let t68 = c3 * t56;
-    let ir3_12 = t67 + t68;
-    let t69 = c3 * t59;
-    let t70 = -s3 * t62;
-    let t71 = s3 * t59;
-    let t72 = c3 * t62;
-    let ir3_22 = t71 + t72;
-    let t73 = -0.4318 * hr3y;
-    let t74 = 0.8636 * hr3x;
-    let ic2_11 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12 = ir3_12 + t73 - 0.007_099_2;
-    let ic2_13 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let t75 = t69 + t70 + t73 - 0.007_099_2;
-    let ic2_22 = ir3_22 + t74 + 2.633_046_352;
+    let t39 = s3 * ic3_11;
+    let t40 = c3 * t34;
+    let t41 = t39 + t40;
+    let t42 = s3 * ic3_12;
+    let t43 = c3 * ic3_22;
+    let t44 = t42 + t43;
+    let t45 = s3 * ic3_13;
+    let t46 = c3 * ic3_23;
+    let ir3_23 = t45 + t46;
+    let t47 = c3 * t37;
+    let t48 = s3 * t38;
+    let ir3_11 = t47 - t48;
+    let t49 = s3 * t37;
+    let t50 = c3 * t38;
+    let ir3_12 = t49 + t50;
+    let t51 = c3 * t41;
+    let t52 = -s3 * t44;
+    let t53 = s3 * t41;
+    let t54 = c3 * t44;
+    let ir3_22 = t53 + t54;
+    let t55 = -0.4318 * hr3y;
+    let t56 = 0.4318 * hr4z;
+    let t57 = 0.8636 * hr3x;
+    let ic2_22 = ir3_22 + t57;
+    let ic2_11 = ir3_11 - 1.601_861_202;
+    let ic2_12 = ir3_12 + t55 - 0.007_099_2;
+    let ic2_13 = ir3_13 - t56 - 0.690_391_343_5;
+    let t58 = t51 + t52 + t55 - 0.007_099_2;
     let ic2_23 = ir3_23 - 0.023_751;
-    let ic2_33 = ic3_33 + t74 + 1.748_114_002;
+    let ic2_33 = ic3_33 + t57 + 1.748_114_002_000_000_1;
     let n2at1x = c2 * ic2_13 - s2 * ic2_23;
-    let t76 = s2 * ic2_11 + c2 * t75;
-    let t77 = s2 * ic2_12 + c2 * ic2_22;
+    let t59 = s2 * ic2_11 + c2 * t58;
+    let t60 = s2 * ic2_12 + c2 * ic2_22;
     let m12 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33 = s2 * t76 + c2 * t77;
-    let ic1_33 = ir2_33 + 0.35;
-    let f3at2x = -t53 - t54;
-    let t78 = 0.4318 * hr3x;
-    let m23 = ic3_33 + t78;
-    let t79 = c2 * ir3_13;
-    let n3at1x = t79 - s2 * ir3_23;
+    let ir2_33 = s2 * t59 + c2 * t60;
+    let ic1_33 = ir2_33 + 3.153_542_285_625_000_4;
+    let f3at2x = -t35 - t36;
+    let t61 = 0.4318 * hr3x;
+    let m23 = ic3_33 + t61;
+    let t62 = c2 * ir3_13;
+    let n3at1x = t62 - s2 * ir3_23;
     let m13 = s2 * ir3_13 + c2 * ir3_23;
-    let t80 = 0.15005 * hr4z;
-    let t81 = -0.0203 * f4at3z;
-    let n4at3y = ic4_33 + t80 + t81;
+    let t63 = 0.15005 * hr4z;
+    let t64 = -0.0203 * f4at3z;
+    let n4at3y = ic4_33 + t63 + t64;
     let f4at2x = c3 * hr4z;
     let f4at2y = s3 * hr4z;
     let n4at2x = c3 * ir4_12 - s3 * n4at3y;
-    let t82 = s3 * ir4_12;
-    let t83 = c3 * n4at3y;
-    let t84 = -0.4318 * f4at3z;
-    let t85 = 0.4318 * f4at2y;
-    let n4at2y = t82 + t83 + t84;
-    let m24 = m34 + t85;
-    let t86 = c2 * n4at2x;
-    let dm14_dq2 = t86 - s2 * n4at2y;
+    let t65 = s3 * ir4_12;
+    let t66 = c3 * n4at3y;
+    let t67 = -0.4318 * f4at3z;
+    let t68 = 0.4318 * f4at2y;
+    let n4at2y = t65 + t66 + t67;
+    let m24 = m34 + t68;
+    let t69 = c2 * n4at2x;
+    let dm14_dq2 = t69 - s2 * n4at2y;
     let m14 = s2 * n4at2x + c2 * n4at2y;
-    let t87 = 0.001_243_583_999_999_999_8 * c5;
-    let n5at4y = -ic5_33 - t87;
+    let t70 = 0.001_243_584 * c5;
+    let n5at4y = -t70 - 0.000_642_16;
     let df5at3z_dq4 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let t88 = s4 * n5at4y;
-    let dn5at3x_dq4 = -t33 - c4 * n5at4y;
-    let t89 = 0.000_432_143_999_999_999_9 * s5;
-    let t90 = 0.15005 * df5at3z_dq4;
-    let t91 = -0.0203 * f5at3z;
-    let t92 = 0.000_058_463_999_999_999_99 * s5;
-    let n5at3x = t26 - t88 + t89;
-    let n5at3y = m45 + t91 - t90;
-    let m35 = dn5at3x_dq4 - t92;
-    let f5at2x = s3 * t6 - c3 * df5at3z_dq4;
-    let f5at2y = -s3 * df5at3z_dq4 - c3 * t6;
+    let dm35_dq4 = s4 * n5at4y;
+    let dn5at3x_dq4 = -c4 * n5at4y;
+    let t71 = 0.000_432_144 * s5;
+    let t72 = 0.15005 * df5at3z_dq4;
+    let t73 = -0.0203 * f5at3z;
+    let n5at3y = t73 - t72;
+    let t74 = 0.000_058_464 * s5;
+    let n5at3x = t71 - dm35_dq4;
+    let m35 = dn5at3x_dq4 - t74;
+    let f5at2x = s3 * t1 - c3 * df5at3z_dq4;
+    let f5at2y = -s3 * df5at3z_dq4 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
-    let t93 = s3 * n5at3x;
-    let t94 = c3 * n5at3y;
-    let t95 = -0.4318 * f5at3z;
-    let t96 = 0.4318 * f5at2y;
-    let n5at2y = t93 + t94 + t95;
-    let m25 = m35 + t96;
-    let t97 = c2 * n5at2x;
-    let dm15_dq2 = t97 - s2 * n5at2y;
+    let t75 = s3 * n5at3x;
+    let t76 = c3 * n5at3y;
+    let t77 = -0.4318 * f5at3z;
+    let t78 = 0.4318 * f5at2y;
+    let n5at2y = t75 + t76 + t77;
+    let m25 = m35 + t78;
+    let t79 = c2 * n5at2x;
+    let dm15_dq2 = t79 - s2 * n5at2y;
     let m15 = s2 * n5at2x + c2 * n5at2y;
-    let t98 = 0.00004 * s5;
-    let m46 = 0.00004 * c5;
-    let dm36_dq4 = c4 * t98;
-    let m36 = s4 * t98;
+    let dm36_dq4 = c4 * t3;
+    let m36 = s4 * t3;
     let n6at2x = -c3 * dm36_dq4 - s3 * m46;
-    let t99 = s3 * dm36_dq4;
-    let t100 = c3 * m46;
-    let n6at2y = t100 - t99;
-    let t101 = c2 * n6at2x;
-    let n6at1x = t101 - s2 * n6at2y;
+    let t80 = s3 * dm36_dq4;
+    let t81 = c3 * m46;
+    let n6at2y = t81 - t80;
+    let t82 = c2 * n6at2x;
+    let n6at1x = t82 - s2 * n6at2y;
     let m16 = s2 * n6at2x + c2 * n6at2y;
     let m11 = ic1_33 + 0.784_029_968_642;
     let m22 = ic2_33 + 2.324_814_845;
     let m33 = ic3_33 + 0.576_873_331_938_000_1;
     let m44 = ic4_33 + 0.190_790_626_123_68;
-    let m55 = ic5_33 + 0.170_706_291_657_000_02;
     let w2x = s2 * qd[0];
     let w2y = c2 * qd[0];
     let a2x = 9.81 * s2;
     let a2y = 9.81 * c2;
     let dw2x = qd[1] * w2y;
     let dw2y = -qd[1] * w2x;
-    let t102 = w2x * w2x;
-    let t103 = w2y * w2y;
-    let t104 = qd[1] * qd[1];
-    let t105 = t103 + t104;
+    let t83 = w2y * w2y;
     let u2_12 = w2x * w2y;
-    let t106 = a2x - 0.4318 * t105;
-    let t107 = a2y + 0.4318 * u2_12;
+    let t84 = a2x - 0.4318 * (t83 + qd[1] * qd[1]);
+    let t85 = a2y + 0.4318 * u2_12;
     let a3z = -0.8636 * dw2y;
-    let t108 = c3 * w2x;
-    let t109 = s3 * w2y;
-    let w3x = t108 + t109;
+    let t86 = c3 * w2x;
+    let t87 = s3 * w2y;
+    let w3x = t86 + t87;
     let w3y = c3 * w2y - s3 * w2x;
-    let t110 = c3 * t106;
-    let a3x = t110 + s3 * t107;
-    let t111 = -s3 * t106;
-    let a3y = t111 + c3 * t107;
-    let t112 = qd[2] * w3y;
-    let t113 = -qd[2] * w3x;
+    let t88 = c3 * t84;
+    let a3x = t88 + s3 * t85;
+    let t89 = -s3 * t84;
+    let a3y = t89 + c3 * t85;
+    let t90 = qd[2] * w3y;
+    let t91 = -qd[2] * w3x;
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x + s3 * dw2y + t112;
-    let dw3y = c3 * dw2y - s3 * dw2x + t113;
-    let t114 = w3x * w3x;
-    let t115 = w3y * w3y;
-    let t116 = w3z * w3z;
+    let dw3x = c3 * dw2x + s3 * dw2y + t90;
+    let dw3y = c3 * dw2y - s3 * dw2x + t91;
+    let t92 = w3x * w3x;
+    let t93 = w3y * w3y;
+    let t94 = w3z * w3z;
+    let t95 = t93 + t94;
     let u3_12 = w3x * w3y;
-    let t117 = w3x * w3z;
-    let u3_13 = dw3y + t117;
-    let t118 = w3y * w3z;
-    let u3_23 = t118 - dw3x;
-    let u3_31 = t117 - dw3y;
-    let u3_32 = dw3x + t118;
-    let t119 = t114 + t115;
-    let t120 = -0.0203 * (t115 + t116);
-    let t121 = a3x + t120 + 0.15005 * u3_13;
+    let t96 = w3x * w3z;
+    let u3_13 = dw3y + t96;
+    let t97 = w3y * w3z;
+    let u3_23 = t97 - dw3x;
+    let u3_31 = t96 - dw3y;
+    let u3_32 = dw3x + t97;
+    let t98 = -0.0203 * t95;
+    let t99 = a3x + t98 + 0.15005 * u3_13;
     let a4z = a3y + 0.0203 * u3_12 + 0.15005 * u3_23;
-    let t122 = -0.15005 * t119;
-    let t123 = a3z + 0.0203 * u3_31 + t122;
-    let t124 = c4 * w3x;
-    let t125 = s4 * w3z;
-    let w4x = t124 - t125;
+    let t100 = -0.15005 * (t92 + t93);
+    let t101 = a3z + 0.0203 * u3_31 + t100;
+    let t102 = c4 * w3x;
+    let t103 = s4 * w3z;
+    let w4x = t102 - t103;
     let w4y = -s4 * w3x - c4 * w3z;
-    let a4x = c4 * t121 - s4 * t123;
-    let a4y = -s4 * t121 - c4 * t123;
-    let t126 = qd[3] * w4y;
-    let t127 = -qd[3] * w4x;
+    let a4x = c4 * t99 - s4 * t101;
+    let a4y = -s4 * t99 - c4 * t101;
+    let t104 = qd[3] * w4y;
+    let t105 = -qd[3] * w4x;
     let w4z = qd[3] + w3y;
-    let dw4x = c4 * dw3x + t126;
-    let dw4y = t127 - s4 * dw3x;
-    let t128 = w4x * w4z;
-    let u4_13 = dw4y + t128;
-    let t129 = w4y * w4z;
-    let u4_23 = t129 - dw4x;
-    let t130 = w4x * w4x + w4y * w4y;
-    let t131 = a4x + 0.4318 * u4_13;
-    let t132 = a4y + 0.4318 * u4_23;
-    let t133 = -0.4318 * t130;
-    let t134 = a4z + t133;
-    let t135 = c5 * w4x;
-    let t136 = s5 * w4z;
-    let w5x = t135 + t136;
+    let dw4x = c4 * dw3x + t104;
+    let dw4y = t105 - s4 * dw3x;
+    let t106 = w4x * w4z;
+    let u4_13 = dw4y + t106;
+    let t107 = w4y * w4z;
+    let u4_23 = t107 - dw4x;
+    let t108 = -0.4318 * (w4x * w4x + w4y * w4y);
+    let t109 = c5 * w4x;
+    let t110 = s5 * w4z;
+    let w5x = t109 + t110;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t131 + s5 * t134;
-    let a5y = c5 * t134 - s5 * t131;
-    let t137 = qd[4] * w5y;
-    let t138 = -qd[4] * w5x;
+    let a5x = c5 * (a4x + 0.4318 * u4_13) + s5 * (a4z + t108);
+    let t111 = qd[4] * w5y;
+    let t112 = -qd[4] * w5x;
     let w5z = qd[4] - w4y;
-    let dw5x = c5 * dw4x + s5 * dw3y + t137;
-    let dw5y = c5 * dw3y - s5 * dw4x + t138;
-    let t139 = c6 * w5x;
-    let t140 = s6 * w5z;
-    let w6x = t139 - t140;
+    let dw5x = c5 * dw4x + s5 * dw3y + t111;
+    let dw5y = c5 * dw3y - s5 * dw4x + t112;
+    let t113 = c6 * w5x;
+    let t114 = s6 * w5z;
+    let w6x = t113 - t114;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * a5x + s6 * t132;
-    let a6y = c6 * t132 - s6 * a5x;
-    let t141 = qd[5] * w6y;
-    let t142 = -qd[5] * w6x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t141;
-    let dw6y = c6 * dw4y - s6 * dw5x + t142;
-    let t143 = w6x * w6z;
-    let u6_13 = dw6y + t143;
-    let t144 = w6y * w6z;
-    let u6_23 = t144 - dw6x;
-    let ac6x = a6x + 0.032 * u6_13;
-    let ac6y = a6y + 0.032 * u6_23;
-    let t145 = -0.032 * (w6x * w6x + w6y * w6y);
-    let ac6z = a5y + t145;
-    let f6x = 0.09 * ac6x;
-    let f6y = 0.09 * ac6y;
-    let f6z = 0.09 * ac6z;
-    let idw6x = 0.00015 * dw6x;
-    let idw6y = 0.00015 * dw6y;
     let idw6z = 0.00004 * dw5y;
-    let iw6x = 0.00015 * w6x;
-    let iw6y = 0.00015 * w6y;
     let iw6z = 0.00004 * w6z;
-    let t146 = w6y * iw6z;
-    let t147 = w6z * iw6y;
-    let t148 = t146 - t147;
-    let t149 = w6z * iw6x - w6x * iw6z;
-    let t150 = w6x * iw6y - w6y * iw6x;
-    let n6z = idw6z + t150;
-    let n6x = idw6x + t148 - 0.002_879_999_999_999_999_7 * ac6y;
-    let n6y = idw6y + t149 + 0.002_879_999_999_999_999_7 * ac6x;
-    let idw5x = 0.0003 * dw5x;
-    let idw5y = 0.0003 * dw5y;
-    let idw5z = -0.0004 * dw4y;
-    let iw5x = 0.0003 * w5x;
-    let iw5y = 0.0003 * w5y;
-    let iw5z = 0.0004 * w5z;
-    let t151 = w5y * iw5z;
-    let t152 = w5z * iw5y;
-    let t153 = t151 - t152;
-    let t154 = w5z * iw5x - w5x * iw5z;
-    let t155 = w5x * iw5y - w5y * iw5x;
-    let f5x = c6 * f6x - s6 * f6y + 0.34 * a5x;
-    let f5y = f6z + 0.34 * a5y;
-    let f5z = -(s6 * f6x + c6 * f6y) - 0.34 * t132;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + t153;
-    let n5y = n6z + idw5y + t154;
-    let n5z = idw5z + t155 - (s6 * n6x + c6 * n6y);
-    let t156 = c5 * f5x - s5 * f5y;
-    let ac4x = a4x + 0.450_800_000_000_000_03 * u4_13;
-    let ac4y = a4y + 0.450_800_000_000_000_03 * u4_23;
-    let t157 = -0.450_800_000_000_000_03 * t130;
-    let ac4z = a4z + t157;
-    let idw4x = 0.0018 * dw4x;
-    let idw4y = 0.0018 * dw4y;
-    let idw4z = 0.0013 * dw3y;
-    let iw4x = 0.0018 * w4x;
-    let iw4y = 0.0018 * w4y;
-    let iw4z = 0.0013 * w4z;
-    let t158 = w4y * iw4z;
-    let t159 = w4z * iw4y;
-    let t160 = t158 - t159;
-    let t161 = w4z * iw4x - w4x * iw4z;
-    let t162 = w4x * iw4y - w4y * iw4x;
-    let f4x = t156 + 0.82 * ac4x;
-    let f4y = 0.82 * ac4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 0.82 * ac4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.4318 * f5z + idw4x + t160 - 0.369_656 * ac4y;
-    let n4y = 0.4318 * t156 - n5z + idw4y + t161 + 0.369_656 * ac4x;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + t162;
-    let t163 = c4 * f4x - s4 * f4y;
-    let t164 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.07 * u3_12 + 0.16415 * u3_13;
-    let t165 = -0.07 * (t114 + t116);
-    let ac3y = a3y + t165 + 0.16415 * u3_23;
-    let t166 = -0.16415 * t119;
-    let ac3z = a3z + 0.07 * u3_32 + t166;
-    let idw3x = 0.066 * dw3x;
-    let idw3y = 0.0125 * dw3y;
-    let iw3x = 0.066 * w3x;
-    let iw3y = 0.0125 * w3y;
-    let iw3z = 0.086 * w3z;
-    let t167 = w3y * iw3z;
-    let t168 = t167 - w3z * iw3y;
-    let t169 = w3z * iw3x - w3x * iw3z;
-    let f3x = t163 + 4.8 * ac3x;
-    let f3y = f4z + 4.8 * ac3y;
-    let f3z = 4.8 * ac3z - t164;
-    let n3x = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + t168 + 0.336 * ac3z
-        - 0.78792 * ac3y;
-    let n3y = n4z + 0.15005 * t163 + 0.0203 * t164 + idw3y + t169 + 0.78792 * ac3x;
-    let n3z = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + w3x * iw3y - w3y * iw3x
-        - 0.336 * ac3x;
-    let t170 = -0.068 * t105;
-    let ac2x = a2x + t170 + 0.006 * u2_12;
-    let t171 = -0.006 * (t102 + t104);
-    let ac2y = a2y + 0.068 * u2_12 + t171;
-    let t172 = -0.2275 * (t102 + t103);
-    let ac2z = 0.012 * dw2x - 0.136 * dw2y + t172;
-    let idw2x = 0.13 * dw2x;
-    let idw2y = 0.524 * dw2y;
-    let iw2x = 0.13 * w2x;
-    let iw2y = 0.524 * w2y;
-    let iw2z = 0.539 * qd[1];
-    let t173 = w2y * iw2z;
-    let t174 = t173 - qd[1] * iw2y;
-    let t175 = -w2x * iw2z;
-    let t176 = qd[1] * iw2x + t175;
-    let n2x = c3 * n3x - s3 * n3y + idw2x + t174 + 0.104_399_999_999_999_99 * ac2z
-        - 3.9585 * ac2y;
-    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + t176 + 3.9585 * ac2x
-        - 1.1832 * ac2z;
-    let n2z = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + w2x * iw2y - w2y * iw2x
-        + 1.1832 * ac2y - 0.104_399_999_999_999_99 * ac2x;
+    let n6x = w6y * iw6z;
+    let t115 = w6x * iw6z;
+    let t116 = c6 * n6x;
+    let t117 = s6 * t115;
+    let t118 = t116 + t117;
+    let t119 = c6 * t115;
+    let t120 = -(s6 * n6x - t119);
+    let t121 = w5x * w5y;
+    let t122 = w5y * w5z;
+    let t123 = dw5x + t122;
+    let f5x = 0.00288 * (dw4y + t121);
+    let t124 = 0.00288 * (w5x * w5x + w5z * w5z);
+    let f5z = 0.00288 * t123;
+    let idw5x = 0.000_242_159_999_999_999_97 * dw5x;
+    let idw5z = -0.000_642_16 * dw4y;
+    let iw5x = 0.000_242_159_999_999_999_97 * w5x;
+    let iw5z = 0.000_642_16 * w5z;
+    let t125 = w5y * iw5z;
+    let t126 = w5z * iw5x - w5x * iw5z;
+    let t127 = -w5y * iw5x;
+    let n5x = t118 + idw5x + t125 - 0.00288 * (a4y + 0.4318 * u4_23);
+    let n5y = idw6z + t126;
+    let n5z = t120 + idw5z + t127 - 0.00288 * a5x;
+    let t128 = s5 * t124;
+    let f4x = c5 * f5x + t128;
+    let t129 = c5 * t124;
+    let f4z = s5 * f5x - t129;
+    let idw4x = 0.000_299_999_999_999_972_2 * dw4x;
+    let idw4z = 0.001_599_999_999_999_999_9 * dw3y;
+    let iw4x = 0.000_299_999_999_999_972_2 * w4x;
+    let iw4z = 0.001_599_999_999_999_999_9 * w4z;
+    let t130 = w4y * iw4z;
+    let t131 = w4z * iw4x - w4x * iw4z;
+    let t132 = -w4y * iw4x;
+    let n4x = c5 * n5x - s5 * n5y + 0.001_243_584 * t123 + idw4x + t130;
+    let n4y = 0.4318 * f4x - n5z + t131;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + t132;
+    let t133 = c4 * f4x + s4 * f5z;
+    let t134 = s4 * f4x - c4 * f5z;
+    let t135 = -0.025_374_999_999_999_995 * t95;
+    let t136 = -0.891_330_000_000_000_2 * (t92 + t94);
+    let idw3x = 0.325_119_845_500_000_1 * dw3x - 0.011_273_198_999_999_992 * dw3y;
+    let idw3y = -0.011_273_198_999_999_992 * dw3x;
+    let idw3z = -0.003_807_518_749_999_970_3 * dw3x - 0.138_481_666_500_000_02 * dw3y;
+    let diw3y_dq2 = -0.011_273_198_999_999_992 * w3y;
+    let iw3x = 0.325_119_845_500_000_1 * w3x + diw3y_dq2
+        - 0.003_807_518_749_999_970_3 * w3z;
+    let iw3y = -0.011_273_198_999_999_992 * w3x - 0.138_481_666_500_000_02 * w3z;
+    let iw3z = 0.358_650_070_500_000_03 * w3z - 0.003_807_518_749_999_970_3 * w3x
+        - 0.138_481_666_500_000_02 * w3y;
+    let t137 = w3y * iw3z;
+    let t138 = t137 - w3z * iw3y;
+    let t139 = w3z * iw3x - w3x * iw3z;
+    let f3x = t133 + t135 + 0.891_330_000_000_000_2 * u3_12;
+    let f3y = f4z + 0.025_374_999_999_999_995 * u3_12 + t136;
+    let f3z = 0.025_374_999_999_999_995 * u3_31 + 0.891_330_000_000_000_2 * u3_32 - t134;
+    let n3x = c4 * n4x - s4 * n4y - 0.15005 * f4z + idw3x + t138
+        - 0.769_752_588_000_000_2 * dw2y;
+    let n3y = n4z + 0.15005 * t133 + 0.0203 * t134 + idw3y + t139
+        + 0.021_913_849_999_999_995 * dw2y;
+    let n3z = 0.0203 * f4z - (s4 * n4x + c4 * n4y) + idw3z + w3x * iw3y - w3y * iw3x
+        + 0.025_374_999_999_999_995 * a3y - 0.891_330_000_000_000_2 * a3x;
+    let idw2x = -1.601_861_202 * dw2x - 0.007_099_2 * dw2y;
+    let idw2y = -0.007_099_2 * dw2x;
+    let idw2z = -0.690_391_343_5 * dw2x - 0.023_751 * dw2y;
+    let diw2y_dq2 = -0.007_099_2 * w2y;
+    let iw2x = diw2y_dq2 - 1.601_861_202 * w2x - 0.690_391_343_5 * qd[1];
+    let t140 = 0.007_099_2 * w2x;
+    let iw2y = -t140 - 0.023_751 * qd[1];
+    let iw2z = 1.748_114_002_000_000_1 * qd[1] - 0.690_391_343_5 * w2x - 0.023_751 * w2y;
+    let t141 = w2y * iw2z;
+    let t142 = t141 - qd[1] * iw2y;
+    let t143 = -w2x * iw2z;
+    let t144 = qd[1] * iw2x + t143;
+    let n2x = c3 * n3x - s3 * n3y + idw2x + t142;
+    let n2y = s3 * n3x + c3 * n3y - 0.4318 * f3z + idw2y + t144;
+    let n2z = n3z + 0.4318 * (s3 * f3x + c3 * f3y) + idw2z + w2x * iw2y - w2y * iw2x
+        + 37.234_737_900_000_006 * c2 - 1.024_164 * s2;
     let n1z = s2 * n2x + c2 * n2y;
     let tau1 = n1z + 5.801_821_767_950_799 * qd[0]
         + 25.983_606_500_000_004 * Real::signum0(qd[0]);
@@ -4523,7 +3918,7 @@ pub fn forward_dynamics_derivatives(
         + 6.364_196_55 * Real::signum0(qd[2]);
     let tau4 = n4z + 0.411_645_229_697_152 * qd[3] + 1.068_311_42 * Real::signum0(qd[3]);
     let tau5 = n5z + 0.427_283_020_935_4 * qd[4] + 0.854_445_24 * Real::signum0(qd[4]);
-    let tau6 = n6z + 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5]);
+    let tau6 = idw6z + 0.215_823_253_273_2 * qd[5] + 0.554_439_78 * Real::signum0(qd[5]);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
     let l31 = m13 * inv_d1;
@@ -4543,9 +3938,10 @@ pub fn forward_dynamics_derivatives(
     let l63 = inv_d3 * (m36 - m11 * l31 * l61 - d2 * l32 * l62);
     let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4 = 1.0 / d4;
-    let l54 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
+    let l54 = inv_d4 * (-m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
     let l64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53 - d4 * l54 * l54;
+    let d5 = 0.171_348_451_657_000_02 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
     let inv_d5 = 1.0 / d5;
     let l65 = inv_d5
         * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
@@ -4565,900 +3961,755 @@ pub fn forward_dynamics_derivatives(
     let qdd2 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let du2_12_dq2 = t103 - t102;
-    let t177 = a2y + 0.8636 * u2_12;
-    let dw3y_dq2 = -t108 - t109;
-    let t178 = qd[2] * dw3y_dq2;
-    let t179 = w3y * dw3y_dq2;
-    let du3_12_dq2 = t115 + w3x * dw3y_dq2;
-    let t180 = w3z * dw3y_dq2;
-    let t181 = 2.0 * u3_12 + 2.0 * t179;
-    let t182 = -0.0406 * t179;
-    let t183 = -0.15005 * t181;
+    let du2_12_dq2 = t83 - w2x * w2x;
+    let t145 = a2y + 0.8636 * u2_12;
+    let dw3y_dq2 = -t86 - t87;
+    let t146 = qd[2] * dw3y_dq2;
+    let t147 = w3y * dw3y_dq2;
+    let du3_12_dq2 = t93 + w3x * dw3y_dq2;
+    let t148 = w3z * dw3y_dq2;
+    let t149 = -0.0406 * t147;
+    let t150 = -0.15005 * (2.0 * u3_12 + 2.0 * t147);
     let dw4x_dq2 = c4 * w3y;
     let dw5z_dq2 = s4 * w3y;
-    let t184 = -qd[3] * dw5z_dq2;
-    let t185 = -qd[3] * dw4x_dq2;
-    let t186 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
-    let t187 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
-    let t188 = 2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2;
-    let t189 = -0.4318 * t188;
+    let t151 = -qd[3] * dw5z_dq2;
+    let t152 = -qd[3] * dw4x_dq2;
+    let t153 = w4z * dw4x_dq2 + w4x * dw3y_dq2;
+    let t154 = w4y * dw3y_dq2 - w4z * dw5z_dq2;
+    let t155 = -0.4318 * (2.0 * w4x * dw4x_dq2 - 2.0 * w4y * dw5z_dq2);
     let dw5x_dq2 = c5 * dw4x_dq2 + s5 * dw3y_dq2;
     let dw5y_dq2 = c5 * dw3y_dq2 - s5 * dw4x_dq2;
-    let t190 = qd[4] * dw5y_dq2;
-    let t191 = -qd[4] * dw5x_dq2;
+    let t156 = qd[4] * dw5y_dq2;
+    let t157 = -qd[4] * dw5x_dq2;
     let dw6x_dq2 = c6 * dw5x_dq2 - s6 * dw5z_dq2;
     let dw6y_dq2 = -s6 * dw5x_dq2 - c6 * dw5z_dq2;
-    let t192 = qd[5] * dw6y_dq2;
-    let t193 = -qd[5] * dw6x_dq2;
-    let t194 = w6z * dw6x_dq2 + w6x * dw5y_dq2;
-    let t195 = w6z * dw6y_dq2 + w6y * dw5y_dq2;
-    let t196 = -0.032 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
-    let diw6x_dq2 = 0.00015 * dw6x_dq2;
-    let diw6y_dq2 = 0.00015 * dw6y_dq2;
     let diw6z_dq2 = 0.00004 * dw5y_dq2;
-    let t197 = iw6z * dw6y_dq2 + w6y * diw6z_dq2 - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let t198 = iw6x * dw5y_dq2 + w6z * diw6x_dq2 - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
-    let t199 = iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let diw5x_dq2 = 0.0003 * dw5x_dq2;
-    let diw5y_dq2 = 0.0003 * dw5y_dq2;
-    let diw5z_dq2 = 0.0004 * dw5z_dq2;
-    let t200 = iw5z * dw5y_dq2 + w5y * diw5z_dq2 - (iw5y * dw5z_dq2 + w5z * diw5y_dq2);
-    let t201 = iw5x * dw5z_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
-    let t202 = iw5y * dw5x_dq2 + w5x * diw5y_dq2 - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
-    let t203 = -0.450_800_000_000_000_03 * t188;
-    let diw4x_dq2 = 0.0018 * dw4x_dq2;
-    let t204 = 0.0018 * dw5z_dq2;
-    let diw4z_dq2 = 0.0013 * dw3y_dq2;
-    let t205 = w4y * diw4z_dq2 - iw4z * dw5z_dq2 - (iw4y * dw3y_dq2 - w4z * t204);
-    let t206 = iw4x * dw3y_dq2 + w4z * diw4x_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
-    let t207 = iw4y * dw4x_dq2 - w4x * t204 - (w4y * diw4x_dq2 - iw4x * dw5z_dq2);
-    let t208 = -0.14 * u3_12;
-    let t209 = -0.16415 * t181;
-    let diw3x_dq2 = 0.066 * w3y;
-    let diw3y_dq2 = 0.0125 * dw3y_dq2;
-    let t210 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t211 = w3z * diw3x_dq2 - t167;
-    let t212 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let diw2x_dq2 = 0.13 * w2y;
-    let t213 = 0.524 * w2x;
-    let t214 = 0.4318 * du2_12_dq2 - a2x;
-    let t215 = c3 * t177 + s3 * t214;
-    let t216 = c3 * t214 - s3 * t177;
-    let t217 = 0.0203 * du3_12_dq2;
-    let t218 = 0.07 * du3_12_dq2;
-    let dw4y_dq4 = t125 - t124;
-    let t219 = 2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4;
-    let t220 = 0.4318 * t219;
+    let dn6x_dq2 = iw6z * dw6y_dq2 + w6y * diw6z_dq2;
+    let t158 = iw6z * dw6x_dq2 + w6x * diw6z_dq2;
+    let t159 = c6 * dn6x_dq2 + s6 * t158;
+    let t160 = -(s6 * dn6x_dq2 - c6 * t158);
+    let t161 = w5y * dw5x_dq2 + w5x * dw5y_dq2;
+    let t162 = w5z * dw5y_dq2 + w5y * dw5z_dq2;
+    let t163 = 0.00288 * (2.0 * w5x * dw5x_dq2 + 2.0 * w5z * dw5z_dq2);
+    let diw5x_dq2 = 0.000_242_159_999_999_999_97 * dw5x_dq2;
+    let diw5z_dq2 = 0.000_642_16 * dw5z_dq2;
+    let t164 = iw5z * dw5y_dq2 + w5y * diw5z_dq2;
+    let t165 = iw5x * dw5z_dq2 + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
+    let t166 = -(iw5x * dw5y_dq2 + w5y * diw5x_dq2);
+    let t167 = s5 * t163;
+    let t168 = -c5 * t163;
+    let diw4x_dq2 = 0.000_299_999_999_999_972_2 * dw4x_dq2;
+    let diw4z_dq2 = 0.001_599_999_999_999_999_9 * dw3y_dq2;
+    let t169 = w4y * diw4z_dq2 - iw4z * dw5z_dq2;
+    let t170 = iw4x * dw3y_dq2 + w4z * diw4x_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
+    let t171 = -(w4y * diw4x_dq2 - iw4x * dw5z_dq2);
+    let ddiw3y_dq2_dq3 = -0.011_273_198_999_999_992 * dw3y_dq2;
+    let diw3x_dq2 = 0.325_119_845_500_000_1 * w3y + ddiw3y_dq2_dq3;
+    let diw3z_dq2 = -0.003_807_518_749_999_970_3 * w3y
+        - 0.138_481_666_500_000_02 * dw3y_dq2;
+    let t172 = iw3z * dw3y_dq2 + w3y * diw3z_dq2 - w3z * diw3y_dq2;
+    let t173 = w3z * diw3x_dq2 - (t137 + w3x * diw3z_dq2);
+    let t174 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let diw2x_dq2 = t140 - 1.601_861_202 * w2y;
+    let diw2z_dq2 = 0.023_751 * w2x - 0.690_391_343_5 * w2y;
+    let t175 = 0.4318 * du2_12_dq2 - a2x;
+    let t176 = c3 * t145 + s3 * t175;
+    let t177 = c3 * t175 - s3 * t145;
+    let t178 = 0.0203 * du3_12_dq2;
+    let t179 = 0.891_330_000_000_000_2 * du3_12_dq2 - 0.050_749_999_999_999_99 * t147;
+    let t180 = 0.025_374_999_999_999_995 * du3_12_dq2 - 1.782_660_000_000_000_4 * u3_12;
+    let dw4y_dq4 = t103 - t102;
     let dw5x_dq4 = c5 * w4y;
-    let t221 = s5 * w4y;
+    let t181 = s5 * w4y;
     let dw6x_dq4 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let diw6x_dq4 = 0.00015 * dw6x_dq4;
-    let diw6y_dq4 = 0.00015 * dw6y_dq4;
-    let t222 = 0.00004 * t221;
-    let diw5x_dq4 = 0.0003 * dw5x_dq4;
-    let t223 = 0.0003 * t221;
-    let t224 = 0.0004 * dw4y_dq4;
-    let diw4y_dq4 = 0.0018 * dw4y_dq4;
-    let t225 = w4y * iw4y;
-    let dw5y_dq5 = -t135 - t136;
+    let t182 = 0.00004 * t181;
+    let dn6x_dq4 = iw6z * dw6y_dq4 - w6y * t182;
+    let t183 = iw6z * dw6x_dq4 - w6x * t182;
+    let t184 = 0.00288 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5z * dw4y_dq4);
+    let diw5x_dq4 = 0.000_242_159_999_999_999_97 * dw5x_dq4;
+    let t185 = 0.000_642_16 * dw4y_dq4;
+    let diw4x_dq4 = 0.000_299_999_999_999_972_2 * w4y;
+    let dw5y_dq5 = -t109 - t110;
     let dw6x_dq5 = c6 * w5y;
-    let t226 = s6 * w5y;
-    let diw6x_dq5 = 0.00015 * dw6x_dq5;
-    let t227 = 0.00015 * t226;
     let diw6z_dq5 = 0.00004 * dw5y_dq5;
-    let diw5y_dq5 = 0.0003 * dw5y_dq5;
-    let t228 = w5y * iw5y;
-    let dw6y_dq6 = t140 - t139;
-    let diw6y_dq6 = 0.00015 * dw6y_dq6;
-    let t229 = w6y * iw6y;
-    let dtau6_dq6 = t229 + w6x * diw6y_dq6 - (t229 + iw6x * dw6y_dq6);
-    let t230 = 0.002_879_999_999_999_999_7 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t75) + c2 * t76
-        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t77;
-    let t231 = -t57 - t58;
-    let t232 = -t60 - t61;
-    let dir3_13_dq3 = -t63 - t64;
-    let dir3_11_dq3 = c3 * t231 - t67 - (t68 + s3 * t232);
-    let dir3_12_dq3 = t65 + s3 * t231 + c3 * t232 - t66;
-    let dir3_22_dq3 = t67 + t69 + t68 + t70;
-    let dic2_12_dq3 = dir3_12_dq3 - t78;
+    let dn6x_dq5 = w6y * diw6z_dq5 - iw6z * s6 * w5y;
+    let t186 = iw6z * dw6x_dq5 + w6x * diw6z_dq5;
+    let t187 = 0.00576 * t121;
+    let diw5x_dq5 = 0.000_242_159_999_999_999_97 * w5y;
+    let t188 = 0.00288 * (w5y * w5y + w5x * dw5y_dq5);
+    let dw6y_dq6 = t114 - t113;
+    let dn6x_dq6 = iw6z * dw6y_dq6;
+    let t189 = t119 + c6 * dn6x_dq6;
+    let t190 = t116 + s6 * dn6x_dq6 - (t116 - t117);
+    let t191 = c5 * t189;
+    let dtau4_dq6 = s5 * t189;
+    let t192 = c4 * t191 - s4 * t190;
+    let t193 = s4 * t191 + c4 * t190;
+    let dtau1_dq6 = s2 * (c3 * t192 - s3 * dtau4_dq6)
+        + c2 * (s3 * t192 + c3 * dtau4_dq6);
+    let dir2_33_dq2 = s2 * (c2 * ic2_11 - s2 * t58) + c2 * t59
+        + c2 * (c2 * ic2_12 - s2 * ic2_22) - s2 * t60;
+    let t194 = -t39 - t40;
+    let t195 = -t42 - t43;
+    let dir3_13_dq3 = -t45 - t46;
+    let dir3_11_dq3 = c3 * t194 - t49 - (t50 + s3 * t195);
+    let dir3_12_dq3 = t47 + s3 * t194 + c3 * t195 - t48;
+    let dir3_22_dq3 = t49 + t51 + t50 + t52;
+    let dic2_12_dq3 = dir3_12_dq3 - t61;
     let dic2_33_dq3 = 0.8636 * f3at2x;
     let dic2_22_dq3 = dir3_22_dq3 + dic2_33_dq3;
-    let dm12_dq3 = t79 + s2 * dir3_13_dq3;
-    let dir2_33_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * (t65 - t71 - (t66 + t72) - t78))
+    let dm12_dq3 = t62 + s2 * dir3_13_dq3;
+    let dir2_33_dq3 = s2 * (s2 * dir3_11_dq3 + c2 * (t47 - t53 - (t48 + t54) - t61))
         + c2 * (s2 * dic2_12_dq3 + c2 * dic2_22_dq3);
-    let dn4at2x_dq3 = -t82 - t83;
+    let dn4at2x_dq3 = -t65 - t66;
     let dm24_dq3 = 0.4318 * f4at2x;
-    let dm14_dq3 = t86 + s2 * dn4at2x_dq3;
-    let dn5at2x_dq3 = -t93 - t94;
+    let dm14_dq3 = t69 + s2 * dn4at2x_dq3;
+    let dn5at2x_dq3 = -t75 - t76;
     let dm25_dq3 = 0.4318 * f5at2x;
-    let dm15_dq3 = t97 + s2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = t99 - t100;
-    let dm16_dq3 = t101 + s2 * dn6at2x_dq3;
-    let dm34_dq4 = -t29 - t30;
-    let dir4_11_dq4 = t38 + t43 - (t39 + t44);
-    let dir4_13_dq4 = -(t36 + t45) - (t37 + t46);
-    let dir4_23_dq4 = -t40 - t41;
-    let dir4_33_dq4 = -(t43 + s4 * (-t23 - t24)) - (c4 * (t26 + t27) - t44);
-    let t233 = 0.3001 * f4at3z;
-    let dic3_11_dq4 = dir4_11_dq4 + t233;
-    let dic3_13_dq4 = t81 + dir4_13_dq4 - t80;
-    let t234 = 0.0406 * hr4z;
-    let dic3_22_dq4 = t233 + t234;
-    let dic3_33_dq4 = dir4_33_dq4 + t234;
-    let t235 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t236 = c3 * m34;
-    let t237 = t236 - s3 * dic3_22_dq4;
-    let dir3_13_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t238 = s3 * dic3_11_dq4 + c3 * ir4_23;
-    let t239 = s3 * m34;
-    let t240 = t239 + c3 * dic3_22_dq4;
-    let dir3_23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_11_dq4 = c3 * t235 - s3 * t237;
-    let dir3_12_dq4 = s3 * t235 + c3 * t237;
-    let dir3_22_dq4 = s3 * t238 + c3 * t240;
-    let dic2_12_dq4 = dir3_12_dq4 - t85;
-    let dic2_13_dq4 = t84 + dir3_13_dq4;
-    let t241 = 0.8636 * f4at2x;
-    let dic2_22_dq4 = dir3_22_dq4 + t241;
-    let dic2_33_dq4 = dic3_33_dq4 + t241;
-    let t242 = c2 * dir3_23_dq4;
-    let dm12_dq4 = s2 * dic2_13_dq4 + t242;
-    let dir2_33_dq4 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t238 - s3 * t240 - t85))
+    let dm15_dq3 = t79 + s2 * dn5at2x_dq3;
+    let dn6at2x_dq3 = t80 - t81;
+    let dm16_dq3 = t82 + s2 * dn6at2x_dq3;
+    let dir4_11_dq4 = -t21 - t24 + t22 + t25;
+    let dir4_13_dq4 = t27 - t20 - (t19 - t26);
+    let dir4_33_dq4 = t21 + t24 - t22 - t25;
+    let t196 = 0.3001 * f4at3z;
+    let dic3_11_dq4 = dir4_11_dq4 + t196;
+    let dic3_13_dq4 = t64 + dir4_13_dq4 - t63;
+    let t197 = 0.0406 * hr4z;
+    let dic3_22_dq4 = t196 + t197;
+    let dic3_33_dq4 = dir4_33_dq4 + t197;
+    let t198 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t199 = c3 * m34;
+    let t200 = t199 - s3 * dic3_22_dq4;
+    let dir3_13_dq4 = c3 * dic3_13_dq4 + s3 * t23;
+    let t201 = s3 * dic3_11_dq4 + c3 * ir4_23;
+    let t202 = s3 * m34;
+    let t203 = t202 + c3 * dic3_22_dq4;
+    let dir3_23_dq4 = s3 * dic3_13_dq4 - c3 * t23;
+    let dir3_11_dq4 = c3 * t198 - s3 * t200;
+    let dir3_12_dq4 = s3 * t198 + c3 * t200;
+    let dir3_22_dq4 = s3 * t201 + c3 * t203;
+    let dic2_12_dq4 = dir3_12_dq4 - t68;
+    let dic2_13_dq4 = t67 + dir3_13_dq4;
+    let t204 = 0.8636 * f4at2x;
+    let dic2_22_dq4 = dir3_22_dq4 + t204;
+    let dic2_33_dq4 = dic3_33_dq4 + t204;
+    let t205 = c2 * dir3_23_dq4;
+    let dm12_dq4 = s2 * dic2_13_dq4 + t205;
+    let dir2_33_dq4 = s2 * (s2 * dir3_11_dq4 + c2 * (c3 * t201 - s3 * t203 - t68))
         + c2 * (s2 * dic2_12_dq4 + c2 * dic2_22_dq4);
     let dm23_dq4 = dm24_dq3 + dic3_33_dq4;
-    let dm13_dq4 = t242 + s2 * dir3_13_dq4;
-    let dn4at3y_dq4 = t49 + t50;
+    let dm13_dq4 = t205 + s2 * dir3_13_dq4;
+    let dn4at3y_dq4 = t30 + t31;
     let df4at2y_dq4 = s3 * f4at3z;
-    let dn4at2x_dq4 = t236 - s3 * dn4at3y_dq4;
-    let t243 = 0.4318 * hr4z;
-    let dn4at2y_dq4 = t239 + c3 * dn4at3y_dq4 + t243;
-    let dm24_dq4 = dm34_dq4 + 0.4318 * df4at2y_dq4;
+    let t206 = -s3 * dn4at3y_dq4;
+    let dn4at2x_dq4 = t199 + t206;
+    let t207 = c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t56 + t202 + t207;
+    let dm24_dq4 = 0.4318 * df4at2y_dq4 - ir4_12;
     let dm14_dq4 = s2 * dn4at2x_dq4 + c2 * dn4at2y_dq4;
-    let dm35_dq4 = t88 - t26;
     let dn5at3y_dq4 = 0.15005 * f5at3z - 0.0203 * df5at3z_dq4;
     let df5at2y_dq4 = s3 * f5at3z;
     let dn5at2x_dq4 = c3 * dn5at3x_dq4 - s3 * dn5at3y_dq4;
-    let t244 = -0.4318 * df5at3z_dq4;
-    let t245 = 0.4318 * df5at2y_dq4;
-    let dn5at2y_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t244;
-    let dm25_dq4 = dm35_dq4 + t245;
+    let t208 = -0.4318 * df5at3z_dq4;
+    let t209 = 0.4318 * df5at2y_dq4;
+    let dn5at2y_dq4 = s3 * dn5at3x_dq4 + c3 * dn5at3y_dq4 + t208;
+    let dm25_dq4 = dm35_dq4 + t209;
     let dm15_dq4 = s2 * dn5at2x_dq4 + c2 * dn5at2y_dq4;
     let dn6at2x_dq4 = c3 * m36;
     let dn6at2y_dq4 = s3 * m36;
     let dm16_dq4 = s2 * dn6at2x_dq4 + c2 * dn6at2y_dq4;
-    let dir5_11_dq5 = -t13 - t17 + t14 + t18;
-    let dir5_13_dq5 = t11 - t19 - (t20 - t12);
-    let dir5_33_dq5 = t13 + t17 - t14 - t18;
-    let dic4_22_dq5 = -0.002_487_167_999_999_999_7 * s5;
+    let dir5_11_dq5 = -t7 - t9 + t8 + t10;
+    let dir5_13_dq5 = t5 - t11 - (t12 - t6);
+    let dir5_33_dq5 = t7 + t9 - t8 - t10;
+    let dic4_22_dq5 = -0.002_487_168 * s5;
     let dic4_11_dq5 = dir5_11_dq5 + dic4_22_dq5;
-    let dic4_13_dq5 = t87 + dir5_13_dq5;
-    let t246 = c4 * dic4_11_dq5 - t30;
-    let t247 = t42 - s4 * dic4_22_dq5;
-    let t248 = c4 * dic4_13_dq5;
-    let dir4_12_dq5 = t24 + t248;
-    let t249 = -s4 * dic4_13_dq5;
-    let dm34_dq5 = t31 + t249;
-    let dir4_11_dq5 = c4 * t246 - s4 * t247;
-    let dir4_13_dq5 = -s4 * t246 - c4 * t247;
-    let dir4_23_dq5 = t26 + t249;
-    let dir4_33_dq5 = -s4 * (-t35 - s4 * dic4_11_dq5) - c4 * (-t41 - c4 * dic4_22_dq5);
-    let t250 = 0.3001 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t250;
-    let dic3_12_dq5 = t92 + dir4_12_dq5;
-    let dic3_13_dq5 = t90 + t91 + dir4_13_dq5;
-    let t251 = t92 + t33 + t248;
-    let t252 = -0.0406 * df5at3z_dq4;
-    let dic3_22_dq5 = dir5_33_dq5 + t250 + t252;
-    let dic3_23_dq5 = t89 + dir4_23_dq5;
-    let dic3_33_dq5 = dir4_33_dq5 + t252;
-    let t253 = c3 * dic3_11_dq5 - s3 * t251;
-    let t254 = c3 * dic3_12_dq5 - s3 * dic3_22_dq5;
+    let dic4_13_dq5 = t70 + dir5_13_dq5;
+    let t210 = c4 * dic4_11_dq5;
+    let t211 = -s4 * dic4_22_dq5;
+    let dir4_12_dq5 = c4 * dic4_13_dq5;
+    let dm34_dq5 = -s4 * dic4_13_dq5;
+    let dir4_11_dq5 = c4 * t210 - s4 * t211;
+    let dir4_13_dq5 = -s4 * t210 - c4 * t211;
+    let dir4_33_dq5 = s4 * s4 * dic4_11_dq5 + c4 * c4 * dic4_22_dq5;
+    let t212 = 0.3001 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t212;
+    let dic3_12_dq5 = t74 + dir4_12_dq5;
+    let dic3_13_dq5 = t72 + t73 + dir4_13_dq5;
+    let t213 = -0.0406 * df5at3z_dq4;
+    let dic3_22_dq5 = dir5_33_dq5 + t212 + t213;
+    let dic3_23_dq5 = t71 + dm34_dq5;
+    let dic3_33_dq5 = dir4_33_dq5 + t213;
+    let t214 = s3 * dic3_12_dq5;
+    let t215 = c3 * dic3_11_dq5 - t214;
+    let t216 = c3 * dic3_12_dq5;
+    let t217 = t216 - s3 * dic3_22_dq5;
     let dir3_13_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t255 = s3 * dic3_11_dq5 + c3 * t251;
-    let t256 = s3 * dic3_12_dq5 + c3 * dic3_22_dq5;
+    let t218 = t216 + s3 * dic3_11_dq5;
+    let t219 = t214 + c3 * dic3_22_dq5;
     let dir3_23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_11_dq5 = c3 * t253 - s3 * t254;
-    let dir3_12_dq5 = s3 * t253 + c3 * t254;
-    let dir3_22_dq5 = s3 * t255 + c3 * t256;
-    let dic2_12_dq5 = dir3_12_dq5 - t96;
-    let dic2_13_dq5 = t95 + dir3_13_dq5;
-    let t257 = 0.8636 * f5at2x;
-    let dic2_22_dq5 = dir3_22_dq5 + t257;
-    let dic2_33_dq5 = dic3_33_dq5 + t257;
-    let t258 = c2 * dir3_23_dq5;
-    let dm12_dq5 = s2 * dic2_13_dq5 + t258;
-    let dir2_33_dq5 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t255 - s3 * t256 - t96))
+    let dir3_11_dq5 = c3 * t215 - s3 * t217;
+    let dir3_12_dq5 = s3 * t215 + c3 * t217;
+    let dir3_22_dq5 = s3 * t218 + c3 * t219;
+    let dic2_12_dq5 = dir3_12_dq5 - t78;
+    let dic2_13_dq5 = t77 + dir3_13_dq5;
+    let t220 = 0.8636 * f5at2x;
+    let dic2_22_dq5 = dir3_22_dq5 + t220;
+    let dic2_33_dq5 = dic3_33_dq5 + t220;
+    let t221 = c2 * dir3_23_dq5;
+    let dm12_dq5 = s2 * dic2_13_dq5 + t221;
+    let dir2_33_dq5 = s2 * (s2 * dir3_11_dq5 + c2 * (c3 * t218 - s3 * t219 - t78))
         + c2 * (s2 * dic2_12_dq5 + c2 * dic2_22_dq5);
     let dm23_dq5 = dm25_dq3 + dic3_33_dq5;
-    let dm13_dq5 = t258 + s2 * dir3_13_dq5;
+    let dm13_dq5 = t221 + s2 * dir3_13_dq5;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
     let dn4at2x_dq5 = c3 * dir4_12_dq5 - s3 * dn4at3y_dq5;
-    let dn4at2y_dq5 = t244 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
-    let dm24_dq5 = t245 + dm34_dq5;
+    let dn4at2y_dq5 = t208 + s3 * dir4_12_dq5 + c3 * dn4at3y_dq5;
+    let dm24_dq5 = t209 + dm34_dq5;
     let dm14_dq5 = s2 * dn4at2x_dq5 + c2 * dn4at2y_dq5;
-    let ddn5at3x_dq4_dq5 = t41 - c4 * dn5at4y_dq5;
-    let dn5at3x_dq5 = -t42 - s4 * dn5at4y_dq5 + 0.000_432_143_999_999_999_9 * c5;
-    let dn5at3y_dq5 = n5at4x + dn4at3y_dq4;
-    let dm35_dq5 = ddn5at3x_dq4_dq5 - 0.000_058_463_999_999_999_99 * c5;
+    let ddm35_dq4_dq5 = s4 * dn5at4y_dq5;
+    let ddn5at3x_dq4_dq5 = -c4 * dn5at4y_dq5;
+    let dn5at3x_dq5 = t33 - ddm35_dq4_dq5;
+    let dm35_dq5 = t29 + ddn5at3x_dq4_dq5;
     let df5at2y_dq5 = df4at2y_dq4 - c3 * hr5z;
-    let dn5at2x_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-    let dn5at2y_dq5 = t243 + s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
+    let dn5at2x_dq5 = t206 + c3 * dn5at3x_dq5;
+    let dn5at2y_dq5 = t56 + t207 + s3 * dn5at3x_dq5;
     let dm25_dq5 = dm35_dq5 + 0.4318 * df5at2y_dq5;
     let dm15_dq5 = s2 * dn5at2x_dq5 + c2 * dn5at2y_dq5;
     let ddm36_dq4_dq5 = c4 * m46;
     let dm36_dq5 = s4 * m46;
-    let dn6at2x_dq5 = s3 * t98 - c3 * ddm36_dq4_dq5;
-    let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t98;
+    let dn6at2x_dq5 = s3 * t3 - c3 * ddm36_dq4_dq5;
+    let dn6at2y_dq5 = -s3 * ddm36_dq4_dq5 - c3 * t3;
     let dm16_dq5 = s2 * dn6at2x_dq5 + c2 * dn6at2y_dq5;
-    let t259 = qd[0] * dir2_33_dq2;
-    let t260 = n3at1x + dm12_dq3;
-    let t261 = dm14_dq2 + dm12_dq4;
-    let t262 = dm15_dq2 + dm12_dq5;
-    let t263 = qd[5] * n6at1x;
-    let dtau1_dqd2 = t259 + qd[1] * 2.0 * n2at1x + qd[2] * t260 + qd[3] * t261
-        + qd[4] * t262 + t263;
-    let t264 = qd[0] * dir2_33_dq3;
-    let t265 = dm14_dq3 + dm13_dq4;
-    let t266 = dm15_dq3 + dm13_dq5;
-    let t267 = qd[5] * dm16_dq3;
-    let dtau1_dqd3 = t264 + qd[1] * t260 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t265
-        + qd[4] * t266 + t267;
-    let t268 = qd[0] * dir2_33_dq4;
-    let t269 = dm15_dq4 + dm14_dq5;
-    let t270 = qd[5] * dm16_dq4;
-    let dtau1_dqd4 = t268 + qd[1] * t261 + qd[2] * t265 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t269 + t270;
-    let t271 = qd[0] * dir2_33_dq5;
-    let t272 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t271 + qd[1] * t262 + qd[2] * t266 + qd[3] * t269
-        + qd[4] * 2.0 * dm15_dq5 + t272;
-    let dtau1_dqd6 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
+    let t222 = qd[0] * dir2_33_dq2;
+    let t223 = n3at1x + dm12_dq3;
+    let t224 = dm14_dq2 + dm12_dq4;
+    let t225 = dm15_dq2 + dm12_dq5;
+    let t226 = qd[5] * n6at1x;
+    let dtau1_dqd2 = t222 + qd[1] * 2.0 * n2at1x + qd[2] * t223 + qd[3] * t224
+        + qd[4] * t225 + t226;
+    let t227 = qd[0] * dir2_33_dq3;
+    let t228 = dm14_dq3 + dm13_dq4;
+    let t229 = dm15_dq3 + dm13_dq5;
+    let t230 = qd[5] * dm16_dq3;
+    let dtau1_dqd3 = t227 + qd[1] * t223 + qd[2] * 2.0 * dm12_dq3 + qd[3] * t228
+        + qd[4] * t229 + t230;
+    let t231 = qd[0] * dir2_33_dq4;
+    let t232 = dm15_dq4 + dm14_dq5;
+    let t233 = qd[5] * dm16_dq4;
+    let dtau1_dqd4 = t231 + qd[1] * t224 + qd[2] * t228 + qd[3] * 2.0 * dm14_dq4
+        + qd[4] * t232 + t233;
+    let t234 = qd[0] * dir2_33_dq5;
+    let t235 = qd[5] * dm16_dq5;
+    let dtau1_dqd5 = t234 + qd[1] * t225 + qd[2] * t229 + qd[3] * t232
+        + qd[4] * 2.0 * dm15_dq5 + t235;
+    let dtau6_dqd1 = qd[1] * n6at1x + qd[2] * dm16_dq3 + qd[3] * dm16_dq4
         + qd[4] * dm16_dq5;
-    let t273 = dm12_dq3 - n3at1x;
-    let t274 = dm12_dq4 - dm14_dq2;
-    let t275 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[2] * t273 - t259 + qd[3] * t274 + qd[4] * t275 - t263;
-    let t276 = qd[2] * dic2_33_dq3;
-    let t277 = qd[1] * dic2_33_dq3;
-    let t278 = dm24_dq3 + dm23_dq4;
-    let t279 = dm25_dq3 + dm23_dq5;
-    let dtau2_dqd3 = t276 + qd[0] * t273 + t277 + qd[3] * t278 + qd[4] * t279;
-    let t280 = qd[1] * dic2_33_dq4;
-    let t281 = dm25_dq4 + dm24_dq5;
-    let t282 = qd[5] * dm36_dq4;
-    let dtau2_dqd4 = qd[0] * t274 + t280 + qd[2] * t278 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t281 + t282;
-    let t283 = qd[1] * dic2_33_dq5;
-    let t284 = qd[5] * dm36_dq5;
-    let dtau2_dqd5 = qd[0] * t275 + t283 + qd[2] * t279 + qd[3] * t281
-        + qd[4] * 2.0 * dm25_dq5 + t284;
-    let t285 = qd[0] * n6at1x;
-    let t286 = qd[3] * dm36_dq4;
-    let t287 = qd[4] * dm36_dq5;
-    let dtau2_dqd6 = t286 - t285 + t287;
-    let t288 = n3at1x - dm12_dq3;
-    let t289 = dm13_dq4 - dm14_dq3;
-    let t290 = dm13_dq5 - dm15_dq3;
-    let dtau3_dqd1 = qd[1] * t288 - t264 + qd[3] * t289 + qd[4] * t290 - t267;
-    let t291 = dm23_dq4 - dm24_dq3;
-    let t292 = dm23_dq5 - dm25_dq3;
-    let dtau3_dqd2 = qd[0] * t288 - t277 + qd[3] * t291 + qd[4] * t292;
-    let t293 = qd[2] * dic3_33_dq4;
-    let t294 = dm35_dq4 + dm34_dq5;
-    let dtau3_dqd4 = t282 + qd[0] * t289 + qd[1] * t291 + t293 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t294;
-    let t295 = qd[2] * dic3_33_dq5;
-    let dtau3_dqd5 = t284 + qd[0] * t290 + qd[1] * t292 + t295 + qd[3] * t294
+    let t236 = dm12_dq3 - n3at1x;
+    let t237 = dm12_dq4 - dm14_dq2;
+    let t238 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1 = qd[2] * t236 - t222 + qd[3] * t237 + qd[4] * t238 - t226;
+    let t239 = qd[2] * dic2_33_dq3;
+    let t240 = qd[1] * dic2_33_dq3;
+    let t241 = dm24_dq3 + dm23_dq4;
+    let t242 = dm25_dq3 + dm23_dq5;
+    let dtau2_dqd3 = t239 + qd[0] * t236 + t240 + qd[3] * t241 + qd[4] * t242;
+    let t243 = qd[1] * dic2_33_dq4;
+    let t244 = dm25_dq4 + dm24_dq5;
+    let t245 = qd[5] * dm36_dq4;
+    let dtau2_dqd4 = qd[0] * t237 + t243 + qd[2] * t241 + qd[3] * 2.0 * dm24_dq4
+        + qd[4] * t244 + t245;
+    let t246 = qd[1] * dic2_33_dq5;
+    let t247 = qd[5] * dm36_dq5;
+    let dtau2_dqd5 = qd[0] * t238 + t246 + qd[2] * t242 + qd[3] * t244
+        + qd[4] * 2.0 * dm25_dq5 + t247;
+    let t248 = qd[0] * n6at1x;
+    let t249 = qd[3] * dm36_dq4;
+    let t250 = qd[4] * dm36_dq5;
+    let dtau2_dqd6 = t249 - t248 + t250;
+    let t251 = n3at1x - dm12_dq3;
+    let t252 = dm13_dq4 - dm14_dq3;
+    let t253 = dm13_dq5 - dm15_dq3;
+    let dtau3_dqd1 = qd[1] * t251 - t227 + qd[3] * t252 + qd[4] * t253 - t230;
+    let t254 = dm23_dq4 - dm24_dq3;
+    let t255 = dm23_dq5 - dm25_dq3;
+    let dtau3_dqd2 = qd[0] * t251 - t240 + qd[3] * t254 + qd[4] * t255;
+    let t256 = qd[2] * dic3_33_dq4;
+    let t257 = dm35_dq4 + dm34_dq5;
+    let dtau3_dqd4 = t245 + qd[0] * t252 + qd[1] * t254 + t256 - qd[3] * 2.0 * ir4_12
+        + qd[4] * t257;
+    let t258 = qd[2] * dic3_33_dq5;
+    let dtau3_dqd5 = t247 + qd[0] * t253 + qd[1] * t255 + t258 + qd[3] * t257
         + qd[4] * 2.0 * dm35_dq5;
-    let t296 = qd[0] * dm16_dq3;
-    let dtau3_dqd6 = t286 + t287 - t296;
-    let t297 = dm14_dq2 - dm12_dq4;
-    let t298 = dm14_dq3 - dm13_dq4;
-    let t299 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = qd[1] * t297 - t268 + qd[2] * t298 + qd[4] * t299 - t270;
-    let t300 = dm24_dq3 - dm23_dq4;
-    let t301 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t297 - t280 + qd[2] * t300 + qd[4] * t301 - t282;
-    let t302 = dm34_dq5 - dm35_dq4;
-    let dtau4_dqd3 = qd[0] * t298 - t282 + qd[1] * t300 - t293 + qd[4] * t302;
-    let t303 = qd[3] * dir5_33_dq5;
-    let t304 = qd[5] * t98;
-    let dtau4_dqd5 = qd[0] * t299 + qd[1] * t301 + qd[2] * t302 + t303
-        + qd[4] * 2.0 * n5at4x - t304;
-    let t305 = qd[0] * dm16_dq4;
-    let t306 = qd[1] * dm36_dq4;
-    let t307 = qd[2] * dm36_dq4;
-    let t308 = -qd[4] * t98;
-    let dtau4_dqd6 = t308 - t305 - t306 - t307;
-    let t309 = dm15_dq2 - dm12_dq5;
-    let t310 = dm15_dq3 - dm13_dq5;
-    let t311 = dm15_dq4 - dm14_dq5;
-    let dtau5_dqd1 = qd[1] * t309 - t271 + qd[2] * t310 + qd[3] * t311 - t272;
-    let t312 = dm25_dq3 - dm23_dq5;
-    let t313 = dm25_dq4 - dm24_dq5;
-    let dtau5_dqd2 = qd[0] * t309 - t283 + qd[2] * t312 + qd[3] * t313 - t284;
-    let t314 = dm35_dq4 - dm34_dq5;
-    let dtau5_dqd3 = qd[0] * t310 - t284 + qd[1] * t312 - t295 + qd[3] * t314;
-    let dtau5_dqd4 = t304 + qd[0] * t311 + qd[1] * t313 + qd[2] * t314 - t303;
-    let t315 = qd[0] * dm16_dq5;
-    let t316 = qd[1] * dm36_dq5;
-    let t317 = qd[2] * dm36_dq5;
-    let t318 = qd[3] * t98;
-    let dtau5_dqd6 = t318 - t315 - t316 - t317;
-    let dtau6_dqd2 = t285 + t286 + t287;
-    let dtau6_dqd3 = t286 + t287 + t296;
-    let dtau6_dqd4 = t305 + t306 + t307 + t308;
-    let dtau6_dqd5 = t315 + t316 + t317 - t318;
+    let t259 = qd[0] * dm16_dq3;
+    let dtau3_dqd6 = t249 + t250 - t259;
+    let t260 = dm14_dq2 - dm12_dq4;
+    let t261 = dm14_dq3 - dm13_dq4;
+    let t262 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1 = qd[1] * t260 - t231 + qd[2] * t261 + qd[4] * t262 - t233;
+    let t263 = dm24_dq3 - dm23_dq4;
+    let t264 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2 = qd[0] * t260 - t243 + qd[2] * t263 + qd[4] * t264 - t245;
+    let t265 = dm34_dq5 - dm35_dq4;
+    let dtau4_dqd3 = qd[0] * t261 - t245 + qd[1] * t263 - t256 + qd[4] * t265;
+    let t266 = qd[3] * dir5_33_dq5;
+    let t267 = qd[5] * t3;
+    let dtau4_dqd5 = qd[0] * t262 + qd[1] * t264 + qd[2] * t265 + t266 - t267;
+    let t268 = qd[0] * dm16_dq4;
+    let t269 = qd[1] * dm36_dq4;
+    let t270 = qd[2] * dm36_dq4;
+    let t271 = -qd[4] * t3;
+    let dtau4_dqd6 = t271 - t268 - t269 - t270;
+    let t272 = dm15_dq2 - dm12_dq5;
+    let t273 = dm15_dq3 - dm13_dq5;
+    let t274 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1 = qd[1] * t272 - t234 + qd[2] * t273 + qd[3] * t274 - t235;
+    let t275 = dm25_dq3 - dm23_dq5;
+    let t276 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2 = qd[0] * t272 - t246 + qd[2] * t275 + qd[3] * t276 - t247;
+    let t277 = dm35_dq4 - dm34_dq5;
+    let dtau5_dqd3 = qd[0] * t273 - t247 + qd[1] * t275 - t258 + qd[3] * t277;
+    let dtau5_dqd4 = t267 + qd[0] * t274 + qd[1] * t276 + qd[2] * t277 - t266;
+    let t278 = qd[0] * dm16_dq5;
+    let t279 = qd[1] * dm36_dq5;
+    let t280 = qd[2] * dm36_dq5;
+    let t281 = qd[3] * t3;
+    let dtau5_dqd6 = t281 - t278 - t279 - t280;
+    let dtau6_dqd2 = t248 + t249 + t250;
+    let dtau6_dqd3 = t249 + t250 + t259;
+    let dtau6_dqd4 = t268 + t269 + t270 + t271;
+    let dtau6_dqd5 = t278 + t279 + t280 - t281;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5 + 5.801_821_767_950_799;
-    let dtau2_dqd2 = t276 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5
+    let dtau2_dqd2 = t239 + qd[3] * dic2_33_dq4 + qd[4] * dic2_33_dq5
         + 9.496_868_641_825;
     let dtau3_dqd3 = qd[3] * dic3_33_dq4 + qd[4] * dic3_33_dq5 + 3.980_425_990_372_199_7;
     let dtau4_dqd4 = qd[4] * dir5_33_dq5 + 0.411_645_229_697_152;
-    let t319 = s2 * qdd1;
-    let t320 = dw2x + t319;
-    let t321 = dw2y + c2 * qdd1;
-    let u2_13 = t321 - dw2y;
+    let t282 = s2 * qdd1;
+    let t283 = dw2x + t282;
+    let t284 = dw2y + c2 * qdd1;
     let u2_21 = u2_12 + qdd2;
-    let u2_23 = dw2x - t320;
-    let t322 = -dw2y - t321;
-    let t323 = a2y + 0.4318 * u2_21;
-    let t324 = 0.4318 * t322;
-    let t325 = c3 * t320;
-    let t326 = s3 * t321;
-    let t327 = c3 * t321;
-    let t328 = t327 - s3 * t320;
-    let t329 = s3 * t323;
-    let t330 = t110 + t329;
-    let t331 = t111 + c3 * t323;
-    let t332 = t112 + t325 + t326;
-    let t333 = t113 + t328;
+    let t285 = -dw2y - t284;
+    let t286 = a2y + 0.4318 * u2_21;
+    let t287 = c3 * t283;
+    let t288 = s3 * t284;
+    let t289 = c3 * t284;
+    let t290 = t289 - s3 * t283;
+    let t291 = s3 * t286;
+    let t292 = t89 + c3 * t286;
+    let t293 = t90 + t287 + t288;
+    let t294 = t91 + t290;
     let dw3z = qdd3 + qdd2;
-    let t334 = t117 + t333;
     let u3_21 = u3_12 + dw3z;
-    let t335 = t118 - t332;
-    let t336 = t120 + t330 + 0.15005 * t334;
-    let t337 = t331 + 0.0203 * u3_21 + 0.15005 * t335;
-    let t338 = t122 + t324 + 0.0203 * (t117 - t333);
-    let t339 = c4 * t332;
-    let t340 = s4 * dw3z;
-    let t341 = -s4 * t332 - c4 * dw3z;
-    let t342 = c4 * t336;
-    let t343 = s4 * t338;
-    let t344 = t342 - t343;
-    let t345 = -s4 * t336 - c4 * t338;
-    let t346 = t126 + t339 - t340;
-    let t347 = t127 + t341;
-    let dw4z = qdd4 + t333;
-    let t348 = t128 + t347;
-    let t349 = t129 - t346;
-    let t350 = t344 + 0.4318 * t348;
-    let t351 = t345 + 0.4318 * t349;
-    let t352 = t133 + t337;
-    let t353 = c5 * t346;
-    let t354 = s5 * dw4z;
-    let t355 = c5 * dw4z - s5 * t346;
-    let t356 = c5 * t350;
-    let t357 = s5 * t352;
-    let ac5x = t356 + t357;
-    let a6z = c5 * t352 - s5 * t350;
-    let t358 = t137 + t353 + t354;
-    let t359 = t138 + t355;
-    let t360 = qdd5 - t347;
-    let t361 = c6 * t358;
-    let t362 = s6 * t360;
-    let t363 = -s6 * t358 - c6 * t360;
-    let t364 = c6 * ac5x;
-    let t365 = s6 * t351;
-    let t366 = c6 * t351 - s6 * ac5x;
-    let t367 = t141 + t361 - t362;
-    let t368 = t142 + t363;
-    let dw6z = qdd6 + t359;
-    let t369 = t364 + t365 + 0.032 * (t143 + t368);
-    let t370 = t366 + 0.032 * (t144 - t367);
-    let t371 = 0.09 * t369;
-    let t372 = 0.09 * t370;
-    let t373 = t148 + 0.00015 * t367 - 0.002_879_999_999_999_999_7 * t370;
-    let t374 = t149 + 0.00015 * t368 + 0.002_879_999_999_999_999_7 * t369;
-    let t375 = c6 * t371;
-    let t376 = -s6 * t372;
-    let t377 = s6 * t371;
-    let t378 = c6 * t372;
-    let t379 = c6 * t373;
-    let t380 = -s6 * t374;
-    let t381 = s6 * t373;
-    let t382 = c6 * t374;
-    let t383 = 0.34 * a6z;
-    let t384 = t375 + t376 + 0.34 * ac5x;
-    let t385 = 0.09 * (t145 + a6z) + t383;
-    let t386 = -(t377 + t378) - 0.34 * t351;
-    let t387 = t379 + t380 + t153 + 0.0003 * t358;
-    let t388 = t150 + 0.00004 * dw6z + t154 + 0.0003 * t359;
-    let t389 = c5 * t384;
-    let t390 = -s5 * t385;
-    let t391 = t389 + t390;
-    let t392 = s5 * t384;
-    let t393 = c5 * t385;
-    let t394 = c5 * t387;
-    let t395 = -s5 * t388;
-    let t396 = s5 * t387;
-    let t397 = c5 * t388;
-    let t398 = t344 + 0.450_800_000_000_000_03 * t348;
-    let t399 = t345 + 0.450_800_000_000_000_03 * t349;
-    let t400 = t391 + 0.82 * t398;
-    let t401 = 0.82 * t399 - t386;
-    let t402 = t392 + t393 + 0.82 * (t157 + t337);
-    let t403 = t394 + t395 + 0.4318 * t386 + t160 + 0.0018 * t346 - 0.369_656 * t399;
-    let t404 = 0.4318 * t391 - (t155 + 0.0004 * t360 - (t381 + t382)) + t161
-        + 0.0018 * t347 + 0.369_656 * t398;
-    let t405 = c4 * t400;
-    let t406 = -s4 * t401;
-    let t407 = t405 + t406;
-    let t408 = s4 * t400;
-    let t409 = c4 * t401;
-    let t410 = t408 + t409;
-    let t411 = c4 * t403;
-    let t412 = -s4 * t404;
-    let t413 = t330 + 0.07 * (u3_12 - dw3z) + 0.16415 * t334;
-    let t414 = t165 + t331 + 0.16415 * t335;
-    let t415 = t166 + t324 + 0.07 * (t118 + t332);
-    let t416 = t411 + t412 - 0.15005 * t402 + t168 + 0.066 * t332 + 0.336 * t415
-        - 0.78792 * t414;
-    let t417 = t396 + t397 + t162 + 0.0013 * dw4z + 0.15005 * t407 + 0.0203 * t410 + t169
-        + 0.0125 * t333 + 0.78792 * t413;
-    let t418 = c3 * t416;
-    let t419 = -s3 * t417;
-    let t420 = s3 * t416;
-    let t421 = c3 * t417;
-    let t422 = t172 + 0.068 * t322 + 0.006 * (dw2x + t320);
-    let t423 = -dw2x - t319;
-    let du2_13_dq2 = dw2x + t423;
-    let du2_23_dq2 = dw2y - t321;
-    let t424 = dw2x - t423;
-    let t425 = 0.4318 * t424;
-    let t426 = t178 + t327 + s3 * t423;
-    let ddw4z_dq2 = c3 * t423 - t326 - t112;
-    let t427 = t118 + ddw4z_dq2;
-    let t428 = t180 - t426;
-    let t429 = t182 + t215 + 0.15005 * t427;
-    let t430 = t216 + t217 + 0.15005 * t428;
-    let t431 = t183 + t425 + 0.0203 * (t118 - ddw4z_dq2);
-    let t432 = c4 * t429 - s4 * t431;
-    let t433 = -s4 * t429 - c4 * t431;
-    let t434 = t184 + c4 * t426;
-    let t435 = t185 - s4 * t426;
-    let t436 = t186 + t435;
-    let t437 = t187 - t434;
-    let t438 = t432 + 0.4318 * t436;
-    let t439 = t433 + 0.4318 * t437;
-    let t440 = t189 + t430;
-    let dac5x_dq2 = c5 * t438 + s5 * t440;
-    let da6z_dq2 = c5 * t440 - s5 * t438;
-    let t441 = t190 + c5 * t434 + s5 * ddw4z_dq2;
-    let ddw6z_dq2 = t191 + c5 * ddw4z_dq2 - s5 * t434;
-    let t442 = t192 + c6 * t441 + s6 * t435;
-    let t443 = t193 + c6 * t435 - s6 * t441;
-    let t444 = c6 * dac5x_dq2 + s6 * t439 + 0.032 * (t194 + t443);
-    let t445 = c6 * t439 - s6 * dac5x_dq2 + 0.032 * (t195 - t442);
-    let t446 = 0.09 * t444;
-    let t447 = 0.09 * t445;
-    let dtau6_dq2 = t199 + 0.00004 * ddw6z_dq2;
-    let t448 = t197 + 0.00015 * t442 - 0.002_879_999_999_999_999_7 * t445;
-    let t449 = t198 + 0.00015 * t443 + 0.002_879_999_999_999_999_7 * t444;
-    let t450 = c6 * t446 - s6 * t447 + 0.34 * dac5x_dq2;
-    let t451 = 0.09 * (t196 + da6z_dq2) + 0.34 * da6z_dq2;
-    let t452 = -(s6 * t446 + c6 * t447) - 0.34 * t439;
-    let t453 = c6 * t448 - s6 * t449 + t200 + 0.0003 * t441;
-    let t454 = dtau6_dq2 + t201 + 0.0003 * ddw6z_dq2;
-    let dtau5_dq2 = t202 - 0.0004 * t435 - (s6 * t448 + c6 * t449);
-    let t455 = c5 * t450 - s5 * t451;
-    let t456 = t432 + 0.450_800_000_000_000_03 * t436;
-    let t457 = t433 + 0.450_800_000_000_000_03 * t437;
-    let t458 = t455 + 0.82 * t456;
-    let t459 = 0.82 * t457 - t452;
-    let t460 = s5 * t450 + c5 * t451 + 0.82 * (t203 + t430);
-    let t461 = c5 * t453 - s5 * t454 + 0.4318 * t452 + t205 + 0.0018 * t434
-        - 0.369_656 * t457;
-    let t462 = 0.4318 * t455 - dtau5_dq2 + t206 + 0.0018 * t435 + 0.369_656 * t456;
-    let dtau4_dq2 = s5 * t453 + c5 * t454 + t207 + 0.0013 * ddw4z_dq2;
-    let t463 = c4 * t458 - s4 * t459;
-    let t464 = s4 * t458 + c4 * t459;
-    let t465 = t215 + t218 + 0.16415 * t427;
-    let t466 = t208 + t216 + 0.16415 * t428;
-    let t467 = t209 + t425 + 0.07 * (t180 + t426);
-    let t468 = c4 * t461 - s4 * t462 - 0.15005 * t460 + t210 + 0.066 * t426
-        + 0.336 * t467 - 0.78792 * t466;
-    let t469 = dtau4_dq2 + 0.15005 * t463 + 0.0203 * t464 + t211 + 0.0125 * ddw4z_dq2
-        + 0.78792 * t465;
-    let dtau3_dq2 = 0.0203 * t460 - (s4 * t461 + c4 * t462) + t212 - 0.336 * t465;
-    let t470 = a2y + 0.136 * u2_12 + 0.006 * du2_12_dq2 + 0.2275 * du2_13_dq2;
-    let t471 = 0.068 * du2_12_dq2 - a2x - 0.012 * u2_12 + 0.2275 * du2_23_dq2;
-    let t472 = 0.068 * t424 + 0.006 * (dw2y + t321);
-    let dtau2_dq2 = dtau3_dq2
-        + 0.4318 * (s3 * (t463 + 4.8 * t465) + c3 * (t460 + 4.8 * t466)) + w2y * iw2y
-        - w2x * t213 - (w2y * diw2x_dq2 - w2x * iw2x) + 1.1832 * t471
-        - 0.104_399_999_999_999_99 * t470;
+    let t295 = t96 - t294;
+    let t296 = t98 + t88 + t291 + 0.15005 * (t96 + t294);
+    let t297 = t100 + 0.4318 * t285 + 0.0203 * t295;
+    let t298 = c4 * t293;
+    let t299 = s4 * dw3z;
+    let t300 = -s4 * t293 - c4 * dw3z;
+    let t301 = c4 * t296;
+    let t302 = s4 * t297;
+    let t303 = -s4 * t296 - c4 * t297;
+    let t304 = t104 + t298 - t299;
+    let t305 = t105 + t300;
+    let dw4z = qdd4 + t294;
+    let t306 = t301 - t302 + 0.4318 * (t106 + t305);
+    let t307 = t108 + t292 + 0.0203 * u3_21 + 0.15005 * (t97 - t293);
+    let t308 = c5 * t304;
+    let t309 = s5 * dw4z;
+    let t310 = c5 * dw4z - s5 * t304;
+    let a6z = c5 * t307 - s5 * t306;
+    let t311 = t111 + t308 + t309;
+    let t312 = qdd5 - t305;
+    let dw6z = qdd6 + t112 + t310;
+    let n6z = 0.00004 * dw6z;
+    let t313 = t122 + t311;
+    let t314 = 0.00288 * (t121 - t312);
+    let t315 = 0.00288 * t313;
+    let t316 = t118 + t125 + 0.000_242_159_999_999_999_97 * t311
+        - 0.00288 * (t303 + 0.4318 * (t107 - t304));
+    let t317 = t126 + n6z;
+    let t318 = c5 * t314;
+    let t319 = t128 + t318;
+    let t320 = s5 * t314;
+    let t321 = t320 - t129;
+    let t322 = c5 * t316;
+    let t323 = -s5 * t317;
+    let t324 = s5 * t316;
+    let t325 = c5 * t317;
+    let t326 = t322 + t323 + 0.001_243_584 * t313 + t130
+        + 0.000_299_999_999_999_972_2 * t304;
+    let t327 = t131 + 0.4318 * t319
+        - (t120 + t127 + 0.000_642_16 * t312 - 0.00288 * (c5 * t306 + s5 * t307));
+    let t328 = c4 * t319;
+    let t329 = s4 * t315;
+    let t330 = t328 + t329;
+    let t331 = s4 * t319;
+    let t332 = c4 * t315;
+    let t333 = t331 - t332;
+    let t334 = c4 * t326;
+    let t335 = -s4 * t327;
+    let t336 = t334 + t335 - 0.15005 * t321 + t138 + 0.325_119_845_500_000_1 * t293
+        - 0.011_273_198_999_999_992 * t294 - 0.003_807_518_749_999_970_3 * dw3z
+        + 0.384_876_294_000_000_1 * t285;
+    let t337 = t324 + t325 + t132 + 0.001_599_999_999_999_999_9 * dw4z + 0.15005 * t330
+        + 0.0203 * t333 + t139 - 0.011_273_198_999_999_992 * t293
+        - 0.138_481_666_500_000_02 * dw3z - 0.010_956_924_999_999_998 * t285;
+    let t338 = c3 * t336;
+    let t339 = -s3 * t337;
+    let t340 = s3 * t336;
+    let t341 = c3 * t337;
+    let t342 = -0.007_099_2 * t284;
+    let t343 = -dw2x - t282;
+    let t344 = dw2x - t343;
+    let t345 = t146 + t289 + s3 * t343;
+    let ddw4z_dq2 = c3 * t343 - t288 - t90;
+    let t346 = t97 - ddw4z_dq2;
+    let t347 = t149 + t176 + 0.15005 * (t97 + ddw4z_dq2);
+    let t348 = t150 + 0.4318 * t344 + 0.0203 * t346;
+    let t349 = t151 + c4 * t345;
+    let t350 = t152 - s4 * t345;
+    let t351 = t156 + c5 * t349 + s5 * ddw4z_dq2;
+    let ddw6z_dq2 = t157 + c5 * ddw4z_dq2 - s5 * t349;
+    let dtau6_dq2 = 0.00004 * ddw6z_dq2;
+    let t352 = t162 + t351;
+    let t353 = 0.00288 * (t161 + t350);
+    let t354 = 0.00288 * t352;
+    let t355 = t159 + t164 + 0.000_242_159_999_999_999_97 * t351
+        - 0.00288 * (-s4 * t347 - c4 * t348 + 0.4318 * (t154 - t349));
+    let t356 = t165 + dtau6_dq2;
+    let dtau5_dq2 = t160 + t166 - 0.000_642_16 * t350
+        - 0.00288
+            * (c5 * (c4 * t347 - s4 * t348 + 0.4318 * (t153 + t350))
+                + s5 * (t155 + t177 + t178 + 0.15005 * (t148 - t345)));
+    let t357 = t167 + c5 * t353;
+    let t358 = t168 + s5 * t353;
+    let t359 = c5 * t355 - s5 * t356 + 0.001_243_584 * t352 + t169
+        + 0.000_299_999_999_999_972_2 * t349;
+    let t360 = t170 + 0.4318 * t357 - dtau5_dq2;
+    let dtau4_dq2 = s5 * t355 + c5 * t356 + t171
+        + 0.001_599_999_999_999_999_9 * ddw4z_dq2;
+    let t361 = c4 * t357 + s4 * t354;
+    let t362 = s4 * t357 - c4 * t354;
+    let t363 = c4 * t359 - s4 * t360 - 0.15005 * t358 + t172
+        + 0.325_119_845_500_000_1 * t345 - 0.011_273_198_999_999_992 * ddw4z_dq2
+        + 0.384_876_294_000_000_1 * t344;
+    let t364 = dtau4_dq2 + 0.15005 * t361 + 0.0203 * t362 + t173
+        - 0.011_273_198_999_999_992 * t345 - 0.010_956_924_999_999_998 * t344;
+    let dtau3_dq2 = 0.0203 * t358 - (s4 * t359 + c4 * t360)
+        + 0.025_374_999_999_999_995 * t177 - 0.891_330_000_000_000_2 * t176 + t174
+        - 0.003_807_518_749_999_970_3 * t345 - 0.138_481_666_500_000_02 * ddw4z_dq2;
+    let dtau2_dq2 = dtau3_dq2 + 0.4318 * (s3 * (t179 + t361) + c3 * (t180 + t358))
+        - 37.234_737_900_000_006 * s2 - 1.024_164 * c2 + w2y * iw2y + w2x * diw2y_dq2
+        - (w2y * diw2x_dq2 - w2x * iw2x) - 0.690_391_343_5 * t284 - 0.023_751 * t343;
     let dtau1_dq2 = c2
-        * (t418 + t419 + t174 + 0.13 * t320 + 0.104_399_999_999_999_99 * t422
-            - 3.9585 * (a2y + t171 + 0.068 * u2_21 + 0.2275 * u2_23))
+        * (t338 + t339 + t142 + t342 - 1.601_861_202 * t283 - 0.690_391_343_5 * qdd2)
         + s2
-            * (c3 * t468 - s3 * t469 + t175 + qd[1] * t213 + 0.13 * t321
-                + 0.104_399_999_999_999_99 * t472 - 3.9585 * t471)
+            * (c3 * t363 - s3 * t364 + t143 + w2y * diw2z_dq2 - qd[1] * diw2y_dq2
+                - 1.601_861_202 * t284 - 0.007_099_2 * t343)
         + c2
-            * (s3 * t468 + c3 * t469 - 0.4318 * (4.8 * t467 - t464) + qd[1] * diw2x_dq2
-                - t173 + 0.524 * t423 + 3.9585 * t470 - 1.1832 * t472)
+            * (s3 * t363 + c3 * t364
+                - 0.4318
+                    * (0.025_374_999_999_999_995 * t346
+                        + 0.891_330_000_000_000_2 * (t148 + t345) - t362)
+                + qd[1] * diw2x_dq2 - (t141 + w2x * diw2z_dq2) + t342)
         - s2
-            * (t420 + t421 - 0.4318 * (4.8 * t415 - t410) + t176 + 0.524 * t321
-                + 3.9585 * (a2x + t170 + 0.006 * (u2_12 - qdd2) + 0.2275 * u2_13)
-                - 1.1832 * t422);
-    let t473 = -t110 - t329;
-    let t474 = t178 + t328;
-    let ddw4z_dq3 = -t325 - t326 - t112;
-    let t475 = t118 + ddw4z_dq3;
-    let t476 = t180 - t474;
-    let t477 = t182 + t331 + 0.15005 * t475;
-    let t478 = t217 + t473 + 0.15005 * t476;
-    let t479 = t183 + 0.0203 * (t118 - ddw4z_dq3);
-    let t480 = c4 * t477 - s4 * t479;
-    let t481 = -s4 * t477 - c4 * t479;
-    let t482 = t184 + c4 * t474;
-    let t483 = t185 - s4 * t474;
-    let t484 = t186 + t483;
-    let t485 = t187 - t482;
-    let t486 = t480 + 0.4318 * t484;
-    let t487 = t481 + 0.4318 * t485;
-    let t488 = t189 + t478;
-    let dac5x_dq3 = c5 * t486 + s5 * t488;
-    let da6z_dq3 = c5 * t488 - s5 * t486;
-    let t489 = t190 + c5 * t482 + s5 * ddw4z_dq3;
-    let ddw6z_dq3 = t191 + c5 * ddw4z_dq3 - s5 * t482;
-    let t490 = t192 + c6 * t489 + s6 * t483;
-    let t491 = t193 + c6 * t483 - s6 * t489;
-    let t492 = c6 * dac5x_dq3 + s6 * t487 + 0.032 * (t194 + t491);
-    let t493 = c6 * t487 - s6 * dac5x_dq3 + 0.032 * (t195 - t490);
-    let t494 = 0.09 * t492;
-    let t495 = 0.09 * t493;
-    let dtau6_dq3 = t199 + 0.00004 * ddw6z_dq3;
-    let t496 = t197 + 0.00015 * t490 - 0.002_879_999_999_999_999_7 * t493;
-    let t497 = t198 + 0.00015 * t491 + 0.002_879_999_999_999_999_7 * t492;
-    let t498 = c6 * t494 - s6 * t495 + 0.34 * dac5x_dq3;
-    let t499 = 0.09 * (t196 + da6z_dq3) + 0.34 * da6z_dq3;
-    let t500 = -(s6 * t494 + c6 * t495) - 0.34 * t487;
-    let t501 = c6 * t496 - s6 * t497 + t200 + 0.0003 * t489;
-    let t502 = dtau6_dq3 + t201 + 0.0003 * ddw6z_dq3;
-    let dtau5_dq3 = t202 - 0.0004 * t483 - (s6 * t496 + c6 * t497);
-    let t503 = c5 * t498 - s5 * t499;
-    let t504 = t480 + 0.450_800_000_000_000_03 * t484;
-    let t505 = t481 + 0.450_800_000_000_000_03 * t485;
-    let t506 = t503 + 0.82 * t504;
-    let t507 = 0.82 * t505 - t500;
-    let t508 = s5 * t498 + c5 * t499 + 0.82 * (t203 + t478);
-    let t509 = c5 * t501 - s5 * t502 + 0.4318 * t500 + t205 + 0.0018 * t482
-        - 0.369_656 * t505;
-    let t510 = 0.4318 * t503 - dtau5_dq3 + t206 + 0.0018 * t483 + 0.369_656 * t504;
-    let dtau4_dq3 = s5 * t501 + c5 * t502 + t207 + 0.0013 * ddw4z_dq3;
-    let t511 = c4 * t506 - s4 * t507;
-    let t512 = s4 * t506 + c4 * t507;
-    let t513 = t218 + t331 + 0.16415 * t475;
-    let t514 = t208 + t473 + 0.16415 * t476;
-    let t515 = t209 + 0.07 * (t180 + t474);
-    let t516 = c4 * t509 - s4 * t510 - 0.15005 * t508 + t210 + 0.066 * t474
-        + 0.336 * t515 - 0.78792 * t514;
-    let t517 = dtau4_dq3 + 0.15005 * t511 + 0.0203 * t512 + t211 + 0.0125 * ddw4z_dq3
-        + 0.78792 * t513;
-    let dtau3_dq3 = 0.0203 * t508 - (s4 * t509 + c4 * t510) + t212 - 0.336 * t513;
+            * (t340 + t341
+                - 0.4318
+                    * (0.025_374_999_999_999_995 * t295
+                        + 0.891_330_000_000_000_2 * (t97 + t293) - t333) + t144
+                - 0.007_099_2 * t283 - 0.023_751 * qdd2);
+    let t365 = -t88 - t291;
+    let t366 = t146 + t290;
+    let ddw4z_dq3 = -t287 - t288 - t90;
+    let t367 = t97 - ddw4z_dq3;
+    let t368 = t149 + t292 + 0.15005 * (t97 + ddw4z_dq3);
+    let t369 = t150 + 0.0203 * t367;
+    let t370 = t151 + c4 * t366;
+    let t371 = t152 - s4 * t366;
+    let t372 = t156 + c5 * t370 + s5 * ddw4z_dq3;
+    let ddw6z_dq3 = t157 + c5 * ddw4z_dq3 - s5 * t370;
+    let dtau6_dq3 = 0.00004 * ddw6z_dq3;
+    let t373 = t162 + t372;
+    let t374 = 0.00288 * (t161 + t371);
+    let t375 = 0.00288 * t373;
+    let t376 = t159 + t164 + 0.000_242_159_999_999_999_97 * t372
+        - 0.00288 * (-s4 * t368 - c4 * t369 + 0.4318 * (t154 - t370));
+    let t377 = t165 + dtau6_dq3;
+    let dtau5_dq3 = t160 + t166 - 0.000_642_16 * t371
+        - 0.00288
+            * (c5 * (c4 * t368 - s4 * t369 + 0.4318 * (t153 + t371))
+                + s5 * (t155 + t178 + t365 + 0.15005 * (t148 - t366)));
+    let t378 = t167 + c5 * t374;
+    let t379 = t168 + s5 * t374;
+    let t380 = c5 * t376 - s5 * t377 + 0.001_243_584 * t373 + t169
+        + 0.000_299_999_999_999_972_2 * t370;
+    let t381 = t170 + 0.4318 * t378 - dtau5_dq3;
+    let dtau4_dq3 = s5 * t376 + c5 * t377 + t171
+        + 0.001_599_999_999_999_999_9 * ddw4z_dq3;
+    let t382 = c4 * t378 + s4 * t375;
+    let t383 = s4 * t378 - c4 * t375;
+    let t384 = c4 * t380 - s4 * t381 - 0.15005 * t379 + t172
+        + 0.325_119_845_500_000_1 * t366 - 0.011_273_198_999_999_992 * ddw4z_dq3;
+    let t385 = dtau4_dq3 + 0.15005 * t382 + 0.0203 * t383 + t173
+        - 0.011_273_198_999_999_992 * t366;
+    let dtau3_dq3 = 0.0203 * t379 - (s4 * t380 + c4 * t381) + t174
+        - 0.003_807_518_749_999_970_3 * t366 - 0.138_481_666_500_000_02 * ddw4z_dq3
+        + 0.025_374_999_999_999_995 * t365 - 0.891_330_000_000_000_2 * t292;
     let dtau2_dq3 = dtau3_dq3
         + 0.4318
-            * (c3 * (t407 + 4.8 * t413) + s3 * (t511 + 4.8 * t513)
-                + c3 * (t508 + 4.8 * t514) - s3 * (t402 + 4.8 * t414));
-    let dtau1_dq3 = s2 * (c3 * t516 - t420 - (t421 + s3 * t517))
-        + c2 * (t418 + s3 * t516 + t419 + c3 * t517 - 0.4318 * (4.8 * t515 - t512));
-    let t518 = t343 - t342;
-    let t519 = qd[3] * dw4y_dq4 + t341;
-    let t520 = t340 - t339 - t126;
-    let t521 = t129 + t520;
-    let t522 = w4z * dw4y_dq4 - t519;
-    let t523 = t345 + 0.4318 * t521;
-    let t524 = t518 + 0.4318 * t522;
-    let dac5x_dq4 = c5 * t523 - s5 * t220;
-    let da6z_dq4 = -c5 * t220 - s5 * t523;
-    let t525 = c5 * t519 - qd[4] * t221;
-    let ddw6z_dq4 = -qd[4] * dw5x_dq4 - s5 * t519;
-    let t526 = qd[5] * dw6y_dq4 + c6 * t525 + s6 * t520;
-    let t527 = c6 * t520 - s6 * t525 - qd[5] * dw6x_dq4;
-    let t528 = c6 * dac5x_dq4 + s6 * t524 + 0.032 * (w6z * dw6x_dq4 - w6x * t221 + t527);
-    let t529 = c6 * t524 - s6 * dac5x_dq4 + 0.032 * (w6z * dw6y_dq4 - w6y * t221 - t526);
-    let t530 = 0.09 * t528;
-    let t531 = 0.09 * t529;
-    let dtau6_dq4 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + 0.00004 * ddw6z_dq4;
-    let t532 = iw6z * dw6y_dq4 - w6y * t222 - (w6z * diw6y_dq4 - iw6y * t221)
-        + 0.00015 * t526 - 0.002_879_999_999_999_999_7 * t529;
-    let t533 = w6z * diw6x_dq4 - iw6x * t221 - (iw6z * dw6x_dq4 - w6x * t222)
-        + 0.00015 * t527 + 0.002_879_999_999_999_999_7 * t528;
-    let t534 = c6 * t530 - s6 * t531 + 0.34 * dac5x_dq4;
-    let t535 = 0.09 * (da6z_dq4 - 0.032 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4))
-        + 0.34 * da6z_dq4;
-    let t536 = -(s6 * t530 + c6 * t531) - 0.34 * t524;
-    let t537 = c6 * t532 - s6 * t533 - iw5z * t221 - w5y * t224
-        + (iw5y * dw4y_dq4 + w5z * t223) + 0.0003 * t525;
-    let t538 = dtau6_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
-        - (iw5z * dw5x_dq4 - w5x * t224) + 0.0003 * ddw6z_dq4;
-    let dtau5_dq4 = iw5y * dw5x_dq4 - w5x * t223 - (w5y * diw5x_dq4 - iw5x * t221)
-        - 0.0004 * t520 - (s6 * t532 + c6 * t533);
-    let t539 = c5 * t534 - s5 * t535;
-    let t540 = t345 + 0.450_800_000_000_000_03 * t521;
-    let t541 = t518 + 0.450_800_000_000_000_03 * t522;
-    let t542 = t539 + 0.82 * t540;
-    let t543 = 0.82 * t541 - t536;
-    let t544 = s5 * t534 + c5 * t535 - 0.369_656 * t219;
-    let t545 = c5 * t537 - s5 * t538 + 0.4318 * t536 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
-        + 0.0018 * t519 - 0.369_656 * t541;
-    let t546 = 0.4318 * t539 - dtau5_dq4 + t159 - t158 + 0.0018 * t520
-        + 0.369_656 * t540;
-    let dtau4_dq4 = t225 + w4x * diw4y_dq4 - (t225 + iw4x * dw4y_dq4) + s5 * t537
-        + c5 * t538;
-    let t547 = c4 * t542 - t408 - (t409 + s4 * t543);
-    let t548 = t405 + s4 * t542 + t406 + c4 * t543;
-    let t549 = c4 * t545 - s4 * t403 - (c4 * t404 + s4 * t546) - 0.15005 * t544;
-    let t550 = dtau4_dq4 + 0.15005 * t547 + 0.0203 * t548;
-    let dtau3_dq4 = 0.0203 * t544 - (t411 + s4 * t545 + t412 + c4 * t546);
-    let dtau2_dq4 = dtau3_dq4 + 0.4318 * (s3 * t547 + c3 * t544);
-    let dtau1_dq4 = s2 * (c3 * t549 - s3 * t550)
-        + c2 * (s3 * t549 + c3 * t550 + 0.4318 * t548);
-    let da6z_dq5 = -t356 - t357;
-    let t551 = qd[4] * dw5y_dq5 + t355;
-    let ddw6z_dq5 = -t353 - t354 - t137;
-    let t552 = c6 * t551 - qd[5] * t226;
-    let t553 = -qd[5] * dw6x_dq5 - s6 * t551;
-    let t554 = c6 * a6z + 0.032 * (w6z * dw6x_dq5 + w6x * dw5y_dq5 + t553);
-    let t555 = 0.032 * (w6y * dw5y_dq5 - w6z * t226 - t552) - s6 * a6z;
-    let t556 = 0.09 * t554;
-    let t557 = 0.09 * t555;
-    let dtau6_dq5 = iw6y * dw6x_dq5 - w6x * t227 - (w6y * diw6x_dq5 - iw6x * t226)
-        + 0.00004 * ddw6z_dq5;
-    let t558 = w6y * diw6z_dq5 - iw6z * t226 - (iw6y * dw5y_dq5 - w6z * t227)
-        + 0.00015 * t552 - 0.002_879_999_999_999_999_7 * t555;
-    let t559 = iw6x * dw5y_dq5 + w6z * diw6x_dq5 - (iw6z * dw6x_dq5 + w6x * diw6z_dq5)
-        + 0.00015 * t553 + 0.002_879_999_999_999_999_7 * t554;
-    let t560 = s6 * t556 + c6 * t557;
-    let t561 = t383 + c6 * t556 - s6 * t557;
-    let t562 = 0.09 * (da6z_dq5 - 0.032 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t226))
-        + 0.34 * da6z_dq5;
-    let t563 = c6 * t558 - s6 * t559 + iw5z * dw5y_dq5 - w5z * diw5y_dq5 + 0.0003 * t551;
-    let t564 = dtau6_dq5 + t152 - t151 + 0.0003 * ddw6z_dq5;
-    let dtau5_dq5 = t228 + w5x * diw5y_dq5 - (t228 + iw5x * dw5y_dq5)
-        - (s6 * t558 + c6 * t559);
-    let t565 = c5 * t561 - t392 - (t393 + s5 * t562);
-    let t566 = t389 + s5 * t561 + t390 + c5 * t562;
-    let dtau4_dq5 = t394 + s5 * t563 + t395 + c5 * t564;
-    let t567 = c5 * t563 - t396 - (t397 + s5 * t564) - 0.4318 * t560;
-    let t568 = 0.4318 * t565 - dtau5_dq5;
-    let t569 = c4 * t565 - s4 * t560;
-    let t570 = s4 * t565 + c4 * t560;
-    let t571 = c4 * t567 - s4 * t568 - 0.15005 * t566;
-    let t572 = dtau4_dq5 + 0.15005 * t569 + 0.0203 * t570;
-    let dtau3_dq5 = 0.0203 * t566 - (s4 * t567 + c4 * t568);
-    let dtau2_dq5 = dtau3_dq5 + 0.4318 * (s3 * t569 + c3 * t566);
-    let dtau1_dq5 = s2 * (c3 * t571 - s3 * t572)
-        + c2 * (s3 * t571 + c3 * t572 + 0.4318 * t570);
-    let t573 = qd[5] * dw6y_dq6 + t363;
-    let t574 = t362 - t361 - t141;
-    let t575 = t366 + 0.032 * (t144 + t574);
-    let t576 = -t364 - t365 + 0.032 * (w6z * dw6y_dq6 - t573);
-    let t577 = 0.09 * t575;
-    let t578 = 0.09 * t576;
-    let t579 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.00015 * t573
-        - 0.002_879_999_999_999_999_7 * t576;
-    let t580 = t147 - t146 + 0.00015 * t574 + 0.002_879_999_999_999_999_7 * t575;
-    let t581 = c6 * t577 - t377 - (t378 + s6 * t578);
-    let t582 = t375 + s6 * t577 + t376 + c6 * t578;
-    let t583 = c6 * t579 - t381 - (t382 + s6 * t580);
-    let t584 = t379 + s6 * t579 + t380 + c6 * t580;
-    let t585 = s5 * t230 + c5 * t581;
-    let t586 = s5 * t581 - c5 * t230;
-    let dtau4_dq6 = c5 * dtau6_dq6 + s5 * t583;
-    let t587 = c5 * t583 - s5 * dtau6_dq6 - 0.4318 * t582;
-    let t588 = t584 + 0.4318 * t585;
-    let t589 = c4 * t585 - s4 * t582;
-    let t590 = s4 * t585 + c4 * t582;
-    let t591 = c4 * t587 - s4 * t588 - 0.15005 * t586;
-    let t592 = dtau4_dq6 + 0.15005 * t589 + 0.0203 * t590;
-    let dtau3_dq6 = 0.0203 * t586 - (s4 * t587 + c4 * t588);
-    let dtau2_dq6 = dtau3_dq6 + 0.4318 * (s3 * t589 + c3 * t586);
-    let dtau1_dq6 = s2 * (c3 * t591 - s3 * t592)
-        + c2 * (s3 * t591 + c3 * t592 + 0.4318 * t590);
-    let t593 = l21 * dtau1_dq2 - dtau2_dq2;
-    let t594 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t593;
-    let t595 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t593 - l43 * t594;
-    let t596 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t593 - l53 * t594 - l54 * t595;
+            * (c3 * (t330 + t135 + 0.891_330_000_000_000_2 * (u3_12 - dw3z))
+                + s3 * (t179 + t382) + c3 * (t180 + t379)
+                - s3 * (t321 + t136 + 0.025_374_999_999_999_995 * u3_21));
+    let dtau1_dq3 = s2 * (c3 * t384 - t340 - (t341 + s3 * t385))
+        + c2
+            * (t338 + s3 * t384 + t339 + c3 * t385
+                - 0.4318
+                    * (0.025_374_999_999_999_995 * t367
+                        + 0.891_330_000_000_000_2 * (t148 + t366) - t383));
+    let t386 = qd[3] * dw4y_dq4 + t300;
+    let t387 = t299 - t298 - t104;
+    let t388 = c5 * t386 - qd[4] * t181;
+    let ddw6z_dq4 = -qd[4] * dw5x_dq4 - s5 * t386;
+    let dtau6_dq4 = 0.00004 * ddw6z_dq4;
+    let t389 = -w5z * t181 - w5y * dw4y_dq4 + t388;
+    let t390 = 0.00288 * (w5y * dw5x_dq4 - w5x * t181 + t387);
+    let t391 = 0.00288 * t389;
+    let t392 = c6 * dn6x_dq4 + s6 * t183 - iw5z * t181 - w5y * t185
+        + 0.000_242_159_999_999_999_97 * t388
+        - 0.00288 * (t302 - t301 + 0.4318 * (w4z * dw4y_dq4 - t386));
+    let t393 = w5z * diw5x_dq4 - iw5x * dw4y_dq4 - (iw5z * dw5x_dq4 - w5x * t185)
+        + dtau6_dq4;
+    let dtau5_dq4 = -(w5y * diw5x_dq4 - iw5x * t181) - 0.000_642_16 * t387
+        - 0.00288
+            * (c5 * (t303 + 0.4318 * (t107 + t387))
+                - s5 * 0.4318 * (2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4))
+        - (s6 * dn6x_dq4 - c6 * t183);
+    let t394 = s5 * t184 + c5 * t390;
+    let t395 = s5 * t390 - c5 * t184;
+    let t396 = c5 * t392 - s5 * t393 + 0.001_243_584 * t389 + iw4z * dw4y_dq4
+        + 0.000_299_999_999_999_972_2 * t386;
+    let t397 = w4z * diw4x_dq4 - t130 + 0.4318 * t394 - dtau5_dq4;
+    let dtau4_dq4 = s5 * t392 + c5 * t393 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4);
+    let t398 = c4 * t394 - t331 + t332 + s4 * t391;
+    let t399 = t328 + s4 * t394 - (c4 * t391 - t329);
+    let t400 = c4 * t396 - s4 * t326 - (c4 * t327 + s4 * t397) - 0.15005 * t395;
+    let t401 = dtau4_dq4 + 0.15005 * t398 + 0.0203 * t399;
+    let dtau3_dq4 = 0.0203 * t395 - (t334 + s4 * t396 + t335 + c4 * t397);
+    let dtau2_dq4 = dtau3_dq4 + 0.4318 * (s3 * t398 + c3 * t395);
+    let dtau1_dq4 = s2 * (c3 * t400 - s3 * t401)
+        + c2 * (s3 * t400 + c3 * t401 + 0.4318 * t399);
+    let t402 = qd[4] * dw5y_dq5 + t310;
+    let ddw6z_dq5 = -t308 - t309 - t111;
+    let dtau6_dq5 = 0.00004 * ddw6z_dq5;
+    let t403 = w5z * dw5y_dq5 + t402;
+    let t404 = 0.00288 * t403;
+    let t405 = c6 * dn6x_dq5 + s6 * t186 + iw5z * dw5y_dq5
+        + 0.000_242_159_999_999_999_97 * t402;
+    let t406 = w5z * diw5x_dq5 - t125 + dtau6_dq5;
+    let dtau5_dq5 = -(iw5x * dw5y_dq5 + w5y * diw5x_dq5) - 0.00288 * a6z
+        - (s6 * dn6x_dq5 - c6 * t186);
+    let t407 = t129 + s5 * t187 + c5 * t188 - t320;
+    let t408 = s5 * t188 + t318 - (c5 * t187 - t128);
+    let dtau4_dq5 = t322 + s5 * t405 + t323 + c5 * t406;
+    let t409 = c5 * t405 - t324 - (t325 + s5 * t406) + 0.001_243_584 * t403;
+    let t410 = 0.4318 * t407 - dtau5_dq5;
+    let t411 = c4 * t407 + s4 * t404;
+    let t412 = s4 * t407 - c4 * t404;
+    let t413 = c4 * t409 - s4 * t410 - 0.15005 * t408;
+    let t414 = dtau4_dq5 + 0.15005 * t411 + 0.0203 * t412;
+    let dtau3_dq5 = 0.0203 * t408 - (s4 * t409 + c4 * t410);
+    let dtau2_dq5 = dtau3_dq5 + 0.4318 * (s3 * t411 + c3 * t408);
+    let dtau1_dq5 = s2 * (c3 * t413 - s3 * t414)
+        + c2 * (s3 * t413 + c3 * t414 + 0.4318 * t412);
+    let t415 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t416 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t415;
+    let t417 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t415 - l43 * t416;
+    let t418 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t415 - l53 * t416 - l54 * t417;
     let dqdd6_dq2 = dqdd6_dtau6
-        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t593 - l63 * t594 - l64 * t595
-            - l65 * t596);
-    let dqdd5_dq2 = inv_d5 * t596 - l65 * dqdd6_dq2;
-    let dqdd4_dq2 = inv_d4 * t595 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
-    let dqdd3_dq2 = inv_d3 * t594 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2;
-    let dqdd2_dq2 = inv_d2 * t593 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t415 - l63 * t416 - l64 * t417
+            - l65 * t418);
+    let dqdd5_dq2 = inv_d5 * t418 - l65 * dqdd6_dq2;
+    let dqdd4_dq2 = inv_d4 * t417 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2 = inv_d3 * t416 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2;
+    let dqdd2_dq2 = inv_d2 * t415 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
-    let t597 = l21 * dtau1_dq3 - dtau2_dq3;
-    let t598 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t597;
-    let t599 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t597 - l43 * t598;
-    let t600 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t597 - l53 * t598 - l54 * t599;
+    let t419 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t420 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t419;
+    let t421 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t419 - l43 * t420;
+    let t422 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t419 - l53 * t420 - l54 * t421;
     let dqdd6_dq3 = dqdd6_dtau6
-        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t597 - l63 * t598 - l64 * t599
-            - l65 * t600);
-    let dqdd5_dq3 = inv_d5 * t600 - l65 * dqdd6_dq3;
-    let dqdd4_dq3 = inv_d4 * t599 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
-    let dqdd3_dq3 = inv_d3 * t598 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3;
-    let dqdd2_dq3 = inv_d2 * t597 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t419 - l63 * t420 - l64 * t421
+            - l65 * t422);
+    let dqdd5_dq3 = inv_d5 * t422 - l65 * dqdd6_dq3;
+    let dqdd4_dq3 = inv_d4 * t421 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3 = inv_d3 * t420 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3;
+    let dqdd2_dq3 = inv_d2 * t419 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
-    let t601 = l21 * dtau1_dq4 - dtau2_dq4;
-    let t602 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t601;
-    let t603 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t601 - l43 * t602;
-    let t604 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t601 - l53 * t602 - l54 * t603;
+    let t423 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t424 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t423;
+    let t425 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t423 - l43 * t424;
+    let t426 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t423 - l53 * t424 - l54 * t425;
     let dqdd6_dq4 = dqdd6_dtau6
-        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t601 - l63 * t602 - l64 * t603
-            - l65 * t604);
-    let dqdd5_dq4 = inv_d5 * t604 - l65 * dqdd6_dq4;
-    let dqdd4_dq4 = inv_d4 * t603 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
-    let dqdd3_dq4 = inv_d3 * t602 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4;
-    let dqdd2_dq4 = inv_d2 * t601 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t423 - l63 * t424 - l64 * t425
+            - l65 * t426);
+    let dqdd5_dq4 = inv_d5 * t426 - l65 * dqdd6_dq4;
+    let dqdd4_dq4 = inv_d4 * t425 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4 = inv_d3 * t424 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4;
+    let dqdd2_dq4 = inv_d2 * t423 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
-    let t605 = l21 * dtau1_dq5 - dtau2_dq5;
-    let t606 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t605;
-    let t607 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t605 - l43 * t606;
-    let t608 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t605 - l53 * t606 - l54 * t607;
+    let t427 = l21 * dtau1_dq5 - dtau2_dq5;
+    let t428 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t427;
+    let t429 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t427 - l43 * t428;
+    let t430 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t427 - l53 * t428 - l54 * t429;
     let dqdd6_dq5 = dqdd6_dtau6
-        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t605 - l63 * t606 - l64 * t607
-            - l65 * t608);
-    let dqdd5_dq5 = inv_d5 * t608 - l65 * dqdd6_dq5;
-    let dqdd4_dq5 = inv_d4 * t607 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
-    let dqdd3_dq5 = inv_d3 * t606 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5;
-    let dqdd2_dq5 = inv_d2 * t605 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t427 - l63 * t428 - l64 * t429
+            - l65 * t430);
+    let dqdd5_dq5 = inv_d5 * t430 - l65 * dqdd6_dq5;
+    let dqdd4_dq5 = inv_d4 * t429 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5 = inv_d3 * t428 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5;
+    let dqdd2_dq5 = inv_d2 * t427 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
-    let t609 = l21 * dtau1_dq6 - dtau2_dq6;
-    let t610 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t609;
-    let t611 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t609 - l43 * t610;
-    let t612 = t584 + l51 * dtau1_dq6 - l52 * t609 - l53 * t610 - l54 * t611;
+    let t431 = t193 + l21 * dtau1_dq6;
+    let t432 = t193 + l31 * dtau1_dq6 - l32 * t431;
+    let t433 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t431 - l43 * t432;
+    let t434 = t190 + l51 * dtau1_dq6 - l52 * t431 - l53 * t432 - l54 * t433;
     let dqdd6_dq6 = dqdd6_dtau6
-        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t609 - l63 * t610 - l64 * t611
-            - l65 * t612);
-    let dqdd5_dq6 = inv_d5 * t612 - l65 * dqdd6_dq6;
-    let dqdd4_dq6 = inv_d4 * t611 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6 = inv_d3 * t610 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6;
-    let dqdd2_dq6 = inv_d2 * t609 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+        * (l61 * dtau1_dq6 - l62 * t431 - l63 * t432 - l64 * t433 - l65 * t434);
+    let dqdd5_dq6 = inv_d5 * t434 - l65 * dqdd6_dq6;
+    let dqdd4_dq6 = inv_d4 * t433 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6 = inv_d3 * t432 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6;
+    let dqdd2_dq6 = inv_d2 * t431 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
-    let t613 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t614 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t613;
-    let t615 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t613 - l43 * t614;
-    let t616 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t613 - l53 * t614 - l54 * t615;
+    let t435 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t436 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t435;
+    let t437 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t435 - l43 * t436;
+    let t438 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t435 - l53 * t436 - l54 * t437;
     let dqdd6_dqd1 = dqdd6_dtau6
-        * (l61 * dtau1_dqd1 - dtau1_dqd6 - l62 * t613 - l63 * t614 - l64 * t615
-            - l65 * t616);
-    let dqdd5_dqd1 = inv_d5 * t616 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t615 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t614 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t435 - l63 * t436 - l64 * t437
+            - l65 * t438);
+    let dqdd5_dqd1 = inv_d5 * t438 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t437 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1 = inv_d3 * t436 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t613 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t435 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t617 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t618 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t617;
-    let t619 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t617 - l43 * t618;
-    let t620 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t617 - l53 * t618 - l54 * t619;
+    let t439 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t440 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t439;
+    let t441 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t439 - l43 * t440;
+    let t442 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t439 - l53 * t440 - l54 * t441;
     let dqdd6_dqd2 = dqdd6_dtau6
-        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t617 - l63 * t618 - l64 * t619
-            - l65 * t620);
-    let dqdd5_dqd2 = inv_d5 * t620 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t619 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t618 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t439 - l63 * t440 - l64 * t441
+            - l65 * t442);
+    let dqdd5_dqd2 = inv_d5 * t442 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t441 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2 = inv_d3 * t440 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t617 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t439 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t621 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t622 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t621;
-    let t623 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t621 - l43 * t622;
-    let t624 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t621 - l53 * t622 - l54 * t623;
+    let t443 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t444 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t443;
+    let t445 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t443 - l43 * t444;
+    let t446 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t443 - l53 * t444 - l54 * t445;
     let dqdd6_dqd3 = dqdd6_dtau6
-        * (l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t621 - l63 * t622 - l64 * t623
-            - l65 * t624);
-    let dqdd5_dqd3 = inv_d5 * t624 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t623 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t622 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        * (l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t443 - l63 * t444 - l64 * t445
+            - l65 * t446);
+    let dqdd5_dqd3 = inv_d5 * t446 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t445 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3 = inv_d3 * t444 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t621 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t443 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let t625 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t626 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t625;
-    let t627 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t625 - l43 * t626;
-    let t628 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t625 - l53 * t626 - l54 * t627;
+    let t447 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t448 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t447;
+    let t449 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t447 - l43 * t448;
+    let t450 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t447 - l53 * t448 - l54 * t449;
     let dqdd6_dqd4 = dqdd6_dtau6
-        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t625 - l63 * t626 - l64 * t627
-            - l65 * t628);
-    let dqdd5_dqd4 = inv_d5 * t628 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t627 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t626 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t447 - l63 * t448 - l64 * t449
+            - l65 * t450);
+    let dqdd5_dqd4 = inv_d5 * t450 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t449 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4 = inv_d3 * t448 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t625 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t447 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let t629 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t630 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t629;
-    let t631 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t629 - l43 * t630;
-    let t632 = l51 * dtau1_dqd5 - l52 * t629 - l53 * t630 - l54 * t631
+    let t451 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t452 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t451;
+    let t453 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t451 - l43 * t452;
+    let t454 = l51 * dtau1_dqd5 - l52 * t451 - l53 * t452 - l54 * t453
         - 0.427_283_020_935_4;
     let dqdd6_dqd5 = dqdd6_dtau6
-        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t629 - l63 * t630 - l64 * t631
-            - l65 * t632);
-    let dqdd5_dqd5 = inv_d5 * t632 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t631 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t630 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t451 - l63 * t452 - l64 * t453
+            - l65 * t454);
+    let dqdd5_dqd5 = inv_d5 * t454 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t453 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5 = inv_d3 * t452 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t629 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t451 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t633 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t634 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t633;
-    let t635 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t633 - l43 * t634;
-    let t636 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t633 - l53 * t634 - l54 * t635;
+    let t455 = l21 * dtau6_dqd1 - dtau2_dqd6;
+    let t456 = l31 * dtau6_dqd1 - dtau3_dqd6 - l32 * t455;
+    let t457 = l41 * dtau6_dqd1 - dtau4_dqd6 - l42 * t455 - l43 * t456;
+    let t458 = l51 * dtau6_dqd1 - dtau5_dqd6 - l52 * t455 - l53 * t456 - l54 * t457;
     let dqdd6_dqd6 = dqdd6_dtau6
-        * (l61 * dtau1_dqd6 - l62 * t633 - l63 * t634 - l64 * t635 - l65 * t636
+        * (l61 * dtau6_dqd1 - l62 * t455 - l63 * t456 - l64 * t457 - l65 * t458
             - 0.215_823_253_273_2);
-    let dqdd5_dqd6 = inv_d5 * t636 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t635 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t634 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd5_dqd6 = inv_d5 * t458 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t457 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6 = inv_d3 * t456 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t633 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t455 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
+    let dqdd1_dqd6 = -inv_d1 * dtau6_dqd1 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let t637 = l21 * l32 - l31;
-    let t638 = l21 * l42 - l41 - l43 * t637;
-    let t639 = l21 * l52 - l51 - l53 * t637 - l54 * t638;
+    let t459 = l21 * l32 - l31;
+    let t460 = l21 * l42 - l41 - l43 * t459;
+    let t461 = l21 * l52 - l51 - l53 * t459 - l54 * t460;
     let dqdd6_dtau1 = dqdd6_dtau6
-        * (l21 * l62 - l61 - l63 * t637 - l64 * t638 - l65 * t639);
-    let dqdd5_dtau1 = inv_d5 * t639 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t638 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t637 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        * (l21 * l62 - l61 - l63 * t459 - l64 * t460 - l65 * t461);
+    let dqdd5_dtau1 = inv_d5 * t461 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t460 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1 = inv_d3 * t459 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let t640 = l32 * l43 - l42;
-    let t641 = l32 * l53 - l52 - l54 * t640;
-    let dqdd6_dtau2 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t640 - l65 * t641);
-    let dqdd5_dtau2 = inv_d5 * t641 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t640 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t462 = l32 * l43 - l42;
+    let t463 = l32 * l53 - l52 - l54 * t462;
+    let dqdd6_dtau2 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t462 - l65 * t463);
+    let dqdd5_dtau2 = inv_d5 * t463 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t462 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2 - l52 * dqdd5_dtau2
         - l62 * dqdd6_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let t642 = l43 * l54 - l53;
-    let dqdd6_dtau3 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t642);
-    let dqdd5_dtau3 = inv_d5 * t642 - l65 * dqdd6_dtau3;
+    let t464 = l43 * l54 - l53;
+    let dqdd6_dtau3 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t464);
+    let dqdd5_dtau3 = inv_d5 * t464 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3;
     let dqdd2_dtau3 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
@@ -6017,13 +5268,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (179 mul, 123 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (156 mul, 102 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -6033,91 +5286,73 @@ pub fn joint_wrenches_loaded(
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
-    let ([s2, s3, s4, s5, s6], [c2, c3, c4, c5, c6]) = Real::sin_cos_array([
+    let ([s2, s3, s4, s5], [c2, c3, c4, c5]) = Real::sin_cos_array([
         q[1],
         q[2],
         q[3],
         q[4],
-        q[5],
     ]);
-    let t1 = 0.000_242_16 * c6;
-    let t2 = 0.000_242_16 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t4 - t3;
-    let t5 = t3 - t4;
-    let ic5_11 = ir6_11 + 0.0003;
-    let ic5_33 = ir6_11 + 0.0004;
-    let t6 = 0.002_879_999_999_999_999_7 * s5;
-    let hr5z = 0.002_879_999_999_999_999_7 * c5;
-    let t7 = c5 * ic5_11;
-    let t8 = 0.000_339_999_999_999_999_97 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.000_339_999_999_999_999_97 * c5;
-    let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t7 + s5 * t8;
-    let ir5_13 = s5 * t7 - c5 * t8;
-    let t11 = c5 * t5;
-    let t12 = s5 * t5;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let t13 = 0.002_487_167_999_999_999_7 * c5;
-    let t14 = 0.001_243_583_999_999_999_8 * s5;
-    let ic4_13 = ir5_13 + t14;
-    let t15 = c5 * t9 - s5 * t10 + t14;
-    let hc4z = hr5z + 0.55533;
-    let ic4_11 = ir5_11 + t13 + 0.248_614_958_000_000_02;
-    let ic4_22 = ic5_33 + t13 + 0.248_614_958_000_000_02;
-    let ic4_33 = ir5_33 + 0.0013;
-    let f4at3z = c4 * t6;
-    let hr4z = s4 * t6;
-    let hc3x = 0.025_374_999_999_999_998 - f4at3z;
-    let t16 = c4 * ic4_11 + s4 * t11;
-    let t17 = c4 * n5at4x;
-    let t18 = -t17 - s4 * ic4_22;
-    let ir4_12 = c4 * ic4_13 + s4 * t12;
-    let t19 = s4 * n5at4x;
-    let m34 = c4 * t12 - s4 * ic4_13;
-    let ir4_11 = c4 * t16 - s4 * t18;
-    let ir4_13 = -s4 * t16 - c4 * t18;
-    let ir4_23 = c4 * m45 - s4 * t15;
-    let ir4_33 = -s4 * (c4 * t11 - s4 * ic4_11) - c4 * (t19 - c4 * ic4_22);
-    let t20 = 0.3001 * hr4z;
-    let t21 = -0.0203 * hc4z;
-    let ic3_12 = ir4_12 + t21;
-    let ic3_13 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z - 0.003_807_518_749_999_999_4;
-    let t22 = c4 * t15 + s4 * m45 + t21;
-    let t23 = -0.0406 * f4at3z;
-    let hc3y = hc4z + 0.336;
-    let hc3z = hr4z + 0.975_482_499_999_999_9;
-    let ic3_11 = ir4_11 + t20 + 0.247_000_821_125;
-    let ic3_22 = ic4_33 + t20 + t23 + 0.170_495_933_624_999_98;
-    let ic3_23 = ir4_23 - 0.15005 * hc4z - 0.055_154_4;
-    let ic3_33 = ir4_33 + t23 + 0.110_035_112_5;
+    let t1 = 0.00288 * s5;
+    let hr5z = 0.00288 * c5;
+    let t2 = 0.000_242_159_999_999_999_97 * c5;
+    let t3 = 0.00004 * s5;
+    let t4 = 0.000_242_159_999_999_999_97 * s5;
+    let m46 = 0.00004 * c5;
+    let ir5_11 = c5 * t2 + s5 * t3;
+    let ir5_13 = s5 * t2 - c5 * t3;
+    let ir5_33 = s5 * t4 + c5 * m46;
+    let t5 = 0.002_487_168 * c5;
+    let t6 = 0.001_243_584 * s5;
+    let ic4_13 = ir5_13 + t6;
+    let ic4_22 = t5 + 0.000_642_16;
+    let t7 = c5 * t4 - s5 * m46 + t6;
+    let ic4_11 = ir5_11 + t5 + 0.000_299_999_999_999_972_2;
+    let ic4_33 = ir5_33 + 0.001_599_999_999_999_999_9;
+    let f4at3z = c4 * t1;
+    let hr4z = s4 * t1;
+    let t8 = c4 * ic4_11;
+    let t9 = s4 * ic4_22;
+    let ir4_12 = c4 * ic4_13;
+    let m34 = -s4 * ic4_13;
+    let ir4_11 = c4 * t8 + s4 * t9;
+    let ir4_13 = c4 * t9 - s4 * t8;
+    let ir4_23 = -s4 * t7;
+    let ir4_33 = s4 * s4 * ic4_11 + c4 * c4 * ic4_22;
+    let t10 = 0.3001 * hr4z;
+    let t11 = -0.000_058_464 * c5;
+    let t12 = -0.0406 * f4at3z;
+    let ic3_22 = ic4_33 + t10 + t12;
+    let hc3x = 0.025_374_999_999_999_995 - f4at3z;
+    let hc3y = hr5z + 0.891_330_000_000_000_2;
+    let ic3_11 = ir4_11 + t10 + 0.325_119_845_500_000_1;
+    let ic3_12 = ir4_12 + t11 - 0.011_273_198_999_999_992;
+    let ic3_13 = ir4_13 + 0.15005 * f4at3z - 0.0203 * hr4z - 0.003_807_518_749_999_970_3;
+    let t13 = c4 * t7 + t11 - 0.011_273_198_999_999_992;
+    let ic3_23 = ir4_23 - 0.000_432_144 * c5 - 0.138_481_666_500_000_02;
+    let ic3_33 = ir4_33 + t12 + 0.358_650_070_500_000_03;
     let hr3x = c3 * hc3x - s3 * hc3y;
     let hr3y = s3 * hc3x + c3 * hc3y;
-    let t24 = c3 * ic3_11 - s3 * t22;
-    let t25 = c3 * ic3_12 - s3 * ic3_22;
+    let t14 = c3 * ic3_11 - s3 * t13;
+    let t15 = c3 * ic3_12 - s3 * ic3_22;
     let ir3_13 = c3 * ic3_13 - s3 * ic3_23;
-    let t26 = s3 * ic3_11 + c3 * t22;
-    let t27 = s3 * ic3_12 + c3 * ic3_22;
+    let t16 = s3 * ic3_11 + c3 * t13;
+    let t17 = s3 * ic3_12 + c3 * ic3_22;
     let ir3_23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_11 = c3 * t24 - s3 * t25;
-    let ir3_12 = s3 * t24 + c3 * t25;
-    let ir3_22 = s3 * t26 + c3 * t27;
-    let t28 = -0.4318 * hr3y;
-    let t29 = 0.8636 * hr3x;
-    let ic2_11 = ir3_11 + 1.031_185_149_999_999_8;
-    let ic2_12 = ir3_12 + t28 - 0.007_099_2;
-    let ic2_13 = ir3_13 - 0.4318 * hc3z - 0.269_178;
-    let ic2_22 = ir3_22 + t29 + 2.633_046_352;
+    let ir3_11 = c3 * t14 - s3 * t15;
+    let ir3_12 = s3 * t14 + c3 * t15;
+    let ir3_22 = s3 * t16 + c3 * t17;
+    let t18 = -0.4318 * hr3y;
+    let t19 = 0.8636 * hr3x;
+    let ic2_22 = ir3_22 + t19;
+    let ic2_11 = ir3_11 - 1.601_861_202;
+    let ic2_12 = ir3_12 + t18 - 0.007_099_2;
+    let ic2_13 = ir3_13 - 0.4318 * hr4z - 0.690_391_343_5;
     let ic2_23 = ir3_23 - 0.023_751;
-    let ic2_33 = ic3_33 + t29 + 1.748_114_002;
+    let ic2_33 = ic3_33 + t19 + 1.748_114_002_000_000_1;
     let m12 = s2 * ic2_13 + c2 * ic2_23;
-    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (c3 * t26 - s3 * t27 + t28 - 0.007_099_2))
+    let ir2_33 = s2 * (s2 * ic2_11 + c2 * (c3 * t16 - s3 * t17 + t18 - 0.007_099_2))
         + c2 * (s2 * ic2_12 + c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.35;
+    let ic1_33 = ir2_33 + 3.153_542_285_625_000_4;
     let m23 = ic3_33 + 0.4318 * hr3x;
     let m13 = s2 * ir3_13 + c2 * ir3_23;
     let n4at3y = ic4_33 + 0.15005 * hr4z - 0.0203 * f4at3z;
@@ -6126,36 +5361,34 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n4at2y = s3 * ir4_12 + c3 * n4at3y - 0.4318 * f4at3z;
     let m24 = m34 + 0.4318 * f4at2y;
     let m14 = s2 * n4at2x + c2 * n4at2y;
-    let n5at4y = -ic5_33 - 0.001_243_583_999_999_999_8 * c5;
-    let t30 = c4 * hr5z;
+    let n5at4y = -0.001_243_584 * c5 - 0.000_642_16;
+    let t20 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let n5at3x = t17 - s4 * n5at4y + 0.000_432_143_999_999_999_9 * s5;
-    let n5at3y = m45 - 0.15005 * t30 - 0.0203 * f5at3z;
-    let m35 = -t19 - c4 * n5at4y - 0.000_058_463_999_999_999_99 * s5;
-    let f5at2y = -s3 * t30 - c3 * t6;
+    let n5at3y = -0.15005 * t20 - 0.0203 * f5at3z;
+    let n5at3x = 0.000_432_144 * s5 - s4 * n5at4y;
+    let m35 = -c4 * n5at4y - 0.000_058_464 * s5;
+    let f5at2y = -s3 * t20 - c3 * t1;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y - 0.4318 * f5at3z;
     let m25 = m35 + 0.4318 * f5at2y;
     let m15 = s2 * n5at2x + c2 * n5at2y;
-    let t31 = 0.00004 * s5;
-    let m46 = 0.00004 * c5;
-    let t32 = c4 * t31;
-    let m36 = s4 * t31;
-    let n6at2x = -c3 * t32 - s3 * m46;
-    let n6at2y = c3 * m46 - s3 * t32;
+    let t21 = c4 * t3;
+    let m36 = s4 * t3;
+    let n6at2x = -c3 * t21 - s3 * m46;
+    let n6at2y = c3 * m46 - s3 * t21;
     let m16 = s2 * n6at2x + c2 * n6at2y;
     let m11 = ic1_33 + 0.784_029_968_642;
     let m22 = ic2_33 + 2.324_814_845;
     let m33 = ic3_33 + 0.576_873_331_938_000_1;
     let m44 = ic4_33 + 0.190_790_626_123_68;
-    let m55 = ic5_33 + 0.170_706_291_657_000_02;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 + qd[0] * qd[2] * m13
         + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
         + 0.5 * qd[1] * qd[1] * m22 + qd[1] * qd[2] * m23 + qd[1] * qd[3] * m24
         + qd[1] * qd[4] * m25 + qd[1] * qd[5] * m36 + 0.5 * qd[2] * qd[2] * m33
         + qd[2] * qd[3] * m34 + qd[2] * qd[4] * m35 + qd[2] * qd[5] * m36
-        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
-        + 0.5 * qd[4] * qd[4] * m55 + 0.097_052_252_834_000_03 * qd[5] * qd[5]
+        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[5] * m46
+        + 0.085_674_225_828_500_01 * qd[4] * qd[4]
+        + 0.097_052_252_834_000_03 * qd[5] * qd[5]
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.

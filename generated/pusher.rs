@@ -755,12 +755,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (191 mul, 131 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (185 mul, 122 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -778,127 +780,122 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         q[5],
         q[6],
     ]);
-    let t1 = 0.001_759_191_355_045_37 * c7;
-    let t2 = 0.000_419_616_247_554_681_66 * s7;
-    let t3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
-    let t4 = 0.001_759_191_355_045_37 * s7;
-    let t5 = 0.000_419_616_247_554_681_66 * c7;
+    let t1 = 0.001_339_575_107_490_688_4 * s7;
+    let t2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
+    let t3 = 0.001_339_575_107_490_688_4 * c7;
     let m67 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let ir7_22 = c7 * t1 + s7 * t2;
-    let ir7_23 = s7 * t1 - c7 * t2;
-    let t6 = c7 * t4 - s7 * t5;
-    let ir7_33 = s7 * t4 + c7 * t5;
-    let ic6_22 = ir7_22 + 0.000_001_338_318_470_429_252;
-    let ic6_33 = ir7_33 + 0.000_000_238_761_041_672_824_3;
+    let t4 = s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t5 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = 0.001_759_430_116_087_043 + ir7_33;
     let hr6x = 0.005_026_548_245_743_671 * s6;
     let hr6z = 0.005_026_548_245_743_671 * c6;
-    let t7 = -c6 * t3;
-    let t8 = 0.001_375_998_732_716_408_4 * s6 + t7;
-    let t9 = s6 * t3;
-    let t10 = c6 * ic6_22 - t9;
-    let t11 = s6 * m67;
-    let ir6_12 = t11 + c6 * ir7_23;
-    let t12 = t9 + 0.001_375_998_732_716_408_4 * c6;
-    let t13 = t7 - s6 * ic6_22;
-    let t14 = c6 * m67;
-    let m56 = t14 - s6 * ir7_23;
-    let ir6_11 = s6 * t8 + c6 * t10;
-    let ir6_13 = c6 * t8 - s6 * t10;
-    let t15 = t11 + c6 * t6;
-    let ir6_23 = t14 - s6 * t6;
-    let ir6_33 = c6 * t12 - s6 * t13;
-    let t16 = 0.003_227_043_973_767_436_7 * c6;
-    let t17 = -0.001_613_521_986_883_718_3 * s6;
-    let ic5_13 = ir6_13 + t17;
-    let t18 = s6 * t12 + c6 * t13 + t17;
-    let hc5z = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11 = ir6_11 + t16 + 0.047_246_281_541_241_775;
-    let ic5_22 = ic6_33 + t16 + 0.047_246_281_541_241_775;
-    let ic5_33 = ir6_33 + 0.001_030_833_518_662_824_2;
+    let t6 = -c6 * t2;
+    let t7 = t6 - 0.000_384_530_940_799_391_4 * s6;
+    let t8 = s6 * t2;
+    let t9 = -t8 - c6 * t4;
+    let t10 = s6 * m67;
+    let ir6_12 = t10 + c6 * ir7_23;
+    let t11 = t8 - 0.000_384_530_940_799_391_4 * c6;
+    let t12 = t6 + s6 * t4;
+    let t13 = c6 * m67;
+    let m56 = t13 - s6 * ir7_23;
+    let ir6_11 = s6 * t7 + c6 * t9;
+    let ir6_13 = c6 * t7 - s6 * t9;
+    let t14 = t10 + c6 * t5;
+    let ir6_23 = t13 - s6 * t5;
+    let ir6_33 = c6 * t11 - s6 * t12;
+    let t15 = 0.003_227_043_973_767_436_7 * c6;
+    let ic5_11 = ir6_11 + t15;
+    let t16 = -0.001_613_521_986_883_718_3 * s6;
+    let ic5_13 = ir6_13 + t16;
+    let t17 = s6 * t11 + c6 * t12 + t16;
+    let ic5_22 = ic6_33 + t15 - 0.001_760_529_673_515_806_8;
+    let ic5_33 = ir6_33 + 0.002_791_363_192_178_624;
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t19 = c5 * ic5_11 - s5 * t15;
-    let t20 = c5 * ir6_12;
-    let t21 = t20 - s5 * ic5_22;
+    let t18 = c5 * ic5_11 - s5 * t14;
+    let t19 = c5 * ir6_12;
+    let t20 = t19 - s5 * ic5_22;
     let n5at4y = c5 * ic5_13 - s5 * ir6_23;
-    let t22 = s5 * ic5_11 + c5 * t15;
-    let t23 = s5 * ir6_12;
-    let t24 = t23 + c5 * ic5_22;
+    let t21 = s5 * ic5_11 + c5 * t14;
+    let t22 = s5 * ir6_12;
+    let t23 = t22 + c5 * ic5_22;
     let m45 = s5 * ic5_13 + c5 * ir6_23;
-    let ir5_12 = c5 * t18 - s5 * m56;
-    let ir5_13 = s5 * t18 + c5 * m56;
-    let ir5_22 = c5 * t19 - s5 * t21;
-    let ir5_23 = s5 * t19 + c5 * t21;
-    let t25 = c5 * t22 - s5 * t24;
-    let ir5_33 = s5 * t22 + c5 * t24;
-    let ic4_11 = ic5_33 + 0.000_883_968_774_496_481_5;
-    let ic4_22 = ir5_22 + 0.000_883_968_774_496_481_5;
-    let ic4_33 = ir5_33 + 0.000_635_154_636_332_17;
-    let hr4x = s4 * hc5z + c4 * hr5y;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t26 = c4 * n5at4y;
-    let t27 = s4 * ic4_11 + t26;
-    let t28 = s4 * ir5_12 + c4 * ic4_22;
+    let ir5_12 = c5 * t17 - s5 * m56;
+    let ir5_13 = s5 * t17 + c5 * m56;
+    let ir5_22 = c5 * t18 - s5 * t20;
+    let ir5_23 = s5 * t18 + c5 * t20;
+    let t24 = c5 * t21 - s5 * t23;
+    let ir5_33 = s5 * t21 + c5 * t23;
+    let hc4x = hr6z + 0.183_124_613_874_994_12;
+    let ic4_11 = ic5_33 - 0.049_006_811_214_757_58;
+    let ic4_33 = ir5_33 + 0.049_641_965_851_089_764;
+    let hr4x = s4 * hc4x + c4 * hr5y;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t25 = c4 * n5at4y;
+    let t26 = s4 * ic4_11 + t25;
+    let t27 = s4 * ir5_12 + c4 * ir5_22;
     let ir4_12 = s4 * ir5_13 + c4 * ir5_23;
-    let t29 = -s4 * n5at4y;
-    let t30 = c4 * ic4_11 + t29;
-    let t31 = c4 * ir5_12 - s4 * ic4_22;
+    let t28 = -s4 * n5at4y;
+    let t29 = c4 * ic4_11 + t28;
+    let t30 = c4 * ir5_12 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let ir4_11 = s4 * t27 + c4 * t28;
-    let ir4_13 = c4 * t27 - s4 * t28;
-    let t32 = s4 * m45 + c4 * t25;
-    let ir4_23 = c4 * m45 - s4 * t25;
-    let ir4_33 = c4 * t30 - s4 * t31;
-    let t33 = 0.8 * hr4z;
-    let t34 = -0.4 * hr4x;
-    let ic3_13 = ir4_13 + t34;
-    let t35 = -0.4 * hr5z;
-    let ic3_23 = ir4_23 + t35;
-    let t36 = s4 * t30 + c4 * t31 + t34;
-    let t37 = m34 + t35;
-    let hc3z = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11 = ir4_11 + t33 + 0.342_341_010_222_600_9;
-    let ic3_22 = ic4_33 + t33 + 0.342_341_010_222_600_9;
-    let ic3_33 = ir4_33 + 0.002_850_454_979_196_319_6;
+    let ir4_11 = s4 * t26 + c4 * t27;
+    let ir4_13 = c4 * t26 - s4 * t27;
+    let t31 = s4 * m45 + c4 * t24;
+    let ir4_23 = c4 * m45 - s4 * t24;
+    let ir4_33 = c4 * t29 - s4 * t30;
+    let t32 = 0.8 * hr4z;
+    let ic3_11 = ir4_11 + t32;
+    let t33 = -0.4 * hr4x;
+    let ic3_13 = ir4_13 + t33;
+    let t34 = -0.4 * hr5z;
+    let ic3_23 = ir4_23 + t34;
+    let t35 = s4 * t29 + c4 * t30 + t33;
+    let t36 = m34 + t34;
+    let ic3_22 = ic4_33 + t32 - 0.049_890_779_989_254_03;
+    let ic3_33 = ir4_33 + 0.052_741_234_968_450_39;
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t38 = c3 * ic3_11 - s3 * t32;
-    let t39 = c3 * ir4_12;
-    let t40 = t39 - s3 * ic3_22;
+    let t37 = c3 * ic3_11 - s3 * t31;
+    let t38 = c3 * ir4_12;
+    let t39 = t38 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t41 = s3 * ir4_12;
+    let t40 = s3 * ir4_12;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_12 = c3 * t36 - s3 * t37;
-    let ir3_13 = s3 * t36 + c3 * t37;
-    let ir3_22 = c3 * t38 - s3 * t40;
-    let ir3_23 = s3 * t38 + c3 * t40;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t32) + c3 * (t41 + c3 * ic3_22);
-    let ic2_11 = ic3_33 + 0.038_013_271_108_436_51;
-    let ic2_22 = ir3_22 + 0.038_013_271_108_436_51;
-    let ic2_33 = ir3_33 + 0.014_451_326_206_513_055;
-    let hr2x = c2 * hc3z - s2 * hr3y;
-    let t42 = -c2 * n3at2y;
+    let ir3_12 = c3 * t35 - s3 * t36;
+    let ir3_13 = s3 * t35 + c3 * t36;
+    let ir3_22 = c3 * t37 - s3 * t39;
+    let ir3_23 = s3 * t37 + c3 * t39;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t31) + c3 * (t40 + c3 * ic3_22);
+    let hc2x = hr4z + 0.935_252_132_973_681_4;
+    let ic2_11 = ic3_33 - 0.392_231_790_211_855;
+    let ic2_33 = ir3_33 + 0.406_683_116_418_368_1;
+    let hr2x = c2 * hc2x - s2 * hr3y;
+    let t41 = -c2 * n3at2y;
     let m12 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33 = -s2 * (t42 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.100_144_536_452_111_24;
-    let m13 = t42 - s2 * ic3_33 + 0.1 * hr3y;
+    let ir2_33 = -s2 * (t41 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ir3_22);
+    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.530_389_597_772_402_6;
+    let m13 = t41 - s2 * ic3_33 + 0.1 * hr3y;
     let n4at3y = ic4_33 + 0.4 * hr4z;
     let f4at2z = s3 * hr4z;
-    let n4at2y = t39 - s3 * n4at3y;
-    let m24 = t41 + c3 * n4at3y;
+    let n4at2y = t38 - s3 * n4at3y;
+    let m24 = t40 + c3 * n4at3y;
     let m14 = -s2 * m34 - c2 * n4at2y + 0.1 * f4at2z;
-    let t43 = c4 * hr5z;
-    let m35 = t29 + c4 * ic5_33;
-    let n5at3x = t26 + s4 * ic5_33 - 0.4 * hr5y;
-    let n5at3y = m45 - 0.4 * t43;
-    let f5at2z = c3 * hr5y - s3 * t43;
+    let t42 = c4 * hr5z;
+    let m35 = t28 + c4 * ic5_33;
+    let n5at3x = t25 + s4 * ic5_33 - 0.4 * hr5y;
+    let n5at3y = m45 - 0.4 * t42;
+    let f5at2z = c3 * hr5y - s3 * t42;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = -s2 * m35 - c2 * n5at2y + 0.1 * f5at2z;
     let n6at5y = ic6_33 + 0.001_613_521_986_883_718_3 * c6;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t20 - s5 * n6at5y;
-    let m46 = t23 + c5 * n6at5y;
+    let n6at4y = t19 - s5 * n6at5y;
+    let m46 = t22 + c5 * n6at5y;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let m36 = c4 * m56 - s4 * n6at4y;
     let n6at3x = s4 * m56 + c4 * n6at4y - 0.4 * f6at4z;
@@ -907,8 +904,8 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = -s2 * m36 - c2 * n6at2y + 0.1 * f6at2z;
-    let n7at5x = t7 + 0.001_374_660_414_245_979 * s6;
-    let m57 = t9 + 0.001_374_660_414_245_979 * c6;
+    let n7at5x = t6 + 0.001_374_660_414_245_979 * s6;
+    let m57 = t8 + 0.001_374_660_414_245_979 * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
     let m47 = s5 * n7at5x + c5 * m67;
     let n7at3x = s4 * m57 + c4 * n7at4y;
@@ -951,128 +948,123 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
         q[5],
         q[6],
     ]);
-    let t1 = Lanes::splat(0.001_759_191_355_045_37) * c7;
-    let t2 = Lanes::splat(0.000_419_616_247_554_681_66) * s7;
-    let t3 = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * s7;
-    let t4 = Lanes::splat(0.001_759_191_355_045_37) * s7;
-    let t5 = Lanes::splat(0.000_419_616_247_554_681_66) * c7;
+    let t1 = Lanes::splat(0.001_339_575_107_490_688_4) * s7;
+    let t2 = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * s7;
+    let t3 = Lanes::splat(0.001_339_575_107_490_688_4) * c7;
     let m67 = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * c7;
-    let ir7_22 = c7 * t1 + s7 * t2;
-    let ir7_23 = s7 * t1 - c7 * t2;
-    let t6 = c7 * t4 - s7 * t5;
-    let ir7_33 = s7 * t4 + c7 * t5;
-    let ic6_22 = ir7_22 + Lanes::splat(0.000_001_338_318_470_429_252);
-    let ic6_33 = ir7_33 + Lanes::splat(0.000_000_238_761_041_672_824_3);
+    let t4 = s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t5 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = Lanes::splat(0.001_759_430_116_087_043) + ir7_33;
     let hr6x = Lanes::splat(0.005_026_548_245_743_671) * s6;
     let hr6z = Lanes::splat(0.005_026_548_245_743_671) * c6;
-    let t7 = -c6 * t3;
-    let t8 = Lanes::splat(0.001_375_998_732_716_408_4) * s6 + t7;
-    let t9 = s6 * t3;
-    let t10 = c6 * ic6_22 - t9;
-    let t11 = s6 * m67;
-    let ir6_12 = t11 + c6 * ir7_23;
-    let t12 = t9 + Lanes::splat(0.001_375_998_732_716_408_4) * c6;
-    let t13 = t7 - s6 * ic6_22;
-    let t14 = c6 * m67;
-    let m56 = t14 - s6 * ir7_23;
-    let ir6_11 = s6 * t8 + c6 * t10;
-    let ir6_13 = c6 * t8 - s6 * t10;
-    let t15 = t11 + c6 * t6;
-    let ir6_23 = t14 - s6 * t6;
-    let ir6_33 = c6 * t12 - s6 * t13;
-    let t16 = Lanes::splat(0.003_227_043_973_767_436_7) * c6;
-    let t17 = -Lanes::splat(0.001_613_521_986_883_718_3) * s6;
-    let ic5_13 = ir6_13 + t17;
-    let t18 = s6 * t12 + c6 * t13 + t17;
-    let hc5z = hr6z + Lanes::splat(0.183_124_613_874_994_15);
-    let ic5_11 = ir6_11 + t16 + Lanes::splat(0.047_246_281_541_241_775);
-    let ic5_22 = ic6_33 + t16 + Lanes::splat(0.047_246_281_541_241_775);
-    let ic5_33 = ir6_33 + Lanes::splat(0.001_030_833_518_662_824_2);
+    let t6 = -c6 * t2;
+    let t7 = t6 - Lanes::splat(0.000_384_530_940_799_391_4) * s6;
+    let t8 = s6 * t2;
+    let t9 = -t8 - c6 * t4;
+    let t10 = s6 * m67;
+    let ir6_12 = t10 + c6 * ir7_23;
+    let t11 = t8 - Lanes::splat(0.000_384_530_940_799_391_4) * c6;
+    let t12 = t6 + s6 * t4;
+    let t13 = c6 * m67;
+    let m56 = t13 - s6 * ir7_23;
+    let ir6_11 = s6 * t7 + c6 * t9;
+    let ir6_13 = c6 * t7 - s6 * t9;
+    let t14 = t10 + c6 * t5;
+    let ir6_23 = t13 - s6 * t5;
+    let ir6_33 = c6 * t11 - s6 * t12;
+    let t15 = Lanes::splat(0.003_227_043_973_767_436_7) * c6;
+    let ic5_11 = ir6_11 + t15;
+    let t16 = -Lanes::splat(0.001_613_521_986_883_718_3) * s6;
+    let ic5_13 = ir6_13 + t16;
+    let t17 = s6 * t11 + c6 * t12 + t16;
+    let ic5_22 = ic6_33 + t15 - Lanes::splat(0.001_760_529_673_515_806_8);
+    let ic5_33 = ir6_33 + Lanes::splat(0.002_791_363_192_178_624);
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t19 = c5 * ic5_11 - s5 * t15;
-    let t20 = c5 * ir6_12;
-    let t21 = t20 - s5 * ic5_22;
+    let t18 = c5 * ic5_11 - s5 * t14;
+    let t19 = c5 * ir6_12;
+    let t20 = t19 - s5 * ic5_22;
     let n5at4y = c5 * ic5_13 - s5 * ir6_23;
-    let t22 = s5 * ic5_11 + c5 * t15;
-    let t23 = s5 * ir6_12;
-    let t24 = t23 + c5 * ic5_22;
+    let t21 = s5 * ic5_11 + c5 * t14;
+    let t22 = s5 * ir6_12;
+    let t23 = t22 + c5 * ic5_22;
     let m45 = s5 * ic5_13 + c5 * ir6_23;
-    let ir5_12 = c5 * t18 - s5 * m56;
-    let ir5_13 = s5 * t18 + c5 * m56;
-    let ir5_22 = c5 * t19 - s5 * t21;
-    let ir5_23 = s5 * t19 + c5 * t21;
-    let t25 = c5 * t22 - s5 * t24;
-    let ir5_33 = s5 * t22 + c5 * t24;
-    let ic4_11 = ic5_33 + Lanes::splat(0.000_883_968_774_496_481_5);
-    let ic4_22 = ir5_22 + Lanes::splat(0.000_883_968_774_496_481_5);
-    let ic4_33 = ir5_33 + Lanes::splat(0.000_635_154_636_332_17);
-    let hr4x = s4 * hc5z + c4 * hr5y;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t26 = c4 * n5at4y;
-    let t27 = s4 * ic4_11 + t26;
-    let t28 = s4 * ir5_12 + c4 * ic4_22;
+    let ir5_12 = c5 * t17 - s5 * m56;
+    let ir5_13 = s5 * t17 + c5 * m56;
+    let ir5_22 = c5 * t18 - s5 * t20;
+    let ir5_23 = s5 * t18 + c5 * t20;
+    let t24 = c5 * t21 - s5 * t23;
+    let ir5_33 = s5 * t21 + c5 * t23;
+    let hc4x = hr6z + Lanes::splat(0.183_124_613_874_994_12);
+    let ic4_11 = ic5_33 - Lanes::splat(0.049_006_811_214_757_58);
+    let ic4_33 = ir5_33 + Lanes::splat(0.049_641_965_851_089_764);
+    let hr4x = s4 * hc4x + c4 * hr5y;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t25 = c4 * n5at4y;
+    let t26 = s4 * ic4_11 + t25;
+    let t27 = s4 * ir5_12 + c4 * ir5_22;
     let ir4_12 = s4 * ir5_13 + c4 * ir5_23;
-    let t29 = -s4 * n5at4y;
-    let t30 = c4 * ic4_11 + t29;
-    let t31 = c4 * ir5_12 - s4 * ic4_22;
+    let t28 = -s4 * n5at4y;
+    let t29 = c4 * ic4_11 + t28;
+    let t30 = c4 * ir5_12 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let ir4_11 = s4 * t27 + c4 * t28;
-    let ir4_13 = c4 * t27 - s4 * t28;
-    let t32 = s4 * m45 + c4 * t25;
-    let ir4_23 = c4 * m45 - s4 * t25;
-    let ir4_33 = c4 * t30 - s4 * t31;
-    let t33 = Lanes::splat(0.8) * hr4z;
-    let t34 = -Lanes::splat(0.4) * hr4x;
-    let ic3_13 = ir4_13 + t34;
-    let t35 = -Lanes::splat(0.4) * hr5z;
-    let ic3_23 = ir4_23 + t35;
-    let t36 = s4 * t30 + c4 * t31 + t34;
-    let t37 = m34 + t35;
-    let hc3z = hr4z + Lanes::splat(0.935_252_132_973_681_5);
-    let ic3_11 = ir4_11 + t33 + Lanes::splat(0.342_341_010_222_600_9);
-    let ic3_22 = ic4_33 + t33 + Lanes::splat(0.342_341_010_222_600_9);
-    let ic3_33 = ir4_33 + Lanes::splat(0.002_850_454_979_196_319_6);
+    let ir4_11 = s4 * t26 + c4 * t27;
+    let ir4_13 = c4 * t26 - s4 * t27;
+    let t31 = s4 * m45 + c4 * t24;
+    let ir4_23 = c4 * m45 - s4 * t24;
+    let ir4_33 = c4 * t29 - s4 * t30;
+    let t32 = Lanes::splat(0.8) * hr4z;
+    let ic3_11 = ir4_11 + t32;
+    let t33 = -Lanes::splat(0.4) * hr4x;
+    let ic3_13 = ir4_13 + t33;
+    let t34 = -Lanes::splat(0.4) * hr5z;
+    let ic3_23 = ir4_23 + t34;
+    let t35 = s4 * t29 + c4 * t30 + t33;
+    let t36 = m34 + t34;
+    let ic3_22 = ic4_33 + t32 - Lanes::splat(0.049_890_779_989_254_03);
+    let ic3_33 = ir4_33 + Lanes::splat(0.052_741_234_968_450_39);
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t38 = c3 * ic3_11 - s3 * t32;
-    let t39 = c3 * ir4_12;
-    let t40 = t39 - s3 * ic3_22;
+    let t37 = c3 * ic3_11 - s3 * t31;
+    let t38 = c3 * ir4_12;
+    let t39 = t38 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t41 = s3 * ir4_12;
+    let t40 = s3 * ir4_12;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_12 = c3 * t36 - s3 * t37;
-    let ir3_13 = s3 * t36 + c3 * t37;
-    let ir3_22 = c3 * t38 - s3 * t40;
-    let ir3_23 = s3 * t38 + c3 * t40;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t32) + c3 * (t41 + c3 * ic3_22);
-    let ic2_11 = ic3_33 + Lanes::splat(0.038_013_271_108_436_51);
-    let ic2_22 = ir3_22 + Lanes::splat(0.038_013_271_108_436_51);
-    let ic2_33 = ir3_33 + Lanes::splat(0.014_451_326_206_513_055);
-    let hr2x = c2 * hc3z - s2 * hr3y;
-    let t42 = -c2 * n3at2y;
+    let ir3_12 = c3 * t35 - s3 * t36;
+    let ir3_13 = s3 * t35 + c3 * t36;
+    let ir3_22 = c3 * t37 - s3 * t39;
+    let ir3_23 = s3 * t37 + c3 * t39;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t31) + c3 * (t40 + c3 * ic3_22);
+    let hc2x = hr4z + Lanes::splat(0.935_252_132_973_681_4);
+    let ic2_11 = ic3_33 - Lanes::splat(0.392_231_790_211_855);
+    let ic2_33 = ir3_33 + Lanes::splat(0.406_683_116_418_368_1);
+    let hr2x = c2 * hc2x - s2 * hr3y;
+    let t41 = -c2 * n3at2y;
     let m12 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33 = -s2 * (t42 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ic2_22);
+    let ir2_33 = -s2 * (t41 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ir3_22);
     let ic1_33 = ir2_33 + Lanes::splat(0.2) * hr2x
-        + Lanes::splat(0.100_144_536_452_111_24);
-    let m13 = t42 - s2 * ic3_33 + Lanes::splat(0.1) * hr3y;
+        + Lanes::splat(0.530_389_597_772_402_6);
+    let m13 = t41 - s2 * ic3_33 + Lanes::splat(0.1) * hr3y;
     let n4at3y = ic4_33 + Lanes::splat(0.4) * hr4z;
     let f4at2z = s3 * hr4z;
-    let n4at2y = t39 - s3 * n4at3y;
-    let m24 = t41 + c3 * n4at3y;
+    let n4at2y = t38 - s3 * n4at3y;
+    let m24 = t40 + c3 * n4at3y;
     let m14 = -s2 * m34 - c2 * n4at2y + Lanes::splat(0.1) * f4at2z;
-    let t43 = c4 * hr5z;
-    let m35 = t29 + c4 * ic5_33;
-    let n5at3x = t26 + s4 * ic5_33 - Lanes::splat(0.4) * hr5y;
-    let n5at3y = m45 - Lanes::splat(0.4) * t43;
-    let f5at2z = c3 * hr5y - s3 * t43;
+    let t42 = c4 * hr5z;
+    let m35 = t28 + c4 * ic5_33;
+    let n5at3x = t25 + s4 * ic5_33 - Lanes::splat(0.4) * hr5y;
+    let n5at3y = m45 - Lanes::splat(0.4) * t42;
+    let f5at2z = c3 * hr5y - s3 * t42;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = -s2 * m35 - c2 * n5at2y + Lanes::splat(0.1) * f5at2z;
     let n6at5y = ic6_33 + Lanes::splat(0.001_613_521_986_883_718_3) * c6;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t20 - s5 * n6at5y;
-    let m46 = t23 + c5 * n6at5y;
+    let n6at4y = t19 - s5 * n6at5y;
+    let m46 = t22 + c5 * n6at5y;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let m36 = c4 * m56 - s4 * n6at4y;
     let n6at3x = s4 * m56 + c4 * n6at4y - Lanes::splat(0.4) * f6at4z;
@@ -1081,8 +1073,8 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = -s2 * m36 - c2 * n6at2y + Lanes::splat(0.1) * f6at2z;
-    let n7at5x = t7 + Lanes::splat(0.001_374_660_414_245_979) * s6;
-    let m57 = t9 + Lanes::splat(0.001_374_660_414_245_979) * c6;
+    let n7at5x = t6 + Lanes::splat(0.001_374_660_414_245_979) * s6;
+    let m57 = t8 + Lanes::splat(0.001_374_660_414_245_979) * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
     let m47 = s5 * n7at5x + c5 * m67;
     let n7at3x = s4 * m57 + c4 * n7at4y;
@@ -1125,6 +1117,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -1132,7 +1126,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (1141 mul, 791 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (1135 mul, 776 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1150,449 +1144,436 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         q[5],
         q[6],
     ]);
-    let t1 = 0.001_759_191_355_045_37 * c7;
-    let t2 = 0.000_419_616_247_554_681_66 * s7;
-    let t3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
-    let t4 = 0.001_759_191_355_045_37 * s7;
-    let t5 = 0.000_419_616_247_554_681_66 * c7;
+    let t1 = 0.001_339_575_107_490_688_4 * s7;
+    let t2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
+    let t3 = 0.001_339_575_107_490_688_4 * c7;
     let m67 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let t6 = c7 * t1;
-    let t7 = s7 * t2;
-    let ir7_22 = t6 + t7;
-    let t8 = s7 * t1;
-    let t9 = c7 * t2;
-    let ir7_23 = t8 - t9;
-    let t10 = c7 * t4;
-    let t11 = s7 * t5;
-    let t12 = t10 - t11;
-    let t13 = s7 * t4;
-    let t14 = c7 * t5;
-    let ir7_33 = t13 + t14;
-    let ic6_22 = ir7_22 + 0.000_001_338_318_470_429_252;
-    let ic6_33 = ir7_33 + 0.000_000_238_761_041_672_824_3;
+    let ir7_22 = -s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t4 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = 0.001_759_430_116_087_043 + ir7_33;
     let hr6x = 0.005_026_548_245_743_671 * s6;
     let hr6z = 0.005_026_548_245_743_671 * c6;
-    let t15 = 0.001_375_998_732_716_408_4 * s6;
-    let t16 = c6 * t3;
-    let t17 = t15 - t16;
-    let t18 = s6 * t3;
-    let t19 = c6 * ic6_22;
-    let t20 = t19 - t18;
+    let t5 = 0.000_384_530_940_799_391_4 * s6;
+    let t6 = c6 * t2;
+    let t7 = -t5 - t6;
+    let t8 = s6 * t2;
+    let t9 = -c6 * ir7_22;
+    let t10 = -t8 - t9;
     let dm57_dq7 = s6 * m67;
-    let t21 = c6 * ir7_23;
-    let ir6_12 = dm57_dq7 + t21;
-    let t22 = t18 + 0.001_375_998_732_716_408_4 * c6;
-    let t23 = -t16 - s6 * ic6_22;
+    let t11 = c6 * ir7_23;
+    let ir6_12 = dm57_dq7 + t11;
+    let t12 = t8 - 0.000_384_530_940_799_391_4 * c6;
+    let t13 = -t6 - s6 * ir7_22;
     let dn7at5x_dq7 = -c6 * m67;
     let m56 = -dn7at5x_dq7 - s6 * ir7_23;
-    let t24 = s6 * t17;
-    let t25 = c6 * t20;
-    let ir6_11 = t24 + t25;
-    let t26 = c6 * t17;
-    let t27 = -s6 * t20;
-    let ir6_13 = t26 + t27;
-    let t28 = c6 * t12;
-    let t29 = dm57_dq7 + t28;
-    let ir6_23 = -dn7at5x_dq7 - s6 * t12;
-    let t30 = s6 * t22;
-    let t31 = c6 * t23;
-    let t32 = c6 * t22;
-    let t33 = s6 * t23;
-    let ir6_33 = t32 - t33;
-    let t34 = 0.003_227_043_973_767_436_7 * c6;
+    let t14 = s6 * t7;
+    let t15 = c6 * t10;
+    let ir6_11 = t14 + t15;
+    let t16 = c6 * t7;
+    let t17 = -s6 * t10;
+    let ir6_13 = t16 + t17;
+    let t18 = c6 * t4;
+    let t19 = dm57_dq7 + t18;
+    let ir6_23 = -dn7at5x_dq7 - s6 * t4;
+    let t20 = s6 * t12;
+    let t21 = c6 * t13;
+    let t22 = c6 * t12;
+    let t23 = s6 * t13;
+    let ir6_33 = t22 - t23;
+    let t24 = 0.003_227_043_973_767_436_7 * c6;
+    let ic5_11 = ir6_11 + t24;
     let dn6at5y_dq6 = -0.001_613_521_986_883_718_3 * s6;
     let ic5_13 = ir6_13 + dn6at5y_dq6;
-    let t35 = t30 + t31 + dn6at5y_dq6;
-    let hc5z = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11 = ir6_11 + t34 + 0.047_246_281_541_241_775;
-    let ic5_22 = ic6_33 + t34 + 0.047_246_281_541_241_775;
-    let ic5_33 = ir6_33 + 0.001_030_833_518_662_824_2;
+    let t25 = t20 + t21 + dn6at5y_dq6;
+    let ic5_22 = ic6_33 + t24 - 0.001_760_529_673_515_806_8;
+    let ic5_33 = ir6_33 + 0.002_791_363_192_178_624;
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t36 = c5 * ic5_11 - s5 * t29;
-    let t37 = c5 * ir6_12;
-    let t38 = t37 - s5 * ic5_22;
-    let t39 = -s5 * ir6_23;
-    let n5at4y = c5 * ic5_13 + t39;
-    let t40 = s5 * ic5_11;
-    let t41 = c5 * t29;
-    let t42 = t40 + t41;
-    let t43 = s5 * ir6_12;
-    let t44 = c5 * ic5_22;
-    let t45 = t43 + t44;
-    let t46 = s5 * ic5_13;
-    let t47 = c5 * ir6_23;
-    let m45 = t46 + t47;
-    let t48 = s5 * m56;
-    let ir5_12 = c5 * t35 - t48;
-    let t49 = s5 * t35;
-    let t50 = c5 * m56;
-    let ir5_13 = t49 + t50;
-    let t51 = c5 * t36;
-    let t52 = s5 * t38;
-    let ir5_22 = t51 - t52;
-    let t53 = s5 * t36;
-    let t54 = c5 * t38;
-    let ir5_23 = t53 + t54;
-    let t55 = c5 * t42;
-    let t56 = -s5 * t45;
+    let t26 = c5 * ic5_11 - s5 * t19;
+    let t27 = c5 * ir6_12;
+    let t28 = t27 - s5 * ic5_22;
+    let t29 = -s5 * ir6_23;
+    let n5at4y = c5 * ic5_13 + t29;
+    let t30 = s5 * ic5_11;
+    let t31 = c5 * t19;
+    let t32 = t30 + t31;
+    let t33 = s5 * ir6_12;
+    let t34 = c5 * ic5_22;
+    let t35 = t33 + t34;
+    let t36 = s5 * ic5_13;
+    let t37 = c5 * ir6_23;
+    let m45 = t36 + t37;
+    let t38 = s5 * m56;
+    let ir5_12 = c5 * t25 - t38;
+    let t39 = s5 * t25;
+    let t40 = c5 * m56;
+    let ir5_13 = t39 + t40;
+    let t41 = c5 * t26;
+    let t42 = s5 * t28;
+    let ir5_22 = t41 - t42;
+    let t43 = s5 * t26;
+    let t44 = c5 * t28;
+    let ir5_23 = t43 + t44;
+    let t45 = c5 * t32;
+    let t46 = -s5 * t35;
+    let t47 = t45 + t46;
+    let t48 = s5 * t32;
+    let t49 = c5 * t35;
+    let ir5_33 = t48 + t49;
+    let hc4x = hr6z + 0.183_124_613_874_994_12;
+    let ic4_11 = ic5_33 - 0.049_006_811_214_757_58;
+    let ic4_33 = ir5_33 + 0.049_641_965_851_089_764;
+    let t50 = s4 * hc4x;
+    let t51 = c4 * hr5y;
+    let hr4x = t50 + t51;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t52 = s4 * ic4_11;
+    let t53 = c4 * n5at4y;
+    let t54 = t52 + t53;
+    let t55 = s4 * ir5_12;
+    let t56 = c4 * ir5_22;
     let t57 = t55 + t56;
-    let t58 = s5 * t42;
-    let t59 = c5 * t45;
-    let ir5_33 = t58 + t59;
-    let ic4_11 = ic5_33 + 0.000_883_968_774_496_481_5;
-    let ic4_22 = ir5_22 + 0.000_883_968_774_496_481_5;
-    let ic4_33 = ir5_33 + 0.000_635_154_636_332_17;
-    let t60 = s4 * hc5z;
-    let t61 = c4 * hr5y;
-    let hr4x = t60 + t61;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t62 = s4 * ic4_11;
-    let t63 = c4 * n5at4y;
-    let t64 = t62 + t63;
-    let t65 = s4 * ir5_12;
-    let t66 = c4 * ic4_22;
-    let t67 = t65 + t66;
-    let t68 = s4 * ir5_13;
-    let t69 = c4 * ir5_23;
-    let ir4_12 = t68 + t69;
-    let t70 = s4 * n5at4y;
-    let t71 = c4 * ic4_11 - t70;
-    let t72 = c4 * ir5_12;
-    let t73 = t72 - s4 * ic4_22;
+    let t58 = s4 * ir5_13;
+    let t59 = c4 * ir5_23;
+    let ir4_12 = t58 + t59;
+    let t60 = s4 * n5at4y;
+    let t61 = c4 * ic4_11 - t60;
+    let t62 = c4 * ir5_12;
+    let t63 = t62 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let t74 = s4 * t64;
-    let t75 = c4 * t67;
-    let ir4_11 = t74 + t75;
-    let t76 = c4 * t64;
-    let t77 = -s4 * t67;
-    let ir4_13 = t76 + t77;
-    let t78 = s4 * m45;
-    let t79 = c4 * t57;
-    let t80 = t78 + t79;
-    let ir4_23 = c4 * m45 - s4 * t57;
-    let t81 = s4 * t71;
-    let t82 = c4 * t73;
-    let t83 = c4 * t71;
-    let t84 = s4 * t73;
-    let ir4_33 = t83 - t84;
-    let t85 = 0.8 * hr4z;
-    let t86 = -0.4 * hr4x;
-    let ic3_13 = ir4_13 + t86;
-    let t87 = 0.4 * hr5z;
-    let ic3_23 = ir4_23 - t87;
-    let t88 = t81 + t82 + t86;
-    let t89 = m34 - t87;
-    let hc3z = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11 = ir4_11 + t85 + 0.342_341_010_222_600_9;
-    let ic3_22 = ic4_33 + t85 + 0.342_341_010_222_600_9;
-    let ic3_33 = ir4_33 + 0.002_850_454_979_196_319_6;
+    let t64 = s4 * t54;
+    let t65 = c4 * t57;
+    let ir4_11 = t64 + t65;
+    let t66 = c4 * t54;
+    let t67 = -s4 * t57;
+    let ir4_13 = t66 + t67;
+    let t68 = s4 * m45;
+    let t69 = c4 * t47;
+    let t70 = t68 + t69;
+    let ir4_23 = c4 * m45 - s4 * t47;
+    let t71 = s4 * t61;
+    let t72 = c4 * t63;
+    let t73 = c4 * t61;
+    let t74 = s4 * t63;
+    let ir4_33 = t73 - t74;
+    let t75 = 0.8 * hr4z;
+    let ic3_11 = ir4_11 + t75;
+    let t76 = -0.4 * hr4x;
+    let ic3_13 = ir4_13 + t76;
+    let t77 = 0.4 * hr5z;
+    let ic3_23 = ir4_23 - t77;
+    let t78 = t71 + t72 + t76;
+    let t79 = m34 - t77;
+    let ic3_22 = ic4_33 + t75 - 0.049_890_779_989_254_03;
+    let ic3_33 = ir4_33 + 0.052_741_234_968_450_39;
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t90 = c3 * ic3_11 - s3 * t80;
-    let t91 = c3 * ir4_12;
-    let t92 = t91 - s3 * ic3_22;
+    let t80 = c3 * ic3_11 - s3 * t70;
+    let t81 = c3 * ir4_12;
+    let t82 = t81 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t93 = s3 * ic3_11;
-    let t94 = c3 * t80;
-    let t95 = s3 * ir4_12;
-    let t96 = c3 * ic3_22;
-    let ir3_12 = c3 * t88 - s3 * t89;
-    let t97 = s3 * t88;
-    let t98 = c3 * t89;
-    let ir3_13 = t97 + t98;
-    let t99 = c3 * t90;
-    let t100 = -s3 * t92;
-    let ir3_22 = t99 + t100;
-    let t101 = s3 * t90;
-    let t102 = c3 * t92;
-    let ir3_23 = t101 + t102;
-    let ic2_11 = ic3_33 + 0.038_013_271_108_436_51;
-    let ic2_22 = ir3_22 + 0.038_013_271_108_436_51;
-    let hr2z = -s2 * hc3z - c2 * hr3y;
-    let t103 = s2 * n3at2y;
-    let t104 = -s2 * ir3_12;
-    let t105 = -c3 * hr5z;
-    let f3at2y = t105 - s3 * hr4x;
-    let f4at3z = -t60 - t61;
-    let t106 = 0.4 * hr4z;
-    let n4at3y = ic4_33 + t106;
+    let t83 = s3 * ic3_11;
+    let t84 = c3 * t70;
+    let t85 = s3 * ir4_12;
+    let t86 = c3 * ic3_22;
+    let ir3_12 = c3 * t78 - s3 * t79;
+    let t87 = s3 * t78;
+    let t88 = c3 * t79;
+    let ir3_13 = t87 + t88;
+    let t89 = c3 * t80;
+    let t90 = -s3 * t82;
+    let ir3_22 = t89 + t90;
+    let t91 = s3 * t80;
+    let t92 = c3 * t82;
+    let ir3_23 = t91 + t92;
+    let hc2x = hr4z + 0.935_252_132_973_681_4;
+    let ic2_11 = ic3_33 - 0.392_231_790_211_855;
+    let hr2z = -s2 * hc2x - c2 * hr3y;
+    let t93 = s2 * n3at2y;
+    let t94 = -s2 * ir3_12;
+    let t95 = -c3 * hr5z;
+    let f3at2y = t95 - s3 * hr4x;
+    let f4at3z = -t50 - t51;
+    let t96 = 0.4 * hr4z;
+    let n4at3y = ic4_33 + t96;
     let f4at2y = c3 * hr4z;
-    let n4at2y = t91 - s3 * n4at3y;
+    let n4at2y = t81 - s3 * n4at3y;
     let f4at1x = c2 * f4at3z - s2 * f4at2y;
-    let t107 = c4 * hr5z;
+    let t97 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let t108 = s4 * ic5_33;
-    let m35 = c4 * ic5_33 - t70;
-    let t109 = -0.4 * hr5y;
-    let t110 = 0.4 * t107;
-    let n5at3x = t63 + t108 + t109;
-    let n5at3y = m45 - t110;
-    let f5at2y = -c3 * t107 - s3 * hr5y;
+    let t98 = s4 * ic5_33;
+    let m35 = c4 * ic5_33 - t60;
+    let t99 = -0.4 * hr5y;
+    let t100 = 0.4 * t97;
+    let n5at3x = t53 + t98 + t99;
+    let n5at3y = m45 - t100;
+    let f5at2y = -c3 * t97 - s3 * hr5y;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
     let f5at1x = c2 * f5at3z - s2 * f5at2y;
-    let t111 = 0.001_613_521_986_883_718_3 * c6;
-    let n6at5y = ic6_33 + t111;
+    let t101 = 0.001_613_521_986_883_718_3 * c6;
+    let n6at5y = ic6_33 + t101;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t37 - s5 * n6at5y;
-    let t112 = c5 * n6at5y;
-    let m46 = t43 + t112;
+    let n6at4y = t27 - s5 * n6at5y;
+    let t102 = c5 * n6at5y;
+    let m46 = t33 + t102;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let f6at3z = -c4 * hr6x - s4 * f6at4y;
-    let t113 = s4 * m56;
-    let t114 = c4 * n6at4y;
+    let t103 = s4 * m56;
+    let t104 = c4 * n6at4y;
     let m36 = c4 * m56 - s4 * n6at4y;
-    let t115 = -0.4 * f6at4z;
-    let t116 = 0.4 * f6at3x;
-    let n6at3x = t113 + t114 + t115;
-    let n6at3y = m46 + t116;
+    let t105 = -0.4 * f6at4z;
+    let t106 = 0.4 * f6at3x;
+    let n6at3x = t103 + t104 + t105;
+    let n6at3y = m46 + t106;
     let f6at2y = c3 * f6at3x - s3 * f6at4z;
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
     let f6at1x = c2 * f6at3z - s2 * f6at2y;
-    let t117 = 0.001_374_660_414_245_979 * s6;
-    let n7at5x = t117 - t16;
-    let m57 = t18 + 0.001_374_660_414_245_979 * c6;
+    let t107 = 0.001_374_660_414_245_979 * s6;
+    let n7at5x = t107 - t6;
+    let m57 = t8 + 0.001_374_660_414_245_979 * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
-    let t118 = s5 * n7at5x;
-    let t119 = c5 * m67;
-    let m47 = t118 + t119;
-    let t120 = s4 * m57;
-    let t121 = c4 * n7at4y;
-    let n7at3x = t120 + t121;
+    let t108 = s5 * n7at5x;
+    let t109 = c5 * m67;
+    let m47 = t108 + t109;
+    let t110 = s4 * m57;
+    let t111 = c4 * n7at4y;
+    let n7at3x = t110 + t111;
     let m37 = c4 * m57 - s4 * n7at4y;
     let n7at2y = c3 * n7at3x - s3 * m47;
     let dm12_dq2 = s2 * ir3_23 - c2 * ir3_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * n3at2y) + s2 * (t103 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * (t104 - c2 * ic2_22));
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * n3at2y) + s2 * (t93 - c2 * ic2_11))
+        - (c2 * (s2 * ir3_22 - c2 * ir3_12) - s2 * (t94 - c2 * ir3_22));
     let dic1_33_dq2 = dir2_33_dq2 + 0.2 * hr2z;
-    let dm13_dq2 = t103 - c2 * ic3_33;
+    let dm13_dq2 = t93 - c2 * ic3_33;
     let dm14_dq2 = s2 * n4at2y - c2 * m34;
     let dm15_dq2 = s2 * n5at2y - c2 * m35;
     let dm16_dq2 = s2 * n6at2y - c2 * m36;
     let dm17_dq2 = s2 * n7at2y - c2 * m37;
-    let t122 = -t93 - t94;
-    let t123 = -t95 - t96;
+    let t112 = -t83 - t84;
+    let t113 = -t85 - t86;
     let dn3at2y_dq3 = -s3 * ic3_13 - c3 * ic3_23;
-    let dir3_12_dq3 = -t97 - t98;
-    let dir3_22_dq3 = c3 * t122 - t101 - (t102 + s3 * t123);
-    let dir3_23_dq3 = t99 + s3 * t122 + t100 + c3 * t123;
-    let dir3_33_dq3 = t101 + c3 * (t93 + t94) + t102 - s3 * (t95 + t96);
-    let t124 = c2 * dn3at2y_dq3;
-    let dm12_dq3 = t104 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = s2 * t124 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let dir3_12_dq3 = -t87 - t88;
+    let dir3_22_dq3 = c3 * t112 - t91 - (t92 + s3 * t113);
+    let dir3_23_dq3 = t89 + s3 * t112 + t90 + c3 * t113;
+    let dir3_33_dq3 = t91 + c3 * (t83 + t84) + t92 - s3 * (t85 + t86);
+    let t114 = c2 * dn3at2y_dq3;
+    let dm12_dq3 = t94 - c2 * dir3_23_dq3;
+    let dir2_33_dq3 = s2 * t114 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
     let dic1_33_dq3 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
-    let dm13_dq3 = 0.1 * f3at2y - t124;
-    let dn4at2y_dq3 = -t95 - c3 * n4at3y;
-    let t125 = 0.1 * f4at2y;
-    let dm14_dq3 = t125 - c2 * dn4at2y_dq3;
+    let dm13_dq3 = 0.1 * f3at2y - t114;
+    let dn4at2y_dq3 = -t85 - c3 * n4at3y;
+    let t115 = 0.1 * f4at2y;
+    let dm14_dq3 = t115 - c2 * dn4at2y_dq3;
     let dn5at2y_dq3 = -s3 * n5at3x - c3 * n5at3y;
-    let t126 = 0.1 * f5at2y;
-    let dm15_dq3 = t126 - c2 * dn5at2y_dq3;
+    let t116 = 0.1 * f5at2y;
+    let dm15_dq3 = t116 - c2 * dn5at2y_dq3;
     let dn6at2y_dq3 = -s3 * n6at3x - c3 * n6at3y;
-    let t127 = 0.1 * f6at2y;
-    let dm16_dq3 = t127 - c2 * dn6at2y_dq3;
+    let t117 = 0.1 * f6at2y;
+    let dm16_dq3 = t117 - c2 * dn6at2y_dq3;
     let dn7at2y_dq3 = -s3 * n7at3x - c3 * m47;
     let dm17_dq3 = -c2 * dn7at2y_dq3;
-    let t128 = -t62 - t63;
-    let t129 = -t65 - t66;
-    let dm34_dq4 = -t68 - t69;
-    let dir4_11_dq4 = t76 + t81 + t77 + t82;
-    let dir4_13_dq4 = t83 - t74 - (t75 + t84);
-    let dir4_23_dq4 = -t78 - t79;
-    let dir4_33_dq4 = c4 * t128 - t81 - (t82 + s4 * t129);
+    let t118 = -t52 - t53;
+    let t119 = -t55 - t56;
+    let dm34_dq4 = -t58 - t59;
+    let dir4_11_dq4 = t66 + t71 + t67 + t72;
+    let dir4_13_dq4 = t73 - t64 - (t65 + t74);
+    let dir4_23_dq4 = -t68 - t69;
+    let dir4_33_dq4 = c4 * t118 - t71 - (t72 + s4 * t119);
     let dic3_22_dq4 = 0.8 * f4at3z;
     let dic3_11_dq4 = dir4_11_dq4 + dic3_22_dq4;
-    let dic3_13_dq4 = dir4_13_dq4 - t106;
-    let t130 = t83 + s4 * t128 + c4 * t129 - t84 - t106;
-    let t131 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t132 = c3 * m34;
-    let t133 = t132 - s3 * dic3_22_dq4;
+    let dic3_13_dq4 = dir4_13_dq4 - t96;
+    let t120 = t73 + s4 * t118 + c4 * t119 - t74 - t96;
+    let t121 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t122 = c3 * m34;
+    let t123 = t122 - s3 * dic3_22_dq4;
     let dn3at2y_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t134 = s3 * m34;
+    let t124 = s3 * m34;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_12_dq4 = c3 * t130 - s3 * dm34_dq4;
-    let dir3_13_dq4 = s3 * t130 + c3 * dm34_dq4;
-    let dir3_22_dq4 = c3 * t131 - s3 * t133;
-    let dir3_23_dq4 = s3 * t131 + c3 * t133;
+    let dir3_12_dq4 = c3 * t120 - s3 * dm34_dq4;
+    let dir3_13_dq4 = s3 * t120 + c3 * dm34_dq4;
+    let dir3_22_dq4 = c3 * t121 - s3 * t123;
+    let dir3_23_dq4 = s3 * t121 + c3 * t123;
     let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
-        + c3 * (t134 + c3 * dic3_22_dq4);
-    let t135 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+        + c3 * (t124 + c3 * dic3_22_dq4);
+    let t125 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-    let dir2_33_dq4 = -s2 * t135 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dir2_33_dq4 = -s2 * t125 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
     let dic1_33_dq4 = dir2_33_dq4 + 0.2 * f4at1x;
-    let dm13_dq4 = t125 + t135;
+    let dm13_dq4 = t115 + t125;
     let dn4at3y_dq4 = 0.4 * f4at3z;
     let df4at2z_dq4 = s3 * f4at3z;
-    let dn4at2y_dq4 = t132 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t134 + c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t122 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t124 + c3 * dn4at3y_dq4;
     let dm14_dq4 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
-    let dm35_dq4 = -t63 - t108;
+    let dm35_dq4 = -t53 - t98;
     let dn5at3y_dq4 = 0.4 * f5at3z;
     let df5at2z_dq4 = s3 * f5at3z;
     let dn5at2y_dq4 = c3 * m35 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * m35 + c3 * dn5at3y_dq4;
-    let t136 = 0.1 * df5at2z_dq4;
-    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t136;
-    let dm36_dq4 = -t113 - t114;
+    let t126 = 0.1 * df5at2z_dq4;
+    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t126;
+    let dm36_dq4 = -t103 - t104;
     let dn6at3y_dq4 = 0.4 * f6at3z;
     let df6at2z_dq4 = s3 * f6at3z;
     let dn6at2y_dq4 = c3 * m36 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * m36 + c3 * dn6at3y_dq4;
-    let t137 = 0.1 * df6at2z_dq4;
-    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t137;
-    let dm37_dq4 = -t120 - t121;
+    let t127 = 0.1 * df6at2z_dq4;
+    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t127;
+    let dm37_dq4 = -t110 - t111;
     let dn7at2y_dq4 = c3 * m37;
     let dm27_dq4 = s3 * m37;
     let dm17_dq4 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
-    let t138 = -t40 - t41;
-    let t139 = -t43 - t44;
-    let dn5at4y_dq5 = -t46 - t47;
-    let dir5_12_dq5 = -t49 - t50;
-    let dir5_22_dq5 = c5 * t138 - t53 - (t54 + s5 * t139);
-    let dir5_23_dq5 = t51 + s5 * t138 + c5 * t139 - t52;
-    let t140 = t51 - t58 - (t52 + t59);
-    let dir5_33_dq5 = t53 + t55 + t54 + t56;
-    let t141 = c4 * dn5at4y_dq5;
-    let t142 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
-    let dir4_12_dq5 = t65 + c4 * dir5_23_dq5;
-    let t143 = s4 * dn5at4y_dq5;
-    let t144 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
-    let dm34_dq5 = t72 - s4 * dir5_23_dq5;
-    let dir4_11_dq5 = s4 * t141 + c4 * t142;
-    let dir4_13_dq5 = c4 * t141 - s4 * t142;
-    let t145 = t70 + c4 * t140;
-    let dir4_23_dq5 = t63 - s4 * t140;
-    let dir4_33_dq5 = -c4 * t143 - s4 * t144;
-    let t146 = 0.8 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t146;
-    let dic3_13_dq5 = t110 + dir4_13_dq5;
-    let dic3_22_dq5 = dir5_33_dq5 + t146;
-    let dic3_23_dq5 = t109 + dir4_23_dq5;
-    let t147 = t110 + c4 * t144 - s4 * t143;
-    let t148 = t109 + dm34_dq5;
-    let t149 = c3 * dic3_11_dq5 - s3 * t145;
-    let t150 = c3 * dir4_12_dq5;
-    let t151 = t150 - s3 * dic3_22_dq5;
+    let t128 = -t30 - t31;
+    let t129 = -t33 - t34;
+    let dn5at4y_dq5 = -t36 - t37;
+    let dir5_12_dq5 = -t39 - t40;
+    let dir5_22_dq5 = c5 * t128 - t43 - (t44 + s5 * t129);
+    let dir5_23_dq5 = t41 + s5 * t128 + c5 * t129 - t42;
+    let t130 = t41 - t48 - (t42 + t49);
+    let dir5_33_dq5 = t43 + t45 + t44 + t46;
+    let t131 = c4 * dn5at4y_dq5;
+    let t132 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let dir4_12_dq5 = t55 + c4 * dir5_23_dq5;
+    let t133 = s4 * dn5at4y_dq5;
+    let t134 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let dm34_dq5 = t62 - s4 * dir5_23_dq5;
+    let dir4_11_dq5 = s4 * t131 + c4 * t132;
+    let dir4_13_dq5 = c4 * t131 - s4 * t132;
+    let t135 = t60 + c4 * t130;
+    let dir4_23_dq5 = t53 - s4 * t130;
+    let dir4_33_dq5 = -c4 * t133 - s4 * t134;
+    let t136 = 0.8 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t136;
+    let dic3_13_dq5 = t100 + dir4_13_dq5;
+    let dic3_22_dq5 = dir5_33_dq5 + t136;
+    let dic3_23_dq5 = t99 + dir4_23_dq5;
+    let t137 = t100 + c4 * t134 - s4 * t133;
+    let t138 = t99 + dm34_dq5;
+    let t139 = c3 * dic3_11_dq5 - s3 * t135;
+    let t140 = c3 * dir4_12_dq5;
+    let t141 = t140 - s3 * dic3_22_dq5;
     let dn3at2y_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t152 = s3 * dir4_12_dq5;
+    let t142 = s3 * dir4_12_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_12_dq5 = c3 * t147 - s3 * t148;
-    let dir3_13_dq5 = s3 * t147 + c3 * t148;
-    let dir3_22_dq5 = c3 * t149 - s3 * t151;
-    let dir3_23_dq5 = s3 * t149 + c3 * t151;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t145)
-        + c3 * (t152 + c3 * dic3_22_dq5);
-    let t153 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dir3_12_dq5 = c3 * t137 - s3 * t138;
+    let dir3_13_dq5 = s3 * t137 + c3 * t138;
+    let dir3_22_dq5 = c3 * t139 - s3 * t141;
+    let dir3_23_dq5 = s3 * t139 + c3 * t141;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t135)
+        + c3 * (t142 + c3 * dic3_22_dq5);
+    let t143 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-    let dir2_33_dq5 = -s2 * t153 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dir2_33_dq5 = -s2 * t143 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
     let dic1_33_dq5 = dir2_33_dq5 + 0.2 * f5at1x;
-    let dm13_dq5 = t126 + t153;
+    let dm13_dq5 = t116 + t143;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2y_dq5 = t150 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t152 + c3 * dn4at3y_dq5;
-    let dm14_dq5 = t136 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3x_dq5 = t87 + t141;
-    let dn5at3y_dq5 = n5at4y - 0.4 * t61;
-    let df5at2z_dq5 = t105 - s3 * t61;
+    let dn4at2y_dq5 = t140 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t142 + c3 * dn4at3y_dq5;
+    let dm14_dq5 = t126 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5 = t77 + t131;
+    let dn5at3y_dq5 = n5at4y - 0.4 * t51;
+    let df5at2z_dq5 = t95 - s3 * t51;
     let dn5at2y_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm15_dq5 = s2 * t143 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
-    let dn6at4y_dq5 = -t43 - t112;
-    let t154 = c4 * f6at4z;
+    let dm15_dq5 = s2 * t133 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dn6at4y_dq5 = -t33 - t102;
+    let t144 = c4 * f6at4z;
     let dm36_dq5 = -s4 * dn6at4y_dq5;
-    let t155 = -0.4 * f6at4y;
-    let t156 = -0.4 * t154;
-    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t155;
-    let dn6at3y_dq5 = n6at4y + t156;
-    let df6at2z_dq5 = c3 * f6at4y - s3 * t154;
+    let t145 = -0.4 * f6at4y;
+    let t146 = -0.4 * t144;
+    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t145;
+    let dn6at3y_dq5 = n6at4y + t146;
+    let df6at2z_dq5 = c3 * f6at4y - s3 * t144;
     let dn6at2y_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let t157 = 0.1 * df6at2z_dq5;
-    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t157;
-    let dn7at4y_dq5 = -t118 - t119;
+    let t147 = 0.1 * df6at2z_dq5;
+    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t147;
+    let dn7at4y_dq5 = -t108 - t109;
     let dn7at3x_dq5 = c4 * dn7at4y_dq5;
     let dm37_dq5 = -s4 * dn7at4y_dq5;
     let dn7at2y_dq5 = c3 * dn7at3x_dq5 - s3 * n7at4y;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * n7at4y;
     let dm17_dq5 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
-    let t158 = t16 - t15;
-    let t159 = t18 - t19;
-    let dm56_dq6 = -dm57_dq7 - t21;
-    let dir6_11_dq6 = t26 + t30 + t27 + t31;
-    let dir6_13_dq6 = t32 - t24 - (t25 + t33);
-    let dir6_23_dq6 = -dm57_dq7 - t28;
-    let dir6_33_dq6 = c6 * t158 - t30 - (t31 + s6 * t159);
+    let t148 = t5 + t6;
+    let t149 = t8 + t9;
+    let dm56_dq6 = -dm57_dq7 - t11;
+    let dir6_11_dq6 = t16 + t20 + t17 + t21;
+    let dir6_13_dq6 = t22 - t14 - (t15 + t23);
+    let dir6_23_dq6 = -dm57_dq7 - t18;
+    let dir6_33_dq6 = c6 * t148 - t20 - (t21 + s6 * t149);
     let dic5_22_dq6 = -0.003_227_043_973_767_436_7 * s6;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t111;
-    let t160 = t32 + s6 * t158 + c6 * t159 - t33 - t111;
-    let t161 = t39 + c5 * dic5_11_dq6;
-    let t162 = t50 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t101;
+    let t150 = t22 + s6 * t148 + c6 * t149 - t23 - t101;
+    let t151 = t29 + c5 * dic5_11_dq6;
+    let t152 = t40 - s5 * dic5_22_dq6;
     let dn5at4y_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t163 = t47 + s5 * dic5_11_dq6;
-    let t164 = t48 + c5 * dic5_22_dq6;
+    let t153 = t37 + s5 * dic5_11_dq6;
+    let t154 = t38 + c5 * dic5_22_dq6;
     let dm45_dq6 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
-    let dir5_12_dq6 = c5 * t160 - s5 * dm56_dq6;
-    let dir5_13_dq6 = s5 * t160 + c5 * dm56_dq6;
-    let dir5_22_dq6 = c5 * t161 - s5 * t162;
-    let dir5_23_dq6 = s5 * t161 + c5 * t162;
-    let t165 = c5 * t163 - s5 * t164;
-    let dir5_33_dq6 = s5 * t163 + c5 * t164;
-    let t166 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
-    let t167 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir5_12_dq6 = c5 * t150 - s5 * dm56_dq6;
+    let dir5_13_dq6 = s5 * t150 + c5 * dm56_dq6;
+    let dir5_22_dq6 = c5 * t151 - s5 * t152;
+    let dir5_23_dq6 = s5 * t151 + c5 * t152;
+    let t155 = c5 * t153 - s5 * t154;
+    let dir5_33_dq6 = s5 * t153 + c5 * t154;
+    let t156 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t157 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
     let dir4_12_dq6 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
     let dm35_dq6 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
-    let t168 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let t158 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
     let dm34_dq6 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
-    let dir4_11_dq6 = s4 * t166 + c4 * t167;
-    let dir4_13_dq6 = c4 * t166 - s4 * t167;
-    let t169 = s4 * dm45_dq6 + c4 * t165;
-    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t165;
-    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t168;
-    let t170 = 0.8 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t170;
-    let dic3_13_dq6 = dir4_13_dq6 - t116;
-    let dic3_22_dq6 = dir5_33_dq6 + t170;
-    let dic3_23_dq6 = t115 + dir4_23_dq6;
-    let t171 = s4 * dm35_dq6 + c4 * t168 - t116;
-    let t172 = t115 + dm34_dq6;
-    let t173 = c3 * dic3_11_dq6 - s3 * t169;
-    let t174 = c3 * dir4_12_dq6;
-    let t175 = t174 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = s4 * t156 + c4 * t157;
+    let dir4_13_dq6 = c4 * t156 - s4 * t157;
+    let t159 = s4 * dm45_dq6 + c4 * t155;
+    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t155;
+    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t158;
+    let t160 = 0.8 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t160;
+    let dic3_13_dq6 = dir4_13_dq6 - t106;
+    let dic3_22_dq6 = dir5_33_dq6 + t160;
+    let dic3_23_dq6 = t105 + dir4_23_dq6;
+    let t161 = s4 * dm35_dq6 + c4 * t158 - t106;
+    let t162 = t105 + dm34_dq6;
+    let t163 = c3 * dic3_11_dq6 - s3 * t159;
+    let t164 = c3 * dir4_12_dq6;
+    let t165 = t164 - s3 * dic3_22_dq6;
     let dn3at2y_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let t176 = s3 * dir4_12_dq6;
+    let t166 = s3 * dir4_12_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_12_dq6 = c3 * t171 - s3 * t172;
-    let dir3_13_dq6 = s3 * t171 + c3 * t172;
-    let dir3_22_dq6 = c3 * t173 - s3 * t175;
-    let dir3_23_dq6 = s3 * t173 + c3 * t175;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t169)
-        + c3 * (t176 + c3 * dic3_22_dq6);
-    let t177 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dir3_12_dq6 = c3 * t161 - s3 * t162;
+    let dir3_13_dq6 = s3 * t161 + c3 * t162;
+    let dir3_22_dq6 = c3 * t163 - s3 * t165;
+    let dir3_23_dq6 = s3 * t163 + c3 * t165;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t159)
+        + c3 * (t166 + c3 * dic3_22_dq6);
+    let t167 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-    let dir2_33_dq6 = -s2 * t177 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dir2_33_dq6 = -s2 * t167 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
     let dic1_33_dq6 = dir2_33_dq6 + 0.2 * f6at1x;
-    let dm13_dq6 = t127 + t177;
+    let dm13_dq6 = t117 + t167;
     let dn4at3y_dq6 = dn6at3y_dq4 + dir5_33_dq6;
-    let dn4at2y_dq6 = t174 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t176 + c3 * dn4at3y_dq6;
-    let dm14_dq6 = t137 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
-    let dn5at3x_dq6 = t155 + t166;
-    let dn5at3y_dq6 = t156 + dm45_dq6;
+    let dn4at2y_dq6 = t164 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t166 + c3 * dn4at3y_dq6;
+    let dm14_dq6 = t127 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6 = t145 + t156;
+    let dn5at3y_dq6 = t146 + dm45_dq6;
     let dn5at2y_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = t157 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
-    let dn6at4y_dq6 = t50 - s5 * dn6at5y_dq6;
-    let dm46_dq6 = t48 + c5 * dn6at5y_dq6;
-    let df6at3x_dq6 = -t61 - s4 * hr6z;
+    let dm15_dq6 = t147 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dn6at4y_dq6 = t40 - s5 * dn6at5y_dq6;
+    let dm46_dq6 = t38 + c5 * dn6at5y_dq6;
+    let df6at3x_dq6 = -t51 - s4 * hr6z;
     let dm36_dq6 = c4 * dm56_dq6 - s4 * dn6at4y_dq6;
-    let dn6at3x_dq6 = t87 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
+    let dn6at3x_dq6 = t77 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
     let dn6at3y_dq6 = dm46_dq6 + 0.4 * df6at3x_dq6;
-    let df6at2z_dq6 = t105 + s3 * df6at3x_dq6;
+    let df6at2z_dq6 = t95 + s3 * df6at3x_dq6;
     let dn6at2y_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = -s2 * dm36_dq6 - c2 * dn6at2y_dq6 + 0.1 * df6at2z_dq6;
-    let dm57_dq6 = t16 - t117;
+    let dm57_dq6 = t6 - t107;
     let dn7at4y_dq6 = c5 * m57;
     let dm47_dq6 = s5 * m57;
     let dn7at3x_dq6 = s4 * dm57_dq6 + c4 * dn7at4y_dq6;
@@ -1600,55 +1581,55 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn7at2y_dq6 = c3 * dn7at3x_dq6 - s3 * dm47_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dm47_dq6;
     let dm17_dq6 = -s2 * dm37_dq6 - c2 * dn7at2y_dq6;
-    let dir7_22_dq7 = -t8 - t10 + t9 + t11;
-    let dir7_23_dq7 = t6 - t13 - (t14 - t7);
-    let dir7_33_dq7 = t8 + t10 - t9 - t11;
-    let t178 = c6 * dir7_22_dq7 - dm57_dq7;
-    let dir6_12_dq7 = c6 * dir7_23_dq7 - t18;
-    let t179 = dn7at5x_dq7 - s6 * dir7_22_dq7;
-    let dm56_dq7 = -t16 - s6 * dir7_23_dq7;
-    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t178;
-    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t178;
-    let t180 = s6 * dm57_dq7 + c6 * t179;
-    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t179;
-    let t181 = s5 * dir6_12_dq7;
-    let t182 = c5 * dir6_11_dq7 - t181;
-    let t183 = c5 * dir6_12_dq7;
-    let dn6at4y_dq7 = t183 - s5 * dir7_33_dq7;
-    let t184 = -s5 * dm56_dq7;
-    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t184;
-    let t185 = t183 + s5 * dir6_11_dq7;
-    let dm46_dq7 = t181 + c5 * dir7_33_dq7;
-    let t186 = c5 * dm56_dq7;
-    let dm45_dq7 = s5 * dir6_13_dq7 + t186;
-    let dir5_12_dq7 = t184 + c5 * t180;
-    let dir5_13_dq7 = t186 + s5 * t180;
-    let dir5_22_dq7 = c5 * t182 - s5 * dn6at4y_dq7;
-    let dir5_23_dq7 = s5 * t182 + c5 * dn6at4y_dq7;
-    let t187 = c5 * t185 - s5 * dm46_dq7;
-    let dir5_33_dq7 = s5 * t185 + c5 * dm46_dq7;
+    let t168 = ir7_23 + t4;
+    let dir7_23_dq7 = ir7_22 - ir7_33;
+    let t169 = -ir7_23 - t4;
+    let t170 = -dm57_dq7 - c6 * t168;
+    let dir6_12_dq7 = c6 * dir7_23_dq7 - t8;
+    let t171 = dn7at5x_dq7 + s6 * t168;
+    let dm56_dq7 = -t6 - s6 * dir7_23_dq7;
+    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t170;
+    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t170;
+    let t172 = s6 * dm57_dq7 + c6 * t171;
+    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t171;
+    let t173 = s5 * dir6_12_dq7;
+    let t174 = c5 * dir6_11_dq7 - t173;
+    let t175 = c5 * dir6_12_dq7;
+    let dn6at4y_dq7 = t175 + s5 * t169;
+    let t176 = -s5 * dm56_dq7;
+    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t176;
+    let t177 = t175 + s5 * dir6_11_dq7;
+    let dm46_dq7 = t173 - c5 * t169;
+    let t178 = c5 * dm56_dq7;
+    let dm45_dq7 = s5 * dir6_13_dq7 + t178;
+    let dir5_12_dq7 = t176 + c5 * t172;
+    let dir5_13_dq7 = t178 + s5 * t172;
+    let dir5_22_dq7 = c5 * t174 - s5 * dn6at4y_dq7;
+    let dir5_23_dq7 = s5 * t174 + c5 * dn6at4y_dq7;
+    let t179 = c5 * t177 - s5 * dm46_dq7;
+    let dir5_33_dq7 = s5 * t177 + c5 * dm46_dq7;
     let dn5at3x_dq7 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
-    let t188 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
+    let t180 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
     let dir4_12_dq7 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
     let dm35_dq7 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
-    let t189 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
+    let t181 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
     let dm34_dq7 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
-    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t188;
-    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t188;
-    let t190 = s4 * dm45_dq7 + c4 * t187;
-    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t187;
-    let t191 = s4 * dm35_dq7 + c4 * t189;
-    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t189;
-    let t192 = c3 * dir4_11_dq7 - s3 * t190;
+    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t180;
+    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t180;
+    let t182 = s4 * dm45_dq7 + c4 * t179;
+    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t179;
+    let t183 = s4 * dm35_dq7 + c4 * t181;
+    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t181;
+    let t184 = c3 * dir4_11_dq7 - s3 * t182;
     let dn4at2y_dq7 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
     let dn3at2y_dq7 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
     let dm24_dq7 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
     let dm23_dq7 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
-    let dir3_12_dq7 = c3 * t191 - s3 * dm34_dq7;
-    let dir3_13_dq7 = s3 * t191 + c3 * dm34_dq7;
-    let dir3_22_dq7 = c3 * t192 - s3 * dn4at2y_dq7;
-    let dir3_23_dq7 = s3 * t192 + c3 * dn4at2y_dq7;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t190) + c3 * dm24_dq7;
+    let dir3_12_dq7 = c3 * t183 - s3 * dm34_dq7;
+    let dir3_13_dq7 = s3 * t183 + c3 * dm34_dq7;
+    let dir3_22_dq7 = c3 * t184 - s3 * dn4at2y_dq7;
+    let dir3_23_dq7 = s3 * t184 + c3 * dn4at2y_dq7;
+    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t182) + c3 * dm24_dq7;
     let dm13_dq7 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
     let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
     let dir2_33_dq7 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
@@ -1661,8 +1642,8 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dn6at2y_dq7 = c3 * dn6at3x_dq7 - s3 * dm46_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dm46_dq7;
     let dm16_dq7 = -s2 * dm36_dq7 - c2 * dn6at2y_dq7;
-    let dn7at4y_dq7 = c5 * dn7at5x_dq7 + s5 * t3;
-    let dm47_dq7 = s5 * dn7at5x_dq7 - c5 * t3;
+    let dn7at4y_dq7 = c5 * dn7at5x_dq7 + s5 * t2;
+    let dm47_dq7 = s5 * dn7at5x_dq7 - c5 * t2;
     let dn7at3x_dq7 = s4 * dm57_dq7 + c4 * dn7at4y_dq7;
     let dm37_dq7 = c4 * dm57_dq7 - s4 * dn7at4y_dq7;
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
@@ -1671,226 +1652,226 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let cm11 = 0.5 * qd[1] * dic1_33_dq2 + 0.5 * qd[2] * dic1_33_dq3
         + 0.5 * qd[3] * dic1_33_dq4 + 0.5 * qd[4] * dic1_33_dq5
         + 0.5 * qd[5] * dic1_33_dq6 + 0.5 * qd[6] * dir2_33_dq7;
-    let t193 = 0.5 * qd[0] * dic1_33_dq2;
-    let t194 = dm13_dq2 + dm12_dq3;
-    let t195 = dm14_dq2 + dm12_dq4;
-    let t196 = dm15_dq2 + dm12_dq5;
-    let t197 = dm16_dq2 + dm12_dq6;
-    let t198 = dm17_dq2 + dm12_dq7;
-    let cm12 = t193 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t194 + 0.5 * qd[3] * t195
-        + 0.5 * qd[4] * t196 + 0.5 * qd[5] * t197 + 0.5 * qd[6] * t198;
-    let t199 = 0.5 * qd[0] * dic1_33_dq3;
-    let t200 = dm14_dq3 + dm13_dq4;
-    let t201 = dm15_dq3 + dm13_dq5;
-    let t202 = dm16_dq3 + dm13_dq6;
-    let t203 = dm17_dq3 + dm13_dq7;
-    let cm13 = t199 + 0.5 * qd[1] * t194 + qd[2] * dm13_dq3 + 0.5 * qd[3] * t200
-        + 0.5 * qd[4] * t201 + 0.5 * qd[5] * t202 + 0.5 * qd[6] * t203;
-    let t204 = 0.5 * qd[0] * dic1_33_dq4;
-    let t205 = dm15_dq4 + dm14_dq5;
-    let t206 = dm16_dq4 + dm14_dq6;
-    let t207 = dm17_dq4 + dm14_dq7;
-    let cm14 = t204 + 0.5 * qd[1] * t195 + 0.5 * qd[2] * t200 + qd[3] * dm14_dq4
-        + 0.5 * qd[4] * t205 + 0.5 * qd[5] * t206 + 0.5 * qd[6] * t207;
-    let t208 = 0.5 * qd[0] * dic1_33_dq5;
-    let t209 = dm16_dq5 + dm15_dq6;
-    let t210 = dm17_dq5 + dm15_dq7;
-    let cm15 = t208 + 0.5 * qd[1] * t196 + 0.5 * qd[2] * t201 + 0.5 * qd[3] * t205
-        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t209 + 0.5 * qd[6] * t210;
-    let t211 = 0.5 * qd[0] * dic1_33_dq6;
-    let t212 = dm17_dq6 + dm16_dq7;
-    let cm16 = t211 + 0.5 * qd[1] * t197 + 0.5 * qd[2] * t202 + 0.5 * qd[3] * t206
-        + 0.5 * qd[4] * t209 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t212;
-    let t213 = 0.5 * qd[0] * dir2_33_dq7;
-    let cm17 = t213 + 0.5 * qd[1] * t198 + 0.5 * qd[2] * t203 + 0.5 * qd[3] * t207
-        + 0.5 * qd[4] * t210 + 0.5 * qd[5] * t212 + qd[6] * dm17_dq7;
-    let t214 = dm12_dq3 - dm13_dq2;
-    let t215 = dm12_dq4 - dm14_dq2;
-    let t216 = dm12_dq5 - dm15_dq2;
-    let t217 = dm12_dq6 - dm16_dq2;
-    let t218 = dm12_dq7 - dm17_dq2;
-    let cm21 = 0.5 * qd[2] * t214 - t193 + 0.5 * qd[3] * t215 + 0.5 * qd[4] * t216
-        + 0.5 * qd[5] * t217 + 0.5 * qd[6] * t218;
+    let t185 = 0.5 * qd[0] * dic1_33_dq2;
+    let t186 = dm13_dq2 + dm12_dq3;
+    let t187 = dm14_dq2 + dm12_dq4;
+    let t188 = dm15_dq2 + dm12_dq5;
+    let t189 = dm16_dq2 + dm12_dq6;
+    let t190 = dm17_dq2 + dm12_dq7;
+    let cm12 = t185 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t186 + 0.5 * qd[3] * t187
+        + 0.5 * qd[4] * t188 + 0.5 * qd[5] * t189 + 0.5 * qd[6] * t190;
+    let t191 = 0.5 * qd[0] * dic1_33_dq3;
+    let t192 = dm14_dq3 + dm13_dq4;
+    let t193 = dm15_dq3 + dm13_dq5;
+    let t194 = dm16_dq3 + dm13_dq6;
+    let t195 = dm17_dq3 + dm13_dq7;
+    let cm13 = t191 + 0.5 * qd[1] * t186 + qd[2] * dm13_dq3 + 0.5 * qd[3] * t192
+        + 0.5 * qd[4] * t193 + 0.5 * qd[5] * t194 + 0.5 * qd[6] * t195;
+    let t196 = 0.5 * qd[0] * dic1_33_dq4;
+    let t197 = dm15_dq4 + dm14_dq5;
+    let t198 = dm16_dq4 + dm14_dq6;
+    let t199 = dm17_dq4 + dm14_dq7;
+    let cm14 = t196 + 0.5 * qd[1] * t187 + 0.5 * qd[2] * t192 + qd[3] * dm14_dq4
+        + 0.5 * qd[4] * t197 + 0.5 * qd[5] * t198 + 0.5 * qd[6] * t199;
+    let t200 = 0.5 * qd[0] * dic1_33_dq5;
+    let t201 = dm16_dq5 + dm15_dq6;
+    let t202 = dm17_dq5 + dm15_dq7;
+    let cm15 = t200 + 0.5 * qd[1] * t188 + 0.5 * qd[2] * t193 + 0.5 * qd[3] * t197
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t201 + 0.5 * qd[6] * t202;
+    let t203 = 0.5 * qd[0] * dic1_33_dq6;
+    let t204 = dm17_dq6 + dm16_dq7;
+    let cm16 = t203 + 0.5 * qd[1] * t189 + 0.5 * qd[2] * t194 + 0.5 * qd[3] * t198
+        + 0.5 * qd[4] * t201 + qd[5] * dm16_dq6 + 0.5 * qd[6] * t204;
+    let t205 = 0.5 * qd[0] * dir2_33_dq7;
+    let cm17 = t205 + 0.5 * qd[1] * t190 + 0.5 * qd[2] * t195 + 0.5 * qd[3] * t199
+        + 0.5 * qd[4] * t202 + 0.5 * qd[5] * t204 + qd[6] * dm17_dq7;
+    let t206 = dm12_dq3 - dm13_dq2;
+    let t207 = dm12_dq4 - dm14_dq2;
+    let t208 = dm12_dq5 - dm15_dq2;
+    let t209 = dm12_dq6 - dm16_dq2;
+    let t210 = dm12_dq7 - dm17_dq2;
+    let cm21 = 0.5 * qd[2] * t206 - t185 + 0.5 * qd[3] * t207 + 0.5 * qd[4] * t208
+        + 0.5 * qd[5] * t209 + 0.5 * qd[6] * t210;
     let cm22 = 0.5 * qd[2] * dir3_33_dq3 + 0.5 * qd[3] * dir3_33_dq4
         + 0.5 * qd[4] * dir3_33_dq5 + 0.5 * qd[5] * dir3_33_dq6
         + 0.5 * qd[6] * dir3_33_dq7;
-    let t219 = 0.5 * qd[1] * dir3_33_dq3;
-    let t220 = n4at2y + dm23_dq4;
-    let t221 = n5at2y + dm23_dq5;
-    let t222 = n6at2y + dm23_dq6;
-    let t223 = n7at2y + dm23_dq7;
-    let cm23 = 0.5 * qd[0] * t214 + t219 + qd[2] * n3at2y + 0.5 * qd[3] * t220
-        + 0.5 * qd[4] * t221 + 0.5 * qd[5] * t222 + 0.5 * qd[6] * t223;
-    let t224 = 0.5 * qd[1] * dir3_33_dq4;
-    let t225 = dm25_dq4 + dm24_dq5;
-    let t226 = dm26_dq4 + dm24_dq6;
-    let t227 = dm27_dq4 + dm24_dq7;
-    let cm24 = 0.5 * qd[0] * t215 + t224 + 0.5 * qd[2] * t220 + qd[3] * dm24_dq4
-        + 0.5 * qd[4] * t225 + 0.5 * qd[5] * t226 + 0.5 * qd[6] * t227;
-    let t228 = 0.5 * qd[1] * dir3_33_dq5;
-    let t229 = dm26_dq5 + dm25_dq6;
-    let t230 = dm27_dq5 + dm25_dq7;
-    let cm25 = 0.5 * qd[0] * t216 + t228 + 0.5 * qd[2] * t221 + 0.5 * qd[3] * t225
-        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t229 + 0.5 * qd[6] * t230;
-    let t231 = 0.5 * qd[1] * dir3_33_dq6;
-    let t232 = dm27_dq6 + dm26_dq7;
-    let cm26 = 0.5 * qd[0] * t217 + t231 + 0.5 * qd[2] * t222 + 0.5 * qd[3] * t226
-        + 0.5 * qd[4] * t229 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t232;
-    let t233 = 0.5 * qd[1] * dir3_33_dq7;
-    let cm27 = 0.5 * qd[0] * t218 + t233 + 0.5 * qd[2] * t223 + 0.5 * qd[3] * t227
-        + 0.5 * qd[4] * t230 + 0.5 * qd[5] * t232 + qd[6] * dm27_dq7;
-    let t234 = dm13_dq2 - dm12_dq3;
-    let t235 = dm13_dq4 - dm14_dq3;
-    let t236 = dm13_dq5 - dm15_dq3;
-    let t237 = dm13_dq6 - dm16_dq3;
-    let t238 = dm13_dq7 - dm17_dq3;
-    let cm31 = 0.5 * qd[1] * t234 - t199 + 0.5 * qd[3] * t235 + 0.5 * qd[4] * t236
-        + 0.5 * qd[5] * t237 + 0.5 * qd[6] * t238;
-    let t239 = dm23_dq4 - n4at2y;
-    let t240 = dm23_dq5 - n5at2y;
-    let t241 = dm23_dq6 - n6at2y;
-    let t242 = dm23_dq7 - n7at2y;
-    let cm32 = 0.5 * qd[0] * t234 - t219 + 0.5 * qd[3] * t239 + 0.5 * qd[4] * t240
-        + 0.5 * qd[5] * t241 + 0.5 * qd[6] * t242;
+    let t211 = 0.5 * qd[1] * dir3_33_dq3;
+    let t212 = n4at2y + dm23_dq4;
+    let t213 = n5at2y + dm23_dq5;
+    let t214 = n6at2y + dm23_dq6;
+    let t215 = n7at2y + dm23_dq7;
+    let cm23 = 0.5 * qd[0] * t206 + t211 + qd[2] * n3at2y + 0.5 * qd[3] * t212
+        + 0.5 * qd[4] * t213 + 0.5 * qd[5] * t214 + 0.5 * qd[6] * t215;
+    let t216 = 0.5 * qd[1] * dir3_33_dq4;
+    let t217 = dm25_dq4 + dm24_dq5;
+    let t218 = dm26_dq4 + dm24_dq6;
+    let t219 = dm27_dq4 + dm24_dq7;
+    let cm24 = 0.5 * qd[0] * t207 + t216 + 0.5 * qd[2] * t212 + qd[3] * dm24_dq4
+        + 0.5 * qd[4] * t217 + 0.5 * qd[5] * t218 + 0.5 * qd[6] * t219;
+    let t220 = 0.5 * qd[1] * dir3_33_dq5;
+    let t221 = dm26_dq5 + dm25_dq6;
+    let t222 = dm27_dq5 + dm25_dq7;
+    let cm25 = 0.5 * qd[0] * t208 + t220 + 0.5 * qd[2] * t213 + 0.5 * qd[3] * t217
+        + qd[4] * dm25_dq5 + 0.5 * qd[5] * t221 + 0.5 * qd[6] * t222;
+    let t223 = 0.5 * qd[1] * dir3_33_dq6;
+    let t224 = dm27_dq6 + dm26_dq7;
+    let cm26 = 0.5 * qd[0] * t209 + t223 + 0.5 * qd[2] * t214 + 0.5 * qd[3] * t218
+        + 0.5 * qd[4] * t221 + qd[5] * dm26_dq6 + 0.5 * qd[6] * t224;
+    let t225 = 0.5 * qd[1] * dir3_33_dq7;
+    let cm27 = 0.5 * qd[0] * t210 + t225 + 0.5 * qd[2] * t215 + 0.5 * qd[3] * t219
+        + 0.5 * qd[4] * t222 + 0.5 * qd[5] * t224 + qd[6] * dm27_dq7;
+    let t226 = dm13_dq2 - dm12_dq3;
+    let t227 = dm13_dq4 - dm14_dq3;
+    let t228 = dm13_dq5 - dm15_dq3;
+    let t229 = dm13_dq6 - dm16_dq3;
+    let t230 = dm13_dq7 - dm17_dq3;
+    let cm31 = 0.5 * qd[1] * t226 - t191 + 0.5 * qd[3] * t227 + 0.5 * qd[4] * t228
+        + 0.5 * qd[5] * t229 + 0.5 * qd[6] * t230;
+    let t231 = dm23_dq4 - n4at2y;
+    let t232 = dm23_dq5 - n5at2y;
+    let t233 = dm23_dq6 - n6at2y;
+    let t234 = dm23_dq7 - n7at2y;
+    let cm32 = 0.5 * qd[0] * t226 - t211 + 0.5 * qd[3] * t231 + 0.5 * qd[4] * t232
+        + 0.5 * qd[5] * t233 + 0.5 * qd[6] * t234;
     let cm33 = 0.5 * qd[3] * dir4_33_dq4 + 0.5 * qd[4] * dir4_33_dq5
         + 0.5 * qd[5] * dir4_33_dq6 + 0.5 * qd[6] * dir4_33_dq7;
-    let t243 = 0.5 * qd[2] * dir4_33_dq4;
-    let t244 = dm35_dq4 + dm34_dq5;
-    let t245 = dm36_dq4 + dm34_dq6;
-    let t246 = dm37_dq4 + dm34_dq7;
-    let cm34 = 0.5 * qd[0] * t235 + 0.5 * qd[1] * t239 + t243 + qd[3] * dm34_dq4
-        + 0.5 * qd[4] * t244 + 0.5 * qd[5] * t245 + 0.5 * qd[6] * t246;
-    let t247 = 0.5 * qd[2] * dir4_33_dq5;
-    let t248 = dm36_dq5 + dm35_dq6;
-    let t249 = dm37_dq5 + dm35_dq7;
-    let cm35 = 0.5 * qd[0] * t236 + 0.5 * qd[1] * t240 + t247 + 0.5 * qd[3] * t244
-        - qd[4] * t143 + 0.5 * qd[5] * t248 + 0.5 * qd[6] * t249;
-    let t250 = 0.5 * qd[2] * dir4_33_dq6;
-    let t251 = dm37_dq6 + dm36_dq7;
-    let cm36 = 0.5 * qd[0] * t237 + 0.5 * qd[1] * t241 + t250 + 0.5 * qd[3] * t245
-        + 0.5 * qd[4] * t248 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t251;
-    let t252 = 0.5 * qd[2] * dir4_33_dq7;
-    let cm37 = 0.5 * qd[0] * t238 + 0.5 * qd[1] * t242 + t252 + 0.5 * qd[3] * t246
-        + 0.5 * qd[4] * t249 + 0.5 * qd[5] * t251 + qd[6] * dm37_dq7;
-    let t253 = dm14_dq2 - dm12_dq4;
-    let t254 = dm14_dq3 - dm13_dq4;
-    let t255 = dm14_dq5 - dm15_dq4;
-    let t256 = dm14_dq6 - dm16_dq4;
-    let t257 = dm14_dq7 - dm17_dq4;
-    let cm41 = 0.5 * qd[1] * t253 - t204 + 0.5 * qd[2] * t254 + 0.5 * qd[4] * t255
-        + 0.5 * qd[5] * t256 + 0.5 * qd[6] * t257;
-    let t258 = n4at2y - dm23_dq4;
-    let t259 = dm24_dq5 - dm25_dq4;
-    let t260 = dm24_dq6 - dm26_dq4;
-    let t261 = dm24_dq7 - dm27_dq4;
-    let cm42 = 0.5 * qd[0] * t253 - t224 + 0.5 * qd[2] * t258 + 0.5 * qd[4] * t259
-        + 0.5 * qd[5] * t260 + 0.5 * qd[6] * t261;
-    let t262 = dm34_dq5 - dm35_dq4;
-    let t263 = dm34_dq6 - dm36_dq4;
-    let t264 = dm34_dq7 - dm37_dq4;
-    let cm43 = 0.5 * qd[0] * t254 + 0.5 * qd[1] * t258 - t243 + 0.5 * qd[4] * t262
-        + 0.5 * qd[5] * t263 + 0.5 * qd[6] * t264;
+    let t235 = 0.5 * qd[2] * dir4_33_dq4;
+    let t236 = dm35_dq4 + dm34_dq5;
+    let t237 = dm36_dq4 + dm34_dq6;
+    let t238 = dm37_dq4 + dm34_dq7;
+    let cm34 = 0.5 * qd[0] * t227 + 0.5 * qd[1] * t231 + t235 + qd[3] * dm34_dq4
+        + 0.5 * qd[4] * t236 + 0.5 * qd[5] * t237 + 0.5 * qd[6] * t238;
+    let t239 = 0.5 * qd[2] * dir4_33_dq5;
+    let t240 = dm36_dq5 + dm35_dq6;
+    let t241 = dm37_dq5 + dm35_dq7;
+    let cm35 = 0.5 * qd[0] * t228 + 0.5 * qd[1] * t232 + t239 + 0.5 * qd[3] * t236
+        - qd[4] * t133 + 0.5 * qd[5] * t240 + 0.5 * qd[6] * t241;
+    let t242 = 0.5 * qd[2] * dir4_33_dq6;
+    let t243 = dm37_dq6 + dm36_dq7;
+    let cm36 = 0.5 * qd[0] * t229 + 0.5 * qd[1] * t233 + t242 + 0.5 * qd[3] * t237
+        + 0.5 * qd[4] * t240 + qd[5] * dm36_dq6 + 0.5 * qd[6] * t243;
+    let t244 = 0.5 * qd[2] * dir4_33_dq7;
+    let cm37 = 0.5 * qd[0] * t230 + 0.5 * qd[1] * t234 + t244 + 0.5 * qd[3] * t238
+        + 0.5 * qd[4] * t241 + 0.5 * qd[5] * t243 + qd[6] * dm37_dq7;
+    let t245 = dm14_dq2 - dm12_dq4;
+    let t246 = dm14_dq3 - dm13_dq4;
+    let t247 = dm14_dq5 - dm15_dq4;
+    let t248 = dm14_dq6 - dm16_dq4;
+    let t249 = dm14_dq7 - dm17_dq4;
+    let cm41 = 0.5 * qd[1] * t245 - t196 + 0.5 * qd[2] * t246 + 0.5 * qd[4] * t247
+        + 0.5 * qd[5] * t248 + 0.5 * qd[6] * t249;
+    let t250 = n4at2y - dm23_dq4;
+    let t251 = dm24_dq5 - dm25_dq4;
+    let t252 = dm24_dq6 - dm26_dq4;
+    let t253 = dm24_dq7 - dm27_dq4;
+    let cm42 = 0.5 * qd[0] * t245 - t216 + 0.5 * qd[2] * t250 + 0.5 * qd[4] * t251
+        + 0.5 * qd[5] * t252 + 0.5 * qd[6] * t253;
+    let t254 = dm34_dq5 - dm35_dq4;
+    let t255 = dm34_dq6 - dm36_dq4;
+    let t256 = dm34_dq7 - dm37_dq4;
+    let cm43 = 0.5 * qd[0] * t246 + 0.5 * qd[1] * t250 - t235 + 0.5 * qd[4] * t254
+        + 0.5 * qd[5] * t255 + 0.5 * qd[6] * t256;
     let cm44 = 0.5 * qd[4] * dir5_33_dq5 + 0.5 * qd[5] * dir5_33_dq6
         + 0.5 * qd[6] * dir5_33_dq7;
-    let t265 = 0.5 * qd[3] * dir5_33_dq5;
-    let t266 = n6at4y + dm45_dq6;
-    let t267 = n7at4y + dm45_dq7;
-    let cm45 = 0.5 * qd[0] * t255 + 0.5 * qd[1] * t259 + 0.5 * qd[2] * t262 + t265
-        + qd[4] * n5at4y + 0.5 * qd[5] * t266 + 0.5 * qd[6] * t267;
-    let t268 = 0.5 * qd[3] * dir5_33_dq6;
-    let t269 = dm47_dq6 + dm46_dq7;
-    let cm46 = 0.5 * qd[0] * t256 + 0.5 * qd[1] * t260 + 0.5 * qd[2] * t263 + t268
-        + 0.5 * qd[4] * t266 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t269;
-    let t270 = 0.5 * qd[3] * dir5_33_dq7;
-    let cm47 = 0.5 * qd[0] * t257 + 0.5 * qd[1] * t261 + 0.5 * qd[2] * t264 + t270
-        + 0.5 * qd[4] * t267 + 0.5 * qd[5] * t269 + qd[6] * dm47_dq7;
-    let t271 = dm15_dq2 - dm12_dq5;
-    let t272 = dm15_dq3 - dm13_dq5;
-    let t273 = dm15_dq4 - dm14_dq5;
-    let t274 = dm15_dq6 - dm16_dq5;
-    let t275 = dm15_dq7 - dm17_dq5;
-    let cm51 = 0.5 * qd[1] * t271 - t208 + 0.5 * qd[2] * t272 + 0.5 * qd[3] * t273
-        + 0.5 * qd[5] * t274 + 0.5 * qd[6] * t275;
-    let t276 = n5at2y - dm23_dq5;
-    let t277 = dm25_dq4 - dm24_dq5;
-    let t278 = dm25_dq6 - dm26_dq5;
-    let t279 = dm25_dq7 - dm27_dq5;
-    let cm52 = 0.5 * qd[0] * t271 - t228 + 0.5 * qd[2] * t276 + 0.5 * qd[3] * t277
-        + 0.5 * qd[5] * t278 + 0.5 * qd[6] * t279;
-    let t280 = dm35_dq4 - dm34_dq5;
-    let t281 = dm35_dq6 - dm36_dq5;
-    let t282 = dm35_dq7 - dm37_dq5;
-    let cm53 = 0.5 * qd[0] * t272 + 0.5 * qd[1] * t276 - t247 + 0.5 * qd[3] * t280
-        + 0.5 * qd[5] * t281 + 0.5 * qd[6] * t282;
-    let t283 = dm45_dq6 - n6at4y;
-    let t284 = dm45_dq7 - n7at4y;
-    let cm54 = 0.5 * qd[0] * t273 + 0.5 * qd[1] * t277 + 0.5 * qd[2] * t280 - t265
-        + 0.5 * qd[5] * t283 + 0.5 * qd[6] * t284;
+    let t257 = 0.5 * qd[3] * dir5_33_dq5;
+    let t258 = n6at4y + dm45_dq6;
+    let t259 = n7at4y + dm45_dq7;
+    let cm45 = 0.5 * qd[0] * t247 + 0.5 * qd[1] * t251 + 0.5 * qd[2] * t254 + t257
+        + qd[4] * n5at4y + 0.5 * qd[5] * t258 + 0.5 * qd[6] * t259;
+    let t260 = 0.5 * qd[3] * dir5_33_dq6;
+    let t261 = dm47_dq6 + dm46_dq7;
+    let cm46 = 0.5 * qd[0] * t248 + 0.5 * qd[1] * t252 + 0.5 * qd[2] * t255 + t260
+        + 0.5 * qd[4] * t258 + qd[5] * dm46_dq6 + 0.5 * qd[6] * t261;
+    let t262 = 0.5 * qd[3] * dir5_33_dq7;
+    let cm47 = 0.5 * qd[0] * t249 + 0.5 * qd[1] * t253 + 0.5 * qd[2] * t256 + t262
+        + 0.5 * qd[4] * t259 + 0.5 * qd[5] * t261 + qd[6] * dm47_dq7;
+    let t263 = dm15_dq2 - dm12_dq5;
+    let t264 = dm15_dq3 - dm13_dq5;
+    let t265 = dm15_dq4 - dm14_dq5;
+    let t266 = dm15_dq6 - dm16_dq5;
+    let t267 = dm15_dq7 - dm17_dq5;
+    let cm51 = 0.5 * qd[1] * t263 - t200 + 0.5 * qd[2] * t264 + 0.5 * qd[3] * t265
+        + 0.5 * qd[5] * t266 + 0.5 * qd[6] * t267;
+    let t268 = n5at2y - dm23_dq5;
+    let t269 = dm25_dq4 - dm24_dq5;
+    let t270 = dm25_dq6 - dm26_dq5;
+    let t271 = dm25_dq7 - dm27_dq5;
+    let cm52 = 0.5 * qd[0] * t263 - t220 + 0.5 * qd[2] * t268 + 0.5 * qd[3] * t269
+        + 0.5 * qd[5] * t270 + 0.5 * qd[6] * t271;
+    let t272 = dm35_dq4 - dm34_dq5;
+    let t273 = dm35_dq6 - dm36_dq5;
+    let t274 = dm35_dq7 - dm37_dq5;
+    let cm53 = 0.5 * qd[0] * t264 + 0.5 * qd[1] * t268 - t239 + 0.5 * qd[3] * t272
+        + 0.5 * qd[5] * t273 + 0.5 * qd[6] * t274;
+    let t275 = dm45_dq6 - n6at4y;
+    let t276 = dm45_dq7 - n7at4y;
+    let cm54 = 0.5 * qd[0] * t265 + 0.5 * qd[1] * t269 + 0.5 * qd[2] * t272 - t257
+        + 0.5 * qd[5] * t275 + 0.5 * qd[6] * t276;
     let cm55 = 0.5 * qd[5] * dir6_33_dq6 + 0.5 * qd[6] * dir6_33_dq7;
-    let t285 = 0.5 * qd[4] * dir6_33_dq6;
-    let t286 = dm57_dq6 + dm56_dq7;
-    let cm56 = 0.5 * qd[0] * t274 + 0.5 * qd[1] * t278 + 0.5 * qd[2] * t281
-        + 0.5 * qd[3] * t283 + t285 + qd[5] * dm56_dq6 + 0.5 * qd[6] * t286;
-    let t287 = 0.5 * qd[4] * dir6_33_dq7;
-    let cm57 = 0.5 * qd[0] * t275 + 0.5 * qd[1] * t279 + 0.5 * qd[2] * t282
-        + 0.5 * qd[3] * t284 + t287 + 0.5 * qd[5] * t286 + qd[6] * dm57_dq7;
-    let t288 = dm16_dq2 - dm12_dq6;
-    let t289 = dm16_dq3 - dm13_dq6;
-    let t290 = dm16_dq4 - dm14_dq6;
-    let t291 = dm16_dq5 - dm15_dq6;
-    let t292 = dm16_dq7 - dm17_dq6;
-    let cm61 = 0.5 * qd[1] * t288 - t211 + 0.5 * qd[2] * t289 + 0.5 * qd[3] * t290
-        + 0.5 * qd[4] * t291 + 0.5 * qd[6] * t292;
-    let t293 = n6at2y - dm23_dq6;
-    let t294 = dm26_dq4 - dm24_dq6;
-    let t295 = dm26_dq5 - dm25_dq6;
-    let t296 = dm26_dq7 - dm27_dq6;
-    let cm62 = 0.5 * qd[0] * t288 - t231 + 0.5 * qd[2] * t293 + 0.5 * qd[3] * t294
-        + 0.5 * qd[4] * t295 + 0.5 * qd[6] * t296;
-    let t297 = dm36_dq4 - dm34_dq6;
-    let t298 = dm36_dq5 - dm35_dq6;
-    let t299 = dm36_dq7 - dm37_dq6;
-    let cm63 = 0.5 * qd[0] * t289 + 0.5 * qd[1] * t293 - t250 + 0.5 * qd[3] * t297
-        + 0.5 * qd[4] * t298 + 0.5 * qd[6] * t299;
-    let t300 = n6at4y - dm45_dq6;
-    let t301 = dm46_dq7 - dm47_dq6;
-    let cm64 = 0.5 * qd[0] * t290 + 0.5 * qd[1] * t294 + 0.5 * qd[2] * t297 - t268
-        + 0.5 * qd[4] * t300 + 0.5 * qd[6] * t301;
-    let t302 = dm56_dq7 - dm57_dq6;
-    let cm65 = 0.5 * qd[0] * t291 + 0.5 * qd[1] * t295 + 0.5 * qd[2] * t298
-        + 0.5 * qd[3] * t300 - t285 + 0.5 * qd[6] * t302;
-    let cm66 = 0.5 * qd[6] * dir7_33_dq7;
-    let t303 = 0.5 * qd[5] * dir7_33_dq7;
-    let cm67 = 0.5 * qd[0] * t292 + 0.5 * qd[1] * t296 + 0.5 * qd[2] * t299
-        + 0.5 * qd[3] * t301 + 0.5 * qd[4] * t302 + t303
+    let t277 = 0.5 * qd[4] * dir6_33_dq6;
+    let t278 = dm57_dq6 + dm56_dq7;
+    let cm56 = 0.5 * qd[0] * t266 + 0.5 * qd[1] * t270 + 0.5 * qd[2] * t273
+        + 0.5 * qd[3] * t275 + t277 + qd[5] * dm56_dq6 + 0.5 * qd[6] * t278;
+    let t279 = 0.5 * qd[4] * dir6_33_dq7;
+    let cm57 = 0.5 * qd[0] * t267 + 0.5 * qd[1] * t271 + 0.5 * qd[2] * t274
+        + 0.5 * qd[3] * t276 + t279 + 0.5 * qd[5] * t278 + qd[6] * dm57_dq7;
+    let t280 = dm16_dq2 - dm12_dq6;
+    let t281 = dm16_dq3 - dm13_dq6;
+    let t282 = dm16_dq4 - dm14_dq6;
+    let t283 = dm16_dq5 - dm15_dq6;
+    let t284 = dm16_dq7 - dm17_dq6;
+    let cm61 = 0.5 * qd[1] * t280 - t203 + 0.5 * qd[2] * t281 + 0.5 * qd[3] * t282
+        + 0.5 * qd[4] * t283 + 0.5 * qd[6] * t284;
+    let t285 = n6at2y - dm23_dq6;
+    let t286 = dm26_dq4 - dm24_dq6;
+    let t287 = dm26_dq5 - dm25_dq6;
+    let t288 = dm26_dq7 - dm27_dq6;
+    let cm62 = 0.5 * qd[0] * t280 - t223 + 0.5 * qd[2] * t285 + 0.5 * qd[3] * t286
+        + 0.5 * qd[4] * t287 + 0.5 * qd[6] * t288;
+    let t289 = dm36_dq4 - dm34_dq6;
+    let t290 = dm36_dq5 - dm35_dq6;
+    let t291 = dm36_dq7 - dm37_dq6;
+    let cm63 = 0.5 * qd[0] * t281 + 0.5 * qd[1] * t285 - t242 + 0.5 * qd[3] * t289
+        + 0.5 * qd[4] * t290 + 0.5 * qd[6] * t291;
+    let t292 = n6at4y - dm45_dq6;
+    let t293 = dm46_dq7 - dm47_dq6;
+    let cm64 = 0.5 * qd[0] * t282 + 0.5 * qd[1] * t286 + 0.5 * qd[2] * t289 - t260
+        + 0.5 * qd[4] * t292 + 0.5 * qd[6] * t293;
+    let t294 = dm56_dq7 - dm57_dq6;
+    let cm65 = 0.5 * qd[0] * t283 + 0.5 * qd[1] * t287 + 0.5 * qd[2] * t290
+        + 0.5 * qd[3] * t292 - t277 + 0.5 * qd[6] * t294;
+    let cm66 = -0.5 * qd[6] * t169;
+    let t295 = 0.5 * qd[5] * t169;
+    let cm67 = 0.5 * qd[0] * t284 + 0.5 * qd[1] * t288 + 0.5 * qd[2] * t291
+        + 0.5 * qd[3] * t293 + 0.5 * qd[4] * t294 - t295
         - 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7 * qd[6];
-    let t304 = dm17_dq2 - dm12_dq7;
-    let t305 = dm17_dq3 - dm13_dq7;
-    let t306 = dm17_dq4 - dm14_dq7;
-    let t307 = dm17_dq5 - dm15_dq7;
-    let t308 = dm17_dq6 - dm16_dq7;
-    let cm71 = 0.5 * qd[1] * t304 - t213 + 0.5 * qd[2] * t305 + 0.5 * qd[3] * t306
-        + 0.5 * qd[4] * t307 + 0.5 * qd[5] * t308;
-    let t309 = n7at2y - dm23_dq7;
-    let t310 = dm27_dq4 - dm24_dq7;
-    let t311 = dm27_dq5 - dm25_dq7;
-    let t312 = dm27_dq6 - dm26_dq7;
-    let cm72 = 0.5 * qd[0] * t304 - t233 + 0.5 * qd[2] * t309 + 0.5 * qd[3] * t310
-        + 0.5 * qd[4] * t311 + 0.5 * qd[5] * t312;
-    let t313 = dm37_dq4 - dm34_dq7;
-    let t314 = dm37_dq5 - dm35_dq7;
-    let t315 = dm37_dq6 - dm36_dq7;
-    let cm73 = 0.5 * qd[0] * t305 + 0.5 * qd[1] * t309 - t252 + 0.5 * qd[3] * t313
-        + 0.5 * qd[4] * t314 + 0.5 * qd[5] * t315;
-    let t316 = n7at4y - dm45_dq7;
-    let t317 = dm47_dq6 - dm46_dq7;
-    let cm74 = 0.5 * qd[0] * t306 + 0.5 * qd[1] * t310 + 0.5 * qd[2] * t313 - t270
-        + 0.5 * qd[4] * t316 + 0.5 * qd[5] * t317;
-    let t318 = dm57_dq6 - dm56_dq7;
-    let cm75 = 0.5 * qd[0] * t307 + 0.5 * qd[1] * t311 + 0.5 * qd[2] * t314
-        + 0.5 * qd[3] * t316 - t287 + 0.5 * qd[5] * t318;
-    let cm76 = 0.5 * qd[0] * t308 + 0.5 * qd[1] * t312 + 0.5 * qd[2] * t315
-        + 0.5 * qd[3] * t317 + 0.5 * qd[4] * t318 - t303;
+    let t296 = dm17_dq2 - dm12_dq7;
+    let t297 = dm17_dq3 - dm13_dq7;
+    let t298 = dm17_dq4 - dm14_dq7;
+    let t299 = dm17_dq5 - dm15_dq7;
+    let t300 = dm17_dq6 - dm16_dq7;
+    let cm71 = 0.5 * qd[1] * t296 - t205 + 0.5 * qd[2] * t297 + 0.5 * qd[3] * t298
+        + 0.5 * qd[4] * t299 + 0.5 * qd[5] * t300;
+    let t301 = n7at2y - dm23_dq7;
+    let t302 = dm27_dq4 - dm24_dq7;
+    let t303 = dm27_dq5 - dm25_dq7;
+    let t304 = dm27_dq6 - dm26_dq7;
+    let cm72 = 0.5 * qd[0] * t296 - t225 + 0.5 * qd[2] * t301 + 0.5 * qd[3] * t302
+        + 0.5 * qd[4] * t303 + 0.5 * qd[5] * t304;
+    let t305 = dm37_dq4 - dm34_dq7;
+    let t306 = dm37_dq5 - dm35_dq7;
+    let t307 = dm37_dq6 - dm36_dq7;
+    let cm73 = 0.5 * qd[0] * t297 + 0.5 * qd[1] * t301 - t244 + 0.5 * qd[3] * t305
+        + 0.5 * qd[4] * t306 + 0.5 * qd[5] * t307;
+    let t308 = n7at4y - dm45_dq7;
+    let t309 = dm47_dq6 - dm46_dq7;
+    let cm74 = 0.5 * qd[0] * t298 + 0.5 * qd[1] * t302 + 0.5 * qd[2] * t305 - t262
+        + 0.5 * qd[4] * t308 + 0.5 * qd[5] * t309;
+    let t310 = dm57_dq6 - dm56_dq7;
+    let cm75 = 0.5 * qd[0] * t299 + 0.5 * qd[1] * t303 + 0.5 * qd[2] * t306
+        + 0.5 * qd[3] * t308 - t279 + 0.5 * qd[5] * t310;
+    let cm76 = t295 + 0.5 * qd[0] * t300 + 0.5 * qd[1] * t304 + 0.5 * qd[2] * t307
+        + 0.5 * qd[3] * t309 + 0.5 * qd[4] * t310;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16, cm17],
         [cm21, cm22, cm23, cm24, cm25, cm26, cm27],
@@ -1904,12 +1885,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (238 mul, 159 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (189 mul, 121 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1962,112 +1945,76 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let dw5y = c5 * dw3y - s5 * dw4y - qd[4] * w5x;
     let u5_13 = dw5y + w5x * w5z;
     let u5_23 = w5y * w5z - dw5x;
-    let t6 = w5x * w5x + w5y * w5y;
-    let t7 = a5x + 0.321 * u5_13;
     let a6z = a5y + 0.321 * u5_23;
-    let t8 = a4x - 0.321 * t6;
     let w6x = c6 * w5z + s6 * w5x;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t8 + s6 * t7;
-    let a6y = c6 * t7 - s6 * t8;
+    let a6y = c6 * (a5x + 0.321 * u5_13) - s6 * (a4x - 0.321 * (w5x * w5x + w5y * w5y));
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw4x + s6 * dw5x + qd[5] * w6y;
     let dw6y = c6 * dw5x - s6 * dw4x - qd[5] * w6x;
     let w7x = c7 * w6y + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw5y + qd[6] * w7y;
     let dw7y = c7 * dw5y - s7 * dw6y - qd[6] * w7x;
-    let u7_13 = dw7y + w7x * w7z;
-    let u7_23 = w7y * w7z - dw7x;
-    let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
-    let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let ac7z = a6x - 0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let f7x = 0.183_469_010_969_643_94 * ac7x;
-    let f7y = 0.183_469_010_969_643_94 * ac7y;
-    let f7z = 0.183_469_010_969_643_94 * ac7z;
-    let idw7x = 0.001_621_477_704_477_050_3 * dw7x;
-    let idw7y = 0.000_281_902_596_986_361_9 * dw7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x;
+    let idw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x
+        - 0.001_339_575_107_490_688_4 * dw7y;
     let idw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw6x;
-    let iw7x = 0.001_621_477_704_477_050_3 * w7x;
-    let iw7y = 0.000_281_902_596_986_361_9 * w7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let iw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z
+        - 0.001_339_575_107_490_688_4 * w7y;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let cqd7 = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.005_026_548_245_743_671 * ac7x;
-    let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
-    let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
-    let idw6z = 0.000_000_238_761_041_672_824_3 * dw5y;
-    let iw6x = 0.000_001_338_318_470_429_252 * w6x;
-    let iw6y = 0.000_001_338_318_470_429_252 * w6y;
-    let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
-    let f6z = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x = cqd7 + idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + w6z * iw6x - w6x * iw6z;
-    let cqd6 = s7 * n7x + c7 * n7y + idw6z + w6x * iw6y - w6y * iw6x;
-    let t9 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
-    let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let ac5z = a4x - 0.132_104_840_074_462_7 * t6;
-    let idw5x = 0.011_625_140_195_746_547 * dw5x;
-    let idw5y = 0.011_625_140_195_746_547 * dw5y;
-    let idw5z = 0.001_030_833_518_662_824_2 * dw4x;
-    let iw5x = 0.011_625_140_195_746_547 * w5x;
-    let iw5y = 0.011_625_140_195_746_547 * w5y;
-    let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let f5x = t9 + 0.928_183_549_503_104_3 * ac5x;
-    let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = cqd6 + 0.321 * t9 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.122_617_539_366_854_72 * ac5x;
-    let cqd5 = c6 * n6x - s6 * n6y + idw5z + w5x * iw5y - w5y * iw5x;
-    let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
-    let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
-    let idw4z = 0.000_635_154_636_332_17 * dw3y;
-    let iw4x = 0.000_883_968_774_496_481_5 * w4x;
-    let iw4y = 0.000_883_968_774_496_481_5 * w4y;
-    let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
-    let f4z = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x = cqd5 + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + w4z * iw4x - w4x * iw4z;
-    let cqd4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t10 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
-    let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
-    let idw3x = 0.036_631_873_645_480_16 * dw3x;
-    let idw3y = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z = -0.002_850_454_979_196_319_6 * t3;
-    let iw3x = 0.036_631_873_645_480_16 * w3x;
-    let iw3y = 0.036_631_873_645_480_16 * w3y;
-    let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let f3x = t10 + 1.714_052_951_798_591_2 * ac3x;
-    let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = cqd4 + 0.4 * t10 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.325_720_326_324_189_8 * ac3x;
-    let cqd3 = c4 * n4x - s4 * n4y + w3x * iw3y - w3y * iw3x + idw3z;
-    let f2z = s3 * f3x + c3 * f3y;
-    let idw2x = -0.038_013_271_108_436_51 * t3;
-    let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let t11 = -0.038_013_271_108_436_51 * w2x;
-    let t12 = 0.038_013_271_108_436_51 * t2;
-    let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let n2x = cqd3 + qd[1] * t12 - t2 * iw2z + idw2x;
-    let n2y = c3 * n3x - s3 * n3y + idw2y - qd[1] * t11 - w2x * iw2z;
-    let cqd2 = s3 * n3x + c3 * n3y - w2x * t12 - t2 * t11;
+    let n7x = w7y * iw7z - w7z * iw7y;
+    let n7y = idw7y - w7x * iw7z;
+    let cqd7 = idw7z + w7x * iw7y;
+    let t6 = w6x * w6z - dw6y;
+    let t7 = 0.005_026_548_245_743_671 * (w6y * w6y + w6z * w6z);
+    let f6y = 0.005_026_548_245_743_671 * (dw5y + w6x * w6y);
+    let f6z = 0.005_026_548_245_743_671 * t6;
+    let idw6x = -0.001_759_191_355_045_370_5 * dw6x;
+    let idw6z = 0.001_759_430_116_087_043 * dw5y;
+    let t8 = 0.001_759_191_355_045_370_5 * w6x;
+    let iw6z = 0.001_759_430_116_087_043 * w6z;
+    let n6x = cqd7 + idw6x + w6y * iw6z;
+    let n6y = c7 * n7x - s7 * n7y - w6z * t8 - w6x * iw6z
+        - 0.005_026_548_245_743_671 * a6z;
+    let cqd6 = s7 * n7x + c7 * n7y + idw6z + w6y * t8 + 0.005_026_548_245_743_671 * a6y;
+    let f5z = -c6 * t7 - s6 * f6y;
+    let f5x = c6 * f6y - s6 * t7;
+    let idw5y = -0.001_760_529_673_515_806_8 * dw5y;
+    let idw5z = 0.002_791_363_192_178_624 * dw4x;
+    let t9 = 0.001_760_529_673_515_806_8 * w5y;
+    let iw5z = 0.002_791_363_192_178_624 * w5z;
+    let n5x = s6 * n6x + c6 * n6y - 0.001_613_521_986_883_718_3 * t6 + w5y * iw5z
+        + w5z * t9;
+    let n5y = cqd6 + 0.321 * f5x + idw5y - w5x * iw5z;
+    let cqd5 = c6 * n6x - s6 * n6y + idw5z - w5x * t9;
+    let idw4x = -0.049_006_811_214_757_58 * dw4x;
+    let idw4z = 0.049_641_965_851_089_764 * dw3y;
+    let t10 = 0.049_006_811_214_757_58 * w4x;
+    let iw4z = 0.049_641_965_851_089_764 * w4z;
+    let f4x = f5z - 0.183_124_613_874_994_12 * (w4y * w4y + w4z * w4z);
+    let f4y = c5 * f5x - s5 * f6z + 0.183_124_613_874_994_12 * (dw3y + w4x * w4y);
+    let f4z = s5 * f5x + c5 * f6z + 0.183_124_613_874_994_12 * (w4x * w4z - dw4y);
+    let n4x = cqd5 + idw4x + w4y * iw4z;
+    let n4y = c5 * n5x - s5 * n5y - w4z * t10 - w4x * iw4z
+        - 0.183_124_613_874_994_12 * a4z;
+    let cqd4 = s5 * n5x + c5 * n5y + idw4z + w4y * t10 + 0.183_124_613_874_994_12 * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -0.049_890_779_989_254_03 * dw3y;
+    let idw3z = -0.052_741_234_968_450_39 * t3;
+    let t11 = 0.049_890_779_989_254_03 * w3y;
+    let iw3z = 0.052_741_234_968_450_39 * w3z;
+    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + w3y * iw3z + w3z * t11;
+    let n3y = cqd4 + 0.4 * f3x + idw3y - w3x * iw3z;
+    let cqd3 = c4 * n4x - s4 * n4y + idw3z - w3x * t11;
+    let idw2x = 0.392_231_790_211_855 * t3;
+    let iw2x = -0.392_231_790_211_855 * w2x;
+    let iw2z = 0.406_683_116_418_368_1 * qd[1];
+    let f2z = s3 * f3x + c3 * f4z - 1.870_504_265_947_362_7 * dw2y;
+    let n2x = cqd3 + idw2x - t2 * iw2z;
+    let n2y = c3 * n3x - s3 * n3y + qd[1] * iw2x - w2x * iw2z;
+    let cqd2 = s3 * n3x + c3 * n3y + t2 * iw2x + 0.935_252_132_973_681_4 * a2y;
     let cqd1 = 0.1 * f2z - (s2 * n2x + c2 * n2y);
     [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6, cqd7]
 }
@@ -2125,12 +2072,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (262 mul, 189 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (213 mul, 152 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2158,8 +2107,9 @@ pub fn inverse_dynamics(
     let t2 = c2 * qd[0];
     let a2x = -c2 * t1 - 9.81 * s2;
     let a2y = s2 * t1 - 9.81 * c2;
+    let t3 = -qd[1] * w2x;
     let dw2x = -s2 * qdd[0] - qd[1] * t2;
-    let dw2y = -c2 * qdd[0] - qd[1] * w2x;
+    let dw2y = t3 - c2 * qdd[0];
     let w3x = s3 * qd[1] - c3 * t2;
     let w3y = s3 * t2 + c3 * qd[1];
     let a3x = c3 * a2y + s3 * a2z;
@@ -2170,13 +2120,13 @@ pub fn inverse_dynamics(
     let dw3z = qdd[2] + dw2x;
     let u3_13 = dw3y + w3x * w3z;
     let u3_23 = w3y * w3z - dw3x;
-    let t3 = a3x + 0.4 * u3_13;
+    let t4 = a3x + 0.4 * u3_13;
     let a4z = a3y + 0.4 * u3_23;
-    let t4 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let t5 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
     let w4x = c4 * w3z + s4 * w3x;
     let w4y = c4 * w3x - s4 * w3z;
-    let a4x = c4 * t4 + s4 * t3;
-    let a4y = c4 * t3 - s4 * t4;
+    let a4x = c4 * t5 + s4 * t4;
+    let a4y = c4 * t4 - s4 * t5;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3z + s4 * dw3x + qd[3] * w4y;
     let dw4y = c4 * dw3x - s4 * dw3z - qd[3] * w4x;
@@ -2191,116 +2141,82 @@ pub fn inverse_dynamics(
     let dw5z = qdd[4] + dw4x;
     let u5_13 = dw5y + w5x * w5z;
     let u5_23 = w5y * w5z - dw5x;
-    let t5 = w5x * w5x + w5y * w5y;
-    let t6 = a5x + 0.321 * u5_13;
     let a6z = a5y + 0.321 * u5_23;
-    let t7 = a4x - 0.321 * t5;
     let w6x = c6 * w5z + s6 * w5x;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t7 + s6 * t6;
-    let a6y = c6 * t6 - s6 * t7;
+    let a6y = c6 * (a5x + 0.321 * u5_13) - s6 * (a4x - 0.321 * (w5x * w5x + w5y * w5y));
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5z + s6 * dw5x + qd[5] * w6y;
     let dw6y = c6 * dw5x - s6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
     let w7x = c7 * w6y + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6y - qd[6] * w7x;
     let dw7z = qdd[6] + dw6x;
-    let u7_13 = dw7y + w7x * w7z;
-    let u7_23 = w7y * w7z - dw7x;
-    let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
-    let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let ac7z = a6x - 0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let f7x = 0.183_469_010_969_643_94 * ac7x;
-    let f7y = 0.183_469_010_969_643_94 * ac7y;
-    let f7z = 0.183_469_010_969_643_94 * ac7z;
-    let idw7x = 0.001_621_477_704_477_050_3 * dw7x;
-    let idw7y = 0.000_281_902_596_986_361_9 * dw7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z;
+    let idw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
+        - 0.001_339_575_107_490_688_4 * dw7y;
     let idw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw7z;
-    let iw7x = 0.001_621_477_704_477_050_3 * w7x;
-    let iw7y = 0.000_281_902_596_986_361_9 * w7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let iw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z
+        - 0.001_339_575_107_490_688_4 * w7y;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.005_026_548_245_743_671 * ac7x;
-    let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
-    let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
-    let idw6z = 0.000_000_238_761_041_672_824_3 * dw6z;
-    let iw6x = 0.000_001_338_318_470_429_252 * w6x;
-    let iw6y = 0.000_001_338_318_470_429_252 * w6y;
-    let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
-    let f6z = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x = n7z + idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + w6x * iw6y - w6y * iw6x;
-    let t8 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
-    let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let ac5z = a4x - 0.132_104_840_074_462_7 * t5;
-    let idw5x = 0.011_625_140_195_746_547 * dw5x;
-    let idw5y = 0.011_625_140_195_746_547 * dw5y;
-    let idw5z = 0.001_030_833_518_662_824_2 * dw5z;
-    let iw5x = 0.011_625_140_195_746_547 * w5x;
-    let iw5y = 0.011_625_140_195_746_547 * w5y;
-    let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let f5x = t8 + 0.928_183_549_503_104_3 * ac5x;
-    let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = n6z + 0.321 * t8 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.122_617_539_366_854_72 * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + w5x * iw5y - w5y * iw5x;
-    let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
-    let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
-    let idw4z = 0.000_635_154_636_332_17 * dw4z;
-    let iw4x = 0.000_883_968_774_496_481_5 * w4x;
-    let iw4y = 0.000_883_968_774_496_481_5 * w4y;
-    let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
-    let f4z = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x = n5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t9 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
-    let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
-    let idw3x = 0.036_631_873_645_480_16 * dw3x;
-    let idw3y = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z = 0.002_850_454_979_196_319_6 * dw3z;
-    let iw3x = 0.036_631_873_645_480_16 * w3x;
-    let iw3y = 0.036_631_873_645_480_16 * w3y;
-    let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let f3x = t9 + 1.714_052_951_798_591_2 * ac3x;
-    let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = n4z + 0.4 * t9 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.325_720_326_324_189_8 * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + idw3z + w3x * iw3y - w3y * iw3x;
-    let idw2x = 0.038_013_271_108_436_51 * dw2x;
-    let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let idw2z = 0.014_451_326_206_513_055 * qdd[1];
-    let t10 = -0.038_013_271_108_436_51 * w2x;
-    let t11 = 0.038_013_271_108_436_51 * t2;
-    let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let f2z = s3 * f3x + c3 * f3y + 0.314_159_265_358_979_37 * qdd[0];
-    let n2x = n3z + idw2x + qd[1] * t11 - t2 * iw2z;
-    let n2y = c3 * n3x - s3 * n3y + idw2y - qd[1] * t10 - w2x * iw2z;
-    let n2z = s3 * n3x + c3 * n3y + idw2z - w2x * t11 - t2 * t10;
-    let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y) + 0.036_349_785_231_990_1 * qdd[0];
+    let n7x = w7y * iw7z - w7z * iw7y;
+    let n7y = idw7y - w7x * iw7z;
+    let n7z = idw7z + w7x * iw7y;
+    let t6 = w6x * w6z - dw6y;
+    let t7 = 0.005_026_548_245_743_671 * (w6y * w6y + w6z * w6z);
+    let f6y = 0.005_026_548_245_743_671 * (dw6z + w6x * w6y);
+    let f6z = 0.005_026_548_245_743_671 * t6;
+    let idw6x = -0.001_759_191_355_045_370_5 * dw6x;
+    let idw6z = 0.001_759_430_116_087_043 * dw6z;
+    let t8 = 0.001_759_191_355_045_370_5 * w6x;
+    let iw6z = 0.001_759_430_116_087_043 * w6z;
+    let n6x = n7z + idw6x + w6y * iw6z;
+    let n6y = c7 * n7x - s7 * n7y - w6z * t8 - w6x * iw6z
+        - 0.005_026_548_245_743_671 * a6z;
+    let n6z = s7 * n7x + c7 * n7y + idw6z + w6y * t8 + 0.005_026_548_245_743_671 * a6y;
+    let f5z = -c6 * t7 - s6 * f6y;
+    let f5x = c6 * f6y - s6 * t7;
+    let idw5y = -0.001_760_529_673_515_806_8 * dw5y;
+    let idw5z = 0.002_791_363_192_178_624 * dw5z;
+    let t9 = 0.001_760_529_673_515_806_8 * w5y;
+    let iw5z = 0.002_791_363_192_178_624 * w5z;
+    let n5x = s6 * n6x + c6 * n6y - 0.001_613_521_986_883_718_3 * t6 + w5y * iw5z
+        + w5z * t9;
+    let n5y = n6z + 0.321 * f5x + idw5y - w5x * iw5z;
+    let n5z = c6 * n6x - s6 * n6y + idw5z - w5x * t9;
+    let idw4x = -0.049_006_811_214_757_58 * dw4x;
+    let idw4z = 0.049_641_965_851_089_764 * dw4z;
+    let t10 = 0.049_006_811_214_757_58 * w4x;
+    let iw4z = 0.049_641_965_851_089_764 * w4z;
+    let f4x = f5z - 0.183_124_613_874_994_12 * (w4y * w4y + w4z * w4z);
+    let f4y = c5 * f5x - s5 * f6z + 0.183_124_613_874_994_12 * (dw4z + w4x * w4y);
+    let f4z = s5 * f5x + c5 * f6z + 0.183_124_613_874_994_12 * (w4x * w4z - dw4y);
+    let n4x = n5z + idw4x + w4y * iw4z;
+    let n4y = c5 * n5x - s5 * n5y - w4z * t10 - w4x * iw4z
+        - 0.183_124_613_874_994_12 * a4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + w4y * t10 + 0.183_124_613_874_994_12 * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -0.049_890_779_989_254_03 * dw3y;
+    let idw3z = 0.052_741_234_968_450_39 * dw3z;
+    let t11 = 0.049_890_779_989_254_03 * w3y;
+    let iw3z = 0.052_741_234_968_450_39 * w3z;
+    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + w3y * iw3z + w3z * t11;
+    let n3y = n4z + 0.4 * f3x + idw3y - w3x * iw3z;
+    let n3z = c4 * n4x - s4 * n4y + idw3z - w3x * t11;
+    let idw2x = -0.392_231_790_211_855 * dw2x;
+    let idw2z = 0.406_683_116_418_368_1 * qdd[1];
+    let iw2x = -0.392_231_790_211_855 * w2x;
+    let iw2z = 0.406_683_116_418_368_1 * qd[1];
+    let f2z = s3 * f3x + c3 * f4z + 0.935_252_132_973_681_4 * (-t3 - dw2y);
+    let n2x = n3z + idw2x - t2 * iw2z;
+    let n2y = c3 * n3x - s3 * n3y + qd[1] * iw2x - w2x * iw2z
+        - 0.093_525_213_297_368_14 * qdd[0];
+    let n2z = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x + 0.935_252_132_973_681_4 * a2y;
+    let idw1z = 0.530_389_597_772_402_6 * qdd[0];
+    let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y) + idw1z;
     let tau1 = qd[0] + n1z + 0.04 * qdd[0];
     let tau2 = qd[1] + n2z + 0.04 * qdd[1];
     let tau3 = n3z + 0.04 * qdd[2] + 0.1 * qd[2];
@@ -2339,8 +2255,9 @@ fn inverse_dynamics_lanes(
     let t2 = c2 * qd[0];
     let a2x = -c2 * t1 - Lanes::splat(9.81) * s2;
     let a2y = s2 * t1 - Lanes::splat(9.81) * c2;
+    let t3 = -qd[1] * w2x;
     let dw2x = -s2 * qdd[0] - qd[1] * t2;
-    let dw2y = -c2 * qdd[0] - qd[1] * w2x;
+    let dw2y = t3 - c2 * qdd[0];
     let w3x = s3 * qd[1] - c3 * t2;
     let w3y = s3 * t2 + c3 * qd[1];
     let a3x = c3 * a2y + s3 * a2z;
@@ -2351,13 +2268,13 @@ fn inverse_dynamics_lanes(
     let dw3z = qdd[2] + dw2x;
     let u3_13 = dw3y + w3x * w3z;
     let u3_23 = w3y * w3z - dw3x;
-    let t3 = a3x + Lanes::splat(0.4) * u3_13;
+    let t4 = a3x + Lanes::splat(0.4) * u3_13;
     let a4z = a3y + Lanes::splat(0.4) * u3_23;
-    let t4 = a2x - Lanes::splat(0.4) * (w3x * w3x + w3y * w3y);
+    let t5 = a2x - Lanes::splat(0.4) * (w3x * w3x + w3y * w3y);
     let w4x = c4 * w3z + s4 * w3x;
     let w4y = c4 * w3x - s4 * w3z;
-    let a4x = c4 * t4 + s4 * t3;
-    let a4y = c4 * t3 - s4 * t4;
+    let a4x = c4 * t5 + s4 * t4;
+    let a4y = c4 * t4 - s4 * t5;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3z + s4 * dw3x + qd[3] * w4y;
     let dw4y = c4 * dw3x - s4 * dw3z - qd[3] * w4x;
@@ -2372,119 +2289,88 @@ fn inverse_dynamics_lanes(
     let dw5z = qdd[4] + dw4x;
     let u5_13 = dw5y + w5x * w5z;
     let u5_23 = w5y * w5z - dw5x;
-    let t5 = w5x * w5x + w5y * w5y;
-    let t6 = a5x + Lanes::splat(0.321) * u5_13;
     let a6z = a5y + Lanes::splat(0.321) * u5_23;
-    let t7 = a4x - Lanes::splat(0.321) * t5;
     let w6x = c6 * w5z + s6 * w5x;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t7 + s6 * t6;
-    let a6y = c6 * t6 - s6 * t7;
+    let a6y = c6 * (a5x + Lanes::splat(0.321) * u5_13)
+        - s6 * (a4x - Lanes::splat(0.321) * (w5x * w5x + w5y * w5y));
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5z + s6 * dw5x + qd[5] * w6y;
     let dw6y = c6 * dw5x - s6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
     let w7x = c7 * w6y + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6y - qd[6] * w7x;
     let dw7z = qdd[6] + dw6x;
-    let u7_13 = dw7y + w7x * w7z;
-    let u7_23 = w7y * w7z - dw7x;
-    let ac7x = a7x + Lanes::splat(0.027_397_260_273_972_608) * u7_13;
-    let ac7y = a7y + Lanes::splat(0.027_397_260_273_972_608) * u7_23;
-    let ac7z = a6x - Lanes::splat(0.027_397_260_273_972_608) * (w7x * w7x + w7y * w7y);
-    let f7x = Lanes::splat(0.183_469_010_969_643_94) * ac7x;
-    let f7y = Lanes::splat(0.183_469_010_969_643_94) * ac7y;
-    let f7z = Lanes::splat(0.183_469_010_969_643_94) * ac7z;
-    let idw7x = Lanes::splat(0.001_621_477_704_477_050_3) * dw7x;
-    let idw7y = Lanes::splat(0.000_281_902_596_986_361_9) * dw7y
-        + Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * dw7z;
+    let idw7y = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * dw7z
+        - Lanes::splat(0.001_339_575_107_490_688_4) * dw7y;
     let idw7z = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * dw7y
         + Lanes::splat(0.001_374_660_414_245_979) * dw7z;
-    let iw7x = Lanes::splat(0.001_621_477_704_477_050_3) * w7x;
-    let iw7y = Lanes::splat(0.000_281_902_596_986_361_9) * w7y
-        + Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * w7z;
+    let iw7y = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * w7z
+        - Lanes::splat(0.001_339_575_107_490_688_4) * w7y;
     let iw7z = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * w7y
         + Lanes::splat(0.001_374_660_414_245_979) * w7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y
-        - Lanes::splat(0.005_026_548_245_743_671) * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z
-        + Lanes::splat(0.005_026_548_245_743_671) * ac7x;
-    let idw6x = Lanes::splat(0.000_001_338_318_470_429_252) * dw6x;
-    let idw6y = Lanes::splat(0.000_001_338_318_470_429_252) * dw6y;
-    let idw6z = Lanes::splat(0.000_000_238_761_041_672_824_3) * dw6z;
-    let iw6x = Lanes::splat(0.000_001_338_318_470_429_252) * w6x;
-    let iw6y = Lanes::splat(0.000_001_338_318_470_429_252) * w6y;
-    let iw6z = Lanes::splat(0.000_000_238_761_041_672_824_3) * w6z;
-    let f6x = f7z + Lanes::splat(0.005_026_548_245_743_67) * a6x;
-    let f6y = c7 * f7x - s7 * f7y + Lanes::splat(0.005_026_548_245_743_67) * a6y;
-    let f6z = s7 * f7x + c7 * f7y + Lanes::splat(0.005_026_548_245_743_67) * a6z;
-    let n6x = n7z + idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + w6x * iw6y - w6y * iw6x;
-    let t8 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + Lanes::splat(0.132_104_840_074_462_7) * u5_13;
-    let ac5y = a5y + Lanes::splat(0.132_104_840_074_462_7) * u5_23;
-    let ac5z = a4x - Lanes::splat(0.132_104_840_074_462_7) * t5;
-    let idw5x = Lanes::splat(0.011_625_140_195_746_547) * dw5x;
-    let idw5y = Lanes::splat(0.011_625_140_195_746_547) * dw5y;
-    let idw5z = Lanes::splat(0.001_030_833_518_662_824_2) * dw5z;
-    let iw5x = Lanes::splat(0.011_625_140_195_746_547) * w5x;
-    let iw5y = Lanes::splat(0.011_625_140_195_746_547) * w5y;
-    let iw5z = Lanes::splat(0.001_030_833_518_662_824_2) * w5z;
-    let f5x = t8 + Lanes::splat(0.928_183_549_503_104_3) * ac5x;
-    let f5y = f6z + Lanes::splat(0.928_183_549_503_104_3) * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + Lanes::splat(0.928_183_549_503_104_3) * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - Lanes::splat(0.321) * f6z + idw5x + w5y * iw5z
-        - w5z * iw5y - Lanes::splat(0.122_617_539_366_854_72) * ac5y;
-    let n5y = n6z + Lanes::splat(0.321) * t8 + idw5y + w5z * iw5x - w5x * iw5z
-        + Lanes::splat(0.122_617_539_366_854_72) * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + w5x * iw5y - w5y * iw5x;
-    let idw4x = Lanes::splat(0.000_883_968_774_496_481_5) * dw4x;
-    let idw4y = Lanes::splat(0.000_883_968_774_496_481_5) * dw4y;
-    let idw4z = Lanes::splat(0.000_635_154_636_332_17) * dw4z;
-    let iw4x = Lanes::splat(0.000_883_968_774_496_481_5) * w4x;
-    let iw4y = Lanes::splat(0.000_883_968_774_496_481_5) * w4y;
-    let iw4z = Lanes::splat(0.000_635_154_636_332_17) * w4z;
-    let f4x = f5z + Lanes::splat(0.407_150_407_905_237_15) * a4x;
-    let f4y = c5 * f5x - s5 * f5y + Lanes::splat(0.407_150_407_905_237_15) * a4y;
-    let f4z = s5 * f5x + c5 * f5y + Lanes::splat(0.407_150_407_905_237_15) * a4z;
-    let n4x = n5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t9 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + Lanes::splat(0.190_029_325_513_196_48) * u3_13;
-    let ac3y = a3y + Lanes::splat(0.190_029_325_513_196_48) * u3_23;
-    let idw3x = Lanes::splat(0.036_631_873_645_480_16) * dw3x;
-    let idw3y = Lanes::splat(0.036_631_873_645_480_16) * dw3y;
-    let idw3z = Lanes::splat(0.002_850_454_979_196_319_6) * dw3z;
-    let iw3x = Lanes::splat(0.036_631_873_645_480_16) * w3x;
-    let iw3y = Lanes::splat(0.036_631_873_645_480_16) * w3y;
-    let iw3z = Lanes::splat(0.002_850_454_979_196_319_6) * w3z;
-    let f3x = t9 + Lanes::splat(1.714_052_951_798_591_2) * ac3x;
-    let f3y = f4z + Lanes::splat(1.714_052_951_798_591_2) * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - Lanes::splat(0.4) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y - Lanes::splat(0.325_720_326_324_189_8) * ac3y;
-    let n3y = n4z + Lanes::splat(0.4) * t9 + idw3y + w3z * iw3x - w3x * iw3z
-        + Lanes::splat(0.325_720_326_324_189_8) * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + idw3z + w3x * iw3y - w3y * iw3x;
-    let idw2x = Lanes::splat(0.038_013_271_108_436_51) * dw2x;
-    let idw2y = Lanes::splat(0.038_013_271_108_436_51) * dw2y;
-    let idw2z = Lanes::splat(0.014_451_326_206_513_055) * qdd[1];
-    let t10 = -Lanes::splat(0.038_013_271_108_436_51) * w2x;
-    let t11 = Lanes::splat(0.038_013_271_108_436_51) * t2;
-    let iw2z = Lanes::splat(0.014_451_326_206_513_055) * qd[1];
-    let f2z = s3 * f3x + c3 * f3y + Lanes::splat(0.314_159_265_358_979_37) * qdd[0];
-    let n2x = n3z + idw2x + qd[1] * t11 - t2 * iw2z;
-    let n2y = c3 * n3x - s3 * n3y + idw2y - qd[1] * t10 - w2x * iw2z;
-    let n2z = s3 * n3x + c3 * n3y + idw2z - w2x * t11 - t2 * t10;
-    let n1z = Lanes::splat(0.1) * f2z - (s2 * n2x + c2 * n2y)
-        + Lanes::splat(0.036_349_785_231_990_1) * qdd[0];
+    let n7x = w7y * iw7z - w7z * iw7y;
+    let n7y = idw7y - w7x * iw7z;
+    let n7z = idw7z + w7x * iw7y;
+    let t6 = w6x * w6z - dw6y;
+    let t7 = Lanes::splat(0.005_026_548_245_743_671) * (w6y * w6y + w6z * w6z);
+    let f6y = Lanes::splat(0.005_026_548_245_743_671) * (dw6z + w6x * w6y);
+    let f6z = Lanes::splat(0.005_026_548_245_743_671) * t6;
+    let idw6x = -Lanes::splat(0.001_759_191_355_045_370_5) * dw6x;
+    let idw6z = Lanes::splat(0.001_759_430_116_087_043) * dw6z;
+    let t8 = Lanes::splat(0.001_759_191_355_045_370_5) * w6x;
+    let iw6z = Lanes::splat(0.001_759_430_116_087_043) * w6z;
+    let n6x = n7z + idw6x + w6y * iw6z;
+    let n6y = c7 * n7x - s7 * n7y - w6z * t8 - w6x * iw6z
+        - Lanes::splat(0.005_026_548_245_743_671) * a6z;
+    let n6z = s7 * n7x + c7 * n7y + idw6z + w6y * t8
+        + Lanes::splat(0.005_026_548_245_743_671) * a6y;
+    let f5z = -c6 * t7 - s6 * f6y;
+    let f5x = c6 * f6y - s6 * t7;
+    let idw5y = -Lanes::splat(0.001_760_529_673_515_806_8) * dw5y;
+    let idw5z = Lanes::splat(0.002_791_363_192_178_624) * dw5z;
+    let t9 = Lanes::splat(0.001_760_529_673_515_806_8) * w5y;
+    let iw5z = Lanes::splat(0.002_791_363_192_178_624) * w5z;
+    let n5x = s6 * n6x + c6 * n6y - Lanes::splat(0.001_613_521_986_883_718_3) * t6
+        + w5y * iw5z + w5z * t9;
+    let n5y = n6z + Lanes::splat(0.321) * f5x + idw5y - w5x * iw5z;
+    let n5z = c6 * n6x - s6 * n6y + idw5z - w5x * t9;
+    let idw4x = -Lanes::splat(0.049_006_811_214_757_58) * dw4x;
+    let idw4z = Lanes::splat(0.049_641_965_851_089_764) * dw4z;
+    let t10 = Lanes::splat(0.049_006_811_214_757_58) * w4x;
+    let iw4z = Lanes::splat(0.049_641_965_851_089_764) * w4z;
+    let f4x = f5z - Lanes::splat(0.183_124_613_874_994_12) * (w4y * w4y + w4z * w4z);
+    let f4y = c5 * f5x - s5 * f6z
+        + Lanes::splat(0.183_124_613_874_994_12) * (dw4z + w4x * w4y);
+    let f4z = s5 * f5x + c5 * f6z
+        + Lanes::splat(0.183_124_613_874_994_12) * (w4x * w4z - dw4y);
+    let n4x = n5z + idw4x + w4y * iw4z;
+    let n4y = c5 * n5x - s5 * n5y - w4z * t10 - w4x * iw4z
+        - Lanes::splat(0.183_124_613_874_994_12) * a4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + w4y * t10
+        + Lanes::splat(0.183_124_613_874_994_12) * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -Lanes::splat(0.049_890_779_989_254_03) * dw3y;
+    let idw3z = Lanes::splat(0.052_741_234_968_450_39) * dw3z;
+    let t11 = Lanes::splat(0.049_890_779_989_254_03) * w3y;
+    let iw3z = Lanes::splat(0.052_741_234_968_450_39) * w3z;
+    let n3x = s4 * n4x + c4 * n4y - Lanes::splat(0.4) * f4z + w3y * iw3z + w3z * t11;
+    let n3y = n4z + Lanes::splat(0.4) * f3x + idw3y - w3x * iw3z;
+    let n3z = c4 * n4x - s4 * n4y + idw3z - w3x * t11;
+    let idw2x = -Lanes::splat(0.392_231_790_211_855) * dw2x;
+    let idw2z = Lanes::splat(0.406_683_116_418_368_1) * qdd[1];
+    let iw2x = -Lanes::splat(0.392_231_790_211_855) * w2x;
+    let iw2z = Lanes::splat(0.406_683_116_418_368_1) * qd[1];
+    let f2z = s3 * f3x + c3 * f4z + Lanes::splat(0.935_252_132_973_681_4) * (-t3 - dw2y);
+    let n2x = n3z + idw2x - t2 * iw2z;
+    let n2y = c3 * n3x - s3 * n3y + qd[1] * iw2x - w2x * iw2z
+        - Lanes::splat(0.093_525_213_297_368_14) * qdd[0];
+    let n2z = s3 * n3x + c3 * n3y + idw2z + t2 * iw2x
+        + Lanes::splat(0.935_252_132_973_681_4) * a2y;
+    let idw1z = Lanes::splat(0.530_389_597_772_402_6) * qdd[0];
+    let n1z = Lanes::splat(0.1) * f2z - (s2 * n2x + c2 * n2y) + idw1z;
     let tau1 = qd[0] + n1z + Lanes::splat(0.04) * qdd[0];
     let tau2 = qd[1] + n2z + Lanes::splat(0.04) * qdd[1];
     let tau3 = n3z + Lanes::splat(0.04) * qdd[2] + Lanes::splat(0.1) * qd[2];
@@ -2524,14 +2410,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (342 mul, 235 add, 0 div, 7 trig).
+/// Computed in the unrolled Newton–Euler (297 mul, 200 add, 0 div, 7 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2607,8 +2495,9 @@ pub fn inverse_dynamics_loaded(
     let t5 = c2 * qd[0];
     let a2x = -c2 * t4 - 9.81 * s2;
     let a2y = s2 * t4 - 9.81 * c2;
+    let t6 = -qd[1] * w2x;
     let dw2x = -s2 * qdd[0] - qd[1] * t5;
-    let dw2y = -c2 * qdd[0] - qd[1] * w2x;
+    let dw2y = t6 - c2 * qdd[0];
     let w3x = s3 * qd[1] - c3 * t5;
     let w3y = s3 * t5 + c3 * qd[1];
     let a3x = c3 * a2y + s3 * a2z;
@@ -2619,13 +2508,13 @@ pub fn inverse_dynamics_loaded(
     let dw3z = qdd[2] + dw2x;
     let u3_13 = dw3y + w3x * w3z;
     let u3_23 = w3y * w3z - dw3x;
-    let t6 = a3x + 0.4 * u3_13;
+    let t7 = a3x + 0.4 * u3_13;
     let a4z = a3y + 0.4 * u3_23;
-    let t7 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let t8 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
     let w4x = c4 * w3z + s4 * w3x;
     let w4y = c4 * w3x - s4 * w3z;
-    let a4x = c4 * t7 + s4 * t6;
-    let a4y = c4 * t6 - s4 * t7;
+    let a4x = c4 * t8 + s4 * t7;
+    let a4y = c4 * t7 - s4 * t8;
     let w4z = qd[3] + w3y;
     let dw4x = c4 * dw3z + s4 * dw3x + qd[3] * w4y;
     let dw4y = c4 * dw3x - s4 * dw3z - qd[3] * w4x;
@@ -2640,116 +2529,80 @@ pub fn inverse_dynamics_loaded(
     let dw5z = qdd[4] + dw4x;
     let u5_13 = dw5y + w5x * w5z;
     let u5_23 = w5y * w5z - dw5x;
-    let t8 = w5x * w5x + w5y * w5y;
-    let t9 = a5x + 0.321 * u5_13;
     let a6z = a5y + 0.321 * u5_23;
-    let t10 = a4x - 0.321 * t8;
     let w6x = c6 * w5z + s6 * w5x;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t10 + s6 * t9;
-    let a6y = c6 * t9 - s6 * t10;
+    let a6y = c6 * (a5x + 0.321 * u5_13) - s6 * (a4x - 0.321 * (w5x * w5x + w5y * w5y));
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5z + s6 * dw5x + qd[5] * w6y;
     let dw6y = c6 * dw5x - s6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
     let w7x = c7 * w6y + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw6z + qd[6] * w7y;
     let dw7y = c7 * dw6z - s7 * dw6y - qd[6] * w7x;
     let dw7z = qdd[6] + dw6x;
-    let u7_13 = dw7y + w7x * w7z;
-    let u7_23 = w7y * w7z - dw7x;
-    let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
-    let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let ac7z = a6x - 0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let idw7x = 0.001_621_477_704_477_050_3 * dw7x;
-    let idw7y = 0.000_281_902_596_986_361_9 * dw7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z;
+    let idw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
+        - 0.001_339_575_107_490_688_4 * dw7y;
     let idw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw7z;
-    let iw7x = 0.001_621_477_704_477_050_3 * w7x;
-    let iw7y = 0.000_281_902_596_986_361_9 * w7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let iw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z
+        - 0.001_339_575_107_490_688_4 * w7y;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let f7x = 0.183_469_010_969_643_94 * ac7x - ft7x;
-    let f7y = 0.183_469_010_969_643_94 * ac7y - ft7y;
-    let f7z = 0.183_469_010_969_643_94 * ac7z - ft7z;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y - nt7x;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.005_026_548_245_743_671 * ac7x - nt7y;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x - nt7z;
-    let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
-    let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
-    let idw6z = 0.000_000_238_761_041_672_824_3 * dw6z;
-    let iw6x = 0.000_001_338_318_470_429_252 * w6x;
-    let iw6y = 0.000_001_338_318_470_429_252 * w6y;
-    let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
-    let f6z = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x = n7z + idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + w6x * iw6y - w6y * iw6x;
-    let t11 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
-    let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let ac5z = a4x - 0.132_104_840_074_462_7 * t8;
-    let idw5x = 0.011_625_140_195_746_547 * dw5x;
-    let idw5y = 0.011_625_140_195_746_547 * dw5y;
-    let idw5z = 0.001_030_833_518_662_824_2 * dw5z;
-    let iw5x = 0.011_625_140_195_746_547 * w5x;
-    let iw5y = 0.011_625_140_195_746_547 * w5y;
-    let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let f5x = t11 + 0.928_183_549_503_104_3 * ac5x;
-    let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = n6z + 0.321 * t11 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.122_617_539_366_854_72 * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + w5x * iw5y - w5y * iw5x;
-    let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
-    let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
-    let idw4z = 0.000_635_154_636_332_17 * dw4z;
-    let iw4x = 0.000_883_968_774_496_481_5 * w4x;
-    let iw4y = 0.000_883_968_774_496_481_5 * w4y;
-    let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
-    let f4z = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x = n5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t12 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
-    let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
-    let idw3x = 0.036_631_873_645_480_16 * dw3x;
-    let idw3y = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z = 0.002_850_454_979_196_319_6 * dw3z;
-    let iw3x = 0.036_631_873_645_480_16 * w3x;
-    let iw3y = 0.036_631_873_645_480_16 * w3y;
-    let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let f3x = t12 + 1.714_052_951_798_591_2 * ac3x;
-    let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = n4z + 0.4 * t12 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.325_720_326_324_189_8 * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + idw3z + w3x * iw3y - w3y * iw3x;
-    let idw2x = 0.038_013_271_108_436_51 * dw2x;
-    let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let idw2z = 0.014_451_326_206_513_055 * qdd[1];
-    let t13 = -0.038_013_271_108_436_51 * w2x;
-    let t14 = 0.038_013_271_108_436_51 * t5;
-    let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let f2z = s3 * f3x + c3 * f3y + 0.314_159_265_358_979_37 * qdd[0];
-    let n2x = n3z + idw2x + qd[1] * t14 - t5 * iw2z;
-    let n2y = c3 * n3x - s3 * n3y + idw2y - qd[1] * t13 - w2x * iw2z;
-    let n2z = s3 * n3x + c3 * n3y + idw2z - w2x * t14 - t5 * t13;
-    let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y) + 0.036_349_785_231_990_1 * qdd[0];
+    let n7x = w7y * iw7z - w7z * iw7y - nt7x;
+    let n7y = idw7y - w7x * iw7z - nt7y;
+    let n7z = idw7z + w7x * iw7y - nt7z;
+    let idw6x = -0.001_759_191_355_045_370_5 * dw6x;
+    let idw6z = 0.001_759_430_116_087_043 * dw6z;
+    let t9 = 0.001_759_191_355_045_370_5 * w6x;
+    let iw6z = 0.001_759_430_116_087_043 * w6z;
+    let f6x = -ft7z - 0.005_026_548_245_743_671 * (w6y * w6y + w6z * w6z);
+    let f6y = s7 * ft7y - c7 * ft7x + 0.005_026_548_245_743_671 * (dw6z + w6x * w6y);
+    let f6z = -s7 * ft7x - c7 * ft7y + 0.005_026_548_245_743_671 * (w6x * w6z - dw6y);
+    let n6x = n7z + idw6x + w6y * iw6z;
+    let n6y = c7 * n7x - s7 * n7y - w6z * t9 - w6x * iw6z
+        - 0.005_026_548_245_743_671 * a6z;
+    let n6z = s7 * n7x + c7 * n7y + idw6z + w6y * t9 + 0.005_026_548_245_743_671 * a6y;
+    let f5z = c6 * f6x - s6 * f6y;
+    let f5x = s6 * f6x + c6 * f6y;
+    let idw5y = -0.001_760_529_673_515_806_8 * dw5y;
+    let idw5z = 0.002_791_363_192_178_624 * dw5z;
+    let t10 = 0.001_760_529_673_515_806_8 * w5y;
+    let iw5z = 0.002_791_363_192_178_624 * w5z;
+    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + w5y * iw5z + w5z * t10;
+    let n5y = n6z + 0.321 * f5x + idw5y - w5x * iw5z;
+    let n5z = c6 * n6x - s6 * n6y + idw5z - w5x * t10;
+    let idw4x = -0.049_006_811_214_757_58 * dw4x;
+    let idw4z = 0.049_641_965_851_089_764 * dw4z;
+    let t11 = 0.049_006_811_214_757_58 * w4x;
+    let iw4z = 0.049_641_965_851_089_764 * w4z;
+    let f4x = f5z - 0.183_124_613_874_994_12 * (w4y * w4y + w4z * w4z);
+    let f4y = c5 * f5x - s5 * f6z + 0.183_124_613_874_994_12 * (dw4z + w4x * w4y);
+    let f4z = s5 * f5x + c5 * f6z + 0.183_124_613_874_994_12 * (w4x * w4z - dw4y);
+    let n4x = n5z + idw4x + w4y * iw4z;
+    let n4y = c5 * n5x - s5 * n5y - w4z * t11 - w4x * iw4z
+        - 0.183_124_613_874_994_12 * a4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + w4y * t11 + 0.183_124_613_874_994_12 * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -0.049_890_779_989_254_03 * dw3y;
+    let idw3z = 0.052_741_234_968_450_39 * dw3z;
+    let t12 = 0.049_890_779_989_254_03 * w3y;
+    let iw3z = 0.052_741_234_968_450_39 * w3z;
+    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + w3y * iw3z + w3z * t12;
+    let n3y = n4z + 0.4 * f3x + idw3y - w3x * iw3z;
+    let n3z = c4 * n4x - s4 * n4y + idw3z - w3x * t12;
+    let idw2x = -0.392_231_790_211_855 * dw2x;
+    let idw2z = 0.406_683_116_418_368_1 * qdd[1];
+    let iw2x = -0.392_231_790_211_855 * w2x;
+    let iw2z = 0.406_683_116_418_368_1 * qd[1];
+    let f2z = s3 * f3x + c3 * f4z + 0.935_252_132_973_681_4 * (-t6 - dw2y);
+    let n2x = n3z + idw2x - t5 * iw2z;
+    let n2y = c3 * n3x - s3 * n3y + qd[1] * iw2x - w2x * iw2z
+        - 0.093_525_213_297_368_14 * qdd[0];
+    let n2z = s3 * n3x + c3 * n3y + idw2z + t5 * iw2x + 0.935_252_132_973_681_4 * a2y;
+    let idw1z = 0.530_389_597_772_402_6 * qdd[0];
+    let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y) + idw1z;
     let tau1 = qd[0] + n1z + 0.04 * qdd[0];
     let tau2 = qd[1] + n2z + 0.04 * qdd[1];
     let tau3 = n3z + 0.04 * qdd[2] + 0.1 * qd[2];
@@ -2764,17 +2617,15 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
+/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the unrolled recursion (2155 mul, 1714 add, 0 div, 6 trig; the unrolled Newton–Euler would take 2311 mul, 1637 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 2256 mul, 2075 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (1793 mul, 1214 add, 0 div, 6 trig; the unrolled recursion would take 1863 mul, 1456 add, 0 div, 6 trig; the recursion in loops over the joints' directions would take 1946 mul, 1764 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2798,7 +2649,7 @@ pub fn inverse_dynamics_derivatives(
     ]);
     let t1 = 0.1 * qd[0] * qd[0];
     let a2z = 0.1 * qdd[0];
-    let w2x = -s2 * qd[0];
+    let ddw2y_dqd2 = s2 * qd[0];
     let t2 = c2 * qd[0];
     let t3 = s2 * qdd[0];
     let t4 = c2 * t1;
@@ -2807,7 +2658,7 @@ pub fn inverse_dynamics_derivatives(
     let a2y = s2 * t1 - 9.81 * c2;
     let t6 = qd[1] * t2;
     let dw2x = -t3 - t6;
-    let dw2y = -c2 * qdd[0] - qd[1] * w2x;
+    let dw2y = qd[1] * ddw2y_dqd2 - c2 * qdd[0];
     let t7 = c3 * t2;
     let t8 = s3 * qd[1];
     let w3x = t8 - t7;
@@ -2820,7 +2671,7 @@ pub fn inverse_dynamics_derivatives(
     let a3x = t12 + t13;
     let a3y = c3 * a2z - s3 * a2y;
     let t14 = qd[2] * w3y;
-    let w3z = qd[2] + w2x;
+    let w3z = qd[2] - ddw2y_dqd2;
     let dw3x = t9 + t10 + t14;
     let dw3y = t11 - qd[2] * w3x;
     let dw3z = qdd[2] + dw2x;
@@ -2865,523 +2716,229 @@ pub fn inverse_dynamics_derivatives(
     let u5_13 = dw5y + w5x * w5z;
     let t34 = w5y * w5z;
     let u5_23 = t34 - dw5x;
-    let t35 = w5x * w5x + w5y * w5y;
-    let t36 = a5x + 0.321 * u5_13;
+    let t35 = a5x + 0.321 * u5_13;
     let a6z = a5y + 0.321 * u5_23;
-    let t37 = a4x - 0.321 * t35;
-    let t38 = c6 * w5z;
-    let t39 = s6 * w5x;
-    let w6x = t38 + t39;
+    let t36 = a4x - 0.321 * (w5x * w5x + w5y * w5y);
+    let t37 = c6 * w5z;
+    let t38 = s6 * w5x;
+    let w6x = t37 + t38;
     let w6y = c6 * w5x - s6 * w5z;
-    let t40 = c6 * dw5z;
-    let t41 = s6 * dw5x;
-    let t42 = c6 * dw5x - s6 * dw5z;
-    let t43 = c6 * t37;
-    let t44 = s6 * t36;
-    let a6x = t43 + t44;
-    let a6y = c6 * t36 - s6 * t37;
-    let t45 = qd[5] * w6y;
+    let t39 = c6 * dw5z;
+    let t40 = s6 * dw5x;
+    let t41 = c6 * dw5x - s6 * dw5z;
+    let a6y = c6 * t35 - s6 * t36;
+    let t42 = qd[5] * w6y;
     let w6z = qd[5] + w5y;
-    let dw6x = t40 + t41 + t45;
-    let dw6y = t42 - qd[5] * w6x;
+    let dw6x = t39 + t40 + t42;
+    let dw6y = t41 - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let t46 = c7 * w6y;
-    let t47 = s7 * w6z;
-    let w7x = t46 + t47;
+    let t43 = c7 * w6y;
+    let t44 = s7 * w6z;
+    let w7x = t43 + t44;
     let w7y = c7 * w6z - s7 * w6y;
-    let t48 = c7 * dw6y;
-    let t49 = s7 * dw6z;
-    let t50 = c7 * dw6z - s7 * dw6y;
-    let t51 = c7 * a6y;
-    let t52 = s7 * a6z;
-    let a7x = t51 + t52;
-    let a7y = c7 * a6z - s7 * a6y;
-    let t53 = qd[6] * w7y;
     let w7z = qd[6] + w6x;
-    let dw7x = t48 + t49 + t53;
-    let dw7y = t50 - qd[6] * w7x;
+    let dw7y = c7 * dw6z - s7 * dw6y - qd[6] * w7x;
     let dw7z = qdd[6] + dw6x;
-    let u7_13 = dw7y + w7x * w7z;
-    let t54 = w7y * w7z;
-    let u7_23 = t54 - dw7x;
-    let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
-    let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let ac7z = a6x - 0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let f7x = 0.183_469_010_969_643_94 * ac7x;
-    let f7y = 0.183_469_010_969_643_94 * ac7y;
-    let f7z = 0.183_469_010_969_643_94 * ac7z;
-    let idw7x = 0.001_621_477_704_477_050_3 * dw7x;
-    let idw7y = 0.000_281_902_596_986_361_9 * dw7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z;
+    let idw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
+        - 0.001_339_575_107_490_688_4 * dw7y;
     let idw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw7z;
-    let iw7x = 0.001_621_477_704_477_050_3 * w7x;
-    let iw7y = 0.000_281_902_596_986_361_9 * w7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let t45 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let iw7y = t45 - 0.001_339_575_107_490_688_4 * w7y;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let t55 = w7y * iw7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + t55 - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.005_026_548_245_743_671 * ac7x;
-    let t56 = c7 * f7x;
-    let t57 = -s7 * f7y;
-    let t58 = s7 * f7x;
-    let t59 = c7 * f7y;
-    let t60 = c7 * n7x;
-    let t61 = -s7 * n7y;
-    let t62 = s7 * n7x;
-    let t63 = c7 * n7y;
-    let t64 = 0.005_026_548_245_743_67 * a6y;
-    let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
-    let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
-    let idw6z = 0.000_000_238_761_041_672_824_3 * dw6z;
-    let iw6x = 0.000_001_338_318_470_429_252 * w6x;
-    let iw6y = 0.000_001_338_318_470_429_252 * w6y;
-    let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let t65 = w6y * iw6z;
-    let t66 = w6z * iw6y;
-    let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y = t56 + t57 + t64;
-    let f6z = t58 + t59 + 0.005_026_548_245_743_67 * a6z;
-    let n6x = n7z + idw6x + t65 - t66;
-    let n6y = t60 + t61 + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z = t62 + t63 + idw6z + w6x * iw6y - w6y * iw6x;
-    let t67 = c6 * f6x;
-    let t68 = -s6 * f6y;
-    let t69 = s6 * f6x;
-    let t70 = c6 * f6y;
-    let t71 = t69 + t70;
-    let t72 = c6 * n6x;
-    let t73 = -s6 * n6y;
-    let t74 = s6 * n6x;
-    let t75 = c6 * n6y;
-    let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
-    let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let ac5z = a4x - 0.132_104_840_074_462_7 * t35;
-    let idw5x = 0.011_625_140_195_746_547 * dw5x;
-    let idw5y = 0.011_625_140_195_746_547 * dw5y;
-    let idw5z = 0.001_030_833_518_662_824_2 * dw5z;
-    let iw5x = 0.011_625_140_195_746_547 * w5x;
-    let iw5y = 0.011_625_140_195_746_547 * w5y;
-    let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let t76 = w5y * iw5z;
-    let t77 = w5z * iw5y;
-    let f5x = t71 + 0.928_183_549_503_104_3 * ac5x;
-    let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z = t67 + t68 + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = t74 + t75 - 0.321 * f6z + idw5x + t76 - t77
-        - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = n6z + 0.321 * t71 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.122_617_539_366_854_72 * ac5x;
-    let n5z = t72 + t73 + idw5z + w5x * iw5y - w5y * iw5x;
-    let t78 = c5 * f5x;
-    let t79 = -s5 * f5y;
-    let t80 = s5 * f5x;
-    let t81 = c5 * f5y;
-    let t82 = c5 * n5x;
-    let t83 = -s5 * n5y;
-    let t84 = s5 * n5x;
-    let t85 = c5 * n5y;
-    let t86 = 0.407_150_407_905_237_15 * a4y;
-    let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
-    let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
-    let idw4z = 0.000_635_154_636_332_17 * dw4z;
-    let iw4x = 0.000_883_968_774_496_481_5 * w4x;
-    let iw4y = 0.000_883_968_774_496_481_5 * w4y;
-    let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let t87 = w4y * iw4z;
-    let t88 = w4z * iw4y;
-    let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y = t78 + t79 + t86;
-    let f4z = t80 + t81 + 0.407_150_407_905_237_15 * a4z;
-    let n4x = n5z + idw4x + t87 - t88;
-    let n4y = t82 + t83 + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z = t84 + t85 + idw4z + w4x * iw4y - w4y * iw4x;
-    let t89 = s4 * f4x + c4 * f4y;
-    let t90 = c4 * n4x;
-    let t91 = -s4 * n4y;
-    let t92 = s4 * n4x;
-    let t93 = c4 * n4y;
-    let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
-    let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
-    let idw3x = 0.036_631_873_645_480_16 * dw3x;
-    let idw3y = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z = 0.002_850_454_979_196_319_6 * dw3z;
-    let iw3x = 0.036_631_873_645_480_16 * w3x;
-    let iw3y = 0.036_631_873_645_480_16 * w3y;
-    let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let t94 = w3y * iw3z;
-    let t95 = w3z * iw3y;
-    let f3x = t89 + 1.714_052_951_798_591_2 * ac3x;
-    let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = t92 + t93 - 0.4 * f4z + idw3x + t94 - t95 - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = n4z + 0.4 * t89 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.325_720_326_324_189_8 * ac3x;
-    let n3z = t90 + t91 + idw3z + w3x * iw3y - w3y * iw3x;
-    let t96 = c3 * n3x;
-    let t97 = -s3 * n3y;
-    let idw2x = 0.038_013_271_108_436_51 * dw2x;
-    let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let t98 = t2 * iw2z;
-    let t99 = qd[1] * 0.038_013_271_108_436_51 * t2;
-    let t100 = idw2y + qd[1] * 0.038_013_271_108_436_51 * w2x - w2x * iw2z;
-    let n2x = n3z + idw2x + t99 - t98;
-    let n2y = t96 + t97 + t100;
-    let t101 = 0.001_759_191_355_045_37 * c7;
-    let t102 = 0.000_419_616_247_554_681_66 * s7;
-    let t103 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
-    let t104 = 0.001_759_191_355_045_37 * s7;
-    let t105 = 0.000_419_616_247_554_681_66 * c7;
-    let m67 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let t106 = c7 * t101;
-    let t107 = s7 * t102;
-    let ir7_22 = t106 + t107;
-    let t108 = s7 * t101;
-    let t109 = c7 * t102;
-    let ir7_23 = t108 - t109;
-    let t110 = c7 * t104;
-    let t111 = s7 * t105;
-    let t112 = t110 - t111;
-    let t113 = s7 * t104;
-    let t114 = c7 * t105;
-    let ir7_33 = t113 + t114;
-    let ic6_22 = ir7_22 + 0.000_001_338_318_470_429_252;
-    let ic6_33 = ir7_33 + 0.000_000_238_761_041_672_824_3;
-    let hr6x = 0.005_026_548_245_743_671 * s6;
-    let hr6z = 0.005_026_548_245_743_671 * c6;
-    let t115 = 0.001_375_998_732_716_408_4 * s6;
-    let t116 = c6 * t103;
-    let t117 = t115 - t116;
-    let t118 = s6 * t103;
-    let t119 = c6 * ic6_22;
-    let t120 = t119 - t118;
-    let dm57_dq7 = s6 * m67;
-    let t121 = c6 * ir7_23;
-    let ir6_12 = dm57_dq7 + t121;
-    let t122 = t118 + 0.001_375_998_732_716_408_4 * c6;
-    let t123 = -t116 - s6 * ic6_22;
-    let dn7at5x_dq7 = -c6 * m67;
-    let m56 = -dn7at5x_dq7 - s6 * ir7_23;
-    let t124 = s6 * t117;
-    let t125 = c6 * t120;
-    let ir6_11 = t124 + t125;
-    let t126 = c6 * t117;
-    let t127 = -s6 * t120;
-    let ir6_13 = t126 + t127;
-    let t128 = c6 * t112;
-    let t129 = dm57_dq7 + t128;
-    let ir6_23 = -dn7at5x_dq7 - s6 * t112;
-    let t130 = s6 * t122;
-    let t131 = c6 * t123;
-    let t132 = c6 * t122;
-    let t133 = s6 * t123;
-    let ir6_33 = t132 - t133;
-    let t134 = 0.003_227_043_973_767_436_7 * c6;
-    let dn6at5y_dq6 = -0.001_613_521_986_883_718_3 * s6;
-    let ic5_13 = ir6_13 + dn6at5y_dq6;
-    let t135 = t130 + t131 + dn6at5y_dq6;
-    let hc5z = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11 = ir6_11 + t134 + 0.047_246_281_541_241_775;
-    let ic5_22 = ic6_33 + t134 + 0.047_246_281_541_241_775;
-    let ic5_33 = ir6_33 + 0.001_030_833_518_662_824_2;
-    let hr5y = c5 * hr6x;
-    let hr5z = s5 * hr6x;
-    let t136 = c5 * ic5_11 - s5 * t129;
-    let t137 = c5 * ir6_12;
-    let t138 = t137 - s5 * ic5_22;
-    let t139 = -s5 * ir6_23;
-    let n5at4y = c5 * ic5_13 + t139;
-    let t140 = s5 * ic5_11;
-    let t141 = c5 * t129;
-    let t142 = t140 + t141;
-    let t143 = s5 * ir6_12;
-    let t144 = c5 * ic5_22;
-    let t145 = t143 + t144;
-    let t146 = s5 * ic5_13;
-    let t147 = c5 * ir6_23;
-    let m45 = t146 + t147;
-    let t148 = s5 * m56;
-    let ir5_12 = c5 * t135 - t148;
-    let t149 = s5 * t135;
-    let t150 = c5 * m56;
-    let ir5_13 = t149 + t150;
-    let t151 = c5 * t136;
-    let t152 = s5 * t138;
-    let ir5_22 = t151 - t152;
-    let t153 = s5 * t136;
-    let t154 = c5 * t138;
-    let ir5_23 = t153 + t154;
-    let t155 = c5 * t142;
-    let t156 = -s5 * t145;
-    let t157 = t155 + t156;
-    let t158 = s5 * t142;
-    let t159 = c5 * t145;
-    let ir5_33 = t158 + t159;
-    let ic4_11 = ic5_33 + 0.000_883_968_774_496_481_5;
-    let ic4_22 = ir5_22 + 0.000_883_968_774_496_481_5;
-    let ic4_33 = ir5_33 + 0.000_635_154_636_332_17;
-    let t160 = s4 * hc5z;
-    let t161 = c4 * hr5y;
-    let hr4x = t160 + t161;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t162 = s4 * ic4_11;
-    let t163 = c4 * n5at4y;
-    let t164 = t162 + t163;
-    let t165 = s4 * ir5_12;
-    let t166 = c4 * ic4_22;
-    let t167 = t165 + t166;
-    let t168 = s4 * ir5_13;
-    let t169 = c4 * ir5_23;
-    let ir4_12 = t168 + t169;
-    let t170 = s4 * n5at4y;
-    let t171 = c4 * ic4_11 - t170;
-    let t172 = c4 * ir5_12;
-    let t173 = t172 - s4 * ic4_22;
-    let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let t174 = s4 * t164;
-    let t175 = c4 * t167;
-    let ir4_11 = t174 + t175;
-    let t176 = c4 * t164;
-    let t177 = -s4 * t167;
-    let ir4_13 = t176 + t177;
-    let t178 = s4 * m45;
-    let t179 = c4 * t157;
-    let t180 = t178 + t179;
-    let ir4_23 = c4 * m45 - s4 * t157;
-    let t181 = s4 * t171;
-    let t182 = c4 * t173;
-    let t183 = c4 * t171;
-    let t184 = s4 * t173;
-    let ir4_33 = t183 - t184;
-    let t185 = 0.8 * hr4z;
-    let t186 = -0.4 * hr4x;
-    let ic3_13 = ir4_13 + t186;
-    let t187 = 0.4 * hr5z;
-    let ic3_23 = ir4_23 - t187;
-    let t188 = t181 + t182 + t186;
-    let t189 = m34 - t187;
-    let hc3z = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11 = ir4_11 + t185 + 0.342_341_010_222_600_9;
-    let ic3_22 = ic4_33 + t185 + 0.342_341_010_222_600_9;
-    let ic3_33 = ir4_33 + 0.002_850_454_979_196_319_6;
-    let hr3y = c3 * hr4x - s3 * hr5z;
-    let t190 = c3 * ic3_11 - s3 * t180;
-    let t191 = c3 * ir4_12;
-    let t192 = t191 - s3 * ic3_22;
-    let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t193 = s3 * ic3_11;
-    let t194 = c3 * t180;
-    let t195 = s3 * ir4_12;
-    let t196 = c3 * ic3_22;
-    let ir3_12 = c3 * t188 - s3 * t189;
-    let t197 = s3 * t188;
-    let t198 = c3 * t189;
-    let ir3_13 = t197 + t198;
-    let t199 = c3 * t190;
-    let t200 = -s3 * t192;
-    let ir3_22 = t199 + t200;
-    let t201 = s3 * t190;
-    let t202 = c3 * t192;
-    let ir3_23 = t201 + t202;
-    let ic2_11 = ic3_33 + 0.038_013_271_108_436_51;
-    let ic2_22 = ir3_22 + 0.038_013_271_108_436_51;
-    let hr2z = -s2 * hc3z - c2 * hr3y;
-    let t203 = s2 * n3at2y;
-    let t204 = -s2 * ir3_12;
-    let t205 = -c3 * hr5z;
-    let f3at2y = t205 - s3 * hr4x;
-    let f4at3z = -t160 - t161;
-    let t206 = 0.4 * hr4z;
-    let n4at3y = ic4_33 + t206;
-    let f4at2y = c3 * hr4z;
-    let n4at2y = t191 - s3 * n4at3y;
-    let f4at1x = c2 * f4at3z - s2 * f4at2y;
-    let t207 = c4 * hr5z;
-    let f5at3z = s4 * hr5z;
-    let t208 = s4 * ic5_33;
-    let m35 = c4 * ic5_33 - t170;
-    let t209 = -0.4 * hr5y;
-    let t210 = 0.4 * t207;
-    let n5at3x = t163 + t208 + t209;
-    let n5at3y = m45 - t210;
-    let f5at2y = -c3 * t207 - s3 * hr5y;
-    let n5at2y = c3 * n5at3x - s3 * n5at3y;
-    let f5at1x = c2 * f5at3z - s2 * f5at2y;
-    let t211 = 0.001_613_521_986_883_718_3 * c6;
-    let n6at5y = ic6_33 + t211;
-    let f6at4y = c5 * hr6z;
-    let f6at4z = s5 * hr6z;
-    let n6at4y = t137 - s5 * n6at5y;
-    let t212 = c5 * n6at5y;
-    let m46 = t143 + t212;
-    let f6at3x = c4 * f6at4y - s4 * hr6x;
-    let f6at3z = -c4 * hr6x - s4 * f6at4y;
-    let t213 = s4 * m56;
-    let t214 = c4 * n6at4y;
-    let m36 = c4 * m56 - s4 * n6at4y;
-    let t215 = -0.4 * f6at4z;
-    let t216 = 0.4 * f6at3x;
-    let n6at3x = t213 + t214 + t215;
-    let n6at3y = m46 + t216;
-    let f6at2y = c3 * f6at3x - s3 * f6at4z;
-    let n6at2y = c3 * n6at3x - s3 * n6at3y;
-    let f6at1x = c2 * f6at3z - s2 * f6at2y;
-    let t217 = 0.001_374_660_414_245_979 * s6;
-    let n7at5x = t217 - t116;
-    let m57 = t118 + 0.001_374_660_414_245_979 * c6;
-    let n7at4y = c5 * n7at5x - s5 * m67;
-    let t218 = s5 * n7at5x;
-    let t219 = c5 * m67;
-    let m47 = t218 + t219;
-    let t220 = s4 * m57;
-    let t221 = c4 * n7at4y;
-    let n7at3x = t220 + t221;
-    let m37 = c4 * m57 - s4 * n7at4y;
-    let n7at2y = c3 * n7at3x - s3 * m47;
+    let t46 = w7y * iw7z;
+    let n7x = t46 - w7z * iw7y;
+    let n7y = idw7y - w7x * iw7z;
+    let n7z = idw7z + w7x * iw7y;
+    let t47 = c7 * n7x;
+    let t48 = -s7 * n7y;
+    let t49 = s7 * n7x;
+    let t50 = c7 * n7y;
+    let t51 = w6y * w6y;
+    let t52 = w6x * w6z - dw6y;
+    let t53 = 0.005_026_548_245_743_671 * (t51 + w6z * w6z);
+    let f6y = 0.005_026_548_245_743_671 * (dw6z + w6x * w6y);
+    let f6z = 0.005_026_548_245_743_671 * t52;
+    let idw6x = -0.001_759_191_355_045_370_5 * dw6x;
+    let idw6z = 0.001_759_430_116_087_043 * dw6z;
+    let t54 = 0.001_759_191_355_045_370_5 * w6x;
+    let iw6z = 0.001_759_430_116_087_043 * w6z;
+    let t55 = w6y * iw6z;
+    let n6x = n7z + idw6x + t55;
+    let n6y = t47 + t48 - w6z * t54 - w6x * iw6z - 0.005_026_548_245_743_671 * a6z;
+    let n6z = t49 + t50 + idw6z + w6y * t54 + 0.005_026_548_245_743_671 * a6y;
+    let t56 = c6 * t53;
+    let t57 = -s6 * f6y;
+    let f5z = t57 - t56;
+    let t58 = -s6 * t53;
+    let t59 = c6 * f6y;
+    let f5x = t58 + t59;
+    let t60 = c6 * n6x;
+    let t61 = -s6 * n6y;
+    let t62 = s6 * n6x;
+    let t63 = c6 * n6y;
+    let idw5y = -0.001_760_529_673_515_806_8 * dw5y;
+    let idw5z = 0.002_791_363_192_178_624 * dw5z;
+    let t64 = 0.001_760_529_673_515_806_8 * w5y;
+    let iw5z = 0.002_791_363_192_178_624 * w5z;
+    let t65 = w5y * iw5z;
+    let n5x = t62 + t63 - 0.001_613_521_986_883_718_3 * t52 + t65 + w5z * t64;
+    let n5y = n6z + 0.321 * f5x + idw5y - w5x * iw5z;
+    let n5z = t60 + t61 + idw5z - w5x * t64;
+    let t66 = c5 * f5x;
+    let t67 = -s5 * f6z;
+    let t68 = s5 * f5x;
+    let t69 = c5 * f6z;
+    let t70 = c5 * n5x;
+    let t71 = -s5 * n5y;
+    let t72 = s5 * n5x;
+    let t73 = c5 * n5y;
+    let t74 = w4y * w4y;
+    let idw4x = -0.049_006_811_214_757_58 * dw4x;
+    let idw4z = 0.049_641_965_851_089_764 * dw4z;
+    let t75 = 0.049_006_811_214_757_58 * w4x;
+    let iw4z = 0.049_641_965_851_089_764 * w4z;
+    let t76 = w4y * iw4z;
+    let f4x = f5z - 0.183_124_613_874_994_12 * (t74 + w4z * w4z);
+    let f4y = t66 + t67 + 0.183_124_613_874_994_12 * (dw4z + w4x * w4y);
+    let f4z = t68 + t69 + 0.183_124_613_874_994_12 * (w4x * w4z - dw4y);
+    let n4x = n5z + idw4x + t76;
+    let n4y = t70 + t71 - w4z * t75 - w4x * iw4z - 0.183_124_613_874_994_12 * a4z;
+    let n4z = t72 + t73 + idw4z + w4y * t75 + 0.183_124_613_874_994_12 * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let t77 = c4 * n4x;
+    let t78 = -s4 * n4y;
+    let t79 = s4 * n4x;
+    let t80 = c4 * n4y;
+    let idw3y = -0.049_890_779_989_254_03 * dw3y;
+    let idw3z = 0.052_741_234_968_450_39 * dw3z;
+    let t81 = 0.049_890_779_989_254_03 * w3y;
+    let iw3z = 0.052_741_234_968_450_39 * w3z;
+    let t82 = w3y * iw3z;
+    let n3x = t79 + t80 - 0.4 * f4z + t82 + w3z * t81;
+    let n3y = n4z + 0.4 * f3x + idw3y - w3x * iw3z;
+    let n3z = t77 + t78 + idw3z - w3x * t81;
+    let t83 = c3 * n3x;
+    let t84 = -s3 * n3y;
+    let idw2x = -0.392_231_790_211_855 * dw2x;
+    let iw2x = 0.392_231_790_211_855 * ddw2y_dqd2;
+    let iw2z = 0.406_683_116_418_368_1 * qd[1];
+    let t85 = t2 * iw2z;
+    let t86 = ddw2y_dqd2 * iw2z;
+    let n2x = n3z + idw2x - t85;
+    let n2y = t83 + t84 + qd[1] * iw2x + t86 - 0.093_525_213_297_368_14 * qdd[0];
     let da2y_dq2 = t4 + t5;
     let ddw2y_dq2 = t3 + t6;
-    let dw3x_dq2 = -c3 * w2x;
-    let t222 = -s3 * w2x;
+    let dw3x_dq2 = c3 * ddw2y_dqd2;
+    let dw3y_dq2 = -s3 * ddw2y_dqd2;
     let da3x_dq2 = c3 * da2y_dq2;
     let da3y_dq2 = -s3 * da2y_dq2;
-    let ddw3x_dq2 = c3 * ddw2y_dq2 - qd[2] * t222;
+    let ddw3x_dq2 = c3 * ddw2y_dq2 + qd[2] * dw3y_dq2;
     let ddw3y_dq2 = -s3 * ddw2y_dq2 - qd[2] * dw3x_dq2;
     let du3_13_dq2 = ddw3y_dq2 + w3z * dw3x_dq2 - t2 * w3x;
-    let du3_23_dq2 = -w3z * t222 - t2 * w3y - ddw3x_dq2;
-    let t223 = da3x_dq2 + 0.4 * du3_13_dq2;
+    let du3_23_dq2 = w3z * dw3y_dq2 - t2 * w3y - ddw3x_dq2;
+    let t87 = da3x_dq2 + 0.4 * du3_13_dq2;
     let da4z_dq2 = da3y_dq2 + 0.4 * du3_23_dq2;
-    let t224 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 - 2.0 * w3y * t222);
-    let dw4x_dq2 = s4 * dw3x_dq2 - c4 * t2;
-    let dw4y_dq2 = s4 * t2 + c4 * dw3x_dq2;
-    let da4x_dq2 = c4 * t224 + s4 * t223;
-    let da4y_dq2 = c4 * t223 - s4 * t224;
+    let t88 = a2y - 0.4 * (2.0 * w3x * dw3x_dq2 + 2.0 * w3y * dw3y_dq2);
+    let t89 = -c4 * t2;
+    let dw4x_dq2 = t89 + s4 * dw3x_dq2;
+    let t90 = s4 * t2;
+    let dw4y_dq2 = t90 + c4 * dw3x_dq2;
+    let da4x_dq2 = c4 * t88 + s4 * t87;
+    let da4y_dq2 = c4 * t87 - s4 * t88;
     let ddw4x_dq2 = c4 * dw2y + s4 * ddw3x_dq2 + qd[3] * dw4y_dq2;
     let ddw4y_dq2 = c4 * ddw3x_dq2 - s4 * dw2y - qd[3] * dw4x_dq2;
-    let dw5x_dq2 = c5 * dw4y_dq2 - s5 * t222;
-    let dw5y_dq2 = -s5 * dw4y_dq2 - c5 * t222;
+    let dw5x_dq2 = c5 * dw4y_dq2 + s5 * dw3y_dq2;
+    let dw5y_dq2 = c5 * dw3y_dq2 - s5 * dw4y_dq2;
     let da5x_dq2 = c5 * da4y_dq2 + s5 * da4z_dq2;
     let da5y_dq2 = c5 * da4z_dq2 - s5 * da4y_dq2;
     let ddw5x_dq2 = c5 * ddw4y_dq2 + s5 * ddw3y_dq2 + qd[4] * dw5y_dq2;
     let ddw5y_dq2 = c5 * ddw3y_dq2 - s5 * ddw4y_dq2 - qd[4] * dw5x_dq2;
     let du5_13_dq2 = ddw5y_dq2 + w5z * dw5x_dq2 + w5x * dw4x_dq2;
     let du5_23_dq2 = w5z * dw5y_dq2 + w5y * dw4x_dq2 - ddw5x_dq2;
-    let t225 = 2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2;
-    let t226 = da5x_dq2 + 0.321 * du5_13_dq2;
     let da6z_dq2 = da5y_dq2 + 0.321 * du5_23_dq2;
-    let t227 = da4x_dq2 - 0.321 * t225;
     let dw6x_dq2 = c6 * dw4x_dq2 + s6 * dw5x_dq2;
     let dw6y_dq2 = c6 * dw5x_dq2 - s6 * dw4x_dq2;
-    let da6x_dq2 = c6 * t227 + s6 * t226;
-    let da6y_dq2 = c6 * t226 - s6 * t227;
+    let da6y_dq2 = c6 * (da5x_dq2 + 0.321 * du5_13_dq2)
+        - s6 * (da4x_dq2 - 0.321 * (2.0 * w5x * dw5x_dq2 + 2.0 * w5y * dw5y_dq2));
     let ddw6x_dq2 = c6 * ddw4x_dq2 + s6 * ddw5x_dq2 + qd[5] * dw6y_dq2;
     let ddw6y_dq2 = c6 * ddw5x_dq2 - s6 * ddw4x_dq2 - qd[5] * dw6x_dq2;
     let dw7x_dq2 = c7 * dw6y_dq2 + s7 * dw5y_dq2;
     let dw7y_dq2 = c7 * dw5y_dq2 - s7 * dw6y_dq2;
-    let da7x_dq2 = c7 * da6y_dq2 + s7 * da6z_dq2;
-    let da7y_dq2 = c7 * da6z_dq2 - s7 * da6y_dq2;
-    let ddw7x_dq2 = c7 * ddw6y_dq2 + s7 * ddw5y_dq2 + qd[6] * dw7y_dq2;
     let ddw7y_dq2 = c7 * ddw5y_dq2 - s7 * ddw6y_dq2 - qd[6] * dw7x_dq2;
-    let du7_13_dq2 = ddw7y_dq2 + w7z * dw7x_dq2 + w7x * dw6x_dq2;
-    let du7_23_dq2 = w7z * dw7y_dq2 + w7y * dw6x_dq2 - ddw7x_dq2;
-    let dac7x_dq2 = da7x_dq2 + 0.027_397_260_273_972_608 * du7_13_dq2;
-    let dac7y_dq2 = da7y_dq2 + 0.027_397_260_273_972_608 * du7_23_dq2;
-    let dac7z_dq2 = da6x_dq2
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq2 + 2.0 * w7y * dw7y_dq2);
-    let df7x_dq2 = 0.183_469_010_969_643_94 * dac7x_dq2;
-    let df7y_dq2 = 0.183_469_010_969_643_94 * dac7y_dq2;
-    let df7z_dq2 = 0.183_469_010_969_643_94 * dac7z_dq2;
-    let didw7x_dq2 = 0.001_621_477_704_477_050_3 * ddw7x_dq2;
-    let didw7y_dq2 = 0.000_281_902_596_986_361_9 * ddw7y_dq2
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq2;
+    let didw7y_dq2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq2
+        - 0.001_339_575_107_490_688_4 * ddw7y_dq2;
     let didw7z_dq2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq2
         + 0.001_374_660_414_245_979 * ddw6x_dq2;
-    let diw7x_dq2 = 0.001_621_477_704_477_050_3 * dw7x_dq2;
-    let diw7y_dq2 = 0.000_281_902_596_986_361_9 * dw7y_dq2
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq2;
+    let diw7y_dq2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq2
+        - 0.001_339_575_107_490_688_4 * dw7y_dq2;
     let diw7z_dq2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq2
         + 0.001_374_660_414_245_979 * dw6x_dq2;
-    let dtau7_dq2 = didw7z_dq2 + iw7y * dw7x_dq2 + w7x * diw7y_dq2
-        - (iw7x * dw7y_dq2 + w7y * diw7x_dq2);
-    let dn7x_dq2 = didw7x_dq2 + iw7z * dw7y_dq2 + w7y * diw7z_dq2
-        - (iw7y * dw6x_dq2 + w7z * diw7y_dq2) - 0.005_026_548_245_743_671 * dac7y_dq2;
-    let dn7y_dq2 = didw7y_dq2 + iw7x * dw6x_dq2 + w7z * diw7x_dq2
-        - (iw7z * dw7x_dq2 + w7x * diw7z_dq2) + 0.005_026_548_245_743_671 * dac7x_dq2;
-    let didw6x_dq2 = 0.000_001_338_318_470_429_252 * ddw6x_dq2;
-    let didw6y_dq2 = 0.000_001_338_318_470_429_252 * ddw6y_dq2;
-    let didw6z_dq2 = 0.000_000_238_761_041_672_824_3 * ddw5y_dq2;
-    let diw6x_dq2 = 0.000_001_338_318_470_429_252 * dw6x_dq2;
-    let diw6y_dq2 = 0.000_001_338_318_470_429_252 * dw6y_dq2;
-    let diw6z_dq2 = 0.000_000_238_761_041_672_824_3 * dw5y_dq2;
-    let df6x_dq2 = df7z_dq2 + 0.005_026_548_245_743_67 * da6x_dq2;
-    let df6y_dq2 = c7 * df7x_dq2 - s7 * df7y_dq2 + 0.005_026_548_245_743_67 * da6y_dq2;
-    let df6z_dq2 = s7 * df7x_dq2 + c7 * df7y_dq2 + 0.005_026_548_245_743_67 * da6z_dq2;
-    let dn6x_dq2 = dtau7_dq2 + didw6x_dq2 + iw6z * dw6y_dq2 + w6y * diw6z_dq2
-        - (iw6y * dw5y_dq2 + w6z * diw6y_dq2);
-    let dn6y_dq2 = c7 * dn7x_dq2 - s7 * dn7y_dq2 + didw6y_dq2 + iw6x * dw5y_dq2
-        + w6z * diw6x_dq2 - (iw6z * dw6x_dq2 + w6x * diw6z_dq2);
-    let dtau6_dq2 = s7 * dn7x_dq2 + c7 * dn7y_dq2 + didw6z_dq2 + iw6y * dw6x_dq2
-        + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let t228 = s6 * df6x_dq2 + c6 * df6y_dq2;
-    let dac5x_dq2 = da5x_dq2 + 0.132_104_840_074_462_7 * du5_13_dq2;
-    let dac5y_dq2 = da5y_dq2 + 0.132_104_840_074_462_7 * du5_23_dq2;
-    let dac5z_dq2 = da4x_dq2 - 0.132_104_840_074_462_7 * t225;
-    let didw5x_dq2 = 0.011_625_140_195_746_547 * ddw5x_dq2;
-    let didw5y_dq2 = 0.011_625_140_195_746_547 * ddw5y_dq2;
-    let didw5z_dq2 = 0.001_030_833_518_662_824_2 * ddw4x_dq2;
-    let diw5x_dq2 = 0.011_625_140_195_746_547 * dw5x_dq2;
-    let diw5y_dq2 = 0.011_625_140_195_746_547 * dw5y_dq2;
-    let diw5z_dq2 = 0.001_030_833_518_662_824_2 * dw4x_dq2;
-    let df5x_dq2 = t228 + 0.928_183_549_503_104_3 * dac5x_dq2;
-    let df5y_dq2 = df6z_dq2 + 0.928_183_549_503_104_3 * dac5y_dq2;
-    let df5z_dq2 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.928_183_549_503_104_3 * dac5z_dq2;
-    let dn5x_dq2 = s6 * dn6x_dq2 + c6 * dn6y_dq2 - 0.321 * df6z_dq2 + didw5x_dq2
-        + iw5z * dw5y_dq2 + w5y * diw5z_dq2 - (iw5y * dw4x_dq2 + w5z * diw5y_dq2)
-        - 0.122_617_539_366_854_72 * dac5y_dq2;
-    let dn5y_dq2 = dtau6_dq2 + 0.321 * t228 + didw5y_dq2 + iw5x * dw4x_dq2
-        + w5z * diw5x_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2)
-        + 0.122_617_539_366_854_72 * dac5x_dq2;
-    let dtau5_dq2 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5z_dq2 + iw5y * dw5x_dq2
-        + w5x * diw5y_dq2 - (iw5x * dw5y_dq2 + w5y * diw5x_dq2);
-    let didw4x_dq2 = 0.000_883_968_774_496_481_5 * ddw4x_dq2;
-    let didw4y_dq2 = 0.000_883_968_774_496_481_5 * ddw4y_dq2;
-    let didw4z_dq2 = 0.000_635_154_636_332_17 * ddw3y_dq2;
-    let diw4x_dq2 = 0.000_883_968_774_496_481_5 * dw4x_dq2;
-    let diw4y_dq2 = 0.000_883_968_774_496_481_5 * dw4y_dq2;
-    let t229 = 0.000_635_154_636_332_17 * t222;
-    let df4x_dq2 = df5z_dq2 + 0.407_150_407_905_237_15 * da4x_dq2;
-    let df4y_dq2 = c5 * df5x_dq2 - s5 * df5y_dq2 + 0.407_150_407_905_237_15 * da4y_dq2;
-    let df4z_dq2 = s5 * df5x_dq2 + c5 * df5y_dq2 + 0.407_150_407_905_237_15 * da4z_dq2;
-    let dn4x_dq2 = dtau5_dq2 + didw4x_dq2 + iw4z * dw4y_dq2 - w4y * t229
-        - (w4z * diw4y_dq2 - iw4y * t222);
-    let dn4y_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4y_dq2 + w4z * diw4x_dq2
-        - iw4x * t222 - (iw4z * dw4x_dq2 - w4x * t229);
-    let dtau4_dq2 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + iw4y * dw4x_dq2
-        + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
-    let t230 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let dac3x_dq2 = da3x_dq2 + 0.190_029_325_513_196_48 * du3_13_dq2;
-    let dac3y_dq2 = da3y_dq2 + 0.190_029_325_513_196_48 * du3_23_dq2;
-    let didw3x_dq2 = 0.036_631_873_645_480_16 * ddw3x_dq2;
-    let didw3y_dq2 = 0.036_631_873_645_480_16 * ddw3y_dq2;
-    let didw3z_dq2 = 0.002_850_454_979_196_319_6 * dw2y;
-    let diw3x_dq2 = 0.036_631_873_645_480_16 * dw3x_dq2;
-    let t231 = 0.036_631_873_645_480_16 * t222;
-    let t232 = 0.002_850_454_979_196_319_6 * t2;
-    let df3x_dq2 = t230 + 1.714_052_951_798_591_2 * dac3x_dq2;
-    let df3y_dq2 = df4z_dq2 + 1.714_052_951_798_591_2 * dac3y_dq2;
-    let dn3x_dq2 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.4 * df4z_dq2 + didw3x_dq2
-        - iw3z * t222 - w3y * t232 + (t2 * iw3y + w3z * t231)
-        - 0.325_720_326_324_189_8 * dac3y_dq2;
-    let dn3y_dq2 = dtau4_dq2 + 0.4 * t230 + didw3y_dq2 + w3z * diw3x_dq2 - t2 * iw3x
-        - (iw3z * dw3x_dq2 - w3x * t232) + 0.325_720_326_324_189_8 * dac3x_dq2;
-    let dtau3_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + didw3z_dq2 + iw3y * dw3x_dq2
-        - w3x * t231 - (w3y * diw3x_dq2 - iw3x * t222);
-    let df2z_dq2 = s3 * df3x_dq2 + c3 * df3y_dq2;
-    let dtau2_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2;
-    let didw2y_dq2 = 0.038_013_271_108_436_51 * ddw2y_dq2;
-    let dn2x_dq2 = t100 + dtau3_dq2;
-    let dn2y_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + didw2y_dq2 + t98 - t99;
+    let dn7x_dq2 = iw7z * dw7y_dq2 + w7y * diw7z_dq2
+        - (iw7y * dw6x_dq2 + w7z * diw7y_dq2);
+    let dn7y_dq2 = didw7y_dq2 - (iw7z * dw7x_dq2 + w7x * diw7z_dq2);
+    let dtau7_dq2 = didw7z_dq2 + iw7y * dw7x_dq2 + w7x * diw7y_dq2;
+    let t91 = w6z * dw6x_dq2 + w6x * dw5y_dq2 - ddw6y_dq2;
+    let t92 = 0.005_026_548_245_743_671 * (2.0 * w6y * dw6y_dq2 + 2.0 * w6z * dw5y_dq2);
+    let df6y_dq2 = 0.005_026_548_245_743_671
+        * (ddw5y_dq2 + w6y * dw6x_dq2 + w6x * dw6y_dq2);
+    let df6z_dq2 = 0.005_026_548_245_743_671 * t91;
+    let didw6x_dq2 = -0.001_759_191_355_045_370_5 * ddw6x_dq2;
+    let didw6z_dq2 = 0.001_759_430_116_087_043 * ddw5y_dq2;
+    let t93 = 0.001_759_191_355_045_370_5 * dw6x_dq2;
+    let diw6z_dq2 = 0.001_759_430_116_087_043 * dw5y_dq2;
+    let dn6x_dq2 = dtau7_dq2 + iw6z * dw6y_dq2 + w6y * diw6z_dq2 + didw6x_dq2;
+    let dn6y_dq2 = c7 * dn7x_dq2 - s7 * dn7y_dq2 - (t54 * dw5y_dq2 + w6z * t93)
+        - (iw6z * dw6x_dq2 + w6x * diw6z_dq2) - 0.005_026_548_245_743_671 * da6z_dq2;
+    let dtau6_dq2 = s7 * dn7x_dq2 + c7 * dn7y_dq2 + didw6z_dq2 + t54 * dw6y_dq2
+        + w6y * t93 + 0.005_026_548_245_743_671 * da6y_dq2;
+    let df5z_dq2 = -c6 * t92 - s6 * df6y_dq2;
+    let df5x_dq2 = c6 * df6y_dq2 - s6 * t92;
+    let didw5y_dq2 = -0.001_760_529_673_515_806_8 * ddw5y_dq2;
+    let didw5z_dq2 = 0.002_791_363_192_178_624 * ddw4x_dq2;
+    let t94 = 0.001_760_529_673_515_806_8 * dw5y_dq2;
+    let diw5z_dq2 = 0.002_791_363_192_178_624 * dw4x_dq2;
+    let dn5x_dq2 = s6 * dn6x_dq2 + c6 * dn6y_dq2 - 0.001_613_521_986_883_718_3 * t91
+        + iw5z * dw5y_dq2 + w5y * diw5z_dq2 + t64 * dw4x_dq2 + w5z * t94;
+    let dn5y_dq2 = dtau6_dq2 + 0.321 * df5x_dq2 + didw5y_dq2
+        - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
+    let dtau5_dq2 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5z_dq2
+        - (t64 * dw5x_dq2 + w5x * t94);
+    let didw4x_dq2 = -0.049_006_811_214_757_58 * ddw4x_dq2;
+    let didw4z_dq2 = 0.049_641_965_851_089_764 * ddw3y_dq2;
+    let t95 = 0.049_006_811_214_757_58 * dw4x_dq2;
+    let t96 = -0.049_641_965_851_089_764 * dw3y_dq2;
+    let df4x_dq2 = df5z_dq2
+        - 0.183_124_613_874_994_12 * (2.0 * w4y * dw4y_dq2 + 2.0 * w4z * dw3y_dq2);
+    let df4y_dq2 = c5 * df5x_dq2 - s5 * df6z_dq2
+        + 0.183_124_613_874_994_12 * (ddw3y_dq2 + w4y * dw4x_dq2 + w4x * dw4y_dq2);
+    let df4z_dq2 = s5 * df5x_dq2 + c5 * df6z_dq2
+        + 0.183_124_613_874_994_12 * (w4z * dw4x_dq2 + w4x * dw3y_dq2 - ddw4y_dq2);
+    let dn4x_dq2 = dtau5_dq2 + iw4z * dw4y_dq2 - w4y * t96 + didw4x_dq2;
+    let dn4y_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 - (t75 * dw3y_dq2 + w4z * t95)
+        - (iw4z * dw4x_dq2 - w4x * t96) - 0.183_124_613_874_994_12 * da4z_dq2;
+    let dtau4_dq2 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + t75 * dw4y_dq2
+        + w4y * t95 + 0.183_124_613_874_994_12 * da4y_dq2;
+    let df3x_dq2 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let didw3y_dq2 = -0.049_890_779_989_254_03 * ddw3y_dq2;
+    let didw3z_dq2 = 0.052_741_234_968_450_39 * dw2y;
+    let t97 = -0.049_890_779_989_254_03 * dw3y_dq2;
+    let diw3z_dq2 = -0.052_741_234_968_450_39 * t2;
+    let dn3x_dq2 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.4 * df4z_dq2 + iw3z * dw3y_dq2
+        + w3y * diw3z_dq2 - t2 * t81 - w3z * t97;
+    let dn3y_dq2 = dtau4_dq2 + 0.4 * df3x_dq2 + didw3y_dq2
+        - (iw3z * dw3x_dq2 + w3x * diw3z_dq2);
+    let dtau3_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + didw3z_dq2
+        - (t81 * dw3x_dq2 - w3x * t97);
+    let didw2x_dq2 = -0.392_231_790_211_855 * dw2y;
+    let diw2x_dq2 = 0.392_231_790_211_855 * t2;
+    let df2z_dq2 = s3 * df3x_dq2 + c3 * df4z_dq2
+        + 0.935_252_132_973_681_4 * (-t6 - ddw2y_dq2);
+    let dn2x_dq2 = dtau3_dq2 + t86 + didw2x_dq2;
+    let dn2y_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + t85 + qd[1] * diw2x_dq2;
+    let dtau2_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2 + t2 * diw2x_dq2 - ddw2y_dqd2 * iw2x
+        + 0.935_252_132_973_681_4 * da2y_dq2;
     let dtau1_dq2 = 0.1 * df2z_dq2
         - (c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y);
     let dw3y_dq3 = t7 - t8;
@@ -3390,13 +2947,13 @@ pub fn inverse_dynamics_derivatives(
     let ddw3y_dq3 = -t9 - t10 - t14;
     let du3_13_dq3 = t15 + ddw3y_dq3;
     let du3_23_dq3 = w3z * dw3y_dq3 - ddw3x_dq3;
-    let t233 = a3y + 0.4 * du3_13_dq3;
+    let t98 = a3y + 0.4 * du3_13_dq3;
     let da4z_dq3 = da3y_dq3 + 0.4 * du3_23_dq3;
-    let t234 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
+    let t99 = 0.4 * (2.0 * w3x * w3y + 2.0 * w3y * dw3y_dq3);
     let dw4x_dq3 = s4 * w3y;
     let dw4y_dq3 = c4 * w3y;
-    let da4x_dq3 = s4 * t233 - c4 * t234;
-    let da4y_dq3 = s4 * t234 + c4 * t233;
+    let da4x_dq3 = s4 * t98 - c4 * t99;
+    let da4y_dq3 = s4 * t99 + c4 * t98;
     let ddw4x_dq3 = s4 * ddw3x_dq3 + qd[3] * dw4y_dq3;
     let ddw4y_dq3 = c4 * ddw3x_dq3 - qd[3] * dw4x_dq3;
     let dw5x_dq3 = c5 * dw4y_dq3 + s5 * dw3y_dq3;
@@ -3407,219 +2964,156 @@ pub fn inverse_dynamics_derivatives(
     let ddw5y_dq3 = c5 * ddw3y_dq3 - s5 * ddw4y_dq3 - qd[4] * dw5x_dq3;
     let du5_13_dq3 = ddw5y_dq3 + w5z * dw5x_dq3 + w5x * dw4x_dq3;
     let du5_23_dq3 = w5z * dw5y_dq3 + w5y * dw4x_dq3 - ddw5x_dq3;
-    let t235 = 2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3;
-    let t236 = da5x_dq3 + 0.321 * du5_13_dq3;
     let da6z_dq3 = da5y_dq3 + 0.321 * du5_23_dq3;
-    let t237 = da4x_dq3 - 0.321 * t235;
     let dw6x_dq3 = c6 * dw4x_dq3 + s6 * dw5x_dq3;
     let dw6y_dq3 = c6 * dw5x_dq3 - s6 * dw4x_dq3;
-    let da6x_dq3 = c6 * t237 + s6 * t236;
-    let da6y_dq3 = c6 * t236 - s6 * t237;
+    let da6y_dq3 = c6 * (da5x_dq3 + 0.321 * du5_13_dq3)
+        - s6 * (da4x_dq3 - 0.321 * (2.0 * w5x * dw5x_dq3 + 2.0 * w5y * dw5y_dq3));
     let ddw6x_dq3 = c6 * ddw4x_dq3 + s6 * ddw5x_dq3 + qd[5] * dw6y_dq3;
     let ddw6y_dq3 = c6 * ddw5x_dq3 - s6 * ddw4x_dq3 - qd[5] * dw6x_dq3;
     let dw7x_dq3 = c7 * dw6y_dq3 + s7 * dw5y_dq3;
     let dw7y_dq3 = c7 * dw5y_dq3 - s7 * dw6y_dq3;
-    let da7x_dq3 = c7 * da6y_dq3 + s7 * da6z_dq3;
-    let da7y_dq3 = c7 * da6z_dq3 - s7 * da6y_dq3;
-    let ddw7x_dq3 = c7 * ddw6y_dq3 + s7 * ddw5y_dq3 + qd[6] * dw7y_dq3;
     let ddw7y_dq3 = c7 * ddw5y_dq3 - s7 * ddw6y_dq3 - qd[6] * dw7x_dq3;
-    let du7_13_dq3 = ddw7y_dq3 + w7z * dw7x_dq3 + w7x * dw6x_dq3;
-    let du7_23_dq3 = w7z * dw7y_dq3 + w7y * dw6x_dq3 - ddw7x_dq3;
-    let dac7x_dq3 = da7x_dq3 + 0.027_397_260_273_972_608 * du7_13_dq3;
-    let dac7y_dq3 = da7y_dq3 + 0.027_397_260_273_972_608 * du7_23_dq3;
-    let dac7z_dq3 = da6x_dq3
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq3 + 2.0 * w7y * dw7y_dq3);
-    let df7x_dq3 = 0.183_469_010_969_643_94 * dac7x_dq3;
-    let df7y_dq3 = 0.183_469_010_969_643_94 * dac7y_dq3;
-    let df7z_dq3 = 0.183_469_010_969_643_94 * dac7z_dq3;
-    let didw7x_dq3 = 0.001_621_477_704_477_050_3 * ddw7x_dq3;
-    let didw7y_dq3 = 0.000_281_902_596_986_361_9 * ddw7y_dq3
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq3;
+    let didw7y_dq3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq3
+        - 0.001_339_575_107_490_688_4 * ddw7y_dq3;
     let didw7z_dq3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq3
         + 0.001_374_660_414_245_979 * ddw6x_dq3;
-    let diw7x_dq3 = 0.001_621_477_704_477_050_3 * dw7x_dq3;
-    let diw7y_dq3 = 0.000_281_902_596_986_361_9 * dw7y_dq3
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq3;
+    let diw7y_dq3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq3
+        - 0.001_339_575_107_490_688_4 * dw7y_dq3;
     let diw7z_dq3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq3
         + 0.001_374_660_414_245_979 * dw6x_dq3;
-    let dtau7_dq3 = didw7z_dq3 + iw7y * dw7x_dq3 + w7x * diw7y_dq3
-        - (iw7x * dw7y_dq3 + w7y * diw7x_dq3);
-    let dn7x_dq3 = didw7x_dq3 + iw7z * dw7y_dq3 + w7y * diw7z_dq3
-        - (iw7y * dw6x_dq3 + w7z * diw7y_dq3) - 0.005_026_548_245_743_671 * dac7y_dq3;
-    let dn7y_dq3 = didw7y_dq3 + iw7x * dw6x_dq3 + w7z * diw7x_dq3
-        - (iw7z * dw7x_dq3 + w7x * diw7z_dq3) + 0.005_026_548_245_743_671 * dac7x_dq3;
-    let didw6x_dq3 = 0.000_001_338_318_470_429_252 * ddw6x_dq3;
-    let didw6y_dq3 = 0.000_001_338_318_470_429_252 * ddw6y_dq3;
-    let didw6z_dq3 = 0.000_000_238_761_041_672_824_3 * ddw5y_dq3;
-    let diw6x_dq3 = 0.000_001_338_318_470_429_252 * dw6x_dq3;
-    let diw6y_dq3 = 0.000_001_338_318_470_429_252 * dw6y_dq3;
-    let diw6z_dq3 = 0.000_000_238_761_041_672_824_3 * dw5y_dq3;
-    let df6x_dq3 = df7z_dq3 + 0.005_026_548_245_743_67 * da6x_dq3;
-    let df6y_dq3 = c7 * df7x_dq3 - s7 * df7y_dq3 + 0.005_026_548_245_743_67 * da6y_dq3;
-    let df6z_dq3 = s7 * df7x_dq3 + c7 * df7y_dq3 + 0.005_026_548_245_743_67 * da6z_dq3;
-    let dn6x_dq3 = dtau7_dq3 + didw6x_dq3 + iw6z * dw6y_dq3 + w6y * diw6z_dq3
-        - (iw6y * dw5y_dq3 + w6z * diw6y_dq3);
-    let dn6y_dq3 = c7 * dn7x_dq3 - s7 * dn7y_dq3 + didw6y_dq3 + iw6x * dw5y_dq3
-        + w6z * diw6x_dq3 - (iw6z * dw6x_dq3 + w6x * diw6z_dq3);
-    let dtau6_dq3 = s7 * dn7x_dq3 + c7 * dn7y_dq3 + didw6z_dq3 + iw6y * dw6x_dq3
-        + w6x * diw6y_dq3 - (iw6x * dw6y_dq3 + w6y * diw6x_dq3);
-    let t238 = s6 * df6x_dq3 + c6 * df6y_dq3;
-    let dac5x_dq3 = da5x_dq3 + 0.132_104_840_074_462_7 * du5_13_dq3;
-    let dac5y_dq3 = da5y_dq3 + 0.132_104_840_074_462_7 * du5_23_dq3;
-    let dac5z_dq3 = da4x_dq3 - 0.132_104_840_074_462_7 * t235;
-    let didw5x_dq3 = 0.011_625_140_195_746_547 * ddw5x_dq3;
-    let didw5y_dq3 = 0.011_625_140_195_746_547 * ddw5y_dq3;
-    let didw5z_dq3 = 0.001_030_833_518_662_824_2 * ddw4x_dq3;
-    let diw5x_dq3 = 0.011_625_140_195_746_547 * dw5x_dq3;
-    let diw5y_dq3 = 0.011_625_140_195_746_547 * dw5y_dq3;
-    let diw5z_dq3 = 0.001_030_833_518_662_824_2 * dw4x_dq3;
-    let df5x_dq3 = t238 + 0.928_183_549_503_104_3 * dac5x_dq3;
-    let df5y_dq3 = df6z_dq3 + 0.928_183_549_503_104_3 * dac5y_dq3;
-    let df5z_dq3 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.928_183_549_503_104_3 * dac5z_dq3;
-    let dn5x_dq3 = s6 * dn6x_dq3 + c6 * dn6y_dq3 - 0.321 * df6z_dq3 + didw5x_dq3
-        + iw5z * dw5y_dq3 + w5y * diw5z_dq3 - (iw5y * dw4x_dq3 + w5z * diw5y_dq3)
-        - 0.122_617_539_366_854_72 * dac5y_dq3;
-    let dn5y_dq3 = dtau6_dq3 + 0.321 * t238 + didw5y_dq3 + iw5x * dw4x_dq3
-        + w5z * diw5x_dq3 - (iw5z * dw5x_dq3 + w5x * diw5z_dq3)
-        + 0.122_617_539_366_854_72 * dac5x_dq3;
-    let dtau5_dq3 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + didw5z_dq3 + iw5y * dw5x_dq3
-        + w5x * diw5y_dq3 - (iw5x * dw5y_dq3 + w5y * diw5x_dq3);
-    let didw4x_dq3 = 0.000_883_968_774_496_481_5 * ddw4x_dq3;
-    let didw4y_dq3 = 0.000_883_968_774_496_481_5 * ddw4y_dq3;
-    let didw4z_dq3 = 0.000_635_154_636_332_17 * ddw3y_dq3;
-    let diw4x_dq3 = 0.000_883_968_774_496_481_5 * dw4x_dq3;
-    let diw4y_dq3 = 0.000_883_968_774_496_481_5 * dw4y_dq3;
-    let diw4z_dq3 = 0.000_635_154_636_332_17 * dw3y_dq3;
-    let df4x_dq3 = df5z_dq3 + 0.407_150_407_905_237_15 * da4x_dq3;
-    let df4y_dq3 = c5 * df5x_dq3 - s5 * df5y_dq3 + 0.407_150_407_905_237_15 * da4y_dq3;
-    let df4z_dq3 = s5 * df5x_dq3 + c5 * df5y_dq3 + 0.407_150_407_905_237_15 * da4z_dq3;
-    let dn4x_dq3 = dtau5_dq3 + didw4x_dq3 + iw4z * dw4y_dq3 + w4y * diw4z_dq3
-        - (iw4y * dw3y_dq3 + w4z * diw4y_dq3);
-    let dn4y_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + didw4y_dq3 + iw4x * dw3y_dq3
-        + w4z * diw4x_dq3 - (iw4z * dw4x_dq3 + w4x * diw4z_dq3);
-    let dtau4_dq3 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + didw4z_dq3 + iw4y * dw4x_dq3
-        + w4x * diw4y_dq3 - (iw4x * dw4y_dq3 + w4y * diw4x_dq3);
-    let t239 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let dac3x_dq3 = a3y + 0.190_029_325_513_196_48 * du3_13_dq3;
-    let dac3y_dq3 = da3y_dq3 + 0.190_029_325_513_196_48 * du3_23_dq3;
-    let didw3x_dq3 = 0.036_631_873_645_480_16 * ddw3x_dq3;
-    let didw3y_dq3 = 0.036_631_873_645_480_16 * ddw3y_dq3;
-    let diw3y_dq3 = 0.036_631_873_645_480_16 * dw3y_dq3;
-    let t240 = w3y * iw3y;
-    let df3x_dq3 = t239 + 1.714_052_951_798_591_2 * dac3x_dq3;
-    let df3y_dq3 = df4z_dq3 + 1.714_052_951_798_591_2 * dac3y_dq3;
-    let dn3x_dq3 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.4 * df4z_dq3 + didw3x_dq3
-        + iw3z * dw3y_dq3 - w3z * diw3y_dq3 - 0.325_720_326_324_189_8 * dac3y_dq3;
-    let dn3y_dq3 = dtau4_dq3 + 0.4 * t239 + didw3y_dq3 + t95 - t94
-        + 0.325_720_326_324_189_8 * dac3x_dq3;
-    let dtau3_dq3 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + t240 + w3x * diw3y_dq3
-        - (t240 + iw3x * dw3y_dq3);
-    let df2z_dq3 = c3 * f3x + s3 * df3x_dq3 + c3 * df3y_dq3 - s3 * f3y;
+    let dn7x_dq3 = iw7z * dw7y_dq3 + w7y * diw7z_dq3
+        - (iw7y * dw6x_dq3 + w7z * diw7y_dq3);
+    let dn7y_dq3 = didw7y_dq3 - (iw7z * dw7x_dq3 + w7x * diw7z_dq3);
+    let dtau7_dq3 = didw7z_dq3 + iw7y * dw7x_dq3 + w7x * diw7y_dq3;
+    let t100 = w6z * dw6x_dq3 + w6x * dw5y_dq3 - ddw6y_dq3;
+    let t101 = 0.005_026_548_245_743_671 * (2.0 * w6y * dw6y_dq3 + 2.0 * w6z * dw5y_dq3);
+    let df6y_dq3 = 0.005_026_548_245_743_671
+        * (ddw5y_dq3 + w6y * dw6x_dq3 + w6x * dw6y_dq3);
+    let df6z_dq3 = 0.005_026_548_245_743_671 * t100;
+    let didw6x_dq3 = -0.001_759_191_355_045_370_5 * ddw6x_dq3;
+    let didw6z_dq3 = 0.001_759_430_116_087_043 * ddw5y_dq3;
+    let t102 = 0.001_759_191_355_045_370_5 * dw6x_dq3;
+    let diw6z_dq3 = 0.001_759_430_116_087_043 * dw5y_dq3;
+    let dn6x_dq3 = dtau7_dq3 + iw6z * dw6y_dq3 + w6y * diw6z_dq3 + didw6x_dq3;
+    let dn6y_dq3 = c7 * dn7x_dq3 - s7 * dn7y_dq3 - (t54 * dw5y_dq3 + w6z * t102)
+        - (iw6z * dw6x_dq3 + w6x * diw6z_dq3) - 0.005_026_548_245_743_671 * da6z_dq3;
+    let dtau6_dq3 = s7 * dn7x_dq3 + c7 * dn7y_dq3 + didw6z_dq3 + t54 * dw6y_dq3
+        + w6y * t102 + 0.005_026_548_245_743_671 * da6y_dq3;
+    let df5z_dq3 = -c6 * t101 - s6 * df6y_dq3;
+    let df5x_dq3 = c6 * df6y_dq3 - s6 * t101;
+    let didw5y_dq3 = -0.001_760_529_673_515_806_8 * ddw5y_dq3;
+    let didw5z_dq3 = 0.002_791_363_192_178_624 * ddw4x_dq3;
+    let t103 = 0.001_760_529_673_515_806_8 * dw5y_dq3;
+    let diw5z_dq3 = 0.002_791_363_192_178_624 * dw4x_dq3;
+    let dn5x_dq3 = s6 * dn6x_dq3 + c6 * dn6y_dq3 - 0.001_613_521_986_883_718_3 * t100
+        + iw5z * dw5y_dq3 + w5y * diw5z_dq3 + t64 * dw4x_dq3 + w5z * t103;
+    let dn5y_dq3 = dtau6_dq3 + 0.321 * df5x_dq3 + didw5y_dq3
+        - (iw5z * dw5x_dq3 + w5x * diw5z_dq3);
+    let dtau5_dq3 = c6 * dn6x_dq3 - s6 * dn6y_dq3 + didw5z_dq3
+        - (t64 * dw5x_dq3 + w5x * t103);
+    let didw4x_dq3 = -0.049_006_811_214_757_58 * ddw4x_dq3;
+    let didw4z_dq3 = 0.049_641_965_851_089_764 * ddw3y_dq3;
+    let t104 = 0.049_006_811_214_757_58 * dw4x_dq3;
+    let diw4z_dq3 = 0.049_641_965_851_089_764 * dw3y_dq3;
+    let df4x_dq3 = df5z_dq3
+        - 0.183_124_613_874_994_12 * (2.0 * w4y * dw4y_dq3 + 2.0 * w4z * dw3y_dq3);
+    let df4y_dq3 = c5 * df5x_dq3 - s5 * df6z_dq3
+        + 0.183_124_613_874_994_12 * (ddw3y_dq3 + w4y * dw4x_dq3 + w4x * dw4y_dq3);
+    let df4z_dq3 = s5 * df5x_dq3 + c5 * df6z_dq3
+        + 0.183_124_613_874_994_12 * (w4z * dw4x_dq3 + w4x * dw3y_dq3 - ddw4y_dq3);
+    let dn4x_dq3 = dtau5_dq3 + iw4z * dw4y_dq3 + w4y * diw4z_dq3 + didw4x_dq3;
+    let dn4y_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 - (t75 * dw3y_dq3 + w4z * t104)
+        - (iw4z * dw4x_dq3 + w4x * diw4z_dq3) - 0.183_124_613_874_994_12 * da4z_dq3;
+    let dtau4_dq3 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + didw4z_dq3 + t75 * dw4y_dq3
+        + w4y * t104 + 0.183_124_613_874_994_12 * da4y_dq3;
+    let df3x_dq3 = s4 * df4x_dq3 + c4 * df4y_dq3;
+    let didw3y_dq3 = -0.049_890_779_989_254_03 * ddw3y_dq3;
+    let t105 = 0.049_890_779_989_254_03 * dw3y_dq3;
+    let dn3x_dq3 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.4 * df4z_dq3 + iw3z * dw3y_dq3
+        + w3z * t105;
+    let dn3y_dq3 = dtau4_dq3 + 0.4 * df3x_dq3 + didw3y_dq3 - t82;
+    let dtau3_dq3 = c4 * dn4x_dq3 - s4 * dn4y_dq3 - (w3y * t81 + w3x * t105);
+    let df2z_dq3 = c3 * f3x + s3 * df3x_dq3 + c3 * df4z_dq3 - s3 * f4z;
     let dn2y_dq3 = c3 * dn3x_dq3 - s3 * n3x - (c3 * n3y + s3 * dn3y_dq3);
-    let dtau2_dq3 = t96 + s3 * dn3x_dq3 + t97 + c3 * dn3y_dq3;
+    let dtau2_dq3 = t83 + s3 * dn3x_dq3 + t84 + c3 * dn3y_dq3;
     let dtau1_dq3 = 0.1 * df2z_dq3 - (s2 * dtau3_dq3 + c2 * dn2y_dq3);
     let dw4y_dq4 = -t18 - t19;
     let da4y_dq4 = -t23 - t24;
     let ddw4x_dq4 = t22 + qd[3] * dw4y_dq4;
     let ddw4y_dq4 = -t20 - t21 - t25;
     let dw5x_dq4 = c5 * dw4y_dq4;
-    let t241 = s5 * dw4y_dq4;
+    let t106 = s5 * dw4y_dq4;
     let da5x_dq4 = c5 * da4y_dq4;
     let da5y_dq4 = -s5 * da4y_dq4;
-    let ddw5x_dq4 = c5 * ddw4y_dq4 - qd[4] * t241;
+    let ddw5x_dq4 = c5 * ddw4y_dq4 - qd[4] * t106;
     let ddw5y_dq4 = -s5 * ddw4y_dq4 - qd[4] * dw5x_dq4;
     let du5_13_dq4 = ddw5y_dq4 + w5z * dw5x_dq4 + w4y * w5x;
-    let du5_23_dq4 = w4y * w5y - w5z * t241 - ddw5x_dq4;
-    let t242 = 2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t241;
-    let t243 = da5x_dq4 + 0.321 * du5_13_dq4;
+    let du5_23_dq4 = w4y * w5y - w5z * t106 - ddw5x_dq4;
     let da6z_dq4 = da5y_dq4 + 0.321 * du5_23_dq4;
-    let t244 = a4y - 0.321 * t242;
-    let dw6x_dq4 = c6 * w4y + s6 * dw5x_dq4;
-    let dw6y_dq4 = c6 * dw5x_dq4 - s6 * w4y;
-    let da6x_dq4 = c6 * t244 + s6 * t243;
-    let da6y_dq4 = c6 * t243 - s6 * t244;
+    let t107 = c6 * w4y;
+    let dw6x_dq4 = t107 + s6 * dw5x_dq4;
+    let t108 = -s6 * w4y;
+    let dw6y_dq4 = t108 + c6 * dw5x_dq4;
+    let da6y_dq4 = c6 * (da5x_dq4 + 0.321 * du5_13_dq4)
+        - s6 * (a4y - 0.321 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t106));
     let ddw6x_dq4 = c6 * ddw4x_dq4 + s6 * ddw5x_dq4 + qd[5] * dw6y_dq4;
     let ddw6y_dq4 = c6 * ddw5x_dq4 - s6 * ddw4x_dq4 - qd[5] * dw6x_dq4;
-    let dw7x_dq4 = c7 * dw6y_dq4 - s7 * t241;
-    let dw7y_dq4 = -s7 * dw6y_dq4 - c7 * t241;
-    let da7x_dq4 = c7 * da6y_dq4 + s7 * da6z_dq4;
-    let da7y_dq4 = c7 * da6z_dq4 - s7 * da6y_dq4;
-    let ddw7x_dq4 = c7 * ddw6y_dq4 + s7 * ddw5y_dq4 + qd[6] * dw7y_dq4;
+    let dw7x_dq4 = c7 * dw6y_dq4 - s7 * t106;
+    let dw7y_dq4 = -s7 * dw6y_dq4 - c7 * t106;
     let ddw7y_dq4 = c7 * ddw5y_dq4 - s7 * ddw6y_dq4 - qd[6] * dw7x_dq4;
-    let du7_13_dq4 = ddw7y_dq4 + w7z * dw7x_dq4 + w7x * dw6x_dq4;
-    let du7_23_dq4 = w7z * dw7y_dq4 + w7y * dw6x_dq4 - ddw7x_dq4;
-    let dac7x_dq4 = da7x_dq4 + 0.027_397_260_273_972_608 * du7_13_dq4;
-    let dac7y_dq4 = da7y_dq4 + 0.027_397_260_273_972_608 * du7_23_dq4;
-    let dac7z_dq4 = da6x_dq4
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq4 + 2.0 * w7y * dw7y_dq4);
-    let df7x_dq4 = 0.183_469_010_969_643_94 * dac7x_dq4;
-    let df7y_dq4 = 0.183_469_010_969_643_94 * dac7y_dq4;
-    let df7z_dq4 = 0.183_469_010_969_643_94 * dac7z_dq4;
-    let didw7x_dq4 = 0.001_621_477_704_477_050_3 * ddw7x_dq4;
-    let didw7y_dq4 = 0.000_281_902_596_986_361_9 * ddw7y_dq4
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq4;
+    let didw7y_dq4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq4
+        - 0.001_339_575_107_490_688_4 * ddw7y_dq4;
     let didw7z_dq4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq4
         + 0.001_374_660_414_245_979 * ddw6x_dq4;
-    let diw7x_dq4 = 0.001_621_477_704_477_050_3 * dw7x_dq4;
-    let diw7y_dq4 = 0.000_281_902_596_986_361_9 * dw7y_dq4
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq4;
+    let diw7y_dq4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq4
+        - 0.001_339_575_107_490_688_4 * dw7y_dq4;
     let diw7z_dq4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq4
         + 0.001_374_660_414_245_979 * dw6x_dq4;
-    let dtau7_dq4 = didw7z_dq4 + iw7y * dw7x_dq4 + w7x * diw7y_dq4
-        - (iw7x * dw7y_dq4 + w7y * diw7x_dq4);
-    let dn7x_dq4 = didw7x_dq4 + iw7z * dw7y_dq4 + w7y * diw7z_dq4
-        - (iw7y * dw6x_dq4 + w7z * diw7y_dq4) - 0.005_026_548_245_743_671 * dac7y_dq4;
-    let dn7y_dq4 = didw7y_dq4 + iw7x * dw6x_dq4 + w7z * diw7x_dq4
-        - (iw7z * dw7x_dq4 + w7x * diw7z_dq4) + 0.005_026_548_245_743_671 * dac7x_dq4;
-    let didw6x_dq4 = 0.000_001_338_318_470_429_252 * ddw6x_dq4;
-    let didw6y_dq4 = 0.000_001_338_318_470_429_252 * ddw6y_dq4;
-    let didw6z_dq4 = 0.000_000_238_761_041_672_824_3 * ddw5y_dq4;
-    let diw6x_dq4 = 0.000_001_338_318_470_429_252 * dw6x_dq4;
-    let diw6y_dq4 = 0.000_001_338_318_470_429_252 * dw6y_dq4;
-    let t245 = 0.000_000_238_761_041_672_824_3 * t241;
-    let df6x_dq4 = df7z_dq4 + 0.005_026_548_245_743_67 * da6x_dq4;
-    let df6y_dq4 = c7 * df7x_dq4 - s7 * df7y_dq4 + 0.005_026_548_245_743_67 * da6y_dq4;
-    let df6z_dq4 = s7 * df7x_dq4 + c7 * df7y_dq4 + 0.005_026_548_245_743_67 * da6z_dq4;
-    let dn6x_dq4 = dtau7_dq4 + didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t245
-        - (w6z * diw6y_dq4 - iw6y * t241);
-    let dn6y_dq4 = c7 * dn7x_dq4 - s7 * dn7y_dq4 + didw6y_dq4 + w6z * diw6x_dq4
-        - iw6x * t241 - (iw6z * dw6x_dq4 - w6x * t245);
-    let dtau6_dq4 = s7 * dn7x_dq4 + c7 * dn7y_dq4 + didw6z_dq4 + iw6y * dw6x_dq4
-        + w6x * diw6y_dq4 - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let t246 = s6 * df6x_dq4 + c6 * df6y_dq4;
-    let dac5x_dq4 = da5x_dq4 + 0.132_104_840_074_462_7 * du5_13_dq4;
-    let dac5y_dq4 = da5y_dq4 + 0.132_104_840_074_462_7 * du5_23_dq4;
-    let dac5z_dq4 = a4y - 0.132_104_840_074_462_7 * t242;
-    let didw5x_dq4 = 0.011_625_140_195_746_547 * ddw5x_dq4;
-    let didw5y_dq4 = 0.011_625_140_195_746_547 * ddw5y_dq4;
-    let didw5z_dq4 = 0.001_030_833_518_662_824_2 * ddw4x_dq4;
-    let diw5x_dq4 = 0.011_625_140_195_746_547 * dw5x_dq4;
-    let t247 = 0.011_625_140_195_746_547 * t241;
-    let diw5z_dq4 = 0.001_030_833_518_662_824_2 * w4y;
-    let df5x_dq4 = t246 + 0.928_183_549_503_104_3 * dac5x_dq4;
-    let df5y_dq4 = df6z_dq4 + 0.928_183_549_503_104_3 * dac5y_dq4;
-    let df5z_dq4 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.928_183_549_503_104_3 * dac5z_dq4;
-    let dn5x_dq4 = s6 * dn6x_dq4 + c6 * dn6y_dq4 - 0.321 * df6z_dq4 + didw5x_dq4
-        + w5y * diw5z_dq4 - iw5z * t241 - (w4y * iw5y - w5z * t247)
-        - 0.122_617_539_366_854_72 * dac5y_dq4;
-    let dn5y_dq4 = dtau6_dq4 + 0.321 * t246 + didw5y_dq4 + w4y * iw5x + w5z * diw5x_dq4
-        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.122_617_539_366_854_72 * dac5x_dq4;
-    let dtau5_dq4 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5z_dq4 + iw5y * dw5x_dq4
-        - w5x * t247 - (w5y * diw5x_dq4 - iw5x * t241);
-    let df4z_dq4 = s5 * df5x_dq4 + c5 * df5y_dq4;
-    let didw4x_dq4 = 0.000_883_968_774_496_481_5 * ddw4x_dq4;
-    let didw4y_dq4 = 0.000_883_968_774_496_481_5 * ddw4y_dq4;
-    let diw4y_dq4 = 0.000_883_968_774_496_481_5 * dw4y_dq4;
-    let t248 = w4y * iw4y;
-    let df4x_dq4 = t86 + df5z_dq4;
-    let df4y_dq4 = c5 * df5x_dq4 - s5 * df5y_dq4 + 0.407_150_407_905_237_15 * da4y_dq4;
-    let dn4x_dq4 = dtau5_dq4 + didw4x_dq4 + iw4z * dw4y_dq4 - w4z * diw4y_dq4;
-    let dn4y_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4y_dq4 + t88 - t87;
-    let dtau4_dq4 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t248 + w4x * diw4y_dq4
-        - (t248 + iw4x * dw4y_dq4);
+    let dn7x_dq4 = iw7z * dw7y_dq4 + w7y * diw7z_dq4
+        - (iw7y * dw6x_dq4 + w7z * diw7y_dq4);
+    let dn7y_dq4 = didw7y_dq4 - (iw7z * dw7x_dq4 + w7x * diw7z_dq4);
+    let dtau7_dq4 = didw7z_dq4 + iw7y * dw7x_dq4 + w7x * diw7y_dq4;
+    let t109 = w6z * dw6x_dq4 - w6x * t106 - ddw6y_dq4;
+    let t110 = 0.005_026_548_245_743_671 * (2.0 * w6y * dw6y_dq4 - 2.0 * w6z * t106);
+    let df6y_dq4 = 0.005_026_548_245_743_671
+        * (ddw5y_dq4 + w6y * dw6x_dq4 + w6x * dw6y_dq4);
+    let df6z_dq4 = 0.005_026_548_245_743_671 * t109;
+    let didw6x_dq4 = -0.001_759_191_355_045_370_5 * ddw6x_dq4;
+    let didw6z_dq4 = 0.001_759_430_116_087_043 * ddw5y_dq4;
+    let t111 = 0.001_759_191_355_045_370_5 * dw6x_dq4;
+    let t112 = 0.001_759_430_116_087_043 * t106;
+    let dn6x_dq4 = dtau7_dq4 + iw6z * dw6y_dq4 - w6y * t112 + didw6x_dq4;
+    let dn6y_dq4 = c7 * dn7x_dq4 - s7 * dn7y_dq4 - (w6z * t111 - t54 * t106)
+        - (iw6z * dw6x_dq4 - w6x * t112) - 0.005_026_548_245_743_671 * da6z_dq4;
+    let dtau6_dq4 = s7 * dn7x_dq4 + c7 * dn7y_dq4 + didw6z_dq4 + t54 * dw6y_dq4
+        + w6y * t111 + 0.005_026_548_245_743_671 * da6y_dq4;
+    let df5z_dq4 = -c6 * t110 - s6 * df6y_dq4;
+    let df5x_dq4 = c6 * df6y_dq4 - s6 * t110;
+    let didw5y_dq4 = -0.001_760_529_673_515_806_8 * ddw5y_dq4;
+    let didw5z_dq4 = 0.002_791_363_192_178_624 * ddw4x_dq4;
+    let t113 = 0.001_760_529_673_515_806_8 * t106;
+    let diw5z_dq4 = 0.002_791_363_192_178_624 * w4y;
+    let dn5x_dq4 = s6 * dn6x_dq4 + c6 * dn6y_dq4 - 0.001_613_521_986_883_718_3 * t109
+        + w5y * diw5z_dq4 - iw5z * t106 + w4y * t64 - w5z * t113;
+    let dn5y_dq4 = dtau6_dq4 + 0.321 * df5x_dq4 + didw5y_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4);
+    let dtau5_dq4 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5z_dq4
+        - (t64 * dw5x_dq4 - w5x * t113);
+    let didw4x_dq4 = -0.049_006_811_214_757_58 * ddw4x_dq4;
+    let t114 = 0.049_006_811_214_757_58 * w4y;
+    let df4x_dq4 = df5z_dq4 - 0.366_249_227_749_988_25 * w4y * dw4y_dq4;
+    let df4y_dq4 = c5 * df5x_dq4 - s5 * df6z_dq4
+        + 0.183_124_613_874_994_12 * (t74 + w4x * dw4y_dq4);
+    let df4z_dq4 = s5 * df5x_dq4 + c5 * df6z_dq4
+        + 0.183_124_613_874_994_12 * (w4y * w4z - ddw4y_dq4);
+    let dn4x_dq4 = dtau5_dq4 + didw4x_dq4 + iw4z * dw4y_dq4;
+    let dn4y_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 - t76 - w4z * t114;
+    let dtau4_dq4 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + t75 * dw4y_dq4 + w4y * t114
+        + 0.183_124_613_874_994_12 * da4y_dq4;
     let df3x_dq4 = c4 * f4x + s4 * df4x_dq4 + c4 * df4y_dq4 - s4 * f4y;
-    let dtau3_dq4 = c4 * dn4x_dq4 - t92 - (t93 + s4 * dn4y_dq4);
-    let dn3x_dq4 = t90 + s4 * dn4x_dq4 + t91 + c4 * dn4y_dq4 - 0.4 * df4z_dq4;
+    let dtau3_dq4 = c4 * dn4x_dq4 - t79 - (t80 + s4 * dn4y_dq4);
+    let dn3x_dq4 = t77 + s4 * dn4x_dq4 + t78 + c4 * dn4y_dq4 - 0.4 * df4z_dq4;
     let dn3y_dq4 = dtau4_dq4 + 0.4 * df3x_dq4;
     let df2z_dq4 = s3 * df3x_dq4 + c3 * df4z_dq4;
     let dn2y_dq4 = c3 * dn3x_dq4 - s3 * dn3y_dq4;
@@ -3631,82 +3125,54 @@ pub fn inverse_dynamics_derivatives(
     let ddw5y_dq5 = -t28 - t29 - t33;
     let du5_13_dq5 = t34 + ddw5y_dq5;
     let du5_23_dq5 = w5z * dw5y_dq5 - ddw5x_dq5;
-    let t249 = 2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5;
-    let t250 = a5y + 0.321 * du5_13_dq5;
     let da6z_dq5 = da5y_dq5 + 0.321 * du5_23_dq5;
-    let t251 = 0.321 * t249;
     let dw6x_dq5 = s6 * w5y;
     let dw6y_dq5 = c6 * w5y;
-    let da6x_dq5 = s6 * t250 - c6 * t251;
-    let da6y_dq5 = s6 * t251 + c6 * t250;
+    let da6y_dq5 = s6 * 0.321 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5)
+        + c6 * (a5y + 0.321 * du5_13_dq5);
     let ddw6x_dq5 = s6 * ddw5x_dq5 + qd[5] * dw6y_dq5;
     let ddw6y_dq5 = c6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
     let dw7x_dq5 = c7 * dw6y_dq5 + s7 * dw5y_dq5;
     let dw7y_dq5 = c7 * dw5y_dq5 - s7 * dw6y_dq5;
-    let da7x_dq5 = c7 * da6y_dq5 + s7 * da6z_dq5;
-    let da7y_dq5 = c7 * da6z_dq5 - s7 * da6y_dq5;
-    let ddw7x_dq5 = c7 * ddw6y_dq5 + s7 * ddw5y_dq5 + qd[6] * dw7y_dq5;
     let ddw7y_dq5 = c7 * ddw5y_dq5 - s7 * ddw6y_dq5 - qd[6] * dw7x_dq5;
-    let du7_13_dq5 = ddw7y_dq5 + w7z * dw7x_dq5 + w7x * dw6x_dq5;
-    let du7_23_dq5 = w7z * dw7y_dq5 + w7y * dw6x_dq5 - ddw7x_dq5;
-    let dac7x_dq5 = da7x_dq5 + 0.027_397_260_273_972_608 * du7_13_dq5;
-    let dac7y_dq5 = da7y_dq5 + 0.027_397_260_273_972_608 * du7_23_dq5;
-    let dac7z_dq5 = da6x_dq5
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq5 + 2.0 * w7y * dw7y_dq5);
-    let df7x_dq5 = 0.183_469_010_969_643_94 * dac7x_dq5;
-    let df7y_dq5 = 0.183_469_010_969_643_94 * dac7y_dq5;
-    let df7z_dq5 = 0.183_469_010_969_643_94 * dac7z_dq5;
-    let didw7x_dq5 = 0.001_621_477_704_477_050_3 * ddw7x_dq5;
-    let didw7y_dq5 = 0.000_281_902_596_986_361_9 * ddw7y_dq5
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq5;
+    let didw7y_dq5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq5
+        - 0.001_339_575_107_490_688_4 * ddw7y_dq5;
     let didw7z_dq5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq5
         + 0.001_374_660_414_245_979 * ddw6x_dq5;
-    let diw7x_dq5 = 0.001_621_477_704_477_050_3 * dw7x_dq5;
-    let diw7y_dq5 = 0.000_281_902_596_986_361_9 * dw7y_dq5
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq5;
+    let diw7y_dq5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq5
+        - 0.001_339_575_107_490_688_4 * dw7y_dq5;
     let diw7z_dq5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq5
         + 0.001_374_660_414_245_979 * dw6x_dq5;
-    let dtau7_dq5 = didw7z_dq5 + iw7y * dw7x_dq5 + w7x * diw7y_dq5
-        - (iw7x * dw7y_dq5 + w7y * diw7x_dq5);
-    let dn7x_dq5 = didw7x_dq5 + iw7z * dw7y_dq5 + w7y * diw7z_dq5
-        - (iw7y * dw6x_dq5 + w7z * diw7y_dq5) - 0.005_026_548_245_743_671 * dac7y_dq5;
-    let dn7y_dq5 = didw7y_dq5 + iw7x * dw6x_dq5 + w7z * diw7x_dq5
-        - (iw7z * dw7x_dq5 + w7x * diw7z_dq5) + 0.005_026_548_245_743_671 * dac7x_dq5;
-    let didw6x_dq5 = 0.000_001_338_318_470_429_252 * ddw6x_dq5;
-    let didw6y_dq5 = 0.000_001_338_318_470_429_252 * ddw6y_dq5;
-    let didw6z_dq5 = 0.000_000_238_761_041_672_824_3 * ddw5y_dq5;
-    let diw6x_dq5 = 0.000_001_338_318_470_429_252 * dw6x_dq5;
-    let diw6y_dq5 = 0.000_001_338_318_470_429_252 * dw6y_dq5;
-    let diw6z_dq5 = 0.000_000_238_761_041_672_824_3 * dw5y_dq5;
-    let df6x_dq5 = df7z_dq5 + 0.005_026_548_245_743_67 * da6x_dq5;
-    let df6y_dq5 = c7 * df7x_dq5 - s7 * df7y_dq5 + 0.005_026_548_245_743_67 * da6y_dq5;
-    let df6z_dq5 = s7 * df7x_dq5 + c7 * df7y_dq5 + 0.005_026_548_245_743_67 * da6z_dq5;
-    let dn6x_dq5 = dtau7_dq5 + didw6x_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5
-        - (iw6y * dw5y_dq5 + w6z * diw6y_dq5);
-    let dn6y_dq5 = c7 * dn7x_dq5 - s7 * dn7y_dq5 + didw6y_dq5 + iw6x * dw5y_dq5
-        + w6z * diw6x_dq5 - (iw6z * dw6x_dq5 + w6x * diw6z_dq5);
-    let dtau6_dq5 = s7 * dn7x_dq5 + c7 * dn7y_dq5 + didw6z_dq5 + iw6y * dw6x_dq5
-        + w6x * diw6y_dq5 - (iw6x * dw6y_dq5 + w6y * diw6x_dq5);
-    let t252 = s6 * df6x_dq5 + c6 * df6y_dq5;
-    let dac5x_dq5 = a5y + 0.132_104_840_074_462_7 * du5_13_dq5;
-    let dac5y_dq5 = da5y_dq5 + 0.132_104_840_074_462_7 * du5_23_dq5;
-    let didw5x_dq5 = 0.011_625_140_195_746_547 * ddw5x_dq5;
-    let didw5y_dq5 = 0.011_625_140_195_746_547 * ddw5y_dq5;
-    let diw5y_dq5 = 0.011_625_140_195_746_547 * dw5y_dq5;
-    let t253 = w5y * iw5y;
-    let df5x_dq5 = t252 + 0.928_183_549_503_104_3 * dac5x_dq5;
-    let df5y_dq5 = df6z_dq5 + 0.928_183_549_503_104_3 * dac5y_dq5;
-    let df5z_dq5 = c6 * df6x_dq5 - s6 * df6y_dq5 - 0.122_617_539_366_854_72 * t249;
-    let dn5x_dq5 = s6 * dn6x_dq5 + c6 * dn6y_dq5 - 0.321 * df6z_dq5 + didw5x_dq5
-        + iw5z * dw5y_dq5 - w5z * diw5y_dq5 - 0.122_617_539_366_854_72 * dac5y_dq5;
-    let dn5y_dq5 = dtau6_dq5 + 0.321 * t252 + didw5y_dq5 + t77 - t76
-        + 0.122_617_539_366_854_72 * dac5x_dq5;
-    let dtau5_dq5 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + t253 + w5x * diw5y_dq5
-        - (t253 + iw5x * dw5y_dq5);
-    let df4y_dq5 = c5 * df5x_dq5 - t80 - (t81 + s5 * df5y_dq5);
-    let df4z_dq5 = t78 + s5 * df5x_dq5 + t79 + c5 * df5y_dq5;
-    let dn4y_dq5 = c5 * dn5x_dq5 - t84 - (t85 + s5 * dn5y_dq5);
-    let dtau4_dq5 = t82 + s5 * dn5x_dq5 + t83 + c5 * dn5y_dq5;
+    let dn7x_dq5 = iw7z * dw7y_dq5 + w7y * diw7z_dq5
+        - (iw7y * dw6x_dq5 + w7z * diw7y_dq5);
+    let dn7y_dq5 = didw7y_dq5 - (iw7z * dw7x_dq5 + w7x * diw7z_dq5);
+    let dtau7_dq5 = didw7z_dq5 + iw7y * dw7x_dq5 + w7x * diw7y_dq5;
+    let t115 = w6z * dw6x_dq5 + w6x * dw5y_dq5 - ddw6y_dq5;
+    let t116 = 0.005_026_548_245_743_671 * (2.0 * w6y * dw6y_dq5 + 2.0 * w6z * dw5y_dq5);
+    let df6y_dq5 = 0.005_026_548_245_743_671
+        * (ddw5y_dq5 + w6y * dw6x_dq5 + w6x * dw6y_dq5);
+    let df6z_dq5 = 0.005_026_548_245_743_671 * t115;
+    let didw6x_dq5 = -0.001_759_191_355_045_370_5 * ddw6x_dq5;
+    let didw6z_dq5 = 0.001_759_430_116_087_043 * ddw5y_dq5;
+    let t117 = 0.001_759_191_355_045_370_5 * dw6x_dq5;
+    let diw6z_dq5 = 0.001_759_430_116_087_043 * dw5y_dq5;
+    let dn6x_dq5 = dtau7_dq5 + iw6z * dw6y_dq5 + w6y * diw6z_dq5 + didw6x_dq5;
+    let dn6y_dq5 = c7 * dn7x_dq5 - s7 * dn7y_dq5 - (t54 * dw5y_dq5 + w6z * t117)
+        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5) - 0.005_026_548_245_743_671 * da6z_dq5;
+    let dtau6_dq5 = s7 * dn7x_dq5 + c7 * dn7y_dq5 + didw6z_dq5 + t54 * dw6y_dq5
+        + w6y * t117 + 0.005_026_548_245_743_671 * da6y_dq5;
+    let df5z_dq5 = -c6 * t116 - s6 * df6y_dq5;
+    let df5x_dq5 = c6 * df6y_dq5 - s6 * t116;
+    let didw5y_dq5 = -0.001_760_529_673_515_806_8 * ddw5y_dq5;
+    let t118 = 0.001_760_529_673_515_806_8 * dw5y_dq5;
+    let dn5x_dq5 = s6 * dn6x_dq5 + c6 * dn6y_dq5 - 0.001_613_521_986_883_718_3 * t115
+        + iw5z * dw5y_dq5 + w5z * t118;
+    let dn5y_dq5 = dtau6_dq5 + 0.321 * df5x_dq5 + didw5y_dq5 - t65;
+    let dtau5_dq5 = c6 * dn6x_dq5 - s6 * dn6y_dq5 - (w5y * t64 + w5x * t118);
+    let df4y_dq5 = c5 * df5x_dq5 - t68 - (t69 + s5 * df6z_dq5);
+    let df4z_dq5 = t66 + s5 * df5x_dq5 + t67 + c5 * df6z_dq5;
+    let dn4y_dq5 = c5 * dn5x_dq5 - t72 - (t73 + s5 * dn5y_dq5);
+    let dtau4_dq5 = t70 + s5 * dn5x_dq5 + t71 + c5 * dn5y_dq5;
     let df3x_dq5 = s4 * df5z_dq5 + c4 * df4y_dq5;
     let dtau3_dq5 = c4 * dtau5_dq5 - s4 * dn4y_dq5;
     let dn3x_dq5 = s4 * dtau5_dq5 + c4 * dn4y_dq5 - 0.4 * df4z_dq5;
@@ -3715,56 +3181,39 @@ pub fn inverse_dynamics_derivatives(
     let dn2y_dq5 = c3 * dn3x_dq5 - s3 * dn3y_dq5;
     let dtau2_dq5 = s3 * dn3x_dq5 + c3 * dn3y_dq5;
     let dtau1_dq5 = 0.1 * df2z_dq5 - (s2 * dtau3_dq5 + c2 * dn2y_dq5);
-    let dw6y_dq6 = -t38 - t39;
-    let da6y_dq6 = -t43 - t44;
-    let ddw6x_dq6 = t42 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6 = -t40 - t41 - t45;
+    let dw6y_dq6 = -t37 - t38;
+    let da6y_dq6 = -c6 * t36 - s6 * t35;
+    let ddw6x_dq6 = t41 + qd[5] * dw6y_dq6;
+    let ddw6y_dq6 = -t39 - t40 - t42;
     let dw7x_dq6 = c7 * dw6y_dq6;
-    let t254 = s7 * dw6y_dq6;
-    let da7x_dq6 = c7 * da6y_dq6;
-    let da7y_dq6 = -s7 * da6y_dq6;
-    let ddw7x_dq6 = c7 * ddw6y_dq6 - qd[6] * t254;
+    let t119 = s7 * dw6y_dq6;
     let ddw7y_dq6 = -s7 * ddw6y_dq6 - qd[6] * dw7x_dq6;
-    let du7_13_dq6 = ddw7y_dq6 + w7z * dw7x_dq6 + w6y * w7x;
-    let du7_23_dq6 = w6y * w7y - w7z * t254 - ddw7x_dq6;
-    let dac7x_dq6 = da7x_dq6 + 0.027_397_260_273_972_608 * du7_13_dq6;
-    let dac7y_dq6 = da7y_dq6 + 0.027_397_260_273_972_608 * du7_23_dq6;
-    let dac7z_dq6 = a6y
-        - 0.027_397_260_273_972_608 * (2.0 * w7x * dw7x_dq6 - 2.0 * w7y * t254);
-    let df7x_dq6 = 0.183_469_010_969_643_94 * dac7x_dq6;
-    let df7y_dq6 = 0.183_469_010_969_643_94 * dac7y_dq6;
-    let df7z_dq6 = 0.183_469_010_969_643_94 * dac7z_dq6;
-    let didw7x_dq6 = 0.001_621_477_704_477_050_3 * ddw7x_dq6;
-    let didw7y_dq6 = 0.000_281_902_596_986_361_9 * ddw7y_dq6
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq6;
+    let didw7y_dq6 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dq6
+        - 0.001_339_575_107_490_688_4 * ddw7y_dq6;
     let didw7z_dq6 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq6
         + 0.001_374_660_414_245_979 * ddw6x_dq6;
-    let diw7x_dq6 = 0.001_621_477_704_477_050_3 * dw7x_dq6;
-    let diw7y_dq6 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y
-        - 0.000_281_902_596_986_361_9 * t254;
-    let diw7z_dq6 = 0.001_374_660_414_245_979 * w6y
-        - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t254;
-    let dtau7_dq6 = didw7z_dq6 + iw7y * dw7x_dq6 + w7x * diw7y_dq6
-        - (w7y * diw7x_dq6 - iw7x * t254);
-    let dn7x_dq6 = didw7x_dq6 + w7y * diw7z_dq6 - iw7z * t254
-        - (w6y * iw7y + w7z * diw7y_dq6) - 0.005_026_548_245_743_671 * dac7y_dq6;
-    let dn7y_dq6 = didw7y_dq6 + w6y * iw7x + w7z * diw7x_dq6
-        - (iw7z * dw7x_dq6 + w7x * diw7z_dq6) + 0.005_026_548_245_743_671 * dac7x_dq6;
-    let df6z_dq6 = s7 * df7x_dq6 + c7 * df7y_dq6;
-    let didw6x_dq6 = 0.000_001_338_318_470_429_252 * ddw6x_dq6;
-    let didw6y_dq6 = 0.000_001_338_318_470_429_252 * ddw6y_dq6;
-    let diw6y_dq6 = 0.000_001_338_318_470_429_252 * dw6y_dq6;
-    let t255 = w6y * iw6y;
-    let df6x_dq6 = t64 + df7z_dq6;
-    let df6y_dq6 = c7 * df7x_dq6 - s7 * df7y_dq6 + 0.005_026_548_245_743_67 * da6y_dq6;
-    let dn6x_dq6 = dtau7_dq6 + didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6;
-    let dn6y_dq6 = c7 * dn7x_dq6 - s7 * dn7y_dq6 + didw6y_dq6 + t66 - t65;
-    let dtau6_dq6 = s7 * dn7x_dq6 + c7 * dn7y_dq6 + t255 + w6x * diw6y_dq6
-        - (t255 + iw6x * dw6y_dq6);
-    let df5z_dq6 = c6 * df6x_dq6 - t69 - (t70 + s6 * df6y_dq6);
-    let df5x_dq6 = t67 + s6 * df6x_dq6 + t68 + c6 * df6y_dq6;
-    let dtau5_dq6 = c6 * dn6x_dq6 - t74 - (t75 + s6 * dn6y_dq6);
-    let dn5x_dq6 = t72 + s6 * dn6x_dq6 + t73 + c6 * dn6y_dq6 - 0.321 * df6z_dq6;
+    let t120 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w6y;
+    let diw7y_dq6 = 0.001_339_575_107_490_688_4 * t119 + t120;
+    let t121 = 0.001_374_660_414_245_979 * w6y;
+    let diw7z_dq6 = t121 - 0.000_000_000_000_000_000_013_552_527_156_068_805 * t119;
+    let dn7x_dq6 = w7y * diw7z_dq6 - iw7z * t119 - (w6y * iw7y + w7z * diw7y_dq6);
+    let dn7y_dq6 = didw7y_dq6 - (iw7z * dw7x_dq6 + w7x * diw7z_dq6);
+    let dtau7_dq6 = didw7z_dq6 + iw7y * dw7x_dq6 + w7x * diw7y_dq6;
+    let t122 = w6y * w6z - ddw6y_dq6;
+    let t123 = 0.010_053_096_491_487_341 * w6y * dw6y_dq6;
+    let df6y_dq6 = 0.005_026_548_245_743_671 * (t51 + w6x * dw6y_dq6);
+    let df6z_dq6 = 0.005_026_548_245_743_671 * t122;
+    let didw6x_dq6 = -0.001_759_191_355_045_370_5 * ddw6x_dq6;
+    let t124 = 0.001_759_191_355_045_370_5 * w6y;
+    let dn6x_dq6 = dtau7_dq6 + didw6x_dq6 + iw6z * dw6y_dq6;
+    let dn6y_dq6 = c7 * dn7x_dq6 - s7 * dn7y_dq6 - t55 - w6z * t124;
+    let dtau6_dq6 = s7 * dn7x_dq6 + c7 * dn7y_dq6 + t54 * dw6y_dq6 + w6y * t124
+        + 0.005_026_548_245_743_671 * da6y_dq6;
+    let df5z_dq6 = -(t58 + c6 * t123) - (t59 + s6 * df6y_dq6);
+    let df5x_dq6 = t57 + c6 * df6y_dq6 - (t56 + s6 * t123);
+    let dtau5_dq6 = c6 * dn6x_dq6 - t62 - (t63 + s6 * dn6y_dq6);
+    let dn5x_dq6 = t60 + s6 * dn6x_dq6 + t61 + c6 * dn6y_dq6
+        - 0.001_613_521_986_883_718_3 * t122;
     let dn5y_dq6 = dtau6_dq6 + 0.321 * df5x_dq6;
     let df4y_dq6 = c5 * df5x_dq6 - s5 * df6z_dq6;
     let df4z_dq6 = s5 * df5x_dq6 + c5 * df6z_dq6;
@@ -3778,578 +3227,474 @@ pub fn inverse_dynamics_derivatives(
     let dn2y_dq6 = c3 * dn3x_dq6 - s3 * dn3y_dq6;
     let dtau2_dq6 = s3 * dn3x_dq6 + c3 * dn3y_dq6;
     let dtau1_dq6 = 0.1 * df2z_dq6 - (s2 * dtau3_dq6 + c2 * dn2y_dq6);
-    let dw7y_dq7 = -t46 - t47;
-    let da7y_dq7 = -t51 - t52;
-    let ddw7x_dq7 = t50 + qd[6] * dw7y_dq7;
-    let ddw7y_dq7 = -t48 - t49 - t53;
-    let du7_13_dq7 = t54 + ddw7y_dq7;
-    let du7_23_dq7 = w7z * dw7y_dq7 - ddw7x_dq7;
-    let dac7x_dq7 = a7y + 0.027_397_260_273_972_608 * du7_13_dq7;
-    let dac7y_dq7 = da7y_dq7 + 0.027_397_260_273_972_608 * du7_23_dq7;
-    let df7x_dq7 = 0.183_469_010_969_643_94 * dac7x_dq7;
-    let df7y_dq7 = 0.183_469_010_969_643_94 * dac7y_dq7;
-    let t256 = 0.005_026_548_245_743_671 * (2.0 * w7x * w7y + 2.0 * w7y * dw7y_dq7);
-    let didw7x_dq7 = 0.001_621_477_704_477_050_3 * ddw7x_dq7;
-    let didw7y_dq7 = 0.000_281_902_596_986_361_9 * ddw7y_dq7;
+    let dw7y_dq7 = -t43 - t44;
+    let ddw7y_dq7 = -c7 * dw6y - s7 * dw6z - qd[6] * w7y;
+    let didw7y_dq7 = -0.001_339_575_107_490_688_4 * ddw7y_dq7;
     let didw7z_dq7 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dq7;
-    let diw7x_dq7 = 0.001_621_477_704_477_050_3 * w7y;
-    let diw7y_dq7 = 0.000_281_902_596_986_361_9 * dw7y_dq7;
+    let t125 = 0.001_339_575_107_490_688_4 * dw7y_dq7;
     let diw7z_dq7 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq7;
-    let dtau7_dq7 = didw7z_dq7 + w7y * iw7y + w7x * diw7y_dq7
-        - (iw7x * dw7y_dq7 + w7y * diw7x_dq7);
-    let dn7x_dq7 = didw7x_dq7 + iw7z * dw7y_dq7 + w7y * diw7z_dq7 - w7z * diw7y_dq7
-        - 0.005_026_548_245_743_671 * dac7y_dq7;
-    let dn7y_dq7 = didw7y_dq7 + w7z * diw7x_dq7 - (t55 + w7x * diw7z_dq7)
-        + 0.005_026_548_245_743_671 * dac7x_dq7;
-    let df6y_dq7 = c7 * df7x_dq7 - t58 - (t59 + s7 * df7y_dq7);
-    let df6z_dq7 = t56 + s7 * df7x_dq7 + t57 + c7 * df7y_dq7;
-    let dn6y_dq7 = c7 * dn7x_dq7 - t62 - (t63 + s7 * dn7y_dq7);
-    let dtau6_dq7 = t60 + s7 * dn7x_dq7 + t61 + c7 * dn7y_dq7;
-    let df5z_dq7 = -c6 * t256 - s6 * df6y_dq7;
-    let df5x_dq7 = c6 * df6y_dq7 - s6 * t256;
+    let dn7x_dq7 = iw7z * dw7y_dq7 + w7y * diw7z_dq7 + w7z * t125;
+    let dn7y_dq7 = didw7y_dq7 - (t46 + w7x * diw7z_dq7);
+    let dtau7_dq7 = didw7z_dq7 + w7y * iw7y - w7x * t125;
+    let dn6y_dq7 = c7 * dn7x_dq7 - t49 - (t50 + s7 * dn7y_dq7);
+    let dtau6_dq7 = t47 + s7 * dn7x_dq7 + t48 + c7 * dn7y_dq7;
     let dtau5_dq7 = c6 * dtau7_dq7 - s6 * dn6y_dq7;
-    let dn5x_dq7 = s6 * dtau7_dq7 + c6 * dn6y_dq7 - 0.321 * df6z_dq7;
-    let dn5y_dq7 = dtau6_dq7 + 0.321 * df5x_dq7;
-    let df4y_dq7 = c5 * df5x_dq7 - s5 * df6z_dq7;
-    let df4z_dq7 = s5 * df5x_dq7 + c5 * df6z_dq7;
-    let dn4y_dq7 = c5 * dn5x_dq7 - s5 * dn5y_dq7;
-    let dtau4_dq7 = s5 * dn5x_dq7 + c5 * dn5y_dq7;
-    let df3x_dq7 = s4 * df5z_dq7 + c4 * df4y_dq7;
+    let dn5x_dq7 = s6 * dtau7_dq7 + c6 * dn6y_dq7;
+    let dn4y_dq7 = c5 * dn5x_dq7 - s5 * dtau6_dq7;
+    let dtau4_dq7 = s5 * dn5x_dq7 + c5 * dtau6_dq7;
     let dtau3_dq7 = c4 * dtau5_dq7 - s4 * dn4y_dq7;
-    let dn3x_dq7 = s4 * dtau5_dq7 + c4 * dn4y_dq7 - 0.4 * df4z_dq7;
-    let dn3y_dq7 = dtau4_dq7 + 0.4 * df3x_dq7;
-    let df2z_dq7 = s3 * df3x_dq7 + c3 * df4z_dq7;
-    let dn2y_dq7 = c3 * dn3x_dq7 - s3 * dn3y_dq7;
-    let dtau2_dq7 = s3 * dn3x_dq7 + c3 * dn3y_dq7;
-    let dtau1_dq7 = 0.1 * df2z_dq7 - (s2 * dtau3_dq7 + c2 * dn2y_dq7);
-    let dm12_dq2 = s2 * ir3_23 - c2 * ir3_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * n3at2y) + s2 * (t203 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * (t204 - c2 * ic2_22));
-    let dic1_33_dq2 = dir2_33_dq2 + 0.2 * hr2z;
-    let dm13_dq2 = t203 - c2 * ic3_33;
-    let dm14_dq2 = s2 * n4at2y - c2 * m34;
-    let dm15_dq2 = s2 * n5at2y - c2 * m35;
-    let dm16_dq2 = s2 * n6at2y - c2 * m36;
-    let dm17_dq2 = s2 * n7at2y - c2 * m37;
-    let t257 = -t193 - t194;
-    let t258 = -t195 - t196;
-    let dn3at2y_dq3 = -s3 * ic3_13 - c3 * ic3_23;
-    let dir3_12_dq3 = -t197 - t198;
-    let dir3_22_dq3 = c3 * t257 - t201 - (t202 + s3 * t258);
-    let dir3_23_dq3 = t199 + s3 * t257 + t200 + c3 * t258;
-    let dir3_33_dq3 = t201 + c3 * (t193 + t194) + t202 - s3 * (t195 + t196);
-    let t259 = c2 * dn3at2y_dq3;
-    let dm12_dq3 = t204 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = s2 * t259 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
-    let dic1_33_dq3 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
-    let dm13_dq3 = 0.1 * f3at2y - t259;
-    let dn4at2y_dq3 = -t195 - c3 * n4at3y;
-    let t260 = 0.1 * f4at2y;
-    let dm14_dq3 = t260 - c2 * dn4at2y_dq3;
-    let dn5at2y_dq3 = -s3 * n5at3x - c3 * n5at3y;
-    let t261 = 0.1 * f5at2y;
-    let dm15_dq3 = t261 - c2 * dn5at2y_dq3;
-    let dn6at2y_dq3 = -s3 * n6at3x - c3 * n6at3y;
-    let t262 = 0.1 * f6at2y;
-    let dm16_dq3 = t262 - c2 * dn6at2y_dq3;
-    let dn7at2y_dq3 = -s3 * n7at3x - c3 * m47;
-    let dm17_dq3 = -c2 * dn7at2y_dq3;
-    let t263 = -t162 - t163;
-    let t264 = -t165 - t166;
-    let dm34_dq4 = -t168 - t169;
-    let dir4_11_dq4 = t176 + t181 + t177 + t182;
-    let dir4_13_dq4 = t183 - t174 - (t175 + t184);
-    let dir4_23_dq4 = -t178 - t179;
-    let dir4_33_dq4 = c4 * t263 - t181 - (t182 + s4 * t264);
-    let dic3_22_dq4 = 0.8 * f4at3z;
-    let dic3_11_dq4 = dir4_11_dq4 + dic3_22_dq4;
-    let dic3_13_dq4 = dir4_13_dq4 - t206;
-    let t265 = t183 + s4 * t263 + c4 * t264 - t184 - t206;
-    let t266 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t267 = c3 * m34;
-    let t268 = t267 - s3 * dic3_22_dq4;
-    let dn3at2y_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t269 = s3 * m34;
-    let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_12_dq4 = c3 * t265 - s3 * dm34_dq4;
-    let dir3_13_dq4 = s3 * t265 + c3 * dm34_dq4;
-    let dir3_22_dq4 = c3 * t266 - s3 * t268;
-    let dir3_23_dq4 = s3 * t266 + c3 * t268;
-    let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
-        + c3 * (t269 + c3 * dic3_22_dq4);
-    let t270 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
-    let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-    let dir2_33_dq4 = -s2 * t270 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
-    let dic1_33_dq4 = dir2_33_dq4 + 0.2 * f4at1x;
-    let dm13_dq4 = t260 + t270;
-    let dn4at3y_dq4 = 0.4 * f4at3z;
-    let df4at2z_dq4 = s3 * f4at3z;
-    let dn4at2y_dq4 = t267 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t269 + c3 * dn4at3y_dq4;
-    let dm14_dq4 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
-    let dm35_dq4 = -t163 - t208;
-    let dn5at3y_dq4 = 0.4 * f5at3z;
-    let df5at2z_dq4 = s3 * f5at3z;
-    let dn5at2y_dq4 = c3 * m35 - s3 * dn5at3y_dq4;
-    let dm25_dq4 = s3 * m35 + c3 * dn5at3y_dq4;
-    let t271 = 0.1 * df5at2z_dq4;
-    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t271;
-    let dm36_dq4 = -t213 - t214;
-    let dn6at3y_dq4 = 0.4 * f6at3z;
-    let df6at2z_dq4 = s3 * f6at3z;
-    let dn6at2y_dq4 = c3 * m36 - s3 * dn6at3y_dq4;
-    let dm26_dq4 = s3 * m36 + c3 * dn6at3y_dq4;
-    let t272 = 0.1 * df6at2z_dq4;
-    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t272;
-    let dm37_dq4 = -t220 - t221;
-    let dn7at2y_dq4 = c3 * m37;
-    let dm27_dq4 = s3 * m37;
-    let dm17_dq4 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
-    let t273 = -t140 - t141;
-    let t274 = -t143 - t144;
-    let dn5at4y_dq5 = -t146 - t147;
-    let dir5_12_dq5 = -t149 - t150;
-    let dir5_22_dq5 = c5 * t273 - t153 - (t154 + s5 * t274);
-    let dir5_23_dq5 = t151 + s5 * t273 + c5 * t274 - t152;
-    let t275 = t151 - t158 - (t152 + t159);
-    let dir5_33_dq5 = t153 + t155 + t154 + t156;
-    let t276 = c4 * dn5at4y_dq5;
-    let t277 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
-    let dir4_12_dq5 = t165 + c4 * dir5_23_dq5;
-    let t278 = s4 * dn5at4y_dq5;
-    let t279 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
-    let dm34_dq5 = t172 - s4 * dir5_23_dq5;
-    let dir4_11_dq5 = s4 * t276 + c4 * t277;
-    let dir4_13_dq5 = c4 * t276 - s4 * t277;
-    let t280 = t170 + c4 * t275;
-    let dir4_23_dq5 = t163 - s4 * t275;
-    let dir4_33_dq5 = -c4 * t278 - s4 * t279;
-    let t281 = 0.8 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t281;
-    let dic3_13_dq5 = t210 + dir4_13_dq5;
-    let dic3_22_dq5 = dir5_33_dq5 + t281;
-    let dic3_23_dq5 = t209 + dir4_23_dq5;
-    let t282 = t210 + c4 * t279 - s4 * t278;
-    let t283 = t209 + dm34_dq5;
-    let t284 = c3 * dic3_11_dq5 - s3 * t280;
-    let t285 = c3 * dir4_12_dq5;
-    let t286 = t285 - s3 * dic3_22_dq5;
-    let dn3at2y_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t287 = s3 * dir4_12_dq5;
-    let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_12_dq5 = c3 * t282 - s3 * t283;
-    let dir3_13_dq5 = s3 * t282 + c3 * t283;
-    let dir3_22_dq5 = c3 * t284 - s3 * t286;
-    let dir3_23_dq5 = s3 * t284 + c3 * t286;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t280)
-        + c3 * (t287 + c3 * dic3_22_dq5);
-    let t288 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
-    let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-    let dir2_33_dq5 = -s2 * t288 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
-    let dic1_33_dq5 = dir2_33_dq5 + 0.2 * f5at1x;
-    let dm13_dq5 = t261 + t288;
-    let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2y_dq5 = t285 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t287 + c3 * dn4at3y_dq5;
-    let dm14_dq5 = t271 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3x_dq5 = t187 + t276;
-    let dn5at3y_dq5 = n5at4y - 0.4 * t161;
-    let df5at2z_dq5 = t205 - s3 * t161;
-    let dn5at2y_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
-    let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm15_dq5 = s2 * t278 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
-    let dn6at4y_dq5 = -t143 - t212;
-    let t289 = c4 * f6at4z;
-    let dm36_dq5 = -s4 * dn6at4y_dq5;
-    let t290 = -0.4 * f6at4y;
-    let t291 = -0.4 * t289;
-    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t290;
-    let dn6at3y_dq5 = n6at4y + t291;
-    let df6at2z_dq5 = c3 * f6at4y - s3 * t289;
-    let dn6at2y_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
-    let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let t292 = 0.1 * df6at2z_dq5;
-    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t292;
-    let dn7at4y_dq5 = -t218 - t219;
-    let dn7at3x_dq5 = c4 * dn7at4y_dq5;
-    let dm37_dq5 = -s4 * dn7at4y_dq5;
-    let dn7at2y_dq5 = c3 * dn7at3x_dq5 - s3 * n7at4y;
-    let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * n7at4y;
-    let dm17_dq5 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
-    let t293 = t116 - t115;
-    let t294 = t118 - t119;
-    let dm56_dq6 = -dm57_dq7 - t121;
-    let dir6_11_dq6 = t126 + t130 + t127 + t131;
-    let dir6_13_dq6 = t132 - t124 - (t125 + t133);
-    let dir6_23_dq6 = -dm57_dq7 - t128;
-    let dir6_33_dq6 = c6 * t293 - t130 - (t131 + s6 * t294);
-    let dic5_22_dq6 = -0.003_227_043_973_767_436_7 * s6;
-    let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t211;
-    let t295 = t132 + s6 * t293 + c6 * t294 - t133 - t211;
-    let t296 = t139 + c5 * dic5_11_dq6;
-    let t297 = t150 - s5 * dic5_22_dq6;
-    let dn5at4y_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t298 = t147 + s5 * dic5_11_dq6;
-    let t299 = t148 + c5 * dic5_22_dq6;
-    let dm45_dq6 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
-    let dir5_12_dq6 = c5 * t295 - s5 * dm56_dq6;
-    let dir5_13_dq6 = s5 * t295 + c5 * dm56_dq6;
-    let dir5_22_dq6 = c5 * t296 - s5 * t297;
-    let dir5_23_dq6 = s5 * t296 + c5 * t297;
-    let t300 = c5 * t298 - s5 * t299;
-    let dir5_33_dq6 = s5 * t298 + c5 * t299;
-    let t301 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
-    let t302 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
-    let dir4_12_dq6 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
-    let dm35_dq6 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
-    let t303 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
-    let dm34_dq6 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
-    let dir4_11_dq6 = s4 * t301 + c4 * t302;
-    let dir4_13_dq6 = c4 * t301 - s4 * t302;
-    let t304 = s4 * dm45_dq6 + c4 * t300;
-    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t300;
-    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t303;
-    let t305 = 0.8 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t305;
-    let dic3_13_dq6 = dir4_13_dq6 - t216;
-    let dic3_22_dq6 = dir5_33_dq6 + t305;
-    let dic3_23_dq6 = t215 + dir4_23_dq6;
-    let t306 = s4 * dm35_dq6 + c4 * t303 - t216;
-    let t307 = t215 + dm34_dq6;
-    let t308 = c3 * dic3_11_dq6 - s3 * t304;
-    let t309 = c3 * dir4_12_dq6;
-    let t310 = t309 - s3 * dic3_22_dq6;
-    let dn3at2y_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let t311 = s3 * dir4_12_dq6;
-    let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_12_dq6 = c3 * t306 - s3 * t307;
-    let dir3_13_dq6 = s3 * t306 + c3 * t307;
-    let dir3_22_dq6 = c3 * t308 - s3 * t310;
-    let dir3_23_dq6 = s3 * t308 + c3 * t310;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t304)
-        + c3 * (t311 + c3 * dic3_22_dq6);
-    let t312 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
-    let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-    let dir2_33_dq6 = -s2 * t312 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
-    let dic1_33_dq6 = dir2_33_dq6 + 0.2 * f6at1x;
-    let dm13_dq6 = t262 + t312;
-    let dn4at3y_dq6 = dn6at3y_dq4 + dir5_33_dq6;
-    let dn4at2y_dq6 = t309 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t311 + c3 * dn4at3y_dq6;
-    let dm14_dq6 = t272 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
-    let dn5at3x_dq6 = t290 + t301;
-    let dn5at3y_dq6 = t291 + dm45_dq6;
-    let dn5at2y_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = t292 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
-    let dn6at4y_dq6 = t150 - s5 * dn6at5y_dq6;
-    let dm46_dq6 = t148 + c5 * dn6at5y_dq6;
-    let df6at3x_dq6 = -t161 - s4 * hr6z;
-    let dm36_dq6 = c4 * dm56_dq6 - s4 * dn6at4y_dq6;
-    let dn6at3x_dq6 = t187 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
-    let dn6at3y_dq6 = dm46_dq6 + 0.4 * df6at3x_dq6;
-    let df6at2z_dq6 = t205 + s3 * df6at3x_dq6;
-    let dn6at2y_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
-    let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
-    let dm16_dq6 = -s2 * dm36_dq6 - c2 * dn6at2y_dq6 + 0.1 * df6at2z_dq6;
-    let dm57_dq6 = t116 - t217;
-    let dn7at4y_dq6 = c5 * m57;
-    let dm47_dq6 = s5 * m57;
-    let dn7at3x_dq6 = s4 * dm57_dq6 + c4 * dn7at4y_dq6;
-    let dm37_dq6 = c4 * dm57_dq6 - s4 * dn7at4y_dq6;
-    let dn7at2y_dq6 = c3 * dn7at3x_dq6 - s3 * dm47_dq6;
-    let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dm47_dq6;
-    let dm17_dq6 = -s2 * dm37_dq6 - c2 * dn7at2y_dq6;
-    let dir7_22_dq7 = -t108 - t110 + t109 + t111;
-    let dir7_23_dq7 = t106 - t113 - (t114 - t107);
-    let dir7_33_dq7 = t108 + t110 - t109 - t111;
-    let t313 = c6 * dir7_22_dq7 - dm57_dq7;
-    let dir6_12_dq7 = c6 * dir7_23_dq7 - t118;
-    let t314 = dn7at5x_dq7 - s6 * dir7_22_dq7;
-    let dm56_dq7 = -t116 - s6 * dir7_23_dq7;
-    let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t313;
-    let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t313;
-    let t315 = s6 * dm57_dq7 + c6 * t314;
-    let dir6_33_dq7 = c6 * dm57_dq7 - s6 * t314;
-    let t316 = s5 * dir6_12_dq7;
-    let t317 = c5 * dir6_11_dq7 - t316;
-    let t318 = c5 * dir6_12_dq7;
-    let dn6at4y_dq7 = t318 - s5 * dir7_33_dq7;
-    let t319 = -s5 * dm56_dq7;
-    let dn5at4y_dq7 = c5 * dir6_13_dq7 + t319;
-    let t320 = t318 + s5 * dir6_11_dq7;
-    let dm46_dq7 = t316 + c5 * dir7_33_dq7;
-    let t321 = c5 * dm56_dq7;
-    let dm45_dq7 = s5 * dir6_13_dq7 + t321;
-    let dir5_12_dq7 = t319 + c5 * t315;
-    let dir5_13_dq7 = t321 + s5 * t315;
-    let dir5_22_dq7 = c5 * t317 - s5 * dn6at4y_dq7;
-    let dir5_23_dq7 = s5 * t317 + c5 * dn6at4y_dq7;
-    let t322 = c5 * t320 - s5 * dm46_dq7;
-    let dir5_33_dq7 = s5 * t320 + c5 * dm46_dq7;
-    let dn5at3x_dq7 = s4 * dir6_33_dq7 + c4 * dn5at4y_dq7;
-    let t323 = s4 * dir5_12_dq7 + c4 * dir5_22_dq7;
-    let dir4_12_dq7 = s4 * dir5_13_dq7 + c4 * dir5_23_dq7;
-    let dm35_dq7 = c4 * dir6_33_dq7 - s4 * dn5at4y_dq7;
-    let t324 = c4 * dir5_12_dq7 - s4 * dir5_22_dq7;
-    let dm34_dq7 = c4 * dir5_13_dq7 - s4 * dir5_23_dq7;
-    let dir4_11_dq7 = s4 * dn5at3x_dq7 + c4 * t323;
-    let dir4_13_dq7 = c4 * dn5at3x_dq7 - s4 * t323;
-    let t325 = s4 * dm45_dq7 + c4 * t322;
-    let dir4_23_dq7 = c4 * dm45_dq7 - s4 * t322;
-    let t326 = s4 * dm35_dq7 + c4 * t324;
-    let dir4_33_dq7 = c4 * dm35_dq7 - s4 * t324;
-    let t327 = c3 * dir4_11_dq7 - s3 * t325;
-    let dn4at2y_dq7 = c3 * dir4_12_dq7 - s3 * dir5_33_dq7;
-    let dn3at2y_dq7 = c3 * dir4_13_dq7 - s3 * dir4_23_dq7;
-    let dm24_dq7 = s3 * dir4_12_dq7 + c3 * dir5_33_dq7;
-    let dm23_dq7 = s3 * dir4_13_dq7 + c3 * dir4_23_dq7;
-    let dir3_12_dq7 = c3 * t326 - s3 * dm34_dq7;
-    let dir3_13_dq7 = s3 * t326 + c3 * dm34_dq7;
-    let dir3_22_dq7 = c3 * t327 - s3 * dn4at2y_dq7;
-    let dir3_23_dq7 = s3 * t327 + c3 * dn4at2y_dq7;
-    let dir3_33_dq7 = s3 * (s3 * dir4_11_dq7 + c3 * t325) + c3 * dm24_dq7;
-    let dm13_dq7 = -s2 * dir4_33_dq7 - c2 * dn3at2y_dq7;
-    let dm12_dq7 = -s2 * dir3_13_dq7 - c2 * dir3_23_dq7;
-    let dir2_33_dq7 = -s2 * dm13_dq7 - c2 * (-s2 * dir3_12_dq7 - c2 * dir3_22_dq7);
-    let dm14_dq7 = -s2 * dm34_dq7 - c2 * dn4at2y_dq7;
-    let dn5at2y_dq7 = c3 * dn5at3x_dq7 - s3 * dm45_dq7;
-    let dm25_dq7 = s3 * dn5at3x_dq7 + c3 * dm45_dq7;
-    let dm15_dq7 = -s2 * dm35_dq7 - c2 * dn5at2y_dq7;
-    let dn6at3x_dq7 = s4 * dm56_dq7 + c4 * dn6at4y_dq7;
-    let dm36_dq7 = c4 * dm56_dq7 - s4 * dn6at4y_dq7;
-    let dn6at2y_dq7 = c3 * dn6at3x_dq7 - s3 * dm46_dq7;
-    let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dm46_dq7;
-    let dm16_dq7 = -s2 * dm36_dq7 - c2 * dn6at2y_dq7;
-    let dn7at4y_dq7 = c5 * dn7at5x_dq7 + s5 * t103;
-    let dm47_dq7 = s5 * dn7at5x_dq7 - c5 * t103;
-    let dn7at3x_dq7 = s4 * dm57_dq7 + c4 * dn7at4y_dq7;
-    let dm37_dq7 = c4 * dm57_dq7 - s4 * dn7at4y_dq7;
-    let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
-    let dm27_dq7 = s3 * dn7at3x_dq7 + c3 * dm47_dq7;
-    let dm17_dq7 = -s2 * dm37_dq7 - c2 * dn7at2y_dq7;
-    let t328 = qd[0] * dic1_33_dq2;
-    let t329 = dm13_dq2 + dm12_dq3;
-    let t330 = dm14_dq2 + dm12_dq4;
-    let t331 = dm15_dq2 + dm12_dq5;
-    let t332 = dm16_dq2 + dm12_dq6;
-    let t333 = dm17_dq2 + dm12_dq7;
-    let dtau1_dqd2 = t328 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t329 + qd[3] * t330
-        + qd[4] * t331 + qd[5] * t332 + qd[6] * t333;
-    let t334 = qd[0] * dic1_33_dq3;
-    let t335 = dm14_dq3 + dm13_dq4;
-    let t336 = dm15_dq3 + dm13_dq5;
-    let t337 = dm16_dq3 + dm13_dq6;
-    let t338 = dm17_dq3 + dm13_dq7;
-    let dtau1_dqd3 = t334 + qd[1] * t329 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t335
-        + qd[4] * t336 + qd[5] * t337 + qd[6] * t338;
-    let t339 = qd[0] * dic1_33_dq4;
-    let t340 = dm15_dq4 + dm14_dq5;
-    let t341 = dm16_dq4 + dm14_dq6;
-    let t342 = dm17_dq4 + dm14_dq7;
-    let dtau1_dqd4 = t339 + qd[1] * t330 + qd[2] * t335 + qd[3] * 2.0 * dm14_dq4
-        + qd[4] * t340 + qd[5] * t341 + qd[6] * t342;
-    let t343 = qd[0] * dic1_33_dq5;
-    let t344 = dm16_dq5 + dm15_dq6;
-    let t345 = dm17_dq5 + dm15_dq7;
-    let dtau1_dqd5 = t343 + qd[1] * t331 + qd[2] * t336 + qd[3] * t340
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t344 + qd[6] * t345;
-    let t346 = qd[0] * dic1_33_dq6;
-    let t347 = dm17_dq6 + dm16_dq7;
-    let dtau1_dqd6 = t346 + qd[1] * t332 + qd[2] * t337 + qd[3] * t341 + qd[4] * t344
-        + qd[5] * 2.0 * dm16_dq6 + qd[6] * t347;
-    let t348 = qd[0] * dir2_33_dq7;
-    let dtau1_dqd7 = t348 + qd[1] * t333 + qd[2] * t338 + qd[3] * t342 + qd[4] * t345
-        + qd[5] * t347 + qd[6] * 2.0 * dm17_dq7;
-    let t349 = dm12_dq3 - dm13_dq2;
-    let t350 = dm12_dq4 - dm14_dq2;
-    let t351 = dm12_dq5 - dm15_dq2;
-    let t352 = dm12_dq6 - dm16_dq2;
-    let t353 = dm12_dq7 - dm17_dq2;
-    let dtau2_dqd1 = qd[2] * t349 - t328 + qd[3] * t350 + qd[4] * t351 + qd[5] * t352
-        + qd[6] * t353;
-    let t354 = qd[1] * dir3_33_dq3;
-    let t355 = n4at2y + dm23_dq4;
-    let t356 = n5at2y + dm23_dq5;
-    let t357 = n6at2y + dm23_dq6;
-    let t358 = n7at2y + dm23_dq7;
-    let dtau2_dqd3 = qd[0] * t349 + t354 + qd[2] * 2.0 * n3at2y + qd[3] * t355
-        + qd[4] * t356 + qd[5] * t357 + qd[6] * t358;
-    let t359 = qd[1] * dir3_33_dq4;
-    let t360 = dm25_dq4 + dm24_dq5;
-    let t361 = dm26_dq4 + dm24_dq6;
-    let t362 = dm27_dq4 + dm24_dq7;
-    let dtau2_dqd4 = qd[0] * t350 + t359 + qd[2] * t355 + qd[3] * 2.0 * dm24_dq4
-        + qd[4] * t360 + qd[5] * t361 + qd[6] * t362;
-    let t363 = qd[1] * dir3_33_dq5;
-    let t364 = dm26_dq5 + dm25_dq6;
-    let t365 = dm27_dq5 + dm25_dq7;
-    let dtau2_dqd5 = qd[0] * t351 + t363 + qd[2] * t356 + qd[3] * t360
-        + qd[4] * 2.0 * dm25_dq5 + qd[5] * t364 + qd[6] * t365;
-    let t366 = qd[1] * dir3_33_dq6;
-    let t367 = dm27_dq6 + dm26_dq7;
-    let dtau2_dqd6 = qd[0] * t352 + t366 + qd[2] * t357 + qd[3] * t361 + qd[4] * t364
-        + qd[5] * 2.0 * dm26_dq6 + qd[6] * t367;
-    let t368 = qd[1] * dir3_33_dq7;
-    let dtau2_dqd7 = qd[0] * t353 + t368 + qd[2] * t358 + qd[3] * t362 + qd[4] * t365
-        + qd[5] * t367 + qd[6] * 2.0 * dm27_dq7;
-    let t369 = dm13_dq2 - dm12_dq3;
-    let t370 = dm13_dq4 - dm14_dq3;
-    let t371 = dm13_dq5 - dm15_dq3;
-    let t372 = dm13_dq6 - dm16_dq3;
-    let t373 = dm13_dq7 - dm17_dq3;
-    let dtau3_dqd1 = qd[1] * t369 - t334 + qd[3] * t370 + qd[4] * t371 + qd[5] * t372
-        + qd[6] * t373;
-    let t374 = dm23_dq4 - n4at2y;
-    let t375 = dm23_dq5 - n5at2y;
-    let t376 = dm23_dq6 - n6at2y;
-    let t377 = dm23_dq7 - n7at2y;
-    let dtau3_dqd2 = qd[0] * t369 - t354 + qd[3] * t374 + qd[4] * t375 + qd[5] * t376
-        + qd[6] * t377;
-    let t378 = qd[2] * dir4_33_dq4;
-    let t379 = dm35_dq4 + dm34_dq5;
-    let t380 = dm36_dq4 + dm34_dq6;
-    let t381 = dm37_dq4 + dm34_dq7;
-    let dtau3_dqd4 = qd[0] * t370 + qd[1] * t374 + t378 + qd[3] * 2.0 * dm34_dq4
-        + qd[4] * t379 + qd[5] * t380 + qd[6] * t381;
-    let t382 = qd[2] * dir4_33_dq5;
-    let t383 = dm36_dq5 + dm35_dq6;
-    let t384 = dm37_dq5 + dm35_dq7;
-    let dtau3_dqd5 = qd[0] * t371 + qd[1] * t375 + t382 + qd[3] * t379
-        - qd[4] * 2.0 * t278 + qd[5] * t383 + qd[6] * t384;
-    let t385 = qd[2] * dir4_33_dq6;
-    let t386 = dm37_dq6 + dm36_dq7;
-    let dtau3_dqd6 = qd[0] * t372 + qd[1] * t376 + t385 + qd[3] * t380 + qd[4] * t383
-        + qd[5] * 2.0 * dm36_dq6 + qd[6] * t386;
-    let t387 = qd[2] * dir4_33_dq7;
-    let dtau3_dqd7 = qd[0] * t373 + qd[1] * t377 + t387 + qd[3] * t381 + qd[4] * t384
-        + qd[5] * t386 + qd[6] * 2.0 * dm37_dq7;
-    let t388 = dm14_dq2 - dm12_dq4;
-    let t389 = dm14_dq3 - dm13_dq4;
-    let t390 = dm14_dq5 - dm15_dq4;
-    let t391 = dm14_dq6 - dm16_dq4;
-    let t392 = dm14_dq7 - dm17_dq4;
-    let dtau4_dqd1 = qd[1] * t388 - t339 + qd[2] * t389 + qd[4] * t390 + qd[5] * t391
-        + qd[6] * t392;
-    let t393 = n4at2y - dm23_dq4;
-    let t394 = dm24_dq5 - dm25_dq4;
-    let t395 = dm24_dq6 - dm26_dq4;
-    let t396 = dm24_dq7 - dm27_dq4;
-    let dtau4_dqd2 = qd[0] * t388 - t359 + qd[2] * t393 + qd[4] * t394 + qd[5] * t395
-        + qd[6] * t396;
-    let t397 = dm34_dq5 - dm35_dq4;
-    let t398 = dm34_dq6 - dm36_dq4;
-    let t399 = dm34_dq7 - dm37_dq4;
-    let dtau4_dqd3 = qd[0] * t389 + qd[1] * t393 - t378 + qd[4] * t397 + qd[5] * t398
-        + qd[6] * t399;
-    let t400 = qd[3] * dir5_33_dq5;
-    let t401 = n6at4y + dm45_dq6;
-    let t402 = n7at4y + dm45_dq7;
-    let dtau4_dqd5 = qd[0] * t390 + qd[1] * t394 + qd[2] * t397 + t400
-        + qd[4] * 2.0 * n5at4y + qd[5] * t401 + qd[6] * t402;
-    let t403 = qd[3] * dir5_33_dq6;
-    let t404 = dm47_dq6 + dm46_dq7;
-    let dtau4_dqd6 = qd[0] * t391 + qd[1] * t395 + qd[2] * t398 + t403 + qd[4] * t401
-        + qd[5] * 2.0 * dm46_dq6 + qd[6] * t404;
-    let t405 = qd[3] * dir5_33_dq7;
-    let dtau4_dqd7 = qd[0] * t392 + qd[1] * t396 + qd[2] * t399 + t405 + qd[4] * t402
-        + qd[5] * t404 + qd[6] * 2.0 * dm47_dq7;
-    let t406 = dm15_dq2 - dm12_dq5;
-    let t407 = dm15_dq3 - dm13_dq5;
-    let t408 = dm15_dq4 - dm14_dq5;
-    let t409 = dm15_dq6 - dm16_dq5;
-    let t410 = dm15_dq7 - dm17_dq5;
-    let dtau5_dqd1 = qd[1] * t406 - t343 + qd[2] * t407 + qd[3] * t408 + qd[5] * t409
-        + qd[6] * t410;
-    let t411 = n5at2y - dm23_dq5;
-    let t412 = dm25_dq4 - dm24_dq5;
-    let t413 = dm25_dq6 - dm26_dq5;
-    let t414 = dm25_dq7 - dm27_dq5;
-    let dtau5_dqd2 = qd[0] * t406 - t363 + qd[2] * t411 + qd[3] * t412 + qd[5] * t413
-        + qd[6] * t414;
-    let t415 = dm35_dq4 - dm34_dq5;
-    let t416 = dm35_dq6 - dm36_dq5;
-    let t417 = dm35_dq7 - dm37_dq5;
-    let dtau5_dqd3 = qd[0] * t407 + qd[1] * t411 - t382 + qd[3] * t415 + qd[5] * t416
-        + qd[6] * t417;
-    let t418 = dm45_dq6 - n6at4y;
-    let t419 = dm45_dq7 - n7at4y;
-    let dtau5_dqd4 = qd[0] * t408 + qd[1] * t412 + qd[2] * t415 - t400 + qd[5] * t418
-        + qd[6] * t419;
-    let t420 = qd[4] * dir6_33_dq6;
-    let t421 = dm57_dq6 + dm56_dq7;
-    let dtau5_dqd6 = qd[0] * t409 + qd[1] * t413 + qd[2] * t416 + qd[3] * t418 + t420
-        + qd[5] * 2.0 * dm56_dq6 + qd[6] * t421;
-    let t422 = qd[4] * dir6_33_dq7;
-    let dtau5_dqd7 = qd[0] * t410 + qd[1] * t414 + qd[2] * t417 + qd[3] * t419 + t422
-        + qd[5] * t421 + qd[6] * 2.0 * dm57_dq7;
-    let t423 = dm16_dq2 - dm12_dq6;
-    let t424 = dm16_dq3 - dm13_dq6;
-    let t425 = dm16_dq4 - dm14_dq6;
-    let t426 = dm16_dq5 - dm15_dq6;
-    let t427 = dm16_dq7 - dm17_dq6;
-    let dtau6_dqd1 = qd[1] * t423 - t346 + qd[2] * t424 + qd[3] * t425 + qd[4] * t426
-        + qd[6] * t427;
-    let t428 = n6at2y - dm23_dq6;
-    let t429 = dm26_dq4 - dm24_dq6;
-    let t430 = dm26_dq5 - dm25_dq6;
-    let t431 = dm26_dq7 - dm27_dq6;
-    let dtau6_dqd2 = qd[0] * t423 - t366 + qd[2] * t428 + qd[3] * t429 + qd[4] * t430
-        + qd[6] * t431;
-    let t432 = dm36_dq4 - dm34_dq6;
-    let t433 = dm36_dq5 - dm35_dq6;
-    let t434 = dm36_dq7 - dm37_dq6;
-    let dtau6_dqd3 = qd[0] * t424 + qd[1] * t428 - t385 + qd[3] * t432 + qd[4] * t433
-        + qd[6] * t434;
-    let t435 = n6at4y - dm45_dq6;
-    let t436 = dm46_dq7 - dm47_dq6;
-    let dtau6_dqd4 = qd[0] * t425 + qd[1] * t429 + qd[2] * t432 - t403 + qd[4] * t435
-        + qd[6] * t436;
-    let t437 = dm56_dq7 - dm57_dq6;
-    let dtau6_dqd5 = qd[0] * t426 + qd[1] * t430 + qd[2] * t433 + qd[3] * t435 - t420
-        + qd[6] * t437;
-    let t438 = qd[5] * dir7_33_dq7;
-    let dtau6_dqd7 = qd[0] * t427 + qd[1] * t431 + qd[2] * t434 + qd[3] * t436
-        + qd[4] * t437 + t438
-        - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
-    let t439 = dm17_dq2 - dm12_dq7;
-    let t440 = dm17_dq3 - dm13_dq7;
-    let t441 = dm17_dq4 - dm14_dq7;
-    let t442 = dm17_dq5 - dm15_dq7;
-    let t443 = dm17_dq6 - dm16_dq7;
-    let dtau7_dqd1 = qd[1] * t439 - t348 + qd[2] * t440 + qd[3] * t441 + qd[4] * t442
-        + qd[5] * t443;
-    let t444 = n7at2y - dm23_dq7;
-    let t445 = dm27_dq4 - dm24_dq7;
-    let t446 = dm27_dq5 - dm25_dq7;
-    let t447 = dm27_dq6 - dm26_dq7;
-    let dtau7_dqd2 = qd[0] * t439 - t368 + qd[2] * t444 + qd[3] * t445 + qd[4] * t446
-        + qd[5] * t447;
-    let t448 = dm37_dq4 - dm34_dq7;
-    let t449 = dm37_dq5 - dm35_dq7;
-    let t450 = dm37_dq6 - dm36_dq7;
-    let dtau7_dqd3 = qd[0] * t440 + qd[1] * t444 - t387 + qd[3] * t448 + qd[4] * t449
-        + qd[5] * t450;
-    let t451 = n7at4y - dm45_dq7;
-    let t452 = dm47_dq6 - dm46_dq7;
-    let dtau7_dqd4 = qd[0] * t441 + qd[1] * t445 + qd[2] * t448 - t405 + qd[4] * t451
-        + qd[5] * t452;
-    let t453 = dm57_dq6 - dm56_dq7;
-    let dtau7_dqd5 = qd[0] * t442 + qd[1] * t446 + qd[2] * t449 + qd[3] * t451 - t422
-        + qd[5] * t453;
-    let dtau7_dqd6 = qd[0] * t443 + qd[1] * t447 + qd[2] * t450 + qd[3] * t452
-        + qd[4] * t453 - t438;
-    let dtau1_dqd1 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
-        + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
-    let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
-        + qd[5] * dir3_33_dq6 + qd[6] * dir3_33_dq7 + 1.0;
-    let dtau3_dqd3 = qd[3] * dir4_33_dq4 + qd[4] * dir4_33_dq5 + qd[5] * dir4_33_dq6
-        + qd[6] * dir4_33_dq7 + 0.1;
-    let dtau4_dqd4 = qd[4] * dir5_33_dq5 + qd[5] * dir5_33_dq6 + qd[6] * dir5_33_dq7
-        + 0.1;
-    let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
-    let dtau6_dqd6 = qd[6] * dir7_33_dq7 + 0.1;
+    let dn3x_dq7 = s4 * dtau5_dq7 + c4 * dn4y_dq7;
+    let dn2y_dq7 = c3 * dn3x_dq7 - s3 * dtau4_dq7;
+    let dtau2_dq7 = s3 * dn3x_dq7 + c3 * dtau4_dq7;
+    let dtau1_dq7 = -(s2 * dtau3_dq7 + c2 * dn2y_dq7);
+    let t126 = 0.2 * qd[0];
+    let da2x_dqd1 = -c2 * t126;
+    let da2y_dqd1 = s2 * t126;
+    let t127 = c2 * qd[1];
+    let ddw2y_dqd1 = s2 * qd[1];
+    let t128 = c2 * c3;
+    let dw3y_dqd1 = c2 * s3;
+    let da3x_dqd1 = c3 * da2y_dqd1;
+    let da3y_dqd1 = -s3 * da2y_dqd1;
+    let ddw3x_dqd1 = c3 * ddw2y_dqd1 + qd[2] * dw3y_dqd1;
+    let ddw3y_dqd1 = qd[2] * t128 - s3 * ddw2y_dqd1;
+    let du3_13_dqd1 = ddw3y_dqd1 - w3z * t128 - s2 * w3x;
+    let du3_23_dqd1 = w3z * dw3y_dqd1 - s2 * w3y - ddw3x_dqd1;
+    let t129 = da3x_dqd1 + 0.4 * du3_13_dqd1;
+    let da4z_dqd1 = da3y_dqd1 + 0.4 * du3_23_dqd1;
+    let t130 = da2x_dqd1 - 0.4 * (2.0 * w3y * dw3y_dqd1 - 2.0 * w3x * t128);
+    let dw4x_dqd1 = -s2 * c4 - s4 * t128;
+    let dw4y_dqd1 = s2 * s4 - c4 * t128;
+    let da4x_dqd1 = c4 * t130 + s4 * t129;
+    let da4y_dqd1 = c4 * t129 - s4 * t130;
+    let ddw4x_dqd1 = s4 * ddw3x_dqd1 - c4 * t127 + qd[3] * dw4y_dqd1;
+    let ddw4y_dqd1 = s4 * t127 + c4 * ddw3x_dqd1 - qd[3] * dw4x_dqd1;
+    let dw5x_dqd1 = c5 * dw4y_dqd1 + s5 * dw3y_dqd1;
+    let dw5y_dqd1 = c5 * dw3y_dqd1 - s5 * dw4y_dqd1;
+    let da5x_dqd1 = c5 * da4y_dqd1 + s5 * da4z_dqd1;
+    let da5y_dqd1 = c5 * da4z_dqd1 - s5 * da4y_dqd1;
+    let ddw5x_dqd1 = c5 * ddw4y_dqd1 + s5 * ddw3y_dqd1 + qd[4] * dw5y_dqd1;
+    let ddw5y_dqd1 = c5 * ddw3y_dqd1 - s5 * ddw4y_dqd1 - qd[4] * dw5x_dqd1;
+    let du5_13_dqd1 = ddw5y_dqd1 + w5z * dw5x_dqd1 + w5x * dw4x_dqd1;
+    let du5_23_dqd1 = w5z * dw5y_dqd1 + w5y * dw4x_dqd1 - ddw5x_dqd1;
+    let da6z_dqd1 = da5y_dqd1 + 0.321 * du5_23_dqd1;
+    let dw6x_dqd1 = c6 * dw4x_dqd1 + s6 * dw5x_dqd1;
+    let dw6y_dqd1 = c6 * dw5x_dqd1 - s6 * dw4x_dqd1;
+    let da6y_dqd1 = c6 * (da5x_dqd1 + 0.321 * du5_13_dqd1)
+        - s6 * (da4x_dqd1 - 0.321 * (2.0 * w5x * dw5x_dqd1 + 2.0 * w5y * dw5y_dqd1));
+    let ddw6x_dqd1 = c6 * ddw4x_dqd1 + s6 * ddw5x_dqd1 + qd[5] * dw6y_dqd1;
+    let ddw6y_dqd1 = c6 * ddw5x_dqd1 - s6 * ddw4x_dqd1 - qd[5] * dw6x_dqd1;
+    let dw7x_dqd1 = c7 * dw6y_dqd1 + s7 * dw5y_dqd1;
+    let dw7y_dqd1 = c7 * dw5y_dqd1 - s7 * dw6y_dqd1;
+    let ddw7y_dqd1 = c7 * ddw5y_dqd1 - s7 * ddw6y_dqd1 - qd[6] * dw7x_dqd1;
+    let didw7y_dqd1 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd1
+        - 0.001_339_575_107_490_688_4 * ddw7y_dqd1;
+    let didw7z_dqd1 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd1
+        + 0.001_374_660_414_245_979 * ddw6x_dqd1;
+    let diw7y_dqd1 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd1
+        - 0.001_339_575_107_490_688_4 * dw7y_dqd1;
+    let diw7z_dqd1 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd1
+        + 0.001_374_660_414_245_979 * dw6x_dqd1;
+    let dn7x_dqd1 = iw7z * dw7y_dqd1 + w7y * diw7z_dqd1
+        - (iw7y * dw6x_dqd1 + w7z * diw7y_dqd1);
+    let dn7y_dqd1 = didw7y_dqd1 - (iw7z * dw7x_dqd1 + w7x * diw7z_dqd1);
+    let dtau7_dqd1 = didw7z_dqd1 + iw7y * dw7x_dqd1 + w7x * diw7y_dqd1;
+    let t131 = w6z * dw6x_dqd1 + w6x * dw5y_dqd1 - ddw6y_dqd1;
+    let t132 = 0.005_026_548_245_743_671
+        * (2.0 * w6y * dw6y_dqd1 + 2.0 * w6z * dw5y_dqd1);
+    let df6y_dqd1 = 0.005_026_548_245_743_671
+        * (ddw5y_dqd1 + w6y * dw6x_dqd1 + w6x * dw6y_dqd1);
+    let df6z_dqd1 = 0.005_026_548_245_743_671 * t131;
+    let didw6x_dqd1 = -0.001_759_191_355_045_370_5 * ddw6x_dqd1;
+    let didw6z_dqd1 = 0.001_759_430_116_087_043 * ddw5y_dqd1;
+    let t133 = 0.001_759_191_355_045_370_5 * dw6x_dqd1;
+    let diw6z_dqd1 = 0.001_759_430_116_087_043 * dw5y_dqd1;
+    let dn6x_dqd1 = dtau7_dqd1 + iw6z * dw6y_dqd1 + w6y * diw6z_dqd1 + didw6x_dqd1;
+    let dn6y_dqd1 = c7 * dn7x_dqd1 - s7 * dn7y_dqd1 - (t54 * dw5y_dqd1 + w6z * t133)
+        - (iw6z * dw6x_dqd1 + w6x * diw6z_dqd1) - 0.005_026_548_245_743_671 * da6z_dqd1;
+    let dtau6_dqd1 = s7 * dn7x_dqd1 + c7 * dn7y_dqd1 + didw6z_dqd1 + t54 * dw6y_dqd1
+        + w6y * t133 + 0.005_026_548_245_743_671 * da6y_dqd1;
+    let df5z_dqd1 = -c6 * t132 - s6 * df6y_dqd1;
+    let df5x_dqd1 = c6 * df6y_dqd1 - s6 * t132;
+    let didw5y_dqd1 = -0.001_760_529_673_515_806_8 * ddw5y_dqd1;
+    let didw5z_dqd1 = 0.002_791_363_192_178_624 * ddw4x_dqd1;
+    let t134 = 0.001_760_529_673_515_806_8 * dw5y_dqd1;
+    let diw5z_dqd1 = 0.002_791_363_192_178_624 * dw4x_dqd1;
+    let dn5x_dqd1 = s6 * dn6x_dqd1 + c6 * dn6y_dqd1 - 0.001_613_521_986_883_718_3 * t131
+        + iw5z * dw5y_dqd1 + w5y * diw5z_dqd1 + t64 * dw4x_dqd1 + w5z * t134;
+    let dn5y_dqd1 = dtau6_dqd1 + 0.321 * df5x_dqd1 + didw5y_dqd1
+        - (iw5z * dw5x_dqd1 + w5x * diw5z_dqd1);
+    let dtau5_dqd1 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5z_dqd1
+        - (t64 * dw5x_dqd1 + w5x * t134);
+    let didw4x_dqd1 = -0.049_006_811_214_757_58 * ddw4x_dqd1;
+    let didw4z_dqd1 = 0.049_641_965_851_089_764 * ddw3y_dqd1;
+    let t135 = 0.049_006_811_214_757_58 * dw4x_dqd1;
+    let diw4z_dqd1 = 0.049_641_965_851_089_764 * dw3y_dqd1;
+    let df4x_dqd1 = df5z_dqd1
+        - 0.183_124_613_874_994_12 * (2.0 * w4y * dw4y_dqd1 + 2.0 * w4z * dw3y_dqd1);
+    let df4y_dqd1 = c5 * df5x_dqd1 - s5 * df6z_dqd1
+        + 0.183_124_613_874_994_12 * (ddw3y_dqd1 + w4y * dw4x_dqd1 + w4x * dw4y_dqd1);
+    let df4z_dqd1 = s5 * df5x_dqd1 + c5 * df6z_dqd1
+        + 0.183_124_613_874_994_12 * (w4z * dw4x_dqd1 + w4x * dw3y_dqd1 - ddw4y_dqd1);
+    let dn4x_dqd1 = dtau5_dqd1 + iw4z * dw4y_dqd1 + w4y * diw4z_dqd1 + didw4x_dqd1;
+    let dn4y_dqd1 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 - (t75 * dw3y_dqd1 + w4z * t135)
+        - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1) - 0.183_124_613_874_994_12 * da4z_dqd1;
+    let dtau4_dqd1 = s5 * dn5x_dqd1 + c5 * dn5y_dqd1 + didw4z_dqd1 + t75 * dw4y_dqd1
+        + w4y * t135 + 0.183_124_613_874_994_12 * da4y_dqd1;
+    let df3x_dqd1 = s4 * df4x_dqd1 + c4 * df4y_dqd1;
+    let didw3y_dqd1 = -0.049_890_779_989_254_03 * ddw3y_dqd1;
+    let didw3z_dqd1 = -0.052_741_234_968_450_39 * t127;
+    let t136 = 0.049_890_779_989_254_03 * dw3y_dqd1;
+    let t137 = 0.052_741_234_968_450_39 * s2;
+    let dn3x_dqd1 = s4 * dn4x_dqd1 + c4 * dn4y_dqd1 - 0.4 * df4z_dqd1 + iw3z * dw3y_dqd1
+        - w3y * t137 + w3z * t136 - s2 * t81;
+    let dn3y_dqd1 = dtau4_dqd1 + 0.4 * df3x_dqd1 + didw3y_dqd1
+        + (iw3z * t128 + w3x * t137);
+    let dtau3_dqd1 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + didw3z_dqd1
+        - (w3x * t136 - t81 * t128);
+    let didw2x_dqd1 = 0.392_231_790_211_855 * t127;
+    let diw2x_dqd1 = 0.392_231_790_211_855 * s2;
+    let df2z_dqd1 = s3 * df3x_dqd1 + c3 * df4z_dqd1
+        - 1.870_504_265_947_362_7 * ddw2y_dqd1;
+    let dn2x_dqd1 = dtau3_dqd1 + didw2x_dqd1 - c2 * iw2z;
+    let dn2y_dqd1 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + qd[1] * diw2x_dqd1 + s2 * iw2z;
+    let dtau2_dqd1 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 + c2 * iw2x + t2 * diw2x_dqd1
+        + 0.935_252_132_973_681_4 * da2y_dqd1;
+    let dn1z_dqd1 = 0.1 * df2z_dqd1 - (s2 * dn2x_dqd1 + c2 * dn2y_dqd1);
+    let dtau1_dqd1 = dn1z_dqd1 + 1.0;
+    let ddw3x_dqd2 = dw3x_dq2 + c3 * qd[2];
+    let ddw3y_dqd2 = dw3y_dq2 - s3 * qd[2];
+    let du3_13_dqd2 = ddw3y_dqd2 + s3 * w3z;
+    let du3_23_dqd2 = c3 * w3z - ddw3x_dqd2;
+    let t138 = 0.4 * du3_13_dqd2;
+    let da4z_dqd2 = 0.4 * du3_23_dqd2;
+    let t139 = 0.4 * (2.0 * s3 * w3x + 2.0 * c3 * w3y);
+    let dw4x_dqd2 = s3 * s4;
+    let dw4y_dqd2 = s3 * c4;
+    let da4x_dqd2 = s4 * t138 - c4 * t139;
+    let da4y_dqd2 = s4 * t139 + c4 * t138;
+    let ddw4x_dqd2 = t89 + s4 * ddw3x_dqd2 + qd[3] * dw4y_dqd2;
+    let ddw4y_dqd2 = t90 + c4 * ddw3x_dqd2 - qd[3] * dw4x_dqd2;
+    let dw5x_dqd2 = c5 * dw4y_dqd2 + c3 * s5;
+    let dw5y_dqd2 = c3 * c5 - s5 * dw4y_dqd2;
+    let da5x_dqd2 = c5 * da4y_dqd2 + s5 * da4z_dqd2;
+    let da5y_dqd2 = c5 * da4z_dqd2 - s5 * da4y_dqd2;
+    let ddw5x_dqd2 = c5 * ddw4y_dqd2 + s5 * ddw3y_dqd2 + qd[4] * dw5y_dqd2;
+    let ddw5y_dqd2 = c5 * ddw3y_dqd2 - s5 * ddw4y_dqd2 - qd[4] * dw5x_dqd2;
+    let du5_13_dqd2 = ddw5y_dqd2 + w5z * dw5x_dqd2 + w5x * dw4x_dqd2;
+    let du5_23_dqd2 = w5z * dw5y_dqd2 + w5y * dw4x_dqd2 - ddw5x_dqd2;
+    let da6z_dqd2 = da5y_dqd2 + 0.321 * du5_23_dqd2;
+    let dw6x_dqd2 = c6 * dw4x_dqd2 + s6 * dw5x_dqd2;
+    let dw6y_dqd2 = c6 * dw5x_dqd2 - s6 * dw4x_dqd2;
+    let da6y_dqd2 = c6 * (da5x_dqd2 + 0.321 * du5_13_dqd2)
+        - s6 * (da4x_dqd2 - 0.321 * (2.0 * w5x * dw5x_dqd2 + 2.0 * w5y * dw5y_dqd2));
+    let ddw6x_dqd2 = c6 * ddw4x_dqd2 + s6 * ddw5x_dqd2 + qd[5] * dw6y_dqd2;
+    let ddw6y_dqd2 = c6 * ddw5x_dqd2 - s6 * ddw4x_dqd2 - qd[5] * dw6x_dqd2;
+    let dw7x_dqd2 = c7 * dw6y_dqd2 + s7 * dw5y_dqd2;
+    let dw7y_dqd2 = c7 * dw5y_dqd2 - s7 * dw6y_dqd2;
+    let ddw7y_dqd2 = c7 * ddw5y_dqd2 - s7 * ddw6y_dqd2 - qd[6] * dw7x_dqd2;
+    let didw7y_dqd2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd2
+        - 0.001_339_575_107_490_688_4 * ddw7y_dqd2;
+    let didw7z_dqd2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd2
+        + 0.001_374_660_414_245_979 * ddw6x_dqd2;
+    let diw7y_dqd2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd2
+        - 0.001_339_575_107_490_688_4 * dw7y_dqd2;
+    let diw7z_dqd2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd2
+        + 0.001_374_660_414_245_979 * dw6x_dqd2;
+    let dn7x_dqd2 = iw7z * dw7y_dqd2 + w7y * diw7z_dqd2
+        - (iw7y * dw6x_dqd2 + w7z * diw7y_dqd2);
+    let dn7y_dqd2 = didw7y_dqd2 - (iw7z * dw7x_dqd2 + w7x * diw7z_dqd2);
+    let dtau7_dqd2 = didw7z_dqd2 + iw7y * dw7x_dqd2 + w7x * diw7y_dqd2;
+    let t140 = w6z * dw6x_dqd2 + w6x * dw5y_dqd2 - ddw6y_dqd2;
+    let t141 = 0.005_026_548_245_743_671
+        * (2.0 * w6y * dw6y_dqd2 + 2.0 * w6z * dw5y_dqd2);
+    let df6y_dqd2 = 0.005_026_548_245_743_671
+        * (ddw5y_dqd2 + w6y * dw6x_dqd2 + w6x * dw6y_dqd2);
+    let df6z_dqd2 = 0.005_026_548_245_743_671 * t140;
+    let didw6x_dqd2 = -0.001_759_191_355_045_370_5 * ddw6x_dqd2;
+    let didw6z_dqd2 = 0.001_759_430_116_087_043 * ddw5y_dqd2;
+    let t142 = 0.001_759_191_355_045_370_5 * dw6x_dqd2;
+    let diw6z_dqd2 = 0.001_759_430_116_087_043 * dw5y_dqd2;
+    let dn6x_dqd2 = dtau7_dqd2 + iw6z * dw6y_dqd2 + w6y * diw6z_dqd2 + didw6x_dqd2;
+    let dn6y_dqd2 = c7 * dn7x_dqd2 - s7 * dn7y_dqd2 - (t54 * dw5y_dqd2 + w6z * t142)
+        - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2) - 0.005_026_548_245_743_671 * da6z_dqd2;
+    let dtau6_dqd2 = s7 * dn7x_dqd2 + c7 * dn7y_dqd2 + didw6z_dqd2 + t54 * dw6y_dqd2
+        + w6y * t142 + 0.005_026_548_245_743_671 * da6y_dqd2;
+    let df5z_dqd2 = -c6 * t141 - s6 * df6y_dqd2;
+    let df5x_dqd2 = c6 * df6y_dqd2 - s6 * t141;
+    let didw5y_dqd2 = -0.001_760_529_673_515_806_8 * ddw5y_dqd2;
+    let didw5z_dqd2 = 0.002_791_363_192_178_624 * ddw4x_dqd2;
+    let t143 = 0.001_760_529_673_515_806_8 * dw5y_dqd2;
+    let diw5z_dqd2 = 0.002_791_363_192_178_624 * dw4x_dqd2;
+    let dn5x_dqd2 = s6 * dn6x_dqd2 + c6 * dn6y_dqd2 - 0.001_613_521_986_883_718_3 * t140
+        + iw5z * dw5y_dqd2 + w5y * diw5z_dqd2 + t64 * dw4x_dqd2 + w5z * t143;
+    let dn5y_dqd2 = dtau6_dqd2 + 0.321 * df5x_dqd2 + didw5y_dqd2
+        - (iw5z * dw5x_dqd2 + w5x * diw5z_dqd2);
+    let dtau5_dqd2 = c6 * dn6x_dqd2 - s6 * dn6y_dqd2 + didw5z_dqd2
+        - (t64 * dw5x_dqd2 + w5x * t143);
+    let didw4x_dqd2 = -0.049_006_811_214_757_58 * ddw4x_dqd2;
+    let didw4z_dqd2 = 0.049_641_965_851_089_764 * ddw3y_dqd2;
+    let t144 = 0.049_006_811_214_757_58 * dw4x_dqd2;
+    let diw4z_dqd2 = 0.049_641_965_851_089_764 * c3;
+    let df4x_dqd2 = df5z_dqd2
+        - 0.183_124_613_874_994_12 * (2.0 * w4y * dw4y_dqd2 + 2.0 * c3 * w4z);
+    let df4y_dqd2 = c5 * df5x_dqd2 - s5 * df6z_dqd2
+        + 0.183_124_613_874_994_12 * (ddw3y_dqd2 + w4y * dw4x_dqd2 + w4x * dw4y_dqd2);
+    let df4z_dqd2 = s5 * df5x_dqd2 + c5 * df6z_dqd2
+        + 0.183_124_613_874_994_12 * (w4z * dw4x_dqd2 + c3 * w4x - ddw4y_dqd2);
+    let dn4x_dqd2 = dtau5_dqd2 + iw4z * dw4y_dqd2 + w4y * diw4z_dqd2 + didw4x_dqd2;
+    let dn4y_dqd2 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 - (c3 * t75 + w4z * t144)
+        - (iw4z * dw4x_dqd2 + w4x * diw4z_dqd2) - 0.073_249_845_549_997_65 * du3_23_dqd2;
+    let dtau4_dqd2 = s5 * dn5x_dqd2 + c5 * dn5y_dqd2 + didw4z_dqd2 + t75 * dw4y_dqd2
+        + w4y * t144 + 0.183_124_613_874_994_12 * da4y_dqd2;
+    let df3x_dqd2 = s4 * df4x_dqd2 + c4 * df4y_dqd2;
+    let didw3y_dqd2 = -0.049_890_779_989_254_03 * ddw3y_dqd2;
+    let t145 = 0.049_890_779_989_254_03 * c3;
+    let dn3x_dqd2 = s4 * dn4x_dqd2 + c4 * dn4y_dqd2 - 0.4 * df4z_dqd2 + c3 * iw3z
+        + w3z * t145;
+    let dn3y_dqd2 = dtau4_dqd2 + 0.4 * df3x_dqd2 + didw3y_dqd2 - s3 * iw3z;
+    let dtau3_dqd2 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + diw3z_dq2
+        - (s3 * t81 + w3x * t145);
+    let dn2z_dqd2 = s3 * dn3x_dqd2 + c3 * dn3y_dqd2;
+    let df2z_dqd2 = s3 * df3x_dqd2 + c3 * df4z_dqd2
+        - 1.870_504_265_947_362_7 * ddw2y_dqd2;
+    let dn2x_dqd2 = dtau3_dqd2 - 0.014_451_326_206_513_071 * t2;
+    let dn2y_dqd2 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2 + 0.798_914_906_630_223 * ddw2y_dqd2;
+    let dtau1_dqd2 = 0.1 * df2z_dqd2 - (s2 * dn2x_dqd2 + c2 * dn2y_dqd2);
+    let dtau2_dqd2 = dn2z_dqd2 + 1.0;
+    let ddw4x_dqd3 = dw4x_dq3 - s4 * qd[3];
+    let ddw4y_dqd3 = dw4y_dq3 - c4 * qd[3];
+    let t146 = s4 * c5;
+    let dw5y_dqd3 = s4 * s5;
+    let ddw5x_dqd3 = c5 * ddw4y_dqd3 - s5 * w3x + qd[4] * dw5y_dqd3;
+    let ddw5y_dqd3 = -s5 * ddw4y_dqd3 - c5 * w3x + qd[4] * t146;
+    let du5_13_dqd3 = ddw5y_dqd3 + c4 * w5x - w5z * t146;
+    let du5_23_dqd3 = w5z * dw5y_dqd3 + c4 * w5y - ddw5x_dqd3;
+    let dw6x_dqd3 = c4 * c6 - s6 * t146;
+    let dw6y_dqd3 = -c4 * s6 - c6 * t146;
+    let da6y_dqd3 = s6 * 0.321 * (2.0 * w5y * dw5y_dqd3 - 2.0 * w5x * t146)
+        + c6 * 0.321 * du5_13_dqd3;
+    let ddw6x_dqd3 = c6 * ddw4x_dqd3 + s6 * ddw5x_dqd3 + qd[5] * dw6y_dqd3;
+    let ddw6y_dqd3 = c6 * ddw5x_dqd3 - s6 * ddw4x_dqd3 - qd[5] * dw6x_dqd3;
+    let dw7x_dqd3 = c7 * dw6y_dqd3 + s7 * dw5y_dqd3;
+    let dw7y_dqd3 = c7 * dw5y_dqd3 - s7 * dw6y_dqd3;
+    let ddw7y_dqd3 = c7 * ddw5y_dqd3 - s7 * ddw6y_dqd3 - qd[6] * dw7x_dqd3;
+    let didw7y_dqd3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd3
+        - 0.001_339_575_107_490_688_4 * ddw7y_dqd3;
+    let didw7z_dqd3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd3
+        + 0.001_374_660_414_245_979 * ddw6x_dqd3;
+    let diw7y_dqd3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd3
+        - 0.001_339_575_107_490_688_4 * dw7y_dqd3;
+    let diw7z_dqd3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd3
+        + 0.001_374_660_414_245_979 * dw6x_dqd3;
+    let dn7x_dqd3 = iw7z * dw7y_dqd3 + w7y * diw7z_dqd3
+        - (iw7y * dw6x_dqd3 + w7z * diw7y_dqd3);
+    let dn7y_dqd3 = didw7y_dqd3 - (iw7z * dw7x_dqd3 + w7x * diw7z_dqd3);
+    let dtau7_dqd3 = didw7z_dqd3 + iw7y * dw7x_dqd3 + w7x * diw7y_dqd3;
+    let t147 = w6z * dw6x_dqd3 + w6x * dw5y_dqd3 - ddw6y_dqd3;
+    let t148 = 0.005_026_548_245_743_671
+        * (2.0 * w6y * dw6y_dqd3 + 2.0 * w6z * dw5y_dqd3);
+    let df6y_dqd3 = 0.005_026_548_245_743_671
+        * (ddw5y_dqd3 + w6y * dw6x_dqd3 + w6x * dw6y_dqd3);
+    let df6z_dqd3 = 0.005_026_548_245_743_671 * t147;
+    let didw6x_dqd3 = -0.001_759_191_355_045_370_5 * ddw6x_dqd3;
+    let didw6z_dqd3 = 0.001_759_430_116_087_043 * ddw5y_dqd3;
+    let t149 = 0.001_759_191_355_045_370_5 * dw6x_dqd3;
+    let diw6z_dqd3 = 0.001_759_430_116_087_043 * dw5y_dqd3;
+    let dn6x_dqd3 = dtau7_dqd3 + iw6z * dw6y_dqd3 + w6y * diw6z_dqd3 + didw6x_dqd3;
+    let dn6y_dqd3 = c7 * dn7x_dqd3 - s7 * dn7y_dqd3 - (t54 * dw5y_dqd3 + w6z * t149)
+        - (iw6z * dw6x_dqd3 + w6x * diw6z_dqd3)
+        - 0.001_613_521_986_883_718_3 * du5_23_dqd3;
+    let dtau6_dqd3 = s7 * dn7x_dqd3 + c7 * dn7y_dqd3 + didw6z_dqd3 + t54 * dw6y_dqd3
+        + w6y * t149 + 0.005_026_548_245_743_671 * da6y_dqd3;
+    let df5z_dqd3 = -c6 * t148 - s6 * df6y_dqd3;
+    let df5x_dqd3 = c6 * df6y_dqd3 - s6 * t148;
+    let didw5y_dqd3 = -0.001_760_529_673_515_806_8 * ddw5y_dqd3;
+    let didw5z_dqd3 = 0.002_791_363_192_178_624 * ddw4x_dqd3;
+    let t150 = 0.001_760_529_673_515_806_8 * dw5y_dqd3;
+    let diw5z_dqd3 = 0.002_791_363_192_178_624 * c4;
+    let dn5x_dqd3 = s6 * dn6x_dqd3 + c6 * dn6y_dqd3 - 0.001_613_521_986_883_718_3 * t147
+        + iw5z * dw5y_dqd3 + w5y * diw5z_dqd3 + c4 * t64 + w5z * t150;
+    let dn5y_dqd3 = dtau6_dqd3 + 0.321 * df5x_dqd3 + didw5y_dqd3
+        - (w5x * diw5z_dqd3 - iw5z * t146);
+    let dtau5_dqd3 = c6 * dn6x_dqd3 - s6 * dn6y_dqd3 + didw5z_dqd3
+        - (w5x * t150 - t64 * t146);
+    let didw4x_dqd3 = -0.049_006_811_214_757_58 * ddw4x_dqd3;
+    let didw4z_dqd3 = -0.049_641_965_851_089_764 * w3x;
+    let t151 = 0.049_006_811_214_757_58 * c4;
+    let df4x_dqd3 = df5z_dqd3 + 0.366_249_227_749_988_25 * s4 * w4y;
+    let df4y_dqd3 = c5 * df5x_dqd3 - s5 * df6z_dqd3
+        + 0.183_124_613_874_994_12 * (c4 * w4y - s4 * w4x - w3x);
+    let df4z_dqd3 = s5 * df5x_dqd3 + c5 * df6z_dqd3
+        + 0.183_124_613_874_994_12 * (c4 * w4z - ddw4y_dqd3);
+    let dn4x_dqd3 = dtau5_dqd3 + didw4x_dqd3 - s4 * iw4z;
+    let dn4y_dqd3 = c5 * dn5x_dqd3 - s5 * dn5y_dqd3 - w4z * t151 - c4 * iw4z;
+    let dtau4_dqd3 = s5 * dn5x_dqd3 + c5 * dn5y_dqd3 + w4y * t151 - s4 * t75
+        + didw4z_dqd3;
+    let df3x_dqd3 = s4 * df4x_dqd3 + c4 * df4y_dqd3;
+    let dn3z_dqd3 = c4 * dn4x_dqd3 - s4 * dn4y_dqd3;
+    let dn3x_dqd3 = s4 * dn4x_dqd3 + c4 * dn4y_dqd3 - 0.4 * df4z_dqd3
+        + 0.102_632_014_957_704_41 * w3y;
+    let dn3y_dqd3 = dtau4_dqd3 + 0.4 * df3x_dqd3 - 0.002_850_454_979_196_358 * w3x;
+    let df2z_dqd3 = s3 * df3x_dqd3 + c3 * df4z_dqd3;
+    let dn2y_dqd3 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3;
+    let dtau2_dqd3 = s3 * dn3x_dqd3 + c3 * dn3y_dqd3;
+    let dtau1_dqd3 = 0.1 * df2z_dqd3 - (s2 * dn3z_dqd3 + c2 * dn2y_dqd3);
+    let dtau3_dqd3 = dn3z_dqd3 + 0.1;
+    let ddw5x_dqd4 = c5 * qd[4] - c5 * w4x;
+    let ddw5y_dqd4 = s5 * w4x - s5 * qd[4];
+    let du5_13_dqd4 = ddw5y_dqd4 + s5 * w5z;
+    let du5_23_dqd4 = c5 * w5z - ddw5x_dqd4;
+    let dw6x_dqd4 = s5 * s6;
+    let dw6y_dqd4 = s5 * c6;
+    let da6y_dqd4 = s6 * 0.321 * (2.0 * s5 * w5x + 2.0 * c5 * w5y)
+        + c6 * 0.321 * du5_13_dqd4;
+    let ddw6x_dqd4 = t107 + s6 * ddw5x_dqd4 + qd[5] * dw6y_dqd4;
+    let ddw6y_dqd4 = t108 + c6 * ddw5x_dqd4 - qd[5] * dw6x_dqd4;
+    let dw7x_dqd4 = c7 * dw6y_dqd4 + c5 * s7;
+    let dw7y_dqd4 = c5 * c7 - s7 * dw6y_dqd4;
+    let ddw7y_dqd4 = c7 * ddw5y_dqd4 - s7 * ddw6y_dqd4 - qd[6] * dw7x_dqd4;
+    let didw7y_dqd4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd4
+        - 0.001_339_575_107_490_688_4 * ddw7y_dqd4;
+    let didw7z_dqd4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd4
+        + 0.001_374_660_414_245_979 * ddw6x_dqd4;
+    let diw7y_dqd4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dqd4
+        - 0.001_339_575_107_490_688_4 * dw7y_dqd4;
+    let diw7z_dqd4 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd4
+        + 0.001_374_660_414_245_979 * dw6x_dqd4;
+    let dn7x_dqd4 = iw7z * dw7y_dqd4 + w7y * diw7z_dqd4
+        - (iw7y * dw6x_dqd4 + w7z * diw7y_dqd4);
+    let dn7y_dqd4 = didw7y_dqd4 - (iw7z * dw7x_dqd4 + w7x * diw7z_dqd4);
+    let dtau7_dqd4 = didw7z_dqd4 + iw7y * dw7x_dqd4 + w7x * diw7y_dqd4;
+    let t152 = w6z * dw6x_dqd4 + c5 * w6x - ddw6y_dqd4;
+    let t153 = 0.005_026_548_245_743_671 * (2.0 * w6y * dw6y_dqd4 + 2.0 * c5 * w6z);
+    let df6y_dqd4 = 0.005_026_548_245_743_671
+        * (ddw5y_dqd4 + w6y * dw6x_dqd4 + w6x * dw6y_dqd4);
+    let df6z_dqd4 = 0.005_026_548_245_743_671 * t152;
+    let didw6x_dqd4 = -0.001_759_191_355_045_370_5 * ddw6x_dqd4;
+    let didw6z_dqd4 = 0.001_759_430_116_087_043 * ddw5y_dqd4;
+    let t154 = 0.001_759_191_355_045_370_5 * dw6x_dqd4;
+    let diw6z_dqd4 = 0.001_759_430_116_087_043 * c5;
+    let dn6x_dqd4 = dtau7_dqd4 + iw6z * dw6y_dqd4 + w6y * diw6z_dqd4 + didw6x_dqd4;
+    let dn6y_dqd4 = c7 * dn7x_dqd4 - s7 * dn7y_dqd4 - (c5 * t54 + w6z * t154)
+        - (iw6z * dw6x_dqd4 + w6x * diw6z_dqd4)
+        - 0.001_613_521_986_883_718_3 * du5_23_dqd4;
+    let dtau6_dqd4 = s7 * dn7x_dqd4 + c7 * dn7y_dqd4 + didw6z_dqd4 + t54 * dw6y_dqd4
+        + w6y * t154 + 0.005_026_548_245_743_671 * da6y_dqd4;
+    let df5z_dqd4 = -c6 * t153 - s6 * df6y_dqd4;
+    let df5x_dqd4 = c6 * df6y_dqd4 - s6 * t153;
+    let didw5y_dqd4 = -0.001_760_529_673_515_806_8 * ddw5y_dqd4;
+    let t155 = 0.001_760_529_673_515_806_8 * c5;
+    let dn5x_dqd4 = s6 * dn6x_dqd4 + c6 * dn6y_dqd4 - 0.001_613_521_986_883_718_3 * t152
+        + c5 * iw5z + w5z * t155;
+    let dn5y_dqd4 = dtau6_dqd4 + 0.321 * df5x_dqd4 + didw5y_dqd4 - s5 * iw5z;
+    let dtau5_dqd4 = c6 * dn6x_dqd4 - s6 * dn6y_dqd4 + diw5z_dq4
+        - (s5 * t64 + w5x * t155);
+    let df4y_dqd4 = c5 * df5x_dqd4 - s5 * df6z_dqd4;
+    let dn4z_dqd4 = s5 * dn5x_dqd4 + c5 * dn5y_dqd4;
+    let df4x_dqd4 = df5z_dqd4 - 0.366_249_227_749_988_25 * w4z;
+    let df4z_dqd4 = s5 * df5x_dqd4 + c5 * df6z_dqd4 + 0.366_249_227_749_988_25 * w4x;
+    let dn4x_dqd4 = dtau5_dqd4 + 0.000_635_154_636_332_187_2 * w4y;
+    let dn4y_dqd4 = c5 * dn5x_dqd4 - s5 * dn5y_dqd4 - 0.098_648_777_065_847_35 * w4x;
+    let df3x_dqd4 = s4 * df4x_dqd4 + c4 * df4y_dqd4;
+    let dtau3_dqd4 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4;
+    let dn3x_dqd4 = s4 * dn4x_dqd4 + c4 * dn4y_dqd4 - 0.4 * df4z_dqd4;
+    let dn3y_dqd4 = dn4z_dqd4 + 0.4 * df3x_dqd4;
+    let df2z_dqd4 = s3 * df3x_dqd4 + c3 * df4z_dqd4;
+    let dn2y_dqd4 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4;
+    let dtau2_dqd4 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4;
+    let dtau1_dqd4 = 0.1 * df2z_dqd4 - (s2 * dtau3_dqd4 + c2 * dn2y_dqd4);
+    let dtau4_dqd4 = dn4z_dqd4 + 0.1;
+    let ddw6x_dqd5 = dw6x_dq5 - s6 * qd[5];
+    let ddw6y_dqd5 = dw6y_dq5 - c6 * qd[5];
+    let t156 = s6 * c7;
+    let dw7y_dqd5 = s6 * s7;
+    let ddw7y_dqd5 = -s7 * ddw6y_dqd5 - c7 * w5x + qd[6] * t156;
+    let didw7y_dqd5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw6x_dqd5
+        - 0.001_339_575_107_490_688_4 * ddw7y_dqd5;
+    let didw7z_dqd5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd5
+        + 0.001_374_660_414_245_979 * ddw6x_dqd5;
+    let diw7y_dqd5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c6
+        - 0.001_339_575_107_490_688_4 * dw7y_dqd5;
+    let diw7z_dqd5 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dqd5
+        + 0.001_374_660_414_245_979 * c6;
+    let dn7x_dqd5 = iw7z * dw7y_dqd5 + w7y * diw7z_dqd5 - (c6 * iw7y + w7z * diw7y_dqd5);
+    let dn7y_dqd5 = didw7y_dqd5 - (w7x * diw7z_dqd5 - iw7z * t156);
+    let dtau7_dqd5 = didw7z_dqd5 + w7x * diw7y_dqd5 - iw7y * t156;
+    let t157 = c6 * w6z - ddw6y_dqd5;
+    let t158 = 0.010_053_096_491_487_341 * s6 * w6y;
+    let df6y_dqd5 = 0.005_026_548_245_743_671 * (c6 * w6y - s6 * w6x - w5x);
+    let df6z_dqd5 = 0.005_026_548_245_743_671 * t157;
+    let didw6x_dqd5 = -0.001_759_191_355_045_370_5 * ddw6x_dqd5;
+    let didw6z_dqd5 = -0.001_759_430_116_087_043 * w5x;
+    let t159 = 0.001_759_191_355_045_370_5 * c6;
+    let dn6x_dqd5 = dtau7_dqd5 + didw6x_dqd5 - s6 * iw6z;
+    let dn6y_dqd5 = c7 * dn7x_dqd5 - s7 * dn7y_dqd5 - w6z * t159 - c6 * iw6z;
+    let dtau6_dqd5 = s7 * dn7x_dqd5 + c7 * dn7y_dqd5 + w6y * t159 - s6 * t54
+        + didw6z_dqd5;
+    let df5z_dqd5 = c6 * t158 - s6 * df6y_dqd5;
+    let df5x_dqd5 = s6 * t158 + c6 * df6y_dqd5;
+    let dn5z_dqd5 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5;
+    let dn5x_dqd5 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5 - 0.001_613_521_986_883_718_3 * t157
+        + 0.004_551_892_865_694_431 * w5y;
+    let dn5y_dqd5 = dtau6_dqd5 + 0.321 * df5x_dqd5 - 0.001_030_833_518_662_817_2 * w5x;
+    let df4y_dqd5 = c5 * df5x_dqd5 - s5 * df6z_dqd5;
+    let df4z_dqd5 = s5 * df5x_dqd5 + c5 * df6z_dqd5;
+    let dn4y_dqd5 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
+    let dtau4_dqd5 = s5 * dn5x_dqd5 + c5 * dn5y_dqd5;
+    let df3x_dqd5 = s4 * df5z_dqd5 + c4 * df4y_dqd5;
+    let dtau3_dqd5 = c4 * dn5z_dqd5 - s4 * dn4y_dqd5;
+    let dn3x_dqd5 = s4 * dn5z_dqd5 + c4 * dn4y_dqd5 - 0.4 * df4z_dqd5;
+    let dn3y_dqd5 = dtau4_dqd5 + 0.4 * df3x_dqd5;
+    let df2z_dqd5 = s3 * df3x_dqd5 + c3 * df4z_dqd5;
+    let dn2y_dqd5 = c3 * dn3x_dqd5 - s3 * dn3y_dqd5;
+    let dtau2_dqd5 = s3 * dn3x_dqd5 + c3 * dn3y_dqd5;
+    let dtau1_dqd5 = 0.1 * df2z_dqd5 - (s2 * dtau3_dqd5 + c2 * dn2y_dqd5);
+    let dtau5_dqd5 = dn5z_dqd5 + 0.1;
+    let ddw7y_dqd6 = s7 * w6x - s7 * qd[6];
+    let didw7y_dqd6 = t120 - 0.001_339_575_107_490_688_4 * ddw7y_dqd6;
+    let didw7z_dqd6 = t121
+        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7y_dqd6;
+    let t160 = 0.001_339_575_107_490_688_4 * c7;
+    let diw7z_dqd6 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
+    let dn7x_dqd6 = c7 * iw7z + w7y * diw7z_dqd6 + w7z * t160;
+    let dn7y_dqd6 = didw7y_dqd6 - (s7 * iw7z + w7x * diw7z_dqd6);
+    let dtau7_dqd6 = didw7z_dqd6 + s7 * iw7y - w7x * t160;
+    let dn6z_dqd6 = s7 * dn7x_dqd6 + c7 * dn7y_dqd6;
+    let t161 = 0.010_053_096_491_487_341 * w6z;
+    let df6z_dqd6 = 0.010_053_096_491_487_341 * w6x;
+    let dn6x_dqd6 = dtau7_dqd6 + 0.000_000_238_761_041_672_450_74 * w6y;
+    let dn6y_dqd6 = c7 * dn7x_dqd6 - s7 * dn7y_dqd6 - 0.003_518_621_471_132_413_5 * w6x;
+    let t162 = s6 * t161;
+    let dtau5_dqd6 = c6 * dn6x_dqd6 - s6 * dn6y_dqd6;
+    let dn5x_dqd6 = s6 * dn6x_dqd6 + c6 * dn6y_dqd6 - 0.003_227_043_973_767_436_7 * w6x;
+    let dn5y_dqd6 = dn6z_dqd6 - 0.321 * t162;
+    let df4y_dqd6 = -c5 * t162 - s5 * df6z_dqd6;
+    let df4z_dqd6 = c5 * df6z_dqd6 - s5 * t162;
+    let dn4y_dqd6 = c5 * dn5x_dqd6 - s5 * dn5y_dqd6;
+    let dtau4_dqd6 = s5 * dn5x_dqd6 + c5 * dn5y_dqd6;
+    let df3x_dqd6 = c4 * df4y_dqd6 - s4 * c6 * t161;
+    let dtau3_dqd6 = c4 * dtau5_dqd6 - s4 * dn4y_dqd6;
+    let dn3x_dqd6 = s4 * dtau5_dqd6 + c4 * dn4y_dqd6 - 0.4 * df4z_dqd6;
+    let dn3y_dqd6 = dtau4_dqd6 + 0.4 * df3x_dqd6;
+    let df2z_dqd6 = s3 * df3x_dqd6 + c3 * df4z_dqd6;
+    let dn2y_dqd6 = c3 * dn3x_dqd6 - s3 * dn3y_dqd6;
+    let dtau2_dqd6 = s3 * dn3x_dqd6 + c3 * dn3y_dqd6;
+    let dtau1_dqd6 = 0.1 * df2z_dqd6 - (s2 * dtau3_dqd6 + c2 * dn2y_dqd6);
+    let dtau6_dqd6 = dn6z_dqd6 + 0.1;
+    let dn7x_dqd7 = 0.001_374_660_414_245_979 * w7y - (t45 + iw7y);
+    let t163 = 0.000_035_085_306_755_290_68 * w7x;
+    let dn6y_dqd7 = c7 * dn7x_dqd7 + s7 * t163;
+    let dtau6_dqd7 = s7 * dn7x_dqd7 - c7 * t163;
+    let dtau5_dqd7 = -s6 * dn6y_dqd7;
+    let dn5x_dqd7 = c6 * dn6y_dqd7;
+    let dn4y_dqd7 = c5 * dn5x_dqd7 - s5 * dtau6_dqd7;
+    let dtau4_dqd7 = s5 * dn5x_dqd7 + c5 * dtau6_dqd7;
+    let dtau3_dqd7 = c4 * dtau5_dqd7 - s4 * dn4y_dqd7;
+    let dn3x_dqd7 = s4 * dtau5_dqd7 + c4 * dn4y_dqd7;
+    let dn2y_dqd7 = c3 * dn3x_dqd7 - s3 * dtau4_dqd7;
+    let dtau2_dqd7 = s3 * dn3x_dqd7 + c3 * dtau4_dqd7;
+    let dtau1_dqd7 = -(s2 * dtau3_dqd7 + c2 * dn2y_dqd7);
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6, dtau1_dq7],
@@ -4424,16 +3769,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (618 mul, 404 add, 7 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (563 mul, 357 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -4455,127 +3802,122 @@ pub fn forward_dynamics(
         q[5],
         q[6],
     ]);
-    let t1 = 0.001_759_191_355_045_37 * c7;
-    let t2 = 0.000_419_616_247_554_681_66 * s7;
-    let t3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
-    let t4 = 0.001_759_191_355_045_37 * s7;
-    let t5 = 0.000_419_616_247_554_681_66 * c7;
+    let t1 = 0.001_339_575_107_490_688_4 * s7;
+    let t2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
+    let t3 = 0.001_339_575_107_490_688_4 * c7;
     let m67 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let ir7_22 = c7 * t1 + s7 * t2;
-    let ir7_23 = s7 * t1 - c7 * t2;
-    let t6 = c7 * t4 - s7 * t5;
-    let ir7_33 = s7 * t4 + c7 * t5;
-    let ic6_22 = ir7_22 + 0.000_001_338_318_470_429_252;
-    let ic6_33 = ir7_33 + 0.000_000_238_761_041_672_824_3;
+    let t4 = s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t5 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = 0.001_759_430_116_087_043 + ir7_33;
     let hr6x = 0.005_026_548_245_743_671 * s6;
     let hr6z = 0.005_026_548_245_743_671 * c6;
-    let t7 = -c6 * t3;
-    let t8 = 0.001_375_998_732_716_408_4 * s6 + t7;
-    let t9 = s6 * t3;
-    let t10 = c6 * ic6_22 - t9;
-    let t11 = s6 * m67;
-    let ir6_12 = t11 + c6 * ir7_23;
-    let t12 = t9 + 0.001_375_998_732_716_408_4 * c6;
-    let t13 = t7 - s6 * ic6_22;
-    let t14 = c6 * m67;
-    let m56 = t14 - s6 * ir7_23;
-    let ir6_11 = s6 * t8 + c6 * t10;
-    let ir6_13 = c6 * t8 - s6 * t10;
-    let t15 = t11 + c6 * t6;
-    let ir6_23 = t14 - s6 * t6;
-    let ir6_33 = c6 * t12 - s6 * t13;
-    let t16 = 0.003_227_043_973_767_436_7 * c6;
-    let t17 = -0.001_613_521_986_883_718_3 * s6;
-    let ic5_13 = ir6_13 + t17;
-    let t18 = s6 * t12 + c6 * t13 + t17;
-    let hc5z = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11 = ir6_11 + t16 + 0.047_246_281_541_241_775;
-    let ic5_22 = ic6_33 + t16 + 0.047_246_281_541_241_775;
-    let ic5_33 = ir6_33 + 0.001_030_833_518_662_824_2;
+    let t6 = -c6 * t2;
+    let t7 = t6 - 0.000_384_530_940_799_391_4 * s6;
+    let t8 = s6 * t2;
+    let t9 = -t8 - c6 * t4;
+    let t10 = s6 * m67;
+    let ir6_12 = t10 + c6 * ir7_23;
+    let t11 = t8 - 0.000_384_530_940_799_391_4 * c6;
+    let t12 = t6 + s6 * t4;
+    let t13 = c6 * m67;
+    let m56 = t13 - s6 * ir7_23;
+    let ir6_11 = s6 * t7 + c6 * t9;
+    let ir6_13 = c6 * t7 - s6 * t9;
+    let t14 = t10 + c6 * t5;
+    let ir6_23 = t13 - s6 * t5;
+    let ir6_33 = c6 * t11 - s6 * t12;
+    let t15 = 0.003_227_043_973_767_436_7 * c6;
+    let ic5_11 = ir6_11 + t15;
+    let t16 = -0.001_613_521_986_883_718_3 * s6;
+    let ic5_13 = ir6_13 + t16;
+    let t17 = s6 * t11 + c6 * t12 + t16;
+    let ic5_22 = ic6_33 + t15 - 0.001_760_529_673_515_806_8;
+    let ic5_33 = ir6_33 + 0.002_791_363_192_178_624;
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t19 = c5 * ic5_11 - s5 * t15;
-    let t20 = c5 * ir6_12;
-    let t21 = t20 - s5 * ic5_22;
+    let t18 = c5 * ic5_11 - s5 * t14;
+    let t19 = c5 * ir6_12;
+    let t20 = t19 - s5 * ic5_22;
     let n5at4y = c5 * ic5_13 - s5 * ir6_23;
-    let t22 = s5 * ic5_11 + c5 * t15;
-    let t23 = s5 * ir6_12;
-    let t24 = t23 + c5 * ic5_22;
+    let t21 = s5 * ic5_11 + c5 * t14;
+    let t22 = s5 * ir6_12;
+    let t23 = t22 + c5 * ic5_22;
     let m45 = s5 * ic5_13 + c5 * ir6_23;
-    let ir5_12 = c5 * t18 - s5 * m56;
-    let ir5_13 = s5 * t18 + c5 * m56;
-    let ir5_22 = c5 * t19 - s5 * t21;
-    let ir5_23 = s5 * t19 + c5 * t21;
-    let t25 = c5 * t22 - s5 * t24;
-    let ir5_33 = s5 * t22 + c5 * t24;
-    let ic4_11 = ic5_33 + 0.000_883_968_774_496_481_5;
-    let ic4_22 = ir5_22 + 0.000_883_968_774_496_481_5;
-    let ic4_33 = ir5_33 + 0.000_635_154_636_332_17;
-    let hr4x = s4 * hc5z + c4 * hr5y;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t26 = c4 * n5at4y;
-    let t27 = s4 * ic4_11 + t26;
-    let t28 = s4 * ir5_12 + c4 * ic4_22;
+    let ir5_12 = c5 * t17 - s5 * m56;
+    let ir5_13 = s5 * t17 + c5 * m56;
+    let ir5_22 = c5 * t18 - s5 * t20;
+    let ir5_23 = s5 * t18 + c5 * t20;
+    let t24 = c5 * t21 - s5 * t23;
+    let ir5_33 = s5 * t21 + c5 * t23;
+    let hc4x = hr6z + 0.183_124_613_874_994_12;
+    let ic4_11 = ic5_33 - 0.049_006_811_214_757_58;
+    let ic4_33 = ir5_33 + 0.049_641_965_851_089_764;
+    let hr4x = s4 * hc4x + c4 * hr5y;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t25 = c4 * n5at4y;
+    let t26 = s4 * ic4_11 + t25;
+    let t27 = s4 * ir5_12 + c4 * ir5_22;
     let ir4_12 = s4 * ir5_13 + c4 * ir5_23;
-    let t29 = -s4 * n5at4y;
-    let t30 = c4 * ic4_11 + t29;
-    let t31 = c4 * ir5_12 - s4 * ic4_22;
+    let t28 = -s4 * n5at4y;
+    let t29 = c4 * ic4_11 + t28;
+    let t30 = c4 * ir5_12 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let ir4_11 = s4 * t27 + c4 * t28;
-    let ir4_13 = c4 * t27 - s4 * t28;
-    let t32 = s4 * m45 + c4 * t25;
-    let ir4_23 = c4 * m45 - s4 * t25;
-    let ir4_33 = c4 * t30 - s4 * t31;
-    let t33 = 0.8 * hr4z;
-    let t34 = -0.4 * hr4x;
-    let ic3_13 = ir4_13 + t34;
-    let t35 = -0.4 * hr5z;
-    let ic3_23 = ir4_23 + t35;
-    let t36 = s4 * t30 + c4 * t31 + t34;
-    let t37 = m34 + t35;
-    let hc3z = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11 = ir4_11 + t33 + 0.342_341_010_222_600_9;
-    let ic3_22 = ic4_33 + t33 + 0.342_341_010_222_600_9;
-    let ic3_33 = ir4_33 + 0.002_850_454_979_196_319_6;
+    let ir4_11 = s4 * t26 + c4 * t27;
+    let ir4_13 = c4 * t26 - s4 * t27;
+    let t31 = s4 * m45 + c4 * t24;
+    let ir4_23 = c4 * m45 - s4 * t24;
+    let ir4_33 = c4 * t29 - s4 * t30;
+    let t32 = 0.8 * hr4z;
+    let ic3_11 = ir4_11 + t32;
+    let t33 = -0.4 * hr4x;
+    let ic3_13 = ir4_13 + t33;
+    let t34 = -0.4 * hr5z;
+    let ic3_23 = ir4_23 + t34;
+    let t35 = s4 * t29 + c4 * t30 + t33;
+    let t36 = m34 + t34;
+    let ic3_22 = ic4_33 + t32 - 0.049_890_779_989_254_03;
+    let ic3_33 = ir4_33 + 0.052_741_234_968_450_39;
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t38 = c3 * ic3_11 - s3 * t32;
-    let t39 = c3 * ir4_12;
-    let t40 = t39 - s3 * ic3_22;
+    let t37 = c3 * ic3_11 - s3 * t31;
+    let t38 = c3 * ir4_12;
+    let t39 = t38 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t41 = s3 * ir4_12;
+    let t40 = s3 * ir4_12;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_12 = c3 * t36 - s3 * t37;
-    let ir3_13 = s3 * t36 + c3 * t37;
-    let ir3_22 = c3 * t38 - s3 * t40;
-    let ir3_23 = s3 * t38 + c3 * t40;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t32) + c3 * (t41 + c3 * ic3_22);
-    let ic2_11 = ic3_33 + 0.038_013_271_108_436_51;
-    let ic2_22 = ir3_22 + 0.038_013_271_108_436_51;
-    let ic2_33 = ir3_33 + 0.014_451_326_206_513_055;
-    let hr2x = c2 * hc3z - s2 * hr3y;
-    let t42 = -c2 * n3at2y;
+    let ir3_12 = c3 * t35 - s3 * t36;
+    let ir3_13 = s3 * t35 + c3 * t36;
+    let ir3_22 = c3 * t37 - s3 * t39;
+    let ir3_23 = s3 * t37 + c3 * t39;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t31) + c3 * (t40 + c3 * ic3_22);
+    let hc2x = hr4z + 0.935_252_132_973_681_4;
+    let ic2_11 = ic3_33 - 0.392_231_790_211_855;
+    let ic2_33 = ir3_33 + 0.406_683_116_418_368_1;
+    let hr2x = c2 * hc2x - s2 * hr3y;
+    let t41 = -c2 * n3at2y;
     let m12 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33 = -s2 * (t42 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.100_144_536_452_111_24;
-    let m13 = t42 - s2 * ic3_33 + 0.1 * hr3y;
+    let ir2_33 = -s2 * (t41 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ir3_22);
+    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.530_389_597_772_402_6;
+    let m13 = t41 - s2 * ic3_33 + 0.1 * hr3y;
     let n4at3y = ic4_33 + 0.4 * hr4z;
     let f4at2z = s3 * hr4z;
-    let n4at2y = t39 - s3 * n4at3y;
-    let m24 = t41 + c3 * n4at3y;
+    let n4at2y = t38 - s3 * n4at3y;
+    let m24 = t40 + c3 * n4at3y;
     let m14 = -s2 * m34 - c2 * n4at2y + 0.1 * f4at2z;
-    let t43 = c4 * hr5z;
-    let m35 = t29 + c4 * ic5_33;
-    let n5at3x = t26 + s4 * ic5_33 - 0.4 * hr5y;
-    let n5at3y = m45 - 0.4 * t43;
-    let f5at2z = c3 * hr5y - s3 * t43;
+    let t42 = c4 * hr5z;
+    let m35 = t28 + c4 * ic5_33;
+    let n5at3x = t25 + s4 * ic5_33 - 0.4 * hr5y;
+    let n5at3y = m45 - 0.4 * t42;
+    let f5at2z = c3 * hr5y - s3 * t42;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = -s2 * m35 - c2 * n5at2y + 0.1 * f5at2z;
     let n6at5y = ic6_33 + 0.001_613_521_986_883_718_3 * c6;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t20 - s5 * n6at5y;
-    let m46 = t23 + c5 * n6at5y;
+    let n6at4y = t19 - s5 * n6at5y;
+    let m46 = t22 + c5 * n6at5y;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let m36 = c4 * m56 - s4 * n6at4y;
     let n6at3x = s4 * m56 + c4 * n6at4y - 0.4 * f6at4z;
@@ -4584,8 +3926,8 @@ pub fn forward_dynamics(
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = -s2 * m36 - c2 * n6at2y + 0.1 * f6at2z;
-    let n7at5x = t7 + 0.001_374_660_414_245_979 * s6;
-    let m57 = t9 + 0.001_374_660_414_245_979 * c6;
+    let n7at5x = t6 + 0.001_374_660_414_245_979 * s6;
+    let m57 = t8 + 0.001_374_660_414_245_979 * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
     let m47 = s5 * n7at5x + c5 * m67;
     let n7at3x = s4 * m57 + c4 * n7at4y;
@@ -4599,15 +3941,15 @@ pub fn forward_dynamics(
     let m44 = ic4_33 + 0.04;
     let m55 = ic5_33 + 0.04;
     let m66 = ic6_33 + 0.04;
-    let t44 = 0.1 * qd[0] * qd[0];
+    let t43 = 0.1 * qd[0] * qd[0];
     let w2x = -s2 * qd[0];
-    let t45 = c2 * qd[0];
-    let a2x = -c2 * t44 - 9.81 * s2;
-    let a2y = s2 * t44 - 9.81 * c2;
-    let t46 = qd[1] * t45;
+    let t44 = c2 * qd[0];
+    let a2x = -c2 * t43 - 9.81 * s2;
+    let a2y = s2 * t43 - 9.81 * c2;
+    let t45 = qd[1] * t44;
     let dw2y = -qd[1] * w2x;
-    let w3x = s3 * qd[1] - c3 * t45;
-    let w3y = s3 * t45 + c3 * qd[1];
+    let w3x = s3 * qd[1] - c3 * t44;
+    let w3y = s3 * t44 + c3 * qd[1];
     let a3x = c3 * a2y;
     let a3y = -s3 * a2y;
     let w3z = qd[2] + w2x;
@@ -4615,16 +3957,16 @@ pub fn forward_dynamics(
     let dw3y = -s3 * dw2y - qd[2] * w3x;
     let u3_13 = dw3y + w3x * w3z;
     let u3_23 = w3y * w3z - dw3x;
-    let t47 = a3x + 0.4 * u3_13;
+    let t46 = a3x + 0.4 * u3_13;
     let a4z = a3y + 0.4 * u3_23;
-    let t48 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let t47 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
     let w4x = c4 * w3z + s4 * w3x;
     let w4y = c4 * w3x - s4 * w3z;
-    let a4x = c4 * t48 + s4 * t47;
-    let a4y = c4 * t47 - s4 * t48;
+    let a4x = c4 * t47 + s4 * t46;
+    let a4y = c4 * t46 - s4 * t47;
     let w4z = qd[3] + w3y;
-    let dw4x = s4 * dw3x - c4 * t46 + qd[3] * w4y;
-    let dw4y = s4 * t46 + c4 * dw3x - qd[3] * w4x;
+    let dw4x = s4 * dw3x - c4 * t45 + qd[3] * w4y;
+    let dw4y = s4 * t45 + c4 * dw3x - qd[3] * w4x;
     let w5x = c5 * w4y + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4y;
     let a5x = c5 * a4y + s5 * a4z;
@@ -4634,112 +3976,76 @@ pub fn forward_dynamics(
     let dw5y = c5 * dw3y - s5 * dw4y - qd[4] * w5x;
     let u5_13 = dw5y + w5x * w5z;
     let u5_23 = w5y * w5z - dw5x;
-    let t49 = w5x * w5x + w5y * w5y;
-    let t50 = a5x + 0.321 * u5_13;
     let a6z = a5y + 0.321 * u5_23;
-    let t51 = a4x - 0.321 * t49;
     let w6x = c6 * w5z + s6 * w5x;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t51 + s6 * t50;
-    let a6y = c6 * t50 - s6 * t51;
+    let a6y = c6 * (a5x + 0.321 * u5_13) - s6 * (a4x - 0.321 * (w5x * w5x + w5y * w5y));
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw4x + s6 * dw5x + qd[5] * w6y;
     let dw6y = c6 * dw5x - s6 * dw4x - qd[5] * w6x;
     let w7x = c7 * w6y + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw5y + qd[6] * w7y;
     let dw7y = c7 * dw5y - s7 * dw6y - qd[6] * w7x;
-    let u7_13 = dw7y + w7x * w7z;
-    let u7_23 = w7y * w7z - dw7x;
-    let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
-    let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let ac7z = a6x - 0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let f7x = 0.183_469_010_969_643_94 * ac7x;
-    let f7y = 0.183_469_010_969_643_94 * ac7y;
-    let f7z = 0.183_469_010_969_643_94 * ac7z;
-    let idw7x = 0.001_621_477_704_477_050_3 * dw7x;
-    let idw7y = 0.000_281_902_596_986_361_9 * dw7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x;
+    let idw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x
+        - 0.001_339_575_107_490_688_4 * dw7y;
     let idw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw6x;
-    let iw7x = 0.001_621_477_704_477_050_3 * w7x;
-    let iw7y = 0.000_281_902_596_986_361_9 * w7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let iw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z
+        - 0.001_339_575_107_490_688_4 * w7y;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y - 0.005_026_548_245_743_671 * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z + 0.005_026_548_245_743_671 * ac7x;
-    let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
-    let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
-    let idw6z = 0.000_000_238_761_041_672_824_3 * dw5y;
-    let iw6x = 0.000_001_338_318_470_429_252 * w6x;
-    let iw6y = 0.000_001_338_318_470_429_252 * w6y;
-    let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
-    let f6z = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x = n7z + idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + w6x * iw6y - w6y * iw6x;
-    let t52 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
-    let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let ac5z = a4x - 0.132_104_840_074_462_7 * t49;
-    let idw5x = 0.011_625_140_195_746_547 * dw5x;
-    let idw5y = 0.011_625_140_195_746_547 * dw5y;
-    let idw5z = 0.001_030_833_518_662_824_2 * dw4x;
-    let iw5x = 0.011_625_140_195_746_547 * w5x;
-    let iw5y = 0.011_625_140_195_746_547 * w5y;
-    let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let f5x = t52 + 0.928_183_549_503_104_3 * ac5x;
-    let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + w5y * iw5z - w5z * iw5y
-        - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = n6z + 0.321 * t52 + idw5y + w5z * iw5x - w5x * iw5z
-        + 0.122_617_539_366_854_72 * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + w5x * iw5y - w5y * iw5x;
-    let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
-    let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
-    let idw4z = 0.000_635_154_636_332_17 * dw3y;
-    let iw4x = 0.000_883_968_774_496_481_5 * w4x;
-    let iw4y = 0.000_883_968_774_496_481_5 * w4y;
-    let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
-    let f4z = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x = n5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t53 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
-    let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
-    let idw3x = 0.036_631_873_645_480_16 * dw3x;
-    let idw3y = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z = -0.002_850_454_979_196_319_6 * t46;
-    let iw3x = 0.036_631_873_645_480_16 * w3x;
-    let iw3y = 0.036_631_873_645_480_16 * w3y;
-    let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let f3x = t53 + 1.714_052_951_798_591_2 * ac3x;
-    let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = n4z + 0.4 * t53 + idw3y + w3z * iw3x - w3x * iw3z
-        + 0.325_720_326_324_189_8 * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + w3x * iw3y - w3y * iw3x + idw3z;
-    let f2z = s3 * f3x + c3 * f3y;
-    let idw2x = -0.038_013_271_108_436_51 * t46;
-    let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let t54 = -0.038_013_271_108_436_51 * w2x;
-    let t55 = 0.038_013_271_108_436_51 * t45;
-    let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let n2x = n3z + qd[1] * t55 - t45 * iw2z + idw2x;
-    let n2y = c3 * n3x - s3 * n3y + idw2y - qd[1] * t54 - w2x * iw2z;
-    let n2z = s3 * n3x + c3 * n3y - w2x * t55 - t45 * t54;
+    let n7x = w7y * iw7z - w7z * iw7y;
+    let n7y = idw7y - w7x * iw7z;
+    let n7z = idw7z + w7x * iw7y;
+    let t48 = w6x * w6z - dw6y;
+    let t49 = 0.005_026_548_245_743_671 * (w6y * w6y + w6z * w6z);
+    let f6y = 0.005_026_548_245_743_671 * (dw5y + w6x * w6y);
+    let f6z = 0.005_026_548_245_743_671 * t48;
+    let idw6x = -0.001_759_191_355_045_370_5 * dw6x;
+    let idw6z = 0.001_759_430_116_087_043 * dw5y;
+    let t50 = 0.001_759_191_355_045_370_5 * w6x;
+    let iw6z = 0.001_759_430_116_087_043 * w6z;
+    let n6x = n7z + idw6x + w6y * iw6z;
+    let n6y = c7 * n7x - s7 * n7y - w6z * t50 - w6x * iw6z
+        - 0.005_026_548_245_743_671 * a6z;
+    let n6z = s7 * n7x + c7 * n7y + idw6z + w6y * t50 + 0.005_026_548_245_743_671 * a6y;
+    let f5z = -c6 * t49 - s6 * f6y;
+    let f5x = c6 * f6y - s6 * t49;
+    let idw5y = -0.001_760_529_673_515_806_8 * dw5y;
+    let idw5z = 0.002_791_363_192_178_624 * dw4x;
+    let t51 = 0.001_760_529_673_515_806_8 * w5y;
+    let iw5z = 0.002_791_363_192_178_624 * w5z;
+    let n5x = s6 * n6x + c6 * n6y - 0.001_613_521_986_883_718_3 * t48 + w5y * iw5z
+        + w5z * t51;
+    let n5y = n6z + 0.321 * f5x + idw5y - w5x * iw5z;
+    let n5z = c6 * n6x - s6 * n6y + idw5z - w5x * t51;
+    let idw4x = -0.049_006_811_214_757_58 * dw4x;
+    let idw4z = 0.049_641_965_851_089_764 * dw3y;
+    let t52 = 0.049_006_811_214_757_58 * w4x;
+    let iw4z = 0.049_641_965_851_089_764 * w4z;
+    let f4x = f5z - 0.183_124_613_874_994_12 * (w4y * w4y + w4z * w4z);
+    let f4y = c5 * f5x - s5 * f6z + 0.183_124_613_874_994_12 * (dw3y + w4x * w4y);
+    let f4z = s5 * f5x + c5 * f6z + 0.183_124_613_874_994_12 * (w4x * w4z - dw4y);
+    let n4x = n5z + idw4x + w4y * iw4z;
+    let n4y = c5 * n5x - s5 * n5y - w4z * t52 - w4x * iw4z
+        - 0.183_124_613_874_994_12 * a4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + w4y * t52 + 0.183_124_613_874_994_12 * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -0.049_890_779_989_254_03 * dw3y;
+    let idw3z = -0.052_741_234_968_450_39 * t45;
+    let t53 = 0.049_890_779_989_254_03 * w3y;
+    let iw3z = 0.052_741_234_968_450_39 * w3z;
+    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + w3y * iw3z + w3z * t53;
+    let n3y = n4z + 0.4 * f3x + idw3y - w3x * iw3z;
+    let n3z = c4 * n4x - s4 * n4y + idw3z - w3x * t53;
+    let idw2x = 0.392_231_790_211_855 * t45;
+    let iw2x = -0.392_231_790_211_855 * w2x;
+    let iw2z = 0.406_683_116_418_368_1 * qd[1];
+    let f2z = s3 * f3x + c3 * f4z - 1.870_504_265_947_362_7 * dw2y;
+    let n2x = n3z + idw2x - t44 * iw2z;
+    let n2y = c3 * n3x - s3 * n3y + qd[1] * iw2x - w2x * iw2z;
+    let n2z = s3 * n3x + c3 * n3y + t44 * iw2x + 0.935_252_132_973_681_4 * a2y;
     let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y);
     let tau1 = qd[0] + n1z;
     let tau2 = qd[1] + n2z;
@@ -4830,128 +4136,123 @@ fn forward_dynamics_lanes(
         q[5],
         q[6],
     ]);
-    let t1 = Lanes::splat(0.001_759_191_355_045_37) * c7;
-    let t2 = Lanes::splat(0.000_419_616_247_554_681_66) * s7;
-    let t3 = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * s7;
-    let t4 = Lanes::splat(0.001_759_191_355_045_37) * s7;
-    let t5 = Lanes::splat(0.000_419_616_247_554_681_66) * c7;
+    let t1 = Lanes::splat(0.001_339_575_107_490_688_4) * s7;
+    let t2 = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * s7;
+    let t3 = Lanes::splat(0.001_339_575_107_490_688_4) * c7;
     let m67 = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * c7;
-    let ir7_22 = c7 * t1 + s7 * t2;
-    let ir7_23 = s7 * t1 - c7 * t2;
-    let t6 = c7 * t4 - s7 * t5;
-    let ir7_33 = s7 * t4 + c7 * t5;
-    let ic6_22 = ir7_22 + Lanes::splat(0.000_001_338_318_470_429_252);
-    let ic6_33 = ir7_33 + Lanes::splat(0.000_000_238_761_041_672_824_3);
+    let t4 = s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t5 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = Lanes::splat(0.001_759_430_116_087_043) + ir7_33;
     let hr6x = Lanes::splat(0.005_026_548_245_743_671) * s6;
     let hr6z = Lanes::splat(0.005_026_548_245_743_671) * c6;
-    let t7 = -c6 * t3;
-    let t8 = Lanes::splat(0.001_375_998_732_716_408_4) * s6 + t7;
-    let t9 = s6 * t3;
-    let t10 = c6 * ic6_22 - t9;
-    let t11 = s6 * m67;
-    let ir6_12 = t11 + c6 * ir7_23;
-    let t12 = t9 + Lanes::splat(0.001_375_998_732_716_408_4) * c6;
-    let t13 = t7 - s6 * ic6_22;
-    let t14 = c6 * m67;
-    let m56 = t14 - s6 * ir7_23;
-    let ir6_11 = s6 * t8 + c6 * t10;
-    let ir6_13 = c6 * t8 - s6 * t10;
-    let t15 = t11 + c6 * t6;
-    let ir6_23 = t14 - s6 * t6;
-    let ir6_33 = c6 * t12 - s6 * t13;
-    let t16 = Lanes::splat(0.003_227_043_973_767_436_7) * c6;
-    let t17 = -Lanes::splat(0.001_613_521_986_883_718_3) * s6;
-    let ic5_13 = ir6_13 + t17;
-    let t18 = s6 * t12 + c6 * t13 + t17;
-    let hc5z = hr6z + Lanes::splat(0.183_124_613_874_994_15);
-    let ic5_11 = ir6_11 + t16 + Lanes::splat(0.047_246_281_541_241_775);
-    let ic5_22 = ic6_33 + t16 + Lanes::splat(0.047_246_281_541_241_775);
-    let ic5_33 = ir6_33 + Lanes::splat(0.001_030_833_518_662_824_2);
+    let t6 = -c6 * t2;
+    let t7 = t6 - Lanes::splat(0.000_384_530_940_799_391_4) * s6;
+    let t8 = s6 * t2;
+    let t9 = -t8 - c6 * t4;
+    let t10 = s6 * m67;
+    let ir6_12 = t10 + c6 * ir7_23;
+    let t11 = t8 - Lanes::splat(0.000_384_530_940_799_391_4) * c6;
+    let t12 = t6 + s6 * t4;
+    let t13 = c6 * m67;
+    let m56 = t13 - s6 * ir7_23;
+    let ir6_11 = s6 * t7 + c6 * t9;
+    let ir6_13 = c6 * t7 - s6 * t9;
+    let t14 = t10 + c6 * t5;
+    let ir6_23 = t13 - s6 * t5;
+    let ir6_33 = c6 * t11 - s6 * t12;
+    let t15 = Lanes::splat(0.003_227_043_973_767_436_7) * c6;
+    let ic5_11 = ir6_11 + t15;
+    let t16 = -Lanes::splat(0.001_613_521_986_883_718_3) * s6;
+    let ic5_13 = ir6_13 + t16;
+    let t17 = s6 * t11 + c6 * t12 + t16;
+    let ic5_22 = ic6_33 + t15 - Lanes::splat(0.001_760_529_673_515_806_8);
+    let ic5_33 = ir6_33 + Lanes::splat(0.002_791_363_192_178_624);
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t19 = c5 * ic5_11 - s5 * t15;
-    let t20 = c5 * ir6_12;
-    let t21 = t20 - s5 * ic5_22;
+    let t18 = c5 * ic5_11 - s5 * t14;
+    let t19 = c5 * ir6_12;
+    let t20 = t19 - s5 * ic5_22;
     let n5at4y = c5 * ic5_13 - s5 * ir6_23;
-    let t22 = s5 * ic5_11 + c5 * t15;
-    let t23 = s5 * ir6_12;
-    let t24 = t23 + c5 * ic5_22;
+    let t21 = s5 * ic5_11 + c5 * t14;
+    let t22 = s5 * ir6_12;
+    let t23 = t22 + c5 * ic5_22;
     let m45 = s5 * ic5_13 + c5 * ir6_23;
-    let ir5_12 = c5 * t18 - s5 * m56;
-    let ir5_13 = s5 * t18 + c5 * m56;
-    let ir5_22 = c5 * t19 - s5 * t21;
-    let ir5_23 = s5 * t19 + c5 * t21;
-    let t25 = c5 * t22 - s5 * t24;
-    let ir5_33 = s5 * t22 + c5 * t24;
-    let ic4_11 = ic5_33 + Lanes::splat(0.000_883_968_774_496_481_5);
-    let ic4_22 = ir5_22 + Lanes::splat(0.000_883_968_774_496_481_5);
-    let ic4_33 = ir5_33 + Lanes::splat(0.000_635_154_636_332_17);
-    let hr4x = s4 * hc5z + c4 * hr5y;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t26 = c4 * n5at4y;
-    let t27 = s4 * ic4_11 + t26;
-    let t28 = s4 * ir5_12 + c4 * ic4_22;
+    let ir5_12 = c5 * t17 - s5 * m56;
+    let ir5_13 = s5 * t17 + c5 * m56;
+    let ir5_22 = c5 * t18 - s5 * t20;
+    let ir5_23 = s5 * t18 + c5 * t20;
+    let t24 = c5 * t21 - s5 * t23;
+    let ir5_33 = s5 * t21 + c5 * t23;
+    let hc4x = hr6z + Lanes::splat(0.183_124_613_874_994_12);
+    let ic4_11 = ic5_33 - Lanes::splat(0.049_006_811_214_757_58);
+    let ic4_33 = ir5_33 + Lanes::splat(0.049_641_965_851_089_764);
+    let hr4x = s4 * hc4x + c4 * hr5y;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t25 = c4 * n5at4y;
+    let t26 = s4 * ic4_11 + t25;
+    let t27 = s4 * ir5_12 + c4 * ir5_22;
     let ir4_12 = s4 * ir5_13 + c4 * ir5_23;
-    let t29 = -s4 * n5at4y;
-    let t30 = c4 * ic4_11 + t29;
-    let t31 = c4 * ir5_12 - s4 * ic4_22;
+    let t28 = -s4 * n5at4y;
+    let t29 = c4 * ic4_11 + t28;
+    let t30 = c4 * ir5_12 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let ir4_11 = s4 * t27 + c4 * t28;
-    let ir4_13 = c4 * t27 - s4 * t28;
-    let t32 = s4 * m45 + c4 * t25;
-    let ir4_23 = c4 * m45 - s4 * t25;
-    let ir4_33 = c4 * t30 - s4 * t31;
-    let t33 = Lanes::splat(0.8) * hr4z;
-    let t34 = -Lanes::splat(0.4) * hr4x;
-    let ic3_13 = ir4_13 + t34;
-    let t35 = -Lanes::splat(0.4) * hr5z;
-    let ic3_23 = ir4_23 + t35;
-    let t36 = s4 * t30 + c4 * t31 + t34;
-    let t37 = m34 + t35;
-    let hc3z = hr4z + Lanes::splat(0.935_252_132_973_681_5);
-    let ic3_11 = ir4_11 + t33 + Lanes::splat(0.342_341_010_222_600_9);
-    let ic3_22 = ic4_33 + t33 + Lanes::splat(0.342_341_010_222_600_9);
-    let ic3_33 = ir4_33 + Lanes::splat(0.002_850_454_979_196_319_6);
+    let ir4_11 = s4 * t26 + c4 * t27;
+    let ir4_13 = c4 * t26 - s4 * t27;
+    let t31 = s4 * m45 + c4 * t24;
+    let ir4_23 = c4 * m45 - s4 * t24;
+    let ir4_33 = c4 * t29 - s4 * t30;
+    let t32 = Lanes::splat(0.8) * hr4z;
+    let ic3_11 = ir4_11 + t32;
+    let t33 = -Lanes::splat(0.4) * hr4x;
+    let ic3_13 = ir4_13 + t33;
+    let t34 = -Lanes::splat(0.4) * hr5z;
+    let ic3_23 = ir4_23 + t34;
+    let t35 = s4 * t29 + c4 * t30 + t33;
+    let t36 = m34 + t34;
+    let ic3_22 = ic4_33 + t32 - Lanes::splat(0.049_890_779_989_254_03);
+    let ic3_33 = ir4_33 + Lanes::splat(0.052_741_234_968_450_39);
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t38 = c3 * ic3_11 - s3 * t32;
-    let t39 = c3 * ir4_12;
-    let t40 = t39 - s3 * ic3_22;
+    let t37 = c3 * ic3_11 - s3 * t31;
+    let t38 = c3 * ir4_12;
+    let t39 = t38 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t41 = s3 * ir4_12;
+    let t40 = s3 * ir4_12;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_12 = c3 * t36 - s3 * t37;
-    let ir3_13 = s3 * t36 + c3 * t37;
-    let ir3_22 = c3 * t38 - s3 * t40;
-    let ir3_23 = s3 * t38 + c3 * t40;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t32) + c3 * (t41 + c3 * ic3_22);
-    let ic2_11 = ic3_33 + Lanes::splat(0.038_013_271_108_436_51);
-    let ic2_22 = ir3_22 + Lanes::splat(0.038_013_271_108_436_51);
-    let ic2_33 = ir3_33 + Lanes::splat(0.014_451_326_206_513_055);
-    let hr2x = c2 * hc3z - s2 * hr3y;
-    let t42 = -c2 * n3at2y;
+    let ir3_12 = c3 * t35 - s3 * t36;
+    let ir3_13 = s3 * t35 + c3 * t36;
+    let ir3_22 = c3 * t37 - s3 * t39;
+    let ir3_23 = s3 * t37 + c3 * t39;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t31) + c3 * (t40 + c3 * ic3_22);
+    let hc2x = hr4z + Lanes::splat(0.935_252_132_973_681_4);
+    let ic2_11 = ic3_33 - Lanes::splat(0.392_231_790_211_855);
+    let ic2_33 = ir3_33 + Lanes::splat(0.406_683_116_418_368_1);
+    let hr2x = c2 * hc2x - s2 * hr3y;
+    let t41 = -c2 * n3at2y;
     let m12 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33 = -s2 * (t42 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ic2_22);
+    let ir2_33 = -s2 * (t41 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ir3_22);
     let ic1_33 = ir2_33 + Lanes::splat(0.2) * hr2x
-        + Lanes::splat(0.100_144_536_452_111_24);
-    let m13 = t42 - s2 * ic3_33 + Lanes::splat(0.1) * hr3y;
+        + Lanes::splat(0.530_389_597_772_402_6);
+    let m13 = t41 - s2 * ic3_33 + Lanes::splat(0.1) * hr3y;
     let n4at3y = ic4_33 + Lanes::splat(0.4) * hr4z;
     let f4at2z = s3 * hr4z;
-    let n4at2y = t39 - s3 * n4at3y;
-    let m24 = t41 + c3 * n4at3y;
+    let n4at2y = t38 - s3 * n4at3y;
+    let m24 = t40 + c3 * n4at3y;
     let m14 = -s2 * m34 - c2 * n4at2y + Lanes::splat(0.1) * f4at2z;
-    let t43 = c4 * hr5z;
-    let m35 = t29 + c4 * ic5_33;
-    let n5at3x = t26 + s4 * ic5_33 - Lanes::splat(0.4) * hr5y;
-    let n5at3y = m45 - Lanes::splat(0.4) * t43;
-    let f5at2z = c3 * hr5y - s3 * t43;
+    let t42 = c4 * hr5z;
+    let m35 = t28 + c4 * ic5_33;
+    let n5at3x = t25 + s4 * ic5_33 - Lanes::splat(0.4) * hr5y;
+    let n5at3y = m45 - Lanes::splat(0.4) * t42;
+    let f5at2z = c3 * hr5y - s3 * t42;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = -s2 * m35 - c2 * n5at2y + Lanes::splat(0.1) * f5at2z;
     let n6at5y = ic6_33 + Lanes::splat(0.001_613_521_986_883_718_3) * c6;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t20 - s5 * n6at5y;
-    let m46 = t23 + c5 * n6at5y;
+    let n6at4y = t19 - s5 * n6at5y;
+    let m46 = t22 + c5 * n6at5y;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let m36 = c4 * m56 - s4 * n6at4y;
     let n6at3x = s4 * m56 + c4 * n6at4y - Lanes::splat(0.4) * f6at4z;
@@ -4960,8 +4261,8 @@ fn forward_dynamics_lanes(
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = -s2 * m36 - c2 * n6at2y + Lanes::splat(0.1) * f6at2z;
-    let n7at5x = t7 + Lanes::splat(0.001_374_660_414_245_979) * s6;
-    let m57 = t9 + Lanes::splat(0.001_374_660_414_245_979) * c6;
+    let n7at5x = t6 + Lanes::splat(0.001_374_660_414_245_979) * s6;
+    let m57 = t8 + Lanes::splat(0.001_374_660_414_245_979) * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
     let m47 = s5 * n7at5x + c5 * m67;
     let n7at3x = s4 * m57 + c4 * n7at4y;
@@ -4975,15 +4276,15 @@ fn forward_dynamics_lanes(
     let m44 = ic4_33 + Lanes::splat(0.04);
     let m55 = ic5_33 + Lanes::splat(0.04);
     let m66 = ic6_33 + Lanes::splat(0.04);
-    let t44 = Lanes::splat(0.1) * qd[0] * qd[0];
+    let t43 = Lanes::splat(0.1) * qd[0] * qd[0];
     let w2x = -s2 * qd[0];
-    let t45 = c2 * qd[0];
-    let a2x = -c2 * t44 - Lanes::splat(9.81) * s2;
-    let a2y = s2 * t44 - Lanes::splat(9.81) * c2;
-    let t46 = qd[1] * t45;
+    let t44 = c2 * qd[0];
+    let a2x = -c2 * t43 - Lanes::splat(9.81) * s2;
+    let a2y = s2 * t43 - Lanes::splat(9.81) * c2;
+    let t45 = qd[1] * t44;
     let dw2y = -qd[1] * w2x;
-    let w3x = s3 * qd[1] - c3 * t45;
-    let w3y = s3 * t45 + c3 * qd[1];
+    let w3x = s3 * qd[1] - c3 * t44;
+    let w3y = s3 * t44 + c3 * qd[1];
     let a3x = c3 * a2y;
     let a3y = -s3 * a2y;
     let w3z = qd[2] + w2x;
@@ -4991,16 +4292,16 @@ fn forward_dynamics_lanes(
     let dw3y = -s3 * dw2y - qd[2] * w3x;
     let u3_13 = dw3y + w3x * w3z;
     let u3_23 = w3y * w3z - dw3x;
-    let t47 = a3x + Lanes::splat(0.4) * u3_13;
+    let t46 = a3x + Lanes::splat(0.4) * u3_13;
     let a4z = a3y + Lanes::splat(0.4) * u3_23;
-    let t48 = a2x - Lanes::splat(0.4) * (w3x * w3x + w3y * w3y);
+    let t47 = a2x - Lanes::splat(0.4) * (w3x * w3x + w3y * w3y);
     let w4x = c4 * w3z + s4 * w3x;
     let w4y = c4 * w3x - s4 * w3z;
-    let a4x = c4 * t48 + s4 * t47;
-    let a4y = c4 * t47 - s4 * t48;
+    let a4x = c4 * t47 + s4 * t46;
+    let a4y = c4 * t46 - s4 * t47;
     let w4z = qd[3] + w3y;
-    let dw4x = s4 * dw3x - c4 * t46 + qd[3] * w4y;
-    let dw4y = s4 * t46 + c4 * dw3x - qd[3] * w4x;
+    let dw4x = s4 * dw3x - c4 * t45 + qd[3] * w4y;
+    let dw4y = s4 * t45 + c4 * dw3x - qd[3] * w4x;
     let w5x = c5 * w4y + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4y;
     let a5x = c5 * a4y + s5 * a4z;
@@ -5010,114 +4311,82 @@ fn forward_dynamics_lanes(
     let dw5y = c5 * dw3y - s5 * dw4y - qd[4] * w5x;
     let u5_13 = dw5y + w5x * w5z;
     let u5_23 = w5y * w5z - dw5x;
-    let t49 = w5x * w5x + w5y * w5y;
-    let t50 = a5x + Lanes::splat(0.321) * u5_13;
     let a6z = a5y + Lanes::splat(0.321) * u5_23;
-    let t51 = a4x - Lanes::splat(0.321) * t49;
     let w6x = c6 * w5z + s6 * w5x;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t51 + s6 * t50;
-    let a6y = c6 * t50 - s6 * t51;
+    let a6y = c6 * (a5x + Lanes::splat(0.321) * u5_13)
+        - s6 * (a4x - Lanes::splat(0.321) * (w5x * w5x + w5y * w5y));
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw4x + s6 * dw5x + qd[5] * w6y;
     let dw6y = c6 * dw5x - s6 * dw4x - qd[5] * w6x;
     let w7x = c7 * w6y + s7 * w6z;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw5y + qd[6] * w7y;
     let dw7y = c7 * dw5y - s7 * dw6y - qd[6] * w7x;
-    let u7_13 = dw7y + w7x * w7z;
-    let u7_23 = w7y * w7z - dw7x;
-    let ac7x = a7x + Lanes::splat(0.027_397_260_273_972_608) * u7_13;
-    let ac7y = a7y + Lanes::splat(0.027_397_260_273_972_608) * u7_23;
-    let ac7z = a6x - Lanes::splat(0.027_397_260_273_972_608) * (w7x * w7x + w7y * w7y);
-    let f7x = Lanes::splat(0.183_469_010_969_643_94) * ac7x;
-    let f7y = Lanes::splat(0.183_469_010_969_643_94) * ac7y;
-    let f7z = Lanes::splat(0.183_469_010_969_643_94) * ac7z;
-    let idw7x = Lanes::splat(0.001_621_477_704_477_050_3) * dw7x;
-    let idw7y = Lanes::splat(0.000_281_902_596_986_361_9) * dw7y
-        + Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * dw6x;
+    let idw7y = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * dw6x
+        - Lanes::splat(0.001_339_575_107_490_688_4) * dw7y;
     let idw7z = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * dw7y
         + Lanes::splat(0.001_374_660_414_245_979) * dw6x;
-    let iw7x = Lanes::splat(0.001_621_477_704_477_050_3) * w7x;
-    let iw7y = Lanes::splat(0.000_281_902_596_986_361_9) * w7y
-        + Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * w7z;
+    let iw7y = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * w7z
+        - Lanes::splat(0.001_339_575_107_490_688_4) * w7y;
     let iw7z = Lanes::splat(0.000_000_000_000_000_000_013_552_527_156_068_805) * w7y
         + Lanes::splat(0.001_374_660_414_245_979) * w7z;
-    let n7z = idw7z + w7x * iw7y - w7y * iw7x;
-    let n7x = idw7x + w7y * iw7z - w7z * iw7y
-        - Lanes::splat(0.005_026_548_245_743_671) * ac7y;
-    let n7y = idw7y + w7z * iw7x - w7x * iw7z
-        + Lanes::splat(0.005_026_548_245_743_671) * ac7x;
-    let idw6x = Lanes::splat(0.000_001_338_318_470_429_252) * dw6x;
-    let idw6y = Lanes::splat(0.000_001_338_318_470_429_252) * dw6y;
-    let idw6z = Lanes::splat(0.000_000_238_761_041_672_824_3) * dw5y;
-    let iw6x = Lanes::splat(0.000_001_338_318_470_429_252) * w6x;
-    let iw6y = Lanes::splat(0.000_001_338_318_470_429_252) * w6y;
-    let iw6z = Lanes::splat(0.000_000_238_761_041_672_824_3) * w6z;
-    let f6x = f7z + Lanes::splat(0.005_026_548_245_743_67) * a6x;
-    let f6y = c7 * f7x - s7 * f7y + Lanes::splat(0.005_026_548_245_743_67) * a6y;
-    let f6z = s7 * f7x + c7 * f7y + Lanes::splat(0.005_026_548_245_743_67) * a6z;
-    let n6x = n7z + idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + w6z * iw6x - w6x * iw6z;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + w6x * iw6y - w6y * iw6x;
-    let t52 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + Lanes::splat(0.132_104_840_074_462_7) * u5_13;
-    let ac5y = a5y + Lanes::splat(0.132_104_840_074_462_7) * u5_23;
-    let ac5z = a4x - Lanes::splat(0.132_104_840_074_462_7) * t49;
-    let idw5x = Lanes::splat(0.011_625_140_195_746_547) * dw5x;
-    let idw5y = Lanes::splat(0.011_625_140_195_746_547) * dw5y;
-    let idw5z = Lanes::splat(0.001_030_833_518_662_824_2) * dw4x;
-    let iw5x = Lanes::splat(0.011_625_140_195_746_547) * w5x;
-    let iw5y = Lanes::splat(0.011_625_140_195_746_547) * w5y;
-    let iw5z = Lanes::splat(0.001_030_833_518_662_824_2) * w5z;
-    let f5x = t52 + Lanes::splat(0.928_183_549_503_104_3) * ac5x;
-    let f5y = f6z + Lanes::splat(0.928_183_549_503_104_3) * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + Lanes::splat(0.928_183_549_503_104_3) * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - Lanes::splat(0.321) * f6z + idw5x + w5y * iw5z
-        - w5z * iw5y - Lanes::splat(0.122_617_539_366_854_72) * ac5y;
-    let n5y = n6z + Lanes::splat(0.321) * t52 + idw5y + w5z * iw5x - w5x * iw5z
-        + Lanes::splat(0.122_617_539_366_854_72) * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + w5x * iw5y - w5y * iw5x;
-    let idw4x = Lanes::splat(0.000_883_968_774_496_481_5) * dw4x;
-    let idw4y = Lanes::splat(0.000_883_968_774_496_481_5) * dw4y;
-    let idw4z = Lanes::splat(0.000_635_154_636_332_17) * dw3y;
-    let iw4x = Lanes::splat(0.000_883_968_774_496_481_5) * w4x;
-    let iw4y = Lanes::splat(0.000_883_968_774_496_481_5) * w4y;
-    let iw4z = Lanes::splat(0.000_635_154_636_332_17) * w4z;
-    let f4x = f5z + Lanes::splat(0.407_150_407_905_237_15) * a4x;
-    let f4y = c5 * f5x - s5 * f5y + Lanes::splat(0.407_150_407_905_237_15) * a4y;
-    let f4z = s5 * f5x + c5 * f5y + Lanes::splat(0.407_150_407_905_237_15) * a4z;
-    let n4x = n5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + w4z * iw4x - w4x * iw4z;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t53 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + Lanes::splat(0.190_029_325_513_196_48) * u3_13;
-    let ac3y = a3y + Lanes::splat(0.190_029_325_513_196_48) * u3_23;
-    let idw3x = Lanes::splat(0.036_631_873_645_480_16) * dw3x;
-    let idw3y = Lanes::splat(0.036_631_873_645_480_16) * dw3y;
-    let idw3z = -Lanes::splat(0.002_850_454_979_196_319_6) * t46;
-    let iw3x = Lanes::splat(0.036_631_873_645_480_16) * w3x;
-    let iw3y = Lanes::splat(0.036_631_873_645_480_16) * w3y;
-    let iw3z = Lanes::splat(0.002_850_454_979_196_319_6) * w3z;
-    let f3x = t53 + Lanes::splat(1.714_052_951_798_591_2) * ac3x;
-    let f3y = f4z + Lanes::splat(1.714_052_951_798_591_2) * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - Lanes::splat(0.4) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y - Lanes::splat(0.325_720_326_324_189_8) * ac3y;
-    let n3y = n4z + Lanes::splat(0.4) * t53 + idw3y + w3z * iw3x - w3x * iw3z
-        + Lanes::splat(0.325_720_326_324_189_8) * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + w3x * iw3y - w3y * iw3x + idw3z;
-    let f2z = s3 * f3x + c3 * f3y;
-    let idw2x = -Lanes::splat(0.038_013_271_108_436_51) * t46;
-    let idw2y = Lanes::splat(0.038_013_271_108_436_51) * dw2y;
-    let t54 = -Lanes::splat(0.038_013_271_108_436_51) * w2x;
-    let t55 = Lanes::splat(0.038_013_271_108_436_51) * t45;
-    let iw2z = Lanes::splat(0.014_451_326_206_513_055) * qd[1];
-    let n2x = n3z + qd[1] * t55 - t45 * iw2z + idw2x;
-    let n2y = c3 * n3x - s3 * n3y + idw2y - qd[1] * t54 - w2x * iw2z;
-    let n2z = s3 * n3x + c3 * n3y - w2x * t55 - t45 * t54;
+    let n7x = w7y * iw7z - w7z * iw7y;
+    let n7y = idw7y - w7x * iw7z;
+    let n7z = idw7z + w7x * iw7y;
+    let t48 = w6x * w6z - dw6y;
+    let t49 = Lanes::splat(0.005_026_548_245_743_671) * (w6y * w6y + w6z * w6z);
+    let f6y = Lanes::splat(0.005_026_548_245_743_671) * (dw5y + w6x * w6y);
+    let f6z = Lanes::splat(0.005_026_548_245_743_671) * t48;
+    let idw6x = -Lanes::splat(0.001_759_191_355_045_370_5) * dw6x;
+    let idw6z = Lanes::splat(0.001_759_430_116_087_043) * dw5y;
+    let t50 = Lanes::splat(0.001_759_191_355_045_370_5) * w6x;
+    let iw6z = Lanes::splat(0.001_759_430_116_087_043) * w6z;
+    let n6x = n7z + idw6x + w6y * iw6z;
+    let n6y = c7 * n7x - s7 * n7y - w6z * t50 - w6x * iw6z
+        - Lanes::splat(0.005_026_548_245_743_671) * a6z;
+    let n6z = s7 * n7x + c7 * n7y + idw6z + w6y * t50
+        + Lanes::splat(0.005_026_548_245_743_671) * a6y;
+    let f5z = -c6 * t49 - s6 * f6y;
+    let f5x = c6 * f6y - s6 * t49;
+    let idw5y = -Lanes::splat(0.001_760_529_673_515_806_8) * dw5y;
+    let idw5z = Lanes::splat(0.002_791_363_192_178_624) * dw4x;
+    let t51 = Lanes::splat(0.001_760_529_673_515_806_8) * w5y;
+    let iw5z = Lanes::splat(0.002_791_363_192_178_624) * w5z;
+    let n5x = s6 * n6x + c6 * n6y - Lanes::splat(0.001_613_521_986_883_718_3) * t48
+        + w5y * iw5z + w5z * t51;
+    let n5y = n6z + Lanes::splat(0.321) * f5x + idw5y - w5x * iw5z;
+    let n5z = c6 * n6x - s6 * n6y + idw5z - w5x * t51;
+    let idw4x = -Lanes::splat(0.049_006_811_214_757_58) * dw4x;
+    let idw4z = Lanes::splat(0.049_641_965_851_089_764) * dw3y;
+    let t52 = Lanes::splat(0.049_006_811_214_757_58) * w4x;
+    let iw4z = Lanes::splat(0.049_641_965_851_089_764) * w4z;
+    let f4x = f5z - Lanes::splat(0.183_124_613_874_994_12) * (w4y * w4y + w4z * w4z);
+    let f4y = c5 * f5x - s5 * f6z
+        + Lanes::splat(0.183_124_613_874_994_12) * (dw3y + w4x * w4y);
+    let f4z = s5 * f5x + c5 * f6z
+        + Lanes::splat(0.183_124_613_874_994_12) * (w4x * w4z - dw4y);
+    let n4x = n5z + idw4x + w4y * iw4z;
+    let n4y = c5 * n5x - s5 * n5y - w4z * t52 - w4x * iw4z
+        - Lanes::splat(0.183_124_613_874_994_12) * a4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + w4y * t52
+        + Lanes::splat(0.183_124_613_874_994_12) * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -Lanes::splat(0.049_890_779_989_254_03) * dw3y;
+    let idw3z = -Lanes::splat(0.052_741_234_968_450_39) * t45;
+    let t53 = Lanes::splat(0.049_890_779_989_254_03) * w3y;
+    let iw3z = Lanes::splat(0.052_741_234_968_450_39) * w3z;
+    let n3x = s4 * n4x + c4 * n4y - Lanes::splat(0.4) * f4z + w3y * iw3z + w3z * t53;
+    let n3y = n4z + Lanes::splat(0.4) * f3x + idw3y - w3x * iw3z;
+    let n3z = c4 * n4x - s4 * n4y + idw3z - w3x * t53;
+    let idw2x = Lanes::splat(0.392_231_790_211_855) * t45;
+    let iw2x = -Lanes::splat(0.392_231_790_211_855) * w2x;
+    let iw2z = Lanes::splat(0.406_683_116_418_368_1) * qd[1];
+    let f2z = s3 * f3x + c3 * f4z - Lanes::splat(1.870_504_265_947_362_7) * dw2y;
+    let n2x = n3z + idw2x - t44 * iw2z;
+    let n2y = c3 * n3x - s3 * n3y + qd[1] * iw2x - w2x * iw2z;
+    let n2z = s3 * n3x + c3 * n3y + t44 * iw2x
+        + Lanes::splat(0.935_252_132_973_681_4) * a2y;
     let n1z = Lanes::splat(0.1) * f2z - (s2 * n2x + c2 * n2y);
     let tau1 = qd[0] + n1z;
     let tau2 = qd[1] + n2z;
@@ -5215,18 +4484,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂q` of the torques at those accelerations, one column in each pass of a loop over the joints whose motion the value depends on (`dtau1_dq[k]`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q̇` and `M⁻¹` by the same factors, `M x = −∂τ/∂q̇ⱼ`, `M x = eⱼ`, before the loops, and of `∂q̈/∂q`, `M x = −∂τ/∂qⱼ`, after them on the loops' arrays (`dqdd1_dq2` from `dtau1_dq[1]`, …, `dqdd1_dtau2`).
 ///
-/// Computed in the recursion in loops over the joints' directions (3436 mul, 3046 add, 7 div, 6 trig; the unrolled recursion would take 3334 mul, 2683 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3652 mul, 2708 add, 7 div, 6 trig).
+/// Computed in the recursion in loops over the joints' directions (3087 mul, 2707 add, 7 div, 6 trig; the unrolled Newton–Euler would take 3088 mul, 2248 add, 7 div, 6 trig; the unrolled recursion would take 3003 mul, 2397 add, 7 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5252,249 +4523,236 @@ pub fn forward_dynamics_derivatives(
         q[5],
         q[6],
     ]);
-    let t1 = 0.001_759_191_355_045_37 * c7;
-    let t2 = 0.000_419_616_247_554_681_66 * s7;
-    let t3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
-    let t4 = 0.001_759_191_355_045_37 * s7;
-    let t5 = 0.000_419_616_247_554_681_66 * c7;
+    let t1 = 0.001_339_575_107_490_688_4 * s7;
+    let t2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
+    let t3 = 0.001_339_575_107_490_688_4 * c7;
     let m67 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let t6 = c7 * t1;
-    let t7 = s7 * t2;
-    let ir7_22 = t6 + t7;
-    let t8 = s7 * t1;
-    let t9 = c7 * t2;
-    let ir7_23 = t8 - t9;
-    let t10 = c7 * t4;
-    let t11 = s7 * t5;
-    let t12 = t10 - t11;
-    let t13 = s7 * t4;
-    let t14 = c7 * t5;
-    let ir7_33 = t13 + t14;
-    let ic6_22 = ir7_22 + 0.000_001_338_318_470_429_252;
-    let ic6_33 = ir7_33 + 0.000_000_238_761_041_672_824_3;
+    let ir7_22 = -s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t4 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = 0.001_759_430_116_087_043 + ir7_33;
     let hr6x = 0.005_026_548_245_743_671 * s6;
     let hr6z = 0.005_026_548_245_743_671 * c6;
-    let t15 = 0.001_375_998_732_716_408_4 * s6;
-    let t16 = c6 * t3;
-    let t17 = t15 - t16;
-    let t18 = s6 * t3;
-    let t19 = c6 * ic6_22;
-    let t20 = t19 - t18;
+    let t5 = 0.000_384_530_940_799_391_4 * s6;
+    let t6 = c6 * t2;
+    let t7 = -t5 - t6;
+    let t8 = s6 * t2;
+    let t9 = -c6 * ir7_22;
+    let t10 = -t8 - t9;
     let dm57_dq7 = s6 * m67;
-    let t21 = c6 * ir7_23;
-    let ir6_12 = dm57_dq7 + t21;
-    let t22 = t18 + 0.001_375_998_732_716_408_4 * c6;
-    let t23 = -t16 - s6 * ic6_22;
+    let t11 = c6 * ir7_23;
+    let ir6_12 = dm57_dq7 + t11;
+    let t12 = t8 - 0.000_384_530_940_799_391_4 * c6;
+    let t13 = -t6 - s6 * ir7_22;
     let dn7at5x_dq7 = -c6 * m67;
     let m56 = -dn7at5x_dq7 - s6 * ir7_23;
-    let t24 = s6 * t17;
-    let t25 = c6 * t20;
-    let ir6_11 = t24 + t25;
-    let t26 = c6 * t17;
-    let t27 = -s6 * t20;
-    let ir6_13 = t26 + t27;
-    let t28 = c6 * t12;
-    let t29 = dm57_dq7 + t28;
-    let ir6_23 = -dn7at5x_dq7 - s6 * t12;
-    let t30 = s6 * t22;
-    let t31 = c6 * t23;
-    let t32 = c6 * t22;
-    let t33 = s6 * t23;
-    let ir6_33 = t32 - t33;
-    let t34 = 0.003_227_043_973_767_436_7 * c6;
+    let t14 = s6 * t7;
+    let t15 = c6 * t10;
+    let ir6_11 = t14 + t15;
+    let t16 = c6 * t7;
+    let t17 = -s6 * t10;
+    let ir6_13 = t16 + t17;
+    let t18 = c6 * t4;
+    let t19 = dm57_dq7 + t18;
+    let ir6_23 = -dn7at5x_dq7 - s6 * t4;
+    let t20 = s6 * t12;
+    let t21 = c6 * t13;
+    let t22 = c6 * t12;
+    let t23 = s6 * t13;
+    let ir6_33 = t22 - t23;
+    let t24 = 0.003_227_043_973_767_436_7 * c6;
+    let ic5_11 = ir6_11 + t24;
     let dn6at5y_dq6 = -0.001_613_521_986_883_718_3 * s6;
     let ic5_13 = ir6_13 + dn6at5y_dq6;
-    let t35 = t30 + t31 + dn6at5y_dq6;
-    let hc5z = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11 = ir6_11 + t34 + 0.047_246_281_541_241_775;
-    let ic5_22 = ic6_33 + t34 + 0.047_246_281_541_241_775;
-    let ic5_33 = ir6_33 + 0.001_030_833_518_662_824_2;
+    let t25 = t20 + t21 + dn6at5y_dq6;
+    let ic5_22 = ic6_33 + t24 - 0.001_760_529_673_515_806_8;
+    let ic5_33 = ir6_33 + 0.002_791_363_192_178_624;
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t36 = c5 * ic5_11 - s5 * t29;
-    let t37 = c5 * ir6_12;
-    let t38 = t37 - s5 * ic5_22;
-    let t39 = -s5 * ir6_23;
-    let n5at4y = c5 * ic5_13 + t39;
-    let t40 = s5 * ic5_11;
-    let t41 = c5 * t29;
-    let t42 = t40 + t41;
-    let t43 = s5 * ir6_12;
-    let t44 = c5 * ic5_22;
-    let t45 = t43 + t44;
-    let t46 = s5 * ic5_13;
-    let t47 = c5 * ir6_23;
-    let m45 = t46 + t47;
-    let t48 = s5 * m56;
-    let ir5_12 = c5 * t35 - t48;
-    let t49 = s5 * t35;
-    let t50 = c5 * m56;
-    let ir5_13 = t49 + t50;
-    let t51 = c5 * t36;
-    let t52 = s5 * t38;
-    let ir5_22 = t51 - t52;
-    let t53 = s5 * t36;
-    let t54 = c5 * t38;
-    let ir5_23 = t53 + t54;
-    let t55 = c5 * t42;
-    let t56 = -s5 * t45;
+    let t26 = c5 * ic5_11 - s5 * t19;
+    let t27 = c5 * ir6_12;
+    let t28 = t27 - s5 * ic5_22;
+    let t29 = -s5 * ir6_23;
+    let n5at4y = c5 * ic5_13 + t29;
+    let t30 = s5 * ic5_11;
+    let t31 = c5 * t19;
+    let t32 = t30 + t31;
+    let t33 = s5 * ir6_12;
+    let t34 = c5 * ic5_22;
+    let t35 = t33 + t34;
+    let t36 = s5 * ic5_13;
+    let t37 = c5 * ir6_23;
+    let m45 = t36 + t37;
+    let t38 = s5 * m56;
+    let ir5_12 = c5 * t25 - t38;
+    let t39 = s5 * t25;
+    let t40 = c5 * m56;
+    let ir5_13 = t39 + t40;
+    let t41 = c5 * t26;
+    let t42 = s5 * t28;
+    let ir5_22 = t41 - t42;
+    let t43 = s5 * t26;
+    let t44 = c5 * t28;
+    let ir5_23 = t43 + t44;
+    let t45 = c5 * t32;
+    let t46 = -s5 * t35;
+    let t47 = t45 + t46;
+    let t48 = s5 * t32;
+    let t49 = c5 * t35;
+    let ir5_33 = t48 + t49;
+    let hc4x = hr6z + 0.183_124_613_874_994_12;
+    let ic4_11 = ic5_33 - 0.049_006_811_214_757_58;
+    let ic4_33 = ir5_33 + 0.049_641_965_851_089_764;
+    let t50 = s4 * hc4x;
+    let t51 = c4 * hr5y;
+    let hr4x = t50 + t51;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t52 = s4 * ic4_11;
+    let t53 = c4 * n5at4y;
+    let t54 = t52 + t53;
+    let t55 = s4 * ir5_12;
+    let t56 = c4 * ir5_22;
     let t57 = t55 + t56;
-    let t58 = s5 * t42;
-    let t59 = c5 * t45;
-    let ir5_33 = t58 + t59;
-    let ic4_11 = ic5_33 + 0.000_883_968_774_496_481_5;
-    let ic4_22 = ir5_22 + 0.000_883_968_774_496_481_5;
-    let ic4_33 = ir5_33 + 0.000_635_154_636_332_17;
-    let t60 = s4 * hc5z;
-    let t61 = c4 * hr5y;
-    let hr4x = t60 + t61;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t62 = s4 * ic4_11;
-    let t63 = c4 * n5at4y;
-    let t64 = t62 + t63;
-    let t65 = s4 * ir5_12;
-    let t66 = c4 * ic4_22;
-    let t67 = t65 + t66;
-    let t68 = s4 * ir5_13;
-    let t69 = c4 * ir5_23;
-    let ir4_12 = t68 + t69;
-    let t70 = s4 * n5at4y;
-    let t71 = c4 * ic4_11 - t70;
-    let t72 = c4 * ir5_12;
-    let t73 = t72 - s4 * ic4_22;
+    let t58 = s4 * ir5_13;
+    let t59 = c4 * ir5_23;
+    let ir4_12 = t58 + t59;
+    let t60 = s4 * n5at4y;
+    let t61 = c4 * ic4_11 - t60;
+    let t62 = c4 * ir5_12;
+    let t63 = t62 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let t74 = s4 * t64;
-    let t75 = c4 * t67;
-    let ir4_11 = t74 + t75;
-    let t76 = c4 * t64;
-    let t77 = -s4 * t67;
-    let ir4_13 = t76 + t77;
-    let t78 = s4 * m45;
-    let t79 = c4 * t57;
-    let t80 = t78 + t79;
-    let ir4_23 = c4 * m45 - s4 * t57;
-    let t81 = s4 * t71;
-    let t82 = c4 * t73;
-    let t83 = c4 * t71;
-    let t84 = s4 * t73;
-    let ir4_33 = t83 - t84;
-    let t85 = 0.8 * hr4z;
-    let t86 = -0.4 * hr4x;
-    let ic3_13 = ir4_13 + t86;
-    let t87 = 0.4 * hr5z;
-    let ic3_23 = ir4_23 - t87;
-    let t88 = t81 + t82 + t86;
-    let t89 = m34 - t87;
-    let hc3z = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11 = ir4_11 + t85 + 0.342_341_010_222_600_9;
-    let ic3_22 = ic4_33 + t85 + 0.342_341_010_222_600_9;
-    let ic3_33 = ir4_33 + 0.002_850_454_979_196_319_6;
+    let t64 = s4 * t54;
+    let t65 = c4 * t57;
+    let ir4_11 = t64 + t65;
+    let t66 = c4 * t54;
+    let t67 = -s4 * t57;
+    let ir4_13 = t66 + t67;
+    let t68 = s4 * m45;
+    let t69 = c4 * t47;
+    let t70 = t68 + t69;
+    let ir4_23 = c4 * m45 - s4 * t47;
+    let t71 = s4 * t61;
+    let t72 = c4 * t63;
+    let t73 = c4 * t61;
+    let t74 = s4 * t63;
+    let ir4_33 = t73 - t74;
+    let t75 = 0.8 * hr4z;
+    let ic3_11 = ir4_11 + t75;
+    let t76 = -0.4 * hr4x;
+    let ic3_13 = ir4_13 + t76;
+    let t77 = 0.4 * hr5z;
+    let ic3_23 = ir4_23 - t77;
+    let t78 = t71 + t72 + t76;
+    let t79 = m34 - t77;
+    let ic3_22 = ic4_33 + t75 - 0.049_890_779_989_254_03;
+    let ic3_33 = ir4_33 + 0.052_741_234_968_450_39;
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t90 = c3 * ic3_11 - s3 * t80;
-    let t91 = c3 * ir4_12;
-    let t92 = t91 - s3 * ic3_22;
+    let t80 = c3 * ic3_11 - s3 * t70;
+    let t81 = c3 * ir4_12;
+    let t82 = t81 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t93 = s3 * ic3_11;
-    let t94 = c3 * t80;
-    let t95 = t93 + t94;
-    let t96 = s3 * ir4_12;
-    let t97 = c3 * ic3_22;
-    let t98 = t96 + t97;
-    let t99 = s3 * ic3_13;
-    let t100 = c3 * ic3_23;
-    let m23 = t99 + t100;
-    let ir3_12 = c3 * t88 - s3 * t89;
-    let t101 = s3 * t88;
-    let t102 = c3 * t89;
-    let ir3_13 = t101 + t102;
-    let t103 = c3 * t90;
-    let t104 = -s3 * t92;
-    let ir3_22 = t103 + t104;
-    let t105 = s3 * t90;
-    let t106 = c3 * t92;
-    let ir3_23 = t105 + t106;
-    let ir3_33 = s3 * t95 + c3 * t98;
-    let ic2_11 = ic3_33 + 0.038_013_271_108_436_51;
-    let ic2_22 = ir3_22 + 0.038_013_271_108_436_51;
-    let ic2_33 = ir3_33 + 0.014_451_326_206_513_055;
-    let hr2x = c2 * hc3z - s2 * hr3y;
-    let hr2z = -s2 * hc3z - c2 * hr3y;
-    let t107 = s2 * n3at2y;
-    let t108 = -c2 * n3at2y;
-    let t109 = t108 - s2 * ic2_11;
-    let t110 = -s2 * ir3_12;
-    let t111 = t110 - c2 * ic2_22;
+    let t83 = s3 * ic3_11;
+    let t84 = c3 * t70;
+    let t85 = t83 + t84;
+    let t86 = s3 * ir4_12;
+    let t87 = c3 * ic3_22;
+    let t88 = t86 + t87;
+    let t89 = s3 * ic3_13;
+    let t90 = c3 * ic3_23;
+    let m23 = t89 + t90;
+    let ir3_12 = c3 * t78 - s3 * t79;
+    let t91 = s3 * t78;
+    let t92 = c3 * t79;
+    let ir3_13 = t91 + t92;
+    let t93 = c3 * t80;
+    let t94 = -s3 * t82;
+    let ir3_22 = t93 + t94;
+    let t95 = s3 * t80;
+    let t96 = c3 * t82;
+    let ir3_23 = t95 + t96;
+    let ir3_33 = s3 * t85 + c3 * t88;
+    let hc2x = hr4z + 0.935_252_132_973_681_4;
+    let ic2_11 = ic3_33 - 0.392_231_790_211_855;
+    let ic2_33 = ir3_33 + 0.406_683_116_418_368_1;
+    let hr2x = c2 * hc2x - s2 * hr3y;
+    let hr2z = -s2 * hc2x - c2 * hr3y;
+    let t97 = s2 * n3at2y;
+    let t98 = -c2 * n3at2y;
+    let t99 = t98 - s2 * ic2_11;
+    let t100 = -s2 * ir3_12;
+    let t101 = t100 - c2 * ir3_22;
     let m12 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33 = -s2 * t109 - c2 * t111;
-    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.100_144_536_452_111_24;
-    let t112 = -c3 * hr5z;
-    let f3at2y = t112 - s3 * hr4x;
-    let m13 = t108 - s2 * ic3_33 + 0.1 * hr3y;
-    let f4at3z = -t60 - t61;
-    let t113 = 0.4 * hr4z;
-    let n4at3y = ic4_33 + t113;
+    let ir2_33 = -s2 * t99 - c2 * t101;
+    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.530_389_597_772_402_6;
+    let t102 = -c3 * hr5z;
+    let f3at2y = t102 - s3 * hr4x;
+    let m13 = t98 - s2 * ic3_33 + 0.1 * hr3y;
+    let f4at3z = -t50 - t51;
+    let t103 = 0.4 * hr4z;
+    let n4at3y = ic4_33 + t103;
     let f4at2y = c3 * hr4z;
     let f4at2z = s3 * hr4z;
-    let n4at2y = t91 - s3 * n4at3y;
-    let t114 = c3 * n4at3y;
-    let m24 = t96 + t114;
+    let n4at2y = t81 - s3 * n4at3y;
+    let t104 = c3 * n4at3y;
+    let m24 = t86 + t104;
     let f4at1x = c2 * f4at3z - s2 * f4at2y;
     let m14 = -s2 * m34 - c2 * n4at2y + 0.1 * f4at2z;
-    let t115 = c4 * hr5z;
+    let t105 = c4 * hr5z;
     let f5at3z = s4 * hr5z;
-    let t116 = s4 * ic5_33;
-    let m35 = c4 * ic5_33 - t70;
-    let t117 = -0.4 * hr5y;
-    let t118 = 0.4 * t115;
-    let n5at3x = t63 + t116 + t117;
-    let n5at3y = m45 - t118;
-    let f5at2y = -c3 * t115 - s3 * hr5y;
-    let f5at2z = c3 * hr5y - s3 * t115;
+    let t106 = s4 * ic5_33;
+    let m35 = c4 * ic5_33 - t60;
+    let t107 = -0.4 * hr5y;
+    let t108 = 0.4 * t105;
+    let n5at3x = t53 + t106 + t107;
+    let n5at3y = m45 - t108;
+    let f5at2y = -c3 * t105 - s3 * hr5y;
+    let f5at2z = c3 * hr5y - s3 * t105;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
-    let t119 = s3 * n5at3x;
-    let t120 = c3 * n5at3y;
-    let m25 = t119 + t120;
+    let t109 = s3 * n5at3x;
+    let t110 = c3 * n5at3y;
+    let m25 = t109 + t110;
     let f5at1x = c2 * f5at3z - s2 * f5at2y;
     let m15 = -s2 * m35 - c2 * n5at2y + 0.1 * f5at2z;
-    let t121 = 0.001_613_521_986_883_718_3 * c6;
-    let n6at5y = ic6_33 + t121;
+    let t111 = 0.001_613_521_986_883_718_3 * c6;
+    let n6at5y = ic6_33 + t111;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t37 - s5 * n6at5y;
-    let t122 = c5 * n6at5y;
-    let m46 = t43 + t122;
+    let n6at4y = t27 - s5 * n6at5y;
+    let t112 = c5 * n6at5y;
+    let m46 = t33 + t112;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let f6at3z = -c4 * hr6x - s4 * f6at4y;
-    let t123 = s4 * m56;
-    let t124 = c4 * n6at4y;
+    let t113 = s4 * m56;
+    let t114 = c4 * n6at4y;
     let m36 = c4 * m56 - s4 * n6at4y;
-    let t125 = -0.4 * f6at4z;
-    let t126 = 0.4 * f6at3x;
-    let n6at3x = t123 + t124 + t125;
-    let n6at3y = m46 + t126;
+    let t115 = -0.4 * f6at4z;
+    let t116 = 0.4 * f6at3x;
+    let n6at3x = t113 + t114 + t115;
+    let n6at3y = m46 + t116;
     let f6at2y = c3 * f6at3x - s3 * f6at4z;
     let f6at2z = s3 * f6at3x + c3 * f6at4z;
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
-    let t127 = s3 * n6at3x;
-    let t128 = c3 * n6at3y;
-    let m26 = t127 + t128;
+    let t117 = s3 * n6at3x;
+    let t118 = c3 * n6at3y;
+    let m26 = t117 + t118;
     let f6at1x = c2 * f6at3z - s2 * f6at2y;
     let m16 = -s2 * m36 - c2 * n6at2y + 0.1 * f6at2z;
-    let t129 = 0.001_374_660_414_245_979 * s6;
-    let n7at5x = t129 - t16;
-    let m57 = t18 + 0.001_374_660_414_245_979 * c6;
+    let t119 = 0.001_374_660_414_245_979 * s6;
+    let n7at5x = t119 - t6;
+    let m57 = t8 + 0.001_374_660_414_245_979 * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
-    let t130 = s5 * n7at5x;
-    let t131 = c5 * m67;
-    let m47 = t130 + t131;
-    let t132 = s4 * m57;
-    let t133 = c4 * n7at4y;
-    let n7at3x = t132 + t133;
+    let t120 = s5 * n7at5x;
+    let t121 = c5 * m67;
+    let m47 = t120 + t121;
+    let t122 = s4 * m57;
+    let t123 = c4 * n7at4y;
+    let n7at3x = t122 + t123;
     let m37 = c4 * m57 - s4 * n7at4y;
     let n7at2y = c3 * n7at3x - s3 * m47;
-    let t134 = s3 * n7at3x;
-    let t135 = c3 * m47;
-    let m27 = t134 + t135;
+    let t124 = s3 * n7at3x;
+    let t125 = c3 * m47;
+    let m27 = t124 + t125;
     let m17 = -s2 * m37 - c2 * n7at2y;
     let m11 = ic1_33 + 0.04;
     let m22 = ic2_33 + 0.04;
@@ -5502,199 +4760,164 @@ pub fn forward_dynamics_derivatives(
     let m44 = ic4_33 + 0.04;
     let m55 = ic5_33 + 0.04;
     let m66 = ic6_33 + 0.04;
-    let t136 = 0.1 * qd[0] * qd[0];
+    let t126 = 0.1 * qd[0] * qd[0];
     let w2x = -s2 * qd[0];
-    let t137 = c2 * qd[0];
-    let t138 = c2 * t136;
-    let t139 = 9.81 * s2;
-    let a2x = -t138 - t139;
-    let a2y = s2 * t136 - 9.81 * c2;
-    let dw2x = -qd[1] * t137;
+    let t127 = c2 * qd[0];
+    let t128 = c2 * t126;
+    let t129 = 9.81 * s2;
+    let a2x = -t128 - t129;
+    let a2y = s2 * t126 - 9.81 * c2;
+    let dw2x = -qd[1] * t127;
     let dw2y = -qd[1] * w2x;
-    let t140 = c3 * t137;
-    let t141 = s3 * qd[1];
-    let w3x = t141 - t140;
-    let t142 = s3 * t137;
-    let t143 = c3 * qd[1];
-    let w3y = t142 + t143;
+    let t130 = c3 * t127;
+    let t131 = s3 * qd[1];
+    let w3x = t131 - t130;
+    let t132 = s3 * t127;
+    let t133 = c3 * qd[1];
+    let w3y = t132 + t133;
     let a3x = c3 * a2y;
     let a3y = -s3 * a2y;
-    let t144 = qd[2] * w3y;
-    let t145 = -qd[2] * w3x;
+    let t134 = qd[2] * w3y;
+    let t135 = -qd[2] * w3x;
     let w3z = qd[2] + w2x;
-    let dw3x = c3 * dw2y + t144;
-    let dw3y = t145 - s3 * dw2y;
-    let t146 = w3x * w3z;
-    let u3_13 = dw3y + t146;
-    let t147 = w3y * w3z;
-    let u3_23 = t147 - dw3x;
-    let t148 = a3x + 0.4 * u3_13;
+    let dw3x = c3 * dw2y + t134;
+    let dw3y = t135 - s3 * dw2y;
+    let t136 = w3x * w3z;
+    let u3_13 = dw3y + t136;
+    let t137 = w3y * w3z;
+    let u3_23 = t137 - dw3x;
+    let t138 = a3x + 0.4 * u3_13;
     let a4z = a3y + 0.4 * u3_23;
-    let t149 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
-    let t150 = c4 * w3z;
-    let t151 = s4 * w3x;
-    let w4x = t150 + t151;
+    let t139 = a2x - 0.4 * (w3x * w3x + w3y * w3y);
+    let t140 = c4 * w3z;
+    let t141 = s4 * w3x;
+    let w4x = t140 + t141;
     let w4y = c4 * w3x - s4 * w3z;
-    let t152 = c4 * t149;
-    let a4x = t152 + s4 * t148;
-    let t153 = -s4 * t149;
-    let a4y = t153 + c4 * t148;
-    let t154 = qd[3] * w4y;
-    let t155 = -qd[3] * w4x;
+    let t142 = c4 * t139;
+    let a4x = t142 + s4 * t138;
+    let t143 = -s4 * t139;
+    let a4y = t143 + c4 * t138;
+    let t144 = qd[3] * w4y;
+    let t145 = -qd[3] * w4x;
     let w4z = qd[3] + w3y;
-    let dw4x = c4 * dw2x + s4 * dw3x + t154;
-    let dw4y = c4 * dw3x - s4 * dw2x + t155;
-    let t156 = c5 * w4y;
-    let t157 = s5 * w4z;
-    let w5x = t156 + t157;
+    let dw4x = c4 * dw2x + s4 * dw3x + t144;
+    let dw4y = c4 * dw3x - s4 * dw2x + t145;
+    let t146 = c5 * w4y;
+    let t147 = s5 * w4z;
+    let w5x = t146 + t147;
     let w5y = c5 * w4z - s5 * w4y;
     let a5x = c5 * a4y + s5 * a4z;
     let a5y = c5 * a4z - s5 * a4y;
-    let t158 = qd[4] * w5y;
-    let t159 = -qd[4] * w5x;
+    let t148 = qd[4] * w5y;
+    let t149 = -qd[4] * w5x;
     let w5z = qd[4] + w4x;
-    let dw5x = c5 * dw4y + s5 * dw3y + t158;
-    let dw5y = c5 * dw3y - s5 * dw4y + t159;
-    let t160 = w5x * w5z;
-    let u5_13 = dw5y + t160;
-    let t161 = w5y * w5z;
-    let u5_23 = t161 - dw5x;
-    let t162 = w5x * w5x + w5y * w5y;
-    let t163 = a5x + 0.321 * u5_13;
+    let dw5x = c5 * dw4y + s5 * dw3y + t148;
+    let dw5y = c5 * dw3y - s5 * dw4y + t149;
+    let t150 = w5x * w5z;
+    let u5_13 = dw5y + t150;
+    let t151 = w5y * w5z;
+    let u5_23 = t151 - dw5x;
     let a6z = a5y + 0.321 * u5_23;
-    let t164 = -0.321 * t162;
-    let t165 = a4x + t164;
-    let t166 = c6 * w5z;
-    let t167 = s6 * w5x;
-    let w6x = t166 + t167;
+    let t152 = -0.321 * (w5x * w5x + w5y * w5y);
+    let t153 = c6 * w5z;
+    let t154 = s6 * w5x;
+    let w6x = t153 + t154;
     let w6y = c6 * w5x - s6 * w5z;
-    let a6x = c6 * t165 + s6 * t163;
-    let a6y = c6 * t163 - s6 * t165;
-    let t168 = qd[5] * w6y;
-    let t169 = -qd[5] * w6x;
+    let a6y = c6 * (a5x + 0.321 * u5_13) - s6 * (a4x + t152);
+    let t155 = qd[5] * w6y;
+    let t156 = -qd[5] * w6x;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw4x + s6 * dw5x + t168;
-    let dw6y = c6 * dw5x - s6 * dw4x + t169;
-    let t170 = c7 * w6y;
-    let t171 = s7 * w6z;
-    let w7x = t170 + t171;
+    let dw6x = c6 * dw4x + s6 * dw5x + t155;
+    let dw6y = c6 * dw5x - s6 * dw4x + t156;
+    let t157 = c7 * w6y;
+    let t158 = s7 * w6z;
+    let w7x = t157 + t158;
     let w7y = c7 * w6z - s7 * w6y;
-    let a7x = c7 * a6y + s7 * a6z;
-    let a7y = c7 * a6z - s7 * a6y;
-    let t172 = qd[6] * w7y;
-    let t173 = -qd[6] * w7x;
+    let t159 = -qd[6] * w7x;
     let w7z = qd[6] + w6x;
-    let dw7x = c7 * dw6y + s7 * dw5y + t172;
-    let dw7y = c7 * dw5y - s7 * dw6y + t173;
-    let t174 = w7x * w7z;
-    let u7_13 = dw7y + t174;
-    let t175 = w7y * w7z;
-    let u7_23 = t175 - dw7x;
-    let ac7x = a7x + 0.027_397_260_273_972_608 * u7_13;
-    let ac7y = a7y + 0.027_397_260_273_972_608 * u7_23;
-    let t176 = -0.027_397_260_273_972_608 * (w7x * w7x + w7y * w7y);
-    let ac7z = a6x + t176;
-    let f7x = 0.183_469_010_969_643_94 * ac7x;
-    let f7y = 0.183_469_010_969_643_94 * ac7y;
-    let f7z = 0.183_469_010_969_643_94 * ac7z;
-    let idw7x = 0.001_621_477_704_477_050_3 * dw7x;
-    let idw7y = 0.000_281_902_596_986_361_9 * dw7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x;
+    let dw7y = c7 * dw5y - s7 * dw6y + t159;
+    let idw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x
+        - 0.001_339_575_107_490_688_4 * dw7y;
     let idw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y
         + 0.001_374_660_414_245_979 * dw6x;
-    let iw7x = 0.001_621_477_704_477_050_3 * w7x;
-    let iw7y = 0.000_281_902_596_986_361_9 * w7y
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z;
+    let iw7y = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7z
+        - 0.001_339_575_107_490_688_4 * w7y;
     let iw7z = 0.000_000_000_000_000_000_013_552_527_156_068_805 * w7y
         + 0.001_374_660_414_245_979 * w7z;
-    let t177 = w7y * iw7z - w7z * iw7y;
-    let t178 = w7z * iw7x - w7x * iw7z;
-    let t179 = w7x * iw7y - w7y * iw7x;
-    let n7z = idw7z + t179;
-    let n7x = idw7x + t177 - 0.005_026_548_245_743_671 * ac7y;
-    let n7y = idw7y + t178 + 0.005_026_548_245_743_671 * ac7x;
-    let idw6x = 0.000_001_338_318_470_429_252 * dw6x;
-    let idw6y = 0.000_001_338_318_470_429_252 * dw6y;
-    let idw6z = 0.000_000_238_761_041_672_824_3 * dw5y;
-    let iw6x = 0.000_001_338_318_470_429_252 * w6x;
-    let iw6y = 0.000_001_338_318_470_429_252 * w6y;
-    let iw6z = 0.000_000_238_761_041_672_824_3 * w6z;
-    let t180 = w6y * iw6z - w6z * iw6y;
-    let t181 = w6z * iw6x - w6x * iw6z;
-    let t182 = w6x * iw6y - w6y * iw6x;
-    let f6x = f7z + 0.005_026_548_245_743_67 * a6x;
-    let f6y = c7 * f7x - s7 * f7y + 0.005_026_548_245_743_67 * a6y;
-    let f6z = s7 * f7x + c7 * f7y + 0.005_026_548_245_743_67 * a6z;
-    let n6x = n7z + idw6x + t180;
-    let n6y = c7 * n7x - s7 * n7y + idw6y + t181;
-    let n6z = s7 * n7x + c7 * n7y + idw6z + t182;
-    let t183 = s6 * f6x + c6 * f6y;
-    let ac5x = a5x + 0.132_104_840_074_462_7 * u5_13;
-    let ac5y = a5y + 0.132_104_840_074_462_7 * u5_23;
-    let t184 = -0.132_104_840_074_462_7 * t162;
-    let ac5z = a4x + t184;
-    let idw5x = 0.011_625_140_195_746_547 * dw5x;
-    let idw5y = 0.011_625_140_195_746_547 * dw5y;
-    let idw5z = 0.001_030_833_518_662_824_2 * dw4x;
-    let iw5x = 0.011_625_140_195_746_547 * w5x;
-    let iw5y = 0.011_625_140_195_746_547 * w5y;
-    let iw5z = 0.001_030_833_518_662_824_2 * w5z;
-    let t185 = w5y * iw5z - w5z * iw5y;
-    let t186 = w5z * iw5x - w5x * iw5z;
-    let t187 = w5x * iw5y - w5y * iw5x;
-    let f5x = t183 + 0.928_183_549_503_104_3 * ac5x;
-    let f5y = f6z + 0.928_183_549_503_104_3 * ac5y;
-    let f5z = c6 * f6x - s6 * f6y + 0.928_183_549_503_104_3 * ac5z;
-    let n5x = s6 * n6x + c6 * n6y - 0.321 * f6z + idw5x + t185
-        - 0.122_617_539_366_854_72 * ac5y;
-    let n5y = n6z + 0.321 * t183 + idw5y + t186 + 0.122_617_539_366_854_72 * ac5x;
-    let n5z = c6 * n6x - s6 * n6y + idw5z + t187;
-    let idw4x = 0.000_883_968_774_496_481_5 * dw4x;
-    let idw4y = 0.000_883_968_774_496_481_5 * dw4y;
-    let idw4z = 0.000_635_154_636_332_17 * dw3y;
-    let iw4x = 0.000_883_968_774_496_481_5 * w4x;
-    let iw4y = 0.000_883_968_774_496_481_5 * w4y;
-    let iw4z = 0.000_635_154_636_332_17 * w4z;
-    let t188 = w4y * iw4z - w4z * iw4y;
-    let t189 = w4z * iw4x - w4x * iw4z;
-    let t190 = w4x * iw4y - w4y * iw4x;
-    let f4x = f5z + 0.407_150_407_905_237_15 * a4x;
-    let f4y = c5 * f5x - s5 * f5y + 0.407_150_407_905_237_15 * a4y;
-    let f4z = s5 * f5x + c5 * f5y + 0.407_150_407_905_237_15 * a4z;
-    let n4x = n5z + idw4x + t188;
-    let n4y = c5 * n5x - s5 * n5y + idw4y + t189;
-    let n4z = s5 * n5x + c5 * n5y + idw4z + t190;
-    let t191 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + 0.190_029_325_513_196_48 * u3_13;
-    let ac3y = a3y + 0.190_029_325_513_196_48 * u3_23;
-    let idw3x = 0.036_631_873_645_480_16 * dw3x;
-    let idw3y = 0.036_631_873_645_480_16 * dw3y;
-    let idw3z = 0.002_850_454_979_196_319_6 * dw2x;
-    let iw3x = 0.036_631_873_645_480_16 * w3x;
-    let iw3y = 0.036_631_873_645_480_16 * w3y;
-    let iw3z = 0.002_850_454_979_196_319_6 * w3z;
-    let t192 = w3y * iw3z - w3z * iw3y;
-    let t193 = w3z * iw3x - w3x * iw3z;
-    let t194 = w3x * iw3y - w3y * iw3x;
-    let f3x = t191 + 1.714_052_951_798_591_2 * ac3x;
-    let f3y = f4z + 1.714_052_951_798_591_2 * ac3y;
-    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + idw3x + t192
-        - 0.325_720_326_324_189_8 * ac3y;
-    let n3y = n4z + 0.4 * t191 + idw3y + t193 + 0.325_720_326_324_189_8 * ac3x;
-    let n3z = c4 * n4x - s4 * n4y + idw3z + t194;
-    let f2z = s3 * f3x + c3 * f3y;
-    let idw2x = 0.038_013_271_108_436_51 * dw2x;
-    let idw2y = 0.038_013_271_108_436_51 * dw2y;
-    let t195 = -0.038_013_271_108_436_51 * w2x;
-    let t196 = 0.038_013_271_108_436_51 * t137;
-    let iw2z = 0.014_451_326_206_513_055 * qd[1];
-    let t197 = t137 * iw2z;
-    let t198 = qd[1] * t196;
-    let t199 = t198 - t197;
-    let t200 = -qd[1] * t195 - w2x * iw2z;
-    let n2x = n3z + idw2x + t199;
-    let n2y = c3 * n3x - s3 * n3y + idw2y + t200;
-    let n2z = s3 * n3x + c3 * n3y - w2x * t196 - t137 * t195;
+    let n7x = w7y * iw7z - w7z * iw7y;
+    let t160 = -w7x * iw7z;
+    let t161 = w7x * iw7y;
+    let n7y = idw7y + t160;
+    let n7z = idw7z + t161;
+    let t162 = c7 * n7x;
+    let t163 = s7 * n7x;
+    let t164 = w6x * w6y;
+    let t165 = w6x * w6z;
+    let t166 = t165 - dw6y;
+    let t167 = 0.005_026_548_245_743_671 * (w6y * w6y + w6z * w6z);
+    let f6y = 0.005_026_548_245_743_671 * (dw5y + t164);
+    let f6z = 0.005_026_548_245_743_671 * t166;
+    let idw6x = -0.001_759_191_355_045_370_5 * dw6x;
+    let idw6z = 0.001_759_430_116_087_043 * dw5y;
+    let t168 = 0.001_759_191_355_045_370_5 * w6x;
+    let iw6z = 0.001_759_430_116_087_043 * w6z;
+    let t169 = w6y * iw6z;
+    let t170 = -w6z * t168 - w6x * iw6z;
+    let t171 = w6y * t168;
+    let n6x = n7z + idw6x + t169;
+    let n6y = t162 - s7 * n7y + t170 - 0.005_026_548_245_743_671 * a6z;
+    let n6z = t163 + c7 * n7y + idw6z + t171 + 0.005_026_548_245_743_671 * a6y;
+    let t172 = -c6 * t167;
+    let f5z = t172 - s6 * f6y;
+    let t173 = s6 * t167;
+    let f5x = c6 * f6y - t173;
+    let idw5y = -0.001_760_529_673_515_806_8 * dw5y;
+    let idw5z = 0.002_791_363_192_178_624 * dw4x;
+    let t174 = 0.001_760_529_673_515_806_8 * w5y;
+    let iw5z = 0.002_791_363_192_178_624 * w5z;
+    let t175 = w5y * iw5z + w5z * t174;
+    let t176 = -w5x * iw5z;
+    let t177 = -w5x * t174;
+    let n5x = s6 * n6x + c6 * n6y - 0.001_613_521_986_883_718_3 * t166 + t175;
+    let n5y = n6z + 0.321 * f5x + idw5y + t176;
+    let n5z = c6 * n6x - s6 * n6y + idw5z + t177;
+    let t178 = w4x * w4y;
+    let t179 = w4x * w4z;
+    let t180 = -0.183_124_613_874_994_12 * (w4y * w4y + w4z * w4z);
+    let idw4x = -0.049_006_811_214_757_58 * dw4x;
+    let idw4z = 0.049_641_965_851_089_764 * dw3y;
+    let t181 = 0.049_006_811_214_757_58 * w4x;
+    let iw4z = 0.049_641_965_851_089_764 * w4z;
+    let t182 = w4y * iw4z;
+    let t183 = -w4z * t181 - w4x * iw4z;
+    let t184 = w4y * t181;
+    let f4x = f5z + t180;
+    let f4y = c5 * f5x - s5 * f6z + 0.183_124_613_874_994_12 * (dw3y + t178);
+    let f4z = s5 * f5x + c5 * f6z + 0.183_124_613_874_994_12 * (t179 - dw4y);
+    let n4x = n5z + idw4x + t182;
+    let n4y = c5 * n5x - s5 * n5y + t183 - 0.183_124_613_874_994_12 * a4z;
+    let n4z = s5 * n5x + c5 * n5y + idw4z + t184 + 0.183_124_613_874_994_12 * a4y;
+    let f3x = s4 * f4x + c4 * f4y;
+    let idw3y = -0.049_890_779_989_254_03 * dw3y;
+    let idw3z = 0.052_741_234_968_450_39 * dw2x;
+    let t185 = 0.049_890_779_989_254_03 * w3y;
+    let iw3z = 0.052_741_234_968_450_39 * w3z;
+    let t186 = w3y * iw3z + w3z * t185;
+    let t187 = -w3x * iw3z;
+    let t188 = -w3x * t185;
+    let n3x = s4 * n4x + c4 * n4y - 0.4 * f4z + t186;
+    let n3y = n4z + 0.4 * f3x + idw3y + t187;
+    let n3z = c4 * n4x - s4 * n4y + idw3z + t188;
+    let idw2x = -0.392_231_790_211_855 * dw2x;
+    let iw2x = -0.392_231_790_211_855 * w2x;
+    let iw2z = 0.406_683_116_418_368_1 * qd[1];
+    let t189 = t127 * iw2z;
+    let t190 = -w2x * iw2z;
+    let t191 = qd[1] * iw2x + t190;
+    let f2z = s3 * f3x + c3 * f4z - 1.870_504_265_947_362_7 * dw2y;
+    let n2x = n3z + idw2x - t189;
+    let n2y = c3 * n3x - s3 * n3y + t191;
+    let n2z = s3 * n3x + c3 * n3y + t127 * iw2x + 0.935_252_132_973_681_4 * a2y;
     let n1z = 0.1 * f2z - (s2 * n2x + c2 * n2y);
     let tau1 = qd[0] + n1z;
     let tau2 = qd[1] + n2z;
@@ -5760,254 +4983,257 @@ pub fn forward_dynamics_derivatives(
         - l72 * qdd7;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6 - l71 * qdd7;
-    let t201 = t138 + t139;
-    let t202 = -c3 * w2x;
-    let t203 = -s3 * w2x;
-    let t204 = t140 - t141;
-    let t205 = c3 * t201;
-    let t206 = s3 * t201;
-    let t207 = t137 * w3x;
-    let t208 = t137 * w3y;
-    let t210 = c4 * t137;
-    let t211 = s4 * t137;
-    let t212 = -t156 - t157;
-    let t214 = -t166 - t167;
-    let t215 = -t170 - t171;
-    let t216 = 0.002_850_454_979_196_319_6 * t137;
-    let t217 = t137 * iw3y - w3y * t216;
-    let t218 = w3x * t216 - t137 * iw3x;
+    let t192 = t128 + t129;
+    let t193 = -c3 * w2x;
+    let t194 = -s3 * w2x;
+    let t195 = t130 - t131;
+    let t196 = c3 * t192;
+    let t197 = s3 * t192;
+    let t198 = t127 * w3x;
+    let t199 = t127 * w3y;
+    let t201 = c4 * t127;
+    let t202 = s4 * t127;
+    let t203 = -t146 - t147;
+    let t204 = -t153 - t154;
+    let t205 = -t157 - t158;
+    let t211 = 0.052_741_234_968_450_39 * t127;
+    let t212 = -w3y * t211 - t127 * t185;
+    let t213 = w3x * t211;
+    let t214 = 0.392_231_790_211_855 * t127;
+    let t215 = t189 + qd[1] * t214;
+    let t216 = w2x * iw2x + t127 * t214 + 0.935_252_132_973_681_4 * t192;
     let dm12_dq2 = s2 * ir3_23 - c2 * ir3_13;
-    let dir2_33_dq2 = -(c2 * t109 + s2 * (t107 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ir3_12) - s2 * t111);
+    let dir2_33_dq2 = -(c2 * t99 + s2 * (t97 - c2 * ic2_11))
+        - (c2 * (s2 * ir3_22 - c2 * ir3_12) - s2 * t101);
     let dic1_33_dq2 = dir2_33_dq2 + 0.2 * hr2z;
-    let dm13_dq2 = t107 - c2 * ic3_33;
+    let dm13_dq2 = t97 - c2 * ic3_33;
     let dm14_dq2 = s2 * n4at2y - c2 * m34;
     let dm15_dq2 = s2 * n5at2y - c2 * m35;
     let dm16_dq2 = s2 * n6at2y - c2 * m36;
     let dm17_dq2 = s2 * n7at2y - c2 * m37;
-    let t219 = -t93 - t94;
-    let t220 = -t96 - t97;
-    let dn3at2y_dq3 = -t99 - t100;
-    let dir3_12_dq3 = -t101 - t102;
-    let dir3_22_dq3 = c3 * t219 - t105 - (t106 + s3 * t220);
-    let dir3_23_dq3 = t103 + s3 * t219 + t104 + c3 * t220;
-    let dir3_33_dq3 = t105 + c3 * t95 + t106 - s3 * t98;
-    let t221 = c2 * dn3at2y_dq3;
-    let dm12_dq3 = t110 - c2 * dir3_23_dq3;
-    let dir2_33_dq3 = s2 * t221 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
+    let t217 = -t83 - t84;
+    let t218 = -t86 - t87;
+    let dn3at2y_dq3 = -t89 - t90;
+    let dir3_12_dq3 = -t91 - t92;
+    let dir3_22_dq3 = c3 * t217 - t95 - (t96 + s3 * t218);
+    let dir3_23_dq3 = t93 + s3 * t217 + t94 + c3 * t218;
+    let dir3_33_dq3 = t95 + c3 * t85 + t96 - s3 * t88;
+    let t219 = c2 * dn3at2y_dq3;
+    let dm12_dq3 = t100 - c2 * dir3_23_dq3;
+    let dir2_33_dq3 = s2 * t219 - c2 * (-s2 * dir3_12_dq3 - c2 * dir3_22_dq3);
     let dic1_33_dq3 = dir2_33_dq3 - 0.2 * s2 * f3at2y;
-    let dm13_dq3 = 0.1 * f3at2y - t221;
-    let dn4at2y_dq3 = -t96 - t114;
-    let t222 = 0.1 * f4at2y;
-    let dm14_dq3 = t222 - c2 * dn4at2y_dq3;
-    let dn5at2y_dq3 = -t119 - t120;
-    let t223 = 0.1 * f5at2y;
-    let dm15_dq3 = t223 - c2 * dn5at2y_dq3;
-    let dn6at2y_dq3 = -t127 - t128;
-    let t224 = 0.1 * f6at2y;
-    let dm16_dq3 = t224 - c2 * dn6at2y_dq3;
-    let dn7at2y_dq3 = -t134 - t135;
+    let dm13_dq3 = 0.1 * f3at2y - t219;
+    let dn4at2y_dq3 = -t86 - t104;
+    let t220 = 0.1 * f4at2y;
+    let dm14_dq3 = t220 - c2 * dn4at2y_dq3;
+    let dn5at2y_dq3 = -t109 - t110;
+    let t221 = 0.1 * f5at2y;
+    let dm15_dq3 = t221 - c2 * dn5at2y_dq3;
+    let dn6at2y_dq3 = -t117 - t118;
+    let t222 = 0.1 * f6at2y;
+    let dm16_dq3 = t222 - c2 * dn6at2y_dq3;
+    let dn7at2y_dq3 = -t124 - t125;
     let dm17_dq3 = -c2 * dn7at2y_dq3;
-    let t225 = -t62 - t63;
-    let t226 = -t65 - t66;
-    let dm34_dq4 = -t68 - t69;
-    let dir4_11_dq4 = t76 + t81 + t77 + t82;
-    let dir4_13_dq4 = t83 - t74 - (t75 + t84);
-    let dir4_23_dq4 = -t78 - t79;
-    let dir4_33_dq4 = c4 * t225 - t81 - (t82 + s4 * t226);
+    let t223 = -t52 - t53;
+    let t224 = -t55 - t56;
+    let dm34_dq4 = -t58 - t59;
+    let dir4_11_dq4 = t66 + t71 + t67 + t72;
+    let dir4_13_dq4 = t73 - t64 - (t65 + t74);
+    let dir4_23_dq4 = -t68 - t69;
+    let dir4_33_dq4 = c4 * t223 - t71 - (t72 + s4 * t224);
     let dic3_22_dq4 = 0.8 * f4at3z;
     let dic3_11_dq4 = dir4_11_dq4 + dic3_22_dq4;
-    let dic3_13_dq4 = dir4_13_dq4 - t113;
-    let t227 = t83 + s4 * t225 + c4 * t226 - t84 - t113;
-    let t228 = c3 * dic3_11_dq4 - s3 * ir4_23;
-    let t229 = c3 * m34;
-    let t230 = t229 - s3 * dic3_22_dq4;
+    let dic3_13_dq4 = dir4_13_dq4 - t103;
+    let t225 = t73 + s4 * t223 + c4 * t224 - t74 - t103;
+    let t226 = c3 * dic3_11_dq4 - s3 * ir4_23;
+    let t227 = c3 * m34;
+    let t228 = t227 - s3 * dic3_22_dq4;
     let dn3at2y_dq4 = c3 * dic3_13_dq4 - s3 * dir4_23_dq4;
-    let t231 = s3 * m34;
+    let t229 = s3 * m34;
     let dm23_dq4 = s3 * dic3_13_dq4 + c3 * dir4_23_dq4;
-    let dir3_12_dq4 = c3 * t227 - s3 * dm34_dq4;
-    let dir3_13_dq4 = s3 * t227 + c3 * dm34_dq4;
-    let dir3_22_dq4 = c3 * t228 - s3 * t230;
-    let dir3_23_dq4 = s3 * t228 + c3 * t230;
+    let dir3_12_dq4 = c3 * t225 - s3 * dm34_dq4;
+    let dir3_13_dq4 = s3 * t225 + c3 * dm34_dq4;
+    let dir3_22_dq4 = c3 * t226 - s3 * t228;
+    let dir3_23_dq4 = s3 * t226 + c3 * t228;
     let dir3_33_dq4 = s3 * (s3 * dic3_11_dq4 + c3 * ir4_23)
-        + c3 * (t231 + c3 * dic3_22_dq4);
-    let t232 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
+        + c3 * (t229 + c3 * dic3_22_dq4);
+    let t230 = -s2 * dir4_33_dq4 - c2 * dn3at2y_dq4;
     let dm12_dq4 = -s2 * dir3_13_dq4 - c2 * dir3_23_dq4;
-    let dir2_33_dq4 = -s2 * t232 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
+    let dir2_33_dq4 = -s2 * t230 - c2 * (-s2 * dir3_12_dq4 - c2 * dir3_22_dq4);
     let dic1_33_dq4 = dir2_33_dq4 + 0.2 * f4at1x;
-    let dm13_dq4 = t222 + t232;
+    let dm13_dq4 = t220 + t230;
     let dn4at3y_dq4 = 0.4 * f4at3z;
     let df4at2z_dq4 = s3 * f4at3z;
-    let dn4at2y_dq4 = t229 - s3 * dn4at3y_dq4;
-    let dm24_dq4 = t231 + c3 * dn4at3y_dq4;
+    let dn4at2y_dq4 = t227 - s3 * dn4at3y_dq4;
+    let dm24_dq4 = t229 + c3 * dn4at3y_dq4;
     let dm14_dq4 = -s2 * dm34_dq4 - c2 * dn4at2y_dq4 + 0.1 * df4at2z_dq4;
-    let dm35_dq4 = -t63 - t116;
+    let dm35_dq4 = -t53 - t106;
     let dn5at3y_dq4 = 0.4 * f5at3z;
     let df5at2z_dq4 = s3 * f5at3z;
     let dn5at2y_dq4 = c3 * m35 - s3 * dn5at3y_dq4;
     let dm25_dq4 = s3 * m35 + c3 * dn5at3y_dq4;
-    let t233 = 0.1 * df5at2z_dq4;
-    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t233;
-    let dm36_dq4 = -t123 - t124;
+    let t231 = 0.1 * df5at2z_dq4;
+    let dm15_dq4 = -s2 * dm35_dq4 - c2 * dn5at2y_dq4 + t231;
+    let dm36_dq4 = -t113 - t114;
     let dn6at3y_dq4 = 0.4 * f6at3z;
     let df6at2z_dq4 = s3 * f6at3z;
     let dn6at2y_dq4 = c3 * m36 - s3 * dn6at3y_dq4;
     let dm26_dq4 = s3 * m36 + c3 * dn6at3y_dq4;
-    let t234 = 0.1 * df6at2z_dq4;
-    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t234;
-    let dm37_dq4 = -t132 - t133;
+    let t232 = 0.1 * df6at2z_dq4;
+    let dm16_dq4 = -s2 * dm36_dq4 - c2 * dn6at2y_dq4 + t232;
+    let dm37_dq4 = -t122 - t123;
     let dn7at2y_dq4 = c3 * m37;
     let dm27_dq4 = s3 * m37;
     let dm17_dq4 = -s2 * dm37_dq4 - c2 * dn7at2y_dq4;
-    let t235 = -t40 - t41;
-    let t236 = -t43 - t44;
-    let dn5at4y_dq5 = -t46 - t47;
-    let dir5_12_dq5 = -t49 - t50;
-    let dir5_22_dq5 = c5 * t235 - t53 - (t54 + s5 * t236);
-    let dir5_23_dq5 = t51 + s5 * t235 + c5 * t236 - t52;
-    let t237 = t51 - t58 - (t52 + t59);
-    let dir5_33_dq5 = t53 + t55 + t54 + t56;
-    let t238 = c4 * dn5at4y_dq5;
-    let t239 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
-    let dir4_12_dq5 = t65 + c4 * dir5_23_dq5;
-    let t240 = s4 * dn5at4y_dq5;
-    let t241 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
-    let dm34_dq5 = t72 - s4 * dir5_23_dq5;
-    let dir4_11_dq5 = s4 * t238 + c4 * t239;
-    let dir4_13_dq5 = c4 * t238 - s4 * t239;
-    let t242 = t70 + c4 * t237;
-    let dir4_23_dq5 = t63 - s4 * t237;
-    let dir4_33_dq5 = -c4 * t240 - s4 * t241;
-    let t243 = 0.8 * f5at3z;
-    let dic3_11_dq5 = dir4_11_dq5 + t243;
-    let dic3_13_dq5 = t118 + dir4_13_dq5;
-    let dic3_22_dq5 = dir5_33_dq5 + t243;
-    let dic3_23_dq5 = t117 + dir4_23_dq5;
-    let t244 = t118 + c4 * t241 - s4 * t240;
-    let t245 = t117 + dm34_dq5;
-    let t246 = c3 * dic3_11_dq5 - s3 * t242;
-    let t247 = c3 * dir4_12_dq5;
-    let t248 = t247 - s3 * dic3_22_dq5;
+    let t233 = -t30 - t31;
+    let t234 = -t33 - t34;
+    let dn5at4y_dq5 = -t36 - t37;
+    let dir5_12_dq5 = -t39 - t40;
+    let dir5_22_dq5 = c5 * t233 - t43 - (t44 + s5 * t234);
+    let dir5_23_dq5 = t41 + s5 * t233 + c5 * t234 - t42;
+    let t235 = t41 - t48 - (t42 + t49);
+    let dir5_33_dq5 = t43 + t45 + t44 + t46;
+    let t236 = c4 * dn5at4y_dq5;
+    let t237 = s4 * dir5_12_dq5 + c4 * dir5_22_dq5;
+    let dir4_12_dq5 = t55 + c4 * dir5_23_dq5;
+    let t238 = s4 * dn5at4y_dq5;
+    let t239 = c4 * dir5_12_dq5 - s4 * dir5_22_dq5;
+    let dm34_dq5 = t62 - s4 * dir5_23_dq5;
+    let dir4_11_dq5 = s4 * t236 + c4 * t237;
+    let dir4_13_dq5 = c4 * t236 - s4 * t237;
+    let t240 = t60 + c4 * t235;
+    let dir4_23_dq5 = t53 - s4 * t235;
+    let dir4_33_dq5 = -c4 * t238 - s4 * t239;
+    let t241 = 0.8 * f5at3z;
+    let dic3_11_dq5 = dir4_11_dq5 + t241;
+    let dic3_13_dq5 = t108 + dir4_13_dq5;
+    let dic3_22_dq5 = dir5_33_dq5 + t241;
+    let dic3_23_dq5 = t107 + dir4_23_dq5;
+    let t242 = t108 + c4 * t239 - s4 * t238;
+    let t243 = t107 + dm34_dq5;
+    let t244 = c3 * dic3_11_dq5 - s3 * t240;
+    let t245 = c3 * dir4_12_dq5;
+    let t246 = t245 - s3 * dic3_22_dq5;
     let dn3at2y_dq5 = c3 * dic3_13_dq5 - s3 * dic3_23_dq5;
-    let t249 = s3 * dir4_12_dq5;
+    let t247 = s3 * dir4_12_dq5;
     let dm23_dq5 = s3 * dic3_13_dq5 + c3 * dic3_23_dq5;
-    let dir3_12_dq5 = c3 * t244 - s3 * t245;
-    let dir3_13_dq5 = s3 * t244 + c3 * t245;
-    let dir3_22_dq5 = c3 * t246 - s3 * t248;
-    let dir3_23_dq5 = s3 * t246 + c3 * t248;
-    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t242)
-        + c3 * (t249 + c3 * dic3_22_dq5);
-    let t250 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
+    let dir3_12_dq5 = c3 * t242 - s3 * t243;
+    let dir3_13_dq5 = s3 * t242 + c3 * t243;
+    let dir3_22_dq5 = c3 * t244 - s3 * t246;
+    let dir3_23_dq5 = s3 * t244 + c3 * t246;
+    let dir3_33_dq5 = s3 * (s3 * dic3_11_dq5 + c3 * t240)
+        + c3 * (t247 + c3 * dic3_22_dq5);
+    let t248 = -s2 * dir4_33_dq5 - c2 * dn3at2y_dq5;
     let dm12_dq5 = -s2 * dir3_13_dq5 - c2 * dir3_23_dq5;
-    let dir2_33_dq5 = -s2 * t250 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
+    let dir2_33_dq5 = -s2 * t248 - c2 * (-s2 * dir3_12_dq5 - c2 * dir3_22_dq5);
     let dic1_33_dq5 = dir2_33_dq5 + 0.2 * f5at1x;
-    let dm13_dq5 = t223 + t250;
+    let dm13_dq5 = t221 + t248;
     let dn4at3y_dq5 = dn5at3y_dq4 + dir5_33_dq5;
-    let dn4at2y_dq5 = t247 - s3 * dn4at3y_dq5;
-    let dm24_dq5 = t249 + c3 * dn4at3y_dq5;
-    let dm14_dq5 = t233 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3x_dq5 = t87 + t238;
-    let dn5at3y_dq5 = n5at4y - 0.4 * t61;
-    let df5at2z_dq5 = t112 - s3 * t61;
+    let dn4at2y_dq5 = t245 - s3 * dn4at3y_dq5;
+    let dm24_dq5 = t247 + c3 * dn4at3y_dq5;
+    let dm14_dq5 = t231 - s2 * dm34_dq5 - c2 * dn4at2y_dq5;
+    let dn5at3x_dq5 = t77 + t236;
+    let dn5at3y_dq5 = n5at4y - 0.4 * t51;
+    let df5at2z_dq5 = t102 - s3 * t51;
     let dn5at2y_dq5 = c3 * dn5at3x_dq5 - s3 * dn5at3y_dq5;
     let dm25_dq5 = s3 * dn5at3x_dq5 + c3 * dn5at3y_dq5;
-    let dm15_dq5 = s2 * t240 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
-    let dn6at4y_dq5 = -t43 - t122;
-    let t251 = c4 * f6at4z;
+    let dm15_dq5 = s2 * t238 - c2 * dn5at2y_dq5 + 0.1 * df5at2z_dq5;
+    let dn6at4y_dq5 = -t33 - t112;
+    let t249 = c4 * f6at4z;
     let dm36_dq5 = -s4 * dn6at4y_dq5;
-    let t252 = -0.4 * f6at4y;
-    let t253 = -0.4 * t251;
-    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t252;
-    let dn6at3y_dq5 = n6at4y + t253;
-    let df6at2z_dq5 = c3 * f6at4y - s3 * t251;
+    let t250 = -0.4 * f6at4y;
+    let t251 = -0.4 * t249;
+    let dn6at3x_dq5 = c4 * dn6at4y_dq5 + t250;
+    let dn6at3y_dq5 = n6at4y + t251;
+    let df6at2z_dq5 = c3 * f6at4y - s3 * t249;
     let dn6at2y_dq5 = c3 * dn6at3x_dq5 - s3 * dn6at3y_dq5;
     let dm26_dq5 = s3 * dn6at3x_dq5 + c3 * dn6at3y_dq5;
-    let t254 = 0.1 * df6at2z_dq5;
-    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t254;
-    let dn7at4y_dq5 = -t130 - t131;
+    let t252 = 0.1 * df6at2z_dq5;
+    let dm16_dq5 = -s2 * dm36_dq5 - c2 * dn6at2y_dq5 + t252;
+    let dn7at4y_dq5 = -t120 - t121;
     let dn7at3x_dq5 = c4 * dn7at4y_dq5;
     let dm37_dq5 = -s4 * dn7at4y_dq5;
     let dn7at2y_dq5 = c3 * dn7at3x_dq5 - s3 * n7at4y;
     let dm27_dq5 = s3 * dn7at3x_dq5 + c3 * n7at4y;
     let dm17_dq5 = -s2 * dm37_dq5 - c2 * dn7at2y_dq5;
-    let t255 = t16 - t15;
-    let t256 = t18 - t19;
-    let dm56_dq6 = -dm57_dq7 - t21;
-    let dir6_11_dq6 = t26 + t30 + t27 + t31;
-    let dir6_13_dq6 = t32 - t24 - (t25 + t33);
-    let dir6_23_dq6 = -dm57_dq7 - t28;
-    let dir6_33_dq6 = c6 * t255 - t30 - (t31 + s6 * t256);
+    let t253 = t5 + t6;
+    let t254 = t8 + t9;
+    let dm56_dq6 = -dm57_dq7 - t11;
+    let dir6_11_dq6 = t16 + t20 + t17 + t21;
+    let dir6_13_dq6 = t22 - t14 - (t15 + t23);
+    let dir6_23_dq6 = -dm57_dq7 - t18;
+    let dir6_33_dq6 = c6 * t253 - t20 - (t21 + s6 * t254);
     let dic5_22_dq6 = -0.003_227_043_973_767_436_7 * s6;
     let dic5_11_dq6 = dir6_11_dq6 + dic5_22_dq6;
-    let dic5_13_dq6 = dir6_13_dq6 - t121;
-    let t257 = t32 + s6 * t255 + c6 * t256 - t33 - t121;
-    let t258 = t39 + c5 * dic5_11_dq6;
-    let t259 = t50 - s5 * dic5_22_dq6;
+    let dic5_13_dq6 = dir6_13_dq6 - t111;
+    let t255 = t22 + s6 * t253 + c6 * t254 - t23 - t111;
+    let t256 = t29 + c5 * dic5_11_dq6;
+    let t257 = t40 - s5 * dic5_22_dq6;
     let dn5at4y_dq6 = c5 * dic5_13_dq6 - s5 * dir6_23_dq6;
-    let t260 = t47 + s5 * dic5_11_dq6;
-    let t261 = t48 + c5 * dic5_22_dq6;
+    let t258 = t37 + s5 * dic5_11_dq6;
+    let t259 = t38 + c5 * dic5_22_dq6;
     let dm45_dq6 = s5 * dic5_13_dq6 + c5 * dir6_23_dq6;
-    let dir5_12_dq6 = c5 * t257 - s5 * dm56_dq6;
-    let dir5_13_dq6 = s5 * t257 + c5 * dm56_dq6;
-    let dir5_22_dq6 = c5 * t258 - s5 * t259;
-    let dir5_23_dq6 = s5 * t258 + c5 * t259;
-    let t262 = c5 * t260 - s5 * t261;
-    let dir5_33_dq6 = s5 * t260 + c5 * t261;
-    let t263 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
-    let t264 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
+    let dir5_12_dq6 = c5 * t255 - s5 * dm56_dq6;
+    let dir5_13_dq6 = s5 * t255 + c5 * dm56_dq6;
+    let dir5_22_dq6 = c5 * t256 - s5 * t257;
+    let dir5_23_dq6 = s5 * t256 + c5 * t257;
+    let t260 = c5 * t258 - s5 * t259;
+    let dir5_33_dq6 = s5 * t258 + c5 * t259;
+    let t261 = s4 * dir6_33_dq6 + c4 * dn5at4y_dq6;
+    let t262 = s4 * dir5_12_dq6 + c4 * dir5_22_dq6;
     let dir4_12_dq6 = s4 * dir5_13_dq6 + c4 * dir5_23_dq6;
     let dm35_dq6 = c4 * dir6_33_dq6 - s4 * dn5at4y_dq6;
-    let t265 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
+    let t263 = c4 * dir5_12_dq6 - s4 * dir5_22_dq6;
     let dm34_dq6 = c4 * dir5_13_dq6 - s4 * dir5_23_dq6;
-    let dir4_11_dq6 = s4 * t263 + c4 * t264;
-    let dir4_13_dq6 = c4 * t263 - s4 * t264;
-    let t266 = s4 * dm45_dq6 + c4 * t262;
-    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t262;
-    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t265;
-    let t267 = 0.8 * f6at3z;
-    let dic3_11_dq6 = dir4_11_dq6 + t267;
-    let dic3_13_dq6 = dir4_13_dq6 - t126;
-    let dic3_22_dq6 = dir5_33_dq6 + t267;
-    let dic3_23_dq6 = t125 + dir4_23_dq6;
-    let t268 = s4 * dm35_dq6 + c4 * t265 - t126;
-    let t269 = t125 + dm34_dq6;
-    let t270 = c3 * dic3_11_dq6 - s3 * t266;
-    let t271 = c3 * dir4_12_dq6;
-    let t272 = t271 - s3 * dic3_22_dq6;
+    let dir4_11_dq6 = s4 * t261 + c4 * t262;
+    let dir4_13_dq6 = c4 * t261 - s4 * t262;
+    let t264 = s4 * dm45_dq6 + c4 * t260;
+    let dir4_23_dq6 = c4 * dm45_dq6 - s4 * t260;
+    let dir4_33_dq6 = c4 * dm35_dq6 - s4 * t263;
+    let t265 = 0.8 * f6at3z;
+    let dic3_11_dq6 = dir4_11_dq6 + t265;
+    let dic3_13_dq6 = dir4_13_dq6 - t116;
+    let dic3_22_dq6 = dir5_33_dq6 + t265;
+    let dic3_23_dq6 = t115 + dir4_23_dq6;
+    let t266 = s4 * dm35_dq6 + c4 * t263 - t116;
+    let t267 = t115 + dm34_dq6;
+    let t268 = c3 * dic3_11_dq6 - s3 * t264;
+    let t269 = c3 * dir4_12_dq6;
+    let t270 = t269 - s3 * dic3_22_dq6;
     let dn3at2y_dq6 = c3 * dic3_13_dq6 - s3 * dic3_23_dq6;
-    let t273 = s3 * dir4_12_dq6;
+    let t271 = s3 * dir4_12_dq6;
     let dm23_dq6 = s3 * dic3_13_dq6 + c3 * dic3_23_dq6;
-    let dir3_12_dq6 = c3 * t268 - s3 * t269;
-    let dir3_13_dq6 = s3 * t268 + c3 * t269;
-    let dir3_22_dq6 = c3 * t270 - s3 * t272;
-    let dir3_23_dq6 = s3 * t270 + c3 * t272;
-    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t266)
-        + c3 * (t273 + c3 * dic3_22_dq6);
-    let t274 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
+    let dir3_12_dq6 = c3 * t266 - s3 * t267;
+    let dir3_13_dq6 = s3 * t266 + c3 * t267;
+    let dir3_22_dq6 = c3 * t268 - s3 * t270;
+    let dir3_23_dq6 = s3 * t268 + c3 * t270;
+    let dir3_33_dq6 = s3 * (s3 * dic3_11_dq6 + c3 * t264)
+        + c3 * (t271 + c3 * dic3_22_dq6);
+    let t272 = -s2 * dir4_33_dq6 - c2 * dn3at2y_dq6;
     let dm12_dq6 = -s2 * dir3_13_dq6 - c2 * dir3_23_dq6;
-    let dir2_33_dq6 = -s2 * t274 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
+    let dir2_33_dq6 = -s2 * t272 - c2 * (-s2 * dir3_12_dq6 - c2 * dir3_22_dq6);
     let dic1_33_dq6 = dir2_33_dq6 + 0.2 * f6at1x;
-    let dm13_dq6 = t224 + t274;
+    let dm13_dq6 = t222 + t272;
     let dn4at3y_dq6 = dn6at3y_dq4 + dir5_33_dq6;
-    let dn4at2y_dq6 = t271 - s3 * dn4at3y_dq6;
-    let dm24_dq6 = t273 + c3 * dn4at3y_dq6;
-    let dm14_dq6 = t234 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
-    let dn5at3x_dq6 = t252 + t263;
-    let dn5at3y_dq6 = t253 + dm45_dq6;
+    let dn4at2y_dq6 = t269 - s3 * dn4at3y_dq6;
+    let dm24_dq6 = t271 + c3 * dn4at3y_dq6;
+    let dm14_dq6 = t232 - s2 * dm34_dq6 - c2 * dn4at2y_dq6;
+    let dn5at3x_dq6 = t250 + t261;
+    let dn5at3y_dq6 = t251 + dm45_dq6;
     let dn5at2y_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dm25_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = t254 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
-    let dn6at4y_dq6 = t50 - s5 * dn6at5y_dq6;
-    let dm46_dq6 = t48 + c5 * dn6at5y_dq6;
-    let df6at3x_dq6 = -t61 - s4 * hr6z;
+    let dm15_dq6 = t252 - s2 * dm35_dq6 - c2 * dn5at2y_dq6;
+    let dn6at4y_dq6 = t40 - s5 * dn6at5y_dq6;
+    let dm46_dq6 = t38 + c5 * dn6at5y_dq6;
+    let df6at3x_dq6 = -t51 - s4 * hr6z;
     let dm36_dq6 = c4 * dm56_dq6 - s4 * dn6at4y_dq6;
-    let dn6at3x_dq6 = t87 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
+    let dn6at3x_dq6 = t77 + s4 * dm56_dq6 + c4 * dn6at4y_dq6;
     let dn6at3y_dq6 = dm46_dq6 + 0.4 * df6at3x_dq6;
-    let df6at2z_dq6 = t112 + s3 * df6at3x_dq6;
+    let df6at2z_dq6 = t102 + s3 * df6at3x_dq6;
     let dn6at2y_dq6 = c3 * dn6at3x_dq6 - s3 * dn6at3y_dq6;
     let dm26_dq6 = s3 * dn6at3x_dq6 + c3 * dn6at3y_dq6;
     let dm16_dq6 = -s2 * dm36_dq6 - c2 * dn6at2y_dq6 + 0.1 * df6at2z_dq6;
-    let dm57_dq6 = t16 - t129;
+    let dm57_dq6 = t6 - t119;
     let dn7at4y_dq6 = c5 * m57;
     let dm47_dq6 = s5 * m57;
     let dn7at3x_dq6 = s4 * dm57_dq6 + c4 * dn7at4y_dq6;
@@ -6015,13 +5241,13 @@ pub fn forward_dynamics_derivatives(
     let dn7at2y_dq6 = c3 * dn7at3x_dq6 - s3 * dm47_dq6;
     let dm27_dq6 = s3 * dn7at3x_dq6 + c3 * dm47_dq6;
     let dm17_dq6 = -s2 * dm37_dq6 - c2 * dn7at2y_dq6;
-    let dir7_22_dq7 = -t8 - t10 + t9 + t11;
-    let dir7_23_dq7 = t6 - t13 - (t14 - t7);
-    let dir7_33_dq7 = t8 + t10 - t9 - t11;
-    let t275 = c6 * dir7_22_dq7 - dm57_dq7;
-    let dir6_12_dq7 = c6 * dir7_23_dq7 - t18;
-    let t276 = dn7at5x_dq7 - s6 * dir7_22_dq7;
-    let dm56_dq7 = -t16 - s6 * dir7_23_dq7;
+    let t273 = ir7_23 + t4;
+    let dir7_23_dq7 = ir7_22 - ir7_33;
+    let t274 = -ir7_23 - t4;
+    let t275 = -dm57_dq7 - c6 * t273;
+    let dir6_12_dq7 = c6 * dir7_23_dq7 - t8;
+    let t276 = dn7at5x_dq7 + s6 * t273;
+    let dm56_dq7 = -t6 - s6 * dir7_23_dq7;
     let dir6_11_dq7 = s6 * dn7at5x_dq7 + c6 * t275;
     let dir6_13_dq7 = c6 * dn7at5x_dq7 - s6 * t275;
     let t277 = s6 * dm57_dq7 + c6 * t276;
@@ -6029,11 +5255,11 @@ pub fn forward_dynamics_derivatives(
     let t278 = s5 * dir6_12_dq7;
     let t279 = c5 * dir6_11_dq7 - t278;
     let t280 = c5 * dir6_12_dq7;
-    let dn6at4y_dq7 = t280 - s5 * dir7_33_dq7;
+    let dn6at4y_dq7 = t280 + s5 * t274;
     let t281 = -s5 * dm56_dq7;
     let dn5at4y_dq7 = c5 * dir6_13_dq7 + t281;
     let t282 = t280 + s5 * dir6_11_dq7;
-    let dm46_dq7 = t278 + c5 * dir7_33_dq7;
+    let dm46_dq7 = t278 - c5 * t274;
     let t283 = c5 * dm56_dq7;
     let dm45_dq7 = s5 * dir6_13_dq7 + t283;
     let dir5_12_dq7 = t281 + c5 * t277;
@@ -6076,8 +5302,8 @@ pub fn forward_dynamics_derivatives(
     let dn6at2y_dq7 = c3 * dn6at3x_dq7 - s3 * dm46_dq7;
     let dm26_dq7 = s3 * dn6at3x_dq7 + c3 * dm46_dq7;
     let dm16_dq7 = -s2 * dm36_dq7 - c2 * dn6at2y_dq7;
-    let dn7at4y_dq7 = c5 * dn7at5x_dq7 + s5 * t3;
-    let dm47_dq7 = s5 * dn7at5x_dq7 - c5 * t3;
+    let dn7at4y_dq7 = c5 * dn7at5x_dq7 + s5 * t2;
+    let dm47_dq7 = s5 * dn7at5x_dq7 - c5 * t2;
     let dn7at3x_dq7 = s4 * dm57_dq7 + c4 * dn7at4y_dq7;
     let dm37_dq7 = c4 * dm57_dq7 - s4 * dn7at4y_dq7;
     let dn7at2y_dq7 = c3 * dn7at3x_dq7 - s3 * dm47_dq7;
@@ -6171,7 +5397,7 @@ pub fn forward_dynamics_derivatives(
     let t345 = dm36_dq5 + dm35_dq6;
     let t346 = dm37_dq5 + dm35_dq7;
     let dtau3_dqd5 = qd[0] * t333 + qd[1] * t337 + t344 + qd[3] * t341
-        - qd[4] * 2.0 * t240 + qd[5] * t345 + qd[6] * t346;
+        - qd[4] * 2.0 * t238 + qd[5] * t345 + qd[6] * t346;
     let t347 = qd[2] * dir4_33_dq6;
     let t348 = dm37_dq6 + dm36_dq7;
     let dtau3_dqd6 = qd[0] * t334 + qd[1] * t338 + t347 + qd[3] * t342 + qd[4] * t345
@@ -6263,9 +5489,9 @@ pub fn forward_dynamics_derivatives(
     let t399 = dm56_dq7 - dm57_dq6;
     let dtau6_dqd5 = qd[0] * t388 + qd[1] * t392 + qd[2] * t395 + qd[3] * t397 - t382
         + qd[6] * t399;
-    let t400 = qd[5] * dir7_33_dq7;
+    let t400 = qd[5] * t274;
     let dtau6_dqd7 = qd[0] * t389 + qd[1] * t393 + qd[2] * t396 + qd[3] * t398
-        + qd[4] * t399 + t400
+        + qd[4] * t399 - t400
         - qd[6] * 0.000_000_000_000_000_000_027_105_054_312_137_61 * s7;
     let t401 = dm17_dq2 - dm12_dq7;
     let t402 = dm17_dq3 - dm13_dq7;
@@ -6292,8 +5518,8 @@ pub fn forward_dynamics_derivatives(
     let t415 = dm57_dq6 - dm56_dq7;
     let dtau7_dqd5 = qd[0] * t404 + qd[1] * t408 + qd[2] * t411 + qd[3] * t413 - t384
         + qd[5] * t415;
-    let dtau7_dqd6 = qd[0] * t405 + qd[1] * t409 + qd[2] * t412 + qd[3] * t414
-        + qd[4] * t415 - t400;
+    let dtau7_dqd6 = t400 + qd[0] * t405 + qd[1] * t409 + qd[2] * t412 + qd[3] * t414
+        + qd[4] * t415;
     let dtau1_dqd1 = qd[1] * dic1_33_dq2 + qd[2] * dic1_33_dq3 + qd[3] * dic1_33_dq4
         + qd[4] * dic1_33_dq5 + qd[5] * dic1_33_dq6 + qd[6] * dir2_33_dq7 + 1.0;
     let dtau2_dqd2 = qd[2] * dir3_33_dq3 + qd[3] * dir3_33_dq4 + qd[4] * dir3_33_dq5
@@ -6303,7 +5529,7 @@ pub fn forward_dynamics_derivatives(
     let dtau4_dqd4 = qd[4] * dir5_33_dq5 + qd[5] * dir5_33_dq6 + qd[6] * dir5_33_dq7
         + 0.1;
     let dtau5_dqd5 = qd[5] * dir6_33_dq6 + qd[6] * dir6_33_dq7 + 0.1;
-    let dtau6_dqd6 = qd[6] * dir7_33_dq7 + 0.1;
+    let dtau6_dqd6 = 0.1 - qd[6] * t274;
     let a2z = 0.1 * qdd1;
     let t416 = s2 * qdd1;
     let t417 = dw2x - t416;
@@ -6312,305 +5538,265 @@ pub fn forward_dynamics_derivatives(
     let t420 = s3 * qdd2;
     let t421 = c3 * qdd2 - s3 * t418;
     let t422 = s3 * a2z;
-    let t423 = a3x + t422;
-    let t424 = c3 * a2z;
-    let t425 = a3y + t424;
-    let t426 = t144 + t419 + t420;
-    let t427 = t145 + t421;
+    let t423 = c3 * a2z;
+    let t424 = t134 + t419 + t420;
+    let t425 = t135 + t421;
     let dw3z = qdd3 + t417;
-    let t428 = t146 + t427;
-    let t429 = t147 - t426;
-    let t430 = t423 + 0.4 * t428;
-    let ac4z = t425 + 0.4 * t429;
-    let t431 = c4 * dw3z;
-    let t432 = s4 * t426;
-    let t433 = c4 * t426 - s4 * dw3z;
-    let t434 = s4 * t430;
-    let a5z = t152 + t434;
-    let ac4y = t153 + c4 * t430;
-    let t435 = t154 + t431 + t432;
-    let t436 = t155 + t433;
-    let dw4z = qdd4 + t427;
-    let t437 = c5 * t436;
-    let t438 = s5 * dw4z;
-    let t439 = c5 * dw4z - s5 * t436;
-    let t440 = c5 * ac4y;
-    let t441 = s5 * ac4z;
-    let t442 = t440 + t441;
-    let t443 = c5 * ac4z - s5 * ac4y;
-    let t444 = t158 + t437 + t438;
-    let t445 = t159 + t439;
-    let dw5z = qdd5 + t435;
-    let t446 = t160 + t445;
-    let t447 = t161 - t444;
-    let t448 = t442 + 0.321 * t446;
-    let ac6z = t443 + 0.321 * t447;
-    let t449 = t164 + a5z;
-    let t450 = c6 * dw5z;
-    let t451 = s6 * t444;
-    let t452 = c6 * t444 - s6 * dw5z;
-    let t453 = c6 * t449;
-    let t454 = s6 * t448;
-    let a7z = t453 + t454;
-    let ac6y = c6 * t448 - s6 * t449;
-    let t455 = t168 + t450 + t451;
-    let t456 = t169 + t452;
-    let dw6z = qdd6 + t445;
-    let t457 = c7 * t456;
-    let t458 = s7 * dw6z;
-    let t459 = c7 * dw6z - s7 * t456;
-    let t460 = c7 * ac6y;
-    let t461 = s7 * ac6z;
-    let t462 = c7 * ac6z - s7 * ac6y;
-    let t463 = t172 + t457 + t458;
-    let t464 = t173 + t459;
-    let dw7z = qdd7 + t455;
-    let t465 = t460 + t461 + 0.027_397_260_273_972_608 * (t174 + t464);
-    let t466 = t462 + 0.027_397_260_273_972_608 * (t175 - t463);
-    let t467 = 0.183_469_010_969_643_94 * t465;
-    let t468 = 0.183_469_010_969_643_94 * t466;
-    let t469 = t177 + 0.001_621_477_704_477_050_3 * t463
-        - 0.005_026_548_245_743_671 * t466;
-    let t470 = t178 + 0.000_281_902_596_986_361_9 * t464
-        + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
-        + 0.005_026_548_245_743_671 * t465;
-    let t471 = c7 * t467 - s7 * t468;
-    let t472 = s7 * t467;
-    let t473 = c7 * t468;
-    let t474 = c7 * t469 - s7 * t470;
-    let t475 = s7 * t469;
-    let t476 = c7 * t470;
-    let t477 = 0.183_469_010_969_643_94 * (t176 + a7z) + 0.005_026_548_245_743_67 * a7z;
-    let t478 = t471 + 0.005_026_548_245_743_67 * ac6y;
-    let t479 = t472 + t473 + 0.005_026_548_245_743_67 * ac6z;
-    let t480 = t179 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t464
-        + 0.001_374_660_414_245_979 * dw7z + t180 + 0.000_001_338_318_470_429_252 * t455;
-    let t481 = t474 + t181 + 0.000_001_338_318_470_429_252 * t456;
-    let t482 = c6 * t477 - s6 * t478;
-    let t483 = s6 * t477;
-    let t484 = c6 * t478;
-    let t485 = t483 + t484;
-    let t486 = c6 * t480 - s6 * t481;
-    let t487 = s6 * t480;
-    let t488 = c6 * t481;
-    let t489 = t442 + 0.132_104_840_074_462_7 * t446;
-    let t490 = t443 + 0.132_104_840_074_462_7 * t447;
-    let t491 = t485 + 0.928_183_549_503_104_3 * t489;
-    let t492 = t479 + 0.928_183_549_503_104_3 * t490;
-    let t493 = t487 + t488 - 0.321 * t479 + t185 + 0.011_625_140_195_746_547 * t444
-        - 0.122_617_539_366_854_72 * t490;
-    let t494 = t475 + t476 + t182 + 0.000_000_238_761_041_672_824_3 * dw6z + 0.321 * t485
-        + t186 + 0.011_625_140_195_746_547 * t445 + 0.122_617_539_366_854_72 * t489;
-    let t495 = c5 * t491 - s5 * t492;
-    let t496 = s5 * t491;
-    let t497 = c5 * t492;
-    let t498 = c5 * t493 - s5 * t494;
-    let t499 = s5 * t493;
-    let t500 = c5 * t494;
-    let t501 = t482 + 0.928_183_549_503_104_3 * (t184 + a5z)
-        + 0.407_150_407_905_237_15 * a5z;
-    let t502 = t495 + 0.407_150_407_905_237_15 * ac4y;
-    let t503 = t496 + t497 + 0.407_150_407_905_237_15 * ac4z;
-    let t504 = t486 + t187 + 0.001_030_833_518_662_824_2 * dw5z + t188
-        + 0.000_883_968_774_496_481_5 * t435;
-    let t505 = t498 + t189 + 0.000_883_968_774_496_481_5 * t436;
-    let t506 = c4 * t501 - s4 * t502;
-    let t507 = s4 * t501 + c4 * t502;
-    let t508 = c4 * t504 - s4 * t505;
-    let t509 = s4 * t504;
-    let t510 = c4 * t505;
-    let t511 = t423 + 0.190_029_325_513_196_48 * t428;
-    let t512 = t425 + 0.190_029_325_513_196_48 * t429;
-    let t513 = t509 + t510 - 0.4 * t503 + t192 + 0.036_631_873_645_480_16 * t426
-        - 0.325_720_326_324_189_8 * t512;
-    let t514 = t499 + t500 + t190 + 0.000_635_154_636_332_17 * dw4z + 0.4 * t507 + t193
-        + 0.036_631_873_645_480_16 * t427 + 0.325_720_326_324_189_8 * t511;
-    let t515 = c3 * (t507 + 1.714_052_951_798_591_2 * t511)
-        - s3 * (t503 + 1.714_052_951_798_591_2 * t512);
-    let t516 = c3 * t513 - s3 * t514;
-    let t517 = t200 + 0.038_013_271_108_436_51 * t418;
-    let t518 = c2
-        * (t508 + t194 + 0.002_850_454_979_196_319_6 * dw3z + t199
-            + 0.038_013_271_108_436_51 * t417) - s2 * (t516 + t517);
-    let t519 = t416 - dw2x;
-    let t520 = c3 * t519;
-    let t521 = s3 * t519;
-    let t528 = c4 * t418;
-    let t529 = s4 * t418;
-    let t530 = -t152 - t434;
-    let t532 = -t437 - t438;
-    let t534 = -t440 - t441;
-    let t541 = -t450 - t451;
-    let t542 = -t453 - t454;
-    let t544 = -t457 - t458;
-    let t545 = -t460 - t461;
-    let t554 = -t472 - t473;
-    let t555 = -t475 - t476;
-    let t561 = -t483 - t484;
-    let t563 = -t487 - t488;
-    let t570 = -t496 - t497;
-    let t571 = -t499 - t500;
-    let t576 = -t509 - t510;
-    let t579 = 0.002_850_454_979_196_319_6 * t418;
-    let t582 = -s3 * t513 - c3 * t514;
-    let t583 = t197 - t198 + 0.038_013_271_108_436_51 * t519;
-    let t614 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t615 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t614;
-    let t616 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t614 - l43 * t615;
-    let t617 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t614 - l53 * t615 - l54 * t616;
-    let t618 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t614 - l63 * t615 - l64 * t616
-        - l65 * t617;
+    let t426 = a3x + t422 + 0.4 * (t136 + t425);
+    let t427 = a3y + t423 + 0.4 * (t137 - t424);
+    let t428 = c4 * dw3z;
+    let t429 = s4 * t424;
+    let t430 = c4 * t424 - s4 * dw3z;
+    let t431 = s4 * t426;
+    let a5z = t142 + t431;
+    let t432 = t143 + c4 * t426;
+    let t433 = t144 + t428 + t429;
+    let t434 = t145 + t430;
+    let dw4z = qdd4 + t425;
+    let t435 = c5 * t434;
+    let t436 = s5 * dw4z;
+    let t437 = c5 * dw4z - s5 * t434;
+    let t438 = c5 * t432;
+    let t439 = s5 * t427;
+    let t440 = c5 * t427 - s5 * t432;
+    let t441 = t148 + t435 + t436;
+    let t442 = t149 + t437;
+    let dw5z = qdd5 + t433;
+    let t443 = t438 + t439 + 0.321 * (t150 + t442);
+    let t444 = t152 + a5z;
+    let t445 = c6 * dw5z;
+    let t446 = s6 * t441;
+    let t447 = c6 * t441 - s6 * dw5z;
+    let t448 = t155 + t445 + t446;
+    let t449 = t156 + t447;
+    let dw6z = qdd6 + t442;
+    let t450 = t159 + c7 * dw6z - s7 * t449;
+    let dw7z = qdd7 + t448;
+    let t451 = t160 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7z
+        - 0.001_339_575_107_490_688_4 * t450;
+    let t452 = t162 - s7 * t451;
+    let t453 = c7 * t451;
+    let t454 = t165 - t449;
+    let t455 = 0.005_026_548_245_743_671 * (t164 + dw6z);
+    let f5y = 0.005_026_548_245_743_671 * t454;
+    let t456 = t161 + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t450
+        + 0.001_374_660_414_245_979 * dw7z + t169 - 0.001_759_191_355_045_370_5 * t448;
+    let t457 = t452 + t170 - 0.005_026_548_245_743_671 * (t440 + 0.321 * (t151 - t441));
+    let t458 = t172 - s6 * t455;
+    let t459 = c6 * t455;
+    let t460 = t459 - t173;
+    let t461 = c6 * t456 - s6 * t457;
+    let t462 = s6 * t456;
+    let t463 = c6 * t457;
+    let t464 = t175 + t462 + t463 - 0.001_613_521_986_883_718_3 * t454;
+    let t465 = t163 + t453 + t171 + 0.001_759_430_116_087_043 * dw6z
+        + 0.005_026_548_245_743_671 * (c6 * t443 - s6 * t444) + 0.321 * t460 + t176
+        - 0.001_760_529_673_515_806_8 * t442;
+    let t466 = c5 * t460 - s5 * f5y;
+    let t467 = s5 * t460;
+    let t468 = c5 * f5y;
+    let t469 = c5 * t464 - s5 * t465;
+    let t470 = s5 * t464;
+    let t471 = c5 * t465;
+    let t472 = t180 + t458;
+    let t473 = t466 + 0.183_124_613_874_994_12 * (t178 + dw4z);
+    let f3y = t467 + t468 + 0.183_124_613_874_994_12 * (t179 - t434);
+    let t474 = t461 + t177 + 0.002_791_363_192_178_624 * dw5z + t182
+        - 0.049_006_811_214_757_58 * t433;
+    let t475 = t469 + t183 - 0.183_124_613_874_994_12 * t427;
+    let t476 = c4 * t472 - s4 * t473;
+    let t477 = s4 * t472 + c4 * t473;
+    let t478 = c4 * t474 - s4 * t475;
+    let t479 = s4 * t474;
+    let t480 = c4 * t475;
+    let t481 = t186 + t479 + t480 - 0.4 * f3y;
+    let t482 = t470 + t471 + t184 + 0.049_641_965_851_089_764 * dw4z
+        + 0.183_124_613_874_994_12 * t432 + 0.4 * t477 + t187
+        - 0.049_890_779_989_254_03 * t425;
+    let t483 = c3 * t477 - s3 * f3y;
+    let t484 = c3 * t481 - s3 * t482;
+    let t485 = c2
+        * (t478 + t188 + 0.052_741_234_968_450_39 * dw3z - t189
+            - 0.392_231_790_211_855 * t417)
+        - s2 * (t484 + t191 - 0.093_525_213_297_368_14 * qdd1);
+    let t486 = t416 - dw2x;
+    let t487 = c3 * t486;
+    let t488 = s3 * t486;
+    let t492 = c4 * t418;
+    let t493 = s4 * t418;
+    let t494 = -t142 - t431;
+    let t497 = -t435 - t436;
+    let t498 = -t438 - t439;
+    let t500 = -t445 - t446;
+    let t501 = -c6 * t444 - s6 * t443;
+    let t503 = -c7 * t449 - s7 * dw6z;
+    let t506 = -t163 - t453;
+    let t511 = t173 - t459;
+    let t513 = -t462 - t463;
+    let t516 = -t467 - t468;
+    let t517 = -t470 - t471;
+    let t521 = -t479 - t480;
+    let t522 = 0.052_741_234_968_450_39 * t418;
+    let t525 = -s3 * t481 - c3 * t482;
+    let t526 = 0.935_252_132_973_681_4 * (dw2x - t486);
+    let t527 = t190 - 0.392_231_790_211_855 * t418;
+    let t558 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t559 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t558;
+    let t560 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t558 - l43 * t559;
+    let t561 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t558 - l53 * t559 - l54 * t560;
+    let t562 = l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t558 - l63 * t559 - l64 * t560
+        - l65 * t561;
     let dqdd7_dqd1 = dqdd7_dtau7
-        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t614 - l73 * t615 - l74 * t616
-            - l75 * t617 - l76 * t618);
-    let dqdd6_dqd1 = inv_d6 * t618 - l76 * dqdd7_dqd1;
-    let dqdd5_dqd1 = inv_d5 * t617 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t616 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
+        * (l71 * dtau1_dqd1 - dtau7_dqd1 - l72 * t558 - l73 * t559 - l74 * t560
+            - l75 * t561 - l76 * t562);
+    let dqdd6_dqd1 = inv_d6 * t562 - l76 * dqdd7_dqd1;
+    let dqdd5_dqd1 = inv_d5 * t561 - l65 * dqdd6_dqd1 - l75 * dqdd7_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t560 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1
         - l74 * dqdd7_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t615 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+    let dqdd3_dqd1 = inv_d3 * t559 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1 - l73 * dqdd7_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t614 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t558 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1 - l72 * dqdd7_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1 - l71 * dqdd7_dqd1;
-    let t619 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t620 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t619;
-    let t621 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t619 - l43 * t620;
-    let t622 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t619 - l53 * t620 - l54 * t621;
-    let t623 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t619 - l63 * t620 - l64 * t621
-        - l65 * t622;
+    let t563 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t564 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t563;
+    let t565 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t563 - l43 * t564;
+    let t566 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t563 - l53 * t564 - l54 * t565;
+    let t567 = l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t563 - l63 * t564 - l64 * t565
+        - l65 * t566;
     let dqdd7_dqd2 = dqdd7_dtau7
-        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t619 - l73 * t620 - l74 * t621
-            - l75 * t622 - l76 * t623);
-    let dqdd6_dqd2 = inv_d6 * t623 - l76 * dqdd7_dqd2;
-    let dqdd5_dqd2 = inv_d5 * t622 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t621 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
+        * (l71 * dtau1_dqd2 - dtau7_dqd2 - l72 * t563 - l73 * t564 - l74 * t565
+            - l75 * t566 - l76 * t567);
+    let dqdd6_dqd2 = inv_d6 * t567 - l76 * dqdd7_dqd2;
+    let dqdd5_dqd2 = inv_d5 * t566 - l65 * dqdd6_dqd2 - l75 * dqdd7_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t565 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2
         - l74 * dqdd7_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t620 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+    let dqdd3_dqd2 = inv_d3 * t564 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2 - l73 * dqdd7_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t619 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t563 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2 - l72 * dqdd7_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2 - l71 * dqdd7_dqd2;
-    let t624 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t625 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t624;
-    let t626 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t624 - l43 * t625;
-    let t627 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t624 - l53 * t625 - l54 * t626;
-    let t628 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t624 - l63 * t625 - l64 * t626
-        - l65 * t627;
+    let t568 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t569 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t568;
+    let t570 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t568 - l43 * t569;
+    let t571 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t568 - l53 * t569 - l54 * t570;
+    let t572 = l61 * dtau1_dqd3 - dtau6_dqd3 - l62 * t568 - l63 * t569 - l64 * t570
+        - l65 * t571;
     let dqdd7_dqd3 = dqdd7_dtau7
-        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t624 - l73 * t625 - l74 * t626
-            - l75 * t627 - l76 * t628);
-    let dqdd6_dqd3 = inv_d6 * t628 - l76 * dqdd7_dqd3;
-    let dqdd5_dqd3 = inv_d5 * t627 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t626 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
+        * (l71 * dtau1_dqd3 - dtau7_dqd3 - l72 * t568 - l73 * t569 - l74 * t570
+            - l75 * t571 - l76 * t572);
+    let dqdd6_dqd3 = inv_d6 * t572 - l76 * dqdd7_dqd3;
+    let dqdd5_dqd3 = inv_d5 * t571 - l65 * dqdd6_dqd3 - l75 * dqdd7_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t570 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3
         - l74 * dqdd7_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t625 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+    let dqdd3_dqd3 = inv_d3 * t569 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3 - l73 * dqdd7_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t624 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t568 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3 - l72 * dqdd7_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3 - l71 * dqdd7_dqd3;
-    let t629 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t630 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t629;
-    let t631 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t629 - l43 * t630;
-    let t632 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t629 - l53 * t630 - l54 * t631;
-    let t633 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t629 - l63 * t630 - l64 * t631
-        - l65 * t632;
+    let t573 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t574 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t573;
+    let t575 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t573 - l43 * t574;
+    let t576 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t573 - l53 * t574 - l54 * t575;
+    let t577 = l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t573 - l63 * t574 - l64 * t575
+        - l65 * t576;
     let dqdd7_dqd4 = dqdd7_dtau7
-        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t629 - l73 * t630 - l74 * t631
-            - l75 * t632 - l76 * t633);
-    let dqdd6_dqd4 = inv_d6 * t633 - l76 * dqdd7_dqd4;
-    let dqdd5_dqd4 = inv_d5 * t632 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t631 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
+        * (l71 * dtau1_dqd4 - dtau7_dqd4 - l72 * t573 - l73 * t574 - l74 * t575
+            - l75 * t576 - l76 * t577);
+    let dqdd6_dqd4 = inv_d6 * t577 - l76 * dqdd7_dqd4;
+    let dqdd5_dqd4 = inv_d5 * t576 - l65 * dqdd6_dqd4 - l75 * dqdd7_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t575 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4
         - l74 * dqdd7_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t630 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+    let dqdd3_dqd4 = inv_d3 * t574 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4 - l73 * dqdd7_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t629 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t573 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4 - l72 * dqdd7_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4 - l71 * dqdd7_dqd4;
-    let t634 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t635 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t634;
-    let t636 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t634 - l43 * t635;
-    let t637 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t634 - l53 * t635 - l54 * t636;
-    let t638 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t634 - l63 * t635 - l64 * t636
-        - l65 * t637;
+    let t578 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t579 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t578;
+    let t580 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t578 - l43 * t579;
+    let t581 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t578 - l53 * t579 - l54 * t580;
+    let t582 = l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t578 - l63 * t579 - l64 * t580
+        - l65 * t581;
     let dqdd7_dqd5 = dqdd7_dtau7
-        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t634 - l73 * t635 - l74 * t636
-            - l75 * t637 - l76 * t638);
-    let dqdd6_dqd5 = inv_d6 * t638 - l76 * dqdd7_dqd5;
-    let dqdd5_dqd5 = inv_d5 * t637 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t636 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
+        * (l71 * dtau1_dqd5 - dtau7_dqd5 - l72 * t578 - l73 * t579 - l74 * t580
+            - l75 * t581 - l76 * t582);
+    let dqdd6_dqd5 = inv_d6 * t582 - l76 * dqdd7_dqd5;
+    let dqdd5_dqd5 = inv_d5 * t581 - l65 * dqdd6_dqd5 - l75 * dqdd7_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t580 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5
         - l74 * dqdd7_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t635 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+    let dqdd3_dqd5 = inv_d3 * t579 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5 - l73 * dqdd7_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t634 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t578 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5 - l72 * dqdd7_dqd5;
     let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5 - l71 * dqdd7_dqd5;
-    let t639 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t640 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t639;
-    let t641 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t639 - l43 * t640;
-    let t642 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t639 - l53 * t640 - l54 * t641;
-    let t643 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t639 - l63 * t640 - l64 * t641
-        - l65 * t642;
+    let t583 = l21 * dtau1_dqd6 - dtau2_dqd6;
+    let t584 = l31 * dtau1_dqd6 - dtau3_dqd6 - l32 * t583;
+    let t585 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t583 - l43 * t584;
+    let t586 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t583 - l53 * t584 - l54 * t585;
+    let t587 = l61 * dtau1_dqd6 - dtau6_dqd6 - l62 * t583 - l63 * t584 - l64 * t585
+        - l65 * t586;
     let dqdd7_dqd6 = dqdd7_dtau7
-        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t639 - l73 * t640 - l74 * t641
-            - l75 * t642 - l76 * t643);
-    let dqdd6_dqd6 = inv_d6 * t643 - l76 * dqdd7_dqd6;
-    let dqdd5_dqd6 = inv_d5 * t642 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t641 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
+        * (l71 * dtau1_dqd6 - dtau7_dqd6 - l72 * t583 - l73 * t584 - l74 * t585
+            - l75 * t586 - l76 * t587);
+    let dqdd6_dqd6 = inv_d6 * t587 - l76 * dqdd7_dqd6;
+    let dqdd5_dqd6 = inv_d5 * t586 - l65 * dqdd6_dqd6 - l75 * dqdd7_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t585 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6
         - l74 * dqdd7_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t640 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+    let dqdd3_dqd6 = inv_d3 * t584 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6 - l73 * dqdd7_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t639 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t583 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6 - l72 * dqdd7_dqd6;
     let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6 - l71 * dqdd7_dqd6;
-    let t644 = l21 * dtau1_dqd7 - dtau2_dqd7;
-    let t645 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t644;
-    let t646 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t644 - l43 * t645;
-    let t647 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t644 - l53 * t645 - l54 * t646;
-    let t648 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t644 - l63 * t645 - l64 * t646
-        - l65 * t647;
+    let t588 = l21 * dtau1_dqd7 - dtau2_dqd7;
+    let t589 = l31 * dtau1_dqd7 - dtau3_dqd7 - l32 * t588;
+    let t590 = l41 * dtau1_dqd7 - dtau4_dqd7 - l42 * t588 - l43 * t589;
+    let t591 = l51 * dtau1_dqd7 - dtau5_dqd7 - l52 * t588 - l53 * t589 - l54 * t590;
+    let t592 = l61 * dtau1_dqd7 - dtau6_dqd7 - l62 * t588 - l63 * t589 - l64 * t590
+        - l65 * t591;
     let dqdd7_dqd7 = dqdd7_dtau7
-        * (l71 * dtau1_dqd7 - l72 * t644 - l73 * t645 - l74 * t646 - l75 * t647
-            - l76 * t648 - 0.1);
-    let dqdd6_dqd7 = inv_d6 * t648 - l76 * dqdd7_dqd7;
-    let dqdd5_dqd7 = inv_d5 * t647 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
-    let dqdd4_dqd7 = inv_d4 * t646 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
+        * (l71 * dtau1_dqd7 - l72 * t588 - l73 * t589 - l74 * t590 - l75 * t591
+            - l76 * t592 - 0.1);
+    let dqdd6_dqd7 = inv_d6 * t592 - l76 * dqdd7_dqd7;
+    let dqdd5_dqd7 = inv_d5 * t591 - l65 * dqdd6_dqd7 - l75 * dqdd7_dqd7;
+    let dqdd4_dqd7 = inv_d4 * t590 - l54 * dqdd5_dqd7 - l64 * dqdd6_dqd7
         - l74 * dqdd7_dqd7;
-    let dqdd3_dqd7 = inv_d3 * t645 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
+    let dqdd3_dqd7 = inv_d3 * t589 - l43 * dqdd4_dqd7 - l53 * dqdd5_dqd7
         - l63 * dqdd6_dqd7 - l73 * dqdd7_dqd7;
-    let dqdd2_dqd7 = inv_d2 * t644 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
+    let dqdd2_dqd7 = inv_d2 * t588 - l32 * dqdd3_dqd7 - l42 * dqdd4_dqd7
         - l52 * dqdd5_dqd7 - l62 * dqdd6_dqd7 - l72 * dqdd7_dqd7;
     let dqdd1_dqd7 = -inv_d1 * dtau1_dqd7 - l21 * dqdd2_dqd7 - l31 * dqdd3_dqd7
         - l41 * dqdd4_dqd7 - l51 * dqdd5_dqd7 - l61 * dqdd6_dqd7 - l71 * dqdd7_dqd7;
-    let t649 = l21 * l32 - l31;
-    let t650 = l21 * l42 - l41 - l43 * t649;
-    let t651 = l21 * l52 - l51 - l53 * t649 - l54 * t650;
-    let t652 = l21 * l62 - l61 - l63 * t649 - l64 * t650 - l65 * t651;
+    let t593 = l21 * l32 - l31;
+    let t594 = l21 * l42 - l41 - l43 * t593;
+    let t595 = l21 * l52 - l51 - l53 * t593 - l54 * t594;
+    let t596 = l21 * l62 - l61 - l63 * t593 - l64 * t594 - l65 * t595;
     let dqdd7_dtau1 = dqdd7_dtau7
-        * (l21 * l72 - l71 - l73 * t649 - l74 * t650 - l75 * t651 - l76 * t652);
-    let dqdd6_dtau1 = inv_d6 * t652 - l76 * dqdd7_dtau1;
-    let dqdd5_dtau1 = inv_d5 * t651 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t650 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
+        * (l21 * l72 - l71 - l73 * t593 - l74 * t594 - l75 * t595 - l76 * t596);
+    let dqdd6_dtau1 = inv_d6 * t596 - l76 * dqdd7_dtau1;
+    let dqdd5_dtau1 = inv_d5 * t595 - l65 * dqdd6_dtau1 - l75 * dqdd7_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t594 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1
         - l74 * dqdd7_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t649 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+    let dqdd3_dtau1 = inv_d3 * t593 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1 - l73 * dqdd7_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1 - l72 * dqdd7_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1 - l71 * dqdd7_dtau1;
-    let t653 = l32 * l43 - l42;
-    let t654 = l32 * l53 - l52 - l54 * t653;
-    let t655 = l32 * l63 - l62 - l64 * t653 - l65 * t654;
+    let t597 = l32 * l43 - l42;
+    let t598 = l32 * l53 - l52 - l54 * t597;
+    let t599 = l32 * l63 - l62 - l64 * t597 - l65 * t598;
     let dqdd7_dtau2 = dqdd7_dtau7
-        * (l32 * l73 - l72 - l74 * t653 - l75 * t654 - l76 * t655);
-    let dqdd6_dtau2 = inv_d6 * t655 - l76 * dqdd7_dtau2;
-    let dqdd5_dtau2 = inv_d5 * t654 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t653 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
+        * (l32 * l73 - l72 - l74 * t597 - l75 * t598 - l76 * t599);
+    let dqdd6_dtau2 = inv_d6 * t599 - l76 * dqdd7_dtau2;
+    let dqdd5_dtau2 = inv_d5 * t598 - l65 * dqdd6_dtau2 - l75 * dqdd7_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t597 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2
         - l74 * dqdd7_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2 - l73 * dqdd7_dtau2;
@@ -6618,11 +5804,11 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau2 - l72 * dqdd7_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2 - l71 * dqdd7_dtau2;
-    let t656 = l43 * l54 - l53;
-    let t657 = l43 * l64 - l63 - l65 * t656;
-    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t656 - l76 * t657);
-    let dqdd6_dtau3 = inv_d6 * t657 - l76 * dqdd7_dtau3;
-    let dqdd5_dtau3 = inv_d5 * t656 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
+    let t600 = l43 * l54 - l53;
+    let t601 = l43 * l64 - l63 - l65 * t600;
+    let dqdd7_dtau3 = dqdd7_dtau7 * (l43 * l74 - l73 - l75 * t600 - l76 * t601);
+    let dqdd6_dtau3 = inv_d6 * t601 - l76 * dqdd7_dtau3;
+    let dqdd5_dtau3 = inv_d5 * t600 - l65 * dqdd6_dtau3 - l75 * dqdd7_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3
         - l74 * dqdd7_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3
@@ -6631,9 +5817,9 @@ pub fn forward_dynamics_derivatives(
         - l62 * dqdd6_dtau3 - l72 * dqdd7_dtau3;
     let dqdd1_dtau3 = -l21 * dqdd2_dtau3 - l31 * dqdd3_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3 - l71 * dqdd7_dtau3;
-    let t658 = l54 * l65 - l64;
-    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t658);
-    let dqdd6_dtau4 = inv_d6 * t658 - l76 * dqdd7_dtau4;
+    let t602 = l54 * l65 - l64;
+    let dqdd7_dtau4 = dqdd7_dtau7 * (l54 * l75 - l74 - l76 * t602);
+    let dqdd6_dtau4 = inv_d6 * t602 - l76 * dqdd7_dtau4;
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4 - l75 * dqdd7_dtau4;
     let dqdd4_dtau4 = inv_d4 - l54 * dqdd5_dtau4 - l64 * dqdd6_dtau4 - l74 * dqdd7_dtau4;
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4
@@ -6677,117 +5863,108 @@ pub fn forward_dynamics_derivatives(
     }
     let mut dw3x_dq = [0.0; DOF];
     let mut dw3y_dq = [0.0; DOF];
-    let mut t209 = [0.0; DOF];
+    let mut t200 = [0.0; DOF];
     let mut diw4z_dq = [0.0; DOF];
-    let mut diw3x_dq = [0.0; DOF];
-    let mut diw3y_dq = [0.0; DOF];
-    let mut t524 = [0.0; DOF];
+    let mut t210 = [0.0; DOF];
+    let mut t489 = [0.0; DOF];
     let mut ddw4z_dq = [0.0; DOF];
-    let mut t527 = [0.0; DOF];
-    let mut dac4z_dq = [0.0; DOF];
-    let mut t577 = [0.0; DOF];
-    let mut t578 = [0.0; DOF];
+    let mut t490 = [0.0; DOF];
+    let mut t491 = [0.0; DOF];
     for k in 1..3 {
         let direction = &DIRECTIONS[k];
-        dw3x_dq[k] = (direction[2] * t142 + direction[1] * t202) + direction[2] * t143;
-        dw3y_dq[k] = direction[2] * t204 - direction[1] * t203;
-        let da3x_dq = direction[2] * a3y + direction[1] * t205;
-        let da3y_dq = -(direction[2] * a3x + direction[1] * t206);
-        t209[k] = da2x_dq[k] - 0.4 * (2.0 * w3x * dw3x_dq[k] + 2.0 * w3y * dw3y_dq[k]);
-        diw4z_dq[k] = 0.000_635_154_636_332_17 * dw3y_dq[k];
-        diw3x_dq[k] = 0.036_631_873_645_480_16 * dw3x_dq[k];
-        diw3y_dq[k] = 0.036_631_873_645_480_16 * dw3y_dq[k];
-        let t522 = da3x_dq + direction[2] * t424;
-        let t523 = da3y_dq - direction[2] * t422;
-        t524[k] = qd[2] * dw3y_dq[k] + direction[1] * t520 + direction[2] * t421;
-        ddw4z_dq[k] = -(direction[2] * t419 + direction[1] * t521) - direction[2] * t420
+        dw3x_dq[k] = (direction[2] * t132 + direction[1] * t193) + direction[2] * t133;
+        dw3y_dq[k] = direction[2] * t195 - direction[1] * t194;
+        let da3x_dq = direction[2] * a3y + direction[1] * t196;
+        let da3y_dq = -(direction[2] * a3x + direction[1] * t197);
+        t200[k] = da2x_dq[k] - 0.4 * (2.0 * w3x * dw3x_dq[k] + 2.0 * w3y * dw3y_dq[k]);
+        diw4z_dq[k] = 0.049_641_965_851_089_764 * dw3y_dq[k];
+        t210[k] = 0.049_890_779_989_254_03 * dw3y_dq[k];
+        t489[k] = qd[2] * dw3y_dq[k] + direction[1] * t487 + direction[2] * t421;
+        ddw4z_dq[k] = -(direction[2] * t419 + direction[1] * t488) - direction[2] * t420
             - qd[2] * dw3x_dq[k];
-        let t525 = w3z * dw3x_dq[k] - direction[1] * t207 + ddw4z_dq[k];
-        let t526 = w3z * dw3y_dq[k] - direction[1] * t208 - t524[k];
-        t527[k] = t522 + 0.4 * t525;
-        dac4z_dq[k] = t523 + 0.4 * t526;
-        t577[k] = t522 + 0.190_029_325_513_196_48 * t525;
-        t578[k] = t523 + 0.190_029_325_513_196_48 * t526;
+        t490[k] = da3x_dq + direction[2] * t423
+            + 0.4 * (w3z * dw3x_dq[k] - direction[1] * t198 + ddw4z_dq[k]);
+        t491[k] = da3y_dq - direction[2] * t422
+            + 0.4 * (w3z * dw3y_dq[k] - direction[1] * t199 - t489[k]);
     }
     let mut dw4x_dq = [0.0; DOF];
     let mut dw4y_dq = [0.0; DOF];
     let mut diw5z_dq = [0.0; DOF];
-    let mut diw4x_dq = [0.0; DOF];
-    let mut diw4y_dq = [0.0; DOF];
+    let mut t209 = [0.0; DOF];
     let mut da5z_dq = [0.0; DOF];
-    let mut dac4y_dq = [0.0; DOF];
+    let mut t495 = [0.0; DOF];
     let mut ddw5z_dq = [0.0; DOF];
-    let mut t531 = [0.0; DOF];
+    let mut t496 = [0.0; DOF];
     for k in 1..4 {
         let direction = &DIRECTIONS[k];
-        dw4x_dq[k] = s4 * dw3x_dq[k] - direction[1] * t210 + direction[3] * w4y;
-        dw4y_dq[k] = c4 * dw3x_dq[k] - direction[3] * t151
-            - (direction[3] * t150 - direction[1] * t211);
-        diw5z_dq[k] = 0.001_030_833_518_662_824_2 * dw4x_dq[k];
-        diw4x_dq[k] = 0.000_883_968_774_496_481_5 * dw4x_dq[k];
-        diw4y_dq[k] = 0.000_883_968_774_496_481_5 * dw4y_dq[k];
-        da5z_dq[k] = c4 * t209[k] + s4 * t527[k] + direction[3] * ac4y;
-        dac4y_dq[k] = c4 * t527[k] - s4 * t209[k] + direction[3] * t530;
-        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + direction[1] * t528 + s4 * t524[k]
-            + direction[3] * t433;
-        t531[k] = c4 * t524[k] - direction[3] * t432
-            - (direction[3] * t431 + direction[1] * t529) - qd[3] * dw4x_dq[k];
+        dw4x_dq[k] = s4 * dw3x_dq[k] - direction[1] * t201 + direction[3] * w4y;
+        dw4y_dq[k] = c4 * dw3x_dq[k] - direction[3] * t141
+            - (direction[3] * t140 - direction[1] * t202);
+        diw5z_dq[k] = 0.002_791_363_192_178_624 * dw4x_dq[k];
+        t209[k] = 0.049_006_811_214_757_58 * dw4x_dq[k];
+        da5z_dq[k] = c4 * t200[k] + s4 * t490[k] + direction[3] * t432;
+        t495[k] = c4 * t490[k] - s4 * t200[k] + direction[3] * t494;
+        ddw5z_dq[k] = qd[3] * dw4y_dq[k] + direction[1] * t492 + s4 * t489[k]
+            + direction[3] * t430;
+        t496[k] = c4 * t489[k] - direction[3] * t429
+            - (direction[3] * t428 + direction[1] * t493) - qd[3] * dw4x_dq[k];
     }
     let mut dw5x_dq = [0.0; DOF];
     let mut dw5y_dq = [0.0; DOF];
-    let mut t213 = [0.0; DOF];
     let mut diw6z_dq = [0.0; DOF];
-    let mut diw5x_dq = [0.0; DOF];
-    let mut diw5y_dq = [0.0; DOF];
-    let mut t536 = [0.0; DOF];
+    let mut t208 = [0.0; DOF];
+    let mut t499 = [0.0; DOF];
     let mut ddw6z_dq = [0.0; DOF];
-    let mut t539 = [0.0; DOF];
-    let mut dac6z_dq = [0.0; DOF];
-    let mut t540 = [0.0; DOF];
-    let mut t564 = [0.0; DOF];
-    let mut t565 = [0.0; DOF];
     for k in 1..5 {
         let direction = &DIRECTIONS[k];
         dw5x_dq[k] = c5 * dw4y_dq[k] + s5 * dw3y_dq[k] + direction[4] * w5y;
-        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4y_dq[k] + direction[4] * t212;
-        t213[k] = 2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k];
-        diw6z_dq[k] = 0.000_000_238_761_041_672_824_3 * dw5y_dq[k];
-        diw5x_dq[k] = 0.011_625_140_195_746_547 * dw5x_dq[k];
-        diw5y_dq[k] = 0.011_625_140_195_746_547 * dw5y_dq[k];
-        let t533 = c5 * dac4y_dq[k] + s5 * dac4z_dq[k] + direction[4] * t443;
-        let t535 = c5 * dac4z_dq[k] - s5 * dac4y_dq[k] + direction[4] * t534;
-        t536[k] = qd[4] * dw5y_dq[k] + c5 * t531[k] + s5 * ddw4z_dq[k]
-            + direction[4] * t439;
-        ddw6z_dq[k] = c5 * ddw4z_dq[k] - s5 * t531[k] + direction[4] * t532
+        dw5y_dq[k] = c5 * dw3y_dq[k] - s5 * dw4y_dq[k] + direction[4] * t203;
+        diw6z_dq[k] = 0.001_759_430_116_087_043 * dw5y_dq[k];
+        t208[k] = 0.001_760_529_673_515_806_8 * dw5y_dq[k];
+        t499[k] = qd[4] * dw5y_dq[k] + c5 * t496[k] + s5 * ddw4z_dq[k]
+            + direction[4] * t437;
+        ddw6z_dq[k] = c5 * ddw4z_dq[k] - s5 * t496[k] + direction[4] * t497
             - qd[4] * dw5x_dq[k];
-        let t537 = w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k];
-        let t538 = w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t536[k];
-        t539[k] = t533 + 0.321 * t537;
-        dac6z_dq[k] = t535 + 0.321 * t538;
-        t540[k] = da5z_dq[k] - 0.321 * t213[k];
-        t564[k] = t533 + 0.132_104_840_074_462_7 * t537;
-        t565[k] = t535 + 0.132_104_840_074_462_7 * t538;
     }
     let mut dw6x_dq = [0.0; DOF];
     let mut dw6y_dq = [0.0; DOF];
-    let mut diw6x_dq = [0.0; DOF];
-    let mut diw6y_dq = [0.0; DOF];
-    let mut da7z_dq = [0.0; DOF];
-    let mut dac6y_dq = [0.0; DOF];
+    let mut t207 = [0.0; DOF];
     let mut ddw7z_dq = [0.0; DOF];
-    let mut t543 = [0.0; DOF];
+    let mut t502 = [0.0; DOF];
+    let mut t507 = [0.0; DOF];
+    let mut t512 = [0.0; DOF];
+    let mut df3y_dq = [0.0; DOF];
+    let mut t520 = [0.0; DOF];
+    let mut df1y_dq = [0.0; DOF];
     for k in 1..6 {
         let direction = &DIRECTIONS[k];
         dw6x_dq[k] = c6 * dw4x_dq[k] + s6 * dw5x_dq[k] + direction[5] * w6y;
-        dw6y_dq[k] = c6 * dw5x_dq[k] - s6 * dw4x_dq[k] + direction[5] * t214;
-        diw6x_dq[k] = 0.000_001_338_318_470_429_252 * dw6x_dq[k];
-        diw6y_dq[k] = 0.000_001_338_318_470_429_252 * dw6y_dq[k];
-        da7z_dq[k] = c6 * t540[k] + s6 * t539[k] + direction[5] * ac6y;
-        dac6y_dq[k] = c6 * t539[k] - s6 * t540[k] + direction[5] * t542;
-        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] + s6 * t536[k]
-            + direction[5] * t452;
-        t543[k] = c6 * t536[k] - s6 * ddw5z_dq[k] + direction[5] * t541
+        dw6y_dq[k] = c6 * dw5x_dq[k] - s6 * dw4x_dq[k] + direction[5] * t204;
+        let t206 = 0.005_026_548_245_743_671
+            * (2.0 * w6y * dw6y_dq[k] + 2.0 * w6z * dw5y_dq[k]);
+        t207[k] = 0.001_759_191_355_045_370_5 * dw6x_dq[k];
+        ddw7z_dq[k] = qd[5] * dw6y_dq[k] + c6 * ddw5z_dq[k] + s6 * t499[k]
+            + direction[5] * t447;
+        t502[k] = c6 * t499[k] - s6 * ddw5z_dq[k] + direction[5] * t500
             - qd[5] * dw6x_dq[k];
+        t507[k] = w6z * dw6x_dq[k] + w6x * dw5y_dq[k] - t502[k];
+        let t508 = 0.005_026_548_245_743_671
+            * (w6y * dw6x_dq[k] + w6x * dw6y_dq[k] + ddw6z_dq[k]);
+        let df5y_dq = 0.005_026_548_245_743_671 * t507[k];
+        t512[k] = c6 * t508 - s6 * t206 + direction[5] * t458;
+        df3y_dq[k] = s5 * t512[k] + c5 * df5y_dq + direction[4] * t466
+            + 0.183_124_613_874_994_12 * (w4z * dw4x_dq[k] + w4x * dw3y_dq[k] - t496[k]);
+        t520[k] = s4
+            * (direction[5] * t511 - c6 * t206 - s6 * t508
+                - 0.183_124_613_874_994_12
+                    * (2.0 * w4y * dw4y_dq[k] + 2.0 * w4z * dw3y_dq[k]))
+            + c4
+                * (c5 * t512[k] - s5 * df5y_dq + direction[4] * t516
+                    + 0.183_124_613_874_994_12
+                        * (w4y * dw4x_dq[k] + w4x * dw4y_dq[k] + ddw4z_dq[k]))
+            + direction[3] * t476;
+        df1y_dq[k] = s3 * t520[k] + c3 * df3y_dq[k] + direction[2] * t483
+            + direction[1] * t526;
     }
     let mut dtau7_dq = [0.0; DOF];
     let mut dtau6_dq = [0.0; DOF];
@@ -6799,205 +5976,175 @@ pub fn forward_dynamics_derivatives(
     for k in 1..7 {
         let direction = &DIRECTIONS[k];
         let dw7x_dq = c7 * dw6y_dq[k] + s7 * dw5y_dq[k] + direction[6] * w7y;
-        let dw7y_dq = c7 * dw5y_dq[k] - s7 * dw6y_dq[k] + direction[6] * t215;
-        let diw7x_dq = 0.001_621_477_704_477_050_3 * dw7x_dq;
-        let diw7y_dq = 0.000_281_902_596_986_361_9 * dw7y_dq
-            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq[k];
+        let dw7y_dq = c7 * dw5y_dq[k] - s7 * dw6y_dq[k] + direction[6] * t205;
+        let diw7y_dq = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw6x_dq[k]
+            - 0.001_339_575_107_490_688_4 * dw7y_dq;
         let diw7z_dq = 0.000_000_000_000_000_000_013_552_527_156_068_805 * dw7y_dq
             + 0.001_374_660_414_245_979 * dw6x_dq[k];
-        let t546 = qd[6] * dw7y_dq + c7 * t543[k] + s7 * ddw6z_dq[k]
-            + direction[6] * t459;
-        let t547 = c7 * ddw6z_dq[k] - s7 * t543[k] + direction[6] * t544
+        let dn7x_dq = iw7z * dw7y_dq + w7y * diw7z_dq
+            - (iw7y * dw6x_dq[k] + w7z * diw7y_dq);
+        let t504 = c7 * ddw6z_dq[k] - s7 * t502[k] + direction[6] * t503
             - qd[6] * dw7x_dq;
-        let t548 = c7 * dac6y_dq[k] + s7 * dac6z_dq[k] + direction[6] * t462
-            + 0.027_397_260_273_972_608 * (w7z * dw7x_dq + w7x * dw6x_dq[k] + t547);
-        let t549 = c7 * dac6z_dq[k] - s7 * dac6y_dq[k] + direction[6] * t545
-            + 0.027_397_260_273_972_608 * (w7z * dw7y_dq + w7y * dw6x_dq[k] - t546);
-        let t550 = 0.183_469_010_969_643_94 * t548;
-        let t551 = 0.183_469_010_969_643_94 * t549;
-        dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq - (iw7x * dw7y_dq + w7y * diw7x_dq)
-            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t547
+        let t505 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq[k]
+            - 0.001_339_575_107_490_688_4 * t504 - (iw7z * dw7x_dq + w7x * diw7z_dq);
+        dtau7_dq[k] = iw7y * dw7x_dq + w7x * diw7y_dq
+            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * t504
             + 0.001_374_660_414_245_979 * ddw7z_dq[k];
-        let t552 = iw7z * dw7y_dq + w7y * diw7z_dq - (iw7y * dw6x_dq[k] + w7z * diw7y_dq)
-            + 0.001_621_477_704_477_050_3 * t546 - 0.005_026_548_245_743_671 * t549;
-        let t553 = iw7x * dw6x_dq[k] + w7z * diw7x_dq - (iw7z * dw7x_dq + w7x * diw7z_dq)
-            + 0.000_281_902_596_986_361_9 * t547
-            + 0.000_000_000_000_000_000_013_552_527_156_068_805 * ddw7z_dq[k]
-            + 0.005_026_548_245_743_671 * t548;
-        let t556 = 0.183_469_010_969_643_94
-            * (da7z_dq[k]
-                - 0.027_397_260_273_972_608
-                    * (2.0 * w7x * dw7x_dq + 2.0 * w7y * dw7y_dq))
-            + 0.005_026_548_245_743_67 * da7z_dq[k];
-        let t557 = c7 * t550 - s7 * t551 + direction[6] * t554
-            + 0.005_026_548_245_743_67 * dac6y_dq[k];
-        let t558 = s7 * t550 + c7 * t551 + direction[6] * t471
-            + 0.005_026_548_245_743_67 * dac6z_dq[k];
-        let t559 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
-            - (iw6y * dw5y_dq[k] + w6z * diw6y_dq[k])
-            + 0.000_001_338_318_470_429_252 * ddw7z_dq[k];
-        let t560 = c7 * t552 - s7 * t553 + direction[6] * t555 + iw6x * dw5y_dq[k]
-            + w6z * diw6x_dq[k] - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
-            + 0.000_001_338_318_470_429_252 * t543[k];
-        dtau6_dq[k] = s7 * t552 + c7 * t553 + direction[6] * t474 + iw6y * dw6x_dq[k]
-            + w6x * diw6y_dq[k] - (iw6x * dw6y_dq[k] + w6y * diw6x_dq[k])
-            + 0.000_000_238_761_041_672_824_3 * ddw6z_dq[k];
-        let t562 = s6 * t556 + c6 * t557 + direction[5] * t482;
-        let t566 = t562 + 0.928_183_549_503_104_3 * t564[k];
-        let t567 = t558 + 0.928_183_549_503_104_3 * t565[k];
-        let t568 = s6 * t559 + c6 * t560 + direction[5] * t486 - 0.321 * t558
-            + iw5z * dw5y_dq[k] + w5y * diw5z_dq[k]
-            - (iw5y * dw4x_dq[k] + w5z * diw5y_dq[k])
-            + 0.011_625_140_195_746_547 * t536[k] - 0.122_617_539_366_854_72 * t565[k];
-        let t569 = dtau6_dq[k] + 0.321 * t562 + iw5x * dw4x_dq[k] + w5z * diw5x_dq[k]
+        let t509 = dtau7_dq[k] + iw6z * dw6y_dq[k] + w6y * diw6z_dq[k]
+            - 0.001_759_191_355_045_370_5 * ddw7z_dq[k];
+        let t510 = c7 * dn7x_dq - s7 * t505 + direction[6] * t506
+            - (t168 * dw5y_dq[k] + w6z * t207[k])
+            - (iw6z * dw6x_dq[k] + w6x * diw6z_dq[k])
+            - 0.005_026_548_245_743_671
+                * (c5 * t491[k] - s5 * t495[k] + direction[4] * t498
+                    + 0.321 * (w5z * dw5y_dq[k] + w5y * dw4x_dq[k] - t499[k]));
+        dtau6_dq[k] = s7 * dn7x_dq + c7 * t505 + direction[6] * t452 + t168 * dw6y_dq[k]
+            + w6y * t207[k] + 0.001_759_430_116_087_043 * ddw6z_dq[k]
+            + 0.005_026_548_245_743_671
+                * (c6
+                    * (c5 * t495[k] + s5 * t491[k] + direction[4] * t440
+                        + 0.321 * (w5z * dw5x_dq[k] + w5x * dw4x_dq[k] + ddw6z_dq[k]))
+                    - s6
+                        * (da5z_dq[k]
+                            - 0.321 * (2.0 * w5x * dw5x_dq[k] + 2.0 * w5y * dw5y_dq[k]))
+                    + direction[5] * t501);
+        let t514 = iw5z * dw5y_dq[k] + w5y * diw5z_dq[k] + t174 * dw4x_dq[k]
+            + w5z * t208[k] + s6 * t509 + c6 * t510 + direction[5] * t461
+            - 0.001_613_521_986_883_718_3 * t507[k];
+        let t515 = dtau6_dq[k] + 0.321 * t512[k]
             - (iw5z * dw5x_dq[k] + w5x * diw5z_dq[k])
-            + 0.011_625_140_195_746_547 * ddw6z_dq[k]
-            + 0.122_617_539_366_854_72 * t564[k];
-        dtau5_dq[k] = c6 * t559 - s6 * t560 + direction[5] * t563 + iw5y * dw5x_dq[k]
-            + w5x * diw5y_dq[k] - (iw5x * dw5y_dq[k] + w5y * diw5x_dq[k])
-            + 0.001_030_833_518_662_824_2 * ddw5z_dq[k];
-        let t572 = s5 * t566 + c5 * t567 + direction[4] * t495
-            + 0.407_150_407_905_237_15 * dac4z_dq[k];
-        let t573 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
-            - (iw4y * dw3y_dq[k] + w4z * diw4y_dq[k])
-            + 0.000_883_968_774_496_481_5 * ddw5z_dq[k];
-        let t574 = c5 * t568 - s5 * t569 + direction[4] * t571 + iw4x * dw3y_dq[k]
-            + w4z * diw4x_dq[k] - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
-            + 0.000_883_968_774_496_481_5 * t531[k];
-        dtau4_dq[k] = s5 * t568 + c5 * t569 + direction[4] * t498 + iw4y * dw4x_dq[k]
-            + w4x * diw4y_dq[k] - (iw4x * dw4y_dq[k] + w4y * diw4x_dq[k])
-            + 0.000_635_154_636_332_17 * ddw4z_dq[k];
-        let t575 = s4
-            * (c6 * t556 - s6 * t557 + direction[5] * t561
-                + 0.928_183_549_503_104_3
-                    * (da5z_dq[k] - 0.132_104_840_074_462_7 * t213[k])
-                + 0.407_150_407_905_237_15 * da5z_dq[k])
-            + c4
-                * (c5 * t566 - s5 * t567 + direction[4] * t570
-                    + 0.407_150_407_905_237_15 * dac4y_dq[k]) + direction[3] * t506;
-        let t580 = s4 * t573 + c4 * t574 + direction[3] * t508 - 0.4 * t572
-            + iw3z * dw3y_dq[k] - w3z * diw3y_dq[k] + direction[1] * t217
-            + 0.036_631_873_645_480_16 * t524[k] - 0.325_720_326_324_189_8 * t578[k];
-        let t581 = dtau4_dq[k] + 0.4 * t575 + w3z * diw3x_dq[k] - iw3z * dw3x_dq[k]
-            + direction[1] * t218 + 0.036_631_873_645_480_16 * ddw4z_dq[k]
-            + 0.325_720_326_324_189_8 * t577[k];
-        dtau3_dq[k] = c4 * t573 - s4 * t574 + direction[3] * t576 + iw3y * dw3x_dq[k]
-            + w3x * diw3y_dq[k] - (iw3x * dw3y_dq[k] + w3y * diw3x_dq[k])
-            + direction[1] * t579;
-        dtau2_dq[k] = s3 * t580 + c3 * t581 + direction[2] * t516;
-        dtau1_dq[k] = 0.1
-            * (s3 * (t575 + 1.714_052_951_798_591_2 * t577[k])
-                + c3 * (t572 + 1.714_052_951_798_591_2 * t578[k]) + direction[2] * t515)
-            - (s2 * (dtau3_dq[k] + direction[1] * t517)
+            - 0.001_760_529_673_515_806_8 * ddw6z_dq[k];
+        dtau5_dq[k] = c6 * t509 - s6 * t510 + direction[5] * t513
+            + 0.002_791_363_192_178_624 * ddw5z_dq[k]
+            - (t174 * dw5x_dq[k] + w5x * t208[k]);
+        let t518 = dtau5_dq[k] + iw4z * dw4y_dq[k] + w4y * diw4z_dq[k]
+            - 0.049_006_811_214_757_58 * ddw5z_dq[k];
+        let t519 = c5 * t514 - s5 * t515 + direction[4] * t517
+            - (t181 * dw3y_dq[k] + w4z * t209[k])
+            - (iw4z * dw4x_dq[k] + w4x * diw4z_dq[k])
+            - 0.183_124_613_874_994_12 * t491[k];
+        dtau4_dq[k] = s5 * t514 + c5 * t515 + direction[4] * t469 + t181 * dw4y_dq[k]
+            + w4y * t209[k] + 0.049_641_965_851_089_764 * ddw4z_dq[k]
+            + 0.183_124_613_874_994_12 * t495[k];
+        let t523 = iw3z * dw3y_dq[k] + w3z * t210[k] + direction[1] * t212 + s4 * t518
+            + c4 * t519 + direction[3] * t478 - 0.4 * df3y_dq[k];
+        let t524 = dtau4_dq[k] + 0.4 * t520[k]
+            - (iw3z * dw3x_dq[k] - direction[1] * t213)
+            - 0.049_890_779_989_254_03 * ddw4z_dq[k];
+        dtau3_dq[k] = c4 * t518 - s4 * t519 + direction[3] * t521 + direction[1] * t522
+            - (t185 * dw3x_dq[k] + w3x * t210[k]);
+        dtau2_dq[k] = direction[1] * t216 + s3 * t523 + c3 * t524 + direction[2] * t484;
+        dtau1_dq[k] = 0.1 * df1y_dq[k]
+            - (s2 * (dtau3_dq[k] + direction[1] * t527)
                 + c2
-                    * (c3 * t580 - s3 * t581 + direction[2] * t582 + direction[1] * t583)
-                + direction[1] * t518);
+                    * (direction[1] * t215 + c3 * t523 - s3 * t524 + direction[2] * t525)
+                + direction[1] * t485);
     }
-    let t584 = l21 * dtau1_dq[1] - dtau2_dq[1];
-    let t585 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t584;
-    let t586 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t584 - l43 * t585;
-    let t587 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t584 - l53 * t585 - l54 * t586;
-    let t588 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t584 - l63 * t585 - l64 * t586
-        - l65 * t587;
+    let t528 = l21 * dtau1_dq[1] - dtau2_dq[1];
+    let t529 = l31 * dtau1_dq[1] - dtau3_dq[1] - l32 * t528;
+    let t530 = l41 * dtau1_dq[1] - dtau4_dq[1] - l42 * t528 - l43 * t529;
+    let t531 = l51 * dtau1_dq[1] - dtau5_dq[1] - l52 * t528 - l53 * t529 - l54 * t530;
+    let t532 = l61 * dtau1_dq[1] - dtau6_dq[1] - l62 * t528 - l63 * t529 - l64 * t530
+        - l65 * t531;
     let dqdd7_dq2 = dqdd7_dtau7
-        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t584 - l73 * t585 - l74 * t586
-            - l75 * t587 - l76 * t588);
-    let dqdd6_dq2 = inv_d6 * t588 - l76 * dqdd7_dq2;
-    let dqdd5_dq2 = inv_d5 * t587 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
-    let dqdd4_dq2 = inv_d4 * t586 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
-    let dqdd3_dq2 = inv_d3 * t585 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
+        * (l71 * dtau1_dq[1] - dtau7_dq[1] - l72 * t528 - l73 * t529 - l74 * t530
+            - l75 * t531 - l76 * t532);
+    let dqdd6_dq2 = inv_d6 * t532 - l76 * dqdd7_dq2;
+    let dqdd5_dq2 = inv_d5 * t531 - l65 * dqdd6_dq2 - l75 * dqdd7_dq2;
+    let dqdd4_dq2 = inv_d4 * t530 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2 - l74 * dqdd7_dq2;
+    let dqdd3_dq2 = inv_d3 * t529 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2
         - l73 * dqdd7_dq2;
-    let dqdd2_dq2 = inv_d2 * t584 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+    let dqdd2_dq2 = inv_d2 * t528 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2 - l72 * dqdd7_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq[1] - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2 - l71 * dqdd7_dq2;
-    let t589 = l21 * dtau1_dq[2] - dtau2_dq[2];
-    let t590 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t589;
-    let t591 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t589 - l43 * t590;
-    let t592 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t589 - l53 * t590 - l54 * t591;
-    let t593 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t589 - l63 * t590 - l64 * t591
-        - l65 * t592;
+    let t533 = l21 * dtau1_dq[2] - dtau2_dq[2];
+    let t534 = l31 * dtau1_dq[2] - dtau3_dq[2] - l32 * t533;
+    let t535 = l41 * dtau1_dq[2] - dtau4_dq[2] - l42 * t533 - l43 * t534;
+    let t536 = l51 * dtau1_dq[2] - dtau5_dq[2] - l52 * t533 - l53 * t534 - l54 * t535;
+    let t537 = l61 * dtau1_dq[2] - dtau6_dq[2] - l62 * t533 - l63 * t534 - l64 * t535
+        - l65 * t536;
     let dqdd7_dq3 = dqdd7_dtau7
-        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t589 - l73 * t590 - l74 * t591
-            - l75 * t592 - l76 * t593);
-    let dqdd6_dq3 = inv_d6 * t593 - l76 * dqdd7_dq3;
-    let dqdd5_dq3 = inv_d5 * t592 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
-    let dqdd4_dq3 = inv_d4 * t591 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
-    let dqdd3_dq3 = inv_d3 * t590 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
+        * (l71 * dtau1_dq[2] - dtau7_dq[2] - l72 * t533 - l73 * t534 - l74 * t535
+            - l75 * t536 - l76 * t537);
+    let dqdd6_dq3 = inv_d6 * t537 - l76 * dqdd7_dq3;
+    let dqdd5_dq3 = inv_d5 * t536 - l65 * dqdd6_dq3 - l75 * dqdd7_dq3;
+    let dqdd4_dq3 = inv_d4 * t535 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3 - l74 * dqdd7_dq3;
+    let dqdd3_dq3 = inv_d3 * t534 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3
         - l73 * dqdd7_dq3;
-    let dqdd2_dq3 = inv_d2 * t589 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+    let dqdd2_dq3 = inv_d2 * t533 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3 - l72 * dqdd7_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq[2] - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3 - l71 * dqdd7_dq3;
-    let t594 = l21 * dtau1_dq[3] - dtau2_dq[3];
-    let t595 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t594;
-    let t596 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t594 - l43 * t595;
-    let t597 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t594 - l53 * t595 - l54 * t596;
-    let t598 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t594 - l63 * t595 - l64 * t596
-        - l65 * t597;
+    let t538 = l21 * dtau1_dq[3] - dtau2_dq[3];
+    let t539 = l31 * dtau1_dq[3] - dtau3_dq[3] - l32 * t538;
+    let t540 = l41 * dtau1_dq[3] - dtau4_dq[3] - l42 * t538 - l43 * t539;
+    let t541 = l51 * dtau1_dq[3] - dtau5_dq[3] - l52 * t538 - l53 * t539 - l54 * t540;
+    let t542 = l61 * dtau1_dq[3] - dtau6_dq[3] - l62 * t538 - l63 * t539 - l64 * t540
+        - l65 * t541;
     let dqdd7_dq4 = dqdd7_dtau7
-        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t594 - l73 * t595 - l74 * t596
-            - l75 * t597 - l76 * t598);
-    let dqdd6_dq4 = inv_d6 * t598 - l76 * dqdd7_dq4;
-    let dqdd5_dq4 = inv_d5 * t597 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
-    let dqdd4_dq4 = inv_d4 * t596 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
-    let dqdd3_dq4 = inv_d3 * t595 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
+        * (l71 * dtau1_dq[3] - dtau7_dq[3] - l72 * t538 - l73 * t539 - l74 * t540
+            - l75 * t541 - l76 * t542);
+    let dqdd6_dq4 = inv_d6 * t542 - l76 * dqdd7_dq4;
+    let dqdd5_dq4 = inv_d5 * t541 - l65 * dqdd6_dq4 - l75 * dqdd7_dq4;
+    let dqdd4_dq4 = inv_d4 * t540 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4 - l74 * dqdd7_dq4;
+    let dqdd3_dq4 = inv_d3 * t539 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4
         - l73 * dqdd7_dq4;
-    let dqdd2_dq4 = inv_d2 * t594 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+    let dqdd2_dq4 = inv_d2 * t538 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4 - l72 * dqdd7_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq[3] - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4 - l71 * dqdd7_dq4;
-    let t599 = l21 * dtau1_dq[4] - dtau2_dq[4];
-    let t600 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t599;
-    let t601 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t599 - l43 * t600;
-    let t602 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t599 - l53 * t600 - l54 * t601;
-    let t603 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t599 - l63 * t600 - l64 * t601
-        - l65 * t602;
+    let t543 = l21 * dtau1_dq[4] - dtau2_dq[4];
+    let t544 = l31 * dtau1_dq[4] - dtau3_dq[4] - l32 * t543;
+    let t545 = l41 * dtau1_dq[4] - dtau4_dq[4] - l42 * t543 - l43 * t544;
+    let t546 = l51 * dtau1_dq[4] - dtau5_dq[4] - l52 * t543 - l53 * t544 - l54 * t545;
+    let t547 = l61 * dtau1_dq[4] - dtau6_dq[4] - l62 * t543 - l63 * t544 - l64 * t545
+        - l65 * t546;
     let dqdd7_dq5 = dqdd7_dtau7
-        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t599 - l73 * t600 - l74 * t601
-            - l75 * t602 - l76 * t603);
-    let dqdd6_dq5 = inv_d6 * t603 - l76 * dqdd7_dq5;
-    let dqdd5_dq5 = inv_d5 * t602 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
-    let dqdd4_dq5 = inv_d4 * t601 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
-    let dqdd3_dq5 = inv_d3 * t600 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
+        * (l71 * dtau1_dq[4] - dtau7_dq[4] - l72 * t543 - l73 * t544 - l74 * t545
+            - l75 * t546 - l76 * t547);
+    let dqdd6_dq5 = inv_d6 * t547 - l76 * dqdd7_dq5;
+    let dqdd5_dq5 = inv_d5 * t546 - l65 * dqdd6_dq5 - l75 * dqdd7_dq5;
+    let dqdd4_dq5 = inv_d4 * t545 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5 - l74 * dqdd7_dq5;
+    let dqdd3_dq5 = inv_d3 * t544 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5
         - l73 * dqdd7_dq5;
-    let dqdd2_dq5 = inv_d2 * t599 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+    let dqdd2_dq5 = inv_d2 * t543 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5 - l72 * dqdd7_dq5;
     let dqdd1_dq5 = -inv_d1 * dtau1_dq[4] - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
         - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5 - l71 * dqdd7_dq5;
-    let t604 = l21 * dtau1_dq[5] - dtau2_dq[5];
-    let t605 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t604;
-    let t606 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t604 - l43 * t605;
-    let t607 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t604 - l53 * t605 - l54 * t606;
-    let t608 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t604 - l63 * t605 - l64 * t606
-        - l65 * t607;
+    let t548 = l21 * dtau1_dq[5] - dtau2_dq[5];
+    let t549 = l31 * dtau1_dq[5] - dtau3_dq[5] - l32 * t548;
+    let t550 = l41 * dtau1_dq[5] - dtau4_dq[5] - l42 * t548 - l43 * t549;
+    let t551 = l51 * dtau1_dq[5] - dtau5_dq[5] - l52 * t548 - l53 * t549 - l54 * t550;
+    let t552 = l61 * dtau1_dq[5] - dtau6_dq[5] - l62 * t548 - l63 * t549 - l64 * t550
+        - l65 * t551;
     let dqdd7_dq6 = dqdd7_dtau7
-        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t604 - l73 * t605 - l74 * t606
-            - l75 * t607 - l76 * t608);
-    let dqdd6_dq6 = inv_d6 * t608 - l76 * dqdd7_dq6;
-    let dqdd5_dq6 = inv_d5 * t607 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
-    let dqdd4_dq6 = inv_d4 * t606 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
-    let dqdd3_dq6 = inv_d3 * t605 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
+        * (l71 * dtau1_dq[5] - dtau7_dq[5] - l72 * t548 - l73 * t549 - l74 * t550
+            - l75 * t551 - l76 * t552);
+    let dqdd6_dq6 = inv_d6 * t552 - l76 * dqdd7_dq6;
+    let dqdd5_dq6 = inv_d5 * t551 - l65 * dqdd6_dq6 - l75 * dqdd7_dq6;
+    let dqdd4_dq6 = inv_d4 * t550 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6 - l74 * dqdd7_dq6;
+    let dqdd3_dq6 = inv_d3 * t549 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6
         - l73 * dqdd7_dq6;
-    let dqdd2_dq6 = inv_d2 * t604 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+    let dqdd2_dq6 = inv_d2 * t548 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6 - l72 * dqdd7_dq6;
     let dqdd1_dq6 = -inv_d1 * dtau1_dq[5] - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
         - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6 - l71 * dqdd7_dq6;
-    let t609 = l21 * dtau1_dq[6] - dtau2_dq[6];
-    let t610 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t609;
-    let t611 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t609 - l43 * t610;
-    let t612 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t609 - l53 * t610 - l54 * t611;
-    let t613 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t609 - l63 * t610 - l64 * t611
-        - l65 * t612;
+    let t553 = l21 * dtau1_dq[6] - dtau2_dq[6];
+    let t554 = l31 * dtau1_dq[6] - dtau3_dq[6] - l32 * t553;
+    let t555 = l41 * dtau1_dq[6] - dtau4_dq[6] - l42 * t553 - l43 * t554;
+    let t556 = l51 * dtau1_dq[6] - dtau5_dq[6] - l52 * t553 - l53 * t554 - l54 * t555;
+    let t557 = l61 * dtau1_dq[6] - dtau6_dq[6] - l62 * t553 - l63 * t554 - l64 * t555
+        - l65 * t556;
     let dqdd7_dq7 = dqdd7_dtau7
-        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t609 - l73 * t610 - l74 * t611
-            - l75 * t612 - l76 * t613);
-    let dqdd6_dq7 = inv_d6 * t613 - l76 * dqdd7_dq7;
-    let dqdd5_dq7 = inv_d5 * t612 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
-    let dqdd4_dq7 = inv_d4 * t611 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
-    let dqdd3_dq7 = inv_d3 * t610 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
+        * (l71 * dtau1_dq[6] - dtau7_dq[6] - l72 * t553 - l73 * t554 - l74 * t555
+            - l75 * t556 - l76 * t557);
+    let dqdd6_dq7 = inv_d6 * t557 - l76 * dqdd7_dq7;
+    let dqdd5_dq7 = inv_d5 * t556 - l65 * dqdd6_dq7 - l75 * dqdd7_dq7;
+    let dqdd4_dq7 = inv_d4 * t555 - l54 * dqdd5_dq7 - l64 * dqdd6_dq7 - l74 * dqdd7_dq7;
+    let dqdd3_dq7 = inv_d3 * t554 - l43 * dqdd4_dq7 - l53 * dqdd5_dq7 - l63 * dqdd6_dq7
         - l73 * dqdd7_dq7;
-    let dqdd2_dq7 = inv_d2 * t609 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
+    let dqdd2_dq7 = inv_d2 * t553 - l32 * dqdd3_dq7 - l42 * dqdd4_dq7 - l52 * dqdd5_dq7
         - l62 * dqdd6_dq7 - l72 * dqdd7_dq7;
     let dqdd1_dq7 = -inv_d1 * dtau1_dq[6] - l21 * dqdd2_dq7 - l31 * dqdd3_dq7
         - l41 * dqdd4_dq7 - l51 * dqdd5_dq7 - l61 * dqdd6_dq7 - l71 * dqdd7_dq7;
@@ -7608,13 +6755,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (253 mul, 158 add, 0 div, 6 trig).
+/// Computed in the unrolled recursion (247 mul, 149 add, 0 div, 6 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -7632,127 +6781,122 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
         q[5],
         q[6],
     ]);
-    let t1 = 0.001_759_191_355_045_37 * c7;
-    let t2 = 0.000_419_616_247_554_681_66 * s7;
-    let t3 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
-    let t4 = 0.001_759_191_355_045_37 * s7;
-    let t5 = 0.000_419_616_247_554_681_66 * c7;
+    let t1 = 0.001_339_575_107_490_688_4 * s7;
+    let t2 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * s7;
+    let t3 = 0.001_339_575_107_490_688_4 * c7;
     let m67 = 0.000_000_000_000_000_000_013_552_527_156_068_805 * c7;
-    let ir7_22 = c7 * t1 + s7 * t2;
-    let ir7_23 = s7 * t1 - c7 * t2;
-    let t6 = c7 * t4 - s7 * t5;
-    let ir7_33 = s7 * t4 + c7 * t5;
-    let ic6_22 = ir7_22 + 0.000_001_338_318_470_429_252;
-    let ic6_33 = ir7_33 + 0.000_000_238_761_041_672_824_3;
+    let t4 = s7 * t1;
+    let ir7_23 = c7 * t1;
+    let t5 = s7 * t3;
+    let ir7_33 = -c7 * t3;
+    let ic6_33 = 0.001_759_430_116_087_043 + ir7_33;
     let hr6x = 0.005_026_548_245_743_671 * s6;
     let hr6z = 0.005_026_548_245_743_671 * c6;
-    let t7 = -c6 * t3;
-    let t8 = 0.001_375_998_732_716_408_4 * s6 + t7;
-    let t9 = s6 * t3;
-    let t10 = c6 * ic6_22 - t9;
-    let t11 = s6 * m67;
-    let ir6_12 = t11 + c6 * ir7_23;
-    let t12 = t9 + 0.001_375_998_732_716_408_4 * c6;
-    let t13 = t7 - s6 * ic6_22;
-    let t14 = c6 * m67;
-    let m56 = t14 - s6 * ir7_23;
-    let ir6_11 = s6 * t8 + c6 * t10;
-    let ir6_13 = c6 * t8 - s6 * t10;
-    let t15 = t11 + c6 * t6;
-    let ir6_23 = t14 - s6 * t6;
-    let ir6_33 = c6 * t12 - s6 * t13;
-    let t16 = 0.003_227_043_973_767_436_7 * c6;
-    let t17 = -0.001_613_521_986_883_718_3 * s6;
-    let ic5_13 = ir6_13 + t17;
-    let t18 = s6 * t12 + c6 * t13 + t17;
-    let hc5z = hr6z + 0.183_124_613_874_994_15;
-    let ic5_11 = ir6_11 + t16 + 0.047_246_281_541_241_775;
-    let ic5_22 = ic6_33 + t16 + 0.047_246_281_541_241_775;
-    let ic5_33 = ir6_33 + 0.001_030_833_518_662_824_2;
+    let t6 = -c6 * t2;
+    let t7 = t6 - 0.000_384_530_940_799_391_4 * s6;
+    let t8 = s6 * t2;
+    let t9 = -t8 - c6 * t4;
+    let t10 = s6 * m67;
+    let ir6_12 = t10 + c6 * ir7_23;
+    let t11 = t8 - 0.000_384_530_940_799_391_4 * c6;
+    let t12 = t6 + s6 * t4;
+    let t13 = c6 * m67;
+    let m56 = t13 - s6 * ir7_23;
+    let ir6_11 = s6 * t7 + c6 * t9;
+    let ir6_13 = c6 * t7 - s6 * t9;
+    let t14 = t10 + c6 * t5;
+    let ir6_23 = t13 - s6 * t5;
+    let ir6_33 = c6 * t11 - s6 * t12;
+    let t15 = 0.003_227_043_973_767_436_7 * c6;
+    let ic5_11 = ir6_11 + t15;
+    let t16 = -0.001_613_521_986_883_718_3 * s6;
+    let ic5_13 = ir6_13 + t16;
+    let t17 = s6 * t11 + c6 * t12 + t16;
+    let ic5_22 = ic6_33 + t15 - 0.001_760_529_673_515_806_8;
+    let ic5_33 = ir6_33 + 0.002_791_363_192_178_624;
     let hr5y = c5 * hr6x;
     let hr5z = s5 * hr6x;
-    let t19 = c5 * ic5_11 - s5 * t15;
-    let t20 = c5 * ir6_12;
-    let t21 = t20 - s5 * ic5_22;
+    let t18 = c5 * ic5_11 - s5 * t14;
+    let t19 = c5 * ir6_12;
+    let t20 = t19 - s5 * ic5_22;
     let n5at4y = c5 * ic5_13 - s5 * ir6_23;
-    let t22 = s5 * ic5_11 + c5 * t15;
-    let t23 = s5 * ir6_12;
-    let t24 = t23 + c5 * ic5_22;
+    let t21 = s5 * ic5_11 + c5 * t14;
+    let t22 = s5 * ir6_12;
+    let t23 = t22 + c5 * ic5_22;
     let m45 = s5 * ic5_13 + c5 * ir6_23;
-    let ir5_12 = c5 * t18 - s5 * m56;
-    let ir5_13 = s5 * t18 + c5 * m56;
-    let ir5_22 = c5 * t19 - s5 * t21;
-    let ir5_23 = s5 * t19 + c5 * t21;
-    let t25 = c5 * t22 - s5 * t24;
-    let ir5_33 = s5 * t22 + c5 * t24;
-    let ic4_11 = ic5_33 + 0.000_883_968_774_496_481_5;
-    let ic4_22 = ir5_22 + 0.000_883_968_774_496_481_5;
-    let ic4_33 = ir5_33 + 0.000_635_154_636_332_17;
-    let hr4x = s4 * hc5z + c4 * hr5y;
-    let hr4z = c4 * hc5z - s4 * hr5y;
-    let t26 = c4 * n5at4y;
-    let t27 = s4 * ic4_11 + t26;
-    let t28 = s4 * ir5_12 + c4 * ic4_22;
+    let ir5_12 = c5 * t17 - s5 * m56;
+    let ir5_13 = s5 * t17 + c5 * m56;
+    let ir5_22 = c5 * t18 - s5 * t20;
+    let ir5_23 = s5 * t18 + c5 * t20;
+    let t24 = c5 * t21 - s5 * t23;
+    let ir5_33 = s5 * t21 + c5 * t23;
+    let hc4x = hr6z + 0.183_124_613_874_994_12;
+    let ic4_11 = ic5_33 - 0.049_006_811_214_757_58;
+    let ic4_33 = ir5_33 + 0.049_641_965_851_089_764;
+    let hr4x = s4 * hc4x + c4 * hr5y;
+    let hr4z = c4 * hc4x - s4 * hr5y;
+    let t25 = c4 * n5at4y;
+    let t26 = s4 * ic4_11 + t25;
+    let t27 = s4 * ir5_12 + c4 * ir5_22;
     let ir4_12 = s4 * ir5_13 + c4 * ir5_23;
-    let t29 = -s4 * n5at4y;
-    let t30 = c4 * ic4_11 + t29;
-    let t31 = c4 * ir5_12 - s4 * ic4_22;
+    let t28 = -s4 * n5at4y;
+    let t29 = c4 * ic4_11 + t28;
+    let t30 = c4 * ir5_12 - s4 * ir5_22;
     let m34 = c4 * ir5_13 - s4 * ir5_23;
-    let ir4_11 = s4 * t27 + c4 * t28;
-    let ir4_13 = c4 * t27 - s4 * t28;
-    let t32 = s4 * m45 + c4 * t25;
-    let ir4_23 = c4 * m45 - s4 * t25;
-    let ir4_33 = c4 * t30 - s4 * t31;
-    let t33 = 0.8 * hr4z;
-    let t34 = -0.4 * hr4x;
-    let ic3_13 = ir4_13 + t34;
-    let t35 = -0.4 * hr5z;
-    let ic3_23 = ir4_23 + t35;
-    let t36 = s4 * t30 + c4 * t31 + t34;
-    let t37 = m34 + t35;
-    let hc3z = hr4z + 0.935_252_132_973_681_5;
-    let ic3_11 = ir4_11 + t33 + 0.342_341_010_222_600_9;
-    let ic3_22 = ic4_33 + t33 + 0.342_341_010_222_600_9;
-    let ic3_33 = ir4_33 + 0.002_850_454_979_196_319_6;
+    let ir4_11 = s4 * t26 + c4 * t27;
+    let ir4_13 = c4 * t26 - s4 * t27;
+    let t31 = s4 * m45 + c4 * t24;
+    let ir4_23 = c4 * m45 - s4 * t24;
+    let ir4_33 = c4 * t29 - s4 * t30;
+    let t32 = 0.8 * hr4z;
+    let ic3_11 = ir4_11 + t32;
+    let t33 = -0.4 * hr4x;
+    let ic3_13 = ir4_13 + t33;
+    let t34 = -0.4 * hr5z;
+    let ic3_23 = ir4_23 + t34;
+    let t35 = s4 * t29 + c4 * t30 + t33;
+    let t36 = m34 + t34;
+    let ic3_22 = ic4_33 + t32 - 0.049_890_779_989_254_03;
+    let ic3_33 = ir4_33 + 0.052_741_234_968_450_39;
     let hr3y = c3 * hr4x - s3 * hr5z;
-    let t38 = c3 * ic3_11 - s3 * t32;
-    let t39 = c3 * ir4_12;
-    let t40 = t39 - s3 * ic3_22;
+    let t37 = c3 * ic3_11 - s3 * t31;
+    let t38 = c3 * ir4_12;
+    let t39 = t38 - s3 * ic3_22;
     let n3at2y = c3 * ic3_13 - s3 * ic3_23;
-    let t41 = s3 * ir4_12;
+    let t40 = s3 * ir4_12;
     let m23 = s3 * ic3_13 + c3 * ic3_23;
-    let ir3_12 = c3 * t36 - s3 * t37;
-    let ir3_13 = s3 * t36 + c3 * t37;
-    let ir3_22 = c3 * t38 - s3 * t40;
-    let ir3_23 = s3 * t38 + c3 * t40;
-    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t32) + c3 * (t41 + c3 * ic3_22);
-    let ic2_11 = ic3_33 + 0.038_013_271_108_436_51;
-    let ic2_22 = ir3_22 + 0.038_013_271_108_436_51;
-    let ic2_33 = ir3_33 + 0.014_451_326_206_513_055;
-    let hr2x = c2 * hc3z - s2 * hr3y;
-    let t42 = -c2 * n3at2y;
+    let ir3_12 = c3 * t35 - s3 * t36;
+    let ir3_13 = s3 * t35 + c3 * t36;
+    let ir3_22 = c3 * t37 - s3 * t39;
+    let ir3_23 = s3 * t37 + c3 * t39;
+    let ir3_33 = s3 * (s3 * ic3_11 + c3 * t31) + c3 * (t40 + c3 * ic3_22);
+    let hc2x = hr4z + 0.935_252_132_973_681_4;
+    let ic2_11 = ic3_33 - 0.392_231_790_211_855;
+    let ic2_33 = ir3_33 + 0.406_683_116_418_368_1;
+    let hr2x = c2 * hc2x - s2 * hr3y;
+    let t41 = -c2 * n3at2y;
     let m12 = -s2 * ir3_13 - c2 * ir3_23;
-    let ir2_33 = -s2 * (t42 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.100_144_536_452_111_24;
-    let m13 = t42 - s2 * ic3_33 + 0.1 * hr3y;
+    let ir2_33 = -s2 * (t41 - s2 * ic2_11) - c2 * (-s2 * ir3_12 - c2 * ir3_22);
+    let ic1_33 = ir2_33 + 0.2 * hr2x + 0.530_389_597_772_402_6;
+    let m13 = t41 - s2 * ic3_33 + 0.1 * hr3y;
     let n4at3y = ic4_33 + 0.4 * hr4z;
     let f4at2z = s3 * hr4z;
-    let n4at2y = t39 - s3 * n4at3y;
-    let m24 = t41 + c3 * n4at3y;
+    let n4at2y = t38 - s3 * n4at3y;
+    let m24 = t40 + c3 * n4at3y;
     let m14 = -s2 * m34 - c2 * n4at2y + 0.1 * f4at2z;
-    let t43 = c4 * hr5z;
-    let m35 = t29 + c4 * ic5_33;
-    let n5at3x = t26 + s4 * ic5_33 - 0.4 * hr5y;
-    let n5at3y = m45 - 0.4 * t43;
-    let f5at2z = c3 * hr5y - s3 * t43;
+    let t42 = c4 * hr5z;
+    let m35 = t28 + c4 * ic5_33;
+    let n5at3x = t25 + s4 * ic5_33 - 0.4 * hr5y;
+    let n5at3y = m45 - 0.4 * t42;
+    let f5at2z = c3 * hr5y - s3 * t42;
     let n5at2y = c3 * n5at3x - s3 * n5at3y;
     let m25 = s3 * n5at3x + c3 * n5at3y;
     let m15 = -s2 * m35 - c2 * n5at2y + 0.1 * f5at2z;
     let n6at5y = ic6_33 + 0.001_613_521_986_883_718_3 * c6;
     let f6at4y = c5 * hr6z;
     let f6at4z = s5 * hr6z;
-    let n6at4y = t20 - s5 * n6at5y;
-    let m46 = t23 + c5 * n6at5y;
+    let n6at4y = t19 - s5 * n6at5y;
+    let m46 = t22 + c5 * n6at5y;
     let f6at3x = c4 * f6at4y - s4 * hr6x;
     let m36 = c4 * m56 - s4 * n6at4y;
     let n6at3x = s4 * m56 + c4 * n6at4y - 0.4 * f6at4z;
@@ -7761,8 +6905,8 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let n6at2y = c3 * n6at3x - s3 * n6at3y;
     let m26 = s3 * n6at3x + c3 * n6at3y;
     let m16 = -s2 * m36 - c2 * n6at2y + 0.1 * f6at2z;
-    let n7at5x = t7 + 0.001_374_660_414_245_979 * s6;
-    let m57 = t9 + 0.001_374_660_414_245_979 * c6;
+    let n7at5x = t6 + 0.001_374_660_414_245_979 * s6;
+    let m57 = t8 + 0.001_374_660_414_245_979 * c6;
     let n7at4y = c5 * n7at5x - s5 * m67;
     let m47 = s5 * n7at5x + c5 * m67;
     let n7at3x = s4 * m57 + c4 * n7at4y;

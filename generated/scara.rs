@@ -335,6 +335,8 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -347,11 +349,11 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_36;
     let m11 = ic1_33 + 0.05;
     [
         [m11, m12, 0.0, -0.000_134_999_999_999_999_97],
-        [m12, 0.248_705_833_333_333_38, 0.0, -0.000_134_999_999_999_999_97],
+        [m12, 0.248_705_833_333_333_35, 0.0, -0.000_134_999_999_999_999_97],
         [0.0, 0.0, 1.8, 0.0],
         [-0.000_134_999_999_999_999_97, -0.000_134_999_999_999_999_97, 0.0, 0.001_135],
     ]
@@ -364,13 +366,13 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
     let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
-    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
+    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_36);
     let m11 = ic1_33 + Lanes::splat(0.05);
     [
         [m11, m12, Lanes::splat(0.0), -Lanes::splat(0.000_134_999_999_999_999_97)],
         [
             m12,
-            Lanes::splat(0.248_705_833_333_333_38),
+            Lanes::splat(0.248_705_833_333_333_35),
             Lanes::splat(0.0),
             -Lanes::splat(0.000_134_999_999_999_999_97),
         ],
@@ -402,6 +404,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -429,37 +433,29 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (24 mul, 14 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (13 mul, 5 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let t1 = 0.325 * qd[0] * qd[0];
     let a2x = -c2 * t1;
     let a2y = s2 * t1;
     let w2z = qd[0] + qd[1];
     let t2 = w2z * w2z;
     let a3x = a2x - 0.275 * t2;
-    let a4x = c4 * a3x - s4 * a2y;
-    let a4y = -s4 * a3x - c4 * a2y;
-    let f4x = 0.3 * a4x;
-    let f4y = 0.3 * a4y;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y - a2y;
-    let ac2x = a2x - 0.1375 * t2;
-    let f2x = f3x + 5.0 * ac2x;
-    let f2y = 5.0 * a2y - f3y;
-    let cqd2 = 0.6875 * a2y - 0.275 * f3y;
+    let f3x = 1.3 * a3x;
+    let f2y = 1.3 * a2y;
+    let f2x = f3x - 0.6875 * t2;
+    let cqd2 = 1.045 * a2y;
     let f1y = s2 * f2x + c2 * f2y;
     let cqd1 = cqd2 + 0.325 * f1y;
     [cqd1, cqd2, 0.0, 0.0]
@@ -482,25 +478,23 @@ pub fn gravity(_q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (45 mul, 37 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (34 mul, 28 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn inverse_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> [f64; DOF] {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let t1 = 0.325 * qd[0] * qd[0];
     let t2 = 0.325 * qdd[0];
     let a2x = s2 * t2 - c2 * t1;
@@ -509,26 +503,19 @@ pub fn inverse_dynamics(
     let dw2z = qdd[0] + qdd[1];
     let t3 = w2z * w2z;
     let a3x = a2x - 0.275 * t3;
-    let a3y = -(a2y + 0.275 * dw2z);
+    let t4 = a2y + 0.275 * dw2z;
     let a3z = qdd[2] - 9.81;
-    let a4x = c4 * a3x + s4 * a3y;
-    let a4y = c4 * a3y - s4 * a3x;
     let dw4z = qdd[3] - dw2z;
-    let f4x = 0.3 * a4x;
-    let f4y = 0.3 * a4y;
     let idw4z = 0.000_134_999_999_999_999_97 * dw4z;
-    let idw3z = -0.00005 * dw2z;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3x = 1.3 * a3x;
     let f3z = 1.3 * a3z;
-    let n3z = idw4z + idw3z;
-    let ac2x = a2x - 0.1375 * t3;
-    let ac2y = a2y + 0.1375 * dw2z;
-    let idw2z = 0.035_677_083_333_333_34 * dw2z;
-    let f2x = f3x + 5.0 * ac2x;
-    let f2y = 5.0 * ac2y - f3y;
-    let n2z = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
-    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let idw2z = 0.130_258_333_333_333_34 * dw2z;
+    let f2x = f3x - 0.6875 * t3;
+    let f2y = 1.3 * t4 + 0.6875 * dw2z;
+    let n2z = 0.357_500_000_000_000_04 * t4 - idw4z + idw2z + 0.6875 * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let idw1z = 0.782_983_333_333_333_4 * qdd[0];
+    let n1z = n2z + 0.325 * f1y + idw1z;
     let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
     let tau3 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
@@ -540,16 +527,12 @@ pub fn inverse_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 fn inverse_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
     qdd: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
     let t2 = Lanes::splat(0.325) * qdd[0];
     let a2x = s2 * t2 - c2 * t1;
@@ -558,27 +541,20 @@ fn inverse_dynamics_lanes(
     let dw2z = qdd[0] + qdd[1];
     let t3 = w2z * w2z;
     let a3x = a2x - Lanes::splat(0.275) * t3;
-    let a3y = -(a2y + Lanes::splat(0.275) * dw2z);
+    let t4 = a2y + Lanes::splat(0.275) * dw2z;
     let a3z = qdd[2] - Lanes::splat(9.81);
-    let a4x = c4 * a3x + s4 * a3y;
-    let a4y = c4 * a3y - s4 * a3x;
     let dw4z = qdd[3] - dw2z;
-    let f4x = Lanes::splat(0.3) * a4x;
-    let f4y = Lanes::splat(0.3) * a4y;
     let idw4z = Lanes::splat(0.000_134_999_999_999_999_97) * dw4z;
-    let idw3z = -Lanes::splat(0.00005) * dw2z;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y + a3y;
+    let f3x = Lanes::splat(1.3) * a3x;
     let f3z = Lanes::splat(1.3) * a3z;
-    let n3z = idw4z + idw3z;
-    let ac2x = a2x - Lanes::splat(0.1375) * t3;
-    let ac2y = a2y + Lanes::splat(0.1375) * dw2z;
-    let idw2z = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
-    let f2x = f3x + Lanes::splat(5.0) * ac2x;
-    let f2y = Lanes::splat(5.0) * ac2y - f3y;
-    let n2z = -n3z - Lanes::splat(0.275) * f3y + idw2z + Lanes::splat(0.6875) * ac2y;
-    let n1z = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
-        + Lanes::splat(0.254_858_333_333_333_35) * qdd[0];
+    let idw2z = Lanes::splat(0.130_258_333_333_333_34) * dw2z;
+    let f2x = f3x - Lanes::splat(0.6875) * t3;
+    let f2y = Lanes::splat(1.3) * t4 + Lanes::splat(0.6875) * dw2z;
+    let n2z = Lanes::splat(0.357_500_000_000_000_04) * t4 - idw4z + idw2z
+        + Lanes::splat(0.6875) * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let idw1z = Lanes::splat(0.782_983_333_333_333_4) * qdd[0];
+    let n1z = n2z + Lanes::splat(0.325) * f1y + idw1z;
     let tau1 = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
         + Real::signum0(qd[0]);
     let tau2 = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
@@ -619,14 +595,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (59 mul, 51 add, 0 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (52 mul, 43 add, 0 div, 3 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -662,28 +640,20 @@ pub fn inverse_dynamics_loaded(
     let dw2z = qdd[0] + qdd[1];
     let t7 = w2z * w2z;
     let a3x = a2x - 0.275 * t7;
-    let a3y = -(a2y + 0.275 * dw2z);
     let a3z = qdd[2] - 9.81;
-    let a4x = c4 * a3x + s4 * a3y;
-    let a4y = c4 * a3y - s4 * a3x;
     let dw4z = qdd[3] - dw2z;
     let idw4z = 0.000_134_999_999_999_999_97 * dw4z;
-    let f4x = 0.3 * a4x - ft4x;
-    let f4y = 0.3 * a4y - ft4y;
-    let f4z = tool_wrench[2] + 0.3 * a3z;
     let n4z = tool_wrench[5] + idw4z;
-    let idw3z = -0.00005 * dw2z;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y + a3y;
-    let f3z = a3z + f4z;
-    let n3z = n4z + idw3z;
-    let ac2x = a2x - 0.1375 * t7;
-    let ac2y = a2y + 0.1375 * dw2z;
-    let idw2z = 0.035_677_083_333_333_34 * dw2z;
-    let f2x = f3x + 5.0 * ac2x;
-    let f2y = 5.0 * ac2y - f3y;
-    let n2z = -n3z - 0.275 * f3y + idw2z + 0.6875 * ac2y;
-    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let f3x = s4 * ft4y - c4 * ft4x + 1.3 * a3x;
+    let f3y = -s4 * ft4x - c4 * ft4y - 1.3 * (a2y + 0.275 * dw2z);
+    let f3z = tool_wrench[2] + 1.3 * a3z;
+    let idw2z = 0.130_258_333_333_333_34 * dw2z;
+    let f2x = f3x - 0.6875 * t7;
+    let f2y = 0.6875 * dw2z - f3y;
+    let n2z = -n4z - 0.275 * f3y + idw2z + 0.6875 * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let idw1z = 0.782_983_333_333_333_4 * qdd[0];
+    let n1z = n2z + 0.325 * f1y + idw1z;
     let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
     let tau3 = f3z + 0.5 * qdd[2] + 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]);
@@ -695,9 +665,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -705,7 +677,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (53 mul, 39 add, 0 div, 2 trig; the unrolled Newton–Euler would take 85 mul, 58 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 80 mul, 69 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (25 mul, 15 add, 0 div, 1 trig; the recursion in loops over the joints' directions would take 27 mul, 15 add, 0 div, 1 trig; the unrolled Newton–Euler would take 36 mul, 18 add, 0 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -718,7 +690,7 @@ pub fn inverse_dynamics_derivatives(
     qd: &[f64; DOF],
     qdd: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>) {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let t1 = 0.325 * qd[0] * qd[0];
     let t2 = 0.325 * qdd[0];
     let t3 = c2 * t1;
@@ -729,49 +701,24 @@ pub fn inverse_dynamics_derivatives(
     let dw2z = qdd[0] + qdd[1];
     let t5 = w2z * w2z;
     let a3x = a2x - 0.275 * t5;
-    let a3y = -(a2y + 0.275 * dw2z);
-    let t6 = c4 * a3x;
-    let t7 = -s4 * a3y;
-    let a4x = t6 - t7;
-    let a4y = c4 * a3y - s4 * a3x;
-    let f4x = 0.3 * a4x;
-    let f4y = 0.3 * a4y;
-    let t8 = c4 * f4x;
-    let t9 = s4 * f4x;
-    let t10 = c4 * f4y;
-    let f3x = a3x + t8 - s4 * f4y;
-    let f3y = t9 + t10 + a3y;
-    let ac2x = a2x - 0.1375 * t5;
-    let ac2y = a2y + 0.1375 * dw2z;
-    let f2x = f3x + 5.0 * ac2x;
-    let f2y = 5.0 * ac2y - f3y;
+    let f3x = 1.3 * a3x;
+    let f2x = f3x - 0.6875 * t5;
+    let f2y = 1.3 * (a2y + 0.275 * dw2z) + 0.6875 * dw2z;
     let da2y_dq2 = t3 - t4;
-    let da4x_dq2 = c4 * a2y - s4 * da2y_dq2;
-    let da4y_dq2 = -s4 * a2y - c4 * da2y_dq2;
-    let df4x_dq2 = 0.3 * da4x_dq2;
-    let df4y_dq2 = 0.3 * da4y_dq2;
-    let df3x_dq2 = a2y + c4 * df4x_dq2 - s4 * df4y_dq2;
-    let df3y_dq2 = s4 * df4x_dq2 + c4 * df4y_dq2 - da2y_dq2;
-    let df2x_dq2 = df3x_dq2 + 5.0 * a2y;
-    let df2y_dq2 = 5.0 * da2y_dq2 - df3y_dq2;
-    let dtau2_dq2 = 0.6875 * da2y_dq2 - 0.275 * df3y_dq2;
-    let dtau1_dq2 = dtau2_dq2
-        + 0.325 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y);
-    let da4y_dq4 = t7 - t6;
-    let df4y_dq4 = 0.3 * da4y_dq4;
-    let df3x_dq4 = t10 - t9 - (t10 + s4 * df4y_dq4);
-    let df3y_dq4 = t8 + c4 * df4y_dq4;
-    let dtau2_dq4 = -0.275 * df3y_dq4;
-    let dtau1_dq4 = dtau2_dq4 + 0.325 * (s2 * df3x_dq4 - c2 * df3y_dq4);
-    let t11 = 0.67925 * s2;
-    let t12 = -qd[1] * t11;
-    let dtau2_dqd1 = qd[0] * t11;
-    let dtau1_dqd2 = t12 - dtau2_dqd1;
-    let dtau1_dqd1 = t12 + 0.5;
+    let df3x_dq2 = 1.3 * a2y;
+    let df2y_dq2 = 1.3 * da2y_dq2;
+    let dtau2_dq2 = 1.045 * da2y_dq2;
+    let df1y_dq2 = c2 * f2x + s2 * df3x_dq2 + c2 * df2y_dq2 - s2 * f2y;
+    let dtau1_dq2 = dtau2_dq2 + 0.325 * df1y_dq2;
+    let t6 = 0.67925 * s2;
+    let t7 = -qd[1] * t6;
+    let dtau2_dqd1 = qd[0] * t6;
+    let dtau1_dqd2 = t7 - dtau2_dqd1;
+    let dtau1_dqd1 = t7 + 0.5;
     (
         [
-            [0.0, dtau1_dq2, 0.0, dtau1_dq4],
-            [0.0, dtau2_dq2, 0.0, dtau2_dq4],
+            [0.0, dtau1_dq2, 0.0, 0.0],
+            [0.0, dtau2_dq2, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
         ],
@@ -788,31 +735,29 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (54 mul, 38 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (43 mul, 29 add, 3 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn forward_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_36;
     let m11 = ic1_33 + 0.05;
     let t1 = 0.325 * qd[0] * qd[0];
     let a2x = -c2 * t1;
@@ -820,26 +765,20 @@ pub fn forward_dynamics(
     let w2z = qd[0] + qd[1];
     let t2 = w2z * w2z;
     let a3x = a2x - 0.275 * t2;
-    let a4x = c4 * a3x - s4 * a2y;
-    let a4y = -s4 * a3x - c4 * a2y;
-    let f4x = 0.3 * a4x;
-    let f4y = 0.3 * a4y;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y - a2y;
-    let ac2x = a2x - 0.1375 * t2;
-    let f2x = f3x + 5.0 * ac2x;
-    let f2y = 5.0 * a2y - f3y;
-    let n2z = 0.6875 * a2y - 0.275 * f3y;
+    let f3x = 1.3 * a3x;
+    let f2y = 1.3 * a2y;
+    let f2x = f3x - 0.6875 * t2;
+    let n2z = 1.045 * a2y;
     let f1y = s2 * f2x + c2 * f2y;
     let n1z = n2z + 0.325 * f1y;
     let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
-    let tau3 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753;
+    let tau3 = 20.0 * qd[2] + 5.0 * Real::signum0(qd[2]) - 12.753_000_000_000_002;
     let tau4 = 0.02 * qd[3] + 0.05 * Real::signum0(qd[3]);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
     let t3 = 0.000_134_999_999_999_999_97 * inv_d1;
-    let d2 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let d2 = 0.248_705_833_333_333_35 - m11 * l21 * l21;
     let inv_d2 = 1.0 / d2;
     let l42 = inv_d2 * (m11 * l21 * t3 - 0.000_134_999_999_999_999_97);
     let d4 = 0.001_135 - m11 * t3 * t3 - d2 * l42 * l42;
@@ -859,18 +798,14 @@ pub fn forward_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 fn forward_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
-    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
+    let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_36);
     let m11 = ic1_33 + Lanes::splat(0.05);
     let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
     let a2x = -c2 * t1;
@@ -878,28 +813,22 @@ fn forward_dynamics_lanes(
     let w2z = qd[0] + qd[1];
     let t2 = w2z * w2z;
     let a3x = a2x - Lanes::splat(0.275) * t2;
-    let a4x = c4 * a3x - s4 * a2y;
-    let a4y = -s4 * a3x - c4 * a2y;
-    let f4x = Lanes::splat(0.3) * a4x;
-    let f4y = Lanes::splat(0.3) * a4y;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y - a2y;
-    let ac2x = a2x - Lanes::splat(0.1375) * t2;
-    let f2x = f3x + Lanes::splat(5.0) * ac2x;
-    let f2y = Lanes::splat(5.0) * a2y - f3y;
-    let n2z = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * f3y;
+    let f3x = Lanes::splat(1.3) * a3x;
+    let f2y = Lanes::splat(1.3) * a2y;
+    let f2x = f3x - Lanes::splat(0.6875) * t2;
+    let n2z = Lanes::splat(1.045) * a2y;
     let f1y = s2 * f2x + c2 * f2y;
     let n1z = n2z + Lanes::splat(0.325) * f1y;
     let tau1 = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + Lanes::splat(0.3) * qd[1]
         + Lanes::splat(0.5) * Real::signum0(qd[1]);
     let tau3 = Lanes::splat(20.0) * qd[2] + Lanes::splat(5.0) * Real::signum0(qd[2])
-        - Lanes::splat(12.753);
+        - Lanes::splat(12.753_000_000_000_002);
     let tau4 = Lanes::splat(0.02) * qd[3] + Lanes::splat(0.05) * Real::signum0(qd[3]);
     let inv_d1 = Lanes::splat(1.0) / m11;
     let l21 = m12 * inv_d1;
     let t3 = Lanes::splat(0.000_134_999_999_999_999_97) * inv_d1;
-    let d2 = Lanes::splat(0.248_705_833_333_333_38) - m11 * l21 * l21;
+    let d2 = Lanes::splat(0.248_705_833_333_333_35) - m11 * l21 * l21;
     let inv_d2 = Lanes::splat(1.0) / d2;
     let l42 = inv_d2 * (m11 * l21 * t3 - Lanes::splat(0.000_134_999_999_999_999_97));
     let d4 = Lanes::splat(0.001_135) - m11 * t3 * t3 - d2 * l42 * l42;
@@ -944,18 +873,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (149 mul, 100 add, 3 div, 2 trig; the unrolled Newton–Euler would take 181 mul, 118 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 185 mul, 136 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (101 mul, 63 add, 3 div, 1 trig; the recursion in loops over the joints' directions would take 103 mul, 63 add, 3 div, 1 trig; the unrolled Newton–Euler would take 112 mul, 66 add, 3 div, 1 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -969,9 +900,9 @@ pub fn forward_dynamics_derivatives(
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
-    let ([s2, s4], [c2, c4]) = Real::sin_cos_array([q[1], q[3]]);
+    let (s2, c2) = Real::sin_cos(q[1]);
     let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_36;
     let m11 = ic1_33 + 0.05;
     let t1 = 0.325 * qd[0] * qd[0];
     let da2y_dq2 = c2 * t1;
@@ -980,17 +911,11 @@ pub fn forward_dynamics_derivatives(
     let t2 = w2z * w2z;
     let t3 = -0.275 * t2;
     let a3x = t3 - da2y_dq2;
-    let a4x = c4 * a3x - s4 * a2y;
-    let a4y = -s4 * a3x - c4 * a2y;
-    let f4x = 0.3 * a4x;
-    let f4y = 0.3 * a4y;
-    let f3x = a3x + c4 * f4x - s4 * f4y;
-    let f3y = s4 * f4x + c4 * f4y - a2y;
-    let t4 = -0.1375 * t2;
-    let ac2x = t4 - da2y_dq2;
-    let f2x = f3x + 5.0 * ac2x;
-    let f2y = 5.0 * a2y - f3y;
-    let n2z = 0.6875 * a2y - 0.275 * f3y;
+    let f3x = 1.3 * a3x;
+    let f2y = 1.3 * a2y;
+    let t4 = -0.6875 * t2;
+    let f2x = f3x + t4;
+    let n2z = 1.045 * a2y;
     let f1y = s2 * f2x + c2 * f2y;
     let n1z = n2z + 0.325 * f1y;
     let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
@@ -999,7 +924,7 @@ pub fn forward_dynamics_derivatives(
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
     let t5 = 0.000_134_999_999_999_999_97 * inv_d1;
-    let d2 = 0.248_705_833_333_333_38 - m11 * l21 * l21;
+    let d2 = 0.248_705_833_333_333_35 - m11 * l21 * l21;
     let inv_d2 = 1.0 / d2;
     let l42 = inv_d2 * (m11 * l21 * t5 - 0.000_134_999_999_999_999_97);
     let d4 = 0.001_135 - m11 * t5 * t5 - d2 * l42 * l42;
@@ -1017,53 +942,25 @@ pub fn forward_dynamics_derivatives(
     let dtau1_dqd1 = t7 + 0.5;
     let t8 = 0.325 * qdd1;
     let t9 = s2 * t8;
-    let t10 = t9 - da2y_dq2;
-    let dac3x_dq2 = a2y + c2 * t8;
+    let t10 = a2y + c2 * t8;
     let dw2z = qdd2 + qdd1;
-    let ac3x = t3 + t10;
-    let ac3y = -(dac3x_dq2 + 0.275 * dw2z);
-    let t11 = c4 * ac3x;
-    let t12 = -s4 * ac3y;
-    let ac4x = t11 - t12;
-    let ac4y = c4 * ac3y - s4 * ac3x;
-    let t13 = 0.3 * ac4x;
-    let t14 = 0.3 * ac4y;
-    let t15 = c4 * t13;
-    let t16 = s4 * t13;
-    let t17 = c4 * t14;
-    let ac2y = dac3x_dq2 + 0.1375 * dw2z;
-    let dac2y_dq2 = da2y_dq2 - t9;
-    let dac4x_dq2 = c4 * dac3x_dq2 - s4 * dac2y_dq2;
-    let dac4y_dq2 = -s4 * dac3x_dq2 - c4 * dac2y_dq2;
-    let t18 = 0.3 * dac4x_dq2;
-    let t19 = 0.3 * dac4y_dq2;
-    let t20 = s4 * t18 + c4 * t19 - dac2y_dq2;
-    let dtau2_dq2 = 0.6875 * dac2y_dq2 - 0.275 * t20;
+    let t11 = da2y_dq2 - t9;
+    let dtau2_dq2 = 1.045 * t11;
     let dtau1_dq2 = dtau2_dq2
         + 0.325
-            * (c2 * (ac3x + t15 - s4 * t14 + 5.0 * (t4 + t10))
-                + s2 * (c4 * t18 - s4 * t19 + 6.0 * dac3x_dq2)
-                + c2 * (5.0 * dac2y_dq2 - t20) - s2 * (5.0 * ac2y - (t16 + t17 + ac3y)));
-    let dac4y_dq4 = t12 - t11;
-    let t21 = 0.3 * dac4y_dq4;
-    let t22 = t15 + c4 * t21;
-    let dtau2_dq4 = -0.275 * t22;
-    let dtau1_dq4 = dtau2_dq4 + 0.325 * (s2 * (t17 - t16 - (t17 + s4 * t21)) - c2 * t22);
-    let t23 = l21 * dtau1_dq2 - dtau2_dq2;
-    let dqdd4_dq2 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t23);
-    let dqdd2_dq2 = inv_d2 * t23 - l42 * dqdd4_dq2;
+            * (c2 * (t4 + 1.3 * (t3 + t9 - da2y_dq2)) + s2 * 1.3 * t10 + c2 * 1.3 * t11
+                - s2 * (1.3 * (t10 + 0.275 * dw2z) + 0.6875 * dw2z));
+    let t12 = l21 * dtau1_dq2 - dtau2_dq2;
+    let dqdd4_dq2 = dqdd4_dtau4 * (-t5 * dtau1_dq2 - l42 * t12);
+    let dqdd2_dq2 = inv_d2 * t12 - l42 * dqdd4_dq2;
     let dqdd1_dq2 = t5 * dqdd4_dq2 - inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2;
-    let t24 = l21 * dtau1_dq4 - dtau2_dq4;
-    let dqdd4_dq4 = dqdd4_dtau4 * (-t5 * dtau1_dq4 - l42 * t24);
-    let dqdd2_dq4 = inv_d2 * t24 - l42 * dqdd4_dq4;
-    let dqdd1_dq4 = t5 * dqdd4_dq4 - inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4;
-    let t25 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let dqdd4_dqd1 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t25);
-    let dqdd2_dqd1 = inv_d2 * t25 - l42 * dqdd4_dqd1;
+    let t13 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let dqdd4_dqd1 = dqdd4_dtau4 * (-t5 * dtau1_dqd1 - l42 * t13);
+    let dqdd2_dqd1 = inv_d2 * t13 - l42 * dqdd4_dqd1;
     let dqdd1_dqd1 = t5 * dqdd4_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1;
-    let t26 = l21 * dtau1_dqd2 - 0.3;
-    let dqdd4_dqd2 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t26);
-    let dqdd2_dqd2 = inv_d2 * t26 - l42 * dqdd4_dqd2;
+    let t14 = l21 * dtau1_dqd2 - 0.3;
+    let dqdd4_dqd2 = dqdd4_dtau4 * (-t5 * dtau1_dqd2 - l42 * t14);
+    let dqdd2_dqd2 = inv_d2 * t14 - l42 * dqdd4_dqd2;
     let dqdd1_dqd2 = t5 * dqdd4_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2;
     let dqdd4_dqd4 = -0.02 * dqdd4_dtau4;
     let dqdd2_dqd4 = -l42 * dqdd4_dqd4;
@@ -1077,10 +974,10 @@ pub fn forward_dynamics_derivatives(
     let dqdd1_dtau4 = t5 * dqdd4_dtau4 - l21 * dqdd2_dtau4;
     (
         [
-            [0.0, dqdd1_dq2, 0.0, dqdd1_dq4],
-            [0.0, dqdd2_dq2, 0.0, dqdd2_dq4],
+            [0.0, dqdd1_dq2, 0.0, 0.0],
+            [0.0, dqdd2_dq2, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
-            [0.0, dqdd4_dq2, 0.0, dqdd4_dq4],
+            [0.0, dqdd4_dq2, 0.0, 0.0],
         ],
         [
             [dqdd1_dqd1, dqdd1_dqd2, 0.0, dqdd1_dqd4],
@@ -1269,6 +1166,8 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -1282,11 +1181,11 @@ pub fn joint_wrenches_loaded(
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
     let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
-    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
+    let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_36;
     let m11 = ic1_33 + 0.05;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12
         - 0.000_134_999_999_999_999_97 * qd[0] * qd[3]
-        + 0.124_352_916_666_666_69 * qd[1] * qd[1]
+        + 0.124_352_916_666_666_67 * qd[1] * qd[1]
         - 0.000_134_999_999_999_999_97 * qd[1] * qd[3] + 0.9 * qd[2] * qd[2]
         + 0.000_567_5 * qd[3] * qd[3]
 }

@@ -322,6 +322,8 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -333,7 +335,7 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 #[must_use]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_667;
     let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11 = ic1_33 + 0.05;
     [
@@ -353,7 +355,7 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 #[must_use]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let c2 = Real::cos(q[1]);
-    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
+    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_667);
     let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
     let m11 = ic1_33 + Lanes::splat(0.05);
     [
@@ -389,6 +391,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -411,19 +415,17 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (24 mul, 12 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (22 mul, 10 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
     let t1 = 0.325 * qd[0] * qd[0];
@@ -437,11 +439,9 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let f3x = 1.3 * a3x;
     let f3y = 1.3 * a3y;
     let t4 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - 0.1375 * t2;
-    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y = 5.0 * a2y - t4;
+    let f2x = c3 * f3x - s3 * f3y - 0.6875 * t2;
     let cqd2 = 0.6875 * a2y - 0.275 * t4;
-    let f1y = s2 * f2x + c2 * f2y;
+    let f1y = s2 * f2x - c2 * t4;
     let cqd1 = cqd2 + 0.325 * f1y;
     [cqd1, cqd2, 0.0]
 }
@@ -463,19 +463,17 @@ pub fn gravity(_q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (42 mul, 32 add, 0 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (40 mul, 30 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn inverse_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
@@ -499,13 +497,13 @@ pub fn inverse_dynamics(
     let f3y = 1.3 * a3y;
     let idw3z = 0.000_184_999_999_999_999_97 * dw3z;
     let t6 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - 0.1375 * t3;
-    let ac2y = a2y + 0.1375 * dw2z;
-    let idw2z = 0.035_677_083_333_333_34 * dw2z;
-    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y = 5.0 * ac2y - t6;
-    let n2z = -idw3z - 0.275 * t6 + idw2z + 0.6875 * ac2y;
-    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let idw2z = 0.130_208_333_333_333_34 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y - 0.6875 * t3;
+    let f2y = 0.6875 * dw2z - t6;
+    let n2z = -idw3z - 0.275 * t6 + idw2z + 0.6875 * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let idw1z = 0.782_983_333_333_333_4 * qdd[0];
+    let n1z = n2z + 0.325 * f1y + idw1z;
     let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
     let tau3 = idw3z + 0.004_138_028_520_389_279 * a3z + 0.002 * qdd[2] + 0.05 * qd[2]
@@ -517,10 +515,6 @@ pub fn inverse_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 fn inverse_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
@@ -544,14 +538,13 @@ fn inverse_dynamics_lanes(
     let f3y = Lanes::splat(1.3) * a3y;
     let idw3z = Lanes::splat(0.000_184_999_999_999_999_97) * dw3z;
     let t6 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - Lanes::splat(0.1375) * t3;
-    let ac2y = a2y + Lanes::splat(0.1375) * dw2z;
-    let idw2z = Lanes::splat(0.035_677_083_333_333_34) * dw2z;
-    let f2x = c3 * f3x - s3 * f3y + Lanes::splat(5.0) * ac2x;
-    let f2y = Lanes::splat(5.0) * ac2y - t6;
-    let n2z = -idw3z - Lanes::splat(0.275) * t6 + idw2z + Lanes::splat(0.6875) * ac2y;
-    let n1z = n2z + Lanes::splat(0.325) * (s2 * f2x + c2 * f2y)
-        + Lanes::splat(0.254_858_333_333_333_35) * qdd[0];
+    let idw2z = Lanes::splat(0.130_208_333_333_333_34) * dw2z;
+    let f2x = c3 * f3x - s3 * f3y - Lanes::splat(0.6875) * t3;
+    let f2y = Lanes::splat(0.6875) * dw2z - t6;
+    let n2z = -idw3z - Lanes::splat(0.275) * t6 + idw2z + Lanes::splat(0.6875) * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let idw1z = Lanes::splat(0.782_983_333_333_333_4) * qdd[0];
+    let n1z = n2z + Lanes::splat(0.325) * f1y + idw1z;
     let tau1 = n1z + Lanes::splat(0.05) * qdd[0] + Lanes::splat(0.5) * qd[0]
         + Real::signum0(qd[0]);
     let tau2 = n2z + Lanes::splat(0.02) * qdd[1] + Lanes::splat(0.3) * qd[1]
@@ -591,14 +584,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (57 mul, 45 add, 0 div, 3 trig).
+/// Computed in the unrolled Newton–Euler (55 mul, 43 add, 0 div, 3 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -645,13 +640,13 @@ pub fn inverse_dynamics_loaded(
     let f3z = tool_wrench[2] + 1.3 * a3z;
     let n3z = tool_wrench[5] + idw3z;
     let t10 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - 0.1375 * t7;
-    let ac2y = a2y + 0.1375 * dw2z;
-    let idw2z = 0.035_677_083_333_333_34 * dw2z;
-    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y = 5.0 * ac2y - t10;
-    let n2z = -n3z - 0.275 * t10 + idw2z + 0.6875 * ac2y;
-    let n1z = n2z + 0.325 * (s2 * f2x + c2 * f2y) + 0.254_858_333_333_333_35 * qdd[0];
+    let idw2z = 0.130_208_333_333_333_34 * dw2z;
+    let f2x = c3 * f3x - s3 * f3y - 0.6875 * t7;
+    let f2y = 0.6875 * dw2z - t10;
+    let n2z = -n3z - 0.275 * t10 + idw2z + 0.6875 * a2y;
+    let f1y = s2 * f2x + c2 * f2y;
+    let idw1z = 0.782_983_333_333_333_4 * qdd[0];
+    let n1z = n2z + 0.325 * f1y + idw1z;
     let tau1 = n1z + 0.05 * qdd[0] + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.02 * qdd[1] + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
     let tau3 = n3z + 0.003_183_098_861_837_906_7 * f3z + 0.002 * qdd[2] + 0.05 * qd[2]
@@ -663,9 +658,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -673,7 +670,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (53 mul, 35 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 70 mul, 51 add, 0 div, 2 trig; the unrolled Newton–Euler would take 85 mul, 51 add, 0 div, 2 trig).
+/// Computed in the unrolled recursion (49 mul, 31 add, 0 div, 2 trig; the recursion in loops over the joints' directions would take 64 mul, 45 add, 0 div, 2 trig; the unrolled Newton–Euler would take 78 mul, 45 add, 0 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -707,27 +704,25 @@ pub fn inverse_dynamics_derivatives(
     let t10 = c3 * f3x;
     let t11 = s3 * f3x;
     let t12 = c3 * f3y;
-    let ac2x = a2x - 0.1375 * t5;
-    let ac2y = a2y + 0.1375 * dw2z;
-    let f2x = t10 - s3 * f3y + 5.0 * ac2x;
-    let f2y = 5.0 * ac2y - (t11 + t12);
+    let f2x = t10 - s3 * f3y - 0.6875 * t5;
+    let f2y = 0.6875 * dw2z - (t11 + t12);
     let da2y_dq2 = t3 - t4;
     let da3x_dq2 = c3 * a2y - s3 * da2y_dq2;
     let da3y_dq2 = -s3 * a2y - c3 * da2y_dq2;
     let df3x_dq2 = 1.3 * da3x_dq2;
     let df3y_dq2 = 1.3 * da3y_dq2;
+    let df2x_dq2 = c3 * df3x_dq2 - s3 * df3y_dq2;
     let t13 = s3 * df3x_dq2 + c3 * df3y_dq2;
-    let df2x_dq2 = c3 * df3x_dq2 - s3 * df3y_dq2 + 5.0 * a2y;
-    let df2y_dq2 = 5.0 * da2y_dq2 - t13;
     let dtau2_dq2 = 0.6875 * da2y_dq2 - 0.275 * t13;
-    let dtau1_dq2 = dtau2_dq2
-        + 0.325 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y);
+    let df1y_dq2 = c2 * f2x + s2 * df2x_dq2 - s2 * f2y - c2 * t13;
+    let dtau1_dq2 = dtau2_dq2 + 0.325 * df1y_dq2;
     let da3y_dq3 = t9 - t8;
     let df3y_dq3 = 1.3 * da3y_dq3;
     let df2x_dq3 = t12 - t11 - (t12 + s3 * df3y_dq3);
     let t14 = t10 + c3 * df3y_dq3;
     let dtau2_dq3 = -0.275 * t14;
-    let dtau1_dq3 = dtau2_dq3 + 0.325 * (s2 * df2x_dq3 - c2 * t14);
+    let df1y_dq3 = s2 * df2x_dq3 - c2 * t14;
+    let dtau1_dq3 = dtau2_dq3 + 0.325 * df1y_dq3;
     let t15 = 0.67925 * s2;
     let t16 = -qd[1] * t15;
     let dtau2_dqd1 = qd[0] * t15;
@@ -743,30 +738,28 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (51 mul, 34 add, 3 div, 2 trig).
+/// Computed in the unrolled Newton–Euler (49 mul, 32 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 pub fn forward_dynamics(
     q: &[f64; DOF],
     qd: &[f64; DOF],
     tau: &[f64; DOF],
 ) -> [f64; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_667;
     let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11 = ic1_33 + 0.05;
     let t1 = 0.325 * qd[0] * qd[0];
@@ -780,11 +773,9 @@ pub fn forward_dynamics(
     let f3x = 1.3 * a3x;
     let f3y = 1.3 * a3y;
     let t4 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - 0.1375 * t2;
-    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y = 5.0 * a2y - t4;
+    let f2x = c3 * f3x - s3 * f3y - 0.6875 * t2;
     let n2z = 0.6875 * a2y - 0.275 * t4;
-    let f1y = s2 * f2x + c2 * f2y;
+    let f1y = s2 * f2x - c2 * t4;
     let n1z = n2z + 0.325 * f1y;
     let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
@@ -810,17 +801,13 @@ pub fn forward_dynamics(
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
-#[allow(
-    clippy::similar_names,
-    reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
-)]
 fn forward_dynamics_lanes(
     q: &[Lanes; DOF],
     qd: &[Lanes; DOF],
     tau: &[Lanes; DOF],
 ) -> [Lanes; DOF] {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_666_7);
+    let ic1_33 = Lanes::splat(0.67925) * c2 + Lanes::splat(1.149_001_666_666_667);
     let m12 = Lanes::splat(0.339_625) * c2 + Lanes::splat(0.228_705_833_333_333_39);
     let m11 = ic1_33 + Lanes::splat(0.05);
     let t1 = Lanes::splat(0.325) * qd[0] * qd[0];
@@ -834,11 +821,9 @@ fn forward_dynamics_lanes(
     let f3x = Lanes::splat(1.3) * a3x;
     let f3y = Lanes::splat(1.3) * a3y;
     let t4 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - Lanes::splat(0.1375) * t2;
-    let f2x = c3 * f3x - s3 * f3y + Lanes::splat(5.0) * ac2x;
-    let f2y = Lanes::splat(5.0) * a2y - t4;
+    let f2x = c3 * f3x - s3 * f3y - Lanes::splat(0.6875) * t2;
     let n2z = Lanes::splat(0.6875) * a2y - Lanes::splat(0.275) * t4;
-    let f1y = s2 * f2x + c2 * f2y;
+    let f1y = s2 * f2x - c2 * t4;
     let n1z = n2z + Lanes::splat(0.325) * f1y;
     let tau1 = n1z + Lanes::splat(0.5) * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + Lanes::splat(0.3) * qd[1]
@@ -891,18 +876,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (149 mul, 96 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 166 mul, 112 add, 3 div, 2 trig; the unrolled Newton–Euler would take 181 mul, 112 add, 3 div, 2 trig).
+/// Computed in the unrolled recursion (143 mul, 90 add, 3 div, 2 trig; the recursion in loops over the joints' directions would take 158 mul, 104 add, 3 div, 2 trig; the unrolled Newton–Euler would take 172 mul, 104 add, 3 div, 2 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -917,7 +904,7 @@ pub fn forward_dynamics_derivatives(
     tau: &[f64; DOF],
 ) -> (JointMatrix<f64>, JointMatrix<f64>, JointMatrix<f64>) {
     let ([s2, s3], [c2, c3]) = Real::sin_cos_array([q[1], q[2]]);
-    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_667;
     let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11 = ic1_33 + 0.05;
     let t1 = 0.325 * qd[0] * qd[0];
@@ -932,12 +919,10 @@ pub fn forward_dynamics_derivatives(
     let f3x = 1.3 * a3x;
     let f3y = 1.3 * a3y;
     let t5 = s3 * f3x + c3 * f3y;
-    let t6 = -0.1375 * t2;
-    let ac2x = t6 - da2y_dq2;
-    let f2x = c3 * f3x - s3 * f3y + 5.0 * ac2x;
-    let f2y = 5.0 * a2y - t5;
+    let t6 = -0.6875 * t2;
+    let f2x = c3 * f3x - s3 * f3y + t6;
     let n2z = 0.6875 * a2y - 0.275 * t5;
-    let f1y = s2 * f2x + c2 * f2y;
+    let f1y = s2 * f2x - c2 * t5;
     let n1z = n2z + 0.325 * f1y;
     let tau1 = n1z + 0.5 * qd[0] + Real::signum0(qd[0]);
     let tau2 = n2z + 0.3 * qd[1] + 0.5 * Real::signum0(qd[1]);
@@ -963,38 +948,30 @@ pub fn forward_dynamics_derivatives(
     let dtau1_dqd1 = t9 + 0.5;
     let t10 = 0.325 * qdd1;
     let t11 = s2 * t10;
-    let t12 = t11 - da2y_dq2;
-    let t13 = a2y + c2 * t10;
+    let t12 = a2y + c2 * t10;
     let dw2z = qdd2 + qdd1;
-    let t14 = t3 + t12;
-    let t15 = t13 + 0.275 * dw2z;
-    let t16 = c3 * t14;
-    let t17 = s3 * t15;
-    let ac3x = t16 - t17;
-    let ac3y = -s3 * t14 - c3 * t15;
-    let t18 = 1.3 * ac3x;
-    let t19 = 1.3 * ac3y;
-    let t20 = c3 * t18;
-    let t21 = s3 * t18;
-    let t22 = c3 * t19;
-    let ac2y = t13 + 0.1375 * dw2z;
-    let dac2y_dq2 = da2y_dq2 - t11;
-    let dac3x_dq2 = c3 * t13 - s3 * dac2y_dq2;
-    let dac3y_dq2 = -s3 * t13 - c3 * dac2y_dq2;
-    let t23 = 1.3 * dac3x_dq2;
-    let t24 = 1.3 * dac3y_dq2;
+    let t13 = t3 + t11 - da2y_dq2;
+    let t14 = t12 + 0.275 * dw2z;
+    let t15 = c3 * t13;
+    let t16 = s3 * t14;
+    let t17 = 1.3 * (t15 - t16);
+    let t18 = 1.3 * (-s3 * t13 - c3 * t14);
+    let t19 = c3 * t17;
+    let t20 = s3 * t17;
+    let t21 = c3 * t18;
+    let t22 = da2y_dq2 - t11;
+    let t23 = 1.3 * (c3 * t12 - s3 * t22);
+    let t24 = 1.3 * (-s3 * t12 - c3 * t22);
     let t25 = s3 * t23 + c3 * t24;
-    let dtau2_dq2 = 0.6875 * dac2y_dq2 - 0.275 * t25;
+    let dtau2_dq2 = 0.6875 * t22 - 0.275 * t25;
     let dtau1_dq2 = dtau2_dq2
         + 0.325
-            * (c2 * (t20 - s3 * t19 + 5.0 * (t6 + t12))
-                + s2 * (c3 * t23 - s3 * t24 + 5.0 * t13) + c2 * (5.0 * dac2y_dq2 - t25)
-                - s2 * (5.0 * ac2y - (t21 + t22)));
-    let dac3y_dq3 = t17 - t16;
-    let t26 = 1.3 * dac3y_dq3;
-    let t27 = t20 + c3 * t26;
+            * (c2 * (t6 + t19 - s3 * t18) + s2 * (c3 * t23 - s3 * t24)
+                - s2 * (0.6875 * dw2z - (t20 + t21)) - c2 * t25);
+    let t26 = 1.3 * (t16 - t15);
+    let t27 = t19 + c3 * t26;
     let dtau2_dq3 = -0.275 * t27;
-    let dtau1_dq3 = dtau2_dq3 + 0.325 * (s2 * (t22 - t21 - (t22 + s3 * t26)) - c2 * t27);
+    let dtau1_dq3 = dtau2_dq3 + 0.325 * (s2 * (t21 - t20 - (t21 + s3 * t26)) - c2 * t27);
     let t28 = l21 * dtau1_dq2 - dtau2_dq2;
     let dqdd3_dq2 = dqdd3_dtau3 * (-t7 * dtau1_dq2 - l32 * t28);
     let dqdd2_dq2 = inv_d2 * t28 - l32 * dqdd3_dq2;
@@ -1204,6 +1181,8 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -1216,7 +1195,7 @@ pub fn joint_wrenches_loaded(
 #[must_use]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let c2 = Real::cos(q[1]);
-    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_666_7;
+    let ic1_33 = 0.67925 * c2 + 1.149_001_666_666_667;
     let m12 = 0.339_625 * c2 + 0.228_705_833_333_333_39;
     let m11 = ic1_33 + 0.05;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12

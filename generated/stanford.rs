@@ -554,12 +554,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (98 mul, 83 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (80 mul, 65 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -567,82 +569,63 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
-        q[1],
-        q[3],
-        q[4],
-        q[5],
-    ]);
-    let t1 = 1.244_607_160_000_000_2 * c6;
-    let t2 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
     let hr5x = 0.79443 * s5;
     let hr5z = 0.79443 * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.202_124_279_999_999_93 * s5;
-    let t8 = -0.001_069_74 * s5;
-    let ir5_12 = c5 * ir6_13 + t8;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.202_124_279_999_999_93 * c5;
-    let t11 = -0.001_069_74 * c5;
-    let m45 = t11 - s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = c5 * t7 - s5 * t6;
-    let t12 = t8 + c5 * t5;
-    let ir5_23 = t11 - s5 * t5;
-    let t13 = s5 * t10 - c5 * t9;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let hc4z = hr5z - 0.09936;
-    let ic4_11 = ir5_11 + 0.014_290_4;
-    let ic4_22 = ic5_33 + 0.010_141_12;
-    let ic4_23 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33 = ir5_33 + 0.004_149_28;
+    let t1 = 1.247_612_830_000_000_2 * c5;
+    let n6at4x = 0.0003 * s5;
+    let t2 = 0.001_069_74 * s5;
+    let t3 = 1.247_612_830_000_000_2 * s5;
+    let m46 = 0.0003 * c5;
+    let m45 = -0.001_069_74 * c5;
+    let ir5_11 = c5 * t1 + s5 * n6at4x;
+    let ir5_13 = c5 * n6at4x - s5 * t1;
+    let t4 = s5 * m46 - c5 * t3;
+    let ir5_33 = s5 * t3 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.205_973_559_999_999_94;
+    let ic4_23 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33 = ir5_33 + 0.205_973_559_999_999_94;
     let hr4x = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t15 = s4 * hr5x;
-    let t16 = 0.298_259_999_999_999_97 * c4;
-    let hr4y = t15 + t16;
-    let t17 = c4 * ir5_12;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t18 = s4 * ic4_11 + c4 * t12;
-    let t19 = s4 * ir5_12;
-    let t20 = t19 + c4 * ic4_22;
-    let ir4_23 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22 = s4 * t18 + c4 * t20;
-    let ir3_13 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
-    let t21 = 0.0406 * hr4x;
-    let hc3x = hr4x + 0.131_340_999_999_999_99;
-    let hc3z = hc4z - 27.39975;
-    let ic3_11 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22 = ir4_22 + t21 + 179.158_854_472_3;
-    let ir3_23 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33 = ic4_33 + t21 + 0.008_666_222_299_989_517;
-    let n3at2x = 0.99638 - hc3x;
-    let t22 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t23 = 2.0 * q[2] * hc3z;
-    let t24 = -0.308 * hc3x;
-    let t25 = q[2] * hr4y;
-    let ic2_12 = t25 - ir4_23;
+    let t5 = s4 * hr5x;
+    let t6 = 0.298_259_999_999_999_97 * c4;
+    let hr4y = t5 + t6;
+    let t7 = s4 * t2;
+    let t8 = -c4 * t2;
+    let n5at3x = t8 - 1.245_012_830_000_000_3 * s4;
+    let t9 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t9;
+    let t10 = t8 + s4 * ic4_11;
+    let t11 = 1.245_012_830_000_000_3 * c4 - t7;
+    let t12 = c4 * ic4_23;
+    let ir4_23 = s4 * ir5_13 + t12;
+    let ir4_11 = c4 * (c4 * ic4_11 + t7) - s4 * n5at3x;
+    let ir4_22 = s4 * t10 + c4 * t11;
+    let ir3_13 = -(c4 * t10 - s4 * t11 - 0.0203 * hr4y);
+    let t13 = 0.0406 * hr4x;
+    let ic3_22 = ir4_22 + t13;
+    let ir3_23 = t9 + c4 * t4 - 0.016_126_928_999_999_998 * c5;
+    let ic3_33 = ic4_33 + t13;
+    let hc3x = hr4x + 0.131_340_999_999_999_76;
+    let hc3z = hr5z - 27.49911;
+    let hc2z = 0.996_379_999_999_999_9 - hc3x;
+    let t14 = 6.47 * q[2] * q[2];
+    let t15 = 2.0 * q[2] * hc3z;
+    let t16 = -0.308 * hc3x;
+    let t17 = q[2] * hr4y;
+    let ic2_12 = t17 - ir4_23;
     let ic2_13 = ir3_13 - 0.154 * hr4y;
-    let ic2_23 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
-    let ic2_22 = ic3_33 + t24 + 4.311_542_52;
-    let ic2_33 = ic3_11 + t22 + t23 + 0.018;
+    let ic2_22 = ic3_33 + t16 + 0.153_442_52;
+    let ic2_11 = ic3_22 + t14 + t15 + t16 + 179.321_771_89;
+    let ic2_23 = ir3_23 + 0.996_379_999_999_999_9 * q[2] + 0.154 * hc3z - q[2] * hc3x
+        + 0.558_231_933;
+    let ic2_33 = ir4_11 + t14 + t15 + 179.184_329_369_999_97;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t17 - (t12 + s4 * t4)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.368_433_222_500_000_05;
-    let m13 = -s2 * n3at2x;
-    let f4at3x = -t15 - t16;
+    let ic1_33 = ir2_33 + 4.535_199_444_799_991;
+    let m13 = -s2 * hc2z;
+    let f4at3x = -t5 - t6;
     let n4at3z = ic4_33 + 0.0203 * hr4x;
     let n4at2x = ir4_23 + q[2] * f4at3x;
     let n4at2y = 0.154 * hr4x - n4at3z;
@@ -650,28 +633,24 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let m14 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t17 - s4 * ic5_33;
-    let n5at3y = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3y = t11 + 0.016_126_928_999_999_998 * s5;
     let n5at3z = m45 + 0.0203 * f5at3y;
     let n5at2x = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y = 0.154 * f5at3y - n5at3z;
     let m25 = q[2] * f5at3y - n5at3x;
     let m15 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x = 0.0003 * s5;
-    let m46 = 0.0003 * c5;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let m16 = c2 * m46 - s2 * n6at3y;
     let m11 = ic1_33 + 0.953;
     let m22 = ic2_33 + 2.193;
     let m44 = ic4_33 + 0.106;
-    let m55 = ic5_33 + 0.097;
     [
         [m11, m12, m13, m14, m15, m16],
         [m12, m22, -hr4y, m24, m25, -n6at3x],
-        [m13, -hr4y, 7.252_000_000_000_001, 0.0, -hr5x, 0.0],
+        [m13, -hr4y, 7.252, 0.0, -hr5x, 0.0],
         [m14, m24, 0.0, m44, m45, m46],
-        [m15, m25, -hr5x, m45, m55, 0.0],
+        [m15, m25, -hr5x, m45, 1.342_012_830_000_000_3, 0.0],
         [m16, -n6at3x, 0.0, m46, 0.0, 0.020_300_000_000_000_002],
     ]
 }
@@ -684,84 +663,63 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
-    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
-        q[1],
-        q[3],
-        q[4],
-        q[5],
-    ]);
-    let t1 = Lanes::splat(1.244_607_160_000_000_2) * c6;
-    let t2 = Lanes::splat(1.244_607_160_000_000_2) * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
-    let ic5_33 = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
+    let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
     let hr5x = Lanes::splat(0.79443) * s5;
     let hr5z = Lanes::splat(0.79443) * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = Lanes::splat(0.202_124_279_999_999_93) * s5;
-    let t8 = -Lanes::splat(0.001_069_74) * s5;
-    let ir5_12 = c5 * ir6_13 + t8;
-    let t9 = s5 * ic5_11;
-    let t10 = Lanes::splat(0.202_124_279_999_999_93) * c5;
-    let t11 = -Lanes::splat(0.001_069_74) * c5;
-    let m45 = t11 - s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = c5 * t7 - s5 * t6;
-    let t12 = t8 + c5 * t5;
-    let ir5_23 = t11 - s5 * t5;
-    let t13 = s5 * t10 - c5 * t9;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let hc4z = hr5z - Lanes::splat(0.09936);
-    let ic4_11 = ir5_11 + Lanes::splat(0.014_290_4);
-    let ic4_22 = ic5_33 + Lanes::splat(0.010_141_12);
-    let ic4_23 = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
-    let t14 = m45 - Lanes::splat(0.005_365_440_000_000_001);
-    let ic4_33 = ir5_33 + Lanes::splat(0.004_149_28);
+    let t1 = Lanes::splat(1.247_612_830_000_000_2) * c5;
+    let n6at4x = Lanes::splat(0.0003) * s5;
+    let t2 = Lanes::splat(0.001_069_74) * s5;
+    let t3 = Lanes::splat(1.247_612_830_000_000_2) * s5;
+    let m46 = Lanes::splat(0.0003) * c5;
+    let m45 = -Lanes::splat(0.001_069_74) * c5;
+    let ir5_11 = c5 * t1 + s5 * n6at4x;
+    let ir5_13 = c5 * n6at4x - s5 * t1;
+    let t4 = s5 * m46 - c5 * t3;
+    let ir5_33 = s5 * t3 + c5 * m46;
+    let ic4_11 = ir5_11 + Lanes::splat(0.205_973_559_999_999_94);
+    let ic4_23 = m45 - Lanes::splat(0.005_365_440_000_000_001);
+    let ic4_33 = ir5_33 + Lanes::splat(0.205_973_559_999_999_94);
     let hr4x = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
-    let t15 = s4 * hr5x;
-    let t16 = Lanes::splat(0.298_259_999_999_999_97) * c4;
-    let hr4y = t15 + t16;
-    let t17 = c4 * ir5_12;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t18 = s4 * ic4_11 + c4 * t12;
-    let t19 = s4 * ir5_12;
-    let t20 = t19 + c4 * ic4_22;
-    let ir4_23 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22 = s4 * t18 + c4 * t20;
-    let ir3_13 = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
-    let t21 = Lanes::splat(0.0406) * hr4x;
-    let hc3x = hr4x + Lanes::splat(0.131_340_999_999_999_99);
-    let hc3z = hc4z - Lanes::splat(27.39975);
-    let ic3_11 = ir4_11 + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22 = ir4_22 + t21 + Lanes::splat(179.158_854_472_3);
-    let ir3_23 = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
-        + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33 = ic4_33 + t21 + Lanes::splat(0.008_666_222_299_989_517);
-    let n3at2x = Lanes::splat(0.99638) - hc3x;
-    let t22 = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
-    let t23 = Lanes::splat(2.0) * q[2] * hc3z;
-    let t24 = -Lanes::splat(0.308) * hc3x;
-    let t25 = q[2] * hr4y;
-    let ic2_12 = t25 - ir4_23;
+    let t5 = s4 * hr5x;
+    let t6 = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let hr4y = t5 + t6;
+    let t7 = s4 * t2;
+    let t8 = -c4 * t2;
+    let n5at3x = t8 - Lanes::splat(1.245_012_830_000_000_3) * s4;
+    let t9 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t9;
+    let t10 = t8 + s4 * ic4_11;
+    let t11 = Lanes::splat(1.245_012_830_000_000_3) * c4 - t7;
+    let t12 = c4 * ic4_23;
+    let ir4_23 = s4 * ir5_13 + t12;
+    let ir4_11 = c4 * (c4 * ic4_11 + t7) - s4 * n5at3x;
+    let ir4_22 = s4 * t10 + c4 * t11;
+    let ir3_13 = -(c4 * t10 - s4 * t11 - Lanes::splat(0.0203) * hr4y);
+    let t13 = Lanes::splat(0.0406) * hr4x;
+    let ic3_22 = ir4_22 + t13;
+    let ir3_23 = t9 + c4 * t4 - Lanes::splat(0.016_126_928_999_999_998) * c5;
+    let ic3_33 = ic4_33 + t13;
+    let hc3x = hr4x + Lanes::splat(0.131_340_999_999_999_76);
+    let hc3z = hr5z - Lanes::splat(27.49911);
+    let hc2z = Lanes::splat(0.996_379_999_999_999_9) - hc3x;
+    let t14 = Lanes::splat(6.47) * q[2] * q[2];
+    let t15 = Lanes::splat(2.0) * q[2] * hc3z;
+    let t16 = -Lanes::splat(0.308) * hc3x;
+    let t17 = q[2] * hr4y;
+    let ic2_12 = t17 - ir4_23;
     let ic2_13 = ir3_13 - Lanes::splat(0.154) * hr4y;
-    let ic2_23 = ir3_23 + Lanes::splat(0.99638) * q[2] + Lanes::splat(0.154) * hc3z
-        - q[2] * hc3x;
-    let ic2_11 = ic3_22 + t22 + t23 + t24 + Lanes::splat(4.319_542_52);
-    let ic2_22 = ic3_33 + t24 + Lanes::splat(4.311_542_52);
-    let ic2_33 = ic3_11 + t22 + t23 + Lanes::splat(0.018);
+    let ic2_22 = ic3_33 + t16 + Lanes::splat(0.153_442_52);
+    let ic2_11 = ic3_22 + t14 + t15 + t16 + Lanes::splat(179.321_771_89);
+    let ic2_23 = ir3_23 + Lanes::splat(0.996_379_999_999_999_9) * q[2]
+        + Lanes::splat(0.154) * hc3z - q[2] * hc3x + Lanes::splat(0.558_231_933);
+    let ic2_33 = ir4_11 + t14 + t15 + Lanes::splat(179.184_329_369_999_97);
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t17 - (t12 + s4 * t4)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
-    let m13 = -s2 * n3at2x;
-    let f4at3x = -t15 - t16;
+    let ic1_33 = ir2_33 + Lanes::splat(4.535_199_444_799_991);
+    let m13 = -s2 * hc2z;
+    let f4at3x = -t5 - t6;
     let n4at3z = ic4_33 + Lanes::splat(0.0203) * hr4x;
     let n4at2x = ir4_23 + q[2] * f4at3x;
     let n4at2y = Lanes::splat(0.154) * hr4x - n4at3z;
@@ -769,35 +727,24 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let m14 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t17 - s4 * ic5_33;
-    let n5at3y = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
+    let n5at3y = t11 + Lanes::splat(0.016_126_928_999_999_998) * s5;
     let n5at3z = m45 + Lanes::splat(0.0203) * f5at3y;
     let n5at2x = n5at3y + q[2] * f5at3x - Lanes::splat(0.122_342_219_999_999_99) * s5;
     let n5at2y = Lanes::splat(0.154) * f5at3y - n5at3z;
     let m25 = q[2] * f5at3y - n5at3x;
     let m15 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x = Lanes::splat(0.0003) * s5;
-    let m46 = Lanes::splat(0.0003) * c5;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let m16 = c2 * m46 - s2 * n6at3y;
     let m11 = ic1_33 + Lanes::splat(0.953);
     let m22 = ic2_33 + Lanes::splat(2.193);
     let m44 = ic4_33 + Lanes::splat(0.106);
-    let m55 = ic5_33 + Lanes::splat(0.097);
     [
         [m11, m12, m13, m14, m15, m16],
         [m12, m22, -hr4y, m24, m25, -n6at3x],
-        [
-            m13,
-            -hr4y,
-            Lanes::splat(7.252_000_000_000_001),
-            Lanes::splat(0.0),
-            -hr5x,
-            Lanes::splat(0.0),
-        ],
+        [m13, -hr4y, Lanes::splat(7.252), Lanes::splat(0.0), -hr5x, Lanes::splat(0.0)],
         [m14, m24, Lanes::splat(0.0), m44, m45, m46],
-        [m15, m25, -hr5x, m45, m55, Lanes::splat(0.0)],
+        [m15, m25, -hr5x, m45, Lanes::splat(1.342_012_830_000_000_3), Lanes::splat(0.0)],
         [
             m16,
             -n6at3x,
@@ -827,6 +774,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -834,7 +783,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (339 mul, 248 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (315 mul, 226 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -844,198 +793,167 @@ pub fn mass_matrix_batch(
 )]
 #[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
-    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
-        q[1],
-        q[3],
-        q[4],
-        q[5],
-    ]);
-    let t1 = 1.244_607_160_000_000_2 * c6;
-    let t2 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
     let hr5x = 0.79443 * s5;
     let hr5z = 0.79443 * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.202_124_279_999_999_93 * s5;
-    let t8 = c5 * ir6_13;
-    let t9 = 0.001_069_74 * s5;
-    let ir5_12 = t8 - t9;
-    let t10 = s5 * ic5_11;
-    let t11 = 0.202_124_279_999_999_93 * c5;
-    let t12 = -0.001_069_74 * c5;
-    let m45 = t12 - s5 * ir6_13;
-    let t13 = c5 * t6;
-    let t14 = s5 * t7;
-    let ir5_11 = t13 + t14;
-    let t15 = s5 * t6;
-    let t16 = c5 * t7;
-    let ir5_13 = t16 - t15;
-    let t17 = c5 * t5;
-    let t18 = t17 - t9;
-    let ir5_23 = t12 - s5 * t5;
-    let t19 = c5 * t10;
-    let t20 = s5 * t11;
-    let t21 = t20 - t19;
-    let t22 = s5 * t10;
-    let t23 = c5 * t11;
-    let ir5_33 = t22 + t23;
-    let hc4z = hr5z - 0.09936;
-    let ic4_11 = ir5_11 + 0.014_290_4;
-    let ic4_22 = ic5_33 + 0.010_141_12;
-    let ic4_23 = ir5_23 - 0.005_365_440_000_000_001;
-    let t24 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33 = ir5_33 + 0.004_149_28;
+    let t1 = 1.247_612_830_000_000_2 * c5;
+    let n6at4x = 0.0003 * s5;
+    let dm45_dq5 = 0.001_069_74 * s5;
+    let t2 = 1.247_612_830_000_000_2 * s5;
+    let m46 = 0.0003 * c5;
+    let m45 = -0.001_069_74 * c5;
+    let t3 = c5 * t1;
+    let t4 = s5 * n6at4x;
+    let ir5_11 = t3 + t4;
+    let t5 = s5 * t1;
+    let t6 = c5 * n6at4x;
+    let ir5_13 = t6 - t5;
+    let t7 = c5 * t2;
+    let t8 = s5 * m46;
+    let t9 = t8 - t7;
+    let t10 = s5 * t2;
+    let t11 = c5 * m46;
+    let ir5_33 = t10 + t11;
+    let ic4_11 = ir5_11 + 0.205_973_559_999_999_94;
+    let ic4_23 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33 = ir5_33 + 0.205_973_559_999_999_94;
     let df5at3x_dq5 = -c4 * hr5x;
-    let t25 = 0.298_259_999_999_999_97 * s4;
-    let hr4x = -df5at3x_dq5 - t25;
+    let t12 = 0.298_259_999_999_999_97 * s4;
+    let hr4x = -df5at3x_dq5 - t12;
     let df5at3y_dq5 = -s4 * hr5x;
-    let t26 = 0.298_259_999_999_999_97 * c4;
-    let hr4y = t26 - df5at3y_dq5;
-    let t27 = c4 * ic4_11 - s4 * t18;
-    let t28 = c4 * ir5_12;
-    let t29 = t28 - s4 * ic4_22;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t30 = s4 * ic4_11;
-    let t31 = c4 * t18;
-    let t32 = t30 + t31;
-    let t33 = s4 * ir5_12;
-    let t34 = c4 * ic4_22;
-    let t35 = t33 + t34;
-    let t36 = s4 * ir5_13;
-    let t37 = c4 * ic4_23;
-    let ir4_23 = t36 + t37;
-    let t38 = s4 * t27;
-    let t39 = c4 * t29;
-    let t40 = c4 * t32;
-    let t41 = -s4 * t35;
-    let t42 = s4 * t32;
-    let t43 = c4 * t35;
-    let ir4_22 = t42 + t43;
-    let t44 = c4 * t21 - s4 * t24;
-    let t45 = s4 * t21;
-    let t46 = c4 * t24;
-    let ir3_13 = -(t40 + t41 - 0.0203 * hr4y);
-    let t47 = 0.0406 * hr4x;
-    let hc3x = hr4x + 0.131_340_999_999_999_99;
-    let hc3z = hc4z - 27.39975;
-    let ic3_22 = ir4_22 + t47 + 179.158_854_472_3;
-    let ir3_23 = t44 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33 = ic4_33 + t47 + 0.008_666_222_299_989_517;
-    let n3at2x = 0.99638 - hc3x;
-    let t48 = -0.308 * hc3x;
-    let t49 = q[2] * hr4y;
-    let ic2_12 = t49 - ir4_23;
+    let t13 = 0.298_259_999_999_999_97 * c4;
+    let hr4y = t13 - df5at3y_dq5;
+    let t14 = s4 * dm45_dq5;
+    let t15 = c4 * ic4_11 + t14;
+    let t16 = c4 * dm45_dq5;
+    let n5at3x = -t16 - 1.245_012_830_000_000_3 * s4;
+    let t17 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t17;
+    let t18 = s4 * ic4_11;
+    let t19 = t18 - t16;
+    let t20 = 1.245_012_830_000_000_3 * c4;
+    let t21 = t20 - t14;
+    let t22 = s4 * ir5_13;
+    let t23 = c4 * ic4_23;
+    let ir4_23 = t22 + t23;
+    let t24 = s4 * t15;
+    let t25 = c4 * n5at3x;
+    let t26 = c4 * t19;
+    let t27 = -s4 * t21;
+    let t28 = s4 * t19;
+    let t29 = c4 * t21;
+    let ir4_22 = t28 + t29;
+    let t30 = t17 + c4 * t9;
+    let t31 = s4 * t9;
+    let t32 = 0.016_126_928_999_999_998 * c5;
+    let ir3_13 = -(t26 + t27 - 0.0203 * hr4y);
+    let t33 = 0.0406 * hr4x;
+    let ic3_22 = ir4_22 + t33;
+    let ir3_23 = t30 - t32;
+    let ic3_33 = ic4_33 + t33;
+    let hc3x = hr4x + 0.131_340_999_999_999_76;
+    let hc3z = hr5z - 27.49911;
+    let hc2z = 0.996_379_999_999_999_9 - hc3x;
+    let t34 = -0.308 * hc3x;
+    let t35 = q[2] * hr4y;
+    let ic2_12 = t35 - ir4_23;
     let ic2_13 = ir3_13 - 0.154 * hr4y;
-    let t50 = t49 - (t45 + t46);
-    let ic2_23 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11 = ic3_22 + 6.470_000_000_000_001 * q[2] * q[2] + 2.0 * q[2] * hc3z + t48
-        + 4.319_542_52;
-    let ic2_22 = ic3_33 + t48 + 4.311_542_52;
-    let n3at1x = c2 * n3at2x;
-    let f4at3x = df5at3y_dq5 - t26;
-    let t51 = 0.0203 * hr4x;
-    let n4at3z = ic4_33 + t51;
-    let t52 = q[2] * f4at3x;
-    let t53 = 0.154 * hr4x;
-    let t54 = q[2] * hr4x;
-    let n4at2x = ir4_23 + t52;
-    let n4at2y = t53 - n4at3z;
-    let m24 = t54 - ir4_13;
+    let t36 = t35 - (t23 + t31);
+    let ic2_22 = ic3_33 + t34 + 0.153_442_52;
+    let ic2_11 = ic3_22 + 6.47 * q[2] * q[2] + 2.0 * q[2] * hc3z + t34 + 179.321_771_89;
+    let ic2_23 = ir3_23 + 0.996_379_999_999_999_9 * q[2] + 0.154 * hc3z - q[2] * hc3x
+        + 0.558_231_933;
+    let n3at1x = c2 * hc2z;
+    let f4at3x = df5at3y_dq5 - t13;
+    let t37 = 0.0203 * hr4x;
+    let n4at3z = ic4_33 + t37;
+    let t38 = q[2] * f4at3x;
+    let t39 = 0.154 * hr4x;
+    let t40 = q[2] * hr4x;
+    let n4at2x = ir4_23 + t38;
+    let n4at2y = t39 - n4at3z;
+    let m24 = t40 - ir4_13;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t28 - s4 * ic5_33;
-    let t55 = c4 * ic5_33;
-    let t56 = 0.016_126_928_999_999_998 * s5;
-    let t57 = 0.0203 * f5at3y;
-    let n5at3y = t33 + t55 + t56;
-    let n5at3z = m45 + t57;
-    let t58 = q[2] * f5at3x;
-    let t59 = -0.122_342_219_999_999_99 * s5;
-    let t60 = 0.154 * f5at3y;
-    let t61 = q[2] * f5at3y;
-    let n5at2x = n5at3y + t58 + t59;
-    let n5at2y = t60 - n5at3z;
-    let n6at4x = 0.0003 * s5;
-    let m46 = 0.0003 * c5;
+    let t41 = 0.016_126_928_999_999_998 * s5;
+    let t42 = 0.0203 * f5at3y;
+    let n5at3y = t21 + t41;
+    let n5at3z = m45 + t42;
+    let t43 = q[2] * f5at3x;
+    let t44 = -0.122_342_219_999_999_99 * s5;
+    let t45 = 0.154 * f5at3y;
+    let t46 = q[2] * f5at3y;
+    let n5at2x = n5at3y + t43 + t44;
+    let n5at2y = t45 - n5at3z;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t50) + s2 * (s2 * t50 - c2 * ic2_11))
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t36) + s2 * (s2 * t36 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dm14_dq2 = s2 * n4at2y - c2 * n4at2x;
     let dm15_dq2 = s2 * n5at2y - c2 * n5at2x;
     let dm16_dq2 = -c2 * n6at3y - s2 * m46;
-    let dic2_11_dq3 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dic2_11_dq3 = 12.94 * q[2] + 2.0 * hc3z;
     let dir2_33_dq3 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
     let dm13_dq4 = s2 * f4at3x;
     let dm13_dq5 = s2 * f5at3x;
-    let dir4_13_dq4 = -t36 - t37;
-    let dir4_11_dq4 = c4 * (-t30 - t31) - t38 - (t39 + s4 * (-t33 - t34));
-    let dir4_22_dq4 = t38 + t40 + t39 + t41;
-    let dir3_23_dq4 = -t45 - t46;
-    let dir3_13_dq4 = -(c4 * t27 - t42 - (s4 * t29 + t43) - t51);
+    let dn5at3x_dq4 = t14 - t20;
+    let dir4_13_dq4 = -t22 - t23;
+    let dir4_11_dq4 = c4 * (t16 - t18) - t24 - (t25 + s4 * dn5at3x_dq4);
+    let dir4_22_dq4 = t24 + t26 + t25 + t27;
+    let dir3_23_dq4 = -t23 - t31;
+    let dir3_13_dq4 = -(c4 * t15 - t28 - (s4 * n5at3x + t29) - t37);
     let dic3_33_dq4 = 0.0406 * f4at3x;
     let dic3_22_dq4 = dir4_22_dq4 + dic3_33_dq4;
     let dic2_11_dq4 = dic3_22_dq4 - 0.308 * f4at3x;
-    let dic2_13_dq4 = dir3_13_dq4 - t53;
-    let dic2_23_dq4 = dir3_23_dq4 - t52;
+    let dic2_13_dq4 = dir3_13_dq4 - t39;
+    let dic2_23_dq4 = dir3_23_dq4 - t38;
     let dm12_dq4 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
-    let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t54 - t44))
+    let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t40 - t30))
         - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
-    let df4at3x_dq4 = df5at3x_dq5 + t25;
+    let df4at3x_dq4 = df5at3x_dq5 + t12;
     let dn4at2x_dq4 = ir4_13 + q[2] * df4at3x_dq4;
     let dn4at2y_dq4 = 0.133_699_999_999_999_99 * f4at3x;
-    let dm24_dq4 = t52 - dir4_13_dq4;
+    let dm24_dq4 = t38 - dir4_13_dq4;
     let dm14_dq4 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
-    let dn5at3x_dq4 = -t33 - t55;
     let dn5at3z_dq4 = 0.0203 * f5at3x;
-    let dn5at2x_dq4 = n5at3x - t61;
+    let dn5at2x_dq4 = n5at3x - t46;
     let dn5at2y_dq4 = 0.133_699_999_999_999_99 * f5at3x;
-    let dm25_dq4 = t58 - dn5at3x_dq4;
+    let dm25_dq4 = t43 - dn5at3x_dq4;
     let dm15_dq4 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
-    let t62 = s2 * n6at3x;
-    let dm45_dq5 = t9 - t8;
-    let dir5_11_dq5 = -t15 - t19 + t16 + t20;
-    let dir5_13_dq5 = t23 - t14 - (t13 - t22);
-    let dir5_23_dq5 = t9 - t17;
-    let dir5_33_dq5 = t15 + t19 - t16 - t20;
+    let t47 = s2 * n6at3x;
+    let dir5_11_dq5 = -t5 - t7 + t6 + t8;
+    let dir5_13_dq5 = t11 - t4 - (t3 - t10);
+    let dir5_33_dq5 = t5 + t7 - t6 - t8;
+    let t48 = -s4 * m45;
     let dn5at3x_dq5 = c4 * m45;
-    let t63 = c4 * dir5_13_dq5;
-    let dir4_13_dq5 = t63 - s4 * dir5_23_dq5;
-    let t64 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t65 = s4 * m45;
-    let t66 = s4 * dir5_13_dq5;
-    let dir4_23_dq5 = t66 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
-    let dir4_22_dq5 = s4 * t64 + c4 * t65;
-    let dir3_13_dq5 = -(c4 * t64 - s4 * t65 - t57);
-    let t67 = 0.0406 * f5at3x;
-    let dic3_22_dq5 = dir4_22_dq5 + t67;
-    let dir3_23_dq5 = t56 + t63 - s4 * dm45_dq5;
-    let dic3_33_dq5 = dir5_33_dq5 + t67;
-    let t68 = -2.0 * q[2] * hr5x;
-    let t69 = -0.308 * f5at3x;
-    let dic2_11_dq5 = dic3_22_dq5 + t68 + t69;
-    let dic2_12_dq5 = t61 - dir4_23_dq5;
-    let dic2_13_dq5 = dir3_13_dq5 - t60;
-    let dic2_22_dq5 = dic3_33_dq5 + t69;
-    let dic2_23_dq5 = t59 + dir3_23_dq5 - t58;
-    let dic2_33_dq5 = dir4_11_dq5 + t68;
+    let dir4_13_dq5 = c4 * dir5_13_dq5 - t14;
+    let t49 = dn5at3x_dq5 + s4 * dir5_11_dq5;
+    let dir4_23_dq5 = t16 + s4 * dir5_13_dq5;
+    let dir4_11_dq5 = c4 * (c4 * dir5_11_dq5 + t48) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5 = s4 * t49 - c4 * t48;
+    let dir3_13_dq5 = -(c4 * t49 + s4 * t48 - t42);
+    let t50 = 0.0406 * f5at3x;
+    let dic3_22_dq5 = dir4_22_dq5 + t50;
+    let dir3_23_dq5 = t41 + dir4_13_dq5;
+    let dic3_33_dq5 = dir5_33_dq5 + t50;
+    let t51 = -2.0 * q[2] * hr5x;
+    let t52 = -0.308 * f5at3x;
+    let dic2_11_dq5 = dic3_22_dq5 + t51 + t52;
+    let dic2_12_dq5 = t46 - dir4_23_dq5;
+    let dic2_13_dq5 = dir3_13_dq5 - t45;
+    let dic2_22_dq5 = dic3_33_dq5 + t52;
+    let dic2_23_dq5 = t44 + dir3_23_dq5 - t43;
+    let dic2_33_dq5 = dir4_11_dq5 + t51;
     let dm12_dq5 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
-    let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * (t61 - (t66 + c4 * dm45_dq5)))
+    let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * dic2_12_dq5)
         - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
     let dn4at3z_dq5 = dn5at3z_dq4 + dir5_33_dq5;
-    let dn4at2x_dq5 = dir4_23_dq5 - t61;
+    let dn4at2x_dq5 = dir4_23_dq5 - t46;
     let dn4at2y_dq5 = 0.154 * f5at3x - dn4at3z_dq5;
-    let dm24_dq5 = t58 - dir4_13_dq5;
+    let dm24_dq5 = t43 - dir4_13_dq5;
     let dm14_dq5 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3y_dq5 = t65 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3y_dq5 = t32 - t48;
     let dn5at3z_dq5 = dm45_dq5 + 0.0203 * df5at3y_dq5;
     let dn5at2x_dq5 = dn5at3y_dq5 + q[2] * df5at3x_dq5 - 0.122_342_219_999_999_99 * c5;
     let dn5at2y_dq5 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
@@ -1046,98 +964,101 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let dm16_dq5 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5;
-    let t70 = 0.5 * qd[0] * dir2_33_dq2;
-    let t71 = 2.0 * n3at1x;
-    let t72 = dm14_dq2 + dm12_dq4;
-    let t73 = dm15_dq2 + dm12_dq5;
-    let t74 = 0.5 * qd[5] * dm16_dq2;
-    let cm12 = t70 + qd[1] * dm12_dq2 - 0.5 * qd[2] * t71 + 0.5 * qd[3] * t72
-        + 0.5 * qd[4] * t73 + t74;
-    let t75 = 0.5 * qd[0] * dir2_33_dq3;
-    let cm13 = t75 - 0.5 * qd[1] * t71;
-    let t76 = 0.5 * qd[0] * dir2_33_dq4;
-    let t77 = dm15_dq4 + dm14_dq5;
-    let t78 = 0.5 * qd[5] * t62;
-    let cm14 = t76 + 0.5 * qd[1] * t72 + qd[3] * dm14_dq4 + 0.5 * qd[4] * t77 - t78;
-    let t79 = 0.5 * qd[0] * dir2_33_dq5;
-    let t80 = 0.5 * qd[5] * dm16_dq5;
-    let cm15 = t79 + 0.5 * qd[1] * t73 + 0.5 * qd[3] * t77 + qd[4] * dm15_dq5 + t80;
-    let cm16 = 0.5 * qd[1] * dm16_dq2 - 0.5 * qd[3] * t62 + 0.5 * qd[4] * dm16_dq5;
-    let t81 = dm12_dq4 - dm14_dq2;
-    let t82 = dm12_dq5 - dm15_dq2;
-    let cm21 = 0.5 * qd[3] * t81 - t70 + 0.5 * qd[4] * t82 - t74;
+    let t53 = 0.5 * qd[0] * dir2_33_dq2;
+    let t54 = 2.0 * n3at1x;
+    let t55 = dm14_dq2 + dm12_dq4;
+    let t56 = dm15_dq2 + dm12_dq5;
+    let t57 = 0.5 * qd[5] * dm16_dq2;
+    let cm12 = t53 + qd[1] * dm12_dq2 - 0.5 * qd[2] * t54 + 0.5 * qd[3] * t55
+        + 0.5 * qd[4] * t56 + t57;
+    let t58 = 0.5 * qd[0] * dir2_33_dq3;
+    let cm13 = t58 - 0.5 * qd[1] * t54;
+    let t59 = 0.5 * qd[0] * dir2_33_dq4;
+    let t60 = dm15_dq4 + dm14_dq5;
+    let t61 = 0.5 * qd[5] * t47;
+    let cm14 = t59 + 0.5 * qd[1] * t55 + qd[3] * dm14_dq4 + 0.5 * qd[4] * t60 - t61;
+    let t62 = 0.5 * qd[0] * dir2_33_dq5;
+    let t63 = 0.5 * qd[5] * dm16_dq5;
+    let cm15 = t62 + 0.5 * qd[1] * t56 + 0.5 * qd[3] * t60 + qd[4] * dm15_dq5 + t63;
+    let cm61 = 0.5 * qd[1] * dm16_dq2 - 0.5 * qd[3] * t47 + 0.5 * qd[4] * dm16_dq5;
+    let t64 = dm12_dq4 - dm14_dq2;
+    let t65 = dm12_dq5 - dm15_dq2;
+    let cm21 = 0.5 * qd[3] * t64 - t53 + 0.5 * qd[4] * t65 - t57;
     let cm22 = 0.5 * qd[2] * dic2_11_dq3 + 0.5 * qd[3] * dir4_11_dq4
         + 0.5 * qd[4] * dic2_33_dq5;
     let cm23 = 0.5 * qd[1] * dic2_11_dq3;
-    let t83 = 0.5 * qd[1] * dir4_11_dq4;
-    let t84 = dm25_dq4 + dm24_dq5;
-    let t85 = 0.5 * qd[5] * n6at3y;
-    let cm24 = 0.5 * qd[0] * t81 + t83 + qd[3] * dm24_dq4 + 0.5 * qd[4] * t84 + t85;
-    let t86 = 0.5 * qd[1] * dic2_33_dq5;
-    let t87 = 0.5 * qd[5] * dn6at3x_dq5;
-    let cm25 = 0.5 * qd[0] * t82 + t86 + 0.5 * qd[3] * t84 + qd[4] * dm25_dq5 - t87;
-    let t88 = 0.5 * qd[0] * dm16_dq2;
-    let t89 = 0.5 * qd[3] * n6at3y;
-    let t90 = -0.5 * qd[4] * dn6at3x_dq5;
-    let cm26 = t89 - t88 + t90;
-    let t91 = 2.0 * dm13_dq4;
-    let t92 = 2.0 * dm13_dq5;
-    let cm31 = 0.5 * qd[3] * t91 - t75 + 0.5 * qd[4] * t92;
-    let t93 = 2.0 * hr4x;
-    let t94 = 2.0 * f5at3y;
-    let cm32 = -cm23 - 0.5 * qd[3] * t93 - 0.5 * qd[4] * t94;
-    let t95 = 0.5 * qd[0] * t91;
-    let t96 = 0.5 * qd[1] * t93;
-    let cm34 = t95 - t96;
-    let t97 = 0.5 * qd[0] * t92;
-    let t98 = 0.5 * qd[1] * t94;
-    let cm35 = t97 - t98 - 0.79443 * c5 * qd[4];
-    let t99 = dm14_dq2 - dm12_dq4;
-    let t100 = dm14_dq5 - dm15_dq4;
-    let cm41 = t78 - t76 + 0.5 * qd[1] * t99 - 0.5 * qd[2] * t91 + 0.5 * qd[4] * t100;
-    let t101 = dm24_dq5 - dm25_dq4;
-    let cm42 = 0.5 * qd[0] * t99 - t83 + 0.5 * qd[2] * t93 + 0.5 * qd[4] * t101 - t85;
-    let cm43 = t96 - t95;
+    let t66 = 0.5 * qd[1] * dir4_11_dq4;
+    let t67 = dm25_dq4 + dm24_dq5;
+    let t68 = 0.5 * qd[5] * n6at3y;
+    let cm24 = 0.5 * qd[0] * t64 + t66 + qd[3] * dm24_dq4 + 0.5 * qd[4] * t67 + t68;
+    let t69 = 0.5 * qd[1] * dic2_33_dq5;
+    let t70 = 0.5 * qd[5] * dn6at3x_dq5;
+    let cm25 = 0.5 * qd[0] * t65 + t69 + 0.5 * qd[3] * t67 + qd[4] * dm25_dq5 - t70;
+    let t71 = 0.5 * qd[0] * dm16_dq2;
+    let t72 = 0.5 * qd[3] * n6at3y;
+    let t73 = -0.5 * qd[4] * dn6at3x_dq5;
+    let cm26 = t72 - t71 + t73;
+    let t74 = 2.0 * dm13_dq4;
+    let t75 = 2.0 * dm13_dq5;
+    let cm31 = 0.5 * qd[3] * t74 - t58 + 0.5 * qd[4] * t75;
+    let t76 = 2.0 * hr4x;
+    let t77 = 2.0 * f5at3y;
+    let cm32 = -cm23 - 0.5 * qd[3] * t76 - 0.5 * qd[4] * t77;
+    let t78 = 0.5 * qd[0] * t74;
+    let t79 = 0.5 * qd[1] * t76;
+    let cm34 = t78 - t79;
+    let t80 = 0.5 * qd[0] * t75;
+    let t81 = 0.5 * qd[1] * t77;
+    let cm35 = t80 - t81 - 0.79443 * c5 * qd[4];
+    let t82 = dm14_dq2 - dm12_dq4;
+    let t83 = dm14_dq5 - dm15_dq4;
+    let cm41 = t61 - t59 + 0.5 * qd[1] * t82 - 0.5 * qd[2] * t74 + 0.5 * qd[4] * t83;
+    let t84 = dm24_dq5 - dm25_dq4;
+    let cm42 = 0.5 * qd[0] * t82 - t66 + 0.5 * qd[2] * t76 + 0.5 * qd[4] * t84 - t68;
+    let cm43 = t79 - t78;
     let cm44 = 0.5 * qd[4] * dir5_33_dq5;
-    let t102 = 0.5 * qd[3] * dir5_33_dq5;
-    let t103 = 0.5 * qd[5] * n6at4x;
-    let cm45 = 0.5 * qd[0] * t100 + 0.5 * qd[1] * t101 + t102 + qd[4] * dm45_dq5 - t103;
-    let t104 = 0.5 * qd[0] * t62;
-    let t105 = 0.5 * qd[1] * n6at3y;
-    let t106 = -0.5 * qd[4] * n6at4x;
-    let cm46 = t104 - t105 + t106;
-    let t107 = dm15_dq2 - dm12_dq5;
-    let t108 = dm15_dq4 - dm14_dq5;
-    let cm51 = 0.5 * qd[1] * t107 - t79 - 0.5 * qd[2] * t92 + 0.5 * qd[3] * t108 - t80;
-    let t109 = dm25_dq4 - dm24_dq5;
-    let cm52 = t87 + 0.5 * qd[0] * t107 - t86 + 0.5 * qd[2] * t94 + 0.5 * qd[3] * t109;
-    let cm53 = t98 - t97;
-    let cm54 = t103 + 0.5 * qd[0] * t108 + 0.5 * qd[1] * t109 - t102;
-    let t110 = 0.5 * qd[0] * dm16_dq5;
-    let t111 = 0.5 * qd[1] * dn6at3x_dq5;
-    let t112 = 0.5 * qd[3] * n6at4x;
-    let cm56 = t111 - t110 + t112;
-    let cm62 = t88 + t89 + t90;
-    let cm64 = t105 + t106 - t104;
-    let cm65 = t110 - t111 - t112;
+    let t85 = 0.5 * qd[3] * dir5_33_dq5;
+    let t86 = 0.5 * qd[5] * n6at4x;
+    let cm45 = 0.5 * qd[0] * t83 + 0.5 * qd[1] * t84 + t85 + 0.001_069_74 * s5 * qd[4]
+        - t86;
+    let t87 = 0.5 * qd[0] * t47;
+    let t88 = 0.5 * qd[1] * n6at3y;
+    let t89 = -0.5 * qd[4] * n6at4x;
+    let cm46 = t87 - t88 + t89;
+    let t90 = dm15_dq2 - dm12_dq5;
+    let t91 = dm15_dq4 - dm14_dq5;
+    let cm51 = 0.5 * qd[1] * t90 - t62 - 0.5 * qd[2] * t75 + 0.5 * qd[3] * t91 - t63;
+    let t92 = dm25_dq4 - dm24_dq5;
+    let cm52 = t70 + 0.5 * qd[0] * t90 - t69 + 0.5 * qd[2] * t77 + 0.5 * qd[3] * t92;
+    let cm53 = t81 - t80;
+    let cm54 = t86 + 0.5 * qd[0] * t91 + 0.5 * qd[1] * t92 - t85;
+    let t93 = 0.5 * qd[0] * dm16_dq5;
+    let t94 = 0.5 * qd[1] * dn6at3x_dq5;
+    let t95 = 0.5 * qd[3] * n6at4x;
+    let cm56 = t94 - t93 + t95;
+    let cm62 = t71 + t72 + t73;
+    let cm64 = t88 + t89 - t87;
+    let cm65 = t93 - t94 - t95;
     [
-        [cm11, cm12, cm13, cm14, cm15, cm16],
+        [cm11, cm12, cm13, cm14, cm15, cm61],
         [cm21, cm22, cm23, cm24, cm25, cm26],
         [cm31, cm32, 0.0, cm34, cm35, 0.0],
         [cm41, cm42, cm43, cm44, cm45, cm46],
         [cm51, cm52, cm53, cm54, 0.0, cm56],
-        [cm16, cm62, 0.0, cm64, cm65, 0.0],
+        [cm61, cm62, 0.0, cm64, cm65, 0.0],
     ]
 }
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (203 mul, 144 add, 0 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (146 mul, 96 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1145,7 +1066,6 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
         q[1],
@@ -1161,12 +1081,11 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let u2_12 = t1 * w3z;
     let t4 = t3 + qd[1] * qd[1];
     let t5 = t3 + w3z * w3z;
-    let a3z = -q[2] * t4;
-    let t6 = 2.0 * qd[2];
-    let a3x = 0.154 * t5 - q[2] * 2.0 * t2 - t1 * t6;
-    let a3y = qd[1] * t6 - q[2] * u2_12;
-    let t7 = -0.0203 * t5;
-    let t8 = a3x + t7;
+    let t6 = q[2] * t4;
+    let t7 = 2.0 * qd[2];
+    let a3x = 0.154 * t5 - q[2] * 2.0 * t2 - t1 * t7;
+    let a3y = qd[1] * t7 - q[2] * u2_12;
+    let t8 = a3x - 0.0203 * t5;
     let w4x = -c4 * qd[1] - s4 * t1;
     let w4y = s4 * qd[1] - c4 * t1;
     let a4x = c4 * t8 + s4 * a3y;
@@ -1176,103 +1095,60 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
     let dw4y = -c4 * t2 - qd[3] * w4x;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
-    let a5x = c5 * a4x - s5 * a3z;
-    let a5y = -s5 * a4x - c5 * a3z;
+    let a5x = c5 * a4x + s5 * t6;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
     let dw5y = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 1.554 * u6_13;
-    let ac6y = a6y + 1.554 * u6_23;
-    let ac6z = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.51 * ac6x;
-    let f6y = 0.51 * ac6y;
-    let f6z = 0.51 * ac6z;
-    let idw6x = 0.013 * dw6x;
-    let idw6y = 0.013 * dw6y;
-    let idw6z = -0.0003 * dw5y;
-    let iw6x = 0.013 * w6x;
-    let iw6y = 0.013 * w6y;
+    let cqd6 = -0.0003 * dw5y;
     let iw6z = 0.0003 * w6z;
-    let cqd6 = w6x * iw6y - w6y * iw6x + idw6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t9 = w5x * w5x;
-    let u5_12 = w5x * w5y - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let t10 = w5y * w5z;
-    let u5_23 = t10 - dw5x;
-    let u5_32 = dw5x + t10;
-    let ac5x = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y = a5y + 0.003 * (t9 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z = a4y - 0.003 * u5_32 - 0.566 * (t9 + w5y * w5y);
-    let idw5x = 0.003 * dw5x;
-    let idw5z = 0.0004 * dw4y;
-    let iw5x = 0.003 * w5x;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.63 * ac5x;
-    let f5y = 0.63 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - cqd6;
-    let cqd5 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t11 = w4x * w4x;
-    let u4_12 = dw2y + w4x * w4y;
-    let u4_13 = dw4y + w4x * w4z;
-    let t12 = w4y * w4z;
-    let u4_23 = t12 - dw4x;
-    let u4_32 = dw4x + t12;
-    let ac4x = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y = a4y + 0.054 * (t11 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z = a3z + 0.092 * (t11 + w4y * w4y) - 0.054 * u4_32;
-    let idw4x = 0.002 * dw4x;
-    let idw4y = 0.001 * dw4y;
-    let idw4z = -0.001 * dw2y;
-    let iw4x = 0.002 * w4x;
-    let iw4y = 0.001 * w4y;
-    let iw4z = 0.001 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 1.08 * ac4x;
-    let f4y = f5z + 1.08 * ac4y;
-    let f4z = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y = cqd5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let cqd4 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+    let n6x = w6y * iw6z;
+    let t9 = w6x * iw6z;
+    let t10 = 0.79443 * (w5x * w5y - dw4y);
+    let f5y = 0.79443 * (w5x * w5x + w5z * w5z);
+    let f5z = -0.79443 * (dw5x + w5y * w5z);
+    let idw5x = 1.247_612_830_000_000_2 * dw5x;
+    let idw5y = 0.001_069_74 * dw4y;
+    let idw5z = 0.001_069_74 * dw5y + 1.245_012_830_000_000_3 * dw4y;
+    let iw5x = 1.247_612_830_000_000_2 * w5x;
+    let iw5y = 0.001_069_74 * w5z;
+    let iw5z = 0.001_069_74 * w5y + 1.245_012_830_000_000_3 * w5z;
+    let n5x = c6 * n6x + s6 * t9 + idw5x + w5y * iw5z - w5z * iw5y - 0.79443 * a4y;
+    let n5y = -cqd6 + idw5y + w5z * iw5x - w5x * iw5z;
+    let cqd5 = s6 * n6x - c6 * t9 + idw5z + w5x * iw5y - w5y * iw5x + 0.79443 * a5x;
+    let idw4x = 0.205_973_559_999_999_94 * dw4x;
+    let idw4y = 0.005_365_440_000_000_001 * dw2y;
+    let idw4z = -0.005_365_440_000_000_001 * dw4y - 0.205_973_559_999_999_94 * dw2y;
+    let iw4x = 0.205_973_559_999_999_94 * w4x;
+    let t11 = 0.005_365_440_000_000_001 * w4z;
+    let iw4z = 0.205_973_559_999_999_94 * w4z - 0.005_365_440_000_000_001 * w4y;
+    let f4x = -c5 * t10 - s5 * f5y + 0.298_259_999_999_999_97 * (dw2y + w4x * w4y);
+    let f4y = f5z - 0.298_259_999_999_999_97 * (w4x * w4x + w4z * w4z);
+    let f4z = 0.298_259_999_999_999_97 * (dw4x + w4y * w4z) - (c5 * f5y - s5 * t10);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z + w4z * t11
+        - 0.298_259_999_999_999_97 * t6;
+    let n4y = cqd5 + idw4y + w4z * iw4x - w4x * iw4z;
+    let cqd4 = idw4z - w4x * t11 - w4y * iw4x - 0.298_259_999_999_999_97 * a4x
         - (s5 * n5x + c5 * n5y);
-    let t13 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t7 + 12.894 * t2;
-    let ac3y = a3y + 6.447 * u2_12;
-    let ac3z = a3z + 6.447 * t4;
-    let idw3y = -2.51 * t2;
-    let idw3z = -0.006 * dw2y;
-    let t14 = 2.51 * qd[1];
-    let t15 = 2.51 * t1;
-    let iw3z = 0.006 * w3z;
-    let f3x = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y = t13 + 4.25 * ac3y;
-    let cqd3 = f4z + 4.25 * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t15 - t1 * iw3z + 27.39975 * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t14 + idw3y
-        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z = cqd4 + 0.0203 * t13 + qd[1] * t15 - t1 * t14 + idw3z
-        + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x = -0.108 * t2;
-    let idw2y = 0.1 * dw2y;
-    let t16 = 0.108 * t1;
-    let t17 = 0.1 * w3z;
-    let iw2z = 0.018 * qd[1];
-    let n2x = n3y + q[2] * f3x + 0.154 * cqd3 + qd[1] * t17 - w3z * iw2z + idw2x;
-    let n2y = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t16;
-    let cqd2 = t1 * t17 - w3z * t16 - (n3x - q[2] * f3y);
+    let t12 = s4 * f4x + c4 * f4y;
+    let f3x = c4 * f4x - s4 * f4y + 54.99822 * t2 - 0.131_340_999_999_999_76 * t5
+        + 6.47 * a3x;
+    let f3y = t12 + 27.49911 * u2_12 + 6.47 * a3y;
+    let cqd3 = f4z + 27.49911 * t4 - 6.47 * t6;
+    let n3x = c4 * n4x - s4 * n4y + 27.49911 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z + 0.131_340_999_999_999_76 * t6
+        - 27.49911 * a3x;
+    let n3z = cqd4 + 0.0203 * t12 + 0.131_340_999_999_999_76 * a3y;
+    let idw2x = -179.168_329_37 * t2;
+    let idw2z = 0.558_231_933 * dw2y;
+    let t13 = 179.168_329_37 * t1;
+    let iw2y = 0.558_231_933 * qd[1];
+    let iw2z = 179.184_329_369_999_97 * qd[1] - 0.558_231_933 * w3z;
+    let n2x = n3y + q[2] * f3x + 0.154 * cqd3 - w3z * iw2z - qd[1] * iw2y + idw2x;
+    let n2y = 0.154 * f3y - n3z + t1 * iw2z - qd[1] * t13;
+    let cqd2 = idw2z - t1 * iw2y - w3z * t13 - (n3x - q[2] * f3y);
     let cqd1 = -(s2 * n2x + c2 * n2y);
     [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6]
 }
@@ -1316,12 +1192,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (225 mul, 178 add, 0 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (166 mul, 126 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1361,16 +1239,13 @@ pub fn inverse_dynamics(
     let a3x = 0.154 * t6 + q[2] * u2_32 - t1 * t7;
     let a3y = a2x + 0.154 * u2_13 + q[2] * u3_23 + qd[1] * t7;
     let a3z = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t5;
-    let t8 = -0.0203 * t6;
-    let t9 = a3x + t8;
-    let t10 = 0.0203 * u3_21;
-    let t11 = a3y + t10;
-    let t12 = 0.0203 * u2_23;
-    let a4z = a3z + t12;
+    let t8 = a3x - 0.0203 * t6;
+    let t9 = a3y + 0.0203 * u3_21;
+    let a4z = a3z + 0.0203 * u2_23;
     let w4x = -c4 * qd[1] - s4 * t1;
     let w4y = s4 * qd[1] - c4 * t1;
-    let a4x = c4 * t9 + s4 * t11;
-    let a4y = c4 * t11 - s4 * t9;
+    let a4x = c4 * t8 + s4 * t9;
+    let a4y = c4 * t9 - s4 * t8;
     let w4z = qd[3] + w3z;
     let dw4x = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
     let dw4y = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
@@ -1378,116 +1253,70 @@ pub fn inverse_dynamics(
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * a4x - s5 * a4z;
-    let a5y = -s5 * a4x - c5 * a4z;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
-    let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 1.554 * u6_13;
-    let ac6y = a6y + 1.554 * u6_23;
-    let ac6z = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.51 * ac6x;
-    let f6y = 0.51 * ac6y;
-    let f6z = 0.51 * ac6z;
-    let idw6x = 0.013 * dw6x;
-    let idw6y = 0.013 * dw6y;
     let idw6z = 0.0003 * dw6z;
-    let iw6x = 0.013 * w6x;
-    let iw6y = 0.013 * w6y;
     let iw6z = 0.0003 * w6z;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t13 = w5x * w5x;
-    let u5_12 = w5x * w5y - dw5z;
-    let u5_13 = dw5y + w5x * w5z;
-    let t14 = w5y * w5z;
-    let u5_23 = t14 - dw5x;
-    let u5_32 = dw5x + t14;
-    let ac5x = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y = a5y + 0.003 * (t13 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z = a4y - 0.003 * u5_32 - 0.566 * (t13 + w5y * w5y);
-    let idw5x = 0.003 * dw5x;
-    let idw5z = 0.0004 * dw5z;
-    let iw5x = 0.003 * w5x;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.63 * ac5x;
-    let f5y = 0.63 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t15 = w4x * w4x;
-    let u4_12 = w4x * w4y - dw4z;
-    let u4_13 = dw4y + w4x * w4z;
-    let t16 = w4y * w4z;
-    let u4_23 = t16 - dw4x;
-    let u4_32 = dw4x + t16;
-    let ac4x = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y = a4y + 0.054 * (t15 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z = a4z - 0.054 * u4_32 + 0.092 * (t15 + w4y * w4y);
-    let idw4x = 0.002 * dw4x;
-    let idw4y = 0.001 * dw4y;
-    let idw4z = 0.001 * dw4z;
-    let iw4x = 0.002 * w4x;
-    let iw4y = 0.001 * w4y;
-    let iw4z = 0.001 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 1.08 * ac4x;
-    let f4y = f5z + 1.08 * ac4y;
-    let f4z = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let n4z = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+    let n6x = w6y * iw6z;
+    let t10 = w6x * iw6z;
+    let t11 = 0.79443 * (w5x * w5y - dw5z);
+    let f5y = 0.79443 * (w5x * w5x + w5z * w5z);
+    let f5z = -0.79443 * (dw5x + w5y * w5z);
+    let idw5x = 1.247_612_830_000_000_2 * dw5x;
+    let idw5y = 0.001_069_74 * dw5z;
+    let idw5z = 0.001_069_74 * dw5y + 1.245_012_830_000_000_3 * dw5z;
+    let iw5x = 1.247_612_830_000_000_2 * w5x;
+    let iw5y = 0.001_069_74 * w5z;
+    let iw5z = 0.001_069_74 * w5y + 1.245_012_830_000_000_3 * w5z;
+    let n5x = c6 * n6x + s6 * t10 + idw5x + w5y * iw5z - w5z * iw5y - 0.79443 * a4y;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z - idw6z;
+    let n5z = s6 * n6x - c6 * t10 + idw5z + w5x * iw5y - w5y * iw5x + 0.79443 * a5x;
+    let idw4x = 0.205_973_559_999_999_94 * dw4x;
+    let idw4y = -0.005_365_440_000_000_001 * dw4z;
+    let idw4z = 0.205_973_559_999_999_94 * dw4z - 0.005_365_440_000_000_001 * dw4y;
+    let iw4x = 0.205_973_559_999_999_94 * w4x;
+    let t12 = 0.005_365_440_000_000_001 * w4z;
+    let iw4z = 0.205_973_559_999_999_94 * w4z - 0.005_365_440_000_000_001 * w4y;
+    let f4x = -c5 * t11 - s5 * f5y + 0.298_259_999_999_999_97 * (w4x * w4y - dw4z);
+    let f4y = f5z - 0.298_259_999_999_999_97 * (w4x * w4x + w4z * w4z);
+    let f4z = 0.298_259_999_999_999_97 * (dw4x + w4y * w4z) - (c5 * f5y - s5 * t11);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z + w4z * t12
+        + 0.298_259_999_999_999_97 * a4z;
+    let n4y = n5z + w4z * iw4x - w4x * iw4z + idw4y;
+    let n4z = idw4z - w4x * t12 - w4y * iw4x - 0.298_259_999_999_999_97 * a4x
         - (s5 * n5x + c5 * n5y);
-    let t17 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t8 - 6.447 * u2_32;
-    let ac3y = a3y + t10 - 6.447 * u3_23;
-    let ac3z = a3z + t12 + 6.447 * t5;
-    let idw3x = -2.51 * qdd[1];
-    let idw3y = 2.51 * dw2x;
-    let idw3z = -0.006 * dw2y;
-    let t18 = 2.51 * qd[1];
-    let t19 = 2.51 * t1;
-    let iw3z = 0.006 * w3z;
-    let f3x = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y = t17 + 4.25 * ac3y;
-    let f3z = f4z + 4.25 * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t19 - t1 * iw3z + idw3x + 27.39975 * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + qd[1] * iw3z - w3z * t18
-        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z = n4z + 0.0203 * t17 + qd[1] * t19 - t1 * t18 + idw3z
-        + 0.086_274_999_999_999_99 * ac3y;
-    let ac2x = a2x - 0.9 * u2_13;
-    let ac2y = a2y - 0.9 * u2_23;
-    let idw2x = 0.108 * dw2x;
-    let idw2y = 0.1 * dw2y;
-    let idw2z = 0.018 * qdd[1];
-    let t20 = 0.108 * t1;
-    let t21 = 0.1 * w3z;
-    let iw2z = 0.018 * qd[1];
-    let n2x = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t21 - w3z * iw2z
-        + 4.509 * ac2y;
-    let n2y = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t20 - 4.509 * ac2x;
-    let n2z = idw2z + t1 * t21 - w3z * t20 - (n3x - q[2] * f3y);
-    let n1z = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
+    let t13 = s4 * f4x + c4 * f4y;
+    let f3x = c4 * f4x - s4 * f4y - 0.131_340_999_999_999_76 * t6 - 27.49911 * u2_32
+        + 6.47 * a3x;
+    let f3y = t13 + 0.131_340_999_999_999_76 * u3_21 - 27.49911 * u3_23 + 6.47 * a3y;
+    let f3z = f4z + 0.131_340_999_999_999_76 * u2_23 + 27.49911 * t5 + 6.47 * a3z;
+    let n3x = c4 * n4x - s4 * n4y + 27.49911 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z - 27.49911 * a3x
+        - 0.131_340_999_999_999_76 * a3z;
+    let n3z = n4z + 0.0203 * t13 + 0.131_340_999_999_999_76 * a3y;
+    let idw2x = 179.168_329_37 * dw2x;
+    let idw2y = 0.558_231_933 * qdd[1];
+    let idw2z = 0.558_231_933 * dw2y + 179.184_329_369_999_97 * qdd[1];
+    let t14 = 179.168_329_37 * t1;
+    let iw2y = 0.558_231_933 * qd[1];
+    let iw2z = 179.184_329_369_999_97 * qd[1] - 0.558_231_933 * w3z;
+    let n2x = n3y + q[2] * f3x + 0.154 * f3z + idw2x - w3z * iw2z - qd[1] * iw2y;
+    let n2y = 0.154 * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t14;
+    let n2z = idw2z - t1 * iw2y - w3z * t14 - (n3x - q[2] * f3y);
+    let idw1z = 4.535_199_444_799_991 * qdd[0];
+    let n1z = idw1z - (s2 * n2x + c2 * n2y);
     let tau1 = n1z + 0.953 * qdd[0];
     let tau2 = n2z + 2.193 * qdd[1];
     let tau3 = f3z + 0.782 * qdd[2];
     let tau4 = n4z + 0.106 * qdd[3];
     let tau5 = n5z + 0.097 * qdd[4];
-    let tau6 = n6z + 0.02 * qdd[5];
+    let tau6 = idw6z + 0.02 * qdd[5];
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
@@ -1531,16 +1360,13 @@ fn inverse_dynamics_lanes(
     let a3x = Lanes::splat(0.154) * t6 + q[2] * u2_32 - t1 * t7;
     let a3y = a2x + Lanes::splat(0.154) * u2_13 + q[2] * u3_23 + qd[1] * t7;
     let a3z = qdd[2] - (a2y + Lanes::splat(0.154) * u2_23) - q[2] * t5;
-    let t8 = -Lanes::splat(0.0203) * t6;
-    let t9 = a3x + t8;
-    let t10 = Lanes::splat(0.0203) * u3_21;
-    let t11 = a3y + t10;
-    let t12 = Lanes::splat(0.0203) * u2_23;
-    let a4z = a3z + t12;
+    let t8 = a3x - Lanes::splat(0.0203) * t6;
+    let t9 = a3y + Lanes::splat(0.0203) * u3_21;
+    let a4z = a3z + Lanes::splat(0.0203) * u2_23;
     let w4x = -c4 * qd[1] - s4 * t1;
     let w4y = s4 * qd[1] - c4 * t1;
-    let a4x = c4 * t9 + s4 * t11;
-    let a4y = c4 * t11 - s4 * t9;
+    let a4x = c4 * t8 + s4 * t9;
+    let a4y = c4 * t9 - s4 * t8;
     let w4z = qd[3] + w3z;
     let dw4x = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
     let dw4y = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
@@ -1548,124 +1374,84 @@ fn inverse_dynamics_lanes(
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * a4x - s5 * a4z;
-    let a5y = -s5 * a4x - c5 * a4z;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
-    let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + Lanes::splat(1.554) * u6_13;
-    let ac6y = a6y + Lanes::splat(1.554) * u6_23;
-    let ac6z = -a5y - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y);
-    let f6x = Lanes::splat(0.51) * ac6x;
-    let f6y = Lanes::splat(0.51) * ac6y;
-    let f6z = Lanes::splat(0.51) * ac6z;
-    let idw6x = Lanes::splat(0.013) * dw6x;
-    let idw6y = Lanes::splat(0.013) * dw6y;
     let idw6z = Lanes::splat(0.0003) * dw6z;
-    let iw6x = Lanes::splat(0.013) * w6x;
-    let iw6y = Lanes::splat(0.013) * w6y;
     let iw6z = Lanes::splat(0.0003) * w6z;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
-    let t13 = w5x * w5x;
-    let u5_12 = w5x * w5y - dw5z;
-    let u5_13 = dw5y + w5x * w5z;
-    let t14 = w5y * w5z;
-    let u5_23 = t14 - dw5x;
-    let u5_32 = dw5x + t14;
-    let ac5x = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
-    let ac5y = a5y + Lanes::splat(0.003) * (t13 + w5z * w5z)
-        + Lanes::splat(0.566) * u5_23;
-    let ac5z = a4y - Lanes::splat(0.003) * u5_32
-        - Lanes::splat(0.566) * (t13 + w5y * w5y);
-    let idw5x = Lanes::splat(0.003) * dw5x;
-    let idw5z = Lanes::splat(0.0004) * dw5z;
-    let iw5x = Lanes::splat(0.003) * w5x;
-    let iw5z = Lanes::splat(0.0004) * w5z;
-    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * ac5x;
-    let f5y = Lanes::splat(0.63) * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - Lanes::splat(0.00189) * ac5z
-        - Lanes::splat(0.356_579_999_999_999_95) * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + Lanes::splat(0.356_579_999_999_999_95) * ac5x
-        - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + Lanes::splat(0.00189) * ac5x;
-    let t15 = w4x * w4x;
-    let u4_12 = w4x * w4y - dw4z;
-    let u4_13 = dw4y + w4x * w4z;
-    let t16 = w4y * w4z;
-    let u4_23 = t16 - dw4x;
-    let u4_32 = dw4x + t16;
-    let ac4x = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
-    let ac4y = a4y + Lanes::splat(0.054) * (t15 + w4z * w4z)
-        - Lanes::splat(0.092) * u4_23;
-    let ac4z = a4z - Lanes::splat(0.054) * u4_32
-        + Lanes::splat(0.092) * (t15 + w4y * w4y);
-    let idw4x = Lanes::splat(0.002) * dw4x;
-    let idw4y = Lanes::splat(0.001) * dw4y;
-    let idw4z = Lanes::splat(0.001) * dw4z;
-    let iw4x = Lanes::splat(0.002) * w4x;
-    let iw4y = Lanes::splat(0.001) * w4y;
-    let iw4z = Lanes::splat(0.001) * w4z;
-    let f4x = c5 * f5x - s5 * f5y + Lanes::splat(1.08) * ac4x;
-    let f4y = f5z + Lanes::splat(1.08) * ac4y;
-    let f4z = Lanes::splat(1.08) * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + Lanes::splat(0.09936) * ac4y - Lanes::splat(0.058_320_000_000_000_004) * ac4z;
-    let n4y = n5z + idw4y + w4z * iw4x - w4x * iw4z - Lanes::splat(0.09936) * ac4x;
-    let n4z = idw4z + w4x * iw4y - w4y * iw4x
-        + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
-    let t17 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t8 - Lanes::splat(6.447) * u2_32;
-    let ac3y = a3y + t10 - Lanes::splat(6.447) * u3_23;
-    let ac3z = a3z + t12 + Lanes::splat(6.447) * t5;
-    let idw3x = -Lanes::splat(2.51) * qdd[1];
-    let idw3y = Lanes::splat(2.51) * dw2x;
-    let idw3z = -Lanes::splat(0.006) * dw2y;
-    let t18 = Lanes::splat(2.51) * qd[1];
-    let t19 = Lanes::splat(2.51) * t1;
-    let iw3z = Lanes::splat(0.006) * w3z;
-    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
-    let f3y = t17 + Lanes::splat(4.25) * ac3y;
-    let f3z = f4z + Lanes::splat(4.25) * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t19 - t1 * iw3z + idw3x
-        + Lanes::splat(27.39975) * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + idw3y + qd[1] * iw3z
-        - w3z * t18 - Lanes::splat(27.39975) * ac3x
-        - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
-    let n3z = n4z + Lanes::splat(0.0203) * t17 + qd[1] * t19 - t1 * t18 + idw3z
-        + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
-    let ac2x = a2x - Lanes::splat(0.9) * u2_13;
-    let ac2y = a2y - Lanes::splat(0.9) * u2_23;
-    let idw2x = Lanes::splat(0.108) * dw2x;
-    let idw2y = Lanes::splat(0.1) * dw2y;
-    let idw2z = Lanes::splat(0.018) * qdd[1];
-    let t20 = Lanes::splat(0.108) * t1;
-    let t21 = Lanes::splat(0.1) * w3z;
-    let iw2z = Lanes::splat(0.018) * qd[1];
-    let n2x = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + idw2x + qd[1] * t21
-        - w3z * iw2z + Lanes::splat(4.509) * ac2y;
-    let n2y = Lanes::splat(0.154) * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t20
-        - Lanes::splat(4.509) * ac2x;
-    let n2z = idw2z + t1 * t21 - w3z * t20 - (n3x - q[2] * f3y);
-    let n1z = Lanes::splat(0.368_433_222_5) * qdd[0] - (s2 * n2x + c2 * n2y);
+    let n6x = w6y * iw6z;
+    let t10 = w6x * iw6z;
+    let t11 = Lanes::splat(0.79443) * (w5x * w5y - dw5z);
+    let f5y = Lanes::splat(0.79443) * (w5x * w5x + w5z * w5z);
+    let f5z = -Lanes::splat(0.79443) * (dw5x + w5y * w5z);
+    let idw5x = Lanes::splat(1.247_612_830_000_000_2) * dw5x;
+    let idw5y = Lanes::splat(0.001_069_74) * dw5z;
+    let idw5z = Lanes::splat(0.001_069_74) * dw5y
+        + Lanes::splat(1.245_012_830_000_000_3) * dw5z;
+    let iw5x = Lanes::splat(1.247_612_830_000_000_2) * w5x;
+    let iw5y = Lanes::splat(0.001_069_74) * w5z;
+    let iw5z = Lanes::splat(0.001_069_74) * w5y
+        + Lanes::splat(1.245_012_830_000_000_3) * w5z;
+    let n5x = c6 * n6x + s6 * t10 + idw5x + w5y * iw5z - w5z * iw5y
+        - Lanes::splat(0.79443) * a4y;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z - idw6z;
+    let n5z = s6 * n6x - c6 * t10 + idw5z + w5x * iw5y - w5y * iw5x
+        + Lanes::splat(0.79443) * a5x;
+    let idw4x = Lanes::splat(0.205_973_559_999_999_94) * dw4x;
+    let idw4y = -Lanes::splat(0.005_365_440_000_000_001) * dw4z;
+    let idw4z = Lanes::splat(0.205_973_559_999_999_94) * dw4z
+        - Lanes::splat(0.005_365_440_000_000_001) * dw4y;
+    let iw4x = Lanes::splat(0.205_973_559_999_999_94) * w4x;
+    let t12 = Lanes::splat(0.005_365_440_000_000_001) * w4z;
+    let iw4z = Lanes::splat(0.205_973_559_999_999_94) * w4z
+        - Lanes::splat(0.005_365_440_000_000_001) * w4y;
+    let f4x = -c5 * t11 - s5 * f5y
+        + Lanes::splat(0.298_259_999_999_999_97) * (w4x * w4y - dw4z);
+    let f4y = f5z - Lanes::splat(0.298_259_999_999_999_97) * (w4x * w4x + w4z * w4z);
+    let f4z = Lanes::splat(0.298_259_999_999_999_97) * (dw4x + w4y * w4z)
+        - (c5 * f5y - s5 * t11);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z + w4z * t12
+        + Lanes::splat(0.298_259_999_999_999_97) * a4z;
+    let n4y = n5z + w4z * iw4x - w4x * iw4z + idw4y;
+    let n4z = idw4z - w4x * t12 - w4y * iw4x
+        - Lanes::splat(0.298_259_999_999_999_97) * a4x - (s5 * n5x + c5 * n5y);
+    let t13 = s4 * f4x + c4 * f4y;
+    let f3x = c4 * f4x - s4 * f4y - Lanes::splat(0.131_340_999_999_999_76) * t6
+        - Lanes::splat(27.49911) * u2_32 + Lanes::splat(6.47) * a3x;
+    let f3y = t13 + Lanes::splat(0.131_340_999_999_999_76) * u3_21
+        - Lanes::splat(27.49911) * u3_23 + Lanes::splat(6.47) * a3y;
+    let f3z = f4z + Lanes::splat(0.131_340_999_999_999_76) * u2_23
+        + Lanes::splat(27.49911) * t5 + Lanes::splat(6.47) * a3z;
+    let n3x = c4 * n4x - s4 * n4y + Lanes::splat(27.49911) * a3y;
+    let n3y = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z
+        - Lanes::splat(27.49911) * a3x - Lanes::splat(0.131_340_999_999_999_76) * a3z;
+    let n3z = n4z + Lanes::splat(0.0203) * t13
+        + Lanes::splat(0.131_340_999_999_999_76) * a3y;
+    let idw2x = Lanes::splat(179.168_329_37) * dw2x;
+    let idw2y = Lanes::splat(0.558_231_933) * qdd[1];
+    let idw2z = Lanes::splat(0.558_231_933) * dw2y
+        + Lanes::splat(179.184_329_369_999_97) * qdd[1];
+    let t14 = Lanes::splat(179.168_329_37) * t1;
+    let iw2y = Lanes::splat(0.558_231_933) * qd[1];
+    let iw2z = Lanes::splat(179.184_329_369_999_97) * qd[1]
+        - Lanes::splat(0.558_231_933) * w3z;
+    let n2x = n3y + q[2] * f3x + Lanes::splat(0.154) * f3z + idw2x - w3z * iw2z
+        - qd[1] * iw2y;
+    let n2y = Lanes::splat(0.154) * f3y - n3z + idw2y + t1 * iw2z - qd[1] * t14;
+    let n2z = idw2z - t1 * iw2y - w3z * t14 - (n3x - q[2] * f3y);
+    let idw1z = Lanes::splat(4.535_199_444_799_991) * qdd[0];
+    let n1z = idw1z - (s2 * n2x + c2 * n2y);
     let tau1 = n1z + Lanes::splat(0.953) * qdd[0];
     let tau2 = n2z + Lanes::splat(2.193) * qdd[1];
     let tau3 = f3z + Lanes::splat(0.782) * qdd[2];
     let tau4 = n4z + Lanes::splat(0.106) * qdd[3];
     let tau5 = n5z + Lanes::splat(0.097) * qdd[4];
-    let tau6 = n6z + Lanes::splat(0.02) * qdd[5];
+    let tau6 = idw6z + Lanes::splat(0.02) * qdd[5];
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
 
@@ -1698,14 +1484,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (281 mul, 212 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (226 mul, 162 add, 0 div, 5 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1781,16 +1569,13 @@ pub fn inverse_dynamics_loaded(
     let a3x = 0.154 * t8 + q[2] * u2_32 - t3 * t9;
     let a3y = a2x + 0.154 * u2_13 + q[2] * u3_23 + qd[1] * t9;
     let a3z = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t7;
-    let t10 = -0.0203 * t8;
-    let t11 = a3x + t10;
-    let t12 = 0.0203 * u3_21;
-    let t13 = a3y + t12;
-    let t14 = 0.0203 * u2_23;
-    let a4z = a3z + t14;
+    let t10 = a3x - 0.0203 * t8;
+    let t11 = a3y + 0.0203 * u3_21;
+    let a4z = a3z + 0.0203 * u2_23;
     let w4x = -c4 * qd[1] - s4 * t3;
     let w4y = s4 * qd[1] - c4 * t3;
-    let a4x = c4 * t11 + s4 * t13;
-    let a4y = c4 * t13 - s4 * t11;
+    let a4x = c4 * t10 + s4 * t11;
+    let a4y = c4 * t11 - s4 * t10;
     let w4z = qd[3] + w3z;
     let dw4x = s4 * dw2x - c4 * qdd[1] + qd[3] * w4y;
     let dw4y = s4 * qdd[1] + c4 * dw2x - qd[3] * w4x;
@@ -1798,110 +1583,65 @@ pub fn inverse_dynamics_loaded(
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * a4x - s5 * a4z;
-    let a5y = -s5 * a4x - c5 * a4z;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x - s5 * dw4z + qd[4] * w5y;
     let dw5y = -s5 * dw4x - c5 * dw4z - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw5z + qd[5] * w6y;
-    let dw6y = c6 * dw5z - s6 * dw5x - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 1.554 * u6_13;
-    let ac6y = a6y + 1.554 * u6_23;
-    let ac6z = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
-    let idw6x = 0.013 * dw6x;
-    let idw6y = 0.013 * dw6y;
     let idw6z = 0.0003 * dw6z;
-    let iw6x = 0.013 * w6x;
-    let iw6y = 0.013 * w6y;
     let iw6z = 0.0003 * w6z;
-    let f6x = 0.51 * ac6x - ft6x;
-    let f6y = 0.51 * ac6y - ft6y;
-    let f6z = 0.51 * ac6z - ft6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y - nt6x;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x - nt6y;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
-    let t15 = w5x * w5x;
-    let u5_12 = w5x * w5y - dw5z;
-    let u5_13 = dw5y + w5x * w5z;
-    let t16 = w5y * w5z;
-    let u5_23 = t16 - dw5x;
-    let u5_32 = dw5x + t16;
-    let ac5x = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y = a5y + 0.003 * (t15 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z = a4y - 0.003 * u5_32 - 0.566 * (t15 + w5y * w5y);
-    let idw5x = 0.003 * dw5x;
-    let idw5z = 0.0004 * dw5z;
-    let iw5x = 0.003 * w5x;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.63 * ac5x;
-    let f5y = 0.63 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
-    let n5z = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t17 = w4x * w4x;
-    let u4_12 = w4x * w4y - dw4z;
-    let u4_13 = dw4y + w4x * w4z;
-    let t18 = w4y * w4z;
-    let u4_23 = t18 - dw4x;
-    let u4_32 = dw4x + t18;
-    let ac4x = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y = a4y + 0.054 * (t17 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z = a4z - 0.054 * u4_32 + 0.092 * (t17 + w4y * w4y);
-    let idw4x = 0.002 * dw4x;
-    let idw4y = 0.001 * dw4y;
-    let idw4z = 0.001 * dw4z;
-    let iw4x = 0.002 * w4x;
-    let iw4y = 0.001 * w4y;
-    let iw4z = 0.001 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 1.08 * ac4x;
-    let f4y = f5z + 1.08 * ac4y;
-    let f4z = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let n4z = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
+    let n6x = w6y * iw6z - nt6x;
+    let n6y = -nt6y - w6x * iw6z;
+    let n6z = idw6z - nt6z;
+    let idw5x = 1.247_612_830_000_000_2 * dw5x;
+    let idw5y = 0.001_069_74 * dw5z;
+    let idw5z = 0.001_069_74 * dw5y + 1.245_012_830_000_000_3 * dw5z;
+    let iw5x = 1.247_612_830_000_000_2 * w5x;
+    let iw5y = 0.001_069_74 * w5z;
+    let iw5z = 0.001_069_74 * w5y + 1.245_012_830_000_000_3 * w5z;
+    let f5x = s6 * ft6y - c6 * ft6x - 0.79443 * (w5x * w5y - dw5z);
+    let f5y = ft6z + 0.79443 * (w5x * w5x + w5z * w5z);
+    let f5z = -s6 * ft6x - c6 * ft6y - 0.79443 * (dw5x + w5y * w5z);
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - w5z * iw5y - 0.79443 * a4y;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z - n6z;
+    let n5z = s6 * n6x + c6 * n6y + idw5z + w5x * iw5y - w5y * iw5x + 0.79443 * a5x;
+    let idw4x = 0.205_973_559_999_999_94 * dw4x;
+    let idw4y = -0.005_365_440_000_000_001 * dw4z;
+    let idw4z = 0.205_973_559_999_999_94 * dw4z - 0.005_365_440_000_000_001 * dw4y;
+    let iw4x = 0.205_973_559_999_999_94 * w4x;
+    let t12 = 0.005_365_440_000_000_001 * w4z;
+    let iw4z = 0.205_973_559_999_999_94 * w4z - 0.005_365_440_000_000_001 * w4y;
+    let f4x = c5 * f5x - s5 * f5y + 0.298_259_999_999_999_97 * (w4x * w4y - dw4z);
+    let f4y = f5z - 0.298_259_999_999_999_97 * (w4x * w4x + w4z * w4z);
+    let f4z = 0.298_259_999_999_999_97 * (dw4x + w4y * w4z) - (s5 * f5x + c5 * f5y);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z + w4z * t12
+        + 0.298_259_999_999_999_97 * a4z;
+    let n4y = n5z + w4z * iw4x - w4x * iw4z + idw4y;
+    let n4z = idw4z - w4x * t12 - w4y * iw4x - 0.298_259_999_999_999_97 * a4x
         - (s5 * n5x + c5 * n5y);
-    let t19 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t10 - 6.447 * u2_32;
-    let ac3y = a3y + t12 - 6.447 * u3_23;
-    let ac3z = a3z + t14 + 6.447 * t7;
-    let idw3x = -2.51 * qdd[1];
-    let idw3y = 2.51 * dw2x;
-    let idw3z = -0.006 * dw2y;
-    let t20 = 2.51 * qd[1];
-    let t21 = 2.51 * t3;
-    let iw3z = 0.006 * w3z;
-    let f3x = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y = t19 + 4.25 * ac3y;
-    let f3z = f4z + 4.25 * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t21 - t3 * iw3z + idw3x + 27.39975 * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + qd[1] * iw3z - w3z * t20
-        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z = n4z + 0.0203 * t19 + qd[1] * t21 - t3 * t20 + idw3z
-        + 0.086_274_999_999_999_99 * ac3y;
-    let ac2x = a2x - 0.9 * u2_13;
-    let ac2y = a2y - 0.9 * u2_23;
-    let idw2x = 0.108 * dw2x;
-    let idw2y = 0.1 * dw2y;
-    let idw2z = 0.018 * qdd[1];
-    let t22 = 0.108 * t3;
-    let t23 = 0.1 * w3z;
-    let iw2z = 0.018 * qd[1];
-    let n2x = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t23 - w3z * iw2z
-        + 4.509 * ac2y;
-    let n2y = 0.154 * f3y - n3z + idw2y + t3 * iw2z - qd[1] * t22 - 4.509 * ac2x;
-    let n2z = idw2z + t3 * t23 - w3z * t22 - (n3x - q[2] * f3y);
-    let n1z = 0.368_433_222_5 * qdd[0] - (s2 * n2x + c2 * n2y);
+    let t13 = s4 * f4x + c4 * f4y;
+    let f3x = c4 * f4x - s4 * f4y - 0.131_340_999_999_999_76 * t8 - 27.49911 * u2_32
+        + 6.47 * a3x;
+    let f3y = t13 + 0.131_340_999_999_999_76 * u3_21 - 27.49911 * u3_23 + 6.47 * a3y;
+    let f3z = f4z + 0.131_340_999_999_999_76 * u2_23 + 27.49911 * t7 + 6.47 * a3z;
+    let n3x = c4 * n4x - s4 * n4y + 27.49911 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z - 27.49911 * a3x
+        - 0.131_340_999_999_999_76 * a3z;
+    let n3z = n4z + 0.0203 * t13 + 0.131_340_999_999_999_76 * a3y;
+    let idw2x = 179.168_329_37 * dw2x;
+    let idw2y = 0.558_231_933 * qdd[1];
+    let idw2z = 0.558_231_933 * dw2y + 179.184_329_369_999_97 * qdd[1];
+    let t14 = 179.168_329_37 * t3;
+    let iw2y = 0.558_231_933 * qd[1];
+    let iw2z = 179.184_329_369_999_97 * qd[1] - 0.558_231_933 * w3z;
+    let n2x = n3y + q[2] * f3x + 0.154 * f3z + idw2x - w3z * iw2z - qd[1] * iw2y;
+    let n2y = 0.154 * f3y - n3z + idw2y + t3 * iw2z - qd[1] * t14;
+    let n2z = idw2z - t3 * iw2y - w3z * t14 - (n3x - q[2] * f3y);
+    let idw1z = 4.535_199_444_799_991 * qdd[0];
+    let n1z = idw1z - (s2 * n2x + c2 * n2y);
     let tau1 = n1z + 0.953 * qdd[0];
     let tau2 = n2z + 2.193 * qdd[1];
     let tau3 = f3z + 0.782 * qdd[2];
@@ -1915,9 +1655,11 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
 /// 5. Each joint frame in the one before it: its placement, then its joint's motion.
@@ -1925,7 +1667,7 @@ pub fn inverse_dynamics_loaded(
 /// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
 ///
-/// Computed in the unrolled recursion (1085 mul, 883 add, 0 div, 4 trig; the recursion in loops over the joints' directions would take 1282 mul, 1241 add, 0 div, 4 trig; the unrolled Newton–Euler would take 1474 mul, 1088 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (748 mul, 603 add, 0 div, 4 trig; the unrolled Newton–Euler would take 921 mul, 646 add, 0 div, 4 trig; the recursion in loops over the joints' directions would take 917 mul, 891 add, 0 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1969,541 +1711,350 @@ pub fn inverse_dynamics_derivatives(
     let a3x = 0.154 * t9 + q[2] * u2_32 - t1 * t10;
     let a3y = 0.154 * u2_13 - da2y_dq2 + q[2] * u3_23 + qd[1] * t10;
     let a3z = qdd[2] - (a2y + 0.154 * u2_23) - q[2] * t8;
-    let t11 = -0.0203 * t9;
-    let t12 = a3x + t11;
-    let t13 = 0.0203 * u3_21;
-    let t14 = a3y + t13;
-    let t15 = 0.0203 * u2_23;
-    let a4z = a3z + t15;
-    let t16 = c4 * qd[1];
-    let t17 = s4 * t1;
-    let w4x = -t16 - t17;
+    let t11 = a3x - 0.0203 * t9;
+    let t12 = 0.0203 * u3_21;
+    let t13 = a3y + t12;
+    let a4z = a3z + 0.0203 * u2_23;
+    let t14 = c4 * qd[1];
+    let t15 = s4 * t1;
+    let w4x = -t14 - t15;
     let w4y = s4 * qd[1] - c4 * t1;
-    let t18 = c4 * qdd[1];
-    let t19 = s4 * dw2x;
-    let t20 = s4 * qdd[1] + c4 * dw2x;
-    let t21 = c4 * t12;
-    let t22 = s4 * t14;
-    let a4x = t21 + t22;
-    let a4y = c4 * t14 - s4 * t12;
-    let t23 = qd[3] * w4y;
+    let t16 = c4 * qdd[1];
+    let t17 = s4 * dw2x;
+    let t18 = s4 * qdd[1] + c4 * dw2x;
+    let t19 = c4 * t11;
+    let t20 = s4 * t13;
+    let a4x = t19 + t20;
+    let a4y = c4 * t13 - s4 * t11;
+    let t21 = qd[3] * w4y;
     let w4z = qd[3] + w3z;
-    let dw4x = t19 - t18 + t23;
-    let dw4y = t20 - qd[3] * w4x;
+    let dw4x = t17 - t16 + t21;
+    let dw4y = t18 - qd[3] * w4x;
     let dw4z = qdd[3] - dw2y;
-    let t24 = c5 * w4x;
-    let t25 = s5 * w4z;
-    let w5x = t24 - t25;
+    let t22 = c5 * w4x;
+    let t23 = s5 * w4z;
+    let w5x = t22 - t23;
     let w5y = -s5 * w4x - c5 * w4z;
-    let t26 = c5 * dw4x;
-    let t27 = s5 * dw4z;
-    let t28 = -s5 * dw4x - c5 * dw4z;
-    let t29 = c5 * a4x;
-    let t30 = s5 * a4z;
-    let a5x = t29 - t30;
+    let t24 = c5 * dw4x;
+    let t25 = s5 * dw4z;
+    let t26 = -s5 * dw4x - c5 * dw4z;
+    let a5x = c5 * a4x - s5 * a4z;
     let a5y = -s5 * a4x - c5 * a4z;
-    let t31 = qd[4] * w5y;
+    let t27 = qd[4] * w5y;
     let w5z = qd[4] + w4y;
-    let dw5x = t26 - t27 + t31;
-    let dw5y = t28 - qd[4] * w5x;
+    let dw5x = t24 - t25 + t27;
+    let dw5y = t26 - qd[4] * w5x;
     let dw5z = qdd[4] + dw4y;
-    let t32 = c6 * w5x;
-    let t33 = s6 * w5z;
-    let w6x = t32 + t33;
+    let t28 = c6 * w5x;
+    let t29 = s6 * w5z;
+    let w6x = t28 + t29;
     let w6y = c6 * w5z - s6 * w5x;
-    let t34 = c6 * dw5x;
-    let t35 = s6 * dw5z;
-    let t36 = c6 * dw5z - s6 * dw5x;
-    let t37 = c6 * a5x;
-    let t38 = s6 * a4y;
-    let a6x = t37 + t38;
-    let a6y = c6 * a4y - s6 * a5x;
-    let t39 = qd[5] * w6y;
     let w6z = qd[5] - w5y;
-    let dw6x = t34 + t35 + t39;
-    let dw6y = t36 - qd[5] * w6x;
     let dw6z = qdd[5] - dw5y;
-    let u6_13 = dw6y + w6x * w6z;
-    let t40 = w6y * w6z;
-    let u6_23 = t40 - dw6x;
-    let ac6x = a6x + 1.554 * u6_13;
-    let ac6y = a6y + 1.554 * u6_23;
-    let ac6z = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.51 * ac6x;
-    let f6y = 0.51 * ac6y;
-    let f6z = 0.51 * ac6z;
-    let idw6x = 0.013 * dw6x;
-    let idw6y = 0.013 * dw6y;
     let idw6z = 0.0003 * dw6z;
-    let iw6x = 0.013 * w6x;
-    let iw6y = 0.013 * w6y;
     let iw6z = 0.0003 * w6z;
-    let t41 = w6y * iw6z;
-    let t42 = w6z * iw6y;
-    let n6z = idw6z + w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + t41 - t42 - 0.79254 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t43 = c6 * f6x;
-    let t44 = -s6 * f6y;
-    let t45 = s6 * f6x;
-    let t46 = c6 * f6y;
-    let t47 = c6 * n6x;
-    let t48 = -s6 * n6y;
-    let t49 = s6 * n6x;
-    let t50 = c6 * n6y;
-    let t51 = w5x * w5x;
-    let t52 = w5y * w5y;
-    let t53 = w5x * w5y;
-    let u5_12 = t53 - dw5z;
-    let u5_13 = dw5y + w5x * w5z;
-    let t54 = w5y * w5z;
-    let u5_23 = t54 - dw5x;
-    let u5_32 = dw5x + t54;
-    let ac5x = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y = a5y + 0.003 * (t51 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z = a4y - 0.003 * u5_32 - 0.566 * (t51 + t52);
-    let idw5x = 0.003 * dw5x;
-    let idw5z = 0.0004 * dw5z;
-    let iw5x = 0.003 * w5x;
-    let iw5z = 0.0004 * w5z;
-    let t55 = w5y * iw5z;
-    let f5x = t43 + t44 + 0.63 * ac5x;
-    let f5y = 0.63 * ac5y - f6z;
-    let f5z = t45 + t46 + 0.63 * ac5z;
-    let n5x = t47 + t48 + idw5x + t55 - 0.00189 * ac5z - 0.356_579_999_999_999_95 * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - n6z;
-    let n5z = t49 + t50 + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t56 = c5 * f5x;
-    let t57 = -s5 * f5y;
-    let t58 = s5 * f5x;
-    let t59 = c5 * f5y;
-    let t60 = c5 * n5x;
-    let t61 = -s5 * n5y;
-    let t62 = s5 * n5x;
-    let t63 = c5 * n5y;
-    let t64 = w4x * w4x;
-    let t65 = w4y * w4y;
-    let t66 = w4x * w4y;
-    let u4_12 = t66 - dw4z;
-    let u4_13 = dw4y + w4x * w4z;
-    let t67 = w4y * w4z;
-    let u4_23 = t67 - dw4x;
-    let u4_32 = dw4x + t67;
-    let ac4x = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y = a4y + 0.054 * (t64 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z = a4z - 0.054 * u4_32 + 0.092 * (t64 + t65);
-    let idw4x = 0.002 * dw4x;
-    let idw4y = 0.001 * dw4y;
-    let idw4z = 0.001 * dw4z;
-    let iw4x = 0.002 * w4x;
-    let iw4y = 0.001 * w4y;
-    let iw4z = 0.001 * w4z;
-    let t68 = w4y * iw4z;
-    let f4x = t56 + t57 + 1.08 * ac4x;
-    let f4y = f5z + 1.08 * ac4y;
-    let f4z = 1.08 * ac4z - (t58 + t59);
-    let n4x = t60 + t61 + idw4x + t68 - w4z * iw4y + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y = n5z + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let n4z = idw4z + w4x * iw4y - w4y * iw4x + 0.058_320_000_000_000_004 * ac4x
-        - (t62 + t63);
-    let t69 = c4 * f4x;
-    let t70 = -s4 * f4y;
-    let t71 = s4 * f4x;
-    let t72 = c4 * f4y;
-    let t73 = t71 + t72;
-    let t74 = s4 * n4x;
-    let t75 = c4 * n4y;
-    let ac3x = a3x + t11 - 6.447 * u2_32;
-    let ac3y = a3y + t13 - 6.447 * u3_23;
-    let ac3z = a3z + t15 + 6.447 * t8;
-    let idw3y = 2.51 * dw2x;
-    let idw3z = -0.006 * dw2y;
-    let t76 = 2.51 * qd[1];
-    let t77 = 2.51 * t1;
-    let iw3z = 0.006 * w3z;
-    let t78 = -w3z * t76;
-    let t79 = t1 * t76;
-    let f3x = t69 + t70 + 4.25 * ac3x;
-    let f3y = t73 + 4.25 * ac3y;
-    let f3z = f4z + 4.25 * ac3z;
-    let n3y = t74 + t75 - 0.0203 * f4z + idw3y + t78 + qd[1] * iw3z - 27.39975 * ac3x
-        - 0.086_274_999_999_999_99 * ac3z;
-    let n3z = n4z + 0.0203 * t73 + qd[1] * t77 - t79 + idw3z
-        + 0.086_274_999_999_999_99 * ac3y;
-    let ac2x = -da2y_dq2 - 0.9 * u2_13;
-    let ac2y = a2y - 0.9 * u2_23;
-    let idw2x = 0.108 * dw2x;
-    let idw2y = 0.1 * dw2y;
-    let t80 = 0.108 * t1;
-    let t81 = 0.1 * w3z;
-    let iw2z = 0.018 * qd[1];
-    let t82 = w3z * iw2z;
-    let t83 = t1 * iw2z;
-    let n2x = n3y + q[2] * f3x + 0.154 * f3z + idw2x + qd[1] * t81 - t82 + 4.509 * ac2y;
-    let n2y = 0.154 * f3y - n3z + idw2y + t83 - qd[1] * t80 - 4.509 * ac2x;
-    let t84 = 1.244_607_160_000_000_2 * c6;
-    let t85 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11 = c6 * t84 + s6 * t85;
-    let t86 = s6 * t84;
-    let t87 = c6 * t85;
-    let ir6_13 = t86 - t87;
-    let t88 = t87 - t86;
-    let ic5_11 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let n6x = w6y * iw6z;
+    let t30 = w6x * iw6z;
+    let t31 = c6 * n6x;
+    let t32 = s6 * t30;
+    let t33 = c6 * t30;
+    let t34 = w5x * w5y;
+    let t35 = 0.79443 * (t34 - dw5z);
+    let f5y = 0.79443 * (w5x * w5x + w5z * w5z);
+    let f5z = -0.79443 * (dw5x + w5y * w5z);
+    let idw5x = 1.247_612_830_000_000_2 * dw5x;
+    let idw5y = 0.001_069_74 * dw5z;
+    let idw5z = 0.001_069_74 * dw5y + 1.245_012_830_000_000_3 * dw5z;
+    let iw5x = 1.247_612_830_000_000_2 * w5x;
+    let iw5y = 0.001_069_74 * w5z;
+    let iw5z = 0.001_069_74 * w5y + 1.245_012_830_000_000_3 * w5z;
+    let t36 = w5y * iw5z;
+    let n5x = t31 + t32 + idw5x + t36 - w5z * iw5y - 0.79443 * a4y;
+    let n5y = idw5y + w5z * iw5x - w5x * iw5z - idw6z;
+    let n5z = s6 * n6x - t33 + idw5z + w5x * iw5y - w5y * iw5x + 0.79443 * a5x;
+    let t37 = c5 * t35;
+    let t38 = -s5 * f5y;
+    let t39 = -s5 * t35;
+    let t40 = c5 * f5y;
+    let t41 = c5 * n5x;
+    let t42 = -s5 * n5y;
+    let t43 = s5 * n5x;
+    let t44 = c5 * n5y;
+    let t45 = w4x * w4y;
+    let idw4x = 0.205_973_559_999_999_94 * dw4x;
+    let idw4y = -0.005_365_440_000_000_001 * dw4z;
+    let idw4z = 0.205_973_559_999_999_94 * dw4z - 0.005_365_440_000_000_001 * dw4y;
+    let iw4x = 0.205_973_559_999_999_94 * w4x;
+    let t46 = 0.005_365_440_000_000_001 * w4z;
+    let iw4z = 0.205_973_559_999_999_94 * w4z - 0.005_365_440_000_000_001 * w4y;
+    let t47 = w4y * iw4z;
+    let f4x = t38 - t37 + 0.298_259_999_999_999_97 * (t45 - dw4z);
+    let f4y = f5z - 0.298_259_999_999_999_97 * (w4x * w4x + w4z * w4z);
+    let f4z = 0.298_259_999_999_999_97 * (dw4x + w4y * w4z) - (t39 + t40);
+    let n4x = t41 + t42 + idw4x + t47 + w4z * t46 + 0.298_259_999_999_999_97 * a4z;
+    let n4y = n5z + w4z * iw4x - w4x * iw4z + idw4y;
+    let n4z = idw4z - w4x * t46 - w4y * iw4x - 0.298_259_999_999_999_97 * a4x
+        - (t43 + t44);
+    let t48 = c4 * f4x;
+    let t49 = -s4 * f4y;
+    let t50 = s4 * f4x;
+    let t51 = c4 * f4y;
+    let t52 = t50 + t51;
+    let t53 = s4 * n4x;
+    let t54 = c4 * n4y;
+    let t55 = -27.49911 * u2_32;
+    let t56 = 0.131_340_999_999_999_76 * u3_21;
+    let t57 = 27.49911 * u3_23;
+    let f3x = t48 + t49 + t55 - 0.131_340_999_999_999_76 * t9 + 6.47 * a3x;
+    let f3y = t52 + t56 - t57 + 6.47 * a3y;
+    let f3z = f4z + 0.131_340_999_999_999_76 * u2_23 + 27.49911 * t8 + 6.47 * a3z;
+    let n3y = t53 + t54 - 0.0203 * f4z - 27.49911 * a3x - 0.131_340_999_999_999_76 * a3z;
+    let n3z = n4z + 0.0203 * t52 + 0.131_340_999_999_999_76 * a3y;
+    let idw2x = 179.168_329_37 * dw2x;
+    let idw2y = 0.558_231_933 * qdd[1];
+    let t58 = 179.168_329_37 * t1;
+    let iw2y = 0.558_231_933 * qd[1];
+    let iw2z = 179.184_329_369_999_97 * qd[1] - 0.558_231_933 * w3z;
+    let t59 = w3z * iw2z;
+    let t60 = t1 * iw2z;
+    let n2x = n3y + q[2] * f3x + 0.154 * f3z + idw2x - t59 - qd[1] * iw2y;
+    let n2y = 0.154 * f3y - n3z + idw2y + t60 - qd[1] * t58;
     let hr5x = 0.79443 * s5;
     let hr5z = 0.79443 * c5;
-    let t89 = c5 * ic5_11;
-    let t90 = 0.202_124_279_999_999_93 * s5;
-    let t91 = c5 * ir6_13;
-    let t92 = 0.001_069_74 * s5;
-    let ir5_12 = t91 - t92;
-    let t93 = s5 * ic5_11;
-    let t94 = 0.202_124_279_999_999_93 * c5;
-    let t95 = -0.001_069_74 * c5;
-    let m45 = t95 - s5 * ir6_13;
-    let t96 = c5 * t89;
-    let t97 = s5 * t90;
-    let ir5_11 = t96 + t97;
-    let t98 = s5 * t89;
-    let t99 = c5 * t90;
-    let ir5_13 = t99 - t98;
-    let t100 = c5 * t88;
-    let t101 = t100 - t92;
-    let ir5_23 = t95 - s5 * t88;
-    let t102 = c5 * t93;
-    let t103 = s5 * t94;
-    let t104 = t103 - t102;
-    let t105 = s5 * t93;
-    let t106 = c5 * t94;
-    let ir5_33 = t105 + t106;
-    let hc4z = hr5z - 0.09936;
-    let ic4_11 = ir5_11 + 0.014_290_4;
-    let ic4_22 = ic5_33 + 0.010_141_12;
-    let ic4_23 = ir5_23 - 0.005_365_440_000_000_001;
-    let t107 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33 = ir5_33 + 0.004_149_28;
+    let t61 = 1.247_612_830_000_000_2 * c5;
+    let n6at4x = 0.0003 * s5;
+    let dm45_dq5 = 0.001_069_74 * s5;
+    let t62 = 1.247_612_830_000_000_2 * s5;
+    let m46 = 0.0003 * c5;
+    let m45 = -0.001_069_74 * c5;
+    let t63 = c5 * t61;
+    let t64 = s5 * n6at4x;
+    let ir5_11 = t63 + t64;
+    let t65 = s5 * t61;
+    let t66 = c5 * n6at4x;
+    let ir5_13 = t66 - t65;
+    let t67 = c5 * t62;
+    let t68 = s5 * m46;
+    let t69 = t68 - t67;
+    let t70 = s5 * t62;
+    let t71 = c5 * m46;
+    let ir5_33 = t70 + t71;
+    let ic4_11 = ir5_11 + 0.205_973_559_999_999_94;
+    let ic4_23 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33 = ir5_33 + 0.205_973_559_999_999_94;
     let df5at3x_dq5 = -c4 * hr5x;
-    let t108 = 0.298_259_999_999_999_97 * s4;
-    let hr4x = -df5at3x_dq5 - t108;
+    let t72 = 0.298_259_999_999_999_97 * s4;
+    let hr4x = -df5at3x_dq5 - t72;
     let df5at3y_dq5 = -s4 * hr5x;
-    let t109 = 0.298_259_999_999_999_97 * c4;
-    let hr4y = t109 - df5at3y_dq5;
-    let t110 = c4 * ic4_11 - s4 * t101;
-    let t111 = c4 * ir5_12;
-    let t112 = t111 - s4 * ic4_22;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t113 = s4 * ic4_11;
-    let t114 = c4 * t101;
-    let t115 = t113 + t114;
-    let t116 = s4 * ir5_12;
-    let t117 = c4 * ic4_22;
-    let t118 = t116 + t117;
-    let t119 = s4 * ir5_13;
-    let t120 = c4 * ic4_23;
-    let ir4_23 = t119 + t120;
-    let t121 = s4 * t110;
-    let t122 = c4 * t112;
-    let t123 = c4 * t115;
-    let t124 = -s4 * t118;
-    let t125 = s4 * t115;
-    let t126 = c4 * t118;
-    let ir4_22 = t125 + t126;
-    let t127 = c4 * t104 - s4 * t107;
-    let t128 = s4 * t104;
-    let t129 = c4 * t107;
-    let ir3_13 = -(t123 + t124 - 0.0203 * hr4y);
-    let t130 = 0.0406 * hr4x;
-    let hc3x = hr4x + 0.131_340_999_999_999_99;
-    let hc3z = hc4z - 27.39975;
-    let ic3_22 = ir4_22 + t130 + 179.158_854_472_3;
-    let ir3_23 = t127 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33 = ic4_33 + t130 + 0.008_666_222_299_989_517;
-    let n3at2x = 0.99638 - hc3x;
-    let t131 = -0.308 * hc3x;
-    let t132 = q[2] * hr4y;
-    let ic2_12 = t132 - ir4_23;
+    let t73 = 0.298_259_999_999_999_97 * c4;
+    let hr4y = t73 - df5at3y_dq5;
+    let t74 = s4 * dm45_dq5;
+    let t75 = c4 * ic4_11 + t74;
+    let t76 = c4 * dm45_dq5;
+    let n5at3x = -t76 - 1.245_012_830_000_000_3 * s4;
+    let t77 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t77;
+    let t78 = s4 * ic4_11;
+    let t79 = t78 - t76;
+    let t80 = 1.245_012_830_000_000_3 * c4;
+    let t81 = t80 - t74;
+    let t82 = s4 * ir5_13;
+    let t83 = c4 * ic4_23;
+    let ir4_23 = t82 + t83;
+    let t84 = s4 * t75;
+    let t85 = c4 * n5at3x;
+    let t86 = c4 * t79;
+    let t87 = -s4 * t81;
+    let t88 = s4 * t79;
+    let t89 = c4 * t81;
+    let ir4_22 = t88 + t89;
+    let t90 = t77 + c4 * t69;
+    let t91 = s4 * t69;
+    let t92 = 0.016_126_928_999_999_998 * c5;
+    let ir3_13 = -(t86 + t87 - 0.0203 * hr4y);
+    let t93 = 0.0406 * hr4x;
+    let ic3_22 = ir4_22 + t93;
+    let ir3_23 = t90 - t92;
+    let ic3_33 = ic4_33 + t93;
+    let hc3x = hr4x + 0.131_340_999_999_999_76;
+    let hc3z = hr5z - 27.49911;
+    let hc2z = 0.996_379_999_999_999_9 - hc3x;
+    let t94 = -0.308 * hc3x;
+    let t95 = q[2] * hr4y;
+    let ic2_12 = t95 - ir4_23;
     let ic2_13 = ir3_13 - 0.154 * hr4y;
-    let t133 = t132 - (t128 + t129);
-    let ic2_23 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11 = ic3_22 + 6.470_000_000_000_001 * q[2] * q[2] + 2.0 * q[2] * hc3z + t131
-        + 4.319_542_52;
-    let ic2_22 = ic3_33 + t131 + 4.311_542_52;
-    let n3at1x = c2 * n3at2x;
-    let f4at3x = df5at3y_dq5 - t109;
-    let t134 = 0.0203 * hr4x;
-    let n4at3z = ic4_33 + t134;
-    let t135 = q[2] * f4at3x;
-    let t136 = 0.154 * hr4x;
-    let t137 = q[2] * hr4x;
-    let n4at2x = ir4_23 + t135;
-    let n4at2y = t136 - n4at3z;
-    let m24 = t137 - ir4_13;
+    let t96 = t95 - (t83 + t91);
+    let ic2_22 = ic3_33 + t94 + 0.153_442_52;
+    let ic2_11 = ic3_22 + 6.47 * q[2] * q[2] + 2.0 * q[2] * hc3z + t94 + 179.321_771_89;
+    let ic2_23 = ir3_23 + 0.996_379_999_999_999_9 * q[2] + 0.154 * hc3z - q[2] * hc3x
+        + 0.558_231_933;
+    let n3at1x = c2 * hc2z;
+    let f4at3x = df5at3y_dq5 - t73;
+    let t97 = 0.0203 * hr4x;
+    let n4at3z = ic4_33 + t97;
+    let t98 = q[2] * f4at3x;
+    let t99 = 0.154 * hr4x;
+    let t100 = q[2] * hr4x;
+    let n4at2x = ir4_23 + t98;
+    let n4at2y = t99 - n4at3z;
+    let m24 = t100 - ir4_13;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t111 - s4 * ic5_33;
-    let t138 = c4 * ic5_33;
-    let t139 = 0.016_126_928_999_999_998 * s5;
-    let t140 = 0.0203 * f5at3y;
-    let n5at3y = t116 + t138 + t139;
-    let n5at3z = m45 + t140;
-    let t141 = q[2] * f5at3x;
-    let t142 = -0.122_342_219_999_999_99 * s5;
-    let t143 = 0.154 * f5at3y;
-    let t144 = q[2] * f5at3y;
-    let n5at2x = n5at3y + t141 + t142;
-    let n5at2y = t143 - n5at3z;
-    let n6at4x = 0.0003 * s5;
-    let m46 = 0.0003 * c5;
+    let t101 = 0.016_126_928_999_999_998 * s5;
+    let t102 = 0.0203 * f5at3y;
+    let n5at3y = t81 + t101;
+    let n5at3z = m45 + t102;
+    let t103 = q[2] * f5at3x;
+    let t104 = -0.122_342_219_999_999_99 * s5;
+    let t105 = 0.154 * f5at3y;
+    let t106 = q[2] * f5at3y;
+    let n5at2x = n5at3y + t103 + t104;
+    let n5at2y = t105 - n5at3z;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let ddw2y_dq2 = t2 + t3;
-    let t145 = t6 - t5;
+    let t107 = t6 - t5;
     let du2_13_dq2 = ddw2y_dq2 - t3;
     let du3_21_dq2 = t3 - ddw2y_dq2;
-    let da3y_dq2 = a2y + 0.154 * du2_13_dq2 - q[2] * t145;
+    let da3y_dq2 = a2y + 0.154 * du2_13_dq2 - q[2] * t107;
     let da3z_dq2 = -(da2y_dq2 + 0.154 * u3_21) - q[2] * 2.0 * t7;
     let da3x_dq2 = q[2] * u3_12 - w3z * t10;
-    let t146 = 0.0203 * du3_21_dq2;
-    let t147 = da3y_dq2 + t146;
-    let da4z_dq2 = t13 + da3z_dq2;
-    let t148 = s4 * w3z;
-    let t149 = c4 * w3z;
-    let da4x_dq2 = c4 * da3x_dq2 + s4 * t147;
-    let da4y_dq2 = c4 * t147 - s4 * da3x_dq2;
-    let ddw4x_dq2 = s4 * dw2y - qd[3] * t149;
-    let ddw4y_dq2 = c4 * dw2y + qd[3] * t148;
-    let dw5x_dq2 = s5 * t1 - c5 * t148;
-    let dw5y_dq2 = s5 * t148 + c5 * t1;
+    let t108 = da3y_dq2 + 0.0203 * du3_21_dq2;
+    let da4z_dq2 = t12 + da3z_dq2;
+    let t109 = s4 * w3z;
+    let t110 = c4 * w3z;
+    let da4x_dq2 = c4 * da3x_dq2 + s4 * t108;
+    let da4y_dq2 = c4 * t108 - s4 * da3x_dq2;
+    let ddw4x_dq2 = s4 * dw2y - qd[3] * t110;
+    let ddw4y_dq2 = c4 * dw2y + qd[3] * t109;
+    let dw5x_dq2 = s5 * t1 - c5 * t109;
+    let dw5y_dq2 = s5 * t109 + c5 * t1;
     let da5x_dq2 = c5 * da4x_dq2 - s5 * da4z_dq2;
-    let da5y_dq2 = -s5 * da4x_dq2 - c5 * da4z_dq2;
     let ddw5x_dq2 = c5 * ddw4x_dq2 + s5 * ddw2y_dq2 + qd[4] * dw5y_dq2;
     let ddw5y_dq2 = c5 * ddw2y_dq2 - s5 * ddw4x_dq2 - qd[4] * dw5x_dq2;
-    let dw6x_dq2 = c6 * dw5x_dq2 - s6 * t149;
-    let dw6y_dq2 = -s6 * dw5x_dq2 - c6 * t149;
-    let da6x_dq2 = c6 * da5x_dq2 + s6 * da4y_dq2;
-    let da6y_dq2 = c6 * da4y_dq2 - s6 * da5x_dq2;
-    let ddw6x_dq2 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + qd[5] * dw6y_dq2;
-    let ddw6y_dq2 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 - qd[5] * dw6x_dq2;
-    let du6_13_dq2 = ddw6y_dq2 + w6z * dw6x_dq2 - w6x * dw5y_dq2;
-    let du6_23_dq2 = w6z * dw6y_dq2 - w6y * dw5y_dq2 - ddw6x_dq2;
-    let dac6x_dq2 = da6x_dq2 + 1.554 * du6_13_dq2;
-    let dac6y_dq2 = da6y_dq2 + 1.554 * du6_23_dq2;
-    let dac6z_dq2 = -da5y_dq2 - 1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2);
-    let df6x_dq2 = 0.51 * dac6x_dq2;
-    let df6y_dq2 = 0.51 * dac6y_dq2;
-    let df6z_dq2 = 0.51 * dac6z_dq2;
-    let didw6x_dq2 = 0.013 * ddw6x_dq2;
-    let didw6y_dq2 = 0.013 * ddw6y_dq2;
-    let didw6z_dq2 = -0.0003 * ddw5y_dq2;
-    let diw6x_dq2 = 0.013 * dw6x_dq2;
-    let diw6y_dq2 = 0.013 * dw6y_dq2;
-    let t150 = 0.0003 * dw5y_dq2;
-    let dtau6_dq2 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
-        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) + didw6z_dq2;
-    let dn6x_dq2 = didw6x_dq2 + iw6z * dw6y_dq2 - w6y * t150
-        - (w6z * diw6y_dq2 - iw6y * dw5y_dq2) - 0.79254 * dac6y_dq2;
-    let dn6y_dq2 = didw6y_dq2 + w6z * diw6x_dq2 - iw6x * dw5y_dq2
-        - (iw6z * dw6x_dq2 - w6x * t150) + 0.79254 * dac6x_dq2;
-    let t151 = 2.0 * w5x * dw5x_dq2;
-    let du5_12_dq2 = w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw4y_dq2;
-    let du5_13_dq2 = ddw5y_dq2 + w5z * dw5x_dq2 - w5x * t149;
-    let t152 = w5z * dw5y_dq2 - w5y * t149;
-    let du5_23_dq2 = t152 - ddw5x_dq2;
-    let du5_32_dq2 = ddw5x_dq2 + t152;
-    let dac5x_dq2 = da5x_dq2 - 0.003 * du5_12_dq2 + 0.566 * du5_13_dq2;
-    let dac5y_dq2 = da5y_dq2 + 0.003 * (t151 - 2.0 * w5z * t149) + 0.566 * du5_23_dq2;
-    let dac5z_dq2 = da4y_dq2 - 0.003 * du5_32_dq2
-        - 0.566 * (t151 + 2.0 * w5y * dw5y_dq2);
-    let didw5x_dq2 = 0.003 * ddw5x_dq2;
-    let didw5z_dq2 = 0.0004 * ddw4y_dq2;
-    let diw5x_dq2 = 0.003 * dw5x_dq2;
-    let t153 = 0.0004 * t149;
-    let df5x_dq2 = c6 * df6x_dq2 - s6 * df6y_dq2 + 0.63 * dac5x_dq2;
-    let df5y_dq2 = 0.63 * dac5y_dq2 - df6z_dq2;
-    let df5z_dq2 = s6 * df6x_dq2 + c6 * df6y_dq2 + 0.63 * dac5z_dq2;
-    let dn5x_dq2 = c6 * dn6x_dq2 - s6 * dn6y_dq2 + didw5x_dq2 + iw5z * dw5y_dq2
-        - w5y * t153 - 0.00189 * dac5z_dq2 - 0.356_579_999_999_999_95 * dac5y_dq2;
-    let dn5y_dq2 = w5z * diw5x_dq2 - iw5x * t149 - (iw5z * dw5x_dq2 - w5x * t153)
-        + 0.356_579_999_999_999_95 * dac5x_dq2 - dtau6_dq2;
-    let dtau5_dq2 = s6 * dn6x_dq2 + c6 * dn6y_dq2 + didw5z_dq2
-        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * dac5x_dq2;
-    let t154 = -2.0 * w4x * t148;
-    let du4_12_dq2 = ddw2y_dq2 - w4y * t148 - w4x * t149;
-    let du4_13_dq2 = ddw4y_dq2 - w4z * t148 - t1 * w4x;
-    let t155 = -w4z * t149 - t1 * w4y;
-    let du4_23_dq2 = t155 - ddw4x_dq2;
-    let du4_32_dq2 = ddw4x_dq2 + t155;
-    let dac4x_dq2 = da4x_dq2 - 0.054 * du4_12_dq2 - 0.092 * du4_13_dq2;
-    let dac4y_dq2 = da4y_dq2 + 0.054 * (t154 - 2.0 * t1 * w4z) - 0.092 * du4_23_dq2;
-    let dac4z_dq2 = da4z_dq2 - 0.054 * du4_32_dq2 + 0.092 * (t154 - 2.0 * w4y * t149);
-    let didw4x_dq2 = 0.002 * ddw4x_dq2;
-    let didw4y_dq2 = 0.001 * ddw4y_dq2;
-    let didw4z_dq2 = -0.001 * ddw2y_dq2;
-    let t156 = 0.002 * t148;
-    let t157 = 0.001 * t149;
-    let t158 = 0.001 * t1;
-    let df4x_dq2 = c5 * df5x_dq2 - s5 * df5y_dq2 + 1.08 * dac4x_dq2;
-    let df4y_dq2 = df5z_dq2 + 1.08 * dac4y_dq2;
-    let df4z_dq2 = 1.08 * dac4z_dq2 - (s5 * df5x_dq2 + c5 * df5y_dq2);
-    let dn4x_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 - iw4z * t149 - w4y * t158
-        + (t1 * iw4y + w4z * t157) + 0.09936 * dac4y_dq2
-        - 0.058_320_000_000_000_004 * dac4z_dq2;
-    let dn4y_dq2 = dtau5_dq2 + didw4y_dq2 - t1 * iw4x - w4z * t156
-        + (iw4z * t148 + w4x * t158) - 0.09936 * dac4x_dq2;
-    let dtau4_dq2 = -iw4y * t148 - w4x * t157 + (iw4x * t149 + w4y * t156) + didw4z_dq2
-        + 0.058_320_000_000_000_004 * dac4x_dq2 - (s5 * dn5x_dq2 + c5 * dn5y_dq2);
-    let t159 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let dac3x_dq2 = da3x_dq2 - 6.447 * u3_12;
-    let dac3y_dq2 = da3y_dq2 + t146 + 6.447 * t145;
-    let dac3z_dq2 = t13 + da3z_dq2 + 12.894 * t7;
-    let didw3y_dq2 = 2.51 * dw2y;
-    let didw3z_dq2 = -0.006 * ddw2y_dq2;
-    let t160 = 2.51 * w3z;
-    let t161 = 0.006 * t1;
-    let df3x_dq2 = c4 * df4x_dq2 - s4 * df4y_dq2 + 4.25 * dac3x_dq2;
-    let df3y_dq2 = t159 + 4.25 * dac3y_dq2;
-    let dtau3_dq2 = df4z_dq2 + 4.25 * dac3z_dq2;
-    let dn3x_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + w3z * t160 - t1 * t77
-        - (w3z * iw3z - t1 * t161) + 27.39975 * dac3y_dq2;
-    let dn3y_dq2 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0203 * df4z_dq2 + didw3y_dq2 + t79
-        - qd[1] * t161 - 27.39975 * dac3x_dq2 - 0.086_274_999_999_999_99 * dac3z_dq2;
-    let dn3z_dq2 = dtau4_dq2 + 0.0203 * t159 + t78 + qd[1] * t160 + didw3z_dq2
-        + 0.086_274_999_999_999_99 * dac3y_dq2;
-    let dac2x_dq2 = a2y - 0.9 * du2_13_dq2;
-    let dac2y_dq2 = da2y_dq2 - 0.9 * u3_21;
-    let didw2x_dq2 = 0.108 * dw2y;
-    let didw2y_dq2 = 0.1 * ddw2y_dq2;
-    let t162 = 0.108 * w3z;
-    let t163 = 0.1 * t1;
-    let dn2x_dq2 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + didw2x_dq2 + t83
-        - qd[1] * t163 + 4.509 * dac2y_dq2;
-    let dn2y_dq2 = 0.154 * df3y_dq2 - dn3z_dq2 + didw2y_dq2 + t82 - qd[1] * t162
-        - 4.509 * dac2x_dq2;
-    let dtau2_dq2 = w3z * t81 - t1 * t163 - (w3z * t162 - t1 * t80)
+    let dw6x_dq2 = c6 * dw5x_dq2 - s6 * t110;
+    let dw6y_dq2 = -s6 * dw5x_dq2 - c6 * t110;
+    let dtau6_dq2 = -0.0003 * ddw5y_dq2;
+    let t111 = 0.0003 * dw5y_dq2;
+    let dn6x_dq2 = iw6z * dw6y_dq2 - w6y * t111;
+    let t112 = iw6z * dw6x_dq2 - w6x * t111;
+    let t113 = 0.79443 * (w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw4y_dq2);
+    let df5y_dq2 = 0.79443 * (2.0 * w5x * dw5x_dq2 - 2.0 * w5z * t110);
+    let df5z_dq2 = -0.79443 * (ddw5x_dq2 + w5z * dw5y_dq2 - w5y * t110);
+    let didw5x_dq2 = 1.247_612_830_000_000_2 * ddw5x_dq2;
+    let didw5y_dq2 = 0.001_069_74 * ddw4y_dq2;
+    let didw5z_dq2 = 0.001_069_74 * ddw5y_dq2 + 1.245_012_830_000_000_3 * ddw4y_dq2;
+    let diw5x_dq2 = 1.247_612_830_000_000_2 * dw5x_dq2;
+    let t114 = 0.001_069_74 * t110;
+    let diw5z_dq2 = 0.001_069_74 * dw5y_dq2 - 1.245_012_830_000_000_3 * t110;
+    let dn5x_dq2 = c6 * dn6x_dq2 + s6 * t112 + didw5x_dq2 + iw5z * dw5y_dq2
+        + w5y * diw5z_dq2 + (iw5y * t110 + w5z * t114) - 0.79443 * da4y_dq2;
+    let dn5y_dq2 = -dtau6_dq2 + didw5y_dq2 + w5z * diw5x_dq2 - iw5x * t110
+        - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
+    let dtau5_dq2 = s6 * dn6x_dq2 - c6 * t112 + didw5z_dq2 + iw5y * dw5x_dq2 - w5x * t114
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.79443 * da5x_dq2;
+    let didw4x_dq2 = 0.205_973_559_999_999_94 * ddw4x_dq2;
+    let didw4y_dq2 = 0.005_365_440_000_000_001 * ddw2y_dq2;
+    let didw4z_dq2 = -0.005_365_440_000_000_001 * ddw4y_dq2
+        - 0.205_973_559_999_999_94 * ddw2y_dq2;
+    let t115 = 0.205_973_559_999_999_94 * t109;
+    let t116 = 0.005_365_440_000_000_001 * t1;
+    let diw4z_dq2 = 0.005_365_440_000_000_001 * t110 - 0.205_973_559_999_999_94 * t1;
+    let df4x_dq2 = -c5 * t113 - s5 * df5y_dq2
+        + 0.298_259_999_999_999_97 * (ddw2y_dq2 - w4y * t109 - w4x * t110);
+    let df4y_dq2 = df5z_dq2
+        - 0.298_259_999_999_999_97 * (-2.0 * w4x * t109 - 2.0 * t1 * w4z);
+    let df4z_dq2 = 0.298_259_999_999_999_97 * (ddw4x_dq2 - w4z * t110 - t1 * w4y)
+        - (c5 * df5y_dq2 - s5 * t113);
+    let dn4x_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + w4y * diw4z_dq2
+        - iw4z * t110 - t1 * t46 - w4z * t116 + 0.298_259_999_999_999_97 * da4z_dq2;
+    let dn4y_dq2 = dtau5_dq2 + didw4y_dq2 - t1 * iw4x - w4z * t115
+        - (w4x * diw4z_dq2 - iw4z * t109);
+    let dtau4_dq2 = didw4z_dq2 + (t46 * t109 + w4x * t116) + (iw4x * t110 + w4y * t115)
+        - 0.298_259_999_999_999_97 * da4x_dq2 - (s5 * dn5x_dq2 + c5 * dn5y_dq2);
+    let t117 = s4 * df4x_dq2 + c4 * df4y_dq2;
+    let df3x_dq2 = c4 * df4x_dq2 - s4 * df4y_dq2 + 6.47 * da3x_dq2 - 27.49911 * u3_12;
+    let df3y_dq2 = t117 + 0.131_340_999_999_999_76 * du3_21_dq2 + 27.49911 * t107
+        + 6.47 * da3y_dq2;
+    let dtau3_dq2 = df4z_dq2 + t56 + 54.99822 * t7 + 6.47 * da3z_dq2;
+    let dn3x_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + 27.49911 * da3y_dq2;
+    let dn3y_dq2 = s4 * dn4x_dq2 + c4 * dn4y_dq2 - 0.0203 * df4z_dq2
+        - 27.49911 * da3x_dq2 - 0.131_340_999_999_999_76 * da3z_dq2;
+    let dn3z_dq2 = dtau4_dq2 + 0.0203 * t117 + 0.131_340_999_999_999_76 * da3y_dq2;
+    let didw2x_dq2 = 179.168_329_37 * dw2y;
+    let didw2z_dq2 = 0.558_231_933 * ddw2y_dq2;
+    let t118 = 179.168_329_37 * w3z;
+    let diw2z_dq2 = 0.558_231_933 * t1;
+    let dn2x_dq2 = dn3y_dq2 + q[2] * df3x_dq2 + 0.154 * dtau3_dq2 + didw2x_dq2
+        - (w3z * diw2z_dq2 - t60);
+    let dn2y_dq2 = 0.154 * df3y_dq2 - dn3z_dq2 + t59 + t1 * diw2z_dq2 - qd[1] * t118;
+    let dtau2_dq2 = didw2z_dq2 - w3z * iw2y - (w3z * t118 - t1 * t58)
         - (dn3x_dq2 - q[2] * df3y_dq2);
     let dtau1_dq2 = -(c2 * n2x + s2 * dn2x_dq2 + c2 * dn2y_dq2 - s2 * n2y);
     let da4x_dq3 = c4 * u2_32 + s4 * u3_23;
     let da4y_dq3 = c4 * u3_23 - s4 * u2_32;
     let da5x_dq3 = c5 * da4x_dq3 + s5 * t8;
-    let da5y_dq3 = c5 * t8 - s5 * da4x_dq3;
-    let da6x_dq3 = c6 * da5x_dq3 + s6 * da4y_dq3;
-    let da6y_dq3 = c6 * da4y_dq3 - s6 * da5x_dq3;
-    let df6x_dq3 = 0.51 * da6x_dq3;
-    let df6y_dq3 = 0.51 * da6y_dq3;
-    let t164 = 0.79254 * da6y_dq3;
-    let dn6y_dq3 = 0.79254 * da6x_dq3;
-    let dn5y_dq3 = 0.356_579_999_999_999_95 * da5x_dq3;
-    let df5x_dq3 = c6 * df6x_dq3 - s6 * df6y_dq3 + 0.63 * da5x_dq3;
-    let df5y_dq3 = 1.140_000_000_000_000_1 * da5y_dq3;
-    let df5z_dq3 = s6 * df6x_dq3 + c6 * df6y_dq3 + 0.63 * da4y_dq3;
-    let dn5x_dq3 = -c6 * t164 - s6 * dn6y_dq3 - 0.00189 * da4y_dq3
-        - 0.356_579_999_999_999_95 * da5y_dq3;
-    let dtau5_dq3 = c6 * dn6y_dq3 - s6 * t164 + 0.00189 * da5x_dq3;
-    let df4x_dq3 = c5 * df5x_dq3 - s5 * df5y_dq3 + 1.08 * da4x_dq3;
-    let df4y_dq3 = df5z_dq3 + 1.08 * da4y_dq3;
-    let df4z_dq3 = -(s5 * df5x_dq3 + c5 * df5y_dq3) - 1.08 * t8;
-    let dn4x_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.058_320_000_000_000_004 * t8
-        + 0.09936 * da4y_dq3;
-    let dn4y_dq3 = dtau5_dq3 - 0.09936 * da4x_dq3;
-    let dtau4_dq3 = 0.058_320_000_000_000_004 * da4x_dq3
-        - (s5 * dn5x_dq3 + c5 * dn5y_dq3);
-    let t165 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let df3x_dq3 = c4 * df4x_dq3 - s4 * df4y_dq3 + 4.25 * u2_32;
-    let df3y_dq3 = t165 + 4.25 * u3_23;
-    let dtau3_dq3 = df4z_dq3 - 4.25 * t8;
-    let dn3x_dq3 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + 27.39975 * u3_23;
-    let dn3y_dq3 = s4 * dn4x_dq3 + c4 * dn4y_dq3 - 0.0203 * df4z_dq3
-        + 0.086_274_999_999_999_99 * t8 - 27.39975 * u2_32;
-    let dn3z_dq3 = dtau4_dq3 + 0.0203 * t165 + 0.086_274_999_999_999_99 * u3_23;
+    let t119 = 0.79443 * da4y_dq3;
+    let dtau5_dq3 = 0.79443 * da5x_dq3;
+    let dn4x_dq3 = -c5 * t119 - 0.298_259_999_999_999_97 * t8;
+    let dtau4_dq3 = s5 * t119 - 0.298_259_999_999_999_97 * da4x_dq3;
+    let df3x_dq3 = 6.47 * u2_32;
+    let df3y_dq3 = 6.47 * u3_23;
+    let dtau3_dq3 = -6.47 * t8;
+    let dn3x_dq3 = t57 + c4 * dn4x_dq3 - s4 * dtau5_dq3;
+    let dn3y_dq3 = s4 * dn4x_dq3 + c4 * dtau5_dq3 + t55 + 0.131_340_999_999_999_76 * t8;
+    let dn3z_dq3 = dtau4_dq3 + 0.131_340_999_999_999_76 * u3_23;
     let dtau2_dq3 = -(dn3x_dq3 - (f3y + q[2] * df3y_dq3));
-    let dn2x_dq3 = dn3y_dq3 + f3x + q[2] * df3x_dq3 + 0.154 * dtau3_dq3;
-    let dn2y_dq3 = 0.154 * df3y_dq3 - dn3z_dq3;
+    let dn2x_dq3 = dn3y_dq3 + f3x + q[2] * df3x_dq3 - 0.996_379_999_999_999_9 * t8;
+    let dn2y_dq3 = 0.996_379_999_999_999_9 * u3_23 - dn3z_dq3;
     let dtau1_dq3 = -(s2 * dn2x_dq3 + c2 * dn2y_dq3);
-    let dw4y_dq4 = t16 + t17;
-    let da4y_dq4 = -t21 - t22;
-    let ddw4x_dq4 = t20 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4 = t18 - t19 - t23;
+    let dw4y_dq4 = t14 + t15;
+    let da4y_dq4 = -t19 - t20;
+    let ddw4x_dq4 = t18 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4 = t16 - t17 - t21;
     let dw5x_dq4 = c5 * w4y;
     let dw6z_dq4 = s5 * w4y;
     let da5x_dq4 = c5 * a4y;
-    let da6z_dq4 = s5 * a4y;
     let ddw5x_dq4 = c5 * ddw4x_dq4 - qd[4] * dw6z_dq4;
     let ddw5y_dq4 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
     let dw6x_dq4 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4 = c6 * da5x_dq4 + s6 * da4y_dq4;
-    let da6y_dq4 = c6 * da4y_dq4 - s6 * da5x_dq4;
-    let ddw6x_dq4 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
-    let ddw6y_dq4 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let du6_13_dq4 = ddw6y_dq4 + w6z * dw6x_dq4 + w6x * dw6z_dq4;
-    let du6_23_dq4 = w6z * dw6y_dq4 + w6y * dw6z_dq4 - ddw6x_dq4;
-    let dac6x_dq4 = da6x_dq4 + 1.554 * du6_13_dq4;
-    let dac6y_dq4 = da6y_dq4 + 1.554 * du6_23_dq4;
-    let dac6z_dq4 = da6z_dq4 - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4);
-    let df6x_dq4 = 0.51 * dac6x_dq4;
-    let df6y_dq4 = 0.51 * dac6y_dq4;
-    let df6z_dq4 = 0.51 * dac6z_dq4;
-    let didw6x_dq4 = 0.013 * ddw6x_dq4;
-    let didw6y_dq4 = 0.013 * ddw6y_dq4;
-    let didw6z_dq4 = -0.0003 * ddw5y_dq4;
-    let diw6x_dq4 = 0.013 * dw6x_dq4;
-    let diw6y_dq4 = 0.013 * dw6y_dq4;
+    let dtau6_dq4 = -0.0003 * ddw5y_dq4;
     let diw6z_dq4 = 0.0003 * dw6z_dq4;
-    let dtau6_dq4 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + didw6z_dq4;
-    let dn6x_dq4 = didw6x_dq4 + iw6z * dw6y_dq4 + w6y * diw6z_dq4
-        - (iw6y * dw6z_dq4 + w6z * diw6y_dq4) - 0.79254 * dac6y_dq4;
-    let dn6y_dq4 = didw6y_dq4 + iw6x * dw6z_dq4 + w6z * diw6x_dq4
-        - (iw6z * dw6x_dq4 + w6x * diw6z_dq4) + 0.79254 * dac6x_dq4;
-    let t166 = 2.0 * w5x * dw5x_dq4;
-    let du5_12_dq4 = w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw4y_dq4;
-    let du5_13_dq4 = ddw5y_dq4 + w5z * dw5x_dq4 + w5x * dw4y_dq4;
-    let t167 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-    let du5_23_dq4 = t167 - ddw5x_dq4;
-    let du5_32_dq4 = ddw5x_dq4 + t167;
-    let dac5x_dq4 = da5x_dq4 - 0.003 * du5_12_dq4 + 0.566 * du5_13_dq4;
-    let dac5y_dq4 = 0.003 * (t166 + 2.0 * w5z * dw4y_dq4) - da6z_dq4
-        + 0.566 * du5_23_dq4;
-    let dac5z_dq4 = da4y_dq4 - 0.003 * du5_32_dq4
-        - 0.566 * (t166 - 2.0 * w5y * dw6z_dq4);
-    let didw5x_dq4 = 0.003 * ddw5x_dq4;
-    let didw5z_dq4 = 0.0004 * ddw4y_dq4;
-    let diw5x_dq4 = 0.003 * dw5x_dq4;
-    let diw5z_dq4 = 0.0004 * dw4y_dq4;
-    let df5x_dq4 = c6 * df6x_dq4 - s6 * df6y_dq4 + 0.63 * dac5x_dq4;
-    let df5y_dq4 = 0.63 * dac5y_dq4 - df6z_dq4;
-    let df5z_dq4 = s6 * df6x_dq4 + c6 * df6y_dq4 + 0.63 * dac5z_dq4;
-    let dn5x_dq4 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + w5y * diw5z_dq4
-        - iw5z * dw6z_dq4 - 0.00189 * dac5z_dq4 - 0.356_579_999_999_999_95 * dac5y_dq4;
-    let dn5y_dq4 = iw5x * dw4y_dq4 + w5z * diw5x_dq4
-        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.356_579_999_999_999_95 * dac5x_dq4
-        - dtau6_dq4;
-    let dtau5_dq4 = s6 * dn6x_dq4 + c6 * dn6y_dq4 + didw5z_dq4
-        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * dac5x_dq4;
-    let du4_12_dq4 = t65 + w4x * dw4y_dq4;
-    let du4_13_dq4 = t67 + ddw4y_dq4;
-    let t168 = w4z * dw4y_dq4;
-    let du4_23_dq4 = t168 - ddw4x_dq4;
-    let du4_32_dq4 = ddw4x_dq4 + t168;
-    let dac4x_dq4 = a4y - 0.054 * du4_12_dq4 - 0.092 * du4_13_dq4;
-    let dac4y_dq4 = da4y_dq4 + 0.108 * t66 - 0.092 * du4_23_dq4;
-    let dac4z_dq4 = 0.092 * (2.0 * t66 + 2.0 * w4y * dw4y_dq4) - 0.054 * du4_32_dq4;
-    let didw4x_dq4 = 0.002 * ddw4x_dq4;
-    let didw4y_dq4 = 0.001 * ddw4y_dq4;
-    let diw4x_dq4 = 0.002 * w4y;
-    let diw4y_dq4 = 0.001 * dw4y_dq4;
-    let df4x_dq4 = c5 * df5x_dq4 - s5 * df5y_dq4 + 1.08 * dac4x_dq4;
-    let df4y_dq4 = df5z_dq4 + 1.08 * dac4y_dq4;
-    let dtau3_dq4 = 1.08 * dac4z_dq4 - (s5 * df5x_dq4 + c5 * df5y_dq4);
+    let dn6x_dq4 = iw6z * dw6y_dq4 + w6y * diw6z_dq4;
+    let t120 = iw6z * dw6x_dq4 + w6x * diw6z_dq4;
+    let t121 = 0.79443 * (w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw4y_dq4);
+    let df5y_dq4 = 0.79443 * (2.0 * w5x * dw5x_dq4 + 2.0 * w5z * dw4y_dq4);
+    let df5z_dq4 = -0.79443 * (ddw5x_dq4 + w5y * dw4y_dq4 - w5z * dw6z_dq4);
+    let didw5x_dq4 = 1.247_612_830_000_000_2 * ddw5x_dq4;
+    let didw5y_dq4 = 0.001_069_74 * ddw4y_dq4;
+    let didw5z_dq4 = 0.001_069_74 * ddw5y_dq4 + 1.245_012_830_000_000_3 * ddw4y_dq4;
+    let diw5x_dq4 = 1.247_612_830_000_000_2 * dw5x_dq4;
+    let diw5y_dq4 = 0.001_069_74 * dw4y_dq4;
+    let diw5z_dq4 = 1.245_012_830_000_000_3 * dw4y_dq4 - 0.001_069_74 * dw6z_dq4;
+    let dn5x_dq4 = c6 * dn6x_dq4 + s6 * t120 + didw5x_dq4 + w5y * diw5z_dq4
+        - iw5z * dw6z_dq4 - (iw5y * dw4y_dq4 + w5z * diw5y_dq4) - 0.79443 * da4y_dq4;
+    let dn5y_dq4 = -dtau6_dq4 + didw5y_dq4 + iw5x * dw4y_dq4 + w5z * diw5x_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4);
+    let dtau5_dq4 = s6 * dn6x_dq4 - c6 * t120 + didw5z_dq4 + iw5y * dw5x_dq4
+        + w5x * diw5y_dq4 - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.79443 * da5x_dq4;
+    let didw4x_dq4 = 0.205_973_559_999_999_94 * ddw4x_dq4;
+    let didw4z_dq4 = -0.005_365_440_000_000_001 * ddw4y_dq4;
+    let diw4x_dq4 = 0.205_973_559_999_999_94 * w4y;
+    let t122 = 0.005_365_440_000_000_001 * dw4y_dq4;
+    let df4x_dq4 = -c5 * t121 - s5 * df5y_dq4
+        + 0.298_259_999_999_999_97 * (w4y * w4y + w4x * dw4y_dq4);
+    let df4y_dq4 = df5z_dq4 - 0.596_519_999_999_999_9 * t45;
+    let dtau3_dq4 = 0.298_259_999_999_999_97 * (ddw4x_dq4 + w4z * dw4y_dq4)
+        - (c5 * df5y_dq4 - s5 * t121);
     let dn4x_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
-        - w4z * diw4y_dq4 + 0.09936 * dac4y_dq4 - 0.058_320_000_000_000_004 * dac4z_dq4;
-    let dn4y_dq4 = dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t68 - 0.09936 * dac4x_dq4;
-    let dtau4_dq4 = w4y * iw4y + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
-        + 0.058_320_000_000_000_004 * dac4x_dq4 - (s5 * dn5x_dq4 + c5 * dn5y_dq4);
-    let df3x_dq4 = c4 * df4x_dq4 - t71 - (t72 + s4 * df4y_dq4);
-    let df3y_dq4 = t69 + s4 * df4x_dq4 + t70 + c4 * df4y_dq4;
-    let dn3x_dq4 = c4 * dn4x_dq4 - t74 - (t75 + s4 * dn4y_dq4);
+        - w4y * t122;
+    let dn4y_dq4 = dtau5_dq4 + w4z * diw4x_dq4 - (t47 - w4x * t122);
+    let dtau4_dq4 = -w4y * t46 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + didw4z_dq4
+        - 0.298_259_999_999_999_97 * a4y - (s5 * dn5x_dq4 + c5 * dn5y_dq4);
+    let df3x_dq4 = c4 * df4x_dq4 - t50 - (t51 + s4 * df4y_dq4);
+    let df3y_dq4 = t48 + s4 * df4x_dq4 + t49 + c4 * df4y_dq4;
+    let dn3x_dq4 = c4 * dn4x_dq4 - t53 - (t54 + s4 * dn4y_dq4);
     let dn3y_dq4 = c4 * n4x + s4 * dn4x_dq4 + c4 * dn4y_dq4 - s4 * n4y
         - 0.0203 * dtau3_dq4;
     let dn3z_dq4 = dtau4_dq4 + 0.0203 * df3y_dq4;
@@ -2511,61 +2062,32 @@ pub fn inverse_dynamics_derivatives(
     let dn2x_dq4 = dn3y_dq4 + q[2] * df3x_dq4 + 0.154 * dtau3_dq4;
     let dn2y_dq4 = 0.154 * df3y_dq4 - dn3z_dq4;
     let dtau1_dq4 = -(s2 * dn2x_dq4 + c2 * dn2y_dq4);
-    let dw5y_dq5 = t25 - t24;
-    let da5y_dq5 = t30 - t29;
-    let ddw5x_dq5 = t28 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5 = t27 - t26 - t31;
+    let dw5y_dq5 = t23 - t22;
+    let ddw5x_dq5 = t26 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5 = t25 - t24 - t27;
     let dw6x_dq5 = c6 * w5y;
-    let t169 = s6 * w5y;
-    let da6x_dq5 = c6 * a5y;
-    let da6y_dq5 = -s6 * a5y;
-    let ddw6x_dq5 = c6 * ddw5x_dq5 - qd[5] * t169;
-    let ddw6y_dq5 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
-    let du6_13_dq5 = ddw6y_dq5 + w6z * dw6x_dq5 - w6x * dw5y_dq5;
-    let du6_23_dq5 = -w6z * t169 - w6y * dw5y_dq5 - ddw6x_dq5;
-    let dac6x_dq5 = da6x_dq5 + 1.554 * du6_13_dq5;
-    let dac6y_dq5 = da6y_dq5 + 1.554 * du6_23_dq5;
-    let dac6z_dq5 = -da5y_dq5 - 1.554 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t169);
-    let df6x_dq5 = 0.51 * dac6x_dq5;
-    let df6y_dq5 = 0.51 * dac6y_dq5;
-    let df6z_dq5 = 0.51 * dac6z_dq5;
-    let didw6x_dq5 = 0.013 * ddw6x_dq5;
-    let didw6y_dq5 = 0.013 * ddw6y_dq5;
-    let didw6z_dq5 = -0.0003 * ddw5y_dq5;
-    let diw6x_dq5 = 0.013 * dw6x_dq5;
-    let t170 = 0.013 * t169;
-    let t171 = 0.0003 * dw5y_dq5;
-    let dtau6_dq5 = iw6y * dw6x_dq5 - w6x * t170 - (w6y * diw6x_dq5 - iw6x * t169)
-        + didw6z_dq5;
-    let dn6x_dq5 = didw6x_dq5 - iw6z * t169 - w6y * t171 + (iw6y * dw5y_dq5 + w6z * t170)
-        - 0.79254 * dac6y_dq5;
-    let dn6y_dq5 = didw6y_dq5 + w6z * diw6x_dq5 - iw6x * dw5y_dq5
-        - (iw6z * dw6x_dq5 - w6x * t171) + 0.79254 * dac6x_dq5;
-    let du5_12_dq5 = t52 + w5x * dw5y_dq5;
-    let du5_13_dq5 = t54 + ddw5y_dq5;
-    let t172 = w5z * dw5y_dq5;
-    let du5_23_dq5 = t172 - ddw5x_dq5;
-    let du5_32_dq5 = ddw5x_dq5 + t172;
-    let dac5x_dq5 = a5y - 0.003 * du5_12_dq5 + 0.566 * du5_13_dq5;
-    let dac5y_dq5 = da5y_dq5 + 0.006 * t53 + 0.566 * du5_23_dq5;
-    let dac5z_dq5 = -0.003 * du5_32_dq5 - 0.566 * (2.0 * t53 + 2.0 * w5y * dw5y_dq5);
-    let didw5x_dq5 = 0.003 * ddw5x_dq5;
-    let diw5x_dq5 = 0.003 * w5y;
-    let df5x_dq5 = c6 * df6x_dq5 - s6 * df6y_dq5 + 0.63 * dac5x_dq5;
-    let df5y_dq5 = 0.63 * dac5y_dq5 - df6z_dq5;
-    let df5z_dq5 = s6 * df6x_dq5 + c6 * df6y_dq5 + 0.63 * dac5z_dq5;
-    let dn5x_dq5 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5
-        - 0.00189 * dac5z_dq5 - 0.356_579_999_999_999_95 * dac5y_dq5;
-    let dn5y_dq5 = w5z * diw5x_dq5 - t55 + 0.356_579_999_999_999_95 * dac5x_dq5
-        - dtau6_dq5;
-    let dtau5_dq5 = s6 * dn6x_dq5 + c6 * dn6y_dq5 + 0.00189 * dac5x_dq5
-        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
-    let df4x_dq5 = c5 * df5x_dq5 - t58 - (t59 + s5 * df5y_dq5);
-    let dtau3_dq5 = -(t56 + s5 * df5x_dq5 + t57 + c5 * df5y_dq5);
-    let dn4x_dq5 = c5 * dn5x_dq5 - t62 - (t63 + s5 * dn5y_dq5);
-    let dtau4_dq5 = -(t60 + s5 * dn5x_dq5 + t61 + c5 * dn5y_dq5);
-    let df3x_dq5 = c4 * df4x_dq5 - s4 * df5z_dq5;
-    let df3y_dq5 = s4 * df4x_dq5 + c4 * df5z_dq5;
+    let dtau6_dq5 = -0.0003 * ddw5y_dq5;
+    let t123 = 0.0003 * dw5y_dq5;
+    let dn6x_dq5 = -iw6z * s6 * w5y - w6y * t123;
+    let t124 = iw6z * dw6x_dq5 - w6x * t123;
+    let t125 = 0.79443 * (w5y * w5y + w5x * dw5y_dq5);
+    let df5y_dq5 = 1.58886 * t34;
+    let t126 = 0.79443 * (ddw5x_dq5 + w5z * dw5y_dq5);
+    let didw5x_dq5 = 1.247_612_830_000_000_2 * ddw5x_dq5;
+    let didw5z_dq5 = 0.001_069_74 * ddw5y_dq5;
+    let diw5x_dq5 = 1.247_612_830_000_000_2 * w5y;
+    let diw5z_dq5 = 0.001_069_74 * dw5y_dq5;
+    let dn5x_dq5 = c6 * dn6x_dq5 + s6 * t124 + didw5x_dq5 + iw5z * dw5y_dq5
+        + w5y * diw5z_dq5;
+    let dn5y_dq5 = -dtau6_dq5 + w5z * diw5x_dq5 - (t36 + w5x * diw5z_dq5);
+    let dtau5_dq5 = s6 * dn6x_dq5 - c6 * t124 + didw5z_dq5 + w5y * iw5y
+        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.79443 * a5y;
+    let df4x_dq5 = -(t39 + c5 * t125) - (t40 + s5 * df5y_dq5);
+    let dtau3_dq5 = -(t38 + c5 * df5y_dq5 - (t37 + s5 * t125));
+    let dn4x_dq5 = c5 * dn5x_dq5 - t43 - (t44 + s5 * dn5y_dq5);
+    let dtau4_dq5 = -(t41 + s5 * dn5x_dq5 + t42 + c5 * dn5y_dq5);
+    let df3x_dq5 = c4 * df4x_dq5 + s4 * t126;
+    let df3y_dq5 = s4 * df4x_dq5 - c4 * t126;
     let dn3x_dq5 = c4 * dn4x_dq5 - s4 * dtau5_dq5;
     let dn3y_dq5 = s4 * dn4x_dq5 + c4 * dtau5_dq5 - 0.0203 * dtau3_dq5;
     let dn3z_dq5 = dtau4_dq5 + 0.0203 * df3y_dq5;
@@ -2573,112 +2095,82 @@ pub fn inverse_dynamics_derivatives(
     let dn2x_dq5 = dn3y_dq5 + q[2] * df3x_dq5 + 0.154 * dtau3_dq5;
     let dn2y_dq5 = 0.154 * df3y_dq5 - dn3z_dq5;
     let dtau1_dq5 = -(s2 * dn2x_dq5 + c2 * dn2y_dq5);
-    let dw6y_dq6 = -t32 - t33;
-    let da6y_dq6 = -t37 - t38;
-    let ddw6x_dq6 = t36 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6 = -t34 - t35 - t39;
-    let du6_13_dq6 = t40 + ddw6y_dq6;
-    let du6_23_dq6 = w6z * dw6y_dq6 - ddw6x_dq6;
-    let dac6x_dq6 = a6y + 1.554 * du6_13_dq6;
-    let dac6y_dq6 = da6y_dq6 + 1.554 * du6_23_dq6;
-    let df6x_dq6 = 0.51 * dac6x_dq6;
-    let df6y_dq6 = 0.51 * dac6y_dq6;
-    let df5y_dq6 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
-    let didw6x_dq6 = 0.013 * ddw6x_dq6;
-    let didw6y_dq6 = 0.013 * ddw6y_dq6;
-    let diw6y_dq6 = 0.013 * dw6y_dq6;
-    let t173 = w6y * iw6y;
-    let dtau6_dq6 = t173 + w6x * diw6y_dq6 - (t173 + iw6x * dw6y_dq6);
-    let dn6x_dq6 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6 - 0.79254 * dac6y_dq6;
-    let dn6y_dq6 = didw6y_dq6 + t42 - t41 + 0.79254 * dac6x_dq6;
-    let df5x_dq6 = c6 * df6x_dq6 - t45 - (t46 + s6 * df6y_dq6);
-    let df5z_dq6 = t43 + s6 * df6x_dq6 + t44 + c6 * df6y_dq6;
-    let dn5x_dq6 = c6 * dn6x_dq6 - t49 - (t50 + s6 * dn6y_dq6);
-    let dtau5_dq6 = t47 + s6 * dn6x_dq6 + t48 + c6 * dn6y_dq6;
-    let df4x_dq6 = c5 * df5x_dq6 - s5 * df5y_dq6;
-    let dtau3_dq6 = -(s5 * df5x_dq6 + c5 * df5y_dq6);
-    let dn4x_dq6 = c5 * dn5x_dq6 + s5 * dtau6_dq6;
-    let dtau4_dq6 = -(s5 * dn5x_dq6 - c5 * dtau6_dq6);
-    let df3x_dq6 = c4 * df4x_dq6 - s4 * df5z_dq6;
-    let df3y_dq6 = s4 * df4x_dq6 + c4 * df5z_dq6;
+    let dw6y_dq6 = -t28 - t29;
+    let dn6x_dq6 = iw6z * dw6y_dq6;
+    let dn5x_dq6 = t33 + c6 * dn6x_dq6;
+    let dtau5_dq6 = t31 + s6 * dn6x_dq6 - (t31 - t32);
+    let dn4x_dq6 = c5 * dn5x_dq6;
+    let dn2y_dq6 = s5 * dn5x_dq6;
     let dn3x_dq6 = c4 * dn4x_dq6 - s4 * dtau5_dq6;
-    let dn3y_dq6 = s4 * dn4x_dq6 + c4 * dtau5_dq6 - 0.0203 * dtau3_dq6;
-    let dn3z_dq6 = dtau4_dq6 + 0.0203 * df3y_dq6;
-    let dtau2_dq6 = -(dn3x_dq6 - q[2] * df3y_dq6);
-    let dn2x_dq6 = dn3y_dq6 + q[2] * df3x_dq6 + 0.154 * dtau3_dq6;
-    let dn2y_dq6 = 0.154 * df3y_dq6 - dn3z_dq6;
-    let dtau1_dq6 = -(s2 * dn2x_dq6 + c2 * dn2y_dq6);
+    let dn3y_dq6 = s4 * dn4x_dq6 + c4 * dtau5_dq6;
+    let dtau1_dq6 = -(s2 * dn3y_dq6 + c2 * dn2y_dq6);
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t133) + s2 * (s2 * t133 - c2 * ic2_11))
+    let dir2_33_dq2 = -(c2 * (-s2 * ic2_11 - c2 * t96) + s2 * (s2 * t96 - c2 * ic2_11))
         - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * (-s2 * ic2_12 - c2 * ic2_22));
     let dm14_dq2 = s2 * n4at2y - c2 * n4at2x;
     let dm15_dq2 = s2 * n5at2y - c2 * n5at2x;
     let dm16_dq2 = -c2 * n6at3y - s2 * m46;
-    let dic2_11_dq3 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dic2_11_dq3 = 12.94 * q[2] + 2.0 * hc3z;
     let dir2_33_dq3 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
     let dm13_dq4 = s2 * f4at3x;
     let dm13_dq5 = s2 * f5at3x;
-    let dir4_13_dq4 = -t119 - t120;
-    let dir4_11_dq4 = c4 * (-t113 - t114) - t121 - (t122 + s4 * (-t116 - t117));
-    let dir4_22_dq4 = t121 + t123 + t122 + t124;
-    let dir3_23_dq4 = -t128 - t129;
-    let dir3_13_dq4 = -(c4 * t110 - t125 - (s4 * t112 + t126) - t134);
+    let dn5at3x_dq4 = t74 - t80;
+    let dir4_13_dq4 = -t82 - t83;
+    let dir4_11_dq4 = c4 * (t76 - t78) - t84 - (t85 + s4 * dn5at3x_dq4);
+    let dir4_22_dq4 = t84 + t86 + t85 + t87;
+    let dir3_23_dq4 = -t83 - t91;
+    let dir3_13_dq4 = -(c4 * t75 - t88 - (s4 * n5at3x + t89) - t97);
     let dic3_33_dq4 = 0.0406 * f4at3x;
     let dic3_22_dq4 = dir4_22_dq4 + dic3_33_dq4;
     let dic2_11_dq4 = dic3_22_dq4 - 0.308 * f4at3x;
-    let dic2_13_dq4 = dir3_13_dq4 - t136;
-    let dic2_23_dq4 = dir3_23_dq4 - t135;
+    let dic2_13_dq4 = dir3_13_dq4 - t99;
+    let dic2_23_dq4 = dir3_23_dq4 - t98;
     let dm12_dq4 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
-    let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t137 - t127))
+    let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t100 - t90))
         - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
-    let df4at3x_dq4 = df5at3x_dq5 + t108;
+    let df4at3x_dq4 = df5at3x_dq5 + t72;
     let dn4at2x_dq4 = ir4_13 + q[2] * df4at3x_dq4;
     let dn4at2y_dq4 = 0.133_699_999_999_999_99 * f4at3x;
-    let dm24_dq4 = t135 - dir4_13_dq4;
+    let dm24_dq4 = t98 - dir4_13_dq4;
     let dm14_dq4 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
-    let dn5at3x_dq4 = -t116 - t138;
     let dn5at3z_dq4 = 0.0203 * f5at3x;
-    let dn5at2x_dq4 = n5at3x - t144;
+    let dn5at2x_dq4 = n5at3x - t106;
     let dn5at2y_dq4 = 0.133_699_999_999_999_99 * f5at3x;
-    let dm25_dq4 = t141 - dn5at3x_dq4;
+    let dm25_dq4 = t103 - dn5at3x_dq4;
     let dm15_dq4 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
-    let t174 = s2 * n6at3x;
-    let dm45_dq5 = t92 - t91;
-    let dir5_11_dq5 = -t98 - t102 + t99 + t103;
-    let dir5_13_dq5 = t106 - t97 - (t96 - t105);
-    let dir5_23_dq5 = t92 - t100;
-    let dir5_33_dq5 = t98 + t102 - t99 - t103;
+    let t127 = s2 * n6at3x;
+    let dir5_11_dq5 = -t65 - t67 + t66 + t68;
+    let dir5_13_dq5 = t71 - t64 - (t63 - t70);
+    let dir5_33_dq5 = t65 + t67 - t66 - t68;
+    let t128 = -s4 * m45;
     let dn5at3x_dq5 = c4 * m45;
-    let t175 = c4 * dir5_13_dq5;
-    let dir4_13_dq5 = t175 - s4 * dir5_23_dq5;
-    let t176 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t177 = s4 * m45;
-    let t178 = s4 * dir5_13_dq5;
-    let dir4_23_dq5 = t178 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
-    let dir4_22_dq5 = s4 * t176 + c4 * t177;
-    let dir3_13_dq5 = -(c4 * t176 - s4 * t177 - t140);
-    let t179 = 0.0406 * f5at3x;
-    let dic3_22_dq5 = dir4_22_dq5 + t179;
-    let dir3_23_dq5 = t139 + t175 - s4 * dm45_dq5;
-    let dic3_33_dq5 = dir5_33_dq5 + t179;
-    let t180 = -2.0 * q[2] * hr5x;
-    let t181 = -0.308 * f5at3x;
-    let dic2_11_dq5 = dic3_22_dq5 + t180 + t181;
-    let dic2_12_dq5 = t144 - dir4_23_dq5;
-    let dic2_13_dq5 = dir3_13_dq5 - t143;
-    let dic2_22_dq5 = dic3_33_dq5 + t181;
-    let dic2_23_dq5 = t142 + dir3_23_dq5 - t141;
-    let dic2_33_dq5 = dir4_11_dq5 + t180;
+    let dir4_13_dq5 = c4 * dir5_13_dq5 - t74;
+    let t129 = dn5at3x_dq5 + s4 * dir5_11_dq5;
+    let dir4_23_dq5 = t76 + s4 * dir5_13_dq5;
+    let dir4_11_dq5 = c4 * (c4 * dir5_11_dq5 + t128) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5 = s4 * t129 - c4 * t128;
+    let dir3_13_dq5 = -(c4 * t129 + s4 * t128 - t102);
+    let t130 = 0.0406 * f5at3x;
+    let dic3_22_dq5 = dir4_22_dq5 + t130;
+    let dir3_23_dq5 = t101 + dir4_13_dq5;
+    let dic3_33_dq5 = dir5_33_dq5 + t130;
+    let t131 = -2.0 * q[2] * hr5x;
+    let t132 = -0.308 * f5at3x;
+    let dic2_11_dq5 = dic3_22_dq5 + t131 + t132;
+    let dic2_12_dq5 = t106 - dir4_23_dq5;
+    let dic2_13_dq5 = dir3_13_dq5 - t105;
+    let dic2_22_dq5 = dic3_33_dq5 + t132;
+    let dic2_23_dq5 = t104 + dir3_23_dq5 - t103;
+    let dic2_33_dq5 = dir4_11_dq5 + t131;
     let dm12_dq5 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
-    let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * (t144 - (t178 + c4 * dm45_dq5)))
+    let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * dic2_12_dq5)
         - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
     let dn4at3z_dq5 = dn5at3z_dq4 + dir5_33_dq5;
-    let dn4at2x_dq5 = dir4_23_dq5 - t144;
+    let dn4at2x_dq5 = dir4_23_dq5 - t106;
     let dn4at2y_dq5 = 0.154 * f5at3x - dn4at3z_dq5;
-    let dm24_dq5 = t141 - dir4_13_dq5;
+    let dm24_dq5 = t103 - dir4_13_dq5;
     let dm14_dq5 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3y_dq5 = t177 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3y_dq5 = t92 - t128;
     let dn5at3z_dq5 = dm45_dq5 + 0.0203 * df5at3y_dq5;
     let dn5at2x_dq5 = dn5at3y_dq5 + q[2] * df5at3x_dq5 - 0.122_342_219_999_999_99 * c5;
     let dn5at2y_dq5 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
@@ -2689,95 +2181,96 @@ pub fn inverse_dynamics_derivatives(
     let dm16_dq5 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5;
-    let t182 = qd[0] * dir2_33_dq2;
-    let t183 = 2.0 * n3at1x;
-    let t184 = dm14_dq2 + dm12_dq4;
-    let t185 = dm15_dq2 + dm12_dq5;
-    let t186 = qd[5] * dm16_dq2;
-    let dtau1_dqd2 = t182 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t183 + qd[3] * t184
-        + qd[4] * t185 + t186;
-    let t187 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t187 - qd[1] * t183;
-    let t188 = qd[0] * dir2_33_dq4;
-    let t189 = dm15_dq4 + dm14_dq5;
-    let t190 = qd[5] * t174;
-    let dtau1_dqd4 = t188 + qd[1] * t184 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t189 - t190;
-    let t191 = qd[0] * dir2_33_dq5;
-    let t192 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t191 + qd[1] * t185 + qd[3] * t189 + qd[4] * 2.0 * dm15_dq5 + t192;
-    let dtau1_dqd6 = qd[1] * dm16_dq2 - qd[3] * t174 + qd[4] * dm16_dq5;
-    let t193 = dm12_dq4 - dm14_dq2;
-    let t194 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[3] * t193 - t182 + qd[4] * t194 - t186;
+    let t133 = qd[0] * dir2_33_dq2;
+    let t134 = 2.0 * n3at1x;
+    let t135 = dm14_dq2 + dm12_dq4;
+    let t136 = dm15_dq2 + dm12_dq5;
+    let t137 = qd[5] * dm16_dq2;
+    let dtau1_dqd2 = t133 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t134 + qd[3] * t135
+        + qd[4] * t136 + t137;
+    let t138 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t138 - qd[1] * t134;
+    let t139 = qd[0] * dir2_33_dq4;
+    let t140 = dm15_dq4 + dm14_dq5;
+    let t141 = qd[5] * t127;
+    let dtau1_dqd4 = t139 + qd[1] * t135 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t140 - t141;
+    let t142 = qd[0] * dir2_33_dq5;
+    let t143 = qd[5] * dm16_dq5;
+    let dtau1_dqd5 = t142 + qd[1] * t136 + qd[3] * t140 + qd[4] * 2.0 * dm15_dq5 + t143;
+    let dtau6_dqd1 = qd[1] * dm16_dq2 - qd[3] * t127 + qd[4] * dm16_dq5;
+    let t144 = dm12_dq4 - dm14_dq2;
+    let t145 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1 = qd[3] * t144 - t133 + qd[4] * t145 - t137;
     let dtau2_dqd2 = qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4 + qd[4] * dic2_33_dq5;
     let dtau2_dqd3 = qd[1] * dic2_11_dq3;
-    let t195 = qd[1] * dir4_11_dq4;
-    let t196 = dm25_dq4 + dm24_dq5;
-    let t197 = qd[5] * n6at3y;
-    let dtau2_dqd4 = qd[0] * t193 + t195 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t196 + t197;
-    let t198 = qd[1] * dic2_33_dq5;
-    let t199 = qd[5] * dn6at3x_dq5;
-    let dtau2_dqd5 = qd[0] * t194 + t198 + qd[3] * t196 + qd[4] * 2.0 * dm25_dq5 - t199;
-    let t200 = qd[0] * dm16_dq2;
-    let t201 = qd[3] * n6at3y;
-    let t202 = -qd[4] * dn6at3x_dq5;
-    let dtau2_dqd6 = t201 - t200 + t202;
-    let t203 = 2.0 * dm13_dq4;
-    let t204 = 2.0 * dm13_dq5;
-    let dtau3_dqd1 = qd[3] * t203 - t187 + qd[4] * t204;
-    let t205 = 2.0 * hr4x;
-    let t206 = 2.0 * f5at3y;
-    let dtau3_dqd2 = -dtau2_dqd3 - qd[3] * t205 - qd[4] * t206;
-    let t207 = qd[0] * t203;
-    let t208 = qd[1] * t205;
-    let dtau3_dqd4 = t207 - t208;
-    let t209 = qd[0] * t204;
-    let t210 = qd[1] * t206;
-    let dtau3_dqd5 = t209 - t210 - qd[4] * 1.58886 * c5;
-    let t211 = dm14_dq2 - dm12_dq4;
-    let t212 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t190 - t188 + qd[1] * t211 - qd[2] * t203 + qd[4] * t212;
-    let t213 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t211 - t195 + qd[2] * t205 + qd[4] * t213 - t197;
-    let dtau4_dqd3 = t208 - t207;
+    let t146 = qd[1] * dir4_11_dq4;
+    let t147 = dm25_dq4 + dm24_dq5;
+    let t148 = qd[5] * n6at3y;
+    let dtau2_dqd4 = qd[0] * t144 + t146 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t147 + t148;
+    let t149 = qd[1] * dic2_33_dq5;
+    let t150 = qd[5] * dn6at3x_dq5;
+    let dtau2_dqd5 = qd[0] * t145 + t149 + qd[3] * t147 + qd[4] * 2.0 * dm25_dq5 - t150;
+    let t151 = qd[0] * dm16_dq2;
+    let t152 = qd[3] * n6at3y;
+    let t153 = -qd[4] * dn6at3x_dq5;
+    let dtau2_dqd6 = t152 - t151 + t153;
+    let t154 = 2.0 * dm13_dq4;
+    let t155 = 2.0 * dm13_dq5;
+    let dtau3_dqd1 = qd[3] * t154 - t138 + qd[4] * t155;
+    let t156 = 2.0 * hr4x;
+    let t157 = 2.0 * f5at3y;
+    let dtau3_dqd2 = -dtau2_dqd3 - qd[3] * t156 - qd[4] * t157;
+    let t158 = qd[0] * t154;
+    let t159 = qd[1] * t156;
+    let dtau3_dqd4 = t158 - t159;
+    let t160 = qd[0] * t155;
+    let t161 = qd[1] * t157;
+    let dtau3_dqd5 = t160 - t161 - qd[4] * 1.58886 * c5;
+    let t162 = dm14_dq2 - dm12_dq4;
+    let t163 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1 = t141 - t139 + qd[1] * t162 - qd[2] * t154 + qd[4] * t163;
+    let t164 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2 = qd[0] * t162 - t146 + qd[2] * t156 + qd[4] * t164 - t148;
+    let dtau4_dqd3 = t159 - t158;
     let dtau4_dqd4 = qd[4] * dir5_33_dq5;
-    let t214 = qd[3] * dir5_33_dq5;
-    let t215 = qd[5] * n6at4x;
-    let dtau4_dqd5 = qd[0] * t212 + qd[1] * t213 + t214 + qd[4] * 2.0 * dm45_dq5 - t215;
-    let t216 = qd[0] * t174;
-    let t217 = qd[1] * n6at3y;
-    let t218 = -qd[4] * n6at4x;
-    let dtau4_dqd6 = t216 - t217 + t218;
-    let t219 = dm15_dq2 - dm12_dq5;
-    let t220 = dm15_dq4 - dm14_dq5;
-    let dtau5_dqd1 = qd[1] * t219 - t191 - qd[2] * t204 + qd[3] * t220 - t192;
-    let t221 = dm25_dq4 - dm24_dq5;
-    let dtau5_dqd2 = t199 + qd[0] * t219 - t198 + qd[2] * t206 + qd[3] * t221;
-    let dtau5_dqd3 = t210 - t209;
-    let dtau5_dqd4 = t215 + qd[0] * t220 + qd[1] * t221 - t214;
-    let t222 = qd[0] * dm16_dq5;
-    let t223 = qd[1] * dn6at3x_dq5;
-    let t224 = qd[3] * n6at4x;
-    let dtau5_dqd6 = t223 - t222 + t224;
-    let dtau6_dqd2 = t200 + t201 + t202;
-    let dtau6_dqd4 = t217 + t218 - t216;
-    let dtau6_dqd5 = t222 - t223 - t224;
+    let t165 = qd[3] * dir5_33_dq5;
+    let t166 = qd[5] * n6at4x;
+    let dtau4_dqd5 = qd[0] * t163 + qd[1] * t164 + t165 + qd[4] * 0.002_139_48 * s5
+        - t166;
+    let t167 = qd[0] * t127;
+    let t168 = qd[1] * n6at3y;
+    let t169 = -qd[4] * n6at4x;
+    let dtau4_dqd6 = t167 - t168 + t169;
+    let t170 = dm15_dq2 - dm12_dq5;
+    let t171 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1 = qd[1] * t170 - t142 - qd[2] * t155 + qd[3] * t171 - t143;
+    let t172 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2 = t150 + qd[0] * t170 - t149 + qd[2] * t157 + qd[3] * t172;
+    let dtau5_dqd3 = t161 - t160;
+    let dtau5_dqd4 = t166 + qd[0] * t171 + qd[1] * t172 - t165;
+    let t173 = qd[0] * dm16_dq5;
+    let t174 = qd[1] * dn6at3x_dq5;
+    let t175 = qd[3] * n6at4x;
+    let dtau5_dqd6 = t174 - t173 + t175;
+    let dtau6_dqd2 = t151 + t152 + t153;
+    let dtau6_dqd4 = t168 + t169 - t167;
+    let dtau6_dqd5 = t173 - t174 - t175;
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
-            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, dtau2_dq6],
-            [0.0, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau3_dq5, dtau3_dq6],
-            [0.0, dtau4_dq2, dtau4_dq3, dtau4_dq4, dtau4_dq5, dtau4_dq6],
+            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, -dn3x_dq6],
+            [0.0, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau3_dq5, 0.0],
+            [0.0, dtau4_dq2, dtau4_dq3, dtau4_dq4, dtau4_dq5, -dn2y_dq6],
             [0.0, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, dtau5_dq6],
-            [0.0, dtau6_dq2, 0.0, dtau6_dq4, dtau6_dq5, dtau6_dq6],
+            [0.0, dtau6_dq2, 0.0, dtau6_dq4, dtau6_dq5, 0.0],
         ],
         [
-            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
+            [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau6_dqd1],
             [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
             [dtau3_dqd1, dtau3_dqd2, 0.0, dtau3_dqd4, dtau3_dqd5, 0.0],
             [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
             [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, 0.0, dtau5_dqd6],
-            [dtau1_dqd6, dtau6_dqd2, 0.0, dtau6_dqd4, dtau6_dqd5, 0.0],
+            [dtau6_dqd1, dtau6_dqd2, 0.0, dtau6_dqd4, dtau6_dqd5, 0.0],
         ],
     )
 }
@@ -2786,16 +2279,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (426 mul, 299 add, 6 div, 4 trig).
+/// Computed in the unrolled Newton–Euler (349 mul, 231 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2815,73 +2310,60 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1 = 1.244_607_160_000_000_2 * c6;
-    let t2 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33 = ir6_11 + 0.000_405_669_999_999_988_2;
     let hr5x = 0.79443 * s5;
     let hr5z = 0.79443 * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.202_124_279_999_999_93 * s5;
-    let t8 = -0.001_069_74 * s5;
-    let ir5_12 = c5 * ir6_13 + t8;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.202_124_279_999_999_93 * c5;
-    let t11 = -0.001_069_74 * c5;
-    let m45 = t11 - s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = c5 * t7 - s5 * t6;
-    let t12 = t8 + c5 * t5;
-    let ir5_23 = t11 - s5 * t5;
-    let t13 = s5 * t10 - c5 * t9;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let hc4z = hr5z - 0.09936;
-    let ic4_11 = ir5_11 + 0.014_290_4;
-    let ic4_22 = ic5_33 + 0.010_141_12;
-    let ic4_23 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33 = ir5_33 + 0.004_149_28;
+    let t1 = 1.247_612_830_000_000_2 * c5;
+    let n6at4x = 0.0003 * s5;
+    let t2 = 0.001_069_74 * s5;
+    let t3 = 1.247_612_830_000_000_2 * s5;
+    let m46 = 0.0003 * c5;
+    let m45 = -0.001_069_74 * c5;
+    let ir5_11 = c5 * t1 + s5 * n6at4x;
+    let ir5_13 = c5 * n6at4x - s5 * t1;
+    let t4 = s5 * m46 - c5 * t3;
+    let ir5_33 = s5 * t3 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.205_973_559_999_999_94;
+    let ic4_23 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33 = ir5_33 + 0.205_973_559_999_999_94;
     let hr4x = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t15 = s4 * hr5x;
-    let t16 = 0.298_259_999_999_999_97 * c4;
-    let hr4y = t15 + t16;
-    let t17 = c4 * ir5_12;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t18 = s4 * ic4_11 + c4 * t12;
-    let t19 = s4 * ir5_12;
-    let t20 = t19 + c4 * ic4_22;
-    let ir4_23 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22 = s4 * t18 + c4 * t20;
-    let ir3_13 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
-    let t21 = 0.0406 * hr4x;
-    let hc3x = hr4x + 0.131_340_999_999_999_99;
-    let hc3z = hc4z - 27.39975;
-    let ic3_11 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22 = ir4_22 + t21 + 179.158_854_472_3;
-    let ir3_23 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33 = ic4_33 + t21 + 0.008_666_222_299_989_517;
-    let n3at2x = 0.99638 - hc3x;
-    let t22 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t23 = 2.0 * q[2] * hc3z;
-    let t24 = -0.308 * hc3x;
-    let t25 = q[2] * hr4y;
-    let ic2_12 = t25 - ir4_23;
+    let t5 = s4 * hr5x;
+    let t6 = 0.298_259_999_999_999_97 * c4;
+    let hr4y = t5 + t6;
+    let t7 = s4 * t2;
+    let t8 = -c4 * t2;
+    let n5at3x = t8 - 1.245_012_830_000_000_3 * s4;
+    let t9 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t9;
+    let t10 = t8 + s4 * ic4_11;
+    let t11 = 1.245_012_830_000_000_3 * c4 - t7;
+    let t12 = c4 * ic4_23;
+    let ir4_23 = s4 * ir5_13 + t12;
+    let ir4_11 = c4 * (c4 * ic4_11 + t7) - s4 * n5at3x;
+    let ir4_22 = s4 * t10 + c4 * t11;
+    let ir3_13 = -(c4 * t10 - s4 * t11 - 0.0203 * hr4y);
+    let t13 = 0.0406 * hr4x;
+    let ic3_22 = ir4_22 + t13;
+    let ir3_23 = t9 + c4 * t4 - 0.016_126_928_999_999_998 * c5;
+    let ic3_33 = ic4_33 + t13;
+    let hc3x = hr4x + 0.131_340_999_999_999_76;
+    let hc3z = hr5z - 27.49911;
+    let hc2z = 0.996_379_999_999_999_9 - hc3x;
+    let t14 = 6.47 * q[2] * q[2];
+    let t15 = 2.0 * q[2] * hc3z;
+    let t16 = -0.308 * hc3x;
+    let t17 = q[2] * hr4y;
+    let ic2_12 = t17 - ir4_23;
     let ic2_13 = ir3_13 - 0.154 * hr4y;
-    let ic2_23 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
-    let ic2_22 = ic3_33 + t24 + 4.311_542_52;
-    let ic2_33 = ic3_11 + t22 + t23 + 0.018;
+    let ic2_22 = ic3_33 + t16 + 0.153_442_52;
+    let ic2_11 = ic3_22 + t14 + t15 + t16 + 179.321_771_89;
+    let ic2_23 = ir3_23 + 0.996_379_999_999_999_9 * q[2] + 0.154 * hc3z - q[2] * hc3x
+        + 0.558_231_933;
+    let ic2_33 = ir4_11 + t14 + t15 + 179.184_329_369_999_97;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t17 - (t12 + s4 * t4)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.368_433_222_500_000_05;
-    let f4at3x = -t15 - t16;
+    let ic1_33 = ir2_33 + 4.535_199_444_799_991;
+    let f4at3x = -t5 - t6;
     let n4at3z = ic4_33 + 0.0203 * hr4x;
     let n4at2x = ir4_23 + q[2] * f4at3x;
     let n4at2y = 0.154 * hr4x - n4at3z;
@@ -2889,167 +2371,118 @@ pub fn forward_dynamics(
     let m14 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t17 - s4 * ic5_33;
-    let n5at3y = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3y = t11 + 0.016_126_928_999_999_998 * s5;
     let n5at3z = m45 + 0.0203 * f5at3y;
     let n5at2x = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y = 0.154 * f5at3y - n5at3z;
     let m25 = q[2] * f5at3y - n5at3x;
     let m15 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x = 0.0003 * s5;
-    let m46 = 0.0003 * c5;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let m16 = c2 * m46 - s2 * n6at3y;
     let m11 = ic1_33 + 0.953;
     let m22 = ic2_33 + 2.193;
     let m44 = ic4_33 + 0.106;
-    let m55 = ic5_33 + 0.097;
-    let t26 = s2 * qd[0];
+    let t18 = s2 * qd[0];
     let w3z = c2 * qd[0];
     let a2x = -9.81 * s2;
-    let t27 = qd[1] * w3z;
-    let dw2y = qd[1] * t26;
-    let t28 = t26 * t26;
-    let u2_12 = t26 * w3z;
-    let t29 = t28 + qd[1] * qd[1];
-    let t30 = t28 + w3z * w3z;
-    let a3z = 9.81 * c2 - q[2] * t29;
-    let t31 = 2.0 * qd[2];
-    let a3x = 0.154 * t30 - q[2] * 2.0 * t27 - t26 * t31;
-    let a3y = a2x - q[2] * u2_12 + qd[1] * t31;
-    let t32 = -0.0203 * t30;
-    let t33 = a3x + t32;
-    let w4x = -c4 * qd[1] - s4 * t26;
-    let w4y = s4 * qd[1] - c4 * t26;
-    let a4x = c4 * t33 + s4 * a3y;
-    let a4y = c4 * a3y - s4 * t33;
+    let t19 = qd[1] * w3z;
+    let dw2y = qd[1] * t18;
+    let t20 = t18 * t18;
+    let u2_12 = t18 * w3z;
+    let t21 = t20 + qd[1] * qd[1];
+    let t22 = t20 + w3z * w3z;
+    let a3z = 9.81 * c2 - q[2] * t21;
+    let t23 = 2.0 * qd[2];
+    let a3x = 0.154 * t22 - q[2] * 2.0 * t19 - t18 * t23;
+    let a3y = a2x - q[2] * u2_12 + qd[1] * t23;
+    let t24 = a3x - 0.0203 * t22;
+    let w4x = -c4 * qd[1] - s4 * t18;
+    let w4y = s4 * qd[1] - c4 * t18;
+    let a4x = c4 * t24 + s4 * a3y;
+    let a4y = c4 * a3y - s4 * t24;
     let w4z = qd[3] + w3z;
-    let dw4x = qd[3] * w4y - s4 * t27;
-    let dw4y = -c4 * t27 - qd[3] * w4x;
+    let dw4x = qd[3] * w4y - s4 * t19;
+    let dw4y = -c4 * t19 - qd[3] * w4x;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * a4x - s5 * a3z;
-    let a5y = -s5 * a4x - c5 * a3z;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
     let dw5y = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + 1.554 * u6_13;
-    let ac6y = a6y + 1.554 * u6_23;
-    let ac6z = -a5y - 1.554 * (w6x * w6x + w6y * w6y);
-    let f6x = 0.51 * ac6x;
-    let f6y = 0.51 * ac6y;
-    let f6z = 0.51 * ac6z;
-    let idw6x = 0.013 * dw6x;
-    let idw6y = 0.013 * dw6y;
-    let idw6z = -0.0003 * dw5y;
-    let iw6x = 0.013 * w6x;
-    let iw6y = 0.013 * w6y;
+    let t25 = 0.0003 * dw5y;
     let iw6z = 0.0003 * w6z;
-    let tau6 = w6x * iw6y - w6y * iw6x + idw6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - 0.79254 * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + 0.79254 * ac6x;
-    let t34 = w5x * w5x;
-    let u5_12 = w5x * w5y - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let t35 = w5y * w5z;
-    let u5_23 = t35 - dw5x;
-    let u5_32 = dw5x + t35;
-    let ac5x = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let ac5y = a5y + 0.003 * (t34 + w5z * w5z) + 0.566 * u5_23;
-    let ac5z = a4y - 0.003 * u5_32 - 0.566 * (t34 + w5y * w5y);
-    let idw5x = 0.003 * dw5x;
-    let idw5z = 0.0004 * dw4y;
-    let iw5x = 0.003 * w5x;
-    let iw5z = 0.0004 * w5z;
-    let f5x = c6 * f6x - s6 * f6y + 0.63 * ac5x;
-    let f5y = 0.63 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + 0.356_579_999_999_999_95 * ac5x - tau6;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + 0.00189 * ac5x;
-    let t36 = w4x * w4x;
-    let u4_12 = dw2y + w4x * w4y;
-    let u4_13 = dw4y + w4x * w4z;
-    let t37 = w4y * w4z;
-    let u4_23 = t37 - dw4x;
-    let u4_32 = dw4x + t37;
-    let ac4x = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let ac4y = a4y + 0.054 * (t36 + w4z * w4z) - 0.092 * u4_23;
-    let ac4z = a3z - 0.054 * u4_32 + 0.092 * (t36 + w4y * w4y);
-    let idw4x = 0.002 * dw4x;
-    let idw4y = 0.001 * dw4y;
-    let idw4z = -0.001 * dw2y;
-    let iw4x = 0.002 * w4x;
-    let iw4y = 0.001 * w4y;
-    let iw4z = 0.001 * w4z;
-    let f4x = c5 * f5x - s5 * f5y + 1.08 * ac4x;
-    let f4y = f5z + 1.08 * ac4y;
-    let f4z = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y = tau5 + idw4y + w4z * iw4x - w4x * iw4z - 0.09936 * ac4x;
-    let tau4 = w4x * iw4y - w4y * iw4x + idw4z + 0.058_320_000_000_000_004 * ac4x
+    let n6x = w6y * iw6z;
+    let t26 = w6x * iw6z;
+    let t27 = 0.79443 * (w5x * w5y - dw4y);
+    let f5y = 0.79443 * (w5x * w5x + w5z * w5z);
+    let f5z = -0.79443 * (dw5x + w5y * w5z);
+    let idw5x = 1.247_612_830_000_000_2 * dw5x;
+    let idw5y = 0.001_069_74 * dw4y;
+    let idw5z = 0.001_069_74 * dw5y + 1.245_012_830_000_000_3 * dw4y;
+    let iw5x = 1.247_612_830_000_000_2 * w5x;
+    let iw5y = 0.001_069_74 * w5z;
+    let iw5z = 0.001_069_74 * w5y + 1.245_012_830_000_000_3 * w5z;
+    let n5x = c6 * n6x + s6 * t26 + idw5x + w5y * iw5z - w5z * iw5y - 0.79443 * a4y;
+    let n5y = t25 + idw5y + w5z * iw5x - w5x * iw5z;
+    let tau5 = s6 * n6x - c6 * t26 + idw5z + w5x * iw5y - w5y * iw5x + 0.79443 * a5x;
+    let idw4x = 0.205_973_559_999_999_94 * dw4x;
+    let idw4y = 0.005_365_440_000_000_001 * dw2y;
+    let idw4z = -0.005_365_440_000_000_001 * dw4y - 0.205_973_559_999_999_94 * dw2y;
+    let iw4x = 0.205_973_559_999_999_94 * w4x;
+    let t28 = 0.005_365_440_000_000_001 * w4z;
+    let iw4z = 0.205_973_559_999_999_94 * w4z - 0.005_365_440_000_000_001 * w4y;
+    let f4x = -c5 * t27 - s5 * f5y + 0.298_259_999_999_999_97 * (dw2y + w4x * w4y);
+    let f4y = f5z - 0.298_259_999_999_999_97 * (w4x * w4x + w4z * w4z);
+    let f4z = 0.298_259_999_999_999_97 * (dw4x + w4y * w4z) - (c5 * f5y - s5 * t27);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z + w4z * t28
+        + 0.298_259_999_999_999_97 * a3z;
+    let n4y = tau5 + idw4y + w4z * iw4x - w4x * iw4z;
+    let tau4 = idw4z - w4x * t28 - w4y * iw4x - 0.298_259_999_999_999_97 * a4x
         - (s5 * n5x + c5 * n5y);
-    let t38 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t32 + 12.894 * t27;
-    let ac3y = a3y + 6.447 * u2_12;
-    let ac3z = a3z + 6.447 * t29;
-    let idw3y = -2.51 * t27;
-    let idw3z = -0.006 * dw2y;
-    let t39 = 2.51 * qd[1];
-    let t40 = 2.51 * t26;
-    let iw3z = 0.006 * w3z;
-    let f3x = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y = t38 + 4.25 * ac3y;
-    let tau3 = f4z + 4.25 * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z + 27.39975 * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z + qd[1] * iw3z - w3z * t39 + idw3y
-        - 27.39975 * ac3x - 0.086_274_999_999_999_99 * ac3z;
-    let n3z = tau4 + 0.0203 * t38 + qd[1] * t40 - t26 * t39 + idw3z
-        + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x = -0.108 * t27;
-    let idw2y = 0.1 * dw2y;
-    let t41 = 0.108 * t26;
-    let t42 = 0.1 * w3z;
-    let iw2z = 0.018 * qd[1];
-    let n2x = n3y + q[2] * f3x + 0.154 * tau3 + qd[1] * t42 - w3z * iw2z + idw2x
-        - 44.233_290_000_000_004 * c2;
-    let n2y = 0.154 * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
-        + 44.233_290_000_000_004 * s2;
-    let tau2 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
+    let t29 = s4 * f4x + c4 * f4y;
+    let f3x = c4 * f4x - s4 * f4y + 54.99822 * t19 - 0.131_340_999_999_999_76 * t22
+        + 6.47 * a3x;
+    let f3y = t29 + 27.49911 * u2_12 + 6.47 * a3y;
+    let tau3 = f4z + 27.49911 * t21 + 6.47 * a3z;
+    let n3x = c4 * n4x - s4 * n4y + 27.49911 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z - 27.49911 * a3x
+        - 0.131_340_999_999_999_76 * a3z;
+    let n3z = tau4 + 0.0203 * t29 + 0.131_340_999_999_999_76 * a3y;
+    let idw2x = -179.168_329_37 * t19;
+    let idw2z = 0.558_231_933 * dw2y;
+    let t30 = 179.168_329_37 * t18;
+    let iw2y = 0.558_231_933 * qd[1];
+    let iw2z = 179.184_329_369_999_97 * qd[1] - 0.558_231_933 * w3z;
+    let n2x = n3y + q[2] * f3x + 0.154 * tau3 - w3z * iw2z - qd[1] * iw2y + idw2x;
+    let n2y = 0.154 * f3y - n3z + t18 * iw2z - qd[1] * t30;
+    let tau2 = idw2z - t18 * iw2y - w3z * t30 - (n3x - q[2] * f3y);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
-    let t43 = s2 * n3at2x * inv_d1;
+    let t31 = s2 * hc2z * inv_d1;
     let l41 = m14 * inv_d1;
     let l51 = m15 * inv_d1;
     let l61 = m16 * inv_d1;
     let d2 = m22 - m11 * l21 * l21;
     let inv_d2 = 1.0 / d2;
-    let l32 = inv_d2 * (m11 * l21 * t43 - hr4y);
+    let l32 = inv_d2 * (m11 * l21 * t31 - hr4y);
     let l42 = inv_d2 * (m24 - m11 * l21 * l41);
     let l52 = inv_d2 * (m25 - m11 * l21 * l51);
     let l62 = inv_d2 * (-n6at3x - m11 * l21 * l61);
-    let d3 = 7.252_000_000_000_001 - m11 * t43 * t43 - d2 * l32 * l32;
+    let d3 = 7.252 - m11 * t31 * t31 - d2 * l32 * l32;
     let inv_d3 = 1.0 / d3;
-    let l43 = inv_d3 * (m11 * t43 * l41 - d2 * l32 * l42);
-    let l53 = inv_d3 * (m11 * t43 * l51 - hr5x - d2 * l32 * l52);
-    let l63 = inv_d3 * (m11 * t43 * l61 - d2 * l32 * l62);
+    let l43 = inv_d3 * (m11 * t31 * l41 - d2 * l32 * l42);
+    let l53 = inv_d3 * (m11 * t31 * l51 - hr5x - d2 * l32 * l52);
+    let l63 = inv_d3 * (m11 * t31 * l61 - d2 * l32 * l62);
     let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4 = 1.0 / d4;
     let l54 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
     let l64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53 - d4 * l54 * l54;
+    let d5 = 1.342_012_830_000_000_3 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
     let inv_d5 = 1.0 / d5;
     let l65 = inv_d5
         * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
@@ -3058,16 +2491,16 @@ pub fn forward_dynamics(
     let inv_d6 = 1.0 / d6;
     let z1 = s2 * n2x + c2 * n2y + tau[0];
     let z2 = tau[1] - tau2 - l21 * z1;
-    let z3 = tau[2] - tau3 + t43 * z1 - l32 * z2;
+    let z3 = tau[2] - tau3 + t31 * z1 - l32 * z2;
     let z4 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
     let z5 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z6 = tau[5] + t25 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6 = inv_d6 * z6;
     let qdd5 = inv_d5 * z5 - l65 * qdd6;
     let qdd4 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t43 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
@@ -3092,75 +2525,60 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1 = Lanes::splat(1.244_607_160_000_000_2) * c6;
-    let t2 = Lanes::splat(1.244_607_160_000_000_2) * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + Lanes::splat(0.204_829_949_999_999_93);
-    let ic5_33 = ir6_11 + Lanes::splat(0.000_405_669_999_999_988_2);
     let hr5x = Lanes::splat(0.79443) * s5;
     let hr5z = Lanes::splat(0.79443) * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = Lanes::splat(0.202_124_279_999_999_93) * s5;
-    let t8 = -Lanes::splat(0.001_069_74) * s5;
-    let ir5_12 = c5 * ir6_13 + t8;
-    let t9 = s5 * ic5_11;
-    let t10 = Lanes::splat(0.202_124_279_999_999_93) * c5;
-    let t11 = -Lanes::splat(0.001_069_74) * c5;
-    let m45 = t11 - s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = c5 * t7 - s5 * t6;
-    let t12 = t8 + c5 * t5;
-    let ir5_23 = t11 - s5 * t5;
-    let t13 = s5 * t10 - c5 * t9;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let hc4z = hr5z - Lanes::splat(0.09936);
-    let ic4_11 = ir5_11 + Lanes::splat(0.014_290_4);
-    let ic4_22 = ic5_33 + Lanes::splat(0.010_141_12);
-    let ic4_23 = ir5_23 - Lanes::splat(0.005_365_440_000_000_001);
-    let t14 = m45 - Lanes::splat(0.005_365_440_000_000_001);
-    let ic4_33 = ir5_33 + Lanes::splat(0.004_149_28);
+    let t1 = Lanes::splat(1.247_612_830_000_000_2) * c5;
+    let n6at4x = Lanes::splat(0.0003) * s5;
+    let t2 = Lanes::splat(0.001_069_74) * s5;
+    let t3 = Lanes::splat(1.247_612_830_000_000_2) * s5;
+    let m46 = Lanes::splat(0.0003) * c5;
+    let m45 = -Lanes::splat(0.001_069_74) * c5;
+    let ir5_11 = c5 * t1 + s5 * n6at4x;
+    let ir5_13 = c5 * n6at4x - s5 * t1;
+    let t4 = s5 * m46 - c5 * t3;
+    let ir5_33 = s5 * t3 + c5 * m46;
+    let ic4_11 = ir5_11 + Lanes::splat(0.205_973_559_999_999_94);
+    let ic4_23 = m45 - Lanes::splat(0.005_365_440_000_000_001);
+    let ic4_33 = ir5_33 + Lanes::splat(0.205_973_559_999_999_94);
     let hr4x = c4 * hr5x - Lanes::splat(0.298_259_999_999_999_97) * s4;
-    let t15 = s4 * hr5x;
-    let t16 = Lanes::splat(0.298_259_999_999_999_97) * c4;
-    let hr4y = t15 + t16;
-    let t17 = c4 * ir5_12;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t18 = s4 * ic4_11 + c4 * t12;
-    let t19 = s4 * ir5_12;
-    let t20 = t19 + c4 * ic4_22;
-    let ir4_23 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22 = s4 * t18 + c4 * t20;
-    let ir3_13 = -(c4 * t18 - s4 * t20 - Lanes::splat(0.0203) * hr4y);
-    let t21 = Lanes::splat(0.0406) * hr4x;
-    let hc3x = hr4x + Lanes::splat(0.131_340_999_999_999_99);
-    let hc3z = hc4z - Lanes::splat(27.39975);
-    let ic3_11 = ir4_11 + Lanes::splat(179.156_188_249_999_99);
-    let ic3_22 = ir4_22 + t21 + Lanes::splat(179.158_854_472_3);
-    let ir3_23 = c4 * t13 - s4 * t14 - Lanes::splat(0.0203) * hc4z
-        + Lanes::splat(0.556_214_924_999_999_9);
-    let ic3_33 = ic4_33 + t21 + Lanes::splat(0.008_666_222_299_989_517);
-    let n3at2x = Lanes::splat(0.99638) - hc3x;
-    let t22 = Lanes::splat(6.470_000_000_000_001) * q[2] * q[2];
-    let t23 = Lanes::splat(2.0) * q[2] * hc3z;
-    let t24 = -Lanes::splat(0.308) * hc3x;
-    let t25 = q[2] * hr4y;
-    let ic2_12 = t25 - ir4_23;
+    let t5 = s4 * hr5x;
+    let t6 = Lanes::splat(0.298_259_999_999_999_97) * c4;
+    let hr4y = t5 + t6;
+    let t7 = s4 * t2;
+    let t8 = -c4 * t2;
+    let n5at3x = t8 - Lanes::splat(1.245_012_830_000_000_3) * s4;
+    let t9 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t9;
+    let t10 = t8 + s4 * ic4_11;
+    let t11 = Lanes::splat(1.245_012_830_000_000_3) * c4 - t7;
+    let t12 = c4 * ic4_23;
+    let ir4_23 = s4 * ir5_13 + t12;
+    let ir4_11 = c4 * (c4 * ic4_11 + t7) - s4 * n5at3x;
+    let ir4_22 = s4 * t10 + c4 * t11;
+    let ir3_13 = -(c4 * t10 - s4 * t11 - Lanes::splat(0.0203) * hr4y);
+    let t13 = Lanes::splat(0.0406) * hr4x;
+    let ic3_22 = ir4_22 + t13;
+    let ir3_23 = t9 + c4 * t4 - Lanes::splat(0.016_126_928_999_999_998) * c5;
+    let ic3_33 = ic4_33 + t13;
+    let hc3x = hr4x + Lanes::splat(0.131_340_999_999_999_76);
+    let hc3z = hr5z - Lanes::splat(27.49911);
+    let hc2z = Lanes::splat(0.996_379_999_999_999_9) - hc3x;
+    let t14 = Lanes::splat(6.47) * q[2] * q[2];
+    let t15 = Lanes::splat(2.0) * q[2] * hc3z;
+    let t16 = -Lanes::splat(0.308) * hc3x;
+    let t17 = q[2] * hr4y;
+    let ic2_12 = t17 - ir4_23;
     let ic2_13 = ir3_13 - Lanes::splat(0.154) * hr4y;
-    let ic2_23 = ir3_23 + Lanes::splat(0.99638) * q[2] + Lanes::splat(0.154) * hc3z
-        - q[2] * hc3x;
-    let ic2_11 = ic3_22 + t22 + t23 + t24 + Lanes::splat(4.319_542_52);
-    let ic2_22 = ic3_33 + t24 + Lanes::splat(4.311_542_52);
-    let ic2_33 = ic3_11 + t22 + t23 + Lanes::splat(0.018);
+    let ic2_22 = ic3_33 + t16 + Lanes::splat(0.153_442_52);
+    let ic2_11 = ic3_22 + t14 + t15 + t16 + Lanes::splat(179.321_771_89);
+    let ic2_23 = ir3_23 + Lanes::splat(0.996_379_999_999_999_9) * q[2]
+        + Lanes::splat(0.154) * hc3z - q[2] * hc3x + Lanes::splat(0.558_231_933);
+    let ic2_33 = ir4_11 + t14 + t15 + Lanes::splat(179.184_329_369_999_97);
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t17 - (t12 + s4 * t4)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + Lanes::splat(0.368_433_222_500_000_05);
-    let f4at3x = -t15 - t16;
+    let ic1_33 = ir2_33 + Lanes::splat(4.535_199_444_799_991);
+    let f4at3x = -t5 - t6;
     let n4at3z = ic4_33 + Lanes::splat(0.0203) * hr4x;
     let n4at2x = ir4_23 + q[2] * f4at3x;
     let n4at2y = Lanes::splat(0.154) * hr4x - n4at3z;
@@ -3168,174 +2586,129 @@ fn forward_dynamics_lanes(
     let m14 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t17 - s4 * ic5_33;
-    let n5at3y = t19 + c4 * ic5_33 + Lanes::splat(0.016_126_928_999_999_998) * s5;
+    let n5at3y = t11 + Lanes::splat(0.016_126_928_999_999_998) * s5;
     let n5at3z = m45 + Lanes::splat(0.0203) * f5at3y;
     let n5at2x = n5at3y + q[2] * f5at3x - Lanes::splat(0.122_342_219_999_999_99) * s5;
     let n5at2y = Lanes::splat(0.154) * f5at3y - n5at3z;
     let m25 = q[2] * f5at3y - n5at3x;
     let m15 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x = Lanes::splat(0.0003) * s5;
-    let m46 = Lanes::splat(0.0003) * c5;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let m16 = c2 * m46 - s2 * n6at3y;
     let m11 = ic1_33 + Lanes::splat(0.953);
     let m22 = ic2_33 + Lanes::splat(2.193);
     let m44 = ic4_33 + Lanes::splat(0.106);
-    let m55 = ic5_33 + Lanes::splat(0.097);
-    let t26 = s2 * qd[0];
+    let t18 = s2 * qd[0];
     let w3z = c2 * qd[0];
     let a2x = -Lanes::splat(9.81) * s2;
-    let t27 = qd[1] * w3z;
-    let dw2y = qd[1] * t26;
-    let t28 = t26 * t26;
-    let u2_12 = t26 * w3z;
-    let t29 = t28 + qd[1] * qd[1];
-    let t30 = t28 + w3z * w3z;
-    let a3z = Lanes::splat(9.81) * c2 - q[2] * t29;
-    let t31 = Lanes::splat(2.0) * qd[2];
-    let a3x = Lanes::splat(0.154) * t30 - q[2] * Lanes::splat(2.0) * t27 - t26 * t31;
-    let a3y = a2x - q[2] * u2_12 + qd[1] * t31;
-    let t32 = -Lanes::splat(0.0203) * t30;
-    let t33 = a3x + t32;
-    let w4x = -c4 * qd[1] - s4 * t26;
-    let w4y = s4 * qd[1] - c4 * t26;
-    let a4x = c4 * t33 + s4 * a3y;
-    let a4y = c4 * a3y - s4 * t33;
+    let t19 = qd[1] * w3z;
+    let dw2y = qd[1] * t18;
+    let t20 = t18 * t18;
+    let u2_12 = t18 * w3z;
+    let t21 = t20 + qd[1] * qd[1];
+    let t22 = t20 + w3z * w3z;
+    let a3z = Lanes::splat(9.81) * c2 - q[2] * t21;
+    let t23 = Lanes::splat(2.0) * qd[2];
+    let a3x = Lanes::splat(0.154) * t22 - q[2] * Lanes::splat(2.0) * t19 - t18 * t23;
+    let a3y = a2x - q[2] * u2_12 + qd[1] * t23;
+    let t24 = a3x - Lanes::splat(0.0203) * t22;
+    let w4x = -c4 * qd[1] - s4 * t18;
+    let w4y = s4 * qd[1] - c4 * t18;
+    let a4x = c4 * t24 + s4 * a3y;
+    let a4y = c4 * a3y - s4 * t24;
     let w4z = qd[3] + w3z;
-    let dw4x = qd[3] * w4y - s4 * t27;
-    let dw4y = -c4 * t27 - qd[3] * w4x;
+    let dw4x = qd[3] * w4y - s4 * t19;
+    let dw4y = -c4 * t19 - qd[3] * w4x;
     let w5x = c5 * w4x - s5 * w4z;
     let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * a4x - s5 * a3z;
-    let a5y = -s5 * a4x - c5 * a3z;
     let w5z = qd[4] + w4y;
     let dw5x = c5 * dw4x + s5 * dw2y + qd[4] * w5y;
     let dw5y = c5 * dw2y - s5 * dw4x - qd[4] * w5x;
     let w6x = c6 * w5x + s6 * w5z;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let u6_13 = dw6y + w6x * w6z;
-    let u6_23 = w6y * w6z - dw6x;
-    let ac6x = a6x + Lanes::splat(1.554) * u6_13;
-    let ac6y = a6y + Lanes::splat(1.554) * u6_23;
-    let ac6z = -a5y - Lanes::splat(1.554) * (w6x * w6x + w6y * w6y);
-    let f6x = Lanes::splat(0.51) * ac6x;
-    let f6y = Lanes::splat(0.51) * ac6y;
-    let f6z = Lanes::splat(0.51) * ac6z;
-    let idw6x = Lanes::splat(0.013) * dw6x;
-    let idw6y = Lanes::splat(0.013) * dw6y;
-    let idw6z = -Lanes::splat(0.0003) * dw5y;
-    let iw6x = Lanes::splat(0.013) * w6x;
-    let iw6y = Lanes::splat(0.013) * w6y;
+    let t25 = Lanes::splat(0.0003) * dw5y;
     let iw6z = Lanes::splat(0.0003) * w6z;
-    let tau6 = w6x * iw6y - w6y * iw6x + idw6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - Lanes::splat(0.79254) * ac6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z + Lanes::splat(0.79254) * ac6x;
-    let t34 = w5x * w5x;
-    let u5_12 = w5x * w5y - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let t35 = w5y * w5z;
-    let u5_23 = t35 - dw5x;
-    let u5_32 = dw5x + t35;
-    let ac5x = a5x - Lanes::splat(0.003) * u5_12 + Lanes::splat(0.566) * u5_13;
-    let ac5y = a5y + Lanes::splat(0.003) * (t34 + w5z * w5z)
-        + Lanes::splat(0.566) * u5_23;
-    let ac5z = a4y - Lanes::splat(0.003) * u5_32
-        - Lanes::splat(0.566) * (t34 + w5y * w5y);
-    let idw5x = Lanes::splat(0.003) * dw5x;
-    let idw5z = Lanes::splat(0.0004) * dw4y;
-    let iw5x = Lanes::splat(0.003) * w5x;
-    let iw5z = Lanes::splat(0.0004) * w5z;
-    let f5x = c6 * f6x - s6 * f6y + Lanes::splat(0.63) * ac5x;
-    let f5y = Lanes::splat(0.63) * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + Lanes::splat(0.63) * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z - Lanes::splat(0.00189) * ac5z
-        - Lanes::splat(0.356_579_999_999_999_95) * ac5y;
-    let n5y = w5z * iw5x - w5x * iw5z + Lanes::splat(0.356_579_999_999_999_95) * ac5x
-        - tau6;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z - w5y * iw5x + Lanes::splat(0.00189) * ac5x;
-    let t36 = w4x * w4x;
-    let u4_12 = dw2y + w4x * w4y;
-    let u4_13 = dw4y + w4x * w4z;
-    let t37 = w4y * w4z;
-    let u4_23 = t37 - dw4x;
-    let u4_32 = dw4x + t37;
-    let ac4x = a4x - Lanes::splat(0.054) * u4_12 - Lanes::splat(0.092) * u4_13;
-    let ac4y = a4y + Lanes::splat(0.054) * (t36 + w4z * w4z)
-        - Lanes::splat(0.092) * u4_23;
-    let ac4z = a3z - Lanes::splat(0.054) * u4_32
-        + Lanes::splat(0.092) * (t36 + w4y * w4y);
-    let idw4x = Lanes::splat(0.002) * dw4x;
-    let idw4y = Lanes::splat(0.001) * dw4y;
-    let idw4z = -Lanes::splat(0.001) * dw2y;
-    let iw4x = Lanes::splat(0.002) * w4x;
-    let iw4y = Lanes::splat(0.001) * w4y;
-    let iw4z = Lanes::splat(0.001) * w4z;
-    let f4x = c5 * f5x - s5 * f5y + Lanes::splat(1.08) * ac4x;
-    let f4y = f5z + Lanes::splat(1.08) * ac4y;
-    let f4z = Lanes::splat(1.08) * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
-        + Lanes::splat(0.09936) * ac4y - Lanes::splat(0.058_320_000_000_000_004) * ac4z;
-    let n4y = tau5 + idw4y + w4z * iw4x - w4x * iw4z - Lanes::splat(0.09936) * ac4x;
-    let tau4 = w4x * iw4y - w4y * iw4x + idw4z
-        + Lanes::splat(0.058_320_000_000_000_004) * ac4x - (s5 * n5x + c5 * n5y);
-    let t38 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t32 + Lanes::splat(12.894) * t27;
-    let ac3y = a3y + Lanes::splat(6.447) * u2_12;
-    let ac3z = a3z + Lanes::splat(6.447) * t29;
-    let idw3y = -Lanes::splat(2.51) * t27;
-    let idw3z = -Lanes::splat(0.006) * dw2y;
-    let t39 = Lanes::splat(2.51) * qd[1];
-    let t40 = Lanes::splat(2.51) * t26;
-    let iw3z = Lanes::splat(0.006) * w3z;
-    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(4.25) * ac3x;
-    let f3y = t38 + Lanes::splat(4.25) * ac3y;
-    let tau3 = f4z + Lanes::splat(4.25) * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t40 - t26 * iw3z
-        + Lanes::splat(27.39975) * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z + qd[1] * iw3z - w3z * t39
-        + idw3y - Lanes::splat(27.39975) * ac3x
-        - Lanes::splat(0.086_274_999_999_999_99) * ac3z;
-    let n3z = tau4 + Lanes::splat(0.0203) * t38 + qd[1] * t40 - t26 * t39 + idw3z
-        + Lanes::splat(0.086_274_999_999_999_99) * ac3y;
-    let idw2x = -Lanes::splat(0.108) * t27;
-    let idw2y = Lanes::splat(0.1) * dw2y;
-    let t41 = Lanes::splat(0.108) * t26;
-    let t42 = Lanes::splat(0.1) * w3z;
-    let iw2z = Lanes::splat(0.018) * qd[1];
-    let n2x = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 + qd[1] * t42 - w3z * iw2z
-        + idw2x - Lanes::splat(44.233_290_000_000_004) * c2;
-    let n2y = Lanes::splat(0.154) * f3y - n3z + idw2y + t26 * iw2z - qd[1] * t41
-        + Lanes::splat(44.233_290_000_000_004) * s2;
-    let tau2 = t26 * t42 - w3z * t41 - (n3x - q[2] * f3y);
+    let n6x = w6y * iw6z;
+    let t26 = w6x * iw6z;
+    let t27 = Lanes::splat(0.79443) * (w5x * w5y - dw4y);
+    let f5y = Lanes::splat(0.79443) * (w5x * w5x + w5z * w5z);
+    let f5z = -Lanes::splat(0.79443) * (dw5x + w5y * w5z);
+    let idw5x = Lanes::splat(1.247_612_830_000_000_2) * dw5x;
+    let idw5y = Lanes::splat(0.001_069_74) * dw4y;
+    let idw5z = Lanes::splat(0.001_069_74) * dw5y
+        + Lanes::splat(1.245_012_830_000_000_3) * dw4y;
+    let iw5x = Lanes::splat(1.247_612_830_000_000_2) * w5x;
+    let iw5y = Lanes::splat(0.001_069_74) * w5z;
+    let iw5z = Lanes::splat(0.001_069_74) * w5y
+        + Lanes::splat(1.245_012_830_000_000_3) * w5z;
+    let n5x = c6 * n6x + s6 * t26 + idw5x + w5y * iw5z - w5z * iw5y
+        - Lanes::splat(0.79443) * a4y;
+    let n5y = t25 + idw5y + w5z * iw5x - w5x * iw5z;
+    let tau5 = s6 * n6x - c6 * t26 + idw5z + w5x * iw5y - w5y * iw5x
+        + Lanes::splat(0.79443) * a5x;
+    let idw4x = Lanes::splat(0.205_973_559_999_999_94) * dw4x;
+    let idw4y = Lanes::splat(0.005_365_440_000_000_001) * dw2y;
+    let idw4z = -Lanes::splat(0.005_365_440_000_000_001) * dw4y
+        - Lanes::splat(0.205_973_559_999_999_94) * dw2y;
+    let iw4x = Lanes::splat(0.205_973_559_999_999_94) * w4x;
+    let t28 = Lanes::splat(0.005_365_440_000_000_001) * w4z;
+    let iw4z = Lanes::splat(0.205_973_559_999_999_94) * w4z
+        - Lanes::splat(0.005_365_440_000_000_001) * w4y;
+    let f4x = -c5 * t27 - s5 * f5y
+        + Lanes::splat(0.298_259_999_999_999_97) * (dw2y + w4x * w4y);
+    let f4y = f5z - Lanes::splat(0.298_259_999_999_999_97) * (w4x * w4x + w4z * w4z);
+    let f4z = Lanes::splat(0.298_259_999_999_999_97) * (dw4x + w4y * w4z)
+        - (c5 * f5y - s5 * t27);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z + w4z * t28
+        + Lanes::splat(0.298_259_999_999_999_97) * a3z;
+    let n4y = tau5 + idw4y + w4z * iw4x - w4x * iw4z;
+    let tau4 = idw4z - w4x * t28 - w4y * iw4x
+        - Lanes::splat(0.298_259_999_999_999_97) * a4x - (s5 * n5x + c5 * n5y);
+    let t29 = s4 * f4x + c4 * f4y;
+    let f3x = c4 * f4x - s4 * f4y + Lanes::splat(54.99822) * t19
+        - Lanes::splat(0.131_340_999_999_999_76) * t22 + Lanes::splat(6.47) * a3x;
+    let f3y = t29 + Lanes::splat(27.49911) * u2_12 + Lanes::splat(6.47) * a3y;
+    let tau3 = f4z + Lanes::splat(27.49911) * t21 + Lanes::splat(6.47) * a3z;
+    let n3x = c4 * n4x - s4 * n4y + Lanes::splat(27.49911) * a3y;
+    let n3y = s4 * n4x + c4 * n4y - Lanes::splat(0.0203) * f4z
+        - Lanes::splat(27.49911) * a3x - Lanes::splat(0.131_340_999_999_999_76) * a3z;
+    let n3z = tau4 + Lanes::splat(0.0203) * t29
+        + Lanes::splat(0.131_340_999_999_999_76) * a3y;
+    let idw2x = -Lanes::splat(179.168_329_37) * t19;
+    let idw2z = Lanes::splat(0.558_231_933) * dw2y;
+    let t30 = Lanes::splat(179.168_329_37) * t18;
+    let iw2y = Lanes::splat(0.558_231_933) * qd[1];
+    let iw2z = Lanes::splat(179.184_329_369_999_97) * qd[1]
+        - Lanes::splat(0.558_231_933) * w3z;
+    let n2x = n3y + q[2] * f3x + Lanes::splat(0.154) * tau3 - w3z * iw2z - qd[1] * iw2y
+        + idw2x;
+    let n2y = Lanes::splat(0.154) * f3y - n3z + t18 * iw2z - qd[1] * t30;
+    let tau2 = idw2z - t18 * iw2y - w3z * t30 - (n3x - q[2] * f3y);
     let inv_d1 = Lanes::splat(1.0) / m11;
     let l21 = m12 * inv_d1;
-    let t43 = s2 * n3at2x * inv_d1;
+    let t31 = s2 * hc2z * inv_d1;
     let l41 = m14 * inv_d1;
     let l51 = m15 * inv_d1;
     let l61 = m16 * inv_d1;
     let d2 = m22 - m11 * l21 * l21;
     let inv_d2 = Lanes::splat(1.0) / d2;
-    let l32 = inv_d2 * (m11 * l21 * t43 - hr4y);
+    let l32 = inv_d2 * (m11 * l21 * t31 - hr4y);
     let l42 = inv_d2 * (m24 - m11 * l21 * l41);
     let l52 = inv_d2 * (m25 - m11 * l21 * l51);
     let l62 = inv_d2 * (-n6at3x - m11 * l21 * l61);
-    let d3 = Lanes::splat(7.252_000_000_000_001) - m11 * t43 * t43 - d2 * l32 * l32;
+    let d3 = Lanes::splat(7.252) - m11 * t31 * t31 - d2 * l32 * l32;
     let inv_d3 = Lanes::splat(1.0) / d3;
-    let l43 = inv_d3 * (m11 * t43 * l41 - d2 * l32 * l42);
-    let l53 = inv_d3 * (m11 * t43 * l51 - hr5x - d2 * l32 * l52);
-    let l63 = inv_d3 * (m11 * t43 * l61 - d2 * l32 * l62);
+    let l43 = inv_d3 * (m11 * t31 * l41 - d2 * l32 * l42);
+    let l53 = inv_d3 * (m11 * t31 * l51 - hr5x - d2 * l32 * l52);
+    let l63 = inv_d3 * (m11 * t31 * l61 - d2 * l32 * l62);
     let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4 = Lanes::splat(1.0) / d4;
     let l54 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
     let l64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53 - d4 * l54 * l54;
+    let d5 = Lanes::splat(1.342_012_830_000_000_3) - m11 * l51 * l51 - d2 * l52 * l52
+        - d3 * l53 * l53 - d4 * l54 * l54;
     let inv_d5 = Lanes::splat(1.0) / d5;
     let l65 = inv_d5
         * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
@@ -3344,16 +2717,16 @@ fn forward_dynamics_lanes(
     let inv_d6 = Lanes::splat(1.0) / d6;
     let z1 = s2 * n2x + c2 * n2y + tau[0];
     let z2 = tau[1] - tau2 - l21 * z1;
-    let z3 = tau[2] - tau3 + t43 * z1 - l32 * z2;
+    let z3 = tau[2] - tau3 + t31 * z1 - l32 * z2;
     let z4 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
     let z5 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z6 = tau[5] + t25 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6 = inv_d6 * z6;
     let qdd5 = inv_d5 * z5 - l65 * qdd6;
     let qdd4 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t43 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
     [qdd1, qdd2, qdd3, qdd4, qdd5, qdd6]
 }
@@ -3387,18 +2760,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 /// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (1849 mul, 1506 add, 6 div, 4 trig; the recursion in loops over the joints' directions would take 2047 mul, 1866 add, 6 div, 4 trig; the unrolled Newton–Euler would take 2323 mul, 1779 add, 6 div, 4 trig).
+/// Computed in the unrolled recursion (1467 mul, 1174 add, 6 div, 4 trig; the unrolled Newton–Euler would take 1705 mul, 1269 add, 6 div, 4 trig; the recursion in loops over the joints' directions would take 1636 mul, 1463 add, 6 div, 4 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3418,334 +2793,257 @@ pub fn forward_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let t1 = 1.244_607_160_000_000_2 * c6;
-    let t2 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33 = ir6_11 + 0.000_405_669_999_999_988_2;
     let hr5x = 0.79443 * s5;
     let hr5z = 0.79443 * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.202_124_279_999_999_93 * s5;
-    let t8 = c5 * ir6_13;
-    let t9 = 0.001_069_74 * s5;
-    let ir5_12 = t8 - t9;
-    let t10 = s5 * ic5_11;
-    let t11 = 0.202_124_279_999_999_93 * c5;
-    let t12 = -0.001_069_74 * c5;
-    let m45 = t12 - s5 * ir6_13;
-    let t13 = c5 * t6;
-    let t14 = s5 * t7;
-    let ir5_11 = t13 + t14;
-    let t15 = s5 * t6;
-    let t16 = c5 * t7;
-    let ir5_13 = t16 - t15;
-    let t17 = c5 * t5;
-    let t18 = t17 - t9;
-    let ir5_23 = t12 - s5 * t5;
-    let t19 = c5 * t10;
-    let t20 = s5 * t11;
-    let t21 = t20 - t19;
-    let t22 = s5 * t10;
-    let t23 = c5 * t11;
-    let ir5_33 = t22 + t23;
-    let hc4z = hr5z - 0.09936;
-    let ic4_11 = ir5_11 + 0.014_290_4;
-    let ic4_22 = ic5_33 + 0.010_141_12;
-    let ic4_23 = ir5_23 - 0.005_365_440_000_000_001;
-    let t24 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33 = ir5_33 + 0.004_149_28;
+    let t1 = 1.247_612_830_000_000_2 * c5;
+    let n6at4x = 0.0003 * s5;
+    let dm45_dq5 = 0.001_069_74 * s5;
+    let t2 = 1.247_612_830_000_000_2 * s5;
+    let m46 = 0.0003 * c5;
+    let m45 = -0.001_069_74 * c5;
+    let t3 = c5 * t1;
+    let t4 = s5 * n6at4x;
+    let ir5_11 = t3 + t4;
+    let t5 = s5 * t1;
+    let t6 = c5 * n6at4x;
+    let ir5_13 = t6 - t5;
+    let t7 = c5 * t2;
+    let t8 = s5 * m46;
+    let t9 = t8 - t7;
+    let t10 = s5 * t2;
+    let t11 = c5 * m46;
+    let ir5_33 = t10 + t11;
+    let ic4_11 = ir5_11 + 0.205_973_559_999_999_94;
+    let ic4_23 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33 = ir5_33 + 0.205_973_559_999_999_94;
     let df5at3x_dq5 = -c4 * hr5x;
-    let t25 = 0.298_259_999_999_999_97 * s4;
-    let hr4x = -df5at3x_dq5 - t25;
+    let t12 = 0.298_259_999_999_999_97 * s4;
+    let hr4x = -df5at3x_dq5 - t12;
     let df5at3y_dq5 = -s4 * hr5x;
-    let t26 = 0.298_259_999_999_999_97 * c4;
-    let hr4y = t26 - df5at3y_dq5;
-    let t27 = c4 * ic4_11 - s4 * t18;
-    let t28 = c4 * ir5_12;
-    let t29 = t28 - s4 * ic4_22;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t30 = s4 * ic4_11;
-    let t31 = c4 * t18;
-    let t32 = t30 + t31;
-    let t33 = s4 * ir5_12;
-    let t34 = c4 * ic4_22;
-    let t35 = t33 + t34;
-    let t36 = s4 * ir5_13;
-    let t37 = c4 * ic4_23;
-    let ir4_23 = t36 + t37;
-    let t38 = c4 * t27;
-    let t39 = s4 * t29;
-    let ir4_11 = t38 - t39;
-    let t40 = s4 * t27;
-    let t41 = c4 * t29;
-    let t42 = c4 * t32;
-    let t43 = -s4 * t35;
-    let t44 = s4 * t32;
-    let t45 = c4 * t35;
-    let ir4_22 = t44 + t45;
-    let t46 = c4 * t21 - s4 * t24;
-    let t47 = s4 * t21;
-    let t48 = c4 * t24;
-    let ir3_13 = -(t42 + t43 - 0.0203 * hr4y);
-    let t49 = 0.0406 * hr4x;
-    let hc3x = hr4x + 0.131_340_999_999_999_99;
-    let hc3z = hc4z - 27.39975;
-    let ic3_11 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22 = ir4_22 + t49 + 179.158_854_472_3;
-    let ir3_23 = t46 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33 = ic4_33 + t49 + 0.008_666_222_299_989_517;
-    let n3at2x = 0.99638 - hc3x;
-    let t50 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t51 = 2.0 * q[2] * hc3z;
-    let t52 = -0.308 * hc3x;
-    let t53 = q[2] * hr4y;
-    let ic2_12 = t53 - ir4_23;
+    let t13 = 0.298_259_999_999_999_97 * c4;
+    let hr4y = t13 - df5at3y_dq5;
+    let t14 = s4 * dm45_dq5;
+    let t15 = c4 * ic4_11 + t14;
+    let t16 = c4 * dm45_dq5;
+    let n5at3x = -t16 - 1.245_012_830_000_000_3 * s4;
+    let t17 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t17;
+    let t18 = s4 * ic4_11;
+    let t19 = t18 - t16;
+    let t20 = 1.245_012_830_000_000_3 * c4;
+    let t21 = t20 - t14;
+    let t22 = s4 * ir5_13;
+    let t23 = c4 * ic4_23;
+    let ir4_23 = t22 + t23;
+    let t24 = c4 * t15;
+    let t25 = s4 * n5at3x;
+    let ir4_11 = t24 - t25;
+    let t26 = s4 * t15;
+    let t27 = c4 * n5at3x;
+    let t28 = c4 * t19;
+    let t29 = -s4 * t21;
+    let t30 = s4 * t19;
+    let t31 = c4 * t21;
+    let ir4_22 = t30 + t31;
+    let t32 = t17 + c4 * t9;
+    let t33 = s4 * t9;
+    let t34 = 0.016_126_928_999_999_998 * c5;
+    let ir3_13 = -(t28 + t29 - 0.0203 * hr4y);
+    let t35 = 0.0406 * hr4x;
+    let ic3_22 = ir4_22 + t35;
+    let ir3_23 = t32 - t34;
+    let ic3_33 = ic4_33 + t35;
+    let hc3x = hr4x + 0.131_340_999_999_999_76;
+    let hc3z = hr5z - 27.49911;
+    let hc2z = 0.996_379_999_999_999_9 - hc3x;
+    let t36 = 6.47 * q[2] * q[2];
+    let t37 = 2.0 * q[2] * hc3z;
+    let t38 = -0.308 * hc3x;
+    let t39 = q[2] * hr4y;
+    let ic2_12 = t39 - ir4_23;
     let ic2_13 = ir3_13 - 0.154 * hr4y;
-    let t54 = t53 - (t47 + t48);
-    let ic2_23 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11 = ic3_22 + t50 + t51 + t52 + 4.319_542_52;
-    let ic2_22 = ic3_33 + t52 + 4.311_542_52;
-    let ic2_33 = ic3_11 + t50 + t51 + 0.018;
-    let t55 = -s2 * ic2_11 - c2 * t54;
-    let t56 = -s2 * ic2_12 - c2 * ic2_22;
+    let t40 = t39 - (t23 + t33);
+    let ic2_22 = ic3_33 + t38 + 0.153_442_52;
+    let ic2_11 = ic3_22 + t36 + t37 + t38 + 179.321_771_89;
+    let ic2_23 = ir3_23 + 0.996_379_999_999_999_9 * q[2] + 0.154 * hc3z - q[2] * hc3x
+        + 0.558_231_933;
+    let ic2_33 = ir4_11 + t36 + t37 + 179.184_329_369_999_97;
+    let t41 = -s2 * ic2_11 - c2 * t40;
+    let t42 = -s2 * ic2_12 - c2 * ic2_22;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * t55 - c2 * t56;
-    let ic1_33 = ir2_33 + 0.368_433_222_500_000_05;
-    let n3at1x = c2 * n3at2x;
-    let f4at3x = df5at3y_dq5 - t26;
-    let t57 = 0.0203 * hr4x;
-    let n4at3z = ic4_33 + t57;
-    let t58 = q[2] * f4at3x;
-    let t59 = 0.154 * hr4x;
-    let t60 = q[2] * hr4x;
-    let n4at2x = ir4_23 + t58;
-    let n4at2y = t59 - n4at3z;
-    let m24 = t60 - ir4_13;
+    let ir2_33 = -s2 * t41 - c2 * t42;
+    let ic1_33 = ir2_33 + 4.535_199_444_799_991;
+    let n3at1x = c2 * hc2z;
+    let f4at3x = df5at3y_dq5 - t13;
+    let t43 = 0.0203 * hr4x;
+    let n4at3z = ic4_33 + t43;
+    let t44 = q[2] * f4at3x;
+    let t45 = 0.154 * hr4x;
+    let t46 = q[2] * hr4x;
+    let n4at2x = ir4_23 + t44;
+    let n4at2y = t45 - n4at3z;
+    let m24 = t46 - ir4_13;
     let m14 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t28 - s4 * ic5_33;
-    let t61 = c4 * ic5_33;
-    let t62 = 0.016_126_928_999_999_998 * s5;
-    let t63 = 0.0203 * f5at3y;
-    let n5at3y = t33 + t61 + t62;
-    let n5at3z = m45 + t63;
-    let t64 = q[2] * f5at3x;
-    let t65 = -0.122_342_219_999_999_99 * s5;
-    let t66 = 0.154 * f5at3y;
-    let t67 = q[2] * f5at3y;
-    let n5at2x = n5at3y + t64 + t65;
-    let n5at2y = t66 - n5at3z;
-    let m25 = t67 - n5at3x;
+    let t47 = 0.016_126_928_999_999_998 * s5;
+    let t48 = 0.0203 * f5at3y;
+    let n5at3y = t21 + t47;
+    let n5at3z = m45 + t48;
+    let t49 = q[2] * f5at3x;
+    let t50 = -0.122_342_219_999_999_99 * s5;
+    let t51 = 0.154 * f5at3y;
+    let t52 = q[2] * f5at3y;
+    let n5at2x = n5at3y + t49 + t50;
+    let n5at2y = t51 - n5at3z;
+    let m25 = t52 - n5at3x;
     let m15 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x = 0.0003 * s5;
-    let m46 = 0.0003 * c5;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let m16 = c2 * m46 - s2 * n6at3y;
     let m11 = ic1_33 + 0.953;
     let m22 = ic2_33 + 2.193;
     let m44 = ic4_33 + 0.106;
-    let m55 = ic5_33 + 0.097;
-    let t68 = s2 * qd[0];
+    let t53 = s2 * qd[0];
     let w3z = c2 * qd[0];
     let da2y_dq2 = 9.81 * s2;
     let a2y = -9.81 * c2;
     let ddw2y_dq2 = qd[1] * w3z;
-    let dw2y = qd[1] * t68;
-    let t69 = t68 * t68;
-    let t70 = w3z * w3z;
-    let u2_12 = t68 * w3z;
-    let t71 = t69 + qd[1] * qd[1];
-    let t72 = t69 + t70;
-    let t73 = 0.154 * t72;
-    let t74 = -q[2] * t71;
-    let a3z = t74 - a2y;
-    let t75 = 2.0 * qd[2];
-    let t76 = -t68 * t75;
-    let t77 = qd[1] * t75;
-    let a3x = t73 - q[2] * 2.0 * ddw2y_dq2 + t76;
-    let a3y = -da2y_dq2 - q[2] * u2_12 + t77;
-    let t78 = -0.0203 * t72;
-    let t79 = a3x + t78;
-    let t80 = c4 * qd[1];
-    let t81 = s4 * t68;
-    let w4x = -t80 - t81;
-    let w4y = s4 * qd[1] - c4 * t68;
-    let a4x = c4 * t79 + s4 * a3y;
-    let a4y = c4 * a3y - s4 * t79;
-    let t82 = qd[3] * w4y;
-    let t83 = -qd[3] * w4x;
+    let dw2y = qd[1] * t53;
+    let t54 = t53 * t53;
+    let t55 = w3z * w3z;
+    let u2_12 = t53 * w3z;
+    let t56 = t54 + qd[1] * qd[1];
+    let t57 = t54 + t55;
+    let t58 = 0.154 * t57;
+    let t59 = -q[2] * t56;
+    let a3z = t59 - a2y;
+    let t60 = 2.0 * qd[2];
+    let t61 = -t53 * t60;
+    let t62 = qd[1] * t60;
+    let a3x = t58 - q[2] * 2.0 * ddw2y_dq2 + t61;
+    let a3y = -da2y_dq2 - q[2] * u2_12 + t62;
+    let t63 = -0.0203 * t57;
+    let t64 = a3x + t63;
+    let t65 = c4 * qd[1];
+    let t66 = s4 * t53;
+    let w4x = -t65 - t66;
+    let w4y = s4 * qd[1] - c4 * t53;
+    let a4x = c4 * t64 + s4 * a3y;
+    let a4y = c4 * a3y - s4 * t64;
+    let t67 = qd[3] * w4y;
+    let t68 = -qd[3] * w4x;
     let w4z = qd[3] + w3z;
-    let dw4x = t82 - s4 * ddw2y_dq2;
-    let dw4y = t83 - c4 * ddw2y_dq2;
-    let t84 = c5 * w4x;
-    let t85 = s5 * w4z;
-    let w5x = t84 - t85;
+    let dw4x = t67 - s4 * ddw2y_dq2;
+    let dw4y = t68 - c4 * ddw2y_dq2;
+    let t69 = c5 * w4x;
+    let t70 = s5 * w4z;
+    let w5x = t69 - t70;
     let w5y = -s5 * w4x - c5 * w4z;
     let a5x = c5 * a4x - s5 * a3z;
-    let a5y = -s5 * a4x - c5 * a3z;
-    let t86 = qd[4] * w5y;
-    let t87 = -qd[4] * w5x;
+    let t71 = qd[4] * w5y;
+    let t72 = -qd[4] * w5x;
     let w5z = qd[4] + w4y;
-    let dw5x = c5 * dw4x + s5 * dw2y + t86;
-    let dw5y = c5 * dw2y - s5 * dw4x + t87;
-    let t88 = c6 * w5x;
-    let t89 = s6 * w5z;
-    let w6x = t88 + t89;
+    let dw5x = c5 * dw4x + s5 * dw2y + t71;
+    let dw5y = c5 * dw2y - s5 * dw4x + t72;
+    let t73 = c6 * w5x;
+    let t74 = s6 * w5z;
+    let w6x = t73 + t74;
     let w6y = c6 * w5z - s6 * w5x;
-    let a6x = c6 * a5x + s6 * a4y;
-    let a6y = c6 * a4y - s6 * a5x;
-    let t90 = qd[5] * w6y;
-    let t91 = -qd[5] * w6x;
     let w6z = qd[5] - w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t90;
-    let dw6y = c6 * dw4y - s6 * dw5x + t91;
-    let t92 = w6x * w6z;
-    let u6_13 = dw6y + t92;
-    let t93 = w6y * w6z;
-    let u6_23 = t93 - dw6x;
-    let ac6x = a6x + 1.554 * u6_13;
-    let ac6y = a6y + 1.554 * u6_23;
-    let t94 = -1.554 * (w6x * w6x + w6y * w6y);
-    let ac6z = t94 - a5y;
-    let f6x = 0.51 * ac6x;
-    let f6y = 0.51 * ac6y;
-    let f6z = 0.51 * ac6z;
-    let idw6x = 0.013 * dw6x;
-    let idw6y = 0.013 * dw6y;
-    let idw6z = -0.0003 * dw5y;
-    let iw6x = 0.013 * w6x;
-    let iw6y = 0.013 * w6y;
+    let t75 = 0.0003 * dw5y;
     let iw6z = 0.0003 * w6z;
-    let t95 = w6y * iw6z;
-    let t96 = w6z * iw6y;
-    let t97 = t95 - t96;
-    let t98 = w6z * iw6x - w6x * iw6z;
-    let t99 = w6x * iw6y - w6y * iw6x;
-    let tau6 = idw6z + t99;
-    let n6x = idw6x + t97 - 0.79254 * ac6y;
-    let n6y = idw6y + t98 + 0.79254 * ac6x;
-    let t100 = w5x * w5x;
-    let t101 = w5y * w5y;
-    let t102 = w5x * w5y;
-    let u5_12 = t102 - dw4y;
-    let t103 = w5x * w5z;
-    let u5_13 = dw5y + t103;
-    let t104 = w5y * w5z;
-    let u5_23 = t104 - dw5x;
-    let u5_32 = dw5x + t104;
-    let ac5x = a5x - 0.003 * u5_12 + 0.566 * u5_13;
-    let t105 = 0.003 * (t100 + w5z * w5z);
-    let ac5y = a5y + t105 + 0.566 * u5_23;
-    let t106 = -0.566 * (t100 + t101);
-    let ac5z = a4y - 0.003 * u5_32 + t106;
-    let idw5x = 0.003 * dw5x;
-    let idw5z = 0.0004 * dw4y;
-    let iw5x = 0.003 * w5x;
-    let iw5z = 0.0004 * w5z;
-    let t107 = w5y * iw5z;
-    let t108 = w5z * iw5x - w5x * iw5z;
-    let t109 = -w5y * iw5x;
-    let f5x = c6 * f6x - s6 * f6y + 0.63 * ac5x;
-    let f5y = 0.63 * ac5y - f6z;
-    let f5z = s6 * f6x + c6 * f6y + 0.63 * ac5z;
-    let n5x = c6 * n6x - s6 * n6y + idw5x + t107 - 0.00189 * ac5z
-        - 0.356_579_999_999_999_95 * ac5y;
-    let n5y = t108 + 0.356_579_999_999_999_95 * ac5x - tau6;
-    let tau5 = s6 * n6x + c6 * n6y + idw5z + t109 + 0.00189 * ac5x;
-    let t110 = w4x * w4x;
-    let t111 = w4y * w4y;
-    let t112 = w4x * w4y;
-    let u4_12 = dw2y + t112;
-    let t113 = w4x * w4z;
-    let u4_13 = dw4y + t113;
-    let t114 = w4y * w4z;
-    let u4_23 = t114 - dw4x;
-    let u4_32 = dw4x + t114;
-    let ac4x = a4x - 0.054 * u4_12 - 0.092 * u4_13;
-    let t115 = 0.054 * (t110 + w4z * w4z);
-    let ac4y = a4y + t115 - 0.092 * u4_23;
-    let t116 = 0.092 * (t110 + t111);
-    let ac4z = a3z - 0.054 * u4_32 + t116;
-    let idw4x = 0.002 * dw4x;
-    let idw4y = 0.001 * dw4y;
-    let idw4z = -0.001 * dw2y;
-    let iw4x = 0.002 * w4x;
-    let iw4y = 0.001 * w4y;
-    let iw4z = 0.001 * w4z;
-    let t117 = w4y * iw4z;
-    let t118 = t117 - w4z * iw4y;
-    let t119 = w4z * iw4x - w4x * iw4z;
-    let t120 = w4x * iw4y - w4y * iw4x;
-    let f4x = c5 * f5x - s5 * f5y + 1.08 * ac4x;
-    let f4y = f5z + 1.08 * ac4y;
-    let f4z = 1.08 * ac4z - (s5 * f5x + c5 * f5y);
-    let n4x = c5 * n5x - s5 * n5y + idw4x + t118 + 0.09936 * ac4y
-        - 0.058_320_000_000_000_004 * ac4z;
-    let n4y = tau5 + idw4y + t119 - 0.09936 * ac4x;
-    let tau4 = idw4z + t120 + 0.058_320_000_000_000_004 * ac4x - (s5 * n5x + c5 * n5y);
-    let t121 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x + t78 + 12.894 * ddw2y_dq2;
-    let ac3y = a3y + 6.447 * u2_12;
-    let t122 = 6.447 * t71;
-    let ac3z = a3z + t122;
-    let idw3y = -2.51 * ddw2y_dq2;
-    let idw3z = -0.006 * dw2y;
-    let t123 = 2.51 * qd[1];
-    let t124 = 2.51 * t68;
-    let iw3z = 0.006 * w3z;
-    let t125 = -w3z * t123;
-    let t126 = t125 + qd[1] * iw3z;
-    let t127 = t68 * t123;
-    let t128 = qd[1] * t124 - t127;
-    let f3x = c4 * f4x - s4 * f4y + 4.25 * ac3x;
-    let f3y = t121 + 4.25 * ac3y;
-    let tau3 = f4z + 4.25 * ac3z;
-    let n3x = c4 * n4x - s4 * n4y + w3z * t124 - t68 * iw3z + 27.39975 * ac3y;
-    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z + idw3y + t126 - 27.39975 * ac3x
-        - 0.086_274_999_999_999_99 * ac3z;
-    let n3z = tau4 + 0.0203 * t121 + idw3z + t128 + 0.086_274_999_999_999_99 * ac3y;
-    let idw2x = -0.108 * ddw2y_dq2;
-    let idw2y = 0.1 * dw2y;
-    let t129 = 0.108 * t68;
-    let t130 = 0.1 * w3z;
-    let iw2z = 0.018 * qd[1];
-    let t131 = w3z * iw2z;
-    let t132 = qd[1] * t130 - t131;
-    let t133 = t68 * iw2z;
-    let t134 = t133 - qd[1] * t129;
-    let n2x = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t132
-        - 44.233_290_000_000_004 * c2;
-    let n2y = 0.154 * f3y - n3z + idw2y + t134 + 44.233_290_000_000_004 * s2;
-    let tau2 = t68 * t130 - w3z * t129 - (n3x - q[2] * f3y);
+    let n6x = w6y * iw6z;
+    let t76 = w6x * iw6z;
+    let t77 = c6 * n6x;
+    let t78 = s6 * t76;
+    let t79 = t77 + t78;
+    let t80 = c6 * t76;
+    let t81 = s6 * n6x - t80;
+    let t82 = w5x * w5y;
+    let t83 = w5y * w5z;
+    let t84 = 0.79443 * (t82 - dw4y);
+    let f5y = 0.79443 * (w5x * w5x + w5z * w5z);
+    let f5z = -0.79443 * (dw5x + t83);
+    let idw5x = 1.247_612_830_000_000_2 * dw5x;
+    let idw5y = 0.001_069_74 * dw4y;
+    let idw5z = 0.001_069_74 * dw5y + 1.245_012_830_000_000_3 * dw4y;
+    let iw5x = 1.247_612_830_000_000_2 * w5x;
+    let iw5y = 0.001_069_74 * w5z;
+    let iw5z = 0.001_069_74 * w5y + 1.245_012_830_000_000_3 * w5z;
+    let t85 = w5y * iw5z;
+    let t86 = t85 - w5z * iw5y;
+    let t87 = w5z * iw5x - w5x * iw5z;
+    let t88 = w5x * iw5y - w5y * iw5x;
+    let n5x = t79 + idw5x + t86 - 0.79443 * a4y;
+    let n5y = t75 + idw5y + t87;
+    let tau5 = t81 + idw5z + t88 + 0.79443 * a5x;
+    let t89 = -s5 * f5y;
+    let t90 = c5 * f5y;
+    let t91 = w4x * w4y;
+    let t92 = w4y * w4z;
+    let t93 = -0.298_259_999_999_999_97 * (w4x * w4x + w4z * w4z);
+    let idw4x = 0.205_973_559_999_999_94 * dw4x;
+    let idw4y = 0.005_365_440_000_000_001 * dw2y;
+    let idw4z = -0.005_365_440_000_000_001 * dw4y - 0.205_973_559_999_999_94 * dw2y;
+    let iw4x = 0.205_973_559_999_999_94 * w4x;
+    let t94 = 0.005_365_440_000_000_001 * w4z;
+    let iw4z = 0.205_973_559_999_999_94 * w4z - 0.005_365_440_000_000_001 * w4y;
+    let t95 = w4y * iw4z;
+    let t96 = t95 + w4z * t94;
+    let t97 = w4z * iw4x - w4x * iw4z;
+    let t98 = -w4x * t94 - w4y * iw4x;
+    let f4x = t89 - c5 * t84 + 0.298_259_999_999_999_97 * (dw2y + t91);
+    let f4y = f5z + t93;
+    let f4z = 0.298_259_999_999_999_97 * (dw4x + t92) - (t90 - s5 * t84);
+    let n4x = c5 * n5x - s5 * n5y + idw4x + t96 + 0.298_259_999_999_999_97 * a3z;
+    let n4y = tau5 + idw4y + t97;
+    let tau4 = idw4z + t98 - 0.298_259_999_999_999_97 * a4x - (s5 * n5x + c5 * n5y);
+    let t99 = s4 * f4x + c4 * f4y;
+    let t100 = -0.131_340_999_999_999_76 * t57;
+    let t101 = 27.49911 * t56;
+    let f3x = c4 * f4x - s4 * f4y + t100 + 54.99822 * ddw2y_dq2 + 6.47 * a3x;
+    let f3y = t99 + 27.49911 * u2_12 + 6.47 * a3y;
+    let tau3 = f4z + t101 + 6.47 * a3z;
+    let n3x = c4 * n4x - s4 * n4y + 27.49911 * a3y;
+    let n3y = s4 * n4x + c4 * n4y - 0.0203 * f4z - 27.49911 * a3x
+        - 0.131_340_999_999_999_76 * a3z;
+    let n3z = tau4 + 0.0203 * t99 + 0.131_340_999_999_999_76 * a3y;
+    let idw2x = -179.168_329_37 * ddw2y_dq2;
+    let idw2z = 0.558_231_933 * dw2y;
+    let t102 = 179.168_329_37 * t53;
+    let iw2y = 0.558_231_933 * qd[1];
+    let iw2z = 179.184_329_369_999_97 * qd[1] - 0.558_231_933 * w3z;
+    let t103 = w3z * iw2z;
+    let t104 = -t103 - qd[1] * iw2y;
+    let t105 = t53 * iw2z;
+    let t106 = t105 - qd[1] * t102;
+    let n2x = n3y + q[2] * f3x + 0.154 * tau3 + idw2x + t104;
+    let n2y = 0.154 * f3y - n3z + t106;
+    let tau2 = idw2z - t53 * iw2y - w3z * t102 - (n3x - q[2] * f3y);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
-    let t135 = s2 * n3at2x * inv_d1;
+    let t107 = s2 * hc2z * inv_d1;
     let l41 = m14 * inv_d1;
     let l51 = m15 * inv_d1;
     let l61 = m16 * inv_d1;
     let d2 = m22 - m11 * l21 * l21;
     let inv_d2 = 1.0 / d2;
-    let l32 = inv_d2 * (m11 * l21 * t135 - hr4y);
+    let l32 = inv_d2 * (m11 * l21 * t107 - hr4y);
     let l42 = inv_d2 * (m24 - m11 * l21 * l41);
     let l52 = inv_d2 * (m25 - m11 * l21 * l51);
     let l62 = inv_d2 * (-n6at3x - m11 * l21 * l61);
-    let d3 = 7.252_000_000_000_001 - m11 * t135 * t135 - d2 * l32 * l32;
+    let d3 = 7.252 - m11 * t107 * t107 - d2 * l32 * l32;
     let inv_d3 = 1.0 / d3;
-    let l43 = inv_d3 * (m11 * t135 * l41 - d2 * l32 * l42);
-    let l53 = inv_d3 * (m11 * t135 * l51 - hr5x - d2 * l32 * l52);
-    let l63 = inv_d3 * (m11 * t135 * l61 - d2 * l32 * l62);
+    let l43 = inv_d3 * (m11 * t107 * l41 - d2 * l32 * l42);
+    let l53 = inv_d3 * (m11 * t107 * l51 - hr5x - d2 * l32 * l52);
+    let l63 = inv_d3 * (m11 * t107 * l61 - d2 * l32 * l62);
     let d4 = m44 - m11 * l41 * l41 - d2 * l42 * l42 - d3 * l43 * l43;
     let inv_d4 = 1.0 / d4;
     let l54 = inv_d4 * (m45 - m11 * l41 * l51 - d2 * l42 * l52 - d3 * l43 * l53);
     let l64 = inv_d4 * (m46 - m11 * l41 * l61 - d2 * l42 * l62 - d3 * l43 * l63);
-    let d5 = m55 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53 - d4 * l54 * l54;
+    let d5 = 1.342_012_830_000_000_3 - m11 * l51 * l51 - d2 * l52 * l52 - d3 * l53 * l53
+        - d4 * l54 * l54;
     let inv_d5 = 1.0 / d5;
     let l65 = inv_d5
         * (-m11 * l51 * l61 - d2 * l52 * l62 - d3 * l53 * l63 - d4 * l54 * l64);
@@ -3754,139 +3052,133 @@ pub fn forward_dynamics_derivatives(
     let dqdd6_dtau6 = 1.0 / d6;
     let z1 = s2 * n2x + c2 * n2y + tau[0];
     let z2 = tau[1] - tau2 - l21 * z1;
-    let z3 = tau[2] - tau3 + t135 * z1 - l32 * z2;
+    let z3 = tau[2] - tau3 + t107 * z1 - l32 * z2;
     let z4 = tau[3] - tau4 - l41 * z1 - l42 * z2 - l43 * z3;
     let z5 = tau[4] - tau5 - l51 * z1 - l52 * z2 - l53 * z3 - l54 * z4;
-    let z6 = tau[5] - tau6 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
+    let z6 = tau[5] + t75 - l61 * z1 - l62 * z2 - l63 * z3 - l64 * z4 - l65 * z5;
     let qdd6 = dqdd6_dtau6 * z6;
     let qdd5 = inv_d5 * z5 - l65 * qdd6;
     let qdd4 = inv_d4 * z4 - l54 * qdd5 - l64 * qdd6;
     let qdd3 = inv_d3 * z3 - l43 * qdd4 - l53 * qdd5 - l63 * qdd6;
     let qdd2 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
-    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t135 * qdd3 - l41 * qdd4 - l51 * qdd5
+    let qdd1 = inv_d1 * z1 - l21 * qdd2 + t107 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let du2_12_dq2 = t70 - t69;
-    let t136 = s4 * w3z;
-    let t137 = c4 * w3z;
-    let dw5x_dq2 = s5 * t68 - c5 * t136;
-    let dw5y_dq2 = s5 * t136 + c5 * t68;
-    let dw6x_dq2 = c6 * dw5x_dq2 - s6 * t137;
-    let dw6y_dq2 = -s6 * dw5x_dq2 - c6 * t137;
-    let diw6x_dq2 = 0.013 * dw6x_dq2;
-    let diw6y_dq2 = 0.013 * dw6y_dq2;
-    let t138 = 0.0003 * dw5y_dq2;
-    let t139 = 2.0 * w5x * dw5x_dq2;
-    let t140 = w5z * dw5y_dq2 - w5y * t137;
-    let diw5x_dq2 = 0.003 * dw5x_dq2;
-    let t141 = 0.0004 * t137;
-    let t142 = -2.0 * w4x * t136;
-    let t143 = -w4z * t137 - t68 * w4y;
-    let t144 = 0.002 * t136;
-    let t145 = 0.001 * t137;
-    let t146 = 0.001 * t68;
-    let t147 = 2.51 * w3z;
-    let t148 = 0.006 * t68;
-    let t149 = 0.108 * w3z;
-    let t150 = 0.1 * t68;
-    let dw4y_dq4 = t80 + t81;
+    let du2_12_dq2 = t55 - t54;
+    let t108 = s4 * w3z;
+    let t109 = c4 * w3z;
+    let dw5x_dq2 = s5 * t53 - c5 * t108;
+    let dw5y_dq2 = s5 * t108 + c5 * t53;
+    let dw6x_dq2 = c6 * dw5x_dq2 - s6 * t109;
+    let dw6y_dq2 = -s6 * dw5x_dq2 - c6 * t109;
+    let t110 = 0.0003 * dw5y_dq2;
+    let dn6x_dq2 = iw6z * dw6y_dq2 - w6y * t110;
+    let t111 = iw6z * dw6x_dq2 - w6x * t110;
+    let df5y_dq2 = 0.79443 * (2.0 * w5x * dw5x_dq2 - 2.0 * w5z * t109);
+    let diw5x_dq2 = 1.247_612_830_000_000_2 * dw5x_dq2;
+    let t112 = 0.001_069_74 * t109;
+    let diw5z_dq2 = 0.001_069_74 * dw5y_dq2 - 1.245_012_830_000_000_3 * t109;
+    let t113 = 0.205_973_559_999_999_94 * t108;
+    let t114 = 0.005_365_440_000_000_001 * t53;
+    let diw4z_dq2 = 0.005_365_440_000_000_001 * t109 - 0.205_973_559_999_999_94 * t53;
+    let t115 = 179.168_329_37 * w3z;
+    let diw2z_dq2 = 0.558_231_933 * t53;
+    let dw4y_dq4 = t65 + t66;
     let dw5x_dq4 = c5 * w4y;
     let dw6z_dq4 = s5 * w4y;
     let dw6x_dq4 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
     let dw6y_dq4 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let diw6x_dq4 = 0.013 * dw6x_dq4;
-    let diw6y_dq4 = 0.013 * dw6y_dq4;
     let diw6z_dq4 = 0.0003 * dw6z_dq4;
-    let t151 = 2.0 * w5x * dw5x_dq4;
-    let t152 = w5y * dw4y_dq4 - w5z * dw6z_dq4;
-    let diw5x_dq4 = 0.003 * dw5x_dq4;
-    let diw5z_dq4 = 0.0004 * dw4y_dq4;
-    let t153 = w4z * dw4y_dq4;
-    let diw4x_dq4 = 0.002 * w4y;
-    let diw4y_dq4 = 0.001 * dw4y_dq4;
-    let dw5y_dq5 = t85 - t84;
+    let dn6x_dq4 = iw6z * dw6y_dq4 + w6y * diw6z_dq4;
+    let t116 = iw6z * dw6x_dq4 + w6x * diw6z_dq4;
+    let df5y_dq4 = 0.79443 * (2.0 * w5x * dw5x_dq4 + 2.0 * w5z * dw4y_dq4);
+    let diw5x_dq4 = 1.247_612_830_000_000_2 * dw5x_dq4;
+    let diw5y_dq4 = 0.001_069_74 * dw4y_dq4;
+    let diw5z_dq4 = 1.245_012_830_000_000_3 * dw4y_dq4 - 0.001_069_74 * dw6z_dq4;
+    let diw4x_dq4 = 0.205_973_559_999_999_94 * w4y;
+    let t117 = 0.005_365_440_000_000_001 * dw4y_dq4;
+    let dw5y_dq5 = t70 - t69;
     let dw6x_dq5 = c6 * w5y;
-    let t154 = s6 * w5y;
-    let diw6x_dq5 = 0.013 * dw6x_dq5;
-    let t155 = 0.013 * t154;
-    let t156 = 0.0003 * dw5y_dq5;
-    let t157 = w5z * dw5y_dq5;
-    let diw5x_dq5 = 0.003 * w5y;
-    let dw6y_dq6 = -t88 - t89;
-    let diw6y_dq6 = 0.013 * dw6y_dq6;
-    let t158 = w6y * iw6y;
-    let dtau6_dq6 = t158 + w6x * diw6y_dq6 - (t158 + iw6x * dw6y_dq6);
-    let t159 = 0.79254 * (2.0 * w6x * w6y + 2.0 * w6y * dw6y_dq6);
+    let t118 = 0.0003 * dw5y_dq5;
+    let dn6x_dq5 = -iw6z * s6 * w5y - w6y * t118;
+    let t119 = iw6z * dw6x_dq5 - w6x * t118;
+    let df5y_dq5 = 1.58886 * t82;
+    let diw5x_dq5 = 1.247_612_830_000_000_2 * w5y;
+    let diw5z_dq5 = 0.001_069_74 * dw5y_dq5;
+    let t120 = 0.79443 * (w5y * w5y + w5x * dw5y_dq5);
+    let dw6y_dq6 = -t73 - t74;
+    let dn6x_dq6 = iw6z * dw6y_dq6;
+    let t121 = t80 + c6 * dn6x_dq6;
+    let dtau5_dq6 = t77 + s6 * dn6x_dq6 - (t77 - t78);
+    let t122 = c5 * t121;
+    let t123 = s5 * t121;
+    let t124 = s2 * (s4 * t122 + c4 * dtau5_dq6) + c2 * t123;
     let dm12_dq2 = s2 * ic2_23 - c2 * ic2_13;
-    let dir2_33_dq2 = -(c2 * t55 + s2 * (s2 * t54 - c2 * ic2_11))
-        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t56);
+    let dir2_33_dq2 = -(c2 * t41 + s2 * (s2 * t40 - c2 * ic2_11))
+        - (c2 * (s2 * ic2_22 - c2 * ic2_12) - s2 * t42);
     let dm14_dq2 = s2 * n4at2y - c2 * n4at2x;
     let dm15_dq2 = s2 * n5at2y - c2 * n5at2x;
     let dm16_dq2 = -c2 * n6at3y - s2 * m46;
-    let dic2_11_dq3 = 12.940_000_000_000_001 * q[2] + 2.0 * hc3z;
+    let dic2_11_dq3 = 12.94 * q[2] + 2.0 * hc3z;
     let dir2_33_dq3 = c2 * s2 * hr4y - s2 * (-c2 * hr4y - s2 * dic2_11_dq3);
     let dm13_dq4 = s2 * f4at3x;
     let dm13_dq5 = s2 * f5at3x;
-    let dir4_13_dq4 = -t36 - t37;
-    let dir4_11_dq4 = c4 * (-t30 - t31) - t40 - (t41 + s4 * (-t33 - t34));
-    let dir4_22_dq4 = t40 + t42 + t41 + t43;
-    let dir3_23_dq4 = -t47 - t48;
-    let dir3_13_dq4 = -(t38 - t44 - (t39 + t45) - t57);
+    let dn5at3x_dq4 = t14 - t20;
+    let dir4_13_dq4 = -t22 - t23;
+    let dir4_11_dq4 = c4 * (t16 - t18) - t26 - (t27 + s4 * dn5at3x_dq4);
+    let dir4_22_dq4 = t26 + t28 + t27 + t29;
+    let dir3_23_dq4 = -t23 - t33;
+    let dir3_13_dq4 = -(t24 - t30 - (t25 + t31) - t43);
     let dic3_33_dq4 = 0.0406 * f4at3x;
     let dic3_22_dq4 = dir4_22_dq4 + dic3_33_dq4;
     let dic2_11_dq4 = dic3_22_dq4 - 0.308 * f4at3x;
-    let dic2_13_dq4 = dir3_13_dq4 - t59;
-    let dic2_23_dq4 = dir3_23_dq4 - t58;
+    let dic2_13_dq4 = dir3_13_dq4 - t45;
+    let dic2_23_dq4 = dir3_23_dq4 - t44;
     let dm12_dq4 = -s2 * dic2_13_dq4 - c2 * dic2_23_dq4;
-    let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t60 - t46))
+    let dir2_33_dq4 = -s2 * (-s2 * dic2_11_dq4 - c2 * (t46 - t32))
         - c2 * (c2 * 0.267_399_999_999_999_97 * f4at3x - s2 * m24);
-    let df4at3x_dq4 = df5at3x_dq5 + t25;
+    let df4at3x_dq4 = df5at3x_dq5 + t12;
     let dn4at2x_dq4 = ir4_13 + q[2] * df4at3x_dq4;
     let dn4at2y_dq4 = 0.133_699_999_999_999_99 * f4at3x;
-    let dm24_dq4 = t58 - dir4_13_dq4;
+    let dm24_dq4 = t44 - dir4_13_dq4;
     let dm14_dq4 = -s2 * dn4at2x_dq4 - c2 * dn4at2y_dq4;
-    let dn5at3x_dq4 = -t33 - t61;
     let dn5at3z_dq4 = 0.0203 * f5at3x;
-    let dn5at2x_dq4 = n5at3x - t67;
+    let dn5at2x_dq4 = n5at3x - t52;
     let dn5at2y_dq4 = 0.133_699_999_999_999_99 * f5at3x;
-    let dm25_dq4 = t64 - dn5at3x_dq4;
+    let dm25_dq4 = t49 - dn5at3x_dq4;
     let dm15_dq4 = -s2 * dn5at2x_dq4 - c2 * dn5at2y_dq4;
-    let t160 = s2 * n6at3x;
-    let dm45_dq5 = t9 - t8;
-    let dir5_11_dq5 = -t15 - t19 + t16 + t20;
-    let dir5_13_dq5 = t23 - t14 - (t13 - t22);
-    let dir5_23_dq5 = t9 - t17;
-    let dir5_33_dq5 = t15 + t19 - t16 - t20;
+    let t125 = s2 * n6at3x;
+    let dir5_11_dq5 = -t5 - t7 + t6 + t8;
+    let dir5_13_dq5 = t11 - t4 - (t3 - t10);
+    let dir5_33_dq5 = t5 + t7 - t6 - t8;
+    let t126 = -s4 * m45;
     let dn5at3x_dq5 = c4 * m45;
-    let t161 = c4 * dir5_13_dq5;
-    let dir4_13_dq5 = t161 - s4 * dir5_23_dq5;
-    let t162 = s4 * dir5_11_dq5 + c4 * ir5_23;
-    let t163 = s4 * m45;
-    let t164 = s4 * dir5_13_dq5;
-    let dir4_23_dq5 = t164 + c4 * dir5_23_dq5;
-    let dir4_11_dq5 = c4 * (c4 * dir5_11_dq5 - s4 * ir5_23) - s4 * dn5at3x_dq5;
-    let dir4_22_dq5 = s4 * t162 + c4 * t163;
-    let dir3_13_dq5 = -(c4 * t162 - s4 * t163 - t63);
-    let t165 = 0.0406 * f5at3x;
-    let dic3_22_dq5 = dir4_22_dq5 + t165;
-    let dir3_23_dq5 = t62 + t161 - s4 * dm45_dq5;
-    let dic3_33_dq5 = dir5_33_dq5 + t165;
-    let t166 = -2.0 * q[2] * hr5x;
-    let t167 = -0.308 * f5at3x;
-    let dic2_11_dq5 = dic3_22_dq5 + t166 + t167;
-    let dic2_12_dq5 = t67 - dir4_23_dq5;
-    let dic2_13_dq5 = dir3_13_dq5 - t66;
-    let dic2_22_dq5 = dic3_33_dq5 + t167;
-    let dic2_23_dq5 = t65 + dir3_23_dq5 - t64;
-    let dic2_33_dq5 = dir4_11_dq5 + t166;
+    let dir4_13_dq5 = c4 * dir5_13_dq5 - t14;
+    let t127 = dn5at3x_dq5 + s4 * dir5_11_dq5;
+    let dir4_23_dq5 = t16 + s4 * dir5_13_dq5;
+    let dir4_11_dq5 = c4 * (c4 * dir5_11_dq5 + t126) - s4 * dn5at3x_dq5;
+    let dir4_22_dq5 = s4 * t127 - c4 * t126;
+    let dir3_13_dq5 = -(c4 * t127 + s4 * t126 - t48);
+    let t128 = 0.0406 * f5at3x;
+    let dic3_22_dq5 = dir4_22_dq5 + t128;
+    let dir3_23_dq5 = t47 + dir4_13_dq5;
+    let dic3_33_dq5 = dir5_33_dq5 + t128;
+    let t129 = -2.0 * q[2] * hr5x;
+    let t130 = -0.308 * f5at3x;
+    let dic2_11_dq5 = dic3_22_dq5 + t129 + t130;
+    let dic2_12_dq5 = t52 - dir4_23_dq5;
+    let dic2_13_dq5 = dir3_13_dq5 - t51;
+    let dic2_22_dq5 = dic3_33_dq5 + t130;
+    let dic2_23_dq5 = t50 + dir3_23_dq5 - t49;
+    let dic2_33_dq5 = dir4_11_dq5 + t129;
     let dm12_dq5 = -s2 * dic2_13_dq5 - c2 * dic2_23_dq5;
-    let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * (t67 - (t164 + c4 * dm45_dq5)))
+    let dir2_33_dq5 = -s2 * (-s2 * dic2_11_dq5 - c2 * dic2_12_dq5)
         - c2 * (-s2 * dic2_12_dq5 - c2 * dic2_22_dq5);
     let dn4at3z_dq5 = dn5at3z_dq4 + dir5_33_dq5;
-    let dn4at2x_dq5 = dir4_23_dq5 - t67;
+    let dn4at2x_dq5 = dir4_23_dq5 - t52;
     let dn4at2y_dq5 = 0.154 * f5at3x - dn4at3z_dq5;
-    let dm24_dq5 = t64 - dir4_13_dq5;
+    let dm24_dq5 = t49 - dir4_13_dq5;
     let dm14_dq5 = -s2 * dn4at2x_dq5 - c2 * dn4at2y_dq5;
-    let dn5at3y_dq5 = t163 + 0.016_126_928_999_999_998 * c5;
+    let dn5at3y_dq5 = t34 - t126;
     let dn5at3z_dq5 = dm45_dq5 + 0.0203 * df5at3y_dq5;
     let dn5at2x_dq5 = dn5at3y_dq5 + q[2] * df5at3x_dq5 - 0.122_342_219_999_999_99 * c5;
     let dn5at2y_dq5 = 0.154 * df5at3y_dq5 - dn5at3z_dq5;
@@ -3897,594 +3189,456 @@ pub fn forward_dynamics_derivatives(
     let dm16_dq5 = -s2 * dn6at3y_dq5 - c2 * n6at4x;
     let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
         + qd[4] * dir2_33_dq5;
-    let t168 = qd[0] * dir2_33_dq2;
-    let t169 = 2.0 * n3at1x;
-    let t170 = dm14_dq2 + dm12_dq4;
-    let t171 = dm15_dq2 + dm12_dq5;
-    let t172 = qd[5] * dm16_dq2;
-    let dtau1_dqd2 = t168 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t169 + qd[3] * t170
-        + qd[4] * t171 + t172;
-    let t173 = qd[0] * dir2_33_dq3;
-    let dtau1_dqd3 = t173 - qd[1] * t169;
-    let t174 = qd[0] * dir2_33_dq4;
-    let t175 = dm15_dq4 + dm14_dq5;
-    let t176 = qd[5] * t160;
-    let dtau1_dqd4 = t174 + qd[1] * t170 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t175 - t176;
-    let t177 = qd[0] * dir2_33_dq5;
-    let t178 = qd[5] * dm16_dq5;
-    let dtau1_dqd5 = t177 + qd[1] * t171 + qd[3] * t175 + qd[4] * 2.0 * dm15_dq5 + t178;
-    let dtau1_dqd6 = qd[1] * dm16_dq2 - qd[3] * t160 + qd[4] * dm16_dq5;
-    let t179 = dm12_dq4 - dm14_dq2;
-    let t180 = dm12_dq5 - dm15_dq2;
-    let dtau2_dqd1 = qd[3] * t179 - t168 + qd[4] * t180 - t172;
+    let t131 = qd[0] * dir2_33_dq2;
+    let t132 = 2.0 * n3at1x;
+    let t133 = dm14_dq2 + dm12_dq4;
+    let t134 = dm15_dq2 + dm12_dq5;
+    let t135 = qd[5] * dm16_dq2;
+    let dtau1_dqd2 = t131 + qd[1] * 2.0 * dm12_dq2 - qd[2] * t132 + qd[3] * t133
+        + qd[4] * t134 + t135;
+    let t136 = qd[0] * dir2_33_dq3;
+    let dtau1_dqd3 = t136 - qd[1] * t132;
+    let t137 = qd[0] * dir2_33_dq4;
+    let t138 = dm15_dq4 + dm14_dq5;
+    let t139 = qd[5] * t125;
+    let dtau1_dqd4 = t137 + qd[1] * t133 + qd[3] * 2.0 * dm14_dq4 + qd[4] * t138 - t139;
+    let t140 = qd[0] * dir2_33_dq5;
+    let t141 = qd[5] * dm16_dq5;
+    let dtau1_dqd5 = t140 + qd[1] * t134 + qd[3] * t138 + qd[4] * 2.0 * dm15_dq5 + t141;
+    let dtau6_dqd1 = qd[1] * dm16_dq2 - qd[3] * t125 + qd[4] * dm16_dq5;
+    let t142 = dm12_dq4 - dm14_dq2;
+    let t143 = dm12_dq5 - dm15_dq2;
+    let dtau2_dqd1 = qd[3] * t142 - t131 + qd[4] * t143 - t135;
     let dtau2_dqd2 = qd[2] * dic2_11_dq3 + qd[3] * dir4_11_dq4 + qd[4] * dic2_33_dq5;
     let dtau2_dqd3 = qd[1] * dic2_11_dq3;
-    let t181 = qd[1] * dir4_11_dq4;
-    let t182 = dm25_dq4 + dm24_dq5;
-    let t183 = qd[5] * n6at3y;
-    let dtau2_dqd4 = qd[0] * t179 + t181 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t182 + t183;
-    let t184 = qd[1] * dic2_33_dq5;
-    let t185 = qd[5] * dn6at3x_dq5;
-    let dtau2_dqd5 = qd[0] * t180 + t184 + qd[3] * t182 + qd[4] * 2.0 * dm25_dq5 - t185;
-    let t186 = qd[0] * dm16_dq2;
-    let t187 = qd[3] * n6at3y;
-    let t188 = -qd[4] * dn6at3x_dq5;
-    let dtau2_dqd6 = t187 - t186 + t188;
-    let t189 = 2.0 * dm13_dq4;
-    let t190 = 2.0 * dm13_dq5;
-    let dtau3_dqd1 = qd[3] * t189 - t173 + qd[4] * t190;
-    let t191 = 2.0 * hr4x;
-    let t192 = 2.0 * f5at3y;
-    let dtau3_dqd2 = -dtau2_dqd3 - qd[3] * t191 - qd[4] * t192;
-    let t193 = qd[0] * t189;
-    let t194 = qd[1] * t191;
-    let dtau3_dqd4 = t193 - t194;
-    let t195 = qd[0] * t190;
-    let t196 = qd[1] * t192;
-    let dtau3_dqd5 = t195 - t196 - qd[4] * 1.58886 * c5;
-    let t197 = dm14_dq2 - dm12_dq4;
-    let t198 = dm14_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t176 - t174 + qd[1] * t197 - qd[2] * t189 + qd[4] * t198;
-    let t199 = dm24_dq5 - dm25_dq4;
-    let dtau4_dqd2 = qd[0] * t197 - t181 + qd[2] * t191 + qd[4] * t199 - t183;
-    let dtau4_dqd3 = t194 - t193;
+    let t144 = qd[1] * dir4_11_dq4;
+    let t145 = dm25_dq4 + dm24_dq5;
+    let t146 = qd[5] * n6at3y;
+    let dtau2_dqd4 = qd[0] * t142 + t144 + qd[3] * 2.0 * dm24_dq4 + qd[4] * t145 + t146;
+    let t147 = qd[1] * dic2_33_dq5;
+    let t148 = qd[5] * dn6at3x_dq5;
+    let dtau2_dqd5 = qd[0] * t143 + t147 + qd[3] * t145 + qd[4] * 2.0 * dm25_dq5 - t148;
+    let t149 = qd[0] * dm16_dq2;
+    let t150 = qd[3] * n6at3y;
+    let t151 = -qd[4] * dn6at3x_dq5;
+    let dtau2_dqd6 = t150 - t149 + t151;
+    let t152 = 2.0 * dm13_dq4;
+    let t153 = 2.0 * dm13_dq5;
+    let dtau3_dqd1 = qd[3] * t152 - t136 + qd[4] * t153;
+    let t154 = 2.0 * hr4x;
+    let t155 = 2.0 * f5at3y;
+    let dtau3_dqd2 = -dtau2_dqd3 - qd[3] * t154 - qd[4] * t155;
+    let t156 = qd[0] * t152;
+    let t157 = qd[1] * t154;
+    let dtau3_dqd4 = t156 - t157;
+    let t158 = qd[0] * t153;
+    let t159 = qd[1] * t155;
+    let dtau3_dqd5 = t158 - t159 - qd[4] * 1.58886 * c5;
+    let t160 = dm14_dq2 - dm12_dq4;
+    let t161 = dm14_dq5 - dm15_dq4;
+    let dtau4_dqd1 = t139 - t137 + qd[1] * t160 - qd[2] * t152 + qd[4] * t161;
+    let t162 = dm24_dq5 - dm25_dq4;
+    let dtau4_dqd2 = qd[0] * t160 - t144 + qd[2] * t154 + qd[4] * t162 - t146;
+    let dtau4_dqd3 = t157 - t156;
     let dtau4_dqd4 = qd[4] * dir5_33_dq5;
-    let t200 = qd[3] * dir5_33_dq5;
-    let t201 = qd[5] * n6at4x;
-    let dtau4_dqd5 = qd[0] * t198 + qd[1] * t199 + t200 + qd[4] * 2.0 * dm45_dq5 - t201;
-    let t202 = qd[0] * t160;
-    let t203 = qd[1] * n6at3y;
-    let t204 = -qd[4] * n6at4x;
-    let dtau4_dqd6 = t202 - t203 + t204;
-    let t205 = dm15_dq2 - dm12_dq5;
-    let t206 = dm15_dq4 - dm14_dq5;
-    let dtau5_dqd1 = qd[1] * t205 - t177 - qd[2] * t190 + qd[3] * t206 - t178;
-    let t207 = dm25_dq4 - dm24_dq5;
-    let dtau5_dqd2 = t185 + qd[0] * t205 - t184 + qd[2] * t192 + qd[3] * t207;
-    let dtau5_dqd3 = t196 - t195;
-    let dtau5_dqd4 = t201 + qd[0] * t206 + qd[1] * t207 - t200;
-    let t208 = qd[0] * dm16_dq5;
-    let t209 = qd[1] * dn6at3x_dq5;
-    let t210 = qd[3] * n6at4x;
-    let dtau5_dqd6 = t209 - t208 + t210;
-    let dtau6_dqd2 = t186 + t187 + t188;
-    let dtau6_dqd4 = t203 + t204 - t202;
-    let dtau6_dqd5 = t208 - t209 - t210;
-    let t211 = s2 * qdd1;
-    let dw3y = -ddw2y_dq2 - t211;
+    let t163 = qd[3] * dir5_33_dq5;
+    let t164 = qd[5] * n6at4x;
+    let dtau4_dqd5 = qd[0] * t161 + qd[1] * t162 + t163 + qd[4] * 0.002_139_48 * s5
+        - t164;
+    let t165 = qd[0] * t125;
+    let t166 = qd[1] * n6at3y;
+    let t167 = -qd[4] * n6at4x;
+    let dtau4_dqd6 = t165 - t166 + t167;
+    let t168 = dm15_dq2 - dm12_dq5;
+    let t169 = dm15_dq4 - dm14_dq5;
+    let dtau5_dqd1 = qd[1] * t168 - t140 - qd[2] * t153 + qd[3] * t169 - t141;
+    let t170 = dm25_dq4 - dm24_dq5;
+    let dtau5_dqd2 = t148 + qd[0] * t168 - t147 + qd[2] * t155 + qd[3] * t170;
+    let dtau5_dqd3 = t159 - t158;
+    let dtau5_dqd4 = t164 + qd[0] * t169 + qd[1] * t170 - t163;
+    let t171 = qd[0] * dm16_dq5;
+    let t172 = qd[1] * dn6at3x_dq5;
+    let t173 = qd[3] * n6at4x;
+    let dtau5_dqd6 = t172 - t171 + t173;
+    let dtau6_dqd2 = t149 + t150 + t151;
+    let dtau6_dqd4 = t166 + t167 - t165;
+    let dtau6_dqd5 = t171 - t172 - t173;
+    let t174 = s2 * qdd1;
+    let dw3y = -ddw2y_dq2 - t174;
     let ddw3y_dq2 = dw2y - c2 * qdd1;
     let u2_13 = ddw3y_dq2 - dw2y;
     let u2_23 = -ddw2y_dq2 - dw3y;
     let u3_13 = dw3y - ddw2y_dq2;
     let du3_13_dq2 = dw2y + ddw3y_dq2;
     let u3_21 = dw2y - ddw3y_dq2;
-    let t212 = qdd2 - u2_12;
-    let t213 = t76 + t73 + q[2] * u3_13;
-    let t214 = t77 + 0.154 * u2_13 - da2y_dq2 + q[2] * t212;
-    let t215 = qdd3 + t74 - (a2y + 0.154 * u2_23);
-    let t216 = t78 + t213;
-    let t217 = 0.0203 * u3_21;
-    let t218 = t214 + t217;
-    let t219 = 0.0203 * u2_23;
-    let a4z = t215 + t219;
-    let t220 = c4 * qdd2;
-    let t221 = s4 * dw3y;
-    let t222 = s4 * qdd2 + c4 * dw3y;
-    let t223 = c4 * t216;
-    let t224 = s4 * t218;
-    let t225 = t223 + t224;
-    let a5z = c4 * t218 - s4 * t216;
-    let t226 = t82 + t221 - t220;
-    let t227 = t83 + t222;
+    let t175 = qdd2 - u2_12;
+    let t176 = t61 + t58 + q[2] * u3_13;
+    let t177 = t62 + 0.154 * u2_13 - da2y_dq2 + q[2] * t175;
+    let t178 = qdd3 + t59 - (a2y + 0.154 * u2_23);
+    let t179 = t63 + t176;
+    let t180 = 0.0203 * u3_21;
+    let t181 = t177 + t180;
+    let a4z = t178 + 0.0203 * u2_23;
+    let t182 = c4 * qdd2;
+    let t183 = s4 * dw3y;
+    let t184 = s4 * qdd2 + c4 * dw3y;
+    let t185 = c4 * t179;
+    let t186 = s4 * t181;
+    let t187 = t185 + t186;
+    let a5z = c4 * t181 - s4 * t179;
+    let t188 = t67 + t183 - t182;
+    let t189 = t68 + t184;
     let dw4z = qdd4 - ddw3y_dq2;
-    let t228 = c5 * t226;
-    let t229 = s5 * dw4z;
-    let t230 = -s5 * t226 - c5 * dw4z;
-    let t231 = c5 * t225;
-    let t232 = s5 * a4z;
-    let t233 = t231 - t232;
-    let t234 = -s5 * t225 - c5 * a4z;
-    let t235 = t86 + t228 - t229;
-    let t236 = t87 + t230;
-    let dw5z = qdd5 + t227;
-    let t237 = c6 * t235;
-    let t238 = s6 * dw5z;
-    let t239 = c6 * dw5z - s6 * t235;
-    let t240 = c6 * t233;
-    let t241 = s6 * a5z;
-    let t242 = c6 * a5z - s6 * t233;
-    let t243 = t90 + t237 + t238;
-    let t244 = t91 + t239;
-    let t245 = t240 + t241 + 1.554 * (t92 + t244);
-    let t246 = t242 + 1.554 * (t93 - t243);
-    let t247 = 0.51 * t245;
-    let t248 = 0.51 * t246;
-    let n6z = t99 + 0.0003 * (qdd6 - t236);
-    let t249 = t97 + 0.013 * t243 - 0.79254 * t246;
-    let t250 = t98 + 0.013 * t244 + 0.79254 * t245;
-    let t251 = c6 * t247;
-    let t252 = -s6 * t248;
-    let t253 = s6 * t247;
-    let t254 = c6 * t248;
-    let t255 = c6 * t249;
-    let t256 = -s6 * t250;
-    let t257 = s6 * t249;
-    let t258 = c6 * t250;
-    let t259 = t233 - 0.003 * (t102 - dw5z) + 0.566 * (t103 + t236);
-    let t260 = t105 + t234 + 0.566 * (t104 - t235);
-    let t261 = t106 + a5z - 0.003 * (t104 + t235);
-    let t262 = t251 + t252 + 0.63 * t259;
-    let t263 = 0.63 * t260 - 0.51 * (t94 - t234);
-    let t264 = t255 + t256 + t107 + 0.003 * t235 - 0.00189 * t261
-        - 0.356_579_999_999_999_95 * t260;
-    let t265 = t108 + 0.356_579_999_999_999_95 * t259 - n6z;
-    let n5z = t257 + t258 + t109 + 0.0004 * dw5z + 0.00189 * t259;
-    let t266 = c5 * t262;
-    let t267 = -s5 * t263;
-    let t268 = s5 * t262;
-    let t269 = c5 * t263;
-    let t270 = c5 * t264;
-    let t271 = -s5 * t265;
-    let t272 = s5 * t264;
-    let t273 = c5 * t265;
-    let t274 = t225 - 0.054 * (t112 - dw4z) - 0.092 * (t113 + t227);
-    let t275 = t115 + a5z - 0.092 * (t114 - t226);
-    let t276 = t116 + a4z - 0.054 * (t114 + t226);
-    let t277 = t266 + t267 + 1.08 * t274;
-    let t278 = t253 + t254 + 0.63 * t261 + 1.08 * t275;
-    let t279 = 1.08 * t276 - (t268 + t269);
-    let t280 = t270 + t271 + t118 + 0.002 * t226 + 0.09936 * t275
-        - 0.058_320_000_000_000_004 * t276;
-    let t281 = n5z + t119 + 0.001 * t227 - 0.09936 * t274;
-    let n4z = t120 + 0.001 * dw4z + 0.058_320_000_000_000_004 * t274 - (t272 + t273);
-    let t282 = c4 * t277;
-    let t283 = -s4 * t278;
-    let t284 = s4 * t277;
-    let t285 = c4 * t278;
-    let t286 = t284 + t285;
-    let t287 = s4 * t280;
-    let t288 = c4 * t281;
-    let t289 = t78 + t213 - 6.447 * u3_13;
-    let t290 = t214 + t217 - 6.447 * t212;
-    let t291 = t122 + t215 + t219;
-    let t292 = t282 + t283 + 4.25 * t289;
-    let t293 = t286 + 4.25 * t290;
-    let f3z = t279 + 4.25 * t291;
-    let ac2x = -da2y_dq2 - 0.9 * u2_13;
-    let ac2y = a2y - 0.9 * u2_23;
-    let dddw3y_dq2_dq2 = ddw2y_dq2 + t211;
+    let t190 = c5 * t188;
+    let t191 = s5 * dw4z;
+    let t192 = -s5 * t188 - c5 * dw4z;
+    let t193 = t71 + t190 - t191;
+    let t194 = t72 + t192;
+    let dw5z = qdd5 + t189;
+    let idw6z = 0.0003 * (qdd6 - t194);
+    let t195 = 0.79443 * (t82 - dw5z);
+    let t196 = t79 + t86 + 1.247_612_830_000_000_2 * t193 - 0.79443 * a5z;
+    let t197 = t87 + 0.001_069_74 * dw5z - idw6z;
+    let n5z = t81 + t88 + 0.001_069_74 * t194 + 1.245_012_830_000_000_3 * dw5z
+        + 0.79443 * (c5 * t187 - s5 * a4z);
+    let t198 = c5 * t195;
+    let t199 = -s5 * t195;
+    let t200 = c5 * t196;
+    let t201 = -s5 * t197;
+    let t202 = s5 * t196;
+    let t203 = c5 * t197;
+    let t204 = t89 - t198 + 0.298_259_999_999_999_97 * (t91 - dw4z);
+    let t205 = t93 - 0.79443 * (t83 + t193);
+    let t206 = 0.298_259_999_999_999_97 * (t92 + t188) - (t90 + t199);
+    let t207 = t200 + t201 + t96 + 0.205_973_559_999_999_94 * t188
+        + 0.298_259_999_999_999_97 * a4z;
+    let t208 = n5z + t97 - 0.005_365_440_000_000_001 * dw4z;
+    let n4z = t98 + 0.205_973_559_999_999_94 * dw4z - 0.005_365_440_000_000_001 * t189
+        - 0.298_259_999_999_999_97 * t187 - (t202 + t203);
+    let t209 = c4 * t204;
+    let t210 = -s4 * t205;
+    let t211 = s4 * t204;
+    let t212 = c4 * t205;
+    let t213 = t211 + t212;
+    let t214 = s4 * t207;
+    let t215 = c4 * t208;
+    let t216 = -27.49911 * u3_13;
+    let t217 = 0.131_340_999_999_999_76 * u3_21;
+    let t218 = 27.49911 * t175;
+    let t219 = t209 + t210 + t100 + t216 + 6.47 * t176;
+    let f2x = t213 + t217 - t218 + 6.47 * t177;
+    let f3z = t206 + t101 + 0.131_340_999_999_999_76 * u2_23 + 6.47 * t178;
+    let idw2y = 0.558_231_933 * qdd2;
+    let dddw3y_dq2_dq2 = ddw2y_dq2 + t174;
     let du2_13_dq2 = dddw3y_dq2_dq2 - ddw2y_dq2;
     let du3_21_dq2 = ddw2y_dq2 - dddw3y_dq2_dq2;
-    let t294 = a2y + 0.154 * du2_13_dq2 - q[2] * du2_12_dq2;
-    let t295 = -q[2] * 2.0 * u2_12 - (da2y_dq2 + 0.154 * u3_21);
-    let t296 = q[2] * du3_13_dq2 - w3z * t75;
-    let t297 = 0.0203 * du3_21_dq2;
-    let t298 = t294 + t297;
-    let da4z_dq2 = t217 + t295;
-    let t299 = c4 * t296 + s4 * t298;
-    let da5z_dq2 = c4 * t298 - s4 * t296;
-    let t300 = s4 * ddw3y_dq2 - qd[3] * t137;
-    let ddw5z_dq2 = qd[3] * t136 + c4 * ddw3y_dq2;
-    let t301 = c5 * t299 - s5 * da4z_dq2;
-    let t302 = -s5 * t299 - c5 * da4z_dq2;
-    let t303 = qd[4] * dw5y_dq2 + c5 * t300 + s5 * dddw3y_dq2_dq2;
-    let t304 = c5 * dddw3y_dq2_dq2 - s5 * t300 - qd[4] * dw5x_dq2;
-    let t305 = qd[5] * dw6y_dq2 + c6 * t303 + s6 * ddw5z_dq2;
-    let t306 = c6 * ddw5z_dq2 - s6 * t303 - qd[5] * dw6x_dq2;
-    let t307 = c6 * t301 + s6 * da5z_dq2
-        + 1.554 * (w6z * dw6x_dq2 - w6x * dw5y_dq2 + t306);
-    let t308 = c6 * da5z_dq2 - s6 * t301
-        + 1.554 * (w6z * dw6y_dq2 - w6y * dw5y_dq2 - t305);
-    let t309 = 0.51 * t307;
-    let t310 = 0.51 * t308;
-    let dtau6_dq2 = iw6y * dw6x_dq2 + w6x * diw6y_dq2
-        - (iw6x * dw6y_dq2 + w6y * diw6x_dq2) - 0.0003 * t304;
-    let t311 = iw6z * dw6y_dq2 - w6y * t138 - (w6z * diw6y_dq2 - iw6y * dw5y_dq2)
-        + 0.013 * t305 - 0.79254 * t308;
-    let t312 = w6z * diw6x_dq2 - iw6x * dw5y_dq2 - (iw6z * dw6x_dq2 - w6x * t138)
-        + 0.013 * t306 + 0.79254 * t307;
-    let t313 = t301 - 0.003 * (w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw5z_dq2)
-        + 0.566 * (w5z * dw5x_dq2 - w5x * t137 + t304);
-    let t314 = 0.003 * (t139 - 2.0 * w5z * t137) + t302 + 0.566 * (t140 - t303);
-    let t315 = da5z_dq2 - 0.566 * (t139 + 2.0 * w5y * dw5y_dq2) - 0.003 * (t140 + t303);
-    let t316 = c6 * t309 - s6 * t310 + 0.63 * t313;
-    let t317 = 0.63 * t314
-        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq2 + 2.0 * w6y * dw6y_dq2) - t302);
-    let t318 = c6 * t311 - s6 * t312 + iw5z * dw5y_dq2 - w5y * t141 + 0.003 * t303
-        - 0.00189 * t315 - 0.356_579_999_999_999_95 * t314;
-    let t319 = w5z * diw5x_dq2 - iw5x * t137 - (iw5z * dw5x_dq2 - w5x * t141)
-        + 0.356_579_999_999_999_95 * t313 - dtau6_dq2;
-    let dtau5_dq2 = s6 * t311 + c6 * t312 + 0.0004 * ddw5z_dq2
-        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.00189 * t313;
-    let t320 = t299 - 0.054 * (-w4y * t136 - w4x * t137 + dddw3y_dq2_dq2)
-        - 0.092 * (-w4z * t136 - t68 * w4x + ddw5z_dq2);
-    let t321 = 0.054 * (t142 - 2.0 * t68 * w4z) + da5z_dq2 - 0.092 * (t143 - t300);
-    let t322 = 0.092 * (t142 - 2.0 * w4y * t137) + da4z_dq2 - 0.054 * (t143 + t300);
-    let t323 = c5 * t316 - s5 * t317 + 1.08 * t320;
-    let t324 = s6 * t309 + c6 * t310 + 0.63 * t315 + 1.08 * t321;
-    let t325 = 1.08 * t322 - (s5 * t316 + c5 * t317);
-    let t326 = c5 * t318 - s5 * t319 - iw4z * t137 - w4y * t146
-        + (t68 * iw4y + w4z * t145) + 0.002 * t300 + 0.09936 * t321
-        - 0.058_320_000_000_000_004 * t322;
-    let t327 = dtau5_dq2 - t68 * iw4x - w4z * t144 + (iw4z * t136 + w4x * t146)
-        + 0.001 * ddw5z_dq2 - 0.09936 * t320;
-    let dtau4_dq2 = -iw4y * t136 - w4x * t145 + (iw4x * t137 + w4y * t144)
-        - 0.001 * dddw3y_dq2_dq2 + 0.058_320_000_000_000_004 * t320
-        - (s5 * t318 + c5 * t319);
-    let t328 = s4 * t323 + c4 * t324;
-    let t329 = t296 - 6.447 * du3_13_dq2;
-    let t330 = 6.447 * du2_12_dq2 + t294 + t297;
-    let t331 = 12.894 * u2_12 + t217 + t295;
-    let t332 = t328 + 4.25 * t330;
-    let dtau3_dq2 = t325 + 4.25 * t331;
-    let dac2x_dq2 = a2y - 0.9 * du2_13_dq2;
-    let dac2y_dq2 = da2y_dq2 - 0.9 * u3_21;
-    let dtau2_dq2 = w3z * t130 - t68 * t150 - (w3z * t149 - t68 * t129)
-        - (c4 * t326 - s4 * t327 + w3z * t147 - t68 * t124 - (w3z * iw3z - t68 * t148)
-            + 27.39975 * t330 - q[2] * t332);
-    let t333 = c2
-        * (t287 + t288 - 0.0203 * t279 + t126 + 2.51 * dw3y - 27.39975 * t289
-            - 0.086_274_999_999_999_99 * t291 + q[2] * t292 + 0.154 * f3z + t132
-            + 0.108 * dw3y + 4.509 * ac2y)
+    let t220 = a2y + 0.154 * du2_13_dq2 - q[2] * du2_12_dq2;
+    let t221 = -q[2] * 2.0 * u2_12 - (da2y_dq2 + 0.154 * u3_21);
+    let t222 = q[2] * du3_13_dq2 - w3z * t60;
+    let t223 = t220 + 0.0203 * du3_21_dq2;
+    let da4z_dq2 = t180 + t221;
+    let t224 = c4 * t222 + s4 * t223;
+    let da5z_dq2 = c4 * t223 - s4 * t222;
+    let t225 = s4 * ddw3y_dq2 - qd[3] * t109;
+    let ddw5z_dq2 = qd[3] * t108 + c4 * ddw3y_dq2;
+    let t226 = qd[4] * dw5y_dq2 + c5 * t225 + s5 * dddw3y_dq2_dq2;
+    let t227 = c5 * dddw3y_dq2_dq2 - s5 * t225 - qd[4] * dw5x_dq2;
+    let t228 = 0.0003 * t227;
+    let t229 = 0.79443 * (w5y * dw5x_dq2 + w5x * dw5y_dq2 - ddw5z_dq2);
+    let t230 = c6 * dn6x_dq2 + s6 * t111 + iw5z * dw5y_dq2 + w5y * diw5z_dq2
+        + (iw5y * t109 + w5z * t112) + 1.247_612_830_000_000_2 * t226
+        - 0.79443 * da5z_dq2;
+    let t231 = t228 + w5z * diw5x_dq2 - iw5x * t109 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2)
+        + 0.001_069_74 * ddw5z_dq2;
+    let dtau5_dq2 = s6 * dn6x_dq2 - c6 * t111 + iw5y * dw5x_dq2 - w5x * t112
+        - (iw5x * dw5y_dq2 + w5y * diw5x_dq2) + 0.001_069_74 * t227
+        + 1.245_012_830_000_000_3 * ddw5z_dq2 + 0.79443 * (c5 * t224 - s5 * da4z_dq2);
+    let t232 = -s5 * df5y_dq2 - c5 * t229
+        + 0.298_259_999_999_999_97 * (-w4y * t108 - w4x * t109 + dddw3y_dq2_dq2);
+    let t233 = -0.298_259_999_999_999_97 * (-2.0 * w4x * t108 - 2.0 * t53 * w4z)
+        - 0.79443 * (w5z * dw5y_dq2 - w5y * t109 + t226);
+    let t234 = 0.298_259_999_999_999_97 * (-w4z * t109 - t53 * w4y + t225)
+        - (c5 * df5y_dq2 - s5 * t229);
+    let t235 = c5 * t230 - s5 * t231 + w4y * diw4z_dq2 - iw4z * t109 - t53 * t94
+        - w4z * t114 + 0.205_973_559_999_999_94 * t225
+        + 0.298_259_999_999_999_97 * da4z_dq2;
+    let t236 = dtau5_dq2 - t53 * iw4x - w4z * t113 - (w4x * diw4z_dq2 - iw4z * t108)
+        + 0.005_365_440_000_000_001 * dddw3y_dq2_dq2;
+    let dtau4_dq2 = (t94 * t108 + w4x * t114) + (iw4x * t109 + w4y * t113)
+        - 0.005_365_440_000_000_001 * ddw5z_dq2
+        - 0.205_973_559_999_999_94 * dddw3y_dq2_dq2 - 0.298_259_999_999_999_97 * t224
+        - (s5 * t230 + c5 * t231);
+    let t237 = s4 * t232 + c4 * t233;
+    let df2x_dq2 = t237 + 27.49911 * du2_12_dq2 + 0.131_340_999_999_999_76 * du3_21_dq2
+        + 6.47 * t220;
+    let dtau3_dq2 = t234 + 54.99822 * u2_12 + t217 + 6.47 * t221;
+    let dtau2_dq2 = -w3z * iw2y - (w3z * t115 - t53 * t102)
+        + 0.558_231_933 * dddw3y_dq2_dq2
+        - (c4 * t235 - s4 * t236 + 27.49911 * t220 - q[2] * df2x_dq2);
+    let t238 = c2
+        * (t214 + t215 - 0.0203 * t206 - 27.49911 * t176
+            - 0.131_340_999_999_999_76 * t178 + q[2] * t219 + 0.154 * f3z + t104
+            + 179.168_329_37 * dw3y)
         + s2
-            * (s4 * t326 + c4 * t327 - 0.0203 * t325 + t127 - qd[1] * t148
-                + 2.51 * ddw3y_dq2 - 27.39975 * t329 - 0.086_274_999_999_999_99 * t331
-                + q[2] * (c4 * t323 - s4 * t324 + 4.25 * t329) + 0.154 * dtau3_dq2 + t133
-                - qd[1] * t150 + 0.108 * ddw3y_dq2 + 4.509 * dac2y_dq2)
+            * (s4 * t235 + c4 * t236 - 0.0203 * t234 - 27.49911 * t222
+                - 0.131_340_999_999_999_76 * t221
+                + q[2] * (c4 * t232 - s4 * t233 + 6.47 * t222 - 27.49911 * du3_13_dq2)
+                + 0.154 * dtau3_dq2 + 179.168_329_37 * ddw3y_dq2
+                - (w3z * diw2z_dq2 - t105))
         + c2
-            * (0.154 * t332
-                - (dtau4_dq2 + 0.0203 * t328 + t125 + qd[1] * t147
-                    - 0.006 * dddw3y_dq2_dq2 + 0.086_274_999_999_999_99 * t330) + t131
-                - qd[1] * t149 + 0.1 * dddw3y_dq2_dq2 - 4.509 * dac2x_dq2)
+            * (t103 + t53 * diw2z_dq2 - qd[1] * t115 + 0.154 * df2x_dq2
+                - (dtau4_dq2 + 0.0203 * t237 + 0.131_340_999_999_999_76 * t220))
         - s2
-            * (0.154 * t293
-                - (n4z + 0.0203 * t286 + t128 - 0.006 * ddw3y_dq2
-                    + 0.086_274_999_999_999_99 * t290) + t134 + 0.1 * ddw3y_dq2
-                - 4.509 * ac2x);
-    let t334 = c4 * u3_13 + s4 * t212;
-    let da5z_dq3 = c4 * t212 - s4 * u3_13;
-    let t335 = s5 * t71 + c5 * t334;
-    let t336 = c5 * t71 - s5 * t334;
-    let t337 = c6 * t335 + s6 * da5z_dq3;
-    let t338 = c6 * da5z_dq3 - s6 * t335;
-    let t339 = 0.51 * t337;
-    let t340 = 0.51 * t338;
-    let t341 = 0.79254 * t338;
-    let t342 = 0.79254 * t337;
-    let t343 = 0.356_579_999_999_999_95 * t335;
-    let t344 = c6 * t339 - s6 * t340 + 0.63 * t335;
-    let t345 = 1.140_000_000_000_000_1 * t336;
-    let t346 = -c6 * t341 - s6 * t342 - 0.00189 * da5z_dq3
-        - 0.356_579_999_999_999_95 * t336;
-    let dtau5_dq3 = c6 * t342 - s6 * t341 + 0.00189 * t335;
-    let t347 = c5 * t344 - s5 * t345 + 1.08 * t334;
-    let t348 = s6 * t339 + c6 * t340 + 1.71 * da5z_dq3;
-    let t349 = -1.08 * t71 - (s5 * t344 + c5 * t345);
-    let t350 = c5 * t346 - s5 * t343 + 0.058_320_000_000_000_004 * t71
-        + 0.09936 * da5z_dq3;
-    let t351 = dtau5_dq3 - 0.09936 * t334;
-    let dtau4_dq3 = 0.058_320_000_000_000_004 * t334 - (s5 * t346 + c5 * t343);
-    let t352 = s4 * t347 + c4 * t348;
-    let t353 = t352 + 4.25 * t212;
-    let dtau3_dq3 = t349 - 4.25 * t71;
-    let t354 = s2
-        * (s4 * t350 + c4 * t351 - 0.0203 * t349 + 0.086_274_999_999_999_99 * t71
-            - 27.39975 * u3_13 + t292 + q[2] * (c4 * t347 - s4 * t348 + 4.25 * u3_13)
-            + 0.154 * dtau3_dq3)
+            * (0.154 * f2x - (n4z + 0.0203 * t213 + 0.131_340_999_999_999_76 * t177)
+                + t106 + idw2y);
+    let t239 = c4 * u3_13 + s4 * t175;
+    let da5z_dq3 = c4 * t175 - s4 * u3_13;
+    let t240 = 0.79443 * da5z_dq3;
+    let dtau5_dq3 = 0.79443 * (s5 * t56 + c5 * t239);
+    let t241 = -0.298_259_999_999_999_97 * t56 - c5 * t240;
+    let dtau4_dq3 = s5 * t240 - 0.298_259_999_999_999_97 * t239;
+    let df2x_dq3 = 6.47 * t175;
+    let t242 = s2
+        * (s4 * t241 + c4 * dtau5_dq3 + 0.131_340_999_999_999_76 * t56 + t216 + t219
+            + q[2] * 6.47 * u3_13 - 0.996_379_999_999_999_9 * t56)
         + c2
-            * (0.154 * t353
-                - (dtau4_dq3 + 0.0203 * t352 + 0.086_274_999_999_999_99 * t212));
-    let da5z_dq4 = -t223 - t224;
-    let t355 = qd[3] * dw4y_dq4 + t222;
-    let ddw5z_dq4 = t220 - t221 - t82;
-    let t356 = c5 * a5z;
-    let t357 = s5 * a5z;
-    let t358 = c5 * t355 - qd[4] * dw6z_dq4;
-    let t359 = -qd[4] * dw5x_dq4 - s5 * t355;
-    let t360 = qd[5] * dw6y_dq4 + c6 * t358 + s6 * ddw5z_dq4;
-    let t361 = c6 * ddw5z_dq4 - s6 * t358 - qd[5] * dw6x_dq4;
-    let t362 = c6 * t356 + s6 * da5z_dq4
-        + 1.554 * (w6z * dw6x_dq4 + w6x * dw6z_dq4 + t361);
-    let t363 = c6 * da5z_dq4 - s6 * t356
-        + 1.554 * (w6z * dw6y_dq4 + w6y * dw6z_dq4 - t360);
-    let t364 = 0.51 * t362;
-    let t365 = 0.51 * t363;
-    let dtau6_dq4 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) - 0.0003 * t359;
-    let t366 = iw6z * dw6y_dq4 + w6y * diw6z_dq4 - (iw6y * dw6z_dq4 + w6z * diw6y_dq4)
-        + 0.013 * t360 - 0.79254 * t363;
-    let t367 = iw6x * dw6z_dq4 + w6z * diw6x_dq4 - (iw6z * dw6x_dq4 + w6x * diw6z_dq4)
-        + 0.013 * t361 + 0.79254 * t362;
-    let t368 = t356 - 0.003 * (w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw5z_dq4)
-        + 0.566 * (w5z * dw5x_dq4 + w5x * dw4y_dq4 + t359);
-    let t369 = 0.003 * (t151 + 2.0 * w5z * dw4y_dq4) - t357 + 0.566 * (t152 - t358);
-    let t370 = da5z_dq4 - 0.566 * (t151 - 2.0 * w5y * dw6z_dq4) - 0.003 * (t152 + t358);
-    let t371 = c6 * t364 - s6 * t365 + 0.63 * t368;
-    let t372 = 0.63 * t369
-        - 0.51 * (t357 - 1.554 * (2.0 * w6x * dw6x_dq4 + 2.0 * w6y * dw6y_dq4));
-    let t373 = c6 * t366 - s6 * t367 + w5y * diw5z_dq4 - iw5z * dw6z_dq4 + 0.003 * t358
-        - 0.00189 * t370 - 0.356_579_999_999_999_95 * t369;
-    let t374 = iw5x * dw4y_dq4 + w5z * diw5x_dq4 - (iw5z * dw5x_dq4 + w5x * diw5z_dq4)
-        + 0.356_579_999_999_999_95 * t368 - dtau6_dq4;
-    let dtau5_dq4 = s6 * t366 + c6 * t367 + 0.0004 * ddw5z_dq4
-        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.00189 * t368;
-    let t375 = a5z - 0.054 * (t111 + w4x * dw4y_dq4) - 0.092 * (t114 + ddw5z_dq4);
-    let t376 = 0.108 * t112 + da5z_dq4 - 0.092 * (t153 - t355);
-    let t377 = 0.092 * (2.0 * t112 + 2.0 * w4y * dw4y_dq4) - 0.054 * (t153 + t355);
-    let t378 = c5 * t371 - s5 * t372 + 1.08 * t375;
-    let t379 = s6 * t364 + c6 * t365 + 0.63 * t370 + 1.08 * t376;
-    let dtau3_dq4 = 1.08 * t377 - (s5 * t371 + c5 * t372);
-    let t380 = c5 * t373 - s5 * t374 + iw4z * dw4y_dq4 - w4z * diw4y_dq4 + 0.002 * t355
-        + 0.09936 * t376 - 0.058_320_000_000_000_004 * t377;
-    let t381 = dtau5_dq4 + w4z * diw4x_dq4 - t117 + 0.001 * ddw5z_dq4 - 0.09936 * t375;
-    let dtau4_dq4 = w4y * iw4y + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
-        + 0.058_320_000_000_000_004 * t375 - (s5 * t373 + c5 * t374);
-    let t382 = t282 + s4 * t378 + t283 + c4 * t379;
-    let t383 = s2
-        * (c4 * t280 + s4 * t380 + c4 * t381 - s4 * t281 - 0.0203 * dtau3_dq4
-            + q[2] * (c4 * t378 - t284 - (t285 + s4 * t379)) + 0.154 * dtau3_dq4)
-        + c2 * (0.154 * t382 - (dtau4_dq4 + 0.0203 * t382));
-    let t384 = t232 - t231;
-    let t385 = qd[4] * dw5y_dq5 + t230;
-    let t386 = t229 - t228 - t86;
-    let t387 = c6 * t385 - qd[5] * t154;
-    let t388 = -qd[5] * dw6x_dq5 - s6 * t385;
-    let t389 = c6 * t234 + 1.554 * (w6z * dw6x_dq5 - w6x * dw5y_dq5 + t388);
-    let t390 = 1.554 * (-w6z * t154 - w6y * dw5y_dq5 - t387) - s6 * t234;
-    let t391 = 0.51 * t389;
-    let t392 = 0.51 * t390;
-    let dtau6_dq5 = iw6y * dw6x_dq5 - w6x * t155 - (w6y * diw6x_dq5 - iw6x * t154)
-        - 0.0003 * t386;
-    let t393 = -iw6z * t154 - w6y * t156 + (iw6y * dw5y_dq5 + w6z * t155) + 0.013 * t387
-        - 0.79254 * t390;
-    let t394 = w6z * diw6x_dq5 - iw6x * dw5y_dq5 - (iw6z * dw6x_dq5 - w6x * t156)
-        + 0.013 * t388 + 0.79254 * t389;
-    let t395 = t234 - 0.003 * (t101 + w5x * dw5y_dq5) + 0.566 * (t104 + t386);
-    let t396 = 0.006 * t102 + t384 + 0.566 * (t157 - t385);
-    let t397 = -0.566 * (2.0 * t102 + 2.0 * w5y * dw5y_dq5) - 0.003 * (t157 + t385);
-    let t398 = c6 * t391 - s6 * t392 + 0.63 * t395;
-    let t399 = 0.63 * t396
-        - 0.51 * (-1.554 * (2.0 * w6x * dw6x_dq5 - 2.0 * w6y * t154) - t384);
-    let t400 = s6 * t391 + c6 * t392 + 0.63 * t397;
-    let t401 = c6 * t393 - s6 * t394 + iw5z * dw5y_dq5 + 0.003 * t385 - 0.00189 * t397
-        - 0.356_579_999_999_999_95 * t396;
-    let t402 = w5z * diw5x_dq5 - t107 + 0.356_579_999_999_999_95 * t395 - dtau6_dq5;
-    let dtau5_dq5 = s6 * t393 + c6 * t394 + 0.00189 * t395
-        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
-    let t403 = c5 * t398 - t268 - (t269 + s5 * t399);
-    let t404 = t266 + s5 * t398 + t267 + c5 * t399;
-    let t405 = c5 * t401 - t272 - (t273 + s5 * t402);
-    let dtau4_dq5 = -(t270 + s5 * t401 + t271 + c5 * t402);
-    let t406 = s4 * t403 + c4 * t400;
-    let t407 = s2
-        * (s4 * t405 + c4 * dtau5_dq5 + 0.0203 * t404 + q[2] * (c4 * t403 - s4 * t400)
-            - 0.154 * t404) + c2 * (0.154 * t406 - (dtau4_dq5 + 0.0203 * t406));
-    let t408 = qd[5] * dw6y_dq6 + t239;
-    let t409 = -t237 - t238 - t90;
-    let t410 = t242 + 1.554 * (t93 + t409);
-    let t411 = -t240 - t241 + 1.554 * (w6z * dw6y_dq6 - t408);
-    let t412 = 0.51 * t410;
-    let t413 = 0.51 * t411;
-    let t414 = iw6z * dw6y_dq6 - w6z * diw6y_dq6 + 0.013 * t408 - 0.79254 * t411;
-    let t415 = t96 - t95 + 0.013 * t409 + 0.79254 * t410;
-    let t416 = c6 * t412 - t253 - (t254 + s6 * t413);
-    let t417 = t251 + s6 * t412 + t252 + c6 * t413;
-    let t418 = c6 * t414 - t257 - (t258 + s6 * t415);
-    let dtau5_dq6 = t255 + s6 * t414 + t256 + c6 * t415;
-    let t419 = c5 * t416 - s5 * t159;
-    let t420 = c5 * t159 + s5 * t416;
-    let t421 = s5 * dtau6_dq6 + c5 * t418;
-    let dtau4_dq6 = -(s5 * t418 - c5 * dtau6_dq6);
-    let t422 = s4 * t419 + c4 * t417;
-    let t423 = s2
-        * (s4 * t421 + c4 * dtau5_dq6 + 0.0203 * t420 + q[2] * (c4 * t419 - s4 * t417)
-            - 0.154 * t420) + c2 * (0.154 * t422 - (dtau4_dq6 + 0.0203 * t422));
-    let t424 = -dtau2_dq2 - l21 * t333;
-    let t425 = t135 * t333 - dtau3_dq2 - l32 * t424;
-    let t426 = -dtau4_dq2 - l41 * t333 - l42 * t424 - l43 * t425;
-    let t427 = -dtau5_dq2 - l51 * t333 - l52 * t424 - l53 * t425 - l54 * t426;
+            * (0.996_379_999_999_999_9 * t175
+                - (dtau4_dq3 + 0.131_340_999_999_999_76 * t175));
+    let da5z_dq4 = -t185 - t186;
+    let t243 = qd[3] * dw4y_dq4 + t184;
+    let ddw5z_dq4 = t182 - t183 - t67;
+    let t244 = c5 * t243 - qd[4] * dw6z_dq4;
+    let t245 = -qd[4] * dw5x_dq4 - s5 * t243;
+    let t246 = 0.0003 * t245;
+    let t247 = 0.79443 * (w5y * dw5x_dq4 - w5x * dw6z_dq4 - ddw5z_dq4);
+    let t248 = c6 * dn6x_dq4 + s6 * t116 + w5y * diw5z_dq4 - iw5z * dw6z_dq4
+        - (iw5y * dw4y_dq4 + w5z * diw5y_dq4) + 1.247_612_830_000_000_2 * t244
+        - 0.79443 * da5z_dq4;
+    let t249 = t246 + iw5x * dw4y_dq4 + w5z * diw5x_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4) + 0.001_069_74 * ddw5z_dq4;
+    let dtau5_dq4 = s6 * dn6x_dq4 - c6 * t116 + iw5y * dw5x_dq4 + w5x * diw5y_dq4
+        - (w5y * diw5x_dq4 - iw5x * dw6z_dq4) + 0.001_069_74 * t245
+        + 1.245_012_830_000_000_3 * ddw5z_dq4 + 0.79443 * c5 * a5z;
+    let t250 = 0.298_259_999_999_999_97 * (w4y * w4y + w4x * dw4y_dq4) - s5 * df5y_dq4
+        - c5 * t247;
+    let t251 = -0.596_519_999_999_999_9 * t91
+        - 0.79443 * (w5y * dw4y_dq4 - w5z * dw6z_dq4 + t244);
+    let dtau3_dq4 = 0.298_259_999_999_999_97 * (w4z * dw4y_dq4 + t243)
+        - (c5 * df5y_dq4 - s5 * t247);
+    let t252 = c5 * t248 - s5 * t249 + iw4z * dw4y_dq4 - w4y * t117
+        + 0.205_973_559_999_999_94 * t243;
+    let t253 = w4z * diw4x_dq4 - (t95 - w4x * t117) + dtau5_dq4;
+    let dtau4_dq4 = -w4y * t94 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
+        - 0.005_365_440_000_000_001 * ddw5z_dq4 - 0.298_259_999_999_999_97 * a5z
+        - (s5 * t248 + c5 * t249);
+    let df2x_dq4 = t209 + s4 * t250 + t210 + c4 * t251;
+    let t254 = s2
+        * (c4 * t207 + s4 * t252 + c4 * t253 - s4 * t208 - 0.0203 * dtau3_dq4
+            + q[2] * (c4 * t250 - t211 - (t212 + s4 * t251)) + 0.154 * dtau3_dq4)
+        + c2 * (0.154 * df2x_dq4 - (dtau4_dq4 + 0.0203 * df2x_dq4));
+    let t255 = qd[4] * dw5y_dq5 + t192;
+    let t256 = t191 - t190 - t71;
+    let t257 = 0.0003 * t256;
+    let t258 = 0.79443 * (w5z * dw5y_dq5 + t255);
+    let t259 = c6 * dn6x_dq5 + s6 * t119 + iw5z * dw5y_dq5 + w5y * diw5z_dq5
+        + 1.247_612_830_000_000_2 * t255;
+    let t260 = w5z * diw5x_dq5 - (t85 + w5x * diw5z_dq5) + t257;
+    let dtau5_dq5 = s6 * dn6x_dq5 - c6 * t119 + w5y * iw5y
+        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5) + 0.001_069_74 * t256
+        + 0.79443 * (-s5 * t187 - c5 * a4z);
+    let t261 = -(t90 + s5 * df5y_dq5) - (c5 * t120 + t199);
+    let t262 = t89 + c5 * df5y_dq5 - (s5 * t120 + t198);
+    let t263 = c5 * t259 - t202 - (t203 + s5 * t260);
+    let dtau4_dq5 = -(t200 + s5 * t259 + t201 + c5 * t260);
+    let df2x_dq5 = s4 * t261 - c4 * t258;
+    let t264 = s2
+        * (s4 * t263 + c4 * dtau5_dq5 + 0.0203 * t262 + q[2] * (c4 * t261 + s4 * t258)
+            - 0.154 * t262) + c2 * (0.154 * df2x_dq5 - (dtau4_dq5 + 0.0203 * df2x_dq5));
+    let t265 = -dtau2_dq2 - l21 * t238;
+    let t266 = t107 * t238 - dtau3_dq2 - l32 * t265;
+    let t267 = -dtau4_dq2 - l41 * t238 - l42 * t265 - l43 * t266;
+    let t268 = -dtau5_dq2 - l51 * t238 - l52 * t265 - l53 * t266 - l54 * t267;
     let dqdd6_dq2 = dqdd6_dtau6
-        * (-dtau6_dq2 - l61 * t333 - l62 * t424 - l63 * t425 - l64 * t426 - l65 * t427);
-    let dqdd5_dq2 = inv_d5 * t427 - l65 * dqdd6_dq2;
-    let dqdd4_dq2 = inv_d4 * t426 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
-    let dqdd3_dq2 = inv_d3 * t425 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2;
-    let dqdd2_dq2 = inv_d2 * t424 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+        * (t228 - l61 * t238 - l62 * t265 - l63 * t266 - l64 * t267 - l65 * t268);
+    let dqdd5_dq2 = inv_d5 * t268 - l65 * dqdd6_dq2;
+    let dqdd4_dq2 = inv_d4 * t267 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2 = inv_d3 * t266 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2;
+    let dqdd2_dq2 = inv_d2 * t265 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2;
-    let dqdd1_dq2 = inv_d1 * t333 - l21 * dqdd2_dq2 + t135 * dqdd3_dq2 - l41 * dqdd4_dq2
+    let dqdd1_dq2 = inv_d1 * t238 - l21 * dqdd2_dq2 + t107 * dqdd3_dq2 - l41 * dqdd4_dq2
         - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
-    let t428 = c4 * t350 - s4 * t351 + 27.39975 * t212 - (t293 + q[2] * t353)
-        - l21 * t354;
-    let t429 = t135 * t354 - dtau3_dq3 - l32 * t428;
-    let t430 = -dtau4_dq3 - l41 * t354 - l42 * t428 - l43 * t429;
-    let t431 = -dtau5_dq3 - l51 * t354 - l52 * t428 - l53 * t429 - l54 * t430;
+    let t269 = t218 + c4 * t241 - s4 * dtau5_dq3 - (f2x + q[2] * df2x_dq3) - l21 * t242;
+    let t270 = 6.47 * t56 + t107 * t242 - l32 * t269;
+    let t271 = -dtau4_dq3 - l41 * t242 - l42 * t269 - l43 * t270;
+    let t272 = -dtau5_dq3 - l51 * t242 - l52 * t269 - l53 * t270 - l54 * t271;
     let dqdd6_dq3 = dqdd6_dtau6
-        * (-l61 * t354 - l62 * t428 - l63 * t429 - l64 * t430 - l65 * t431);
-    let dqdd5_dq3 = inv_d5 * t431 - l65 * dqdd6_dq3;
-    let dqdd4_dq3 = inv_d4 * t430 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
-    let dqdd3_dq3 = inv_d3 * t429 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3;
-    let dqdd2_dq3 = inv_d2 * t428 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+        * (-l61 * t242 - l62 * t269 - l63 * t270 - l64 * t271 - l65 * t272);
+    let dqdd5_dq3 = inv_d5 * t272 - l65 * dqdd6_dq3;
+    let dqdd4_dq3 = inv_d4 * t271 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3 = inv_d3 * t270 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3;
+    let dqdd2_dq3 = inv_d2 * t269 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3;
-    let dqdd1_dq3 = inv_d1 * t354 - l21 * dqdd2_dq3 + t135 * dqdd3_dq3 - l41 * dqdd4_dq3
+    let dqdd1_dq3 = inv_d1 * t242 - l21 * dqdd2_dq3 + t107 * dqdd3_dq3 - l41 * dqdd4_dq3
         - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
-    let t432 = c4 * t380 - t287 - (t288 + s4 * t381) - q[2] * t382 - l21 * t383;
-    let t433 = t135 * t383 - dtau3_dq4 - l32 * t432;
-    let t434 = -dtau4_dq4 - l41 * t383 - l42 * t432 - l43 * t433;
-    let t435 = -dtau5_dq4 - l51 * t383 - l52 * t432 - l53 * t433 - l54 * t434;
+    let t273 = c4 * t252 - t214 - (t215 + s4 * t253) - q[2] * df2x_dq4 - l21 * t254;
+    let t274 = t107 * t254 - dtau3_dq4 - l32 * t273;
+    let t275 = -dtau4_dq4 - l41 * t254 - l42 * t273 - l43 * t274;
+    let t276 = -dtau5_dq4 - l51 * t254 - l52 * t273 - l53 * t274 - l54 * t275;
     let dqdd6_dq4 = dqdd6_dtau6
-        * (-dtau6_dq4 - l61 * t383 - l62 * t432 - l63 * t433 - l64 * t434 - l65 * t435);
-    let dqdd5_dq4 = inv_d5 * t435 - l65 * dqdd6_dq4;
-    let dqdd4_dq4 = inv_d4 * t434 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
-    let dqdd3_dq4 = inv_d3 * t433 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4;
-    let dqdd2_dq4 = inv_d2 * t432 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+        * (t246 - l61 * t254 - l62 * t273 - l63 * t274 - l64 * t275 - l65 * t276);
+    let dqdd5_dq4 = inv_d5 * t276 - l65 * dqdd6_dq4;
+    let dqdd4_dq4 = inv_d4 * t275 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4 = inv_d3 * t274 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4;
+    let dqdd2_dq4 = inv_d2 * t273 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4;
-    let dqdd1_dq4 = inv_d1 * t383 - l21 * dqdd2_dq4 + t135 * dqdd3_dq4 - l41 * dqdd4_dq4
+    let dqdd1_dq4 = inv_d1 * t254 - l21 * dqdd2_dq4 + t107 * dqdd3_dq4 - l41 * dqdd4_dq4
         - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
-    let t436 = c4 * t405 - s4 * dtau5_dq5 - q[2] * t406 - l21 * t407;
-    let t437 = t404 + t135 * t407 - l32 * t436;
-    let t438 = -dtau4_dq5 - l41 * t407 - l42 * t436 - l43 * t437;
-    let t439 = -dtau5_dq5 - l51 * t407 - l52 * t436 - l53 * t437 - l54 * t438;
+    let t277 = c4 * t263 - s4 * dtau5_dq5 - q[2] * df2x_dq5 - l21 * t264;
+    let t278 = t262 + t107 * t264 - l32 * t277;
+    let t279 = -dtau4_dq5 - l41 * t264 - l42 * t277 - l43 * t278;
+    let t280 = -dtau5_dq5 - l51 * t264 - l52 * t277 - l53 * t278 - l54 * t279;
     let dqdd6_dq5 = dqdd6_dtau6
-        * (-dtau6_dq5 - l61 * t407 - l62 * t436 - l63 * t437 - l64 * t438 - l65 * t439);
-    let dqdd5_dq5 = inv_d5 * t439 - l65 * dqdd6_dq5;
-    let dqdd4_dq5 = inv_d4 * t438 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
-    let dqdd3_dq5 = inv_d3 * t437 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5;
-    let dqdd2_dq5 = inv_d2 * t436 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+        * (t257 - l61 * t264 - l62 * t277 - l63 * t278 - l64 * t279 - l65 * t280);
+    let dqdd5_dq5 = inv_d5 * t280 - l65 * dqdd6_dq5;
+    let dqdd4_dq5 = inv_d4 * t279 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5 = inv_d3 * t278 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5;
+    let dqdd2_dq5 = inv_d2 * t277 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5;
-    let dqdd1_dq5 = inv_d1 * t407 - l21 * dqdd2_dq5 + t135 * dqdd3_dq5 - l41 * dqdd4_dq5
+    let dqdd1_dq5 = inv_d1 * t264 - l21 * dqdd2_dq5 + t107 * dqdd3_dq5 - l41 * dqdd4_dq5
         - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
-    let t440 = c4 * t421 - s4 * dtau5_dq6 - q[2] * t422 - l21 * t423;
-    let t441 = t420 + t135 * t423 - l32 * t440;
-    let t442 = -dtau4_dq6 - l41 * t423 - l42 * t440 - l43 * t441;
-    let t443 = -dtau5_dq6 - l51 * t423 - l52 * t440 - l53 * t441 - l54 * t442;
+    let t281 = c4 * t122 - s4 * dtau5_dq6 - l21 * t124;
+    let t282 = t107 * t124 - l32 * t281;
+    let t283 = t123 - l41 * t124 - l42 * t281 - l43 * t282;
+    let t284 = -dtau5_dq6 - l51 * t124 - l52 * t281 - l53 * t282 - l54 * t283;
     let dqdd6_dq6 = dqdd6_dtau6
-        * (-dtau6_dq6 - l61 * t423 - l62 * t440 - l63 * t441 - l64 * t442 - l65 * t443);
-    let dqdd5_dq6 = inv_d5 * t443 - l65 * dqdd6_dq6;
-    let dqdd4_dq6 = inv_d4 * t442 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6 = inv_d3 * t441 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6;
-    let dqdd2_dq6 = inv_d2 * t440 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+        * (-l61 * t124 - l62 * t281 - l63 * t282 - l64 * t283 - l65 * t284);
+    let dqdd5_dq6 = inv_d5 * t284 - l65 * dqdd6_dq6;
+    let dqdd4_dq6 = inv_d4 * t283 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6 = inv_d3 * t282 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6;
+    let dqdd2_dq6 = inv_d2 * t281 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6;
-    let dqdd1_dq6 = inv_d1 * t423 - l21 * dqdd2_dq6 + t135 * dqdd3_dq6 - l41 * dqdd4_dq6
+    let dqdd1_dq6 = inv_d1 * t124 - l21 * dqdd2_dq6 + t107 * dqdd3_dq6 - l41 * dqdd4_dq6
         - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
-    let t444 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t445 = -dtau3_dqd1 - t135 * dtau1_dqd1 - l32 * t444;
-    let t446 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t444 - l43 * t445;
-    let t447 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t444 - l53 * t445 - l54 * t446;
+    let t285 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t286 = -dtau3_dqd1 - t107 * dtau1_dqd1 - l32 * t285;
+    let t287 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t285 - l43 * t286;
+    let t288 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t285 - l53 * t286 - l54 * t287;
     let dqdd6_dqd1 = dqdd6_dtau6
-        * (l61 * dtau1_dqd1 - dtau1_dqd6 - l62 * t444 - l63 * t445 - l64 * t446
-            - l65 * t447);
-    let dqdd5_dqd1 = inv_d5 * t447 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t446 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t445 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t285 - l63 * t286 - l64 * t287
+            - l65 * t288);
+    let dqdd5_dqd1 = inv_d5 * t288 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t287 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1 = inv_d3 * t286 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t444 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t285 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
-    let dqdd1_dqd1 = t135 * dqdd3_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1
+    let dqdd1_dqd1 = t107 * dqdd3_dqd1 - inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t448 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t449 = -dtau3_dqd2 - t135 * dtau1_dqd2 - l32 * t448;
-    let t450 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t448 - l43 * t449;
-    let t451 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t448 - l53 * t449 - l54 * t450;
+    let t289 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t290 = -dtau3_dqd2 - t107 * dtau1_dqd2 - l32 * t289;
+    let t291 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t289 - l43 * t290;
+    let t292 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t289 - l53 * t290 - l54 * t291;
     let dqdd6_dqd2 = dqdd6_dtau6
-        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t448 - l63 * t449 - l64 * t450
-            - l65 * t451);
-    let dqdd5_dqd2 = inv_d5 * t451 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t450 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t449 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t289 - l63 * t290 - l64 * t291
+            - l65 * t292);
+    let dqdd5_dqd2 = inv_d5 * t292 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t291 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2 = inv_d3 * t290 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t448 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t289 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
-    let dqdd1_dqd2 = t135 * dqdd3_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2
+    let dqdd1_dqd2 = t107 * dqdd3_dqd2 - inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t452 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t453 = -t135 * dtau1_dqd3 - l32 * t452;
-    let t454 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t452 - l43 * t453;
-    let t455 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t452 - l53 * t453 - l54 * t454;
+    let t293 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t294 = -t107 * dtau1_dqd3 - l32 * t293;
+    let t295 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t293 - l43 * t294;
+    let t296 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t293 - l53 * t294 - l54 * t295;
     let dqdd6_dqd3 = dqdd6_dtau6
-        * (l61 * dtau1_dqd3 - l62 * t452 - l63 * t453 - l64 * t454 - l65 * t455);
-    let dqdd5_dqd3 = inv_d5 * t455 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t454 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t453 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        * (l61 * dtau1_dqd3 - l62 * t293 - l63 * t294 - l64 * t295 - l65 * t296);
+    let dqdd5_dqd3 = inv_d5 * t296 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t295 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3 = inv_d3 * t294 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t452 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t293 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
-    let dqdd1_dqd3 = t135 * dqdd3_dqd3 - inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3
+    let dqdd1_dqd3 = t107 * dqdd3_dqd3 - inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let t456 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t457 = -dtau3_dqd4 - t135 * dtau1_dqd4 - l32 * t456;
-    let t458 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t456 - l43 * t457;
-    let t459 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t456 - l53 * t457 - l54 * t458;
+    let t297 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t298 = -dtau3_dqd4 - t107 * dtau1_dqd4 - l32 * t297;
+    let t299 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t297 - l43 * t298;
+    let t300 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t297 - l53 * t298 - l54 * t299;
     let dqdd6_dqd4 = dqdd6_dtau6
-        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t456 - l63 * t457 - l64 * t458
-            - l65 * t459);
-    let dqdd5_dqd4 = inv_d5 * t459 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t458 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t457 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t297 - l63 * t298 - l64 * t299
+            - l65 * t300);
+    let dqdd5_dqd4 = inv_d5 * t300 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t299 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4 = inv_d3 * t298 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t456 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t297 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
-    let dqdd1_dqd4 = t135 * dqdd3_dqd4 - inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4
+    let dqdd1_dqd4 = t107 * dqdd3_dqd4 - inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let t460 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t461 = -dtau3_dqd5 - t135 * dtau1_dqd5 - l32 * t460;
-    let t462 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t460 - l43 * t461;
-    let t463 = l51 * dtau1_dqd5 - l52 * t460 - l53 * t461 - l54 * t462;
+    let t301 = l21 * dtau1_dqd5 - dtau2_dqd5;
+    let t302 = -dtau3_dqd5 - t107 * dtau1_dqd5 - l32 * t301;
+    let t303 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t301 - l43 * t302;
+    let t304 = l51 * dtau1_dqd5 - l52 * t301 - l53 * t302 - l54 * t303;
     let dqdd6_dqd5 = dqdd6_dtau6
-        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t460 - l63 * t461 - l64 * t462
-            - l65 * t463);
-    let dqdd5_dqd5 = inv_d5 * t463 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t462 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t461 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t301 - l63 * t302 - l64 * t303
+            - l65 * t304);
+    let dqdd5_dqd5 = inv_d5 * t304 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t303 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5 = inv_d3 * t302 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t460 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t301 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
-    let dqdd1_dqd5 = t135 * dqdd3_dqd5 - inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5
+    let dqdd1_dqd5 = t107 * dqdd3_dqd5 - inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t464 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t465 = -t135 * dtau1_dqd6 - l32 * t464;
-    let t466 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t464 - l43 * t465;
-    let t467 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t464 - l53 * t465 - l54 * t466;
+    let t305 = l21 * dtau6_dqd1 - dtau2_dqd6;
+    let t306 = -t107 * dtau6_dqd1 - l32 * t305;
+    let t307 = l41 * dtau6_dqd1 - dtau4_dqd6 - l42 * t305 - l43 * t306;
+    let t308 = l51 * dtau6_dqd1 - dtau5_dqd6 - l52 * t305 - l53 * t306 - l54 * t307;
     let dqdd6_dqd6 = dqdd6_dtau6
-        * (l61 * dtau1_dqd6 - l62 * t464 - l63 * t465 - l64 * t466 - l65 * t467);
-    let dqdd5_dqd6 = inv_d5 * t467 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t466 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t465 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+        * (l61 * dtau6_dqd1 - l62 * t305 - l63 * t306 - l64 * t307 - l65 * t308);
+    let dqdd5_dqd6 = inv_d5 * t308 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t307 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6 = inv_d3 * t306 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t464 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t305 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6 = t135 * dqdd3_dqd6 - inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6
+    let dqdd1_dqd6 = t107 * dqdd3_dqd6 - inv_d1 * dtau6_dqd1 - l21 * dqdd2_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let t468 = t135 + l21 * l32;
-    let t469 = l21 * l42 - l41 - l43 * t468;
-    let t470 = l21 * l52 - l51 - l53 * t468 - l54 * t469;
+    let t309 = t107 + l21 * l32;
+    let t310 = l21 * l42 - l41 - l43 * t309;
+    let t311 = l21 * l52 - l51 - l53 * t309 - l54 * t310;
     let dqdd6_dtau1 = dqdd6_dtau6
-        * (l21 * l62 - l61 - l63 * t468 - l64 * t469 - l65 * t470);
-    let dqdd5_dtau1 = inv_d5 * t470 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t469 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t468 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        * (l21 * l62 - l61 - l63 * t309 - l64 * t310 - l65 * t311);
+    let dqdd5_dtau1 = inv_d5 * t311 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t310 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1 = inv_d3 * t309 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
-    let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 + t135 * dqdd3_dtau1 - l41 * dqdd4_dtau1
+    let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 + t107 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let t471 = l32 * l43 - l42;
-    let t472 = l32 * l53 - l52 - l54 * t471;
-    let dqdd6_dtau2 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t471 - l65 * t472);
-    let dqdd5_dtau2 = inv_d5 * t472 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t471 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t312 = l32 * l43 - l42;
+    let t313 = l32 * l53 - l52 - l54 * t312;
+    let dqdd6_dtau2 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t312 - l65 * t313);
+    let dqdd5_dtau2 = inv_d5 * t313 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t312 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2 - l52 * dqdd5_dtau2
         - l62 * dqdd6_dtau2;
-    let dqdd1_dtau2 = t135 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
+    let dqdd1_dtau2 = t107 * dqdd3_dtau2 - l21 * dqdd2_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let t473 = l43 * l54 - l53;
-    let dqdd6_dtau3 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t473);
-    let dqdd5_dtau3 = inv_d5 * t473 - l65 * dqdd6_dtau3;
+    let t314 = l43 * l54 - l53;
+    let dqdd6_dtau3 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t314);
+    let dqdd5_dtau3 = inv_d5 * t314 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3;
     let dqdd2_dtau3 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
         - l62 * dqdd6_dtau3;
-    let dqdd1_dtau3 = t135 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
+    let dqdd1_dtau3 = t107 * dqdd3_dtau3 - l21 * dqdd2_dtau3 - l41 * dqdd4_dtau3
         - l51 * dqdd5_dtau3 - l61 * dqdd6_dtau3;
     let dqdd6_dtau4 = dqdd6_dtau6 * (l54 * l65 - l64);
     let dqdd5_dtau4 = -l54 * inv_d5 - l65 * dqdd6_dtau4;
@@ -4492,7 +3646,7 @@ pub fn forward_dynamics_derivatives(
     let dqdd3_dtau4 = -l43 * dqdd4_dtau4 - l53 * dqdd5_dtau4 - l63 * dqdd6_dtau4;
     let dqdd2_dtau4 = -l32 * dqdd3_dtau4 - l42 * dqdd4_dtau4 - l52 * dqdd5_dtau4
         - l62 * dqdd6_dtau4;
-    let dqdd1_dtau4 = t135 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
+    let dqdd1_dtau4 = t107 * dqdd3_dtau4 - l21 * dqdd2_dtau4 - l41 * dqdd4_dtau4
         - l51 * dqdd5_dtau4 - l61 * dqdd6_dtau4;
     let dqdd5_dtau6 = -l65 * dqdd6_dtau6;
     let dqdd5_dtau5 = inv_d5 - l65 * dqdd5_dtau6;
@@ -4500,13 +3654,13 @@ pub fn forward_dynamics_derivatives(
     let dqdd3_dtau5 = -l43 * dqdd4_dtau5 - l63 * dqdd5_dtau6 - l53 * dqdd5_dtau5;
     let dqdd2_dtau5 = -l32 * dqdd3_dtau5 - l62 * dqdd5_dtau6 - l42 * dqdd4_dtau5
         - l52 * dqdd5_dtau5;
-    let dqdd1_dtau5 = t135 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
+    let dqdd1_dtau5 = t107 * dqdd3_dtau5 - l21 * dqdd2_dtau5 - l41 * dqdd4_dtau5
         - l51 * dqdd5_dtau5 - l61 * dqdd5_dtau6;
     let dqdd4_dtau6 = -l54 * dqdd5_dtau6 - l64 * dqdd6_dtau6;
     let dqdd3_dtau6 = -l43 * dqdd4_dtau6 - l53 * dqdd5_dtau6 - l63 * dqdd6_dtau6;
     let dqdd2_dtau6 = -l32 * dqdd3_dtau6 - l52 * dqdd5_dtau6 - l42 * dqdd4_dtau6
         - l62 * dqdd6_dtau6;
-    let dqdd1_dtau6 = t135 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
+    let dqdd1_dtau6 = t107 * dqdd3_dtau6 - l21 * dqdd2_dtau6 - l41 * dqdd4_dtau6
         - l51 * dqdd5_dtau6 - l61 * dqdd6_dtau6;
     (
         [
@@ -4998,13 +4152,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (138 mul, 100 add, 0 div, 4 trig).
+/// Computed in the unrolled recursion (119 mul, 82 add, 0 div, 3 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5012,81 +4168,62 @@ pub fn joint_wrenches_loaded(
     clippy::similar_names,
     reason = "names index joints and entries: `c3m4` and `c23m4`, `t11` and `t101`"
 )]
-#[allow(clippy::too_many_lines, reason = "the formula, unrolled")]
 pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
-    let ([s2, s4, s5, s6], [c2, c4, c5, c6]) = Real::sin_cos_array([
-        q[1],
-        q[3],
-        q[4],
-        q[5],
-    ]);
-    let t1 = 1.244_607_160_000_000_2 * c6;
-    let t2 = 1.244_607_160_000_000_2 * s6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let t3 = s6 * t1;
-    let t4 = c6 * t2;
-    let ir6_13 = t3 - t4;
-    let t5 = t4 - t3;
-    let ic5_11 = ir6_11 + 0.204_829_949_999_999_93;
-    let ic5_33 = ir6_11 + 0.000_405_669_999_999_988_2;
+    let ([s2, s4, s5], [c2, c4, c5]) = Real::sin_cos_array([q[1], q[3], q[4]]);
     let hr5x = 0.79443 * s5;
     let hr5z = 0.79443 * c5;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.202_124_279_999_999_93 * s5;
-    let t8 = -0.001_069_74 * s5;
-    let ir5_12 = c5 * ir6_13 + t8;
-    let t9 = s5 * ic5_11;
-    let t10 = 0.202_124_279_999_999_93 * c5;
-    let t11 = -0.001_069_74 * c5;
-    let m45 = t11 - s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = c5 * t7 - s5 * t6;
-    let t12 = t8 + c5 * t5;
-    let ir5_23 = t11 - s5 * t5;
-    let t13 = s5 * t10 - c5 * t9;
-    let ir5_33 = s5 * t9 + c5 * t10;
-    let hc4z = hr5z - 0.09936;
-    let ic4_11 = ir5_11 + 0.014_290_4;
-    let ic4_22 = ic5_33 + 0.010_141_12;
-    let ic4_23 = ir5_23 - 0.005_365_440_000_000_001;
-    let t14 = m45 - 0.005_365_440_000_000_001;
-    let ic4_33 = ir5_33 + 0.004_149_28;
+    let t1 = 1.247_612_830_000_000_2 * c5;
+    let n6at4x = 0.0003 * s5;
+    let t2 = 0.001_069_74 * s5;
+    let t3 = 1.247_612_830_000_000_2 * s5;
+    let m46 = 0.0003 * c5;
+    let m45 = -0.001_069_74 * c5;
+    let ir5_11 = c5 * t1 + s5 * n6at4x;
+    let ir5_13 = c5 * n6at4x - s5 * t1;
+    let t4 = s5 * m46 - c5 * t3;
+    let ir5_33 = s5 * t3 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.205_973_559_999_999_94;
+    let ic4_23 = m45 - 0.005_365_440_000_000_001;
+    let ic4_33 = ir5_33 + 0.205_973_559_999_999_94;
     let hr4x = c4 * hr5x - 0.298_259_999_999_999_97 * s4;
-    let t15 = s4 * hr5x;
-    let t16 = 0.298_259_999_999_999_97 * c4;
-    let hr4y = t15 + t16;
-    let t17 = c4 * ir5_12;
-    let ir4_13 = c4 * ir5_13 - s4 * ic4_23;
-    let t18 = s4 * ic4_11 + c4 * t12;
-    let t19 = s4 * ir5_12;
-    let t20 = t19 + c4 * ic4_22;
-    let ir4_23 = s4 * ir5_13 + c4 * ic4_23;
-    let ir4_11 = c4 * (c4 * ic4_11 - s4 * t12) - s4 * (t17 - s4 * ic4_22);
-    let ir4_22 = s4 * t18 + c4 * t20;
-    let ir3_13 = -(c4 * t18 - s4 * t20 - 0.0203 * hr4y);
-    let t21 = 0.0406 * hr4x;
-    let hc3x = hr4x + 0.131_340_999_999_999_99;
-    let hc3z = hc4z - 27.39975;
-    let ic3_11 = ir4_11 + 179.156_188_249_999_99;
-    let ic3_22 = ir4_22 + t21 + 179.158_854_472_3;
-    let ir3_23 = c4 * t13 - s4 * t14 - 0.0203 * hc4z + 0.556_214_924_999_999_9;
-    let ic3_33 = ic4_33 + t21 + 0.008_666_222_299_989_517;
-    let n3at2x = 0.99638 - hc3x;
-    let t22 = 6.470_000_000_000_001 * q[2] * q[2];
-    let t23 = 2.0 * q[2] * hc3z;
-    let t24 = -0.308 * hc3x;
-    let t25 = q[2] * hr4y;
-    let ic2_12 = t25 - ir4_23;
+    let t5 = s4 * hr5x;
+    let t6 = 0.298_259_999_999_999_97 * c4;
+    let hr4y = t5 + t6;
+    let t7 = s4 * t2;
+    let t8 = -c4 * t2;
+    let n5at3x = t8 - 1.245_012_830_000_000_3 * s4;
+    let t9 = -s4 * ic4_23;
+    let ir4_13 = c4 * ir5_13 + t9;
+    let t10 = t8 + s4 * ic4_11;
+    let t11 = 1.245_012_830_000_000_3 * c4 - t7;
+    let t12 = c4 * ic4_23;
+    let ir4_23 = s4 * ir5_13 + t12;
+    let ir4_11 = c4 * (c4 * ic4_11 + t7) - s4 * n5at3x;
+    let ir4_22 = s4 * t10 + c4 * t11;
+    let ir3_13 = -(c4 * t10 - s4 * t11 - 0.0203 * hr4y);
+    let t13 = 0.0406 * hr4x;
+    let ic3_22 = ir4_22 + t13;
+    let ir3_23 = t9 + c4 * t4 - 0.016_126_928_999_999_998 * c5;
+    let ic3_33 = ic4_33 + t13;
+    let hc3x = hr4x + 0.131_340_999_999_999_76;
+    let hc3z = hr5z - 27.49911;
+    let hc2z = 0.996_379_999_999_999_9 - hc3x;
+    let t14 = 6.47 * q[2] * q[2];
+    let t15 = 2.0 * q[2] * hc3z;
+    let t16 = -0.308 * hc3x;
+    let t17 = q[2] * hr4y;
+    let ic2_12 = t17 - ir4_23;
     let ic2_13 = ir3_13 - 0.154 * hr4y;
-    let ic2_23 = ir3_23 + 0.99638 * q[2] + 0.154 * hc3z - q[2] * hc3x;
-    let ic2_11 = ic3_22 + t22 + t23 + t24 + 4.319_542_52;
-    let ic2_22 = ic3_33 + t24 + 4.311_542_52;
-    let ic2_33 = ic3_11 + t22 + t23 + 0.018;
+    let ic2_22 = ic3_33 + t16 + 0.153_442_52;
+    let ic2_11 = ic3_22 + t14 + t15 + t16 + 179.321_771_89;
+    let ic2_23 = ir3_23 + 0.996_379_999_999_999_9 * q[2] + 0.154 * hc3z - q[2] * hc3x
+        + 0.558_231_933;
+    let ic2_33 = ir4_11 + t14 + t15 + 179.184_329_369_999_97;
     let m12 = -s2 * ic2_13 - c2 * ic2_23;
-    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t25 - (s4 * t13 + c4 * t14)))
+    let ir2_33 = -s2 * (-s2 * ic2_11 - c2 * (t17 - (t12 + s4 * t4)))
         - c2 * (-s2 * ic2_12 - c2 * ic2_22);
-    let ic1_33 = ir2_33 + 0.368_433_222_500_000_05;
-    let f4at3x = -t15 - t16;
+    let ic1_33 = ir2_33 + 4.535_199_444_799_991;
+    let f4at3x = -t5 - t6;
     let n4at3z = ic4_33 + 0.0203 * hr4x;
     let n4at2x = ir4_23 + q[2] * f4at3x;
     let n4at2y = 0.154 * hr4x - n4at3z;
@@ -5094,29 +4231,25 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let m14 = -s2 * n4at2x - c2 * n4at2y;
     let f5at3x = c4 * hr5z;
     let f5at3y = s4 * hr5z;
-    let n5at3x = t17 - s4 * ic5_33;
-    let n5at3y = t19 + c4 * ic5_33 + 0.016_126_928_999_999_998 * s5;
+    let n5at3y = t11 + 0.016_126_928_999_999_998 * s5;
     let n5at3z = m45 + 0.0203 * f5at3y;
     let n5at2x = n5at3y + q[2] * f5at3x - 0.122_342_219_999_999_99 * s5;
     let n5at2y = 0.154 * f5at3y - n5at3z;
     let m25 = q[2] * f5at3y - n5at3x;
     let m15 = -s2 * n5at2x - c2 * n5at2y;
-    let n6at4x = 0.0003 * s5;
-    let m46 = 0.0003 * c5;
     let n6at3x = c4 * n6at4x;
     let n6at3y = s4 * n6at4x;
     let m16 = c2 * m46 - s2 * n6at3y;
     let m11 = ic1_33 + 0.953;
     let m22 = ic2_33 + 2.193;
     let m44 = ic4_33 + 0.106;
-    let m55 = ic5_33 + 0.097;
-    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 - qd[0] * qd[2] * s2 * n3at2x
+    0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 - qd[0] * qd[2] * s2 * hc2z
         + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16
         + 0.5 * qd[1] * qd[1] * m22 - qd[1] * qd[2] * hr4y + qd[1] * qd[3] * m24
-        + qd[1] * qd[4] * m25 - qd[1] * qd[5] * n6at3x
-        + 3.626_000_000_000_000_3 * qd[2] * qd[2] - qd[2] * qd[4] * hr5x
-        + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45 + qd[3] * qd[5] * m46
-        + 0.5 * qd[4] * qd[4] * m55 + 0.010_150_000_000_000_001 * qd[5] * qd[5]
+        + qd[1] * qd[4] * m25 - qd[1] * qd[5] * n6at3x + 3.626 * qd[2] * qd[2]
+        - qd[2] * qd[4] * hr5x + 0.5 * qd[3] * qd[3] * m44 + qd[3] * qd[4] * m45
+        + qd[3] * qd[5] * m46 + 0.671_006_415_000_000_1 * qd[4] * qd[4]
+        + 0.010_150_000_000_000_001 * qd[5] * qd[5]
 }
 
 /// Potential energy in the gravity field `V = −Σ mᵢ gᵀ pᵢ`, J: zero with every centre of mass at the base origin.

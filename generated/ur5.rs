@@ -692,12 +692,14 @@ pub fn jacobian_dot_qd(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; 6] {
 
 /// The joint-space mass matrix `M(q)`, symmetric positive definite, armature included: kg·m², kg for prismatic rows and columns.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 ///
-/// Computed in the unrolled recursion (125 mul, 87 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (115 mul, 80 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -714,62 +716,61 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         q[4],
         q[5],
     ]);
-    let t1 = 0.017_136_473_145_4 * c6;
-    let t2 = 0.033_822 * s6;
-    let t3 = 0.017_136_473_145_4 * s6;
-    let t4 = 0.033_822 * c6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let ir6_13 = c6 * t2 - s6 * t1;
-    let t5 = s6 * t4 - c6 * t3;
-    let ir6_33 = s6 * t3 + c6 * t4;
-    let ic5_11 = ir6_11 + 0.112_856_080_698_75;
-    let m55 = ir6_33 + 0.21942;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.129_992_553_844_15 * s5;
+    let t1 = 0.016_685_526_854_599_99 * c6;
+    let t2 = 0.016_685_526_854_599_99 * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = 0.033_822 + ir6_11;
+    let m55 = 0.253_241_999_999_999_97 + ir6_33;
+    let t4 = c5 * ic5_11;
+    let t5 = 0.017_136_473_145_4 * s5;
     let n5at4x = c5 * ir6_13;
+    let m46 = 0.017_136_473_145_4 * c5;
     let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = s5 * t6 - c5 * t7;
-    let t8 = c5 * t5;
-    let ir5_23 = -s5 * t5;
-    let ir5_33 = s5 * s5 * ic5_11 + c5 * 0.129_992_553_844_15 * c5;
-    let ic4_23 = 0.001_653_980_354_999_999_9 + ir5_23;
-    let ic4_11 = ir5_11 + 0.123_341_033_631;
-    let ic4_22 = m55 + 0.231_588_278_100_000_02;
-    let m44 = ir5_33 + 0.111_172_755_531;
+    let ir5_11 = c5 * t4 + s5 * t5;
+    let ir5_13 = s5 * t4 - c5 * t5;
+    let t6 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let ir5_33 = s5 * s5 * ic5_11 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.004_608_836_229_749_979;
+    let ic4_23 = 0.001_653_980_354_999_997_5 + ir5_23;
+    let m44 = ir5_33 + 0.224_028_836_229_75;
     let hr4x = 0.017_784_735 * c4;
     let hr4y = 0.017_784_735 * s4;
-    let t9 = c4 * t8 - s4 * ic4_11;
-    let t10 = s4 * n5at4x;
-    let t11 = t10 - c4 * ic4_22;
+    let t7 = c4 * t6 - s4 * ic4_11;
+    let t8 = s4 * n5at4x;
+    let t9 = c4 * m55;
+    let t10 = t8 - t9;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t12 = c4 * ic4_11 + s4 * t8;
-    let t13 = c4 * n5at4x;
-    let t14 = -t13 - s4 * ic4_22;
+    let t11 = c4 * ic4_11 + s4 * t6;
+    let t12 = c4 * n5at4x;
+    let t13 = s4 * m55;
+    let t14 = -t12 - t13;
     let ir4_23 = c4 * ir5_13 - s4 * ic4_23;
-    let ir4_11 = -s4 * t9 - c4 * t11;
-    let ir4_12 = c4 * t9 - s4 * t11;
-    let ir4_22 = c4 * t12 - s4 * t14;
+    let ir4_11 = -s4 * t7 - c4 * t10;
+    let ir4_12 = c4 * t7 - s4 * t10;
+    let ir4_22 = c4 * t11 - s4 * t14;
     let t15 = -0.013_952_124_607_5 * s4;
     let t16 = 0.006_976_062_303_75 * c4;
     let ic3_12 = ir4_12 + t16;
-    let t17 = -s4 * t12 - c4 * t14 + t16;
-    let ic3_23 = ir4_23 + 0.051_322_656_825;
-    let hc3y = hr4y - 1.598_759_275;
-    let ic3_11 = ir4_11 + t15 + 0.595_651_951_674_75;
-    let ic3_22 = ir4_22 + 0.004_095;
-    let m33 = m44 + t15 + 0.595_651_951_674_75;
+    let t17 = -s4 * t11 - c4 * t14 + t16;
+    let hc3y = hr4y - 1.598_759_275_000_000_1;
+    let ic3_11 = ir4_11 + t15 + 0.591_556_951_674_749_9;
+    let ic3_23 = ir4_23 + 0.051_322_656_825_000_035;
+    let m33 = m44 + t15 + 0.595_651_951_674_749_7;
     let t18 = c3 * hr4x;
     let hr3x = t18 - s3 * hc3y;
     let t19 = s3 * hr4x;
     let t20 = c3 * hc3y;
     let hr3y = t19 + t20;
     let t21 = c3 * ic3_11 - s3 * t17;
-    let t22 = c3 * ic3_12 - s3 * ic3_22;
+    let t22 = c3 * ic3_12 - s3 * ir4_22;
     let t23 = c3 * ir4_13;
     let ir3_13 = t23 - s3 * ic3_23;
     let t24 = s3 * ic3_11 + c3 * t17;
-    let t25 = s3 * ic3_12 + c3 * ic3_22;
+    let t25 = s3 * ic3_12 + c3 * ir4_22;
     let t26 = s3 * ir4_13;
     let ir3_23 = t26 + c3 * ic3_23;
     let ir3_11 = c3 * t21 - s3 * t22;
@@ -779,18 +780,17 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let t28 = 0.425 * hr3x;
     let ic2_12 = ir3_12 + t28;
     let ic2_13 = ir3_13 + 0.1197 * hr3x;
+    let hc2y = hr3y - 4.432_922_500_000_001;
+    let ic2_11 = ir3_11 + t27 + 1.755_019_538_410_000_7;
     let ic2_23 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
-    let hc2y = hr3y - 4.432_922_5;
-    let ic2_11 = ir3_11 + t27 + 1.809_023_971_711;
-    let ic2_22 = ir3_22 + 0.054_004_433_301;
-    let m22 = m33 + t27 + 1.770_126_938_41;
+    let m22 = m33 + t27 + 1.770_126_938_410_000_5;
     let t29 = -c2 * hr3x;
     let hr2z = t29 + s2 * hc2y;
     let t30 = -c2 * ic2_13;
-    let ir2_33 = s2 * (s2 * ic2_22 - c2 * ic2_12)
+    let ir2_33 = s2 * (s2 * ir3_22 - c2 * ic2_12)
         - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
     let m12 = t30 + s2 * ic2_23 - 0.13585 * hr2z;
-    let m11 = ir2_33 + 0.128_162_101_041_750_02;
+    let m11 = ir2_33 + 0.417_849_812_442_749_66;
     let f3at2x = -t19 - t20;
     let n3at2y = ir3_23 - 0.1197 * f3at2x;
     let m23 = m33 + 0.425 * f3at2x;
@@ -804,17 +804,15 @@ pub fn mass_matrix(q: &[f64; DOF]) -> [[f64; DOF]; DOF] {
     let m24 = m34 + 0.425 * f4at2x;
     let f4at1x = -s2 * f4at2x - c2 * f4at2y;
     let m14 = s2 * n4at2y - c2 * n4at2x - 0.13585 * f4at1x;
-    let n5at3x = c4 * m55 - t10;
-    let n5at3y = t13 + s4 * m55;
+    let n5at3x = t9 - t8;
+    let n5at3y = t12 + t13;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y;
     let m15 = s2 * n5at2y - c2 * n5at2x;
-    let t31 = 0.017_136_473_145_4 * s5;
-    let m46 = 0.017_136_473_145_4 * c5;
-    let n6at3x = s4 * t31;
-    let t32 = c4 * t31;
-    let n6at2x = c3 * n6at3x + s3 * t32;
-    let n6at2y = s3 * n6at3x - c3 * t32;
+    let n6at3x = s4 * t5;
+    let t31 = c4 * t5;
+    let n6at2x = c3 * n6at3x + s3 * t31;
+    let n6at2y = s3 * n6at3x - c3 * t31;
     let m16 = s2 * n6at2y - c2 * n6at2x;
     [
         [m11, m12, m13, m14, m15, m16],
@@ -843,62 +841,61 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
         q[4],
         q[5],
     ]);
-    let t1 = Lanes::splat(0.017_136_473_145_4) * c6;
-    let t2 = Lanes::splat(0.033_822) * s6;
-    let t3 = Lanes::splat(0.017_136_473_145_4) * s6;
-    let t4 = Lanes::splat(0.033_822) * c6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let ir6_13 = c6 * t2 - s6 * t1;
-    let t5 = s6 * t4 - c6 * t3;
-    let ir6_33 = s6 * t3 + c6 * t4;
-    let ic5_11 = ir6_11 + Lanes::splat(0.112_856_080_698_75);
-    let m55 = ir6_33 + Lanes::splat(0.21942);
-    let t6 = c5 * ic5_11;
-    let t7 = Lanes::splat(0.129_992_553_844_15) * s5;
+    let t1 = Lanes::splat(0.016_685_526_854_599_99) * c6;
+    let t2 = Lanes::splat(0.016_685_526_854_599_99) * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = Lanes::splat(0.033_822) + ir6_11;
+    let m55 = Lanes::splat(0.253_241_999_999_999_97) + ir6_33;
+    let t4 = c5 * ic5_11;
+    let t5 = Lanes::splat(0.017_136_473_145_4) * s5;
     let n5at4x = c5 * ir6_13;
+    let m46 = Lanes::splat(0.017_136_473_145_4) * c5;
     let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = s5 * t6 - c5 * t7;
-    let t8 = c5 * t5;
-    let ir5_23 = -s5 * t5;
-    let ir5_33 = s5 * s5 * ic5_11 + c5 * Lanes::splat(0.129_992_553_844_15) * c5;
-    let ic4_23 = Lanes::splat(0.001_653_980_354_999_999_9) + ir5_23;
-    let ic4_11 = ir5_11 + Lanes::splat(0.123_341_033_631);
-    let ic4_22 = m55 + Lanes::splat(0.231_588_278_100_000_02);
-    let m44 = ir5_33 + Lanes::splat(0.111_172_755_531);
+    let ir5_11 = c5 * t4 + s5 * t5;
+    let ir5_13 = s5 * t4 - c5 * t5;
+    let t6 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let ir5_33 = s5 * s5 * ic5_11 + c5 * m46;
+    let ic4_11 = ir5_11 + Lanes::splat(0.004_608_836_229_749_979);
+    let ic4_23 = Lanes::splat(0.001_653_980_354_999_997_5) + ir5_23;
+    let m44 = ir5_33 + Lanes::splat(0.224_028_836_229_75);
     let hr4x = Lanes::splat(0.017_784_735) * c4;
     let hr4y = Lanes::splat(0.017_784_735) * s4;
-    let t9 = c4 * t8 - s4 * ic4_11;
-    let t10 = s4 * n5at4x;
-    let t11 = t10 - c4 * ic4_22;
+    let t7 = c4 * t6 - s4 * ic4_11;
+    let t8 = s4 * n5at4x;
+    let t9 = c4 * m55;
+    let t10 = t8 - t9;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t12 = c4 * ic4_11 + s4 * t8;
-    let t13 = c4 * n5at4x;
-    let t14 = -t13 - s4 * ic4_22;
+    let t11 = c4 * ic4_11 + s4 * t6;
+    let t12 = c4 * n5at4x;
+    let t13 = s4 * m55;
+    let t14 = -t12 - t13;
     let ir4_23 = c4 * ir5_13 - s4 * ic4_23;
-    let ir4_11 = -s4 * t9 - c4 * t11;
-    let ir4_12 = c4 * t9 - s4 * t11;
-    let ir4_22 = c4 * t12 - s4 * t14;
+    let ir4_11 = -s4 * t7 - c4 * t10;
+    let ir4_12 = c4 * t7 - s4 * t10;
+    let ir4_22 = c4 * t11 - s4 * t14;
     let t15 = -Lanes::splat(0.013_952_124_607_5) * s4;
     let t16 = Lanes::splat(0.006_976_062_303_75) * c4;
     let ic3_12 = ir4_12 + t16;
-    let t17 = -s4 * t12 - c4 * t14 + t16;
-    let ic3_23 = ir4_23 + Lanes::splat(0.051_322_656_825);
-    let hc3y = hr4y - Lanes::splat(1.598_759_275);
-    let ic3_11 = ir4_11 + t15 + Lanes::splat(0.595_651_951_674_75);
-    let ic3_22 = ir4_22 + Lanes::splat(0.004_095);
-    let m33 = m44 + t15 + Lanes::splat(0.595_651_951_674_75);
+    let t17 = -s4 * t11 - c4 * t14 + t16;
+    let hc3y = hr4y - Lanes::splat(1.598_759_275_000_000_1);
+    let ic3_11 = ir4_11 + t15 + Lanes::splat(0.591_556_951_674_749_9);
+    let ic3_23 = ir4_23 + Lanes::splat(0.051_322_656_825_000_035);
+    let m33 = m44 + t15 + Lanes::splat(0.595_651_951_674_749_7);
     let t18 = c3 * hr4x;
     let hr3x = t18 - s3 * hc3y;
     let t19 = s3 * hr4x;
     let t20 = c3 * hc3y;
     let hr3y = t19 + t20;
     let t21 = c3 * ic3_11 - s3 * t17;
-    let t22 = c3 * ic3_12 - s3 * ic3_22;
+    let t22 = c3 * ic3_12 - s3 * ir4_22;
     let t23 = c3 * ir4_13;
     let ir3_13 = t23 - s3 * ic3_23;
     let t24 = s3 * ic3_11 + c3 * t17;
-    let t25 = s3 * ic3_12 + c3 * ic3_22;
+    let t25 = s3 * ic3_12 + c3 * ir4_22;
     let t26 = s3 * ir4_13;
     let ir3_23 = t26 + c3 * ic3_23;
     let ir3_11 = c3 * t21 - s3 * t22;
@@ -908,19 +905,18 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let t28 = Lanes::splat(0.425) * hr3x;
     let ic2_12 = ir3_12 + t28;
     let ic2_13 = ir3_13 + Lanes::splat(0.1197) * hr3x;
+    let hc2y = hr3y - Lanes::splat(4.432_922_500_000_001);
+    let ic2_11 = ir3_11 + t27 + Lanes::splat(1.755_019_538_410_000_7);
     let ic2_23 = ir3_23 + Lanes::splat(0.1197) * hr3y
         - Lanes::splat(0.193_713_312_749_999_98);
-    let hc2y = hr3y - Lanes::splat(4.432_922_5);
-    let ic2_11 = ir3_11 + t27 + Lanes::splat(1.809_023_971_711);
-    let ic2_22 = ir3_22 + Lanes::splat(0.054_004_433_301);
-    let m22 = m33 + t27 + Lanes::splat(1.770_126_938_41);
+    let m22 = m33 + t27 + Lanes::splat(1.770_126_938_410_000_5);
     let t29 = -c2 * hr3x;
     let hr2z = t29 + s2 * hc2y;
     let t30 = -c2 * ic2_13;
-    let ir2_33 = s2 * (s2 * ic2_22 - c2 * ic2_12)
+    let ir2_33 = s2 * (s2 * ir3_22 - c2 * ic2_12)
         - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
     let m12 = t30 + s2 * ic2_23 - Lanes::splat(0.13585) * hr2z;
-    let m11 = ir2_33 + Lanes::splat(0.128_162_101_041_750_02);
+    let m11 = ir2_33 + Lanes::splat(0.417_849_812_442_749_66);
     let f3at2x = -t19 - t20;
     let n3at2y = ir3_23 - Lanes::splat(0.1197) * f3at2x;
     let m23 = m33 + Lanes::splat(0.425) * f3at2x;
@@ -934,17 +930,15 @@ fn mass_matrix_lanes(q: &[Lanes; DOF]) -> [[Lanes; DOF]; DOF] {
     let m24 = m34 + Lanes::splat(0.425) * f4at2x;
     let f4at1x = -s2 * f4at2x - c2 * f4at2y;
     let m14 = s2 * n4at2y - c2 * n4at2x - Lanes::splat(0.13585) * f4at1x;
-    let n5at3x = c4 * m55 - t10;
-    let n5at3y = t13 + s4 * m55;
+    let n5at3x = t9 - t8;
+    let n5at3y = t12 + t13;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y;
     let m15 = s2 * n5at2y - c2 * n5at2x;
-    let t31 = Lanes::splat(0.017_136_473_145_4) * s5;
-    let m46 = Lanes::splat(0.017_136_473_145_4) * c5;
-    let n6at3x = s4 * t31;
-    let t32 = c4 * t31;
-    let n6at2x = c3 * n6at3x + s3 * t32;
-    let n6at2y = s3 * n6at3x - c3 * t32;
+    let n6at3x = s4 * t5;
+    let t31 = c4 * t5;
+    let n6at2x = c3 * n6at3x + s3 * t31;
+    let n6at2y = s3 * n6at3x - c3 * t31;
     let m16 = s2 * n6at2y - c2 * n6at2x;
     [
         [m11, m12, m13, m14, m15, m16],
@@ -974,6 +968,8 @@ pub fn mass_matrix_batch(
 
 /// The Coriolis matrix `C(q, q̇)` from the Christoffel symbols of `M`, so that `Ṁ − 2C` is skew-symmetric.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
@@ -981,7 +977,7 @@ pub fn mass_matrix_batch(
 /// 4. `∂M/∂qₖ` by differentiating the graph of `M`, each derivative named after what it differentiates (`dm12_dq3`, `dic2_11_dq3`).
 /// 5. The Christoffel symbols `½ (∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i)` contracted with `q̇` (`cm11`, …).
 ///
-/// Computed in the unrolled recursion (515 mul, 409 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (505 mul, 394 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -998,411 +994,394 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
         q[4],
         q[5],
     ]);
-    let t1 = 0.017_136_473_145_4 * c6;
-    let t2 = 0.033_822 * s6;
-    let t3 = 0.017_136_473_145_4 * s6;
-    let t4 = 0.033_822 * c6;
-    let t5 = c6 * t1;
-    let t6 = s6 * t2;
-    let ir6_11 = t5 + t6;
-    let t7 = s6 * t1;
-    let t8 = c6 * t2;
-    let ir6_13 = t8 - t7;
-    let t9 = c6 * t3;
-    let t10 = s6 * t4;
-    let t11 = t10 - t9;
-    let t12 = s6 * t3;
-    let t13 = c6 * t4;
-    let ir6_33 = t12 + t13;
-    let ic5_11 = ir6_11 + 0.112_856_080_698_75;
-    let m55 = ir6_33 + 0.21942;
-    let t14 = c5 * ic5_11;
-    let t15 = 0.129_992_553_844_15 * s5;
+    let t1 = 0.016_685_526_854_599_99 * c6;
+    let t2 = 0.016_685_526_854_599_99 * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = 0.033_822 + ir6_11;
+    let m55 = 0.253_241_999_999_999_97 + ir6_33;
+    let t4 = c5 * ic5_11;
+    let n6at4x = -0.017_136_473_145_4 * s5;
     let n5at4x = c5 * ir6_13;
-    let t16 = s5 * ic5_11;
-    let t17 = 0.129_992_553_844_15 * c5;
+    let t5 = s5 * ic5_11;
+    let m46 = 0.017_136_473_145_4 * c5;
     let m45 = s5 * ir6_13;
-    let t18 = c5 * t14;
-    let t19 = s5 * t15;
-    let ir5_11 = t18 + t19;
-    let t20 = s5 * t14;
-    let t21 = c5 * t15;
-    let ir5_13 = t20 - t21;
-    let t22 = c5 * t11;
-    let ir5_23 = -s5 * t11;
-    let t23 = c5 * t16;
-    let t24 = s5 * t17;
-    let ic4_23 = 0.001_653_980_354_999_999_9 + ir5_23;
-    let ic4_11 = ir5_11 + 0.123_341_033_631;
-    let ic4_22 = m55 + 0.231_588_278_100_000_02;
+    let t6 = c5 * t4;
+    let t7 = -s5 * n6at4x;
+    let ir5_11 = t6 + t7;
+    let t8 = s5 * t4;
+    let t9 = -c5 * n6at4x;
+    let ir5_13 = t8 - t9;
+    let t10 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let t11 = c5 * t5;
+    let t12 = s5 * m46;
+    let ic4_11 = ir5_11 + 0.004_608_836_229_749_979;
+    let ic4_23 = 0.001_653_980_354_999_997_5 + ir5_23;
     let hr4x = 0.017_784_735 * c4;
     let hr4y = 0.017_784_735 * s4;
-    let t25 = c4 * t22;
-    let t26 = t25 - s4 * ic4_11;
-    let t27 = s4 * n5at4x;
-    let t28 = t27 - c4 * ic4_22;
+    let t13 = c4 * t10;
+    let t14 = t13 - s4 * ic4_11;
+    let t15 = s4 * n5at4x;
+    let t16 = c4 * m55;
+    let t17 = t15 - t16;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t29 = c4 * ic4_11;
-    let t30 = s4 * t22;
-    let t31 = t29 + t30;
-    let t32 = c4 * n5at4x;
-    let t33 = s4 * ic4_22;
-    let t34 = -t32 - t33;
-    let t35 = c4 * ir5_13;
-    let t36 = s4 * ic4_23;
-    let ir4_23 = t35 - t36;
-    let t37 = s4 * t26;
-    let t38 = c4 * t28;
-    let ir4_11 = -t37 - t38;
-    let t39 = c4 * t26;
-    let t40 = s4 * t28;
-    let ir4_12 = t39 - t40;
-    let t41 = -s4 * t31;
-    let t42 = c4 * t34;
-    let t43 = c4 * t31;
-    let t44 = -s4 * t34;
-    let ir4_22 = t43 + t44;
+    let t18 = c4 * ic4_11;
+    let t19 = s4 * t10;
+    let t20 = t18 + t19;
+    let t21 = c4 * n5at4x;
+    let t22 = s4 * m55;
+    let dn5at3x_dq4 = -t21 - t22;
+    let t23 = c4 * ir5_13;
+    let t24 = s4 * ic4_23;
+    let ir4_23 = t23 - t24;
+    let t25 = s4 * t14;
+    let t26 = c4 * t17;
+    let ir4_11 = -t25 - t26;
+    let t27 = c4 * t14;
+    let t28 = s4 * t17;
+    let ir4_12 = t27 - t28;
+    let t29 = -s4 * t20;
+    let t30 = c4 * dn5at3x_dq4;
+    let t31 = c4 * t20;
+    let t32 = -s4 * dn5at3x_dq4;
+    let ir4_22 = t31 + t32;
     let dm34_dq4 = -0.006_976_062_303_75 * c4;
     let ic3_12 = ir4_12 - dm34_dq4;
-    let t45 = t41 - t42 - dm34_dq4;
-    let ic3_23 = ir4_23 + 0.051_322_656_825;
-    let hc3y = hr4y - 1.598_759_275;
-    let ic3_11 = ir4_11 - 0.013_952_124_607_5 * s4 + 0.595_651_951_674_75;
-    let ic3_22 = ir4_22 + 0.004_095;
-    let t46 = c3 * hr4x;
-    let t47 = s3 * hc3y;
-    let hr3x = t46 - t47;
-    let t48 = s3 * hr4x;
-    let t49 = c3 * hc3y;
-    let hr3y = t48 + t49;
-    let t50 = c3 * ic3_11 - s3 * t45;
-    let t51 = c3 * ic3_12 - s3 * ic3_22;
-    let t52 = c3 * ir4_13;
-    let ir3_13 = t52 - s3 * ic3_23;
-    let t53 = s3 * ic3_11;
-    let t54 = c3 * t45;
-    let t55 = t53 + t54;
-    let t56 = s3 * ic3_12;
-    let t57 = c3 * ic3_22;
-    let t58 = t56 + t57;
-    let t59 = s3 * ir4_13;
-    let t60 = c3 * ic3_23;
-    let ir3_23 = t59 + t60;
-    let t61 = c3 * t50;
-    let t62 = s3 * t51;
-    let ir3_11 = t61 - t62;
-    let t63 = s3 * t50;
-    let t64 = c3 * t51;
-    let ir3_12 = t63 + t64;
-    let t65 = c3 * t55;
-    let t66 = -s3 * t58;
-    let t67 = s3 * t55;
-    let t68 = c3 * t58;
-    let ir3_22 = t67 + t68;
-    let t69 = 0.425 * hr3x;
-    let ic2_12 = ir3_12 + t69;
+    let t33 = t29 - t30 - dm34_dq4;
+    let hc3y = hr4y - 1.598_759_275_000_000_1;
+    let ic3_11 = ir4_11 - 0.013_952_124_607_5 * s4 + 0.591_556_951_674_749_9;
+    let ic3_23 = ir4_23 + 0.051_322_656_825_000_035;
+    let t34 = c3 * hr4x;
+    let t35 = s3 * hc3y;
+    let hr3x = t34 - t35;
+    let t36 = s3 * hr4x;
+    let t37 = c3 * hc3y;
+    let hr3y = t36 + t37;
+    let t38 = c3 * ic3_11 - s3 * t33;
+    let t39 = c3 * ic3_12 - s3 * ir4_22;
+    let t40 = c3 * ir4_13;
+    let ir3_13 = t40 - s3 * ic3_23;
+    let t41 = s3 * ic3_11;
+    let t42 = c3 * t33;
+    let t43 = t41 + t42;
+    let t44 = s3 * ic3_12;
+    let t45 = c3 * ir4_22;
+    let t46 = t44 + t45;
+    let t47 = s3 * ir4_13;
+    let t48 = c3 * ic3_23;
+    let ir3_23 = t47 + t48;
+    let t49 = c3 * t38;
+    let t50 = s3 * t39;
+    let ir3_11 = t49 - t50;
+    let t51 = s3 * t38;
+    let t52 = c3 * t39;
+    let ir3_12 = t51 + t52;
+    let t53 = c3 * t43;
+    let t54 = -s3 * t46;
+    let t55 = s3 * t43;
+    let t56 = c3 * t46;
+    let ir3_22 = t55 + t56;
+    let t57 = 0.425 * hr3x;
+    let ic2_12 = ir3_12 + t57;
     let ic2_13 = ir3_13 + 0.1197 * hr3x;
-    let t70 = t65 + t66 + t69;
+    let t58 = t53 + t54 + t57;
+    let hc2y = hr3y - 4.432_922_500_000_001;
+    let ic2_11 = ir3_11 - 0.85 * hr3y + 1.755_019_538_410_000_7;
     let ic2_23 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
-    let hc2y = hr3y - 4.432_922_5;
-    let ic2_11 = ir3_11 - 0.85 * hr3y + 1.809_023_971_711;
-    let ic2_22 = ir3_22 + 0.054_004_433_301;
-    let t71 = s2 * hr3x;
-    let t72 = s2 * ic2_13;
-    let f2at1z = t71 + c2 * hc2y;
-    let f3at2x = -t48 - t49;
-    let t73 = 0.1197 * f3at2x;
-    let t74 = 0.425 * f3at2x;
-    let n3at2y = ir3_23 - t73;
-    let t75 = -c2 * f3at2x;
-    let f3at1z = t71 + t75;
-    let t76 = -0.006_976_062_303_75 * s4;
-    let f4at2x = -t48 - c3 * hr4y;
-    let t77 = s3 * hr4y;
-    let f4at2y = t46 - t77;
-    let t78 = t52 - s3 * ir4_23;
-    let t79 = c3 * ir4_23;
-    let t80 = 0.1197 * f4at2y;
-    let t81 = 0.1197 * f4at2x;
-    let t82 = 0.425 * f4at2x;
-    let n4at2x = t78 + t80;
-    let n4at2y = t59 + t79 - t81;
-    let t83 = -c2 * f4at2x;
-    let f4at1z = t83 + s2 * f4at2y;
-    let n5at3x = c4 * m55 - t27;
-    let t84 = s4 * m55;
-    let n5at3y = t32 + t84;
-    let t85 = c3 * n5at3x;
-    let n5at2x = t85 - s3 * n5at3y;
-    let t86 = s3 * n5at3x;
-    let t87 = c3 * n5at3y;
-    let n5at2y = t86 + t87;
-    let t88 = s2 * n5at2x;
-    let n6at4x = -0.017_136_473_145_4 * s5;
-    let m46 = 0.017_136_473_145_4 * c5;
+    let t59 = s2 * hr3x;
+    let t60 = s2 * ic2_13;
+    let f2at1z = t59 + c2 * hc2y;
+    let f3at2x = -t36 - t37;
+    let t61 = 0.1197 * f3at2x;
+    let t62 = 0.425 * f3at2x;
+    let n3at2y = ir3_23 - t61;
+    let t63 = -c2 * f3at2x;
+    let f3at1z = t59 + t63;
+    let t64 = -0.006_976_062_303_75 * s4;
+    let f4at2x = -t36 - c3 * hr4y;
+    let t65 = s3 * hr4y;
+    let f4at2y = t34 - t65;
+    let t66 = t40 - s3 * ir4_23;
+    let t67 = c3 * ir4_23;
+    let t68 = 0.1197 * f4at2y;
+    let t69 = 0.1197 * f4at2x;
+    let t70 = 0.425 * f4at2x;
+    let n4at2x = t66 + t68;
+    let n4at2y = t47 + t67 - t69;
+    let t71 = -c2 * f4at2x;
+    let f4at1z = t71 + s2 * f4at2y;
+    let n5at3x = t16 - t15;
+    let n5at3y = t21 + t22;
+    let t72 = c3 * n5at3x;
+    let n5at2x = t72 - s3 * n5at3y;
+    let t73 = s3 * n5at3x;
+    let t74 = c3 * n5at3y;
+    let n5at2y = t73 + t74;
+    let t75 = s2 * n5at2x;
     let n6at3x = -s4 * n6at4x;
     let dn6at3x_dq4 = -c4 * n6at4x;
     let n6at2x = c3 * n6at3x + s3 * dn6at3x_dq4;
-    let t89 = s3 * n6at3x;
-    let t90 = c3 * dn6at3x_dq4;
-    let n6at2y = t89 - t90;
-    let t91 = s2 * n6at2x;
-    let dir2_33_dq2 = c2 * (s2 * ic2_22 - c2 * ic2_12) + s2 * (s2 * ic2_12 + c2 * ic2_22)
-        - (c2 * (s2 * ic2_11 + c2 * t70) - s2 * (s2 * t70 - c2 * ic2_11));
-    let dm12_dq2 = t72 + c2 * ic2_23 - 0.13585 * f2at1z;
-    let t92 = -0.13585 * f3at1z;
-    let dm13_dq2 = t72 + c2 * n3at2y + t92;
-    let t93 = -0.13585 * f4at1z;
-    let dm14_dq2 = s2 * n4at2x + c2 * n4at2y + t93;
-    let dm15_dq2 = t88 + c2 * n5at2y;
-    let dm16_dq2 = t91 + c2 * n6at2y;
-    let t94 = -t53 - t54;
-    let t95 = -t56 - t57;
-    let dir3_13_dq3 = -t59 - t60;
-    let dir3_11_dq3 = c3 * t94 - t63 - (t64 + s3 * t95);
-    let dir3_12_dq3 = t61 + s3 * t94 + c3 * t95 - t62;
-    let dir3_22_dq3 = t63 + t65 + t64 + t66;
+    let t76 = s3 * n6at3x;
+    let t77 = c3 * dn6at3x_dq4;
+    let n6at2y = t76 - t77;
+    let t78 = s2 * n6at2x;
+    let dir2_33_dq2 = c2 * (s2 * ir3_22 - c2 * ic2_12) + s2 * (s2 * ic2_12 + c2 * ir3_22)
+        - (c2 * (s2 * ic2_11 + c2 * t58) - s2 * (s2 * t58 - c2 * ic2_11));
+    let dm12_dq2 = t60 + c2 * ic2_23 - 0.13585 * f2at1z;
+    let t79 = -0.13585 * f3at1z;
+    let dm13_dq2 = t60 + c2 * n3at2y + t79;
+    let t80 = -0.13585 * f4at1z;
+    let dm14_dq2 = s2 * n4at2x + c2 * n4at2y + t80;
+    let dm15_dq2 = t75 + c2 * n5at2y;
+    let dm16_dq2 = t78 + c2 * n6at2y;
+    let t81 = -t41 - t42;
+    let t82 = -t44 - t45;
+    let dir3_13_dq3 = -t47 - t48;
+    let dir3_11_dq3 = c3 * t81 - t51 - (t52 + s3 * t82);
+    let dir3_12_dq3 = t49 + s3 * t81 + c3 * t82 - t50;
+    let dir3_22_dq3 = t51 + t53 + t52 + t54;
     let dm22_dq3 = -0.85 * hr3x;
     let dic2_11_dq3 = dir3_11_dq3 + dm22_dq3;
-    let dic2_12_dq3 = t74 + dir3_12_dq3;
-    let dic2_13_dq3 = t73 + dir3_13_dq3;
-    let t96 = -c2 * dic2_13_dq3;
+    let dic2_12_dq3 = t62 + dir3_12_dq3;
+    let dic2_13_dq3 = t61 + dir3_13_dq3;
+    let t83 = -c2 * dic2_13_dq3;
     let dir2_33_dq3 = s2 * (s2 * dir3_22_dq3 - c2 * dic2_12_dq3)
-        - c2 * (s2 * (t74 + t61 - t67 - (t62 + t68)) - c2 * dic2_11_dq3);
-    let dm12_dq3 = t92 + t72 + t96;
-    let df3at2x_dq3 = t47 - t46;
+        - c2 * (s2 * (t62 + t49 - t55 - (t50 + t56)) - c2 * dic2_11_dq3);
+    let dm12_dq3 = t79 + t60 + t83;
+    let df3at2x_dq3 = t35 - t34;
     let dn3at2y_dq3 = ir3_13 - 0.1197 * df3at2x_dq3;
-    let df3at1x_dq3 = t75 - s2 * df3at2x_dq3;
-    let dm13_dq3 = t96 + s2 * dn3at2y_dq3 - 0.13585 * df3at1x_dq3;
-    let df4at2x_dq3 = t77 - t46;
-    let t97 = -0.1197 * df4at2x_dq3;
+    let df3at1x_dq3 = t63 - s2 * df3at2x_dq3;
+    let dm13_dq3 = t83 + s2 * dn3at2y_dq3 - 0.13585 * df3at1x_dq3;
+    let df4at2x_dq3 = t65 - t34;
+    let t84 = -0.1197 * df4at2x_dq3;
     let dm24_dq3 = 0.425 * df4at2x_dq3;
-    let dn4at2x_dq3 = t81 - t59 - t79;
-    let dn4at2y_dq3 = t78 + t97;
-    let df4at1x_dq3 = t83 - s2 * df4at2x_dq3;
-    let t98 = -0.13585 * df4at1x_dq3;
-    let dm14_dq3 = s2 * dn4at2y_dq3 - c2 * dn4at2x_dq3 + t98;
-    let dn5at2x_dq3 = -t86 - t87;
-    let dm15_dq3 = t88 - c2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = t90 - t89;
-    let dm16_dq3 = t91 - c2 * dn6at2x_dq3;
-    let t99 = -t29 - t30;
-    let t100 = t32 + t33;
-    let dir4_13_dq4 = t36 - t35;
-    let dir4_11_dq4 = -(t39 + s4 * t99) - (c4 * t100 - t40);
-    let dir4_12_dq4 = c4 * t99 - t37 - (t38 + s4 * t100);
-    let dir4_22_dq4 = t39 + t41 - (t40 + t42);
+    let dn4at2x_dq3 = t69 - t47 - t67;
+    let dn4at2y_dq3 = t66 + t84;
+    let df4at1x_dq3 = t71 - s2 * df4at2x_dq3;
+    let t85 = -0.13585 * df4at1x_dq3;
+    let dm14_dq3 = s2 * dn4at2y_dq3 - c2 * dn4at2x_dq3 + t85;
+    let dn5at2x_dq3 = -t73 - t74;
+    let dm15_dq3 = t75 - c2 * dn5at2x_dq3;
+    let dn6at2x_dq3 = t77 - t76;
+    let dm16_dq3 = t78 - c2 * dn6at2x_dq3;
+    let t86 = -t18 - t19;
+    let dir4_13_dq4 = t24 - t23;
+    let dir4_11_dq4 = -(t27 + s4 * t86) - (c4 * n5at3y - t28);
+    let dir4_12_dq4 = c4 * t86 - t25 - (t26 + s4 * n5at3y);
+    let dir4_22_dq4 = t27 + t29 - (t28 + t30);
     let dm33_dq4 = -0.013_952_124_607_5 * c4;
     let dic3_11_dq4 = dir4_11_dq4 + dm33_dq4;
-    let dic3_12_dq4 = t76 + dir4_12_dq4;
-    let t101 = t76 - (t37 + t43) - (t38 + t44);
-    let t102 = c3 * dic3_11_dq4 - s3 * t101;
-    let t103 = c3 * dic3_12_dq4 - s3 * dir4_22_dq4;
-    let dir3_13_dq4 = c3 * dir4_13_dq4 - t59;
-    let t104 = s3 * dic3_11_dq4 + c3 * t101;
-    let t105 = s3 * dic3_12_dq4 + c3 * dir4_22_dq4;
-    let dir3_23_dq4 = t52 + s3 * dir4_13_dq4;
-    let dir3_11_dq4 = c3 * t102 - s3 * t103;
-    let dir3_12_dq4 = s3 * t102 + c3 * t103;
-    let dir3_22_dq4 = s3 * t104 + c3 * t105;
-    let t106 = -0.85 * f4at2y;
-    let dic2_11_dq4 = dir3_11_dq4 + t106;
-    let dic2_12_dq4 = t82 + dir3_12_dq4;
-    let dic2_13_dq4 = t81 + dir3_13_dq4;
-    let dic2_23_dq4 = t80 + dir3_23_dq4;
-    let dm22_dq4 = dm33_dq4 + t106;
-    let t107 = -c2 * dic2_13_dq4;
+    let dic3_12_dq4 = t64 + dir4_12_dq4;
+    let t87 = t64 - (t25 + t31) - (t26 + t32);
+    let t88 = c3 * dic3_11_dq4 - s3 * t87;
+    let t89 = c3 * dic3_12_dq4 - s3 * dir4_22_dq4;
+    let dir3_13_dq4 = c3 * dir4_13_dq4 - t47;
+    let t90 = s3 * dic3_11_dq4 + c3 * t87;
+    let t91 = s3 * dic3_12_dq4 + c3 * dir4_22_dq4;
+    let dir3_23_dq4 = t40 + s3 * dir4_13_dq4;
+    let dir3_11_dq4 = c3 * t88 - s3 * t89;
+    let dir3_12_dq4 = s3 * t88 + c3 * t89;
+    let dir3_22_dq4 = s3 * t90 + c3 * t91;
+    let t92 = -0.85 * f4at2y;
+    let dic2_11_dq4 = dir3_11_dq4 + t92;
+    let dic2_12_dq4 = t70 + dir3_12_dq4;
+    let dic2_13_dq4 = t69 + dir3_13_dq4;
+    let dic2_23_dq4 = t68 + dir3_23_dq4;
+    let dm22_dq4 = dm33_dq4 + t92;
+    let t93 = -c2 * dic2_13_dq4;
     let dir2_33_dq4 = s2 * (s2 * dir3_22_dq4 - c2 * dic2_12_dq4)
-        - c2 * (s2 * (t82 + c3 * t104 - s3 * t105) - c2 * dic2_11_dq4);
-    let dm12_dq4 = t93 + t107 + s2 * dic2_23_dq4;
-    let dn3at2y_dq4 = t97 + dir3_23_dq4;
+        - c2 * (s2 * (t70 + c3 * t90 - s3 * t91) - c2 * dic2_11_dq4);
+    let dm12_dq4 = t80 + t93 + s2 * dic2_23_dq4;
+    let dn3at2y_dq4 = t84 + dir3_23_dq4;
     let dm23_dq4 = dm24_dq3 + dm33_dq4;
-    let dm13_dq4 = t98 + t107 + s2 * dn3at2y_dq4;
+    let dm13_dq4 = t85 + t93 + s2 * dn3at2y_dq4;
     let dm24_dq4 = dm34_dq4 + dm24_dq3;
-    let dn5at3x_dq4 = -t32 - t84;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - t86;
-    let dn5at2y_dq4 = t85 + s3 * dn5at3x_dq4;
+    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - t73;
+    let dn5at2y_dq4 = t72 + s3 * dn5at3x_dq4;
     let dm15_dq4 = s2 * dn5at2y_dq4 - c2 * dn5at2x_dq4;
-    let dir5_11_dq5 = -t20 - t23 + t21 + t24;
-    let dir5_13_dq5 = t18 - s5 * t16 - (c5 * t17 - t19);
-    let dir5_33_dq5 = t20 + t23 - t21 - t24;
-    let t108 = c4 * ir5_23 - s4 * dir5_11_dq5;
+    let dir5_11_dq5 = -t8 - t11 + t9 + t12;
+    let dir5_13_dq5 = t6 - s5 * t5 - (c5 * m46 - t7);
+    let dir5_33_dq5 = t8 + t11 - t9 - t12;
+    let t94 = c4 * ir5_23 - s4 * dir5_11_dq5;
     let dn5at3x_dq5 = s4 * m45;
-    let dir4_13_dq5 = t25 - s4 * dir5_13_dq5;
-    let t109 = c4 * dir5_11_dq5 + s4 * ir5_23;
-    let t110 = c4 * m45;
-    let dir4_23_dq5 = t30 + c4 * dir5_13_dq5;
-    let dir4_11_dq5 = c4 * dn5at3x_dq5 - s4 * t108;
-    let dir4_12_dq5 = c4 * t108 + s4 * dn5at3x_dq5;
-    let t111 = -s4 * t109 - c4 * t110;
-    let dir4_22_dq5 = c4 * t109 - s4 * t110;
-    let t112 = c3 * dir4_11_dq5 - s3 * t111;
-    let t113 = c3 * dir4_12_dq5 - s3 * dir4_22_dq5;
+    let dir4_13_dq5 = t13 - s4 * dir5_13_dq5;
+    let t95 = c4 * dir5_11_dq5 + s4 * ir5_23;
+    let ddn5at3x_dq4_dq5 = c4 * m45;
+    let dir4_23_dq5 = t19 + c4 * dir5_13_dq5;
+    let dir4_11_dq5 = c4 * dn5at3x_dq5 - s4 * t94;
+    let dir4_12_dq5 = c4 * t94 + s4 * dn5at3x_dq5;
+    let t96 = -s4 * t95 - c4 * ddn5at3x_dq4_dq5;
+    let dir4_22_dq5 = c4 * t95 - s4 * ddn5at3x_dq4_dq5;
+    let t97 = c3 * dir4_11_dq5 - s3 * t96;
+    let t98 = c3 * dir4_12_dq5 - s3 * dir4_22_dq5;
     let dir3_13_dq5 = c3 * dir4_13_dq5 - s3 * dir4_23_dq5;
-    let t114 = s3 * dir4_11_dq5 + c3 * t111;
-    let t115 = s3 * dir4_12_dq5 + c3 * dir4_22_dq5;
+    let t99 = s3 * dir4_11_dq5 + c3 * t96;
+    let t100 = s3 * dir4_12_dq5 + c3 * dir4_22_dq5;
     let dir3_23_dq5 = s3 * dir4_13_dq5 + c3 * dir4_23_dq5;
-    let dir3_11_dq5 = c3 * t112 - s3 * t113;
-    let dir3_12_dq5 = s3 * t112 + c3 * t113;
-    let dir3_22_dq5 = s3 * t114 + c3 * t115;
+    let dir3_11_dq5 = c3 * t97 - s3 * t98;
+    let dir3_12_dq5 = s3 * t97 + c3 * t98;
+    let dir3_22_dq5 = s3 * t99 + c3 * t100;
     let dm12_dq5 = s2 * dir3_23_dq5 - c2 * dir3_13_dq5;
     let dir2_33_dq5 = s2 * (s2 * dir3_22_dq5 - c2 * dir3_12_dq5)
-        - c2 * (s2 * (c3 * t114 - s3 * t115) - c2 * dir3_11_dq5);
-    let dn5at2x_dq5 = c3 * dn5at3x_dq5 + s3 * t110;
-    let dn5at2y_dq5 = s3 * dn5at3x_dq5 - c3 * t110;
+        - c2 * (s2 * (c3 * t99 - s3 * t100) - c2 * dir3_11_dq5);
+    let dn5at2x_dq5 = c3 * dn5at3x_dq5 + s3 * ddn5at3x_dq4_dq5;
+    let dn5at2y_dq5 = s3 * dn5at3x_dq5 - c3 * ddn5at3x_dq4_dq5;
     let dm15_dq5 = s2 * dn5at2y_dq5 - c2 * dn5at2x_dq5;
     let dn6at3x_dq5 = s4 * m46;
     let ddn6at3x_dq4_dq5 = c4 * m46;
     let dn6at2x_dq5 = c3 * dn6at3x_dq5 + s3 * ddn6at3x_dq4_dq5;
     let dn6at2y_dq5 = s3 * dn6at3x_dq5 - c3 * ddn6at3x_dq4_dq5;
     let dm16_dq5 = s2 * dn6at2y_dq5 - c2 * dn6at2x_dq5;
-    let dir6_11_dq6 = -t7 - t9 + t8 + t10;
-    let dir6_13_dq6 = t13 - t6 - (t5 - t12);
-    let dir6_33_dq6 = t7 + t9 - t8 - t10;
-    let t116 = c5 * dir6_11_dq6;
+    let t101 = -ir6_13 - t3;
+    let dir6_13_dq6 = ir6_33 - ir6_11;
+    let t102 = ir6_13 + t3;
+    let t103 = c5 * t101;
     let dn5at4x_dq6 = c5 * dir6_13_dq6;
     let dm45_dq6 = s5 * dir6_13_dq6;
-    let dir5_11_dq6 = c5 * t116;
-    let dir5_13_dq6 = s5 * t116;
-    let dir5_33_dq6 = s5 * s5 * dir6_11_dq6;
-    let t117 = c4 * dn5at4x_dq6;
-    let t118 = t117 - s4 * dir5_11_dq6;
-    let t119 = s4 * dn5at4x_dq6;
-    let t120 = c4 * dir6_33_dq6;
-    let t121 = t119 - t120;
-    let dir4_13_dq6 = c4 * dm45_dq6 - s4 * dir5_13_dq6;
-    let t122 = t119 + c4 * dir5_11_dq6;
-    let t123 = s4 * dir6_33_dq6;
-    let t124 = -t117 - t123;
-    let dir4_23_dq6 = c4 * dir5_13_dq6 + s4 * dm45_dq6;
-    let dir4_11_dq6 = -s4 * t118 - c4 * t121;
-    let dir4_12_dq6 = c4 * t118 - s4 * t121;
-    let t125 = -s4 * t122 - c4 * t124;
-    let dir4_22_dq6 = c4 * t122 - s4 * t124;
-    let t126 = c3 * dir4_11_dq6 - s3 * t125;
-    let t127 = c3 * dir4_12_dq6 - s3 * dir4_22_dq6;
+    let t104 = c5 * t103;
+    let t105 = s5 * t103;
+    let t106 = s5 * s5 * t101;
+    let t107 = c4 * dn5at4x_dq6;
+    let t108 = s4 * t104 + t107;
+    let t109 = s4 * dn5at4x_dq6;
+    let t110 = c4 * t102;
+    let t111 = t109 + t110;
+    let dir4_13_dq6 = s4 * t105 + c4 * dm45_dq6;
+    let t112 = t109 - c4 * t104;
+    let t113 = s4 * t102;
+    let ddn5at3x_dq4_dq6 = t113 - t107;
+    let dir4_23_dq6 = s4 * dm45_dq6 - c4 * t105;
+    let dir4_11_dq6 = -s4 * t108 - c4 * t111;
+    let dir4_12_dq6 = c4 * t108 - s4 * t111;
+    let t114 = -s4 * t112 - c4 * ddn5at3x_dq4_dq6;
+    let dir4_22_dq6 = c4 * t112 - s4 * ddn5at3x_dq4_dq6;
+    let t115 = c3 * dir4_11_dq6 - s3 * t114;
+    let t116 = c3 * dir4_12_dq6 - s3 * dir4_22_dq6;
     let dir3_13_dq6 = c3 * dir4_13_dq6 - s3 * dir4_23_dq6;
-    let t128 = s3 * dir4_11_dq6 + c3 * t125;
-    let t129 = s3 * dir4_12_dq6 + c3 * dir4_22_dq6;
+    let t117 = s3 * dir4_11_dq6 + c3 * t114;
+    let t118 = s3 * dir4_12_dq6 + c3 * dir4_22_dq6;
     let dir3_23_dq6 = s3 * dir4_13_dq6 + c3 * dir4_23_dq6;
-    let dir3_11_dq6 = c3 * t126 - s3 * t127;
-    let dir3_12_dq6 = s3 * t126 + c3 * t127;
-    let dir3_22_dq6 = s3 * t128 + c3 * t129;
+    let dir3_11_dq6 = c3 * t115 - s3 * t116;
+    let dir3_12_dq6 = s3 * t115 + c3 * t116;
+    let dir3_22_dq6 = s3 * t117 + c3 * t118;
     let dm12_dq6 = s2 * dir3_23_dq6 - c2 * dir3_13_dq6;
     let dir2_33_dq6 = s2 * (s2 * dir3_22_dq6 - c2 * dir3_12_dq6)
-        - c2 * (s2 * (c3 * t128 - s3 * t129) - c2 * dir3_11_dq6);
-    let dn5at3x_dq6 = t120 - t119;
-    let dn5at3y_dq6 = t117 + t123;
+        - c2 * (s2 * (c3 * t117 - s3 * t118) - c2 * dir3_11_dq6);
+    let dn5at3x_dq6 = -t109 - t110;
+    let dn5at3y_dq6 = t107 - t113;
     let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
     let dn5at2y_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
     let dm15_dq6 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
     let cm11 = 0.5 * qd[1] * dir2_33_dq2 + 0.5 * qd[2] * dir2_33_dq3
         + 0.5 * qd[3] * dir2_33_dq4 + 0.5 * qd[4] * dir2_33_dq5
         + 0.5 * qd[5] * dir2_33_dq6;
-    let t130 = 0.5 * qd[0] * dir2_33_dq2;
-    let t131 = dm13_dq2 + dm12_dq3;
-    let t132 = dm14_dq2 + dm12_dq4;
-    let t133 = dm15_dq2 + dm12_dq5;
-    let t134 = dm16_dq2 + dm12_dq6;
-    let cm12 = t130 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t131 + 0.5 * qd[3] * t132
-        + 0.5 * qd[4] * t133 + 0.5 * qd[5] * t134;
-    let t135 = 0.5 * qd[0] * dir2_33_dq3;
-    let t136 = dm14_dq3 + dm13_dq4;
-    let t137 = dm15_dq3 + dm12_dq5;
-    let t138 = dm16_dq3 + dm12_dq6;
-    let t139 = 0.5 * qd[5] * t138;
-    let cm13 = t135 + 0.5 * qd[1] * t131 + qd[2] * dm13_dq3 + 0.5 * qd[3] * t136
-        + 0.5 * qd[4] * t137 + t139;
-    let t140 = 0.5 * qd[0] * dir2_33_dq4;
-    let t141 = dm15_dq4 + dm12_dq5;
-    let cm14 = t139 + t140 + 0.5 * qd[1] * t132 + 0.5 * qd[2] * t136 + qd[3] * dm13_dq4
-        + 0.5 * qd[4] * t141;
-    let t142 = 0.5 * qd[0] * dir2_33_dq5;
-    let t143 = dm16_dq5 + dm15_dq6;
-    let cm15 = t142 + 0.5 * qd[1] * t133 + 0.5 * qd[2] * t137 + 0.5 * qd[3] * t141
-        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t143;
-    let t144 = 0.5 * qd[0] * dir2_33_dq6;
-    let cm16 = t144 + 0.5 * qd[1] * t134 + 0.5 * qd[2] * t138 + 0.5 * qd[3] * t138
-        + 0.5 * qd[4] * t143;
-    let t145 = dm12_dq3 - dm13_dq2;
-    let t146 = dm12_dq4 - dm14_dq2;
-    let t147 = dm12_dq5 - dm15_dq2;
-    let t148 = dm12_dq6 - dm16_dq2;
-    let cm21 = 0.5 * qd[2] * t145 - t130 + 0.5 * qd[3] * t146 + 0.5 * qd[4] * t147
-        + 0.5 * qd[5] * t148;
-    let t149 = 0.5 * qd[4] * dir5_33_dq5;
-    let t150 = 0.5 * qd[5] * dir5_33_dq6;
-    let cm22 = 0.5 * qd[2] * dm22_dq3 + 0.5 * qd[3] * dm22_dq4 + t149 + t150;
-    let t151 = -0.5 * qd[1] * dm22_dq3;
-    let t152 = dm24_dq3 + dm23_dq4;
-    let cm23 = t149 + t150 + 0.5 * qd[0] * t145 - t151 + 0.425 * qd[2] * df3at2x_dq3
-        + 0.5 * qd[3] * t152;
-    let t153 = 0.5 * qd[1] * dm22_dq4;
-    let cm24 = t149 + t150 + 0.5 * qd[0] * t146 + t153 + 0.5 * qd[2] * t152
+    let t119 = 0.5 * qd[0] * dir2_33_dq2;
+    let t120 = dm13_dq2 + dm12_dq3;
+    let t121 = dm14_dq2 + dm12_dq4;
+    let t122 = dm15_dq2 + dm12_dq5;
+    let t123 = dm16_dq2 + dm12_dq6;
+    let cm12 = t119 + qd[1] * dm12_dq2 + 0.5 * qd[2] * t120 + 0.5 * qd[3] * t121
+        + 0.5 * qd[4] * t122 + 0.5 * qd[5] * t123;
+    let t124 = 0.5 * qd[0] * dir2_33_dq3;
+    let t125 = dm14_dq3 + dm13_dq4;
+    let t126 = dm15_dq3 + dm12_dq5;
+    let t127 = dm16_dq3 + dm12_dq6;
+    let t128 = 0.5 * qd[5] * t127;
+    let cm13 = t124 + 0.5 * qd[1] * t120 + qd[2] * dm13_dq3 + 0.5 * qd[3] * t125
+        + 0.5 * qd[4] * t126 + t128;
+    let t129 = 0.5 * qd[0] * dir2_33_dq4;
+    let t130 = dm15_dq4 + dm12_dq5;
+    let cm14 = t128 + t129 + 0.5 * qd[1] * t121 + 0.5 * qd[2] * t125 + qd[3] * dm13_dq4
+        + 0.5 * qd[4] * t130;
+    let t131 = 0.5 * qd[0] * dir2_33_dq5;
+    let t132 = dm16_dq5 + dm15_dq6;
+    let cm15 = t131 + 0.5 * qd[1] * t122 + 0.5 * qd[2] * t126 + 0.5 * qd[3] * t130
+        + qd[4] * dm15_dq5 + 0.5 * qd[5] * t132;
+    let t133 = 0.5 * qd[0] * dir2_33_dq6;
+    let cm16 = t133 + 0.5 * qd[1] * t123 + 0.5 * qd[2] * t127 + 0.5 * qd[3] * t127
+        + 0.5 * qd[4] * t132;
+    let t134 = dm12_dq3 - dm13_dq2;
+    let t135 = dm12_dq4 - dm14_dq2;
+    let t136 = dm12_dq5 - dm15_dq2;
+    let t137 = dm12_dq6 - dm16_dq2;
+    let cm21 = 0.5 * qd[2] * t134 - t119 + 0.5 * qd[3] * t135 + 0.5 * qd[4] * t136
+        + 0.5 * qd[5] * t137;
+    let t138 = 0.5 * qd[4] * dir5_33_dq5;
+    let t139 = -0.5 * qd[5] * t106;
+    let cm22 = 0.5 * qd[2] * dm22_dq3 + 0.5 * qd[3] * dm22_dq4 + t138 + t139;
+    let t140 = -0.5 * qd[1] * dm22_dq3;
+    let t141 = dm24_dq3 + dm23_dq4;
+    let cm23 = t138 + t139 + 0.5 * qd[0] * t134 - t140 + 0.425 * qd[2] * df3at2x_dq3
+        + 0.5 * qd[3] * t141;
+    let t142 = 0.5 * qd[1] * dm22_dq4;
+    let cm24 = t138 + t139 + 0.5 * qd[0] * t135 + t142 + 0.5 * qd[2] * t141
         + qd[3] * dm24_dq4;
-    let t154 = 0.5 * qd[1] * dir5_33_dq5;
-    let t155 = 0.5 * qd[2] * dir5_33_dq5;
-    let t156 = 0.5 * qd[3] * dir5_33_dq5;
-    let t157 = qd[4] * n5at4x;
-    let t158 = n6at4x + dm45_dq6;
-    let t159 = 0.5 * qd[5] * t158;
-    let cm25 = 0.5 * qd[0] * t147 + t154 + t155 + t156 + t157 + t159;
-    let t160 = 0.5 * qd[1] * dir5_33_dq6;
-    let t161 = 0.5 * qd[2] * dir5_33_dq6;
-    let t162 = 0.5 * qd[3] * dir5_33_dq6;
-    let t163 = 0.5 * qd[4] * t158;
-    let cm26 = 0.5 * qd[0] * t148 + t160 + t161 + t162 + t163;
-    let t164 = dm13_dq2 - dm12_dq3;
-    let t165 = dm13_dq4 - dm14_dq3;
-    let t166 = dm12_dq5 - dm15_dq3;
-    let t167 = dm12_dq6 - dm16_dq3;
-    let t168 = 0.5 * qd[5] * t167;
-    let cm31 = 0.5 * qd[1] * t164 - t135 + 0.5 * qd[3] * t165 + 0.5 * qd[4] * t166
-        + t168;
-    let t169 = dm23_dq4 - dm24_dq3;
-    let cm32 = t149 + t150 + t151 + 0.5 * qd[0] * t164 + 0.5 * qd[3] * t169;
-    let t170 = 0.5 * qd[3] * dm33_dq4;
-    let cm33 = t149 + t150 + t170;
-    let t171 = -0.5 * qd[2] * dm33_dq4;
-    let cm34 = t149 + t150 + t170 + 0.5 * qd[0] * t165 + 0.5 * qd[1] * t169 - t171;
-    let cm35 = t154 + t155 + t156 + t157 + t159 + 0.5 * qd[0] * t166;
-    let cm46 = t160 + t161 + t162 + t163 + 0.5 * qd[0] * t167;
-    let t172 = dm14_dq2 - dm12_dq4;
-    let t173 = dm14_dq3 - dm13_dq4;
-    let t174 = dm12_dq5 - dm15_dq4;
-    let cm41 = t168 - t140 + 0.5 * qd[1] * t172 + 0.5 * qd[2] * t173
+    let t143 = 0.5 * qd[1] * dir5_33_dq5;
+    let t144 = 0.5 * qd[2] * dir5_33_dq5;
+    let t145 = 0.5 * qd[3] * dir5_33_dq5;
+    let t146 = qd[4] * n5at4x;
+    let t147 = n6at4x + dm45_dq6;
+    let t148 = 0.5 * qd[5] * t147;
+    let cm25 = 0.5 * qd[0] * t136 + t143 + t144 + t145 + t146 + t148;
+    let t149 = 0.5 * qd[1] * t106;
+    let t150 = 0.5 * qd[2] * t106;
+    let t151 = 0.5 * qd[3] * t106;
+    let t152 = 0.5 * qd[4] * t147;
+    let cm26 = 0.5 * qd[0] * t137 - t149 - t150 - t151 + t152;
+    let t153 = dm13_dq2 - dm12_dq3;
+    let t154 = dm13_dq4 - dm14_dq3;
+    let t155 = dm12_dq5 - dm15_dq3;
+    let t156 = dm12_dq6 - dm16_dq3;
+    let t157 = 0.5 * qd[5] * t156;
+    let cm31 = 0.5 * qd[1] * t153 - t124 + 0.5 * qd[3] * t154 + 0.5 * qd[4] * t155
+        + t157;
+    let t158 = dm23_dq4 - dm24_dq3;
+    let cm32 = t138 + t139 + t140 + 0.5 * qd[0] * t153 + 0.5 * qd[3] * t158;
+    let t159 = 0.5 * qd[3] * dm33_dq4;
+    let cm33 = t138 + t139 + t159;
+    let t160 = -0.5 * qd[2] * dm33_dq4;
+    let cm34 = t138 + t139 + t159 + 0.5 * qd[0] * t154 + 0.5 * qd[1] * t158 - t160;
+    let cm35 = t143 + t144 + t145 + t146 + t148 + 0.5 * qd[0] * t155;
+    let cm46 = t152 - t149 - t150 - t151 + 0.5 * qd[0] * t156;
+    let t161 = dm14_dq2 - dm12_dq4;
+    let t162 = dm14_dq3 - dm13_dq4;
+    let t163 = dm12_dq5 - dm15_dq4;
+    let cm41 = t157 - t129 + 0.5 * qd[1] * t161 + 0.5 * qd[2] * t162
+        + 0.5 * qd[4] * t163;
+    let t164 = dm24_dq3 - dm23_dq4;
+    let cm42 = t138 + t139 + 0.5 * qd[0] * t161 - t142 + 0.5 * qd[2] * t164;
+    let cm43 = t138 + t139 + t160 + 0.5 * qd[0] * t162 + 0.5 * qd[1] * t164;
+    let cm44 = t138 + t139;
+    let cm45 = t143 + t144 + t145 + t146 + t148 + 0.5 * qd[0] * t163;
+    let t165 = dm15_dq2 - dm12_dq5;
+    let t166 = dm15_dq3 - dm12_dq5;
+    let t167 = dm15_dq4 - dm12_dq5;
+    let t168 = dm15_dq6 - dm16_dq5;
+    let cm51 = 0.5 * qd[1] * t165 - t131 + 0.5 * qd[2] * t166 + 0.5 * qd[3] * t167
+        + 0.5 * qd[5] * t168;
+    let t169 = dm45_dq6 - n6at4x;
+    let t170 = 0.5 * qd[5] * t169;
+    let cm52 = 0.5 * qd[0] * t165 - t143 - t144 - t145 + t170;
+    let cm53 = t170 - t143 - t144 - t145 + 0.5 * qd[0] * t166;
+    let cm54 = t170 - t143 - t144 - t145 + 0.5 * qd[0] * t167;
+    let cm55 = -0.5 * qd[5] * t102;
+    let t171 = 0.5 * qd[4] * t102;
+    let cm56 = 0.5 * qd[0] * t168 + 0.5 * qd[1] * t169 + 0.5 * qd[2] * t169
+        + 0.5 * qd[3] * t169 - t171;
+    let t172 = dm16_dq2 - dm12_dq6;
+    let t173 = dm16_dq3 - dm12_dq6;
+    let t174 = dm16_dq5 - dm15_dq6;
+    let cm61 = 0.5 * qd[1] * t172 - t133 + 0.5 * qd[2] * t173 + 0.5 * qd[3] * t173
         + 0.5 * qd[4] * t174;
-    let t175 = dm24_dq3 - dm23_dq4;
-    let cm42 = t149 + t150 + 0.5 * qd[0] * t172 - t153 + 0.5 * qd[2] * t175;
-    let cm43 = t149 + t150 + t171 + 0.5 * qd[0] * t173 + 0.5 * qd[1] * t175;
-    let cm44 = t149 + t150;
-    let cm45 = t154 + t155 + t156 + t157 + t159 + 0.5 * qd[0] * t174;
-    let t176 = dm15_dq2 - dm12_dq5;
-    let t177 = dm15_dq3 - dm12_dq5;
-    let t178 = dm15_dq4 - dm12_dq5;
-    let t179 = dm15_dq6 - dm16_dq5;
-    let cm51 = 0.5 * qd[1] * t176 - t142 + 0.5 * qd[2] * t177 + 0.5 * qd[3] * t178
-        + 0.5 * qd[5] * t179;
-    let t180 = dm45_dq6 - n6at4x;
-    let t181 = 0.5 * qd[5] * t180;
-    let cm52 = 0.5 * qd[0] * t176 - t154 - t155 - t156 + t181;
-    let cm53 = t181 - t154 - t155 - t156 + 0.5 * qd[0] * t177;
-    let cm54 = t181 - t154 - t155 - t156 + 0.5 * qd[0] * t178;
-    let cm55 = 0.5 * qd[5] * dir6_33_dq6;
-    let t182 = 0.5 * qd[4] * dir6_33_dq6;
-    let cm56 = 0.5 * qd[0] * t179 + 0.5 * qd[1] * t180 + 0.5 * qd[2] * t180
-        + 0.5 * qd[3] * t180 + t182;
-    let t183 = dm16_dq2 - dm12_dq6;
-    let t184 = dm16_dq3 - dm12_dq6;
-    let t185 = dm16_dq5 - dm15_dq6;
-    let cm61 = 0.5 * qd[1] * t183 - t144 + 0.5 * qd[2] * t184 + 0.5 * qd[3] * t184
-        + 0.5 * qd[4] * t185;
-    let t186 = n6at4x - dm45_dq6;
-    let t187 = 0.5 * qd[4] * t186;
-    let cm62 = 0.5 * qd[0] * t183 - t160 - t161 - t162 + t187;
-    let cm64 = t187 - t160 - t161 - t162 + 0.5 * qd[0] * t184;
-    let cm65 = 0.5 * qd[0] * t185 + 0.5 * qd[1] * t186 + 0.5 * qd[2] * t186
-        + 0.5 * qd[3] * t186 - t182;
+    let t175 = n6at4x - dm45_dq6;
+    let t176 = 0.5 * qd[4] * t175;
+    let cm62 = t149 + t150 + t151 + 0.5 * qd[0] * t172 + t176;
+    let cm64 = t149 + t150 + t151 + t176 + 0.5 * qd[0] * t173;
+    let cm65 = t171 + 0.5 * qd[0] * t174 + 0.5 * qd[1] * t175 + 0.5 * qd[2] * t175
+        + 0.5 * qd[3] * t175;
     [
         [cm11, cm12, cm13, cm14, cm15, cm16],
         [cm21, cm22, cm23, cm24, cm25, cm26],
@@ -1415,12 +1394,14 @@ pub fn coriolis_matrix(q: &[f64; DOF], qd: &[f64; DOF]) -> [[f64; DOF]; DOF] {
 
 /// The Coriolis and centrifugal torques `C(q, q̇) q̇`: N·m (N for prismatic joints).
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler with `q̈ = 0` and no gravity, so that only the velocity products remain.
 /// 2. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 3. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 3. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 ///
-/// Computed in the unrolled Newton–Euler (214 mul, 142 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (166 mul, 105 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1437,128 +1418,100 @@ pub fn coriolis(q: &[f64; DOF], qd: &[f64; DOF]) -> [f64; DOF] {
         q[4],
         q[5],
     ]);
-    let a2z = -0.13585 * qd[0] * qd[0];
-    let t1 = c2 * qd[0];
+    let t1 = qd[0] * qd[0];
+    let a2z = -0.13585 * t1;
+    let t2 = c2 * qd[0];
     let w2y = s2 * qd[0];
     let dw2x = qd[1] * w2y;
-    let dw2y = qd[1] * t1;
-    let t2 = t1 * t1;
-    let t3 = t1 * w2y;
-    let t4 = t2 + qd[1] * qd[1];
-    let t5 = 0.425 * t3;
+    let dw2y = qd[1] * t2;
+    let t3 = t2 * t2;
+    let t4 = t2 * w2y;
+    let t5 = t3 + qd[1] * qd[1];
     let t6 = 0.425 * t4;
-    let a3z = a2z + 0.1197 * (t2 + w2y * w2y) - 0.85 * dw2x;
-    let w3x = s3 * w2y - c3 * t1;
-    let w3y = s3 * t1 + c3 * w2y;
-    let a3x = c3 * t5 + s3 * t6;
-    let a3y = c3 * t6 - s3 * t5;
+    let t7 = 0.425 * t5;
+    let a3z = a2z + 0.1197 * (t3 + w2y * w2y) - 0.85 * dw2x;
+    let w3x = s3 * w2y - c3 * t2;
+    let w3y = s3 * t2 + c3 * w2y;
+    let a3x = c3 * t6 + s3 * t7;
+    let a3y = c3 * t7 - s3 * t6;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let u3_12 = w3x * w3y;
-    let t7 = w3x * w3x + w3z * w3z;
+    let t8 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t8 = a3x - 0.39225 * u3_12;
-    let t9 = a3y + 0.39225 * t7;
     let a4z = a3z - 0.39225 * u3_32;
     let w4x = c4 * w3y - s4 * w3x;
     let w4y = -s4 * w3y - c4 * w3x;
-    let a4x = c4 * t9 - s4 * t8;
-    let a4y = -s4 * t9 - c4 * t8;
+    let a4x = c4 * (a3y + 0.39225 * t8) - s4 * (a3x - 0.39225 * u3_12);
     let w4z = qd[3] + w3z;
     let dw4x = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
-    let u4_13 = dw4y + w4x * w4z;
-    let u4_23 = w4y * w4z - dw4x;
-    let t10 = a4x + 0.093 * u4_13;
-    let a5z = -(a4y + 0.093 * u4_23);
-    let t11 = a4z - 0.093 * (w4x * w4x + w4y * w4y);
+    let u4_12 = w4x * w4y;
+    let u4_32 = dw4x + w4y * w4z;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t10 + s5 * t11;
-    let a5y = c5 * t11 - s5 * t10;
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + qd[4] * w5y;
     let dw5y = -s5 * dw4x - qd[4] * w5x;
-    let u5_13 = dw5y + w5x * w5z;
-    let u5_23 = w5y * w5z - dw5x;
-    let t12 = a5x + 0.09465 * u5_13;
-    let a6z = a5y + 0.09465 * u5_23;
-    let t13 = a5z - 0.09465 * (w5x * w5x + w5y * w5y);
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t12 - s6 * t13;
-    let a6y = -s6 * t12 - c6 * t13;
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let f6x = 0.1879 * a6x;
-    let f6y = 0.1879 * a6y;
-    let f6z = 0.1879 * a6z;
-    let idw6x = 0.017_136_473_145_4 * dw6x;
-    let idw6y = 0.033_822 * dw6y;
+    let idw6x = -0.016_685_526_854_599_99 * dw6x;
     let idw6z = 0.017_136_473_145_4 * dw5y;
-    let iw6x = 0.017_136_473_145_4 * w6x;
-    let iw6y = 0.033_822 * w6y;
+    let t9 = 0.016_685_526_854_599_99 * w6x;
     let iw6z = 0.017_136_473_145_4 * w6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z;
-    let cqd6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let t14 = c6 * f6x - s6 * f6y;
-    let idw5x = 0.111_172_755_531 * dw5x;
-    let idw5y = 0.111_172_755_531 * dw5y;
-    let idw4y = 0.21942 * dw4y;
-    let iw5x = 0.111_172_755_531 * w5x;
-    let iw5y = 0.111_172_755_531 * w5y;
-    let iw5z = 0.21942 * w5z;
-    let f5x = t14 + 1.219 * a5x;
-    let f5y = f6z + 1.219 * a5y;
-    let f5z = 1.219 * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - 0.017_784_735 * a6z + idw5x + w5y * iw5z
-        - w5z * iw5y;
-    let n5y = cqd6 + 0.09465 * t14 + idw5y + w5z * iw5x - w5x * iw5z;
-    let cqd5 = w5x * iw5y - w5y * iw5x - idw4y - (s6 * n6x + c6 * n6y);
-    let t15 = c5 * f5x - s5 * f5y;
-    let idw4x = 0.111_172_755_531 * dw4x;
-    let iw4x = 0.111_172_755_531 * w4x;
-    let iw4y = 0.21942 * w4y;
-    let iw4z = 0.111_172_755_531 * w4z;
-    let f4x = t15 + 1.219 * a4x;
-    let f4y = 1.219 * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 1.219 * a4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = 0.093 * t15 - cqd5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let cqd4 = s5 * n5x + c5 * n5y + w4x * iw4y - w4y * iw4x;
-    let t16 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - 0.25 * u3_12;
-    let ac3y = a3y + 0.25 * t7;
-    let ac3z = a3z - 0.25 * u3_32;
-    let idw3x = 0.049_443_313_556 * dw3x;
-    let idw3y = 0.004_095 * dw3y;
-    let iw3x = 0.049_443_313_556 * w3x;
-    let iw3y = 0.004_095 * w3y;
-    let iw3z = 0.049_443_313_556 * w3z;
-    let f3x = 2.275 * ac3x - t16;
-    let f3y = c4 * f4x - s4 * f4y + 2.275 * ac3y;
-    let f3z = f4z + 2.275 * ac3z;
-    let n3x = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.56875 * ac3z;
-    let n3y = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z;
-    let cqd3 = cqd4 - 0.39225 * t16 + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
-    let t17 = c3 * f3x - s3 * f3y;
-    let t18 = s3 * f3x + c3 * f3y;
-    let ac2z = a2z - 0.56 * dw2x;
-    let idw2x = 0.226_890_675_91 * dw2x;
-    let idw2y = 0.015_107_4 * dw2y;
-    let t19 = 0.226_890_675_91 * t1;
-    let iw2y = 0.015_107_4 * w2y;
-    let iw2z = 0.226_890_675_91 * qd[1];
-    let f2x = t17 + 2.350_040_000_000_000_4 * t3;
-    let f2y = t18 + 2.350_040_000_000_000_4 * t4;
-    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t18 - 0.425 * f3z + idw2x + w2y * iw2z
-        - qd[1] * iw2y - 2.350_040_000_000_000_4 * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t17 + idw2y + t1 * iw2z - qd[1] * t19;
-    let cqd2 = cqd3 + 0.425 * t17 + w2y * t19 - t1 * iw2y + 0.658_011_200_000_000_1 * t3;
+    let n6y = -w6z * t9 - w6x * iw6z;
+    let n6x = idw6x + w6y * iw6z;
+    let cqd6 = idw6z + w6y * t9;
+    let idw5x = 0.033_822 * dw5x;
+    let idw5z = -0.253_241_999_999_999_97 * dw4y;
+    let iw5x = 0.033_822 * w5x;
+    let iw5z = 0.253_241_999_999_999_97 * w5z;
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z;
+    let n5y = cqd6 + w5z * iw5x - w5x * iw5z;
+    let cqd5 = idw5z - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t10 = 0.017_784_735 * u4_12;
+    let f4y = 0.017_784_735 * (w4x * w4x + w4z * w4z);
+    let f4z = -0.017_784_735 * u4_32;
+    let idw4x = 0.004_608_836_229_749_979 * dw4x;
+    let idw4z = 0.001_653_980_354_999_997_5 * dw4y;
+    let iw4x = 0.004_608_836_229_749_979 * w4x;
+    let iw4y = 0.001_653_980_354_999_997_5 * w4z;
+    let iw4z = 0.001_653_980_354_999_997_5 * w4y + 0.224_028_836_229_75 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.017_784_735 * a4z;
+    let n4y = w4z * iw4x - w4x * iw4z - cqd5;
+    let cqd4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + 0.017_784_735 * a4x;
+    let t11 = c4 * f4y - s4 * t10;
+    let idw3x = 0.591_556_951_674_749_9 * dw3x;
+    let idw3z = 0.051_322_656_825_000_035 * dw3y;
+    let iw3x = 0.591_556_951_674_749_9 * w3x;
+    let iw3y = 0.051_322_656_825_000_035 * w3z;
+    let iw3z = 0.051_322_656_825_000_035 * w3y + 0.595_651_951_674_749_7 * w3z;
+    let f3x = -t11 - 1.598_759_275_000_000_1 * u3_12;
+    let f3y = -c4 * t10 - s4 * f4y + 1.598_759_275_000_000_1 * t8;
+    let f3z = f4z - 1.598_759_275_000_000_1 * u3_32;
+    let n3x = 0.006_976_062_303_75 * u4_32 - (s4 * n4x + c4 * n4y) + idw3x + w3y * iw3z
+        - w3z * iw3y - 1.598_759_275_000_000_1 * a3z;
+    let n3y = c4 * n4x - s4 * n4y + w3z * iw3x - w3x * iw3z;
+    let cqd3 = cqd4 - 0.39225 * t11 + idw3z + w3x * iw3y - w3y * iw3x
+        + 1.598_759_275_000_000_1 * a3x;
+    let t12 = c3 * f3x - s3 * f3y;
+    let t13 = s3 * f3x + c3 * f3y;
+    let idw2x = 1.755_019_538_410_000_7 * dw2x;
+    let idw2z = -0.193_713_312_749_999_98 * dw2y;
+    let t14 = 1.755_019_538_410_000_7 * t2;
+    let t15 = 0.193_713_312_749_999_98 * qd[1];
+    let iw2z = 1.770_126_938_410_000_5 * qd[1] - 0.193_713_312_749_999_98 * w2y;
+    let f2x = t12 + 4.432_922_500_000_001 * t4;
+    let f2y = t13 + 4.432_922_500_000_001 * t5;
+    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t13 - 0.425 * f3z + idw2x + w2y * iw2z
+        + qd[1] * t15 + 0.602_212_521_625_000_2 * t1;
+    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t12 + t2 * iw2z - qd[1] * t14;
+    let cqd2 = cqd3 + 0.425 * t12 + t2 * t15 + w2y * t14 + idw2z;
     let cqd1 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y);
     [cqd1, cqd2, cqd3, cqd4, cqd5, cqd6]
 }
@@ -1601,12 +1554,14 @@ pub fn gravity(q: &[f64; DOF]) -> [f64; DOF] {
 ///
 /// Friction is `viscous · q̇ + coulomb · sign(q̇)` per joint, with `sign(0) = 0`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (232 mul, 167 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (185 mul, 133 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -1627,148 +1582,117 @@ pub fn inverse_dynamics(
         q[4],
         q[5],
     ]);
-    let t1 = 0.13585 * qdd[0];
-    let a2z = -0.13585 * qd[0] * qd[0];
-    let t2 = c2 * qd[0];
+    let t1 = qd[0] * qd[0];
+    let t2 = 0.13585 * qdd[0];
+    let a2z = -0.13585 * t1;
+    let t3 = c2 * qd[0];
     let w2y = s2 * qd[0];
-    let a2x = s2 * t1 - 9.81 * c2;
-    let a2y = 9.81 * s2 + c2 * t1;
-    let t3 = qd[1] * w2y;
-    let t4 = qd[1] * t2;
-    let dw2x = t3 - c2 * qdd[0];
-    let dw2y = s2 * qdd[0] + t4;
-    let t5 = t2 * t2;
-    let u2_12 = -qdd[1] - t2 * w2y;
-    let u2_13 = dw2y - t4;
-    let t6 = t5 + qd[1] * qd[1];
-    let u2_23 = t3 - dw2x;
-    let u2_32 = t3 + dw2x;
-    let t7 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
-    let t8 = a2y + 0.425 * t6 - 0.1197 * u2_23;
-    let a3z = a2z + 0.1197 * (t5 + w2y * w2y) - 0.425 * u2_32;
-    let w3x = s3 * w2y - c3 * t2;
-    let w3y = s3 * t2 + c3 * w2y;
-    let a3x = c3 * t7 + s3 * t8;
-    let a3y = c3 * t8 - s3 * t7;
+    let a2x = s2 * t2 - 9.81 * c2;
+    let a2y = 9.81 * s2 + c2 * t2;
+    let t4 = qd[1] * w2y;
+    let t5 = qd[1] * t3;
+    let dw2x = t4 - c2 * qdd[0];
+    let dw2y = s2 * qdd[0] + t5;
+    let t6 = t3 * t3;
+    let u2_12 = -qdd[1] - t3 * w2y;
+    let u2_13 = dw2y - t5;
+    let t7 = t6 + qd[1] * qd[1];
+    let u2_23 = t4 - dw2x;
+    let u2_32 = t4 + dw2x;
+    let t8 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
+    let t9 = a2y + 0.425 * t7 - 0.1197 * u2_23;
+    let a3z = a2z + 0.1197 * (t6 + w2y * w2y) - 0.425 * u2_32;
+    let w3x = s3 * w2y - c3 * t3;
+    let w3y = s3 * t3 + c3 * w2y;
+    let a3x = c3 * t8 + s3 * t9;
+    let a3y = c3 * t9 - s3 * t8;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
     let u3_12 = w3x * w3y - dw3z;
-    let t9 = w3x * w3x + w3z * w3z;
+    let t10 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t10 = a3x - 0.39225 * u3_12;
-    let t11 = a3y + 0.39225 * t9;
     let a4z = a3z - 0.39225 * u3_32;
     let w4x = c4 * w3y - s4 * w3x;
     let w4y = -s4 * w3y - c4 * w3x;
-    let a4x = c4 * t11 - s4 * t10;
-    let a4y = -s4 * t11 - c4 * t10;
+    let a4x = c4 * (a3y + 0.39225 * t10) - s4 * (a3x - 0.39225 * u3_12);
     let w4z = qd[3] + w3z;
     let dw4x = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] + dw3z;
-    let u4_13 = dw4y + w4x * w4z;
-    let u4_23 = w4y * w4z - dw4x;
-    let t12 = a4x + 0.093 * u4_13;
-    let a5z = -(a4y + 0.093 * u4_23);
-    let t13 = a4z - 0.093 * (w4x * w4x + w4y * w4y);
+    let u4_12 = w4x * w4y - dw4z;
+    let u4_32 = dw4x + w4y * w4z;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t12 + s5 * t13;
-    let a5y = c5 * t13 - s5 * t12;
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let u5_23 = w5y * w5z - dw5x;
-    let t14 = a5x + 0.09465 * u5_13;
-    let a6z = a5y + 0.09465 * u5_23;
-    let t15 = a5z - 0.09465 * (w5x * w5x + w5y * w5y);
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t14 - s6 * t15;
-    let a6y = -s6 * t14 - c6 * t15;
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
-    let dw6y = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let f6x = 0.1879 * a6x;
-    let f6y = 0.1879 * a6y;
-    let f6z = 0.1879 * a6z;
-    let idw6x = 0.017_136_473_145_4 * dw6x;
-    let idw6y = 0.033_822 * dw6y;
+    let idw6x = -0.016_685_526_854_599_99 * dw6x;
     let idw6z = 0.017_136_473_145_4 * dw6z;
-    let iw6x = 0.017_136_473_145_4 * w6x;
-    let iw6y = 0.033_822 * w6y;
+    let t11 = 0.016_685_526_854_599_99 * w6x;
     let iw6z = 0.017_136_473_145_4 * w6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z;
-    let tau6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let t16 = c6 * f6x - s6 * f6y;
-    let idw5x = 0.111_172_755_531 * dw5x;
-    let idw5y = 0.111_172_755_531 * dw5y;
-    let idw5z = 0.21942 * dw5z;
-    let iw5x = 0.111_172_755_531 * w5x;
-    let iw5y = 0.111_172_755_531 * w5y;
-    let iw5z = 0.21942 * w5z;
-    let f5x = t16 + 1.219 * a5x;
-    let f5y = f6z + 1.219 * a5y;
-    let f5z = 1.219 * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - 0.017_784_735 * a6z + idw5x + w5y * iw5z
-        - w5z * iw5y;
-    let n5y = tau6 + 0.09465 * t16 + idw5y + w5z * iw5x - w5x * iw5z;
-    let tau5 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
-    let t17 = c5 * f5x - s5 * f5y;
-    let idw4x = 0.111_172_755_531 * dw4x;
-    let idw4y = 0.21942 * dw4y;
-    let idw4z = 0.111_172_755_531 * dw4z;
-    let iw4x = 0.111_172_755_531 * w4x;
-    let iw4y = 0.21942 * w4y;
-    let iw4z = 0.111_172_755_531 * w4z;
-    let f4x = t17 + 1.219 * a4x;
-    let f4y = 1.219 * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 1.219 * a4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = 0.093 * t17 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t18 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - 0.25 * u3_12;
-    let ac3y = a3y + 0.25 * t9;
-    let ac3z = a3z - 0.25 * u3_32;
-    let idw3x = 0.049_443_313_556 * dw3x;
-    let idw3y = 0.004_095 * dw3y;
-    let idw3z = 0.049_443_313_556 * dw3z;
-    let iw3x = 0.049_443_313_556 * w3x;
-    let iw3y = 0.004_095 * w3y;
-    let iw3z = 0.049_443_313_556 * w3z;
-    let f3x = 2.275 * ac3x - t18;
-    let f3y = c4 * f4x - s4 * f4y + 2.275 * ac3y;
-    let f3z = f4z + 2.275 * ac3z;
-    let n3x = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.56875 * ac3z;
+    let n6y = -w6z * t11 - w6x * iw6z;
+    let n6x = idw6x + w6y * iw6z;
+    let tau6 = idw6z + w6y * t11;
+    let idw5x = 0.033_822 * dw5x;
+    let idw5z = 0.253_241_999_999_999_97 * dw5z;
+    let iw5x = 0.033_822 * w5x;
+    let iw5z = 0.253_241_999_999_999_97 * w5z;
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z;
+    let n5y = tau6 + w5z * iw5x - w5x * iw5z;
+    let tau5 = idw5z - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t12 = 0.017_784_735 * u4_12;
+    let f4y = 0.017_784_735 * (w4x * w4x + w4z * w4z);
+    let f4z = -0.017_784_735 * u4_32;
+    let idw4x = 0.004_608_836_229_749_979 * dw4x;
+    let idw4y = 0.001_653_980_354_999_997_5 * dw4z;
+    let idw4z = 0.001_653_980_354_999_997_5 * dw4y + 0.224_028_836_229_75 * dw4z;
+    let iw4x = 0.004_608_836_229_749_979 * w4x;
+    let iw4y = 0.001_653_980_354_999_997_5 * w4z;
+    let iw4z = 0.001_653_980_354_999_997_5 * w4y + 0.224_028_836_229_75 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.017_784_735 * a4z;
+    let n4y = idw4y + w4z * iw4x - w4x * iw4z - tau5;
+    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + 0.017_784_735 * a4x;
+    let t13 = c4 * f4y - s4 * t12;
+    let idw3x = 0.591_556_951_674_749_9 * dw3x;
+    let idw3y = 0.051_322_656_825_000_035 * dw3z;
+    let idw3z = 0.051_322_656_825_000_035 * dw3y + 0.595_651_951_674_749_7 * dw3z;
+    let iw3x = 0.591_556_951_674_749_9 * w3x;
+    let iw3y = 0.051_322_656_825_000_035 * w3z;
+    let iw3z = 0.051_322_656_825_000_035 * w3y + 0.595_651_951_674_749_7 * w3z;
+    let f3x = -t13 - 1.598_759_275_000_000_1 * u3_12;
+    let f3y = -c4 * t12 - s4 * f4y + 1.598_759_275_000_000_1 * t10;
+    let f3z = f4z - 1.598_759_275_000_000_1 * u3_32;
+    let n3x = 0.006_976_062_303_75 * u4_32 - (s4 * n4x + c4 * n4y) + idw3x + w3y * iw3z
+        - w3z * iw3y - 1.598_759_275_000_000_1 * a3z;
     let n3y = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z;
-    let tau3 = tau4 - 0.39225 * t18 + idw3z + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
-    let t19 = c3 * f3x - s3 * f3y;
-    let t20 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - 0.28 * u2_12;
-    let ac2y = a2y + 0.28 * t6;
-    let ac2z = a2z - 0.28 * u2_32;
-    let idw2x = 0.226_890_675_91 * dw2x;
-    let idw2y = 0.015_107_4 * dw2y;
-    let idw2z = 0.226_890_675_91 * qdd[1];
-    let t21 = 0.226_890_675_91 * t2;
-    let iw2y = 0.015_107_4 * w2y;
-    let iw2z = 0.226_890_675_91 * qd[1];
-    let f2x = t19 + 8.393 * ac2x;
-    let f2y = t20 + 8.393 * ac2y;
-    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t20 - 0.425 * f3z + idw2x + w2y * iw2z
-        - qd[1] * iw2y - 2.350_040_000_000_000_4 * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t19 + idw2y + t2 * iw2z - qd[1] * t21;
-    let tau2 = tau3 + 0.425 * t19 + idw2z + w2y * t21 - t2 * iw2y
-        + 2.350_040_000_000_000_4 * ac2x;
-    let idw1z = 0.00666 * qdd[0];
+    let tau3 = tau4 - 0.39225 * t13 + idw3z + w3x * iw3y - w3y * iw3x
+        + 1.598_759_275_000_000_1 * a3x;
+    let t14 = c3 * f3x - s3 * f3y;
+    let t15 = s3 * f3x + c3 * f3y;
+    let idw2x = 1.755_019_538_410_000_7 * dw2x;
+    let idw2y = -0.193_713_312_749_999_98 * qdd[1];
+    let idw2z = 1.770_126_938_410_000_5 * qdd[1] - 0.193_713_312_749_999_98 * dw2y;
+    let t16 = 1.755_019_538_410_000_7 * t3;
+    let t17 = 0.193_713_312_749_999_98 * qd[1];
+    let iw2z = 1.770_126_938_410_000_5 * qd[1] - 0.193_713_312_749_999_98 * w2y;
+    let f2x = t14 - 4.432_922_500_000_001 * u2_12;
+    let f2y = t15 + 4.432_922_500_000_001 * t7;
+    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t15 - 0.425 * f3z + idw2x + w2y * iw2z
+        + qd[1] * t17 + 0.602_212_521_625_000_2 * t1;
+    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t14 + t3 * iw2z - qd[1] * t16 + idw2y;
+    let tau2 = tau3 + 0.425 * t14 + idw2z + t3 * t17 + w2y * t16
+        + 4.432_922_500_000_001 * a2x;
+    let idw1z = 0.417_849_812_442_749_66 * qdd[0];
     let tau1 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y) + idw1z;
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
@@ -1794,153 +1718,127 @@ fn inverse_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1 = Lanes::splat(0.13585) * qdd[0];
-    let a2z = -Lanes::splat(0.13585) * qd[0] * qd[0];
-    let t2 = c2 * qd[0];
+    let t1 = qd[0] * qd[0];
+    let t2 = Lanes::splat(0.13585) * qdd[0];
+    let a2z = -Lanes::splat(0.13585) * t1;
+    let t3 = c2 * qd[0];
     let w2y = s2 * qd[0];
-    let a2x = s2 * t1 - Lanes::splat(9.81) * c2;
-    let a2y = Lanes::splat(9.81) * s2 + c2 * t1;
-    let t3 = qd[1] * w2y;
-    let t4 = qd[1] * t2;
-    let dw2x = t3 - c2 * qdd[0];
-    let dw2y = s2 * qdd[0] + t4;
-    let t5 = t2 * t2;
-    let u2_12 = -qdd[1] - t2 * w2y;
-    let u2_13 = dw2y - t4;
-    let t6 = t5 + qd[1] * qd[1];
-    let u2_23 = t3 - dw2x;
-    let u2_32 = t3 + dw2x;
-    let t7 = a2x - Lanes::splat(0.425) * u2_12 - Lanes::splat(0.1197) * u2_13;
-    let t8 = a2y + Lanes::splat(0.425) * t6 - Lanes::splat(0.1197) * u2_23;
-    let a3z = a2z + Lanes::splat(0.1197) * (t5 + w2y * w2y)
+    let a2x = s2 * t2 - Lanes::splat(9.81) * c2;
+    let a2y = Lanes::splat(9.81) * s2 + c2 * t2;
+    let t4 = qd[1] * w2y;
+    let t5 = qd[1] * t3;
+    let dw2x = t4 - c2 * qdd[0];
+    let dw2y = s2 * qdd[0] + t5;
+    let t6 = t3 * t3;
+    let u2_12 = -qdd[1] - t3 * w2y;
+    let u2_13 = dw2y - t5;
+    let t7 = t6 + qd[1] * qd[1];
+    let u2_23 = t4 - dw2x;
+    let u2_32 = t4 + dw2x;
+    let t8 = a2x - Lanes::splat(0.425) * u2_12 - Lanes::splat(0.1197) * u2_13;
+    let t9 = a2y + Lanes::splat(0.425) * t7 - Lanes::splat(0.1197) * u2_23;
+    let a3z = a2z + Lanes::splat(0.1197) * (t6 + w2y * w2y)
         - Lanes::splat(0.425) * u2_32;
-    let w3x = s3 * w2y - c3 * t2;
-    let w3y = s3 * t2 + c3 * w2y;
-    let a3x = c3 * t7 + s3 * t8;
-    let a3y = c3 * t8 - s3 * t7;
+    let w3x = s3 * w2y - c3 * t3;
+    let w3y = s3 * t3 + c3 * w2y;
+    let a3x = c3 * t8 + s3 * t9;
+    let a3y = c3 * t9 - s3 * t8;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
     let u3_12 = w3x * w3y - dw3z;
-    let t9 = w3x * w3x + w3z * w3z;
+    let t10 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t10 = a3x - Lanes::splat(0.39225) * u3_12;
-    let t11 = a3y + Lanes::splat(0.39225) * t9;
     let a4z = a3z - Lanes::splat(0.39225) * u3_32;
     let w4x = c4 * w3y - s4 * w3x;
     let w4y = -s4 * w3y - c4 * w3x;
-    let a4x = c4 * t11 - s4 * t10;
-    let a4y = -s4 * t11 - c4 * t10;
+    let a4x = c4 * (a3y + Lanes::splat(0.39225) * t10)
+        - s4 * (a3x - Lanes::splat(0.39225) * u3_12);
     let w4z = qd[3] + w3z;
     let dw4x = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] + dw3z;
-    let u4_13 = dw4y + w4x * w4z;
-    let u4_23 = w4y * w4z - dw4x;
-    let t12 = a4x + Lanes::splat(0.093) * u4_13;
-    let a5z = -(a4y + Lanes::splat(0.093) * u4_23);
-    let t13 = a4z - Lanes::splat(0.093) * (w4x * w4x + w4y * w4y);
+    let u4_12 = w4x * w4y - dw4z;
+    let u4_32 = dw4x + w4y * w4z;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t12 + s5 * t13;
-    let a5y = c5 * t13 - s5 * t12;
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let u5_23 = w5y * w5z - dw5x;
-    let t14 = a5x + Lanes::splat(0.09465) * u5_13;
-    let a6z = a5y + Lanes::splat(0.09465) * u5_23;
-    let t15 = a5z - Lanes::splat(0.09465) * (w5x * w5x + w5y * w5y);
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t14 - s6 * t15;
-    let a6y = -s6 * t14 - c6 * t15;
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
-    let dw6y = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let f6x = Lanes::splat(0.1879) * a6x;
-    let f6y = Lanes::splat(0.1879) * a6y;
-    let f6z = Lanes::splat(0.1879) * a6z;
-    let idw6x = Lanes::splat(0.017_136_473_145_4) * dw6x;
-    let idw6y = Lanes::splat(0.033_822) * dw6y;
+    let idw6x = -Lanes::splat(0.016_685_526_854_599_99) * dw6x;
     let idw6z = Lanes::splat(0.017_136_473_145_4) * dw6z;
-    let iw6x = Lanes::splat(0.017_136_473_145_4) * w6x;
-    let iw6y = Lanes::splat(0.033_822) * w6y;
+    let t11 = Lanes::splat(0.016_685_526_854_599_99) * w6x;
     let iw6z = Lanes::splat(0.017_136_473_145_4) * w6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z;
-    let tau6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let t16 = c6 * f6x - s6 * f6y;
-    let idw5x = Lanes::splat(0.111_172_755_531) * dw5x;
-    let idw5y = Lanes::splat(0.111_172_755_531) * dw5y;
-    let idw5z = Lanes::splat(0.21942) * dw5z;
-    let iw5x = Lanes::splat(0.111_172_755_531) * w5x;
-    let iw5y = Lanes::splat(0.111_172_755_531) * w5y;
-    let iw5z = Lanes::splat(0.21942) * w5z;
-    let f5x = t16 + Lanes::splat(1.219) * a5x;
-    let f5y = f6z + Lanes::splat(1.219) * a5y;
-    let f5z = Lanes::splat(1.219) * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - Lanes::splat(0.017_784_735) * a6z + idw5x
-        + w5y * iw5z - w5z * iw5y;
-    let n5y = tau6 + Lanes::splat(0.09465) * t16 + idw5y + w5z * iw5x - w5x * iw5z;
-    let tau5 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
-    let t17 = c5 * f5x - s5 * f5y;
-    let idw4x = Lanes::splat(0.111_172_755_531) * dw4x;
-    let idw4y = Lanes::splat(0.21942) * dw4y;
-    let idw4z = Lanes::splat(0.111_172_755_531) * dw4z;
-    let iw4x = Lanes::splat(0.111_172_755_531) * w4x;
-    let iw4y = Lanes::splat(0.21942) * w4y;
-    let iw4z = Lanes::splat(0.111_172_755_531) * w4z;
-    let f4x = t17 + Lanes::splat(1.219) * a4x;
-    let f4y = Lanes::splat(1.219) * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + Lanes::splat(1.219) * a4z;
-    let n4x = c5 * n5x - s5 * n5y + Lanes::splat(0.093) * f5z + idw4x + w4y * iw4z
-        - w4z * iw4y;
-    let n4y = Lanes::splat(0.093) * t17 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t18 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - Lanes::splat(0.25) * u3_12;
-    let ac3y = a3y + Lanes::splat(0.25) * t9;
-    let ac3z = a3z - Lanes::splat(0.25) * u3_32;
-    let idw3x = Lanes::splat(0.049_443_313_556) * dw3x;
-    let idw3y = Lanes::splat(0.004_095) * dw3y;
-    let idw3z = Lanes::splat(0.049_443_313_556) * dw3z;
-    let iw3x = Lanes::splat(0.049_443_313_556) * w3x;
-    let iw3y = Lanes::splat(0.004_095) * w3y;
-    let iw3z = Lanes::splat(0.049_443_313_556) * w3z;
-    let f3x = Lanes::splat(2.275) * ac3x - t18;
-    let f3y = c4 * f4x - s4 * f4y + Lanes::splat(2.275) * ac3y;
-    let f3z = f4z + Lanes::splat(2.275) * ac3z;
-    let n3x = -(s4 * n4x + c4 * n4y) - Lanes::splat(0.39225) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y - Lanes::splat(0.56875) * ac3z;
+    let n6y = -w6z * t11 - w6x * iw6z;
+    let n6x = idw6x + w6y * iw6z;
+    let tau6 = idw6z + w6y * t11;
+    let idw5x = Lanes::splat(0.033_822) * dw5x;
+    let idw5z = Lanes::splat(0.253_241_999_999_999_97) * dw5z;
+    let iw5x = Lanes::splat(0.033_822) * w5x;
+    let iw5z = Lanes::splat(0.253_241_999_999_999_97) * w5z;
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z;
+    let n5y = tau6 + w5z * iw5x - w5x * iw5z;
+    let tau5 = idw5z - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t12 = Lanes::splat(0.017_784_735) * u4_12;
+    let f4y = Lanes::splat(0.017_784_735) * (w4x * w4x + w4z * w4z);
+    let f4z = -Lanes::splat(0.017_784_735) * u4_32;
+    let idw4x = Lanes::splat(0.004_608_836_229_749_979) * dw4x;
+    let idw4y = Lanes::splat(0.001_653_980_354_999_997_5) * dw4z;
+    let idw4z = Lanes::splat(0.001_653_980_354_999_997_5) * dw4y
+        + Lanes::splat(0.224_028_836_229_75) * dw4z;
+    let iw4x = Lanes::splat(0.004_608_836_229_749_979) * w4x;
+    let iw4y = Lanes::splat(0.001_653_980_354_999_997_5) * w4z;
+    let iw4z = Lanes::splat(0.001_653_980_354_999_997_5) * w4y
+        + Lanes::splat(0.224_028_836_229_75) * w4z;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        - Lanes::splat(0.017_784_735) * a4z;
+    let n4y = idw4y + w4z * iw4x - w4x * iw4z - tau5;
+    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + Lanes::splat(0.017_784_735) * a4x;
+    let t13 = c4 * f4y - s4 * t12;
+    let idw3x = Lanes::splat(0.591_556_951_674_749_9) * dw3x;
+    let idw3y = Lanes::splat(0.051_322_656_825_000_035) * dw3z;
+    let idw3z = Lanes::splat(0.051_322_656_825_000_035) * dw3y
+        + Lanes::splat(0.595_651_951_674_749_7) * dw3z;
+    let iw3x = Lanes::splat(0.591_556_951_674_749_9) * w3x;
+    let iw3y = Lanes::splat(0.051_322_656_825_000_035) * w3z;
+    let iw3z = Lanes::splat(0.051_322_656_825_000_035) * w3y
+        + Lanes::splat(0.595_651_951_674_749_7) * w3z;
+    let f3x = -t13 - Lanes::splat(1.598_759_275_000_000_1) * u3_12;
+    let f3y = -c4 * t12 - s4 * f4y + Lanes::splat(1.598_759_275_000_000_1) * t10;
+    let f3z = f4z - Lanes::splat(1.598_759_275_000_000_1) * u3_32;
+    let n3x = Lanes::splat(0.006_976_062_303_75) * u4_32 - (s4 * n4x + c4 * n4y) + idw3x
+        + w3y * iw3z - w3z * iw3y - Lanes::splat(1.598_759_275_000_000_1) * a3z;
     let n3y = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z;
-    let tau3 = tau4 - Lanes::splat(0.39225) * t18 + idw3z + w3x * iw3y - w3y * iw3x
-        + Lanes::splat(0.56875) * ac3x;
-    let t19 = c3 * f3x - s3 * f3y;
-    let t20 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - Lanes::splat(0.28) * u2_12;
-    let ac2y = a2y + Lanes::splat(0.28) * t6;
-    let ac2z = a2z - Lanes::splat(0.28) * u2_32;
-    let idw2x = Lanes::splat(0.226_890_675_91) * dw2x;
-    let idw2y = Lanes::splat(0.015_107_4) * dw2y;
-    let idw2z = Lanes::splat(0.226_890_675_91) * qdd[1];
-    let t21 = Lanes::splat(0.226_890_675_91) * t2;
-    let iw2y = Lanes::splat(0.015_107_4) * w2y;
-    let iw2z = Lanes::splat(0.226_890_675_91) * qd[1];
-    let f2x = t19 + Lanes::splat(8.393) * ac2x;
-    let f2y = t20 + Lanes::splat(8.393) * ac2y;
-    let n2x = c3 * n3x - s3 * n3y + Lanes::splat(0.1197) * t20
-        - Lanes::splat(0.425) * f3z + idw2x + w2y * iw2z - qd[1] * iw2y
-        - Lanes::splat(2.350_040_000_000_000_4) * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.1197) * t19 + idw2y + t2 * iw2z
-        - qd[1] * t21;
-    let tau2 = tau3 + Lanes::splat(0.425) * t19 + idw2z + w2y * t21 - t2 * iw2y
-        + Lanes::splat(2.350_040_000_000_000_4) * ac2x;
-    let idw1z = Lanes::splat(0.00666) * qdd[0];
+    let tau3 = tau4 - Lanes::splat(0.39225) * t13 + idw3z + w3x * iw3y - w3y * iw3x
+        + Lanes::splat(1.598_759_275_000_000_1) * a3x;
+    let t14 = c3 * f3x - s3 * f3y;
+    let t15 = s3 * f3x + c3 * f3y;
+    let idw2x = Lanes::splat(1.755_019_538_410_000_7) * dw2x;
+    let idw2y = -Lanes::splat(0.193_713_312_749_999_98) * qdd[1];
+    let idw2z = Lanes::splat(1.770_126_938_410_000_5) * qdd[1]
+        - Lanes::splat(0.193_713_312_749_999_98) * dw2y;
+    let t16 = Lanes::splat(1.755_019_538_410_000_7) * t3;
+    let t17 = Lanes::splat(0.193_713_312_749_999_98) * qd[1];
+    let iw2z = Lanes::splat(1.770_126_938_410_000_5) * qd[1]
+        - Lanes::splat(0.193_713_312_749_999_98) * w2y;
+    let f2x = t14 - Lanes::splat(4.432_922_500_000_001) * u2_12;
+    let f2y = t15 + Lanes::splat(4.432_922_500_000_001) * t7;
+    let n2x = c3 * n3x - s3 * n3y + Lanes::splat(0.1197) * t15
+        - Lanes::splat(0.425) * f3z + idw2x + w2y * iw2z + qd[1] * t17
+        + Lanes::splat(0.602_212_521_625_000_2) * t1;
+    let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.1197) * t14 + t3 * iw2z - qd[1] * t16
+        + idw2y;
+    let tau2 = tau3 + Lanes::splat(0.425) * t14 + idw2z + t3 * t17 + w2y * t16
+        + Lanes::splat(4.432_922_500_000_001) * a2x;
+    let idw1z = Lanes::splat(0.417_849_812_442_749_66) * qdd[0];
     let tau1 = Lanes::splat(0.13585) * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y)
         + idw1z;
     [tau1, tau2, tau3, tau4, tau5, tau6]
@@ -1975,14 +1873,16 @@ pub fn inverse_dynamics_batch(
 ///
 /// `tool_wrench` is `f = [fx, fy, fz, mx, my, mz]`, N and N·m: the wrench the load exerts *on* the robot, in the base frame's axes, about the tool frame's origin (a 1 N weight hanging from the tool, gravity along −z, is `[0, 0, -1, 0, 0, 0]`); `J` is the geometric Jacobian of the tool frame's origin, rows `[v, ω]`. So `−Jᵀ f` is what the joints add to hold the load, and with `f = 0` this is `inverse_dynamics`. A planar chain's torques read `fx`, `fy` and `mz` only.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame's pose, composed from the base out, its placement then its joint's motion (`rot3_12`, `o3x`: joint frame 3's rotation and origin).
 /// 2. The tool wrench `tool_wrench` in the axes of the joint frame the tool rides on, about its origin (`ft3x`, `nt3x`: in joint frame 3's).
 /// 3. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 4. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 4. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 5. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (302 mul, 209 add, 0 div, 6 trig).
+/// Computed in the unrolled Newton–Euler (267 mul, 183 add, 0 div, 6 trig).
 ///
 /// Arguments but `tool_wrench` are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2043,147 +1943,120 @@ pub fn inverse_dynamics_loaded(
         + tool_wrench[5] * rot6_31 - 0.0823 * ft6y;
     let nt6y = tool_wrench[3] * rot6_12 + tool_wrench[4] * rot6_22
         + tool_wrench[5] * rot6_32 + 0.0823 * ft6x;
-    let t6 = 0.13585 * qdd[0];
-    let a2z = -0.13585 * qd[0] * qd[0];
-    let t7 = c2 * qd[0];
+    let t6 = qd[0] * qd[0];
+    let t7 = 0.13585 * qdd[0];
+    let a2z = -0.13585 * t6;
+    let t8 = c2 * qd[0];
     let w2y = s2 * qd[0];
-    let a2x = s2 * t6 - 9.81 * c2;
-    let a2y = 9.81 * s2 + c2 * t6;
-    let t8 = qd[1] * w2y;
-    let t9 = qd[1] * t7;
-    let dw2x = t8 - c2 * qdd[0];
-    let dw2y = s2 * qdd[0] + t9;
-    let t10 = t7 * t7;
-    let u2_12 = -qdd[1] - t7 * w2y;
-    let u2_13 = dw2y - t9;
-    let t11 = t10 + qd[1] * qd[1];
-    let u2_23 = t8 - dw2x;
-    let u2_32 = t8 + dw2x;
-    let t12 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
-    let t13 = a2y + 0.425 * t11 - 0.1197 * u2_23;
-    let a3z = a2z + 0.1197 * (t10 + w2y * w2y) - 0.425 * u2_32;
-    let w3x = s3 * w2y - c3 * t7;
-    let w3y = s3 * t7 + c3 * w2y;
-    let a3x = c3 * t12 + s3 * t13;
-    let a3y = c3 * t13 - s3 * t12;
+    let a2x = s2 * t7 - 9.81 * c2;
+    let a2y = 9.81 * s2 + c2 * t7;
+    let t9 = qd[1] * w2y;
+    let t10 = qd[1] * t8;
+    let dw2x = t9 - c2 * qdd[0];
+    let dw2y = s2 * qdd[0] + t10;
+    let t11 = t8 * t8;
+    let u2_12 = -qdd[1] - t8 * w2y;
+    let u2_13 = dw2y - t10;
+    let t12 = t11 + qd[1] * qd[1];
+    let u2_23 = t9 - dw2x;
+    let u2_32 = t9 + dw2x;
+    let t13 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
+    let t14 = a2y + 0.425 * t12 - 0.1197 * u2_23;
+    let a3z = a2z + 0.1197 * (t11 + w2y * w2y) - 0.425 * u2_32;
+    let w3x = s3 * w2y - c3 * t8;
+    let w3y = s3 * t8 + c3 * w2y;
+    let a3x = c3 * t13 + s3 * t14;
+    let a3y = c3 * t14 - s3 * t13;
     let w3z = qd[1] + qd[2];
     let dw3x = c3 * dw2x + s3 * dw2y + qd[2] * w3y;
     let dw3y = c3 * dw2y - s3 * dw2x - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
     let u3_12 = w3x * w3y - dw3z;
-    let t14 = w3x * w3x + w3z * w3z;
+    let t15 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t15 = a3x - 0.39225 * u3_12;
-    let t16 = a3y + 0.39225 * t14;
     let a4z = a3z - 0.39225 * u3_32;
     let w4x = c4 * w3y - s4 * w3x;
     let w4y = -s4 * w3y - c4 * w3x;
-    let a4x = c4 * t16 - s4 * t15;
-    let a4y = -s4 * t16 - c4 * t15;
+    let a4x = c4 * (a3y + 0.39225 * t15) - s4 * (a3x - 0.39225 * u3_12);
     let w4z = qd[3] + w3z;
     let dw4x = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
     let dw4z = qdd[3] + dw3z;
-    let u4_13 = dw4y + w4x * w4z;
-    let u4_23 = w4y * w4z - dw4x;
-    let t17 = a4x + 0.093 * u4_13;
-    let a5z = -(a4y + 0.093 * u4_23);
-    let t18 = a4z - 0.093 * (w4x * w4x + w4y * w4y);
+    let u4_12 = w4x * w4y - dw4z;
+    let u4_32 = dw4x + w4y * w4z;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t17 + s5 * t18;
-    let a5y = c5 * t18 - s5 * t17;
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + s5 * dw4z + qd[4] * w5y;
     let dw5y = c5 * dw4z - s5 * dw4x - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let u5_23 = w5y * w5z - dw5x;
-    let t19 = a5x + 0.09465 * u5_13;
-    let a6z = a5y + 0.09465 * u5_23;
-    let t20 = a5z - 0.09465 * (w5x * w5x + w5y * w5y);
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t19 - s6 * t20;
-    let a6y = -s6 * t19 - c6 * t20;
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
-    let dw6y = -s6 * dw5x - c6 * dw5z - qd[5] * w6x;
     let dw6z = qdd[5] + dw5y;
-    let idw6x = 0.017_136_473_145_4 * dw6x;
-    let idw6y = 0.033_822 * dw6y;
+    let idw6x = -0.016_685_526_854_599_99 * dw6x;
     let idw6z = 0.017_136_473_145_4 * dw6z;
-    let iw6x = 0.017_136_473_145_4 * w6x;
-    let iw6y = 0.033_822 * w6y;
+    let t16 = 0.016_685_526_854_599_99 * w6x;
     let iw6z = 0.017_136_473_145_4 * w6z;
-    let f6x = 0.1879 * a6x - ft6x;
-    let f6y = 0.1879 * a6y - ft6y;
-    let f6z = 0.1879 * a6z - ft6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y - nt6x;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z - nt6y;
-    let tau6 = idw6z + w6x * iw6y - w6y * iw6x - nt6z;
-    let t21 = c6 * f6x - s6 * f6y;
-    let idw5x = 0.111_172_755_531 * dw5x;
-    let idw5y = 0.111_172_755_531 * dw5y;
-    let idw5z = 0.21942 * dw5z;
-    let iw5x = 0.111_172_755_531 * w5x;
-    let iw5y = 0.111_172_755_531 * w5y;
-    let iw5z = 0.21942 * w5z;
-    let f5x = t21 + 1.219 * a5x;
-    let f5y = f6z + 1.219 * a5y;
-    let f5z = 1.219 * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - 0.09465 * f6z + idw5x + w5y * iw5z - w5z * iw5y;
-    let n5y = tau6 + 0.09465 * t21 + idw5y + w5z * iw5x - w5x * iw5z;
-    let tau5 = idw5z + w5x * iw5y - w5y * iw5x - (s6 * n6x + c6 * n6y);
-    let t22 = c5 * f5x - s5 * f5y;
-    let idw4x = 0.111_172_755_531 * dw4x;
-    let idw4y = 0.21942 * dw4y;
-    let idw4z = 0.111_172_755_531 * dw4z;
-    let iw4x = 0.111_172_755_531 * w4x;
-    let iw4y = 0.21942 * w4y;
-    let iw4z = 0.111_172_755_531 * w4z;
-    let f4x = t22 + 1.219 * a4x;
-    let f4y = 1.219 * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 1.219 * a4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = 0.093 * t22 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x;
-    let t23 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - 0.25 * u3_12;
-    let ac3y = a3y + 0.25 * t14;
-    let ac3z = a3z - 0.25 * u3_32;
-    let idw3x = 0.049_443_313_556 * dw3x;
-    let idw3y = 0.004_095 * dw3y;
-    let idw3z = 0.049_443_313_556 * dw3z;
-    let iw3x = 0.049_443_313_556 * w3x;
-    let iw3y = 0.004_095 * w3y;
-    let iw3z = 0.049_443_313_556 * w3z;
-    let f3x = 2.275 * ac3x - t23;
-    let f3y = c4 * f4x - s4 * f4y + 2.275 * ac3y;
-    let f3z = f4z + 2.275 * ac3z;
+    let n6x = idw6x + w6y * iw6z - nt6x;
+    let n6y = -w6z * t16 - w6x * iw6z - nt6y;
+    let tau6 = idw6z + w6y * t16 - nt6z;
+    let f5x = s6 * ft6y - c6 * ft6x;
+    let t17 = -s6 * ft6x - c6 * ft6y;
+    let idw5x = 0.033_822 * dw5x;
+    let idw5z = 0.253_241_999_999_999_97 * dw5z;
+    let iw5x = 0.033_822 * w5x;
+    let iw5z = 0.253_241_999_999_999_97 * w5z;
+    let n5x = c6 * n6x - s6 * n6y + 0.09465 * ft6z + idw5x + w5y * iw5z;
+    let n5y = tau6 + 0.09465 * f5x + w5z * iw5x - w5x * iw5z;
+    let tau5 = idw5z - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t18 = c5 * f5x + s5 * ft6z;
+    let idw4x = 0.004_608_836_229_749_979 * dw4x;
+    let idw4y = 0.001_653_980_354_999_997_5 * dw4z;
+    let idw4z = 0.001_653_980_354_999_997_5 * dw4y + 0.224_028_836_229_75 * dw4z;
+    let iw4x = 0.004_608_836_229_749_979 * w4x;
+    let iw4y = 0.001_653_980_354_999_997_5 * w4z;
+    let iw4z = 0.001_653_980_354_999_997_5 * w4y + 0.224_028_836_229_75 * w4z;
+    let f4x = t18 - 0.017_784_735 * u4_12;
+    let f4y = t17 + 0.017_784_735 * (w4x * w4x + w4z * w4z);
+    let f4z = s5 * f5x - c5 * ft6z - 0.017_784_735 * u4_32;
+    let n4x = c5 * n5x - s5 * n5y - 0.093 * t17 + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.017_784_735 * a4z;
+    let n4y = 0.093 * t18 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
+    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + 0.017_784_735 * a4x;
+    let t19 = s4 * f4x + c4 * f4y;
+    let idw3x = 0.591_556_951_674_749_9 * dw3x;
+    let idw3y = 0.051_322_656_825_000_035 * dw3z;
+    let idw3z = 0.051_322_656_825_000_035 * dw3y + 0.595_651_951_674_749_7 * dw3z;
+    let iw3x = 0.591_556_951_674_749_9 * w3x;
+    let iw3y = 0.051_322_656_825_000_035 * w3z;
+    let iw3z = 0.051_322_656_825_000_035 * w3y + 0.595_651_951_674_749_7 * w3z;
+    let f3x = -t19 - 1.598_759_275_000_000_1 * u3_12;
+    let f3y = c4 * f4x - s4 * f4y + 1.598_759_275_000_000_1 * t15;
+    let f3z = f4z - 1.598_759_275_000_000_1 * u3_32;
     let n3x = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.56875 * ac3z;
+        - 1.598_759_275_000_000_1 * a3z;
     let n3y = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z;
-    let tau3 = tau4 - 0.39225 * t23 + idw3z + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
-    let t24 = c3 * f3x - s3 * f3y;
-    let t25 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x - 0.28 * u2_12;
-    let ac2y = a2y + 0.28 * t11;
-    let ac2z = a2z - 0.28 * u2_32;
-    let idw2x = 0.226_890_675_91 * dw2x;
-    let idw2y = 0.015_107_4 * dw2y;
-    let idw2z = 0.226_890_675_91 * qdd[1];
-    let t26 = 0.226_890_675_91 * t7;
-    let iw2y = 0.015_107_4 * w2y;
-    let iw2z = 0.226_890_675_91 * qd[1];
-    let f2x = t24 + 8.393 * ac2x;
-    let f2y = t25 + 8.393 * ac2y;
-    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t25 - 0.425 * f3z + idw2x + w2y * iw2z
-        - qd[1] * iw2y - 2.350_040_000_000_000_4 * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t24 + idw2y + t7 * iw2z - qd[1] * t26;
-    let tau2 = tau3 + 0.425 * t24 + idw2z + w2y * t26 - t7 * iw2y
-        + 2.350_040_000_000_000_4 * ac2x;
-    let idw1z = 0.00666 * qdd[0];
+    let tau3 = tau4 - 0.39225 * t19 + idw3z + w3x * iw3y - w3y * iw3x
+        + 1.598_759_275_000_000_1 * a3x;
+    let t20 = c3 * f3x - s3 * f3y;
+    let t21 = s3 * f3x + c3 * f3y;
+    let idw2x = 1.755_019_538_410_000_7 * dw2x;
+    let idw2y = -0.193_713_312_749_999_98 * qdd[1];
+    let idw2z = 1.770_126_938_410_000_5 * qdd[1] - 0.193_713_312_749_999_98 * dw2y;
+    let t22 = 1.755_019_538_410_000_7 * t8;
+    let t23 = 0.193_713_312_749_999_98 * qd[1];
+    let iw2z = 1.770_126_938_410_000_5 * qd[1] - 0.193_713_312_749_999_98 * w2y;
+    let f2x = t20 - 4.432_922_500_000_001 * u2_12;
+    let f2y = t21 + 4.432_922_500_000_001 * t12;
+    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t21 - 0.425 * f3z + idw2x + w2y * iw2z
+        + qd[1] * t23 + 0.602_212_521_625_000_2 * t6;
+    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t20 + t8 * iw2z - qd[1] * t22 + idw2y;
+    let tau2 = tau3 + 0.425 * t20 + idw2z + t8 * t23 + w2y * t22
+        + 4.432_922_500_000_001 * a2x;
+    let idw1z = 0.417_849_812_442_749_66 * qdd[0];
     let tau1 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y) + idw1z;
     [tau1, tau2, tau3, tau4, tau5, tau6]
 }
@@ -2192,17 +2065,15 @@ pub fn inverse_dynamics_loaded(
 ///
 /// `∂τ/∂q̈` is `M(q)` (`mass_matrix`). Viscous friction is in `∂τ/∂q̇`; Coulomb friction, `coulomb · sign(q̇)`, is constant away from `q̇ = 0` and adds nothing, at `q̇ = 0` too, where `τ` jumps and has no derivative. Exact: the torques' own expression graph differentiated, or, where it takes fewer operations, `∂τ/∂q̇ = 2C(q, q̇) + diag(viscous)` from the Christoffel symbols of `M`.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 2. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 2. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 3. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
-/// 4. `∂τ/∂qⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dq1`).
-/// 5. Each joint frame in the one before it: its placement, then its joint's motion.
-/// 6. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
-/// 7. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
-/// 8. `∂τ/∂q̇ = 2C + diag(viscous)`: `∂M/∂qₖ` by differentiating the graph of `M`, the Christoffel symbols `∂M_ij/∂q_k + ∂M_ik/∂q_j − ∂M_jk/∂q_i` contracted with `q̇`, and the viscous friction on the diagonal (`dtau1_dqd2`).
+/// 4. `∂τ/∂qⱼ` and `∂τ/∂q̇ⱼ` by differentiating the torques' graph, each derivative named after what it differentiates (`dtau1_dq2`, `dw3z_dqd1`).
 ///
-/// Computed in the unrolled recursion (1242 mul, 1054 add, 0 div, 5 trig; the unrolled Newton–Euler would take 1376 mul, 1036 add, 0 div, 5 trig; the recursion in loops over the joints' directions would take 1415 mul, 1343 add, 0 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (879 mul, 674 add, 0 div, 5 trig; the unrolled recursion would take 934 mul, 808 add, 0 div, 5 trig; the recursion in loops over the joints' directions would take 1080 mul, 1015 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -2223,1025 +2094,684 @@ pub fn inverse_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let t1 = 0.13585 * qdd[0];
-    let a2z = -0.13585 * qd[0] * qd[0];
+    let t1 = qd[0] * qd[0];
+    let t2 = 0.13585 * qdd[0];
+    let a2z = -0.13585 * t1;
     let dw2y_dq2 = c2 * qd[0];
     let w2y = s2 * qd[0];
-    let t2 = c2 * qdd[0];
-    let t3 = 9.81 * c2;
-    let t4 = s2 * t1;
-    let a2x = t4 - t3;
-    let a2y = 9.81 * s2 + c2 * t1;
-    let t5 = qd[1] * w2y;
-    let t6 = qd[1] * dw2y_dq2;
-    let dw2x = t5 - t2;
-    let dw2y = s2 * qdd[0] + t6;
-    let t7 = dw2y_dq2 * dw2y_dq2;
-    let t8 = w2y * w2y;
-    let t9 = dw2y_dq2 * w2y;
-    let u2_12 = -qdd[1] - t9;
-    let u2_13 = dw2y - t6;
-    let t10 = t7 + qd[1] * qd[1];
-    let u2_23 = t5 - dw2x;
-    let u2_32 = t5 + dw2x;
-    let t11 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
-    let t12 = a2y + 0.425 * t10 - 0.1197 * u2_23;
-    let a3z = a2z + 0.1197 * (t7 + t8) - 0.425 * u2_32;
-    let t13 = c3 * dw2y_dq2;
-    let t14 = s3 * w2y;
-    let w3x = t14 - t13;
+    let t3 = c2 * qdd[0];
+    let t4 = 9.81 * c2;
+    let t5 = s2 * t2;
+    let a2x = t5 - t4;
+    let a2y = 9.81 * s2 + c2 * t2;
+    let t6 = qd[1] * w2y;
+    let t7 = qd[1] * dw2y_dq2;
+    let dw2x = t6 - t3;
+    let dw2y = s2 * qdd[0] + t7;
+    let t8 = dw2y_dq2 * dw2y_dq2;
+    let t9 = w2y * w2y;
+    let t10 = dw2y_dq2 * w2y;
+    let u2_12 = -qdd[1] - t10;
+    let u2_13 = dw2y - t7;
+    let t11 = t8 + qd[1] * qd[1];
+    let u2_23 = t6 - dw2x;
+    let u2_32 = t6 + dw2x;
+    let t12 = a2x - 0.425 * u2_12 - 0.1197 * u2_13;
+    let t13 = a2y + 0.425 * t11 - 0.1197 * u2_23;
+    let a3z = a2z + 0.1197 * (t8 + t9) - 0.425 * u2_32;
+    let t14 = c3 * dw2y_dq2;
+    let t15 = s3 * w2y;
+    let w3x = t15 - t14;
     let w3y = s3 * dw2y_dq2 + c3 * w2y;
-    let t15 = c3 * dw2x;
-    let t16 = s3 * dw2y;
-    let t17 = c3 * dw2y;
-    let t18 = t17 - s3 * dw2x;
-    let t19 = c3 * t11;
-    let t20 = s3 * t12;
-    let a3x = t19 + t20;
-    let a3y = c3 * t12 - s3 * t11;
-    let t21 = qd[2] * w3y;
+    let t16 = c3 * dw2x;
+    let t17 = s3 * dw2y;
+    let t18 = c3 * dw2y;
+    let t19 = t18 - s3 * dw2x;
+    let t20 = c3 * t12;
+    let t21 = s3 * t13;
+    let a3x = t20 + t21;
+    let a3y = c3 * t13 - s3 * t12;
+    let t22 = qd[2] * w3y;
     let w3z = qd[1] + qd[2];
-    let dw3x = t15 + t16 + t21;
-    let dw3y = t18 - qd[2] * w3x;
+    let dw3x = t16 + t17 + t22;
+    let dw3y = t19 - qd[2] * w3x;
     let dw3z = qdd[1] + qdd[2];
-    let t22 = w3x * w3y;
-    let u3_12 = t22 - dw3z;
-    let t23 = w3x * w3x + w3z * w3z;
+    let t23 = w3x * w3y;
+    let u3_12 = t23 - dw3z;
+    let t24 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t24 = a3x - 0.39225 * u3_12;
-    let t25 = a3y + 0.39225 * t23;
     let a4z = a3z - 0.39225 * u3_32;
-    let t26 = c4 * w3y;
-    let t27 = s4 * w3x;
-    let w4x = t26 - t27;
-    let t28 = -s4 * w3y;
-    let w4y = t28 - c4 * w3x;
-    let t29 = c4 * dw3y;
-    let t30 = s4 * dw3x;
-    let t31 = -s4 * dw3y - c4 * dw3x;
-    let t32 = c4 * t25;
-    let t33 = s4 * t24;
-    let a4x = t32 - t33;
-    let a4y = -s4 * t25 - c4 * t24;
-    let t34 = qd[3] * w4y;
+    let t25 = c4 * w3y;
+    let t26 = s4 * w3x;
+    let w4x = t25 - t26;
+    let t27 = -s4 * w3y;
+    let w4y = t27 - c4 * w3x;
+    let t28 = c4 * dw3y;
+    let t29 = s4 * dw3x;
+    let t30 = -s4 * dw3y - c4 * dw3x;
+    let a4y = -s4 * (a3y + 0.39225 * t24) - c4 * (a3x - 0.39225 * u3_12);
+    let t31 = qd[3] * w4y;
     let w4z = qd[3] + w3z;
-    let dw4x = t29 - t30 + t34;
-    let dw4y = t31 - qd[3] * w4x;
+    let dw4x = t28 - t29 + t31;
+    let dw4y = t30 - qd[3] * w4x;
     let dw4z = qdd[3] + dw3z;
-    let u4_13 = dw4y + w4x * w4z;
-    let t35 = w4y * w4z;
-    let u4_23 = t35 - dw4x;
-    let t36 = a4x + 0.093 * u4_13;
-    let a5z = -(a4y + 0.093 * u4_23);
-    let t37 = a4z - 0.093 * (w4x * w4x + w4y * w4y);
-    let t38 = c5 * w4x;
-    let t39 = s5 * w4z;
-    let w5x = t38 + t39;
+    let t32 = w4x * w4y;
+    let u4_12 = t32 - dw4z;
+    let u4_32 = dw4x + w4y * w4z;
+    let t33 = c5 * w4x;
+    let t34 = s5 * w4z;
+    let w5x = t33 + t34;
     let w5y = c5 * w4z - s5 * w4x;
-    let t40 = c5 * dw4x;
-    let t41 = s5 * dw4z;
-    let t42 = c5 * dw4z - s5 * dw4x;
-    let t43 = c5 * t36;
-    let t44 = s5 * t37;
-    let a5x = t43 + t44;
-    let a5y = c5 * t37 - s5 * t36;
-    let t45 = qd[4] * w5y;
+    let t35 = c5 * dw4x;
+    let t36 = s5 * dw4z;
+    let t37 = c5 * dw4z - s5 * dw4x;
+    let t38 = qd[4] * w5y;
     let w5z = qd[4] - w4y;
-    let dw5x = t40 + t41 + t45;
-    let dw5y = t42 - qd[4] * w5x;
+    let dw5x = t35 + t36 + t38;
+    let dw5y = t37 - qd[4] * w5x;
     let dw5z = qdd[4] - dw4y;
-    let u5_13 = dw5y + w5x * w5z;
-    let t46 = w5y * w5z;
-    let u5_23 = t46 - dw5x;
-    let t47 = a5x + 0.09465 * u5_13;
-    let a6z = a5y + 0.09465 * u5_23;
-    let t48 = a5z - 0.09465 * (w5x * w5x + w5y * w5y);
-    let t49 = c6 * w5x;
-    let t50 = s6 * w5z;
-    let w6x = t49 - t50;
+    let t39 = c6 * w5x;
+    let t40 = s6 * w5z;
+    let w6x = t39 - t40;
     let w6y = -s6 * w5x - c6 * w5z;
-    let t51 = c6 * dw5x;
-    let t52 = s6 * dw5z;
-    let t53 = -s6 * dw5x - c6 * dw5z;
-    let t54 = c6 * t47;
-    let t55 = s6 * t48;
-    let a6x = t54 - t55;
-    let a6y = -s6 * t47 - c6 * t48;
-    let t56 = qd[5] * w6y;
     let w6z = qd[5] + w5y;
-    let dw6x = t51 - t52 + t56;
-    let dw6y = t53 - qd[5] * w6x;
+    let dw6x = c6 * dw5x - s6 * dw5z + qd[5] * w6y;
     let dw6z = qdd[5] + dw5y;
-    let f6x = 0.1879 * a6x;
-    let f6y = 0.1879 * a6y;
-    let f6z = 0.1879 * a6z;
-    let idw6x = 0.017_136_473_145_4 * dw6x;
-    let idw6y = 0.033_822 * dw6y;
+    let idw6x = -0.016_685_526_854_599_99 * dw6x;
     let idw6z = 0.017_136_473_145_4 * dw6z;
-    let iw6x = 0.017_136_473_145_4 * w6x;
-    let iw6y = 0.033_822 * w6y;
+    let t41 = 0.016_685_526_854_599_99 * w6x;
     let iw6z = 0.017_136_473_145_4 * w6z;
-    let t57 = w6y * iw6z;
-    let n6x = idw6x + t57 - w6z * iw6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z;
-    let tau6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let t58 = c6 * f6x;
-    let t59 = t58 - s6 * f6y;
-    let t60 = s6 * f6x;
-    let t61 = c6 * f6y;
-    let t62 = c6 * n6x;
-    let t63 = -s6 * n6y;
-    let t64 = s6 * n6x;
-    let t65 = c6 * n6y;
-    let t66 = 1.219 * a5y;
-    let idw5x = 0.111_172_755_531 * dw5x;
-    let idw5y = 0.111_172_755_531 * dw5y;
-    let idw5z = 0.21942 * dw5z;
-    let iw5x = 0.111_172_755_531 * w5x;
-    let iw5y = 0.111_172_755_531 * w5y;
-    let iw5z = 0.21942 * w5z;
-    let t67 = w5y * iw5z;
-    let t68 = w5z * iw5y;
-    let f5x = t59 + 1.219 * a5x;
-    let f5y = f6z + t66;
-    let f5z = 1.219 * a5z - (t60 + t61);
-    let n5x = t62 + t63 - 0.017_784_735 * a6z + idw5x + t67 - t68;
-    let n5y = tau6 + 0.09465 * t59 + idw5y + w5z * iw5x - w5x * iw5z;
-    let tau5 = idw5z + w5x * iw5y - w5y * iw5x - (t64 + t65);
-    let t69 = c5 * f5x;
-    let t70 = -s5 * f5y;
-    let t71 = t69 + t70;
-    let t72 = s5 * f5x;
-    let t73 = c5 * f5y;
-    let t74 = c5 * n5x;
-    let t75 = -s5 * n5y;
-    let t76 = 1.219 * a4y;
-    let idw4x = 0.111_172_755_531 * dw4x;
-    let idw4y = 0.21942 * dw4y;
-    let iw4x = 0.111_172_755_531 * w4x;
-    let iw4y = 0.21942 * w4y;
-    let iw4z = 0.111_172_755_531 * w4z;
-    let t77 = w4y * iw4z;
-    let f4x = t71 + 1.219 * a4x;
-    let f4y = t76 - f5z;
-    let f4z = t72 + t73 + 1.219 * a4z;
-    let n4x = t74 + t75 + 0.093 * f5z + idw4x + t77 - w4z * iw4y;
-    let n4y = 0.093 * t71 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let t78 = c4 * f4x;
-    let t79 = -s4 * f4y;
-    let t80 = s4 * f4x;
-    let t81 = c4 * f4y;
-    let t82 = c4 * n4x;
-    let t83 = -s4 * n4y;
-    let t84 = s4 * n4x;
-    let t85 = c4 * n4y;
-    let ac3x = a3x - 0.25 * u3_12;
-    let ac3y = a3y + 0.25 * t23;
-    let ac3z = a3z - 0.25 * u3_32;
-    let idw3x = 0.049_443_313_556 * dw3x;
-    let idw3y = 0.004_095 * dw3y;
-    let iw3x = 0.049_443_313_556 * w3x;
-    let iw3y = 0.004_095 * w3y;
-    let iw3z = 0.049_443_313_556 * w3z;
-    let t86 = w3y * iw3z;
-    let f3x = 2.275 * ac3x - (t80 + t81);
-    let f3y = t78 + t79 + 2.275 * ac3y;
-    let f3z = f4z + 2.275 * ac3z;
-    let n3x = -(t84 + t85) - 0.39225 * f4z + idw3x + t86 - w3z * iw3y - 0.56875 * ac3z;
-    let n3y = t82 + t83 + idw3y + w3z * iw3x - w3x * iw3z;
-    let t87 = c3 * f3x;
-    let t88 = -s3 * f3y;
-    let t89 = t87 + t88;
-    let t90 = s3 * f3x;
-    let t91 = c3 * f3y;
-    let t92 = t90 + t91;
-    let t93 = c3 * n3x;
-    let t94 = -s3 * n3y;
-    let t95 = s3 * n3x;
-    let t96 = c3 * n3y;
-    let ac2x = a2x - 0.28 * u2_12;
-    let ac2y = a2y + 0.28 * t10;
-    let ac2z = a2z - 0.28 * u2_32;
-    let idw2x = 0.226_890_675_91 * dw2x;
-    let idw2y = 0.015_107_4 * dw2y;
-    let t97 = 0.226_890_675_91 * dw2y_dq2;
-    let iw2y = 0.015_107_4 * w2y;
-    let iw2z = 0.226_890_675_91 * qd[1];
-    let t98 = w2y * iw2z;
-    let t99 = dw2y_dq2 * iw2z;
-    let f2x = t89 + 8.393 * ac2x;
-    let f2y = t92 + 8.393 * ac2y;
-    let n2x = t93 + t94 + 0.1197 * t92 - 0.425 * f3z + idw2x + t98 - qd[1] * iw2y
-        - 2.350_040_000_000_000_4 * ac2z;
-    let n2y = t95 + t96 - 0.1197 * t89 + idw2y + t99 - qd[1] * t97;
-    let t100 = 0.017_136_473_145_4 * c6;
-    let t101 = 0.033_822 * s6;
-    let t102 = 0.017_136_473_145_4 * s6;
-    let t103 = 0.033_822 * c6;
-    let t104 = c6 * t100;
-    let t105 = s6 * t101;
-    let ir6_11 = t104 + t105;
-    let t106 = s6 * t100;
-    let t107 = c6 * t101;
-    let ir6_13 = t107 - t106;
-    let t108 = c6 * t102;
-    let t109 = s6 * t103;
-    let t110 = t109 - t108;
-    let t111 = s6 * t102;
-    let t112 = c6 * t103;
-    let ir6_33 = t111 + t112;
-    let ic5_11 = ir6_11 + 0.112_856_080_698_75;
-    let m55 = ir6_33 + 0.21942;
-    let t113 = c5 * ic5_11;
-    let t114 = 0.129_992_553_844_15 * s5;
-    let n5at4x = c5 * ir6_13;
-    let t115 = s5 * ic5_11;
-    let t116 = 0.129_992_553_844_15 * c5;
-    let m45 = s5 * ir6_13;
-    let t117 = c5 * t113;
-    let t118 = s5 * t114;
-    let ir5_11 = t117 + t118;
-    let t119 = s5 * t113;
-    let t120 = c5 * t114;
-    let ir5_13 = t119 - t120;
-    let t121 = c5 * t110;
-    let ir5_23 = -s5 * t110;
-    let t122 = c5 * t115;
-    let t123 = s5 * t116;
-    let ic4_23 = 0.001_653_980_354_999_999_9 + ir5_23;
-    let ic4_11 = ir5_11 + 0.123_341_033_631;
-    let ic4_22 = m55 + 0.231_588_278_100_000_02;
-    let hr4x = 0.017_784_735 * c4;
-    let hr4y = 0.017_784_735 * s4;
-    let t124 = c4 * t121;
-    let t125 = t124 - s4 * ic4_11;
-    let t126 = s4 * n5at4x;
-    let t127 = t126 - c4 * ic4_22;
-    let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t128 = c4 * ic4_11;
-    let t129 = s4 * t121;
-    let t130 = t128 + t129;
-    let t131 = c4 * n5at4x;
-    let t132 = s4 * ic4_22;
-    let t133 = -t131 - t132;
-    let t134 = c4 * ir5_13;
-    let t135 = s4 * ic4_23;
-    let ir4_23 = t134 - t135;
-    let t136 = s4 * t125;
-    let t137 = c4 * t127;
-    let ir4_11 = -t136 - t137;
-    let t138 = c4 * t125;
-    let t139 = s4 * t127;
-    let ir4_12 = t138 - t139;
-    let t140 = -s4 * t130;
-    let t141 = c4 * t133;
-    let t142 = c4 * t130;
-    let t143 = -s4 * t133;
-    let ir4_22 = t142 + t143;
-    let dm34_dq4 = -0.006_976_062_303_75 * c4;
-    let ic3_12 = ir4_12 - dm34_dq4;
-    let t144 = t140 - t141 - dm34_dq4;
-    let ic3_23 = ir4_23 + 0.051_322_656_825;
-    let hc3y = hr4y - 1.598_759_275;
-    let ic3_11 = ir4_11 - 0.013_952_124_607_5 * s4 + 0.595_651_951_674_75;
-    let ic3_22 = ir4_22 + 0.004_095;
-    let t145 = c3 * hr4x;
-    let t146 = s3 * hc3y;
-    let hr3x = t145 - t146;
-    let t147 = s3 * hr4x;
-    let t148 = c3 * hc3y;
-    let hr3y = t147 + t148;
-    let t149 = c3 * ic3_11 - s3 * t144;
-    let t150 = c3 * ic3_12 - s3 * ic3_22;
-    let t151 = c3 * ir4_13;
-    let ir3_13 = t151 - s3 * ic3_23;
-    let t152 = s3 * ic3_11;
-    let t153 = c3 * t144;
-    let t154 = t152 + t153;
-    let t155 = s3 * ic3_12;
-    let t156 = c3 * ic3_22;
-    let t157 = t155 + t156;
-    let t158 = s3 * ir4_13;
-    let t159 = c3 * ic3_23;
-    let ir3_23 = t158 + t159;
-    let t160 = c3 * t149;
-    let t161 = s3 * t150;
-    let ir3_11 = t160 - t161;
-    let t162 = s3 * t149;
-    let t163 = c3 * t150;
-    let ir3_12 = t162 + t163;
-    let t164 = c3 * t154;
-    let t165 = -s3 * t157;
-    let t166 = s3 * t154;
-    let t167 = c3 * t157;
-    let ir3_22 = t166 + t167;
-    let t168 = 0.425 * hr3x;
-    let ic2_12 = ir3_12 + t168;
-    let ic2_13 = ir3_13 + 0.1197 * hr3x;
-    let t169 = t164 + t165 + t168;
-    let ic2_23 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
-    let hc2y = hr3y - 4.432_922_5;
-    let ic2_11 = ir3_11 - 0.85 * hr3y + 1.809_023_971_711;
-    let ic2_22 = ir3_22 + 0.054_004_433_301;
-    let t170 = s2 * hr3x;
-    let t171 = s2 * ic2_13;
-    let f2at1z = t170 + c2 * hc2y;
-    let f3at2x = -t147 - t148;
-    let t172 = 0.1197 * f3at2x;
-    let t173 = 0.425 * f3at2x;
-    let n3at2y = ir3_23 - t172;
-    let t174 = -c2 * f3at2x;
-    let f3at1z = t170 + t174;
-    let t175 = -0.006_976_062_303_75 * s4;
-    let f4at2x = -t147 - c3 * hr4y;
-    let t176 = s3 * hr4y;
-    let f4at2y = t145 - t176;
-    let t177 = t151 - s3 * ir4_23;
-    let t178 = c3 * ir4_23;
-    let t179 = 0.1197 * f4at2y;
-    let t180 = 0.1197 * f4at2x;
-    let t181 = 0.425 * f4at2x;
-    let n4at2x = t177 + t179;
-    let n4at2y = t158 + t178 - t180;
-    let t182 = -c2 * f4at2x;
-    let f4at1z = t182 + s2 * f4at2y;
-    let n5at3x = c4 * m55 - t126;
-    let t183 = s4 * m55;
-    let n5at3y = t131 + t183;
-    let t184 = c3 * n5at3x;
-    let n5at2x = t184 - s3 * n5at3y;
-    let t185 = s3 * n5at3x;
-    let t186 = c3 * n5at3y;
-    let n5at2y = t185 + t186;
-    let t187 = s2 * n5at2x;
-    let n6at4x = -0.017_136_473_145_4 * s5;
-    let m46 = 0.017_136_473_145_4 * c5;
-    let n6at3x = -s4 * n6at4x;
-    let dn6at3x_dq4 = -c4 * n6at4x;
-    let n6at2x = c3 * n6at3x + s3 * dn6at3x_dq4;
-    let t188 = s3 * n6at3x;
-    let t189 = c3 * dn6at3x_dq4;
-    let n6at2y = t188 - t189;
-    let t190 = s2 * n6at2x;
-    let da2y_dq2 = t3 - t4;
-    let ddw2y_dq2 = t2 - t5;
-    let t191 = t7 - t8;
-    let du2_13_dq2 = t5 + ddw2y_dq2;
-    let du2_23_dq2 = t6 - dw2y;
-    let du2_32_dq2 = t6 + dw2y;
-    let t192 = a2y + 0.425 * t191 - 0.1197 * du2_13_dq2;
-    let t193 = da2y_dq2 - 0.85 * t9 - 0.1197 * du2_23_dq2;
+    let t42 = w6y * iw6z;
+    let n6y = -w6z * t41 - w6x * iw6z;
+    let n6x = idw6x + t42;
+    let tau6 = idw6z + w6y * t41;
+    let t43 = c6 * n6x;
+    let t44 = -s6 * n6y;
+    let t45 = s6 * n6x;
+    let t46 = c6 * n6y;
+    let idw5x = 0.033_822 * dw5x;
+    let idw5z = 0.253_241_999_999_999_97 * dw5z;
+    let iw5x = 0.033_822 * w5x;
+    let iw5z = 0.253_241_999_999_999_97 * w5z;
+    let t47 = w5y * iw5z;
+    let n5x = t43 + t44 + idw5x + t47;
+    let n5y = tau6 + w5z * iw5x - w5x * iw5z;
+    let tau5 = idw5z - w5y * iw5x - (t45 + t46);
+    let t48 = c5 * n5x;
+    let t49 = -s5 * n5y;
+    let t50 = 0.017_784_735 * u4_12;
+    let f4y = 0.017_784_735 * (w4x * w4x + w4z * w4z);
+    let f4z = -0.017_784_735 * u4_32;
+    let idw4x = 0.004_608_836_229_749_979 * dw4x;
+    let idw4y = 0.001_653_980_354_999_997_5 * dw4z;
+    let iw4x = 0.004_608_836_229_749_979 * w4x;
+    let iw4y = 0.001_653_980_354_999_997_5 * w4z;
+    let iw4z = 0.001_653_980_354_999_997_5 * w4y + 0.224_028_836_229_75 * w4z;
+    let t51 = w4y * iw4z;
+    let n4x = t48 + t49 + idw4x + t51 - w4z * iw4y - 0.017_784_735 * a4z;
+    let n4y = idw4y + w4z * iw4x - w4x * iw4z - tau5;
+    let t52 = c4 * t50;
+    let t53 = -s4 * f4y;
+    let t54 = -s4 * t50;
+    let t55 = c4 * f4y;
+    let t56 = c4 * n4x;
+    let t57 = -s4 * n4y;
+    let t58 = s4 * n4x;
+    let t59 = c4 * n4y;
+    let idw3x = 0.591_556_951_674_749_9 * dw3x;
+    let idw3y = 0.051_322_656_825_000_035 * dw3z;
+    let iw3x = 0.591_556_951_674_749_9 * w3x;
+    let iw3y = 0.051_322_656_825_000_035 * w3z;
+    let iw3z = 0.051_322_656_825_000_035 * w3y + 0.595_651_951_674_749_7 * w3z;
+    let t60 = w3y * iw3z;
+    let f3x = -(t54 + t55) - 1.598_759_275_000_000_1 * u3_12;
+    let f3y = t53 - t52 + 1.598_759_275_000_000_1 * t24;
+    let f3z = f4z - 1.598_759_275_000_000_1 * u3_32;
+    let n3x = 0.006_976_062_303_75 * u4_32 - (t58 + t59) + idw3x + t60 - w3z * iw3y
+        - 1.598_759_275_000_000_1 * a3z;
+    let n3y = t56 + t57 + idw3y + w3z * iw3x - w3x * iw3z;
+    let t61 = c3 * f3x;
+    let t62 = -s3 * f3y;
+    let t63 = t61 + t62;
+    let t64 = s3 * f3x;
+    let t65 = c3 * f3y;
+    let t66 = t64 + t65;
+    let t67 = c3 * n3x;
+    let t68 = -s3 * n3y;
+    let t69 = s3 * n3x;
+    let t70 = c3 * n3y;
+    let idw2x = 1.755_019_538_410_000_7 * dw2x;
+    let idw2y = -0.193_713_312_749_999_98 * qdd[1];
+    let t71 = 1.755_019_538_410_000_7 * dw2y_dq2;
+    let t72 = 0.193_713_312_749_999_98 * qd[1];
+    let iw2z = 1.770_126_938_410_000_5 * qd[1] - 0.193_713_312_749_999_98 * w2y;
+    let t73 = w2y * iw2z;
+    let t74 = dw2y_dq2 * iw2z;
+    let f2x = t63 - 4.432_922_500_000_001 * u2_12;
+    let f2y = t66 + 4.432_922_500_000_001 * t11;
+    let n2x = t67 + t68 + 0.1197 * t66 - 0.425 * f3z + idw2x + t73 + qd[1] * t72
+        + 0.602_212_521_625_000_2 * t1;
+    let n2y = t69 + t70 - 0.1197 * t63 + t74 - qd[1] * t71 + idw2y;
+    let da2y_dq2 = t4 - t5;
+    let ddw2y_dq2 = t3 - t6;
+    let t75 = t8 - t9;
+    let du2_13_dq2 = t6 + ddw2y_dq2;
+    let du2_23_dq2 = t7 - dw2y;
+    let du2_32_dq2 = t7 + dw2y;
+    let t76 = a2y + 0.425 * t75 - 0.1197 * du2_13_dq2;
+    let t77 = da2y_dq2 - 0.85 * t10 - 0.1197 * du2_23_dq2;
     let da3z_dq2 = -0.425 * du2_32_dq2;
-    let dw3y_dq2 = t13 - t14;
-    let da3x_dq2 = c3 * t192 + s3 * t193;
-    let da3y_dq2 = c3 * t193 - s3 * t192;
-    let t194 = qd[2] * dw3y_dq2;
-    let ddw3x_dq2 = t17 + s3 * ddw2y_dq2 + t194;
-    let ddw3y_dq2 = c3 * ddw2y_dq2 - t16 - t21;
+    let dw3y_dq2 = t14 - t15;
+    let da3x_dq2 = c3 * t76 + s3 * t77;
+    let da3y_dq2 = c3 * t77 - s3 * t76;
+    let t78 = qd[2] * dw3y_dq2;
+    let ddw3x_dq2 = t18 + s3 * ddw2y_dq2 + t78;
+    let ddw3y_dq2 = c3 * ddw2y_dq2 - t17 - t22;
     let du3_12_dq2 = w3y * w3y + w3x * dw3y_dq2;
-    let t195 = w3z * dw3y_dq2;
-    let du3_32_dq2 = ddw3x_dq2 + t195;
-    let t196 = -0.39225 * du3_12_dq2;
-    let t197 = da3x_dq2 + t196;
-    let t198 = 0.7845 * t22;
-    let t199 = da3y_dq2 + t198;
+    let t79 = w3z * dw3y_dq2;
+    let du3_32_dq2 = ddw3x_dq2 + t79;
+    let t80 = -0.39225 * du3_12_dq2;
+    let t81 = 0.7845 * t23;
     let da4z_dq2 = da3z_dq2 - 0.39225 * du3_32_dq2;
-    let dw4x_dq2 = t28 + c4 * dw3y_dq2;
-    let dw4y_dq2 = -t26 - s4 * dw3y_dq2;
-    let da4x_dq2 = c4 * t199 - s4 * t197;
-    let da4y_dq2 = -s4 * t199 - c4 * t197;
-    let t200 = qd[3] * dw4y_dq2;
-    let t201 = -qd[3] * dw4x_dq2;
-    let ddw4x_dq2 = c4 * ddw3y_dq2 - s4 * ddw3x_dq2 + t200;
-    let ddw4y_dq2 = -s4 * ddw3y_dq2 - c4 * ddw3x_dq2 + t201;
-    let t202 = w4z * dw4x_dq2;
-    let du4_13_dq2 = ddw4y_dq2 + t202;
-    let t203 = w4z * dw4y_dq2;
-    let du4_23_dq2 = t203 - ddw4x_dq2;
-    let t204 = da4x_dq2 + 0.093 * du4_13_dq2;
-    let da5z_dq2 = -(da4y_dq2 + 0.093 * du4_23_dq2);
-    let t205 = -0.093 * (2.0 * w4x * dw4x_dq2 + 2.0 * w4y * dw4y_dq2);
-    let t206 = da4z_dq2 + t205;
+    let dw4x_dq2 = t27 + c4 * dw3y_dq2;
+    let dw4y_dq2 = -t25 - s4 * dw3y_dq2;
+    let da4x_dq2 = c4 * (da3y_dq2 + t81) - s4 * (da3x_dq2 + t80);
+    let t82 = qd[3] * dw4y_dq2;
+    let t83 = -qd[3] * dw4x_dq2;
+    let ddw4x_dq2 = c4 * ddw3y_dq2 - s4 * ddw3x_dq2 + t82;
+    let ddw4y_dq2 = -s4 * ddw3y_dq2 - c4 * ddw3x_dq2 + t83;
+    let du4_12_dq2 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
+    let t84 = w4z * dw4y_dq2;
+    let du4_32_dq2 = ddw4x_dq2 + t84;
     let dw5x_dq2 = c5 * dw4x_dq2;
-    let t207 = s5 * dw4x_dq2;
-    let da5x_dq2 = c5 * t204 + s5 * t206;
-    let da5y_dq2 = c5 * t206 - s5 * t204;
-    let t208 = -qd[4] * t207;
-    let t209 = -qd[4] * dw5x_dq2;
-    let ddw5x_dq2 = c5 * ddw4x_dq2 + t208;
-    let ddw5y_dq2 = t209 - s5 * ddw4x_dq2;
-    let t210 = w5z * dw5x_dq2 - w5x * dw4y_dq2;
-    let du5_13_dq2 = ddw5y_dq2 + t210;
-    let t211 = -w5z * t207 - w5y * dw4y_dq2;
-    let du5_23_dq2 = t211 - ddw5x_dq2;
-    let t212 = da5x_dq2 + 0.09465 * du5_13_dq2;
-    let da6z_dq2 = da5y_dq2 + 0.09465 * du5_23_dq2;
-    let t213 = -0.09465 * (2.0 * w5x * dw5x_dq2 - 2.0 * w5y * t207);
-    let t214 = da5z_dq2 + t213;
-    let dw6x_dq2 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
+    let dw5y_dq2 = -s5 * dw4x_dq2;
+    let t85 = qd[4] * dw5y_dq2;
+    let t86 = -qd[4] * dw5x_dq2;
+    let ddw5x_dq2 = c5 * ddw4x_dq2 + t85;
+    let ddw5y_dq2 = t86 - s5 * ddw4x_dq2;
+    let t87 = s6 * dw4y_dq2;
+    let dw6x_dq2 = c6 * dw5x_dq2 + t87;
     let dw6y_dq2 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-    let da6x_dq2 = c6 * t212 - s6 * t214;
-    let da6y_dq2 = -s6 * t212 - c6 * t214;
-    let t215 = qd[5] * dw6y_dq2;
-    let t216 = -qd[5] * dw6x_dq2;
-    let ddw6x_dq2 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t215;
-    let ddw6y_dq2 = c6 * ddw4y_dq2 - s6 * ddw5x_dq2 + t216;
-    let df6x_dq2 = 0.1879 * da6x_dq2;
-    let df6y_dq2 = 0.1879 * da6y_dq2;
-    let df6z_dq2 = 0.1879 * da6z_dq2;
-    let didw6x_dq2 = 0.017_136_473_145_4 * ddw6x_dq2;
-    let didw6y_dq2 = 0.033_822 * ddw6y_dq2;
+    let t88 = qd[5] * dw6y_dq2;
+    let ddw6x_dq2 = c6 * ddw5x_dq2 + s6 * ddw4y_dq2 + t88;
+    let didw6x_dq2 = -0.016_685_526_854_599_99 * ddw6x_dq2;
     let didw6z_dq2 = 0.017_136_473_145_4 * ddw5y_dq2;
-    let diw6x_dq2 = 0.017_136_473_145_4 * dw6x_dq2;
-    let diw6y_dq2 = 0.033_822 * dw6y_dq2;
-    let t217 = 0.017_136_473_145_4 * t207;
-    let t218 = iw6z * dw6y_dq2 - w6y * t217 - (w6z * diw6y_dq2 - iw6y * t207);
-    let t219 = w6z * diw6x_dq2 - iw6x * t207 - (iw6z * dw6x_dq2 - w6x * t217);
-    let t220 = iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let dn6x_dq2 = didw6x_dq2 + t218;
-    let dn6y_dq2 = didw6y_dq2 + t219;
-    let dtau6_dq2 = didw6z_dq2 + t220;
-    let t221 = c6 * df6x_dq2 - s6 * df6y_dq2;
-    let didw5x_dq2 = 0.111_172_755_531 * ddw5x_dq2;
-    let didw5y_dq2 = 0.111_172_755_531 * ddw5y_dq2;
-    let didw4y_dq2 = 0.21942 * ddw4y_dq2;
-    let diw5x_dq2 = 0.111_172_755_531 * dw5x_dq2;
-    let t222 = 0.111_172_755_531 * t207;
-    let diw4y_dq2 = 0.21942 * dw4y_dq2;
-    let t223 = -iw5z * t207 - w5y * diw4y_dq2 + (iw5y * dw4y_dq2 + w5z * t222);
-    let t224 = w5z * diw5x_dq2 - iw5x * dw4y_dq2 - (iw5z * dw5x_dq2 - w5x * diw4y_dq2);
-    let t225 = iw5y * dw5x_dq2 - w5x * t222 - (w5y * diw5x_dq2 - iw5x * t207);
-    let df5x_dq2 = t221 + 1.219 * da5x_dq2;
-    let df5y_dq2 = df6z_dq2 + 1.219 * da5y_dq2;
-    let df5z_dq2 = 1.219 * da5z_dq2 - (s6 * df6x_dq2 + c6 * df6y_dq2);
-    let dn5x_dq2 = c6 * dn6x_dq2 - s6 * dn6y_dq2 - 0.017_784_735 * da6z_dq2 + didw5x_dq2
-        + t223;
-    let dn5y_dq2 = dtau6_dq2 + 0.09465 * t221 + didw5y_dq2 + t224;
-    let dtau5_dq2 = t225 - didw4y_dq2 - (s6 * dn6x_dq2 + c6 * dn6y_dq2);
-    let t226 = c5 * df5x_dq2 - s5 * df5y_dq2;
-    let didw4x_dq2 = 0.111_172_755_531 * ddw4x_dq2;
-    let diw4x_dq2 = 0.111_172_755_531 * dw4x_dq2;
-    let t227 = iw4z * dw4y_dq2 - w4z * diw4y_dq2;
-    let t228 = w4z * diw4x_dq2 - iw4z * dw4x_dq2;
-    let t229 = iw4y * dw4x_dq2 + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
-    let df4x_dq2 = t226 + 1.219 * da4x_dq2;
-    let df4y_dq2 = 1.219 * da4y_dq2 - df5z_dq2;
-    let df4z_dq2 = s5 * df5x_dq2 + c5 * df5y_dq2 + 1.219 * da4z_dq2;
-    let dn4x_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + 0.093 * df5z_dq2 + didw4x_dq2 + t227;
-    let dn4y_dq2 = 0.093 * t226 - dtau5_dq2 + didw4y_dq2 + t228;
-    let dtau4_dq2 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + t229;
-    let t230 = s4 * df4x_dq2 + c4 * df4y_dq2;
-    let t231 = -0.25 * du3_12_dq2;
-    let dac3x_dq2 = da3x_dq2 + t231;
-    let t232 = 0.5 * t22;
-    let dac3y_dq2 = da3y_dq2 + t232;
-    let dac3z_dq2 = da3z_dq2 - 0.25 * du3_32_dq2;
-    let didw3x_dq2 = 0.049_443_313_556 * ddw3x_dq2;
-    let didw3y_dq2 = 0.004_095 * ddw3y_dq2;
-    let diw3x_dq2 = 0.049_443_313_556 * w3y;
-    let diw3y_dq2 = 0.004_095 * dw3y_dq2;
-    let t233 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t234 = w3z * diw3x_dq2 - t86;
-    let t235 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let df3x_dq2 = 2.275 * dac3x_dq2 - t230;
-    let df3y_dq2 = c4 * df4x_dq2 - s4 * df4y_dq2 + 2.275 * dac3y_dq2;
-    let df3z_dq2 = df4z_dq2 + 2.275 * dac3z_dq2;
-    let dn3x_dq2 = -(s4 * dn4x_dq2 + c4 * dn4y_dq2) - 0.39225 * df4z_dq2 + didw3x_dq2
-        + t233 - 0.56875 * dac3z_dq2;
-    let dn3y_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + didw3y_dq2 + t234;
-    let dtau3_dq2 = dtau4_dq2 - 0.39225 * t230 + t235 + 0.56875 * dac3x_dq2;
-    let t236 = c3 * df3x_dq2 - s3 * df3y_dq2;
-    let t237 = s3 * df3x_dq2 + c3 * df3y_dq2;
-    let dac2x_dq2 = a2y + 0.28 * t191;
-    let dac2y_dq2 = da2y_dq2 - 0.56 * t9;
-    let didw2x_dq2 = 0.226_890_675_91 * dw2y;
-    let didw2y_dq2 = 0.015_107_4 * ddw2y_dq2;
-    let t238 = 0.226_890_675_91 * w2y;
-    let diw2y_dq2 = 0.015_107_4 * dw2y_dq2;
-    let df2x_dq2 = t236 + 8.393 * dac2x_dq2;
-    let df2y_dq2 = t237 + 8.393 * dac2y_dq2;
-    let dn2x_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + 0.1197 * t237 - 0.425 * df3z_dq2
-        + didw2x_dq2 + t99 - qd[1] * diw2y_dq2 + 0.658_011_200_000_000_1 * du2_32_dq2;
-    let dn2y_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.1197 * t236 + didw2y_dq2
-        + qd[1] * t238 - t98;
-    let dtau2_dq2 = dtau3_dq2 + 0.425 * t236 + dw2y_dq2 * t97 - w2y * t238
-        - (dw2y_dq2 * diw2y_dq2 - w2y * iw2y) + 2.350_040_000_000_000_4 * dac2x_dq2;
+    let t89 = 0.016_685_526_854_599_99 * dw6x_dq2;
+    let t90 = -0.017_136_473_145_4 * dw5y_dq2;
+    let t91 = iw6z * dw6y_dq2 - w6y * t90;
+    let dn6y_dq2 = -(t41 * dw5y_dq2 + w6z * t89) - (iw6z * dw6x_dq2 - w6x * t90);
+    let t92 = t41 * dw6y_dq2 + w6y * t89;
+    let dn6x_dq2 = didw6x_dq2 + t91;
+    let dtau6_dq2 = didw6z_dq2 + t92;
+    let t93 = -s6 * dn6y_dq2;
+    let t94 = c6 * dn6y_dq2;
+    let didw5x_dq2 = 0.033_822 * ddw5x_dq2;
+    let didw5z_dq2 = -0.253_241_999_999_999_97 * ddw4y_dq2;
+    let diw5x_dq2 = 0.033_822 * dw5x_dq2;
+    let diw5z_dq2 = -0.253_241_999_999_999_97 * dw4y_dq2;
+    let t95 = iw5z * dw5y_dq2 + w5y * diw5z_dq2;
+    let t96 = w5z * diw5x_dq2 - iw5x * dw4y_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
+    let t97 = -(iw5x * dw5y_dq2 + w5y * diw5x_dq2);
+    let dn5x_dq2 = c6 * dn6x_dq2 + t93 + didw5x_dq2 + t95;
+    let dn5y_dq2 = dtau6_dq2 + t96;
+    let dtau5_dq2 = didw5z_dq2 + t97 - (s6 * dn6x_dq2 + t94);
+    let t98 = 0.017_784_735 * du4_12_dq2;
+    let df4y_dq2 = 0.035_569_47 * w4x * dw4x_dq2;
+    let df4z_dq2 = -0.017_784_735 * du4_32_dq2;
+    let didw4x_dq2 = 0.004_608_836_229_749_979 * ddw4x_dq2;
+    let didw4z_dq2 = 0.001_653_980_354_999_997_5 * ddw4y_dq2;
+    let diw4x_dq2 = 0.004_608_836_229_749_979 * dw4x_dq2;
+    let diw4z_dq2 = 0.001_653_980_354_999_997_5 * dw4y_dq2;
+    let t99 = iw4z * dw4y_dq2 + w4y * diw4z_dq2;
+    let t100 = w4z * diw4x_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
+    let t101 = iw4y * dw4x_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
+    let dn4x_dq2 = c5 * dn5x_dq2 - s5 * dn5y_dq2 + didw4x_dq2 + t99
+        - 0.017_784_735 * da4z_dq2;
+    let dn4y_dq2 = t100 - dtau5_dq2;
+    let dtau4_dq2 = s5 * dn5x_dq2 + c5 * dn5y_dq2 + didw4z_dq2 + t101
+        + 0.017_784_735 * da4x_dq2;
+    let t102 = c4 * df4y_dq2 - s4 * t98;
+    let t103 = -0.39225 * t102;
+    let didw3x_dq2 = 0.591_556_951_674_749_9 * ddw3x_dq2;
+    let didw3z_dq2 = 0.051_322_656_825_000_035 * ddw3y_dq2;
+    let diw3x_dq2 = 0.591_556_951_674_749_9 * w3y;
+    let diw3z_dq2 = 0.051_322_656_825_000_035 * dw3y_dq2;
+    let t104 = iw3z * dw3y_dq2 + w3y * diw3z_dq2;
+    let t105 = w3z * diw3x_dq2 - (t60 + w3x * diw3z_dq2);
+    let t106 = w3y * iw3y - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let df3x_dq2 = -t102 - 1.598_759_275_000_000_1 * du3_12_dq2;
+    let df3y_dq2 = -c4 * t98 - s4 * df4y_dq2 + 3.197_518_550_000_000_3 * t23;
+    let df3z_dq2 = df4z_dq2 - 1.598_759_275_000_000_1 * du3_32_dq2;
+    let dn3x_dq2 = 0.006_976_062_303_75 * du4_32_dq2 - (s4 * dn4x_dq2 + c4 * dn4y_dq2)
+        + didw3x_dq2 + t104 + 0.679_472_691_875 * du2_32_dq2;
+    let dn3y_dq2 = c4 * dn4x_dq2 - s4 * dn4y_dq2 + t105;
+    let dtau3_dq2 = dtau4_dq2 + t103 + didw3z_dq2 + t106
+        + 1.598_759_275_000_000_1 * da3x_dq2;
+    let t107 = c3 * df3x_dq2;
+    let t108 = s3 * df3y_dq2;
+    let t109 = t107 - t108;
+    let t110 = s3 * df3x_dq2;
+    let t111 = c3 * df3y_dq2;
+    let t112 = t110 + t111;
+    let didw2x_dq2 = 1.755_019_538_410_000_7 * dw2y;
+    let didw2z_dq2 = -0.193_713_312_749_999_98 * ddw2y_dq2;
+    let didw2x_dqd2 = 1.755_019_538_410_000_7 * w2y;
+    let t113 = 0.193_713_312_749_999_98 * dw2y_dq2;
+    let df2x_dq2 = t109 + 4.432_922_500_000_001 * t75;
+    let df2y_dq2 = t112 - 8.865_845_000_000_002 * t10;
+    let dn2x_dq2 = c3 * dn3x_dq2 - s3 * dn3y_dq2 + 0.1197 * t112 - 0.425 * df3z_dq2
+        + didw2x_dq2 + t74 - w2y * t113;
+    let dn2y_dq2 = s3 * dn3x_dq2 + c3 * dn3y_dq2 - 0.1197 * t109 + qd[1] * didw2x_dqd2
+        - t73 - dw2y_dq2 * t113;
+    let dtau2_dq2 = dtau3_dq2 + 0.425 * t109 + dw2y_dq2 * t71 - w2y * didw2x_dqd2
+        - w2y * t72 + didw2z_dq2 + 4.432_922_500_000_001 * a2y;
     let dtau1_dq2 = 0.13585 * (c2 * f2x + s2 * df2x_dq2 + c2 * df2y_dq2 - s2 * f2y)
         - (c2 * dn2x_dq2 - s2 * n2x - (c2 * n2y + s2 * dn2y_dq2));
-    let da3y_dq3 = -t19 - t20;
-    let ddw3x_dq3 = t18 + t194;
-    let ddw3y_dq3 = -t15 - t16 - t21;
-    let du3_32_dq3 = t195 + ddw3x_dq3;
-    let t239 = a3y + t196;
-    let t240 = t198 + da3y_dq3;
-    let da4z_dq3 = -0.39225 * du3_32_dq3;
-    let da4x_dq3 = c4 * t240 - s4 * t239;
-    let da4y_dq3 = -s4 * t240 - c4 * t239;
-    let ddw4x_dq3 = t200 + c4 * ddw3y_dq3 - s4 * ddw3x_dq3;
-    let ddw4y_dq3 = t201 - s4 * ddw3y_dq3 - c4 * ddw3x_dq3;
-    let du4_13_dq3 = t202 + ddw4y_dq3;
-    let du4_23_dq3 = t203 - ddw4x_dq3;
-    let t241 = da4x_dq3 + 0.093 * du4_13_dq3;
-    let da5z_dq3 = -(da4y_dq3 + 0.093 * du4_23_dq3);
-    let t242 = t205 + da4z_dq3;
-    let da5x_dq3 = c5 * t241 + s5 * t242;
-    let da5y_dq3 = c5 * t242 - s5 * t241;
-    let ddw5x_dq3 = t208 + c5 * ddw4x_dq3;
-    let ddw5y_dq3 = t209 - s5 * ddw4x_dq3;
-    let du5_13_dq3 = t210 + ddw5y_dq3;
-    let du5_23_dq3 = t211 - ddw5x_dq3;
-    let t243 = da5x_dq3 + 0.09465 * du5_13_dq3;
-    let da6z_dq3 = da5y_dq3 + 0.09465 * du5_23_dq3;
-    let t244 = t213 + da5z_dq3;
-    let da6x_dq3 = c6 * t243 - s6 * t244;
-    let da6y_dq3 = -s6 * t243 - c6 * t244;
-    let ddw6x_dq3 = t215 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
-    let ddw6y_dq3 = t216 + c6 * ddw4y_dq3 - s6 * ddw5x_dq3;
-    let df6x_dq3 = 0.1879 * da6x_dq3;
-    let df6y_dq3 = 0.1879 * da6y_dq3;
-    let df6z_dq3 = 0.1879 * da6z_dq3;
-    let didw6x_dq3 = 0.017_136_473_145_4 * ddw6x_dq3;
-    let didw6y_dq3 = 0.033_822 * ddw6y_dq3;
+    let da3y_dq3 = -t20 - t21;
+    let ddw3x_dq3 = t19 + t78;
+    let ddw3y_dq3 = -t16 - t17 - t22;
+    let du3_32_dq3 = t79 + ddw3x_dq3;
+    let da4x_dq3 = c4 * (t81 + da3y_dq3) - s4 * (a3y + t80);
+    let ddw4x_dq3 = t82 + c4 * ddw3y_dq3 - s4 * ddw3x_dq3;
+    let ddw4y_dq3 = t83 - s4 * ddw3y_dq3 - c4 * ddw3x_dq3;
+    let du4_32_dq3 = t84 + ddw4x_dq3;
+    let ddw5x_dq3 = t85 + c5 * ddw4x_dq3;
+    let ddw5y_dq3 = t86 - s5 * ddw4x_dq3;
+    let ddw6x_dq3 = t88 + c6 * ddw5x_dq3 + s6 * ddw4y_dq3;
+    let didw6x_dq3 = -0.016_685_526_854_599_99 * ddw6x_dq3;
     let didw6z_dq3 = 0.017_136_473_145_4 * ddw5y_dq3;
-    let dn6x_dq3 = t218 + didw6x_dq3;
-    let dn6y_dq3 = t219 + didw6y_dq3;
-    let dtau6_dq3 = t220 + didw6z_dq3;
-    let t245 = c6 * df6x_dq3 - s6 * df6y_dq3;
-    let didw5x_dq3 = 0.111_172_755_531 * ddw5x_dq3;
-    let didw5y_dq3 = 0.111_172_755_531 * ddw5y_dq3;
-    let didw4y_dq3 = 0.21942 * ddw4y_dq3;
-    let df5x_dq3 = t245 + 1.219 * da5x_dq3;
-    let df5y_dq3 = df6z_dq3 + 1.219 * da5y_dq3;
-    let df5z_dq3 = 1.219 * da5z_dq3 - (s6 * df6x_dq3 + c6 * df6y_dq3);
-    let dn5x_dq3 = c6 * dn6x_dq3 - s6 * dn6y_dq3 - 0.017_784_735 * da6z_dq3 + t223
-        + didw5x_dq3;
-    let dn5y_dq3 = dtau6_dq3 + 0.09465 * t245 + t224 + didw5y_dq3;
-    let dtau5_dq3 = t225 - didw4y_dq3 - (s6 * dn6x_dq3 + c6 * dn6y_dq3);
-    let t246 = c5 * df5x_dq3 - s5 * df5y_dq3;
-    let didw4x_dq3 = 0.111_172_755_531 * ddw4x_dq3;
-    let df4x_dq3 = t246 + 1.219 * da4x_dq3;
-    let df4y_dq3 = 1.219 * da4y_dq3 - df5z_dq3;
-    let df4z_dq3 = s5 * df5x_dq3 + c5 * df5y_dq3 - 0.478_152_75 * du3_32_dq3;
-    let dn4x_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + 0.093 * df5z_dq3 + t227 + didw4x_dq3;
-    let dn4y_dq3 = 0.093 * t246 - dtau5_dq3 + t228 + didw4y_dq3;
-    let dtau4_dq3 = t229 + s5 * dn5x_dq3 + c5 * dn5y_dq3;
-    let t247 = s4 * df4x_dq3 + c4 * df4y_dq3;
-    let dac3x_dq3 = a3y + t231;
-    let dac3y_dq3 = t232 + da3y_dq3;
-    let didw3x_dq3 = 0.049_443_313_556 * ddw3x_dq3;
-    let didw3y_dq3 = 0.004_095 * ddw3y_dq3;
-    let df3x_dq3 = 2.275 * dac3x_dq3 - t247;
-    let df3y_dq3 = c4 * df4x_dq3 - s4 * df4y_dq3 + 2.275 * dac3y_dq3;
-    let df3z_dq3 = df4z_dq3 - 0.56875 * du3_32_dq3;
-    let dn3x_dq3 = -(s4 * dn4x_dq3 + c4 * dn4y_dq3) - 0.39225 * df4z_dq3 + t233
-        + didw3x_dq3 + 0.142_187_5 * du3_32_dq3;
-    let dn3y_dq3 = c4 * dn4x_dq3 - s4 * dn4y_dq3 + t234 + didw3y_dq3;
-    let dtau3_dq3 = dtau4_dq3 - 0.39225 * t247 + t235 + 0.56875 * dac3x_dq3;
-    let df2x_dq3 = c3 * df3x_dq3 - t90 - (t91 + s3 * df3y_dq3);
-    let df2y_dq3 = t87 + s3 * df3x_dq3 + t88 + c3 * df3y_dq3;
-    let dn2x_dq3 = c3 * dn3x_dq3 - t95 - (t96 + s3 * dn3y_dq3) + 0.1197 * df2y_dq3
+    let dn6x_dq3 = t91 + didw6x_dq3;
+    let dtau6_dq3 = t92 + didw6z_dq3;
+    let didw5x_dq3 = 0.033_822 * ddw5x_dq3;
+    let didw5z_dq3 = -0.253_241_999_999_999_97 * ddw4y_dq3;
+    let dn5x_dq3 = t93 + c6 * dn6x_dq3 + t95 + didw5x_dq3;
+    let dn5y_dq3 = t96 + dtau6_dq3;
+    let dtau5_dq3 = t97 + didw5z_dq3 - (t94 + s6 * dn6x_dq3);
+    let df4z_dq3 = -0.017_784_735 * du4_32_dq3;
+    let didw4x_dq3 = 0.004_608_836_229_749_979 * ddw4x_dq3;
+    let didw4z_dq3 = 0.001_653_980_354_999_997_5 * ddw4y_dq3;
+    let dn4x_dq3 = c5 * dn5x_dq3 - s5 * dn5y_dq3 + t99 + didw4x_dq3
+        + 0.006_976_062_303_75 * du3_32_dq3;
+    let dn4y_dq3 = t100 - dtau5_dq3;
+    let dtau4_dq3 = s5 * dn5x_dq3 + c5 * dn5y_dq3 + t101 + didw4z_dq3
+        + 0.017_784_735 * da4x_dq3;
+    let didw3x_dq3 = 0.591_556_951_674_749_9 * ddw3x_dq3;
+    let didw3z_dq3 = 0.051_322_656_825_000_035 * ddw3y_dq3;
+    let df3z_dq3 = df4z_dq3 - 1.598_759_275_000_000_1 * du3_32_dq3;
+    let dn3x_dq3 = 0.006_976_062_303_75 * du4_32_dq3 - (s4 * dn4x_dq3 + c4 * dn4y_dq3)
+        + t104 + didw3x_dq3;
+    let dn3y_dq3 = t105 + c4 * dn4x_dq3 - s4 * dn4y_dq3;
+    let dtau3_dq3 = t103 + dtau4_dq3 + t106 + didw3z_dq3 + 1.598_759_275_000_000_1 * a3y;
+    let df2x_dq3 = t107 - t64 - (t65 + t108);
+    let df2y_dq3 = t61 + t110 + t62 + t111;
+    let dn2x_dq3 = c3 * dn3x_dq3 - t69 - (t70 + s3 * dn3y_dq3) + 0.1197 * df2y_dq3
         - 0.425 * df3z_dq3;
-    let dn2y_dq3 = t93 + s3 * dn3x_dq3 + t94 + c3 * dn3y_dq3 - 0.1197 * df2x_dq3;
+    let dn2y_dq3 = t67 + s3 * dn3x_dq3 + t68 + c3 * dn3y_dq3 - 0.1197 * df2x_dq3;
     let dtau2_dq3 = dtau3_dq3 + 0.425 * df2x_dq3;
     let dtau1_dq3 = 0.13585 * (s2 * df2x_dq3 + c2 * df2y_dq3)
         - (c2 * dn2x_dq3 - s2 * dn2y_dq3);
-    let dw4y_dq4 = t27 - t26;
-    let da4y_dq4 = t33 - t32;
-    let ddw4x_dq4 = t31 + qd[3] * dw4y_dq4;
-    let ddw4y_dq4 = t30 - t29 - t34;
-    let du4_13_dq4 = t35 + ddw4y_dq4;
-    let du4_23_dq4 = w4z * dw4y_dq4 - ddw4x_dq4;
-    let t248 = a4y + 0.093 * du4_13_dq4;
-    let da5z_dq4 = -(da4y_dq4 + 0.093 * du4_23_dq4);
-    let t249 = 0.093 * (2.0 * w4x * w4y + 2.0 * w4y * dw4y_dq4);
+    let dw4y_dq4 = t26 - t25;
+    let ddw4x_dq4 = t30 + qd[3] * dw4y_dq4;
+    let ddw4y_dq4 = t29 - t28 - t31;
+    let du4_12_dq4 = w4y * w4y + w4x * dw4y_dq4;
+    let du4_32_dq4 = ddw4x_dq4 + w4z * dw4y_dq4;
     let dw5x_dq4 = c5 * w4y;
-    let t250 = s5 * w4y;
-    let da5x_dq4 = c5 * t248 - s5 * t249;
-    let da5y_dq4 = -s5 * t248 - c5 * t249;
-    let ddw5x_dq4 = c5 * ddw4x_dq4 - qd[4] * t250;
+    let dw5y_dq4 = -s5 * w4y;
+    let ddw5x_dq4 = c5 * ddw4x_dq4 + qd[4] * dw5y_dq4;
     let ddw5y_dq4 = -s5 * ddw4x_dq4 - qd[4] * dw5x_dq4;
-    let du5_13_dq4 = ddw5y_dq4 + w5z * dw5x_dq4 - w5x * dw4y_dq4;
-    let du5_23_dq4 = -w5z * t250 - w5y * dw4y_dq4 - ddw5x_dq4;
-    let t251 = da5x_dq4 + 0.09465 * du5_13_dq4;
-    let da6z_dq4 = da5y_dq4 + 0.09465 * du5_23_dq4;
-    let t252 = da5z_dq4 - 0.09465 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t250);
-    let dw6x_dq4 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
+    let t114 = s6 * dw4y_dq4;
+    let dw6x_dq4 = c6 * dw5x_dq4 + t114;
     let dw6y_dq4 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let da6x_dq4 = c6 * t251 - s6 * t252;
-    let da6y_dq4 = -s6 * t251 - c6 * t252;
     let ddw6x_dq4 = c6 * ddw5x_dq4 + s6 * ddw4y_dq4 + qd[5] * dw6y_dq4;
-    let ddw6y_dq4 = c6 * ddw4y_dq4 - s6 * ddw5x_dq4 - qd[5] * dw6x_dq4;
-    let df6x_dq4 = 0.1879 * da6x_dq4;
-    let df6y_dq4 = 0.1879 * da6y_dq4;
-    let df6z_dq4 = 0.1879 * da6z_dq4;
-    let didw6x_dq4 = 0.017_136_473_145_4 * ddw6x_dq4;
-    let didw6y_dq4 = 0.033_822 * ddw6y_dq4;
+    let didw6x_dq4 = -0.016_685_526_854_599_99 * ddw6x_dq4;
     let didw6z_dq4 = 0.017_136_473_145_4 * ddw5y_dq4;
-    let diw6x_dq4 = 0.017_136_473_145_4 * dw6x_dq4;
-    let diw6y_dq4 = 0.033_822 * dw6y_dq4;
-    let t253 = 0.017_136_473_145_4 * t250;
-    let dn6x_dq4 = didw6x_dq4 + iw6z * dw6y_dq4 - w6y * t253
-        - (w6z * diw6y_dq4 - iw6y * t250);
-    let dn6y_dq4 = didw6y_dq4 + w6z * diw6x_dq4 - iw6x * t250
-        - (iw6z * dw6x_dq4 - w6x * t253);
-    let dtau6_dq4 = didw6z_dq4 + iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4);
-    let t254 = c6 * df6x_dq4 - s6 * df6y_dq4;
-    let didw5x_dq4 = 0.111_172_755_531 * ddw5x_dq4;
-    let didw5y_dq4 = 0.111_172_755_531 * ddw5y_dq4;
-    let didw4y_dq4 = 0.21942 * ddw4y_dq4;
-    let diw5x_dq4 = 0.111_172_755_531 * dw5x_dq4;
-    let t255 = 0.111_172_755_531 * t250;
-    let diw4y_dq4 = 0.21942 * dw4y_dq4;
-    let df5x_dq4 = t254 + 1.219 * da5x_dq4;
-    let df5y_dq4 = df6z_dq4 + 1.219 * da5y_dq4;
-    let df5z_dq4 = 1.219 * da5z_dq4 - (s6 * df6x_dq4 + c6 * df6y_dq4);
-    let dn5x_dq4 = c6 * dn6x_dq4 - s6 * dn6y_dq4 - 0.017_784_735 * da6z_dq4 + didw5x_dq4
-        - iw5z * t250 - w5y * diw4y_dq4 + (iw5y * dw4y_dq4 + w5z * t255);
-    let dn5y_dq4 = dtau6_dq4 + 0.09465 * t254 + didw5y_dq4 + w5z * diw5x_dq4
-        - iw5x * dw4y_dq4 - (iw5z * dw5x_dq4 - w5x * diw4y_dq4);
-    let dtau5_dq4 = iw5y * dw5x_dq4 - w5x * t255 - (w5y * diw5x_dq4 - iw5x * t250)
-        - didw4y_dq4 - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
-    let t256 = c5 * df5x_dq4 - s5 * df5y_dq4;
-    let df4z_dq4 = s5 * df5x_dq4 + c5 * df5y_dq4;
-    let didw4x_dq4 = 0.111_172_755_531 * ddw4x_dq4;
-    let diw4x_dq4 = 0.111_172_755_531 * w4y;
-    let df4x_dq4 = t76 + t256;
-    let df4y_dq4 = 1.219 * da4y_dq4 - df5z_dq4;
-    let dn4x_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + 0.093 * df5z_dq4 + didw4x_dq4
-        + iw4z * dw4y_dq4 - w4z * diw4y_dq4;
-    let dn4y_dq4 = 0.093 * t256 - dtau5_dq4 + didw4y_dq4 + w4z * diw4x_dq4 - t77;
-    let dtau4_dq4 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + w4y * iw4y + w4x * diw4y_dq4
-        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4);
-    let df3y_dq4 = c4 * df4x_dq4 - t80 - (t81 + s4 * df4y_dq4);
-    let t257 = t78 + s4 * df4x_dq4 + t79 + c4 * df4y_dq4;
-    let dn3y_dq4 = c4 * dn4x_dq4 - t84 - (t85 + s4 * dn4y_dq4);
-    let dn3x_dq4 = -(t82 + s4 * dn4x_dq4 + t83 + c4 * dn4y_dq4) - 0.39225 * df4z_dq4;
-    let dtau3_dq4 = dtau4_dq4 - 0.39225 * t257;
-    let df2x_dq4 = -c3 * t257 - s3 * df3y_dq4;
-    let df2y_dq4 = c3 * df3y_dq4 - s3 * t257;
-    let dn2x_dq4 = c3 * dn3x_dq4 - s3 * dn3y_dq4 + 0.1197 * df2y_dq4 - 0.425 * df4z_dq4;
+    let t115 = 0.016_685_526_854_599_99 * dw6x_dq4;
+    let t116 = -0.017_136_473_145_4 * dw5y_dq4;
+    let dn6y_dq4 = -(t41 * dw5y_dq4 + w6z * t115) - (iw6z * dw6x_dq4 - w6x * t116);
+    let dn6x_dq4 = iw6z * dw6y_dq4 - w6y * t116 + didw6x_dq4;
+    let dtau6_dq4 = didw6z_dq4 + t41 * dw6y_dq4 + w6y * t115;
+    let didw5x_dq4 = 0.033_822 * ddw5x_dq4;
+    let didw5z_dq4 = -0.253_241_999_999_999_97 * ddw4y_dq4;
+    let diw5x_dq4 = 0.033_822 * dw5x_dq4;
+    let diw5z_dq4 = -0.253_241_999_999_999_97 * dw4y_dq4;
+    let dn5x_dq4 = c6 * dn6x_dq4 - s6 * dn6y_dq4 + didw5x_dq4 + iw5z * dw5y_dq4
+        + w5y * diw5z_dq4;
+    let dn5y_dq4 = dtau6_dq4 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
+        - (iw5z * dw5x_dq4 + w5x * diw5z_dq4);
+    let dtau5_dq4 = didw5z_dq4 - (iw5x * dw5y_dq4 + w5y * diw5x_dq4)
+        - (s6 * dn6x_dq4 + c6 * dn6y_dq4);
+    let t117 = 0.017_784_735 * du4_12_dq4;
+    let df4y_dq4 = 0.035_569_47 * t32;
+    let didw4x_dq4 = 0.004_608_836_229_749_979 * ddw4x_dq4;
+    let didw4z_dq4 = 0.001_653_980_354_999_997_5 * ddw4y_dq4;
+    let diw4x_dq4 = 0.004_608_836_229_749_979 * w4y;
+    let diw4z_dq4 = 0.001_653_980_354_999_997_5 * dw4y_dq4;
+    let dn4x_dq4 = c5 * dn5x_dq4 - s5 * dn5y_dq4 + didw4x_dq4 + iw4z * dw4y_dq4
+        + w4y * diw4z_dq4;
+    let dn4y_dq4 = w4z * diw4x_dq4 - (t51 + w4x * diw4z_dq4) - dtau5_dq4;
+    let dtau4_dq4 = s5 * dn5x_dq4 + c5 * dn5y_dq4 + didw4z_dq4 + w4y * iw4y
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.017_784_735 * a4y;
+    let df3y_dq4 = -(t54 + c4 * t117) - (t55 + s4 * df4y_dq4);
+    let t118 = t53 + c4 * df4y_dq4 - (t52 + s4 * t117);
+    let dn3y_dq4 = c4 * dn4x_dq4 - t58 - (t59 + s4 * dn4y_dq4);
+    let dn3x_dq4 = 0.006_976_062_303_75 * du4_32_dq4
+        - (t56 + s4 * dn4x_dq4 + t57 + c4 * dn4y_dq4);
+    let dtau3_dq4 = dtau4_dq4 - 0.39225 * t118;
+    let df2x_dq4 = -c3 * t118 - s3 * df3y_dq4;
+    let df2y_dq4 = c3 * df3y_dq4 - s3 * t118;
+    let dn2x_dq4 = c3 * dn3x_dq4 - s3 * dn3y_dq4 + 0.007_558_512_375 * du4_32_dq4
+        + 0.1197 * df2y_dq4;
     let dn2y_dq4 = s3 * dn3x_dq4 + c3 * dn3y_dq4 - 0.1197 * df2x_dq4;
     let dtau2_dq4 = dtau3_dq4 + 0.425 * df2x_dq4;
     let dtau1_dq4 = 0.13585 * (s2 * df2x_dq4 + c2 * df2y_dq4)
         - (c2 * dn2x_dq4 - s2 * dn2y_dq4);
-    let dw5y_dq5 = -t38 - t39;
-    let da5y_dq5 = -t43 - t44;
-    let ddw5x_dq5 = t42 + qd[4] * dw5y_dq5;
-    let ddw5y_dq5 = -t40 - t41 - t45;
-    let du5_13_dq5 = t46 + ddw5y_dq5;
-    let du5_23_dq5 = w5z * dw5y_dq5 - ddw5x_dq5;
-    let t258 = a5y + 0.09465 * du5_13_dq5;
-    let da6z_dq5 = da5y_dq5 + 0.09465 * du5_23_dq5;
-    let t259 = 0.09465 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5);
+    let dw5y_dq5 = -t33 - t34;
+    let ddw5x_dq5 = t37 + qd[4] * dw5y_dq5;
+    let ddw5y_dq5 = -t35 - t36 - t38;
     let dw6x_dq5 = c6 * w5y;
-    let t260 = s6 * w5y;
-    let da6x_dq5 = c6 * t258 + s6 * t259;
-    let da6y_dq5 = c6 * t259 - s6 * t258;
-    let ddw6x_dq5 = c6 * ddw5x_dq5 - qd[5] * t260;
-    let ddw6y_dq5 = -s6 * ddw5x_dq5 - qd[5] * dw6x_dq5;
-    let df6x_dq5 = 0.1879 * da6x_dq5;
-    let df6y_dq5 = 0.1879 * da6y_dq5;
-    let df6z_dq5 = 0.1879 * da6z_dq5;
-    let didw6x_dq5 = 0.017_136_473_145_4 * ddw6x_dq5;
-    let didw6y_dq5 = 0.033_822 * ddw6y_dq5;
+    let t119 = s6 * w5y;
+    let ddw6x_dq5 = c6 * ddw5x_dq5 - qd[5] * t119;
+    let didw6x_dq5 = -0.016_685_526_854_599_99 * ddw6x_dq5;
     let didw6z_dq5 = 0.017_136_473_145_4 * ddw5y_dq5;
-    let diw6x_dq5 = 0.017_136_473_145_4 * dw6x_dq5;
-    let t261 = 0.033_822 * t260;
+    let t120 = 0.016_685_526_854_599_99 * dw6x_dq5;
     let diw6z_dq5 = 0.017_136_473_145_4 * dw5y_dq5;
-    let dn6x_dq5 = didw6x_dq5 + w6y * diw6z_dq5 - iw6z * t260
-        - (iw6y * dw5y_dq5 - w6z * t261);
-    let dn6y_dq5 = didw6y_dq5 + iw6x * dw5y_dq5 + w6z * diw6x_dq5
-        - (iw6z * dw6x_dq5 + w6x * diw6z_dq5);
-    let dtau6_dq5 = didw6z_dq5 + iw6y * dw6x_dq5 - w6x * t261
-        - (w6y * diw6x_dq5 - iw6x * t260);
-    let t262 = c6 * df6x_dq5 - s6 * df6y_dq5;
-    let df4y_dq5 = s6 * df6x_dq5 + c6 * df6y_dq5;
-    let didw5x_dq5 = 0.111_172_755_531 * ddw5x_dq5;
-    let didw5y_dq5 = 0.111_172_755_531 * ddw5y_dq5;
-    let diw5y_dq5 = 0.111_172_755_531 * dw5y_dq5;
-    let t263 = w5y * iw5y;
-    let df5x_dq5 = t66 + t262;
-    let df5y_dq5 = df6z_dq5 + 1.219 * da5y_dq5;
-    let dn5x_dq5 = c6 * dn6x_dq5 - s6 * dn6y_dq5 - 0.017_784_735 * da6z_dq5 + didw5x_dq5
-        + iw5z * dw5y_dq5 - w5z * diw5y_dq5;
-    let dn5y_dq5 = dtau6_dq5 + 0.09465 * t262 + didw5y_dq5 + t68 - t67;
-    let dtau5_dq5 = t263 + w5x * diw5y_dq5 - (t263 + iw5x * dw5y_dq5)
-        - (s6 * dn6x_dq5 + c6 * dn6y_dq5);
-    let df4x_dq5 = c5 * df5x_dq5 - t72 - (t73 + s5 * df5y_dq5);
-    let df4z_dq5 = t69 + s5 * df5x_dq5 + t70 + c5 * df5y_dq5;
-    let dtau4_dq5 = t74 + s5 * dn5x_dq5 + t75 + c5 * dn5y_dq5;
-    let dn4x_dq5 = c5 * dn5x_dq5 - s5 * n5x - (c5 * n5y + s5 * dn5y_dq5)
-        - 0.093 * df4y_dq5;
-    let dn4y_dq5 = 0.093 * df4x_dq5 - dtau5_dq5;
-    let df3y_dq5 = c4 * df4x_dq5 - s4 * df4y_dq5;
-    let t264 = s4 * df4x_dq5 + c4 * df4y_dq5;
-    let dn3y_dq5 = c4 * dn4x_dq5 - s4 * dn4y_dq5;
-    let dn3x_dq5 = -(s4 * dn4x_dq5 + c4 * dn4y_dq5) - 0.39225 * df4z_dq5;
-    let dtau3_dq5 = dtau4_dq5 - 0.39225 * t264;
-    let df2x_dq5 = -c3 * t264 - s3 * df3y_dq5;
-    let df2y_dq5 = c3 * df3y_dq5 - s3 * t264;
-    let dn2x_dq5 = c3 * dn3x_dq5 - s3 * dn3y_dq5 + 0.1197 * df2y_dq5 - 0.425 * df4z_dq5;
-    let dn2y_dq5 = s3 * dn3x_dq5 + c3 * dn3y_dq5 - 0.1197 * df2x_dq5;
-    let dtau2_dq5 = dtau3_dq5 + 0.425 * df2x_dq5;
-    let dtau1_dq5 = 0.13585 * (s2 * df2x_dq5 + c2 * df2y_dq5)
-        - (c2 * dn2x_dq5 - s2 * dn2y_dq5);
-    let dw6y_dq6 = t50 - t49;
-    let da6y_dq6 = t55 - t54;
-    let ddw6x_dq6 = t53 + qd[5] * dw6y_dq6;
-    let ddw6y_dq6 = t52 - t51 - t56;
-    let df6y_dq6 = 0.1879 * da6y_dq6;
-    let didw6x_dq6 = 0.017_136_473_145_4 * ddw6x_dq6;
-    let didw6y_dq6 = 0.033_822 * ddw6y_dq6;
-    let diw6x_dq6 = 0.017_136_473_145_4 * w6y;
-    let diw6y_dq6 = 0.033_822 * dw6y_dq6;
-    let dtau6_dq6 = w6y * iw6y + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6);
-    let dn6x_dq6 = didw6x_dq6 + iw6z * dw6y_dq6 - w6z * diw6y_dq6;
-    let dn6y_dq6 = didw6y_dq6 + w6z * diw6x_dq6 - t57;
-    let df5x_dq6 = t61 - t60 - (t61 + s6 * df6y_dq6);
-    let df4y_dq6 = t58 + c6 * df6y_dq6;
-    let dn5x_dq6 = c6 * dn6x_dq6 - t64 - (t65 + s6 * dn6y_dq6);
-    let dtau5_dq6 = -(t62 + s6 * dn6x_dq6 + t63 + c6 * dn6y_dq6);
-    let dn5y_dq6 = dtau6_dq6 + 0.09465 * df5x_dq6;
-    let df4x_dq6 = c5 * df5x_dq6;
-    let df4z_dq6 = s5 * df5x_dq6;
-    let dtau4_dq6 = s5 * dn5x_dq6 + c5 * dn5y_dq6;
-    let dn4x_dq6 = c5 * dn5x_dq6 - s5 * dn5y_dq6 - 0.093 * df4y_dq6;
-    let dn4y_dq6 = 0.093 * df4x_dq6 - dtau5_dq6;
-    let df3y_dq6 = c4 * df4x_dq6 - s4 * df4y_dq6;
-    let t265 = s4 * df4x_dq6 + c4 * df4y_dq6;
+    let dn6y_dq5 = -(t41 * dw5y_dq5 + w6z * t120) - (iw6z * dw6x_dq5 + w6x * diw6z_dq5);
+    let dn6x_dq5 = w6y * diw6z_dq5 - iw6z * t119 + didw6x_dq5;
+    let dtau6_dq5 = didw6z_dq5 + w6y * t120 - t41 * t119;
+    let didw5x_dq5 = 0.033_822 * ddw5x_dq5;
+    let diw5x_dq5 = 0.033_822 * w5y;
+    let dn5x_dq5 = c6 * dn6x_dq5 - s6 * dn6y_dq5 + didw5x_dq5 + iw5z * dw5y_dq5;
+    let dn5y_dq5 = dtau6_dq5 + w5z * diw5x_dq5 - t47;
+    let dtau5_dq5 = -(s6 * dn6x_dq5 + c6 * dn6y_dq5)
+        - (iw5x * dw5y_dq5 + w5y * diw5x_dq5);
+    let dn4x_dq5 = c5 * dn5x_dq5 - s5 * n5x - (c5 * n5y + s5 * dn5y_dq5);
+    let dtau4_dq5 = t48 + s5 * dn5x_dq5 + t49 + c5 * dn5y_dq5;
+    let dn3y_dq5 = c4 * dn4x_dq5 + s4 * dtau5_dq5;
+    let t121 = s4 * dn4x_dq5 - c4 * dtau5_dq5;
+    let dn2x_dq5 = -c3 * t121 - s3 * dn3y_dq5;
+    let dn2y_dq5 = c3 * dn3y_dq5 - s3 * t121;
+    let dtau1_dq5 = -(c2 * dn2x_dq5 - s2 * dn2y_dq5);
+    let dw6y_dq6 = t40 - t39;
+    let ddw6x_dq6 = -s6 * dw5x - c6 * dw5z + qd[5] * dw6y_dq6;
+    let didw6x_dq6 = -0.016_685_526_854_599_99 * ddw6x_dq6;
+    let t122 = 0.016_685_526_854_599_99 * w6y;
+    let dn6y_dq6 = -t42 - w6z * t122;
+    let dtau6_dq6 = t41 * dw6y_dq6 + w6y * t122;
+    let dn6x_dq6 = didw6x_dq6 + iw6z * dw6y_dq6;
+    let dn5x_dq6 = c6 * dn6x_dq6 - t45 - (t46 + s6 * dn6y_dq6);
+    let dn4y_dq6 = t43 + s6 * dn6x_dq6 + t44 + c6 * dn6y_dq6;
+    let dn4x_dq6 = c5 * dn5x_dq6 - s5 * dtau6_dq6;
+    let dtau4_dq6 = s5 * dn5x_dq6 + c5 * dtau6_dq6;
     let dn3y_dq6 = c4 * dn4x_dq6 - s4 * dn4y_dq6;
-    let dn3x_dq6 = -(s4 * dn4x_dq6 + c4 * dn4y_dq6) - 0.39225 * df4z_dq6;
-    let dtau3_dq6 = dtau4_dq6 - 0.39225 * t265;
-    let df2x_dq6 = -c3 * t265 - s3 * df3y_dq6;
-    let df2y_dq6 = c3 * df3y_dq6 - s3 * t265;
-    let dn2x_dq6 = c3 * dn3x_dq6 - s3 * dn3y_dq6 + 0.1197 * df2y_dq6 - 0.425 * df4z_dq6;
-    let dn2y_dq6 = s3 * dn3x_dq6 + c3 * dn3y_dq6 - 0.1197 * df2x_dq6;
-    let dtau2_dq6 = dtau3_dq6 + 0.425 * df2x_dq6;
-    let dtau1_dq6 = 0.13585 * (s2 * df2x_dq6 + c2 * df2y_dq6)
-        - (c2 * dn2x_dq6 - s2 * dn2y_dq6);
-    let dir2_33_dq2 = c2 * (s2 * ic2_22 - c2 * ic2_12) + s2 * (s2 * ic2_12 + c2 * ic2_22)
-        - (c2 * (s2 * ic2_11 + c2 * t169) - s2 * (s2 * t169 - c2 * ic2_11));
-    let dm12_dq2 = t171 + c2 * ic2_23 - 0.13585 * f2at1z;
-    let t266 = -0.13585 * f3at1z;
-    let dm13_dq2 = t171 + c2 * n3at2y + t266;
-    let t267 = -0.13585 * f4at1z;
-    let dm14_dq2 = s2 * n4at2x + c2 * n4at2y + t267;
-    let dm15_dq2 = t187 + c2 * n5at2y;
-    let dm16_dq2 = t190 + c2 * n6at2y;
-    let t268 = -t152 - t153;
-    let t269 = -t155 - t156;
-    let dir3_13_dq3 = -t158 - t159;
-    let dir3_11_dq3 = c3 * t268 - t162 - (t163 + s3 * t269);
-    let dir3_12_dq3 = t160 + s3 * t268 + c3 * t269 - t161;
-    let dir3_22_dq3 = t162 + t164 + t163 + t165;
-    let dm22_dq3 = -0.85 * hr3x;
-    let dic2_11_dq3 = dir3_11_dq3 + dm22_dq3;
-    let dic2_12_dq3 = t173 + dir3_12_dq3;
-    let dic2_13_dq3 = t172 + dir3_13_dq3;
-    let t270 = -c2 * dic2_13_dq3;
-    let dir2_33_dq3 = s2 * (s2 * dir3_22_dq3 - c2 * dic2_12_dq3)
-        - c2 * (s2 * (t173 + t160 - t166 - (t161 + t167)) - c2 * dic2_11_dq3);
-    let dm12_dq3 = t266 + t171 + t270;
-    let df3at2x_dq3 = t146 - t145;
-    let dn3at2y_dq3 = ir3_13 - 0.1197 * df3at2x_dq3;
-    let df3at1x_dq3 = t174 - s2 * df3at2x_dq3;
-    let dm13_dq3 = t270 + s2 * dn3at2y_dq3 - 0.13585 * df3at1x_dq3;
-    let df4at2x_dq3 = t176 - t145;
-    let t271 = -0.1197 * df4at2x_dq3;
-    let dm24_dq3 = 0.425 * df4at2x_dq3;
-    let dn4at2x_dq3 = t180 - t158 - t178;
-    let dn4at2y_dq3 = t177 + t271;
-    let df4at1x_dq3 = t182 - s2 * df4at2x_dq3;
-    let t272 = -0.13585 * df4at1x_dq3;
-    let dm14_dq3 = s2 * dn4at2y_dq3 - c2 * dn4at2x_dq3 + t272;
-    let dn5at2x_dq3 = -t185 - t186;
-    let dm15_dq3 = t187 - c2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = t189 - t188;
-    let dm16_dq3 = t190 - c2 * dn6at2x_dq3;
-    let t273 = -t128 - t129;
-    let t274 = t131 + t132;
-    let dir4_13_dq4 = t135 - t134;
-    let dir4_11_dq4 = -(t138 + s4 * t273) - (c4 * t274 - t139);
-    let dir4_12_dq4 = c4 * t273 - t136 - (t137 + s4 * t274);
-    let dir4_22_dq4 = t138 + t140 - (t139 + t141);
-    let dm33_dq4 = -0.013_952_124_607_5 * c4;
-    let dic3_11_dq4 = dir4_11_dq4 + dm33_dq4;
-    let dic3_12_dq4 = t175 + dir4_12_dq4;
-    let t275 = t175 - (t136 + t142) - (t137 + t143);
-    let t276 = c3 * dic3_11_dq4 - s3 * t275;
-    let t277 = c3 * dic3_12_dq4 - s3 * dir4_22_dq4;
-    let dir3_13_dq4 = c3 * dir4_13_dq4 - t158;
-    let t278 = s3 * dic3_11_dq4 + c3 * t275;
-    let t279 = s3 * dic3_12_dq4 + c3 * dir4_22_dq4;
-    let dir3_23_dq4 = t151 + s3 * dir4_13_dq4;
-    let dir3_11_dq4 = c3 * t276 - s3 * t277;
-    let dir3_12_dq4 = s3 * t276 + c3 * t277;
-    let dir3_22_dq4 = s3 * t278 + c3 * t279;
-    let t280 = -0.85 * f4at2y;
-    let dic2_11_dq4 = dir3_11_dq4 + t280;
-    let dic2_12_dq4 = t181 + dir3_12_dq4;
-    let dic2_13_dq4 = t180 + dir3_13_dq4;
-    let dic2_23_dq4 = t179 + dir3_23_dq4;
-    let dm22_dq4 = dm33_dq4 + t280;
-    let t281 = -c2 * dic2_13_dq4;
-    let dir2_33_dq4 = s2 * (s2 * dir3_22_dq4 - c2 * dic2_12_dq4)
-        - c2 * (s2 * (t181 + c3 * t278 - s3 * t279) - c2 * dic2_11_dq4);
-    let dm12_dq4 = t267 + t281 + s2 * dic2_23_dq4;
-    let dn3at2y_dq4 = t271 + dir3_23_dq4;
-    let dm23_dq4 = dm24_dq3 + dm33_dq4;
-    let dm13_dq4 = t272 + t281 + s2 * dn3at2y_dq4;
-    let dm24_dq4 = dm34_dq4 + dm24_dq3;
-    let dn5at3x_dq4 = -t131 - t183;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - t185;
-    let dn5at2y_dq4 = t184 + s3 * dn5at3x_dq4;
-    let dm15_dq4 = s2 * dn5at2y_dq4 - c2 * dn5at2x_dq4;
-    let dir5_11_dq5 = -t119 - t122 + t120 + t123;
-    let dir5_13_dq5 = t117 - s5 * t115 - (c5 * t116 - t118);
-    let dir5_33_dq5 = t119 + t122 - t120 - t123;
-    let t282 = c4 * ir5_23 - s4 * dir5_11_dq5;
-    let dn5at3x_dq5 = s4 * m45;
-    let dir4_13_dq5 = t124 - s4 * dir5_13_dq5;
-    let t283 = c4 * dir5_11_dq5 + s4 * ir5_23;
-    let t284 = c4 * m45;
-    let dir4_23_dq5 = t129 + c4 * dir5_13_dq5;
-    let dir4_11_dq5 = c4 * dn5at3x_dq5 - s4 * t282;
-    let dir4_12_dq5 = c4 * t282 + s4 * dn5at3x_dq5;
-    let t285 = -s4 * t283 - c4 * t284;
-    let dir4_22_dq5 = c4 * t283 - s4 * t284;
-    let t286 = c3 * dir4_11_dq5 - s3 * t285;
-    let t287 = c3 * dir4_12_dq5 - s3 * dir4_22_dq5;
-    let dir3_13_dq5 = c3 * dir4_13_dq5 - s3 * dir4_23_dq5;
-    let t288 = s3 * dir4_11_dq5 + c3 * t285;
-    let t289 = s3 * dir4_12_dq5 + c3 * dir4_22_dq5;
-    let dir3_23_dq5 = s3 * dir4_13_dq5 + c3 * dir4_23_dq5;
-    let dir3_11_dq5 = c3 * t286 - s3 * t287;
-    let dir3_12_dq5 = s3 * t286 + c3 * t287;
-    let dir3_22_dq5 = s3 * t288 + c3 * t289;
-    let dm12_dq5 = s2 * dir3_23_dq5 - c2 * dir3_13_dq5;
-    let dir2_33_dq5 = s2 * (s2 * dir3_22_dq5 - c2 * dir3_12_dq5)
-        - c2 * (s2 * (c3 * t288 - s3 * t289) - c2 * dir3_11_dq5);
-    let dn5at2x_dq5 = c3 * dn5at3x_dq5 + s3 * t284;
-    let dn5at2y_dq5 = s3 * dn5at3x_dq5 - c3 * t284;
-    let dm15_dq5 = s2 * dn5at2y_dq5 - c2 * dn5at2x_dq5;
-    let dn6at3x_dq5 = s4 * m46;
-    let ddn6at3x_dq4_dq5 = c4 * m46;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 + s3 * ddn6at3x_dq4_dq5;
-    let dn6at2y_dq5 = s3 * dn6at3x_dq5 - c3 * ddn6at3x_dq4_dq5;
-    let dm16_dq5 = s2 * dn6at2y_dq5 - c2 * dn6at2x_dq5;
-    let dir6_11_dq6 = -t106 - t108 + t107 + t109;
-    let dir6_13_dq6 = t112 - t105 - (t104 - t111);
-    let dir6_33_dq6 = t106 + t108 - t107 - t109;
-    let t290 = c5 * dir6_11_dq6;
-    let dn5at4x_dq6 = c5 * dir6_13_dq6;
-    let dm45_dq6 = s5 * dir6_13_dq6;
-    let dir5_11_dq6 = c5 * t290;
-    let dir5_13_dq6 = s5 * t290;
-    let dir5_33_dq6 = s5 * s5 * dir6_11_dq6;
-    let t291 = c4 * dn5at4x_dq6;
-    let t292 = t291 - s4 * dir5_11_dq6;
-    let t293 = s4 * dn5at4x_dq6;
-    let t294 = c4 * dir6_33_dq6;
-    let t295 = t293 - t294;
-    let dir4_13_dq6 = c4 * dm45_dq6 - s4 * dir5_13_dq6;
-    let t296 = t293 + c4 * dir5_11_dq6;
-    let t297 = s4 * dir6_33_dq6;
-    let t298 = -t291 - t297;
-    let dir4_23_dq6 = c4 * dir5_13_dq6 + s4 * dm45_dq6;
-    let dir4_11_dq6 = -s4 * t292 - c4 * t295;
-    let dir4_12_dq6 = c4 * t292 - s4 * t295;
-    let t299 = -s4 * t296 - c4 * t298;
-    let dir4_22_dq6 = c4 * t296 - s4 * t298;
-    let t300 = c3 * dir4_11_dq6 - s3 * t299;
-    let t301 = c3 * dir4_12_dq6 - s3 * dir4_22_dq6;
-    let dir3_13_dq6 = c3 * dir4_13_dq6 - s3 * dir4_23_dq6;
-    let t302 = s3 * dir4_11_dq6 + c3 * t299;
-    let t303 = s3 * dir4_12_dq6 + c3 * dir4_22_dq6;
-    let dir3_23_dq6 = s3 * dir4_13_dq6 + c3 * dir4_23_dq6;
-    let dir3_11_dq6 = c3 * t300 - s3 * t301;
-    let dir3_12_dq6 = s3 * t300 + c3 * t301;
-    let dir3_22_dq6 = s3 * t302 + c3 * t303;
-    let dm12_dq6 = s2 * dir3_23_dq6 - c2 * dir3_13_dq6;
-    let dir2_33_dq6 = s2 * (s2 * dir3_22_dq6 - c2 * dir3_12_dq6)
-        - c2 * (s2 * (c3 * t302 - s3 * t303) - c2 * dir3_11_dq6);
-    let dn5at3x_dq6 = t294 - t293;
-    let dn5at3y_dq6 = t291 + t297;
-    let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dn5at2y_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
-    let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6;
-    let t304 = qd[0] * dir2_33_dq2;
-    let t305 = dm13_dq2 + dm12_dq3;
-    let t306 = dm14_dq2 + dm12_dq4;
-    let t307 = dm15_dq2 + dm12_dq5;
-    let t308 = dm16_dq2 + dm12_dq6;
-    let dtau1_dqd2 = t304 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t305 + qd[3] * t306
-        + qd[4] * t307 + qd[5] * t308;
-    let t309 = qd[0] * dir2_33_dq3;
-    let t310 = dm14_dq3 + dm13_dq4;
-    let t311 = dm15_dq3 + dm12_dq5;
-    let t312 = dm16_dq3 + dm12_dq6;
-    let t313 = qd[5] * t312;
-    let dtau1_dqd3 = t309 + qd[1] * t305 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t310
-        + qd[4] * t311 + t313;
-    let t314 = qd[0] * dir2_33_dq4;
-    let t315 = dm15_dq4 + dm12_dq5;
-    let dtau1_dqd4 = t313 + t314 + qd[1] * t306 + qd[2] * t310 + qd[3] * 2.0 * dm13_dq4
-        + qd[4] * t315;
-    let t316 = qd[0] * dir2_33_dq5;
-    let t317 = dm16_dq5 + dm15_dq6;
-    let dtau1_dqd5 = t316 + qd[1] * t307 + qd[2] * t311 + qd[3] * t315
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t317;
-    let t318 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t318 + qd[1] * t308 + qd[2] * t312 + qd[3] * t312 + qd[4] * t317;
-    let t319 = dm12_dq3 - dm13_dq2;
-    let t320 = dm12_dq4 - dm14_dq2;
-    let t321 = dm12_dq5 - dm15_dq2;
-    let t322 = dm12_dq6 - dm16_dq2;
-    let dtau2_dqd1 = qd[2] * t319 - t304 + qd[3] * t320 + qd[4] * t321 + qd[5] * t322;
-    let t323 = qd[4] * dir5_33_dq5;
-    let t324 = qd[5] * dir5_33_dq6;
-    let dtau2_dqd2 = qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t323 + t324;
-    let t325 = -qd[1] * dm22_dq3;
-    let t326 = dm24_dq3 + dm23_dq4;
-    let dtau2_dqd3 = t323 + t324 + qd[0] * t319 - t325 + qd[2] * 0.85 * df3at2x_dq3
-        + qd[3] * t326;
-    let t327 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = t323 + t324 + qd[0] * t320 + t327 + qd[2] * t326
-        + qd[3] * 2.0 * dm24_dq4;
-    let t328 = qd[1] * dir5_33_dq5;
-    let t329 = qd[2] * dir5_33_dq5;
-    let t330 = qd[3] * dir5_33_dq5;
-    let t331 = qd[4] * 2.0 * n5at4x;
-    let t332 = n6at4x + dm45_dq6;
-    let t333 = qd[5] * t332;
-    let dtau2_dqd5 = qd[0] * t321 + t328 + t329 + t330 + t331 + t333;
-    let t334 = qd[1] * dir5_33_dq6;
-    let t335 = qd[2] * dir5_33_dq6;
-    let t336 = qd[3] * dir5_33_dq6;
-    let t337 = qd[4] * t332;
-    let dtau2_dqd6 = qd[0] * t322 + t334 + t335 + t336 + t337;
-    let t338 = dm13_dq2 - dm12_dq3;
-    let t339 = dm13_dq4 - dm14_dq3;
-    let t340 = dm12_dq5 - dm15_dq3;
-    let t341 = dm12_dq6 - dm16_dq3;
-    let t342 = qd[5] * t341;
-    let dtau3_dqd1 = qd[1] * t338 - t309 + qd[3] * t339 + qd[4] * t340 + t342;
-    let t343 = dm23_dq4 - dm24_dq3;
-    let dtau3_dqd2 = t323 + t324 + t325 + qd[0] * t338 + qd[3] * t343;
-    let t344 = qd[3] * dm33_dq4;
-    let dtau3_dqd3 = t323 + t324 + t344;
-    let t345 = -qd[2] * dm33_dq4;
-    let dtau3_dqd4 = t323 + t324 + t344 + qd[0] * t339 + qd[1] * t343 - t345;
-    let dtau3_dqd5 = t328 + t329 + t330 + t331 + t333 + qd[0] * t340;
-    let dtau4_dqd6 = t334 + t335 + t336 + t337 + qd[0] * t341;
-    let t346 = dm14_dq2 - dm12_dq4;
-    let t347 = dm14_dq3 - dm13_dq4;
-    let t348 = dm12_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t342 - t314 + qd[1] * t346 + qd[2] * t347 + qd[4] * t348;
-    let t349 = dm24_dq3 - dm23_dq4;
-    let dtau4_dqd2 = t323 + t324 + qd[0] * t346 - t327 + qd[2] * t349;
-    let dtau4_dqd3 = t323 + t324 + t345 + qd[0] * t347 + qd[1] * t349;
-    let dtau4_dqd4 = t323 + t324;
-    let dtau4_dqd5 = t328 + t329 + t330 + t331 + t333 + qd[0] * t348;
-    let t350 = dm15_dq2 - dm12_dq5;
-    let t351 = dm15_dq3 - dm12_dq5;
-    let t352 = dm15_dq4 - dm12_dq5;
-    let t353 = dm15_dq6 - dm16_dq5;
-    let dtau5_dqd1 = qd[1] * t350 - t316 + qd[2] * t351 + qd[3] * t352 + qd[5] * t353;
-    let t354 = dm45_dq6 - n6at4x;
-    let t355 = qd[5] * t354;
-    let dtau5_dqd2 = qd[0] * t350 - t328 - t329 - t330 + t355;
-    let dtau5_dqd3 = t355 - t328 - t329 - t330 + qd[0] * t351;
-    let dtau5_dqd4 = t355 - t328 - t329 - t330 + qd[0] * t352;
-    let dtau5_dqd5 = qd[5] * dir6_33_dq6;
-    let t356 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t353 + qd[1] * t354 + qd[2] * t354 + qd[3] * t354 + t356;
-    let t357 = dm16_dq2 - dm12_dq6;
-    let t358 = dm16_dq3 - dm12_dq6;
-    let t359 = dm16_dq5 - dm15_dq6;
-    let dtau6_dqd1 = qd[1] * t357 - t318 + qd[2] * t358 + qd[3] * t358 + qd[4] * t359;
-    let t360 = n6at4x - dm45_dq6;
-    let t361 = qd[4] * t360;
-    let dtau6_dqd2 = qd[0] * t357 - t334 - t335 - t336 + t361;
-    let dtau6_dqd4 = t361 - t334 - t335 - t336 + qd[0] * t358;
-    let dtau6_dqd5 = qd[0] * t359 + qd[1] * t360 + qd[2] * t360 + qd[3] * t360 - t356;
+    let t123 = s4 * dn4x_dq6 + c4 * dn4y_dq6;
+    let dn2x_dq6 = -c3 * t123 - s3 * dn3y_dq6;
+    let dn2y_dq6 = c3 * dn3y_dq6 - s3 * t123;
+    let dtau1_dq6 = -(c2 * dn2x_dq6 - s2 * dn2y_dq6);
+    let da2z_dqd1 = -0.2717 * qd[0];
+    let ddw2x_dqd1 = s2 * qd[1];
+    let ddw2y_dqd1 = c2 * qd[1];
+    let t124 = c2 * dw2y_dq2;
+    let t125 = c2 * w2y + s2 * dw2y_dq2;
+    let t126 = 0.425 * t125;
+    let t127 = 0.85 * t124;
+    let da3z_dqd1 = da2z_dqd1 + 0.1197 * (2.0 * t124 + 2.0 * s2 * w2y)
+        - 0.85 * ddw2x_dqd1;
+    let dw3x_dqd1 = s2 * s3 - c2 * c3;
+    let dw3y_dqd1 = c2 * s3 + s2 * c3;
+    let da3x_dqd1 = c3 * t126 + s3 * t127;
+    let da3y_dqd1 = c3 * t127 - s3 * t126;
+    let ddw3x_dqd1 = c3 * ddw2x_dqd1 + s3 * ddw2y_dqd1 + qd[2] * dw3y_dqd1;
+    let ddw3y_dqd1 = c3 * ddw2y_dqd1 - s3 * ddw2x_dqd1 - qd[2] * dw3x_dqd1;
+    let t128 = w3x * dw3x_dqd1;
+    let du3_12_dqd1 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
+    let du3_32_dqd1 = ddw3x_dqd1 + w3z * dw3y_dqd1;
+    let da4z_dqd1 = da3z_dqd1 - 0.39225 * du3_32_dqd1;
+    let dw4x_dqd1 = c4 * dw3y_dqd1 - s4 * dw3x_dqd1;
+    let dw4y_dqd1 = -s4 * dw3y_dqd1 - c4 * dw3x_dqd1;
+    let da4x_dqd1 = c4 * (da3y_dqd1 + 0.7845 * t128)
+        - s4 * (da3x_dqd1 - 0.39225 * du3_12_dqd1);
+    let ddw4x_dqd1 = c4 * ddw3y_dqd1 - s4 * ddw3x_dqd1 + qd[3] * dw4y_dqd1;
+    let ddw4y_dqd1 = -s4 * ddw3y_dqd1 - c4 * ddw3x_dqd1 - qd[3] * dw4x_dqd1;
+    let du4_12_dqd1 = w4y * dw4x_dqd1 + w4x * dw4y_dqd1;
+    let du4_32_dqd1 = ddw4x_dqd1 + w4z * dw4y_dqd1;
+    let dw5x_dqd1 = c5 * dw4x_dqd1;
+    let t129 = s5 * dw4x_dqd1;
+    let ddw5x_dqd1 = c5 * ddw4x_dqd1 - qd[4] * t129;
+    let ddw5y_dqd1 = -s5 * ddw4x_dqd1 - qd[4] * dw5x_dqd1;
+    let dw6x_dqd1 = c6 * dw5x_dqd1 + s6 * dw4y_dqd1;
+    let dw6y_dqd1 = c6 * dw4y_dqd1 - s6 * dw5x_dqd1;
+    let ddw6x_dqd1 = c6 * ddw5x_dqd1 + s6 * ddw4y_dqd1 + qd[5] * dw6y_dqd1;
+    let didw6x_dqd1 = -0.016_685_526_854_599_99 * ddw6x_dqd1;
+    let didw6z_dqd1 = 0.017_136_473_145_4 * ddw5y_dqd1;
+    let t130 = 0.016_685_526_854_599_99 * dw6x_dqd1;
+    let t131 = 0.017_136_473_145_4 * t129;
+    let dn6y_dqd1 = -(w6z * t130 - t41 * t129) - (iw6z * dw6x_dqd1 - w6x * t131);
+    let dn6x_dqd1 = iw6z * dw6y_dqd1 - w6y * t131 + didw6x_dqd1;
+    let dtau6_dqd1 = didw6z_dqd1 + t41 * dw6y_dqd1 + w6y * t130;
+    let didw5x_dqd1 = 0.033_822 * ddw5x_dqd1;
+    let didw5z_dqd1 = -0.253_241_999_999_999_97 * ddw4y_dqd1;
+    let diw5x_dqd1 = 0.033_822 * dw5x_dqd1;
+    let t132 = 0.253_241_999_999_999_97 * dw4y_dqd1;
+    let dn5x_dqd1 = c6 * dn6x_dqd1 - s6 * dn6y_dqd1 + didw5x_dqd1 - iw5z * t129
+        - w5y * t132;
+    let dn5y_dqd1 = dtau6_dqd1 + w5z * diw5x_dqd1 - iw5x * dw4y_dqd1
+        - (iw5z * dw5x_dqd1 - w5x * t132);
+    let dtau5_dqd1 = didw5z_dqd1 - (w5y * diw5x_dqd1 - iw5x * t129)
+        - (s6 * dn6x_dqd1 + c6 * dn6y_dqd1);
+    let t133 = 0.017_784_735 * du4_12_dqd1;
+    let df4y_dqd1 = 0.035_569_47 * w4x * dw4x_dqd1;
+    let df4z_dqd1 = -0.017_784_735 * du4_32_dqd1;
+    let didw4x_dqd1 = 0.004_608_836_229_749_979 * ddw4x_dqd1;
+    let didw4z_dqd1 = 0.001_653_980_354_999_997_5 * ddw4y_dqd1;
+    let diw4x_dqd1 = 0.004_608_836_229_749_979 * dw4x_dqd1;
+    let diw4z_dqd1 = 0.001_653_980_354_999_997_5 * dw4y_dqd1;
+    let dn4x_dqd1 = c5 * dn5x_dqd1 - s5 * dn5y_dqd1 + didw4x_dqd1 + iw4z * dw4y_dqd1
+        + w4y * diw4z_dqd1 - 0.017_784_735 * da4z_dqd1;
+    let dn4y_dqd1 = w4z * diw4x_dqd1 - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1)
+        - dtau5_dqd1;
+    let dtau4_dqd1 = s5 * dn5x_dqd1 + c5 * dn5y_dqd1 + didw4z_dqd1 + iw4y * dw4x_dqd1
+        - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1) + 0.017_784_735 * da4x_dqd1;
+    let t134 = c4 * df4y_dqd1 - s4 * t133;
+    let didw3x_dqd1 = 0.591_556_951_674_749_9 * ddw3x_dqd1;
+    let didw3z_dqd1 = 0.051_322_656_825_000_035 * ddw3y_dqd1;
+    let diw3x_dqd1 = 0.591_556_951_674_749_9 * dw3x_dqd1;
+    let diw3z_dqd1 = 0.051_322_656_825_000_035 * dw3y_dqd1;
+    let df3x_dqd1 = -t134 - 1.598_759_275_000_000_1 * du3_12_dqd1;
+    let df3y_dqd1 = -c4 * t133 - s4 * df4y_dqd1 + 3.197_518_550_000_000_3 * t128;
+    let df3z_dqd1 = df4z_dqd1 - 1.598_759_275_000_000_1 * du3_32_dqd1;
+    let dn3x_dqd1 = 0.006_976_062_303_75 * du4_32_dqd1
+        - (s4 * dn4x_dqd1 + c4 * dn4y_dqd1) + didw3x_dqd1 + iw3z * dw3y_dqd1
+        + w3y * diw3z_dqd1 - 1.598_759_275_000_000_1 * da3z_dqd1;
+    let dn3y_dqd1 = c4 * dn4x_dqd1 - s4 * dn4y_dqd1 + w3z * diw3x_dqd1
+        - (iw3z * dw3x_dqd1 + w3x * diw3z_dqd1);
+    let dtau3_dqd1 = dtau4_dqd1 - 0.39225 * t134 + didw3z_dqd1 + iw3y * dw3x_dqd1
+        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 1.598_759_275_000_000_1 * da3x_dqd1;
+    let t135 = c3 * df3x_dqd1 - s3 * df3y_dqd1;
+    let t136 = s3 * df3x_dqd1 + c3 * df3y_dqd1;
+    let didw2x_dqd1 = 1.755_019_538_410_000_7 * ddw2x_dqd1;
+    let didw2z_dqd1 = -0.193_713_312_749_999_98 * ddw2y_dqd1;
+    let t137 = 1.755_019_538_410_000_7 * c2;
+    let t138 = 0.193_713_312_749_999_98 * s2;
+    let df2x_dqd1 = t135 + 4.432_922_500_000_001 * t125;
+    let df2y_dqd1 = t136 + 8.865_845_000_000_002 * t124;
+    let dn2x_dqd1 = c3 * dn3x_dqd1 - s3 * dn3y_dqd1 + 0.1197 * t136 - 0.425 * df3z_dqd1
+        + didw2x_dqd1 + s2 * iw2z - w2y * t138 + 1.204_425_043_250_000_3 * qd[0];
+    let dn2y_dqd1 = s3 * dn3x_dqd1 + c3 * dn3y_dqd1 - 0.1197 * t135 + c2 * iw2z
+        - dw2y_dq2 * t138 - qd[1] * t137;
+    let dtau2_dqd1 = dtau3_dqd1 + 0.425 * t135 + c2 * t72 + s2 * t71 + w2y * t137
+        + didw2z_dqd1;
+    let dtau1_dqd1 = 0.13585 * (s2 * df2x_dqd1 + c2 * df2y_dqd1)
+        - (c2 * dn2x_dqd1 - s2 * dn2y_dqd1);
+    let t139 = 0.85 * qd[1];
+    let da3z_dqd2 = -0.85 * w2y;
+    let da3x_dqd2 = s3 * t139;
+    let da3y_dqd2 = c3 * t139;
+    let t140 = 0.7845 * w3z;
+    let da4z_dqd3 = -0.7845 * w3y;
+    let da4z_dqd2 = da3z_dqd2 + da4z_dqd3;
+    let da4x_dqd2 = c4 * (da3y_dqd2 + t140) - s4 * da3x_dqd2;
+    let du4_32_dqd2 = w4y + dw4x_dq2;
+    let t141 = c5 * qd[4];
+    let t142 = -s5 * qd[4];
+    let ddw5x_dqd2 = dw5x_dq2 + t141;
+    let ddw5y_dqd2 = dw5y_dq2 + t142;
+    let dw6x_dqd2 = s5 * c6;
+    let t143 = s5 * s6;
+    let t144 = -qd[5] * t143;
+    let ddw6x_dqd2 = t87 + c6 * ddw5x_dqd2 + t144;
+    let didw6x_dqd2 = -0.016_685_526_854_599_99 * ddw6x_dqd2;
+    let didw6z_dqd2 = 0.017_136_473_145_4 * ddw5y_dqd2;
+    let t145 = 0.016_685_526_854_599_99 * dw6x_dqd2;
+    let diw6z_dqd2 = 0.017_136_473_145_4 * c5;
+    let t146 = w6y * diw6z_dqd2 - iw6z * t143;
+    let dn6y_dqd2 = -(c5 * t41 + w6z * t145) - (iw6z * dw6x_dqd2 + w6x * diw6z_dqd2);
+    let t147 = w6y * t145 - t41 * t143;
+    let dn6x_dqd2 = didw6x_dqd2 + t146;
+    let dtau6_dqd2 = didw6z_dqd2 + t147;
+    let t148 = -s6 * dn6y_dqd2;
+    let t149 = c6 * dn6y_dqd2;
+    let didw5x_dqd2 = 0.033_822 * ddw5x_dqd2;
+    let diw5x_dqd2 = 0.033_822 * s5;
+    let t150 = c5 * iw5z;
+    let t151 = w5z * diw5x_dqd2 - s5 * iw5z;
+    let t152 = -(c5 * iw5x + w5y * diw5x_dqd2);
+    let dn5x_dqd2 = c6 * dn6x_dqd2 + t148 + didw5x_dqd2 + t150;
+    let dn5y_dqd2 = dtau6_dqd2 + t151;
+    let dtau5_dqd2 = diw5z_dq2 + t152 - (s6 * dn6x_dqd2 + t149);
+    let df4y_dqd2 = 0.035_569_47 * w4z;
+    let df4z_dqd2 = -0.017_784_735 * du4_32_dqd2;
+    let t153 = 0.224_028_836_229_75 * w4y - 0.003_307_960_709_999_995 * w4z;
+    let t154 = -0.219_420_000_000_000_03 * w4x;
+    let t155 = 0.001_653_980_354_999_997_5 * w4x;
+    let dn4x_dqd2 = c5 * dn5x_dqd2 - s5 * dn5y_dqd2 + diw4x_dq2 + t153
+        - 0.017_784_735 * da4z_dqd2;
+    let dn4y_dqd2 = t154 - dtau5_dqd2;
+    let dtau4_dqd2 = s5 * dn5x_dqd2 + c5 * dn5y_dqd2 + diw4z_dq2 + t155
+        + 0.017_784_735 * da4x_dqd2;
+    let df3y_dqd4 = -s4 * df4y_dqd2;
+    let t156 = c4 * df4y_dqd2;
+    let t157 = -0.39225 * t156;
+    let t158 = -3.197_518_550_000_000_3 * w3y;
+    let t159 = -0.004_094_999_999_999_849 * w3x;
+    let t160 = 1.187_208_903_349_499_7 * w3y - 0.102_645_313_650_000_07 * w3z;
+    let df3y_dqd2 = df3y_dqd4 + 3.197_518_550_000_000_3 * w3z;
+    let df3z_dqd2 = df4z_dqd2 + t158;
+    let dn3x_dqd2 = 0.006_976_062_303_75 * du4_32_dqd2
+        - (s4 * dn4x_dqd2 + c4 * dn4y_dqd2) + t160 + 1.358_945_383_75 * w2y;
+    let dn3y_dqd2 = c4 * dn4x_dqd2 - s4 * dn4y_dqd2 + t159;
+    let dtau3_dqd2 = dtau4_dqd2 + t157 + diw3z_dq2 + 0.051_322_656_825_000_035 * w3x
+        + 1.598_759_275_000_000_1 * da3x_dqd2;
+    let t161 = -c3 * t156;
+    let df2x_dqd2 = t161 - s3 * df3y_dqd2;
+    let t162 = -s3 * t156;
+    let df2y_dqd3 = t162 + c3 * df3y_dqd2;
+    let t163 = 0.1197 * df2y_dqd3;
+    let t164 = -0.1197 * df2x_dqd2;
+    let t165 = 0.425 * df2x_dqd2;
+    let dtau2_dqd2 = dtau3_dqd2 + t165;
+    let df2y_dqd2 = df2y_dqd3 + 8.865_845_000_000_002 * qd[1];
+    let dn2x_dqd2 = c3 * dn3x_dqd2 - s3 * dn3y_dqd2 + t163 - 0.425 * df3z_dqd2
+        + 0.387_426_625_499_999_95 * qd[1] + 3.525_146_476_820_001 * w2y;
+    let dn2y_dqd2 = s3 * dn3x_dqd2 + c3 * dn3y_dqd2 + t164
+        + 0.015_107_399_999_999_771 * dw2y_dq2;
+    let t166 = s2 * df2x_dqd2;
+    let dtau1_dqd2 = 0.13585 * (t166 + c2 * df2y_dqd2)
+        - (c2 * dn2x_dqd2 - s2 * dn2y_dqd2);
+    let da4x_dqd3 = c4 * t140;
+    let ddw5x_dqd3 = dw5x_dq4 + t141;
+    let ddw5y_dqd3 = dw5y_dq4 + t142;
+    let t167 = c6 * ddw5x_dqd3;
+    let ddw6x_dqd3 = t144 + t114 + t167;
+    let didw6x_dqd3 = -0.016_685_526_854_599_99 * ddw6x_dqd3;
+    let didw6z_dqd3 = 0.017_136_473_145_4 * ddw5y_dqd3;
+    let dn6x_dqd3 = t146 + didw6x_dqd3;
+    let dtau6_dqd4 = t147 + didw6z_dqd3;
+    let didw5x_dqd3 = 0.033_822 * ddw5x_dqd3;
+    let t168 = t150 + didw5x_dqd3;
+    let dn5x_dqd3 = t148 + c6 * dn6x_dqd3 + t168;
+    let dn5y_dqd3 = t151 + dtau6_dqd4;
+    let dtau5_dqd3 = diw5z_dq4 + t152 - (t149 + s6 * dn6x_dqd3);
+    let t169 = -s5 * dn5y_dqd3;
+    let t170 = c5 * dn5y_dqd3;
+    let df4z_dqd3 = -0.035_569_47 * w4y;
+    let t171 = diw4x_dq4 + t153;
+    let dn4x_dqd3 = c5 * dn5x_dqd3 + t169 + t171 + 0.013_952_124_607_5 * w3y;
+    let dn4y_dqd3 = t154 - dtau5_dqd3;
+    let dtau4_dqd3 = s5 * dn5x_dqd3 + t170 + diw4z_dq4 + t155
+        + 0.017_784_735 * da4x_dqd3;
+    let t172 = 0.013_952_124_607_5 * w4y;
+    let dtau3_dqd3 = t157 + dtau4_dqd3;
+    let df3z_dqd3 = t158 + df4z_dqd3;
+    let dn3x_dqd3 = t160 + t172 - (s4 * dn4x_dqd3 + c4 * dn4y_dqd3);
+    let dn3y_dqd3 = t159 + c4 * dn4x_dqd3 - s4 * dn4y_dqd3;
+    let dn2x_dqd3 = c3 * dn3x_dqd3 - s3 * dn3y_dqd3 + t163 - 0.425 * df3z_dqd3;
+    let dn2y_dqd3 = t164 + s3 * dn3x_dqd3 + c3 * dn3y_dqd3;
+    let dtau2_dqd3 = t165 + dtau3_dqd3;
+    let dtau1_dqd3 = 0.13585 * (t166 + c2 * df2y_dqd3)
+        - (c2 * dn2x_dqd3 - s2 * dn2y_dqd3);
+    let ddw6x_dqd4 = t144 + t167 - s6 * w4x;
+    let didw6x_dqd4 = -0.016_685_526_854_599_99 * ddw6x_dqd4;
+    let dn6x_dqd4 = t146 + didw6x_dqd4;
+    let didw5z_dqd4 = 0.253_241_999_999_999_97 * w4x;
+    let dn5x_dqd4 = t168 + t148 + c6 * dn6x_dqd4;
+    let dtau5_dqd4 = t152 + didw5z_dqd4 - (t149 + s6 * dn6x_dqd4);
+    let dtau4_dqd4 = t170 + s5 * dn5x_dqd4;
+    let dn4x_dqd4 = t171 + t169 + c5 * dn5x_dqd4;
+    let dn4y_dqd4 = t154 - dtau5_dqd4;
+    let dn3y_dqd4 = c4 * dn4x_dqd4 - s4 * dn4y_dqd4;
+    let dn3x_dqd4 = t172 - (s4 * dn4x_dqd4 + c4 * dn4y_dqd4);
+    let dtau3_dqd4 = t157 + dtau4_dqd4;
+    let df2x_dqd4 = t161 - s3 * df3y_dqd4;
+    let df2y_dqd4 = t162 + c3 * df3y_dqd4;
+    let dn2x_dqd4 = c3 * dn3x_dqd4 - s3 * dn3y_dqd4 + 0.015_117_024_75 * w4y
+        + 0.1197 * df2y_dqd4;
+    let dn2y_dqd4 = s3 * dn3x_dqd4 + c3 * dn3y_dqd4 - 0.1197 * df2x_dqd4;
+    let dtau2_dqd4 = dtau3_dqd4 + 0.425 * df2x_dqd4;
+    let dtau1_dqd4 = 0.13585 * (s2 * df2x_dqd4 + c2 * df2y_dqd4)
+        - (c2 * dn2x_dqd4 - s2 * dn2y_dqd4);
+    let ddw6x_dqd5 = dw6x_dq5 - c6 * qd[5];
+    let didw6x_dqd5 = -0.016_685_526_854_599_99 * ddw6x_dqd5;
+    let didw6z_dqd5 = -0.017_136_473_145_4 * w5x;
+    let t173 = 0.016_685_526_854_599_99 * s6;
+    let dn6y_dqd5 = w6z * t173 + s6 * iw6z;
+    let dn6x_dqd5 = didw6x_dqd5 - c6 * iw6z;
+    let dtau6_dqd5 = -c6 * t41 - w6y * t173 + didw6z_dqd5;
+    let dn4y_dqd5 = s6 * dn6x_dqd5 + c6 * dn6y_dqd5;
+    let dn5x_dqd5 = c6 * dn6x_dqd5 - s6 * dn6y_dqd5 + 0.287_064 * w5y;
+    let dn5y_dqd5 = dtau6_dqd5 - 0.219_419_999_999_999_98 * w5x;
+    let dn4x_dqd5 = c5 * dn5x_dqd5 - s5 * dn5y_dqd5;
+    let dtau4_dqd5 = s5 * dn5x_dqd5 + c5 * dn5y_dqd5;
+    let dn3y_dqd5 = c4 * dn4x_dqd5 - s4 * dn4y_dqd5;
+    let t174 = s4 * dn4x_dqd5 + c4 * dn4y_dqd5;
+    let dn2x_dqd5 = -c3 * t174 - s3 * dn3y_dqd5;
+    let dn2y_dqd5 = c3 * dn3y_dqd5 - s3 * t174;
+    let dtau1_dqd5 = -(c2 * dn2x_dqd5 - s2 * dn2y_dqd5);
+    let t175 = 0.033_821_999_999_999_99 * w6x;
+    let dn6x_dqd6 = 0.000_450_946_290_800_009_75 * w6y;
+    let dn5x_dqd6 = c6 * dn6x_dqd6 + s6 * t175;
+    let dn4y_dqd6 = s6 * dn6x_dqd6 - c6 * t175;
+    let dn4x_dqd6 = c5 * dn5x_dqd6;
+    let dtau4_dqd6 = s5 * dn5x_dqd6;
+    let dn3y_dqd6 = c4 * dn4x_dqd6 - s4 * dn4y_dqd6;
+    let t176 = s4 * dn4x_dqd6 + c4 * dn4y_dqd6;
+    let dn2x_dqd6 = -c3 * t176 - s3 * dn3y_dqd6;
+    let dn2y_dqd6 = c3 * dn3y_dqd6 - s3 * t176;
+    let dtau1_dqd6 = -(c2 * dn2x_dqd6 - s2 * dn2y_dqd6);
     (
         [
             [0.0, dtau1_dq2, dtau1_dq3, dtau1_dq4, dtau1_dq5, dtau1_dq6],
-            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau2_dq5, dtau2_dq6],
-            [0.0, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau3_dq5, dtau3_dq6],
+            [0.0, dtau2_dq2, dtau2_dq3, dtau2_dq4, dtau4_dq5, dtau4_dq6],
+            [0.0, dtau3_dq2, dtau3_dq3, dtau3_dq4, dtau4_dq5, dtau4_dq6],
             [0.0, dtau4_dq2, dtau4_dq3, dtau4_dq4, dtau4_dq5, dtau4_dq6],
-            [0.0, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, dtau5_dq6],
+            [0.0, dtau5_dq2, dtau5_dq3, dtau5_dq4, dtau5_dq5, -dn4y_dq6],
             [0.0, dtau6_dq2, dtau6_dq3, dtau6_dq4, dtau6_dq5, dtau6_dq6],
         ],
         [
             [dtau1_dqd1, dtau1_dqd2, dtau1_dqd3, dtau1_dqd4, dtau1_dqd5, dtau1_dqd6],
-            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau2_dqd5, dtau2_dqd6],
-            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau3_dqd5, dtau4_dqd6],
+            [dtau2_dqd1, dtau2_dqd2, dtau2_dqd3, dtau2_dqd4, dtau4_dqd5, dtau4_dqd6],
+            [dtau3_dqd1, dtau3_dqd2, dtau3_dqd3, dtau3_dqd4, dtau4_dqd5, dtau4_dqd6],
             [dtau4_dqd1, dtau4_dqd2, dtau4_dqd3, dtau4_dqd4, dtau4_dqd5, dtau4_dqd6],
-            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, dtau5_dqd5, dtau5_dqd6],
+            [dtau5_dqd1, dtau5_dqd2, dtau5_dqd3, dtau5_dqd4, -dn4y_dqd5, -dn4y_dqd6],
             [dtau6_dqd1, dtau6_dqd2, dtau6_dqd4, dtau6_dqd4, dtau6_dqd5, 0.0],
         ],
     )
@@ -3251,16 +2781,18 @@ pub fn inverse_dynamics_derivatives(
 /// `LDLᵀ` factorisation of `M`. `M` is positive definite for every valid description (each joint moves a body
 /// with mass or inertia, or has armature), so the pivots `d` are positive and the divisions safe.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
 ///
-/// Computed in the unrolled Newton–Euler (464 mul, 303 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (405 mul, 258 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3281,62 +2813,61 @@ pub fn forward_dynamics(
         q[4],
         q[5],
     ]);
-    let t1 = 0.017_136_473_145_4 * c6;
-    let t2 = 0.033_822 * s6;
-    let t3 = 0.017_136_473_145_4 * s6;
-    let t4 = 0.033_822 * c6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let ir6_13 = c6 * t2 - s6 * t1;
-    let t5 = s6 * t4 - c6 * t3;
-    let ir6_33 = s6 * t3 + c6 * t4;
-    let ic5_11 = ir6_11 + 0.112_856_080_698_75;
-    let m55 = ir6_33 + 0.21942;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.129_992_553_844_15 * s5;
+    let t1 = 0.016_685_526_854_599_99 * c6;
+    let t2 = 0.016_685_526_854_599_99 * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = 0.033_822 + ir6_11;
+    let m55 = 0.253_241_999_999_999_97 + ir6_33;
+    let t4 = c5 * ic5_11;
+    let t5 = 0.017_136_473_145_4 * s5;
     let n5at4x = c5 * ir6_13;
+    let m46 = 0.017_136_473_145_4 * c5;
     let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = s5 * t6 - c5 * t7;
-    let t8 = c5 * t5;
-    let ir5_23 = -s5 * t5;
-    let ir5_33 = s5 * s5 * ic5_11 + c5 * 0.129_992_553_844_15 * c5;
-    let ic4_23 = 0.001_653_980_354_999_999_9 + ir5_23;
-    let ic4_11 = ir5_11 + 0.123_341_033_631;
-    let ic4_22 = m55 + 0.231_588_278_100_000_02;
-    let m44 = ir5_33 + 0.111_172_755_531;
+    let ir5_11 = c5 * t4 + s5 * t5;
+    let ir5_13 = s5 * t4 - c5 * t5;
+    let t6 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let ir5_33 = s5 * s5 * ic5_11 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.004_608_836_229_749_979;
+    let ic4_23 = 0.001_653_980_354_999_997_5 + ir5_23;
+    let m44 = ir5_33 + 0.224_028_836_229_75;
     let hr4x = 0.017_784_735 * c4;
     let hr4y = 0.017_784_735 * s4;
-    let t9 = c4 * t8 - s4 * ic4_11;
-    let t10 = s4 * n5at4x;
-    let t11 = t10 - c4 * ic4_22;
+    let t7 = c4 * t6 - s4 * ic4_11;
+    let t8 = s4 * n5at4x;
+    let t9 = c4 * m55;
+    let t10 = t8 - t9;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t12 = c4 * ic4_11 + s4 * t8;
-    let t13 = c4 * n5at4x;
-    let t14 = -t13 - s4 * ic4_22;
+    let t11 = c4 * ic4_11 + s4 * t6;
+    let t12 = c4 * n5at4x;
+    let t13 = s4 * m55;
+    let t14 = -t12 - t13;
     let ir4_23 = c4 * ir5_13 - s4 * ic4_23;
-    let ir4_11 = -s4 * t9 - c4 * t11;
-    let ir4_12 = c4 * t9 - s4 * t11;
-    let ir4_22 = c4 * t12 - s4 * t14;
+    let ir4_11 = -s4 * t7 - c4 * t10;
+    let ir4_12 = c4 * t7 - s4 * t10;
+    let ir4_22 = c4 * t11 - s4 * t14;
     let t15 = -0.013_952_124_607_5 * s4;
     let t16 = 0.006_976_062_303_75 * c4;
     let ic3_12 = ir4_12 + t16;
-    let t17 = -s4 * t12 - c4 * t14 + t16;
-    let ic3_23 = ir4_23 + 0.051_322_656_825;
-    let hc3y = hr4y - 1.598_759_275;
-    let ic3_11 = ir4_11 + t15 + 0.595_651_951_674_75;
-    let ic3_22 = ir4_22 + 0.004_095;
-    let m33 = m44 + t15 + 0.595_651_951_674_75;
+    let t17 = -s4 * t11 - c4 * t14 + t16;
+    let hc3y = hr4y - 1.598_759_275_000_000_1;
+    let ic3_11 = ir4_11 + t15 + 0.591_556_951_674_749_9;
+    let ic3_23 = ir4_23 + 0.051_322_656_825_000_035;
+    let m33 = m44 + t15 + 0.595_651_951_674_749_7;
     let t18 = c3 * hr4x;
     let hr3x = t18 - s3 * hc3y;
     let t19 = s3 * hr4x;
     let t20 = c3 * hc3y;
     let hr3y = t19 + t20;
     let t21 = c3 * ic3_11 - s3 * t17;
-    let t22 = c3 * ic3_12 - s3 * ic3_22;
+    let t22 = c3 * ic3_12 - s3 * ir4_22;
     let t23 = c3 * ir4_13;
     let ir3_13 = t23 - s3 * ic3_23;
     let t24 = s3 * ic3_11 + c3 * t17;
-    let t25 = s3 * ic3_12 + c3 * ic3_22;
+    let t25 = s3 * ic3_12 + c3 * ir4_22;
     let t26 = s3 * ir4_13;
     let ir3_23 = t26 + c3 * ic3_23;
     let ir3_11 = c3 * t21 - s3 * t22;
@@ -3346,18 +2877,17 @@ pub fn forward_dynamics(
     let t28 = 0.425 * hr3x;
     let ic2_12 = ir3_12 + t28;
     let ic2_13 = ir3_13 + 0.1197 * hr3x;
+    let hc2y = hr3y - 4.432_922_500_000_001;
+    let ic2_11 = ir3_11 + t27 + 1.755_019_538_410_000_7;
     let ic2_23 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
-    let hc2y = hr3y - 4.432_922_5;
-    let ic2_11 = ir3_11 + t27 + 1.809_023_971_711;
-    let ic2_22 = ir3_22 + 0.054_004_433_301;
-    let m22 = m33 + t27 + 1.770_126_938_41;
+    let m22 = m33 + t27 + 1.770_126_938_410_000_5;
     let t29 = -c2 * hr3x;
     let hr2z = t29 + s2 * hc2y;
     let t30 = -c2 * ic2_13;
-    let ir2_33 = s2 * (s2 * ic2_22 - c2 * ic2_12)
+    let ir2_33 = s2 * (s2 * ir3_22 - c2 * ic2_12)
         - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
     let m12 = t30 + s2 * ic2_23 - 0.13585 * hr2z;
-    let m11 = ir2_33 + 0.128_162_101_041_750_02;
+    let m11 = ir2_33 + 0.417_849_812_442_749_66;
     let f3at2x = -t19 - t20;
     let n3at2y = ir3_23 - 0.1197 * f3at2x;
     let m23 = m33 + 0.425 * f3at2x;
@@ -3371,19 +2901,18 @@ pub fn forward_dynamics(
     let m24 = m34 + 0.425 * f4at2x;
     let f4at1x = -s2 * f4at2x - c2 * f4at2y;
     let m14 = s2 * n4at2y - c2 * n4at2x - 0.13585 * f4at1x;
-    let n5at3x = c4 * m55 - t10;
-    let n5at3y = t13 + s4 * m55;
+    let n5at3x = t9 - t8;
+    let n5at3y = t12 + t13;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y;
     let m15 = s2 * n5at2y - c2 * n5at2x;
-    let t31 = 0.017_136_473_145_4 * s5;
-    let m46 = 0.017_136_473_145_4 * c5;
-    let n6at3x = s4 * t31;
-    let t32 = c4 * t31;
-    let n6at2x = c3 * n6at3x + s3 * t32;
-    let n6at2y = s3 * n6at3x - c3 * t32;
+    let n6at3x = s4 * t5;
+    let t31 = c4 * t5;
+    let n6at2x = c3 * n6at3x + s3 * t31;
+    let n6at2y = s3 * n6at3x - c3 * t31;
     let m16 = s2 * n6at2y - c2 * n6at2x;
-    let a2z = -0.13585 * qd[0] * qd[0];
+    let t32 = qd[0] * qd[0];
+    let a2z = -0.13585 * t32;
     let t33 = c2 * qd[0];
     let w2y = s2 * qd[0];
     let a2x = -9.81 * c2;
@@ -3406,110 +2935,79 @@ pub fn forward_dynamics(
     let u3_12 = w3x * w3y;
     let t39 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t40 = a3x - 0.39225 * u3_12;
-    let t41 = a3y + 0.39225 * t39;
     let a4z = a3z - 0.39225 * u3_32;
     let w4x = c4 * w3y - s4 * w3x;
     let w4y = -s4 * w3y - c4 * w3x;
-    let a4x = c4 * t41 - s4 * t40;
-    let a4y = -s4 * t41 - c4 * t40;
+    let a4x = c4 * (a3y + 0.39225 * t39) - s4 * (a3x - 0.39225 * u3_12);
     let w4z = qd[3] + w3z;
     let dw4x = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
-    let u4_13 = dw4y + w4x * w4z;
-    let u4_23 = w4y * w4z - dw4x;
-    let t42 = a4x + 0.093 * u4_13;
-    let a5z = -(a4y + 0.093 * u4_23);
-    let t43 = a4z - 0.093 * (w4x * w4x + w4y * w4y);
+    let u4_12 = w4x * w4y;
+    let u4_32 = dw4x + w4y * w4z;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t42 + s5 * t43;
-    let a5y = c5 * t43 - s5 * t42;
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + qd[4] * w5y;
     let dw5y = -s5 * dw4x - qd[4] * w5x;
-    let u5_13 = dw5y + w5x * w5z;
-    let u5_23 = w5y * w5z - dw5x;
-    let t44 = a5x + 0.09465 * u5_13;
-    let a6z = a5y + 0.09465 * u5_23;
-    let t45 = a5z - 0.09465 * (w5x * w5x + w5y * w5y);
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t44 - s6 * t45;
-    let a6y = -s6 * t44 - c6 * t45;
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let f6x = 0.1879 * a6x;
-    let f6y = 0.1879 * a6y;
-    let f6z = 0.1879 * a6z;
-    let idw6x = 0.017_136_473_145_4 * dw6x;
-    let idw6y = 0.033_822 * dw6y;
+    let idw6x = -0.016_685_526_854_599_99 * dw6x;
     let idw6z = 0.017_136_473_145_4 * dw5y;
-    let iw6x = 0.017_136_473_145_4 * w6x;
-    let iw6y = 0.033_822 * w6y;
+    let t40 = 0.016_685_526_854_599_99 * w6x;
     let iw6z = 0.017_136_473_145_4 * w6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z;
-    let tau6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let t46 = c6 * f6x - s6 * f6y;
-    let idw5x = 0.111_172_755_531 * dw5x;
-    let idw5y = 0.111_172_755_531 * dw5y;
-    let idw4y = 0.21942 * dw4y;
-    let iw5x = 0.111_172_755_531 * w5x;
-    let iw5y = 0.111_172_755_531 * w5y;
-    let iw5z = 0.21942 * w5z;
-    let f5x = t46 + 1.219 * a5x;
-    let f5y = f6z + 1.219 * a5y;
-    let f5z = 1.219 * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - 0.017_784_735 * a6z + idw5x + w5y * iw5z
-        - w5z * iw5y;
-    let n5y = tau6 + 0.09465 * t46 + idw5y + w5z * iw5x - w5x * iw5z;
-    let tau5 = w5x * iw5y - w5y * iw5x - idw4y - (s6 * n6x + c6 * n6y);
-    let t47 = c5 * f5x - s5 * f5y;
-    let idw4x = 0.111_172_755_531 * dw4x;
-    let iw4x = 0.111_172_755_531 * w4x;
-    let iw4y = 0.21942 * w4y;
-    let iw4z = 0.111_172_755_531 * w4z;
-    let f4x = t47 + 1.219 * a4x;
-    let f4y = 1.219 * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 1.219 * a4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + w4y * iw4z - w4z * iw4y;
-    let n4y = 0.093 * t47 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let tau4 = s5 * n5x + c5 * n5y + w4x * iw4y - w4y * iw4x;
-    let t48 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - 0.25 * u3_12;
-    let ac3y = a3y + 0.25 * t39;
-    let ac3z = a3z - 0.25 * u3_32;
-    let idw3x = 0.049_443_313_556 * dw3x;
-    let idw3y = 0.004_095 * dw3y;
-    let iw3x = 0.049_443_313_556 * w3x;
-    let iw3y = 0.004_095 * w3y;
-    let iw3z = 0.049_443_313_556 * w3z;
-    let f3x = 2.275 * ac3x - t48;
-    let f3y = c4 * f4x - s4 * f4y + 2.275 * ac3y;
-    let f3z = f4z + 2.275 * ac3z;
-    let n3x = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + w3y * iw3z - w3z * iw3y
-        - 0.56875 * ac3z;
-    let n3y = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z;
-    let tau3 = tau4 - 0.39225 * t48 + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
-    let t49 = c3 * f3x - s3 * f3y;
-    let t50 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x + 0.28 * t35;
-    let ac2y = a2y + 0.28 * t36;
-    let ac2z = a2z - 0.56 * dw2x;
-    let idw2x = 0.226_890_675_91 * dw2x;
-    let idw2y = 0.015_107_4 * dw2y;
-    let t51 = 0.226_890_675_91 * t33;
-    let iw2y = 0.015_107_4 * w2y;
-    let iw2z = 0.226_890_675_91 * qd[1];
-    let f2x = t49 + 8.393 * ac2x;
-    let f2y = t50 + 8.393 * ac2y;
-    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t50 - 0.425 * f3z + idw2x + w2y * iw2z
-        - qd[1] * iw2y - 2.350_040_000_000_000_4 * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t49 + idw2y + t33 * iw2z - qd[1] * t51;
-    let tau2 = tau3 + 0.425 * t49 + w2y * t51 - t33 * iw2y
-        + 2.350_040_000_000_000_4 * ac2x;
+    let n6y = -w6z * t40 - w6x * iw6z;
+    let n6x = idw6x + w6y * iw6z;
+    let tau6 = idw6z + w6y * t40;
+    let idw5x = 0.033_822 * dw5x;
+    let idw5z = -0.253_241_999_999_999_97 * dw4y;
+    let iw5x = 0.033_822 * w5x;
+    let iw5z = 0.253_241_999_999_999_97 * w5z;
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z;
+    let n5y = tau6 + w5z * iw5x - w5x * iw5z;
+    let tau5 = idw5z - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t41 = 0.017_784_735 * u4_12;
+    let f4y = 0.017_784_735 * (w4x * w4x + w4z * w4z);
+    let f4z = -0.017_784_735 * u4_32;
+    let idw4x = 0.004_608_836_229_749_979 * dw4x;
+    let idw4z = 0.001_653_980_354_999_997_5 * dw4y;
+    let iw4x = 0.004_608_836_229_749_979 * w4x;
+    let iw4y = 0.001_653_980_354_999_997_5 * w4z;
+    let iw4z = 0.001_653_980_354_999_997_5 * w4y + 0.224_028_836_229_75 * w4z;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        - 0.017_784_735 * a4z;
+    let n4y = w4z * iw4x - w4x * iw4z - tau5;
+    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + 0.017_784_735 * a4x;
+    let t42 = c4 * f4y - s4 * t41;
+    let idw3x = 0.591_556_951_674_749_9 * dw3x;
+    let idw3z = 0.051_322_656_825_000_035 * dw3y;
+    let iw3x = 0.591_556_951_674_749_9 * w3x;
+    let iw3y = 0.051_322_656_825_000_035 * w3z;
+    let iw3z = 0.051_322_656_825_000_035 * w3y + 0.595_651_951_674_749_7 * w3z;
+    let f3x = -t42 - 1.598_759_275_000_000_1 * u3_12;
+    let f3y = -c4 * t41 - s4 * f4y + 1.598_759_275_000_000_1 * t39;
+    let f3z = f4z - 1.598_759_275_000_000_1 * u3_32;
+    let n3x = 0.006_976_062_303_75 * u4_32 - (s4 * n4x + c4 * n4y) + idw3x + w3y * iw3z
+        - w3z * iw3y - 1.598_759_275_000_000_1 * a3z;
+    let n3y = c4 * n4x - s4 * n4y + w3z * iw3x - w3x * iw3z;
+    let tau3 = tau4 - 0.39225 * t42 + idw3z + w3x * iw3y - w3y * iw3x
+        + 1.598_759_275_000_000_1 * a3x;
+    let t43 = c3 * f3x - s3 * f3y;
+    let t44 = s3 * f3x + c3 * f3y;
+    let idw2x = 1.755_019_538_410_000_7 * dw2x;
+    let idw2z = -0.193_713_312_749_999_98 * dw2y;
+    let t45 = 1.755_019_538_410_000_7 * t33;
+    let t46 = 0.193_713_312_749_999_98 * qd[1];
+    let iw2z = 1.770_126_938_410_000_5 * qd[1] - 0.193_713_312_749_999_98 * w2y;
+    let f2x = t43 + 4.432_922_500_000_001 * t35;
+    let f2y = t44 + 4.432_922_500_000_001 * t36;
+    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t44 - 0.425 * f3z + idw2x + w2y * iw2z
+        + qd[1] * t46 + 0.602_212_521_625_000_2 * t32;
+    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t43 + t33 * iw2z - qd[1] * t45;
+    let tau2 = tau3 + 0.425 * t43 + t33 * t46 + w2y * t45 + idw2z
+        - 43.486_969_725_000_01 * c2;
     let tau1 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
@@ -3576,62 +3074,61 @@ fn forward_dynamics_lanes(
         q[4],
         q[5],
     ]);
-    let t1 = Lanes::splat(0.017_136_473_145_4) * c6;
-    let t2 = Lanes::splat(0.033_822) * s6;
-    let t3 = Lanes::splat(0.017_136_473_145_4) * s6;
-    let t4 = Lanes::splat(0.033_822) * c6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let ir6_13 = c6 * t2 - s6 * t1;
-    let t5 = s6 * t4 - c6 * t3;
-    let ir6_33 = s6 * t3 + c6 * t4;
-    let ic5_11 = ir6_11 + Lanes::splat(0.112_856_080_698_75);
-    let m55 = ir6_33 + Lanes::splat(0.21942);
-    let t6 = c5 * ic5_11;
-    let t7 = Lanes::splat(0.129_992_553_844_15) * s5;
+    let t1 = Lanes::splat(0.016_685_526_854_599_99) * c6;
+    let t2 = Lanes::splat(0.016_685_526_854_599_99) * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = Lanes::splat(0.033_822) + ir6_11;
+    let m55 = Lanes::splat(0.253_241_999_999_999_97) + ir6_33;
+    let t4 = c5 * ic5_11;
+    let t5 = Lanes::splat(0.017_136_473_145_4) * s5;
     let n5at4x = c5 * ir6_13;
+    let m46 = Lanes::splat(0.017_136_473_145_4) * c5;
     let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = s5 * t6 - c5 * t7;
-    let t8 = c5 * t5;
-    let ir5_23 = -s5 * t5;
-    let ir5_33 = s5 * s5 * ic5_11 + c5 * Lanes::splat(0.129_992_553_844_15) * c5;
-    let ic4_23 = Lanes::splat(0.001_653_980_354_999_999_9) + ir5_23;
-    let ic4_11 = ir5_11 + Lanes::splat(0.123_341_033_631);
-    let ic4_22 = m55 + Lanes::splat(0.231_588_278_100_000_02);
-    let m44 = ir5_33 + Lanes::splat(0.111_172_755_531);
+    let ir5_11 = c5 * t4 + s5 * t5;
+    let ir5_13 = s5 * t4 - c5 * t5;
+    let t6 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let ir5_33 = s5 * s5 * ic5_11 + c5 * m46;
+    let ic4_11 = ir5_11 + Lanes::splat(0.004_608_836_229_749_979);
+    let ic4_23 = Lanes::splat(0.001_653_980_354_999_997_5) + ir5_23;
+    let m44 = ir5_33 + Lanes::splat(0.224_028_836_229_75);
     let hr4x = Lanes::splat(0.017_784_735) * c4;
     let hr4y = Lanes::splat(0.017_784_735) * s4;
-    let t9 = c4 * t8 - s4 * ic4_11;
-    let t10 = s4 * n5at4x;
-    let t11 = t10 - c4 * ic4_22;
+    let t7 = c4 * t6 - s4 * ic4_11;
+    let t8 = s4 * n5at4x;
+    let t9 = c4 * m55;
+    let t10 = t8 - t9;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t12 = c4 * ic4_11 + s4 * t8;
-    let t13 = c4 * n5at4x;
-    let t14 = -t13 - s4 * ic4_22;
+    let t11 = c4 * ic4_11 + s4 * t6;
+    let t12 = c4 * n5at4x;
+    let t13 = s4 * m55;
+    let t14 = -t12 - t13;
     let ir4_23 = c4 * ir5_13 - s4 * ic4_23;
-    let ir4_11 = -s4 * t9 - c4 * t11;
-    let ir4_12 = c4 * t9 - s4 * t11;
-    let ir4_22 = c4 * t12 - s4 * t14;
+    let ir4_11 = -s4 * t7 - c4 * t10;
+    let ir4_12 = c4 * t7 - s4 * t10;
+    let ir4_22 = c4 * t11 - s4 * t14;
     let t15 = -Lanes::splat(0.013_952_124_607_5) * s4;
     let t16 = Lanes::splat(0.006_976_062_303_75) * c4;
     let ic3_12 = ir4_12 + t16;
-    let t17 = -s4 * t12 - c4 * t14 + t16;
-    let ic3_23 = ir4_23 + Lanes::splat(0.051_322_656_825);
-    let hc3y = hr4y - Lanes::splat(1.598_759_275);
-    let ic3_11 = ir4_11 + t15 + Lanes::splat(0.595_651_951_674_75);
-    let ic3_22 = ir4_22 + Lanes::splat(0.004_095);
-    let m33 = m44 + t15 + Lanes::splat(0.595_651_951_674_75);
+    let t17 = -s4 * t11 - c4 * t14 + t16;
+    let hc3y = hr4y - Lanes::splat(1.598_759_275_000_000_1);
+    let ic3_11 = ir4_11 + t15 + Lanes::splat(0.591_556_951_674_749_9);
+    let ic3_23 = ir4_23 + Lanes::splat(0.051_322_656_825_000_035);
+    let m33 = m44 + t15 + Lanes::splat(0.595_651_951_674_749_7);
     let t18 = c3 * hr4x;
     let hr3x = t18 - s3 * hc3y;
     let t19 = s3 * hr4x;
     let t20 = c3 * hc3y;
     let hr3y = t19 + t20;
     let t21 = c3 * ic3_11 - s3 * t17;
-    let t22 = c3 * ic3_12 - s3 * ic3_22;
+    let t22 = c3 * ic3_12 - s3 * ir4_22;
     let t23 = c3 * ir4_13;
     let ir3_13 = t23 - s3 * ic3_23;
     let t24 = s3 * ic3_11 + c3 * t17;
-    let t25 = s3 * ic3_12 + c3 * ic3_22;
+    let t25 = s3 * ic3_12 + c3 * ir4_22;
     let t26 = s3 * ir4_13;
     let ir3_23 = t26 + c3 * ic3_23;
     let ir3_11 = c3 * t21 - s3 * t22;
@@ -3641,19 +3138,18 @@ fn forward_dynamics_lanes(
     let t28 = Lanes::splat(0.425) * hr3x;
     let ic2_12 = ir3_12 + t28;
     let ic2_13 = ir3_13 + Lanes::splat(0.1197) * hr3x;
+    let hc2y = hr3y - Lanes::splat(4.432_922_500_000_001);
+    let ic2_11 = ir3_11 + t27 + Lanes::splat(1.755_019_538_410_000_7);
     let ic2_23 = ir3_23 + Lanes::splat(0.1197) * hr3y
         - Lanes::splat(0.193_713_312_749_999_98);
-    let hc2y = hr3y - Lanes::splat(4.432_922_5);
-    let ic2_11 = ir3_11 + t27 + Lanes::splat(1.809_023_971_711);
-    let ic2_22 = ir3_22 + Lanes::splat(0.054_004_433_301);
-    let m22 = m33 + t27 + Lanes::splat(1.770_126_938_41);
+    let m22 = m33 + t27 + Lanes::splat(1.770_126_938_410_000_5);
     let t29 = -c2 * hr3x;
     let hr2z = t29 + s2 * hc2y;
     let t30 = -c2 * ic2_13;
-    let ir2_33 = s2 * (s2 * ic2_22 - c2 * ic2_12)
+    let ir2_33 = s2 * (s2 * ir3_22 - c2 * ic2_12)
         - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
     let m12 = t30 + s2 * ic2_23 - Lanes::splat(0.13585) * hr2z;
-    let m11 = ir2_33 + Lanes::splat(0.128_162_101_041_750_02);
+    let m11 = ir2_33 + Lanes::splat(0.417_849_812_442_749_66);
     let f3at2x = -t19 - t20;
     let n3at2y = ir3_23 - Lanes::splat(0.1197) * f3at2x;
     let m23 = m33 + Lanes::splat(0.425) * f3at2x;
@@ -3667,19 +3163,18 @@ fn forward_dynamics_lanes(
     let m24 = m34 + Lanes::splat(0.425) * f4at2x;
     let f4at1x = -s2 * f4at2x - c2 * f4at2y;
     let m14 = s2 * n4at2y - c2 * n4at2x - Lanes::splat(0.13585) * f4at1x;
-    let n5at3x = c4 * m55 - t10;
-    let n5at3y = t13 + s4 * m55;
+    let n5at3x = t9 - t8;
+    let n5at3y = t12 + t13;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y;
     let m15 = s2 * n5at2y - c2 * n5at2x;
-    let t31 = Lanes::splat(0.017_136_473_145_4) * s5;
-    let m46 = Lanes::splat(0.017_136_473_145_4) * c5;
-    let n6at3x = s4 * t31;
-    let t32 = c4 * t31;
-    let n6at2x = c3 * n6at3x + s3 * t32;
-    let n6at2y = s3 * n6at3x - c3 * t32;
+    let n6at3x = s4 * t5;
+    let t31 = c4 * t5;
+    let n6at2x = c3 * n6at3x + s3 * t31;
+    let n6at2y = s3 * n6at3x - c3 * t31;
     let m16 = s2 * n6at2y - c2 * n6at2x;
-    let a2z = -Lanes::splat(0.13585) * qd[0] * qd[0];
+    let t32 = qd[0] * qd[0];
+    let a2z = -Lanes::splat(0.13585) * t32;
     let t33 = c2 * qd[0];
     let w2y = s2 * qd[0];
     let a2x = -Lanes::splat(9.81) * c2;
@@ -3702,114 +3197,85 @@ fn forward_dynamics_lanes(
     let u3_12 = w3x * w3y;
     let t39 = w3x * w3x + w3z * w3z;
     let u3_32 = dw3x + w3y * w3z;
-    let t40 = a3x - Lanes::splat(0.39225) * u3_12;
-    let t41 = a3y + Lanes::splat(0.39225) * t39;
     let a4z = a3z - Lanes::splat(0.39225) * u3_32;
     let w4x = c4 * w3y - s4 * w3x;
     let w4y = -s4 * w3y - c4 * w3x;
-    let a4x = c4 * t41 - s4 * t40;
-    let a4y = -s4 * t41 - c4 * t40;
+    let a4x = c4 * (a3y + Lanes::splat(0.39225) * t39)
+        - s4 * (a3x - Lanes::splat(0.39225) * u3_12);
     let w4z = qd[3] + w3z;
     let dw4x = c4 * dw3y - s4 * dw3x + qd[3] * w4y;
     let dw4y = -s4 * dw3y - c4 * dw3x - qd[3] * w4x;
-    let u4_13 = dw4y + w4x * w4z;
-    let u4_23 = w4y * w4z - dw4x;
-    let t42 = a4x + Lanes::splat(0.093) * u4_13;
-    let a5z = -(a4y + Lanes::splat(0.093) * u4_23);
-    let t43 = a4z - Lanes::splat(0.093) * (w4x * w4x + w4y * w4y);
+    let u4_12 = w4x * w4y;
+    let u4_32 = dw4x + w4y * w4z;
     let w5x = c5 * w4x + s5 * w4z;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t42 + s5 * t43;
-    let a5y = c5 * t43 - s5 * t42;
     let w5z = qd[4] - w4y;
     let dw5x = c5 * dw4x + qd[4] * w5y;
     let dw5y = -s5 * dw4x - qd[4] * w5x;
-    let u5_13 = dw5y + w5x * w5z;
-    let u5_23 = w5y * w5z - dw5x;
-    let t44 = a5x + Lanes::splat(0.09465) * u5_13;
-    let a6z = a5y + Lanes::splat(0.09465) * u5_23;
-    let t45 = a5z - Lanes::splat(0.09465) * (w5x * w5x + w5y * w5y);
     let w6x = c6 * w5x - s6 * w5z;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t44 - s6 * t45;
-    let a6y = -s6 * t44 - c6 * t45;
     let w6z = qd[5] + w5y;
     let dw6x = c6 * dw5x + s6 * dw4y + qd[5] * w6y;
-    let dw6y = c6 * dw4y - s6 * dw5x - qd[5] * w6x;
-    let f6x = Lanes::splat(0.1879) * a6x;
-    let f6y = Lanes::splat(0.1879) * a6y;
-    let f6z = Lanes::splat(0.1879) * a6z;
-    let idw6x = Lanes::splat(0.017_136_473_145_4) * dw6x;
-    let idw6y = Lanes::splat(0.033_822) * dw6y;
+    let idw6x = -Lanes::splat(0.016_685_526_854_599_99) * dw6x;
     let idw6z = Lanes::splat(0.017_136_473_145_4) * dw5y;
-    let iw6x = Lanes::splat(0.017_136_473_145_4) * w6x;
-    let iw6y = Lanes::splat(0.033_822) * w6y;
+    let t40 = Lanes::splat(0.016_685_526_854_599_99) * w6x;
     let iw6z = Lanes::splat(0.017_136_473_145_4) * w6z;
-    let n6x = idw6x + w6y * iw6z - w6z * iw6y;
-    let n6y = idw6y + w6z * iw6x - w6x * iw6z;
-    let tau6 = idw6z + w6x * iw6y - w6y * iw6x;
-    let t46 = c6 * f6x - s6 * f6y;
-    let idw5x = Lanes::splat(0.111_172_755_531) * dw5x;
-    let idw5y = Lanes::splat(0.111_172_755_531) * dw5y;
-    let idw4y = Lanes::splat(0.21942) * dw4y;
-    let iw5x = Lanes::splat(0.111_172_755_531) * w5x;
-    let iw5y = Lanes::splat(0.111_172_755_531) * w5y;
-    let iw5z = Lanes::splat(0.21942) * w5z;
-    let f5x = t46 + Lanes::splat(1.219) * a5x;
-    let f5y = f6z + Lanes::splat(1.219) * a5y;
-    let f5z = Lanes::splat(1.219) * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - Lanes::splat(0.017_784_735) * a6z + idw5x
-        + w5y * iw5z - w5z * iw5y;
-    let n5y = tau6 + Lanes::splat(0.09465) * t46 + idw5y + w5z * iw5x - w5x * iw5z;
-    let tau5 = w5x * iw5y - w5y * iw5x - idw4y - (s6 * n6x + c6 * n6y);
-    let t47 = c5 * f5x - s5 * f5y;
-    let idw4x = Lanes::splat(0.111_172_755_531) * dw4x;
-    let iw4x = Lanes::splat(0.111_172_755_531) * w4x;
-    let iw4y = Lanes::splat(0.21942) * w4y;
-    let iw4z = Lanes::splat(0.111_172_755_531) * w4z;
-    let f4x = t47 + Lanes::splat(1.219) * a4x;
-    let f4y = Lanes::splat(1.219) * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + Lanes::splat(1.219) * a4z;
-    let n4x = c5 * n5x - s5 * n5y + Lanes::splat(0.093) * f5z + idw4x + w4y * iw4z
-        - w4z * iw4y;
-    let n4y = Lanes::splat(0.093) * t47 - tau5 + idw4y + w4z * iw4x - w4x * iw4z;
-    let tau4 = s5 * n5x + c5 * n5y + w4x * iw4y - w4y * iw4x;
-    let t48 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - Lanes::splat(0.25) * u3_12;
-    let ac3y = a3y + Lanes::splat(0.25) * t39;
-    let ac3z = a3z - Lanes::splat(0.25) * u3_32;
-    let idw3x = Lanes::splat(0.049_443_313_556) * dw3x;
-    let idw3y = Lanes::splat(0.004_095) * dw3y;
-    let iw3x = Lanes::splat(0.049_443_313_556) * w3x;
-    let iw3y = Lanes::splat(0.004_095) * w3y;
-    let iw3z = Lanes::splat(0.049_443_313_556) * w3z;
-    let f3x = Lanes::splat(2.275) * ac3x - t48;
-    let f3y = c4 * f4x - s4 * f4y + Lanes::splat(2.275) * ac3y;
-    let f3z = f4z + Lanes::splat(2.275) * ac3z;
-    let n3x = -(s4 * n4x + c4 * n4y) - Lanes::splat(0.39225) * f4z + idw3x + w3y * iw3z
-        - w3z * iw3y - Lanes::splat(0.56875) * ac3z;
-    let n3y = c4 * n4x - s4 * n4y + idw3y + w3z * iw3x - w3x * iw3z;
-    let tau3 = tau4 - Lanes::splat(0.39225) * t48 + w3x * iw3y - w3y * iw3x
-        + Lanes::splat(0.56875) * ac3x;
-    let t49 = c3 * f3x - s3 * f3y;
-    let t50 = s3 * f3x + c3 * f3y;
-    let ac2x = a2x + Lanes::splat(0.28) * t35;
-    let ac2y = a2y + Lanes::splat(0.28) * t36;
-    let ac2z = a2z - Lanes::splat(0.56) * dw2x;
-    let idw2x = Lanes::splat(0.226_890_675_91) * dw2x;
-    let idw2y = Lanes::splat(0.015_107_4) * dw2y;
-    let t51 = Lanes::splat(0.226_890_675_91) * t33;
-    let iw2y = Lanes::splat(0.015_107_4) * w2y;
-    let iw2z = Lanes::splat(0.226_890_675_91) * qd[1];
-    let f2x = t49 + Lanes::splat(8.393) * ac2x;
-    let f2y = t50 + Lanes::splat(8.393) * ac2y;
-    let n2x = c3 * n3x - s3 * n3y + Lanes::splat(0.1197) * t50
-        - Lanes::splat(0.425) * f3z + idw2x + w2y * iw2z - qd[1] * iw2y
-        - Lanes::splat(2.350_040_000_000_000_4) * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.1197) * t49 + idw2y + t33 * iw2z
-        - qd[1] * t51;
-    let tau2 = tau3 + Lanes::splat(0.425) * t49 + w2y * t51 - t33 * iw2y
-        + Lanes::splat(2.350_040_000_000_000_4) * ac2x;
+    let n6y = -w6z * t40 - w6x * iw6z;
+    let n6x = idw6x + w6y * iw6z;
+    let tau6 = idw6z + w6y * t40;
+    let idw5x = Lanes::splat(0.033_822) * dw5x;
+    let idw5z = -Lanes::splat(0.253_241_999_999_999_97) * dw4y;
+    let iw5x = Lanes::splat(0.033_822) * w5x;
+    let iw5z = Lanes::splat(0.253_241_999_999_999_97) * w5z;
+    let n5x = c6 * n6x - s6 * n6y + idw5x + w5y * iw5z;
+    let n5y = tau6 + w5z * iw5x - w5x * iw5z;
+    let tau5 = idw5z - w5y * iw5x - (s6 * n6x + c6 * n6y);
+    let t41 = Lanes::splat(0.017_784_735) * u4_12;
+    let f4y = Lanes::splat(0.017_784_735) * (w4x * w4x + w4z * w4z);
+    let f4z = -Lanes::splat(0.017_784_735) * u4_32;
+    let idw4x = Lanes::splat(0.004_608_836_229_749_979) * dw4x;
+    let idw4z = Lanes::splat(0.001_653_980_354_999_997_5) * dw4y;
+    let iw4x = Lanes::splat(0.004_608_836_229_749_979) * w4x;
+    let iw4y = Lanes::splat(0.001_653_980_354_999_997_5) * w4z;
+    let iw4z = Lanes::splat(0.001_653_980_354_999_997_5) * w4y
+        + Lanes::splat(0.224_028_836_229_75) * w4z;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + w4y * iw4z - w4z * iw4y
+        - Lanes::splat(0.017_784_735) * a4z;
+    let n4y = w4z * iw4x - w4x * iw4z - tau5;
+    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + Lanes::splat(0.017_784_735) * a4x;
+    let t42 = c4 * f4y - s4 * t41;
+    let idw3x = Lanes::splat(0.591_556_951_674_749_9) * dw3x;
+    let idw3z = Lanes::splat(0.051_322_656_825_000_035) * dw3y;
+    let iw3x = Lanes::splat(0.591_556_951_674_749_9) * w3x;
+    let iw3y = Lanes::splat(0.051_322_656_825_000_035) * w3z;
+    let iw3z = Lanes::splat(0.051_322_656_825_000_035) * w3y
+        + Lanes::splat(0.595_651_951_674_749_7) * w3z;
+    let f3x = -t42 - Lanes::splat(1.598_759_275_000_000_1) * u3_12;
+    let f3y = -c4 * t41 - s4 * f4y + Lanes::splat(1.598_759_275_000_000_1) * t39;
+    let f3z = f4z - Lanes::splat(1.598_759_275_000_000_1) * u3_32;
+    let n3x = Lanes::splat(0.006_976_062_303_75) * u4_32 - (s4 * n4x + c4 * n4y) + idw3x
+        + w3y * iw3z - w3z * iw3y - Lanes::splat(1.598_759_275_000_000_1) * a3z;
+    let n3y = c4 * n4x - s4 * n4y + w3z * iw3x - w3x * iw3z;
+    let tau3 = tau4 - Lanes::splat(0.39225) * t42 + idw3z + w3x * iw3y - w3y * iw3x
+        + Lanes::splat(1.598_759_275_000_000_1) * a3x;
+    let t43 = c3 * f3x - s3 * f3y;
+    let t44 = s3 * f3x + c3 * f3y;
+    let idw2x = Lanes::splat(1.755_019_538_410_000_7) * dw2x;
+    let idw2z = -Lanes::splat(0.193_713_312_749_999_98) * dw2y;
+    let t45 = Lanes::splat(1.755_019_538_410_000_7) * t33;
+    let t46 = Lanes::splat(0.193_713_312_749_999_98) * qd[1];
+    let iw2z = Lanes::splat(1.770_126_938_410_000_5) * qd[1]
+        - Lanes::splat(0.193_713_312_749_999_98) * w2y;
+    let f2x = t43 + Lanes::splat(4.432_922_500_000_001) * t35;
+    let f2y = t44 + Lanes::splat(4.432_922_500_000_001) * t36;
+    let n2x = c3 * n3x - s3 * n3y + Lanes::splat(0.1197) * t44
+        - Lanes::splat(0.425) * f3z + idw2x + w2y * iw2z + qd[1] * t46
+        + Lanes::splat(0.602_212_521_625_000_2) * t32;
+    let n2y = s3 * n3x + c3 * n3y - Lanes::splat(0.1197) * t43 + t33 * iw2z
+        - qd[1] * t45;
+    let tau2 = tau3 + Lanes::splat(0.425) * t43 + t33 * t46 + w2y * t45 + idw2z
+        - Lanes::splat(43.486_969_725_000_01) * c2;
     let tau1 = Lanes::splat(0.13585) * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y);
     let inv_d1 = Lanes::splat(1.0) / m11;
     let l21 = m12 * inv_d1;
@@ -3884,18 +3350,20 @@ pub fn forward_dynamics_batch(
 ///
 /// What a linearisation of `ẋ = f(x, τ)`, `x = [q; q̇]`, needs: `A = [[0, I], [∂q̈/∂q, ∂q̈/∂q̇]]`, `B = [[0], [M⁻¹]]`. Coulomb friction adds nothing, as for `inverse_dynamics_derivatives`. Exact: `∂q̈/∂x = −M⁻¹ ∂τ/∂x` at `q̈ = forward_dynamics(q, q̇, τ)` (`τ(q, q̇, q̈(q, q̇, τ))` is `τ` itself), with `∂τ/∂x` the torques' graph differentiated at those accelerations held fixed (or, where it takes fewer operations, `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M`), and `M⁻¹` applied by the factors `M = L D Lᵀ` that forward dynamics computes.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).
-/// 5. Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
+/// 5. Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.
 /// 6. Per joint, the friction and the armature's `k q̈` added (`tau1`, …).
 /// 7. `M = L D Lᵀ`: the pivots `d1`, … (and `inv_d1`), the factor `l21`, …; `L z = τ − bias` (`z1`, …); `q̈ = L⁻ᵀ D⁻¹ z` (`qdd1`, …).
-/// 8. `∂τ/∂qⱼ` of the torques at those accelerations (`dtau1_dq2`), and `∂τ/∂q̇ = 2C + diag(viscous)` from the Christoffel symbols of `M` (`dtau1_dqd2`).
+/// 8. `∂τ/∂qⱼ`, `∂τ/∂q̇ⱼ` of the torques at those accelerations (`dtau1_dq2`, `dtau1_dqd2`).
 /// 9. Each column of `∂q̈/∂q`, `∂q̈/∂q̇` and `M⁻¹` by the same factors: `M x = −∂τ/∂xⱼ`, `M x = eⱼ` (`dqdd1_dq2`, `dqdd1_dtau2`).
 ///
-/// Computed in the unrolled recursion (2026 mul, 1687 add, 6 div, 5 trig; the unrolled Newton–Euler would take 2263 mul, 1734 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 2199 mul, 1976 add, 6 div, 5 trig).
+/// Computed in the unrolled Newton–Euler (1712 mul, 1329 add, 6 div, 5 trig; the unrolled recursion would take 1673 mul, 1405 add, 6 div, 5 trig; the recursion in loops over the joints' directions would take 1819 mul, 1612 add, 6 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -3916,355 +3384,243 @@ pub fn forward_dynamics_derivatives(
         q[4],
         q[5],
     ]);
-    let t1 = 0.017_136_473_145_4 * c6;
-    let t2 = 0.033_822 * s6;
-    let t3 = 0.017_136_473_145_4 * s6;
-    let t4 = 0.033_822 * c6;
-    let t5 = c6 * t1;
-    let t6 = s6 * t2;
-    let ir6_11 = t5 + t6;
-    let t7 = s6 * t1;
-    let t8 = c6 * t2;
-    let ir6_13 = t8 - t7;
-    let t9 = c6 * t3;
-    let t10 = s6 * t4;
-    let t11 = t10 - t9;
-    let t12 = s6 * t3;
-    let t13 = c6 * t4;
-    let ir6_33 = t12 + t13;
-    let ic5_11 = ir6_11 + 0.112_856_080_698_75;
-    let m55 = ir6_33 + 0.21942;
-    let t14 = c5 * ic5_11;
-    let t15 = 0.129_992_553_844_15 * s5;
+    let t1 = 0.016_685_526_854_599_99 * c6;
+    let t2 = 0.016_685_526_854_599_99 * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = 0.033_822 + ir6_11;
+    let m55 = 0.253_241_999_999_999_97 + ir6_33;
+    let t4 = c5 * ic5_11;
+    let t5 = 0.017_136_473_145_4 * s5;
     let n5at4x = c5 * ir6_13;
-    let t16 = s5 * ic5_11;
-    let t17 = 0.129_992_553_844_15 * c5;
+    let m46 = 0.017_136_473_145_4 * c5;
     let m45 = s5 * ir6_13;
-    let t18 = c5 * t14;
-    let t19 = s5 * t15;
-    let ir5_11 = t18 + t19;
-    let t20 = s5 * t14;
-    let t21 = c5 * t15;
-    let ir5_13 = t20 - t21;
-    let t22 = c5 * t11;
-    let ir5_23 = -s5 * t11;
-    let t23 = c5 * t16;
-    let t24 = s5 * t17;
-    let t25 = s5 * t16;
-    let t26 = c5 * t17;
-    let ir5_33 = t25 + t26;
-    let ic4_23 = 0.001_653_980_354_999_999_9 + ir5_23;
-    let ic4_11 = ir5_11 + 0.123_341_033_631;
-    let ic4_22 = m55 + 0.231_588_278_100_000_02;
-    let m44 = ir5_33 + 0.111_172_755_531;
+    let ir5_11 = c5 * t4 + s5 * t5;
+    let ir5_13 = s5 * t4 - c5 * t5;
+    let t6 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let ir5_33 = s5 * s5 * ic5_11 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.004_608_836_229_749_979;
+    let ic4_23 = 0.001_653_980_354_999_997_5 + ir5_23;
+    let m44 = ir5_33 + 0.224_028_836_229_75;
     let hr4x = 0.017_784_735 * c4;
     let hr4y = 0.017_784_735 * s4;
-    let t27 = c4 * t22;
-    let t28 = t27 - s4 * ic4_11;
-    let t29 = s4 * n5at4x;
-    let t30 = t29 - c4 * ic4_22;
+    let t7 = c4 * t6 - s4 * ic4_11;
+    let t8 = s4 * n5at4x;
+    let t9 = c4 * m55;
+    let t10 = t8 - t9;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t31 = c4 * ic4_11;
-    let t32 = s4 * t22;
-    let t33 = t31 + t32;
-    let t34 = c4 * n5at4x;
-    let t35 = s4 * ic4_22;
-    let t36 = -t34 - t35;
-    let t37 = c4 * ir5_13;
-    let t38 = s4 * ic4_23;
-    let ir4_23 = t37 - t38;
-    let t39 = s4 * t28;
-    let t40 = c4 * t30;
-    let ir4_11 = -t39 - t40;
-    let t41 = c4 * t28;
-    let t42 = s4 * t30;
-    let ir4_12 = t41 - t42;
-    let t43 = -s4 * t33;
-    let t44 = c4 * t36;
-    let t45 = c4 * t33;
-    let t46 = -s4 * t36;
-    let ir4_22 = t45 + t46;
-    let t47 = -0.013_952_124_607_5 * s4;
-    let dm34_dq4 = -0.006_976_062_303_75 * c4;
-    let ic3_12 = ir4_12 - dm34_dq4;
-    let t48 = t43 - t44 - dm34_dq4;
-    let ic3_23 = ir4_23 + 0.051_322_656_825;
-    let hc3y = hr4y - 1.598_759_275;
-    let ic3_11 = ir4_11 + t47 + 0.595_651_951_674_75;
-    let ic3_22 = ir4_22 + 0.004_095;
-    let m33 = m44 + t47 + 0.595_651_951_674_75;
-    let t49 = c3 * hr4x;
-    let t50 = s3 * hc3y;
-    let hr3x = t49 - t50;
-    let t51 = s3 * hr4x;
-    let t52 = c3 * hc3y;
-    let hr3y = t51 + t52;
-    let t53 = c3 * ic3_11 - s3 * t48;
-    let t54 = c3 * ic3_12 - s3 * ic3_22;
-    let t55 = c3 * ir4_13;
-    let ir3_13 = t55 - s3 * ic3_23;
-    let t56 = s3 * ic3_11;
-    let t57 = c3 * t48;
-    let t58 = t56 + t57;
-    let t59 = s3 * ic3_12;
-    let t60 = c3 * ic3_22;
-    let t61 = t59 + t60;
-    let t62 = s3 * ir4_13;
-    let t63 = c3 * ic3_23;
-    let ir3_23 = t62 + t63;
-    let t64 = c3 * t53;
-    let t65 = s3 * t54;
-    let ir3_11 = t64 - t65;
-    let t66 = s3 * t53;
-    let t67 = c3 * t54;
-    let ir3_12 = t66 + t67;
-    let t68 = c3 * t58;
-    let t69 = -s3 * t61;
-    let t70 = s3 * t58;
-    let t71 = c3 * t61;
-    let ir3_22 = t70 + t71;
-    let t72 = -0.85 * hr3y;
-    let t73 = 0.425 * hr3x;
-    let ic2_12 = ir3_12 + t73;
+    let t11 = c4 * ic4_11 + s4 * t6;
+    let t12 = c4 * n5at4x;
+    let t13 = s4 * m55;
+    let t14 = -t12 - t13;
+    let ir4_23 = c4 * ir5_13 - s4 * ic4_23;
+    let ir4_11 = -s4 * t7 - c4 * t10;
+    let ir4_12 = c4 * t7 - s4 * t10;
+    let ir4_22 = c4 * t11 - s4 * t14;
+    let t15 = -0.013_952_124_607_5 * s4;
+    let t16 = 0.006_976_062_303_75 * c4;
+    let ic3_12 = ir4_12 + t16;
+    let t17 = -s4 * t11 - c4 * t14 + t16;
+    let hc3y = hr4y - 1.598_759_275_000_000_1;
+    let ic3_11 = ir4_11 + t15 + 0.591_556_951_674_749_9;
+    let ic3_23 = ir4_23 + 0.051_322_656_825_000_035;
+    let m33 = m44 + t15 + 0.595_651_951_674_749_7;
+    let t18 = c3 * hr4x;
+    let hr3x = t18 - s3 * hc3y;
+    let t19 = s3 * hr4x;
+    let t20 = c3 * hc3y;
+    let hr3y = t19 + t20;
+    let t21 = c3 * ic3_11 - s3 * t17;
+    let t22 = c3 * ic3_12 - s3 * ir4_22;
+    let t23 = c3 * ir4_13;
+    let ir3_13 = t23 - s3 * ic3_23;
+    let t24 = s3 * ic3_11 + c3 * t17;
+    let t25 = s3 * ic3_12 + c3 * ir4_22;
+    let t26 = s3 * ir4_13;
+    let ir3_23 = t26 + c3 * ic3_23;
+    let ir3_11 = c3 * t21 - s3 * t22;
+    let ir3_12 = s3 * t21 + c3 * t22;
+    let ir3_22 = s3 * t24 + c3 * t25;
+    let t27 = -0.85 * hr3y;
+    let t28 = 0.425 * hr3x;
+    let ic2_12 = ir3_12 + t28;
     let ic2_13 = ir3_13 + 0.1197 * hr3x;
-    let t74 = t68 + t69 + t73;
+    let hc2y = hr3y - 4.432_922_500_000_001;
+    let ic2_11 = ir3_11 + t27 + 1.755_019_538_410_000_7;
     let ic2_23 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
-    let hc2y = hr3y - 4.432_922_5;
-    let ic2_11 = ir3_11 + t72 + 1.809_023_971_711;
-    let ic2_22 = ir3_22 + 0.054_004_433_301;
-    let m22 = m33 + t72 + 1.770_126_938_41;
-    let t75 = s2 * hr3x;
-    let t76 = -c2 * hr3x;
-    let hr2z = t76 + s2 * hc2y;
-    let t77 = s2 * ic2_13;
-    let t78 = s2 * t74 - c2 * ic2_11;
-    let t79 = s2 * ic2_22 - c2 * ic2_12;
-    let t80 = -c2 * ic2_13;
-    let ir2_33 = s2 * t79 - c2 * t78;
-    let m12 = t80 + s2 * ic2_23 - 0.13585 * hr2z;
-    let m11 = ir2_33 + 0.128_162_101_041_750_02;
-    let f2at1z = t75 + c2 * hc2y;
-    let f3at2x = -t51 - t52;
-    let t81 = 0.1197 * f3at2x;
-    let t82 = 0.425 * f3at2x;
-    let n3at2y = ir3_23 - t81;
-    let m23 = m33 + t82;
-    let f3at1x = t76 - s2 * f3at2x;
-    let t83 = -c2 * f3at2x;
-    let f3at1z = t75 + t83;
-    let m13 = t80 + s2 * n3at2y - 0.13585 * f3at1x;
-    let t84 = -0.006_976_062_303_75 * s4;
-    let m34 = m44 + t84;
-    let f4at2x = -t51 - c3 * hr4y;
-    let t85 = s3 * hr4y;
-    let f4at2y = t49 - t85;
-    let t86 = t55 - s3 * ir4_23;
-    let t87 = c3 * ir4_23;
-    let t88 = 0.1197 * f4at2y;
-    let t89 = 0.1197 * f4at2x;
-    let t90 = 0.425 * f4at2x;
-    let n4at2x = t86 + t88;
-    let n4at2y = t62 + t87 - t89;
-    let m24 = m34 + t90;
+    let m22 = m33 + t27 + 1.770_126_938_410_000_5;
+    let t29 = -c2 * hr3x;
+    let hr2z = t29 + s2 * hc2y;
+    let t30 = -c2 * ic2_13;
+    let ir2_33 = s2 * (s2 * ir3_22 - c2 * ic2_12)
+        - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
+    let m12 = t30 + s2 * ic2_23 - 0.13585 * hr2z;
+    let m11 = ir2_33 + 0.417_849_812_442_749_66;
+    let f3at2x = -t19 - t20;
+    let n3at2y = ir3_23 - 0.1197 * f3at2x;
+    let m23 = m33 + 0.425 * f3at2x;
+    let f3at1x = t29 - s2 * f3at2x;
+    let m13 = t30 + s2 * n3at2y - 0.13585 * f3at1x;
+    let m34 = m44 - 0.006_976_062_303_75 * s4;
+    let f4at2x = -t19 - c3 * hr4y;
+    let f4at2y = t18 - s3 * hr4y;
+    let n4at2x = t23 - s3 * ir4_23 + 0.1197 * f4at2y;
+    let n4at2y = t26 + c3 * ir4_23 - 0.1197 * f4at2x;
+    let m24 = m34 + 0.425 * f4at2x;
     let f4at1x = -s2 * f4at2x - c2 * f4at2y;
-    let t91 = -c2 * f4at2x;
-    let f4at1z = t91 + s2 * f4at2y;
     let m14 = s2 * n4at2y - c2 * n4at2x - 0.13585 * f4at1x;
-    let n5at3x = c4 * m55 - t29;
-    let t92 = s4 * m55;
-    let n5at3y = t34 + t92;
-    let t93 = c3 * n5at3x;
-    let n5at2x = t93 - s3 * n5at3y;
-    let t94 = s3 * n5at3x;
-    let t95 = c3 * n5at3y;
-    let n5at2y = t94 + t95;
-    let t96 = s2 * n5at2x;
+    let n5at3x = t9 - t8;
+    let n5at3y = t12 + t13;
+    let n5at2x = c3 * n5at3x - s3 * n5at3y;
+    let n5at2y = s3 * n5at3x + c3 * n5at3y;
     let m15 = s2 * n5at2y - c2 * n5at2x;
-    let n6at4x = -0.017_136_473_145_4 * s5;
-    let m46 = 0.017_136_473_145_4 * c5;
-    let n6at3x = -s4 * n6at4x;
-    let dn6at3x_dq4 = -c4 * n6at4x;
-    let n6at2x = c3 * n6at3x + s3 * dn6at3x_dq4;
-    let t97 = s3 * n6at3x;
-    let t98 = c3 * dn6at3x_dq4;
-    let n6at2y = t97 - t98;
-    let t99 = s2 * n6at2x;
+    let n6at3x = s4 * t5;
+    let t31 = c4 * t5;
+    let n6at2x = c3 * n6at3x + s3 * t31;
+    let n6at2y = s3 * n6at3x - c3 * t31;
     let m16 = s2 * n6at2y - c2 * n6at2x;
-    let a2z = -0.13585 * qd[0] * qd[0];
+    let t32 = qd[0] * qd[0];
+    let a2z = -0.13585 * t32;
     let dw2y_dq2 = c2 * qd[0];
     let w2y = s2 * qd[0];
     let da2y_dq2 = 9.81 * c2;
     let a2y = 9.81 * s2;
     let dw2x = qd[1] * w2y;
     let dw2y = qd[1] * dw2y_dq2;
-    let t100 = dw2y_dq2 * dw2y_dq2;
-    let t101 = w2y * w2y;
+    let t33 = dw2y_dq2 * dw2y_dq2;
+    let t34 = w2y * w2y;
     let u2_12 = -dw2y_dq2 * w2y;
-    let t102 = t100 + qd[1] * qd[1];
-    let t103 = -da2y_dq2 - 0.425 * u2_12;
-    let t104 = 0.425 * t102;
-    let t105 = a2y + t104;
-    let t106 = 0.1197 * (t100 + t101);
-    let a3z = a2z + t106 - 0.85 * dw2x;
-    let t107 = c3 * dw2y_dq2;
-    let t108 = s3 * w2y;
-    let w3x = t108 - t107;
+    let t35 = t33 + qd[1] * qd[1];
+    let t36 = -da2y_dq2 - 0.425 * u2_12;
+    let t37 = 0.425 * t35;
+    let t38 = a2y + t37;
+    let t39 = 0.1197 * (t33 + t34);
+    let a3z = a2z + t39 - 0.85 * dw2x;
+    let t40 = c3 * dw2y_dq2;
+    let t41 = s3 * w2y;
+    let w3x = t41 - t40;
     let w3y = s3 * dw2y_dq2 + c3 * w2y;
-    let a3x = c3 * t103 + s3 * t105;
-    let a3y = c3 * t105 - s3 * t103;
-    let t109 = qd[2] * w3y;
-    let t110 = -qd[2] * w3x;
+    let a3x = c3 * t36 + s3 * t38;
+    let a3y = c3 * t38 - s3 * t36;
+    let t42 = qd[2] * w3y;
+    let t43 = -qd[2] * w3x;
     let w3z = qd[1] + qd[2];
-    let dw3x = c3 * dw2x + s3 * dw2y + t109;
-    let dw3y = c3 * dw2y - s3 * dw2x + t110;
+    let dw3x = c3 * dw2x + s3 * dw2y + t42;
+    let dw3y = c3 * dw2y - s3 * dw2x + t43;
     let u3_12 = w3x * w3y;
-    let t111 = w3x * w3x + w3z * w3z;
-    let t112 = w3y * w3z;
-    let u3_32 = dw3x + t112;
-    let t113 = a3x - 0.39225 * u3_12;
-    let t114 = 0.39225 * t111;
-    let t115 = a3y + t114;
+    let t44 = w3x * w3x + w3z * w3z;
+    let t45 = w3y * w3z;
+    let u3_32 = dw3x + t45;
+    let t46 = 0.39225 * t44;
     let a4z = a3z - 0.39225 * u3_32;
-    let t116 = c4 * w3y;
-    let t117 = s4 * w3x;
-    let w4x = t116 - t117;
-    let t118 = -s4 * w3y;
-    let w4y = t118 - c4 * w3x;
-    let a4x = c4 * t115 - s4 * t113;
-    let a4y = -s4 * t115 - c4 * t113;
-    let t119 = qd[3] * w4y;
-    let t120 = -qd[3] * w4x;
+    let t47 = c4 * w3y;
+    let t48 = s4 * w3x;
+    let w4x = t47 - t48;
+    let t49 = -s4 * w3y;
+    let w4y = t49 - c4 * w3x;
+    let a4x = c4 * (a3y + t46) - s4 * (a3x - 0.39225 * u3_12);
+    let t50 = qd[3] * w4y;
+    let t51 = -qd[3] * w4x;
     let w4z = qd[3] + w3z;
-    let dw4x = c4 * dw3y - s4 * dw3x + t119;
-    let dw4y = -s4 * dw3y - c4 * dw3x + t120;
+    let dw4x = c4 * dw3y - s4 * dw3x + t50;
+    let dw4y = -s4 * dw3y - c4 * dw3x + t51;
     let u4_12 = w4x * w4y;
-    let t121 = w4x * w4z;
-    let u4_13 = dw4y + t121;
-    let t122 = w4y * w4z;
-    let u4_23 = t122 - dw4x;
-    let t123 = a4x + 0.093 * u4_13;
-    let a5z = -(a4y + 0.093 * u4_23);
-    let t124 = -0.093 * (w4x * w4x + w4y * w4y);
-    let t125 = a4z + t124;
-    let t126 = c5 * w4x;
-    let t127 = s5 * w4z;
-    let w5x = t126 + t127;
+    let t52 = w4y * w4z;
+    let u4_32 = dw4x + t52;
+    let t53 = c5 * w4x;
+    let t54 = s5 * w4z;
+    let w5x = t53 + t54;
     let w5y = c5 * w4z - s5 * w4x;
-    let a5x = c5 * t123 + s5 * t125;
-    let a5y = c5 * t125 - s5 * t123;
-    let t128 = qd[4] * w5y;
-    let t129 = -qd[4] * w5x;
+    let t55 = qd[4] * w5y;
+    let t56 = -qd[4] * w5x;
     let w5z = qd[4] - w4y;
-    let dw5x = c5 * dw4x + t128;
-    let dw5y = t129 - s5 * dw4x;
-    let t130 = w5x * w5z;
-    let u5_13 = dw5y + t130;
-    let t131 = w5y * w5z;
-    let u5_23 = t131 - dw5x;
-    let t132 = a5x + 0.09465 * u5_13;
-    let a6z = a5y + 0.09465 * u5_23;
-    let t133 = -0.09465 * (w5x * w5x + w5y * w5y);
-    let t134 = a5z + t133;
-    let t135 = c6 * w5x;
-    let t136 = s6 * w5z;
-    let w6x = t135 - t136;
+    let dw5x = c5 * dw4x + t55;
+    let dw5y = t56 - s5 * dw4x;
+    let t57 = c6 * w5x;
+    let t58 = s6 * w5z;
+    let w6x = t57 - t58;
     let w6y = -s6 * w5x - c6 * w5z;
-    let a6x = c6 * t132 - s6 * t134;
-    let a6y = -s6 * t132 - c6 * t134;
-    let t137 = qd[5] * w6y;
-    let t138 = -qd[5] * w6x;
+    let t59 = qd[5] * w6y;
     let w6z = qd[5] + w5y;
-    let dw6x = c6 * dw5x + s6 * dw4y + t137;
-    let dw6y = c6 * dw4y - s6 * dw5x + t138;
-    let f6x = 0.1879 * a6x;
-    let f6y = 0.1879 * a6y;
-    let f6z = 0.1879 * a6z;
-    let idw6x = 0.017_136_473_145_4 * dw6x;
-    let idw6y = 0.033_822 * dw6y;
+    let dw6x = c6 * dw5x + s6 * dw4y + t59;
+    let idw6x = -0.016_685_526_854_599_99 * dw6x;
     let idw6z = 0.017_136_473_145_4 * dw5y;
-    let iw6x = 0.017_136_473_145_4 * w6x;
-    let iw6y = 0.033_822 * w6y;
+    let t60 = 0.016_685_526_854_599_99 * w6x;
     let iw6z = 0.017_136_473_145_4 * w6z;
-    let t139 = w6y * iw6z;
-    let t140 = t139 - w6z * iw6y;
-    let t141 = w6z * iw6x - w6x * iw6z;
-    let t142 = w6x * iw6y - w6y * iw6x;
-    let n6x = idw6x + t140;
-    let n6y = idw6y + t141;
-    let tau6 = idw6z + t142;
-    let t143 = c6 * f6x - s6 * f6y;
-    let idw5x = 0.111_172_755_531 * dw5x;
-    let idw5y = 0.111_172_755_531 * dw5y;
-    let idw4y = 0.21942 * dw4y;
-    let iw5x = 0.111_172_755_531 * w5x;
-    let iw5y = 0.111_172_755_531 * w5y;
-    let iw5z = 0.21942 * w5z;
-    let t144 = w5y * iw5z;
-    let t145 = w5z * iw5y;
-    let t146 = t144 - t145;
-    let t147 = w5z * iw5x - w5x * iw5z;
-    let t148 = w5x * iw5y - w5y * iw5x;
-    let f5x = t143 + 1.219 * a5x;
-    let f5y = f6z + 1.219 * a5y;
-    let f5z = 1.219 * a5z - (s6 * f6x + c6 * f6y);
-    let n5x = c6 * n6x - s6 * n6y - 0.017_784_735 * a6z + idw5x + t146;
-    let n5y = tau6 + 0.09465 * t143 + idw5y + t147;
-    let tau5 = t148 - idw4y - (s6 * n6x + c6 * n6y);
-    let t149 = c5 * f5x - s5 * f5y;
-    let idw4x = 0.111_172_755_531 * dw4x;
-    let iw4x = 0.111_172_755_531 * w4x;
-    let iw4y = 0.21942 * w4y;
-    let iw4z = 0.111_172_755_531 * w4z;
-    let t150 = w4y * iw4z;
-    let t151 = t150 - w4z * iw4y;
-    let t152 = w4z * iw4x - w4x * iw4z;
-    let f4x = t149 + 1.219 * a4x;
-    let f4y = 1.219 * a4y - f5z;
-    let f4z = s5 * f5x + c5 * f5y + 1.219 * a4z;
-    let n4x = c5 * n5x - s5 * n5y + 0.093 * f5z + idw4x + t151;
-    let n4y = 0.093 * t149 - tau5 + idw4y + t152;
-    let tau4 = s5 * n5x + c5 * n5y + w4x * iw4y - w4y * iw4x;
-    let t153 = s4 * f4x + c4 * f4y;
-    let ac3x = a3x - 0.25 * u3_12;
-    let t154 = 0.25 * t111;
-    let ac3y = a3y + t154;
-    let ac3z = a3z - 0.25 * u3_32;
-    let idw3x = 0.049_443_313_556 * dw3x;
-    let idw3y = 0.004_095 * dw3y;
-    let iw3x = 0.049_443_313_556 * w3x;
-    let iw3y = 0.004_095 * w3y;
-    let iw3z = 0.049_443_313_556 * w3z;
-    let t155 = w3y * iw3z;
-    let t156 = t155 - w3z * iw3y;
-    let t157 = w3z * iw3x - w3x * iw3z;
-    let f3x = 2.275 * ac3x - t153;
-    let f3y = c4 * f4x - s4 * f4y + 2.275 * ac3y;
-    let f3z = f4z + 2.275 * ac3z;
-    let n3x = -(s4 * n4x + c4 * n4y) - 0.39225 * f4z + idw3x + t156 - 0.56875 * ac3z;
-    let n3y = c4 * n4x - s4 * n4y + idw3y + t157;
-    let tau3 = tau4 - 0.39225 * t153 + w3x * iw3y - w3y * iw3x + 0.56875 * ac3x;
-    let t158 = c3 * f3x - s3 * f3y;
-    let t159 = s3 * f3x + c3 * f3y;
-    let ac2x = -da2y_dq2 - 0.28 * u2_12;
-    let t160 = 0.28 * t102;
-    let ac2y = a2y + t160;
-    let ac2z = a2z - 0.56 * dw2x;
-    let idw2x = 0.226_890_675_91 * dw2x;
-    let idw2y = 0.015_107_4 * dw2y;
-    let t161 = 0.226_890_675_91 * dw2y_dq2;
-    let iw2y = 0.015_107_4 * w2y;
-    let iw2z = 0.226_890_675_91 * qd[1];
-    let t162 = w2y * iw2z;
-    let t163 = t162 - qd[1] * iw2y;
-    let t164 = dw2y_dq2 * iw2z;
-    let t165 = t164 - qd[1] * t161;
-    let f2x = t158 + 8.393 * ac2x;
-    let f2y = t159 + 8.393 * ac2y;
-    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t159 - 0.425 * f3z + idw2x + t163
-        - 2.350_040_000_000_000_4 * ac2z;
-    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t158 + idw2y + t165;
-    let tau2 = tau3 + 0.425 * t158 + w2y * t161 - dw2y_dq2 * iw2y
-        + 2.350_040_000_000_000_4 * ac2x;
+    let t61 = w6y * iw6z;
+    let n6y = -w6z * t60 - w6x * iw6z;
+    let t62 = w6y * t60;
+    let n6x = idw6x + t61;
+    let tau6 = idw6z + t62;
+    let t63 = -s6 * n6y;
+    let t64 = c6 * n6y;
+    let idw5x = 0.033_822 * dw5x;
+    let idw5z = -0.253_241_999_999_999_97 * dw4y;
+    let iw5x = 0.033_822 * w5x;
+    let iw5z = 0.253_241_999_999_999_97 * w5z;
+    let t65 = w5y * iw5z;
+    let t66 = w5z * iw5x - w5x * iw5z;
+    let t67 = -w5y * iw5x;
+    let n5x = c6 * n6x + t63 + idw5x + t65;
+    let n5y = tau6 + t66;
+    let tau5 = idw5z + t67 - (s6 * n6x + t64);
+    let t68 = 0.017_784_735 * u4_12;
+    let f4y = 0.017_784_735 * (w4x * w4x + w4z * w4z);
+    let f4z = -0.017_784_735 * u4_32;
+    let idw4x = 0.004_608_836_229_749_979 * dw4x;
+    let idw4z = 0.001_653_980_354_999_997_5 * dw4y;
+    let iw4x = 0.004_608_836_229_749_979 * w4x;
+    let iw4y = 0.001_653_980_354_999_997_5 * w4z;
+    let iw4z = 0.001_653_980_354_999_997_5 * w4y + 0.224_028_836_229_75 * w4z;
+    let t69 = w4y * iw4z;
+    let t70 = t69 - w4z * iw4y;
+    let t71 = w4z * iw4x - w4x * iw4z;
+    let n4x = c5 * n5x - s5 * n5y + idw4x + t70 - 0.017_784_735 * a4z;
+    let n4y = t71 - tau5;
+    let tau4 = s5 * n5x + c5 * n5y + idw4z + w4x * iw4y - w4y * iw4x
+        + 0.017_784_735 * a4x;
+    let t72 = -s4 * f4y;
+    let t73 = c4 * f4y;
+    let t74 = t73 - s4 * t68;
+    let t75 = 1.598_759_275_000_000_1 * t44;
+    let idw3x = 0.591_556_951_674_749_9 * dw3x;
+    let idw3z = 0.051_322_656_825_000_035 * dw3y;
+    let iw3x = 0.591_556_951_674_749_9 * w3x;
+    let iw3y = 0.051_322_656_825_000_035 * w3z;
+    let iw3z = 0.051_322_656_825_000_035 * w3y + 0.595_651_951_674_749_7 * w3z;
+    let t76 = w3y * iw3z;
+    let t77 = t76 - w3z * iw3y;
+    let t78 = w3z * iw3x - w3x * iw3z;
+    let f3x = -t74 - 1.598_759_275_000_000_1 * u3_12;
+    let f3y = t72 - c4 * t68 + t75;
+    let f3z = f4z - 1.598_759_275_000_000_1 * u3_32;
+    let n3x = 0.006_976_062_303_75 * u4_32 - (s4 * n4x + c4 * n4y) + idw3x + t77
+        - 1.598_759_275_000_000_1 * a3z;
+    let n3y = c4 * n4x - s4 * n4y + t78;
+    let tau3 = tau4 - 0.39225 * t74 + idw3z + w3x * iw3y - w3y * iw3x
+        + 1.598_759_275_000_000_1 * a3x;
+    let t79 = c3 * f3x - s3 * f3y;
+    let t80 = s3 * f3x + c3 * f3y;
+    let t81 = 4.432_922_500_000_001 * t35;
+    let idw2x = 1.755_019_538_410_000_7 * dw2x;
+    let idw2z = -0.193_713_312_749_999_98 * dw2y;
+    let t82 = 1.755_019_538_410_000_7 * dw2y_dq2;
+    let t83 = 0.193_713_312_749_999_98 * qd[1];
+    let iw2z = 1.770_126_938_410_000_5 * qd[1] - 0.193_713_312_749_999_98 * w2y;
+    let t84 = w2y * iw2z;
+    let t85 = t84 + qd[1] * t83;
+    let t86 = dw2y_dq2 * iw2z;
+    let t87 = t86 - qd[1] * t82;
+    let t88 = 0.602_212_521_625_000_2 * t32;
+    let f2x = t79 - 4.432_922_500_000_001 * u2_12;
+    let f2y = t80 + t81;
+    let n2x = c3 * n3x - s3 * n3y + 0.1197 * t80 - 0.425 * f3z + idw2x + t85 + t88;
+    let n2y = s3 * n3x + c3 * n3y - 0.1197 * t79 + t87;
+    let tau2 = tau3 + 0.425 * t79 + dw2y_dq2 * t83 + w2y * t82 + idw2z
+        - 43.486_969_725_000_01 * c2;
     let tau1 = 0.13585 * (s2 * f2x + c2 * f2y) - (c2 * n2x - s2 * n2y);
     let inv_d1 = 1.0 / m11;
     let l21 = m12 * inv_d1;
@@ -4307,898 +3663,681 @@ pub fn forward_dynamics_derivatives(
     let qdd2 = inv_d2 * z2 - l32 * qdd3 - l42 * qdd4 - l52 * qdd5 - l62 * qdd6;
     let qdd1 = inv_d1 * z1 - l21 * qdd2 - l31 * qdd3 - l41 * qdd4 - l51 * qdd5
         - l61 * qdd6;
-    let t166 = t100 - t101;
-    let dw3y_dq2 = t107 - t108;
-    let t167 = qd[2] * dw3y_dq2;
+    let t89 = t33 - t34;
+    let dw3y_dq2 = t40 - t41;
+    let t90 = qd[2] * dw3y_dq2;
     let du3_12_dq2 = w3y * w3y + w3x * dw3y_dq2;
-    let t168 = w3z * dw3y_dq2;
-    let t169 = 0.7845 * u3_12;
-    let dw4x_dq2 = t118 + c4 * dw3y_dq2;
-    let dw4y_dq2 = -t116 - s4 * dw3y_dq2;
-    let t170 = qd[3] * dw4y_dq2;
-    let t171 = -qd[3] * dw4x_dq2;
-    let t172 = w4z * dw4x_dq2;
-    let t173 = w4z * dw4y_dq2;
-    let t174 = -0.093 * (2.0 * w4x * dw4x_dq2 + 2.0 * w4y * dw4y_dq2);
+    let t91 = w3z * dw3y_dq2;
+    let t92 = 0.7845 * u3_12;
+    let dw4x_dq2 = t49 + c4 * dw3y_dq2;
+    let dw4y_dq2 = -t47 - s4 * dw3y_dq2;
+    let t93 = qd[3] * dw4y_dq2;
+    let t94 = -qd[3] * dw4x_dq2;
+    let du4_12_dq2 = w4y * dw4x_dq2 + w4x * dw4y_dq2;
+    let t95 = w4z * dw4y_dq2;
     let dw5x_dq2 = c5 * dw4x_dq2;
-    let t175 = s5 * dw4x_dq2;
-    let t176 = -qd[4] * t175;
-    let t177 = -qd[4] * dw5x_dq2;
-    let t178 = w5z * dw5x_dq2 - w5x * dw4y_dq2;
-    let t179 = -w5z * t175 - w5y * dw4y_dq2;
-    let t180 = -0.09465 * (2.0 * w5x * dw5x_dq2 - 2.0 * w5y * t175);
-    let dw6x_dq2 = c6 * dw5x_dq2 + s6 * dw4y_dq2;
+    let dw5y_dq2 = -s5 * dw4x_dq2;
+    let t96 = qd[4] * dw5y_dq2;
+    let t97 = -qd[4] * dw5x_dq2;
+    let t98 = s6 * dw4y_dq2;
+    let dw6x_dq2 = c6 * dw5x_dq2 + t98;
     let dw6y_dq2 = c6 * dw4y_dq2 - s6 * dw5x_dq2;
-    let t181 = qd[5] * dw6y_dq2;
-    let t182 = -qd[5] * dw6x_dq2;
-    let diw6x_dq2 = 0.017_136_473_145_4 * dw6x_dq2;
-    let diw6y_dq2 = 0.033_822 * dw6y_dq2;
-    let t183 = 0.017_136_473_145_4 * t175;
-    let t184 = iw6z * dw6y_dq2 - w6y * t183 - (w6z * diw6y_dq2 - iw6y * t175);
-    let t185 = w6z * diw6x_dq2 - iw6x * t175 - (iw6z * dw6x_dq2 - w6x * t183);
-    let t186 = iw6y * dw6x_dq2 + w6x * diw6y_dq2 - (iw6x * dw6y_dq2 + w6y * diw6x_dq2);
-    let diw5x_dq2 = 0.111_172_755_531 * dw5x_dq2;
-    let t187 = 0.111_172_755_531 * t175;
-    let diw4y_dq2 = 0.21942 * dw4y_dq2;
-    let t188 = -iw5z * t175 - w5y * diw4y_dq2 + (iw5y * dw4y_dq2 + w5z * t187);
-    let t189 = w5z * diw5x_dq2 - iw5x * dw4y_dq2 - (iw5z * dw5x_dq2 - w5x * diw4y_dq2);
-    let t190 = iw5y * dw5x_dq2 - w5x * t187 - (w5y * diw5x_dq2 - iw5x * t175);
-    let diw4x_dq2 = 0.111_172_755_531 * dw4x_dq2;
-    let t191 = iw4z * dw4y_dq2 - w4z * diw4y_dq2;
-    let t192 = w4z * diw4x_dq2 - iw4z * dw4x_dq2;
-    let t193 = iw4y * dw4x_dq2 + w4x * diw4y_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
-    let t194 = 0.5 * u3_12;
-    let diw3x_dq2 = 0.049_443_313_556 * w3y;
-    let diw3y_dq2 = 0.004_095 * dw3y_dq2;
-    let t195 = iw3z * dw3y_dq2 - w3z * diw3y_dq2;
-    let t196 = w3z * diw3x_dq2 - t155;
-    let t197 = w3y * iw3y + w3x * diw3y_dq2 - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
-    let t198 = 0.226_890_675_91 * w2y;
-    let diw2y_dq2 = 0.015_107_4 * dw2y_dq2;
-    let t199 = -0.39225 * du3_12_dq2;
-    let t200 = -0.25 * du3_12_dq2;
-    let dw4y_dq4 = t117 - t116;
-    let t201 = 0.093 * (2.0 * u4_12 + 2.0 * w4y * dw4y_dq4);
+    let t99 = qd[5] * dw6y_dq2;
+    let t100 = 0.016_685_526_854_599_99 * dw6x_dq2;
+    let t101 = -0.017_136_473_145_4 * dw5y_dq2;
+    let t102 = iw6z * dw6y_dq2 - w6y * t101;
+    let dn6y_dq2 = -(t60 * dw5y_dq2 + w6z * t100) - (iw6z * dw6x_dq2 - w6x * t101);
+    let t103 = t60 * dw6y_dq2 + w6y * t100;
+    let t104 = -s6 * dn6y_dq2;
+    let t105 = c6 * dn6y_dq2;
+    let diw5x_dq2 = 0.033_822 * dw5x_dq2;
+    let diw5z_dq2 = -0.253_241_999_999_999_97 * dw4y_dq2;
+    let t106 = iw5z * dw5y_dq2 + w5y * diw5z_dq2;
+    let t107 = w5z * diw5x_dq2 - iw5x * dw4y_dq2 - (iw5z * dw5x_dq2 + w5x * diw5z_dq2);
+    let t108 = -(iw5x * dw5y_dq2 + w5y * diw5x_dq2);
+    let df4y_dq2 = 0.035_569_47 * w4x * dw4x_dq2;
+    let diw4x_dq2 = 0.004_608_836_229_749_979 * dw4x_dq2;
+    let diw4z_dq2 = 0.001_653_980_354_999_997_5 * dw4y_dq2;
+    let t109 = iw4z * dw4y_dq2 + w4y * diw4z_dq2;
+    let t110 = w4z * diw4x_dq2 - (iw4z * dw4x_dq2 + w4x * diw4z_dq2);
+    let t111 = iw4y * dw4x_dq2 - (iw4x * dw4y_dq2 + w4y * diw4x_dq2);
+    let diw3x_dq2 = 0.591_556_951_674_749_9 * w3y;
+    let diw3z_dq2 = 0.051_322_656_825_000_035 * dw3y_dq2;
+    let t112 = iw3z * dw3y_dq2 + w3y * diw3z_dq2;
+    let t113 = w3z * diw3x_dq2 - (t76 + w3x * diw3z_dq2);
+    let t114 = w3y * iw3y - (iw3x * dw3y_dq2 + w3y * diw3x_dq2);
+    let t115 = 1.755_019_538_410_000_7 * w2y;
+    let t116 = 0.193_713_312_749_999_98 * dw2y_dq2;
+    let t117 = -0.39225 * du3_12_dq2;
+    let t118 = 0.017_784_735 * du4_12_dq2;
+    let t119 = c4 * df4y_dq2 - s4 * t118;
+    let t120 = -0.39225 * t119;
+    let t121 = -t119 - 1.598_759_275_000_000_1 * du3_12_dq2;
+    let t122 = 3.197_518_550_000_000_3 * u3_12 - s4 * df4y_dq2 - c4 * t118;
+    let t123 = c3 * t121;
+    let t124 = s3 * t122;
+    let t125 = t123 - t124;
+    let t126 = s3 * t121;
+    let t127 = c3 * t122;
+    let t128 = t126 + t127;
+    let dw4y_dq4 = t48 - t47;
+    let du4_12_dq4 = w4y * w4y + w4x * dw4y_dq4;
     let dw5x_dq4 = c5 * w4y;
-    let t202 = s5 * w4y;
-    let dw6x_dq4 = c6 * dw5x_dq4 + s6 * dw4y_dq4;
+    let dw5y_dq4 = -s5 * w4y;
+    let t129 = s6 * dw4y_dq4;
+    let dw6x_dq4 = c6 * dw5x_dq4 + t129;
     let dw6y_dq4 = c6 * dw4y_dq4 - s6 * dw5x_dq4;
-    let diw6x_dq4 = 0.017_136_473_145_4 * dw6x_dq4;
-    let diw6y_dq4 = 0.033_822 * dw6y_dq4;
-    let t203 = 0.017_136_473_145_4 * t202;
-    let diw5x_dq4 = 0.111_172_755_531 * dw5x_dq4;
-    let t204 = 0.111_172_755_531 * t202;
-    let diw4y_dq4 = 0.21942 * dw4y_dq4;
-    let diw4x_dq4 = 0.111_172_755_531 * w4y;
-    let dw5y_dq5 = -t126 - t127;
-    let t205 = 0.09465 * (2.0 * w5x * w5y + 2.0 * w5y * dw5y_dq5);
+    let t130 = 0.016_685_526_854_599_99 * dw6x_dq4;
+    let t131 = -0.017_136_473_145_4 * dw5y_dq4;
+    let dn6y_dq4 = -(t60 * dw5y_dq4 + w6z * t130) - (iw6z * dw6x_dq4 - w6x * t131);
+    let diw5x_dq4 = 0.033_822 * dw5x_dq4;
+    let diw5z_dq4 = -0.253_241_999_999_999_97 * dw4y_dq4;
+    let df4y_dq4 = 0.035_569_47 * u4_12;
+    let diw4x_dq4 = 0.004_608_836_229_749_979 * w4y;
+    let diw4z_dq4 = 0.001_653_980_354_999_997_5 * dw4y_dq4;
+    let t132 = 0.017_784_735 * du4_12_dq4;
+    let dw5y_dq5 = -t53 - t54;
     let dw6x_dq5 = c6 * w5y;
-    let t206 = s6 * w5y;
-    let diw6x_dq5 = 0.017_136_473_145_4 * dw6x_dq5;
-    let t207 = 0.033_822 * t206;
+    let t133 = s6 * w5y;
+    let t134 = 0.016_685_526_854_599_99 * dw6x_dq5;
     let diw6z_dq5 = 0.017_136_473_145_4 * dw5y_dq5;
-    let diw5y_dq5 = 0.111_172_755_531 * dw5y_dq5;
-    let t208 = w5y * iw5y;
-    let dw6y_dq6 = t136 - t135;
-    let diw6x_dq6 = 0.017_136_473_145_4 * w6y;
-    let diw6y_dq6 = 0.033_822 * dw6y_dq6;
-    let dtau6_dq6 = w6y * iw6y + w6x * diw6y_dq6 - (iw6x * dw6y_dq6 + w6y * diw6x_dq6);
-    let dir2_33_dq2 = c2 * t79 + s2 * (s2 * ic2_12 + c2 * ic2_22)
-        - (c2 * (s2 * ic2_11 + c2 * t74) - s2 * t78);
-    let dm12_dq2 = t77 + c2 * ic2_23 - 0.13585 * f2at1z;
-    let t209 = -0.13585 * f3at1z;
-    let dm13_dq2 = t77 + c2 * n3at2y + t209;
-    let t210 = -0.13585 * f4at1z;
-    let dm14_dq2 = s2 * n4at2x + c2 * n4at2y + t210;
-    let dm15_dq2 = t96 + c2 * n5at2y;
-    let dm16_dq2 = t99 + c2 * n6at2y;
-    let t211 = -t56 - t57;
-    let t212 = -t59 - t60;
-    let dir3_13_dq3 = -t62 - t63;
-    let dir3_11_dq3 = c3 * t211 - t66 - (t67 + s3 * t212);
-    let dir3_12_dq3 = t64 + s3 * t211 + c3 * t212 - t65;
-    let dir3_22_dq3 = t66 + t68 + t67 + t69;
-    let dm22_dq3 = -0.85 * hr3x;
-    let dic2_11_dq3 = dir3_11_dq3 + dm22_dq3;
-    let dic2_12_dq3 = t82 + dir3_12_dq3;
-    let dic2_13_dq3 = t81 + dir3_13_dq3;
-    let t213 = -c2 * dic2_13_dq3;
-    let dir2_33_dq3 = s2 * (s2 * dir3_22_dq3 - c2 * dic2_12_dq3)
-        - c2 * (s2 * (t82 + t64 - t70 - (t65 + t71)) - c2 * dic2_11_dq3);
-    let dm12_dq3 = t209 + t77 + t213;
-    let df3at2x_dq3 = t50 - t49;
-    let dn3at2y_dq3 = ir3_13 - 0.1197 * df3at2x_dq3;
-    let df3at1x_dq3 = t83 - s2 * df3at2x_dq3;
-    let dm13_dq3 = t213 + s2 * dn3at2y_dq3 - 0.13585 * df3at1x_dq3;
-    let df4at2x_dq3 = t85 - t49;
-    let t214 = -0.1197 * df4at2x_dq3;
-    let dm24_dq3 = 0.425 * df4at2x_dq3;
-    let dn4at2x_dq3 = t89 - t62 - t87;
-    let dn4at2y_dq3 = t86 + t214;
-    let df4at1x_dq3 = t91 - s2 * df4at2x_dq3;
-    let t215 = -0.13585 * df4at1x_dq3;
-    let dm14_dq3 = s2 * dn4at2y_dq3 - c2 * dn4at2x_dq3 + t215;
-    let dn5at2x_dq3 = -t94 - t95;
-    let dm15_dq3 = t96 - c2 * dn5at2x_dq3;
-    let dn6at2x_dq3 = t98 - t97;
-    let dm16_dq3 = t99 - c2 * dn6at2x_dq3;
-    let t216 = -t31 - t32;
-    let t217 = t34 + t35;
-    let dir4_13_dq4 = t38 - t37;
-    let dir4_11_dq4 = -(t41 + s4 * t216) - (c4 * t217 - t42);
-    let dir4_12_dq4 = c4 * t216 - t39 - (t40 + s4 * t217);
-    let dir4_22_dq4 = t41 + t43 - (t42 + t44);
-    let dm33_dq4 = -0.013_952_124_607_5 * c4;
-    let dic3_11_dq4 = dir4_11_dq4 + dm33_dq4;
-    let dic3_12_dq4 = t84 + dir4_12_dq4;
-    let t218 = t84 - (t39 + t45) - (t40 + t46);
-    let t219 = c3 * dic3_11_dq4 - s3 * t218;
-    let t220 = c3 * dic3_12_dq4 - s3 * dir4_22_dq4;
-    let dir3_13_dq4 = c3 * dir4_13_dq4 - t62;
-    let t221 = s3 * dic3_11_dq4 + c3 * t218;
-    let t222 = s3 * dic3_12_dq4 + c3 * dir4_22_dq4;
-    let dir3_23_dq4 = t55 + s3 * dir4_13_dq4;
-    let dir3_11_dq4 = c3 * t219 - s3 * t220;
-    let dir3_12_dq4 = s3 * t219 + c3 * t220;
-    let dir3_22_dq4 = s3 * t221 + c3 * t222;
-    let t223 = -0.85 * f4at2y;
-    let dic2_11_dq4 = dir3_11_dq4 + t223;
-    let dic2_12_dq4 = t90 + dir3_12_dq4;
-    let dic2_13_dq4 = t89 + dir3_13_dq4;
-    let dic2_23_dq4 = t88 + dir3_23_dq4;
-    let dm22_dq4 = dm33_dq4 + t223;
-    let t224 = -c2 * dic2_13_dq4;
-    let dir2_33_dq4 = s2 * (s2 * dir3_22_dq4 - c2 * dic2_12_dq4)
-        - c2 * (s2 * (t90 + c3 * t221 - s3 * t222) - c2 * dic2_11_dq4);
-    let dm12_dq4 = t210 + t224 + s2 * dic2_23_dq4;
-    let dn3at2y_dq4 = t214 + dir3_23_dq4;
-    let dm23_dq4 = dm24_dq3 + dm33_dq4;
-    let dm13_dq4 = t215 + t224 + s2 * dn3at2y_dq4;
-    let dm24_dq4 = dm34_dq4 + dm24_dq3;
-    let dn5at3x_dq4 = -t34 - t92;
-    let dn5at2x_dq4 = c3 * dn5at3x_dq4 - t94;
-    let dn5at2y_dq4 = t93 + s3 * dn5at3x_dq4;
-    let dm15_dq4 = s2 * dn5at2y_dq4 - c2 * dn5at2x_dq4;
-    let dir5_11_dq5 = -t20 - t23 + t21 + t24;
-    let dir5_13_dq5 = t18 - t25 - (t26 - t19);
-    let dir5_33_dq5 = t20 + t23 - t21 - t24;
-    let t225 = c4 * ir5_23 - s4 * dir5_11_dq5;
-    let dn5at3x_dq5 = s4 * m45;
-    let dir4_13_dq5 = t27 - s4 * dir5_13_dq5;
-    let t226 = c4 * dir5_11_dq5 + s4 * ir5_23;
-    let t227 = c4 * m45;
-    let dir4_23_dq5 = t32 + c4 * dir5_13_dq5;
-    let dir4_11_dq5 = c4 * dn5at3x_dq5 - s4 * t225;
-    let dir4_12_dq5 = c4 * t225 + s4 * dn5at3x_dq5;
-    let t228 = -s4 * t226 - c4 * t227;
-    let dir4_22_dq5 = c4 * t226 - s4 * t227;
-    let t229 = c3 * dir4_11_dq5 - s3 * t228;
-    let t230 = c3 * dir4_12_dq5 - s3 * dir4_22_dq5;
-    let dir3_13_dq5 = c3 * dir4_13_dq5 - s3 * dir4_23_dq5;
-    let t231 = s3 * dir4_11_dq5 + c3 * t228;
-    let t232 = s3 * dir4_12_dq5 + c3 * dir4_22_dq5;
-    let dir3_23_dq5 = s3 * dir4_13_dq5 + c3 * dir4_23_dq5;
-    let dir3_11_dq5 = c3 * t229 - s3 * t230;
-    let dir3_12_dq5 = s3 * t229 + c3 * t230;
-    let dir3_22_dq5 = s3 * t231 + c3 * t232;
-    let dm12_dq5 = s2 * dir3_23_dq5 - c2 * dir3_13_dq5;
-    let dir2_33_dq5 = s2 * (s2 * dir3_22_dq5 - c2 * dir3_12_dq5)
-        - c2 * (s2 * (c3 * t231 - s3 * t232) - c2 * dir3_11_dq5);
-    let dn5at2x_dq5 = c3 * dn5at3x_dq5 + s3 * t227;
-    let dn5at2y_dq5 = s3 * dn5at3x_dq5 - c3 * t227;
-    let dm15_dq5 = s2 * dn5at2y_dq5 - c2 * dn5at2x_dq5;
-    let dn6at3x_dq5 = s4 * m46;
-    let ddn6at3x_dq4_dq5 = c4 * m46;
-    let dn6at2x_dq5 = c3 * dn6at3x_dq5 + s3 * ddn6at3x_dq4_dq5;
-    let dn6at2y_dq5 = s3 * dn6at3x_dq5 - c3 * ddn6at3x_dq4_dq5;
-    let dm16_dq5 = s2 * dn6at2y_dq5 - c2 * dn6at2x_dq5;
-    let dir6_11_dq6 = -t7 - t9 + t8 + t10;
-    let dir6_13_dq6 = t13 - t6 - (t5 - t12);
-    let dir6_33_dq6 = t7 + t9 - t8 - t10;
-    let t233 = c5 * dir6_11_dq6;
-    let dn5at4x_dq6 = c5 * dir6_13_dq6;
-    let dm45_dq6 = s5 * dir6_13_dq6;
-    let dir5_11_dq6 = c5 * t233;
-    let dir5_13_dq6 = s5 * t233;
-    let dir5_33_dq6 = s5 * s5 * dir6_11_dq6;
-    let t234 = c4 * dn5at4x_dq6;
-    let t235 = t234 - s4 * dir5_11_dq6;
-    let t236 = s4 * dn5at4x_dq6;
-    let t237 = c4 * dir6_33_dq6;
-    let t238 = t236 - t237;
-    let dir4_13_dq6 = c4 * dm45_dq6 - s4 * dir5_13_dq6;
-    let t239 = t236 + c4 * dir5_11_dq6;
-    let t240 = s4 * dir6_33_dq6;
-    let t241 = -t234 - t240;
-    let dir4_23_dq6 = c4 * dir5_13_dq6 + s4 * dm45_dq6;
-    let dir4_11_dq6 = -s4 * t235 - c4 * t238;
-    let dir4_12_dq6 = c4 * t235 - s4 * t238;
-    let t242 = -s4 * t239 - c4 * t241;
-    let dir4_22_dq6 = c4 * t239 - s4 * t241;
-    let t243 = c3 * dir4_11_dq6 - s3 * t242;
-    let t244 = c3 * dir4_12_dq6 - s3 * dir4_22_dq6;
-    let dir3_13_dq6 = c3 * dir4_13_dq6 - s3 * dir4_23_dq6;
-    let t245 = s3 * dir4_11_dq6 + c3 * t242;
-    let t246 = s3 * dir4_12_dq6 + c3 * dir4_22_dq6;
-    let dir3_23_dq6 = s3 * dir4_13_dq6 + c3 * dir4_23_dq6;
-    let dir3_11_dq6 = c3 * t243 - s3 * t244;
-    let dir3_12_dq6 = s3 * t243 + c3 * t244;
-    let dir3_22_dq6 = s3 * t245 + c3 * t246;
-    let dm12_dq6 = s2 * dir3_23_dq6 - c2 * dir3_13_dq6;
-    let dir2_33_dq6 = s2 * (s2 * dir3_22_dq6 - c2 * dir3_12_dq6)
-        - c2 * (s2 * (c3 * t245 - s3 * t246) - c2 * dir3_11_dq6);
-    let dn5at3x_dq6 = t237 - t236;
-    let dn5at3y_dq6 = t234 + t240;
-    let dn5at2x_dq6 = c3 * dn5at3x_dq6 - s3 * dn5at3y_dq6;
-    let dn5at2y_dq6 = s3 * dn5at3x_dq6 + c3 * dn5at3y_dq6;
-    let dm15_dq6 = s2 * dn5at2y_dq6 - c2 * dn5at2x_dq6;
-    let dtau1_dqd1 = qd[1] * dir2_33_dq2 + qd[2] * dir2_33_dq3 + qd[3] * dir2_33_dq4
-        + qd[4] * dir2_33_dq5 + qd[5] * dir2_33_dq6;
-    let t247 = qd[0] * dir2_33_dq2;
-    let t248 = dm13_dq2 + dm12_dq3;
-    let t249 = dm14_dq2 + dm12_dq4;
-    let t250 = dm15_dq2 + dm12_dq5;
-    let t251 = dm16_dq2 + dm12_dq6;
-    let dtau1_dqd2 = t247 + qd[1] * 2.0 * dm12_dq2 + qd[2] * t248 + qd[3] * t249
-        + qd[4] * t250 + qd[5] * t251;
-    let t252 = qd[0] * dir2_33_dq3;
-    let t253 = dm14_dq3 + dm13_dq4;
-    let t254 = dm15_dq3 + dm12_dq5;
-    let t255 = dm16_dq3 + dm12_dq6;
-    let t256 = qd[5] * t255;
-    let dtau1_dqd3 = t252 + qd[1] * t248 + qd[2] * 2.0 * dm13_dq3 + qd[3] * t253
-        + qd[4] * t254 + t256;
-    let t257 = qd[0] * dir2_33_dq4;
-    let t258 = dm15_dq4 + dm12_dq5;
-    let dtau1_dqd4 = t256 + t257 + qd[1] * t249 + qd[2] * t253 + qd[3] * 2.0 * dm13_dq4
-        + qd[4] * t258;
-    let t259 = qd[0] * dir2_33_dq5;
-    let t260 = dm16_dq5 + dm15_dq6;
-    let dtau1_dqd5 = t259 + qd[1] * t250 + qd[2] * t254 + qd[3] * t258
-        + qd[4] * 2.0 * dm15_dq5 + qd[5] * t260;
-    let t261 = qd[0] * dir2_33_dq6;
-    let dtau1_dqd6 = t261 + qd[1] * t251 + qd[2] * t255 + qd[3] * t255 + qd[4] * t260;
-    let t262 = dm12_dq3 - dm13_dq2;
-    let t263 = dm12_dq4 - dm14_dq2;
-    let t264 = dm12_dq5 - dm15_dq2;
-    let t265 = dm12_dq6 - dm16_dq2;
-    let dtau2_dqd1 = qd[2] * t262 - t247 + qd[3] * t263 + qd[4] * t264 + qd[5] * t265;
-    let t266 = qd[4] * dir5_33_dq5;
-    let t267 = qd[5] * dir5_33_dq6;
-    let dtau2_dqd2 = qd[2] * dm22_dq3 + qd[3] * dm22_dq4 + t266 + t267;
-    let t268 = -qd[1] * dm22_dq3;
-    let t269 = dm24_dq3 + dm23_dq4;
-    let dtau2_dqd3 = t266 + t267 + qd[0] * t262 - t268 + qd[2] * 0.85 * df3at2x_dq3
-        + qd[3] * t269;
-    let t270 = qd[1] * dm22_dq4;
-    let dtau2_dqd4 = t266 + t267 + qd[0] * t263 + t270 + qd[2] * t269
-        + qd[3] * 2.0 * dm24_dq4;
-    let t271 = qd[1] * dir5_33_dq5;
-    let t272 = qd[2] * dir5_33_dq5;
-    let t273 = qd[3] * dir5_33_dq5;
-    let t274 = qd[4] * 2.0 * n5at4x;
-    let t275 = n6at4x + dm45_dq6;
-    let t276 = qd[5] * t275;
-    let dtau2_dqd5 = qd[0] * t264 + t271 + t272 + t273 + t274 + t276;
-    let t277 = qd[1] * dir5_33_dq6;
-    let t278 = qd[2] * dir5_33_dq6;
-    let t279 = qd[3] * dir5_33_dq6;
-    let t280 = qd[4] * t275;
-    let dtau2_dqd6 = qd[0] * t265 + t277 + t278 + t279 + t280;
-    let t281 = dm13_dq2 - dm12_dq3;
-    let t282 = dm13_dq4 - dm14_dq3;
-    let t283 = dm12_dq5 - dm15_dq3;
-    let t284 = dm12_dq6 - dm16_dq3;
-    let t285 = qd[5] * t284;
-    let dtau3_dqd1 = qd[1] * t281 - t252 + qd[3] * t282 + qd[4] * t283 + t285;
-    let t286 = dm23_dq4 - dm24_dq3;
-    let dtau3_dqd2 = t266 + t267 + t268 + qd[0] * t281 + qd[3] * t286;
-    let t287 = qd[3] * dm33_dq4;
-    let dtau3_dqd3 = t266 + t267 + t287;
-    let t288 = -qd[2] * dm33_dq4;
-    let dtau3_dqd4 = t266 + t267 + t287 + qd[0] * t282 + qd[1] * t286 - t288;
-    let dtau3_dqd5 = t271 + t272 + t273 + t274 + t276 + qd[0] * t283;
-    let dtau4_dqd6 = t277 + t278 + t279 + t280 + qd[0] * t284;
-    let t289 = dm14_dq2 - dm12_dq4;
-    let t290 = dm14_dq3 - dm13_dq4;
-    let t291 = dm12_dq5 - dm15_dq4;
-    let dtau4_dqd1 = t285 - t257 + qd[1] * t289 + qd[2] * t290 + qd[4] * t291;
-    let t292 = dm24_dq3 - dm23_dq4;
-    let dtau4_dqd2 = t266 + t267 + qd[0] * t289 - t270 + qd[2] * t292;
-    let dtau4_dqd3 = t266 + t267 + t288 + qd[0] * t290 + qd[1] * t292;
-    let dtau4_dqd4 = t266 + t267;
-    let dtau4_dqd5 = t271 + t272 + t273 + t274 + t276 + qd[0] * t291;
-    let t293 = dm15_dq2 - dm12_dq5;
-    let t294 = dm15_dq3 - dm12_dq5;
-    let t295 = dm15_dq4 - dm12_dq5;
-    let t296 = dm15_dq6 - dm16_dq5;
-    let dtau5_dqd1 = qd[1] * t293 - t259 + qd[2] * t294 + qd[3] * t295 + qd[5] * t296;
-    let t297 = dm45_dq6 - n6at4x;
-    let t298 = qd[5] * t297;
-    let dtau5_dqd2 = qd[0] * t293 - t271 - t272 - t273 + t298;
-    let dtau5_dqd3 = t298 - t271 - t272 - t273 + qd[0] * t294;
-    let dtau5_dqd4 = t298 - t271 - t272 - t273 + qd[0] * t295;
-    let dtau5_dqd5 = qd[5] * dir6_33_dq6;
-    let t299 = qd[4] * dir6_33_dq6;
-    let dtau5_dqd6 = qd[0] * t296 + qd[1] * t297 + qd[2] * t297 + qd[3] * t297 + t299;
-    let t300 = dm16_dq2 - dm12_dq6;
-    let t301 = dm16_dq3 - dm12_dq6;
-    let t302 = dm16_dq5 - dm15_dq6;
-    let dtau6_dqd1 = qd[1] * t300 - t261 + qd[2] * t301 + qd[3] * t301 + qd[4] * t302;
-    let t303 = n6at4x - dm45_dq6;
-    let t304 = qd[4] * t303;
-    let dtau6_dqd2 = qd[0] * t300 - t277 - t278 - t279 + t304;
-    let dtau6_dqd4 = t304 - t277 - t278 - t279 + qd[0] * t301;
-    let dtau6_dqd5 = qd[0] * t302 + qd[1] * t303 + qd[2] * t303 + qd[3] * t303 - t299;
-    let t305 = 0.13585 * qdd1;
-    let t306 = c2 * qdd1;
-    let t307 = s2 * t305;
-    let t308 = t307 - da2y_dq2;
-    let t309 = a2y + c2 * t305;
-    let t310 = dw2x - t306;
-    let t311 = dw2y + s2 * qdd1;
-    let t312 = u2_12 - qdd2;
-    let u2_13 = t311 - dw2y;
-    let u2_23 = dw2x - t310;
-    let t313 = dw2x + t310;
-    let t314 = t308 - 0.425 * t312 - 0.1197 * u2_13;
-    let t315 = t104 + t309 - 0.1197 * u2_23;
-    let t316 = a2z + t106 - 0.425 * t313;
-    let t317 = c3 * t310;
-    let t318 = s3 * t311;
-    let t319 = c3 * t311;
-    let t320 = t319 - s3 * t310;
-    let t321 = c3 * t314;
-    let t322 = s3 * t315;
-    let t323 = t321 + t322;
-    let t324 = c3 * t315 - s3 * t314;
-    let t325 = t109 + t317 + t318;
-    let t326 = t110 + t320;
-    let dw3z = qdd3 + qdd2;
-    let t327 = u3_12 - dw3z;
-    let t328 = t112 + t325;
-    let t329 = t323 - 0.39225 * t327;
-    let t330 = t114 + t324;
-    let ac4z = t316 - 0.39225 * t328;
-    let t331 = c4 * t326;
-    let t332 = s4 * t325;
-    let t333 = -s4 * t326 - c4 * t325;
-    let t334 = c4 * t330;
-    let t335 = s4 * t329;
-    let ac4x = t334 - t335;
-    let ac4y = -s4 * t330 - c4 * t329;
-    let t336 = t119 + t331 - t332;
-    let t337 = t120 + t333;
-    let dw4z = qdd4 + dw3z;
-    let t338 = ac4x + 0.093 * (t121 + t337);
-    let ac5z = -(ac4y + 0.093 * (t122 - t336));
-    let t339 = t124 + ac4z;
-    let t340 = c5 * t336;
-    let t341 = s5 * dw4z;
-    let t342 = c5 * dw4z - s5 * t336;
-    let t343 = c5 * t338;
-    let t344 = s5 * t339;
-    let ac5x = t343 + t344;
-    let ac5y = c5 * t339 - s5 * t338;
-    let t345 = t128 + t340 + t341;
-    let t346 = t129 + t342;
-    let t347 = qdd5 - t337;
-    let t348 = ac5x + 0.09465 * (t130 + t346);
-    let ac6z = ac5y + 0.09465 * (t131 - t345);
-    let t349 = t133 + ac5z;
-    let t350 = c6 * t345;
-    let t351 = s6 * t347;
-    let t352 = -s6 * t345 - c6 * t347;
-    let t353 = c6 * t348;
-    let t354 = s6 * t349;
-    let ac6x = t353 - t354;
-    let ac6y = -s6 * t348 - c6 * t349;
-    let dw6z = qdd6 + t346;
-    let t355 = 0.1879 * ac6x;
-    let t356 = 0.1879 * ac6y;
-    let t357 = t140 + 0.017_136_473_145_4 * (t137 + t350 - t351);
-    let t358 = t141 + 0.033_822 * (t138 + t352);
-    let n6z = t142 + 0.017_136_473_145_4 * dw6z;
-    let t359 = c6 * t355;
-    let t360 = t359 - s6 * t356;
-    let t361 = s6 * t355;
-    let t362 = c6 * t356;
-    let t363 = c6 * t357;
-    let t364 = -s6 * t358;
-    let t365 = s6 * t357;
-    let t366 = c6 * t358;
-    let t367 = 1.219 * ac5y;
-    let t368 = t360 + 1.219 * ac5x;
-    let t369 = 0.1879 * ac6z + t367;
-    let t370 = 1.219 * ac5z - (t361 + t362);
-    let t371 = t363 + t364 - 0.017_784_735 * ac6z + t146 + 0.111_172_755_531 * t345;
-    let t372 = n6z + 0.09465 * t360 + t147 + 0.111_172_755_531 * t346;
-    let n5z = t148 + 0.21942 * t347 - (t365 + t366);
-    let t373 = c5 * t368;
-    let t374 = -s5 * t369;
-    let t375 = t373 + t374;
-    let t376 = s5 * t368;
-    let t377 = c5 * t369;
-    let t378 = c5 * t371;
-    let t379 = -s5 * t372;
-    let t380 = 1.219 * ac4y;
-    let t381 = t375 + 1.219 * ac4x;
-    let t382 = t380 - t370;
-    let t383 = t376 + t377 + 1.219 * ac4z;
-    let t384 = t378 + t379 + 0.093 * t370 + t151 + 0.111_172_755_531 * t336;
-    let t385 = 0.093 * t375 - n5z + t152 + 0.21942 * t337;
-    let t386 = c4 * t381;
-    let t387 = -s4 * t382;
-    let t388 = s4 * t381;
-    let t389 = c4 * t382;
-    let t390 = c4 * t384;
-    let t391 = -s4 * t385;
-    let t392 = s4 * t384;
-    let t393 = c4 * t385;
-    let t394 = t316 - 0.25 * t328;
-    let t395 = 2.275 * (t323 - 0.25 * t327) - (t388 + t389);
-    let t396 = t386 + t387 + 2.275 * (t154 + t324);
-    let t397 = -(t392 + t393) - 0.39225 * t383 + t156 + 0.049_443_313_556 * t325
-        - 0.56875 * t394;
-    let t398 = t390 + t391 + t157 + 0.004_095 * t326;
-    let t399 = c3 * t395;
-    let t400 = -s3 * t396;
-    let t401 = t399 + t400;
-    let t402 = s3 * t395;
-    let t403 = c3 * t396;
-    let t404 = t402 + t403;
-    let t405 = c3 * t397;
-    let t406 = -s3 * t398;
-    let t407 = s3 * t397;
-    let t408 = c3 * t398;
-    let t409 = da2y_dq2 - t307;
-    let t410 = t306 - dw2x;
-    let du2_13_dq2 = dw2x + t410;
-    let du2_23_dq2 = dw2y - t311;
-    let t411 = dw2y + t311;
-    let t412 = 0.425 * t166 + t309 - 0.1197 * du2_13_dq2;
-    let t413 = 0.85 * u2_12 + t409 - 0.1197 * du2_23_dq2;
-    let t414 = -0.425 * t411;
-    let t415 = c3 * t412 + s3 * t413;
-    let t416 = c3 * t413 - s3 * t412;
-    let t417 = t167 + t319 + s3 * t410;
-    let t418 = c3 * t410 - t318 - t109;
-    let t419 = t168 + t417;
-    let t420 = t199 + t415;
-    let t421 = t169 + t416;
-    let dac4z_dq2 = t414 - 0.39225 * t419;
-    let dac4x_dq2 = c4 * t421 - s4 * t420;
-    let dac4y_dq2 = -s4 * t421 - c4 * t420;
-    let t422 = t170 + c4 * t418 - s4 * t417;
-    let t423 = t171 - s4 * t418 - c4 * t417;
-    let t424 = dac4x_dq2 + 0.093 * (t172 + t423);
-    let dac5z_dq2 = -(dac4y_dq2 + 0.093 * (t173 - t422));
-    let t425 = t174 + dac4z_dq2;
-    let dac5x_dq2 = c5 * t424 + s5 * t425;
-    let dac5y_dq2 = c5 * t425 - s5 * t424;
-    let t426 = t176 + c5 * t422;
-    let ddw6z_dq2 = t177 - s5 * t422;
-    let t427 = dac5x_dq2 + 0.09465 * (t178 + ddw6z_dq2);
-    let dac6z_dq2 = dac5y_dq2 + 0.09465 * (t179 - t426);
-    let t428 = t180 + dac5z_dq2;
-    let dac6x_dq2 = c6 * t427 - s6 * t428;
-    let dac6y_dq2 = -s6 * t427 - c6 * t428;
-    let t429 = 0.1879 * dac6x_dq2;
-    let t430 = 0.1879 * dac6y_dq2;
-    let t431 = t184 + 0.017_136_473_145_4 * (t181 + c6 * t426 + s6 * t423);
-    let t432 = t185 + 0.033_822 * (t182 + c6 * t423 - s6 * t426);
-    let dtau6_dq2 = t186 + 0.017_136_473_145_4 * ddw6z_dq2;
-    let t433 = c6 * t429 - s6 * t430;
-    let t434 = 0.21942 * t423;
-    let t435 = t433 + 1.219 * dac5x_dq2;
-    let t436 = 0.1879 * dac6z_dq2 + 1.219 * dac5y_dq2;
-    let t437 = 1.219 * dac5z_dq2 - (s6 * t429 + c6 * t430);
-    let t438 = c6 * t431 - s6 * t432 - 0.017_784_735 * dac6z_dq2 + t188
-        + 0.111_172_755_531 * t426;
-    let t439 = dtau6_dq2 + 0.09465 * t433 + t189 + 0.111_172_755_531 * ddw6z_dq2;
-    let dtau5_dq2 = t190 - t434 - (s6 * t431 + c6 * t432);
-    let t440 = c5 * t435 - s5 * t436;
-    let t441 = t440 + 1.219 * dac4x_dq2;
-    let t442 = 1.219 * dac4y_dq2 - t437;
-    let t443 = s5 * t435 + c5 * t436 + 1.219 * dac4z_dq2;
-    let t444 = c5 * t438 - s5 * t439 + 0.093 * t437 + t191 + 0.111_172_755_531 * t422;
-    let t445 = 0.093 * t440 - dtau5_dq2 + t192 + t434;
-    let dtau4_dq2 = t193 + s5 * t438 + c5 * t439;
-    let t446 = s4 * t441 + c4 * t442;
-    let t447 = t200 + t415;
-    let t448 = t414 - 0.25 * t419;
-    let t449 = 2.275 * t447 - t446;
-    let t450 = c4 * t441 - s4 * t442 + 2.275 * (t194 + t416);
-    let t451 = -(s4 * t444 + c4 * t445) - 0.39225 * t443 + t195
-        + 0.049_443_313_556 * t417 - 0.56875 * t448;
-    let t452 = c4 * t444 - s4 * t445 + t196 + 0.004_095 * t418;
-    let dtau3_dq2 = dtau4_dq2 - 0.39225 * t446 + t197 + 0.56875 * t447;
-    let t453 = c3 * t449 - s3 * t450;
-    let t454 = s3 * t449 + c3 * t450;
-    let t455 = 0.28 * t166 + t309;
-    let dtau2_dq2 = dtau3_dq2 + 0.425 * t453 + dw2y_dq2 * t161 - w2y * t198
-        - (dw2y_dq2 * diw2y_dq2 - w2y * iw2y) + 2.350_040_000_000_000_4 * t455;
-    let dtau1_dq2 = 0.13585
-        * (c2 * (t401 + 8.393 * (t308 - 0.28 * t312)) + s2 * (t453 + 8.393 * t455)
-            + c2 * (t454 + 8.393 * (0.56 * u2_12 + t409))
-            - s2 * (t404 + 8.393 * (t160 + t309)))
+    let dn6y_dq5 = -(t60 * dw5y_dq5 + w6z * t134) - (iw6z * dw6x_dq5 + w6x * diw6z_dq5);
+    let diw5x_dq5 = 0.033_822 * w5y;
+    let dw6y_dq6 = t58 - t57;
+    let t135 = 0.016_685_526_854_599_99 * w6y;
+    let dn6y_dq6 = -t61 - w6z * t135;
+    let dtau6_dq6 = t60 * dw6y_dq6 + w6y * t135;
+    let da2z_dqd1 = -0.2717 * qd[0];
+    let ddw2x_dqd1 = s2 * qd[1];
+    let ddw2y_dqd1 = c2 * qd[1];
+    let t136 = c2 * dw2y_dq2;
+    let t137 = c2 * w2y + s2 * dw2y_dq2;
+    let t138 = 0.85 * t136;
+    let dw3x_dqd1 = s2 * s3 - c2 * c3;
+    let dw3y_dqd1 = c2 * s3 + s2 * c3;
+    let t139 = w3x * dw3x_dqd1;
+    let du3_12_dqd1 = w3y * dw3x_dqd1 + w3x * dw3y_dqd1;
+    let dw4x_dqd1 = c4 * dw3y_dqd1 - s4 * dw3x_dqd1;
+    let dw4y_dqd1 = -s4 * dw3y_dqd1 - c4 * dw3x_dqd1;
+    let du4_12_dqd1 = w4y * dw4x_dqd1 + w4x * dw4y_dqd1;
+    let dw5x_dqd1 = c5 * dw4x_dqd1;
+    let t140 = s5 * dw4x_dqd1;
+    let dw6x_dqd1 = c6 * dw5x_dqd1 + s6 * dw4y_dqd1;
+    let dw6y_dqd1 = c6 * dw4y_dqd1 - s6 * dw5x_dqd1;
+    let t141 = 0.016_685_526_854_599_99 * dw6x_dqd1;
+    let t142 = 0.017_136_473_145_4 * t140;
+    let dn6y_dqd1 = -(w6z * t141 - t60 * t140) - (iw6z * dw6x_dqd1 - w6x * t142);
+    let diw5x_dqd1 = 0.033_822 * dw5x_dqd1;
+    let t143 = 0.253_241_999_999_999_97 * dw4y_dqd1;
+    let df4y_dqd1 = 0.035_569_47 * w4x * dw4x_dqd1;
+    let diw4x_dqd1 = 0.004_608_836_229_749_979 * dw4x_dqd1;
+    let diw4z_dqd1 = 0.001_653_980_354_999_997_5 * dw4y_dqd1;
+    let diw3x_dqd1 = 0.591_556_951_674_749_9 * dw3x_dqd1;
+    let diw3z_dqd1 = 0.051_322_656_825_000_035 * dw3y_dqd1;
+    let t144 = 1.755_019_538_410_000_7 * c2;
+    let t145 = 0.193_713_312_749_999_98 * s2;
+    let t146 = 0.425 * t137;
+    let t147 = da2z_dqd1 + 0.1197 * (2.0 * t136 + 2.0 * s2 * w2y) - 0.85 * ddw2x_dqd1;
+    let t148 = c3 * t146 + s3 * t138;
+    let t149 = qd[2] * dw3y_dqd1 + c3 * ddw2x_dqd1 + s3 * ddw2y_dqd1;
+    let t150 = c3 * ddw2y_dqd1 - s3 * ddw2x_dqd1 - qd[2] * dw3x_dqd1;
+    let t151 = w3z * dw3y_dqd1 + t149;
+    let t152 = qd[3] * dw4y_dqd1 + c4 * t150 - s4 * t149;
+    let t153 = -s4 * t150 - c4 * t149 - qd[3] * dw4x_dqd1;
+    let t154 = w4z * dw4y_dqd1 + t152;
+    let t155 = c5 * t152 - qd[4] * t140;
+    let ddw6z_dqd1 = -qd[4] * dw5x_dqd1 - s5 * t152;
+    let t156 = iw6z * dw6y_dqd1 - w6y * t142
+        - 0.016_685_526_854_599_99 * (qd[5] * dw6y_dqd1 + c6 * t155 + s6 * t153);
+    let dtau6_dqd1 = t60 * dw6y_dqd1 + w6y * t141 + 0.017_136_473_145_4 * ddw6z_dqd1;
+    let t157 = c6 * t156 - s6 * dn6y_dqd1 - iw5z * t140 - w5y * t143 + 0.033_822 * t155;
+    let t158 = w5z * diw5x_dqd1 - iw5x * dw4y_dqd1 - (iw5z * dw5x_dqd1 - w5x * t143)
+        + dtau6_dqd1;
+    let dtau5_dqd1 = -(w5y * diw5x_dqd1 - iw5x * t140) - 0.253_241_999_999_999_97 * t153
+        - (c6 * dn6y_dqd1 + s6 * t156);
+    let t159 = 0.017_784_735 * du4_12_dqd1;
+    let t160 = c5 * t157 - s5 * t158 + iw4z * dw4y_dqd1 + w4y * diw4z_dqd1
+        + 0.004_608_836_229_749_979 * t152 - 0.017_784_735 * (t147 - 0.39225 * t151);
+    let t161 = w4z * diw4x_dqd1 - (iw4z * dw4x_dqd1 + w4x * diw4z_dqd1) - dtau5_dqd1;
+    let dtau4_dqd1 = s5 * t157 + c5 * t158 + iw4y * dw4x_dqd1
+        - (iw4x * dw4y_dqd1 + w4y * diw4x_dqd1) + 0.001_653_980_354_999_997_5 * t153
+        + 0.017_784_735
+            * (c4 * (0.7845 * t139 + c3 * t138 - s3 * t146)
+                - s4 * (t148 - 0.39225 * du3_12_dqd1));
+    let t162 = c4 * df4y_dqd1 - s4 * t159;
+    let t163 = -t162 - 1.598_759_275_000_000_1 * du3_12_dqd1;
+    let t164 = 3.197_518_550_000_000_3 * t139 - s4 * df4y_dqd1 - c4 * t159;
+    let t165 = 0.006_976_062_303_75 * t154 - (s4 * t160 + c4 * t161) + iw3z * dw3y_dqd1
+        + w3y * diw3z_dqd1 + 0.591_556_951_674_749_9 * t149
+        - 1.598_759_275_000_000_1 * t147;
+    let t166 = w3z * diw3x_dqd1 - (iw3z * dw3x_dqd1 + w3x * diw3z_dqd1) + c4 * t160
+        - s4 * t161;
+    let dtau3_dqd1 = dtau4_dqd1 - 0.39225 * t162 + iw3y * dw3x_dqd1
+        - (iw3x * dw3y_dqd1 + w3y * diw3x_dqd1) + 0.051_322_656_825_000_035 * t150
+        + 1.598_759_275_000_000_1 * t148;
+    let t167 = c3 * t163 - s3 * t164;
+    let t168 = s3 * t163 + c3 * t164;
+    let dtau2_dqd1 = dtau3_dqd1 + 0.425 * t167 + c2 * t83 + s2 * t82 + w2y * t144
+        - 0.193_713_312_749_999_98 * ddw2y_dqd1;
+    let dtau1_dqd1 = 0.13585
+        * (s2 * (t167 + 4.432_922_500_000_001 * t137)
+            + c2 * (8.865_845_000_000_002 * t136 + t168))
         - (c2
-            * (c3 * t451 - s3 * t452 + 0.1197 * t454 - 0.425 * (t443 + 2.275 * t448)
-                + t164 - qd[1] * diw2y_dq2 + 0.226_890_675_91 * t311
-                + 0.658_011_200_000_000_1 * t411)
+            * (c3 * t165 - s3 * t166 + 0.1197 * t168
+                - 0.425 * (-0.017_784_735 * t154 - 1.598_759_275_000_000_1 * t151)
+                + 1.204_425_043_250_000_3 * qd[0] + s2 * iw2z - w2y * t145
+                + 1.755_019_538_410_000_7 * ddw2x_dqd1)
             - s2
-                * (t405 + t406 + 0.1197 * t404 - 0.425 * (t383 + 2.275 * t394) + t163
-                    + 0.226_890_675_91 * t310
-                    - 2.350_040_000_000_000_4 * (a2z - 0.28 * t313))
-            - (c2 * (t407 + t408 - 0.1197 * t401 + t165 + 0.015_107_4 * t311)
-                + s2
-                    * (s3 * t451 + c3 * t452 - 0.1197 * t453 + qd[1] * t198 - t162
-                        + 0.015_107_4 * t410)));
-    let t456 = -t321 - t322;
-    let t457 = t167 + t320;
-    let t458 = -t317 - t318 - t109;
-    let t459 = t168 + t457;
-    let t460 = t199 + t324;
-    let t461 = t169 + t456;
-    let dac4z_dq3 = -0.39225 * t459;
-    let dac4x_dq3 = c4 * t461 - s4 * t460;
-    let dac4y_dq3 = -s4 * t461 - c4 * t460;
-    let t462 = t170 + c4 * t458 - s4 * t457;
-    let t463 = t171 - s4 * t458 - c4 * t457;
-    let t464 = dac4x_dq3 + 0.093 * (t172 + t463);
-    let dac5z_dq3 = -(dac4y_dq3 + 0.093 * (t173 - t462));
-    let t465 = t174 + dac4z_dq3;
-    let dac5x_dq3 = c5 * t464 + s5 * t465;
-    let dac5y_dq3 = c5 * t465 - s5 * t464;
-    let t466 = t176 + c5 * t462;
-    let ddw6z_dq3 = t177 - s5 * t462;
-    let t467 = dac5x_dq3 + 0.09465 * (t178 + ddw6z_dq3);
-    let dac6z_dq3 = dac5y_dq3 + 0.09465 * (t179 - t466);
-    let t468 = t180 + dac5z_dq3;
-    let dac6x_dq3 = c6 * t467 - s6 * t468;
-    let dac6y_dq3 = -s6 * t467 - c6 * t468;
-    let t469 = 0.1879 * dac6x_dq3;
-    let t470 = 0.1879 * dac6y_dq3;
-    let t471 = t184 + 0.017_136_473_145_4 * (t181 + c6 * t466 + s6 * t463);
-    let t472 = t185 + 0.033_822 * (t182 + c6 * t463 - s6 * t466);
-    let dtau6_dq3 = t186 + 0.017_136_473_145_4 * ddw6z_dq3;
-    let t473 = c6 * t469 - s6 * t470;
-    let t474 = 0.21942 * t463;
-    let t475 = t473 + 1.219 * dac5x_dq3;
-    let t476 = 0.1879 * dac6z_dq3 + 1.219 * dac5y_dq3;
-    let t477 = 1.219 * dac5z_dq3 - (s6 * t469 + c6 * t470);
-    let t478 = c6 * t471 - s6 * t472 - 0.017_784_735 * dac6z_dq3 + t188
-        + 0.111_172_755_531 * t466;
-    let t479 = dtau6_dq3 + 0.09465 * t473 + t189 + 0.111_172_755_531 * ddw6z_dq3;
-    let dtau5_dq3 = t190 - t474 - (s6 * t471 + c6 * t472);
-    let t480 = c5 * t475 - s5 * t476;
-    let t481 = t480 + 1.219 * dac4x_dq3;
-    let t482 = 1.219 * dac4y_dq3 - t477;
-    let t483 = s5 * t475 + c5 * t476 - 0.478_152_75 * t459;
-    let t484 = c5 * t478 - s5 * t479 + 0.093 * t477 + t191 + 0.111_172_755_531 * t462;
-    let t485 = 0.093 * t480 - dtau5_dq3 + t192 + t474;
-    let dtau4_dq3 = t193 + s5 * t478 + c5 * t479;
-    let t486 = s4 * t481 + c4 * t482;
-    let t487 = t200 + t324;
-    let t488 = 2.275 * t487 - t486;
-    let t489 = c4 * t481 - s4 * t482 + 2.275 * (t194 + t456);
-    let t490 = -(s4 * t484 + c4 * t485) - 0.39225 * t483 + t195
-        + 0.049_443_313_556 * t457 + 0.142_187_5 * t459;
-    let t491 = c4 * t484 - s4 * t485 + t196 + 0.004_095 * t458;
-    let dtau3_dq3 = dtau4_dq3 - 0.39225 * t486 + t197 + 0.56875 * t487;
-    let t492 = c3 * t488 - t402 - (t403 + s3 * t489);
-    let t493 = t399 + s3 * t488 + t400 + c3 * t489;
-    let dtau2_dq3 = dtau3_dq3 + 0.425 * t492;
-    let dtau1_dq3 = 0.13585 * (s2 * t492 + c2 * t493)
+                * (c2 * iw2z - dw2y_dq2 * t145 - qd[1] * t144 + s3 * t165 + c3 * t166
+                    - 0.1197 * t167));
+    let t169 = 0.85 * qd[1];
+    let t170 = 0.7845 * w3z;
+    let t171 = c5 * qd[4];
+    let t172 = -s5 * qd[4];
+    let dw6x_dqd2 = s5 * c6;
+    let t173 = s5 * s6;
+    let t174 = -qd[5] * t173;
+    let t175 = 0.016_685_526_854_599_99 * dw6x_dqd2;
+    let t176 = m46 * w6y - iw6z * t173;
+    let dn6y_dqd2 = -(c5 * t60 + w6z * t175) - (iw6z * dw6x_dqd2 + m46 * w6x);
+    let t177 = w6y * t175 - t60 * t173;
+    let t178 = -s6 * dn6y_dqd2;
+    let t179 = c6 * dn6y_dqd2;
+    let diw5x_dqd2 = 0.033_822 * s5;
+    let t180 = c5 * iw5z;
+    let t181 = w5z * diw5x_dqd2 - s5 * iw5z;
+    let t182 = -(c5 * iw5x + w5y * diw5x_dqd2);
+    let df4y_dqd2 = 0.035_569_47 * w4z;
+    let t183 = 0.224_028_836_229_75 * w4y - 0.003_307_960_709_999_995 * w4z;
+    let t184 = -0.219_420_000_000_000_03 * w4x;
+    let t185 = 0.001_653_980_354_999_997_5 * w4x;
+    let t186 = s4 * df4y_dqd2;
+    let t187 = c4 * df4y_dqd2;
+    let t188 = -0.004_094_999_999_999_849 * w3x;
+    let t189 = s3 * t169;
+    let t190 = w4y + dw4x_dq2;
+    let t191 = dw5x_dq2 + t171;
+    let ddw6z_dqd2 = dw5y_dq2 + t172;
+    let t192 = t176 - 0.016_685_526_854_599_99 * (t174 + t98 + c6 * t191);
+    let dtau6_dqd2 = t177 + 0.017_136_473_145_4 * ddw6z_dqd2;
+    let t193 = t178 + c6 * t192 + t180 + 0.033_822 * t191;
+    let t194 = t181 + dtau6_dqd2;
+    let dtau5_dqd2 = diw5z_dq2 + t182 - (t179 + s6 * t192);
+    let t195 = c5 * t193 - s5 * t194 + diw4x_dq2 + t183
+        - 0.017_784_735 * (-0.85 * w2y - 0.7845 * w3y);
+    let t196 = t184 - dtau5_dqd2;
+    let dtau4_dqd2 = s5 * t193 + c5 * t194 + diw4z_dq2 + t185
+        + 0.017_784_735 * (c4 * (t170 + c3 * t169) - s4 * t189);
+    let t197 = -0.39225 * t187;
+    let t198 = -3.197_518_550_000_000_3 * w3y;
+    let t199 = 1.187_208_903_349_499_7 * w3y - 0.102_645_313_650_000_07 * w3z;
+    let t200 = 3.197_518_550_000_000_3 * w3z - t186;
+    let t201 = 0.006_976_062_303_75 * t190 - (s4 * t195 + c4 * t196) + t199
+        + 1.358_945_383_75 * w2y;
+    let t202 = t188 + c4 * t195 - s4 * t196;
+    let dtau3_dqd2 = dtau4_dqd2 + t197 + diw3z_dq2 + 0.051_322_656_825_000_035 * w3x
+        + 1.598_759_275_000_000_1 * t189;
+    let t203 = -c3 * t187;
+    let t204 = t203 - s3 * t200;
+    let t205 = -s3 * t187;
+    let t206 = t205 + c3 * t200;
+    let t207 = 0.1197 * t206;
+    let t208 = -0.1197 * t204;
+    let t209 = 0.425 * t204;
+    let dtau2_dqd2 = dtau3_dqd2 + t209;
+    let t210 = s2 * t204;
+    let dtau1_dqd2 = 0.13585 * (t210 + c2 * (8.865_845_000_000_002 * qd[1] + t206))
         - (c2
-            * (c3 * t490 - t407 - (t408 + s3 * t491) + 0.1197 * t493
-                - 0.425 * (t483 - 0.56875 * t459))
-            - s2 * (t405 + s3 * t490 + t406 + c3 * t491 - 0.1197 * t492));
-    let dac4y_dq4 = t335 - t334;
-    let t494 = qd[3] * dw4y_dq4 + t333;
-    let t495 = t332 - t331 - t119;
-    let t496 = ac4y + 0.093 * (t122 + t495);
-    let dac5z_dq4 = -(dac4y_dq4 + 0.093 * (w4z * dw4y_dq4 - t494));
-    let dac5x_dq4 = c5 * t496 - s5 * t201;
-    let dac5y_dq4 = -c5 * t201 - s5 * t496;
-    let t497 = c5 * t494 - qd[4] * t202;
-    let ddw6z_dq4 = -qd[4] * dw5x_dq4 - s5 * t494;
-    let t498 = dac5x_dq4 + 0.09465 * (w5z * dw5x_dq4 - w5x * dw4y_dq4 + ddw6z_dq4);
-    let dac6z_dq4 = dac5y_dq4 + 0.09465 * (-w5z * t202 - w5y * dw4y_dq4 - t497);
-    let t499 = dac5z_dq4 - 0.09465 * (2.0 * w5x * dw5x_dq4 - 2.0 * w5y * t202);
-    let dac6x_dq4 = c6 * t498 - s6 * t499;
-    let dac6y_dq4 = -s6 * t498 - c6 * t499;
-    let t500 = 0.1879 * dac6x_dq4;
-    let t501 = 0.1879 * dac6y_dq4;
-    let t502 = iw6z * dw6y_dq4 - w6y * t203 - (w6z * diw6y_dq4 - iw6y * t202)
-        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq4 + c6 * t497 + s6 * t495);
-    let t503 = w6z * diw6x_dq4 - iw6x * t202 - (iw6z * dw6x_dq4 - w6x * t203)
-        + 0.033_822 * (c6 * t495 - s6 * t497 - qd[5] * dw6x_dq4);
-    let dtau6_dq4 = iw6y * dw6x_dq4 + w6x * diw6y_dq4
-        - (iw6x * dw6y_dq4 + w6y * diw6x_dq4) + 0.017_136_473_145_4 * ddw6z_dq4;
-    let t504 = c6 * t500 - s6 * t501;
-    let t505 = 0.21942 * t495;
-    let t506 = t504 + 1.219 * dac5x_dq4;
-    let t507 = 0.1879 * dac6z_dq4 + 1.219 * dac5y_dq4;
-    let t508 = 1.219 * dac5z_dq4 - (s6 * t500 + c6 * t501);
-    let t509 = c6 * t502 - s6 * t503 - 0.017_784_735 * dac6z_dq4 - iw5z * t202
-        - w5y * diw4y_dq4 + (iw5y * dw4y_dq4 + w5z * t204) + 0.111_172_755_531 * t497;
-    let t510 = dtau6_dq4 + 0.09465 * t504 + w5z * diw5x_dq4 - iw5x * dw4y_dq4
-        - (iw5z * dw5x_dq4 - w5x * diw4y_dq4) + 0.111_172_755_531 * ddw6z_dq4;
-    let dtau5_dq4 = iw5y * dw5x_dq4 - w5x * t204 - (w5y * diw5x_dq4 - iw5x * t202) - t505
-        - (s6 * t502 + c6 * t503);
-    let t511 = c5 * t506 - s5 * t507;
-    let t512 = s5 * t506 + c5 * t507;
-    let t513 = t380 + t511;
-    let t514 = 1.219 * dac4y_dq4 - t508;
-    let t515 = c5 * t509 - s5 * t510 + 0.093 * t508 + iw4z * dw4y_dq4 - w4z * diw4y_dq4
-        + 0.111_172_755_531 * t494;
-    let t516 = 0.093 * t511 - dtau5_dq4 + w4z * diw4x_dq4 - t150 + t505;
-    let dtau4_dq4 = w4y * iw4y + w4x * diw4y_dq4 - (iw4x * dw4y_dq4 + w4y * diw4x_dq4)
-        + s5 * t509 + c5 * t510;
-    let t517 = c4 * t513 - t388 - (t389 + s4 * t514);
-    let t518 = t386 + s4 * t513 + t387 + c4 * t514;
-    let t519 = c4 * t515 - t392 - (t393 + s4 * t516);
-    let t520 = -(t390 + s4 * t515 + t391 + c4 * t516) - 0.39225 * t512;
-    let dtau3_dq4 = dtau4_dq4 - 0.39225 * t518;
-    let t521 = -c3 * t518 - s3 * t517;
-    let t522 = c3 * t517 - s3 * t518;
-    let dtau2_dq4 = dtau3_dq4 + 0.425 * t521;
-    let dtau1_dq4 = 0.13585 * (s2 * t521 + c2 * t522)
-        - (c2 * (c3 * t520 - s3 * t519 + 0.1197 * t522 - 0.425 * t512)
-            - s2 * (s3 * t520 + c3 * t519 - 0.1197 * t521));
-    let dac5y_dq5 = -t343 - t344;
-    let t523 = qd[4] * dw5y_dq5 + t342;
-    let ddw6z_dq5 = -t340 - t341 - t128;
-    let t524 = ac5y + 0.09465 * (t131 + ddw6z_dq5);
-    let dac6z_dq5 = dac5y_dq5 + 0.09465 * (w5z * dw5y_dq5 - t523);
-    let dac6x_dq5 = s6 * t205 + c6 * t524;
-    let dac6y_dq5 = c6 * t205 - s6 * t524;
-    let t525 = 0.1879 * dac6x_dq5;
-    let t526 = 0.1879 * dac6y_dq5;
-    let t527 = w6y * diw6z_dq5 - iw6z * t206 - (iw6y * dw5y_dq5 - w6z * t207)
-        + 0.017_136_473_145_4 * (c6 * t523 - qd[5] * t206);
-    let t528 = iw6x * dw5y_dq5 + w6z * diw6x_dq5 - (iw6z * dw6x_dq5 + w6x * diw6z_dq5)
-        + 0.033_822 * (-qd[5] * dw6x_dq5 - s6 * t523);
-    let dtau6_dq5 = iw6y * dw6x_dq5 - w6x * t207 - (w6y * diw6x_dq5 - iw6x * t206)
-        + 0.017_136_473_145_4 * ddw6z_dq5;
-    let t529 = c6 * t525 - s6 * t526;
-    let t530 = s6 * t525 + c6 * t526;
-    let t531 = t367 + t529;
-    let t532 = 0.1879 * dac6z_dq5 + 1.219 * dac5y_dq5;
-    let t533 = c6 * t527 - s6 * t528 - 0.017_784_735 * dac6z_dq5 + iw5z * dw5y_dq5
-        - w5z * diw5y_dq5 + 0.111_172_755_531 * t523;
-    let t534 = dtau6_dq5 + 0.09465 * t529 + t145 - t144 + 0.111_172_755_531 * ddw6z_dq5;
-    let dtau5_dq5 = t208 + w5x * diw5y_dq5 - (t208 + iw5x * dw5y_dq5)
-        - (s6 * t527 + c6 * t528);
-    let t535 = c5 * t531 - t376 - (t377 + s5 * t532);
-    let t536 = t373 + s5 * t531 + t374 + c5 * t532;
-    let dtau4_dq5 = t378 + s5 * t533 + t379 + c5 * t534;
-    let t537 = c5 * t533 - s5 * t371 - (c5 * t372 + s5 * t534) - 0.093 * t530;
-    let t538 = 0.093 * t535 - dtau5_dq5;
-    let t539 = c4 * t535 - s4 * t530;
-    let t540 = s4 * t535 + c4 * t530;
-    let t541 = c4 * t537 - s4 * t538;
-    let t542 = -(s4 * t537 + c4 * t538) - 0.39225 * t536;
-    let dtau3_dq5 = dtau4_dq5 - 0.39225 * t540;
-    let t543 = -c3 * t540 - s3 * t539;
-    let t544 = c3 * t539 - s3 * t540;
-    let dtau2_dq5 = dtau3_dq5 + 0.425 * t543;
-    let dtau1_dq5 = 0.13585 * (s2 * t543 + c2 * t544)
-        - (c2 * (c3 * t542 - s3 * t541 + 0.1197 * t544 - 0.425 * t536)
-            - s2 * (s3 * t542 + c3 * t541 - 0.1197 * t543));
-    let dac6y_dq6 = t354 - t353;
-    let t545 = 0.1879 * dac6y_dq6;
-    let t546 = iw6z * dw6y_dq6 - w6z * diw6y_dq6
-        + 0.017_136_473_145_4 * (qd[5] * dw6y_dq6 + t352);
-    let t547 = w6z * diw6x_dq6 - t139 + 0.033_822 * (t351 - t350 - t137);
-    let t548 = t362 - t361 - (t362 + s6 * t545);
-    let t549 = t359 + c6 * t545;
-    let t550 = c6 * t546 - t365 - (t366 + s6 * t547);
-    let t551 = t363 + s6 * t546 + t364 + c6 * t547;
-    let t552 = dtau6_dq6 + 0.09465 * t548;
-    let t553 = c5 * t548;
-    let t554 = s5 * t548;
-    let dtau4_dq6 = s5 * t550 + c5 * t552;
-    let t555 = c5 * t550 - s5 * t552 - 0.093 * t549;
-    let t556 = t551 + 0.093 * t553;
-    let t557 = c4 * t553 - s4 * t549;
-    let t558 = s4 * t553 + c4 * t549;
-    let t559 = c4 * t555 - s4 * t556;
-    let t560 = -(s4 * t555 + c4 * t556) - 0.39225 * t554;
-    let dtau3_dq6 = dtau4_dq6 - 0.39225 * t558;
-    let t561 = -c3 * t558 - s3 * t557;
-    let t562 = c3 * t557 - s3 * t558;
-    let dtau2_dq6 = dtau3_dq6 + 0.425 * t561;
-    let dtau1_dq6 = 0.13585 * (s2 * t561 + c2 * t562)
-        - (c2 * (c3 * t560 - s3 * t559 + 0.1197 * t562 - 0.425 * t554)
-            - s2 * (s3 * t560 + c3 * t559 - 0.1197 * t561));
-    let t563 = l21 * dtau1_dq2 - dtau2_dq2;
-    let t564 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t563;
-    let t565 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t563 - l43 * t564;
-    let t566 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t563 - l53 * t564 - l54 * t565;
+            * (c3 * t201 - s3 * t202 + t207 - 0.425 * (t198 - 0.017_784_735 * t190)
+                + 0.387_426_625_499_999_95 * qd[1] + 3.525_146_476_820_001 * w2y)
+            - s2
+                * (0.015_107_399_999_999_771 * dw2y_dq2 + s3 * t201 + c3 * t202 + t208));
+    let t211 = dw5x_dq4 + t171;
+    let ddw6z_dqd3 = dw5y_dq4 + t172;
+    let t212 = c6 * t211;
+    let t213 = t176 - 0.016_685_526_854_599_99 * (t174 + t129 + t212);
+    let dtau6_dqd4 = t177 + 0.017_136_473_145_4 * ddw6z_dqd3;
+    let t214 = t180 + 0.033_822 * t211;
+    let t215 = t178 + c6 * t213 + t214;
+    let t216 = t181 + dtau6_dqd4;
+    let dtau5_dqd3 = diw5z_dq4 + t182 - (t179 + s6 * t213);
+    let t217 = -s5 * t216;
+    let t218 = c5 * t216;
+    let t219 = diw4x_dq4 + t183;
+    let t220 = c5 * t215 + t217 + t219 + 0.013_952_124_607_5 * w3y;
+    let t221 = t184 - dtau5_dqd3;
+    let dtau4_dqd3 = s5 * t215 + t218 + diw4z_dq4 + t185 + 0.017_784_735 * c4 * t170;
+    let t222 = 0.013_952_124_607_5 * w4y;
+    let dtau3_dqd3 = t197 + dtau4_dqd3;
+    let t223 = t199 + t222 - (s4 * t220 + c4 * t221);
+    let t224 = t188 + c4 * t220 - s4 * t221;
+    let dtau2_dqd3 = t209 + dtau3_dqd3;
+    let dtau1_dqd3 = 0.13585 * (t210 + c2 * t206)
+        - (c2 * (c3 * t223 - s3 * t224 + t207 - 0.425 * (t198 - 0.035_569_47 * w4y))
+            - s2 * (t208 + s3 * t223 + c3 * t224));
+    let t225 = t176 - 0.016_685_526_854_599_99 * (t174 + t212 - s6 * w4x);
+    let t226 = t214 + t178 + c6 * t225;
+    let dtau5_dqd4 = t182 + 0.253_241_999_999_999_97 * w4x - (t179 + s6 * t225);
+    let dtau4_dqd4 = t218 + s5 * t226;
+    let t227 = t219 + t217 + c5 * t226;
+    let t228 = t184 - dtau5_dqd4;
+    let t229 = c4 * t227 - s4 * t228;
+    let t230 = t222 - (s4 * t227 + c4 * t228);
+    let dtau3_dqd4 = t197 + dtau4_dqd4;
+    let t231 = t203 + s3 * t186;
+    let t232 = t205 - c3 * t186;
+    let dtau2_dqd4 = dtau3_dqd4 + 0.425 * t231;
+    let dtau1_dqd4 = 0.13585 * (s2 * t231 + c2 * t232)
+        - (c2 * (c3 * t230 - s3 * t229 + 0.015_117_024_75 * w4y + 0.1197 * t232)
+            - s2 * (s3 * t230 + c3 * t229 - 0.1197 * t231));
+    let dn6y_dqd5 = t2 * w6z + s6 * iw6z;
+    let t233 = -c6 * iw6z - 0.016_685_526_854_599_99 * (dw6x_dq5 - c6 * qd[5]);
+    let dtau6_dqd5 = -c6 * t60 - t2 * w6y - 0.017_136_473_145_4 * w5x;
+    let t234 = c6 * dn6y_dqd5 + s6 * t233;
+    let t235 = c6 * t233 - s6 * dn6y_dqd5 + 0.287_064 * w5y;
+    let t236 = dtau6_dqd5 - 0.219_419_999_999_999_98 * w5x;
+    let t237 = c5 * t235 - s5 * t236;
+    let dtau4_dqd5 = s5 * t235 + c5 * t236;
+    let t238 = c4 * t237 - s4 * t234;
+    let t239 = s4 * t237 + c4 * t234;
+    let t240 = c2 * (-c3 * t239 - s3 * t238) - s2 * (c3 * t238 - s3 * t239);
+    let t241 = 0.033_821_999_999_999_99 * w6x;
+    let t242 = 0.000_450_946_290_800_009_75 * w6y;
+    let t243 = s6 * t241 + c6 * t242;
+    let t244 = s6 * t242 - c6 * t241;
+    let t245 = c5 * t243;
+    let dtau4_dqd6 = s5 * t243;
+    let t246 = c4 * t245 - s4 * t244;
+    let t247 = s4 * t245 + c4 * t244;
+    let t248 = c2 * (-c3 * t247 - s3 * t246) - s2 * (c3 * t246 - s3 * t247);
+    let t249 = 0.13585 * qdd1;
+    let t250 = c2 * qdd1;
+    let t251 = s2 * t249;
+    let t252 = a2y + c2 * t249;
+    let t253 = dw2x - t250;
+    let t254 = dw2y + s2 * qdd1;
+    let t255 = u2_12 - qdd2;
+    let u2_13 = t254 - dw2y;
+    let u2_23 = dw2x - t253;
+    let t256 = t251 - da2y_dq2 - 0.425 * t255 - 0.1197 * u2_13;
+    let t257 = t37 + t252 - 0.1197 * u2_23;
+    let t258 = a2z + t39 - 0.425 * (dw2x + t253);
+    let t259 = c3 * t253;
+    let t260 = s3 * t254;
+    let t261 = c3 * t254;
+    let t262 = t261 - s3 * t253;
+    let t263 = c3 * t256;
+    let t264 = s3 * t257;
+    let t265 = c3 * t257 - s3 * t256;
+    let t266 = t42 + t259 + t260;
+    let t267 = t43 + t262;
+    let dw3z = qdd3 + qdd2;
+    let t268 = u3_12 - dw3z;
+    let t269 = t45 + t266;
+    let t270 = c4 * t267;
+    let t271 = s4 * t266;
+    let t272 = -s4 * t267 - c4 * t266;
+    let t273 = t50 + t270 - t271;
+    let dw4z = qdd4 + dw3z;
+    let t274 = t52 + t273;
+    let t275 = c5 * t273;
+    let t276 = s5 * dw4z;
+    let t277 = c5 * dw4z - s5 * t273;
+    let t278 = t55 + t275 + t276;
+    let t279 = qdd5 - (t51 + t272);
+    let dw6z = qdd6 + t56 + t277;
+    let t280 = t61 - 0.016_685_526_854_599_99 * (t59 + c6 * t278 - s6 * t279);
+    let n6z = t62 + 0.017_136_473_145_4 * dw6z;
+    let t281 = c6 * t280;
+    let t282 = s6 * t280;
+    let t283 = t63 + t281 + t65 + 0.033_822 * t278;
+    let t284 = t66 + n6z;
+    let n5z = t67 + 0.253_241_999_999_999_97 * t279 - (t64 + t282);
+    let t285 = c5 * t283;
+    let t286 = -s5 * t284;
+    let t287 = 0.017_784_735 * (u4_12 - dw4z);
+    let idw4y = 0.001_653_980_354_999_997_5 * dw4z;
+    let t288 = t285 + t286 + t70 + 0.004_608_836_229_749_979 * t273
+        - 0.017_784_735 * (t258 - 0.39225 * t269);
+    let t289 = t71 + idw4y - n5z;
+    let t290 = c4 * t287;
+    let t291 = -s4 * t287;
+    let t292 = c4 * t288;
+    let t293 = -s4 * t289;
+    let t294 = s4 * t288;
+    let t295 = c4 * t289;
+    let idw3y = 0.051_322_656_825_000_035 * dw3z;
+    let t296 = -(t73 + t291) - 1.598_759_275_000_000_1 * t268;
+    let t297 = t75 + t72 - t290;
+    let t298 = 0.006_976_062_303_75 * t274 - (t294 + t295) + t77
+        + 0.591_556_951_674_749_9 * t266 - 1.598_759_275_000_000_1 * t258;
+    let t299 = t292 + t293 + t78 + idw3y;
+    let t300 = c3 * t296;
+    let t301 = -s3 * t297;
+    let t302 = t300 + t301;
+    let t303 = s3 * t296;
+    let t304 = c3 * t297;
+    let t305 = t303 + t304;
+    let t306 = c3 * t298;
+    let t307 = -s3 * t299;
+    let t308 = s3 * t298;
+    let t309 = c3 * t299;
+    let idw2y = -0.193_713_312_749_999_98 * qdd2;
+    let t310 = t250 - dw2x;
+    let du2_13_dq2 = dw2x + t310;
+    let du2_23_dq2 = dw2y - t254;
+    let t311 = dw2y + t254;
+    let t312 = 0.425 * t89 + t252 - 0.1197 * du2_13_dq2;
+    let t313 = da2y_dq2 - t251 + 0.85 * u2_12 - 0.1197 * du2_23_dq2;
+    let t314 = c3 * t312 + s3 * t313;
+    let t315 = t90 + t261 + s3 * t310;
+    let t316 = c3 * t310 - t260 - t42;
+    let t317 = t91 + t315;
+    let t318 = t93 + c4 * t316 - s4 * t315;
+    let t319 = t94 - s4 * t316 - c4 * t315;
+    let t320 = t95 + t318;
+    let t321 = t96 + c5 * t318;
+    let ddw6z_dq2 = t97 - s5 * t318;
+    let t322 = t102 - 0.016_685_526_854_599_99 * (t99 + c6 * t321 + s6 * t319);
+    let dtau6_dq2 = t103 + 0.017_136_473_145_4 * ddw6z_dq2;
+    let t323 = t104 + c6 * t322 + t106 + 0.033_822 * t321;
+    let t324 = t107 + dtau6_dq2;
+    let dtau5_dq2 = t108 - 0.253_241_999_999_999_97 * t319 - (t105 + s6 * t322);
+    let t325 = c5 * t323 - s5 * t324 + t109 + 0.004_608_836_229_749_979 * t318
+        - 0.017_784_735 * (-0.425 * t311 - 0.39225 * t317);
+    let t326 = t110 - dtau5_dq2;
+    let dtau4_dq2 = s5 * t323 + c5 * t324 + t111 + 0.001_653_980_354_999_997_5 * t319
+        + 0.017_784_735 * (c4 * (t92 + c3 * t313 - s3 * t312) - s4 * (t117 + t314));
+    let t327 = 0.006_976_062_303_75 * t320 - (s4 * t325 + c4 * t326) + t112
+        + 0.591_556_951_674_749_9 * t315 + 0.679_472_691_875 * t311;
+    let t328 = t113 + c4 * t325 - s4 * t326;
+    let dtau3_dq2 = t120 + dtau4_dq2 + t114 + 0.051_322_656_825_000_035 * t316
+        + 1.598_759_275_000_000_1 * t314;
+    let dtau2_dq2 = 0.425 * t125 + dtau3_dq2 + dw2y_dq2 * t82 - w2y * t115 - w2y * t83
+        - 0.193_713_312_749_999_98 * t310 + 4.432_922_500_000_001 * t252;
+    let dtau1_dq2 = 0.13585
+        * (s2 * (t125 + 4.432_922_500_000_001 * t89)
+            + c2 * (t302 - 4.432_922_500_000_001 * t255)
+            + c2 * (8.865_845_000_000_002 * u2_12 + t128) - s2 * (t81 + t305))
+        - (c2
+            * (c3 * t327 - s3 * t328 + 0.1197 * t128
+                - 0.425 * (-0.017_784_735 * t320 - 1.598_759_275_000_000_1 * t317) + t86
+                - w2y * t116 + 1.755_019_538_410_000_7 * t254)
+            - s2
+                * (t306 + t307 + 0.1197 * t305
+                    - 0.425 * (-0.017_784_735 * t274 - 1.598_759_275_000_000_1 * t269)
+                    + t88 + t85 + 1.755_019_538_410_000_7 * t253)
+            - (c2 * (t308 + t309 - 0.1197 * t302 + t87 + idw2y)
+                + s2
+                    * (qd[1] * t115 - t84 - dw2y_dq2 * t116 + s3 * t327 + c3 * t328
+                        - 0.1197 * t125)));
+    let t329 = t90 + t262;
+    let t330 = -t259 - t260 - t42;
+    let t331 = t91 + t329;
+    let t332 = t93 + c4 * t330 - s4 * t329;
+    let t333 = t94 - s4 * t330 - c4 * t329;
+    let t334 = t95 + t332;
+    let t335 = t96 + c5 * t332;
+    let ddw6z_dq3 = t97 - s5 * t332;
+    let t336 = t102 - 0.016_685_526_854_599_99 * (t99 + c6 * t335 + s6 * t333);
+    let dtau6_dq3 = t103 + 0.017_136_473_145_4 * ddw6z_dq3;
+    let t337 = t104 + c6 * t336 + t106 + 0.033_822 * t335;
+    let t338 = t107 + dtau6_dq3;
+    let dtau5_dq3 = t108 - 0.253_241_999_999_999_97 * t333 - (t105 + s6 * t336);
+    let t339 = c5 * t337 - s5 * t338 + t109 + 0.004_608_836_229_749_979 * t332
+        + 0.006_976_062_303_75 * t331;
+    let t340 = t110 - dtau5_dq3;
+    let dtau4_dq3 = s5 * t337 + c5 * t338 + t111 + 0.001_653_980_354_999_997_5 * t333
+        + 0.017_784_735 * (c4 * (t92 - t263 - t264) - s4 * (t117 + t265));
+    let t341 = 0.006_976_062_303_75 * t334 - (s4 * t339 + c4 * t340) + t112
+        + 0.591_556_951_674_749_9 * t329;
+    let t342 = t113 + c4 * t339 - s4 * t340;
+    let dtau3_dq3 = t120 + dtau4_dq3 + t114 + 0.051_322_656_825_000_035 * t330
+        + 1.598_759_275_000_000_1 * t265;
+    let t343 = t123 - t303 - (t124 + t304);
+    let t344 = t126 + t300 + t127 + t301;
+    let dtau2_dq3 = dtau3_dq3 + 0.425 * t343;
+    let dtau1_dq3 = 0.13585 * (s2 * t343 + c2 * t344)
+        - (c2
+            * (c3 * t341 - t308 - (t309 + s3 * t342) + 0.1197 * t344
+                - 0.425 * (-0.017_784_735 * t334 - 1.598_759_275_000_000_1 * t331))
+            - s2 * (t306 + s3 * t341 + t307 + c3 * t342 - 0.1197 * t343));
+    let t345 = qd[3] * dw4y_dq4 + t272;
+    let t346 = t271 - t270 - t50;
+    let t347 = w4z * dw4y_dq4 + t345;
+    let t348 = qd[4] * dw5y_dq4 + c5 * t345;
+    let ddw6z_dq4 = -qd[4] * dw5x_dq4 - s5 * t345;
+    let t349 = iw6z * dw6y_dq4 - w6y * t131
+        - 0.016_685_526_854_599_99 * (qd[5] * dw6y_dq4 + c6 * t348 + s6 * t346);
+    let dtau6_dq4 = t60 * dw6y_dq4 + w6y * t130 + 0.017_136_473_145_4 * ddw6z_dq4;
+    let t350 = c6 * t349 - s6 * dn6y_dq4 + iw5z * dw5y_dq4 + w5y * diw5z_dq4
+        + 0.033_822 * t348;
+    let t351 = w5z * diw5x_dq4 - iw5x * dw4y_dq4 - (iw5z * dw5x_dq4 + w5x * diw5z_dq4)
+        + dtau6_dq4;
+    let dtau5_dq4 = -(iw5x * dw5y_dq4 + w5y * diw5x_dq4)
+        - 0.253_241_999_999_999_97 * t346 - (c6 * dn6y_dq4 + s6 * t349);
+    let t352 = c5 * t350 - s5 * t351 + iw4z * dw4y_dq4 + w4y * diw4z_dq4
+        + 0.004_608_836_229_749_979 * t345;
+    let t353 = w4z * diw4x_dq4 - (t69 + w4x * diw4z_dq4) - dtau5_dq4;
+    let dtau4_dq4 = s5 * t350 + c5 * t351 + w4y * iw4y
+        - (iw4x * dw4y_dq4 + w4y * diw4x_dq4) + 0.001_653_980_354_999_997_5 * t346
+        + 0.017_784_735 * (-s4 * (t46 + t265) - c4 * (t263 + t264 - 0.39225 * t268));
+    let t354 = -(t73 + s4 * df4y_dq4) - (c4 * t132 + t291);
+    let t355 = t72 + c4 * df4y_dq4 - (s4 * t132 + t290);
+    let t356 = c4 * t352 - t294 - (t295 + s4 * t353);
+    let t357 = 0.006_976_062_303_75 * t347 - (t292 + s4 * t352 + t293 + c4 * t353);
+    let dtau3_dq4 = dtau4_dq4 - 0.39225 * t355;
+    let t358 = -c3 * t355 - s3 * t354;
+    let t359 = c3 * t354 - s3 * t355;
+    let dtau2_dq4 = dtau3_dq4 + 0.425 * t358;
+    let dtau1_dq4 = 0.13585 * (s2 * t358 + c2 * t359)
+        - (c2 * (c3 * t357 - s3 * t356 + 0.007_558_512_375 * t347 + 0.1197 * t359)
+            - s2 * (s3 * t357 + c3 * t356 - 0.1197 * t358));
+    let t360 = qd[4] * dw5y_dq5 + t277;
+    let ddw6z_dq5 = -t275 - t276 - t55;
+    let t361 = w6y * diw6z_dq5 - iw6z * t133
+        - 0.016_685_526_854_599_99 * (c6 * t360 - qd[5] * t133);
+    let dtau6_dq5 = w6y * t134 - t60 * t133 + 0.017_136_473_145_4 * ddw6z_dq5;
+    let t362 = c6 * t361 - s6 * dn6y_dq5 + iw5z * dw5y_dq5 + 0.033_822 * t360;
+    let t363 = w5z * diw5x_dq5 - t65 + dtau6_dq5;
+    let dtau5_dq5 = -(iw5x * dw5y_dq5 + w5y * diw5x_dq5) - (c6 * dn6y_dq5 + s6 * t361);
+    let t364 = c5 * t362 - s5 * t283 - (c5 * t284 + s5 * t363);
+    let dtau4_dq5 = t285 + s5 * t362 + t286 + c5 * t363;
+    let t365 = c4 * t364 + s4 * dtau5_dq5;
+    let t366 = s4 * t364 - c4 * dtau5_dq5;
+    let t367 = c2 * (-c3 * t366 - s3 * t365) - s2 * (c3 * t365 - s3 * t366);
+    let t368 = iw6z * dw6y_dq6
+        - 0.016_685_526_854_599_99 * (qd[5] * dw6y_dq6 - s6 * t278 - c6 * t279);
+    let t369 = c6 * t368 - t282 - (t64 + s6 * dn6y_dq6);
+    let t370 = t63 + c6 * dn6y_dq6 + t281 + s6 * t368;
+    let t371 = c5 * t369 - s5 * dtau6_dq6;
+    let dtau4_dq6 = c5 * dtau6_dq6 + s5 * t369;
+    let t372 = c4 * t371 - s4 * t370;
+    let t373 = s4 * t371 + c4 * t370;
+    let t374 = c2 * (-c3 * t373 - s3 * t372) - s2 * (c3 * t372 - s3 * t373);
+    let t375 = l21 * dtau1_dq2 - dtau2_dq2;
+    let t376 = l31 * dtau1_dq2 - dtau3_dq2 - l32 * t375;
+    let t377 = l41 * dtau1_dq2 - dtau4_dq2 - l42 * t375 - l43 * t376;
+    let t378 = l51 * dtau1_dq2 - dtau5_dq2 - l52 * t375 - l53 * t376 - l54 * t377;
     let dqdd6_dq2 = dqdd6_dtau6
-        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t563 - l63 * t564 - l64 * t565
-            - l65 * t566);
-    let dqdd5_dq2 = inv_d5 * t566 - l65 * dqdd6_dq2;
-    let dqdd4_dq2 = inv_d4 * t565 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
-    let dqdd3_dq2 = inv_d3 * t564 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2;
-    let dqdd2_dq2 = inv_d2 * t563 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
+        * (l61 * dtau1_dq2 - dtau6_dq2 - l62 * t375 - l63 * t376 - l64 * t377
+            - l65 * t378);
+    let dqdd5_dq2 = inv_d5 * t378 - l65 * dqdd6_dq2;
+    let dqdd4_dq2 = inv_d4 * t377 - l54 * dqdd5_dq2 - l64 * dqdd6_dq2;
+    let dqdd3_dq2 = inv_d3 * t376 - l43 * dqdd4_dq2 - l53 * dqdd5_dq2 - l63 * dqdd6_dq2;
+    let dqdd2_dq2 = inv_d2 * t375 - l32 * dqdd3_dq2 - l42 * dqdd4_dq2 - l52 * dqdd5_dq2
         - l62 * dqdd6_dq2;
     let dqdd1_dq2 = -inv_d1 * dtau1_dq2 - l21 * dqdd2_dq2 - l31 * dqdd3_dq2
         - l41 * dqdd4_dq2 - l51 * dqdd5_dq2 - l61 * dqdd6_dq2;
-    let t567 = l21 * dtau1_dq3 - dtau2_dq3;
-    let t568 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t567;
-    let t569 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t567 - l43 * t568;
-    let t570 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t567 - l53 * t568 - l54 * t569;
+    let t379 = l21 * dtau1_dq3 - dtau2_dq3;
+    let t380 = l31 * dtau1_dq3 - dtau3_dq3 - l32 * t379;
+    let t381 = l41 * dtau1_dq3 - dtau4_dq3 - l42 * t379 - l43 * t380;
+    let t382 = l51 * dtau1_dq3 - dtau5_dq3 - l52 * t379 - l53 * t380 - l54 * t381;
     let dqdd6_dq3 = dqdd6_dtau6
-        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t567 - l63 * t568 - l64 * t569
-            - l65 * t570);
-    let dqdd5_dq3 = inv_d5 * t570 - l65 * dqdd6_dq3;
-    let dqdd4_dq3 = inv_d4 * t569 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
-    let dqdd3_dq3 = inv_d3 * t568 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3;
-    let dqdd2_dq3 = inv_d2 * t567 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
+        * (l61 * dtau1_dq3 - dtau6_dq3 - l62 * t379 - l63 * t380 - l64 * t381
+            - l65 * t382);
+    let dqdd5_dq3 = inv_d5 * t382 - l65 * dqdd6_dq3;
+    let dqdd4_dq3 = inv_d4 * t381 - l54 * dqdd5_dq3 - l64 * dqdd6_dq3;
+    let dqdd3_dq3 = inv_d3 * t380 - l43 * dqdd4_dq3 - l53 * dqdd5_dq3 - l63 * dqdd6_dq3;
+    let dqdd2_dq3 = inv_d2 * t379 - l32 * dqdd3_dq3 - l42 * dqdd4_dq3 - l52 * dqdd5_dq3
         - l62 * dqdd6_dq3;
     let dqdd1_dq3 = -inv_d1 * dtau1_dq3 - l21 * dqdd2_dq3 - l31 * dqdd3_dq3
         - l41 * dqdd4_dq3 - l51 * dqdd5_dq3 - l61 * dqdd6_dq3;
-    let t571 = l21 * dtau1_dq4 - dtau2_dq4;
-    let t572 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t571;
-    let t573 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t571 - l43 * t572;
-    let t574 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t571 - l53 * t572 - l54 * t573;
+    let t383 = l21 * dtau1_dq4 - dtau2_dq4;
+    let t384 = l31 * dtau1_dq4 - dtau3_dq4 - l32 * t383;
+    let t385 = l41 * dtau1_dq4 - dtau4_dq4 - l42 * t383 - l43 * t384;
+    let t386 = l51 * dtau1_dq4 - dtau5_dq4 - l52 * t383 - l53 * t384 - l54 * t385;
     let dqdd6_dq4 = dqdd6_dtau6
-        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t571 - l63 * t572 - l64 * t573
-            - l65 * t574);
-    let dqdd5_dq4 = inv_d5 * t574 - l65 * dqdd6_dq4;
-    let dqdd4_dq4 = inv_d4 * t573 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
-    let dqdd3_dq4 = inv_d3 * t572 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4;
-    let dqdd2_dq4 = inv_d2 * t571 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
+        * (l61 * dtau1_dq4 - dtau6_dq4 - l62 * t383 - l63 * t384 - l64 * t385
+            - l65 * t386);
+    let dqdd5_dq4 = inv_d5 * t386 - l65 * dqdd6_dq4;
+    let dqdd4_dq4 = inv_d4 * t385 - l54 * dqdd5_dq4 - l64 * dqdd6_dq4;
+    let dqdd3_dq4 = inv_d3 * t384 - l43 * dqdd4_dq4 - l53 * dqdd5_dq4 - l63 * dqdd6_dq4;
+    let dqdd2_dq4 = inv_d2 * t383 - l32 * dqdd3_dq4 - l42 * dqdd4_dq4 - l52 * dqdd5_dq4
         - l62 * dqdd6_dq4;
     let dqdd1_dq4 = -inv_d1 * dtau1_dq4 - l21 * dqdd2_dq4 - l31 * dqdd3_dq4
         - l41 * dqdd4_dq4 - l51 * dqdd5_dq4 - l61 * dqdd6_dq4;
-    let t575 = l21 * dtau1_dq5 - dtau2_dq5;
-    let t576 = l31 * dtau1_dq5 - dtau3_dq5 - l32 * t575;
-    let t577 = l41 * dtau1_dq5 - dtau4_dq5 - l42 * t575 - l43 * t576;
-    let t578 = l51 * dtau1_dq5 - dtau5_dq5 - l52 * t575 - l53 * t576 - l54 * t577;
+    let t387 = -dtau4_dq5 - l21 * t367;
+    let t388 = -dtau4_dq5 - l31 * t367 - l32 * t387;
+    let t389 = -dtau4_dq5 - l41 * t367 - l42 * t387 - l43 * t388;
+    let t390 = -dtau5_dq5 - l51 * t367 - l52 * t387 - l53 * t388 - l54 * t389;
     let dqdd6_dq5 = dqdd6_dtau6
-        * (l61 * dtau1_dq5 - dtau6_dq5 - l62 * t575 - l63 * t576 - l64 * t577
-            - l65 * t578);
-    let dqdd5_dq5 = inv_d5 * t578 - l65 * dqdd6_dq5;
-    let dqdd4_dq5 = inv_d4 * t577 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
-    let dqdd3_dq5 = inv_d3 * t576 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5;
-    let dqdd2_dq5 = inv_d2 * t575 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
+        * (-dtau6_dq5 - l61 * t367 - l62 * t387 - l63 * t388 - l64 * t389 - l65 * t390);
+    let dqdd5_dq5 = inv_d5 * t390 - l65 * dqdd6_dq5;
+    let dqdd4_dq5 = inv_d4 * t389 - l54 * dqdd5_dq5 - l64 * dqdd6_dq5;
+    let dqdd3_dq5 = inv_d3 * t388 - l43 * dqdd4_dq5 - l53 * dqdd5_dq5 - l63 * dqdd6_dq5;
+    let dqdd2_dq5 = inv_d2 * t387 - l32 * dqdd3_dq5 - l42 * dqdd4_dq5 - l52 * dqdd5_dq5
         - l62 * dqdd6_dq5;
-    let dqdd1_dq5 = -inv_d1 * dtau1_dq5 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5
-        - l41 * dqdd4_dq5 - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
-    let t579 = l21 * dtau1_dq6 - dtau2_dq6;
-    let t580 = l31 * dtau1_dq6 - dtau3_dq6 - l32 * t579;
-    let t581 = l41 * dtau1_dq6 - dtau4_dq6 - l42 * t579 - l43 * t580;
-    let t582 = t551 + l51 * dtau1_dq6 - l52 * t579 - l53 * t580 - l54 * t581;
+    let dqdd1_dq5 = inv_d1 * t367 - l21 * dqdd2_dq5 - l31 * dqdd3_dq5 - l41 * dqdd4_dq5
+        - l51 * dqdd5_dq5 - l61 * dqdd6_dq5;
+    let t391 = -dtau4_dq6 - l21 * t374;
+    let t392 = -dtau4_dq6 - l31 * t374 - l32 * t391;
+    let t393 = -dtau4_dq6 - l41 * t374 - l42 * t391 - l43 * t392;
+    let t394 = t370 - l51 * t374 - l52 * t391 - l53 * t392 - l54 * t393;
     let dqdd6_dq6 = dqdd6_dtau6
-        * (l61 * dtau1_dq6 - dtau6_dq6 - l62 * t579 - l63 * t580 - l64 * t581
-            - l65 * t582);
-    let dqdd5_dq6 = inv_d5 * t582 - l65 * dqdd6_dq6;
-    let dqdd4_dq6 = inv_d4 * t581 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
-    let dqdd3_dq6 = inv_d3 * t580 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6;
-    let dqdd2_dq6 = inv_d2 * t579 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
+        * (-dtau6_dq6 - l61 * t374 - l62 * t391 - l63 * t392 - l64 * t393 - l65 * t394);
+    let dqdd5_dq6 = inv_d5 * t394 - l65 * dqdd6_dq6;
+    let dqdd4_dq6 = inv_d4 * t393 - l54 * dqdd5_dq6 - l64 * dqdd6_dq6;
+    let dqdd3_dq6 = inv_d3 * t392 - l43 * dqdd4_dq6 - l53 * dqdd5_dq6 - l63 * dqdd6_dq6;
+    let dqdd2_dq6 = inv_d2 * t391 - l32 * dqdd3_dq6 - l42 * dqdd4_dq6 - l52 * dqdd5_dq6
         - l62 * dqdd6_dq6;
-    let dqdd1_dq6 = -inv_d1 * dtau1_dq6 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6
-        - l41 * dqdd4_dq6 - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
-    let t583 = l21 * dtau1_dqd1 - dtau2_dqd1;
-    let t584 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t583;
-    let t585 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t583 - l43 * t584;
-    let t586 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t583 - l53 * t584 - l54 * t585;
+    let dqdd1_dq6 = inv_d1 * t374 - l21 * dqdd2_dq6 - l31 * dqdd3_dq6 - l41 * dqdd4_dq6
+        - l51 * dqdd5_dq6 - l61 * dqdd6_dq6;
+    let t395 = l21 * dtau1_dqd1 - dtau2_dqd1;
+    let t396 = l31 * dtau1_dqd1 - dtau3_dqd1 - l32 * t395;
+    let t397 = l41 * dtau1_dqd1 - dtau4_dqd1 - l42 * t395 - l43 * t396;
+    let t398 = l51 * dtau1_dqd1 - dtau5_dqd1 - l52 * t395 - l53 * t396 - l54 * t397;
     let dqdd6_dqd1 = dqdd6_dtau6
-        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t583 - l63 * t584 - l64 * t585
-            - l65 * t586);
-    let dqdd5_dqd1 = inv_d5 * t586 - l65 * dqdd6_dqd1;
-    let dqdd4_dqd1 = inv_d4 * t585 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
-    let dqdd3_dqd1 = inv_d3 * t584 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
+        * (l61 * dtau1_dqd1 - dtau6_dqd1 - l62 * t395 - l63 * t396 - l64 * t397
+            - l65 * t398);
+    let dqdd5_dqd1 = inv_d5 * t398 - l65 * dqdd6_dqd1;
+    let dqdd4_dqd1 = inv_d4 * t397 - l54 * dqdd5_dqd1 - l64 * dqdd6_dqd1;
+    let dqdd3_dqd1 = inv_d3 * t396 - l43 * dqdd4_dqd1 - l53 * dqdd5_dqd1
         - l63 * dqdd6_dqd1;
-    let dqdd2_dqd1 = inv_d2 * t583 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
+    let dqdd2_dqd1 = inv_d2 * t395 - l32 * dqdd3_dqd1 - l42 * dqdd4_dqd1
         - l52 * dqdd5_dqd1 - l62 * dqdd6_dqd1;
     let dqdd1_dqd1 = -inv_d1 * dtau1_dqd1 - l21 * dqdd2_dqd1 - l31 * dqdd3_dqd1
         - l41 * dqdd4_dqd1 - l51 * dqdd5_dqd1 - l61 * dqdd6_dqd1;
-    let t587 = l21 * dtau1_dqd2 - dtau2_dqd2;
-    let t588 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t587;
-    let t589 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t587 - l43 * t588;
-    let t590 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t587 - l53 * t588 - l54 * t589;
+    let t399 = l21 * dtau1_dqd2 - dtau2_dqd2;
+    let t400 = l31 * dtau1_dqd2 - dtau3_dqd2 - l32 * t399;
+    let t401 = l41 * dtau1_dqd2 - dtau4_dqd2 - l42 * t399 - l43 * t400;
+    let t402 = l51 * dtau1_dqd2 - dtau5_dqd2 - l52 * t399 - l53 * t400 - l54 * t401;
     let dqdd6_dqd2 = dqdd6_dtau6
-        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t587 - l63 * t588 - l64 * t589
-            - l65 * t590);
-    let dqdd5_dqd2 = inv_d5 * t590 - l65 * dqdd6_dqd2;
-    let dqdd4_dqd2 = inv_d4 * t589 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
-    let dqdd3_dqd2 = inv_d3 * t588 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
+        * (l61 * dtau1_dqd2 - dtau6_dqd2 - l62 * t399 - l63 * t400 - l64 * t401
+            - l65 * t402);
+    let dqdd5_dqd2 = inv_d5 * t402 - l65 * dqdd6_dqd2;
+    let dqdd4_dqd2 = inv_d4 * t401 - l54 * dqdd5_dqd2 - l64 * dqdd6_dqd2;
+    let dqdd3_dqd2 = inv_d3 * t400 - l43 * dqdd4_dqd2 - l53 * dqdd5_dqd2
         - l63 * dqdd6_dqd2;
-    let dqdd2_dqd2 = inv_d2 * t587 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
+    let dqdd2_dqd2 = inv_d2 * t399 - l32 * dqdd3_dqd2 - l42 * dqdd4_dqd2
         - l52 * dqdd5_dqd2 - l62 * dqdd6_dqd2;
     let dqdd1_dqd2 = -inv_d1 * dtau1_dqd2 - l21 * dqdd2_dqd2 - l31 * dqdd3_dqd2
         - l41 * dqdd4_dqd2 - l51 * dqdd5_dqd2 - l61 * dqdd6_dqd2;
-    let t591 = l21 * dtau1_dqd3 - dtau2_dqd3;
-    let t592 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t591;
-    let t593 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t591 - l43 * t592;
-    let t594 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t591 - l53 * t592 - l54 * t593;
+    let t403 = l21 * dtau1_dqd3 - dtau2_dqd3;
+    let t404 = l31 * dtau1_dqd3 - dtau3_dqd3 - l32 * t403;
+    let t405 = l41 * dtau1_dqd3 - dtau4_dqd3 - l42 * t403 - l43 * t404;
+    let t406 = l51 * dtau1_dqd3 - dtau5_dqd3 - l52 * t403 - l53 * t404 - l54 * t405;
     let dqdd6_dqd3 = dqdd6_dtau6
-        * (l61 * dtau1_dqd3 - dtau6_dqd4 - l62 * t591 - l63 * t592 - l64 * t593
-            - l65 * t594);
-    let dqdd5_dqd3 = inv_d5 * t594 - l65 * dqdd6_dqd3;
-    let dqdd4_dqd3 = inv_d4 * t593 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
-    let dqdd3_dqd3 = inv_d3 * t592 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
+        * (l61 * dtau1_dqd3 - dtau6_dqd4 - l62 * t403 - l63 * t404 - l64 * t405
+            - l65 * t406);
+    let dqdd5_dqd3 = inv_d5 * t406 - l65 * dqdd6_dqd3;
+    let dqdd4_dqd3 = inv_d4 * t405 - l54 * dqdd5_dqd3 - l64 * dqdd6_dqd3;
+    let dqdd3_dqd3 = inv_d3 * t404 - l43 * dqdd4_dqd3 - l53 * dqdd5_dqd3
         - l63 * dqdd6_dqd3;
-    let dqdd2_dqd3 = inv_d2 * t591 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
+    let dqdd2_dqd3 = inv_d2 * t403 - l32 * dqdd3_dqd3 - l42 * dqdd4_dqd3
         - l52 * dqdd5_dqd3 - l62 * dqdd6_dqd3;
     let dqdd1_dqd3 = -inv_d1 * dtau1_dqd3 - l21 * dqdd2_dqd3 - l31 * dqdd3_dqd3
         - l41 * dqdd4_dqd3 - l51 * dqdd5_dqd3 - l61 * dqdd6_dqd3;
-    let t595 = l21 * dtau1_dqd4 - dtau2_dqd4;
-    let t596 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t595;
-    let t597 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t595 - l43 * t596;
-    let t598 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t595 - l53 * t596 - l54 * t597;
+    let t407 = l21 * dtau1_dqd4 - dtau2_dqd4;
+    let t408 = l31 * dtau1_dqd4 - dtau3_dqd4 - l32 * t407;
+    let t409 = l41 * dtau1_dqd4 - dtau4_dqd4 - l42 * t407 - l43 * t408;
+    let t410 = l51 * dtau1_dqd4 - dtau5_dqd4 - l52 * t407 - l53 * t408 - l54 * t409;
     let dqdd6_dqd4 = dqdd6_dtau6
-        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t595 - l63 * t596 - l64 * t597
-            - l65 * t598);
-    let dqdd5_dqd4 = inv_d5 * t598 - l65 * dqdd6_dqd4;
-    let dqdd4_dqd4 = inv_d4 * t597 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
-    let dqdd3_dqd4 = inv_d3 * t596 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
+        * (l61 * dtau1_dqd4 - dtau6_dqd4 - l62 * t407 - l63 * t408 - l64 * t409
+            - l65 * t410);
+    let dqdd5_dqd4 = inv_d5 * t410 - l65 * dqdd6_dqd4;
+    let dqdd4_dqd4 = inv_d4 * t409 - l54 * dqdd5_dqd4 - l64 * dqdd6_dqd4;
+    let dqdd3_dqd4 = inv_d3 * t408 - l43 * dqdd4_dqd4 - l53 * dqdd5_dqd4
         - l63 * dqdd6_dqd4;
-    let dqdd2_dqd4 = inv_d2 * t595 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
+    let dqdd2_dqd4 = inv_d2 * t407 - l32 * dqdd3_dqd4 - l42 * dqdd4_dqd4
         - l52 * dqdd5_dqd4 - l62 * dqdd6_dqd4;
     let dqdd1_dqd4 = -inv_d1 * dtau1_dqd4 - l21 * dqdd2_dqd4 - l31 * dqdd3_dqd4
         - l41 * dqdd4_dqd4 - l51 * dqdd5_dqd4 - l61 * dqdd6_dqd4;
-    let t599 = l21 * dtau1_dqd5 - dtau2_dqd5;
-    let t600 = l31 * dtau1_dqd5 - dtau3_dqd5 - l32 * t599;
-    let t601 = l41 * dtau1_dqd5 - dtau4_dqd5 - l42 * t599 - l43 * t600;
-    let t602 = l51 * dtau1_dqd5 - dtau5_dqd5 - l52 * t599 - l53 * t600 - l54 * t601;
+    let t411 = -dtau4_dqd5 - l21 * t240;
+    let t412 = -dtau4_dqd5 - l31 * t240 - l32 * t411;
+    let t413 = -dtau4_dqd5 - l41 * t240 - l42 * t411 - l43 * t412;
+    let t414 = t234 - l51 * t240 - l52 * t411 - l53 * t412 - l54 * t413;
     let dqdd6_dqd5 = dqdd6_dtau6
-        * (l61 * dtau1_dqd5 - dtau6_dqd5 - l62 * t599 - l63 * t600 - l64 * t601
-            - l65 * t602);
-    let dqdd5_dqd5 = inv_d5 * t602 - l65 * dqdd6_dqd5;
-    let dqdd4_dqd5 = inv_d4 * t601 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
-    let dqdd3_dqd5 = inv_d3 * t600 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
+        * (-dtau6_dqd5 - l61 * t240 - l62 * t411 - l63 * t412 - l64 * t413 - l65 * t414);
+    let dqdd5_dqd5 = inv_d5 * t414 - l65 * dqdd6_dqd5;
+    let dqdd4_dqd5 = inv_d4 * t413 - l54 * dqdd5_dqd5 - l64 * dqdd6_dqd5;
+    let dqdd3_dqd5 = inv_d3 * t412 - l43 * dqdd4_dqd5 - l53 * dqdd5_dqd5
         - l63 * dqdd6_dqd5;
-    let dqdd2_dqd5 = inv_d2 * t599 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
+    let dqdd2_dqd5 = inv_d2 * t411 - l32 * dqdd3_dqd5 - l42 * dqdd4_dqd5
         - l52 * dqdd5_dqd5 - l62 * dqdd6_dqd5;
-    let dqdd1_dqd5 = -inv_d1 * dtau1_dqd5 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
+    let dqdd1_dqd5 = inv_d1 * t240 - l21 * dqdd2_dqd5 - l31 * dqdd3_dqd5
         - l41 * dqdd4_dqd5 - l51 * dqdd5_dqd5 - l61 * dqdd6_dqd5;
-    let t603 = l21 * dtau1_dqd6 - dtau2_dqd6;
-    let t604 = l31 * dtau1_dqd6 - dtau4_dqd6 - l32 * t603;
-    let t605 = l41 * dtau1_dqd6 - dtau4_dqd6 - l42 * t603 - l43 * t604;
-    let t606 = l51 * dtau1_dqd6 - dtau5_dqd6 - l52 * t603 - l53 * t604 - l54 * t605;
+    let t415 = -dtau4_dqd6 - l21 * t248;
+    let t416 = -dtau4_dqd6 - l31 * t248 - l32 * t415;
+    let t417 = -dtau4_dqd6 - l41 * t248 - l42 * t415 - l43 * t416;
+    let t418 = t244 - l51 * t248 - l52 * t415 - l53 * t416 - l54 * t417;
     let dqdd6_dqd6 = dqdd6_dtau6
-        * (l61 * dtau1_dqd6 - l62 * t603 - l63 * t604 - l64 * t605 - l65 * t606);
-    let dqdd5_dqd6 = inv_d5 * t606 - l65 * dqdd6_dqd6;
-    let dqdd4_dqd6 = inv_d4 * t605 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
-    let dqdd3_dqd6 = inv_d3 * t604 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
+        * (-l61 * t248 - l62 * t415 - l63 * t416 - l64 * t417 - l65 * t418);
+    let dqdd5_dqd6 = inv_d5 * t418 - l65 * dqdd6_dqd6;
+    let dqdd4_dqd6 = inv_d4 * t417 - l54 * dqdd5_dqd6 - l64 * dqdd6_dqd6;
+    let dqdd3_dqd6 = inv_d3 * t416 - l43 * dqdd4_dqd6 - l53 * dqdd5_dqd6
         - l63 * dqdd6_dqd6;
-    let dqdd2_dqd6 = inv_d2 * t603 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
+    let dqdd2_dqd6 = inv_d2 * t415 - l32 * dqdd3_dqd6 - l42 * dqdd4_dqd6
         - l52 * dqdd5_dqd6 - l62 * dqdd6_dqd6;
-    let dqdd1_dqd6 = -inv_d1 * dtau1_dqd6 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
+    let dqdd1_dqd6 = inv_d1 * t248 - l21 * dqdd2_dqd6 - l31 * dqdd3_dqd6
         - l41 * dqdd4_dqd6 - l51 * dqdd5_dqd6 - l61 * dqdd6_dqd6;
-    let t607 = l21 * l32 - l31;
-    let t608 = l21 * l42 - l41 - l43 * t607;
-    let t609 = l21 * l52 - l51 - l53 * t607 - l54 * t608;
+    let t419 = l21 * l32 - l31;
+    let t420 = l21 * l42 - l41 - l43 * t419;
+    let t421 = l21 * l52 - l51 - l53 * t419 - l54 * t420;
     let dqdd6_dtau1 = dqdd6_dtau6
-        * (l21 * l62 - l61 - l63 * t607 - l64 * t608 - l65 * t609);
-    let dqdd5_dtau1 = inv_d5 * t609 - l65 * dqdd6_dtau1;
-    let dqdd4_dtau1 = inv_d4 * t608 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
-    let dqdd3_dtau1 = inv_d3 * t607 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
+        * (l21 * l62 - l61 - l63 * t419 - l64 * t420 - l65 * t421);
+    let dqdd5_dtau1 = inv_d5 * t421 - l65 * dqdd6_dtau1;
+    let dqdd4_dtau1 = inv_d4 * t420 - l54 * dqdd5_dtau1 - l64 * dqdd6_dtau1;
+    let dqdd3_dtau1 = inv_d3 * t419 - l43 * dqdd4_dtau1 - l53 * dqdd5_dtau1
         - l63 * dqdd6_dtau1;
     let dqdd2_dtau1 = -l21 * inv_d2 - l32 * dqdd3_dtau1 - l42 * dqdd4_dtau1
         - l52 * dqdd5_dtau1 - l62 * dqdd6_dtau1;
     let dqdd1_dtau1 = inv_d1 - l21 * dqdd2_dtau1 - l31 * dqdd3_dtau1 - l41 * dqdd4_dtau1
         - l51 * dqdd5_dtau1 - l61 * dqdd6_dtau1;
-    let t610 = l32 * l43 - l42;
-    let t611 = l32 * l53 - l52 - l54 * t610;
-    let dqdd6_dtau2 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t610 - l65 * t611);
-    let dqdd5_dtau2 = inv_d5 * t611 - l65 * dqdd6_dtau2;
-    let dqdd4_dtau2 = inv_d4 * t610 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
+    let t422 = l32 * l43 - l42;
+    let t423 = l32 * l53 - l52 - l54 * t422;
+    let dqdd6_dtau2 = dqdd6_dtau6 * (l32 * l63 - l62 - l64 * t422 - l65 * t423);
+    let dqdd5_dtau2 = inv_d5 * t423 - l65 * dqdd6_dtau2;
+    let dqdd4_dtau2 = inv_d4 * t422 - l54 * dqdd5_dtau2 - l64 * dqdd6_dtau2;
     let dqdd3_dtau2 = -l32 * inv_d3 - l43 * dqdd4_dtau2 - l53 * dqdd5_dtau2
         - l63 * dqdd6_dtau2;
     let dqdd2_dtau2 = inv_d2 - l32 * dqdd3_dtau2 - l42 * dqdd4_dtau2 - l52 * dqdd5_dtau2
         - l62 * dqdd6_dtau2;
     let dqdd1_dtau2 = -l21 * dqdd2_dtau2 - l31 * dqdd3_dtau2 - l41 * dqdd4_dtau2
         - l51 * dqdd5_dtau2 - l61 * dqdd6_dtau2;
-    let t612 = l43 * l54 - l53;
-    let dqdd6_dtau3 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t612);
-    let dqdd5_dtau3 = inv_d5 * t612 - l65 * dqdd6_dtau3;
+    let t424 = l43 * l54 - l53;
+    let dqdd6_dtau3 = dqdd6_dtau6 * (l43 * l64 - l63 - l65 * t424);
+    let dqdd5_dtau3 = inv_d5 * t424 - l65 * dqdd6_dtau3;
     let dqdd4_dtau3 = -l43 * inv_d4 - l54 * dqdd5_dtau3 - l64 * dqdd6_dtau3;
     let dqdd3_dtau3 = inv_d3 - l43 * dqdd4_dtau3 - l53 * dqdd5_dtau3 - l63 * dqdd6_dtau3;
     let dqdd2_dtau3 = -l32 * dqdd3_dtau3 - l42 * dqdd4_dtau3 - l52 * dqdd5_dtau3
@@ -5716,13 +4855,15 @@ pub fn joint_wrenches_loaded(
 
 /// Kinetic energy `½ q̇ᵀ M(q) q̇`, J, armature included.
 ///
+/// The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.
+///
 /// Steps:
 /// 1. Each joint frame in the one before it: its placement, then its joint's motion.
 /// 2. The composite bodies from the tip in: mass, first moment and inertia about the joint frame's origin (`mc3`, `hc3x`, `ic3_12`), a child's turned into its parent's axes first (`hr4x`, `ir4_12`).
 /// 3. Column k of `M`: the force and moment that accelerate composite body k at unit `q̈ₖ`, carried inwards (`f4at2x`, `n4at2x`: column 4's at joint frame 2) and projected on each joint's axis; the armature on the diagonal (`m11`, …).
 /// 4. `½ q̇ᵀ M q̇`, each off-diagonal pair once.
 ///
-/// Computed in the unrolled recursion (170 mul, 106 add, 0 div, 5 trig).
+/// Computed in the unrolled recursion (160 mul, 99 add, 0 div, 5 trig).
 ///
 /// Arguments are per joint, in the units given at [`DOF`].
 #[must_use]
@@ -5739,62 +4880,61 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
         q[4],
         q[5],
     ]);
-    let t1 = 0.017_136_473_145_4 * c6;
-    let t2 = 0.033_822 * s6;
-    let t3 = 0.017_136_473_145_4 * s6;
-    let t4 = 0.033_822 * c6;
-    let ir6_11 = c6 * t1 + s6 * t2;
-    let ir6_13 = c6 * t2 - s6 * t1;
-    let t5 = s6 * t4 - c6 * t3;
-    let ir6_33 = s6 * t3 + c6 * t4;
-    let ic5_11 = ir6_11 + 0.112_856_080_698_75;
-    let m55 = ir6_33 + 0.21942;
-    let t6 = c5 * ic5_11;
-    let t7 = 0.129_992_553_844_15 * s5;
+    let t1 = 0.016_685_526_854_599_99 * c6;
+    let t2 = 0.016_685_526_854_599_99 * s6;
+    let ir6_11 = -c6 * t1;
+    let ir6_13 = s6 * t1;
+    let t3 = c6 * t2;
+    let ir6_33 = -s6 * t2;
+    let ic5_11 = 0.033_822 + ir6_11;
+    let m55 = 0.253_241_999_999_999_97 + ir6_33;
+    let t4 = c5 * ic5_11;
+    let t5 = 0.017_136_473_145_4 * s5;
     let n5at4x = c5 * ir6_13;
+    let m46 = 0.017_136_473_145_4 * c5;
     let m45 = s5 * ir6_13;
-    let ir5_11 = c5 * t6 + s5 * t7;
-    let ir5_13 = s5 * t6 - c5 * t7;
-    let t8 = c5 * t5;
-    let ir5_23 = -s5 * t5;
-    let ir5_33 = s5 * s5 * ic5_11 + c5 * 0.129_992_553_844_15 * c5;
-    let ic4_23 = 0.001_653_980_354_999_999_9 + ir5_23;
-    let ic4_11 = ir5_11 + 0.123_341_033_631;
-    let ic4_22 = m55 + 0.231_588_278_100_000_02;
-    let m44 = ir5_33 + 0.111_172_755_531;
+    let ir5_11 = c5 * t4 + s5 * t5;
+    let ir5_13 = s5 * t4 - c5 * t5;
+    let t6 = c5 * t3;
+    let ir5_23 = -s5 * t3;
+    let ir5_33 = s5 * s5 * ic5_11 + c5 * m46;
+    let ic4_11 = ir5_11 + 0.004_608_836_229_749_979;
+    let ic4_23 = 0.001_653_980_354_999_997_5 + ir5_23;
+    let m44 = ir5_33 + 0.224_028_836_229_75;
     let hr4x = 0.017_784_735 * c4;
     let hr4y = 0.017_784_735 * s4;
-    let t9 = c4 * t8 - s4 * ic4_11;
-    let t10 = s4 * n5at4x;
-    let t11 = t10 - c4 * ic4_22;
+    let t7 = c4 * t6 - s4 * ic4_11;
+    let t8 = s4 * n5at4x;
+    let t9 = c4 * m55;
+    let t10 = t8 - t9;
     let ir4_13 = -s4 * ir5_13 - c4 * ic4_23;
-    let t12 = c4 * ic4_11 + s4 * t8;
-    let t13 = c4 * n5at4x;
-    let t14 = -t13 - s4 * ic4_22;
+    let t11 = c4 * ic4_11 + s4 * t6;
+    let t12 = c4 * n5at4x;
+    let t13 = s4 * m55;
+    let t14 = -t12 - t13;
     let ir4_23 = c4 * ir5_13 - s4 * ic4_23;
-    let ir4_11 = -s4 * t9 - c4 * t11;
-    let ir4_12 = c4 * t9 - s4 * t11;
-    let ir4_22 = c4 * t12 - s4 * t14;
+    let ir4_11 = -s4 * t7 - c4 * t10;
+    let ir4_12 = c4 * t7 - s4 * t10;
+    let ir4_22 = c4 * t11 - s4 * t14;
     let t15 = -0.013_952_124_607_5 * s4;
     let t16 = 0.006_976_062_303_75 * c4;
     let ic3_12 = ir4_12 + t16;
-    let t17 = -s4 * t12 - c4 * t14 + t16;
-    let ic3_23 = ir4_23 + 0.051_322_656_825;
-    let hc3y = hr4y - 1.598_759_275;
-    let ic3_11 = ir4_11 + t15 + 0.595_651_951_674_75;
-    let ic3_22 = ir4_22 + 0.004_095;
-    let m33 = m44 + t15 + 0.595_651_951_674_75;
+    let t17 = -s4 * t11 - c4 * t14 + t16;
+    let hc3y = hr4y - 1.598_759_275_000_000_1;
+    let ic3_11 = ir4_11 + t15 + 0.591_556_951_674_749_9;
+    let ic3_23 = ir4_23 + 0.051_322_656_825_000_035;
+    let m33 = m44 + t15 + 0.595_651_951_674_749_7;
     let t18 = c3 * hr4x;
     let hr3x = t18 - s3 * hc3y;
     let t19 = s3 * hr4x;
     let t20 = c3 * hc3y;
     let hr3y = t19 + t20;
     let t21 = c3 * ic3_11 - s3 * t17;
-    let t22 = c3 * ic3_12 - s3 * ic3_22;
+    let t22 = c3 * ic3_12 - s3 * ir4_22;
     let t23 = c3 * ir4_13;
     let ir3_13 = t23 - s3 * ic3_23;
     let t24 = s3 * ic3_11 + c3 * t17;
-    let t25 = s3 * ic3_12 + c3 * ic3_22;
+    let t25 = s3 * ic3_12 + c3 * ir4_22;
     let t26 = s3 * ir4_13;
     let ir3_23 = t26 + c3 * ic3_23;
     let ir3_11 = c3 * t21 - s3 * t22;
@@ -5804,18 +4944,17 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let t28 = 0.425 * hr3x;
     let ic2_12 = ir3_12 + t28;
     let ic2_13 = ir3_13 + 0.1197 * hr3x;
+    let hc2y = hr3y - 4.432_922_500_000_001;
+    let ic2_11 = ir3_11 + t27 + 1.755_019_538_410_000_7;
     let ic2_23 = ir3_23 + 0.1197 * hr3y - 0.193_713_312_749_999_98;
-    let hc2y = hr3y - 4.432_922_5;
-    let ic2_11 = ir3_11 + t27 + 1.809_023_971_711;
-    let ic2_22 = ir3_22 + 0.054_004_433_301;
-    let m22 = m33 + t27 + 1.770_126_938_41;
+    let m22 = m33 + t27 + 1.770_126_938_410_000_5;
     let t29 = -c2 * hr3x;
     let hr2z = t29 + s2 * hc2y;
     let t30 = -c2 * ic2_13;
-    let ir2_33 = s2 * (s2 * ic2_22 - c2 * ic2_12)
+    let ir2_33 = s2 * (s2 * ir3_22 - c2 * ic2_12)
         - c2 * (s2 * (c3 * t24 - s3 * t25 + t28) - c2 * ic2_11);
     let m12 = t30 + s2 * ic2_23 - 0.13585 * hr2z;
-    let m11 = ir2_33 + 0.128_162_101_041_750_02;
+    let m11 = ir2_33 + 0.417_849_812_442_749_66;
     let f3at2x = -t19 - t20;
     let n3at2y = ir3_23 - 0.1197 * f3at2x;
     let m23 = m33 + 0.425 * f3at2x;
@@ -5829,17 +4968,15 @@ pub fn kinetic_energy(q: &[f64; DOF], qd: &[f64; DOF]) -> f64 {
     let m24 = m34 + 0.425 * f4at2x;
     let f4at1x = -s2 * f4at2x - c2 * f4at2y;
     let m14 = s2 * n4at2y - c2 * n4at2x - 0.13585 * f4at1x;
-    let n5at3x = c4 * m55 - t10;
-    let n5at3y = t13 + s4 * m55;
+    let n5at3x = t9 - t8;
+    let n5at3y = t12 + t13;
     let n5at2x = c3 * n5at3x - s3 * n5at3y;
     let n5at2y = s3 * n5at3x + c3 * n5at3y;
     let m15 = s2 * n5at2y - c2 * n5at2x;
-    let t31 = 0.017_136_473_145_4 * s5;
-    let m46 = 0.017_136_473_145_4 * c5;
-    let n6at3x = s4 * t31;
-    let t32 = c4 * t31;
-    let n6at2x = c3 * n6at3x + s3 * t32;
-    let n6at2y = s3 * n6at3x - c3 * t32;
+    let n6at3x = s4 * t5;
+    let t31 = c4 * t5;
+    let n6at2x = c3 * n6at3x + s3 * t31;
+    let n6at2y = s3 * n6at3x - c3 * t31;
     let m16 = s2 * n6at2y - c2 * n6at2x;
     0.5 * qd[0] * qd[0] * m11 + qd[0] * qd[1] * m12 + qd[0] * qd[2] * m13
         + qd[0] * qd[3] * m14 + qd[0] * qd[4] * m15 + qd[0] * qd[5] * m16

@@ -14,7 +14,6 @@
 
 mod common;
 
-use approx::relative_eq;
 use common::{Worst, random_state};
 use eomgen::robots::{puma560, puma560_modified};
 use eomgen_runtime::{Dynamics, Kinematics};
@@ -98,11 +97,18 @@ fn standard_and_modified_dh_give_the_same_robot() {
     const N: usize = puma560::DOF;
     let arr = |v: &[f64]| -> [f64; N] { std::array::from_fn(|i| v[i]) };
     let mut rng = SmallRng::seed_from_u64(0x9a5a_0560);
-    let mut worst: Vec<Worst> =
-        ["mass_matrix", "coriolis", "gravity", "inverse_dynamics", "forward_dynamics", "tool position"]
-            .into_iter()
-            .map(|name| Worst::new(name, 1e-9))
-            .collect();
+    let mut worst: Vec<Worst> = [
+        "mass_matrix",
+        "coriolis",
+        "gravity",
+        "inverse_dynamics",
+        "forward_dynamics",
+        "tool position",
+        "kinetic_energy",
+    ]
+    .into_iter()
+    .map(|name| Worst::new(name, 1e-9))
+    .collect();
     for _ in 0..200 {
         let (q, qd, qdd) = random_state(&mut rng, N);
         let (q, qd, qdd) = (arr(&q), arr(&qd), arr(&qdd));
@@ -116,7 +122,12 @@ fn standard_and_modified_dh_give_the_same_robot() {
         worst[4].record(&puma560_modified::forward_dynamics(&q, &qd, &tau), &qdd, case);
         let (a, b) = (puma560::Puma560::tool_pose(&q), puma560_modified::Puma560Modified::tool_pose(&q));
         worst[5].record(&b.position, &a.position, case);
-        assert!(relative_eq!(puma560::Puma560::kinetic_energy(&q, &qd), puma560_modified::kinetic_energy(&q, &qd)));
+        let energy = |t: f64| [t];
+        worst[6].record(
+            &energy(puma560_modified::kinetic_energy(&q, &qd)),
+            &energy(puma560::Puma560::kinetic_energy(&q, &qd)),
+            case,
+        );
     }
     for w in worst {
         w.finish();

@@ -251,3 +251,27 @@ link = { mass = 1.0, com = [0.1, 0.2, 0.3], inertia = [0.3, 0.4, 0.5, 0.01, 0.02
         (0..model.base().count()).map(|b| model.base().formula(b)).collect::<Vec<_>>()
     );
 }
+
+/// The Panda's bodies regrouped as Khalil and Dombre's rules (2002, §9.4) regroup a chain of
+/// revolute joints: every body after the first gives its mass `M`, its first moment along its
+/// joint's axis `MZ` and its `YY` to the bodies before it, and what is left is no more numbers
+/// than the 43 inertial base parameters. The torques of those bodies are the described ones'
+/// (`the_regressor_times_the_parameters_is_the_inverse_dynamics` checks every bundled robot's
+/// `inverse_dynamics`, which moves them, against `Y π` of the described parameters); here, that
+/// the regrouping is the textbook's and not merely some other set of numbers.
+#[test]
+fn the_panda_regrouped_keeps_no_mass_and_no_axial_moment_beyond_its_first_body() {
+    let chain = eomgen_codegen::load(std::path::Path::new("robots/panda.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let model = Model::derive(&chain);
+    let regrouped = model.regrouped().expect("the Panda's parameters regroup");
+    let per = Arg::Parameters.len(1); // XX XY XZ YY YZ ZZ MX MY MZ M IA FV FC
+    for joint in 1..7 {
+        for (symbol, at) in [("M", 9), ("MZ", 8), ("YY", 3)] {
+            let value = regrouped[joint * per + at];
+            assert!(value == 0.0, "{symbol}{} regrouped is {value}, not 0", joint + 1);
+        }
+    }
+    let bodies = (0..7 * per).filter(|j| j % per < 10 && regrouped[*j] != 0.0).count();
+    println!("the Panda's regrouped bodies: {bodies} nonzero numbers of 70");
+    assert!(bodies <= 43, "{bodies} nonzero body parameters, more than the 43 base parameters");
+}

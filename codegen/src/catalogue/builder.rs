@@ -2,6 +2,8 @@
 //! argument inputs), or the algorithms run on the graph itself, with what several entries share
 //! (friction, the torques, the poses, the mass matrix).
 
+use eomgen_runtime::chain::Api;
+
 use super::entries::{coriolis, gravity, mass_matrix};
 use super::model::{Frame, Model};
 use super::{Form, Function, Generated};
@@ -14,6 +16,9 @@ use crate::algorithms::newton_euler::Wrench;
 use crate::algorithms::{self, crba, kinematics, lagrange, ldlt, newton_euler};
 use crate::model::frames::Rigid;
 use crate::model::parameters::{self, Bodies, Inertial};
+
+/// The doc's note on a function whose recursions move the regrouped bodies.
+const REGROUPED: &str = "The bodies are regrouped (Khalil and Dombre 2002, §9.4): where the joint torques cannot tell a body's parameter from a combination of others, it is moved into them (a revolute joint's body gives its mass, its first moment along the axis and its `YY` to the bodies before it), and the recursions skip its products. The torques and `M` are the described bodies', to rounding.";
 
 /// The outward pass of Newton–Euler as a function's doc says it, for every function built on it.
 const NEWTON_EULER_OUTWARDS: &str = "Newton–Euler outwards: each joint frame's angular velocity and acceleration and its origin's acceleration, gravity (where the function has it) as an upward acceleration of the base (`w3x`, `dw3x`, `a3x`: joint frame 3's, in its axes), through its placement and its joint's motion, with `U = [ω̇]× + [ω]×²` (`u3_12`).";
@@ -229,12 +234,35 @@ impl<'m> Builder<'m> {
         gravity: [f64; 3],
         load: Option<(usize, Wrench<Id>)>,
     ) -> Vec<Id> {
+        let regrouped = self.regrouped_bodies();
         self.steps(&[
             NEWTON_EULER_OUTWARDS,
-            "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis.",
+            if regrouped.is_some() {
+                "Newton–Euler inwards with the bodies regrouped, about their joint frames' origins, `f = m a + U (m c)` and `n = I ω̇ + ω × I ω + (m c) × a` (`iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis."
+            } else {
+                "Newton–Euler inwards: each body's centre-of-mass acceleration and its `I ω`, `I ω̇` (`ac3x`, `iw3x`, `idw3x`), the force and moment on everything beyond each joint (`f3x`, `n3x`), projected on the joint's axis."
+            },
         ]);
+        let bodies = regrouped.as_deref().map_or(Bodies::Described, Bodies::Given);
         let frames = &self.model.frames;
-        newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity, load, Bodies::Described)
+        newton_euler::inverse_dynamics(&mut self.ring(), frames, (qd, qdd), gravity, load, bodies)
+    }
+
+    /// The bodies the torques' and `M`'s recursions move, where the standard parameters regroup
+    /// ([`Model::regrouped`]): what they give the joints is the described bodies', with
+    /// fewer products. A note in the function's doc says so. The planar API keeps the described
+    /// bodies, so that its closed forms, in their parameters, stay the forms a person reads.
+    fn regrouped_bodies(&mut self) -> Option<Vec<Inertial<Id>>> {
+        if self.model.api == Api::Planar {
+            return None;
+        }
+        let regrouped = self.model.regrouped()?;
+        if !self.notes.iter().any(|note| note == REGROUPED) {
+            self.notes.extend([String::new(), REGROUPED.to_owned()]);
+        }
+        let constants: Vec<Id> = regrouped.iter().map(|&x| self.graph.constant(x)).collect();
+        let frames = &self.model.frames;
+        Some(parameters::bodies(&mut self.ring(), frames, &constants))
     }
 
     /// The standard parameters `π` as inputs of the graph (`Arg::Parameters`), and the bodies
@@ -482,7 +510,8 @@ impl<'m> Builder<'m> {
         }
         let model = self.model;
         let armature: Vec<Id> = model.frames.joints.iter().map(|frame| self.graph.constant(frame.armature)).collect();
-        self.crba_mass_matrix(Bodies::Described, &armature)
+        let regrouped = self.regrouped_bodies();
+        self.crba_mass_matrix(regrouped.as_deref().map_or(Bodies::Described, Bodies::Given), &armature)
     }
 
     /// `M` of `bodies` by the composite-rigid-body algorithm, `armature` on its diagonal, its

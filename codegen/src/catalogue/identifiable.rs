@@ -45,8 +45,14 @@ impl BaseParameters {
     }
 
     /// The grouping of the parameters whose regressor's columns, stacked, are `columns`, in the
-    /// order they are taken ([the module](self)).
+    /// order they are taken ([the module](self)), each coefficient to [`DIGITS`] significant
+    /// digits.
     pub fn group(columns: &[Vec<f64>]) -> BaseParameters {
+        BaseParameters::group_to(columns, rounded)
+    }
+
+    /// [`BaseParameters::group`], each coefficient as `round` leaves it.
+    fn group_to(columns: &[Vec<f64>], round: fn(f64) -> f64) -> BaseParameters {
         let longest = columns.iter().map(|c| norm(c)).fold(0.0, f64::max);
         // Orthonormal basis of the kept columns, and R: each kept column in that basis.
         let (mut basis, mut kept, mut r): (Vec<Vec<f64>>, Vec<usize>, Vec<Vec<f64>>) =
@@ -75,7 +81,7 @@ impl BaseParameters {
             for (i, &coefficient) in k.iter().enumerate() {
                 // A share of the column below the tolerance is rounding, not a grouping.
                 if coefficient.abs() * norm(&columns[kept[i]]) > TOLERANCE * size {
-                    groups[i].push((j, rounded(coefficient)));
+                    groups[i].push((j, round(coefficient)));
                 }
             }
         }
@@ -133,6 +139,46 @@ impl BaseParameters {
         text
     }
 }
+
+/// The described bodies' standard parameters regrouped (Khalil and Dombre 2002, §9.4; Khalil and
+/// Kleinfinger 1987): each base parameter of the bodies' ten numbers (armature and friction left
+/// out) in the slot of the parameter it keeps, every other body parameter zero, the armature and
+/// friction as described. The torques `τ(q, q̇, q̈)` of these bodies are those of the described
+/// ones (their difference is a combination of the regressor's columns that is zero), and so are
+/// `M`, `C` and everything else the torques' projections on the joints give; the joint wrenches
+/// and the potential energy are not. A revolute joint's body keeps no mass, no first moment
+/// along its axis and no `YY`: its `M`, `MZ` and `YY` are grouped into the bodies before it,
+/// and the recursions that move it skip their products.
+///
+/// The grouping is numerical, its coefficients good to about 1e-14, so it is checked: `None`
+/// unless `Y (π − π_regrouped)` is below [`REGROUPED_TOLERANCE`] times `Y π` at the analysis's
+/// states, in which case the dynamics move the described bodies.
+pub fn regrouped(model: &Model) -> Option<Vec<f64>> {
+    let body = |j: usize| j % parameters::PER_JOINT < parameters::at::ARMATURE;
+    let mut columns = stacked(model, &Generated::Regressor.lower(model));
+    for (_, column) in columns.iter_mut().enumerate().filter(|(j, _)| !body(*j)) {
+        column.fill(0.0);
+    }
+    let pi = parameters::standard(&model.frames);
+    let groups = BaseParameters::group_to(&columns, |x| x).groups;
+    let mut regrouped: Vec<f64> = pi.iter().enumerate().map(|(j, &x)| if body(j) { 0.0 } else { x }).collect();
+    for group in &groups {
+        regrouped[group[0].0] = group.iter().map(|&(j, k)| k * pi[j]).sum();
+    }
+    // The torques of both at each state, and their difference.
+    let rows = columns.first().map_or(0, Vec::len);
+    let torques = |p: &[f64]| -> Vec<f64> {
+        (0..rows).map(|i| columns.iter().zip(p).map(|(column, x)| column[i] * x).sum()).collect()
+    };
+    let (described, moved) = (torques(&pi), torques(&regrouped));
+    let scale = described.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    let worst = described.iter().zip(&moved).fold(0.0, |m: f64, (a, b)| m.max((a - b).abs()));
+    (worst <= REGROUPED_TOLERANCE * scale).then_some(regrouped)
+}
+
+/// How far the regrouped bodies' torques may be from the described ones', relative to the
+/// largest torque at the analysis's states: rounding, not physics.
+pub const REGROUPED_TOLERANCE: f64 = 1e-13;
 
 /// The regressor's columns, each its values at [`STATES`] states one after the other.
 pub(crate) fn stacked(model: &Model, regressor: &Function) -> Vec<Vec<f64>> {

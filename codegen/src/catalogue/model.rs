@@ -7,7 +7,7 @@ use std::sync::OnceLock;
 use eomgen_runtime::chain::{Api, Chain};
 
 use super::Generated;
-use super::identifiable::BaseParameters;
+use super::identifiable::{self, BaseParameters};
 
 use crate::algebra::canonical::{Phase, PolyRing, Symbols};
 use crate::algebra::poly::TrigPoly;
@@ -28,6 +28,9 @@ pub struct Model {
     pub canonical: Option<Canonical>,
     /// The base parameters, analysed the first time they are asked for ([`Model::base`]).
     base: OnceLock<BaseParameters>,
+    /// The regrouped bodies' parameters, found the first time they are asked for
+    /// ([`Model::regrouped`]).
+    regrouped: OnceLock<Option<Vec<f64>>>,
 }
 
 /// A frame in the base frame in canonical form: rotation (row-major) and origin, m.
@@ -152,7 +155,7 @@ impl Model {
     /// API the canonical forms are derived as entries ask for them.
     pub fn new(frames: JointFrames, api: Api) -> Model {
         let canonical = (api == Api::Planar).then(|| Canonical::new(&frames));
-        Model { api, frames, canonical, base: OnceLock::new() }
+        Model { api, frames, canonical, base: OnceLock::new(), regrouped: OnceLock::new() }
     }
 
     /// The canonical forms, which a planar-API model has.
@@ -181,6 +184,12 @@ impl Model {
     /// The base parameters ([`BaseParameters::analyse`], once).
     pub fn base(&self) -> &BaseParameters {
         self.base.get_or_init(|| BaseParameters::analyse(self))
+    }
+
+    /// The standard parameters with the bodies' regrouped ([`identifiable::regrouped`], once):
+    /// the bodies the dynamics move, where the grouping checks.
+    pub fn regrouped(&self) -> Option<&[f64]> {
+        self.regrouped.get_or_init(|| identifiable::regrouped(self)).as_deref()
     }
 
     /// The number of joint variables.
