@@ -165,15 +165,20 @@ pub fn regrouped(model: &Model) -> Option<Vec<f64>> {
     for group in &groups {
         regrouped[group[0].0] = group.iter().map(|&(j, k)| k * pi[j]).sum();
     }
-    // The torques of both at each state, and their difference.
+    same_torques(&columns, &pi, &regrouped).then_some(regrouped)
+}
+
+/// Whether the parameters `a` and `b` give the same torques at the states the regressor's
+/// `columns` are stacked at: `Y b` within [`REGROUPED_TOLERANCE`] of the largest entry of `Y a`.
+fn same_torques(columns: &[Vec<f64>], a: &[f64], b: &[f64]) -> bool {
     let rows = columns.first().map_or(0, Vec::len);
     let torques = |p: &[f64]| -> Vec<f64> {
         (0..rows).map(|i| columns.iter().zip(p).map(|(column, x)| column[i] * x).sum()).collect()
     };
-    let (described, moved) = (torques(&pi), torques(&regrouped));
-    let scale = described.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
-    let worst = described.iter().zip(&moved).fold(0.0, |m: f64, (a, b)| m.max((a - b).abs()));
-    (worst <= REGROUPED_TOLERANCE * scale).then_some(regrouped)
+    let (first, second) = (torques(a), torques(b));
+    let scale = first.iter().fold(0.0, |m: f64, x| m.max(x.abs()));
+    let worst = first.iter().zip(&second).fold(0.0, |m: f64, (x, y)| m.max((x - y).abs()));
+    worst <= REGROUPED_TOLERANCE * scale
 }
 
 /// How far the regrouped bodies' torques may be from the described ones', relative to the
@@ -253,5 +258,21 @@ impl SplitMix {
         z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
         z ^= z >> 31;
         (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Three parameters whose third column is the sum of the other two: moving the third into
+    /// them keeps the torques, and a change anywhere else does not, down to the tolerance.
+    #[test]
+    fn the_check_tells_a_regrouping_from_other_parameters() {
+        let columns = vec![vec![1.0, 0.0, 2.0], vec![0.0, 1.0, -1.0], vec![1.0, 1.0, 1.0]];
+        let described = [1.0, 2.0, 3.0];
+        assert!(same_torques(&columns, &described, &[4.0, 5.0, 0.0]));
+        assert!(!same_torques(&columns, &described, &[4.0, 5.0 + 1e-9, 0.0]));
+        assert!(!same_torques(&columns, &described, &[1.0, 2.0, 0.0]));
     }
 }
