@@ -13,7 +13,7 @@
 //! Dombre 2002, §9.4; Gautier and Khalil 1990): a body's mass goes into the inertia and first
 //! moments of the bodies before it (`ZZ1 + IA1 + l₁² M2`), not the other way round.
 
-use super::{Function, Generated, Inputs};
+use super::{Function, Inputs};
 use crate::algebra::graph::Arg;
 use crate::catalogue::model::Model;
 use crate::model::parameters;
@@ -41,7 +41,7 @@ pub struct BaseParameters {
 impl BaseParameters {
     /// The analysis of `model`'s regressor.
     pub fn analyse(model: &Model) -> BaseParameters {
-        BaseParameters::group(&stacked(model, &Generated::Regressor.lower(model)))
+        BaseParameters::group(model.stacked_regressor())
     }
 
     /// The grouping of the parameters whose regressor's columns, stacked, are `columns`, in the
@@ -155,9 +155,11 @@ impl BaseParameters {
 /// states, in which case the dynamics move the described bodies.
 pub fn regrouped(model: &Model) -> Option<Vec<f64>> {
     let body = |j: usize| j % parameters::PER_JOINT < parameters::at::ARMATURE;
-    let mut columns = stacked(model, &Generated::Regressor.lower(model));
-    for (_, column) in columns.iter_mut().enumerate().filter(|(j, _)| !body(*j)) {
-        column.fill(0.0);
+    let mut columns = model.stacked_regressor().to_vec();
+    for (j, column) in columns.iter_mut().enumerate() {
+        if !body(j) {
+            column.fill(0.0);
+        }
     }
     let pi = parameters::standard(&model.frames);
     let groups = BaseParameters::group_to(&columns, |x| x).groups;

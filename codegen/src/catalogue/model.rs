@@ -26,6 +26,9 @@ pub struct Model {
     /// spatial chain the closed forms swell (a 7-joint arm's `C` would take minutes and
     /// millions of terms), and the recursions over the graph are far cheaper.
     pub canonical: Option<Canonical>,
+    /// The regressor's columns at the analysis's states, evaluated the first time they are
+    /// asked for ([`Model::stacked_regressor`]), for the base parameters and the regrouping.
+    stacked: OnceLock<Vec<Vec<f64>>>,
     /// The base parameters, analysed the first time they are asked for ([`Model::base`]).
     base: OnceLock<BaseParameters>,
     /// The regrouped bodies' parameters, found the first time they are asked for
@@ -155,7 +158,7 @@ impl Model {
     /// API the canonical forms are derived as entries ask for them.
     pub fn new(frames: JointFrames, api: Api) -> Model {
         let canonical = (api == Api::Planar).then(|| Canonical::new(&frames));
-        Model { api, frames, canonical, base: OnceLock::new(), regrouped: OnceLock::new() }
+        Model { api, frames, canonical, stacked: OnceLock::new(), base: OnceLock::new(), regrouped: OnceLock::new() }
     }
 
     /// The canonical forms, which a planar-API model has.
@@ -179,6 +182,13 @@ impl Model {
         let canonical = self.planar();
         let at = Generated::ALL.iter().position(|&e| e == entry).expect("every entry is in ALL");
         canonical.forms[at].get_or_init(|| derive(self, &mut canonical.ring()))
+    }
+
+    /// The regressor's columns stacked at [`identifiable::STATES`] states
+    /// ([`identifiable::stacked`], once): what both the base parameters and the regrouped
+    /// bodies are found from.
+    pub(crate) fn stacked_regressor(&self) -> &[Vec<f64>] {
+        self.stacked.get_or_init(|| identifiable::stacked(self, &Generated::Regressor.lower(self)))
     }
 
     /// The base parameters ([`BaseParameters::analyse`], once).
